@@ -1,0 +1,136 @@
+# vibopt: plain GNU Makefile. Every dependency comes through pkg-config.
+VERSION     := 0.1.0
+PREFIX      ?= /usr/local
+DESTDIR     ?=
+PKG_CONFIG  ?= pkg-config
+CC          ?= cc
+CLANG       ?= clang
+
+LIB_PKGS    := nlopt lapacke openblas libfyaml plplot
+TEST_PKGS   := cmocka
+DEBIAN_PKGS := pkg-config libnlopt-dev liblapacke-dev libopenblas-dev libfyaml-dev \
+               libcmocka-dev libplplot-dev plplot-driver-cairo
+
+WARN     := -std=c11 -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
+            -Wmissing-prototypes -Wconversion
+CPPFLAGS_ALL = -D_POSIX_C_SOURCE=200809L -DVIBOPT_BUILD -DVIBOPT_VERSION_STRING='"$(VERSION)"' \
+               -Iinclude -Isrc $(shell $(PKG_CONFIG) --cflags $(LIB_PKGS))
+OPT      ?= -O2 -g
+VIS      := -fvisibility=hidden
+LIBS     = $(shell $(PKG_CONFIG) --libs $(LIB_PKGS)) -lm
+TLIBS    = $(shell $(PKG_CONFIG) --libs $(TEST_PKGS))
+SAN      := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+
+LIB_SRC  := $(wildcard src/*.c)
+CLI_SRC  := $(wildcard src/cli/*.c)
+TEST_SRC := $(wildcard tests/test_*.c)
+BENCH_SRC:= $(wildcard tests/bench/*.c)
+HDRS     := $(wildcard include/*.h include/vibopt/*.h src/*.h src/cli/*.h tests/*.h)
+
+B        := build
+LIB_OBJ  := $(LIB_SRC:src/%.c=$(B)/obj/%.o)
+ALIB_OBJ := $(LIB_SRC:src/%.c=$(B)/asan/%.o)
+CLI_OBJ  := $(CLI_SRC:src/cli/%.c=$(B)/obj/cli/%.o)
+TESTS    := $(TEST_SRC:tests/%.c=$(B)/tests/%)
+ATESTS   := $(TEST_SRC:tests/%.c=$(B)/asan-tests/%)
+
+.PHONY: all demo check install uninstall clean deps bench fuzz _demo _check _bench tests
+.DEFAULT_GOAL := all
+
+all: vibopt
+
+# --- setup ---------------------------------------------------------------
+# deps: install the missing Debian packages when root, otherwise say what to install.
+deps:
+	@missing=""; \
+	command -v $(PKG_CONFIG) >/dev/null 2>&1 || missing="pkg-config"; \
+	for p in $(LIB_PKGS) $(TEST_PKGS); do \
+	  $(PKG_CONFIG) --exists $$p 2>/dev/null || missing="$$missing $$p"; done; \
+	ls /usr/lib/*/plplot*/driversd/cairo.so >/dev/null 2>&1 || \
+	  ls /usr/lib/*/plplot*/drivers/cairo.so >/dev/null 2>&1 || missing="$$missing plplot-cairo"; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    echo "deps: installing Debian packages (missing:$$missing)"; \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y \
+	      --no-install-recommends $(DEBIAN_PKGS) || exit 1; \
+	  else \
+	    echo "deps: missing$$missing; as root run:"; \
+	    echo "  apt-get install -y --no-install-recommends $(DEBIAN_PKGS)"; exit 1; \
+	  fi; \
+	fi
+
+# --- library and command ---------------------------------------------------
+$(B)/obj/%.o: src/%.c $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS_ALL) $(WARN) $(OPT) $(VIS) $(CFLAGS) -c $< -o $@
+
+$(B)/asan/%.o: src/%.c $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS_ALL) $(WARN) -O1 -g $(SAN) $(CFLAGS) -c $< -o $@
+
+libvibopt.a: $(LIB_OBJ)
+	rm -f $@ && ar rcs $@ $^
+
+$(B)/libvibopt-asan.a: $(ALIB_OBJ)
+	rm -f $@ && ar rcs $@ $^
+
+vibopt: $(CLI_OBJ) libvibopt.a
+	$(CC) $(OPT) $(LDFLAGS) -o $@ $(CLI_OBJ) libvibopt.a $(LIBS)
+
+vibopt.pc: Makefile
+	@printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: vibopt\nDescription: engine-mount layout design\nVersion: %s\nRequires.private: %s\nLibs: -L$${libdir} -lvibopt\nLibs.private: -lm\nCflags: -I$${includedir}\n' \
+	  '$(PREFIX)' '$(VERSION)' '$(LIB_PKGS)' > $@
+
+# --- tests -------------------------------------------------------------------
+$(B)/tests/%: tests/%.c libvibopt.a $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS_ALL) $(WARN) -O1 -g $(CFLAGS) $< -o $@ libvibopt.a $(TLIBS) $(LIBS)
+
+$(B)/asan-tests/%: tests/%.c $(B)/libvibopt-asan.a $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS_ALL) $(WARN) -O1 -g $(SAN) $(CFLAGS) $< -o $@ $(B)/libvibopt-asan.a $(TLIBS) $(LIBS)
+
+tests: $(TESTS) $(ATESTS) vibopt
+
+_check: tests
+	@set -e; export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1; \
+	for t in $(TESTS) $(ATESTS); do echo "== $$t"; (cd tests && ../$$t); done; \
+	for s in tests/cli/*.sh; do [ -f "$$s" ] || continue; echo "== $$s"; sh "$$s" ./vibopt; done
+	@echo "make check: all tests passed"
+
+check: deps
+	@$(MAKE) --no-print-directory _check
+
+_demo: vibopt
+	./vibopt problems/engine.problem --out results/engine
+
+demo: deps
+	@$(MAKE) --no-print-directory _demo
+
+# --- benchmark ---------------------------------------------------------------
+$(B)/bench: $(BENCH_SRC) libvibopt.a $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS_ALL) $(WARN) -O2 -g $(CFLAGS) $(BENCH_SRC) -o $@ libvibopt.a $(LIBS)
+
+_bench: $(B)/bench
+	OPENBLAS_NUM_THREADS=1 ./$(B)/bench problems/engine.problem
+
+bench: deps
+	@$(MAKE) --no-print-directory OPT=-O2 _bench
+
+# --- install -------------------------------------------------------------------
+install: vibopt libvibopt.a vibopt.pc
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include/vibopt
+	install -m 755 vibopt $(DESTDIR)$(PREFIX)/bin/vibopt
+	install -m 644 libvibopt.a $(DESTDIR)$(PREFIX)/lib/libvibopt.a
+	install -m 644 vibopt.pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/vibopt.pc
+	install -m 644 include/vibopt.h $(DESTDIR)$(PREFIX)/include/vibopt.h
+	install -m 644 include/vibopt/*.h $(DESTDIR)$(PREFIX)/include/vibopt/
+
+uninstall:
+	rm -f $(DESTDIR)$(PREFIX)/bin/vibopt $(DESTDIR)$(PREFIX)/lib/libvibopt.a \
+	      $(DESTDIR)$(PREFIX)/lib/pkgconfig/vibopt.pc $(DESTDIR)$(PREFIX)/include/vibopt.h
+	rm -rf $(DESTDIR)$(PREFIX)/include/vibopt
+
+clean:
+	rm -rf $(B) libvibopt.a vibopt vibopt.pc

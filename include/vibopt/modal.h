@@ -1,0 +1,54 @@
+/* modal.h: natural frequencies, mode shapes and kinetic energy distribution. */
+#ifndef VIBOPT_MODAL_H
+#define VIBOPT_MODAL_H
+
+#include <stddef.h>
+#include "vibopt/status.h"
+#include "vibopt/assemble.h"
+
+/* Modes of K phi = w^2 M phi, ascending. Matrices are n x n column-major, column r is
+ * mode r: entry [r*n + k] is DOF k of mode r. */
+typedef struct vibopt_modes {
+    size_t n;
+    double *omega2;      /* eigenvalues w^2 (rad/s)^2 */
+    double *freq_hz;     /* sqrt(max(w^2,0)) / 2 pi */
+    double *phi;         /* mass-normalised: phi^T M phi = I */
+    double *shape;       /* scaled so the largest |component| is +1 */
+    double *ked;         /* E[k][r] = phi_k (M phi)_k / (phi^T M phi) */
+    size_t *dominant;    /* DOF of largest E[k][r] per mode */
+    double *decoupling;  /* that largest fraction */
+    size_t *cluster;     /* per mode: index of the first mode of its degenerate group
+                          * (== r when the mode is not degenerate with a lower one) */
+    int any_degenerate;  /* 1 when some frequencies coincide to the tolerance below */
+} vibopt_modes;
+
+/* Relative gap in w^2 below which two modes count as degenerate. */
+#define VIBOPT_DEGENERATE_RTOL 1e-6
+
+/* Modal workspace: M's Cholesky factor and LAPACK work sizes, planned once. */
+typedef struct vibopt_modal vibopt_modal;
+
+/* vibopt_modal_create: plan for system s (M is factored now; s borrowed). NULL on
+ * out-of-memory or when M is not positive definite (see vibopt_modal_create_status). */
+VIBOPT_API vibopt_modal *vibopt_modal_create(const vibopt_system *s);
+
+/* vibopt_modal_free: NULL allowed. */
+VIBOPT_API void vibopt_modal_free(vibopt_modal *w);
+
+/* vibopt_modal_solve: eigen-solve s->K with the factored M. Allocates nothing. */
+VIBOPT_API vibopt_status vibopt_modal_solve(vibopt_modal *w, const vibopt_system *s);
+
+/* vibopt_modal_solve_fast: frequencies and mass-normalised phi only (no KED, shapes,
+ * labels or degenerate alignment); for objective loops that need only some. */
+VIBOPT_API vibopt_status vibopt_modal_solve_fast(vibopt_modal *w, const vibopt_system *s);
+
+/* vibopt_modal_finish: after solve_fast, compute shapes, KED, labels and alignment. */
+VIBOPT_API void vibopt_modal_finish(vibopt_modal *w, const vibopt_system *s);
+
+/* The modes of the last solve (owned by w). */
+VIBOPT_API const vibopt_modes *vibopt_modal_result(const vibopt_modal *w);
+
+/* Last error message (owned by w). */
+VIBOPT_API const char *vibopt_modal_errmsg(const vibopt_modal *w);
+
+#endif

@@ -1,0 +1,44 @@
+/* static.h: static deflection under the load cases. */
+#ifndef VIBOPT_STATIC_H
+#define VIBOPT_STATIC_H
+
+#include <stddef.h>
+#include "vibopt/status.h"
+#include "vibopt/assemble.h"
+
+typedef struct vibopt_static_body {
+    double translation[3];        /* m */
+    double rotation[3];           /* rad, about global axes */
+    double tilt;                  /* rad: rotation's norm perpendicular to gravity */
+    double center_of_rotation[3]; /* cog + (alpha x x) / |alpha|^2 */
+    int has_center_of_rotation;   /* 0 when alpha = 0 */
+} vibopt_static_body;
+
+typedef struct vibopt_static_mount {
+    double deflection[3];         /* local u v w, m */
+    double force[3];              /* local, -k * deflection, N */
+} vibopt_static_mount;
+
+typedef struct vibopt_static_case {
+    double *q;                    /* n DOFs */
+    double *f;                    /* n generalised loads */
+    vibopt_static_body *bodies;
+    vibopt_static_mount *mounts;
+} vibopt_static_case;
+
+typedef struct vibopt_static vibopt_static;
+
+/* vibopt_static_create: workspace for all of p's load cases; NULL when out of memory. */
+VIBOPT_API vibopt_static *vibopt_static_create(const vibopt_problem *p);
+VIBOPT_API void vibopt_static_free(vibopt_static *w);
+
+/* vibopt_static_solve: factor s->K once and solve every load case of p. A singular K
+ * gives VIBOPT_ESINGULAR with the free DOFs named in vibopt_static_errmsg. */
+VIBOPT_API vibopt_status vibopt_static_solve(vibopt_static *w, const vibopt_problem *p,
+                                             const vibopt_system *s);
+
+/* Result of load case i of the last solve (owned by w). */
+VIBOPT_API const vibopt_static_case *vibopt_static_case_get(const vibopt_static *w, size_t i);
+VIBOPT_API const char *vibopt_static_errmsg(const vibopt_static *w);
+
+#endif
