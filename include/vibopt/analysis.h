@@ -1,0 +1,43 @@
+/* analysis.h: every analysis a problem asks for, for one design, in one call. */
+#ifndef VIBOPT_ANALYSIS_H
+#define VIBOPT_ANALYSIS_H
+
+#include <stddef.h>
+#include "vibopt/status.h"
+#include "vibopt/problem.h"
+#include "vibopt/assemble.h"
+#include "vibopt/modal.h"
+#include "vibopt/static.h"
+
+/* Centre of stiffness of one body. */
+typedef struct vibopt_cos {
+    double position[3];
+    double distance;     /* |c - cog| */
+    int ok;              /* 0 when the body's translational stiffness is singular */
+} vibopt_cos;
+
+typedef struct vibopt_analysis vibopt_analysis;
+
+/* vibopt_analysis_create: workspaces for p (borrowed; must outlive the analysis). */
+VIBOPT_API vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p);
+VIBOPT_API void vibopt_analysis_free(vibopt_analysis *a);
+
+/* vibopt_analysis_run: assemble, modes, static load cases, centres of stiffness, shocks
+ * and harmonics of p's current design (p may be a moved design of the same problem). */
+VIBOPT_API vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p);
+
+/* vibopt_analysis_write_csv: shock and harmonic time/frequency histories into dir. */
+VIBOPT_API vibopt_status vibopt_analysis_write_csv(vibopt_analysis *a, const vibopt_problem *p,
+                                                   const char *dir);
+
+VIBOPT_API const vibopt_system *vibopt_analysis_system(const vibopt_analysis *a);
+VIBOPT_API const vibopt_modes *vibopt_analysis_modes(const vibopt_analysis *a);
+VIBOPT_API const vibopt_static *vibopt_analysis_static(const vibopt_analysis *a);
+VIBOPT_API const vibopt_cos *vibopt_analysis_cos(const vibopt_analysis *a, size_t body);
+VIBOPT_API const char *vibopt_analysis_errmsg(const vibopt_analysis *a);
+
+/* Warnings of the last run (e.g. a nearly unrestrained DOF); owned by a. */
+VIBOPT_API size_t vibopt_analysis_warning_count(const vibopt_analysis *a);
+VIBOPT_API const char *vibopt_analysis_warning(const vibopt_analysis *a, size_t i);
+
+#endif
