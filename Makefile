@@ -9,7 +9,8 @@ CLANG       ?= clang
 LIB_PKGS    := nlopt lapacke openblas libfyaml plplot
 TEST_PKGS   := cmocka
 DEBIAN_PKGS := pkg-config libnlopt-dev liblapacke-dev libopenblas-dev libfyaml-dev \
-               libcmocka-dev libplplot-dev plplot-driver-cairo
+               libcmocka-dev libplplot-dev plplot-driver-cairo valgrind \
+               python3
 
 WARN     := -std=c11 -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
             -Wmissing-prototypes -Wconversion
@@ -46,6 +47,8 @@ deps:
 	command -v $(PKG_CONFIG) >/dev/null 2>&1 || missing="pkg-config"; \
 	for p in $(LIB_PKGS) $(TEST_PKGS); do \
 	  $(PKG_CONFIG) --exists $$p 2>/dev/null || missing="$$missing $$p"; done; \
+	command -v valgrind >/dev/null 2>&1 || missing="$$missing valgrind"; \
+	command -v python3 >/dev/null 2>&1 || missing="$$missing python3"; \
 	ls /usr/lib/*/plplot*/driversd/cairo.so >/dev/null 2>&1 || \
 	  ls /usr/lib/*/plplot*/drivers/cairo.so >/dev/null 2>&1 || missing="$$missing plplot-cairo"; \
 	if [ -n "$$missing" ]; then \
@@ -93,7 +96,7 @@ $(B)/asan-tests/%: tests/%.c $(B)/libvibopt-asan.a $(HDRS)
 tests: $(TESTS) $(ATESTS) vibopt
 
 _check: tests
-	@set -e; export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1; \
+	@set -e; export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 OPENBLAS_NUM_THREADS=1; \
 	for t in $(TESTS) $(ATESTS); do echo "== $$t"; (cd tests && ../$$t); done; \
 	for s in tests/cli/*.sh; do [ -f "$$s" ] || continue; echo "== $$s"; sh "$$s" ./vibopt; done
 	@echo "make check: all tests passed"
@@ -134,3 +137,22 @@ uninstall:
 
 clean:
 	rm -rf $(B) libvibopt.a vibopt vibopt.pc
+
+# --- fuzzing (clang libFuzzer) -------------------------------------------------
+FUZZ_SECONDS ?= 60
+FUZZ_FLAGS   := -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+FUZZ_CORPUS  := $(B)/fuzz/corpus
+
+$(B)/fuzz/fuzz_problem: tests/fuzz/fuzz_problem.c $(LIB_SRC) $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CLANG) $(CPPFLAGS_ALL) $(FUZZ_FLAGS) tests/fuzz/fuzz_problem.c $(LIB_SRC) -o $@ $(LIBS)
+
+_fuzz: $(B)/fuzz/fuzz_problem
+	@mkdir -p $(FUZZ_CORPUS)
+	@cp problems/*.problem tests/bad/*.problem tests/problems/*.problem $(FUZZ_CORPUS)/ 2>/dev/null || true
+	cd tests && ../$(B)/fuzz/fuzz_problem -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
+	  -rss_limit_mb=2048 -max_len=65536 -dict=fuzz/problem.dict ../$(FUZZ_CORPUS) fuzz/regressions
+
+fuzz: deps
+	@command -v $(CLANG) >/dev/null || { echo "fuzz: needs clang and libclang-rt-14-dev"; exit 1; }
+	@$(MAKE) --no-print-directory _fuzz

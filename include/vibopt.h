@@ -7,8 +7,14 @@
 #include "vibopt/assemble.h"
 #include "vibopt/modal.h"
 #include "vibopt/static.h"
+#include "vibopt/shock.h"
+#include "vibopt/harmonic.h"
+#include "vibopt/objective.h"
+#include "vibopt/optimize.h"
 #include "vibopt/analysis.h"
 #include "vibopt/results.h"
 #include "vibopt/summary.h"
+#include "vibopt/report.h"
+#include "vibopt/study.h"
 
 #endif

@@ -15,7 +15,9 @@ vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p)
     a->sys = vibopt_system_create(p);
     a->stat = vibopt_static_create(p);
     a->cos = calloc(p->nbodies ? p->nbodies : 1, sizeof *a->cos);
-    if (!a->sys || !a->stat || !a->cos)
+    a->shock = vibopt_shock_create(p);
+    a->harm = vibopt_harmonic_create(p);
+    if (!a->sys || !a->stat || !a->cos || !a->shock || !a->harm)
         goto fail;
     /* M is fixed by the bodies, so the modal plan (Cholesky of M) is made once here */
     vibopt_system_assemble(a->sys, p);
@@ -35,6 +37,8 @@ void vibopt_analysis_free(vibopt_analysis *a)
     vibopt_system_free(a->sys);
     vibopt_modal_free(a->modal);
     vibopt_static_free(a->stat);
+    vibopt_shock_free(a->shock);
+    vibopt_harmonic_free(a->harm);
     free(a->cos);
     free(a);
 }
@@ -88,6 +92,24 @@ static void check_soft_modes(vibopt_analysis *a, const vibopt_problem *p)
     }
 }
 
+static vibopt_status run_dynamics(vibopt_analysis *a, const vibopt_problem *p)
+{
+    vibopt_status st;
+    if (p->nshocks) {
+        if ((st = vibopt_shock_plan(a->shock, p, a->sys)) != VIBOPT_OK)
+            return VO_ERR(a, st, "shock analysis: %s", vibopt_shock_errmsg(a->shock));
+        for (size_t i = 0; i < p->nshocks; i++)
+            if ((st = vibopt_shock_peaks(a->shock, p, i)) != VIBOPT_OK)
+                return VO_ERR(a, st, "shock '%s': %s", p->shocks[i].name,
+                              vibopt_shock_errmsg(a->shock));
+    }
+    for (size_t i = 0; i < p->nharmonics; i++)
+        if ((st = vibopt_harmonic_run(a->harm, p, a->sys, i)) != VIBOPT_OK)
+            return VO_ERR(a, st, "harmonic '%s': %s", p->harmonics[i].name,
+                          vibopt_harmonic_errmsg(a->harm));
+    return VIBOPT_OK;
+}
+
 vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p)
 {
     vibopt_status st;
@@ -104,15 +126,19 @@ vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p)
         return VO_ERR(a, st, "%s", vibopt_modal_errmsg(a->modal));
     check_soft_modes(a, p);
     run_cos(a, p);
-    return VIBOPT_OK;
+    return run_dynamics(a, p);
 }
 
 vibopt_status vibopt_analysis_write_csv(vibopt_analysis *a, const vibopt_problem *p,
                                         const char *dir)
 {
-    (void)a;
-    (void)p;
-    (void)dir;
+    vibopt_status st;
+    for (size_t i = 0; i < p->nshocks; i++)
+        if ((st = vibopt_shock_write_csv(a->shock, p, i, dir)) != VIBOPT_OK)
+            return VO_ERR(a, st, "%s", vibopt_shock_errmsg(a->shock));
+    for (size_t i = 0; i < p->nharmonics; i++)
+        if ((st = vibopt_harmonic_write_csv(a->harm, p, i, dir)) != VIBOPT_OK)
+            return VO_ERR(a, st, "%s", vibopt_harmonic_errmsg(a->harm));
     return VIBOPT_OK;
 }
 
@@ -133,3 +159,5 @@ const char *vibopt_analysis_warning(const vibopt_analysis *a, size_t i)
 {
     return i < a->nwarnings ? a->warnings[i] : NULL;
 }
+const vibopt_shock *vibopt_analysis_shock(const vibopt_analysis *a) { return a->shock; }
+const vibopt_harmonic *vibopt_analysis_harmonic(const vibopt_analysis *a) { return a->harm; }

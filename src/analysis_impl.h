@@ -13,6 +13,8 @@ struct vibopt_analysis {
     vibopt_modal *modal;
     vibopt_static *stat;
     vibopt_cos *cos;
+    vibopt_shock *shock;         /* every shock's peaks (results per shock inside) */
+    vibopt_harmonic *harm;       /* every harmonic's sweep */
     int static_ok;               /* 0 when K was singular */
     size_t nwarnings;
     char warnings[VO_MAX_WARNINGS][256];

@@ -131,6 +131,17 @@ static void add_mount(double *A, size_t n, const vo_mount *m, const double Gb[18
     add_block(A, n, m->to, m->to, Gt, Gt, k, scale);
 }
 
+/* Rounding in the block products can differ in the last bit between (i, j) and (j, i);
+ * the eigen-solvers and the tests expect exact symmetry. */
+static void symmetrize(double *A, size_t n)
+{
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = j + 1; i < n; i++) {
+            double v = 0.5 * (A[j * n + i] + A[i * n + j]);
+            A[j * n + i] = A[i * n + j] = v;
+        }
+}
+
 static void assemble_mass(vibopt_system *s, const vibopt_problem *p)
 {
     size_t n = s->n;
@@ -164,6 +175,9 @@ vibopt_status vibopt_system_assemble(vibopt_system *s, const vibopt_problem *p)
         if (m->eta != 0)
             add_mount(s->Kh, n, m, Gb, Gt, m->k, m->eta);
     }
+    symmetrize(s->K, n);
+    symmetrize(s->C, n);
+    symmetrize(s->Kh, n);
     return VIBOPT_OK;
 }
 

@@ -27,4 +27,15 @@ void vo_outfile_abort(vo_outfile *o);
 /* mkdir -p DIR (mode 0777 & umask). */
 vibopt_status vo_mkdirs(const char *dir, char *errbuf);
 
+/* Remove a directory tree (no links followed). */
+void vo_rmtree(const char *dir);
+
+/* A fresh staging directory beside final_dir (refused when final_dir exists but is not
+ * a vibopt results directory or an empty one). */
+vibopt_status vo_stage_create(const char *final_dir, char *stage, size_t len, char *errbuf);
+
+/* Put the staged results in place of final_dir atomically (rename, or an exchange with
+ * renameat2 when final_dir exists), then delete the previous results. */
+vibopt_status vo_stage_commit(const char *stage, const char *final_dir, char *errbuf);
+
 #endif

@@ -4,6 +4,8 @@
 #include "analysis_impl.h"
 #include "fileio_impl.h"
 #include "json_impl.h"
+#include "dynamics_json.h"
+#include "optimize_json.h"
 
 static void design_json(vo_json *j, const vibopt_problem *p)
 {
@@ -129,6 +131,14 @@ static void design_block(vo_json *j, const vibopt_problem *p, const vibopt_analy
     for (size_t i = 0; i < p->nloads; i++)
         static_case_json(j, p, vibopt_static_case_get(vibopt_analysis_static(a), i), i);
     vo_json_array_end(j);
+    vo_json_array_begin(j, "shock");
+    for (size_t i = 0; i < p->nshocks; i++)
+        vo_shock_json(j, p, vibopt_analysis_shock(a), i);
+    vo_json_array_end(j);
+    vo_json_array_begin(j, "harmonic");
+    for (size_t i = 0; i < p->nharmonics; i++)
+        vo_harmonic_json(j, p, vibopt_analysis_harmonic(a), i);
+    vo_json_array_end(j);
 }
 
 static void run_json(vo_json *j, const vibopt_run *run)
@@ -138,6 +148,8 @@ static void run_json(vo_json *j, const vibopt_run *run)
     vo_json_string(j, "problem", run->problem->name);
     vo_json_bool(j, "feasible", run->feasible);
     design_block(j, run->final_design, run->final);
+    if (run->opt)
+        vo_optimize_json(j, run->problem, (const vibopt_optimize_result *)run->opt);
     if (run->initial) {
         vo_json_object_begin(j, "initial");
         design_block(j, run->problem, run->initial);
@@ -153,14 +165,51 @@ void vibopt_results_fprint(const vibopt_run *run, FILE *out)
     run_json(&j, run);
 }
 
+static vibopt_status copy_err(vibopt_status st, const char *err, char *errbuf, size_t errlen)
+{
+    if (st != VIBOPT_OK && errbuf && errlen)
+        snprintf(errbuf, errlen, "%s", err);
+    return st;
+}
+
+vibopt_status vibopt_output_dir(const char *base, const char *name, char *dir, size_t dirlen,
+                                char *errbuf, size_t errlen)
+{
+    char err[VO_ERRMSG_MAX] = "";
+    vibopt_status st = VIBOPT_OK;
+    if (name && (!name[0] || strchr(name, '/') || name[0] == '.'))
+        st = vo_set_error(err, VIBOPT_EIO, "refusing results name '%s'", name);
+    if (st == VIBOPT_OK && (size_t)snprintf(dir, dirlen, "%s%s%s", base, name ? "/" : "",
+                                            name ? name : "") >= dirlen)
+        st = vo_set_error(err, VIBOPT_EIO, "%s: path too long", base);
+    return copy_err(st, err, errbuf, errlen);
+}
+
+vibopt_status vibopt_output_begin(const char *final_dir, char *stage, size_t len, char *errbuf,
+                                  size_t errlen)
+{
+    char err[VO_ERRMSG_MAX] = "";
+    return copy_err(vo_stage_create(final_dir, stage, len, err), err, errbuf, errlen);
+}
+
+vibopt_status vibopt_output_end(const char *stage, const char *final_dir, char *errbuf,
+                                size_t errlen)
+{
+    char err[VO_ERRMSG_MAX] = "";
+    vibopt_status st = vo_stage_commit(stage, final_dir, err);
+    if (st != VIBOPT_OK)
+        vo_rmtree(stage);
+    return copy_err(st, err, errbuf, errlen);
+}
+
+void vibopt_output_abort(const char *stage) { vo_rmtree(stage); }
+
 vibopt_status vibopt_results_write(const vibopt_run *run, const char *dir, char *errbuf,
                                    size_t errlen)
 {
     char err[VO_ERRMSG_MAX] = "";
     vo_outfile o;
-    vibopt_status st = vo_mkdirs(dir, err);
-    if (st == VIBOPT_OK)
-        st = vo_outfile_open(&o, dir, "results.json", err);
+    vibopt_status st = vo_outfile_open(&o, dir, "results.json", err);
     if (st == VIBOPT_OK) {
         vibopt_results_fprint(run, o.f);
         st = vo_outfile_commit(&o, err);

@@ -3,6 +3,7 @@
 #include <string.h>
 #include "vibopt/summary.h"
 #include "analysis_impl.h"
+#include "vibopt/optimize.h"
 
 /* The handbook's names for a single body's DOFs. */
 static const char *const hb_names[6] = {"X", "Y", "Z", "alpha", "beta", "gamma"};
@@ -112,6 +113,18 @@ void vibopt_summary_fprint(const vibopt_run *run, FILE *out)
     cos_lines(p, a, out);
     for (size_t i = 0; i < p->nloads; i++)
         static_case(p, vibopt_static_case_get(vibopt_analysis_static(a), i), i, out);
+    for (size_t i = 0; i < p->nshocks; i++) {
+        fputc('\n', out);
+        vibopt_shock_summary(out, p, vibopt_analysis_shock(a), i);
+    }
+    for (size_t i = 0; i < p->nharmonics; i++) {
+        fputc('\n', out);
+        vibopt_harmonic_summary(out, p, vibopt_analysis_harmonic(a), i);
+    }
+    if (run->opt) {
+        fputc('\n', out);
+        vibopt_optimize_summary(out, run->problem, (const vibopt_optimize_result *)run->opt);
+    }
 }
 
 void vibopt_problem_describe(const vibopt_problem *p, FILE *out)

@@ -8,6 +8,8 @@
 #include "vibopt/assemble.h"
 #include "vibopt/modal.h"
 #include "vibopt/static.h"
+#include "vibopt/shock.h"
+#include "vibopt/harmonic.h"
 
 /* Centre of stiffness of one body. */
 typedef struct vibopt_cos {
@@ -35,6 +37,10 @@ VIBOPT_API const vibopt_modes *vibopt_analysis_modes(const vibopt_analysis *a);
 VIBOPT_API const vibopt_static *vibopt_analysis_static(const vibopt_analysis *a);
 VIBOPT_API const vibopt_cos *vibopt_analysis_cos(const vibopt_analysis *a, size_t body);
 VIBOPT_API const char *vibopt_analysis_errmsg(const vibopt_analysis *a);
+
+/* Shock peaks (vibopt_shock_result_get(.., i)) and harmonic sweeps of the last run. */
+VIBOPT_API const vibopt_shock *vibopt_analysis_shock(const vibopt_analysis *a);
+VIBOPT_API const vibopt_harmonic *vibopt_analysis_harmonic(const vibopt_analysis *a);
 
 /* Warnings of the last run (e.g. a nearly unrestrained DOF); owned by a. */
 VIBOPT_API size_t vibopt_analysis_warning_count(const vibopt_analysis *a);

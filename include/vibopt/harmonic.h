@@ -1,0 +1,85 @@
+/* harmonic.h: steady-state frequency response to unbalance and fixed-amplitude loads. */
+#ifndef VIBOPT_HARMONIC_H
+#define VIBOPT_HARMONIC_H
+
+#include <stddef.h>
+#include <stdio.h>
+#include "vibopt/status.h"
+#include "vibopt/problem.h"
+#include "vibopt/assemble.h"
+
+/* Largest amplitude of one DOF over the grid. */
+typedef struct vibopt_harmonic_dof_peak {
+    double frequency_hz;
+    double amplitude;              /* m or rad */
+} vibopt_harmonic_dof_peak;
+
+/* Peaks of one mount over the grid. */
+typedef struct vibopt_harmonic_mount_peak {
+    double peak_deflection[3];     /* m: largest local deflection amplitude on u, v, w */
+    double frequency_of_peak[3];   /* Hz */
+    double peak_force[3];          /* N: largest |(k(1 + i eta) + i w c) d| per local axis */
+    double frequency_of_force[3];  /* Hz */
+    double peak_transmissibility;  /* largest |force vector| / |applied force| */
+    double frequency_of_transmissibility;
+} vibopt_harmonic_mount_peak;
+
+/* One sweep; per-point arrays are row-major with npoints rows. Amplitudes are of the
+ * complex response X = |X| e^{i phase} to a load of phase 0. */
+typedef struct vibopt_harmonic_result {
+    int valid;                     /* 1 once vibopt_harmonic_run has run for this case */
+    size_t npoints, n, nmounts;
+    double *freq_hz;               /* npoints, ascending */
+    double *applied;               /* npoints: |applied force| (N); 0 for a pure moment */
+    double *amplitude;             /* npoints x n */
+    double *phase;                 /* npoints x n, rad in (-pi, pi] */
+    double *deflection;            /* npoints x 3 nmounts: local u v w amplitude, m */
+    double *force;                 /* npoints x 3 nmounts: transmitted force per axis, N */
+    double *transmissibility;      /* npoints x nmounts: |mount force| / |applied| */
+    double *total_transmissibility;/* npoints: |sum of ground-mount forces| / |applied| */
+    size_t nnatural;               /* natural frequencies inside the range (on the grid) */
+    double *natural_hz;
+    vibopt_harmonic_dof_peak *peaks;          /* n */
+    vibopt_harmonic_mount_peak *mounts;       /* nmounts */
+    double peak_transmissibility;             /* NaN when there is no applied force */
+    double frequency_of_peak_transmissibility;
+} vibopt_harmonic_result;
+
+typedef struct vibopt_harmonic vibopt_harmonic;
+
+/* vibopt_harmonic_create: workspace and result storage for every harmonic case of p
+ * (p borrowed; sizes and point counts are read). NULL when out of memory. */
+VIBOPT_API vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p);
+
+/* vibopt_harmonic_free: NULL allowed. */
+VIBOPT_API void vibopt_harmonic_free(vibopt_harmonic *w);
+
+/* vibopt_harmonic_run: sweep case idx of p on system s: solve
+ * (K + i Kh - w^2 M + i w C) X = F(w) at every grid point (points equally spaced plus the
+ * undamped natural frequencies inside the range), storing all per-point results and
+ * peaks. Allocates nothing. VIBOPT_ESINGULAR when the dynamic stiffness is singular at a
+ * grid point (undamped resonance exactly on the grid with no damping). */
+VIBOPT_API vibopt_status vibopt_harmonic_run(vibopt_harmonic *w, const vibopt_problem *p,
+                                             const vibopt_system *s, size_t idx);
+
+/* Result of case idx (owned by w; valid == 0 before it has run); NULL when out of range. */
+VIBOPT_API const vibopt_harmonic_result *vibopt_harmonic_result_get(const vibopt_harmonic *w,
+                                                                    size_t idx);
+
+/* vibopt_harmonic_write_csv: write the stored sweep of case idx (after vibopt_harmonic_run;
+ * VIBOPT_EARG otherwise) to DIR/harmonic-NAME.csv: frequency_hz,
+ * per DOF amplitude and phase (engine.x.amplitude, engine.x.phase), per mount deflection
+ * amplitude (front-left.u ...), transmitted force (front-left.force_u ...) and
+ * transmissibility, and the total transmissibility. */
+VIBOPT_API vibopt_status vibopt_harmonic_write_csv(vibopt_harmonic *w, const vibopt_problem *p,
+                                                   size_t idx, const char *dir);
+
+/* vibopt_harmonic_summary: a few lines on out: DOF peaks, mount peaks and the peak
+ * transmissibility of case idx (after vibopt_harmonic_run). */
+VIBOPT_API void vibopt_harmonic_summary(FILE *out, const vibopt_problem *p,
+                                        const vibopt_harmonic *w, size_t idx);
+
+/* Last error message (owned by w; "" when none). */
+VIBOPT_API const char *vibopt_harmonic_errmsg(const vibopt_harmonic *w);
+
+#endif

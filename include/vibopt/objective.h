@@ -1,0 +1,130 @@
+/* objective.h: a design vector -> every objective term and constraint value (spec section 4). */
+#ifndef VIBOPT_OBJECTIVE_H
+#define VIBOPT_OBJECTIVE_H
+
+#include <stddef.h>
+#include "vibopt/status.h"
+#include "vibopt/problem.h"
+
+/* Objective terms, in the order of the design.objective keys. Each is dimensionless,
+ * >= 0, and 0 is ideal. The last two are vibopt's additions to the spec:
+ *   transmissibility: max over the harmonic's grid of |force passed to ground| / |applied force|
+ *   tra_alignment:    angle between the torque roll axis and the roll mode's axis / 10 deg */
+#define VIBOPT_TERM_LIST(X)                                  \
+    X(VIBOPT_TERM_DECOUPLING, "decoupling")                   \
+    X(VIBOPT_TERM_CENTER_OF_STIFFNESS, "center_of_stiffness") \
+    X(VIBOPT_TERM_TILT, "tilt")                               \
+    X(VIBOPT_TERM_FREQUENCY_PLACEMENT, "frequency_placement") \
+    X(VIBOPT_TERM_SHOCK_DEFLECTION, "shock_deflection")       \
+    X(VIBOPT_TERM_TRANSMISSIBILITY, "transmissibility")       \
+    X(VIBOPT_TERM_TRA_ALIGNMENT, "tra_alignment")
+
+typedef enum vibopt_term {
+#define VIBOPT_X_TERM(id, name) id,
+    VIBOPT_TERM_LIST(VIBOPT_X_TERM)
+#undef VIBOPT_X_TERM
+    VIBOPT_NTERMS
+} vibopt_term;
+
+/* Constraints, in the order of the design.constraints keys. */
+#define VIBOPT_CONS_LIST(X)                                  \
+    X(VIBOPT_CONS_FREQUENCY, "frequency")                     \
+    X(VIBOPT_CONS_DECOUPLING, "decoupling")                   \
+    X(VIBOPT_CONS_STATIC_DEFLECTION, "static_deflection")     \
+    X(VIBOPT_CONS_TILT, "tilt")                               \
+    X(VIBOPT_CONS_SHOCK_DEFLECTION, "shock_deflection")
+
+typedef enum vibopt_cons {
+#define VIBOPT_X_CONS(id, name) id,
+    VIBOPT_CONS_LIST(VIBOPT_X_CONS)
+#undef VIBOPT_X_CONS
+    VIBOPT_NCONS
+} vibopt_cons;
+
+/* A design counts as feasible when every scaled constraint value g is <= this. */
+#define VIBOPT_FEASIBILITY_TOL 1e-6
+
+/* Term / constraint key names ("decoupling", ...); static text, "" when out of range. */
+VIBOPT_API const char *vibopt_term_name(int term);
+VIBOPT_API const char *vibopt_constraint_name(int cons);
+
+/* One reported constraint: its key, which side it bounds, the design's value and the
+ * limit in the same unit (Hz, fraction, m, rad, fraction of travel). A frequency
+ * constraint with both min and max is reported as two checks. */
+typedef struct vibopt_check {
+    int cons;             /* vibopt_cons */
+    const char *name;     /* static: vibopt_constraint_name(cons) */
+    const char *bound;    /* static: "min" or "max" */
+    double value, limit;
+    int satisfied;
+} vibopt_check;
+
+/* Torque roll axis (TRA) of body 0 and the mode that rolls most about the crank axis. */
+typedef struct vibopt_tra {
+    double crank_axis[3]; /* a, unit (engine.crank_axis, default x) */
+    double axis[3];       /* TRA: J^-1 a, normalised; fixed by the inertia */
+    size_t mode;          /* mode with the largest kinetic energy in rotation about a */
+    double mode_frequency_hz;
+    double mode_axis[3];  /* unit rotation axis of that mode (rotational part of phi) */
+    double angle;         /* rad, in [0, pi/2]: angle between axis and mode_axis */
+} vibopt_tra;
+
+/* Everything one evaluation produced; owned by the objective, valid until its next call. */
+typedef struct vibopt_objective_result {
+    vibopt_status status;      /* of the analyses; on failure the values are penalties */
+    double objective;          /* weighted sum of the enabled terms */
+    double terms[VIBOPT_NTERMS]; /* unweighted; every term the problem allows is computed */
+    int enabled[VIBOPT_NTERMS];  /* 1 when the term is in design.objective */
+    size_t ng;                 /* scaled constraint values for the optimiser: g <= 0 */
+    const double *g;
+    double max_violation;      /* max(0, max g) */
+    int feasible;              /* max g <= VIBOPT_FEASIBILITY_TOL */
+    size_t nchecks;
+    const vibopt_check *checks;
+    vibopt_tra tra;
+    double shock_ratio;        /* max peak / travel over mounts, axes, shocks (0 if none) */
+    double transmissibility_hz;/* frequency of the peak transmissibility (0 if none) */
+} vibopt_objective_result;
+
+typedef struct vibopt_objective vibopt_objective;
+
+/* vibopt_objective_create: plan every workspace (system, modes, static, shock, harmonic)
+ * for p's design section once; p is borrowed and must outlive the objective. NULL when
+ * out of memory or the mass matrix is not positive definite. */
+VIBOPT_API vibopt_objective *vibopt_objective_create(const vibopt_problem *p);
+
+/* vibopt_objective_free: NULL allowed. */
+VIBOPT_API void vibopt_objective_free(vibopt_objective *o);
+
+/* Number of design variables (p's design.variables, in file order). */
+VIBOPT_API size_t vibopt_objective_nvars(const vibopt_objective *o);
+
+/* Number of scaled constraint values g (fixed for the objective's life). */
+VIBOPT_API size_t vibopt_objective_ng(const vibopt_objective *o);
+
+/* The design as written (length nvars; owned by o). */
+VIBOPT_API const double *vibopt_objective_initial(const vibopt_objective *o);
+
+/* vibopt_objective_eval: apply x (length nvars, SI; NULL = the design as written) and
+ * evaluate every term and constraint. Allocates nothing. Returns the analyses' status;
+ * vibopt_objective_last() then holds the values (penalties when not OK). */
+VIBOPT_API vibopt_status vibopt_objective_eval(vibopt_objective *o, const double *x);
+
+/* vibopt_objective_gradient: d objective / dx into df (length nvars) and d g / dx into dg
+ * (ng x nvars, row-major: dg[i * nvars + j]), for the variables with free[j] != 0 (NULL:
+ * all; others get 0). Frequency-constraint rows use the eigenvalue sensitivity
+ * phi^T dK phi where the eigenvalue is simple, every other entry central differences.
+ * Either output may be NULL. Leaves o evaluated at x. Allocates nothing. */
+VIBOPT_API vibopt_status vibopt_objective_gradient(vibopt_objective *o, const double *x,
+                                                   const int *free, double *df, double *dg);
+
+/* The values of the last evaluation (owned by o). */
+VIBOPT_API const vibopt_objective_result *vibopt_objective_last(const vibopt_objective *o);
+
+/* The design of the last evaluation: p with the mounts moved (owned by o). */
+VIBOPT_API const vibopt_problem *vibopt_objective_design(const vibopt_objective *o);
+
+/* Message of the last failure (owned by o; "" when none). */
+VIBOPT_API const char *vibopt_objective_errmsg(const vibopt_objective *o);
+
+#endif

@@ -1,0 +1,86 @@
+/* shock.h: exact transient response to shock pulses, for any viscous damping. */
+#ifndef VIBOPT_SHOCK_H
+#define VIBOPT_SHOCK_H
+
+#include <stddef.h>
+#include <stdio.h>
+#include "vibopt/status.h"
+#include "vibopt/problem.h"
+#include "vibopt/assemble.h"
+
+/* Peaks of one mount over [0, t_end]. */
+typedef struct vibopt_shock_mount_peak {
+    double peak_deflection[3];   /* m: max |local deflection| along u, v, w */
+    double time_of_peak[3];      /* s */
+    double utilisation[3];       /* peak / travel; -1 where the mount has no travel */
+    int has_travel;
+} vibopt_shock_mount_peak;
+
+/* Peaks of one body's COG motion over [0, t_end], each axis on its own. */
+typedef struct vibopt_shock_body_peak {
+    double peak_translation[3];  /* m: max |x|, |y|, |z| */
+    double time_of_translation[3];
+    double peak_rotation[3];     /* rad: max |rx|, |ry|, |rz| */
+    double time_of_rotation[3];
+} vibopt_shock_body_peak;
+
+typedef struct vibopt_shock_result {
+    int valid;                   /* 1 once vibopt_shock_peaks has run for this shock */
+    double t_end;                /* s: end of the analysed interval */
+    double dt_output;            /* s: step of the CSV time history */
+    double step;                 /* s: internal scan step (peaks are refined between) */
+    double max_utilisation;      /* max over mounts with travel and axes; 0 when none */
+    size_t nmounts, nbodies;
+    vibopt_shock_mount_peak *mounts;   /* nmounts, in problem order */
+    vibopt_shock_body_peak *bodies;    /* nbodies */
+} vibopt_shock_result;
+
+/* Shock workspace for p's size and shocks: complex modes, pulse segments and results. */
+typedef struct vibopt_shock vibopt_shock;
+
+/* vibopt_shock_create: allocate everything the shocks of p need (p borrowed; only its
+ * sizes and shock definitions are read). NULL when out of memory. */
+VIBOPT_API vibopt_shock *vibopt_shock_create(const vibopt_problem *p);
+
+/* vibopt_shock_free: NULL allowed. */
+VIBOPT_API void vibopt_shock_free(vibopt_shock *w);
+
+/* vibopt_shock_plan: complex eigen-decomposition of the first-order form of s (M, K, C)
+ * and the mount maps of p's current design. Call again whenever the design changes.
+ * VIBOPT_ESINGULAR when K is singular, VIBOPT_ENUMERIC when the state matrix is
+ * defective (message in vibopt_shock_errmsg). Allocates nothing. */
+VIBOPT_API vibopt_status vibopt_shock_plan(vibopt_shock *w, const vibopt_problem *p,
+                                           const vibopt_system *s);
+
+/* vibopt_shock_peaks: peaks of every mount deflection and body DOF under shock
+ * shock_index of p, exact to the closed-form modal response (peaks between scan points
+ * are located from the exact derivative). Allocates nothing; the optimiser's fast path. */
+VIBOPT_API vibopt_status vibopt_shock_peaks(vibopt_shock *w, const vibopt_problem *p,
+                                            size_t shock_index);
+
+/* The peaks of shock shock_index from the last vibopt_shock_peaks for it (owned by w;
+ * valid == 0 when it has not run). NULL when the index is out of range. */
+VIBOPT_API const vibopt_shock_result *vibopt_shock_result_get(const vibopt_shock *w,
+                                                              size_t shock_index);
+
+/* vibopt_shock_response: the exact response at time t (0 <= t <= t_end) of the shock last
+ * run by vibopt_shock_peaks: q (n DOFs) and/or d (3 per mount, local u v w); either may
+ * be NULL. VIBOPT_EARG when that shock was not the last one run. */
+VIBOPT_API vibopt_status vibopt_shock_response(const vibopt_shock *w, size_t shock_index,
+                                               double t, double *q, double *d);
+
+/* vibopt_shock_write_csv: run the shock and write its time history to
+ * DIR/shock-NAME.csv: column t, every body DOF (engine.x ...), every mount's u v w
+ * (front-left.u ...), rows every dt_output up to t_end (at most 20001 rows). */
+VIBOPT_API vibopt_status vibopt_shock_write_csv(vibopt_shock *w, const vibopt_problem *p,
+                                                size_t shock_index, const char *dir);
+
+/* vibopt_shock_summary: a few lines on out: each mount's peak deflection against its
+ * travel and the body peaks, for shock shock_index (after vibopt_shock_peaks). */
+VIBOPT_API void vibopt_shock_summary(FILE *out, const vibopt_problem *p,
+                                     const vibopt_shock *w, size_t shock_index);
+
+/* Last error message (owned by w; "" when none). */
+VIBOPT_API const char *vibopt_shock_errmsg(const vibopt_shock *w);
+
+#endif

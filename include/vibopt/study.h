@@ -1,0 +1,104 @@
+/* study.h: trade studies: named variants of one problem, each optimised, and a Pareto sweep. */
+#ifndef VIBOPT_STUDY_H
+#define VIBOPT_STUDY_H
+
+#include <signal.h>
+#include <stddef.h>
+#include "vibopt/status.h"
+#include "vibopt/problem.h"
+
+/* What a progress report says (see vibopt_study_cfg.progress). */
+typedef struct vibopt_study_progress {
+    size_t index;             /* 0-based item: the variants, then the Pareto points */
+    size_t count;             /* variants + Pareto points */
+    const char *name;         /* the item's name ("baseline", "soft-idle", "pareto-3") */
+    size_t evaluations;       /* design evaluations of this item so far */
+    double best;              /* best objective of this item so far (NaN before any) */
+    int finished;             /* 1: the item has ended (its results are written) */
+    int skipped;              /* 1: finished in an earlier run, kept (--resume) */
+} vibopt_study_progress;
+
+/* Called often while a study runs; must not call back into the study. */
+typedef void (*vibopt_study_progress_fn)(void *user, const vibopt_study_progress *p);
+
+typedef struct vibopt_study_cfg {
+    const char *dir;          /* output directory: study.html, study.csv, variants/NAME/... */
+    const char *command_line; /* shown in the reports' reproducibility line (may be NULL) */
+    int resume;               /* 1: keep the variants and points already finished in dir
+                               * whose problem text is unchanged; run only the rest */
+    int no_plots;             /* 1: reports and study page without plots */
+    vibopt_study_progress_fn progress;   /* NULL: no reports */
+    void *progress_user;
+    const volatile sig_atomic_t *stop;   /* non-zero (e.g. set by SIGINT) stops the study
+                                          * soon; what has finished stays written */
+} vibopt_study_cfg;
+
+/* The key figures of one variant (all SI; NaN where not applicable). */
+typedef struct vibopt_study_variant {
+    const char *name;
+    vibopt_status status;     /* OK, VIBOPT_EINFEASIBLE, or why it failed */
+    int optimised;            /* 1 when the variant had a design section */
+    int feasible;
+    int skipped;              /* 1: taken from an earlier run (resume) */
+    double objective_initial, objective_final;
+    size_t evaluations;
+    char binding[128];        /* the constraint with the least margin, e.g. "tilt max" */
+    double binding_margin;    /* its margin as a fraction of the limit (< 0: violated) */
+    double f_min_hz, f_max_hz;
+    double min_decoupling;    /* smallest decoupling over the modes */
+    double max_deflection;    /* largest static mount deflection, any load case (m) */
+    double max_tilt;          /* largest static tilt (rad) */
+    double shock_utilisation; /* largest peak / travel (fraction) */
+    double transmissibility;  /* largest total transmissibility over the harmonics */
+    char report[256];         /* report path relative to the study directory */
+    char message[256];        /* failure message, "" when none */
+} vibopt_study_variant;
+
+/* One point of the Pareto front: minimise term x subject to term y <= epsilon. */
+typedef struct vibopt_study_point {
+    vibopt_status status;
+    double epsilon, x, y, objective;
+    int feasible;             /* every constraint of the file and y <= epsilon hold */
+    size_t evaluations;
+    double *vars;             /* the design (nvars values, SI), owned by the result */
+} vibopt_study_point;
+
+typedef struct vibopt_study_result {
+    size_t nvariants;
+    vibopt_study_variant *variants;
+    int has_pareto;
+    int pareto_x, pareto_y;   /* vibopt_term ids */
+    const char *pareto_variant;
+    size_t npoints;
+    vibopt_study_point *points;
+    size_t nvars;
+    const char **var_names;   /* owned by the problem */
+    int interrupted;          /* the stop flag was honoured */
+} vibopt_study_result;
+
+typedef struct vibopt_study vibopt_study;
+
+/* 1 when p's file has a `study:` section. */
+VIBOPT_API int vibopt_problem_has_study(const vibopt_problem *p);
+
+/* vibopt_study_create: a study of p's `study:` section (p borrowed, must outlive the study;
+ * cfg copied, its strings borrowed). NULL when out of memory or p has no study. */
+VIBOPT_API vibopt_study *vibopt_study_create(const vibopt_problem *p, const vibopt_study_cfg *cfg);
+
+/* vibopt_study_free: NULL allowed. */
+VIBOPT_API void vibopt_study_free(vibopt_study *s);
+
+/* vibopt_study_run: run every variant in turn (optimising those with a design section),
+ * writing DIR/variants/NAME/{results.json, report.html, report.md, ...} as each ends, then
+ * the Pareto sweep (DIR/pareto.csv), then DIR/study.html and DIR/study.csv. Returns
+ * VIBOPT_OK when every variant ran (infeasible ones included), VIBOPT_EINTERRUPTED when
+ * stopped (the pages then list what finished), VIBOPT_EIO, or the first failure. */
+VIBOPT_API vibopt_status vibopt_study_run(vibopt_study *s);
+
+/* The results so far (owned by s). */
+VIBOPT_API const vibopt_study_result *vibopt_study_result_get(const vibopt_study *s);
+
+/* Last error message (owned by s; "" when none). */
+VIBOPT_API const char *vibopt_study_errmsg(const vibopt_study *s);
+
+#endif

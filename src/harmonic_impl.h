@@ -1,0 +1,14 @@
+/* harmonic_impl.h: the optimiser's fast transmissibility evaluation (internal). */
+#ifndef VO_HARMONIC_IMPL_H
+#define VO_HARMONIC_IMPL_H
+
+#include "vibopt/harmonic.h"
+
+/* Peak over case idx's grid of |sum of ground-mount forces| / |applied force| (the
+ * `transmissibility` term) and its frequency (Hz, may be NULL). Stores nothing in the
+ * case's result; allocates nothing. VIBOPT_EINPUT when the case applies no force. */
+vibopt_status vo_harmonic_peak_transmissibility(vibopt_harmonic *w, const vibopt_problem *p,
+                                                const vibopt_system *s, size_t idx,
+                                                double *peak, double *freq_hz);
+
+#endif

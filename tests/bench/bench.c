@@ -1,0 +1,168 @@
+/* bench.c: timings of the analyses the optimiser repeats (make bench; not a test). */
+#define _POSIX_C_SOURCE 200809L
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include "vibopt/problem.h"
+#include "vibopt/assemble.h"
+#include "vibopt/shock.h"
+#include "vibopt/harmonic.h"
+#include "problem_impl.h"
+#include "harmonic_impl.h"
+#include "../dynamics_fixture.h"
+#include "bench_optimize.h"
+
+#define SAMPLES 301
+
+/* What every benchmark gets: the problem and its assembled system. */
+typedef struct bench_ctx {
+    vibopt_problem *p;
+    vibopt_system *s;
+} bench_ctx;
+
+/* A benchmark: setup (may be NULL) returns a state, run is timed, teardown frees it. */
+typedef struct bench_case {
+    const char *name;
+    const char *budget;   /* the target, for the report */
+    void *(*setup)(bench_ctx *c);
+    int (*run)(bench_ctx *c, void *state);
+    void (*teardown)(void *state);
+} bench_case;
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* ---- shock ------------------------------------------------------------------------- */
+
+static void *shock_setup(bench_ctx *c)
+{
+    if (c->p->nshocks == 0)
+        return NULL;
+    vibopt_shock *w = vibopt_shock_create(c->p);
+    if (w && vibopt_shock_plan(w, c->p, c->s) != VIBOPT_OK) {
+        fprintf(stderr, "bench: shock plan: %s\n", vibopt_shock_errmsg(w));
+        vibopt_shock_free(w);
+        return NULL;
+    }
+    return w;
+}
+
+static int shock_peaks_run(bench_ctx *c, void *st)
+{
+    return vibopt_shock_peaks(st, c->p, 0) == VIBOPT_OK;
+}
+
+static int shock_plan_peaks_run(bench_ctx *c, void *st)
+{
+    return vibopt_shock_plan(st, c->p, c->s) == VIBOPT_OK &&
+           vibopt_shock_peaks(st, c->p, 0) == VIBOPT_OK;
+}
+
+static void shock_teardown(void *st) { vibopt_shock_free(st); }
+
+/* ---- harmonic ------------------------------------------------------------------------ */
+
+static void *harmonic_setup(bench_ctx *c)
+{
+    return c->p->nharmonics ? vibopt_harmonic_create(c->p) : NULL;
+}
+
+static int harmonic_run(bench_ctx *c, void *st)
+{
+    return vibopt_harmonic_run(st, c->p, c->s, 0) == VIBOPT_OK;
+}
+
+static int harmonic_tr_run(bench_ctx *c, void *st)
+{
+    double peak, f;
+    return vo_harmonic_peak_transmissibility(st, c->p, c->s, 0, &peak, &f) == VIBOPT_OK;
+}
+
+static void harmonic_teardown(void *st) { vibopt_harmonic_free(st); }
+
+/* ---- the table: add new cases here ---------------------------------------------------- */
+
+static const bench_case cases[] = {
+    {"shock peaks (planned design)", "< 100 us", shock_setup, shock_peaks_run, shock_teardown},
+    {"shock plan + peaks (new design)", "", shock_setup, shock_plan_peaks_run, shock_teardown},
+    {"harmonic sweep (stored)", "< 300 us", harmonic_setup, harmonic_run, harmonic_teardown},
+    {"harmonic peak transmissibility", "< 300 us", harmonic_setup, harmonic_tr_run,
+     harmonic_teardown},
+};
+
+/* Benchmarks that load the problem file themselves (run only when it loaded). */
+static void (*const file_cases[])(const char *path) = {bench_optimize};
+
+static void run_case(bench_ctx *c, const bench_case *bc)
+{
+    void *st = bc->setup ? bc->setup(c) : NULL;
+    if (bc->setup && !st) {
+        printf("%-36s %12s\n", bc->name, "n/a");
+        return;
+    }
+    if (!bc->run(c, st)) {   /* warm-up, and a check that it works at all */
+        printf("%-36s %12s\n", bc->name, "FAILED");
+        if (bc->teardown)
+            bc->teardown(st);
+        return;
+    }
+    /* batch calls so one sample lasts well above the clock's resolution */
+    double t0 = now();
+    size_t batch = 1;
+    while (now() - t0 < 1e-3 && batch < 100000) {
+        bc->run(c, st);
+        batch++;
+    }
+    double samples[SAMPLES];
+    for (size_t i = 0; i < SAMPLES; i++) {
+        double a = now();
+        for (size_t k = 0; k < batch; k++)
+            bc->run(c, st);
+        samples[i] = (now() - a) / (double)batch;
+    }
+    qsort(samples, SAMPLES, sizeof samples[0], cmp_double);
+    printf("%-36s %9.2f us   (min %.2f, budget %s)\n", bc->name, 1e6 * samples[SAMPLES / 2],
+           1e6 * samples[0], bc->budget[0] ? bc->budget : "-");
+    if (bc->teardown)
+        bc->teardown(st);
+}
+
+int main(int argc, char **argv)
+{
+    bench_ctx c = {NULL, NULL};
+    c.p = vibopt_problem_create();
+    const char *src = argc > 1 ? argv[1] : "(none)";
+    if (!c.p || argc < 2 || vibopt_problem_load(c.p, argv[1]) != VIBOPT_OK) {
+        if (c.p && argc > 1)
+            fprintf(stderr, "bench: %s: %s; using the built-in engine\n", argv[1],
+                    vibopt_errmsg(c.p));
+        vibopt_problem_free(c.p);
+        c.p = fx_engine();
+        src = "built-in engine (1 body, 4 mounts, 2% damping)";
+    }
+    c.s = vibopt_system_create(c.p);
+    if (!c.s || vibopt_system_assemble(c.s, c.p) != VIBOPT_OK) {
+        fprintf(stderr, "bench: cannot assemble\n");
+        return 1;
+    }
+    printf("vibopt bench: %s; median of %d samples\n", src, SAMPLES);
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++)
+        run_case(&c, &cases[i]);
+    if (argc > 1 && strcmp(src, argv[1]) == 0)
+        for (size_t i = 0; i < sizeof file_cases / sizeof file_cases[0]; i++)
+            file_cases[i](argv[1]);
+    vibopt_system_free(c.s);
+    vibopt_problem_free(c.p);
+    return 0;
+}

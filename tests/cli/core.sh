@@ -1,0 +1,77 @@
+#!/bin/sh
+# core.sh: command-level tests of vibopt: options, exit statuses, outputs, output safety.
+# usage: sh tests/cli/core.sh ./vibopt   (from the repository root)
+VIBOPT=${1:-./vibopt}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fails=0
+ok() { echo "  ok: $1"; }
+bad() { echo "  FAIL: $1"; fails=$((fails + 1)); }
+expect_rc() { # expected-status description command...
+    want=$1; what=$2; shift 2
+    "$@" >"$T/out" 2>"$T/err"; got=$?
+    if [ "$got" = "$want" ]; then ok "$what (exit $got)"; else bad "$what: exit $got, wanted $want"; cat "$T/err"; fi
+}
+
+expect_rc 0 "--help" "$VIBOPT" --help
+grep -q "usage: vibopt" "$T/out" || bad "--help prints usage"
+expect_rc 0 "--version" "$VIBOPT" --version
+grep -q "^vibopt [0-9]" "$T/out" || bad "--version prints the version"
+expect_rc 2 "no file is a usage error" "$VIBOPT"
+expect_rc 2 "unknown option is a usage error" "$VIBOPT" --frobnicate problems/prism.problem
+expect_rc 2 "--out without a directory" "$VIBOPT" problems/prism.problem --out
+expect_rc 1 "missing file" "$VIBOPT" --check "$T/none.problem"
+
+for f in problems/*.problem; do
+    expect_rc 0 "--check $f" "$VIBOPT" --check "$f"
+done
+
+# analysis of the prism: frequencies of the handbook, SI values in results.json
+expect_rc 0 "--analyze prism" "$VIBOPT" --analyze --quiet problems/prism.problem --out "$T/prism"
+[ -f "$T/prism/results.json" ] && ok "results.json written" || bad "results.json missing"
+python3 - "$T/prism/results.json" <<'PY' && ok "prism frequencies in results.json" || bad "prism frequencies"
+import json, sys, math
+r = json.load(open(sys.argv[1]))
+f = sorted(m["frequency_hz"] for m in r["modes"])
+want = [1.01, 1.42, 1.74, 12.33, 14.24, 34.87]
+assert all(abs(a - b) < 0.006 for a, b in zip(f, want)), f
+for m in r["modes"]:
+    assert abs(sum(m["ked"]) - 1) < 1e-9
+    assert max(abs(x) for x in m["shape"]) == 1.0
+assert r["problem"] == "prism" and r["feasible"] is True
+PY
+expect_rc 0 "summary printed" "$VIBOPT" --analyze problems/prism.problem --out "$T/prism"
+grep -q "Frequency in X = 1.01 Hz (60 CPM)" "$T/out" && ok "handbook-style frequency line" || bad "frequency line"
+grep -q "Frequency in alpha = 34.87 Hz (2092 CPM)" "$T/out" && ok "alpha line" || bad "alpha line"
+expect_rc 0 "--json prints JSON only on stdout" "$VIBOPT" --analyze --json problems/prism.problem --out "$T/prism"
+python3 -c "import json,sys; json.load(open('$T/out'))" && ok "--json stdout parses" || bad "--json stdout"
+
+# bad input: exit 1, FILE:LINE:COLUMN, nothing written
+for f in tests/bad/*.problem; do
+    [ -f "$f" ] || continue
+    "$VIBOPT" --analyze "$f" --out "$T/badout" >/dev/null 2>"$T/err"; rc=$?
+    if [ "$rc" != 1 ]; then bad "$f: exit $rc, wanted 1"; continue; fi
+    grep -q "$f:[0-9]*:[0-9]*: " "$T/err" || bad "$f: message lacks FILE:LINE:COLUMN: $(cat "$T/err")"
+    [ -e "$T/badout" ] && bad "$f: wrote output"
+done
+ok "bad files exit 1 with FILE:LINE:COLUMN and write nothing"
+
+# --out never replaces a directory vibopt did not write, nor writes through a link
+mkdir -p "$T/precious" && echo keep >"$T/precious/notes.txt"
+expect_rc 2 "--out refuses a foreign non-empty directory" "$VIBOPT" --analyze --quiet problems/prism.problem --out "$T/precious"
+[ "$(cat "$T/precious/notes.txt")" = keep ] && ok "foreign directory untouched" || bad "foreign directory changed"
+mkdir -p "$T/elsewhere" "$T/res"
+ln -s "$T/elsewhere" "$T/res/prism"
+expect_rc 2 "a planted link as results/NAME is refused" "$VIBOPT" --analyze --quiet problems/prism.problem --out "$T/res/prism"
+[ -z "$(ls "$T/elsewhere")" ] && ok "nothing written through the link" || bad "wrote through a link"
+
+# a run killed at any moment leaves the previous or the new complete results
+"$VIBOPT" --analyze --quiet problems/prism.problem --out "$T/kill" || bad "first run"
+for d in 0 0.001 0.002 0.004 0.008 0.016 0.03; do
+    "$VIBOPT" --analyze --quiet problems/prism.problem --out "$T/kill" &
+    pid=$!; sleep $d; kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+    python3 -c "import json; json.load(open('$T/kill/results.json'))" 2>/dev/null || bad "killed after ${d}s: results incomplete"
+done
+ok "killed runs leave complete results"
+
+[ "$fails" = 0 ] && echo "core.sh: all passed" || { echo "core.sh: $fails failed"; exit 1; }

@@ -1,0 +1,57 @@
+#!/bin/sh
+# report.sh: reports and trade studies from the command line: report.html/report.md with
+# their plots, the study pages, --resume keeping finished variants.
+# usage: sh tests/cli/report.sh ./vibopt   (from the repository root)
+VIBOPT=${1:-./vibopt}
+P=tests/problems/study-engine.problem
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fails=0
+ok() { echo "  ok: $1"; }
+bad() { echo "  FAIL: $1"; fails=$((fails + 1)); }
+
+if ! "$VIBOPT" --help 2>&1 | grep -q -- "--resume"; then
+    echo "  skip: this vibopt does not write reports and studies yet (no --resume)"
+    exit 0
+fi
+
+# a report for an analysis-only run
+"$VIBOPT" --quiet --analyze "$P" --out "$T/a" >"$T/out" 2>"$T/err" || { bad "--analyze exit $?"; cat "$T/err"; }
+[ -s "$T/a/report.html" ] && [ -s "$T/a/report.md" ] && ok "report.html and report.md" || bad "report files"
+for id in problem design modes cos static shock harmonic objective optimizer layout reproducibility; do
+    grep -q "id=\"$id\"" "$T/a/report.html" || bad "section $id missing"
+done
+sum=$(sha256sum "$P" | cut -d' ' -f1)
+grep -q "$sum" "$T/a/report.html" && ok "SHA-256 of the problem file in the report" || bad "sha256"
+grep -q "<script" "$T/a/report.html" && bad "report.html has a script"
+n=0
+for f in $(sed -n 's/.*](\(plot-[^)]*\.svg\)).*/\1/p' "$T/a/report.md"); do
+    n=$((n + 1))
+    [ "$(wc -c <"$T/a/$f")" -gt 5000 ] && grep -q "</svg>" "$T/a/$f" || bad "plot $f"
+done
+[ "$n" -ge 5 ] && ok "$n plots beside report.md" || bad "only $n plots"
+
+# a full run: optimisation, report, then the study in DIR/study
+"$VIBOPT" --quiet "$P" --out "$T/s" >"$T/out" 2>"$T/err"; rc=$?
+[ "$rc" = 0 ] || [ "$rc" = 3 ] && ok "full run (exit $rc)" || { bad "full run exit $rc"; cat "$T/err"; }
+grep -q 'id="optimizer"' "$T/s/report.html" && [ -s "$T/s/plot-convergence.svg" ] && ok "optimiser section and convergence plot" || bad "optimiser section"
+[ -s "$T/s/study/study.html" ] && [ -s "$T/s/study/study.csv" ] && ok "study.html and study.csv" || bad "study pages"
+[ "$(wc -l <"$T/s/study/study.csv")" = 4 ] && ok "three variants in study.csv" || bad "study.csv rows"
+[ "$(wc -l <"$T/s/study/pareto.csv")" = 6 ] && ok "five Pareto points" || bad "pareto.csv rows"
+python3 - "$T/s/study" <<'PY' && ok "study.csv figures equal the variants' results.json" || bad "study.csv figures"
+import csv, json, sys, os
+d = sys.argv[1]
+for row in csv.DictReader(open(os.path.join(d, "study.csv"))):
+    r = json.load(open(os.path.join(d, "variants", row["variant"], "results.json")))
+    f = [m["frequency_hz"] for m in r["modes"]]
+    assert abs(float(row["f_min_hz"]) - min(f)) < 1e-6 * max(f), row
+    assert abs(float(row["f_max_hz"]) - max(f)) < 1e-6 * max(f), row
+    assert os.path.exists(os.path.join(d, row["report"])), row
+PY
+touch "$T/s/study/variants/baseline/marker"
+"$VIBOPT" --quiet --resume "$P" --out "$T/s" >"$T/out" 2>"$T/err"; rc=$?
+[ "$rc" = 0 ] || [ "$rc" = 3 ] && ok "--resume (exit $rc)" || { bad "--resume exit $rc"; cat "$T/err"; }
+[ -f "$T/s/study/variants/baseline/marker" ] && grep -q ",1,variants/baseline" "$T/s/study/study.csv" \
+    && ok "--resume kept the finished variants" || bad "--resume reran the variants"
+
+[ "$fails" = 0 ] && echo "report.sh: all passed" || { echo "report.sh: $fails failed"; exit 1; }

@@ -1,0 +1,425 @@
+/* test_optimize.c: the NLopt optimiser on problems with known optima and failure modes. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <cmocka.h>
+#include "vibopt/optimize.h"
+#include "vibopt/modal.h"
+#include "optimize_json.h"
+#include "opt_tu.h"
+
+static int near(double a, double b, double atol, double rtol)
+{
+    return fabs(a - b) <= atol + rtol * fabs(b);
+}
+
+static vibopt_optimizer *run(const vibopt_problem *p, vibopt_status want)
+{
+    vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
+    assert_non_null(h);
+    vibopt_status st = vibopt_optimize_run(h);
+    if (st != want)
+        fail_msg("status %d (want %d): %s", st, want, vibopt_optimize_errmsg(h));
+    return h;
+}
+
+/* Every variable and every moved mount coordinate inside its bounds. */
+static void assert_within_bounds(const vibopt_problem *p, const vibopt_optimizer *h)
+{
+    const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+    const vibopt_problem *d = vibopt_optimize_continuous_design(h);
+    for (size_t i = 0; i < r->nvars; i++) {
+        const vo_variable *v = &p->design.vars[i];
+        assert_true(r->vars[i].continuous >= v->min && r->vars[i].continuous <= v->max);
+        if (v->param > VO_PARAM_POS_Z)
+            continue;
+        assert_true(r->vars[i].final >= v->min && r->vars[i].final <= v->max);
+        for (size_t j = 0; j < v->nmounts; j++) {
+            double val = d->mounts[v->mounts[j]].pos[v->param] * v->signs[j];
+            assert_true(val >= v->min - 1e-15 && val <= v->max + 1e-15);
+        }
+    }
+}
+
+/* Block on mounts below its COG with unequal front/rear arms; the z and x variables can
+ * reach the COG plane and a symmetric layout: full decoupling. */
+static vibopt_problem *decouplable(void)
+{
+    vibopt_problem *p = otu_block(0.27, 0.36, 0.23, -0.07);
+    otu_var(p, "front-x", VO_PARAM_POS_X, 0.2, 0.4, 2, (size_t)0, 1.0, (size_t)1, 1.0);
+    otu_var(p, "rear-x", VO_PARAM_POS_X, -0.4, -0.2, 2, (size_t)2, 1.0, (size_t)3, 1.0);
+    otu_var(p, "z", VO_PARAM_POS_Z, -0.1, 0.05, 4, (size_t)0, 1.0, (size_t)1, 1.0, (size_t)2, 1.0,
+            (size_t)3, 1.0);
+    otu_term(p, VO_TERM_DECOUPLING, 1);
+    otu_optimizer(p, "auto", 3000, 4, 7);
+    return p;
+}
+
+static void optimize_should_reach_full_decoupling(void **state)
+{
+    (void)state;
+    vibopt_problem *p = decouplable();
+    vibopt_optimizer *h = run(p, VIBOPT_OK);
+    const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+    assert_true(r->initial.terms[VIBOPT_TERM_DECOUPLING] > 0.02);
+    assert_true(r->final.terms[VIBOPT_TERM_DECOUPLING] <= 0.01); /* mean >= 0.99 */
+    assert_string_equal(r->algorithm, "LN_BOBYQA");               /* auto, no constraints */
+    assert_within_bounds(p, h);
+    /* the optimised design really has that decoupling */
+    const vibopt_problem *d = vibopt_optimize_design(h);
+    vibopt_system *s = vibopt_system_create(d);
+    vibopt_system_assemble(s, d);
+    vibopt_modal *w = vibopt_modal_create(s);
+    vibopt_modal_solve(w, s);
+    const vibopt_modes *m = vibopt_modal_result(w);
+    double mean = 0;
+    for (size_t r2 = 0; r2 < 6; r2++)
+        mean += m->decoupling[r2] / 6;
+    assert_true(mean >= 0.99);
+    vibopt_modal_free(w);
+    vibopt_system_free(s);
+    vibopt_optimize_free(h);
+    vibopt_problem_free(p);
+}
+
+/* The block's six modes span 4.49-6.45 Hz; the window [6, 9.5] Hz needs a stiffness factor
+ * of about 1.8 to 2.2 (f grows with its square root). */
+static vibopt_problem *windowed(double fmin, double fmax)
+{
+    vibopt_problem *p = otu_block(0.3, 0.3, 0.23, -0.02);
+    otu_var(p, "scale", VO_PARAM_K_SCALE, 0.5, 10, 4, (size_t)0, 1.0, (size_t)1, 1.0, (size_t)2,
+            1.0, (size_t)3, 1.0);
+    otu_var(p, "x", VO_PARAM_POS_X, 0.2, 0.4, 2, (size_t)0, 1.0, (size_t)1, 1.0);
+    otu_term(p, VO_TERM_CENTER_OF_STIFFNESS, 1);
+    vo_constraint *c = &p->design.cons[VO_CONS_FREQUENCY];
+    c->enabled = c->has_min = c->has_max = 1;
+    c->min = fmin;
+    c->max = fmax;
+    otu_optimizer(p, "auto", 2000, 3, 3);
+    return p;
+}
+
+static void optimize_should_end_inside_the_frequency_window(void **state)
+{
+    (void)state;
+    const char *algs[] = {"auto", "LD_SLSQP", "LD_MMA", "LN_BOBYQA", "LD_LBFGS", "GN_ISRES"};
+    for (size_t a = 0; a < sizeof algs / sizeof *algs; a++) {
+        vibopt_problem *p = windowed(6, 9.5);
+        otu_optimizer(p, algs[a], a == 5 ? 6000 : 2000, 3, 3);
+        vibopt_optimizer *h = run(p, VIBOPT_OK);
+        const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+        assert_false(r->initial.feasible);
+        assert_true(r->feasible);
+        assert_true(r->final.checks[0].value >= 6 - 1e-5 && r->final.checks[1].value <= 9.5 + 1e-5);
+        assert_true(r->vars[0].final > 1.7 && r->vars[0].final < 2.3);
+        assert_within_bounds(p, h);
+        if (a == 3)
+            assert_string_equal(r->algorithm, "AUGLAG+LN_BOBYQA"); /* wrapped for constraints */
+        if (a == 0)
+            assert_string_equal(r->algorithm, "LN_COBYLA");
+        vibopt_optimize_free(h);
+        vibopt_problem_free(p);
+    }
+}
+
+static void bounds_should_never_be_violated(void **state)
+{
+    (void)state;
+    const char *algs[] = {"LN_COBYLA", "LD_SLSQP", "LD_MMA", "LN_SBPLX", "GN_DIRECT_L"};
+    for (size_t a = 0; a < sizeof algs / sizeof *algs; a++) {
+        vibopt_problem *p = otu_engine(0);
+        otu_engine_design(p);
+        otu_optimizer(p, algs[a], 3000, 2, 5);
+        vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
+        vibopt_status st = vibopt_optimize_run(h);
+        assert_true(st == VIBOPT_OK || st == VIBOPT_EINFEASIBLE);
+        assert_within_bounds(p, h);
+        const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+        for (size_t i = 0; i < r->nvars; i++)
+            assert_true(r->vars[i].final >= r->vars[i].min && r->vars[i].final <= r->vars[i].max);
+        vibopt_optimize_free(h);
+        vibopt_problem_free(p);
+    }
+}
+
+static void infeasible_problem_should_be_reported_as_infeasible(void **state)
+{
+    (void)state;
+    vibopt_problem *p = windowed(6, 9.5);
+    p->design.vars[0].max = 1.5; /* too soft for 6 Hz */
+    vibopt_optimizer *h = run(p, VIBOPT_EINFEASIBLE);
+    const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+    assert_false(r->feasible);
+    assert_false(r->final.checks[0].satisfied);
+    assert_non_null(strstr(vibopt_optimize_errmsg(h), "frequency min"));
+    /* the least infeasible design: the stiffest */
+    assert_true(r->vars[0].final > 1.49);
+    assert_non_null(vibopt_optimize_design(h));
+    vibopt_optimize_free(h);
+    vibopt_problem_free(p);
+}
+
+static void same_seed_should_give_identical_results(void **state)
+{
+    (void)state;
+    vibopt_problem *p = otu_engine(1);
+    otu_engine_design(p);
+    otu_optimizer(p, "auto", 4000, 4, 11);
+    vibopt_optimizer *a = run(p, VIBOPT_OK), *b = run(p, VIBOPT_OK);
+    const vibopt_optimize_result *ra = vibopt_optimize_result_get(a);
+    const vibopt_optimize_result *rb = vibopt_optimize_result_get(b);
+    assert_int_equal(ra->evaluations, rb->evaluations);
+    assert_memory_equal(&ra->final.objective, &rb->final.objective, sizeof(double));
+    for (size_t i = 0; i < ra->nvars; i++)
+        assert_memory_equal(&ra->vars[i].final, &rb->vars[i].final, sizeof(double));
+    assert_int_equal(ra->nhistory, rb->nhistory);
+    assert_memory_equal(ra->history, rb->history, ra->nhistory * sizeof *ra->history);
+    /* and a different seed moves the starts */
+    otu_optimizer(p, "auto", 4000, 4, 12);
+    vibopt_optimizer *c = run(p, VIBOPT_OK);
+    assert_true(vibopt_optimize_result_get(c)->evaluations != ra->evaluations ||
+                vibopt_optimize_result_get(c)->final.objective != ra->final.objective);
+    vibopt_optimize_free(a);
+    vibopt_optimize_free(b);
+    vibopt_optimize_free(c);
+    vibopt_problem_free(p);
+}
+
+static void unknown_algorithm_should_name_file_line_column_and_the_choices(void **state)
+{
+    (void)state;
+    vibopt_problem *p = windowed(6, 9.5);
+    otu_optimizer(p, "LN_COBYLAA", 100, 0, 1);
+    vibopt_optimizer *h = run(p, VIBOPT_EINPUT);
+    const char *msg = vibopt_optimize_errmsg(h);
+    assert_true(strncmp(msg, "test.problem:41:5: design.optimizer.algorithm: ", 47) == 0);
+    assert_non_null(strstr(msg, "'LN_COBYLAA'"));
+    assert_non_null(strstr(msg, "LN_COBYLA,"));
+    assert_non_null(strstr(msg, "LD_SLSQP"));
+    assert_null(vibopt_optimize_design(h));
+    vibopt_optimize_free(h);
+    /* names are case-insensitive and may carry NLopt's prefix */
+    otu_optimizer(p, "nlopt_ln_cobyla", 500, 0, 1);
+    h = run(p, VIBOPT_OK);
+    assert_string_equal(vibopt_optimize_result_get(h)->algorithm, "LN_COBYLA");
+    vibopt_optimize_free(h);
+    vibopt_problem_free(p);
+}
+
+static void unknown_algorithm_in_a_file_should_point_at_its_line(void **state)
+{
+    (void)state;
+    vibopt_problem *p = vibopt_problem_create();
+    if (vibopt_problem_load(p, "problems/opt-bad-algorithm.problem") != VIBOPT_OK)
+        fail_msg("%s", vibopt_errmsg(p));
+    vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
+    assert_int_equal(vibopt_optimize_check(h), VIBOPT_EINPUT);
+    const char *want = "problems/opt-bad-algorithm.problem:25:5: design.optimizer.algorithm: "
+                       "unknown algorithm 'LN_COBYLAA'";
+    assert_true(strncmp(vibopt_optimize_errmsg(h), want, strlen(want)) == 0);
+    assert_int_equal(vibopt_optimize_run(h), VIBOPT_EINPUT);
+    vibopt_optimize_free(h);
+    vibopt_problem_free(p);
+}
+
+static void fixed_variables_should_stay_put(void **state)
+{
+    (void)state;
+    vibopt_problem *p = windowed(6, 9.5);
+    p->design.vars[1].min = p->design.vars[1].max = 0.3; /* equal bounds: fixed */
+    vibopt_optimizer *h = run(p, VIBOPT_OK);
+    const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+    assert_true(r->vars[1].fixed);
+    assert_true(r->vars[1].final == 0.3);
+    assert_true(vibopt_optimize_design(h)->mounts[0].pos[0] == 0.3);
+    vibopt_optimize_free(h);
+    vibopt_problem_free(p);
+}
+
+static void add_part(vibopt_problem *p, const char *name, double kxy, double travel_w)
+{
+    vo_design *d = &p->design;
+    d->parts = realloc(d->parts, (d->nparts + 1) * sizeof *d->parts);
+    vo_part *q = &d->parts[d->nparts++];
+    memset(q, 0, sizeof *q);
+    q->name = tu_strdup(name);
+    q->k[0] = q->k[1] = kxy;
+    q->k[2] = 2 * kxy;
+    q->travel[0] = q->travel[1] = 0.009;
+    q->travel[2] = travel_w;
+    q->has_travel = 1;
+}
+
+static void catalogue_should_snap_to_parts_and_keep_the_continuous_design(void **state)
+{
+    (void)state;
+    vibopt_problem *p = otu_engine(1);
+    otu_engine_design(p);
+    const double k[6] = {100e3, 150e3, 200e3, 250e3, 300e3, 350e3};
+    const char *names[6] = {"EM-100", "EM-150", "EM-200", "EM-250", "EM-300", "EM-350"};
+    for (int i = 0; i < 6; i++)
+        add_part(p, names[i], k[i], 0.006);
+    otu_optimizer(p, "auto", 8000, 6, 1);
+    vibopt_optimizer *h = run(p, VIBOPT_OK);
+    const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+    const vibopt_problem *d = vibopt_optimize_design(h), *c = vibopt_optimize_continuous_design(h);
+    assert_true(r->has_catalogue && r->feasible);
+    for (size_t m = 0; m < 4; m++) {
+        assert_non_null(d->mounts[m].part);
+        assert_string_equal(r->parts[m], d->mounts[m].part);
+        assert_null(c->mounts[m].part);
+        int found = 0;
+        for (int i = 0; i < 6; i++)
+            found |= d->mounts[m].k[0] == k[i] && d->mounts[m].k[2] == 2 * k[i] &&
+                     !strcmp(d->mounts[m].part, names[i]);
+        assert_true(found);
+    }
+    /* mirror pairs share a part */
+    assert_string_equal(d->mounts[0].part, d->mounts[1].part);
+    assert_string_equal(d->mounts[2].part, d->mounts[3].part);
+    /* the reported factor is the part's over the stiffness as written */
+    assert_true(near(r->vars[6].final, d->mounts[0].k[0] / 150e3, 0, 1e-12));
+    assert_true(r->final.objective < r->initial.objective);
+    assert_within_bounds(p, h);
+    vibopt_optimize_free(h);
+    vibopt_problem_free(p);
+}
+
+typedef struct stopper {
+    vibopt_optimizer *h;
+    size_t calls, last_evals;
+} stopper;
+
+static void stop_soon(void *user, size_t evals, double best)
+{
+    stopper *s = user;
+    (void)best;
+    s->calls++;
+    s->last_evals = evals;
+    if (evals >= 300)
+        vibopt_optimize_request_stop(s->h);
+}
+
+static void stop_request_should_keep_the_best_design_so_far(void **state)
+{
+    (void)state;
+    vibopt_problem *p = otu_engine(1);
+    otu_engine_design(p);
+    otu_optimizer(p, "auto", 100000, 50, 1);
+    stopper s = {NULL, 0, 0};
+    vibopt_optimize_cfg cfg = {stop_soon, &s, 100};
+    vibopt_optimizer *h = vibopt_optimize_create(p, &cfg);
+    s.h = h;
+    vibopt_status st = vibopt_optimize_run(h);
+    const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+    assert_true(st == VIBOPT_OK || st == VIBOPT_EINFEASIBLE);
+    assert_true(r->interrupted);
+    assert_string_equal(r->stop_reason, "interrupted");
+    assert_true(r->evaluations < 1000);
+    assert_true(s.calls >= 3);
+    assert_true(r->final.objective <= r->initial.objective || r->feasible);
+    assert_non_null(vibopt_optimize_design(h));
+    vibopt_optimize_free(h);
+    vibopt_problem_free(p);
+}
+
+static void engine_design_should_become_feasible_and_better(void **state)
+{
+    (void)state;
+    vibopt_problem *p = otu_engine(1);
+    otu_engine_design(p);
+    vibopt_optimizer *h = run(p, VIBOPT_OK);
+    const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+    assert_false(r->initial.feasible);
+    assert_true(r->feasible);
+    assert_true(r->final.objective < 0.75 * r->initial.objective);
+    assert_true(r->final.terms[VIBOPT_TERM_CENTER_OF_STIFFNESS] <
+                r->initial.terms[VIBOPT_TERM_CENTER_OF_STIFFNESS]);
+    assert_true(r->time_s < 10); /* generous: sanitizers, loaded machines */
+    assert_int_equal(r->runs, 17);
+    /* the history is monotone once feasible */
+    for (size_t i = 1; i < r->nhistory; i++)
+        if (r->history[i - 1].feasible)
+            assert_true(r->history[i].objective <= r->history[i - 1].objective);
+    vibopt_optimize_free(h);
+    vibopt_problem_free(p);
+}
+
+static void engine_problem_file_should_optimise_to_a_feasible_catalogue_design(void **state)
+{
+    (void)state;
+    vibopt_problem *p = vibopt_problem_create();
+    if (vibopt_problem_load(p, "../problems/engine.problem") != VIBOPT_OK)
+        fail_msg("%s", vibopt_errmsg(p));
+    vibopt_optimizer *h = run(p, VIBOPT_OK);
+    const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+    assert_true(r->has_catalogue && r->feasible && !r->initial.feasible);
+    assert_true(r->final.objective < 0.75 * r->initial.objective);
+    assert_int_equal(r->starts, 16);
+    /* JSON: the spec's keys */
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    vo_json j;
+    vo_json_init(&j, f, 0);
+    vo_json_object_begin(&j, NULL);
+    vo_optimize_json(&j, p, r);
+    vo_json_object_end(&j);
+    fclose(f);
+    const char *keys[] = {"\"optimization\":{\"algorithm\":\"LN_COBYLA\"", "\"evaluations\":",
+                          "\"objective_initial\":", "\"objective_final\":", "\"terms\":{",
+                          "\"terms_initial\":{", "\"constraints\":[{\"name\":\"frequency\"",
+                          "\"variables\":[{\"name\":\"front-x\",\"initial\":0.22", "\"limit\":",
+                          "\"satisfied\":true", "\"stop_reason\":", "\"feasible\":true",
+                          "\"seed\":1", "\"starts\":16", "\"tra\":{", "\"continuous\":{",
+                          "\"part\":\"EM-"};
+    for (size_t k = 0; k < sizeof keys / sizeof *keys; k++)
+        if (!strstr(buf, keys[k]))
+            fail_msg("results.json lacks %s", keys[k]);
+    free(buf);
+    vibopt_optimize_free(h);
+    vibopt_problem_free(p);
+}
+
+static void summary_should_list_variables_terms_and_constraints(void **state)
+{
+    (void)state;
+    vibopt_problem *p = windowed(6, 9.5);
+    vibopt_optimizer *h = run(p, VIBOPT_OK);
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    vibopt_optimize_summary(f, p, vibopt_optimize_result_get(h));
+    fclose(f);
+    assert_non_null(strstr(buf, "scale"));
+    assert_non_null(strstr(buf, "center_of_stiffness"));
+    assert_non_null(strstr(buf, "frequency         min"));
+    assert_non_null(strstr(buf, "FAIL -> pass"));
+    assert_non_null(strstr(buf, "result: feasible"));
+    free(buf);
+    vibopt_optimize_free(h);
+    vibopt_problem_free(p);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(optimize_should_reach_full_decoupling),
+        cmocka_unit_test(optimize_should_end_inside_the_frequency_window),
+        cmocka_unit_test(bounds_should_never_be_violated),
+        cmocka_unit_test(infeasible_problem_should_be_reported_as_infeasible),
+        cmocka_unit_test(same_seed_should_give_identical_results),
+        cmocka_unit_test(unknown_algorithm_should_name_file_line_column_and_the_choices),
+        cmocka_unit_test(unknown_algorithm_in_a_file_should_point_at_its_line),
+        cmocka_unit_test(fixed_variables_should_stay_put),
+        cmocka_unit_test(catalogue_should_snap_to_parts_and_keep_the_continuous_design),
+        cmocka_unit_test(stop_request_should_keep_the_best_design_so_far),
+        cmocka_unit_test(engine_design_should_become_feasible_and_better),
+        cmocka_unit_test(engine_problem_file_should_optimise_to_a_feasible_catalogue_design),
+        cmocka_unit_test(summary_should_list_variables_terms_and_constraints),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,343 @@
+/* test_report.c: the report: SHA-256 vectors, every section and plot present, numbers in
+ * the tables equal to results.json, the optimisation sections when optimised. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <cmocka.h>
+#include <libfyaml.h>
+#include "vibopt.h"
+#include "vibopt/optimize.h"
+#include "vibopt/report.h"
+#include "report_impl.h"
+
+#define PROBLEM "problems/study-engine.problem"
+
+/* Fontconfig and cairo keep process-wide caches that LeakSanitizer reports at exit. */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void)
+{
+    return "leak:libfontconfig\nleak:libcairo\nleak:libpango\nleak:libglib\n"
+           "leak:libgobject\nleak:libharfbuzz\nleak:libpixman\n";
+}
+
+static char *slurp(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *b = malloc((size_t)n + 1);
+    size_t got = fread(b, 1, (size_t)n, f);
+    fclose(f);
+    b[got] = '\0';
+    if (len)
+        *len = got;
+    return b;
+}
+
+static void tmpdir(char *buf, size_t len, const char *tag)
+{
+    snprintf(buf, len, "/tmp/vibopt-test-report-%s-%ld", tag, (long)getpid());
+}
+
+static void rm_rf(const char *dir)
+{
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
+static void sha256_should_match_the_fips_vectors(void **state)
+{
+    (void)state;
+    char hex[65];
+    vo_sha256_hex("abc", 3, hex);
+    assert_string_equal(hex, "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+    vo_sha256_hex("", 0, hex);
+    assert_string_equal(hex, "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+    const char *m = "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq";
+    vo_sha256_hex(m, strlen(m), hex);
+    assert_string_equal(hex, "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+    /* a million 'a' fed in uneven pieces exercises the block boundaries */
+    vo_sha256 c;
+    char a[997];
+    memset(a, 'a', sizeof a);
+    vo_sha256_init(&c);
+    size_t left = 1000000;
+    while (left) {
+        size_t k = left < sizeof a ? left : sizeof a;
+        vo_sha256_update(&c, a, k);
+        left -= k;
+    }
+    vo_sha256_final(&c, hex);
+    assert_string_equal(hex, "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+    assert_int_equal(vibopt_sha256_file("/nonexistent/x", hex), VIBOPT_EIO);
+}
+
+/* A run of the test problem, analysed, or optimised when opt is set. */
+typedef struct fixture {
+    vibopt_problem *p;
+    vibopt_optimizer *h;
+    vibopt_analysis *a0, *a1;
+    vibopt_run run;
+} fixture;
+
+static void fixture_make(fixture *f, int optimise)
+{
+    memset(f, 0, sizeof *f);
+    f->p = vibopt_problem_create();
+    assert_int_equal(vibopt_problem_load(f->p, PROBLEM), VIBOPT_OK);
+    const vibopt_problem *fin = f->p;
+    if (optimise) {
+        f->h = vibopt_optimize_create(f->p, NULL);
+        vibopt_status st = vibopt_optimize_run(f->h);
+        assert_true(st == VIBOPT_OK || st == VIBOPT_EINFEASIBLE);
+        fin = vibopt_optimize_design(f->h);
+        f->a0 = vibopt_analysis_create(f->p);
+        assert_int_equal(vibopt_analysis_run(f->a0, f->p), VIBOPT_OK);
+    }
+    f->a1 = vibopt_analysis_create(fin);
+    assert_int_equal(vibopt_analysis_run(f->a1, fin), VIBOPT_OK);
+    const vibopt_optimize_result *o = f->h ? vibopt_optimize_result_get(f->h) : NULL;
+    vibopt_run r = {f->p, fin, f->a1, f->a0, o, o ? o->feasible : 1};
+    f->run = r;
+}
+
+static void fixture_free(fixture *f)
+{
+    vibopt_analysis_free(f->a0);
+    vibopt_analysis_free(f->a1);
+    vibopt_optimize_free(f->h);
+    vibopt_problem_free(f->p);
+}
+
+static void write_report(fixture *f, const char *dir)
+{
+    char err[1024] = "";
+    vibopt_report_cfg cfg = {"vibopt " PROBLEM, PROBLEM, 0, err, sizeof err};
+    mkdir(dir, 0777);
+    if (vibopt_results_write(&f->run, dir, err, sizeof err) != VIBOPT_OK)
+        fail_msg("results: %s", err);
+    vibopt_status st = vibopt_report_write(&f->run, dir, &cfg);
+    if (st != VIBOPT_OK)
+        fail_msg("report: %s", err);
+}
+
+/* Every ![caption](file) of report.md names an SVG in dir of a real size; returns how many. */
+static int check_plots(const char *dir, const char *md)
+{
+    int n = 0;
+    for (const char *s = strstr(md, "]("); s; s = strstr(s + 2, "](")) {
+        const char *e = strchr(s, ')');
+        char file[256], path[512];
+        snprintf(file, sizeof file, "%.*s", (int)(e - s - 2), s + 2);
+        if (!strstr(file, ".svg"))
+            continue;
+        snprintf(path, sizeof path, "%s/%s", dir, file);
+        size_t len;
+        char *svg = slurp(path, &len);
+        if (!svg)
+            fail_msg("plot %s missing", path);
+        if (len < 5000 || !strstr(svg, "<svg") || !strstr(svg, "</svg>"))
+            fail_msg("plot %s is not a valid SVG of real size (%zu bytes)", path, len);
+        free(svg);
+        n++;
+    }
+    return n;
+}
+
+static size_t count(const char *s, const char *what)
+{
+    size_t n = 0;
+    for (s = strstr(s, what); s; s = strstr(s + 1, what))
+        n++;
+    return n;
+}
+
+static void check_sections(const char *html)
+{
+    static const char *const ids[] = {"problem", "bodies", "mounts", "loads", "shocks",
+                                      "excitations", "bands", "design", "variables", "modes",
+                                      "cos", "static", "shock", "harmonic", "objective",
+                                      "terms", "constraints", "optimizer", "layout",
+                                      "reproducibility"};
+    char key[64];
+    for (size_t i = 0; i < sizeof ids / sizeof ids[0]; i++) {
+        snprintf(key, sizeof key, "id=\"%s\"", ids[i]);
+        if (!strstr(html, key))
+            fail_msg("report.html has no section %s", ids[i]);
+    }
+    assert_null(strstr(html, "<script"));
+    assert_null(strstr(html, "src=\"http"));
+    assert_null(strstr(html, "<?xml"));
+}
+
+/* Cell (row, col) of the data rows of the first Markdown table at or after `head` (a
+ * heading, or the table's own header line). */
+static int md_cell(const char *md, const char *head, size_t row, size_t col, char *out,
+                   size_t len)
+{
+    const char *s = strstr(md, head);
+    if (!s)
+        return 0;
+    if (*s != '|')
+        s = strstr(s, "\n|") ? strstr(s, "\n|") + 1 : NULL;
+    for (size_t r = 0; s && r < row + 2; r++)   /* header, separator, then the rows */
+        s = strstr(s, "\n|") ? strstr(s, "\n|") + 1 : NULL;
+    if (!s)
+        return 0;
+    s++;
+    for (size_t c = 0; c < col; c++) {
+        s = strchr(s, '|');
+        if (!s)
+            return 0;
+        s++;
+    }
+    const char *e = strchr(s, '|');
+    snprintf(out, len, "%.*s", (int)(e - s), s);
+    return 1;
+}
+
+static double md_num(const char *md, const char *head, size_t row, size_t col)
+{
+    char cell[128];
+    if (!md_cell(md, head, row, col, cell, sizeof cell))
+        fail_msg("no cell %zu,%zu under %s", row, col, head);
+    return strtod(cell, NULL);
+}
+
+static double json_num(struct fy_document *d, const char *path)
+{
+    struct fy_node *n = fy_node_by_path(fy_document_root(d), path, FY_NT, FYNWF_DONT_FOLLOW);
+    if (!n)
+        fail_msg("results.json has no %s", path);
+    return strtod(fy_node_get_scalar0(n), NULL);
+}
+
+static void same(double table, double json, double half_ulp, const char *what)
+{
+    if (!(fabs(table - json) <= half_ulp * 1.0001 + 1e-12))
+        fail_msg("%s: table %.6g, results.json %.6g", what, table, json);
+}
+
+/* The modes, static and centre-of-stiffness tables against results.json (SI). */
+static void check_numbers(const char *dir, const char *md, const char *label)
+{
+    char path[512], head[128], jp[128];
+    snprintf(path, sizeof path, "%s/results.json", dir);
+    struct fy_document *d = fy_document_build_from_file(NULL, path);
+    assert_non_null(d);
+    snprintf(head, sizeof head, "### Modes (%s)", label);
+    for (size_t m = 0; m < 6; m++) {
+        snprintf(jp, sizeof jp, "/modes/%zu/frequency_hz", m);
+        same(md_num(md, head, m, 1), json_num(d, jp), 0.0005, jp);
+        snprintf(jp, sizeof jp, "/modes/%zu/decoupling", m);
+        same(md_num(md, head, m, 4), 100 * json_num(d, jp), 0.05, jp);
+    }
+    /* static: the first mount of load case weight; the row of this design */
+    size_t row = strcmp(label, "optimised") == 0 ? 1 : 0;
+    for (size_t k = 0; k < 3; k++) {
+        snprintf(jp, sizeof jp, "/static/0/mounts/0/deflection/%zu", k);
+        same(md_num(md, "| mount | design | deflection u (mm)", row, 2 + k) / 1e3,
+             json_num(d, jp), 0.0005e-3, jp);
+    }
+    snprintf(jp, sizeof jp, "/center_of_stiffness/0/distance_from_cog");
+    same(md_num(md, "| body | design | COG x (mm)", row, 8) / 1e3, json_num(d, jp), 0.05e-3, jp);
+    fy_document_destroy(d);
+}
+
+static void report_should_have_every_section_plot_and_number(void **state)
+{
+    (void)state;
+    char dir[256], path[512];
+    fixture f;
+    tmpdir(dir, sizeof dir, "analysis");
+    fixture_make(&f, 0);
+    write_report(&f, dir);
+    snprintf(path, sizeof path, "%s/report.html", dir);
+    char *html = slurp(path, NULL);
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    char *md = slurp(path, NULL);
+    assert_non_null(html);
+    assert_non_null(md);
+    check_sections(html);
+    int n = check_plots(dir, md);
+    assert_true(n >= 5); /* frequency map, KED, shock, harmonic, layout */
+    assert_int_equal(count(html, "<svg"), (size_t)n);
+    check_numbers(dir, md, "design");
+    char hex[65];
+    assert_int_equal(vibopt_sha256_file(PROBLEM, hex), VIBOPT_OK);
+    assert_non_null(strstr(html, hex));
+    assert_non_null(strstr(md, "vibopt " PROBLEM));
+    assert_non_null(strstr(html, "Not optimised in this run."));
+    free(html);
+    free(md);
+    fixture_free(&f);
+    rm_rf(dir);
+}
+
+static void report_should_show_the_optimisation_when_optimised(void **state)
+{
+    (void)state;
+    char dir[256], path[512];
+    fixture f;
+    tmpdir(dir, sizeof dir, "opt");
+    fixture_make(&f, 1);
+    write_report(&f, dir);
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    char *md = slurp(path, NULL);
+    assert_non_null(md);
+    assert_true(check_plots(dir, md) >= 6);
+    snprintf(path, sizeof path, "%s/plot-convergence.svg", dir);
+    struct stat sb;
+    assert_int_equal(stat(path, &sb), 0);
+    assert_non_null(strstr(md, "| algorithm | LN\\_COBYLA"));
+    assert_non_null(strstr(md, "### Modes (as given)"));
+    check_numbers(dir, md, "optimised");
+    /* each variable's final value and the objective as the optimiser reported them */
+    const vibopt_optimize_result *o = vibopt_optimize_result_get(f.h);
+    for (size_t i = 0; i < o->nvars; i++) {
+        double scale = strstr(o->vars[i].name, "stiffness") ? 1 : 1e3;
+        same(md_num(md, "### Design variables", i, 7), scale * o->vars[i].final,
+             5e-4 * fabs(scale * o->vars[i].final) + 1e-9, o->vars[i].name);
+    }
+    char cell[128];
+    assert_true(md_cell(md, "### Constraints", 0, 5, cell, sizeof cell));
+    assert_true(strstr(cell, "pass") || strstr(cell, "FAIL"));
+    free(md);
+    fixture_free(&f);
+    rm_rf(dir);
+}
+
+static void report_should_fail_cleanly_when_the_directory_cannot_be_made(void **state)
+{
+    (void)state;
+    fixture f;
+    char err[1024] = "";
+    fixture_make(&f, 0);
+    vibopt_report_cfg cfg = {NULL, NULL, 1, err, sizeof err};
+    assert_int_equal(vibopt_report_write(&f.run, "/proc/vibopt-no/such", &cfg), VIBOPT_EIO);
+    assert_non_null(strstr(err, "/proc/vibopt-no"));
+    assert_int_equal(vibopt_report_write(NULL, "/tmp", &cfg), VIBOPT_EARG);
+    fixture_free(&f);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(sha256_should_match_the_fips_vectors),
+        cmocka_unit_test(report_should_have_every_section_plot_and_number),
+        cmocka_unit_test(report_should_show_the_optimisation_when_optimised),
+        cmocka_unit_test(report_should_fail_cleanly_when_the_directory_cannot_be_made),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
