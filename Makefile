@@ -101,13 +101,17 @@ _check: tests
 	for s in tests/cli/*.sh; do [ -f "$$s" ] || continue; echo "== $$s"; sh "$$s" ./vibopt; done
 	@echo "make check: all tests passed"
 
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+
 check: deps
+	@$(MAKE) --no-print-directory -j$(JOBS) tests
 	@$(MAKE) --no-print-directory _check
 
 _demo: vibopt
 	./vibopt problems/engine.problem --out results/engine
 
 demo: deps
+	@$(MAKE) --no-print-directory -j$(JOBS) vibopt
 	@$(MAKE) --no-print-directory _demo
 
 # --- benchmark ---------------------------------------------------------------
