@@ -189,32 +189,37 @@ static void rmat(const double r[3], double R[9])
     R[6] = r[1];  R[7] = -r[0]; R[8] = 0;
 }
 
-/* sum_p K_p R(p - c) = A - Ktt R(c) is linear in c: stack the 9 equations of
- * vec(Ktt R(c)) = vec(A) and solve them in the least-squares sense (theory.md). */
-vibopt_status vibopt_center_of_stiffness(const vibopt_problem *p, size_t body, double c[3])
+void vo_mount_global_k(const vo_mount *m, double Kp[9])
 {
-    double A[9] = {0}, Ktt[9] = {0};
+    double T[9];
+    vo_rotation(m->orient, T);
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++)
+            Kp[a * 3 + b] = T[a * 3 + 0] * m->k[0] * T[b * 3 + 0] +
+                            T[a * 3 + 1] * m->k[1] * T[b * 3 + 1] +
+                            T[a * 3 + 2] * m->k[2] * T[b * 3 + 2];
+}
+
+/* sum_p K_p R(p - c) = A - Ktt R(c) is linear in c: the 9 equations vec(Ktt R(c)) = vec(A)
+ * (theory.md). Column j of D is vec(Ktt R(e_j)). */
+void vo_cos_system(const vibopt_problem *p, size_t body, double D[27], double rhs[9])
+{
+    double Ktt[9] = {0};
+    memset(rhs, 0, 9 * sizeof(double));
     for (size_t i = 0; i < p->nmounts; i++) {
         const vo_mount *m = &p->mounts[i];
         if (m->body != body && m->to != body)
             continue;
-        double T[9], Kp[9], R[9];
-        vo_rotation(m->orient, T);
-        for (int a = 0; a < 3; a++)
-            for (int b = 0; b < 3; b++)
-                Kp[a * 3 + b] = T[a * 3 + 0] * m->k[0] * T[b * 3 + 0] +
-                                T[a * 3 + 1] * m->k[1] * T[b * 3 + 1] +
-                                T[a * 3 + 2] * m->k[2] * T[b * 3 + 2];
+        double Kp[9], R[9];
+        vo_mount_global_k(m, Kp);
         rmat(m->pos, R);
         for (int a = 0; a < 9; a++)
             Ktt[a] += Kp[a];
         for (int a = 0; a < 3; a++)
             for (int b = 0; b < 3; b++)
-                A[a * 3 + b] += Kp[a * 3] * R[b] + Kp[a * 3 + 1] * R[3 + b] +
-                                Kp[a * 3 + 2] * R[6 + b];
+                rhs[a * 3 + b] += Kp[a * 3] * R[b] + Kp[a * 3 + 1] * R[3 + b] +
+                                  Kp[a * 3 + 2] * R[6 + b];
     }
-    /* Column j of the 9x3 design matrix is vec(Ktt R(e_j)). */
-    double D[27], rhs[9];
     for (int j = 0; j < 3; j++) {
         double e[3] = {0, 0, 0}, R[9];
         e[j] = 1;
@@ -224,8 +229,14 @@ vibopt_status vibopt_center_of_stiffness(const vibopt_problem *p, size_t body, d
                 D[(a * 3 + b) * 3 + j] = Ktt[a * 3] * R[b] + Ktt[a * 3 + 1] * R[3 + b] +
                                          Ktt[a * 3 + 2] * R[6 + b];
     }
-    memcpy(rhs, A, sizeof rhs);
-    double sv[3];
+}
+
+/* Solved in the least-squares sense with an SVD (dgelsd), robust to a poorly conditioned
+ * stiffness; the optimiser's allocation-free variant uses the normal equations. */
+vibopt_status vibopt_center_of_stiffness(const vibopt_problem *p, size_t body, double c[3])
+{
+    double D[27], rhs[9], sv[3];
+    vo_cos_system(p, body, D, rhs);
     lapack_int rank;
     lapack_int info = LAPACKE_dgelsd(LAPACK_ROW_MAJOR, 9, 3, 1, D, 3, rhs, 1, sv, 1e-12, &rank);
     if (info != 0 || rank < 3)

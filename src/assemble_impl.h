@@ -19,4 +19,10 @@ void vo_mount_local(const vibopt_problem *p, const vo_mount *m, const double *q,
 void vo_point_load(const vibopt_problem *p, size_t b, const double P[3], const double f[3],
                    const double mo[3], double *F);
 
+/* Mount m's global 3x3 stiffness T diag(k) T^T (row-major). */
+void vo_mount_global_k(const vo_mount *m, double Kp[9]);
+
+/* The 9x3 least-squares system D c = rhs (row-major) of body's centre of stiffness. */
+void vo_cos_system(const vibopt_problem *p, size_t body, double D[27], double rhs[9]);
+
 #endif

@@ -2,6 +2,7 @@
 #include <math.h>
 #include <string.h>
 #include "objective_impl.h"
+#include "assemble_impl.h"
 
 #define DEG (VO_PI / 180.0)
 
@@ -22,25 +23,6 @@ double vo_term_decoupling(const vibopt_modes *m, const size_t *dofs, size_t ndof
     for (size_t i = 0; i < cnt; i++)
         sum += vo_best_fraction(m, ndofs ? dofs[i] : i);
     return cnt ? 1.0 - sum / (double)cnt : 0.0;
-}
-
-/* R(r) of the contract, row-major. */
-static void rmat(const double r[3], double R[9])
-{
-    R[0] = 0;     R[1] = r[2];  R[2] = -r[1];
-    R[3] = -r[2]; R[4] = 0;     R[5] = r[0];
-    R[6] = r[1];  R[7] = -r[0]; R[8] = 0;
-}
-
-static void mount_global_k(const vo_mount *m, double Kp[9])
-{
-    double T[9];
-    vo_rotation(m->orient, T);
-    for (int a = 0; a < 3; a++)
-        for (int b = 0; b < 3; b++)
-            Kp[a * 3 + b] = T[a * 3 + 0] * m->k[0] * T[b * 3 + 0] +
-                            T[a * 3 + 1] * m->k[1] * T[b * 3 + 1] +
-                            T[a * 3 + 2] * m->k[2] * T[b * 3 + 2];
 }
 
 /* 3x3 symmetric solve by Cramer's rule; 0 when (numerically) singular. */
@@ -64,31 +46,8 @@ static int solve3(const double A[9], const double b[3], double x[3])
  * LAPACKE_dgelsd allocates) through the 3x3 normal equations of the same 9x3 system. */
 int vo_center_of_stiffness_fast(const vibopt_problem *p, size_t body, double c[3])
 {
-    double A[9] = {0}, Ktt[9] = {0};
-    for (size_t i = 0; i < p->nmounts; i++) {
-        const vo_mount *m = &p->mounts[i];
-        if (m->body != body && m->to != body)
-            continue;
-        double Kp[9], R[9];
-        mount_global_k(m, Kp);
-        rmat(m->pos, R);
-        for (int a = 0; a < 9; a++)
-            Ktt[a] += Kp[a];
-        for (int a = 0; a < 3; a++)
-            for (int b = 0; b < 3; b++)
-                A[a * 3 + b] += Kp[a * 3] * R[b] + Kp[a * 3 + 1] * R[3 + b] +
-                                Kp[a * 3 + 2] * R[6 + b];
-    }
-    double D[27];
-    for (int j = 0; j < 3; j++) {
-        double e[3] = {0, 0, 0}, R[9];
-        e[j] = 1;
-        rmat(e, R);
-        for (int a = 0; a < 3; a++)
-            for (int b = 0; b < 3; b++)
-                D[(a * 3 + b) * 3 + j] = Ktt[a * 3] * R[b] + Ktt[a * 3 + 1] * R[3 + b] +
-                                         Ktt[a * 3 + 2] * R[6 + b];
-    }
+    double D[27], A[9];
+    vo_cos_system(p, body, D, A);
     double N[9] = {0}, rhs[3] = {0};
     for (int r = 0; r < 9; r++)
         for (int i = 0; i < 3; i++) {

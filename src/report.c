@@ -44,32 +44,20 @@ static void make_bands(vo_rep *r)
         add_band(r, e->avoid[2 * i], e->avoid[2 * i + 1], 0, 2, 0);
 }
 
-/* Shock and harmonic responses of each design, for the tables and plots. */
+/* Shock and harmonic responses of each design, for the tables and plots: the analysis has
+ * computed them already; the plots re-run a shock (same design) for its time history. */
 static void run_dynamics(vo_rep *r)
 {
     for (size_t d = 0; d < r->ndesigns; d++) {
         const vibopt_problem *p = r->p[d];
-        const vibopt_system *s = vibopt_analysis_system(r->a[d]);
-        if (p->nshocks && (r->shock[d] = vibopt_shock_create(p)) != NULL) {
-            int ok = vibopt_shock_plan(r->shock[d], p, s) == VIBOPT_OK;
-            for (size_t i = 0; ok && i < p->nshocks; i++)
-                ok = vibopt_shock_peaks(r->shock[d], p, i) == VIBOPT_OK;
-            r->shock_ok[d] = ok;
+        if (p->nshocks) {
+            r->shock[d] = r->a[d]->shock;
+            r->shock_ok[d] = r->shock[d] && vibopt_shock_result_get(r->shock[d], 0)->valid;
         }
-        if (p->nharmonics && (r->harm[d] = vibopt_harmonic_create(p)) != NULL) {
-            int ok = 1;
-            for (size_t i = 0; ok && i < p->nharmonics; i++)
-                ok = vibopt_harmonic_run(r->harm[d], p, s, i) == VIBOPT_OK;
-            r->harm_ok[d] = ok;
+        if (p->nharmonics) {
+            r->harm[d] = r->a[d]->harm;
+            r->harm_ok[d] = r->harm[d] && vibopt_harmonic_result_get(r->harm[d], 0)->valid;
         }
-    }
-}
-
-static void free_dynamics(vo_rep *r)
-{
-    for (size_t d = 0; d < 2; d++) {
-        vibopt_shock_free(r->shock[d]);
-        vibopt_harmonic_free(r->harm[d]);
     }
 }
 
@@ -241,7 +229,6 @@ vibopt_status vibopt_report_write(const vibopt_run *run, const char *dir,
         st = write_files(r, err);
         if (st == VIBOPT_OK)
             st = r->plot_status;
-        free_dynamics(r);
     }
     free(r);
     if (st != VIBOPT_OK && cfg && cfg->errbuf && cfg->errlen)
