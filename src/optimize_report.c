@@ -115,7 +115,8 @@ void vo_optimize_json(vo_json *j, const vibopt_problem *p, const vibopt_optimize
     vo_json_string(j, "stop_reason", r->stop_reason ? r->stop_reason : "");
     vo_json_bool(j, "interrupted", r->interrupted);
     vo_json_bool(j, "feasible", r->feasible);
-    vo_json_number(j, "time_s", r->time_s);
+    /* no wall-clock time here: the same file and seed must give the same results.json
+     * (the time is in the summary and the report) */
     vo_json_int(j, "seed", (long long)r->seed);
     vo_json_int(j, "starts", (long long)r->starts);
     vo_json_int(j, "runs", (long long)r->runs);

@@ -46,6 +46,21 @@ grep -q "Frequency in alpha = 34.87 Hz (2092 CPM)" "$T/out" && ok "alpha line" |
 expect_rc 0 "--json prints JSON only on stdout" "$VIBOPT" --analyze --json problems/prism.problem --out "$T/prism"
 python3 -c "import json,sys; json.load(open('$T/out'))" && ok "--json stdout parses" || bad "--json stdout"
 
+# determinism: the same file and seed give the same results.json, byte for byte
+expect_rc 0 "optimise engine (1)" "$VIBOPT" --quiet --no-plots problems/engine.problem --out "$T/det1"
+expect_rc 0 "optimise engine (2)" "$VIBOPT" --quiet --no-plots problems/engine.problem --out "$T/det2"
+cmp -s "$T/det1/results.json" "$T/det2/results.json" && ok "identical results.json" || bad "results.json differs between runs"
+python3 - "$T/det1/results.json" <<'PY' && ok "optimised engine is feasible and better" || bad "engine optimisation"
+import json, sys
+r = json.load(open(sys.argv[1]))
+o = r["optimization"]
+assert r["feasible"] is True and o["feasible"] is True
+assert o["objective_final"] < 0.75 * o["objective_initial"], o
+assert all(c["satisfied"] for c in o["constraints"])
+assert "initial" in r and len(r["initial"]["modes"]) == 6
+assert all(m.get("part") for m in r["design"]["mounts"])
+PY
+
 # bad input: exit 1, FILE:LINE:COLUMN, nothing written
 for f in tests/bad/*.problem; do
     [ -f "$f" ] || continue
