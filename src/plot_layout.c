@@ -79,6 +79,17 @@ static void draw_bodies(const vibopt_problem *p, const view *w)
     }
 }
 
+/* 1 when an earlier mount projects onto (nearly) the same point of this view: mirror pairs
+ * coincide in the side view, and their labels would be printed over each other. */
+static int hidden_behind(const vibopt_problem *p, size_t i, const view *w)
+{
+    for (size_t j = 0; j < i; j++)
+        if (fabs(p->mounts[j].pos[w->ax] - p->mounts[i].pos[w->ax]) < 0.02 &&
+            fabs(p->mounts[j].pos[w->ay] - p->mounts[i].pos[w->ay]) < 0.02)
+            return 1;
+    return 0;
+}
+
 static void draw_design(const vo_rep *r, size_t d, const view *w)
 {
     const vibopt_problem *p = r->p[d];
@@ -89,7 +100,7 @@ static void draw_design(const vo_rep *r, size_t d, const view *w)
         PLFLT x = 1e3 * p->mounts[i].pos[w->ax], y = 1e3 * p->mounts[i].pos[w->ay];
         plssym(0, 1.6);
         plpoin(1, &x, &y, last ? 17 : 4);
-        if (last) {
+        if (last && !hidden_behind(p, i, w)) {
             plschr(0, 0.6);
             plptex(x, y, 0, 0, -0.15, p->mounts[i].name);
             plschr(0, 0.8);
