@@ -5,6 +5,9 @@
 #include "analysis_impl.h"
 #include "vibopt/optimize.h"
 
+/* Rounded to the printed precision, a tiny negative prints as "-0": show it as 0. */
+static double z(double v, double unit) { return fabs(v) < 0.5 * unit ? 0.0 : v; }
+
 /* The handbook's names for a single body's DOFs. */
 static const char *const hb_names[6] = {"X", "Y", "Z", "alpha", "beta", "gamma"};
 
@@ -16,25 +19,47 @@ static void dof_name(const vibopt_problem *p, size_t k, char *buf, size_t len)
         snprintf(buf, len, "%s %s", p->bodies[k / 6].name, hb_names[k % 6]);
 }
 
+/* Column heads: the DOF names, with a row of body names above them for several bodies. */
+static void dof_heads(const vibopt_problem *p, size_t n, int width, FILE *out)
+{
+    if (p->nbodies > 1) {
+        fprintf(out, "%-*s", width, "");
+        for (size_t k = 0; k < n; k++)
+            fprintf(out, " %8.8s", k % 6 == 0 ? p->bodies[k / 6].name : "");
+        fputc('\n', out);
+    }
+    fprintf(out, "%-*s", width, "");
+    for (size_t k = 0; k < n; k++)
+        fprintf(out, " %8s", hb_names[k % 6]);
+}
+
+static void mode_head(const vibopt_problem *p, const vibopt_modes *r, size_t m, char *buf,
+                      size_t len)
+{
+    char lab[160];
+    dof_name(p, r->dominant[m], lab, sizeof lab);
+    snprintf(buf, len, "Frequency in %s = %.2f Hz (%.0f CPM)", lab, r->freq_hz[m],
+             r->freq_hz[m] * 60);
+}
+
 static void modes_table(const vibopt_problem *p, const vibopt_modes *r, FILE *out)
 {
     size_t n = r->n;
-    char lab[160];
-    fprintf(out, "\nNatural frequencies and mode shapes (%zu DOFs; shapes max-normalised)\n", n);
-    fprintf(out, "%-40s", "");
-    for (size_t k = 0; k < n; k++) {
-        dof_name(p, k, lab, sizeof lab);
-        fprintf(out, " %8.8s", lab);
+    char head[256];
+    int width = 36;
+    for (size_t m = 0; m < n; m++) {
+        mode_head(p, r, m, head, sizeof head);
+        if ((int)strlen(head) > width)
+            width = (int)strlen(head);
     }
+    fprintf(out, "\nNatural frequencies and mode shapes (%zu DOFs; shapes max-normalised)\n", n);
+    dof_heads(p, n, width, out);
     fprintf(out, "  decoupling\n");
     for (size_t m = 0; m < n; m++) {
-        dof_name(p, r->dominant[m], lab, sizeof lab);
-        char head[256];
-        snprintf(head, sizeof head, "Frequency in %s = %.2f Hz (%.0f CPM)", lab, r->freq_hz[m],
-                 r->freq_hz[m] * 60);
-        fprintf(out, "%-40s", head);
+        mode_head(p, r, m, head, sizeof head);
+        fprintf(out, "%-*s", width, head);
         for (size_t k = 0; k < n; k++)
-            fprintf(out, " %8.4f", r->shape[m * n + k]);
+            fprintf(out, " %8.4f", z(r->shape[m * n + k], 1e-4));
         fprintf(out, "  %5.1f%%%s\n", 100 * r->decoupling[m],
                 r->cluster[m] != m || (m + 1 < n && r->cluster[m + 1] == m) ? "  (degenerate)"
                                                                              : "");
@@ -56,7 +81,7 @@ static void ked_table(const vibopt_problem *p, const vibopt_modes *r, FILE *out)
         dof_name(p, k, lab, sizeof lab);
         fprintf(out, "%-14s", lab);
         for (size_t m = 0; m < n; m++)
-            fprintf(out, " %9.1f", 100 * r->ked[m * n + k]);
+            fprintf(out, " %9.1f", z(100 * r->ked[m * n + k], 0.1));
         fputc('\n', out);
     }
 }
@@ -83,8 +108,10 @@ static void static_case(const vibopt_problem *p, const vibopt_static_case *c, si
         const vibopt_static_body *r = &c->bodies[b];
         fprintf(out, "  %s: x y z = %.3f %.3f %.3f mm, alpha beta gamma = %.5f %.5f %.5f rad, "
                      "tilt %.5f rad\n",
-                p->bodies[b].name, 1e3 * r->translation[0], 1e3 * r->translation[1],
-                1e3 * r->translation[2], r->rotation[0], r->rotation[1], r->rotation[2], r->tilt);
+                p->bodies[b].name, z(1e3 * r->translation[0], 1e-3),
+                z(1e3 * r->translation[1], 1e-3), z(1e3 * r->translation[2], 1e-3),
+                z(r->rotation[0], 1e-5), z(r->rotation[1], 1e-5), z(r->rotation[2], 1e-5),
+                r->tilt);
         if (r->has_center_of_rotation)
             fprintf(out, "  %*s  centre of rotation xc yc zc = %.1f %.1f %.1f mm\n",
                     (int)strlen(p->bodies[b].name), "", 1e3 * r->center_of_rotation[0],
@@ -97,8 +124,9 @@ static void static_case(const vibopt_problem *p, const vibopt_static_case *c, si
         const vibopt_static_mount *d = &c->mounts[m];
         fprintf(out, "  %-16.16s %8.1f %8.1f %8.1f  %8.3f %8.3f %8.3f  %7.0f %7.0f %7.0f\n",
                 mt->name, 1e3 * mt->pos[0], 1e3 * mt->pos[1], 1e3 * mt->pos[2],
-                1e3 * d->deflection[0], 1e3 * d->deflection[1], 1e3 * d->deflection[2],
-                d->force[0], d->force[1], d->force[2]);
+                z(1e3 * d->deflection[0], 1e-3), z(1e3 * d->deflection[1], 1e-3),
+                z(1e3 * d->deflection[2], 1e-3), z(d->force[0], 1), z(d->force[1], 1),
+                z(d->force[2], 1));
     }
 }
 
