@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "analysis_impl.h"
+#include "harmonic_impl.h"
 
 vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p)
 {
@@ -103,8 +104,10 @@ static vibopt_status run_dynamics(vibopt_analysis *a, const vibopt_problem *p)
                 return VO_ERR(a, st, "shock '%s': %s", p->shocks[i].name,
                               vibopt_shock_errmsg(a->shock));
     }
+    /* the sweeps put the natural frequencies the modal solve found on their grids */
+    const double *nat = vibopt_modal_result(a->modal)->freq_hz;
     for (size_t i = 0; i < p->nharmonics; i++)
-        if ((st = vibopt_harmonic_run(a->harm, p, a->sys, i)) != VIBOPT_OK)
+        if ((st = vo_harmonic_run_nat(a->harm, p, a->sys, i, nat)) != VIBOPT_OK)
             return VO_ERR(a, st, "harmonic '%s': %s", p->harmonics[i].name,
                           vibopt_harmonic_errmsg(a->harm));
     return VIBOPT_OK;

@@ -21,6 +21,7 @@ vo_cmodes *vo_cmodes_create(size_t n)
     cm->col = malloc(N * sizeof *cm->col);
     cm->Vq = malloc(n * N * sizeof *cm->Vq);
     cm->L = malloc(n * n * sizeof(double));
+    cm->Mf = malloc(n * n * sizeof(double));
     cm->Kt = malloc(n * n * sizeof(double));
     cm->Ct = malloc(n * n * sizeof(double));
     cm->A = malloc(N * N * sizeof(double));
@@ -32,9 +33,9 @@ vo_cmodes *vo_cmodes_create(size_t n)
     cm->zb = malloc(N * sizeof *cm->zb);
     cm->rwork = malloc(2 * N * sizeof(double));
     cm->ipiv = malloc(N * sizeof(int));
-    if (!cm->lam || !cm->weight || !cm->col || !cm->Vq || !cm->L || !cm->Kt || !cm->Ct ||
-        !cm->A || !cm->wr || !cm->wi || !cm->VR || !cm->V || !cm->zwork || !cm->zb ||
-        !cm->rwork || !cm->ipiv)
+    if (!cm->lam || !cm->weight || !cm->col || !cm->Vq || !cm->L || !cm->Mf || !cm->Kt ||
+        !cm->Ct || !cm->A || !cm->wr || !cm->wi || !cm->VR || !cm->V || !cm->zwork ||
+        !cm->zb || !cm->rwork || !cm->ipiv)
         goto fail;
     /* workspace query of dgeev, once */
     double q = 0, dummy = 0;
@@ -61,6 +62,7 @@ void vo_cmodes_free(vo_cmodes *cm)
     free(cm->col);
     free(cm->Vq);
     free(cm->L);
+    free(cm->Mf);
     free(cm->Kt);
     free(cm->Ct);
     free(cm->A);
@@ -95,9 +97,15 @@ static vibopt_status factor_inputs(vo_cmodes *cm, const double *M, const double 
 {
     size_t n = cm->n;
     lapack_int ln = (lapack_int)n;
-    memcpy(cm->L, M, n * n * sizeof(double));
-    if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', ln, cm->L, ln) != 0)
-        return vo_set_error(msg, VIBOPT_ESINGULAR, "mass matrix is not positive definite");
+    /* M depends on the bodies only: factor it again only when it has changed (bitwise) */
+    if (!cm->have_L || memcmp(cm->Mf, M, n * n * sizeof(double)) != 0) {
+        cm->have_L = 0;
+        memcpy(cm->L, M, n * n * sizeof(double));
+        if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', ln, cm->L, ln) != 0)
+            return vo_set_error(msg, VIBOPT_ESINGULAR, "mass matrix is not positive definite");
+        memcpy(cm->Mf, M, n * n * sizeof(double));
+        cm->have_L = 1;
+    }
     /* K must be positive definite: a singular K leaves a rigid-body mode free */
     memcpy(cm->A, K, n * n * sizeof(double));
     if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', ln, cm->A, ln) != 0)

@@ -23,6 +23,8 @@ typedef struct vo_cmodes {
     double rcond;             /* reciprocal condition of V (1-norm) */
     /* workspace, all planned at create */
     double *L, *A, *Kt, *Ct, *wr, *wi, *VR, *work;
+    double *Mf;               /* the M that L factors (valid when have_L) */
+    int have_L;
     size_t lwork;
     double complex *V, *zwork, *zb;
     double *rwork;
@@ -33,7 +35,8 @@ typedef struct vo_cmodes {
 vo_cmodes *vo_cmodes_create(size_t n);
 void vo_cmodes_free(vo_cmodes *cm);
 
-/* Decompose for the n x n column-major M, K, C. VIBOPT_ESINGULAR when M or K is not
+/* Decompose for the n x n column-major M, K, C. M's Cholesky factor is kept and reused
+ * while M stays the same (the bodies do not change with the design). VIBOPT_ESINGULAR when M or K is not
  * positive definite (K singular: an unrestrained DOF), VIBOPT_ENUMERIC when the
  * eigen-solver fails or V is numerically singular (defective, e.g. exactly critical
  * damping). msg (VO_ERRMSG_MAX bytes) gets the detail. Allocates nothing. */

@@ -233,8 +233,10 @@ static void load_scale(const vo_harmonic *h, double f, double *scale, double *ap
     }
 }
 
+/* Check the case, map the mounts, build the load and take the natural frequencies: nat_hz
+ * when the caller has them (the modal module solved the same K and M), else solved here. */
 static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
-                             const vibopt_system *s, size_t idx)
+                             const vibopt_system *s, size_t idx, const double *nat_hz)
 {
     if (idx >= w->nh || idx >= p->nharmonics)
         return VO_ERR(w, VIBOPT_EARG, "harmonic: no case %zu", idx);
@@ -245,7 +247,10 @@ static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
     for (size_t i = 0; i < w->nmt; i++)
         vo_mount_map(p, &p->mounts[i], w->G + 36 * i, w->G + 36 * i + 18, w->T + 9 * i);
     load_pattern(w, p, &p->harmonics[idx]);
-    return natural_frequencies(w, s);
+    if (!nat_hz)
+        return natural_frequencies(w, s);
+    memcpy(w->nat, nat_hz, w->n * sizeof(double));
+    return VIBOPT_OK;
 }
 
 /* |z| without hypot's overflow care (physical responses are far from overflow; hypot
@@ -440,7 +445,13 @@ static void finish_peaks(vibopt_harmonic_result *r)
 vibopt_status vibopt_harmonic_run(vibopt_harmonic *w, const vibopt_problem *p,
                                   const vibopt_system *s, size_t idx)
 {
-    vibopt_status st = prepare(w, p, s, idx);
+    return vo_harmonic_run_nat(w, p, s, idx, NULL);
+}
+
+vibopt_status vo_harmonic_run_nat(vibopt_harmonic *w, const vibopt_problem *p,
+                                  const vibopt_system *s, size_t idx, const double *nat_hz)
+{
+    vibopt_status st = prepare(w, p, s, idx, nat_hz);
     if (st != VIBOPT_OK)
         return st;
     const vo_harmonic *h = &p->harmonics[idx];
@@ -474,7 +485,15 @@ vibopt_status vo_harmonic_peak_transmissibility(vibopt_harmonic *w, const vibopt
                                                 const vibopt_system *s, size_t idx,
                                                 double *peak, double *freq_hz)
 {
-    vibopt_status st = prepare(w, p, s, idx);
+    return vo_harmonic_peak_transmissibility_nat(w, p, s, idx, NULL, peak, freq_hz);
+}
+
+vibopt_status vo_harmonic_peak_transmissibility_nat(vibopt_harmonic *w, const vibopt_problem *p,
+                                                    const vibopt_system *s, size_t idx,
+                                                    const double *nat_hz, double *peak,
+                                                    double *freq_hz)
+{
+    vibopt_status st = prepare(w, p, s, idx, nat_hz);
     if (st != VIBOPT_OK)
         return st;
     const vo_harmonic *h = &p->harmonics[idx];

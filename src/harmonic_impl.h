@@ -11,4 +11,17 @@ vibopt_status vo_harmonic_peak_transmissibility(vibopt_harmonic *w, const vibopt
                                                 const vibopt_system *s, size_t idx,
                                                 double *peak, double *freq_hz);
 
+/* vo_harmonic_run_nat: vibopt_harmonic_run with the n undamped natural frequencies of s
+ * (Hz, ascending, e.g. vibopt_modes.freq_hz of the same K and M; borrowed) given, so the
+ * sweep does not solve them again; nat_hz NULL solves them as vibopt_harmonic_run does. */
+vibopt_status vo_harmonic_run_nat(vibopt_harmonic *w, const vibopt_problem *p,
+                                  const vibopt_system *s, size_t idx, const double *nat_hz);
+
+/* vo_harmonic_peak_transmissibility_nat: vo_harmonic_peak_transmissibility with the
+ * natural frequencies given as for vo_harmonic_run_nat (NULL: solved here). */
+vibopt_status vo_harmonic_peak_transmissibility_nat(vibopt_harmonic *w, const vibopt_problem *p,
+                                                    const vibopt_system *s, size_t idx,
+                                                    const double *nat_hz, double *peak,
+                                                    double *freq_hz);
+
 #endif

@@ -178,53 +178,66 @@ static void penalise(vibopt_objective *o, vibopt_status st)
     r->feasible = o->ng == 0;
 }
 
-static vibopt_status run_dynamics(vibopt_objective *o, const vibopt_modes *m)
+/* Shock ratios of every shock the term or the constraint names, and the term's maximum. */
+static vibopt_status shock_terms(vibopt_objective *o, const vibopt_modes *m)
 {
     const vo_design *d = &o->p->design;
+    vibopt_objective_result *r = &o->res;
+    size_t ts = d->terms[VO_TERM_SHOCK_DEFLECTION].shock;
+    size_t cs = d->cons[VO_CONS_SHOCK_DEFLECTION].shock;
+    int term_on = d->terms[VO_TERM_SHOCK_DEFLECTION].enabled;
+    int cons_on = d->cons[VO_CONS_SHOCK_DEFLECTION].enabled;
+    for (size_t s = 0; s < o->p->nshocks; s++) {
+        int in_term = term_on && (ts == VO_NONE || ts == s);
+        int in_cons = cons_on && (cs == VO_NONE || cs == s);
+        if (!in_term && !in_cons)
+            continue;
+        double *ratio = o->shock_ratio + 3 * o->nm * s;
+        vibopt_status st = vo_dyn_shock(o->dyn, o->view, o->sys, m, s, ratio);
+        if (st != VIBOPT_OK)
+            return VO_ERR(o, st, "shock %s: %s", o->p->shocks[s].name, vo_dyn_errmsg(o->dyn));
+        double *term = &r->terms[VO_TERM_SHOCK_DEFLECTION];
+        for (size_t i = 0; i < 3 * o->nm; i++) {
+            r->shock_ratio = fmax(r->shock_ratio, ratio[i]);
+            if (in_term)
+                *term = fmax(*term, ratio[i]);
+        }
+    }
+    return VIBOPT_OK;
+}
+
+/* Largest peak transmissibility over the harmonics the term names, and its frequency. */
+static vibopt_status harmonic_terms(vibopt_objective *o, const vibopt_modes *m)
+{
+    vibopt_objective_result *r = &o->res;
+    size_t th = o->p->design.terms[VO_TERM_TRANSMISSIBILITY].harmonic;
+    for (size_t h = 0; h < o->p->nharmonics; h++) {
+        if (th != VO_NONE && th != h)
+            continue;
+        double peak, hz;
+        vibopt_status st = vo_dyn_transmissibility(o->dyn, o->view, o->sys, m, h, &peak, &hz);
+        if (st != VIBOPT_OK)
+            return VO_ERR(o, st, "harmonic %s: %s", o->p->harmonics[h].name,
+                          vo_dyn_errmsg(o->dyn));
+        if (peak > r->terms[VO_TERM_TRANSMISSIBILITY]) {
+            r->terms[VO_TERM_TRANSMISSIBILITY] = peak;
+            r->transmissibility_hz = hz;
+        }
+    }
+    return VIBOPT_OK;
+}
+
+static vibopt_status run_dynamics(vibopt_objective *o, const vibopt_modes *m)
+{
     vibopt_objective_result *r = &o->res;
     r->shock_ratio = 0;
     r->transmissibility_hz = 0;
     r->terms[VO_TERM_SHOCK_DEFLECTION] = 0;
     r->terms[VO_TERM_TRANSMISSIBILITY] = 0;
-    if (o->need_shock) {
-        size_t ts = d->terms[VO_TERM_SHOCK_DEFLECTION].shock;
-        size_t cs = d->cons[VO_CONS_SHOCK_DEFLECTION].shock;
-        int term_on = d->terms[VO_TERM_SHOCK_DEFLECTION].enabled;
-        int cons_on = d->cons[VO_CONS_SHOCK_DEFLECTION].enabled;
-        for (size_t s = 0; s < o->p->nshocks; s++) {
-            int in_term = term_on && (ts == VO_NONE || ts == s);
-            int in_cons = cons_on && (cs == VO_NONE || cs == s);
-            if (!in_term && !in_cons)
-                continue;
-            double *ratio = o->shock_ratio + 3 * o->nm * s;
-            vibopt_status st = vo_dyn_shock(o->dyn, o->view, o->sys, m, s, ratio);
-            if (st != VIBOPT_OK)
-                return VO_ERR(o, st, "shock %s: %s", o->p->shocks[s].name, vo_dyn_errmsg(o->dyn));
-            for (size_t i = 0; i < 3 * o->nm; i++) {
-                r->shock_ratio = fmax(r->shock_ratio, ratio[i]);
-                if (in_term)
-                    r->terms[VO_TERM_SHOCK_DEFLECTION] =
-                        fmax(r->terms[VO_TERM_SHOCK_DEFLECTION], ratio[i]);
-            }
-        }
-    }
-    if (o->need_harm) {
-        size_t th = d->terms[VO_TERM_TRANSMISSIBILITY].harmonic;
-        for (size_t h = 0; h < o->p->nharmonics; h++) {
-            if (th != VO_NONE && th != h)
-                continue;
-            double peak, hz;
-            vibopt_status st = vo_dyn_transmissibility(o->dyn, o->view, o->sys, m, h, &peak, &hz);
-            if (st != VIBOPT_OK)
-                return VO_ERR(o, st, "harmonic %s: %s", o->p->harmonics[h].name,
-                              vo_dyn_errmsg(o->dyn));
-            if (peak > r->terms[VO_TERM_TRANSMISSIBILITY]) {
-                r->terms[VO_TERM_TRANSMISSIBILITY] = peak;
-                r->transmissibility_hz = hz;
-            }
-        }
-    }
-    return VIBOPT_OK;
+    vibopt_status st = o->need_shock ? shock_terms(o, m) : VIBOPT_OK;
+    if (st == VIBOPT_OK && o->need_harm)
+        st = harmonic_terms(o, m);
+    return st;
 }
 
 /* Terms of the modal and static results. */

@@ -4,6 +4,7 @@
 #include "objective_impl.h"
 #include "vibopt/shock.h"
 #include "vibopt/harmonic.h"
+#include "harmonic_impl.h"
 
 struct vo_dyn {
     vibopt_shock *shock;
@@ -72,24 +73,29 @@ vibopt_status vo_dyn_shock(vo_dyn *d, const vibopt_problem *view, const vibopt_s
     return VIBOPT_OK;
 }
 
-/* --- transmissibility: the harmonic module's sweep ------------------------------------ */
+/* --- transmissibility: the harmonic module's peak-only sweep ------------------------- */
 
+/* The natural frequencies on the grid are the modal module's (same K and M), and only the
+ * total ground force is formed: no per-point storage, amplitudes or phases. */
 vibopt_status vo_dyn_transmissibility(vo_dyn *d, const vibopt_problem *view,
                                       const vibopt_system *s, const vibopt_modes *modes,
                                       size_t i, double *peak, double *peak_hz)
 {
-    (void)modes;
     *peak = 0;
     *peak_hz = 0;
     if (!d->harm)
         return VO_ERR(d, VIBOPT_EARG, "harmonic workspace not planned");
-    vibopt_status st = vibopt_harmonic_run(d->harm, view, s, i);
+    const double *nat = (modes && modes->n == s->n) ? modes->freq_hz : NULL;
+    double pk = 0, hz = 0;
+    vibopt_status st =
+        vo_harmonic_peak_transmissibility_nat(d->harm, view, s, i, nat, &pk, &hz);
+    if (st == VIBOPT_EINPUT) /* a pure moment applies no force: no transmissibility */
+        return VIBOPT_OK;
     if (st != VIBOPT_OK)
         return VO_ERR(d, st, "%s", vibopt_harmonic_errmsg(d->harm));
-    const vibopt_harmonic_result *r = vibopt_harmonic_result_get(d->harm, i);
-    if (r && isfinite(r->peak_transmissibility)) { /* NaN: a pure moment, no force */
-        *peak = r->peak_transmissibility;
-        *peak_hz = r->frequency_of_peak_transmissibility;
+    if (isfinite(pk)) {
+        *peak = pk;
+        *peak_hz = hz;
     }
     return VIBOPT_OK;
 }

@@ -139,7 +139,7 @@ vibopt_status vo_opt_catalogue(vibopt_optimizer *h)
     size_t keep_c = 0;
     for (size_t c = 0; c < ncombo && st == VIBOPT_OK && !h->stop; c++) {
         int dup = 0; /* a group with a single part makes half the combinations repeats */
-        for (size_t g = 0; g < ng; g++)
+        for (size_t g = 0; g < ng && ng <= 8; g++) /* c >> g: g below the width of c */
             dup |= ((c >> g) & 1u) && cand[2 * g] == cand[2 * g + 1];
         if (dup)
             continue;

@@ -214,7 +214,5 @@ vibopt_status vibopt_results_write(const vibopt_run *run, const char *dir, char 
         vibopt_results_fprint(run, o.f);
         st = vo_outfile_commit(&o, err);
     }
-    if (st != VIBOPT_OK && errbuf && errlen)
-        snprintf(errbuf, errlen, "%s", err);
-    return st;
+    return copy_err(st, err, errbuf, errlen);
 }

@@ -190,7 +190,10 @@ static vibopt_status run_variant(vibopt_study *s, size_t i)
         return st;                 /* not finished: a resumed run does it again */
     if (st != VIBOPT_OK) {
         v->status = st;
-        snprintf(v->message, sizeof v->message, "%s", err);
+        /* the variant keeps the message's head (err is longer than the field) */
+        size_t len = strnlen(err, sizeof v->message - 1);
+        memcpy(v->message, err, len);
+        v->message[len] = '\0';
     }
     vibopt_status sv = vo_study_save_variant(vdir, v, hash, err);
     s->prog.finished = 1;

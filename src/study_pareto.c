@@ -224,7 +224,8 @@ static vibopt_status run_sweep(sweep *w, vibopt_study *s)
         if (st == VIBOPT_OK)
             s->res.npoints++;
         s->prog.evaluations = w->evals - w->e0;
-        s->prog.best = s->res.points[s->res.npoints - 1].x;
+        if (s->res.npoints) /* a failed first point leaves none to show */
+            s->prog.best = s->res.points[s->res.npoints - 1].x;
         s->prog.finished = 1;
         vo_study_report(s);
     }
