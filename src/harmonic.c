@@ -11,9 +11,6 @@
 #include "dynamics_json.h"
 #include "harmonic_impl.h"
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 
 struct vibopt_harmonic {
     size_t n, nb, nmt, nh;
@@ -168,7 +165,7 @@ static vibopt_status natural_frequencies(vibopt_harmonic *w, const vibopt_system
     if (info != 0)
         return VO_ERR(w, VIBOPT_ENUMERIC, "harmonic: eigen-solve failed (info %d)", (int)info);
     for (size_t i = 0; i < n; i++)
-        w->nat[i] = sqrt(fmax(w->ev[i], 0)) / (2 * M_PI);
+        w->nat[i] = sqrt(fmax(w->ev[i], 0)) / (2 * VO_PI);
     return VIBOPT_OK;
 }
 
@@ -223,7 +220,7 @@ static void load_scale(const vo_harmonic *h, double f, double *scale, double *ap
         double span = h->range[1] - h->range[0];
         double x = span != 0 ? (f - h->range[0]) / span : 0;
         double A = h->unbalance[0] + (h->unbalance[1] - h->unbalance[0]) * x;
-        double om = 2 * M_PI * f;
+        double om = 2 * VO_PI * f;
         *scale = A * om * om;
         *applied = fabs(*scale);
     } else {
@@ -321,7 +318,7 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_system *s, dou
                                  double scale)
 {
     size_t n = w->n, nn = n * n;
-    double om = 2 * M_PI * f, om2 = om * om;
+    double om = 2 * VO_PI * f, om2 = om * om;
     for (size_t i = 0; i < nn; i++)
         w->Z[i] = (s->K[i] - om2 * s->M[i]) + I * (s->Kh[i] + om * s->C[i]);
     for (size_t i = 0; i < n; i++)
@@ -363,7 +360,7 @@ static void mount_response(const vibopt_harmonic *w, const vibopt_problem *p, si
 static double ground_force(const vibopt_harmonic *w, const vibopt_problem *p, double f,
                            vibopt_harmonic_result *r, size_t i, double applied)
 {
-    double om = 2 * M_PI * f;
+    double om = 2 * VO_PI * f;
     double complex tot[3] = {0, 0, 0};
     for (size_t m = 0; m < w->nmt; m++) {
         double complex d[3], fl[3];
@@ -580,7 +577,7 @@ void vibopt_harmonic_summary(FILE *out, const vibopt_problem *p, const vibopt_ha
     for (size_t k = 0; k < r->n; k++) {
         char lab[160];
         vo_dof_label(p, k, lab, sizeof lab);
-        double scale = k % 6 < 3 ? 1e3 : 180 / M_PI;
+        double scale = k % 6 < 3 ? 1e3 : 180 / VO_PI;
         fprintf(out, "  %-20s peak %9.4g %s at %7.3f Hz\n", lab, scale * r->peaks[k].amplitude,
                 k % 6 < 3 ? "mm " : "deg", r->peaks[k].frequency_hz);
     }

@@ -23,9 +23,6 @@
  * pulse, |y_k| <= sum_j |c_kj| |h_j(t)| and |h_j| never grows, so the scan stops as soon
  * as that bound is below every peak found. */
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 
 #define PTS_PER_PERIOD 24   /* scan points per shortest modal period (>= 20) */
 #define PTS_PER_PULSE 20    /* scan points per analytic pulse segment, at least */
@@ -276,7 +273,7 @@ static double pulse_segments(vibopt_shock *w, const vo_shock *sh)
     double T = sh->duration, P = sh->peak;
     switch (sh->pulse) {
     case VO_PULSE_HALF_SINE:
-        add_seg(w, 0, T, 1, 0, 0, P, M_PI / T, 0);
+        add_seg(w, 0, T, 1, 0, 0, P, VO_PI / T, 0);
         return T;
     case VO_PULSE_RECTANGULAR:
         add_seg(w, 0, T, 0, P, 0, 0, 0, 0);
@@ -381,7 +378,7 @@ static void plan_steps(vibopt_shock *w, double step, double table_step, size_t n
 static void default_times(const vibopt_shock *w, const vo_shock *sh, double pulse_end,
                           double *t_end, double *dt)
 {
-    double Tlow = 2 * M_PI / w->cm->omega_min;
+    double Tlow = 2 * VO_PI / w->cm->omega_min;
     *t_end = sh->t_end > 0 ? sh->t_end : pulse_end + 5 * Tlow;
     double d = sh->dt > 0 ? sh->dt : fmin(pulse_end > 0 ? pulse_end / 20 : Tlow / 50,
                                           Tlow / 50);
@@ -425,7 +422,7 @@ static vibopt_status setup_shock(vibopt_shock *w, const vibopt_problem *p, size_
     }
     if (wosc > 0)
         wmax = fmin(wmax, 4 * wosc);
-    r->step = 2 * M_PI / wmax / PTS_PER_PERIOD;
+    r->step = 2 * VO_PI / wmax / PTS_PER_PERIOD;
     double table_step = 0;
     if (sh->pulse == VO_PULSE_TABLE && pulse_end > 0)
         table_step = pulse_end / PTS_PER_PULSE;
@@ -825,8 +822,8 @@ void vibopt_shock_summary(FILE *out, const vibopt_problem *p, const vibopt_shock
         const vibopt_shock_body_peak *bp = &r->bodies[b];
         fprintf(out, "  %-16s peak x y z = %7.3f %7.3f %7.3f mm, rx ry rz = %.3g %.3g %.3g deg\n",
                 p->bodies[b].name, 1e3 * bp->peak_translation[0], 1e3 * bp->peak_translation[1],
-                1e3 * bp->peak_translation[2], bp->peak_rotation[0] * 180 / M_PI,
-                bp->peak_rotation[1] * 180 / M_PI, bp->peak_rotation[2] * 180 / M_PI);
+                1e3 * bp->peak_translation[2], bp->peak_rotation[0] * 180 / VO_PI,
+                bp->peak_rotation[1] * 180 / VO_PI, bp->peak_rotation[2] * 180 / VO_PI);
     }
 }
 

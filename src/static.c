@@ -11,6 +11,8 @@ struct vibopt_static {
     size_t n, ncases, nbodies, nmounts;
     double *Kf;                 /* Cholesky factor of K */
     double *rhs;                /* n x ncases */
+    double *ev, *evwork;        /* eigen-solve that names the free DOFs of a singular K */
+    lapack_int levwork;
     vibopt_static_case *cases;
     char errmsg[VO_ERRMSG_MAX];
 };
@@ -29,6 +31,16 @@ vibopt_static *vibopt_static_create(const vibopt_problem *p)
     w->rhs = calloc(w->n * nc, sizeof(double));
     w->cases = calloc(nc, sizeof *w->cases);
     if (!w->Kf || !w->rhs || !w->cases)
+        goto fail;
+    /* planned here so that a singular trial design in the optimiser allocates nothing */
+    double q = 0;
+    w->ev = malloc((w->n ? w->n : 1) * sizeof(double));
+    if (!w->ev || LAPACKE_dsyev_work(LAPACK_COL_MAJOR, 'V', 'L', (lapack_int)w->n, w->Kf,
+                                     (lapack_int)w->n, w->ev, &q, -1) != 0)
+        goto fail;
+    w->levwork = (lapack_int)q + 1;
+    w->evwork = malloc((size_t)w->levwork * sizeof(double));
+    if (!w->evwork)
         goto fail;
     for (size_t i = 0; i < w->ncases; i++) {
         vibopt_static_case *c = &w->cases[i];
@@ -58,6 +70,8 @@ void vibopt_static_free(vibopt_static *w)
     free(w->cases);
     free(w->Kf);
     free(w->rhs);
+    free(w->ev);
+    free(w->evwork);
     free(w);
 }
 
@@ -80,16 +94,12 @@ static vibopt_status singular_error(vibopt_static *w, const vibopt_problem *p,
                                     const vibopt_system *s)
 {
     size_t n = w->n;
-    double *A = malloc(n * n * sizeof(double)), *ev = malloc(n * sizeof(double));
-    if (!A || !ev) {
-        free(A);
-        free(ev);
-        return VO_ERR(w, VIBOPT_ESINGULAR, "stiffness matrix is singular");
-    }
+    double *A = w->Kf, *ev = w->ev; /* the failed factor's buffer is free again */
     memcpy(A, s->K, n * n * sizeof(double));
     char list[512] = "";
     size_t len = 0;
-    if (LAPACKE_dsyev(LAPACK_COL_MAJOR, 'V', 'L', (lapack_int)n, A, (lapack_int)n, ev) == 0) {
+    if (LAPACKE_dsyev_work(LAPACK_COL_MAJOR, 'V', 'L', (lapack_int)n, A, (lapack_int)n, ev,
+                           w->evwork, w->levwork) == 0) {
         double kmax = fmax(fabs(ev[n - 1]), 1e-300);
         for (size_t r = 0; r < n && ev[r] <= 1e-10 * kmax; r++) {
             size_t big = 0;
@@ -103,8 +113,6 @@ static vibopt_status singular_error(vibopt_static *w, const vibopt_problem *p,
                 len += (size_t)m;
         }
     }
-    free(A);
-    free(ev);
     return VO_ERR(w, VIBOPT_ESINGULAR,
                   "stiffness matrix is singular: unrestrained DOFs (mode mostly in) %s; add or "
                   "stiffen mounts", len ? list : "unknown");
