@@ -26,7 +26,8 @@ LIB_SRC  := $(wildcard src/*.c)
 CLI_SRC  := $(wildcard src/cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
 BENCH_SRC:= $(wildcard tests/bench/*.c)
-HDRS     := $(wildcard include/*.h include/vibopt/*.h src/*.h src/cli/*.h tests/*.h)
+HDRS     := $(wildcard include/*.h include/vibopt/*.h src/*.h src/cli/*.h tests/*.h \
+              tests/fuzz/*.h tests/bench/*.h)
 
 B        := build
 LIB_OBJ  := $(LIB_SRC:src/%.c=$(B)/obj/%.o)
@@ -152,9 +153,10 @@ $(B)/fuzz/fuzz_problem: tests/fuzz/fuzz_problem.c $(LIB_SRC) $(HDRS)
 	$(CLANG) $(CPPFLAGS_ALL) $(FUZZ_FLAGS) tests/fuzz/fuzz_problem.c $(LIB_SRC) -o $@ $(LIBS)
 
 _fuzz: $(B)/fuzz/fuzz_problem
-	@mkdir -p $(FUZZ_CORPUS)
+	@mkdir -p $(FUZZ_CORPUS) $(B)/fuzz/artifacts
 	@cp problems/*.problem tests/bad/*.problem tests/problems/*.problem $(FUZZ_CORPUS)/ 2>/dev/null || true
 	cd tests && ../$(B)/fuzz/fuzz_problem -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
+	  -artifact_prefix=../$(B)/fuzz/artifacts/ -print_final_stats=1 \
 	  -rss_limit_mb=2048 -max_len=65536 -dict=fuzz/problem.dict ../$(FUZZ_CORPUS) fuzz/regressions
 
 fuzz: deps

@@ -201,11 +201,12 @@ static void compute_ked(vibopt_modal *w, const vibopt_system *s)
 {
     size_t n = w->n;
     vibopt_modes *r = &w->res;
-    /* Mphi = M phi (M symmetric, column-major) */
+    /* Mphi = M phi; M is block-diagonal (one 6x6 block per body), so n^2 * 6, not n^3 */
     for (size_t c = 0; c < n; c++)
         for (size_t i = 0; i < n; i++) {
+            size_t b0 = i - i % 6;
             double acc = 0;
-            for (size_t k = 0; k < n; k++)
+            for (size_t k = b0; k < b0 + 6 && k < n; k++)
                 acc += s->M[k * n + i] * r->phi[c * n + k];
             w->Mphi[c * n + i] = acc;
         }

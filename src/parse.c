@@ -581,7 +581,12 @@ static vibopt_status syntax_error(vibopt_problem *p, struct fy_diag *diag, const
     void *it = NULL;
     struct fy_diag_error *e;
     while ((e = fy_diag_errors_iterate(diag, &it)) != NULL)
-        if (e->type == FYET_ERROR)
+        if (e->type == FYET_ERROR && e->msg && strstr(e->msg, "Max depth"))
+            return VO_ERR(p, VIBOPT_EINPUT,
+                          "%s:%d:%d: values nested deeper than %d levels (the limit)", file,
+                          e->line > 0 ? e->line : 1, e->column > 0 ? e->column : 1,
+                          VO_DEPTH_MAX);
+        else if (e->type == FYET_ERROR)
             return VO_ERR(p, VIBOPT_EINPUT, "%s:%d:%d: YAML syntax error: %s", file,
                           e->line > 0 ? e->line : 1, e->column > 0 ? e->column : 1,
                           e->msg ? e->msg : "?");
@@ -611,6 +616,8 @@ static vibopt_status parse_document(vibopt_problem *p, vo_pctx *c, const char *t
 {
     struct fy_diag_cfg dc;
     diag_sink sink = {""};
+    /* libfyaml 0.7 can loop forever on malformed UTF-8 (e.g. after a '%'): check first */
+    VO_TRY(vo_pcheck_text(c, text, len));
     fy_diag_cfg_default(&dc);
     dc.fp = NULL;
     dc.output_fn = diag_output;
@@ -631,7 +638,8 @@ static vibopt_status parse_document(vibopt_problem *p, vo_pctx *c, const char *t
         st = vo_pnomem(c);
     } else if (!(doc = fy_parse_load_document(fyp)) || !fy_document_root(doc)) {
         st = syntax_error(p, diag, &sink, c->file);
-    } else if ((st = parse_root(c, fy_document_root(doc))) == VIBOPT_OK &&
+    } else if ((st = vo_pcheck_tree(c, fy_document_root(doc))) == VIBOPT_OK &&
+               (st = parse_root(c, fy_document_root(doc))) == VIBOPT_OK &&
                (more = fy_parse_load_document(fyp)) != NULL) {
         /* a second document would be silently ignored: typos must not be */
         c->plen = 0;

@@ -10,6 +10,14 @@
 #define VO_PATH_MAX 256
 #define VO_NAME_MAX 63          /* longest name of a body, mount, load, ... */
 #define VO_FILE_MAX (16u << 20) /* largest problem or table file read (16 MiB) */
+#define VO_STRING_MAX 4096      /* longest scalar (key or value) of a problem file, bytes */
+#define VO_DEPTH_MAX 64         /* deepest nesting, aliases followed (libfyaml's own limit) */
+#define VO_NODES_MAX 1000000    /* most values of a document once its aliases are expanded */
+#define VO_BODIES_MAX 1000
+#define VO_MOUNTS_MAX 10000
+#define VO_LIST_MAX 10000       /* any other list of the file (loads, shocks, variables, ...) */
+#define VO_TABLE_ROWS_MAX 1000000
+#define VO_TABLE_LINE_MAX 4096  /* longest line of a CSV table, bytes */
 
 /* Reader state: the problem being filled, where messages point, the key path. */
 typedef struct vo_pctx {
@@ -134,6 +142,14 @@ vibopt_status vo_pnomem(vo_pctx *c);
 /* Read a whole file (at most VO_FILE_MAX bytes) into a NUL-terminated malloc'd buffer.
  * Returns VIBOPT_OK, VIBOPT_EIO (errno text in err) or VIBOPT_EINPUT (too large). */
 vibopt_status vo_pread_file(const char *path, char **buf, size_t *len, char *err, size_t errlen);
+
+/* Limits (parse_limits.c), checked before the document is interpreted. vo_pcheck_text:
+ * text is well-formed UTF-8 without control characters other than tab, LF and CR.
+ * vo_pcheck_tree: at most VO_NODES_MAX values and VO_DEPTH_MAX levels with aliases
+ * expanded, no scalar longer than VO_STRING_MAX. Both set "FILE:LINE:COL: ..." and
+ * return VIBOPT_EINPUT on failure. */
+vibopt_status vo_pcheck_text(vo_pctx *c, const char *text, size_t len);
+vibopt_status vo_pcheck_tree(vo_pctx *c, struct fy_node *root);
 
 /* Sections (parse.c / parse_design.c). */
 void vo_parse_design_defaults(vo_design *d, vo_engine *e);

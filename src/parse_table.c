@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include "parse_impl.h"
 
 typedef struct csv_state {
@@ -21,6 +22,7 @@ typedef struct csv_state {
     int have_header;
     size_t cap;
     char prev[40];              /* previous time as written */
+    size_t lineno;              /* line being read */
 } csv_state;
 
 static int blank(char ch) { return ch == ' ' || ch == '\t'; }
@@ -91,6 +93,11 @@ static vibopt_status header_cell(csv_state *st, int k, const char *cell, size_t 
 static vibopt_status add_row(csv_state *st, double t, double a)
 {
     vo_shock *s = st->s;
+    if (s->ntable == VO_TABLE_ROWS_MAX) {
+        char lim[24];
+        snprintf(lim, sizeof lim, "%d", VO_TABLE_ROWS_MAX);
+        return csv_err(st, st->lineno, 0, "more than %s rows (the limit of a table)%s", lim, "");
+    }
     if (s->ntable == st->cap) {
         size_t cap = st->cap ? 2 * st->cap : 64;
         double *nt = realloc(s->table_t, cap * sizeof *nt);
@@ -167,6 +174,14 @@ static vibopt_status csv_parse(csv_state *st, const char *buf, size_t len)
     while (pos < len) {
         const char *nl = memchr(buf + pos, '\n', len - pos);
         size_t end = nl ? (size_t)(nl - buf) : len;
+        if (end - pos > VO_TABLE_LINE_MAX) {
+            char got[24], lim[24];
+            snprintf(got, sizeof got, "%zu", end - pos);
+            snprintf(lim, sizeof lim, "%d", VO_TABLE_LINE_MAX);
+            return csv_err(st, lineno, VO_TABLE_LINE_MAX + 1,
+                           "a line of %s bytes, longer than the %s allowed", got, lim);
+        }
+        st->lineno = lineno;
         VO_TRY(csv_line(st, buf + pos, end - pos, lineno));
         pos = end + 1;
         lineno++;
@@ -214,6 +229,10 @@ vibopt_status vo_parse_shock_table(vo_pctx *c, struct fy_node *file_node, vo_sho
     s->file = resolve(c->dir, name, len);
     if (!s->file)
         return vo_pnomem(c);
+    /* a FIFO or a device would block or stream forever in an unattended study */
+    struct stat fst;
+    if (stat(s->file, &fst) == 0 && !S_ISREG(fst.st_mode))
+        return vo_perr(c, file_node, "%s: not a regular file", s->file);
     vibopt_status st = vo_pread_file(s->file, &buf, &blen, err, sizeof err);
     if (st != VIBOPT_OK) {
         vo_perr(c, file_node, "%s: %s", s->file, err);

@@ -572,6 +572,20 @@ vibopt_status vo_pref(vo_pctx *c, struct fy_node *map, const char *key, const ch
     return VIBOPT_OK;
 }
 
+/* Largest list of each kind: the model and its workspaces grow with the square (modal)
+ * or the product (shock outputs) of these, so a typo of a generator must not go unnoticed. */
+static size_t list_max(const char *key)
+{
+    static const struct {
+        const char *key;
+        size_t max;
+    } limits[] = {{"bodies", VO_BODIES_MAX}, {"mounts", VO_MOUNTS_MAX}};
+    for (size_t i = 0; i < sizeof limits / sizeof limits[0]; i++)
+        if (strcmp(limits[i].key, key) == 0)
+            return limits[i].max;
+    return VO_LIST_MAX;
+}
+
 vibopt_status vo_plist(vo_pctx *c, struct fy_node *map, const char *key, unsigned flags,
                        const char *what, size_t stride, void **arr, size_t *n, vo_pitem_fn fn)
 {
@@ -588,6 +602,9 @@ vibopt_status vo_plist(vo_pctx *c, struct fy_node *map, const char *key, unsigne
     v = vo_pderef(v);
     if (count == 0 && (flags & VO_REQ))
         return vo_perr(c, v, "at least one %s required, got an empty list", what);
+    if (count > list_max(key))
+        return vo_perr(c, v, "too many entries: %zu (at most %zu, one %s each)", count,
+                       list_max(key), what);
     *arr = calloc(count ? count : 1, stride);
     if (!*arr)
         return vo_pnomem(c);

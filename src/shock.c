@@ -388,6 +388,9 @@ static void default_times(const vibopt_shock *w, const vo_shock *sh, double puls
 }
 
 /* Segments, modal participations and step coefficients of shock idx. */
+/* Upper bound on steps x modes x outputs of one scan (about ten seconds of work). */
+#define VO_SHOCK_MAX_WORK 2e10
+
 static vibopt_status setup_shock(vibopt_shock *w, const vibopt_problem *p, size_t idx)
 {
     const vo_shock *sh = &p->shocks[idx];
@@ -423,6 +426,14 @@ static vibopt_status setup_shock(vibopt_shock *w, const vibopt_problem *p, size_
     if (wosc > 0)
         wmax = fmin(wmax, 4 * wosc);
     r->step = 2 * VO_PI / wmax / PTS_PER_PERIOD;
+    /* The scan costs (steps) x (modes) x (outputs); a mount of absurd stiffness or a very
+     * long t_end would make it run for minutes in an unattended study: refuse instead. */
+    double work = r->t_end / r->step * (double)cm->nm * (double)w->nout;
+    if (!(work <= VO_SHOCK_MAX_WORK))
+        return VO_ERR(w, VIBOPT_ENUMERIC,
+                      "shock %s: the fastest mode (%.4g Hz) over t_end %.4g s needs %.3g scan "
+                      "steps; shorten t_end or check the stiffnesses",
+                      sh->name, wmax / (2 * VO_PI), r->t_end, r->t_end / r->step);
     double table_step = 0;
     if (sh->pulse == VO_PULSE_TABLE && pulse_end > 0)
         table_step = pulse_end / PTS_PER_PULSE;

@@ -498,6 +498,26 @@ static void shock_should_report_singular_stiffness(void **state)
     vibopt_problem_free(p);
 }
 
+/* A stiff bushing and a window of 10^6 s: the scan would need some 10^9 steps; it must
+ * refuse with a message instead of running for hours. */
+static void shock_should_refuse_a_scan_of_unbounded_work(void **state)
+{
+    (void)state;
+    vibopt_problem *p = sdof_problem(300e3, 0.05);
+    p->mounts[0].k[2] = 3e7;
+    vo_shock *sh = fx_add_shock(p, "hs", VO_PULSE_HALF_SINE, 10 * G0, 0.01, 0, 0, 1, 0);
+    sh->t_end = 1e6;
+    vibopt_system *s = vibopt_system_create(p);
+    vibopt_system_assemble(s, p);
+    vibopt_shock *w = vibopt_shock_create(p);
+    assert_int_equal(vibopt_shock_plan(w, p, s), VIBOPT_OK);
+    assert_int_equal(vibopt_shock_peaks(w, p, 0), VIBOPT_ENUMERIC);
+    assert_non_null(strstr(vibopt_shock_errmsg(w), "scan steps"));
+    vibopt_shock_free(w);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
 static void shock_should_write_csv_json_and_summary(void **state)
 {
     (void)state;
@@ -575,6 +595,7 @@ int main(void)
         cmocka_unit_test(shock_peaks_should_not_move_with_t_end_or_step),
         cmocka_unit_test(shock_undamped_energy_should_be_conserved_after_pulse),
         cmocka_unit_test(shock_should_report_singular_stiffness),
+        cmocka_unit_test(shock_should_refuse_a_scan_of_unbounded_work),
         cmocka_unit_test(shock_should_write_csv_json_and_summary),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

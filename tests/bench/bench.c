@@ -12,6 +12,7 @@
 #include "harmonic_impl.h"
 #include "../dynamics_fixture.h"
 #include "bench_optimize.h"
+#include "bench_sizes.h"
 
 #define SAMPLES 301
 
@@ -102,7 +103,7 @@ static const bench_case cases[] = {
 };
 
 /* Benchmarks that load the problem file themselves (run only when it loaded). */
-static void (*const file_cases[])(const char *path) = {bench_optimize};
+static void (*const file_cases[])(const char *path) = {bench_optimize, bench_sizes};
 
 static void run_case(bench_ctx *c, const bench_case *bc)
 {
@@ -141,6 +142,10 @@ static void run_case(bench_ctx *c, const bench_case *bc)
 int main(int argc, char **argv)
 {
     bench_ctx c = {NULL, NULL};
+    if (getenv("VIBOPT_BENCH_CHAIN")) {   /* one generated chain only, for a profiler */
+        bench_sizes(argc > 1 ? argv[1] : "");
+        return 0;
+    }
     c.p = vibopt_problem_create();
     const char *src = argc > 1 ? argv[1] : "(none)";
     if (!c.p || argc < 2 || vibopt_problem_load(c.p, argv[1]) != VIBOPT_OK) {

@@ -16,6 +16,13 @@ for f in problems/*.problem; do
     if [ "$rc" = 0 ]; then echo "  ok: memcheck clean: $f"; else
         echo "  FAIL: memcheck $f (exit $rc)"; cat "$T/log"; fails=$((fails + 1)); fi
 done
+# one run with plots (their font caches suppressed) and the full optimisation of the demo
+valgrind -q --error-exitcode=9 --leak-check=full --errors-for-leak-kinds=definite,indirect \
+    --suppressions=tests/cli/valgrind.supp "$VIBOPT" --quiet problems/engine.problem \
+    --out "$T/engine-full" >"$T/log" 2>&1
+rc=$?
+if [ "$rc" = 0 ]; then echo "  ok: memcheck clean: optimisation and report of engine.problem"; else
+    echo "  FAIL: memcheck of the full engine run (exit $rc)"; cat "$T/log"; fails=$((fails + 1)); fi
 valgrind -q --error-exitcode=9 --leak-check=full "$VIBOPT" --check tests/bad/*.problem >/dev/null 2>"$T/log"
 [ $? = 1 ] && echo "  ok: memcheck clean on bad inputs" || { echo "  FAIL: memcheck on bad inputs"; cat "$T/log"; fails=$((fails + 1)); }
 [ "$fails" = 0 ] && echo "valgrind.sh: all passed" || exit 1

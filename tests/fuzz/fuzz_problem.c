@@ -1,5 +1,5 @@
-/* fuzz_problem.c: libFuzzer target from file bytes to a validated model and one analysis
- * (modal, static, shock peaks and a short harmonic sweep; see fuzz_path.h). */
+/* fuzz_problem.c: libFuzzer target from file bytes to a validated model and one full
+ * analysis (static, modal, shock peaks and harmonic sweeps; see fuzz_path.h). */
 #include <stddef.h>
 #include <stdint.h>
 #include "fuzz_path.h"
