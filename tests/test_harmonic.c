@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+#include <lapacke.h>
 #include "vibopt/assemble.h"
 #include "vibopt/harmonic.h"
 #include "harmonic_impl.h"
@@ -193,6 +194,66 @@ static void harmonic_dynamic_compliance_should_be_reciprocal(void **state)
     vibopt_problem_free(p);
 }
 
+/* Three bodies (18 DOFs: the module's zgesv path) against the same system solved in the
+ * test by another route: the real 2n x 2n form [[Re A, -Im A], [Im A, Re A]] with dgesv. */
+static void harmonic_should_match_real_form_solve_above_twelve_dofs(void **state)
+{
+    (void)state;
+    vibopt_problem *p = fx_problem(3, 9);
+    fx_body(p, 0, "engine", 183.5, 0.02, 0.01, 0.11, 21.3, 34.7, 29.1);
+    fx_body(p, 1, "gearbox", 61.2, 0.45, -0.03, 0.05, 3.1, 4.4, 2.9);
+    fx_body(p, 2, "subframe", 38.7, 0.1, 0.0, -0.2, 2.2, 1.3, 3.4);
+    for (size_t i = 0; i < 9; i++) {
+        double pos[3] = {0.3 * cos(0.7 * (double)i), 0.25 * sin(0.7 * (double)i),
+                         -0.1 + 0.03 * (double)i};
+        double k[3] = {1.1e5 + 9e3 * (double)i, 0.9e5 + 5e3 * (double)i, 2.1e5};
+        double c[3] = {120 + 30.0 * (double)i, 80, 410 - 20.0 * (double)i};
+        char nm[8];
+        snprintf(nm, sizeof nm, "m%zu", i);
+        fx_mount(p, i, nm, i / 3, pos, k, c);
+        p->mounts[i].eta = 0.02 * (double)(i % 4);
+        p->mounts[i].orient[i % 3] = 0.2;
+        if (i / 3 < 2)
+            p->mounts[i].to = i / 3 + 1; /* engine on gearbox on subframe on the ground */
+    }
+    vo_harmonic *h = fx_add_harmonic(p, "shaker", 0, 2, 60, 23);
+    h->force[0] = 37;
+    h->force[2] = 110;
+    h->moment[1] = 12;
+    run r = run_all(p);
+    const vibopt_harmonic_result *x = vibopt_harmonic_result_get(r.w, 0);
+    size_t n = 18, n2 = 36;
+    double *A = malloc(n2 * n2 * sizeof(double)), *b = malloc(n2 * sizeof(double));
+    lapack_int *ipiv = malloc(n2 * sizeof(lapack_int));
+    for (size_t pt = 0; pt < x->npoints; pt++) {
+        double om = 2 * M_PI * x->freq_hz[pt];
+        for (size_t j = 0; j < n; j++)
+            for (size_t i = 0; i < n; i++) {
+                double re = r.s->K[j * n + i] - om * om * r.s->M[j * n + i];
+                double im = r.s->Kh[j * n + i] + om * r.s->C[j * n + i];
+                A[j * n2 + i] = re;
+                A[(j + n) * n2 + i + n] = re;
+                A[(j + n) * n2 + i] = -im;
+                A[j * n2 + i + n] = im;
+            }
+        memset(b, 0, n2 * sizeof(double));
+        b[0] = 37;
+        b[2] = 110;
+        b[4] = 12;
+        assert_int_equal(LAPACKE_dgesv(LAPACK_COL_MAJOR, (lapack_int)n2, 1, A, (lapack_int)n2,
+                                       ipiv, b, (lapack_int)n2), 0);
+        for (size_t k = 0; k < n; k++) {
+            double amp = hypot(b[k], b[k + n]);
+            assert_true(fabs(x->amplitude[pt * n + k] - amp) <= 1e-9 * fmax(amp, 1e-12));
+        }
+    }
+    free(A);
+    free(b);
+    free(ipiv);
+    run_free(&r);
+    vibopt_problem_free(p);
+}
+
 static void harmonic_grid_should_hold_natural_frequencies_once(void **state)
 {
     (void)state;
@@ -310,6 +371,7 @@ int main(void)
         cmocka_unit_test(harmonic_should_match_sdof_hysteretic_force),
         cmocka_unit_test(harmonic_should_match_sdof_varying_unbalance),
         cmocka_unit_test(harmonic_dynamic_compliance_should_be_reciprocal),
+        cmocka_unit_test(harmonic_should_match_real_form_solve_above_twelve_dofs),
         cmocka_unit_test(harmonic_grid_should_hold_natural_frequencies_once),
         cmocka_unit_test(harmonic_fast_transmissibility_should_equal_full_sweep),
         cmocka_unit_test(harmonic_should_write_csv_json_and_summary),
