@@ -50,14 +50,14 @@ static void run_dynamics(vo_rep *r)
 {
     for (size_t d = 0; d < r->ndesigns; d++) {
         const vibopt_problem *p = r->p[d];
-        if (p->nshocks) {
-            r->shock[d] = r->a[d]->shock;
-            r->shock_ok[d] = r->shock[d] && vibopt_shock_result_get(r->shock[d], 0)->valid;
-        }
-        if (p->nharmonics) {
-            r->harm[d] = r->a[d]->harm;
-            r->harm_ok[d] = r->harm[d] && vibopt_harmonic_result_get(r->harm[d], 0)->valid;
-        }
+        r->shock[d] = p->nshocks ? r->a[d]->shock : NULL;
+        r->shock_ok[d] = r->shock[d] != NULL;
+        for (size_t i = 0; r->shock_ok[d] && i < p->nshocks; i++)
+            r->shock_ok[d] = vibopt_shock_result_get(r->shock[d], i)->valid;
+        r->harm[d] = p->nharmonics ? r->a[d]->harm : NULL;
+        r->harm_ok[d] = r->harm[d] != NULL;
+        for (size_t i = 0; r->harm_ok[d] && i < p->nharmonics; i++)
+            r->harm_ok[d] = vibopt_harmonic_result_get(r->harm[d], i)->valid;
     }
 }
 
