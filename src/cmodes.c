@@ -230,7 +230,9 @@ void vo_cmodes_beta(vo_cmodes *cm, const double *g, double complex *beta)
 {
     size_t n = cm->n, N = cm->N;
     lapack_int ln = (lapack_int)n, lN = (lapack_int)N;
-    /* b = [0; L^-1 g] in p coordinates; y = L^-1 g by forward substitution */
+    /* b = [0; L^-1 g] in p coordinates; y = L^-1 g by forward substitution. The info of
+     * both solves is not checked: vo_cmodes_compute factored L and V successfully (and
+     * refused an ill-conditioned V), so only argument errors could be reported here. */
     double *y = cm->rwork;
     memcpy(y, g, n * sizeof(double));
     LAPACKE_dtrtrs_work(LAPACK_COL_MAJOR, 'L', 'N', 'N', ln, 1, cm->L, ln, y, ln);
