@@ -144,20 +144,25 @@ clean:
 	rm -rf $(B) libvibopt.a vibopt vibopt.pc
 
 # --- fuzzing (clang libFuzzer) -------------------------------------------------
+# make fuzz FUZZ_SECONDS=N [FUZZ_TARGET=problem|table]
 FUZZ_SECONDS ?= 60
+FUZZ_TARGET  ?= problem
 FUZZ_FLAGS   := -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
-FUZZ_CORPUS  := $(B)/fuzz/corpus
+FUZZ_CORPUS  := $(B)/fuzz/corpus-$(FUZZ_TARGET)
 
-$(B)/fuzz/fuzz_problem: tests/fuzz/fuzz_problem.c $(LIB_SRC) $(HDRS)
+$(B)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_SRC) $(HDRS)
 	@mkdir -p $(dir $@)
-	$(CLANG) $(CPPFLAGS_ALL) $(FUZZ_FLAGS) tests/fuzz/fuzz_problem.c $(LIB_SRC) -o $@ $(LIBS)
+	$(CLANG) $(CPPFLAGS_ALL) -Itests $(FUZZ_FLAGS) $< $(LIB_SRC) -o $@ $(LIBS)
 
-_fuzz: $(B)/fuzz/fuzz_problem
+# seeds: the problem files for the problem target, the CSV tables for the table target
+_fuzz: $(B)/fuzz/fuzz_$(FUZZ_TARGET)
 	@mkdir -p $(FUZZ_CORPUS) $(B)/fuzz/artifacts
-	@cp problems/*.problem tests/bad/*.problem tests/problems/*.problem $(FUZZ_CORPUS)/ 2>/dev/null || true
-	cd tests && ../$(B)/fuzz/fuzz_problem -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
+	@if [ "$(FUZZ_TARGET)" = table ]; then cp tests/bad/*.csv tests/problems/*.csv $(FUZZ_CORPUS)/; \
+	 else cp problems/*.problem tests/bad/*.problem tests/problems/*.problem $(FUZZ_CORPUS)/; fi 2>/dev/null || true
+	cd tests && ../$(B)/fuzz/fuzz_$(FUZZ_TARGET) -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
 	  -artifact_prefix=../$(B)/fuzz/artifacts/ -print_final_stats=1 \
-	  -rss_limit_mb=2048 -max_len=65536 -dict=fuzz/problem.dict ../$(FUZZ_CORPUS) fuzz/regressions
+	  -rss_limit_mb=2048 -max_len=65536 $(if $(filter problem,$(FUZZ_TARGET)),-dict=fuzz/problem.dict) \
+	  ../$(FUZZ_CORPUS) fuzz/regressions$(if $(filter table,$(FUZZ_TARGET)),-table)
 
 fuzz: deps
 	@command -v $(CLANG) >/dev/null || { echo "fuzz: needs clang and libclang-rt-14-dev"; exit 1; }
