@@ -51,6 +51,16 @@ static void modal_should_resolve_stiffness_ratio_of_1e9(void **state)
     assert_true(fabs(r->freq_hz[0] - fx) <= 1e-7 * fx);
     check_modes(a, 1e-10);
     vibopt_analysis_free(a);
+    /* and between mounts: two of them 1e9 times stiffer than the other two */
+    for (size_t m = 0; m < 4; m++)
+        for (int k = 0; k < 3; k++)
+            p->mounts[m].k[k] = (m < 2 ? 1e9 : 1.0) * (1e4 + 1e4 * k);
+    a = vibopt_analysis_create(p);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
+    check_modes(a, 1e-10);
+    const vibopt_modes *r2 = vibopt_analysis_modes(a);
+    assert_true(r2->freq_hz[0] > 0 && isfinite(r2->freq_hz[5]));
+    vibopt_analysis_free(a);
     vibopt_problem_free(p);
 }
 
