@@ -75,8 +75,8 @@ static void warn(vibopt_analysis *a, const char *fmt, ...)
     va_end(ap);
 }
 
-/* A mode far softer than the rest means a DOF that is barely restrained: the numbers are
- * still computed, but an engineer should know which DOF it is. */
+/* A mode far softer than anything a mount holds means a DOF that is barely restrained: the
+ * numbers are still computed, but an engineer should know which DOF it is. */
 static void check_soft_modes(vibopt_analysis *a, const vibopt_problem *p)
 {
     const vibopt_modes *r = vibopt_modal_result(a->modal);
@@ -84,7 +84,9 @@ static void check_soft_modes(vibopt_analysis *a, const vibopt_problem *p)
         return;
     double top = r->omega2[r->n - 1];
     for (size_t m = 0; m < r->n; m++) {
-        if (r->omega2[m] > 1e-8 * top && r->freq_hz[m] >= 0.05)
+        /* below 0.05 Hz, or 1e-6 of the stiffest mode's frequency (where rounding of the
+         * stiff part starts to show); a stiffness ratio of 1e9 alone is not a warning */
+        if (r->omega2[m] > 1e-12 * top && r->freq_hz[m] >= 0.05)
             break;
         char lab[160];
         vo_dof_label(p, r->dominant[m], lab, sizeof lab);
