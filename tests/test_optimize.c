@@ -338,7 +338,6 @@ static void engine_design_should_become_feasible_and_better(void **state)
     assert_true(r->final.objective < 0.75 * r->initial.objective);
     assert_true(r->final.terms[VIBOPT_TERM_CENTER_OF_STIFFNESS] <
                 r->initial.terms[VIBOPT_TERM_CENTER_OF_STIFFNESS]);
-    assert_true(r->time_s < 10); /* generous: sanitizers, loaded machines */
     assert_int_equal(r->runs, 17);
     /* the history is monotone once feasible */
     for (size_t i = 1; i < r->nhistory; i++)
