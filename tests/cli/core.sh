@@ -61,6 +61,18 @@ assert "initial" in r and len(r["initial"]["modes"]) == 6
 assert all(m.get("part") for m in r["design"]["mounts"])
 PY
 
+# the README's examples, joined into one problem, validate and analyse
+python3 - "$T" <<'PY' || bad "README examples could not be extracted"
+import re, sys
+s = open("README.md").read()
+blocks = re.findall(r"```yaml\n(.*?)```", s, re.S)
+assert len(blocks) >= 4, len(blocks)
+open(sys.argv[1] + "/readme.problem", "w").write("".join(blocks[:4]))
+open(sys.argv[1] + "/kerb.csv", "w").write("t [ms], a [g]\n0, 0\n5, 8\n10, 0\n")
+PY
+expect_rc 0 "README examples validate (study variants included)" "$VIBOPT" --check "$T/readme.problem"
+expect_rc 0 "README examples analyse" "$VIBOPT" --analyze --quiet --no-plots "$T/readme.problem" --out "$T/readme"
+
 # bad input: exit 1, FILE:LINE:COLUMN, nothing written
 for f in tests/bad/*.problem; do
     [ -f "$f" ] || continue
