@@ -186,6 +186,9 @@ void vo_rep_problem(vo_rep *r, vo_doc *d)
                 "%zu harmonic excitations. Units: mm, N, N/mm, deg, Hz unless stated.",
                 p->name, p->file ? p->file : "", p->nbodies, p->nmounts, p->nloads,
                 p->nshocks, p->nharmonics);
+    for (size_t k = 0; k < r->ndesigns; k++)
+        for (size_t i = 0; i < vibopt_analysis_warning_count(r->a[k]); i++)
+            vo_doc_para(d, "Warning (%s): %s", r->label[k], vibopt_analysis_warning(r->a[k], i));
     vo_doc_heading(d, 2, "bodies", "Bodies");
     bodies_table(p, d);
     vo_doc_heading(d, 2, "mounts", "Mounts");

@@ -61,6 +61,12 @@ assert "initial" in r and len(r["initial"]["modes"]) == 6
 assert all(m.get("part") for m in r["design"]["mounts"])
 PY
 
+# a nearly unrestrained DOF: warned on stderr, in results.json and in the report
+expect_rc 0 "soft body analyses" "$VIBOPT" --quiet tests/problems/soft-x.problem --out "$T/soft"
+grep -q "nearly unrestrained, mostly in b.x" "$T/err" && ok "warning on stderr" || bad "no warning on stderr"
+grep -q "nearly unrestrained" "$T/soft/results.json" && ok "warning in results.json" || bad "no warning in results.json"
+grep -q "Warning (design): mode 1" "$T/soft/report.md" && ok "warning in the report" || bad "no warning in the report"
+
 # the README's examples, joined into one problem, validate and analyse
 python3 - "$T" <<'PY' || bad "README examples could not be extracted"
 import re, sys
