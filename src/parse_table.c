@@ -131,10 +131,11 @@ static vibopt_status data_row(csv_state *st, const char *const *cell, const size
     if (v[0] < 0)
         return csv_err(st, line, col[0], "time %s %s is negative", txt[0], st->unit[0]);
     if (s->ntable && !(v[0] > s->table_t[s->ntable - 1])) {
-        char msg[96];
-        snprintf(msg, sizeof msg, "%s %s", st->prev, st->unit[0]);
-        return csv_err(st, line, col[0], "time %s is not greater than the previous %s", txt[0],
-                       msg);
+        char now[96], before[96];
+        snprintf(now, sizeof now, "%s %s", txt[0], st->unit[0]);
+        snprintf(before, sizeof before, "%s %s", st->prev, st->unit[0]);
+        return csv_err(st, line, col[0], "time %s is not greater than the previous %s", now,
+                       before);
     }
     snprintf(st->prev, sizeof st->prev, "%s", txt[0]);
     return add_row(st, v[0], v[1]);
