@@ -160,6 +160,14 @@ void vo_doc_row(vo_doc *d)
     d->ncells = 0;
 }
 
+void vo_doc_table_head(vo_doc *d, const char *const *h)
+{
+    vo_doc_table(d);
+    for (; *h; h++)
+        vo_doc_cell(d, "%s", *h);
+    vo_doc_row(d);
+}
+
 void vo_doc_table_end(vo_doc *d)
 {
     if (d->ncells)

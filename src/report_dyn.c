@@ -9,19 +9,11 @@
 #define MM 1e3
 #define DEG (180.0 / VO_PI)
 
-static void header(vo_doc *d, const char *const *h, size_t n)
-{
-    vo_doc_table(d);
-    for (size_t i = 0; i < n; i++)
-        vo_doc_cell(d, "%s", h[i]);
-    vo_doc_row(d);
-}
-
 static void shock_mounts(const vo_rep *r, size_t idx, vo_doc *d)
 {
     static const char *const h[] = {"mount", "design", "peak u (mm)", "v", "w", "travel u (mm)",
-                                    "v", "w", "of travel (%)", "within travel"};
-    header(d, h, sizeof h / sizeof h[0]);
+                                    "v", "w", "of travel (%)", "within travel", NULL};
+    vo_doc_table_head(d, h);
     for (size_t m = 0; m < r->p[0]->nmounts; m++)
         for (size_t k = 0; k < r->ndesigns; k++) {
             const vibopt_shock_result *s = vibopt_shock_result_get(r->shock[k], idx);
@@ -54,8 +46,8 @@ static void shock_mounts(const vo_rep *r, size_t idx, vo_doc *d)
 static void shock_bodies(const vo_rep *r, size_t idx, vo_doc *d)
 {
     static const char *const h[] = {"body", "design", "peak x (mm)", "y", "z", "peak rx (deg)",
-                                    "ry", "rz"};
-    header(d, h, sizeof h / sizeof h[0]);
+                                    "ry", "rz", NULL};
+    vo_doc_table_head(d, h);
     for (size_t b = 0; b < r->p[0]->nbodies; b++)
         for (size_t k = 0; k < r->ndesigns; k++) {
             const vibopt_shock_result *s = vibopt_shock_result_get(r->shock[k], idx);
@@ -108,9 +100,9 @@ void vo_rep_shock(vo_rep *r, vo_doc *d)
 
 static void harmonic_peaks(const vo_rep *r, size_t idx, vo_doc *d)
 {
-    static const char *const h[] = {"DOF", "design", "peak at (Hz)", "amplitude", "unit"};
+    static const char *const h[] = {"DOF", "design", "peak at (Hz)", "amplitude", "unit", NULL};
     char lab[160];
-    header(d, h, sizeof h / sizeof h[0]);
+    vo_doc_table_head(d, h);
     for (size_t k6 = 0; k6 < 6 * r->p[0]->nbodies; k6++)
         for (size_t k = 0; k < r->ndesigns; k++) {
             const vibopt_harmonic_result *x = vibopt_harmonic_result_get(r->harm[k], idx);
@@ -129,8 +121,8 @@ static void harmonic_peaks(const vo_rep *r, size_t idx, vo_doc *d)
 static void harmonic_mounts(const vo_rep *r, size_t idx, vo_doc *d)
 {
     static const char *const h[] = {"mount", "design", "peak force u (N)", "v", "w",
-                                    "peak transmissibility", "at (Hz)"};
-    header(d, h, sizeof h / sizeof h[0]);
+                                    "peak transmissibility", "at (Hz)", NULL};
+    vo_doc_table_head(d, h);
     for (size_t m = 0; m < r->p[0]->nmounts; m++)
         for (size_t k = 0; k < r->ndesigns; k++) {
             const vibopt_harmonic_result *x = vibopt_harmonic_result_get(r->harm[k], idx);

@@ -58,6 +58,8 @@ void vo_doc_cell(vo_doc *d, const char *fmt, ...)
     ;
 void vo_doc_row(vo_doc *d);
 void vo_doc_table_end(vo_doc *d);
+/* Open a table and write its header row from the NULL-terminated list h. */
+void vo_doc_table_head(vo_doc *d, const char *const *h);
 /* A plot file (DIR/file, SVG) inlined into the HTML and linked from the Markdown. */
 void vo_doc_plot(vo_doc *d, const char *file, const char *caption);
 

@@ -74,12 +74,9 @@ void vo_rep_modes(vo_rep *r, vo_doc *d)
 void vo_rep_cos(vo_rep *r, vo_doc *d)
 {
     vo_doc_heading(d, 1, "cos", "Centre of stiffness versus centre of gravity");
-    vo_doc_table(d);
     const char *const h[] = {"body", "design", "COG x (mm)", "y", "z", "CoS x (mm)", "y", "z",
-                             "distance (mm)"};
-    for (size_t i = 0; i < sizeof h / sizeof h[0]; i++)
-        vo_doc_cell(d, "%s", h[i]);
-    vo_doc_row(d);
+                             "distance (mm)", NULL};
+    vo_doc_table_head(d, h);
     for (size_t b = 0; b < r->p[0]->nbodies; b++)
         for (size_t k = 0; k < r->ndesigns; k++) {
             const vibopt_cos *c = vibopt_analysis_cos(r->a[k], b);
@@ -103,11 +100,8 @@ void vo_rep_cos(vo_rep *r, vo_doc *d)
 static void static_bodies(const vo_rep *r, size_t lc, vo_doc *d)
 {
     const char *const h[] = {"body", "design", "x (mm)", "y", "z", "rx (deg)", "ry", "rz",
-                             "tilt (deg)"};
-    vo_doc_table(d);
-    for (size_t i = 0; i < sizeof h / sizeof h[0]; i++)
-        vo_doc_cell(d, "%s", h[i]);
-    vo_doc_row(d);
+                             "tilt (deg)", NULL};
+    vo_doc_table_head(d, h);
     for (size_t b = 0; b < r->p[0]->nbodies; b++)
         for (size_t k = 0; k < r->ndesigns; k++) {
             const vibopt_static_case *c = vibopt_static_case_get(vibopt_analysis_static(r->a[k]),
@@ -128,11 +122,8 @@ static void static_bodies(const vo_rep *r, size_t lc, vo_doc *d)
 static void static_mounts(const vo_rep *r, size_t lc, vo_doc *d)
 {
     const char *const h[] = {"mount", "design", "deflection u (mm)", "v", "w", "force u (N)",
-                             "v", "w", "of travel (%)"};
-    vo_doc_table(d);
-    for (size_t i = 0; i < sizeof h / sizeof h[0]; i++)
-        vo_doc_cell(d, "%s", h[i]);
-    vo_doc_row(d);
+                             "v", "w", "of travel (%)", NULL};
+    vo_doc_table_head(d, h);
     for (size_t m = 0; m < r->p[0]->nmounts; m++)
         for (size_t k = 0; k < r->ndesigns; k++) {
             const vibopt_static_case *c = vibopt_static_case_get(vibopt_analysis_static(r->a[k]),

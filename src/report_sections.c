@@ -20,21 +20,13 @@ static void cells3(vo_doc *d, const double *v, double scale, const char *fmt)
         vo_doc_cell(d, fmt, scale * v[i]);
 }
 
-static void head(vo_doc *d, const char *const *h)
-{
-    vo_doc_table(d);
-    for (; *h; h++)
-        vo_doc_cell(d, "%s", *h);
-    vo_doc_row(d);
-}
-
 /* ---- problem ---- */
 
 static void bodies_table(const vibopt_problem *p, vo_doc *d)
 {
     static const char *const h[] = {"body", "mass (kg)", "COG x (mm)", "y", "z",
                                     "Ixx (kg m^2)", "Iyy", "Izz", "Ixy", "Ixz", "Iyz", NULL};
-    head(d, h);
+    vo_doc_table_head(d, h);
     for (size_t b = 0; b < p->nbodies; b++) {
         const vo_body *y = &p->bodies[b];
         vo_doc_cell(d, "%s", y->name);
@@ -57,7 +49,7 @@ static void mounts_table(const vibopt_problem *p, vo_doc *d)
     static const char *const h[] = {"mount", "body", "to", "ku (N/mm)", "kv", "kw",
                                     "cu (N s/mm)", "cv", "cw", "loss factor", "travel u (mm)",
                                     "v", "w", NULL};
-    head(d, h);
+    vo_doc_table_head(d, h);
     for (size_t i = 0; i < p->nmounts; i++) {
         const vo_mount *m = &p->mounts[i];
         vo_doc_cell(d, "%s", m->name);
@@ -83,7 +75,7 @@ static void loads_table(const vibopt_problem *p, vo_doc *d)
     if (!p->nloads)
         return;
     vo_doc_heading(d, 2, "loads", "Static load cases");
-    head(d, h);
+    vo_doc_table_head(d, h);
     for (size_t i = 0; i < p->nloads; i++) {
         const vo_load *l = &p->loads[i];
         vo_doc_cell(d, "%s", l->name);
@@ -103,7 +95,7 @@ static void shocks_table(const vibopt_problem *p, vo_doc *d)
     if (!p->nshocks)
         return;
     vo_doc_heading(d, 2, "shocks", "Shock pulses");
-    head(d, h);
+    vo_doc_table_head(d, h);
     for (size_t i = 0; i < p->nshocks; i++) {
         const vo_shock *s = &p->shocks[i];
         vo_doc_cell(d, "%s", s->name);
@@ -124,7 +116,7 @@ static void harmonics_table(const vibopt_problem *p, vo_doc *d)
     if (!p->nharmonics)
         return;
     vo_doc_heading(d, 2, "excitations", "Harmonic excitations");
-    head(d, h);
+    vo_doc_table_head(d, h);
     for (size_t i = 0; i < p->nharmonics; i++) {
         const vo_harmonic *x = &p->harmonics[i];
         vo_doc_cell(d, "%s", x->name);
@@ -155,7 +147,7 @@ static void bands_table(const vo_rep *r, vo_doc *d)
     if (e->present)
         vo_doc_para(d, "Engine: %d cylinders, %d strokes, margin %.0f%%.", e->cylinders,
                     e->strokes, 100 * e->margin);
-    head(d, h);
+    vo_doc_table_head(d, h);
     for (size_t i = 0; i < r->nbands; i++) {
         const vo_band *b = &r->bands[i];
         vo_doc_cell(d, "%s", names[b->kind]);
@@ -205,7 +197,7 @@ static void design_rows(const vo_rep *r, vo_doc *d)
 {
     static const char *const h[] = {"mount", "design", "x (mm)", "y", "z", "a (deg)", "b",
                                     "c", "ku (N/mm)", "kv", "kw", "part", NULL};
-    head(d, h);
+    vo_doc_table_head(d, h);
     for (size_t i = 0; i < r->p[0]->nmounts; i++)
         for (size_t k = 0; k < r->ndesigns; k++) {
             const vo_mount *m = &r->p[k]->mounts[i];
@@ -246,7 +238,7 @@ static void variables_table(const vo_rep *r, vo_doc *d)
     const vo_design *ds = &r->p[0]->design;
     const vibopt_optimize_result *o = r->opt;
     vo_doc_heading(d, 2, "variables", "Design variables");
-    head(d, h);
+    vo_doc_table_head(d, h);
     for (size_t i = 0; i < ds->nvars; i++) {
         const vo_variable *v = &ds->vars[i];
         const char *unit;

@@ -52,11 +52,8 @@ static void variants_table(vo_doc *d, const vibopt_study_result *r)
                                     "margin (%)", "f min (Hz)", "f max (Hz)",
                                     "min decoupling (%)", "static deflection (mm)",
                                     "tilt (deg)", "shock (% of travel)", "transmissibility",
-                                    "report"};
-    vo_doc_table(d);
-    for (size_t i = 0; i < sizeof h / sizeof h[0]; i++)
-        vo_doc_cell(d, "%s", h[i]);
-    vo_doc_row(d);
+                                    "report", NULL};
+    vo_doc_table_head(d, h);
     for (size_t i = 0; i < r->nvariants; i++) {
         const vibopt_study_variant *v = &r->variants[i];
         vo_doc_cell(d, "%s", v->name);
