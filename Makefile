@@ -22,12 +22,15 @@ LIBS     = $(shell $(PKG_CONFIG) --libs $(LIB_PKGS)) -lm
 TLIBS    = $(shell $(PKG_CONFIG) --libs $(TEST_PKGS))
 SAN      := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 
-LIB_SRC  := $(wildcard src/*.c)
+# library stages in pipeline order (each uses only those before it; tests/tools/layering.py checks)
+STAGES   := core model solve design output study
+LIB_SRC  := $(foreach d,$(STAGES),$(wildcard src/$(d)/*.c))
 CLI_SRC  := $(wildcard src/cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
 BENCH_SRC:= $(wildcard tests/bench/*.c)
-HDRS     := $(wildcard include/*.h include/vibopt/*.h src/*.h src/cli/*.h tests/*.h \
-              tests/fuzz/*.h tests/bench/*.h)
+# headers of the tests, bench and fuzz targets (the library's come from -MMD)
+HDRS     := $(wildcard include/*.h include/vibopt/*.h tests/*.h tests/fuzz/*.h tests/bench/*.h)
+DEPFLAGS  = -MMD -MP
 
 B        := build
 LIB_OBJ  := $(LIB_SRC:src/%.c=$(B)/obj/%.o)
@@ -64,13 +67,15 @@ deps:
 	fi
 
 # --- library and command ---------------------------------------------------
-$(B)/obj/%.o: src/%.c $(HDRS)
+$(B)/obj/%.o: src/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS_ALL) $(WARN) $(OPT) $(VIS) $(CFLAGS) -c $< -o $@
+	$(CC) $(CPPFLAGS_ALL) $(DEPFLAGS) $(WARN) $(OPT) $(VIS) $(CFLAGS) -c $< -o $@
 
-$(B)/asan/%.o: src/%.c $(HDRS)
+$(B)/asan/%.o: src/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS_ALL) $(WARN) -O1 -g $(SAN) $(CFLAGS) -c $< -o $@
+	$(CC) $(CPPFLAGS_ALL) $(DEPFLAGS) $(WARN) -O1 -g $(SAN) $(CFLAGS) -c $< -o $@
+
+-include $(LIB_OBJ:.o=.d) $(ALIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d)
 
 libvibopt.a: $(LIB_OBJ)
 	rm -f $@ && ar rcs $@ $^

@@ -6,7 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "problem_impl.h"
+#include "model/problem_impl.h"
 
 static inline char *fx_strdup(const char *s)
 {

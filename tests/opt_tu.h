@@ -45,7 +45,7 @@ static inline vo_variable *otu_var(vibopt_problem *p, const char *name, vo_param
     return v;
 }
 
-static inline void otu_term(vibopt_problem *p, vo_term_id t, double weight)
+static inline void otu_term(vibopt_problem *p, vibopt_term t, double weight)
 {
     vo_term *tm = &p->design.terms[t];
     tm->enabled = 1;
@@ -141,29 +141,29 @@ static inline void otu_engine_design(vibopt_problem *p)
     otu_var(p, "rear-z", VO_PARAM_POS_Z, -0.09, -0.02, 2, (size_t)2, 1.0, (size_t)3, 1.0);
     otu_var(p, "front-stiffness", VO_PARAM_K_SCALE, 0.6, 2.4, 2, (size_t)0, 1.0, (size_t)1, 1.0);
     otu_var(p, "rear-stiffness", VO_PARAM_K_SCALE, 0.6, 2.4, 2, (size_t)2, 1.0, (size_t)3, 1.0);
-    otu_term(p, VO_TERM_DECOUPLING, 1);
-    otu_term(p, VO_TERM_CENTER_OF_STIFFNESS, 0.2);
-    otu_term(p, VO_TERM_TILT, 0.2);
-    otu_term(p, VO_TERM_FREQUENCY_PLACEMENT, 1);
+    otu_term(p, VIBOPT_TERM_DECOUPLING, 1);
+    otu_term(p, VIBOPT_TERM_CENTER_OF_STIFFNESS, 0.2);
+    otu_term(p, VIBOPT_TERM_TILT, 0.2);
+    otu_term(p, VIBOPT_TERM_FREQUENCY_PLACEMENT, 1);
     vo_constraint *c = p->design.cons;
-    c[VO_CONS_FREQUENCY].enabled = 1;
-    c[VO_CONS_FREQUENCY].has_min = c[VO_CONS_FREQUENCY].has_max = 1;
-    c[VO_CONS_FREQUENCY].min = 5;
-    c[VO_CONS_FREQUENCY].max = 18;
+    c[VIBOPT_CONS_FREQUENCY].enabled = 1;
+    c[VIBOPT_CONS_FREQUENCY].has_min = c[VIBOPT_CONS_FREQUENCY].has_max = 1;
+    c[VIBOPT_CONS_FREQUENCY].min = 5;
+    c[VIBOPT_CONS_FREQUENCY].max = 18;
     const size_t zrx[2] = {2, 3};
-    c[VO_CONS_DECOUPLING].enabled = c[VO_CONS_DECOUPLING].has_min = 1;
-    c[VO_CONS_DECOUPLING].min = 0.85;
-    c[VO_CONS_DECOUPLING].ndofs = 2;
-    c[VO_CONS_DECOUPLING].dofs = otu_dofs(2, zrx);
-    c[VO_CONS_STATIC_DEFLECTION].enabled = c[VO_CONS_STATIC_DEFLECTION].has_max = 1;
-    c[VO_CONS_STATIC_DEFLECTION].max = 0.005;
-    c[VO_CONS_TILT].enabled = c[VO_CONS_TILT].has_max = 1;
-    c[VO_CONS_TILT].max = 0.5 * VO_PI / 180;
+    c[VIBOPT_CONS_DECOUPLING].enabled = c[VIBOPT_CONS_DECOUPLING].has_min = 1;
+    c[VIBOPT_CONS_DECOUPLING].min = 0.85;
+    c[VIBOPT_CONS_DECOUPLING].ndofs = 2;
+    c[VIBOPT_CONS_DECOUPLING].dofs = otu_dofs(2, zrx);
+    c[VIBOPT_CONS_STATIC_DEFLECTION].enabled = c[VIBOPT_CONS_STATIC_DEFLECTION].has_max = 1;
+    c[VIBOPT_CONS_STATIC_DEFLECTION].max = 0.005;
+    c[VIBOPT_CONS_TILT].enabled = c[VIBOPT_CONS_TILT].has_max = 1;
+    c[VIBOPT_CONS_TILT].max = 0.5 * VO_PI / 180;
     if (p->nshocks) {
-        otu_term(p, VO_TERM_SHOCK_DEFLECTION, 0.2);
-        c[VO_CONS_SHOCK_DEFLECTION].enabled = c[VO_CONS_SHOCK_DEFLECTION].has_max = 1;
-        c[VO_CONS_SHOCK_DEFLECTION].max = 1.0;
-        c[VO_CONS_SHOCK_DEFLECTION].shock = 0;
+        otu_term(p, VIBOPT_TERM_SHOCK_DEFLECTION, 0.2);
+        c[VIBOPT_CONS_SHOCK_DEFLECTION].enabled = c[VIBOPT_CONS_SHOCK_DEFLECTION].has_max = 1;
+        c[VIBOPT_CONS_SHOCK_DEFLECTION].max = 1.0;
+        c[VIBOPT_CONS_SHOCK_DEFLECTION].shock = 0;
     }
     otu_optimizer(p, "auto", 20000, 16, 1);
 }

@@ -13,8 +13,8 @@
 #include <lapacke.h>
 #include "vibopt/assemble.h"
 #include "vibopt/harmonic.h"
-#include "harmonic_impl.h"
-#include "dynamics_json.h"
+#include "solve/harmonic_impl.h"
+#include "output/dynamics_json.h"
 #include "dynamics_fixture.h"
 
 #ifndef M_PI

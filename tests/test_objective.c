@@ -8,7 +8,7 @@
 #include "vibopt/objective.h"
 #include "vibopt/shock.h"
 #include "vibopt/harmonic.h"
-#include "objective_impl.h"
+#include "design/objective_impl.h"
 #include "opt_tu.h"
 
 #define DEG (VO_PI / 180)
@@ -34,9 +34,9 @@ static void objective_should_be_zero_on_a_decoupled_layout(void **state)
     (void)state;
     vibopt_problem *p = otu_block(0.31, 0.31, 0.23, 0);
     otu_var(p, "x", VO_PARAM_POS_X, 0.2, 0.4, 2, (size_t)0, 1.0, (size_t)1, 1.0);
-    otu_term(p, VO_TERM_DECOUPLING, 1);
-    otu_term(p, VO_TERM_CENTER_OF_STIFFNESS, 0.5);
-    otu_term(p, VO_TERM_TILT, 0.5);
+    otu_term(p, VIBOPT_TERM_DECOUPLING, 1);
+    otu_term(p, VIBOPT_TERM_CENTER_OF_STIFFNESS, 0.5);
+    otu_term(p, VIBOPT_TERM_TILT, 0.5);
     vibopt_objective *o = vibopt_objective_create(p);
     assert_non_null(o);
     assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
@@ -81,7 +81,7 @@ static void center_of_stiffness_should_match_the_assembly_module(void **state)
     p->mounts[2].orient[1] = -0.21;
     p->mounts[3].k[1] = 212e3;
     otu_var(p, "x", VO_PARAM_POS_X, 0.1, 0.3, 1, (size_t)0, 1.0);
-    otu_term(p, VO_TERM_CENTER_OF_STIFFNESS, 1);
+    otu_term(p, VIBOPT_TERM_CENTER_OF_STIFFNESS, 1);
     vibopt_objective *o = vibopt_objective_create(p);
     assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
     double c[3], cf[3];
@@ -107,10 +107,10 @@ static void decoupling_term_should_follow_the_ked_definition(void **state)
     (void)state;
     vibopt_problem *p = otu_engine(0);
     otu_var(p, "x", VO_PARAM_POS_X, 0.1, 0.3, 1, (size_t)0, 1.0);
-    otu_term(p, VO_TERM_DECOUPLING, 1);
+    otu_term(p, VIBOPT_TERM_DECOUPLING, 1);
     const size_t dofs[2] = {2, 3};
-    p->design.terms[VO_TERM_DECOUPLING].ndofs = 2;
-    p->design.terms[VO_TERM_DECOUPLING].dofs = otu_dofs(2, dofs);
+    p->design.terms[VIBOPT_TERM_DECOUPLING].ndofs = 2;
+    p->design.terms[VIBOPT_TERM_DECOUPLING].dofs = otu_dofs(2, dofs);
     vibopt_objective *o = vibopt_objective_create(p);
     assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
     vibopt_system *s;
@@ -137,7 +137,7 @@ static void frequency_placement_should_sum_squared_band_depths(void **state)
     (void)state;
     vibopt_problem *p = otu_engine(0);
     otu_var(p, "x", VO_PARAM_POS_X, 0.1, 0.3, 1, (size_t)0, 1.0);
-    otu_term(p, VO_TERM_FREQUENCY_PLACEMENT, 1);
+    otu_term(p, VIBOPT_TERM_FREQUENCY_PLACEMENT, 1);
     /* one order-1 band around the vertical mode, one avoid band around the lowest */
     p->engine.orders[0] = 1;
     p->engine.has_cruise = 0;
@@ -242,7 +242,7 @@ static void transmissibility_term_should_match_the_harmonic_module(void **state)
     (void)state;
     vibopt_problem *p = otu_engine(1);
     otu_var(p, "x", VO_PARAM_POS_X, 0.1, 0.3, 1, (size_t)0, 1.0);
-    otu_term(p, VO_TERM_TRANSMISSIBILITY, 1);
+    otu_term(p, VIBOPT_TERM_TRANSMISSIBILITY, 1);
     vibopt_objective *o = vibopt_objective_create(p);
     assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
     const vibopt_objective_result *r = vibopt_objective_last(o);
@@ -269,7 +269,7 @@ static void tra_should_be_inverse_inertia_times_crank_axis(void **state)
     J[1] = J[3] = -4.5;
     J[2] = J[6] = 6.0;
     otu_var(p, "x", VO_PARAM_POS_X, 0.1, 0.3, 1, (size_t)0, 1.0);
-    otu_term(p, VO_TERM_TRA_ALIGNMENT, 1);
+    otu_term(p, VIBOPT_TERM_TRA_ALIGNMENT, 1);
     vibopt_objective *o = vibopt_objective_create(p);
     assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
     const vibopt_tra *t = &vibopt_objective_last(o)->tra;
@@ -346,7 +346,7 @@ static void frequency_rows_should_be_the_eigenvalue_sensitivity(void **state)
     otu_var(p, "tilt-a", VO_PARAM_ORI_A, -0.5, 0.5, 2, (size_t)0, 1.0, (size_t)1, -1.0);
     otu_var(p, "front-ku", VO_PARAM_K_U, 5e4, 4e5, 2, (size_t)0, 1.0, (size_t)1, 1.0);
     otu_var(p, "rear-z", VO_PARAM_POS_Z, -0.1, 0, 2, (size_t)2, 1.0, (size_t)3, 1.0);
-    vo_constraint *c = &p->design.cons[VO_CONS_FREQUENCY];
+    vo_constraint *c = &p->design.cons[VIBOPT_CONS_FREQUENCY];
     c->enabled = c->has_min = c->has_max = 1;
     c->min = 4.2;
     c->max = 13.7;

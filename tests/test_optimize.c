@@ -8,7 +8,7 @@
 #include <cmocka.h>
 #include "vibopt/optimize.h"
 #include "vibopt/modal.h"
-#include "optimize_json.h"
+#include "output/optimize_json.h"
 #include "opt_tu.h"
 
 static int near(double a, double b, double atol, double rtol)
@@ -53,7 +53,7 @@ static vibopt_problem *decouplable(void)
     otu_var(p, "rear-x", VO_PARAM_POS_X, -0.4, -0.2, 2, (size_t)2, 1.0, (size_t)3, 1.0);
     otu_var(p, "z", VO_PARAM_POS_Z, -0.1, 0.05, 4, (size_t)0, 1.0, (size_t)1, 1.0, (size_t)2, 1.0,
             (size_t)3, 1.0);
-    otu_term(p, VO_TERM_DECOUPLING, 1);
+    otu_term(p, VIBOPT_TERM_DECOUPLING, 1);
     otu_optimizer(p, "auto", 3000, 4, 7);
     return p;
 }
@@ -93,8 +93,8 @@ static vibopt_problem *windowed(double fmin, double fmax)
     otu_var(p, "scale", VO_PARAM_K_SCALE, 0.5, 10, 4, (size_t)0, 1.0, (size_t)1, 1.0, (size_t)2,
             1.0, (size_t)3, 1.0);
     otu_var(p, "x", VO_PARAM_POS_X, 0.2, 0.4, 2, (size_t)0, 1.0, (size_t)1, 1.0);
-    otu_term(p, VO_TERM_CENTER_OF_STIFFNESS, 1);
-    vo_constraint *c = &p->design.cons[VO_CONS_FREQUENCY];
+    otu_term(p, VIBOPT_TERM_CENTER_OF_STIFFNESS, 1);
+    vo_constraint *c = &p->design.cons[VIBOPT_CONS_FREQUENCY];
     c->enabled = c->has_min = c->has_max = 1;
     c->min = fmin;
     c->max = fmax;

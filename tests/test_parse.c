@@ -10,7 +10,7 @@
 #include <string.h>
 #include <unistd.h>
 #include <cmocka.h>
-#include "problem_impl.h"
+#include "model/problem_impl.h"
 
 #define PI 3.14159265358979323846
 #define LBF (0.45359237 * 9.80665)
@@ -211,31 +211,31 @@ static void check_full_design(const vibopt_problem *p)
     const vo_design *d = &p->design;
     assert_true(d->present);
     check_full_variables(d);
-    for (int t = 0; t < VO_NTERMS; t++)
+    for (int t = 0; t < VIBOPT_NTERMS; t++)
         assert_true(d->terms[t].enabled);
-    const vo_term *dec = &d->terms[VO_TERM_DECOUPLING];
+    const vo_term *dec = &d->terms[VIBOPT_TERM_DECOUPLING];
     assert_int_equal(dec->ndofs, 3);
     assert_int_equal(dec->dofs[0], 2);
     assert_int_equal(dec->dofs[1], 3);
     assert_int_equal(dec->dofs[2], 11);
-    near(d->terms[VO_TERM_CENTER_OF_STIFFNESS].weight, 0.2, "weight");
-    assert_int_equal(d->terms[VO_TERM_TILT].load, 0);
-    assert_int_equal(d->terms[VO_TERM_SHOCK_DEFLECTION].shock, 0);
-    assert_int_equal(d->terms[VO_TERM_TRANSMISSIBILITY].harmonic, 1);
-    near(d->terms[VO_TERM_TRANSMISSIBILITY].weight, 1, "default weight");
-    near(d->terms[VO_TERM_TRA_ALIGNMENT].weight, 0.5, "scalar weight");
+    near(d->terms[VIBOPT_TERM_CENTER_OF_STIFFNESS].weight, 0.2, "weight");
+    assert_int_equal(d->terms[VIBOPT_TERM_TILT].load, 0);
+    assert_int_equal(d->terms[VIBOPT_TERM_SHOCK_DEFLECTION].shock, 0);
+    assert_int_equal(d->terms[VIBOPT_TERM_TRANSMISSIBILITY].harmonic, 1);
+    near(d->terms[VIBOPT_TERM_TRANSMISSIBILITY].weight, 1, "default weight");
+    near(d->terms[VIBOPT_TERM_TRA_ALIGNMENT].weight, 0.5, "scalar weight");
     const vo_constraint *c = d->cons;
-    for (int k = 0; k < VO_NCONS; k++)
+    for (int k = 0; k < VIBOPT_NCONS; k++)
         assert_true(c[k].enabled);
-    assert_true(c[VO_CONS_FREQUENCY].has_min && c[VO_CONS_FREQUENCY].has_max);
-    near(c[VO_CONS_FREQUENCY].min, 5, "CPM");
-    near(c[VO_CONS_FREQUENCY].max, 18, "Hz");
-    near(c[VO_CONS_DECOUPLING].min, 0.85, "percent");
-    assert_int_equal(c[VO_CONS_DECOUPLING].ndofs, 2);
-    near(c[VO_CONS_STATIC_DEFLECTION].max, 0.005, "static max");
-    assert_int_equal(c[VO_CONS_TILT].load, 0);
-    near(c[VO_CONS_TILT].max, 0.5 * PI / 180, "tilt max");
-    near(c[VO_CONS_SHOCK_DEFLECTION].max, 1, "100%");
+    assert_true(c[VIBOPT_CONS_FREQUENCY].has_min && c[VIBOPT_CONS_FREQUENCY].has_max);
+    near(c[VIBOPT_CONS_FREQUENCY].min, 5, "CPM");
+    near(c[VIBOPT_CONS_FREQUENCY].max, 18, "Hz");
+    near(c[VIBOPT_CONS_DECOUPLING].min, 0.85, "percent");
+    assert_int_equal(c[VIBOPT_CONS_DECOUPLING].ndofs, 2);
+    near(c[VIBOPT_CONS_STATIC_DEFLECTION].max, 0.005, "static max");
+    assert_int_equal(c[VIBOPT_CONS_TILT].load, 0);
+    near(c[VIBOPT_CONS_TILT].max, 0.5 * PI / 180, "tilt max");
+    near(c[VIBOPT_CONS_SHOCK_DEFLECTION].max, 1, "100%");
     assert_string_equal(d->opt.algorithm, "LN_COBYLA");
     assert_int_equal(d->opt.max_evaluations, 5000);
     assert_int_equal(d->opt.starts, 16);

@@ -13,8 +13,8 @@
 #include <lapacke.h>
 #include "vibopt/assemble.h"
 #include "vibopt/shock.h"
-#include "assemble_impl.h"
-#include "dynamics_json.h"
+#include "solve/assemble_impl.h"
+#include "output/dynamics_json.h"
 #include "dynamics_fixture.h"
 
 #ifndef M_PI

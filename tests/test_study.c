@@ -13,7 +13,7 @@
 #include <cmocka.h>
 #include "vibopt.h"
 #include "vibopt/study.h"
-#include "study_impl.h"
+#include "study/study_impl.h"
 
 #define PROBLEM "problems/study-engine.problem"
 

@@ -6,7 +6,7 @@
 #include <stdint.h>
 #include <string.h>
 #include <cmocka.h>
-#include "units.h"
+#include "model/units.h"
 
 #define PI 3.14159265358979323846
 #define LBF (0.45359237 * 9.80665)

@@ -4,7 +4,7 @@
 
 #include <stdlib.h>
 #include <string.h>
-#include "problem_impl.h"
+#include "model/problem_impl.h"
 
 static inline char *tu_strdup(const char *s)
 {

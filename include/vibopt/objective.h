@@ -5,48 +5,10 @@
 #include <stddef.h>
 #include "vibopt/status.h"
 #include "vibopt/problem.h"
-
-/* Objective terms, in the order of the design.objective keys. Each is dimensionless,
- * >= 0, and 0 is ideal. The last two are vibopt's additions to the spec:
- *   transmissibility: max over the harmonic's grid of |force passed to ground| / |applied force|
- *   tra_alignment:    angle between the torque roll axis and the roll mode's axis / 10 deg */
-#define VIBOPT_TERM_LIST(X)                                  \
-    X(VIBOPT_TERM_DECOUPLING, "decoupling")                   \
-    X(VIBOPT_TERM_CENTER_OF_STIFFNESS, "center_of_stiffness") \
-    X(VIBOPT_TERM_TILT, "tilt")                               \
-    X(VIBOPT_TERM_FREQUENCY_PLACEMENT, "frequency_placement") \
-    X(VIBOPT_TERM_SHOCK_DEFLECTION, "shock_deflection")       \
-    X(VIBOPT_TERM_TRANSMISSIBILITY, "transmissibility")       \
-    X(VIBOPT_TERM_TRA_ALIGNMENT, "tra_alignment")
-
-typedef enum vibopt_term {
-#define VIBOPT_X_TERM(id, name) id,
-    VIBOPT_TERM_LIST(VIBOPT_X_TERM)
-#undef VIBOPT_X_TERM
-    VIBOPT_NTERMS
-} vibopt_term;
-
-/* Constraints, in the order of the design.constraints keys. */
-#define VIBOPT_CONS_LIST(X)                                  \
-    X(VIBOPT_CONS_FREQUENCY, "frequency")                     \
-    X(VIBOPT_CONS_DECOUPLING, "decoupling")                   \
-    X(VIBOPT_CONS_STATIC_DEFLECTION, "static_deflection")     \
-    X(VIBOPT_CONS_TILT, "tilt")                               \
-    X(VIBOPT_CONS_SHOCK_DEFLECTION, "shock_deflection")
-
-typedef enum vibopt_cons {
-#define VIBOPT_X_CONS(id, name) id,
-    VIBOPT_CONS_LIST(VIBOPT_X_CONS)
-#undef VIBOPT_X_CONS
-    VIBOPT_NCONS
-} vibopt_cons;
+#include "vibopt/terms.h"
 
 /* A design counts as feasible when every scaled constraint value g is <= this. */
 #define VIBOPT_FEASIBILITY_TOL 1e-6
-
-/* Term / constraint key names ("decoupling", ...); static text, "" when out of range. */
-VIBOPT_API const char *vibopt_term_name(int term);
-VIBOPT_API const char *vibopt_constraint_name(int cons);
 
 /* One reported constraint: its key, which side it bounds, the design's value and the
  * limit in the same unit (Hz, fraction, m, rad, fraction of travel). A frequency

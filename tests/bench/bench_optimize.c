@@ -6,7 +6,7 @@
 #include "vibopt/problem.h"
 #include "vibopt/objective.h"
 #include "vibopt/optimize.h"
-#include "problem_impl.h"
+#include "model/problem_impl.h"
 #include "bench_optimize.h"
 
 static double bench_now(void)
@@ -71,8 +71,8 @@ void bench_optimize(const char *problem_path)
         vibopt_problem_free(p);
         return;
     }
-    vo_term *ts = &p->design.terms[VO_TERM_SHOCK_DEFLECTION];
-    vo_constraint *cs = &p->design.cons[VO_CONS_SHOCK_DEFLECTION];
+    vo_term *ts = &p->design.terms[VIBOPT_TERM_SHOCK_DEFLECTION];
+    vo_constraint *cs = &p->design.cons[VIBOPT_CONS_SHOCK_DEFLECTION];
     int te = ts->enabled, ce = cs->enabled;
     size_t n;
     ts->enabled = cs->enabled = 0;

@@ -14,7 +14,7 @@
 #include "vibopt/objective.h"
 #include "vibopt/optimize.h"
 #include "vibopt/shock.h"
-#include "problem_impl.h"
+#include "model/problem_impl.h"
 #include "bench_sizes.h"
 
 #define MIN_SAMPLES 3

@@ -7,7 +7,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "vibopt.h"
-#include "problem_impl.h"
+#include "model/problem_impl.h"
 
 #define VO_FUZZ_MAX_DOFS 60            /* keeps one input well under a second */
 #define VO_FUZZ_MAX_POINTS 500         /* harmonic grid points per case */

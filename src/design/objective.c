@@ -1,0 +1,412 @@
+/* objective.c: design vector -> analyses -> weighted objective and constraints. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "design/objective_impl.h"
+#include "solve/assemble_impl.h"
+
+
+#define DEG (VO_PI / 180.0)
+#define PENALTY_F 1e6   /* objective of a design whose analyses failed */
+#define PENALTY_G 1e3   /* and its constraint values */
+
+/* Which analyses the design section needs beyond modes. */
+static void plan_needs(vibopt_objective *o)
+{
+    const vo_design *d = &o->p->design;
+    o->need_static = o->p->nloads > 0;
+    o->need_shock = (d->terms[VIBOPT_TERM_SHOCK_DEFLECTION].enabled ||
+                     d->cons[VIBOPT_CONS_SHOCK_DEFLECTION].enabled) && o->p->nshocks > 0;
+    o->need_harm = d->terms[VIBOPT_TERM_TRANSMISSIBILITY].enabled && o->p->nharmonics > 0;
+    for (int t = 0; t < VIBOPT_NTERMS; t++)
+        o->res.enabled[t] = d->terms[t].enabled;
+}
+
+static int alloc_work(vibopt_objective *o)
+{
+    size_t ng1 = o->ng ? o->ng : 1, nv1 = o->nvars ? o->nvars : 1;
+    o->x0 = calloc(nv1, sizeof(double));
+    o->xs = calloc(nv1, sizeof(double));
+    o->base = malloc((o->nm ? o->nm : 1) * sizeof *o->base);
+    o->g = calloc(ng1, sizeof(double));
+    o->g0 = calloc(ng1, sizeof(double));
+    o->gp = calloc(ng1, sizeof(double));
+    o->gm = calloc(ng1, sizeof(double));
+    o->checks = calloc(o->nchecks ? o->nchecks : 1, sizeof *o->checks);
+    o->phi_save = calloc(2 * o->n, sizeof(double));
+    o->nbands = vo_bands(o->p, NULL, 0);
+    o->bands = calloc(o->nbands ? o->nbands : 1, sizeof *o->bands);
+    o->nshock_ratio = 3 * o->nm * o->p->nshocks;
+    o->shock_ratio = calloc(o->nshock_ratio ? o->nshock_ratio : 1, sizeof(double));
+    return o->x0 && o->xs && o->base && o->g && o->g0 && o->gp && o->gm && o->checks &&
+           o->phi_save && o->bands && o->shock_ratio;
+}
+
+vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
+{
+    vibopt_objective *o = calloc(1, sizeof *o);
+    if (!o)
+        return NULL;
+    o->p = p;
+    o->nvars = p->design.nvars;
+    o->n = 6 * p->nbodies;
+    o->nm = p->nmounts;
+    plan_needs(o);
+    vo_constraints_count(o, &o->ng, &o->nchecks);
+    if (!alloc_work(o))
+        goto fail;
+    vo_bands(p, o->bands, o->nbands);
+    memcpy(o->base, p->mounts, o->nm * sizeof *o->base);
+    for (size_t i = 0; i < o->nvars; i++)
+        o->x0[i] = p->design.vars[i].initial;
+    o->view = vo_problem_view(p);
+    o->sys = o->view ? vibopt_system_create(o->view) : NULL;
+    if (!o->sys || vibopt_system_assemble(o->sys, o->view) != VIBOPT_OK)
+        goto fail;
+    o->modal = vibopt_modal_create(o->sys);
+    o->stat = vibopt_static_create(o->view);
+    o->dyn = (o->need_shock || o->need_harm) ? vo_dyn_create(p, o->need_shock, o->need_harm)
+                                             : NULL;
+    if (!o->modal || !o->stat || ((o->need_shock || o->need_harm) && !o->dyn))
+        goto fail;
+    o->res.g = o->g;
+    o->res.ng = o->ng;
+    o->res.checks = o->checks;
+    o->res.nchecks = o->nchecks;
+    return o;
+fail:
+    vibopt_objective_free(o);
+    return NULL;
+}
+
+void vibopt_objective_free(vibopt_objective *o)
+{
+    if (!o)
+        return;
+    vo_dyn_free(o->dyn);
+    vibopt_static_free(o->stat);
+    vibopt_modal_free(o->modal);
+    vibopt_system_free(o->sys);
+    vibopt_problem_free(o->view);
+    free(o->x0);
+    free(o->xs);
+    free(o->base);
+    free(o->g);
+    free(o->g0);
+    free(o->gp);
+    free(o->gm);
+    free(o->checks);
+    free(o->phi_save);
+    free(o->bands);
+    free(o->shock_ratio);
+    free(o);
+}
+
+size_t vibopt_objective_nvars(const vibopt_objective *o) { return o->nvars; }
+size_t vibopt_objective_ng(const vibopt_objective *o) { return o->ng; }
+const double *vibopt_objective_initial(const vibopt_objective *o) { return o->x0; }
+const vibopt_objective_result *vibopt_objective_last(const vibopt_objective *o) { return &o->res; }
+const vibopt_problem *vibopt_objective_design(const vibopt_objective *o) { return o->view; }
+const char *vibopt_objective_errmsg(const vibopt_objective *o) { return o->errmsg; }
+
+/* The field of mount m that parameter par sets (NULL for stiffness.scale). */
+static double *param_slot(vo_mount *m, vo_param par)
+{
+    if (par <= VO_PARAM_POS_Z)
+        return &m->pos[par - VO_PARAM_POS_X];
+    if (par <= VO_PARAM_ORI_C)
+        return &m->orient[par - VO_PARAM_ORI_A];
+    if (par <= VO_PARAM_K_W)
+        return &m->k[par - VO_PARAM_K_U];
+    return NULL;
+}
+
+void vo_objective_apply(vibopt_objective *o, const double *x)
+{
+    vo_mount *mt = o->view->mounts;
+    memcpy(mt, o->base, o->nm * sizeof *mt);
+    for (int pass = 0; pass < 2; pass++)
+        for (size_t i = 0; i < o->nvars; i++) {
+            const vo_variable *v = &o->p->design.vars[i];
+            int is_scale = v->param == VO_PARAM_K_SCALE;
+            if (is_scale != pass)
+                continue;
+            for (size_t j = 0; j < v->nmounts; j++) {
+                vo_mount *m = &mt[v->mounts[j]];
+                double *slot = param_slot(m, v->param);
+                if (slot) {
+                    *slot = v->signs[j] * x[i];
+                } else { /* a factor on the stiffness as written: the sign does not apply */
+                    for (int a = 0; a < 3; a++)
+                        m->k[a] *= x[i];
+                }
+            }
+        }
+}
+
+static void penalise(vibopt_objective *o, vibopt_status st)
+{
+    vibopt_objective_result *r = &o->res;
+    r->status = st;
+    r->objective = PENALTY_F;
+    for (size_t i = 0; i < o->ng; i++)
+        o->g[i] = PENALTY_G;
+    for (size_t k = 0; k < o->nchecks; k++)
+        o->checks[k].satisfied = 0;
+    r->max_violation = o->ng ? PENALTY_G : 0;
+    r->feasible = o->ng == 0;
+}
+
+/* Shock ratios of every shock the term or the constraint names, and the term's maximum. */
+static vibopt_status shock_terms(vibopt_objective *o, const vibopt_modes *m)
+{
+    const vo_design *d = &o->p->design;
+    vibopt_objective_result *r = &o->res;
+    size_t ts = d->terms[VIBOPT_TERM_SHOCK_DEFLECTION].shock;
+    size_t cs = d->cons[VIBOPT_CONS_SHOCK_DEFLECTION].shock;
+    int term_on = d->terms[VIBOPT_TERM_SHOCK_DEFLECTION].enabled;
+    int cons_on = d->cons[VIBOPT_CONS_SHOCK_DEFLECTION].enabled;
+    for (size_t s = 0; s < o->p->nshocks; s++) {
+        int in_term = term_on && (ts == VO_NONE || ts == s);
+        int in_cons = cons_on && (cs == VO_NONE || cs == s);
+        if (!in_term && !in_cons)
+            continue;
+        double *ratio = o->shock_ratio + 3 * o->nm * s;
+        vibopt_status st = vo_dyn_shock(o->dyn, o->view, o->sys, m, s, ratio);
+        if (st != VIBOPT_OK)
+            return VO_ERR(o, st, "shock %s: %s", o->p->shocks[s].name, vo_dyn_errmsg(o->dyn));
+        double *term = &r->terms[VIBOPT_TERM_SHOCK_DEFLECTION];
+        for (size_t i = 0; i < 3 * o->nm; i++) {
+            r->shock_ratio = fmax(r->shock_ratio, ratio[i]);
+            if (in_term)
+                *term = fmax(*term, ratio[i]);
+        }
+    }
+    return VIBOPT_OK;
+}
+
+/* Largest peak transmissibility over the harmonics the term names, and its frequency. */
+static vibopt_status harmonic_terms(vibopt_objective *o, const vibopt_modes *m)
+{
+    vibopt_objective_result *r = &o->res;
+    size_t th = o->p->design.terms[VIBOPT_TERM_TRANSMISSIBILITY].harmonic;
+    for (size_t h = 0; h < o->p->nharmonics; h++) {
+        if (th != VO_NONE && th != h)
+            continue;
+        double peak, hz;
+        vibopt_status st = vo_dyn_transmissibility(o->dyn, o->view, o->sys, m, h, &peak, &hz);
+        if (st != VIBOPT_OK)
+            return VO_ERR(o, st, "harmonic %s: %s", o->p->harmonics[h].name,
+                          vo_dyn_errmsg(o->dyn));
+        if (peak > r->terms[VIBOPT_TERM_TRANSMISSIBILITY]) {
+            r->terms[VIBOPT_TERM_TRANSMISSIBILITY] = peak;
+            r->transmissibility_hz = hz;
+        }
+    }
+    return VIBOPT_OK;
+}
+
+static vibopt_status run_dynamics(vibopt_objective *o, const vibopt_modes *m)
+{
+    vibopt_objective_result *r = &o->res;
+    r->shock_ratio = 0;
+    r->transmissibility_hz = 0;
+    r->terms[VIBOPT_TERM_SHOCK_DEFLECTION] = 0;
+    r->terms[VIBOPT_TERM_TRANSMISSIBILITY] = 0;
+    vibopt_status st = o->need_shock ? shock_terms(o, m) : VIBOPT_OK;
+    if (st == VIBOPT_OK && o->need_harm)
+        st = harmonic_terms(o, m);
+    return st;
+}
+
+/* Terms of the modal and static results. */
+static void modal_static_terms(vibopt_objective *o, const vibopt_modes *m)
+{
+    const vo_design *d = &o->p->design;
+    double *t = o->res.terms;
+    const vo_term *dec = &d->terms[VIBOPT_TERM_DECOUPLING];
+    t[VIBOPT_TERM_DECOUPLING] = vo_term_decoupling(m, dec->dofs, dec->ndofs);
+    t[VIBOPT_TERM_CENTER_OF_STIFFNESS] = vo_term_center_of_stiffness(o->view);
+    t[VIBOPT_TERM_FREQUENCY_PLACEMENT] = vo_term_frequency_placement(m, o->bands, o->nbands);
+    size_t load = d->terms[VIBOPT_TERM_TILT].load;
+    t[VIBOPT_TERM_TILT] = (o->need_static && load < o->p->nloads)
+                          ? vo_max_tilt(o->view, vibopt_static_case_get(o->stat, load)) / DEG
+                          : 0;
+    vo_tra_compute(o->view, m, &o->res.tra);
+    t[VIBOPT_TERM_TRA_ALIGNMENT] = o->res.tra.angle / (10 * DEG);
+}
+
+static void finish_result(vibopt_objective *o)
+{
+    vibopt_objective_result *r = &o->res;
+    const vo_design *d = &o->p->design;
+    vo_constraints_eval(o);
+    r->objective = 0;
+    for (int t = 0; t < VIBOPT_NTERMS; t++)
+        if (d->terms[t].enabled)
+            r->objective += d->terms[t].weight * r->terms[t];
+    double gmax = 0;
+    for (size_t i = 0; i < o->ng; i++)
+        gmax = fmax(gmax, o->g[i]);
+    r->max_violation = gmax;
+    r->feasible = gmax <= VIBOPT_FEASIBILITY_TOL;
+    r->status = VIBOPT_OK;
+}
+
+vibopt_status vibopt_objective_eval(vibopt_objective *o, const double *x)
+{
+    vo_objective_apply(o, x ? x : o->x0);
+    vo_dyn_new_design(o->dyn);
+    o->nevals++;
+    vibopt_status st = vibopt_system_assemble(o->sys, o->view);
+    if (st == VIBOPT_OK && (st = vibopt_modal_solve_fast(o->modal, o->sys)) != VIBOPT_OK)
+        VO_ERR(o, st, "%s", vibopt_modal_errmsg(o->modal));
+    if (st == VIBOPT_OK) {
+        vibopt_modal_finish(o->modal, o->sys);
+        if (o->need_static && (st = vibopt_static_solve(o->stat, o->view, o->sys)) != VIBOPT_OK)
+            VO_ERR(o, st, "%s", vibopt_static_errmsg(o->stat));
+    }
+    const vibopt_modes *m = vibopt_modal_result(o->modal);
+    if (st == VIBOPT_OK)
+        st = run_dynamics(o, m);
+    if (st != VIBOPT_OK) {
+        penalise(o, st);
+        return st;
+    }
+    modal_static_terms(o, m);
+    finish_result(o);
+    return VIBOPT_OK;
+}
+
+/* --- gradient ------------------------------------------------------------------------ */
+
+/* Finite-difference step of variable i: small against its range (or its value). */
+static double fd_step(const vo_variable *v, double x)
+{
+    double range = v->max - v->min;
+    return range > 0 ? 1e-6 * range : 1e-7 * fmax(fabs(x), 1e-3);
+}
+
+/* phi^T K phi of a saved mode for the view's current mounts: sum over mounts of the
+ * local stiffness times the local deflection squared (zero-length springs). */
+static double mode_energy(const vibopt_objective *o, const double *phi)
+{
+    double e = 0;
+    for (size_t j = 0; j < o->nm; j++) {
+        const vo_mount *m = &o->view->mounts[j];
+        double d[3];
+        vo_mount_local(o->view, m, phi, d);
+        e += m->k[0] * d[0] * d[0] + m->k[1] * d[1] * d[1] + m->k[2] * d[2] * d[2];
+    }
+    return e;
+}
+
+/* A mode counts as simple when its w^2 is apart from its neighbours' (else the eigenvalue
+ * is not differentiable and the central difference stays). */
+static int mode_simple(const vibopt_modes *m, size_t r)
+{
+    double tol = 1e-6 * fmax(fabs(m->omega2[r]), 1e-9);
+    return (r == 0 || m->omega2[r] - m->omega2[r - 1] > tol) &&
+           (r + 1 == m->n || m->omega2[r + 1] - m->omega2[r] > tol);
+}
+
+/* d(w_r^2)/dx_j = phi_r^T dK/dx_j phi_r for the view's mode r (saved in phi), by a central
+ * difference of the mount energies: exact for positions and stiffnesses, on which K is
+ * quadratic or linear, and O(h^2) for orientations. */
+static double eigen_sensitivity(vibopt_objective *o, const double *x, size_t j, const double *phi)
+{
+    double h = fd_step(&o->p->design.vars[j], x[j]);
+    memcpy(o->xs, x, o->nvars * sizeof(double));
+    o->xs[j] = x[j] + h;
+    vo_objective_apply(o, o->xs);
+    double ep = mode_energy(o, phi);
+    o->xs[j] = x[j] - h;
+    vo_objective_apply(o, o->xs);
+    double em = mode_energy(o, phi);
+    return (ep - em) / (2 * h);
+}
+
+/* Rows of the frequency constraint (the first g entries): df_r/dp = d(w^2)/dp / (8 pi^2 f_r),
+ * replacing the central differences where the mode is simple. */
+static void frequency_rows(vibopt_objective *o, const double *x, const int *free, double *dg)
+{
+    const vo_constraint *c = &o->p->design.cons[VIBOPT_CONS_FREQUENCY];
+    const vibopt_modes *m = vibopt_modal_result(o->modal);
+    if (!c->enabled || !dg || m->n == 0)
+        return;
+    size_t row = 0;
+    for (int side = 0; side < 2; side++) {
+        int on = side == 0 ? c->has_min : c->has_max;
+        if (!on)
+            continue;
+        size_t r = side == 0 ? 0 : m->n - 1;
+        double lim = side == 0 ? c->min : c->max, f = m->freq_hz[r];
+        double scale = (side == 0 ? -1.0 : 1.0) / (lim > 0 ? lim : 1.0);
+        if (mode_simple(m, r) && f > 0) {
+            /* apply() below leaves the modes alone, but keep phi apart from the view */
+            double *phi = o->phi_save + (size_t)side * o->n;
+            memcpy(phi, m->phi + r * o->n, o->n * sizeof(double));
+            for (size_t j = 0; j < o->nvars; j++)
+                if (!free || free[j])
+                    dg[row * o->nvars + j] =
+                        scale * eigen_sensitivity(o, x, j, phi) / (8 * VO_PI * VO_PI * f);
+        }
+        row++;
+    }
+}
+
+/* Central (or, for a stiffness near zero, forward) difference of variable j. */
+static vibopt_status fd_column(vibopt_objective *o, const double *x, size_t j, double f0,
+                               double *df, double *dg)
+{
+    const vo_variable *v = &o->p->design.vars[j];
+    double h = fd_step(v, x[j]);
+    int forward = v->param >= VO_PARAM_K_U && x[j] - h <= 0;
+    memcpy(o->xs, x, o->nvars * sizeof(double));
+    o->xs[j] = x[j] + h;
+    vibopt_status st = vibopt_objective_eval(o, o->xs);
+    double fp = o->res.objective, fm = f0;
+    memcpy(o->gp, o->g, o->ng * sizeof(double));
+    if (!forward) {
+        o->xs[j] = x[j] - h;
+        if (st == VIBOPT_OK)
+            st = vibopt_objective_eval(o, o->xs);
+        fm = o->res.objective;
+        memcpy(o->gm, o->g, o->ng * sizeof(double));
+    } else {
+        memcpy(o->gm, o->g0, o->ng * sizeof(double));
+    }
+    if (st != VIBOPT_OK)
+        return st;
+    double den = forward ? h : 2 * h;
+    if (df)
+        df[j] = (fp - fm) / den;
+    for (size_t i = 0; dg && i < o->ng; i++)
+        dg[i * o->nvars + j] = (o->gp[i] - o->gm[i]) / den;
+    return VIBOPT_OK;
+}
+
+vibopt_status vibopt_objective_gradient(vibopt_objective *o, const double *x, const int *free,
+                                        double *df, double *dg)
+{
+    size_t nv = o->nvars;
+    if (df)
+        memset(df, 0, nv * sizeof(double));
+    if (dg)
+        memset(dg, 0, o->ng * nv * sizeof(double));
+    vibopt_status st = vibopt_objective_eval(o, x);
+    if (st != VIBOPT_OK)
+        return st;
+    double f0 = o->res.objective;
+    memcpy(o->g0, o->g, o->ng * sizeof(double));
+    for (size_t j = 0; j < nv && st == VIBOPT_OK; j++)
+        if (!free || free[j])
+            st = fd_column(o, x, j, f0, df, dg);
+    /* back to x: the modes there are what the frequency rows differentiate */
+    vibopt_status st2 = vibopt_objective_eval(o, x);
+    if (st != VIBOPT_OK || st2 != VIBOPT_OK)
+        return st != VIBOPT_OK ? st : st2;
+    frequency_rows(o, x, free, dg);
+    vo_objective_apply(o, x);
+    return VIBOPT_OK;
+}

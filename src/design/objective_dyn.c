@@ -1,0 +1,101 @@
+/* objective_dyn.c: the shock and harmonic quantities the objective needs, planned once. */
+#include <math.h>
+#include <stdlib.h>
+#include "design/objective_impl.h"
+#include "vibopt/shock.h"
+#include "vibopt/harmonic.h"
+#include "solve/harmonic_impl.h"
+
+struct vo_dyn {
+    vibopt_shock *shock;
+    unsigned long design, planned_design; /* the shock plan is made once per design */
+    vibopt_harmonic *harm;
+    char errmsg[VO_ERRMSG_MAX];
+};
+
+vo_dyn *vo_dyn_create(const vibopt_problem *p, int need_shock, int need_harm)
+{
+    vo_dyn *d = calloc(1, sizeof *d);
+    if (!d)
+        return NULL;
+    d->design = 1;
+    if (need_shock && !(d->shock = vibopt_shock_create(p)))
+        goto fail;
+    if (need_harm && !(d->harm = vibopt_harmonic_create(p)))
+        goto fail;
+    return d;
+fail:
+    vo_dyn_free(d);
+    return NULL;
+}
+
+void vo_dyn_free(vo_dyn *d)
+{
+    if (!d)
+        return;
+    vibopt_shock_free(d->shock);
+    vibopt_harmonic_free(d->harm);
+    free(d);
+}
+
+const char *vo_dyn_errmsg(const vo_dyn *d) { return d ? d->errmsg : "no workspace"; }
+
+void vo_dyn_new_design(vo_dyn *d)
+{
+    if (d)
+        d->design++;
+}
+
+/* --- shock: the shock module's exact modal peaks ----------------------------------- */
+
+vibopt_status vo_dyn_shock(vo_dyn *d, const vibopt_problem *view, const vibopt_system *s,
+                           const vibopt_modes *modes, size_t i, double *ratio)
+{
+    (void)modes;
+    if (!d->shock)
+        return VO_ERR(d, VIBOPT_EARG, "shock workspace not planned");
+    vibopt_status st = VIBOPT_OK;
+    if (d->planned_design != d->design) {
+        if ((st = vibopt_shock_plan(d->shock, view, s)) != VIBOPT_OK)
+            return VO_ERR(d, st, "%s", vibopt_shock_errmsg(d->shock));
+        d->planned_design = d->design;
+    }
+    if ((st = vibopt_shock_peaks(d->shock, view, i)) != VIBOPT_OK)
+        return VO_ERR(d, st, "%s", vibopt_shock_errmsg(d->shock));
+    const vibopt_shock_result *r = vibopt_shock_result_get(d->shock, i);
+    for (size_t m = 0; m < view->nmounts; m++) {
+        const vo_mount *mt = &view->mounts[m];
+        for (int a = 0; a < 3; a++) {
+            double tr = (mt->has_travel && mt->travel[a] > 0) ? mt->travel[a] : VO_DEFAULT_TRAVEL;
+            ratio[3 * m + (size_t)a] = r->mounts[m].peak_deflection[a] / tr;
+        }
+    }
+    return VIBOPT_OK;
+}
+
+/* --- transmissibility: the harmonic module's peak-only sweep ------------------------- */
+
+/* The natural frequencies on the grid are the modal module's (same K and M), and only the
+ * total ground force is formed: no per-point storage, amplitudes or phases. */
+vibopt_status vo_dyn_transmissibility(vo_dyn *d, const vibopt_problem *view,
+                                      const vibopt_system *s, const vibopt_modes *modes,
+                                      size_t i, double *peak, double *peak_hz)
+{
+    *peak = 0;
+    *peak_hz = 0;
+    if (!d->harm)
+        return VO_ERR(d, VIBOPT_EARG, "harmonic workspace not planned");
+    const double *nat = (modes && modes->n == s->n) ? modes->freq_hz : NULL;
+    double pk = 0, hz = 0;
+    vibopt_status st =
+        vo_harmonic_peak_transmissibility_nat(d->harm, view, s, i, nat, &pk, &hz);
+    if (st == VIBOPT_EINPUT) /* a pure moment applies no force: no transmissibility */
+        return VIBOPT_OK;
+    if (st != VIBOPT_OK)
+        return VO_ERR(d, st, "%s", vibopt_harmonic_errmsg(d->harm));
+    if (isfinite(pk)) {
+        *peak = pk;
+        *peak_hz = hz;
+    }
+    return VIBOPT_OK;
+}

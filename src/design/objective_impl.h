@@ -1,0 +1,88 @@
+/* objective_impl.h: the objective's workspace, its term kernels and the dynamic adapters
+ * (internal; shared by objective*.c and optimize*.c). */
+#ifndef VO_OBJECTIVE_IMPL_H
+#define VO_OBJECTIVE_IMPL_H
+
+#include "model/problem_impl.h"
+#include "vibopt/objective.h"
+#include "vibopt/assemble.h"
+#include "vibopt/modal.h"
+#include "vibopt/static.h"
+
+/* Shock and harmonic analyses as the objective needs them (objective_dyn.c): planned
+ * once, evaluated per design without allocating. */
+typedef struct vo_dyn vo_dyn;
+
+/* vo_dyn_create: plan the shocks (when need_shock) and harmonics (when need_harm) of p.
+ * NULL when out of memory. */
+vo_dyn *vo_dyn_create(const vibopt_problem *p, int need_shock, int need_harm);
+void vo_dyn_free(vo_dyn *d);
+
+/* vo_dyn_new_design: the design changed (the next shock call re-plans its modes). */
+void vo_dyn_new_design(vo_dyn *d);
+
+/* vo_dyn_shock: peak |local deflection| / travel of every mount axis under shock i of the
+ * design view, into ratio[3 * mount + axis] (travel 10 mm where the mount has none). */
+vibopt_status vo_dyn_shock(vo_dyn *d, const vibopt_problem *view, const vibopt_system *s,
+                           const vibopt_modes *modes, size_t i, double *ratio);
+
+/* vo_dyn_transmissibility: max over harmonic i's grid of |total force to ground| /
+ * |applied force| (peak) and the frequency of that maximum (peak_hz). */
+vibopt_status vo_dyn_transmissibility(vo_dyn *d, const vibopt_problem *view,
+                                      const vibopt_system *s, const vibopt_modes *modes,
+                                      size_t i, double *peak, double *peak_hz);
+
+/* Last error message of d (owned by d). */
+const char *vo_dyn_errmsg(const vo_dyn *d);
+
+/* Travel used for shock ratios when a mount has none (spec: 10 mm). */
+#define VO_DEFAULT_TRAVEL 0.01
+
+struct vibopt_objective {
+    const vibopt_problem *p;
+    vibopt_problem *view;       /* p with mounts = base + variables */
+    vo_mount *base;             /* mounts before the variables (catalogue swaps parts in) */
+    size_t nvars, n, nm;
+    double *x0;                 /* design as written */
+    double *xs;                 /* scratch design vector (gradient) */
+    vibopt_system *sys;
+    vibopt_modal *modal;
+    vibopt_static *stat;
+    vo_dyn *dyn;
+    size_t nbands;
+    vo_band *bands;             /* the forbidden bands (model/bands.c) */
+    int need_static, need_shock, need_harm;
+    size_t nshock_ratio;        /* 3 * nm * (number of shocks evaluated) */
+    double *shock_ratio;        /* per shock, per mount, per axis */
+    size_t ng, nchecks;
+    double *g;
+    double *g0, *gp, *gm;       /* gradient scratch (ng each) */
+    double *phi_save;           /* modes used by the analytic frequency sensitivities */
+    vibopt_check *checks;
+    vibopt_objective_result res;
+    size_t nevals;              /* evaluations since creation (gradients count theirs) */
+    char errmsg[VO_ERRMSG_MAX];
+};
+
+/* Apply x (length nvars) to o->view: mounts = base, then positions, orientations and
+ * direct stiffnesses, then stiffness.scale factors. */
+void vo_objective_apply(vibopt_objective *o, const double *x);
+
+/* Terms and constraints of an evaluated design (objective_terms.c). */
+double vo_term_decoupling(const vibopt_modes *m, const size_t *dofs, size_t ndofs);
+double vo_best_fraction(const vibopt_modes *m, size_t dof);
+double vo_term_center_of_stiffness(const vibopt_problem *p);
+int vo_center_of_stiffness_fast(const vibopt_problem *p, size_t body, double c[3]);
+double vo_term_frequency_placement(const vibopt_modes *m, const vo_band *bands, size_t nbands);
+void vo_tra_compute(const vibopt_problem *p, const vibopt_modes *m, vibopt_tra *t);
+double vo_max_tilt(const vibopt_problem *p, const vibopt_static_case *c);
+double vo_mount_deflection(const vibopt_static_case *c, size_t mount);
+
+/* Count the scaled constraint values and checks the design section asks for. */
+void vo_constraints_count(const vibopt_objective *o, size_t *ng, size_t *nchecks);
+
+/* Fill o->g and o->checks from the evaluated design. */
+void vo_constraints_eval(vibopt_objective *o);
+
+
+#endif

@@ -1,0 +1,309 @@
+/* objective_terms.c: the objective terms and constraint values of one evaluated design. */
+#include <math.h>
+#include <string.h>
+#include "design/objective_impl.h"
+#include "solve/assemble_impl.h"
+
+#define DEG (VO_PI / 180.0)
+
+/* Largest energy fraction of DOF k over the modes: E[k][r(k)]. */
+double vo_best_fraction(const vibopt_modes *m, size_t dof)
+{
+    double best = 0;
+    for (size_t r = 0; r < m->n; r++)
+        if (m->ked[r * m->n + dof] > best)
+            best = m->ked[r * m->n + dof];
+    return best;
+}
+
+double vo_term_decoupling(const vibopt_modes *m, const size_t *dofs, size_t ndofs)
+{
+    size_t cnt = ndofs ? ndofs : m->n;
+    double sum = 0;
+    for (size_t i = 0; i < cnt; i++)
+        sum += vo_best_fraction(m, ndofs ? dofs[i] : i);
+    return cnt ? 1.0 - sum / (double)cnt : 0.0;
+}
+
+/* 3x3 symmetric solve by Cramer's rule; 0 when (numerically) singular. */
+static int solve3(const double A[9], const double b[3], double x[3])
+{
+    double c0 = A[4] * A[8] - A[5] * A[7], c1 = A[5] * A[6] - A[3] * A[8],
+           c2 = A[3] * A[7] - A[4] * A[6];
+    double det = A[0] * c0 + A[1] * c1 + A[2] * c2;
+    double scale = fabs(A[0]) + fabs(A[4]) + fabs(A[8]);
+    if (!(fabs(det) > 1e-14 * scale * scale * scale))
+        return 0;
+    double inv[9] = {c0, A[2] * A[7] - A[1] * A[8], A[1] * A[5] - A[2] * A[4],
+                     c1, A[0] * A[8] - A[2] * A[6], A[2] * A[3] - A[0] * A[5],
+                     c2, A[1] * A[6] - A[0] * A[7], A[0] * A[4] - A[1] * A[3]};
+    for (int i = 0; i < 3; i++)
+        x[i] = (inv[i * 3] * b[0] + inv[i * 3 + 1] * b[1] + inv[i * 3 + 2] * b[2]) / det;
+    return 1;
+}
+
+/* The contract's least-squares centre of stiffness (as vibopt_center_of_stiffness, whose
+ * LAPACKE_dgelsd allocates) through the 3x3 normal equations of the same 9x3 system. */
+int vo_center_of_stiffness_fast(const vibopt_problem *p, size_t body, double c[3])
+{
+    double D[27], A[9];
+    vo_cos_system(p, body, D, A);
+    double N[9] = {0}, rhs[3] = {0};
+    for (int r = 0; r < 9; r++)
+        for (int i = 0; i < 3; i++) {
+            rhs[i] += D[r * 3 + i] * A[r];
+            for (int j = 0; j < 3; j++)
+                N[i * 3 + j] += D[r * 3 + i] * D[r * 3 + j];
+        }
+    return solve3(N, rhs, c);
+}
+
+/* Mean over bodies of |c - cog| / L, L the RMS distance of the body's mounts from its
+ * COG; bodies without mounts or with a singular translational stiffness are skipped. */
+double vo_term_center_of_stiffness(const vibopt_problem *p)
+{
+    double sum = 0;
+    size_t cnt = 0;
+    for (size_t b = 0; b < p->nbodies; b++) {
+        const double *g = p->bodies[b].cog;
+        double r2 = 0, c[3];
+        size_t nm = 0;
+        for (size_t i = 0; i < p->nmounts; i++) {
+            const vo_mount *m = &p->mounts[i];
+            if (m->body != b && m->to != b)
+                continue;
+            for (int a = 0; a < 3; a++)
+                r2 += (m->pos[a] - g[a]) * (m->pos[a] - g[a]);
+            nm++;
+        }
+        if (nm == 0 || r2 <= 0 || !vo_center_of_stiffness_fast(p, b, c))
+            continue;
+        double L = sqrt(r2 / (double)nm);
+        double d = sqrt((c[0] - g[0]) * (c[0] - g[0]) + (c[1] - g[1]) * (c[1] - g[1]) +
+                        (c[2] - g[2]) * (c[2] - g[2]));
+        sum += d / L;
+        cnt++;
+    }
+    return cnt ? sum / (double)cnt : 0.0;
+}
+
+double vo_term_frequency_placement(const vibopt_modes *m, const vo_band *bands, size_t nbands)
+{
+    double sum = 0;
+    for (size_t r = 0; r < m->n; r++) {
+        double f = m->freq_hz[r];
+        if (!(f > 0))
+            continue;
+        for (size_t b = 0; b < nbands; b++) {
+            double a = bands[b].flo, e = bands[b].fhi;
+            if (f > a && f < e) {
+                double d = fmin(f - a, e - f) / f;
+                sum += d * d;
+            }
+        }
+    }
+    return sum;
+}
+
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void normalise3(double v[3])
+{
+    double n = sqrt(dot3(v, v));
+    if (n > 0)
+        for (int i = 0; i < 3; i++)
+            v[i] /= n;
+}
+
+/* TRA = J^-1 a; the roll mode maximises the kinetic energy fraction (a.theta)^2 a^T J a
+ * of rotation about a (phi mass-normalised, so the mode's total is 1). */
+void vo_tra_compute(const vibopt_problem *p, const vibopt_modes *m, vibopt_tra *t)
+{
+    memset(t, 0, sizeof *t);
+    if (p->nbodies == 0)
+        return;
+    const double *J = p->bodies[0].J;
+    memcpy(t->crank_axis, p->engine.crank_axis, sizeof t->crank_axis);
+    if (dot3(t->crank_axis, t->crank_axis) == 0)
+        t->crank_axis[0] = 1;
+    normalise3(t->crank_axis);
+    if (!solve3(J, t->crank_axis, t->axis))
+        memcpy(t->axis, t->crank_axis, sizeof t->axis);
+    normalise3(t->axis);
+    double Ja[3] = {dot3(J, t->crank_axis), dot3(J + 3, t->crank_axis),
+                    dot3(J + 6, t->crank_axis)};
+    double aJa = dot3(t->crank_axis, Ja), best = -1;
+    for (size_t r = 0; r < m->n; r++) {
+        const double *th = m->phi + r * m->n + 3;
+        double pr = dot3(th, t->crank_axis), e = pr * pr * aJa;
+        if (e > best && dot3(th, th) > 0) {
+            best = e;
+            t->mode = r;
+        }
+    }
+    memcpy(t->mode_axis, m->phi + t->mode * m->n + 3, sizeof t->mode_axis);
+    normalise3(t->mode_axis);
+    t->mode_frequency_hz = m->freq_hz[t->mode];
+    double c = fabs(dot3(t->axis, t->mode_axis));
+    t->angle = acos(c > 1 ? 1 : c);
+}
+
+double vo_max_tilt(const vibopt_problem *p, const vibopt_static_case *c)
+{
+    double t = 0;
+    for (size_t b = 0; b < p->nbodies; b++)
+        t = fmax(t, c->bodies[b].tilt);
+    return t;
+}
+
+double vo_mount_deflection(const vibopt_static_case *c, size_t mount)
+{
+    const double *d = c->mounts[mount].deflection;
+    return sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+}
+
+/* --- constraints ----------------------------------------------------------------- */
+
+/* A limit used as a scale: a zero or negative limit scales by 1 instead. */
+static double scale_of(double limit) { return limit > 0 ? limit : 1.0; }
+
+static size_t cons_dofs(const vo_constraint *c, size_t n) { return c->ndofs ? c->ndofs : n; }
+
+static size_t shock_count(const vibopt_problem *p, size_t shock)
+{
+    return shock == VO_NONE ? p->nshocks : (shock < p->nshocks ? 1 : 0);
+}
+
+void vo_constraints_count(const vibopt_objective *o, size_t *ng, size_t *nchecks)
+{
+    const vo_constraint *c = o->p->design.cons;
+    size_t g = 0, k = 0;
+    if (c[VIBOPT_CONS_FREQUENCY].enabled) {
+        g += (size_t)(c[VIBOPT_CONS_FREQUENCY].has_min != 0) + (size_t)(c[VIBOPT_CONS_FREQUENCY].has_max != 0);
+        k += (size_t)(c[VIBOPT_CONS_FREQUENCY].has_min != 0) + (size_t)(c[VIBOPT_CONS_FREQUENCY].has_max != 0);
+    }
+    if (c[VIBOPT_CONS_DECOUPLING].enabled && c[VIBOPT_CONS_DECOUPLING].has_min) {
+        g += cons_dofs(&c[VIBOPT_CONS_DECOUPLING], o->n);
+        k++;
+    }
+    if (c[VIBOPT_CONS_STATIC_DEFLECTION].enabled && c[VIBOPT_CONS_STATIC_DEFLECTION].has_max &&
+        c[VIBOPT_CONS_STATIC_DEFLECTION].load < o->p->nloads) {
+        g += o->nm;
+        k++;
+    }
+    if (c[VIBOPT_CONS_TILT].enabled && c[VIBOPT_CONS_TILT].has_max && c[VIBOPT_CONS_TILT].load < o->p->nloads) {
+        g++;
+        k++;
+    }
+    const vo_constraint *s = &c[VIBOPT_CONS_SHOCK_DEFLECTION];
+    if (s->enabled && s->has_max && shock_count(o->p, s->shock)) {
+        g += 3 * o->nm * shock_count(o->p, s->shock);
+        k++;
+    }
+    *ng = g;
+    *nchecks = k;
+}
+
+static void add_check(vibopt_objective *o, size_t *k, int cons, const char *bound, double value,
+                      double limit, double gmax)
+{
+    vibopt_check *c = &o->checks[(*k)++];
+    c->cons = cons;
+    c->name = vibopt_constraint_name(cons);
+    c->bound = bound;
+    c->value = value;
+    c->limit = limit;
+    c->satisfied = gmax <= VIBOPT_FEASIBILITY_TOL;
+}
+
+static void eval_frequency(vibopt_objective *o, size_t *g, size_t *k)
+{
+    const vo_constraint *c = &o->p->design.cons[VIBOPT_CONS_FREQUENCY];
+    const vibopt_modes *m = vibopt_modal_result(o->modal);
+    if (c->has_min) {
+        double f = m->freq_hz[0];
+        o->g[*g] = (c->min - f) / scale_of(c->min);
+        add_check(o, k, VIBOPT_CONS_FREQUENCY, "min", f, c->min, o->g[(*g)++]);
+    }
+    if (c->has_max) {
+        double f = m->freq_hz[m->n - 1];
+        o->g[*g] = (f - c->max) / scale_of(c->max);
+        add_check(o, k, VIBOPT_CONS_FREQUENCY, "max", f, c->max, o->g[(*g)++]);
+    }
+}
+
+static void eval_decoupling(vibopt_objective *o, size_t *g, size_t *k)
+{
+    const vo_constraint *c = &o->p->design.cons[VIBOPT_CONS_DECOUPLING];
+    const vibopt_modes *m = vibopt_modal_result(o->modal);
+    size_t cnt = cons_dofs(c, o->n);
+    double worst = 1, gmax = -1;
+    for (size_t i = 0; i < cnt; i++) {
+        double e = vo_best_fraction(m, c->ndofs ? c->dofs[i] : i);
+        o->g[*g + i] = c->min - e;
+        worst = fmin(worst, e);
+        gmax = fmax(gmax, c->min - e);
+    }
+    *g += cnt;
+    add_check(o, k, VIBOPT_CONS_DECOUPLING, "min", worst, c->min, gmax);
+}
+
+static void eval_static(vibopt_objective *o, size_t *g, size_t *k)
+{
+    const vo_constraint *c = &o->p->design.cons[VIBOPT_CONS_STATIC_DEFLECTION];
+    const vibopt_static_case *sc = vibopt_static_case_get(o->stat, c->load);
+    double worst = 0;
+    for (size_t i = 0; i < o->nm; i++) {
+        double d = vo_mount_deflection(sc, i);
+        o->g[*g + i] = (d - c->max) / scale_of(c->max);
+        worst = fmax(worst, d);
+    }
+    *g += o->nm;
+    add_check(o, k, VIBOPT_CONS_STATIC_DEFLECTION, "max", worst, c->max,
+              (worst - c->max) / scale_of(c->max));
+}
+
+static void eval_tilt(vibopt_objective *o, size_t *g, size_t *k)
+{
+    const vo_constraint *c = &o->p->design.cons[VIBOPT_CONS_TILT];
+    double t = vo_max_tilt(o->p, vibopt_static_case_get(o->stat, c->load));
+    o->g[*g] = (t - c->max) / scale_of(c->max);
+    add_check(o, k, VIBOPT_CONS_TILT, "max", t, c->max, o->g[(*g)++]);
+}
+
+static void eval_shock(vibopt_objective *o, size_t *g, size_t *k)
+{
+    const vo_constraint *c = &o->p->design.cons[VIBOPT_CONS_SHOCK_DEFLECTION];
+    size_t first = c->shock == VO_NONE ? 0 : c->shock;
+    size_t cnt = 3 * o->nm * shock_count(o->p, c->shock);
+    const double *r = o->shock_ratio + 3 * o->nm * first;
+    double worst = 0;
+    for (size_t i = 0; i < cnt; i++) {
+        o->g[*g + i] = (r[i] - c->max) / scale_of(c->max);
+        worst = fmax(worst, r[i]);
+    }
+    *g += cnt;
+    add_check(o, k, VIBOPT_CONS_SHOCK_DEFLECTION, "max", worst, c->max,
+              (worst - c->max) / scale_of(c->max));
+}
+
+void vo_constraints_eval(vibopt_objective *o)
+{
+    const vo_constraint *c = o->p->design.cons;
+    size_t g = 0, k = 0;
+    if (c[VIBOPT_CONS_FREQUENCY].enabled)
+        eval_frequency(o, &g, &k);
+    if (c[VIBOPT_CONS_DECOUPLING].enabled && c[VIBOPT_CONS_DECOUPLING].has_min)
+        eval_decoupling(o, &g, &k);
+    if (c[VIBOPT_CONS_STATIC_DEFLECTION].enabled && c[VIBOPT_CONS_STATIC_DEFLECTION].has_max &&
+        c[VIBOPT_CONS_STATIC_DEFLECTION].load < o->p->nloads)
+        eval_static(o, &g, &k);
+    if (c[VIBOPT_CONS_TILT].enabled && c[VIBOPT_CONS_TILT].has_max && c[VIBOPT_CONS_TILT].load < o->p->nloads)
+        eval_tilt(o, &g, &k);
+    const vo_constraint *s = &c[VIBOPT_CONS_SHOCK_DEFLECTION];
+    if (s->enabled && s->has_max && shock_count(o->p, s->shock))
+        eval_shock(o, &g, &k);
+}

@@ -1,0 +1,458 @@
+/* optimize.c: multistart NLopt runs over a problem's design variables. */
+#include <ctype.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include "design/optimize_impl.h"
+
+#define DEFAULT_MAXEVAL 20000
+#define MIN_RUN_EVALS 50
+#define CONS_TOL 1e-9
+
+/* --- algorithms ------------------------------------------------------------------------ */
+
+/* Algorithms that take inequality constraints themselves (NLopt reference). */
+static const nlopt_algorithm takes_ineq[] = {
+    NLOPT_LN_COBYLA, NLOPT_LD_MMA, NLOPT_LD_CCSAQ, NLOPT_LD_SLSQP, NLOPT_GN_ISRES,
+    NLOPT_GN_ORIG_DIRECT, NLOPT_GN_ORIG_DIRECT_L, NLOPT_GN_AGS, NLOPT_LN_AUGLAG,
+    NLOPT_LD_AUGLAG, NLOPT_LN_AUGLAG_EQ, NLOPT_LD_AUGLAG_EQ, NLOPT_AUGLAG, NLOPT_AUGLAG_EQ};
+
+/* Algorithms that need a subsidiary optimiser set by the caller. */
+static const nlopt_algorithm needs_local[] = {NLOPT_AUGLAG, NLOPT_AUGLAG_EQ, NLOPT_G_MLSL,
+                                              NLOPT_G_MLSL_LDS};
+
+static int in_list(nlopt_algorithm a, const nlopt_algorithm *l, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        if (l[i] == a)
+            return 1;
+    return 0;
+}
+
+static int same_name(const char *a, const char *b)
+{
+    for (; *a && *b; a++, b++)
+        if (toupper((unsigned char)*a) != toupper((unsigned char)*b))
+            return 0;
+    return *a == *b;
+}
+
+/* NLopt name (case-insensitive, optional NLOPT_ prefix) -> algorithm; -1 when unknown. */
+static int algorithm_lookup(const char *name)
+{
+    if (strncmp(name, "NLOPT_", 6) == 0 || strncmp(name, "nlopt_", 6) == 0)
+        name += 6;
+    for (int i = 0; i < NLOPT_NUM_ALGORITHMS; i++)
+        if (same_name(name, nlopt_algorithm_to_string((nlopt_algorithm)i)))
+            return i;
+    return -1;
+}
+
+static vibopt_status unknown_algorithm(vibopt_optimizer *h, const char *name)
+{
+    char list[VO_ERRMSG_MAX / 2 + 256] = "";
+    size_t len = 0;
+    for (int i = 0; i < NLOPT_NUM_ALGORITHMS && len < sizeof list; i++) {
+        int m = snprintf(list + len, sizeof list - len, "%s%s", i ? ", " : "",
+                         nlopt_algorithm_to_string((nlopt_algorithm)i));
+        if (m > 0)
+            len += (size_t)m;
+    }
+    const vo_loc *l = &h->p->design.opt.loc;
+    return VO_ERR(h, VIBOPT_EINPUT,
+                  "%s:%d:%d: design.optimizer.algorithm: unknown algorithm '%s'; expected auto or "
+                  "an NLopt name: %s", h->p->file ? h->p->file : "", l->line, l->col, name, list);
+}
+
+/* auto: derivative-free and constraint-aware, since the terms are not smooth everywhere
+ * (the decoupling argmax, maxima over mounts, band edges) and most gradients would be
+ * finite differences: COBYLA with constraints, BOBYQA without (COBYLA for one variable,
+ * which BOBYQA does not take). */
+static vibopt_status plan_algorithm(vibopt_optimizer *h)
+{
+    const char *name = h->p->design.opt.algorithm;
+    vo_alg_plan *pl = &h->plan;
+    memset(pl, 0, sizeof *pl);
+    int a;
+    if (name[0] == '\0' || same_name(name, "auto"))
+        a = h->ng ? NLOPT_LN_COBYLA : (h->nfree >= 2 ? NLOPT_LN_BOBYQA : NLOPT_LN_COBYLA);
+    else if ((a = algorithm_lookup(name)) < 0)
+        return unknown_algorithm(h, name);
+    nlopt_algorithm alg = (nlopt_algorithm)a;
+    nlopt_algorithm sub = h->nfree >= 2 ? NLOPT_LN_BOBYQA : NLOPT_LN_COBYLA;
+    pl->main = alg;
+    if (in_list(alg, needs_local, sizeof needs_local / sizeof *needs_local)) {
+        pl->local = sub;
+        pl->has_local = 1;
+    }
+    if (h->ng && !in_list(alg, takes_ineq, sizeof takes_ineq / sizeof *takes_ineq)) {
+        /* constraints through an augmented Lagrangian around the chosen method */
+        pl->sublocal = pl->local;
+        pl->has_sublocal = pl->has_local;
+        pl->main = NLOPT_AUGLAG;
+        pl->local = alg;
+        pl->has_local = 1;
+    }
+    char *out = h->res.algorithm;
+    size_t cap = sizeof h->res.algorithm;
+    snprintf(out, cap, "%s", nlopt_algorithm_to_string(pl->main));
+    if (pl->has_local)
+        snprintf(out + strlen(out), cap - strlen(out), "+%s", nlopt_algorithm_to_string(pl->local));
+    if (pl->has_sublocal)
+        snprintf(out + strlen(out), cap - strlen(out), "+%s",
+                 nlopt_algorithm_to_string(pl->sublocal));
+    snprintf(h->res.requested, sizeof h->res.requested, "%s", name[0] ? name : "auto");
+    return VIBOPT_OK;
+}
+
+/* --- lifecycle ------------------------------------------------------------------------ */
+
+static int alloc_stage(vibopt_opt_stage *s, size_t nchecks)
+{
+    s->nchecks = nchecks;
+    s->checks = calloc(nchecks ? nchecks : 1, sizeof *s->checks);
+    return s->checks != NULL;
+}
+
+static int alloc_handle(vibopt_optimizer *h)
+{
+    size_t nv = h->nv ? h->nv : 1, ng = h->ng ? h->ng : 1;
+    size_t nc = vibopt_objective_last(h->obj)->nchecks;
+    h->free_mask = calloc(nv, sizeof *h->free_mask);
+    h->map = calloc(nv, sizeof *h->map);
+    h->x = calloc(nv, sizeof(double));
+    h->lb = calloc(nv, sizeof(double));
+    h->ub = calloc(nv, sizeof(double));
+    h->xr = calloc(nv, sizeof(double));
+    h->df = calloc(nv, sizeof(double));
+    h->dg = calloc(ng * nv, sizeof(double));
+    h->cx = calloc(nv, sizeof(double));
+    h->cdf = calloc(nv, sizeof(double));
+    h->cdg = calloc(ng * nv, sizeof(double));
+    h->cg = calloc(ng, sizeof(double));
+    h->tol = calloc(ng, sizeof(double));
+    h->best.x = calloc(nv, sizeof(double));
+    h->xcont = calloc(nv, sizeof(double));
+    h->res.vars = calloc(nv, sizeof *h->res.vars);
+    h->res.history = calloc(VIBOPT_HISTORY_MAX, sizeof *h->res.history);
+    h->res.parts = calloc(h->p->nmounts ? h->p->nmounts : 1, sizeof *h->res.parts);
+    h->design_view = vo_problem_view(h->p);
+    h->cont_view = vo_problem_view(h->p);
+    if (!h->free_mask || !h->map || !h->x || !h->lb || !h->ub || !h->xr || !h->df || !h->dg ||
+        !h->cx || !h->cdf || !h->cdg || !h->cg || !h->tol || !h->best.x || !h->xcont ||
+        !h->res.vars || !h->res.history || !h->res.parts || !h->design_view || !h->cont_view)
+        return 0;
+    for (size_t i = 0; i < h->ng; i++)
+        h->tol[i] = CONS_TOL;
+    return alloc_stage(&h->res.initial, nc) && alloc_stage(&h->res.final, nc) &&
+           alloc_stage(&h->res.continuous, nc);
+}
+
+vibopt_optimizer *vibopt_optimize_create(const vibopt_problem *p, const vibopt_optimize_cfg *cfg)
+{
+    vibopt_optimizer *h = calloc(1, sizeof *h);
+    if (!h)
+        return NULL;
+    h->p = p;
+    if (cfg)
+        h->cfg = *cfg;
+    h->obj = vibopt_objective_create(p);
+    if (!h->obj)
+        goto fail;
+    h->nv = vibopt_objective_nvars(h->obj);
+    h->ng = vibopt_objective_ng(h->obj);
+    if (!alloc_handle(h))
+        goto fail;
+    return h;
+fail:
+    vibopt_optimize_free(h);
+    return NULL;
+}
+
+void vibopt_optimize_free(vibopt_optimizer *h)
+{
+    if (!h)
+        return;
+    vibopt_objective_free(h->obj);
+    free(h->free_mask);
+    free(h->map);
+    free(h->x);
+    free(h->lb);
+    free(h->ub);
+    free(h->xr);
+    free(h->df);
+    free(h->dg);
+    free(h->cx);
+    free(h->cdf);
+    free(h->cdg);
+    free(h->cg);
+    free(h->tol);
+    free(h->best.x);
+    free(h->xcont);
+    free(h->res.vars);
+    free(h->res.history);
+    free(h->res.parts);
+    free(h->res.initial.checks);
+    free(h->res.final.checks);
+    free(h->res.continuous.checks);
+    vibopt_problem_free(h->design_view);
+    vibopt_problem_free(h->cont_view);
+    free(h);
+}
+
+vibopt_status vibopt_optimize_check(vibopt_optimizer *h)
+{
+    vo_opt_set_free(h, NULL);
+    return plan_algorithm(h);
+}
+
+void vibopt_optimize_request_stop(vibopt_optimizer *h)
+{
+    if (h)
+        h->stop = 1;
+}
+
+const vibopt_optimize_result *vibopt_optimize_result_get(const vibopt_optimizer *h)
+{
+    return &h->res;
+}
+
+const vibopt_problem *vibopt_optimize_design(const vibopt_optimizer *h)
+{
+    return h->res.evaluations ? h->design_view : NULL;
+}
+
+const vibopt_problem *vibopt_optimize_continuous_design(const vibopt_optimizer *h)
+{
+    return h->res.evaluations ? h->cont_view : NULL;
+}
+
+const char *vibopt_optimize_errmsg(const vibopt_optimizer *h) { return h ? h->errmsg : ""; }
+
+/* --- multistart ------------------------------------------------------------------------ */
+
+static const unsigned halton_primes[] = {2,  3,  5,  7,  11, 13, 17, 19, 23, 29, 31,
+                                         37, 41, 43, 47, 53, 59, 61, 67, 71, 73, 79};
+#define NPRIMES (sizeof halton_primes / sizeof *halton_primes)
+
+static double radical_inverse(size_t i, unsigned b)
+{
+    double f = 1, r = 0;
+    for (; i; i /= b) {
+        f /= b;
+        r += f * (double)(i % b);
+    }
+    return r;
+}
+
+static uint64_t splitmix64(uint64_t *s)
+{
+    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+/* Start k (1-based) of the Halton sequence over the free variables, scrambled by a
+ * Cranley-Patterson shift per dimension drawn from the seed; fixed variables keep x0. */
+static void halton_point(const vibopt_optimizer *h, size_t k, const double *x0, double *x)
+{
+    uint64_t s = (uint64_t)h->p->design.opt.seed;
+    memcpy(x, x0, h->nv * sizeof(double));
+    for (size_t d = 0; d < h->nfree; d++) {
+        double shift = (double)(splitmix64(&s) >> 11) * 0x1.0p-53;
+        double u = radical_inverse(k, halton_primes[d % NPRIMES]) + shift;
+        if (u >= 1)
+            u -= 1;
+        x[h->map[d]] = h->lb[d] + u * (h->ub[d] - h->lb[d]);
+    }
+}
+
+void vo_opt_stage_fill(vibopt_opt_stage *s, const vibopt_objective_result *r)
+{
+    s->objective = r->objective;
+    memcpy(s->terms, r->terms, sizeof s->terms);
+    s->feasible = r->feasible;
+    s->max_violation = r->max_violation;
+    memcpy(s->checks, r->checks, s->nchecks * sizeof *s->checks);
+    s->tra = r->tra;
+}
+
+static vibopt_status multistart(vibopt_optimizer *h, const double *x0)
+{
+    const vo_optimizer *o = &h->p->design.opt;
+    size_t runs = o->starts + 1;
+    size_t budget = o->max_evaluations ? o->max_evaluations : DEFAULT_MAXEVAL;
+    h->run_maxeval = budget / runs > MIN_RUN_EVALS ? budget / runs : MIN_RUN_EVALS;
+    vibopt_status st = vo_opt_local_run(h, x0);
+    double *xs = h->df; /* scratch: a run reads its start before its first evaluation */
+    for (size_t k = 1; st == VIBOPT_OK && k <= o->starts && !h->stop && h->nfree; k++) {
+        if (h->max_time > 0 && vo_opt_now() - h->t_start > h->max_time)
+            break;
+        halton_point(h, k, x0, xs);
+        st = vo_opt_local_run(h, xs);
+    }
+    return st;
+}
+
+static const char *reason_text(nlopt_result rc)
+{
+    switch (rc) {
+    case NLOPT_SUCCESS: return "converged";
+    case NLOPT_STOPVAL_REACHED: return "stop value reached";
+    case NLOPT_FTOL_REACHED: return "objective tolerance (ftol) reached";
+    case NLOPT_XTOL_REACHED: return "step tolerance (xtol) reached";
+    case NLOPT_MAXEVAL_REACHED: return "maximum evaluations reached";
+    case NLOPT_MAXTIME_REACHED: return "maximum time reached";
+    case NLOPT_FORCED_STOP: return "interrupted";
+    case NLOPT_ROUNDOFF_LIMITED: return "roundoff limited";
+    case NLOPT_OUT_OF_MEMORY: return "out of memory";
+    case NLOPT_INVALID_ARGS: return "invalid arguments";
+    default: return "NLopt failure";
+    }
+}
+
+/* --- results ----------------------------------------------------------------------------- */
+
+/* Effective value of variable i in a design: the variable itself, except stiffness.scale
+ * after the catalogue, which is the geometric-mean factor of the parts over the stiffness
+ * as written. */
+static double effective_value(const vibopt_optimizer *h, size_t i, const double *x,
+                              const vibopt_problem *d)
+{
+    const vo_variable *v = &h->p->design.vars[i];
+    if (v->param != VO_PARAM_K_SCALE)
+        return x[i];
+    double s = 0;
+    size_t cnt = 0;
+    for (size_t j = 0; j < v->nmounts; j++)
+        for (int a = 0; a < 3; a++) {
+            double k0 = h->p->mounts[v->mounts[j]].k[a], k1 = d->mounts[v->mounts[j]].k[a];
+            if (k0 > 0 && k1 > 0) {
+                s += log(k1 / k0);
+                cnt++;
+            }
+        }
+    return cnt ? exp(s / (double)cnt) : x[i];
+}
+
+static void fill_variables(vibopt_optimizer *h, const double *x0, const double *xf)
+{
+    for (size_t i = 0; i < h->nv; i++) {
+        const vo_variable *v = &h->p->design.vars[i];
+        vibopt_opt_variable *r = &h->res.vars[i];
+        r->name = v->name;
+        r->initial = x0[i];
+        r->continuous = h->xcont[i];
+        r->final = effective_value(h, i, xf, h->design_view);
+        r->min = v->min;
+        r->max = v->max;
+        r->fixed = !(v->max > v->min);
+        double tol = 1e-6 * (v->max - v->min);
+        r->at_bound = !r->fixed && (xf[i] <= v->min + tol || xf[i] >= v->max - tol);
+    }
+}
+
+/* Copy the objective's current design into view; stiffness driven by a variable is no
+ * longer the part written in the file, so its part name is dropped unless catalogue. */
+static void copy_design(vibopt_optimizer *h, vibopt_problem *view, int keep_parts)
+{
+    memcpy(view->mounts, vibopt_objective_design(h->obj)->mounts,
+           h->p->nmounts * sizeof *view->mounts);
+    for (size_t i = 0; !keep_parts && i < h->nv; i++) {
+        const vo_variable *v = &h->p->design.vars[i];
+        if (v->param >= VO_PARAM_K_U)
+            for (size_t j = 0; j < v->nmounts; j++)
+                view->mounts[v->mounts[j]].part = NULL;
+    }
+}
+
+static vibopt_status infeasible_error(vibopt_optimizer *h)
+{
+    char list[VO_ERRMSG_MAX - 128] = "";
+    size_t len = 0;
+    const vibopt_opt_stage *s = &h->res.final;
+    for (size_t k = 0; k < s->nchecks && len < sizeof list; k++) {
+        const vibopt_check *c = &s->checks[k];
+        if (c->satisfied)
+            continue;
+        int m = snprintf(list + len, sizeof list - len, "%s%s %s: %.6g (limit %.6g)",
+                         len ? "; " : "", c->name, c->bound, c->value, c->limit);
+        if (m > 0)
+            len += (size_t)m;
+    }
+    return VO_ERR(h, VIBOPT_EINFEASIBLE, "optimisation ended infeasible: %s",
+                  len ? list : "constraint violated");
+}
+
+static void finish(vibopt_optimizer *h, const double *x0, const double *xf)
+{
+    vibopt_optimize_result *r = &h->res;
+    vibopt_objective_eval(h->obj, xf);
+    vo_opt_stage_fill(&r->final, vibopt_objective_last(h->obj));
+    copy_design(h, h->design_view, r->has_catalogue);
+    for (size_t m = 0; m < h->p->nmounts; m++)
+        r->parts[m] = h->design_view->mounts[m].part;
+    fill_variables(h, x0, xf);
+    r->feasible = r->final.feasible;
+    r->interrupted = h->stop != 0;
+    r->stop_reason = r->interrupted ? "interrupted" : reason_text(h->best_reason);
+    r->evaluations = vo_opt_evals(h);
+    r->time_s = vo_opt_now() - h->t_start;
+}
+
+static void reset_result(vibopt_optimizer *h)
+{
+    vibopt_optimize_result *r = &h->res;
+    const vo_design *d = &h->p->design;
+    h->stop = 0;
+    h->evals0 = h->obj->nevals;
+    h->next_progress = h->cfg.progress_every ? h->cfg.progress_every : 500;
+    h->run_index = h->best_run = 0;
+    h->best_reason = NLOPT_SUCCESS;
+    h->max_time = d->opt.max_time;
+    r->nhistory = 0;
+    r->runs = 0;
+    r->evaluations = 0;
+    r->has_catalogue = 0;
+    r->seed = d->opt.seed;
+    r->starts = d->opt.starts;
+    r->nvars = h->nv;
+    r->nmounts = h->p->nmounts;
+    for (int t = 0; t < VIBOPT_NTERMS; t++) {
+        r->enabled[t] = d->terms[t].enabled;
+        r->weights[t] = d->terms[t].weight;
+    }
+    memcpy(h->obj->base, h->p->mounts, h->p->nmounts * sizeof *h->obj->base);
+}
+
+vibopt_status vibopt_optimize_run(vibopt_optimizer *h)
+{
+    h->t_start = vo_opt_now();
+    reset_result(h);
+    vo_opt_set_free(h, NULL);
+    vibopt_status st = plan_algorithm(h);
+    if (st != VIBOPT_OK)
+        return st;
+    const double *x0 = vibopt_objective_initial(h->obj);
+    if ((st = vibopt_objective_eval(h->obj, x0)) != VIBOPT_OK)
+        return VO_ERR(h, st, "initial design: %s", vibopt_objective_errmsg(h->obj));
+    vo_opt_stage_fill(&h->res.initial, vibopt_objective_last(h->obj));
+    vo_opt_best_reset(h);
+    vo_opt_consider(h, x0);
+    if ((st = multistart(h, x0)) != VIBOPT_OK)
+        return st;
+    memcpy(h->xcont, h->best.x, h->nv * sizeof(double));
+    vibopt_objective_eval(h->obj, h->xcont);
+    vo_opt_stage_fill(&h->res.continuous, vibopt_objective_last(h->obj));
+    copy_design(h, h->cont_view, 0);
+    if (h->p->design.nparts && !h->stop) {
+        if ((st = vo_opt_catalogue(h)) != VIBOPT_OK)
+            return st;
+    }
+    finish(h, x0, h->res.has_catalogue ? h->best.x : h->xcont);
+    return h->res.feasible ? VIBOPT_OK : infeasible_error(h);
+}

@@ -1,0 +1,563 @@
+/* parse.c: the .problem reader: YAML/JSON document, top level, bodies, mounts, loads,
+ * shocks and harmonics (design and engine are in parse_design.c). */
+#include <lapacke.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "model/parse_impl.h"
+
+#define TOL_REL 1e-9            /* inertia symmetry, positive definiteness, triangle inequality */
+
+static const char *const top_keys[] = {"vibopt", "name",      "units",  "gravity",
+                                       "bodies", "mounts",    "loads",  "shocks",
+                                       "harmonics", "engine", "design", "study",
+                                       NULL};
+
+/* ---- units, version, name ---------------------------------------------------------------- */
+
+static const char *const units_keys[] = {"length", "mass", "force", "moment", "stiffness",
+                                         "rotational_stiffness", "damping", "inertia",
+                                         "acceleration", "time", "frequency", "angle",
+                                         "unbalance", NULL};
+
+static vibopt_status parse_units(vo_pctx *c, struct fy_node *root)
+{
+    struct fy_node *k, *n = vo_pget(root, "units", &k);
+    void *it = NULL;
+    struct fy_node_pair *pr;
+    if (!k)
+        return VIBOPT_OK;
+    vo_pmark m = vo_ppush_key(c, "units", k);
+    VO_TRY(vo_pcheck_keys(c, n, units_keys));
+    while ((pr = fy_node_mapping_iterate(n, &it)) != NULL) {
+        char key[32], err[VO_UNITS_ERR_MAX];
+        size_t klen, len;
+        const char *ks = fy_node_get_scalar(fy_node_pair_key(pr), &klen), *s;
+        struct fy_node *v = vo_pderef(fy_node_pair_value(pr));
+        snprintf(key, sizeof key, "%.*s", (int)klen, ks);
+        vo_pmark mk = vo_ppush_key(c, key, fy_node_pair_key(pr));
+        VO_TRY(vo_pscalar(c, v, "a unit", &s, &len));
+        if (vo_units_set_default(&c->units, vo_quantity_from_key(key), s, len, err) != VIBOPT_OK)
+            return vo_perr(c, v, "%s", err);
+        vo_ppop(c, mk);
+    }
+    vo_ppop(c, m);
+    return VIBOPT_OK;
+}
+
+static vibopt_status parse_version(vo_pctx *c, struct fy_node *root)
+{
+    struct fy_node *k, *n = vo_pget(root, "vibopt", &k);
+    const char *s;
+    size_t len;
+    double v;
+    if (!k)
+        return vo_perr(c, root, "missing required key 'vibopt' (the format version: write "
+                                "'vibopt: 1' at the top of the file)");
+    vo_pmark m = vo_ppush_key(c, "vibopt", k);
+    VO_TRY(vo_pscalar(c, n, "the format version 1", &s, &len));
+    if (!vo_units_number(s, len, &v) || v != 1)
+        return vo_perr(c, n, "unsupported format version '%.*s' (this vibopt reads version 1)",
+                       (int)(len > 20 ? 20 : len), s);
+    vo_ppop(c, m);
+    return VIBOPT_OK;
+}
+
+static vibopt_status parse_name(vo_pctx *c, struct fy_node *root)
+{
+    const char *s;
+    size_t len;
+    int has;
+    VO_TRY(vo_pstr(c, root, "name", 0, &s, &len, &has));
+    if (!has) {
+        /* default: the file name without directory and extension */
+        const char *base = strrchr(c->file, '/');
+        base = base ? base + 1 : c->file;
+        const char *dot = strrchr(base, '.');
+        s = base;
+        len = (dot && dot != base) ? (size_t)(dot - base) : strlen(base);
+        if (!vo_psafe_name(s, len))
+            return VO_ERR(c->p, VIBOPT_EINPUT,
+                          "%s:1:1: name: the file name gives the problem name '%.*s', which is "
+                          "not a safe results directory name (letters, digits, '.', '_', '-'; "
+                          "not starting with '.'); set name: explicitly",
+                          c->file, (int)(len > 64 ? 64 : len), s);
+    } else if (!vo_psafe_name(s, len)) {
+        struct fy_node *k, *v = vo_pget(root, "name", &k);
+        vo_ppush_key(c, "name", k);
+        return vo_perr(c, v,
+                       "expected a safe results directory name (letters, digits, '.', '_', '-'; "
+                       "at most %d; not starting with '.'), got '%.*s'",
+                       VO_NAME_MAX, (int)(len > 64 ? 64 : len), s);
+    }
+    c->p->name = malloc(len + 1);
+    if (!c->p->name)
+        return vo_pnomem(c);
+    memcpy(c->p->name, s, len);
+    c->p->name[len] = '\0';
+    return VIBOPT_OK;
+}
+
+static vibopt_status parse_gravity(vo_pctx *c, struct fy_node *root)
+{
+    int has;
+    double *g = c->p->gravity;
+    VO_TRY(vo_pvec(c, root, "gravity", VO_Q_ACCELERATION, 0, 3, g, &has));
+    if (has && g[0] == 0 && g[1] == 0 && g[2] == 0) {
+        struct fy_node *k, *v = vo_pget(root, "gravity", &k);
+        vo_ppush_key(c, "gravity", k);
+        return vo_perr(c, v, "must not be zero (the default is [0, 0, -9.80665] m/s^2)");
+    }
+    return VIBOPT_OK;
+}
+
+/* ---- bodies ------------------------------------------------------------------------------ */
+
+static const char *const body_keys[] = {"name", "mass", "cog", "inertia", "inertia_tensor", NULL};
+static const char *const inertia_keys[] = {"Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz", NULL};
+
+/* Principal moments ascending; positive definite; the largest not above the sum of the other
+ * two (a real mass distribution: I1 + I2 >= I3). */
+static vibopt_status check_tensor(vo_pctx *c, struct fy_node *n, const double J[9])
+{
+    double A[9], w[3];
+    memcpy(A, J, sizeof A);
+    if (LAPACKE_dsyev(LAPACK_ROW_MAJOR, 'N', 'U', 3, A, 3, w) != 0 || !isfinite(w[2]))
+        return vo_perr(c, n, "cannot compute the principal moments of inertia");
+    if (!(w[2] > 0) || !(w[0] > TOL_REL * w[2]))
+        return vo_perr(c, n,
+                       "the inertia tensor must be positive definite, got principal moments "
+                       "%.6g, %.6g, %.6g kg m^2",
+                       w[0], w[1], w[2]);
+    if (w[0] + w[1] < w[2] * (1 - TOL_REL))
+        return vo_perr(c, n,
+                       "principal moments %.6g, %.6g, %.6g kg m^2 violate the triangle "
+                       "inequality (the largest may not exceed the sum of the other two)",
+                       w[0], w[1], w[2]);
+    return VIBOPT_OK;
+}
+
+static vibopt_status parse_inertia_map(vo_pctx *c, struct fy_node *n, double J[9])
+{
+    double mom[6] = {0, 0, 0, 0, 0, 0};
+    VO_TRY(vo_pcheck_keys(c, n, inertia_keys));
+    for (int i = 0; i < 6; i++)
+        VO_TRY(vo_pnum(c, n, inertia_keys[i], VO_Q_INERTIA, i < 3 ? VO_REQ | VO_POS : 0, &mom[i],
+                       NULL));
+    /* products Ixy = integral x*y dm (CAD convention) enter the tensor negated */
+    const double T[9] = {mom[0],  -mom[3], -mom[4], -mom[3], mom[1],
+                         -mom[5], -mom[4], -mom[5], mom[2]};
+    memcpy(J, T, sizeof T);
+    return VIBOPT_OK;
+}
+
+static vibopt_status parse_inertia_tensor(vo_pctx *c, struct fy_node *n, double J[9])
+{
+    size_t rows;
+    void *it = NULL;
+    struct fy_node *row;
+    char d[96];
+    VO_TRY(vo_pseq_node(c, n, &rows));
+    if (rows != 3)
+        return vo_perr(c, n, "expected 3 rows [[..], [..], [..]], got %s",
+                       vo_pdescribe(n, d, sizeof d));
+    for (size_t i = 0; (row = fy_node_sequence_iterate(n, &it)) != NULL; i++) {
+        vo_pmark m = vo_ppush_index(c, i, row);
+        VO_TRY(vo_pvec_node(c, row, VO_Q_INERTIA, 0, 3, &J[3 * i]));
+        vo_ppop(c, m);
+    }
+    double big = 0;
+    for (int i = 0; i < 9; i++)
+        big = fmax(big, fabs(J[i]));
+    for (int i = 0; i < 3; i++)
+        for (int j = i + 1; j < 3; j++)
+            if (fabs(J[3 * i + j] - J[3 * j + i]) > TOL_REL * big)
+                return vo_perr(c, n, "must be symmetric, got [%d][%d] = %g but [%d][%d] = %g", i,
+                               j, J[3 * i + j], j, i, J[3 * j + i]);
+    return VIBOPT_OK;
+}
+
+static vibopt_status parse_inertia(vo_pctx *c, struct fy_node *item, vo_body *b)
+{
+    struct fy_node *k1, *k2, *n1 = vo_pget(item, "inertia", &k1);
+    struct fy_node *n2 = vo_pget(item, "inertia_tensor", &k2);
+    if (k1 && k2) {
+        vo_ppush_key(c, "inertia_tensor", k2);
+        return vo_perr(c, k2, "give either inertia or inertia_tensor, not both");
+    }
+    if (!k1 && !k2)
+        return vo_perr(c, item, "missing required key 'inertia' (or 'inertia_tensor')");
+    vo_pmark m = vo_ppush_key(c, k1 ? "inertia" : "inertia_tensor", k1 ? k1 : k2);
+    struct fy_node *n = k1 ? n1 : n2;
+    VO_TRY(k1 ? parse_inertia_map(c, n, b->J) : parse_inertia_tensor(c, n, b->J));
+    VO_TRY(check_tensor(c, n, b->J));
+    vo_ppop(c, m);
+    return VIBOPT_OK;
+}
+
+static vibopt_status parse_body(vo_pctx *c, struct fy_node *item, size_t i)
+{
+    vo_body *b = &c->p->bodies[i];
+    b->loc = vo_pnode_loc(c, item);
+    VO_TRY(vo_pcheck_keys(c, item, body_keys));
+    VO_TRY(vo_pname(c, item, "name", c->p->bodies, i, sizeof *b, "body"));
+    if (strcmp(b->name, "ground") == 0) {
+        struct fy_node *k, *v = vo_pget(item, "name", &k);
+        vo_ppush_key(c, "name", k);
+        return vo_perr(c, v, "'ground' is reserved for the fixed end of mounts");
+    }
+    VO_TRY(vo_pnum(c, item, "mass", VO_Q_MASS, VO_REQ | VO_POS, &b->mass, NULL));
+    VO_TRY(vo_pvec(c, item, "cog", VO_Q_LENGTH, VO_REQ, 3, b->cog, NULL));
+    return parse_inertia(c, item, b);
+}
+
+/* ---- mounts ------------------------------------------------------------------------------ */
+
+static const char *const mount_keys[] = {"name",      "body",        "to",
+                                         "position",  "orientation", "stiffness",
+                                         "damping",   "loss_factor", "travel",
+                                         "part",      NULL};
+
+/* body: a body name (default: the only body). */
+static vibopt_status parse_body_ref(vo_pctx *c, struct fy_node *item, size_t *body, int *has)
+{
+    const vibopt_problem *p = c->p;
+    int h;
+    *body = VO_NONE;
+    VO_TRY(vo_pref(c, item, "body", "body", p->bodies, p->nbodies, sizeof *p->bodies,
+                   p->nbodies == 1 ? 0 : VO_REQ, body, &h));
+    if (!h && p->nbodies == 1)
+        *body = 0;
+    if (has)
+        *has = h;
+    return VIBOPT_OK;
+}
+
+static vibopt_status parse_mount_to(vo_pctx *c, struct fy_node *item, vo_mount *mt)
+{
+    const vibopt_problem *p = c->p;
+    const char *s;
+    size_t len;
+    int has;
+    mt->to = VO_GROUND;
+    VO_TRY(vo_pstr(c, item, "to", 0, &s, &len, &has));
+    if (!has || (len == 6 && memcmp(s, "ground", 6) == 0))
+        return VIBOPT_OK;
+    VO_TRY(vo_pref(c, item, "to", "body", p->bodies, p->nbodies, sizeof *p->bodies, 0, &mt->to,
+                   NULL));
+    if (mt->to == mt->body) {
+        struct fy_node *k, *v = vo_pget(item, "to", &k);
+        vo_ppush_key(c, "to", k);
+        return vo_perr(c, v, "must be ground or another body, got the mount's own body '%s'",
+                       p->bodies[mt->body].name);
+    }
+    return VIBOPT_OK;
+}
+
+/* stiffness, damping and travel, from the mount or else from its catalogue part */
+static vibopt_status parse_mount_props(vo_pctx *c, struct fy_node *item, vo_mount *mt)
+{
+    const vo_design *d = &c->p->design;
+    const vo_part *part = NULL;
+    size_t pi = VO_NONE;
+    int has_part, has_k, has_c;
+    VO_TRY(vo_pref(c, item, "part", "catalogue part", d->parts, d->nparts, sizeof *d->parts, 0,
+                   &pi, &has_part));
+    if (has_part) {
+        part = &d->parts[pi];
+        mt->part = part->name;
+    }
+    VO_TRY(vo_pvec(c, item, "stiffness", VO_Q_STIFFNESS, part ? VO_NONNEG : VO_NONNEG | VO_REQ,
+                   3, mt->k, &has_k));
+    if (has_k && mt->k[0] == 0 && mt->k[1] == 0 && mt->k[2] == 0) {
+        struct fy_node *k, *v = vo_pget(item, "stiffness", &k);
+        vo_ppush_key(c, "stiffness", k);
+        return vo_perr(c, v, "must not be all zero");
+    }
+    if (!has_k)
+        memcpy(mt->k, part->k, sizeof mt->k);
+    VO_TRY(vo_pvec(c, item, "damping", VO_Q_DAMPING, VO_NONNEG, 3, mt->c, &has_c));
+    if (!has_c && part && part->has_damping)
+        memcpy(mt->c, part->c, sizeof mt->c);
+    VO_TRY(vo_pvec(c, item, "travel", VO_Q_LENGTH, VO_POS, 3, mt->travel, &mt->has_travel));
+    if (!mt->has_travel && part && part->has_travel) {
+        memcpy(mt->travel, part->travel, sizeof mt->travel);
+        mt->has_travel = 1;
+    }
+    return vo_pnum(c, item, "loss_factor", VO_Q_NONE, VO_NONNEG, &mt->eta, NULL);
+}
+
+static vibopt_status parse_mount(vo_pctx *c, struct fy_node *item, size_t i)
+{
+    vo_mount *mt = &c->p->mounts[i];
+    mt->loc = vo_pnode_loc(c, item);
+    VO_TRY(vo_pcheck_keys(c, item, mount_keys));
+    VO_TRY(vo_pname(c, item, "name", c->p->mounts, i, sizeof *mt, "mount"));
+    VO_TRY(parse_body_ref(c, item, &mt->body, NULL));
+    VO_TRY(parse_mount_to(c, item, mt));
+    VO_TRY(vo_pvec(c, item, "position", VO_Q_LENGTH, VO_REQ, 3, mt->pos, NULL));
+    VO_TRY(vo_pvec(c, item, "orientation", VO_Q_ANGLE, 0, 3, mt->orient, NULL));
+    return parse_mount_props(c, item, mt);
+}
+
+/* ---- loads ------------------------------------------------------------------------------- */
+
+static const char *const load_keys[] = {"name", "gravity", "body", "force", "moment", "at", NULL};
+
+static vibopt_status parse_load(vo_pctx *c, struct fy_node *item, size_t i)
+{
+    vo_load *ld = &c->p->loads[i];
+    int has_f, has_m;
+    ld->loc = vo_pnode_loc(c, item);
+    ld->body = VO_NONE;
+    VO_TRY(vo_pcheck_keys(c, item, load_keys));
+    VO_TRY(vo_pname(c, item, "name", c->p->loads, i, sizeof *ld, "load"));
+    VO_TRY(vo_pbool(c, item, "gravity", &ld->gravity, NULL));
+    VO_TRY(vo_pvec(c, item, "force", VO_Q_FORCE, 0, 3, ld->force, &has_f));
+    VO_TRY(vo_pvec(c, item, "moment", VO_Q_MOMENT, 0, 3, ld->moment, &has_m));
+    VO_TRY(vo_pvec(c, item, "at", VO_Q_LENGTH, 0, 3, ld->at, &ld->has_at));
+    if (has_f || has_m) {
+        if (c->p->nbodies > 1 && !vo_pget(item, "body", NULL))
+            return vo_perr(c, item,
+                           "missing required key 'body' (the body the force/moment acts on)");
+        return parse_body_ref(c, item, &ld->body, NULL);
+    }
+    struct fy_node *k;
+    vo_pget(item, "body", &k);
+    if (k) {
+        VO_TRY(parse_body_ref(c, item, &ld->body, NULL));
+        vo_ppush_key(c, "body", k);
+        return vo_perr(c, k, "a body is given but no force or moment acts on it");
+    }
+    if (vo_pget(item, "at", &k), k) {
+        vo_ppush_key(c, "at", k);
+        return vo_perr(c, k, "'at' is the point of a force, but no force is given");
+    }
+    if (!ld->gravity)
+        return vo_perr(c, item, "a load needs gravity: true and/or a body with force/moment");
+    return VIBOPT_OK;
+}
+
+/* ---- shocks ------------------------------------------------------------------------------ */
+
+static const char *const shock_keys[] = {"name", "pulse", "peak", "duration", "direction",
+                                         "input", "t_end", "step", "file", NULL};
+
+static const struct {
+    const char *name;
+    vo_pulse pulse;
+} pulses[] = {{"half-sine", VO_PULSE_HALF_SINE},
+              {"rectangular", VO_PULSE_RECTANGULAR},
+              {"triangular", VO_PULSE_TRIANGULAR},
+              {"sawtooth", VO_PULSE_SAWTOOTH},
+              {"table", VO_PULSE_TABLE}};
+
+static vibopt_status parse_pulse(vo_pctx *c, struct fy_node *item, vo_shock *s)
+{
+    const char *t;
+    size_t len;
+    VO_TRY(vo_pstr(c, item, "pulse", VO_REQ, &t, &len, NULL));
+    for (size_t i = 0; i < sizeof pulses / sizeof pulses[0]; i++)
+        if (strlen(pulses[i].name) == len && memcmp(pulses[i].name, t, len) == 0) {
+            s->pulse = pulses[i].pulse;
+            return VIBOPT_OK;
+        }
+    struct fy_node *k, *v = vo_pget(item, "pulse", &k);
+    vo_ppush_key(c, "pulse", k);
+    return vo_perr(c, v,
+                   "expected half-sine, rectangular, triangular, sawtooth or table, got '%.*s'",
+                   (int)(len > 40 ? 40 : len), t);
+}
+
+static vibopt_status parse_input(vo_pctx *c, struct fy_node *item, vo_shock *s)
+{
+    const char *t;
+    size_t len;
+    int has;
+    VO_TRY(vo_pstr(c, item, "input", 0, &t, &len, &has));
+    if (!has || (len == 4 && memcmp(t, "base", 4) == 0))
+        return VIBOPT_OK;
+    if (len == 5 && memcmp(t, "force", 5) == 0) {
+        s->input_force = 1;
+        return VIBOPT_OK;
+    }
+    struct fy_node *k, *v = vo_pget(item, "input", &k);
+    vo_ppush_key(c, "input", k);
+    return vo_perr(c, v, "expected base or force, got '%.*s'", (int)(len > 40 ? 40 : len), t);
+}
+
+/* An error at key of item (which must be present). */
+static vibopt_status key_err(vo_pctx *c, struct fy_node *item, const char *key, const char *msg)
+{
+    struct fy_node *k;
+    vo_pget(item, key, &k);
+    vo_ppush_key(c, key, k);
+    return vo_perr(c, k, "%s", msg);
+}
+
+static vibopt_status parse_pulse_shape(vo_pctx *c, struct fy_node *item, vo_shock *s)
+{
+    struct fy_node *k;
+    if (s->pulse == VO_PULSE_TABLE) {
+        if (vo_pget(item, "peak", &k), k)
+            return key_err(c, item, "peak", "not allowed with pulse: table (the table gives it)");
+        if (vo_pget(item, "duration", &k), k)
+            return key_err(c, item, "duration",
+                           "not allowed with pulse: table (the table gives it)");
+        struct fy_node *f = vo_pget(item, "file", &k);
+        if (!k)
+            return vo_perr(c, item, "missing required key 'file' (the CSV of pulse: table)");
+        vo_pmark m = vo_ppush_key(c, "file", k);
+        VO_TRY(vo_parse_shock_table(c, f, s));
+        vo_ppop(c, m);
+        return VIBOPT_OK;
+    }
+    if (vo_pget(item, "file", &k), k)
+        return key_err(c, item, "file", "only allowed with pulse: table");
+    VO_TRY(vo_pnum(c, item, "peak", VO_Q_ACCELERATION, VO_REQ | VO_POS, &s->peak, NULL));
+    return vo_pnum(c, item, "duration", VO_Q_TIME, VO_REQ | VO_POS, &s->duration, NULL);
+}
+
+static vibopt_status parse_shock(vo_pctx *c, struct fy_node *item, size_t i)
+{
+    vo_shock *s = &c->p->shocks[i];
+    int has_end, has_dt;
+    s->loc = vo_pnode_loc(c, item);
+    VO_TRY(vo_pcheck_keys(c, item, shock_keys));
+    VO_TRY(vo_pname(c, item, "name", c->p->shocks, i, sizeof *s, "shock"));
+    VO_TRY(parse_pulse(c, item, s));
+    VO_TRY(parse_pulse_shape(c, item, s));
+    VO_TRY(vo_pdir(c, item, "direction", VO_REQ, s->dir, NULL));
+    VO_TRY(parse_input(c, item, s));
+    VO_TRY(vo_pnum(c, item, "t_end", VO_Q_TIME, VO_POS, &s->t_end, &has_end));
+    VO_TRY(vo_pnum(c, item, "step", VO_Q_TIME, VO_POS, &s->dt, &has_dt));
+    if (has_end && s->t_end < s->duration)
+        return key_err(c, item, "t_end", "must not be shorter than the pulse duration");
+    if (has_end && has_dt && s->dt > s->t_end)
+        return key_err(c, item, "step", "must not be longer than t_end");
+    return VIBOPT_OK;
+}
+
+/* ---- harmonics --------------------------------------------------------------------------- */
+
+static const char *const harmonic_keys[] = {"name",   "body",  "unbalance", "direction", "force",
+                                            "moment", "at",    "range",     "points",    NULL};
+
+static vibopt_status parse_unbalance(vo_pctx *c, struct fy_node *item, vo_harmonic *h)
+{
+    struct fy_node *k, *u = vo_pget(item, "unbalance", &k);
+    vo_pmark m = vo_ppush_key(c, "unbalance", k);
+    h->kind = VO_HARM_UNBALANCE;
+    if (u && fy_node_is_sequence(u)) {
+        VO_TRY(vo_pvec_node(c, u, VO_Q_UNBALANCE, VO_NONNEG, 2, h->unbalance));
+    } else {
+        VO_TRY(vo_pnum_node(c, u, VO_Q_UNBALANCE, VO_NONNEG, &h->unbalance[0]));
+        h->unbalance[1] = h->unbalance[0];
+    }
+    if (h->unbalance[0] == 0 && h->unbalance[1] == 0)
+        return vo_perr(c, u, "must not be zero");
+    vo_ppop(c, m);
+    return vo_pdir(c, item, "direction", VO_REQ, h->dir, NULL);
+}
+
+static vibopt_status parse_excitation(vo_pctx *c, struct fy_node *item, vo_harmonic *h)
+{
+    struct fy_node *ku, *kf, *km, *kd;
+    int has_f, has_m;
+    vo_pget(item, "unbalance", &ku);
+    vo_pget(item, "force", &kf);
+    vo_pget(item, "moment", &km);
+    vo_pget(item, "direction", &kd);
+    if (ku && (kf || km))
+        return key_err(c, item, kf ? "force" : "moment",
+                       "give either unbalance (with direction) or force/moment, not both");
+    if (!ku && !kf && !km)
+        return vo_perr(c, item, "missing required key 'unbalance' (or 'force'/'moment')");
+    if (ku)
+        return parse_unbalance(c, item, h);
+    if (kd)
+        return key_err(c, item, "direction",
+                       "only used with unbalance (force and moment are vectors)");
+    h->kind = VO_HARM_FORCE;
+    VO_TRY(vo_pvec(c, item, "force", VO_Q_FORCE, 0, 3, h->force, &has_f));
+    VO_TRY(vo_pvec(c, item, "moment", VO_Q_MOMENT, 0, 3, h->moment, &has_m));
+    for (int i = 0; i < 3; i++)
+        if (h->force[i] != 0 || h->moment[i] != 0)
+            return VIBOPT_OK;
+    return key_err(c, item, kf ? "force" : "moment", "force and moment are all zero");
+}
+
+static vibopt_status parse_harmonic(vo_pctx *c, struct fy_node *item, size_t i)
+{
+    vo_harmonic *h = &c->p->harmonics[i];
+    long points = 200;
+    h->loc = vo_pnode_loc(c, item);
+    VO_TRY(vo_pcheck_keys(c, item, harmonic_keys));
+    VO_TRY(vo_pname(c, item, "name", c->p->harmonics, i, sizeof *h, "harmonic"));
+    VO_TRY(parse_body_ref(c, item, &h->body, NULL));
+    VO_TRY(parse_excitation(c, item, h));
+    VO_TRY(vo_pvec(c, item, "at", VO_Q_LENGTH, 0, 3, h->at, &h->has_at));
+    VO_TRY(vo_pvec(c, item, "range", VO_Q_FREQUENCY, VO_REQ | VO_NONNEG, 2, h->range, NULL));
+    if (!(h->range[0] < h->range[1])) {
+        char msg[160];
+        snprintf(msg, sizeof msg, "expected [f0, f1] with f0 < f1, got [%g, %g] Hz", h->range[0],
+                 h->range[1]);
+        return key_err(c, item, "range", msg);
+    }
+    VO_TRY(vo_pint(c, item, "points", 2, 1000000, 0, &points, NULL));
+    h->points = (size_t)points;
+    return VIBOPT_OK;
+}
+
+/* ---- document ---------------------------------------------------------------------------- */
+
+vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
+{
+    vibopt_problem *p = c->p;
+    struct fy_node *k, *n;
+    char d[96];
+    c->loc = vo_pnode_loc(c, root);
+    if (!fy_node_is_mapping(root))
+        return vo_perr(c, root, "expected a mapping starting with 'vibopt: 1', got %s",
+                       vo_pdescribe(root, d, sizeof d));
+    VO_TRY(vo_pcheck_keys(c, root, top_keys));
+    VO_TRY(parse_version(c, root));
+    VO_TRY(parse_units(c, root));
+    VO_TRY(parse_name(c, root));
+    VO_TRY(parse_gravity(c, root));
+    VO_TRY(vo_plist(c, root, "bodies", VO_REQ, "body", sizeof *p->bodies, (void **)&p->bodies,
+                    &p->nbodies, parse_body));
+    struct fy_node *design_key, *design = vo_pget(root, "design", &design_key);
+    vo_parse_design_defaults(&p->design, &p->engine);
+    if (design_key) {
+        vo_pmark m = vo_ppush_key(c, "design", design_key);
+        VO_TRY(vo_parse_catalogue(c, design));
+        vo_ppop(c, m);
+    }
+    VO_TRY(vo_plist(c, root, "mounts", VO_REQ, "mount", sizeof *p->mounts, (void **)&p->mounts,
+                    &p->nmounts, parse_mount));
+    VO_TRY(vo_plist(c, root, "loads", 0, "load", sizeof *p->loads, (void **)&p->loads,
+                    &p->nloads, parse_load));
+    VO_TRY(vo_plist(c, root, "shocks", 0, "shock", sizeof *p->shocks, (void **)&p->shocks,
+                    &p->nshocks, parse_shock));
+    VO_TRY(vo_plist(c, root, "harmonics", 0, "harmonic", sizeof *p->harmonics,
+                    (void **)&p->harmonics, &p->nharmonics, parse_harmonic));
+    if ((n = vo_pget(root, "engine", &k)), k) {
+        vo_pmark m = vo_ppush_key(c, "engine", k);
+        VO_TRY(vo_parse_engine(c, n));
+        vo_ppop(c, m);
+    }
+    if (design_key) {
+        vo_pmark m = vo_ppush_key(c, "design", design_key);
+        VO_TRY(vo_parse_design(c, design));
+        vo_ppop(c, m);
+    }
+    if ((n = vo_pget(root, "study", &k)), k) {
+        vo_pmark m = vo_ppush_key(c, "study", k);
+        VO_TRY(vo_parse_study(c, n ? n : k));
+        vo_ppop(c, m);
+    }
+    return VIBOPT_OK;
+}
+

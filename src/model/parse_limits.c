@@ -1,0 +1,142 @@
+/* parse_limits.c: bounds on what the problem reader accepts before it interprets anything:
+ * UTF-8 text, nesting depth, alias-expanded size and string lengths. */
+#include <stdio.h>
+#include <string.h>
+#include "model/parse_impl.h"
+
+/* Length of the well-formed UTF-8 sequence at s[0..n) (1..4), 0 when it is malformed:
+ * overlong forms, surrogates and code points above U+10FFFF are refused (RFC 3629). */
+static size_t utf8_seq(const unsigned char *s, size_t n)
+{
+    unsigned char b = s[0];
+    size_t len;
+    unsigned char lo = 0x80, hi = 0xBF;
+    if (b < 0x80)
+        return 1;
+    if (b >= 0xC2 && b <= 0xDF)
+        len = 2;
+    else if (b >= 0xE0 && b <= 0xEF) {
+        len = 3;
+        if (b == 0xE0)
+            lo = 0xA0;          /* overlong */
+        else if (b == 0xED)
+            hi = 0x9F;          /* surrogates */
+    } else if (b >= 0xF0 && b <= 0xF4) {
+        len = 4;
+        if (b == 0xF0)
+            lo = 0x90;          /* overlong */
+        else if (b == 0xF4)
+            hi = 0x8F;          /* above U+10FFFF */
+    } else
+        return 0;
+    if (n < len || s[1] < lo || s[1] > hi)
+        return 0;
+    for (size_t i = 2; i < len; i++)
+        if (s[i] < 0x80 || s[i] > 0xBF)
+            return 0;
+    return len;
+}
+
+vibopt_status vo_pcheck_text(vo_pctx *c, const char *text, size_t len)
+{
+    const unsigned char *s = (const unsigned char *)text;
+    int line = 1, col = 1;
+    for (size_t i = 0; i < len; col++) {
+        size_t k = utf8_seq(s + i, len - i);
+        if (k == 0)
+            return VO_ERR(c->p, VIBOPT_EINPUT,
+                          "%s:%d:%d: invalid UTF-8 byte 0x%02X (a problem file is UTF-8 text)",
+                          c->file, line, col, s[i]);
+        if (k == 1 && (s[i] < 0x20 || s[i] == 0x7F) && s[i] != '\t' && s[i] != '\n' &&
+            s[i] != '\r')
+            return VO_ERR(c->p, VIBOPT_EINPUT,
+                          "%s:%d:%d: control character 0x%02X (a problem file is text; write "
+                          "it as an escape in a double-quoted string)",
+                          c->file, line, col, s[i]);
+        if (s[i] == '\n')
+            line++, col = 0;
+        i += k;
+    }
+    return VIBOPT_OK;
+}
+
+/* Walk of the document as the reader sees it, aliases followed: every node counts once
+ * per path that reaches it, so a "billion laughs" document exceeds the budget after at
+ * most VO_NODES_MAX steps instead of expanding. */
+typedef struct tree_walk {
+    vo_pctx *c;
+    size_t nodes;
+    struct fy_node *alias;      /* outermost alias being expanded: where messages point */
+} tree_walk;
+
+static vibopt_status walk(tree_walk *w, struct fy_node *n, int depth);
+
+static vibopt_status walk_scalar(tree_walk *w, struct fy_node *n)
+{
+    size_t len = 0;
+    const char *s = fy_node_get_scalar(n, &len);
+    if (s && len > VO_STRING_MAX)
+        return vo_perr(w->c, n, "a text of %zu bytes (the longest allowed is %d)", len,
+                       VO_STRING_MAX);
+    return VIBOPT_OK;
+}
+
+static vibopt_status walk_children(tree_walk *w, struct fy_node *n, int depth)
+{
+    void *it = NULL;
+    if (fy_node_is_sequence(n)) {
+        struct fy_node *item;
+        while ((item = fy_node_sequence_iterate(n, &it)) != NULL)
+            VO_TRY(walk(w, item, depth + 1));
+    } else if (fy_node_is_mapping(n)) {
+        struct fy_node_pair *pr;
+        while ((pr = fy_node_mapping_iterate(n, &it)) != NULL) {
+            VO_TRY(walk(w, fy_node_pair_key(pr), depth + 1));
+            VO_TRY(walk(w, fy_node_pair_value(pr), depth + 1));
+        }
+    }
+    return VIBOPT_OK;
+}
+
+static vibopt_status walk(tree_walk *w, struct fy_node *n, int depth)
+{
+    if (!n)
+        return VIBOPT_OK;
+    if (++w->nodes > VO_NODES_MAX)
+        return vo_perr(w->c, w->alias ? w->alias : n,
+                       "the document has more than %d values once its aliases are expanded "
+                       "(an alias bomb?)",
+                       VO_NODES_MAX);
+    if (depth > VO_DEPTH_MAX)
+        return vo_perr(w->c, n,
+                       "values nested deeper than %d levels once aliases are followed (an alias "
+                       "inside its own anchor?)",
+                       VO_DEPTH_MAX);
+    if (fy_node_is_alias(n)) {
+        struct fy_node *target = fy_node_resolve_alias(n);
+        /* an unknown anchor is reported where the reader meets it */
+        if (!target || target == n)
+            return VIBOPT_OK;
+        int outer = !w->alias;
+        if (outer)
+            w->alias = n;
+        vibopt_status st = walk(w, target, depth + 1);
+        if (outer && st == VIBOPT_OK)
+            w->alias = NULL;
+        return st;
+    }
+    if (fy_node_is_scalar(n))
+        return walk_scalar(w, n);
+    return walk_children(w, n, depth);
+}
+
+vibopt_status vo_pcheck_tree(vo_pctx *c, struct fy_node *root)
+{
+    tree_walk w = {c, 0, NULL};
+    c->plen = 0;
+    c->path[0] = '\0';
+    vibopt_status st = walk(&w, root, 0);
+    c->plen = 0;
+    c->path[0] = '\0';
+    return st;
+}

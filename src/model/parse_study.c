@@ -1,0 +1,325 @@
+/* parse_study.c: the `study:` section: variants as YAML-level overrides, Pareto settings. */
+#include <stdlib.h>
+#include <string.h>
+#include "vibopt/terms.h"
+#include "model/parse_impl.h"
+
+/* One step of an override path: a key, [index], [name] or [+] (append). */
+typedef struct vo_step {
+    const char *s;
+    size_t len;
+    int bracket;
+} vo_step;
+
+/* Split "mounts[front-left].stiffness" into steps; 0 when malformed. */
+static size_t split_path(const char *s, size_t len, vo_step *st, size_t max)
+{
+    size_t n = 0, i = 0;
+    while (i < len && n < max) {
+        if (s[i] == '[') {
+            size_t j = i + 1;
+            while (j < len && s[j] != ']')
+                j++;
+            if (j >= len || j == i + 1)
+                return 0;
+            st[n++] = (vo_step){s + i + 1, j - i - 1, 1};
+            i = j + 1;
+            if (i < len && s[i] == '.')
+                i++;
+            continue;
+        }
+        size_t j = i;
+        while (j < len && s[j] != '.' && s[j] != '[')
+            j++;
+        if (j == i)
+            return 0;
+        st[n++] = (vo_step){s + i, j - i, 0};
+        i = j < len && s[j] == '.' ? j + 1 : j;
+    }
+    return i >= len ? n : 0;
+}
+
+static int scalar_is(struct fy_node *n, const char *s, size_t len)
+{
+    size_t l;
+    const char *t = n && fy_node_is_scalar(n) ? fy_node_get_scalar(n, &l) : NULL;
+    return t && l == len && !memcmp(t, s, len);
+}
+
+/* The sequence item selected by a bracket step: an index or the item whose name is s. */
+static struct fy_node *seq_item(struct fy_node *seq, const vo_step *st)
+{
+    char *end;
+    char buf[32];
+    if (st->len < sizeof buf) {
+        memcpy(buf, st->s, st->len);
+        buf[st->len] = '\0';
+        long i = strtol(buf, &end, 10);
+        if (*end == '\0' && i >= 0 && i < fy_node_sequence_item_count(seq))
+            return fy_node_sequence_get_by_index(seq, (int)i);
+    }
+    void *it = NULL;
+    struct fy_node *item;
+    while ((item = fy_node_sequence_iterate(seq, &it)) != NULL)
+        if (fy_node_is_mapping(item) &&
+            scalar_is(fy_node_mapping_lookup_by_string(item, "name", 4), st->s, st->len))
+            return item;
+    return NULL;
+}
+
+static struct fy_node *child(struct fy_node *n, const vo_step *st)
+{
+    if (!n)
+        return NULL;
+    if (st->bracket)
+        return fy_node_is_sequence(n) ? seq_item(n, st) : NULL;
+    return fy_node_is_mapping(n) ? fy_node_mapping_lookup_by_string(n, st->s, st->len) : NULL;
+}
+
+/* Remove key s from mapping map and free the pair (fy_node_mapping_remove only unlinks). */
+static int remove_key(struct fy_document *doc, struct fy_node *map, const char *s, size_t len)
+{
+    struct fy_node *k = fy_node_create_scalar_copy(doc, s, len);
+    if (!k)
+        return -1;
+    struct fy_node *v = fy_node_mapping_remove_by_key(map, k);
+    fy_node_free(v);
+    return 0;
+}
+
+/* Put v (a node of doc, NULL: delete) at the last step under parent. 0 on success. */
+static int put(struct fy_document *doc, struct fy_node *parent, const vo_step *st,
+               struct fy_node *v)
+{
+    if (st->bracket && st->len == 1 && st->s[0] == '+')
+        return v && fy_node_is_sequence(parent) ? fy_node_sequence_append(parent, v) : -1;
+    if (st->bracket) {
+        struct fy_node *old = fy_node_is_sequence(parent) ? seq_item(parent, st) : NULL;
+        if (!old || (v && fy_node_sequence_insert_before(parent, old, v) != 0))
+            return -1;
+        fy_node_sequence_remove(parent, old);
+        fy_node_free(old);
+        return 0;
+    }
+    if (!fy_node_is_mapping(parent))
+        return -1;
+    struct fy_node_pair *pr = fy_node_mapping_lookup_pair_by_string(parent, st->s, st->len);
+    if (pr && !v)
+        return remove_key(doc, parent, st->s, st->len);
+    if (pr)
+        return fy_node_pair_set_value(pr, v);
+    if (!v)
+        return -1;
+    struct fy_node *k = fy_node_create_scalar_copy(doc, st->s, st->len);
+    return k ? fy_node_mapping_append(parent, k, v) : -1;
+}
+
+/* A YAML null (core schema): absent, ~, null, Null, NULL or empty, when not quoted. */
+static int is_null(struct fy_node *n)
+{
+    static const char *const nulls[] = {"~", "null", "Null", "NULL", ""};
+    size_t len;
+    if (!n)
+        return 1;
+    if (!fy_node_is_scalar(n) || fy_node_get_style(n) != FYNS_PLAIN)
+        return 0;
+    const char *s = fy_node_get_scalar(n, &len);
+    for (size_t i = 0; s && i < sizeof nulls / sizeof nulls[0]; i++)
+        if (strlen(nulls[i]) == len && !memcmp(nulls[i], s, len))
+            return 1;
+    return 0;
+}
+
+/* Apply one override key: value (a node of the problem file) to doc. */
+static vibopt_status apply_one(vo_pctx *c, struct fy_document *doc, struct fy_node *key,
+                               struct fy_node *val)
+{
+    vo_step st[32];
+    size_t len;
+    const char *s = fy_node_is_scalar(key) ? fy_node_get_scalar(key, &len) : NULL;
+    size_t n = s ? split_path(s, len, st, 32) : 0;
+    if (!n)
+        return vo_perr(c, key, "expected a path like mounts[front-left].stiffness or "
+                       "engine.idle, got '%.*s'", s ? (int)len : 0, s ? s : "");
+    if (!st[0].bracket && st[0].len == 5 && !memcmp(st[0].s, "study", 5))
+        return vo_perr(c, key, "a variant cannot override the study itself");
+    struct fy_node *parent = fy_document_root(doc);
+    for (size_t i = 0; i + 1 < n && parent; i++)
+        parent = child(parent, &st[i]);
+    if (!parent)
+        return vo_perr(c, key, "'%.*s': no such value in the problem file", (int)len, s);
+    struct fy_node *copy = is_null(val) ? NULL : fy_node_copy(doc, val);
+    if (!is_null(val) && !copy)
+        return vo_pnomem(c);
+    if (put(doc, parent, &st[n - 1], copy) != 0) {
+        fy_node_free(copy);
+        return vo_perr(c, key, "'%.*s': cannot %s here (a key of a mapping, [index], [name] "
+                       "or [+] of a list)", (int)len, s, copy ? "set" : "delete");
+    }
+    return VIBOPT_OK;
+}
+
+vibopt_status vo_study_variant_text(vo_pctx *c, struct fy_node *study, struct fy_node *set,
+                                    size_t upto, char **text, size_t *len)
+{
+    struct fy_document *doc = fy_document_clone(fy_node_document(study));
+    struct fy_node *root = doc ? fy_document_root(doc) : NULL;
+    if (!root)
+        return vo_pnomem(c);
+    if (fy_node_mapping_lookup_pair_by_string(root, "study", 5) &&
+        remove_key(doc, root, "study", 5) != 0) {
+        fy_document_destroy(doc);
+        return vo_pnomem(c);
+    }
+    vibopt_status st = VIBOPT_OK;
+    void *it = NULL;
+    struct fy_node_pair *pr;
+    for (size_t i = 0; set && i < upto && (pr = fy_node_mapping_iterate(set, &it)); i++) {
+        struct fy_node *k = fy_node_pair_key(pr);
+        vo_pmark m = vo_ppush_key(c, fy_node_get_scalar0(k) ? fy_node_get_scalar0(k) : "?", k);
+        st = apply_one(c, doc, k, vo_pderef(fy_node_pair_value(pr)));
+        if (st != VIBOPT_OK)
+            break;
+        vo_ppop(c, m);
+    }
+    if (st == VIBOPT_OK) {
+        *text = fy_emit_document_to_string(doc, FYECF_DEFAULT);
+        *len = *text ? strlen(*text) : 0;
+        if (!*text)
+            st = vo_pnomem(c);
+    }
+    fy_document_destroy(doc);
+    return st;
+}
+
+/* The text of variant v: the file with every override of set applied (the reader in
+ * model/load.c then loads it, blaming an invalid one on its first bad override). */
+static vibopt_status build_variant(vo_pctx *c, struct fy_node *study, struct fy_node *set,
+                                   vo_variant *v)
+{
+    int n = set ? fy_node_mapping_item_count(set) : 0;
+    return vo_study_variant_text(c, study, set, (size_t)n, &v->text, &v->len);
+}
+
+static vibopt_status parse_variant(vo_pctx *c, struct fy_node *study, struct fy_node *item,
+                                   vo_study_def *d, size_t i)
+{
+    static const char *const keys[] = {"name", "set", NULL};
+    struct fy_node *k, *set;
+    VO_TRY(vo_pcheck_keys(c, item, keys));
+    VO_TRY(vo_pname(c, item, "name", d->variants, i, sizeof *d->variants, "variant"));
+    d->variants[i].loc = vo_pnode_loc(c, item);
+    set = vo_pderef(vo_pget(item, "set", &k));
+    if (k && set && !fy_node_is_mapping(set)) {
+        vo_ppush_key(c, "set", k);
+        return vo_perr(c, set, "expected a mapping of path: value overrides");
+    }
+    vo_pmark m = k ? vo_ppush_key(c, "set", k) : (vo_pmark){c->plen, c->loc};
+    VO_TRY(build_variant(c, study, k ? set : NULL, &d->variants[i]));
+    vo_ppop(c, m);
+    return VIBOPT_OK;
+}
+
+static vibopt_status parse_variants(vo_pctx *c, struct fy_node *study, vo_study_def *d,
+                                    int baseline)
+{
+    struct fy_node *k, *list = vo_pget(study, "variants", &k);
+    size_t n = 0;
+    if (k) {
+        vo_pmark m = vo_ppush_key(c, "variants", k);
+        VO_TRY(vo_pseq_node(c, list, &n));
+        vo_ppop(c, m);
+    }
+    d->variants = calloc(n + 1, sizeof *d->variants);
+    if (!d->variants)
+        return vo_pnomem(c);
+    if (baseline) {
+        d->variants[0].name = strdup("baseline");
+        d->nvariants = 1;
+        d->has_baseline = 1;
+        if (!d->variants[0].name)
+            return vo_pnomem(c);
+        VO_TRY(build_variant(c, study, NULL, &d->variants[0]));
+    }
+    if (!k)
+        return d->nvariants ? VIBOPT_OK : vo_perr(c, study, "a study needs variants");
+    vo_pmark m = vo_ppush_key(c, "variants", k);
+    void *it = NULL;
+    struct fy_node *item;
+    for (size_t i = 0; (item = fy_node_sequence_iterate(vo_pderef(list), &it)) != NULL; i++) {
+        vo_pmark mi = vo_ppush_index(c, i, item);
+        d->nvariants++;
+        VO_TRY(parse_variant(c, study, vo_pderef(item), d, d->nvariants - 1));
+        vo_ppop(c, mi);
+    }
+    vo_ppop(c, m);
+    return VIBOPT_OK;
+}
+
+static vibopt_status term_ref(vo_pctx *c, struct fy_node *map, const char *key, int *out)
+{
+    const char *s;
+    size_t len;
+    struct fy_node *k;
+    VO_TRY(vo_pstr(c, map, key, VO_REQ, &s, &len, NULL));
+    for (int t = 0; t < VIBOPT_NTERMS; t++)
+        if (strlen(vibopt_term_name(t)) == len && !memcmp(vibopt_term_name(t), s, len)) {
+            *out = t;
+            return VIBOPT_OK;
+        }
+    struct fy_node *v = vo_pget(map, key, &k);
+    vo_ppush_key(c, key, k);
+    return vo_perr(c, v, "unknown objective term '%.*s' (decoupling, center_of_stiffness, "
+                   "tilt, frequency_placement, shock_deflection, transmissibility, "
+                   "tra_alignment)", (int)len, s);
+}
+
+static vibopt_status parse_pareto(vo_pctx *c, struct fy_node *n, vo_study_def *d)
+{
+    static const char *const keys[] = {"x", "y", "points", "variant", "max_evaluations", NULL};
+    long points = 5, evals = 300;
+    const char *s;
+    size_t len;
+    int has;
+    VO_TRY(vo_pcheck_keys(c, n, keys));
+    VO_TRY(term_ref(c, n, "x", &d->x));
+    VO_TRY(term_ref(c, n, "y", &d->y));
+    if (d->x == d->y)
+        return vo_perr(c, n, "x and y must be two different terms");
+    VO_TRY(vo_pint(c, n, "points", 2, 50, 0, &points, NULL));
+    VO_TRY(vo_pint(c, n, "max_evaluations", 10, 1000000, 0, &evals, NULL));
+    VO_TRY(vo_pstr(c, n, "variant", 0, &s, &len, &has));
+    d->variant = has ? vo_pfind(d->variants, d->nvariants, sizeof *d->variants, s, len) : 0;
+    if (d->variant == VO_NONE) {
+        struct fy_node *k, *v = vo_pget(n, "variant", &k);
+        vo_ppush_key(c, "variant", k);
+        return vo_perr(c, v, "no variant named '%.*s'", (int)len, s);
+    }
+    if (!c->p->design.present)
+        return vo_perr(c, n, "a Pareto sweep needs a design: section");
+    d->points = (size_t)points;
+    d->max_evaluations = (size_t)evals;
+    d->has_pareto = 1;
+    return VIBOPT_OK;
+}
+
+vibopt_status vo_parse_study(vo_pctx *c, struct fy_node *study)
+{
+    static const char *const keys[] = {"variants", "baseline", "pareto", NULL};
+    int baseline = 1;
+    struct fy_node *k, *n;
+    study = vo_pderef(study);
+    VO_TRY(vo_pcheck_keys(c, study, keys));
+    vo_study_def *d = calloc(1, sizeof *d);
+    if (!d)
+        return vo_pnomem(c);
+    c->p->study = d;
+    VO_TRY(vo_pbool(c, study, "baseline", &baseline, NULL));
+    VO_TRY(parse_variants(c, study, d, baseline));
+    if ((n = vo_pget(study, "pareto", &k)), k) {
+        vo_pmark m = vo_ppush_key(c, "pareto", k);
+        VO_TRY(parse_pareto(c, vo_pderef(n), d));
+        vo_ppop(c, m);
+    }
+    return VIBOPT_OK;
+}

@@ -1,0 +1,133 @@
+/* problem.c: lifetime of vibopt_problem and small shared helpers (DOF labels, rotations). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "model/problem_impl.h"
+
+const char *const vo_dof_names[6] = {"x", "y", "z", "rx", "ry", "rz"};
+
+vibopt_problem *vibopt_problem_create(void)
+{
+    vibopt_problem *p = calloc(1, sizeof *p);
+    if (!p)
+        return NULL;
+    p->gravity[2] = -9.80665;
+    p->engine.crank_axis[0] = 1.0;
+    return p;
+}
+
+static void free_design(vo_design *d)
+{
+    for (size_t i = 0; i < d->nvars; i++) {
+        free(d->vars[i].name);
+        free(d->vars[i].mounts);
+        free(d->vars[i].signs);
+    }
+    free(d->vars);
+    for (size_t i = 0; i < d->nparts; i++)
+        free(d->parts[i].name);
+    free(d->parts);
+    for (int t = 0; t < VIBOPT_NTERMS; t++)
+        free(d->terms[t].dofs);
+    for (int c = 0; c < VIBOPT_NCONS; c++)
+        free(d->cons[c].dofs);
+}
+
+void vibopt_problem_free(vibopt_problem *p)
+{
+    if (!p)
+        return;
+    if (p->is_view) {
+        /* a view owns only its mounts array; names belong to the original */
+        free(p->mounts);
+        free(p);
+        return;
+    }
+    for (size_t i = 0; i < p->nmounts; i++)
+        free(p->mounts[i].name);
+    free(p->mounts);
+    free(p->file);
+    free(p->name);
+    for (size_t i = 0; i < p->nbodies; i++)
+        free(p->bodies[i].name);
+    free(p->bodies);
+    for (size_t i = 0; i < p->nloads; i++)
+        free(p->loads[i].name);
+    free(p->loads);
+    for (size_t i = 0; i < p->nshocks; i++) {
+        free(p->shocks[i].name);
+        free(p->shocks[i].file);
+        free(p->shocks[i].table_t);
+        free(p->shocks[i].table_a);
+    }
+    free(p->shocks);
+    for (size_t i = 0; i < p->nharmonics; i++)
+        free(p->harmonics[i].name);
+    free(p->harmonics);
+    free(p->engine.orders);
+    free(p->engine.avoid);
+    free_design(&p->design);
+    vo_study_def_free(p->study);
+    free(p);
+}
+
+vibopt_problem *vo_problem_view(const vibopt_problem *p)
+{
+    vibopt_problem *v = malloc(sizeof *v);
+    if (!v)
+        return NULL;
+    *v = *p;
+    v->is_view = 1;
+    v->errmsg[0] = '\0';
+    v->mounts = malloc((p->nmounts ? p->nmounts : 1) * sizeof *v->mounts);
+    if (!v->mounts) {
+        free(v);
+        return NULL;
+    }
+    if (p->nmounts)
+        memcpy(v->mounts, p->mounts, p->nmounts * sizeof *v->mounts);
+    return v;
+}
+
+const char *vibopt_errmsg(const vibopt_problem *p) { return p ? p->errmsg : "no problem"; }
+const char *vibopt_problem_name(const vibopt_problem *p) { return p->name ? p->name : ""; }
+size_t vibopt_problem_dofs(const vibopt_problem *p) { return 6 * p->nbodies; }
+int vibopt_problem_has_design(const vibopt_problem *p) { return p->design.present; }
+
+void vo_dof_label(const vibopt_problem *p, size_t dof, char *buf, size_t len)
+{
+    size_t b = dof / 6;
+    const char *body = (b < p->nbodies && p->bodies[b].name) ? p->bodies[b].name : "?";
+    snprintf(buf, len, "%s.%s", body, vo_dof_names[dof % 6]);
+}
+
+void vo_rotation(const double abc[3], double T[9])
+{
+    double ca = cos(abc[0]), sa = sin(abc[0]);
+    double cb = cos(abc[1]), sb = sin(abc[1]);
+    double cc = cos(abc[2]), sc = sin(abc[2]);
+    /* T = Rz(c) * Ry(b) * Rx(a), row-major */
+    T[0] = cc * cb;
+    T[1] = cc * sb * sa - sc * ca;
+    T[2] = cc * sb * ca + sc * sa;
+    T[3] = sc * cb;
+    T[4] = sc * sb * sa + cc * ca;
+    T[5] = sc * sb * ca - cc * sa;
+    T[6] = -sb;
+    T[7] = cb * sa;
+    T[8] = cb * ca;
+}
+
+void vo_study_def_free(vo_study_def *def)
+{
+    vo_study_def *d = def;
+    if (!d)
+        return;
+    for (size_t i = 0; i < d->nvariants; i++) {
+        free(d->variants[i].name);
+        free(d->variants[i].text);
+    }
+    free(d->variants);
+    free(d);
+}

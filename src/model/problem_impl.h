@@ -1,0 +1,245 @@
+/* problem_impl.h: the validated problem, as every library module sees it (all SI). */
+#ifndef VO_PROBLEM_IMPL_H
+#define VO_PROBLEM_IMPL_H
+
+#include <stddef.h>
+#include <stdarg.h>
+#include "vibopt/status.h"
+#include "vibopt/problem.h"
+#include "vibopt/terms.h"
+#include "core/error.h"
+
+#define VO_GROUND ((size_t)-1)   /* mount.to of a body-to-ground mount; "no index" elsewhere */
+#define VO_NONE ((size_t)-1)
+
+/* Where a value came from in the problem file (1-based; 0 = unknown). */
+typedef struct vo_loc {
+    int line, col;
+} vo_loc;
+
+typedef struct vo_body {
+    char *name;
+    double mass;          /* kg */
+    double cog[3];        /* m, global */
+    double J[9];          /* inertia tensor about the COG, global axes, row-major, kg m^2 */
+    vo_loc loc;
+} vo_body;
+
+typedef struct vo_mount {
+    char *name;
+    size_t body;          /* index of the first end */
+    size_t to;            /* index of the second end or VO_GROUND */
+    double pos[3];        /* m, global */
+    double orient[3];     /* rad: T = Rz(c) Ry(b) Rx(a) */
+    double k[3];          /* N/m along u v w */
+    double c[3];          /* N s/m along u v w */
+    double eta;           /* hysteretic loss factor */
+    double travel[3];     /* m; 0 where not given */
+    int has_travel;
+    const char *part;     /* catalogue part name, NULL if none (points into vo_design) */
+    vo_loc loc;
+} vo_mount;
+
+typedef struct vo_load {
+    char *name;
+    int gravity;          /* m g on every body */
+    size_t body;          /* VO_NONE when only gravity */
+    double force[3];      /* N */
+    double moment[3];     /* N m */
+    double at[3];         /* m, global point of the force */
+    int has_at;           /* 0: at the body's COG */
+    vo_loc loc;
+} vo_load;
+
+typedef enum vo_pulse {
+    VO_PULSE_HALF_SINE,
+    VO_PULSE_RECTANGULAR,
+    VO_PULSE_TRIANGULAR,
+    VO_PULSE_SAWTOOTH,
+    VO_PULSE_TABLE
+} vo_pulse;
+
+typedef struct vo_shock {
+    char *name;
+    vo_pulse pulse;
+    double peak;          /* m/s^2 (table: ignored, see table) */
+    double duration;      /* s (table: last time) */
+    double dir[3];        /* unit vector */
+    int input_force;      /* 0 base, 1 force (acceleration * mass at each COG) */
+    double t_end;         /* s; 0 = default (duration + 5 periods of the lowest mode) */
+    double dt;            /* output step, s; 0 = default */
+    char *file;           /* table: path as resolved relative to the problem file */
+    size_t ntable;
+    double *table_t;      /* s, strictly increasing */
+    double *table_a;      /* m/s^2 */
+    vo_loc loc;
+} vo_shock;
+
+typedef enum vo_harm_kind { VO_HARM_UNBALANCE, VO_HARM_FORCE } vo_harm_kind;
+
+typedef struct vo_harmonic {
+    char *name;
+    size_t body;
+    vo_harm_kind kind;
+    double unbalance[2];  /* kg m at range start and end (equal when constant) */
+    double dir[3];        /* unit direction of the unbalance force */
+    double force[3];      /* N, fixed amplitude (kind FORCE) */
+    double moment[3];     /* N m, fixed amplitude (kind FORCE) */
+    double at[3];
+    int has_at;
+    double range[2];      /* Hz */
+    size_t points;
+    vo_loc loc;
+} vo_harmonic;
+
+typedef struct vo_engine {
+    int present;
+    int cylinders, strokes;
+    double crank_axis[3]; /* unit; default x */
+    double idle[2], cruise[2];   /* Hz (rpm/60); has_* says which were given */
+    int has_idle, has_cruise;
+    size_t norders;
+    double *orders;       /* multiples of crank speed; "firing" resolves to cylinders*2/strokes */
+    double margin;        /* fraction, e.g. 0.15 */
+    size_t navoid;
+    double *avoid;        /* navoid pairs [a, b] in Hz */
+} vo_engine;
+
+typedef enum vo_param {
+    VO_PARAM_POS_X, VO_PARAM_POS_Y, VO_PARAM_POS_Z,
+    VO_PARAM_ORI_A, VO_PARAM_ORI_B, VO_PARAM_ORI_C,
+    VO_PARAM_K_U, VO_PARAM_K_V, VO_PARAM_K_W,
+    VO_PARAM_K_SCALE,     /* dimensionless factor on all three stiffnesses, initial 1 */
+    VO_NPARAMS
+} vo_param;
+
+typedef struct vo_variable {
+    char *name;
+    vo_param param;
+    size_t nmounts;
+    size_t *mounts;
+    double *signs;        /* per mount: mount value = sign * variable value */
+    double min, max;      /* SI (m, rad, N/m) or factor for K_SCALE */
+    double initial;       /* the design as written */
+    vo_loc loc;
+} vo_variable;
+
+typedef struct vo_part {
+    char *name;
+    double k[3];
+    double c[3];          /* damping of the part, used when has_damping */
+    int has_damping;
+    double travel[3];
+    int has_travel;
+} vo_part;
+
+typedef struct vo_term {
+    int enabled;
+    double weight;
+    size_t load;          /* tilt: load index */
+    size_t shock;         /* shock_deflection: shock index (VO_NONE = all) */
+    size_t harmonic;      /* transmissibility: harmonic index (VO_NONE = all) */
+    size_t ndofs;         /* decoupling: global DOF indices (0 = all) */
+    size_t *dofs;
+    vo_loc loc;
+} vo_term;
+
+typedef struct vo_constraint {
+    int enabled;
+    int has_min, has_max;
+    double min, max;      /* SI; decoupling and shock_deflection as fractions */
+    size_t load;          /* static_deflection, tilt */
+    size_t shock;         /* shock_deflection (VO_NONE = all) */
+    size_t ndofs;         /* decoupling */
+    size_t *dofs;
+    vo_loc loc;
+} vo_constraint;
+
+typedef struct vo_optimizer {
+    char algorithm[64];   /* "auto" or an NLopt name */
+    size_t max_evaluations;
+    size_t starts;
+    unsigned long seed;
+    double xtol_rel, ftol_rel;
+    double max_time;      /* s, 0 = none */
+    vo_loc loc;
+} vo_optimizer;
+
+typedef struct vo_design {
+    int present;
+    size_t nvars;
+    vo_variable *vars;
+    size_t nparts;
+    vo_part *parts;
+    vo_term terms[VIBOPT_NTERMS];
+    vo_constraint cons[VIBOPT_NCONS];
+    vo_optimizer opt;
+} vo_design;
+
+/* One variant: the whole problem text with its overrides applied (and no study:). */
+typedef struct vo_variant {
+    char *name;
+    char *text;
+    size_t len;
+    vo_loc loc;
+} vo_variant;
+
+/* What `study:` says (p->study), read by model/parse_study.c. */
+typedef struct vo_study_def {
+    size_t nvariants;         /* the baseline first when study.baseline is true */
+    int has_baseline;         /* variants[0] is the file as written (study.baseline) */
+    vo_variant *variants;
+    int has_pareto;
+    int x, y;                 /* vibopt_term ids */
+    size_t points;            /* >= 2 */
+    size_t variant;           /* index of the variant the sweep starts from */
+    size_t max_evaluations;   /* per Pareto point */
+} vo_study_def;
+
+/* vo_study_def_free: releases def and all it owns; NULL allowed. */
+void vo_study_def_free(vo_study_def *def);
+
+struct vibopt_problem {
+    char *file;           /* path as given */
+    char *name;
+    double gravity[3];    /* m/s^2 */
+    size_t nbodies, nmounts, nloads, nshocks, nharmonics;
+    vo_body *bodies;
+    vo_mount *mounts;
+    vo_load *loads;
+    vo_shock *shocks;
+    vo_harmonic *harmonics;
+    vo_engine engine;
+    vo_design design;
+    vo_study_def *study;  /* the `study:` section, NULL when absent */
+    int is_view;          /* 1: only mounts is owned (see vo_problem_view) */
+    char errmsg[VO_ERRMSG_MAX];
+};
+
+/* A forbidden band of the engine block (engine speed range x order, widened by the margin)
+ * or an `avoid` band; model/bands.c lists them, for the objective and every writer. */
+typedef struct vo_band {
+    double lo, hi;               /* Hz: the excitation band itself */
+    double flo, fhi;             /* Hz: widened by the margin (the forbidden band) */
+    int kind;                    /* 0 idle, 1 cruise, 2 avoid */
+    double order;                /* engine order (0 for an avoid band) */
+} vo_band;
+
+/* vo_bands: the forbidden bands of p in a fixed order (per order: idle, cruise; then the
+ * avoid bands); fills at most max of them into out (NULL: count only), returns the count. */
+size_t vo_bands(const vibopt_problem *p, vo_band *out, size_t max);
+
+/* DOF label "body.x" etc. into buf (size >= 64+8). */
+void vo_dof_label(const vibopt_problem *p, size_t dof, char *buf, size_t len);
+
+/* Rotation T = Rz(c) Ry(b) Rx(a) (row-major 3x3; columns are u v w). */
+void vo_rotation(const double abc[3], double T[9]);
+
+/* "x" "y" "z" "rx" "ry" "rz". */
+extern const char *const vo_dof_names[6];
+
+/* A view of p with its own copy of the mounts array (names shared, not owned), for
+ * the optimiser to move mounts without touching p. Free with vibopt_problem_free. */
+vibopt_problem *vo_problem_view(const vibopt_problem *p);
+
+#endif

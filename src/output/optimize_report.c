@@ -1,0 +1,234 @@
+/* optimize_report.c: the optimiser's summary text and its results.json object. */
+#include <math.h>
+#include <stdio.h>
+#include "output/optimize_json.h"
+#include "model/problem_impl.h"
+
+#define DEG (180.0 / VO_PI)
+
+/* --- JSON -------------------------------------------------------------------------------- */
+
+static void json_terms(vo_json *j, const char *key, const vibopt_optimize_result *r,
+                       const vibopt_opt_stage *s)
+{
+    vo_json_object_begin(j, key);
+    for (int t = 0; t < VIBOPT_NTERMS; t++)
+        if (r->enabled[t])
+            vo_json_number(j, vibopt_term_name(t), s->terms[t]);
+    vo_json_object_end(j);
+}
+
+static void json_checks(vo_json *j, const char *key, const vibopt_opt_stage *s)
+{
+    vo_json_array_begin(j, key);
+    for (size_t k = 0; k < s->nchecks; k++) {
+        const vibopt_check *c = &s->checks[k];
+        vo_json_object_begin(j, NULL);
+        vo_json_string(j, "name", c->name);
+        vo_json_string(j, "bound", c->bound);
+        vo_json_number(j, "value", c->value);
+        vo_json_number(j, "limit", c->limit);
+        vo_json_bool(j, "satisfied", c->satisfied);
+        vo_json_object_end(j);
+    }
+    vo_json_array_end(j);
+}
+
+static void json_tra(vo_json *j, const vibopt_tra *t, const vibopt_tra *t0)
+{
+    vo_json_object_begin(j, "tra");
+    vo_json_vec(j, "crank_axis", t->crank_axis, 3);
+    vo_json_vec(j, "axis", t->axis, 3);
+    vo_json_int(j, "mode", (long long)t->mode + 1);
+    vo_json_number(j, "mode_frequency_hz", t->mode_frequency_hz);
+    vo_json_vec(j, "mode_axis", t->mode_axis, 3);
+    vo_json_number(j, "angle", t->angle);
+    vo_json_number(j, "angle_initial", t0->angle);
+    vo_json_object_end(j);
+}
+
+static void json_variables(vo_json *j, const vibopt_optimize_result *r)
+{
+    vo_json_array_begin(j, "variables");
+    for (size_t i = 0; i < r->nvars; i++) {
+        const vibopt_opt_variable *v = &r->vars[i];
+        vo_json_object_begin(j, NULL);
+        vo_json_string(j, "name", v->name);
+        vo_json_number(j, "initial", v->initial);
+        vo_json_number(j, "final", v->final);
+        vo_json_number(j, "min", v->min);
+        vo_json_number(j, "max", v->max);
+        vo_json_bool(j, "at_bound", v->at_bound);
+        if (r->has_catalogue)
+            vo_json_number(j, "continuous", v->continuous);
+        vo_json_object_end(j);
+    }
+    vo_json_array_end(j);
+}
+
+static void json_history(vo_json *j, const vibopt_optimize_result *r)
+{
+    vo_json_object_begin(j, "history");
+    vo_json_array_begin(j, "evaluation");
+    for (size_t i = 0; i < r->nhistory; i++)
+        vo_json_int(j, NULL, (long long)r->history[i].evaluation);
+    vo_json_array_end(j);
+    vo_json_array_begin(j, "objective");
+    for (size_t i = 0; i < r->nhistory; i++)
+        vo_json_number(j, NULL, r->history[i].objective);
+    vo_json_array_end(j);
+    vo_json_object_end(j);
+}
+
+static void json_continuous(vo_json *j, const vibopt_optimize_result *r)
+{
+    const vibopt_opt_stage *s = &r->continuous;
+    vo_json_object_begin(j, "continuous");
+    vo_json_number(j, "objective", s->objective);
+    vo_json_bool(j, "feasible", s->feasible);
+    json_terms(j, "terms", r, s);
+    json_checks(j, "constraints", s);
+    vo_json_array_begin(j, "variables");
+    for (size_t i = 0; i < r->nvars; i++) {
+        vo_json_object_begin(j, NULL);
+        vo_json_string(j, "name", r->vars[i].name);
+        vo_json_number(j, "value", r->vars[i].continuous);
+        vo_json_object_end(j);
+    }
+    vo_json_array_end(j);
+    vo_json_object_end(j);
+}
+
+void vo_optimize_json(vo_json *j, const vibopt_problem *p, const vibopt_optimize_result *r)
+{
+    vo_json_object_begin(j, "optimization");
+    vo_json_string(j, "algorithm", r->algorithm);
+    vo_json_string(j, "requested_algorithm", r->requested);
+    vo_json_int(j, "evaluations", (long long)r->evaluations);
+    vo_json_number(j, "objective_initial", r->initial.objective);
+    vo_json_number(j, "objective_final", r->final.objective);
+    json_terms(j, "terms", r, &r->final);
+    json_terms(j, "terms_initial", r, &r->initial);
+    json_checks(j, "constraints", &r->final);
+    json_checks(j, "constraints_initial", &r->initial);
+    json_variables(j, r);
+    vo_json_string(j, "stop_reason", r->stop_reason ? r->stop_reason : "");
+    vo_json_bool(j, "interrupted", r->interrupted);
+    vo_json_bool(j, "feasible", r->feasible);
+    /* no wall-clock time here: the same file and seed must give the same results.json
+     * (the time is in the summary and the report) */
+    vo_json_int(j, "seed", (long long)r->seed);
+    vo_json_int(j, "starts", (long long)r->starts);
+    vo_json_int(j, "runs", (long long)r->runs);
+    json_tra(j, &r->final.tra, &r->initial.tra);
+    if (r->has_catalogue) {
+        vo_json_array_begin(j, "parts");
+        for (size_t m = 0; m < r->nmounts && m < p->nmounts; m++) {
+            vo_json_object_begin(j, NULL);
+            vo_json_string(j, "mount", p->mounts[m].name);
+            if (r->parts[m])
+                vo_json_string(j, "part", r->parts[m]);
+            else
+                vo_json_null(j, "part");
+            vo_json_object_end(j);
+        }
+        vo_json_array_end(j);
+        json_continuous(j, r);
+    }
+    json_history(j, r);
+    vo_json_object_end(j);
+}
+
+/* --- summary ------------------------------------------------------------------------------ */
+
+/* Display factor and unit of a variable's parameter. */
+static double var_scale(vo_param par, const char **unit)
+{
+    if (par <= VO_PARAM_POS_Z) {
+        *unit = "mm";
+        return 1e3;
+    }
+    if (par <= VO_PARAM_ORI_C) {
+        *unit = "deg";
+        return DEG;
+    }
+    if (par <= VO_PARAM_K_W) {
+        *unit = "N/mm";
+        return 1e-3;
+    }
+    *unit = "x";
+    return 1;
+}
+
+static double check_scale(int cons, const char **unit)
+{
+    switch (cons) {
+    case VIBOPT_CONS_FREQUENCY: *unit = "Hz"; return 1;
+    case VIBOPT_CONS_STATIC_DEFLECTION: *unit = "mm"; return 1e3;
+    case VIBOPT_CONS_TILT: *unit = "deg"; return DEG;
+    default: *unit = "%"; return 100;
+    }
+}
+
+static void summary_variables(FILE *out, const vibopt_problem *p, const vibopt_optimize_result *r)
+{
+    fprintf(out, "  variables:\n");
+    for (size_t i = 0; i < r->nvars; i++) {
+        const vibopt_opt_variable *v = &r->vars[i];
+        const char *u;
+        double s = var_scale(i < p->design.nvars ? p->design.vars[i].param : VO_PARAM_K_SCALE, &u);
+        fprintf(out, "    %-20s %10.4g -> %-10.4g %-4s [%g, %g]", v->name, v->initial * s,
+                v->final * s, u, v->min * s, v->max * s);
+        if (r->has_catalogue)
+            fprintf(out, "  (continuous %.4g)", v->continuous * s);
+        fprintf(out, "%s%s\n", v->at_bound ? "  at bound" : "", v->fixed ? "  fixed" : "");
+    }
+}
+
+static void summary_terms(FILE *out, const vibopt_optimize_result *r)
+{
+    fprintf(out, "  objective: %.6g -> %.6g\n", r->initial.objective, r->final.objective);
+    for (int t = 0; t < VIBOPT_NTERMS; t++) {
+        if (!r->enabled[t])
+            continue;
+        fprintf(out, "    %-20s weight %-6g %10.4g -> %.4g\n", vibopt_term_name(t), r->weights[t],
+                r->initial.terms[t], r->final.terms[t]);
+    }
+}
+
+static void summary_checks(FILE *out, const vibopt_optimize_result *r)
+{
+    if (r->final.nchecks)
+        fprintf(out, "  constraints:\n");
+    for (size_t k = 0; k < r->final.nchecks; k++) {
+        const vibopt_check *a = &r->initial.checks[k], *b = &r->final.checks[k];
+        const char *u;
+        double s = check_scale(b->cons, &u);
+        fprintf(out, "    %-17s %s %-4s %10.4g -> %-10.4g (limit %g) %s -> %s\n", b->name, b->bound,
+                u, a->value * s, b->value * s, b->limit * s, a->satisfied ? "pass" : "FAIL",
+                b->satisfied ? "pass" : "FAIL");
+    }
+}
+
+void vibopt_optimize_summary(FILE *out, const vibopt_problem *p, const vibopt_optimize_result *r)
+{
+    fprintf(out, "optimisation: %s (requested %s), %zu starts + initial, %zu runs, %zu "
+                 "evaluations, %.2f s; %s%s\n", r->algorithm, r->requested, r->starts, r->runs,
+            r->evaluations, r->time_s, r->stop_reason ? r->stop_reason : "",
+            r->interrupted ? " (interrupted: best design so far)" : "");
+    summary_variables(out, p, r);
+    summary_terms(out, r);
+    summary_checks(out, r);
+    const vibopt_tra *t = &r->final.tra;
+    fprintf(out, "  torque roll axis [%.3f %.3f %.3f]; roll mode %zu (%.2f Hz) at %.2f deg "
+                 "(initial %.2f deg)\n", t->axis[0], t->axis[1], t->axis[2], t->mode + 1,
+            t->mode_frequency_hz, t->angle * DEG, r->initial.tra.angle * DEG);
+    if (r->has_catalogue) {
+        fprintf(out, "  catalogue (continuous optimum objective %.6g, %s):", r->continuous.objective,
+                r->continuous.feasible ? "feasible" : "infeasible");
+        for (size_t m = 0; m < r->nmounts && m < p->nmounts; m++)
+            fprintf(out, " %s=%s", p->mounts[m].name, r->parts[m] ? r->parts[m] : "-");
+        fputc('\n', out);
+    }
+    fprintf(out, "  result: %s\n", r->feasible ? "feasible" : "INFEASIBLE");
+}

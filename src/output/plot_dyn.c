@@ -1,0 +1,237 @@
+/* plot_dyn.c: shock time histories, frequency responses and optimiser convergence. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <plplot.h>
+#include "vibopt/shock.h"
+#include "vibopt/harmonic.h"
+#include "vibopt/optimize.h"
+#include "solve/analysis_impl.h"
+#include "output/report_impl.h"
+
+#define NT 400
+static const int series_col[] = {VO_C_BEFORE, VO_C_AFTER, VO_C_GREEN, VO_C_PURPLE,
+                                 VO_C_FG, VO_C_IDLE_DARK, VO_C_CRUISE_DARK};
+#define NCOL (sizeof series_col / sizeof series_col[0])
+
+/* Sampled mount deflections (mm) of one design: d[(t * nm + m) * 3 + axis]. */
+typedef struct history {
+    double t[NT];
+    double *d;
+} history;
+
+static vibopt_status sample_shock(const vo_rep *r, size_t k, size_t idx, history *h)
+{
+    const vibopt_problem *p = r->p[k];
+    size_t nm = p->nmounts;
+    h->d = malloc(NT * 3 * (nm ? nm : 1) * sizeof *h->d);
+    if (!h->d)
+        return VIBOPT_ENOMEM;
+    vibopt_status st = vibopt_shock_peaks(r->shock[k], p, idx);
+    double tend = vibopt_shock_result_get(r->shock[k], idx)->t_end;
+    for (size_t i = 0; st == VIBOPT_OK && i < NT; i++) {
+        h->t[i] = tend * (double)i / (NT - 1);
+        st = vibopt_shock_response(r->shock[k], idx, h->t[i], NULL, h->d + i * 3 * nm);
+        for (size_t j = 0; j < 3 * nm; j++)
+            h->d[i * 3 * nm + j] *= 1e3;
+    }
+    return st;
+}
+
+static void shock_panel(const vo_rep *r, const history *h, int axis, const char *title)
+{
+    static const char *const ax[3] = {"u", "v", "w"};
+    const vibopt_problem *p = r->p[r->ndesigns - 1];
+    size_t nm = p->nmounts, last = r->ndesigns - 1;
+    double ymax = 0, tmax = 0;
+    for (size_t k = 0; k < r->ndesigns; k++) {
+        tmax = fmax(tmax, h[k].t[NT - 1]);
+        for (size_t i = 0; i < NT * nm; i++)
+            ymax = fmax(ymax, fabs(h[k].d[i * 3 + (size_t)axis]));
+    }
+    for (size_t m = 0; m < nm; m++)
+        if (p->mounts[m].has_travel)
+            ymax = fmax(ymax, 1e3 * p->mounts[m].travel[axis]);
+    ymax = ymax > 0 ? 1.1 * ymax : 1;
+    vo_plot_frame(0, tmax > 0 ? tmax : 1, -ymax, ymax, 0.15, "bcnst", "bcnstv");
+    char yl[64];
+    snprintf(yl, sizeof yl, "deflection %s (mm)", ax[axis]);
+    pllab(axis == 2 ? "time (s)" : "", yl, axis == 0 ? title : "");
+    PLFLT y[NT];
+    for (size_t k = 0; k < r->ndesigns; k++)
+        for (size_t m = 0; m < nm; m++) {
+            for (size_t i = 0; i < NT; i++)
+                y[i] = h[k].d[(i * nm + m) * 3 + (size_t)axis];
+            plcol0(k == last ? series_col[m % NCOL] : VO_C_GREY);
+            plwidth(k == last ? 1.5 : 0.8);
+            plline(NT, h[k].t, y);
+        }
+    /* travel limits solid and thick: PLplot draws a dashed line as one path per dash */
+    plwidth(2.5);
+    for (size_t m = 0; m < nm; m++) {
+        double tr = 1e3 * p->mounts[m].travel[axis];
+        if (!p->mounts[m].has_travel || !(tr > 0))
+            continue;
+        PLFLT tx[2] = {0, tmax}, ty[2] = {tr, tr}, ny[2] = {-tr, -tr};
+        plcol0(series_col[m % NCOL]);
+        plline(2, tx, ty);
+        plline(2, tx, ny);
+    }
+    plwidth(1);
+    for (size_t m = 0; axis == 0 && m < nm; m++) {
+        plcol0(series_col[m % NCOL]);
+        plmtex("rv", 1.0, 1.0 - 0.14 * (double)m, 0, p->mounts[m].name);
+    }
+}
+
+vibopt_status vo_plot_shock(const vo_rep *r, size_t idx, const char *file)
+{
+    history h[2] = {{{0}, NULL}, {{0}, NULL}};
+    vibopt_status st = VIBOPT_OK;
+    for (size_t k = 0; st == VIBOPT_OK && k < r->ndesigns; k++)
+        st = sample_shock(r, k, idx, &h[k]);
+    if (st != VIBOPT_OK) {
+        free(h[0].d);
+        free(h[1].d);
+        return vo_set_error(r->err, st, "shock %s: response not available",
+                            r->p[0]->shocks[idx].name);
+    }
+    vo_plot pl;
+    st = vo_plot_begin(&pl, r->dir, file, 800, 640, 1, 3, r->err);
+    if (st == VIBOPT_OK) {
+        char title[128];
+        snprintf(title, sizeof title, "Shock %s: mount deflections and travel limits (thick lines)",
+                 r->p[0]->shocks[idx].name);
+        for (int a = 0; a < 3; a++)
+            shock_panel(r, h, a, title);
+        st = vo_plot_end(&pl, r->err);
+    }
+    free(h[0].d);
+    free(h[1].d);
+    return st;
+}
+
+/* ---- frequency response ---- */
+
+static double lg(double v, double floor) { return log10(v > floor ? v : floor); }
+
+static void harm_range(const vo_rep *r, size_t idx, int trans, double lim[4])
+{
+    double lo = INFINITY, hi = 0;
+    lim[0] = INFINITY;
+    lim[1] = -INFINITY;
+    for (size_t k = 0; k < r->ndesigns; k++) {
+        const vibopt_harmonic_result *x = vibopt_harmonic_result_get(r->harm[k], idx);
+        lim[0] = fmin(lim[0], x->freq_hz[0]);
+        lim[1] = fmax(lim[1], x->freq_hz[x->npoints - 1]);
+        for (size_t i = 0; i < x->npoints; i++)
+            for (size_t j = 0; j < (trans ? 1 : x->n); j++) {
+                double v = trans ? x->total_transmissibility[i] : 1e3 * x->amplitude[i * x->n + j];
+                if (!trans && j % 6 >= 3)
+                    continue;
+                if (isfinite(v) && v > 0) {
+                    lo = fmin(lo, v);
+                    hi = fmax(hi, v);
+                }
+            }
+    }
+    if (!(hi > 0)) {
+        lo = 1e-3;
+        hi = 1;
+    }
+    lo = fmax(lo, hi * 1e-6);
+    lim[2] = log10(lo) - 0.1;
+    lim[3] = log10(hi) + 0.2 > lim[2] + 0.5 ? log10(hi) + 0.2 : lim[2] + 0.5;
+    if (!(lim[1] > lim[0]))
+        lim[1] = lim[0] + 1;
+}
+
+static void harm_panel(const vo_rep *r, size_t idx, int trans)
+{
+    double lim[4];
+    char lab[160];
+    harm_range(r, idx, trans, lim);
+    vo_plot_frame(lim[0], lim[1], lim[2], lim[3], trans ? 0 : 0.2, "bcnst", "bcnstlv");
+    pllab("frequency (Hz)", trans ? "total force transmissibility" : "COG amplitude (mm)",
+          trans ? "Transmissibility to ground" : "Frequency response");
+    double floor = pow(10, lim[2]);
+    for (size_t k = 0; k < r->ndesigns; k++) {
+        const vibopt_harmonic_result *x = vibopt_harmonic_result_get(r->harm[k], idx);
+        PLFLT *y = malloc(x->npoints * sizeof *y);
+        if (!y)
+            return;
+        pllsty(k + 1 == r->ndesigns ? 1 : 2);
+        for (size_t j = 0; j < (trans ? 1 : x->n); j++) {
+            if (!trans && j % 6 >= 3)
+                continue;
+            for (size_t i = 0; i < x->npoints; i++)
+                y[i] = lg(trans ? x->total_transmissibility[i]
+                                : 1e3 * x->amplitude[i * x->n + j], floor);
+            plcol0(series_col[(trans ? 1u : 3 * (j / 6) + j % 6) % NCOL]);
+            plline((PLINT)x->npoints, x->freq_hz, y);
+            if (!trans && k + 1 == r->ndesigns) {
+                vo_dof_label(r->p[k], j, lab, sizeof lab);
+                plmtex("rv", 1.0, 1.0 - 0.08 * (double)(j % 6 + 3 * (j / 6)), 0, lab);
+            }
+        }
+        free(y);
+    }
+    pllsty(1);
+}
+
+vibopt_status vo_plot_harmonic(const vo_rep *r, size_t idx, const char *file)
+{
+    vo_plot pl;
+    vibopt_status st = vo_plot_begin(&pl, r->dir, file, 1000, 420, 2, 1, r->err);
+    if (st != VIBOPT_OK)
+        return st;
+    harm_panel(r, idx, 0);
+    harm_panel(r, idx, 1);
+    return vo_plot_end(&pl, r->err);
+}
+
+/* ---- convergence ---- */
+
+vibopt_status vo_plot_convergence(const vo_rep *r, size_t idx, const char *file)
+{
+    const vibopt_optimize_result *o = r->opt;
+    (void)idx;
+    size_t n = o->nhistory;
+    PLFLT *x = calloc(2 * (n ? n : 1), sizeof *x);
+    if (!x)
+        return vo_set_error(r->err, VIBOPT_ENOMEM, "out of memory");
+    PLFLT *y = x + n;
+    /* log scale only when the objective falls by more than a decade (labels are decades) */
+    double lo = INFINITY, hi = 0;
+    int logy = 1;
+    for (size_t i = 0; i < n; i++) {
+        logy &= o->history[i].objective > 0 && isfinite(o->history[i].objective);
+        lo = fmin(lo, o->history[i].objective);
+        hi = fmax(hi, o->history[i].objective);
+    }
+    logy = logy && hi > 20 * lo;
+    for (size_t i = 0; i < n; i++) {
+        x[i] = (double)o->history[i].evaluation;
+        y[i] = logy ? log10(o->history[i].objective) : o->history[i].objective;
+    }
+    double lim[4];
+    vo_plot_range(x, n, 0.02, &lim[0], &lim[1]);
+    vo_plot_range(y, n, 0.05, &lim[2], &lim[3]);
+    vo_plot pl;
+    vibopt_status st = vo_plot_begin(&pl, r->dir, file, 800, 400, 1, 1, r->err);
+    if (st == VIBOPT_OK) {
+        plenv(lim[0], lim[1], lim[2], lim[3], 0, logy ? 20 : 0);
+        pllab("design evaluations", "best objective (dimensionless)", "Optimiser convergence");
+        plcol0(VO_C_BEFORE);
+        plwidth(1.5);
+        plline((PLINT)n, x, y);
+        plwidth(1);
+        for (size_t i = 0; i < n; i++) {
+            plcol0(o->history[i].feasible ? VO_C_GREEN : VO_C_AFTER);
+            plpoin(1, &x[i], &y[i], 17);
+        }
+        st = vo_plot_end(&pl, r->err);
+    }
+    free(x);
+    return st;
+}

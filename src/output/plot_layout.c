@@ -1,0 +1,167 @@
+/* plot_layout.c: top and side views of the bodies with mounts and centres of stiffness. */
+#include <math.h>
+#include <stdio.h>
+#include <plplot.h>
+#include "solve/analysis_impl.h"
+#include "output/report_impl.h"
+
+/* Half sizes (m) of the uniform box with the body's mass and principal moments
+ * (diagonal of J), a readable outline of the body. */
+static void body_box(const vo_body *b, double half[3])
+{
+    const double *J = b->J;
+    double I[3] = {J[0], J[4], J[8]};
+    for (int i = 0; i < 3; i++) {
+        double s = I[(i + 1) % 3] + I[(i + 2) % 3] - I[i];
+        /* I_x = m (b^2 + c^2) / 12 for full sides: side_x^2 = 6 (Iy + Iz - Ix) / m */
+        double side2 = b->mass > 0 ? 6 * s / b->mass : 0;
+        half[i] = side2 > 0 ? 0.5 * sqrt(side2) : 0;
+    }
+}
+
+typedef struct view {
+    int ax, ay;                  /* global axes shown horizontally and vertically */
+    const char *title, *xl, *yl;
+} view;
+
+static void add(double *v, size_t *n, size_t max, double x)
+{
+    if (*n < max && isfinite(x))
+        v[(*n)++] = 1e3 * x;
+}
+
+/* Axis ranges (mm) holding every mount, COG, COS and body outline of every design. */
+static void view_range(const vo_rep *r, const view *w, double lim[4])
+{
+    enum { MAX = 512 };
+    double xs[MAX], ys[MAX];
+    size_t nx = 0, ny = 0;
+    for (size_t d = 0; d < r->ndesigns; d++) {
+        const vibopt_problem *p = r->p[d];
+        for (size_t i = 0; i < p->nmounts; i++) {
+            add(xs, &nx, MAX, p->mounts[i].pos[w->ax]);
+            add(ys, &ny, MAX, p->mounts[i].pos[w->ay]);
+        }
+        for (size_t b = 0; b < p->nbodies; b++) {
+            double h[3];
+            body_box(&p->bodies[b], h);
+            const vibopt_cos *c = vibopt_analysis_cos(r->a[d], b);
+            add(xs, &nx, MAX, p->bodies[b].cog[w->ax] - h[w->ax]);
+            add(xs, &nx, MAX, p->bodies[b].cog[w->ax] + h[w->ax]);
+            add(ys, &ny, MAX, p->bodies[b].cog[w->ay] - h[w->ay]);
+            add(ys, &ny, MAX, p->bodies[b].cog[w->ay] + h[w->ay]);
+            add(xs, &nx, MAX, c->position[w->ax]);
+            add(ys, &ny, MAX, c->position[w->ay]);
+        }
+    }
+    vo_plot_range(xs, nx, 0.12, &lim[0], &lim[1]);
+    lim[1] += 0.15 * (lim[1] - lim[0]);          /* room for the mount labels */
+    vo_plot_range(ys, ny, 0.12, &lim[2], &lim[3]);
+}
+
+static void draw_bodies(const vibopt_problem *p, const view *w)
+{
+    for (size_t b = 0; b < p->nbodies; b++) {
+        double h[3];
+        body_box(&p->bodies[b], h);
+        double cx = 1e3 * p->bodies[b].cog[w->ax], cy = 1e3 * p->bodies[b].cog[w->ay];
+        double hx = 1e3 * h[w->ax], hy = 1e3 * h[w->ay];
+        PLFLT x[5] = {cx - hx, cx + hx, cx + hx, cx - hx, cx - hx};
+        PLFLT y[5] = {cy - hy, cy - hy, cy + hy, cy + hy, cy - hy};
+        plcol0(VO_C_LIGHT);
+        plfill(4, x, y);
+        plcol0(VO_C_GREY);
+        plline(5, x, y);
+        plcol0(VO_C_FG);
+        plssym(0, 2.0);
+        plpoin(1, &cx, &cy, 2);
+        plptex(cx, cy - 0.06 * (hy > 0 ? hy : 1), 0, 0, 0.5, "COG");
+    }
+}
+
+/* 1 when an earlier mount projects onto (nearly) the same point of this view: mirror pairs
+ * coincide in the side view, and their labels would be printed over each other. */
+static int hidden_behind(const vibopt_problem *p, size_t i, const view *w)
+{
+    for (size_t j = 0; j < i; j++)
+        if (fabs(p->mounts[j].pos[w->ax] - p->mounts[i].pos[w->ax]) < 0.02 &&
+            fabs(p->mounts[j].pos[w->ay] - p->mounts[i].pos[w->ay]) < 0.02)
+            return 1;
+    return 0;
+}
+
+static void draw_design(const vo_rep *r, size_t d, const view *w)
+{
+    const vibopt_problem *p = r->p[d];
+    int col = (r->ndesigns == 2 && d == 0) ? VO_C_BEFORE : VO_C_AFTER;
+    int last = d + 1 == r->ndesigns;
+    plcol0(col);
+    for (size_t i = 0; i < p->nmounts; i++) {
+        PLFLT x = 1e3 * p->mounts[i].pos[w->ax], y = 1e3 * p->mounts[i].pos[w->ay];
+        plssym(0, 1.6);
+        plpoin(1, &x, &y, last ? 17 : 4);
+        if (last && !hidden_behind(p, i, w)) {
+            plschr(0, 0.6);
+            plptex(x, y, 0, 0, -0.15, p->mounts[i].name);
+            plschr(0, 0.8);
+        }
+        if (last && r->ndesigns == 2) {
+            /* where the mount moved from */
+            PLFLT lx[2] = {1e3 * r->p[0]->mounts[i].pos[w->ax], x};
+            PLFLT ly[2] = {1e3 * r->p[0]->mounts[i].pos[w->ay], y};
+            pllsty(3);
+            plline(2, lx, ly);
+            pllsty(1);
+        }
+    }
+    for (size_t b = 0; b < p->nbodies; b++) {
+        const vibopt_cos *c = vibopt_analysis_cos(r->a[d], b);
+        if (!c->ok)
+            continue;
+        PLFLT x = 1e3 * c->position[w->ax], y = 1e3 * c->position[w->ay];
+        PLFLT x0, x1, y0, y1;
+        plgvpw(&x0, &x1, &y0, &y1);
+        vo_plot_diamond(x, y, 0.018 * (x1 - x0), 0.018 * (y1 - y0), last);
+        plptex(x - 0.025 * (x1 - x0), y, 0, 0, 1, "CoS");
+    }
+}
+
+static void legend_line(const vo_rep *r)
+{
+    char buf[256];
+    if (r->ndesigns == 2)
+        snprintf(buf, sizeof buf, "hollow blue: %s, filled orange: %s, dotted: move", r->label[0],
+                 r->label[1]);
+    else
+        snprintf(buf, sizeof buf, "dots: mounts");
+    plcol0(VO_C_FG);
+    plschr(0, 0.7);
+    plmtex("b", 5.0, 0.5, 0.5, buf);
+    plmtex("b", 6.3, 0.5, 0.5, "diamond: centre of stiffness (CoS); box: body of equal inertia");
+    plschr(0, 0.8);
+}
+
+vibopt_status vo_plot_layout(const vo_rep *r, size_t idx, const char *file)
+{
+    (void)idx;
+    static const view views[2] = {
+        {0, 1, "Top view (looking down -z)", "x (mm)", "y (mm)"},
+        {0, 2, "Side view (looking along +y)", "x (mm)", "z (mm)"}};
+    vo_plot pl;
+    vibopt_status st = vo_plot_begin(&pl, r->dir, file, 1000, 480, 2, 1, r->err);
+    if (st != VIBOPT_OK)
+        return st;
+    for (int v = 0; v < 2; v++) {
+        double lim[4];
+        view_range(r, &views[v], lim);
+        plcol0(VO_C_FG);
+        plenv(lim[0], lim[1], lim[2], lim[3], 1, 0);
+        pllab(views[v].xl, views[v].yl, views[v].title);
+        draw_bodies(r->p[0], &views[v]);
+        for (size_t d = 0; d < r->ndesigns; d++)
+            draw_design(r, d, &views[v]);
+        if (v == 1)
+            legend_line(r);
+    }
+    return vo_plot_end(&pl, r->err);
+}

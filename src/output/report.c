@@ -1,0 +1,188 @@
+/* report.c: vibopt_report_write: report.html + report.md with their plots, section order. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "vibopt/optimize.h"
+#include "vibopt/shock.h"
+#include "vibopt/harmonic.h"
+#include "solve/analysis_impl.h"
+#include "output/report_impl.h"
+
+vibopt_status vibopt_sha256_file(const char *path, char hex[65])
+{
+    return vo_sha256_file(path, hex) == 0 ? VIBOPT_OK : VIBOPT_EIO;
+}
+
+/* Shock and harmonic responses of each design, for the tables and plots: the analysis has
+ * computed them already; the plots re-run a shock (same design) for its time history. */
+static void run_dynamics(vo_rep *r)
+{
+    for (size_t d = 0; d < r->ndesigns; d++) {
+        const vibopt_problem *p = r->p[d];
+        r->shock[d] = p->nshocks ? r->a[d]->shock : NULL;
+        r->shock_ok[d] = r->shock[d] != NULL;
+        for (size_t i = 0; r->shock_ok[d] && i < p->nshocks; i++)
+            r->shock_ok[d] = vibopt_shock_result_get(r->shock[d], i)->valid;
+        r->harm[d] = p->nharmonics ? r->a[d]->harm : NULL;
+        r->harm_ok[d] = r->harm[d] != NULL;
+        for (size_t i = 0; r->harm_ok[d] && i < p->nharmonics; i++)
+            r->harm_ok[d] = vibopt_harmonic_result_get(r->harm[d], i)->valid;
+    }
+}
+
+static void rep_init(vo_rep *r, const vibopt_run *run, const char *dir,
+                     const vibopt_report_cfg *cfg, char *err)
+{
+    memset(r, 0, sizeof *r);
+    r->run = run;
+    r->cfg = cfg;
+    r->opt = run->opt;
+    r->dir = dir;
+    r->err = err;
+    r->plots = !(cfg && cfg->no_plots);
+    if (run->initial) {
+        r->ndesigns = 2;
+        r->p[0] = run->problem;
+        r->a[0] = run->initial;
+        r->label[0] = "as given";
+        r->p[1] = run->final_design;
+        r->a[1] = run->final;
+        r->label[1] = "optimised";
+    } else {
+        r->ndesigns = 1;
+        r->p[0] = run->final_design ? run->final_design : run->problem;
+        r->a[0] = run->final;
+        r->label[0] = "design";
+    }
+    r->nbands = vo_bands(r->p[0], r->bands, VO_REP_MAXBANDS);
+    if (r->nbands > VO_REP_MAXBANDS)
+        r->nbands = VO_REP_MAXBANDS;
+}
+
+static void nav(vo_doc *d)
+{
+    static const char *const ids[][2] = {
+        {"problem", "Problem"}, {"design", "Design"}, {"modes", "Modes"},
+        {"cos", "Centre of stiffness"}, {"static", "Static"}, {"shock", "Shock"},
+        {"harmonic", "Harmonic"}, {"objective", "Objective"}, {"optimizer", "Optimiser"},
+        {"layout", "Layout"}, {"reproducibility", "Reproducibility"}};
+    fputs("<nav>", d->html);
+    for (size_t i = 0; i < sizeof ids / sizeof ids[0]; i++)
+        fprintf(d->html, "<a href=\"#%s\">%s</a>", ids[i][0], ids[i][1]);
+    fputs("</nav>\n", d->html);
+}
+
+static void verdict(const vo_rep *r, vo_doc *d)
+{
+    const vibopt_problem *p = r->p[r->ndesigns - 1];
+    const vibopt_optimize_result *o = r->opt;
+    if (o)
+        vo_doc_para(d, "Optimised design of %s: %s; objective %.4g -> %.4g after %zu "
+                    "evaluations (%s).", p->name, r->run->feasible ? "feasible" : "INFEASIBLE",
+                    o->initial.objective, o->final.objective, o->evaluations, o->algorithm);
+    else
+        vo_doc_para(d, "Analysis of %s as written (%zu bodies, %zu mounts).", p->name,
+                    p->nbodies, p->nmounts);
+}
+
+static void reproducibility(vo_rep *r, vo_doc *d)
+{
+    const vibopt_report_cfg *c = r->cfg;
+    const char *path = c && c->problem_path ? c->problem_path : r->run->problem->file;
+    char hex[65] = "unavailable";
+    if (!path || vo_sha256_file(path, hex) != 0)
+        snprintf(hex, sizeof hex, "unavailable");
+    vo_doc_heading(d, 1, "reproducibility", "Reproducibility");
+    vo_doc_table(d);
+    vo_doc_cell(d, "item");
+    vo_doc_cell(d, "value");
+    vo_doc_row(d);
+    vo_doc_cell(d, "vibopt version");
+    vo_doc_cell(d, "%s", vibopt_version());
+    vo_doc_row(d);
+    vo_doc_cell(d, "problem file");
+    vo_doc_cell(d, "%s", path ? path : "");
+    vo_doc_row(d);
+    vo_doc_cell(d, "SHA-256");
+    vo_doc_cell(d, "%s", hex);
+    vo_doc_row(d);
+    vo_doc_cell(d, "command line");
+    vo_doc_cell(d, "%s", c && c->command_line ? c->command_line : "");
+    vo_doc_row(d);
+    vo_doc_table_end(d);
+    vo_doc_para(d, "vibopt %s, problem sha256 %s, command: %s", vibopt_version(), hex,
+                c && c->command_line ? c->command_line : "");
+}
+
+static void write_body(vo_rep *r, vo_doc *d)
+{
+    char title[256];
+    snprintf(title, sizeof title, "vibopt report: %s", r->p[0]->name);
+    vo_doc_begin(d, title);
+    nav(d);
+    verdict(r, d);
+    vo_rep_problem(r, d);
+    vo_rep_design(r, d);
+    vo_rep_modes(r, d);
+    vo_rep_cos(r, d);
+    vo_rep_static(r, d);
+    vo_rep_shock(r, d);
+    vo_rep_harmonic(r, d);
+    vo_rep_objective(r, d);
+    vo_rep_optimizer(r, d);
+    vo_doc_heading(d, 1, "layout", "Layout: top and side views");
+    vo_rep_plot(r, d, vo_plot_layout, 0, "plot-layout.svg",
+                "Mount positions, COG and centre of stiffness seen from above and from the "
+                "side (mm).");
+    reproducibility(r, d);
+    vo_doc_end(d);
+}
+
+static vibopt_status write_files(vo_rep *r, char *err)
+{
+    vo_outfile h, m;
+    vibopt_status st = vo_outfile_open(&h, r->dir, "report.html", err);
+    if (st != VIBOPT_OK)
+        return st;
+    if ((st = vo_outfile_open(&m, r->dir, "report.md", err)) != VIBOPT_OK) {
+        vo_outfile_abort(&h);
+        return st;
+    }
+    vo_doc d;
+    memset(&d, 0, sizeof d);
+    d.html = h.f;
+    d.md = m.f;
+    d.dir = r->dir;
+    write_body(r, &d);
+    st = vo_outfile_commit(&h, err);
+    if (st != VIBOPT_OK) {
+        vo_outfile_abort(&m);
+        return st;
+    }
+    return vo_outfile_commit(&m, err);
+}
+
+vibopt_status vibopt_report_write(const vibopt_run *run, const char *dir,
+                                  const vibopt_report_cfg *cfg)
+{
+    char err[VO_ERRMSG_MAX] = "";
+    vo_rep *r = calloc(1, sizeof *r);
+    vibopt_status st = r ? VIBOPT_OK : VIBOPT_ENOMEM;
+    if (!r)
+        snprintf(err, sizeof err, "out of memory");
+    if (st == VIBOPT_OK && (!run || !run->final || !dir))
+        st = vo_set_error(err, VIBOPT_EARG, "vibopt_report_write: run, final and dir needed");
+    if (st == VIBOPT_OK)
+        st = vo_mkdirs(dir, err);
+    if (st == VIBOPT_OK) {
+        rep_init(r, run, dir, cfg, err);
+        run_dynamics(r);
+        st = write_files(r, err);
+        if (st == VIBOPT_OK)
+            st = r->plot_status;
+    }
+    free(r);
+    if (st != VIBOPT_OK && cfg && cfg->errbuf && cfg->errlen)
+        snprintf(cfg->errbuf, cfg->errlen, "%s", err);
+    return st;
+}

@@ -1,0 +1,171 @@
+/* report_dyn.c: report sections on shock peaks against travel and harmonic peaks. */
+#include <math.h>
+#include <string.h>
+#include "vibopt/shock.h"
+#include "vibopt/harmonic.h"
+#include "solve/analysis_impl.h"
+#include "output/report_impl.h"
+
+#define MM 1e3
+#define DEG (180.0 / VO_PI)
+
+static void shock_mounts(const vo_rep *r, size_t idx, vo_doc *d)
+{
+    static const char *const h[] = {"mount", "design", "peak u (mm)", "v", "w", "travel u (mm)",
+                                    "v", "w", "of travel (%)", "within travel", NULL};
+    vo_doc_table_head(d, h);
+    for (size_t m = 0; m < r->p[0]->nmounts; m++)
+        for (size_t k = 0; k < r->ndesigns; k++) {
+            const vibopt_shock_result *s = vibopt_shock_result_get(r->shock[k], idx);
+            const vibopt_shock_mount_peak *pk = &s->mounts[m];
+            const vo_mount *mt = &r->p[k]->mounts[m];
+            double use = 0;
+            vo_doc_cell(d, "%s", mt->name);
+            vo_doc_cell(d, "%s", r->label[k]);
+            for (int i = 0; i < 3; i++)
+                vo_doc_cell(d, "%.3f", MM * pk->peak_deflection[i]);
+            for (int i = 0; i < 3; i++) {
+                if (pk->has_travel)
+                    vo_doc_cell(d, "%.1f", MM * mt->travel[i]);
+                else
+                    vo_doc_cell(d, "-");
+                use = fmax(use, pk->utilisation[i]);
+            }
+            if (pk->has_travel) {
+                vo_doc_cell(d, "%.1f", 100 * use);
+                vo_doc_cell(d, "%s", use <= 1 ? "pass" : "FAIL");
+            } else {
+                vo_doc_cell(d, "-");
+                vo_doc_cell(d, "-");
+            }
+            vo_doc_row(d);
+        }
+    vo_doc_table_end(d);
+}
+
+static void shock_bodies(const vo_rep *r, size_t idx, vo_doc *d)
+{
+    static const char *const h[] = {"body", "design", "peak x (mm)", "y", "z", "peak rx (deg)",
+                                    "ry", "rz", NULL};
+    vo_doc_table_head(d, h);
+    for (size_t b = 0; b < r->p[0]->nbodies; b++)
+        for (size_t k = 0; k < r->ndesigns; k++) {
+            const vibopt_shock_result *s = vibopt_shock_result_get(r->shock[k], idx);
+            vo_doc_cell(d, "%s", r->p[k]->bodies[b].name);
+            vo_doc_cell(d, "%s", r->label[k]);
+            for (int i = 0; i < 3; i++)
+                vo_doc_cell(d, "%.3f", MM * s->bodies[b].peak_translation[i]);
+            for (int i = 0; i < 3; i++)
+                vo_doc_cell(d, "%.4f", DEG * s->bodies[b].peak_rotation[i]);
+            vo_doc_row(d);
+        }
+    vo_doc_table_end(d);
+}
+
+static int all_ok(const int *ok, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        if (!ok[i])
+            return 0;
+    return 1;
+}
+
+void vo_rep_shock(vo_rep *r, vo_doc *d)
+{
+    char title[160], file[160], id[32];
+    vo_doc_heading(d, 1, "shock", "Shock: peak mount deflections against travel");
+    if (!r->p[0]->nshocks) {
+        vo_doc_para(d, "No shock pulses in this problem.");
+        return;
+    }
+    if (!all_ok(r->shock_ok, r->ndesigns)) {
+        vo_doc_para(d, "The shock response could not be computed for every design.");
+        return;
+    }
+    for (size_t i = 0; i < r->p[0]->nshocks; i++) {
+        const vo_shock *s = &r->p[0]->shocks[i];
+        snprintf(title, sizeof title, "Shock %s", s->name);
+        snprintf(id, sizeof id, "shock-%zu", i + 1);
+        vo_doc_heading(d, 2, id, title);
+        vo_doc_para(d, "Peaks over [0, %.3f s] of the response from rest.",
+                    vibopt_shock_result_get(r->shock[r->ndesigns - 1], i)->t_end);
+        shock_mounts(r, i, d);
+        shock_bodies(r, i, d);
+        snprintf(file, sizeof file, "plot-shock-%zu.svg", i + 1);
+        vo_rep_plot(r, d, vo_plot_shock, i, file,
+                    "Mount deflections along u, v, w during the shock, with the travel limits "
+                    "(thick horizontal lines); thin grey: the design as given.");
+    }
+}
+
+static void harmonic_peaks(const vo_rep *r, size_t idx, vo_doc *d)
+{
+    static const char *const h[] = {"DOF", "design", "peak at (Hz)", "amplitude", "unit", NULL};
+    char lab[160];
+    vo_doc_table_head(d, h);
+    for (size_t k6 = 0; k6 < 6 * r->p[0]->nbodies; k6++)
+        for (size_t k = 0; k < r->ndesigns; k++) {
+            const vibopt_harmonic_result *x = vibopt_harmonic_result_get(r->harm[k], idx);
+            int rot = k6 % 6 >= 3;
+            vo_dof_label(r->p[k], k6, lab, sizeof lab);
+            vo_doc_cell(d, "%s", lab);
+            vo_doc_cell(d, "%s", r->label[k]);
+            vo_doc_cell(d, "%.3f", x->peaks[k6].frequency_hz);
+            vo_doc_cell(d, "%.4g", (rot ? DEG : MM) * x->peaks[k6].amplitude);
+            vo_doc_cell(d, "%s", rot ? "deg" : "mm");
+            vo_doc_row(d);
+        }
+    vo_doc_table_end(d);
+}
+
+static void harmonic_mounts(const vo_rep *r, size_t idx, vo_doc *d)
+{
+    static const char *const h[] = {"mount", "design", "peak force u (N)", "v", "w",
+                                    "peak transmissibility", "at (Hz)", NULL};
+    vo_doc_table_head(d, h);
+    for (size_t m = 0; m < r->p[0]->nmounts; m++)
+        for (size_t k = 0; k < r->ndesigns; k++) {
+            const vibopt_harmonic_result *x = vibopt_harmonic_result_get(r->harm[k], idx);
+            const vibopt_harmonic_mount_peak *pk = &x->mounts[m];
+            vo_doc_cell(d, "%s", r->p[k]->mounts[m].name);
+            vo_doc_cell(d, "%s", r->label[k]);
+            for (int i = 0; i < 3; i++)
+                vo_doc_cell(d, "%.1f", pk->peak_force[i]);
+            vo_doc_cell(d, "%.3f", pk->peak_transmissibility);
+            vo_doc_cell(d, "%.2f", pk->frequency_of_transmissibility);
+            vo_doc_row(d);
+        }
+    vo_doc_table_end(d);
+}
+
+void vo_rep_harmonic(vo_rep *r, vo_doc *d)
+{
+    char title[160], file[160], id[32];
+    vo_doc_heading(d, 1, "harmonic", "Harmonic response: peaks and transmissibility");
+    if (!r->p[0]->nharmonics) {
+        vo_doc_para(d, "No harmonic excitations in this problem.");
+        return;
+    }
+    if (!all_ok(r->harm_ok, r->ndesigns)) {
+        vo_doc_para(d, "The frequency response could not be computed for every design.");
+        return;
+    }
+    for (size_t i = 0; i < r->p[0]->nharmonics; i++) {
+        snprintf(title, sizeof title, "Excitation %s", r->p[0]->harmonics[i].name);
+        snprintf(id, sizeof id, "harmonic-%zu", i + 1);
+        vo_doc_heading(d, 2, id, title);
+        for (size_t k = 0; k < r->ndesigns; k++) {
+            const vibopt_harmonic_result *x = vibopt_harmonic_result_get(r->harm[k], i);
+            if (isfinite(x->peak_transmissibility))
+                vo_doc_para(d, "%s: peak total transmissibility %.3f at %.2f Hz.",
+                            r->label[k], x->peak_transmissibility,
+                            x->frequency_of_peak_transmissibility);
+        }
+        harmonic_peaks(r, i, d);
+        harmonic_mounts(r, i, d);
+        snprintf(file, sizeof file, "plot-harmonic-%zu.svg", i + 1);
+        vo_rep_plot(r, d, vo_plot_harmonic, i, file,
+                    "Amplitude of the COG translations and the total force transmissibility "
+                    "against frequency; dashed: the design as given.");
+    }
+}

@@ -1,0 +1,136 @@
+/* report_impl.h: internals of the report writer: hash, HTML+Markdown document, plots. */
+#ifndef VO_REPORT_IMPL_H
+#define VO_REPORT_IMPL_H
+
+#include <stdint.h>
+#include <stdio.h>
+#include "vibopt/report.h"
+#include "core/fileio.h"
+#include "core/sha256.h"
+#include "model/problem_impl.h"
+
+/* ---- one document written as HTML and Markdown at once (report_doc.c) ---- */
+#define VO_DOC_CELLS 64
+#define VO_DOC_CELL 96
+
+typedef struct vo_doc {
+    FILE *html, *md;
+    const char *dir;             /* where plot files live (for inlining into the HTML) */
+    int nplots;                  /* plots inlined so far (prefix of their SVG ids) */
+    int in_table;
+    size_t ncells;
+    char cells[VO_DOC_CELLS][VO_DOC_CELL];
+} vo_doc;
+
+/* Head of both files (title, inline CSS) and their ends. */
+void vo_doc_begin(vo_doc *d, const char *title);
+void vo_doc_end(vo_doc *d);
+/* Heading of level 1..3 with an HTML anchor id (letters, digits, '-'). */
+void vo_doc_heading(vo_doc *d, int level, const char *id, const char *text);
+/* A paragraph of plain text (escaped), printf-style. */
+void vo_doc_para(vo_doc *d, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+/* A link (relative URL) in its own paragraph. */
+void vo_doc_link(vo_doc *d, const char *url, const char *text);
+/* Table: the next cells form the header row (vo_doc_row ends it), then data rows.
+ * A cell whose text is "pass" / "FAIL" / "yes" / "no" is coloured in the HTML. */
+void vo_doc_table(vo_doc *d);
+void vo_doc_cell(vo_doc *d, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+void vo_doc_row(vo_doc *d);
+void vo_doc_table_end(vo_doc *d);
+/* Open a table and write its header row from the NULL-terminated list h. */
+void vo_doc_table_head(vo_doc *d, const char *const *h);
+/* A plot file (DIR/file, SVG) inlined into the HTML and linked from the Markdown. */
+void vo_doc_plot(vo_doc *d, const char *file, const char *caption);
+
+/* ---- PLplot on a private stream (plot.c) ---- */
+typedef struct vo_plot {
+    int old_stream, stream;
+    vo_outfile out;              /* path and temporary of the SVG */
+    int open;
+} vo_plot;
+
+/* Start an SVG plot DIR/NAME of w x h points, nx x ny panels (each plenv advances), on a
+ * new stream with vibopt's palette. */
+vibopt_status vo_plot_begin(vo_plot *pl, const char *dir, const char *name, int w, int h,
+                            int nx, int ny, char *err);
+/* Finish the plot, restore the caller's stream and rename the file into place. */
+vibopt_status vo_plot_end(vo_plot *pl, char *err);
+
+/* Palette indices set by vo_plot_begin. */
+enum {
+    VO_C_BG, VO_C_FG, VO_C_GREY, VO_C_BEFORE, VO_C_AFTER, VO_C_GREEN, VO_C_IDLE,
+    VO_C_CRUISE, VO_C_LIGHT, VO_C_PURPLE, VO_C_IDLE_DARK, VO_C_CRUISE_DARK, VO_C_NCOLORS
+};
+
+/* Advance to the next panel and draw its box: viewport leaving `right` (fraction) free
+ * for a legend, PLplot box options (e.g. "bcnst", "bcnstl" for log). */
+void vo_plot_frame(double xlo, double xhi, double ylo, double yhi, double right,
+                   const char *xopt, const char *yopt);
+/* A diamond marker of half sizes rx, ry in world units. */
+void vo_plot_diamond(double x, double y, double rx, double ry, int filled);
+
+/* Axis range [lo, hi] of the values, widened by frac of the span and never empty. */
+void vo_plot_range(const double *v, size_t n, double frac, double *lo, double *hi);
+
+/* ---- what the sections and plots share (report.c) ---- */
+#define VO_REP_MAXBANDS 64
+
+struct vibopt_shock;
+struct vibopt_harmonic;
+struct vibopt_optimize_result;
+
+typedef struct vo_rep {
+    const vibopt_run *run;
+    const vibopt_report_cfg *cfg;
+    const struct vibopt_optimize_result *opt;  /* NULL when not optimised */
+    size_t ndesigns;             /* 1 (analysis only) or 2 (before, after) */
+    const vibopt_problem *p[2];
+    const vibopt_analysis *a[2];
+    const char *label[2];        /* "as given" / "optimised", or "design" */
+    struct vibopt_shock *shock[2];       /* per design, NULL without shocks */
+    struct vibopt_harmonic *harm[2];     /* per design, NULL without harmonics */
+    int shock_ok[2], harm_ok[2];
+    const char *dir;
+    int plots;                   /* 0: tables only */
+    vibopt_status plot_status;   /* first plot failure (report still written) */
+    char *err;                   /* VO_ERRMSG_MAX bytes */
+    size_t nbands;
+    vo_band bands[VO_REP_MAXBANDS];
+} vo_rep;
+
+/* A plot: writes DIR/file for item idx (a shock or harmonic case; else ignored). */
+typedef vibopt_status (*vo_plot_fn)(const vo_rep *r, size_t idx, const char *file);
+
+/* Draw fn into file and show it under caption; failures are noted in the document and
+ * kept in r->plot_status. */
+void vo_rep_plot(vo_rep *r, vo_doc *d, vo_plot_fn fn, size_t idx, const char *file,
+                 const char *caption);
+
+/* Sections (report_sections.c, report_dyn.c, report_opt.c). */
+void vo_rep_problem(vo_rep *r, vo_doc *d);
+void vo_rep_design(vo_rep *r, vo_doc *d);
+void vo_rep_modes(vo_rep *r, vo_doc *d);
+void vo_rep_cos(vo_rep *r, vo_doc *d);
+void vo_rep_static(vo_rep *r, vo_doc *d);
+void vo_rep_shock(vo_rep *r, vo_doc *d);
+void vo_rep_harmonic(vo_rep *r, vo_doc *d);
+void vo_rep_objective(vo_rep *r, vo_doc *d);
+void vo_rep_optimizer(vo_rep *r, vo_doc *d);
+
+/* Plots (plot_charts.c, plot_layout.c, plot_dyn.c). */
+vibopt_status vo_plot_freqmap(const vo_rep *r, size_t idx, const char *file);
+vibopt_status vo_plot_ked(const vo_rep *r, size_t idx, const char *file);
+vibopt_status vo_plot_layout(const vo_rep *r, size_t idx, const char *file);
+vibopt_status vo_plot_shock(const vo_rep *r, size_t idx, const char *file);
+vibopt_status vo_plot_harmonic(const vo_rep *r, size_t idx, const char *file);
+vibopt_status vo_plot_convergence(const vo_rep *r, size_t idx, const char *file);
+
+#endif

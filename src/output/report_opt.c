@@ -1,0 +1,173 @@
+/* report_opt.c: report sections on objective terms, constraints and the optimiser. */
+#include <math.h>
+#include <string.h>
+#include "vibopt/objective.h"
+#include "vibopt/optimize.h"
+#include "solve/analysis_impl.h"
+#include "output/report_impl.h"
+
+/* The terms and checks of one design, from the optimiser or a fresh evaluation. */
+typedef struct stage {
+    const double *terms;
+    double objective;
+    int feasible;
+    size_t nchecks;
+    const vibopt_check *checks;
+} stage;
+
+/* Display scale and unit of a constraint value. */
+static double cons_scale(int cons, const char **unit)
+{
+    switch (cons) {
+    case VIBOPT_CONS_FREQUENCY: *unit = "Hz"; return 1;
+    case VIBOPT_CONS_STATIC_DEFLECTION: *unit = "mm"; return 1e3;
+    case VIBOPT_CONS_TILT: *unit = "deg"; return 180.0 / VO_PI;
+    default: *unit = "%"; return 100;
+    }
+}
+
+static void terms_table(vo_doc *d, const int *enabled, const double *weights, const stage *s,
+                        size_t ns, const char *const *labels)
+{
+    vo_doc_table(d);
+    vo_doc_cell(d, "term");
+    vo_doc_cell(d, "weight");
+    for (size_t k = 0; k < ns; k++)
+        vo_doc_cell(d, "%s", labels[k]);
+    for (size_t k = 0; k < ns; k++)
+        vo_doc_cell(d, "weighted, %s", labels[k]);
+    vo_doc_row(d);
+    for (int t = 0; t < VIBOPT_NTERMS; t++) {
+        if (!enabled[t])
+            continue;
+        vo_doc_cell(d, "%s", vibopt_term_name(t));
+        vo_doc_cell(d, "%.4g", weights[t]);
+        for (size_t k = 0; k < ns; k++)
+            vo_doc_cell(d, "%.4g", s[k].terms[t]);
+        for (size_t k = 0; k < ns; k++)
+            vo_doc_cell(d, "%.4g", weights[t] * s[k].terms[t]);
+        vo_doc_row(d);
+    }
+    vo_doc_cell(d, "objective");
+    vo_doc_cell(d, "-");
+    for (size_t k = 0; k < ns; k++)
+        vo_doc_cell(d, "%.4g", s[k].objective);
+    for (size_t k = 0; k < ns; k++)
+        vo_doc_cell(d, "-");
+    vo_doc_row(d);
+    vo_doc_table_end(d);
+}
+
+static void checks_table(vo_doc *d, const stage *s, size_t ns, const char *const *labels)
+{
+    if (!s[0].nchecks) {
+        vo_doc_para(d, "No constraints.");
+        return;
+    }
+    vo_doc_table(d);
+    vo_doc_cell(d, "constraint");
+    vo_doc_cell(d, "bound");
+    vo_doc_cell(d, "limit");
+    vo_doc_cell(d, "unit");
+    for (size_t k = 0; k < ns; k++) {
+        vo_doc_cell(d, "%s", labels[k]);
+        vo_doc_cell(d, "pass/fail");
+    }
+    vo_doc_row(d);
+    for (size_t i = 0; i < s[0].nchecks; i++) {
+        const vibopt_check *c = &s[0].checks[i];
+        const char *unit;
+        double sc = cons_scale(c->cons, &unit);
+        vo_doc_cell(d, "%s", c->name);
+        vo_doc_cell(d, "%s", c->bound);
+        vo_doc_cell(d, "%.4g", sc * c->limit);
+        vo_doc_cell(d, "%s", unit);
+        for (size_t k = 0; k < ns; k++) {
+            const vibopt_check *ck = i < s[k].nchecks ? &s[k].checks[i] : c;
+            vo_doc_cell(d, "%.4g", sc * ck->value);
+            vo_doc_cell(d, "%s", ck->satisfied ? "pass" : "FAIL");
+        }
+        vo_doc_row(d);
+    }
+    vo_doc_table_end(d);
+}
+
+static stage from_opt(const vibopt_opt_stage *o)
+{
+    stage s = {o->terms, o->objective, o->feasible, o->nchecks, o->checks};
+    return s;
+}
+
+/* Without an optimiser result: evaluate the design as written. */
+static void evaluated(vo_rep *r, vo_doc *d)
+{
+    vibopt_objective *o = vibopt_objective_create(r->run->problem);
+    if (!o || vibopt_objective_eval(o, NULL) != VIBOPT_OK) {
+        vo_doc_para(d, "The objective could not be evaluated: %s",
+                    o ? vibopt_objective_errmsg(o) : "out of memory");
+        vibopt_objective_free(o);
+        return;
+    }
+    const vibopt_objective_result *x = vibopt_objective_last(o);
+    double w[VIBOPT_NTERMS];
+    for (int t = 0; t < VIBOPT_NTERMS; t++)
+        w[t] = r->run->problem->design.terms[t].weight;
+    stage s = {x->terms, x->objective, x->feasible, x->nchecks, x->checks};
+    const char *lab[1] = {"as given"};
+    vo_doc_heading(d, 2, "terms", "Objective terms");
+    terms_table(d, x->enabled, w, &s, 1, lab);
+    vo_doc_heading(d, 2, "constraints", "Constraints");
+    checks_table(d, &s, 1, lab);
+    vibopt_objective_free(o);
+}
+
+void vo_rep_objective(vo_rep *r, vo_doc *d)
+{
+    const vibopt_optimize_result *o = r->opt;
+    vo_doc_heading(d, 1, "objective", "Objective terms and constraints");
+    if (!r->run->problem->design.present) {
+        vo_doc_para(d, "No design section: nothing to optimise.");
+        return;
+    }
+    if (!o) {
+        evaluated(r, d);
+        return;
+    }
+    stage s[3] = {from_opt(&o->initial), from_opt(&o->final), from_opt(&o->continuous)};
+    const char *lab[3] = {"as given", "optimised", "continuous optimum"};
+    size_t ns = o->has_catalogue ? 3 : 2;
+    vo_doc_heading(d, 2, "terms", "Objective terms");
+    terms_table(d, o->enabled, o->weights, s, ns, lab);
+    vo_doc_heading(d, 2, "constraints", "Constraints");
+    checks_table(d, s, ns, lab);
+    vo_doc_para(d, "The optimised design is %s.", o->feasible ? "feasible" : "INFEASIBLE");
+}
+
+void vo_rep_optimizer(vo_rep *r, vo_doc *d)
+{
+    const vibopt_optimize_result *o = r->opt;
+    vo_doc_heading(d, 1, "optimizer", "Optimiser");
+    if (!o) {
+        vo_doc_para(d, "Not optimised in this run.");
+        return;
+    }
+    vo_doc_table(d);
+    vo_doc_cell(d, "item");
+    vo_doc_cell(d, "value");
+    vo_doc_row(d);
+#define ROW(k, ...) (vo_doc_cell(d, "%s", k), vo_doc_cell(d, __VA_ARGS__), vo_doc_row(d))
+    ROW("algorithm", "%s (requested: %s)", o->algorithm, o->requested);
+    ROW("starts", "%zu", o->starts);
+    ROW("local runs", "%zu", o->runs);
+    ROW("evaluations", "%zu", o->evaluations);
+    ROW("time (s)", "%.3f", o->time_s);
+    ROW("seed", "%lu", o->seed);
+    ROW("stop reason", "%s", o->stop_reason ? o->stop_reason : "-");
+    ROW("interrupted", "%s", o->interrupted ? "yes (best design so far)" : "-");
+    ROW("catalogue", "%s", o->has_catalogue ? "parts snapped, rest re-optimised" : "-");
+#undef ROW
+    vo_doc_table_end(d);
+    if (o->nhistory > 1)
+        vo_rep_plot(r, d, vo_plot_convergence, 0, "plot-convergence.svg",
+                    "Best objective found against design evaluations (green: feasible).");
+}

@@ -1,0 +1,218 @@
+/* results.c: results.json, the contract of spec section 5, all values SI. */
+#include <string.h>
+#include "vibopt/results.h"
+#include "solve/analysis_impl.h"
+#include "core/fileio.h"
+#include "core/json.h"
+#include "output/dynamics_json.h"
+#include "output/optimize_json.h"
+
+static void design_json(vo_json *j, const vibopt_problem *p)
+{
+    vo_json_object_begin(j, "design");
+    vo_json_array_begin(j, "mounts");
+    for (size_t i = 0; i < p->nmounts; i++) {
+        const vo_mount *m = &p->mounts[i];
+        vo_json_object_begin(j, NULL);
+        vo_json_string(j, "name", m->name);
+        vo_json_string(j, "body", p->bodies[m->body].name);
+        vo_json_string(j, "to", m->to == VO_GROUND ? "ground" : p->bodies[m->to].name);
+        vo_json_vec(j, "position", m->pos, 3);
+        vo_json_vec(j, "orientation", m->orient, 3);
+        vo_json_vec(j, "stiffness", m->k, 3);
+        vo_json_vec(j, "damping", m->c, 3);
+        vo_json_number(j, "loss_factor", m->eta);
+        if (m->has_travel)
+            vo_json_vec(j, "travel", m->travel, 3);
+        if (m->part)
+            vo_json_string(j, "part", m->part);
+        vo_json_object_end(j);
+    }
+    vo_json_array_end(j);
+    vo_json_object_end(j);
+}
+
+static void mode_json(vo_json *j, const vibopt_problem *p, const vibopt_modes *r, size_t m)
+{
+    char lab[160];
+    size_t n = r->n;
+    vo_json_object_begin(j, NULL);
+    vo_json_number(j, "frequency_hz", r->freq_hz[m]);
+    vo_json_number(j, "cpm", r->freq_hz[m] * 60);
+    vo_dof_label(p, r->dominant[m], lab, sizeof lab);
+    vo_json_string(j, "dominant", lab);
+    vo_json_number(j, "decoupling", r->decoupling[m]);
+    vo_json_vec(j, "ked", r->ked + m * n, n);
+    vo_json_vec(j, "shape", r->shape + m * n, n);
+    /* modes sharing a frequency: their split is a choice of basis, so say so */
+    size_t first = r->cluster[m], cnt = 0;
+    for (size_t k = 0; k < n; k++)
+        cnt += r->cluster[k] == first;
+    if (cnt > 1) {
+        vo_json_array_begin(j, "degenerate_with");
+        for (size_t k = 0; k < n; k++)
+            if (r->cluster[k] == first && k != m)
+                vo_json_int(j, NULL, (long long)k);
+        vo_json_array_end(j);
+    }
+    vo_json_object_end(j);
+}
+
+static void modes_json(vo_json *j, const vibopt_problem *p, const vibopt_analysis *a)
+{
+    const vibopt_modes *r = vibopt_analysis_modes(a);
+    vo_json_array_begin(j, "dofs");
+    for (size_t k = 0; k < r->n; k++) {
+        char lab[160];
+        vo_dof_label(p, k, lab, sizeof lab);
+        vo_json_string(j, NULL, lab);
+    }
+    vo_json_array_end(j);
+    vo_json_array_begin(j, "modes");
+    for (size_t m = 0; m < r->n; m++)
+        mode_json(j, p, r, m);
+    vo_json_array_end(j);
+    vo_json_array_begin(j, "center_of_stiffness");
+    for (size_t b = 0; b < p->nbodies; b++) {
+        const vibopt_cos *c = vibopt_analysis_cos(a, b);
+        vo_json_object_begin(j, NULL);
+        vo_json_string(j, "body", p->bodies[b].name);
+        vo_json_vec(j, "position", c->position, 3);
+        vo_json_number(j, "distance_from_cog", c->distance);
+        if (!c->ok)
+            vo_json_string(j, "note", "translational stiffness of this body is singular");
+        vo_json_object_end(j);
+    }
+    vo_json_array_end(j);
+}
+
+static void static_case_json(vo_json *j, const vibopt_problem *p, const vibopt_static_case *c,
+                             size_t i)
+{
+    vo_json_object_begin(j, NULL);
+    vo_json_string(j, "load", p->loads[i].name);
+    vo_json_array_begin(j, "bodies");
+    for (size_t b = 0; b < p->nbodies; b++) {
+        const vibopt_static_body *r = &c->bodies[b];
+        vo_json_object_begin(j, NULL);
+        vo_json_string(j, "name", p->bodies[b].name);
+        vo_json_vec(j, "translation", r->translation, 3);
+        vo_json_vec(j, "rotation", r->rotation, 3);
+        vo_json_number(j, "tilt", r->tilt);
+        if (r->has_center_of_rotation)
+            vo_json_vec(j, "center_of_rotation", r->center_of_rotation, 3);
+        else
+            vo_json_null(j, "center_of_rotation");
+        vo_json_object_end(j);
+    }
+    vo_json_array_end(j);
+    vo_json_array_begin(j, "mounts");
+    for (size_t m = 0; m < p->nmounts; m++) {
+        vo_json_object_begin(j, NULL);
+        vo_json_string(j, "name", p->mounts[m].name);
+        vo_json_vec(j, "deflection", c->mounts[m].deflection, 3);
+        vo_json_vec(j, "force", c->mounts[m].force, 3);
+        vo_json_object_end(j);
+    }
+    vo_json_array_end(j);
+    vo_json_object_end(j);
+}
+
+/* The keys that describe one design: shared by the top level and "initial". */
+static void design_block(vo_json *j, const vibopt_problem *p, const vibopt_analysis *a)
+{
+    design_json(j, p);
+    vo_json_array_begin(j, "warnings");
+    for (size_t i = 0; i < vibopt_analysis_warning_count(a); i++)
+        vo_json_string(j, NULL, vibopt_analysis_warning(a, i));
+    vo_json_array_end(j);
+    modes_json(j, p, a);
+    vo_json_array_begin(j, "static");
+    for (size_t i = 0; i < p->nloads; i++)
+        static_case_json(j, p, vibopt_static_case_get(vibopt_analysis_static(a), i), i);
+    vo_json_array_end(j);
+    vo_json_array_begin(j, "shock");
+    for (size_t i = 0; i < p->nshocks; i++)
+        vo_shock_json(j, p, vibopt_analysis_shock(a), i);
+    vo_json_array_end(j);
+    vo_json_array_begin(j, "harmonic");
+    for (size_t i = 0; i < p->nharmonics; i++)
+        vo_harmonic_json(j, p, vibopt_analysis_harmonic(a), i);
+    vo_json_array_end(j);
+}
+
+static void run_json(vo_json *j, const vibopt_run *run)
+{
+    vo_json_object_begin(j, NULL);
+    vo_json_string(j, "vibopt_version", vibopt_version());
+    vo_json_string(j, "problem", run->problem->name);
+    vo_json_bool(j, "feasible", run->feasible);
+    design_block(j, run->final_design, run->final);
+    if (run->opt)
+        vo_optimize_json(j, run->problem, (const vibopt_optimize_result *)run->opt);
+    if (run->initial) {
+        vo_json_object_begin(j, "initial");
+        design_block(j, run->problem, run->initial);
+        vo_json_object_end(j);
+    }
+    vo_json_object_end(j);
+}
+
+void vibopt_results_fprint(const vibopt_run *run, FILE *out)
+{
+    vo_json j;
+    vo_json_init(&j, out, 1);
+    run_json(&j, run);
+}
+
+static vibopt_status copy_err(vibopt_status st, const char *err, char *errbuf, size_t errlen)
+{
+    if (st != VIBOPT_OK && errbuf && errlen)
+        snprintf(errbuf, errlen, "%s", err);
+    return st;
+}
+
+vibopt_status vibopt_output_dir(const char *base, const char *name, char *dir, size_t dirlen,
+                                char *errbuf, size_t errlen)
+{
+    char err[VO_ERRMSG_MAX] = "";
+    vibopt_status st = VIBOPT_OK;
+    if (name && (!name[0] || strchr(name, '/') || name[0] == '.'))
+        st = vo_set_error(err, VIBOPT_EIO, "refusing results name '%s'", name);
+    if (st == VIBOPT_OK && (size_t)snprintf(dir, dirlen, "%s%s%s", base, name ? "/" : "",
+                                            name ? name : "") >= dirlen)
+        st = vo_set_error(err, VIBOPT_EIO, "%s: path too long", base);
+    return copy_err(st, err, errbuf, errlen);
+}
+
+vibopt_status vibopt_output_begin(const char *final_dir, char *stage, size_t len, char *errbuf,
+                                  size_t errlen)
+{
+    char err[VO_ERRMSG_MAX] = "";
+    return copy_err(vo_stage_create(final_dir, stage, len, err), err, errbuf, errlen);
+}
+
+vibopt_status vibopt_output_end(const char *stage, const char *final_dir, char *errbuf,
+                                size_t errlen)
+{
+    char err[VO_ERRMSG_MAX] = "";
+    vibopt_status st = vo_stage_commit(stage, final_dir, err);
+    if (st != VIBOPT_OK)
+        vo_rmtree(stage);
+    return copy_err(st, err, errbuf, errlen);
+}
+
+void vibopt_output_abort(const char *stage) { vo_rmtree(stage); }
+
+vibopt_status vibopt_results_write(const vibopt_run *run, const char *dir, char *errbuf,
+                                   size_t errlen)
+{
+    char err[VO_ERRMSG_MAX] = "";
+    vo_outfile o;
+    vibopt_status st = vo_outfile_open(&o, dir, "results.json", err);
+    if (st == VIBOPT_OK) {
+        vibopt_results_fprint(run, o.f);
+        st = vo_outfile_commit(&o, err);
+    }
+    return copy_err(st, err, errbuf, errlen);
+}

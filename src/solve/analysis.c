@@ -1,0 +1,168 @@
+/* analysis.c: runs every analysis of a design: assemble -> modal -> static -> dynamics. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "solve/analysis_impl.h"
+#include "solve/harmonic_impl.h"
+
+vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p)
+{
+    vibopt_analysis *a = calloc(1, sizeof *a);
+    if (!a)
+        return NULL;
+    a->p = p;
+    a->sys = vibopt_system_create(p);
+    a->stat = vibopt_static_create(p);
+    a->cos = calloc(p->nbodies ? p->nbodies : 1, sizeof *a->cos);
+    a->shock = vibopt_shock_create(p);
+    a->harm = vibopt_harmonic_create(p);
+    if (!a->sys || !a->stat || !a->cos || !a->shock || !a->harm)
+        goto fail;
+    /* M is fixed by the bodies, so the modal plan (Cholesky of M) is made once here */
+    vibopt_system_assemble(a->sys, p);
+    a->modal = vibopt_modal_create(a->sys);
+    if (!a->modal)
+        goto fail;
+    return a;
+fail:
+    vibopt_analysis_free(a);
+    return NULL;
+}
+
+void vibopt_analysis_free(vibopt_analysis *a)
+{
+    if (!a)
+        return;
+    vibopt_system_free(a->sys);
+    vibopt_modal_free(a->modal);
+    vibopt_static_free(a->stat);
+    vibopt_shock_free(a->shock);
+    vibopt_harmonic_free(a->harm);
+    free(a->cos);
+    free(a);
+}
+
+static void run_cos(vibopt_analysis *a, const vibopt_problem *p)
+{
+    for (size_t b = 0; b < p->nbodies; b++) {
+        vibopt_cos *c = &a->cos[b];
+        c->ok = vibopt_center_of_stiffness(p, b, c->position) == VIBOPT_OK;
+        double d2 = 0;
+        for (int i = 0; i < 3; i++) {
+            if (!c->ok)
+                c->position[i] = NAN;
+            double d = c->position[i] - p->bodies[b].cog[i];
+            d2 += d * d;
+        }
+        c->distance = sqrt(d2);
+    }
+}
+
+static void warn(vibopt_analysis *a, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+static void warn(vibopt_analysis *a, const char *fmt, ...)
+{
+    if (a->nwarnings >= VO_MAX_WARNINGS)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(a->warnings[a->nwarnings++], sizeof a->warnings[0], fmt, ap);
+    va_end(ap);
+}
+
+/* A mode far softer than anything a mount holds means a DOF that is barely restrained: the
+ * numbers are still computed, but an engineer should know which DOF it is. */
+static void check_soft_modes(vibopt_analysis *a, const vibopt_problem *p)
+{
+    const vibopt_modes *r = vibopt_modal_result(a->modal);
+    if (r->n == 0)
+        return;
+    double top = r->omega2[r->n - 1];
+    for (size_t m = 0; m < r->n; m++) {
+        /* below 0.05 Hz, or 1e-6 of the stiffest mode's frequency (where rounding of the
+         * stiff part starts to show); a stiffness ratio of 1e9 alone is not a warning */
+        if (r->omega2[m] > 1e-12 * top && r->freq_hz[m] >= 0.05)
+            break;
+        char lab[160];
+        vo_dof_label(p, r->dominant[m], lab, sizeof lab);
+        warn(a, "mode %zu (%.4g Hz) is nearly unrestrained, mostly in %s (%.0f%% of its energy)",
+             m + 1, r->freq_hz[m], lab, 100 * r->decoupling[m]);
+    }
+}
+
+static vibopt_status run_dynamics(vibopt_analysis *a, const vibopt_problem *p)
+{
+    vibopt_status st;
+    if (p->nshocks) {
+        if ((st = vibopt_shock_plan(a->shock, p, a->sys)) != VIBOPT_OK)
+            return VO_ERR(a, st, "shock analysis: %s", vibopt_shock_errmsg(a->shock));
+        for (size_t i = 0; i < p->nshocks; i++)
+            if ((st = vibopt_shock_peaks(a->shock, p, i)) != VIBOPT_OK)
+                return VO_ERR(a, st, "shock '%s': %s", p->shocks[i].name,
+                              vibopt_shock_errmsg(a->shock));
+    }
+    /* the sweeps put the natural frequencies the modal solve found on their grids */
+    const double *nat = vibopt_modal_result(a->modal)->freq_hz;
+    for (size_t i = 0; i < p->nharmonics; i++)
+        if ((st = vo_harmonic_run_nat(a->harm, p, a->sys, i, nat)) != VIBOPT_OK)
+            return VO_ERR(a, st, "harmonic '%s': %s", p->harmonics[i].name,
+                          vibopt_harmonic_errmsg(a->harm));
+    return VIBOPT_OK;
+}
+
+vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p)
+{
+    vibopt_status st;
+    a->p = p;
+    a->nwarnings = 0;
+    if ((st = vibopt_system_assemble(a->sys, p)) != VIBOPT_OK)
+        return VO_ERR(a, st, "assembly failed");
+    /* static first: a singular K names its free DOFs, which is the useful message */
+    st = vibopt_static_solve(a->stat, p, a->sys);
+    a->static_ok = st == VIBOPT_OK;
+    if (st != VIBOPT_OK)
+        return VO_ERR(a, st, "%s", vibopt_static_errmsg(a->stat));
+    if ((st = vibopt_modal_solve(a->modal, a->sys)) != VIBOPT_OK)
+        return VO_ERR(a, st, "%s", vibopt_modal_errmsg(a->modal));
+    check_soft_modes(a, p);
+    run_cos(a, p);
+    return run_dynamics(a, p);
+}
+
+vibopt_status vibopt_analysis_write_csv(vibopt_analysis *a, const vibopt_problem *p,
+                                        const char *dir)
+{
+    vibopt_status st;
+    for (size_t i = 0; i < p->nshocks; i++)
+        if ((st = vibopt_shock_write_csv(a->shock, p, i, dir)) != VIBOPT_OK)
+            return VO_ERR(a, st, "%s", vibopt_shock_errmsg(a->shock));
+    for (size_t i = 0; i < p->nharmonics; i++)
+        if ((st = vibopt_harmonic_write_csv(a->harm, p, i, dir)) != VIBOPT_OK)
+            return VO_ERR(a, st, "%s", vibopt_harmonic_errmsg(a->harm));
+    return VIBOPT_OK;
+}
+
+const vibopt_system *vibopt_analysis_system(const vibopt_analysis *a) { return a->sys; }
+const vibopt_modes *vibopt_analysis_modes(const vibopt_analysis *a)
+{
+    return vibopt_modal_result(a->modal);
+}
+const vibopt_static *vibopt_analysis_static(const vibopt_analysis *a) { return a->stat; }
+const vibopt_cos *vibopt_analysis_cos(const vibopt_analysis *a, size_t body)
+{
+    return body < a->p->nbodies ? &a->cos[body] : NULL;
+}
+const char *vibopt_analysis_errmsg(const vibopt_analysis *a) { return a->errmsg; }
+
+size_t vibopt_analysis_warning_count(const vibopt_analysis *a) { return a->nwarnings; }
+const char *vibopt_analysis_warning(const vibopt_analysis *a, size_t i)
+{
+    return i < a->nwarnings ? a->warnings[i] : NULL;
+}
+const vibopt_shock *vibopt_analysis_shock(const vibopt_analysis *a) { return a->shock; }
+const vibopt_harmonic *vibopt_analysis_harmonic(const vibopt_analysis *a) { return a->harm; }

@@ -1,0 +1,24 @@
+/* analysis_impl.h: the analysis object's insides, for results and report writers. */
+#ifndef VO_ANALYSIS_IMPL_H
+#define VO_ANALYSIS_IMPL_H
+
+#include "vibopt/analysis.h"
+#include "model/problem_impl.h"
+
+#define VO_MAX_WARNINGS 16
+
+struct vibopt_analysis {
+    const vibopt_problem *p;     /* the design analysed last */
+    vibopt_system *sys;
+    vibopt_modal *modal;
+    vibopt_static *stat;
+    vibopt_cos *cos;
+    vibopt_shock *shock;         /* every shock's peaks (results per shock inside) */
+    vibopt_harmonic *harm;       /* every harmonic's sweep */
+    int static_ok;               /* 0 when K was singular */
+    size_t nwarnings;
+    char warnings[VO_MAX_WARNINGS][256];
+    char errmsg[VO_ERRMSG_MAX];
+};
+
+#endif

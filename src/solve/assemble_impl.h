@@ -1,0 +1,28 @@
+/* assemble_impl.h: mount kinematics shared by the analyses (internal). */
+#ifndef VO_ASSEMBLE_IMPL_H
+#define VO_ASSEMBLE_IMPL_H
+
+#include "model/problem_impl.h"
+
+/* Mount m's local-deflection map: d_local = Gb q_body + Gt q_to, with Gb, Gt 3x6
+ * row-major (Gt already carries the minus sign; zero when m goes to ground).
+ * Also returns T (row-major, columns u v w) when T != NULL. */
+void vo_mount_map(const vibopt_problem *p, const vo_mount *m, double Gb[18], double Gt[18],
+                  double T[9]);
+
+/* Local deflection [u v w] of mount m for the DOF vector q (length 6 n). */
+void vo_mount_local(const vibopt_problem *p, const vo_mount *m, const double *q,
+                    double out[3]);
+
+/* Generalised load of a force f at global point P on body b, and a moment mo, added
+ * into F (length 6 n): [f; (P - cog) x f + mo]. */
+void vo_point_load(const vibopt_problem *p, size_t b, const double P[3], const double f[3],
+                   const double mo[3], double *F);
+
+/* Mount m's global 3x3 stiffness T diag(k) T^T (row-major). */
+void vo_mount_global_k(const vo_mount *m, double Kp[9]);
+
+/* The 9x3 least-squares system D c = rhs (row-major) of body's centre of stiffness. */
+void vo_cos_system(const vibopt_problem *p, size_t body, double D[27], double rhs[9]);
+
+#endif

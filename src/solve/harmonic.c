@@ -1,0 +1,636 @@
+/* harmonic.c: frequency response (K + i Kh - w^2 M + i w C) X = F(w) on a planned grid. */
+#include <complex.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <lapacke.h>
+#include "vibopt/harmonic.h"
+#include "solve/assemble_impl.h"
+#include "core/fileio.h"
+#include "core/json.h"
+#include "output/dynamics_json.h"
+#include "solve/harmonic_impl.h"
+
+
+struct vibopt_harmonic {
+    size_t n, nb, nmt, nh;
+    double *G;              /* nmt x 36: Gb, Gt */
+    double *T;              /* nmt x 9 */
+    double *Kc, *Mc, *ev, *work;   /* dsygv: natural frequencies */
+    size_t lwork;
+    double complex *Z, *X;  /* n x n dynamic stiffness, n solution */
+    int *ipiv;
+    double *F0;             /* n: load pattern */
+    double *grid;           /* scratch grid for the fast path */
+    size_t gridcap;
+    double *nat;            /* n natural frequencies, Hz */
+    vibopt_harmonic_result *res;
+    char errmsg[VO_ERRMSG_MAX];
+};
+
+/* ---- lifetime ---------------------------------------------------------------------- */
+
+static int alloc_result(vibopt_harmonic_result *r, size_t cap, size_t n, size_t nmt)
+{
+    size_t m = nmt ? nmt : 1;
+    r->n = n;
+    r->nmounts = nmt;
+    r->freq_hz = malloc(cap * sizeof(double));
+    r->applied = malloc(cap * sizeof(double));
+    r->amplitude = malloc(cap * n * sizeof(double));
+    r->phase = malloc(cap * n * sizeof(double));
+    r->deflection = malloc(cap * 3 * m * sizeof(double));
+    r->force = malloc(cap * 3 * m * sizeof(double));
+    r->transmissibility = malloc(cap * m * sizeof(double));
+    r->total_transmissibility = malloc(cap * sizeof(double));
+    r->natural_hz = malloc(n * sizeof(double));
+    r->peaks = calloc(n, sizeof *r->peaks);
+    r->mounts = calloc(m, sizeof *r->mounts);
+    return r->freq_hz && r->applied && r->amplitude && r->phase && r->deflection &&
+           r->force && r->transmissibility && r->total_transmissibility && r->natural_hz &&
+           r->peaks && r->mounts;
+}
+
+static void free_result(vibopt_harmonic_result *r)
+{
+    free(r->freq_hz);
+    free(r->applied);
+    free(r->amplitude);
+    free(r->phase);
+    free(r->deflection);
+    free(r->force);
+    free(r->transmissibility);
+    free(r->total_transmissibility);
+    free(r->natural_hz);
+    free(r->peaks);
+    free(r->mounts);
+}
+
+static size_t grid_capacity(const vibopt_problem *p, size_t i)
+{
+    size_t pts = p->harmonics[i].points ? p->harmonics[i].points : 1;
+    return pts + 6 * p->nbodies;
+}
+
+vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
+{
+    if (!p || p->nbodies == 0)
+        return NULL;
+    vibopt_harmonic *w = calloc(1, sizeof *w);
+    if (!w)
+        return NULL;
+    size_t n = 6 * p->nbodies, m = p->nmounts ? p->nmounts : 1;
+    w->n = n;
+    w->nb = p->nbodies;
+    w->nmt = p->nmounts;
+    w->nh = p->nharmonics;
+    w->G = malloc(m * 36 * sizeof(double));
+    w->T = malloc(m * 9 * sizeof(double));
+    w->Kc = malloc(n * n * sizeof(double));
+    w->Mc = malloc(n * n * sizeof(double));
+    w->ev = malloc(n * sizeof(double));
+    w->nat = malloc(n * sizeof(double));
+    w->Z = malloc(n * n * sizeof *w->Z);
+    w->X = malloc(n * sizeof *w->X);
+    w->ipiv = malloc(n * sizeof(int));
+    w->F0 = malloc(n * sizeof(double));
+    w->res = calloc(w->nh ? w->nh : 1, sizeof *w->res);
+    int ok = w->G && w->T && w->Kc && w->Mc && w->ev && w->nat && w->Z && w->X && w->ipiv &&
+             w->F0 && w->res;
+    for (size_t i = 0; ok && i < w->nh; i++) {
+        size_t cap = grid_capacity(p, i);
+        ok = alloc_result(&w->res[i], cap, n, p->nmounts);
+        if (cap > w->gridcap)
+            w->gridcap = cap;
+    }
+    if (ok) {
+        w->grid = malloc((w->gridcap ? w->gridcap : 1) * sizeof(double));
+        double q = 0;
+        lapack_int ln = (lapack_int)n;
+        ok = w->grid && LAPACKE_dsygv_work(LAPACK_COL_MAJOR, 1, 'N', 'L', ln, w->Kc, ln, w->Mc,
+                                           ln, w->ev, &q, -1) == 0;
+        w->lwork = (size_t)q + 1;
+        ok = ok && (w->work = malloc(w->lwork * sizeof(double))) != NULL;
+    }
+    if (!ok) {
+        vibopt_harmonic_free(w);
+        return NULL;
+    }
+    return w;
+}
+
+void vibopt_harmonic_free(vibopt_harmonic *w)
+{
+    if (!w)
+        return;
+    free(w->G);
+    free(w->T);
+    free(w->Kc);
+    free(w->Mc);
+    free(w->ev);
+    free(w->nat);
+    free(w->work);
+    free(w->Z);
+    free(w->X);
+    free(w->ipiv);
+    free(w->F0);
+    free(w->grid);
+    if (w->res)
+        for (size_t i = 0; i < w->nh; i++)
+            free_result(&w->res[i]);
+    free(w->res);
+    free(w);
+}
+
+const char *vibopt_harmonic_errmsg(const vibopt_harmonic *w)
+{
+    return w ? w->errmsg : "no workspace";
+}
+
+const vibopt_harmonic_result *vibopt_harmonic_result_get(const vibopt_harmonic *w, size_t i)
+{
+    return (w && i < w->nh) ? &w->res[i] : NULL;
+}
+
+/* ---- planning: mount maps, natural frequencies, grid, load --------------------------- */
+
+static vibopt_status natural_frequencies(vibopt_harmonic *w, const vibopt_system *s)
+{
+    size_t n = w->n;
+    lapack_int ln = (lapack_int)n;
+    memcpy(w->Kc, s->K, n * n * sizeof(double));
+    memcpy(w->Mc, s->M, n * n * sizeof(double));
+    lapack_int info = LAPACKE_dsygv_work(LAPACK_COL_MAJOR, 1, 'N', 'L', ln, w->Kc, ln, w->Mc,
+                                         ln, w->ev, w->work, (lapack_int)w->lwork);
+    if (info != 0)
+        return VO_ERR(w, VIBOPT_ENUMERIC, "harmonic: eigen-solve failed (info %d)", (int)info);
+    for (size_t i = 0; i < n; i++)
+        w->nat[i] = sqrt(fmax(w->ev[i], 0)) / (2 * VO_PI);
+    return VIBOPT_OK;
+}
+
+/* points equally spaced over the range merged with the natural frequencies inside it
+ * (both ascending), near-duplicates dropped. Returns the count written to f. */
+static size_t build_grid(const vibopt_harmonic *w, const vo_harmonic *h, double *f,
+                         size_t *nnat, double *nat_out)
+{
+    double f0 = h->range[0], f1 = h->range[1];
+    size_t pts = h->points ? h->points : 1, i = 0, k = 0, cnt = 0;
+    double tol = 1e-9 * fmax(fabs(f1), fabs(f0));
+    *nnat = 0;
+    while (k < w->n && w->nat[k] < f0)
+        k++;
+    while (i < pts || (k < w->n && w->nat[k] <= f1)) {
+        double fe = i < pts ? (pts > 1 ? f0 + (f1 - f0) * (double)i / (double)(pts - 1) : f0)
+                            : INFINITY;
+        double fn = (k < w->n && w->nat[k] <= f1) ? w->nat[k] : INFINITY;
+        double v;
+        if (fn <= fe) {
+            v = fn;
+            k++;
+            if (nat_out && (*nnat == 0 || fabs(nat_out[*nnat - 1] - v) > tol))
+                nat_out[(*nnat)++] = v;
+        } else {
+            v = fe;
+            i++;
+        }
+        if (cnt > 0 && fabs(v - f[cnt - 1]) <= tol)
+            continue;
+        f[cnt++] = v;
+    }
+    return cnt;
+}
+
+static void load_pattern(vibopt_harmonic *w, const vibopt_problem *p, const vo_harmonic *h)
+{
+    const vo_body *b = &p->bodies[h->body];
+    const double *at = h->has_at ? h->at : b->cog;
+    double zero[3] = {0, 0, 0};
+    memset(w->F0, 0, w->n * sizeof(double));
+    if (h->kind == VO_HARM_UNBALANCE)
+        vo_point_load(p, h->body, at, h->dir, zero, w->F0);
+    else
+        vo_point_load(p, h->body, at, h->force, h->moment, w->F0);
+}
+
+/* Load scale and |applied force| at frequency f (Hz). */
+static void load_scale(const vo_harmonic *h, double f, double *scale, double *applied)
+{
+    if (h->kind == VO_HARM_UNBALANCE) {
+        double span = h->range[1] - h->range[0];
+        double x = span != 0 ? (f - h->range[0]) / span : 0;
+        double A = h->unbalance[0] + (h->unbalance[1] - h->unbalance[0]) * x;
+        double om = 2 * VO_PI * f;
+        *scale = A * om * om;
+        *applied = fabs(*scale);
+    } else {
+        *scale = 1;
+        *applied = sqrt(h->force[0] * h->force[0] + h->force[1] * h->force[1] +
+                        h->force[2] * h->force[2]);
+    }
+}
+
+/* Check the case, map the mounts, build the load and take the natural frequencies: nat_hz
+ * when the caller has them (the modal module solved the same K and M), else solved here. */
+static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
+                             const vibopt_system *s, size_t idx, const double *nat_hz)
+{
+    if (idx >= w->nh || idx >= p->nharmonics)
+        return VO_ERR(w, VIBOPT_EARG, "harmonic: no case %zu", idx);
+    if (!s || s->n != w->n || p->nmounts != w->nmt || p->nbodies != w->nb)
+        return VO_ERR(w, VIBOPT_EARG, "harmonic: system does not match the problem");
+    if (p->harmonics[idx].body >= p->nbodies)
+        return VO_ERR(w, VIBOPT_EARG, "harmonic %s: no body", p->harmonics[idx].name);
+    for (size_t i = 0; i < w->nmt; i++)
+        vo_mount_map(p, &p->mounts[i], w->G + 36 * i, w->G + 36 * i + 18, w->T + 9 * i);
+    load_pattern(w, p, &p->harmonics[idx]);
+    if (!nat_hz)
+        return natural_frequencies(w, s);
+    memcpy(w->nat, nat_hz, w->n * sizeof(double));
+    return VIBOPT_OK;
+}
+
+/* |z| without hypot's overflow care (physical responses are far from overflow; hypot
+ * costs as much as the rest of a point's outputs). */
+static inline double mag(double complex z)
+{
+    return sqrt(creal(z) * creal(z) + cimag(z) * cimag(z));
+}
+
+/* ---- one frequency --------------------------------------------------------------------- */
+
+/* Systems up to this size use the in-line LU below: LAPACK's call overhead (zgesv on a
+ * 6 x 6 costs ~0.5 us, more than the arithmetic) dominates the 300-point sweep. */
+#define SMALL_N 12
+
+/* Solve A x = b in place (A n x n column-major, overwritten) by Gaussian elimination with
+ * partial pivoting, as LAPACK's unblocked zgetf2 + zgetrs. Returns 1 on an exact zero
+ * pivot (singular), else 0. Hand-written for speed at small n only. */
+static int small_lu_solve(double complex *A, size_t n, double complex *b)
+{
+    for (size_t k = 0; k < n; k++) {
+        size_t piv = k;
+        double best = 0;
+        for (size_t i = k; i < n; i++) {
+            double complex v = A[k * n + i];
+            double a = fabs(creal(v)) + fabs(cimag(v));   /* zgetf2's |.|_1 choice */
+            if (a > best) {
+                best = a;
+                piv = i;
+            }
+        }
+        if (best == 0)
+            return 1;
+        if (piv != k) {
+            for (size_t j = 0; j < n; j++) {
+                double complex t = A[j * n + k];
+                A[j * n + k] = A[j * n + piv];
+                A[j * n + piv] = t;
+            }
+            double complex t = b[k];
+            b[k] = b[piv];
+            b[piv] = t;
+        }
+        double complex inv = 1.0 / A[k * n + k];
+        for (size_t i = k + 1; i < n; i++)
+            A[k * n + i] *= inv;
+        for (size_t j = k + 1; j < n; j++) {
+            double complex akj = A[j * n + k];
+            if (akj == 0)
+                continue;
+            for (size_t i = k + 1; i < n; i++)
+                A[j * n + i] -= A[k * n + i] * akj;
+        }
+        for (size_t i = k + 1; i < n; i++)
+            b[i] -= A[k * n + i] * b[k];
+    }
+    for (size_t k = n; k-- > 0;) {
+        double complex s = b[k];
+        for (size_t j = k + 1; j < n; j++)
+            s -= A[j * n + k] * b[j];
+        b[k] = s / A[k * n + k];
+    }
+    return 0;
+}
+
+/* X = H(w) F0 * scale by LU of the complex symmetric dynamic stiffness. */
+static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_system *s, double f,
+                                 double scale)
+{
+    size_t n = w->n, nn = n * n;
+    double om = 2 * VO_PI * f, om2 = om * om;
+    for (size_t i = 0; i < nn; i++)
+        w->Z[i] = (s->K[i] - om2 * s->M[i]) + I * (s->Kh[i] + om * s->C[i]);
+    for (size_t i = 0; i < n; i++)
+        w->X[i] = scale * w->F0[i];
+    int info;
+    if (n <= SMALL_N) {
+        info = small_lu_solve(w->Z, n, w->X);
+    } else {
+        lapack_int ln = (lapack_int)n;
+        info = (int)LAPACKE_zgesv_work(LAPACK_COL_MAJOR, ln, 1, w->Z, ln, w->ipiv, w->X, ln);
+    }
+    if (info != 0)
+        return VO_ERR(w, VIBOPT_ESINGULAR,
+                      "harmonic: dynamic stiffness singular at %.6g Hz (undamped resonance)", f);
+    return VIBOPT_OK;
+}
+
+/* Local deflection and transmitted local force of mount m for the solution X. */
+static void mount_response(const vibopt_harmonic *w, const vibopt_problem *p, size_t m,
+                           double om, double complex d[3], double complex fl[3])
+{
+    const vo_mount *mt = &p->mounts[m];
+    const double *Gb = w->G + 36 * m, *Gt = Gb + 18;
+    const double complex *xb = w->X + 6 * mt->body;
+    for (size_t a = 0; a < 3; a++) {
+        double complex v = 0;
+        for (size_t j = 0; j < 6; j++)
+            v += Gb[6 * a + j] * xb[j];
+        if (mt->to != VO_GROUND)
+            for (size_t j = 0; j < 6; j++)
+                v += Gt[6 * a + j] * w->X[6 * mt->to + j];
+        d[a] = v;
+        fl[a] = (mt->k[a] * (1 + I * mt->eta) + I * om * mt->c[a]) * v;
+    }
+}
+
+/* |sum over ground mounts of T f_local| for the solution X (fills per-mount data when
+ * r != NULL, at row i). */
+static double ground_force(const vibopt_harmonic *w, const vibopt_problem *p, double f,
+                           vibopt_harmonic_result *r, size_t i, double applied)
+{
+    double om = 2 * VO_PI * f;
+    double complex tot[3] = {0, 0, 0};
+    for (size_t m = 0; m < w->nmt; m++) {
+        double complex d[3], fl[3];
+        mount_response(w, p, m, om, d, fl);
+        if (p->mounts[m].to == VO_GROUND) {
+            const double *T = w->T + 9 * m;
+            for (size_t a = 0; a < 3; a++)
+                tot[a] += T[3 * a] * fl[0] + T[3 * a + 1] * fl[1] + T[3 * a + 2] * fl[2];
+        }
+        if (!r)
+            continue;
+        double fm = 0;
+        for (size_t a = 0; a < 3; a++) {
+            r->deflection[(i * w->nmt + m) * 3 + a] = mag(d[a]);
+            r->force[(i * w->nmt + m) * 3 + a] = mag(fl[a]);
+            fm += creal(fl[a] * conj(fl[a]));
+        }
+        r->transmissibility[i * w->nmt + m] = applied > 0 ? sqrt(fm) / applied : NAN;
+    }
+    return sqrt(creal(tot[0] * conj(tot[0]) + tot[1] * conj(tot[1]) + tot[2] * conj(tot[2])));
+}
+
+/* ---- sweeps ------------------------------------------------------------------------------- */
+
+static void upd(double v, double f, double *best, double *fbest)
+{
+    if (v > *best) {
+        *best = v;
+        *fbest = f;
+    }
+}
+
+static void reset_peaks(vibopt_harmonic_result *r)
+{
+    for (size_t k = 0; k < r->n; k++)
+        r->peaks[k].amplitude = -1;
+    for (size_t m = 0; m < r->nmounts; m++) {
+        vibopt_harmonic_mount_peak *mp = &r->mounts[m];
+        memset(mp, 0, sizeof *mp);
+        for (int a = 0; a < 3; a++)
+            mp->peak_deflection[a] = mp->peak_force[a] = -1;
+        mp->peak_transmissibility = -1;
+    }
+    r->peak_transmissibility = -1;
+    r->frequency_of_peak_transmissibility = NAN;
+}
+
+static void collect_peaks(vibopt_harmonic_result *r, size_t i)
+{
+    double f = r->freq_hz[i];
+    size_t n = r->n, nm = r->nmounts;
+    for (size_t k = 0; k < n; k++)
+        upd(r->amplitude[i * n + k], f, &r->peaks[k].amplitude, &r->peaks[k].frequency_hz);
+    for (size_t m = 0; m < nm; m++) {
+        vibopt_harmonic_mount_peak *mp = &r->mounts[m];
+        for (size_t a = 0; a < 3; a++) {
+            upd(r->deflection[(i * nm + m) * 3 + a], f, &mp->peak_deflection[a],
+                &mp->frequency_of_peak[a]);
+            upd(r->force[(i * nm + m) * 3 + a], f, &mp->peak_force[a], &mp->frequency_of_force[a]);
+        }
+        upd(r->transmissibility[i * nm + m], f, &mp->peak_transmissibility,
+            &mp->frequency_of_transmissibility);
+    }
+    upd(r->total_transmissibility[i], f, &r->peak_transmissibility,
+        &r->frequency_of_peak_transmissibility);
+}
+
+static void finish_peaks(vibopt_harmonic_result *r)
+{
+    for (size_t m = 0; m < r->nmounts; m++)
+        if (r->mounts[m].peak_transmissibility < 0) {
+            r->mounts[m].peak_transmissibility = NAN;
+            r->mounts[m].frequency_of_transmissibility = NAN;
+        }
+    if (r->peak_transmissibility < 0)
+        r->peak_transmissibility = NAN;
+}
+
+vibopt_status vibopt_harmonic_run(vibopt_harmonic *w, const vibopt_problem *p,
+                                  const vibopt_system *s, size_t idx)
+{
+    return vo_harmonic_run_nat(w, p, s, idx, NULL);
+}
+
+vibopt_status vo_harmonic_run_nat(vibopt_harmonic *w, const vibopt_problem *p,
+                                  const vibopt_system *s, size_t idx, const double *nat_hz)
+{
+    vibopt_status st = prepare(w, p, s, idx, nat_hz);
+    if (st != VIBOPT_OK)
+        return st;
+    const vo_harmonic *h = &p->harmonics[idx];
+    vibopt_harmonic_result *r = &w->res[idx];
+    r->valid = 0;
+    r->npoints = build_grid(w, h, r->freq_hz, &r->nnatural, r->natural_hz);
+    reset_peaks(r);
+    size_t n = w->n;
+    for (size_t i = 0; i < r->npoints; i++) {
+        double f = r->freq_hz[i], scale, applied;
+        load_scale(h, f, &scale, &applied);
+        st = solve_point(w, s, f, scale);
+        if (st != VIBOPT_OK)
+            return st;
+        for (size_t k = 0; k < n; k++) {
+            r->amplitude[i * n + k] = mag(w->X[k]);
+            r->phase[i * n + k] = carg(w->X[k]);
+        }
+        r->applied[i] = applied;
+        double g = ground_force(w, p, f, r, i, applied);
+        r->total_transmissibility[i] = applied > 0 ? g / applied : NAN;
+        collect_peaks(r, i);
+    }
+    finish_peaks(r);
+    r->valid = 1;
+    w->errmsg[0] = '\0';
+    return VIBOPT_OK;
+}
+
+vibopt_status vo_harmonic_peak_transmissibility(vibopt_harmonic *w, const vibopt_problem *p,
+                                                const vibopt_system *s, size_t idx,
+                                                double *peak, double *freq_hz)
+{
+    return vo_harmonic_peak_transmissibility_nat(w, p, s, idx, NULL, peak, freq_hz);
+}
+
+vibopt_status vo_harmonic_peak_transmissibility_nat(vibopt_harmonic *w, const vibopt_problem *p,
+                                                    const vibopt_system *s, size_t idx,
+                                                    const double *nat_hz, double *peak,
+                                                    double *freq_hz)
+{
+    vibopt_status st = prepare(w, p, s, idx, nat_hz);
+    if (st != VIBOPT_OK)
+        return st;
+    const vo_harmonic *h = &p->harmonics[idx];
+    size_t nnat = 0, np = build_grid(w, h, w->grid, &nnat, NULL);
+    double best = -1, fbest = NAN;
+    for (size_t i = 0; i < np; i++) {
+        double f = w->grid[i], scale, applied;
+        load_scale(h, f, &scale, &applied);
+        if (!(applied > 0))
+            continue;
+        st = solve_point(w, s, f, scale);
+        if (st != VIBOPT_OK)
+            return st;
+        upd(ground_force(w, p, f, NULL, 0, applied) / applied, f, &best, &fbest);
+    }
+    if (best < 0)
+        return VO_ERR(w, VIBOPT_EINPUT, "harmonic %s: no applied force", h->name);
+    *peak = best;
+    if (freq_hz)
+        *freq_hz = fbest;
+    return VIBOPT_OK;
+}
+
+/* ---- output --------------------------------------------------------------------------- */
+
+static void csv_header(FILE *f, const vibopt_problem *p)
+{
+    fputs("frequency_hz", f);
+    for (size_t k = 0; k < 6 * p->nbodies; k++) {
+        char lab[160];
+        vo_dof_label(p, k, lab, sizeof lab);
+        fprintf(f, ",%s.amplitude,%s.phase", lab, lab);
+    }
+    for (size_t m = 0; m < p->nmounts; m++) {
+        const char *nm = p->mounts[m].name;
+        fprintf(f, ",%s.u,%s.v,%s.w,%s.force_u,%s.force_v,%s.force_w,%s.transmissibility", nm,
+                nm, nm, nm, nm, nm, nm);
+    }
+    fputs(",transmissibility\n", f);
+}
+
+vibopt_status vibopt_harmonic_write_csv(vibopt_harmonic *w, const vibopt_problem *p, size_t idx,
+                                        const char *dir)
+{
+    const vibopt_harmonic_result *r = vibopt_harmonic_result_get(w, idx);
+    if (!r || !r->valid)
+        return VO_ERR(w, VIBOPT_EARG, "harmonic: case %zu has not been run", idx);
+    char name[VO_PATH_MAX];
+    snprintf(name, sizeof name, "harmonic-%s.csv", p->harmonics[idx].name);
+    vibopt_status st = vo_mkdirs(dir, w->errmsg);
+    if (st != VIBOPT_OK)
+        return st;
+    vo_outfile o;
+    st = vo_outfile_open(&o, dir, name, w->errmsg);
+    if (st != VIBOPT_OK)
+        return st;
+    csv_header(o.f, p);
+    size_t n = r->n, nm = r->nmounts;
+    for (size_t i = 0; i < r->npoints; i++) {
+        fprintf(o.f, "%.9g", r->freq_hz[i]);
+        for (size_t k = 0; k < n; k++)
+            fprintf(o.f, ",%.9g,%.9g", r->amplitude[i * n + k], r->phase[i * n + k]);
+        for (size_t m = 0; m < nm; m++) {
+            for (size_t a = 0; a < 3; a++)
+                fprintf(o.f, ",%.9g", r->deflection[(i * nm + m) * 3 + a]);
+            for (size_t a = 0; a < 3; a++)
+                fprintf(o.f, ",%.9g", r->force[(i * nm + m) * 3 + a]);
+            fprintf(o.f, ",%.9g", r->transmissibility[i * nm + m]);
+        }
+        fprintf(o.f, ",%.9g\n", r->total_transmissibility[i]);
+    }
+    return vo_outfile_commit(&o, w->errmsg);
+}
+
+void vibopt_harmonic_summary(FILE *out, const vibopt_problem *p, const vibopt_harmonic *w,
+                             size_t idx)
+{
+    const vibopt_harmonic_result *r = vibopt_harmonic_result_get(w, idx);
+    if (!out || !r || !r->valid)
+        return;
+    const vo_harmonic *h = &p->harmonics[idx];
+    fprintf(out, "harmonic %s (%.4g-%.4g Hz, %zu points):\n", h->name, h->range[0], h->range[1],
+            r->npoints);
+    for (size_t k = 0; k < r->n; k++) {
+        char lab[160];
+        vo_dof_label(p, k, lab, sizeof lab);
+        double scale = k % 6 < 3 ? 1e3 : 180 / VO_PI;
+        fprintf(out, "  %-20s peak %9.4g %s at %7.3f Hz\n", lab, scale * r->peaks[k].amplitude,
+                k % 6 < 3 ? "mm " : "deg", r->peaks[k].frequency_hz);
+    }
+    for (size_t m = 0; m < r->nmounts; m++) {
+        const vibopt_harmonic_mount_peak *mp = &r->mounts[m];
+        fprintf(out, "  %-16s peak u v w = %.4g %.4g %.4g mm, force %.4g %.4g %.4g N\n",
+                p->mounts[m].name, 1e3 * mp->peak_deflection[0], 1e3 * mp->peak_deflection[1],
+                1e3 * mp->peak_deflection[2], mp->peak_force[0], mp->peak_force[1],
+                mp->peak_force[2]);
+    }
+    if (isfinite(r->peak_transmissibility))
+        fprintf(out, "  peak transmissibility %.4g at %.3f Hz\n", r->peak_transmissibility,
+                r->frequency_of_peak_transmissibility);
+}
+
+void vo_harmonic_json(vo_json *j, const vibopt_problem *p, const vibopt_harmonic *w, size_t idx)
+{
+    const vibopt_harmonic_result *r = vibopt_harmonic_result_get(w, idx);
+    char csv[VO_PATH_MAX];
+    snprintf(csv, sizeof csv, "harmonic-%s.csv", p->harmonics[idx].name);
+    int ok = r && r->valid;
+    vo_json_object_begin(j, NULL);
+    vo_json_string(j, "name", p->harmonics[idx].name);
+    vo_json_string(j, "csv", csv);
+    vo_json_vec(j, "natural_frequencies_hz", ok ? r->natural_hz : NULL, ok ? r->nnatural : 0);
+    vo_json_array_begin(j, "peaks");
+    for (size_t k = 0; ok && k < r->n; k++) {
+        char lab[160];
+        vo_dof_label(p, k, lab, sizeof lab);
+        vo_json_object_begin(j, NULL);
+        vo_json_string(j, "dof", lab);
+        vo_json_number(j, "frequency_hz", r->peaks[k].frequency_hz);
+        vo_json_number(j, "amplitude", r->peaks[k].amplitude);
+        vo_json_object_end(j);
+    }
+    vo_json_array_end(j);
+    vo_json_array_begin(j, "mounts");
+    for (size_t m = 0; ok && m < r->nmounts; m++) {
+        const vibopt_harmonic_mount_peak *mp = &r->mounts[m];
+        vo_json_object_begin(j, NULL);
+        vo_json_string(j, "name", p->mounts[m].name);
+        vo_json_vec(j, "peak_deflection", mp->peak_deflection, 3);
+        vo_json_vec(j, "frequency_of_peak", mp->frequency_of_peak, 3);
+        vo_json_vec(j, "peak_force", mp->peak_force, 3);
+        vo_json_vec(j, "frequency_of_force", mp->frequency_of_force, 3);
+        vo_json_number(j, "peak_transmissibility", mp->peak_transmissibility);
+        vo_json_number(j, "frequency_of_peak_transmissibility",
+                       mp->frequency_of_transmissibility);
+        vo_json_object_end(j);
+    }
+    vo_json_array_end(j);
+    vo_json_number(j, "peak_transmissibility", ok ? r->peak_transmissibility : NAN);
+    vo_json_number(j, "frequency_of_peak_transmissibility",
+                   ok ? r->frequency_of_peak_transmissibility : NAN);
+    vo_json_object_end(j);
+}

@@ -1,0 +1,274 @@
+/* modal.c: K phi = w^2 M phi through M's Cholesky factor (dsygst + dsyevd), KED, labels. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <lapacke.h>
+#include "vibopt/modal.h"
+#include "model/problem_impl.h"
+
+struct vibopt_modal {
+    size_t n;
+    lapack_int ln;
+    double *L;          /* Cholesky factor of M (lower, column-major) */
+    double *A;          /* work: L^-1 K L^-T, then its eigenvectors */
+    double *Mphi;       /* M phi */
+    double *work;
+    lapack_int *iwork;
+    lapack_int lwork, liwork;
+    double *svd;        /* degenerate-cluster alignment scratch */
+    double *svdwork;
+    lapack_int lsvdwork;
+    lapack_int *jpvt;
+    vibopt_modes res;
+    char errmsg[VO_ERRMSG_MAX];
+};
+
+static int alloc_result(vibopt_modes *r, size_t n)
+{
+    size_t nn = n * n;
+    r->n = n;
+    r->omega2 = calloc(n, sizeof(double));
+    r->freq_hz = calloc(n, sizeof(double));
+    r->phi = calloc(nn, sizeof(double));
+    r->shape = calloc(nn, sizeof(double));
+    r->ked = calloc(nn, sizeof(double));
+    r->dominant = calloc(n, sizeof(size_t));
+    r->decoupling = calloc(n, sizeof(double));
+    r->cluster = calloc(n, sizeof(size_t));
+    return r->omega2 && r->freq_hz && r->phi && r->shape && r->ked && r->dominant &&
+           r->decoupling && r->cluster;
+}
+
+/* Ask LAPACK for the work sizes once, so that solving never allocates. */
+static int plan_work(vibopt_modal *w)
+{
+    double q;
+    lapack_int iq;
+    lapack_int info = LAPACKE_dsyevd_work(LAPACK_COL_MAJOR, 'V', 'L', w->ln, w->A, w->ln,
+                                          w->res.omega2, &q, -1, &iq, -1);
+    if (info != 0)
+        return 0;
+    w->lwork = (lapack_int)q;
+    w->liwork = iq;
+    w->work = malloc((size_t)w->lwork * sizeof(double));
+    w->iwork = malloc((size_t)w->liwork * sizeof(lapack_int));
+    /* SVD of at most n x n plus pivoted QR of an n x n matrix */
+    w->lsvdwork = (lapack_int)(8 * w->n + 64);
+    w->svdwork = malloc((size_t)w->lsvdwork * sizeof(double));
+    w->svd = malloc((4 * w->n * w->n + 2 * w->n) * sizeof(double));
+    w->jpvt = malloc(w->n * sizeof(lapack_int));
+    return w->work && w->iwork && w->svdwork && w->svd && w->jpvt;
+}
+
+vibopt_modal *vibopt_modal_create(const vibopt_system *s)
+{
+    vibopt_modal *w = calloc(1, sizeof *w);
+    if (!w)
+        return NULL;
+    size_t n = s->n;
+    w->n = n;
+    w->ln = (lapack_int)n;
+    w->L = malloc(n * n * sizeof(double));
+    w->A = malloc(n * n * sizeof(double));
+    w->Mphi = malloc(n * n * sizeof(double));
+    if (!w->L || !w->A || !w->Mphi || !alloc_result(&w->res, n) || !plan_work(w))
+        goto fail;
+    memcpy(w->L, s->M, n * n * sizeof(double));
+    if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', w->ln, w->L, w->ln) != 0)
+        goto fail; /* M not positive definite: the parser rejects such inertia */
+    return w;
+fail:
+    vibopt_modal_free(w);
+    return NULL;
+}
+
+void vibopt_modal_free(vibopt_modal *w)
+{
+    if (!w)
+        return;
+    free(w->L);
+    free(w->A);
+    free(w->Mphi);
+    free(w->work);
+    free(w->iwork);
+    free(w->svd);
+    free(w->svdwork);
+    free(w->jpvt);
+    free(w->res.omega2);
+    free(w->res.freq_hz);
+    free(w->res.phi);
+    free(w->res.shape);
+    free(w->res.ked);
+    free(w->res.dominant);
+    free(w->res.decoupling);
+    free(w->res.cluster);
+    free(w);
+}
+
+vibopt_status vibopt_modal_solve_fast(vibopt_modal *w, const vibopt_system *s)
+{
+    size_t n = w->n;
+    lapack_int ln = w->ln, info;
+    memcpy(w->A, s->K, n * n * sizeof(double));
+    info = LAPACKE_dsygst_work(LAPACK_COL_MAJOR, 1, 'L', ln, w->A, ln, w->L, ln);
+    if (info == 0)
+        info = LAPACKE_dsyevd_work(LAPACK_COL_MAJOR, 'V', 'L', ln, w->A, ln, w->res.omega2,
+                                   w->work, w->lwork, w->iwork, w->liwork);
+    if (info != 0)
+        return VO_ERR(w, VIBOPT_ENUMERIC, "eigen-solver failed (LAPACK info %d)", (int)info);
+    /* phi = L^-T y keeps phi^T M phi = I */
+    memcpy(w->res.phi, w->A, n * n * sizeof(double));
+    info = LAPACKE_dtrtrs_work(LAPACK_COL_MAJOR, 'L', 'T', 'N', ln, ln, w->L, ln, w->res.phi, ln);
+    if (info != 0)
+        return VO_ERR(w, VIBOPT_ENUMERIC, "triangular solve failed (LAPACK info %d)", (int)info);
+    for (size_t r = 0; r < n; r++) {
+        double w2 = w->res.omega2[r];
+        if (!isfinite(w2))
+            return VO_ERR(w, VIBOPT_ENUMERIC, "eigenvalue %zu is not finite", r + 1);
+        w->res.freq_hz[r] = sqrt(w2 > 0 ? w2 : 0) / (2 * VO_PI);
+    }
+    return VIBOPT_OK;
+}
+
+/* Group modes whose w^2 agree to VIBOPT_DEGENERATE_RTOL (relative to the largest). */
+static void find_clusters(vibopt_modes *r)
+{
+    double scale = fabs(r->omega2[r->n ? r->n - 1 : 0]);
+    r->any_degenerate = 0;
+    for (size_t i = 0; i < r->n; i++) {
+        r->cluster[i] = i;
+        if (i > 0 && fabs(r->omega2[i] - r->omega2[i - 1]) <=
+                         VIBOPT_DEGENERATE_RTOL * fmax(fabs(r->omega2[i]), 1e-3 * scale)) {
+            r->cluster[i] = r->cluster[i - 1];
+            r->any_degenerate = 1;
+        }
+    }
+}
+
+/* Rotate the m mass-normalised modes phi[:, c0..c0+m) within their degenerate subspace so
+ * that each is as close as possible to one DOF axis: pick m DOFs by pivoted QR of the
+ * block's rows, and apply the orthogonal polar factor that makes that m x m block
+ * symmetric positive definite (diagonal when the axes are exactly representable). */
+static void align_cluster(vibopt_modal *w, size_t c0, size_t m)
+{
+    size_t n = w->n;
+    double *P = w->res.phi + c0 * n;
+    double *Pt = w->svd;                 /* m x n: P^T, column-major */
+    double *S = Pt + n * n;              /* m x m */
+    double *U = S + n * n, *VT = U + n * n, *tau = VT + n * n, *sv = tau + n;
+    lapack_int lm = (lapack_int)m, ln = (lapack_int)n;
+    for (size_t k = 0; k < n; k++)
+        for (size_t j = 0; j < m; j++)
+            Pt[k * m + j] = P[j * n + k];
+    memset(w->jpvt, 0, n * sizeof(lapack_int));
+    if (LAPACKE_dgeqp3_work(LAPACK_COL_MAJOR, lm, ln, Pt, lm, w->jpvt, tau, w->svdwork,
+                            w->lsvdwork) != 0)
+        return;
+    /* sort the chosen DOFs so the rotated modes keep DOF order */
+    lapack_int rows[64];
+    size_t mm = m < 64 ? m : 64;
+    for (size_t j = 0; j < mm; j++)
+        rows[j] = w->jpvt[j] - 1;
+    for (size_t a = 1; a < mm; a++)
+        for (size_t b = a; b > 0 && rows[b - 1] > rows[b]; b--) {
+            lapack_int t = rows[b];
+            rows[b] = rows[b - 1];
+            rows[b - 1] = t;
+        }
+    for (size_t i = 0; i < mm; i++)
+        for (size_t j = 0; j < mm; j++)
+            S[j * mm + i] = P[j * n + (size_t)rows[i]];
+    if (LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'A', 'A', lm, lm, S, lm, sv, U, lm, VT, lm,
+                            w->svdwork, w->lsvdwork) != 0)
+        return;
+    /* Q = V U^T; P <- P Q (written into Pt as scratch, n x m column-major) */
+    for (size_t k = 0; k < n; k++)
+        for (size_t j = 0; j < mm; j++) {
+            double acc = 0;
+            for (size_t l = 0; l < mm; l++) {
+                double q = 0;
+                for (size_t t = 0; t < mm; t++)
+                    q += VT[l * mm + t] * U[t * mm + j]; /* (V U^T)[l][j] = sum_t V[l][t] U[j][t] */
+                acc += P[l * n + k] * q;
+            }
+            Pt[j * n + k] = acc;
+        }
+    for (size_t j = 0; j < mm; j++)
+        memcpy(P + j * n, Pt + j * n, n * sizeof(double));
+}
+
+static void compute_ked(vibopt_modal *w, const vibopt_system *s)
+{
+    size_t n = w->n;
+    vibopt_modes *r = &w->res;
+    /* Mphi = M phi; M is block-diagonal (one 6x6 block per body), so n^2 * 6, not n^3 */
+    for (size_t c = 0; c < n; c++)
+        for (size_t i = 0; i < n; i++) {
+            size_t b0 = i - i % 6;
+            double acc = 0;
+            for (size_t k = b0; k < b0 + 6 && k < n; k++)
+                acc += s->M[k * n + i] * r->phi[c * n + k];
+            w->Mphi[c * n + i] = acc;
+        }
+    for (size_t c = 0; c < n; c++) {
+        double tot = 0;
+        for (size_t k = 0; k < n; k++)
+            tot += r->phi[c * n + k] * w->Mphi[c * n + k];
+        size_t best = 0;
+        for (size_t k = 0; k < n; k++) {
+            r->ked[c * n + k] = r->phi[c * n + k] * w->Mphi[c * n + k] / tot;
+            if (r->ked[c * n + k] > r->ked[c * n + best])
+                best = k;
+        }
+        r->dominant[c] = best;
+        r->decoupling[c] = r->ked[c * n + best];
+    }
+}
+
+/* shape: largest |component| scaled to +1; phi gets the same sign so both agree. */
+static void compute_shapes(vibopt_modes *r)
+{
+    size_t n = r->n;
+    for (size_t c = 0; c < n; c++) {
+        double *ph = r->phi + c * n, *sh = r->shape + c * n;
+        size_t imax = 0;
+        for (size_t k = 1; k < n; k++)
+            if (fabs(ph[k]) > fabs(ph[imax]) * (1 + 1e-12))
+                imax = k;
+        double a = ph[imax];
+        if (a < 0)
+            for (size_t k = 0; k < n; k++)
+                ph[k] = -ph[k];
+        a = fabs(a);
+        for (size_t k = 0; k < n; k++)
+            sh[k] = a > 0 ? ph[k] / a : 0;
+        sh[imax] = 1.0;
+    }
+}
+
+void vibopt_modal_finish(vibopt_modal *w, const vibopt_system *s)
+{
+    vibopt_modes *r = &w->res;
+    find_clusters(r);
+    for (size_t i = 0; i < r->n;) {
+        size_t j = i + 1;
+        while (j < r->n && r->cluster[j] == i)
+            j++;
+        if (j - i > 1)
+            align_cluster(w, i, j - i);
+        i = j;
+    }
+    compute_shapes(r);
+    compute_ked(w, s);
+}
+
+vibopt_status vibopt_modal_solve(vibopt_modal *w, const vibopt_system *s)
+{
+    vibopt_status st = vibopt_modal_solve_fast(w, s);
+    if (st == VIBOPT_OK)
+        vibopt_modal_finish(w, s);
+    return st;
+}
+
+const vibopt_modes *vibopt_modal_result(const vibopt_modal *w) { return &w->res; }
+const char *vibopt_modal_errmsg(const vibopt_modal *w) { return w->errmsg; }

@@ -1,0 +1,878 @@
+/* shock.c: exact shock response by complex-mode convolution of piecewise pulses. */
+#include <complex.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "vibopt/shock.h"
+#include "solve/assemble_impl.h"
+#include "solve/cmodes.h"
+#include "core/fileio.h"
+#include "core/json.h"
+#include "output/dynamics_json.h"
+
+/* Method. In complex modal coordinates every output (body DOF or mount deflection) is
+ *   y_k(t) = Re sum_j c_kj h_j(t),  h_j' = lambda_j h_j + a(t),  h_j(0) = 0,
+ * and every pulse is a chain of segments on which a(t) is linear or a sine, so h_j has a
+ * closed form over any sub-interval: h(t0 + tau) = e^{lambda tau} h(t0) + forced(tau),
+ * forced = a0 tau phi1(lambda tau) + a1 tau^2 phi2(lambda tau) (linear) or a combination
+ * of (e^{+-i W tau} - e^{lambda tau}) / (+-i W - lambda) (sine; phi1 form near resonance,
+ * so undamped modes at the pulse frequency do not divide by zero). Stepping with these
+ * closed forms on a uniform grid per segment is exact (no integration error). Peaks are
+ * located between grid points from the exact derivative y' = Re sum c lambda h + a sum c
+ * (sign change bracketed, cubic Hermite root on exact y, y' at both ends). After the
+ * pulse, |y_k| <= sum_j |c_kj| |h_j(t)| and |h_j| never grows, so the scan stops as soon
+ * as that bound is below every peak found. */
+
+
+#define PTS_PER_PERIOD 24   /* scan points per shortest modal period (>= 20) */
+#define PTS_PER_PULSE 20    /* scan points per analytic pulse segment, at least */
+#define MAX_ROWS 20000
+#define ENVELOPE_EVERY 16
+
+typedef struct vo_seg {
+    double t0, t1, h;       /* span and uniform step */
+    size_t nsteps;
+    int sine, zero;
+    double a0, a1;          /* linear: a = a0 + a1 (t - t0) */
+    double P, W, ph;        /* sine: a = P sin(W t + ph) */
+    size_t coef;            /* index of its step coefficients (shared when equal) */
+} vo_seg;
+
+struct vibopt_shock {
+    size_t n, nb, nmt, nout, nshocks, N;
+    vo_cmodes *cm;
+    double *G;              /* nmt x 36: Gb then Gt (row-major 3x6 each) */
+    int planned;
+    /* per-shock setup (filled by peaks) */
+    double *g;              /* n: load pattern per unit a(t) */
+    double complex *beta;   /* N */
+    double complex *c;      /* nm x nout: c[j * nout + k] */
+    double *cr, *ci, *dr, *di, *cab, *sa;
+    vo_seg *seg;
+    size_t segcap, nseg;
+    double complex *E, *F1, *F2;   /* segcap x nm step coefficients */
+    double complex *hseg;          /* segcap x nm: h at each segment start */
+    double complex *hb[3];         /* rolling modal states */
+    double *yb[3];                 /* rolling outputs */
+    double *best, *tbest;          /* nout */
+    double tb[3], ab[3];
+    size_t cur;                    /* shock whose segments and hseg are stored */
+    size_t nreached;               /* segments the last scan entered */
+    vibopt_shock_result *res;      /* nshocks */
+    char errmsg[VO_ERRMSG_MAX];
+};
+
+/* ---- lifetime ---------------------------------------------------------------------- */
+
+static size_t seg_capacity(const vibopt_problem *p)
+{
+    size_t cap = 4;
+    for (size_t i = 0; i < p->nshocks; i++)
+        if (p->shocks[i].pulse == VO_PULSE_TABLE && p->shocks[i].ntable + 3 > cap)
+            cap = p->shocks[i].ntable + 3;
+    return cap;
+}
+
+static int alloc_results(vibopt_shock *w)
+{
+    w->res = calloc(w->nshocks ? w->nshocks : 1, sizeof *w->res);
+    if (!w->res)
+        return 0;
+    for (size_t i = 0; i < w->nshocks; i++) {
+        w->res[i].nmounts = w->nmt;
+        w->res[i].nbodies = w->nb;
+        w->res[i].mounts = calloc(w->nmt ? w->nmt : 1, sizeof *w->res[i].mounts);
+        w->res[i].bodies = calloc(w->nb ? w->nb : 1, sizeof *w->res[i].bodies);
+        if (!w->res[i].mounts || !w->res[i].bodies)
+            return 0;
+    }
+    return 1;
+}
+
+vibopt_shock *vibopt_shock_create(const vibopt_problem *p)
+{
+    if (!p || p->nbodies == 0)
+        return NULL;
+    vibopt_shock *w = calloc(1, sizeof *w);
+    if (!w)
+        return NULL;
+    w->n = 6 * p->nbodies;
+    w->N = 2 * w->n;
+    w->nb = p->nbodies;
+    w->nmt = p->nmounts;
+    w->nout = w->n + 3 * p->nmounts;
+    w->nshocks = p->nshocks;
+    w->segcap = seg_capacity(p);
+    w->cur = VO_NONE;
+    size_t N = w->N, no = w->nout, nsc = w->segcap * N;
+    w->cm = vo_cmodes_create(w->n);
+    w->G = malloc((w->nmt ? w->nmt : 1) * 36 * sizeof(double));
+    w->g = malloc(w->n * sizeof(double));
+    w->beta = malloc(N * sizeof *w->beta);
+    w->c = malloc(N * no * sizeof *w->c);
+    w->cr = malloc(N * no * sizeof(double));
+    w->ci = malloc(N * no * sizeof(double));
+    w->dr = malloc(N * no * sizeof(double));
+    w->di = malloc(N * no * sizeof(double));
+    w->cab = malloc(N * no * sizeof(double));
+    w->sa = malloc(no * sizeof(double));
+    w->seg = malloc(w->segcap * sizeof *w->seg);
+    w->E = malloc(nsc * sizeof *w->E);
+    w->F1 = malloc(nsc * sizeof *w->F1);
+    w->F2 = malloc(nsc * sizeof *w->F2);
+    w->hseg = malloc(nsc * sizeof *w->hseg);
+    w->best = malloc(no * sizeof(double));
+    w->tbest = malloc(no * sizeof(double));
+    int ok = w->cm && w->G && w->g && w->beta && w->c && w->cr && w->ci && w->dr && w->di &&
+             w->cab && w->sa && w->seg && w->E && w->F1 && w->F2 && w->hseg && w->best &&
+             w->tbest;
+    for (int i = 0; i < 3; i++) {
+        w->hb[i] = malloc(N * sizeof *w->hb[i]);
+        w->yb[i] = malloc(no * sizeof(double));
+        ok = ok && w->hb[i] && w->yb[i];
+    }
+    if (!ok || !alloc_results(w)) {
+        vibopt_shock_free(w);
+        return NULL;
+    }
+    return w;
+}
+
+void vibopt_shock_free(vibopt_shock *w)
+{
+    if (!w)
+        return;
+    vo_cmodes_free(w->cm);
+    free(w->G);
+    free(w->g);
+    free(w->beta);
+    free(w->c);
+    free(w->cr);
+    free(w->ci);
+    free(w->dr);
+    free(w->di);
+    free(w->cab);
+    free(w->sa);
+    free(w->seg);
+    free(w->E);
+    free(w->F1);
+    free(w->F2);
+    free(w->hseg);
+    free(w->best);
+    free(w->tbest);
+    for (int i = 0; i < 3; i++) {
+        free(w->hb[i]);
+        free(w->yb[i]);
+    }
+    if (w->res)
+        for (size_t i = 0; i < w->nshocks; i++) {
+            free(w->res[i].mounts);
+            free(w->res[i].bodies);
+        }
+    free(w->res);
+    free(w);
+}
+
+const char *vibopt_shock_errmsg(const vibopt_shock *w) { return w ? w->errmsg : "no workspace"; }
+
+const vibopt_shock_result *vibopt_shock_result_get(const vibopt_shock *w, size_t i)
+{
+    return (w && i < w->nshocks) ? &w->res[i] : NULL;
+}
+
+vibopt_status vibopt_shock_plan(vibopt_shock *w, const vibopt_problem *p,
+                                const vibopt_system *s)
+{
+    w->planned = 0;
+    w->cur = VO_NONE;
+    if (!s || s->n != w->n || p->nmounts != w->nmt || p->nbodies != w->nb)
+        return VO_ERR(w, VIBOPT_EARG, "shock: system does not match the problem");
+    for (size_t i = 0; i < w->nmt; i++)
+        vo_mount_map(p, &p->mounts[i], w->G + 36 * i, w->G + 36 * i + 18, NULL);
+    vibopt_status st = vo_cmodes_compute(w->cm, s->M, s->K, s->C, w->errmsg);
+    if (st != VIBOPT_OK)
+        return st;
+    w->planned = 1;
+    w->errmsg[0] = '\0';
+    return VIBOPT_OK;
+}
+
+/* ---- per-shock setup --------------------------------------------------------------- */
+
+/* Output row k of [I; G] applied to a complex DOF vector v. */
+static double complex output_of(const vibopt_shock *w, const vibopt_problem *p, size_t k,
+                                const double complex *v)
+{
+    if (k < w->n)
+        return v[k];
+    size_t m = (k - w->n) / 3, a = (k - w->n) % 3;
+    const vo_mount *mt = &p->mounts[m];
+    const double *Gb = w->G + 36 * m + 6 * a, *Gt = w->G + 36 * m + 18 + 6 * a;
+    double complex s = 0;
+    for (size_t j = 0; j < 6; j++)
+        s += Gb[j] * v[6 * mt->body + j];
+    if (mt->to != VO_GROUND)
+        for (size_t j = 0; j < 6; j++)
+            s += Gt[j] * v[6 * mt->to + j];
+    return s;
+}
+
+/* g = -M r (base) or +M r (force), r the unit rigid translation along dir. */
+static void load_pattern(vibopt_shock *w, const vibopt_problem *p, const vo_shock *sh)
+{
+    double sign = sh->input_force ? 1.0 : -1.0;
+    memset(w->g, 0, w->n * sizeof(double));
+    for (size_t b = 0; b < w->nb; b++)
+        for (size_t i = 0; i < 3; i++)
+            w->g[6 * b + i] = sign * p->bodies[b].mass * sh->dir[i];
+}
+
+static void modal_outputs(vibopt_shock *w, const vibopt_problem *p)
+{
+    const vo_cmodes *cm = w->cm;
+    size_t no = w->nout;
+    for (size_t k = 0; k < no; k++)
+        w->sa[k] = 0;
+    for (size_t j = 0; j < cm->nm; j++) {
+        double complex f = cm->weight[j] * w->beta[j];
+        for (size_t k = 0; k < no; k++) {
+            double complex c = f * output_of(w, p, k, cm->Vq + j * w->n);
+            double complex d = c * cm->lam[j];
+            w->c[j * no + k] = c;
+            w->cr[j * no + k] = creal(c);
+            w->ci[j * no + k] = cimag(c);
+            w->dr[j * no + k] = creal(d);
+            w->di[j * no + k] = cimag(d);
+            w->cab[j * no + k] = cabs(c);
+            w->sa[k] += creal(c);
+        }
+    }
+}
+
+static void add_seg(vibopt_shock *w, double t0, double t1, int sine, double a0, double a1,
+                    double P, double W, double ph)
+{
+    if (!(t1 > t0) || w->nseg >= w->segcap)
+        return;
+    vo_seg *s = &w->seg[w->nseg++];
+    memset(s, 0, sizeof *s);
+    s->t0 = t0;
+    s->t1 = t1;
+    s->sine = sine;
+    s->a0 = a0;
+    s->a1 = a1;
+    s->P = P;
+    s->W = W;
+    s->ph = ph;
+    s->zero = !sine && a0 == 0 && a1 == 0;
+}
+
+/* The pulse as segments over [0, duration]; returns the end of the pulse. */
+static double pulse_segments(vibopt_shock *w, const vo_shock *sh)
+{
+    double T = sh->duration, P = sh->peak;
+    switch (sh->pulse) {
+    case VO_PULSE_HALF_SINE:
+        add_seg(w, 0, T, 1, 0, 0, P, VO_PI / T, 0);
+        return T;
+    case VO_PULSE_RECTANGULAR:
+        add_seg(w, 0, T, 0, P, 0, 0, 0, 0);
+        return T;
+    case VO_PULSE_TRIANGULAR:
+        add_seg(w, 0, T / 2, 0, 0, 2 * P / T, 0, 0, 0);
+        add_seg(w, T / 2, T, 0, P, -2 * P / T, 0, 0, 0);
+        return T;
+    case VO_PULSE_SAWTOOTH:
+        add_seg(w, 0, T, 0, 0, P / T, 0, 0, 0);
+        return T;
+    case VO_PULSE_TABLE:
+        break;
+    }
+    /* measured record: zero before the first sample, linear between, zero after */
+    size_t nt = sh->ntable;
+    if (nt == 0)
+        return 0;
+    const double *tt = sh->table_t, *aa = sh->table_a;
+    if (tt[0] > 0)
+        add_seg(w, 0, tt[0], 0, 0, 0, 0, 0, 0);
+    for (size_t i = 0; i + 1 < nt; i++) {
+        double t0 = tt[i], t1 = tt[i + 1];
+        double a0 = aa[i], a1 = (aa[i + 1] - aa[i]) / (t1 - t0);
+        if (t1 <= 0)
+            continue;
+        if (t0 < 0) {   /* clip a record that starts before t = 0 */
+            a0 += a1 * (0 - t0);
+            t0 = 0;
+        }
+        add_seg(w, t0, t1, 0, a0, a1, 0, 0, 0);
+    }
+    return tt[nt - 1] > 0 ? tt[nt - 1] : 0;
+}
+
+/* Exact coefficients over tau of segment s for mode lambda: h(t0+tau) = E h(t0) + forced,
+ * forced = a(t0) F1 + a1 F2 (linear), P (sin th0 F1 + cos th0 F2) (sine). */
+static void seg_coeffs(const vo_seg *s, double complex lam, double tau, double complex *E,
+                       double complex *F1, double complex *F2)
+{
+    double complex e = cexp(lam * tau);
+    *E = e;
+    if (!s->sine) {
+        double complex p1, p2;
+        vo_phi12(lam * tau, &p1, &p2);
+        *F1 = tau * p1;
+        *F2 = tau * tau * p2;
+        return;
+    }
+    double complex J[2];
+    for (int k = 0; k < 2; k++) {
+        double complex mu = (k == 0 ? 1.0 : -1.0) * I * s->W;
+        double complex z = (mu - lam) * tau;
+        if (cabs(z) < 0.5) {
+            double complex p1, p2;
+            vo_phi12(z, &p1, &p2);
+            J[k] = e * tau * p1;
+        } else {
+            J[k] = (cexp(mu * tau) - e) / (mu - lam);
+        }
+    }
+    *F1 = 0.5 * (J[0] + J[1]);          /* int e^{lam(tau-s)} cos(W s) ds */
+    *F2 = (J[0] - J[1]) / (2.0 * I);    /* int e^{lam(tau-s)} sin(W s) ds */
+}
+
+static double seg_accel(const vo_seg *s, double t)
+{
+    if (s->sine)
+        return s->P * sin(s->W * t + s->ph);
+    return s->a0 + s->a1 * (t - s->t0);
+}
+
+/* Step counts and shared step coefficients of every segment. */
+static void plan_steps(vibopt_shock *w, double step, double table_step, size_t npulse)
+{
+    const vo_cmodes *cm = w->cm;
+    size_t ncoef = 0;
+    for (size_t i = 0; i < w->nseg; i++) {
+        vo_seg *s = &w->seg[i];
+        double len = s->t1 - s->t0, hmax = step;
+        size_t nmin = 1;
+        if (i < npulse) {
+            if (table_step > 0)
+                hmax = fmin(step, table_step);
+            else
+                nmin = PTS_PER_PULSE;
+        }
+        double ns = ceil(len / hmax);
+        s->nsteps = ns < (double)nmin ? nmin : (size_t)ns;
+        s->h = len / (double)s->nsteps;
+        if (i > 0 && !s->sine && !w->seg[i - 1].sine && s->h == w->seg[i - 1].h) {
+            s->coef = w->seg[i - 1].coef;   /* uniformly sampled records share them */
+            continue;
+        }
+        s->coef = ncoef++;
+        for (size_t j = 0; j < cm->nm; j++)
+            seg_coeffs(s, cm->lam[j], s->h, &w->E[s->coef * w->N + j],
+                       &w->F1[s->coef * w->N + j], &w->F2[s->coef * w->N + j]);
+    }
+}
+
+static void default_times(const vibopt_shock *w, const vo_shock *sh, double pulse_end,
+                          double *t_end, double *dt)
+{
+    double Tlow = 2 * VO_PI / w->cm->omega_min;
+    *t_end = sh->t_end > 0 ? sh->t_end : pulse_end + 5 * Tlow;
+    double d = sh->dt > 0 ? sh->dt : fmin(pulse_end > 0 ? pulse_end / 20 : Tlow / 50,
+                                          Tlow / 50);
+    if (*t_end / d > MAX_ROWS)
+        d = *t_end / MAX_ROWS;
+    *dt = d;
+}
+
+/* Segments, modal participations and step coefficients of shock idx. */
+/* Upper bound on steps x modes x outputs of one scan (about ten seconds of work). */
+#define VO_SHOCK_MAX_WORK 2e10
+
+static vibopt_status setup_shock(vibopt_shock *w, const vibopt_problem *p, size_t idx)
+{
+    const vo_shock *sh = &p->shocks[idx];
+    const vo_cmodes *cm = w->cm;
+    vibopt_shock_result *r = &w->res[idx];
+    load_pattern(w, p, sh);
+    vo_cmodes_beta(w->cm, w->g, w->beta);
+    modal_outputs(w, p);
+    w->nseg = 0;
+    double pulse_end = pulse_segments(w, sh);
+    default_times(w, sh, pulse_end, &r->t_end, &r->dt_output);
+    /* clip the pulse to t_end, then free vibration to t_end */
+    size_t npulse = 0;
+    for (size_t i = 0; i < w->nseg; i++) {
+        if (w->seg[i].t0 >= r->t_end)
+            break;
+        if (w->seg[i].t1 > r->t_end)
+            w->seg[i].t1 = r->t_end;
+        npulse = i + 1;
+    }
+    w->nseg = npulse;
+    double tfree = npulse ? w->seg[npulse - 1].t1 : 0;
+    add_seg(w, tfree, r->t_end, 0, 0, 0, 0, 0, 0);
+    /* scan step from the fastest mode; a non-oscillating (overdamped) mode counts at most
+     * a few times the fastest oscillating one, it only decays */
+    double wosc = 0, wmax = 0;
+    for (size_t j = 0; j < cm->nm; j++) {
+        double m = cabs(cm->lam[j]);
+        if (cimag(cm->lam[j]) != 0)
+            wosc = fmax(wosc, m);
+        wmax = fmax(wmax, m);
+    }
+    if (wosc > 0)
+        wmax = fmin(wmax, 4 * wosc);
+    r->step = 2 * VO_PI / wmax / PTS_PER_PERIOD;
+    /* The scan costs (steps) x (modes) x (outputs); a mount of absurd stiffness or a very
+     * long t_end would make it run for minutes in an unattended study: refuse instead. */
+    double work = r->t_end / r->step * (double)cm->nm * (double)w->nout;
+    if (!(work <= VO_SHOCK_MAX_WORK))
+        return VO_ERR(w, VIBOPT_ENUMERIC,
+                      "shock %s: the fastest mode (%.4g Hz) over t_end %.4g s needs %.3g scan "
+                      "steps; shorten t_end or check the stiffnesses",
+                      sh->name, wmax / (2 * VO_PI), r->t_end, r->t_end / r->step);
+    double table_step = 0;
+    if (sh->pulse == VO_PULSE_TABLE && pulse_end > 0)
+        table_step = pulse_end / PTS_PER_PULSE;
+    plan_steps(w, r->step, table_step, npulse);
+    w->cur = idx;
+    return VIBOPT_OK;
+}
+
+static size_t modal_state_at(const vibopt_shock *w, double t, double complex *h);
+
+/* ---- the scan ------------------------------------------------------------------------ */
+
+static void outputs_at(const vibopt_shock *w, const double complex *h, double *y)
+{
+    size_t no = w->nout, nm = w->cm->nm;
+    for (size_t k = 0; k < no; k++)
+        y[k] = 0;
+    for (size_t j = 0; j < nm; j++) {
+        double hr = creal(h[j]), hi = cimag(h[j]);
+        const double *cr = w->cr + j * no, *ci = w->ci + j * no;
+        for (size_t k = 0; k < no; k++)
+            y[k] += cr[k] * hr - ci[k] * hi;
+    }
+}
+
+static double deriv_at(const vibopt_shock *w, const double complex *h, double a, size_t k)
+{
+    size_t no = w->nout;
+    double s = a * w->sa[k];
+    for (size_t j = 0; j < w->cm->nm; j++)
+        s += w->dr[j * no + k] * creal(h[j]) - w->di[j * no + k] * cimag(h[j]);
+    return s;
+}
+
+/* Extremum of the cubic Hermite interpolant on [ta, ta + hh] when y' changes sign. */
+static void hermite_peak(double p0, double d0, double p1, double d1, double ta, double hh,
+                         double *best, double *tbest)
+{
+    if ((d0 > 0) == (d1 > 0) || hh <= 0)
+        return;
+    double m0 = d0 * hh, m1 = d1 * hh;
+    double qa = 6 * p0 + 3 * m0 - 6 * p1 + 3 * m1;
+    double qb = -6 * p0 - 4 * m0 + 6 * p1 - 2 * m1;
+    double qc = m0, s;
+    if (fabs(qa) <= 1e-12 * (fabs(qb) + fabs(qc))) {
+        s = qb != 0 ? -qc / qb : 0.5;
+    } else {
+        double disc = fmax(qb * qb - 4 * qa * qc, 0);
+        double q = -0.5 * (qb + copysign(sqrt(disc), qb));
+        double r1 = q / qa, r2 = q != 0 ? qc / q : r1;
+        s = (r1 >= -1e-12 && r1 <= 1 + 1e-12) ? r1 : r2;
+    }
+    s = fmin(fmax(s, 0), 1);
+    double s2 = s * s, s3 = s2 * s;
+    double v = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * m0 + (-2 * s3 + 3 * s2) * p1 +
+               (s3 - s2) * m1;
+    if (fabs(v) > *best) {
+        *best = fabs(v);
+        *tbest = ta + s * hh;
+    }
+}
+
+/* Samples i-1, i, i+1 are in slots 0, 1, 2 (ntot of them valid): refine around sample 1
+ * when it is a sampled local maximum of |y| near the running peak. */
+static void refine_candidates(vibopt_shock *w, int ntot)
+{
+    const double *y0 = w->yb[0], *y1 = w->yb[1], *y2 = w->yb[2];
+    for (size_t k = 0; k < w->nout; k++) {
+        double a1 = fabs(y1[k]);
+        if (a1 > w->best[k]) {
+            w->best[k] = a1;
+            w->tbest[k] = w->tb[1];
+        }
+        double a2 = fabs(y2[k]);
+        if (a2 > w->best[k]) {
+            w->best[k] = a2;
+            w->tbest[k] = w->tb[2];
+        }
+        if (a1 == 0 || a1 < 0.8 * w->best[k] || a1 < a2 || (ntot > 2 && a1 < fabs(y0[k])))
+            continue;
+        double d1 = deriv_at(w, w->hb[1], w->ab[1], k);
+        double d2 = deriv_at(w, w->hb[2], w->ab[2], k);
+        hermite_peak(y1[k], d1, y2[k], d2, w->tb[1], w->tb[2] - w->tb[1], &w->best[k],
+                     &w->tbest[k]);
+        if (ntot > 2) {
+            double d0 = deriv_at(w, w->hb[0], w->ab[0], k);
+            hermite_peak(y0[k], d0, y1[k], d1, w->tb[0], w->tb[1] - w->tb[0], &w->best[k],
+                         &w->tbest[k]);
+        }
+    }
+}
+
+static void rotate_slots(vibopt_shock *w)
+{
+    double complex *h = w->hb[0];
+    double *y = w->yb[0];
+    w->hb[0] = w->hb[1];
+    w->hb[1] = w->hb[2];
+    w->hb[2] = h;
+    w->yb[0] = w->yb[1];
+    w->yb[1] = w->yb[2];
+    w->yb[2] = y;
+    w->tb[0] = w->tb[1];
+    w->tb[1] = w->tb[2];
+    w->ab[0] = w->ab[1];
+    w->ab[1] = w->ab[2];
+}
+
+/* No later |y_k| can exceed sum_j |c_kj| |h_j| (|h_j| decays in free vibration). */
+static int envelope_below(const vibopt_shock *w, const double complex *h)
+{
+    size_t no = w->nout, nm = w->cm->nm;
+    double scale = 0;
+    for (size_t k = 0; k < no; k++)
+        scale = fmax(scale, w->best[k]);
+    for (size_t k = 0; k < no; k++) {
+        double b = 0;
+        for (size_t j = 0; j < nm; j++)
+            b += w->cab[j * no + k] * cabs(h[j]);
+        if (b > w->best[k] * (1 + 1e-12) + 1e-12 * scale)
+            return 0;
+    }
+    return 1;
+}
+
+/* One closed-form step of segment s from t (slot 1) into slot 2. */
+static void advance(vibopt_shock *w, const vo_seg *s, double t, double tn)
+{
+    size_t nm = w->cm->nm, o = s->coef * w->N;
+    const double complex *hp = w->hb[1];
+    double complex *h = w->hb[2];
+    if (s->zero) {
+        for (size_t j = 0; j < nm; j++)
+            h[j] = w->E[o + j] * hp[j];
+    } else if (s->sine) {
+        double th = s->W * t + s->ph, sn = s->P * sin(th), cs = s->P * cos(th);
+        for (size_t j = 0; j < nm; j++)
+            h[j] = w->E[o + j] * hp[j] + sn * w->F1[o + j] + cs * w->F2[o + j];
+    } else {
+        double a = seg_accel(s, t);
+        for (size_t j = 0; j < nm; j++)
+            h[j] = w->E[o + j] * hp[j] + a * w->F1[o + j] + s->a1 * w->F2[o + j];
+    }
+    w->tb[2] = tn;
+    w->ab[2] = seg_accel(s, tn);
+    outputs_at(w, h, w->yb[2]);
+}
+
+static void scan(vibopt_shock *w)
+{
+    size_t nm = w->cm->nm;
+    for (size_t k = 0; k < w->nout; k++) {
+        w->best[k] = 0;
+        w->tbest[k] = 0;
+        w->yb[1][k] = 0;
+    }
+    for (size_t j = 0; j < nm; j++)
+        w->hb[1][j] = 0;
+    w->tb[1] = 0;
+    w->ab[1] = w->nseg ? seg_accel(&w->seg[0], 0) : 0;
+    int ntot = 1;
+    w->nreached = 0;
+    for (size_t si = 0; si < w->nseg; si++) {
+        const vo_seg *s = &w->seg[si];
+        memcpy(w->hseg + si * w->N, w->hb[1], nm * sizeof *w->hseg);
+        w->nreached = si + 1;
+        for (size_t i = 0; i < s->nsteps; i++) {
+            double t = s->t0 + (double)i * s->h;
+            double tn = i + 1 == s->nsteps ? s->t1 : t + s->h;
+            advance(w, s, t, tn);
+            ntot++;
+            refine_candidates(w, ntot);
+            rotate_slots(w);
+            if (s->zero && si + 1 == w->nseg && (i + 1) % ENVELOPE_EVERY == 0 &&
+                envelope_below(w, w->hb[1]))
+                goto done;
+        }
+    }
+done:
+    /* the last sample may sit on a rising flank: check its left interval */
+    for (size_t k = 0; k < w->nout && ntot > 1; k++) {
+        double d0 = deriv_at(w, w->hb[0], w->ab[0], k), d1 = deriv_at(w, w->hb[1], w->ab[1], k);
+        hermite_peak(w->yb[0][k], d0, w->yb[1][k], d1, w->tb[0], w->tb[1] - w->tb[0],
+                     &w->best[k], &w->tbest[k]);
+    }
+}
+
+/* One exact Newton step on y' = 0 from each refined peak: h(t*) in closed form gives y,
+ * y' and y'' = Re sum c lambda (lambda h + a); the crest is y - y'^2 / (2 y''). This
+ * removes the (already small, ~1e-5) error of the Hermite estimate. */
+static void polish_peaks(vibopt_shock *w, double t_end)
+{
+    size_t no = w->nout, nm = w->cm->nm;
+    double complex *h = w->hb[2];
+    for (size_t k = 0; k < no; k++) {
+        double t = w->tbest[k];
+        if (!(w->best[k] > 0) || t <= 0 || t >= t_end)
+            continue;
+        size_t si = modal_state_at(w, t, h);
+        double a = seg_accel(&w->seg[si], t);
+        double y = 0, d1 = a * w->sa[k], d2 = 0;
+        for (size_t j = 0; j < nm; j++) {
+            double complex c = w->c[j * no + k], lh = w->cm->lam[j] * h[j];
+            y += creal(c * h[j]);
+            d1 += creal(c * lh);
+            d2 += creal(c * w->cm->lam[j] * (lh + a));
+        }
+        if (d2 == 0 || !(fabs(y) > 0))
+            continue;
+        double dt = -d1 / d2;
+        if (fabs(dt) > 0.5 * w->res[w->cur].step || t + dt <= 0 || t + dt >= t_end)
+            continue;
+        double v = fabs(y - 0.5 * d1 * d1 / d2);
+        if (fabs(v - w->best[k]) <= 1e-3 * w->best[k]) {
+            w->best[k] = v;
+            w->tbest[k] = t + dt;
+        }
+    }
+}
+
+static void store_result(vibopt_shock *w, const vibopt_problem *p, size_t idx)
+{
+    vibopt_shock_result *r = &w->res[idx];
+    r->max_utilisation = 0;
+    for (size_t b = 0; b < w->nb; b++)
+        for (size_t a = 0; a < 3; a++) {
+            r->bodies[b].peak_translation[a] = w->best[6 * b + a];
+            r->bodies[b].time_of_translation[a] = w->tbest[6 * b + a];
+            r->bodies[b].peak_rotation[a] = w->best[6 * b + 3 + a];
+            r->bodies[b].time_of_rotation[a] = w->tbest[6 * b + 3 + a];
+        }
+    for (size_t m = 0; m < w->nmt; m++) {
+        vibopt_shock_mount_peak *mp = &r->mounts[m];
+        const vo_mount *mt = &p->mounts[m];
+        mp->has_travel = mt->has_travel;
+        for (size_t a = 0; a < 3; a++) {
+            mp->peak_deflection[a] = w->best[w->n + 3 * m + a];
+            mp->time_of_peak[a] = w->tbest[w->n + 3 * m + a];
+            mp->utilisation[a] = -1;
+            if (mt->has_travel && mt->travel[a] > 0) {
+                mp->utilisation[a] = mp->peak_deflection[a] / mt->travel[a];
+                r->max_utilisation = fmax(r->max_utilisation, mp->utilisation[a]);
+            }
+        }
+    }
+    r->valid = 1;
+}
+
+vibopt_status vibopt_shock_peaks(vibopt_shock *w, const vibopt_problem *p, size_t idx)
+{
+    if (!w->planned)
+        return VO_ERR(w, VIBOPT_EARG, "shock: vibopt_shock_plan has not succeeded");
+    if (idx >= w->nshocks || idx >= p->nshocks)
+        return VO_ERR(w, VIBOPT_EARG, "shock: no shock %zu", idx);
+    const vo_shock *sh = &p->shocks[idx];
+    if (sh->pulse != VO_PULSE_TABLE && !(sh->duration > 0))
+        return VO_ERR(w, VIBOPT_EINPUT, "shock %s: duration must be positive", sh->name);
+    if (sh->pulse == VO_PULSE_TABLE && sh->ntable + 3 > w->segcap)
+        return VO_ERR(w, VIBOPT_EARG, "shock %s: table larger than planned", sh->name);
+    w->res[idx].valid = 0;
+    vibopt_status st = setup_shock(w, p, idx);
+    if (st != VIBOPT_OK)
+        return st;
+    scan(w);
+    polish_peaks(w, w->res[idx].t_end);
+    store_result(w, p, idx);
+    return VIBOPT_OK;
+}
+
+/* ---- exact evaluation and output ------------------------------------------------------ */
+
+/* h(t) exactly, from the stored segment-start states (t clamped into the scanned span);
+ * returns the segment. */
+static size_t modal_state_at(const vibopt_shock *w, double t, double complex *h)
+{
+    size_t nm = w->cm->nm, si = 0;
+    while (si + 1 < w->nreached && t > w->seg[si].t1)
+        si++;
+    const vo_seg *s = &w->seg[si];
+    double tau = fmin(fmax(t - s->t0, 0), s->t1 - s->t0);
+    double a0 = seg_accel(s, s->t0);
+    double th = s->W * s->t0 + s->ph;
+    if (s->zero) {
+        for (size_t j = 0; j < nm; j++)
+            h[j] = cexp(w->cm->lam[j] * tau) * w->hseg[si * w->N + j];
+        return si;
+    }
+    for (size_t j = 0; j < nm; j++) {
+        double complex E, F1, F2;
+        seg_coeffs(s, w->cm->lam[j], tau, &E, &F1, &F2);
+        double complex f = 0;
+        if (s->sine)
+            f = s->P * (sin(th) * F1 + cos(th) * F2);
+        else if (!s->zero)
+            f = a0 * F1 + s->a1 * F2;
+        h[j] = E * w->hseg[si * w->N + j] + f;
+    }
+    return si;
+}
+
+vibopt_status vibopt_shock_response(const vibopt_shock *w, size_t idx, double t, double *q,
+                                    double *d)
+{
+    if (!w || idx != w->cur || w->nreached == 0)
+        return VIBOPT_EARG;
+    double complex *h = w->hb[0];   /* scratch: the scan is over */
+    modal_state_at(w, t, h);
+    size_t no = w->nout, nm = w->cm->nm;
+    for (size_t k = 0; k < no; k++) {
+        double v = 0;
+        for (size_t j = 0; j < nm; j++)
+            v += w->cr[j * no + k] * creal(h[j]) - w->ci[j * no + k] * cimag(h[j]);
+        if (k < w->n) {
+            if (q)
+                q[k] = v;
+        } else if (d) {
+            d[k - w->n] = v;
+        }
+    }
+    return VIBOPT_OK;
+}
+
+static void csv_header(FILE *f, const vibopt_problem *p)
+{
+    fputs("t", f);
+    for (size_t k = 0; k < 6 * p->nbodies; k++) {
+        char lab[160];
+        vo_dof_label(p, k, lab, sizeof lab);
+        fprintf(f, ",%s", lab);
+    }
+    for (size_t m = 0; m < p->nmounts; m++)
+        fprintf(f, ",%s.u,%s.v,%s.w", p->mounts[m].name, p->mounts[m].name, p->mounts[m].name);
+    fputc('\n', f);
+}
+
+vibopt_status vibopt_shock_write_csv(vibopt_shock *w, const vibopt_problem *p, size_t idx,
+                                     const char *dir)
+{
+    vibopt_status st = vibopt_shock_peaks(w, p, idx);
+    if (st != VIBOPT_OK)
+        return st;
+    char name[VO_PATH_MAX];
+    snprintf(name, sizeof name, "shock-%s.csv", p->shocks[idx].name);
+    st = vo_mkdirs(dir, w->errmsg);
+    if (st != VIBOPT_OK)
+        return st;
+    vo_outfile o;
+    st = vo_outfile_open(&o, dir, name, w->errmsg);
+    if (st != VIBOPT_OK)
+        return st;
+    const vibopt_shock_result *r = &w->res[idx];
+    csv_header(o.f, p);
+    double *row = w->yb[0];   /* scratch after the scan: n + 3 nmounts values */
+    size_t nrows = (size_t)floor(r->t_end / r->dt_output + 1e-9) + 1;
+    for (size_t i = 0; i <= nrows; i++) {
+        double t = i < nrows ? (double)i * r->dt_output : r->t_end;
+        if (i == nrows && fabs(t - (double)(nrows - 1) * r->dt_output) < 1e-9 * r->t_end)
+            break;
+        vibopt_shock_response(w, idx, t, row, row + w->n);
+        fprintf(o.f, "%.9g", t);
+        for (size_t k = 0; k < w->nout; k++)
+            fprintf(o.f, ",%.9g", row[k]);
+        fputc('\n', o.f);
+    }
+    return vo_outfile_commit(&o, w->errmsg);
+}
+
+/* ---- summary and results.json ---------------------------------------------------------- */
+
+void vibopt_shock_summary(FILE *out, const vibopt_problem *p, const vibopt_shock *w,
+                          size_t idx)
+{
+    const vibopt_shock_result *r = vibopt_shock_result_get(w, idx);
+    if (!out || !r || !r->valid)
+        return;
+    fprintf(out, "shock %s (t_end %.4g s):\n", p->shocks[idx].name, r->t_end);
+    for (size_t m = 0; m < r->nmounts; m++) {
+        const vibopt_shock_mount_peak *mp = &r->mounts[m];
+        fprintf(out, "  %-16s peak u v w = %7.3f %7.3f %7.3f mm", p->mounts[m].name,
+                1e3 * mp->peak_deflection[0], 1e3 * mp->peak_deflection[1],
+                1e3 * mp->peak_deflection[2]);
+        if (mp->has_travel) {
+            fputs("  travel used", out);
+            for (int a = 0; a < 3; a++) {
+                if (mp->utilisation[a] >= 0)
+                    fprintf(out, " %5.1f%%", 100 * mp->utilisation[a]);
+                else
+                    fputs("     -", out);
+            }
+            double u = fmax(mp->utilisation[0], fmax(mp->utilisation[1], mp->utilisation[2]));
+            if (u > 1)
+                fputs("  EXCEEDS TRAVEL", out);
+        }
+        fputc('\n', out);
+    }
+    for (size_t b = 0; b < r->nbodies; b++) {
+        const vibopt_shock_body_peak *bp = &r->bodies[b];
+        fprintf(out, "  %-16s peak x y z = %7.3f %7.3f %7.3f mm, rx ry rz = %.3g %.3g %.3g deg\n",
+                p->bodies[b].name, 1e3 * bp->peak_translation[0], 1e3 * bp->peak_translation[1],
+                1e3 * bp->peak_translation[2], bp->peak_rotation[0] * 180 / VO_PI,
+                bp->peak_rotation[1] * 180 / VO_PI, bp->peak_rotation[2] * 180 / VO_PI);
+    }
+}
+
+void vo_shock_json(vo_json *j, const vibopt_problem *p, const vibopt_shock *w, size_t idx)
+{
+    const vibopt_shock_result *r = vibopt_shock_result_get(w, idx);
+    char csv[VO_PATH_MAX];
+    snprintf(csv, sizeof csv, "shock-%s.csv", p->shocks[idx].name);
+    vo_json_object_begin(j, NULL);
+    vo_json_string(j, "name", p->shocks[idx].name);
+    vo_json_string(j, "csv", csv);
+    int ok = r && r->valid;
+    vo_json_number(j, "t_end", ok ? r->t_end : NAN);
+    vo_json_array_begin(j, "mounts");
+    for (size_t m = 0; ok && m < r->nmounts; m++) {
+        const vibopt_shock_mount_peak *mp = &r->mounts[m];
+        double u[3];
+        for (int a = 0; a < 3; a++)
+            u[a] = mp->utilisation[a] >= 0 ? mp->utilisation[a] : NAN;   /* -> null */
+        vo_json_object_begin(j, NULL);
+        vo_json_string(j, "name", p->mounts[m].name);
+        vo_json_vec(j, "peak_deflection", mp->peak_deflection, 3);
+        vo_json_vec(j, "time_of_peak", mp->time_of_peak, 3);
+        if (mp->has_travel)
+            vo_json_vec(j, "utilisation", u, 3);
+        else
+            vo_json_null(j, "utilisation");
+        vo_json_object_end(j);
+    }
+    vo_json_array_end(j);
+    vo_json_array_begin(j, "bodies");
+    for (size_t b = 0; ok && b < r->nbodies; b++) {
+        vo_json_object_begin(j, NULL);
+        vo_json_string(j, "name", p->bodies[b].name);
+        vo_json_vec(j, "peak_translation", r->bodies[b].peak_translation, 3);
+        vo_json_vec(j, "peak_rotation", r->bodies[b].peak_rotation, 3);
+        vo_json_object_end(j);
+    }
+    vo_json_array_end(j);
+    vo_json_object_end(j);
+}

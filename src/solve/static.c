@@ -1,0 +1,191 @@
+/* static.c: K q = F for every load case, with per-body tilt and per-mount deflection. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <lapacke.h>
+#include "vibopt/static.h"
+#include "solve/assemble_impl.h"
+
+struct vibopt_static {
+    size_t n, ncases, nbodies, nmounts;
+    double *Kf;                 /* Cholesky factor of K */
+    double *rhs;                /* n x ncases */
+    double *ev, *evwork;        /* eigen-solve that names the free DOFs of a singular K */
+    lapack_int levwork;
+    vibopt_static_case *cases;
+    char errmsg[VO_ERRMSG_MAX];
+};
+
+vibopt_static *vibopt_static_create(const vibopt_problem *p)
+{
+    vibopt_static *w = calloc(1, sizeof *w);
+    if (!w)
+        return NULL;
+    w->n = 6 * p->nbodies;
+    w->ncases = p->nloads;
+    w->nbodies = p->nbodies;
+    w->nmounts = p->nmounts;
+    size_t nc = w->ncases ? w->ncases : 1;
+    w->Kf = malloc(w->n * w->n * sizeof(double));
+    w->rhs = calloc(w->n * nc, sizeof(double));
+    w->cases = calloc(nc, sizeof *w->cases);
+    if (!w->Kf || !w->rhs || !w->cases)
+        goto fail;
+    /* planned here so that a singular trial design in the optimiser allocates nothing */
+    double q = 0;
+    w->ev = malloc((w->n ? w->n : 1) * sizeof(double));
+    if (!w->ev || LAPACKE_dsyev_work(LAPACK_COL_MAJOR, 'V', 'L', (lapack_int)w->n, w->Kf,
+                                     (lapack_int)w->n, w->ev, &q, -1) != 0)
+        goto fail;
+    w->levwork = (lapack_int)q + 1;
+    w->evwork = malloc((size_t)w->levwork * sizeof(double));
+    if (!w->evwork)
+        goto fail;
+    for (size_t i = 0; i < w->ncases; i++) {
+        vibopt_static_case *c = &w->cases[i];
+        c->q = calloc(w->n, sizeof(double));
+        c->f = calloc(w->n, sizeof(double));
+        c->bodies = calloc(w->nbodies, sizeof *c->bodies);
+        c->mounts = calloc(w->nmounts ? w->nmounts : 1, sizeof *c->mounts);
+        if (!c->q || !c->f || !c->bodies || !c->mounts)
+            goto fail;
+    }
+    return w;
+fail:
+    vibopt_static_free(w);
+    return NULL;
+}
+
+void vibopt_static_free(vibopt_static *w)
+{
+    if (!w)
+        return;
+    for (size_t i = 0; w->cases && i < w->ncases; i++) {
+        free(w->cases[i].q);
+        free(w->cases[i].f);
+        free(w->cases[i].bodies);
+        free(w->cases[i].mounts);
+    }
+    free(w->cases);
+    free(w->Kf);
+    free(w->rhs);
+    free(w->ev);
+    free(w->evwork);
+    free(w);
+}
+
+static void load_vector(const vibopt_problem *p, const vo_load *L, double *F)
+{
+    size_t n = 6 * p->nbodies;
+    memset(F, 0, n * sizeof(double));
+    if (L->gravity)
+        for (size_t b = 0; b < p->nbodies; b++)
+            for (int i = 0; i < 3; i++)
+                F[6 * b + (size_t)i] += p->bodies[b].mass * p->gravity[i];
+    if (L->body != VO_NONE) {
+        const double *at = L->has_at ? L->at : p->bodies[L->body].cog;
+        vo_point_load(p, L->body, at, L->force, L->moment, F);
+    }
+}
+
+/* Name the DOFs in the near-null space of K: the eigenvectors of tiny eigenvalues. */
+static vibopt_status singular_error(vibopt_static *w, const vibopt_problem *p,
+                                    const vibopt_system *s)
+{
+    size_t n = w->n;
+    double *A = w->Kf, *ev = w->ev; /* the failed factor's buffer is free again */
+    memcpy(A, s->K, n * n * sizeof(double));
+    char list[512] = "";
+    size_t len = 0;
+    if (LAPACKE_dsyev_work(LAPACK_COL_MAJOR, 'V', 'L', (lapack_int)n, A, (lapack_int)n, ev,
+                           w->evwork, w->levwork) == 0) {
+        double kmax = fmax(fabs(ev[n - 1]), 1e-300);
+        for (size_t r = 0; r < n && ev[r] <= 1e-10 * kmax; r++) {
+            size_t big = 0;
+            for (size_t k = 1; k < n; k++)
+                if (fabs(A[r * n + k]) > fabs(A[r * n + big]))
+                    big = k;
+            char lab[160];
+            vo_dof_label(p, big, lab, sizeof lab);
+            int m = snprintf(list + len, sizeof list - len, "%s%s", len ? ", " : "", lab);
+            if (m > 0 && len + (size_t)m < sizeof list)
+                len += (size_t)m;
+        }
+    }
+    return VO_ERR(w, VIBOPT_ESINGULAR,
+                  "stiffness matrix is singular: unrestrained DOFs (mode mostly in) %s; add or "
+                  "stiffen mounts", len ? list : "unknown");
+}
+
+static void body_result(const vibopt_problem *p, size_t b, const double *q,
+                        vibopt_static_body *r)
+{
+    const double *x = q + 6 * b, *al = q + 6 * b + 3;
+    memcpy(r->translation, x, 3 * sizeof(double));
+    memcpy(r->rotation, al, 3 * sizeof(double));
+    /* tilt: rotation components perpendicular to gravity (z when gravity is zero) */
+    double g[3] = {p->gravity[0], p->gravity[1], p->gravity[2]};
+    double gn = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    if (gn == 0) {
+        g[0] = g[1] = 0;
+        g[2] = gn = 1;
+    }
+    double ad = (al[0] * g[0] + al[1] * g[1] + al[2] * g[2]) / (gn * gn);
+    double t2 = 0;
+    for (int i = 0; i < 3; i++) {
+        double c = al[i] - ad * g[i];
+        t2 += c * c;
+    }
+    r->tilt = sqrt(t2);
+    double a2 = al[0] * al[0] + al[1] * al[1] + al[2] * al[2];
+    r->has_center_of_rotation = a2 > 0;
+    if (a2 > 0) {
+        const double *cg = p->bodies[b].cog;
+        r->center_of_rotation[0] = cg[0] + (al[1] * x[2] - al[2] * x[1]) / a2;
+        r->center_of_rotation[1] = cg[1] + (al[2] * x[0] - al[0] * x[2]) / a2;
+        r->center_of_rotation[2] = cg[2] + (al[0] * x[1] - al[1] * x[0]) / a2;
+    } else {
+        memset(r->center_of_rotation, 0, sizeof r->center_of_rotation);
+    }
+}
+
+vibopt_status vibopt_static_solve(vibopt_static *w, const vibopt_problem *p,
+                                  const vibopt_system *s)
+{
+    size_t n = w->n;
+    if (n != s->n || w->ncases != p->nloads)
+        return VO_ERR(w, VIBOPT_EARG, "static workspace does not match the problem");
+    memcpy(w->Kf, s->K, n * n * sizeof(double));
+    lapack_int ln = (lapack_int)n;
+    if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', ln, w->Kf, ln) != 0)
+        return singular_error(w, p, s);
+    if (w->ncases == 0)
+        return VIBOPT_OK;
+    for (size_t i = 0; i < w->ncases; i++) {
+        load_vector(p, &p->loads[i], w->cases[i].f);
+        memcpy(w->rhs + i * n, w->cases[i].f, n * sizeof(double));
+    }
+    if (LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'L', ln, (lapack_int)w->ncases, w->Kf, ln, w->rhs,
+                            ln) != 0)
+        return VO_ERR(w, VIBOPT_ENUMERIC, "static solve failed");
+    for (size_t i = 0; i < w->ncases; i++) {
+        vibopt_static_case *c = &w->cases[i];
+        memcpy(c->q, w->rhs + i * n, n * sizeof(double));
+        for (size_t b = 0; b < p->nbodies; b++)
+            body_result(p, b, c->q, &c->bodies[b]);
+        for (size_t m = 0; m < p->nmounts; m++) {
+            vo_mount_local(p, &p->mounts[m], c->q, c->mounts[m].deflection);
+            for (int k = 0; k < 3; k++)
+                c->mounts[m].force[k] = -p->mounts[m].k[k] * c->mounts[m].deflection[k];
+        }
+    }
+    return VIBOPT_OK;
+}
+
+const vibopt_static_case *vibopt_static_case_get(const vibopt_static *w, size_t i)
+{
+    return i < w->ncases ? &w->cases[i] : NULL;
+}
+
+const char *vibopt_static_errmsg(const vibopt_static *w) { return w->errmsg; }

@@ -1,0 +1,181 @@
+/* study_figures.c: a variant's key figures, and their record for resuming a study. */
+#include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+#include "vibopt/objective.h"
+#include "vibopt/optimize.h"
+#include "vibopt/shock.h"
+#include "vibopt/harmonic.h"
+#include "solve/analysis_impl.h"
+#include "core/fileio.h"
+#include "study/study_impl.h"
+
+/* The check with the least margin (fraction of its limit; < 0 when violated). */
+static void binding(vibopt_study_variant *v, const vibopt_check *c, size_t n)
+{
+    v->binding_margin = NAN;
+    snprintf(v->binding, sizeof v->binding, "-");
+    for (size_t i = 0; i < n; i++) {
+        double scale = fabs(c[i].limit) > 0 ? fabs(c[i].limit) : 1;
+        double m = (strcmp(c[i].bound, "min") == 0 ? c[i].value - c[i].limit
+                                                   : c[i].limit - c[i].value) / scale;
+        if (isnan(v->binding_margin) || m < v->binding_margin) {
+            v->binding_margin = m;
+            snprintf(v->binding, sizeof v->binding, "%s %s", c[i].name, c[i].bound);
+        }
+    }
+}
+
+static void modal_static(vibopt_study_variant *v, const vibopt_problem *p,
+                         const vibopt_analysis *a)
+{
+    const vibopt_modes *m = vibopt_analysis_modes(a);
+    v->f_min_hz = m->n ? m->freq_hz[0] : NAN;
+    v->f_max_hz = m->n ? m->freq_hz[m->n - 1] : NAN;
+    v->min_decoupling = INFINITY;
+    for (size_t i = 0; i < m->n; i++)
+        v->min_decoupling = fmin(v->min_decoupling, m->decoupling[i]);
+    v->max_deflection = p->nloads ? 0 : NAN;
+    v->max_tilt = p->nloads ? 0 : NAN;
+    for (size_t l = 0; l < p->nloads; l++) {
+        const vibopt_static_case *c = vibopt_static_case_get(vibopt_analysis_static(a), l);
+        for (size_t k = 0; k < p->nmounts; k++)
+            for (int i = 0; i < 3; i++)
+                v->max_deflection = fmax(v->max_deflection, fabs(c->mounts[k].deflection[i]));
+        for (size_t b = 0; b < p->nbodies; b++)
+            v->max_tilt = fmax(v->max_tilt, c->bodies[b].tilt);
+    }
+}
+
+static void dynamics(vibopt_study_variant *v, const vibopt_problem *p, const vibopt_analysis *a)
+{
+    const vibopt_system *s = vibopt_analysis_system(a);
+    v->shock_utilisation = NAN;
+    v->transmissibility = NAN;
+    vibopt_shock *w = p->nshocks ? vibopt_shock_create(p) : NULL;
+    if (w && vibopt_shock_plan(w, p, s) == VIBOPT_OK) {
+        v->shock_utilisation = 0;
+        for (size_t i = 0; i < p->nshocks; i++)
+            if (vibopt_shock_peaks(w, p, i) == VIBOPT_OK)
+                v->shock_utilisation = fmax(v->shock_utilisation,
+                                            vibopt_shock_result_get(w, i)->max_utilisation);
+    }
+    vibopt_shock_free(w);
+    vibopt_harmonic *h = p->nharmonics ? vibopt_harmonic_create(p) : NULL;
+    for (size_t i = 0; h && i < p->nharmonics; i++)
+        if (vibopt_harmonic_run(h, p, s, i) == VIBOPT_OK) {
+            double t = vibopt_harmonic_result_get(h, i)->peak_transmissibility;
+            if (isfinite(t))
+                v->transmissibility = isnan(v->transmissibility) ? t
+                                                                 : fmax(v->transmissibility, t);
+        }
+    vibopt_harmonic_free(h);
+}
+
+/* Without an optimiser result: the objective and checks of the design as written. */
+static void evaluate(vibopt_study_variant *v, const vibopt_problem *p)
+{
+    vibopt_objective *o = p->design.present ? vibopt_objective_create(p) : NULL;
+    if (o && vibopt_objective_eval(o, NULL) == VIBOPT_OK) {
+        const vibopt_objective_result *r = vibopt_objective_last(o);
+        v->objective_initial = v->objective_final = r->objective;
+        v->feasible = r->feasible;
+        binding(v, r->checks, r->nchecks);
+    }
+    vibopt_objective_free(o);
+}
+
+void vo_study_figures(vibopt_study_variant *v, const vibopt_problem *p,
+                      const vibopt_analysis *a, const vibopt_optimize_result *o)
+{
+    v->objective_initial = v->objective_final = NAN;
+    v->binding_margin = NAN;
+    snprintf(v->binding, sizeof v->binding, "-");
+    v->feasible = 1;
+    if (o) {
+        v->objective_initial = o->initial.objective;
+        v->objective_final = o->final.objective;
+        v->evaluations = o->evaluations;
+        v->feasible = o->feasible;
+        binding(v, o->final.checks, o->final.nchecks);
+    } else {
+        evaluate(v, p);
+    }
+    modal_static(v, p, a);
+    dynamics(v, p, a);
+}
+
+/* ---- the record of a finished variant ---- */
+
+vibopt_status vo_study_save_variant(const char *vdir, const vibopt_study_variant *v,
+                                    const char *hash, char *err)
+{
+    vo_outfile o;
+    vibopt_status st = vo_outfile_open(&o, vdir, "variant.txt", err);
+    if (st != VIBOPT_OK)
+        return st;
+    fprintf(o.f, "hash=%s\nstatus=%d\noptimised=%d\nfeasible=%d\nevaluations=%zu\n", hash,
+            (int)v->status, v->optimised, v->feasible, v->evaluations);
+    fprintf(o.f, "objective_initial=%.17g\nobjective_final=%.17g\nbinding_margin=%.17g\n"
+            "f_min_hz=%.17g\nf_max_hz=%.17g\nmin_decoupling=%.17g\nmax_deflection=%.17g\n"
+            "max_tilt=%.17g\nshock_utilisation=%.17g\ntransmissibility=%.17g\n",
+            v->objective_initial, v->objective_final, v->binding_margin, v->f_min_hz,
+            v->f_max_hz, v->min_decoupling, v->max_deflection, v->max_tilt,
+            v->shock_utilisation, v->transmissibility);
+    fprintf(o.f, "binding=%s\nreport=%s\nmessage=%s\n", v->binding, v->report, v->message);
+    return vo_outfile_commit(&o, err);
+}
+
+typedef struct field {
+    const char *key;
+    size_t off;
+    char type;                /* d double, i int, z size_t, s string (size 128/256) */
+} field;
+
+#define F(k, t) {#k, offsetof(vibopt_study_variant, k), t}
+static const field fields[] = {
+    F(optimised, 'i'), F(feasible, 'i'), F(evaluations, 'z'), F(objective_initial, 'd'),
+    F(objective_final, 'd'), F(binding_margin, 'd'), F(f_min_hz, 'd'), F(f_max_hz, 'd'),
+    F(min_decoupling, 'd'), F(max_deflection, 'd'), F(max_tilt, 'd'),
+    F(shock_utilisation, 'd'), F(transmissibility, 'd'), F(binding, 'b'), F(report, 'r'),
+    F(message, 'm')};
+#undef F
+
+static void set_field(vibopt_study_variant *v, const field *f, const char *val)
+{
+    char *at = (char *)v + f->off;
+    switch (f->type) {
+    case 'd': *(double *)(void *)at = strtod(val, NULL); break;
+    case 'i': *(int *)(void *)at = atoi(val); break;
+    case 'z': *(size_t *)(void *)at = (size_t)strtoull(val, NULL, 10); break;
+    case 'b': snprintf(v->binding, sizeof v->binding, "%s", val); break;
+    case 'r': snprintf(v->report, sizeof v->report, "%s", val); break;
+    default: snprintf(v->message, sizeof v->message, "%s", val); break;
+    }
+}
+
+int vo_study_load_variant(const char *vdir, vibopt_study_variant *v, const char *hash)
+{
+    char path[VO_PATH_MAX], line[1024];
+    snprintf(path, sizeof path, "%s/variant.txt", vdir);
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return 0;
+    int ok = fgets(line, sizeof line, f) && !strncmp(line, "hash=", 5) &&
+             !strncmp(line + 5, hash, 64);
+    while (ok && fgets(line, sizeof line, f)) {
+        line[strcspn(line, "\n")] = '\0';
+        char *eq = strchr(line, '=');
+        if (!eq)
+            continue;
+        *eq = '\0';
+        if (!strcmp(line, "status"))
+            v->status = (vibopt_status)atoi(eq + 1);
+        for (size_t i = 0; i < sizeof fields / sizeof fields[0]; i++)
+            if (!strcmp(line, fields[i].key))
+                set_field(v, &fields[i], eq + 1);
+    }
+    fclose(f);
+    return ok;
+}

@@ -1,0 +1,196 @@
+/* study.c: runs a trade study: each variant loaded, optimised, analysed and reported. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "vibopt/optimize.h"
+#include "vibopt/report.h"
+#include "solve/analysis_impl.h"
+#include "core/fileio.h"
+#include "output/report_impl.h"
+#include "study/study_impl.h"
+#include "study/study_run_impl.h"
+
+int vibopt_problem_has_study(const vibopt_problem *p)
+{
+    return p && p->study;
+}
+
+vibopt_study *vibopt_study_create(const vibopt_problem *p, const vibopt_study_cfg *cfg)
+{
+    if (!vibopt_problem_has_study(p))
+        return NULL;
+    vibopt_study *s = calloc(1, sizeof *s);
+    if (!s)
+        return NULL;
+    s->p = p;
+    s->def = p->study;
+    if (cfg)
+        s->cfg = *cfg;
+    if (!s->cfg.dir)
+        s->cfg.dir = "results/study";
+    s->res.nvariants = s->def->nvariants;
+    s->res.variants = calloc(s->def->nvariants ? s->def->nvariants : 1, sizeof *s->res.variants);
+    if (!s->res.variants) {
+        free(s);
+        return NULL;
+    }
+    for (size_t i = 0; i < s->def->nvariants; i++)
+        s->res.variants[i].name = s->def->variants[i].name;
+    return s;
+}
+
+void vibopt_study_free(vibopt_study *s)
+{
+    if (!s)
+        return;
+    for (size_t i = 0; i < s->res.npoints; i++)
+        free(s->res.points[i].vars);
+    free(s->res.points);
+    free(s->res.var_names);
+    free(s->res.variants);
+    free(s);
+}
+
+const vibopt_study_result *vibopt_study_result_get(const vibopt_study *s) { return &s->res; }
+const char *vibopt_study_errmsg(const vibopt_study *s) { return s->errmsg; }
+
+static void on_progress(void *user, size_t evals, double best)
+{
+    vibopt_study *s = user;
+    s->prog.evaluations = evals;
+    s->prog.best = best;
+    vo_study_report(s);
+    if (vo_study_stopped(s) && s->cur_opt)
+        vibopt_optimize_request_stop(s->cur_opt);
+}
+
+/* Results, CSV histories and report of one analysed run into vdir. */
+static vibopt_status write_run(vibopt_study *s, const vibopt_run *run, vibopt_analysis *a,
+                               const char *vdir, char *err)
+{
+    vibopt_status st = vibopt_results_write(run, vdir, err, VO_ERRMSG_MAX);
+    if (st == VIBOPT_OK && vibopt_analysis_write_csv(a, run->final_design, vdir) != VIBOPT_OK)
+        st = vo_set_error(err, VIBOPT_EIO, "%s: %s", vdir, vibopt_analysis_errmsg(a));
+    vibopt_report_cfg rc = {s->cfg.command_line, s->p->file, s->cfg.no_plots, err,
+                            VO_ERRMSG_MAX};
+    if (st == VIBOPT_OK)
+        st = vibopt_report_write(run, vdir, &rc);
+    return st;
+}
+
+static vibopt_status analyse(vibopt_analysis **a, const vibopt_problem *p, char *err)
+{
+    *a = vibopt_analysis_create(p);
+    if (!*a)
+        return vo_set_error(err, VIBOPT_ENOMEM, "%s: out of memory or singular mass matrix",
+                            p->name);
+    vibopt_status st = vibopt_analysis_run(*a, p);
+    if (st != VIBOPT_OK)
+        vo_set_error(err, st, "%s", vibopt_analysis_errmsg(*a));
+    return st;
+}
+
+/* Optimise (when q has a design), analyse, write, and fill v's figures. */
+static vibopt_status run_problem(vibopt_study *s, const vibopt_problem *q,
+                                 vibopt_study_variant *v, const char *vdir, char *err)
+{
+    vibopt_optimizer *h = NULL;
+    vibopt_analysis *a0 = NULL, *a1 = NULL;
+    const vibopt_optimize_result *o = NULL;
+    const vibopt_problem *fin = q;
+    vibopt_status st = VIBOPT_OK, ost = VIBOPT_OK;
+    v->optimised = q->design.present;
+    if (q->design.present) {
+        vibopt_optimize_cfg oc = {on_progress, s, 100};
+        h = vibopt_optimize_create(q, &oc);
+        s->cur_opt = h;
+        ost = h ? vibopt_optimize_run(h) : VIBOPT_ENOMEM;
+        s->cur_opt = NULL;
+        o = h ? vibopt_optimize_result_get(h) : NULL;
+        fin = h ? vibopt_optimize_design(h) : NULL;
+        if (ost != VIBOPT_OK && ost != VIBOPT_EINFEASIBLE)
+            st = vo_set_error(err, ost, "%s", h ? vibopt_optimize_errmsg(h) : "out of memory");
+        else if (!fin)
+            st = vo_set_error(err, VIBOPT_ENUMERIC, "the optimiser returned no design");
+    }
+    if (st == VIBOPT_OK && q->design.present)
+        st = analyse(&a0, q, err);
+    if (st == VIBOPT_OK)
+        st = analyse(&a1, fin, err);
+    if (st == VIBOPT_OK) {
+        vibopt_run run = {q, fin, a1, a0, o, o ? o->feasible : 1};
+        st = write_run(s, &run, a1, vdir, err);
+        vo_study_figures(v, fin, a1, o);
+        v->status = o && !o->feasible ? VIBOPT_EINFEASIBLE : VIBOPT_OK;
+        if (st == VIBOPT_OK && o && o->interrupted)
+            st = VIBOPT_EINTERRUPTED;
+    }
+    vibopt_analysis_free(a0);
+    vibopt_analysis_free(a1);
+    vibopt_optimize_free(h);
+    return st;
+}
+
+static vibopt_status run_variant(vibopt_study *s, size_t i)
+{
+    const vo_variant *var = &s->def->variants[i];
+    vibopt_study_variant *v = &s->res.variants[i];
+    char vdir[VO_PATH_MAX], hash[65], err[VO_ERRMSG_MAX] = "";
+    snprintf(vdir, sizeof vdir, "%s/variants/%s", s->cfg.dir, var->name);
+    snprintf(v->report, sizeof v->report, "variants/%s/report.html", var->name);
+    vo_sha256_hex(var->text, var->len, hash);
+    vo_study_begin_item(s, i, var->name);
+    if (s->cfg.resume && vo_study_load_variant(vdir, v, hash)) {
+        v->name = var->name;
+        v->skipped = 1;
+        s->prog.finished = s->prog.skipped = 1;
+        vo_study_report(s);
+        return VIBOPT_OK;
+    }
+    vibopt_problem *q = NULL;
+    vibopt_status st = vo_mkdirs(vdir, err);
+    if (st == VIBOPT_OK)
+        st = vo_study_load(s, i, &q, err);
+    if (st == VIBOPT_OK)
+        st = run_problem(s, q, v, vdir, err);
+    vibopt_problem_free(q);
+    if (st == VIBOPT_EINTERRUPTED)
+        return st;                 /* not finished: a resumed run does it again */
+    if (st != VIBOPT_OK) {
+        v->status = st;
+        /* the variant keeps the message's head (err is longer than the field) */
+        size_t len = strnlen(err, sizeof v->message - 1);
+        memcpy(v->message, err, len);
+        v->message[len] = '\0';
+    }
+    vibopt_status sv = vo_study_save_variant(vdir, v, hash, err);
+    s->prog.finished = 1;
+    vo_study_report(s);
+    if (sv != VIBOPT_OK)
+        return vo_set_error(s->errmsg, sv, "%s", err);
+    return st == VIBOPT_EIO ? vo_set_error(s->errmsg, st, "%s", err) : VIBOPT_OK;
+}
+
+vibopt_status vibopt_study_run(vibopt_study *s)
+{
+    char err[VO_ERRMSG_MAX] = "";
+    vibopt_status st = vo_mkdirs(s->cfg.dir, err);
+    if (st != VIBOPT_OK)
+        return vo_set_error(s->errmsg, st, "%s", err);
+    for (size_t i = 0; st == VIBOPT_OK && i < s->def->nvariants; i++) {
+        if (vo_study_stopped(s))
+            st = VIBOPT_EINTERRUPTED;
+        else
+            st = run_variant(s, i);
+    }
+    if (st == VIBOPT_OK && s->def->has_pareto)
+        st = vo_study_pareto(s);
+    s->res.interrupted = st == VIBOPT_EINTERRUPTED;
+    if (st == VIBOPT_EINTERRUPTED)
+        vo_set_error(s->errmsg, st, "interrupted: the finished variants are written in %s",
+                     s->cfg.dir);
+    vibopt_status wst = vo_study_write_pages(&s->res, s->def, s->cfg.dir, !s->cfg.no_plots, err);
+    if (wst != VIBOPT_OK && st == VIBOPT_OK)
+        st = vo_set_error(s->errmsg, wst, "%s", err);
+    return st;
+}
