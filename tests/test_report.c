@@ -15,7 +15,7 @@
 #include "vibopt.h"
 #include "vibopt/optimize.h"
 #include "vibopt/report.h"
-#include "output/report_impl.h"
+#include "report/report_impl.h"
 
 #define PROBLEM "problems/study-engine.problem"
 

@@ -7,7 +7,7 @@
 #include <nlopt.h>
 #include "vibopt/objective.h"
 #include "core/fileio.h"
-#include "output/report_impl.h"
+#include "report/report_impl.h"
 #include "study/study_run_impl.h"
 
 typedef struct sweep {

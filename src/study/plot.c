@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <plplot.h>
 #include "vibopt/objective.h"
-#include "output/report_impl.h"
+#include "report/report_impl.h"
 #include "study/study_impl.h"
 
 static void bar(double x0, double x1, double y0, double y1, int color)

@@ -6,7 +6,7 @@
 #include "vibopt/report.h"
 #include "solve/analysis_impl.h"
 #include "core/fileio.h"
-#include "output/report_impl.h"
+#include "report/report_impl.h"
 #include "study/study_impl.h"
 #include "study/study_run_impl.h"
 

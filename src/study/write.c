@@ -2,7 +2,7 @@
 #include <math.h>
 #include <string.h>
 #include "vibopt/objective.h"
-#include "output/report_impl.h"
+#include "report/report_impl.h"
 #include "study/study_impl.h"
 
 static const char *status_text(const vibopt_study_variant *v)

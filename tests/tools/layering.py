@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
 """layering.py: check, from the object files' symbols, that the library is a pipeline.
 
-Usage: layering.py OBJROOT STAGE [STAGE ...]
+Usage: layering.py [--src SRCROOT] OBJROOT STAGE [STAGE ...]
 
 OBJROOT/STAGE/*.o are the objects of each stage, the stages given bottom first. An object may
 use symbols defined in its own stage or in a stage below it; a use of a higher stage is an
-"upward edge". Within the whole graph no two objects may depend on each other, directly or
+"upward edge". With --src, an object whose source SRCROOT/STAGE/NAME.c is gone (a stale
+build product) is left out. Within the whole graph no two objects may depend on each other, directly or
 around a longer circle (a "cycle"). Exit 0 when both hold, 1 with a list of the offences.
 """
 import os
@@ -71,6 +72,9 @@ def main(argv):
     if len(argv) < 3:
         print(__doc__.strip(), file=sys.stderr)
         return 2
+    src = None
+    if argv[1] == "--src" and len(argv) > 3:
+        src, argv = argv[2], argv[:1] + argv[3:]
     root, stages = argv[1], argv[2:]
     level, owner, uses = {}, {}, {}
     for rank, stage in enumerate(stages):
@@ -80,6 +84,8 @@ def main(argv):
             return 2
         for name in sorted(os.listdir(folder)):
             if not name.endswith(".o"):
+                continue
+            if src and not os.path.exists(os.path.join(src, stage, name[:-2] + ".c")):
                 continue
             obj = f"{stage}/{name}"
             level[obj] = rank

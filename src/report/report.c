@@ -6,7 +6,7 @@
 #include "vibopt/shock.h"
 #include "vibopt/harmonic.h"
 #include "solve/analysis_impl.h"
-#include "output/report_impl.h"
+#include "report/report_impl.h"
 
 vibopt_status vibopt_sha256_file(const char *path, char hex[65])
 {

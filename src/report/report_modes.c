@@ -2,7 +2,7 @@
 #include <math.h>
 #include <string.h>
 #include "solve/analysis_impl.h"
-#include "output/report_impl.h"
+#include "report/report_impl.h"
 
 #define MM 1e3
 #define DEG (180.0 / VO_PI)

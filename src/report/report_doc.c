@@ -1,7 +1,7 @@
 /* report_doc.c: one document written twice, as self-contained HTML and as Markdown. */
 #include <stdarg.h>
 #include <string.h>
-#include "output/report_impl.h"
+#include "report/report_impl.h"
 
 static const char doc_css[] =
     "body{font-family:system-ui,-apple-system,'Segoe UI',Helvetica,Arial,sans-serif;"

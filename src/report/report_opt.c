@@ -4,7 +4,7 @@
 #include "vibopt/objective.h"
 #include "vibopt/optimize.h"
 #include "solve/analysis_impl.h"
-#include "output/report_impl.h"
+#include "report/report_impl.h"
 
 /* The terms and checks of one design, from the optimiser or a fresh evaluation. */
 typedef struct stage {

@@ -7,7 +7,7 @@
 #include "vibopt/harmonic.h"
 #include "vibopt/optimize.h"
 #include "solve/analysis_impl.h"
-#include "output/report_impl.h"
+#include "report/report_impl.h"
 
 #define NT 400
 static const int series_col[] = {VO_C_BEFORE, VO_C_AFTER, VO_C_GREEN, VO_C_PURPLE,

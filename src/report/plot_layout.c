@@ -3,7 +3,7 @@
 #include <stdio.h>
 #include <plplot.h>
 #include "solve/analysis_impl.h"
-#include "output/report_impl.h"
+#include "report/report_impl.h"
 
 /* Half sizes (m) of the uniform box with the body's mass and principal moments
  * (diagonal of J), a readable outline of the body. */

@@ -4,7 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <plplot.h>
-#include "output/report_impl.h"
+#include "report/report_impl.h"
 
 #ifndef VO_PLOT_DEVICE
 #define VO_PLOT_DEVICE "svgcairo"   /* -DVO_PLOT_DEVICE=\"pngcairo\" to look at plots */

@@ -3,7 +3,7 @@
 #include <string.h>
 #include "vibopt/optimize.h"
 #include "solve/analysis_impl.h"
-#include "output/report_impl.h"
+#include "report/report_impl.h"
 
 #define MM 1e3
 #define DEG (180.0 / VO_PI)

@@ -4,7 +4,7 @@
 #include <string.h>
 #include <plplot.h>
 #include "solve/analysis_impl.h"
-#include "output/report_impl.h"
+#include "report/report_impl.h"
 
 static const char *const hb_dof[6] = {"X", "Y", "Z", "#ga", "#gb", "#gg"};
 
