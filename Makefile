@@ -23,7 +23,7 @@ TLIBS    = $(shell $(PKG_CONFIG) --libs $(TEST_PKGS))
 SAN      := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 
 # library stages in pipeline order (each uses only those before it; tests/tools/layering.py checks)
-STAGES   := core model solve design output report study
+STAGES   := core model solve design output report run study
 LIB_SRC  := $(foreach d,$(STAGES),$(wildcard src/$(d)/*.c))
 CLI_SRC  := $(wildcard src/cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c)

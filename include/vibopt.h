@@ -15,6 +15,7 @@
 #include "vibopt/results.h"
 #include "vibopt/summary.h"
 #include "vibopt/report.h"
+#include "vibopt/run.h"
 #include "vibopt/study.h"
 
 #endif

@@ -7,14 +7,18 @@
 #include <unistd.h>
 #include "vibopt.h"
 
-/* The optimiser being run, for the SIGINT handler (the command's only global). */
-static vibopt_optimizer *volatile running_optimizer;
+/* The run under way, for the SIGINT handler (the command's only global). */
+static vibopt_pipeline *volatile running_pipeline;
 
+/* Ctrl-C stops an optimisation (its best design is written); at any other moment it ends
+ * the command as usual. */
 static void on_sigint(int sig)
 {
-    (void)sig;
-    if (running_optimizer)
-        vibopt_optimize_request_stop(running_optimizer); /* async-signal-safe */
+    vibopt_pipeline *h = running_pipeline;
+    if (!h || !vibopt_pipeline_request_stop(h)) { /* both async-signal-safe */
+        signal(sig, SIG_DFL);
+        raise(sig);
+    }
 }
 
 static void progress(void *user, size_t evaluations, double best)
@@ -122,16 +126,6 @@ static int exit_code(vibopt_status st)
     }
 }
 
-/* Results directory of one problem: --out DIR itself for one file, else DIR/NAME. */
-static vibopt_status out_dir(const cli_opts *o, const vibopt_problem *p, char *buf, size_t len,
-                             char *err, size_t errlen)
-{
-    if (o->out && o->nfiles == 1)
-        return vibopt_output_dir(o->out, NULL, buf, len, err, errlen);
-    return vibopt_output_dir(o->out ? o->out : "results", vibopt_problem_name(p), buf, len, err,
-                             errlen);
-}
-
 static volatile sig_atomic_t study_stop;
 static void on_study_sigint(int sig)
 {
@@ -178,40 +172,9 @@ static int run_study(const cli_opts *o, const vibopt_problem *p, const char *dir
     return st == VIBOPT_EINTERRUPTED ? EXIT_INTERRUPTED : exit_code(st);
 }
 
-/* Write every output of one run into a staging directory, then swap it into place. */
-static int write_outputs(const cli_opts *o, vibopt_run *run, vibopt_analysis *a)
+/* The console summary, --json and the "Results:/Report:" lines of a written run. */
+static void print_run(const cli_opts *o, const vibopt_run *run, const char *dir)
 {
-    char dir[4096], stage[4096], err[1024];
-    const vibopt_problem *p = run->problem;
-    vibopt_status st = out_dir(o, p, dir, sizeof dir, err, sizeof err);
-    if (st == VIBOPT_OK)
-        st = vibopt_output_begin(dir, stage, sizeof stage, err, sizeof err);
-    if (st != VIBOPT_OK) {
-        /* a results directory that may not be used is a usage error of --out */
-        fprintf(stderr, "vibopt: %s\n", err);
-        return EXIT_USAGE;
-    }
-    st = vibopt_results_write(run, stage, err, sizeof err);
-    if (st == VIBOPT_OK && (st = vibopt_analysis_write_csv(a, run->final_design, stage)) != VIBOPT_OK)
-        snprintf(err, sizeof err, "%s", vibopt_analysis_errmsg(a));
-    if (st == VIBOPT_OK) {
-        vibopt_report_cfg rc = {o->cmdline, NULL, o->no_plots, err, sizeof err};
-        st = vibopt_report_write(run, stage, &rc);
-    }
-    if (st == VIBOPT_OK && o->resume) { /* keep finished study variants across the swap */
-        char olds[4200], news[4200];
-        snprintf(olds, sizeof olds, "%s/study", dir);
-        snprintf(news, sizeof news, "%s/study", stage);
-        rename(olds, news); /* ENOENT when there is no study: fine */
-    }
-    if (st == VIBOPT_OK)
-        st = vibopt_output_end(stage, dir, err, sizeof err);
-    else
-        vibopt_output_abort(stage);
-    if (st != VIBOPT_OK) {
-        fprintf(stderr, "vibopt: %s\n", err);
-        return EXIT_NUMERIC;
-    }
     /* with --json, stdout carries only JSON so that scripts can parse it */
     FILE *say = o->json ? stderr : stdout;
     if (!o->quiet)
@@ -220,104 +183,86 @@ static int write_outputs(const cli_opts *o, vibopt_run *run, vibopt_analysis *a)
         vibopt_results_fprint(run, stdout);
     if (!o->quiet)
         fprintf(say, "\nResults: %s/results.json\nReport: %s/report.html\n", dir, dir);
+}
+
+/* The exit status of a failed run. Once both analyses have ended (the run exists) a
+ * failure is one of writing the outputs, a numerical-failure exit like any failed output. */
+static int failure_code(vibopt_status st, const vibopt_pipeline *h)
+{
+    if (st == VIBOPT_EARG) /* a results directory that may not be used: a usage error of --out */
+        return EXIT_USAGE;
+    return vibopt_pipeline_result(h) ? EXIT_NUMERIC : exit_code(st);
+}
+
+/* After a written run: the study (when the file has one), then what the run ended with. */
+static int finish(const cli_opts *o, const vibopt_problem *p, const vibopt_pipeline *h,
+                  vibopt_status st)
+{
+    int rc = EXIT_DONE;
+    print_run(o, vibopt_pipeline_result(h), vibopt_pipeline_dir(h));
     if (vibopt_problem_has_study(p) && !o->analyze)
-        return run_study(o, p, dir);
-    return EXIT_DONE;
-}
-
-/* Analyse p, or report why not; the analysis is returned in *out. */
-static int analyse_design(const vibopt_problem *p, vibopt_analysis **out)
-{
-    vibopt_analysis *a = vibopt_analysis_create(p);
-    *out = a;
-    if (!a) {
-        fprintf(stderr, "vibopt: %s: out of memory or singular mass matrix\n",
+        rc = run_study(o, p, vibopt_pipeline_dir(h));
+    if (rc == EXIT_DONE && vibopt_pipeline_interrupted(h))
+        fprintf(stderr, "vibopt: %s: interrupted; the results hold the best design found so far\n",
                 vibopt_problem_name(p));
-        return EXIT_NUMERIC;
+    if (rc == EXIT_DONE && st == VIBOPT_EINFEASIBLE) {
+        fprintf(stderr, "vibopt: %s\n", vibopt_pipeline_errmsg(h));
+        rc = EXIT_INFEASIBLE;
     }
-    vibopt_status st = vibopt_analysis_run(a, p);
-    if (st != VIBOPT_OK) {
-        fprintf(stderr, "vibopt: %s: %s\n", vibopt_problem_name(p), vibopt_analysis_errmsg(a));
-        return exit_code(st);
-    }
-    for (size_t i = 0; i < vibopt_analysis_warning_count(a); i++)
-        fprintf(stderr, "vibopt: warning: %s: %s\n", vibopt_problem_name(p),
-                vibopt_analysis_warning(a, i));
-    return EXIT_DONE;
-}
-
-static int analyse(const cli_opts *o, vibopt_problem *p)
-{
-    vibopt_analysis *a;
-    int rc = analyse_design(p, &a);
-    if (rc == EXIT_DONE) {
-        vibopt_run run = {p, p, a, NULL, NULL, 1};
-        rc = write_outputs(o, &run, a);
-    }
-    vibopt_analysis_free(a);
     return rc;
 }
 
-/* Optimise, then analyse the design as given and the optimised one and write both. */
-static int optimise(const cli_opts *o, vibopt_problem *p)
+/* Optimise (unless --analyze), analyse and write p's results, then print them. */
+static int run_problem(const cli_opts *o, const vibopt_problem *p)
 {
-    vibopt_optimize_cfg cfg = {0};
-    if (!o->quiet && isatty(fileno(stderr))) {
+    vibopt_pipeline_cfg cfg = {0};
+    cfg.dir = o->out ? o->out : "results"; /* --out DIR itself for one file, else DIR/NAME */
+    cfg.subdir = o->out && o->nfiles == 1 ? NULL : vibopt_problem_name(p);
+    cfg.command_line = o->cmdline;
+    cfg.analyze_only = o->analyze;
+    cfg.no_plots = o->no_plots;
+    cfg.stage_output = 1;
+    cfg.keep_study = o->resume;
+    if (vibopt_problem_has_design(p) && !o->analyze && !o->quiet && isatty(fileno(stderr))) {
         cfg.progress = progress;
         cfg.progress_user = (void *)vibopt_problem_name(p);
     }
-    vibopt_optimizer *h = vibopt_optimize_create(p, &cfg);
+    vibopt_pipeline *h = vibopt_pipeline_create(p, &cfg);
     if (!h) {
         fprintf(stderr, "vibopt: out of memory\n");
         return EXIT_NUMERIC;
     }
-    running_optimizer = h;
+    running_pipeline = h;
     void (*old)(int) = signal(SIGINT, on_sigint);
-    vibopt_status st = vibopt_optimize_run(h);
+    vibopt_status st = vibopt_pipeline_run(h);
     signal(SIGINT, old);
-    running_optimizer = NULL;
+    running_pipeline = NULL;
     if (cfg.progress)
         fputc('\n', stderr);
-    const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
-    if (st != VIBOPT_OK && st != VIBOPT_EINFEASIBLE) {
-        fprintf(stderr, "vibopt: %s\n", vibopt_optimize_errmsg(h));
-        vibopt_optimize_free(h);
-        return exit_code(st);
+    for (size_t i = 0; i < vibopt_pipeline_warning_count(h); i++)
+        fprintf(stderr, "vibopt: warning: %s: %s\n", vibopt_problem_name(p),
+                vibopt_pipeline_warning(h, i));
+    int rc;
+    if (st == VIBOPT_OK || st == VIBOPT_EINFEASIBLE) {
+        rc = finish(o, p, h, st);
+    } else {
+        fprintf(stderr, "vibopt: %s\n", vibopt_pipeline_errmsg(h));
+        rc = failure_code(st, h);
     }
-    vibopt_analysis *a0 = NULL, *a1 = NULL;
-    const vibopt_problem *d = vibopt_optimize_design(h);
-    int rc = analyse_design(p, &a0);
-    if (rc == EXIT_DONE)
-        rc = analyse_design(d, &a1);
-    if (rc == EXIT_DONE) {
-        vibopt_run run = {p, d, a1, a0, r, r->feasible};
-        rc = write_outputs(o, &run, a1);
-    }
-    if (rc == EXIT_DONE && r->interrupted)
-        fprintf(stderr, "vibopt: %s: interrupted; the results hold the best design found so far\n",
-                vibopt_problem_name(p));
-    if (rc == EXIT_DONE && st == VIBOPT_EINFEASIBLE) {
-        fprintf(stderr, "vibopt: %s\n", vibopt_optimize_errmsg(h));
-        rc = EXIT_INFEASIBLE;
-    }
-    vibopt_analysis_free(a0);
-    vibopt_analysis_free(a1);
-    vibopt_optimize_free(h);
+    vibopt_pipeline_free(h);
     return rc;
 }
 
 /* --check also validates what only the optimiser knows (the algorithm name). */
 static int check(const cli_opts *o, vibopt_problem *p)
 {
-    if (vibopt_problem_has_design(p)) {
-        vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
-        vibopt_status st = h ? vibopt_optimize_check(h) : VIBOPT_ENOMEM;
-        if (st != VIBOPT_OK)
-            fprintf(stderr, "vibopt: %s\n", h ? vibopt_optimize_errmsg(h) : "out of memory");
-        vibopt_optimize_free(h);
-        if (st != VIBOPT_OK)
-            return exit_code(st);
-    }
+    vibopt_pipeline *h = vibopt_pipeline_create(p, NULL);
+    vibopt_status st = h ? vibopt_pipeline_check(h) : VIBOPT_ENOMEM;
+    if (st != VIBOPT_OK)
+        fprintf(stderr, "vibopt: %s\n", h ? vibopt_pipeline_errmsg(h) : "out of memory");
+    vibopt_pipeline_free(h);
+    if (st != VIBOPT_OK)
+        return exit_code(st);
     if (!o->quiet)
         vibopt_problem_describe(p, stdout);
     return EXIT_DONE;
@@ -337,10 +282,8 @@ static int run_file(const cli_opts *o, const char *path)
         rc = exit_code(st);
     } else if (o->check) {
         rc = check(o, p);
-    } else if (vibopt_problem_has_design(p) && !o->analyze) {
-        rc = optimise(o, p);
     } else {
-        rc = analyse(o, p);
+        rc = run_problem(o, p);
     }
     vibopt_problem_free(p);
     return rc;

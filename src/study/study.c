@@ -1,12 +1,11 @@
-/* study.c: runs a trade study: each variant loaded, optimised, analysed and reported. */
+/* study.c: runs a trade study: each variant loaded, then optimised, analysed and reported
+ * by the run pipeline (run.h). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include "vibopt/optimize.h"
-#include "vibopt/report.h"
-#include "solve/analysis_impl.h"
+#include "vibopt/run.h"
 #include "core/fileio.h"
-#include "report/report_impl.h"
+#include "core/sha256.h"
 #include "study/study_impl.h"
 #include "study/study_run_impl.h"
 
@@ -60,74 +59,42 @@ static void on_progress(void *user, size_t evals, double best)
     s->prog.evaluations = evals;
     s->prog.best = best;
     vo_study_report(s);
-    if (vo_study_stopped(s) && s->cur_opt)
-        vibopt_optimize_request_stop(s->cur_opt);
+    if (vo_study_stopped(s) && s->cur_run)
+        vibopt_pipeline_request_stop(s->cur_run);
 }
 
-/* Results, CSV histories and report of one analysed run into vdir. */
-static vibopt_status write_run(vibopt_study *s, const vibopt_run *run, vibopt_analysis *a,
-                               const char *vdir, char *err)
-{
-    vibopt_status st = vibopt_results_write(run, vdir, err, VO_ERRMSG_MAX);
-    if (st == VIBOPT_OK && vibopt_analysis_write_csv(a, run->final_design, vdir) != VIBOPT_OK)
-        st = vo_set_error(err, VIBOPT_EIO, "%s: %s", vdir, vibopt_analysis_errmsg(a));
-    vibopt_report_cfg rc = {s->cfg.command_line, s->p->file, s->cfg.no_plots, err,
-                            VO_ERRMSG_MAX};
-    if (st == VIBOPT_OK)
-        st = vibopt_report_write(run, vdir, &rc);
-    return st;
-}
-
-static vibopt_status analyse(vibopt_analysis **a, const vibopt_problem *p, char *err)
-{
-    *a = vibopt_analysis_create(p);
-    if (!*a)
-        return vo_set_error(err, VIBOPT_ENOMEM, "%s: out of memory or singular mass matrix",
-                            p->name);
-    vibopt_status st = vibopt_analysis_run(*a, p);
-    if (st != VIBOPT_OK)
-        vo_set_error(err, st, "%s", vibopt_analysis_errmsg(*a));
-    return st;
-}
-
-/* Optimise (when q has a design), analyse, write, and fill v's figures. */
+/* Optimise (when q has a design), analyse and write into vdir through the run pipeline, and
+ * fill v's figures. */
 static vibopt_status run_problem(vibopt_study *s, const vibopt_problem *q,
                                  vibopt_study_variant *v, const char *vdir, char *err)
 {
-    vibopt_optimizer *h = NULL;
-    vibopt_analysis *a0 = NULL, *a1 = NULL;
-    const vibopt_optimize_result *o = NULL;
-    const vibopt_problem *fin = q;
-    vibopt_status st = VIBOPT_OK, ost = VIBOPT_OK;
-    v->optimised = q->design.present;
-    if (q->design.present) {
-        vibopt_optimize_cfg oc = {on_progress, s, 100};
-        h = vibopt_optimize_create(q, &oc);
-        s->cur_opt = h;
-        ost = h ? vibopt_optimize_run(h) : VIBOPT_ENOMEM;
-        s->cur_opt = NULL;
-        o = h ? vibopt_optimize_result_get(h) : NULL;
-        fin = h ? vibopt_optimize_design(h) : NULL;
-        if (ost != VIBOPT_OK && ost != VIBOPT_EINFEASIBLE)
-            st = vo_set_error(err, ost, "%s", h ? vibopt_optimize_errmsg(h) : "out of memory");
-        else if (!fin)
-            st = vo_set_error(err, VIBOPT_ENUMERIC, "the optimiser returned no design");
-    }
-    if (st == VIBOPT_OK && q->design.present)
-        st = analyse(&a0, q, err);
-    if (st == VIBOPT_OK)
-        st = analyse(&a1, fin, err);
-    if (st == VIBOPT_OK) {
-        vibopt_run run = {q, fin, a1, a0, o, o ? o->feasible : 1};
-        st = write_run(s, &run, a1, vdir, err);
-        vo_study_figures(v, fin, a1, o);
-        v->status = o && !o->feasible ? VIBOPT_EINFEASIBLE : VIBOPT_OK;
-        if (st == VIBOPT_OK && o && o->interrupted)
+    vibopt_pipeline_cfg pc = {0};
+    pc.dir = vdir;
+    pc.command_line = s->cfg.command_line;
+    pc.problem_path = s->p->file;
+    pc.no_plots = s->cfg.no_plots;
+    pc.progress = on_progress;
+    pc.progress_user = s;
+    pc.progress_every = 100;
+    v->optimised = vibopt_problem_has_design(q);
+    vibopt_pipeline *h = vibopt_pipeline_create(q, &pc);
+    if (!h)
+        return vo_set_error(err, VIBOPT_ENOMEM, "out of memory");
+    s->cur_run = h;
+    vibopt_status st = vibopt_pipeline_run(h);
+    s->cur_run = NULL;
+    const vibopt_run *run = vibopt_pipeline_result(h);
+    if (st == VIBOPT_EINFEASIBLE) /* a finished variant; its status says it */
+        st = VIBOPT_OK;
+    if (st != VIBOPT_OK)
+        vo_set_error(err, st, "%s", vibopt_pipeline_errmsg(h));
+    if (run) {
+        vo_study_figures(v, run->final_design, run->final, run->opt);
+        v->status = run->opt && !run->opt->feasible ? VIBOPT_EINFEASIBLE : VIBOPT_OK;
+        if (st == VIBOPT_OK && vibopt_pipeline_interrupted(h))
             st = VIBOPT_EINTERRUPTED;
     }
-    vibopt_analysis_free(a0);
-    vibopt_analysis_free(a1);
-    vibopt_optimize_free(h);
+    vibopt_pipeline_free(h);
     return st;
 }
 

@@ -2,7 +2,7 @@
 #ifndef VO_STUDY_RUN_IMPL_H
 #define VO_STUDY_RUN_IMPL_H
 
-#include "vibopt/optimize.h"
+#include "vibopt/run.h"
 #include "study/study_impl.h"
 
 struct vibopt_study {
@@ -11,7 +11,7 @@ struct vibopt_study {
     vibopt_study_cfg cfg;
     vibopt_study_result res;
     vibopt_study_progress prog;
-    vibopt_optimizer *cur_opt;   /* the running optimisation, for stop requests */
+    vibopt_pipeline *cur_run;    /* the running variant, for stop requests */
     char errmsg[VO_ERRMSG_MAX];
 };
 

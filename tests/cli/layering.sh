@@ -4,7 +4,7 @@
 set -e
 cd "$(dirname "$0")/../.."
 check=tests/tools/layering.py
-python3 "$check" --src src build/obj core model solve design output report study cli
+python3 "$check" --src src build/obj core model solve design output report run study cli
 
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

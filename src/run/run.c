@@ -1,0 +1,257 @@
+/* run.c: the run pipeline of one problem: optimise, analyse the design as given and the
+ * optimised one, write every output file. The command and each study variant use it. */
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "vibopt/run.h"
+#include "vibopt/analysis.h"
+#include "vibopt/report.h"
+#include "core/error.h"
+#include "core/fileio.h"
+
+struct vibopt_pipeline {
+    const vibopt_problem *p;
+    vibopt_pipeline_cfg cfg;
+    vibopt_optimizer *opt;
+    vibopt_optimizer *volatile running;   /* the optimisation under way, for stop requests */
+    volatile sig_atomic_t stop;
+    vibopt_analysis *a[2];                /* the design as given (when optimised), the final */
+    int analysed[2];                      /* a[i] ended well: its warnings count */
+    vibopt_run run;
+    int have_run;
+    char dir[VO_PATH_MAX];
+    char errmsg[VO_ERRMSG_MAX];
+};
+
+/* ---- the output writers: every call to them is in this block --------------------------- */
+
+/* The results directory: cfg->dir, or cfg->dir/cfg->subdir. */
+static vibopt_status out_path(const vibopt_pipeline_cfg *c, char *dir, char *err)
+{
+    return vibopt_output_dir(c->dir, c->subdir, dir, VO_PATH_MAX, err, VO_ERRMSG_MAX);
+}
+
+/* A fresh staging directory beside dir (refused when dir may not be replaced). */
+static vibopt_status stage_begin(const char *dir, char *stage, char *err)
+{
+    return vibopt_output_begin(dir, stage, VO_PATH_MAX, err, VO_ERRMSG_MAX);
+}
+
+/* Swap the staged results into place (the stage is removed on failure). */
+static vibopt_status stage_end(const char *stage, const char *dir, char *err)
+{
+    return vibopt_output_end(stage, dir, err, VO_ERRMSG_MAX);
+}
+
+static void stage_abort(const char *stage) { vibopt_output_abort(stage); }
+
+/* results.json, the CSV histories and the report of the run into dir. */
+static vibopt_status write_files(const vibopt_pipeline *h, const char *dir, char *err)
+{
+    vibopt_status st = vibopt_results_write(&h->run, dir, err, VO_ERRMSG_MAX);
+    vibopt_analysis *fin = h->a[1];
+    if (st == VIBOPT_OK &&
+        (st = vibopt_analysis_write_csv(fin, h->run.final_design, dir)) != VIBOPT_OK)
+        vo_set_error(err, st, "%s", vibopt_analysis_errmsg(fin));
+    if (st == VIBOPT_OK) {
+        vibopt_report_cfg rc = {h->cfg.command_line, h->cfg.problem_path, h->cfg.no_plots, err,
+                                VO_ERRMSG_MAX};
+        st = vibopt_report_write(&h->run, dir, &rc);
+    }
+    return st;
+}
+
+/* ---- the pipeline ------------------------------------------------------------------------ */
+
+vibopt_pipeline *vibopt_pipeline_create(const vibopt_problem *p, const vibopt_pipeline_cfg *cfg)
+{
+    if (!p)
+        return NULL;
+    vibopt_pipeline *h = calloc(1, sizeof *h);
+    if (!h)
+        return NULL;
+    h->p = p;
+    if (cfg)
+        h->cfg = *cfg;
+    return h;
+}
+
+/* Free what a run made (the stop request stays). */
+static void reset(vibopt_pipeline *h)
+{
+    h->running = NULL;
+    vibopt_optimize_free(h->opt);
+    h->opt = NULL;
+    for (int i = 0; i < 2; i++) {
+        vibopt_analysis_free(h->a[i]);
+        h->a[i] = NULL;
+        h->analysed[i] = 0;
+    }
+    memset(&h->run, 0, sizeof h->run);
+    h->have_run = 0;
+    h->dir[0] = '\0';
+    h->errmsg[0] = '\0';
+}
+
+void vibopt_pipeline_free(vibopt_pipeline *h)
+{
+    if (!h)
+        return;
+    reset(h);
+    free(h);
+}
+
+vibopt_status vibopt_pipeline_check(vibopt_pipeline *h)
+{
+    reset(h);
+    if (!vibopt_problem_has_design(h->p))
+        return VIBOPT_OK;
+    h->opt = vibopt_optimize_create(h->p, NULL);
+    if (!h->opt)
+        return vo_set_error(h->errmsg, VIBOPT_ENOMEM, "out of memory");
+    vibopt_status st = vibopt_optimize_check(h->opt);
+    if (st != VIBOPT_OK)
+        vo_set_error(h->errmsg, st, "%s", vibopt_optimize_errmsg(h->opt));
+    return st;
+}
+
+/* Optimise h->p; *design receives the optimised design. OK or EINFEASIBLE go on. */
+static vibopt_status optimise(vibopt_pipeline *h, const vibopt_problem **design)
+{
+    vibopt_optimize_cfg oc = {h->cfg.progress, h->cfg.progress_user, h->cfg.progress_every};
+    h->opt = vibopt_optimize_create(h->p, &oc);
+    if (!h->opt)
+        return vo_set_error(h->errmsg, VIBOPT_ENOMEM, "out of memory");
+    h->running = h->opt;
+    if (h->stop)
+        vibopt_optimize_request_stop(h->opt);
+    vibopt_status st = vibopt_optimize_run(h->opt);
+    h->running = NULL;
+    if (st != VIBOPT_OK && st != VIBOPT_EINFEASIBLE)
+        return vo_set_error(h->errmsg, st, "%s", vibopt_optimize_errmsg(h->opt));
+    *design = vibopt_optimize_design(h->opt);
+    if (!*design)
+        return vo_set_error(h->errmsg, VIBOPT_ENUMERIC, "the optimiser returned no design");
+    return st;
+}
+
+/* Analyse design q into h->a[i]. */
+static vibopt_status analyse(vibopt_pipeline *h, int i, const vibopt_problem *q)
+{
+    h->a[i] = vibopt_analysis_create(q);
+    if (!h->a[i])
+        return vo_set_error(h->errmsg, VIBOPT_ENOMEM, "%s: out of memory or singular mass matrix",
+                            vibopt_problem_name(q));
+    vibopt_status st = vibopt_analysis_run(h->a[i], q);
+    if (st != VIBOPT_OK)
+        return vo_set_error(h->errmsg, st, "%s: %s", vibopt_problem_name(q),
+                            vibopt_analysis_errmsg(h->a[i]));
+    h->analysed[i] = 1;
+    return VIBOPT_OK;
+}
+
+/* Write everything into a staging directory and swap it in (the command's way). */
+static vibopt_status write_staged(vibopt_pipeline *h, char *err)
+{
+    char stage[VO_PATH_MAX];
+    if (stage_begin(h->dir, stage, err) != VIBOPT_OK)
+        return VIBOPT_EARG;   /* a directory vibopt may not replace: the caller's argument */
+    vibopt_status st = write_files(h, stage, err);
+    if (st == VIBOPT_OK && h->cfg.keep_study) { /* finished study variants survive the swap */
+        char olds[VO_PATH_MAX + 8], news[VO_PATH_MAX + 8];
+        snprintf(olds, sizeof olds, "%s/study", h->dir);
+        snprintf(news, sizeof news, "%s/study", stage);
+        rename(olds, news); /* ENOENT when there is no study: fine */
+    }
+    if (st == VIBOPT_OK)
+        return stage_end(stage, h->dir, err);
+    stage_abort(stage);
+    return st;
+}
+
+/* Write the outputs of h->run into the results directory. */
+static vibopt_status write_outputs(vibopt_pipeline *h)
+{
+    char err[VO_ERRMSG_MAX] = "";
+    vibopt_status st;
+    if (!h->cfg.dir)
+        return vo_set_error(h->errmsg, VIBOPT_EARG, "no results directory given");
+    if (out_path(&h->cfg, h->dir, err) != VIBOPT_OK) {
+        h->dir[0] = '\0';
+        return vo_set_error(h->errmsg, VIBOPT_EARG, "%s", err);
+    }
+    if (h->cfg.stage_output)
+        st = write_staged(h, err);
+    else if ((st = vo_mkdirs(h->dir, err)) == VIBOPT_OK)
+        st = write_files(h, h->dir, err);
+    if (st != VIBOPT_OK)
+        vo_set_error(h->errmsg, st, "%s", err);
+    return st;
+}
+
+vibopt_status vibopt_pipeline_run(vibopt_pipeline *h)
+{
+    reset(h);
+    const vibopt_problem *fin = h->p;
+    int optimised = vibopt_problem_has_design(h->p) && !h->cfg.analyze_only;
+    vibopt_status ost = optimised ? optimise(h, &fin) : VIBOPT_OK;
+    if (ost != VIBOPT_OK && ost != VIBOPT_EINFEASIBLE)
+        return ost;
+    vibopt_status st = optimised ? analyse(h, 0, h->p) : VIBOPT_OK;
+    if (st == VIBOPT_OK)
+        st = analyse(h, 1, fin);
+    if (st != VIBOPT_OK)
+        return st;
+    const vibopt_optimize_result *r = optimised ? vibopt_optimize_result_get(h->opt) : NULL;
+    vibopt_run run = {h->p, fin, h->a[1], h->a[0], r, r ? r->feasible : 1};
+    h->run = run;
+    h->have_run = 1;
+    st = write_outputs(h);
+    if (st == VIBOPT_OK && ost == VIBOPT_EINFEASIBLE)
+        st = vo_set_error(h->errmsg, ost, "%s", vibopt_optimize_errmsg(h->opt));
+    return st;
+}
+
+const vibopt_run *vibopt_pipeline_result(const vibopt_pipeline *h)
+{
+    return h->have_run ? &h->run : NULL;
+}
+
+const char *vibopt_pipeline_dir(const vibopt_pipeline *h) { return h->dir; }
+
+int vibopt_pipeline_interrupted(const vibopt_pipeline *h)
+{
+    return h->opt && vibopt_optimize_result_get(h->opt)->interrupted;
+}
+
+size_t vibopt_pipeline_warning_count(const vibopt_pipeline *h)
+{
+    size_t n = 0;
+    for (int i = 0; i < 2; i++)
+        if (h->analysed[i])
+            n += vibopt_analysis_warning_count(h->a[i]);
+    return n;
+}
+
+const char *vibopt_pipeline_warning(const vibopt_pipeline *h, size_t i)
+{
+    for (int k = 0; k < 2; k++) {
+        size_t n = h->analysed[k] ? vibopt_analysis_warning_count(h->a[k]) : 0;
+        if (i < n)
+            return vibopt_analysis_warning(h->a[k], i);
+        i -= n;
+    }
+    return NULL;
+}
+
+int vibopt_pipeline_request_stop(vibopt_pipeline *h)
+{
+    h->stop = 1;
+    vibopt_optimizer *o = h->running;
+    if (o)
+        vibopt_optimize_request_stop(o);
+    return o != NULL;
+}
+
+const char *vibopt_pipeline_errmsg(const vibopt_pipeline *h) { return h->errmsg; }
