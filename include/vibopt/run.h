@@ -76,9 +76,10 @@ VIBOPT_API size_t vibopt_pipeline_warning_count(const vibopt_pipeline *h);
 VIBOPT_API const char *vibopt_pipeline_warning(const vibopt_pipeline *h, size_t i);
 
 /* vibopt_pipeline_request_stop: ask the running optimisation to stop soon and keep its best
- * design; a request made before it starts stops it at once. Async-signal-safe (may be called
+ * design (the run then goes on to analyse and write it). Async-signal-safe (may be called
  * from a signal handler or the progress callback). Returns 1 when an optimisation was
- * running, 0 otherwise (a signal handler may then fall back to the default action). */
+ * running, 0 otherwise: the request is then ignored (a signal handler may fall back to the
+ * default action). */
 VIBOPT_API int vibopt_pipeline_request_stop(vibopt_pipeline *h);
 
 /* Last error message (owned by h; "" when none). */

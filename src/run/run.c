@@ -1,6 +1,5 @@
 /* run.c: the run pipeline of one problem: optimise, analyse the design as given and the
  * optimised one, write every output file. The command and each study variant use it. */
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,7 +14,6 @@ struct vibopt_pipeline {
     vibopt_pipeline_cfg cfg;
     vibopt_optimizer *opt;
     vibopt_optimizer *volatile running;   /* the optimisation under way, for stop requests */
-    volatile sig_atomic_t stop;
     vibopt_analysis *a[2];                /* the design as given (when optimised), the final */
     int analysed[2];                      /* a[i] ended well: its warnings count */
     vibopt_run run;
@@ -77,7 +75,7 @@ vibopt_pipeline *vibopt_pipeline_create(const vibopt_problem *p, const vibopt_pi
     return h;
 }
 
-/* Free what a run made (the stop request stays). */
+/* Free what a run made. */
 static void reset(vibopt_pipeline *h)
 {
     h->running = NULL;
@@ -124,8 +122,6 @@ static vibopt_status optimise(vibopt_pipeline *h, const vibopt_problem **design)
     if (!h->opt)
         return vo_set_error(h->errmsg, VIBOPT_ENOMEM, "out of memory");
     h->running = h->opt;
-    if (h->stop)
-        vibopt_optimize_request_stop(h->opt);
     vibopt_status st = vibopt_optimize_run(h->opt);
     h->running = NULL;
     if (st != VIBOPT_OK && st != VIBOPT_EINFEASIBLE)
@@ -247,7 +243,6 @@ const char *vibopt_pipeline_warning(const vibopt_pipeline *h, size_t i)
 
 int vibopt_pipeline_request_stop(vibopt_pipeline *h)
 {
-    h->stop = 1;
     vibopt_optimizer *o = h->running;
     if (o)
         vibopt_optimize_request_stop(o);
