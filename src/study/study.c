@@ -1,6 +1,5 @@
 /* study.c: runs a trade study: each variant loaded, then optimised, analysed and reported
  * by the run pipeline (run.h). */
-#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "vibopt/run.h"
