@@ -6,7 +6,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 #include "vibopt/static.h"
-#include "tu.h"
+#include "fixture.h"
 
 /* Hand version of the handbook's E = [I, R(r)] (eq. 8.11 onward), row-major 3x6. */
 static void hand_E(const double r[3], double E[18])
@@ -23,17 +23,17 @@ static void hand_E(const double r[3], double E[18])
 static void assemble_should_match_hand_built_body_to_body_matrix(void **state)
 {
     (void)state;
-    vibopt_problem *p = tu_problem(2, 2);
-    tu_body(p, 0, "engine", 250, 0.1, 0.05, 0.3, 45, 80, 110);
-    tu_body(p, 1, "frame", 40, -0.2, 0.0, -0.1, 3, 5, 7);
-    tu_mount(p, 0, "link", 0, 1, 0.25, -0.15, 0.12, 1.1e5, 2.3e5, 3.7e5);
+    vibopt_problem *p = fx_with_weight(fx_problem(2, 2));
+    fx_body(p, 0, "engine", 250, 0.1, 0.05, 0.3, 45, 80, 110);
+    fx_body(p, 1, "frame", 40, -0.2, 0.0, -0.1, 3, 5, 7);
+    fx_mount(p, 0, "link", 0, 1, FX_V3(0.25, -0.15, 0.12), FX_V3(1.1e5, 2.3e5, 3.7e5), NULL);
     p->mounts[0].orient[0] = 0.2;
     p->mounts[0].orient[1] = -0.4;
     p->mounts[0].orient[2] = 0.9;
     p->mounts[0].c[0] = 120;
     p->mounts[0].c[1] = 250;
     p->mounts[0].c[2] = 410;
-    tu_mount(p, 1, "ground", 1, VO_GROUND, -0.3, 0.2, -0.2, 4e5, 5e5, 6e5);
+    fx_mount(p, 1, "ground", 1, VO_GROUND, FX_V3(-0.3, 0.2, -0.2), FX_V3(4e5, 5e5, 6e5), NULL);
     vibopt_system *s = vibopt_system_create(p);
     assert_int_equal(vibopt_system_assemble(s, p), VIBOPT_OK);
     /* Hand: K = sum_p E^T T k T^T E with E = [E_b, -E_c] (spans 12 DOFs) */
@@ -86,12 +86,12 @@ static void assemble_should_match_hand_built_body_to_body_matrix(void **state)
 static void static_should_match_hand_calculation_for_symmetric_prism(void **state)
 {
     (void)state;
-    vibopt_problem *p = tu_prism();
+    vibopt_problem *p = fx_prism();
     /* second case: a 1234 N m moment about x (decoupled roll: rx = Mx / (4 y^2 kz)) */
     p->nloads = 2;
     p->loads = realloc(p->loads, 2 * sizeof *p->loads);
     memset(&p->loads[1], 0, sizeof p->loads[1]);
-    p->loads[1].name = tu_strdup("roll");
+    p->loads[1].name = fx_strdup("roll");
     p->loads[1].body = 0;
     p->loads[1].moment[0] = 1234;
     vibopt_system *s = vibopt_system_create(p);
@@ -121,9 +121,9 @@ static void static_should_match_hand_calculation_for_symmetric_prism(void **stat
 static void static_should_name_free_dofs_of_unrestrained_body(void **state)
 {
     (void)state;
-    vibopt_problem *p = tu_problem(1, 1);
-    tu_body(p, 0, "loose", 10, 0, 0, 0, 1, 1, 1);
-    tu_mount(p, 0, "only", 0, VO_GROUND, 0, 0, 0, 1e4, 1e4, 1e4);
+    vibopt_problem *p = fx_with_weight(fx_problem(1, 1));
+    fx_body(p, 0, "loose", 10, 0, 0, 0, 1, 1, 1);
+    fx_mount(p, 0, "only", 0, VO_GROUND, FX_V3(0, 0, 0), FX_V3(1e4, 1e4, 1e4), NULL);
     vibopt_system *s = vibopt_system_create(p);
     vibopt_system_assemble(s, p);
     vibopt_static *w = vibopt_static_create(p);
@@ -139,7 +139,7 @@ static void static_should_name_free_dofs_of_unrestrained_body(void **state)
 static void center_of_stiffness_should_be_weighted_centroid_for_equal_ratios(void **state)
 {
     (void)state;
-    vibopt_problem *p = tu_prism();
+    vibopt_problem *p = fx_prism();
     double c[3];
     assert_int_equal(vibopt_center_of_stiffness(p, 0, c), VIBOPT_OK);
     assert_true(fabs(c[0]) < 1e-12 && fabs(c[1]) < 1e-12 && fabs(c[2]) < 1e-12);

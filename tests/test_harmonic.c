@@ -15,7 +15,7 @@
 #include "vibopt/harmonic.h"
 #include "solve/harmonic_impl.h"
 #include "output/dynamics_json.h"
-#include "dynamics_fixture.h"
+#include "fixture.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -43,7 +43,7 @@ static vibopt_problem *sdof(double kz, double zeta, double eta)
         double k[3] = {120e3, 140e3, kz}, c[3] = {0, 0, 2 * zeta * sqrt(4 * kz * m) / 4};
         fx_mount(p, i, i == 0 ? "front-left" : i == 1 ? "front-right" : i == 2 ? "rear-left"
                                                                              : "rear-right",
-                 0, pos, k, c);
+                 0, VO_GROUND, pos, k, c);
         p->mounts[i].eta = eta;
     }
     return p;
@@ -154,7 +154,7 @@ static vibopt_problem *coupled(void)
     for (size_t i = 0; i < 6; i++) {
         char nm[8];
         snprintf(nm, sizeof nm, "m%zu", i);
-        fx_mount(p, i, nm, body[i], pos[i], k[i], c[i]);
+        fx_mount(p, i, nm, body[i], VO_GROUND, pos[i], k[i], c[i]);
         p->mounts[i].eta = 0.03 * (double)i;
         p->mounts[i].orient[i % 3] = 0.1 + 0.07 * (double)i;
     }
@@ -210,7 +210,7 @@ static void harmonic_should_match_real_form_solve_above_twelve_dofs(void **state
         double c[3] = {120 + 30.0 * (double)i, 80, 410 - 20.0 * (double)i};
         char nm[8];
         snprintf(nm, sizeof nm, "m%zu", i);
-        fx_mount(p, i, nm, i / 3, pos, k, c);
+        fx_mount(p, i, nm, i / 3, VO_GROUND, pos, k, c);
         p->mounts[i].eta = 0.02 * (double)(i % 4);
         p->mounts[i].orient[i % 3] = 0.2;
         if (i / 3 < 2)
@@ -316,7 +316,7 @@ static void harmonic_fast_transmissibility_should_equal_full_sweep(void **state)
 static void harmonic_should_write_csv_json_and_summary(void **state)
 {
     (void)state;
-    vibopt_problem *p = fx_engine();
+    vibopt_problem *p = fx_engine(1);
     run r = run_all(p);
     char dir[] = "/tmp/vibopt-harm-XXXXXX";
     assert_non_null(mkdtemp(dir));

@@ -6,7 +6,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 #include "vibopt/modal.h"
-#include "tu.h"
+#include "fixture.h"
 
 static const double TWO_PI = 2 * VO_PI;
 
@@ -25,7 +25,7 @@ static int near(double a, double b, double rtol) { return fabs(a - b) <= rtol * 
 static void modal_should_match_prism_closed_form(void **state)
 {
     (void)state;
-    vibopt_problem *p = tu_prism();
+    vibopt_problem *p = fx_prism();
     vibopt_system *s;
     vibopt_modal *w;
     solve(p, &s, &w);
@@ -57,8 +57,8 @@ static void modal_should_match_prism_closed_form(void **state)
 /* An engine-like body with products of inertia and tilted, offset mounts: fully coupled. */
 static vibopt_problem *coupled(void)
 {
-    vibopt_problem *p = tu_problem(1, 4);
-    tu_body(p, 0, "engine", 250, 0.012, -0.021, 0.043, 45, 80, 110);
+    vibopt_problem *p = fx_with_weight(fx_problem(1, 4));
+    fx_body(p, 0, "engine", 250, 0.012, -0.021, 0.043, 45, 80, 110);
     p->bodies[0].J[1] = p->bodies[0].J[3] = -3.1;
     p->bodies[0].J[2] = p->bodies[0].J[6] = 2.2;
     p->bodies[0].J[5] = p->bodies[0].J[7] = -1.3;
@@ -66,8 +66,8 @@ static vibopt_problem *coupled(void)
                               {-0.26, 0.2, -0.04}, {-0.25, -0.21, 0.01}};
     const char *names[4] = {"fl", "fr", "rl", "rr"};
     for (size_t i = 0; i < 4; i++) {
-        tu_mount(p, i, names[i], 0, VO_GROUND, pos[i][0], pos[i][1], pos[i][2],
-                 150000 + 1000.0 * (double)i, 150000, 300000 - 7000.0 * (double)i);
+        fx_mount(p, i, names[i], 0, VO_GROUND, pos[i],
+                 FX_V3(150000 + 1000.0 * (double)i, 150000, 300000 - 7000.0 * (double)i), NULL);
         p->mounts[i].orient[0] = 0.1 * (double)i;
         p->mounts[i].orient[1] = -0.2 + 0.05 * (double)i;
         p->mounts[i].orient[2] = 0.3;
@@ -170,12 +170,12 @@ static void modal_should_be_invariant_under_rigid_motion_of_the_model(void **sta
 static void modal_should_align_degenerate_modes_with_dof_axes(void **state)
 {
     (void)state;
-    vibopt_problem *p = tu_problem(1, 8);
-    tu_body(p, 0, "cube", 100, 0, 0, 0, 8, 8, 8);
+    vibopt_problem *p = fx_with_weight(fx_problem(1, 8));
+    fx_body(p, 0, "cube", 100, 0, 0, 0, 8, 8, 8);
     for (size_t i = 0; i < 8; i++) {
         double x = (i & 1) ? 0.3 : -0.3, y = (i & 2) ? 0.3 : -0.3, z = (i & 4) ? 0.3 : -0.3;
         char nm[8] = {'m', (char)('0' + i), 0};
-        tu_mount(p, i, nm, 0, VO_GROUND, x, y, z, 5e4, 5e4, 5e4);
+        fx_mount(p, i, nm, 0, VO_GROUND, FX_V3(x, y, z), FX_V3(5e4, 5e4, 5e4), NULL);
     }
     vibopt_system *s;
     vibopt_modal *w;

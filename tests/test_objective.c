@@ -9,7 +9,7 @@
 #include "vibopt/shock.h"
 #include "vibopt/harmonic.h"
 #include "design/objective_impl.h"
-#include "opt_tu.h"
+#include "fixture.h"
 
 #define DEG (VO_PI / 180)
 
@@ -32,11 +32,11 @@ static const vibopt_modes *modes_of(vibopt_objective *o, vibopt_system **s, vibo
 static void objective_should_be_zero_on_a_decoupled_layout(void **state)
 {
     (void)state;
-    vibopt_problem *p = otu_block(0.31, 0.31, 0.23, 0);
-    otu_var(p, "x", VO_PARAM_POS_X, 0.2, 0.4, 2, (size_t)0, 1.0, (size_t)1, 1.0);
-    otu_term(p, VIBOPT_TERM_DECOUPLING, 1);
-    otu_term(p, VIBOPT_TERM_CENTER_OF_STIFFNESS, 0.5);
-    otu_term(p, VIBOPT_TERM_TILT, 0.5);
+    vibopt_problem *p = fx_block(0.31, 0.31, 0.23, 0);
+    fx_var(p, "x", VO_PARAM_POS_X, 0.2, 0.4, 2, (size_t)0, 1.0, (size_t)1, 1.0);
+    fx_term(p, VIBOPT_TERM_DECOUPLING, 1);
+    fx_term(p, VIBOPT_TERM_CENTER_OF_STIFFNESS, 0.5);
+    fx_term(p, VIBOPT_TERM_TILT, 0.5);
     vibopt_objective *o = vibopt_objective_create(p);
     assert_non_null(o);
     assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
@@ -54,8 +54,8 @@ static void objective_should_be_zero_on_a_decoupled_layout(void **state)
 static void variables_should_move_linked_mounts_with_their_signs(void **state)
 {
     (void)state;
-    vibopt_problem *p = otu_engine(0);
-    otu_engine_design(p);
+    vibopt_problem *p = fx_engine(0);
+    fx_engine_design(p);
     vibopt_objective *o = vibopt_objective_create(p);
     assert_non_null(o);
     double x[8] = {0.2385, 0.1712, -0.0331, -0.2218, 0.1904, -0.0617, 1.37, 0.83};
@@ -76,12 +76,12 @@ static void variables_should_move_linked_mounts_with_their_signs(void **state)
 static void center_of_stiffness_should_match_the_assembly_module(void **state)
 {
     (void)state;
-    vibopt_problem *p = otu_engine(0);
+    vibopt_problem *p = fx_engine(0);
     p->mounts[1].orient[0] = 0.35;
     p->mounts[2].orient[1] = -0.21;
     p->mounts[3].k[1] = 212e3;
-    otu_var(p, "x", VO_PARAM_POS_X, 0.1, 0.3, 1, (size_t)0, 1.0);
-    otu_term(p, VIBOPT_TERM_CENTER_OF_STIFFNESS, 1);
+    fx_var(p, "x", VO_PARAM_POS_X, 0.1, 0.3, 1, (size_t)0, 1.0);
+    fx_term(p, VIBOPT_TERM_CENTER_OF_STIFFNESS, 1);
     vibopt_objective *o = vibopt_objective_create(p);
     assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
     double c[3], cf[3];
@@ -105,12 +105,12 @@ static void center_of_stiffness_should_match_the_assembly_module(void **state)
 static void decoupling_term_should_follow_the_ked_definition(void **state)
 {
     (void)state;
-    vibopt_problem *p = otu_engine(0);
-    otu_var(p, "x", VO_PARAM_POS_X, 0.1, 0.3, 1, (size_t)0, 1.0);
-    otu_term(p, VIBOPT_TERM_DECOUPLING, 1);
+    vibopt_problem *p = fx_engine(0);
+    fx_var(p, "x", VO_PARAM_POS_X, 0.1, 0.3, 1, (size_t)0, 1.0);
+    fx_term(p, VIBOPT_TERM_DECOUPLING, 1);
     const size_t dofs[2] = {2, 3};
     p->design.terms[VIBOPT_TERM_DECOUPLING].ndofs = 2;
-    p->design.terms[VIBOPT_TERM_DECOUPLING].dofs = otu_dofs(2, dofs);
+    p->design.terms[VIBOPT_TERM_DECOUPLING].dofs = fx_dofs(2, dofs);
     vibopt_objective *o = vibopt_objective_create(p);
     assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
     vibopt_system *s;
@@ -135,9 +135,9 @@ static void decoupling_term_should_follow_the_ked_definition(void **state)
 static void frequency_placement_should_sum_squared_band_depths(void **state)
 {
     (void)state;
-    vibopt_problem *p = otu_engine(0);
-    otu_var(p, "x", VO_PARAM_POS_X, 0.1, 0.3, 1, (size_t)0, 1.0);
-    otu_term(p, VIBOPT_TERM_FREQUENCY_PLACEMENT, 1);
+    vibopt_problem *p = fx_engine(0);
+    fx_var(p, "x", VO_PARAM_POS_X, 0.1, 0.3, 1, (size_t)0, 1.0);
+    fx_term(p, VIBOPT_TERM_FREQUENCY_PLACEMENT, 1);
     /* one order-1 band around the vertical mode, one avoid band around the lowest */
     p->engine.orders[0] = 1;
     p->engine.has_cruise = 0;
@@ -173,8 +173,8 @@ static void frequency_placement_should_sum_squared_band_depths(void **state)
 static void constraints_should_report_values_limits_and_scaled_g(void **state)
 {
     (void)state;
-    vibopt_problem *p = otu_engine(0);
-    otu_engine_design(p);
+    vibopt_problem *p = fx_engine(0);
+    fx_engine_design(p);
     vibopt_objective *o = vibopt_objective_create(p);
     assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
     const vibopt_objective_result *r = vibopt_objective_last(o);
@@ -208,8 +208,8 @@ static void constraints_should_report_values_limits_and_scaled_g(void **state)
 static void shock_term_should_match_the_shock_module(void **state)
 {
     (void)state;
-    vibopt_problem *p = otu_engine(1);
-    otu_engine_design(p);
+    vibopt_problem *p = fx_engine(1);
+    fx_engine_design(p);
     p->mounts[2].has_travel = 0; /* 10 mm default */
     vibopt_objective *o = vibopt_objective_create(p);
     assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
@@ -240,9 +240,9 @@ static void shock_term_should_match_the_shock_module(void **state)
 static void transmissibility_term_should_match_the_harmonic_module(void **state)
 {
     (void)state;
-    vibopt_problem *p = otu_engine(1);
-    otu_var(p, "x", VO_PARAM_POS_X, 0.1, 0.3, 1, (size_t)0, 1.0);
-    otu_term(p, VIBOPT_TERM_TRANSMISSIBILITY, 1);
+    vibopt_problem *p = fx_engine(1);
+    fx_var(p, "x", VO_PARAM_POS_X, 0.1, 0.3, 1, (size_t)0, 1.0);
+    fx_term(p, VIBOPT_TERM_TRANSMISSIBILITY, 1);
     vibopt_objective *o = vibopt_objective_create(p);
     assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
     const vibopt_objective_result *r = vibopt_objective_last(o);
@@ -264,12 +264,12 @@ static void transmissibility_term_should_match_the_harmonic_module(void **state)
 static void tra_should_be_inverse_inertia_times_crank_axis(void **state)
 {
     (void)state;
-    vibopt_problem *p = otu_engine(0);
+    vibopt_problem *p = fx_engine(0);
     double *J = p->bodies[0].J; /* products of inertia tilt the TRA away from x */
     J[1] = J[3] = -4.5;
     J[2] = J[6] = 6.0;
-    otu_var(p, "x", VO_PARAM_POS_X, 0.1, 0.3, 1, (size_t)0, 1.0);
-    otu_term(p, VIBOPT_TERM_TRA_ALIGNMENT, 1);
+    fx_var(p, "x", VO_PARAM_POS_X, 0.1, 0.3, 1, (size_t)0, 1.0);
+    fx_term(p, VIBOPT_TERM_TRA_ALIGNMENT, 1);
     vibopt_objective *o = vibopt_objective_create(p);
     assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
     const vibopt_tra *t = &vibopt_objective_last(o)->tra;
@@ -331,8 +331,8 @@ static void check_gradient(vibopt_problem *p, const double *x, double rtol)
 static void gradient_should_match_finite_differences(void **state)
 {
     (void)state;
-    vibopt_problem *p = otu_engine(0);
-    otu_engine_design(p);
+    vibopt_problem *p = fx_engine(0);
+    fx_engine_design(p);
     const double x[8] = {0.2385, 0.1712, -0.0331, -0.2218, 0.1904, -0.0617, 1.37, 0.83};
     check_gradient(p, x, 1e-4);
     vibopt_problem_free(p);
@@ -342,10 +342,10 @@ static void frequency_rows_should_be_the_eigenvalue_sensitivity(void **state)
 {
     (void)state;
     /* orientations too: dK/dp of a rotated mount is not just a position derivative */
-    vibopt_problem *p = otu_engine(0);
-    otu_var(p, "tilt-a", VO_PARAM_ORI_A, -0.5, 0.5, 2, (size_t)0, 1.0, (size_t)1, -1.0);
-    otu_var(p, "front-ku", VO_PARAM_K_U, 5e4, 4e5, 2, (size_t)0, 1.0, (size_t)1, 1.0);
-    otu_var(p, "rear-z", VO_PARAM_POS_Z, -0.1, 0, 2, (size_t)2, 1.0, (size_t)3, 1.0);
+    vibopt_problem *p = fx_engine(0);
+    fx_var(p, "tilt-a", VO_PARAM_ORI_A, -0.5, 0.5, 2, (size_t)0, 1.0, (size_t)1, -1.0);
+    fx_var(p, "front-ku", VO_PARAM_K_U, 5e4, 4e5, 2, (size_t)0, 1.0, (size_t)1, 1.0);
+    fx_var(p, "rear-z", VO_PARAM_POS_Z, -0.1, 0, 2, (size_t)2, 1.0, (size_t)3, 1.0);
     vo_constraint *c = &p->design.cons[VIBOPT_CONS_FREQUENCY];
     c->enabled = c->has_min = c->has_max = 1;
     c->min = 4.2;
@@ -377,8 +377,8 @@ static void frequency_rows_should_be_the_eigenvalue_sensitivity(void **state)
 static void failed_analysis_should_give_penalties_not_nan(void **state)
 {
     (void)state;
-    vibopt_problem *p = otu_engine(0);
-    otu_engine_design(p);
+    vibopt_problem *p = fx_engine(0);
+    fx_engine_design(p);
     vibopt_objective *o = vibopt_objective_create(p);
     /* all four mounts on one point: rotations unrestrained, K singular */
     double x[8] = {0.2, 0.0, -0.05, 0.2, 0.0, -0.05, 1, 1};

@@ -9,7 +9,7 @@
 #include "vibopt/optimize.h"
 #include "vibopt/modal.h"
 #include "output/optimize_json.h"
-#include "opt_tu.h"
+#include "fixture.h"
 
 static int near(double a, double b, double atol, double rtol)
 {
@@ -48,13 +48,13 @@ static void assert_within_bounds(const vibopt_problem *p, const vibopt_optimizer
  * reach the COG plane and a symmetric layout: full decoupling. */
 static vibopt_problem *decouplable(void)
 {
-    vibopt_problem *p = otu_block(0.27, 0.36, 0.23, -0.07);
-    otu_var(p, "front-x", VO_PARAM_POS_X, 0.2, 0.4, 2, (size_t)0, 1.0, (size_t)1, 1.0);
-    otu_var(p, "rear-x", VO_PARAM_POS_X, -0.4, -0.2, 2, (size_t)2, 1.0, (size_t)3, 1.0);
-    otu_var(p, "z", VO_PARAM_POS_Z, -0.1, 0.05, 4, (size_t)0, 1.0, (size_t)1, 1.0, (size_t)2, 1.0,
+    vibopt_problem *p = fx_block(0.27, 0.36, 0.23, -0.07);
+    fx_var(p, "front-x", VO_PARAM_POS_X, 0.2, 0.4, 2, (size_t)0, 1.0, (size_t)1, 1.0);
+    fx_var(p, "rear-x", VO_PARAM_POS_X, -0.4, -0.2, 2, (size_t)2, 1.0, (size_t)3, 1.0);
+    fx_var(p, "z", VO_PARAM_POS_Z, -0.1, 0.05, 4, (size_t)0, 1.0, (size_t)1, 1.0, (size_t)2, 1.0,
             (size_t)3, 1.0);
-    otu_term(p, VIBOPT_TERM_DECOUPLING, 1);
-    otu_optimizer(p, "auto", 3000, 4, 7);
+    fx_term(p, VIBOPT_TERM_DECOUPLING, 1);
+    fx_optimizer(p, "auto", 3000, 4, 7);
     return p;
 }
 
@@ -89,16 +89,16 @@ static void optimize_should_reach_full_decoupling(void **state)
  * of about 1.8 to 2.2 (f grows with its square root). */
 static vibopt_problem *windowed(double fmin, double fmax)
 {
-    vibopt_problem *p = otu_block(0.3, 0.3, 0.23, -0.02);
-    otu_var(p, "scale", VO_PARAM_K_SCALE, 0.5, 10, 4, (size_t)0, 1.0, (size_t)1, 1.0, (size_t)2,
+    vibopt_problem *p = fx_block(0.3, 0.3, 0.23, -0.02);
+    fx_var(p, "scale", VO_PARAM_K_SCALE, 0.5, 10, 4, (size_t)0, 1.0, (size_t)1, 1.0, (size_t)2,
             1.0, (size_t)3, 1.0);
-    otu_var(p, "x", VO_PARAM_POS_X, 0.2, 0.4, 2, (size_t)0, 1.0, (size_t)1, 1.0);
-    otu_term(p, VIBOPT_TERM_CENTER_OF_STIFFNESS, 1);
+    fx_var(p, "x", VO_PARAM_POS_X, 0.2, 0.4, 2, (size_t)0, 1.0, (size_t)1, 1.0);
+    fx_term(p, VIBOPT_TERM_CENTER_OF_STIFFNESS, 1);
     vo_constraint *c = &p->design.cons[VIBOPT_CONS_FREQUENCY];
     c->enabled = c->has_min = c->has_max = 1;
     c->min = fmin;
     c->max = fmax;
-    otu_optimizer(p, "auto", 2000, 3, 3);
+    fx_optimizer(p, "auto", 2000, 3, 3);
     return p;
 }
 
@@ -108,7 +108,7 @@ static void optimize_should_end_inside_the_frequency_window(void **state)
     const char *algs[] = {"auto", "LD_SLSQP", "LD_MMA", "LN_BOBYQA", "LD_LBFGS", "GN_ISRES"};
     for (size_t a = 0; a < sizeof algs / sizeof *algs; a++) {
         vibopt_problem *p = windowed(6, 9.5);
-        otu_optimizer(p, algs[a], a == 5 ? 6000 : 2000, 3, 3);
+        fx_optimizer(p, algs[a], a == 5 ? 6000 : 2000, 3, 3);
         vibopt_optimizer *h = run(p, VIBOPT_OK);
         const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
         assert_false(r->initial.feasible);
@@ -130,9 +130,9 @@ static void bounds_should_never_be_violated(void **state)
     (void)state;
     const char *algs[] = {"LN_COBYLA", "LD_SLSQP", "LD_MMA", "LN_SBPLX", "GN_DIRECT_L"};
     for (size_t a = 0; a < sizeof algs / sizeof *algs; a++) {
-        vibopt_problem *p = otu_engine(0);
-        otu_engine_design(p);
-        otu_optimizer(p, algs[a], 3000, 2, 5);
+        vibopt_problem *p = fx_engine(0);
+        fx_engine_design(p);
+        fx_optimizer(p, algs[a], 3000, 2, 5);
         vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
         vibopt_status st = vibopt_optimize_run(h);
         assert_true(st == VIBOPT_OK || st == VIBOPT_EINFEASIBLE);
@@ -165,9 +165,9 @@ static void infeasible_problem_should_be_reported_as_infeasible(void **state)
 static void same_seed_should_give_identical_results(void **state)
 {
     (void)state;
-    vibopt_problem *p = otu_engine(1);
-    otu_engine_design(p);
-    otu_optimizer(p, "auto", 4000, 4, 11);
+    vibopt_problem *p = fx_engine(1);
+    fx_engine_design(p);
+    fx_optimizer(p, "auto", 4000, 4, 11);
     vibopt_optimizer *a = run(p, VIBOPT_OK), *b = run(p, VIBOPT_OK);
     const vibopt_optimize_result *ra = vibopt_optimize_result_get(a);
     const vibopt_optimize_result *rb = vibopt_optimize_result_get(b);
@@ -178,7 +178,7 @@ static void same_seed_should_give_identical_results(void **state)
     assert_int_equal(ra->nhistory, rb->nhistory);
     assert_memory_equal(ra->history, rb->history, ra->nhistory * sizeof *ra->history);
     /* and a different seed moves the starts */
-    otu_optimizer(p, "auto", 4000, 4, 12);
+    fx_optimizer(p, "auto", 4000, 4, 12);
     vibopt_optimizer *c = run(p, VIBOPT_OK);
     assert_true(vibopt_optimize_result_get(c)->evaluations != ra->evaluations ||
                 vibopt_optimize_result_get(c)->final.objective != ra->final.objective);
@@ -192,7 +192,7 @@ static void unknown_algorithm_should_name_file_line_column_and_the_choices(void 
 {
     (void)state;
     vibopt_problem *p = windowed(6, 9.5);
-    otu_optimizer(p, "LN_COBYLAA", 100, 0, 1);
+    fx_optimizer(p, "LN_COBYLAA", 100, 0, 1);
     vibopt_optimizer *h = run(p, VIBOPT_EINPUT);
     const char *msg = vibopt_optimize_errmsg(h);
     assert_true(strncmp(msg, "test.problem:41:5: design.optimizer.algorithm: ", 47) == 0);
@@ -202,7 +202,7 @@ static void unknown_algorithm_should_name_file_line_column_and_the_choices(void 
     assert_null(vibopt_optimize_design(h));
     vibopt_optimize_free(h);
     /* names are case-insensitive and may carry NLopt's prefix */
-    otu_optimizer(p, "nlopt_ln_cobyla", 500, 0, 1);
+    fx_optimizer(p, "nlopt_ln_cobyla", 500, 0, 1);
     h = run(p, VIBOPT_OK);
     assert_string_equal(vibopt_optimize_result_get(h)->algorithm, "LN_COBYLA");
     vibopt_optimize_free(h);
@@ -245,7 +245,7 @@ static void add_part(vibopt_problem *p, const char *name, double kxy, double tra
     d->parts = realloc(d->parts, (d->nparts + 1) * sizeof *d->parts);
     vo_part *q = &d->parts[d->nparts++];
     memset(q, 0, sizeof *q);
-    q->name = tu_strdup(name);
+    q->name = fx_strdup(name);
     q->k[0] = q->k[1] = kxy;
     q->k[2] = 2 * kxy;
     q->travel[0] = q->travel[1] = 0.009;
@@ -256,13 +256,13 @@ static void add_part(vibopt_problem *p, const char *name, double kxy, double tra
 static void catalogue_should_snap_to_parts_and_keep_the_continuous_design(void **state)
 {
     (void)state;
-    vibopt_problem *p = otu_engine(1);
-    otu_engine_design(p);
+    vibopt_problem *p = fx_engine(1);
+    fx_engine_design(p);
     const double k[6] = {100e3, 150e3, 200e3, 250e3, 300e3, 350e3};
     const char *names[6] = {"EM-100", "EM-150", "EM-200", "EM-250", "EM-300", "EM-350"};
     for (int i = 0; i < 6; i++)
         add_part(p, names[i], k[i], 0.006);
-    otu_optimizer(p, "auto", 8000, 6, 1);
+    fx_optimizer(p, "auto", 8000, 6, 1);
     vibopt_optimizer *h = run(p, VIBOPT_OK);
     const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
     const vibopt_problem *d = vibopt_optimize_design(h), *c = vibopt_optimize_continuous_design(h);
@@ -306,9 +306,9 @@ static void stop_soon(void *user, size_t evals, double best)
 static void stop_request_should_keep_the_best_design_so_far(void **state)
 {
     (void)state;
-    vibopt_problem *p = otu_engine(1);
-    otu_engine_design(p);
-    otu_optimizer(p, "auto", 100000, 50, 1);
+    vibopt_problem *p = fx_engine(1);
+    fx_engine_design(p);
+    fx_optimizer(p, "auto", 100000, 50, 1);
     stopper s = {NULL, 0, 0};
     vibopt_optimize_cfg cfg = {stop_soon, &s, 100};
     vibopt_optimizer *h = vibopt_optimize_create(p, &cfg);
@@ -329,8 +329,8 @@ static void stop_request_should_keep_the_best_design_so_far(void **state)
 static void engine_design_should_become_feasible_and_better(void **state)
 {
     (void)state;
-    vibopt_problem *p = otu_engine(1);
-    otu_engine_design(p);
+    vibopt_problem *p = fx_engine(1);
+    fx_engine_design(p);
     vibopt_optimizer *h = run(p, VIBOPT_OK);
     const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
     assert_false(r->initial.feasible);

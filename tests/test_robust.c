@@ -8,7 +8,7 @@
 #include <cmocka.h>
 #include "vibopt/analysis.h"
 #include "vibopt/results.h"
-#include "tu.h"
+#include "fixture.h"
 
 /* Residual || K phi - w^2 M phi || / (||K|| ||phi||) and KED column sums, every mode. */
 static void check_modes(const vibopt_analysis *a, double tol)
@@ -40,7 +40,7 @@ static void check_modes(const vibopt_analysis *a, double tol)
 static void modal_should_resolve_stiffness_ratio_of_1e9(void **state)
 {
     (void)state;
-    vibopt_problem *p = tu_prism();
+    vibopt_problem *p = fx_prism();
     for (size_t m = 0; m < 4; m++)
         p->mounts[m].k[2] = 3e13; /* 1e9 times the shear stiffness */
     vibopt_analysis *a = vibopt_analysis_create(p);
@@ -67,14 +67,15 @@ static void modal_should_resolve_stiffness_ratio_of_1e9(void **state)
 static void modal_should_handle_one_gram_on_one_hundred_tonnes(void **state)
 {
     (void)state;
-    vibopt_problem *p = tu_problem(2, 8);
-    tu_body(p, 0, "block", 1e5, 0, 0, 0, 2e4, 3e4, 4e4);
-    tu_body(p, 1, "sensor", 1e-3, 0.5, 0.2, 1.0, 1e-8, 2e-8, 3e-8);
+    vibopt_problem *p = fx_with_weight(fx_problem(2, 8));
+    fx_body(p, 0, "block", 1e5, 0, 0, 0, 2e4, 3e4, 4e4);
+    fx_body(p, 1, "sensor", 1e-3, 0.5, 0.2, 1.0, 1e-8, 2e-8, 3e-8);
     for (size_t i = 0; i < 4; i++) {
         double x = (i & 1) ? 1.2 : -1.1, y = (i & 2) ? 0.9 : -0.8;
         char nm[8] = {'g', (char)('0' + i), 0}, nb[8] = {'s', (char)('0' + i), 0};
-        tu_mount(p, i, nm, 0, VO_GROUND, x, y, -0.5, 2e7, 2e7, 5e7);
-        tu_mount(p, 4 + i, nb, 1, 0, 0.5 + 0.01 * x, 0.2 + 0.01 * y, 1.0, 40, 50, 60);
+        fx_mount(p, i, nm, 0, VO_GROUND, FX_V3(x, y, -0.5), FX_V3(2e7, 2e7, 5e7), NULL);
+        fx_mount(p, 4 + i, nb, 1, 0, FX_V3(0.5 + 0.01 * x, 0.2 + 0.01 * y, 1.0), FX_V3(40, 50, 60),
+                 NULL);
     }
     vibopt_analysis *a = vibopt_analysis_create(p);
     assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
@@ -86,7 +87,7 @@ static void modal_should_handle_one_gram_on_one_hundred_tonnes(void **state)
 static void analysis_should_warn_about_nearly_unrestrained_dof(void **state)
 {
     (void)state;
-    vibopt_problem *p = tu_prism();
+    vibopt_problem *p = fx_prism();
     for (size_t m = 0; m < 4; m++)
         p->mounts[m].k[0] = 1e-7; /* almost nothing holds the body along x */
     vibopt_analysis *a = vibopt_analysis_create(p);
@@ -109,7 +110,7 @@ static int has_number_token(const char *buf, const char *tok)
 static void results_should_never_contain_nan_or_infinity(void **state)
 {
     (void)state;
-    vibopt_problem *p = tu_prism();
+    vibopt_problem *p = fx_prism();
     vibopt_analysis *a = vibopt_analysis_create(p);
     assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
     vibopt_run run = {p, p, a, NULL, NULL, 1};

@@ -15,7 +15,7 @@
 #include "vibopt/shock.h"
 #include "solve/assemble_impl.h"
 #include "output/dynamics_json.h"
-#include "dynamics_fixture.h"
+#include "fixture.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -47,7 +47,7 @@ static vibopt_problem *sdof_problem(double kz, double zeta)
         double c[3] = {0, 0, cz};
         fx_mount(p, i, i == 0 ? "front-left" : i == 1 ? "front-right" : i == 2 ? "rear-left"
                                                                              : "rear-right",
-                 0, pos, k, c);
+                 0, VO_GROUND, pos, k, c);
     }
     return p;
 }
@@ -214,10 +214,10 @@ static vibopt_problem *coupled_problem(void)
                             {40, 210, 90}, {150, 700, 80}};
     for (size_t i = 0; i < 5; i++)
         fx_mount(p, i, i == 4 ? "coupling" : i == 3 ? "gb" : i == 0 ? "fl" : i == 1 ? "fr" : "rr",
-                 i == 3 ? 1 : 0, pos[i], k[i], c[i]);
+                 i == 3 ? 1 : 0, VO_GROUND, pos[i], k[i], c[i]);
     p->mounts[4].to = 1;   /* body to body */
     const double pos6[3] = {0.63, -0.16, 0.04}, k6[3] = {50e3, 45e3, 90e3}, c6[3] = {60, 30, 20};
-    fx_mount(p, 5, "gb2", 1, pos6, k6, c6);
+    fx_mount(p, 5, "gb2", 1, VO_GROUND, pos6, k6, c6);
     p->mounts[0].orient[0] = 0.21;
     p->mounts[1].orient[1] = -0.33;
     p->mounts[2].orient[2] = 0.52;
@@ -427,7 +427,7 @@ static void shock_table_should_equal_analytic_triangle(void **state)
 static void shock_peaks_should_not_move_with_t_end_or_step(void **state)
 {
     (void)state;
-    vibopt_problem *p = fx_engine();
+    vibopt_problem *p = fx_engine(1);
     p->shocks[0].dir[0] = 0.6, p->shocks[0].dir[1] = 0, p->shocks[0].dir[2] = 0.8;
     run r = run_all(p);
     vibopt_shock_result a = *vibopt_shock_result_get(r.w, 0);
@@ -521,7 +521,7 @@ static void shock_should_refuse_a_scan_of_unbounded_work(void **state)
 static void shock_should_write_csv_json_and_summary(void **state)
 {
     (void)state;
-    vibopt_problem *p = fx_engine();
+    vibopt_problem *p = fx_engine(1);
     run r = run_all(p);
     char dir[] = "/tmp/vibopt-shock-XXXXXX";
     assert_non_null(mkdtemp(dir));

@@ -10,7 +10,7 @@
 #include "vibopt/harmonic.h"
 #include "model/problem_impl.h"
 #include "solve/harmonic_impl.h"
-#include "../dynamics_fixture.h"
+#include "../fixture.h"
 #include "bench_optimize.h"
 #include "bench_sizes.h"
 
@@ -153,8 +153,8 @@ int main(int argc, char **argv)
             fprintf(stderr, "bench: %s: %s; using the built-in engine\n", argv[1],
                     vibopt_errmsg(c.p));
         vibopt_problem_free(c.p);
-        c.p = fx_engine();
-        src = "built-in engine (1 body, 4 mounts, 2% damping)";
+        c.p = fx_engine(1);
+        src = "built-in engine (1 body, 4 mounts, as problems/engine.problem)";
     }
     c.s = vibopt_system_create(c.p);
     if (!c.s || vibopt_system_assemble(c.s, c.p) != VIBOPT_OK) {
