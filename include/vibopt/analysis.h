@@ -1,4 +1,4 @@
-/* analysis.h: every analysis a problem asks for, for one design, in one call. */
+/* vibopt/analysis.h: every analysis a problem asks for, for one design, in one call. */
 #ifndef VIBOPT_ANALYSIS_H
 #define VIBOPT_ANALYSIS_H
 

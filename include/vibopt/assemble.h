@@ -1,4 +1,4 @@
-/* assemble.h: the mass, stiffness and damping matrices of a problem's design. */
+/* vibopt/assemble.h: the mass, stiffness and damping matrices of a problem's design. */
 #ifndef VIBOPT_ASSEMBLE_H
 #define VIBOPT_ASSEMBLE_H
 
@@ -24,7 +24,7 @@ VIBOPT_API void vibopt_system_free(vibopt_system *s);
 VIBOPT_API vibopt_status vibopt_system_assemble(vibopt_system *s, const vibopt_problem *p);
 
 /* vibopt_center_of_stiffness: the point c of body b minimising
- * || sum_p K_p R(p - c) ||_F over its mounts (spec section 3). Writes c; returns
+ * || sum_p K_p R(p - c) ||_F over its mounts (README 'What the results mean'). Writes c; returns
  * VIBOPT_ESINGULAR when the body's translational stiffness is singular. */
 VIBOPT_API vibopt_status vibopt_center_of_stiffness(const vibopt_problem *p, size_t body,
                                                     double c[3]);

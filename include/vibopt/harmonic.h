@@ -1,4 +1,4 @@
-/* harmonic.h: steady-state frequency response to unbalance and fixed-amplitude loads. */
+/* vibopt/harmonic.h: steady-state frequency response to unbalance and fixed-amplitude loads. */
 #ifndef VIBOPT_HARMONIC_H
 #define VIBOPT_HARMONIC_H
 

@@ -1,4 +1,4 @@
-/* modal.h: natural frequencies, mode shapes and kinetic energy distribution. */
+/* vibopt/modal.h: natural frequencies, mode shapes and kinetic energy distribution. */
 #ifndef VIBOPT_MODAL_H
 #define VIBOPT_MODAL_H
 

@@ -1,4 +1,5 @@
-/* objective.h: a design vector -> every objective term and constraint value (spec section 4). */
+/* vibopt/objective.h: a design vector -> every objective term and constraint value (README
+ * 'Objective terms' and 'Constraints'). */
 #ifndef VIBOPT_OBJECTIVE_H
 #define VIBOPT_OBJECTIVE_H
 

@@ -1,4 +1,5 @@
-/* optimize.h: design optimisation of a problem's design section with NLopt (spec section 4). */
+/* vibopt/optimize.h: design optimisation of a problem's design section with NLopt (README
+ * 'Design variables' to 'Optimiser'). */
 #ifndef VIBOPT_OPTIMIZE_H
 #define VIBOPT_OPTIMIZE_H
 

@@ -1,4 +1,4 @@
-/* problem.h: loading and validating a .problem file into a vibopt_problem. */
+/* vibopt/problem.h: loading and validating a .problem file into a vibopt_problem. */
 #ifndef VIBOPT_PROBLEM_H
 #define VIBOPT_PROBLEM_H
 

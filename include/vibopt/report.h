@@ -1,4 +1,4 @@
-/* report.h: the engineer's report of one run: report.html (self-contained) and report.md. */
+/* vibopt/report.h: the engineer's report of one run: report.html (self-contained) and report.md. */
 #ifndef VIBOPT_REPORT_H
 #define VIBOPT_REPORT_H
 

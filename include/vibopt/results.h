@@ -1,4 +1,4 @@
-/* results.h: results.json (spec section 5), written atomically. */
+/* vibopt/results.h: results.json (README 'results.json'), written atomically. */
 #ifndef VIBOPT_RESULTS_H
 #define VIBOPT_RESULTS_H
 

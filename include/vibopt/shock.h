@@ -1,4 +1,4 @@
-/* shock.h: exact transient response to shock pulses, for any viscous damping. */
+/* vibopt/shock.h: exact transient response to shock pulses, for any viscous damping. */
 #ifndef VIBOPT_SHOCK_H
 #define VIBOPT_SHOCK_H
 

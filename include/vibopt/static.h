@@ -1,4 +1,4 @@
-/* static.h: static deflection under the load cases. */
+/* vibopt/static.h: static deflection under the load cases. */
 #ifndef VIBOPT_STATIC_H
 #define VIBOPT_STATIC_H
 

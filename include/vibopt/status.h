@@ -1,4 +1,4 @@
-/* status.h: the one status enum of libvibopt and its texts. */
+/* vibopt/status.h: the one status enum of libvibopt and its texts. */
 #ifndef VIBOPT_STATUS_H
 #define VIBOPT_STATUS_H
 

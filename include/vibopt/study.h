@@ -1,4 +1,5 @@
-/* study.h: trade studies: named variants of one problem, each optimised, and a Pareto sweep. */
+/* vibopt/study.h: trade studies: named variants of one problem, each optimised, and a Pareto
+ * sweep (README 'Trade studies'). */
 #ifndef VIBOPT_STUDY_H
 #define VIBOPT_STUDY_H
 

@@ -1,4 +1,4 @@
-/* summary.h: the human-readable summary of a run (the handbook's tables), to a stream. */
+/* vibopt/summary.h: the human-readable summary of a run (the handbook's tables), to a stream. */
 #ifndef VIBOPT_SUMMARY_H
 #define VIBOPT_SUMMARY_H
 

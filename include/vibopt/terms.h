@@ -1,4 +1,4 @@
-/* terms.h: the design section's vocabulary: objective terms and constraint kinds, with
+/* vibopt/terms.h: the design section's vocabulary: objective terms and constraint kinds, with
  * their key names (the one definition the reader, the objective and every writer use). */
 #ifndef VIBOPT_TERMS_H
 #define VIBOPT_TERMS_H
@@ -10,7 +10,7 @@ extern "C" {
 #endif
 
 /* Objective terms, in the order of the design.objective keys. Each is dimensionless,
- * >= 0, and 0 is ideal. The last two are vibopt's additions to the spec:
+ * >= 0, and 0 is ideal. The last two are vibopt's own (README 'Objective terms'):
  *   transmissibility: max over the harmonic's grid of |force passed to ground| / |applied force|
  *   tra_alignment:    angle between the torque roll axis and the roll mode's axis / 10 deg */
 #define VIBOPT_TERM_LIST(X)                                  \

@@ -1,4 +1,4 @@
-/* error.c: formatting a message into a handle's buffer (see core/error.h). */
+/* core/error.c: formatting a message into a handle's buffer (see core/error.h). */
 #include <stdarg.h>
 #include <stdio.h>
 #include "core/error.h"

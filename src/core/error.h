@@ -1,4 +1,4 @@
-/* error.h: the one way a handle's message is set (internal). */
+/* core/error.h: the one way a handle's message is set (internal). */
 #ifndef VO_ERROR_H
 #define VO_ERROR_H
 

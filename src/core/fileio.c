@@ -1,4 +1,4 @@
-/* fileio.c: atomic output files, staged result directories and directory creation. */
+/* core/fileio.c: atomic output files, staged result directories and directory creation. */
 #define _GNU_SOURCE /* renameat2 (Linux, glibc >= 2.28) swaps two directories atomically */
 #include <dirent.h>
 #include <errno.h>

@@ -1,4 +1,5 @@
-/* fileio_impl.h: atomic output files: write to a temporary, then rename (internal). */
+/* core/fileio.h: atomic output files (write to a temporary, then rename) and staged result
+ * directories (internal). */
 #ifndef VO_FILEIO_IMPL_H
 #define VO_FILEIO_IMPL_H
 

@@ -1,4 +1,4 @@
-/* json.c: streaming JSON writer (a library would be overkill for this one output). */
+/* core/json.c: streaming JSON writer (a library would be overkill for this one output). */
 #include <math.h>
 #include "core/json.h"
 

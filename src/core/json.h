@@ -1,4 +1,4 @@
-/* json_impl.h: a minimal streaming JSON writer for results.json (internal). */
+/* core/json.h: a minimal streaming JSON writer for results.json (internal). */
 #ifndef VO_JSON_IMPL_H
 #define VO_JSON_IMPL_H
 

@@ -1,4 +1,4 @@
-/* sha256.c: SHA-256 (FIPS 180-4) for the reports' reproducibility lines.
+/* core/sha256.c: SHA-256 (FIPS 180-4) for the reports' reproducibility lines.
  * Hand-written: no library of the stack (NLopt, LAPACK, libfyaml, PLplot, GSL) has one. */
 #include <errno.h>
 #include <stdio.h>

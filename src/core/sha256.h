@@ -1,4 +1,4 @@
-/* sha256.h: SHA-256 of a buffer or a file, for the reproducibility lines (internal). */
+/* core/sha256.h: SHA-256 of a buffer or a file, for the reproducibility lines (internal). */
 #ifndef VO_SHA256_H
 #define VO_SHA256_H
 

@@ -1,4 +1,4 @@
-/* status.c: status texts and the library version. */
+/* core/status.c: status texts and the library version. */
 #include "vibopt/status.h"
 
 const char *vibopt_strerror(vibopt_status status)

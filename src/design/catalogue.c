@@ -1,4 +1,5 @@
-/* optimize_cat.c: snapping the continuous optimum's stiffnesses to catalogue parts. */
+/* design/catalogue.c: snapping the continuous optimum's stiffnesses to catalogue parts
+ * (README 'Catalogue'). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

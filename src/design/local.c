@@ -1,4 +1,4 @@
-/* local.c: one local NLopt run over the free design variables, and the best design seen. */
+/* design/local.c: one local NLopt run over the free design variables, and the best design seen. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -1,4 +1,4 @@
-/* objective.c: design vector -> analyses -> weighted objective and constraints. */
+/* design/objective.c: design vector -> analyses -> weighted objective and constraints. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -1,4 +1,4 @@
-/* objective_dyn.c: the shock and harmonic quantities the objective needs, planned once. */
+/* design/objective_dyn.c: the shock and harmonic quantities the objective needs, planned once. */
 #include <math.h>
 #include <stdlib.h>
 #include "design/objective_impl.h"

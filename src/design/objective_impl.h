@@ -1,5 +1,6 @@
-/* objective_impl.h: the objective's workspace, its term kernels and the dynamic adapters
- * (internal; shared by objective*.c and optimize*.c). */
+/* design/objective_impl.h: the objective's workspace, its term kernels and the dynamic
+ * adapters (internal; shared by design/objective*.c and, through design/optimize_impl.h, the
+ * optimiser). */
 #ifndef VO_OBJECTIVE_IMPL_H
 #define VO_OBJECTIVE_IMPL_H
 
@@ -35,7 +36,7 @@ vibopt_status vo_dyn_transmissibility(vo_dyn *d, const vibopt_problem *view,
 /* Last error message of d (owned by d). */
 const char *vo_dyn_errmsg(const vo_dyn *d);
 
-/* Travel used for shock ratios when a mount has none (spec: 10 mm). */
+/* Travel used for shock ratios when a mount has none: 10 mm (README, 'Objective terms'). */
 #define VO_DEFAULT_TRAVEL 0.01
 
 struct vibopt_objective {

@@ -1,4 +1,4 @@
-/* objective_terms.c: the objective terms and constraint values of one evaluated design. */
+/* design/objective_terms.c: the objective terms and constraint values of one evaluated design. */
 #include <math.h>
 #include <string.h>
 #include "design/objective_impl.h"
@@ -42,8 +42,9 @@ static int solve3(const double A[9], const double b[3], double x[3])
     return 1;
 }
 
-/* The contract's least-squares centre of stiffness (as vibopt_center_of_stiffness, whose
- * LAPACKE_dgelsd allocates) through the 3x3 normal equations of the same 9x3 system. */
+/* The least-squares centre of stiffness of README 'What the results mean' (as
+ * vibopt_center_of_stiffness, whose LAPACKE_dgelsd allocates) through the 3x3 normal
+ * equations of the same 9x3 system. */
 int vo_center_of_stiffness_fast(const vibopt_problem *p, size_t body, double c[3])
 {
     double D[27], A[9];

@@ -1,5 +1,5 @@
-/* optimize_impl.h: the optimiser handle, shared by optimize.c, optimize_cat.c and
- * optimize_report.c (internal). */
+/* design/optimize_impl.h: the optimiser handle, shared by design/optimize.c (multistart),
+ * design/local.c (one NLopt run) and design/catalogue.c (snapping to parts) (internal). */
 #ifndef VO_OPTIMIZE_IMPL_H
 #define VO_OPTIMIZE_IMPL_H
 
@@ -12,49 +12,57 @@
 typedef struct vo_alg_plan {
     nlopt_algorithm main;       /* the top-level algorithm given to nlopt_create */
     nlopt_algorithm local;      /* subsidiary (AUGLAG wrapper, MLSL, AUGLAG) */
-    int has_local;
+    int has_local;              /* 1: local is used */
     nlopt_algorithm sublocal;   /* the subsidiary's own subsidiary (AUGLAG around MLSL) */
-    int has_sublocal;
+    int has_sublocal;           /* 1: sublocal is used */
 } vo_alg_plan;
 
 /* Best design seen: feasible beats infeasible, then lower objective / lower violation. */
 typedef struct vo_best {
-    int have, feasible;
-    double f, viol;
+    int have;                   /* 0 until a design was considered */
+    int feasible;               /* every constraint within its tolerance */
+    double f;                   /* its objective */
+    double viol;                /* its largest scaled constraint violation */
     double *x;                  /* full vector */
 } vo_best;
 
 struct vibopt_optimizer {
-    const vibopt_problem *p;
-    vibopt_optimize_cfg cfg;
-    vibopt_objective *obj;
-    volatile sig_atomic_t stop;
+    const vibopt_problem *p;    /* the problem as loaded (borrowed) */
+    vibopt_optimize_cfg cfg;    /* the caller's progress callback */
+    vibopt_objective *obj;      /* evaluates every design (owned) */
+    volatile sig_atomic_t stop; /* set by vibopt_optimize_request_stop (async-signal-safe) */
     nlopt_opt cur;              /* the running top-level optimiser */
-    vo_alg_plan plan;
-    size_t nv, nfree, ng;
+    vo_alg_plan plan;           /* design.optimizer.algorithm resolved to NLopt algorithms */
+    size_t nv;                  /* design variables */
+    size_t nfree;               /* of them optimised now (min < max, not fixed by a stage) */
+    size_t ng;                  /* inequality constraints handed to NLopt */
     int *free_mask;             /* per variable: optimised now */
     size_t *map;                /* free index -> variable index */
     double *x;                  /* full vector: fixed values and the scratch point */
-    double *lb, *ub, *xr;       /* reduced bounds and start */
+    double *lb, *ub, *xr;       /* reduced lower and upper bounds and start (nfree each) */
     double *df, *dg;            /* full gradient scratch (nv, ng x nv) */
     double *cx, *cdf, *cdg, *cg;/* cache: reduced x, gradient, constraint values */
-    double cf;
-    int cvalid, cgrad;
+    double cf;                  /* cache: the objective at cx (HUGE_VAL when not finite) */
+    int cvalid;                 /* the cache holds an evaluation */
+    int cgrad;                  /* and it includes the gradients */
     double *tol;                /* ng constraint tolerances */
-    vo_best best;
+    vo_best best;               /* best design of the whole vibopt_optimize_run */
     nlopt_result best_reason;   /* result of the run that produced best */
     size_t run_index, best_run; /* current run and the one that produced best */
     size_t evals0;              /* objective's eval count at the start of this run */
-    size_t next_progress;
-    size_t run_maxeval;
-    double t_start, max_time;
-    vibopt_optimize_result res;
-    vibopt_problem *design_view, *cont_view;
+    size_t next_progress;       /* evaluation count at which the callback is called next */
+    size_t run_maxeval;         /* evaluation budget of one local run */
+    double t_start;             /* vo_opt_now() when the run started */
+    double max_time;            /* design.optimizer.max_time, s (0: no limit) */
+    vibopt_optimize_result res; /* what vibopt_optimize_result_get returns */
+    vibopt_problem *design_view;/* the problem with the final design's mounts */
+    vibopt_problem *cont_view;  /* the same for the continuous optimum (catalogue stage) */
     double *xcont;              /* continuous optimum (full) */
-    char errmsg[VO_ERRMSG_MAX];
+    char errmsg[VO_ERRMSG_MAX]; /* the last failure's message (vibopt_optimize_errmsg) */
 };
 
-/* Default NLopt stopping tolerances of a local run (design.optimizer.xtol_rel/ftol_rel). */
+/* NLopt stopping tolerances of a local run when design.optimizer gives xtol_rel or ftol_rel
+ * as 0 (the reader's own defaults are 1e-6 and 1e-9; see README, 'Optimiser'). */
 #define VO_OPT_XTOL 1e-5
 #define VO_OPT_FTOL 1e-9
 

@@ -1,4 +1,4 @@
-/* bands.c: the forbidden frequency bands of a problem (engine orders and avoid). */
+/* model/bands.c: the forbidden frequency bands of a problem (engine orders and avoid). */
 #include "model/problem_impl.h"
 
 static size_t put(vo_band *out, size_t max, size_t n, vo_band b)

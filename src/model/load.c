@@ -1,4 +1,4 @@
-/* load.c: reading a problem file: YAML syntax, the document, and the study's variants. */
+/* model/load.c: reading a problem file: YAML syntax, the document, and the study's variants. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

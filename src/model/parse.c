@@ -1,4 +1,4 @@
-/* parse.c: the .problem reader: YAML/JSON document, top level, bodies, mounts, loads,
+/* model/parse.c: the .problem reader: YAML/JSON document, top level, bodies, mounts, loads,
  * shocks and harmonics (design and engine are in parse_design.c). */
 #include <lapacke.h>
 #include <math.h>

@@ -1,4 +1,4 @@
-/* parse_design.c: the engine: and design: sections of the .problem reader. */
+/* model/parse_design.c: the engine: and design: sections of the .problem reader. */
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>

@@ -1,4 +1,5 @@
-/* parse_impl.h: shared state and helpers of the problem-file reader (parse*.c). */
+/* model/parse_impl.h: state and helpers shared by the problem-file reader: model/load.c and
+ * model/parse*.c (internal). The format they read is the README's 'The problem file'. */
 #ifndef VO_PARSE_IMPL_H
 #define VO_PARSE_IMPL_H
 
@@ -7,33 +8,33 @@
 #include "model/problem_impl.h"
 #include "model/units.h"
 
-#define VO_PATH_MAX 256
+#define VO_PATH_MAX 256         /* longest key path in a message, bytes */
 #define VO_NAME_MAX 63          /* longest name of a body, mount, load, ... */
 #define VO_FILE_MAX (16u << 20) /* largest problem or table file read (16 MiB) */
 #define VO_STRING_MAX 4096      /* longest scalar (key or value) of a problem file, bytes */
 #define VO_DEPTH_MAX 64         /* deepest nesting, aliases followed (libfyaml's own limit) */
 #define VO_NODES_MAX 1000000    /* most values of a document once its aliases are expanded */
-#define VO_BODIES_MAX 1000
-#define VO_MOUNTS_MAX 10000
+#define VO_BODIES_MAX 1000      /* most bodies (the dense analyses grow as n^2 to n^3) */
+#define VO_MOUNTS_MAX 10000     /* most mounts */
 #define VO_LIST_MAX 10000       /* any other list of the file (loads, shocks, variables, ...) */
-#define VO_TABLE_ROWS_MAX 1000000
+#define VO_TABLE_ROWS_MAX 1000000 /* most rows of a shock's CSV table */
 #define VO_TABLE_LINE_MAX 4096  /* longest line of a CSV table, bytes */
 
 /* Reader state: the problem being filled, where messages point, the key path. */
 typedef struct vo_pctx {
-    vibopt_problem *p;
+    vibopt_problem *p;          /* the problem being filled */
     const char *file;           /* problem file name as shown in messages */
     const char *dir;            /* its directory for relative paths ("" = current) */
     vo_units units;             /* defaults for bare numbers (the units: block) */
     char path[VO_PATH_MAX];     /* key path of the value being read, e.g. "mounts[2].stiffness" */
-    size_t plen;
+    size_t plen;                /* strlen(path) */
     vo_loc loc;                 /* fallback location: the key being read */
 } vo_pctx;
 
 /* A saved key path (vo_ppush_* returns it, vo_ppop restores it). */
 typedef struct vo_pmark {
-    size_t plen;
-    vo_loc loc;
+    size_t plen;                /* the path's length before the push */
+    vo_loc loc;                 /* and its fallback location */
 } vo_pmark;
 
 /* Flags of the field readers. */
@@ -143,7 +144,7 @@ vibopt_status vo_pnomem(vo_pctx *c);
  * Returns VIBOPT_OK, VIBOPT_EIO (errno text in err) or VIBOPT_EINPUT (too large). */
 vibopt_status vo_pread_file(const char *path, char **buf, size_t *len, char *err, size_t errlen);
 
-/* Limits (parse_limits.c), checked before the document is interpreted. vo_pcheck_text:
+/* Limits (model/parse_limits.c), checked before the document is interpreted. vo_pcheck_text:
  * text is well-formed UTF-8 without control characters other than tab, LF and CR.
  * vo_pcheck_tree: at most VO_NODES_MAX values and VO_DEPTH_MAX levels with aliases
  * expanded, no scalar longer than VO_STRING_MAX. Both set "FILE:LINE:COL: ..." and
@@ -151,11 +152,13 @@ vibopt_status vo_pread_file(const char *path, char **buf, size_t *len, char *err
 vibopt_status vo_pcheck_text(vo_pctx *c, const char *text, size_t len);
 vibopt_status vo_pcheck_tree(vo_pctx *c, struct fy_node *root);
 
-/* Sections (parse.c / parse_design.c). */
+/* Sections (model/parse_design.c): README 'Engine and forbidden bands', 'Catalogue' and
+ * 'Design variables' to 'Optimiser'. */
 void vo_parse_design_defaults(vo_design *d, vo_engine *e);
 vibopt_status vo_parse_engine(vo_pctx *c, struct fy_node *n);
 vibopt_status vo_parse_catalogue(vo_pctx *c, struct fy_node *design);
 vibopt_status vo_parse_design(vo_pctx *c, struct fy_node *n);
+/* The CSV of a `pulse: table` shock (model/parse_table.c; README 'Shock tables'). */
 vibopt_status vo_parse_shock_table(vo_pctx *c, struct fy_node *file_node, vo_shock *s);
 
 /* vo_parse_root: read every top-level key of the document (model/parse.c). */

@@ -1,4 +1,4 @@
-/* parse_limits.c: bounds on what the problem reader accepts before it interprets anything:
+/* model/parse_limits.c: bounds on what the problem reader accepts before it interprets anything:
  * UTF-8 text, nesting depth, alias-expanded size and string lengths. */
 #include <stdio.h>
 #include <string.h>

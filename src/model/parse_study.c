@@ -1,4 +1,4 @@
-/* parse_study.c: the `study:` section: variants as YAML-level overrides, Pareto settings. */
+/* model/parse_study.c: the `study:` section: variants as YAML-level overrides, Pareto settings. */
 #include <stdlib.h>
 #include <string.h>
 #include "vibopt/terms.h"

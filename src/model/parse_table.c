@@ -1,4 +1,4 @@
-/* parse_table.c: the CSV acceleration table of a `pulse: table` shock.
+/* model/parse_table.c: the CSV acceleration table of a `pulse: table` shock.
  *
  * Format: the first line that is neither blank nor a '#' comment is the header, two
  * comma-separated cells "NAME [UNIT]", e.g. "t [ms], a [g]": the first unit is a time unit

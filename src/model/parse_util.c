@@ -1,4 +1,5 @@
-/* parse_util.c: key paths, locations, messages and typed field readers of the problem reader. */
+/* model/parse_util.c: key paths, locations, messages and typed field readers of the problem
+ * reader. */
 #include <errno.h>
 #include <limits.h>
 #include <math.h>

@@ -1,4 +1,5 @@
-/* problem_impl.h: the validated problem, as every library module sees it (all SI). */
+/* model/problem_impl.h: the validated problem, as every library module sees it (all SI).
+ * Each struct is one part of the file format; the README's section is named beside it. */
 #ifndef VO_PROBLEM_IMPL_H
 #define VO_PROBLEM_IMPL_H
 
@@ -10,23 +11,25 @@
 #include "core/error.h"
 
 #define VO_GROUND ((size_t)-1)   /* mount.to of a body-to-ground mount; "no index" elsewhere */
-#define VO_NONE ((size_t)-1)
+#define VO_NONE ((size_t)-1)     /* an index that is not set (a default to be resolved) */
 
 /* Where a value came from in the problem file (1-based; 0 = unknown). */
 typedef struct vo_loc {
-    int line, col;
+    int line, col;        /* of the value's first character */
 } vo_loc;
 
+/* A rigid body (README 'Bodies'). */
 typedef struct vo_body {
-    char *name;
+    char *name;           /* unique among the bodies */
     double mass;          /* kg */
     double cog[3];        /* m, global */
     double J[9];          /* inertia tensor about the COG, global axes, row-major, kg m^2 */
-    vo_loc loc;
+    vo_loc loc;           /* the body's list item */
 } vo_body;
 
+/* A zero-length mount between two ends (README 'Mounts'). */
 typedef struct vo_mount {
-    char *name;
+    char *name;           /* unique among the mounts */
     size_t body;          /* index of the first end */
     size_t to;            /* index of the second end or VO_GROUND */
     double pos[3];        /* m, global */
@@ -35,22 +38,24 @@ typedef struct vo_mount {
     double c[3];          /* N s/m along u v w */
     double eta;           /* hysteretic loss factor */
     double travel[3];     /* m; 0 where not given */
-    int has_travel;
+    int has_travel;       /* 1: travel was given (by the mount or its part) */
     const char *part;     /* catalogue part name, NULL if none (points into vo_design) */
-    vo_loc loc;
+    vo_loc loc;           /* the mount's list item */
 } vo_mount;
 
+/* A static load case (README 'Static load cases'). */
 typedef struct vo_load {
-    char *name;
+    char *name;           /* unique among the load cases */
     int gravity;          /* m g on every body */
     size_t body;          /* VO_NONE when only gravity */
     double force[3];      /* N */
     double moment[3];     /* N m */
     double at[3];         /* m, global point of the force */
     int has_at;           /* 0: at the body's COG */
-    vo_loc loc;
+    vo_loc loc;           /* the load's list item */
 } vo_load;
 
+/* Pulse shapes of a shock (README 'Shocks'). */
 typedef enum vo_pulse {
     VO_PULSE_HALF_SINE,
     VO_PULSE_RECTANGULAR,
@@ -59,9 +64,10 @@ typedef enum vo_pulse {
     VO_PULSE_TABLE
 } vo_pulse;
 
+/* A shock pulse (README 'Shocks', 'Shock tables'). */
 typedef struct vo_shock {
-    char *name;
-    vo_pulse pulse;
+    char *name;           /* unique among the shocks */
+    vo_pulse pulse;       /* the pulse's shape */
     double peak;          /* m/s^2 (table: ignored, see table) */
     double duration;      /* s (table: last time) */
     double dir[3];        /* unit vector */
@@ -69,42 +75,47 @@ typedef struct vo_shock {
     double t_end;         /* s; 0 = default (duration + 5 periods of the lowest mode) */
     double dt;            /* output step, s; 0 = default */
     char *file;           /* table: path as resolved relative to the problem file */
-    size_t ntable;
+    size_t ntable;        /* table: number of samples (>= 2) */
     double *table_t;      /* s, strictly increasing */
     double *table_a;      /* m/s^2 */
-    vo_loc loc;
+    vo_loc loc;           /* the shock's list item */
 } vo_shock;
 
+/* A harmonic's excitation: a rotating unbalance (force A w^2) or a fixed force/moment. */
 typedef enum vo_harm_kind { VO_HARM_UNBALANCE, VO_HARM_FORCE } vo_harm_kind;
 
+/* A frequency sweep (README 'Harmonics'). */
 typedef struct vo_harmonic {
-    char *name;
-    size_t body;
-    vo_harm_kind kind;
+    char *name;           /* unique among the harmonics */
+    size_t body;          /* the excited body */
+    vo_harm_kind kind;    /* which of unbalance or force/moment is used */
     double unbalance[2];  /* kg m at range start and end (equal when constant) */
     double dir[3];        /* unit direction of the unbalance force */
     double force[3];      /* N, fixed amplitude (kind FORCE) */
     double moment[3];     /* N m, fixed amplitude (kind FORCE) */
-    double at[3];
-    int has_at;
+    double at[3];         /* m, global point of the force */
+    int has_at;           /* 0: at the body's COG */
     double range[2];      /* Hz */
-    size_t points;
-    vo_loc loc;
+    size_t points;        /* equally spaced grid points (natural frequencies are added) */
+    vo_loc loc;           /* the harmonic's list item */
 } vo_harmonic;
 
+/* The engine block (README 'Engine and forbidden bands'). */
 typedef struct vo_engine {
-    int present;
-    int cylinders, strokes;
+    int present;          /* 1: the file has engine: */
+    int cylinders, strokes; /* strokes 2 or 4 */
     double crank_axis[3]; /* unit; default x */
     double idle[2], cruise[2];   /* Hz (rpm/60); has_* says which were given */
     int has_idle, has_cruise;
-    size_t norders;
+    size_t norders;       /* >= 1 when present */
     double *orders;       /* multiples of crank speed; "firing" resolves to cylinders*2/strokes */
     double margin;        /* fraction, e.g. 0.15 */
-    size_t navoid;
+    size_t navoid;        /* avoid bands, from engine: or frequency_placement: */
     double *avoid;        /* navoid pairs [a, b] in Hz */
 } vo_engine;
 
+/* What a design variable moves (README 'Design variables'); the order of each group is
+ * x y z, a b c, u v w, so that param - first of group indexes the mount's array. */
 typedef enum vo_param {
     VO_PARAM_POS_X, VO_PARAM_POS_Y, VO_PARAM_POS_Z,
     VO_PARAM_ORI_A, VO_PARAM_ORI_B, VO_PARAM_ORI_C,
@@ -113,83 +124,90 @@ typedef enum vo_param {
     VO_NPARAMS
 } vo_param;
 
+/* A design variable (README 'Design variables'). */
 typedef struct vo_variable {
-    char *name;
-    vo_param param;
-    size_t nmounts;
-    size_t *mounts;
+    char *name;           /* unique among the variables */
+    vo_param param;       /* the mount parameter it drives */
+    size_t nmounts;       /* linked mounts, >= 1 */
+    size_t *mounts;       /* their indices */
     double *signs;        /* per mount: mount value = sign * variable value */
     double min, max;      /* SI (m, rad, N/m) or factor for K_SCALE */
     double initial;       /* the design as written */
-    vo_loc loc;
+    vo_loc loc;           /* the variable's list item */
 } vo_variable;
 
+/* A catalogue part (README 'Catalogue'). */
 typedef struct vo_part {
-    char *name;
-    double k[3];
+    char *name;           /* the part: key, unique in the catalogue */
+    double k[3];          /* N/m along u v w */
     double c[3];          /* damping of the part, used when has_damping */
     int has_damping;
-    double travel[3];
+    double travel[3];     /* m, used when has_travel */
     int has_travel;
 } vo_part;
 
+/* An objective term (README 'Objective terms'), indexed by vibopt_term. */
 typedef struct vo_term {
-    int enabled;
-    double weight;
+    int enabled;          /* 1: named in design.objective */
+    double weight;        /* its factor in the weighted sum (default 1) */
     size_t load;          /* tilt: load index */
     size_t shock;         /* shock_deflection: shock index (VO_NONE = all) */
     size_t harmonic;      /* transmissibility: harmonic index (VO_NONE = all) */
     size_t ndofs;         /* decoupling: global DOF indices (0 = all) */
-    size_t *dofs;
-    vo_loc loc;
+    size_t *dofs;         /* ndofs entries */
+    vo_loc loc;           /* the term's key */
 } vo_term;
 
+/* A constraint (README 'Constraints'), indexed by vibopt_cons. */
 typedef struct vo_constraint {
-    int enabled;
-    int has_min, has_max;
+    int enabled;          /* 1: named in design.constraints */
+    int has_min, has_max; /* which of min and max were given */
     double min, max;      /* SI; decoupling and shock_deflection as fractions */
     size_t load;          /* static_deflection, tilt */
     size_t shock;         /* shock_deflection (VO_NONE = all) */
-    size_t ndofs;         /* decoupling */
-    size_t *dofs;
-    vo_loc loc;
+    size_t ndofs;         /* decoupling: global DOF indices (0 = all) */
+    size_t *dofs;         /* ndofs entries */
+    vo_loc loc;           /* the constraint's value */
 } vo_constraint;
 
+/* design.optimizer (README 'Optimiser'). */
 typedef struct vo_optimizer {
     char algorithm[64];   /* "auto" or an NLopt name */
-    size_t max_evaluations;
-    size_t starts;
-    unsigned long seed;
-    double xtol_rel, ftol_rel;
+    size_t max_evaluations; /* total over all starts */
+    size_t starts;        /* Halton start points besides the design as written */
+    unsigned long seed;   /* scrambles the Halton sequence */
+    double xtol_rel, ftol_rel; /* NLopt stopping tolerances of each local run */
     double max_time;      /* s, 0 = none */
-    vo_loc loc;
+    vo_loc loc;           /* the optimizer: value (for algorithm errors) */
 } vo_optimizer;
 
+/* The design: section. */
 typedef struct vo_design {
-    int present;
+    int present;          /* 1: the file has design: (vibopt FILE then optimises) */
     size_t nvars;
-    vo_variable *vars;
+    vo_variable *vars;    /* nvars design variables */
     size_t nparts;
-    vo_part *parts;
-    vo_term terms[VIBOPT_NTERMS];
-    vo_constraint cons[VIBOPT_NCONS];
-    vo_optimizer opt;
+    vo_part *parts;       /* nparts catalogue parts */
+    vo_term terms[VIBOPT_NTERMS];     /* every term, enabled or not */
+    vo_constraint cons[VIBOPT_NCONS]; /* every constraint kind, enabled or not */
+    vo_optimizer opt;     /* the optimiser settings, defaults filled in */
 } vo_design;
 
-/* One variant: the whole problem text with its overrides applied (and no study:). */
+/* One variant: the whole problem text with its overrides applied (and no study:)
+ * (README 'Trade studies'). */
 typedef struct vo_variant {
-    char *name;
-    char *text;
-    size_t len;
-    vo_loc loc;
+    char *name;           /* unique among the variants */
+    char *text;           /* the variant's problem text, YAML */
+    size_t len;           /* strlen(text) */
+    vo_loc loc;           /* the variant's list item */
 } vo_variant;
 
 /* What `study:` says (p->study), read by model/parse_study.c. */
 typedef struct vo_study_def {
     size_t nvariants;         /* the baseline first when study.baseline is true */
     int has_baseline;         /* variants[0] is the file as written (study.baseline) */
-    vo_variant *variants;
-    int has_pareto;
+    vo_variant *variants; /* nvariants */
+    int has_pareto;           /* 1: study.pareto was given */
     int x, y;                 /* vibopt_term ids */
     size_t points;            /* >= 2 */
     size_t variant;           /* index of the variant the sweep starts from */
@@ -199,21 +217,22 @@ typedef struct vo_study_def {
 /* vo_study_def_free: releases def and all it owns; NULL allowed. */
 void vo_study_def_free(vo_study_def *def);
 
+/* The whole problem (README 'File, frame and names'). */
 struct vibopt_problem {
     char *file;           /* path as given */
-    char *name;
+    char *name;           /* name: or the file name without extension; names results/NAME */
     double gravity[3];    /* m/s^2 */
-    size_t nbodies, nmounts, nloads, nshocks, nharmonics;
-    vo_body *bodies;
+    size_t nbodies, nmounts, nloads, nshocks, nharmonics; /* lengths of the arrays below */
+    vo_body *bodies;      /* in file order: body i owns DOFs 6 i .. 6 i + 5 */
     vo_mount *mounts;
     vo_load *loads;
     vo_shock *shocks;
     vo_harmonic *harmonics;
-    vo_engine engine;
-    vo_design design;
+    vo_engine engine;     /* engine.present 0 when absent */
+    vo_design design;     /* design.present 0 when absent */
     vo_study_def *study;  /* the `study:` section, NULL when absent */
     int is_view;          /* 1: only mounts is owned (see vo_problem_view) */
-    char errmsg[VO_ERRMSG_MAX];
+    char errmsg[VO_ERRMSG_MAX]; /* the last failure's message (vibopt_errmsg) */
 };
 
 /* A forbidden band of the engine block (engine speed range x order, widened by the margin)

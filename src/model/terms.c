@@ -1,4 +1,4 @@
-/* terms.c: key names of the objective terms and constraint kinds (see vibopt/terms.h). */
+/* model/terms.c: key names of the objective terms and constraint kinds (see vibopt/terms.h). */
 #include "vibopt/terms.h"
 
 static const char *const term_names[] = {

@@ -1,4 +1,4 @@
-/* units.c: unit-suffixed numbers ("150 N/mm", "750 rpm", "12 deg") converted to SI. */
+/* model/units.c: unit-suffixed numbers ("150 N/mm", "750 rpm", "12 deg") converted to SI. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>

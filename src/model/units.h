@@ -1,4 +1,4 @@
-/* units.h: physical quantities, unit suffixes and their conversion to SI (internal). */
+/* model/units.h: physical quantities, unit suffixes and their conversion to SI (internal). */
 #ifndef VO_UNITS_H
 #define VO_UNITS_H
 

@@ -1,4 +1,4 @@
-/* plot.c: PLplot (cairo SVG) on a private stream per plot, written through a rename. */
+/* report/plot.c: PLplot (cairo SVG) on a private stream per plot, written through a rename. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>

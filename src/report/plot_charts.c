@@ -1,4 +1,5 @@
-/* plot_charts.c: the report's charts: frequency map, KED heat map, layout views. */
+/* report/plot_charts.c: the report's mode charts: frequency map and KED heat map (the layout
+ * views are in report/plot_layout.c). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>

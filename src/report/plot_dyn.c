@@ -1,4 +1,4 @@
-/* plot_dyn.c: shock time histories, frequency responses and optimiser convergence. */
+/* report/plot_dyn.c: shock time histories, frequency responses and optimiser convergence. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

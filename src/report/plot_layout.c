@@ -1,4 +1,4 @@
-/* plot_layout.c: top and side views of the bodies with mounts and centres of stiffness. */
+/* report/plot_layout.c: top and side views of the bodies with mounts and centres of stiffness. */
 #include <math.h>
 #include <stdio.h>
 #include <plplot.h>

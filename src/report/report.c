@@ -1,4 +1,4 @@
-/* report.c: vibopt_report_write: report.html + report.md with their plots, section order. */
+/* report/report.c: vibopt_report_write: report.html + report.md with their plots, section order. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -1,4 +1,4 @@
-/* report_doc.c: one document written twice, as self-contained HTML and as Markdown. */
+/* report/report_doc.c: one document written twice, as self-contained HTML and as Markdown. */
 #include <stdarg.h>
 #include <string.h>
 #include "report/report_impl.h"

@@ -1,4 +1,4 @@
-/* report_dyn.c: report sections on shock peaks against travel and harmonic peaks. */
+/* report/report_dyn.c: report sections on shock peaks against travel and harmonic peaks. */
 #include <math.h>
 #include <string.h>
 #include "vibopt/shock.h"

@@ -1,4 +1,5 @@
-/* report_impl.h: internals of the report writer: hash, HTML+Markdown document, plots. */
+/* report/report_impl.h: internals of the report writer: the HTML+Markdown document, the
+ * sections and the plots (internal). */
 #ifndef VO_REPORT_IMPL_H
 #define VO_REPORT_IMPL_H
 

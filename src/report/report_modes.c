@@ -1,4 +1,4 @@
-/* report_modes.c: report sections on modes and KED, centre of stiffness and statics. */
+/* report/report_modes.c: report sections on modes and KED, centre of stiffness and statics. */
 #include <math.h>
 #include <string.h>
 #include "solve/analysis_impl.h"

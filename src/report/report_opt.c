@@ -1,4 +1,4 @@
-/* report_opt.c: report sections on objective terms, constraints and the optimiser. */
+/* report/report_opt.c: report sections on objective terms, constraints and the optimiser. */
 #include <math.h>
 #include <string.h>
 #include "vibopt/objective.h"

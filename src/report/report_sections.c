@@ -1,4 +1,5 @@
-/* report_sections.c: the report's model sections: problem, design, modes, CoS, static. */
+/* report/report_sections.c: the report's input sections: the problem as read (bodies, mounts,
+ * loads, shocks, harmonics, forbidden bands) and the design variables. */
 #include <math.h>
 #include <string.h>
 #include "vibopt/optimize.h"

@@ -1,4 +1,4 @@
-/* analysis_impl.h: the analysis object's insides, for results and report writers. */
+/* solve/analysis_impl.h: the analysis object's insides, for results and report writers. */
 #ifndef VO_ANALYSIS_IMPL_H
 #define VO_ANALYSIS_IMPL_H
 

@@ -1,4 +1,4 @@
-/* assemble.c: M, K, C and Kh of rigid bodies on zero-length mounts (handbook section 8.2). */
+/* solve/assemble.c: M, K, C and Kh of rigid bodies on zero-length mounts (handbook section 8.2). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -181,7 +181,7 @@ vibopt_status vibopt_system_assemble(vibopt_system *s, const vibopt_problem *p)
     return VIBOPT_OK;
 }
 
-/* R(r) of the contract, row-major. */
+/* R(r) = -[r]x of README 'What the results mean' (centre of stiffness), row-major. */
 static void rmat(const double r[3], double R[9])
 {
     R[0] = 0;     R[1] = r[2];  R[2] = -r[1];
@@ -201,7 +201,8 @@ void vo_mount_global_k(const vo_mount *m, double Kp[9])
 }
 
 /* sum_p K_p R(p - c) = A - Ktt R(c) is linear in c: the 9 equations vec(Ktt R(c)) = vec(A)
- * (theory.md). Column j of D is vec(Ktt R(e_j)). */
+ * (R is linear in its argument; README 'How vibopt computes'). Column j of D is
+ * vec(Ktt R(e_j)). */
 void vo_cos_system(const vibopt_problem *p, size_t body, double D[27], double rhs[9])
 {
     double Ktt[9] = {0};

@@ -1,4 +1,4 @@
-/* assemble_impl.h: mount kinematics shared by the analyses (internal). */
+/* solve/assemble_impl.h: mount kinematics shared by the analyses (internal). */
 #ifndef VO_ASSEMBLE_IMPL_H
 #define VO_ASSEMBLE_IMPL_H
 

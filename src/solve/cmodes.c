@@ -1,4 +1,4 @@
-/* cmodes.c: complex (state-space) modes for exact transient responses with any damping. */
+/* solve/cmodes.c: complex (state-space) modes for exact transient responses with any damping. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

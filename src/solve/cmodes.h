@@ -1,4 +1,4 @@
-/* cmodes_impl.h: complex modes of the first-order form of M q'' + C q' + K q = f (internal). */
+/* solve/cmodes.h: complex modes of the first-order form of M q'' + C q' + K q = f (internal). */
 #ifndef VO_CMODES_IMPL_H
 #define VO_CMODES_IMPL_H
 

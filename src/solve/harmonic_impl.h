@@ -1,4 +1,5 @@
-/* harmonic_impl.h: the optimiser's fast transmissibility evaluation (internal). */
+/* solve/harmonic_impl.h: sweeps that reuse known natural frequencies, and the peak
+ * transmissibility without stored results, for solve/analysis.c and the objective (internal). */
 #ifndef VO_HARMONIC_IMPL_H
 #define VO_HARMONIC_IMPL_H
 

@@ -1,4 +1,4 @@
-/* modal.c: K phi = w^2 M phi through M's Cholesky factor (dsygst + dsyevd), KED, labels. */
+/* solve/modal.c: K phi = w^2 M phi through M's Cholesky factor (dsygst + dsyevd), KED, labels. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

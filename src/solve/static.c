@@ -1,4 +1,4 @@
-/* static.c: K q = F for every load case, with per-body tilt and per-mount deflection. */
+/* solve/static.c: K q = F for every load case, with per-body tilt and per-mount deflection. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
