@@ -67,13 +67,14 @@ grep -q "nearly unrestrained, mostly in b.x" "$T/err" && ok "warning on stderr" 
 grep -q "nearly unrestrained" "$T/soft/results.json" && ok "warning in results.json" || bad "no warning in results.json"
 grep -q "Warning (design): mode 1" "$T/soft/report.md" && ok "warning in the report" || bad "no warning in the report"
 
-# the README's examples, joined into one problem, validate and analyse
+# the README's examples (every ```yaml block, in order), joined into one problem, validate
+# and analyse
 python3 - "$T" <<'PY' || bad "README examples could not be extracted"
 import re, sys
 s = open("README.md").read()
 blocks = re.findall(r"```yaml\n(.*?)```", s, re.S)
 assert len(blocks) >= 4, len(blocks)
-open(sys.argv[1] + "/readme.problem", "w").write("".join(blocks[:4]))
+open(sys.argv[1] + "/readme.problem", "w").write("".join(blocks))  # every yaml block, in order
 open(sys.argv[1] + "/kerb.csv", "w").write("t [ms], a [g]\n0, 0\n5, 8\n10, 0\n")
 PY
 expect_rc 0 "README examples validate (study variants included)" "$VIBOPT" --check "$T/readme.problem"
