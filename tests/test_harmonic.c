@@ -14,7 +14,9 @@
 #include "vibopt/assemble.h"
 #include "vibopt/harmonic.h"
 #include "solve/harmonic_impl.h"
-#include "output/dynamics_json.h"
+#include "output/csv.h"
+#include "output/results_impl.h"
+#include "output/summary.h"
 #include "dynamics_fixture.h"
 
 #ifndef M_PI
@@ -320,7 +322,8 @@ static void harmonic_should_write_csv_json_and_summary(void **state)
     run r = run_all(p);
     char dir[] = "/tmp/vibopt-harm-XXXXXX";
     assert_non_null(mkdtemp(dir));
-    assert_int_equal(vibopt_harmonic_write_csv(r.w, p, 0, dir), VIBOPT_OK);
+    char err[VO_ERRMSG_MAX] = "";
+    assert_int_equal(vo_csv_write_harmonic(p, r.w, 0, dir, err), VIBOPT_OK);
     char path[512], line[8192];
     snprintf(path, sizeof path, "%s/harmonic-unbalance.csv", dir);
     FILE *f = fopen(path, "r");
@@ -342,7 +345,7 @@ static void harmonic_should_write_csv_json_and_summary(void **state)
     FILE *m = open_memstream(&buf, &len);
     vo_json j;
     vo_json_init(&j, m, 0);
-    vo_harmonic_json(&j, p, r.w, 0);
+    vo_results_harmonic_json(&j, p, r.w, 0);
     fclose(m);
     assert_non_null(strstr(buf, "\"csv\":\"harmonic-unbalance.csv\""));
     assert_non_null(strstr(buf, "{\"dof\":\"engine.z\",\"frequency_hz\":"));
@@ -351,14 +354,14 @@ static void harmonic_should_write_csv_json_and_summary(void **state)
     free(buf);
     buf = NULL;
     m = open_memstream(&buf, &len);
-    vibopt_harmonic_summary(m, p, r.w, 0);
+    vo_summary_harmonic(m, p, r.w, 0);
     fclose(m);
     assert_non_null(strstr(buf, "engine.z"));
     assert_non_null(strstr(buf, "peak transmissibility"));
     free(buf);
     /* not run yet: refused */
     vibopt_harmonic *w2 = vibopt_harmonic_create(p);
-    assert_int_equal(vibopt_harmonic_write_csv(w2, p, 0, "/tmp"), VIBOPT_EARG);
+    assert_int_equal(vo_csv_write_harmonic(p, w2, 0, "/tmp", err), VIBOPT_EARG);
     vibopt_harmonic_free(w2);
     run_free(&r);
     vibopt_problem_free(p);

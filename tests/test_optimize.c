@@ -8,7 +8,8 @@
 #include <cmocka.h>
 #include "vibopt/optimize.h"
 #include "vibopt/modal.h"
-#include "output/optimize_json.h"
+#include "vibopt/summary.h"
+#include "output/results_impl.h"
 #include "opt_tu.h"
 
 static int near(double a, double b, double atol, double rtol)
@@ -365,7 +366,7 @@ static void engine_problem_file_should_optimise_to_a_feasible_catalogue_design(v
     vo_json j;
     vo_json_init(&j, f, 0);
     vo_json_object_begin(&j, NULL);
-    vo_optimize_json(&j, p, r);
+    vo_results_optimize_json(&j, p, r);
     vo_json_object_end(&j);
     fclose(f);
     const char *keys[] = {"\"optimization\":{\"algorithm\":\"LN_COBYLA\"", "\"evaluations\":",

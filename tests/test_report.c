@@ -16,6 +16,7 @@
 #include "vibopt/optimize.h"
 #include "vibopt/report.h"
 #include "report/report_impl.h"
+#include "output/results.h"
 
 #define PROBLEM "problems/study-engine.problem"
 
@@ -122,10 +123,10 @@ static void fixture_free(fixture *f)
 
 static void write_report(fixture *f, const char *dir)
 {
-    char err[1024] = "";
+    char err[VO_ERRMSG_MAX] = "";
     vibopt_report_cfg cfg = {"vibopt " PROBLEM, PROBLEM, 0, err, sizeof err};
     mkdir(dir, 0777);
-    if (vibopt_results_write(&f->run, dir, err, sizeof err) != VIBOPT_OK)
+    if (vo_results_write(&f->run, dir, err) != VIBOPT_OK)
         fail_msg("results: %s", err);
     vibopt_status st = vibopt_report_write(&f->run, dir, &cfg);
     if (st != VIBOPT_OK)

@@ -14,7 +14,9 @@
 #include "vibopt/assemble.h"
 #include "vibopt/shock.h"
 #include "solve/assemble_impl.h"
-#include "output/dynamics_json.h"
+#include "output/csv.h"
+#include "output/results_impl.h"
+#include "output/summary.h"
 #include "dynamics_fixture.h"
 
 #ifndef M_PI
@@ -525,7 +527,8 @@ static void shock_should_write_csv_json_and_summary(void **state)
     run r = run_all(p);
     char dir[] = "/tmp/vibopt-shock-XXXXXX";
     assert_non_null(mkdtemp(dir));
-    assert_int_equal(vibopt_shock_write_csv(r.w, p, 0, dir), VIBOPT_OK);
+    char err[VO_ERRMSG_MAX] = "";
+    assert_int_equal(vo_csv_write_shock(p, r.w, 0, dir, err), VIBOPT_OK);
     char path[512];
     snprintf(path, sizeof path, "%s/shock-vertical-shock.csv", dir);
     FILE *f = fopen(path, "r");
@@ -560,7 +563,7 @@ static void shock_should_write_csv_json_and_summary(void **state)
     vo_json j;
     vo_json_init(&j, m, 0);
     vo_json_array_begin(&j, NULL);
-    vo_shock_json(&j, p, r.w, 0);
+    vo_results_shock_json(&j, p, r.w, 0);
     vo_json_array_end(&j);
     fclose(m);
     assert_non_null(strstr(buf, "\"name\":\"vertical-shock\""));
@@ -571,7 +574,7 @@ static void shock_should_write_csv_json_and_summary(void **state)
     free(buf);
     buf = NULL;
     m = open_memstream(&buf, &len);
-    vibopt_shock_summary(m, p, r.w, 0);
+    vo_summary_shock(m, p, r.w, 0);
     fclose(m);
     assert_non_null(strstr(buf, "front-left"));
     assert_non_null(strstr(buf, "travel used"));

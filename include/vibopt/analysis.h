@@ -28,10 +28,6 @@ VIBOPT_API void vibopt_analysis_free(vibopt_analysis *a);
  * and harmonics of p's current design (p may be a moved design of the same problem). */
 VIBOPT_API vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p);
 
-/* vibopt_analysis_write_csv: shock and harmonic time/frequency histories into dir. */
-VIBOPT_API vibopt_status vibopt_analysis_write_csv(vibopt_analysis *a, const vibopt_problem *p,
-                                                   const char *dir);
-
 VIBOPT_API const vibopt_system *vibopt_analysis_system(const vibopt_analysis *a);
 VIBOPT_API const vibopt_modes *vibopt_analysis_modes(const vibopt_analysis *a);
 VIBOPT_API const vibopt_static *vibopt_analysis_static(const vibopt_analysis *a);

@@ -3,7 +3,6 @@
 #define VIBOPT_HARMONIC_H
 
 #include <stddef.h>
-#include <stdio.h>
 #include "vibopt/status.h"
 #include "vibopt/problem.h"
 #include "vibopt/assemble.h"
@@ -65,19 +64,6 @@ VIBOPT_API vibopt_status vibopt_harmonic_run(vibopt_harmonic *w, const vibopt_pr
 /* Result of case idx (owned by w; valid == 0 before it has run); NULL when out of range. */
 VIBOPT_API const vibopt_harmonic_result *vibopt_harmonic_result_get(const vibopt_harmonic *w,
                                                                     size_t idx);
-
-/* vibopt_harmonic_write_csv: write the stored sweep of case idx (after vibopt_harmonic_run;
- * VIBOPT_EARG otherwise) to DIR/harmonic-NAME.csv: frequency_hz,
- * per DOF amplitude and phase (engine.x.amplitude, engine.x.phase), per mount deflection
- * amplitude (front-left.u ...), transmitted force (front-left.force_u ...) and
- * transmissibility, and the total transmissibility. */
-VIBOPT_API vibopt_status vibopt_harmonic_write_csv(vibopt_harmonic *w, const vibopt_problem *p,
-                                                   size_t idx, const char *dir);
-
-/* vibopt_harmonic_summary: a few lines on out: DOF peaks, mount peaks and the peak
- * transmissibility of case idx (after vibopt_harmonic_run). */
-VIBOPT_API void vibopt_harmonic_summary(FILE *out, const vibopt_problem *p,
-                                        const vibopt_harmonic *w, size_t idx);
 
 /* Last error message (owned by w; "" when none). */
 VIBOPT_API const char *vibopt_harmonic_errmsg(const vibopt_harmonic *w);

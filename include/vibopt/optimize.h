@@ -117,10 +117,4 @@ VIBOPT_API const vibopt_problem *vibopt_optimize_continuous_design(const vibopt_
 /* Last error message (owned by h; "" when none). */
 VIBOPT_API const char *vibopt_optimize_errmsg(const vibopt_optimizer *h);
 
-/* vibopt_optimize_summary: human-readable summary on out: algorithm, evaluations, time,
- * each variable initial -> final with its bounds, each term and constraint before and
- * after with pass/fail, the TRA. */
-VIBOPT_API void vibopt_optimize_summary(FILE *out, const vibopt_problem *p,
-                                        const vibopt_optimize_result *r);
-
 #endif

@@ -3,6 +3,7 @@
 #define VIBOPT_PROBLEM_H
 
 #include <stddef.h>
+#include <stdio.h>
 #include "vibopt/status.h"
 
 /* A validated problem: bodies, mounts, analyses and design, all in SI. Opaque. */
@@ -35,5 +36,9 @@ VIBOPT_API size_t vibopt_problem_dofs(const vibopt_problem *p);
 
 /* 1 when the file has a design: section (vibopt then optimises). */
 VIBOPT_API int vibopt_problem_has_design(const vibopt_problem *p);
+
+/* vibopt_problem_describe: one line "FILE: NAME: ok: N bodies, M mounts, ..." on out, for
+ * --check (defined with the other printers in src/output/summary.c). */
+VIBOPT_API void vibopt_problem_describe(const vibopt_problem *p, FILE *out);
 
 #endif

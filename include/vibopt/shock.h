@@ -3,7 +3,6 @@
 #define VIBOPT_SHOCK_H
 
 #include <stddef.h>
-#include <stdio.h>
 #include "vibopt/status.h"
 #include "vibopt/problem.h"
 #include "vibopt/assemble.h"
@@ -13,15 +12,15 @@ typedef struct vibopt_shock_mount_peak {
     double peak_deflection[3];   /* m: max |local deflection| along u, v, w */
     double time_of_peak[3];      /* s */
     double utilisation[3];       /* peak / travel; -1 where the mount has no travel */
-    int has_travel;
+    int has_travel;              /* 1 when the mount has a travel: entry */
 } vibopt_shock_mount_peak;
 
 /* Peaks of one body's COG motion over [0, t_end], each axis on its own. */
 typedef struct vibopt_shock_body_peak {
     double peak_translation[3];  /* m: max |x|, |y|, |z| */
-    double time_of_translation[3];
+    double time_of_translation[3];   /* s */
     double peak_rotation[3];     /* rad: max |rx|, |ry|, |rz| */
-    double time_of_rotation[3];
+    double time_of_rotation[3];  /* s */
 } vibopt_shock_body_peak;
 
 typedef struct vibopt_shock_result {
@@ -63,22 +62,13 @@ VIBOPT_API vibopt_status vibopt_shock_peaks(vibopt_shock *w, const vibopt_proble
 VIBOPT_API const vibopt_shock_result *vibopt_shock_result_get(const vibopt_shock *w,
                                                               size_t shock_index);
 
-/* vibopt_shock_response: the exact response at time t (0 <= t <= t_end) of the shock last
- * run by vibopt_shock_peaks: q (n DOFs) and/or d (3 per mount, local u v w); either may
- * be NULL. VIBOPT_EARG when that shock was not the last one run. */
+/* vibopt_shock_response: the exact response at time t (0 <= t <= t_end) of shock
+ * shock_index as last run by vibopt_shock_peaks (each shock keeps its own): q (n DOFs)
+ * and/or d (3 per mount, local u v w); either may be NULL. Allocates nothing (the CSV
+ * time histories and plots sample it). VIBOPT_EARG when that shock has not been run since
+ * the last vibopt_shock_plan. */
 VIBOPT_API vibopt_status vibopt_shock_response(const vibopt_shock *w, size_t shock_index,
                                                double t, double *q, double *d);
-
-/* vibopt_shock_write_csv: run the shock and write its time history to
- * DIR/shock-NAME.csv: column t, every body DOF (engine.x ...), every mount's u v w
- * (front-left.u ...), rows every dt_output up to t_end (at most 20001 rows). */
-VIBOPT_API vibopt_status vibopt_shock_write_csv(vibopt_shock *w, const vibopt_problem *p,
-                                                size_t shock_index, const char *dir);
-
-/* vibopt_shock_summary: a few lines on out: each mount's peak deflection against its
- * travel and the body peaks, for shock shock_index (after vibopt_shock_peaks). */
-VIBOPT_API void vibopt_shock_summary(FILE *out, const vibopt_problem *p,
-                                     const vibopt_shock *w, size_t shock_index);
 
 /* Last error message (owned by w; "" when none). */
 VIBOPT_API const char *vibopt_shock_errmsg(const vibopt_shock *w);

@@ -9,7 +9,10 @@
  * static deflection and mount deflections of run's final design, to out (borrowed). */
 VIBOPT_API void vibopt_summary_fprint(const vibopt_run *run, FILE *out);
 
-/* vibopt_problem_describe: one line "NAME: N bodies, M mounts, ..." for --check. */
-VIBOPT_API void vibopt_problem_describe(const vibopt_problem *p, FILE *out);
+/* vibopt_optimize_summary: human-readable summary on out: algorithm, evaluations, time,
+ * each variable initial -> final with its bounds, each term and constraint before and
+ * after with pass/fail, the TRA. p and r borrowed (p: the problem as given). */
+VIBOPT_API void vibopt_optimize_summary(FILE *out, const vibopt_problem *p,
+                                        const vibopt_optimize_result *r);
 
 #endif

@@ -6,6 +6,10 @@
 #include <string.h>
 #include <unistd.h>
 #include "vibopt.h"
+/* internal until the run pipeline (src/run) takes the output stage over */
+#include "core/fileio.h"
+#include "output/csv.h"
+#include "output/results.h"
 
 /* The optimiser being run, for the SIGINT handler (the command's only global). */
 static vibopt_optimizer *volatile running_optimizer;
@@ -124,12 +128,11 @@ static int exit_code(vibopt_status st)
 
 /* Results directory of one problem: --out DIR itself for one file, else DIR/NAME. */
 static vibopt_status out_dir(const cli_opts *o, const vibopt_problem *p, char *buf, size_t len,
-                             char *err, size_t errlen)
+                             char *err)
 {
     if (o->out && o->nfiles == 1)
-        return vibopt_output_dir(o->out, NULL, buf, len, err, errlen);
-    return vibopt_output_dir(o->out ? o->out : "results", vibopt_problem_name(p), buf, len, err,
-                             errlen);
+        return vo_output_dir(o->out, NULL, buf, len, err);
+    return vo_output_dir(o->out ? o->out : "results", vibopt_problem_name(p), buf, len, err);
 }
 
 static volatile sig_atomic_t study_stop;
@@ -179,21 +182,21 @@ static int run_study(const cli_opts *o, const vibopt_problem *p, const char *dir
 }
 
 /* Write every output of one run into a staging directory, then swap it into place. */
-static int write_outputs(const cli_opts *o, vibopt_run *run, vibopt_analysis *a)
+static int write_outputs(const cli_opts *o, vibopt_run *run)
 {
-    char dir[4096], stage[4096], err[1024];
+    char dir[4096], stage[4096], err[VO_ERRMSG_MAX];
     const vibopt_problem *p = run->problem;
-    vibopt_status st = out_dir(o, p, dir, sizeof dir, err, sizeof err);
+    vibopt_status st = out_dir(o, p, dir, sizeof dir, err);
     if (st == VIBOPT_OK)
-        st = vibopt_output_begin(dir, stage, sizeof stage, err, sizeof err);
+        st = vo_stage_create(dir, stage, sizeof stage, err);
     if (st != VIBOPT_OK) {
         /* a results directory that may not be used is a usage error of --out */
         fprintf(stderr, "vibopt: %s\n", err);
         return EXIT_USAGE;
     }
-    st = vibopt_results_write(run, stage, err, sizeof err);
-    if (st == VIBOPT_OK && (st = vibopt_analysis_write_csv(a, run->final_design, stage)) != VIBOPT_OK)
-        snprintf(err, sizeof err, "%s", vibopt_analysis_errmsg(a));
+    st = vo_results_write(run, stage, err);
+    if (st == VIBOPT_OK)
+        st = vo_csv_write(run, stage, err);
     if (st == VIBOPT_OK) {
         vibopt_report_cfg rc = {o->cmdline, NULL, o->no_plots, err, sizeof err};
         st = vibopt_report_write(run, stage, &rc);
@@ -205,9 +208,9 @@ static int write_outputs(const cli_opts *o, vibopt_run *run, vibopt_analysis *a)
         rename(olds, news); /* ENOENT when there is no study: fine */
     }
     if (st == VIBOPT_OK)
-        st = vibopt_output_end(stage, dir, err, sizeof err);
-    else
-        vibopt_output_abort(stage);
+        st = vo_stage_commit(stage, dir, err);
+    if (st != VIBOPT_OK)
+        vo_rmtree(stage);
     if (st != VIBOPT_OK) {
         fprintf(stderr, "vibopt: %s\n", err);
         return EXIT_NUMERIC;
@@ -252,7 +255,7 @@ static int analyse(const cli_opts *o, vibopt_problem *p)
     int rc = analyse_design(p, &a);
     if (rc == EXIT_DONE) {
         vibopt_run run = {p, p, a, NULL, NULL, 1};
-        rc = write_outputs(o, &run, a);
+        rc = write_outputs(o, &run);
     }
     vibopt_analysis_free(a);
     return rc;
@@ -291,7 +294,7 @@ static int optimise(const cli_opts *o, vibopt_problem *p)
         rc = analyse_design(d, &a1);
     if (rc == EXIT_DONE) {
         vibopt_run run = {p, d, a1, a0, r, r->feasible};
-        rc = write_outputs(o, &run, a1);
+        rc = write_outputs(o, &run);
     }
     if (rc == EXIT_DONE && r->interrupted)
         fprintf(stderr, "vibopt: %s: interrupted; the results hold the best design found so far\n",

@@ -188,3 +188,13 @@ vibopt_status vo_stage_commit(const char *stage, const char *final_dir, char *er
     vo_rmtree(stage); /* now holds the previous results */
     return VIBOPT_OK;
 }
+
+vibopt_status vo_output_dir(const char *base, const char *name, char *dir, size_t len,
+                            char *errbuf)
+{
+    if (name && (!name[0] || strchr(name, '/') || name[0] == '.'))
+        return vo_set_error(errbuf, VIBOPT_EIO, "refusing results name '%s'", name);
+    if ((size_t)snprintf(dir, len, "%s%s%s", base, name ? "/" : "", name ? name : "") >= len)
+        return vo_set_error(errbuf, VIBOPT_EIO, "%s: path too long", base);
+    return VIBOPT_OK;
+}

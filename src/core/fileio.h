@@ -34,6 +34,12 @@ void vo_rmtree(const char *dir);
  * a vibopt results directory or an empty one). */
 vibopt_status vo_stage_create(const char *final_dir, char *stage, size_t len, char *errbuf);
 
+/* The results directory path: base itself when name is NULL, else base/name (name must be
+ * a plain file-name component, not starting with '.'). Creates nothing. VIBOPT_EIO with a
+ * message in errbuf when name is refused or the path does not fit in len bytes. */
+vibopt_status vo_output_dir(const char *base, const char *name, char *dir, size_t len,
+                            char *errbuf);
+
 /* Put the staged results in place of final_dir atomically (rename, or an exchange with
  * renameat2 when final_dir exists), then delete the previous results. */
 vibopt_status vo_stage_commit(const char *stage, const char *final_dir, char *errbuf);

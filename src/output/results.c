@@ -1,11 +1,9 @@
 /* results.c: results.json, the contract of spec section 5, all values SI. */
-#include <string.h>
-#include "vibopt/results.h"
+#include "output/results.h"
+#include "output/results_impl.h"
 #include "solve/analysis_impl.h"
 #include "core/fileio.h"
 #include "core/json.h"
-#include "output/dynamics_json.h"
-#include "output/optimize_json.h"
 
 static void design_json(vo_json *j, const vibopt_problem *p)
 {
@@ -133,11 +131,11 @@ static void design_block(vo_json *j, const vibopt_problem *p, const vibopt_analy
     vo_json_array_end(j);
     vo_json_array_begin(j, "shock");
     for (size_t i = 0; i < p->nshocks; i++)
-        vo_shock_json(j, p, vibopt_analysis_shock(a), i);
+        vo_results_shock_json(j, p, vibopt_analysis_shock(a), i);
     vo_json_array_end(j);
     vo_json_array_begin(j, "harmonic");
     for (size_t i = 0; i < p->nharmonics; i++)
-        vo_harmonic_json(j, p, vibopt_analysis_harmonic(a), i);
+        vo_results_harmonic_json(j, p, vibopt_analysis_harmonic(a), i);
     vo_json_array_end(j);
 }
 
@@ -149,7 +147,7 @@ static void run_json(vo_json *j, const vibopt_run *run)
     vo_json_bool(j, "feasible", run->feasible);
     design_block(j, run->final_design, run->final);
     if (run->opt)
-        vo_optimize_json(j, run->problem, (const vibopt_optimize_result *)run->opt);
+        vo_results_optimize_json(j, run->problem, (const vibopt_optimize_result *)run->opt);
     if (run->initial) {
         vo_json_object_begin(j, "initial");
         design_block(j, run->problem, run->initial);
@@ -165,54 +163,12 @@ void vibopt_results_fprint(const vibopt_run *run, FILE *out)
     run_json(&j, run);
 }
 
-static vibopt_status copy_err(vibopt_status st, const char *err, char *errbuf, size_t errlen)
+vibopt_status vo_results_write(const vibopt_run *run, const char *dir, char *err)
 {
-    if (st != VIBOPT_OK && errbuf && errlen)
-        snprintf(errbuf, errlen, "%s", err);
-    return st;
-}
-
-vibopt_status vibopt_output_dir(const char *base, const char *name, char *dir, size_t dirlen,
-                                char *errbuf, size_t errlen)
-{
-    char err[VO_ERRMSG_MAX] = "";
-    vibopt_status st = VIBOPT_OK;
-    if (name && (!name[0] || strchr(name, '/') || name[0] == '.'))
-        st = vo_set_error(err, VIBOPT_EIO, "refusing results name '%s'", name);
-    if (st == VIBOPT_OK && (size_t)snprintf(dir, dirlen, "%s%s%s", base, name ? "/" : "",
-                                            name ? name : "") >= dirlen)
-        st = vo_set_error(err, VIBOPT_EIO, "%s: path too long", base);
-    return copy_err(st, err, errbuf, errlen);
-}
-
-vibopt_status vibopt_output_begin(const char *final_dir, char *stage, size_t len, char *errbuf,
-                                  size_t errlen)
-{
-    char err[VO_ERRMSG_MAX] = "";
-    return copy_err(vo_stage_create(final_dir, stage, len, err), err, errbuf, errlen);
-}
-
-vibopt_status vibopt_output_end(const char *stage, const char *final_dir, char *errbuf,
-                                size_t errlen)
-{
-    char err[VO_ERRMSG_MAX] = "";
-    vibopt_status st = vo_stage_commit(stage, final_dir, err);
-    if (st != VIBOPT_OK)
-        vo_rmtree(stage);
-    return copy_err(st, err, errbuf, errlen);
-}
-
-void vibopt_output_abort(const char *stage) { vo_rmtree(stage); }
-
-vibopt_status vibopt_results_write(const vibopt_run *run, const char *dir, char *errbuf,
-                                   size_t errlen)
-{
-    char err[VO_ERRMSG_MAX] = "";
     vo_outfile o;
     vibopt_status st = vo_outfile_open(&o, dir, "results.json", err);
-    if (st == VIBOPT_OK) {
-        vibopt_results_fprint(run, o.f);
-        st = vo_outfile_commit(&o, err);
-    }
-    return copy_err(st, err, errbuf, errlen);
+    if (st != VIBOPT_OK)
+        return st;
+    vibopt_results_fprint(run, o.f);
+    return vo_outfile_commit(&o, err);
 }

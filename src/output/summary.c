@@ -2,8 +2,8 @@
 #include <math.h>
 #include <string.h>
 #include "vibopt/summary.h"
+#include "output/summary.h"
 #include "solve/analysis_impl.h"
-#include "vibopt/optimize.h"
 
 /* Rounded to the printed precision, a tiny negative prints as "-0": show it as 0. */
 static double z(double v, double unit) { return fabs(v) < 0.5 * unit ? 0.0 : v; }
@@ -130,6 +130,72 @@ static void static_case(const vibopt_problem *p, const vibopt_static_case *c, si
     }
 }
 
+/* ---- dynamics ------------------------------------------------------------------------ */
+
+void vo_summary_shock(FILE *out, const vibopt_problem *p, const vibopt_shock *w, size_t idx)
+{
+    const vibopt_shock_result *r = vibopt_shock_result_get(w, idx);
+    if (!out || !r || !r->valid)
+        return;
+    fprintf(out, "shock %s (t_end %.4g s):\n", p->shocks[idx].name, r->t_end);
+    for (size_t m = 0; m < r->nmounts; m++) {
+        const vibopt_shock_mount_peak *mp = &r->mounts[m];
+        fprintf(out, "  %-16s peak u v w = %7.3f %7.3f %7.3f mm", p->mounts[m].name,
+                1e3 * mp->peak_deflection[0], 1e3 * mp->peak_deflection[1],
+                1e3 * mp->peak_deflection[2]);
+        if (mp->has_travel) {
+            fputs("  travel used", out);
+            for (int a = 0; a < 3; a++) {
+                if (mp->utilisation[a] >= 0)
+                    fprintf(out, " %5.1f%%", 100 * mp->utilisation[a]);
+                else
+                    fputs("     -", out);
+            }
+            double u = fmax(mp->utilisation[0], fmax(mp->utilisation[1], mp->utilisation[2]));
+            if (u > 1)
+                fputs("  EXCEEDS TRAVEL", out);
+        }
+        fputc('\n', out);
+    }
+    for (size_t b = 0; b < r->nbodies; b++) {
+        const vibopt_shock_body_peak *bp = &r->bodies[b];
+        fprintf(out, "  %-16s peak x y z = %7.3f %7.3f %7.3f mm, rx ry rz = %.3g %.3g %.3g deg\n",
+                p->bodies[b].name, 1e3 * bp->peak_translation[0], 1e3 * bp->peak_translation[1],
+                1e3 * bp->peak_translation[2], bp->peak_rotation[0] * 180 / VO_PI,
+                bp->peak_rotation[1] * 180 / VO_PI, bp->peak_rotation[2] * 180 / VO_PI);
+    }
+}
+
+void vo_summary_harmonic(FILE *out, const vibopt_problem *p, const vibopt_harmonic *w,
+                         size_t idx)
+{
+    const vibopt_harmonic_result *r = vibopt_harmonic_result_get(w, idx);
+    if (!out || !r || !r->valid)
+        return;
+    const vo_harmonic *h = &p->harmonics[idx];
+    fprintf(out, "harmonic %s (%.4g-%.4g Hz, %zu points):\n", h->name, h->range[0], h->range[1],
+            r->npoints);
+    for (size_t k = 0; k < r->n; k++) {
+        char lab[160];
+        vo_dof_label(p, k, lab, sizeof lab);
+        double scale = k % 6 < 3 ? 1e3 : 180 / VO_PI;
+        fprintf(out, "  %-20s peak %9.4g %s at %7.3f Hz\n", lab, scale * r->peaks[k].amplitude,
+                k % 6 < 3 ? "mm " : "deg", r->peaks[k].frequency_hz);
+    }
+    for (size_t m = 0; m < r->nmounts; m++) {
+        const vibopt_harmonic_mount_peak *mp = &r->mounts[m];
+        fprintf(out, "  %-16s peak u v w = %.4g %.4g %.4g mm, force %.4g %.4g %.4g N\n",
+                p->mounts[m].name, 1e3 * mp->peak_deflection[0], 1e3 * mp->peak_deflection[1],
+                1e3 * mp->peak_deflection[2], mp->peak_force[0], mp->peak_force[1],
+                mp->peak_force[2]);
+    }
+    if (isfinite(r->peak_transmissibility))
+        fprintf(out, "  peak transmissibility %.4g at %.3f Hz\n", r->peak_transmissibility,
+                r->frequency_of_peak_transmissibility);
+}
+
+/* ---- the whole run -------------------------------------------------------------------- */
+
 void vibopt_summary_fprint(const vibopt_run *run, FILE *out)
 {
     const vibopt_problem *p = run->final_design;
@@ -143,11 +209,11 @@ void vibopt_summary_fprint(const vibopt_run *run, FILE *out)
         static_case(p, vibopt_static_case_get(vibopt_analysis_static(a), i), i, out);
     for (size_t i = 0; i < p->nshocks; i++) {
         fputc('\n', out);
-        vibopt_shock_summary(out, p, vibopt_analysis_shock(a), i);
+        vo_summary_shock(out, p, vibopt_analysis_shock(a), i);
     }
     for (size_t i = 0; i < p->nharmonics; i++) {
         fputc('\n', out);
-        vibopt_harmonic_summary(out, p, vibopt_analysis_harmonic(a), i);
+        vo_summary_harmonic(out, p, vibopt_analysis_harmonic(a), i);
     }
     if (run->opt) {
         fputc('\n', out);

@@ -134,19 +134,6 @@ vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p)
     return run_dynamics(a, p);
 }
 
-vibopt_status vibopt_analysis_write_csv(vibopt_analysis *a, const vibopt_problem *p,
-                                        const char *dir)
-{
-    vibopt_status st;
-    for (size_t i = 0; i < p->nshocks; i++)
-        if ((st = vibopt_shock_write_csv(a->shock, p, i, dir)) != VIBOPT_OK)
-            return VO_ERR(a, st, "%s", vibopt_shock_errmsg(a->shock));
-    for (size_t i = 0; i < p->nharmonics; i++)
-        if ((st = vibopt_harmonic_write_csv(a->harm, p, i, dir)) != VIBOPT_OK)
-            return VO_ERR(a, st, "%s", vibopt_harmonic_errmsg(a->harm));
-    return VIBOPT_OK;
-}
-
 const vibopt_system *vibopt_analysis_system(const vibopt_analysis *a) { return a->sys; }
 const vibopt_modes *vibopt_analysis_modes(const vibopt_analysis *a)
 {

@@ -6,9 +6,6 @@
 #include "vibopt/shock.h"
 #include "solve/assemble_impl.h"
 #include "solve/cmodes.h"
-#include "core/fileio.h"
-#include "core/json.h"
-#include "output/dynamics_json.h"
 
 /* Method. In complex modal coordinates every output (body DOF or mount deflection) is
  *   y_k(t) = Re sum_j c_kj h_j(t),  h_j' = lambda_j h_j + a(t),  h_j(0) = 0,
@@ -30,36 +27,57 @@
 #define ENVELOPE_EVERY 16
 
 typedef struct vo_seg {
-    double t0, t1, h;       /* span and uniform step */
-    size_t nsteps;
-    int sine, zero;
+    double t0, t1;          /* s: span of the segment */
+    double h;               /* s: its uniform scan step */
+    size_t nsteps;          /* scan steps over the span */
+    int sine;               /* 1: a(t) is a sine, 0: a(t) is linear */
+    int zero;               /* 1: a(t) = 0 (free vibration, no forced term) */
     double a0, a1;          /* linear: a = a0 + a1 (t - t0) */
-    double P, W, ph;        /* sine: a = P sin(W t + ph) */
+    double P;               /* sine: amplitude of a = P sin(W t + ph) */
+    double W;               /* sine: angular frequency, rad/s */
+    double ph;              /* sine: phase, rad */
     size_t coef;            /* index of its step coefficients (shared when equal) */
 } vo_seg;
 
+/* The per-shock arrays (segments, segment-start states, output coefficients) are kept for
+ * every shock, not only the last one run, so that the exact response of any shock can be
+ * sampled after the analysis (the CSV time histories) without running it again; the
+ * pointers seg, hseg, cr and ci view the slices of the shock being run. */
 struct vibopt_shock {
-    size_t n, nb, nmt, nout, nshocks, N;
-    vo_cmodes *cm;
+    size_t n;               /* DOFs: 6 per body */
+    size_t nb;              /* bodies */
+    size_t nmt;             /* mounts */
+    size_t nout;            /* outputs: n body DOFs, then 3 local deflections per mount */
+    size_t nshocks;         /* shocks of the problem the workspace was made for */
+    size_t N;               /* size of the first-order (state) form: 2 n */
+    vo_cmodes *cm;          /* complex modes of the planned design */
     double *G;              /* nmt x 36: Gb then Gt (row-major 3x6 each) */
-    int planned;
+    int planned;            /* 1 after a successful vibopt_shock_plan */
     /* per-shock setup (filled by peaks) */
     double *g;              /* n: load pattern per unit a(t) */
-    double complex *beta;   /* N */
-    double complex *c;      /* nm x nout: c[j * nout + k] */
-    double *cr, *ci, *dr, *di, *cab, *sa;
-    vo_seg *seg;
-    size_t segcap, nseg;
-    double complex *E, *F1, *F2;   /* segcap x nm step coefficients */
-    double complex *hseg;          /* segcap x nm: h at each segment start */
+    double complex *beta;   /* N: modal participation of g */
+    double complex *c;      /* nm x nout: c[j * nout + k], output k's share of mode j */
+    double *cr, *ci;        /* nm x nout: real and imaginary parts of c (view of cr_all, ci_all) */
+    double *dr, *di;        /* nm x nout: real and imaginary parts of c lambda (for y') */
+    double *cab;            /* nm x nout: |c| (for the free-vibration envelope) */
+    double *sa;             /* nout: sum over modes of Re c (the a(t) term of y') */
+    vo_seg *seg;            /* segcap: segments of the shock being run (view of seg_all) */
+    size_t segcap;          /* segments one shock may need */
+    size_t nseg;            /* segments of the shock being run */
+    double complex *E, *F1, *F2;   /* segcap x N step coefficients */
+    double complex *hseg;          /* segcap x N: h at each segment start (view of hseg_all) */
     double complex *hb[3];         /* rolling modal states */
     double *yb[3];                 /* rolling outputs */
-    double *best, *tbest;          /* nout */
-    double tb[3], ab[3];
-    size_t cur;                    /* shock whose segments and hseg are stored */
-    size_t nreached;               /* segments the last scan entered */
+    double *best, *tbest;          /* nout: running peak |y| and its time */
+    double tb[3];                  /* s: times of the three rolling samples */
+    double ab[3];                  /* a(t) at the three rolling samples */
+    size_t cur;                    /* shock being run or run last (VO_NONE: none) */
+    vo_seg *seg_all;               /* nshocks x segcap: every shock's segments */
+    double complex *hseg_all;      /* nshocks x segcap x N: every shock's segment states */
+    double *cr_all, *ci_all;       /* nshocks x N x nout: every shock's output coefficients */
+    size_t *nreached;              /* nshocks: segments each shock's scan entered (0: none) */
     vibopt_shock_result *res;      /* nshocks */
-    char errmsg[VO_ERRMSG_MAX];
+    char errmsg[VO_ERRMSG_MAX];    /* last error message */
 };
 
 /* ---- lifetime ---------------------------------------------------------------------- */
@@ -104,28 +122,29 @@ vibopt_shock *vibopt_shock_create(const vibopt_problem *p)
     w->nshocks = p->nshocks;
     w->segcap = seg_capacity(p);
     w->cur = VO_NONE;
-    size_t N = w->N, no = w->nout, nsc = w->segcap * N;
+    size_t N = w->N, no = w->nout, nsc = w->segcap * N, ns = w->nshocks ? w->nshocks : 1;
     w->cm = vo_cmodes_create(w->n);
     w->G = malloc((w->nmt ? w->nmt : 1) * 36 * sizeof(double));
     w->g = malloc(w->n * sizeof(double));
     w->beta = malloc(N * sizeof *w->beta);
     w->c = malloc(N * no * sizeof *w->c);
-    w->cr = malloc(N * no * sizeof(double));
-    w->ci = malloc(N * no * sizeof(double));
+    w->cr_all = malloc(ns * N * no * sizeof(double));
+    w->ci_all = malloc(ns * N * no * sizeof(double));
     w->dr = malloc(N * no * sizeof(double));
     w->di = malloc(N * no * sizeof(double));
     w->cab = malloc(N * no * sizeof(double));
     w->sa = malloc(no * sizeof(double));
-    w->seg = malloc(w->segcap * sizeof *w->seg);
+    w->seg_all = malloc(ns * w->segcap * sizeof *w->seg_all);
+    w->nreached = calloc(ns, sizeof *w->nreached);
     w->E = malloc(nsc * sizeof *w->E);
     w->F1 = malloc(nsc * sizeof *w->F1);
     w->F2 = malloc(nsc * sizeof *w->F2);
-    w->hseg = malloc(nsc * sizeof *w->hseg);
+    w->hseg_all = malloc(ns * nsc * sizeof *w->hseg_all);
     w->best = malloc(no * sizeof(double));
     w->tbest = malloc(no * sizeof(double));
-    int ok = w->cm && w->G && w->g && w->beta && w->c && w->cr && w->ci && w->dr && w->di &&
-             w->cab && w->sa && w->seg && w->E && w->F1 && w->F2 && w->hseg && w->best &&
-             w->tbest;
+    int ok = w->cm && w->G && w->g && w->beta && w->c && w->cr_all && w->ci_all && w->dr &&
+             w->di && w->cab && w->sa && w->seg_all && w->nreached && w->E && w->F1 && w->F2 &&
+             w->hseg_all && w->best && w->tbest;
     for (int i = 0; i < 3; i++) {
         w->hb[i] = malloc(N * sizeof *w->hb[i]);
         w->yb[i] = malloc(no * sizeof(double));
@@ -147,17 +166,18 @@ void vibopt_shock_free(vibopt_shock *w)
     free(w->g);
     free(w->beta);
     free(w->c);
-    free(w->cr);
-    free(w->ci);
+    free(w->cr_all);
+    free(w->ci_all);
     free(w->dr);
     free(w->di);
     free(w->cab);
     free(w->sa);
-    free(w->seg);
+    free(w->seg_all);
+    free(w->nreached);
     free(w->E);
     free(w->F1);
     free(w->F2);
-    free(w->hseg);
+    free(w->hseg_all);
     free(w->best);
     free(w->tbest);
     for (int i = 0; i < 3; i++) {
@@ -185,6 +205,8 @@ vibopt_status vibopt_shock_plan(vibopt_shock *w, const vibopt_problem *p,
 {
     w->planned = 0;
     w->cur = VO_NONE;
+    for (size_t i = 0; i < w->nshocks; i++)
+        w->nreached[i] = 0;   /* stored responses belong to the previous design */
     if (!s || s->n != w->n || p->nmounts != w->nmt || p->nbodies != w->nb)
         return VO_ERR(w, VIBOPT_EARG, "shock: system does not match the problem");
     for (size_t i = 0; i < w->nmt; i++)
@@ -396,6 +418,11 @@ static vibopt_status setup_shock(vibopt_shock *w, const vibopt_problem *p, size_
     const vo_shock *sh = &p->shocks[idx];
     const vo_cmodes *cm = w->cm;
     vibopt_shock_result *r = &w->res[idx];
+    size_t no = w->nout;
+    w->seg = w->seg_all + idx * w->segcap;
+    w->hseg = w->hseg_all + idx * w->segcap * w->N;
+    w->cr = w->cr_all + idx * w->N * no;
+    w->ci = w->ci_all + idx * w->N * no;
     load_pattern(w, p, sh);
     vo_cmodes_beta(w->cm, w->g, w->beta);
     modal_outputs(w, p);
@@ -442,7 +469,7 @@ static vibopt_status setup_shock(vibopt_shock *w, const vibopt_problem *p, size_
     return VIBOPT_OK;
 }
 
-static size_t modal_state_at(const vibopt_shock *w, double t, double complex *h);
+static size_t modal_state_at(const vibopt_shock *w, size_t idx, double t, double complex *h);
 
 /* ---- the scan ------------------------------------------------------------------------ */
 
@@ -595,11 +622,12 @@ static void scan(vibopt_shock *w)
     w->tb[1] = 0;
     w->ab[1] = w->nseg ? seg_accel(&w->seg[0], 0) : 0;
     int ntot = 1;
-    w->nreached = 0;
+    size_t *nreached = &w->nreached[w->cur];
+    *nreached = 0;
     for (size_t si = 0; si < w->nseg; si++) {
         const vo_seg *s = &w->seg[si];
         memcpy(w->hseg + si * w->N, w->hb[1], nm * sizeof *w->hseg);
-        w->nreached = si + 1;
+        *nreached = si + 1;
         for (size_t i = 0; i < s->nsteps; i++) {
             double t = s->t0 + (double)i * s->h;
             double tn = i + 1 == s->nsteps ? s->t1 : t + s->h;
@@ -632,7 +660,7 @@ static void polish_peaks(vibopt_shock *w, double t_end)
         double t = w->tbest[k];
         if (!(w->best[k] > 0) || t <= 0 || t >= t_end)
             continue;
-        size_t si = modal_state_at(w, t, h);
+        size_t si = modal_state_at(w, w->cur, t, h);
         double a = seg_accel(&w->seg[si], t);
         double y = 0, d1 = a * w->sa[k], d2 = 0;
         for (size_t j = 0; j < nm; j++) {
@@ -694,6 +722,7 @@ vibopt_status vibopt_shock_peaks(vibopt_shock *w, const vibopt_problem *p, size_
     if (sh->pulse == VO_PULSE_TABLE && sh->ntable + 3 > w->segcap)
         return VO_ERR(w, VIBOPT_EARG, "shock %s: table larger than planned", sh->name);
     w->res[idx].valid = 0;
+    w->nreached[idx] = 0;
     vibopt_status st = setup_shock(w, p, idx);
     if (st != VIBOPT_OK)
         return st;
@@ -703,22 +732,24 @@ vibopt_status vibopt_shock_peaks(vibopt_shock *w, const vibopt_problem *p, size_
     return VIBOPT_OK;
 }
 
-/* ---- exact evaluation and output ------------------------------------------------------ */
+/* ---- exact evaluation ------------------------------------------------------ */
 
-/* h(t) exactly, from the stored segment-start states (t clamped into the scanned span);
- * returns the segment. */
-static size_t modal_state_at(const vibopt_shock *w, double t, double complex *h)
+/* h(t) of shock idx exactly, from its stored segment-start states (t clamped into the
+ * scanned span); returns the segment. */
+static size_t modal_state_at(const vibopt_shock *w, size_t idx, double t, double complex *h)
 {
-    size_t nm = w->cm->nm, si = 0;
-    while (si + 1 < w->nreached && t > w->seg[si].t1)
+    size_t nm = w->cm->nm, si = 0, N = w->N;
+    const vo_seg *seg = w->seg_all + idx * w->segcap;
+    const double complex *hseg = w->hseg_all + idx * w->segcap * N;
+    while (si + 1 < w->nreached[idx] && t > seg[si].t1)
         si++;
-    const vo_seg *s = &w->seg[si];
+    const vo_seg *s = &seg[si];
     double tau = fmin(fmax(t - s->t0, 0), s->t1 - s->t0);
     double a0 = seg_accel(s, s->t0);
     double th = s->W * s->t0 + s->ph;
     if (s->zero) {
         for (size_t j = 0; j < nm; j++)
-            h[j] = cexp(w->cm->lam[j] * tau) * w->hseg[si * w->N + j];
+            h[j] = cexp(w->cm->lam[j] * tau) * hseg[si * N + j];
         return si;
     }
     for (size_t j = 0; j < nm; j++) {
@@ -729,7 +760,7 @@ static size_t modal_state_at(const vibopt_shock *w, double t, double complex *h)
             f = s->P * (sin(th) * F1 + cos(th) * F2);
         else if (!s->zero)
             f = a0 * F1 + s->a1 * F2;
-        h[j] = E * w->hseg[si * w->N + j] + f;
+        h[j] = E * hseg[si * N + j] + f;
     }
     return si;
 }
@@ -737,15 +768,16 @@ static size_t modal_state_at(const vibopt_shock *w, double t, double complex *h)
 vibopt_status vibopt_shock_response(const vibopt_shock *w, size_t idx, double t, double *q,
                                     double *d)
 {
-    if (!w || idx != w->cur || w->nreached == 0)
+    if (!w || idx >= w->nshocks || w->nreached[idx] == 0)
         return VIBOPT_EARG;
     double complex *h = w->hb[0];   /* scratch: the scan is over */
-    modal_state_at(w, t, h);
+    modal_state_at(w, idx, t, h);
     size_t no = w->nout, nm = w->cm->nm;
+    const double *cr = w->cr_all + idx * w->N * no, *ci = w->ci_all + idx * w->N * no;
     for (size_t k = 0; k < no; k++) {
         double v = 0;
         for (size_t j = 0; j < nm; j++)
-            v += w->cr[j * no + k] * creal(h[j]) - w->ci[j * no + k] * cimag(h[j]);
+            v += cr[j * no + k] * creal(h[j]) - ci[j * no + k] * cimag(h[j]);
         if (k < w->n) {
             if (q)
                 q[k] = v;
@@ -754,125 +786,4 @@ vibopt_status vibopt_shock_response(const vibopt_shock *w, size_t idx, double t,
         }
     }
     return VIBOPT_OK;
-}
-
-static void csv_header(FILE *f, const vibopt_problem *p)
-{
-    fputs("t", f);
-    for (size_t k = 0; k < 6 * p->nbodies; k++) {
-        char lab[160];
-        vo_dof_label(p, k, lab, sizeof lab);
-        fprintf(f, ",%s", lab);
-    }
-    for (size_t m = 0; m < p->nmounts; m++)
-        fprintf(f, ",%s.u,%s.v,%s.w", p->mounts[m].name, p->mounts[m].name, p->mounts[m].name);
-    fputc('\n', f);
-}
-
-vibopt_status vibopt_shock_write_csv(vibopt_shock *w, const vibopt_problem *p, size_t idx,
-                                     const char *dir)
-{
-    vibopt_status st = vibopt_shock_peaks(w, p, idx);
-    if (st != VIBOPT_OK)
-        return st;
-    char name[VO_PATH_MAX];
-    snprintf(name, sizeof name, "shock-%s.csv", p->shocks[idx].name);
-    st = vo_mkdirs(dir, w->errmsg);
-    if (st != VIBOPT_OK)
-        return st;
-    vo_outfile o;
-    st = vo_outfile_open(&o, dir, name, w->errmsg);
-    if (st != VIBOPT_OK)
-        return st;
-    const vibopt_shock_result *r = &w->res[idx];
-    csv_header(o.f, p);
-    double *row = w->yb[0];   /* scratch after the scan: n + 3 nmounts values */
-    size_t nrows = (size_t)floor(r->t_end / r->dt_output + 1e-9) + 1;
-    for (size_t i = 0; i <= nrows; i++) {
-        double t = i < nrows ? (double)i * r->dt_output : r->t_end;
-        if (i == nrows && fabs(t - (double)(nrows - 1) * r->dt_output) < 1e-9 * r->t_end)
-            break;
-        vibopt_shock_response(w, idx, t, row, row + w->n);
-        fprintf(o.f, "%.9g", t);
-        for (size_t k = 0; k < w->nout; k++)
-            fprintf(o.f, ",%.9g", row[k]);
-        fputc('\n', o.f);
-    }
-    return vo_outfile_commit(&o, w->errmsg);
-}
-
-/* ---- summary and results.json ---------------------------------------------------------- */
-
-void vibopt_shock_summary(FILE *out, const vibopt_problem *p, const vibopt_shock *w,
-                          size_t idx)
-{
-    const vibopt_shock_result *r = vibopt_shock_result_get(w, idx);
-    if (!out || !r || !r->valid)
-        return;
-    fprintf(out, "shock %s (t_end %.4g s):\n", p->shocks[idx].name, r->t_end);
-    for (size_t m = 0; m < r->nmounts; m++) {
-        const vibopt_shock_mount_peak *mp = &r->mounts[m];
-        fprintf(out, "  %-16s peak u v w = %7.3f %7.3f %7.3f mm", p->mounts[m].name,
-                1e3 * mp->peak_deflection[0], 1e3 * mp->peak_deflection[1],
-                1e3 * mp->peak_deflection[2]);
-        if (mp->has_travel) {
-            fputs("  travel used", out);
-            for (int a = 0; a < 3; a++) {
-                if (mp->utilisation[a] >= 0)
-                    fprintf(out, " %5.1f%%", 100 * mp->utilisation[a]);
-                else
-                    fputs("     -", out);
-            }
-            double u = fmax(mp->utilisation[0], fmax(mp->utilisation[1], mp->utilisation[2]));
-            if (u > 1)
-                fputs("  EXCEEDS TRAVEL", out);
-        }
-        fputc('\n', out);
-    }
-    for (size_t b = 0; b < r->nbodies; b++) {
-        const vibopt_shock_body_peak *bp = &r->bodies[b];
-        fprintf(out, "  %-16s peak x y z = %7.3f %7.3f %7.3f mm, rx ry rz = %.3g %.3g %.3g deg\n",
-                p->bodies[b].name, 1e3 * bp->peak_translation[0], 1e3 * bp->peak_translation[1],
-                1e3 * bp->peak_translation[2], bp->peak_rotation[0] * 180 / VO_PI,
-                bp->peak_rotation[1] * 180 / VO_PI, bp->peak_rotation[2] * 180 / VO_PI);
-    }
-}
-
-void vo_shock_json(vo_json *j, const vibopt_problem *p, const vibopt_shock *w, size_t idx)
-{
-    const vibopt_shock_result *r = vibopt_shock_result_get(w, idx);
-    char csv[VO_PATH_MAX];
-    snprintf(csv, sizeof csv, "shock-%s.csv", p->shocks[idx].name);
-    vo_json_object_begin(j, NULL);
-    vo_json_string(j, "name", p->shocks[idx].name);
-    vo_json_string(j, "csv", csv);
-    int ok = r && r->valid;
-    vo_json_number(j, "t_end", ok ? r->t_end : NAN);
-    vo_json_array_begin(j, "mounts");
-    for (size_t m = 0; ok && m < r->nmounts; m++) {
-        const vibopt_shock_mount_peak *mp = &r->mounts[m];
-        double u[3];
-        for (int a = 0; a < 3; a++)
-            u[a] = mp->utilisation[a] >= 0 ? mp->utilisation[a] : NAN;   /* -> null */
-        vo_json_object_begin(j, NULL);
-        vo_json_string(j, "name", p->mounts[m].name);
-        vo_json_vec(j, "peak_deflection", mp->peak_deflection, 3);
-        vo_json_vec(j, "time_of_peak", mp->time_of_peak, 3);
-        if (mp->has_travel)
-            vo_json_vec(j, "utilisation", u, 3);
-        else
-            vo_json_null(j, "utilisation");
-        vo_json_object_end(j);
-    }
-    vo_json_array_end(j);
-    vo_json_array_begin(j, "bodies");
-    for (size_t b = 0; ok && b < r->nbodies; b++) {
-        vo_json_object_begin(j, NULL);
-        vo_json_string(j, "name", p->bodies[b].name);
-        vo_json_vec(j, "peak_translation", r->bodies[b].peak_translation, 3);
-        vo_json_vec(j, "peak_rotation", r->bodies[b].peak_rotation, 3);
-        vo_json_object_end(j);
-    }
-    vo_json_array_end(j);
-    vo_json_object_end(j);
 }

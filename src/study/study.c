@@ -6,6 +6,8 @@
 #include "vibopt/report.h"
 #include "solve/analysis_impl.h"
 #include "core/fileio.h"
+#include "output/csv.h"
+#include "output/results.h"
 #include "report/report_impl.h"
 #include "study/study_impl.h"
 #include "study/study_run_impl.h"
@@ -65,12 +67,13 @@ static void on_progress(void *user, size_t evals, double best)
 }
 
 /* Results, CSV histories and report of one analysed run into vdir. */
-static vibopt_status write_run(vibopt_study *s, const vibopt_run *run, vibopt_analysis *a,
-                               const char *vdir, char *err)
+static vibopt_status write_run(vibopt_study *s, const vibopt_run *run, const char *vdir,
+                               char *err)
 {
-    vibopt_status st = vibopt_results_write(run, vdir, err, VO_ERRMSG_MAX);
-    if (st == VIBOPT_OK && vibopt_analysis_write_csv(a, run->final_design, vdir) != VIBOPT_OK)
-        st = vo_set_error(err, VIBOPT_EIO, "%s: %s", vdir, vibopt_analysis_errmsg(a));
+    char cerr[VO_ERRMSG_MAX];
+    vibopt_status st = vo_results_write(run, vdir, err);
+    if (st == VIBOPT_OK && vo_csv_write(run, vdir, cerr) != VIBOPT_OK)
+        st = vo_set_error(err, VIBOPT_EIO, "%s: %s", vdir, cerr);
     vibopt_report_cfg rc = {s->cfg.command_line, s->p->file, s->cfg.no_plots, err,
                             VO_ERRMSG_MAX};
     if (st == VIBOPT_OK)
@@ -119,7 +122,7 @@ static vibopt_status run_problem(vibopt_study *s, const vibopt_problem *q,
         st = analyse(&a1, fin, err);
     if (st == VIBOPT_OK) {
         vibopt_run run = {q, fin, a1, a0, o, o ? o->feasible : 1};
-        st = write_run(s, &run, a1, vdir, err);
+        st = write_run(s, &run, vdir, err);
         vo_study_figures(v, fin, a1, o);
         v->status = o && !o->feasible ? VIBOPT_EINFEASIBLE : VIBOPT_OK;
         if (st == VIBOPT_OK && o && o->interrupted)

@@ -1,0 +1,132 @@
+/* csv.c: the CSV files of a run: shock time histories and harmonic sweeps (%.9g values). */
+#include <math.h>
+#include <stdlib.h>
+#include "output/csv.h"
+#include "vibopt/analysis.h"
+#include "model/problem_impl.h"
+#include "core/fileio.h"
+
+static void shock_header(FILE *f, const vibopt_problem *p)
+{
+    fputs("t", f);
+    for (size_t k = 0; k < 6 * p->nbodies; k++) {
+        char lab[160];
+        vo_dof_label(p, k, lab, sizeof lab);
+        fprintf(f, ",%s", lab);
+    }
+    for (size_t m = 0; m < p->nmounts; m++)
+        fprintf(f, ",%s.u,%s.v,%s.w", p->mounts[m].name, p->mounts[m].name, p->mounts[m].name);
+    fputc('\n', f);
+}
+
+/* Rows every dt_output from 0, then t_end unless the last row already sits on it. */
+static void shock_rows(FILE *f, const vibopt_shock *w, size_t idx,
+                       const vibopt_shock_result *r, double *row, size_t n, size_t nout)
+{
+    size_t nrows = (size_t)floor(r->t_end / r->dt_output + 1e-9) + 1;
+    for (size_t i = 0; i <= nrows; i++) {
+        double t = i < nrows ? (double)i * r->dt_output : r->t_end;
+        if (i == nrows && fabs(t - (double)(nrows - 1) * r->dt_output) < 1e-9 * r->t_end)
+            break;
+        vibopt_shock_response(w, idx, t, row, row + n);
+        fprintf(f, "%.9g", t);
+        for (size_t k = 0; k < nout; k++)
+            fprintf(f, ",%.9g", row[k]);
+        fputc('\n', f);
+    }
+}
+
+vibopt_status vo_csv_write_shock(const vibopt_problem *p, const vibopt_shock *w, size_t idx,
+                                 const char *dir, char *err)
+{
+    const vibopt_shock_result *r = vibopt_shock_result_get(w, idx);
+    size_t n = 6 * p->nbodies, nout = n + 3 * p->nmounts;
+    if (!r || !r->valid || idx >= p->nshocks || vibopt_shock_response(w, idx, 0, NULL, NULL))
+        return vo_set_error(err, VIBOPT_EARG, "shock: shock %zu has not been run", idx);
+    char name[VO_PATH_MAX];
+    snprintf(name, sizeof name, "shock-%s.csv", p->shocks[idx].name);
+    vibopt_status st = vo_mkdirs(dir, err);
+    if (st != VIBOPT_OK)
+        return st;
+    double *row = malloc(nout * sizeof *row);
+    if (!row)
+        return vo_set_error(err, VIBOPT_ENOMEM, "%s/%s: out of memory", dir, name);
+    vo_outfile o;
+    st = vo_outfile_open(&o, dir, name, err);
+    if (st == VIBOPT_OK) {
+        shock_header(o.f, p);
+        shock_rows(o.f, w, idx, r, row, n, nout);
+        st = vo_outfile_commit(&o, err);
+    }
+    free(row);
+    return st;
+}
+
+static void harmonic_header(FILE *f, const vibopt_problem *p)
+{
+    fputs("frequency_hz", f);
+    for (size_t k = 0; k < 6 * p->nbodies; k++) {
+        char lab[160];
+        vo_dof_label(p, k, lab, sizeof lab);
+        fprintf(f, ",%s.amplitude,%s.phase", lab, lab);
+    }
+    for (size_t m = 0; m < p->nmounts; m++) {
+        const char *nm = p->mounts[m].name;
+        fprintf(f, ",%s.u,%s.v,%s.w,%s.force_u,%s.force_v,%s.force_w,%s.transmissibility", nm,
+                nm, nm, nm, nm, nm, nm);
+    }
+    fputs(",transmissibility\n", f);
+}
+
+static void harmonic_rows(FILE *f, const vibopt_harmonic_result *r)
+{
+    size_t n = r->n, nm = r->nmounts;
+    for (size_t i = 0; i < r->npoints; i++) {
+        fprintf(f, "%.9g", r->freq_hz[i]);
+        for (size_t k = 0; k < n; k++)
+            fprintf(f, ",%.9g,%.9g", r->amplitude[i * n + k], r->phase[i * n + k]);
+        for (size_t m = 0; m < nm; m++) {
+            for (size_t a = 0; a < 3; a++)
+                fprintf(f, ",%.9g", r->deflection[(i * nm + m) * 3 + a]);
+            for (size_t a = 0; a < 3; a++)
+                fprintf(f, ",%.9g", r->force[(i * nm + m) * 3 + a]);
+            fprintf(f, ",%.9g", r->transmissibility[i * nm + m]);
+        }
+        fprintf(f, ",%.9g\n", r->total_transmissibility[i]);
+    }
+}
+
+vibopt_status vo_csv_write_harmonic(const vibopt_problem *p, const vibopt_harmonic *w,
+                                    size_t idx, const char *dir, char *err)
+{
+    const vibopt_harmonic_result *r = vibopt_harmonic_result_get(w, idx);
+    if (!r || !r->valid || idx >= p->nharmonics)
+        return vo_set_error(err, VIBOPT_EARG, "harmonic: case %zu has not been run", idx);
+    char name[VO_PATH_MAX];
+    snprintf(name, sizeof name, "harmonic-%s.csv", p->harmonics[idx].name);
+    vibopt_status st = vo_mkdirs(dir, err);
+    if (st != VIBOPT_OK)
+        return st;
+    vo_outfile o;
+    st = vo_outfile_open(&o, dir, name, err);
+    if (st != VIBOPT_OK)
+        return st;
+    harmonic_header(o.f, p);
+    harmonic_rows(o.f, r);
+    return vo_outfile_commit(&o, err);
+}
+
+vibopt_status vo_csv_write(const vibopt_run *run, const char *dir, char *err)
+{
+    const vibopt_problem *p = run->final_design;
+    const vibopt_analysis *a = run->final;
+    vibopt_status st;
+    for (size_t i = 0; i < p->nshocks; i++)
+        if ((st = vo_csv_write_shock(p, vibopt_analysis_shock(a), i, dir, err)) != VIBOPT_OK)
+            return st;
+    for (size_t i = 0; i < p->nharmonics; i++)
+        if ((st = vo_csv_write_harmonic(p, vibopt_analysis_harmonic(a), i, dir, err)) !=
+            VIBOPT_OK)
+            return st;
+    return VIBOPT_OK;
+}

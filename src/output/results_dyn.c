@@ -1,0 +1,88 @@
+/* results_dyn.c: the "shock" and "harmonic" entries of results.json (peaks, SI). */
+#include <math.h>
+#include "output/results_impl.h"
+#include "model/problem_impl.h"
+#include "core/fileio.h"
+
+void vo_results_shock_json(vo_json *j, const vibopt_problem *p, const vibopt_shock *w,
+                           size_t idx)
+{
+    const vibopt_shock_result *r = vibopt_shock_result_get(w, idx);
+    char csv[VO_PATH_MAX];
+    snprintf(csv, sizeof csv, "shock-%s.csv", p->shocks[idx].name);
+    vo_json_object_begin(j, NULL);
+    vo_json_string(j, "name", p->shocks[idx].name);
+    vo_json_string(j, "csv", csv);
+    int ok = r && r->valid;
+    vo_json_number(j, "t_end", ok ? r->t_end : NAN);
+    vo_json_array_begin(j, "mounts");
+    for (size_t m = 0; ok && m < r->nmounts; m++) {
+        const vibopt_shock_mount_peak *mp = &r->mounts[m];
+        double u[3];
+        for (int a = 0; a < 3; a++)
+            u[a] = mp->utilisation[a] >= 0 ? mp->utilisation[a] : NAN;   /* -> null */
+        vo_json_object_begin(j, NULL);
+        vo_json_string(j, "name", p->mounts[m].name);
+        vo_json_vec(j, "peak_deflection", mp->peak_deflection, 3);
+        vo_json_vec(j, "time_of_peak", mp->time_of_peak, 3);
+        if (mp->has_travel)
+            vo_json_vec(j, "utilisation", u, 3);
+        else
+            vo_json_null(j, "utilisation");
+        vo_json_object_end(j);
+    }
+    vo_json_array_end(j);
+    vo_json_array_begin(j, "bodies");
+    for (size_t b = 0; ok && b < r->nbodies; b++) {
+        vo_json_object_begin(j, NULL);
+        vo_json_string(j, "name", p->bodies[b].name);
+        vo_json_vec(j, "peak_translation", r->bodies[b].peak_translation, 3);
+        vo_json_vec(j, "peak_rotation", r->bodies[b].peak_rotation, 3);
+        vo_json_object_end(j);
+    }
+    vo_json_array_end(j);
+    vo_json_object_end(j);
+}
+
+void vo_results_harmonic_json(vo_json *j, const vibopt_problem *p, const vibopt_harmonic *w,
+                              size_t idx)
+{
+    const vibopt_harmonic_result *r = vibopt_harmonic_result_get(w, idx);
+    char csv[VO_PATH_MAX];
+    snprintf(csv, sizeof csv, "harmonic-%s.csv", p->harmonics[idx].name);
+    int ok = r && r->valid;
+    vo_json_object_begin(j, NULL);
+    vo_json_string(j, "name", p->harmonics[idx].name);
+    vo_json_string(j, "csv", csv);
+    vo_json_vec(j, "natural_frequencies_hz", ok ? r->natural_hz : NULL, ok ? r->nnatural : 0);
+    vo_json_array_begin(j, "peaks");
+    for (size_t k = 0; ok && k < r->n; k++) {
+        char lab[160];
+        vo_dof_label(p, k, lab, sizeof lab);
+        vo_json_object_begin(j, NULL);
+        vo_json_string(j, "dof", lab);
+        vo_json_number(j, "frequency_hz", r->peaks[k].frequency_hz);
+        vo_json_number(j, "amplitude", r->peaks[k].amplitude);
+        vo_json_object_end(j);
+    }
+    vo_json_array_end(j);
+    vo_json_array_begin(j, "mounts");
+    for (size_t m = 0; ok && m < r->nmounts; m++) {
+        const vibopt_harmonic_mount_peak *mp = &r->mounts[m];
+        vo_json_object_begin(j, NULL);
+        vo_json_string(j, "name", p->mounts[m].name);
+        vo_json_vec(j, "peak_deflection", mp->peak_deflection, 3);
+        vo_json_vec(j, "frequency_of_peak", mp->frequency_of_peak, 3);
+        vo_json_vec(j, "peak_force", mp->peak_force, 3);
+        vo_json_vec(j, "frequency_of_force", mp->frequency_of_force, 3);
+        vo_json_number(j, "peak_transmissibility", mp->peak_transmissibility);
+        vo_json_number(j, "frequency_of_peak_transmissibility",
+                       mp->frequency_of_transmissibility);
+        vo_json_object_end(j);
+    }
+    vo_json_array_end(j);
+    vo_json_number(j, "peak_transmissibility", ok ? r->peak_transmissibility : NAN);
+    vo_json_number(j, "frequency_of_peak_transmissibility",
+                   ok ? r->frequency_of_peak_transmissibility : NAN);
+    vo_json_object_end(j);
+}

@@ -1,0 +1,35 @@
+/* results_impl.h: the parts of results.json written by results_dyn.c and results_opt.c
+ * (internal; only results.c and the tests call them). */
+#ifndef VO_OUTPUT_RESULTS_IMPL_H
+#define VO_OUTPUT_RESULTS_IMPL_H
+
+#include <stddef.h>
+#include "core/json.h"
+#include "vibopt/problem.h"
+#include "vibopt/shock.h"
+#include "vibopt/harmonic.h"
+#include "vibopt/optimize.h"
+
+/* One element of the "shock" array for shock shock_index (after vibopt_shock_peaks):
+ * {"name", "csv", "t_end", "mounts": [{"name", "peak_deflection", "time_of_peak",
+ * "utilisation" (null where no travel)}], "bodies": [{"name", "peak_translation",
+ * "peak_rotation"}]}. */
+void vo_results_shock_json(vo_json *j, const vibopt_problem *p, const vibopt_shock *w,
+                           size_t shock_index);
+
+/* One element of the "harmonic" array (after vibopt_harmonic_run for idx):
+ * {"name", "csv", "peaks": [{"dof", "frequency_hz", "amplitude"}], "mounts": [{"name",
+ * "peak_deflection", "frequency_of_peak", "peak_force", "peak_transmissibility"}],
+ * "peak_transmissibility", "frequency_of_peak_transmissibility"}. */
+void vo_results_harmonic_json(vo_json *j, const vibopt_problem *p, const vibopt_harmonic *w,
+                              size_t idx);
+
+/* vo_results_optimize_json: write "optimization": {...} (spec section 5) as a member of
+ * the object j is in: algorithm, evaluations, objective_initial/final, terms (final) and
+ * terms_initial, constraints (final; constraints_initial too), variables, stop_reason,
+ * interrupted, feasible, seed, starts, runs, tra, history, and "parts" and "continuous"
+ * when a catalogue was used. All values SI. */
+void vo_results_optimize_json(vo_json *j, const vibopt_problem *p,
+                              const vibopt_optimize_result *r);
+
+#endif

@@ -1,0 +1,18 @@
+/* summary.h: parts of the console summary (internal; vibopt_summary_fprint prints them all). */
+#ifndef VO_OUTPUT_SUMMARY_H
+#define VO_OUTPUT_SUMMARY_H
+
+#include <stdio.h>
+#include "vibopt/shock.h"
+#include "vibopt/harmonic.h"
+
+/* vo_summary_shock: a few lines on out: each mount's peak deflection against its travel
+ * and the body peaks, for shock idx (nothing before vibopt_shock_peaks has run for it). */
+void vo_summary_shock(FILE *out, const vibopt_problem *p, const vibopt_shock *w, size_t idx);
+
+/* vo_summary_harmonic: a few lines on out: DOF peaks, mount peaks and the peak
+ * transmissibility of case idx (nothing before vibopt_harmonic_run has run for it). */
+void vo_summary_harmonic(FILE *out, const vibopt_problem *p, const vibopt_harmonic *w,
+                         size_t idx);
+
+#endif
