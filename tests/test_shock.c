@@ -583,6 +583,40 @@ static void shock_should_write_csv_json_and_summary(void **state)
     vibopt_problem_free(p);
 }
 
+/* Every shock keeps its own response: sampling shock 0 after shock 1 has run gives the
+ * numbers it gave right after its own run (the CSV writer samples every shock after the
+ * analysis has run them all); a new plan drops them, and an unrun shock is refused. */
+static void shock_response_should_stay_available_for_every_shock(void **state)
+{
+    (void)state;
+    vibopt_problem *p = fx_engine();
+    fx_add_shock(p, "side-kick", VO_PULSE_TRIANGULAR, 4.7 * G0, 0.023, 0.31, 0.95, 0, 0);
+    vibopt_system *s = vibopt_system_create(p);
+    assert_int_equal(vibopt_system_assemble(s, p), VIBOPT_OK);
+    vibopt_shock *w = vibopt_shock_create(p);
+    assert_int_equal(vibopt_shock_plan(w, p, s), VIBOPT_OK);
+    assert_int_equal(vibopt_shock_response(w, 0, 0.0137, NULL, NULL), VIBOPT_EARG);
+    char err[VO_ERRMSG_MAX] = "";
+    assert_int_equal(vo_csv_write_shock(p, w, 0, "/tmp", err), VIBOPT_EARG);
+    double q0[6], d0[12], q1[6], d1[12];
+    assert_int_equal(vibopt_shock_peaks(w, p, 0), VIBOPT_OK);
+    assert_int_equal(vibopt_shock_response(w, 0, 0.0137, q0, d0), VIBOPT_OK);
+    assert_int_equal(vibopt_shock_peaks(w, p, 1), VIBOPT_OK);
+    assert_int_equal(vibopt_shock_response(w, 0, 0.0137, q1, d1), VIBOPT_OK);
+    for (int k = 0; k < 6; k++)
+        assert_true(q1[k] == q0[k]);
+    for (int k = 0; k < 12; k++)
+        assert_true(d1[k] == d0[k]);
+    assert_true(fabs(q0[2]) > 1e-5);   /* the vertical shock moves z */
+    assert_int_equal(vibopt_shock_response(w, 1, 0.0137, q1, NULL), VIBOPT_OK);
+    assert_true(fabs(q1[1]) > 1e-5);   /* the side kick moves y */
+    assert_int_equal(vibopt_shock_plan(w, p, s), VIBOPT_OK);
+    assert_int_equal(vibopt_shock_response(w, 0, 0.0137, q1, NULL), VIBOPT_EARG);
+    vibopt_shock_free(w);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -600,6 +634,7 @@ int main(void)
         cmocka_unit_test(shock_should_report_singular_stiffness),
         cmocka_unit_test(shock_should_refuse_a_scan_of_unbounded_work),
         cmocka_unit_test(shock_should_write_csv_json_and_summary),
+        cmocka_unit_test(shock_response_should_stay_available_for_every_shock),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
