@@ -8,6 +8,8 @@
 #include "vibopt/report.h"
 #include "core/error.h"
 #include "core/fileio.h"
+#include "output/csv.h"
+#include "output/results.h"
 
 struct vibopt_pipeline {
     const vibopt_problem *p;
@@ -27,31 +29,32 @@ struct vibopt_pipeline {
 /* The results directory: cfg->dir, or cfg->dir/cfg->subdir. */
 static vibopt_status out_path(const vibopt_pipeline_cfg *c, char *dir, char *err)
 {
-    return vibopt_output_dir(c->dir, c->subdir, dir, VO_PATH_MAX, err, VO_ERRMSG_MAX);
+    return vo_output_dir(c->dir, c->subdir, dir, VO_PATH_MAX, err);
 }
 
 /* A fresh staging directory beside dir (refused when dir may not be replaced). */
 static vibopt_status stage_begin(const char *dir, char *stage, char *err)
 {
-    return vibopt_output_begin(dir, stage, VO_PATH_MAX, err, VO_ERRMSG_MAX);
+    return vo_stage_create(dir, stage, VO_PATH_MAX, err);
 }
 
 /* Swap the staged results into place (the stage is removed on failure). */
 static vibopt_status stage_end(const char *stage, const char *dir, char *err)
 {
-    return vibopt_output_end(stage, dir, err, VO_ERRMSG_MAX);
+    vibopt_status st = vo_stage_commit(stage, dir, err);
+    if (st != VIBOPT_OK)
+        vo_rmtree(stage);
+    return st;
 }
 
-static void stage_abort(const char *stage) { vibopt_output_abort(stage); }
+static void stage_abort(const char *stage) { vo_rmtree(stage); }
 
 /* results.json, the CSV histories and the report of the run into dir. */
 static vibopt_status write_files(const vibopt_pipeline *h, const char *dir, char *err)
 {
-    vibopt_status st = vibopt_results_write(&h->run, dir, err, VO_ERRMSG_MAX);
-    vibopt_analysis *fin = h->a[1];
-    if (st == VIBOPT_OK &&
-        (st = vibopt_analysis_write_csv(fin, h->run.final_design, dir)) != VIBOPT_OK)
-        vo_set_error(err, st, "%s", vibopt_analysis_errmsg(fin));
+    vibopt_status st = vo_results_write(&h->run, dir, err);
+    if (st == VIBOPT_OK)
+        st = vo_csv_write(&h->run, dir, err);
     if (st == VIBOPT_OK) {
         vibopt_report_cfg rc = {h->cfg.command_line, h->cfg.problem_path, h->cfg.no_plots, err,
                                 VO_ERRMSG_MAX};
