@@ -136,6 +136,68 @@ static void static_should_name_free_dofs_of_unrestrained_body(void **state)
     vibopt_problem_free(p);
 }
 
+static void static_should_refuse_nearly_singular_stiffness(void **state)
+{
+    (void)state;
+    /* one real mount and two of 1e-9 N/m: K is positive definite, its rotations so weakly
+     * held that the deflections would be astronomical (rcond far below 1e-12) */
+    vibopt_problem *p = tu_problem(1, 3);
+    tu_body(p, 0, "pt", 150, 0, 0, 0, 8, 10, 12);
+    tu_mount(p, 0, "only", 0, VO_GROUND, 0.12, 0.035, -0.08, 1.8e5, 1.5e5, 3.2e5);
+    tu_mount(p, 1, "weak-1", 0, VO_GROUND, -0.4, 0.2, 0.1, 1e-9, 1e-9, 1e-9);
+    tu_mount(p, 2, "weak-2", 0, VO_GROUND, 0.3, -0.5, 0.2, 1e-9, 1e-9, 1e-9);
+    vibopt_system *s = vibopt_system_create(p);
+    vibopt_system_assemble(s, p);
+    vibopt_static *w = vibopt_static_create(p);
+    assert_int_equal(vibopt_static_solve(w, p, s), VIBOPT_ESINGULAR);
+    const char *msg = vibopt_static_errmsg(w);
+    assert_non_null(strstr(msg, "nearly singular"));
+    assert_non_null(strstr(msg, "pt.r"));
+    vibopt_static_free(w);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
+/* The prism pushed along x by 1000 N with a moment mz about z. */
+static const vibopt_static_body *prism_push(double mz, vibopt_static **w, vibopt_system **s,
+                                            vibopt_problem **p)
+{
+    *p = tu_prism();
+    (*p)->loads[0].gravity = 0;
+    (*p)->loads[0].body = 0;
+    (*p)->loads[0].force[0] = 1000;
+    (*p)->loads[0].moment[2] = mz;
+    *s = vibopt_system_create(*p);
+    vibopt_system_assemble(*s, *p);
+    *w = vibopt_static_create(*p);
+    assert_int_equal(vibopt_static_solve(*w, *p, *s), VIBOPT_OK);
+    return &vibopt_static_case_get(*w, 0)->bodies[0];
+}
+
+static void center_of_rotation_should_be_absent_when_farther_than_1000_L(void **state)
+{
+    (void)state;
+    vibopt_static *w;
+    vibopt_system *s;
+    vibopt_problem *p;
+    /* tx = 1000 / (4 kx) = 0.025 m; k_rz = 4 (kx y^2 + ky x^2) = 240000 N m/rad */
+    const vibopt_static_body *b = prism_push(100, &w, &s, &p);
+    double tx = 0.025, rz = 100 / 240000.0;
+    assert_true(fabs(b->translation[0] - tx) < 1e-12 && fabs(b->rotation[2] - rz) < 1e-15);
+    assert_true(b->has_center_of_rotation);
+    assert_true(fabs(b->center_of_rotation[1] - tx / rz) < 1e-9); /* 60 m < 1000 L */
+    vibopt_static_free(w);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+    /* a rotation of 4e-18 rad puts the point 6e15 m away: a pure translation */
+    b = prism_push(1e-12, &w, &s, &p);
+    assert_true(b->rotation[2] > 0);
+    assert_false(b->has_center_of_rotation);
+    vibopt_static_free(w);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
 static void center_of_stiffness_should_be_weighted_centroid_for_equal_ratios(void **state)
 {
     (void)state;
@@ -168,6 +230,8 @@ int main(void)
         cmocka_unit_test(assemble_should_match_hand_built_body_to_body_matrix),
         cmocka_unit_test(static_should_match_hand_calculation_for_symmetric_prism),
         cmocka_unit_test(static_should_name_free_dofs_of_unrestrained_body),
+        cmocka_unit_test(static_should_refuse_nearly_singular_stiffness),
+        cmocka_unit_test(center_of_rotation_should_be_absent_when_farther_than_1000_L),
         cmocka_unit_test(center_of_stiffness_should_be_weighted_centroid_for_equal_ratios),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

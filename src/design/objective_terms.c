@@ -67,19 +67,9 @@ double vo_term_center_of_stiffness(const vibopt_problem *p)
     size_t cnt = 0;
     for (size_t b = 0; b < p->nbodies; b++) {
         const double *g = p->bodies[b].cog;
-        double r2 = 0, c[3];
-        size_t nm = 0;
-        for (size_t i = 0; i < p->nmounts; i++) {
-            const vo_mount *m = &p->mounts[i];
-            if (m->body != b && m->to != b)
-                continue;
-            for (int a = 0; a < 3; a++)
-                r2 += (m->pos[a] - g[a]) * (m->pos[a] - g[a]);
-            nm++;
-        }
-        if (nm == 0 || r2 <= 0 || !vo_center_of_stiffness_fast(p, b, c))
+        double c[3], L = vo_body_mount_rms(p, b);
+        if (L <= 0 || !vo_center_of_stiffness_fast(p, b, c))
             continue;
-        double L = sqrt(r2 / (double)nm);
         double d = sqrt((c[0] - g[0]) * (c[0] - g[0]) + (c[1] - g[1]) * (c[1] - g[1]) +
                         (c[2] - g[2]) * (c[2] - g[2]));
         sum += d / L;

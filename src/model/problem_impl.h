@@ -248,6 +248,10 @@ typedef struct vo_band {
  * avoid bands); fills at most max of them into out (NULL: count only), returns the count. */
 size_t vo_bands(const vibopt_problem *p, vo_band *out, size_t max);
 
+/* vo_body_mount_rms: L, the RMS distance from body b's COG of the mounts attached to it
+ * (either end); 0 when it has none (model/body.c). */
+double vo_body_mount_rms(const vibopt_problem *p, size_t b);
+
 /* DOF label "body.x" etc. into buf (size >= 64+8). */
 void vo_dof_label(const vibopt_problem *p, size_t dof, char *buf, size_t len);
 

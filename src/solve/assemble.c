@@ -4,10 +4,12 @@
 #include <string.h>
 #include <lapacke.h>
 #include "vibopt/assemble.h"
+#include "core/blas.h"
 #include "solve/assemble_impl.h"
 
 vibopt_system *vibopt_system_create(const vibopt_problem *p)
 {
+    vo_blas_single_thread(); /* every analysis and objective starts with a system */
     vibopt_system *s = calloc(1, sizeof *s);
     if (!s)
         return NULL;

@@ -7,12 +7,20 @@
 #include "vibopt/static.h"
 #include "solve/assemble_impl.h"
 
+/* Farthest centre of rotation reported, in units of the body's RMS mount distance. */
+#define VO_CENTER_OF_ROTATION_MAX 1000.0
+/* Smallest reciprocal condition number of K for which a static solution is meaningful. */
+#define VO_STATIC_RCOND_MIN 1e-12
+
 struct vibopt_static {
     size_t n, ncases, nbodies, nmounts;
     double *Kf;                 /* Cholesky factor of K */
     double *rhs;                /* n x ncases */
     double *ev, *evwork;        /* eigen-solve that names the free DOFs of a singular K */
     lapack_int levwork;
+    double *cwork;              /* 3n: norm and condition estimate (dlansy, dpocon) */
+    lapack_int *iwork;          /* n: dpocon */
+    double rcond;               /* reciprocal condition number of K, last solve */
     vibopt_static_case *cases;
     char errmsg[VO_ERRMSG_MAX];
 };
@@ -40,7 +48,9 @@ vibopt_static *vibopt_static_create(const vibopt_problem *p)
         goto fail;
     w->levwork = (lapack_int)q + 1;
     w->evwork = malloc((size_t)w->levwork * sizeof(double));
-    if (!w->evwork)
+    w->cwork = malloc(3 * (w->n ? w->n : 1) * sizeof(double));
+    w->iwork = malloc((w->n ? w->n : 1) * sizeof(lapack_int));
+    if (!w->evwork || !w->cwork || !w->iwork)
         goto fail;
     for (size_t i = 0; i < w->ncases; i++) {
         vibopt_static_case *c = &w->cases[i];
@@ -72,6 +82,8 @@ void vibopt_static_free(vibopt_static *w)
     free(w->rhs);
     free(w->ev);
     free(w->evwork);
+    free(w->cwork);
+    free(w->iwork);
     free(w);
 }
 
@@ -113,6 +125,11 @@ static vibopt_status singular_error(vibopt_static *w, const vibopt_problem *p,
                 len += (size_t)m;
         }
     }
+    if (w->rcond > 0)
+        return VO_ERR(w, VIBOPT_ESINGULAR,
+                      "stiffness matrix is nearly singular (reciprocal condition number %.2g "
+                      "< %g): unrestrained DOFs (mode mostly in) %s; add or stiffen mounts",
+                      w->rcond, VO_STATIC_RCOND_MIN, len ? list : "unknown");
     return VO_ERR(w, VIBOPT_ESINGULAR,
                   "stiffness matrix is singular: unrestrained DOFs (mode mostly in) %s; add or "
                   "stiffen mounts", len ? list : "unknown");
@@ -139,15 +156,20 @@ static void body_result(const vibopt_problem *p, size_t b, const double *q,
     }
     r->tilt = sqrt(t2);
     double a2 = al[0] * al[0] + al[1] * al[1] + al[2] * al[2];
-    r->has_center_of_rotation = a2 > 0;
-    if (a2 > 0) {
-        const double *cg = p->bodies[b].cog;
-        r->center_of_rotation[0] = cg[0] + (al[1] * x[2] - al[2] * x[1]) / a2;
-        r->center_of_rotation[1] = cg[1] + (al[2] * x[0] - al[0] * x[2]) / a2;
-        r->center_of_rotation[2] = cg[2] + (al[0] * x[1] - al[1] * x[0]) / a2;
-    } else {
-        memset(r->center_of_rotation, 0, sizeof r->center_of_rotation);
-    }
+    memset(r->center_of_rotation, 0, sizeof r->center_of_rotation);
+    r->has_center_of_rotation = 0;
+    if (!(a2 > 0))
+        return;
+    /* a tiny rotation puts the point astronomically far away: beyond 1000 L (L the RMS
+     * mount distance) the motion is reported as a pure translation (README, "Static") */
+    double d[3] = {(al[1] * x[2] - al[2] * x[1]) / a2, (al[2] * x[0] - al[0] * x[2]) / a2,
+                   (al[0] * x[1] - al[1] * x[0]) / a2};
+    double L = vo_body_mount_rms(p, b), dist = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (!(dist <= VO_CENTER_OF_ROTATION_MAX * L))
+        return;
+    r->has_center_of_rotation = 1;
+    for (int i = 0; i < 3; i++)
+        r->center_of_rotation[i] = p->bodies[b].cog[i] + d[i];
 }
 
 vibopt_status vibopt_static_solve(vibopt_static *w, const vibopt_problem *p,
@@ -158,7 +180,15 @@ vibopt_status vibopt_static_solve(vibopt_static *w, const vibopt_problem *p,
         return VO_ERR(w, VIBOPT_EARG, "static workspace does not match the problem");
     memcpy(w->Kf, s->K, n * n * sizeof(double));
     lapack_int ln = (lapack_int)n;
+    w->rcond = 0;
     if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', ln, w->Kf, ln) != 0)
+        return singular_error(w, p, s);
+    /* a factor that exists can still give astronomically large deflections: refuse a K
+     * whose condition makes the solution meaningless (README, "Static load cases") */
+    double anorm = LAPACKE_dlansy_work(LAPACK_COL_MAJOR, '1', 'L', ln, s->K, ln, w->cwork);
+    if (LAPACKE_dpocon_work(LAPACK_COL_MAJOR, 'L', ln, w->Kf, ln, anorm, &w->rcond, w->cwork,
+                            w->iwork) != 0 ||
+        !(w->rcond >= VO_STATIC_RCOND_MIN))
         return singular_error(w, p, s);
     if (w->ncases == 0)
         return VIBOPT_OK;

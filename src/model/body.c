@@ -1,0 +1,19 @@
+/* body.c: geometric facts of a body and its mounts that several stages need. */
+#include <math.h>
+#include "model/problem_impl.h"
+
+double vo_body_mount_rms(const vibopt_problem *p, size_t b)
+{
+    const double *g = p->bodies[b].cog;
+    double r2 = 0;
+    size_t nm = 0;
+    for (size_t i = 0; i < p->nmounts; i++) {
+        const vo_mount *m = &p->mounts[i];
+        if (m->body != b && m->to != b)
+            continue;
+        for (int a = 0; a < 3; a++)
+            r2 += (m->pos[a] - g[a]) * (m->pos[a] - g[a]);
+        nm++;
+    }
+    return nm ? sqrt(r2 / (double)nm) : 0.0;
+}
