@@ -41,4 +41,9 @@ VIBOPT_API int vibopt_problem_has_design(const vibopt_problem *p);
  * --check (defined with the other printers in src/output/summary.c). */
 VIBOPT_API void vibopt_problem_describe(const vibopt_problem *p, FILE *out);
 
+/* Plausibility warnings of the last load ("FILE:LINE:COLUMN: key: text", owned by p):
+ * values that are valid but look like a slip (mm read as m, rpm read as Hz, ...). */
+VIBOPT_API size_t vibopt_problem_warning_count(const vibopt_problem *p);
+VIBOPT_API const char *vibopt_problem_warning(const vibopt_problem *p, size_t i);
+
 #endif

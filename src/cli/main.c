@@ -277,6 +277,8 @@ static int run_file(const cli_opts *o, const char *path)
     }
     vibopt_status st = vibopt_problem_load(p, path);
     int rc;
+    for (size_t i = 0; st == VIBOPT_OK && i < vibopt_problem_warning_count(p); i++)
+        fprintf(stderr, "vibopt: warning: %s\n", vibopt_problem_warning(p, i));
     if (st != VIBOPT_OK) {
         fprintf(stderr, "vibopt: %s\n", vibopt_errmsg(p));
         rc = exit_code(st);

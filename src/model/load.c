@@ -167,6 +167,7 @@ static vibopt_status parse_document(vibopt_problem *p, vo_pctx *c, const char *t
     } else if ((st = vo_pcheck_tree(c, fy_document_root(doc))) == VIBOPT_OK &&
                (st = vo_parse_root(c, fy_document_root(doc))) == VIBOPT_OK &&
                (st = check_variants(c, fy_document_root(doc))) == VIBOPT_OK &&
+               (st = vo_plausibility(p)) == VIBOPT_OK &&
                (more = fy_parse_load_document(fyp)) != NULL) {
         /* a second document would be silently ignored: typos must not be */
         c->plen = 0;

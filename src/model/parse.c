@@ -104,6 +104,11 @@ static vibopt_status parse_gravity(vo_pctx *c, struct fy_node *root)
     int has;
     double *g = c->p->gravity;
     VO_TRY(vo_pvec(c, root, "gravity", VO_Q_ACCELERATION, 0, 3, g, &has));
+    if (has) {
+        struct fy_node *k;
+        vo_pget(root, "gravity", &k);
+        c->p->gravity_loc = vo_pnode_loc(c, k);
+    }
     if (has && g[0] == 0 && g[1] == 0 && g[2] == 0) {
         struct fy_node *k, *v = vo_pget(root, "gravity", &k);
         vo_ppush_key(c, "gravity", k);

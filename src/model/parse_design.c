@@ -115,6 +115,11 @@ vibopt_status vo_parse_engine(vo_pctx *c, struct fy_node *n)
     VO_TRY(vo_pdir(c, n, "crank_axis", 0, e->crank_axis, NULL));
     VO_TRY(parse_speed_band(c, n, "idle", e->idle, &e->has_idle));
     VO_TRY(parse_speed_band(c, n, "cruise", e->cruise, &e->has_cruise));
+    struct fy_node *ik, *ck;
+    vo_pget(n, "idle", &ik);
+    vo_pget(n, "cruise", &ck);
+    e->idle_loc = ik ? vo_pnode_loc(c, ik) : (vo_loc){0, 0};
+    e->cruise_loc = ck ? vo_pnode_loc(c, ck) : (vo_loc){0, 0};
     VO_TRY(parse_orders(c, n));
     VO_TRY(vo_pnum(c, n, "margin", VO_Q_PERCENT, VO_NONNEG, &e->margin, NULL));
     if (!(e->margin < 1)) {

@@ -39,11 +39,14 @@ void vibopt_problem_free(vibopt_problem *p)
     if (!p)
         return;
     if (p->is_view) {
-        /* a view owns only its mounts array; names belong to the original */
+        /* a view owns only its mounts array; names and warnings belong to the original */
         free(p->mounts);
         free(p);
         return;
     }
+    for (size_t i = 0; i < p->nwarnings; i++)
+        free(p->warnings[i]);
+    free(p->warnings);
     for (size_t i = 0; i < p->nmounts; i++)
         free(p->mounts[i].name);
     free(p->mounts);

@@ -107,6 +107,7 @@ typedef struct vo_engine {
     double crank_axis[3]; /* unit; default x */
     double idle[2], cruise[2];   /* Hz (rpm/60); has_* says which were given */
     int has_idle, has_cruise;
+    vo_loc idle_loc, cruise_loc; /* where they were written (plausibility warnings) */
     size_t norders;       /* >= 1 when present */
     double *orders;       /* multiples of crank speed; "firing" resolves to cylinders*2/strokes */
     double margin;        /* fraction, e.g. 0.15 */
@@ -222,6 +223,7 @@ struct vibopt_problem {
     char *file;           /* path as given */
     char *name;           /* name: or the file name without extension; names results/NAME */
     double gravity[3];    /* m/s^2 */
+    vo_loc gravity_loc;   /* of the gravity: key (0:0 when the default is used) */
     size_t nbodies, nmounts, nloads, nshocks, nharmonics; /* lengths of the arrays below */
     vo_body *bodies;      /* in file order: body i owns DOFs 6 i .. 6 i + 5 */
     vo_mount *mounts;
@@ -232,6 +234,8 @@ struct vibopt_problem {
     vo_design design;     /* design.present 0 when absent */
     vo_study_def *study;  /* the `study:` section, NULL when absent */
     int is_view;          /* 1: only mounts is owned (see vo_problem_view) */
+    size_t nwarnings;     /* plausibility warnings of the reader (model/plausible.c) */
+    char **warnings;      /* "FILE:LINE:COLUMN: key: text", owned */
     char errmsg[VO_ERRMSG_MAX]; /* the last failure's message (vibopt_errmsg) */
 };
 
@@ -251,6 +255,11 @@ size_t vo_bands(const vibopt_problem *p, vo_band *out, size_t max);
 /* vo_body_mount_rms: L, the RMS distance from body b's COG of the mounts attached to it
  * (either end); 0 when it has none (model/body.c). */
 double vo_body_mount_rms(const vibopt_problem *p, size_t b);
+
+/* vo_plausibility: warn (p->warnings) about the classic slips a valid file can still hold:
+ * millimetres or N/mm read as metres or N/m, rpm read as Hz, a mass in tonnes, inertia in
+ * kg mm^2, gravity pointing up. VIBOPT_ENOMEM is the only failure (model/plausible.c). */
+vibopt_status vo_plausibility(vibopt_problem *p);
 
 /* DOF label "body.x" etc. into buf (size >= 64+8). */
 void vo_dof_label(const vibopt_problem *p, size_t dof, char *buf, size_t len);

@@ -31,8 +31,11 @@ static const unit_def unit_table[] = {
     {VO_Q_FORCE, "kN", 1e3},
     {VO_Q_FORCE, "lbf", LBF},
     {VO_Q_MOMENT, "N*m", 1.0},
+    {VO_Q_MOMENT, "Nm", 1.0},       /* "Nm", "N.m": as written on drawings */
     {VO_Q_MOMENT, "N*mm", 1e-3},
+    {VO_Q_MOMENT, "Nmm", 1e-3},
     {VO_Q_MOMENT, "kN*m", 1e3},
+    {VO_Q_MOMENT, "kNm", 1e3},
     {VO_Q_MOMENT, "lbf*in", LBF * INCH},
     {VO_Q_STIFFNESS, "N/m", 1.0},
     {VO_Q_STIFFNESS, "N/mm", 1e3},
@@ -40,6 +43,7 @@ static const unit_def unit_table[] = {
     {VO_Q_STIFFNESS, "kN/mm", 1e6},
     {VO_Q_STIFFNESS, "lbf/in", LBF / INCH},
     {VO_Q_ROT_STIFFNESS, "N*m/rad", 1.0},
+    {VO_Q_ROT_STIFFNESS, "Nm/rad", 1.0},
     {VO_Q_ROT_STIFFNESS, "N*m/deg", 180.0 / VO_PI},
     {VO_Q_ROT_STIFFNESS, "N*mm/rad", 1e-3},
     {VO_Q_ROT_STIFFNESS, "kN*m/rad", 1e3},
@@ -144,7 +148,7 @@ vo_quantity vo_quantity_from_key(const char *key)
 
 static int is_blank(char ch) { return ch == ' ' || ch == '\t'; }
 
-/* Normalise a unit: drop blanks around '*' '/' '^', turn other blank runs and "·" into '*',
+/* Normalise a unit: drop blanks around '*' '/' '^', turn other blank runs, '.' and "·" into '*',
  * and "²" into "^2" ("N s/mm" -> "N*s/mm"). Returns 0 when it does not fit out. */
 static int unit_normalise(const char *s, size_t len, char out[UNIT_MAX])
 {
@@ -158,7 +162,9 @@ static int unit_normalise(const char *s, size_t len, char out[UNIT_MAX])
             pending_blank = 1;
             continue;
         }
-        if (ch == 0xC2 && i + 1 < len && (unsigned char)s[i + 1] == 0xB7) {
+        if (ch == '.') {
+            rep = "*"; /* "N.m" */
+        } else if (ch == 0xC2 && i + 1 < len && (unsigned char)s[i + 1] == 0xB7) {
             rep = "*", i++;
         } else if (ch == 0xC2 && i + 1 < len && (unsigned char)s[i + 1] == 0xB2) {
             rep = "^2", i++;
@@ -303,8 +309,8 @@ static vibopt_status wrong_unit(vo_quantity q, const char *text, size_t len, con
     if (unit_normalise(unit, ulen, norm))
         other = unit_find(VO_NQUANTITIES, norm);
     if (q == VO_Q_NONE)
-        snprintf(err, VO_UNITS_ERR_MAX, "expected a plain number without unit, got '%.*s'", tl,
-                 text);
+        snprintf(err, VO_UNITS_ERR_MAX,
+                 "expected a plain number without unit (or a percent), got '%.*s'", tl, text);
     else if (other)
         snprintf(err, VO_UNITS_ERR_MAX, "expected %s (%s), got '%.*s' which is %s",
                  vo_quantity_a(q), vo_quantity_units(q), tl, text, vo_quantity_a(other->q));
@@ -346,6 +352,8 @@ vibopt_status vo_units_parse(const vo_units *u, vo_quantity q, const char *text,
     trim(&unit, &ulen);
     if (!ulen) {
         scale = u->scale[q];
+    } else if (q == VO_Q_NONE && ulen == 1 && unit[0] == '%') {
+        scale = 0.01; /* any dimensionless number may be a percent: "12%" is 0.12 */
     } else if (q == VO_Q_NONE || !vo_units_lookup(q, unit, ulen, &scale)) {
         return wrong_unit(q, s, len, unit, ulen, err);
     }

@@ -31,5 +31,38 @@ else
     bad "results.json differs between OPENBLAS_NUM_THREADS=1 and 2"
 fi
 
+# plausibility warnings: each classic slip is named, the file stays valid
+expect_rc 0 "a file of slips is still valid" "$VIBOPT" --check tests/problems/slips.problem
+for w in "bodies\[0\].mass: 0.192 kg is very light" "bodies\[0\].inertia: a radius of gyration" \
+         "mounts\[0\].position: .* m from the COG" "mounts\[0\].stiffness: rates of at most 220 N/m" \
+         "engine.idle: up to 850 Hz" "harmonics\[0\].range: up to 6000 Hz" "gravity: points up"; do
+    grep -q "warning: tests/problems/slips.problem:[0-9]*:[0-9]*: $w" "$T/err" && ok "warns: $w" \
+        || bad "no warning: $w"
+done
+expect_rc 0 "the engine example gives no plausibility warning" "$VIBOPT" --check problems/engine.problem
+grep -q "warning" "$T/err" && bad "engine.problem warned: $(cat "$T/err")" || ok "engine.problem: no warning"
+
+# moments as written on drawings, and a percent for a dimensionless number
+cat > "$T/units.problem" <<'YAML'
+vibopt: 1
+units: {length: mm, stiffness: N/mm}
+bodies: [{name: b, mass: 120, cog: [0, 0, 0], inertia: {Ixx: 5, Iyy: 6, Izz: 7}}]
+mounts:
+  - {name: m1, position: [200, 150, 0], stiffness: [100, 100, 200], loss_factor: 12%}
+  - {name: m2, position: [-200, 150, 0], stiffness: [100, 100, 200]}
+  - {name: m3, position: [0, -150, 50], stiffness: [100, 100, 200]}
+loads:
+  - {name: a, body: b, moment: [0, 320 Nm, 0]}
+  - {name: b, body: b, moment: [0, 320 N.m, 0]}
+  - {name: c, body: b, moment: [0, 0.32 kNm, 0]}
+YAML
+expect_rc 0 "Nm, N.m, kNm and 12% are accepted" "$VIBOPT" --analyze --quiet --no-plots "$T/units.problem" --out "$T/units"
+python3 - "$T/units/results.json" <<'PY' && ok "the three moments are the same load" || bad "Nm/N.m/kNm differ"
+import json, sys
+s = json.load(open(sys.argv[1]))["static"]
+r = [c["bodies"][0]["rotation"][1] for c in s]
+assert r[0] != 0 and abs(r[1] - r[0]) < 1e-15 and abs(r[2] - r[0]) < 1e-15, r
+PY
+
 if [ "$fails" -ne 0 ]; then echo "honest.sh: $fails failure(s)"; exit 1; fi
 echo "honest.sh: all passed"

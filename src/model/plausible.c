@@ -1,0 +1,119 @@
+/* plausible.c: warnings about the classic slips that still make a valid file (README,
+ * "Plausibility warnings"): the numbers are accepted, but a person should look again. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "model/parse_impl.h"
+
+/* Thresholds: far outside any car or truck powertrain, well inside the slips they catch
+ * (a factor of 1000 for mm read as m or N/mm read as N/m, 60 for rpm read as Hz). */
+#define MASS_MIN 1.0            /* kg: a 0.192 kg "powertrain" is t or a typo */
+#define GYRATION_MAX 5.0        /* m: sqrt(I / m); kg mm^2 read as kg m^2 gives ~300 m */
+#define DISTANCE_MAX 20.0       /* m: a mount or COG this far out is mm read as m */
+#define RATE_MIN 1000.0         /* N/m: engine mounts are 1e4 to 1e7 N/m */
+#define IDLE_MAX 50.0           /* Hz: 3000 rpm; [750, 850] read as Hz gives 850 */
+#define CRUISE_MAX 250.0        /* Hz: 15000 rpm */
+#define RANGE_MAX 1000.0        /* Hz: a harmonic sweep beyond this was written in rpm */
+
+static vibopt_status warn(vibopt_problem *p, vo_loc at, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+static vibopt_status warn(vibopt_problem *p, vo_loc at, const char *fmt, ...)
+{
+    char text[VO_ERRMSG_MAX];
+    int n = snprintf(text, sizeof text, "%s:%d:%d: ", p->file ? p->file : "problem",
+                     at.line > 0 ? at.line : 1, at.col > 0 ? at.col : 1);
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(text + n, sizeof text - (size_t)n, fmt, ap);
+    va_end(ap);
+    char **w = realloc(p->warnings, (p->nwarnings + 1) * sizeof *w);
+    if (!w)
+        return VIBOPT_ENOMEM;
+    p->warnings = w;
+    if (!(w[p->nwarnings] = strdup(text)))
+        return VIBOPT_ENOMEM;
+    p->nwarnings++;
+    return VIBOPT_OK;
+}
+
+static double norm3(const double v[3]) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+static vibopt_status check_bodies(vibopt_problem *p)
+{
+    for (size_t b = 0; b < p->nbodies; b++) {
+        const vo_body *bd = &p->bodies[b];
+        double imax = fmax(bd->J[0], fmax(bd->J[4], bd->J[8]));
+        if (bd->mass < MASS_MIN)
+            VO_TRY(warn(p, bd->loc, "bodies[%zu].mass: %g kg is very light for a powertrain "
+                        "(bare masses are kg; was it tonnes?)", b, bd->mass));
+        if (sqrt(imax / bd->mass) > GYRATION_MAX)
+            VO_TRY(warn(p, bd->loc, "bodies[%zu].inertia: a radius of gyration of %.3g m for "
+                        "%g kg: bare inertias are kg*m^2 (were they kg*mm^2? write the unit)",
+                        b, sqrt(imax / bd->mass), bd->mass));
+        if (norm3(bd->cog) > DISTANCE_MAX)
+            VO_TRY(warn(p, bd->loc, "bodies[%zu].cog: %.4g m from the origin: bare lengths are "
+                        "metres (for mm add units: {length: mm})", b, norm3(bd->cog)));
+    }
+    return VIBOPT_OK;
+}
+
+static vibopt_status check_mounts(vibopt_problem *p)
+{
+    for (size_t i = 0; i < p->nmounts; i++) {
+        const vo_mount *m = &p->mounts[i];
+        const double *g = p->bodies[m->body].cog;
+        double d[3] = {m->pos[0] - g[0], m->pos[1] - g[1], m->pos[2] - g[2]};
+        /* the stiffest axis: one soft or zero axis is a design choice (a torque rod) */
+        double kmax = fmax(m->k[0], fmax(m->k[1], m->k[2]));
+        if (norm3(d) > DISTANCE_MAX)
+            VO_TRY(warn(p, m->loc, "mounts[%zu].position: %.4g m from the COG of %s: bare "
+                        "lengths are metres (for mm add units: {length: mm})", i, norm3(d),
+                        p->bodies[m->body].name));
+        if (kmax > 0 && kmax < RATE_MIN)
+            VO_TRY(warn(p, m->loc, "mounts[%zu].stiffness: rates of at most %g N/m are very "
+                        "soft for an engine mount: bare rates are N/m (for N/mm add units: "
+                        "{stiffness: N/mm})", i, kmax));
+    }
+    return VIBOPT_OK;
+}
+
+static vibopt_status check_speeds(vibopt_problem *p)
+{
+    const vo_engine *e = &p->engine;
+    if (e->present && e->has_idle && e->idle[1] > IDLE_MAX)
+        VO_TRY(warn(p, e->idle_loc, "engine.idle: up to %g Hz (%g rpm): bare speeds are Hz; "
+                    "write the unit, e.g. [750 rpm, 850 rpm]", e->idle[1], 60 * e->idle[1]));
+    if (e->present && e->has_cruise && e->cruise[1] > CRUISE_MAX)
+        VO_TRY(warn(p, e->cruise_loc, "engine.cruise: up to %g Hz (%g rpm): bare speeds are "
+                    "Hz; write the unit, e.g. [2000 rpm, 3000 rpm]", e->cruise[1],
+                    60 * e->cruise[1]));
+    for (size_t i = 0; i < p->nharmonics; i++)
+        if (p->harmonics[i].range[1] > RANGE_MAX)
+            VO_TRY(warn(p, p->harmonics[i].loc, "harmonics[%zu].range: up to %g Hz: was it "
+                        "written in rpm? write the unit (rpm)", i, p->harmonics[i].range[1]));
+    return VIBOPT_OK;
+}
+
+vibopt_status vo_plausibility(vibopt_problem *p)
+{
+    VO_TRY(check_bodies(p));
+    VO_TRY(check_mounts(p));
+    VO_TRY(check_speeds(p));
+    if (p->gravity[2] > 0)
+        VO_TRY(warn(p, p->gravity_loc, "gravity: points up (+z); z is up in the global frame, "
+                    "so gravity is normally [0, 0, -9.80665]"));
+    return VIBOPT_OK;
+}
+
+size_t vibopt_problem_warning_count(const vibopt_problem *p) { return p ? p->nwarnings : 0; }
+
+const char *vibopt_problem_warning(const vibopt_problem *p, size_t i)
+{
+    return p && i < p->nwarnings ? p->warnings[i] : "";
+}
