@@ -290,25 +290,30 @@ static inline void fx_engine_design(vibopt_problem *p)
     fx_term(p, VIBOPT_TERM_CENTER_OF_STIFFNESS, 0.2);
     fx_term(p, VIBOPT_TERM_TILT, 0.2);
     fx_term(p, VIBOPT_TERM_FREQUENCY_PLACEMENT, 1);
-    vo_constraint *c = p->design.cons;
-    c[VIBOPT_CONS_FREQUENCY].enabled = 1;
-    c[VIBOPT_CONS_FREQUENCY].has_min = c[VIBOPT_CONS_FREQUENCY].has_max = 1;
-    c[VIBOPT_CONS_FREQUENCY].min = 5;
-    c[VIBOPT_CONS_FREQUENCY].max = 18;
+    vo_constraint *c = vo_design_add_constraint(&p->design, VIBOPT_CONS_FREQUENCY);
+    c->has_min = c->has_max = 1;
+    c->min = 5;
+    c->max = 18;
     const size_t zrx[2] = {2, 3};
-    c[VIBOPT_CONS_DECOUPLING].enabled = c[VIBOPT_CONS_DECOUPLING].has_min = 1;
-    c[VIBOPT_CONS_DECOUPLING].min = 0.85;
-    c[VIBOPT_CONS_DECOUPLING].ndofs = 2;
-    c[VIBOPT_CONS_DECOUPLING].dofs = fx_dofs(2, zrx);
-    c[VIBOPT_CONS_STATIC_DEFLECTION].enabled = c[VIBOPT_CONS_STATIC_DEFLECTION].has_max = 1;
-    c[VIBOPT_CONS_STATIC_DEFLECTION].max = 0.005;
-    c[VIBOPT_CONS_TILT].enabled = c[VIBOPT_CONS_TILT].has_max = 1;
-    c[VIBOPT_CONS_TILT].max = 0.5 * VO_PI / 180;
+    c = vo_design_add_constraint(&p->design, VIBOPT_CONS_DECOUPLING);
+    c->has_min = 1;
+    c->min = 0.85;
+    c->ndofs = 2;
+    c->dofs = fx_dofs(2, zrx);
+    c = vo_design_add_constraint(&p->design, VIBOPT_CONS_STATIC_DEFLECTION);
+    c->has_max = 1;
+    c->max = 0.005;
+    c->load = 0;
+    c = vo_design_add_constraint(&p->design, VIBOPT_CONS_TILT);
+    c->has_max = 1;
+    c->max = 0.5 * VO_PI / 180;
+    c->load = 0;
     if (p->nshocks) {
         fx_term(p, VIBOPT_TERM_SHOCK_DEFLECTION, 0.2);
-        c[VIBOPT_CONS_SHOCK_DEFLECTION].enabled = c[VIBOPT_CONS_SHOCK_DEFLECTION].has_max = 1;
-        c[VIBOPT_CONS_SHOCK_DEFLECTION].max = 1.0;
-        c[VIBOPT_CONS_SHOCK_DEFLECTION].shock = 0;
+        c = vo_design_add_constraint(&p->design, VIBOPT_CONS_SHOCK_DEFLECTION);
+        c->has_max = 1;
+        c->max = 1.0;
+        c->shock = 0;
     }
     fx_optimizer(p, "auto", 20000, 16, 1);
 }

@@ -346,8 +346,9 @@ static void frequency_rows_should_be_the_eigenvalue_sensitivity(void **state)
     fx_var(p, "tilt-a", VO_PARAM_ORI_A, -0.5, 0.5, 2, (size_t)0, 1.0, (size_t)1, -1.0);
     fx_var(p, "front-ku", VO_PARAM_K_U, 5e4, 4e5, 2, (size_t)0, 1.0, (size_t)1, 1.0);
     fx_var(p, "rear-z", VO_PARAM_POS_Z, -0.1, 0, 2, (size_t)2, 1.0, (size_t)3, 1.0);
-    vo_constraint *c = &p->design.cons[VIBOPT_CONS_FREQUENCY];
-    c->enabled = c->has_min = c->has_max = 1;
+    vo_constraint *c = vo_design_add_constraint(&p->design, VIBOPT_CONS_FREQUENCY);
+    assert_non_null(c);
+    c->has_min = c->has_max = 1;
     c->min = 4.2;
     c->max = 13.7;
     const double x[3] = {0.31, 1.62e5, -0.047};
@@ -396,6 +397,46 @@ static void failed_analysis_should_give_penalties_not_nan(void **state)
     vibopt_problem_free(p);
 }
 
+/* tests/problems/constraint-lists.problem: two static_deflection constraints, travel
+ * with a 2 mm rebound limit, and bands, against the hand values in the file's header. */
+static void constraint_lists_travel_and_bands_should_match_hand_values(void **state)
+{
+    (void)state;
+    vibopt_problem *p = vibopt_problem_create();
+    assert_int_equal(vibopt_problem_load(p, "problems/constraint-lists.problem"), VIBOPT_OK);
+    vibopt_objective *o = vibopt_objective_create(p);
+    assert_non_null(o);
+    assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
+    const vibopt_objective_result *r = vibopt_objective_last(o);
+    double w = 200 * 9.80665 / 4 / 200e3, u = 500.0 / 4 / 100e3;
+    assert_int_equal(r->nchecks, 4);
+    const vibopt_check *c = r->checks;
+    assert_int_equal(c[0].cons, VIBOPT_CONS_STATIC_DEFLECTION);
+    assert_string_equal(c[0].subject, "weight");
+    assert_true(fabs(c[0].value - w) < 1e-12 && c[0].satisfied);
+    assert_string_equal(c[1].subject, "push");
+    assert_true(fabs(c[1].value - u) < 1e-12 && !c[1].satisfied && fabs(c[1].limit - 1e-3) < 1e-15);
+    /* travel: fl's rebound limit of 2 mm under the weight is the worst, w / 2 mm */
+    assert_int_equal(c[2].cons, VIBOPT_CONS_TRAVEL);
+    assert_true(fabs(c[2].value - w / 2e-3) < 1e-9 && !c[2].satisfied);
+    /* bands: the deepest of the modes in [9.5, 11] Hz, the vertical one (hand value) among
+     * them */
+    const vibopt_modes *m = vibopt_modal_result(o->modal);
+    double kz = 4 * 200e3, fz = sqrt(kz / 200) / (2 * VO_PI), deepest = 0, fz_found = 0;
+    for (size_t i = 0; i < m->n; i++) {
+        double f = m->freq_hz[i];
+        if (f > 9.5 && f < 11)
+            deepest = fmax(deepest, fmin(f - 9.5, 11 - f));
+        fz_found = fabs(f - fz) < 1e-9 ? f : fz_found;
+    }
+    assert_true(fz_found > 0);
+    assert_int_equal(c[3].cons, VIBOPT_CONS_BANDS);
+    assert_true(c[3].limit == 0 && !c[3].satisfied);
+    assert_true(fabs(c[3].value - deepest) < 1e-12 && deepest >= fmin(fz - 9.5, 11 - fz));
+    vibopt_objective_free(o);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -411,6 +452,7 @@ int main(void)
         cmocka_unit_test(gradient_should_match_finite_differences),
         cmocka_unit_test(frequency_rows_should_be_the_eigenvalue_sensitivity),
         cmocka_unit_test(failed_analysis_should_give_penalties_not_nan),
+        cmocka_unit_test(constraint_lists_travel_and_bands_should_match_hand_values),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

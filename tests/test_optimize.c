@@ -95,8 +95,9 @@ static vibopt_problem *windowed(double fmin, double fmax)
             1.0, (size_t)3, 1.0);
     fx_var(p, "x", VO_PARAM_POS_X, 0.2, 0.4, 2, (size_t)0, 1.0, (size_t)1, 1.0);
     fx_term(p, VIBOPT_TERM_CENTER_OF_STIFFNESS, 1);
-    vo_constraint *c = &p->design.cons[VIBOPT_CONS_FREQUENCY];
-    c->enabled = c->has_min = c->has_max = 1;
+    vo_constraint *c = vo_design_add_constraint(&p->design, VIBOPT_CONS_FREQUENCY);
+    assert_non_null(c);
+    c->has_min = c->has_max = 1;
     c->min = fmin;
     c->max = fmax;
     fx_optimizer(p, "auto", 2000, 3, 3);

@@ -225,8 +225,10 @@ static void check_full_design(const vibopt_problem *p)
     near(d->terms[VIBOPT_TERM_TRANSMISSIBILITY].weight, 1, "default weight");
     near(d->terms[VIBOPT_TERM_TRA_ALIGNMENT].weight, 0.5, "scalar weight");
     const vo_constraint *c = d->cons;
-    for (int k = 0; k < VIBOPT_NCONS; k++)
-        assert_true(c[k].enabled);
+    /* one constraint of each of the first five kinds, stored in kind order */
+    assert_int_equal(d->ncons, VIBOPT_CONS_SHOCK_DEFLECTION + 1);
+    for (int k = 0; k <= VIBOPT_CONS_SHOCK_DEFLECTION; k++)
+        assert_int_equal(c[k].kind, k);
     assert_true(c[VIBOPT_CONS_FREQUENCY].has_min && c[VIBOPT_CONS_FREQUENCY].has_max);
     near(c[VIBOPT_CONS_FREQUENCY].min, 5, "CPM");
     near(c[VIBOPT_CONS_FREQUENCY].max, 18, "Hz");

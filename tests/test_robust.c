@@ -88,12 +88,21 @@ static void analysis_should_warn_about_nearly_unrestrained_dof(void **state)
 {
     (void)state;
     vibopt_problem *p = fx_prism();
+    /* almost nothing holds the body along x: a 0.001 Hz mode, K still solvable (rcond
+     * about 1e-7) */
     for (size_t m = 0; m < 4; m++)
-        p->mounts[m].k[0] = 1e-7; /* almost nothing holds the body along x */
+        p->mounts[m].k[0] = 1e-2;
     vibopt_analysis *a = vibopt_analysis_create(p);
     assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
     assert_true(vibopt_analysis_warning_count(a) >= 1);
     assert_non_null(strstr(vibopt_analysis_warning(a, 0), "prism.x"));
+    vibopt_analysis_free(a);
+    /* 1e-7 N/m: rcond below 1e-12, so the static solve is refused, naming the DOF */
+    for (size_t m = 0; m < 4; m++)
+        p->mounts[m].k[0] = 1e-7;
+    a = vibopt_analysis_create(p);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_ESINGULAR);
+    assert_non_null(strstr(vibopt_analysis_errmsg(a), "prism.x"));
     vibopt_analysis_free(a);
     vibopt_problem_free(p);
 }

@@ -18,7 +18,9 @@ typedef struct vibopt_check {
     int cons;             /* vibopt_cons */
     const char *name;     /* static: vibopt_constraint_name(cons) */
     const char *bound;    /* static: "min" or "max" */
-    double value, limit;
+    const char *subject;  /* the load case or shock checked (owned by the problem), NULL
+                           * when the check covers several or none */
+    double value, limit;  /* SI: Hz, fraction, m, rad, fraction of travel; bands: Hz */
     int satisfied;
 } vibopt_check;
 

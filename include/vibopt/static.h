@@ -17,6 +17,9 @@ typedef struct vibopt_static_body {
 typedef struct vibopt_static_mount {
     double deflection[3];         /* local u v w, m */
     double force[3];              /* local, -k * deflection, N */
+    double travel_used[3];        /* signed share of the travel on the deflected side (README,
+                                   * "Travel"): > 0 jounce, < 0 rebound; 0 without travel */
+    int has_travel;               /* 1 when the mount has travel limits */
 } vibopt_static_mount;
 
 typedef struct vibopt_static_case {

@@ -29,13 +29,16 @@ typedef enum vibopt_term {
     VIBOPT_NTERMS
 } vibopt_term;
 
-/* Constraints, in the order of the design.constraints keys. */
+/* Constraint kinds, in the order of the design.constraints keys; each kind may be one
+ * constraint or a list of them (README, "Constraints"). */
 #define VIBOPT_CONS_LIST(X)                                  \
     X(VIBOPT_CONS_FREQUENCY, "frequency")                     \
     X(VIBOPT_CONS_DECOUPLING, "decoupling")                   \
     X(VIBOPT_CONS_STATIC_DEFLECTION, "static_deflection")     \
     X(VIBOPT_CONS_TILT, "tilt")                               \
-    X(VIBOPT_CONS_SHOCK_DEFLECTION, "shock_deflection")
+    X(VIBOPT_CONS_SHOCK_DEFLECTION, "shock_deflection")     \
+    X(VIBOPT_CONS_TRAVEL, "travel")                           \
+    X(VIBOPT_CONS_BANDS, "bands")
 
 typedef enum vibopt_cons {
 #define VIBOPT_X_CONS(id, name) id,

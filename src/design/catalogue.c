@@ -94,6 +94,7 @@ static void apply_combo(vibopt_optimizer *h, const size_t *group, const size_t *
             memcpy(base[m].c, q->c, sizeof q->c);
         if (q->has_travel) {
             memcpy(base[m].travel, q->travel, sizeof q->travel);
+            base[m].limits = q->limits;
             base[m].has_travel = 1;
         }
         base[m].part = q->name;

@@ -15,8 +15,12 @@ static void plan_needs(vibopt_objective *o)
 {
     const vo_design *d = &o->p->design;
     o->need_static = o->p->nloads > 0;
-    o->need_shock = (d->terms[VIBOPT_TERM_SHOCK_DEFLECTION].enabled ||
-                     d->cons[VIBOPT_CONS_SHOCK_DEFLECTION].enabled) && o->p->nshocks > 0;
+    int shock_cons = 0;
+    for (size_t i = 0; i < d->ncons; i++)
+        shock_cons |= d->cons[i].kind == VIBOPT_CONS_SHOCK_DEFLECTION ||
+                      (d->cons[i].kind == VIBOPT_CONS_TRAVEL && d->cons[i].nshocks);
+    o->need_shock = (d->terms[VIBOPT_TERM_SHOCK_DEFLECTION].enabled || shock_cons) &&
+                    o->p->nshocks > 0;
     o->need_harm = d->terms[VIBOPT_TERM_TRANSMISSIBILITY].enabled && o->p->nharmonics > 0;
     for (int t = 0; t < VIBOPT_NTERMS; t++)
         o->res.enabled[t] = d->terms[t].enabled;
@@ -34,7 +38,6 @@ static int alloc_work(vibopt_objective *o)
     o->gm = calloc(ng1, sizeof(double));
     o->checks = calloc(o->nchecks ? o->nchecks : 1, sizeof *o->checks);
     o->phi_save = calloc(2 * o->n, sizeof(double));
-    o->nbands = vo_bands(o->p, NULL, 0);
     o->bands = calloc(o->nbands ? o->nbands : 1, sizeof *o->bands);
     o->nshock_ratio = 3 * o->nm * o->p->nshocks;
     o->shock_ratio = calloc(o->nshock_ratio ? o->nshock_ratio : 1, sizeof(double));
@@ -52,6 +55,7 @@ vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
     o->n = 6 * p->nbodies;
     o->nm = p->nmounts;
     plan_needs(o);
+    o->nbands = vo_bands(p, NULL, 0); /* the bands constraint's size depends on it */
     vo_constraints_count(o, &o->ng, &o->nchecks);
     if (!alloc_work(o))
         goto fail;
@@ -163,12 +167,10 @@ static vibopt_status shock_terms(vibopt_objective *o, const vibopt_modes *m)
     const vo_design *d = &o->p->design;
     vibopt_objective_result *r = &o->res;
     size_t ts = d->terms[VIBOPT_TERM_SHOCK_DEFLECTION].shock;
-    size_t cs = d->cons[VIBOPT_CONS_SHOCK_DEFLECTION].shock;
     int term_on = d->terms[VIBOPT_TERM_SHOCK_DEFLECTION].enabled;
-    int cons_on = d->cons[VIBOPT_CONS_SHOCK_DEFLECTION].enabled;
     for (size_t s = 0; s < o->p->nshocks; s++) {
         int in_term = term_on && (ts == VO_NONE || ts == s);
-        int in_cons = cons_on && (cs == VO_NONE || cs == s);
+        int in_cons = vo_constraints_use_shock(d, s);
         if (!in_term && !in_cons)
             continue;
         double *ratio = o->shock_ratio + 3 * o->nm * s;
@@ -326,15 +328,12 @@ static double eigen_sensitivity(vibopt_objective *o, const double *x, size_t j, 
     return (ep - em) / (2 * h);
 }
 
-/* Rows of the frequency constraint (the first g entries): df_r/dp = d(w^2)/dp / (8 pi^2 f_r),
- * replacing the central differences where the mode is simple. */
-static void frequency_rows(vibopt_objective *o, const double *x, const int *free, double *dg)
+/* The rows of one frequency constraint, from row on; returns the next row. */
+static size_t frequency_constraint_rows(vibopt_objective *o, const vo_constraint *c,
+                                        const double *x, const int *free, double *dg,
+                                        size_t row)
 {
-    const vo_constraint *c = &o->p->design.cons[VIBOPT_CONS_FREQUENCY];
     const vibopt_modes *m = vibopt_modal_result(o->modal);
-    if (!c->enabled || !dg || m->n == 0)
-        return;
-    size_t row = 0;
     for (int side = 0; side < 2; side++) {
         int on = side == 0 ? c->has_min : c->has_max;
         if (!on)
@@ -352,6 +351,23 @@ static void frequency_rows(vibopt_objective *o, const double *x, const int *free
                         scale * eigen_sensitivity(o, x, j, phi) / (8 * VO_PI * VO_PI * f);
         }
         row++;
+    }
+    return row;
+}
+
+/* Rows of the frequency constraints (the first g entries): df_r/dp = d(w^2)/dp / (8 pi^2 f_r),
+ * replacing the central differences where the mode is simple. */
+static void frequency_rows(vibopt_objective *o, const double *x, const int *free, double *dg)
+{
+    const vibopt_modes *m = vibopt_modal_result(o->modal);
+    size_t row = 0;
+    if (!dg || m->n == 0)
+        return;
+    /* the frequency constraints come first in g (kind order, model/design.c) */
+    for (size_t i = 0; i < o->p->design.ncons; i++) {
+        const vo_constraint *c = &o->p->design.cons[i];
+        if (c->kind == VIBOPT_CONS_FREQUENCY)
+            row = frequency_constraint_rows(o, c, x, free, dg, row);
     }
 }
 

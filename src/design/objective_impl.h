@@ -82,6 +82,9 @@ double vo_mount_deflection(const vibopt_static_case *c, size_t mount);
 /* Count the scaled constraint values and checks the design section asks for. */
 void vo_constraints_count(const vibopt_objective *o, size_t *ng, size_t *nchecks);
 
+/* 1 when a constraint of d needs shock s (a shock_deflection or travel constraint). */
+int vo_constraints_use_shock(const vo_design *d, size_t s);
+
 /* Fill o->g and o->checks from the evaluated design. */
 void vo_constraints_eval(vibopt_objective *o);
 

@@ -168,67 +168,91 @@ static size_t shock_count(const vibopt_problem *p, size_t shock)
     return shock == VO_NONE ? p->nshocks : (shock < p->nshocks ? 1 : 0);
 }
 
+/* How many scaled values g and reported checks constraint c adds (fixed for the
+ * objective's life, so that the optimiser sees a constant number of constraints). */
+static void cons_size(const vibopt_objective *o, const vo_constraint *c, size_t *g, size_t *k)
+{
+    const vibopt_problem *p = o->p;
+    size_t ng = 0, nk = 1;
+    switch (c->kind) {
+    case VIBOPT_CONS_FREQUENCY:
+        ng = nk = (size_t)(c->has_min != 0) + (size_t)(c->has_max != 0);
+        break;
+    case VIBOPT_CONS_DECOUPLING:
+        ng = c->has_min ? cons_dofs(c, o->n) : 0;
+        break;
+    case VIBOPT_CONS_STATIC_DEFLECTION:
+        ng = c->has_max && c->load < p->nloads ? o->nm : 0;
+        break;
+    case VIBOPT_CONS_TILT:
+        ng = c->has_max && c->load < p->nloads ? 1 : 0;
+        break;
+    case VIBOPT_CONS_SHOCK_DEFLECTION:
+        ng = c->has_max ? 3 * o->nm * shock_count(p, c->shock) : 0;
+        break;
+    case VIBOPT_CONS_TRAVEL:
+        ng = 3 * o->nm * (c->nloads + c->nshocks);
+        break;
+    case VIBOPT_CONS_BANDS:
+        ng = o->nbands ? o->n : 0;
+        break;
+    default:
+        break;
+    }
+    *g += ng;
+    *k += ng ? nk : 0;
+}
+
+int vo_constraints_use_shock(const vo_design *d, size_t s)
+{
+    for (size_t i = 0; i < d->ncons; i++) {
+        const vo_constraint *c = &d->cons[i];
+        if (c->kind == VIBOPT_CONS_SHOCK_DEFLECTION && (c->shock == VO_NONE || c->shock == s))
+            return 1;
+        for (size_t j = 0; c->kind == VIBOPT_CONS_TRAVEL && j < c->nshocks; j++)
+            if (c->shocks[j] == s)
+                return 1;
+    }
+    return 0;
+}
+
 void vo_constraints_count(const vibopt_objective *o, size_t *ng, size_t *nchecks)
 {
-    const vo_constraint *c = o->p->design.cons;
-    size_t g = 0, k = 0;
-    if (c[VIBOPT_CONS_FREQUENCY].enabled) {
-        g += (size_t)(c[VIBOPT_CONS_FREQUENCY].has_min != 0) + (size_t)(c[VIBOPT_CONS_FREQUENCY].has_max != 0);
-        k += (size_t)(c[VIBOPT_CONS_FREQUENCY].has_min != 0) + (size_t)(c[VIBOPT_CONS_FREQUENCY].has_max != 0);
-    }
-    if (c[VIBOPT_CONS_DECOUPLING].enabled && c[VIBOPT_CONS_DECOUPLING].has_min) {
-        g += cons_dofs(&c[VIBOPT_CONS_DECOUPLING], o->n);
-        k++;
-    }
-    if (c[VIBOPT_CONS_STATIC_DEFLECTION].enabled && c[VIBOPT_CONS_STATIC_DEFLECTION].has_max &&
-        c[VIBOPT_CONS_STATIC_DEFLECTION].load < o->p->nloads) {
-        g += o->nm;
-        k++;
-    }
-    if (c[VIBOPT_CONS_TILT].enabled && c[VIBOPT_CONS_TILT].has_max && c[VIBOPT_CONS_TILT].load < o->p->nloads) {
-        g++;
-        k++;
-    }
-    const vo_constraint *s = &c[VIBOPT_CONS_SHOCK_DEFLECTION];
-    if (s->enabled && s->has_max && shock_count(o->p, s->shock)) {
-        g += 3 * o->nm * shock_count(o->p, s->shock);
-        k++;
-    }
-    *ng = g;
-    *nchecks = k;
+    *ng = *nchecks = 0;
+    for (size_t i = 0; i < o->p->design.ncons; i++)
+        cons_size(o, &o->p->design.cons[i], ng, nchecks);
 }
 
-static void add_check(vibopt_objective *o, size_t *k, int cons, const char *bound, double value,
-                      double limit, double gmax)
+static void add_check(vibopt_objective *o, size_t *k, const vo_constraint *c, const char *bound,
+                      const char *subject, double value, double limit, double gmax)
 {
-    vibopt_check *c = &o->checks[(*k)++];
-    c->cons = cons;
-    c->name = vibopt_constraint_name(cons);
-    c->bound = bound;
-    c->value = value;
-    c->limit = limit;
-    c->satisfied = gmax <= VIBOPT_FEASIBILITY_TOL;
+    vibopt_check *ck = &o->checks[(*k)++];
+    ck->cons = (int)c->kind;
+    ck->name = vibopt_constraint_name((int)c->kind);
+    ck->bound = bound;
+    ck->subject = subject;
+    ck->value = value;
+    ck->limit = limit;
+    ck->satisfied = gmax <= VIBOPT_FEASIBILITY_TOL;
 }
 
-static void eval_frequency(vibopt_objective *o, size_t *g, size_t *k)
+static void eval_frequency(vibopt_objective *o, const vo_constraint *c, size_t *g, size_t *k)
 {
-    const vo_constraint *c = &o->p->design.cons[VIBOPT_CONS_FREQUENCY];
     const vibopt_modes *m = vibopt_modal_result(o->modal);
     if (c->has_min) {
         double f = m->freq_hz[0];
         o->g[*g] = (c->min - f) / scale_of(c->min);
-        add_check(o, k, VIBOPT_CONS_FREQUENCY, "min", f, c->min, o->g[(*g)++]);
+        add_check(o, k, c, "min", NULL, f, c->min, o->g[(*g)++]);
     }
     if (c->has_max) {
         double f = m->freq_hz[m->n - 1];
         o->g[*g] = (f - c->max) / scale_of(c->max);
-        add_check(o, k, VIBOPT_CONS_FREQUENCY, "max", f, c->max, o->g[(*g)++]);
+        add_check(o, k, c, "max", NULL, f, c->max, o->g[(*g)++]);
     }
 }
 
-static void eval_decoupling(vibopt_objective *o, size_t *g, size_t *k)
+static void eval_decoupling(vibopt_objective *o, const vo_constraint *c, size_t *g, size_t *k)
 {
-    const vo_constraint *c = &o->p->design.cons[VIBOPT_CONS_DECOUPLING];
     const vibopt_modes *m = vibopt_modal_result(o->modal);
     size_t cnt = cons_dofs(c, o->n);
     double worst = 1, gmax = -1;
@@ -239,12 +263,11 @@ static void eval_decoupling(vibopt_objective *o, size_t *g, size_t *k)
         gmax = fmax(gmax, c->min - e);
     }
     *g += cnt;
-    add_check(o, k, VIBOPT_CONS_DECOUPLING, "min", worst, c->min, gmax);
+    add_check(o, k, c, "min", NULL, worst, c->min, gmax);
 }
 
-static void eval_static(vibopt_objective *o, size_t *g, size_t *k)
+static void eval_static(vibopt_objective *o, const vo_constraint *c, size_t *g, size_t *k)
 {
-    const vo_constraint *c = &o->p->design.cons[VIBOPT_CONS_STATIC_DEFLECTION];
     const vibopt_static_case *sc = vibopt_static_case_get(o->stat, c->load);
     double worst = 0;
     for (size_t i = 0; i < o->nm; i++) {
@@ -253,21 +276,19 @@ static void eval_static(vibopt_objective *o, size_t *g, size_t *k)
         worst = fmax(worst, d);
     }
     *g += o->nm;
-    add_check(o, k, VIBOPT_CONS_STATIC_DEFLECTION, "max", worst, c->max,
+    add_check(o, k, c, "max", o->p->loads[c->load].name, worst, c->max,
               (worst - c->max) / scale_of(c->max));
 }
 
-static void eval_tilt(vibopt_objective *o, size_t *g, size_t *k)
+static void eval_tilt(vibopt_objective *o, const vo_constraint *c, size_t *g, size_t *k)
 {
-    const vo_constraint *c = &o->p->design.cons[VIBOPT_CONS_TILT];
     double t = vo_max_tilt(o->p, vibopt_static_case_get(o->stat, c->load));
     o->g[*g] = (t - c->max) / scale_of(c->max);
-    add_check(o, k, VIBOPT_CONS_TILT, "max", t, c->max, o->g[(*g)++]);
+    add_check(o, k, c, "max", o->p->loads[c->load].name, t, c->max, o->g[(*g)++]);
 }
 
-static void eval_shock(vibopt_objective *o, size_t *g, size_t *k)
+static void eval_shock(vibopt_objective *o, const vo_constraint *c, size_t *g, size_t *k)
 {
-    const vo_constraint *c = &o->p->design.cons[VIBOPT_CONS_SHOCK_DEFLECTION];
     size_t first = c->shock == VO_NONE ? 0 : c->shock;
     size_t cnt = 3 * o->nm * shock_count(o->p, c->shock);
     const double *r = o->shock_ratio + 3 * o->nm * first;
@@ -277,24 +298,71 @@ static void eval_shock(vibopt_objective *o, size_t *g, size_t *k)
         worst = fmax(worst, r[i]);
     }
     *g += cnt;
-    add_check(o, k, VIBOPT_CONS_SHOCK_DEFLECTION, "max", worst, c->max,
-              (worst - c->max) / scale_of(c->max));
+    add_check(o, k, c, "max", c->shock == VO_NONE ? NULL : o->p->shocks[c->shock].name, worst,
+              c->max, (worst - c->max) / scale_of(c->max));
+}
+
+/* Travel used by every mount axis with a limit, in each listed load case (the static
+ * deflection from the unloaded state) and shock (peak over the shock, on the side of the
+ * smaller limit); axes without a limit give an inactive -max. */
+static void eval_travel(vibopt_objective *o, const vo_constraint *c, size_t *g, size_t *k)
+{
+    double worst = 0;
+    for (size_t i = 0; i < c->nloads + c->nshocks; i++) {
+        const vibopt_static_case *sc =
+            i < c->nloads ? vibopt_static_case_get(o->stat, c->loads[i]) : NULL;
+        const double *ratio =
+            sc ? NULL : o->shock_ratio + 3 * o->nm * c->shocks[i - c->nloads];
+        for (size_t m = 0; m < o->nm; m++)
+            for (int a = 0; a < 3; a++) {
+                const vo_mount *mt = &o->view->mounts[m];
+                double u = 0;
+                int has = mt->has_travel && mt->travel[a] > 0;
+                if (sc)
+                    u = fabs(vo_travel_used(&mt->limits, a, sc->mounts[m].deflection[a], &has));
+                else if (has)
+                    u = ratio[3 * m + (size_t)a];
+                o->g[(*g)++] = has ? (u - c->max) / scale_of(c->max) : -1.0;
+                worst = fmax(worst, has ? u : 0);
+            }
+    }
+    add_check(o, k, c, "max", NULL, worst, c->max, (worst - c->max) / scale_of(c->max));
+}
+
+/* Depth of every mode into the forbidden bands (Hz, negative outside: the distance to the
+ * nearest edge), relative to its frequency; the check reports the largest depth, >= 0. */
+static void eval_bands(vibopt_objective *o, const vo_constraint *c, size_t *g, size_t *k)
+{
+    const vibopt_modes *m = vibopt_modal_result(o->modal);
+    double worst = 0, gmax = -1e300;
+    for (size_t r = 0; r < m->n; r++) {
+        double f = m->freq_hz[r], depth = vo_band_depth(o->bands, o->nbands, f);
+        o->g[*g + r] = depth / scale_of(f);
+        gmax = fmax(gmax, o->g[*g + r]);
+        worst = fmax(worst, depth);
+    }
+    *g += m->n;
+    add_check(o, k, c, "max", NULL, worst, 0, gmax);
 }
 
 void vo_constraints_eval(vibopt_objective *o)
 {
-    const vo_constraint *c = o->p->design.cons;
     size_t g = 0, k = 0;
-    if (c[VIBOPT_CONS_FREQUENCY].enabled)
-        eval_frequency(o, &g, &k);
-    if (c[VIBOPT_CONS_DECOUPLING].enabled && c[VIBOPT_CONS_DECOUPLING].has_min)
-        eval_decoupling(o, &g, &k);
-    if (c[VIBOPT_CONS_STATIC_DEFLECTION].enabled && c[VIBOPT_CONS_STATIC_DEFLECTION].has_max &&
-        c[VIBOPT_CONS_STATIC_DEFLECTION].load < o->p->nloads)
-        eval_static(o, &g, &k);
-    if (c[VIBOPT_CONS_TILT].enabled && c[VIBOPT_CONS_TILT].has_max && c[VIBOPT_CONS_TILT].load < o->p->nloads)
-        eval_tilt(o, &g, &k);
-    const vo_constraint *s = &c[VIBOPT_CONS_SHOCK_DEFLECTION];
-    if (s->enabled && s->has_max && shock_count(o->p, s->shock))
-        eval_shock(o, &g, &k);
+    for (size_t i = 0; i < o->p->design.ncons; i++) {
+        const vo_constraint *c = &o->p->design.cons[i];
+        size_t ng = 0, nk = 0;
+        cons_size(o, c, &ng, &nk);
+        if (!ng)
+            continue;
+        switch (c->kind) {
+        case VIBOPT_CONS_FREQUENCY: eval_frequency(o, c, &g, &k); break;
+        case VIBOPT_CONS_DECOUPLING: eval_decoupling(o, c, &g, &k); break;
+        case VIBOPT_CONS_STATIC_DEFLECTION: eval_static(o, c, &g, &k); break;
+        case VIBOPT_CONS_TILT: eval_tilt(o, c, &g, &k); break;
+        case VIBOPT_CONS_SHOCK_DEFLECTION: eval_shock(o, c, &g, &k); break;
+        case VIBOPT_CONS_TRAVEL: eval_travel(o, c, &g, &k); break;
+        case VIBOPT_CONS_BANDS: eval_bands(o, c, &g, &k); break;
+        default: break;
+        }
+    }
 }

@@ -1,4 +1,5 @@
 /* model/bands.c: the forbidden frequency bands of a problem (engine orders and avoid). */
+#include <math.h>
 #include "model/problem_impl.h"
 
 static size_t put(vo_band *out, size_t max, size_t n, vo_band b)
@@ -26,4 +27,23 @@ size_t vo_bands(const vibopt_problem *p, vo_band *out, size_t max)
         n = put(out, max, n, (vo_band){a, b, a, b, 2, 0});
     }
     return n;
+}
+
+double vo_band_depth(const vo_band *bands, size_t nbands, double f)
+{
+    double depth = -1e300;
+    for (size_t b = 0; b < nbands; b++)
+        depth = fmax(depth, fmin(f - bands[b].flo, bands[b].fhi - f));
+    return nbands ? depth : -1e300;
+}
+
+int vo_band_containing(const vo_band *bands, size_t nbands, double f, size_t *which)
+{
+    for (size_t b = 0; b < nbands; b++)
+        if (f > bands[b].flo && f < bands[b].fhi) {
+            if (which)
+                *which = b;
+            return 1;
+        }
+    return 0;
 }

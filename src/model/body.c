@@ -17,3 +17,12 @@ double vo_body_mount_rms(const vibopt_problem *p, size_t b)
     }
     return nm ? sqrt(r2 / (double)nm) : 0.0;
 }
+
+double vo_travel_used(const vo_travel *t, int a, double d, int *has)
+{
+    double lim = d >= 0 ? t->hi[a] : -t->lo[a];
+    *has = lim > 0;
+    if (!(lim > 0))
+        return 0.0;
+    return d / lim; /* d < 0 gives a negative share: the rebound side */
+}

@@ -285,9 +285,10 @@ static vibopt_status parse_mount_props(vo_pctx *c, struct fy_node *item, vo_moun
     VO_TRY(vo_pvec(c, item, "damping", VO_Q_DAMPING, VO_NONNEG, 3, mt->c, &has_c));
     if (!has_c && part && part->has_damping)
         memcpy(mt->c, part->c, sizeof mt->c);
-    VO_TRY(vo_pvec(c, item, "travel", VO_Q_LENGTH, VO_POS, 3, mt->travel, &mt->has_travel));
+    VO_TRY(vo_ptravel(c, item, &mt->limits, mt->travel, &mt->has_travel));
     if (!mt->has_travel && part && part->has_travel) {
         memcpy(mt->travel, part->travel, sizeof mt->travel);
+        mt->limits = part->limits;
         mt->has_travel = 1;
     }
     return vo_pnum(c, item, "loss_factor", VO_Q_NONE, VO_NONNEG, &mt->eta, NULL);

@@ -26,8 +26,6 @@ void vo_parse_design_defaults(vo_design *d, vo_engine *e)
         d->terms[t].weight = 1;
         d->terms[t].load = d->terms[t].shock = d->terms[t].harmonic = VO_NONE;
     }
-    for (int k = 0; k < VIBOPT_NCONS; k++)
-        d->cons[k].load = d->cons[k].shock = VO_NONE;
 }
 
 /* [low, high] with 0 < low <= high */
@@ -155,7 +153,7 @@ static vibopt_status parse_part(vo_pctx *c, struct fy_node *item, size_t i)
         return vo_perr(c, v, "must not be all zero");
     }
     VO_TRY(vo_pvec(c, item, "damping", VO_Q_DAMPING, VO_NONNEG, 3, pt->c, &pt->has_damping));
-    return vo_pvec(c, item, "travel", VO_Q_LENGTH, VO_POS, 3, pt->travel, &pt->has_travel);
+    return vo_ptravel(c, item, &pt->limits, pt->travel, &pt->has_travel);
 }
 
 vibopt_status vo_parse_catalogue(vo_pctx *c, struct fy_node *design)
@@ -573,6 +571,8 @@ static const char *const cons_keys[VIBOPT_NCONS][4] = {
     [VIBOPT_CONS_STATIC_DEFLECTION] = {"load", "max", NULL, NULL},
     [VIBOPT_CONS_TILT] = {"load", "max", NULL, NULL},
     [VIBOPT_CONS_SHOCK_DEFLECTION] = {"shock", "max", NULL, NULL},
+    [VIBOPT_CONS_TRAVEL] = {"loads", "shocks", "max", NULL},
+    [VIBOPT_CONS_BANDS] = {NULL, NULL, NULL, NULL},
 };
 
 static vibopt_status parse_cons_frequency(vo_pctx *c, struct fy_node *n, vo_constraint *k)
@@ -589,14 +589,56 @@ static vibopt_status parse_cons_frequency(vo_pctx *c, struct fy_node *n, vo_cons
     return VIBOPT_OK;
 }
 
-static vibopt_status parse_constraint(vo_pctx *c, struct fy_node *n, vibopt_cons id)
+/* A list of names of arr's elements (loads, shocks) at map[key] into a new index array. */
+static vibopt_status parse_ref_list(vo_pctx *c, struct fy_node *map, const char *key,
+                                    const char *what, const void *arr, size_t n, size_t stride,
+                                    size_t **out, size_t *nout)
+{
+    struct fy_node *k, *list = vo_pderef(vo_pget(map, key, &k)), *item;
+    size_t count = 0;
+    if (!k)
+        return VIBOPT_OK;
+    vo_pmark m = vo_ppush_key(c, key, k);
+    VO_TRY(vo_pseq_node(c, list, &count));
+    if (!(*out = calloc(count ? count : 1, sizeof **out)))
+        return vo_pnomem(c);
+    void *it = NULL;
+    for (size_t i = 0; (item = fy_node_sequence_iterate(list, &it)) != NULL; i++) {
+        vo_pmark mi = vo_ppush_index(c, i, item);
+        size_t len;
+        const char *s = fy_node_is_scalar(vo_pderef(item)) ? fy_node_get_scalar(vo_pderef(item), &len)
+                                                           : NULL;
+        size_t idx = s ? vo_pfind(arr, n, stride, s, len) : VO_NONE;
+        if (idx == VO_NONE)
+            return vo_perr(c, item, "expected the name of a %s of the file", what);
+        (*out)[(*nout)++] = idx;
+        vo_ppop(c, mi);
+    }
+    vo_ppop(c, m);
+    return VIBOPT_OK;
+}
+
+static vibopt_status parse_cons_travel(vo_pctx *c, struct fy_node *n, vo_constraint *k)
+{
+    const vibopt_problem *p = c->p;
+    VO_TRY(parse_ref_list(c, n, "loads", "load case", p->loads, p->nloads, sizeof *p->loads,
+                          &k->loads, &k->nloads));
+    VO_TRY(parse_ref_list(c, n, "shocks", "shock", p->shocks, p->nshocks, sizeof *p->shocks,
+                          &k->shocks, &k->nshocks));
+    if (!k->nloads && !k->nshocks)
+        return vo_perr(c, n, "expected loads: [...] and/or shocks: [...] to check");
+    int any = 0;
+    for (size_t m = 0; m < p->nmounts; m++)
+        any |= p->mounts[m].has_travel;
+    if (!any)
+        return vo_perr(c, n, "no mount has travel: give travel: on the mounts to limit");
+    return vo_pnum(c, n, "max", VO_Q_PERCENT, VO_POS, &k->max, &k->has_max);
+}
+
+static vibopt_status parse_cons_options(vo_pctx *c, struct fy_node *n, vo_constraint *k)
 {
     vibopt_problem *p = c->p;
-    vo_constraint *k = &p->design.cons[id];
-    k->enabled = 1;
-    k->loc = vo_pnode_loc(c, n);
-    VO_TRY(vo_pcheck_keys(c, n, cons_keys[id]));
-    switch (id) {
+    switch (k->kind) {
     case VIBOPT_CONS_FREQUENCY:
         return parse_cons_frequency(c, n, k);
     case VIBOPT_CONS_DECOUPLING:
@@ -619,9 +661,53 @@ static vibopt_status parse_constraint(vo_pctx *c, struct fy_node *n, vibopt_cons
         VO_TRY(vo_pref(c, n, "shock", "shock", p->shocks, p->nshocks, sizeof *p->shocks, 0,
                        &k->shock, NULL));
         return vo_pnum(c, n, "max", VO_Q_PERCENT, VO_REQ | VO_POS, &k->max, &k->has_max);
+    case VIBOPT_CONS_TRAVEL:
+        k->max = 1; /* 100 % of the travel unless max says otherwise */
+        return parse_cons_travel(c, n, k);
+    case VIBOPT_CONS_BANDS: {
+        const vo_engine *e = &p->engine;
+        if (!e->navoid && !(e->present && (e->has_idle || e->has_cruise)))
+            return vo_perr(c, n, "no forbidden bands: give engine idle/cruise speeds or "
+                                 "frequency_placement's avoid: [[a, b], ...]");
+        k->has_max = 1; /* the depth into a band, Hz, at most 0 */
+        return VIBOPT_OK;
+    }
     default:
         return VIBOPT_OK;
     }
+}
+
+/* One constraint of kind id from mapping n (bands: also an empty value). */
+static vibopt_status parse_constraint(vo_pctx *c, struct fy_node *n, vibopt_cons id)
+{
+    vo_constraint *k = vo_design_add_constraint(&c->p->design, id);
+    if (!k)
+        return vo_pnomem(c);
+    k->loc = vo_pnode_loc(c, n);
+    if (id == VIBOPT_CONS_BANDS && vo_pis_null(n))
+        return parse_cons_options(c, NULL, k);
+    VO_TRY(vo_pcheck_keys(c, n, cons_keys[id]));
+    return parse_cons_options(c, n, k);
+}
+
+/* A constraint kind's value: one constraint, or a list of them (README, "Constraints"). */
+static vibopt_status parse_constraint_kind(vo_pctx *c, struct fy_node *v, vibopt_cons id)
+{
+    if (!v || !fy_node_is_sequence(v))
+        return parse_constraint(c, v, id);
+    void *it = NULL;
+    struct fy_node *item;
+    size_t count;
+    VO_TRY(vo_pseq_node(c, v, &count));
+    if (count == 0)
+        return vo_perr(c, v, "an empty list: give at least one %s constraint",
+                       vibopt_constraint_name(id));
+    for (size_t i = 0; (item = fy_node_sequence_iterate(v, &it)) != NULL; i++) {
+        vo_pmark mi = vo_ppush_index(c, i, item);
+        VO_TRY(parse_constraint(c, vo_pderef(item), id));
+        vo_ppop(c, mi);
+    }
+    return VIBOPT_OK;
 }
 
 static vibopt_status parse_constraints(vo_pctx *c, struct fy_node *design)
@@ -640,7 +726,7 @@ static vibopt_status parse_constraints(vo_pctx *c, struct fy_node *design)
         if (!kk)
             continue;
         vo_pmark mk = vo_ppush_key(c, vibopt_constraint_name(id), kk);
-        VO_TRY(parse_constraint(c, v, (vibopt_cons)id));
+        VO_TRY(parse_constraint_kind(c, vo_pderef(v), (vibopt_cons)id));
         vo_ppop(c, mk);
     }
     vo_ppop(c, m);
@@ -702,8 +788,7 @@ vibopt_status vo_parse_design(vo_pctx *c, struct fy_node *n)
     int any = 0;
     for (int t = 0; t < VIBOPT_NTERMS; t++)
         any |= d->terms[t].enabled;
-    for (int k = 0; k < VIBOPT_NCONS; k++)
-        any |= d->cons[k].enabled;
+    any |= d->ncons > 0;
     if (!any)
         return vo_perr(c, n, "nothing to optimise: give an objective and/or constraints");
     return VIBOPT_OK;

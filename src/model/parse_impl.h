@@ -97,6 +97,9 @@ vibopt_status vo_pvec(vo_pctx *c, struct fy_node *map, const char *key, vo_quant
 vibopt_status vo_pint(vo_pctx *c, struct fy_node *map, const char *key, long min, long max,
                       unsigned flags, long *out, int *has);
 vibopt_status vo_pbool(vo_pctx *c, struct fy_node *map, const char *key, int *out, int *has);
+/* map["travel"]: [u, v, w] (symmetric) or {u: [lo, hi], v: .., w: ..} with lo < 0 < hi;
+ * fills t, and sym[a] = min(-lo, hi). */
+vibopt_status vo_ptravel(vo_pctx *c, struct fy_node *map, vo_travel *t, double sym[3], int *has);
 vibopt_status vo_pdir(vo_pctx *c, struct fy_node *map, const char *key, unsigned flags,
                       double dir[3], int *has);
 /* vo_pname: required name map[key] (letters, digits, '.', '_', '-'; not starting with '.';

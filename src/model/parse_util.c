@@ -704,3 +704,45 @@ vibopt_status vo_pread_file(const char *path, char **buf, size_t *len, char *err
     *len = n;
     return VIBOPT_OK;
 }
+
+static vibopt_status travel_axis(vo_pctx *c, struct fy_node *n, vo_travel *t, int a)
+{
+    double lh[2];
+    VO_TRY(vo_pvec_node(c, n, VO_Q_LENGTH, 0, 2, lh));
+    if (!(lh[0] < 0 && lh[1] > 0))
+        return vo_perr(c, n, "expected [rebound, jounce] with rebound < 0 < jounce, got "
+                       "[%g, %g] m", lh[0], lh[1]);
+    t->lo[a] = lh[0];
+    t->hi[a] = lh[1];
+    return VIBOPT_OK;
+}
+
+vibopt_status vo_ptravel(vo_pctx *c, struct fy_node *map, vo_travel *t, double sym[3], int *has)
+{
+    static const char *const axis_keys[] = {"u", "v", "w", NULL};
+    struct fy_node *k, *v = vo_pderef(vo_pget(map, "travel", &k));
+    *has = k != NULL;
+    if (!k)
+        return VIBOPT_OK;
+    if (!v || !fy_node_is_mapping(v)) {
+        VO_TRY(vo_pvec(c, map, "travel", VO_Q_LENGTH, VO_POS, 3, sym, NULL));
+        for (int a = 0; a < 3; a++) {
+            t->lo[a] = -sym[a];
+            t->hi[a] = sym[a];
+        }
+        return VIBOPT_OK;
+    }
+    vo_pmark m = vo_ppush_key(c, "travel", k);
+    VO_TRY(vo_pcheck_keys(c, v, axis_keys));
+    for (int a = 0; a < 3; a++) {
+        struct fy_node *ak, *av = vo_pderef(vo_pget(v, axis_keys[a], &ak));
+        if (!ak)
+            continue;
+        vo_pmark ma = vo_ppush_key(c, axis_keys[a], ak);
+        VO_TRY(travel_axis(c, av, t, a));
+        vo_ppop(c, ma);
+        sym[a] = fmin(-t->lo[a], t->hi[a]);
+    }
+    vo_ppop(c, m);
+    return VIBOPT_OK;
+}

@@ -30,8 +30,12 @@ static void free_design(vo_design *d)
     free(d->parts);
     for (int t = 0; t < VIBOPT_NTERMS; t++)
         free(d->terms[t].dofs);
-    for (int c = 0; c < VIBOPT_NCONS; c++)
+    for (size_t c = 0; c < d->ncons; c++) {
         free(d->cons[c].dofs);
+        free(d->cons[c].loads);
+        free(d->cons[c].shocks);
+    }
+    free(d->cons);
 }
 
 void vibopt_problem_free(vibopt_problem *p)

@@ -18,6 +18,14 @@ typedef struct vo_loc {
     int line, col;        /* of the value's first character */
 } vo_loc;
 
+/* Travel limits of a mount, per local axis u v w: rebound lo < 0 and jounce hi > 0 (m);
+ * 0 on both sides where the axis has none. The symmetric form `travel: [t, t, t]` is
+ * lo = -t, hi = t (README, "Mounts"). */
+typedef struct vo_travel {
+    double lo[3];         /* m, rebound limit (negative), 0 = none */
+    double hi[3];         /* m, jounce limit (positive), 0 = none */
+} vo_travel;
+
 /* A rigid body (README 'Bodies'). */
 typedef struct vo_body {
     char *name;           /* unique among the bodies */
@@ -37,7 +45,8 @@ typedef struct vo_mount {
     double k[3];          /* N/m along u v w */
     double c[3];          /* N s/m along u v w */
     double eta;           /* hysteretic loss factor */
-    double travel[3];     /* m; 0 where not given */
+    double travel[3];     /* m: min(-lo, hi) per axis, for peak |deflection| ratios; 0 = none */
+    vo_travel limits;     /* rebound and jounce limits per axis */
     int has_travel;       /* 1: travel was given (by the mount or its part) */
     const char *part;     /* catalogue part name, NULL if none (points into vo_design) */
     vo_loc loc;           /* the mount's list item */
@@ -143,8 +152,9 @@ typedef struct vo_part {
     double k[3];          /* N/m along u v w */
     double c[3];          /* damping of the part, used when has_damping */
     int has_damping;
-    double travel[3];     /* m, used when has_travel */
-    int has_travel;
+    double travel[3];     /* m: as vo_mount.travel */
+    vo_travel limits;     /* as vo_mount.limits */
+    int has_travel;       /* 1: the part gives travel */
 } vo_part;
 
 /* An objective term (README 'Objective terms'), indexed by vibopt_term. */
@@ -161,13 +171,18 @@ typedef struct vo_term {
 
 /* A constraint (README 'Constraints'), indexed by vibopt_cons. */
 typedef struct vo_constraint {
-    int enabled;          /* 1: named in design.constraints */
+    vibopt_cons kind;     /* which constraint this is */
     int has_min, has_max; /* which of min and max were given */
-    double min, max;      /* SI; decoupling and shock_deflection as fractions */
+    double min, max;      /* SI; decoupling, shock_deflection and travel as fractions;
+                           * bands: max 0 (Hz) */
     size_t load;          /* static_deflection, tilt */
     size_t shock;         /* shock_deflection (VO_NONE = all) */
     size_t ndofs;         /* decoupling: global DOF indices (0 = all) */
     size_t *dofs;         /* ndofs entries */
+    size_t nloads;        /* travel: the load cases checked */
+    size_t *loads;        /* nloads load-case indices */
+    size_t nshocks;       /* travel: the shocks checked */
+    size_t *shocks;       /* nshocks shock indices */
     vo_loc loc;           /* the constraint's value */
 } vo_constraint;
 
@@ -189,8 +204,9 @@ typedef struct vo_design {
     vo_variable *vars;    /* nvars design variables */
     size_t nparts;
     vo_part *parts;       /* nparts catalogue parts */
-    vo_term terms[VIBOPT_NTERMS];     /* every term, enabled or not */
-    vo_constraint cons[VIBOPT_NCONS]; /* every constraint kind, enabled or not */
+    vo_term terms[VIBOPT_NTERMS]; /* every term, enabled or not */
+    size_t ncons;         /* constraints, kind by kind in list order, each kind in file order */
+    vo_constraint *cons;
     vo_optimizer opt;     /* the optimiser settings, defaults filled in */
 } vo_design;
 
@@ -248,9 +264,29 @@ typedef struct vo_band {
     double order;                /* engine order (0 for an avoid band) */
 } vo_band;
 
+/* vo_design_constraint: the first constraint of that kind, NULL when there is none. */
+const vo_constraint *vo_design_constraint(const vo_design *d, vibopt_cons kind);
+
+/* vo_design_add_constraint: append a constraint of that kind (zeroed, no load or shock)
+ * to d; NULL when out of memory. Keeps the kind order of d->cons. */
+vo_constraint *vo_design_add_constraint(vo_design *d, vibopt_cons kind);
+
 /* vo_bands: the forbidden bands of p in a fixed order (per order: idle, cruise; then the
  * avoid bands); fills at most max of them into out (NULL: count only), returns the count. */
 size_t vo_bands(const vibopt_problem *p, vo_band *out, size_t max);
+
+/* vo_band_depth: how deep f (Hz) lies in the deepest band containing it: min(f - flo,
+ * fhi - f) > 0 inside, <= 0 outside (minus the distance to the nearest edge); -1e300 when
+ * there are no bands. */
+double vo_band_depth(const vo_band *bands, size_t nbands, double f);
+
+/* vo_band_containing: 1 when f lies strictly inside a forbidden band (its index in *which,
+ * which may be NULL), else 0. */
+int vo_band_containing(const vo_band *bands, size_t nbands, double f, size_t *which);
+
+/* vo_travel_used: the signed utilisation of deflection d (m) on axis a: d / hi for d >= 0,
+ * -d / lo (negative: the rebound side) for d < 0; 0 when that side has no limit (*has 0). */
+double vo_travel_used(const vo_travel *t, int a, double d, int *has);
 
 /* vo_body_mount_rms: L, the RMS distance from body b's COG of the mounts attached to it
  * (either end); 0 when it has none (model/body.c). */

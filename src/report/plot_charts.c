@@ -36,10 +36,10 @@ static void freq_limits(const vo_rep *r, double *lo, double *hi)
         a = fmin(a, clamp_lo(r->bands[i].flo));
         b = fmax(b, r->bands[i].fhi);
     }
-    const vo_constraint *c = &r->p[0]->design.cons[VIBOPT_CONS_FREQUENCY];
-    if (c->enabled && c->has_min)
+    const vo_constraint *c = vo_design_constraint(&r->p[0]->design, VIBOPT_CONS_FREQUENCY);
+    if (c && c->has_min)
         a = fmin(a, clamp_lo(c->min));
-    if (c->enabled && c->has_max)
+    if (c && c->has_max)
         b = fmax(b, c->max);
     if (!(a < INFINITY) || !(b > a)) {
         a = 1;
@@ -83,9 +83,9 @@ static void draw_bands(const vo_rep *r, double ytop)
 
 static void draw_window(const vo_rep *r, double ytop)
 {
-    const vo_constraint *c = &r->p[0]->design.cons[VIBOPT_CONS_FREQUENCY];
-    double v[2] = {c->min, c->max};
-    int has[2] = {c->enabled && c->has_min, c->enabled && c->has_max};
+    const vo_constraint *c = vo_design_constraint(&r->p[0]->design, VIBOPT_CONS_FREQUENCY);
+    double v[2] = {c ? c->min : 0, c ? c->max : 0};
+    int has[2] = {c && c->has_min, c && c->has_max};
     plcol0(VO_C_GREEN);
     plwidth(2);
     pllsty(2);

@@ -141,8 +141,8 @@ static void bands_table(const vo_rep *r, vo_doc *d)
     static const char *const names[3] = {"idle", "cruise", "avoid"};
     static const char *const h[] = {"band", "order", "excitation (Hz)", "forbidden (Hz)", NULL};
     const vo_engine *e = &r->p[0]->engine;
-    const vo_constraint *c = &r->p[0]->design.cons[VIBOPT_CONS_FREQUENCY];
-    if (!r->nbands && !c->enabled)
+    const vo_constraint *c = vo_design_constraint(&r->p[0]->design, VIBOPT_CONS_FREQUENCY);
+    if (!r->nbands && !c)
         return;
     vo_doc_heading(d, 2, "bands", "Excitation bands and frequency window");
     if (e->present)
@@ -160,7 +160,7 @@ static void bands_table(const vo_rep *r, vo_doc *d)
         vo_doc_cell(d, "%.2f - %.2f", b->flo, b->fhi);
         vo_doc_row(d);
     }
-    if (c->enabled) {
+    if (c) {
         vo_doc_cell(d, "frequency window");
         vo_doc_cell(d, "-");
         vo_doc_cell(d, "%s", "every mode inside");

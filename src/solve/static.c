@@ -205,9 +205,14 @@ vibopt_status vibopt_static_solve(vibopt_static *w, const vibopt_problem *p,
         for (size_t b = 0; b < p->nbodies; b++)
             body_result(p, b, c->q, &c->bodies[b]);
         for (size_t m = 0; m < p->nmounts; m++) {
-            vo_mount_local(p, &p->mounts[m], c->q, c->mounts[m].deflection);
-            for (int k = 0; k < 3; k++)
-                c->mounts[m].force[k] = -p->mounts[m].k[k] * c->mounts[m].deflection[k];
+            vibopt_static_mount *r = &c->mounts[m];
+            vo_mount_local(p, &p->mounts[m], c->q, r->deflection);
+            r->has_travel = p->mounts[m].has_travel;
+            for (int k = 0; k < 3; k++) {
+                int has;
+                r->force[k] = -p->mounts[m].k[k] * r->deflection[k];
+                r->travel_used[k] = vo_travel_used(&p->mounts[m].limits, k, r->deflection[k], &has);
+            }
         }
     }
     return VIBOPT_OK;

@@ -72,14 +72,23 @@ void bench_optimize(const char *problem_path)
         return;
     }
     vo_term *ts = &p->design.terms[VIBOPT_TERM_SHOCK_DEFLECTION];
-    vo_constraint *cs = &p->design.cons[VIBOPT_CONS_SHOCK_DEFLECTION];
-    int te = ts->enabled, ce = cs->enabled;
+    /* the modal + static figure runs without the shock term and the shock constraints */
+    vo_constraint *all = p->design.cons, *kept = calloc(p->design.ncons + 1, sizeof *kept);
+    size_t nall = p->design.ncons, nkept = 0;
+    for (size_t i = 0; kept && i < nall; i++)
+        if (all[i].kind != VIBOPT_CONS_SHOCK_DEFLECTION && all[i].kind != VIBOPT_CONS_TRAVEL)
+            kept[nkept++] = all[i];
+    int te = ts->enabled;
     size_t n;
-    ts->enabled = cs->enabled = 0;
+    ts->enabled = 0;
+    p->design.cons = kept ? kept : all;
+    p->design.ncons = kept ? nkept : nall;
     double r1 = bench_evals(p, 0, &n);
     printf("objective, modal + static terms:  %10.0f evaluations/s (%zu; target 50000)\n", r1, n);
     ts->enabled = te;
-    cs->enabled = ce;
+    p->design.cons = all;
+    p->design.ncons = nall;
+    free(kept);
     double r2 = bench_evals(p, 0, &n);
     printf("objective, with the shock term:   %10.0f evaluations/s (%zu; target 5000)\n", r2, n);
     double r3 = bench_evals(p, 1, &n);
