@@ -191,6 +191,11 @@ static vibopt_status write_outputs(vibopt_pipeline *h)
 
 vibopt_status vibopt_pipeline_run(vibopt_pipeline *h)
 {
+    /* the whole file is valid or nothing runs: an analysis-only run must refuse a design
+     * section the optimiser would refuse (e.g. an unknown algorithm), as --check does */
+    vibopt_status cst = h->cfg.analyze_only ? vibopt_pipeline_check(h) : VIBOPT_OK;
+    if (cst != VIBOPT_OK)
+        return cst;
     reset(h);
     const vibopt_problem *fin = h->p;
     int optimised = vibopt_problem_has_design(h->p) && !h->cfg.analyze_only;

@@ -31,6 +31,13 @@ else
     bad "results.json differs between OPENBLAS_NUM_THREADS=1 and 2"
 fi
 
+# every mode validates the whole file: --analyze refuses what --check refuses
+expect_rc 1 "--check refuses an unknown algorithm" "$VIBOPT" --check tests/problems/opt-bad-algorithm.problem
+expect_rc 1 "--analyze refuses it too" "$VIBOPT" --analyze tests/problems/opt-bad-algorithm.problem --out "$T/badalg"
+grep -q "opt-bad-algorithm.problem:25:5: design.optimizer.algorithm: unknown algorithm" "$T/err" \
+    && ok "--analyze names FILE:LINE:COLUMN and the key" || bad "--analyze message"
+[ ! -e "$T/badalg" ] && ok "--analyze wrote nothing" || bad "--analyze wrote output"
+
 # plausibility warnings: each classic slip is named, the file stays valid
 expect_rc 0 "a file of slips is still valid" "$VIBOPT" --check tests/problems/slips.problem
 for w in "bodies\[0\].mass: 0.192 kg is very light" "bodies\[0\].inertia: a radius of gyration" \
