@@ -141,11 +141,13 @@ static void static_should_refuse_nearly_singular_stiffness(void **state)
     (void)state;
     /* one real mount and two of 1e-9 N/m: K is positive definite, its rotations so weakly
      * held that the deflections would be astronomical (rcond far below 1e-12) */
-    vibopt_problem *p = tu_problem(1, 3);
-    tu_body(p, 0, "pt", 150, 0, 0, 0, 8, 10, 12);
-    tu_mount(p, 0, "only", 0, VO_GROUND, 0.12, 0.035, -0.08, 1.8e5, 1.5e5, 3.2e5);
-    tu_mount(p, 1, "weak-1", 0, VO_GROUND, -0.4, 0.2, 0.1, 1e-9, 1e-9, 1e-9);
-    tu_mount(p, 2, "weak-2", 0, VO_GROUND, 0.3, -0.5, 0.2, 1e-9, 1e-9, 1e-9);
+    vibopt_problem *p = fx_with_weight(fx_problem(1, 3));
+    fx_body(p, 0, "pt", 150, 0, 0, 0, 8, 10, 12);
+    const double pos[3][3] = {{0.12, 0.035, -0.08}, {-0.4, 0.2, 0.1}, {0.3, -0.5, 0.2}};
+    const double real[3] = {1.8e5, 1.5e5, 3.2e5}, weak[3] = {1e-9, 1e-9, 1e-9};
+    fx_mount(p, 0, "only", 0, VO_GROUND, pos[0], real, NULL);
+    fx_mount(p, 1, "weak-1", 0, VO_GROUND, pos[1], weak, NULL);
+    fx_mount(p, 2, "weak-2", 0, VO_GROUND, pos[2], weak, NULL);
     vibopt_system *s = vibopt_system_create(p);
     vibopt_system_assemble(s, p);
     vibopt_static *w = vibopt_static_create(p);
@@ -162,7 +164,7 @@ static void static_should_refuse_nearly_singular_stiffness(void **state)
 static const vibopt_static_body *prism_push(double mz, vibopt_static **w, vibopt_system **s,
                                             vibopt_problem **p)
 {
-    *p = tu_prism();
+    *p = fx_prism();
     (*p)->loads[0].gravity = 0;
     (*p)->loads[0].body = 0;
     (*p)->loads[0].force[0] = 1000;
