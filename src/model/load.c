@@ -215,6 +215,7 @@ vibopt_status vibopt_problem_load_string(vibopt_problem *p, const char *text, si
     c.dir = dir;
     vo_units_init(&c.units);
     vibopt_status st = parse_document(p, &c, text, len);
+    p->units = c.units;
     free(dir);
     return st;
 }

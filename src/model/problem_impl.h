@@ -9,6 +9,7 @@
 #include "vibopt/problem.h"
 #include "vibopt/terms.h"
 #include "core/error.h"
+#include "model/units.h"
 
 #define VO_GROUND ((size_t)-1)   /* mount.to of a body-to-ground mount; "no index" elsewhere */
 #define VO_NONE ((size_t)-1)     /* an index that is not set (a default to be resolved) */
@@ -240,6 +241,8 @@ struct vibopt_problem {
     char *name;           /* name: or the file name without extension; names results/NAME */
     double gravity[3];    /* m/s^2 */
     vo_loc gravity_loc;   /* of the gravity: key (0:0 when the default is used) */
+    vo_units units;       /* the file's units (units: block): what a person reads is shown
+                           * in them (model/display.c) */
     size_t nbodies, nmounts, nloads, nshocks, nharmonics; /* lengths of the arrays below */
     vo_body *bodies;      /* in file order: body i owns DOFs 6 i .. 6 i + 5 */
     vo_mount *mounts;
@@ -287,6 +290,15 @@ int vo_band_containing(const vo_band *bands, size_t nbands, double f, size_t *wh
 /* vo_travel_used: the signed utilisation of deflection d (m) on axis a: d / hi for d >= 0,
  * -d / lo (negative: the rebound side) for d < 0; 0 when that side has no limit (*has 0). */
 double vo_travel_used(const vo_travel *t, int a, double d, int *has);
+
+/* vo_show_value: an SI value of quantity q in p's display unit (the units: block; angles
+ * deg; fractions as percent); vo_show_unit: that unit's symbol ("mm", "N/mm", "deg", "%";
+ * "" for plain numbers); vo_show: "12.3 mm" into buf with prec significant digits, -0
+ * printed as 0 (model/display.c). */
+double vo_show_value(const vibopt_problem *p, vo_quantity q, double si);
+const char *vo_show_unit(const vibopt_problem *p, vo_quantity q);
+const char *vo_show(char *buf, size_t len, const vibopt_problem *p, vo_quantity q, double si,
+                    int prec);
 
 /* vo_body_mount_rms: L, the RMS distance from body b's COG of the mounts attached to it
  * (either end); 0 when it has none (model/body.c). */
