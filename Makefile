@@ -6,7 +6,9 @@ PKG_CONFIG  ?= pkg-config
 CC          ?= cc
 CLANG       ?= clang
 
-LIB_PKGS    := nlopt lapacke openblas libfyaml plplot
+# libvibopt (analysis) needs no PLplot; libvibopt-report (report, plots, study) adds it
+CORE_PKGS   := nlopt lapacke openblas libfyaml
+LIB_PKGS    := $(CORE_PKGS) plplot
 TEST_PKGS   := cmocka
 DEBIAN_PKGS := pkg-config libnlopt-dev liblapacke-dev libopenblas-dev libfyaml-dev \
                libcmocka-dev libplplot-dev plplot-driver-cairo valgrind \
@@ -19,12 +21,18 @@ CPPFLAGS_ALL = -D_POSIX_C_SOURCE=200809L -DVIBOPT_BUILD -DVIBOPT_VERSION_STRING=
 OPT      ?= -O2 -g
 VIS      := -fvisibility=hidden
 LIBS     = $(shell $(PKG_CONFIG) --libs $(LIB_PKGS)) -lm
+CORE_LIBS = $(shell $(PKG_CONFIG) --libs $(CORE_PKGS)) -lm
 TLIBS    = $(shell $(PKG_CONFIG) --libs $(TEST_PKGS))
 SAN      := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 
 # library stages in pipeline order (each uses only those before it; tests/tools/layering.py checks)
 STAGES   := core model solve design output report study
+# the stages of libvibopt-report (the rest is libvibopt); a stage listed here but not in
+# STAGES (or the other way round) is simply absent
+REPORT_STAGES := report run study
 LIB_SRC  := $(foreach d,$(STAGES),$(wildcard src/$(d)/*.c))
+CORE_SRC := $(foreach d,$(filter-out $(REPORT_STAGES),$(STAGES)),$(wildcard src/$(d)/*.c))
+REP_SRC  := $(foreach d,$(filter $(REPORT_STAGES),$(STAGES)),$(wildcard src/$(d)/*.c))
 CLI_SRC  := $(wildcard src/cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
 BENCH_SRC:= $(wildcard tests/bench/*.c)
@@ -35,14 +43,29 @@ DEPFLAGS  = -MMD -MP
 B        := build
 LIB_OBJ  := $(LIB_SRC:src/%.c=$(B)/obj/%.o)
 ALIB_OBJ := $(LIB_SRC:src/%.c=$(B)/asan/%.o)
+CORE_OBJ := $(CORE_SRC:src/%.c=$(B)/obj/%.o)
+REP_OBJ  := $(REP_SRC:src/%.c=$(B)/obj/%.o)
+CORE_PIC := $(CORE_SRC:src/%.c=$(B)/pic/%.o)
+REP_PIC  := $(REP_SRC:src/%.c=$(B)/pic/%.o)
+# shared libraries: real name, SONAME (the ABI number), link name
+SOMAJOR  := 0
+SO_CORE  := libvibopt.so.$(VERSION)
+SO_REP   := libvibopt-report.so.$(VERSION)
+STATIC_LIBS := libvibopt-report.a libvibopt.a
+SHARED_LIBS := $(SO_CORE) libvibopt.so.$(SOMAJOR) libvibopt.so \
+               $(SO_REP) libvibopt-report.so.$(SOMAJOR) libvibopt-report.so
+MAN1     := src/cli/vibopt.1
 CLI_OBJ  := $(CLI_SRC:src/cli/%.c=$(B)/obj/cli/%.o)
 TESTS    := $(TEST_SRC:tests/%.c=$(B)/tests/%)
 ATESTS   := $(TEST_SRC:tests/%.c=$(B)/asan-tests/%)
 
-.PHONY: all demo check install uninstall clean deps bench fuzz _demo _check _bench tests
+
+.PHONY: all libs demo check install uninstall clean deps bench fuzz _demo _check _bench tests
 .DEFAULT_GOAL := all
 
-all: vibopt
+all: vibopt libs
+
+libs: $(STATIC_LIBS) $(SHARED_LIBS) vibopt.pc vibopt-report.pc
 
 # --- setup ---------------------------------------------------------------
 # deps: install the missing Debian packages when root, otherwise say what to install.
@@ -75,31 +98,74 @@ $(B)/asan/%.o: src/%.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS_ALL) $(DEPFLAGS) $(WARN) -O1 -g $(SAN) $(CFLAGS) -c $< -o $@
 
--include $(LIB_OBJ:.o=.d) $(ALIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d)
+$(B)/pic/%.o: src/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS_ALL) $(DEPFLAGS) $(WARN) $(OPT) $(VIS) -fPIC $(CFLAGS) -c $< -o $@
 
-libvibopt.a: $(LIB_OBJ)
+-include $(LIB_OBJ:.o=.d) $(ALIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(CORE_PIC:.o=.d) $(REP_PIC:.o=.d)
+
+libvibopt.a: $(CORE_OBJ)
+	rm -f $@ && ar rcs $@ $^
+
+libvibopt-report.a: $(REP_OBJ)
 	rm -f $@ && ar rcs $@ $^
 
 $(B)/libvibopt-asan.a: $(ALIB_OBJ)
 	rm -f $@ && ar rcs $@ $^
 
-vibopt: $(CLI_OBJ) libvibopt.a
-	$(CC) $(OPT) $(LDFLAGS) -o $@ $(CLI_OBJ) libvibopt.a $(LIBS)
+# the PIC objects of libvibopt as an archive, for libvibopt-report.so (below)
+$(B)/libvibopt-pic.a: $(CORE_PIC)
+	rm -f $@ && ar rcs $@ $^
+
+$(SO_CORE): $(CORE_PIC)
+	$(CC) -shared $(OPT) $(LDFLAGS) -Wl,-soname,libvibopt.so.$(SOMAJOR) -o $@ $^ $(CORE_LIBS)
+
+# The report stages use internal (hidden) functions of the lower stages, which libvibopt.so
+# does not export: libvibopt-report.so carries its own hidden copy of what it uses.
+$(SO_REP): $(REP_PIC) $(B)/libvibopt-pic.a
+	$(CC) -shared $(OPT) $(LDFLAGS) -Wl,-soname,libvibopt-report.so.$(SOMAJOR) -o $@ $(REP_PIC) \
+	  -Wl,--exclude-libs,libvibopt-pic.a $(B)/libvibopt-pic.a $(LIBS)
+
+libvibopt.so.$(SOMAJOR) libvibopt.so: $(SO_CORE)
+	ln -sf $(SO_CORE) $@
+
+libvibopt-report.so.$(SOMAJOR) libvibopt-report.so: $(SO_REP)
+	ln -sf $(SO_REP) $@
+
+vibopt: $(CLI_OBJ) $(STATIC_LIBS)
+	$(CC) $(OPT) $(LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC_LIBS) $(LIBS)
+
+# prefix relative to the .pc file, so a staged (DESTDIR) or moved prefix works as installed
+PC_HEAD = 'prefix=$${pcfiledir}/../..\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\n'
 
 vibopt.pc: Makefile
-	@printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: vibopt\nDescription: engine-mount layout design\nVersion: %s\nRequires.private: %s\nLibs: -L$${libdir} -lvibopt\nLibs.private: -lm\nCflags: -I$${includedir}\n' \
-	  '$(PREFIX)' '$(VERSION)' '$(LIB_PKGS)' > $@
+	@printf $(PC_HEAD)'Name: vibopt\nDescription: engine-mount layout design (analysis and optimisation)\nVersion: %s\nRequires.private: %s\nLibs: -L$${libdir} -lvibopt\nLibs.private: -lm\nCflags: -I$${includedir}\n' \
+	  '$(VERSION)' '$(CORE_PKGS)' > $@
+
+vibopt-report.pc: Makefile
+	@printf $(PC_HEAD)'Name: vibopt-report\nDescription: engine-mount layout design: reports, plots and trade studies\nVersion: %s\nRequires: vibopt\nRequires.private: plplot\nLibs: -L$${libdir} -lvibopt-report\nCflags: -I$${includedir}\n' \
+	  '$(VERSION)' > $@
 
 # --- tests -------------------------------------------------------------------
-$(B)/tests/%: tests/%.c libvibopt.a $(HDRS)
+$(B)/tests/%: tests/%.c $(STATIC_LIBS) $(HDRS)
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS_ALL) $(WARN) -O1 -g $(CFLAGS) $< -o $@ libvibopt.a $(TLIBS) $(LIBS)
+	$(CC) $(CPPFLAGS_ALL) -I$(B)/tests $(WARN) -O1 -g $(CFLAGS) $< -o $@ $(STATIC_LIBS) $(TLIBS) $(LIBS)
+
+# the README's library example, as tests/test_api.c and tests/cli/install.sh compile it: the
+# first C block of its "Using the library" section
+README_EXAMPLE = awk '/^\#\# Using the library/ {s = 1} s && /^```c$$/ {c = 1; next} c && /^```$$/ {exit} c {print}' README.md
+
+$(B)/tests/readme_example.c: README.md
+	@mkdir -p $(dir $@)
+	$(README_EXAMPLE) > $@.tmp && test -s $@.tmp && mv $@.tmp $@
+
+$(B)/tests/test_api $(B)/asan-tests/test_api: $(B)/tests/readme_example.c
 
 $(B)/asan-tests/%: tests/%.c $(B)/libvibopt-asan.a $(HDRS)
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS_ALL) $(WARN) -O1 -g $(SAN) $(CFLAGS) $< -o $@ $(B)/libvibopt-asan.a $(TLIBS) $(LIBS)
+	$(CC) $(CPPFLAGS_ALL) -I$(B)/tests $(WARN) -O1 -g $(SAN) $(CFLAGS) $< -o $@ $(B)/libvibopt-asan.a $(TLIBS) $(LIBS)
 
-tests: $(TESTS) $(ATESTS) vibopt
+tests: $(TESTS) $(ATESTS) vibopt libs
 
 _check: tests
 	@set -e; export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 OPENBLAS_NUM_THREADS=1; \
@@ -121,9 +187,9 @@ demo: deps
 	@$(MAKE) --no-print-directory _demo
 
 # --- benchmark ---------------------------------------------------------------
-$(B)/bench: $(BENCH_SRC) libvibopt.a $(HDRS)
+$(B)/bench: $(BENCH_SRC) $(STATIC_LIBS) $(HDRS)
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS_ALL) $(WARN) -O2 -g $(CFLAGS) $(BENCH_SRC) -o $@ libvibopt.a $(LIBS)
+	$(CC) $(CPPFLAGS_ALL) $(WARN) -O2 -g $(CFLAGS) $(BENCH_SRC) -o $@ $(STATIC_LIBS) $(LIBS)
 
 _bench: $(B)/bench
 	OPENBLAS_NUM_THREADS=1 ./$(B)/bench problems/engine.problem
@@ -132,21 +198,33 @@ bench: deps
 	@$(MAKE) --no-print-directory OPT=-O2 _bench
 
 # --- install -------------------------------------------------------------------
-install: vibopt libvibopt.a vibopt.pc
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include/vibopt
+LIBDIR_I := $(DESTDIR)$(PREFIX)/lib
+MANDIR_I := $(DESTDIR)$(PREFIX)/share/man/man1
+
+install: vibopt libs
+	install -d $(DESTDIR)$(PREFIX)/bin $(LIBDIR_I)/pkgconfig $(DESTDIR)$(PREFIX)/include/vibopt \
+	  $(MANDIR_I)
 	install -m 755 vibopt $(DESTDIR)$(PREFIX)/bin/vibopt
-	install -m 644 libvibopt.a $(DESTDIR)$(PREFIX)/lib/libvibopt.a
-	install -m 644 vibopt.pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/vibopt.pc
+	install -m 644 $(STATIC_LIBS) $(LIBDIR_I)/
+	install -m 755 $(SO_CORE) $(SO_REP) $(LIBDIR_I)/
+	ln -sf $(SO_CORE) $(LIBDIR_I)/libvibopt.so.$(SOMAJOR)
+	ln -sf libvibopt.so.$(SOMAJOR) $(LIBDIR_I)/libvibopt.so
+	ln -sf $(SO_REP) $(LIBDIR_I)/libvibopt-report.so.$(SOMAJOR)
+	ln -sf libvibopt-report.so.$(SOMAJOR) $(LIBDIR_I)/libvibopt-report.so
+	install -m 644 vibopt.pc vibopt-report.pc $(LIBDIR_I)/pkgconfig/
 	install -m 644 include/vibopt.h $(DESTDIR)$(PREFIX)/include/vibopt.h
 	install -m 644 include/vibopt/*.h $(DESTDIR)$(PREFIX)/include/vibopt/
+	install -m 644 $(MAN1) $(MANDIR_I)/vibopt.1
 
 uninstall:
-	rm -f $(DESTDIR)$(PREFIX)/bin/vibopt $(DESTDIR)$(PREFIX)/lib/libvibopt.a \
-	      $(DESTDIR)$(PREFIX)/lib/pkgconfig/vibopt.pc $(DESTDIR)$(PREFIX)/include/vibopt.h
+	rm -f $(DESTDIR)$(PREFIX)/bin/vibopt $(DESTDIR)$(PREFIX)/include/vibopt.h \
+	      $(addprefix $(LIBDIR_I)/,$(STATIC_LIBS) $(SHARED_LIBS)) \
+	      $(LIBDIR_I)/pkgconfig/vibopt.pc $(LIBDIR_I)/pkgconfig/vibopt-report.pc \
+	      $(MANDIR_I)/vibopt.1
 	rm -rf $(DESTDIR)$(PREFIX)/include/vibopt
 
 clean:
-	rm -rf $(B) libvibopt.a vibopt vibopt.pc
+	rm -rf $(B) $(STATIC_LIBS) $(SHARED_LIBS) vibopt vibopt.pc vibopt-report.pc
 
 # --- fuzzing (clang libFuzzer) -------------------------------------------------
 # make fuzz FUZZ_SECONDS=N [FUZZ_TARGET=problem|table]

@@ -1,4 +1,5 @@
-/* test_api.c: the README's library example, compiled and run against the public API only. */
+/* test_api.c: the README's library example (extracted from README.md by the Makefile),
+ * compiled and run against the public API only, and the prism through the same API. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -8,33 +9,47 @@
 #include <stdio.h>
 #include "vibopt.h"
 
-/* --- README example begins --- */
+/* the example is a whole program: its main becomes a function here */
+int readme_example_main(int argc, char **argv);
+#define main readme_example_main
+#include "readme_example.c"
+#undef main
+
+static int run_example(const char *path, const char *mount)
+{
+    char prog[] = "sweep", file[256], name[64];
+    snprintf(file, sizeof file, "%s", path);
+    snprintf(name, sizeof name, "%s", mount);
+    char *argv[] = {prog, file, name, NULL};
+    return readme_example_main(3, argv);
+}
+
+static void readme_example_should_sweep_and_optimise_the_engine(void **state)
+{
+    (void)state;
+    assert_int_equal(run_example("../problems/engine.problem", "front-left"), 0);
+    assert_int_equal(run_example("../problems/engine.problem", "no-such-mount"), 1);
+    assert_int_equal(run_example("bad/neg-mass.problem", "front-left"), 1);
+}
+
+/* The library example of earlier READMEs: load, analyse, read the modes. */
 static int analyse_prism(const char *path, double *lowest_hz)
 {
     vibopt_problem *p = vibopt_problem_create();
     if (vibopt_problem_load(p, path) != VIBOPT_OK) {
-        fprintf(stderr, "%s\n", vibopt_errmsg(p)); /* FILE:LINE:COLUMN: key: message */
         vibopt_problem_free(p);
         return 1;
     }
-    vibopt_analysis *a = vibopt_analysis_create(p);   /* plans every workspace once */
-    vibopt_status st = vibopt_analysis_run(a, p);     /* modal, static, shock, harmonic */
-    if (st == VIBOPT_OK) {
-        const vibopt_modes *m = vibopt_analysis_modes(a);
-        *lowest_hz = m->freq_hz[0];
-        for (size_t r = 0; r < m->n; r++)
-            printf("mode %zu: %.2f Hz, %.0f%% in DOF %zu\n", r + 1, m->freq_hz[r],
-                   100 * m->decoupling[r], m->dominant[r]);
-    } else {
-        fprintf(stderr, "%s: %s\n", vibopt_strerror(st), vibopt_analysis_errmsg(a));
-    }
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    vibopt_status st = vibopt_analysis_run(a, p);
+    if (st == VIBOPT_OK)
+        *lowest_hz = vibopt_analysis_modes(a)->freq_hz[0];
     vibopt_analysis_free(a);
     vibopt_problem_free(p);
     return st == VIBOPT_OK ? 0 : 1;
 }
-/* --- README example ends --- */
 
-static void readme_example_should_analyse_the_prism(void **state)
+static void api_should_analyse_the_prism(void **state)
 {
     (void)state;
     double f = 0;
@@ -46,7 +61,8 @@ static void readme_example_should_analyse_the_prism(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(readme_example_should_analyse_the_prism),
+        cmocka_unit_test(readme_example_should_sweep_and_optimise_the_engine),
+        cmocka_unit_test(api_should_analyse_the_prism),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

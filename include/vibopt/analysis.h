@@ -11,6 +11,10 @@
 #include "vibopt/shock.h"
 #include "vibopt/harmonic.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Centre of stiffness of one body. */
 typedef struct vibopt_cos {
     double position[3];
@@ -45,5 +49,31 @@ VIBOPT_API const vibopt_harmonic *vibopt_analysis_harmonic(const vibopt_analysis
 /* Warnings of the last run (e.g. a nearly unrestrained DOF); owned by a. */
 VIBOPT_API size_t vibopt_analysis_warning_count(const vibopt_analysis *a);
 VIBOPT_API const char *vibopt_analysis_warning(const vibopt_analysis *a, size_t i);
+
+/* --- choosing the analyses ------------------------------------------------------------- */
+
+/* The analyses of a run, as bits. The centres of stiffness come with every run. */
+enum {
+    VIBOPT_ANALYSIS_MODES = 1,     /* natural frequencies, shapes, KED, decoupling */
+    VIBOPT_ANALYSIS_STATIC = 2,    /* every load case */
+    VIBOPT_ANALYSIS_SHOCK = 4,     /* every shock (needs and implies the modes) */
+    VIBOPT_ANALYSIS_HARMONIC = 8,  /* every harmonic sweep (needs and implies the modes) */
+    VIBOPT_ANALYSIS_ALL = 15
+};
+
+/* vibopt_analysis_select: the analyses later runs compute (bits above; the default, and 0,
+ * mean VIBOPT_ANALYSIS_ALL), so e.g. a modal sweep pays for no shock or harmonic. Returns
+ * VIBOPT_EARG (message in vibopt_analysis_errmsg) for unknown bits. */
+VIBOPT_API vibopt_status vibopt_analysis_select(vibopt_analysis *a, unsigned analyses);
+
+/* vibopt_analysis_valid: the analyses whose results belong to the last run (bits above):
+ * 0 before any run and after a failed one, except the analyses that finished before the
+ * failure. A getter's result is meaningful only when its bit is set here (the centres of
+ * stiffness: when any bit is set). */
+VIBOPT_API unsigned vibopt_analysis_valid(const vibopt_analysis *a);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -6,6 +6,10 @@
 #include "vibopt/status.h"
 #include "vibopt/problem.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* The assembled system, n = 6 * bodies; matrices n x n, column-major, symmetric.
  * M is mass and inertia; K stiffness; C viscous damping; Kh the stiffness of the mounts
  * weighted by their loss factor (sum of eta_p * K_p), so K(1 + i eta) = K + i Kh. */
@@ -28,5 +32,9 @@ VIBOPT_API vibopt_status vibopt_system_assemble(vibopt_system *s, const vibopt_p
  * VIBOPT_ESINGULAR when the body's translational stiffness is singular. */
 VIBOPT_API vibopt_status vibopt_center_of_stiffness(const vibopt_problem *p, size_t body,
                                                     double c[3]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -8,6 +8,10 @@
 #include "vibopt/problem.h"
 #include "vibopt/assemble.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Largest amplitude of one DOF over the grid. */
 typedef struct vibopt_harmonic_dof_peak {
     double frequency_hz;
@@ -81,5 +85,9 @@ VIBOPT_API void vibopt_harmonic_summary(FILE *out, const vibopt_problem *p,
 
 /* Last error message (owned by w; "" when none). */
 VIBOPT_API const char *vibopt_harmonic_errmsg(const vibopt_harmonic *w);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

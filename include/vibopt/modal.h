@@ -6,6 +6,10 @@
 #include "vibopt/status.h"
 #include "vibopt/assemble.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Modes of K phi = w^2 M phi, ascending. Matrices are n x n column-major, column r is
  * mode r: entry [r*n + k] is DOF k of mode r. */
 typedef struct vibopt_modes {
@@ -50,5 +54,9 @@ VIBOPT_API const vibopt_modes *vibopt_modal_result(const vibopt_modal *w);
 
 /* Last error message (owned by w). */
 VIBOPT_API const char *vibopt_modal_errmsg(const vibopt_modal *w);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -7,6 +7,10 @@
 #include "vibopt/problem.h"
 #include "vibopt/terms.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* A design counts as feasible when every scaled constraint value g is <= this. */
 #define VIBOPT_FEASIBILITY_TOL 1e-6
 
@@ -88,5 +92,9 @@ VIBOPT_API const vibopt_problem *vibopt_objective_design(const vibopt_objective 
 
 /* Message of the last failure (owned by o; "" when none). */
 VIBOPT_API const char *vibopt_objective_errmsg(const vibopt_objective *o);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

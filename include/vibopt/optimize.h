@@ -8,6 +8,10 @@
 #include "vibopt/problem.h"
 #include "vibopt/objective.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Progress callback: called every cfg.progress_every evaluations with the evaluations so far
  * and the best objective found (of a feasible design when there is one). Must not call
  * back into the optimiser, except vibopt_optimize_request_stop. */
@@ -117,10 +121,40 @@ VIBOPT_API const vibopt_problem *vibopt_optimize_continuous_design(const vibopt_
 /* Last error message (owned by h; "" when none). */
 VIBOPT_API const char *vibopt_optimize_errmsg(const vibopt_optimizer *h);
 
+/* --- settings from code ----------------------------------------------------------------
+ * Each overrides the file's design.optimizer for the runs of h that follow (the problem is
+ * not changed); the result records what was used. On VIBOPT_EARG the setting is unchanged
+ * and vibopt_optimize_errmsg(h) says why. */
+
+/* vibopt_optimize_set_algorithm: "auto" or an NLopt name ("LN_COBYLA", "NLOPT_LN_SBPLX";
+ * case-insensitive). name is borrowed (copied). VIBOPT_EARG when unknown (the message
+ * lists the known ones) or too long. */
+VIBOPT_API vibopt_status vibopt_optimize_set_algorithm(vibopt_optimizer *h, const char *name);
+
+/* vibopt_optimize_set_max_evaluations: the evaluation budget of the multistart, shared by
+ * the starts (each local run gets at least 50); >= 1, else VIBOPT_EARG. The catalogue
+ * stage and the final re-evaluations come on top. */
+VIBOPT_API vibopt_status vibopt_optimize_set_max_evaluations(vibopt_optimizer *h, size_t n);
+
+/* vibopt_optimize_set_starts: well-spread starts besides the design as written (at most
+ * 1000000, else VIBOPT_EARG). */
+VIBOPT_API vibopt_status vibopt_optimize_set_starts(vibopt_optimizer *h, size_t starts);
+
+/* vibopt_optimize_set_seed: seed of the starts and of NLopt's stochastic algorithms. */
+VIBOPT_API void vibopt_optimize_set_seed(vibopt_optimizer *h, unsigned long seed);
+
+/* vibopt_optimize_set_max_time: wall-clock limit in s (0 = none); finite and >= 0, else
+ * VIBOPT_EARG. */
+VIBOPT_API vibopt_status vibopt_optimize_set_max_time(vibopt_optimizer *h, double seconds);
+
 /* vibopt_optimize_summary: human-readable summary on out: algorithm, evaluations, time,
  * each variable initial -> final with its bounds, each term and constraint before and
  * after with pass/fail, the TRA. */
 VIBOPT_API void vibopt_optimize_summary(FILE *out, const vibopt_problem *p,
                                         const vibopt_optimize_result *r);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -5,6 +5,14 @@
 #include <stddef.h>
 #include "vibopt/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#ifdef __cplusplus
+}
+#endif
+
+#endif
+
 /* A validated problem: bodies, mounts, analyses and design, all in SI. Opaque. */
 typedef struct vibopt_problem vibopt_problem;
 
@@ -35,5 +43,83 @@ VIBOPT_API size_t vibopt_problem_dofs(const vibopt_problem *p);
 
 /* 1 when the file has a design: section (vibopt then optimises). */
 VIBOPT_API int vibopt_problem_has_design(const vibopt_problem *p);
+
+/* vibopt_problem_copy: a deep copy of p (a loaded problem or an optimiser's design), fully
+ * independent of it: changing or freeing one never affects the other. The caller owns the
+ * copy (vibopt_problem_free). NULL when out of memory. */
+VIBOPT_API vibopt_problem *vibopt_problem_copy(const vibopt_problem *p);
+
+/* --- what the problem holds ------------------------------------------------------------ */
+
+/* The lists of a problem, in file order. */
+typedef enum vibopt_item {
+    VIBOPT_BODIES,
+    VIBOPT_MOUNTS,
+    VIBOPT_LOADS,       /* static load cases */
+    VIBOPT_SHOCKS,
+    VIBOPT_HARMONICS,
+    VIBOPT_VARIABLES,   /* design variables (0 without a design: section) */
+    VIBOPT_NITEMS
+} vibopt_item;
+
+/* Not an index: what vibopt_problem_find returns for an unknown name. */
+#define VIBOPT_NOT_FOUND ((size_t)-1)
+
+/* vibopt_problem_count: how many items of the kind `what` p has (0 for an unknown kind). */
+VIBOPT_API size_t vibopt_problem_count(const vibopt_problem *p, vibopt_item what);
+
+/* vibopt_problem_item_name: the name of item i of kind `what` (owned by p, valid while p
+ * lives); NULL when i or what is out of range. */
+VIBOPT_API const char *vibopt_problem_item_name(const vibopt_problem *p, vibopt_item what,
+                                                size_t i);
+
+/* vibopt_problem_find: the index of the item of kind `what` called name (borrowed), or
+ * VIBOPT_NOT_FOUND. */
+VIBOPT_API size_t vibopt_problem_find(const vibopt_problem *p, vibopt_item what,
+                                      const char *name);
+
+/* vibopt_problem_dof_label: the label of DOF k ("engine.rz": body name, then x y z rx ry rz;
+ * DOFs are 6 per body in body order) into buf of size len (truncated, always terminated
+ * when len > 0). Returns the label's full length like snprintf, 0 when k >= dofs. */
+VIBOPT_API size_t vibopt_problem_dof_label(const vibopt_problem *p, size_t k, char *buf,
+                                           size_t len);
+
+/* --- mount parameters, in SI ----------------------------------------------------------- */
+
+/* A mount's parameters: position (m, global), orientation angles (rad; the local axes are
+ * the columns of Rz(c) Ry(b) Rx(a)), stiffness (N/m) and viscous damping (N s/m) along the
+ * local u v w, the hysteretic loss factor, and the travel (m; 0 where none is given). */
+typedef enum vibopt_mount_param {
+    VIBOPT_MOUNT_X, VIBOPT_MOUNT_Y, VIBOPT_MOUNT_Z,
+    VIBOPT_MOUNT_A, VIBOPT_MOUNT_B, VIBOPT_MOUNT_C,
+    VIBOPT_MOUNT_KU, VIBOPT_MOUNT_KV, VIBOPT_MOUNT_KW,
+    VIBOPT_MOUNT_CU, VIBOPT_MOUNT_CV, VIBOPT_MOUNT_CW,
+    VIBOPT_MOUNT_LOSS_FACTOR,
+    VIBOPT_MOUNT_TRAVEL_U, VIBOPT_MOUNT_TRAVEL_V, VIBOPT_MOUNT_TRAVEL_W,
+    VIBOPT_MOUNT_NPARAMS
+} vibopt_mount_param;
+
+/* vibopt_problem_mount_get: parameter `what` of mount m, SI; NAN when m or what is out of
+ * range. */
+VIBOPT_API double vibopt_problem_mount_get(const vibopt_problem *p, size_t m,
+                                           vibopt_mount_param what);
+
+/* vibopt_problem_mount_set: set parameter `what` of mount m to value (SI), as if the file
+ * had said so. Checked as the file is: finite; stiffness, damping and loss factor >= 0 with
+ * not all three stiffnesses zero; travel > 0. Setting a stiffness or damping drops the
+ * mount's catalogue part (it no longer describes the mount). Returns VIBOPT_OK, or
+ * VIBOPT_EARG with vibopt_errmsg(p) saying what was wrong (p unchanged). Analyses and
+ * optimisers created from p read the new value at their next run (optimisers: the next
+ * vibopt_optimize_create). */
+VIBOPT_API vibopt_status vibopt_problem_mount_set(vibopt_problem *p, size_t m,
+                                                  vibopt_mount_param what, double value);
+
+/* vibopt_mount_param_name: "position.x", "stiffness.w", ... (static); NULL when out of
+ * range. */
+VIBOPT_API const char *vibopt_mount_param_name(vibopt_mount_param what);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

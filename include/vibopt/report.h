@@ -6,6 +6,10 @@
 #include "vibopt/status.h"
 #include "vibopt/results.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* What the report cannot learn from the run itself. All pointers borrowed; NULL allowed. */
 typedef struct vibopt_report_cfg {
     const char *command_line; /* shown in the reproducibility line ("" when NULL) */
@@ -27,5 +31,9 @@ VIBOPT_API vibopt_status vibopt_report_write(const vibopt_run *run, const char *
 /* vibopt_sha256_file: lowercase hex SHA-256 of the file at path into hex (65 bytes).
  * Returns VIBOPT_OK or VIBOPT_EIO. */
 VIBOPT_API vibopt_status vibopt_sha256_file(const char *path, char hex[65]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -6,6 +6,10 @@
 #include "vibopt/analysis.h"
 #include "vibopt/optimize.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* What one run produced. initial and opt are NULL when the design was not optimised. */
 typedef struct vibopt_run {
     const vibopt_problem *problem;      /* the design as given */
@@ -42,5 +46,9 @@ VIBOPT_API void vibopt_output_abort(const char *stage);
 
 /* vibopt_results_fprint: the same JSON to an open stream (for --json). */
 VIBOPT_API void vibopt_results_fprint(const vibopt_run *run, FILE *out);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -8,6 +8,10 @@
 #include "vibopt/problem.h"
 #include "vibopt/assemble.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Peaks of one mount over [0, t_end]. */
 typedef struct vibopt_shock_mount_peak {
     double peak_deflection[3];   /* m: max |local deflection| along u, v, w */
@@ -82,5 +86,9 @@ VIBOPT_API void vibopt_shock_summary(FILE *out, const vibopt_problem *p,
 
 /* Last error message (owned by w; "" when none). */
 VIBOPT_API const char *vibopt_shock_errmsg(const vibopt_shock *w);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

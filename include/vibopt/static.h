@@ -6,6 +6,10 @@
 #include "vibopt/status.h"
 #include "vibopt/assemble.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct vibopt_static_body {
     double translation[3];        /* m */
     double rotation[3];           /* rad, about global axes */
@@ -40,5 +44,9 @@ VIBOPT_API vibopt_status vibopt_static_solve(vibopt_static *w, const vibopt_prob
 /* Result of load case i of the last solve (owned by w). */
 VIBOPT_API const vibopt_static_case *vibopt_static_case_get(const vibopt_static *w, size_t i);
 VIBOPT_API const char *vibopt_static_errmsg(const vibopt_static *w);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -2,6 +2,10 @@
 #ifndef VIBOPT_STATUS_H
 #define VIBOPT_STATUS_H
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #if defined(VIBOPT_BUILD) && defined(__GNUC__)
 #define VIBOPT_API __attribute__((visibility("default")))
 #else
@@ -31,5 +35,9 @@ VIBOPT_API const char *vibopt_strerror(vibopt_status status);
 
 /* Library version string, e.g. "0.1.0"; static. */
 VIBOPT_API const char *vibopt_version(void);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

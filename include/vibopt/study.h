@@ -7,6 +7,10 @@
 #include "vibopt/status.h"
 #include "vibopt/problem.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* What a progress report says (see vibopt_study_cfg.progress). */
 typedef struct vibopt_study_progress {
     size_t index;             /* 0-based item: the variants, then the Pareto points */
@@ -100,5 +104,9 @@ VIBOPT_API const vibopt_study_result *vibopt_study_result_get(const vibopt_study
 
 /* Last error message (owned by s; "" when none). */
 VIBOPT_API const char *vibopt_study_errmsg(const vibopt_study *s);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -133,7 +133,7 @@ static void nl_constraints(unsigned m, double *res, unsigned n, const double *x,
 
 static nlopt_opt make_sub(vibopt_optimizer *h, nlopt_algorithm a, unsigned n)
 {
-    const vo_optimizer *o = &h->p->design.opt;
+    const vo_optimizer *o = &h->opt;
     nlopt_opt s = nlopt_create(a, n);
     if (!s)
         return NULL;
@@ -187,7 +187,7 @@ vibopt_status vo_opt_local_run(vibopt_optimizer *h, const double *x0)
     nlopt_opt opt = build(h, (unsigned)h->nfree);
     if (!opt)
         return VO_ERR(h, VIBOPT_ENOMEM, "out of memory creating the NLopt optimiser");
-    nlopt_srand(h->p->design.opt.seed);
+    nlopt_srand(h->opt.seed);
     h->cvalid = 0;
     h->cur = opt;
     h->run_index++;

@@ -61,6 +61,9 @@ static vibopt_status unknown_algorithm(vibopt_optimizer *h, const char *name)
         if (m > 0)
             len += (size_t)m;
     }
+    if (h->opt_from_code)
+        return VO_ERR(h, VIBOPT_EARG, "vibopt_optimize_set_algorithm: unknown algorithm '%s'; "
+                      "expected auto or an NLopt name: %s", name, list);
     const vo_loc *l = &h->p->design.opt.loc;
     return VO_ERR(h, VIBOPT_EINPUT,
                   "%s:%d:%d: design.optimizer.algorithm: unknown algorithm '%s'; expected auto or "
@@ -73,7 +76,7 @@ static vibopt_status unknown_algorithm(vibopt_optimizer *h, const char *name)
  * which BOBYQA does not take). */
 static vibopt_status plan_algorithm(vibopt_optimizer *h)
 {
-    const char *name = h->p->design.opt.algorithm;
+    const char *name = h->opt.algorithm;
     vo_alg_plan *pl = &h->plan;
     memset(pl, 0, sizeof *pl);
     int a;
@@ -157,6 +160,7 @@ vibopt_optimizer *vibopt_optimize_create(const vibopt_problem *p, const vibopt_o
     if (!h)
         return NULL;
     h->p = p;
+    h->opt = p->design.opt;
     if (cfg)
         h->cfg = *cfg;
     h->obj = vibopt_objective_create(p);
@@ -232,6 +236,52 @@ const vibopt_problem *vibopt_optimize_continuous_design(const vibopt_optimizer *
 
 const char *vibopt_optimize_errmsg(const vibopt_optimizer *h) { return h ? h->errmsg : ""; }
 
+/* --- settings from code ------------------------------------------------------------------ */
+
+vibopt_status vibopt_optimize_set_algorithm(vibopt_optimizer *h, const char *name)
+{
+    if (!name)
+        return VO_ERR(h, VIBOPT_EARG, "vibopt_optimize_set_algorithm: no name");
+    if (strlen(name) >= sizeof h->opt.algorithm)
+        return VO_ERR(h, VIBOPT_EARG, "vibopt_optimize_set_algorithm: name too long: '%.80s'",
+                      name);
+    if (!same_name(name, "auto") && algorithm_lookup(name) < 0) {
+        h->opt_from_code = 1;
+        return unknown_algorithm(h, name);
+    }
+    snprintf(h->opt.algorithm, sizeof h->opt.algorithm, "%s", name);
+    h->opt_from_code = 1;
+    return VIBOPT_OK;
+}
+
+vibopt_status vibopt_optimize_set_max_evaluations(vibopt_optimizer *h, size_t n)
+{
+    if (n == 0)
+        return VO_ERR(h, VIBOPT_EARG, "vibopt_optimize_set_max_evaluations: expected >= 1");
+    h->opt.max_evaluations = n;
+    return VIBOPT_OK;
+}
+
+vibopt_status vibopt_optimize_set_starts(vibopt_optimizer *h, size_t starts)
+{
+    if (starts > 1000000)
+        return VO_ERR(h, VIBOPT_EARG, "vibopt_optimize_set_starts: expected at most 1000000, "
+                      "got %zu", starts);
+    h->opt.starts = starts;
+    return VIBOPT_OK;
+}
+
+void vibopt_optimize_set_seed(vibopt_optimizer *h, unsigned long seed) { h->opt.seed = seed; }
+
+vibopt_status vibopt_optimize_set_max_time(vibopt_optimizer *h, double seconds)
+{
+    if (!(seconds >= 0) || !isfinite(seconds))
+        return VO_ERR(h, VIBOPT_EARG, "vibopt_optimize_set_max_time: expected a finite time "
+                      ">= 0 s, got %g", seconds);
+    h->opt.max_time = seconds;
+    return VIBOPT_OK;
+}
+
 /* --- multistart ------------------------------------------------------------------------ */
 
 static const unsigned halton_primes[] = {2,  3,  5,  7,  11, 13, 17, 19, 23, 29, 31,
@@ -260,7 +310,7 @@ static uint64_t splitmix64(uint64_t *s)
  * Cranley-Patterson shift per dimension drawn from the seed; fixed variables keep x0. */
 static void halton_point(const vibopt_optimizer *h, size_t k, const double *x0, double *x)
 {
-    uint64_t s = (uint64_t)h->p->design.opt.seed;
+    uint64_t s = (uint64_t)h->opt.seed;
     memcpy(x, x0, h->nv * sizeof(double));
     for (size_t d = 0; d < h->nfree; d++) {
         double shift = (double)(splitmix64(&s) >> 11) * 0x1.0p-53;
@@ -283,7 +333,7 @@ void vo_opt_stage_fill(vibopt_opt_stage *s, const vibopt_objective_result *r)
 
 static vibopt_status multistart(vibopt_optimizer *h, const double *x0)
 {
-    const vo_optimizer *o = &h->p->design.opt;
+    const vo_optimizer *o = &h->opt;
     size_t runs = o->starts + 1;
     size_t budget = o->max_evaluations ? o->max_evaluations : DEFAULT_MAXEVAL;
     h->run_maxeval = budget / runs > MIN_RUN_EVALS ? budget / runs : MIN_RUN_EVALS;
@@ -413,13 +463,13 @@ static void reset_result(vibopt_optimizer *h)
     h->next_progress = h->cfg.progress_every ? h->cfg.progress_every : 500;
     h->run_index = h->best_run = 0;
     h->best_reason = NLOPT_SUCCESS;
-    h->max_time = d->opt.max_time;
+    h->max_time = h->opt.max_time;
     r->nhistory = 0;
     r->runs = 0;
     r->evaluations = 0;
     r->has_catalogue = 0;
-    r->seed = d->opt.seed;
-    r->starts = d->opt.starts;
+    r->seed = h->opt.seed;
+    r->starts = h->opt.starts;
     r->nvars = h->nv;
     r->nmounts = h->p->nmounts;
     for (int t = 0; t < VIBOPT_NTERMS; t++) {

@@ -27,6 +27,8 @@ typedef struct vo_best {
 struct vibopt_optimizer {
     const vibopt_problem *p;
     vibopt_optimize_cfg cfg;
+    vo_optimizer opt;           /* design.optimizer, then what the setters changed */
+    int opt_from_code;          /* the algorithm was set by vibopt_optimize_set_algorithm */
     vibopt_objective *obj;
     volatile sig_atomic_t stop;
     nlopt_opt cur;              /* the running top-level optimiser */

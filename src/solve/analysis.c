@@ -13,6 +13,7 @@ vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p)
     if (!a)
         return NULL;
     a->p = p;
+    a->select = VIBOPT_ANALYSIS_ALL;
     a->sys = vibopt_system_create(p);
     a->stat = vibopt_static_create(p);
     a->cos = calloc(p->nbodies ? p->nbodies : 1, sizeof *a->cos);
@@ -95,7 +96,7 @@ static void check_soft_modes(vibopt_analysis *a, const vibopt_problem *p)
     }
 }
 
-static vibopt_status run_dynamics(vibopt_analysis *a, const vibopt_problem *p)
+static vibopt_status run_shocks(vibopt_analysis *a, const vibopt_problem *p)
 {
     vibopt_status st;
     if (p->nshocks) {
@@ -106,13 +107,31 @@ static vibopt_status run_dynamics(vibopt_analysis *a, const vibopt_problem *p)
                 return VO_ERR(a, st, "shock '%s': %s", p->shocks[i].name,
                               vibopt_shock_errmsg(a->shock));
     }
+    a->valid |= VIBOPT_ANALYSIS_SHOCK;
+    return VIBOPT_OK;
+}
+
+static vibopt_status run_harmonics(vibopt_analysis *a, const vibopt_problem *p)
+{
+    vibopt_status st;
     /* the sweeps put the natural frequencies the modal solve found on their grids */
     const double *nat = vibopt_modal_result(a->modal)->freq_hz;
     for (size_t i = 0; i < p->nharmonics; i++)
         if ((st = vo_harmonic_run_nat(a->harm, p, a->sys, i, nat)) != VIBOPT_OK)
             return VO_ERR(a, st, "harmonic '%s': %s", p->harmonics[i].name,
                           vibopt_harmonic_errmsg(a->harm));
+    a->valid |= VIBOPT_ANALYSIS_HARMONIC;
     return VIBOPT_OK;
+}
+
+static vibopt_status run_dynamics(vibopt_analysis *a, const vibopt_problem *p)
+{
+    vibopt_status st = VIBOPT_OK;
+    if (a->select & VIBOPT_ANALYSIS_SHOCK)
+        st = run_shocks(a, p);
+    if (st == VIBOPT_OK && (a->select & VIBOPT_ANALYSIS_HARMONIC))
+        st = run_harmonics(a, p);
+    return st;
 }
 
 vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p)
@@ -120,16 +139,23 @@ vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p)
     vibopt_status st;
     a->p = p;
     a->nwarnings = 0;
+    a->valid = 0;
     if ((st = vibopt_system_assemble(a->sys, p)) != VIBOPT_OK)
         return VO_ERR(a, st, "assembly failed");
     /* static first: a singular K names its free DOFs, which is the useful message */
-    st = vibopt_static_solve(a->stat, p, a->sys);
-    a->static_ok = st == VIBOPT_OK;
-    if (st != VIBOPT_OK)
-        return VO_ERR(a, st, "%s", vibopt_static_errmsg(a->stat));
-    if ((st = vibopt_modal_solve(a->modal, a->sys)) != VIBOPT_OK)
-        return VO_ERR(a, st, "%s", vibopt_modal_errmsg(a->modal));
-    check_soft_modes(a, p);
+    if (a->select & VIBOPT_ANALYSIS_STATIC) {
+        st = vibopt_static_solve(a->stat, p, a->sys);
+        a->static_ok = st == VIBOPT_OK;
+        if (st != VIBOPT_OK)
+            return VO_ERR(a, st, "%s", vibopt_static_errmsg(a->stat));
+        a->valid |= VIBOPT_ANALYSIS_STATIC;
+    }
+    if (a->select & ~(unsigned)VIBOPT_ANALYSIS_STATIC) {
+        if ((st = vibopt_modal_solve(a->modal, a->sys)) != VIBOPT_OK)
+            return VO_ERR(a, st, "%s", vibopt_modal_errmsg(a->modal));
+        a->valid |= VIBOPT_ANALYSIS_MODES;
+        check_soft_modes(a, p);
+    }
     run_cos(a, p);
     return run_dynamics(a, p);
 }
@@ -166,3 +192,19 @@ const char *vibopt_analysis_warning(const vibopt_analysis *a, size_t i)
 }
 const vibopt_shock *vibopt_analysis_shock(const vibopt_analysis *a) { return a->shock; }
 const vibopt_harmonic *vibopt_analysis_harmonic(const vibopt_analysis *a) { return a->harm; }
+
+vibopt_status vibopt_analysis_select(vibopt_analysis *a, unsigned analyses)
+{
+    if (analyses & ~(unsigned)VIBOPT_ANALYSIS_ALL)
+        return VO_ERR(a, VIBOPT_EARG, "vibopt_analysis_select: unknown analysis bits 0x%x",
+                      analyses & ~(unsigned)VIBOPT_ANALYSIS_ALL);
+    if (analyses == 0)
+        analyses = VIBOPT_ANALYSIS_ALL;
+    /* shocks are integrated and sweeps gridded on the modes */
+    if (analyses & (VIBOPT_ANALYSIS_SHOCK | VIBOPT_ANALYSIS_HARMONIC))
+        analyses |= VIBOPT_ANALYSIS_MODES;
+    a->select = analyses;
+    return VIBOPT_OK;
+}
+
+unsigned vibopt_analysis_valid(const vibopt_analysis *a) { return a ? a->valid : 0; }

@@ -16,6 +16,8 @@ struct vibopt_analysis {
     vibopt_shock *shock;         /* every shock's peaks (results per shock inside) */
     vibopt_harmonic *harm;       /* every harmonic's sweep */
     int static_ok;               /* 0 when K was singular */
+    unsigned select;             /* VIBOPT_ANALYSIS_* bits the runs compute */
+    unsigned valid;              /* bits whose results belong to the last run */
     size_t nwarnings;
     char warnings[VO_MAX_WARNINGS][256];
     char errmsg[VO_ERRMSG_MAX];

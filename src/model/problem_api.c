@@ -1,0 +1,359 @@
+/* problem_api.c: what a program asks of a loaded problem: counts, names, labels, mount
+ * parameters (get and checked set) and deep copies. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "model/problem_impl.h"
+
+/* --- counts and names -------------------------------------------------------------------- */
+
+/* Where the list of each kind lives: its count, its array and the element size, with the
+ * name as the element's first member (every vo_ list struct starts with `char *name`). */
+typedef struct item_list {
+    size_t n;
+    const void *base;
+    size_t size;
+} item_list;
+
+static item_list list_of(const vibopt_problem *p, vibopt_item what)
+{
+    item_list l = {0, NULL, 0};
+    switch (what) {
+    case VIBOPT_BODIES: l = (item_list){p->nbodies, p->bodies, sizeof *p->bodies}; break;
+    case VIBOPT_MOUNTS: l = (item_list){p->nmounts, p->mounts, sizeof *p->mounts}; break;
+    case VIBOPT_LOADS: l = (item_list){p->nloads, p->loads, sizeof *p->loads}; break;
+    case VIBOPT_SHOCKS: l = (item_list){p->nshocks, p->shocks, sizeof *p->shocks}; break;
+    case VIBOPT_HARMONICS:
+        l = (item_list){p->nharmonics, p->harmonics, sizeof *p->harmonics};
+        break;
+    case VIBOPT_VARIABLES:
+        l = (item_list){p->design.nvars, p->design.vars, sizeof *p->design.vars};
+        break;
+    default: break;
+    }
+    return l;
+}
+
+size_t vibopt_problem_count(const vibopt_problem *p, vibopt_item what)
+{
+    return p ? list_of(p, what).n : 0;
+}
+
+const char *vibopt_problem_item_name(const vibopt_problem *p, vibopt_item what, size_t i)
+{
+    if (!p)
+        return NULL;
+    item_list l = list_of(p, what);
+    if (i >= l.n)
+        return NULL;
+    const char *const *name = (const char *const *)(const void *)((const char *)l.base + i * l.size);
+    return *name;
+}
+
+size_t vibopt_problem_find(const vibopt_problem *p, vibopt_item what, const char *name)
+{
+    size_t n = vibopt_problem_count(p, what);
+    for (size_t i = 0; name && i < n; i++) {
+        const char *s = vibopt_problem_item_name(p, what, i);
+        if (s && strcmp(s, name) == 0)
+            return i;
+    }
+    return VIBOPT_NOT_FOUND;
+}
+
+size_t vibopt_problem_dof_label(const vibopt_problem *p, size_t k, char *buf, size_t len)
+{
+    if (!p || k >= 6 * p->nbodies) {
+        if (buf && len)
+            buf[0] = '\0';
+        return 0;
+    }
+    int n = snprintf(buf, len, "%s.%s", p->bodies[k / 6].name, vo_dof_names[k % 6]);
+    return n > 0 ? (size_t)n : 0;
+}
+
+/* --- mount parameters -------------------------------------------------------------------- */
+
+static const char *const param_names[VIBOPT_MOUNT_NPARAMS] = {
+    "position.x",  "position.y",  "position.z",  "orientation.a", "orientation.b",
+    "orientation.c", "stiffness.u", "stiffness.v", "stiffness.w", "damping.u",
+    "damping.v",   "damping.w",   "loss_factor", "travel.u",    "travel.v",
+    "travel.w"};
+
+const char *vibopt_mount_param_name(vibopt_mount_param what)
+{
+    return (unsigned)what < VIBOPT_MOUNT_NPARAMS ? param_names[what] : NULL;
+}
+
+static double *param_slot(vo_mount *m, vibopt_mount_param what)
+{
+    if (what <= VIBOPT_MOUNT_Z)
+        return &m->pos[what - VIBOPT_MOUNT_X];
+    if (what <= VIBOPT_MOUNT_C)
+        return &m->orient[what - VIBOPT_MOUNT_A];
+    if (what <= VIBOPT_MOUNT_KW)
+        return &m->k[what - VIBOPT_MOUNT_KU];
+    if (what <= VIBOPT_MOUNT_CW)
+        return &m->c[what - VIBOPT_MOUNT_CU];
+    if (what == VIBOPT_MOUNT_LOSS_FACTOR)
+        return &m->eta;
+    return &m->travel[what - VIBOPT_MOUNT_TRAVEL_U];
+}
+
+double vibopt_problem_mount_get(const vibopt_problem *p, size_t m, vibopt_mount_param what)
+{
+    if (!p || m >= p->nmounts || (unsigned)what >= VIBOPT_MOUNT_NPARAMS)
+        return NAN;
+    return *param_slot(&p->mounts[m], what);
+}
+
+/* What the file accepts for the value (see model/parse.c's parse_mount_props). */
+static vibopt_status check_value(vibopt_problem *p, size_t m, vibopt_mount_param what,
+                                 double value)
+{
+    const char *mn = p->mounts[m].name, *pn = param_names[what];
+    if (!isfinite(value))
+        return VO_ERR(p, VIBOPT_EARG, "mount '%s': %s: expected a finite number, got %g", mn,
+                      pn, value);
+    if (what >= VIBOPT_MOUNT_KU && what <= VIBOPT_MOUNT_LOSS_FACTOR && value < 0)
+        return VO_ERR(p, VIBOPT_EARG, "mount '%s': %s: expected a value >= 0, got %g", mn, pn,
+                      value);
+    if (what >= VIBOPT_MOUNT_TRAVEL_U && value <= 0)
+        return VO_ERR(p, VIBOPT_EARG, "mount '%s': %s: expected a travel > 0 m, got %g", mn, pn,
+                      value);
+    if (what >= VIBOPT_MOUNT_KU && what <= VIBOPT_MOUNT_KW && value == 0) {
+        const double *k = p->mounts[m].k;
+        size_t i = (size_t)(what - VIBOPT_MOUNT_KU);
+        if (k[(i + 1) % 3] == 0 && k[(i + 2) % 3] == 0)
+            return VO_ERR(p, VIBOPT_EARG,
+                          "mount '%s': %s: the three stiffnesses must not all be zero", mn, pn);
+    }
+    return VIBOPT_OK;
+}
+
+/* The design variable that drives parameter `what` of mount m (VO_NONE if none), and the
+ * mount's position in its list. Only position, orientation and single stiffness variables
+ * drive one parameter; stiffness.scale multiplies whatever the mount holds. */
+static size_t driving_variable(const vibopt_problem *p, size_t m, vibopt_mount_param what,
+                               size_t *slot)
+{
+    if (what > VIBOPT_MOUNT_KW)
+        return VO_NONE;
+    for (size_t i = 0; i < p->design.nvars; i++) {
+        const vo_variable *v = &p->design.vars[i];
+        if ((int)v->param != (int)what) /* vo_param lists the same nine first, same order */
+            continue;
+        for (size_t j = 0; j < v->nmounts; j++)
+            if (v->mounts[j] == m) {
+                *slot = j;
+                return i;
+            }
+    }
+    return VO_NONE;
+}
+
+/* A parameter driven by a variable moves the variable's starting value, and with it every
+ * mount the variable links (mirror images keep their signs), as the file would have to. */
+static vibopt_status set_variable(vibopt_problem *p, size_t vi, size_t slot,
+                                  vibopt_mount_param what, double value)
+{
+    vo_variable *v = &p->design.vars[vi];
+    double x = value / v->signs[slot];
+    double tol = 1e-9 * fmax(fabs(v->min), fabs(v->max)) + 1e-15;
+    if (x < v->min - tol || x > v->max + tol)
+        return VO_ERR(p, VIBOPT_EARG,
+                      "mount '%s': %s = %g is design variable '%s' = %g, outside its range "
+                      "[%g, %g]", p->mounts[v->mounts[slot]].name, param_names[what], value,
+                      v->name, x, v->min, v->max);
+    v->initial = x;
+    for (size_t j = 0; j < v->nmounts; j++)
+        *param_slot(&p->mounts[v->mounts[j]], what) = v->signs[j] * x;
+    return VIBOPT_OK;
+}
+
+vibopt_status vibopt_problem_mount_set(vibopt_problem *p, size_t m, vibopt_mount_param what,
+                                       double value)
+{
+    if (!p)
+        return VIBOPT_EARG;
+    if (p->is_view)
+        return VO_ERR(p, VIBOPT_EARG, "an optimiser's design is read-only; copy it first "
+                      "(vibopt_problem_copy)");
+    if (m >= p->nmounts)
+        return VO_ERR(p, VIBOPT_EARG, "mount index %zu out of range (the problem has %zu)", m,
+                      p->nmounts);
+    if ((unsigned)what >= VIBOPT_MOUNT_NPARAMS)
+        return VO_ERR(p, VIBOPT_EARG, "unknown mount parameter %d", (int)what);
+    vibopt_status st = check_value(p, m, what, value);
+    if (st != VIBOPT_OK)
+        return st;
+    size_t slot = 0, vi = driving_variable(p, m, what, &slot);
+    if (vi != VO_NONE) {
+        if ((st = set_variable(p, vi, slot, what, value)) != VIBOPT_OK)
+            return st;
+    } else {
+        *param_slot(&p->mounts[m], what) = value;
+    }
+    if (what >= VIBOPT_MOUNT_KU && what <= VIBOPT_MOUNT_CW)
+        p->mounts[m].part = NULL;
+    if (what >= VIBOPT_MOUNT_TRAVEL_U)
+        p->mounts[m].has_travel = 1;
+    p->errmsg[0] = '\0';
+    return VIBOPT_OK;
+}
+
+/* --- deep copy ----------------------------------------------------------------------------- */
+
+/* Duplicate n elements of size sz (NULL in, NULL out; 0 elements give a 1-byte block so
+ * that NULL always means failure when src was not NULL). */
+static int dup_array(void *dst, const void *src, size_t n, size_t sz)
+{
+    void **d = dst;
+    *d = NULL;
+    if (!src)
+        return 1;
+    *d = malloc(n ? n * sz : 1);
+    if (!*d)
+        return 0;
+    if (n)
+        memcpy(*d, src, n * sz);
+    return 1;
+}
+
+static int dup_str(char **s)
+{
+    if (!*s)
+        return 1;
+    size_t n = strlen(*s) + 1;
+    char *c = malloc(n);
+    if (c)
+        memcpy(c, *s, n);
+    *s = c;
+    return c != NULL;
+}
+
+/* After a shallow struct copy, the copy's arrays and strings are still the original's: each
+ * helper below replaces them by copies. On failure the pointers not yet copied are set to
+ * NULL so that vibopt_problem_free releases exactly what the copy owns. */
+static int copy_lists(vibopt_problem *c, const vibopt_problem *p)
+{
+    int ok = dup_array(&c->bodies, p->bodies, p->nbodies, sizeof *c->bodies) &&
+             dup_array(&c->mounts, p->mounts, p->nmounts, sizeof *c->mounts) &&
+             dup_array(&c->loads, p->loads, p->nloads, sizeof *c->loads) &&
+             dup_array(&c->shocks, p->shocks, p->nshocks, sizeof *c->shocks) &&
+             dup_array(&c->harmonics, p->harmonics, p->nharmonics, sizeof *c->harmonics);
+    if (!ok) {
+        /* the arrays that were copied hold the original's names: forget those lists */
+        free(c->bodies), free(c->mounts), free(c->loads), free(c->shocks), free(c->harmonics);
+        c->bodies = NULL, c->mounts = NULL, c->loads = NULL, c->shocks = NULL;
+        c->harmonics = NULL;
+        c->nbodies = c->nmounts = c->nloads = c->nshocks = c->nharmonics = 0;
+        return 0;
+    }
+    for (size_t i = 0; i < c->nbodies; i++)
+        ok &= dup_str(&c->bodies[i].name);
+    for (size_t i = 0; i < c->nmounts; i++)
+        ok &= dup_str(&c->mounts[i].name);
+    for (size_t i = 0; i < c->nloads; i++)
+        ok &= dup_str(&c->loads[i].name);
+    for (size_t i = 0; i < c->nharmonics; i++)
+        ok &= dup_str(&c->harmonics[i].name);
+    for (size_t i = 0; i < c->nshocks; i++) {
+        vo_shock *s = &c->shocks[i];
+        const vo_shock *o = &p->shocks[i];
+        ok &= dup_str(&s->name) & dup_str(&s->file);
+        ok &= dup_array(&s->table_t, o->table_t, o->ntable, sizeof(double));
+        ok &= dup_array(&s->table_a, o->table_a, o->ntable, sizeof(double));
+    }
+    return ok;
+}
+
+static int copy_design(vo_design *d, const vo_design *o)
+{
+    int ok = dup_array(&d->vars, o->vars, o->nvars, sizeof *d->vars);
+    ok = dup_array(&d->parts, o->parts, o->nparts, sizeof *d->parts) && ok;
+    if (!ok) {
+        free(d->vars), free(d->parts);
+        d->vars = NULL, d->parts = NULL, d->nvars = d->nparts = 0;
+        for (int t = 0; t < VIBOPT_NTERMS; t++)
+            d->terms[t].dofs = NULL;
+        for (int k = 0; k < VIBOPT_NCONS; k++)
+            d->cons[k].dofs = NULL;
+        return 0;
+    }
+    for (size_t i = 0; i < d->nvars; i++) {
+        vo_variable *v = &d->vars[i];
+        ok &= dup_str(&v->name);
+        ok &= dup_array(&v->mounts, o->vars[i].mounts, v->nmounts, sizeof *v->mounts);
+        ok &= dup_array(&v->signs, o->vars[i].signs, v->nmounts, sizeof *v->signs);
+    }
+    for (size_t i = 0; i < d->nparts; i++)
+        ok &= dup_str(&d->parts[i].name);
+    for (int t = 0; t < VIBOPT_NTERMS; t++)
+        ok &= dup_array(&d->terms[t].dofs, o->terms[t].dofs, o->terms[t].ndofs, sizeof(size_t));
+    for (int k = 0; k < VIBOPT_NCONS; k++)
+        ok &= dup_array(&d->cons[k].dofs, o->cons[k].dofs, o->cons[k].ndofs, sizeof(size_t));
+    return ok;
+}
+
+static vo_study_def *copy_study(const vo_study_def *o)
+{
+    vo_study_def *s = malloc(sizeof *s);
+    if (!s)
+        return NULL;
+    *s = *o;
+    if (!dup_array(&s->variants, o->variants, o->nvariants, sizeof *s->variants)) {
+        free(s);
+        return NULL;
+    }
+    int ok = 1;
+    for (size_t i = 0; i < s->nvariants; i++) {
+        ok &= dup_str(&s->variants[i].name);
+        ok &= dup_array(&s->variants[i].text, o->variants[i].text, o->variants[i].len + 1, 1);
+    }
+    if (!ok) {
+        vo_study_def_free(s);
+        return NULL;
+    }
+    return s;
+}
+
+/* The mounts' part names point into the design's parts: point them into the copy's. */
+static void relink_parts(vibopt_problem *c, const vibopt_problem *p)
+{
+    for (size_t i = 0; i < c->nmounts; i++) {
+        const char *part = c->mounts[i].part;
+        c->mounts[i].part = NULL;
+        for (size_t j = 0; part && j < p->design.nparts; j++)
+            if (part == p->design.parts[j].name)
+                c->mounts[i].part = c->design.parts[j].name;
+    }
+}
+
+vibopt_problem *vibopt_problem_copy(const vibopt_problem *p)
+{
+    if (!p)
+        return NULL;
+    vibopt_problem *c = malloc(sizeof *c);
+    if (!c)
+        return NULL;
+    *c = *p;
+    c->is_view = 0;
+    c->errmsg[0] = '\0';
+    c->study = NULL;
+    int ok = copy_lists(c, p);
+    ok &= dup_str(&c->file) & dup_str(&c->name);
+    ok &= dup_array(&c->engine.orders, p->engine.orders, p->engine.norders, sizeof(double));
+    ok &= dup_array(&c->engine.avoid, p->engine.avoid, 2 * p->engine.navoid, sizeof(double));
+    ok &= copy_design(&c->design, &p->design);
+    if (ok)
+        relink_parts(c, p);
+    if (ok && p->study)
+        ok = (c->study = copy_study(p->study)) != NULL;
+    if (!ok) {
+        vibopt_problem_free(c);
+        return NULL;
+    }
+    return c;
+}
