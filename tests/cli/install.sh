@@ -1,0 +1,110 @@
+#!/bin/sh
+# install.sh: `make install` into a staged prefix gives what a new user needs: the command,
+# the man page, static and shared libraries (with their SONAME), headers and relocatable
+# .pc files; the README's library example builds against it with pkg-config and runs, and
+# a program that only analyses links no PLplot.
+# usage: sh tests/cli/install.sh   (from the repository root, after make)
+cd "$(dirname "$0")/../.." || exit 1
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fails=0
+ok() { echo "  ok: $1"; }
+bad() { echo "  FAIL: $1"; fails=$((fails + 1)); }
+CC=${CC:-cc}
+PKG_CONFIG=${PKG_CONFIG:-pkg-config}
+MAKE=${MAKE:-make}
+
+if $MAKE --no-print-directory -s install DESTDIR="$T/stage" PREFIX=/usr/local >"$T/log" 2>&1; then
+    ok "make install DESTDIR=... PREFIX=/usr/local"
+else
+    bad "make install failed"; cat "$T/log"; exit 1
+fi
+P=$T/stage/usr/local
+L=$P/lib
+for f in bin/vibopt share/man/man1/vibopt.1 include/vibopt.h include/vibopt/problem.h \
+         lib/libvibopt.a lib/libvibopt-report.a lib/libvibopt.so.0.1.0 lib/libvibopt.so.0 \
+         lib/libvibopt.so lib/libvibopt-report.so.0 lib/libvibopt-report.so \
+         lib/pkgconfig/vibopt.pc lib/pkgconfig/vibopt-report.pc; do
+    [ -e "$P/$f" ] && ok "installed $f" || bad "missing $f"
+done
+[ "$(readlink "$L/libvibopt.so")" = libvibopt.so.0 ] || bad "libvibopt.so -> libvibopt.so.0"
+readelf -d "$L/libvibopt.so.0.1.0" | grep -q 'SONAME.*\[libvibopt\.so\.0\]' \
+    && ok "SONAME libvibopt.so.0" || bad "libvibopt.so.0.1.0 has no SONAME libvibopt.so.0"
+readelf -d "$L/libvibopt-report.so.0.1.0" | grep -q 'SONAME.*\[libvibopt-report\.so\.0\]' \
+    && ok "SONAME libvibopt-report.so.0" || bad "libvibopt-report has no SONAME"
+readelf -d "$L/libvibopt.so.0.1.0" | grep -q 'NEEDED.*plplot' && bad "libvibopt.so needs PLplot"
+nm -D --defined-only "$L/libvibopt.so.0.1.0" | awk '{print $3}' | grep -v '^vibopt_' >"$T/leak"
+[ -s "$T/leak" ] && { bad "libvibopt.so exports non-vibopt_ symbols"; head "$T/leak"; }
+
+# pkg-config from the staged prefix (the .pc files locate it from their own directory)
+export PKG_CONFIG_PATH="$L/pkgconfig"
+flags=$($PKG_CONFIG --cflags --libs vibopt) || bad "pkg-config vibopt"
+sflags=$($PKG_CONFIG --cflags --libs --static vibopt) || bad "pkg-config --static vibopt"
+case "$flags $sflags" in *plplot*) bad "vibopt.pc brings PLplot: $flags $sflags" ;; esac
+case "$flags" in *"-I$P/include"*|*"-I$L/pkgconfig/../../include"*) ok "pkg-config vibopt: $flags" ;;
+    *) bad "pkg-config vibopt does not point into the staged prefix: $flags" ;; esac
+$PKG_CONFIG --libs --static vibopt-report | grep -q plplot || bad "vibopt-report.pc lacks PLplot"
+
+# the README's library example (as the Makefile extracts it for tests/test_api.c)
+awk '/^## Using the library/ {s = 1} s && /^```c$/ {c = 1; next} c && /^```$/ {exit} c {print}' \
+    README.md >"$T/sweep.c"
+[ -s "$T/sweep.c" ] || bad "README library example not found"
+# shellcheck disable=SC2086
+if $CC -std=c11 -Wall -Wextra -Werror "$T/sweep.c" -o "$T/sweep" $flags 2>"$T/err"; then
+    ok "README example builds against the shared library"
+else
+    bad "README example does not build: $flags"; cat "$T/err"
+fi
+readelf -d "$T/sweep" 2>/dev/null | grep -q 'NEEDED.*\[libvibopt\.so\.0\]' || bad "sweep needs libvibopt.so.0"
+readelf -d "$T/sweep" 2>/dev/null | grep -q 'NEEDED.*plplot' && bad "an analysis program links PLplot"
+if LD_LIBRARY_PATH="$L" "$T/sweep" problems/engine.problem front-left >"$T/out" 2>"$T/err"; then
+    ok "README example runs"
+else
+    bad "README example failed"; cat "$T/err"
+fi
+[ "$(grep -c '^front-left kw ' "$T/out")" = 50 ] || bad "the sweep printed 50 steps"
+grep -q '^LN_COBYLA, [0-9]* evaluations' "$T/out" || bad "the example optimised with LN_COBYLA"
+LD_LIBRARY_PATH="$L" "$T/sweep" problems/engine.problem nowhere >/dev/null 2>&1
+[ $? = 1 ] || bad "README example: unknown mount exits 1"
+
+# the same, linked statically against libvibopt.a
+static=$(printf '%s\n' "$sflags" | sed "s|-lvibopt\\b|$L/libvibopt.a|")
+# shellcheck disable=SC2086
+if $CC -std=c11 "$T/sweep.c" -o "$T/sweep-static" $static 2>"$T/err" &&
+   "$T/sweep-static" problems/engine.problem front-left >"$T/out2" 2>&1 &&
+   cmp -s "$T/out" "$T/out2"; then
+    ok "README example, static, same output"
+else
+    bad "README example against libvibopt.a"; cat "$T/err"
+fi
+readelf -d "$T/sweep-static" 2>/dev/null | grep -q 'NEEDED.*libvibopt' && bad "static build needs libvibopt.so"
+
+# the report library: its own .pc and shared library
+cat >"$T/rep.c" <<'C'
+#include <stdio.h>
+#include <vibopt.h>
+int main(void)
+{
+    vibopt_study_free(NULL); /* from libvibopt-report */
+    printf("%s\n", vibopt_version());
+    return 0;
+}
+C
+rflags=$($PKG_CONFIG --cflags --libs vibopt-report)
+# shellcheck disable=SC2086
+if $CC -std=c11 "$T/rep.c" -o "$T/rep" $rflags 2>"$T/err" && LD_LIBRARY_PATH="$L" "$T/rep" >"$T/out3"; then
+    ok "a report program builds with pkg-config vibopt-report"
+else
+    bad "report program: $rflags"; cat "$T/err"
+fi
+
+# uninstall removes every file install put there
+$MAKE --no-print-directory -s uninstall DESTDIR="$T/stage" PREFIX=/usr/local >"$T/log" 2>&1 ||
+    bad "make uninstall failed"
+left=$(find "$T/stage" ! -type d | head -5)
+[ -z "$left" ] && ok "make uninstall removes everything" || bad "left after uninstall: $left"
+
+if [ "$fails" -ne 0 ]; then
+    echo "install.sh: $fails failure(s)"; exit 1
+fi
+echo "install.sh: ok"
