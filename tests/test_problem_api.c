@@ -228,10 +228,12 @@ static void selected_analyses_should_skip_shock_and_harmonic(void **state)
     vibopt_analysis *a = vibopt_analysis_create(p);
     assert_non_null(a);
     assert_int_equal(vibopt_analysis_valid(a), 0);
+    assert_int_equal(vibopt_analysis_modes(a)->valid, 0);
     assert_int_equal(vibopt_analysis_select(a, VIBOPT_ANALYSIS_MODES | VIBOPT_ANALYSIS_STATIC),
                      VIBOPT_OK);
     assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
     assert_int_equal(vibopt_analysis_valid(a), VIBOPT_ANALYSIS_MODES | VIBOPT_ANALYSIS_STATIC);
+    assert_int_equal(vibopt_analysis_modes(a)->valid, 2);
     /* the shock was never integrated */
     assert_int_equal(vibopt_shock_result_get(vibopt_analysis_shock(a), 0)->valid, 0);
     double f_modal = vibopt_analysis_modes(a)->freq_hz[0];
@@ -282,7 +284,10 @@ static void optimiser_settings_from_code_should_override_the_file(void **state)
     vibopt_problem *p = load("problems/opt-bad-algorithm.problem");
     vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
     assert_non_null(h);
+    assert_int_equal(vibopt_optimize_result_get(h)->valid, 0);
     assert_int_equal(vibopt_optimize_run(h), VIBOPT_EINPUT);
+    assert_int_equal(vibopt_optimize_result_get(h)->valid, 0);
+    assert_null(vibopt_optimize_design(h));
     assert_int_equal(vibopt_optimize_set_algorithm(h, "LN_NOSUCH"), VIBOPT_EARG);
     assert_non_null(strstr(vibopt_optimize_errmsg(h), "unknown algorithm 'LN_NOSUCH'"));
     assert_int_equal(vibopt_optimize_set_algorithm(h, NULL), VIBOPT_EARG);
@@ -298,6 +303,7 @@ static void optimiser_settings_from_code_should_override_the_file(void **state)
     vibopt_status st = vibopt_optimize_run(h);
     assert_true(st == VIBOPT_OK || st == VIBOPT_EINFEASIBLE);
     const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+    assert_int_equal(r->valid, 1);
     assert_string_equal(r->algorithm, "LN_COBYLA");
     assert_string_equal(r->requested, "ln_cobyla");
     assert_int_equal(r->starts, 0);

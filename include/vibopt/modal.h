@@ -13,6 +13,8 @@ extern "C" {
 /* Modes of K phi = w^2 M phi, ascending. Matrices are n x n column-major, column r is
  * mode r: entry [r*n + k] is DOF k of mode r. */
 typedef struct vibopt_modes {
+    int valid;           /* 0 before a solve and after a failed one; 1 after solve_fast
+                          * (omega2, freq_hz, phi); 2 after solve or finish (everything) */
     size_t n;
     double *omega2;      /* eigenvalues w^2 (rad/s)^2 */
     double *freq_hz;     /* sqrt(max(w^2,0)) / 2 pi */
@@ -46,10 +48,11 @@ VIBOPT_API vibopt_status vibopt_modal_solve(vibopt_modal *w, const vibopt_system
  * labels or degenerate alignment); for objective loops that need only some. */
 VIBOPT_API vibopt_status vibopt_modal_solve_fast(vibopt_modal *w, const vibopt_system *s);
 
-/* vibopt_modal_finish: after solve_fast, compute shapes, KED, labels and alignment. */
+/* vibopt_modal_finish: after a successful solve_fast, compute shapes, KED, labels and
+ * alignment (does nothing when the modes are not valid). */
 VIBOPT_API void vibopt_modal_finish(vibopt_modal *w, const vibopt_system *s);
 
-/* The modes of the last solve (owned by w). */
+/* The modes of the last solve (owned by w, valid until the next solve; check ->valid). */
 VIBOPT_API const vibopt_modes *vibopt_modal_result(const vibopt_modal *w);
 
 /* Last error message (owned by w). */

@@ -52,6 +52,8 @@ typedef struct vibopt_opt_stage {
 
 /* The result; plain data owned by the handle. */
 typedef struct vibopt_optimize_result {
+    int valid;                    /* 1 once a vibopt_optimize_run finished its design
+                                   * (feasible or not, interrupted or not); 0 before */
     char algorithm[96];           /* as run, e.g. "LN_COBYLA" or "AUGLAG+LN_BOBYQA" */
     char requested[64];           /* as written in the file ("auto", ...) */
     size_t evaluations;           /* design evaluations, finite-difference ones included */

@@ -7,10 +7,6 @@
 
 #ifdef __cplusplus
 extern "C" {
-#ifdef __cplusplus
-}
-#endif
-
 #endif
 
 /* A validated problem: bodies, mounts, analyses and design, all in SI. Opaque. */

@@ -452,6 +452,7 @@ static void finish(vibopt_optimizer *h, const double *x0, const double *xf)
     r->stop_reason = r->interrupted ? "interrupted" : reason_text(h->best_reason);
     r->evaluations = vo_opt_evals(h);
     r->time_s = vo_opt_now() - h->t_start;
+    r->valid = 1;
 }
 
 static void reset_result(vibopt_optimizer *h)
@@ -459,6 +460,7 @@ static void reset_result(vibopt_optimizer *h)
     vibopt_optimize_result *r = &h->res;
     const vo_design *d = &h->p->design;
     h->stop = 0;
+    r->valid = 0;
     h->evals0 = h->obj->nevals;
     h->next_progress = h->cfg.progress_every ? h->cfg.progress_every : 500;
     h->run_index = h->best_run = 0;

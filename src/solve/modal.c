@@ -109,6 +109,7 @@ vibopt_status vibopt_modal_solve_fast(vibopt_modal *w, const vibopt_system *s)
 {
     size_t n = w->n;
     lapack_int ln = w->ln, info;
+    w->res.valid = 0;
     memcpy(w->A, s->K, n * n * sizeof(double));
     info = LAPACKE_dsygst_work(LAPACK_COL_MAJOR, 1, 'L', ln, w->A, ln, w->L, ln);
     if (info == 0)
@@ -127,6 +128,7 @@ vibopt_status vibopt_modal_solve_fast(vibopt_modal *w, const vibopt_system *s)
             return VO_ERR(w, VIBOPT_ENUMERIC, "eigenvalue %zu is not finite", r + 1);
         w->res.freq_hz[r] = sqrt(w2 > 0 ? w2 : 0) / (2 * VO_PI);
     }
+    w->res.valid = 1;
     return VIBOPT_OK;
 }
 
@@ -249,6 +251,8 @@ static void compute_shapes(vibopt_modes *r)
 void vibopt_modal_finish(vibopt_modal *w, const vibopt_system *s)
 {
     vibopt_modes *r = &w->res;
+    if (!r->valid)
+        return;
     find_clusters(r);
     for (size_t i = 0; i < r->n;) {
         size_t j = i + 1;
@@ -260,6 +264,7 @@ void vibopt_modal_finish(vibopt_modal *w, const vibopt_system *s)
     }
     compute_shapes(r);
     compute_ked(w, s);
+    r->valid = 2;
 }
 
 vibopt_status vibopt_modal_solve(vibopt_modal *w, const vibopt_system *s)

@@ -79,6 +79,18 @@ else
 fi
 readelf -d "$T/sweep-static" 2>/dev/null | grep -q 'NEEDED.*libvibopt' && bad "static build needs libvibopt.so"
 
+# C++: the headers declare C linkage (skipped without a C++ compiler)
+CXX=${CXX:-c++}
+if command -v "$CXX" >/dev/null 2>&1; then
+    printf '#include <vibopt.h>\n#include <cstdio>\nint main() { std::puts(vibopt_version()); return 0; }\n' >"$T/cxx.cc"
+    # shellcheck disable=SC2086
+    if "$CXX" "$T/cxx.cc" -o "$T/cxx" $flags 2>"$T/err" && LD_LIBRARY_PATH="$L" "$T/cxx" >/dev/null; then
+        ok "a C++ program links against libvibopt (extern \"C\")"
+    else
+        bad "C++ program against libvibopt"; cat "$T/err"
+    fi
+fi
+
 # the report library: its own .pc and shared library
 cat >"$T/rep.c" <<'C'
 #include <stdio.h>
