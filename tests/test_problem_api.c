@@ -208,6 +208,36 @@ static void copy_should_be_independent_of_the_original(void **state)
     vibopt_problem_free(c);
 }
 
+/* Every list of the format (two bodies, a catalogue, a table shock, harmonics, an engine
+ * block): the copy analyses alike, and still after the original is gone. */
+static void copy_should_carry_every_part_of_the_format(void **state)
+{
+    (void)state;
+    static const char *const files[] = {"problems/full.problem", "../problems/prism.problem",
+                                        "../problems/engine-subframe.problem"};
+    for (size_t f = 0; f < sizeof files / sizeof *files; f++) {
+        vibopt_problem *p = load(files[f]);
+        vibopt_analysis *a = vibopt_analysis_create(p);
+        assert_non_null(a);
+        vibopt_status st = vibopt_analysis_run(a, p);
+        vibopt_problem *c = vibopt_problem_copy(p);
+        assert_non_null(c);
+        for (int k = 0; k < VIBOPT_NITEMS; k++)
+            assert_int_equal(vibopt_problem_count(c, (vibopt_item)k),
+                             vibopt_problem_count(p, (vibopt_item)k));
+        double f0 = st == VIBOPT_OK ? vibopt_analysis_modes(a)->freq_hz[0] : 0;
+        vibopt_analysis_free(a);
+        vibopt_problem_free(p);
+        a = vibopt_analysis_create(c);
+        assert_non_null(a);
+        assert_int_equal(vibopt_analysis_run(a, c), st);
+        if (st == VIBOPT_OK)
+            assert_close(vibopt_analysis_modes(a)->freq_hz[0], f0);
+        vibopt_analysis_free(a);
+        vibopt_problem_free(c);
+    }
+}
+
 static void copy_should_keep_the_study(void **state)
 {
     (void)state;
@@ -343,6 +373,7 @@ int main(void)
         cmocka_unit_test(mount_set_should_check_values_as_the_file_does),
         cmocka_unit_test(mount_set_should_move_the_design_variable_that_drives_it),
         cmocka_unit_test(copy_should_be_independent_of_the_original),
+        cmocka_unit_test(copy_should_carry_every_part_of_the_format),
         cmocka_unit_test(copy_should_keep_the_study),
         cmocka_unit_test(selected_analyses_should_skip_shock_and_harmonic),
         cmocka_unit_test(a_failed_run_should_leave_nothing_valid),

@@ -205,44 +205,38 @@ vibopt_status vibopt_problem_mount_set(vibopt_problem *p, size_t m, vibopt_mount
 
 /* --- deep copy ----------------------------------------------------------------------------- */
 
-/* Duplicate n elements of size sz (NULL in, NULL out; 0 elements give a 1-byte block so
- * that NULL always means failure when src was not NULL). */
-static int dup_array(void *dst, const void *src, size_t n, size_t sz)
+/* A copy of bytes bytes of src (NULL for NULL; a 1-byte block for 0 bytes, so that NULL
+ * means failure); clears *ok when out of memory. */
+static void *dup_mem(const void *src, size_t bytes, int *ok)
 {
-    void **d = dst;
-    *d = NULL;
     if (!src)
-        return 1;
-    *d = malloc(n ? n * sz : 1);
-    if (!*d)
-        return 0;
-    if (n)
-        memcpy(*d, src, n * sz);
-    return 1;
+        return NULL;
+    void *d = malloc(bytes ? bytes : 1);
+    if (!d) {
+        *ok = 0;
+        return NULL;
+    }
+    if (bytes)
+        memcpy(d, src, bytes);
+    return d;
 }
 
-static int dup_str(char **s)
+static char *dup_str(const char *s, int *ok)
 {
-    if (!*s)
-        return 1;
-    size_t n = strlen(*s) + 1;
-    char *c = malloc(n);
-    if (c)
-        memcpy(c, *s, n);
-    *s = c;
-    return c != NULL;
+    return s ? dup_mem(s, strlen(s) + 1, ok) : NULL;
 }
 
-/* After a shallow struct copy, the copy's arrays and strings are still the original's: each
- * helper below replaces them by copies. On failure the pointers not yet copied are set to
- * NULL so that vibopt_problem_free releases exactly what the copy owns. */
+/* After the shallow struct copy the copy's pointers are still the original's: the helpers
+ * below replace every one by a copy (NULL when out of memory), so that on failure
+ * vibopt_problem_free releases exactly what the copy owns. */
 static int copy_lists(vibopt_problem *c, const vibopt_problem *p)
 {
-    int ok = dup_array(&c->bodies, p->bodies, p->nbodies, sizeof *c->bodies) &&
-             dup_array(&c->mounts, p->mounts, p->nmounts, sizeof *c->mounts) &&
-             dup_array(&c->loads, p->loads, p->nloads, sizeof *c->loads) &&
-             dup_array(&c->shocks, p->shocks, p->nshocks, sizeof *c->shocks) &&
-             dup_array(&c->harmonics, p->harmonics, p->nharmonics, sizeof *c->harmonics);
+    int ok = 1;
+    c->bodies = dup_mem(p->bodies, p->nbodies * sizeof *c->bodies, &ok);
+    c->mounts = dup_mem(p->mounts, p->nmounts * sizeof *c->mounts, &ok);
+    c->loads = dup_mem(p->loads, p->nloads * sizeof *c->loads, &ok);
+    c->shocks = dup_mem(p->shocks, p->nshocks * sizeof *c->shocks, &ok);
+    c->harmonics = dup_mem(p->harmonics, p->nharmonics * sizeof *c->harmonics, &ok);
     if (!ok) {
         /* the arrays that were copied hold the original's names: forget those lists */
         free(c->bodies), free(c->mounts), free(c->loads), free(c->shocks), free(c->harmonics);
@@ -252,65 +246,65 @@ static int copy_lists(vibopt_problem *c, const vibopt_problem *p)
         return 0;
     }
     for (size_t i = 0; i < c->nbodies; i++)
-        ok &= dup_str(&c->bodies[i].name);
+        c->bodies[i].name = dup_str(p->bodies[i].name, &ok);
     for (size_t i = 0; i < c->nmounts; i++)
-        ok &= dup_str(&c->mounts[i].name);
+        c->mounts[i].name = dup_str(p->mounts[i].name, &ok);
     for (size_t i = 0; i < c->nloads; i++)
-        ok &= dup_str(&c->loads[i].name);
+        c->loads[i].name = dup_str(p->loads[i].name, &ok);
     for (size_t i = 0; i < c->nharmonics; i++)
-        ok &= dup_str(&c->harmonics[i].name);
+        c->harmonics[i].name = dup_str(p->harmonics[i].name, &ok);
     for (size_t i = 0; i < c->nshocks; i++) {
         vo_shock *s = &c->shocks[i];
         const vo_shock *o = &p->shocks[i];
-        ok &= dup_str(&s->name) & dup_str(&s->file);
-        ok &= dup_array(&s->table_t, o->table_t, o->ntable, sizeof(double));
-        ok &= dup_array(&s->table_a, o->table_a, o->ntable, sizeof(double));
+        s->name = dup_str(o->name, &ok);
+        s->file = dup_str(o->file, &ok);
+        s->table_t = dup_mem(o->table_t, o->ntable * sizeof(double), &ok);
+        s->table_a = dup_mem(o->table_a, o->ntable * sizeof(double), &ok);
     }
     return ok;
 }
 
 static int copy_design(vo_design *d, const vo_design *o)
 {
-    int ok = dup_array(&d->vars, o->vars, o->nvars, sizeof *d->vars);
-    ok = dup_array(&d->parts, o->parts, o->nparts, sizeof *d->parts) && ok;
-    if (!ok) {
+    int ok = 1, arrays = 1;
+    d->vars = dup_mem(o->vars, o->nvars * sizeof *d->vars, &arrays);
+    d->parts = dup_mem(o->parts, o->nparts * sizeof *d->parts, &arrays);
+    for (int t = 0; t < VIBOPT_NTERMS; t++)
+        d->terms[t].dofs = dup_mem(o->terms[t].dofs, o->terms[t].ndofs * sizeof(size_t), &ok);
+    for (int k = 0; k < VIBOPT_NCONS; k++)
+        d->cons[k].dofs = dup_mem(o->cons[k].dofs, o->cons[k].ndofs * sizeof(size_t), &ok);
+    if (!arrays) {
         free(d->vars), free(d->parts);
         d->vars = NULL, d->parts = NULL, d->nvars = d->nparts = 0;
-        for (int t = 0; t < VIBOPT_NTERMS; t++)
-            d->terms[t].dofs = NULL;
-        for (int k = 0; k < VIBOPT_NCONS; k++)
-            d->cons[k].dofs = NULL;
         return 0;
     }
     for (size_t i = 0; i < d->nvars; i++) {
         vo_variable *v = &d->vars[i];
-        ok &= dup_str(&v->name);
-        ok &= dup_array(&v->mounts, o->vars[i].mounts, v->nmounts, sizeof *v->mounts);
-        ok &= dup_array(&v->signs, o->vars[i].signs, v->nmounts, sizeof *v->signs);
+        const vo_variable *ov = &o->vars[i];
+        v->name = dup_str(ov->name, &ok);
+        v->mounts = dup_mem(ov->mounts, ov->nmounts * sizeof *v->mounts, &ok);
+        v->signs = dup_mem(ov->signs, ov->nmounts * sizeof *v->signs, &ok);
     }
     for (size_t i = 0; i < d->nparts; i++)
-        ok &= dup_str(&d->parts[i].name);
-    for (int t = 0; t < VIBOPT_NTERMS; t++)
-        ok &= dup_array(&d->terms[t].dofs, o->terms[t].dofs, o->terms[t].ndofs, sizeof(size_t));
-    for (int k = 0; k < VIBOPT_NCONS; k++)
-        ok &= dup_array(&d->cons[k].dofs, o->cons[k].dofs, o->cons[k].ndofs, sizeof(size_t));
+        d->parts[i].name = dup_str(o->parts[i].name, &ok);
     return ok;
 }
 
 static vo_study_def *copy_study(const vo_study_def *o)
 {
-    vo_study_def *s = malloc(sizeof *s);
+    int ok = 1;
+    vo_study_def *s = dup_mem(o, sizeof *o, &ok);
     if (!s)
         return NULL;
-    *s = *o;
-    if (!dup_array(&s->variants, o->variants, o->nvariants, sizeof *s->variants)) {
-        free(s);
+    s->variants = dup_mem(o->variants, o->nvariants * sizeof *s->variants, &ok);
+    if (!ok) {
+        s->nvariants = 0;
+        vo_study_def_free(s);
         return NULL;
     }
-    int ok = 1;
     for (size_t i = 0; i < s->nvariants; i++) {
-        ok &= dup_str(&s->variants[i].name);
-        ok &= dup_array(&s->variants[i].text, o->variants[i].text, o->variants[i].len + 1, 1);
+        s->variants[i].name = dup_str(o->variants[i].name, &ok);
+        s->variants[i].text = dup_str(o->variants[i].text, &ok);
     }
     if (!ok) {
         vo_study_def_free(s);
@@ -342,10 +336,12 @@ vibopt_problem *vibopt_problem_copy(const vibopt_problem *p)
     c->is_view = 0;
     c->errmsg[0] = '\0';
     c->study = NULL;
-    int ok = copy_lists(c, p);
-    ok &= dup_str(&c->file) & dup_str(&c->name);
-    ok &= dup_array(&c->engine.orders, p->engine.orders, p->engine.norders, sizeof(double));
-    ok &= dup_array(&c->engine.avoid, p->engine.avoid, 2 * p->engine.navoid, sizeof(double));
+    int ok = 1;
+    c->file = dup_str(p->file, &ok);
+    c->name = dup_str(p->name, &ok);
+    c->engine.orders = dup_mem(p->engine.orders, p->engine.norders * sizeof(double), &ok);
+    c->engine.avoid = dup_mem(p->engine.avoid, 2 * p->engine.navoid * sizeof(double), &ok);
+    ok &= copy_lists(c, p);
     ok &= copy_design(&c->design, &p->design);
     if (ok)
         relink_parts(c, p);
