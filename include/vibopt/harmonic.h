@@ -7,6 +7,10 @@
 #include "vibopt/problem.h"
 #include "vibopt/assemble.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Largest amplitude of one DOF over the grid. */
 typedef struct vibopt_harmonic_dof_peak {
     double frequency_hz;
@@ -67,5 +71,9 @@ VIBOPT_API const vibopt_harmonic_result *vibopt_harmonic_result_get(const vibopt
 
 /* Last error message (owned by w; "" when none). */
 VIBOPT_API const char *vibopt_harmonic_errmsg(const vibopt_harmonic *w);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -6,6 +6,10 @@
 #include "vibopt/analysis.h"
 #include "vibopt/optimize.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* What one run produced. initial and opt are NULL when the design was not optimised. */
 typedef struct vibopt_run {
     const vibopt_problem *problem;      /* the design as given */
@@ -19,5 +23,9 @@ typedef struct vibopt_run {
 /* vibopt_results_fprint: results.json of run (spec section 5, all values SI) to out
  * (borrowed), e.g. stdout for --json; the results directory gets the same text. */
 VIBOPT_API void vibopt_results_fprint(const vibopt_run *run, FILE *out);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

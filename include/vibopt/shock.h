@@ -7,6 +7,10 @@
 #include "vibopt/problem.h"
 #include "vibopt/assemble.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Peaks of one mount over [0, t_end]. */
 typedef struct vibopt_shock_mount_peak {
     double peak_deflection[3];   /* m: max |local deflection| along u, v, w */
@@ -72,5 +76,9 @@ VIBOPT_API vibopt_status vibopt_shock_response(const vibopt_shock *w, size_t sho
 
 /* Last error message (owned by w; "" when none). */
 VIBOPT_API const char *vibopt_shock_errmsg(const vibopt_shock *w);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

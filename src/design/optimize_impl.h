@@ -29,6 +29,8 @@ typedef struct vo_best {
 struct vibopt_optimizer {
     const vibopt_problem *p;    /* the problem as loaded (borrowed) */
     vibopt_optimize_cfg cfg;    /* the caller's progress callback */
+    vo_optimizer opt;           /* design.optimizer, then what the setters changed */
+    int opt_from_code;          /* the algorithm was set by vibopt_optimize_set_algorithm */
     vibopt_objective *obj;      /* evaluates every design (owned) */
     volatile sig_atomic_t stop; /* set by vibopt_optimize_request_stop (async-signal-safe) */
     nlopt_opt cur;              /* the running top-level optimiser */
