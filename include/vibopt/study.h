@@ -5,6 +5,7 @@
 
 #include <signal.h>
 #include <stddef.h>
+#include <stdio.h>
 #include "vibopt/status.h"
 #include "vibopt/problem.h"
 
@@ -47,16 +48,23 @@ typedef struct vibopt_study_variant {
     double binding_margin;    /* its margin as a fraction of the limit (< 0: violated) */
     double f_min_hz, f_max_hz;
     double min_decoupling;    /* smallest decoupling over the modes */
-    double max_deflection;    /* largest static mount deflection, any load case (m) */
-    double max_tilt;          /* largest static tilt (rad) */
-    double shock_utilisation; /* largest peak / travel (fraction) */
+    double max_deflection;    /* largest static mount deflection |d| over the mounts and
+                               * the load cases (m), as the static_deflection constraint */
+    char deflection_load[64]; /* the load case of max_deflection ("" when none) */
+    double max_tilt;          /* largest static tilt over the bodies and load cases (rad) */
+    char tilt_load[64];       /* the load case of max_tilt */
+    double shock_utilisation; /* largest peak / travel over the mounts, axes and shocks, as
+                               * the shock_deflection constraint (10 mm without a travel) */
+    char shock_name[64];      /* the shock of shock_utilisation */
     double transmissibility;  /* largest total transmissibility over the harmonics */
+    char worse[128];          /* why objective_final > objective_initial ("" when not) */
     char report[256];         /* report path relative to the study directory */
     char message[256];        /* failure message, "" when none */
 } vibopt_study_variant;
 
-/* One point of the Pareto front: minimise term x subject to term y <= epsilon. */
+/* One point of the Pareto sweep: minimise term x subject to term y <= epsilon. */
 typedef struct vibopt_study_point {
+    size_t index;             /* 1-based number in the sweep (the rows of pareto.csv) */
     vibopt_status status;
     double epsilon, x, y, objective;
     int feasible;             /* every constraint of the file and y <= epsilon hold */
@@ -64,13 +72,33 @@ typedef struct vibopt_study_point {
     double *vars;             /* the design (nvars values, SI), owned by the result */
 } vibopt_study_point;
 
+/* What the Pareto sweep found (see vibopt_study_result.pareto_status). */
+typedef enum vibopt_pareto_status {
+    VIBOPT_PARETO_NONE = 0,       /* no sweep ran */
+    VIBOPT_PARETO_FRONT,          /* two or more feasible designs that trade x against y */
+    VIBOPT_PARETO_NO_CONFLICT,    /* one design is best for both goals */
+    VIBOPT_PARETO_ONE_FEASIBLE,   /* only one swept point is feasible */
+    VIBOPT_PARETO_NO_FEASIBLE     /* no swept point is feasible */
+} vibopt_pareto_status;
+
+/* How the swept points were filtered to the front. */
+typedef struct vibopt_pareto_counts {
+    size_t swept;             /* points the sweep ended with */
+    size_t kept;              /* feasible, distinct and non-dominated: the front */
+    size_t infeasible;        /* dropped: a constraint or y <= epsilon violated, or failed */
+    size_t duplicates;        /* dropped: the same design or both goals within 1e-9 */
+    size_t dominated;         /* dropped: another point is no worse in both goals */
+} vibopt_pareto_counts;
+
 typedef struct vibopt_study_result {
     size_t nvariants;
     vibopt_study_variant *variants;
     int has_pareto;
     int pareto_x, pareto_y;   /* vibopt_term ids */
     const char *pareto_variant;
-    size_t npoints;
+    vibopt_pareto_status pareto_status;
+    vibopt_pareto_counts pareto_counts;
+    size_t npoints;           /* the front only (pareto_counts.kept), by increasing x */
     vibopt_study_point *points;
     size_t nvars;
     const char **var_names;   /* owned by the problem */
@@ -101,5 +129,13 @@ VIBOPT_API const vibopt_study_result *vibopt_study_result_get(const vibopt_study
 
 /* Last error message (owned by s; "" when none). */
 VIBOPT_API const char *vibopt_study_errmsg(const vibopt_study *s);
+
+/* vibopt_pareto_status_text: the status in words ("a front of 3 designs ..." needs r). */
+VIBOPT_API const char *vibopt_pareto_status_text(vibopt_pareto_status st);
+
+/* vibopt_study_fprint: the variant table (and the Pareto front's status) of r, in the file's
+ * units, to out; for the console after a study. p is the study's problem. */
+VIBOPT_API void vibopt_study_fprint(const vibopt_study_result *r, const vibopt_problem *p,
+                                    FILE *out);
 
 #endif

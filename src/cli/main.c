@@ -166,8 +166,12 @@ static int run_study(const cli_opts *o, const vibopt_problem *p, const char *dir
     sigaction(SIGINT, &old, NULL);
     if (st != VIBOPT_OK)
         fprintf(stderr, "vibopt: study: %s\n", vibopt_study_errmsg(s));
-    if (!o->quiet)
-        printf("Study: %s/study.html\n", sdir);
+    if (!o->quiet) {
+        FILE *say = o->json ? stderr : stdout; /* as print_run: stdout is JSON only */
+        fputc('\n', say);
+        vibopt_study_fprint(vibopt_study_result_get(s), p, say);
+        fprintf(say, "Study: %s/study.html\n", sdir);
+    }
     vibopt_study_free(s);
     return st == VIBOPT_EINTERRUPTED ? EXIT_INTERRUPTED : exit_code(st);
 }

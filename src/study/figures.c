@@ -8,6 +8,7 @@
 #include "vibopt/shock.h"
 #include "vibopt/harmonic.h"
 #include "solve/analysis_impl.h"
+#include "design/objective_impl.h"
 #include "core/fileio.h"
 #include "study/study_impl.h"
 
@@ -27,6 +28,29 @@ static void binding(vibopt_study_variant *v, const vibopt_check *c, size_t n)
     }
 }
 
+/* The largest static figures over the load cases, as the constraints define them:
+ * |d| of each mount (static_deflection) and the body tilt (tilt). */
+static void statics(vibopt_study_variant *v, const vibopt_problem *p, const vibopt_analysis *a)
+{
+    v->max_deflection = p->nloads ? 0 : NAN;
+    v->max_tilt = p->nloads ? 0 : NAN;
+    for (size_t l = 0; l < p->nloads; l++) {
+        const vibopt_static_case *c = vibopt_static_case_get(vibopt_analysis_static(a), l);
+        for (size_t k = 0; k < p->nmounts; k++) {
+            double d = vo_mount_deflection(c, k);
+            if (d > v->max_deflection || !v->deflection_load[0]) {
+                v->max_deflection = fmax(v->max_deflection, d);
+                snprintf(v->deflection_load, sizeof v->deflection_load, "%s", p->loads[l].name);
+            }
+        }
+        double t = vo_max_tilt(p, c);
+        if (t > v->max_tilt || !v->tilt_load[0]) {
+            v->max_tilt = fmax(v->max_tilt, t);
+            snprintf(v->tilt_load, sizeof v->tilt_load, "%s", p->loads[l].name);
+        }
+    }
+}
+
 static void modal_static(vibopt_study_variant *v, const vibopt_problem *p,
                          const vibopt_analysis *a)
 {
@@ -36,16 +60,24 @@ static void modal_static(vibopt_study_variant *v, const vibopt_problem *p,
     v->min_decoupling = INFINITY;
     for (size_t i = 0; i < m->n; i++)
         v->min_decoupling = fmin(v->min_decoupling, m->decoupling[i]);
-    v->max_deflection = p->nloads ? 0 : NAN;
-    v->max_tilt = p->nloads ? 0 : NAN;
-    for (size_t l = 0; l < p->nloads; l++) {
-        const vibopt_static_case *c = vibopt_static_case_get(vibopt_analysis_static(a), l);
-        for (size_t k = 0; k < p->nmounts; k++)
-            for (int i = 0; i < 3; i++)
-                v->max_deflection = fmax(v->max_deflection, fabs(c->mounts[k].deflection[i]));
-        for (size_t b = 0; b < p->nbodies; b++)
-            v->max_tilt = fmax(v->max_tilt, c->bodies[b].tilt);
-    }
+    statics(v, p, a);
+}
+
+/* Peak / travel of shock i as the shock_deflection constraint has it (10 mm for a mount
+ * without travel); the largest over the shocks is kept with the shock's name. */
+static void shock_ratio(vibopt_study_variant *v, const vibopt_problem *p,
+                        const vibopt_shock_result *r, size_t i)
+{
+    for (size_t m = 0; m < p->nmounts; m++)
+        for (int ax = 0; ax < 3; ax++) {
+            const vo_mount *mt = &p->mounts[m];
+            double tr = mt->has_travel && mt->travel[ax] > 0 ? mt->travel[ax] : VO_DEFAULT_TRAVEL;
+            double u = r->mounts[m].peak_deflection[ax] / tr;
+            if (u > v->shock_utilisation || !v->shock_name[0]) {
+                v->shock_utilisation = fmax(v->shock_utilisation, u);
+                snprintf(v->shock_name, sizeof v->shock_name, "%s", p->shocks[i].name);
+            }
+        }
 }
 
 static void dynamics(vibopt_study_variant *v, const vibopt_problem *p, const vibopt_analysis *a)
@@ -58,8 +90,7 @@ static void dynamics(vibopt_study_variant *v, const vibopt_problem *p, const vib
         v->shock_utilisation = 0;
         for (size_t i = 0; i < p->nshocks; i++)
             if (vibopt_shock_peaks(w, p, i) == VIBOPT_OK)
-                v->shock_utilisation = fmax(v->shock_utilisation,
-                                            vibopt_shock_result_get(w, i)->max_utilisation);
+                shock_ratio(v, p, vibopt_shock_result_get(w, i), i);
     }
     vibopt_shock_free(w);
     vibopt_harmonic *h = p->nharmonics ? vibopt_harmonic_create(p) : NULL;
@@ -71,6 +102,25 @@ static void dynamics(vibopt_study_variant *v, const vibopt_problem *p, const vib
                                                                  : fmax(v->transmissibility, t);
         }
     vibopt_harmonic_free(h);
+}
+
+/* Why the optimised objective is above the one as given, from the optimiser's stages. */
+static void worse_reason(vibopt_study_variant *v, const vibopt_optimize_result *o)
+{
+    v->worse[0] = '\0';
+    double a = o->initial.objective, b = o->final.objective;
+    if (!(b > a + 1e-12 * fmax(1, fabs(a))))
+        return;
+    if (!o->initial.feasible && o->final.feasible)
+        snprintf(v->worse, sizeof v->worse, "infeasible as given, feasible now");
+    else if (o->has_catalogue && o->continuous.objective <= a)
+        snprintf(v->worse, sizeof v->worse, "catalogue snapping (continuous optimum %.4g)",
+                 o->continuous.objective);
+    else if (o->interrupted)
+        snprintf(v->worse, sizeof v->worse, "interrupted before a better point");
+    else
+        snprintf(v->worse, sizeof v->worse, "the optimiser ended at a worse point (%s)",
+                 o->stop_reason ? o->stop_reason : "stopped");
 }
 
 /* Without an optimiser result: the objective and checks of the design as written. */
@@ -92,6 +142,7 @@ void vo_study_figures(vibopt_study_variant *v, const vibopt_problem *p,
     v->objective_initial = v->objective_final = NAN;
     v->binding_margin = NAN;
     snprintf(v->binding, sizeof v->binding, "-");
+    v->deflection_load[0] = v->tilt_load[0] = v->shock_name[0] = v->worse[0] = '\0';
     v->feasible = 1;
     if (o) {
         v->objective_initial = o->initial.objective;
@@ -99,6 +150,7 @@ void vo_study_figures(vibopt_study_variant *v, const vibopt_problem *p,
         v->evaluations = o->evaluations;
         v->feasible = o->feasible;
         binding(v, o->final.checks, o->final.nchecks);
+        worse_reason(v, o);
     } else {
         evaluate(v, p);
     }
@@ -123,23 +175,26 @@ vibopt_status vo_study_save_variant(const char *vdir, const vibopt_study_variant
             v->objective_initial, v->objective_final, v->binding_margin, v->f_min_hz,
             v->f_max_hz, v->min_decoupling, v->max_deflection, v->max_tilt,
             v->shock_utilisation, v->transmissibility);
-    fprintf(o.f, "binding=%s\nreport=%s\nmessage=%s\n", v->binding, v->report, v->message);
+    fprintf(o.f, "binding=%s\ndeflection_load=%s\ntilt_load=%s\nshock_name=%s\nworse=%s\n"
+            "report=%s\nmessage=%s\n", v->binding, v->deflection_load, v->tilt_load,
+            v->shock_name, v->worse, v->report, v->message);
     return vo_outfile_commit(&o, err);
 }
 
 typedef struct field {
     const char *key;
-    size_t off;
-    char type;                /* d double, i int, z size_t, s string (size 128/256) */
+    size_t off, size;         /* size: of a string field */
+    char type;                /* d double, i int, z size_t, s string */
 } field;
 
-#define F(k, t) {#k, offsetof(vibopt_study_variant, k), t}
+#define F(k, t) {#k, offsetof(vibopt_study_variant, k), sizeof(((vibopt_study_variant *)0)->k), t}
 static const field fields[] = {
     F(optimised, 'i'), F(feasible, 'i'), F(evaluations, 'z'), F(objective_initial, 'd'),
     F(objective_final, 'd'), F(binding_margin, 'd'), F(f_min_hz, 'd'), F(f_max_hz, 'd'),
     F(min_decoupling, 'd'), F(max_deflection, 'd'), F(max_tilt, 'd'),
-    F(shock_utilisation, 'd'), F(transmissibility, 'd'), F(binding, 'b'), F(report, 'r'),
-    F(message, 'm')};
+    F(shock_utilisation, 'd'), F(transmissibility, 'd'), F(binding, 's'),
+    F(deflection_load, 's'), F(tilt_load, 's'), F(shock_name, 's'), F(worse, 's'),
+    F(report, 's'), F(message, 's')};
 #undef F
 
 static void set_field(vibopt_study_variant *v, const field *f, const char *val)
@@ -149,9 +204,7 @@ static void set_field(vibopt_study_variant *v, const field *f, const char *val)
     case 'd': *(double *)(void *)at = strtod(val, NULL); break;
     case 'i': *(int *)(void *)at = atoi(val); break;
     case 'z': *(size_t *)(void *)at = (size_t)strtoull(val, NULL, 10); break;
-    case 'b': snprintf(v->binding, sizeof v->binding, "%s", val); break;
-    case 'r': snprintf(v->report, sizeof v->report, "%s", val); break;
-    default: snprintf(v->message, sizeof v->message, "%s", val); break;
+    default: snprintf(at, f->size, "%s", val); break;
     }
 }
 

@@ -8,6 +8,7 @@
 #include "vibopt/objective.h"
 #include "core/fileio.h"
 #include "report/report_impl.h"
+#include "study/study_impl.h"
 #include "study/study_run_impl.h"
 
 typedef struct sweep {
@@ -130,6 +131,7 @@ static vibopt_status store_point(sweep *w, vibopt_study_point *pt, const double 
 {
     w->have_last = 0;
     const vibopt_objective_result *r = at(w, x);
+    pt->index = (size_t)(pt - w->s->res.points) + 1;
     pt->status = r->status;
     pt->epsilon = eps;
     pt->x = r->terms[w->s->def->x];
@@ -234,27 +236,85 @@ static vibopt_status run_sweep(sweep *w, vibopt_study *s)
     return st;
 }
 
-static vibopt_status write_csv(const vibopt_study *s, const vibopt_problem *q, char *err)
+/* The verdict column of pareto.csv, in words. */
+static void verdict_text(const vibopt_study_result *r, const vo_pareto_verdict *v, char *buf,
+                         size_t size)
+{
+    const vibopt_study_point *by = &r->points[v->by];
+    switch (v->why) {
+    case VO_PARETO_KEPT:
+        snprintf(buf, size, "%s", r->pareto_status == VIBOPT_PARETO_FRONT
+                                      ? "on the front"
+                                      : "kept; no front: one design is best for both goals");
+        break;
+    case VO_PARETO_INFEASIBLE: snprintf(buf, size, "dropped: infeasible"); break;
+    case VO_PARETO_DUPLICATE:
+        snprintf(buf, size, "dropped: the same design as point %zu", by->index);
+        break;
+    default: snprintf(buf, size, "dropped: dominated by point %zu", by->index); break;
+    }
+}
+
+/* Every swept point with its verdict (r->points still holds the whole sweep). */
+static vibopt_status write_csv(const vibopt_study *s, const vibopt_problem *q,
+                               const vo_pareto_verdict *v, char *err)
 {
     vo_outfile o;
     const vibopt_study_result *r = &s->res;
     vibopt_status st = vo_outfile_open(&o, s->cfg.dir, "pareto.csv", err);
     if (st != VIBOPT_OK)
         return st;
-    fprintf(o.f, "point,epsilon,%s,%s,objective,feasible,evaluations",
+    fprintf(o.f, "point,epsilon,%s,%s,objective,feasible,evaluations,front",
             vibopt_term_name(r->pareto_x), vibopt_term_name(r->pareto_y));
     for (size_t j = 0; j < q->design.nvars; j++)
         fprintf(o.f, ",%s", q->design.vars[j].name);
     fputc('\n', o.f);
     for (size_t i = 0; i < r->npoints; i++) {
         const vibopt_study_point *pt = &r->points[i];
-        fprintf(o.f, "%zu,%.10g,%.10g,%.10g,%.10g,%d,%zu", i + 1, pt->epsilon, pt->x, pt->y,
-                pt->objective, pt->feasible, pt->evaluations);
+        char why[96];
+        verdict_text(r, &v[i], why, sizeof why);
+        fprintf(o.f, "%zu,%.10g,%.10g,%.10g,%.10g,%d,%zu,%s", pt->index, pt->epsilon, pt->x,
+                pt->y, pt->objective, pt->feasible, pt->evaluations, why);
         for (size_t j = 0; j < q->design.nvars; j++)
             fprintf(o.f, ",%.10g", pt->vars[j]);
         fputc('\n', o.f);
     }
     return vo_outfile_commit(&o, err);
+}
+
+static int by_x(const void *a, const void *b)
+{
+    const vibopt_study_point *p = a, *q = b;
+    return p->x < q->x ? -1 : p->x > q->x ? 1 : (p->index > q->index) - (p->index < q->index);
+}
+
+/* Keep the front in r->points, by increasing x (so by decreasing y). */
+static void keep_front(vibopt_study_result *r, const vo_pareto_verdict *v)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < r->npoints; i++) {
+        if (v[i].why != VO_PARETO_KEPT) {
+            free(r->points[i].vars);
+            continue;
+        }
+        r->points[k++] = r->points[i];
+    }
+    r->npoints = k;
+    qsort(r->points, k, sizeof *r->points, by_x);
+}
+
+/* Filter the sweep to its front, write pareto.csv (every swept point and its verdict). */
+static vibopt_status finish_front(vibopt_study *s, const vibopt_problem *q, char *err)
+{
+    vibopt_study_result *r = &s->res;
+    vo_pareto_verdict *v = calloc(r->npoints ? r->npoints : 1, sizeof *v);
+    if (!v)
+        return vo_set_error(err, VIBOPT_ENOMEM, "out of memory");
+    r->pareto_status = vo_pareto_front(r->points, r->npoints, r->nvars, v, &r->pareto_counts);
+    vibopt_status st = write_csv(s, q, v, err);
+    keep_front(r, v);
+    free(v);
+    return st;
 }
 
 vibopt_status vo_study_pareto(vibopt_study *s)
@@ -283,7 +343,7 @@ vibopt_status vo_study_pareto(vibopt_study *s)
         for (size_t j = 0; j < w.n; j++)
             r->var_names[j] = s->p->design.nvars == w.n ? s->p->design.vars[j].name : "?";
         st = run_sweep(&w, s);
-        vibopt_status cs = write_csv(s, q, err);
+        vibopt_status cs = finish_front(s, q, err);
         if (st == VIBOPT_OK)
             st = cs;
     }

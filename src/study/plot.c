@@ -96,6 +96,45 @@ vibopt_status vo_plot_study_variants(const vibopt_study_result *r, const char *d
     return vo_plot_end(&pl, err);
 }
 
+/* An axis range for v: 10% margins; a span below 0.1% of the values (or one point) is
+ * widened to +-0.5% so that the ticks read differently, and *flat says so. */
+static void axis(const PLFLT *v, size_t n, double *lo, double *hi, int *flat)
+{
+    double a = INFINITY, b = -INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        a = fmin(a, v[i]);
+        b = fmax(b, v[i]);
+    }
+    double mag = fmax(fabs(a), fabs(b));
+    *flat = !(b - a > 1e-3 * mag);
+    if (*flat) {
+        double c = 0.5 * (a + b), h = mag > 0 ? 5e-3 * mag : 0.5;
+        a = c - h;
+        b = c + h;
+    }
+    *lo = a - 0.1 * (b - a);
+    *hi = b + 0.1 * (b - a);
+}
+
+/* A line under the title when an axis is flat or the sweep left no front. */
+static void pareto_note(const vibopt_study_result *r, const PLFLT *x, const PLFLT *y,
+                        int xflat, int yflat)
+{
+    char note[200] = "";
+    size_t n = r->npoints;
+    if (r->pareto_status != VIBOPT_PARETO_FRONT)
+        snprintf(note, sizeof note, "%s", vibopt_pareto_status_text(r->pareto_status));
+    else if (xflat || yflat)
+        snprintf(note, sizeof note, "%s varies by less than 0.1%%: %.6g to %.6g",
+                 xflat ? "x" : "y", xflat ? x[0] : y[n - 1], xflat ? x[n - 1] : y[0]);
+    if (note[0]) {
+        plcol0(VO_C_FG);
+        plschr(0, 0.7);
+        plmtex("t", 0.4, 0.5, 0.5, note);
+        plschr(0, 0.8);
+    }
+}
+
 vibopt_status vo_plot_pareto(const vibopt_study_result *r, const char *dir, const char *file,
                              char *err)
 {
@@ -108,23 +147,28 @@ vibopt_status vo_plot_pareto(const vibopt_study_result *r, const char *dir, cons
         y[i] = r->points[i].y;
     }
     double lim[4];
-    vo_plot_range(x, n, 0.1, &lim[0], &lim[1]);
-    vo_plot_range(y, n, 0.1, &lim[2], &lim[3]);
+    int xflat, yflat;
+    axis(x, n, &lim[0], &lim[1], &xflat);
+    axis(y, n, &lim[2], &lim[3], &yflat);
     vo_plot pl;
     vibopt_status st = vo_plot_begin(&pl, dir, file, 700, 480, 1, 1, err);
     if (st == VIBOPT_OK) {
-        char xl[96], yl[96], lab[24];
-        snprintf(xl, sizeof xl, "%s (minimised)", vibopt_term_name(r->pareto_x));
-        snprintf(yl, sizeof yl, "%s (bounded by epsilon)", vibopt_term_name(r->pareto_y));
+        char xl[128], yl[128], lab[24];
+        snprintf(xl, sizeof xl, "%s, minimised", vo_pareto_axis_label(r->pareto_x));
+        snprintf(yl, sizeof yl, "%s, <= epsilon", vo_pareto_axis_label(r->pareto_y));
         vo_plot_frame(lim[0], lim[1], lim[2], lim[3], 0, "bcnst", "bcnstv");
         pllab(xl, yl, "Pareto front (epsilon-constraint)");
-        plcol0(VO_C_BEFORE);
-        plline((PLINT)n, x, y);
+        pareto_note(r, x, y, xflat, yflat);
+        /* the kept points are non-dominated and sorted by x: the line is the front */
+        if (r->pareto_status == VIBOPT_PARETO_FRONT && n > 1) {
+            plcol0(VO_C_BEFORE);
+            plline((PLINT)n, x, y);
+        }
         for (size_t i = 0; i < n; i++) {
-            plcol0(r->points[i].feasible ? VO_C_GREEN : VO_C_AFTER);
+            plcol0(VO_C_GREEN);
             plssym(0, 1.5);
             plpoin(1, &x[i], &y[i], 17);
-            snprintf(lab, sizeof lab, "%zu", i + 1);
+            snprintf(lab, sizeof lab, "%zu", r->points[i].index);
             plcol0(VO_C_FG);
             plptex(x[i], y[i] + 0.03 * (lim[3] - lim[2]), 0, 0, 0.5, lab);
         }

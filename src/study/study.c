@@ -155,7 +155,7 @@ vibopt_status vibopt_study_run(vibopt_study *s)
     if (st == VIBOPT_EINTERRUPTED)
         vo_set_error(s->errmsg, st, "interrupted: the finished variants are written in %s",
                      s->cfg.dir);
-    vibopt_status wst = vo_study_write_pages(&s->res, s->def, s->cfg.dir, !s->cfg.no_plots, err);
+    vibopt_status wst = vo_study_write_pages(&s->res, s->p, s->cfg.dir, !s->cfg.no_plots, err);
     if (wst != VIBOPT_OK && st == VIBOPT_OK)
         st = vo_set_error(s->errmsg, wst, "%s", err);
     return st;

@@ -14,6 +14,22 @@ static const char *status_text(const vibopt_study_variant *v)
     return "failed";
 }
 
+/* A CSV text field, quoted when it holds a comma or a quote. */
+static void csv_text(FILE *f, const char *t)
+{
+    if (!strpbrk(t, ",\"\n")) {
+        fputs(t, f);
+        return;
+    }
+    fputc('"', f);
+    for (; *t; t++) {
+        if (*t == '"')
+            fputc('"', f);
+        fputc(*t, f);
+    }
+    fputc('"', f);
+}
+
 static vibopt_status write_csv(const vibopt_study_result *r, const char *dir, char *err)
 {
     vo_outfile o;
@@ -22,16 +38,18 @@ static vibopt_status write_csv(const vibopt_study_result *r, const char *dir, ch
         return st;
     fprintf(o.f, "variant,status,optimised,feasible,objective_initial,objective_final,"
             "evaluations,binding,binding_margin,f_min_hz,f_max_hz,min_decoupling,"
-            "max_static_deflection_m,max_tilt_rad,shock_utilisation,transmissibility,"
-            "resumed,report\n");
+            "max_static_deflection_m,static_deflection_load,max_tilt_rad,tilt_load,"
+            "shock_utilisation,shock,transmissibility,worse_because,resumed,report\n");
     for (size_t i = 0; i < r->nvariants; i++) {
         const vibopt_study_variant *v = &r->variants[i];
-        fprintf(o.f, "%s,%s,%d,%d,%.10g,%.10g,%zu,%s,%.6g,%.10g,%.10g,%.6g,%.6g,%.6g,%.6g,"
-                "%.6g,%d,%s\n", v->name, status_text(v), v->optimised, v->feasible,
+        fprintf(o.f, "%s,%s,%d,%d,%.10g,%.10g,%zu,%s,%.6g,%.10g,%.10g,%.6g,%.6g,%s,%.6g,%s,"
+                "%.6g,%s,%.6g,", v->name, status_text(v), v->optimised, v->feasible,
                 v->objective_initial, v->objective_final, v->evaluations, v->binding,
                 v->binding_margin, v->f_min_hz, v->f_max_hz, v->min_decoupling,
-                v->max_deflection, v->max_tilt, v->shock_utilisation, v->transmissibility,
-                v->skipped, v->report);
+                v->max_deflection, v->deflection_load, v->max_tilt, v->tilt_load,
+                v->shock_utilisation, v->shock_name, v->transmissibility);
+        csv_text(o.f, v->worse);
+        fprintf(o.f, ",%d,%s\n", v->skipped, v->report);
     }
     return vo_outfile_commit(&o, err);
 }
@@ -45,14 +63,28 @@ static void num(vo_doc *d, const char *fmt, double v)
         vo_doc_cell(d, "-");
 }
 
-static void variants_table(vo_doc *d, const vibopt_study_result *r)
+/* A number with the case it comes from: "0.876 (weight)". */
+static void num_of(vo_doc *d, int decimals, double v, const char *what)
 {
-    static const char *const h[] = {"variant", "feasible", "objective as given",
-                                    "objective optimised", "evaluations", "binds",
-                                    "margin (%)", "f min (Hz)", "f max (Hz)",
-                                    "min decoupling (%)", "static deflection (mm)",
-                                    "tilt (deg)", "shock (% of travel)", "transmissibility",
-                                    "report", NULL};
+    if (isfinite(v) && what[0])
+        vo_doc_cell(d, "%.*f (%s)", decimals, v, what);
+    else if (isfinite(v))
+        vo_doc_cell(d, "%.*f", decimals, v);
+    else
+        vo_doc_cell(d, "-");
+}
+
+static void variants_table(vo_doc *d, const vibopt_study_result *r, const vibopt_problem *p)
+{
+    char hd[64];
+    snprintf(hd, sizeof hd, "static deflection |d|, worst load (%s)",
+             vo_show_unit(p, VO_Q_LENGTH));
+    const char *const h[] = {"variant", "feasible", "objective as given",
+                             "objective optimised", "why worse", "evaluations", "binds",
+                             "margin (%)", "f min (Hz)", "f max (Hz)",
+                             "min decoupling (%)", hd, "tilt, worst load (deg)",
+                             "shock peak / travel, worst shock (%)", "transmissibility",
+                             "report", NULL};
     vo_doc_table_head(d, h);
     for (size_t i = 0; i < r->nvariants; i++) {
         const vibopt_study_variant *v = &r->variants[i];
@@ -61,15 +93,16 @@ static void variants_table(vo_doc *d, const vibopt_study_result *r)
                                  ? (v->feasible ? "yes" : "no") : "failed");
         num(d, "%.4g", v->objective_initial);
         num(d, "%.4g", v->objective_final);
+        vo_doc_cell(d, "%s", v->worse[0] ? v->worse : "-");
         vo_doc_cell(d, "%zu", v->evaluations);
         vo_doc_cell(d, "%s", v->binding);
         num(d, "%.1f", 100 * v->binding_margin);
         num(d, "%.2f", v->f_min_hz);
         num(d, "%.2f", v->f_max_hz);
         num(d, "%.1f", 100 * v->min_decoupling);
-        num(d, "%.3f", 1e3 * v->max_deflection);
-        num(d, "%.3f", 180 / VO_PI * v->max_tilt);
-        num(d, "%.1f", 100 * v->shock_utilisation);
+        num_of(d, 3, vo_show_value(p, VO_Q_LENGTH, v->max_deflection), v->deflection_load);
+        num_of(d, 3, vo_show_value(p, VO_Q_ANGLE, v->max_tilt), v->tilt_load);
+        num_of(d, 1, 100 * v->shock_utilisation, v->shock_name);
         num(d, "%.3f", v->transmissibility);
         vo_doc_cell(d, "%s", v->report);
         vo_doc_row(d);
@@ -90,21 +123,19 @@ static void variants_table(vo_doc *d, const vibopt_study_result *r)
 static void pareto_table(vo_doc *d, const vibopt_study_result *r)
 {
     vo_doc_table(d);
-    vo_doc_cell(d, "point");
+    vo_doc_cell(d, "sweep point");
     vo_doc_cell(d, "epsilon");
-    vo_doc_cell(d, "%s", vibopt_term_name(r->pareto_x));
-    vo_doc_cell(d, "%s", vibopt_term_name(r->pareto_y));
-    vo_doc_cell(d, "feasible");
+    vo_doc_cell(d, "%s", vo_pareto_axis_label(r->pareto_x));
+    vo_doc_cell(d, "%s", vo_pareto_axis_label(r->pareto_y));
     for (size_t j = 0; j < r->nvars; j++)
         vo_doc_cell(d, "%s", r->var_names[j]);
     vo_doc_row(d);
     for (size_t i = 0; i < r->npoints; i++) {
         const vibopt_study_point *p = &r->points[i];
-        vo_doc_cell(d, "%zu", i + 1);
+        vo_doc_cell(d, "%zu", p->index);
         vo_doc_cell(d, "%.4g", p->epsilon);
         vo_doc_cell(d, "%.4g", p->x);
         vo_doc_cell(d, "%.4g", p->y);
-        vo_doc_cell(d, "%s", p->feasible ? "yes" : "no");
         for (size_t j = 0; j < r->nvars; j++)
             vo_doc_cell(d, "%.5g", p->vars[j]);
         vo_doc_row(d);
@@ -124,8 +155,32 @@ static void plot(vo_doc *d, vibopt_status st, const char *file, const char *capt
         *first = st;
 }
 
-static void body(vo_doc *d, const vibopt_study_result *r, const char *dir, int plots,
-                 vibopt_status *pst, char *err)
+static void pareto_section(vo_doc *d, const vibopt_study_result *r, const char *dir,
+                           int plots, vibopt_status *pst, char *err)
+{
+    const vibopt_pareto_counts *c = &r->pareto_counts;
+    vo_doc_heading(d, 1, "pareto", "Pareto sweep");
+    vo_doc_para(d, "Epsilon-constraint method on variant %s: minimise %s subject to every "
+                "constraint of the file and %s <= epsilon. Only feasible, distinct and "
+                "non-dominated points are kept; pareto.csv lists every swept point with the "
+                "reason it was kept or dropped. Variables in SI (m, rad, or the stiffness "
+                "factor).", r->pareto_variant, vibopt_term_name(r->pareto_x),
+                vibopt_term_name(r->pareto_y));
+    vo_doc_para(d, "Result: %s. Of %zu swept points %zu %s kept; dropped: %zu infeasible, "
+                "%zu the same design as another, %zu dominated.",
+                vibopt_pareto_status_text(r->pareto_status), c->swept, c->kept,
+                c->kept == 1 ? "is" : "are", c->infeasible, c->duplicates, c->dominated);
+    if (r->npoints)
+        pareto_table(d, r);
+    if (plots && r->npoints)
+        plot(d, vo_plot_pareto(r, dir, "plot-pareto.svg", err), "plot-pareto.svg",
+             r->pareto_status == VIBOPT_PARETO_FRONT
+                 ? "The Pareto front: the kept points, by increasing minimised term."
+                 : "The one kept design (no front to draw).", err, pst);
+}
+
+static void body(vo_doc *d, const vibopt_study_result *r, const vibopt_problem *p,
+                 const char *dir, int plots, vibopt_status *pst, char *err)
 {
     vo_doc_begin(d, "vibopt trade study");
     if (r->interrupted)
@@ -133,29 +188,25 @@ static void body(vo_doc *d, const vibopt_study_result *r, const char *dir, int p
                     "--resume to complete the study.");
     vo_doc_heading(d, 1, "variants", "Variants");
     vo_doc_para(d, "Each variant is the problem file with its overrides, optimised when it "
-                "has a design section. 'binds' is the constraint with the least margin.");
-    variants_table(d, r);
+                "has a design section. 'binds' is the constraint with the least margin; 'why "
+                "worse' says why an optimised objective is above the one as given. The static "
+                "deflection is the largest |d| of a mount and the tilt the largest of a body "
+                "over every load case (the case in brackets), as the static_deflection and tilt "
+                "constraints measure them; the shock figure is the largest peak deflection over "
+                "the travel (10 mm where a mount has none) over every shock, as the "
+                "shock_deflection constraint measures it.");
+    variants_table(d, r, p);
     if (plots && r->nvariants)
         plot(d, vo_plot_study_variants(r, dir, "plot-study-variants.svg", err),
              "plot-study-variants.svg", "Objective and natural-frequency span per variant.",
              err, pst);
-    if (!r->has_pareto)
-        return;
-    vo_doc_heading(d, 1, "pareto", "Pareto sweep");
-    vo_doc_para(d, "Epsilon-constraint method on variant %s: minimise %s subject to every "
-                "constraint of the file and %s <= epsilon. Variables in SI (m, rad, or the "
-                "stiffness factor); the points are also in pareto.csv.", r->pareto_variant,
-                vibopt_term_name(r->pareto_x), vibopt_term_name(r->pareto_y));
-    pareto_table(d, r);
-    if (plots && r->npoints)
-        plot(d, vo_plot_pareto(r, dir, "plot-pareto.svg", err), "plot-pareto.svg",
-             "The Pareto front (green: feasible).", err, pst);
+    if (r->has_pareto)
+        pareto_section(d, r, dir, plots, pst, err);
 }
 
-vibopt_status vo_study_write_pages(const vibopt_study_result *r, const vo_study_def *def,
+vibopt_status vo_study_write_pages(const vibopt_study_result *r, const vibopt_problem *p,
                                    const char *dir, int plots, char *err)
 {
-    (void)def;
     vibopt_status st = write_csv(r, dir, err), pst = VIBOPT_OK;
     vo_outfile h, m;
     if (st != VIBOPT_OK || (st = vo_outfile_open(&h, dir, "study.html", err)) != VIBOPT_OK)
@@ -170,7 +221,7 @@ vibopt_status vo_study_write_pages(const vibopt_study_result *r, const vo_study_
     d.md = m.f;
     d.dir = dir;
     char perr[VO_ERRMSG_MAX] = "";
-    body(&d, r, dir, plots, &pst, perr);
+    body(&d, r, p, dir, plots, &pst, perr);
     vo_doc_end(&d);
     if ((st = vo_outfile_commit(&h, err)) != VIBOPT_OK) {
         vo_outfile_abort(&m);
