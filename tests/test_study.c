@@ -13,6 +13,10 @@
 #include <cmocka.h>
 #include "vibopt.h"
 #include "vibopt/study.h"
+#include "vibopt/optimize.h"
+#include "vibopt/analysis.h"
+#include "vibopt/static.h"
+#include "vibopt/shock.h"
 #include "study/study_impl.h"
 
 #define PROBLEM "problems/study-engine.problem"
@@ -93,6 +97,30 @@ static vibopt_status run(const vibopt_problem *p, const char *dir, int resume, w
     return st;
 }
 
+/* Fails on a front with an infeasible, duplicate or dominated point, or out of x order. */
+static void assert_front(const vibopt_study_result *r)
+{
+    for (size_t i = 0; i < r->npoints; i++) {
+        const vibopt_study_point *a = &r->points[i];
+        assert_true(a->feasible && a->status == VIBOPT_OK);
+        if (i > 0)
+            assert_true(r->points[i - 1].x <= a->x);
+        for (size_t j = 0; j < r->npoints; j++) {
+            const vibopt_study_point *b = &r->points[j];
+            if (j == i)
+                continue;
+            int same = fabs(a->x - b->x) <= 1e-9 * fmax(fabs(a->x), fabs(b->x)) &&
+                       fabs(a->y - b->y) <= 1e-9 * fmax(fabs(a->y), fabs(b->y));
+            if (same)
+                fail_msg("points %zu and %zu are duplicates", a->index, b->index);
+            if (b->x <= a->x && b->y <= a->y)
+                fail_msg("point %zu is dominated by point %zu", a->index, b->index);
+        }
+    }
+    if (r->npoints > 1)
+        assert_int_equal(r->pareto_status, VIBOPT_PARETO_FRONT);
+}
+
 static void study_should_run_three_variants_and_a_five_point_pareto_sweep(void **state)
 {
     (void)state;
@@ -119,14 +147,16 @@ static void study_should_run_three_variants_and_a_five_point_pareto_sweep(void *
     }
     /* the overrides reached the variants: a 10 g shock uses more travel than 6 g */
     assert_true(r->variants[2].shock_utilisation > 1.4 * r->variants[0].shock_utilisation);
-    assert_int_equal(r->npoints, 5);
-    for (size_t i = 0; i < r->npoints; i++) {
-        const vibopt_study_point *pt = &r->points[i];
-        if (pt->feasible)
-            assert_true(pt->y <= pt->epsilon + 1e-6);
-        if (i > 0)
-            assert_true(pt->epsilon < r->points[i - 1].epsilon);
-    }
+    assert_int_equal(r->pareto_counts.swept, 5);
+    assert_int_equal(r->npoints, r->pareto_counts.kept);
+    assert_int_equal(r->pareto_counts.kept + r->pareto_counts.infeasible +
+                     r->pareto_counts.duplicates + r->pareto_counts.dominated, 5);
+    assert_front(r);
+    for (size_t i = 0; i < r->npoints; i++)
+        assert_true(r->points[i].y <= r->points[i].epsilon + 1e-6);
+    /* the figures are the constraints' and named by their case */
+    assert_string_equal(r->variants[0].deflection_load, "weight");
+    assert_string_equal(r->variants[2].shock_name, "bump");
     assert_int_equal(w.count, 8);
     assert_int_equal(w.finished, 8);
     assert_true(exists(dir, "study.html") && exists(dir, "study.md"));
@@ -265,6 +295,181 @@ static void study_override_errors_should_point_at_the_override(void **state)
                  "study.variants[0].set.study.baseline", "cannot override the study");
 }
 
+/* A hand-made swept point. */
+static vibopt_study_point pt(size_t index, double x, double y, int feasible, double *vars)
+{
+    vibopt_study_point p = {0};
+    p.index = index;
+    p.status = VIBOPT_OK;
+    p.epsilon = y;
+    p.x = x;
+    p.y = y;
+    p.feasible = feasible;
+    p.vars = vars;
+    return p;
+}
+
+/* The kept points of a filtered sweep, as the study keeps them. */
+static size_t kept(const vibopt_study_point *pts, const vo_pareto_verdict *v, size_t n,
+                   vibopt_study_point *out)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < n; i++)
+        if (v[i].why == VO_PARETO_KEPT)
+            out[k++] = pts[i];
+    return k;
+}
+
+static void pareto_front_should_drop_duplicates_dominated_and_infeasible_points(void **state)
+{
+    (void)state;
+    double a[2] = {0.1, 2}, b[2] = {0.2, 2}, c[2] = {0.1, 2}, d[2] = {0.3, 1}, e[2] = {0.4, 1},
+           f[2] = {0.5, 1};
+    vibopt_study_point pts[6] = {
+        pt(1, 1.0, 5.0, 1, a),
+        pt(2, 2.0, 3.0, 1, b),
+        pt(3, 1.0 + 1e-12, 5.0, 1, c),   /* point 1 again (the same design and goals) */
+        pt(4, 2.5, 3.5, 1, d),           /* worse than point 2 in both goals */
+        pt(5, 0.5, 1.0, 0, e),           /* would dominate all, but infeasible */
+        pt(6, 4.0, 1.0, 1, f),
+    };
+    vo_pareto_verdict v[6];
+    vibopt_pareto_counts cnt;
+    assert_int_equal(vo_pareto_front(pts, 6, 2, v, &cnt), VIBOPT_PARETO_FRONT);
+    assert_int_equal(v[0].why, VO_PARETO_KEPT);
+    assert_int_equal(v[1].why, VO_PARETO_KEPT);
+    assert_int_equal(v[2].why, VO_PARETO_DUPLICATE);
+    assert_int_equal(v[2].by, 0);
+    assert_int_equal(v[3].why, VO_PARETO_DOMINATED);
+    assert_int_equal(v[3].by, 1);
+    assert_int_equal(v[4].why, VO_PARETO_INFEASIBLE);
+    assert_int_equal(v[5].why, VO_PARETO_KEPT);
+    assert_int_equal(cnt.swept, 6);
+    assert_int_equal(cnt.kept, 3);
+    assert_int_equal(cnt.duplicates, 1);
+    assert_int_equal(cnt.dominated, 1);
+    assert_int_equal(cnt.infeasible, 1);
+    vibopt_study_result r = {0};
+    vibopt_study_point front[6];
+    r.points = front;
+    r.npoints = kept(pts, v, 6, front);
+    r.pareto_status = VIBOPT_PARETO_FRONT;
+    assert_front(&r);
+
+    /* the same design with goals apart (a failed evaluation would differ): a duplicate too */
+    double g[2] = {0.3, 1};
+    vibopt_study_point same[2] = {pt(1, 1.0, 2.0, 1, d), pt(2, 0.5, 3.0, 1, g)};
+    assert_int_equal(vo_pareto_front(same, 2, 2, v, &cnt), VIBOPT_PARETO_NO_CONFLICT);
+    assert_int_equal(v[1].why, VO_PARETO_DUPLICATE);
+}
+
+static void pareto_front_should_say_when_there_is_no_front(void **state)
+{
+    (void)state;
+    vo_pareto_verdict v[4];
+    vibopt_pareto_counts cnt;
+    /* one design best for both goals: the others are dominated or repeat it */
+    vibopt_study_point one[4] = {pt(1, 1, 1, 1, NULL), pt(2, 1, 1, 1, NULL),
+                                 pt(3, 2, 1, 1, NULL), pt(4, 1, 3, 1, NULL)};
+    assert_int_equal(vo_pareto_front(one, 4, 0, v, &cnt), VIBOPT_PARETO_NO_CONFLICT);
+    assert_int_equal(cnt.kept, 1);
+    assert_int_equal(cnt.duplicates, 1);
+    assert_int_equal(cnt.dominated, 2);
+    /* a single feasible point among infeasible ones */
+    vibopt_study_point lone[3] = {pt(1, 1, 1, 0, NULL), pt(2, 2, 2, 1, NULL),
+                                  pt(3, 0, 0, 0, NULL)};
+    assert_int_equal(vo_pareto_front(lone, 3, 0, v, &cnt), VIBOPT_PARETO_ONE_FEASIBLE);
+    assert_int_equal(cnt.infeasible, 2);
+    /* nothing feasible (a failed point counts as infeasible) */
+    vibopt_study_point none[2] = {pt(1, 1, 1, 0, NULL), pt(2, 0.5, 2, 1, NULL)};
+    none[1].status = VIBOPT_ENUMERIC;
+    assert_int_equal(vo_pareto_front(none, 2, 0, v, &cnt), VIBOPT_PARETO_NO_FEASIBLE);
+    assert_int_equal(cnt.kept, 0);
+    assert_int_equal(cnt.infeasible, 2);
+    assert_int_equal(vo_pareto_front(NULL, 0, 0, v, &cnt), VIBOPT_PARETO_NO_FEASIBLE);
+    assert_non_null(strstr(vibopt_pareto_status_text(VIBOPT_PARETO_NO_CONFLICT),
+                           "best for both"));
+}
+
+static void study_should_say_why_an_optimised_objective_is_worse(void **state)
+{
+    (void)state;
+    vibopt_optimize_result o;
+    char why[128];
+    memset(&o, 0, sizeof o);
+    o.initial.objective = 0.30;
+    o.final.objective = 0.25;
+    o.initial.feasible = o.final.feasible = o.feasible = 1;
+    vo_study_worse(why, sizeof why, &o);
+    assert_string_equal(why, "");
+    o.final.objective = 0.35;
+    o.initial.feasible = 0;
+    vo_study_worse(why, sizeof why, &o);
+    assert_string_equal(why, "infeasible as given, feasible now");
+    o.initial.feasible = 1;
+    o.has_catalogue = 1;
+    o.continuous.objective = 0.2;
+    vo_study_worse(why, sizeof why, &o);
+    assert_non_null(strstr(why, "catalogue snapping"));
+    o.has_catalogue = 0;
+    o.stop_reason = "maximum evaluations";
+    vo_study_worse(why, sizeof why, &o);
+    assert_non_null(strstr(why, "the optimiser ended at a worse point"));
+}
+
+/* The study's static and shock figures are the constraints' (|d| of a mount, peak / travel
+ * with 10 mm for a mount without travel), over every load case and shock, with its name. */
+static void study_figures_should_use_the_constraints_definitions(void **state)
+{
+    (void)state;
+    static const char text[] =
+        "vibopt: 1\n"
+        "bodies: [{name: b, mass: 100, cog: [0, 0, 0], inertia: {Ixx: 5, Iyy: 6, Izz: 7}}]\n"
+        "mounts:\n"
+        "  - {name: m1, body: b, position: [0.3, 0.2, -0.1], stiffness: [1e5, 1e5, 2e5],"
+        " travel: [0.02, 0.02, 0.01]}\n"
+        "  - {name: m2, body: b, position: [0.3, -0.2, -0.1], stiffness: [1e5, 1e5, 2e5]}\n"
+        "  - {name: m3, body: b, position: [-0.3, 0.2, -0.1], stiffness: [1e5, 1e5, 2e5]}\n"
+        "  - {name: m4, body: b, position: [-0.3, -0.2, -0.1], stiffness: [1e5, 1e5, 2e5]}\n"
+        "loads:\n"
+        "  - {name: weight, gravity: true}\n"
+        "  - {name: brake, body: b, force: [3000, 0, 0]}\n"
+        "shocks:\n"
+        "  - {name: small, pulse: half-sine, peak: 2 g, duration: 10 ms, direction: z}\n"
+        "  - {name: big, pulse: half-sine, peak: 8 g, duration: 10 ms, direction: z}\n";
+    vibopt_problem *p = vibopt_problem_create();
+    assert_int_equal(vibopt_problem_load_string(p, text, strlen(text), "mem.problem"), VIBOPT_OK);
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    assert_non_null(a);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
+    vibopt_study_variant v;
+    memset(&v, 0, sizeof v);
+    vo_study_figures(&v, p, a, NULL);
+    double d = 0, comp = 0;
+    for (size_t l = 0; l < 2; l++) {
+        const vibopt_static_case *c = vibopt_static_case_get(vibopt_analysis_static(a), l);
+        for (size_t k = 0; k < 4; k++) {
+            const double *u = c->mounts[k].deflection;
+            d = fmax(d, sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+            comp = fmax(comp, fmax(fabs(u[0]), fmax(fabs(u[1]), fabs(u[2]))));
+        }
+    }
+    assert_true(d > 1.01 * comp);               /* the case where the two definitions differ */
+    assert_true(fabs(v.max_deflection - d) <= 1e-12);
+    assert_string_equal(v.deflection_load, "brake");
+    assert_string_equal(v.shock_name, "big");
+    const vibopt_shock_result *sr = vibopt_shock_result_get(vibopt_analysis_shock(a), 1);
+    double u = 0;
+    for (size_t k = 0; k < 4; k++)
+        for (int ax = 0; ax < 3; ax++) {
+            double tr = k == 0 ? (ax == 2 ? 0.01 : 0.02) : 0.01; /* m2-m4: the 10 mm default */
+            u = fmax(u, sr->mounts[k].peak_deflection[ax] / tr);
+        }
+    assert_true(fabs(v.shock_utilisation - u) <= 1e-9 * u);
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -272,6 +477,10 @@ int main(void)
         cmocka_unit_test(study_should_stop_and_keep_the_finished_variants),
         cmocka_unit_test(study_overrides_should_set_delete_and_append),
         cmocka_unit_test(study_override_errors_should_point_at_the_override),
+        cmocka_unit_test(pareto_front_should_drop_duplicates_dominated_and_infeasible_points),
+        cmocka_unit_test(pareto_front_should_say_when_there_is_no_front),
+        cmocka_unit_test(study_should_say_why_an_optimised_objective_is_worse),
+        cmocka_unit_test(study_figures_should_use_the_constraints_definitions),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

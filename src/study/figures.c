@@ -104,22 +104,21 @@ static void dynamics(vibopt_study_variant *v, const vibopt_problem *p, const vib
     vibopt_harmonic_free(h);
 }
 
-/* Why the optimised objective is above the one as given, from the optimiser's stages. */
-static void worse_reason(vibopt_study_variant *v, const vibopt_optimize_result *o)
+void vo_study_worse(char *buf, size_t len, const vibopt_optimize_result *o)
 {
-    v->worse[0] = '\0';
+    buf[0] = '\0';
     double a = o->initial.objective, b = o->final.objective;
     if (!(b > a + 1e-12 * fmax(1, fabs(a))))
         return;
     if (!o->initial.feasible && o->final.feasible)
-        snprintf(v->worse, sizeof v->worse, "infeasible as given, feasible now");
+        snprintf(buf, len, "infeasible as given, feasible now");
     else if (o->has_catalogue && o->continuous.objective <= a)
-        snprintf(v->worse, sizeof v->worse, "catalogue snapping (continuous optimum %.4g)",
+        snprintf(buf, len, "catalogue snapping (continuous optimum %.4g)",
                  o->continuous.objective);
     else if (o->interrupted)
-        snprintf(v->worse, sizeof v->worse, "interrupted before a better point");
+        snprintf(buf, len, "interrupted before a better point");
     else
-        snprintf(v->worse, sizeof v->worse, "the optimiser ended at a worse point (%s)",
+        snprintf(buf, len, "the optimiser ended at a worse point (%s)",
                  o->stop_reason ? o->stop_reason : "stopped");
 }
 
@@ -150,7 +149,7 @@ void vo_study_figures(vibopt_study_variant *v, const vibopt_problem *p,
         v->evaluations = o->evaluations;
         v->feasible = o->feasible;
         binding(v, o->final.checks, o->final.nchecks);
-        worse_reason(v, o);
+        vo_study_worse(v->worse, sizeof v->worse, o);
     } else {
         evaluate(v, p);
     }

@@ -19,14 +19,17 @@ static const char *shown(char *buf, size_t len, const vibopt_problem *p, vo_quan
 
 static void variant_row(const vibopt_study_variant *v, const vibopt_problem *p, FILE *out)
 {
-    char obj[48], defl[48], tilt[48], shock[32];
+    char obj[48], defl[112], tilt[48], shock[32];
     if (isfinite(v->objective_initial) && isfinite(v->objective_final) && v->optimised)
         snprintf(obj, sizeof obj, "%.4g -> %.4g", v->objective_initial, v->objective_final);
     else if (isfinite(v->objective_final))
         snprintf(obj, sizeof obj, "%.4g", v->objective_final);
     else
         snprintf(obj, sizeof obj, "-");
-    shown(defl, sizeof defl, p, VO_Q_LENGTH, v->max_deflection);
+    char d[32];
+    snprintf(defl, sizeof defl, "%s%s%s%s", shown(d, sizeof d, p, VO_Q_LENGTH, v->max_deflection),
+             v->deflection_load[0] ? " (" : "", v->deflection_load,
+             v->deflection_load[0] ? ")" : "");
     if (isfinite(v->max_tilt)) /* tilts are tiny or a fraction of a degree: fixed decimals */
         snprintf(tilt, sizeof tilt, "%.3f %s", vo_show_value(p, VO_Q_ANGLE, v->max_tilt),
                  vo_show_unit(p, VO_Q_ANGLE));
@@ -38,7 +41,7 @@ static void variant_row(const vibopt_study_variant *v, const vibopt_problem *p, 
         snprintf(shock, sizeof shock, "-");
     const char *feas = v->status == VIBOPT_OK || v->status == VIBOPT_EINFEASIBLE
                            ? (v->feasible ? "yes" : "no") : "failed";
-    fprintf(out, "  %-14.14s %-8s %-19s %-22.22s %6.2f-%-6.2f %-10s %-10s %s\n", v->name, feas,
+    fprintf(out, "  %-14.14s %-8s %-19s %-22.22s %6.2f-%-6.2f %-20s %-10s %s\n", v->name, feas,
             obj, v->binding, v->f_min_hz, v->f_max_hz, defl, tilt, shock);
 }
 
@@ -62,15 +65,16 @@ void vibopt_study_fprint(const vibopt_study_result *r, const vibopt_problem *p, 
         return;
     fprintf(out, "Study: %zu variant%s%s\n", r->nvariants, r->nvariants == 1 ? "" : "s",
             r->interrupted ? " (interrupted: the unfinished ones are not listed)" : "");
-    fprintf(out, "  %-14s %-8s %-19s %-22s %-13s %-10s %-10s %s\n", "variant", "feasible",
-            "objective", "binds", "f (Hz)", "static |d|", "tilt", "shock/travel");
+    fprintf(out, "  %-14s %-8s %-19s %-22s %-13s %-20s %-10s %s\n", "variant", "feasible",
+            "objective", "binds", "f (Hz)", "static |d| (load)", "tilt", "shock/travel");
     for (size_t i = 0; i < r->nvariants; i++) {
         const vibopt_study_variant *v = &r->variants[i];
         if (r->interrupted && !v->report[0])
             continue;
         variant_row(v, p, out);
     }
-    fprintf(out, "  (static |d| and tilt: the worst load case; shock: the worst shock)\n");
+    fprintf(out, "  (static |d| and tilt: the worst mount and load case; shock: peak / travel of the "
+            "worst mount, axis and shock)\n");
     for (size_t i = 0; i < r->nvariants; i++) {
         const vibopt_study_variant *v = &r->variants[i];
         if (v->worse[0])

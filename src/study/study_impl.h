@@ -12,6 +12,10 @@ struct vibopt_optimize_result;
 void vo_study_figures(vibopt_study_variant *v, const vibopt_problem *p,
                       const struct vibopt_analysis *a, const struct vibopt_optimize_result *o);
 
+/* Why o's final objective is above its initial one, into buf ("" when it is not): a design
+ * infeasible as given, catalogue snapping, an interruption, or where the optimiser ended. */
+void vo_study_worse(char *buf, size_t len, const struct vibopt_optimize_result *o);
+
 /* Write or read DIR/variants/NAME/variant.txt (key figures and the text's hash). */
 vibopt_status vo_study_save_variant(const char *vdir, const vibopt_study_variant *v,
                                     const char *hash, char *err);

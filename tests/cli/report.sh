@@ -39,7 +39,7 @@ grep -q 'id="optimizer"' "$T/s/report.html" && [ -s "$T/s/plot-convergence.svg" 
 [ "$(wc -l <"$T/s/study/study.csv")" = 4 ] && ok "three variants in study.csv" || bad "study.csv rows"
 [ "$(wc -l <"$T/s/study/pareto.csv")" = 6 ] && ok "five Pareto points" || bad "pareto.csv rows"
 python3 - "$T/s/study" <<'PY' && ok "study.csv figures equal the variants' results.json" || bad "study.csv figures"
-import csv, json, sys, os
+import csv, json, math, sys, os
 d = sys.argv[1]
 for row in csv.DictReader(open(os.path.join(d, "study.csv"))):
     r = json.load(open(os.path.join(d, "variants", row["variant"], "results.json")))
@@ -47,10 +47,31 @@ for row in csv.DictReader(open(os.path.join(d, "study.csv"))):
     assert abs(float(row["f_min_hz"]) - min(f)) < 1e-6 * max(f), row
     assert abs(float(row["f_max_hz"]) - max(f)) < 1e-6 * max(f), row
     assert os.path.exists(os.path.join(d, row["report"])), row
+    # one definition: |d| and tilt over every load case, peak / travel over every shock
+    dm = max((math.sqrt(sum(c * c for c in m["deflection"])), s["load"])
+             for s in r["static"] for m in s["mounts"])
+    assert abs(float(row["max_static_deflection_m"]) - dm[0]) <= 1e-5 * dm[0], (row, dm)
+    assert row["static_deflection_load"] == dm[1], row
+    tl = max(b["tilt"] for s in r["static"] for b in s["bodies"])
+    assert abs(float(row["max_tilt_rad"]) - tl) <= 1e-5 * tl + 1e-15, row
+    su = max((u, s["name"]) for s in r["shock"] for m in s["mounts"] for u in m["utilisation"])
+    assert abs(float(row["shock_utilisation"]) - su[0]) <= 1e-5 * su[0], (row, su)
+    assert row["shock"] == su[1], row
+# pareto.csv: every swept point with its verdict; the kept ones form a front
+pts = list(csv.DictReader(open(os.path.join(d, "pareto.csv"))))
+xk, yk = list(pts[0].keys())[2:4]
+front = [p for p in pts if p["front"] == "on the front"]
+assert front and all(p["front"].startswith("dropped: ") for p in pts if p not in front), pts
+for a in front:
+    for b in front:
+        if a is not b:
+            assert not (float(b[xk]) <= float(a[xk]) and float(b[yk]) <= float(a[yk])), (a, b)
 PY
 touch "$T/s/study/variants/baseline/marker"
-"$VIBOPT" --quiet --resume "$P" --out "$T/s" >"$T/out" 2>"$T/err"; rc=$?
+"$VIBOPT" --resume "$P" --out "$T/s" >"$T/out" 2>"$T/err"; rc=$?
 [ "$rc" = 0 ] || [ "$rc" = 3 ] && ok "--resume (exit $rc)" || { bad "--resume exit $rc"; cat "$T/err"; }
+grep -q "^Study: 3 variants" "$T/out" && grep -q "^  hard-shock " "$T/out" && grep -q "^Pareto sweep on baseline" "$T/out" \
+    && ok "the study's variant table and Pareto status on the console" || bad "no study table on the console"
 [ -f "$T/s/study/variants/baseline/marker" ] && grep -q ",1,variants/baseline" "$T/s/study/study.csv" \
     && ok "--resume kept the finished variants" || bad "--resume reran the variants"
 
