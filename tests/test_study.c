@@ -118,7 +118,8 @@ static void assert_front(const vibopt_study_result *r)
         }
     }
     if (r->npoints > 1)
-        assert_int_equal(r->pareto_status, VIBOPT_PARETO_FRONT);
+        assert_true(r->pareto_status == VIBOPT_PARETO_FRONT ||
+                    r->pareto_status == VIBOPT_PARETO_FLAT);
 }
 
 static void study_should_run_three_variants_and_a_five_point_pareto_sweep(void **state)
@@ -387,6 +388,11 @@ static void pareto_front_should_say_when_there_is_no_front(void **state)
     assert_int_equal(cnt.kept, 0);
     assert_int_equal(cnt.infeasible, 2);
     assert_int_equal(vo_pareto_front(NULL, 0, 0, v, &cnt), VIBOPT_PARETO_NO_FEASIBLE);
+    /* two distinct designs, but y differs by 1e-5 relative: a front in name only */
+    vibopt_study_point flat[2] = {pt(1, 0.0022060, 0.8809865, 1, NULL),
+                                  pt(2, 0.0022549, 0.8809766, 1, NULL)};
+    assert_int_equal(vo_pareto_front(flat, 2, 0, v, &cnt), VIBOPT_PARETO_FLAT);
+    assert_int_equal(cnt.kept, 2);
     assert_non_null(strstr(vibopt_pareto_status_text(VIBOPT_PARETO_NO_CONFLICT),
                            "best for both"));
 }

@@ -76,6 +76,8 @@ typedef struct vibopt_study_point {
 typedef enum vibopt_pareto_status {
     VIBOPT_PARETO_NONE = 0,       /* no sweep ran */
     VIBOPT_PARETO_FRONT,          /* two or more feasible designs that trade x against y */
+    VIBOPT_PARETO_FLAT,           /* a front along which one goal varies by less than 0.1 %:
+                                   * practically one design is best for both */
     VIBOPT_PARETO_NO_CONFLICT,    /* one design is best for both goals */
     VIBOPT_PARETO_ONE_FEASIBLE,   /* only one swept point is feasible */
     VIBOPT_PARETO_NO_FEASIBLE     /* no swept point is feasible */

@@ -46,6 +46,25 @@ static size_t dominator(const vibopt_study_point *pts, const vo_pareto_verdict *
     return n;
 }
 
+/* 1 when x or y of the kept points spans less than 0.1 % of its size: a front in name only. */
+static int flat(const vibopt_study_point *pts, const vo_pareto_verdict *v, size_t n)
+{
+    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+    for (size_t j = 0; j < n; j++) {
+        if (v[j].why != VO_PARETO_KEPT)
+            continue;
+        double g[2] = {pts[j].x, pts[j].y};
+        for (int k = 0; k < 2; k++) {
+            lo[k] = fmin(lo[k], g[k]);
+            hi[k] = fmax(hi[k], g[k]);
+        }
+    }
+    for (int k = 0; k < 2; k++)
+        if (hi[k] - lo[k] < VO_PARETO_FLAT * fmax(fabs(lo[k]), fabs(hi[k])))
+            return 1;
+    return 0;
+}
+
 vibopt_pareto_status vo_pareto_front(const vibopt_study_point *pts, size_t n, size_t nvars,
                                      vo_pareto_verdict *v, vibopt_pareto_counts *c)
 {
@@ -81,7 +100,7 @@ vibopt_pareto_status vo_pareto_front(const vibopt_study_point *pts, size_t n, si
     if (c->kept == 0)
         return VIBOPT_PARETO_NO_FEASIBLE;
     if (c->kept > 1)
-        return VIBOPT_PARETO_FRONT;
+        return flat(pts, v, n) ? VIBOPT_PARETO_FLAT : VIBOPT_PARETO_FRONT;
     return had_feasible > 1 ? VIBOPT_PARETO_NO_CONFLICT : VIBOPT_PARETO_ONE_FEASIBLE;
 }
 
@@ -89,6 +108,9 @@ const char *vibopt_pareto_status_text(vibopt_pareto_status st)
 {
     switch (st) {
     case VIBOPT_PARETO_FRONT: return "a front of designs that trade one goal against the other";
+    case VIBOPT_PARETO_FLAT:
+        return "practically no conflict: along the front one goal varies by less than 0.1 %, "
+               "so the design best in the other is practically best for both";
     case VIBOPT_PARETO_NO_CONFLICT:
         return "no conflict: one design is best for both goals, so there is no front";
     case VIBOPT_PARETO_ONE_FEASIBLE: return "only one swept point is feasible: no front";

@@ -243,8 +243,9 @@ static void verdict_text(const vibopt_study_result *r, const vo_pareto_verdict *
     const vibopt_study_point *by = &r->points[v->by];
     switch (v->why) {
     case VO_PARETO_KEPT:
-        snprintf(buf, size, "%s", r->pareto_status == VIBOPT_PARETO_FRONT
-                                      ? "on the front"
+        snprintf(buf, size, "%s", r->pareto_status == VIBOPT_PARETO_FRONT ? "on the front"
+                                  : r->pareto_status == VIBOPT_PARETO_FLAT
+                                      ? "on the front (one goal flat: practically no conflict)"
                                       : "kept; no front: one design is best for both goals");
         break;
     case VO_PARETO_INFEASIBLE: snprintf(buf, size, "dropped: infeasible"); break;

@@ -96,8 +96,8 @@ vibopt_status vo_plot_study_variants(const vibopt_study_result *r, const char *d
     return vo_plot_end(&pl, err);
 }
 
-/* An axis range for v: 10% margins; a span below 0.1% of the values (or one point) is
- * widened to +-0.5% so that the ticks read differently, and *flat says so. */
+/* An axis range for v: 10% margins; a span below 0.1% of the values (VO_PARETO_FLAT, or one
+ * point) is widened to +-0.5% so that the ticks read differently, and *flat says so. */
 static void axis(const PLFLT *v, size_t n, double *lo, double *hi, int *flat)
 {
     double a = INFINITY, b = -INFINITY;
@@ -106,7 +106,7 @@ static void axis(const PLFLT *v, size_t n, double *lo, double *hi, int *flat)
         b = fmax(b, v[i]);
     }
     double mag = fmax(fabs(a), fabs(b));
-    *flat = !(b - a > 1e-3 * mag);
+    *flat = !(b - a >= VO_PARETO_FLAT * mag);
     if (*flat) {
         double c = 0.5 * (a + b), h = mag > 0 ? 5e-3 * mag : 0.5;
         a = c - h;
@@ -122,15 +122,16 @@ static void pareto_note(const vibopt_study_result *r, const PLFLT *x, const PLFL
 {
     char note[200] = "";
     size_t n = r->npoints;
-    if (r->pareto_status != VIBOPT_PARETO_FRONT)
+    if (r->pareto_status != VIBOPT_PARETO_FRONT && r->pareto_status != VIBOPT_PARETO_FLAT)
         snprintf(note, sizeof note, "%s", vibopt_pareto_status_text(r->pareto_status));
     else if (xflat || yflat)
         snprintf(note, sizeof note, "%s varies by less than 0.1%%: %.6g to %.6g",
-                 xflat ? "x" : "y", xflat ? x[0] : y[n - 1], xflat ? x[n - 1] : y[0]);
+                 vibopt_term_name(xflat ? r->pareto_x : r->pareto_y), xflat ? x[0] : y[n - 1],
+                 xflat ? x[n - 1] : y[0]);
     if (note[0]) {
         plcol0(VO_C_FG);
         plschr(0, 0.7);
-        plmtex("t", 0.4, 0.5, 0.5, note);
+        plmtex("t", 0.9, 0.5, 0.5, note);
         plschr(0, 0.8);
     }
 }
@@ -160,7 +161,7 @@ vibopt_status vo_plot_pareto(const vibopt_study_result *r, const char *dir, cons
         pllab(xl, yl, "Pareto front (epsilon-constraint)");
         pareto_note(r, x, y, xflat, yflat);
         /* the kept points are non-dominated and sorted by x: the line is the front */
-        if (r->pareto_status == VIBOPT_PARETO_FRONT && n > 1) {
+        if (n > 1) {
             plcol0(VO_C_BEFORE);
             plline((PLINT)n, x, y);
         }

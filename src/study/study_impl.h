@@ -44,6 +44,9 @@ typedef struct vo_pareto_verdict {
     size_t by;                /* 0-based index of the point that duplicates or dominates */
 } vo_pareto_verdict;
 
+/* A goal whose span along the front is below this fraction of its size is flat. */
+#define VO_PARETO_FLAT 1e-3
+
 /* vo_pareto_front: a verdict for each of the n points (nvars design values each, vars may
  * be NULL) and the counts; the front is the points with VO_PARETO_KEPT. Pure. */
 vibopt_pareto_status vo_pareto_front(const vibopt_study_point *pts, size_t n, size_t nvars,

@@ -120,24 +120,43 @@ static void variants_table(vo_doc *d, const vibopt_study_result *r, const vibopt
     }
 }
 
-static void pareto_table(vo_doc *d, const vibopt_study_result *r)
+/* The quantity of design variable j of p (a factor has none). */
+static vo_quantity var_quantity(const vibopt_problem *p, size_t j)
 {
+    switch (p->design.vars[j].param) {
+    case VO_PARAM_POS_X: case VO_PARAM_POS_Y: case VO_PARAM_POS_Z: return VO_Q_LENGTH;
+    case VO_PARAM_ORI_A: case VO_PARAM_ORI_B: case VO_PARAM_ORI_C: return VO_Q_ANGLE;
+    case VO_PARAM_K_U: case VO_PARAM_K_V: case VO_PARAM_K_W: return VO_Q_STIFFNESS;
+    default: return VO_Q_NONE;
+    }
+}
+
+static void pareto_table(vo_doc *d, const vibopt_study_result *r, const vibopt_problem *p)
+{
+    int shown = p->design.nvars == r->nvars; /* the sweep's variant has p's variables */
     vo_doc_table(d);
     vo_doc_cell(d, "sweep point");
     vo_doc_cell(d, "epsilon");
     vo_doc_cell(d, "%s", vo_pareto_axis_label(r->pareto_x));
     vo_doc_cell(d, "%s", vo_pareto_axis_label(r->pareto_y));
-    for (size_t j = 0; j < r->nvars; j++)
-        vo_doc_cell(d, "%s", r->var_names[j]);
+    for (size_t j = 0; j < r->nvars; j++) {
+        const char *u = shown ? vo_show_unit(p, var_quantity(p, j)) : "SI";
+        if (u[0])
+            vo_doc_cell(d, "%s (%s)", r->var_names[j], u);
+        else
+            vo_doc_cell(d, "%s", r->var_names[j]);
+    }
     vo_doc_row(d);
     for (size_t i = 0; i < r->npoints; i++) {
-        const vibopt_study_point *p = &r->points[i];
-        vo_doc_cell(d, "%zu", p->index);
-        vo_doc_cell(d, "%.4g", p->epsilon);
-        vo_doc_cell(d, "%.4g", p->x);
-        vo_doc_cell(d, "%.4g", p->y);
-        for (size_t j = 0; j < r->nvars; j++)
-            vo_doc_cell(d, "%.5g", p->vars[j]);
+        const vibopt_study_point *pt = &r->points[i];
+        vo_doc_cell(d, "%zu", pt->index);
+        vo_doc_cell(d, "%.4g", pt->epsilon);
+        vo_doc_cell(d, "%.4g", pt->x);
+        vo_doc_cell(d, "%.4g", pt->y);
+        for (size_t j = 0; j < r->nvars; j++) {
+            double v = shown ? vo_show_value(p, var_quantity(p, j), pt->vars[j]) : pt->vars[j];
+            vo_doc_cell(d, "%.5g", v == 0 ? 0.0 : v);   /* never -0 */
+        }
         vo_doc_row(d);
     }
     vo_doc_table_end(d);
@@ -155,28 +174,26 @@ static void plot(vo_doc *d, vibopt_status st, const char *file, const char *capt
         *first = st;
 }
 
-static void pareto_section(vo_doc *d, const vibopt_study_result *r, const char *dir,
-                           int plots, vibopt_status *pst, char *err)
+static void pareto_section(vo_doc *d, const vibopt_study_result *r, const vibopt_problem *p,
+                           const char *dir, int plots, vibopt_status *pst, char *err)
 {
     const vibopt_pareto_counts *c = &r->pareto_counts;
     vo_doc_heading(d, 1, "pareto", "Pareto sweep");
     vo_doc_para(d, "Epsilon-constraint method on variant %s: minimise %s subject to every "
                 "constraint of the file and %s <= epsilon. Only feasible, distinct and "
                 "non-dominated points are kept; pareto.csv lists every swept point with the "
-                "reason it was kept or dropped. Variables in SI (m, rad, or the stiffness "
-                "factor).", r->pareto_variant, vibopt_term_name(r->pareto_x),
+                "reason it was kept or dropped, in SI.", r->pareto_variant, vibopt_term_name(r->pareto_x),
                 vibopt_term_name(r->pareto_y));
     vo_doc_para(d, "Result: %s. Of %zu swept points %zu %s kept; dropped: %zu infeasible, "
                 "%zu the same design as another, %zu dominated.",
                 vibopt_pareto_status_text(r->pareto_status), c->swept, c->kept,
                 c->kept == 1 ? "is" : "are", c->infeasible, c->duplicates, c->dominated);
     if (r->npoints)
-        pareto_table(d, r);
+        pareto_table(d, r, p);
     if (plots && r->npoints)
         plot(d, vo_plot_pareto(r, dir, "plot-pareto.svg", err), "plot-pareto.svg",
-             r->pareto_status == VIBOPT_PARETO_FRONT
-                 ? "The Pareto front: the kept points, by increasing minimised term."
-                 : "The one kept design (no front to draw).", err, pst);
+             r->npoints > 1 ? "The Pareto front: the kept points, by increasing minimised term."
+                            : "The one kept design (no front to draw).", err, pst);
 }
 
 static void body(vo_doc *d, const vibopt_study_result *r, const vibopt_problem *p,
@@ -201,7 +218,7 @@ static void body(vo_doc *d, const vibopt_study_result *r, const vibopt_problem *
              "plot-study-variants.svg", "Objective and natural-frequency span per variant.",
              err, pst);
     if (r->has_pareto)
-        pareto_section(d, r, dir, plots, pst, err);
+        pareto_section(d, r, p, dir, plots, pst, err);
 }
 
 vibopt_status vo_study_write_pages(const vibopt_study_result *r, const vibopt_problem *p,
