@@ -132,7 +132,7 @@ VIBOPT_API const vibopt_study_result *vibopt_study_result_get(const vibopt_study
 /* Last error message (owned by s; "" when none). */
 VIBOPT_API const char *vibopt_study_errmsg(const vibopt_study *s);
 
-/* vibopt_pareto_status_text: the status in words ("a front of 3 designs ..." needs r). */
+/* vibopt_pareto_status_text: the status in words, for pages and consoles (static text). */
 VIBOPT_API const char *vibopt_pareto_status_text(vibopt_pareto_status st);
 
 /* vibopt_study_fprint: the variant table (and the Pareto front's status) of r, in the file's
