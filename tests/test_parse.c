@@ -224,6 +224,8 @@ static void check_full_design(const vibopt_problem *p)
     assert_int_equal(d->terms[VIBOPT_TERM_TRANSMISSIBILITY].harmonic, 1);
     near(d->terms[VIBOPT_TERM_TRANSMISSIBILITY].weight, 1, "default weight");
     near(d->terms[VIBOPT_TERM_TRA_ALIGNMENT].weight, 0.5, "scalar weight");
+    assert_int_equal(d->terms[VIBOPT_TERM_ISOLATION].harmonic, 0);
+    near(d->terms[VIBOPT_TERM_ISOLATION].weight, 0.3, "isolation weight");
     const vo_constraint *c = d->cons;
     /* one constraint of each of the first five kinds, stored in kind order */
     assert_int_equal(d->ncons, VIBOPT_CONS_SHOCK_DEFLECTION + 1);

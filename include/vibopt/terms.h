@@ -10,9 +10,13 @@ extern "C" {
 #endif
 
 /* Objective terms, in the order of the design.objective keys. Each is dimensionless,
- * >= 0, and 0 is ideal. The last two are vibopt's own (README 'Objective terms'):
+ * >= 0, and 0 is ideal, except isolation (1 for the design as written, lower is better).
+ * Besides the handbook's (README 'Objective terms'):
  *   transmissibility: max over the harmonic's grid of |force passed to ground| / |applied force|
- *   tra_alignment:    angle between the torque roll axis and the roll mode's axis / 10 deg */
+ *                     (a force or unbalance excitation only)
+ *   tra_alignment:    angle between the torque roll axis and the roll mode's axis / 10 deg
+ *   isolation:        rms over the harmonic's grid of the ground-mount forces (all mounts and
+ *                     axes) / the same for the design as written (torque, force or unbalance) */
 #define VIBOPT_TERM_LIST(X)                                  \
     X(VIBOPT_TERM_DECOUPLING, "decoupling")                   \
     X(VIBOPT_TERM_CENTER_OF_STIFFNESS, "center_of_stiffness") \
@@ -20,7 +24,8 @@ extern "C" {
     X(VIBOPT_TERM_FREQUENCY_PLACEMENT, "frequency_placement") \
     X(VIBOPT_TERM_SHOCK_DEFLECTION, "shock_deflection")       \
     X(VIBOPT_TERM_TRANSMISSIBILITY, "transmissibility")       \
-    X(VIBOPT_TERM_TRA_ALIGNMENT, "tra_alignment")
+    X(VIBOPT_TERM_TRA_ALIGNMENT, "tra_alignment")             \
+    X(VIBOPT_TERM_ISOLATION, "isolation")
 
 typedef enum vibopt_term {
 #define VIBOPT_X_TERM(id, name) id,

@@ -22,6 +22,13 @@ static void plan_needs(vibopt_objective *o)
     o->need_shock = (d->terms[VIBOPT_TERM_SHOCK_DEFLECTION].enabled || shock_cons) &&
                     o->p->nshocks > 0;
     o->need_harm = d->terms[VIBOPT_TERM_TRANSMISSIBILITY].enabled && o->p->nharmonics > 0;
+    /* isolation: the term's harmonic, or the only one when the term was switched on
+     * without the reader (a study's goal) */
+    const vo_term *iso = &d->terms[VIBOPT_TERM_ISOLATION];
+    o->iso_harm = !iso->enabled ? VO_NONE
+                  : iso->harmonic < o->p->nharmonics ? iso->harmonic
+                  : o->p->nharmonics == 1 ? 0 : VO_NONE;
+    o->need_harm |= o->iso_harm != VO_NONE;
     for (int t = 0; t < VIBOPT_NTERMS; t++)
         o->res.enabled[t] = d->terms[t].enabled;
 }
@@ -43,6 +50,40 @@ static int alloc_work(vibopt_objective *o)
     o->shock_ratio = calloc(o->nshock_ratio ? o->nshock_ratio : 1, sizeof(double));
     return o->x0 && o->xs && o->base && o->g && o->g0 && o->gp && o->gm && o->checks &&
            o->phi_save && o->bands && o->shock_ratio;
+}
+
+/* The isolation term's reference: the rms ground force of the design as written, on the
+ * same path an evaluation takes (so the term is exactly 1 there). A failure is kept and
+ * reported by every evaluation. */
+static void isolation_reference(vibopt_objective *o)
+{
+    const vo_term *iso = &o->p->design.terms[VIBOPT_TERM_ISOLATION];
+    o->iso_ref = 0;
+    o->iso_status = VIBOPT_OK;
+    if (!iso->enabled)
+        return;
+    if (o->iso_harm == VO_NONE) {
+        o->iso_status = vo_set_error(o->iso_msg, VIBOPT_EINPUT,
+                                     "isolation: name the harmonic (the file has %zu)",
+                                     o->p->nharmonics);
+        return;
+    }
+    vo_objective_apply(o, o->x0);
+    vo_dyn_new_design(o->dyn);
+    vibopt_status st = vibopt_system_assemble(o->sys, o->view);
+    if (st == VIBOPT_OK && (st = vibopt_modal_solve_fast(o->modal, o->sys)) != VIBOPT_OK)
+        vo_set_error(o->iso_msg, st, "%s", vibopt_modal_errmsg(o->modal));
+    if (st == VIBOPT_OK) {
+        vibopt_modal_finish(o->modal, o->sys);
+        st = vo_dyn_isolation(o->dyn, o->view, o->sys, vibopt_modal_result(o->modal),
+                              o->iso_harm, &o->iso_ref);
+        if (st != VIBOPT_OK)
+            vo_set_error(o->iso_msg, st, "%s", vo_dyn_errmsg(o->dyn));
+    }
+    if (st == VIBOPT_OK && !(o->iso_ref > 0))
+        st = vo_set_error(o->iso_msg, VIBOPT_EINPUT, "the design as written passes no force "
+                                                     "to ground");
+    o->iso_status = st;
 }
 
 vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
@@ -73,6 +114,7 @@ vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
                                              : NULL;
     if (!o->modal || !o->stat || ((o->need_shock || o->need_harm) && !o->dyn))
         goto fail;
+    isolation_reference(o);
     o->res.g = o->g;
     o->res.ng = o->ng;
     o->res.checks = o->checks;
@@ -187,8 +229,9 @@ static vibopt_status shock_terms(vibopt_objective *o, const vibopt_modes *m)
     return VIBOPT_OK;
 }
 
-/* Largest peak transmissibility over the harmonics the term names, and its frequency. */
-static vibopt_status harmonic_terms(vibopt_objective *o, const vibopt_modes *m)
+/* Largest peak transmissibility over the harmonics the term names, and its frequency
+ * (a harmonic without a force has none: the reader allows it only among others). */
+static vibopt_status transmissibility_term(vibopt_objective *o, const vibopt_modes *m)
 {
     vibopt_objective_result *r = &o->res;
     size_t th = o->p->design.terms[VIBOPT_TERM_TRANSMISSIBILITY].harmonic;
@@ -208,16 +251,34 @@ static vibopt_status harmonic_terms(vibopt_objective *o, const vibopt_modes *m)
     return VIBOPT_OK;
 }
 
+/* The rms ground force of the isolation term's harmonic over the design as written's. */
+static vibopt_status isolation_term(vibopt_objective *o, const vibopt_modes *m)
+{
+    if (o->iso_status != VIBOPT_OK)
+        return vo_set_error(o->errmsg, o->iso_status, "isolation: %s", o->iso_msg);
+    double rms;
+    vibopt_status st = vo_dyn_isolation(o->dyn, o->view, o->sys, m, o->iso_harm, &rms);
+    if (st != VIBOPT_OK)
+        return VO_ERR(o, st, "harmonic %s: %s", o->p->harmonics[o->iso_harm].name,
+                      vo_dyn_errmsg(o->dyn));
+    o->res.terms[VIBOPT_TERM_ISOLATION] = rms / o->iso_ref;
+    return VIBOPT_OK;
+}
+
 static vibopt_status run_dynamics(vibopt_objective *o, const vibopt_modes *m)
 {
     vibopt_objective_result *r = &o->res;
+    const vo_design *d = &o->p->design;
     r->shock_ratio = 0;
     r->transmissibility_hz = 0;
     r->terms[VIBOPT_TERM_SHOCK_DEFLECTION] = 0;
     r->terms[VIBOPT_TERM_TRANSMISSIBILITY] = 0;
+    r->terms[VIBOPT_TERM_ISOLATION] = 0;
     vibopt_status st = o->need_shock ? shock_terms(o, m) : VIBOPT_OK;
-    if (st == VIBOPT_OK && o->need_harm)
-        st = harmonic_terms(o, m);
+    if (st == VIBOPT_OK && o->need_harm && d->terms[VIBOPT_TERM_TRANSMISSIBILITY].enabled)
+        st = transmissibility_term(o, m);
+    if (st == VIBOPT_OK && d->terms[VIBOPT_TERM_ISOLATION].enabled)
+        st = isolation_term(o, m);
     return st;
 }
 

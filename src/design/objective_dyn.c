@@ -99,3 +99,20 @@ vibopt_status vo_dyn_transmissibility(vo_dyn *d, const vibopt_problem *view,
     }
     return VIBOPT_OK;
 }
+
+/* --- isolation: the harmonic module's rms ground force -------------------------------- */
+
+vibopt_status vo_dyn_isolation(vo_dyn *d, const vibopt_problem *view, const vibopt_system *s,
+                               const vibopt_modes *modes, size_t i, double *rms)
+{
+    *rms = 0;
+    if (!d->harm)
+        return VO_ERR(d, VIBOPT_EARG, "harmonic workspace not planned");
+    const double *nat = (modes && modes->n == s->n) ? modes->freq_hz : NULL;
+    vibopt_status st = vo_harmonic_rms_ground_force_nat(d->harm, view, s, i, nat, rms);
+    if (st != VIBOPT_OK)
+        return VO_ERR(d, st, "%s", vibopt_harmonic_errmsg(d->harm));
+    if (!isfinite(*rms))
+        return VO_ERR(d, VIBOPT_ENUMERIC, "harmonic: ground force not finite");
+    return VIBOPT_OK;
+}

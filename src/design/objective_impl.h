@@ -33,6 +33,11 @@ vibopt_status vo_dyn_transmissibility(vo_dyn *d, const vibopt_problem *view,
                                       const vibopt_system *s, const vibopt_modes *modes,
                                       size_t i, double *peak, double *peak_hz);
 
+/* vo_dyn_isolation: sqrt(mean over harmonic i's grid of the sum over ground mounts and axes
+ * of |force|^2), N: the isolation term before division by the design as written. */
+vibopt_status vo_dyn_isolation(vo_dyn *d, const vibopt_problem *view, const vibopt_system *s,
+                               const vibopt_modes *modes, size_t i, double *rms);
+
 /* Last error message of d (owned by d). */
 const char *vo_dyn_errmsg(const vo_dyn *d);
 
@@ -53,6 +58,10 @@ struct vibopt_objective {
     size_t nbands;
     vo_band *bands;             /* the forbidden bands (model/bands.c) */
     int need_static, need_shock, need_harm;
+    size_t iso_harm;            /* isolation: the harmonic (VO_NONE when the term is off) */
+    double iso_ref;             /* its rms ground force for the design as written, N */
+    vibopt_status iso_status;   /* of the reference sweep; its message in iso_msg */
+    char iso_msg[VO_ERRMSG_MAX];
     size_t nshock_ratio;        /* 3 * nm * (number of shocks evaluated) */
     double *shock_ratio;        /* per shock, per mount, per axis */
     size_t ng, nchecks;

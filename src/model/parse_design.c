@@ -484,7 +484,57 @@ static const char *const term_keys[VIBOPT_NTERMS][3] = {
     [VIBOPT_TERM_SHOCK_DEFLECTION] = {"weight", "shock", NULL},
     [VIBOPT_TERM_TRANSMISSIBILITY] = {"weight", "harmonic", NULL},
     [VIBOPT_TERM_TRA_ALIGNMENT] = {"weight", NULL, NULL},
+    [VIBOPT_TERM_ISOLATION] = {"weight", "harmonic", NULL},
 };
+
+/* 1 when harmonic h applies a force (an unbalance, or a force besides any moment). */
+static int harmonic_has_force(const vo_harmonic *h)
+{
+    return h->kind == VO_HARM_UNBALANCE || h->force[0] != 0 || h->force[1] != 0 ||
+           h->force[2] != 0;
+}
+
+/* transmissibility: {harmonic: NAME}: a force ratio, so the harmonic (or, without a name,
+ * at least one) must apply a force; a pure moment is the isolation term's case. */
+static vibopt_status parse_transmissibility(vo_pctx *c, struct fy_node *n, vo_term *t)
+{
+    const vibopt_problem *p = c->p;
+    int has = 0;
+    VO_TRY(need_some(c, n, p->nharmonics, "harmonics"));
+    VO_TRY(vo_pref(c, n, "harmonic", "harmonic", p->harmonics, p->nharmonics,
+                   sizeof *p->harmonics, 0, &t->harmonic, &has));
+    if (has) {
+        if (harmonic_has_force(&p->harmonics[t->harmonic]))
+            return VIBOPT_OK;
+        struct fy_node *k, *v = vo_pget(n, "harmonic", &k);
+        vo_ppush_key(c, "harmonic", k);
+        return vo_perr(c, v, "harmonic %s applies no force (a pure moment), so it has no "
+                             "transmissibility: use the isolation term "
+                             "(isolation: {harmonic: %s})",
+                       p->harmonics[t->harmonic].name, p->harmonics[t->harmonic].name);
+    }
+    for (size_t i = 0; i < p->nharmonics; i++)
+        if (harmonic_has_force(&p->harmonics[i]))
+            return VIBOPT_OK;
+    return vo_perr(c, n, "no harmonic applies a force (all are pure moments), so there is no "
+                         "transmissibility: use the isolation term (isolation: {harmonic: %s})",
+                   p->harmonics[0].name);
+}
+
+/* isolation: {harmonic: NAME}: required when there are several, default the only one. */
+static vibopt_status parse_isolation(vo_pctx *c, struct fy_node *n, vo_term *t)
+{
+    const vibopt_problem *p = c->p;
+    struct fy_node *k;
+    VO_TRY(need_some(c, n, p->nharmonics, "harmonics"));
+    vo_pget(n, "harmonic", &k);
+    if (p->nharmonics > 1 && !k)
+        return vo_perr(c, n, "missing required key 'harmonic' (the file has %zu harmonics)",
+                       p->nharmonics);
+    t->harmonic = 0;
+    return vo_pref(c, n, "harmonic", "harmonic", p->harmonics, p->nharmonics,
+                   sizeof *p->harmonics, 0, &t->harmonic, NULL);
+}
 
 static vibopt_status term_options(vo_pctx *c, struct fy_node *n, vibopt_term id, vo_term *t)
 {
@@ -499,9 +549,9 @@ static vibopt_status term_options(vo_pctx *c, struct fy_node *n, vibopt_term id,
         return vo_pref(c, n, "shock", "shock", p->shocks, p->nshocks, sizeof *p->shocks, 0,
                        &t->shock, NULL);
     case VIBOPT_TERM_TRANSMISSIBILITY:
-        VO_TRY(need_some(c, n, p->nharmonics, "harmonics"));
-        return vo_pref(c, n, "harmonic", "harmonic", p->harmonics, p->nharmonics,
-                       sizeof *p->harmonics, 0, &t->harmonic, NULL);
+        return parse_transmissibility(c, n, t);
+    case VIBOPT_TERM_ISOLATION:
+        return parse_isolation(c, n, t);
     case VIBOPT_TERM_FREQUENCY_PLACEMENT: {
         struct fy_node *k, *v = vo_pget(n, "avoid", &k);
         if (k) {

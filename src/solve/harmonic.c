@@ -380,6 +380,22 @@ static double ground_force(const vibopt_harmonic *w, const vibopt_problem *p, do
     return sqrt(creal(tot[0] * conj(tot[0]) + tot[1] * conj(tot[1]) + tot[2] * conj(tot[2])));
 }
 
+/* sum over ground mounts and local axes of |transmitted force|^2 for the solution X (the
+ * local frame is a rotation of the global one, so the sum is the same in either). */
+static double ground_force_squares(const vibopt_harmonic *w, const vibopt_problem *p, double f)
+{
+    double om = 2 * VO_PI * f, sum = 0;
+    for (size_t m = 0; m < w->nmt; m++) {
+        if (p->mounts[m].to != VO_GROUND)
+            continue;
+        double complex d[3], fl[3];
+        mount_response(w, p, m, om, d, fl);
+        for (size_t a = 0; a < 3; a++)
+            sum += creal(fl[a] * conj(fl[a]));
+    }
+    return sum;
+}
+
 /* ---- sweeps ------------------------------------------------------------------------------- */
 
 static void upd(double v, double f, double *best, double *fbest)
@@ -508,5 +524,26 @@ vibopt_status vo_harmonic_peak_transmissibility_nat(vibopt_harmonic *w, const vi
     *peak = best;
     if (freq_hz)
         *freq_hz = fbest;
+    return VIBOPT_OK;
+}
+
+vibopt_status vo_harmonic_rms_ground_force_nat(vibopt_harmonic *w, const vibopt_problem *p,
+                                               const vibopt_system *s, size_t idx,
+                                               const double *nat_hz, double *rms)
+{
+    vibopt_status st = prepare(w, p, s, idx, nat_hz);
+    if (st != VIBOPT_OK)
+        return st;
+    const vo_harmonic *h = &p->harmonics[idx];
+    size_t nnat = 0, np = build_grid(w, h, w->grid, &nnat, NULL);
+    double sum = 0;
+    for (size_t i = 0; i < np; i++) {
+        double f = w->grid[i], scale, applied;
+        load_scale(h, f, &scale, &applied);
+        if ((st = solve_point(w, s, f, scale)) != VIBOPT_OK)
+            return st;
+        sum += ground_force_squares(w, p, f);
+    }
+    *rms = np ? sqrt(sum / (double)np) : 0;
     return VIBOPT_OK;
 }
