@@ -78,6 +78,15 @@ static void harmonic_header(FILE *f, const vibopt_problem *p)
     fputs(",transmissibility\n", f);
 }
 
+/* A ratio cell: empty when there is none (no applied force: a pure moment). */
+static void ratio_cell(FILE *f, double v)
+{
+    if (isfinite(v))
+        fprintf(f, ",%.9g", v);
+    else
+        fputc(',', f);
+}
+
 static void harmonic_rows(FILE *f, const vibopt_harmonic_result *r)
 {
     size_t n = r->n, nm = r->nmounts;
@@ -90,9 +99,10 @@ static void harmonic_rows(FILE *f, const vibopt_harmonic_result *r)
                 fprintf(f, ",%.9g", r->deflection[(i * nm + m) * 3 + a]);
             for (size_t a = 0; a < 3; a++)
                 fprintf(f, ",%.9g", r->force[(i * nm + m) * 3 + a]);
-            fprintf(f, ",%.9g", r->transmissibility[i * nm + m]);
+            ratio_cell(f, r->transmissibility[i * nm + m]);
         }
-        fprintf(f, ",%.9g\n", r->total_transmissibility[i]);
+        ratio_cell(f, r->total_transmissibility[i]);
+        fputc('\n', f);
     }
 }
 

@@ -19,7 +19,8 @@ vibopt_status vo_csv_write_shock(const vibopt_problem *p, const vibopt_shock *w,
 /* vo_csv_write_harmonic: DIR/harmonic-NAME.csv of case idx of p (after vibopt_harmonic_run
  * for it): frequency_hz, per DOF amplitude and phase (engine.x.amplitude, engine.x.phase),
  * per mount deflection amplitude (front-left.u ...), transmitted force
- * (front-left.force_u ...) and transmissibility, and the total transmissibility. */
+ * (front-left.force_u ...) and transmissibility, and the total transmissibility; the
+ * transmissibility cells are empty for a case that applies no force (a pure moment). */
 vibopt_status vo_csv_write_harmonic(const vibopt_problem *p, const vibopt_harmonic *w,
                                     size_t idx, const char *dir, char *err);
 

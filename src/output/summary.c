@@ -192,6 +192,8 @@ void vo_summary_harmonic(FILE *out, const vibopt_problem *p, const vibopt_harmon
     if (isfinite(r->peak_transmissibility))
         fprintf(out, "  peak transmissibility %.4g at %.3f Hz\n", r->peak_transmissibility,
                 r->frequency_of_peak_transmissibility);
+    else
+        fputs("  peak transmissibility n/a (no applied force: a pure moment)\n", out);
 }
 
 /* ---- the whole run -------------------------------------------------------------------- */

@@ -179,14 +179,25 @@ static void harm_panel(const vo_rep *r, size_t idx, int trans)
     pllsty(1);
 }
 
+int vo_harmonic_applies_force(const vo_rep *r, size_t idx)
+{
+    const vibopt_harmonic_result *x = vibopt_harmonic_result_get(r->harm[0], idx);
+    return x && isfinite(x->peak_transmissibility);
+}
+
+/* The response panel, and the transmissibility panel when there is an applied force (a
+ * pure moment has none: no empty panel). */
 vibopt_status vo_plot_harmonic(const vo_rep *r, size_t idx, const char *file)
 {
     vo_plot pl;
-    vibopt_status st = vo_plot_begin(&pl, r->dir, file, 1000, 420, 2, 1, r->err);
+    int force = vo_harmonic_applies_force(r, idx);
+    vibopt_status st = vo_plot_begin(&pl, r->dir, file, force ? 1000 : 560, 420, force ? 2 : 1,
+                                     1, r->err);
     if (st != VIBOPT_OK)
         return st;
     harm_panel(r, idx, 0);
-    harm_panel(r, idx, 1);
+    if (force)
+        harm_panel(r, idx, 1);
     return vo_plot_end(&pl, r->err);
 }
 

@@ -131,8 +131,13 @@ static void harmonic_mounts(const vo_rep *r, size_t idx, vo_doc *d)
             vo_doc_cell(d, "%s", r->label[k]);
             for (int i = 0; i < 3; i++)
                 vo_doc_cell(d, "%.1f", pk->peak_force[i]);
-            vo_doc_cell(d, "%.3f", pk->peak_transmissibility);
-            vo_doc_cell(d, "%.2f", pk->frequency_of_transmissibility);
+            if (isfinite(pk->peak_transmissibility)) {
+                vo_doc_cell(d, "%.3f", pk->peak_transmissibility);
+                vo_doc_cell(d, "%.2f", pk->frequency_of_transmissibility);
+            } else { /* no applied force: no ratio (the paragraph above says so) */
+                vo_doc_cell(d, "-");
+                vo_doc_cell(d, "-");
+            }
             vo_doc_row(d);
         }
     vo_doc_table_end(d);
@@ -161,11 +166,19 @@ void vo_rep_harmonic(vo_rep *r, vo_doc *d)
                             r->label[k], x->peak_transmissibility,
                             x->frequency_of_peak_transmissibility);
         }
+        int force = vo_harmonic_applies_force(r, i);
+        if (!force)
+            vo_doc_para(d, "This excitation applies no force (a pure moment), so it has no "
+                           "transmissibility (shown as -) and no transmissibility plot; the "
+                           "mount forces below are what reaches the ground, and the isolation "
+                           "objective term rates them.");
         harmonic_peaks(r, i, d);
         harmonic_mounts(r, i, d);
         snprintf(file, sizeof file, "plot-harmonic-%zu.svg", i + 1);
         vo_rep_plot(r, d, vo_plot_harmonic, i, file,
-                    "Amplitude of the COG translations and the total force transmissibility "
-                    "against frequency; dashed: the design as given.");
+                    force ? "Amplitude of the COG translations and the total force "
+                            "transmissibility against frequency; dashed: the design as given."
+                          : "Amplitude of the COG translations against frequency; dashed: "
+                            "the design as given.");
     }
 }

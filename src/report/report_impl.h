@@ -132,6 +132,8 @@ vibopt_status vo_plot_ked(const vo_rep *r, size_t idx, const char *file);
 vibopt_status vo_plot_layout(const vo_rep *r, size_t idx, const char *file);
 vibopt_status vo_plot_shock(const vo_rep *r, size_t idx, const char *file);
 vibopt_status vo_plot_harmonic(const vo_rep *r, size_t idx, const char *file);
+/* 1 when harmonic idx applies a force (so it has a transmissibility); 0 for a pure moment. */
+int vo_harmonic_applies_force(const vo_rep *r, size_t idx);
 vibopt_status vo_plot_convergence(const vo_rep *r, size_t idx, const char *file);
 
 #endif

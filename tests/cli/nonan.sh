@@ -1,0 +1,46 @@
+#!/bin/sh
+# nonan.sh: no NaN or infinity reaches any output (issue "Honest results", item 1): every
+# problem of problems/ and tests/problems/ is run (optimised where it has a design, with a
+# small evaluation budget; --analyze otherwise) and every file written (json, csv, md, html,
+# svg) and the console output are searched for nan/inf printed as a number.
+# usage: sh tests/cli/nonan.sh ./vibopt   (from the repository root)
+VIBOPT=${1:-./vibopt}
+case $VIBOPT in /*) ;; *) VIBOPT=$(pwd)/$VIBOPT ;; esac
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fails=0
+ok() { echo "  ok: $1"; }
+bad() { echo "  FAIL: $1"; fails=$((fails + 1)); }
+
+# nan, -nan, inf, -inf, infinity as a token of its own (not inside 'dominant', 'infeasible')
+NONNUM='(^|[^A-Za-z0-9_])[-+]?(nan|inf|infinity)([^A-Za-z0-9_]|$)'
+
+n=0
+for f in problems/*.problem tests/problems/*.problem; do
+    [ -f "$f" ] || continue
+    n=$((n + 1))
+    name=$(basename "$f" .problem)
+    w="$T/in$n"
+    mkdir -p "$w"
+    # a copy beside the files it names (pulse tables), with a small optimiser budget
+    cp "$(dirname "$f")"/*.csv "$w/" 2>/dev/null
+    sed -e 's/^\( *max_evaluations:\).*/\1 40/' -e 's/^\( *starts:\).*/\1 1/' "$f" >"$w/$name.problem"
+    mode=--analyze
+    grep -q '^design:' "$f" && mode=
+    (cd "$w" && "$VIBOPT" $mode "$name.problem" --out "$T/out$n" >"$T/console$n" 2>&1)
+    rc=$?
+    [ "$rc" -ge 128 ] && [ "$rc" != 130 ] && bad "$f: vibopt died (exit $rc)"
+    hits=$(grep -Eil "$NONNUM" "$T/console$n" 2>/dev/null)
+    [ -d "$T/out$n" ] && hits="$hits $(find "$T/out$n" -type f \( -name '*.json' -o -name '*.csv' \
+        -o -name '*.md' -o -name '*.html' -o -name '*.svg' \) -exec grep -Eil "$NONNUM" {} +)"
+    hits=$(echo $hits)
+    if [ -n "$hits" ]; then
+        bad "$f ${mode:-optimised}: nan/inf in $(echo "$hits" | sed "s|$T/||g")"
+        for h in $hits; do grep -Eio ".{0,60}$NONNUM.{0,20}" "$h" | head -3 | sed 's/^/      /'; done
+    else
+        ok "$f ${mode:-optimised} (exit $rc): no nan or inf in any output"
+    fi
+done
+
+[ "$fails" = 0 ] && echo "nonan.sh: all passed" || echo "nonan.sh: $fails failed"
+[ "$fails" = 0 ]
