@@ -1,5 +1,6 @@
 /* test_isolation.c: the isolation term (rms ground-mount force over the design as written)
- * against a hand computation, and the outputs of an excitation without a force (no NaN). */
+ * and the transmitted_force constraint against hand computations, and the outputs of an
+ * excitation without a force (no NaN). */
 #include <complex.h>
 #include <math.h>
 #include <setjmp.h>
@@ -132,7 +133,7 @@ static void isolation_should_match_the_hand_computed_mount_forces(void **state)
     assert_int_equal(vibopt_system_assemble(s, p), VIBOPT_OK);
     vibopt_harmonic *w = vibopt_harmonic_create(p);
     double rms = 0;
-    assert_int_equal(vo_harmonic_rms_ground_force_nat(w, p, s, 0, NULL, &rms), VIBOPT_OK);
+    assert_int_equal(vo_harmonic_ground_forces_nat(w, p, s, 0, NULL, &rms, NULL), VIBOPT_OK);
     double want = hand_rms(1, 1, 40, 40);
     assert_true(fabs(rms - want) <= 1e-9 * want);
     /* the term of a scaled design is the ratio of the two hand values */
@@ -164,6 +165,73 @@ static void isolation_should_follow_the_physics_of_stiffer_mounts(void **state)
     o = vibopt_objective_create(p);
     double j = iso_at(o, 3);
     assert_true(fabs(j - 1) < 1e-5);
+    vibopt_objective_free(o);
+    vibopt_problem_free(p);
+}
+
+/* transmitted_force: each ground mount axis' peak |force| over the grid, as the full sweep
+ * reports it per mount, and the hand value of the yaw under the torque. */
+static void transmitted_force_should_match_the_full_sweep(void **state)
+{
+    (void)state;
+    vibopt_problem *p = torque_body(1, 40, 40);
+    vo_constraint *c = vo_design_add_constraint(&p->design, VIBOPT_CONS_TRANSMITTED_FORCE);
+    c->harmonic = 0;
+    c->has_max = 1;
+    c->max = 60;
+    vibopt_objective *o = vibopt_objective_create(p);
+    assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
+    const vibopt_objective_result *r = vibopt_objective_last(o);
+    assert_int_equal(r->ng, 12);
+    vibopt_system *s = vibopt_system_create(p);
+    assert_int_equal(vibopt_system_assemble(s, p), VIBOPT_OK);
+    vibopt_harmonic *w = vibopt_harmonic_create(p);
+    assert_int_equal(vibopt_harmonic_run(w, p, s, 0), VIBOPT_OK);
+    const vibopt_harmonic_result *hr = vibopt_harmonic_result_get(w, 0);
+    double worst = 0;
+    for (size_t m = 0; m < 4; m++)
+        for (size_t a = 0; a < 3; a++) {
+            double f = hr->mounts[m].peak_force[a];
+            assert_true(fabs(r->g[3 * m + a] - (f - 60) / 60) <= 1e-9);
+            worst = fmax(worst, f);
+        }
+    /* the largest is the u force of a mount at the yaw resonance, kx B |1 + i eta| theta:
+     * at the undamped natural frequency theta = T / (i eta k_t) */
+    double kt = 4 * (KX * B * B + KY * A * A);
+    double want = KX * B * sqrt(1 + ETA * ETA) * TORQUE / (ETA * kt);
+    want = fmax(want, KY * A * sqrt(1 + ETA * ETA) * TORQUE / (ETA * kt));
+    assert_true(fabs(worst - want) <= 1e-9 * want);
+    const vibopt_check *ck = &r->checks[r->nchecks - 1];
+    assert_string_equal(ck->name, "transmitted_force");
+    assert_string_equal(ck->subject, "idle");
+    assert_true(fabs(ck->value - worst) <= 1e-9 * worst);
+    assert_int_equal(ck->satisfied, worst <= 60);
+    vibopt_harmonic_free(w);
+    vibopt_system_free(s);
+    vibopt_objective_free(o);
+    vibopt_problem_free(p);
+}
+
+/* The example file: the term and the constraint as read, and the run's values at the
+ * design as written (isolation exactly 1). */
+static void torque_idle_problem_should_read_and_evaluate(void **state)
+{
+    (void)state;
+    vibopt_problem *p = vibopt_problem_create();
+    vibopt_status st = vibopt_problem_load(p, "problems/torque-idle.problem");
+    if (st != VIBOPT_OK)
+        print_error("%s\n", vibopt_errmsg(p));
+    assert_int_equal(st, VIBOPT_OK);
+    const vo_design *d = &p->design;
+    assert_true(d->terms[VIBOPT_TERM_ISOLATION].enabled);
+    assert_int_equal(d->terms[VIBOPT_TERM_ISOLATION].harmonic, 0);
+    const vo_constraint *c = vo_design_constraint(d, VIBOPT_CONS_TRANSMITTED_FORCE);
+    assert_non_null(c);
+    assert_int_equal(c->harmonic, 0);
+    assert_true(c->has_max && fabs(c->max - 25) < 1e-12);
+    vibopt_objective *o = vibopt_objective_create(p);
+    assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
+    assert_true(vibopt_objective_last(o)->terms[VIBOPT_TERM_ISOLATION] == 1.0);
     vibopt_objective_free(o);
     vibopt_problem_free(p);
 }
@@ -217,6 +285,8 @@ int main(void)
         cmocka_unit_test(isolation_should_be_one_for_the_design_as_written),
         cmocka_unit_test(isolation_should_match_the_hand_computed_mount_forces),
         cmocka_unit_test(isolation_should_follow_the_physics_of_stiffer_mounts),
+        cmocka_unit_test(transmitted_force_should_match_the_full_sweep),
+        cmocka_unit_test(torque_idle_problem_should_read_and_evaluate),
         cmocka_unit_test(pure_moment_outputs_should_state_the_absence),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

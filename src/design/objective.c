@@ -29,6 +29,8 @@ static void plan_needs(vibopt_objective *o)
                   : iso->harmonic < o->p->nharmonics ? iso->harmonic
                   : o->p->nharmonics == 1 ? 0 : VO_NONE;
     o->need_harm |= o->iso_harm != VO_NONE;
+    for (size_t h = 0; h < o->p->nharmonics; h++)
+        o->need_harm |= vo_constraints_use_harmonic(d, h);
     for (int t = 0; t < VIBOPT_NTERMS; t++)
         o->res.enabled[t] = d->terms[t].enabled;
 }
@@ -48,8 +50,10 @@ static int alloc_work(vibopt_objective *o)
     o->bands = calloc(o->nbands ? o->nbands : 1, sizeof *o->bands);
     o->nshock_ratio = 3 * o->nm * o->p->nshocks;
     o->shock_ratio = calloc(o->nshock_ratio ? o->nshock_ratio : 1, sizeof(double));
+    size_t nhp = 3 * o->nm * o->p->nharmonics;
+    o->hpeak = calloc(nhp ? nhp : 1, sizeof(double));
     return o->x0 && o->xs && o->base && o->g && o->g0 && o->gp && o->gm && o->checks &&
-           o->phi_save && o->bands && o->shock_ratio;
+           o->phi_save && o->bands && o->shock_ratio && o->hpeak;
 }
 
 /* The isolation term's reference: the rms ground force of the design as written, on the
@@ -75,8 +79,8 @@ static void isolation_reference(vibopt_objective *o)
         vo_set_error(o->iso_msg, st, "%s", vibopt_modal_errmsg(o->modal));
     if (st == VIBOPT_OK) {
         vibopt_modal_finish(o->modal, o->sys);
-        st = vo_dyn_isolation(o->dyn, o->view, o->sys, vibopt_modal_result(o->modal),
-                              o->iso_harm, &o->iso_ref);
+        st = vo_dyn_ground_forces(o->dyn, o->view, o->sys, vibopt_modal_result(o->modal),
+                                  o->iso_harm, &o->iso_ref, NULL);
         if (st != VIBOPT_OK)
             vo_set_error(o->iso_msg, st, "%s", vo_dyn_errmsg(o->dyn));
     }
@@ -145,6 +149,7 @@ void vibopt_objective_free(vibopt_objective *o)
     free(o->phi_save);
     free(o->bands);
     free(o->shock_ratio);
+    free(o->hpeak);
     free(o);
 }
 
@@ -251,17 +256,26 @@ static vibopt_status transmissibility_term(vibopt_objective *o, const vibopt_mod
     return VIBOPT_OK;
 }
 
-/* The rms ground force of the isolation term's harmonic over the design as written's. */
-static vibopt_status isolation_term(vibopt_objective *o, const vibopt_modes *m)
+/* Ground forces of the harmonics the isolation term and the transmitted_force constraints
+ * name, one sweep each: the term is the rms over the design as written's. */
+static vibopt_status ground_force_terms(vibopt_objective *o, const vibopt_modes *m)
 {
-    if (o->iso_status != VIBOPT_OK)
+    const vo_design *d = &o->p->design;
+    int iso_on = d->terms[VIBOPT_TERM_ISOLATION].enabled;
+    if (iso_on && o->iso_status != VIBOPT_OK)
         return vo_set_error(o->errmsg, o->iso_status, "isolation: %s", o->iso_msg);
-    double rms;
-    vibopt_status st = vo_dyn_isolation(o->dyn, o->view, o->sys, m, o->iso_harm, &rms);
-    if (st != VIBOPT_OK)
-        return VO_ERR(o, st, "harmonic %s: %s", o->p->harmonics[o->iso_harm].name,
-                      vo_dyn_errmsg(o->dyn));
-    o->res.terms[VIBOPT_TERM_ISOLATION] = rms / o->iso_ref;
+    for (size_t h = 0; h < o->p->nharmonics; h++) {
+        int iso = iso_on && h == o->iso_harm, cons = vo_constraints_use_harmonic(d, h);
+        if (!iso && !cons)
+            continue;
+        double rms, *peak = cons ? o->hpeak + 3 * o->nm * h : NULL;
+        vibopt_status st = vo_dyn_ground_forces(o->dyn, o->view, o->sys, m, h, &rms, peak);
+        if (st != VIBOPT_OK)
+            return VO_ERR(o, st, "harmonic %s: %s", o->p->harmonics[h].name,
+                          vo_dyn_errmsg(o->dyn));
+        if (iso)
+            o->res.terms[VIBOPT_TERM_ISOLATION] = rms / o->iso_ref;
+    }
     return VIBOPT_OK;
 }
 
@@ -277,8 +291,8 @@ static vibopt_status run_dynamics(vibopt_objective *o, const vibopt_modes *m)
     vibopt_status st = o->need_shock ? shock_terms(o, m) : VIBOPT_OK;
     if (st == VIBOPT_OK && o->need_harm && d->terms[VIBOPT_TERM_TRANSMISSIBILITY].enabled)
         st = transmissibility_term(o, m);
-    if (st == VIBOPT_OK && d->terms[VIBOPT_TERM_ISOLATION].enabled)
-        st = isolation_term(o, m);
+    if (st == VIBOPT_OK)
+        st = ground_force_terms(o, m);
     return st;
 }
 

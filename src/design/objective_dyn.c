@@ -100,19 +100,22 @@ vibopt_status vo_dyn_transmissibility(vo_dyn *d, const vibopt_problem *view,
     return VIBOPT_OK;
 }
 
-/* --- isolation: the harmonic module's rms ground force -------------------------------- */
+/* --- isolation and transmitted_force: the harmonic module's ground forces ------------ */
 
-vibopt_status vo_dyn_isolation(vo_dyn *d, const vibopt_problem *view, const vibopt_system *s,
-                               const vibopt_modes *modes, size_t i, double *rms)
+vibopt_status vo_dyn_ground_forces(vo_dyn *d, const vibopt_problem *view,
+                                   const vibopt_system *s, const vibopt_modes *modes, size_t i,
+                                   double *rms, double *peak)
 {
-    *rms = 0;
     if (!d->harm)
         return VO_ERR(d, VIBOPT_EARG, "harmonic workspace not planned");
     const double *nat = (modes && modes->n == s->n) ? modes->freq_hz : NULL;
-    vibopt_status st = vo_harmonic_rms_ground_force_nat(d->harm, view, s, i, nat, rms);
+    double r = 0;
+    vibopt_status st = vo_harmonic_ground_forces_nat(d->harm, view, s, i, nat, &r, peak);
     if (st != VIBOPT_OK)
         return VO_ERR(d, st, "%s", vibopt_harmonic_errmsg(d->harm));
-    if (!isfinite(*rms))
+    if (!isfinite(r))
         return VO_ERR(d, VIBOPT_ENUMERIC, "harmonic: ground force not finite");
+    if (rms)
+        *rms = r;
     return VIBOPT_OK;
 }

@@ -33,10 +33,13 @@ vibopt_status vo_dyn_transmissibility(vo_dyn *d, const vibopt_problem *view,
                                       const vibopt_system *s, const vibopt_modes *modes,
                                       size_t i, double *peak, double *peak_hz);
 
-/* vo_dyn_isolation: sqrt(mean over harmonic i's grid of the sum over ground mounts and axes
- * of |force|^2), N: the isolation term before division by the design as written. */
-vibopt_status vo_dyn_isolation(vo_dyn *d, const vibopt_problem *view, const vibopt_system *s,
-                               const vibopt_modes *modes, size_t i, double *rms);
+/* vo_dyn_ground_forces: over harmonic i's grid, rms = sqrt(mean of the sum over ground
+ * mounts and axes of |force|^2) in N (the isolation term before division by the design as
+ * written) and, when peak != NULL, each ground mount axis' largest |force| into
+ * peak[3 * mount + axis] (transmitted_force). rms may be NULL. */
+vibopt_status vo_dyn_ground_forces(vo_dyn *d, const vibopt_problem *view,
+                                   const vibopt_system *s, const vibopt_modes *modes, size_t i,
+                                   double *rms, double *peak);
 
 /* Last error message of d (owned by d). */
 const char *vo_dyn_errmsg(const vo_dyn *d);
@@ -62,6 +65,8 @@ struct vibopt_objective {
     double iso_ref;             /* its rms ground force for the design as written, N */
     vibopt_status iso_status;   /* of the reference sweep; its message in iso_msg */
     char iso_msg[VO_ERRMSG_MAX];
+    double *hpeak;              /* per harmonic, per mount, per axis: peak ground force, N
+                                 * (the harmonics a transmitted_force constraint names) */
     size_t nshock_ratio;        /* 3 * nm * (number of shocks evaluated) */
     double *shock_ratio;        /* per shock, per mount, per axis */
     size_t ng, nchecks;
@@ -93,6 +98,9 @@ void vo_constraints_count(const vibopt_objective *o, size_t *ng, size_t *nchecks
 
 /* 1 when a constraint of d needs shock s (a shock_deflection or travel constraint). */
 int vo_constraints_use_shock(const vo_design *d, size_t s);
+
+/* 1 when a transmitted_force constraint of d names harmonic h. */
+int vo_constraints_use_harmonic(const vo_design *d, size_t h);
 
 /* Fill o->g and o->checks from the evaluated design. */
 void vo_constraints_eval(vibopt_objective *o);

@@ -196,6 +196,9 @@ static void cons_size(const vibopt_objective *o, const vo_constraint *c, size_t 
     case VIBOPT_CONS_BANDS:
         ng = o->nbands ? o->n : 0;
         break;
+    case VIBOPT_CONS_TRANSMITTED_FORCE:
+        ng = c->has_max && c->harmonic < p->nharmonics ? 3 * o->nm : 0;
+        break;
     default:
         break;
     }
@@ -213,6 +216,14 @@ int vo_constraints_use_shock(const vo_design *d, size_t s)
             if (c->shocks[j] == s)
                 return 1;
     }
+    return 0;
+}
+
+int vo_constraints_use_harmonic(const vo_design *d, size_t h)
+{
+    for (size_t i = 0; i < d->ncons; i++)
+        if (d->cons[i].kind == VIBOPT_CONS_TRANSMITTED_FORCE && d->cons[i].harmonic == h)
+            return 1;
     return 0;
 }
 
@@ -345,6 +356,24 @@ static void eval_bands(vibopt_objective *o, const vo_constraint *c, size_t *g, s
     add_check(o, k, c, "max", NULL, worst, 0, gmax);
 }
 
+/* Peak force of every ground mount axis over the harmonic's grid (N); a mount between
+ * bodies gives an inactive -1. The check reports the largest. */
+static void eval_transmitted_force(vibopt_objective *o, const vo_constraint *c, size_t *g,
+                                   size_t *k)
+{
+    const double *peak = o->hpeak + 3 * o->nm * c->harmonic;
+    double worst = 0;
+    for (size_t m = 0; m < o->nm; m++)
+        for (size_t a = 0; a < 3; a++) {
+            int ground = o->view->mounts[m].to == VO_GROUND;
+            double f = peak[3 * m + a];
+            o->g[(*g)++] = ground ? (f - c->max) / scale_of(c->max) : -1.0;
+            worst = fmax(worst, ground ? f : 0);
+        }
+    add_check(o, k, c, "max", o->p->harmonics[c->harmonic].name, worst, c->max,
+              (worst - c->max) / scale_of(c->max));
+}
+
 void vo_constraints_eval(vibopt_objective *o)
 {
     size_t g = 0, k = 0;
@@ -362,6 +391,7 @@ void vo_constraints_eval(vibopt_objective *o)
         case VIBOPT_CONS_SHOCK_DEFLECTION: eval_shock(o, c, &g, &k); break;
         case VIBOPT_CONS_TRAVEL: eval_travel(o, c, &g, &k); break;
         case VIBOPT_CONS_BANDS: eval_bands(o, c, &g, &k); break;
+        case VIBOPT_CONS_TRANSMITTED_FORCE: eval_transmitted_force(o, c, &g, &k); break;
         default: break;
         }
     }

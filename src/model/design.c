@@ -23,7 +23,7 @@ vo_constraint *vo_design_add_constraint(vo_design *d, vibopt_cons kind)
     memmove(c + at + 1, c + at, (d->ncons - at) * sizeof *c);
     memset(c + at, 0, sizeof *c);
     c[at].kind = kind;
-    c[at].load = c[at].shock = VO_NONE;
+    c[at].load = c[at].shock = c[at].harmonic = VO_NONE;
     d->ncons++;
     return &c[at];
 }

@@ -521,8 +521,9 @@ static vibopt_status parse_transmissibility(vo_pctx *c, struct fy_node *n, vo_te
                    p->harmonics[0].name);
 }
 
-/* isolation: {harmonic: NAME}: required when there are several, default the only one. */
-static vibopt_status parse_isolation(vo_pctx *c, struct fy_node *n, vo_term *t)
+/* harmonic: NAME of the isolation term and the transmitted_force constraint: required when
+ * the file has several harmonics, default the only one. */
+static vibopt_status parse_one_harmonic(vo_pctx *c, struct fy_node *n, size_t *harmonic)
 {
     const vibopt_problem *p = c->p;
     struct fy_node *k;
@@ -531,9 +532,9 @@ static vibopt_status parse_isolation(vo_pctx *c, struct fy_node *n, vo_term *t)
     if (p->nharmonics > 1 && !k)
         return vo_perr(c, n, "missing required key 'harmonic' (the file has %zu harmonics)",
                        p->nharmonics);
-    t->harmonic = 0;
+    *harmonic = 0;
     return vo_pref(c, n, "harmonic", "harmonic", p->harmonics, p->nharmonics,
-                   sizeof *p->harmonics, 0, &t->harmonic, NULL);
+                   sizeof *p->harmonics, 0, harmonic, NULL);
 }
 
 static vibopt_status term_options(vo_pctx *c, struct fy_node *n, vibopt_term id, vo_term *t)
@@ -551,7 +552,7 @@ static vibopt_status term_options(vo_pctx *c, struct fy_node *n, vibopt_term id,
     case VIBOPT_TERM_TRANSMISSIBILITY:
         return parse_transmissibility(c, n, t);
     case VIBOPT_TERM_ISOLATION:
-        return parse_isolation(c, n, t);
+        return parse_one_harmonic(c, n, &t->harmonic);
     case VIBOPT_TERM_FREQUENCY_PLACEMENT: {
         struct fy_node *k, *v = vo_pget(n, "avoid", &k);
         if (k) {
@@ -623,6 +624,7 @@ static const char *const cons_keys[VIBOPT_NCONS][4] = {
     [VIBOPT_CONS_SHOCK_DEFLECTION] = {"shock", "max", NULL, NULL},
     [VIBOPT_CONS_TRAVEL] = {"loads", "shocks", "max", NULL},
     [VIBOPT_CONS_BANDS] = {NULL, NULL, NULL, NULL},
+    [VIBOPT_CONS_TRANSMITTED_FORCE] = {"harmonic", "max", NULL, NULL},
 };
 
 static vibopt_status parse_cons_frequency(vo_pctx *c, struct fy_node *n, vo_constraint *k)
@@ -722,6 +724,9 @@ static vibopt_status parse_cons_options(vo_pctx *c, struct fy_node *n, vo_constr
         k->has_max = 1; /* the depth into a band, Hz, at most 0 */
         return VIBOPT_OK;
     }
+    case VIBOPT_CONS_TRANSMITTED_FORCE:
+        VO_TRY(parse_one_harmonic(c, n, &k->harmonic));
+        return vo_pnum(c, n, "max", VO_Q_FORCE, VO_REQ | VO_POS, &k->max, &k->has_max);
     default:
         return VIBOPT_OK;
     }

@@ -164,7 +164,8 @@ typedef struct vo_term {
     double weight;        /* its factor in the weighted sum (default 1) */
     size_t load;          /* tilt: load index */
     size_t shock;         /* shock_deflection: shock index (VO_NONE = all) */
-    size_t harmonic;      /* transmissibility: harmonic index (VO_NONE = all) */
+    size_t harmonic;      /* transmissibility: harmonic index (VO_NONE = all); isolation:
+                           * the one harmonic */
     size_t ndofs;         /* decoupling: global DOF indices (0 = all) */
     size_t *dofs;         /* ndofs entries */
     vo_loc loc;           /* the term's key */
@@ -178,6 +179,7 @@ typedef struct vo_constraint {
                            * bands: max 0 (Hz) */
     size_t load;          /* static_deflection, tilt */
     size_t shock;         /* shock_deflection (VO_NONE = all) */
+    size_t harmonic;      /* transmitted_force: the harmonic */
     size_t ndofs;         /* decoupling: global DOF indices (0 = all) */
     size_t *dofs;         /* ndofs entries */
     size_t nloads;        /* travel: the load cases checked */

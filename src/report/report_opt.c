@@ -22,6 +22,7 @@ static double cons_scale(int cons, const char **unit)
     case VIBOPT_CONS_FREQUENCY: *unit = "Hz"; return 1;
     case VIBOPT_CONS_STATIC_DEFLECTION: *unit = "mm"; return 1e3;
     case VIBOPT_CONS_TILT: *unit = "deg"; return 180.0 / VO_PI;
+    case VIBOPT_CONS_TRANSMITTED_FORCE: *unit = "N"; return 1;
     default: *unit = "%"; return 100;
     }
 }

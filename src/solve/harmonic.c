@@ -381,8 +381,10 @@ static double ground_force(const vibopt_harmonic *w, const vibopt_problem *p, do
 }
 
 /* sum over ground mounts and local axes of |transmitted force|^2 for the solution X (the
- * local frame is a rotation of the global one, so the sum is the same in either). */
-static double ground_force_squares(const vibopt_harmonic *w, const vibopt_problem *p, double f)
+ * local frame is a rotation of the global one, so the sum is the same in either), raising
+ * peak[3 m + a] to each ground mount axis' |force| when peak != NULL. */
+static double ground_force_squares(const vibopt_harmonic *w, const vibopt_problem *p, double f,
+                                   double *peak)
 {
     double om = 2 * VO_PI * f, sum = 0;
     for (size_t m = 0; m < w->nmt; m++) {
@@ -390,8 +392,12 @@ static double ground_force_squares(const vibopt_harmonic *w, const vibopt_proble
             continue;
         double complex d[3], fl[3];
         mount_response(w, p, m, om, d, fl);
-        for (size_t a = 0; a < 3; a++)
-            sum += creal(fl[a] * conj(fl[a]));
+        for (size_t a = 0; a < 3; a++) {
+            double f2 = creal(fl[a] * conj(fl[a]));
+            sum += f2;
+            if (peak)
+                peak[3 * m + a] = fmax(peak[3 * m + a], sqrt(f2));
+        }
     }
     return sum;
 }
@@ -527,9 +533,9 @@ vibopt_status vo_harmonic_peak_transmissibility_nat(vibopt_harmonic *w, const vi
     return VIBOPT_OK;
 }
 
-vibopt_status vo_harmonic_rms_ground_force_nat(vibopt_harmonic *w, const vibopt_problem *p,
-                                               const vibopt_system *s, size_t idx,
-                                               const double *nat_hz, double *rms)
+vibopt_status vo_harmonic_ground_forces_nat(vibopt_harmonic *w, const vibopt_problem *p,
+                                            const vibopt_system *s, size_t idx,
+                                            const double *nat_hz, double *rms, double *peak)
 {
     vibopt_status st = prepare(w, p, s, idx, nat_hz);
     if (st != VIBOPT_OK)
@@ -537,13 +543,16 @@ vibopt_status vo_harmonic_rms_ground_force_nat(vibopt_harmonic *w, const vibopt_
     const vo_harmonic *h = &p->harmonics[idx];
     size_t nnat = 0, np = build_grid(w, h, w->grid, &nnat, NULL);
     double sum = 0;
+    if (peak)
+        memset(peak, 0, 3 * w->nmt * sizeof *peak);
     for (size_t i = 0; i < np; i++) {
         double f = w->grid[i], scale, applied;
         load_scale(h, f, &scale, &applied);
         if ((st = solve_point(w, s, f, scale)) != VIBOPT_OK)
             return st;
-        sum += ground_force_squares(w, p, f);
+        sum += ground_force_squares(w, p, f, peak);
     }
-    *rms = np ? sqrt(sum / (double)np) : 0;
+    if (rms)
+        *rms = np ? sqrt(sum / (double)np) : 0;
     return VIBOPT_OK;
 }

@@ -1,5 +1,5 @@
 /* solve/harmonic_impl.h: sweeps that reuse known natural frequencies, and the peak
- * transmissibility and rms ground force without stored results, for solve/analysis.c and
+ * transmissibility and ground forces without stored results, for solve/analysis.c and
  * the objective (internal). */
 #ifndef VO_HARMONIC_IMPL_H
 #define VO_HARMONIC_IMPL_H
@@ -26,12 +26,14 @@ vibopt_status vo_harmonic_peak_transmissibility_nat(vibopt_harmonic *w, const vi
                                                     const double *nat_hz, double *peak,
                                                     double *freq_hz);
 
-/* vo_harmonic_rms_ground_force_nat: sqrt(mean over case idx's grid points of the sum over
- * ground mounts and axes of |transmitted force|^2) in N (the `isolation` term before its
- * reference), natural frequencies as for vo_harmonic_run_nat. Any load: force, moment or
- * unbalance. Stores nothing in the case's result; allocates nothing. */
-vibopt_status vo_harmonic_rms_ground_force_nat(vibopt_harmonic *w, const vibopt_problem *p,
-                                               const vibopt_system *s, size_t idx,
-                                               const double *nat_hz, double *rms);
+/* vo_harmonic_ground_forces_nat: over case idx's grid, rms = sqrt(mean over the points of
+ * the sum over ground mounts and axes of |transmitted force|^2) in N (the `isolation` term
+ * before its reference) and, when peak != NULL, peak[3 m + a] = the largest |force| of
+ * mount m's local axis a (N; 0 for a mount between bodies: the `transmitted_force`
+ * constraint). Natural frequencies as for vo_harmonic_run_nat; any load: force, moment or
+ * unbalance. rms may be NULL. Stores nothing in the case's result; allocates nothing. */
+vibopt_status vo_harmonic_ground_forces_nat(vibopt_harmonic *w, const vibopt_problem *p,
+                                            const vibopt_system *s, size_t idx,
+                                            const double *nat_hz, double *rms, double *peak);
 
 #endif
