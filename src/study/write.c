@@ -14,6 +14,15 @@ static const char *status_text(const vibopt_study_variant *v)
     return "failed";
 }
 
+/* A CSV number field, empty when the figure does not apply (no shock, no harmonic). */
+static void csv_num(FILE *f, const char *sep, double v)
+{
+    if (isfinite(v))
+        fprintf(f, "%s%.6g", sep, v);
+    else
+        fputs(sep, f);
+}
+
 static vibopt_status write_csv(const vibopt_study_result *r, const char *dir, char *err)
 {
     vo_outfile o;
@@ -26,12 +35,13 @@ static vibopt_status write_csv(const vibopt_study_result *r, const char *dir, ch
             "resumed,report\n");
     for (size_t i = 0; i < r->nvariants; i++) {
         const vibopt_study_variant *v = &r->variants[i];
-        fprintf(o.f, "%s,%s,%d,%d,%.10g,%.10g,%zu,%s,%.6g,%.10g,%.10g,%.6g,%.6g,%.6g,%.6g,"
-                "%.6g,%d,%s\n", v->name, status_text(v), v->optimised, v->feasible,
-                v->objective_initial, v->objective_final, v->evaluations, v->binding,
-                v->binding_margin, v->f_min_hz, v->f_max_hz, v->min_decoupling,
-                v->max_deflection, v->max_tilt, v->shock_utilisation, v->transmissibility,
-                v->skipped, v->report);
+        fprintf(o.f, "%s,%s,%d,%d,%.10g,%.10g,%zu,%s,%.6g,%.10g,%.10g,%.6g,%.6g,%.6g",
+                v->name, status_text(v), v->optimised, v->feasible, v->objective_initial,
+                v->objective_final, v->evaluations, v->binding, v->binding_margin,
+                v->f_min_hz, v->f_max_hz, v->min_decoupling, v->max_deflection, v->max_tilt);
+        csv_num(o.f, ",", v->shock_utilisation);
+        csv_num(o.f, ",", v->transmissibility);
+        fprintf(o.f, ",%d,%s\n", v->skipped, v->report);
     }
     return vo_outfile_commit(&o, err);
 }

@@ -15,8 +15,13 @@ bad() { echo "  FAIL: $1"; fails=$((fails + 1)); }
 # nan, -nan, inf, -inf, infinity as a token of its own (not inside 'dominant', 'infeasible')
 NONNUM='(^|[^A-Za-z0-9_])[-+]?(nan|inf|infinity)([^A-Za-z0-9_]|$)'
 
+# derived cases: a study whose problem has no harmonic (its transmissibility figure is absent)
+mkdir -p "$T/derived"
+awk '/^harmonics:/ { skip = 1; next } skip && /^[^ #]/ { skip = 0 } !skip' \
+    tests/problems/study-engine.problem >"$T/derived/study-no-harmonic.problem"
+
 n=0
-for f in problems/*.problem tests/problems/*.problem; do
+for f in problems/*.problem tests/problems/*.problem "$T"/derived/*.problem; do
     [ -f "$f" ] || continue
     n=$((n + 1))
     name=$(basename "$f" .problem)
@@ -29,16 +34,16 @@ for f in problems/*.problem tests/problems/*.problem; do
     grep -q '^design:' "$f" && mode=
     (cd "$w" && "$VIBOPT" $mode "$name.problem" --out "$T/out$n" >"$T/console$n" 2>&1)
     rc=$?
-    [ "$rc" -ge 128 ] && [ "$rc" != 130 ] && bad "$f: vibopt died (exit $rc)"
+    [ "$rc" -ge 128 ] && [ "$rc" != 130 ] && bad "$name: vibopt died (exit $rc)"
     hits=$(grep -Eil "$NONNUM" "$T/console$n" 2>/dev/null)
     [ -d "$T/out$n" ] && hits="$hits $(find "$T/out$n" -type f \( -name '*.json' -o -name '*.csv' \
         -o -name '*.md' -o -name '*.html' -o -name '*.svg' \) -exec grep -Eil "$NONNUM" {} +)"
     hits=$(echo $hits)
     if [ -n "$hits" ]; then
-        bad "$f ${mode:-optimised}: nan/inf in $(echo "$hits" | sed "s|$T/||g")"
+        bad "$name ${mode:-optimised}: nan/inf in $(echo "$hits" | sed "s|$T/||g")"
         for h in $hits; do grep -Eio ".{0,60}$NONNUM.{0,20}" "$h" | head -3 | sed 's/^/      /'; done
     else
-        ok "$f ${mode:-optimised} (exit $rc): no nan or inf in any output"
+        ok "$name ${mode:-optimised} (exit $rc): no nan or inf in any output"
     fi
 done
 
