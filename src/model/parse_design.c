@@ -484,7 +484,58 @@ static const char *const term_keys[VIBOPT_NTERMS][3] = {
     [VIBOPT_TERM_SHOCK_DEFLECTION] = {"weight", "shock", NULL},
     [VIBOPT_TERM_TRANSMISSIBILITY] = {"weight", "harmonic", NULL},
     [VIBOPT_TERM_TRA_ALIGNMENT] = {"weight", NULL, NULL},
+    [VIBOPT_TERM_ISOLATION] = {"weight", "harmonic", NULL},
 };
+
+/* 1 when harmonic h applies a force (an unbalance, or a force besides any moment). */
+static int harmonic_has_force(const vo_harmonic *h)
+{
+    return h->kind == VO_HARM_UNBALANCE || h->force[0] != 0 || h->force[1] != 0 ||
+           h->force[2] != 0;
+}
+
+/* transmissibility: {harmonic: NAME}: a force ratio, so the harmonic (or, without a name,
+ * at least one) must apply a force; a pure moment is the isolation term's case. */
+static vibopt_status parse_transmissibility(vo_pctx *c, struct fy_node *n, vo_term *t)
+{
+    const vibopt_problem *p = c->p;
+    int has = 0;
+    VO_TRY(need_some(c, n, p->nharmonics, "harmonics"));
+    VO_TRY(vo_pref(c, n, "harmonic", "harmonic", p->harmonics, p->nharmonics,
+                   sizeof *p->harmonics, 0, &t->harmonic, &has));
+    if (has) {
+        if (harmonic_has_force(&p->harmonics[t->harmonic]))
+            return VIBOPT_OK;
+        struct fy_node *k, *v = vo_pget(n, "harmonic", &k);
+        vo_ppush_key(c, "harmonic", k);
+        return vo_perr(c, v, "harmonic %s applies no force (a pure moment), so it has no "
+                             "transmissibility: use the isolation term "
+                             "(isolation: {harmonic: %s})",
+                       p->harmonics[t->harmonic].name, p->harmonics[t->harmonic].name);
+    }
+    for (size_t i = 0; i < p->nharmonics; i++)
+        if (harmonic_has_force(&p->harmonics[i]))
+            return VIBOPT_OK;
+    return vo_perr(c, n, "no harmonic applies a force (all are pure moments), so there is no "
+                         "transmissibility: use the isolation term (isolation: {harmonic: %s})",
+                   p->harmonics[0].name);
+}
+
+/* harmonic: NAME of the isolation term and the transmitted_force constraint: required when
+ * the file has several harmonics, default the only one. */
+static vibopt_status parse_one_harmonic(vo_pctx *c, struct fy_node *n, size_t *harmonic)
+{
+    const vibopt_problem *p = c->p;
+    struct fy_node *k;
+    VO_TRY(need_some(c, n, p->nharmonics, "harmonics"));
+    vo_pget(n, "harmonic", &k);
+    if (p->nharmonics > 1 && !k)
+        return vo_perr(c, n, "missing required key 'harmonic' (the file has %zu harmonics)",
+                       p->nharmonics);
+    *harmonic = 0;
+    return vo_pref(c, n, "harmonic", "harmonic", p->harmonics, p->nharmonics,
+                   sizeof *p->harmonics, 0, harmonic, NULL);
+}
 
 static vibopt_status term_options(vo_pctx *c, struct fy_node *n, vibopt_term id, vo_term *t)
 {
@@ -499,9 +550,9 @@ static vibopt_status term_options(vo_pctx *c, struct fy_node *n, vibopt_term id,
         return vo_pref(c, n, "shock", "shock", p->shocks, p->nshocks, sizeof *p->shocks, 0,
                        &t->shock, NULL);
     case VIBOPT_TERM_TRANSMISSIBILITY:
-        VO_TRY(need_some(c, n, p->nharmonics, "harmonics"));
-        return vo_pref(c, n, "harmonic", "harmonic", p->harmonics, p->nharmonics,
-                       sizeof *p->harmonics, 0, &t->harmonic, NULL);
+        return parse_transmissibility(c, n, t);
+    case VIBOPT_TERM_ISOLATION:
+        return parse_one_harmonic(c, n, &t->harmonic);
     case VIBOPT_TERM_FREQUENCY_PLACEMENT: {
         struct fy_node *k, *v = vo_pget(n, "avoid", &k);
         if (k) {
@@ -573,6 +624,7 @@ static const char *const cons_keys[VIBOPT_NCONS][4] = {
     [VIBOPT_CONS_SHOCK_DEFLECTION] = {"shock", "max", NULL, NULL},
     [VIBOPT_CONS_TRAVEL] = {"loads", "shocks", "max", NULL},
     [VIBOPT_CONS_BANDS] = {NULL, NULL, NULL, NULL},
+    [VIBOPT_CONS_TRANSMITTED_FORCE] = {"harmonic", "max", NULL, NULL},
 };
 
 static vibopt_status parse_cons_frequency(vo_pctx *c, struct fy_node *n, vo_constraint *k)
@@ -672,6 +724,9 @@ static vibopt_status parse_cons_options(vo_pctx *c, struct fy_node *n, vo_constr
         k->has_max = 1; /* the depth into a band, Hz, at most 0 */
         return VIBOPT_OK;
     }
+    case VIBOPT_CONS_TRANSMITTED_FORCE:
+        VO_TRY(parse_one_harmonic(c, n, &k->harmonic));
+        return vo_pnum(c, n, "max", VO_Q_FORCE, VO_REQ | VO_POS, &k->max, &k->has_max);
     default:
         return VIBOPT_OK;
     }

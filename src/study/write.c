@@ -30,6 +30,15 @@ static void csv_text(FILE *f, const char *t)
     fputc('"', f);
 }
 
+/* A CSV number field, empty when the figure does not apply (no shock, no harmonic). */
+static void csv_num(FILE *f, const char *sep, double v)
+{
+    if (isfinite(v))
+        fprintf(f, "%s%.6g", sep, v);
+    else
+        fputs(sep, f);
+}
+
 static vibopt_status write_csv(const vibopt_study_result *r, const char *dir, char *err)
 {
     vo_outfile o;
@@ -42,12 +51,15 @@ static vibopt_status write_csv(const vibopt_study_result *r, const char *dir, ch
             "shock_utilisation,shock,transmissibility,worse_because,resumed,report\n");
     for (size_t i = 0; i < r->nvariants; i++) {
         const vibopt_study_variant *v = &r->variants[i];
-        fprintf(o.f, "%s,%s,%d,%d,%.10g,%.10g,%zu,%s,%.6g,%.10g,%.10g,%.6g,%.6g,%s,%.6g,%s,"
-                "%.6g,%s,%.6g,", v->name, status_text(v), v->optimised, v->feasible,
-                v->objective_initial, v->objective_final, v->evaluations, v->binding,
-                v->binding_margin, v->f_min_hz, v->f_max_hz, v->min_decoupling,
-                v->max_deflection, v->deflection_load, v->max_tilt, v->tilt_load,
-                v->shock_utilisation, v->shock_name, v->transmissibility);
+        fprintf(o.f, "%s,%s,%d,%d,%.10g,%.10g,%zu,%s,%.6g,%.10g,%.10g,%.6g,%.6g,%s,%.6g,%s",
+                v->name, status_text(v), v->optimised, v->feasible, v->objective_initial,
+                v->objective_final, v->evaluations, v->binding, v->binding_margin,
+                v->f_min_hz, v->f_max_hz, v->min_decoupling, v->max_deflection,
+                v->deflection_load, v->max_tilt, v->tilt_load);
+        csv_num(o.f, ",", v->shock_utilisation);
+        fprintf(o.f, ",%s", v->shock_name);
+        csv_num(o.f, ",", v->transmissibility);
+        fputc(',', o.f);
         csv_text(o.f, v->worse);
         fprintf(o.f, ",%d,%s\n", v->skipped, v->report);
     }
