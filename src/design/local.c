@@ -81,6 +81,14 @@ static void evaluate(vibopt_optimizer *h, const double *xr, int grad)
     size_t nf = h->nfree, ng = h->ng;
     if (h->cvalid && (!grad || h->cgrad) && memcmp(xr, h->cx, nf * sizeof(double)) == 0)
         return;
+    if (vo_opt_evals(h) >= h->budget) { /* the budget is spent: end this run, evaluate nothing */
+        h->budget_hit = 1;
+        if (h->cur)
+            nlopt_force_stop(h->cur);
+        h->cf = HUGE_VAL;
+        h->cvalid = 0;
+        return;
+    }
     expand(h, xr);
     if (grad) {
         vibopt_objective_gradient(h->obj, h->x, h->free_mask, h->df, h->dg);
@@ -139,7 +147,9 @@ static nlopt_opt make_sub(vibopt_optimizer *h, nlopt_algorithm a, unsigned n)
         return NULL;
     nlopt_set_xtol_rel(s, o->xtol_rel > 0 ? o->xtol_rel : VO_OPT_XTOL);
     nlopt_set_ftol_rel(s, o->ftol_rel > 0 ? o->ftol_rel : VO_OPT_FTOL);
-    nlopt_set_maxeval(s, (int)h->run_maxeval);
+    size_t used = vo_opt_evals(h), left = h->budget > used ? h->budget - used : 0;
+    size_t cap = h->run_maxeval < left ? h->run_maxeval : left;
+    nlopt_set_maxeval(s, (int)(cap > 0 ? cap : 1));
     return s;
 }
 
@@ -194,6 +204,9 @@ vibopt_status vo_opt_local_run(vibopt_optimizer *h, const double *x0)
     double f = 0;
     nlopt_result rc = nlopt_optimize(opt, h->xr, &f);
     h->cur = NULL;
+    if (rc == NLOPT_FORCED_STOP && h->budget_hit && !h->stop)
+        rc = NLOPT_MAXEVAL_REACHED; /* our own stop at the budget, not an interruption */
+    h->budget_hit = 0;
     if (h->best.have && h->best_run == h->run_index)
         h->best_reason = rc;
     vibopt_status st = VIBOPT_OK;

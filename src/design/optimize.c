@@ -7,6 +7,7 @@
 #include <string.h>
 #include <time.h>
 #include "design/optimize_impl.h"
+#include "design/check_text.h"
 
 #define DEFAULT_MAXEVAL 20000
 #define MIN_RUN_EVALS 50
@@ -281,15 +282,48 @@ void vo_opt_stage_fill(vibopt_opt_stage *s, const vibopt_objective_result *r)
     s->tra = r->tra;
 }
 
+/* Upper bound of the catalogue's part combinations (catalogue.c tries 2^groups, groups at
+ * most the mounts, a single combination beyond 8 groups). */
+static size_t catalogue_combos(const vibopt_optimizer *h)
+{
+    if (!h->p->design.nparts)
+        return 0;
+    return h->p->nmounts <= 8 ? (size_t)1 << h->p->nmounts : 256;
+}
+
+/* max_evaluations is a hard cap on every evaluation of the optimisation: the continuous
+ * search leaves a reserve for the catalogue stage (at least one evaluation per part
+ * combination, at most half the budget), and each run gets an equal share of the rest. */
+static void plan_budget(vibopt_optimizer *h)
+{
+    const vo_optimizer *o = &h->p->design.opt;
+    size_t runs = o->starts + 1, budget = o->max_evaluations ? o->max_evaluations : DEFAULT_MAXEVAL;
+    size_t combos = catalogue_combos(h), reserve = combos < budget / 2 ? combos : budget / 2;
+    h->budget = budget - reserve;
+    size_t share = budget / runs; /* the cap, not the share, keeps the reserve */
+    h->run_maxeval = share > MIN_RUN_EVALS ? share : MIN_RUN_EVALS;
+}
+
+/* The catalogue's runs: what the search left, shared over the combinations. */
+static void plan_catalogue_budget(vibopt_optimizer *h)
+{
+    const vo_optimizer *o = &h->p->design.opt;
+    size_t budget = o->max_evaluations ? o->max_evaluations : DEFAULT_MAXEVAL;
+    size_t used = vo_opt_evals(h), left = budget > used ? budget - used : 0;
+    size_t combos = catalogue_combos(h);
+    h->budget = budget;
+    h->run_maxeval = combos && left / combos > 1 ? left / combos : 1;
+}
+
 static vibopt_status multistart(vibopt_optimizer *h, const double *x0)
 {
     const vo_optimizer *o = &h->p->design.opt;
-    size_t runs = o->starts + 1;
-    size_t budget = o->max_evaluations ? o->max_evaluations : DEFAULT_MAXEVAL;
-    h->run_maxeval = budget / runs > MIN_RUN_EVALS ? budget / runs : MIN_RUN_EVALS;
+    plan_budget(h);
     vibopt_status st = vo_opt_local_run(h, x0);
     double *xs = h->df; /* scratch: a run reads its start before its first evaluation */
     for (size_t k = 1; st == VIBOPT_OK && k <= o->starts && !h->stop && h->nfree; k++) {
+        if (vo_opt_evals(h) >= h->budget)
+            break;
         if (h->max_time > 0 && vo_opt_now() - h->t_start > h->max_time)
             break;
         halton_point(h, k, x0, xs);
@@ -379,8 +413,9 @@ static vibopt_status infeasible_error(vibopt_optimizer *h)
         const vibopt_check *c = &s->checks[k];
         if (c->satisfied)
             continue;
-        int m = snprintf(list + len, sizeof list - len, "%s%s %s: %.6g (limit %.6g)",
-                         len ? "; " : "", c->name, c->bound, c->value, c->limit);
+        char txt[256];
+        vo_check_text(h->p, c, txt, sizeof txt); /* the file's units, as the console */
+        int m = snprintf(list + len, sizeof list - len, "%s%s", len ? "; " : "", txt);
         if (m > 0)
             len += (size_t)m;
     }
@@ -392,6 +427,7 @@ static void finish(vibopt_optimizer *h, const double *x0, const double *xf)
 {
     vibopt_optimize_result *r = &h->res;
     vibopt_objective_eval(h->obj, xf);
+    h->evals0++; /* xf was evaluated by the search: not a new evaluation */
     vo_opt_stage_fill(&r->final, vibopt_objective_last(h->obj));
     copy_design(h, h->design_view, r->has_catalogue);
     for (size_t m = 0; m < h->p->nmounts; m++)
@@ -447,9 +483,11 @@ vibopt_status vibopt_optimize_run(vibopt_optimizer *h)
         return st;
     memcpy(h->xcont, h->best.x, h->nv * sizeof(double));
     vibopt_objective_eval(h->obj, h->xcont);
+    h->evals0++; /* a design already evaluated: not a new evaluation of the budget */
     vo_opt_stage_fill(&h->res.continuous, vibopt_objective_last(h->obj));
     copy_design(h, h->cont_view, 0);
     if (h->p->design.nparts && !h->stop) {
+        plan_catalogue_budget(h);
         if ((st = vo_opt_catalogue(h)) != VIBOPT_OK)
             return st;
     }

@@ -52,6 +52,9 @@ struct vibopt_optimizer {
     size_t evals0;              /* objective's eval count at the start of this run */
     size_t next_progress;       /* evaluation count at which the callback is called next */
     size_t run_maxeval;         /* evaluation budget of one local run */
+    size_t budget;              /* evaluations the whole optimisation may use (README,
+                                 * "Optimiser": max_evaluations is a hard cap) */
+    int budget_hit;             /* 1: evaluate() stopped the current run at the budget */
     double t_start;             /* vo_opt_now() when the run started */
     double max_time;            /* design.optimizer.max_time, s (0: no limit) */
     vibopt_optimize_result res; /* what vibopt_optimize_result_get returns */

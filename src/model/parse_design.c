@@ -326,24 +326,40 @@ static vibopt_status check_linked(vo_pctx *c, struct fy_node *item, vo_variable 
     return VIBOPT_OK;
 }
 
+/* An SI value in the file's default unit of q (the units: block being read), for messages. */
+static double in_file_units(const vo_pctx *c, vo_quantity q, double si)
+{
+    double sc = c->units.scale[q];
+    return sc > 0 ? si / sc : si;
+}
+
+static const char *file_unit(const vo_pctx *c, vo_quantity q)
+{
+    return q == VO_Q_NONE || !c->units.name[q] ? "" : c->units.name[q];
+}
+
 static vibopt_status check_bounds(vo_pctx *c, struct fy_node *item, vo_variable *v, size_t pi)
 {
     struct fy_node *k, *n;
     if (v->min > v->max) {
         n = vo_pget(item, "max", &k);
         vo_ppush_key(c, "max", k);
-        return vo_perr(c, n, "must not be less than min, got min %g > max %g %s", v->min, v->max,
-                       params[pi].unit);
+        return vo_perr(c, n, "must not be less than min, got min %g > max %g %s",
+                       in_file_units(c, params[pi].q, v->min),
+                       in_file_units(c, params[pi].q, v->max), file_unit(c, params[pi].q));
     }
     double tol = 1e-12 * (fabs(v->min) + fabs(v->max));
     if (v->initial < v->min - tol || v->initial > v->max + tol) {
         n = vo_pget(item, v->initial < v->min ? "min" : "max", &k);
         vo_ppush_key(c, v->initial < v->min ? "min" : "max", k);
+        /* in the file's units, as written there (README, "Units") */
+        vo_quantity q = params[pi].q;
         return vo_perr(c, n,
                        "the design as written (%g %s, from mount '%s') is outside [min, max] = "
                        "[%g, %g] %s",
-                       v->initial, params[pi].unit, c->p->mounts[v->mounts[0]].name, v->min,
-                       v->max, params[pi].unit);
+                       in_file_units(c, q, v->initial), file_unit(c, q),
+                       c->p->mounts[v->mounts[0]].name, in_file_units(c, q, v->min),
+                       in_file_units(c, q, v->max), file_unit(c, q));
     }
     return VIBOPT_OK;
 }

@@ -1,10 +1,18 @@
 /* csv.c: the CSV files of a run: shock time histories and harmonic sweeps (%.9g values). */
+#include <complex.h>
 #include <math.h>
 #include <stdlib.h>
 #include "output/csv.h"
 #include "vibopt/analysis.h"
 #include "model/problem_impl.h"
+#include "solve/assemble_impl.h"
 #include "core/fileio.h"
+
+/* One ",value" cell; a zero of either sign is written 0 (never "-0"). */
+static void cell(FILE *f, double v)
+{
+    fprintf(f, ",%.9g", v == 0 ? 0.0 : v);
+}
 
 static void shock_header(FILE *f, const vibopt_problem *p)
 {
@@ -16,11 +24,23 @@ static void shock_header(FILE *f, const vibopt_problem *p)
     }
     for (size_t m = 0; m < p->nmounts; m++)
         fprintf(f, ",%s.u,%s.v,%s.w", p->mounts[m].name, p->mounts[m].name, p->mounts[m].name);
+    for (size_t m = 0; m < p->nmounts; m++) {
+        const char *nm = p->mounts[m].name;
+        fprintf(f, ",%s.force_u,%s.force_v,%s.force_w", nm, nm, nm);
+    }
     fputc('\n', f);
 }
 
 /* Rows every dt_output from 0, then t_end unless the last row already sits on it. */
-static void shock_rows(FILE *f, const vibopt_shock *w, size_t idx,
+/* The elastic force of every mount, -k d per local axis (N), after the deflections. */
+static void shock_forces(FILE *f, const vibopt_problem *p, const double *d)
+{
+    for (size_t m = 0; m < p->nmounts; m++)
+        for (int a = 0; a < 3; a++)
+            cell(f, -p->mounts[m].k[a] * d[3 * m + (size_t)a]);
+}
+
+static void shock_rows(FILE *f, const vibopt_problem *p, const vibopt_shock *w, size_t idx,
                        const vibopt_shock_result *r, double *row, size_t n, size_t nout)
 {
     size_t nrows = (size_t)floor(r->t_end / r->dt_output + 1e-9) + 1;
@@ -31,7 +51,8 @@ static void shock_rows(FILE *f, const vibopt_shock *w, size_t idx,
         vibopt_shock_response(w, idx, t, row, row + n);
         fprintf(f, "%.9g", t);
         for (size_t k = 0; k < nout; k++)
-            fprintf(f, ",%.9g", row[k]);
+            cell(f, row[k]);
+        shock_forces(f, p, row + n);
         fputc('\n', f);
     }
 }
@@ -55,7 +76,7 @@ vibopt_status vo_csv_write_shock(const vibopt_problem *p, const vibopt_shock *w,
     st = vo_outfile_open(&o, dir, name, err);
     if (st == VIBOPT_OK) {
         shock_header(o.f, p);
-        shock_rows(o.f, w, idx, r, row, n, nout);
+        shock_rows(o.f, p, w, idx, r, row, n, nout);
         st = vo_outfile_commit(&o, err);
     }
     free(row);
@@ -74,25 +95,55 @@ static void harmonic_header(FILE *f, const vibopt_problem *p)
         const char *nm = p->mounts[m].name;
         fprintf(f, ",%s.u,%s.v,%s.w,%s.force_u,%s.force_v,%s.force_w,%s.transmissibility", nm,
                 nm, nm, nm, nm, nm, nm);
+        fprintf(f, ",%s.force_u.phase,%s.force_v.phase,%s.force_w.phase", nm, nm, nm);
     }
     fputs(",transmissibility\n", f);
 }
 
-static void harmonic_rows(FILE *f, const vibopt_harmonic_result *r)
+/* Phase (rad) of mount m's transmitted force per local axis at frequency f: the DOF
+ * response rebuilt from its amplitude and phase (xr, xi: scratch of n), mapped to the
+ * mount's local deflection, times (k (1 + i eta) + i omega c) as the solver does. */
+static void force_phase(const vibopt_problem *p, const vibopt_harmonic_result *r, size_t i,
+                        size_t m, double *xr, double *xi, double ph[3])
+{
+    size_t n = r->n;
+    for (size_t k = 0; k < n; k++) {
+        xr[k] = r->amplitude[i * n + k] * cos(r->phase[i * n + k]);
+        xi[k] = r->amplitude[i * n + k] * sin(r->phase[i * n + k]);
+    }
+    const vo_mount *mt = &p->mounts[m];
+    double dr[3], di[3], om = 2 * VO_PI * r->freq_hz[i];
+    vo_mount_local(p, mt, xr, dr);
+    vo_mount_local(p, mt, xi, di);
+    for (int a = 0; a < 3; a++) {
+        double complex fl = (mt->k[a] * (1 + I * mt->eta) + I * om * mt->c[a]) * (dr[a] + I * di[a]);
+        ph[a] = cabs(fl) > 0 ? carg(fl) : 0.0;
+    }
+}
+
+static void harmonic_rows(FILE *f, const vibopt_problem *p, const vibopt_harmonic_result *r,
+                          double *xr, double *xi)
 {
     size_t n = r->n, nm = r->nmounts;
     for (size_t i = 0; i < r->npoints; i++) {
         fprintf(f, "%.9g", r->freq_hz[i]);
-        for (size_t k = 0; k < n; k++)
-            fprintf(f, ",%.9g,%.9g", r->amplitude[i * n + k], r->phase[i * n + k]);
-        for (size_t m = 0; m < nm; m++) {
-            for (size_t a = 0; a < 3; a++)
-                fprintf(f, ",%.9g", r->deflection[(i * nm + m) * 3 + a]);
-            for (size_t a = 0; a < 3; a++)
-                fprintf(f, ",%.9g", r->force[(i * nm + m) * 3 + a]);
-            fprintf(f, ",%.9g", r->transmissibility[i * nm + m]);
+        for (size_t k = 0; k < n; k++) {
+            cell(f, r->amplitude[i * n + k]);
+            cell(f, r->phase[i * n + k]);
         }
-        fprintf(f, ",%.9g\n", r->total_transmissibility[i]);
+        for (size_t m = 0; m < nm; m++) {
+            double ph[3];
+            for (size_t a = 0; a < 3; a++)
+                cell(f, r->deflection[(i * nm + m) * 3 + a]);
+            for (size_t a = 0; a < 3; a++)
+                cell(f, r->force[(i * nm + m) * 3 + a]);
+            cell(f, r->transmissibility[i * nm + m]);
+            force_phase(p, r, i, m, xr, xi, ph);
+            for (int a = 0; a < 3; a++)
+                cell(f, ph[a]);
+        }
+        cell(f, r->total_transmissibility[i]);
+        fputc('\n', f);
     }
 }
 
@@ -107,13 +158,18 @@ vibopt_status vo_csv_write_harmonic(const vibopt_problem *p, const vibopt_harmon
     vibopt_status st = vo_mkdirs(dir, err);
     if (st != VIBOPT_OK)
         return st;
+    double *x = malloc(2 * (r->n ? r->n : 1) * sizeof *x);
+    if (!x)
+        return vo_set_error(err, VIBOPT_ENOMEM, "%s/%s: out of memory", dir, name);
     vo_outfile o;
     st = vo_outfile_open(&o, dir, name, err);
-    if (st != VIBOPT_OK)
-        return st;
-    harmonic_header(o.f, p);
-    harmonic_rows(o.f, r);
-    return vo_outfile_commit(&o, err);
+    if (st == VIBOPT_OK) {
+        harmonic_header(o.f, p);
+        harmonic_rows(o.f, p, r, x, x + r->n);
+        st = vo_outfile_commit(&o, err);
+    }
+    free(x);
+    return st;
 }
 
 vibopt_status vo_csv_write(const vibopt_run *run, const char *dir, char *err)

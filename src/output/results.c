@@ -1,4 +1,5 @@
 /* results.c: results.json, the contract of spec section 5, all values SI. */
+#include <math.h>
 #include "output/results.h"
 #include "output/results_impl.h"
 #include "solve/analysis_impl.h"
@@ -84,6 +85,23 @@ static void modes_json(vo_json *j, const vibopt_problem *p, const vibopt_analysi
     vo_json_array_end(j);
 }
 
+/* "travel_used": the signed share of each axis' travel on the deflected side (README,
+ * "Travel"); null for a mount without travel, a null element where that side has none. */
+static void travel_used_json(vo_json *j, const vo_mount *mt, const vibopt_static_mount *d)
+{
+    if (!d->has_travel) {
+        vo_json_null(j, "travel_used");
+        return;
+    }
+    double u[3];
+    for (int a = 0; a < 3; a++) {
+        int has = 0;
+        double v = vo_travel_used(&mt->limits, a, d->deflection[a], &has);
+        u[a] = has ? v : NAN; /* -> null */
+    }
+    vo_json_vec(j, "travel_used", u, 3);
+}
+
 static void static_case_json(vo_json *j, const vibopt_problem *p, const vibopt_static_case *c,
                              size_t i)
 {
@@ -110,6 +128,7 @@ static void static_case_json(vo_json *j, const vibopt_problem *p, const vibopt_s
         vo_json_string(j, "name", p->mounts[m].name);
         vo_json_vec(j, "deflection", c->mounts[m].deflection, 3);
         vo_json_vec(j, "force", c->mounts[m].force, 3);
+        travel_used_json(j, &p->mounts[m], &c->mounts[m]);
         vo_json_object_end(j);
     }
     vo_json_array_end(j);

@@ -20,6 +20,8 @@ static void json_checks(vo_json *j, const char *key, const vibopt_opt_stage *s)
         vo_json_object_begin(j, NULL);
         vo_json_string(j, "name", c->name);
         vo_json_string(j, "bound", c->bound);
+        if (c->subject)
+            vo_json_string(j, "subject", c->subject);
         vo_json_number(j, "value", c->value);
         vo_json_number(j, "limit", c->limit);
         vo_json_bool(j, "satisfied", c->satisfied);

@@ -1,12 +1,32 @@
-/* summary.c: the command's readable summary, laid out like the handbook's VIBRATIO tables. */
+/* summary.c: the command's readable summary, laid out like the handbook's VIBRATIO tables,
+ * every number in the file's units (model/display.c). */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include "vibopt/summary.h"
 #include "output/summary.h"
 #include "solve/analysis_impl.h"
 
+int vo_summary_decimals(const vibopt_problem *p, vo_quantity q, int si_decimals)
+{
+    double s = vo_show_value(p, q, 1.0); /* display units per SI unit */
+    int d = si_decimals - (s > 0 ? (int)lround(log10(s)) : 0);
+    return d > 0 ? d : 0;
+}
+
+double vo_summary_z(double v, int decimals)
+{
+    return fabs(v) < 0.5 * pow(10, -decimals) ? 0.0 : v;
+}
+
 /* Rounded to the printed precision, a tiny negative prints as "-0": show it as 0. */
 static double z(double v, double unit) { return fabs(v) < 0.5 * unit ? 0.0 : v; }
+
+/* One SI value in the file's unit of q, rounded to d decimals' zero. */
+static double sv(const vibopt_problem *p, vo_quantity q, double si, int d)
+{
+    return vo_summary_z(vo_show_value(p, q, si), d);
+}
 
 /* The handbook's names for a single body's DOFs. */
 static const char *const hb_names[6] = {"X", "Y", "Z", "alpha", "beta", "gamma"};
@@ -42,11 +62,49 @@ static void mode_head(const vibopt_problem *p, const vibopt_modes *r, size_t m, 
              r->freq_hz[m] * 60);
 }
 
+static int is_firing(const vibopt_problem *p, double order)
+{
+    const vo_engine *e = &p->engine;
+    return e->strokes > 0 && fabs(order - e->cylinders * 2.0 / e->strokes) < 1e-9;
+}
+
+/* "IN idle firing band 21.3-32.6 Hz": the forbidden band (margin included) holding a mode. */
+static void band_text(const vibopt_problem *p, const vo_band *b, char *buf, size_t len)
+{
+    static const char *const kinds[3] = {"idle", "cruise", "avoid"};
+    char order[32] = "";
+    if (b->kind == 2)
+        order[0] = '\0';
+    else if (is_firing(p, b->order))
+        snprintf(order, sizeof order, " firing");
+    else
+        snprintf(order, sizeof order, " order-%g", b->order);
+    snprintf(buf, len, "IN %s%s band %.1f-%.1f Hz", kinds[b->kind < 3 ? b->kind : 2], order,
+             b->flo, b->fhi);
+}
+
+/* The mark after a mode's row: degenerate, inside a band. Returns 1 for a firing band. */
+static int mode_marks(const vibopt_problem *p, const vibopt_modes *r, size_t m,
+                      const vo_band *bands, size_t nb, FILE *out)
+{
+    size_t n = r->n, which = 0;
+    if (r->cluster[m] != m || (m + 1 < n && r->cluster[m + 1] == m))
+        fputs("  (degenerate)", out);
+    if (!vo_band_containing(bands, nb, r->freq_hz[m], &which))
+        return 0;
+    char txt[128];
+    band_text(p, &bands[which], txt, sizeof txt);
+    fprintf(out, "  %s", txt);
+    return bands[which].kind != 2 && is_firing(p, bands[which].order);
+}
+
 static void modes_table(const vibopt_problem *p, const vibopt_modes *r, FILE *out)
 {
-    size_t n = r->n;
+    size_t n = r->n, nb = vo_bands(p, NULL, 0);
+    vo_band *bands = nb ? malloc(nb * sizeof *bands) : NULL;
+    nb = bands ? vo_bands(p, bands, nb) : 0;
     char head[256];
-    int width = 36;
+    int width = 36, firing = 0;
     for (size_t m = 0; m < n; m++) {
         mode_head(p, r, m, head, sizeof head);
         if ((int)strlen(head) > width)
@@ -60,19 +118,25 @@ static void modes_table(const vibopt_problem *p, const vibopt_modes *r, FILE *ou
         fprintf(out, "%-*s", width, head);
         for (size_t k = 0; k < n; k++)
             fprintf(out, " %8.4f", z(r->shape[m * n + k], 1e-4));
-        fprintf(out, "  %5.1f%%%s\n", 100 * r->decoupling[m],
-                r->cluster[m] != m || (m + 1 < n && r->cluster[m + 1] == m) ? "  (degenerate)"
-                                                                             : "");
+        fprintf(out, "  %5.1f%%", 100 * r->decoupling[m]);
+        firing |= mode_marks(p, r, m, bands, nb, out);
+        fputc('\n', out);
     }
+    free(bands);
     if (r->any_degenerate)
         fprintf(out, "Note: modes marked degenerate share a frequency; their shapes are one "
                      "choice of basis, aligned with the DOF axes.\n");
+    if (firing)
+        fprintf(out, "Note: \"firing\" is the firing-frequency order, cylinders x 2 / strokes = "
+                     "%g times the crank speed.\n",
+                p->engine.cylinders * 2.0 / p->engine.strokes);
 }
 
 static void ked_table(const vibopt_problem *p, const vibopt_modes *r, FILE *out)
 {
     size_t n = r->n;
     char lab[160];
+    int negative = 0;
     fprintf(out, "\nKinetic energy distribution (%% of each mode's energy per DOF)\n%-14s", "DOF");
     for (size_t m = 0; m < n; m++)
         fprintf(out, " %7.2fHz", r->freq_hz[m]);
@@ -80,14 +144,22 @@ static void ked_table(const vibopt_problem *p, const vibopt_modes *r, FILE *out)
     for (size_t k = 0; k < n; k++) {
         dof_name(p, k, lab, sizeof lab);
         fprintf(out, "%-14s", lab);
-        for (size_t m = 0; m < n; m++)
-            fprintf(out, " %9.1f", z(100 * r->ked[m * n + k], 0.1));
+        for (size_t m = 0; m < n; m++) {
+            double e = z(100 * r->ked[m * n + k], 0.1);
+            negative |= e < 0;
+            fprintf(out, " %9.1f", e);
+        }
         fputc('\n', out);
     }
+    if (negative)
+        fprintf(out, "Note: a small negative share comes from the products of inertia (they "
+                     "couple the DOFs' kinetic energies); each column still sums to 100 %%.\n");
 }
 
 static void cos_lines(const vibopt_problem *p, const vibopt_analysis *a, FILE *out)
 {
+    const char *lu = vo_show_unit(p, VO_Q_LENGTH);
+    int d = vo_summary_decimals(p, VO_Q_LENGTH, 4);
     fprintf(out, "\nCentre of stiffness\n");
     for (size_t b = 0; b < p->nbodies; b++) {
         const vibopt_cos *c = vibopt_analysis_cos(a, b);
@@ -95,99 +167,181 @@ static void cos_lines(const vibopt_problem *p, const vibopt_analysis *a, FILE *o
             fprintf(out, "  %s: undefined (singular translational stiffness)\n", p->bodies[b].name);
             continue;
         }
-        fprintf(out, "  %s: [%.1f, %.1f, %.1f] mm, %.1f mm from the COG\n", p->bodies[b].name,
-                1e3 * c->position[0], 1e3 * c->position[1], 1e3 * c->position[2],
-                1e3 * c->distance);
+        fprintf(out, "  %s: [%.*f, %.*f, %.*f] %s, %.*f %s from the COG\n", p->bodies[b].name, d,
+                sv(p, VO_Q_LENGTH, c->position[0], d), d, sv(p, VO_Q_LENGTH, c->position[1], d),
+                d, sv(p, VO_Q_LENGTH, c->position[2], d), lu, d,
+                sv(p, VO_Q_LENGTH, c->distance, d), lu);
     }
+}
+
+static void static_body(const vibopt_problem *p, const vibopt_static_body *r, size_t b, FILE *out)
+{
+    const char *lu = vo_show_unit(p, VO_Q_LENGTH), *au = vo_show_unit(p, VO_Q_ANGLE);
+    int dl = vo_summary_decimals(p, VO_Q_LENGTH, 6), da = vo_summary_decimals(p, VO_Q_ANGLE, 6);
+    int dp = vo_summary_decimals(p, VO_Q_LENGTH, 4);
+    fprintf(out, "  %s: x y z = %.*f %.*f %.*f %s, alpha beta gamma = %.*f %.*f %.*f %s, "
+                 "tilt %.*f %s\n",
+            p->bodies[b].name, dl, sv(p, VO_Q_LENGTH, r->translation[0], dl), dl,
+            sv(p, VO_Q_LENGTH, r->translation[1], dl), dl,
+            sv(p, VO_Q_LENGTH, r->translation[2], dl), lu, da,
+            sv(p, VO_Q_ANGLE, r->rotation[0], da), da, sv(p, VO_Q_ANGLE, r->rotation[1], da), da,
+            sv(p, VO_Q_ANGLE, r->rotation[2], da), au, da, sv(p, VO_Q_ANGLE, r->tilt, da), au);
+    int pad = (int)strlen(p->bodies[b].name);
+    if (r->has_center_of_rotation)
+        fprintf(out, "  %*s  centre of rotation xc yc zc = %.*f %.*f %.*f %s\n", pad, "", dp,
+                sv(p, VO_Q_LENGTH, r->center_of_rotation[0], dp), dp,
+                sv(p, VO_Q_LENGTH, r->center_of_rotation[1], dp), dp,
+                sv(p, VO_Q_LENGTH, r->center_of_rotation[2], dp), lu);
+    else
+        fprintf(out, "  %*s  centre of rotation: none (pure translation)\n", pad, "");
+}
+
+/* The travel used per axis (signed, % of the limit on the deflected side), "-" where that
+ * side has no limit, and FAIL beyond 100 %. */
+static void travel_cells(const vo_mount *mt, const double d[3], int has_travel, FILE *out)
+{
+    if (!has_travel) {
+        fputs("  no travel", out);
+        return;
+    }
+    int fail = 0;
+    fputc(' ', out);
+    for (int a = 0; a < 3; a++) {
+        int has = 0;
+        double u = vo_travel_used(&mt->limits, a, d[a], &has);
+        if (has) {
+            fprintf(out, " %6.1f%%", z(100 * u, 0.1));
+            fail |= fabs(u) > 1;
+        } else {
+            fputs("       -", out);
+        }
+    }
+    if (fail)
+        fputs("  FAIL", out);
 }
 
 static void static_case(const vibopt_problem *p, const vibopt_static_case *c, size_t i, FILE *out)
 {
+    const char *lu = vo_show_unit(p, VO_Q_LENGTH), *fu = vo_show_unit(p, VO_Q_FORCE);
+    int dl = vo_summary_decimals(p, VO_Q_LENGTH, 6), dp = vo_summary_decimals(p, VO_Q_LENGTH, 4);
+    int df = vo_summary_decimals(p, VO_Q_FORCE, 0);
+    char hp[64], hd[64], hf[64];
     fprintf(out, "\nStatic deflection: %s\n", p->loads[i].name);
-    for (size_t b = 0; b < p->nbodies; b++) {
-        const vibopt_static_body *r = &c->bodies[b];
-        fprintf(out, "  %s: x y z = %.3f %.3f %.3f mm, alpha beta gamma = %.5f %.5f %.5f rad, "
-                     "tilt %.5f rad\n",
-                p->bodies[b].name, z(1e3 * r->translation[0], 1e-3),
-                z(1e3 * r->translation[1], 1e-3), z(1e3 * r->translation[2], 1e-3),
-                z(r->rotation[0], 1e-5), z(r->rotation[1], 1e-5), z(r->rotation[2], 1e-5),
-                r->tilt);
-        if (r->has_center_of_rotation)
-            fprintf(out, "  %*s  centre of rotation xc yc zc = %.1f %.1f %.1f mm\n",
-                    (int)strlen(p->bodies[b].name), "", 1e3 * r->center_of_rotation[0],
-                    1e3 * r->center_of_rotation[1], 1e3 * r->center_of_rotation[2]);
-    }
-    fprintf(out, "  %-16s %26s %27s %24s\n", "Mount", "Position x y z (mm)",
-            "Deflection u v w (mm)", "Force u v w (N)");
+    for (size_t b = 0; b < p->nbodies; b++)
+        static_body(p, &c->bodies[b], b, out);
+    snprintf(hp, sizeof hp, "Position x y z (%s)", lu);
+    snprintf(hd, sizeof hd, "Deflection u v w (%s)", lu);
+    snprintf(hf, sizeof hf, "Force u v w (%s)", fu);
+    fprintf(out, "  %-16s%30s %30s %30s   %s\n", "Mount", hp, hd, hf, "Travel used u v w");
     for (size_t m = 0; m < p->nmounts; m++) {
         const vo_mount *mt = &p->mounts[m];
         const vibopt_static_mount *d = &c->mounts[m];
-        fprintf(out, "  %-16.16s %8.1f %8.1f %8.1f  %8.3f %8.3f %8.3f  %7.0f %7.0f %7.0f\n",
-                mt->name, 1e3 * mt->pos[0], 1e3 * mt->pos[1], 1e3 * mt->pos[2],
-                z(1e3 * d->deflection[0], 1e-3), z(1e3 * d->deflection[1], 1e-3),
-                z(1e3 * d->deflection[2], 1e-3), z(d->force[0], 1), z(d->force[1], 1),
-                z(d->force[2], 1));
+        fprintf(out, "  %-16.16s", mt->name);
+        for (int a = 0; a < 3; a++)
+            fprintf(out, " %9.*f", dp, sv(p, VO_Q_LENGTH, mt->pos[a], dp));
+        fputc(' ', out);
+        for (int a = 0; a < 3; a++)
+            fprintf(out, " %9.*f", dl, sv(p, VO_Q_LENGTH, d->deflection[a], dl));
+        fputc(' ', out);
+        for (int a = 0; a < 3; a++)
+            fprintf(out, " %9.*f", df, sv(p, VO_Q_FORCE, d->force[a], df));
+        travel_cells(mt, d->deflection, d->has_travel, out);
+        fputc('\n', out);
     }
 }
 
 /* ---- dynamics ------------------------------------------------------------------------ */
+
+static void shock_mount(FILE *out, const vibopt_problem *p, const vibopt_shock_mount_peak *mp,
+                        size_t m)
+{
+    int dl = vo_summary_decimals(p, VO_Q_LENGTH, 6);
+    fprintf(out, "  %-16s peak u v w =", p->mounts[m].name);
+    for (int a = 0; a < 3; a++)
+        fprintf(out, " %7.*f", dl, sv(p, VO_Q_LENGTH, mp->peak_deflection[a], dl));
+    fprintf(out, " %s", vo_show_unit(p, VO_Q_LENGTH));
+    if (!mp->has_travel)
+        return;
+    fputs("  travel used", out);
+    int fail = 0;
+    for (int a = 0; a < 3; a++) {
+        if (mp->utilisation[a] >= 0) {
+            fprintf(out, " %5.1f%%", z(100 * mp->utilisation[a], 0.1));
+            fail |= mp->utilisation[a] > 1;
+        } else {
+            fputs("     -", out);
+        }
+    }
+    if (fail)
+        fputs("  FAIL (exceeds travel)", out);
+}
 
 void vo_summary_shock(FILE *out, const vibopt_problem *p, const vibopt_shock *w, size_t idx)
 {
     const vibopt_shock_result *r = vibopt_shock_result_get(w, idx);
     if (!out || !r || !r->valid)
         return;
+    const char *lu = vo_show_unit(p, VO_Q_LENGTH), *au = vo_show_unit(p, VO_Q_ANGLE);
+    int dl = vo_summary_decimals(p, VO_Q_LENGTH, 6), da = vo_summary_decimals(p, VO_Q_ANGLE, 6);
     fprintf(out, "shock %s (t_end %.4g s):\n", p->shocks[idx].name, r->t_end);
     for (size_t m = 0; m < r->nmounts; m++) {
-        const vibopt_shock_mount_peak *mp = &r->mounts[m];
-        fprintf(out, "  %-16s peak u v w = %7.3f %7.3f %7.3f mm", p->mounts[m].name,
-                1e3 * mp->peak_deflection[0], 1e3 * mp->peak_deflection[1],
-                1e3 * mp->peak_deflection[2]);
-        if (mp->has_travel) {
-            fputs("  travel used", out);
-            for (int a = 0; a < 3; a++) {
-                if (mp->utilisation[a] >= 0)
-                    fprintf(out, " %5.1f%%", 100 * mp->utilisation[a]);
-                else
-                    fputs("     -", out);
-            }
-            double u = fmax(mp->utilisation[0], fmax(mp->utilisation[1], mp->utilisation[2]));
-            if (u > 1)
-                fputs("  EXCEEDS TRAVEL", out);
-        }
+        shock_mount(out, p, &r->mounts[m], m);
         fputc('\n', out);
     }
     for (size_t b = 0; b < r->nbodies; b++) {
         const vibopt_shock_body_peak *bp = &r->bodies[b];
-        fprintf(out, "  %-16s peak x y z = %7.3f %7.3f %7.3f mm, rx ry rz = %.3g %.3g %.3g deg\n",
-                p->bodies[b].name, 1e3 * bp->peak_translation[0], 1e3 * bp->peak_translation[1],
-                1e3 * bp->peak_translation[2], bp->peak_rotation[0] * 180 / VO_PI,
-                bp->peak_rotation[1] * 180 / VO_PI, bp->peak_rotation[2] * 180 / VO_PI);
+        fprintf(out, "  %-16s peak x y z = %7.*f %7.*f %7.*f %s, rx ry rz = %.*f %.*f %.*f %s\n",
+                p->bodies[b].name, dl, sv(p, VO_Q_LENGTH, bp->peak_translation[0], dl), dl,
+                sv(p, VO_Q_LENGTH, bp->peak_translation[1], dl), dl,
+                sv(p, VO_Q_LENGTH, bp->peak_translation[2], dl), lu, da,
+                sv(p, VO_Q_ANGLE, bp->peak_rotation[0], da), da,
+                sv(p, VO_Q_ANGLE, bp->peak_rotation[1], da), da,
+                sv(p, VO_Q_ANGLE, bp->peak_rotation[2], da), au);
     }
+}
+
+/* Where a DOF's peak lies: a resonance, or the range's start or end for a response that
+ * only falls or rises over the range (no resonance inside it). */
+static void peak_where(const vibopt_harmonic_result *r, size_t k, char *buf, size_t len)
+{
+    double f = r->peaks[k].frequency_hz;
+    if (!(r->peaks[k].amplitude > 0))
+        snprintf(buf, len, "(not excited)");
+    else if (f <= r->freq_hz[0])
+        snprintf(buf, len, "at the range start (%.3f Hz): no resonance in the range", f);
+    else if (f >= r->freq_hz[r->npoints - 1])
+        snprintf(buf, len, "at the range end (%.3f Hz): no resonance in the range", f);
+    else
+        snprintf(buf, len, "at %.3f Hz", f);
 }
 
 void vo_summary_harmonic(FILE *out, const vibopt_problem *p, const vibopt_harmonic *w,
                          size_t idx)
 {
     const vibopt_harmonic_result *r = vibopt_harmonic_result_get(w, idx);
-    if (!out || !r || !r->valid)
+    if (!out || !r || !r->valid || !r->npoints)
         return;
     const vo_harmonic *h = &p->harmonics[idx];
+    const char *lu = vo_show_unit(p, VO_Q_LENGTH), *fu = vo_show_unit(p, VO_Q_FORCE);
     fprintf(out, "harmonic %s (%.4g-%.4g Hz, %zu points):\n", h->name, h->range[0], h->range[1],
             r->npoints);
     for (size_t k = 0; k < r->n; k++) {
-        char lab[160];
+        char lab[160], where[96];
         vo_dof_label(p, k, lab, sizeof lab);
-        double scale = k % 6 < 3 ? 1e3 : 180 / VO_PI;
-        fprintf(out, "  %-20s peak %9.4g %s at %7.3f Hz\n", lab, scale * r->peaks[k].amplitude,
-                k % 6 < 3 ? "mm " : "deg", r->peaks[k].frequency_hz);
+        vo_quantity q = k % 6 < 3 ? VO_Q_LENGTH : VO_Q_ANGLE;
+        peak_where(r, k, where, sizeof where);
+        fprintf(out, "  %-20s peak %9.4g %-3s %s\n", lab,
+                vo_show_value(p, q, r->peaks[k].amplitude), vo_show_unit(p, q), where);
     }
     for (size_t m = 0; m < r->nmounts; m++) {
         const vibopt_harmonic_mount_peak *mp = &r->mounts[m];
-        fprintf(out, "  %-16s peak u v w = %.4g %.4g %.4g mm, force %.4g %.4g %.4g N\n",
-                p->mounts[m].name, 1e3 * mp->peak_deflection[0], 1e3 * mp->peak_deflection[1],
-                1e3 * mp->peak_deflection[2], mp->peak_force[0], mp->peak_force[1],
-                mp->peak_force[2]);
+        fprintf(out, "  %-16s peak u v w = %.4g %.4g %.4g %s, force %.4g %.4g %.4g %s\n",
+                p->mounts[m].name, vo_show_value(p, VO_Q_LENGTH, mp->peak_deflection[0]),
+                vo_show_value(p, VO_Q_LENGTH, mp->peak_deflection[1]),
+                vo_show_value(p, VO_Q_LENGTH, mp->peak_deflection[2]), lu,
+                vo_show_value(p, VO_Q_FORCE, mp->peak_force[0]),
+                vo_show_value(p, VO_Q_FORCE, mp->peak_force[1]),
+                vo_show_value(p, VO_Q_FORCE, mp->peak_force[2]), fu);
     }
     if (isfinite(r->peak_transmissibility))
         fprintf(out, "  peak transmissibility %.4g at %.3f Hz\n", r->peak_transmissibility,

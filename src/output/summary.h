@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include "vibopt/shock.h"
 #include "vibopt/harmonic.h"
+#include "model/problem_impl.h"
 
 /* vo_summary_shock: a few lines on out: each mount's peak deflection against its travel
  * and the body peaks, for shock idx (nothing before vibopt_shock_peaks has run for it). */
@@ -14,5 +15,12 @@ void vo_summary_shock(FILE *out, const vibopt_problem *p, const vibopt_shock *w,
  * transmissibility of case idx (nothing before vibopt_harmonic_run has run for it). */
 void vo_summary_harmonic(FILE *out, const vibopt_problem *p, const vibopt_harmonic *w,
                          size_t idx);
+
+/* vo_summary_decimals: how many decimals show quantity q in p's display unit to the
+ * resolution of 10^-si_decimals SI units (lengths to 1e-6 m: 3 in mm, 6 in m); >= 0. */
+int vo_summary_decimals(const vibopt_problem *p, vo_quantity q, int si_decimals);
+
+/* vo_summary_z: v, or 0 when it would print as -0 (or 0) with that many decimals. */
+double vo_summary_z(double v, int decimals);
 
 #endif

@@ -2,36 +2,20 @@
 #include <stdio.h>
 #include "vibopt/summary.h"
 #include "model/problem_impl.h"
+#include "design/check_text.h"
 
 #define DEG (180.0 / VO_PI)
 
-/* Display factor and unit of a variable's parameter. */
-static double var_scale(vo_param par, const char **unit)
+/* The file's quantity of a variable's parameter (VO_Q_NONE: a factor). */
+static vo_quantity var_quantity(vo_param par)
 {
-    if (par <= VO_PARAM_POS_Z) {
-        *unit = "mm";
-        return 1e3;
-    }
-    if (par <= VO_PARAM_ORI_C) {
-        *unit = "deg";
-        return DEG;
-    }
-    if (par <= VO_PARAM_K_W) {
-        *unit = "N/mm";
-        return 1e-3;
-    }
-    *unit = "x";
-    return 1;
-}
-
-static double check_scale(int cons, const char **unit)
-{
-    switch (cons) {
-    case VIBOPT_CONS_FREQUENCY: *unit = "Hz"; return 1;
-    case VIBOPT_CONS_STATIC_DEFLECTION: *unit = "mm"; return 1e3;
-    case VIBOPT_CONS_TILT: *unit = "deg"; return DEG;
-    default: *unit = "%"; return 100;
-    }
+    if (par <= VO_PARAM_POS_Z)
+        return VO_Q_LENGTH;
+    if (par <= VO_PARAM_ORI_C)
+        return VO_Q_ANGLE;
+    if (par <= VO_PARAM_K_W)
+        return VO_Q_STIFFNESS;
+    return VO_Q_NONE;
 }
 
 static void summary_variables(FILE *out, const vibopt_problem *p, const vibopt_optimize_result *r)
@@ -39,12 +23,14 @@ static void summary_variables(FILE *out, const vibopt_problem *p, const vibopt_o
     fprintf(out, "  variables:\n");
     for (size_t i = 0; i < r->nvars; i++) {
         const vibopt_opt_variable *v = &r->vars[i];
-        const char *u;
-        double s = var_scale(i < p->design.nvars ? p->design.vars[i].param : VO_PARAM_K_SCALE, &u);
-        fprintf(out, "    %-20s %10.4g -> %-10.4g %-4s [%g, %g]", v->name, v->initial * s,
-                v->final * s, u, v->min * s, v->max * s);
+        vo_quantity q =
+            var_quantity(i < p->design.nvars ? p->design.vars[i].param : VO_PARAM_K_SCALE);
+        const char *u = q == VO_Q_NONE ? "x" : vo_show_unit(p, q);
+        fprintf(out, "    %-20s %10.4g -> %-10.4g %-4s [%g, %g]", v->name,
+                vo_show_value(p, q, v->initial), vo_show_value(p, q, v->final), u,
+                vo_show_value(p, q, v->min), vo_show_value(p, q, v->max));
         if (r->has_catalogue)
-            fprintf(out, "  (continuous %.4g)", v->continuous * s);
+            fprintf(out, "  (continuous %.4g)", vo_show_value(p, q, v->continuous));
         fprintf(out, "%s%s\n", v->at_bound ? "  at bound" : "", v->fixed ? "  fixed" : "");
     }
 }
@@ -60,17 +46,18 @@ static void summary_terms(FILE *out, const vibopt_optimize_result *r)
     }
 }
 
-static void summary_checks(FILE *out, const vibopt_optimize_result *r)
+static void summary_checks(FILE *out, const vibopt_problem *p, const vibopt_optimize_result *r)
 {
     if (r->final.nchecks)
         fprintf(out, "  constraints:\n");
     for (size_t k = 0; k < r->final.nchecks; k++) {
         const vibopt_check *a = &r->initial.checks[k], *b = &r->final.checks[k];
-        const char *u;
-        double s = check_scale(b->cons, &u);
-        fprintf(out, "    %-17s %s %-4s %10.4g -> %-10.4g (limit %g) %s -> %s\n", b->name, b->bound,
-                u, a->value * s, b->value * s, b->limit * s, a->satisfied ? "pass" : "FAIL",
-                b->satisfied ? "pass" : "FAIL");
+        char lab[160];
+        vo_check_label(b, lab, sizeof lab);
+        fprintf(out, "    %-17s %s %-4s %10.4g -> %-10.4g (limit %g) %s -> %s\n", lab, b->bound,
+                vo_check_unit(p, b->cons), vo_check_show(p, a->cons, a->value),
+                vo_check_show(p, b->cons, b->value), vo_check_show(p, b->cons, b->limit),
+                a->satisfied ? "pass" : "FAIL", b->satisfied ? "pass" : "FAIL");
     }
 }
 
@@ -82,7 +69,7 @@ void vibopt_optimize_summary(FILE *out, const vibopt_problem *p, const vibopt_op
             r->interrupted ? " (interrupted: best design so far)" : "");
     summary_variables(out, p, r);
     summary_terms(out, r);
-    summary_checks(out, r);
+    summary_checks(out, p, r);
     const vibopt_tra *t = &r->final.tra;
     fprintf(out, "  torque roll axis [%.3f %.3f %.3f]; roll mode %zu (%.2f Hz) at %.2f deg "
                  "(initial %.2f deg)\n", t->axis[0], t->axis[1], t->axis[2], t->mode + 1,
