@@ -132,6 +132,17 @@ static void modes_table(const vibopt_problem *p, const vibopt_modes *r, FILE *ou
                 p->engine.cylinders * 2.0 / p->engine.strokes);
 }
 
+/* 1 when some body's inertia tensor has off-diagonal terms (products of inertia). */
+static int has_products(const vibopt_problem *p)
+{
+    for (size_t b = 0; b < p->nbodies; b++) {
+        const double *J = p->bodies[b].J;
+        if (J[1] != 0 || J[2] != 0 || J[5] != 0)
+            return 1;
+    }
+    return 0;
+}
+
 static void ked_table(const vibopt_problem *p, const vibopt_modes *r, FILE *out)
 {
     size_t n = r->n;
@@ -151,9 +162,9 @@ static void ked_table(const vibopt_problem *p, const vibopt_modes *r, FILE *out)
         }
         fputc('\n', out);
     }
-    if (negative)
-        fprintf(out, "Note: a small negative share comes from the products of inertia (they "
-                     "couple the DOFs' kinetic energies); each column still sums to 100 %%.\n");
+    if (negative || has_products(p))
+        fprintf(out, "Note: with products of inertia a share can be slightly negative: they "
+                     "couple the DOFs' kinetic energies; each column still sums to 100 %%.\n");
 }
 
 static void cos_lines(const vibopt_problem *p, const vibopt_analysis *a, FILE *out)

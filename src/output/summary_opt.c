@@ -1,5 +1,6 @@
 /* summary_opt.c: the optimiser's part of the console summary. */
 #include <stdio.h>
+#include <string.h>
 #include "vibopt/summary.h"
 #include "model/problem_impl.h"
 #include "design/check_text.h"
@@ -50,11 +51,18 @@ static void summary_checks(FILE *out, const vibopt_problem *p, const vibopt_opti
 {
     if (r->final.nchecks)
         fprintf(out, "  constraints:\n");
+    int width = 17;
+    for (size_t k = 0; k < r->final.nchecks; k++) {
+        char lab[160];
+        vo_check_label(&r->final.checks[k], lab, sizeof lab);
+        if ((int)strlen(lab) > width)
+            width = (int)strlen(lab);
+    }
     for (size_t k = 0; k < r->final.nchecks; k++) {
         const vibopt_check *a = &r->initial.checks[k], *b = &r->final.checks[k];
         char lab[160];
         vo_check_label(b, lab, sizeof lab);
-        fprintf(out, "    %-17s %s %-4s %10.4g -> %-10.4g (limit %g) %s -> %s\n", lab, b->bound,
+        fprintf(out, "    %-*s %s %-4s %10.4g -> %-10.4g (limit %g) %s -> %s\n", width, lab, b->bound,
                 vo_check_unit(p, b->cons), vo_check_show(p, a->cons, a->value),
                 vo_check_show(p, b->cons, b->value), vo_check_show(p, b->cons, b->limit),
                 a->satisfied ? "pass" : "FAIL", b->satisfied ? "pass" : "FAIL");

@@ -71,5 +71,96 @@ r = [c["bodies"][0]["rotation"][1] for c in s]
 assert r[0] != 0 and abs(r[1] - r[0]) < 1e-15 and abs(r[2] - r[0]) < 1e-15, r
 PY
 
+# ---- console, results.json, CSV and messages (items 3, 4, 5, 9, 13) ----
+has() { # file text description: the file holds that fixed text
+    grep -qF -- "$2" "$1" && ok "$3" || bad "$3: no '$2' in $1"
+}
+# 3: a pure translation has no centre of rotation: the console says so, results.json is null
+"$VIBOPT" --analyze --no-plots problems/prism.problem --out "$T/prism" >"$T/prism.txt" 2>&1
+has "$T/prism.txt" "centre of rotation: none (pure translation)" "pure translation on the console"
+python3 - "$T/prism/results.json" <<'PY' && ok "center_of_rotation null, travel_used null without travel" || bad "prism results.json"
+import json, sys
+s = json.load(open(sys.argv[1]))["static"][0]
+assert s["bodies"][0]["center_of_rotation"] is None
+assert all(m["travel_used"] is None for m in s["mounts"])
+PY
+# 9: a file without units: block reads in m, rotations in deg everywhere
+has "$T/prism.txt" "x y z = 0.000000 0.000000 -0.081722 m, alpha beta gamma = 0.0000 0.0000 0.0000 deg" "SI file: m and deg"
+has "$T/prism.txt" "Position x y z (m)" "SI file: the table heads say m"
+
+# 4, 5: a mode inside an avoid band is flagged; travel used per axis with FAIL beyond 100 %
+"$VIBOPT" --analyze --no-plots tests/problems/constraint-lists.problem --out "$T/cl" >"$T/cl.txt" 2>&1
+has "$T/cl.txt" "Frequency in Z = 10.07 Hz (604 CPM)" "constraint-lists: vertical mode"
+grep -q "Frequency in Z = 10.07 Hz.*IN avoid band 9.5-11.0 Hz" "$T/cl.txt" && ok "mode in the avoid band flagged" || bad "band flag"
+grep -q "^  fl .* -2.452 .*-122.6%  FAIL" "$T/cl.txt" && ok "static travel used -122.6 % FAIL (rebound 2 mm)" || bad "static travel FAIL"
+has "$T/cl.txt" "Position x y z (mm)" "mm file: the table heads say mm"
+python3 - "$T/cl/results.json" <<'PY' && ok "travel_used per mount and load case" || bad "travel_used in results.json"
+import json, sys
+st = json.load(open(sys.argv[1]))["static"]
+fl = st[0]["mounts"][0]
+assert abs(fl["travel_used"][2] - (-2.4516625 / 2)) < 1e-4, fl
+assert fl["travel_used"][1] is None, fl          # fl has no v travel
+assert abs(st[1]["mounts"][1]["travel_used"][0] - 1.25 / 9) < 1e-4
+PY
+# checks name their subject, bands in Hz, and the infeasible message is in the file's units
+sed -e 's/max: 2}/max: 2}\n  optimizer: {max_evaluations: 7, starts: 3}/' \
+    -e 's/{load: push, max: 1 mm}/{load: push, max: 0.5 mm}/' tests/problems/constraint-lists.problem >"$T/cl3.problem"
+"$VIBOPT" --no-plots "$T/cl3.problem" --out "$T/cl3" >"$T/cl3.txt" 2>"$T/cl3.err"
+grep -q "static_deflection (push) *max mm .*(limit 0.5)" "$T/cl3.txt" && ok "check with its subject, in mm" || bad "check subject"
+grep -q "bands  *max Hz" "$T/cl3.txt" && ok "bands check in Hz" || bad "bands check unit"
+grep -q "static_deflection (push) max: 0.62[0-9]* mm (limit 0.5 mm)" "$T/cl3.err" && ok "infeasible message in mm" \
+    || bad "infeasible message units: $(cat "$T/cl3.err")"
+python3 - "$T/cl3/results.json" <<'PY' && ok "max_evaluations 7 ran at most 7; constraints carry their subject" || bad "budget or subject"
+import json, sys
+o = json.load(open(sys.argv[1]))["optimization"]
+assert 0 < o["evaluations"] <= 7, o["evaluations"]
+assert [c.get("subject") for c in o["constraints"]][:2] == ["weight", "push"], o["constraints"]
+PY
+# 13: the budget holds with a catalogue too
+sed 's/max_evaluations: 20000/max_evaluations: 10/' problems/engine.problem >"$T/budget.problem"
+"$VIBOPT" --quiet --no-plots "$T/budget.problem" --out "$T/budget" >/dev/null 2>&1
+python3 -c 'import json,sys; e=json.load(open(sys.argv[1]))["optimization"]["evaluations"]; sys.exit(not 0 < e <= 10)' \
+    "$T/budget/results.json" && ok "max_evaluations 10 with a catalogue ran at most 10" || bad "budget with a catalogue"
+# 9: a start outside the bounds is reported in the file's units
+sed '93s/min: 150 mm/min: 250 mm/' problems/engine.problem >"$T/start.problem"
+expect_rc 1 "a start outside its bounds is refused" "$VIBOPT" --check "$T/start.problem"
+has "$T/err" "the design as written (220 mm, from mount 'front-left') is outside [min, max] = [250, 300] mm" "start outside bounds in mm"
+
+# 4, 5, 13: a firing band, shock travel, a monotone harmonic response, products of inertia
+cat > "$T/pt.problem" <<'YAML'
+vibopt: 1
+name: pt
+units: {length: mm, stiffness: N/mm}
+bodies: [{name: pt, mass: 150, cog: [0, 0, 0], inertia: {Ixx: 8, Iyy: 10, Izz: 9, Ixz: 2.5}}]
+mounts:
+  - {name: a, position: [300, 200, -50], stiffness: [200, 200, 600], travel: [8, 8, 6]}
+  - {name: b, position: [300, -200, -50], stiffness: [200, 200, 600]}
+  - {name: c, position: [-300, 0, 80], stiffness: [200, 200, 600], travel: {u: [-5, 5], w: [-1, 6]}}
+loads: [{name: weight, gravity: true}]
+shocks: [{name: bump, pulse: half-sine, peak: 3 g, duration: 10 ms, direction: z}]
+harmonics: [{name: shake, body: pt, force: [0, 0, 100], range: [30 Hz, 60 Hz], points: 40}]
+engine: {cylinders: 4, strokes: 4, idle: [700 rpm, 900 rpm], orders: [firing], margin: 10%}
+YAML
+"$VIBOPT" --analyze --no-plots "$T/pt.problem" --out "$T/pt" >"$T/pt.txt" 2>&1
+grep -q "Frequency in beta = 22.15 Hz.*IN idle firing band 21.0-33.0 Hz" "$T/pt.txt" && ok "mode in the idle firing band flagged" || bad "firing band flag"
+has "$T/pt.txt" 'Note: "firing" is the firing-frequency order' "firing order explained"
+has "$T/pt.txt" "Note: with products of inertia a share can be slightly negative" "KED note on products of inertia"
+grep -q "^  c  .*travel used .*269.4%  FAIL" "$T/pt.txt" && ok "shock travel FAIL" || bad "shock travel FAIL"
+has "$T/pt.txt" "pt.z                 peak   0.02976 mm  at the range start (30.000 Hz)" "monotone response: at the range start"
+head -1 "$T/pt/harmonic-shake.csv" | grep -q "a.force_u.phase,a.force_v.phase,a.force_w.phase" \
+    && ok "mount force phases in the harmonic CSV" || bad "harmonic CSV force phases"
+head -1 "$T/pt/shock-bump.csv" | grep -q "c.w,a.force_u,a.force_v,a.force_w" \
+    && ok "mount forces in the shock CSV" || bad "shock CSV forces"
+python3 - "$T/pt/results.json" <<'PY' && ok "peak_travel_used per mount and shock" || bad "peak_travel_used"
+import json, sys
+m = json.load(open(sys.argv[1]))["shock"][0]["mounts"]
+assert m[1]["peak_travel_used"] is None and m[2]["peak_travel_used"][1] is None, m
+assert abs(m[2]["peak_travel_used"][2] - m[2]["peak_deflection"][2] / 0.001) < 1e-9, m[2]
+PY
+# 13: no -0 anywhere: console, CSV and JSON of every run above
+neg0=$(grep -lE '(^|[^0-9.eE])-0(\.0*)?([^0-9.eE]|$)' "$T"/prism.txt "$T"/cl.txt "$T"/cl3.txt "$T"/pt.txt \
+    "$T"/prism/*.json "$T"/cl/*.json "$T"/pt/*.json "$T"/pt/*.csv "$T"/cl3/*.json 2>/dev/null)
+[ -z "$neg0" ] && ok "no -0 in the console, CSV or JSON" || bad "-0 printed in: $neg0"
+
 if [ "$fails" -ne 0 ]; then echo "honest.sh: $fails failure(s)"; exit 1; fi
 echo "honest.sh: all passed"
