@@ -367,6 +367,78 @@ static void harmonic_should_write_csv_json_and_summary(void **state)
     vibopt_problem_free(p);
 }
 
+/* The column of name in a CSV header line (-1 when absent). */
+static int csv_column(const char *header, const char *name)
+{
+    int col = 0;
+    size_t n = strlen(name);
+    for (const char *c = header; *c; col++) {
+        const char *e = strpbrk(c, ",\n");
+        size_t len = e ? (size_t)(e - c) : strlen(c);
+        if (len == n && !strncmp(c, name, n))
+            return col;
+        if (!e || *e == '\n')
+            break;
+        c = e + 1;
+    }
+    return -1;
+}
+
+static double csv_value(const char *row, int col)
+{
+    const char *c = row;
+    for (int k = 0; k < col; k++)
+        c = strchr(c, ',') + 1;
+    return strtod(c, NULL);
+}
+
+/* Above the resonance an SDOF response only falls: the summary says the peak lies at the
+ * range start; the CSV's mount force phase is the deflection's plus atan(eta) (a loss
+ * factor alone: f = k (1 + i eta) d), and no cell is "-0". */
+static void harmonic_summary_and_csv_should_tell_the_whole_story(void **state)
+{
+    (void)state;
+    double kz = 263e3, m = 187.3, fn = sqrt(4 * kz / m) / (2 * M_PI), eta = 0.12;
+    vibopt_problem *p = sdof(kz, 0, eta);
+    vo_harmonic *h = fx_add_harmonic(p, "h", 0, 2 * fn, 4 * fn, 41);
+    h->force[2] = 321.5;
+    run r = run_all(p);
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *mf = open_memstream(&buf, &len);
+    vo_summary_harmonic(mf, p, r.w, 0);
+    fclose(mf);
+    assert_non_null(strstr(buf, "engine.z"));
+    assert_non_null(strstr(buf, "at the range start"));
+    assert_non_null(strstr(buf, "(not excited)"));   /* engine.x: nothing pushes it */
+    free(buf);
+    char dir[] = "/tmp/vibopt-harm-XXXXXX", err[VO_ERRMSG_MAX] = "", path[512];
+    assert_non_null(mkdtemp(dir));
+    assert_int_equal(vo_csv_write_harmonic(p, r.w, 0, dir, err), VIBOPT_OK);
+    snprintf(path, sizeof path, "%s/harmonic-h.csv", dir);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    char header[16384], row[16384];
+    assert_non_null(fgets(header, sizeof header, f));
+    int cz = csv_column(header, "engine.z.phase"), cf = csv_column(header, "front-left.force_w.phase");
+    assert_true(cz > 0 && cf > 0);
+    size_t rows = 0;
+    while (fgets(row, sizeof row, f)) {
+        double d = csv_value(row, cf) - csv_value(row, cz) - atan(eta);
+        d = remainder(d, 2 * M_PI);
+        if (fabs(d) > 1e-6)
+            fail_msg("row %zu: force phase off by %g rad", rows, d);
+        assert_null(strstr(row, ",-0,"));
+        rows++;
+    }
+    assert_true(rows > 40);
+    fclose(f);
+    remove(path);
+    rmdir(dir);
+    run_free(&r);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -378,6 +450,7 @@ int main(void)
         cmocka_unit_test(harmonic_grid_should_hold_natural_frequencies_once),
         cmocka_unit_test(harmonic_fast_transmissibility_should_equal_full_sweep),
         cmocka_unit_test(harmonic_should_write_csv_json_and_summary),
+        cmocka_unit_test(harmonic_summary_and_csv_should_tell_the_whole_story),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

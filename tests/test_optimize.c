@@ -10,6 +10,7 @@
 #include "vibopt/modal.h"
 #include "vibopt/summary.h"
 #include "output/results_impl.h"
+#include "design/check_text.h"
 #include "fixture.h"
 
 static int near(double a, double b, double atol, double rtol)
@@ -405,6 +406,71 @@ static void summary_should_list_variables_terms_and_constraints(void **state)
     vibopt_problem_free(p);
 }
 
+/* max_evaluations is a hard cap on everything the optimisation evaluates, whatever the
+ * algorithm (derivative-free, gradient, global) and with a catalogue stage after it. */
+static void max_evaluations_should_never_be_exceeded(void **state)
+{
+    (void)state;
+    const char *algs[] = {"auto", "LN_COBYLA", "LD_SLSQP", "GN_ISRES"};
+    const size_t budgets[] = {10, 37};
+    for (size_t a = 0; a < 4; a++)
+        for (size_t b = 0; b < 2; b++) {
+            vibopt_problem *p = windowed(6, 9.5);
+            fx_optimizer(p, algs[a], budgets[b], 16, 3);
+            vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
+            assert_non_null(h);
+            vibopt_optimize_run(h);
+            const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+            if (r->evaluations == 0 || r->evaluations > budgets[b])
+                fail_msg("%s, max_evaluations %zu: %zu evaluations", algs[a], budgets[b],
+                         r->evaluations);
+            vibopt_optimize_free(h);
+            vibopt_problem_free(p);
+        }
+    vibopt_problem *p = fx_engine(1);
+    fx_engine_design(p);
+    add_part(p, "EM-150", 150e3, 0.006);
+    add_part(p, "EM-300", 300e3, 0.006);
+    fx_optimizer(p, "auto", 10, 16, 1);
+    vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
+    vibopt_optimize_run(h);
+    const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+    assert_true(r->has_catalogue && r->evaluations > 0 && r->evaluations <= 10);
+    assert_string_equal(r->stop_reason, "maximum evaluations reached");
+    vibopt_optimize_free(h);
+    vibopt_problem_free(p);
+}
+
+/* A check as a person reads it: its subject, the file's units, percent for shares, Hz for
+ * frequencies and band depths. */
+static void check_text_should_use_the_file_units_and_name_the_subject(void **state)
+{
+    (void)state;
+    vibopt_problem *p = windowed(6, 9.5);
+    p->units.scale[VO_Q_LENGTH] = 1e-3;
+    p->units.name[VO_Q_LENGTH] = "mm";
+    char buf[256];
+    vibopt_check c = {VIBOPT_CONS_STATIC_DEFLECTION, "static_deflection", "max", "weight",
+                      0.0222, 0.008, 0};
+    vo_check_text(p, &c, buf, sizeof buf);
+    assert_string_equal(buf, "static_deflection (weight) max: 22.2 mm (limit 8 mm)");
+    vibopt_check d = {VIBOPT_CONS_DECOUPLING, "decoupling", "min", NULL, 0.793, 0.85, 0};
+    vo_check_text(p, &d, buf, sizeof buf);
+    assert_string_equal(buf, "decoupling min: 79.3% (limit 85%)");
+    vibopt_check t = {VIBOPT_CONS_TILT, "tilt", "max", "weight", 0.5 * VO_PI / 180, 0, 0};
+    vo_check_text(p, &t, buf, sizeof buf);
+    assert_string_equal(buf, "tilt (weight) max: 0.5 deg (limit 0 deg)");
+    vibopt_check b = {VIBOPT_CONS_BANDS, "bands", "max", NULL, 0.7266, 0, 0};
+    vo_check_text(p, &b, buf, sizeof buf);
+    assert_string_equal(buf, "bands max: 0.7266 Hz (limit 0 Hz)");
+    /* the optimiser's infeasible message reads the same way */
+    p->design.vars[0].max = 1.5;
+    vibopt_optimizer *h = run(p, VIBOPT_EINFEASIBLE);
+    assert_non_null(strstr(vibopt_optimize_errmsg(h), " Hz (limit 6 Hz)"));
+    vibopt_optimize_free(h);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -421,6 +487,8 @@ int main(void)
         cmocka_unit_test(engine_design_should_become_feasible_and_better),
         cmocka_unit_test(engine_problem_file_should_optimise_to_a_feasible_catalogue_design),
         cmocka_unit_test(summary_should_list_variables_terms_and_constraints),
+        cmocka_unit_test(max_evaluations_should_never_be_exceeded),
+        cmocka_unit_test(check_text_should_use_the_file_units_and_name_the_subject),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

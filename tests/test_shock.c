@@ -617,6 +617,59 @@ static void shock_response_should_stay_available_for_every_shock(void **state)
     vibopt_problem_free(p);
 }
 
+/* A shock beyond the travel is marked FAIL on the console, results.json names the share
+ * peak_travel_used (contract 6.3), and the CSV holds every mount's elastic force -k d. */
+static void shock_outputs_should_mark_travel_and_hold_mount_forces(void **state)
+{
+    (void)state;
+    vibopt_problem *p = fx_engine(1);
+    run r = run_all(p);
+    const vibopt_shock_result *res = vibopt_shock_result_get(r.w, 0);
+    assert_true(res->mounts[0].utilisation[2] > 1);   /* 10 g on 6 mm: beyond the travel */
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *m = open_memstream(&buf, &len);
+    vo_summary_shock(m, p, r.w, 0);
+    fclose(m);
+    assert_non_null(strstr(buf, "FAIL (exceeds travel)"));
+    free(buf);
+    buf = NULL;
+    m = open_memstream(&buf, &len);
+    vo_json j;
+    vo_json_init(&j, m, 0);
+    vo_json_array_begin(&j, NULL);
+    vo_results_shock_json(&j, p, r.w, 0);
+    vo_json_array_end(&j);
+    fclose(m);
+    assert_non_null(strstr(buf, "\"peak_travel_used\":["));
+    free(buf);
+    char dir[] = "/tmp/vibopt-shock-XXXXXX", err[VO_ERRMSG_MAX] = "", path[512];
+    assert_non_null(mkdtemp(dir));
+    assert_int_equal(vo_csv_write_shock(p, r.w, 0, dir, err), VIBOPT_OK);
+    snprintf(path, sizeof path, "%s/shock-vertical-shock.csv", dir);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    char line[8192];
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_non_null(strstr(line, "rear-right.w,front-left.force_u,front-left.force_v,front-left.force_w"));
+    size_t rows = 0;
+    while (fgets(line, sizeof line, f)) {
+        double v[31];
+        char *s = line;
+        for (int k = 0; k < 31; k++)
+            v[k] = strtod(s, &s), s += (*s == ',');
+        /* front-left.w is column 9, its force_w column 21 */
+        assert_true(fabs(v[21] + 300e3 * v[9]) <= 1e-6 * fmax(1, fabs(v[21])));
+        rows++;
+    }
+    assert_true(rows > 50);
+    fclose(f);
+    remove(path);
+    rmdir(dir);
+    run_free(&r);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -634,6 +687,7 @@ int main(void)
         cmocka_unit_test(shock_should_report_singular_stiffness),
         cmocka_unit_test(shock_should_refuse_a_scan_of_unbounded_work),
         cmocka_unit_test(shock_should_write_csv_json_and_summary),
+        cmocka_unit_test(shock_outputs_should_mark_travel_and_hold_mount_forces),
         cmocka_unit_test(shock_response_should_stay_available_for_every_shock),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

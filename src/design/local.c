@@ -81,7 +81,9 @@ static void evaluate(vibopt_optimizer *h, const double *xr, int grad)
     size_t nf = h->nfree, ng = h->ng;
     if (h->cvalid && (!grad || h->cgrad) && memcmp(xr, h->cx, nf * sizeof(double)) == 0)
         return;
-    if (vo_opt_evals(h) >= h->budget) { /* the budget is spent: end this run, evaluate nothing */
+    /* a finite-difference gradient costs up to 2 + 2 nf evaluations (objective.c) */
+    size_t cost = grad ? 2 + 2 * nf : 1;
+    if (vo_opt_evals(h) + cost > h->budget) { /* the budget is spent: end the run, evaluate nothing */
         h->budget_hit = 1;
         if (h->cur)
             nlopt_force_stop(h->cur);
