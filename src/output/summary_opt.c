@@ -1,12 +1,15 @@
 /* summary_opt.c: the optimiser's part of the console summary. */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include "vibopt/summary.h"
 #include "model/problem_impl.h"
 #include "design/check_text.h"
-#include "output/summary.h"
 
 #define DEG (180.0 / VO_PI)
+
+/* A direction component to 3 decimals, 0 rather than "-0.000". */
+static double z3(double v) { return fabs(v) < 5e-4 ? 0.0 : v; }
 
 /* The file's quantity of a variable's parameter (VO_Q_NONE: a factor). */
 static vo_quantity var_quantity(vo_param par)
@@ -81,8 +84,8 @@ void vibopt_optimize_summary(FILE *out, const vibopt_problem *p, const vibopt_op
     summary_checks(out, p, r);
     const vibopt_tra *t = &r->final.tra;
     fprintf(out, "  torque roll axis [%.3f %.3f %.3f]; roll mode %zu (%.2f Hz) at %.2f deg "
-                 "(initial %.2f deg)\n", vo_summary_z(t->axis[0], 3), vo_summary_z(t->axis[1], 3),
-            vo_summary_z(t->axis[2], 3), t->mode + 1,
+                 "(initial %.2f deg)\n", z3(t->axis[0]), z3(t->axis[1]),
+            z3(t->axis[2]), t->mode + 1,
             t->mode_frequency_hz, t->angle * DEG, r->initial.tra.angle * DEG);
     if (r->has_catalogue) {
         fprintf(out, "  catalogue (continuous optimum objective %.6g, %s):", r->continuous.objective,
