@@ -9,6 +9,7 @@
 #include "vibopt/static.h"
 #include "vibopt/shock.h"
 #include "vibopt/harmonic.h"
+#include "vibopt/tra.h"
 #include "vibopt/objective.h"
 #include "vibopt/optimize.h"
 #include "vibopt/analysis.h"

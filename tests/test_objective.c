@@ -44,7 +44,7 @@ static void objective_should_be_zero_on_a_decoupled_layout(void **state)
     assert_true(r->terms[VIBOPT_TERM_DECOUPLING] < 1e-12);
     assert_true(r->terms[VIBOPT_TERM_CENTER_OF_STIFFNESS] < 1e-12);
     assert_true(r->terms[VIBOPT_TERM_TILT] < 1e-9);
-    assert_true(r->tra.angle < 1e-9);
+    assert_true(r->tra.roll_mode_angle < 1e-9);
     assert_true(r->objective < 1e-9);
     assert_true(r->feasible);
     vibopt_objective_free(o);
@@ -276,14 +276,17 @@ static void tra_should_be_inverse_inertia_times_crank_axis(void **state)
     /* J t must be parallel to x */
     double Jt[3];
     for (int i = 0; i < 3; i++)
-        Jt[i] = J[3 * i] * t->axis[0] + J[3 * i + 1] * t->axis[1] + J[3 * i + 2] * t->axis[2];
+        Jt[i] = J[3 * i] * t->direction[0] + J[3 * i + 1] * t->direction[1] + J[3 * i + 2] * t->direction[2];
     assert_true(fabs(Jt[1]) < 1e-12 * fabs(Jt[0]) && fabs(Jt[2]) < 1e-12 * fabs(Jt[0]));
-    assert_true(fabs(t->axis[1]) > 0.01);
-    double c = fabs(t->axis[0] * t->mode_axis[0] + t->axis[1] * t->mode_axis[1] +
-                    t->axis[2] * t->mode_axis[2]);
-    assert_true(near(t->angle, acos(fmin(c, 1)), 1e-12, 0));
+    assert_true(fabs(t->direction[1]) > 0.01);
+    double c = fabs(t->direction[0] * t->mode_axis[0] + t->direction[1] * t->mode_axis[1] +
+                    t->direction[2] * t->mode_axis[2]);
+    assert_true(near(t->roll_mode_angle, acos(fmin(c, 1)), 1e-12, 0));
+    /* the term adds the roll mode axis' offset from the COG per RMS mount distance */
+    double L = vo_body_mount_rms(vibopt_objective_design(o), 0);
+    assert_true(t->axis_offset > 0 && L > 0);
     assert_true(near(vibopt_objective_last(o)->terms[VIBOPT_TERM_TRA_ALIGNMENT],
-                     t->angle / (10 * DEG), 1e-15, 1e-12));
+                     t->roll_mode_angle / (10 * DEG) + t->axis_offset / L, 1e-15, 1e-12));
     vibopt_objective_free(o);
     vibopt_problem_free(p);
 }

@@ -10,6 +10,7 @@
 #include "vibopt/static.h"
 #include "vibopt/shock.h"
 #include "vibopt/harmonic.h"
+#include "vibopt/tra.h"
 
 /* Centre of stiffness of one body. */
 typedef struct vibopt_cos {
@@ -33,6 +34,10 @@ VIBOPT_API const vibopt_modes *vibopt_analysis_modes(const vibopt_analysis *a);
 VIBOPT_API const vibopt_static *vibopt_analysis_static(const vibopt_analysis *a);
 VIBOPT_API const vibopt_cos *vibopt_analysis_cos(const vibopt_analysis *a, size_t body);
 VIBOPT_API const char *vibopt_analysis_errmsg(const vibopt_analysis *a);
+
+/* The torque roll axis of the last run (owned by a); NULL when the problem has no engine
+ * block (problem-format 7.3). */
+VIBOPT_API const vibopt_tra *vibopt_analysis_tra(const vibopt_analysis *a);
 
 /* Shock peaks (vibopt_shock_result_get(.., i)) and harmonic sweeps of the last run. */
 VIBOPT_API const vibopt_shock *vibopt_analysis_shock(const vibopt_analysis *a);

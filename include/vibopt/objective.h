@@ -7,6 +7,7 @@
 #include "vibopt/status.h"
 #include "vibopt/problem.h"
 #include "vibopt/terms.h"
+#include "vibopt/tra.h"
 
 /* A design counts as feasible when every scaled constraint value g is <= this. */
 #define VIBOPT_FEASIBILITY_TOL 1e-6
@@ -24,16 +25,6 @@ typedef struct vibopt_check {
     int satisfied;
 } vibopt_check;
 
-/* Torque roll axis (TRA) of body 0 and the mode that rolls most about the crank axis. */
-typedef struct vibopt_tra {
-    double crank_axis[3]; /* a, unit (engine.crank_axis, default x) */
-    double axis[3];       /* TRA: J^-1 a, normalised; fixed by the inertia */
-    size_t mode;          /* mode with the largest kinetic energy in rotation about a */
-    double mode_frequency_hz;
-    double mode_axis[3];  /* unit rotation axis of that mode (rotational part of phi) */
-    double angle;         /* rad, in [0, pi/2]: angle between axis and mode_axis */
-} vibopt_tra;
-
 /* Everything one evaluation produced; owned by the objective, valid until its next call. */
 typedef struct vibopt_objective_result {
     vibopt_status status;      /* of the analyses; on failure the values are penalties */
@@ -46,7 +37,7 @@ typedef struct vibopt_objective_result {
     int feasible;              /* max g <= VIBOPT_FEASIBILITY_TOL */
     size_t nchecks;
     const vibopt_check *checks;
-    vibopt_tra tra;
+    vibopt_tra tra;            /* of engine.body (crank axis x without an engine block) */
     double shock_ratio;        /* max peak / travel over mounts, axes, shocks (0 if none) */
     double transmissibility_hz;/* frequency of the peak transmissibility (0 if none) */
 } vibopt_objective_result;

@@ -234,8 +234,7 @@ static void modal_static_terms(vibopt_objective *o, const vibopt_modes *m)
     t[VIBOPT_TERM_TILT] = (o->need_static && load < o->p->nloads)
                           ? vo_max_tilt(o->view, vibopt_static_case_get(o->stat, load)) / DEG
                           : 0;
-    vo_tra_compute(o->view, m, &o->res.tra);
-    t[VIBOPT_TERM_TRA_ALIGNMENT] = o->res.tra.angle / (10 * DEG);
+    t[VIBOPT_TERM_TRA_ALIGNMENT] = vo_term_tra_alignment(o->view, m, &o->res.tra);
 }
 
 static void finish_result(vibopt_objective *o)

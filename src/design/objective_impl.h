@@ -75,7 +75,9 @@ double vo_best_fraction(const vibopt_modes *m, size_t dof);
 double vo_term_center_of_stiffness(const vibopt_problem *p);
 int vo_center_of_stiffness_fast(const vibopt_problem *p, size_t body, double c[3]);
 double vo_term_frequency_placement(const vibopt_modes *m, const vo_band *bands, size_t nbands);
-void vo_tra_compute(const vibopt_problem *p, const vibopt_modes *m, vibopt_tra *t);
+/* vo_term_tra_alignment: the TRA of p's engine body into *t (solve/tra.c) and the term
+ * roll_mode_angle / 10 deg + axis_offset / L (L the body's RMS mount distance). */
+double vo_term_tra_alignment(const vibopt_problem *p, const vibopt_modes *m, vibopt_tra *t);
 double vo_max_tilt(const vibopt_problem *p, const vibopt_static_case *c);
 double vo_mount_deflection(const vibopt_static_case *c, size_t mount);
 

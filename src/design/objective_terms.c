@@ -96,50 +96,15 @@ double vo_term_frequency_placement(const vibopt_modes *m, const vo_band *bands, 
     return sum;
 }
 
-static double dot3(const double a[3], const double b[3])
+/* The roll mode's angle to the TRA per 10 deg plus its axis' offset from the COG per L (the
+ * RMS mount distance): the angle alone is blind to an axis parallel to the TRA that misses
+ * the COG, where a crank torque still shakes the body sideways. */
+double vo_term_tra_alignment(const vibopt_problem *p, const vibopt_modes *m, vibopt_tra *t)
 {
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static void normalise3(double v[3])
-{
-    double n = sqrt(dot3(v, v));
-    if (n > 0)
-        for (int i = 0; i < 3; i++)
-            v[i] /= n;
-}
-
-/* TRA = J^-1 a; the roll mode maximises the kinetic energy fraction (a.theta)^2 a^T J a
- * of rotation about a (phi mass-normalised, so the mode's total is 1). */
-void vo_tra_compute(const vibopt_problem *p, const vibopt_modes *m, vibopt_tra *t)
-{
-    memset(t, 0, sizeof *t);
-    if (p->nbodies == 0)
-        return;
-    const double *J = p->bodies[0].J;
-    memcpy(t->crank_axis, p->engine.crank_axis, sizeof t->crank_axis);
-    if (dot3(t->crank_axis, t->crank_axis) == 0)
-        t->crank_axis[0] = 1;
-    normalise3(t->crank_axis);
-    if (!solve3(J, t->crank_axis, t->axis))
-        memcpy(t->axis, t->crank_axis, sizeof t->axis);
-    normalise3(t->axis);
-    double Ja[3] = {dot3(J, t->crank_axis), dot3(J + 3, t->crank_axis),
-                    dot3(J + 6, t->crank_axis)};
-    double aJa = dot3(t->crank_axis, Ja), best = -1;
-    for (size_t r = 0; r < m->n; r++) {
-        const double *th = m->phi + r * m->n + 3;
-        double pr = dot3(th, t->crank_axis), e = pr * pr * aJa;
-        if (e > best && dot3(th, th) > 0) {
-            best = e;
-            t->mode = r;
-        }
-    }
-    memcpy(t->mode_axis, m->phi + t->mode * m->n + 3, sizeof t->mode_axis);
-    normalise3(t->mode_axis);
-    t->mode_frequency_hz = m->freq_hz[t->mode];
-    double c = fabs(dot3(t->axis, t->mode_axis));
-    t->angle = acos(c > 1 ? 1 : c);
+    if (vibopt_tra_compute(p, p->engine.body, m, t) != VIBOPT_OK)
+        return 0;
+    double L = vo_body_mount_rms(p, t->body);
+    return t->roll_mode_angle / (10 * DEG) + (L > 0 ? t->axis_offset / L : 0);
 }
 
 double vo_max_tilt(const vibopt_problem *p, const vibopt_static_case *c)

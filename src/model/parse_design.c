@@ -9,7 +9,7 @@
 /* ---- engine ------------------------------------------------------------------------------ */
 
 static const char *const engine_keys[] = {"cylinders", "strokes", "crank_axis", "idle", "cruise",
-                                          "orders",    "margin",  "avoid",      NULL};
+                                          "orders",    "margin",  "avoid",      "body", NULL};
 
 void vo_parse_design_defaults(vo_design *d, vo_engine *e)
 {
@@ -111,6 +111,9 @@ vibopt_status vo_parse_engine(vo_pctx *c, struct fy_node *n)
     e->cylinders = (int)cyl;
     e->strokes = (int)strokes;
     VO_TRY(vo_pdir(c, n, "crank_axis", 0, e->crank_axis, NULL));
+    /* the powertrain body whose torque roll axis is reported (bodies are read by now) */
+    VO_TRY(vo_pref(c, n, "body", "body", c->p->bodies, c->p->nbodies, sizeof *c->p->bodies, 0,
+                   &e->body, NULL));
     VO_TRY(parse_speed_band(c, n, "idle", e->idle, &e->has_idle));
     VO_TRY(parse_speed_band(c, n, "cruise", e->cruise, &e->has_cruise));
     struct fy_node *ik, *ck;

@@ -113,6 +113,7 @@ typedef struct vo_harmonic {
 /* The engine block (README 'Engine and forbidden bands'). */
 typedef struct vo_engine {
     int present;          /* 1: the file has engine: */
+    size_t body;          /* the powertrain body (body:, default the first), for the TRA */
     int cylinders, strokes; /* strokes 2 or 4 */
     double crank_axis[3]; /* unit; default x */
     double idle[2], cruise[2];   /* Hz (rpm/60); has_* says which were given */

@@ -116,6 +116,28 @@ static void static_case_json(vo_json *j, const vibopt_problem *p, const vibopt_s
     vo_json_object_end(j);
 }
 
+/* "tra" (problem-format 7.3), with an engine block only: the torque roll axis and the
+ * mode a crank torque excites most. */
+static void tra_json(vo_json *j, const vibopt_problem *p, const vibopt_analysis *a)
+{
+    const vibopt_tra *t = vibopt_analysis_tra(a);
+    if (!t)
+        return;
+    vo_json_object_begin(j, "tra");
+    vo_json_string(j, "body", p->bodies[t->body].name);
+    vo_json_vec(j, "crank_axis", t->crank_axis, 3);
+    vo_json_vec(j, "direction", t->direction, 3);
+    vo_json_number(j, "angle_to_crank", t->angle_to_crank);
+    vo_json_int(j, "roll_mode", (long long)t->roll_mode + 1);
+    vo_json_number(j, "roll_mode_frequency_hz", t->roll_mode_frequency_hz);
+    vo_json_number(j, "torque_decoupling", t->torque_decoupling);
+    vo_json_vec(j, "roll_mode_axis", t->mode_axis, 3);
+    vo_json_number(j, "roll_mode_angle", t->roll_mode_angle);
+    vo_json_number(j, "axis_offset", t->axis_offset);
+    vo_json_vec(j, "axis_point", t->axis_point, 3);
+    vo_json_object_end(j);
+}
+
 /* The keys that describe one design: shared by the top level and "initial". */
 static void design_block(vo_json *j, const vibopt_problem *p, const vibopt_analysis *a)
 {
@@ -125,6 +147,7 @@ static void design_block(vo_json *j, const vibopt_problem *p, const vibopt_analy
         vo_json_string(j, NULL, vibopt_analysis_warning(a, i));
     vo_json_array_end(j);
     modes_json(j, p, a);
+    tra_json(j, p, a);
     vo_json_array_begin(j, "static");
     for (size_t i = 0; i < p->nloads; i++)
         static_case_json(j, p, vibopt_static_case_get(vibopt_analysis_static(a), i), i);

@@ -101,6 +101,26 @@ static void cos_lines(const vibopt_problem *p, const vibopt_analysis *a, FILE *o
     }
 }
 
+/* The torque roll axis (problem-format 7.3), with an engine block only. */
+static void tra_lines(const vibopt_problem *p, const vibopt_analysis *a, FILE *out)
+{
+    const vibopt_tra *t = vibopt_analysis_tra(a);
+    if (!t)
+        return;
+    char ang[48], off[48], rma[48];
+    fprintf(out, "\nTorque roll axis of %s (crank axis [%.3f, %.3f, %.3f])\n",
+            p->bodies[t->body].name, z(t->crank_axis[0], 1e-3), z(t->crank_axis[1], 1e-3),
+            z(t->crank_axis[2], 1e-3));
+    fprintf(out, "  direction [%.3f, %.3f, %.3f], %s from the crank axis\n",
+            z(t->direction[0], 1e-3), z(t->direction[1], 1e-3), z(t->direction[2], 1e-3),
+            vo_show(ang, sizeof ang, p, VO_Q_ANGLE, t->angle_to_crank, 3));
+    fprintf(out, "  roll mode %zu (%.2f Hz) takes %.1f%% of a crank torque's energy; its axis is "
+                 "%s off the TRA and passes %s from the COG\n",
+            t->roll_mode + 1, t->roll_mode_frequency_hz, 100 * t->torque_decoupling,
+            vo_show(rma, sizeof rma, p, VO_Q_ANGLE, t->roll_mode_angle, 3),
+            vo_show(off, sizeof off, p, VO_Q_LENGTH, t->axis_offset, 3));
+}
+
 static void static_case(const vibopt_problem *p, const vibopt_static_case *c, size_t i, FILE *out)
 {
     fprintf(out, "\nStatic deflection: %s\n", p->loads[i].name);
@@ -205,6 +225,7 @@ void vibopt_summary_fprint(const vibopt_run *run, FILE *out)
     modes_table(p, vibopt_analysis_modes(a), out);
     ked_table(p, vibopt_analysis_modes(a), out);
     cos_lines(p, a, out);
+    tra_lines(p, a, out);
     for (size_t i = 0; i < p->nloads; i++)
         static_case(p, vibopt_static_case_get(vibopt_analysis_static(a), i), i, out);
     for (size_t i = 0; i < p->nshocks; i++) {

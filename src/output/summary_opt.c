@@ -85,8 +85,9 @@ void vibopt_optimize_summary(FILE *out, const vibopt_problem *p, const vibopt_op
     summary_checks(out, r);
     const vibopt_tra *t = &r->final.tra;
     fprintf(out, "  torque roll axis [%.3f %.3f %.3f]; roll mode %zu (%.2f Hz) at %.2f deg "
-                 "(initial %.2f deg)\n", t->axis[0], t->axis[1], t->axis[2], t->mode + 1,
-            t->mode_frequency_hz, t->angle * DEG, r->initial.tra.angle * DEG);
+                 "(initial %.2f deg)\n", t->direction[0], t->direction[1], t->direction[2],
+            t->roll_mode + 1, t->roll_mode_frequency_hz, t->roll_mode_angle * DEG,
+            r->initial.tra.roll_mode_angle * DEG);
     if (r->has_catalogue) {
         fprintf(out, "  catalogue (continuous optimum objective %.6g, %s):", r->continuous.objective,
                 r->continuous.feasible ? "feasible" : "infeasible");

@@ -120,6 +120,7 @@ vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p)
     vibopt_status st;
     a->p = p;
     a->nwarnings = 0;
+    a->has_tra = 0;
     if ((st = vibopt_system_assemble(a->sys, p)) != VIBOPT_OK)
         return VO_ERR(a, st, "assembly failed");
     /* static first: a singular K names its free DOFs, which is the useful message */
@@ -131,6 +132,9 @@ vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p)
         return VO_ERR(a, st, "%s", vibopt_modal_errmsg(a->modal));
     check_soft_modes(a, p);
     run_cos(a, p);
+    a->has_tra = p->engine.present && vibopt_tra_compute(p, p->engine.body,
+                                                         vibopt_modal_result(a->modal),
+                                                         &a->tra) == VIBOPT_OK;
     return run_dynamics(a, p);
 }
 
@@ -145,6 +149,10 @@ const vibopt_cos *vibopt_analysis_cos(const vibopt_analysis *a, size_t body)
     return body < a->p->nbodies ? &a->cos[body] : NULL;
 }
 const char *vibopt_analysis_errmsg(const vibopt_analysis *a) { return a->errmsg; }
+const vibopt_tra *vibopt_analysis_tra(const vibopt_analysis *a)
+{
+    return a->has_tra ? &a->tra : NULL;
+}
 
 size_t vibopt_analysis_warning_count(const vibopt_analysis *a) { return a->nwarnings; }
 const char *vibopt_analysis_warning(const vibopt_analysis *a, size_t i)

@@ -3,6 +3,7 @@
 #define VO_ANALYSIS_IMPL_H
 
 #include "vibopt/analysis.h"
+#include "vibopt/tra.h"
 #include "model/problem_impl.h"
 
 #define VO_MAX_WARNINGS 16
@@ -16,6 +17,8 @@ struct vibopt_analysis {
     vibopt_shock *shock;         /* every shock's peaks (results per shock inside) */
     vibopt_harmonic *harm;       /* every harmonic's sweep */
     int static_ok;               /* 0 when K was singular */
+    vibopt_tra tra;              /* the torque roll axis (solve/tra.c) */
+    int has_tra;                 /* 1 with an engine block */
     size_t nwarnings;
     char warnings[VO_MAX_WARNINGS][256];
     char errmsg[VO_ERRMSG_MAX];
