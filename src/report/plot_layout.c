@@ -1,4 +1,5 @@
-/* report/plot_layout.c: top and side views of the bodies with mounts and centres of stiffness. */
+/* report/plot_layout.c: top and side views of the bodies with mounts, centres of stiffness and
+ * (with an engine block) the torque roll axis and the roll mode's axis. */
 #include <math.h>
 #include <stdio.h>
 #include <plplot.h>
@@ -126,6 +127,78 @@ static void draw_design(const vo_rep *r, size_t d, const view *w)
     }
 }
 
+/* The part of the line p + s u (view coordinates, mm) inside the plot window, shrunk by 4 %
+ * so that its label stays inside: 0 when it misses the window. */
+static int clip_line(const double p[2], const double u[2], double s[2])
+{
+    PLFLT lo[2], hi[2];
+    plgvpw(&lo[0], &hi[0], &lo[1], &hi[1]);
+    s[0] = -HUGE_VAL;
+    s[1] = HUGE_VAL;
+    for (int i = 0; i < 2; i++) {
+        double m = 0.04 * (hi[i] - lo[i]), a = lo[i] + m, b = hi[i] - m;
+        if (fabs(u[i]) < 1e-12) {
+            if (p[i] < a || p[i] > b)
+                return 0;
+            continue;
+        }
+        double t0 = (a - p[i]) / u[i], t1 = (b - p[i]) / u[i];
+        s[0] = fmax(s[0], fmin(t0, t1));
+        s[1] = fmin(s[1], fmax(t0, t1));
+    }
+    return s[0] < s[1];
+}
+
+/* An axis through the global point pt along the unit vector dir, labelled at one end; seen
+ * nearly end-on (under 15 deg to the view direction) it is a ringed point. */
+static void draw_axis(const double pt[3], const double dir[3], const view *w, int style,
+                      int at_start, const char *label)
+{
+    double p[2] = {1e3 * pt[w->ax], 1e3 * pt[w->ay]}, u[2] = {dir[w->ax], dir[w->ay]}, s[2];
+    double len = sqrt(u[0] * u[0] + u[1] * u[1]);
+    if (len < sin(15 * VO_PI / 180)) {
+        PLFLT x = p[0], y = p[1];
+        plssym(0, 2.4);
+        plpoin(1, &x, &y, 4);
+        plptex(x, y, 0, 0, -0.3, label);
+        return;
+    }
+    u[0] /= len;
+    u[1] /= len;
+    if (!clip_line(p, u, s))
+        return;
+    PLFLT x[2] = {p[0] + s[0] * u[0], p[0] + s[1] * u[0]};
+    PLFLT y[2] = {p[1] + s[0] * u[1], p[1] + s[1] * u[1]};
+    pllsty(style);
+    plline(2, x, y);
+    pllsty(1);
+    if (at_start)
+        plptex(x[0], y[0], u[0], u[1], 0.0, label);
+    else
+        plptex(x[1], y[1], u[0], u[1], 1.0, label);
+}
+
+/* The TRA (fixed by the inertia: drawn once) and each design's roll mode axis. */
+static void draw_tra(const vo_rep *r, const view *w)
+{
+    for (size_t d = 0; d < r->ndesigns; d++)
+        if (!vibopt_analysis_tra(r->a[d]))
+            return;
+    size_t last = r->ndesigns - 1;
+    const vibopt_tra *t = vibopt_analysis_tra(r->a[last]);
+    plschr(0, 0.6);
+    plwidth(1.5);
+    plcol0(VO_C_PURPLE);
+    draw_axis(r->p[last]->bodies[t->body].cog, t->direction, w, 1, 0, "TRA");
+    plwidth(1.0);
+    for (size_t d = 0; d < r->ndesigns; d++) {
+        const vibopt_tra *m = vibopt_analysis_tra(r->a[d]);
+        plcol0((r->ndesigns == 2 && d == 0) ? VO_C_BEFORE : VO_C_AFTER);
+        draw_axis(m->axis_point, m->mode_axis, w, 2, 1, d == last ? "roll mode axis" : "");
+    }
+    plschr(0, 0.8);
+}
+
 static void legend_line(const vo_rep *r)
 {
     char buf[256];
@@ -160,6 +233,7 @@ vibopt_status vo_plot_layout(const vo_rep *r, size_t idx, const char *file)
         draw_bodies(r->p[0], &views[v]);
         for (size_t d = 0; d < r->ndesigns; d++)
             draw_design(r, d, &views[v]);
+        draw_tra(r, &views[v]);
         if (v == 1)
             legend_line(r);
     }

@@ -125,6 +125,7 @@ static void write_body(vo_rep *r, vo_doc *d)
     vo_rep_design(r, d);
     vo_rep_modes(r, d);
     vo_rep_cos(r, d);
+    vo_rep_tra(r, d);
     vo_rep_static(r, d);
     vo_rep_shock(r, d);
     vo_rep_harmonic(r, d);

@@ -120,6 +120,7 @@ void vo_rep_problem(vo_rep *r, vo_doc *d);
 void vo_rep_design(vo_rep *r, vo_doc *d);
 void vo_rep_modes(vo_rep *r, vo_doc *d);
 void vo_rep_cos(vo_rep *r, vo_doc *d);
+void vo_rep_tra(vo_rep *r, vo_doc *d);  /* report_tra.c; nothing without an engine block */
 void vo_rep_static(vo_rep *r, vo_doc *d);
 void vo_rep_shock(vo_rep *r, vo_doc *d);
 void vo_rep_harmonic(vo_rep *r, vo_doc *d);
