@@ -71,5 +71,26 @@ r = [c["bodies"][0]["rotation"][1] for c in s]
 assert r[0] != 0 and abs(r[1] - r[0]) < 1e-15 and abs(r[2] - r[0]) < 1e-15, r
 PY
 
+# the torque roll axis in every analysis with an engine block (contract 7.3): the optimised
+# engine example reports it for both designs, the FWD pendulum example in an analysis
+python3 - "$T/blas1/results.json" <<'PY' && ok "engine.problem: \"tra\" for the optimised and the initial design" || bad "engine.problem: no \"tra\""
+import json, sys
+r = json.load(open(sys.argv[1]))
+for t in (r["tra"], r["initial"]["tra"]):
+    assert set(t) >= {"direction", "angle_to_crank", "roll_mode", "torque_decoupling",
+                      "roll_mode_angle", "axis_offset"}, t
+PY
+expect_rc 0 "the FWD pendulum example is valid" "$VIBOPT" --check problems/fwd-pendulum.problem
+grep -q "warning" "$T/err" && bad "fwd-pendulum.problem warned: $(cat "$T/err")" || ok "fwd-pendulum.problem: no warning"
+expect_rc 0 "the FWD pendulum example analyses" "$VIBOPT" --analyze --quiet --no-plots problems/fwd-pendulum.problem --out "$T/fwd"
+python3 - "$T/fwd/results.json" <<'PY' && ok "fwd-pendulum: \"tra\" with a unit direction and torque_decoupling in (0, 1]" || bad "fwd-pendulum: \"tra\""
+import json, math, sys
+t = json.load(open(sys.argv[1]))["tra"]
+d = t["direction"]
+assert abs(math.sqrt(sum(x * x for x in d)) - 1) < 1e-9, d
+assert d[1] > 0 and 0 < t["torque_decoupling"] <= 1, t   # crank along y: signed towards +y
+assert 1 <= t["roll_mode"] <= 6 and t["axis_offset"] >= 0 and 0 <= t["roll_mode_angle"] <= math.pi / 2, t
+PY
+
 if [ "$fails" -ne 0 ]; then echo "honest.sh: $fails failure(s)"; exit 1; fi
 echo "honest.sh: all passed"
