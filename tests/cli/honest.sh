@@ -91,6 +91,16 @@ assert abs(math.sqrt(sum(x * x for x in d)) - 1) < 1e-9, d
 assert d[1] > 0 and 0 < t["torque_decoupling"] <= 1, t   # crank along y: signed towards +y
 assert 1 <= t["roll_mode"] <= 6 and t["axis_offset"] >= 0 and 0 <= t["roll_mode_angle"] <= math.pi / 2, t
 PY
+python3 - "$T/fwd/results.json" "$T/fwd/report.md" <<'PY' && ok "fwd-pendulum: the report's TRA table in mm and deg as in results.json" || bad "fwd-pendulum: report TRA table"
+import json, math, sys
+t = json.load(open(sys.argv[1]))["tra"]
+md = open(sys.argv[2]).read()
+row = next(l for l in md.split("\n")[md.split("\n").index("## Torque roll axis"):] if l.startswith("| design |") and "[" in l)
+cells = [c.strip() for c in row.strip("|").split("|")]
+assert cells[3] == "%d (%.2f Hz)" % (t["roll_mode"], t["roll_mode_frequency_hz"]), cells
+assert cells[5] == "%.2f" % math.degrees(t["roll_mode_angle"]), cells
+assert cells[6] == "%.3g" % (1e3 * t["axis_offset"]), cells
+PY
 
 if [ "$fails" -ne 0 ]; then echo "honest.sh: $fails failure(s)"; exit 1; fi
 echo "honest.sh: all passed"
