@@ -3,6 +3,7 @@
 #define VO_ANALYSIS_IMPL_H
 
 #include "vibopt/analysis.h"
+#include "vibopt/tra.h"
 #include "model/problem_impl.h"
 
 #define VO_MAX_WARNINGS 16
@@ -18,6 +19,8 @@ struct vibopt_analysis {
     int static_ok;               /* 0 when K was singular */
     unsigned select;             /* VIBOPT_ANALYSIS_* bits the runs compute */
     unsigned valid;              /* bits whose results belong to the last run */
+    vibopt_tra tra;              /* the torque roll axis (solve/tra.c) */
+    int has_tra;                 /* 1 with an engine block */
     size_t nwarnings;
     char warnings[VO_MAX_WARNINGS][256];
     char errmsg[VO_ERRMSG_MAX];
