@@ -312,7 +312,7 @@ static void report_should_show_the_optimisation_when_optimised(void **state)
              5e-4 * fabs(scale * o->vars[i].final) + 1e-9, o->vars[i].name);
     }
     char cell[128];
-    assert_true(md_cell(md, "### Constraints", 0, 5, cell, sizeof cell));
+    assert_true(md_cell(md, "### Constraints", 0, 6, cell, sizeof cell));
     assert_true(strstr(cell, "pass") || strstr(cell, "FAIL"));
     free(md);
     fixture_free(&f);

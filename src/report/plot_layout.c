@@ -1,6 +1,7 @@
 /* report/plot_layout.c: top and side views of the bodies with mounts and centres of stiffness. */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 #include <plplot.h>
 #include "solve/analysis_impl.h"
 #include "report/report_impl.h"
@@ -24,13 +25,19 @@ typedef struct view {
     const char *title, *xl, *yl;
 } view;
 
-static void add(double *v, size_t *n, size_t max, double x)
+/* A length (m) in the file's length unit: the views are drawn in it. */
+static double len(const vo_rep *r, double si)
 {
-    if (*n < max && isfinite(x))
-        v[(*n)++] = 1e3 * x;
+    return vo_show_value(r->p[0], VO_Q_LENGTH, si);
 }
 
-/* Axis ranges (mm) holding every mount, COG, COS and body outline of every design. */
+static void add(const vo_rep *r, double *v, size_t *n, size_t max, double x)
+{
+    if (*n < max && isfinite(x))
+        v[(*n)++] = len(r, x);
+}
+
+/* Axis ranges (file units) holding every mount, COG, COS and body outline of every design. */
 static void view_range(const vo_rep *r, const view *w, double lim[4])
 {
     enum { MAX = 512 };
@@ -39,19 +46,19 @@ static void view_range(const vo_rep *r, const view *w, double lim[4])
     for (size_t d = 0; d < r->ndesigns; d++) {
         const vibopt_problem *p = r->p[d];
         for (size_t i = 0; i < p->nmounts; i++) {
-            add(xs, &nx, MAX, p->mounts[i].pos[w->ax]);
-            add(ys, &ny, MAX, p->mounts[i].pos[w->ay]);
+            add(r, xs, &nx, MAX, p->mounts[i].pos[w->ax]);
+            add(r, ys, &ny, MAX, p->mounts[i].pos[w->ay]);
         }
         for (size_t b = 0; b < p->nbodies; b++) {
             double h[3];
             body_box(&p->bodies[b], h);
             const vibopt_cos *c = vibopt_analysis_cos(r->a[d], b);
-            add(xs, &nx, MAX, p->bodies[b].cog[w->ax] - h[w->ax]);
-            add(xs, &nx, MAX, p->bodies[b].cog[w->ax] + h[w->ax]);
-            add(ys, &ny, MAX, p->bodies[b].cog[w->ay] - h[w->ay]);
-            add(ys, &ny, MAX, p->bodies[b].cog[w->ay] + h[w->ay]);
-            add(xs, &nx, MAX, c->position[w->ax]);
-            add(ys, &ny, MAX, c->position[w->ay]);
+            add(r, xs, &nx, MAX, p->bodies[b].cog[w->ax] - h[w->ax]);
+            add(r, xs, &nx, MAX, p->bodies[b].cog[w->ax] + h[w->ax]);
+            add(r, ys, &ny, MAX, p->bodies[b].cog[w->ay] - h[w->ay]);
+            add(r, ys, &ny, MAX, p->bodies[b].cog[w->ay] + h[w->ay]);
+            add(r, xs, &nx, MAX, c->position[w->ax]);
+            add(r, ys, &ny, MAX, c->position[w->ay]);
         }
     }
     vo_plot_range(xs, nx, 0.12, &lim[0], &lim[1]);
@@ -59,13 +66,14 @@ static void view_range(const vo_rep *r, const view *w, double lim[4])
     vo_plot_range(ys, ny, 0.12, &lim[2], &lim[3]);
 }
 
-static void draw_bodies(const vibopt_problem *p, const view *w)
+static void draw_bodies(const vo_rep *r, const view *w)
 {
+    const vibopt_problem *p = r->p[0];
     for (size_t b = 0; b < p->nbodies; b++) {
         double h[3];
         body_box(&p->bodies[b], h);
-        double cx = 1e3 * p->bodies[b].cog[w->ax], cy = 1e3 * p->bodies[b].cog[w->ay];
-        double hx = 1e3 * h[w->ax], hy = 1e3 * h[w->ay];
+        double cx = len(r, p->bodies[b].cog[w->ax]), cy = len(r, p->bodies[b].cog[w->ay]);
+        double hx = len(r, h[w->ax]), hy = len(r, h[w->ay]);
         PLFLT x[5] = {cx - hx, cx + hx, cx + hx, cx - hx, cx - hx};
         PLFLT y[5] = {cy - hy, cy - hy, cy + hy, cy + hy, cy - hy};
         plcol0(VO_C_LIGHT);
@@ -75,7 +83,6 @@ static void draw_bodies(const vibopt_problem *p, const view *w)
         plcol0(VO_C_FG);
         plssym(0, 2.0);
         plpoin(1, &cx, &cy, 2);
-        plptex(cx, cy - 0.06 * (hy > 0 ? hy : 1), 0, 0, 0.5, "COG");
     }
 }
 
@@ -97,18 +104,13 @@ static void draw_design(const vo_rep *r, size_t d, const view *w)
     int last = d + 1 == r->ndesigns;
     plcol0(col);
     for (size_t i = 0; i < p->nmounts; i++) {
-        PLFLT x = 1e3 * p->mounts[i].pos[w->ax], y = 1e3 * p->mounts[i].pos[w->ay];
+        PLFLT x = len(r, p->mounts[i].pos[w->ax]), y = len(r, p->mounts[i].pos[w->ay]);
         plssym(0, 1.6);
         plpoin(1, &x, &y, last ? 17 : 4);
-        if (last && !hidden_behind(p, i, w)) {
-            plschr(0, 0.6);
-            plptex(x, y, 0, 0, -0.15, p->mounts[i].name);
-            plschr(0, 0.8);
-        }
         if (last && r->ndesigns == 2) {
             /* where the mount moved from */
-            PLFLT lx[2] = {1e3 * r->p[0]->mounts[i].pos[w->ax], x};
-            PLFLT ly[2] = {1e3 * r->p[0]->mounts[i].pos[w->ay], y};
+            PLFLT lx[2] = {len(r, r->p[0]->mounts[i].pos[w->ax]), x};
+            PLFLT ly[2] = {len(r, r->p[0]->mounts[i].pos[w->ay]), y};
             pllsty(3);
             plline(2, lx, ly);
             pllsty(1);
@@ -118,12 +120,78 @@ static void draw_design(const vo_rep *r, size_t d, const view *w)
         const vibopt_cos *c = vibopt_analysis_cos(r->a[d], b);
         if (!c->ok)
             continue;
-        PLFLT x = 1e3 * c->position[w->ax], y = 1e3 * c->position[w->ay];
+        PLFLT x = len(r, c->position[w->ax]), y = len(r, c->position[w->ay]);
         PLFLT x0, x1, y0, y1;
         plgvpw(&x0, &x1, &y0, &y1);
         vo_plot_diamond(x, y, 0.018 * (x1 - x0), 0.018 * (y1 - y0), last);
-        plptex(x - 0.025 * (x1 - x0), y, 0, 0, 1, "CoS");
     }
+}
+
+/* Length of the prefix of a and b up to and including their last common '-' or '_'. */
+static size_t name_stem(const char *a, const char *b)
+{
+    size_t n = 0;
+    for (size_t i = 0; a[i] && a[i] == b[i]; i++)
+        if (a[i] == '-' || a[i] == '_')
+            n = i + 1;
+    return n;
+}
+
+/* The names of the mounts of p at mount i's point in this view ("front-left/right" for a
+ * mirror pair seen from the side); 0 when an earlier mount carries the label. */
+static int mount_names(const vibopt_problem *p, size_t i, const view *w, char *out, size_t len)
+{
+    const char *first = p->mounts[i].name;
+    if (hidden_behind(p, i, w))
+        return 0;
+    snprintf(out, len, "%s", first);
+    for (size_t j = i + 1; j < p->nmounts; j++)
+        if (fabs(p->mounts[j].pos[w->ax] - p->mounts[i].pos[w->ax]) < 0.02 &&
+            fabs(p->mounts[j].pos[w->ay] - p->mounts[i].pos[w->ay]) < 0.02) {
+            size_t used = strlen(out), stem = name_stem(first, p->mounts[j].name);
+            snprintf(out + used, len - used, "%s%s", stem ? "/" : ", ",
+                     p->mounts[j].name + stem);
+        }
+    return 1;
+}
+
+/* Every label of the view, after the markers are drawn: COG above its cross, CoS below its
+ * diamond, each mount's name beside it, none over another or over a marker. */
+static void draw_labels(const vo_rep *r, const view *w, int nx, int ny)
+{
+    vo_labels L;
+    const vibopt_problem *p = r->p[r->ndesigns - 1];
+    const vibopt_analysis *a = r->a[r->ndesigns - 1];
+    char names[256];
+    vo_labels_init(&L, 0.65, nx, ny); /* one character size for every label */
+    for (size_t d = 0; d < r->ndesigns; d++)
+        for (size_t i = 0; i < r->p[d]->nmounts; i++)
+            vo_labels_marker(&L, len(r, r->p[d]->mounts[i].pos[w->ax]),
+                             len(r, r->p[d]->mounts[i].pos[w->ay]), 1.3, 0.8);
+    for (size_t b = 0; b < p->nbodies; b++) {
+        const vibopt_cos *c = vibopt_analysis_cos(a, b);
+        vo_labels_marker(&L, len(r, p->bodies[b].cog[w->ax]), len(r, p->bodies[b].cog[w->ay]),
+                         1.7, 1.0);
+        if (c->ok)
+            vo_labels_marker(&L, len(r, c->position[w->ax]), len(r, c->position[w->ay]), 1.0,
+                             0.6);
+    }
+    plcol0(VO_C_FG);
+    for (size_t b = 0; b < p->nbodies; b++)
+        vo_labels_put(&L, len(r, p->bodies[b].cog[w->ax]), len(r, p->bodies[b].cog[w->ay]),
+                      "COG", "aegrlbfh");
+    plcol0(VO_C_AFTER);
+    for (size_t b = 0; b < p->nbodies; b++) {
+        const vibopt_cos *c = vibopt_analysis_cos(a, b);
+        if (c->ok)
+            vo_labels_put(&L, len(r, c->position[w->ax]), len(r, c->position[w->ay]), "CoS",
+                          "bfhlrage");
+    }
+    for (size_t i = 0; i < p->nmounts; i++)
+        if (mount_names(p, i, w, names, sizeof names))
+            vo_labels_put(&L, len(r, p->mounts[i].pos[w->ax]), len(r, p->mounts[i].pos[w->ay]),
+                          names, "rlaebfgh");
+    plschr(0, 0.8);
 }
 
 static void legend_line(const vo_rep *r)
@@ -145,8 +213,9 @@ vibopt_status vo_plot_layout(const vo_rep *r, size_t idx, const char *file)
 {
     (void)idx;
     static const view views[2] = {
-        {0, 1, "Top view (looking down -z)", "x (mm)", "y (mm)"},
-        {0, 2, "Side view (looking along +y)", "x (mm)", "z (mm)"}};
+        {0, 1, "Top view (looking down -z)", "x (@L)", "y (@L)"},
+        {0, 2, "Side view (looking along +y)", "x (@L)", "z (@L)"}};
+    char xl[32], yl[32];
     vo_plot pl;
     vibopt_status st = vo_plot_begin(&pl, r->dir, file, 1000, 480, 2, 1, r->err);
     if (st != VIBOPT_OK)
@@ -155,11 +224,16 @@ vibopt_status vo_plot_layout(const vo_rep *r, size_t idx, const char *file)
         double lim[4];
         view_range(r, &views[v], lim);
         plcol0(VO_C_FG);
+        plsxax(6, 0); /* plain tick labels (-250, 0, 250), no "x10^3" */
+        plsyax(6, 0);
         plenv(lim[0], lim[1], lim[2], lim[3], 1, 0);
-        pllab(views[v].xl, views[v].yl, views[v].title);
-        draw_bodies(r->p[0], &views[v]);
+        vo_rep_unitstr(xl, sizeof xl, r->p[0], views[v].xl);
+        vo_rep_unitstr(yl, sizeof yl, r->p[0], views[v].yl);
+        pllab(xl, yl, views[v].title);
+        draw_bodies(r, &views[v]);
         for (size_t d = 0; d < r->ndesigns; d++)
             draw_design(r, d, &views[v]);
+        draw_labels(r, &views[v], 2, 1);
         if (v == 1)
             legend_line(r);
     }

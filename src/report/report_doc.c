@@ -1,4 +1,5 @@
 /* report/report_doc.c: one document written twice, as self-contained HTML and as Markdown. */
+#include <ctype.h>
 #include <stdarg.h>
 #include <string.h>
 #include "report/report_impl.h"
@@ -9,6 +10,7 @@ static const char doc_css[] =
     "h1{border-bottom:2px solid #335;padding-bottom:.2em}h2{margin-top:1.6em;color:#335;"
     "border-bottom:1px solid #ccd}h3{color:#446}"
     "table{border-collapse:collapse;margin:.5em 0 1em;font-size:.9em}"
+    ".scroll{max-width:100%;overflow-x:auto}"
     "th,td{border:1px solid #ccd;padding:.2em .5em;text-align:right;white-space:nowrap}"
     "th{background:#eef}td:first-child,th:first-child{text-align:left}"
     "tr:nth-child(even) td{background:#f8f8fc}"
@@ -16,6 +18,25 @@ static const char doc_css[] =
     ".plot{margin:1em 0}.plot svg{max-width:100%;height:auto}"
     ".caption{font-size:.85em;color:#555}code{font-size:.9em}"
     "nav a{margin-right:1em}";
+
+/* Remove the sign of every printed negative zero ("-0", "-0.00", "[-0.0, 1]"): a value that
+ * rounds to zero reads as 0 in the report, whatever its sign before rounding. */
+static void no_negative_zero(char *s)
+{
+    for (char *m = strchr(s, '-'); m; m = strchr(m + 1, '-')) {
+        if (m > s && (isalnum((unsigned char)m[-1]) || m[-1] == '.'))
+            continue; /* an exponent (1e-05), a name (front-left), a range (2-3) */
+        char *e = m + 1;
+        if (*e != '0')
+            continue;
+        while (*e == '0' || *e == '.')
+            e++;
+        if (isdigit((unsigned char)*e) || *e == 'e' || e == m + 1)
+            continue;
+        memmove(m, m + 1, strlen(m));
+        m = m > s ? m - 1 : s;
+    }
+}
 
 static void html_text(FILE *f, const char *s)
 {
@@ -87,6 +108,7 @@ void vo_doc_para(vo_doc *d, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
+    no_negative_zero(buf);
     fputs("<p>", d->html);
     html_text(d->html, buf);
     fputs("</p>\n", d->html);
@@ -112,7 +134,7 @@ void vo_doc_table(vo_doc *d)
         vo_doc_table_end(d);
     d->in_table = 1;
     d->ncells = 0;
-    fputs("<table>\n", d->html);
+    fputs("<div class=\"scroll\"><table>\n", d->html);
 }
 
 void vo_doc_cell(vo_doc *d, const char *fmt, ...)
@@ -121,15 +143,16 @@ void vo_doc_cell(vo_doc *d, const char *fmt, ...)
         return;
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(d->cells[d->ncells++], VO_DOC_CELL, fmt, ap);
+    vsnprintf(d->cells[d->ncells], VO_DOC_CELL, fmt, ap);
     va_end(ap);
+    no_negative_zero(d->cells[d->ncells++]);
 }
 
 static const char *cell_class(const char *s)
 {
     if (!strcmp(s, "pass") || !strcmp(s, "yes"))
         return " class=\"pass\"";
-    if (!strcmp(s, "FAIL") || !strcmp(s, "no"))
+    if (strstr(s, "FAIL") || !strcmp(s, "no"))
         return " class=\"fail\"";
     return "";
 }
@@ -172,7 +195,7 @@ void vo_doc_table_end(vo_doc *d)
 {
     if (d->ncells)
         vo_doc_row(d);
-    fputs("</table>\n", d->html);
+    fputs("</table></div>\n", d->html);
     fputc('\n', d->md);
     d->in_table = 0;
 }

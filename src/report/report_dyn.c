@@ -6,38 +6,34 @@
 #include "solve/analysis_impl.h"
 #include "report/report_impl.h"
 
-#define MM 1e3
-#define DEG (180.0 / VO_PI)
-
 static void shock_mounts(const vo_rep *r, size_t idx, vo_doc *d)
 {
-    static const char *const h[] = {"mount", "design", "peak u (mm)", "v", "w", "travel u (mm)",
-                                    "v", "w", "of travel (%)", "within travel", NULL};
-    vo_doc_table_head(d, h);
+    static const char *const h[] = {"mount", "design", "peak u (@L)", "v", "w", "travel u (@L)",
+                                    "v", "w", "travel used u (%)", "v", "w", "within travel",
+                                    NULL};
+    const vibopt_problem *p = r->p[0];
+    vo_rep_head(d, p, h);
     for (size_t m = 0; m < r->p[0]->nmounts; m++)
         for (size_t k = 0; k < r->ndesigns; k++) {
             const vibopt_shock_result *s = vibopt_shock_result_get(r->shock[k], idx);
             const vibopt_shock_mount_peak *pk = &s->mounts[m];
             const vo_mount *mt = &r->p[k]->mounts[m];
-            double use = 0;
             vo_doc_cell(d, "%s", mt->name);
             vo_doc_cell(d, "%s", r->label[k]);
-            for (int i = 0; i < 3; i++)
-                vo_doc_cell(d, "%.3f", MM * pk->peak_deflection[i]);
+            vo_rep_cells3(d, p, VO_Q_LENGTH, pk->peak_deflection, VO_RES_FINE);
+            double used[3];
+            vo_travel t = {{0, 0, 0}, {0, 0, 0}};
             for (int i = 0; i < 3; i++) {
-                if (pk->has_travel)
-                    vo_doc_cell(d, "%.1f", MM * mt->travel[i]);
-                else
+                /* the solver measures the peak |deflection| against the nearer limit */
+                if (pk->has_travel && mt->travel[i] > 0) {
+                    vo_rep_cell(d, p, VO_Q_LENGTH, mt->travel[i], VO_RES_LEN);
+                    t.hi[i] = mt->travel[i];
+                } else {
                     vo_doc_cell(d, "-");
-                use = fmax(use, pk->utilisation[i]);
+                }
+                used[i] = pk->utilisation[i] < 0 ? 0 : pk->utilisation[i];
             }
-            if (pk->has_travel) {
-                vo_doc_cell(d, "%.1f", 100 * use);
-                vo_doc_cell(d, "%s", use <= 1 ? "pass" : "FAIL");
-            } else {
-                vo_doc_cell(d, "-");
-                vo_doc_cell(d, "-");
-            }
+            vo_rep_travel_cells(d, pk->has_travel, &t, used);
             vo_doc_row(d);
         }
     vo_doc_table_end(d);
@@ -45,18 +41,17 @@ static void shock_mounts(const vo_rep *r, size_t idx, vo_doc *d)
 
 static void shock_bodies(const vo_rep *r, size_t idx, vo_doc *d)
 {
-    static const char *const h[] = {"body", "design", "peak x (mm)", "y", "z", "peak rx (deg)",
+    static const char *const h[] = {"body", "design", "peak x (@L)", "y", "z", "peak rx (@A)",
                                     "ry", "rz", NULL};
-    vo_doc_table_head(d, h);
+    const vibopt_problem *p = r->p[0];
+    vo_rep_head(d, p, h);
     for (size_t b = 0; b < r->p[0]->nbodies; b++)
         for (size_t k = 0; k < r->ndesigns; k++) {
             const vibopt_shock_result *s = vibopt_shock_result_get(r->shock[k], idx);
             vo_doc_cell(d, "%s", r->p[k]->bodies[b].name);
             vo_doc_cell(d, "%s", r->label[k]);
-            for (int i = 0; i < 3; i++)
-                vo_doc_cell(d, "%.3f", MM * s->bodies[b].peak_translation[i]);
-            for (int i = 0; i < 3; i++)
-                vo_doc_cell(d, "%.4f", DEG * s->bodies[b].peak_rotation[i]);
+            vo_rep_cells3(d, p, VO_Q_LENGTH, s->bodies[b].peak_translation, VO_RES_FINE);
+            vo_rep_cells3(d, p, VO_Q_ANGLE, s->bodies[b].peak_rotation, VO_RES_ANGLE);
             vo_doc_row(d);
         }
     vo_doc_table_end(d);
@@ -87,7 +82,8 @@ void vo_rep_shock(vo_rep *r, vo_doc *d)
         snprintf(title, sizeof title, "Shock %s", s->name);
         snprintf(id, sizeof id, "shock-%zu", i + 1);
         vo_doc_heading(d, 2, id, title);
-        vo_doc_para(d, "Peaks over [0, %.3f s] of the response from rest.",
+        vo_doc_para(d, "Peaks over [0, %.3f s] of the response from rest. Travel used is the "
+                    "peak |deflection| over the nearer limit of each axis; FAIL beyond 100 %%.",
                     vibopt_shock_result_get(r->shock[r->ndesigns - 1], i)->t_end);
         shock_mounts(r, i, d);
         shock_bodies(r, i, d);
@@ -111,8 +107,9 @@ static void harmonic_peaks(const vo_rep *r, size_t idx, vo_doc *d)
             vo_doc_cell(d, "%s", lab);
             vo_doc_cell(d, "%s", r->label[k]);
             vo_doc_cell(d, "%.3f", x->peaks[k6].frequency_hz);
-            vo_doc_cell(d, "%.4g", (rot ? DEG : MM) * x->peaks[k6].amplitude);
-            vo_doc_cell(d, "%s", rot ? "deg" : "mm");
+            vo_quantity q = rot ? VO_Q_ANGLE : VO_Q_LENGTH;
+            vo_doc_cell(d, "%.4g", vo_show_value(r->p[0], q, x->peaks[k6].amplitude));
+            vo_doc_cell(d, "%s", vo_show_unit(r->p[0], q));
             vo_doc_row(d);
         }
     vo_doc_table_end(d);
@@ -120,19 +117,23 @@ static void harmonic_peaks(const vo_rep *r, size_t idx, vo_doc *d)
 
 static void harmonic_mounts(const vo_rep *r, size_t idx, vo_doc *d)
 {
-    static const char *const h[] = {"mount", "design", "peak force u (N)", "v", "w",
+    static const char *const h[] = {"mount", "design", "peak force u (@F)", "v", "w",
                                     "peak transmissibility", "at (Hz)", NULL};
-    vo_doc_table_head(d, h);
+    vo_rep_head(d, r->p[0], h);
     for (size_t m = 0; m < r->p[0]->nmounts; m++)
         for (size_t k = 0; k < r->ndesigns; k++) {
             const vibopt_harmonic_result *x = vibopt_harmonic_result_get(r->harm[k], idx);
             const vibopt_harmonic_mount_peak *pk = &x->mounts[m];
             vo_doc_cell(d, "%s", r->p[k]->mounts[m].name);
             vo_doc_cell(d, "%s", r->label[k]);
-            for (int i = 0; i < 3; i++)
-                vo_doc_cell(d, "%.1f", pk->peak_force[i]);
-            vo_doc_cell(d, "%.3f", pk->peak_transmissibility);
-            vo_doc_cell(d, "%.2f", pk->frequency_of_transmissibility);
+            vo_rep_cells3(d, r->p[0], VO_Q_FORCE, pk->peak_force, 0.1);
+            if (isfinite(pk->peak_transmissibility)) {
+                vo_doc_cell(d, "%.3f", pk->peak_transmissibility);
+                vo_doc_cell(d, "%.2f", pk->frequency_of_transmissibility);
+            } else { /* no force part in the excitation: no ratio to show */
+                vo_doc_cell(d, "-");
+                vo_doc_cell(d, "-");
+            }
             vo_doc_row(d);
         }
     vo_doc_table_end(d);

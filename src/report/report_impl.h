@@ -51,6 +51,38 @@ void vo_doc_table_head(vo_doc *d, const char *const *h);
 /* A plot file (DIR/file, SVG) inlined into the HTML and linked from the Markdown. */
 void vo_doc_plot(vo_doc *d, const char *file, const char *caption);
 
+/* ---- numbers in the file's units (report_units.c, on model/display.c) ---- */
+/* Decimals that show a step of res (SI, e.g. 1e-6 m) in p's unit of q: 3 in mm, 6 in m. */
+int vo_rep_decimals(const vibopt_problem *p, vo_quantity q, double res);
+/* SI value si of quantity q in p's unit, with vo_rep_decimals(res) decimals, into buf. */
+const char *vo_rep_num(char *buf, size_t len, const vibopt_problem *p, vo_quantity q,
+                       double si, double res);
+/* A table cell (or three) holding vo_rep_num. */
+void vo_rep_cell(vo_doc *d, const vibopt_problem *p, vo_quantity q, double si, double res);
+void vo_rep_cells3(vo_doc *d, const vibopt_problem *p, vo_quantity q, const double *si,
+                   double res);
+/* text with every unit token replaced by p's unit: @L length, @K stiffness, @C damping,
+ * @F force, @M moment, @A angle, @m mass, @I inertia, @a acceleration, @T time,
+ * @U unbalance ("x (@L)" -> "x (mm)"). */
+void vo_rep_unitstr(char *out, size_t len, const vibopt_problem *p, const char *text);
+/* vo_doc_table_head with the tokens of vo_rep_unitstr replaced. */
+void vo_rep_head(vo_doc *d, const vibopt_problem *p, const char *const *h);
+
+/* The engine's firing-frequency order, cylinders * 2 / strokes (what "firing" resolves to). */
+double vo_rep_firing_order(const vo_engine *e);
+
+/* Per axis the signed travel used in % (+ jounce, - rebound) with "FAIL" beyond 100 %,
+ * then pass/FAIL over the axes; "-" where there is no limit (report_modes.c). */
+void vo_rep_travel_cells(vo_doc *d, int has_travel, const vo_travel *t, const double *used);
+
+/* Resolutions (SI) of the report's tables: 0.001 mm, 0.1 mm, 0.1 N/mm, 0.0001 deg ... */
+#define VO_RES_FINE 1e-6
+#define VO_RES_LEN 1e-4
+#define VO_RES_K 100.0
+#define VO_RES_C 1.0
+#define VO_RES_ANGLE (1e-4 * VO_PI / 180)
+#define VO_RES_ANGLE_DESIGN (1e-2 * VO_PI / 180)
+
 /* ---- PLplot on a private stream (plot.c) ---- */
 typedef struct vo_plot {
     int old_stream, stream;
@@ -64,6 +96,34 @@ vibopt_status vo_plot_begin(vo_plot *pl, const char *dir, const char *name, int 
                             int nx, int ny, char *err);
 /* Finish the plot, restore the caller's stream and rename the file into place. */
 vibopt_status vo_plot_end(vo_plot *pl, char *err);
+
+/* ---- labels that keep off each other and the markers (plot_labels.c) ---- */
+#define VO_LABEL_BOXES 256
+
+typedef struct vo_lbox {
+    double x0, x1, y0, y1;       /* world units */
+} vo_lbox;
+
+typedef struct vo_labels {
+    size_t n;
+    vo_lbox box[VO_LABEL_BOXES]; /* markers and labels placed so far */
+    double cw, ch;               /* one character's width and line height, world units */
+    double lim[4];               /* the window: xmin, xmax, ymin, ymax */
+} vo_labels;
+
+/* Start placing labels of character scale chr in the current PLplot viewport (the page
+ * has nx x ny subpages); vo_labels_setup does the same from given sizes (no PLplot). */
+void vo_labels_init(vo_labels *L, double chr, int nx, int ny);
+void vo_labels_setup(vo_labels *L, double cw, double ch, const double lim[4]);
+/* Keep labels off a marker at (x, y) of half sizes rx, ry (in character sizes). */
+void vo_labels_marker(vo_labels *L, double x, double y, double rx, double ry);
+/* The area box b shares with everything placed so far. */
+double vo_labels_overlap(const vo_labels *L, const vo_lbox *b);
+/* Place a label of nchars beside (x, y): the first free place in order ("rlab...": right,
+ * left, above, below; e f above and below starting at x, g h ending at x), else the place
+ * inside the window that overlaps least; it is then taken. vo_labels_put also draws text. */
+vo_lbox vo_labels_place(vo_labels *L, double x, double y, size_t nchars, const char *order);
+void vo_labels_put(vo_labels *L, double x, double y, const char *text, const char *order);
 
 /* Palette indices set by vo_plot_begin. */
 enum {

@@ -15,15 +15,22 @@ typedef struct stage {
     const vibopt_check *checks;
 } stage;
 
-/* Display scale and unit of a constraint value. */
-static double cons_scale(int cons, const char **unit)
+/* The quantity of a constraint's value: Hz for frequencies and band depths, the file's
+ * length and angle units, percent for the fractions (decoupling, travel, shock). */
+static vo_quantity cons_quantity(int cons)
 {
     switch (cons) {
-    case VIBOPT_CONS_FREQUENCY: *unit = "Hz"; return 1;
-    case VIBOPT_CONS_STATIC_DEFLECTION: *unit = "mm"; return 1e3;
-    case VIBOPT_CONS_TILT: *unit = "deg"; return 180.0 / VO_PI;
-    default: *unit = "%"; return 100;
+    case VIBOPT_CONS_FREQUENCY:
+    case VIBOPT_CONS_BANDS: return VO_Q_NONE;
+    case VIBOPT_CONS_STATIC_DEFLECTION: return VO_Q_LENGTH;
+    case VIBOPT_CONS_TILT: return VO_Q_ANGLE;
+    default: return VO_Q_PERCENT;
     }
+}
+
+static void cons_value(vo_doc *d, const vibopt_problem *p, int cons, double si)
+{
+    vo_doc_cell(d, "%.4g", vo_show_value(p, cons_quantity(cons), si));
 }
 
 static void terms_table(vo_doc *d, const int *enabled, const double *weights, const stage *s,
@@ -58,7 +65,8 @@ static void terms_table(vo_doc *d, const int *enabled, const double *weights, co
     vo_doc_table_end(d);
 }
 
-static void checks_table(vo_doc *d, const stage *s, size_t ns, const char *const *labels)
+static void checks_table(vo_doc *d, const vibopt_problem *p, const stage *s, size_t ns,
+                         const char *const *labels)
 {
     if (!s[0].nchecks) {
         vo_doc_para(d, "No constraints.");
@@ -66,6 +74,7 @@ static void checks_table(vo_doc *d, const stage *s, size_t ns, const char *const
     }
     vo_doc_table(d);
     vo_doc_cell(d, "constraint");
+    vo_doc_cell(d, "of");
     vo_doc_cell(d, "bound");
     vo_doc_cell(d, "limit");
     vo_doc_cell(d, "unit");
@@ -76,15 +85,15 @@ static void checks_table(vo_doc *d, const stage *s, size_t ns, const char *const
     vo_doc_row(d);
     for (size_t i = 0; i < s[0].nchecks; i++) {
         const vibopt_check *c = &s[0].checks[i];
-        const char *unit;
-        double sc = cons_scale(c->cons, &unit);
+        vo_quantity q = cons_quantity(c->cons);
         vo_doc_cell(d, "%s", c->name);
+        vo_doc_cell(d, "%s", c->subject ? c->subject : "-");
         vo_doc_cell(d, "%s", c->bound);
-        vo_doc_cell(d, "%.4g", sc * c->limit);
-        vo_doc_cell(d, "%s", unit);
+        cons_value(d, p, c->cons, c->limit);
+        vo_doc_cell(d, "%s", q == VO_Q_NONE ? "Hz" : vo_show_unit(p, q));
         for (size_t k = 0; k < ns; k++) {
             const vibopt_check *ck = i < s[k].nchecks ? &s[k].checks[i] : c;
-            vo_doc_cell(d, "%.4g", sc * ck->value);
+            cons_value(d, p, c->cons, ck->value);
             vo_doc_cell(d, "%s", ck->satisfied ? "pass" : "FAIL");
         }
         vo_doc_row(d);
@@ -117,7 +126,7 @@ static void evaluated(vo_rep *r, vo_doc *d)
     vo_doc_heading(d, 2, "terms", "Objective terms");
     terms_table(d, x->enabled, w, &s, 1, lab);
     vo_doc_heading(d, 2, "constraints", "Constraints");
-    checks_table(d, &s, 1, lab);
+    checks_table(d, r->run->problem, &s, 1, lab);
     vibopt_objective_free(o);
 }
 
@@ -139,7 +148,7 @@ void vo_rep_objective(vo_rep *r, vo_doc *d)
     vo_doc_heading(d, 2, "terms", "Objective terms");
     terms_table(d, o->enabled, o->weights, s, ns, lab);
     vo_doc_heading(d, 2, "constraints", "Constraints");
-    checks_table(d, s, ns, lab);
+    checks_table(d, r->run->problem, s, ns, lab);
     vo_doc_para(d, "The optimised design is %s.", o->feasible ? "feasible" : "INFEASIBLE");
 }
 
@@ -169,5 +178,10 @@ void vo_rep_optimizer(vo_rep *r, vo_doc *d)
     vo_doc_table_end(d);
     if (o->nhistory > 1)
         vo_rep_plot(r, d, vo_plot_convergence, 0, "plot-convergence.svg",
-                    "Best objective found against design evaluations (green: feasible).");
+                    o->has_catalogue
+                        ? "Best objective found against design evaluations (green: feasible). "
+                          "The last points are the catalogue stage: the continuous optimum's "
+                          "mounts are snapped to the nearest catalogue parts and the rest "
+                          "re-optimised, so the best objective may rise there."
+                        : "Best objective found against design evaluations (green: feasible).");
 }

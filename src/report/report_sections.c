@@ -6,40 +6,51 @@
 #include "solve/analysis_impl.h"
 #include "report/report_impl.h"
 
-#define MM 1e3
-#define DEG (180.0 / VO_PI)
-
 static const char *const pulse_names[] = {"half-sine", "rectangular", "triangular", "sawtooth",
                                           "table"};
 static const char *const param_names[VO_NPARAMS] = {
     "position.x", "position.y", "position.z", "orientation.a", "orientation.b",
     "orientation.c", "stiffness.u", "stiffness.v", "stiffness.w", "stiffness.scale"};
 
-static void cells3(vo_doc *d, const double *v, double scale, const char *fmt)
+/* A number of quantity q in p's unit with sig significant digits. */
+static void cell_g(vo_doc *d, const vibopt_problem *p, vo_quantity q, double si, int sig)
 {
-    for (int i = 0; i < 3; i++)
-        vo_doc_cell(d, fmt, scale * v[i]);
+    vo_doc_cell(d, "%.*g", sig, vo_show_value(p, q, si));
+}
+
+/* A mount axis' travel: "rebound / jounce" limits, "-" without any. */
+static void travel_cell(vo_doc *d, const vibopt_problem *p, const vo_travel *t, int a)
+{
+    char lo[32], hi[32];
+    if (t->lo[a] == 0 && t->hi[a] == 0) {
+        vo_doc_cell(d, "-");
+        return;
+    }
+    vo_doc_cell(d, "%s / %s", t->lo[a] ? vo_rep_num(lo, sizeof lo, p, VO_Q_LENGTH, t->lo[a],
+                                                    VO_RES_LEN) : "-",
+                t->hi[a] ? vo_rep_num(hi, sizeof hi, p, VO_Q_LENGTH, t->hi[a], VO_RES_LEN)
+                         : "-");
 }
 
 /* ---- problem ---- */
 
 static void bodies_table(const vibopt_problem *p, vo_doc *d)
 {
-    static const char *const h[] = {"body", "mass (kg)", "COG x (mm)", "y", "z",
-                                    "Ixx (kg m^2)", "Iyy", "Izz", "Ixy", "Ixz", "Iyz", NULL};
-    vo_doc_table_head(d, h);
+    static const char *const h[] = {"body", "mass (@m)", "COG x (@L)", "y", "z",
+                                    "Ixx (@I)", "Iyy", "Izz", "Ixy", "Ixz", "Iyz", NULL};
+    vo_rep_head(d, p, h);
     for (size_t b = 0; b < p->nbodies; b++) {
         const vo_body *y = &p->bodies[b];
         vo_doc_cell(d, "%s", y->name);
-        vo_doc_cell(d, "%.3f", y->mass);
-        cells3(d, y->cog, MM, "%.1f");
-        vo_doc_cell(d, "%.4g", y->J[0]);
-        vo_doc_cell(d, "%.4g", y->J[4]);
-        vo_doc_cell(d, "%.4g", y->J[8]);
+        vo_rep_cell(d, p, VO_Q_MASS, y->mass, 1e-3);
+        vo_rep_cells3(d, p, VO_Q_LENGTH, y->cog, VO_RES_LEN);
+        cell_g(d, p, VO_Q_INERTIA, y->J[0], 4);
+        cell_g(d, p, VO_Q_INERTIA, y->J[4], 4);
+        cell_g(d, p, VO_Q_INERTIA, y->J[8], 4);
         /* the tensor holds -Ixy etc. (CAD products of inertia) */
-        vo_doc_cell(d, "%.4g", -y->J[1]);
-        vo_doc_cell(d, "%.4g", -y->J[2]);
-        vo_doc_cell(d, "%.4g", -y->J[5]);
+        cell_g(d, p, VO_Q_INERTIA, -y->J[1], 4);
+        cell_g(d, p, VO_Q_INERTIA, -y->J[2], 4);
+        cell_g(d, p, VO_Q_INERTIA, -y->J[5], 4);
         vo_doc_row(d);
     }
     vo_doc_table_end(d);
@@ -47,22 +58,22 @@ static void bodies_table(const vibopt_problem *p, vo_doc *d)
 
 static void mounts_table(const vibopt_problem *p, vo_doc *d)
 {
-    static const char *const h[] = {"mount", "body", "to", "ku (N/mm)", "kv", "kw",
-                                    "cu (N s/mm)", "cv", "cw", "loss factor", "travel u (mm)",
-                                    "v", "w", NULL};
-    vo_doc_table_head(d, h);
+    static const char *const h[] = {"mount", "body", "to", "ku (@K)", "kv", "kw",
+                                    "cu (@C)", "cv", "cw", "loss factor",
+                                    "travel u, rebound / jounce (@L)", "v", "w", NULL};
+    vo_rep_head(d, p, h);
     for (size_t i = 0; i < p->nmounts; i++) {
         const vo_mount *m = &p->mounts[i];
         vo_doc_cell(d, "%s", m->name);
         vo_doc_cell(d, "%s", p->bodies[m->body].name);
         vo_doc_cell(d, "%s", m->to == VO_GROUND ? "ground" : p->bodies[m->to].name);
-        cells3(d, m->k, 1e-3, "%.1f");
-        cells3(d, m->c, 1e-3, "%.3f");
+        vo_rep_cells3(d, p, VO_Q_STIFFNESS, m->k, VO_RES_K);
+        vo_rep_cells3(d, p, VO_Q_DAMPING, m->c, VO_RES_C);
         vo_doc_cell(d, "%.3g", m->eta);
-        if (m->has_travel)
-            cells3(d, m->travel, MM, "%.1f");
-        else
-            for (int k = 0; k < 3; k++)
+        for (int k = 0; k < 3; k++)
+            if (m->has_travel)
+                travel_cell(d, p, &m->limits, k);
+            else
                 vo_doc_cell(d, "-");
         vo_doc_row(d);
     }
@@ -71,19 +82,19 @@ static void mounts_table(const vibopt_problem *p, vo_doc *d)
 
 static void loads_table(const vibopt_problem *p, vo_doc *d)
 {
-    static const char *const h[] = {"load case", "gravity", "body", "Fx (N)", "Fy", "Fz",
-                                    "Mx (N m)", "My", "Mz", NULL};
+    static const char *const h[] = {"load case", "gravity", "body", "Fx (@F)", "Fy", "Fz",
+                                    "Mx (@M)", "My", "Mz", NULL};
     if (!p->nloads)
         return;
     vo_doc_heading(d, 2, "loads", "Static load cases");
-    vo_doc_table_head(d, h);
+    vo_rep_head(d, p, h);
     for (size_t i = 0; i < p->nloads; i++) {
         const vo_load *l = &p->loads[i];
         vo_doc_cell(d, "%s", l->name);
         vo_doc_cell(d, "%s", l->gravity ? "m g" : "-");
         vo_doc_cell(d, "%s", l->body == VO_NONE ? "-" : p->bodies[l->body].name);
-        cells3(d, l->force, 1, "%.1f");
-        cells3(d, l->moment, 1, "%.1f");
+        vo_rep_cells3(d, p, VO_Q_FORCE, l->force, 0.1);
+        vo_rep_cells3(d, p, VO_Q_MOMENT, l->moment, 0.1);
         vo_doc_row(d);
     }
     vo_doc_table_end(d);
@@ -91,23 +102,43 @@ static void loads_table(const vibopt_problem *p, vo_doc *d)
 
 static void shocks_table(const vibopt_problem *p, vo_doc *d)
 {
-    static const char *const h[] = {"shock", "pulse", "peak (g)", "duration (ms)",
+    static const char *const h[] = {"shock", "pulse", "peak (@a)", "duration (@T)",
                                     "direction", "input", NULL};
     if (!p->nshocks)
         return;
     vo_doc_heading(d, 2, "shocks", "Shock pulses");
-    vo_doc_table_head(d, h);
+    vo_rep_head(d, p, h);
     for (size_t i = 0; i < p->nshocks; i++) {
         const vo_shock *s = &p->shocks[i];
         vo_doc_cell(d, "%s", s->name);
         vo_doc_cell(d, "%s", pulse_names[s->pulse]);
-        vo_doc_cell(d, "%.2f", s->peak / 9.80665);
-        vo_doc_cell(d, "%.2f", 1e3 * s->duration);
+        vo_rep_cell(d, p, VO_Q_ACCELERATION, s->peak, 0.01);
+        vo_rep_cell(d, p, VO_Q_TIME, s->duration, 1e-5);
         vo_doc_cell(d, "[%.3g, %.3g, %.3g]", s->dir[0], s->dir[1], s->dir[2]);
         vo_doc_cell(d, "%s", s->input_force ? "force" : "base");
         vo_doc_row(d);
     }
     vo_doc_table_end(d);
+}
+
+static void harmonic_amplitude(const vibopt_problem *p, const vo_harmonic *x, vo_doc *d)
+{
+    char text[VO_DOC_CELL];
+    if (x->kind == VO_HARM_UNBALANCE) {
+        snprintf(text, sizeof text, "%.4g..%.4g @U", vo_show_value(p, VO_Q_UNBALANCE,
+                 x->unbalance[0]), vo_show_value(p, VO_Q_UNBALANCE, x->unbalance[1]));
+    } else {
+        double f[3], m[3];
+        for (int i = 0; i < 3; i++) {
+            f[i] = vo_show_value(p, VO_Q_FORCE, x->force[i]);
+            m[i] = vo_show_value(p, VO_Q_MOMENT, x->moment[i]);
+        }
+        snprintf(text, sizeof text, "F [%.3g %.3g %.3g] @F, M [%.3g %.3g %.3g] @M", f[0], f[1],
+                 f[2], m[0], m[1], m[2]);
+    }
+    char out[VO_DOC_CELL];
+    vo_rep_unitstr(out, sizeof out, p, text);
+    vo_doc_cell(d, "%s", out);
 }
 
 static void harmonics_table(const vibopt_problem *p, vo_doc *d)
@@ -123,11 +154,7 @@ static void harmonics_table(const vibopt_problem *p, vo_doc *d)
         vo_doc_cell(d, "%s", x->name);
         vo_doc_cell(d, "%s", p->bodies[x->body].name);
         vo_doc_cell(d, "%s", x->kind == VO_HARM_UNBALANCE ? "unbalance" : "force/moment");
-        if (x->kind == VO_HARM_UNBALANCE)
-            vo_doc_cell(d, "%.4g..%.4g kg m", x->unbalance[0], x->unbalance[1]);
-        else
-            vo_doc_cell(d, "F [%.3g %.3g %.3g] N, M [%.3g %.3g %.3g] N m", x->force[0],
-                        x->force[1], x->force[2], x->moment[0], x->moment[1], x->moment[2]);
+        harmonic_amplitude(p, x, d);
         vo_doc_cell(d, "%.2f", x->range[0]);
         vo_doc_cell(d, "%.2f", x->range[1]);
         vo_doc_cell(d, "%zu", x->points);
@@ -146,14 +173,18 @@ static void bands_table(const vo_rep *r, vo_doc *d)
         return;
     vo_doc_heading(d, 2, "bands", "Excitation bands and frequency window");
     if (e->present)
-        vo_doc_para(d, "Engine: %d cylinders, %d strokes, margin %.0f%%.", e->cylinders,
-                    e->strokes, 100 * e->margin);
+        vo_doc_para(d, "Engine: %d cylinders, %d strokes, margin %.0f%%. The order \"firing\" "
+                    "is the firing-frequency order, cylinders x 2 / strokes = %g (the number "
+                    "of firings per crank revolution), not the cylinders' firing sequence.",
+                    e->cylinders, e->strokes, 100 * e->margin, vo_rep_firing_order(e));
     vo_doc_table_head(d, h);
     for (size_t i = 0; i < r->nbands; i++) {
         const vo_band *b = &r->bands[i];
         vo_doc_cell(d, "%s", names[b->kind]);
         if (b->kind == 2)
             vo_doc_cell(d, "-");
+        else if (b->order == vo_rep_firing_order(e))
+            vo_doc_cell(d, "%g (firing frequency)", b->order);
         else
             vo_doc_cell(d, "%g", b->order);
         vo_doc_cell(d, "%.2f - %.2f", b->lo, b->hi);
@@ -175,10 +206,12 @@ void vo_rep_problem(vo_rep *r, vo_doc *d)
 {
     const vibopt_problem *p = r->p[0];
     vo_doc_heading(d, 1, "problem", "The problem");
+    char units[160];
+    vo_rep_unitstr(units, sizeof units, p, "@L, @F, @K, @A, Hz");
     vo_doc_para(d, "%s (%s): %zu bodies, %zu mounts, %zu load cases, %zu shocks, "
-                "%zu harmonic excitations. Units: mm, N, N/mm, deg, Hz unless stated.",
+                "%zu harmonic excitations. Units: %s unless stated (the file's units).",
                 p->name, p->file ? p->file : "", p->nbodies, p->nmounts, p->nloads,
-                p->nshocks, p->nharmonics);
+                p->nshocks, p->nharmonics, units);
     for (size_t k = 0; k < r->ndesigns; k++)
         for (size_t i = 0; i < vibopt_analysis_warning_count(r->a[k]); i++)
             vo_doc_para(d, "Warning (%s): %s", r->label[k], vibopt_analysis_warning(r->a[k], i));
@@ -196,40 +229,29 @@ void vo_rep_problem(vo_rep *r, vo_doc *d)
 
 static void design_rows(const vo_rep *r, vo_doc *d)
 {
-    static const char *const h[] = {"mount", "design", "x (mm)", "y", "z", "a (deg)", "b",
-                                    "c", "ku (N/mm)", "kv", "kw", "part", NULL};
-    vo_doc_table_head(d, h);
+    static const char *const h[] = {"mount", "design", "x (@L)", "y", "z", "a (@A)", "b",
+                                    "c", "ku (@K)", "kv", "kw", "part", NULL};
+    const vibopt_problem *p = r->p[0];
+    vo_rep_head(d, p, h);
     for (size_t i = 0; i < r->p[0]->nmounts; i++)
         for (size_t k = 0; k < r->ndesigns; k++) {
             const vo_mount *m = &r->p[k]->mounts[i];
             vo_doc_cell(d, "%s", m->name);
             vo_doc_cell(d, "%s", r->label[k]);
-            cells3(d, m->pos, MM, "%.1f");
-            cells3(d, m->orient, DEG, "%.2f");
-            cells3(d, m->k, 1e-3, "%.1f");
+            vo_rep_cells3(d, p, VO_Q_LENGTH, m->pos, VO_RES_LEN);
+            vo_rep_cells3(d, p, VO_Q_ANGLE, m->orient, VO_RES_ANGLE_DESIGN);
+            vo_rep_cells3(d, p, VO_Q_STIFFNESS, m->k, VO_RES_K);
             vo_doc_cell(d, "%s", m->part ? m->part : "-");
             vo_doc_row(d);
         }
     vo_doc_table_end(d);
 }
 
-/* Display scale and unit of a variable's parameter. */
-static double param_scale(vo_param q, const char **unit)
+/* The quantity of a variable's parameter (a stiffness factor has none). */
+static vo_quantity param_quantity(vo_param q)
 {
-    if (q <= VO_PARAM_POS_Z) {
-        *unit = "mm";
-        return MM;
-    }
-    if (q <= VO_PARAM_ORI_C) {
-        *unit = "deg";
-        return DEG;
-    }
-    if (q <= VO_PARAM_K_W) {
-        *unit = "N/mm";
-        return 1e-3;
-    }
-    *unit = "x";
-    return 1;
+    return q <= VO_PARAM_POS_Z ? VO_Q_LENGTH : q <= VO_PARAM_ORI_C ? VO_Q_ANGLE
+                                             : q <= VO_PARAM_K_W ? VO_Q_STIFFNESS : VO_Q_NONE;
 }
 
 static void variables_table(const vo_rep *r, vo_doc *d)
@@ -242,8 +264,8 @@ static void variables_table(const vo_rep *r, vo_doc *d)
     vo_doc_table_head(d, h);
     for (size_t i = 0; i < ds->nvars; i++) {
         const vo_variable *v = &ds->vars[i];
-        const char *unit;
-        double s = param_scale(v->param, &unit);
+        vo_quantity q = param_quantity(v->param);
+        const vibopt_problem *p = r->p[0];
         char ms[VO_DOC_CELL] = "";
         for (size_t k = 0; k < v->nmounts; k++) {
             size_t used = strlen(ms);
@@ -254,12 +276,12 @@ static void variables_table(const vo_rep *r, vo_doc *d)
         vo_doc_cell(d, "%s", v->name);
         vo_doc_cell(d, "%s", param_names[v->param]);
         vo_doc_cell(d, "%s", ms);
-        vo_doc_cell(d, "%s", unit);
-        vo_doc_cell(d, "%.4g", s * v->min);
-        vo_doc_cell(d, "%.4g", s * v->max);
-        vo_doc_cell(d, "%.4g", s * (ov ? ov->initial : v->initial));
+        vo_doc_cell(d, "%s", q == VO_Q_NONE ? "x" : vo_show_unit(p, q));
+        cell_g(d, p, q, v->min, 4);
+        cell_g(d, p, q, v->max, 4);
+        cell_g(d, p, q, ov ? ov->initial : v->initial, 4);
         if (ov) {
-            vo_doc_cell(d, "%.4g", s * ov->final);
+            cell_g(d, p, q, ov->final, 4);
             vo_doc_cell(d, "%s", ov->fixed ? "fixed" : ov->at_bound ? "at bound" : "-");
         } else {
             vo_doc_cell(d, "-");
