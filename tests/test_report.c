@@ -1,5 +1,6 @@
 /* test_report.c: the report: SHA-256 vectors, every section and plot present, numbers in
  * the tables equal to results.json, the optimisation sections when optimised. */
+#include <ctype.h>
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -92,11 +93,11 @@ typedef struct fixture {
     vibopt_run run;
 } fixture;
 
-static void fixture_make(fixture *f, int optimise)
+static void fixture_load(fixture *f, const char *path, int optimise)
 {
     memset(f, 0, sizeof *f);
     f->p = vibopt_problem_create();
-    assert_int_equal(vibopt_problem_load(f->p, PROBLEM), VIBOPT_OK);
+    assert_int_equal(vibopt_problem_load(f->p, path), VIBOPT_OK);
     const vibopt_problem *fin = f->p;
     if (optimise) {
         f->h = vibopt_optimize_create(f->p, NULL);
@@ -111,6 +112,11 @@ static void fixture_make(fixture *f, int optimise)
     const vibopt_optimize_result *o = f->h ? vibopt_optimize_result_get(f->h) : NULL;
     vibopt_run r = {f->p, fin, f->a1, f->a0, o, o ? o->feasible : 1};
     f->run = r;
+}
+
+static void fixture_make(fixture *f, int optimise)
+{
+    fixture_load(f, PROBLEM, optimise);
 }
 
 static void fixture_free(fixture *f)
@@ -332,6 +338,227 @@ static void report_should_fail_cleanly_when_the_directory_cannot_be_made(void **
     fixture_free(&f);
 }
 
+
+/* report.md of an analysis of the problem at path, written into a fresh directory. */
+static char *analysed_md(const char *path, const char *tag, char **html)
+{
+    char dir[256], file[512];
+    fixture f;
+    tmpdir(dir, sizeof dir, tag);
+    fixture_load(&f, path, 0);
+    write_report(&f, dir);
+    snprintf(file, sizeof file, "%s/report.md", dir);
+    char *md = slurp(file, NULL);
+    snprintf(file, sizeof file, "%s/report.html", dir);
+    if (html)
+        *html = slurp(file, NULL);
+    assert_non_null(md);
+    fixture_free(&f);
+    rm_rf(dir);
+    return md;
+}
+
+/* Text of the data row of the first table after head whose first cell is first. */
+static int md_row(const char *md, const char *head, const char *first, char *out, size_t len)
+{
+    char key[160];
+    const char *s = strstr(md, head);
+    if (!s)
+        return 0;
+    snprintf(key, sizeof key, "\n| %s |", first);
+    s = strstr(s, key);
+    if (!s)
+        return 0;
+    const char *e = strchr(s + 1, '\n');
+    snprintf(out, len, "%.*s", (int)(e ? e - s - 1 : (long)strlen(s + 1)), s + 1);
+    return 1;
+}
+
+static void report_should_read_in_the_files_units(void **state)
+{
+    (void)state;
+    char row[1024];
+    /* no units: block: metres and N/m, as the file is written */
+    char *md = analysed_md("../problems/prism.problem", "units-m", NULL);
+    assert_non_null(strstr(md, "| body | mass (kg) | COG x (m) |"));
+    assert_non_null(strstr(md, "| ku (N/m) |"));
+    assert_non_null(strstr(md, "| deflection u (m) |"));
+    assert_null(strstr(md, "(mm)"));
+    assert_null(strstr(md, "N/mm"));
+    /* the weight of 1000 kg on 4 x 30000 N/m: w = -9.80665 * 1000 / 120000 m */
+    assert_true(md_row(md, "| mount | design | deflection u (m)", "m1", row, sizeof row));
+    assert_non_null(strstr(row, "| -0.081722 |"));
+    free(md);
+    /* an mm file reads in mm and N/mm */
+    md = analysed_md(PROBLEM, "units-mm", NULL);
+    assert_non_null(strstr(md, "| COG x (mm) |"));
+    assert_non_null(strstr(md, "| ku (N/mm) |"));
+    assert_non_null(strstr(md, "Units: mm, N, N/mm, deg, Hz"));
+    assert_null(strstr(md, "(m)"));
+    free(md);
+}
+
+static void report_should_say_pure_translation_without_a_centre_of_rotation(void **state)
+{
+    (void)state;
+    char row[1024];
+    /* the prism's weight moves it straight down: no rotation, no centre of rotation */
+    char *md = analysed_md("../problems/prism.problem", "cor", NULL);
+    assert_true(md_row(md, "### Load case weight", "prism", row, sizeof row));
+    assert_non_null(strstr(row, "| pure translation |"));
+    free(md);
+    /* a tilting body has one, in the file's units */
+    md = analysed_md("../problems/engine.problem", "cor-engine", NULL);
+    assert_non_null(strstr(md, "centre of rotation (mm)"));
+    assert_true(md_row(md, "### Load case weight", "engine", row, sizeof row));
+    assert_non_null(strstr(row, "| \\[-2902.5, 0.0, -50.0\\] |"));
+    free(md);
+}
+
+/* tests/problems/constraint-lists.problem: the vertical mode (10.066 Hz) lies inside the
+ * avoid band [9.5, 11] Hz, mount fl's rebound limit of 2 mm is exceeded under the weight
+ * (-2.4517 mm: -123 %), and the constraints are lists with their subjects. */
+static void report_should_flag_bands_travel_and_subjects(void **state)
+{
+    (void)state;
+    char row[1024];
+    char *md = analysed_md("problems/constraint-lists.problem", "honest", NULL);
+    const char *band = strstr(md, "inside avoid band 9.50 - 11.00 Hz");
+    assert_non_null(band);
+    assert_non_null(strstr(md, "| forbidden band |"));
+    /* static travel: per axis, signed, FAIL where beyond 100 % */
+    assert_true(md_row(md, "### Load case weight", "fl", row, sizeof row));
+    assert_non_null(strstr(row, "| -123 FAIL | FAIL |"));
+    assert_true(md_row(md, "### Load case weight", "fr", row, sizeof row));
+    assert_non_null(strstr(row, "| -41 | pass |"));
+    /* the checks name their load case; bands in Hz, travel in % */
+    assert_true(md_row(md, "### Constraints", "static\\_deflection | weight", row, sizeof row));
+    assert_non_null(strstr(row, "| max | 5 | mm | 2.452 | pass |"));
+    assert_true(md_row(md, "### Constraints", "static\\_deflection | push", row, sizeof row));
+    assert_non_null(strstr(row, "| max | 1 | mm | 1.25 | FAIL |"));
+    assert_true(md_row(md, "### Constraints", "bands", row, sizeof row));
+    assert_non_null(strstr(row, "| Hz |"));
+    assert_non_null(strstr(row, "FAIL"));
+    assert_true(md_row(md, "### Constraints", "travel", row, sizeof row));
+    assert_non_null(strstr(row, "| 100 | % | 122.6 | FAIL |"));
+    free(md);
+}
+
+static void doc_should_never_print_a_negative_zero(void **state)
+{
+    (void)state;
+    char hp[] = "/tmp/vibopt-test-report-nz-XXXXXX";
+    int fd = mkstemp(hp);
+    assert_true(fd >= 0);
+    close(fd);
+    vo_doc d;
+    memset(&d, 0, sizeof d);
+    d.html = fopen(hp, "w+");
+    d.md = tmpfile();
+    assert_non_null(d.html);
+    vo_doc_begin(&d, "t");
+    vo_doc_table(&d);
+    vo_doc_cell(&d, "h");
+    vo_doc_row(&d);
+    vo_doc_cell(&d, "%.1f", -0.01);
+    vo_doc_cell(&d, "%.3f / %.0f", -0.0001, -0.2);
+    vo_doc_cell(&d, "[%.1f, %.2f, %g]", -0.04, -0.004, -0.0);
+    vo_doc_cell(&d, "%.2f", -0.05);      /* a real negative number keeps its sign */
+    vo_doc_cell(&d, "front-0 %g", 1e-05); /* names and exponents are left alone */
+    vo_doc_row(&d);
+    vo_doc_para(&d, "tilt %.4f deg", -0.00001);
+    vo_doc_table_end(&d);
+    vo_doc_end(&d);
+    rewind(d.md);
+    char md[4096] = "";
+    size_t n = fread(md, 1, sizeof md - 1, d.md);
+    md[n] = '\0';
+    fclose(d.md);
+    fclose(d.html);
+    assert_non_null(strstr(md, "| 0.0 | 0.000 / 0 | \\[0.0, 0.00, 0\\] | -0.05 | front-0 1e-05 |"));
+    assert_non_null(strstr(md, "tilt 0.0000 deg"));
+    char *html = slurp(hp, NULL);
+    assert_non_null(strstr(html, "<div class=\"scroll\"><table>"));
+    assert_non_null(strstr(html, "</table></div>"));
+    assert_non_null(strstr(html, ".scroll{max-width:100%;overflow-x:auto}"));
+    free(html);
+    unlink(hp);
+}
+
+/* No "-0", "-0.0", "-0.000" ... as a number anywhere in the text of report.md. */
+static void assert_no_negative_zero(const char *md)
+{
+    for (const char *s = strstr(md, "-0"); s; s = strstr(s + 1, "-0")) {
+        if (s > md && (isalnum((unsigned char)s[-1]) || s[-1] == '.'))
+            continue;
+        const char *e = s + 1;
+        while (*e == '0' || *e == '.')
+            e++;
+        if (!isdigit((unsigned char)*e) && *e != 'e')
+            fail_msg("negative zero in the report: %.40s", s > md + 20 ? s - 20 : md);
+    }
+}
+
+static void report_should_have_no_negative_zero_and_scroll_its_tables(void **state)
+{
+    (void)state;
+    char *html = NULL;
+    char *md = analysed_md("../problems/engine.problem", "nz-engine", &html);
+    assert_no_negative_zero(md);
+    assert_int_equal(count(html, "<div class=\"scroll\"><table>"), count(html, "<table"));
+    free(md);
+    free(html);
+    md = analysed_md(PROBLEM, "nz-study", NULL);
+    assert_no_negative_zero(md);
+    free(md);
+}
+
+static void report_should_explain_ked_signs_and_the_firing_order(void **state)
+{
+    (void)state;
+    char *md = analysed_md(PROBLEM, "notes", NULL);
+    assert_non_null(strstr(md, "Small negative shares come from the products of inertia"));
+    assert_non_null(strstr(md, "\"firing\" is the firing-frequency order, cylinders x 2 / "
+                               "strokes = 2"));
+    assert_non_null(strstr(md, "| idle | 2 (firing frequency) |"));
+    free(md);
+}
+
+/* Labels crowded around one point (COG and CoS nearly together, mounts close by) are placed
+ * without overlapping each other or the markers, inside the window. */
+static void layout_labels_should_not_overlap(void **state)
+{
+    (void)state;
+    const double lim[4] = {-500, 700, -300, 300};
+    static const double pts[][2] = {{0, 0}, {5, -3}, {-250, -20}, {-250, -20}, {210, -60},
+                                    {230, -50}, {-240, 180}, {-255, 190}};
+    vo_labels L;
+    vo_labels_setup(&L, 20, 40, lim);
+    size_t np = sizeof pts / sizeof pts[0];
+    for (size_t i = 0; i < np; i++)
+        vo_labels_marker(&L, pts[i][0], pts[i][1], 1.3, 0.8);
+    size_t first = L.n;
+    static const char *const text[] = {"COG", "CoS", "rear-left/right", "x", "front-left",
+                                       "front-right", "rl", "rear-left-upper"};
+    for (size_t i = 0; i < np; i++) {
+        vo_lbox b = vo_labels_place(&L, pts[i][0], pts[i][1], strlen(text[i]),
+                                    i == 1 ? "bfhlrage" : "aegrlbfh");
+        assert_true(b.x0 >= lim[0] && b.x1 <= lim[1] && b.y0 >= lim[2] && b.y1 <= lim[3]);
+    }
+    for (size_t i = first; i < L.n; i++) {
+        vo_labels other = L;
+        other.n = 0;
+        for (size_t j = 0; j < L.n; j++)
+            if (j != i)
+                other.box[other.n++] = L.box[j];
+        if (vo_labels_overlap(&other, &L.box[i]) > 0)
+            fail_msg("label %zu overlaps another label or a marker", i - first);
+    }
+    /* a label at the right edge goes to the left rather than out of the frame */
+    vo_lbox b = vo_labels_place(&L, 690, 250, 10, "rlab");
+    assert_true(b.x1 <= 690);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -339,6 +566,13 @@ int main(void)
         cmocka_unit_test(report_should_have_every_section_plot_and_number),
         cmocka_unit_test(report_should_show_the_optimisation_when_optimised),
         cmocka_unit_test(report_should_fail_cleanly_when_the_directory_cannot_be_made),
+        cmocka_unit_test(report_should_read_in_the_files_units),
+        cmocka_unit_test(report_should_say_pure_translation_without_a_centre_of_rotation),
+        cmocka_unit_test(report_should_flag_bands_travel_and_subjects),
+        cmocka_unit_test(doc_should_never_print_a_negative_zero),
+        cmocka_unit_test(report_should_have_no_negative_zero_and_scroll_its_tables),
+        cmocka_unit_test(report_should_explain_ked_signs_and_the_firing_order),
+        cmocka_unit_test(layout_labels_should_not_overlap),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

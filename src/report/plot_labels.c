@@ -60,10 +60,13 @@ double vo_labels_overlap(const vo_labels *L, const vo_lbox *b)
 }
 
 /* Box of a w x h label beside (x, y) at place c: r l a b (right, left, above, below),
- * e f (above, below, starting at x), g h (above, below, ending at x). */
-static vo_lbox place(char c, double x, double y, double w, double h, double gap)
+ * e f (above, below, starting at x), g h (above, below, ending at x); ring k = 0, 1, ...
+ * moves it one line height farther out. */
+static vo_lbox place(char c, double x, double y, double w, double h, double gap, int k)
 {
-    double up[2] = {y + 0.6 * h, y + 1.6 * h}, dn[2] = {y - 1.6 * h, y - 0.6 * h};
+    gap += k * 0.5 * h;
+    double up[2] = {y + (0.6 + k) * h, y + (1.6 + k) * h};
+    double dn[2] = {y - (1.6 + k) * h, y - (0.6 + k) * h};
     switch (c) {
     case 'r': return (vo_lbox){x + gap, x + gap + w, y - h / 2, y + h / 2};
     case 'l': return (vo_lbox){x - gap - w, x - gap, y - h / 2, y + h / 2};
@@ -79,16 +82,18 @@ static vo_lbox place(char c, double x, double y, double w, double h, double gap)
 vo_lbox vo_labels_place(vo_labels *L, double x, double y, size_t nchars, const char *order)
 {
     double w = L->cw * (double)nchars, h = L->ch, gap = 0.8 * L->cw;
-    vo_lbox pick = place(order[0], x, y, w, h, gap);
+    vo_lbox pick = place(order[0], x, y, w, h, gap, 0);
     double best = INFINITY;
-    for (const char *o = order; *o && best > 0; o++) {
-        vo_lbox b = place(*o, x, y, w, h, gap);
-        double a = inside(L, &b) ? vo_labels_overlap(L, &b) : INFINITY;
-        if (a < best) {
-            best = a;
-            pick = b;
+    /* the nearest ring first: a label stays next to its point when it can */
+    for (int k = 0; k < 3 && best > 0; k++)
+        for (const char *o = order; *o && best > 0; o++) {
+            vo_lbox b = place(*o, x, y, w, h, gap, k);
+            double a = inside(L, &b) ? vo_labels_overlap(L, &b) : INFINITY;
+            if (a < best) {
+                best = a;
+                pick = b;
+            }
         }
-    }
     add(L, pick);
     return pick;
 }

@@ -174,7 +174,7 @@ static void draw_labels(const vo_rep *r, const view *w, int nx, int ny)
                          1.7, 1.0);
         if (c->ok)
             vo_labels_marker(&L, len(r, c->position[w->ax]), len(r, c->position[w->ay]), 1.0,
-                             0.6);
+                             0.5);
     }
     plcol0(VO_C_FG);
     for (size_t b = 0; b < p->nbodies; b++)

@@ -133,7 +133,7 @@ static void write_body(vo_rep *r, vo_doc *d)
     vo_doc_heading(d, 1, "layout", "Layout: top and side views");
     vo_rep_plot(r, d, vo_plot_layout, 0, "plot-layout.svg",
                 "Mount positions, COG and centre of stiffness seen from above and from the "
-                "side (mm).");
+                "side, in the file's length unit.");
     reproducibility(r, d);
     vo_doc_end(d);
 }

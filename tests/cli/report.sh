@@ -31,6 +31,28 @@ for f in $(sed -n 's/.*](\(plot-[^)]*\.svg\)).*/\1/p' "$T/a/report.md"); do
 done
 [ "$n" -ge 5 ] && ok "$n plots beside report.md" || bad "only $n plots"
 
+# honest results (issue 10): the file's units, centre of rotation, bands, travel, no -0
+"$VIBOPT" --quiet --analyze problems/engine.problem --out "$T/e" >"$T/out" 2>"$T/err" || { bad "engine --analyze exit $?"; cat "$T/err"; }
+grep -q '| COG x (mm) |' "$T/e/report.md" && grep -q '| ku (N/mm) |' "$T/e/report.md" \
+    && ok "engine.problem's report reads in mm and N/mm" || bad "engine report units"
+grep -q 'centre of rotation (mm)' "$T/e/report.md" && ok "centre of rotation in mm" || bad "centre of rotation column"
+nt=$(grep -c '<table' "$T/e/report.html"); ns=$(grep -c '<div class="scroll"><table>' "$T/e/report.html")
+[ "$nt" -gt 0 ] && [ "$nt" = "$ns" ] && grep -q 'overflow-x:auto' "$T/e/report.html" \
+    && ok "every table scrolls inside the page ($nt)" || bad "tables without a scrolling wrapper ($ns of $nt)"
+"$VIBOPT" --quiet --analyze problems/prism.problem --out "$T/m" >"$T/out" 2>"$T/err" || { bad "prism --analyze exit $?"; cat "$T/err"; }
+grep -q '| COG x (m) |' "$T/m/report.md" && ! grep -q '(mm)' "$T/m/report.md" \
+    && ok "a file without units: reads in m" || bad "prism report units"
+grep -q '| pure translation |' "$T/m/report.md" && ok "pure translation without a centre of rotation" || bad "pure translation"
+"$VIBOPT" --quiet --analyze tests/problems/constraint-lists.problem --out "$T/c" >"$T/out" 2>"$T/err"
+grep -q 'inside avoid band 9.50 - 11.00 Hz' "$T/c/report.md" && ok "a mode inside an avoid band is flagged" || bad "band flag"
+grep '^| fl | design |' "$T/c/report.md" | grep -q -- '-123 FAIL | FAIL |' && ok "static travel beyond 100 % is a FAIL" || bad "static travel FAIL"
+grep -q '^| bands | - | max | 0 | Hz |' "$T/c/report.md" && ok "the bands constraint in Hz" || bad "bands constraint unit"
+nz=0
+for f in "$T/e/report.md" "$T/m/report.md" "$T/c/report.md"; do
+    grep -E -q '(^|[^[:alnum:].])-0(\.0*)?([^[:digit:].e]|$)' "$f" && { bad "negative zero in $f"; nz=1; }
+done
+[ "$nz" = 0 ] && ok "no negative zero in the reports"
+
 # a full run: optimisation, report, then the study in DIR/study
 "$VIBOPT" --quiet "$P" --out "$T/s" >"$T/out" 2>"$T/err"; rc=$?
 [ "$rc" = 0 ] || [ "$rc" = 3 ] && ok "full run (exit $rc)" || { bad "full run exit $rc"; cat "$T/err"; }
