@@ -14,7 +14,13 @@ static const int series_col[] = {VO_C_BEFORE, VO_C_AFTER, VO_C_GREEN, VO_C_PURPL
                                  VO_C_FG, VO_C_IDLE_DARK, VO_C_CRUISE_DARK};
 #define NCOL (sizeof series_col / sizeof series_col[0])
 
-/* Sampled mount deflections (mm) of one design: d[(t * nm + m) * 3 + axis]. */
+/* A length (m) in the file's length unit, the unit the plots are drawn in. */
+static double len(const vo_rep *r, double si)
+{
+    return vo_show_value(r->p[0], VO_Q_LENGTH, si);
+}
+
+/* Sampled mount deflections (file units) of one design: d[(t * nm + m) * 3 + axis]. */
 typedef struct history {
     double t[NT];
     double *d;
@@ -33,7 +39,7 @@ static vibopt_status sample_shock(const vo_rep *r, size_t k, size_t idx, history
         h->t[i] = tend * (double)i / (NT - 1);
         st = vibopt_shock_response(r->shock[k], idx, h->t[i], NULL, h->d + i * 3 * nm);
         for (size_t j = 0; j < 3 * nm; j++)
-            h->d[i * 3 * nm + j] *= 1e3;
+            h->d[i * 3 * nm + j] = len(r, h->d[i * 3 * nm + j]);
     }
     return st;
 }
@@ -51,11 +57,12 @@ static void shock_panel(const vo_rep *r, const history *h, int axis, const char 
     }
     for (size_t m = 0; m < nm; m++)
         if (p->mounts[m].has_travel)
-            ymax = fmax(ymax, 1e3 * p->mounts[m].travel[axis]);
+            ymax = fmax(ymax, fmax(len(r, p->mounts[m].limits.hi[axis]),
+                                   -len(r, p->mounts[m].limits.lo[axis])));
     ymax = ymax > 0 ? 1.1 * ymax : 1;
     vo_plot_frame(0, tmax > 0 ? tmax : 1, -ymax, ymax, 0.15, "bcnst", "bcnstv");
     char yl[64];
-    snprintf(yl, sizeof yl, "deflection %s (mm)", ax[axis]);
+    snprintf(yl, sizeof yl, "deflection %s (%s)", ax[axis], vo_show_unit(r->p[0], VO_Q_LENGTH));
     pllab(axis == 2 ? "time (s)" : "", yl, axis == 0 ? title : "");
     PLFLT y[NT];
     for (size_t k = 0; k < r->ndesigns; k++)
@@ -66,16 +73,20 @@ static void shock_panel(const vo_rep *r, const history *h, int axis, const char 
             plwidth(k == last ? 1.5 : 0.8);
             plline(NT, h[k].t, y);
         }
-    /* travel limits solid and thick: PLplot draws a dashed line as one path per dash */
+    /* jounce and rebound limits solid and thick: PLplot draws a dashed line as one path
+     * per dash */
     plwidth(2.5);
     for (size_t m = 0; m < nm; m++) {
-        double tr = 1e3 * p->mounts[m].travel[axis];
-        if (!p->mounts[m].has_travel || !(tr > 0))
+        double hi = len(r, p->mounts[m].limits.hi[axis]);
+        double lo = len(r, p->mounts[m].limits.lo[axis]);
+        PLFLT tx[2] = {0, tmax}, ty[2] = {hi, hi}, ny[2] = {lo, lo};
+        if (!p->mounts[m].has_travel)
             continue;
-        PLFLT tx[2] = {0, tmax}, ty[2] = {tr, tr}, ny[2] = {-tr, -tr};
         plcol0(series_col[m % NCOL]);
-        plline(2, tx, ty);
-        plline(2, tx, ny);
+        if (hi > 0)
+            plline(2, tx, ty);
+        if (lo < 0)
+            plline(2, tx, ny);
     }
     plwidth(1);
     for (size_t m = 0; axis == 0 && m < nm; m++) {
@@ -126,7 +137,8 @@ static void harm_range(const vo_rep *r, size_t idx, int trans, double lim[4])
         lim[1] = fmax(lim[1], x->freq_hz[x->npoints - 1]);
         for (size_t i = 0; i < x->npoints; i++)
             for (size_t j = 0; j < (trans ? 1 : x->n); j++) {
-                double v = trans ? x->total_transmissibility[i] : 1e3 * x->amplitude[i * x->n + j];
+                double v = trans ? x->total_transmissibility[i]
+                                 : len(r, x->amplitude[i * x->n + j]);
                 if (!trans && j % 6 >= 3)
                     continue;
                 if (isfinite(v) && v > 0) {
@@ -152,7 +164,9 @@ static void harm_panel(const vo_rep *r, size_t idx, int trans)
     char lab[160];
     harm_range(r, idx, trans, lim);
     vo_plot_frame(lim[0], lim[1], lim[2], lim[3], trans ? 0 : 0.2, "bcnst", "bcnstlv");
-    pllab("frequency (Hz)", trans ? "total force transmissibility" : "COG amplitude (mm)",
+    char yl[64];
+    snprintf(yl, sizeof yl, "COG amplitude (%s)", vo_show_unit(r->p[0], VO_Q_LENGTH));
+    pllab("frequency (Hz)", trans ? "total force transmissibility" : yl,
           trans ? "Transmissibility to ground" : "Frequency response");
     double floor = pow(10, lim[2]);
     for (size_t k = 0; k < r->ndesigns; k++) {
@@ -166,7 +180,7 @@ static void harm_panel(const vo_rep *r, size_t idx, int trans)
                 continue;
             for (size_t i = 0; i < x->npoints; i++)
                 y[i] = lg(trans ? x->total_transmissibility[i]
-                                : 1e3 * x->amplitude[i * x->n + j], floor);
+                                : len(r, x->amplitude[i * x->n + j]), floor);
             plcol0(series_col[(trans ? 1u : 3 * (j / 6) + j % 6) % NCOL]);
             plline((PLINT)x->npoints, x->freq_hz, y);
             if (!trans && k + 1 == r->ndesigns) {

@@ -8,7 +8,7 @@
 
 static void shock_mounts(const vo_rep *r, size_t idx, vo_doc *d)
 {
-    static const char *const h[] = {"mount", "design", "peak u (@L)", "v", "w", "travel u (@L)",
+    static const char *const h[] = {"mount", "design", "peak u (@L)", "v", "w", "nearer limit u (@L)",
                                     "v", "w", "travel used u (%)", "v", "w", "within travel",
                                     NULL};
     const vibopt_problem *p = r->p[0];
