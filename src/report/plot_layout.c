@@ -155,6 +155,16 @@ static int mount_names(const vibopt_problem *p, size_t i, const view *w, char *o
     return 1;
 }
 
+/* "COG", or "COG engine" when there are several bodies. */
+static void body_label(const vibopt_problem *p, size_t b, const char *what, char *out,
+                       size_t len)
+{
+    if (p->nbodies > 1)
+        snprintf(out, len, "%s %s", what, p->bodies[b].name);
+    else
+        snprintf(out, len, "%s", what);
+}
+
 /* Every label of the view, after the markers are drawn: COG above its cross, CoS below its
  * diamond, each mount's name beside it, none over another or over a marker. */
 static void draw_labels(const vo_rep *r, const view *w, int nx, int ny)
@@ -177,14 +187,17 @@ static void draw_labels(const vo_rep *r, const view *w, int nx, int ny)
                              0.5);
     }
     plcol0(VO_C_FG);
-    for (size_t b = 0; b < p->nbodies; b++)
+    for (size_t b = 0; b < p->nbodies; b++) {
+        body_label(p, b, "COG", names, sizeof names);
         vo_labels_put(&L, len(r, p->bodies[b].cog[w->ax]), len(r, p->bodies[b].cog[w->ay]),
-                      "COG", "aegrlbfh");
+                      names, "aegrlbfh");
+    }
     plcol0(VO_C_AFTER);
     for (size_t b = 0; b < p->nbodies; b++) {
         const vibopt_cos *c = vibopt_analysis_cos(a, b);
+        body_label(p, b, "CoS", names, sizeof names);
         if (c->ok)
-            vo_labels_put(&L, len(r, c->position[w->ax]), len(r, c->position[w->ay]), "CoS",
+            vo_labels_put(&L, len(r, c->position[w->ax]), len(r, c->position[w->ay]), names,
                           "bfhlrage");
     }
     for (size_t i = 0; i < p->nmounts; i++)
