@@ -151,9 +151,9 @@ static inline vibopt_problem *fx_prism(void)
 }
 
 /* The handbook's engine with problems/engine.problem's mount layout, damping, travel, engine
- * block and weight load case. With with_dyn the 10 g vertical half-sine shock and the
+ * block and weight load case. With with_responses the 10 g vertical half-sine shock and the
  * unbalance harmonic are added. */
-static inline vibopt_problem *fx_engine(int with_dyn)
+static inline vibopt_problem *fx_engine(int with_responses)
 {
     vibopt_problem *p = fx_with_weight(fx_problem(1, 4));
     fx_body(p, 0, "engine", 250, 0, 0, 0, 45, 80, 110);
@@ -168,7 +168,7 @@ static inline vibopt_problem *fx_engine(int with_dyn)
         m->travel[2] = 0.006;
         m->has_travel = 1;
     }
-    if (with_dyn) {
+    if (with_responses) {
         fx_add_shock(p, "vertical-shock", VO_PULSE_HALF_SINE, 10 * FX_G, 0.01, 0, 0, 1, 0);
         vo_harmonic *h = fx_add_harmonic(p, "unbalance", 0, 0.5, 15, 300);
         h->kind = VO_HARM_UNBALANCE;

@@ -35,7 +35,7 @@ static void assemble_should_match_hand_built_body_to_body_matrix(void **state)
     p->mounts[0].c[2] = 410;
     fx_mount(p, 1, "ground", 1, VO_GROUND, FX_V3(-0.3, 0.2, -0.2), FX_V3(4e5, 5e5, 6e5), NULL);
     vibopt_system *s = vibopt_system_create(p);
-    assert_int_equal(vibopt_system_assemble(s, p), VIBOPT_OK);
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
     /* Hand: K = sum_p E^T T k T^T E with E = [E_b, -E_c] (spans 12 DOFs) */
     double Kh[144] = {0}, Ch[144] = {0};
     for (size_t m = 0; m < 2; m++) {
@@ -95,10 +95,10 @@ static void static_should_match_hand_calculation_for_symmetric_prism(void **stat
     p->loads[1].body = 0;
     p->loads[1].moment[0] = 1234;
     vibopt_system *s = vibopt_system_create(p);
-    vibopt_system_assemble(s, p);
+    vibopt_system_run(s, p);
     vibopt_static *w = vibopt_static_create(p);
-    assert_int_equal(vibopt_static_solve(w, p, s), VIBOPT_OK);
-    const vibopt_static_case *c = vibopt_static_case_get(w, 0);
+    assert_int_equal(vibopt_static_run(w, p, s), VIBOPT_OK);
+    const vibopt_static_case *c = vibopt_static_get(w, 0);
     double dz = -1000 * 9.80665 / (4 * 30000.0);
     assert_true(fabs(c->bodies[0].translation[2] - dz) < 1e-12);
     assert_true(fabs(c->bodies[0].translation[0]) < 1e-14 && c->bodies[0].tilt < 1e-14);
@@ -107,7 +107,7 @@ static void static_should_match_hand_calculation_for_symmetric_prism(void **stat
         assert_true(fabs(c->mounts[m].deflection[2] - dz) < 1e-12);
         assert_true(fabs(c->mounts[m].force[2] - 1000 * 9.80665 / 4) < 1e-9);
     }
-    c = vibopt_static_case_get(w, 1);
+    c = vibopt_static_get(w, 1);
     double rx = 1234 / (4 * 4 * 30000.0);
     assert_true(fabs(c->bodies[0].rotation[0] - rx) < 1e-15);
     assert_true(fabs(c->bodies[0].tilt - rx) < 1e-15);
@@ -125,9 +125,9 @@ static void static_should_name_free_dofs_of_unrestrained_body(void **state)
     fx_body(p, 0, "loose", 10, 0, 0, 0, 1, 1, 1);
     fx_mount(p, 0, "only", 0, VO_GROUND, FX_V3(0, 0, 0), FX_V3(1e4, 1e4, 1e4), NULL);
     vibopt_system *s = vibopt_system_create(p);
-    vibopt_system_assemble(s, p);
+    vibopt_system_run(s, p);
     vibopt_static *w = vibopt_static_create(p);
-    assert_int_equal(vibopt_static_solve(w, p, s), VIBOPT_ESINGULAR);
+    assert_int_equal(vibopt_static_run(w, p, s), VIBOPT_ESINGULAR);
     const char *msg = vibopt_static_errmsg(w);
     assert_non_null(strstr(msg, "loose.rx"));
     assert_non_null(strstr(msg, "loose.rz"));
@@ -149,9 +149,9 @@ static void static_should_refuse_nearly_singular_stiffness(void **state)
     fx_mount(p, 1, "weak-1", 0, VO_GROUND, pos[1], weak, NULL);
     fx_mount(p, 2, "weak-2", 0, VO_GROUND, pos[2], weak, NULL);
     vibopt_system *s = vibopt_system_create(p);
-    vibopt_system_assemble(s, p);
+    vibopt_system_run(s, p);
     vibopt_static *w = vibopt_static_create(p);
-    assert_int_equal(vibopt_static_solve(w, p, s), VIBOPT_ESINGULAR);
+    assert_int_equal(vibopt_static_run(w, p, s), VIBOPT_ESINGULAR);
     const char *msg = vibopt_static_errmsg(w);
     assert_non_null(strstr(msg, "nearly singular"));
     assert_non_null(strstr(msg, "pt.r"));
@@ -170,10 +170,10 @@ static const vibopt_static_body *prism_push(double mz, vibopt_static **w, vibopt
     (*p)->loads[0].force[0] = 1000;
     (*p)->loads[0].moment[2] = mz;
     *s = vibopt_system_create(*p);
-    vibopt_system_assemble(*s, *p);
+    vibopt_system_run(*s, *p);
     *w = vibopt_static_create(*p);
-    assert_int_equal(vibopt_static_solve(*w, *p, *s), VIBOPT_OK);
-    return &vibopt_static_case_get(*w, 0)->bodies[0];
+    assert_int_equal(vibopt_static_run(*w, *p, *s), VIBOPT_OK);
+    return &vibopt_static_get(*w, 0)->bodies[0];
 }
 
 static void center_of_rotation_should_be_absent_when_farther_than_1000_L(void **state)

@@ -60,7 +60,7 @@ static run run_all(vibopt_problem *p)
 {
     run r;
     r.s = vibopt_system_create(p);
-    assert_int_equal(vibopt_system_assemble(r.s, p), VIBOPT_OK);
+    assert_int_equal(vibopt_system_run(r.s, p), VIBOPT_OK);
     r.w = vibopt_harmonic_create(p);
     assert_non_null(r.w);
     for (size_t i = 0; i < p->nharmonics; i++) {
@@ -93,7 +93,7 @@ static void check_sdof(double zeta, double eta, int unbalance)
         h->force[2] = F0;
     }
     run r = run_all(p);
-    const vibopt_harmonic_result *res = vibopt_harmonic_result_get(r.w, 0);
+    const vibopt_harmonic_result *res = vibopt_harmonic_get(r.w, 0);
     assert_true(res->valid);
     assert_int_equal(res->npoints, 137 + res->nnatural);   /* no coincidences here */
     int found = 0;
@@ -178,9 +178,9 @@ static void harmonic_dynamic_compliance_should_be_reciprocal(void **state)
     vo_harmonic *c = fx_add_harmonic(p, "fz-gearbox", 1, 1, 40, 57);
     c->force[2] = 1;
     run r = run_all(p);
-    const vibopt_harmonic_result *ra = vibopt_harmonic_result_get(r.w, 0),
-                                 *rb = vibopt_harmonic_result_get(r.w, 1),
-                                 *rc = vibopt_harmonic_result_get(r.w, 2);
+    const vibopt_harmonic_result *ra = vibopt_harmonic_get(r.w, 0),
+                                 *rb = vibopt_harmonic_get(r.w, 1),
+                                 *rc = vibopt_harmonic_get(r.w, 2);
     assert_int_equal(ra->npoints, rb->npoints);
     for (size_t i = 0; i < ra->npoints; i++) {
         size_t n = ra->n;
@@ -223,7 +223,7 @@ static void harmonic_should_match_real_form_solve_above_twelve_dofs(void **state
     h->force[2] = 110;
     h->moment[1] = 12;
     run r = run_all(p);
-    const vibopt_harmonic_result *x = vibopt_harmonic_result_get(r.w, 0);
+    const vibopt_harmonic_result *x = vibopt_harmonic_get(r.w, 0);
     size_t n = 18, n2 = 36;
     double *A = malloc(n2 * n2 * sizeof(double)), *b = malloc(n2 * sizeof(double));
     lapack_int *ipiv = malloc(n2 * sizeof(lapack_int));
@@ -263,7 +263,7 @@ static void harmonic_grid_should_hold_natural_frequencies_once(void **state)
     vo_harmonic *h = fx_add_harmonic(p, "fx", 0, 2, 30, 29);   /* integer Hz steps */
     h->force[0] = 10;
     run r = run_all(p);
-    const vibopt_harmonic_result *res = vibopt_harmonic_result_get(r.w, 0);
+    const vibopt_harmonic_result *res = vibopt_harmonic_get(r.w, 0);
     assert_true(res->nnatural > 2);
     assert_int_equal(res->npoints, 29 + res->nnatural);
     for (size_t i = 1; i < res->npoints; i++)
@@ -301,7 +301,7 @@ static void harmonic_fast_transmissibility_should_equal_full_sweep(void **state)
     h->at[1] = -0.05;
     h->at[2] = 0.2;
     run r = run_all(p);
-    const vibopt_harmonic_result *res = vibopt_harmonic_result_get(r.w, 0);
+    const vibopt_harmonic_result *res = vibopt_harmonic_get(r.w, 0);
     double peak = 0, f = 0;
     assert_int_equal(vo_harmonic_peak_transmissibility(r.w, p, r.s, 0, &peak, &f), VIBOPT_OK);
     assert_rel(peak, res->peak_transmissibility, 1e-12, "fast peak");
@@ -336,7 +336,7 @@ static void harmonic_should_write_csv_json_and_summary(void **state)
     while (fgets(line, sizeof line, f))
         rows++;
     fclose(f);
-    const vibopt_harmonic_result *res = vibopt_harmonic_result_get(r.w, 0);
+    const vibopt_harmonic_result *res = vibopt_harmonic_get(r.w, 0);
     assert_int_equal(rows, res->npoints);
     remove(path);
     rmdir(dir);

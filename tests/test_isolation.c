@@ -92,8 +92,8 @@ static double hand_rms(double s, double f0, double f1, size_t points)
 
 static double iso_at(vibopt_objective *o, double s)
 {
-    assert_int_equal(vibopt_objective_eval(o, &s), VIBOPT_OK);
-    return vibopt_objective_last(o)->terms[VIBOPT_TERM_ISOLATION];
+    assert_int_equal(vibopt_objective_run(o, &s), VIBOPT_OK);
+    return vibopt_objective_get(o)->terms[VIBOPT_TERM_ISOLATION];
 }
 
 static void isolation_should_be_one_for_the_design_as_written(void **state)
@@ -102,8 +102,8 @@ static void isolation_should_be_one_for_the_design_as_written(void **state)
     vibopt_problem *p = torque_body(1, 40, 40);
     vibopt_objective *o = vibopt_objective_create(p);
     assert_non_null(o);
-    assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
-    const vibopt_objective_result *r = vibopt_objective_last(o);
+    assert_int_equal(vibopt_objective_run(o, NULL), VIBOPT_OK);
+    const vibopt_objective_result *r = vibopt_objective_get(o);
     assert_true(r->terms[VIBOPT_TERM_ISOLATION] == 1.0);   /* exactly */
     assert_true(r->objective == 1.0);
     vibopt_objective_free(o);
@@ -114,11 +114,11 @@ static void isolation_should_be_one_for_the_design_as_written(void **state)
     fx_term(p, VIBOPT_TERM_ISOLATION, 1);
     fx_term(p, VIBOPT_TERM_TRANSMISSIBILITY, 1);
     o = vibopt_objective_create(p);
-    assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
-    assert_true(vibopt_objective_last(o)->terms[VIBOPT_TERM_ISOLATION] == 1.0);
+    assert_int_equal(vibopt_objective_run(o, NULL), VIBOPT_OK);
+    assert_true(vibopt_objective_get(o)->terms[VIBOPT_TERM_ISOLATION] == 1.0);
     double x = 0.25;
-    assert_int_equal(vibopt_objective_eval(o, &x), VIBOPT_OK);
-    double moved = vibopt_objective_last(o)->terms[VIBOPT_TERM_ISOLATION];
+    assert_int_equal(vibopt_objective_run(o, &x), VIBOPT_OK);
+    double moved = vibopt_objective_get(o)->terms[VIBOPT_TERM_ISOLATION];
     assert_true(isfinite(moved) && moved > 0 && moved != 1.0);
     vibopt_objective_free(o);
     vibopt_problem_free(p);
@@ -130,7 +130,7 @@ static void isolation_should_match_the_hand_computed_mount_forces(void **state)
     /* through every resonance (the natural frequencies join the grid) */
     vibopt_problem *p = torque_body(1, 40, 40);
     vibopt_system *s = vibopt_system_create(p);
-    assert_int_equal(vibopt_system_assemble(s, p), VIBOPT_OK);
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
     vibopt_harmonic *w = vibopt_harmonic_create(p);
     double rms = 0;
     assert_int_equal(vo_harmonic_ground_forces_nat(w, p, s, 0, NULL, &rms, NULL), VIBOPT_OK);
@@ -180,14 +180,14 @@ static void transmitted_force_should_match_the_full_sweep(void **state)
     c->has_max = 1;
     c->max = 60;
     vibopt_objective *o = vibopt_objective_create(p);
-    assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
-    const vibopt_objective_result *r = vibopt_objective_last(o);
+    assert_int_equal(vibopt_objective_run(o, NULL), VIBOPT_OK);
+    const vibopt_objective_result *r = vibopt_objective_get(o);
     assert_int_equal(r->ng, 12);
     vibopt_system *s = vibopt_system_create(p);
-    assert_int_equal(vibopt_system_assemble(s, p), VIBOPT_OK);
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
     vibopt_harmonic *w = vibopt_harmonic_create(p);
     assert_int_equal(vibopt_harmonic_run(w, p, s, 0), VIBOPT_OK);
-    const vibopt_harmonic_result *hr = vibopt_harmonic_result_get(w, 0);
+    const vibopt_harmonic_result *hr = vibopt_harmonic_get(w, 0);
     double worst = 0;
     for (size_t m = 0; m < 4; m++)
         for (size_t a = 0; a < 3; a++) {
@@ -230,8 +230,8 @@ static void torque_idle_problem_should_read_and_evaluate(void **state)
     assert_int_equal(c->harmonic, 0);
     assert_true(c->has_max && fabs(c->max - 25) < 1e-12);
     vibopt_objective *o = vibopt_objective_create(p);
-    assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
-    assert_true(vibopt_objective_last(o)->terms[VIBOPT_TERM_ISOLATION] == 1.0);
+    assert_int_equal(vibopt_objective_run(o, NULL), VIBOPT_OK);
+    assert_true(vibopt_objective_get(o)->terms[VIBOPT_TERM_ISOLATION] == 1.0);
     vibopt_objective_free(o);
     vibopt_problem_free(p);
 }
@@ -242,10 +242,10 @@ static void pure_moment_outputs_should_state_the_absence(void **state)
     (void)state;
     vibopt_problem *p = torque_body(1, 40, 40);
     vibopt_system *s = vibopt_system_create(p);
-    assert_int_equal(vibopt_system_assemble(s, p), VIBOPT_OK);
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
     vibopt_harmonic *w = vibopt_harmonic_create(p);
     assert_int_equal(vibopt_harmonic_run(w, p, s, 0), VIBOPT_OK);
-    const vibopt_harmonic_result *r = vibopt_harmonic_result_get(w, 0);
+    const vibopt_harmonic_result *r = vibopt_harmonic_get(w, 0);
     assert_true(isnan(r->peak_transmissibility)); /* the documented absence in the API */
     char dir[] = "/tmp/vibopt-iso-XXXXXX", err[VO_ERRMSG_MAX] = "", path[512];
     assert_non_null(mkdtemp(dir));

@@ -14,10 +14,10 @@ static void solve(const vibopt_problem *p, vibopt_system **s, vibopt_modal **w)
 {
     *s = vibopt_system_create(p);
     assert_non_null(*s);
-    assert_int_equal(vibopt_system_assemble(*s, p), VIBOPT_OK);
+    assert_int_equal(vibopt_system_run(*s, p), VIBOPT_OK);
     *w = vibopt_modal_create(*s);
     assert_non_null(*w);
-    assert_int_equal(vibopt_modal_solve(*w, *s), VIBOPT_OK);
+    assert_int_equal(vibopt_modal_run(*w, *s), VIBOPT_OK);
 }
 
 static int near(double a, double b, double rtol) { return fabs(a - b) <= rtol * fabs(b); }
@@ -29,7 +29,7 @@ static void modal_should_match_prism_closed_form(void **state)
     vibopt_system *s;
     vibopt_modal *w;
     solve(p, &s, &w);
-    const vibopt_modes *r = vibopt_modal_result(w);
+    const vibopt_modes *r = vibopt_modal_get(w);
     /* handbook 8.3.1: decoupled, sum k / m and sum r^2 k / I */
     double expect[6] = {sqrt(40000.0 / 1000), sqrt(80000.0 / 1000), sqrt(120000.0 / 1000),
                         sqrt(4 * 4 * 30000.0 / 10), sqrt(4 * 1 * 30000.0 / 20),
@@ -82,7 +82,7 @@ static void modal_should_satisfy_orthogonality_and_ked_sums(void **state)
     vibopt_system *s;
     vibopt_modal *w;
     solve(p, &s, &w);
-    const vibopt_modes *r = vibopt_modal_result(w);
+    const vibopt_modes *r = vibopt_modal_get(w);
     size_t n = 6;
     for (size_t a = 0; a < n; a++) {
         double ksum = 0;
@@ -154,7 +154,7 @@ static void modal_should_be_invariant_under_rigid_motion_of_the_model(void **sta
     vibopt_modal *w1, *w2;
     solve(p, &s1, &w1);
     solve(q, &s2, &w2);
-    const vibopt_modes *a = vibopt_modal_result(w1), *b = vibopt_modal_result(w2);
+    const vibopt_modes *a = vibopt_modal_get(w1), *b = vibopt_modal_get(w2);
     for (size_t r = 0; r < 6; r++)
         assert_true(near(b->freq_hz[r], a->freq_hz[r], 1e-10));
     vibopt_modal_free(w1);
@@ -180,7 +180,7 @@ static void modal_should_align_degenerate_modes_with_dof_axes(void **state)
     vibopt_system *s;
     vibopt_modal *w;
     solve(p, &s, &w);
-    const vibopt_modes *r = vibopt_modal_result(w);
+    const vibopt_modes *r = vibopt_modal_get(w);
     assert_true(r->any_degenerate);
     int seen[6] = {0};
     for (size_t m = 0; m < 6; m++) {

@@ -23,10 +23,10 @@ static const vibopt_modes *modes_of(vibopt_objective *o, vibopt_system **s, vibo
 {
     const vibopt_problem *d = vibopt_objective_design(o);
     *s = vibopt_system_create(d);
-    assert_int_equal(vibopt_system_assemble(*s, d), VIBOPT_OK);
+    assert_int_equal(vibopt_system_run(*s, d), VIBOPT_OK);
     *w = vibopt_modal_create(*s);
-    assert_int_equal(vibopt_modal_solve(*w, *s), VIBOPT_OK);
-    return vibopt_modal_result(*w);
+    assert_int_equal(vibopt_modal_run(*w, *s), VIBOPT_OK);
+    return vibopt_modal_get(*w);
 }
 
 static void objective_should_be_zero_on_a_decoupled_layout(void **state)
@@ -39,8 +39,8 @@ static void objective_should_be_zero_on_a_decoupled_layout(void **state)
     fx_term(p, VIBOPT_TERM_TILT, 0.5);
     vibopt_objective *o = vibopt_objective_create(p);
     assert_non_null(o);
-    assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
-    const vibopt_objective_result *r = vibopt_objective_last(o);
+    assert_int_equal(vibopt_objective_run(o, NULL), VIBOPT_OK);
+    const vibopt_objective_result *r = vibopt_objective_get(o);
     assert_true(r->terms[VIBOPT_TERM_DECOUPLING] < 1e-12);
     assert_true(r->terms[VIBOPT_TERM_CENTER_OF_STIFFNESS] < 1e-12);
     assert_true(r->terms[VIBOPT_TERM_TILT] < 1e-9);
@@ -59,7 +59,7 @@ static void variables_should_move_linked_mounts_with_their_signs(void **state)
     vibopt_objective *o = vibopt_objective_create(p);
     assert_non_null(o);
     double x[8] = {0.2385, 0.1712, -0.0331, -0.2218, 0.1904, -0.0617, 1.37, 0.83};
-    assert_int_equal(vibopt_objective_eval(o, x), VIBOPT_OK);
+    assert_int_equal(vibopt_objective_run(o, x), VIBOPT_OK);
     const vibopt_problem *d = vibopt_objective_design(o);
     assert_true(d->mounts[0].pos[0] == 0.2385 && d->mounts[1].pos[0] == 0.2385);
     assert_true(d->mounts[0].pos[1] == 0.1712 && d->mounts[1].pos[1] == -0.1712);
@@ -83,7 +83,7 @@ static void center_of_stiffness_should_match_the_assembly_module(void **state)
     fx_var(p, "x", VO_PARAM_POS_X, 0.1, 0.3, 1, (size_t)0, 1.0);
     fx_term(p, VIBOPT_TERM_CENTER_OF_STIFFNESS, 1);
     vibopt_objective *o = vibopt_objective_create(p);
-    assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
+    assert_int_equal(vibopt_objective_run(o, NULL), VIBOPT_OK);
     double c[3], cf[3];
     assert_int_equal(vibopt_center_of_stiffness(p, 0, c), VIBOPT_OK);
     assert_true(vo_center_of_stiffness_fast(p, 0, cf));
@@ -96,7 +96,7 @@ static void center_of_stiffness_should_match_the_assembly_module(void **state)
         d += c[a] * c[a];
     }
     double want = sqrt(d) / sqrt(r2 / 4);
-    assert_true(near(vibopt_objective_last(o)->terms[VIBOPT_TERM_CENTER_OF_STIFFNESS], want, 1e-14,
+    assert_true(near(vibopt_objective_get(o)->terms[VIBOPT_TERM_CENTER_OF_STIFFNESS], want, 1e-14,
                      1e-9));
     vibopt_objective_free(o);
     vibopt_problem_free(p);
@@ -112,7 +112,7 @@ static void decoupling_term_should_follow_the_ked_definition(void **state)
     p->design.terms[VIBOPT_TERM_DECOUPLING].ndofs = 2;
     p->design.terms[VIBOPT_TERM_DECOUPLING].dofs = fx_dofs(2, dofs);
     vibopt_objective *o = vibopt_objective_create(p);
-    assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
+    assert_int_equal(vibopt_objective_run(o, NULL), VIBOPT_OK);
     vibopt_system *s;
     vibopt_modal *w;
     const vibopt_modes *m = modes_of(o, &s, &w);
@@ -123,7 +123,7 @@ static void decoupling_term_should_follow_the_ked_definition(void **state)
             best = fmax(best, m->ked[r * 6 + dofs[i]]);
         sum += best;
     }
-    const vibopt_objective_result *res = vibopt_objective_last(o);
+    const vibopt_objective_result *res = vibopt_objective_get(o);
     assert_true(near(res->terms[VIBOPT_TERM_DECOUPLING], 1 - sum / 2, 1e-12, 0));
     assert_true(res->terms[VIBOPT_TERM_DECOUPLING] > 1e-4); /* the layout is coupled */
     vibopt_modal_free(w);
@@ -146,7 +146,7 @@ static void frequency_placement_should_sum_squared_band_depths(void **state)
     p->engine.avoid[0] = 3.1;
     p->engine.avoid[1] = 4.0;
     vibopt_objective *o = vibopt_objective_create(p);
-    assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
+    assert_int_equal(vibopt_objective_run(o, NULL), VIBOPT_OK);
     vibopt_system *s;
     vibopt_modal *w;
     const vibopt_modes *m = modes_of(o, &s, &w);
@@ -162,7 +162,7 @@ static void frequency_placement_should_sum_squared_band_depths(void **state)
             }
         }
     assert_true(inside >= 2);
-    assert_true(near(vibopt_objective_last(o)->terms[VIBOPT_TERM_FREQUENCY_PLACEMENT], want, 1e-15,
+    assert_true(near(vibopt_objective_get(o)->terms[VIBOPT_TERM_FREQUENCY_PLACEMENT], want, 1e-15,
                      1e-12));
     vibopt_modal_free(w);
     vibopt_system_free(s);
@@ -176,8 +176,8 @@ static void constraints_should_report_values_limits_and_scaled_g(void **state)
     vibopt_problem *p = fx_engine(0);
     fx_engine_design(p);
     vibopt_objective *o = vibopt_objective_create(p);
-    assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
-    const vibopt_objective_result *r = vibopt_objective_last(o);
+    assert_int_equal(vibopt_objective_run(o, NULL), VIBOPT_OK);
+    const vibopt_objective_result *r = vibopt_objective_get(o);
     /* frequency min, max; decoupling (2 DOFs); static (4 mounts); tilt */
     assert_int_equal(r->ng, 2 + 2 + 4 + 1);
     assert_int_equal(r->nchecks, 5);
@@ -212,14 +212,14 @@ static void shock_term_should_match_the_shock_module(void **state)
     fx_engine_design(p);
     p->mounts[2].has_travel = 0; /* 10 mm default */
     vibopt_objective *o = vibopt_objective_create(p);
-    assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
-    const vibopt_objective_result *r = vibopt_objective_last(o);
+    assert_int_equal(vibopt_objective_run(o, NULL), VIBOPT_OK);
+    const vibopt_objective_result *r = vibopt_objective_get(o);
     vibopt_system *s = vibopt_system_create(p);
-    vibopt_system_assemble(s, p);
+    vibopt_system_run(s, p);
     vibopt_shock *w = vibopt_shock_create(p);
     assert_int_equal(vibopt_shock_plan(w, p, s), VIBOPT_OK);
-    assert_int_equal(vibopt_shock_peaks(w, p, 0), VIBOPT_OK);
-    const vibopt_shock_result *sr = vibopt_shock_result_get(w, 0);
+    assert_int_equal(vibopt_shock_run(w, p, 0), VIBOPT_OK);
+    const vibopt_shock_result *sr = vibopt_shock_get(w, 0);
     double worst = 0;
     for (size_t m = 0; m < 4; m++)
         for (int a = 0; a < 3; a++) {
@@ -244,13 +244,13 @@ static void transmissibility_term_should_match_the_harmonic_module(void **state)
     fx_var(p, "x", VO_PARAM_POS_X, 0.1, 0.3, 1, (size_t)0, 1.0);
     fx_term(p, VIBOPT_TERM_TRANSMISSIBILITY, 1);
     vibopt_objective *o = vibopt_objective_create(p);
-    assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
-    const vibopt_objective_result *r = vibopt_objective_last(o);
+    assert_int_equal(vibopt_objective_run(o, NULL), VIBOPT_OK);
+    const vibopt_objective_result *r = vibopt_objective_get(o);
     vibopt_system *s = vibopt_system_create(p);
-    vibopt_system_assemble(s, p);
+    vibopt_system_run(s, p);
     vibopt_harmonic *h = vibopt_harmonic_create(p);
     assert_int_equal(vibopt_harmonic_run(h, p, s, 0), VIBOPT_OK);
-    const vibopt_harmonic_result *hr = vibopt_harmonic_result_get(h, 0);
+    const vibopt_harmonic_result *hr = vibopt_harmonic_get(h, 0);
     assert_true(near(r->terms[VIBOPT_TERM_TRANSMISSIBILITY], hr->peak_transmissibility, 0, 1e-12));
     /* lightly damped: the peak at a resonance is well above 1 */
     assert_true(r->terms[VIBOPT_TERM_TRANSMISSIBILITY] > 2);
@@ -271,8 +271,8 @@ static void tra_should_be_inverse_inertia_times_crank_axis(void **state)
     fx_var(p, "x", VO_PARAM_POS_X, 0.1, 0.3, 1, (size_t)0, 1.0);
     fx_term(p, VIBOPT_TERM_TRA_ALIGNMENT, 1);
     vibopt_objective *o = vibopt_objective_create(p);
-    assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
-    const vibopt_tra *t = &vibopt_objective_last(o)->tra;
+    assert_int_equal(vibopt_objective_run(o, NULL), VIBOPT_OK);
+    const vibopt_tra *t = &vibopt_objective_get(o)->tra;
     /* J t must be parallel to x */
     double Jt[3];
     for (int i = 0; i < 3; i++)
@@ -285,7 +285,7 @@ static void tra_should_be_inverse_inertia_times_crank_axis(void **state)
     /* the term adds the roll mode axis' offset from the COG per RMS mount distance */
     double L = vo_body_mount_rms(vibopt_objective_design(o), 0);
     assert_true(t->axis_offset > 0 && L > 0);
-    assert_true(near(vibopt_objective_last(o)->terms[VIBOPT_TERM_TRA_ALIGNMENT],
+    assert_true(near(vibopt_objective_get(o)->terms[VIBOPT_TERM_TRA_ALIGNMENT],
                      t->roll_mode_angle / (10 * DEG) + t->axis_offset / L, 1e-15, 1e-12));
     vibopt_objective_free(o);
     vibopt_problem_free(p);
@@ -304,12 +304,12 @@ static void check_gradient(vibopt_problem *p, const double *x, double rtol)
         double h = 3e-5 * (v->max - v->min);
         memcpy(xs, x, nv * sizeof *xs);
         xs[j] = x[j] + h;
-        vibopt_objective_eval(o, xs);
-        double fp = vibopt_objective_last(o)->objective;
-        memcpy(gp, vibopt_objective_last(o)->g, ng * sizeof *gp);
+        vibopt_objective_run(o, xs);
+        double fp = vibopt_objective_get(o)->objective;
+        memcpy(gp, vibopt_objective_get(o)->g, ng * sizeof *gp);
         xs[j] = x[j] - h;
-        vibopt_objective_eval(o, xs);
-        const vibopt_objective_result *r = vibopt_objective_last(o);
+        vibopt_objective_run(o, xs);
+        const vibopt_objective_result *r = vibopt_objective_get(o);
         double fd = (fp - r->objective) / (2 * h);
         assert_true(near(df[j], fd, 1e-7, rtol));
         for (size_t i = 0; i < ng; i++) {
@@ -320,10 +320,10 @@ static void check_gradient(vibopt_problem *p, const double *x, double rtol)
         }
     }
     /* the objective is left at x */
-    vibopt_objective_eval(o, x);
-    double f = vibopt_objective_last(o)->objective;
+    vibopt_objective_run(o, x);
+    double f = vibopt_objective_get(o)->objective;
     vibopt_objective_gradient(o, x, NULL, df, NULL);
-    assert_true(vibopt_objective_last(o)->objective == f);
+    assert_true(vibopt_objective_get(o)->objective == f);
     free(df);
     free(dg);
     free(gp);
@@ -362,13 +362,13 @@ static void frequency_rows_should_be_the_eigenvalue_sensitivity(void **state)
     for (size_t j = 0; j < 3; j++) {
         double xs[3] = {x[0], x[1], x[2]}, h = 1e-7 * (p->design.vars[j].max - p->design.vars[j].min);
         xs[j] = x[j] + h;
-        vibopt_objective_eval(o, xs);
-        double lo_p = vibopt_objective_last(o)->checks[0].value;
-        double hi_p = vibopt_objective_last(o)->checks[1].value;
+        vibopt_objective_run(o, xs);
+        double lo_p = vibopt_objective_get(o)->checks[0].value;
+        double hi_p = vibopt_objective_get(o)->checks[1].value;
         xs[j] = x[j] - h;
-        vibopt_objective_eval(o, xs);
-        double lo_m = vibopt_objective_last(o)->checks[0].value;
-        double hi_m = vibopt_objective_last(o)->checks[1].value;
+        vibopt_objective_run(o, xs);
+        double lo_m = vibopt_objective_get(o)->checks[0].value;
+        double hi_m = vibopt_objective_get(o)->checks[1].value;
         /* atol: the fine difference's own rounding, about 1e-15 f / h */
         assert_true(near(dg[0 * 3 + j], -(lo_p - lo_m) / (2 * h) / 4.2, 1e-8, 1e-5));
         if (!near(dg[1 * 3 + j], (hi_p - hi_m) / (2 * h) / 13.7, 1e-8, 1e-5))
@@ -387,15 +387,15 @@ static void failed_analysis_should_give_penalties_not_nan(void **state)
     /* all four mounts on one point: rotations unrestrained, K singular */
     double x[8] = {0.2, 0.0, -0.05, 0.2, 0.0, -0.05, 1, 1};
     p->design.vars[1].min = p->design.vars[4].min = 0;
-    vibopt_status st = vibopt_objective_eval(o, x);
-    const vibopt_objective_result *r = vibopt_objective_last(o);
+    vibopt_status st = vibopt_objective_run(o, x);
+    const vibopt_objective_result *r = vibopt_objective_get(o);
     assert_int_not_equal(st, VIBOPT_OK);
     assert_true(isfinite(r->objective) && r->objective >= 1e6);
     assert_false(r->feasible);
     assert_true(strlen(vibopt_objective_errmsg(o)) > 0);
     /* and it recovers */
-    assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
-    assert_true(vibopt_objective_last(o)->objective < 1);
+    assert_int_equal(vibopt_objective_run(o, NULL), VIBOPT_OK);
+    assert_true(vibopt_objective_get(o)->objective < 1);
     vibopt_objective_free(o);
     vibopt_problem_free(p);
 }
@@ -409,8 +409,8 @@ static void constraint_lists_travel_and_bands_should_match_hand_values(void **st
     assert_int_equal(vibopt_problem_load(p, "problems/constraint-lists.problem"), VIBOPT_OK);
     vibopt_objective *o = vibopt_objective_create(p);
     assert_non_null(o);
-    assert_int_equal(vibopt_objective_eval(o, NULL), VIBOPT_OK);
-    const vibopt_objective_result *r = vibopt_objective_last(o);
+    assert_int_equal(vibopt_objective_run(o, NULL), VIBOPT_OK);
+    const vibopt_objective_result *r = vibopt_objective_get(o);
     double w = 200 * 9.80665 / 4 / 200e3, u = 500.0 / 4 / 100e3;
     assert_int_equal(r->nchecks, 4);
     const vibopt_check *c = r->checks;
@@ -424,7 +424,7 @@ static void constraint_lists_travel_and_bands_should_match_hand_values(void **st
     assert_true(fabs(c[2].value - w / 2e-3) < 1e-9 && !c[2].satisfied);
     /* bands: the deepest of the modes in [9.5, 11] Hz, the vertical one (hand value) among
      * them */
-    const vibopt_modes *m = vibopt_modal_result(o->modal);
+    const vibopt_modes *m = vibopt_modal_get(o->modal);
     double kz = 4 * 200e3, fz = sqrt(kz / 200) / (2 * VO_PI), deepest = 0, fz_found = 0;
     for (size_t i = 0; i < m->n; i++) {
         double f = m->freq_hz[i];

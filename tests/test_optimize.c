@@ -31,7 +31,7 @@ static vibopt_optimizer *run(const vibopt_problem *p, vibopt_status want)
 /* Every variable and every moved mount coordinate inside its bounds. */
 static void assert_within_bounds(const vibopt_problem *p, const vibopt_optimizer *h)
 {
-    const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+    const vibopt_optimize_result *r = vibopt_optimize_get(h);
     const vibopt_problem *d = vibopt_optimize_continuous_design(h);
     for (size_t i = 0; i < r->nvars; i++) {
         const vo_variable *v = &p->design.vars[i];
@@ -65,7 +65,7 @@ static void optimize_should_reach_full_decoupling(void **state)
     (void)state;
     vibopt_problem *p = decouplable();
     vibopt_optimizer *h = run(p, VIBOPT_OK);
-    const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+    const vibopt_optimize_result *r = vibopt_optimize_get(h);
     assert_true(r->initial.terms[VIBOPT_TERM_DECOUPLING] > 0.02);
     assert_true(r->final.terms[VIBOPT_TERM_DECOUPLING] <= 0.01); /* mean >= 0.99 */
     assert_string_equal(r->algorithm, "LN_BOBYQA");               /* auto, no constraints */
@@ -73,10 +73,10 @@ static void optimize_should_reach_full_decoupling(void **state)
     /* the optimised design really has that decoupling */
     const vibopt_problem *d = vibopt_optimize_design(h);
     vibopt_system *s = vibopt_system_create(d);
-    vibopt_system_assemble(s, d);
+    vibopt_system_run(s, d);
     vibopt_modal *w = vibopt_modal_create(s);
-    vibopt_modal_solve(w, s);
-    const vibopt_modes *m = vibopt_modal_result(w);
+    vibopt_modal_run(w, s);
+    const vibopt_modes *m = vibopt_modal_get(w);
     double mean = 0;
     for (size_t r2 = 0; r2 < 6; r2++)
         mean += m->decoupling[r2] / 6;
@@ -113,7 +113,7 @@ static void optimize_should_end_inside_the_frequency_window(void **state)
         vibopt_problem *p = windowed(6, 9.5);
         fx_optimizer(p, algs[a], a == 5 ? 6000 : 2000, 3, 3);
         vibopt_optimizer *h = run(p, VIBOPT_OK);
-        const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+        const vibopt_optimize_result *r = vibopt_optimize_get(h);
         assert_false(r->initial.feasible);
         assert_true(r->feasible);
         assert_true(r->final.checks[0].value >= 6 - 1e-5 && r->final.checks[1].value <= 9.5 + 1e-5);
@@ -140,7 +140,7 @@ static void bounds_should_never_be_violated(void **state)
         vibopt_status st = vibopt_optimize_run(h);
         assert_true(st == VIBOPT_OK || st == VIBOPT_EINFEASIBLE);
         assert_within_bounds(p, h);
-        const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+        const vibopt_optimize_result *r = vibopt_optimize_get(h);
         for (size_t i = 0; i < r->nvars; i++)
             assert_true(r->vars[i].final >= r->vars[i].min && r->vars[i].final <= r->vars[i].max);
         vibopt_optimize_free(h);
@@ -154,7 +154,7 @@ static void infeasible_problem_should_be_reported_as_infeasible(void **state)
     vibopt_problem *p = windowed(6, 9.5);
     p->design.vars[0].max = 1.5; /* too soft for 6 Hz */
     vibopt_optimizer *h = run(p, VIBOPT_EINFEASIBLE);
-    const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+    const vibopt_optimize_result *r = vibopt_optimize_get(h);
     assert_false(r->feasible);
     assert_false(r->final.checks[0].satisfied);
     assert_non_null(strstr(vibopt_optimize_errmsg(h), "frequency min"));
@@ -172,8 +172,8 @@ static void same_seed_should_give_identical_results(void **state)
     fx_engine_design(p);
     fx_optimizer(p, "auto", 4000, 4, 11);
     vibopt_optimizer *a = run(p, VIBOPT_OK), *b = run(p, VIBOPT_OK);
-    const vibopt_optimize_result *ra = vibopt_optimize_result_get(a);
-    const vibopt_optimize_result *rb = vibopt_optimize_result_get(b);
+    const vibopt_optimize_result *ra = vibopt_optimize_get(a);
+    const vibopt_optimize_result *rb = vibopt_optimize_get(b);
     assert_int_equal(ra->evaluations, rb->evaluations);
     assert_memory_equal(&ra->final.objective, &rb->final.objective, sizeof(double));
     for (size_t i = 0; i < ra->nvars; i++)
@@ -183,8 +183,8 @@ static void same_seed_should_give_identical_results(void **state)
     /* and a different seed moves the starts */
     fx_optimizer(p, "auto", 4000, 4, 12);
     vibopt_optimizer *c = run(p, VIBOPT_OK);
-    assert_true(vibopt_optimize_result_get(c)->evaluations != ra->evaluations ||
-                vibopt_optimize_result_get(c)->final.objective != ra->final.objective);
+    assert_true(vibopt_optimize_get(c)->evaluations != ra->evaluations ||
+                vibopt_optimize_get(c)->final.objective != ra->final.objective);
     vibopt_optimize_free(a);
     vibopt_optimize_free(b);
     vibopt_optimize_free(c);
@@ -207,7 +207,7 @@ static void unknown_algorithm_should_name_file_line_column_and_the_choices(void 
     /* names are case-insensitive and may carry NLopt's prefix */
     fx_optimizer(p, "nlopt_ln_cobyla", 500, 0, 1);
     h = run(p, VIBOPT_OK);
-    assert_string_equal(vibopt_optimize_result_get(h)->algorithm, "LN_COBYLA");
+    assert_string_equal(vibopt_optimize_get(h)->algorithm, "LN_COBYLA");
     vibopt_optimize_free(h);
     vibopt_problem_free(p);
 }
@@ -234,7 +234,7 @@ static void fixed_variables_should_stay_put(void **state)
     vibopt_problem *p = windowed(6, 9.5);
     p->design.vars[1].min = p->design.vars[1].max = 0.3; /* equal bounds: fixed */
     vibopt_optimizer *h = run(p, VIBOPT_OK);
-    const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+    const vibopt_optimize_result *r = vibopt_optimize_get(h);
     assert_true(r->vars[1].fixed);
     assert_true(r->vars[1].final == 0.3);
     assert_true(vibopt_optimize_design(h)->mounts[0].pos[0] == 0.3);
@@ -267,7 +267,7 @@ static void catalogue_should_snap_to_parts_and_keep_the_continuous_design(void *
         add_part(p, names[i], k[i], 0.006);
     fx_optimizer(p, "auto", 8000, 6, 1);
     vibopt_optimizer *h = run(p, VIBOPT_OK);
-    const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+    const vibopt_optimize_result *r = vibopt_optimize_get(h);
     const vibopt_problem *d = vibopt_optimize_design(h), *c = vibopt_optimize_continuous_design(h);
     assert_true(r->has_catalogue && r->feasible);
     for (size_t m = 0; m < 4; m++) {
@@ -317,7 +317,7 @@ static void stop_request_should_keep_the_best_design_so_far(void **state)
     vibopt_optimizer *h = vibopt_optimize_create(p, &cfg);
     s.h = h;
     vibopt_status st = vibopt_optimize_run(h);
-    const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+    const vibopt_optimize_result *r = vibopt_optimize_get(h);
     assert_true(st == VIBOPT_OK || st == VIBOPT_EINFEASIBLE);
     assert_true(r->interrupted);
     assert_string_equal(r->stop_reason, "interrupted");
@@ -335,7 +335,7 @@ static void engine_design_should_become_feasible_and_better(void **state)
     vibopt_problem *p = fx_engine(1);
     fx_engine_design(p);
     vibopt_optimizer *h = run(p, VIBOPT_OK);
-    const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+    const vibopt_optimize_result *r = vibopt_optimize_get(h);
     assert_false(r->initial.feasible);
     assert_true(r->feasible);
     assert_true(r->final.objective < 0.75 * r->initial.objective);
@@ -357,7 +357,7 @@ static void engine_problem_file_should_optimise_to_a_feasible_catalogue_design(v
     if (vibopt_problem_load(p, "../problems/engine.problem") != VIBOPT_OK)
         fail_msg("%s", vibopt_errmsg(p));
     vibopt_optimizer *h = run(p, VIBOPT_OK);
-    const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+    const vibopt_optimize_result *r = vibopt_optimize_get(h);
     assert_true(r->has_catalogue && r->feasible && !r->initial.feasible);
     assert_true(r->final.objective < 0.75 * r->initial.objective);
     assert_int_equal(r->starts, 16);
@@ -394,7 +394,7 @@ static void summary_should_list_variables_terms_and_constraints(void **state)
     char *buf = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&buf, &len);
-    vibopt_optimize_summary(f, p, vibopt_optimize_result_get(h));
+    vibopt_optimize_summary(f, p, vibopt_optimize_get(h));
     fclose(f);
     assert_non_null(strstr(buf, "scale"));
     assert_non_null(strstr(buf, "center_of_stiffness"));
@@ -420,7 +420,7 @@ static void max_evaluations_should_never_be_exceeded(void **state)
             vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
             assert_non_null(h);
             vibopt_optimize_run(h);
-            const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+            const vibopt_optimize_result *r = vibopt_optimize_get(h);
             if (r->evaluations == 0 || r->evaluations > budgets[b])
                 fail_msg("%s, max_evaluations %zu: %zu evaluations", algs[a], budgets[b],
                          r->evaluations);
@@ -434,7 +434,7 @@ static void max_evaluations_should_never_be_exceeded(void **state)
     fx_optimizer(p, "auto", 10, 16, 1);
     vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
     vibopt_optimize_run(h);
-    const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+    const vibopt_optimize_result *r = vibopt_optimize_get(h);
     assert_true(r->has_catalogue && r->evaluations > 0 && r->evaluations <= 10);
     assert_string_equal(r->stop_reason, "maximum evaluations reached");
     vibopt_optimize_free(h);

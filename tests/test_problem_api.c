@@ -265,7 +265,7 @@ static void selected_analyses_should_skip_shock_and_harmonic(void **state)
     assert_int_equal(vibopt_analysis_valid(a), VIBOPT_ANALYSIS_MODES | VIBOPT_ANALYSIS_STATIC);
     assert_int_equal(vibopt_analysis_modes(a)->valid, 2);
     /* the shock was never integrated */
-    assert_int_equal(vibopt_shock_result_get(vibopt_analysis_shock(a), 0)->valid, 0);
+    assert_int_equal(vibopt_shock_get(vibopt_analysis_shock(a), 0)->valid, 0);
     double f_modal = vibopt_analysis_modes(a)->freq_hz[0];
     /* static alone: no modes */
     assert_int_equal(vibopt_analysis_select(a, VIBOPT_ANALYSIS_STATIC), VIBOPT_OK);
@@ -279,7 +279,7 @@ static void selected_analyses_should_skip_shock_and_harmonic(void **state)
     assert_int_equal(vibopt_analysis_select(a, 0), VIBOPT_OK);
     assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
     assert_int_equal(vibopt_analysis_valid(a), VIBOPT_ANALYSIS_ALL);
-    assert_int_equal(vibopt_shock_result_get(vibopt_analysis_shock(a), 0)->valid, 1);
+    assert_int_equal(vibopt_shock_get(vibopt_analysis_shock(a), 0)->valid, 1);
     assert_close(vibopt_analysis_modes(a)->freq_hz[0], f_modal);
     assert_int_equal(vibopt_analysis_select(a, 16), VIBOPT_EARG);
     assert_non_null(strstr(vibopt_analysis_errmsg(a), "unknown analysis bits 0x10"));
@@ -314,9 +314,9 @@ static void optimiser_settings_from_code_should_override_the_file(void **state)
     vibopt_problem *p = load("problems/opt-bad-algorithm.problem");
     vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
     assert_non_null(h);
-    assert_int_equal(vibopt_optimize_result_get(h)->valid, 0);
+    assert_int_equal(vibopt_optimize_get(h)->valid, 0);
     assert_int_equal(vibopt_optimize_run(h), VIBOPT_EINPUT);
-    assert_int_equal(vibopt_optimize_result_get(h)->valid, 0);
+    assert_int_equal(vibopt_optimize_get(h)->valid, 0);
     assert_null(vibopt_optimize_design(h));
     assert_int_equal(vibopt_optimize_set_algorithm(h, "LN_NOSUCH"), VIBOPT_EARG);
     assert_non_null(strstr(vibopt_optimize_errmsg(h), "unknown algorithm 'LN_NOSUCH'"));
@@ -332,7 +332,7 @@ static void optimiser_settings_from_code_should_override_the_file(void **state)
     vibopt_optimize_set_seed(h, 4093);
     vibopt_status st = vibopt_optimize_run(h);
     assert_true(st == VIBOPT_OK || st == VIBOPT_EINFEASIBLE);
-    const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+    const vibopt_optimize_result *r = vibopt_optimize_get(h);
     assert_int_equal(r->valid, 1);
     assert_string_equal(r->algorithm, "LN_COBYLA");
     assert_string_equal(r->requested, "ln_cobyla");
@@ -357,7 +357,7 @@ static void a_larger_budget_should_be_used_when_needed(void **state)
         assert_int_equal(vibopt_optimize_set_starts(h, 0), VIBOPT_OK);
         assert_int_equal(vibopt_optimize_set_max_evaluations(h, i ? 400 : 50), VIBOPT_OK);
         vibopt_optimize_run(h);
-        ev[i] = vibopt_optimize_result_get(h)->evaluations;
+        ev[i] = vibopt_optimize_get(h)->evaluations;
         vibopt_optimize_free(h);
     }
     assert_true(ev[1] > ev[0]);

@@ -109,7 +109,7 @@ static void fixture_load(fixture *f, const char *path, int optimise)
     }
     f->a1 = vibopt_analysis_create(fin);
     assert_int_equal(vibopt_analysis_run(f->a1, fin), VIBOPT_OK);
-    const vibopt_optimize_result *o = f->h ? vibopt_optimize_result_get(f->h) : NULL;
+    const vibopt_optimize_result *o = f->h ? vibopt_optimize_get(f->h) : NULL;
     vibopt_run r = {f->p, fin, f->a1, f->a0, o, o ? o->feasible : 1};
     f->run = r;
 }
@@ -311,7 +311,7 @@ static void report_should_show_the_optimisation_when_optimised(void **state)
     assert_non_null(strstr(md, "### Modes (as given)"));
     check_numbers(dir, md, "optimised");
     /* each variable's final value and the objective as the optimiser reported them */
-    const vibopt_optimize_result *o = vibopt_optimize_result_get(f.h);
+    const vibopt_optimize_result *o = vibopt_optimize_get(f.h);
     for (size_t i = 0; i < o->nvars; i++) {
         double scale = strstr(o->vars[i].name, "stiffness") ? 1 : 1e3;
         same(md_num(md, "### Design variables", i, 7), scale * o->vars[i].final,

@@ -70,7 +70,7 @@ static void pipeline_should_analyse_into_a_staged_directory_and_replace_its_own(
     vibopt_pipeline_cfg c = cfg_in(tmp, "soft", 1);
     vibopt_pipeline *h = vibopt_pipeline_create(p, &c);
     assert_non_null(h);
-    assert_null(vibopt_pipeline_result(h));
+    assert_null(vibopt_pipeline_get(h));
     for (int round = 0; round < 2; round++) { /* the second replaces the first's results */
         assert_int_equal(vibopt_pipeline_run(h), VIBOPT_OK);
         char want[300];
@@ -79,7 +79,7 @@ static void pipeline_should_analyse_into_a_staged_directory_and_replace_its_own(
         assert_true(exists(want, "results.json"));
         assert_true(exists(want, "report.html"));
         assert_true(exists(want, "report.md"));
-        const vibopt_run *r = vibopt_pipeline_result(h);
+        const vibopt_run *r = vibopt_pipeline_get(h);
         assert_non_null(r);
         assert_null(r->opt);
         assert_null(r->initial);
@@ -146,7 +146,7 @@ static void pipeline_should_optimise_a_short_design_and_write_directly(void **st
     vibopt_pipeline *h = vibopt_pipeline_create(p, &c);
     vibopt_status st = vibopt_pipeline_run(h);
     assert_true(st == VIBOPT_OK || st == VIBOPT_EINFEASIBLE);
-    const vibopt_run *r = vibopt_pipeline_result(h);
+    const vibopt_run *r = vibopt_pipeline_get(h);
     assert_non_null(r);
     assert_non_null(r->opt);
     assert_non_null(r->initial);
@@ -166,8 +166,8 @@ static void pipeline_should_optimise_a_short_design_and_write_directly(void **st
     c.analyze_only = 1;
     h = vibopt_pipeline_create(p, &c);
     assert_int_equal(vibopt_pipeline_run(h), VIBOPT_OK);
-    assert_null(vibopt_pipeline_result(h)->opt);
-    assert_ptr_equal(vibopt_pipeline_result(h)->final_design, p);
+    assert_null(vibopt_pipeline_get(h)->opt);
+    assert_ptr_equal(vibopt_pipeline_get(h)->final_design, p);
     vibopt_pipeline_free(h);
     vibopt_problem_free(p);
 }
@@ -200,7 +200,7 @@ static void pipeline_should_write_the_best_design_when_stopped(void **state)
     assert_true(st == VIBOPT_OK || st == VIBOPT_EINFEASIBLE);
     assert_int_equal(stop_taken, 1);
     assert_int_equal(vibopt_pipeline_interrupted(h), 1);
-    assert_true(vibopt_pipeline_result(h)->opt->evaluations < 120);
+    assert_true(vibopt_pipeline_get(h)->opt->evaluations < 120);
     assert_true(exists(dir, "results.json")); /* the best design so far is written */
     assert_int_equal(vibopt_pipeline_request_stop(h), 0);
     vibopt_pipeline_free(h);

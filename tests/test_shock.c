@@ -64,7 +64,7 @@ static run run_all(vibopt_problem *p)
     run r;
     r.s = vibopt_system_create(p);
     assert_non_null(r.s);
-    assert_int_equal(vibopt_system_assemble(r.s, p), VIBOPT_OK);
+    assert_int_equal(vibopt_system_run(r.s, p), VIBOPT_OK);
     r.w = vibopt_shock_create(p);
     assert_non_null(r.w);
     vibopt_status st = vibopt_shock_plan(r.w, p, r.s);
@@ -72,7 +72,7 @@ static run run_all(vibopt_problem *p)
         print_error("plan: %s\n", vibopt_shock_errmsg(r.w));
     assert_int_equal(st, VIBOPT_OK);
     for (size_t i = 0; i < p->nshocks; i++)
-        assert_int_equal(vibopt_shock_peaks(r.w, p, i), VIBOPT_OK);
+        assert_int_equal(vibopt_shock_run(r.w, p, i), VIBOPT_OK);
     return r;
 }
 
@@ -130,7 +130,7 @@ static void check_halfsine(double T_over_period)
     vo_shock *sh = fx_add_shock(p, "hs", VO_PULSE_HALF_SINE, P, T, 0, 0, 1, 0);
     sh->t_end = T + 3 * 2 * M_PI / w;
     run r = run_all(p);
-    const vibopt_shock_result *res = vibopt_shock_result_get(r.w, 0);
+    const vibopt_shock_result *res = vibopt_shock_get(r.w, 0);
     assert_true(res->valid);
     double tpk, want = halfsine_peak(P, T, w, &tpk);
     assert_rel(res->bodies[0].peak_translation[2], want, 1e-8, "body z peak");
@@ -175,7 +175,7 @@ static void shock_should_give_twice_static_for_long_rectangular_pulse(void **sta
     vibopt_problem *p = sdof_problem(kz, 0);
     fx_add_shock(p, "rect", VO_PULSE_RECTANGULAR, P, 2.2 * 2 * M_PI / w, 0, 0, -1, 0);
     run r = run_all(p);
-    const vibopt_shock_result *res = vibopt_shock_result_get(r.w, 0);
+    const vibopt_shock_result *res = vibopt_shock_get(r.w, 0);
     assert_rel(res->mounts[0].peak_deflection[2], 2 * P / (w * w), 1e-6, "2a/w^2");
     /* first maximum of a/w^2 (1 - cos w t) at t = pi / w */
     assert_true(fabs(res->mounts[0].time_of_peak[2] - M_PI / w) < 1e-4 / w);
@@ -191,7 +191,7 @@ static void shock_should_match_damped_sdof_step_response(void **state)
     vibopt_problem *p = sdof_problem(kz, zeta);
     fx_add_shock(p, "step", VO_PULSE_RECTANGULAR, P, 5 * 2 * M_PI / w, 0, 0, 1, 1);
     run r = run_all(p);
-    const vibopt_shock_result *res = vibopt_shock_result_get(r.w, 0);
+    const vibopt_shock_result *res = vibopt_shock_get(r.w, 0);
     double want = P / (w * w) * (1 + exp(-zeta * M_PI / sqrt(1 - zeta * zeta)));
     assert_rel(res->bodies[0].peak_translation[2], want, 1e-6, "damped overshoot");
     assert_rel(res->bodies[0].time_of_translation[2], M_PI / (w * sqrt(1 - zeta * zeta)), 1e-5,
@@ -336,7 +336,7 @@ static void check_against_rk4(vibopt_problem *p, double rtol)
     size_t n = r.s->n, no = n + 3 * p->nmounts;
     double *peak = malloc(no * sizeof(double));
     for (size_t si = 0; si < p->nshocks; si++) {
-        const vibopt_shock_result *res = vibopt_shock_result_get(r.w, si);
+        const vibopt_shock_result *res = vibopt_shock_get(r.w, si);
         rk_peaks(p, r.s, si, 2e-5, res->t_end, peak);
         double scale = 0;
         for (size_t k = 0; k < no; k++)
@@ -417,7 +417,7 @@ static void shock_table_should_equal_analytic_triangle(void **state)
     sh->table_a[0] = 0, sh->table_a[1] = 9 * G0, sh->table_a[2] = 0;
     p->shocks[0].t_end = sh->t_end = 0.8;
     run r = run_all(p);
-    const vibopt_shock_result *a = vibopt_shock_result_get(r.w, 0), *b = vibopt_shock_result_get(r.w, 1);
+    const vibopt_shock_result *a = vibopt_shock_get(r.w, 0), *b = vibopt_shock_get(r.w, 1);
     for (size_t m = 0; m < p->nmounts; m++)
         for (int k = 0; k < 3; k++)
             assert_rel(b->mounts[m].peak_deflection[k], a->mounts[m].peak_deflection[k], 1e-4,
@@ -432,13 +432,13 @@ static void shock_peaks_should_not_move_with_t_end_or_step(void **state)
     vibopt_problem *p = fx_engine(1);
     p->shocks[0].dir[0] = 0.6, p->shocks[0].dir[1] = 0, p->shocks[0].dir[2] = 0.8;
     run r = run_all(p);
-    vibopt_shock_result a = *vibopt_shock_result_get(r.w, 0);
+    vibopt_shock_result a = *vibopt_shock_get(r.w, 0);
     vibopt_shock_mount_peak ma[4];
     memcpy(ma, a.mounts, sizeof ma);
     p->shocks[0].t_end = 1.7 * a.t_end;
     p->shocks[0].dt = a.dt_output / 3.1;
-    assert_int_equal(vibopt_shock_peaks(r.w, p, 0), VIBOPT_OK);
-    const vibopt_shock_result *b = vibopt_shock_result_get(r.w, 0);
+    assert_int_equal(vibopt_shock_run(r.w, p, 0), VIBOPT_OK);
+    const vibopt_shock_result *b = vibopt_shock_get(r.w, 0);
     for (size_t m = 0; m < 4; m++)
         for (int k = 0; k < 3; k++)
             if (ma[m].peak_deflection[k] > 1e-6)
@@ -490,11 +490,11 @@ static void shock_should_report_singular_stiffness(void **state)
         p->mounts[m].k[0] = 0;   /* nothing holds x */
     fx_add_shock(p, "hs", VO_PULSE_HALF_SINE, 10 * G0, 0.01, 0, 0, 1, 0);
     vibopt_system *s = vibopt_system_create(p);
-    vibopt_system_assemble(s, p);
+    vibopt_system_run(s, p);
     vibopt_shock *w = vibopt_shock_create(p);
     assert_int_equal(vibopt_shock_plan(w, p, s), VIBOPT_ESINGULAR);
     assert_true(strlen(vibopt_shock_errmsg(w)) > 0);
-    assert_int_equal(vibopt_shock_peaks(w, p, 0), VIBOPT_EARG);
+    assert_int_equal(vibopt_shock_run(w, p, 0), VIBOPT_EARG);
     vibopt_shock_free(w);
     vibopt_system_free(s);
     vibopt_problem_free(p);
@@ -510,10 +510,10 @@ static void shock_should_refuse_a_scan_of_unbounded_work(void **state)
     vo_shock *sh = fx_add_shock(p, "hs", VO_PULSE_HALF_SINE, 10 * G0, 0.01, 0, 0, 1, 0);
     sh->t_end = 1e6;
     vibopt_system *s = vibopt_system_create(p);
-    vibopt_system_assemble(s, p);
+    vibopt_system_run(s, p);
     vibopt_shock *w = vibopt_shock_create(p);
     assert_int_equal(vibopt_shock_plan(w, p, s), VIBOPT_OK);
-    assert_int_equal(vibopt_shock_peaks(w, p, 0), VIBOPT_ENUMERIC);
+    assert_int_equal(vibopt_shock_run(w, p, 0), VIBOPT_ENUMERIC);
     assert_non_null(strstr(vibopt_shock_errmsg(w), "scan steps"));
     vibopt_shock_free(w);
     vibopt_system_free(s);
@@ -548,7 +548,7 @@ static void shock_should_write_csv_json_and_summary(void **state)
         rows++;
     }
     fclose(f);
-    const vibopt_shock_result *res = vibopt_shock_result_get(r.w, 0);
+    const vibopt_shock_result *res = vibopt_shock_get(r.w, 0);
     assert_true(rows > 50 && rows <= 20001);
     assert_rel(t, res->t_end, 1e-8, "last row at t_end");
     /* sampled history never exceeds the refined peak, and comes close to it */
@@ -592,16 +592,16 @@ static void shock_response_should_stay_available_for_every_shock(void **state)
     vibopt_problem *p = fx_engine(1);
     fx_add_shock(p, "side-kick", VO_PULSE_TRIANGULAR, 4.7 * G0, 0.023, 0.31, 0.95, 0, 0);
     vibopt_system *s = vibopt_system_create(p);
-    assert_int_equal(vibopt_system_assemble(s, p), VIBOPT_OK);
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
     vibopt_shock *w = vibopt_shock_create(p);
     assert_int_equal(vibopt_shock_plan(w, p, s), VIBOPT_OK);
     assert_int_equal(vibopt_shock_response(w, 0, 0.0137, NULL, NULL), VIBOPT_EARG);
     char err[VO_ERRMSG_MAX] = "";
     assert_int_equal(vo_csv_write_shock(p, w, 0, "/tmp", err), VIBOPT_EARG);
     double q0[6], d0[12], q1[6], d1[12];
-    assert_int_equal(vibopt_shock_peaks(w, p, 0), VIBOPT_OK);
+    assert_int_equal(vibopt_shock_run(w, p, 0), VIBOPT_OK);
     assert_int_equal(vibopt_shock_response(w, 0, 0.0137, q0, d0), VIBOPT_OK);
-    assert_int_equal(vibopt_shock_peaks(w, p, 1), VIBOPT_OK);
+    assert_int_equal(vibopt_shock_run(w, p, 1), VIBOPT_OK);
     assert_int_equal(vibopt_shock_response(w, 0, 0.0137, q1, d1), VIBOPT_OK);
     for (int k = 0; k < 6; k++)
         assert_true(q1[k] == q0[k]);
@@ -624,7 +624,7 @@ static void shock_outputs_should_mark_travel_and_hold_mount_forces(void **state)
     (void)state;
     vibopt_problem *p = fx_engine(1);
     run r = run_all(p);
-    const vibopt_shock_result *res = vibopt_shock_result_get(r.w, 0);
+    const vibopt_shock_result *res = vibopt_shock_get(r.w, 0);
     assert_true(res->mounts[0].utilisation[2] > 1);   /* 10 g on 6 mm: beyond the travel */
     char *buf = NULL;
     size_t len = 0;

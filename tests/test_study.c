@@ -134,7 +134,7 @@ static void study_should_run_three_variants_and_a_five_point_pareto_sweep(void *
     vibopt_status st = run(p, dir, 0, &w, &s);
     if (st != VIBOPT_OK)
         fail_msg("study: %s", vibopt_study_errmsg(s));
-    const vibopt_study_result *r = vibopt_study_result_get(s);
+    const vibopt_study_result *r = vibopt_study_get(s);
     assert_int_equal(r->nvariants, 3);
     assert_string_equal(r->variants[0].name, "baseline");
     assert_string_equal(r->variants[2].name, "hard-shock");
@@ -171,7 +171,7 @@ static void study_should_run_three_variants_and_a_five_point_pareto_sweep(void *
     watch w2 = {0};
     st = run(p, dir, 1, &w2, &s);
     assert_int_equal(st, VIBOPT_OK);
-    r = vibopt_study_result_get(s);
+    r = vibopt_study_get(s);
     assert_int_equal(w2.skipped, 3);
     assert_true(r->variants[1].skipped);
     assert_int_equal(lines(dir, "study.csv"), 4);
@@ -190,7 +190,7 @@ static void study_should_stop_and_keep_the_finished_variants(void **state)
     w.stop_after = 1;
     vibopt_study *s;
     assert_int_equal(run(p, dir, 0, &w, &s), VIBOPT_EINTERRUPTED);
-    assert_true(vibopt_study_result_get(s)->interrupted);
+    assert_true(vibopt_study_get(s)->interrupted);
     assert_true(exists(dir, "variants/baseline/variant.txt"));
     assert_false(exists(dir, "variants/hard-shock/variant.txt"));
     assert_true(exists(dir, "study.html"));
@@ -453,7 +453,7 @@ static void study_figures_should_use_the_constraints_definitions(void **state)
     vo_study_figures(&v, p, a, NULL);
     double d = 0, comp = 0;
     for (size_t l = 0; l < 2; l++) {
-        const vibopt_static_case *c = vibopt_static_case_get(vibopt_analysis_static(a), l);
+        const vibopt_static_case *c = vibopt_static_get(vibopt_analysis_static(a), l);
         for (size_t k = 0; k < 4; k++) {
             const double *u = c->mounts[k].deflection;
             d = fmax(d, sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
@@ -464,7 +464,7 @@ static void study_figures_should_use_the_constraints_definitions(void **state)
     assert_true(fabs(v.max_deflection - d) <= 1e-12);
     assert_string_equal(v.deflection_load, "brake");
     assert_string_equal(v.shock_name, "big");
-    const vibopt_shock_result *sr = vibopt_shock_result_get(vibopt_analysis_shock(a), 1);
+    const vibopt_shock_result *sr = vibopt_shock_get(vibopt_analysis_shock(a), 1);
     double u = 0;
     for (size_t k = 0; k < 4; k++)
         for (int ax = 0; ax < 3; ax++) {

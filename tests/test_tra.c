@@ -39,11 +39,11 @@ static void compute(const vibopt_problem *p, vibopt_tra *t)
 {
     vibopt_system *s = vibopt_system_create(p);
     assert_non_null(s);
-    assert_int_equal(vibopt_system_assemble(s, p), VIBOPT_OK);
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
     vibopt_modal *w = vibopt_modal_create(s);
     assert_non_null(w);
-    assert_int_equal(vibopt_modal_solve(w, s), VIBOPT_OK);
-    assert_int_equal(vibopt_tra_compute(p, p->engine.body, vibopt_modal_result(w), t), VIBOPT_OK);
+    assert_int_equal(vibopt_modal_run(w, s), VIBOPT_OK);
+    assert_int_equal(vibopt_tra_compute(p, p->engine.body, vibopt_modal_get(w), t), VIBOPT_OK);
     vibopt_modal_free(w);
     vibopt_system_free(s);
 }
@@ -190,11 +190,11 @@ static void tra_should_refuse_a_body_out_of_range(void **state)
     (void)state;
     vibopt_problem *p = layout(0);
     vibopt_system *s = vibopt_system_create(p);
-    vibopt_system_assemble(s, p);
+    vibopt_system_run(s, p);
     vibopt_modal *w = vibopt_modal_create(s);
-    assert_int_equal(vibopt_modal_solve(w, s), VIBOPT_OK);
+    assert_int_equal(vibopt_modal_run(w, s), VIBOPT_OK);
     vibopt_tra t;
-    assert_int_equal(vibopt_tra_compute(p, 1, vibopt_modal_result(w), &t), VIBOPT_EARG);
+    assert_int_equal(vibopt_tra_compute(p, 1, vibopt_modal_get(w), &t), VIBOPT_EARG);
     assert_true(t.axis_offset == 0 && t.torque_decoupling == 0);
     vibopt_modal_free(w);
     vibopt_system_free(s);

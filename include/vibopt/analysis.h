@@ -17,11 +17,11 @@ extern "C" {
 #endif
 
 /* Centre of stiffness of one body. */
-typedef struct vibopt_cos {
+typedef struct vibopt_stiffness_centre {
     double position[3];
     double distance;     /* |c - cog| */
     int ok;              /* 0 when the body's translational stiffness is singular */
-} vibopt_cos;
+} vibopt_stiffness_centre;
 
 typedef struct vibopt_analysis vibopt_analysis;
 
@@ -36,14 +36,14 @@ VIBOPT_API vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_pr
 VIBOPT_API const vibopt_system *vibopt_analysis_system(const vibopt_analysis *a);
 VIBOPT_API const vibopt_modes *vibopt_analysis_modes(const vibopt_analysis *a);
 VIBOPT_API const vibopt_static *vibopt_analysis_static(const vibopt_analysis *a);
-VIBOPT_API const vibopt_cos *vibopt_analysis_cos(const vibopt_analysis *a, size_t body);
+VIBOPT_API const vibopt_stiffness_centre *vibopt_analysis_stiffness_centre(const vibopt_analysis *a, size_t body);
 VIBOPT_API const char *vibopt_analysis_errmsg(const vibopt_analysis *a);
 
 /* The torque roll axis of the last run (owned by a); NULL when the problem has no engine
  * block (problem-format 7.3). */
 VIBOPT_API const vibopt_tra *vibopt_analysis_tra(const vibopt_analysis *a);
 
-/* Shock peaks (vibopt_shock_result_get(.., i)) and harmonic sweeps of the last run. */
+/* Shock peaks (vibopt_shock_get(.., i)) and harmonic sweeps of the last run. */
 VIBOPT_API const vibopt_shock *vibopt_analysis_shock(const vibopt_analysis *a);
 VIBOPT_API const vibopt_harmonic *vibopt_analysis_harmonic(const vibopt_analysis *a);
 

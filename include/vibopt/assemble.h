@@ -24,8 +24,8 @@ VIBOPT_API vibopt_system *vibopt_system_create(const vibopt_problem *p);
 /* vibopt_system_free: NULL allowed. */
 VIBOPT_API void vibopt_system_free(vibopt_system *s);
 
-/* vibopt_system_assemble: fill M, K, C, Kh from p's current design. Allocates nothing. */
-VIBOPT_API vibopt_status vibopt_system_assemble(vibopt_system *s, const vibopt_problem *p);
+/* vibopt_system_run: fill M, K, C, Kh from p's current design. Allocates nothing. */
+VIBOPT_API vibopt_status vibopt_system_run(vibopt_system *s, const vibopt_problem *p);
 
 /* vibopt_center_of_stiffness: the point c of body b minimising
  * || sum_p K_p R(p - c) ||_F over its mounts (README 'What the results mean'). Writes c; returns

@@ -66,7 +66,7 @@ VIBOPT_API vibopt_status vibopt_harmonic_run(vibopt_harmonic *w, const vibopt_pr
                                              const vibopt_system *s, size_t idx);
 
 /* Result of case idx (owned by w; valid == 0 before it has run); NULL when out of range. */
-VIBOPT_API const vibopt_harmonic_result *vibopt_harmonic_result_get(const vibopt_harmonic *w,
+VIBOPT_API const vibopt_harmonic_result *vibopt_harmonic_get(const vibopt_harmonic *w,
                                                                     size_t idx);
 
 /* Last error message (owned by w; "" when none). */

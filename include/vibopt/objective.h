@@ -65,10 +65,10 @@ VIBOPT_API size_t vibopt_objective_ng(const vibopt_objective *o);
 /* The design as written (length nvars; owned by o). */
 VIBOPT_API const double *vibopt_objective_initial(const vibopt_objective *o);
 
-/* vibopt_objective_eval: apply x (length nvars, SI; NULL = the design as written) and
+/* vibopt_objective_run: apply x (length nvars, SI; NULL = the design as written) and
  * evaluate every term and constraint. Allocates nothing. Returns the analyses' status;
- * vibopt_objective_last() then holds the values (penalties when not OK). */
-VIBOPT_API vibopt_status vibopt_objective_eval(vibopt_objective *o, const double *x);
+ * vibopt_objective_get() then holds the values (penalties when not OK). */
+VIBOPT_API vibopt_status vibopt_objective_run(vibopt_objective *o, const double *x);
 
 /* vibopt_objective_gradient: d objective / dx into df (length nvars) and d g / dx into dg
  * (ng x nvars, row-major: dg[i * nvars + j]), for the variables with free[j] != 0 (NULL:
@@ -79,7 +79,7 @@ VIBOPT_API vibopt_status vibopt_objective_gradient(vibopt_objective *o, const do
                                                    const int *free, double *df, double *dg);
 
 /* The values of the last evaluation (owned by o). */
-VIBOPT_API const vibopt_objective_result *vibopt_objective_last(const vibopt_objective *o);
+VIBOPT_API const vibopt_objective_result *vibopt_objective_get(const vibopt_objective *o);
 
 /* The design of the last evaluation: p with the mounts moved (owned by o). */
 VIBOPT_API const vibopt_problem *vibopt_objective_design(const vibopt_objective *o);

@@ -111,7 +111,7 @@ VIBOPT_API vibopt_status vibopt_optimize_check(vibopt_optimizer *h);
 VIBOPT_API void vibopt_optimize_request_stop(vibopt_optimizer *h);
 
 /* The result of the last run (owned by h). */
-VIBOPT_API const vibopt_optimize_result *vibopt_optimize_result_get(const vibopt_optimizer *h);
+VIBOPT_API const vibopt_optimize_result *vibopt_optimize_get(const vibopt_optimizer *h);
 
 /* The optimised design as a problem (a view of p with the mounts moved, stiffnesses and
  * parts set), for analysing and reporting; the catalogue design when there is one. Owned

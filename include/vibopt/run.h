@@ -60,7 +60,7 @@ VIBOPT_API vibopt_status vibopt_pipeline_run(vibopt_pipeline *h);
 /* The run (owned by h), for the console summary and --json: non-NULL once both analyses
  * have ended well (so after VIBOPT_OK, VIBOPT_EINFEASIBLE and the write failures), else
  * NULL. Valid until the next run or the free. */
-VIBOPT_API const vibopt_run *vibopt_pipeline_result(const vibopt_pipeline *h);
+VIBOPT_API const vibopt_run *vibopt_pipeline_get(const vibopt_pipeline *h);
 
 /* The results directory the run writes (dir or dir/subdir); "" before a run or when the
  * path is refused. Owned by h. */

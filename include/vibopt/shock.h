@@ -28,7 +28,7 @@ typedef struct vibopt_shock_body_peak {
 } vibopt_shock_body_peak;
 
 typedef struct vibopt_shock_result {
-    int valid;                   /* 1 once vibopt_shock_peaks has run for this shock */
+    int valid;                   /* 1 once vibopt_shock_run has run for this shock */
     double t_end;                /* s: end of the analysed interval */
     double dt_output;            /* s: step of the CSV time history */
     double step;                 /* s: internal scan step (peaks are refined between) */
@@ -55,19 +55,19 @@ VIBOPT_API void vibopt_shock_free(vibopt_shock *w);
 VIBOPT_API vibopt_status vibopt_shock_plan(vibopt_shock *w, const vibopt_problem *p,
                                            const vibopt_system *s);
 
-/* vibopt_shock_peaks: peaks of every mount deflection and body DOF under shock
+/* vibopt_shock_run: peaks of every mount deflection and body DOF under shock
  * shock_index of p, exact to the closed-form modal response (peaks between scan points
  * are located from the exact derivative). Allocates nothing; the optimiser's fast path. */
-VIBOPT_API vibopt_status vibopt_shock_peaks(vibopt_shock *w, const vibopt_problem *p,
+VIBOPT_API vibopt_status vibopt_shock_run(vibopt_shock *w, const vibopt_problem *p,
                                             size_t shock_index);
 
-/* The peaks of shock shock_index from the last vibopt_shock_peaks for it (owned by w;
+/* The peaks of shock shock_index from the last vibopt_shock_run for it (owned by w;
  * valid == 0 when it has not run). NULL when the index is out of range. */
-VIBOPT_API const vibopt_shock_result *vibopt_shock_result_get(const vibopt_shock *w,
+VIBOPT_API const vibopt_shock_result *vibopt_shock_get(const vibopt_shock *w,
                                                               size_t shock_index);
 
 /* vibopt_shock_response: the exact response at time t (0 <= t <= t_end) of shock
- * shock_index as last run by vibopt_shock_peaks (each shock keeps its own): q (n DOFs)
+ * shock_index as last run by vibopt_shock_run (each shock keeps its own): q (n DOFs)
  * and/or d (3 per mount, local u v w); either may be NULL. Allocates nothing (the CSV
  * time histories and plots sample it). VIBOPT_EARG when that shock has not been run since
  * the last vibopt_shock_plan. */

@@ -39,13 +39,13 @@ typedef struct vibopt_static vibopt_static;
 VIBOPT_API vibopt_static *vibopt_static_create(const vibopt_problem *p);
 VIBOPT_API void vibopt_static_free(vibopt_static *w);
 
-/* vibopt_static_solve: factor s->K once and solve every load case of p. A singular K
+/* vibopt_static_run: factor s->K once and solve every load case of p. A singular K
  * gives VIBOPT_ESINGULAR with the free DOFs named in vibopt_static_errmsg. */
-VIBOPT_API vibopt_status vibopt_static_solve(vibopt_static *w, const vibopt_problem *p,
+VIBOPT_API vibopt_status vibopt_static_run(vibopt_static *w, const vibopt_problem *p,
                                              const vibopt_system *s);
 
 /* Result of load case i of the last solve (owned by w). */
-VIBOPT_API const vibopt_static_case *vibopt_static_case_get(const vibopt_static *w, size_t i);
+VIBOPT_API const vibopt_static_case *vibopt_static_get(const vibopt_static *w, size_t i);
 VIBOPT_API const char *vibopt_static_errmsg(const vibopt_static *w);
 
 #ifdef __cplusplus

@@ -131,7 +131,7 @@ VIBOPT_API void vibopt_study_free(vibopt_study *s);
 VIBOPT_API vibopt_status vibopt_study_run(vibopt_study *s);
 
 /* The results so far (owned by s). */
-VIBOPT_API const vibopt_study_result *vibopt_study_result_get(const vibopt_study *s);
+VIBOPT_API const vibopt_study_result *vibopt_study_get(const vibopt_study *s);
 
 /* Last error message (owned by s; "" when none). */
 VIBOPT_API const char *vibopt_study_errmsg(const vibopt_study *s);

@@ -169,7 +169,7 @@ static int run_study(const cli_opts *o, const vibopt_problem *p, const char *dir
     if (!o->quiet) {
         FILE *say = o->json ? stderr : stdout; /* as print_run: stdout is JSON only */
         fputc('\n', say);
-        vibopt_study_fprint(vibopt_study_result_get(s), p, say);
+        vibopt_study_fprint(vibopt_study_get(s), p, say);
         fprintf(say, "Study: %s/study.html\n", sdir);
     }
     vibopt_study_free(s);
@@ -195,7 +195,7 @@ static int failure_code(vibopt_status st, const vibopt_pipeline *h)
 {
     if (st == VIBOPT_EARG) /* a results directory that may not be used: a usage error of --out */
         return EXIT_USAGE;
-    return vibopt_pipeline_result(h) ? EXIT_NUMERIC : exit_code(st);
+    return vibopt_pipeline_get(h) ? EXIT_NUMERIC : exit_code(st);
 }
 
 /* After a written run: the study (when the file has one), then what the run ended with. */
@@ -203,7 +203,7 @@ static int finish(const cli_opts *o, const vibopt_problem *p, const vibopt_pipel
                   vibopt_status st)
 {
     int rc = EXIT_DONE;
-    print_run(o, vibopt_pipeline_result(h), vibopt_pipeline_dir(h));
+    print_run(o, vibopt_pipeline_get(h), vibopt_pipeline_dir(h));
     if (vibopt_problem_has_study(p) && !o->analyze)
         rc = run_study(o, p, vibopt_pipeline_dir(h));
     if (rc == EXIT_DONE && vibopt_pipeline_interrupted(h))

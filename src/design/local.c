@@ -38,7 +38,7 @@ static void history_push(vibopt_optimizer *h)
 
 void vo_opt_consider(vibopt_optimizer *h, const double *x)
 {
-    const vibopt_objective_result *r = vibopt_objective_last(h->obj);
+    const vibopt_objective_result *r = vibopt_objective_get(h->obj);
     vo_best *b = &h->best;
     if (r->status != VIBOPT_OK || !isfinite(r->objective))
         return;
@@ -100,9 +100,9 @@ static void evaluate(vibopt_optimizer *h, const double *xr, int grad)
                 h->cdg[k * nf + i] = h->dg[k * h->nv + h->map[i]];
         }
     } else {
-        vibopt_objective_eval(h->obj, h->x);
+        vibopt_objective_run(h->obj, h->x);
     }
-    const vibopt_objective_result *r = vibopt_objective_last(h->obj);
+    const vibopt_objective_result *r = vibopt_objective_get(h->obj);
     h->cf = isfinite(r->objective) ? r->objective : HUGE_VAL;
     memcpy(h->cg, r->g, ng * sizeof(double));
     memcpy(h->cx, xr, nf * sizeof(double));
@@ -188,7 +188,7 @@ vibopt_status vo_opt_local_run(vibopt_optimizer *h, const double *x0)
     memcpy(h->x, x0, h->nv * sizeof(double));
     h->res.runs++;
     if (h->nfree == 0) {
-        vibopt_objective_eval(h->obj, h->x);
+        vibopt_objective_run(h->obj, h->x);
         vo_opt_consider(h, h->x);
         return VIBOPT_OK;
     }

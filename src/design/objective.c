@@ -73,16 +73,16 @@ static void isolation_reference(vibopt_objective *o)
         return;
     }
     vo_objective_apply(o, o->x0);
-    vo_dyn_new_design(o->dyn);
-    vibopt_status st = vibopt_system_assemble(o->sys, o->view);
-    if (st == VIBOPT_OK && (st = vibopt_modal_solve_fast(o->modal, o->sys)) != VIBOPT_OK)
+    vo_resp_new_design(o->responses);
+    vibopt_status st = vibopt_system_run(o->sys, o->view);
+    if (st == VIBOPT_OK && (st = vibopt_modal_run_fast(o->modal, o->sys)) != VIBOPT_OK)
         vo_set_error(o->iso_msg, st, "%s", vibopt_modal_errmsg(o->modal));
     if (st == VIBOPT_OK) {
         vibopt_modal_finish(o->modal, o->sys);
-        st = vo_dyn_ground_forces(o->dyn, o->view, o->sys, vibopt_modal_result(o->modal),
+        st = vo_resp_ground_forces(o->responses, o->view, o->sys, vibopt_modal_get(o->modal),
                                   o->iso_harm, &o->iso_ref, NULL);
         if (st != VIBOPT_OK)
-            vo_set_error(o->iso_msg, st, "%s", vo_dyn_errmsg(o->dyn));
+            vo_set_error(o->iso_msg, st, "%s", vo_resp_errmsg(o->responses));
     }
     if (st == VIBOPT_OK && !(o->iso_ref > 0))
         st = vo_set_error(o->iso_msg, VIBOPT_EINPUT, "the design as written passes no force "
@@ -110,13 +110,13 @@ vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
         o->x0[i] = p->design.vars[i].initial;
     o->view = vo_problem_view(p);
     o->sys = o->view ? vibopt_system_create(o->view) : NULL;
-    if (!o->sys || vibopt_system_assemble(o->sys, o->view) != VIBOPT_OK)
+    if (!o->sys || vibopt_system_run(o->sys, o->view) != VIBOPT_OK)
         goto fail;
     o->modal = vibopt_modal_create(o->sys);
     o->stat = vibopt_static_create(o->view);
-    o->dyn = (o->need_shock || o->need_harm) ? vo_dyn_create(p, o->need_shock, o->need_harm)
+    o->responses = (o->need_shock || o->need_harm) ? vo_resp_create(p, o->need_shock, o->need_harm)
                                              : NULL;
-    if (!o->modal || !o->stat || ((o->need_shock || o->need_harm) && !o->dyn))
+    if (!o->modal || !o->stat || ((o->need_shock || o->need_harm) && !o->responses))
         goto fail;
     isolation_reference(o);
     o->res.g = o->g;
@@ -133,7 +133,7 @@ void vibopt_objective_free(vibopt_objective *o)
 {
     if (!o)
         return;
-    vo_dyn_free(o->dyn);
+    vo_resp_free(o->responses);
     vibopt_static_free(o->stat);
     vibopt_modal_free(o->modal);
     vibopt_system_free(o->sys);
@@ -156,7 +156,7 @@ void vibopt_objective_free(vibopt_objective *o)
 size_t vibopt_objective_nvars(const vibopt_objective *o) { return o->nvars; }
 size_t vibopt_objective_ng(const vibopt_objective *o) { return o->ng; }
 const double *vibopt_objective_initial(const vibopt_objective *o) { return o->x0; }
-const vibopt_objective_result *vibopt_objective_last(const vibopt_objective *o) { return &o->res; }
+const vibopt_objective_result *vibopt_objective_get(const vibopt_objective *o) { return &o->res; }
 const vibopt_problem *vibopt_objective_design(const vibopt_objective *o) { return o->view; }
 const char *vibopt_objective_errmsg(const vibopt_objective *o) { return o->errmsg; }
 
@@ -221,9 +221,9 @@ static vibopt_status shock_terms(vibopt_objective *o, const vibopt_modes *m)
         if (!in_term && !in_cons)
             continue;
         double *ratio = o->shock_ratio + 3 * o->nm * s;
-        vibopt_status st = vo_dyn_shock(o->dyn, o->view, o->sys, m, s, ratio);
+        vibopt_status st = vo_resp_shock(o->responses, o->view, o->sys, m, s, ratio);
         if (st != VIBOPT_OK)
-            return VO_ERR(o, st, "shock %s: %s", o->p->shocks[s].name, vo_dyn_errmsg(o->dyn));
+            return VO_ERR(o, st, "shock %s: %s", o->p->shocks[s].name, vo_resp_errmsg(o->responses));
         double *term = &r->terms[VIBOPT_TERM_SHOCK_DEFLECTION];
         for (size_t i = 0; i < 3 * o->nm; i++) {
             r->shock_ratio = fmax(r->shock_ratio, ratio[i]);
@@ -244,10 +244,10 @@ static vibopt_status transmissibility_term(vibopt_objective *o, const vibopt_mod
         if (th != VO_NONE && th != h)
             continue;
         double peak, hz;
-        vibopt_status st = vo_dyn_transmissibility(o->dyn, o->view, o->sys, m, h, &peak, &hz);
+        vibopt_status st = vo_resp_transmissibility(o->responses, o->view, o->sys, m, h, &peak, &hz);
         if (st != VIBOPT_OK)
             return VO_ERR(o, st, "harmonic %s: %s", o->p->harmonics[h].name,
-                          vo_dyn_errmsg(o->dyn));
+                          vo_resp_errmsg(o->responses));
         if (peak > r->terms[VIBOPT_TERM_TRANSMISSIBILITY]) {
             r->terms[VIBOPT_TERM_TRANSMISSIBILITY] = peak;
             r->transmissibility_hz = hz;
@@ -269,17 +269,17 @@ static vibopt_status ground_force_terms(vibopt_objective *o, const vibopt_modes 
         if (!iso && !cons)
             continue;
         double rms, *peak = cons ? o->hpeak + 3 * o->nm * h : NULL;
-        vibopt_status st = vo_dyn_ground_forces(o->dyn, o->view, o->sys, m, h, &rms, peak);
+        vibopt_status st = vo_resp_ground_forces(o->responses, o->view, o->sys, m, h, &rms, peak);
         if (st != VIBOPT_OK)
             return VO_ERR(o, st, "harmonic %s: %s", o->p->harmonics[h].name,
-                          vo_dyn_errmsg(o->dyn));
+                          vo_resp_errmsg(o->responses));
         if (iso)
             o->res.terms[VIBOPT_TERM_ISOLATION] = rms / o->iso_ref;
     }
     return VIBOPT_OK;
 }
 
-static vibopt_status run_dynamics(vibopt_objective *o, const vibopt_modes *m)
+static vibopt_status run_responses(vibopt_objective *o, const vibopt_modes *m)
 {
     vibopt_objective_result *r = &o->res;
     const vo_design *d = &o->p->design;
@@ -307,7 +307,7 @@ static void modal_static_terms(vibopt_objective *o, const vibopt_modes *m)
     t[VIBOPT_TERM_FREQUENCY_PLACEMENT] = vo_term_frequency_placement(m, o->bands, o->nbands);
     size_t load = d->terms[VIBOPT_TERM_TILT].load;
     t[VIBOPT_TERM_TILT] = (o->need_static && load < o->p->nloads)
-                          ? vo_max_tilt(o->view, vibopt_static_case_get(o->stat, load)) / DEG
+                          ? vo_max_tilt(o->view, vibopt_static_get(o->stat, load)) / DEG
                           : 0;
     t[VIBOPT_TERM_TRA_ALIGNMENT] = vo_term_tra_alignment(o->view, m, &o->res.tra);
 }
@@ -329,22 +329,22 @@ static void finish_result(vibopt_objective *o)
     r->status = VIBOPT_OK;
 }
 
-vibopt_status vibopt_objective_eval(vibopt_objective *o, const double *x)
+vibopt_status vibopt_objective_run(vibopt_objective *o, const double *x)
 {
     vo_objective_apply(o, x ? x : o->x0);
-    vo_dyn_new_design(o->dyn);
+    vo_resp_new_design(o->responses);
     o->nevals++;
-    vibopt_status st = vibopt_system_assemble(o->sys, o->view);
-    if (st == VIBOPT_OK && (st = vibopt_modal_solve_fast(o->modal, o->sys)) != VIBOPT_OK)
+    vibopt_status st = vibopt_system_run(o->sys, o->view);
+    if (st == VIBOPT_OK && (st = vibopt_modal_run_fast(o->modal, o->sys)) != VIBOPT_OK)
         VO_ERR(o, st, "%s", vibopt_modal_errmsg(o->modal));
     if (st == VIBOPT_OK) {
         vibopt_modal_finish(o->modal, o->sys);
-        if (o->need_static && (st = vibopt_static_solve(o->stat, o->view, o->sys)) != VIBOPT_OK)
+        if (o->need_static && (st = vibopt_static_run(o->stat, o->view, o->sys)) != VIBOPT_OK)
             VO_ERR(o, st, "%s", vibopt_static_errmsg(o->stat));
     }
-    const vibopt_modes *m = vibopt_modal_result(o->modal);
+    const vibopt_modes *m = vibopt_modal_get(o->modal);
     if (st == VIBOPT_OK)
-        st = run_dynamics(o, m);
+        st = run_responses(o, m);
     if (st != VIBOPT_OK) {
         penalise(o, st);
         return st;
@@ -407,7 +407,7 @@ static size_t frequency_constraint_rows(vibopt_objective *o, const vo_constraint
                                         const double *x, const int *free, double *dg,
                                         size_t row)
 {
-    const vibopt_modes *m = vibopt_modal_result(o->modal);
+    const vibopt_modes *m = vibopt_modal_get(o->modal);
     for (int side = 0; side < 2; side++) {
         int on = side == 0 ? c->has_min : c->has_max;
         if (!on)
@@ -433,7 +433,7 @@ static size_t frequency_constraint_rows(vibopt_objective *o, const vo_constraint
  * replacing the central differences where the mode is simple. */
 static void frequency_rows(vibopt_objective *o, const double *x, const int *free, double *dg)
 {
-    const vibopt_modes *m = vibopt_modal_result(o->modal);
+    const vibopt_modes *m = vibopt_modal_get(o->modal);
     size_t row = 0;
     if (!dg || m->n == 0)
         return;
@@ -454,13 +454,13 @@ static vibopt_status fd_column(vibopt_objective *o, const double *x, size_t j, d
     int forward = v->param >= VO_PARAM_K_U && x[j] - h <= 0;
     memcpy(o->xs, x, o->nvars * sizeof(double));
     o->xs[j] = x[j] + h;
-    vibopt_status st = vibopt_objective_eval(o, o->xs);
+    vibopt_status st = vibopt_objective_run(o, o->xs);
     double fp = o->res.objective, fm = f0;
     memcpy(o->gp, o->g, o->ng * sizeof(double));
     if (!forward) {
         o->xs[j] = x[j] - h;
         if (st == VIBOPT_OK)
-            st = vibopt_objective_eval(o, o->xs);
+            st = vibopt_objective_run(o, o->xs);
         fm = o->res.objective;
         memcpy(o->gm, o->g, o->ng * sizeof(double));
     } else {
@@ -484,7 +484,7 @@ vibopt_status vibopt_objective_gradient(vibopt_objective *o, const double *x, co
         memset(df, 0, nv * sizeof(double));
     if (dg)
         memset(dg, 0, o->ng * nv * sizeof(double));
-    vibopt_status st = vibopt_objective_eval(o, x);
+    vibopt_status st = vibopt_objective_run(o, x);
     if (st != VIBOPT_OK)
         return st;
     double f0 = o->res.objective;
@@ -493,7 +493,7 @@ vibopt_status vibopt_objective_gradient(vibopt_objective *o, const double *x, co
         if (!free || free[j])
             st = fd_column(o, x, j, f0, df, dg);
     /* back to x: the modes there are what the frequency rows differentiate */
-    vibopt_status st2 = vibopt_objective_eval(o, x);
+    vibopt_status st2 = vibopt_objective_run(o, x);
     if (st != VIBOPT_OK || st2 != VIBOPT_OK)
         return st != VIBOPT_OK ? st : st2;
     frequency_rows(o, x, free, dg);

@@ -10,39 +10,39 @@
 #include "vibopt/modal.h"
 #include "vibopt/static.h"
 
-/* Shock and harmonic analyses as the objective needs them (objective_dyn.c): planned
+/* Shock and harmonic analyses as the objective needs them (objective_responses.c): planned
  * once, evaluated per design without allocating. */
-typedef struct vo_dyn vo_dyn;
+typedef struct vo_responses vo_responses;
 
-/* vo_dyn_create: plan the shocks (when need_shock) and harmonics (when need_harm) of p.
+/* vo_resp_create: plan the shocks (when need_shock) and harmonics (when need_harm) of p.
  * NULL when out of memory. */
-vo_dyn *vo_dyn_create(const vibopt_problem *p, int need_shock, int need_harm);
-void vo_dyn_free(vo_dyn *d);
+vo_responses *vo_resp_create(const vibopt_problem *p, int need_shock, int need_harm);
+void vo_resp_free(vo_responses *d);
 
-/* vo_dyn_new_design: the design changed (the next shock call re-plans its modes). */
-void vo_dyn_new_design(vo_dyn *d);
+/* vo_resp_new_design: the design changed (the next shock call re-plans its modes). */
+void vo_resp_new_design(vo_responses *d);
 
-/* vo_dyn_shock: peak |local deflection| / travel of every mount axis under shock i of the
+/* vo_resp_shock: peak |local deflection| / travel of every mount axis under shock i of the
  * design view, into ratio[3 * mount + axis] (travel 10 mm where the mount has none). */
-vibopt_status vo_dyn_shock(vo_dyn *d, const vibopt_problem *view, const vibopt_system *s,
+vibopt_status vo_resp_shock(vo_responses *d, const vibopt_problem *view, const vibopt_system *s,
                            const vibopt_modes *modes, size_t i, double *ratio);
 
-/* vo_dyn_transmissibility: max over harmonic i's grid of |total force to ground| /
+/* vo_resp_transmissibility: max over harmonic i's grid of |total force to ground| /
  * |applied force| (peak) and the frequency of that maximum (peak_hz). */
-vibopt_status vo_dyn_transmissibility(vo_dyn *d, const vibopt_problem *view,
+vibopt_status vo_resp_transmissibility(vo_responses *d, const vibopt_problem *view,
                                       const vibopt_system *s, const vibopt_modes *modes,
                                       size_t i, double *peak, double *peak_hz);
 
-/* vo_dyn_ground_forces: over harmonic i's grid, rms = sqrt(mean of the sum over ground
+/* vo_resp_ground_forces: over harmonic i's grid, rms = sqrt(mean of the sum over ground
  * mounts and axes of |force|^2) in N (the isolation term before division by the design as
  * written) and, when peak != NULL, each ground mount axis' largest |force| into
  * peak[3 * mount + axis] (transmitted_force). rms may be NULL. */
-vibopt_status vo_dyn_ground_forces(vo_dyn *d, const vibopt_problem *view,
+vibopt_status vo_resp_ground_forces(vo_responses *d, const vibopt_problem *view,
                                    const vibopt_system *s, const vibopt_modes *modes, size_t i,
                                    double *rms, double *peak);
 
 /* Last error message of d (owned by d). */
-const char *vo_dyn_errmsg(const vo_dyn *d);
+const char *vo_resp_errmsg(const vo_responses *d);
 
 /* Travel used for shock ratios when a mount has none: 10 mm (README, 'Objective terms'). */
 #define VO_DEFAULT_TRAVEL 0.01
@@ -57,7 +57,7 @@ struct vibopt_objective {
     vibopt_system *sys;
     vibopt_modal *modal;
     vibopt_static *stat;
-    vo_dyn *dyn;
+    vo_responses *responses;
     size_t nbands;
     vo_band *bands;             /* the forbidden bands (model/bands.c) */
     int need_static, need_shock, need_harm;

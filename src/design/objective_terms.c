@@ -214,7 +214,7 @@ static void add_check(vibopt_objective *o, size_t *k, const vo_constraint *c, co
 
 static void eval_frequency(vibopt_objective *o, const vo_constraint *c, size_t *g, size_t *k)
 {
-    const vibopt_modes *m = vibopt_modal_result(o->modal);
+    const vibopt_modes *m = vibopt_modal_get(o->modal);
     if (c->has_min) {
         double f = m->freq_hz[0];
         o->g[*g] = (c->min - f) / scale_of(c->min);
@@ -229,7 +229,7 @@ static void eval_frequency(vibopt_objective *o, const vo_constraint *c, size_t *
 
 static void eval_decoupling(vibopt_objective *o, const vo_constraint *c, size_t *g, size_t *k)
 {
-    const vibopt_modes *m = vibopt_modal_result(o->modal);
+    const vibopt_modes *m = vibopt_modal_get(o->modal);
     size_t cnt = cons_dofs(c, o->n);
     double worst = 1, gmax = -1;
     for (size_t i = 0; i < cnt; i++) {
@@ -244,7 +244,7 @@ static void eval_decoupling(vibopt_objective *o, const vo_constraint *c, size_t 
 
 static void eval_static(vibopt_objective *o, const vo_constraint *c, size_t *g, size_t *k)
 {
-    const vibopt_static_case *sc = vibopt_static_case_get(o->stat, c->load);
+    const vibopt_static_case *sc = vibopt_static_get(o->stat, c->load);
     double worst = 0;
     for (size_t i = 0; i < o->nm; i++) {
         double d = vo_mount_deflection(sc, i);
@@ -258,7 +258,7 @@ static void eval_static(vibopt_objective *o, const vo_constraint *c, size_t *g, 
 
 static void eval_tilt(vibopt_objective *o, const vo_constraint *c, size_t *g, size_t *k)
 {
-    double t = vo_max_tilt(o->p, vibopt_static_case_get(o->stat, c->load));
+    double t = vo_max_tilt(o->p, vibopt_static_get(o->stat, c->load));
     o->g[*g] = (t - c->max) / scale_of(c->max);
     add_check(o, k, c, "max", o->p->loads[c->load].name, t, c->max, o->g[(*g)++]);
 }
@@ -286,7 +286,7 @@ static void eval_travel(vibopt_objective *o, const vo_constraint *c, size_t *g, 
     double worst = 0;
     for (size_t i = 0; i < c->nloads + c->nshocks; i++) {
         const vibopt_static_case *sc =
-            i < c->nloads ? vibopt_static_case_get(o->stat, c->loads[i]) : NULL;
+            i < c->nloads ? vibopt_static_get(o->stat, c->loads[i]) : NULL;
         const double *ratio =
             sc ? NULL : o->shock_ratio + 3 * o->nm * c->shocks[i - c->nloads];
         for (size_t m = 0; m < o->nm; m++)
@@ -309,7 +309,7 @@ static void eval_travel(vibopt_objective *o, const vo_constraint *c, size_t *g, 
  * nearest edge), relative to its frequency; the check reports the largest depth, >= 0. */
 static void eval_bands(vibopt_objective *o, const vo_constraint *c, size_t *g, size_t *k)
 {
-    const vibopt_modes *m = vibopt_modal_result(o->modal);
+    const vibopt_modes *m = vibopt_modal_get(o->modal);
     double worst = 0, gmax = -1e300;
     for (size_t r = 0; r < m->n; r++) {
         double f = m->freq_hz[r], depth = vo_band_depth(o->bands, o->nbands, f);

@@ -124,7 +124,7 @@ static int alloc_stage(vibopt_opt_stage *s, size_t nchecks)
 static int alloc_handle(vibopt_optimizer *h)
 {
     size_t nv = h->nv ? h->nv : 1, ng = h->ng ? h->ng : 1;
-    size_t nc = vibopt_objective_last(h->obj)->nchecks;
+    size_t nc = vibopt_objective_get(h->obj)->nchecks;
     h->free_mask = calloc(nv, sizeof *h->free_mask);
     h->map = calloc(nv, sizeof *h->map);
     h->x = calloc(nv, sizeof(double));
@@ -220,7 +220,7 @@ void vibopt_optimize_request_stop(vibopt_optimizer *h)
         h->stop = 1;
 }
 
-const vibopt_optimize_result *vibopt_optimize_result_get(const vibopt_optimizer *h)
+const vibopt_optimize_result *vibopt_optimize_get(const vibopt_optimizer *h)
 {
     return &h->res;
 }
@@ -476,9 +476,9 @@ static vibopt_status infeasible_error(vibopt_optimizer *h)
 static void finish(vibopt_optimizer *h, const double *x0, const double *xf)
 {
     vibopt_optimize_result *r = &h->res;
-    vibopt_objective_eval(h->obj, xf);
+    vibopt_objective_run(h->obj, xf);
     h->evals0++; /* xf was evaluated by the search: not a new evaluation */
-    vo_opt_stage_fill(&r->final, vibopt_objective_last(h->obj));
+    vo_opt_stage_fill(&r->final, vibopt_objective_get(h->obj));
     copy_design(h, h->design_view, r->has_catalogue);
     for (size_t m = 0; m < h->p->nmounts; m++)
         r->parts[m] = h->design_view->mounts[m].part;
@@ -526,17 +526,17 @@ vibopt_status vibopt_optimize_run(vibopt_optimizer *h)
     if (st != VIBOPT_OK)
         return st;
     const double *x0 = vibopt_objective_initial(h->obj);
-    if ((st = vibopt_objective_eval(h->obj, x0)) != VIBOPT_OK)
+    if ((st = vibopt_objective_run(h->obj, x0)) != VIBOPT_OK)
         return VO_ERR(h, st, "initial design: %s", vibopt_objective_errmsg(h->obj));
-    vo_opt_stage_fill(&h->res.initial, vibopt_objective_last(h->obj));
+    vo_opt_stage_fill(&h->res.initial, vibopt_objective_get(h->obj));
     vo_opt_best_reset(h);
     vo_opt_consider(h, x0);
     if ((st = multistart(h, x0)) != VIBOPT_OK)
         return st;
     memcpy(h->xcont, h->best.x, h->nv * sizeof(double));
-    vibopt_objective_eval(h->obj, h->xcont);
+    vibopt_objective_run(h->obj, h->xcont);
     h->evals0++; /* a design already evaluated: not a new evaluation of the budget */
-    vo_opt_stage_fill(&h->res.continuous, vibopt_objective_last(h->obj));
+    vo_opt_stage_fill(&h->res.continuous, vibopt_objective_get(h->obj));
     copy_design(h, h->cont_view, 0);
     if (h->p->design.nparts && !h->stop) {
         plan_catalogue_budget(h);

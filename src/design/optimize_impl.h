@@ -59,7 +59,7 @@ struct vibopt_optimizer {
     int budget_hit;             /* 1: evaluate() stopped the current run at the budget */
     double t_start;             /* vo_opt_now() when the run started */
     double max_time;            /* design.optimizer.max_time, s (0: no limit) */
-    vibopt_optimize_result res; /* what vibopt_optimize_result_get returns */
+    vibopt_optimize_result res; /* what vibopt_optimize_result returns */
     vibopt_problem *design_view;/* the problem with the final design's mounts */
     vibopt_problem *cont_view;  /* the same for the continuous optimum (catalogue stage) */
     double *xcont;              /* continuous optimum (full) */

@@ -60,7 +60,7 @@ static void shock_rows(FILE *f, const vibopt_problem *p, const vibopt_shock *w, 
 vibopt_status vo_csv_write_shock(const vibopt_problem *p, const vibopt_shock *w, size_t idx,
                                  const char *dir, char *err)
 {
-    const vibopt_shock_result *r = vibopt_shock_result_get(w, idx);
+    const vibopt_shock_result *r = vibopt_shock_get(w, idx);
     size_t n = 6 * p->nbodies, nout = n + 3 * p->nmounts;
     if (!r || !r->valid || idx >= p->nshocks || vibopt_shock_response(w, idx, 0, NULL, NULL))
         return vo_set_error(err, VIBOPT_EARG, "shock: shock %zu has not been run", idx);
@@ -159,7 +159,7 @@ static void harmonic_rows(FILE *f, const vibopt_problem *p, const vibopt_harmoni
 vibopt_status vo_csv_write_harmonic(const vibopt_problem *p, const vibopt_harmonic *w,
                                     size_t idx, const char *dir, char *err)
 {
-    const vibopt_harmonic_result *r = vibopt_harmonic_result_get(w, idx);
+    const vibopt_harmonic_result *r = vibopt_harmonic_get(w, idx);
     if (!r || !r->valid || idx >= p->nharmonics)
         return vo_set_error(err, VIBOPT_EARG, "harmonic: case %zu has not been run", idx);
     char name[VO_PATH_MAX];

@@ -73,7 +73,7 @@ static void modes_json(vo_json *j, const vibopt_problem *p, const vibopt_analysi
     vo_json_array_end(j);
     vo_json_array_begin(j, "center_of_stiffness");
     for (size_t b = 0; b < p->nbodies; b++) {
-        const vibopt_cos *c = vibopt_analysis_cos(a, b);
+        const vibopt_stiffness_centre *c = vibopt_analysis_stiffness_centre(a, b);
         vo_json_object_begin(j, NULL);
         vo_json_string(j, "body", p->bodies[b].name);
         vo_json_vec(j, "position", c->position, 3);
@@ -169,7 +169,7 @@ static void design_block(vo_json *j, const vibopt_problem *p, const vibopt_analy
     tra_json(j, p, a);
     vo_json_array_begin(j, "static");
     for (size_t i = 0; i < p->nloads; i++)
-        static_case_json(j, p, vibopt_static_case_get(vibopt_analysis_static(a), i), i);
+        static_case_json(j, p, vibopt_static_get(vibopt_analysis_static(a), i), i);
     vo_json_array_end(j);
     vo_json_array_begin(j, "shock");
     for (size_t i = 0; i < p->nshocks; i++)

@@ -1,4 +1,4 @@
-/* results_impl.h: the parts of results.json written by results_dyn.c and results_opt.c
+/* results_impl.h: the parts of results.json written by results_responses.c and results_opt.c
  * (internal; only results.c and the tests call them). */
 #ifndef VO_OUTPUT_RESULTS_IMPL_H
 #define VO_OUTPUT_RESULTS_IMPL_H
@@ -10,7 +10,7 @@
 #include "vibopt/harmonic.h"
 #include "vibopt/optimize.h"
 
-/* One element of the "shock" array for shock shock_index (after vibopt_shock_peaks):
+/* One element of the "shock" array for shock shock_index (after vibopt_shock_run):
  * {"name", "csv", "t_end", "mounts": [{"name", "peak_deflection", "time_of_peak",
  * "utilisation" and "peak_travel_used" (both null where no travel)}], "bodies": [{"name", "peak_translation",
  * "peak_rotation"}]}. */

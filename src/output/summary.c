@@ -173,7 +173,7 @@ static void cos_lines(const vibopt_problem *p, const vibopt_analysis *a, FILE *o
     int d = vo_summary_decimals(p, VO_Q_LENGTH, 4);
     fprintf(out, "\nCentre of stiffness\n");
     for (size_t b = 0; b < p->nbodies; b++) {
-        const vibopt_cos *c = vibopt_analysis_cos(a, b);
+        const vibopt_stiffness_centre *c = vibopt_analysis_stiffness_centre(a, b);
         if (!c->ok) {
             fprintf(out, "  %s: undefined (singular translational stiffness)\n", p->bodies[b].name);
             continue;
@@ -309,7 +309,7 @@ static void shock_mount(FILE *out, const vibopt_problem *p, const vibopt_shock_m
 
 void vo_summary_shock(FILE *out, const vibopt_problem *p, const vibopt_shock *w, size_t idx)
 {
-    const vibopt_shock_result *r = vibopt_shock_result_get(w, idx);
+    const vibopt_shock_result *r = vibopt_shock_get(w, idx);
     if (!out || !r || !r->valid)
         return;
     const char *lu = vo_show_unit(p, VO_Q_LENGTH), *au = vo_show_unit(p, VO_Q_ANGLE);
@@ -349,7 +349,7 @@ static void peak_where(const vibopt_harmonic_result *r, size_t k, char *buf, siz
 void vo_summary_harmonic(FILE *out, const vibopt_problem *p, const vibopt_harmonic *w,
                          size_t idx)
 {
-    const vibopt_harmonic_result *r = vibopt_harmonic_result_get(w, idx);
+    const vibopt_harmonic_result *r = vibopt_harmonic_get(w, idx);
     if (!out || !r || !r->valid || !r->npoints)
         return;
     const vo_harmonic *h = &p->harmonics[idx];
@@ -394,7 +394,7 @@ void vibopt_summary_fprint(const vibopt_run *run, FILE *out)
     cos_lines(p, a, out);
     tra_lines(p, a, out);
     for (size_t i = 0; i < p->nloads; i++)
-        static_case(p, vibopt_static_case_get(vibopt_analysis_static(a), i), i, out);
+        static_case(p, vibopt_static_get(vibopt_analysis_static(a), i), i, out);
     for (size_t i = 0; i < p->nshocks; i++) {
         fputc('\n', out);
         vo_summary_shock(out, p, vibopt_analysis_shock(a), i);

@@ -8,7 +8,7 @@
 #include "model/problem_impl.h"
 
 /* vo_summary_shock: a few lines on out: each mount's peak deflection against its travel
- * and the body peaks, for shock idx (nothing before vibopt_shock_peaks has run for it). */
+ * and the body peaks, for shock idx (nothing before vibopt_shock_run has run for it). */
 void vo_summary_shock(FILE *out, const vibopt_problem *p, const vibopt_shock *w, size_t idx);
 
 /* vo_summary_harmonic: a few lines on out: DOF peaks, mount peaks and the peak

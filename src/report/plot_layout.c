@@ -53,7 +53,7 @@ static void view_range(const vo_rep *r, const view *w, double lim[4])
         for (size_t b = 0; b < p->nbodies; b++) {
             double h[3];
             body_box(&p->bodies[b], h);
-            const vibopt_cos *c = vibopt_analysis_cos(r->a[d], b);
+            const vibopt_stiffness_centre *c = vibopt_analysis_stiffness_centre(r->a[d], b);
             add(r, xs, &nx, MAX, p->bodies[b].cog[w->ax] - h[w->ax]);
             add(r, xs, &nx, MAX, p->bodies[b].cog[w->ax] + h[w->ax]);
             add(r, ys, &ny, MAX, p->bodies[b].cog[w->ay] - h[w->ay]);
@@ -118,7 +118,7 @@ static void draw_design(const vo_rep *r, size_t d, const view *w)
         }
     }
     for (size_t b = 0; b < p->nbodies; b++) {
-        const vibopt_cos *c = vibopt_analysis_cos(r->a[d], b);
+        const vibopt_stiffness_centre *c = vibopt_analysis_stiffness_centre(r->a[d], b);
         if (!c->ok)
             continue;
         PLFLT x = len(r, c->position[w->ax]), y = len(r, c->position[w->ay]);
@@ -251,7 +251,7 @@ static void draw_labels(const vo_rep *r, const view *w, int nx, int ny)
             vo_labels_marker(&L, len(r, r->p[d]->mounts[i].pos[w->ax]),
                              len(r, r->p[d]->mounts[i].pos[w->ay]), 1.3, 0.8);
     for (size_t b = 0; b < p->nbodies; b++) {
-        const vibopt_cos *c = vibopt_analysis_cos(a, b);
+        const vibopt_stiffness_centre *c = vibopt_analysis_stiffness_centre(a, b);
         vo_labels_marker(&L, len(r, p->bodies[b].cog[w->ax]), len(r, p->bodies[b].cog[w->ay]),
                          1.7, 1.0);
         if (c->ok)
@@ -266,7 +266,7 @@ static void draw_labels(const vo_rep *r, const view *w, int nx, int ny)
     }
     plcol0(VO_C_AFTER);
     for (size_t b = 0; b < p->nbodies; b++) {
-        const vibopt_cos *c = vibopt_analysis_cos(a, b);
+        const vibopt_stiffness_centre *c = vibopt_analysis_stiffness_centre(a, b);
         body_label(p, b, "CoS", names, sizeof names);
         if (c->ok)
             vo_labels_put(&L, len(r, c->position[w->ax]), len(r, c->position[w->ay]), names,

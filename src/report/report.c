@@ -15,18 +15,18 @@ vibopt_status vibopt_sha256_file(const char *path, char hex[65])
 
 /* Shock and harmonic responses of each design, for the tables and plots: the analysis has
  * computed them already; the plots re-run a shock (same design) for its time history. */
-static void run_dynamics(vo_rep *r)
+static void run_responses(vo_rep *r)
 {
     for (size_t d = 0; d < r->ndesigns; d++) {
         const vibopt_problem *p = r->p[d];
         r->shock[d] = p->nshocks ? r->a[d]->shock : NULL;
         r->shock_ok[d] = r->shock[d] != NULL;
         for (size_t i = 0; r->shock_ok[d] && i < p->nshocks; i++)
-            r->shock_ok[d] = vibopt_shock_result_get(r->shock[d], i)->valid;
+            r->shock_ok[d] = vibopt_shock_get(r->shock[d], i)->valid;
         r->harm[d] = p->nharmonics ? r->a[d]->harm : NULL;
         r->harm_ok[d] = r->harm[d] != NULL;
         for (size_t i = 0; r->harm_ok[d] && i < p->nharmonics; i++)
-            r->harm_ok[d] = vibopt_harmonic_result_get(r->harm[d], i)->valid;
+            r->harm_ok[d] = vibopt_harmonic_get(r->harm[d], i)->valid;
     }
 }
 
@@ -124,7 +124,7 @@ static void write_body(vo_rep *r, vo_doc *d)
     vo_rep_problem(r, d);
     vo_rep_design(r, d);
     vo_rep_modes(r, d);
-    vo_rep_cos(r, d);
+    vo_rep_stiffness_centres(r, d);
     vo_rep_tra(r, d);
     vo_rep_static(r, d);
     vo_rep_shock(r, d);
@@ -177,7 +177,7 @@ vibopt_status vibopt_report_write(const vibopt_run *run, const char *dir,
         st = vo_mkdirs(dir, err);
     if (st == VIBOPT_OK) {
         rep_init(r, run, dir, cfg, err);
-        run_dynamics(r);
+        run_responses(r);
         st = write_files(r, err);
         if (st == VIBOPT_OK)
             st = r->plot_status;

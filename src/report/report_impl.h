@@ -175,11 +175,11 @@ typedef vibopt_status (*vo_plot_fn)(const vo_rep *r, size_t idx, const char *fil
 void vo_rep_plot(vo_rep *r, vo_doc *d, vo_plot_fn fn, size_t idx, const char *file,
                  const char *caption);
 
-/* Sections (report_sections.c, report_dyn.c, report_opt.c). */
+/* Sections (report_sections.c, report_responses.c, report_opt.c). */
 void vo_rep_problem(vo_rep *r, vo_doc *d);
 void vo_rep_design(vo_rep *r, vo_doc *d);
 void vo_rep_modes(vo_rep *r, vo_doc *d);
-void vo_rep_cos(vo_rep *r, vo_doc *d);
+void vo_rep_stiffness_centres(vo_rep *r, vo_doc *d);
 void vo_rep_tra(vo_rep *r, vo_doc *d);  /* report_tra.c; nothing without an engine block */
 void vo_rep_static(vo_rep *r, vo_doc *d);
 void vo_rep_shock(vo_rep *r, vo_doc *d);
@@ -187,7 +187,7 @@ void vo_rep_harmonic(vo_rep *r, vo_doc *d);
 void vo_rep_objective(vo_rep *r, vo_doc *d);
 void vo_rep_optimizer(vo_rep *r, vo_doc *d);
 
-/* Plots (plot_charts.c, plot_layout.c, plot_dyn.c). */
+/* Plots (plot_charts.c, plot_layout.c, plot_responses.c). */
 vibopt_status vo_plot_freqmap(const vo_rep *r, size_t idx, const char *file);
 vibopt_status vo_plot_ked(const vo_rep *r, size_t idx, const char *file);
 vibopt_status vo_plot_layout(const vo_rep *r, size_t idx, const char *file);

@@ -93,7 +93,7 @@ void vo_rep_modes(vo_rep *r, vo_doc *d)
                 "Kinetic energy distribution: share (%) of each mode's energy per DOF.");
 }
 
-void vo_rep_cos(vo_rep *r, vo_doc *d)
+void vo_rep_stiffness_centres(vo_rep *r, vo_doc *d)
 {
     vo_doc_heading(d, 1, "cos", "Centre of stiffness versus centre of gravity");
     const char *const h[] = {"body", "design", "COG x (@L)", "y", "z", "CoS x (@L)", "y", "z",
@@ -101,7 +101,7 @@ void vo_rep_cos(vo_rep *r, vo_doc *d)
     vo_rep_head(d, r->p[0], h);
     for (size_t b = 0; b < r->p[0]->nbodies; b++)
         for (size_t k = 0; k < r->ndesigns; k++) {
-            const vibopt_cos *c = vibopt_analysis_cos(r->a[k], b);
+            const vibopt_stiffness_centre *c = vibopt_analysis_stiffness_centre(r->a[k], b);
             const vo_body *y = &r->p[k]->bodies[b];
             vo_doc_cell(d, "%s", y->name);
             vo_doc_cell(d, "%s", r->label[k]);
@@ -140,7 +140,7 @@ static void static_bodies(const vo_rep *r, size_t lc, vo_doc *d)
     vo_rep_head(d, p, h);
     for (size_t b = 0; b < r->p[0]->nbodies; b++)
         for (size_t k = 0; k < r->ndesigns; k++) {
-            const vibopt_static_case *c = vibopt_static_case_get(vibopt_analysis_static(r->a[k]),
+            const vibopt_static_case *c = vibopt_static_get(vibopt_analysis_static(r->a[k]),
                                                                  lc);
             const vibopt_static_body *y = &c->bodies[b];
             vo_doc_cell(d, "%s", r->p[k]->bodies[b].name);
@@ -179,7 +179,7 @@ static void static_mounts(const vo_rep *r, size_t lc, vo_doc *d)
     vo_rep_head(d, p, h);
     for (size_t m = 0; m < r->p[0]->nmounts; m++)
         for (size_t k = 0; k < r->ndesigns; k++) {
-            const vibopt_static_case *c = vibopt_static_case_get(vibopt_analysis_static(r->a[k]),
+            const vibopt_static_case *c = vibopt_static_get(vibopt_analysis_static(r->a[k]),
                                                                  lc);
             const vibopt_static_mount *y = &c->mounts[m];
             const vo_mount *mt = &r->p[k]->mounts[m];

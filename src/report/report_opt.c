@@ -112,13 +112,13 @@ static stage from_opt(const vibopt_opt_stage *o)
 static void evaluated(vo_rep *r, vo_doc *d)
 {
     vibopt_objective *o = vibopt_objective_create(r->run->problem);
-    if (!o || vibopt_objective_eval(o, NULL) != VIBOPT_OK) {
+    if (!o || vibopt_objective_run(o, NULL) != VIBOPT_OK) {
         vo_doc_para(d, "The objective could not be evaluated: %s",
                     o ? vibopt_objective_errmsg(o) : "out of memory");
         vibopt_objective_free(o);
         return;
     }
-    const vibopt_objective_result *x = vibopt_objective_last(o);
+    const vibopt_objective_result *x = vibopt_objective_get(o);
     double w[VIBOPT_NTERMS];
     for (int t = 0; t < VIBOPT_NTERMS; t++)
         w[t] = r->run->problem->design.terms[t].weight;

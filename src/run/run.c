@@ -207,7 +207,7 @@ vibopt_status vibopt_pipeline_run(vibopt_pipeline *h)
         st = analyse(h, 1, fin);
     if (st != VIBOPT_OK)
         return st;
-    const vibopt_optimize_result *r = optimised ? vibopt_optimize_result_get(h->opt) : NULL;
+    const vibopt_optimize_result *r = optimised ? vibopt_optimize_get(h->opt) : NULL;
     vibopt_run run = {h->p, fin, h->a[1], h->a[0], r, r ? r->feasible : 1};
     h->run = run;
     h->have_run = 1;
@@ -217,7 +217,7 @@ vibopt_status vibopt_pipeline_run(vibopt_pipeline *h)
     return st;
 }
 
-const vibopt_run *vibopt_pipeline_result(const vibopt_pipeline *h)
+const vibopt_run *vibopt_pipeline_get(const vibopt_pipeline *h)
 {
     return h->have_run ? &h->run : NULL;
 }
@@ -226,7 +226,7 @@ const char *vibopt_pipeline_dir(const vibopt_pipeline *h) { return h->dir; }
 
 int vibopt_pipeline_interrupted(const vibopt_pipeline *h)
 {
-    return h->opt && vibopt_optimize_result_get(h->opt)->interrupted;
+    return h->opt && vibopt_optimize_get(h->opt)->interrupted;
 }
 
 size_t vibopt_pipeline_warning_count(const vibopt_pipeline *h)

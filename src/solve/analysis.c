@@ -16,13 +16,13 @@ vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p)
     a->select = VIBOPT_ANALYSIS_ALL;
     a->sys = vibopt_system_create(p);
     a->stat = vibopt_static_create(p);
-    a->cos = calloc(p->nbodies ? p->nbodies : 1, sizeof *a->cos);
+    a->centres = calloc(p->nbodies ? p->nbodies : 1, sizeof *a->centres);
     a->shock = vibopt_shock_create(p);
     a->harm = vibopt_harmonic_create(p);
-    if (!a->sys || !a->stat || !a->cos || !a->shock || !a->harm)
+    if (!a->sys || !a->stat || !a->centres || !a->shock || !a->harm)
         goto fail;
     /* M is fixed by the bodies, so the modal plan (Cholesky of M) is made once here */
-    vibopt_system_assemble(a->sys, p);
+    vibopt_system_run(a->sys, p);
     a->modal = vibopt_modal_create(a->sys);
     if (!a->modal)
         goto fail;
@@ -41,14 +41,14 @@ void vibopt_analysis_free(vibopt_analysis *a)
     vibopt_static_free(a->stat);
     vibopt_shock_free(a->shock);
     vibopt_harmonic_free(a->harm);
-    free(a->cos);
+    free(a->centres);
     free(a);
 }
 
-static void run_cos(vibopt_analysis *a, const vibopt_problem *p)
+static void run_stiffness_centres(vibopt_analysis *a, const vibopt_problem *p)
 {
     for (size_t b = 0; b < p->nbodies; b++) {
-        vibopt_cos *c = &a->cos[b];
+        vibopt_stiffness_centre *c = &a->centres[b];
         c->ok = vibopt_center_of_stiffness(p, b, c->position) == VIBOPT_OK;
         double d2 = 0;
         for (int i = 0; i < 3; i++) {
@@ -80,7 +80,7 @@ static void warn(vibopt_analysis *a, const char *fmt, ...)
  * numbers are still computed, but an engineer should know which DOF it is. */
 static void check_soft_modes(vibopt_analysis *a, const vibopt_problem *p)
 {
-    const vibopt_modes *r = vibopt_modal_result(a->modal);
+    const vibopt_modes *r = vibopt_modal_get(a->modal);
     if (r->n == 0)
         return;
     double top = r->omega2[r->n - 1];
@@ -103,7 +103,7 @@ static vibopt_status run_shocks(vibopt_analysis *a, const vibopt_problem *p)
         if ((st = vibopt_shock_plan(a->shock, p, a->sys)) != VIBOPT_OK)
             return VO_ERR(a, st, "shock analysis: %s", vibopt_shock_errmsg(a->shock));
         for (size_t i = 0; i < p->nshocks; i++)
-            if ((st = vibopt_shock_peaks(a->shock, p, i)) != VIBOPT_OK)
+            if ((st = vibopt_shock_run(a->shock, p, i)) != VIBOPT_OK)
                 return VO_ERR(a, st, "shock '%s': %s", p->shocks[i].name,
                               vibopt_shock_errmsg(a->shock));
     }
@@ -115,7 +115,7 @@ static vibopt_status run_harmonics(vibopt_analysis *a, const vibopt_problem *p)
 {
     vibopt_status st;
     /* the sweeps put the natural frequencies the modal solve found on their grids */
-    const double *nat = vibopt_modal_result(a->modal)->freq_hz;
+    const double *nat = vibopt_modal_get(a->modal)->freq_hz;
     for (size_t i = 0; i < p->nharmonics; i++)
         if ((st = vo_harmonic_run_nat(a->harm, p, a->sys, i, nat)) != VIBOPT_OK)
             return VO_ERR(a, st, "harmonic '%s': %s", p->harmonics[i].name,
@@ -124,7 +124,7 @@ static vibopt_status run_harmonics(vibopt_analysis *a, const vibopt_problem *p)
     return VIBOPT_OK;
 }
 
-static vibopt_status run_dynamics(vibopt_analysis *a, const vibopt_problem *p)
+static vibopt_status run_responses(vibopt_analysis *a, const vibopt_problem *p)
 {
     vibopt_status st = VIBOPT_OK;
     if (a->select & VIBOPT_ANALYSIS_SHOCK)
@@ -141,39 +141,39 @@ vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p)
     a->nwarnings = 0;
     a->valid = 0;
     a->has_tra = 0;
-    if ((st = vibopt_system_assemble(a->sys, p)) != VIBOPT_OK)
+    if ((st = vibopt_system_run(a->sys, p)) != VIBOPT_OK)
         return VO_ERR(a, st, "assembly failed");
     /* static first: a singular K names its free DOFs, which is the useful message */
     if (a->select & VIBOPT_ANALYSIS_STATIC) {
-        st = vibopt_static_solve(a->stat, p, a->sys);
+        st = vibopt_static_run(a->stat, p, a->sys);
         a->static_ok = st == VIBOPT_OK;
         if (st != VIBOPT_OK)
             return VO_ERR(a, st, "%s", vibopt_static_errmsg(a->stat));
         a->valid |= VIBOPT_ANALYSIS_STATIC;
     }
     if (a->select & ~(unsigned)VIBOPT_ANALYSIS_STATIC) {
-        if ((st = vibopt_modal_solve(a->modal, a->sys)) != VIBOPT_OK)
+        if ((st = vibopt_modal_run(a->modal, a->sys)) != VIBOPT_OK)
             return VO_ERR(a, st, "%s", vibopt_modal_errmsg(a->modal));
         a->valid |= VIBOPT_ANALYSIS_MODES;
         check_soft_modes(a, p);
     }
-    run_cos(a, p);
+    run_stiffness_centres(a, p);
     a->has_tra = p->engine.present && (a->valid & VIBOPT_ANALYSIS_MODES) &&
                  vibopt_tra_compute(p, p->engine.body,
-                                                         vibopt_modal_result(a->modal),
+                                                         vibopt_modal_get(a->modal),
                                                          &a->tra) == VIBOPT_OK;
-    return run_dynamics(a, p);
+    return run_responses(a, p);
 }
 
 const vibopt_system *vibopt_analysis_system(const vibopt_analysis *a) { return a->sys; }
 const vibopt_modes *vibopt_analysis_modes(const vibopt_analysis *a)
 {
-    return vibopt_modal_result(a->modal);
+    return vibopt_modal_get(a->modal);
 }
 const vibopt_static *vibopt_analysis_static(const vibopt_analysis *a) { return a->stat; }
-const vibopt_cos *vibopt_analysis_cos(const vibopt_analysis *a, size_t body)
+const vibopt_stiffness_centre *vibopt_analysis_stiffness_centre(const vibopt_analysis *a, size_t body)
 {
-    return body < a->p->nbodies ? &a->cos[body] : NULL;
+    return body < a->p->nbodies ? &a->centres[body] : NULL;
 }
 const char *vibopt_analysis_errmsg(const vibopt_analysis *a) { return a->errmsg; }
 const vibopt_tra *vibopt_analysis_tra(const vibopt_analysis *a)

@@ -13,7 +13,7 @@ struct vibopt_analysis {
     vibopt_system *sys;
     vibopt_modal *modal;
     vibopt_static *stat;
-    vibopt_cos *cos;
+    vibopt_stiffness_centre *centres;
     vibopt_shock *shock;         /* every shock's peaks (results per shock inside) */
     vibopt_harmonic *harm;       /* every harmonic's sweep */
     int static_ok;               /* 0 when K was singular */

@@ -158,7 +158,7 @@ static void assemble_mass(vibopt_system *s, const vibopt_problem *p)
     }
 }
 
-vibopt_status vibopt_system_assemble(vibopt_system *s, const vibopt_problem *p)
+vibopt_status vibopt_system_run(vibopt_system *s, const vibopt_problem *p)
 {
     size_t n = s->n;
     if (n != 6 * p->nbodies)

@@ -144,7 +144,7 @@ const char *vibopt_harmonic_errmsg(const vibopt_harmonic *w)
     return w ? w->errmsg : "no workspace";
 }
 
-const vibopt_harmonic_result *vibopt_harmonic_result_get(const vibopt_harmonic *w, size_t i)
+const vibopt_harmonic_result *vibopt_harmonic_get(const vibopt_harmonic *w, size_t i)
 {
     return (w && i < w->nh) ? &w->res[i] : NULL;
 }

@@ -105,7 +105,7 @@ void vibopt_modal_free(vibopt_modal *w)
     free(w);
 }
 
-vibopt_status vibopt_modal_solve_fast(vibopt_modal *w, const vibopt_system *s)
+vibopt_status vibopt_modal_run_fast(vibopt_modal *w, const vibopt_system *s)
 {
     size_t n = w->n;
     lapack_int ln = w->ln, info;
@@ -267,13 +267,13 @@ void vibopt_modal_finish(vibopt_modal *w, const vibopt_system *s)
     r->valid = 2;
 }
 
-vibopt_status vibopt_modal_solve(vibopt_modal *w, const vibopt_system *s)
+vibopt_status vibopt_modal_run(vibopt_modal *w, const vibopt_system *s)
 {
-    vibopt_status st = vibopt_modal_solve_fast(w, s);
+    vibopt_status st = vibopt_modal_run_fast(w, s);
     if (st == VIBOPT_OK)
         vibopt_modal_finish(w, s);
     return st;
 }
 
-const vibopt_modes *vibopt_modal_result(const vibopt_modal *w) { return &w->res; }
+const vibopt_modes *vibopt_modal_get(const vibopt_modal *w) { return &w->res; }
 const char *vibopt_modal_errmsg(const vibopt_modal *w) { return w->errmsg; }

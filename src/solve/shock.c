@@ -195,7 +195,7 @@ void vibopt_shock_free(vibopt_shock *w)
 
 const char *vibopt_shock_errmsg(const vibopt_shock *w) { return w ? w->errmsg : "no workspace"; }
 
-const vibopt_shock_result *vibopt_shock_result_get(const vibopt_shock *w, size_t i)
+const vibopt_shock_result *vibopt_shock_get(const vibopt_shock *w, size_t i)
 {
     return (w && i < w->nshocks) ? &w->res[i] : NULL;
 }
@@ -710,7 +710,7 @@ static void store_result(vibopt_shock *w, const vibopt_problem *p, size_t idx)
     r->valid = 1;
 }
 
-vibopt_status vibopt_shock_peaks(vibopt_shock *w, const vibopt_problem *p, size_t idx)
+vibopt_status vibopt_shock_run(vibopt_shock *w, const vibopt_problem *p, size_t idx)
 {
     if (!w->planned)
         return VO_ERR(w, VIBOPT_EARG, "shock: vibopt_shock_plan has not succeeded");

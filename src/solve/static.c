@@ -172,7 +172,7 @@ static void body_result(const vibopt_problem *p, size_t b, const double *q,
         r->center_of_rotation[i] = p->bodies[b].cog[i] + d[i];
 }
 
-vibopt_status vibopt_static_solve(vibopt_static *w, const vibopt_problem *p,
+vibopt_status vibopt_static_run(vibopt_static *w, const vibopt_problem *p,
                                   const vibopt_system *s)
 {
     size_t n = w->n;
@@ -218,7 +218,7 @@ vibopt_status vibopt_static_solve(vibopt_static *w, const vibopt_problem *p,
     return VIBOPT_OK;
 }
 
-const vibopt_static_case *vibopt_static_case_get(const vibopt_static *w, size_t i)
+const vibopt_static_case *vibopt_static_get(const vibopt_static *w, size_t i)
 {
     return i < w->ncases ? &w->cases[i] : NULL;
 }

@@ -35,7 +35,7 @@ static void statics(vibopt_study_variant *v, const vibopt_problem *p, const vibo
     v->max_deflection = p->nloads ? 0 : NAN;
     v->max_tilt = p->nloads ? 0 : NAN;
     for (size_t l = 0; l < p->nloads; l++) {
-        const vibopt_static_case *c = vibopt_static_case_get(vibopt_analysis_static(a), l);
+        const vibopt_static_case *c = vibopt_static_get(vibopt_analysis_static(a), l);
         for (size_t k = 0; k < p->nmounts; k++) {
             double d = vo_mount_deflection(c, k);
             if (d > v->max_deflection || !v->deflection_load[0]) {
@@ -89,14 +89,14 @@ static void dynamics(vibopt_study_variant *v, const vibopt_problem *p, const vib
     if (w && vibopt_shock_plan(w, p, s) == VIBOPT_OK) {
         v->shock_utilisation = 0;
         for (size_t i = 0; i < p->nshocks; i++)
-            if (vibopt_shock_peaks(w, p, i) == VIBOPT_OK)
-                shock_ratio(v, p, vibopt_shock_result_get(w, i), i);
+            if (vibopt_shock_run(w, p, i) == VIBOPT_OK)
+                shock_ratio(v, p, vibopt_shock_get(w, i), i);
     }
     vibopt_shock_free(w);
     vibopt_harmonic *h = p->nharmonics ? vibopt_harmonic_create(p) : NULL;
     for (size_t i = 0; h && i < p->nharmonics; i++)
         if (vibopt_harmonic_run(h, p, s, i) == VIBOPT_OK) {
-            double t = vibopt_harmonic_result_get(h, i)->peak_transmissibility;
+            double t = vibopt_harmonic_get(h, i)->peak_transmissibility;
             if (isfinite(t))
                 v->transmissibility = isnan(v->transmissibility) ? t
                                                                  : fmax(v->transmissibility, t);
@@ -126,8 +126,8 @@ void vo_study_worse(char *buf, size_t len, const vibopt_optimize_result *o)
 static void evaluate(vibopt_study_variant *v, const vibopt_problem *p)
 {
     vibopt_objective *o = p->design.present ? vibopt_objective_create(p) : NULL;
-    if (o && vibopt_objective_eval(o, NULL) == VIBOPT_OK) {
-        const vibopt_objective_result *r = vibopt_objective_last(o);
+    if (o && vibopt_objective_run(o, NULL) == VIBOPT_OK) {
+        const vibopt_objective_result *r = vibopt_objective_get(o);
         v->objective_initial = v->objective_final = r->objective;
         v->feasible = r->feasible;
         binding(v, r->checks, r->nchecks);

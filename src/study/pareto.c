@@ -29,11 +29,11 @@ typedef struct sweep {
 static const vibopt_objective_result *at(sweep *w, const double *x)
 {
     if (!w->have_last || memcmp(x, w->last, w->n * sizeof *x) != 0) {
-        vibopt_objective_eval(w->o, x);
+        vibopt_objective_run(w->o, x);
         memcpy(w->last, x, w->n * sizeof *x);
         w->have_last = 1;
         w->evals++;
-        const vibopt_objective_result *r = vibopt_objective_last(w->o);
+        const vibopt_objective_result *r = vibopt_objective_get(w->o);
         const vo_study_def *d = w->s->def;
         if (r->status == VIBOPT_OK && r->feasible && (!w->bounded || r->terms[d->y] <= w->eps) &&
             (isnan(w->best) || r->terms[d->x] < w->best))
@@ -46,7 +46,7 @@ static const vibopt_objective_result *at(sweep *w, const double *x)
         if (vo_study_stopped(w->s))
             nlopt_force_stop(w->opt);
     }
-    return vibopt_objective_last(w->o);
+    return vibopt_objective_get(w->o);
 }
 
 static double f_obj(unsigned n, const double *x, double *grad, void *data)

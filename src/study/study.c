@@ -49,7 +49,7 @@ void vibopt_study_free(vibopt_study *s)
     free(s);
 }
 
-const vibopt_study_result *vibopt_study_result_get(const vibopt_study *s) { return &s->res; }
+const vibopt_study_result *vibopt_study_get(const vibopt_study *s) { return &s->res; }
 const char *vibopt_study_errmsg(const vibopt_study *s) { return s->errmsg; }
 
 static void on_progress(void *user, size_t evals, double best)
@@ -82,7 +82,7 @@ static vibopt_status run_problem(vibopt_study *s, const vibopt_problem *q,
     s->cur_run = h;
     vibopt_status st = vibopt_pipeline_run(h);
     s->cur_run = NULL;
-    const vibopt_run *run = vibopt_pipeline_result(h);
+    const vibopt_run *run = vibopt_pipeline_get(h);
     if (st == VIBOPT_EINFEASIBLE) /* a finished variant; its status says it */
         st = VIBOPT_OK;
     if (st != VIBOPT_OK)

@@ -61,13 +61,13 @@ static void *shock_setup(bench_ctx *c)
 
 static int shock_peaks_run(bench_ctx *c, void *st)
 {
-    return vibopt_shock_peaks(st, c->p, 0) == VIBOPT_OK;
+    return vibopt_shock_run(st, c->p, 0) == VIBOPT_OK;
 }
 
 static int shock_plan_peaks_run(bench_ctx *c, void *st)
 {
     return vibopt_shock_plan(st, c->p, c->s) == VIBOPT_OK &&
-           vibopt_shock_peaks(st, c->p, 0) == VIBOPT_OK;
+           vibopt_shock_run(st, c->p, 0) == VIBOPT_OK;
 }
 
 static void shock_teardown(void *st) { vibopt_shock_free(st); }
@@ -157,7 +157,7 @@ int main(int argc, char **argv)
         src = "built-in engine (1 body, 4 mounts, as problems/engine.problem)";
     }
     c.s = vibopt_system_create(c.p);
-    if (!c.s || vibopt_system_assemble(c.s, c.p) != VIBOPT_OK) {
+    if (!c.s || vibopt_system_run(c.s, c.p) != VIBOPT_OK) {
         fprintf(stderr, "bench: cannot assemble\n");
         return 1;
     }

@@ -43,7 +43,7 @@ static double bench_evals(const vibopt_problem *p, int gradient, size_t *count)
             if (gradient)
                 vibopt_objective_gradient(o, x, NULL, df, dg);
             else
-                vibopt_objective_eval(o, x);
+                vibopt_objective_run(o, x);
             if ((n & 63) == 0)
                 t = bench_now();
         }
@@ -98,7 +98,7 @@ void bench_optimize(const char *problem_path)
         double t0 = bench_now();
         vibopt_status st = vibopt_optimize_run(h);
         double t = bench_now() - t0;
-        const vibopt_optimize_result *r = vibopt_optimize_result_get(h);
+        const vibopt_optimize_result *r = vibopt_optimize_get(h);
         printf("optimisation (%s, %zu starts, %zu runs): %.3f s, %zu evaluations, objective "
                "%.4g -> %.4g, %s (target < 2 s)\n", r->algorithm, r->starts, r->runs, t,
                r->evaluations, r->initial.objective, r->final.objective,

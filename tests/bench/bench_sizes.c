@@ -46,18 +46,18 @@ typedef struct sz_ctx {
 
 typedef int (*sz_fn)(sz_ctx *c);
 
-static int run_assemble(sz_ctx *c) { return vibopt_system_assemble(c->s, c->p) == VIBOPT_OK; }
-static int run_modal(sz_ctx *c) { return vibopt_modal_solve(c->modal, c->s) == VIBOPT_OK; }
+static int run_assemble(sz_ctx *c) { return vibopt_system_run(c->s, c->p) == VIBOPT_OK; }
+static int run_modal(sz_ctx *c) { return vibopt_modal_run(c->modal, c->s) == VIBOPT_OK; }
 static int run_static(sz_ctx *c)
 {
-    return vibopt_static_solve(c->stat, c->p, c->s) == VIBOPT_OK;
+    return vibopt_static_run(c->stat, c->p, c->s) == VIBOPT_OK;
 }
 static int run_shock_plan(sz_ctx *c)
 {
     return vibopt_shock_plan(c->shock, c->p, c->s) == VIBOPT_OK &&
-           vibopt_shock_peaks(c->shock, c->p, 0) == VIBOPT_OK;
+           vibopt_shock_run(c->shock, c->p, 0) == VIBOPT_OK;
 }
-static int run_shock_peaks(sz_ctx *c) { return vibopt_shock_peaks(c->shock, c->p, 0) == VIBOPT_OK; }
+static int run_shock_peaks(sz_ctx *c) { return vibopt_shock_run(c->shock, c->p, 0) == VIBOPT_OK; }
 static int run_harmonic(sz_ctx *c)
 {
     return vibopt_harmonic_run(c->harm, c->p, c->s, 0) == VIBOPT_OK;
@@ -107,7 +107,7 @@ static double sz_evals_per_second(const vibopt_problem *p)
         double t0 = sz_now();
         while (n < 3 || sz_now() - t0 < SECONDS_PER_MEASURE) {
             sz_point(p, ++n, x);
-            vibopt_objective_eval(o, x);
+            vibopt_objective_run(o, x);
         }
         rate = (double)n / (sz_now() - t0);
     }
@@ -133,7 +133,7 @@ static void sz_row(const char *label, vibopt_problem *p)
 {
     sz_ctx c = {p, NULL, NULL, NULL, NULL, NULL};
     c.s = vibopt_system_create(p);
-    if (!c.s || vibopt_system_assemble(c.s, p) != VIBOPT_OK) {
+    if (!c.s || vibopt_system_run(c.s, p) != VIBOPT_OK) {
         printf("%-10s cannot assemble\n", label);
         vibopt_system_free(c.s);
         return;
@@ -174,7 +174,7 @@ static void sz_row(const char *label, vibopt_problem *p)
         double t0 = sz_now();
         (void)vibopt_optimize_run(h);
         double t = sz_now() - t0;
-        printf(" %7.2f s/%5zu", t, vibopt_optimize_result_get(h)->evaluations);
+        printf(" %7.2f s/%5zu", t, vibopt_optimize_get(h)->evaluations);
     } else {
         printf(" %15s", "n/a");
     }

@@ -41,10 +41,10 @@ static inline int vo_fuzz_too_slow(const vibopt_problem *p)
         return 0;
     int slow = 1;
     vibopt_system *s = vibopt_system_create(p);
-    vibopt_modal *m = s && vibopt_system_assemble(s, p) == VIBOPT_OK ? vibopt_modal_create(s)
+    vibopt_modal *m = s && vibopt_system_run(s, p) == VIBOPT_OK ? vibopt_modal_create(s)
                                                                       : NULL;
-    if (m && vibopt_modal_solve(m, s) == VIBOPT_OK)
-        slow = !(vo_fuzz_shock_work(p, vibopt_modal_result(m)) <= VO_FUZZ_MAX_SHOCK_WORK);
+    if (m && vibopt_modal_run(m, s) == VIBOPT_OK)
+        slow = !(vo_fuzz_shock_work(p, vibopt_modal_get(m)) <= VO_FUZZ_MAX_SHOCK_WORK);
     else
         slow = 0;   /* the analysis fails early the same way: cheap */
     vibopt_modal_free(m);

@@ -1,4 +1,4 @@
-/* report/report_dyn.c: report sections on shock peaks against travel and harmonic peaks. */
+/* report/report_responses.c: report sections on shock peaks against travel and harmonic peaks. */
 #include <math.h>
 #include <string.h>
 #include "vibopt/shock.h"
@@ -15,7 +15,7 @@ static void shock_mounts(const vo_rep *r, size_t idx, vo_doc *d)
     vo_rep_head(d, p, h);
     for (size_t m = 0; m < r->p[0]->nmounts; m++)
         for (size_t k = 0; k < r->ndesigns; k++) {
-            const vibopt_shock_result *s = vibopt_shock_result_get(r->shock[k], idx);
+            const vibopt_shock_result *s = vibopt_shock_get(r->shock[k], idx);
             const vibopt_shock_mount_peak *pk = &s->mounts[m];
             const vo_mount *mt = &r->p[k]->mounts[m];
             vo_doc_cell(d, "%s", mt->name);
@@ -47,7 +47,7 @@ static void shock_bodies(const vo_rep *r, size_t idx, vo_doc *d)
     vo_rep_head(d, p, h);
     for (size_t b = 0; b < r->p[0]->nbodies; b++)
         for (size_t k = 0; k < r->ndesigns; k++) {
-            const vibopt_shock_result *s = vibopt_shock_result_get(r->shock[k], idx);
+            const vibopt_shock_result *s = vibopt_shock_get(r->shock[k], idx);
             vo_doc_cell(d, "%s", r->p[k]->bodies[b].name);
             vo_doc_cell(d, "%s", r->label[k]);
             vo_rep_cells3(d, p, VO_Q_LENGTH, s->bodies[b].peak_translation, VO_RES_FINE);
@@ -84,7 +84,7 @@ void vo_rep_shock(vo_rep *r, vo_doc *d)
         vo_doc_heading(d, 2, id, title);
         vo_doc_para(d, "Peaks over [0, %.3f s] of the response from rest. Travel used is the "
                     "peak |deflection| over the nearer limit of each axis; FAIL beyond 100 %%.",
-                    vibopt_shock_result_get(r->shock[r->ndesigns - 1], i)->t_end);
+                    vibopt_shock_get(r->shock[r->ndesigns - 1], i)->t_end);
         shock_mounts(r, i, d);
         shock_bodies(r, i, d);
         snprintf(file, sizeof file, "plot-shock-%zu.svg", i + 1);
@@ -101,7 +101,7 @@ static void harmonic_peaks(const vo_rep *r, size_t idx, vo_doc *d)
     vo_doc_table_head(d, h);
     for (size_t k6 = 0; k6 < 6 * r->p[0]->nbodies; k6++)
         for (size_t k = 0; k < r->ndesigns; k++) {
-            const vibopt_harmonic_result *x = vibopt_harmonic_result_get(r->harm[k], idx);
+            const vibopt_harmonic_result *x = vibopt_harmonic_get(r->harm[k], idx);
             int rot = k6 % 6 >= 3;
             vo_dof_label(r->p[k], k6, lab, sizeof lab);
             vo_doc_cell(d, "%s", lab);
@@ -122,7 +122,7 @@ static void harmonic_mounts(const vo_rep *r, size_t idx, vo_doc *d)
     vo_rep_head(d, r->p[0], h);
     for (size_t m = 0; m < r->p[0]->nmounts; m++)
         for (size_t k = 0; k < r->ndesigns; k++) {
-            const vibopt_harmonic_result *x = vibopt_harmonic_result_get(r->harm[k], idx);
+            const vibopt_harmonic_result *x = vibopt_harmonic_get(r->harm[k], idx);
             const vibopt_harmonic_mount_peak *pk = &x->mounts[m];
             vo_doc_cell(d, "%s", r->p[k]->mounts[m].name);
             vo_doc_cell(d, "%s", r->label[k]);
@@ -156,7 +156,7 @@ void vo_rep_harmonic(vo_rep *r, vo_doc *d)
         snprintf(id, sizeof id, "harmonic-%zu", i + 1);
         vo_doc_heading(d, 2, id, title);
         for (size_t k = 0; k < r->ndesigns; k++) {
-            const vibopt_harmonic_result *x = vibopt_harmonic_result_get(r->harm[k], i);
+            const vibopt_harmonic_result *x = vibopt_harmonic_get(r->harm[k], i);
             if (isfinite(x->peak_transmissibility))
                 vo_doc_para(d, "%s: peak total transmissibility %.3f at %.2f Hz.",
                             r->label[k], x->peak_transmissibility,

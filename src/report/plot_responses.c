@@ -1,4 +1,4 @@
-/* report/plot_dyn.c: shock time histories, frequency responses and optimiser convergence. */
+/* report/plot_responses.c: shock time histories, frequency responses and optimiser convergence. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -33,8 +33,8 @@ static vibopt_status sample_shock(const vo_rep *r, size_t k, size_t idx, history
     h->d = malloc(NT * 3 * (nm ? nm : 1) * sizeof *h->d);
     if (!h->d)
         return VIBOPT_ENOMEM;
-    vibopt_status st = vibopt_shock_peaks(r->shock[k], p, idx);
-    double tend = vibopt_shock_result_get(r->shock[k], idx)->t_end;
+    vibopt_status st = vibopt_shock_run(r->shock[k], p, idx);
+    double tend = vibopt_shock_get(r->shock[k], idx)->t_end;
     for (size_t i = 0; st == VIBOPT_OK && i < NT; i++) {
         h->t[i] = tend * (double)i / (NT - 1);
         st = vibopt_shock_response(r->shock[k], idx, h->t[i], NULL, h->d + i * 3 * nm);
@@ -132,7 +132,7 @@ static void harm_range(const vo_rep *r, size_t idx, int trans, double lim[4])
     lim[0] = INFINITY;
     lim[1] = -INFINITY;
     for (size_t k = 0; k < r->ndesigns; k++) {
-        const vibopt_harmonic_result *x = vibopt_harmonic_result_get(r->harm[k], idx);
+        const vibopt_harmonic_result *x = vibopt_harmonic_get(r->harm[k], idx);
         lim[0] = fmin(lim[0], x->freq_hz[0]);
         lim[1] = fmax(lim[1], x->freq_hz[x->npoints - 1]);
         for (size_t i = 0; i < x->npoints; i++)
@@ -170,7 +170,7 @@ static void harm_panel(const vo_rep *r, size_t idx, int trans)
           trans ? "Transmissibility to ground" : "Frequency response");
     double floor = pow(10, lim[2]);
     for (size_t k = 0; k < r->ndesigns; k++) {
-        const vibopt_harmonic_result *x = vibopt_harmonic_result_get(r->harm[k], idx);
+        const vibopt_harmonic_result *x = vibopt_harmonic_get(r->harm[k], idx);
         PLFLT *y = malloc(x->npoints * sizeof *y);
         if (!y)
             return;
@@ -195,7 +195,7 @@ static void harm_panel(const vo_rep *r, size_t idx, int trans)
 
 int vo_harmonic_applies_force(const vo_rep *r, size_t idx)
 {
-    const vibopt_harmonic_result *x = vibopt_harmonic_result_get(r->harm[0], idx);
+    const vibopt_harmonic_result *x = vibopt_harmonic_get(r->harm[0], idx);
     return x && isfinite(x->peak_transmissibility);
 }
 

@@ -1,4 +1,4 @@
-/* results_dyn.c: the "shock" and "harmonic" entries of results.json (peaks, SI). */
+/* output/results_responses.c: the "shock" and "harmonic" entries of results.json (peaks, SI). */
 #include <math.h>
 #include "output/results_impl.h"
 #include "model/problem_impl.h"
@@ -7,7 +7,7 @@
 void vo_results_shock_json(vo_json *j, const vibopt_problem *p, const vibopt_shock *w,
                            size_t idx)
 {
-    const vibopt_shock_result *r = vibopt_shock_result_get(w, idx);
+    const vibopt_shock_result *r = vibopt_shock_get(w, idx);
     char csv[VO_PATH_MAX];
     snprintf(csv, sizeof csv, "shock-%s.csv", p->shocks[idx].name);
     vo_json_object_begin(j, NULL);
@@ -51,7 +51,7 @@ void vo_results_shock_json(vo_json *j, const vibopt_problem *p, const vibopt_sho
 void vo_results_harmonic_json(vo_json *j, const vibopt_problem *p, const vibopt_harmonic *w,
                               size_t idx)
 {
-    const vibopt_harmonic_result *r = vibopt_harmonic_result_get(w, idx);
+    const vibopt_harmonic_result *r = vibopt_harmonic_get(w, idx);
     char csv[VO_PATH_MAX];
     snprintf(csv, sizeof csv, "harmonic-%s.csv", p->harmonics[idx].name);
     int ok = r && r->valid;

@@ -1,4 +1,4 @@
-/* design/objective_dyn.c: the shock and harmonic quantities the objective needs, planned once. */
+/* design/objective_responses.c: the shock and harmonic quantities the objective needs, planned once. */
 #include <math.h>
 #include <stdlib.h>
 #include "design/objective_impl.h"
@@ -6,16 +6,16 @@
 #include "vibopt/harmonic.h"
 #include "solve/harmonic_impl.h"
 
-struct vo_dyn {
+struct vo_responses {
     vibopt_shock *shock;
     unsigned long design, planned_design; /* the shock plan is made once per design */
     vibopt_harmonic *harm;
     char errmsg[VO_ERRMSG_MAX];
 };
 
-vo_dyn *vo_dyn_create(const vibopt_problem *p, int need_shock, int need_harm)
+vo_responses *vo_resp_create(const vibopt_problem *p, int need_shock, int need_harm)
 {
-    vo_dyn *d = calloc(1, sizeof *d);
+    vo_responses *d = calloc(1, sizeof *d);
     if (!d)
         return NULL;
     d->design = 1;
@@ -25,11 +25,11 @@ vo_dyn *vo_dyn_create(const vibopt_problem *p, int need_shock, int need_harm)
         goto fail;
     return d;
 fail:
-    vo_dyn_free(d);
+    vo_resp_free(d);
     return NULL;
 }
 
-void vo_dyn_free(vo_dyn *d)
+void vo_resp_free(vo_responses *d)
 {
     if (!d)
         return;
@@ -38,9 +38,9 @@ void vo_dyn_free(vo_dyn *d)
     free(d);
 }
 
-const char *vo_dyn_errmsg(const vo_dyn *d) { return d ? d->errmsg : "no workspace"; }
+const char *vo_resp_errmsg(const vo_responses *d) { return d ? d->errmsg : "no workspace"; }
 
-void vo_dyn_new_design(vo_dyn *d)
+void vo_resp_new_design(vo_responses *d)
 {
     if (d)
         d->design++;
@@ -48,7 +48,7 @@ void vo_dyn_new_design(vo_dyn *d)
 
 /* --- shock: the shock module's exact modal peaks ----------------------------------- */
 
-vibopt_status vo_dyn_shock(vo_dyn *d, const vibopt_problem *view, const vibopt_system *s,
+vibopt_status vo_resp_shock(vo_responses *d, const vibopt_problem *view, const vibopt_system *s,
                            const vibopt_modes *modes, size_t i, double *ratio)
 {
     (void)modes;
@@ -60,9 +60,9 @@ vibopt_status vo_dyn_shock(vo_dyn *d, const vibopt_problem *view, const vibopt_s
             return VO_ERR(d, st, "%s", vibopt_shock_errmsg(d->shock));
         d->planned_design = d->design;
     }
-    if ((st = vibopt_shock_peaks(d->shock, view, i)) != VIBOPT_OK)
+    if ((st = vibopt_shock_run(d->shock, view, i)) != VIBOPT_OK)
         return VO_ERR(d, st, "%s", vibopt_shock_errmsg(d->shock));
-    const vibopt_shock_result *r = vibopt_shock_result_get(d->shock, i);
+    const vibopt_shock_result *r = vibopt_shock_get(d->shock, i);
     for (size_t m = 0; m < view->nmounts; m++) {
         const vo_mount *mt = &view->mounts[m];
         for (int a = 0; a < 3; a++) {
@@ -77,7 +77,7 @@ vibopt_status vo_dyn_shock(vo_dyn *d, const vibopt_problem *view, const vibopt_s
 
 /* The natural frequencies on the grid are the modal module's (same K and M), and only the
  * total ground force is formed: no per-point storage, amplitudes or phases. */
-vibopt_status vo_dyn_transmissibility(vo_dyn *d, const vibopt_problem *view,
+vibopt_status vo_resp_transmissibility(vo_responses *d, const vibopt_problem *view,
                                       const vibopt_system *s, const vibopt_modes *modes,
                                       size_t i, double *peak, double *peak_hz)
 {
@@ -102,7 +102,7 @@ vibopt_status vo_dyn_transmissibility(vo_dyn *d, const vibopt_problem *view,
 
 /* --- isolation and transmitted_force: the harmonic module's ground forces ------------ */
 
-vibopt_status vo_dyn_ground_forces(vo_dyn *d, const vibopt_problem *view,
+vibopt_status vo_resp_ground_forces(vo_responses *d, const vibopt_problem *view,
                                    const vibopt_system *s, const vibopt_modes *modes, size_t i,
                                    double *rms, double *peak)
 {
