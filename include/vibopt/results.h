@@ -20,7 +20,7 @@ typedef struct vibopt_run {
     int feasible;
 } vibopt_run;
 
-/* vibopt_results_fprint: results.json of run (spec section 5, all values SI) to out
+/* vibopt_results_fprint: results.json of run (README, "results.json"; all values SI) to out
  * (borrowed), e.g. stdout for --json; the results directory gets the same text. */
 VIBOPT_API void vibopt_results_fprint(const vibopt_run *run, FILE *out);
 

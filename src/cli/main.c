@@ -1,4 +1,4 @@
-/* main.c: the vibopt command, a thin shell over libvibopt. */
+/* cli/main.c: the vibopt command, a thin shell over libvibopt. */
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -27,9 +27,9 @@ static void progress(void *user, size_t evaluations, double best)
             evaluations, best);
 }
 
-/* Exit statuses of spec section 5. */
+/* Exit statuses (README, "Running it"). */
 enum { EXIT_DONE = 0, EXIT_INPUT = 1, EXIT_USAGE = 2, EXIT_INFEASIBLE = 3, EXIT_NUMERIC = 4 };
-/* An interrupted study: the shell's convention for SIGINT (the spec lists no code). */
+/* An interrupted study: the shell's convention for SIGINT (the format lists no code for it). */
 enum { EXIT_INTERRUPTED = 130 };
 
 typedef struct cli_opts {

@@ -1,4 +1,4 @@
-/* blas.c: BLAS held to one thread (see core/blas.h). */
+/* core/blas.c: BLAS held to one thread (see core/blas.h). */
 #include <cblas.h>
 #include "core/blas.h"
 

@@ -1,4 +1,4 @@
-/* blas.h: BLAS held to one thread, so that a result cannot depend on the environment (internal). */
+/* core/blas.h: BLAS held to one thread, so that a result cannot depend on the environment (internal). */
 #ifndef VO_BLAS_H
 #define VO_BLAS_H
 

@@ -1,4 +1,4 @@
-/* optimize.c: multistart NLopt runs over a problem's design variables. */
+/* design/optimize.c: multistart NLopt runs over a problem's design variables. */
 #include <ctype.h>
 #include <math.h>
 #include <stdint.h>

@@ -1,4 +1,4 @@
-/* body.c: geometric facts of a body and its mounts that several stages need. */
+/* model/body.c: geometric facts of a body and its mounts that several stages need. */
 #include <math.h>
 #include "model/problem_impl.h"
 

@@ -1,4 +1,4 @@
-/* design.c: the design section's constraint list. */
+/* model/design.c: the design section's constraint list. */
 #include <stdlib.h>
 #include <string.h>
 #include "model/problem_impl.h"

@@ -1,4 +1,4 @@
-/* plausible.c: warnings about the classic slips that still make a valid file (README,
+/* model/plausible.c: warnings about the classic slips that still make a valid file (README,
  * "Plausibility warnings"): the numbers are accepted, but a person should look again. */
 #include <math.h>
 #include <stdarg.h>

@@ -1,4 +1,4 @@
-/* problem.c: lifetime of vibopt_problem and small shared helpers (DOF labels, rotations). */
+/* model/problem.c: lifetime of vibopt_problem and small shared helpers (DOF labels, rotations). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -1,4 +1,4 @@
-/* problem_api.c: what a program asks of a loaded problem: counts, names, labels, mount
+/* model/problem_api.c: what a program asks of a loaded problem: counts, names, labels, mount
  * parameters (get and checked set) and deep copies. */
 #include <math.h>
 #include <stdio.h>

@@ -1,4 +1,4 @@
-/* csv.c: the CSV files of a run: shock time histories and harmonic sweeps (%.9g values). */
+/* output/csv.c: the CSV files of a run: shock time histories and harmonic sweeps (%.9g values). */
 #include <complex.h>
 #include <math.h>
 #include <stdlib.h>

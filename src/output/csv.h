@@ -1,4 +1,4 @@
-/* csv.h: the CSV writer: shock time histories and harmonic sweeps (internal). */
+/* output/csv.h: the CSV writer: shock time histories and harmonic sweeps (internal). */
 #ifndef VO_OUTPUT_CSV_H
 #define VO_OUTPUT_CSV_H
 

@@ -1,4 +1,4 @@
-/* results.c: results.json, the contract of spec section 5, all values SI. */
+/* output/results.c: results.json (README, "results.json"), all values SI. */
 #include <math.h>
 #include "output/results.h"
 #include "output/results_impl.h"

@@ -1,4 +1,4 @@
-/* results_impl.h: the parts of results.json written by results_responses.c and results_opt.c
+/* output/results_impl.h: the parts of results.json written by results_responses.c and results_opt.c
  * (internal; only results.c and the tests call them). */
 #ifndef VO_OUTPUT_RESULTS_IMPL_H
 #define VO_OUTPUT_RESULTS_IMPL_H
@@ -24,7 +24,7 @@ void vo_results_shock_json(vo_json *j, const vibopt_problem *p, const vibopt_sho
 void vo_results_harmonic_json(vo_json *j, const vibopt_problem *p, const vibopt_harmonic *w,
                               size_t idx);
 
-/* vo_results_optimize_json: write "optimization": {...} (spec section 5) as a member of
+/* vo_results_optimize_json: write "optimization": {...} (README, "results.json") as a member of
  * the object j is in: algorithm, evaluations, objective_initial/final, terms (final) and
  * terms_initial, constraints (final; constraints_initial too), variables, stop_reason,
  * interrupted, feasible, seed, starts, runs, tra, history, and "parts" and "continuous"

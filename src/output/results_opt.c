@@ -1,4 +1,4 @@
-/* results_opt.c: the "optimization" object of results.json (SI, no wall-clock time). */
+/* output/results_opt.c: the "optimization" object of results.json (SI, no wall-clock time). */
 #include "output/results_impl.h"
 #include "model/problem_impl.h"
 

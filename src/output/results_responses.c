@@ -27,7 +27,7 @@ void vo_results_shock_json(vo_json *j, const vibopt_problem *p, const vibopt_sho
         vo_json_vec(j, "time_of_peak", mp->time_of_peak, 3);
         if (mp->has_travel) {
             vo_json_vec(j, "utilisation", u, 3);
-            /* contract 6.3's name; today the peak |d| over the smaller of the two limits */
+            /* the format's name; today the peak |d| over the smaller of the two limits */
             vo_json_vec(j, "peak_travel_used", u, 3);
         } else {
             vo_json_null(j, "utilisation");

@@ -1,4 +1,4 @@
-/* summary.c: the command's readable summary, laid out like the handbook's VIBRATIO tables,
+/* output/summary.c: the command's readable summary, laid out like the handbook's VIBRATIO tables,
  * every number in the file's units (model/display.c). */
 #include <math.h>
 #include <stdlib.h>

@@ -1,4 +1,4 @@
-/* summary.h: parts of the console summary (internal; vibopt_summary_fprint prints them all). */
+/* output/summary.h: parts of the console summary (internal; vibopt_summary_fprint prints them all). */
 #ifndef VO_OUTPUT_SUMMARY_H
 #define VO_OUTPUT_SUMMARY_H
 

@@ -1,4 +1,4 @@
-/* summary_opt.c: the optimiser's part of the console summary. */
+/* output/summary_opt.c: the optimiser's part of the console summary. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>

@@ -141,26 +141,13 @@ static void write_body(vo_rep *r, vo_doc *d)
 
 static vibopt_status write_files(vo_rep *r, char *err)
 {
-    vo_outfile h, m;
-    vibopt_status st = vo_outfile_open(&h, r->dir, "report.html", err);
+    vo_doc d;
+    vo_doc_files f;
+    vibopt_status st = vo_doc_open(&d, &f, r->dir, "report", err);
     if (st != VIBOPT_OK)
         return st;
-    if ((st = vo_outfile_open(&m, r->dir, "report.md", err)) != VIBOPT_OK) {
-        vo_outfile_abort(&h);
-        return st;
-    }
-    vo_doc d;
-    memset(&d, 0, sizeof d);
-    d.html = h.f;
-    d.md = m.f;
-    d.dir = r->dir;
     write_body(r, &d);
-    st = vo_outfile_commit(&h, err);
-    if (st != VIBOPT_OK) {
-        vo_outfile_abort(&m);
-        return st;
-    }
-    return vo_outfile_commit(&m, err);
+    return vo_doc_commit(&f, err);
 }
 
 vibopt_status vibopt_report_write(const vibopt_run *run, const char *dir,

@@ -273,3 +273,33 @@ void vo_rep_plot(vo_rep *r, vo_doc *d, vo_plot_fn fn, size_t idx, const char *fi
         snprintf(r->err, VO_ERRMSG_MAX, "%s", err);
     }
 }
+
+vibopt_status vo_doc_open(vo_doc *d, vo_doc_files *f, const char *dir, const char *base,
+                          char *err)
+{
+    char name[256];
+    snprintf(name, sizeof name, "%s.html", base);
+    vibopt_status st = vo_outfile_open(&f->html, dir, name, err);
+    if (st != VIBOPT_OK)
+        return st;
+    snprintf(name, sizeof name, "%s.md", base);
+    if ((st = vo_outfile_open(&f->md, dir, name, err)) != VIBOPT_OK) {
+        vo_outfile_abort(&f->html);
+        return st;
+    }
+    memset(d, 0, sizeof *d);
+    d->html = f->html.f;
+    d->md = f->md.f;
+    d->dir = dir;
+    return VIBOPT_OK;
+}
+
+vibopt_status vo_doc_commit(vo_doc_files *f, char *err)
+{
+    vibopt_status st = vo_outfile_commit(&f->html, err);
+    if (st != VIBOPT_OK) {
+        vo_outfile_abort(&f->md);
+        return st;
+    }
+    return vo_outfile_commit(&f->md, err);
+}

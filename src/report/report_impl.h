@@ -23,6 +23,18 @@ typedef struct vo_doc {
     char cells[VO_DOC_CELLS][VO_DOC_CELL];
 } vo_doc;
 
+/* The two files of a document, written through temporaries (core/fileio.h). */
+typedef struct vo_doc_files {
+    vo_outfile html, md;
+} vo_doc_files;
+
+/* vo_doc_open: DIR/BASE.html and DIR/BASE.md opened for d (zeroed first); on failure
+ * nothing is left behind and err says why. vo_doc_commit: both renamed into place (the
+ * second is removed when the first fails). */
+vibopt_status vo_doc_open(vo_doc *d, vo_doc_files *f, const char *dir, const char *base,
+                          char *err);
+vibopt_status vo_doc_commit(vo_doc_files *f, char *err);
+
 /* Head of both files (title, inline CSS) and their ends. */
 void vo_doc_begin(vo_doc *d, const char *title);
 void vo_doc_end(vo_doc *d);

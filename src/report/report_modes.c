@@ -119,7 +119,7 @@ void vo_rep_stiffness_centres(vo_rep *r, vo_doc *d)
 }
 
 /* The centre of rotation, or "pure translation" when the solver has none (no rotation, or
- * a point farther than 1000 L from the COG: contract part two). */
+ * a point farther than 1000 L from the COG: README, "Static load cases"). */
 static void center_cell(const vibopt_problem *p, const vibopt_static_body *y, vo_doc *d)
 {
     char c[3][32];

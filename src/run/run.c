@@ -1,4 +1,4 @@
-/* run.c: the run pipeline of one problem: optimise, analyse the design as given and the
+/* run/run.c: the run pipeline of one problem: optimise, analyse the design as given and the
  * optimised one, write every output file. The command and each study variant use it. */
 #include <stdio.h>
 #include <stdlib.h>

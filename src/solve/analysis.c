@@ -1,4 +1,4 @@
-/* analysis.c: runs every analysis of a design: assemble -> modal -> static -> dynamics. */
+/* solve/analysis.c: runs every analysis of a design: assemble -> modal -> static -> dynamics. */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>

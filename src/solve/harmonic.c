@@ -1,4 +1,4 @@
-/* harmonic.c: frequency response (K + i Kh - w^2 M + i w C) X = F(w) on a planned grid. */
+/* solve/harmonic.c: frequency response (K + i Kh - w^2 M + i w C) X = F(w) on a planned grid. */
 #include <complex.h>
 #include <math.h>
 #include <stdlib.h>

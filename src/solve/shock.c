@@ -1,4 +1,4 @@
-/* shock.c: exact shock response by complex-mode convolution of piecewise pulses. */
+/* solve/shock.c: exact shock response by complex-mode convolution of piecewise pulses. */
 #include <complex.h>
 #include <math.h>
 #include <stdlib.h>

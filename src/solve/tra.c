@@ -1,4 +1,4 @@
-/* solve/tra.c: the torque roll axis of the powertrain body and its roll mode (contract 7.3). */
+/* solve/tra.c: the torque roll axis of the powertrain body and its roll mode (README, "What the results mean": torque roll axis). */
 #include <math.h>
 #include <string.h>
 #include "vibopt/tra.h"

@@ -1,4 +1,4 @@
-/* study_figures.c: a variant's key figures, and their record for resuming a study. */
+/* study/figures.c: a variant's key figures, and their record for resuming a study. */
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>

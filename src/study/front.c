@@ -1,4 +1,4 @@
-/* front.c: the Pareto sweep's points filtered to a front: feasible, distinct and
+/* study/front.c: the Pareto sweep's points filtered to a front: feasible, distinct and
  * non-dominated (both goals are minimised). */
 #include <math.h>
 #include <string.h>

@@ -1,4 +1,4 @@
-/* items.c: what every study item (variant or Pareto point) shares: its problem, progress
+/* study/items.c: what every study item (variant or Pareto point) shares: its problem, progress
  * reports and the stop request. */
 #include <math.h>
 #include "study/study_run_impl.h"

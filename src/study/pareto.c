@@ -1,4 +1,4 @@
-/* study_pareto.c: epsilon-constraint Pareto sweep between two objective terms (NLopt COBYLA
+/* study/pareto.c: epsilon-constraint Pareto sweep between two objective terms (NLopt COBYLA
  * on the objective module: minimise term x subject to the file's constraints and
  * term y <= epsilon, epsilon stepped from y at the x-optimum down to y's own minimum). */
 #include <math.h>

@@ -1,4 +1,4 @@
-/* plot_study.c: the trade study's charts: variants side by side, and the Pareto front. */
+/* study/plot.c: the trade study's charts: variants side by side, and the Pareto front. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -1,4 +1,4 @@
-/* print.c: a study's variant table and Pareto status as text, for the caller's console
+/* study/print.c: a study's variant table and Pareto status as text, for the caller's console
  * (the library itself never prints; the CLI calls this after a study). */
 #include <math.h>
 #include <stdio.h>

@@ -1,4 +1,4 @@
-/* study.c: runs a trade study: each variant loaded, then optimised, analysed and reported
+/* study/study.c: runs a trade study: each variant loaded, then optimised, analysed and reported
  * by the run pipeline (run.h). */
 #include <stdlib.h>
 #include <string.h>

@@ -1,4 +1,4 @@
-/* study_impl.h: the parsed `study:` section and the study's insides (internal). */
+/* study/study_impl.h: the parsed `study:` section and the study's insides (internal). */
 #ifndef VO_STUDY_IMPL_H
 #define VO_STUDY_IMPL_H
 

@@ -1,4 +1,4 @@
-/* study_run_impl.h: the study handle, shared by the study's files (internal). */
+/* study/study_run_impl.h: the study handle, shared by the study's files (internal). */
 #ifndef VO_STUDY_RUN_IMPL_H
 #define VO_STUDY_RUN_IMPL_H
 

@@ -1,4 +1,4 @@
-/* study_write.c: study.csv (SI) and study.html / study.md comparing the variants. */
+/* study/write.c: study.csv (SI) and study.html / study.md comparing the variants. */
 #include <math.h>
 #include <string.h>
 #include "vibopt/objective.h"
@@ -237,26 +237,14 @@ vibopt_status vo_study_write_pages(const vibopt_study_result *r, const vibopt_pr
                                    const char *dir, int plots, char *err)
 {
     vibopt_status st = write_csv(r, dir, err), pst = VIBOPT_OK;
-    vo_outfile h, m;
-    if (st != VIBOPT_OK || (st = vo_outfile_open(&h, dir, "study.html", err)) != VIBOPT_OK)
-        return st;
-    if ((st = vo_outfile_open(&m, dir, "study.md", err)) != VIBOPT_OK) {
-        vo_outfile_abort(&h);
-        return st;
-    }
     vo_doc d;
-    memset(&d, 0, sizeof d);
-    d.html = h.f;
-    d.md = m.f;
-    d.dir = dir;
+    vo_doc_files f;
+    if (st != VIBOPT_OK || (st = vo_doc_open(&d, &f, dir, "study", err)) != VIBOPT_OK)
+        return st;
     char perr[VO_ERRMSG_MAX] = "";
     body(&d, r, p, dir, plots, &pst, perr);
     vo_doc_end(&d);
-    if ((st = vo_outfile_commit(&h, err)) != VIBOPT_OK) {
-        vo_outfile_abort(&m);
-        return st;
-    }
-    if ((st = vo_outfile_commit(&m, err)) != VIBOPT_OK)
+    if ((st = vo_doc_commit(&f, err)) != VIBOPT_OK)
         return st;
     if (pst != VIBOPT_OK)
         snprintf(err, VO_ERRMSG_MAX, "%s", perr);

@@ -2,16 +2,7 @@
 # core.sh: command-level tests of vibopt: options, exit statuses, outputs, output safety.
 # usage: sh tests/cli/core.sh ./vibopt   (from the repository root)
 VIBOPT=${1:-./vibopt}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fails=0
-ok() { echo "  ok: $1"; }
-bad() { echo "  FAIL: $1"; fails=$((fails + 1)); }
-expect_rc() { # expected-status description command...
-    want=$1; what=$2; shift 2
-    "$@" >"$T/out" 2>"$T/err"; got=$?
-    if [ "$got" = "$want" ]; then ok "$what (exit $got)"; else bad "$what: exit $got, wanted $want"; cat "$T/err"; fi
-}
+. "$(dirname "$0")/common.shlib"
 
 expect_rc 0 "--help" "$VIBOPT" --help
 grep -q "usage: vibopt" "$T/out" || bad "--help prints usage"

@@ -2,16 +2,7 @@
 # honest.sh: command-level checks that no output is silently wrong (issue "Honest results").
 # usage: sh tests/cli/honest.sh ./vibopt   (from the repository root)
 VIBOPT=${1:-./vibopt}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fails=0
-ok() { echo "  ok: $1"; }
-bad() { echo "  FAIL: $1"; fails=$((fails + 1)); }
-expect_rc() { # expected-status description command...
-    want=$1; what=$2; shift 2
-    "$@" >"$T/out" 2>"$T/err"; got=$?
-    if [ "$got" = "$want" ]; then ok "$what (exit $got)"; else bad "$what: exit $got, wanted $want"; cat "$T/err"; fi
-}
+. "$(dirname "$0")/common.shlib"
 
 # a body on one mount: the static solve is a numerical failure naming the free DOFs,
 # and nothing is written

@@ -3,18 +3,14 @@
 # every option of `vibopt --help`.
 # usage: sh tests/cli/man.sh ./vibopt   (from the repository root)
 VIBOPT=${1:-./vibopt}
+. "$(dirname "$0")/common.shlib"
 PAGE=${MANPAGE:-src/cli/vibopt.1}
-fails=0
-ok() { echo "  ok: $1"; }
-bad() { echo "  FAIL: $1"; fails=$((fails + 1)); }
 
 if ! command -v man >/dev/null 2>&1; then
     echo "  FAIL: 'man' is not installed: this check needs man-db (Debian package man-db;"
     echo "        the Makefile's deps should install it: apt-get install man-db)"
     exit 1
 fi
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
 export MANWIDTH=80 MANPAGER=cat PAGER=cat LC_ALL=C
 
 if man -l "$PAGE" >"$T/page" 2>"$T/err" && [ -s "$T/page" ]; then

@@ -5,12 +5,8 @@
 # svg) and the console output are searched for nan/inf printed as a number.
 # usage: sh tests/cli/nonan.sh ./vibopt   (from the repository root)
 VIBOPT=${1:-./vibopt}
+. "$(dirname "$0")/common.shlib"
 case $VIBOPT in /*) ;; *) VIBOPT=$(pwd)/$VIBOPT ;; esac
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fails=0
-ok() { echo "  ok: $1"; }
-bad() { echo "  FAIL: $1"; fails=$((fails + 1)); }
 
 # nan, -nan, inf, -inf, infinity as a token of its own (not inside 'dominant', 'infeasible')
 NONNUM='(^|[^A-Za-z0-9_])[-+]?(nan|inf|infinity)([^A-Za-z0-9_]|$)'

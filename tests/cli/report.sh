@@ -3,12 +3,8 @@
 # their plots, the study pages, --resume keeping finished variants.
 # usage: sh tests/cli/report.sh ./vibopt   (from the repository root)
 VIBOPT=${1:-./vibopt}
+. "$(dirname "$0")/common.shlib"
 P=tests/problems/study-engine.problem
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fails=0
-ok() { echo "  ok: $1"; }
-bad() { echo "  FAIL: $1"; fails=$((fails + 1)); }
 
 if ! "$VIBOPT" --help 2>&1 | grep -q -- "--resume"; then
     echo "  skip: this vibopt does not write reports and studies yet (no --resume)"
