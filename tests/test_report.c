@@ -82,7 +82,7 @@ static void sha256_should_match_the_fips_vectors(void **state)
     }
     vo_sha256_final(&c, hex);
     assert_string_equal(hex, "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
-    assert_int_equal(vibopt_sha256_file("/nonexistent/x", hex), VIBOPT_EIO);
+    assert_int_equal(vo_sha256_file("/nonexistent/x", hex), -1);
 }
 
 /* A run of the test problem, analysed, or optimised when opt is set. */
@@ -282,7 +282,7 @@ static void report_should_have_every_section_plot_and_number(void **state)
     assert_int_equal(count(html, "<svg"), (size_t)n);
     check_numbers(dir, md, "design");
     char hex[65];
-    assert_int_equal(vibopt_sha256_file(PROBLEM, hex), VIBOPT_OK);
+    assert_int_equal(vo_sha256_file(PROBLEM, hex), 0);
     assert_non_null(strstr(html, hex));
     assert_non_null(strstr(md, "vibopt " PROBLEM));
     assert_non_null(strstr(html, "Not optimised in this run."));

@@ -44,14 +44,6 @@ VIBOPT_API void vibopt_modal_free(vibopt_modal *w);
 /* vibopt_modal_run: eigen-solve s->K with the factored M. Allocates nothing. */
 VIBOPT_API vibopt_status vibopt_modal_run(vibopt_modal *w, const vibopt_system *s);
 
-/* vibopt_modal_run_fast: frequencies and mass-normalised phi only (no KED, shapes,
- * labels or degenerate alignment); for objective loops that need only some. */
-VIBOPT_API vibopt_status vibopt_modal_run_fast(vibopt_modal *w, const vibopt_system *s);
-
-/* vibopt_modal_finish: after a successful solve_fast, compute shapes, KED, labels and
- * alignment (does nothing when the modes are not valid). */
-VIBOPT_API void vibopt_modal_finish(vibopt_modal *w, const vibopt_system *s);
-
 /* The modes of the last solve (owned by w, valid until the next solve; check ->valid). */
 VIBOPT_API const vibopt_modes *vibopt_modal_get(const vibopt_modal *w);
 

@@ -28,10 +28,6 @@ typedef struct vibopt_report_cfg {
 VIBOPT_API vibopt_status vibopt_report_write(const vibopt_run *run, const char *dir,
                                              const vibopt_report_cfg *cfg);
 
-/* vibopt_sha256_file: lowercase hex SHA-256 of the file at path into hex (65 bytes).
- * Returns VIBOPT_OK or VIBOPT_EIO. */
-VIBOPT_API vibopt_status vibopt_sha256_file(const char *path, char hex[65]);
-
 #ifdef __cplusplus
 }
 #endif

@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "design/objective_impl.h"
+#include "solve/modal_impl.h"
 #include "solve/assemble_impl.h"
 
 
@@ -75,10 +76,10 @@ static void isolation_reference(vibopt_objective *o)
     vo_objective_apply(o, o->x0);
     vo_resp_new_design(o->responses);
     vibopt_status st = vibopt_system_run(o->sys, o->view);
-    if (st == VIBOPT_OK && (st = vibopt_modal_run_fast(o->modal, o->sys)) != VIBOPT_OK)
+    if (st == VIBOPT_OK && (st = vo_modal_run_fast(o->modal, o->sys)) != VIBOPT_OK)
         vo_set_error(o->iso_msg, st, "%s", vibopt_modal_errmsg(o->modal));
     if (st == VIBOPT_OK) {
-        vibopt_modal_finish(o->modal, o->sys);
+        vo_modal_finish(o->modal, o->sys);
         st = vo_resp_ground_forces(o->responses, o->view, o->sys, vibopt_modal_get(o->modal),
                                   o->iso_harm, &o->iso_ref, NULL);
         if (st != VIBOPT_OK)
@@ -335,10 +336,10 @@ vibopt_status vibopt_objective_run(vibopt_objective *o, const double *x)
     vo_resp_new_design(o->responses);
     o->nevals++;
     vibopt_status st = vibopt_system_run(o->sys, o->view);
-    if (st == VIBOPT_OK && (st = vibopt_modal_run_fast(o->modal, o->sys)) != VIBOPT_OK)
+    if (st == VIBOPT_OK && (st = vo_modal_run_fast(o->modal, o->sys)) != VIBOPT_OK)
         VO_ERR(o, st, "%s", vibopt_modal_errmsg(o->modal));
     if (st == VIBOPT_OK) {
-        vibopt_modal_finish(o->modal, o->sys);
+        vo_modal_finish(o->modal, o->sys);
         if (o->need_static && (st = vibopt_static_run(o->stat, o->view, o->sys)) != VIBOPT_OK)
             VO_ERR(o, st, "%s", vibopt_static_errmsg(o->stat));
     }

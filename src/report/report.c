@@ -8,11 +8,6 @@
 #include "solve/analysis_impl.h"
 #include "report/report_impl.h"
 
-vibopt_status vibopt_sha256_file(const char *path, char hex[65])
-{
-    return vo_sha256_file(path, hex) == 0 ? VIBOPT_OK : VIBOPT_EIO;
-}
-
 /* Shock and harmonic responses of each design, for the tables and plots: the analysis has
  * computed them already; the plots re-run a shock (same design) for its time history. */
 static void run_responses(vo_rep *r)

@@ -3,7 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <lapacke.h>
-#include "vibopt/modal.h"
+#include "solve/modal_impl.h"
 #include "model/problem_impl.h"
 
 struct vibopt_modal {
@@ -105,7 +105,7 @@ void vibopt_modal_free(vibopt_modal *w)
     free(w);
 }
 
-vibopt_status vibopt_modal_run_fast(vibopt_modal *w, const vibopt_system *s)
+vibopt_status vo_modal_run_fast(vibopt_modal *w, const vibopt_system *s)
 {
     size_t n = w->n;
     lapack_int ln = w->ln, info;
@@ -248,7 +248,7 @@ static void compute_shapes(vibopt_modes *r)
     }
 }
 
-void vibopt_modal_finish(vibopt_modal *w, const vibopt_system *s)
+void vo_modal_finish(vibopt_modal *w, const vibopt_system *s)
 {
     vibopt_modes *r = &w->res;
     if (!r->valid)
@@ -269,9 +269,9 @@ void vibopt_modal_finish(vibopt_modal *w, const vibopt_system *s)
 
 vibopt_status vibopt_modal_run(vibopt_modal *w, const vibopt_system *s)
 {
-    vibopt_status st = vibopt_modal_run_fast(w, s);
+    vibopt_status st = vo_modal_run_fast(w, s);
     if (st == VIBOPT_OK)
-        vibopt_modal_finish(w, s);
+        vo_modal_finish(w, s);
     return st;
 }
 
