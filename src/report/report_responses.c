@@ -106,7 +106,13 @@ static void harmonic_peaks(const vo_rep *r, size_t idx, vo_doc *d)
             vo_dof_label(r->p[k], k6, lab, sizeof lab);
             vo_doc_cell(d, "%s", lab);
             vo_doc_cell(d, "%s", r->label[k]);
-            vo_doc_cell(d, "%.3f", x->peaks[k6].frequency_hz);
+            /* a monotone response peaks at an end of the grid: say so, it is no resonance */
+            double fp = x->peaks[k6].frequency_hz;
+            const char *end = !(x->peaks[k6].amplitude > 0)      ? " (not excited)"
+                              : x->npoints && fp == x->freq_hz[0] ? " (range start)"
+                              : x->npoints && fp == x->freq_hz[x->npoints - 1] ? " (range end)"
+                                                                               : "";
+            vo_doc_cell(d, "%.3f%s", fp, end);
             vo_quantity q = rot ? VO_Q_ANGLE : VO_Q_LENGTH;
             vo_doc_cell(d, "%.4g", vo_show_value(r->p[0], q, x->peaks[k6].amplitude));
             vo_doc_cell(d, "%s", vo_show_unit(r->p[0], q));

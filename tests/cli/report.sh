@@ -93,4 +93,9 @@ grep -q "^Study: 3 variants" "$T/out" && grep -q "^  hard-shock " "$T/out" && gr
 [ -f "$T/s/study/variants/baseline/marker" ] && grep -q ",1,variants/baseline" "$T/s/study/study.csv" \
     && ok "--resume kept the finished variants" || bad "--resume reran the variants"
 
+# a monotone harmonic response peaks at the start of the grid: the report says so
+"$VIBOPT" --analyze --quiet --no-plots problems/fwd-pendulum.problem --out "$T/fwd-range" >/dev/null 2>&1
+grep -q "powertrain.x | design | 23.333 (range start)" "$T/fwd-range/report.md" \
+    && ok "report: a peak at the range start is named so" || bad "report: range start not named"
+
 [ "$fails" = 0 ] && echo "report.sh: all passed" || { echo "report.sh: $fails failed"; exit 1; }
