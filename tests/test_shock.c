@@ -13,6 +13,7 @@
 #include <lapacke.h>
 #include "vibopt/assemble.h"
 #include "vibopt/shock.h"
+#include "vibopt/objective.h"
 #include "solve/assemble_impl.h"
 #include "output/csv.h"
 #include "output/results_impl.h"
@@ -670,6 +671,154 @@ static void shock_outputs_should_mark_travel_and_hold_mount_forces(void **state)
     vibopt_problem_free(p);
 }
 
+/* ---- both sides of the travel --------------------------------------------------------- */
+
+/* Signed extremes of the undamped half-sine response (halfsine_z): the forced era by dense
+ * evaluation of the closed form, then free vibration of amplitude A, which reaches +A and
+ * -A within every period after the pulse. */
+static void halfsine_extremes(double P, double T, double w, double *zmax, double *zmin)
+{
+    double W = M_PI / T, zd;
+    *zmax = 0;
+    *zmin = 0;
+    size_t N = 400000;
+    for (size_t i = 1; i <= N; i++) {
+        double z = halfsine_z(P, W, w, T * (double)i / (double)N, &zd);
+        *zmax = fmax(*zmax, z);
+        *zmin = fmin(*zmin, z);
+    }
+    double zT = halfsine_z(P, W, w, T, &zd), A = sqrt(zT * zT + zd * zd / (w * w));
+    *zmax = fmax(*zmax, A);
+    *zmin = fmin(*zmin, -A);
+}
+
+static void set_travel(vo_mount *mt, int a, double lo, double hi)
+{
+    mt->has_travel = 1;
+    mt->limits.lo[a] = lo;
+    mt->limits.hi[a] = hi;
+    mt->travel[a] = fmin(-lo, hi);
+}
+
+/* A long half-sine base pulse (2.37 periods) on the decoupled vertical SDOF: the response
+ * dips to its largest swing during the pulse (rebound, about -23 mm) and overshoots the
+ * other way only in the free vibration after it (jounce, about +3.6 mm). Mount 0 has a
+ * short jounce limit (its jounce share wins although the peak is on rebound), mount 1 a
+ * short rebound limit (its rebound share wins), mounts 2 and 3 no travel. */
+static vibopt_problem *asymmetric_travel_problem(double *zmax, double *zmin)
+{
+    double kz = 300e3, m = 250, w = sqrt(4 * kz / m), P = 10 * G0;
+    double T = 2.37 * 2 * M_PI / w;
+    vibopt_problem *p = sdof_problem(kz, 0);
+    vo_shock *sh = fx_add_shock(p, "hs", VO_PULSE_HALF_SINE, P, T, 0, 0, 1, 0);
+    sh->t_end = T + 3 * 2 * M_PI / w;
+    halfsine_extremes(P, T, w, zmax, zmin);
+    set_travel(&p->mounts[0], 2, 2 * *zmin, 1.25 * *zmax);     /* -50 %, +80 % */
+    set_travel(&p->mounts[1], 2, 1.5 * *zmin, 10 * *zmax);     /* -66.7 %, +10 % */
+    return p;
+}
+
+static void shock_should_keep_both_sides_and_the_share_of_the_side_reached(void **state)
+{
+    (void)state;
+    double zmax, zmin;
+    vibopt_problem *p = asymmetric_travel_problem(&zmax, &zmin);
+    assert_true(zmax > 0 && -zmin > 5 * zmax);   /* strongly one-sided */
+    run r = run_all(p);
+    const vibopt_shock_result *res = vibopt_shock_get(r.w, 0);
+    for (size_t i = 0; i < 4; i++) {
+        const vibopt_shock_mount_peak *mp = &res->mounts[i];
+        assert_rel(mp->max_deflection[2], zmax, 1e-8, "max w");
+        assert_rel(mp->min_deflection[2], zmin, 1e-8, "min w");
+        assert_rel(mp->peak_deflection[2], -zmin, 1e-8, "peak w is the rebound side");
+        assert_true(mp->time_of_peak[2] == mp->time_of_min[2]);
+        /* the reported times are where the exact response takes those values */
+        double d[12];
+        assert_int_equal(vibopt_shock_response(r.w, 0, mp->time_of_max[2], NULL, d), VIBOPT_OK);
+        assert_rel(d[3 * i + 2], zmax, 1e-8, "response at time_of_max");
+        assert_int_equal(vibopt_shock_response(r.w, 0, mp->time_of_min[2], NULL, d), VIBOPT_OK);
+        assert_rel(d[3 * i + 2], zmin, 1e-8, "response at time_of_min");
+        assert_true(mp->time_of_min[2] < p->shocks[0].duration);   /* during the pulse */
+        assert_true(mp->time_of_max[2] > p->shocks[0].duration);   /* in the free vibration */
+    }
+    const vibopt_shock_mount_peak *m0 = &res->mounts[0], *m1 = &res->mounts[1];
+    assert_rel(m0->peak_travel_used[2], 0.8, 1e-8, "jounce share wins");
+    assert_rel(m1->peak_travel_used[2], -1 / 1.5, 1e-8, "rebound share wins (negative)");
+    /* utilisation keeps its meaning, the peak over the smaller limit: 23 mm / 4.5 mm */
+    assert_rel(m0->utilisation[2], -zmin / (1.25 * zmax), 1e-8, "utilisation");
+    assert_true(m0->utilisation[2] > 5 * m0->peak_travel_used[2]);
+    assert_true(m0->peak_travel_used[0] == 0 && m0->utilisation[0] == -1);   /* no u limit */
+    assert_true(res->mounts[2].peak_travel_used[2] == 0 && !res->mounts[2].has_travel);
+    assert_rel(res->max_travel_used, 0.8, 1e-8, "max_travel_used");
+    /* results.json: the signed share, null for an axis without limits */
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    vo_json j;
+    vo_json_init(&j, f, 0);
+    vo_json_array_begin(&j, NULL);
+    vo_results_shock_json(&j, p, r.w, 0);
+    vo_json_array_end(&j);
+    fclose(f);
+    const char *m1j = strstr(buf, "\"name\":\"front-right\"");
+    assert_non_null(m1j);
+    const char *ptu = strstr(m1j, "\"peak_travel_used\":[null, null, -0.66666");
+    if (!ptu)
+        print_error("%s\n", m1j);
+    assert_non_null(ptu);
+    assert_non_null(strstr(buf, "\"min_deflection\":["));
+    free(buf);
+    /* the console shows the signed share, FAIL only beyond 100 % */
+    buf = NULL;
+    f = open_memstream(&buf, &len);
+    vo_summary_shock(f, p, r.w, 0);
+    fclose(f);
+    assert_non_null(strstr(buf, "travel used      -      -   80.0%"));
+    assert_non_null(strstr(buf, "travel used      -      -  -66.7%"));
+    assert_null(strstr(buf, "FAIL"));
+    free(buf);
+    run_free(&r);
+    vibopt_problem_free(p);
+}
+
+/* The travel constraint checks the share of the side reached (0.8 here, within 90 %); the
+ * shock_deflection constraint keeps the peak over the smaller limit (10 mm without one). */
+static void travel_constraint_should_use_the_share_of_the_side_reached(void **state)
+{
+    (void)state;
+    double zmax, zmin;
+    vibopt_problem *p = asymmetric_travel_problem(&zmax, &zmin);
+    vo_constraint *c = vo_design_add_constraint(&p->design, VIBOPT_CONS_TRAVEL);
+    c->has_max = 1;
+    c->max = 0.9;
+    c->nshocks = 1;
+    c->shocks = calloc(1, sizeof *c->shocks);
+    c = vo_design_add_constraint(&p->design, VIBOPT_CONS_SHOCK_DEFLECTION);
+    c->has_max = 1;
+    c->max = 1.0;
+    c->shock = 0;
+    vibopt_objective *o = vibopt_objective_create(p);
+    assert_non_null(o);
+    assert_int_equal(vibopt_objective_run(o, NULL), VIBOPT_OK);
+    const vibopt_objective_result *r = vibopt_objective_get(o);
+    assert_int_equal(r->nchecks, 2);   /* the constraints in kind order */
+    assert_int_equal(r->checks[0].cons, VIBOPT_CONS_SHOCK_DEFLECTION);
+    assert_rel(r->checks[0].value, -zmin / (1.25 * zmax), 1e-8, "shock_deflection check");
+    assert_false(r->checks[0].satisfied);
+    assert_int_equal(r->checks[1].cons, VIBOPT_CONS_TRAVEL);
+    assert_rel(r->checks[1].value, 0.8, 1e-8, "travel check");
+    assert_true(r->checks[1].satisfied);
+    /* the travel rows (last): mount 0 w at 0.8 / 0.9 - 1, mount 1 w at (2/3) / 0.9 - 1,
+     * axes without a limit -1 */
+    size_t g0 = r->ng - 3 * 4;
+    assert_rel(r->g[g0 + 2], 0.8 / 0.9 - 1, 1e-8, "mount 0 w row");
+    assert_rel(r->g[g0 + 5], (1 / 1.5) / 0.9 - 1, 1e-8, "mount 1 w row");
+    assert_true(r->g[g0 + 0] == -1 && r->g[g0 + 8] == -1);
+    assert_false(r->feasible);   /* the shock_deflection constraint fails */
+    vibopt_objective_free(o);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -689,6 +838,8 @@ int main(void)
         cmocka_unit_test(shock_should_write_csv_json_and_summary),
         cmocka_unit_test(shock_outputs_should_mark_travel_and_hold_mount_forces),
         cmocka_unit_test(shock_response_should_stay_available_for_every_shock),
+        cmocka_unit_test(shock_should_keep_both_sides_and_the_share_of_the_side_reached),
+        cmocka_unit_test(travel_constraint_should_use_the_share_of_the_side_reached),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -15,7 +15,14 @@ extern "C" {
 typedef struct vibopt_shock_mount_peak {
     double peak_deflection[3];   /* m: max |local deflection| along u, v, w */
     double time_of_peak[3];      /* s */
-    double utilisation[3];       /* peak / travel; -1 where the mount has no travel */
+    double max_deflection[3];    /* m: largest signed deflection (>= 0; jounce side) */
+    double time_of_max[3];       /* s */
+    double min_deflection[3];    /* m: most negative signed deflection (<= 0; rebound side) */
+    double time_of_min[3];       /* s */
+    double utilisation[3];       /* peak / min(-rebound, jounce) limit (the shock_deflection
+                                  * term's ratio); -1 where the mount has no travel */
+    double peak_travel_used[3];  /* max / jounce or min / |rebound|, the larger in size,
+                                  * signed (negative: rebound); 0 where the axis has no limit */
     int has_travel;              /* 1 when the mount has a travel: entry */
 } vibopt_shock_mount_peak;
 
@@ -33,6 +40,7 @@ typedef struct vibopt_shock_result {
     double dt_output;            /* s: step of the CSV time history */
     double step;                 /* s: internal scan step (peaks are refined between) */
     double max_utilisation;      /* max over mounts with travel and axes; 0 when none */
+    double max_travel_used;      /* max |peak_travel_used| over mounts and axes; 0 when none */
     size_t nmounts, nbodies;
     vibopt_shock_mount_peak *mounts;   /* nmounts, in problem order */
     vibopt_shock_body_peak *bodies;    /* nbodies */

@@ -50,10 +50,11 @@ static int alloc_work(vibopt_objective *o)
     o->bands = calloc(o->nbands ? o->nbands : 1, sizeof *o->bands);
     o->nshock_ratio = 3 * o->nm * o->p->nshocks;
     o->shock_ratio = calloc(o->nshock_ratio ? o->nshock_ratio : 1, sizeof(double));
+    o->shock_travel = calloc(o->nshock_ratio ? o->nshock_ratio : 1, sizeof(double));
     size_t nhp = 3 * o->nm * o->p->nharmonics;
     o->hpeak = calloc(nhp ? nhp : 1, sizeof(double));
     return o->x0 && o->xs && o->base && o->g && o->g0 && o->gp && o->gm && o->checks &&
-           o->phi_save && o->bands && o->shock_ratio && o->hpeak;
+           o->phi_save && o->bands && o->shock_ratio && o->shock_travel && o->hpeak;
 }
 
 /* The isolation term's reference: the rms ground force of the design as written, on the
@@ -149,6 +150,7 @@ void vibopt_objective_free(vibopt_objective *o)
     free(o->phi_save);
     free(o->bands);
     free(o->shock_ratio);
+    free(o->shock_travel);
     free(o->hpeak);
     free(o);
 }
@@ -221,7 +223,8 @@ static vibopt_status shock_terms(vibopt_objective *o, const vibopt_modes *m)
         if (!in_term && !in_cons)
             continue;
         double *ratio = o->shock_ratio + 3 * o->nm * s;
-        vibopt_status st = vo_resp_shock(o->responses, o->view, o->sys, m, s, ratio);
+        vibopt_status st = vo_resp_shock(o->responses, o->view, o->sys, m, s, ratio,
+                                         o->shock_travel + 3 * o->nm * s);
         if (st != VIBOPT_OK)
             return VO_ERR(o, st, "shock %s: %s", o->p->shocks[s].name, vo_resp_errmsg(o->responses));
         double *term = &r->terms[VIBOPT_TERM_SHOCK_DEFLECTION];

@@ -23,9 +23,12 @@ void vo_resp_free(vo_responses *d);
 void vo_resp_new_design(vo_responses *d);
 
 /* vo_resp_shock: peak |local deflection| / travel of every mount axis under shock i of the
- * design view, into ratio[3 * mount + axis] (travel 10 mm where the mount has none). */
+ * design view, into ratio[3 * mount + axis] (travel 10 mm where the mount has none; the
+ * shock_deflection term and constraint), and the size of the travel used on the side
+ * reached, |peak_travel_used|, into travel[3 * mount + axis] (0 where the axis has no
+ * limit; the travel constraint). */
 vibopt_status vo_resp_shock(vo_responses *d, const vibopt_problem *view, const vibopt_system *s,
-                           const vibopt_modes *modes, size_t i, double *ratio);
+                           const vibopt_modes *modes, size_t i, double *ratio, double *travel);
 
 /* vo_resp_transmissibility: max over harmonic i's grid of |total force to ground| /
  * |applied force| (peak) and the frequency of that maximum (peak_hz). */
@@ -69,6 +72,7 @@ struct vibopt_objective {
                                  * (the harmonics a transmitted_force constraint names) */
     size_t nshock_ratio;        /* 3 * nm * (number of shocks evaluated) */
     double *shock_ratio;        /* per shock, per mount, per axis */
+    double *shock_travel;       /* the same: |travel used| on the side reached (0: no limit) */
     size_t ng, nchecks;
     double *g;
     double *g0, *gp, *gm;       /* gradient scratch (ng each) */

@@ -49,7 +49,7 @@ void vo_resp_new_design(vo_responses *d)
 /* --- shock: the shock module's exact modal peaks ----------------------------------- */
 
 vibopt_status vo_resp_shock(vo_responses *d, const vibopt_problem *view, const vibopt_system *s,
-                           const vibopt_modes *modes, size_t i, double *ratio)
+                           const vibopt_modes *modes, size_t i, double *ratio, double *travel)
 {
     (void)modes;
     if (!d->shock)
@@ -68,6 +68,7 @@ vibopt_status vo_resp_shock(vo_responses *d, const vibopt_problem *view, const v
         for (int a = 0; a < 3; a++) {
             double tr = (mt->has_travel && mt->travel[a] > 0) ? mt->travel[a] : VO_DEFAULT_TRAVEL;
             ratio[3 * m + (size_t)a] = r->mounts[m].peak_deflection[a] / tr;
+            travel[3 * m + (size_t)a] = fabs(r->mounts[m].peak_travel_used[a]);
         }
     }
     return VIBOPT_OK;

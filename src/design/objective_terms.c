@@ -279,16 +279,17 @@ static void eval_shock(vibopt_objective *o, const vo_constraint *c, size_t *g, s
 }
 
 /* Travel used by every mount axis with a limit, in each listed load case (the static
- * deflection from the unloaded state) and shock (peak over the shock, on the side of the
- * smaller limit); axes without a limit give an inactive -max. */
+ * deflection from the unloaded state) and shock (the largest share over the shock of the
+ * limit on the side reached, jounce or rebound); axes without a limit give an inactive
+ * -max. */
 static void eval_travel(vibopt_objective *o, const vo_constraint *c, size_t *g, size_t *k)
 {
     double worst = 0;
     for (size_t i = 0; i < c->nloads + c->nshocks; i++) {
         const vibopt_static_case *sc =
             i < c->nloads ? vibopt_static_get(o->stat, c->loads[i]) : NULL;
-        const double *ratio =
-            sc ? NULL : o->shock_ratio + 3 * o->nm * c->shocks[i - c->nloads];
+        const double *used =
+            sc ? NULL : o->shock_travel + 3 * o->nm * c->shocks[i - c->nloads];
         for (size_t m = 0; m < o->nm; m++)
             for (int a = 0; a < 3; a++) {
                 const vo_mount *mt = &o->view->mounts[m];
@@ -297,7 +298,7 @@ static void eval_travel(vibopt_objective *o, const vo_constraint *c, size_t *g, 
                 if (sc)
                     u = fabs(vo_travel_used(&mt->limits, a, sc->mounts[m].deflection[a], &has));
                 else if (has)
-                    u = ratio[3 * m + (size_t)a];
+                    u = used[3 * m + (size_t)a];
                 o->g[(*g)++] = has ? (u - c->max) / scale_of(c->max) : -1.0;
                 worst = fmax(worst, has ? u : 0);
             }

@@ -12,8 +12,9 @@
 
 /* One element of the "shock" array for shock shock_index (after vibopt_shock_run):
  * {"name", "csv", "t_end", "mounts": [{"name", "peak_deflection", "time_of_peak",
- * "utilisation" and "peak_travel_used" (both null where no travel)}], "bodies": [{"name", "peak_translation",
- * "peak_rotation"}]}. */
+ * "max_deflection", "time_of_max", "min_deflection", "time_of_min", "utilisation" and
+ * "peak_travel_used" (signed, on the side reached; both null where no travel)}], "bodies":
+ * [{"name", "peak_translation", "peak_rotation"}]}. */
 void vo_results_shock_json(vo_json *j, const vibopt_problem *p, const vibopt_shock *w,
                            size_t shock_index);
 

@@ -18,17 +18,24 @@ void vo_results_shock_json(vo_json *j, const vibopt_problem *p, const vibopt_sho
     vo_json_array_begin(j, "mounts");
     for (size_t m = 0; ok && m < r->nmounts; m++) {
         const vibopt_shock_mount_peak *mp = &r->mounts[m];
-        double u[3];
-        for (int a = 0; a < 3; a++)
+        const vo_mount *mt = &p->mounts[m];
+        double u[3], used[3];
+        for (int a = 0; a < 3; a++) {
             u[a] = mp->utilisation[a] >= 0 ? mp->utilisation[a] : NAN;   /* -> null */
+            used[a] = mp->utilisation[a] >= 0 ? mp->peak_travel_used[a] : NAN;
+        }
         vo_json_object_begin(j, NULL);
-        vo_json_string(j, "name", p->mounts[m].name);
+        vo_json_string(j, "name", mt->name);
         vo_json_vec(j, "peak_deflection", mp->peak_deflection, 3);
         vo_json_vec(j, "time_of_peak", mp->time_of_peak, 3);
+        vo_json_vec(j, "max_deflection", mp->max_deflection, 3);
+        vo_json_vec(j, "time_of_max", mp->time_of_max, 3);
+        vo_json_vec(j, "min_deflection", mp->min_deflection, 3);
+        vo_json_vec(j, "time_of_min", mp->time_of_min, 3);
         if (mp->has_travel) {
             vo_json_vec(j, "utilisation", u, 3);
-            /* contract 6.3's name; today the peak |d| over the smaller of the two limits */
-            vo_json_vec(j, "peak_travel_used", u, 3);
+            /* contract 6.3: signed, on the side reached (+ jounce, - rebound) */
+            vo_json_vec(j, "peak_travel_used", used, 3);
         } else {
             vo_json_null(j, "utilisation");
             vo_json_null(j, "peak_travel_used");

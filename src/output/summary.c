@@ -293,14 +293,15 @@ static void shock_mount(FILE *out, const vibopt_problem *p, const vibopt_shock_m
     fprintf(out, " %s", vo_show_unit(p, VO_Q_LENGTH));
     if (!mp->has_travel)
         return;
+    /* signed, on the side reached: + jounce, - rebound (README "Travel") */
     fputs("  travel used", out);
     int fail = 0;
     for (int a = 0; a < 3; a++) {
         if (mp->utilisation[a] >= 0) {
-            fprintf(out, " %5.1f%%", z(100 * mp->utilisation[a], 0.1));
-            fail |= mp->utilisation[a] > 1;
+            fprintf(out, " %6.1f%%", z(100 * mp->peak_travel_used[a], 0.1));
+            fail |= fabs(mp->peak_travel_used[a]) > 1;
         } else {
-            fputs("     -", out);
+            fputs("      -", out);
         }
     }
     if (fail)

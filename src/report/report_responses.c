@@ -6,9 +6,11 @@
 #include "solve/analysis_impl.h"
 #include "report/report_impl.h"
 
+/* Per mount axis the largest jounce-side (max) and rebound-side (min) deflection and the
+ * signed travel used on the side reached (the larger share of the two). */
 static void shock_mounts(const vo_rep *r, size_t idx, vo_doc *d)
 {
-    static const char *const h[] = {"mount", "design", "peak u (@L)", "v", "w", "nearer limit u (@L)",
+    static const char *const h[] = {"mount", "design", "max u (@L)", "v", "w", "min u (@L)",
                                     "v", "w", "travel used u (%)", "v", "w", "within travel",
                                     NULL};
     const vibopt_problem *p = r->p[0];
@@ -20,20 +22,12 @@ static void shock_mounts(const vo_rep *r, size_t idx, vo_doc *d)
             const vo_mount *mt = &r->p[k]->mounts[m];
             vo_doc_cell(d, "%s", mt->name);
             vo_doc_cell(d, "%s", r->label[k]);
-            vo_rep_cells3(d, p, VO_Q_LENGTH, pk->peak_deflection, VO_RES_FINE);
-            double used[3];
-            vo_travel t = {{0, 0, 0}, {0, 0, 0}};
-            for (int i = 0; i < 3; i++) {
-                /* the solver measures the peak |deflection| against the nearer limit */
-                if (pk->has_travel && mt->travel[i] > 0) {
-                    vo_rep_cell(d, p, VO_Q_LENGTH, mt->travel[i], VO_RES_LEN);
-                    t.hi[i] = mt->travel[i];
-                } else {
-                    vo_doc_cell(d, "-");
-                }
-                used[i] = pk->utilisation[i] < 0 ? 0 : pk->utilisation[i];
-            }
-            vo_rep_travel_cells(d, pk->has_travel, &t, used);
+            vo_rep_cells3(d, p, VO_Q_LENGTH, pk->max_deflection, VO_RES_FINE);
+            vo_rep_cells3(d, p, VO_Q_LENGTH, pk->min_deflection, VO_RES_FINE);
+            vo_travel t = mt->limits;   /* "-" where the axis has no limit */
+            for (int i = 0; i < 3; i++)
+                t.hi[i] = fmax(t.hi[i], mt->travel[i]);
+            vo_rep_travel_cells(d, pk->has_travel, &t, pk->peak_travel_used);
             vo_doc_row(d);
         }
     vo_doc_table_end(d);
@@ -82,8 +76,10 @@ void vo_rep_shock(vo_rep *r, vo_doc *d)
         snprintf(title, sizeof title, "Shock %s", s->name);
         snprintf(id, sizeof id, "shock-%zu", i + 1);
         vo_doc_heading(d, 2, id, title);
-        vo_doc_para(d, "Peaks over [0, %.3f s] of the response from rest. Travel used is the "
-                    "peak |deflection| over the nearer limit of each axis; FAIL beyond 100 %%.",
+        vo_doc_para(d, "Extremes over [0, %.3f s] of the response from rest: per axis the "
+                    "largest (jounce side) and most negative (rebound side) deflection. Travel "
+                    "used is the larger of max / jounce limit and min / rebound limit, signed "
+                    "(+ jounce, - rebound); FAIL beyond 100 %%.",
                     vibopt_shock_get(r->shock[r->ndesigns - 1], i)->t_end);
         shock_mounts(r, i, d);
         shock_bodies(r, i, d);

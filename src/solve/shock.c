@@ -16,9 +16,11 @@
  * so undamped modes at the pulse frequency do not divide by zero). Stepping with these
  * closed forms on a uniform grid per segment is exact (no integration error). Peaks are
  * located between grid points from the exact derivative y' = Re sum c lambda h + a sum c
- * (sign change bracketed, cubic Hermite root on exact y, y' at both ends). After the
- * pulse, |y_k| <= sum_j |c_kj| |h_j(t)| and |h_j| never grows, so the scan stops as soon
- * as that bound is below every peak found. */
+ * (sign change bracketed, cubic Hermite root on exact y, y' at both ends). Each output
+ * keeps its largest positive and most negative value (the sides of a mount's travel); the
+ * peak |y| is the larger in size. After the pulse, |y_k| <= sum_j |c_kj| |h_j(t)| and |h_j|
+ * never grows, so the scan stops as soon as that bound is below every peak found (for a
+ * mount deflection: below both of its sides). */
 
 
 #define PTS_PER_PERIOD 24   /* scan points per shortest modal period (>= 20) */
@@ -68,7 +70,8 @@ struct vibopt_shock {
     double complex *hseg;          /* segcap x N: h at each segment start (view of hseg_all) */
     double complex *hb[3];         /* rolling modal states */
     double *yb[3];                 /* rolling outputs */
-    double *best, *tbest;          /* nout: running peak |y| and its time */
+    double *mx, *tmx;              /* nout: running largest y (>= 0) and its time */
+    double *mn, *tmn;              /* nout: running most negative y (<= 0) and its time */
     double tb[3];                  /* s: times of the three rolling samples */
     double ab[3];                  /* a(t) at the three rolling samples */
     size_t cur;                    /* shock being run or run last (VO_NONE: none) */
@@ -140,11 +143,15 @@ vibopt_shock *vibopt_shock_create(const vibopt_problem *p)
     w->F1 = malloc(nsc * sizeof *w->F1);
     w->F2 = malloc(nsc * sizeof *w->F2);
     w->hseg_all = malloc(ns * nsc * sizeof *w->hseg_all);
-    w->best = malloc(no * sizeof(double));
-    w->tbest = malloc(no * sizeof(double));
+    w->mx = malloc(4 * no * sizeof(double));   /* mx, tmx, mn, tmn in one block */
+    if (w->mx) {
+        w->tmx = w->mx + no;
+        w->mn = w->mx + 2 * no;
+        w->tmn = w->mx + 3 * no;
+    }
     int ok = w->cm && w->G && w->g && w->beta && w->c && w->cr_all && w->ci_all && w->dr &&
              w->di && w->cab && w->sa && w->seg_all && w->nreached && w->E && w->F1 && w->F2 &&
-             w->hseg_all && w->best && w->tbest;
+             w->hseg_all && w->mx;
     for (int i = 0; i < 3; i++) {
         w->hb[i] = malloc(N * sizeof *w->hb[i]);
         w->yb[i] = malloc(no * sizeof(double));
@@ -178,8 +185,7 @@ void vibopt_shock_free(vibopt_shock *w)
     free(w->F1);
     free(w->F2);
     free(w->hseg_all);
-    free(w->best);
-    free(w->tbest);
+    free(w->mx);
     for (int i = 0; i < 3; i++) {
         free(w->hb[i]);
         free(w->yb[i]);
@@ -495,9 +501,22 @@ static double deriv_at(const vibopt_shock *w, const double complex *h, double a,
     return s;
 }
 
-/* Extremum of the cubic Hermite interpolant on [ta, ta + hh] when y' changes sign. */
-static void hermite_peak(double p0, double d0, double p1, double d1, double ta, double hh,
-                         double *best, double *tbest)
+/* Record value v at time t in output k's signed extremes. */
+static void note_value(vibopt_shock *w, size_t k, double v, double t)
+{
+    if (v > w->mx[k]) {
+        w->mx[k] = v;
+        w->tmx[k] = t;
+    } else if (v < w->mn[k]) {
+        w->mn[k] = v;
+        w->tmn[k] = t;
+    }
+}
+
+/* Extremum of the cubic Hermite interpolant on [ta, ta + hh] when y' changes sign, noted
+ * on the side of its sign. */
+static void hermite_peak(vibopt_shock *w, size_t k, double p0, double d0, double p1, double d1,
+                         double ta, double hh)
 {
     if ((d0 > 0) == (d1 > 0) || hh <= 0)
         return;
@@ -517,38 +536,29 @@ static void hermite_peak(double p0, double d0, double p1, double d1, double ta, 
     double s2 = s * s, s3 = s2 * s;
     double v = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * m0 + (-2 * s3 + 3 * s2) * p1 +
                (s3 - s2) * m1;
-    if (fabs(v) > *best) {
-        *best = fabs(v);
-        *tbest = ta + s * hh;
-    }
+    note_value(w, k, v, ta + s * hh);
 }
 
 /* Samples i-1, i, i+1 are in slots 0, 1, 2 (ntot of them valid): refine around sample 1
- * when it is a sampled local maximum of |y| near the running peak. */
+ * when it is a sampled local maximum of y near the running largest value, or a sampled
+ * local minimum near the running most negative one. */
 static void refine_candidates(vibopt_shock *w, int ntot)
 {
     const double *y0 = w->yb[0], *y1 = w->yb[1], *y2 = w->yb[2];
     for (size_t k = 0; k < w->nout; k++) {
-        double a1 = fabs(y1[k]);
-        if (a1 > w->best[k]) {
-            w->best[k] = a1;
-            w->tbest[k] = w->tb[1];
-        }
-        double a2 = fabs(y2[k]);
-        if (a2 > w->best[k]) {
-            w->best[k] = a2;
-            w->tbest[k] = w->tb[2];
-        }
-        if (a1 == 0 || a1 < 0.8 * w->best[k] || a1 < a2 || (ntot > 2 && a1 < fabs(y0[k])))
+        double v1 = y1[k], v2 = y2[k];
+        note_value(w, k, v1, w->tb[1]);
+        note_value(w, k, v2, w->tb[2]);
+        int crest = v1 > 0 && v1 >= 0.8 * w->mx[k] && v1 >= v2 && (ntot <= 2 || v1 >= y0[k]);
+        int trough = v1 < 0 && v1 <= 0.8 * w->mn[k] && v1 <= v2 && (ntot <= 2 || v1 <= y0[k]);
+        if (!crest && !trough)
             continue;
         double d1 = deriv_at(w, w->hb[1], w->ab[1], k);
         double d2 = deriv_at(w, w->hb[2], w->ab[2], k);
-        hermite_peak(y1[k], d1, y2[k], d2, w->tb[1], w->tb[2] - w->tb[1], &w->best[k],
-                     &w->tbest[k]);
+        hermite_peak(w, k, v1, d1, v2, d2, w->tb[1], w->tb[2] - w->tb[1]);
         if (ntot > 2) {
             double d0 = deriv_at(w, w->hb[0], w->ab[0], k);
-            hermite_peak(y0[k], d0, y1[k], d1, w->tb[0], w->tb[1] - w->tb[0], &w->best[k],
-                         &w->tbest[k]);
+            hermite_peak(w, k, y0[k], d0, v1, d1, w->tb[0], w->tb[1] - w->tb[0]);
         }
     }
 }
@@ -569,18 +579,21 @@ static void rotate_slots(vibopt_shock *w)
     w->ab[1] = w->ab[2];
 }
 
-/* No later |y_k| can exceed sum_j |c_kj| |h_j| (|h_j| decays in free vibration). */
+/* No later |y_k| can exceed sum_j |c_kj| |h_j| (|h_j| decays in free vibration): stop when
+ * that bound is below the peak |y| of every body DOF and below both sides of every mount
+ * deflection (its smaller side may still grow otherwise). */
 static int envelope_below(const vibopt_shock *w, const double complex *h)
 {
     size_t no = w->nout, nm = w->cm->nm;
     double scale = 0;
     for (size_t k = 0; k < no; k++)
-        scale = fmax(scale, w->best[k]);
+        scale = fmax(scale, fmax(w->mx[k], -w->mn[k]));
     for (size_t k = 0; k < no; k++) {
+        double lim = k < w->n ? fmax(w->mx[k], -w->mn[k]) : fmin(w->mx[k], -w->mn[k]);
         double b = 0;
         for (size_t j = 0; j < nm; j++)
             b += w->cab[j * no + k] * cabs(h[j]);
-        if (b > w->best[k] * (1 + 1e-12) + 1e-12 * scale)
+        if (b > lim * (1 + 1e-12) + 1e-12 * scale)
             return 0;
     }
     return 1;
@@ -613,8 +626,7 @@ static void scan(vibopt_shock *w)
 {
     size_t nm = w->cm->nm;
     for (size_t k = 0; k < w->nout; k++) {
-        w->best[k] = 0;
-        w->tbest[k] = 0;
+        w->mx[k] = w->tmx[k] = w->mn[k] = w->tmn[k] = 0;
         w->yb[1][k] = 0;
     }
     for (size_t j = 0; j < nm; j++)
@@ -644,41 +656,97 @@ done:
     /* the last sample may sit on a rising flank: check its left interval */
     for (size_t k = 0; k < w->nout && ntot > 1; k++) {
         double d0 = deriv_at(w, w->hb[0], w->ab[0], k), d1 = deriv_at(w, w->hb[1], w->ab[1], k);
-        hermite_peak(w->yb[0][k], d0, w->yb[1][k], d1, w->tb[0], w->tb[1] - w->tb[0],
-                     &w->best[k], &w->tbest[k]);
+        hermite_peak(w, k, w->yb[0][k], d0, w->yb[1][k], d1, w->tb[0], w->tb[1] - w->tb[0]);
     }
 }
 
-/* One exact Newton step on y' = 0 from each refined peak: h(t*) in closed form gives y,
- * y' and y'' = Re sum c lambda (lambda h + a); the crest is y - y'^2 / (2 y''). This
- * removes the (already small, ~1e-5) error of the Hermite estimate. */
-static void polish_peaks(vibopt_shock *w, double t_end)
+/* One exact Newton step on y' = 0 from a refined extremum (*v at *t, signed): h(t*) in
+ * closed form gives y, y' and y'' = Re sum c lambda (lambda h + a); the crest is
+ * y - y'^2 / (2 y''). This removes the (already small, ~1e-5) error of the Hermite
+ * estimate. */
+static void polish_one(vibopt_shock *w, size_t k, double t_end, double *v, double *t)
 {
     size_t no = w->nout, nm = w->cm->nm;
     double complex *h = w->hb[2];
-    for (size_t k = 0; k < no; k++) {
-        double t = w->tbest[k];
-        if (!(w->best[k] > 0) || t <= 0 || t >= t_end)
+    if (*v == 0 || *t <= 0 || *t >= t_end)
+        return;
+    size_t si = modal_state_at(w, w->cur, *t, h);
+    double a = seg_accel(&w->seg[si], *t);
+    double y = 0, d1 = a * w->sa[k], d2 = 0;
+    for (size_t j = 0; j < nm; j++) {
+        double complex c = w->c[j * no + k], lh = w->cm->lam[j] * h[j];
+        y += creal(c * h[j]);
+        d1 += creal(c * lh);
+        d2 += creal(c * w->cm->lam[j] * (lh + a));
+    }
+    if (d2 == 0 || !(fabs(y) > 0))
+        return;
+    double dt = -d1 / d2;
+    if (fabs(dt) > 0.5 * w->res[w->cur].step || *t + dt <= 0 || *t + dt >= t_end)
+        return;
+    double c = y - 0.5 * d1 * d1 / d2;
+    if ((c > 0) == (*v > 0) && fabs(fabs(c) - fabs(*v)) <= 1e-3 * fabs(*v)) {
+        *v = c;
+        *t += dt;
+    }
+}
+
+/* Whether output k's peak |y| is its negative side (the earlier on a tie). */
+static int peak_is_min(const vibopt_shock *w, size_t k)
+{
+    return -w->mn[k] > w->mx[k] || (-w->mn[k] == w->mx[k] && w->tmn[k] < w->tmx[k]);
+}
+
+/* Polish every mount deflection's two sides and every body DOF's peak side. */
+static void polish_peaks(vibopt_shock *w, double t_end)
+{
+    for (size_t k = 0; k < w->nout; k++) {
+        int lo = peak_is_min(w, k);
+        if (k >= w->n || !lo)
+            polish_one(w, k, t_end, &w->mx[k], &w->tmx[k]);
+        if (k >= w->n || lo)
+            polish_one(w, k, t_end, &w->mn[k], &w->tmn[k]);
+    }
+}
+
+/* Peak |y_k| and its time: the larger side. */
+static double peak_of(const vibopt_shock *w, size_t k, double *t)
+{
+    int lo = peak_is_min(w, k);
+    *t = lo ? w->tmn[k] : w->tmx[k];
+    return lo ? -w->mn[k] : w->mx[k];
+}
+
+/* Mount m's signed extremes, their share of the travel on their side (the larger in size,
+ * negative on the rebound side) and the peak over the symmetric travel. */
+static void store_mount(const vibopt_shock *w, const vo_mount *mt, size_t m,
+                        vibopt_shock_mount_peak *mp)
+{
+    mp->has_travel = mt->has_travel;
+    for (int a = 0; a < 3; a++) {
+        size_t k = w->n + 3 * m + (size_t)a;
+        mp->peak_deflection[a] = peak_of(w, k, &mp->time_of_peak[a]);
+        mp->max_deflection[a] = w->mx[k];
+        mp->time_of_max[a] = w->tmx[k];
+        mp->min_deflection[a] = w->mn[k];
+        mp->time_of_min[a] = w->tmn[k];
+        mp->utilisation[a] = -1;
+        mp->peak_travel_used[a] = 0;
+        if (!mt->has_travel)
             continue;
-        size_t si = modal_state_at(w, w->cur, t, h);
-        double a = seg_accel(&w->seg[si], t);
-        double y = 0, d1 = a * w->sa[k], d2 = 0;
-        for (size_t j = 0; j < nm; j++) {
-            double complex c = w->c[j * no + k], lh = w->cm->lam[j] * h[j];
-            y += creal(c * h[j]);
-            d1 += creal(c * lh);
-            d2 += creal(c * w->cm->lam[j] * (lh + a));
+        if (mt->travel[a] > 0)
+            mp->utilisation[a] = mp->peak_deflection[a] / mt->travel[a];
+        vo_travel t = mt->limits;
+        if (t.lo[a] == 0 && t.hi[a] == 0) {   /* a travel set as one size: symmetric */
+            t.lo[a] = -mt->travel[a];
+            t.hi[a] = mt->travel[a];
         }
-        if (d2 == 0 || !(fabs(y) > 0))
+        int hj = 0, hr = 0;
+        double uj = vo_travel_used(&t, a, w->mx[k], &hj);
+        double ur = vo_travel_used(&t, a, w->mn[k], &hr);
+        if (!hr && !hj)
             continue;
-        double dt = -d1 / d2;
-        if (fabs(dt) > 0.5 * w->res[w->cur].step || t + dt <= 0 || t + dt >= t_end)
-            continue;
-        double v = fabs(y - 0.5 * d1 * d1 / d2);
-        if (fabs(v - w->best[k]) <= 1e-3 * w->best[k]) {
-            w->best[k] = v;
-            w->tbest[k] = t + dt;
-        }
+        mp->peak_travel_used[a] = (hr && -ur > uj) ? ur : uj;
     }
 }
 
@@ -686,25 +754,19 @@ static void store_result(vibopt_shock *w, const vibopt_problem *p, size_t idx)
 {
     vibopt_shock_result *r = &w->res[idx];
     r->max_utilisation = 0;
+    r->max_travel_used = 0;
     for (size_t b = 0; b < w->nb; b++)
         for (size_t a = 0; a < 3; a++) {
-            r->bodies[b].peak_translation[a] = w->best[6 * b + a];
-            r->bodies[b].time_of_translation[a] = w->tbest[6 * b + a];
-            r->bodies[b].peak_rotation[a] = w->best[6 * b + 3 + a];
-            r->bodies[b].time_of_rotation[a] = w->tbest[6 * b + 3 + a];
+            vibopt_shock_body_peak *bp = &r->bodies[b];
+            bp->peak_translation[a] = peak_of(w, 6 * b + a, &bp->time_of_translation[a]);
+            bp->peak_rotation[a] = peak_of(w, 6 * b + 3 + a, &bp->time_of_rotation[a]);
         }
     for (size_t m = 0; m < w->nmt; m++) {
         vibopt_shock_mount_peak *mp = &r->mounts[m];
-        const vo_mount *mt = &p->mounts[m];
-        mp->has_travel = mt->has_travel;
-        for (size_t a = 0; a < 3; a++) {
-            mp->peak_deflection[a] = w->best[w->n + 3 * m + a];
-            mp->time_of_peak[a] = w->tbest[w->n + 3 * m + a];
-            mp->utilisation[a] = -1;
-            if (mt->has_travel && mt->travel[a] > 0) {
-                mp->utilisation[a] = mp->peak_deflection[a] / mt->travel[a];
-                r->max_utilisation = fmax(r->max_utilisation, mp->utilisation[a]);
-            }
+        store_mount(w, &p->mounts[m], m, mp);
+        for (int a = 0; a < 3; a++) {
+            r->max_utilisation = fmax(r->max_utilisation, mp->utilisation[a]);
+            r->max_travel_used = fmax(r->max_travel_used, fabs(mp->peak_travel_used[a]));
         }
     }
     r->valid = 1;

@@ -186,7 +186,9 @@ python3 - "$T/pt/results.json" <<'PY' && ok "peak_travel_used per mount and shoc
 import json, sys
 m = json.load(open(sys.argv[1]))["shock"][0]["mounts"]
 assert m[1]["peak_travel_used"] is None and m[2]["peak_travel_used"][1] is None, m
-assert abs(m[2]["peak_travel_used"][2] - m[2]["peak_deflection"][2] / 0.001) < 1e-9, m[2]
+# the signed share of the side reached: c.w swings to -2.69 mm against its -1 mm rebound limit
+assert abs(m[2]["peak_travel_used"][2] - m[2]["min_deflection"][2] / 0.001) < 1e-9, m[2]
+assert m[2]["peak_travel_used"][2] < -1 and m[0]["peak_travel_used"][0] > 0, m
 PY
 # 13: no -0 anywhere: console, CSV and JSON of every run above
 neg0=$(grep -lE '(^|[^0-9.eE])-0(\.0*)?([^0-9.eE]|$)' "$T"/prism.txt "$T"/cl.txt "$T"/cl3.txt "$T"/pt.txt \
