@@ -62,6 +62,7 @@ struct vibopt_shock {
     double *cr, *ci;        /* nm x nout: real and imaginary parts of c (view of cr_all, ci_all) */
     double *dr, *di;        /* nm x nout: real and imaginary parts of c lambda (for y') */
     double *cab;            /* nm x nout: |c| (for the free-vibration envelope) */
+    double *habs;           /* nm: |h| at an envelope check */
     double *sa;             /* nout: sum over modes of Re c (the a(t) term of y') */
     vo_seg *seg;            /* segcap: segments of the shock being run (view of seg_all) */
     size_t segcap;          /* segments one shock may need */
@@ -136,6 +137,7 @@ vibopt_shock *vibopt_shock_create(const vibopt_problem *p)
     w->dr = malloc(N * no * sizeof(double));
     w->di = malloc(N * no * sizeof(double));
     w->cab = malloc(N * no * sizeof(double));
+    w->habs = malloc(N * sizeof(double));
     w->sa = malloc(no * sizeof(double));
     w->seg_all = malloc(ns * w->segcap * sizeof *w->seg_all);
     w->nreached = calloc(ns, sizeof *w->nreached);
@@ -150,7 +152,7 @@ vibopt_shock *vibopt_shock_create(const vibopt_problem *p)
         w->tmn = w->mx + 3 * no;
     }
     int ok = w->cm && w->G && w->g && w->beta && w->c && w->cr_all && w->ci_all && w->dr &&
-             w->di && w->cab && w->sa && w->seg_all && w->nreached && w->E && w->F1 && w->F2 &&
+             w->di && w->cab && w->habs && w->sa && w->seg_all && w->nreached && w->E && w->F1 && w->F2 &&
              w->hseg_all && w->mx;
     for (int i = 0; i < 3; i++) {
         w->hb[i] = malloc(N * sizeof *w->hb[i]);
@@ -178,6 +180,7 @@ void vibopt_shock_free(vibopt_shock *w)
     free(w->dr);
     free(w->di);
     free(w->cab);
+    free(w->habs);
     free(w->sa);
     free(w->seg_all);
     free(w->nreached);
@@ -549,8 +552,12 @@ static void refine_candidates(vibopt_shock *w, int ntot)
         double v1 = y1[k], v2 = y2[k];
         note_value(w, k, v1, w->tb[1]);
         note_value(w, k, v2, w->tb[2]);
-        int crest = v1 > 0 && v1 >= 0.8 * w->mx[k] && v1 >= v2 && (ntot <= 2 || v1 >= y0[k]);
-        int trough = v1 < 0 && v1 <= 0.8 * w->mn[k] && v1 <= v2 && (ntot <= 2 || v1 <= y0[k]);
+        /* a body DOF keeps only its peak |y|: near that on either side */
+        double top = w->mx[k], bot = w->mn[k];
+        if (k < w->n)
+            top = -(bot = bot < -top ? bot : -top);
+        int crest = v1 > 0 && v1 >= 0.8 * top && v1 >= v2 && (ntot <= 2 || v1 >= y0[k]);
+        int trough = v1 < 0 && v1 <= 0.8 * bot && v1 <= v2 && (ntot <= 2 || v1 <= y0[k]);
         if (!crest && !trough)
             continue;
         double d1 = deriv_at(w, w->hb[1], w->ab[1], k);
@@ -582,17 +589,20 @@ static void rotate_slots(vibopt_shock *w)
 /* No later |y_k| can exceed sum_j |c_kj| |h_j| (|h_j| decays in free vibration): stop when
  * that bound is below the peak |y| of every body DOF and below both sides of every mount
  * deflection (its smaller side may still grow otherwise). */
-static int envelope_below(const vibopt_shock *w, const double complex *h)
+static int envelope_below(vibopt_shock *w, const double complex *h)
 {
     size_t no = w->nout, nm = w->cm->nm;
     double scale = 0;
+    for (size_t j = 0; j < nm; j++)
+        w->habs[j] = cabs(h[j]);
     for (size_t k = 0; k < no; k++)
         scale = fmax(scale, fmax(w->mx[k], -w->mn[k]));
     for (size_t k = 0; k < no; k++) {
-        double lim = k < w->n ? fmax(w->mx[k], -w->mn[k]) : fmin(w->mx[k], -w->mn[k]);
+        double hi = w->mx[k], lo = -w->mn[k];
+        double lim = (k < w->n) == (hi > lo) ? hi : lo;   /* body: larger; mount: smaller */
         double b = 0;
         for (size_t j = 0; j < nm; j++)
-            b += w->cab[j * no + k] * cabs(h[j]);
+            b += w->cab[j * no + k] * w->habs[j];
         if (b > lim * (1 + 1e-12) + 1e-12 * scale)
             return 0;
     }
@@ -664,14 +674,18 @@ done:
  * closed form gives y, y' and y'' = Re sum c lambda (lambda h + a); the crest is
  * y - y'^2 / (2 y''). This removes the (already small, ~1e-5) error of the Hermite
  * estimate. */
-static void polish_one(vibopt_shock *w, size_t k, double t_end, double *v, double *t)
+static void polish_one(vibopt_shock *w, size_t k, double t_end, double *v, double *t,
+                       double *tlast, size_t *si)
 {
     size_t no = w->nout, nm = w->cm->nm;
-    double complex *h = w->hb[2];
+    double complex *h = w->hb[2];   /* h(*tlast), kept from the previous call */
     if (*v == 0 || *t <= 0 || *t >= t_end)
         return;
-    size_t si = modal_state_at(w, w->cur, *t, h);
-    double a = seg_accel(&w->seg[si], *t);
+    if (*t != *tlast) {
+        *si = modal_state_at(w, w->cur, *t, h);
+        *tlast = *t;
+    }
+    double a = seg_accel(&w->seg[*si], *t);
     double y = 0, d1 = a * w->sa[k], d2 = 0;
     for (size_t j = 0; j < nm; j++) {
         double complex c = w->c[j * no + k], lh = w->cm->lam[j] * h[j];
@@ -697,15 +711,22 @@ static int peak_is_min(const vibopt_shock *w, size_t k)
     return -w->mn[k] > w->mx[k] || (-w->mn[k] == w->mx[k] && w->tmn[k] < w->tmx[k]);
 }
 
-/* Polish every mount deflection's two sides and every body DOF's peak side. */
+/* Polish every output's peak side, and the other side of a mount deflection unless it is
+ * negligible (below 1e-9 of the largest peak: rounding noise of an axis that does not move).
+ * Mount axes go axis by axis, so that mirror-image mounts (equal times) share one h(t). */
 static void polish_peaks(vibopt_shock *w, double t_end)
 {
-    for (size_t k = 0; k < w->nout; k++) {
-        int lo = peak_is_min(w, k);
-        if (k >= w->n || !lo)
-            polish_one(w, k, t_end, &w->mx[k], &w->tmx[k]);
-        if (k >= w->n || lo)
-            polish_one(w, k, t_end, &w->mn[k], &w->tmn[k]);
+    size_t no = w->nout, nmt = w->nmt, si = 0;
+    double scale = 0, tlast = -1;
+    for (size_t k = 0; k < no; k++)
+        scale = fmax(scale, fmax(w->mx[k], -w->mn[k]));
+    for (size_t i = 0; i < no; i++) {
+        size_t k = i < w->n ? i : w->n + 3 * ((i - w->n) % nmt) + (i - w->n) / nmt;
+        int lo = peak_is_min(w, k), mount = k >= w->n;
+        if (!lo || (mount && w->mx[k] > 1e-9 * scale))
+            polish_one(w, k, t_end, &w->mx[k], &w->tmx[k], &tlast, &si);
+        if (lo || (mount && -w->mn[k] > 1e-9 * scale))
+            polish_one(w, k, t_end, &w->mn[k], &w->tmn[k], &tlast, &si);
     }
 }
 
