@@ -152,8 +152,8 @@ vibopt_shock *vibopt_shock_create(const vibopt_problem *p)
         w->tmn = w->mx + 3 * no;
     }
     int ok = w->cm && w->G && w->g && w->beta && w->c && w->cr_all && w->ci_all && w->dr &&
-             w->di && w->cab && w->habs && w->sa && w->seg_all && w->nreached && w->E && w->F1 && w->F2 &&
-             w->hseg_all && w->mx;
+             w->di && w->cab && w->habs && w->sa && w->seg_all && w->nreached && w->E &&
+             w->F1 && w->F2 && w->hseg_all && w->mx;
     for (int i = 0; i < 3; i++) {
         w->hb[i] = malloc(N * sizeof *w->hb[i]);
         w->yb[i] = malloc(no * sizeof(double));
