@@ -166,6 +166,10 @@ static inline vibopt_problem *fx_engine(int with_responses)
         vo_mount *m = &p->mounts[i];
         m->travel[0] = m->travel[1] = 0.009;
         m->travel[2] = 0.006;
+        for (int a = 0; a < 3; a++) { /* symmetric, as travel: [9, 9, 6] mm reads */
+            m->limits.lo[a] = -m->travel[a];
+            m->limits.hi[a] = m->travel[a];
+        }
         m->has_travel = 1;
     }
     if (with_responses) {

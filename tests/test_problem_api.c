@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "vibopt.h"
+#include "model/problem_impl.h" /* the travel limits the setter fills */
 
 #define ENGINE "../problems/engine.problem"
 #define RTOL 1e-12
@@ -133,6 +134,13 @@ static void mount_set_should_check_values_as_the_file_does(void **state)
     assert_close(vibopt_problem_mount_get(p, rl, VIBOPT_MOUNT_CW), 812.5);
     assert_int_equal(vibopt_problem_mount_set(p, rl, VIBOPT_MOUNT_TRAVEL_V, 0.0123), VIBOPT_OK);
     assert_close(vibopt_problem_mount_get(p, rl, VIBOPT_MOUNT_TRAVEL_V), 0.0123);
+    /* the travel set from code is what the travel shares are measured against, both sides */
+    const vo_travel *lim = &p->mounts[rl].limits;
+    assert_close(lim->lo[1], -0.0123);
+    assert_close(lim->hi[1], 0.0123);
+    int has = 0;
+    assert_close(vo_travel_used(lim, 1, -0.00615, &has), -0.5);
+    assert_true(has);
     vibopt_problem_free(p);
 }
 

@@ -197,8 +197,14 @@ vibopt_status vibopt_problem_mount_set(vibopt_problem *p, size_t m, vibopt_mount
     }
     if (what >= VIBOPT_MOUNT_KU && what <= VIBOPT_MOUNT_CW)
         p->mounts[m].part = NULL;
-    if (what >= VIBOPT_MOUNT_TRAVEL_U)
-        p->mounts[m].has_travel = 1;
+    if (what >= VIBOPT_MOUNT_TRAVEL_U) {
+        /* a travel set from code is symmetric: rebound and jounce limits of that size */
+        vo_mount *mt = &p->mounts[m];
+        int a = (int)(what - VIBOPT_MOUNT_TRAVEL_U);
+        mt->limits.lo[a] = -value;
+        mt->limits.hi[a] = value;
+        mt->has_travel = 1;
+    }
     p->errmsg[0] = '\0';
     return VIBOPT_OK;
 }
