@@ -34,7 +34,9 @@ static void assert_rel(double got, double want, double rtol, const char *what)
 }
 
 /* Vertical mode decoupled: 4 equal mounts symmetric about the COG in its plane; total
- * vertical stiffness 4 kz, damping ratio zeta (viscous), loss factor eta. */
+ * vertical stiffness 4 kz, damping ratio zeta (viscous), loss factor eta. With zeta > 0 the
+ * lateral axes get a little viscous damping too (the x, y and yaw modes, which the vertical
+ * load does not move, are on the grid: undamped they would be refused). */
 static vibopt_problem *sdof(double kz, double zeta, double eta)
 {
     vibopt_problem *p = fx_problem(1, 4);
@@ -42,7 +44,8 @@ static vibopt_problem *sdof(double kz, double zeta, double eta)
     fx_body(p, 0, "engine", m, -0.03, 0.02, 0.25, 31, 55, 72);
     for (size_t i = 0; i < 4; i++) {
         double pos[3] = {-0.03 + (i & 1 ? 0.3 : -0.3), 0.02 + (i & 2 ? 0.18 : -0.18), 0.25};
-        double k[3] = {120e3, 140e3, kz}, c[3] = {0, 0, 2 * zeta * sqrt(4 * kz * m) / 4};
+        double cl = zeta > 0 ? 41.7 : 0;
+        double k[3] = {120e3, 140e3, kz}, c[3] = {cl, cl, 2 * zeta * sqrt(4 * kz * m) / 4};
         fx_mount(p, i, i == 0 ? "front-left" : i == 1 ? "front-right" : i == 2 ? "rear-left"
                                                                              : "rear-right",
                  0, VO_GROUND, pos, k, c);
@@ -196,11 +199,10 @@ static void harmonic_dynamic_compliance_should_be_reciprocal(void **state)
     vibopt_problem_free(p);
 }
 
-/* Three bodies (18 DOFs: the module's zgesv path) against the same system solved in the
- * test by another route: the real 2n x 2n form [[Re A, -Im A], [Im A, Re A]] with dgesv. */
-static void harmonic_should_match_real_form_solve_above_twelve_dofs(void **state)
+/* Three bodies (18 DOFs, above the in-line LU's size) in a chain: engine on gearbox on
+ * subframe on the ground; damped = 0 leaves out every damping and loss factor. */
+static vibopt_problem *chain3(int damped)
 {
-    (void)state;
     vibopt_problem *p = fx_problem(3, 9);
     fx_body(p, 0, "engine", 183.5, 0.02, 0.01, 0.11, 21.3, 34.7, 29.1);
     fx_body(p, 1, "gearbox", 61.2, 0.45, -0.03, 0.05, 3.1, 4.4, 2.9);
@@ -210,14 +212,25 @@ static void harmonic_should_match_real_form_solve_above_twelve_dofs(void **state
                          -0.1 + 0.03 * (double)i};
         double k[3] = {1.1e5 + 9e3 * (double)i, 0.9e5 + 5e3 * (double)i, 2.1e5};
         double c[3] = {120 + 30.0 * (double)i, 80, 410 - 20.0 * (double)i};
+        if (!damped)
+            c[0] = c[1] = c[2] = 0;
         char nm[8];
         snprintf(nm, sizeof nm, "m%zu", i);
         fx_mount(p, i, nm, i / 3, VO_GROUND, pos, k, c);
-        p->mounts[i].eta = 0.02 * (double)(i % 4);
+        p->mounts[i].eta = damped ? 0.02 * (double)(i % 4) : 0;
         p->mounts[i].orient[i % 3] = 0.2;
         if (i / 3 < 2)
             p->mounts[i].to = i / 3 + 1; /* engine on gearbox on subframe on the ground */
     }
+    return p;
+}
+
+/* chain3 (the module's LAPACK path) against the same system solved in the test by another
+ * route: the real 2n x 2n form [[Re A, -Im A], [Im A, Re A]] with dgesv. */
+static void harmonic_should_match_real_form_solve_above_twelve_dofs(void **state)
+{
+    (void)state;
+    vibopt_problem *p = chain3(1);
     vo_harmonic *h = fx_add_harmonic(p, "shaker", 0, 2, 60, 23);
     h->force[0] = 37;
     h->force[2] = 110;
@@ -312,6 +325,82 @@ static void harmonic_fast_transmissibility_should_equal_full_sweep(void **state)
     h->moment[2] = 5;
     assert_int_equal(vo_harmonic_peak_transmissibility(r.w, p, r.s, 0, &peak, &f), VIBOPT_EINPUT);
     run_free(&r);
+    vibopt_problem_free(p);
+}
+
+/* An undamped resonance on the grid (the grid holds every natural frequency in the range):
+ * the dynamic stiffness is singular there and what an LU gives is rounding error times
+ * 1 / rcond. Every sweep refuses it, naming the frequency and the mode; a little loss
+ * factor makes the same body acceptable, at the SDOF closed form. */
+static void harmonic_should_refuse_an_undamped_resonance_on_the_grid(void **state)
+{
+    (void)state;
+    double kz = 263e3, m = 187.3, K = 4 * kz, fn = sqrt(K / m) / (2 * M_PI), F0 = 321.5;
+    vibopt_problem *p = sdof(kz, 0, 0);
+    vo_harmonic *h = fx_add_harmonic(p, "h", 0, 0.9 * fn, 1.1 * fn, 41); /* z mode only */
+    h->force[2] = F0;
+    vibopt_system *s = vibopt_system_create(p);
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+    vibopt_harmonic *w = vibopt_harmonic_create(p);
+    assert_non_null(w);
+    char hz[32];
+    snprintf(hz, sizeof hz, "at %.6g Hz", fn);
+    assert_int_equal(vibopt_harmonic_run(w, p, s, 0), VIBOPT_ESINGULAR);
+    const char *msg = vibopt_harmonic_errmsg(w);
+    if (!strstr(msg, hz) || !strstr(msg, "mostly in engine.z") || !strstr(msg, "damping") ||
+        !strstr(msg, "loss_factor")) {
+        print_error("message: %s (wanted %s)\n", msg, hz);
+        fail();
+    }
+    assert_false(vibopt_harmonic_get(w, 0)->valid);
+    /* the objective's peak-only sweeps refuse it too */
+    double peak = 0, f = 0, rms = 0, fpeak[12];
+    assert_int_equal(vo_harmonic_peak_transmissibility(w, p, s, 0, &peak, &f), VIBOPT_ESINGULAR);
+    assert_non_null(strstr(vibopt_harmonic_errmsg(w), hz));
+    assert_int_equal(vo_harmonic_ground_forces_nat(w, p, s, 0, NULL, &rms, fpeak),
+                     VIBOPT_ESINGULAR);
+    assert_non_null(strstr(vibopt_harmonic_errmsg(w), hz));
+    /* a little loss factor: accepted, |X| = F / (K eta) at resonance */
+    double eta = 0.013;
+    for (size_t i = 0; i < p->nmounts; i++)
+        p->mounts[i].eta = eta;
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+    assert_int_equal(vibopt_harmonic_run(w, p, s, 0), VIBOPT_OK);
+    assert_string_equal(vibopt_harmonic_errmsg(w), "");
+    const vibopt_harmonic_result *res = vibopt_harmonic_get(w, 0);
+    assert_true(res->valid);
+    assert_int_equal(res->nnatural, 1);
+    assert_rel(res->peaks[2].amplitude, F0 / (K * eta), 1e-9, "resonant amplitude");
+    assert_rel(res->peaks[2].frequency_hz, fn, 1e-9, "resonant frequency");
+    assert_int_equal(vo_harmonic_peak_transmissibility(w, p, s, 0, &peak, &f), VIBOPT_OK);
+    assert_rel(peak, res->peak_transmissibility, 1e-12, "fast peak");
+    vibopt_harmonic_free(w);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
+/* The same refusal on the LAPACK path (zgetrf + zgecon) of a system above 12 DOFs. */
+static void harmonic_should_refuse_an_undamped_resonance_above_twelve_dofs(void **state)
+{
+    (void)state;
+    vibopt_problem *p = chain3(0);
+    vo_harmonic *h = fx_add_harmonic(p, "shaker", 0, 2, 60, 23);
+    h->force[0] = 37;
+    vibopt_system *s = vibopt_system_create(p);
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+    vibopt_harmonic *w = vibopt_harmonic_create(p);
+    assert_int_equal(vibopt_harmonic_run(w, p, s, 0), VIBOPT_ESINGULAR);
+    const char *msg = vibopt_harmonic_errmsg(w);
+    if (!strstr(msg, " Hz") || !strstr(msg, "undamped resonance of mode") ||
+        !strstr(msg, "damping")) {
+        print_error("message: %s\n", msg);
+        fail();
+    }
+    double rms = 0;
+    assert_int_equal(vo_harmonic_ground_forces_nat(w, p, s, 0, NULL, &rms, NULL),
+                     VIBOPT_ESINGULAR);
+    vibopt_harmonic_free(w);
+    vibopt_system_free(s);
     vibopt_problem_free(p);
 }
 
@@ -449,6 +538,8 @@ int main(void)
         cmocka_unit_test(harmonic_should_match_real_form_solve_above_twelve_dofs),
         cmocka_unit_test(harmonic_grid_should_hold_natural_frequencies_once),
         cmocka_unit_test(harmonic_fast_transmissibility_should_equal_full_sweep),
+        cmocka_unit_test(harmonic_should_refuse_an_undamped_resonance_on_the_grid),
+        cmocka_unit_test(harmonic_should_refuse_an_undamped_resonance_above_twelve_dofs),
         cmocka_unit_test(harmonic_should_write_csv_json_and_summary),
         cmocka_unit_test(harmonic_summary_and_csv_should_tell_the_whole_story),
     };

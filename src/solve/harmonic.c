@@ -1,6 +1,7 @@
 /* harmonic.c: frequency response (K + i Kh - w^2 M + i w C) X = F(w) on a planned grid. */
 #include <complex.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <lapacke.h>
@@ -16,7 +17,10 @@ struct vibopt_harmonic {
     double *Kc, *Mc, *ev, *work;   /* dsygv: natural frequencies */
     size_t lwork;
     double complex *Z, *X;  /* n x n dynamic stiffness, n solution */
-    int *ipiv;
+    lapack_int *ipiv;       /* n: LU pivots */
+    double complex *cwork;  /* 2n: condition estimate (zgecon, or the in-line one) */
+    double *rwork;          /* 2n: zgecon, the small systems' bound; M phi of a resonant mode */
+    double rcond;           /* reciprocal condition number of the last point's Z */
     double *F0;             /* n: load pattern */
     double *grid;           /* scratch grid for the fast path */
     size_t gridcap;
@@ -89,11 +93,13 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     w->nat = malloc(n * sizeof(double));
     w->Z = malloc(n * n * sizeof *w->Z);
     w->X = malloc(n * sizeof *w->X);
-    w->ipiv = malloc(n * sizeof(int));
+    w->ipiv = malloc(n * sizeof *w->ipiv);
+    w->cwork = malloc(2 * n * sizeof *w->cwork);
+    w->rwork = malloc(2 * n * sizeof *w->rwork);
     w->F0 = malloc(n * sizeof(double));
     w->res = calloc(w->nh ? w->nh : 1, sizeof *w->res);
     int ok = w->G && w->T && w->Kc && w->Mc && w->ev && w->nat && w->Z && w->X && w->ipiv &&
-             w->F0 && w->res;
+             w->cwork && w->rwork && w->F0 && w->res;
     for (size_t i = 0; ok && i < w->nh; i++) {
         size_t cap = grid_capacity(p, i);
         ok = alloc_result(&w->res[i], cap, n, p->nmounts);
@@ -130,6 +136,8 @@ void vibopt_harmonic_free(vibopt_harmonic *w)
     free(w->Z);
     free(w->X);
     free(w->ipiv);
+    free(w->cwork);
+    free(w->rwork);
     free(w->F0);
     free(w->grid);
     if (w->res)
@@ -256,39 +264,43 @@ static inline double mag(double complex z)
 
 /* ---- one frequency --------------------------------------------------------------------- */
 
-/* Systems up to this size use the in-line LU below: LAPACK's call overhead (zgesv on a
- * 6 x 6 costs ~0.5 us, more than the arithmetic) dominates the 300-point sweep. */
+/* Systems up to this size use the in-line LU and condition estimate below: LAPACK's call
+ * overhead (zgesv on a 6 x 6 costs ~0.5 us, zgecon ~5 times the in-line LU, more than the
+ * arithmetic) dominates the 300-point sweep. */
 #define SMALL_N 12
 
-/* Solve A x = b in place (A n x n column-major, overwritten) by Gaussian elimination with
- * partial pivoting, as LAPACK's unblocked zgetf2 + zgetrs. Returns 1 on an exact zero
- * pivot (singular), else 0. Hand-written for speed at small n only. */
-static int small_lu_solve(double complex *A, size_t n, double complex *b)
+/* Smallest reciprocal condition number of the dynamic stiffness for which a grid point's
+ * response is meaningful: below it (an undamped resonance on the grid) the solution is
+ * rounding error amplified by 1 / rcond (README, "Harmonics"). As the static solve's. */
+#define VO_HARMONIC_RCOND_MIN 1e-12
+
+/* Factor A (n x n column-major, overwritten) as P A = L U by Gaussian elimination with
+ * partial pivoting, LAPACK's zgetf2 in LAPACK's storage (piv[k]: row swapped with k), and
+ * dinv[k] = 1 / U_kk (complex division is a library call: the solves multiply instead).
+ * Returns 1 on an exact zero pivot (singular), else 0. Hand-written for speed at small n. */
+static int small_lu_factor(double complex *A, size_t n, lapack_int *piv, double complex *dinv)
 {
     for (size_t k = 0; k < n; k++) {
-        size_t piv = k;
+        size_t p = k;
         double best = 0;
         for (size_t i = k; i < n; i++) {
             double complex v = A[k * n + i];
             double a = fabs(creal(v)) + fabs(cimag(v));   /* zgetf2's |.|_1 choice */
             if (a > best) {
                 best = a;
-                piv = i;
+                p = i;
             }
         }
+        piv[k] = (lapack_int)p;
         if (best == 0)
             return 1;
-        if (piv != k) {
+        if (p != k)
             for (size_t j = 0; j < n; j++) {
                 double complex t = A[j * n + k];
-                A[j * n + k] = A[j * n + piv];
-                A[j * n + piv] = t;
+                A[j * n + k] = A[j * n + p];
+                A[j * n + p] = t;
             }
-            double complex t = b[k];
-            b[k] = b[piv];
-            b[piv] = t;
-        }
-        double complex inv = 1.0 / A[k * n + k];
+        double complex inv = dinv[k] = 1.0 / A[k * n + k];
         for (size_t i = k + 1; i < n; i++)
             A[k * n + i] *= inv;
         for (size_t j = k + 1; j < n; j++) {
@@ -298,38 +310,252 @@ static int small_lu_solve(double complex *A, size_t n, double complex *b)
             for (size_t i = k + 1; i < n; i++)
                 A[j * n + i] -= A[k * n + i] * akj;
         }
-        for (size_t i = k + 1; i < n; i++)
-            b[i] -= A[k * n + i] * b[k];
-    }
-    for (size_t k = n; k-- > 0;) {
-        double complex s = b[k];
-        for (size_t j = k + 1; j < n; j++)
-            s -= A[j * n + k] * b[j];
-        b[k] = s / A[k * n + k];
     }
     return 0;
 }
 
-/* X = H(w) F0 * scale by LU of the complex symmetric dynamic stiffness. */
-static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_system *s, double f,
-                                 double scale)
+/* b = A^-1 b with the factors of small_lu_factor: the row swaps first (L is stored in the
+ * final row order, as zgetrs expects), then L and U. */
+static void small_solve(const double complex *A, size_t n, const lapack_int *piv,
+                        const double complex *dinv, double complex *b)
 {
-    size_t n = w->n, nn = n * n;
-    double om = 2 * VO_PI * f, om2 = om * om;
-    for (size_t i = 0; i < nn; i++)
-        w->Z[i] = (s->K[i] - om2 * s->M[i]) + I * (s->Kh[i] + om * s->C[i]);
+    for (size_t k = 0; k < n; k++) {
+        size_t p = (size_t)piv[k];
+        double complex t = b[k];
+        b[k] = b[p];
+        b[p] = t;
+    }
+    for (size_t k = 0; k < n; k++)
+        for (size_t i = k + 1; i < n; i++)
+            b[i] -= A[k * n + i] * b[k];
+    for (size_t k = n; k-- > 0;) {
+        double complex s = b[k];
+        for (size_t j = k + 1; j < n; j++)
+            s -= A[j * n + k] * b[j];
+        b[k] = s * dinv[k];
+    }
+}
+
+/* b = A^-H b with the factors of small_lu_factor: A^H = U^H L^H P, so U^H, L^H, then the
+ * swaps undone in reverse order. */
+static void small_solve_h(const double complex *A, size_t n, const lapack_int *piv,
+                          const double complex *dinv, double complex *b)
+{
+    for (size_t k = 0; k < n; k++) {
+        double complex s = b[k];
+        for (size_t i = 0; i < k; i++)
+            s -= conj(A[k * n + i]) * b[i];
+        b[k] = s * conj(dinv[k]);
+    }
+    for (size_t k = n; k-- > 0;) {
+        double complex s = b[k];
+        for (size_t i = k + 1; i < n; i++)
+            s -= conj(A[k * n + i]) * b[i];
+        b[k] = s;
+    }
+    for (size_t k = n; k-- > 0;) {
+        size_t p = (size_t)piv[k];
+        double complex t = b[k];
+        b[k] = b[p];
+        b[p] = t;
+    }
+}
+
+static double norm1(const double complex *x, size_t n)
+{
+    double s = 0;
+    for (size_t i = 0; i < n; i++)
+        s += mag(x[i]);
+    return s;
+}
+
+static inline double mag2(double complex z)
+{
+    return creal(z) * creal(z) + cimag(z) * cimag(z);
+}
+
+/* x_i = x_i / |x_i| (1 where x_i is 0), then x = A^-H x; returns argmax |x_i|. */
+static size_t sign_solve_h(const double complex *A, size_t n, const lapack_int *piv,
+                           const double complex *dinv, double complex *x)
+{
+    for (size_t i = 0; i < n; i++) {
+        double a = mag(x[i]);
+        x[i] = a > 0 ? x[i] * (1 / a) : 1;
+    }
+    small_solve_h(A, n, piv, dinv, x);
+    size_t j = 0;
+    for (size_t i = 1; i < n; i++)
+        if (mag2(x[i]) > mag2(x[j]))
+            j = i;
+    return j;
+}
+
+/* ||A^-1||_1 estimated from the factors by Hager's method as refined by Higham (LAPACK's
+ * zlacn2, which zgecon uses): a lower bound, in practice within a factor of a few; five
+ * or so O(n^2) solves. x: n scratch. */
+static double small_inv_norm1(const double complex *A, size_t n, const lapack_int *piv,
+                              const double complex *dinv, double complex *x)
+{
+    for (size_t i = 0; i < n; i++)
+        x[i] = 1.0 / (double)n;
+    small_solve(A, n, piv, dinv, x);
+    if (n == 1)
+        return mag(x[0]);
+    double est = norm1(x, n);
+    size_t j = sign_solve_h(A, n, piv, dinv, x);
+    for (int iter = 2; iter <= 5; iter++) {
+        memset(x, 0, n * sizeof *x);
+        x[j] = 1;
+        small_solve(A, n, piv, dinv, x);
+        double old = est;
+        est = norm1(x, n);
+        if (!(est > old))
+            break;
+        size_t jlast = j;
+        j = sign_solve_h(A, n, piv, dinv, x);
+        if (mag2(x[jlast]) == mag2(x[j]))
+            break;
+    }
+    /* the alternating-sign vector catches the matrices the iteration underestimates */
+    for (size_t i = 0; i < n; i++)
+        x[i] = (i % 2 ? -1.0 : 1.0) * (1 + (double)i / (double)(n - 1));
+    small_solve(A, n, piv, dinv, x);
+    return fmax(est, 2 * norm1(x, n) / (double)(3 * n));
+}
+
+/* An upper bound on ||A^-1||_1 from the factors: |T^-1| <= M(T)^-1 elementwise for the
+ * comparison matrix M(T) (|t_kk| on the diagonal, -|t_ij| off it) of a triangular T
+ * (Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., Thm 8.12), so
+ * ||A^-1||_1 <= ||M(U)^-T e||_inf ||M(L)^-T e||_inf: two real O(n^2) passes, a certificate
+ * that lets a well-conditioned point skip the estimate. Off the diagonal |re| + |im| >= |z|
+ * keeps it a bound. y: 2n scratch. */
+static double small_inv_norm1_bound(const double complex *A, size_t n,
+                                    const double complex *dinv, double *y)
+{
+    double *z = y + n, yu = 0, zl = 0;
+    for (size_t k = 0; k < n; k++) {
+        double s = 1;
+        for (size_t i = 0; i < k; i++)
+            s += (fabs(creal(A[k * n + i])) + fabs(cimag(A[k * n + i]))) * y[i];
+        y[k] = s * mag(dinv[k]);
+        yu = fmax(yu, y[k]);
+    }
+    for (size_t k = n; k-- > 0;) {
+        double s = 1;
+        for (size_t i = k + 1; i < n; i++)
+            s += (fabs(creal(A[k * n + i])) + fabs(cimag(A[k * n + i]))) * z[i];
+        z[k] = s;
+        zl = fmax(zl, s);
+    }
+    return yu * zl;
+}
+
+/* Factor w->Z in place and estimate its reciprocal condition number in the 1-norm
+ * (w->rcond; 0 when a pivot is exactly zero; for a small system that passes on the bound,
+ * the bound). anorm: ||Z||_1 before factoring. */
+static void factor_point(vibopt_harmonic *w, double anorm)
+{
+    size_t n = w->n;
+    w->rcond = 0;
+    if (n <= SMALL_N) {
+        double complex *dinv = w->cwork + n;
+        if (small_lu_factor(w->Z, n, w->ipiv, dinv) != 0 || !(anorm > 0))
+            return;
+        /* the bound is a lower bound on rcond: above the threshold the estimate could only
+         * say the same */
+        w->rcond = 1 / (anorm * small_inv_norm1_bound(w->Z, n, dinv, w->rwork));
+        if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
+            w->rcond = 1 / (anorm * small_inv_norm1(w->Z, n, w->ipiv, dinv, w->cwork));
+        return;
+    }
+    lapack_int ln = (lapack_int)n;
+    if (LAPACKE_zgetrf_work(LAPACK_COL_MAJOR, ln, ln, w->Z, ln, w->ipiv) != 0)
+        return;
+    if (LAPACKE_zgecon_work(LAPACK_COL_MAJOR, '1', ln, w->Z, ln, anorm, &w->rcond, w->cwork,
+                            w->rwork) != 0)
+        w->rcond = 0;
+}
+
+/* The mode whose natural frequency is f, if one is (by the eigenvectors of K phi = lam M
+ * phi, solved again here: the sweep itself needs only the frequencies), with the DOF
+ * holding most of its kinetic energy, as the modal module's dominant DOF. */
+static int resonant_mode(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s,
+                         double f, size_t *mode, char *lab, size_t len)
+{
+    size_t n = w->n;
+    lapack_int ln = (lapack_int)n;
+    memcpy(w->Kc, s->K, n * n * sizeof(double));
+    memcpy(w->Mc, s->M, n * n * sizeof(double));
+    if (LAPACKE_dsygv_work(LAPACK_COL_MAJOR, 1, 'V', 'L', ln, w->Kc, ln, w->Mc, ln, w->ev,
+                           w->work, (lapack_int)w->lwork) != 0)
+        return 0;
+    size_t k = 0;
+    double om2 = (2 * VO_PI * f) * (2 * VO_PI * f);
+    for (size_t r = 1; r < n; r++)
+        if (fabs(w->ev[r] - om2) < fabs(w->ev[k] - om2))
+            k = r;
+    double fk = sqrt(fmax(w->ev[k], 0)) / (2 * VO_PI);
+    if (!(fabs(fk - f) <= 1e-6 * f + 1e-9))
+        return 0;
+    const double *phi = w->Kc + k * n;
+    double *Mphi = w->rwork, best = -1;
+    size_t dof = 0;
+    for (size_t i = 0; i < n; i++) {
+        double acc = 0;
+        for (size_t j = 0; j < n; j++)
+            acc += s->M[j * n + i] * phi[j];
+        Mphi[i] = acc;
+        if (phi[i] * Mphi[i] > best) {
+            best = phi[i] * Mphi[i];
+            dof = i;
+        }
+    }
+    *mode = k + 1;
+    vo_dof_label(p, dof, lab, len);
+    return 1;
+}
+
+static vibopt_status resonance_error(vibopt_harmonic *w, const vibopt_problem *p,
+                                     const vibopt_system *s, double f)
+{
+    double rc = w->rcond;
+    size_t mode = 0;
+    char lab[160], what[256] = "a resonance with no damping";
+    if (resonant_mode(w, p, s, f, &mode, lab, sizeof lab))
+        snprintf(what, sizeof what, "undamped resonance of mode %zu (mostly in %s)", mode, lab);
+    return VO_ERR(w, VIBOPT_ESINGULAR,
+                  "dynamic stiffness is singular at %.6g Hz (reciprocal condition number %.2g "
+                  "< %g): %s; add damping or a loss_factor to the mounts",
+                  f, rc, VO_HARMONIC_RCOND_MIN, what);
+}
+
+/* X = H(w) F0 * scale by LU of the complex symmetric dynamic stiffness, refused when the
+ * dynamic stiffness is too ill-conditioned for the solution to mean anything. */
+static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
+                                 const vibopt_system *s, double f, double scale)
+{
+    size_t n = w->n;
+    double om = 2 * VO_PI * f, om2 = om * om, anorm = 0;
+    for (size_t j = 0; j < n; j++) {
+        double col = 0;
+        for (size_t i = j * n; i < j * n + n; i++) {
+            w->Z[i] = (s->K[i] - om2 * s->M[i]) + I * (s->Kh[i] + om * s->C[i]);
+            col += mag(w->Z[i]);
+        }
+        anorm = fmax(anorm, col);
+    }
+    factor_point(w, anorm);
+    if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
+        return resonance_error(w, p, s, f);
     for (size_t i = 0; i < n; i++)
         w->X[i] = scale * w->F0[i];
-    int info;
     if (n <= SMALL_N) {
-        info = small_lu_solve(w->Z, n, w->X);
-    } else {
-        lapack_int ln = (lapack_int)n;
-        info = (int)LAPACKE_zgesv_work(LAPACK_COL_MAJOR, ln, 1, w->Z, ln, w->ipiv, w->X, ln);
+        small_solve(w->Z, n, w->ipiv, w->cwork + n, w->X);
+        return VIBOPT_OK;
     }
-    if (info != 0)
-        return VO_ERR(w, VIBOPT_ESINGULAR,
-                      "harmonic: dynamic stiffness singular at %.6g Hz (undamped resonance)", f);
+    lapack_int ln = (lapack_int)n;
+    if (LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', ln, 1, w->Z, ln, w->ipiv, w->X, ln) != 0)
+        return VO_ERR(w, VIBOPT_ENUMERIC, "harmonic: solve failed at %.6g Hz", f);
     return VIBOPT_OK;
 }
 
@@ -479,7 +705,7 @@ vibopt_status vo_harmonic_run_nat(vibopt_harmonic *w, const vibopt_problem *p,
     for (size_t i = 0; i < r->npoints; i++) {
         double f = r->freq_hz[i], scale, applied;
         load_scale(h, f, &scale, &applied);
-        st = solve_point(w, s, f, scale);
+        st = solve_point(w, p, s, f, scale);
         if (st != VIBOPT_OK)
             return st;
         for (size_t k = 0; k < n; k++) {
@@ -520,7 +746,7 @@ vibopt_status vo_harmonic_peak_transmissibility_nat(vibopt_harmonic *w, const vi
         load_scale(h, f, &scale, &applied);
         if (!(applied > 0))
             continue;
-        st = solve_point(w, s, f, scale);
+        st = solve_point(w, p, s, f, scale);
         if (st != VIBOPT_OK)
             return st;
         upd(ground_force(w, p, f, NULL, 0, applied) / applied, f, &best, &fbest);
@@ -548,7 +774,7 @@ vibopt_status vo_harmonic_ground_forces_nat(vibopt_harmonic *w, const vibopt_pro
     for (size_t i = 0; i < np; i++) {
         double f = w->grid[i], scale, applied;
         load_scale(h, f, &scale, &applied);
-        if ((st = solve_point(w, s, f, scale)) != VIBOPT_OK)
+        if ((st = solve_point(w, p, s, f, scale)) != VIBOPT_OK)
             return st;
         sum += ground_force_squares(w, p, f, peak);
     }
