@@ -21,6 +21,7 @@ struct vibopt_harmonic {
     double complex *cwork;  /* 2n: condition estimate (zgecon, or the in-line one) */
     double *rwork;          /* 2n: zgecon, the small systems' bound; M phi of a resonant mode */
     double rcond;           /* reciprocal condition number of the last point's Z */
+    double linv;            /* (1 + sqrt 2)^(n-1) >= ||L^-1||_1 of any small LU (factor_point) */
     double *F0;             /* n: load pattern */
     double *grid;           /* scratch grid for the fast path */
     size_t gridcap;
@@ -85,6 +86,7 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     w->nb = p->nbodies;
     w->nmt = p->nmounts;
     w->nh = p->nharmonics;
+    w->linv = pow(1 + sqrt(2.0), (double)n - 1);
     w->G = malloc(m * 36 * sizeof(double));
     w->T = malloc(m * 9 * sizeof(double));
     w->Kc = malloc(n * n * sizeof(double));
@@ -277,9 +279,16 @@ static inline double mag(double complex z)
 /* Factor A (n x n column-major, overwritten) as P A = L U by Gaussian elimination with
  * partial pivoting, LAPACK's zgetf2 in LAPACK's storage (piv[k]: row swapped with k), and
  * dinv[k] = 1 / U_kk (complex division is a library call: the solves multiply instead).
+ * On the way, *uinv gets an upper bound on ||U^-1||_1: |T^-1| <= M(T)^-1 elementwise for
+ * the comparison matrix M(T) of a triangular T (|t_kk| on the diagonal, -|t_ij| off it;
+ * Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., Thm 8.12), so
+ * ||U^-1||_1 <= max_k y_k with M(U)^T y = e, a forward substitution on U's columns as they
+ * become final; |re| + |im| >= |z| keeps it a bound without square roots. y: n scratch.
  * Returns 1 on an exact zero pivot (singular), else 0. Hand-written for speed at small n. */
-static int small_lu_factor(double complex *A, size_t n, lapack_int *piv, double complex *dinv)
+static int small_lu_factor(double complex *A, size_t n, lapack_int *piv, double complex *dinv,
+                           double *y, double *uinv)
 {
+    *uinv = 0;
     for (size_t k = 0; k < n; k++) {
         size_t p = k;
         double best = 0;
@@ -301,6 +310,11 @@ static int small_lu_factor(double complex *A, size_t n, lapack_int *piv, double 
                 A[j * n + p] = t;
             }
         double complex inv = dinv[k] = 1.0 / A[k * n + k];
+        double sy = 1;
+        for (size_t i = 0; i < k; i++)
+            sy += (fabs(creal(A[k * n + i])) + fabs(cimag(A[k * n + i]))) * y[i];
+        y[k] = sy * (fabs(creal(inv)) + fabs(cimag(inv)));
+        *uinv = fmax(*uinv, y[k]);
         for (size_t i = k + 1; i < n; i++)
             A[k * n + i] *= inv;
         for (size_t j = k + 1; j < n; j++) {
@@ -423,57 +437,49 @@ static double small_inv_norm1(const double complex *A, size_t n, const lapack_in
     return fmax(est, 2 * norm1(x, n) / (double)(3 * n));
 }
 
-/* An upper bound on ||A^-1||_1 from the factors: |T^-1| <= M(T)^-1 elementwise for the
- * comparison matrix M(T) (|t_kk| on the diagonal, -|t_ij| off it) of a triangular T
- * (Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., Thm 8.12), so
- * ||A^-1||_1 <= ||M(U)^-T e||_inf ||M(L)^-T e||_inf: two real O(n^2) passes, a certificate
- * that lets a well-conditioned point skip the estimate. Off the diagonal |re| + |im| >= |z|
- * keeps it a bound. y: 2n scratch. */
-static double small_inv_norm1_bound(const double complex *A, size_t n,
-                                    const double complex *dinv, double *y)
+/* ||Z||_1 of the dynamic stiffness at om, from the system (Z itself is factored by now). */
+static double dyn_norm1(const vibopt_system *s, size_t n, double om)
 {
-    double *z = y + n, yu = 0, zl = 0;
-    for (size_t k = 0; k < n; k++) {
-        double s = 1;
-        for (size_t i = 0; i < k; i++)
-            s += (fabs(creal(A[k * n + i])) + fabs(cimag(A[k * n + i]))) * y[i];
-        y[k] = s * mag(dinv[k]);
-        yu = fmax(yu, y[k]);
+    double anorm = 0, om2 = om * om;
+    for (size_t j = 0; j < n; j++) {
+        double col = 0;
+        for (size_t i = j * n; i < j * n + n; i++) {
+            double re = s->K[i] - om2 * s->M[i], im = s->Kh[i] + om * s->C[i];
+            col += sqrt(re * re + im * im);
+        }
+        anorm = fmax(anorm, col);
     }
-    for (size_t k = n; k-- > 0;) {
-        double s = 1;
-        for (size_t i = k + 1; i < n; i++)
-            s += (fabs(creal(A[k * n + i])) + fabs(cimag(A[k * n + i]))) * z[i];
-        z[k] = s;
-        zl = fmax(zl, s);
-    }
-    return yu * zl;
+    return anorm;
 }
 
-/* Factor w->Z in place and estimate its reciprocal condition number in the 1-norm
- * (w->rcond; 0 when a pivot is exactly zero; for a small system that passes on the bound,
- * the bound). anorm: ||Z||_1 before factoring. */
-static void factor_point(vibopt_harmonic *w, double anorm)
+/* Factor w->Z (the dynamic stiffness at om; anorm_up an upper bound on its 1-norm) in
+ * place and estimate its reciprocal condition number in the 1-norm: w->rcond, 0 when a
+ * pivot is exactly zero. A small system first gets a certified lower bound on rcond,
+ * with ||A^-1||_1 <= ||U^-1||_1 ||L^-1||_1 and ||L^-1||_1 <= (1 + sqrt 2)^(n-1) (pivoting
+ * on |re| + |im| keeps |l_ij| <= sqrt 2; M(L)^-1 is largest with every |l_ij| at that):
+ * when the bound clears the threshold the estimate could only say the same, and it would
+ * cost some five solves more per point. */
+static void factor_point(vibopt_harmonic *w, const vibopt_system *s, double om,
+                         double anorm_up)
 {
     size_t n = w->n;
+    lapack_int ln = (lapack_int)n;
     w->rcond = 0;
-    if (n <= SMALL_N) {
-        double complex *dinv = w->cwork + n;
-        if (small_lu_factor(w->Z, n, w->ipiv, dinv) != 0 || !(anorm > 0))
-            return;
-        /* the bound is a lower bound on rcond: above the threshold the estimate could only
-         * say the same */
-        w->rcond = 1 / (anorm * small_inv_norm1_bound(w->Z, n, dinv, w->rwork));
-        if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
-            w->rcond = 1 / (anorm * small_inv_norm1(w->Z, n, w->ipiv, dinv, w->cwork));
+    if (n > SMALL_N) {
+        double anorm = LAPACKE_zlange_work(LAPACK_COL_MAJOR, '1', ln, ln, w->Z, ln, w->rwork);
+        if (LAPACKE_zgetrf_work(LAPACK_COL_MAJOR, ln, ln, w->Z, ln, w->ipiv) != 0 ||
+            LAPACKE_zgecon_work(LAPACK_COL_MAJOR, '1', ln, w->Z, ln, anorm, &w->rcond,
+                                w->cwork, w->rwork) != 0)
+            w->rcond = 0;
         return;
     }
-    lapack_int ln = (lapack_int)n;
-    if (LAPACKE_zgetrf_work(LAPACK_COL_MAJOR, ln, ln, w->Z, ln, w->ipiv) != 0)
+    double complex *dinv = w->cwork + n;
+    double uinv;
+    if (small_lu_factor(w->Z, n, w->ipiv, dinv, w->rwork, &uinv) != 0)
         return;
-    if (LAPACKE_zgecon_work(LAPACK_COL_MAJOR, '1', ln, w->Z, ln, anorm, &w->rcond, w->cwork,
-                            w->rwork) != 0)
-        w->rcond = 0;
+    w->rcond = 1 / (anorm_up * uinv * w->linv);
+    if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
+        w->rcond = 1 / (dyn_norm1(s, n, om) * small_inv_norm1(w->Z, n, w->ipiv, dinv, w->cwork));
 }
 
 /* The mode whose natural frequency is f, if one is (by the eigenvectors of K phi = lam M
@@ -535,16 +541,17 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
                                  const vibopt_system *s, double f, double scale)
 {
     size_t n = w->n;
-    double om = 2 * VO_PI * f, om2 = om * om, anorm = 0;
+    double om = 2 * VO_PI * f, om2 = om * om, anorm_up = 0;
     for (size_t j = 0; j < n; j++) {
         double col = 0;
         for (size_t i = j * n; i < j * n + n; i++) {
-            w->Z[i] = (s->K[i] - om2 * s->M[i]) + I * (s->Kh[i] + om * s->C[i]);
-            col += mag(w->Z[i]);
+            double re = s->K[i] - om2 * s->M[i], im = s->Kh[i] + om * s->C[i];
+            w->Z[i] = re + I * im;
+            col += fabs(re) + fabs(im);   /* >= |Z_ij| */
         }
-        anorm = fmax(anorm, col);
+        anorm_up = fmax(anorm_up, col);
     }
-    factor_point(w, anorm);
+    factor_point(w, s, om, anorm_up);
     if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
         return resonance_error(w, p, s, f);
     for (size_t i = 0; i < n; i++)
