@@ -60,8 +60,11 @@ VIBOPT_API void vibopt_harmonic_free(vibopt_harmonic *w);
 /* vibopt_harmonic_run: sweep case idx of p on system s: solve
  * (K + i Kh - w^2 M + i w C) X = F(w) at every grid point (points equally spaced plus the
  * undamped natural frequencies inside the range), storing all per-point results and
- * peaks. Allocates nothing. VIBOPT_ESINGULAR when the dynamic stiffness is singular at a
- * grid point (undamped resonance exactly on the grid with no damping). */
+ * peaks. Allocates nothing. VIBOPT_ESINGULAR when the dynamic stiffness at a grid point
+ * has a reciprocal condition number (1-norm estimate) below 1e-12: an undamped resonance on
+ * the grid, which holds every natural frequency in the range, so any mode that no damping
+ * or loss factor reaches; the message (vibopt_harmonic_errmsg) names the frequency, the
+ * mode and its mostly-moving DOF, and the case's result stays invalid. */
 VIBOPT_API vibopt_status vibopt_harmonic_run(vibopt_harmonic *w, const vibopt_problem *p,
                                              const vibopt_system *s, size_t idx);
 

@@ -530,8 +530,8 @@ static vibopt_status resonance_error(vibopt_harmonic *w, const vibopt_problem *p
     if (resonant_mode(w, p, s, f, &mode, lab, sizeof lab))
         snprintf(what, sizeof what, "undamped resonance of mode %zu (mostly in %s)", mode, lab);
     return VO_ERR(w, VIBOPT_ESINGULAR,
-                  "dynamic stiffness is singular at %.6g Hz (reciprocal condition number %.2g "
-                  "< %g): %s; add damping or a loss_factor to the mounts",
+                  "dynamic stiffness is numerically singular at %.6g Hz (reciprocal condition "
+                  "number %.2g < %g): %s; add damping or a loss_factor to the mounts",
                   f, rc, VO_HARMONIC_RCOND_MIN, what);
 }
 

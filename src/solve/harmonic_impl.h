@@ -8,7 +8,8 @@
 
 /* Peak over case idx's grid of |sum of ground-mount forces| / |applied force| (the
  * `transmissibility` term) and its frequency (Hz, may be NULL). Stores nothing in the
- * case's result; allocates nothing. VIBOPT_EINPUT when the case applies no force. */
+ * case's result; allocates nothing. VIBOPT_EINPUT when the case applies no force;
+ * VIBOPT_ESINGULAR at an ill-conditioned grid point, as vibopt_harmonic_run. */
 vibopt_status vo_harmonic_peak_transmissibility(vibopt_harmonic *w, const vibopt_problem *p,
                                                 const vibopt_system *s, size_t idx,
                                                 double *peak, double *freq_hz);
@@ -31,7 +32,8 @@ vibopt_status vo_harmonic_peak_transmissibility_nat(vibopt_harmonic *w, const vi
  * before its reference) and, when peak != NULL, peak[3 m + a] = the largest |force| of
  * mount m's local axis a (N; 0 for a mount between bodies: the `transmitted_force`
  * constraint). Natural frequencies as for vo_harmonic_run_nat; any load: force, moment or
- * unbalance. rms may be NULL. Stores nothing in the case's result; allocates nothing. */
+ * unbalance. rms may be NULL. Stores nothing in the case's result; allocates nothing.
+ * VIBOPT_ESINGULAR at an ill-conditioned grid point, as vibopt_harmonic_run. */
 vibopt_status vo_harmonic_ground_forces_nat(vibopt_harmonic *w, const vibopt_problem *p,
                                             const vibopt_system *s, size_t idx,
                                             const double *nat_hz, double *rms, double *peak);

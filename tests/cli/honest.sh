@@ -193,5 +193,16 @@ neg0=$(grep -lE '(^|[^0-9.eE])-0(\.0*)?([^0-9.eE]|$)' "$T"/prism.txt "$T"/cl.txt
     "$T"/prism/*.json "$T"/cl/*.json "$T"/pt/*.json "$T"/pt/*.csv "$T"/cl3/*.json 2>/dev/null)
 [ -z "$neg0" ] && ok "no -0 in the console, CSV or JSON" || bad "-0 printed in: $neg0"
 
+# an undamped resonance on the harmonic grid: the dynamic stiffness is singular there, so
+# the case is a numerical failure naming the harmonic, the frequency and the remedy, and
+# nothing is written
+expect_rc 4 "undamped resonance on the grid refused" \
+    "$VIBOPT" --analyze --no-plots tests/problems/undamped-resonance.problem --out "$T/undamped"
+grep -q "harmonic 'shake': dynamic stiffness is numerically singular at [0-9.]* Hz" "$T/err" \
+    && ok "the harmonic and the frequency are named" || bad "harmonic and frequency named: $(cat "$T/err")"
+grep -q "undamped resonance of mode [0-9]* (mostly in pt\.[a-z]*); add damping or a loss_factor" "$T/err" \
+    && ok "the mode and the remedy are named" || bad "mode and remedy named"
+[ ! -e "$T/undamped" ] && ok "nothing written" || bad "a results directory was written"
+
 if [ "$fails" -ne 0 ]; then echo "honest.sh: $fails failure(s)"; exit 1; fi
 echo "honest.sh: all passed"
