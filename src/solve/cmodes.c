@@ -6,6 +6,11 @@
 #include "solve/cmodes.h"
 #include "model/problem_impl.h"
 
+/* Smallest reciprocal condition number (1-norm, zgecon) of the eigenvector matrix V for
+ * which the modal participations V^-1 b mean something. Exactly critical damping makes V
+ * singular to rounding (rcond ~1e-16); a damping merely near critical leaves ~1e-8. */
+#define VO_CMODES_RCOND_MIN 1e-13
+
 vo_cmodes *vo_cmodes_create(size_t n)
 {
     vo_cmodes *cm = calloc(1, sizeof *cm);
@@ -197,12 +202,18 @@ static vibopt_status factor_eigenvectors(vo_cmodes *cm, char *msg)
         return vo_set_error(msg, VIBOPT_ENUMERIC,
                             "state-space eigenvectors are singular (defective system)");
     double rc = 0;
-    LAPACKE_zgecon_work(LAPACK_COL_MAJOR, '1', lN, cm->V, lN, anorm, &rc, cm->zwork, cm->rwork);
+    if (LAPACKE_zgecon_work(LAPACK_COL_MAJOR, '1', lN, cm->V, lN, anorm, &rc, cm->zwork,
+                            cm->rwork) != 0)
+        rc = 0;
     cm->rcond = rc;
-    if (!(rc > 1e-13))
+    /* the modal participations are V^-1 b: below the threshold they are rounding error */
+    if (!(rc > VO_CMODES_RCOND_MIN))
         return vo_set_error(msg, VIBOPT_ENUMERIC,
-                            "state-space eigenvectors are nearly dependent (rcond %.3g; "
-                            "critically damped or defective system)", rc);
+                            "state-space eigenvectors are nearly dependent (reciprocal "
+                            "condition number %.2g <= %g): a mode is critically damped or the "
+                            "system defective, which the modal sum cannot represent; move the "
+                            "damping away from critical (change a mount's damping slightly)",
+                            rc, VO_CMODES_RCOND_MIN);
     return VIBOPT_OK;
 }
 
