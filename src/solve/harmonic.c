@@ -267,7 +267,7 @@ static inline double mag(double complex z)
 /* ---- one frequency --------------------------------------------------------------------- */
 
 /* Systems up to this size use the in-line LU and condition estimate below: LAPACK's call
- * overhead (zgesv on a 6 x 6 costs ~0.5 us, zgecon ~5 times the in-line LU, more than the
+ * overhead (zgesv on a 6 x 6 costs ~0.5 us, zgecon several times the in-line LU, more than the
  * arithmetic) dominates the 300-point sweep. */
 #define SMALL_N 12
 
