@@ -1,6 +1,7 @@
 /* solve/harmonic.c: frequency response (K + i Kh - w^2 M + i w C) X = F(w) on a planned grid. */
 #include <complex.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <lapacke.h>
@@ -16,7 +17,11 @@ struct vibopt_harmonic {
     double *Kc, *Mc, *ev, *work;   /* dsygv: natural frequencies */
     size_t lwork;
     double complex *Z, *X;  /* n x n dynamic stiffness, n solution */
-    int *ipiv;
+    lapack_int *ipiv;       /* n: LU pivots */
+    double complex *cwork;  /* 2n: condition estimate (zgecon, or the in-line one) */
+    double *rwork;          /* 2n: zgecon, the small systems' bound; M phi of a resonant mode */
+    double rcond;           /* reciprocal condition number of the last point's Z */
+    double linv;            /* (1 + sqrt 2)^(n-1) >= ||L^-1||_1 of any small LU (factor_point) */
     double *F0;             /* n: load pattern */
     double *grid;           /* scratch grid for the fast path */
     size_t gridcap;
@@ -81,6 +86,7 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     w->nb = p->nbodies;
     w->nmt = p->nmounts;
     w->nh = p->nharmonics;
+    w->linv = pow(1 + sqrt(2.0), (double)n - 1);
     w->G = malloc(m * 36 * sizeof(double));
     w->T = malloc(m * 9 * sizeof(double));
     w->Kc = malloc(n * n * sizeof(double));
@@ -89,11 +95,13 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     w->nat = malloc(n * sizeof(double));
     w->Z = malloc(n * n * sizeof *w->Z);
     w->X = malloc(n * sizeof *w->X);
-    w->ipiv = malloc(n * sizeof(int));
+    w->ipiv = malloc(n * sizeof *w->ipiv);
+    w->cwork = malloc(2 * n * sizeof *w->cwork);
+    w->rwork = malloc(2 * n * sizeof *w->rwork);
     w->F0 = malloc(n * sizeof(double));
     w->res = calloc(w->nh ? w->nh : 1, sizeof *w->res);
     int ok = w->G && w->T && w->Kc && w->Mc && w->ev && w->nat && w->Z && w->X && w->ipiv &&
-             w->F0 && w->res;
+             w->cwork && w->rwork && w->F0 && w->res;
     for (size_t i = 0; ok && i < w->nh; i++) {
         size_t cap = grid_capacity(p, i);
         ok = alloc_result(&w->res[i], cap, n, p->nmounts);
@@ -130,6 +138,8 @@ void vibopt_harmonic_free(vibopt_harmonic *w)
     free(w->Z);
     free(w->X);
     free(w->ipiv);
+    free(w->cwork);
+    free(w->rwork);
     free(w->F0);
     free(w->grid);
     if (w->res)
@@ -256,39 +266,55 @@ static inline double mag(double complex z)
 
 /* ---- one frequency --------------------------------------------------------------------- */
 
-/* Systems up to this size use the in-line LU below: LAPACK's call overhead (zgesv on a
- * 6 x 6 costs ~0.5 us, more than the arithmetic) dominates the 300-point sweep. */
+/* Systems up to this size use the in-line LU and condition estimate below: LAPACK's call
+ * overhead (zgesv on a 6 x 6 costs ~0.5 us, zgecon several times the in-line LU, more than the
+ * arithmetic) dominates the 300-point sweep. */
 #define SMALL_N 12
 
-/* Solve A x = b in place (A n x n column-major, overwritten) by Gaussian elimination with
- * partial pivoting, as LAPACK's unblocked zgetf2 + zgetrs. Returns 1 on an exact zero
- * pivot (singular), else 0. Hand-written for speed at small n only. */
-static int small_lu_solve(double complex *A, size_t n, double complex *b)
+/* Smallest reciprocal condition number of the dynamic stiffness for which a grid point's
+ * response is meaningful: below it (an undamped resonance on the grid) the solution is
+ * rounding error amplified by 1 / rcond (README, "Harmonics"). As the static solve's. */
+#define VO_HARMONIC_RCOND_MIN 1e-12
+
+/* Factor A (n x n column-major, overwritten) as P A = L U by Gaussian elimination with
+ * partial pivoting, LAPACK's zgetf2 in LAPACK's storage (piv[k]: row swapped with k), and
+ * dinv[k] = 1 / U_kk (complex division is a library call: the solves multiply instead).
+ * On the way, *uinv gets an upper bound on ||U^-1||_1: |T^-1| <= M(T)^-1 elementwise for
+ * the comparison matrix M(T) of a triangular T (|t_kk| on the diagonal, -|t_ij| off it;
+ * Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., Thm 8.12), so
+ * ||U^-1||_1 <= max_k y_k with M(U)^T y = e, a forward substitution on U's columns as they
+ * become final; |re| + |im| >= |z| keeps it a bound without square roots. y: n scratch.
+ * Returns 1 on an exact zero pivot (singular), else 0. Hand-written for speed at small n. */
+static int small_lu_factor(double complex *A, size_t n, lapack_int *piv, double complex *dinv,
+                           double *y, double *uinv)
 {
+    *uinv = 0;
     for (size_t k = 0; k < n; k++) {
-        size_t piv = k;
+        size_t p = k;
         double best = 0;
         for (size_t i = k; i < n; i++) {
             double complex v = A[k * n + i];
             double a = fabs(creal(v)) + fabs(cimag(v));   /* zgetf2's |.|_1 choice */
             if (a > best) {
                 best = a;
-                piv = i;
+                p = i;
             }
         }
+        piv[k] = (lapack_int)p;
         if (best == 0)
             return 1;
-        if (piv != k) {
+        if (p != k)
             for (size_t j = 0; j < n; j++) {
                 double complex t = A[j * n + k];
-                A[j * n + k] = A[j * n + piv];
-                A[j * n + piv] = t;
+                A[j * n + k] = A[j * n + p];
+                A[j * n + p] = t;
             }
-            double complex t = b[k];
-            b[k] = b[piv];
-            b[piv] = t;
-        }
-        double complex inv = 1.0 / A[k * n + k];
+        double complex inv = dinv[k] = 1.0 / A[k * n + k];
+        double sy = 1;
+        for (size_t i = 0; i < k; i++)
+            sy += (fabs(creal(A[k * n + i])) + fabs(cimag(A[k * n + i]))) * y[i];
+        y[k] = sy * (fabs(creal(inv)) + fabs(cimag(inv)));
+        *uinv = fmax(*uinv, y[k]);
         for (size_t i = k + 1; i < n; i++)
             A[k * n + i] *= inv;
         for (size_t j = k + 1; j < n; j++) {
@@ -298,38 +324,245 @@ static int small_lu_solve(double complex *A, size_t n, double complex *b)
             for (size_t i = k + 1; i < n; i++)
                 A[j * n + i] -= A[k * n + i] * akj;
         }
-        for (size_t i = k + 1; i < n; i++)
-            b[i] -= A[k * n + i] * b[k];
-    }
-    for (size_t k = n; k-- > 0;) {
-        double complex s = b[k];
-        for (size_t j = k + 1; j < n; j++)
-            s -= A[j * n + k] * b[j];
-        b[k] = s / A[k * n + k];
     }
     return 0;
 }
 
-/* X = H(w) F0 * scale by LU of the complex symmetric dynamic stiffness. */
-static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_system *s, double f,
-                                 double scale)
+/* b = A^-1 b with the factors of small_lu_factor: the row swaps first (L is stored in the
+ * final row order, as zgetrs expects), then L and U. */
+static void small_solve(const double complex *A, size_t n, const lapack_int *piv,
+                        const double complex *dinv, double complex *b)
 {
-    size_t n = w->n, nn = n * n;
-    double om = 2 * VO_PI * f, om2 = om * om;
-    for (size_t i = 0; i < nn; i++)
-        w->Z[i] = (s->K[i] - om2 * s->M[i]) + I * (s->Kh[i] + om * s->C[i]);
+    for (size_t k = 0; k < n; k++) {
+        size_t p = (size_t)piv[k];
+        double complex t = b[k];
+        b[k] = b[p];
+        b[p] = t;
+    }
+    for (size_t k = 0; k < n; k++)
+        for (size_t i = k + 1; i < n; i++)
+            b[i] -= A[k * n + i] * b[k];
+    for (size_t k = n; k-- > 0;) {
+        double complex s = b[k];
+        for (size_t j = k + 1; j < n; j++)
+            s -= A[j * n + k] * b[j];
+        b[k] = s * dinv[k];
+    }
+}
+
+/* b = A^-H b with the factors of small_lu_factor: A^H = U^H L^H P, so U^H, L^H, then the
+ * swaps undone in reverse order. */
+static void small_solve_h(const double complex *A, size_t n, const lapack_int *piv,
+                          const double complex *dinv, double complex *b)
+{
+    for (size_t k = 0; k < n; k++) {
+        double complex s = b[k];
+        for (size_t i = 0; i < k; i++)
+            s -= conj(A[k * n + i]) * b[i];
+        b[k] = s * conj(dinv[k]);
+    }
+    for (size_t k = n; k-- > 0;) {
+        double complex s = b[k];
+        for (size_t i = k + 1; i < n; i++)
+            s -= conj(A[k * n + i]) * b[i];
+        b[k] = s;
+    }
+    for (size_t k = n; k-- > 0;) {
+        size_t p = (size_t)piv[k];
+        double complex t = b[k];
+        b[k] = b[p];
+        b[p] = t;
+    }
+}
+
+static double norm1(const double complex *x, size_t n)
+{
+    double s = 0;
+    for (size_t i = 0; i < n; i++)
+        s += mag(x[i]);
+    return s;
+}
+
+static inline double mag2(double complex z)
+{
+    return creal(z) * creal(z) + cimag(z) * cimag(z);
+}
+
+/* x_i = x_i / |x_i| (1 where x_i is 0), then x = A^-H x; returns argmax |x_i|. */
+static size_t sign_solve_h(const double complex *A, size_t n, const lapack_int *piv,
+                           const double complex *dinv, double complex *x)
+{
+    for (size_t i = 0; i < n; i++) {
+        double a = mag(x[i]);
+        x[i] = a > 0 ? x[i] * (1 / a) : 1;
+    }
+    small_solve_h(A, n, piv, dinv, x);
+    size_t j = 0;
+    for (size_t i = 1; i < n; i++)
+        if (mag2(x[i]) > mag2(x[j]))
+            j = i;
+    return j;
+}
+
+/* ||A^-1||_1 estimated from the factors by Hager's method as refined by Higham (LAPACK's
+ * zlacn2, which zgecon uses): a lower bound, in practice within a factor of a few; five
+ * or so O(n^2) solves. x: n scratch. */
+static double small_inv_norm1(const double complex *A, size_t n, const lapack_int *piv,
+                              const double complex *dinv, double complex *x)
+{
+    for (size_t i = 0; i < n; i++)
+        x[i] = 1.0 / (double)n;
+    small_solve(A, n, piv, dinv, x);
+    if (n == 1)
+        return mag(x[0]);
+    double est = norm1(x, n);
+    size_t j = sign_solve_h(A, n, piv, dinv, x);
+    for (int iter = 2; iter <= 5; iter++) {
+        memset(x, 0, n * sizeof *x);
+        x[j] = 1;
+        small_solve(A, n, piv, dinv, x);
+        double old = est;
+        est = norm1(x, n);
+        if (!(est > old))
+            break;
+        size_t jlast = j;
+        j = sign_solve_h(A, n, piv, dinv, x);
+        if (mag2(x[jlast]) == mag2(x[j]))
+            break;
+    }
+    /* the alternating-sign vector catches the matrices the iteration underestimates */
+    for (size_t i = 0; i < n; i++)
+        x[i] = (i % 2 ? -1.0 : 1.0) * (1 + (double)i / (double)(n - 1));
+    small_solve(A, n, piv, dinv, x);
+    return fmax(est, 2 * norm1(x, n) / (double)(3 * n));
+}
+
+/* ||Z||_1 of the dynamic stiffness at om, from the system (Z itself is factored by now). */
+static double dyn_norm1(const vibopt_system *s, size_t n, double om)
+{
+    double anorm = 0, om2 = om * om;
+    for (size_t j = 0; j < n; j++) {
+        double col = 0;
+        for (size_t i = j * n; i < j * n + n; i++) {
+            double re = s->K[i] - om2 * s->M[i], im = s->Kh[i] + om * s->C[i];
+            col += sqrt(re * re + im * im);
+        }
+        anorm = fmax(anorm, col);
+    }
+    return anorm;
+}
+
+/* Factor w->Z (the dynamic stiffness at om; anorm_up an upper bound on its 1-norm) in
+ * place and estimate its reciprocal condition number in the 1-norm: w->rcond, 0 when a
+ * pivot is exactly zero. A small system first gets a certified lower bound on rcond,
+ * with ||A^-1||_1 <= ||U^-1||_1 ||L^-1||_1 and ||L^-1||_1 <= (1 + sqrt 2)^(n-1) (pivoting
+ * on |re| + |im| keeps |l_ij| <= sqrt 2; M(L)^-1 is largest with every |l_ij| at that):
+ * when the bound clears the threshold the estimate could only say the same, and it would
+ * cost some five solves more per point. */
+static void factor_point(vibopt_harmonic *w, const vibopt_system *s, double om,
+                         double anorm_up)
+{
+    size_t n = w->n;
+    lapack_int ln = (lapack_int)n;
+    w->rcond = 0;
+    if (n > SMALL_N) {
+        double anorm = LAPACKE_zlange_work(LAPACK_COL_MAJOR, '1', ln, ln, w->Z, ln, w->rwork);
+        if (LAPACKE_zgetrf_work(LAPACK_COL_MAJOR, ln, ln, w->Z, ln, w->ipiv) != 0 ||
+            LAPACKE_zgecon_work(LAPACK_COL_MAJOR, '1', ln, w->Z, ln, anorm, &w->rcond,
+                                w->cwork, w->rwork) != 0)
+            w->rcond = 0;
+        return;
+    }
+    double complex *dinv = w->cwork + n;
+    double uinv;
+    if (small_lu_factor(w->Z, n, w->ipiv, dinv, w->rwork, &uinv) != 0)
+        return;
+    w->rcond = 1 / (anorm_up * uinv * w->linv);
+    if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
+        w->rcond = 1 / (dyn_norm1(s, n, om) * small_inv_norm1(w->Z, n, w->ipiv, dinv, w->cwork));
+}
+
+/* The mode whose natural frequency is f, if one is (by the eigenvectors of K phi = lam M
+ * phi, solved again here: the sweep itself needs only the frequencies), with the DOF
+ * holding most of its kinetic energy, as the modal module's dominant DOF. */
+static int resonant_mode(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s,
+                         double f, size_t *mode, char *lab, size_t len)
+{
+    size_t n = w->n;
+    lapack_int ln = (lapack_int)n;
+    memcpy(w->Kc, s->K, n * n * sizeof(double));
+    memcpy(w->Mc, s->M, n * n * sizeof(double));
+    if (LAPACKE_dsygv_work(LAPACK_COL_MAJOR, 1, 'V', 'L', ln, w->Kc, ln, w->Mc, ln, w->ev,
+                           w->work, (lapack_int)w->lwork) != 0)
+        return 0;
+    size_t k = 0;
+    double om2 = (2 * VO_PI * f) * (2 * VO_PI * f);
+    for (size_t r = 1; r < n; r++)
+        if (fabs(w->ev[r] - om2) < fabs(w->ev[k] - om2))
+            k = r;
+    double fk = sqrt(fmax(w->ev[k], 0)) / (2 * VO_PI);
+    if (!(fabs(fk - f) <= 1e-6 * f + 1e-9))
+        return 0;
+    const double *phi = w->Kc + k * n;
+    double *Mphi = w->rwork, best = -1;
+    size_t dof = 0;
+    for (size_t i = 0; i < n; i++) {
+        double acc = 0;
+        for (size_t j = 0; j < n; j++)
+            acc += s->M[j * n + i] * phi[j];
+        Mphi[i] = acc;
+        if (phi[i] * Mphi[i] > best) {
+            best = phi[i] * Mphi[i];
+            dof = i;
+        }
+    }
+    *mode = k + 1;
+    vo_dof_label(p, dof, lab, len);
+    return 1;
+}
+
+static vibopt_status resonance_error(vibopt_harmonic *w, const vibopt_problem *p,
+                                     const vibopt_system *s, double f)
+{
+    double rc = w->rcond;
+    size_t mode = 0;
+    char lab[160], what[256] = "a resonance with no damping";
+    if (resonant_mode(w, p, s, f, &mode, lab, sizeof lab))
+        snprintf(what, sizeof what, "undamped resonance of mode %zu (mostly in %s)", mode, lab);
+    return VO_ERR(w, VIBOPT_ESINGULAR,
+                  "dynamic stiffness is numerically singular at %.6g Hz (reciprocal condition "
+                  "number %.2g < %g): %s; add damping or a loss_factor to the mounts",
+                  f, rc, VO_HARMONIC_RCOND_MIN, what);
+}
+
+/* X = H(w) F0 * scale by LU of the complex symmetric dynamic stiffness, refused when the
+ * dynamic stiffness is too ill-conditioned for the solution to mean anything. */
+static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
+                                 const vibopt_system *s, double f, double scale)
+{
+    size_t n = w->n;
+    double om = 2 * VO_PI * f, om2 = om * om, anorm_up = 0;
+    for (size_t j = 0; j < n; j++) {
+        double col = 0;
+        for (size_t i = j * n; i < j * n + n; i++) {
+            double re = s->K[i] - om2 * s->M[i], im = s->Kh[i] + om * s->C[i];
+            w->Z[i] = re + I * im;
+            col += fabs(re) + fabs(im);   /* >= |Z_ij| */
+        }
+        anorm_up = fmax(anorm_up, col);
+    }
+    factor_point(w, s, om, anorm_up);
+    if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
+        return resonance_error(w, p, s, f);
     for (size_t i = 0; i < n; i++)
         w->X[i] = scale * w->F0[i];
-    int info;
     if (n <= SMALL_N) {
-        info = small_lu_solve(w->Z, n, w->X);
-    } else {
-        lapack_int ln = (lapack_int)n;
-        info = (int)LAPACKE_zgesv_work(LAPACK_COL_MAJOR, ln, 1, w->Z, ln, w->ipiv, w->X, ln);
+        small_solve(w->Z, n, w->ipiv, w->cwork + n, w->X);
+        return VIBOPT_OK;
     }
-    if (info != 0)
-        return VO_ERR(w, VIBOPT_ESINGULAR,
-                      "harmonic: dynamic stiffness singular at %.6g Hz (undamped resonance)", f);
+    lapack_int ln = (lapack_int)n;
+    if (LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', ln, 1, w->Z, ln, w->ipiv, w->X, ln) != 0)
+        return VO_ERR(w, VIBOPT_ENUMERIC, "harmonic: solve failed at %.6g Hz", f);
     return VIBOPT_OK;
 }
 
@@ -479,7 +712,7 @@ vibopt_status vo_harmonic_run_nat(vibopt_harmonic *w, const vibopt_problem *p,
     for (size_t i = 0; i < r->npoints; i++) {
         double f = r->freq_hz[i], scale, applied;
         load_scale(h, f, &scale, &applied);
-        st = solve_point(w, s, f, scale);
+        st = solve_point(w, p, s, f, scale);
         if (st != VIBOPT_OK)
             return st;
         for (size_t k = 0; k < n; k++) {
@@ -520,7 +753,7 @@ vibopt_status vo_harmonic_peak_transmissibility_nat(vibopt_harmonic *w, const vi
         load_scale(h, f, &scale, &applied);
         if (!(applied > 0))
             continue;
-        st = solve_point(w, s, f, scale);
+        st = solve_point(w, p, s, f, scale);
         if (st != VIBOPT_OK)
             return st;
         upd(ground_force(w, p, f, NULL, 0, applied) / applied, f, &best, &fbest);
@@ -548,7 +781,7 @@ vibopt_status vo_harmonic_ground_forces_nat(vibopt_harmonic *w, const vibopt_pro
     for (size_t i = 0; i < np; i++) {
         double f = w->grid[i], scale, applied;
         load_scale(h, f, &scale, &applied);
-        if ((st = solve_point(w, s, f, scale)) != VIBOPT_OK)
+        if ((st = solve_point(w, p, s, f, scale)) != VIBOPT_OK)
             return st;
         sum += ground_force_squares(w, p, f, peak);
     }
