@@ -25,22 +25,30 @@ typedef struct vibopt_stiffness_centre {
 
 typedef struct vibopt_analysis vibopt_analysis;
 
-/* vibopt_analysis_create: workspaces for p (borrowed; must outlive the analysis). */
+/* vibopt_analysis_create: workspaces for p (borrowed; must outlive the analysis). NULL when
+ * out of memory, when the system cannot be assembled or M is not positive definite. */
 VIBOPT_API vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p);
+/* vibopt_analysis_free: releases a and every result it owns; NULL allowed. */
 VIBOPT_API void vibopt_analysis_free(vibopt_analysis *a);
 
 /* vibopt_analysis_run: assemble, modes, static load cases, centres of stiffness, shocks
  * and harmonics of p's current design (p may be a moved design of the same problem). */
 VIBOPT_API vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p);
 
+/* The parts of the last run, all owned by a and valid until its next run or free (check
+ * vibopt_analysis_valid for which belong to the last run): the assembled system, the
+ * modes, the static workspace (vibopt_static_get(w, i) per load case) and the centre of
+ * stiffness of a body (NULL when body is out of range). */
 VIBOPT_API const vibopt_system *vibopt_analysis_system(const vibopt_analysis *a);
 VIBOPT_API const vibopt_modes *vibopt_analysis_modes(const vibopt_analysis *a);
 VIBOPT_API const vibopt_static *vibopt_analysis_static(const vibopt_analysis *a);
-VIBOPT_API const vibopt_stiffness_centre *vibopt_analysis_stiffness_centre(const vibopt_analysis *a, size_t body);
+VIBOPT_API const vibopt_stiffness_centre *vibopt_analysis_stiffness_centre(const vibopt_analysis *a,
+                                                                         size_t body);
+/* The message of the last failure (owned by a; "" when none). */
 VIBOPT_API const char *vibopt_analysis_errmsg(const vibopt_analysis *a);
 
 /* The torque roll axis of the last run (owned by a); NULL when the problem has no engine
- * block (problem-format 7.3). */
+ * block (README, "Torque roll axis"). */
 VIBOPT_API const vibopt_tra *vibopt_analysis_tra(const vibopt_analysis *a);
 
 /* Shock peaks (vibopt_shock_get(.., i)) and harmonic sweeps of the last run. */

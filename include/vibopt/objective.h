@@ -50,7 +50,8 @@ typedef struct vibopt_objective vibopt_objective;
 
 /* vibopt_objective_create: plan every workspace (system, modes, static, shock, harmonic)
  * for p's design section once; p is borrowed and must outlive the objective. NULL when
- * out of memory or the mass matrix is not positive definite. */
+ * out of memory, when the system cannot be assembled or the mass matrix is not positive
+ * definite. */
 VIBOPT_API vibopt_objective *vibopt_objective_create(const vibopt_problem *p);
 
 /* vibopt_objective_free: NULL allowed. */

@@ -150,12 +150,6 @@ VIBOPT_API void vibopt_optimize_set_seed(vibopt_optimizer *h, unsigned long seed
  * VIBOPT_EARG. */
 VIBOPT_API vibopt_status vibopt_optimize_set_max_time(vibopt_optimizer *h, double seconds);
 
-/* vibopt_optimize_summary: human-readable summary on out: algorithm, evaluations, time,
- * each variable initial -> final with its bounds, each term and constraint before and
- * after with pass/fail, the TRA. */
-VIBOPT_API void vibopt_optimize_summary(FILE *out, const vibopt_problem *p,
-                                        const vibopt_optimize_result *r);
-
 #ifdef __cplusplus
 }
 #endif

@@ -42,7 +42,7 @@ VIBOPT_API size_t vibopt_problem_dofs(const vibopt_problem *p);
 VIBOPT_API int vibopt_problem_has_design(const vibopt_problem *p);
 
 /* vibopt_problem_describe: one line "FILE: NAME: ok: N bodies, M mounts, ..." on out, for
- * --check (defined with the other printers in src/output/summary.c). */
+ * --check (defined with the other printers in src/output/summary.c); p and out borrowed. */
 VIBOPT_API void vibopt_problem_describe(const vibopt_problem *p, FILE *out);
 
 /* Plausibility warnings of the last load ("FILE:LINE:COLUMN: key: text", owned by p):

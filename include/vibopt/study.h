@@ -140,7 +140,8 @@ VIBOPT_API const char *vibopt_study_errmsg(const vibopt_study *s);
 VIBOPT_API const char *vibopt_pareto_status_text(vibopt_pareto_status st);
 
 /* vibopt_study_fprint: the variant table (and the Pareto front's status) of r, in the file's
- * units, to out; for the console after a study. p is the study's problem. */
+ * units, to out; for the console after a study. p is the study's problem; r, p and out
+ * are borrowed. */
 VIBOPT_API void vibopt_study_fprint(const vibopt_study_result *r, const vibopt_problem *p,
                                     FILE *out);
 

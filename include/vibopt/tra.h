@@ -1,5 +1,5 @@
 /* vibopt/tra.h: the torque roll axis (TRA) of the powertrain body and the mode that a crank
- * torque excites most (problem-format 7.3; README 'Torque roll axis'). */
+ * torque excites most (README, "Torque roll axis"). */
 #ifndef VIBOPT_TRA_H
 #define VIBOPT_TRA_H
 
@@ -32,7 +32,7 @@ typedef struct vibopt_tra {
 
 /* vibopt_tra_compute: the TRA of p's body `body` (p->engine's crank axis) from the modes m
  * of p's system (only m->n, phi and freq_hz are read, so a fast modal solve will do).
- * Writes *t; VIBOPT_EINVAL when body is out of range or m has no modes, and then *t is
+ * Writes *t; VIBOPT_EARG when body is out of range or m has no modes, and then *t is
  * zeroed. Allocates nothing. */
 VIBOPT_API vibopt_status vibopt_tra_compute(const vibopt_problem *p, size_t body,
                                             const vibopt_modes *m, vibopt_tra *t);

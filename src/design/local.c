@@ -93,7 +93,12 @@ static void evaluate(vibopt_optimizer *h, const double *xr, int grad)
     }
     expand(h, xr);
     if (grad) {
-        vibopt_objective_gradient(h->obj, h->x, h->free_mask, h->df, h->dg);
+        /* a gradient whose difference steps failed part-way carries no information: zero
+         * it rather than hand NLopt a half-filled one */
+        if (vibopt_objective_gradient(h->obj, h->x, h->free_mask, h->df, h->dg) != VIBOPT_OK) {
+            memset(h->df, 0, h->nv * sizeof *h->df);
+            memset(h->dg, 0, ng * h->nv * sizeof *h->dg);
+        }
         for (size_t i = 0; i < nf; i++) {
             h->cdf[i] = h->df[h->map[i]];
             for (size_t k = 0; k < ng; k++)

@@ -77,7 +77,9 @@ static void isolation_reference(vibopt_objective *o)
     vo_objective_apply(o, o->x0);
     vo_resp_new_design(o->responses);
     vibopt_status st = vibopt_system_run(o->sys, o->view);
-    if (st == VIBOPT_OK && (st = vo_modal_run_fast(o->modal, o->sys)) != VIBOPT_OK)
+    if (st != VIBOPT_OK)
+        vo_set_error(o->iso_msg, st, "assembly of the design as written failed");
+    else if ((st = vo_modal_run_fast(o->modal, o->sys)) != VIBOPT_OK)
         vo_set_error(o->iso_msg, st, "%s", vibopt_modal_errmsg(o->modal));
     if (st == VIBOPT_OK) {
         vo_modal_finish(o->modal, o->sys);
@@ -339,7 +341,9 @@ vibopt_status vibopt_objective_run(vibopt_objective *o, const double *x)
     vo_resp_new_design(o->responses);
     o->nevals++;
     vibopt_status st = vibopt_system_run(o->sys, o->view);
-    if (st == VIBOPT_OK && (st = vo_modal_run_fast(o->modal, o->sys)) != VIBOPT_OK)
+    if (st != VIBOPT_OK)
+        VO_ERR(o, st, "assembly of the design failed");
+    else if ((st = vo_modal_run_fast(o->modal, o->sys)) != VIBOPT_OK)
         VO_ERR(o, st, "%s", vibopt_modal_errmsg(o->modal));
     if (st == VIBOPT_OK) {
         vo_modal_finish(o->modal, o->sys);

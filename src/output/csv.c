@@ -31,7 +31,6 @@ static void shock_header(FILE *f, const vibopt_problem *p)
     fputc('\n', f);
 }
 
-/* Rows every dt_output from 0, then t_end unless the last row already sits on it. */
 /* The elastic force of every mount, -k d per local axis (N), after the deflections. */
 static void shock_forces(FILE *f, const vibopt_problem *p, const double *d)
 {
@@ -40,6 +39,7 @@ static void shock_forces(FILE *f, const vibopt_problem *p, const double *d)
             cell(f, -p->mounts[m].k[a] * d[3 * m + (size_t)a]);
 }
 
+/* Rows every dt_output from 0, then t_end unless the last row already sits on it. */
 static void shock_rows(FILE *f, const vibopt_problem *p, const vibopt_shock *w, size_t idx,
                        const vibopt_shock_result *r, double *row, size_t n, size_t nout)
 {

@@ -135,7 +135,7 @@ static void static_case_json(vo_json *j, const vibopt_problem *p, const vibopt_s
     vo_json_object_end(j);
 }
 
-/* "tra" (problem-format 7.3), with an engine block only: the torque roll axis and the
+/* "tra" (README, "Torque roll axis"), with an engine block only: the torque roll axis and the
  * mode a crank torque excites most. */
 static void tra_json(vo_json *j, const vibopt_problem *p, const vibopt_analysis *a)
 {

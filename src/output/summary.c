@@ -231,7 +231,7 @@ static void travel_cells(const vo_mount *mt, const double d[3], int has_travel, 
         fputs("  FAIL", out);
 }
 
-/* The torque roll axis (problem-format 7.3), with an engine block only. */
+/* The torque roll axis (README, "Torque roll axis"), with an engine block only. */
 static void tra_lines(const vibopt_problem *p, const vibopt_analysis *a, FILE *out)
 {
     const vibopt_tra *t = vibopt_analysis_tra(a);

@@ -1,4 +1,4 @@
-/* report/report_tra.c: the torque roll axis section (problem-format 7.3), with an engine
+/* report/report_tra.c: the torque roll axis section (README, "Torque roll axis"), with an engine
  * block only, so that reports of other problems stay as they were. */
 #include <math.h>
 #include <stdio.h>

@@ -1,5 +1,6 @@
 /* run/run.c: the run pipeline of one problem: optimise, analyse the design as given and the
  * optimised one, write every output file. The command and each study variant use it. */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -161,7 +162,9 @@ static vibopt_status write_staged(vibopt_pipeline *h, char *err)
         char olds[VO_PATH_MAX + 8], news[VO_PATH_MAX + 8];
         snprintf(olds, sizeof olds, "%s/study", h->dir);
         snprintf(news, sizeof news, "%s/study", stage);
-        rename(olds, news); /* ENOENT when there is no study: fine */
+        if (rename(olds, news) != 0 && errno != ENOENT) /* no study yet: fine */
+            st = vo_set_error(err, VIBOPT_EIO, "%s: cannot keep the finished study: %s", olds,
+                              strerror(errno));
     }
     if (st == VIBOPT_OK)
         return stage_end(stage, h->dir, err);

@@ -22,7 +22,8 @@ vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p)
     if (!a->sys || !a->stat || !a->centres || !a->shock || !a->harm)
         goto fail;
     /* M is fixed by the bodies, so the modal plan (Cholesky of M) is made once here */
-    vibopt_system_run(a->sys, p);
+    if (vibopt_system_run(a->sys, p) != VIBOPT_OK)
+        goto fail;
     a->modal = vibopt_modal_create(a->sys);
     if (!a->modal)
         goto fail;

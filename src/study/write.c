@@ -30,14 +30,17 @@ static void csv_text(FILE *f, const char *t)
     fputc('"', f);
 }
 
-/* A CSV number field, empty when the figure does not apply (no shock, no harmonic). */
-static void csv_num(FILE *f, const char *sep, double v)
+/* A CSV number field with prec significant digits, empty when the figure does not apply
+ * (no shock, no harmonic, no binding constraint, a variant that failed). */
+static void csv_numf(FILE *f, const char *sep, double v, int prec)
 {
     if (isfinite(v))
-        fprintf(f, "%s%.6g", sep, v);
+        fprintf(f, "%s%.*g", sep, prec, v);
     else
         fputs(sep, f);
 }
+
+static void csv_num(FILE *f, const char *sep, double v) { csv_numf(f, sep, v, 6); }
 
 static vibopt_status write_csv(const vibopt_study_result *r, const char *dir, char *err)
 {
@@ -51,11 +54,18 @@ static vibopt_status write_csv(const vibopt_study_result *r, const char *dir, ch
             "shock_utilisation,shock,transmissibility,worse_because,resumed,report\n");
     for (size_t i = 0; i < r->nvariants; i++) {
         const vibopt_study_variant *v = &r->variants[i];
-        fprintf(o.f, "%s,%s,%d,%d,%.10g,%.10g,%zu,%s,%.6g,%.10g,%.10g,%.6g,%.6g,%s,%.6g,%s",
-                v->name, status_text(v), v->optimised, v->feasible, v->objective_initial,
-                v->objective_final, v->evaluations, v->binding, v->binding_margin,
-                v->f_min_hz, v->f_max_hz, v->min_decoupling, v->max_deflection,
-                v->deflection_load, v->max_tilt, v->tilt_load);
+        fprintf(o.f, "%s,%s,%d,%d", v->name, status_text(v), v->optimised, v->feasible);
+        csv_numf(o.f, ",", v->objective_initial, 10);
+        csv_numf(o.f, ",", v->objective_final, 10);
+        fprintf(o.f, ",%zu,%s", v->evaluations, v->binding);
+        csv_num(o.f, ",", v->binding_margin);
+        csv_numf(o.f, ",", v->f_min_hz, 10);
+        csv_numf(o.f, ",", v->f_max_hz, 10);
+        csv_num(o.f, ",", v->min_decoupling);
+        csv_num(o.f, ",", v->max_deflection);
+        fprintf(o.f, ",%s", v->deflection_load);
+        csv_num(o.f, ",", v->max_tilt);
+        fprintf(o.f, ",%s", v->tilt_load);
         csv_num(o.f, ",", v->shock_utilisation);
         fprintf(o.f, ",%s", v->shock_name);
         csv_num(o.f, ",", v->transmissibility);
