@@ -253,6 +253,10 @@ static void add_part(vibopt_problem *p, const char *name, double kxy, double tra
     q->k[2] = 2 * kxy;
     q->travel[0] = q->travel[1] = 0.009;
     q->travel[2] = travel_w;
+    for (int a = 0; a < 3; a++) { /* symmetric, as travel: [9, 9, w] reads */
+        q->limits.lo[a] = -q->travel[a];
+        q->limits.hi[a] = q->travel[a];
+    }
     q->has_travel = 1;
 }
 

@@ -521,6 +521,32 @@ static void shock_should_refuse_a_scan_of_unbounded_work(void **state)
     vibopt_problem_free(p);
 }
 
+/* results.json's entry of shock idx, as text (malloc'd). */
+static char *shock_json_text(const vibopt_problem *p, const vibopt_shock *w, size_t idx)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    vo_json j;
+    vo_json_init(&j, f, 0);
+    vo_json_array_begin(&j, NULL);
+    vo_results_shock_json(&j, p, w, idx);
+    vo_json_array_end(&j);
+    fclose(f);
+    return buf;
+}
+
+/* The console summary of shock idx, as text (malloc'd). */
+static char *shock_summary_text(const vibopt_problem *p, const vibopt_shock *w, size_t idx)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    vo_summary_shock(f, p, w, idx);
+    fclose(f);
+    return buf;
+}
+
 static void shock_should_write_csv_json_and_summary(void **state)
 {
     (void)state;
@@ -558,25 +584,14 @@ static void shock_should_write_csv_json_and_summary(void **state)
     remove(path);
     rmdir(dir);
 
-    char *buf = NULL;
-    size_t len = 0;
-    FILE *m = open_memstream(&buf, &len);
-    vo_json j;
-    vo_json_init(&j, m, 0);
-    vo_json_array_begin(&j, NULL);
-    vo_results_shock_json(&j, p, r.w, 0);
-    vo_json_array_end(&j);
-    fclose(m);
+    char *buf = shock_json_text(p, r.w, 0);
     assert_non_null(strstr(buf, "\"name\":\"vertical-shock\""));
     assert_non_null(strstr(buf, "\"csv\":\"shock-vertical-shock.csv\""));
     assert_non_null(strstr(buf, "\"peak_deflection\":["));
     assert_non_null(strstr(buf, "\"utilisation\":["));
     assert_non_null(strstr(buf, "\"peak_rotation\":["));
     free(buf);
-    buf = NULL;
-    m = open_memstream(&buf, &len);
-    vo_summary_shock(m, p, r.w, 0);
-    fclose(m);
+    buf = shock_summary_text(p, r.w, 0);
     assert_non_null(strstr(buf, "front-left"));
     assert_non_null(strstr(buf, "travel used"));
     free(buf);
@@ -627,21 +642,10 @@ static void shock_outputs_should_mark_travel_and_hold_mount_forces(void **state)
     run r = run_all(p);
     const vibopt_shock_result *res = vibopt_shock_get(r.w, 0);
     assert_true(res->mounts[0].utilisation[2] > 1);   /* 10 g on 6 mm: beyond the travel */
-    char *buf = NULL;
-    size_t len = 0;
-    FILE *m = open_memstream(&buf, &len);
-    vo_summary_shock(m, p, r.w, 0);
-    fclose(m);
+    char *buf = shock_summary_text(p, r.w, 0);
     assert_non_null(strstr(buf, "FAIL (exceeds travel)"));
     free(buf);
-    buf = NULL;
-    m = open_memstream(&buf, &len);
-    vo_json j;
-    vo_json_init(&j, m, 0);
-    vo_json_array_begin(&j, NULL);
-    vo_results_shock_json(&j, p, r.w, 0);
-    vo_json_array_end(&j);
-    fclose(m);
+    buf = shock_json_text(p, r.w, 0);
     assert_non_null(strstr(buf, "\"peak_travel_used\":["));
     free(buf);
     char dir[] = "/tmp/vibopt-shock-XXXXXX", err[VO_ERRMSG_MAX] = "", path[512];
@@ -751,15 +755,7 @@ static void shock_should_keep_both_sides_and_the_share_of_the_side_reached(void 
     assert_true(res->mounts[2].peak_travel_used[2] == 0 && !res->mounts[2].has_travel);
     assert_rel(res->max_travel_used, 0.8, 1e-8, "max_travel_used");
     /* results.json: the signed share, null for an axis without limits */
-    char *buf = NULL;
-    size_t len = 0;
-    FILE *f = open_memstream(&buf, &len);
-    vo_json j;
-    vo_json_init(&j, f, 0);
-    vo_json_array_begin(&j, NULL);
-    vo_results_shock_json(&j, p, r.w, 0);
-    vo_json_array_end(&j);
-    fclose(f);
+    char *buf = shock_json_text(p, r.w, 0);
     const char *m1j = strstr(buf, "\"name\":\"front-right\"");
     assert_non_null(m1j);
     const char *ptu = strstr(m1j, "\"peak_travel_used\":[null, null, -0.66666");
@@ -769,10 +765,7 @@ static void shock_should_keep_both_sides_and_the_share_of_the_side_reached(void 
     assert_non_null(strstr(buf, "\"min_deflection\":["));
     free(buf);
     /* the console shows the signed share, FAIL only beyond 100 % */
-    buf = NULL;
-    f = open_memstream(&buf, &len);
-    vo_summary_shock(f, p, r.w, 0);
-    fclose(f);
+    buf = shock_summary_text(p, r.w, 0);
     assert_non_null(strstr(buf, "travel used      -      -   80.0%"));
     assert_non_null(strstr(buf, "travel used      -      -  -66.7%"));
     assert_null(strstr(buf, "FAIL"));

@@ -214,7 +214,7 @@ static void penalise(vibopt_objective *o, vibopt_status st)
 }
 
 /* Shock ratios of every shock the term or the constraint names, and the term's maximum. */
-static vibopt_status shock_terms(vibopt_objective *o, const vibopt_modes *m)
+static vibopt_status shock_terms(vibopt_objective *o)
 {
     const vo_design *d = &o->p->design;
     vibopt_objective_result *r = &o->res;
@@ -226,7 +226,7 @@ static vibopt_status shock_terms(vibopt_objective *o, const vibopt_modes *m)
         if (!in_term && !in_cons)
             continue;
         double *ratio = o->shock_ratio + 3 * o->nm * s;
-        vibopt_status st = vo_resp_shock(o->responses, o->view, o->sys, m, s, ratio,
+        vibopt_status st = vo_resp_shock(o->responses, o->view, o->sys, s, ratio,
                                          o->shock_travel + 3 * o->nm * s);
         if (st != VIBOPT_OK)
             return VO_ERR(o, st, "shock %s: %s", o->p->shocks[s].name, vo_resp_errmsg(o->responses));
@@ -294,7 +294,7 @@ static vibopt_status run_responses(vibopt_objective *o, const vibopt_modes *m)
     r->terms[VIBOPT_TERM_SHOCK_DEFLECTION] = 0;
     r->terms[VIBOPT_TERM_TRANSMISSIBILITY] = 0;
     r->terms[VIBOPT_TERM_ISOLATION] = 0;
-    vibopt_status st = o->need_shock ? shock_terms(o, m) : VIBOPT_OK;
+    vibopt_status st = o->need_shock ? shock_terms(o) : VIBOPT_OK;
     if (st == VIBOPT_OK && o->need_harm && d->terms[VIBOPT_TERM_TRANSMISSIBILITY].enabled)
         st = transmissibility_term(o, m);
     if (st == VIBOPT_OK)

@@ -28,7 +28,7 @@ void vo_resp_new_design(vo_responses *d);
  * reached, |peak_travel_used|, into travel[3 * mount + axis] (0 where the axis has no
  * limit; the travel constraint). */
 vibopt_status vo_resp_shock(vo_responses *d, const vibopt_problem *view, const vibopt_system *s,
-                           const vibopt_modes *modes, size_t i, double *ratio, double *travel);
+                           size_t i, double *ratio, double *travel);
 
 /* vo_resp_transmissibility: max over harmonic i's grid of |total force to ground| /
  * |applied force| (peak) and the frequency of that maximum (peak_hz). */

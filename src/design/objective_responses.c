@@ -49,9 +49,8 @@ void vo_resp_new_design(vo_responses *d)
 /* --- shock: the shock module's exact modal peaks ----------------------------------- */
 
 vibopt_status vo_resp_shock(vo_responses *d, const vibopt_problem *view, const vibopt_system *s,
-                           const vibopt_modes *modes, size_t i, double *ratio, double *travel)
+                           size_t i, double *ratio, double *travel)
 {
-    (void)modes;
     if (!d->shock)
         return VO_ERR(d, VIBOPT_EARG, "shock workspace not planned");
     vibopt_status st = VIBOPT_OK;

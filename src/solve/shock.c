@@ -757,14 +757,9 @@ static void store_mount(const vibopt_shock *w, const vo_mount *mt, size_t m,
             continue;
         if (mt->travel[a] > 0)
             mp->utilisation[a] = mp->peak_deflection[a] / mt->travel[a];
-        vo_travel t = mt->limits;
-        if (t.lo[a] == 0 && t.hi[a] == 0) {   /* a travel set as one size: symmetric */
-            t.lo[a] = -mt->travel[a];
-            t.hi[a] = mt->travel[a];
-        }
         int hj = 0, hr = 0;
-        double uj = vo_travel_used(&t, a, w->mx[k], &hj);
-        double ur = vo_travel_used(&t, a, w->mn[k], &hr);
+        double uj = vo_travel_used(&mt->limits, a, w->mx[k], &hj);
+        double ur = vo_travel_used(&mt->limits, a, w->mn[k], &hr);
         if (!hr && !hj)
             continue;
         mp->peak_travel_used[a] = (hr && -ur > uj) ? ur : uj;
