@@ -7,12 +7,15 @@ CC          ?= cc
 CLANG       ?= clang
 
 # libvibopt (analysis) needs no PLplot; libvibopt-report (report, plots, study) adds it
-CORE_PKGS   := nlopt lapacke openblas libfyaml
+CORE_PKGS   := nlopt lapacke openblas libfyaml gsl
 LIB_PKGS    := $(CORE_PKGS) plplot
 TEST_PKGS   := cmocka
 DEBIAN_PKGS := pkg-config libnlopt-dev liblapacke-dev libopenblas-dev libfyaml-dev \
                libcmocka-dev libplplot-dev plplot-driver-cairo valgrind \
-               python3 man-db
+               python3 man-db libsundials-dev libgsl-dev libopenmpi-dev openmpi-bin
+# SUNDIALS ships no pkg-config file: its libraries by name (CVODE, dense matrix and solver)
+SUNDIALS_LIBS := -lsundials_cvode -lsundials_sunlinsoldense -lsundials_sunmatrixdense \
+                 -lsundials_nvecserial
 
 WARN     := -std=c11 -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
             -Wmissing-prototypes -Wconversion
@@ -20,8 +23,8 @@ CPPFLAGS_ALL = -D_POSIX_C_SOURCE=200809L -DVIBOPT_BUILD -DVIBOPT_VERSION_STRING=
                -Iinclude -Isrc $(shell $(PKG_CONFIG) --cflags $(LIB_PKGS))
 OPT      ?= -O2 -g
 VIS      := -fvisibility=hidden
-LIBS     = $(shell $(PKG_CONFIG) --libs $(LIB_PKGS)) -lm
-CORE_LIBS = $(shell $(PKG_CONFIG) --libs $(CORE_PKGS)) -lm
+LIBS     = $(shell $(PKG_CONFIG) --libs $(LIB_PKGS)) $(SUNDIALS_LIBS) -lpthread -lm
+CORE_LIBS = $(shell $(PKG_CONFIG) --libs $(CORE_PKGS)) $(SUNDIALS_LIBS) -lpthread -lm
 TLIBS    = $(shell $(PKG_CONFIG) --libs $(TEST_PKGS))
 SAN      := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 
@@ -77,6 +80,10 @@ deps:
 	command -v valgrind >/dev/null 2>&1 || missing="$$missing valgrind"; \
 	command -v python3 >/dev/null 2>&1 || missing="$$missing python3"; \
 	command -v man >/dev/null 2>&1 || missing="$$missing man-db"; \
+	[ -f /usr/include/cvode/cvode.h ] && [ -f /usr/include/sunmatrix/sunmatrix_dense.h ] || \
+	  missing="$$missing libsundials-dev"; \
+	command -v mpicc >/dev/null 2>&1 && command -v mpirun >/dev/null 2>&1 || \
+	  missing="$$missing openmpi"; \
 	ls /usr/lib/*/plplot*/driversd/cairo.so >/dev/null 2>&1 || \
 	  ls /usr/lib/*/plplot*/drivers/cairo.so >/dev/null 2>&1 || missing="$$missing plplot-cairo"; \
 	if [ -n "$$missing" ]; then \
@@ -140,8 +147,8 @@ vibopt: $(CLI_OBJ) $(STATIC_LIBS)
 PC_HEAD = 'prefix=$${pcfiledir}/../..\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\n'
 
 vibopt.pc: Makefile
-	@printf $(PC_HEAD)'Name: vibopt\nDescription: engine-mount layout design (analysis and optimisation)\nVersion: %s\nRequires.private: %s\nLibs: -L$${libdir} -lvibopt\nLibs.private: -lm\nCflags: -I$${includedir}\n' \
-	  '$(VERSION)' '$(CORE_PKGS)' > $@
+	@printf $(PC_HEAD)'Name: vibopt\nDescription: engine-mount layout design (analysis and optimisation)\nVersion: %s\nRequires.private: %s\nLibs: -L$${libdir} -lvibopt\nLibs.private: %s -lpthread -lm\nCflags: -I$${includedir}\n' \
+	  '$(VERSION)' '$(CORE_PKGS)' '$(SUNDIALS_LIBS)' > $@
 
 vibopt-report.pc: Makefile
 	@printf $(PC_HEAD)'Name: vibopt-report\nDescription: engine-mount layout design: reports, plots and trade studies\nVersion: %s\nRequires: vibopt\nRequires.private: plplot\nLibs: -L$${libdir} -lvibopt-report\nCflags: -I$${includedir}\n' \

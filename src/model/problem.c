@@ -52,8 +52,11 @@ void vibopt_problem_free(vibopt_problem *p)
     for (size_t i = 0; i < p->nwarnings; i++)
         free(p->warnings[i]);
     free(p->warnings);
-    for (size_t i = 0; i < p->nmounts; i++)
+    for (size_t i = 0; i < p->nmounts; i++) {
         free(p->mounts[i].name);
+        for (int a = 0; a < 3; a++)
+            vo_law_free(&p->mounts[i].law[a]);
+    }
     free(p->mounts);
     free(p->file);
     free(p->name);

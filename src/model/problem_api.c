@@ -253,8 +253,15 @@ static int copy_lists(vibopt_problem *c, const vibopt_problem *p)
     }
     for (size_t i = 0; i < c->nbodies; i++)
         c->bodies[i].name = dup_str(p->bodies[i].name, &ok);
-    for (size_t i = 0; i < c->nmounts; i++)
+    for (size_t i = 0; i < c->nmounts; i++) {
         c->mounts[i].name = dup_str(p->mounts[i].name, &ok);
+        for (int a = 0; a < 3; a++) {
+            vo_law *L = &c->mounts[i].law[a];
+            const vo_law *o = &p->mounts[i].law[a];
+            L->d = dup_mem(o->d, o->npts * sizeof(double), &ok);
+            L->f = dup_mem(o->f, o->npts * sizeof(double), &ok);
+        }
+    }
     for (size_t i = 0; i < c->nloads; i++)
         c->loads[i].name = dup_str(p->loads[i].name, &ok);
     for (size_t i = 0; i < c->nharmonics; i++)

@@ -10,6 +10,7 @@
 #include "vibopt/terms.h"
 #include "core/error.h"
 #include "model/units.h"
+#include "model/law.h"
 
 #define VO_GROUND ((size_t)-1)   /* mount.to of a body-to-ground mount; "no index" elsewhere */
 #define VO_NONE ((size_t)-1)     /* an index that is not set (a default to be resolved) */
@@ -49,6 +50,9 @@ typedef struct vo_mount {
     double travel[3];     /* m: min(-lo, hi) per axis, for peak |deflection| ratios; 0 = none */
     vo_travel limits;     /* rebound and jounce limits per axis */
     int has_travel;       /* 1: travel was given (by the mount or its part) */
+    vo_law law[3];        /* force-deflection law per axis u v w (README 'Force-deflection
+                           * curves'); LINEAR when no curve was given */
+    int nonlinear;        /* 1: some axis' law is not LINEAR */
     const char *part;     /* catalogue part name, NULL if none (points into vo_design) */
     vo_loc loc;           /* the mount's list item */
 } vo_mount;
