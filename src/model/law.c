@@ -1,5 +1,6 @@
 /* model/law.c: evaluating a mount axis' force-deflection law (contract 6.1). */
 #include <stdlib.h>
+#include <string.h>
 #include "model/law.h"
 
 /* index i of the table segment [d_i, d_i+1] that holds x (end segments extended) */
@@ -71,6 +72,24 @@ double vo_law_force(const vo_law *L, double k, double d, double *tangent)
     if (tangent)
         *tangent = t;
     return f;
+}
+
+int vo_law_copy(vo_law *dst, const vo_law *src)
+{
+    *dst = *src;
+    dst->d = dst->f = NULL;
+    if (!src->npts || !src->d || !src->f)
+        return 1;
+    dst->d = malloc(src->npts * sizeof *dst->d);
+    dst->f = malloc(src->npts * sizeof *dst->f);
+    if (!dst->d || !dst->f) {
+        vo_law_free(dst);
+        dst->kind = VO_LAW_LINEAR;
+        return 0;
+    }
+    memcpy(dst->d, src->d, src->npts * sizeof *dst->d);
+    memcpy(dst->f, src->f, src->npts * sizeof *dst->f);
+    return 1;
 }
 
 void vo_law_free(vo_law *L)

@@ -33,6 +33,10 @@ double vo_law_force(const vo_law *L, double k, double d, double *tangent);
  * snubber's and linear law's k_ref. */
 double vo_law_slope0(const vo_law *L);
 
+/* vo_law_copy: *dst = *src with dst owning copies of the table's points; 0 when out of
+ * memory (dst then owns no points and is LINEAR), else 1. dst must not own points. */
+int vo_law_copy(vo_law *dst, const vo_law *src);
+
 /* vo_law_free: frees a table's points (the law itself is embedded in its mount). */
 void vo_law_free(vo_law *L);
 

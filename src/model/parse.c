@@ -12,7 +12,7 @@
 static const char *const top_keys[] = {"vibopt", "name",      "units",  "gravity",
                                        "bodies", "mounts",    "loads",  "shocks",
                                        "harmonics", "engine", "design", "study",
-                                       NULL};
+                                       "operating_point", NULL};
 
 /* ---- units, version, name ---------------------------------------------------------------- */
 
@@ -222,7 +222,7 @@ static vibopt_status parse_body(vo_pctx *c, struct fy_node *item, size_t i)
 static const char *const mount_keys[] = {"name",      "body",        "to",
                                          "position",  "orientation", "stiffness",
                                          "damping",   "loss_factor", "travel",
-                                         "part",      NULL};
+                                         "part",      "curves",      NULL};
 
 /* body: a body name (default: the only body). */
 static vibopt_status parse_body_ref(vo_pctx *c, struct fy_node *item, size_t *body, int *has)
@@ -260,6 +260,31 @@ static vibopt_status parse_mount_to(vo_pctx *c, struct fy_node *item, vo_mount *
     return VIBOPT_OK;
 }
 
+/* The mount's curves, or else its part's (copied: each mount owns its tables; the part's
+ * k_ref stays the part's rate, so a stiffness the mount writes scales the part's curve). */
+static vibopt_status parse_mount_curves(vo_pctx *c, struct fy_node *item, vo_mount *mt,
+                                        const vo_part *part)
+{
+    int has;
+    VO_TRY(vo_pcurves(c, item, mt->k, mt->law, &has));
+    if (!has && part && part->has_curves) {
+        for (int a = 0; a < 3; a++) {
+            if (part->law[a].kind != VO_LAW_LINEAR && !(mt->k[a] > 0)) {
+                struct fy_node *k, *v = vo_pget(item, "stiffness", &k);
+                vo_ppush_key(c, "stiffness", k);
+                return vo_perr(c, v, "the rate along %c is 0, but part '%s' has a curve on "
+                                     "that axis", "uvw"[a], part->name);
+            }
+            if (!vo_law_copy(&mt->law[a], &part->law[a]))
+                return vo_pnomem(c);
+        }
+    }
+    mt->nonlinear = 0;
+    for (int a = 0; a < 3; a++)
+        mt->nonlinear |= mt->law[a].kind != VO_LAW_LINEAR;
+    return VIBOPT_OK;
+}
+
 /* stiffness, damping and travel, from the mount or else from its catalogue part */
 static vibopt_status parse_mount_props(vo_pctx *c, struct fy_node *item, vo_mount *mt)
 {
@@ -291,6 +316,7 @@ static vibopt_status parse_mount_props(vo_pctx *c, struct fy_node *item, vo_moun
         mt->limits = part->limits;
         mt->has_travel = 1;
     }
+    VO_TRY(parse_mount_curves(c, item, mt, part));
     return vo_pnum(c, item, "loss_factor", VO_Q_NONE, VO_NONNEG, &mt->eta, NULL);
 }
 
@@ -309,12 +335,24 @@ static vibopt_status parse_mount(vo_pctx *c, struct fy_node *item, size_t i)
 
 /* ---- loads ------------------------------------------------------------------------------- */
 
-static const char *const load_keys[] = {"name", "gravity", "body", "force", "moment", "at", NULL};
+static vibopt_status key_err(vo_pctx *c, struct fy_node *item, const char *key, const char *msg);
+
+static const char *const load_keys[] = {"name", "gravity", "body", "force", "moment",
+                                        "crank_torque", "at", NULL};
+
+/* crank_torque: a non-zero moment about the crank axis (its sign says which way). */
+static vibopt_status parse_crank_torque(vo_pctx *c, struct fy_node *item, vo_load *ld, int *has)
+{
+    VO_TRY(vo_pnum(c, item, "crank_torque", VO_Q_MOMENT, 0, &ld->crank_torque, has));
+    if (*has && ld->crank_torque == 0)
+        return key_err(c, item, "crank_torque", "must not be zero (leave the key out)");
+    return VIBOPT_OK;
+}
 
 static vibopt_status parse_load(vo_pctx *c, struct fy_node *item, size_t i)
 {
     vo_load *ld = &c->p->loads[i];
-    int has_f, has_m;
+    int has_f, has_m, has_t;
     ld->loc = vo_pnode_loc(c, item);
     ld->body = VO_NONE;
     VO_TRY(vo_pcheck_keys(c, item, load_keys));
@@ -322,6 +360,7 @@ static vibopt_status parse_load(vo_pctx *c, struct fy_node *item, size_t i)
     VO_TRY(vo_pbool(c, item, "gravity", &ld->gravity, NULL));
     VO_TRY(vo_pvec(c, item, "force", VO_Q_FORCE, 0, 3, ld->force, &has_f));
     VO_TRY(vo_pvec(c, item, "moment", VO_Q_MOMENT, 0, 3, ld->moment, &has_m));
+    VO_TRY(parse_crank_torque(c, item, ld, &has_t));
     VO_TRY(vo_pvec(c, item, "at", VO_Q_LENGTH, 0, 3, ld->at, &ld->has_at));
     if (has_f || has_m) {
         if (c->p->nbodies > 1 && !vo_pget(item, "body", NULL))
@@ -330,8 +369,11 @@ static vibopt_status parse_load(vo_pctx *c, struct fy_node *item, size_t i)
         return parse_body_ref(c, item, &ld->body, NULL);
     }
     struct fy_node *k;
-    vo_pget(item, "body", &k);
-    if (k) {
+    /* a crank torque alone acts on body, else on the engine block's body (resolved once
+     * the whole file is read: resolve_crank_torques) */
+    if (has_t && vo_pget(item, "body", NULL))
+        VO_TRY(parse_body_ref(c, item, &ld->body, NULL));
+    else if (vo_pget(item, "body", &k), k) {
         VO_TRY(parse_body_ref(c, item, &ld->body, NULL));
         vo_ppush_key(c, "body", k);
         return vo_perr(c, k, "a body is given but no force or moment acts on it");
@@ -340,8 +382,43 @@ static vibopt_status parse_load(vo_pctx *c, struct fy_node *item, size_t i)
         vo_ppush_key(c, "at", k);
         return vo_perr(c, k, "'at' is the point of a force, but no force is given");
     }
+    if (has_t)
+        return VIBOPT_OK;
     if (!ld->gravity)
-        return vo_perr(c, item, "a load needs gravity: true and/or a body with force/moment");
+        return vo_perr(c, item, "a load needs gravity: true and/or a body with force, moment "
+                                "or crank_torque");
+    return VIBOPT_OK;
+}
+
+/* Each crank_torque becomes a moment about the engine block's crank axis (default x) on
+ * the load's body (default the engine block's body, default the first body). The engine
+ * block is read after the loads, so this runs once the whole file is read. */
+static void resolve_crank_torques(vibopt_problem *p)
+{
+    for (size_t i = 0; i < p->nloads; i++) {
+        vo_load *ld = &p->loads[i];
+        if (ld->crank_torque == 0)
+            continue;
+        if (ld->body == VO_NONE)
+            ld->body = p->engine.body;
+        for (int j = 0; j < 3; j++)
+            ld->moment[j] += ld->crank_torque * p->engine.crank_axis[j];
+    }
+}
+
+/* operating_point: LOADCASE, the load case whose equilibrium the linear analyses use. */
+static vibopt_status parse_operating_point(vo_pctx *c, struct fy_node *root)
+{
+    vibopt_problem *p = c->p;
+    struct fy_node *k;
+    int has;
+    p->operating_point = VO_NONE;
+    VO_TRY(vo_pref(c, root, "operating_point", "load case", p->loads, p->nloads,
+                   sizeof *p->loads, 0, &p->operating_point, &has));
+    if (has) {
+        vo_pget(root, "operating_point", &k);
+        p->operating_point_loc = vo_pnode_loc(c, k);
+    }
     return VIBOPT_OK;
 }
 
@@ -545,6 +622,7 @@ vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
                     &p->nmounts, parse_mount));
     VO_TRY(vo_plist(c, root, "loads", 0, "load", sizeof *p->loads, (void **)&p->loads,
                     &p->nloads, parse_load));
+    VO_TRY(parse_operating_point(c, root));
     VO_TRY(vo_plist(c, root, "shocks", 0, "shock", sizeof *p->shocks, (void **)&p->shocks,
                     &p->nshocks, parse_shock));
     VO_TRY(vo_plist(c, root, "harmonics", 0, "harmonic", sizeof *p->harmonics,
@@ -554,6 +632,7 @@ vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
         VO_TRY(vo_parse_engine(c, n));
         vo_ppop(c, m);
     }
+    resolve_crank_torques(p);
     if (design_key) {
         vo_pmark m = vo_ppush_key(c, "design", design_key);
         VO_TRY(vo_parse_design(c, design));

@@ -142,7 +142,8 @@ vibopt_status vo_parse_engine(vo_pctx *c, struct fy_node *n)
 
 static const char *const design_keys[] = {"variables",   "catalogue", "objective",
                                           "constraints", "optimizer", NULL};
-static const char *const part_keys[] = {"part", "stiffness", "damping", "travel", NULL};
+static const char *const part_keys[] = {"part", "stiffness", "damping", "travel", "curves",
+                                        NULL};
 
 static vibopt_status parse_part(vo_pctx *c, struct fy_node *item, size_t i)
 {
@@ -156,6 +157,7 @@ static vibopt_status parse_part(vo_pctx *c, struct fy_node *item, size_t i)
         return vo_perr(c, v, "must not be all zero");
     }
     VO_TRY(vo_pvec(c, item, "damping", VO_Q_DAMPING, VO_NONNEG, 3, pt->c, &pt->has_damping));
+    VO_TRY(vo_pcurves(c, item, pt->k, pt->law, &pt->has_curves));
     return vo_ptravel(c, item, &pt->limits, pt->travel, &pt->has_travel);
 }
 

@@ -100,6 +100,11 @@ vibopt_status vo_pbool(vo_pctx *c, struct fy_node *map, const char *key, int *ou
 /* map["travel"]: [u, v, w] (symmetric) or {u: [lo, hi], v: .., w: ..} with lo < 0 < hi;
  * fills t, and sym[a] = min(-lo, hi). */
 vibopt_status vo_ptravel(vo_pctx *c, struct fy_node *map, vo_travel *t, double sym[3], int *has);
+/* map["curves"] of a mount or part (model/parse_curves.c): per axis u v w a table or a
+ * snubber, validated against the axis' rate k[a] (README 'Force-deflection curves'); sets
+ * law[a].k_ref = k[a] on every axis, fills the laws given and sets *has. */
+vibopt_status vo_pcurves(vo_pctx *c, struct fy_node *map, const double k[3], vo_law law[3],
+                         int *has);
 vibopt_status vo_pdir(vo_pctx *c, struct fy_node *map, const char *key, unsigned flags,
                       double dir[3], int *has);
 /* vo_pname: required name map[key] (letters, digits, '.', '_', '-'; not starting with '.';
@@ -131,6 +136,10 @@ vibopt_status vo_plist(vo_pctx *c, struct fy_node *map, const char *key, unsigne
 /* vo_pbands: append the list of frequency pairs [[a, b], ...] at n (a < b, Hz) to
  * *bands (2 per pair) / *nbands. */
 vibopt_status vo_pbands(vo_pctx *c, struct fy_node *n, double **bands, size_t *nbands);
+
+/* vo_pshow: an SI value as a person reads it, in the file's default unit of q ("110 N/mm",
+ * 6 significant digits) into buf; returns buf. */
+const char *vo_pshow(const vo_pctx *c, vo_quantity q, double si, char *buf, size_t len);
 
 /* Out of memory: message and VIBOPT_ENOMEM. */
 vibopt_status vo_pnomem(vo_pctx *c);

@@ -705,13 +705,22 @@ vibopt_status vo_pread_file(const char *path, char **buf, size_t *len, char *err
     return VIBOPT_OK;
 }
 
+const char *vo_pshow(const vo_pctx *c, vo_quantity q, double si, char *buf, size_t len)
+{
+    const char *u = c->units.name[q];
+    snprintf(buf, len, "%.6g%s%s", si / c->units.scale[q], u && u[0] ? " " : "", u ? u : "");
+    return buf;
+}
+
 static vibopt_status travel_axis(vo_pctx *c, struct fy_node *n, vo_travel *t, int a)
 {
     double lh[2];
     VO_TRY(vo_pvec_node(c, n, VO_Q_LENGTH, 0, 2, lh));
+    char lo[64], hi[64];
     if (!(lh[0] < 0 && lh[1] > 0))
         return vo_perr(c, n, "expected [rebound, jounce] with rebound < 0 < jounce, got "
-                       "[%g, %g] m", lh[0], lh[1]);
+                       "[%s, %s]", vo_pshow(c, VO_Q_LENGTH, lh[0], lo, sizeof lo),
+                       vo_pshow(c, VO_Q_LENGTH, lh[1], hi, sizeof hi));
     t->lo[a] = lh[0];
     t->hi[a] = lh[1];
     return VIBOPT_OK;

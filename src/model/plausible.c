@@ -16,6 +16,7 @@
 #define IDLE_MAX 50.0           /* Hz: 3000 rpm; [750, 850] read as Hz gives 850 */
 #define CRUISE_MAX 250.0        /* Hz: 15000 rpm */
 #define RANGE_MAX 1000.0        /* Hz: a harmonic sweep beyond this was written in rpm */
+#define CURVE_REACH_MAX 0.5     /* m: no mount deflects this far; a table in mm read as m */
 
 static vibopt_status warn(vibopt_problem *p, vo_loc at, const char *fmt, ...)
 #if defined(__GNUC__)
@@ -83,6 +84,29 @@ static vibopt_status check_mounts(vibopt_problem *p)
     return VIBOPT_OK;
 }
 
+/* How far a law reaches: its largest |deflection| point or gap edge, m (0 when linear). */
+static double law_reach(const vo_law *L)
+{
+    if (L->kind == VO_LAW_SNUBBER)
+        return fmax(-L->gap_lo, L->gap_hi);
+    if (L->kind == VO_LAW_TABLE)
+        return fmax(-L->d[0], L->d[L->npts - 1]);
+    return 0;
+}
+
+static vibopt_status check_curves(vibopt_problem *p)
+{
+    for (size_t i = 0; i < p->nmounts; i++)
+        for (int a = 0; a < 3; a++) {
+            const vo_law *L = &p->mounts[i].law[a];
+            if (law_reach(L) > CURVE_REACH_MAX)
+                VO_TRY(warn(p, (vo_loc){L->line, L->col}, "mounts[%zu].curves.%c: reaches "
+                            "%.4g m of deflection: bare lengths are metres (for mm add units: "
+                            "{length: mm})", i, "uvw"[a], law_reach(L)));
+        }
+    return VIBOPT_OK;
+}
+
 static vibopt_status check_speeds(vibopt_problem *p)
 {
     const vo_engine *e = &p->engine;
@@ -104,6 +128,7 @@ vibopt_status vo_plausibility(vibopt_problem *p)
 {
     VO_TRY(check_bodies(p));
     VO_TRY(check_mounts(p));
+    VO_TRY(check_curves(p));
     VO_TRY(check_speeds(p));
     if (p->gravity[2] > 0)
         VO_TRY(warn(p, p->gravity_loc, "gravity: points up (+z); z is up in the global frame, "

@@ -14,6 +14,7 @@ vibopt_problem *vibopt_problem_create(void)
         return NULL;
     p->gravity[2] = -9.80665;
     p->engine.crank_axis[0] = 1.0;
+    p->operating_point = VO_NONE;
     vo_units_init(&p->units); /* SI and degrees until a file says otherwise */
     return p;
 }
@@ -26,8 +27,11 @@ static void free_design(vo_design *d)
         free(d->vars[i].signs);
     }
     free(d->vars);
-    for (size_t i = 0; i < d->nparts; i++)
+    for (size_t i = 0; i < d->nparts; i++) {
         free(d->parts[i].name);
+        for (int a = 0; a < 3; a++)
+            vo_law_free(&d->parts[i].law[a]);
+    }
     free(d->parts);
     for (int t = 0; t < VIBOPT_NTERMS; t++)
         free(d->terms[t].dofs);
@@ -99,6 +103,25 @@ vibopt_problem *vo_problem_view(const vibopt_problem *p)
     if (p->nmounts)
         memcpy(v->mounts, p->mounts, p->nmounts * sizeof *v->mounts);
     return v;
+}
+
+void vo_mount_take_part(vo_mount *m, const vo_part *q)
+{
+    memcpy(m->k, q->k, sizeof q->k);
+    if (q->has_damping)
+        memcpy(m->c, q->c, sizeof q->c);
+    if (q->has_travel) {
+        memcpy(m->travel, q->travel, sizeof q->travel);
+        m->limits = q->limits;
+        m->has_travel = 1;
+    }
+    if (q->has_curves) {
+        memcpy(m->law, q->law, sizeof m->law);
+        m->nonlinear = 0;
+        for (int a = 0; a < 3; a++)
+            m->nonlinear |= q->law[a].kind != VO_LAW_LINEAR;
+    }
+    m->part = q->name;
 }
 
 const char *vibopt_errmsg(const vibopt_problem *p) { return p ? p->errmsg : "no problem"; }

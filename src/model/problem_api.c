@@ -125,6 +125,11 @@ static vibopt_status check_value(vibopt_problem *p, size_t m, vibopt_mount_param
     if (what >= VIBOPT_MOUNT_KU && what <= VIBOPT_MOUNT_KW && value == 0) {
         const double *k = p->mounts[m].k;
         size_t i = (size_t)(what - VIBOPT_MOUNT_KU);
+        /* a curve is scaled by new rate / rate as written: 0 would erase it */
+        if (p->mounts[m].law[i].kind != VO_LAW_LINEAR)
+            return VO_ERR(p, VIBOPT_EARG,
+                          "mount '%s': %s: the axis has a force-deflection curve, its rate "
+                          "must stay above 0", mn, pn);
         if (k[(i + 1) % 3] == 0 && k[(i + 2) % 3] == 0)
             return VO_ERR(p, VIBOPT_EARG,
                           "mount '%s': %s: the three stiffnesses must not all be zero", mn, pn);
@@ -305,8 +310,11 @@ static int copy_design(vo_design *d, const vo_design *o)
         v->mounts = dup_mem(ov->mounts, ov->nmounts * sizeof *v->mounts, &ok);
         v->signs = dup_mem(ov->signs, ov->nmounts * sizeof *v->signs, &ok);
     }
-    for (size_t i = 0; i < d->nparts; i++)
+    for (size_t i = 0; i < d->nparts; i++) {
         d->parts[i].name = dup_str(o->parts[i].name, &ok);
+        for (int a = 0; a < 3; a++)
+            ok &= vo_law_copy(&d->parts[i].law[a], &o->parts[i].law[a]);
+    }
     return ok;
 }
 

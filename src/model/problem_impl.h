@@ -63,7 +63,9 @@ typedef struct vo_load {
     int gravity;          /* m g on every body */
     size_t body;          /* VO_NONE when only gravity */
     double force[3];      /* N */
-    double moment[3];     /* N m */
+    double moment[3];     /* N m, crank_torque included */
+    double crank_torque;  /* N m about the engine's crank axis as written (0 = none); the
+                           * reader has added it to moment already */
     double at[3];         /* m, global point of the force */
     int has_at;           /* 0: at the body's COG */
     vo_loc loc;           /* the load's list item */
@@ -161,6 +163,8 @@ typedef struct vo_part {
     double travel[3];     /* m: as vo_mount.travel */
     vo_travel limits;     /* as vo_mount.limits */
     int has_travel;       /* 1: the part gives travel */
+    vo_law law[3];        /* the part's curves (k_ref = the part's rate), owned by the part */
+    int has_curves;       /* 1: the part gives curves: (they replace the mount's) */
 } vo_part;
 
 /* An objective term (README 'Objective terms'), indexed by vibopt_term. */
@@ -258,6 +262,8 @@ struct vibopt_problem {
     vo_harmonic *harmonics;
     vo_engine engine;     /* engine.present 0 when absent */
     vo_design design;     /* design.present 0 when absent */
+    size_t operating_point; /* load case index of operating_point:, VO_NONE when absent */
+    vo_loc operating_point_loc; /* where operating_point: was written */
     vo_study_def *study;  /* the `study:` section, NULL when absent */
     int is_view;          /* 1: only mounts is owned (see vo_problem_view) */
     size_t nwarnings;     /* plausibility warnings of the reader (model/plausible.c) */
@@ -324,6 +330,12 @@ void vo_rotation(const double abc[3], double T[9]);
 
 /* "x" "y" "z" "rx" "ry" "rz". */
 extern const char *const vo_dof_names[6];
+
+/* vo_mount_take_part: what choosing catalogue part q does to mount m (README 'Catalogue'):
+ * q's rates, and its damping, travel and curves where q has them. The curves' tables are
+ * q's, shared, not copied: use it on working copies of mounts that free no tables (the
+ * optimiser's base mounts, a view's mounts), never on a problem's own mounts. */
+void vo_mount_take_part(vo_mount *m, const vo_part *q);
 
 /* A view of p with its own copy of the mounts array (names shared, not owned), for
  * the optimiser to move mounts without touching p. Free with vibopt_problem_free. */
