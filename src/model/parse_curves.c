@@ -130,9 +130,8 @@ static vibopt_status parse_snubber(vo_pctx *c, struct fy_node *n, vo_law *L)
 static vibopt_status parse_axis(vo_pctx *c, struct fy_node *n, vo_law *L, int axis, double k)
 {
     char desc[96];
-    vo_loc at = vo_pnode_loc(c, n);
-    L->line = at.line;
-    L->col = at.col;
+    L->line = c->loc.line; /* the axis' key */
+    L->col = c->loc.col;
     if (!(k > 0))
         return vo_perr(c, n, "stiffness %s is 0: a curve needs the axis' rate at zero "
                              "deflection (its slope at 0)", axis_keys[axis]);
