@@ -317,6 +317,53 @@ static void reader_should_warn_about_a_table_in_mm_read_as_m(void **state)
     vibopt_problem_free(p);
 }
 
+static vibopt_problem *load_file(const char *path)
+{
+    vibopt_problem *p = vibopt_problem_create();
+    assert_non_null(p);
+    if (vibopt_problem_load(p, path) != VIBOPT_OK)
+        fail_msg("%s: %s", path, vibopt_errmsg(p));
+    return p;
+}
+
+/* The examples' real mounts: what the files say reaches the model. */
+static void examples_should_carry_their_curves(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_file("../problems/fwd-pendulum.problem");
+    const vo_mount *rod = &p->mounts[2];
+    assert_int_equal(rod->law[0].kind, VO_LAW_SNUBBER);
+    near(rod->law[0].gap_hi, 0.006, 1e-15, "the rod snubs at 6 mm in push");
+    near(rod->law[0].gap_lo, -0.008, 1e-15, "and 8 mm in pull");
+    assert_int_equal(p->mounts[0].law[2].kind, VO_LAW_TABLE);
+    near(vo_law_slope0(&p->mounts[0].law[2]), p->mounts[0].k[2], 1e-2, "slope at 0");
+    size_t wot = vibopt_problem_find(p, VIBOPT_LOADS, "wot-1st");
+    assert_true(wot != VIBOPT_NOT_FOUND);
+    near(p->loads[wot].moment[1], -2880, 1e-12, "crank torque about y");
+    assert_int_equal(p->operating_point, 0);
+    vibopt_problem_free(p);
+
+    /* the study's real-mounts variant, read from its own text as the study reads it */
+    p = load_file("../problems/engine-study.problem");
+    const vo_variant *v = NULL;
+    for (size_t i = 0; i < p->study->nvariants; i++)
+        if (strcmp(p->study->variants[i].name, "real-mounts") == 0)
+            v = &p->study->variants[i];
+    assert_non_null(v);
+    vibopt_problem *q = vibopt_problem_create();
+    assert_int_equal(vibopt_problem_load_string(q, v->text, v->len, "real-mounts"), VIBOPT_OK);
+    for (size_t m = 0; m < 4; m++) {
+        assert_int_equal(q->mounts[m].law[2].kind, VO_LAW_TABLE);
+        assert_int_equal(q->mounts[m].law[0].kind, VO_LAW_SNUBBER);
+        near(q->mounts[m].limits.lo[2], -0.007, 1e-15, "rebound limit w");
+    }
+    assert_int_equal(q->nloads, 4);
+    near(q->loads[1].moment[0], 900, 1e-12, "crank torque about x");
+    assert_non_null(vo_design_constraint(&q->design, VIBOPT_CONS_TRAVEL));
+    vibopt_problem_free(q);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -331,6 +378,7 @@ int main(void)
         cmocka_unit_test(copy_should_own_its_curves),
         cmocka_unit_test(mount_set_should_keep_the_curve_consistent),
         cmocka_unit_test(reader_should_warn_about_a_table_in_mm_read_as_m),
+        cmocka_unit_test(examples_should_carry_their_curves),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
