@@ -370,7 +370,7 @@ static vibopt_status parse_load(vo_pctx *c, struct fy_node *item, size_t i)
     }
     struct fy_node *k;
     /* a crank torque alone acts on body, else on the engine block's body (resolved once
-     * the whole file is read: resolve_crank_torques) */
+     * the engine block is read: resolve_crank_torques) */
     if (has_t && vo_pget(item, "body", NULL))
         VO_TRY(parse_body_ref(c, item, &ld->body, NULL));
     else if (vo_pget(item, "body", &k), k) {
@@ -391,8 +391,8 @@ static vibopt_status parse_load(vo_pctx *c, struct fy_node *item, size_t i)
 }
 
 /* Each crank_torque becomes a moment about the engine block's crank axis (default x) on
- * the load's body (default the engine block's body, default the first body). The engine
- * block is read after the loads, so this runs once the whole file is read. */
+ * the load's body (default the engine block's body, default the first body). The reader
+ * takes the engine block after the loads, so this runs once it is read. */
 static void resolve_crank_torques(vibopt_problem *p)
 {
     for (size_t i = 0; i < p->nloads; i++) {
