@@ -297,6 +297,28 @@ static void mount_set_should_keep_the_curve_consistent(void **state)
     vibopt_problem_free(p);
 }
 
+/* Choosing a part on a working copy of a mount: its rates, travel and curves (shared). */
+static void taking_a_part_should_replace_rates_travel_and_curves(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_text(curves_text);
+    vo_mount m = p->mounts[0]; /* a working copy: frees nothing */
+    const vo_part *q = &p->design.parts[0];
+    vo_mount_take_part(&m, q);
+    near(m.k[2], 300e3, 0, "the part's rate");
+    assert_true(m.law[2].d == q->law[2].d);
+    assert_int_equal(m.law[0].kind, VO_LAW_LINEAR); /* the part has no snubber on u */
+    assert_true(m.nonlinear);
+    near(m.limits.hi[2], 0.008, 1e-15, "the part's travel");
+    assert_string_equal(m.part, "P1");
+    vo_mount lin = p->mounts[3]; /* a linear mount taking a part without curves keeps none */
+    vo_part plain = *q;
+    plain.has_curves = 0;
+    vo_mount_take_part(&lin, &plain);
+    assert_false(lin.nonlinear);
+    vibopt_problem_free(p);
+}
+
 static void reader_should_warn_about_a_table_in_mm_read_as_m(void **state)
 {
     (void)state;
@@ -377,6 +399,7 @@ int main(void)
         cmocka_unit_test(reader_should_default_the_crank_axis_to_x),
         cmocka_unit_test(copy_should_own_its_curves),
         cmocka_unit_test(mount_set_should_keep_the_curve_consistent),
+        cmocka_unit_test(taking_a_part_should_replace_rates_travel_and_curves),
         cmocka_unit_test(reader_should_warn_about_a_table_in_mm_read_as_m),
         cmocka_unit_test(examples_should_carry_their_curves),
     };
