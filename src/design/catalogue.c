@@ -88,16 +88,7 @@ static void apply_combo(vibopt_optimizer *h, const size_t *group, const size_t *
     memcpy(base, p->mounts, p->nmounts * sizeof *base);
     for (size_t m = 0; m < p->nmounts; m++) {
         size_t g = group[m], pick = (ng <= 8 && ((c >> g) & 1u)) ? 1 : 0;
-        const vo_part *q = &p->design.parts[cand[2 * g + pick]];
-        memcpy(base[m].k, q->k, sizeof q->k);
-        if (q->has_damping)
-            memcpy(base[m].c, q->c, sizeof q->c);
-        if (q->has_travel) {
-            memcpy(base[m].travel, q->travel, sizeof q->travel);
-            base[m].limits = q->limits;
-            base[m].has_travel = 1;
-        }
-        base[m].part = q->name;
+        vo_mount_take_part(&base[m], &p->design.parts[cand[2 * g + pick]]);
     }
     memcpy(x, h->xcont, h->nv * sizeof(double));
     for (size_t i = 0; i < h->nv; i++) {
