@@ -20,7 +20,10 @@ typedef struct vibopt_static_body {
 
 typedef struct vibopt_static_mount {
     double deflection[3];         /* local u v w, m */
-    double force[3];              /* local, -k * deflection, N */
+    double force[3];              /* local, N: minus the law's restoring force f(deflection)
+                                   * (-k * deflection for a linear axis) */
+    double tangent_stiffness[3];  /* N/m: each axis' law's slope df/dd at the equilibrium
+                                   * (k for a linear axis) */
     double travel_used[3];        /* signed share of the travel on the deflected side (README,
                                    * "Travel"): > 0 jounce, < 0 rebound; 0 without travel */
     int has_travel;               /* 1 when the mount has travel limits */
@@ -31,6 +34,8 @@ typedef struct vibopt_static_case {
     double *f;                    /* n generalised loads */
     vibopt_static_body *bodies;
     vibopt_static_mount *mounts;
+    size_t iterations;            /* Newton steps of the nonlinear equilibrium; 0 when every
+                                   * mount is linear (one direct solve) */
 } vibopt_static_case;
 
 typedef struct vibopt_static vibopt_static;
@@ -39,8 +44,13 @@ typedef struct vibopt_static vibopt_static;
 VIBOPT_API vibopt_static *vibopt_static_create(const vibopt_problem *p);
 VIBOPT_API void vibopt_static_free(vibopt_static *w);
 
-/* vibopt_static_run: factor s->K once and solve every load case of p. A singular K
- * gives VIBOPT_ESINGULAR with the free DOFs named in vibopt_static_errmsg. */
+/* vibopt_static_run: every load case of p. With linear mounts s->K is factored once and
+ * each case is K q = F; when a mount has a force-deflection curve each case is the
+ * nonlinear equilibrium sum_p G_p^T f_p(G_p q) = F, by Newton's method from q = 0 (README,
+ * 'Static load cases'; s is then used for its size only). A singular K (the stiffness at
+ * zero deflection) gives VIBOPT_ESINGULAR with the free DOFs named in
+ * vibopt_static_errmsg; a load case whose equilibrium does not converge VIBOPT_ENUMERIC
+ * naming it. */
 VIBOPT_API vibopt_status vibopt_static_run(vibopt_static *w, const vibopt_problem *p,
                                              const vibopt_system *s);
 

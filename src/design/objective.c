@@ -5,6 +5,7 @@
 #include "design/objective_impl.h"
 #include "solve/modal_impl.h"
 #include "solve/assemble_impl.h"
+#include "solve/static_impl.h"
 
 
 #define DEG (VO_PI / 180.0)
@@ -58,6 +59,20 @@ static int alloc_work(vibopt_objective *o)
            o->phi_save && o->bands && o->shock_ratio && o->shock_travel && o->hpeak;
 }
 
+/* The design's operating point (contract 6.2): its equilibrium, warm-started from the last
+ * evaluation's, and the view linearised there, on which the modes and responses run; the
+ * design view itself without an operating point. */
+static vibopt_status linearise(vibopt_objective *o, char *msg)
+{
+    o->lin = o->view;
+    if (!o->op)
+        return VIBOPT_OK;
+    vibopt_status st = vo_operating_run(o->op, o->view, 1, msg, VO_ERRMSG_MAX);
+    if (st == VIBOPT_OK)
+        o->lin = vo_operating_view(o->op);
+    return st;
+}
+
 /* The isolation term's reference: the rms ground force of the design as written, on the
  * same path an evaluation takes (so the term is exactly 1 there). A failure is kept and
  * reported by every evaluation. */
@@ -76,14 +91,16 @@ static void isolation_reference(vibopt_objective *o)
     }
     vo_objective_apply(o, o->x0);
     vo_resp_new_design(o->responses);
-    vibopt_status st = vibopt_system_run(o->sys, o->view);
+    vibopt_status st = linearise(o, o->iso_msg);
     if (st != VIBOPT_OK)
+        ; /* the message names the operating point's load case */
+    else if ((st = vibopt_system_run(o->sys, o->lin)) != VIBOPT_OK)
         vo_set_error(o->iso_msg, st, "assembly of the design as written failed");
     else if ((st = vo_modal_run_fast(o->modal, o->sys)) != VIBOPT_OK)
         vo_set_error(o->iso_msg, st, "%s", vibopt_modal_errmsg(o->modal));
     if (st == VIBOPT_OK) {
         vo_modal_finish(o->modal, o->sys);
-        st = vo_resp_ground_forces(o->responses, o->view, o->sys, vibopt_modal_get(o->modal),
+        st = vo_resp_ground_forces(o->responses, o->lin, o->sys, vibopt_modal_get(o->modal),
                                   o->iso_harm, &o->iso_ref, NULL);
         if (st != VIBOPT_OK)
             vo_set_error(o->iso_msg, st, "%s", vo_resp_errmsg(o->responses));
@@ -113,8 +130,11 @@ vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
     for (size_t i = 0; i < o->nvars; i++)
         o->x0[i] = p->design.vars[i].initial;
     o->view = vo_problem_view(p);
+    o->lin = o->view;
     o->sys = o->view ? vibopt_system_create(o->view) : NULL;
     if (!o->sys || vibopt_system_run(o->sys, o->view) != VIBOPT_OK)
+        goto fail;
+    if (p->operating_point != VO_NONE && !(o->op = vo_operating_create(p)))
         goto fail;
     o->modal = vibopt_modal_create(o->sys);
     o->stat = vibopt_static_create(o->view);
@@ -122,6 +142,11 @@ vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
                                              : NULL;
     if (!o->modal || !o->stat || ((o->need_shock || o->need_harm) && !o->responses))
         goto fail;
+    /* designs follow each other closely: each nonlinear load case starts from its last
+     * equilibrium (a converged one takes no Newton step) */
+    vo_static_set_warm(o->stat, 1);
+    if (o->op)
+        vo_resp_set_operating(o->responses, vo_operating_deflection(o->op));
     isolation_reference(o);
     o->res.g = o->g;
     o->res.ng = o->ng;
@@ -138,6 +163,7 @@ void vibopt_objective_free(vibopt_objective *o)
     if (!o)
         return;
     vo_resp_free(o->responses);
+    vo_operating_free(o->op);
     vibopt_static_free(o->stat);
     vibopt_modal_free(o->modal);
     vibopt_system_free(o->sys);
@@ -226,7 +252,7 @@ static vibopt_status shock_terms(vibopt_objective *o)
         if (!in_term && !in_cons)
             continue;
         double *ratio = o->shock_ratio + 3 * o->nm * s;
-        vibopt_status st = vo_resp_shock(o->responses, o->view, o->sys, s, ratio,
+        vibopt_status st = vo_resp_shock(o->responses, o->lin, o->sys, s, ratio,
                                          o->shock_travel + 3 * o->nm * s);
         if (st != VIBOPT_OK)
             return VO_ERR(o, st, "shock %s: %s", o->p->shocks[s].name, vo_resp_errmsg(o->responses));
@@ -250,7 +276,7 @@ static vibopt_status transmissibility_term(vibopt_objective *o, const vibopt_mod
         if (th != VO_NONE && th != h)
             continue;
         double peak, hz;
-        vibopt_status st = vo_resp_transmissibility(o->responses, o->view, o->sys, m, h, &peak, &hz);
+        vibopt_status st = vo_resp_transmissibility(o->responses, o->lin, o->sys, m, h, &peak, &hz);
         if (st != VIBOPT_OK)
             return VO_ERR(o, st, "harmonic %s: %s", o->p->harmonics[h].name,
                           vo_resp_errmsg(o->responses));
@@ -275,7 +301,7 @@ static vibopt_status ground_force_terms(vibopt_objective *o, const vibopt_modes 
         if (!iso && !cons)
             continue;
         double rms, *peak = cons ? o->hpeak + 3 * o->nm * h : NULL;
-        vibopt_status st = vo_resp_ground_forces(o->responses, o->view, o->sys, m, h, &rms, peak);
+        vibopt_status st = vo_resp_ground_forces(o->responses, o->lin, o->sys, m, h, &rms, peak);
         if (st != VIBOPT_OK)
             return VO_ERR(o, st, "harmonic %s: %s", o->p->harmonics[h].name,
                           vo_resp_errmsg(o->responses));
@@ -309,13 +335,13 @@ static void modal_static_terms(vibopt_objective *o, const vibopt_modes *m)
     double *t = o->res.terms;
     const vo_term *dec = &d->terms[VIBOPT_TERM_DECOUPLING];
     t[VIBOPT_TERM_DECOUPLING] = vo_term_decoupling(m, dec->dofs, dec->ndofs);
-    t[VIBOPT_TERM_CENTER_OF_STIFFNESS] = vo_term_center_of_stiffness(o->view);
+    t[VIBOPT_TERM_CENTER_OF_STIFFNESS] = vo_term_center_of_stiffness(o->lin);
     t[VIBOPT_TERM_FREQUENCY_PLACEMENT] = vo_term_frequency_placement(m, o->bands, o->nbands);
     size_t load = d->terms[VIBOPT_TERM_TILT].load;
     t[VIBOPT_TERM_TILT] = (o->need_static && load < o->p->nloads)
                           ? vo_max_tilt(o->view, vibopt_static_get(o->stat, load)) / DEG
                           : 0;
-    t[VIBOPT_TERM_TRA_ALIGNMENT] = vo_term_tra_alignment(o->view, m, &o->res.tra);
+    t[VIBOPT_TERM_TRA_ALIGNMENT] = vo_term_tra_alignment(o->lin, m, &o->res.tra);
 }
 
 static void finish_result(vibopt_objective *o)
@@ -340,8 +366,12 @@ vibopt_status vibopt_objective_run(vibopt_objective *o, const double *x)
     vo_objective_apply(o, x ? x : o->x0);
     vo_resp_new_design(o->responses);
     o->nevals++;
-    vibopt_status st = vibopt_system_run(o->sys, o->view);
+    /* the operating point first: the modes and responses are linearised there, the
+     * statics keep the full (nonlinear) design */
+    vibopt_status st = linearise(o, o->errmsg);
     if (st != VIBOPT_OK)
+        ; /* the message names the operating point's load case */
+    else if ((st = vibopt_system_run(o->sys, o->lin)) != VIBOPT_OK)
         VO_ERR(o, st, "assembly of the design failed");
     else if ((st = vo_modal_run_fast(o->modal, o->sys)) != VIBOPT_OK)
         VO_ERR(o, st, "%s", vibopt_modal_errmsg(o->modal));
@@ -504,7 +534,10 @@ vibopt_status vibopt_objective_gradient(vibopt_objective *o, const double *x, co
     vibopt_status st2 = vibopt_objective_run(o, x);
     if (st != VIBOPT_OK || st2 != VIBOPT_OK)
         return st != VIBOPT_OK ? st : st2;
-    frequency_rows(o, x, free, dg);
+    /* the analytic rows differentiate K of the design's rates; about an operating point K
+     * also moves with the equilibrium, so the central differences stay there */
+    if (!o->op)
+        frequency_rows(o, x, free, dg);
     vo_objective_apply(o, x);
     return VIBOPT_OK;
 }

@@ -9,6 +9,7 @@
 #include "vibopt/assemble.h"
 #include "vibopt/modal.h"
 #include "vibopt/static.h"
+#include "solve/operating.h"
 
 /* Shock and harmonic analyses as the objective needs them (objective_responses.c): planned
  * once, evaluated per design without allocating. */
@@ -43,6 +44,10 @@ vibopt_status vo_resp_transmissibility(vo_responses *d, const vibopt_problem *vi
 vibopt_status vo_resp_ground_forces(vo_responses *d, const vibopt_problem *view,
                                    const vibopt_system *s, const vibopt_modes *modes, size_t i,
                                    double *rms, double *peak);
+
+/* vo_resp_set_operating: measure the shocks' travel on the total deflection, d_op (3 per
+ * mount, borrowed; it must stay valid) plus the dynamic one; NULL: the dynamic one alone. */
+void vo_resp_set_operating(vo_responses *d, const double *d_op);
 
 /* Last error message of d (owned by d). */
 const char *vo_resp_errmsg(const vo_responses *d);
@@ -79,6 +84,9 @@ struct vibopt_objective {
     double *phi_save;           /* modes used by the analytic frequency sensitivities */
     vibopt_check *checks;
     vibopt_objective_result res;
+    vo_operating *op;           /* the operating point's equilibrium and linearised view
+                                 * (contract 6.2); NULL without operating_point: */
+    const vibopt_problem *lin;  /* what the modes and responses run on: view, or op's view */
     size_t nevals;              /* evaluations since creation (gradients count theirs) */
     char errmsg[VO_ERRMSG_MAX];
 };

@@ -10,6 +10,7 @@ struct vo_responses {
     vibopt_shock *shock;
     unsigned long design, planned_design; /* the shock plan is made once per design */
     vibopt_harmonic *harm;
+    const double *d_op;   /* the operating point's mount deflections, NULL without one */
     char errmsg[VO_ERRMSG_MAX];
 };
 
@@ -40,6 +41,12 @@ void vo_resp_free(vo_responses *d)
 
 const char *vo_resp_errmsg(const vo_responses *d) { return d ? d->errmsg : "no workspace"; }
 
+void vo_resp_set_operating(vo_responses *d, const double *d_op)
+{
+    if (d)
+        d->d_op = d_op;
+}
+
 void vo_resp_new_design(vo_responses *d)
 {
     if (d)
@@ -61,6 +68,8 @@ vibopt_status vo_resp_shock(vo_responses *d, const vibopt_problem *view, const v
     }
     if ((st = vibopt_shock_run(d->shock, view, i)) != VIBOPT_OK)
         return VO_ERR(d, st, "%s", vibopt_shock_errmsg(d->shock));
+    if (d->d_op) /* d's own result (the getter's const guards it from the writers) */
+        vo_operating_shock_travel(view, d->d_op, (vibopt_shock_result *)vibopt_shock_get(d->shock, i));
     const vibopt_shock_result *r = vibopt_shock_get(d->shock, i);
     for (size_t m = 0; m < view->nmounts; m++) {
         const vo_mount *mt = &view->mounts[m];

@@ -14,6 +14,7 @@ vibopt_problem *vibopt_problem_create(void)
         return NULL;
     p->gravity[2] = -9.80665;
     p->engine.crank_axis[0] = 1.0;
+    p->operating_point = VO_NONE;
     vo_units_init(&p->units); /* SI and degrees until a file says otherwise */
     return p;
 }

@@ -258,6 +258,8 @@ struct vibopt_problem {
     vo_harmonic *harmonics;
     vo_engine engine;     /* engine.present 0 when absent */
     vo_design design;     /* design.present 0 when absent */
+    size_t operating_point; /* load case index of operating_point:, VO_NONE when absent */
+    vo_loc operating_point_loc; /* where operating_point: was written */
     vo_study_def *study;  /* the `study:` section, NULL when absent */
     int is_view;          /* 1: only mounts is owned (see vo_problem_view) */
     size_t nwarnings;     /* plausibility warnings of the reader (model/plausible.c) */

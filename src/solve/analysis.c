@@ -12,7 +12,7 @@ vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p)
     vibopt_analysis *a = calloc(1, sizeof *a);
     if (!a)
         return NULL;
-    a->p = p;
+    a->p = a->lin = p;
     a->select = VIBOPT_ANALYSIS_ALL;
     a->sys = vibopt_system_create(p);
     a->stat = vibopt_static_create(p);
@@ -20,6 +20,8 @@ vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p)
     a->shock = vibopt_shock_create(p);
     a->harm = vibopt_harmonic_create(p);
     if (!a->sys || !a->stat || !a->centres || !a->shock || !a->harm)
+        goto fail;
+    if (p->operating_point != VO_NONE && !(a->op = vo_operating_create(p)))
         goto fail;
     /* M is fixed by the bodies, so the modal plan (Cholesky of M) is made once here */
     if (vibopt_system_run(a->sys, p) != VIBOPT_OK)
@@ -42,6 +44,7 @@ void vibopt_analysis_free(vibopt_analysis *a)
     vibopt_static_free(a->stat);
     vibopt_shock_free(a->shock);
     vibopt_harmonic_free(a->harm);
+    vo_operating_free(a->op);
     free(a->centres);
     free(a);
 }
@@ -103,10 +106,16 @@ static vibopt_status run_shocks(vibopt_analysis *a, const vibopt_problem *p)
     if (p->nshocks) {
         if ((st = vibopt_shock_plan(a->shock, p, a->sys)) != VIBOPT_OK)
             return VO_ERR(a, st, "shock analysis: %s", vibopt_shock_errmsg(a->shock));
-        for (size_t i = 0; i < p->nshocks; i++)
+        for (size_t i = 0; i < p->nshocks; i++) {
             if ((st = vibopt_shock_run(a->shock, p, i)) != VIBOPT_OK)
                 return VO_ERR(a, st, "shock '%s': %s", p->shocks[i].name,
                               vibopt_shock_errmsg(a->shock));
+            /* about an operating point the travel is that of the total deflection; the
+             * result is a's own (the getter's const protects it from the writers) */
+            if (a->op)
+                vo_operating_shock_travel(p, vo_operating_deflection(a->op),
+                                          (vibopt_shock_result *)vibopt_shock_get(a->shock, i));
+        }
     }
     a->valid |= VIBOPT_ANALYSIS_SHOCK;
     return VIBOPT_OK;
@@ -135,10 +144,24 @@ static vibopt_status run_responses(vibopt_analysis *a, const vibopt_problem *p)
     return st;
 }
 
+/* The operating point's equilibrium of p (statics keep the full problem) and the system
+ * linearised there, on which every other analysis runs. */
+static vibopt_status run_operating_point(vibopt_analysis *a, const vibopt_problem *p)
+{
+    char msg[VO_ERRMSG_MAX];
+    vibopt_status st = vo_operating_run(a->op, p, 0, msg, sizeof msg);
+    if (st != VIBOPT_OK)
+        return VO_ERR(a, st, "%s", msg);
+    a->lin = vo_operating_view(a->op);
+    if ((st = vibopt_system_run(a->sys, a->lin)) != VIBOPT_OK)
+        return VO_ERR(a, st, "assembly at the operating point failed");
+    return VIBOPT_OK;
+}
+
 vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p)
 {
     vibopt_status st;
-    a->p = p;
+    a->p = a->lin = p;
     a->nwarnings = 0;
     a->valid = 0;
     a->has_tra = 0;
@@ -152,18 +175,21 @@ vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p)
             return VO_ERR(a, st, "%s", vibopt_static_errmsg(a->stat));
         a->valid |= VIBOPT_ANALYSIS_STATIC;
     }
+    if (a->op && (st = run_operating_point(a, p)) != VIBOPT_OK)
+        return st;
+    const vibopt_problem *lp = a->lin;
     if (a->select & ~(unsigned)VIBOPT_ANALYSIS_STATIC) {
         if ((st = vibopt_modal_run(a->modal, a->sys)) != VIBOPT_OK)
             return VO_ERR(a, st, "%s", vibopt_modal_errmsg(a->modal));
         a->valid |= VIBOPT_ANALYSIS_MODES;
-        check_soft_modes(a, p);
+        check_soft_modes(a, lp);
     }
-    run_stiffness_centres(a, p);
-    a->has_tra = p->engine.present && (a->valid & VIBOPT_ANALYSIS_MODES) &&
-                 vibopt_tra_compute(p, p->engine.body,
+    run_stiffness_centres(a, lp);
+    a->has_tra = lp->engine.present && (a->valid & VIBOPT_ANALYSIS_MODES) &&
+                 vibopt_tra_compute(lp, lp->engine.body,
                                                          vibopt_modal_get(a->modal),
                                                          &a->tra) == VIBOPT_OK;
-    return run_responses(a, p);
+    return run_responses(a, lp);
 }
 
 const vibopt_system *vibopt_analysis_system(const vibopt_analysis *a) { return a->sys; }

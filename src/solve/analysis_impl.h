@@ -5,11 +5,16 @@
 #include "vibopt/analysis.h"
 #include "vibopt/tra.h"
 #include "model/problem_impl.h"
+#include "solve/operating.h"
 
 #define VO_MAX_WARNINGS 16
 
 struct vibopt_analysis {
     const vibopt_problem *p;     /* the design analysed last */
+    const vibopt_problem *lin;   /* what the linear analyses (modes, centres of stiffness,
+                                  * TRA, shocks, harmonics) ran on: p, or the operating
+                                  * point's linearised view (contract 6.2) */
+    vo_operating *op;            /* the operating point's workspace; NULL without one */
     vibopt_system *sys;
     vibopt_modal *modal;
     vibopt_static *stat;

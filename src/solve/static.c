@@ -1,4 +1,5 @@
-/* solve/static.c: K q = F for every load case, with per-body tilt and per-mount deflection. */
+/* solve/static.c: every load case's equilibrium (K q = F, or Newton's method on the mounts'
+ * force-deflection laws), with per-body tilt and per-mount deflection, force and rates. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -6,6 +7,9 @@
 #include <lapacke.h>
 #include "vibopt/static.h"
 #include "solve/assemble_impl.h"
+#include "solve/internal.h"
+#include "solve/newton.h"
+#include "solve/static_impl.h"
 
 /* Farthest centre of rotation reported, in units of the body's RMS mount distance. */
 #define VO_CENTER_OF_ROTATION_MAX 1000.0
@@ -21,6 +25,11 @@ struct vibopt_static {
     double *cwork;              /* 3n: norm and condition estimate (dlansy, dpocon) */
     lapack_int *iwork;          /* n: dpocon */
     double rcond;               /* reciprocal condition number of K, last solve */
+    double *K0;                 /* n x n: K at zero deflection (nonlinear mounts) */
+    double *fint;               /* n: scratch of the internal force */
+    vo_newton *newton;          /* the nonlinear equilibrium's workspace */
+    int warm;                   /* 1: Newton starts from each case's last solution */
+    int *have_q;                /* per case: cases[i].q is a converged equilibrium */
     vibopt_static_case *cases;
     char errmsg[VO_ERRMSG_MAX];
 };
@@ -38,7 +47,11 @@ vibopt_static *vibopt_static_create(const vibopt_problem *p)
     w->Kf = malloc(w->n * w->n * sizeof(double));
     w->rhs = calloc(w->n * nc, sizeof(double));
     w->cases = calloc(nc, sizeof *w->cases);
-    if (!w->Kf || !w->rhs || !w->cases)
+    w->K0 = malloc((w->n ? w->n * w->n : 1) * sizeof(double));
+    w->fint = malloc((w->n ? w->n : 1) * sizeof(double));
+    w->have_q = calloc(nc, sizeof *w->have_q);
+    w->newton = vo_newton_create(p);
+    if (!w->Kf || !w->rhs || !w->cases || !w->K0 || !w->fint || !w->have_q || !w->newton)
         goto fail;
     /* planned here so that a singular trial design in the optimiser allocates nothing */
     double q = 0;
@@ -78,6 +91,10 @@ void vibopt_static_free(vibopt_static *w)
         free(w->cases[i].mounts);
     }
     free(w->cases);
+    free(w->K0);
+    free(w->fint);
+    free(w->have_q);
+    vo_newton_free(w->newton);
     free(w->Kf);
     free(w->rhs);
     free(w->ev);
@@ -87,7 +104,14 @@ void vibopt_static_free(vibopt_static *w)
     free(w);
 }
 
-static void load_vector(const vibopt_problem *p, const vo_load *L, double *F)
+void vo_static_set_warm(vibopt_static *w, int on) { w->warm = on != 0; }
+
+void vo_static_set_max_iter(vibopt_static *w, size_t max_iter)
+{
+    vo_newton_set_max_iter(w->newton, max_iter);
+}
+
+void vo_static_load_vector(const vibopt_problem *p, const vo_load *L, double *F)
 {
     size_t n = 6 * p->nbodies;
     memset(F, 0, n * sizeof(double));
@@ -102,12 +126,11 @@ static void load_vector(const vibopt_problem *p, const vo_load *L, double *F)
 }
 
 /* Name the DOFs in the near-null space of K: the eigenvectors of tiny eigenvalues. */
-static vibopt_status singular_error(vibopt_static *w, const vibopt_problem *p,
-                                    const vibopt_system *s)
+static vibopt_status singular_error(vibopt_static *w, const vibopt_problem *p, const double *K)
 {
     size_t n = w->n;
     double *A = w->Kf, *ev = w->ev; /* the failed factor's buffer is free again */
-    memcpy(A, s->K, n * n * sizeof(double));
+    memcpy(A, K, n * n * sizeof(double));
     char list[512] = "";
     size_t len = 0;
     if (LAPACKE_dsyev_work(LAPACK_COL_MAJOR, 'V', 'L', (lapack_int)n, A, (lapack_int)n, ev,
@@ -172,28 +195,62 @@ static void body_result(const vibopt_problem *p, size_t b, const double *q,
         r->center_of_rotation[i] = p->bodies[b].cog[i] + d[i];
 }
 
-vibopt_status vibopt_static_run(vibopt_static *w, const vibopt_problem *p,
-                                  const vibopt_system *s)
+/* Factor K into w->Kf and refuse a singular or meaningless one (README, "Static load
+ * cases"): a factor that exists can still give astronomically large deflections. */
+static vibopt_status factor_checked(vibopt_static *w, const vibopt_problem *p, const double *K)
 {
     size_t n = w->n;
-    if (n != s->n || w->ncases != p->nloads)
-        return VO_ERR(w, VIBOPT_EARG, "static workspace does not match the problem");
-    memcpy(w->Kf, s->K, n * n * sizeof(double));
     lapack_int ln = (lapack_int)n;
+    memcpy(w->Kf, K, n * n * sizeof(double));
     w->rcond = 0;
     if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', ln, w->Kf, ln) != 0)
-        return singular_error(w, p, s);
-    /* a factor that exists can still give astronomically large deflections: refuse a K
-     * whose condition makes the solution meaningless (README, "Static load cases") */
-    double anorm = LAPACKE_dlansy_work(LAPACK_COL_MAJOR, '1', 'L', ln, s->K, ln, w->cwork);
+        return singular_error(w, p, K);
+    double anorm = LAPACKE_dlansy_work(LAPACK_COL_MAJOR, '1', 'L', ln, K, ln, w->cwork);
     if (LAPACKE_dpocon_work(LAPACK_COL_MAJOR, 'L', ln, w->Kf, ln, anorm, &w->rcond, w->cwork,
                             w->iwork) != 0 ||
         !(w->rcond >= VO_STATIC_RCOND_MIN))
-        return singular_error(w, p, s);
-    if (w->ncases == 0)
-        return VIBOPT_OK;
+        return singular_error(w, p, K);
+    return VIBOPT_OK;
+}
+
+/* Bodies and mounts of a solved case: the laws' forces and slopes at the deflection. */
+static void case_result(const vibopt_problem *p, vibopt_static_case *c)
+{
+    for (size_t b = 0; b < p->nbodies; b++)
+        body_result(p, b, c->q, &c->bodies[b]);
+    for (size_t m = 0; m < p->nmounts; m++) {
+        vibopt_static_mount *r = &c->mounts[m];
+        const vo_mount *mt = &p->mounts[m];
+        vo_mount_local(p, mt, c->q, r->deflection);
+        r->has_travel = mt->has_travel;
+        for (int k = 0; k < 3; k++) {
+            int has;
+            /* a linear law gives k d, so this is exactly -k * d there */
+            r->force[k] = -vo_law_force(&mt->law[k], mt->k[k], r->deflection[k],
+                                        &r->tangent_stiffness[k]);
+            r->travel_used[k] = vo_travel_used(&mt->limits, k, r->deflection[k], &has);
+        }
+    }
+}
+
+static int any_nonlinear(const vibopt_problem *p)
+{
+    for (size_t m = 0; m < p->nmounts; m++)
+        if (p->mounts[m].nonlinear)
+            return 1;
+    return 0;
+}
+
+/* Linear mounts: one factor of K, every case by back substitution. */
+static vibopt_status run_linear(vibopt_static *w, const vibopt_problem *p, const vibopt_system *s)
+{
+    size_t n = w->n;
+    lapack_int ln = (lapack_int)n;
+    vibopt_status st = factor_checked(w, p, s->K);
+    if (st != VIBOPT_OK || w->ncases == 0)
+        return st;
     for (size_t i = 0; i < w->ncases; i++) {
-        load_vector(p, &p->loads[i], w->cases[i].f);
+        vo_static_load_vector(p, &p->loads[i], w->cases[i].f);
         memcpy(w->rhs + i * n, w->cases[i].f, n * sizeof(double));
     }
     if (LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'L', ln, (lapack_int)w->ncases, w->Kf, ln, w->rhs,
@@ -202,20 +259,45 @@ vibopt_status vibopt_static_run(vibopt_static *w, const vibopt_problem *p,
     for (size_t i = 0; i < w->ncases; i++) {
         vibopt_static_case *c = &w->cases[i];
         memcpy(c->q, w->rhs + i * n, n * sizeof(double));
-        for (size_t b = 0; b < p->nbodies; b++)
-            body_result(p, b, c->q, &c->bodies[b]);
-        for (size_t m = 0; m < p->nmounts; m++) {
-            vibopt_static_mount *r = &c->mounts[m];
-            vo_mount_local(p, &p->mounts[m], c->q, r->deflection);
-            r->has_travel = p->mounts[m].has_travel;
-            for (int k = 0; k < 3; k++) {
-                int has;
-                r->force[k] = -p->mounts[m].k[k] * r->deflection[k];
-                r->travel_used[k] = vo_travel_used(&p->mounts[m].limits, k, r->deflection[k], &has);
-            }
-        }
+        c->iterations = 0;
+        case_result(p, c);
     }
     return VIBOPT_OK;
+}
+
+/* Nonlinear mounts: K at zero deflection is checked as the linear path checks it (the free
+ * DOFs of a singular one are named), then each case is Newton's equilibrium. */
+static vibopt_status run_nonlinear(vibopt_static *w, const vibopt_problem *p)
+{
+    size_t n = w->n;
+    memset(w->rhs, 0, n * sizeof(double));
+    vo_internal_force(p, w->rhs, w->fint, w->K0, NULL, NULL);
+    vibopt_status st = factor_checked(w, p, w->K0);
+    if (st != VIBOPT_OK)
+        return st;
+    for (size_t i = 0; i < w->ncases; i++) {
+        vibopt_static_case *c = &w->cases[i];
+        vo_static_load_vector(p, &p->loads[i], c->f);
+        if (!(w->warm && w->have_q[i]))
+            memset(c->q, 0, n * sizeof(double));
+        w->have_q[i] = 0;
+        char msg[VO_ERRMSG_MAX / 2];
+        st = vo_newton_solve(w->newton, p, c->f, c->q, &c->iterations, msg, sizeof msg);
+        if (st != VIBOPT_OK)
+            return VO_ERR(w, st, "load case '%s': %s", p->loads[i].name, msg);
+        w->have_q[i] = 1;
+        case_result(p, c);
+    }
+    return VIBOPT_OK;
+}
+
+vibopt_status vibopt_static_run(vibopt_static *w, const vibopt_problem *p,
+                                  const vibopt_system *s)
+{
+    if (w->n != s->n || w->n != 6 * p->nbodies || w->ncases != p->nloads ||
+        w->nmounts != p->nmounts)
+        return VO_ERR(w, VIBOPT_EARG, "static workspace does not match the problem");
+    return any_nonlinear(p) ? run_nonlinear(w, p) : run_linear(w, p, s);
 }
 
 const vibopt_static_case *vibopt_static_get(const vibopt_static *w, size_t i)

@@ -1,0 +1,137 @@
+/* solve/operating.c: a load case's equilibrium and the problem linearised about it. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "solve/assemble_impl.h"
+#include "solve/newton.h"
+#include "solve/operating.h"
+#include "solve/static_impl.h"
+
+struct vo_operating {
+    size_t n, nm;
+    vo_newton *newton;
+    vibopt_problem *view;   /* the linearised problem (owns only its mounts) */
+    double *F;              /* n: the operating load case's load */
+    double *q;              /* n: its equilibrium */
+    double *d;              /* 3 nm: local deflections there */
+    int have_q;             /* q is a converged equilibrium (warm starts) */
+    size_t iterations;
+};
+
+vo_operating *vo_operating_create(const vibopt_problem *p)
+{
+    vo_operating *op = calloc(1, sizeof *op);
+    if (!op)
+        return NULL;
+    op->n = 6 * p->nbodies;
+    op->nm = p->nmounts;
+    op->newton = vo_newton_create(p);
+    op->view = vo_problem_view(p);
+    op->F = calloc(op->n ? op->n : 1, sizeof(double));
+    op->q = calloc(op->n ? op->n : 1, sizeof(double));
+    op->d = calloc(3 * (op->nm ? op->nm : 1), sizeof(double));
+    if (!op->newton || !op->view || !op->F || !op->q || !op->d) {
+        vo_operating_free(op);
+        return NULL;
+    }
+    return op;
+}
+
+void vo_operating_free(vo_operating *op)
+{
+    if (!op)
+        return;
+    vo_newton_free(op->newton);
+    vibopt_problem_free(op->view);
+    free(op->F);
+    free(op->q);
+    free(op->d);
+    free(op);
+}
+
+/* The view: p's header and mounts, each axis at its tangent rate with a linear law (the
+ * view IS the linearised system: a table left in it would be scaled by k / k_ref again). */
+static void linearise(vo_operating *op, const vibopt_problem *p)
+{
+    vibopt_problem *v = op->view;
+    vo_mount *mounts = v->mounts;
+    memcpy(v, p, sizeof *v);
+    v->is_view = 1;
+    v->errmsg[0] = '\0';
+    v->mounts = mounts;
+    memcpy(mounts, p->mounts, op->nm * sizeof *mounts);
+    for (size_t m = 0; m < op->nm; m++) {
+        vo_mount *mt = &mounts[m];
+        vo_mount_local(p, &p->mounts[m], op->q, op->d + 3 * m);
+        for (int a = 0; a < 3; a++) {
+            double t;
+            vo_law_force(&p->mounts[m].law[a], p->mounts[m].k[a], op->d[3 * m + (size_t)a], &t);
+            vo_law lin = {0};
+            lin.kind = VO_LAW_LINEAR;
+            lin.k_ref = t;
+            mt->k[a] = t;
+            mt->law[a] = lin;
+        }
+        mt->nonlinear = 0;
+    }
+}
+
+vibopt_status vo_operating_run(vo_operating *op, const vibopt_problem *p, int warm, char *msg,
+                               size_t len)
+{
+    size_t lc = p->operating_point;
+    if (lc >= p->nloads || 6 * p->nbodies != op->n || p->nmounts != op->nm) {
+        snprintf(msg, len, "operating point: no such load case or a workspace of another size");
+        return VIBOPT_EARG;
+    }
+    vo_static_load_vector(p, &p->loads[lc], op->F);
+    if (!(warm && op->have_q))
+        memset(op->q, 0, op->n * sizeof(double));
+    op->have_q = 0;
+    char why[VO_ERRMSG_MAX / 2];
+    vibopt_status st = vo_newton_solve(op->newton, p, op->F, op->q, &op->iterations, why,
+                                       sizeof why);
+    if (st != VIBOPT_OK) {
+        snprintf(msg, len, "operating point '%s': %s", p->loads[lc].name, why);
+        return st;
+    }
+    op->have_q = 1;
+    linearise(op, p);
+    return VIBOPT_OK;
+}
+
+const vibopt_problem *vo_operating_view(const vo_operating *op) { return op->view; }
+const double *vo_operating_q(const vo_operating *op) { return op->q; }
+const double *vo_operating_deflection(const vo_operating *op) { return op->d; }
+size_t vo_operating_iterations(const vo_operating *op) { return op->iterations; }
+
+/* The signed utilisation on the side reached, the larger in size of the two extremes
+ * (jounce on a tie), as the shock module reports it. */
+static double side_reached(const vo_travel *lim, int a, double hi, double lo)
+{
+    int hj = 0, hr = 0;
+    double uj = vo_travel_used(lim, a, hi, &hj);
+    double ur = vo_travel_used(lim, a, lo, &hr);
+    if (!hj)
+        return hr ? ur : 0;
+    return (hr && fabs(ur) > fabs(uj)) ? ur : uj;
+}
+
+void vo_operating_shock_travel(const vibopt_problem *p, const double *d_op,
+                               vibopt_shock_result *r)
+{
+    r->max_travel_used = 0;
+    for (size_t m = 0; m < r->nmounts && m < p->nmounts; m++) {
+        vibopt_shock_mount_peak *mp = &r->mounts[m];
+        const vo_mount *mt = &p->mounts[m];
+        for (int a = 0; a < 3; a++) {
+            if (!mt->has_travel)
+                continue;
+            double d0 = d_op[3 * m + (size_t)a];
+            mp->peak_travel_used[a] = side_reached(&mt->limits, a, d0 + mp->max_deflection[a],
+                                                   d0 + mp->min_deflection[a]);
+            r->max_travel_used = fmax(r->max_travel_used, fabs(mp->peak_travel_used[a]));
+        }
+    }
+}

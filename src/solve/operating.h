@@ -1,0 +1,41 @@
+/* solve/operating.h: the operating point (contract 6.2): the equilibrium of one load case
+ * and the problem linearised there, a view whose mounts' rates are the laws' tangent rates
+ * at that equilibrium and whose laws are all linear, so that the modes, the centres of
+ * stiffness, the TRA, the harmonics and the linear shock run on it unchanged (internal). */
+#ifndef VO_OPERATING_H
+#define VO_OPERATING_H
+
+#include "model/problem_impl.h"
+#include "vibopt/shock.h"
+
+typedef struct vo_operating vo_operating;
+
+/* vo_operating_create: workspace for p's operating point (p->operating_point must be a load
+ * case); NULL when out of memory. p is borrowed only for its sizes. */
+vo_operating *vo_operating_create(const vibopt_problem *p);
+void vo_operating_free(vo_operating *op);
+
+/* vo_operating_run: solve load case p->operating_point of p (p may be a moved design of the
+ * same problem) by Newton's method, from q = 0, or with warm = 1 from the last converged
+ * operating point of op, and rebuild the linearised view from p's mounts. VIBOPT_ENUMERIC
+ * (or VIBOPT_ESINGULAR) when the equilibrium is not found, the message naming the load case
+ * in msg (len bytes). Allocates nothing. */
+vibopt_status vo_operating_run(vo_operating *op, const vibopt_problem *p, int warm, char *msg,
+                               size_t len);
+
+/* The linearised view of the last successful run (owned by op; its k[] are the tangent
+ * rates, every law LINEAR), the equilibrium q_op (6 nbodies), the mounts' local deflections
+ * there (3 nmounts) and the Newton steps the run took. */
+const vibopt_problem *vo_operating_view(const vo_operating *op);
+const double *vo_operating_q(const vo_operating *op);
+const double *vo_operating_deflection(const vo_operating *op);
+size_t vo_operating_iterations(const vo_operating *op);
+
+/* vo_operating_shock_travel: measure a linear shock's travel on the total deflection (the
+ * operating point's d_op, 3 per mount, plus the dynamic one): peak_travel_used of every
+ * mount with travel and max_travel_used of r are recomputed from d_op + max_deflection and
+ * d_op + min_deflection (contract 6.2). The dynamic peaks themselves stay as they are. */
+void vo_operating_shock_travel(const vibopt_problem *p, const double *d_op,
+                               vibopt_shock_result *r);
+
+#endif
