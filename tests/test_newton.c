@@ -6,6 +6,8 @@
 #include <stdint.h>
 #include <cmocka.h>
 #include "vibopt.h"
+#include "vibopt/results.h"
+#include "vibopt/summary.h"
 #include "fixture.h"
 #include "solve/internal.h"
 #include "solve/newton.h"
@@ -433,6 +435,57 @@ static void modes_at_the_operating_point_should_be_those_of_the_linearised_probl
     vibopt_problem_free(p);
 }
 
+/* results.json and the console of an analysis, as text (malloc'd). */
+static char *run_text(const vibopt_problem *p, const vibopt_analysis *a, int json)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    vibopt_run run = {p, p, a, NULL, NULL, 1};
+    if (json)
+        vibopt_results_fprint(&run, f);
+    else
+        vibopt_summary_fprint(&run, f);
+    fclose(f);
+    return buf;
+}
+
+static void outputs_should_name_the_operating_point_and_the_tangent_rates(void **state)
+{
+    (void)state;
+    vibopt_problem *p = engine_op();
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
+    const vibopt_static_case *c = vibopt_static_get(vibopt_analysis_static(a), 0);
+    char *js = run_text(p, a, 1), *con = run_text(p, a, 0), want[160];
+    assert_non_null(strstr(js, "\"operating_point\": \"weight\""));
+    /* front-left: its w axis beyond the gap, at k + r */
+    snprintf(want, sizeof want, "\"tangent_stiffness\": [%.10g, %.10g, 2300000]",
+             c->mounts[0].tangent_stiffness[0], c->mounts[0].tangent_stiffness[1]);
+    assert_non_null(strstr(js, want));
+    assert_non_null(strstr(con, "Operating point: load case weight"));
+    assert_non_null(strstr(con, "Tangent rates u v w (N/m), nonlinear equilibrium in"));
+    assert_non_null(strstr(con, "2300000"));
+    free(js);
+    free(con);
+    /* without an operating point: null, and no tangent lines for a linear model */
+    vibopt_problem *q = fx_engine(0);
+    vibopt_analysis *b = vibopt_analysis_create(q);
+    assert_int_equal(vibopt_analysis_run(b, q), VIBOPT_OK);
+    js = run_text(q, b, 1);
+    con = run_text(q, b, 0);
+    assert_non_null(strstr(js, "\"operating_point\": null"));
+    assert_non_null(strstr(js, "\"tangent_stiffness\": [150000, 150000, 300000]"));
+    assert_null(strstr(con, "Operating point"));
+    assert_null(strstr(con, "Tangent rates"));
+    free(js);
+    free(con);
+    vibopt_analysis_free(b);
+    vibopt_problem_free(q);
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -444,6 +497,7 @@ int main(void)
         cmocka_unit_test(a_linear_model_should_give_the_linear_solution_through_newton),
         cmocka_unit_test(a_load_case_that_does_not_converge_should_be_enumeric_naming_it),
         cmocka_unit_test(modes_at_the_operating_point_should_be_those_of_the_linearised_problem),
+        cmocka_unit_test(outputs_should_name_the_operating_point_and_the_tangent_rates),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

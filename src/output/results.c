@@ -128,6 +128,7 @@ static void static_case_json(vo_json *j, const vibopt_problem *p, const vibopt_s
         vo_json_string(j, "name", p->mounts[m].name);
         vo_json_vec(j, "deflection", c->mounts[m].deflection, 3);
         vo_json_vec(j, "force", c->mounts[m].force, 3);
+        vo_json_vec(j, "tangent_stiffness", c->mounts[m].tangent_stiffness, 3);
         travel_used_json(j, &p->mounts[m], &c->mounts[m]);
         vo_json_object_end(j);
     }
@@ -187,6 +188,11 @@ static void run_json(vo_json *j, const vibopt_run *run)
     vo_json_string(j, "vibopt_version", vibopt_version());
     vo_json_string(j, "problem", run->problem->name);
     vo_json_bool(j, "feasible", run->feasible);
+    /* the load case the modes and responses are linearised about (contract 6.2) */
+    if (run->problem->operating_point < run->problem->nloads)
+        vo_json_string(j, "operating_point", run->problem->loads[run->problem->operating_point].name);
+    else
+        vo_json_null(j, "operating_point");
     design_block(j, run->final_design, run->final);
     if (run->opt)
         vo_results_optimize_json(j, run->problem, (const vibopt_optimize_result *)run->opt);

@@ -251,6 +251,26 @@ static void tra_lines(const vibopt_problem *p, const vibopt_analysis *a, FILE *o
             vo_show(off, sizeof off, p, VO_Q_LENGTH, t->axis_offset, 3));
 }
 
+/* The tangent rates of the mounts with a force-deflection curve at this equilibrium, and
+ * the Newton steps it took (nothing for a linear model: its rates are the table's). */
+static void static_tangents(const vibopt_problem *p, const vibopt_static_case *c, FILE *out)
+{
+    const char *ku = vo_show_unit(p, VO_Q_STIFFNESS);
+    int dk = vo_summary_decimals(p, VO_Q_STIFFNESS, 0), any = 0;
+    for (size_t m = 0; m < p->nmounts; m++) {
+        const vo_mount *mt = &p->mounts[m];
+        if (!mt->nonlinear)
+            continue;
+        if (!any++)
+            fprintf(out, "  Tangent rates u v w (%s), nonlinear equilibrium in %zu Newton steps\n",
+                    ku, c->iterations);
+        fprintf(out, "  %-16.16s", mt->name);
+        for (int a = 0; a < 3; a++)
+            fprintf(out, " %9.*f", dk, sv(p, VO_Q_STIFFNESS, c->mounts[m].tangent_stiffness[a], dk));
+        fputc('\n', out);
+    }
+}
+
 static void static_case(const vibopt_problem *p, const vibopt_static_case *c, size_t i, FILE *out)
 {
     const char *lu = vo_show_unit(p, VO_Q_LENGTH), *fu = vo_show_unit(p, VO_Q_FORCE);
@@ -279,6 +299,7 @@ static void static_case(const vibopt_problem *p, const vibopt_static_case *c, si
         travel_cells(mt, d->deflection, d->has_travel, out);
         fputc('\n', out);
     }
+    static_tangents(p, c, out);
 }
 
 /* ---- dynamics ------------------------------------------------------------------------ */
@@ -390,6 +411,10 @@ void vibopt_summary_fprint(const vibopt_run *run, FILE *out)
     const vibopt_analysis *a = run->final;
     fprintf(out, "vibopt %s: %s (%s)%s\n", vibopt_version(), p->name, p->file,
             run->initial ? " - optimised design" : "");
+    if (p->operating_point < p->nloads)
+        fprintf(out, "Operating point: load case %s (modes, centres of stiffness, TRA, shocks "
+                     "and harmonics at its tangent rates; shock travel on the total deflection)\n",
+                p->loads[p->operating_point].name);
     modes_table(p, vibopt_analysis_modes(a), out);
     ked_table(p, vibopt_analysis_modes(a), out);
     cos_lines(p, a, out);

@@ -193,6 +193,32 @@ static void static_mounts(const vo_rep *r, size_t lc, vo_doc *d)
     vo_doc_table_end(d);
 }
 
+/* The tangent rates of the mounts with a force-deflection curve at this load case's
+ * equilibrium (no table for a linear model) and the Newton steps of each design. */
+static void static_tangents(const vo_rep *r, size_t lc, vo_doc *d)
+{
+    const char *const h[] = {"mount", "design", "tangent ku (@K)", "kv", "kw", NULL};
+    const vibopt_problem *p = r->p[0];
+    int any = 0;
+    for (size_t m = 0; m < p->nmounts; m++)
+        any |= p->mounts[m].nonlinear;
+    if (!any)
+        return;
+    for (size_t k = 0; k < r->ndesigns; k++)
+        vo_doc_para(d, "%s: nonlinear equilibrium in %zu Newton steps.", r->label[k],
+                    vibopt_static_get(vibopt_analysis_static(r->a[k]), lc)->iterations);
+    vo_rep_head(d, p, h);
+    for (size_t m = 0; m < p->nmounts; m++)
+        for (size_t k = 0; k < r->ndesigns && p->mounts[m].nonlinear; k++) {
+            const vibopt_static_case *c = vibopt_static_get(vibopt_analysis_static(r->a[k]), lc);
+            vo_doc_cell(d, "%s", r->p[k]->mounts[m].name);
+            vo_doc_cell(d, "%s", r->label[k]);
+            vo_rep_cells3(d, p, VO_Q_STIFFNESS, c->mounts[m].tangent_stiffness, 1);
+            vo_doc_row(d);
+        }
+    vo_doc_table_end(d);
+}
+
 void vo_rep_static(vo_rep *r, vo_doc *d)
 {
     char title[160], id[32];
@@ -207,5 +233,6 @@ void vo_rep_static(vo_rep *r, vo_doc *d)
         vo_doc_heading(d, 2, id, title);
         static_bodies(r, lc, d);
         static_mounts(r, lc, d);
+        static_tangents(r, lc, d);
     }
 }
