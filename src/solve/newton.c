@@ -17,7 +17,7 @@
 struct vo_newton {
     size_t n, nm;
     size_t max_iter;
-    double *Kt, *Kt_try;   /* n x n tangent at the iterate and at the trial point */
+    double *Kt;            /* n x n tangent at the iterate, then its Cholesky factor */
     double *r, *r_try;     /* n residuals fint - F */
     double *q_try, *dq;    /* n */
     double *q0, *Fstep;    /* n: the start (restored on failure) and the load of a step */
@@ -34,7 +34,6 @@ vo_newton *vo_newton_create(const vibopt_problem *p)
     w->max_iter = VO_NEWTON_MAX_ITER;
     size_t n1 = w->n ? w->n : 1, m1 = 3 * (w->nm ? w->nm : 1);
     w->Kt = malloc(n1 * n1 * sizeof(double));
-    w->Kt_try = malloc(n1 * n1 * sizeof(double));
     w->r = malloc(n1 * sizeof(double));
     w->r_try = malloc(n1 * sizeof(double));
     w->q_try = malloc(n1 * sizeof(double));
@@ -43,7 +42,7 @@ vo_newton *vo_newton_create(const vibopt_problem *p)
     w->Fstep = malloc(n1 * sizeof(double));
     w->d = malloc(m1 * sizeof(double));
     w->kt = malloc(m1 * sizeof(double));
-    if (!w->Kt || !w->Kt_try || !w->r || !w->r_try || !w->q_try || !w->dq || !w->q0 ||
+    if (!w->Kt || !w->r || !w->r_try || !w->q_try || !w->dq || !w->q0 ||
         !w->Fstep || !w->d || !w->kt) {
         vo_newton_free(w);
         return NULL;
@@ -56,7 +55,6 @@ void vo_newton_free(vo_newton *w)
     if (!w)
         return;
     free(w->Kt);
-    free(w->Kt_try);
     free(w->r);
     free(w->r_try);
     free(w->q_try);
@@ -81,7 +79,7 @@ static double norm2(const double *x, size_t n)
     return sqrt(s);
 }
 
-/* r = fint(q) - F and Kt at q; returns ||r||; *fbig the largest mount force magnitude. */
+/* r = fint(q) - F (and Kt at q when Kt != NULL); returns ||r||; *fbig the largest mount force magnitude. */
 static double residual(vo_newton *w, const vibopt_problem *p, const double *F, const double *q,
                        double *r, double *Kt, double *fbig)
 {
@@ -125,13 +123,16 @@ static int newton(vo_newton *w, const vibopt_problem *p, const double *F, double
 {
     size_t n = w->n;
     double fbig, fn = norm2(F, n);
-    *rn = residual(w, p, F, q, w->r, w->Kt, &fbig);
+    /* the tangent is assembled only where a step is taken: a converged start (the
+     * optimiser's repeated design) costs one residual */
+    *rn = residual(w, p, F, q, w->r, NULL, &fbig);
     for (size_t it = 0;; it++) {
         *scale = fmax(fn, fbig);
         if (*rn <= VO_NEWTON_TOL * *scale)
             return 1;
         if (it >= w->max_iter || !isfinite(*rn))
             return 0;
+        vo_internal_force(p, q, w->r_try, w->Kt, NULL, NULL);
         if (direction(w) != 0)
             return -1;
         ++*iters;
@@ -140,7 +141,7 @@ static int newton(vo_newton *w, const vibopt_problem *p, const double *F, double
         for (h = 0; h <= LS_MAX_HALVINGS; h++, t *= 0.5) {
             for (size_t i = 0; i < n; i++)
                 w->q_try[i] = q[i] + t * w->dq[i];
-            rt = residual(w, p, F, w->q_try, w->r_try, w->Kt_try, &ft);
+            rt = residual(w, p, F, w->q_try, w->r_try, NULL, &ft);
             if (rt <= (1 - LS_ARMIJO * t) * *rn)
                 break;
         }
@@ -148,7 +149,6 @@ static int newton(vo_newton *w, const vibopt_problem *p, const double *F, double
             return 0;
         memcpy(q, w->q_try, n * sizeof(double));
         swap(&w->r, &w->r_try);
-        swap(&w->Kt, &w->Kt_try);
         *rn = rt;
         fbig = ft;
     }
