@@ -355,6 +355,60 @@ static void a_load_case_that_does_not_converge_should_be_enumeric_naming_it(void
     vibopt_problem_free(p);
 }
 
+/* A progressive table at the prism's COG (in rebound, kinks at -0.5 mm * 1.5^j, the slope
+ * 1.6 times steeper past each): the equilibrium is the root of the scalar equation
+ * 4 kz w + f(w) = -m g, found here by bisection. */
+static void load_stepping_should_reach_the_equilibrium_when_newton_stalls(void **state)
+{
+    (void)state;
+    vibopt_problem *p = fx_prism();
+    p->mounts = realloc(p->mounts, 5 * sizeof *p->mounts);
+    memset(&p->mounts[4], 0, sizeof p->mounts[4]);
+    p->nmounts = 5;
+    const double k = 4.0e4;
+    fx_mount(p, 4, "progressive", 0, VO_GROUND, FX_V3(0, 0, 0), FX_V3(0, 0, k), NULL);
+    /* NK kinks in rebound at -0.5 mm * 1.5^j, the slope growing by 1.6 at each */
+    enum { NK = 12 };
+    double d[NK + 2], f[NK + 2], slope = k;
+    d[NK] = 0;
+    f[NK] = 0;
+    d[NK + 1] = 0.01;
+    f[NK + 1] = k * 0.01;
+    for (int j = NK - 1; j >= 0; j--) {
+        d[j] = -0.0005 * pow(1.5, NK - 1 - j);
+        f[j] = f[j + 1] + slope * (d[j] - d[j + 1]);
+        slope *= 1.6;
+    }
+    table(p, 4, 2, NK + 2, d, f);
+    const vo_law *L = &p->mounts[4].law[2];
+    double lo = d[0], hi = 0, W = 1000 * FX_G;
+    for (int i = 0; i < 200; i++) {
+        double mid = 0.5 * (lo + hi);
+        if (4 * 30000 * mid + vo_law_force(L, k, mid, NULL) + W > 0)
+            hi = mid;
+        else
+            lo = mid;
+    }
+    vibopt_system *s = vibopt_system_create(p);
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+    vibopt_static *w = vibopt_static_create(p);
+    /* the full load needs three Newton steps; with two allowed it stalls and the load
+     * steps (4 of them) get there */
+    vo_static_set_max_iter(w, 2);
+    assert_int_equal(vibopt_static_run(w, p, s), VIBOPT_OK);
+    const vibopt_static_case *c = vibopt_static_get(w, 0);
+    assert_true(c->iterations > 3);
+    assert_true(near(c->q[2], 0.5 * (lo + hi), 1e-12, 0));
+    assert_true(c->mounts[4].tangent_stiffness[2] > 16 * k); /* beyond several kinks */
+    vo_static_set_max_iter(w, 0);
+    assert_int_equal(vibopt_static_run(w, p, s), VIBOPT_OK);
+    assert_true(c->iterations <= 3);
+    assert_true(near(c->q[2], 0.5 * (lo + hi), 1e-12, 0));
+    vibopt_static_free(w);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
 /* The engine on four mounts, snubbered on w with the front gaps inside the static
  * deflection and the rear ones outside, a lateral table at one mount; operating point the
  * weight; a vertical shock with travel limits. */
@@ -496,6 +550,7 @@ int main(void)
         cmocka_unit_test(tangent_stiffness_should_equal_a_central_difference_of_the_internal_force),
         cmocka_unit_test(a_linear_model_should_give_the_linear_solution_through_newton),
         cmocka_unit_test(a_load_case_that_does_not_converge_should_be_enumeric_naming_it),
+        cmocka_unit_test(load_stepping_should_reach_the_equilibrium_when_newton_stalls),
         cmocka_unit_test(modes_at_the_operating_point_should_be_those_of_the_linearised_problem),
         cmocka_unit_test(outputs_should_name_the_operating_point_and_the_tangent_rates),
     };

@@ -154,11 +154,12 @@ static int newton(vo_newton *w, const vibopt_problem *p, const double *F, double
     }
 }
 
-/* The load in nsteps equal steps from w->q0, Newton at each. */
+/* The load in nsteps equal steps from q = 0 (the exact equilibrium of no load, whatever the
+ * start was), Newton at each. */
 static int stepped(vo_newton *w, const vibopt_problem *p, const double *F, double *q,
                    size_t nsteps, size_t *iters, double *rn, double *scale)
 {
-    memcpy(q, w->q0, w->n * sizeof(double));
+    memset(q, 0, w->n * sizeof(double));
     for (size_t s = 1; s <= nsteps; s++) {
         double lam = (double)s / (double)nsteps;
         for (size_t i = 0; i < w->n; i++)

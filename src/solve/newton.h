@@ -25,7 +25,7 @@ void vo_newton_free(vo_newton *w);
  * q (6 nbodies) holds the start on entry (zeros, or a warm start) and the equilibrium on
  * return; *iters receives the Newton steps taken (0 when the start already satisfies the
  * criterion). When the full load stalls (no descent of the residual), the load is applied
- * in 4, 16 then 64 equal steps from the start. VIBOPT_ENUMERIC when none converges: the
+ * in 4, 16 then 64 equal steps from q = 0. VIBOPT_ENUMERIC when none converges: the
  * reason (residual reached, load scale) is written into msg (len bytes) and q is back at
  * the start; VIBOPT_ESINGULAR when a tangent stiffness is not positive definite. */
 vibopt_status vo_newton_solve(vo_newton *w, const vibopt_problem *p, const double *F, double *q,
