@@ -262,8 +262,8 @@ static void static_tangents(const vibopt_problem *p, const vibopt_static_case *c
         if (!mt->nonlinear)
             continue;
         if (!any++)
-            fprintf(out, "  Tangent rates u v w (%s), nonlinear equilibrium in %zu Newton steps\n",
-                    ku, c->iterations);
+            fprintf(out, "  Tangent rates u v w (%s), nonlinear equilibrium in %zu Newton step%s\n",
+                    ku, c->iterations, c->iterations == 1 ? "" : "s");
         fprintf(out, "  %-16.16s", mt->name);
         for (int a = 0; a < 3; a++)
             fprintf(out, " %9.*f", dk, sv(p, VO_Q_STIFFNESS, c->mounts[m].tangent_stiffness[a], dk));

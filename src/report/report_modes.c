@@ -205,8 +205,11 @@ static void static_tangents(const vo_rep *r, size_t lc, vo_doc *d)
     if (!any)
         return;
     for (size_t k = 0; k < r->ndesigns; k++)
-        vo_doc_para(d, "%s: nonlinear equilibrium in %zu Newton steps.", r->label[k],
-                    vibopt_static_get(vibopt_analysis_static(r->a[k]), lc)->iterations);
+    {
+        size_t it = vibopt_static_get(vibopt_analysis_static(r->a[k]), lc)->iterations;
+        vo_doc_para(d, "%s: nonlinear equilibrium in %zu Newton step%s.", r->label[k], it,
+                    it == 1 ? "" : "s");
+    }
     vo_rep_head(d, p, h);
     for (size_t m = 0; m < p->nmounts; m++)
         for (size_t k = 0; k < r->ndesigns && p->mounts[m].nonlinear; k++) {
