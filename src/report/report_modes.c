@@ -204,8 +204,7 @@ static void static_tangents(const vo_rep *r, size_t lc, vo_doc *d)
         any |= p->mounts[m].nonlinear;
     if (!any)
         return;
-    for (size_t k = 0; k < r->ndesigns; k++)
-    {
+    for (size_t k = 0; k < r->ndesigns; k++) {
         size_t it = vibopt_static_get(vibopt_analysis_static(r->a[k]), lc)->iterations;
         vo_doc_para(d, "%s: nonlinear equilibrium in %zu Newton step%s.", r->label[k], it,
                     it == 1 ? "" : "s");
