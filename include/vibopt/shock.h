@@ -24,6 +24,11 @@ typedef struct vibopt_shock_mount_peak {
     double peak_travel_used[3];  /* max / jounce or min / |rebound|, the larger in size,
                                   * signed (negative: rebound); 0 where the axis has no limit */
     int has_travel;              /* 1 when the mount has a travel: entry */
+    double peak_force[3];        /* N: largest |law force| over the shock, at the total
+                                  * deflection (operating point + dynamic) */
+    double total_max[3];         /* m: largest signed total deflection (operating point +
+                                  * max_deflection; equal to it without an operating point) */
+    double total_min[3];         /* m: most negative total deflection */
 } vibopt_shock_mount_peak;
 
 /* Peaks of one body's COG motion over [0, t_end], each axis on its own. */
@@ -39,6 +44,8 @@ typedef struct vibopt_shock_result {
     double t_end;                /* s: end of the analysed interval */
     double dt_output;            /* s: step of the CSV time history */
     double step;                 /* s: internal scan step (peaks are refined between) */
+    int integrated;              /* 1: integrated in time (nonlinear mounts), 0: exact modal */
+    size_t steps;                /* integrated: the integrator's steps (0 for the exact path) */
     double max_utilisation;      /* max over mounts with travel and axes; 0 when none */
     double max_travel_used;      /* max |peak_travel_used| over mounts and axes; 0 when none */
     size_t nmounts, nbodies;

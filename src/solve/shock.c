@@ -6,6 +6,7 @@
 #include "vibopt/shock.h"
 #include "solve/assemble_impl.h"
 #include "solve/cmodes.h"
+#include "solve/shock_impl.h"
 
 /* Method. In complex modal coordinates every output (body DOF or mount deflection) is
  *   y_k(t) = Re sum_j c_kj h_j(t),  h_j' = lambda_j h_j + a(t),  h_j(0) = 0,
@@ -27,62 +28,6 @@
 #define PTS_PER_PULSE 20    /* scan points per analytic pulse segment, at least */
 #define MAX_ROWS 20000
 #define ENVELOPE_EVERY 16
-
-typedef struct vo_seg {
-    double t0, t1;          /* s: span of the segment */
-    double h;               /* s: its uniform scan step */
-    size_t nsteps;          /* scan steps over the span */
-    int sine;               /* 1: a(t) is a sine, 0: a(t) is linear */
-    int zero;               /* 1: a(t) = 0 (free vibration, no forced term) */
-    double a0, a1;          /* linear: a = a0 + a1 (t - t0) */
-    double P;               /* sine: amplitude of a = P sin(W t + ph) */
-    double W;               /* sine: angular frequency, rad/s */
-    double ph;              /* sine: phase, rad */
-    size_t coef;            /* index of its step coefficients (shared when equal) */
-} vo_seg;
-
-/* The per-shock arrays (segments, segment-start states, output coefficients) are kept for
- * every shock, not only the last one run, so that the exact response of any shock can be
- * sampled after the analysis (the CSV time histories) without running it again; the
- * pointers seg, hseg, cr and ci view the slices of the shock being run. */
-struct vibopt_shock {
-    size_t n;               /* DOFs: 6 per body */
-    size_t nb;              /* bodies */
-    size_t nmt;             /* mounts */
-    size_t nout;            /* outputs: n body DOFs, then 3 local deflections per mount */
-    size_t nshocks;         /* shocks of the problem the workspace was made for */
-    size_t N;               /* size of the first-order (state) form: 2 n */
-    vo_cmodes *cm;          /* complex modes of the planned design */
-    double *G;              /* nmt x 36: Gb then Gt (row-major 3x6 each) */
-    int planned;            /* 1 after a successful vibopt_shock_plan */
-    /* per-shock setup (filled by peaks) */
-    double *g;              /* n: load pattern per unit a(t) */
-    double complex *beta;   /* N: modal participation of g */
-    double complex *c;      /* nm x nout: c[j * nout + k], output k's share of mode j */
-    double *cr, *ci;        /* nm x nout: real and imaginary parts of c (view of cr_all, ci_all) */
-    double *dr, *di;        /* nm x nout: real and imaginary parts of c lambda (for y') */
-    double *cab;            /* nm x nout: |c| (for the free-vibration envelope) */
-    double *habs;           /* nm: |h| at an envelope check */
-    double *sa;             /* nout: sum over modes of Re c (the a(t) term of y') */
-    vo_seg *seg;            /* segcap: segments of the shock being run (view of seg_all) */
-    size_t segcap;          /* segments one shock may need */
-    size_t nseg;            /* segments of the shock being run */
-    double complex *E, *F1, *F2;   /* segcap x N step coefficients */
-    double complex *hseg;          /* segcap x N: h at each segment start (view of hseg_all) */
-    double complex *hb[3];         /* rolling modal states */
-    double *yb[3];                 /* rolling outputs */
-    double *mx, *tmx;              /* nout: running largest y (>= 0) and its time */
-    double *mn, *tmn;              /* nout: running most negative y (<= 0) and its time */
-    double tb[3];                  /* s: times of the three rolling samples */
-    double ab[3];                  /* a(t) at the three rolling samples */
-    size_t cur;                    /* shock being run or run last (VO_NONE: none) */
-    vo_seg *seg_all;               /* nshocks x segcap: every shock's segments */
-    double complex *hseg_all;      /* nshocks x segcap x N: every shock's segment states */
-    double *cr_all, *ci_all;       /* nshocks x N x nout: every shock's output coefficients */
-    size_t *nreached;              /* nshocks: segments each shock's scan entered (0: none) */
-    vibopt_shock_result *res;      /* nshocks */
-    char errmsg[VO_ERRMSG_MAX];    /* last error message */
-};
 
 /* ---- lifetime ---------------------------------------------------------------------- */
 
@@ -129,6 +74,11 @@ vibopt_shock *vibopt_shock_create(const vibopt_problem *p)
     size_t N = w->N, no = w->nout, nsc = w->segcap * N, ns = w->nshocks ? w->nshocks : 1;
     w->cm = vo_cmodes_create(w->n);
     w->G = malloc((w->nmt ? w->nmt : 1) * 36 * sizeof(double));
+    w->ends = malloc((w->nmt ? w->nmt : 1) * 2 * sizeof *w->ends);
+    w->dop = calloc((w->nmt ? w->nmt : 1) * 3, sizeof(double));
+    w->qop = calloc(w->n, sizeof(double));
+    w->M = malloc(w->n * w->n * sizeof(double));
+    w->C = malloc(w->n * w->n * sizeof(double));
     w->g = malloc(w->n * sizeof(double));
     w->beta = malloc(N * sizeof *w->beta);
     w->c = malloc(N * no * sizeof *w->c);
@@ -153,7 +103,8 @@ vibopt_shock *vibopt_shock_create(const vibopt_problem *p)
     }
     int ok = w->cm && w->G && w->g && w->beta && w->c && w->cr_all && w->ci_all && w->dr &&
              w->di && w->cab && w->habs && w->sa && w->seg_all && w->nreached && w->E &&
-             w->F1 && w->F2 && w->hseg_all && w->mx;
+             w->F1 && w->F2 && w->hseg_all && w->mx && w->ends && w->dop && w->qop && w->M &&
+             w->C;
     for (int i = 0; i < 3; i++) {
         w->hb[i] = malloc(N * sizeof *w->hb[i]);
         w->yb[i] = malloc(no * sizeof(double));
@@ -171,7 +122,13 @@ void vibopt_shock_free(vibopt_shock *w)
     if (!w)
         return;
     vo_cmodes_free(w->cm);
+    vo_shock_nl_free(w->nl);
     free(w->G);
+    free(w->ends);
+    free(w->dop);
+    free(w->qop);
+    free(w->M);
+    free(w->C);
     free(w->g);
     free(w->beta);
     free(w->c);
@@ -218,8 +175,15 @@ vibopt_status vibopt_shock_plan(vibopt_shock *w, const vibopt_problem *p,
         w->nreached[i] = 0;   /* stored responses belong to the previous design */
     if (!s || s->n != w->n || p->nmounts != w->nmt || p->nbodies != w->nb)
         return VO_ERR(w, VIBOPT_EARG, "shock: system does not match the problem");
-    for (size_t i = 0; i < w->nmt; i++)
+    vo_shock_nl_forget(w->nl, VO_NONE);
+    for (size_t i = 0; i < w->nmt; i++) {
         vo_mount_map(p, &p->mounts[i], w->G + 36 * i, w->G + 36 * i + 18, NULL);
+        w->ends[2 * i] = p->mounts[i].body;
+        w->ends[2 * i + 1] = p->mounts[i].to;
+    }
+    memcpy(w->M, s->M, w->n * w->n * sizeof *w->M);
+    memcpy(w->C, s->C, w->n * w->n * sizeof *w->C);
+    w->plan_id++;
     vibopt_status st = vo_cmodes_compute(w->cm, s->M, s->K, s->C, w->errmsg);
     if (st != VIBOPT_OK)
         return st;
@@ -280,66 +244,6 @@ static void modal_outputs(vibopt_shock *w, const vibopt_problem *p)
     }
 }
 
-static void add_seg(vibopt_shock *w, double t0, double t1, int sine, double a0, double a1,
-                    double P, double W, double ph)
-{
-    if (!(t1 > t0) || w->nseg >= w->segcap)
-        return;
-    vo_seg *s = &w->seg[w->nseg++];
-    memset(s, 0, sizeof *s);
-    s->t0 = t0;
-    s->t1 = t1;
-    s->sine = sine;
-    s->a0 = a0;
-    s->a1 = a1;
-    s->P = P;
-    s->W = W;
-    s->ph = ph;
-    s->zero = !sine && a0 == 0 && a1 == 0;
-}
-
-/* The pulse as segments over [0, duration]; returns the end of the pulse. */
-static double pulse_segments(vibopt_shock *w, const vo_shock *sh)
-{
-    double T = sh->duration, P = sh->peak;
-    switch (sh->pulse) {
-    case VO_PULSE_HALF_SINE:
-        add_seg(w, 0, T, 1, 0, 0, P, VO_PI / T, 0);
-        return T;
-    case VO_PULSE_RECTANGULAR:
-        add_seg(w, 0, T, 0, P, 0, 0, 0, 0);
-        return T;
-    case VO_PULSE_TRIANGULAR:
-        add_seg(w, 0, T / 2, 0, 0, 2 * P / T, 0, 0, 0);
-        add_seg(w, T / 2, T, 0, P, -2 * P / T, 0, 0, 0);
-        return T;
-    case VO_PULSE_SAWTOOTH:
-        add_seg(w, 0, T, 0, 0, P / T, 0, 0, 0);
-        return T;
-    case VO_PULSE_TABLE:
-        break;
-    }
-    /* measured record: zero before the first sample, linear between, zero after */
-    size_t nt = sh->ntable;
-    if (nt == 0)
-        return 0;
-    const double *tt = sh->table_t, *aa = sh->table_a;
-    if (tt[0] > 0)
-        add_seg(w, 0, tt[0], 0, 0, 0, 0, 0, 0);
-    for (size_t i = 0; i + 1 < nt; i++) {
-        double t0 = tt[i], t1 = tt[i + 1];
-        double a0 = aa[i], a1 = (aa[i + 1] - aa[i]) / (t1 - t0);
-        if (t1 <= 0)
-            continue;
-        if (t0 < 0) {   /* clip a record that starts before t = 0 */
-            a0 += a1 * (0 - t0);
-            t0 = 0;
-        }
-        add_seg(w, t0, t1, 0, a0, a1, 0, 0, 0);
-    }
-    return tt[nt - 1] > 0 ? tt[nt - 1] : 0;
-}
-
 /* Exact coefficients over tau of segment s for mode lambda: h(t0+tau) = E h(t0) + forced,
  * forced = a(t0) F1 + a1 F2 (linear), P (sin th0 F1 + cos th0 F2) (sine). */
 static void seg_coeffs(const vo_seg *s, double complex lam, double tau, double complex *E,
@@ -368,13 +272,6 @@ static void seg_coeffs(const vo_seg *s, double complex lam, double tau, double c
     }
     *F1 = 0.5 * (J[0] + J[1]);          /* int e^{lam(tau-s)} cos(W s) ds */
     *F2 = (J[0] - J[1]) / (2.0 * I);    /* int e^{lam(tau-s)} sin(W s) ds */
-}
-
-static double seg_accel(const vo_seg *s, double t)
-{
-    if (s->sine)
-        return s->P * sin(s->W * t + s->ph);
-    return s->a0 + s->a1 * (t - s->t0);
 }
 
 /* Step counts and shared step coefficients of every segment. */
@@ -436,7 +333,7 @@ static vibopt_status setup_shock(vibopt_shock *w, const vibopt_problem *p, size_
     vo_cmodes_beta(w->cm, w->g, w->beta);
     modal_outputs(w, p);
     w->nseg = 0;
-    double pulse_end = pulse_segments(w, sh);
+    double pulse_end = vo_shock_pulse_segments(w, sh);
     default_times(w, sh, pulse_end, &r->t_end, &r->dt_output);
     /* clip the pulse to t_end, then free vibration to t_end */
     size_t npulse = 0;
@@ -449,7 +346,7 @@ static vibopt_status setup_shock(vibopt_shock *w, const vibopt_problem *p, size_
     }
     w->nseg = npulse;
     double tfree = npulse ? w->seg[npulse - 1].t1 : 0;
-    add_seg(w, tfree, r->t_end, 0, 0, 0, 0, 0, 0);
+    vo_shock_add_seg(w, tfree, r->t_end, 0, 0, 0, 0, 0, 0);
     /* scan step from the fastest mode; a non-oscillating (overdamped) mode counts at most
      * a few times the fastest oscillating one, it only decays */
     double wosc = 0, wmax = 0;
@@ -623,12 +520,12 @@ static void advance(vibopt_shock *w, const vo_seg *s, double t, double tn)
         for (size_t j = 0; j < nm; j++)
             h[j] = w->E[o + j] * hp[j] + sn * w->F1[o + j] + cs * w->F2[o + j];
     } else {
-        double a = seg_accel(s, t);
+        double a = vo_shock_seg_accel(s, t);
         for (size_t j = 0; j < nm; j++)
             h[j] = w->E[o + j] * hp[j] + a * w->F1[o + j] + s->a1 * w->F2[o + j];
     }
     w->tb[2] = tn;
-    w->ab[2] = seg_accel(s, tn);
+    w->ab[2] = vo_shock_seg_accel(s, tn);
     outputs_at(w, h, w->yb[2]);
 }
 
@@ -642,7 +539,7 @@ static void scan(vibopt_shock *w)
     for (size_t j = 0; j < nm; j++)
         w->hb[1][j] = 0;
     w->tb[1] = 0;
-    w->ab[1] = w->nseg ? seg_accel(&w->seg[0], 0) : 0;
+    w->ab[1] = w->nseg ? vo_shock_seg_accel(&w->seg[0], 0) : 0;
     int ntot = 1;
     size_t *nreached = &w->nreached[w->cur];
     *nreached = 0;
@@ -685,7 +582,7 @@ static void polish_one(vibopt_shock *w, size_t k, double t_end, double *v, doubl
         *si = modal_state_at(w, w->cur, *t, h);
         *tlast = *t;
     }
-    double a = seg_accel(&w->seg[*si], *t);
+    double a = vo_shock_seg_accel(&w->seg[*si], *t);
     double y = 0, d1 = a * w->sa[k], d2 = 0;
     for (size_t j = 0; j < nm; j++) {
         double complex c = w->c[j * no + k], lh = w->cm->lam[j] * h[j];
@@ -739,10 +636,14 @@ static double peak_of(const vibopt_shock *w, size_t k, double *t)
 }
 
 /* Mount m's signed extremes, their share of the travel on their side (the larger in size,
- * negative on the rebound side) and the peak over the symmetric travel. */
-static void store_mount(const vibopt_shock *w, const vo_mount *mt, size_t m,
+ * negative on the rebound side) and the peak over the symmetric travel. Travel shares and
+ * forces are of the total deflection: the operating point's plus the dynamic extremes (a
+ * law increases through 0, so |f| is largest at one of the two extremes). */
+static void store_mount(const vibopt_shock *w, const vibopt_problem *p, size_t m,
                         vibopt_shock_mount_peak *mp)
 {
+    const vo_mount *mt = &p->mounts[m];
+    const double *dop = vo_shock_operating_deflection(w, m);
     mp->has_travel = mt->has_travel;
     for (int a = 0; a < 3; a++) {
         size_t k = w->n + 3 * m + (size_t)a;
@@ -751,6 +652,10 @@ static void store_mount(const vibopt_shock *w, const vo_mount *mt, size_t m,
         mp->time_of_max[a] = w->tmx[k];
         mp->min_deflection[a] = w->mn[k];
         mp->time_of_min[a] = w->tmn[k];
+        mp->total_max[a] = w->has_op ? dop[a] + w->mx[k] : w->mx[k];
+        mp->total_min[a] = w->has_op ? dop[a] + w->mn[k] : w->mn[k];
+        mp->peak_force[a] = fmax(fabs(vo_shock_mount_force(w, p, m, a, w->mx[k])),
+                                 fabs(vo_shock_mount_force(w, p, m, a, w->mn[k])));
         mp->utilisation[a] = -1;
         mp->peak_travel_used[a] = 0;
         if (!mt->has_travel)
@@ -758,8 +663,8 @@ static void store_mount(const vibopt_shock *w, const vo_mount *mt, size_t m,
         if (mt->travel[a] > 0)
             mp->utilisation[a] = mp->peak_deflection[a] / mt->travel[a];
         int hj = 0, hr = 0;
-        double uj = vo_travel_used(&mt->limits, a, w->mx[k], &hj);
-        double ur = vo_travel_used(&mt->limits, a, w->mn[k], &hr);
+        double uj = vo_travel_used(&mt->limits, a, mp->total_max[a], &hj);
+        double ur = vo_travel_used(&mt->limits, a, mp->total_min[a], &hr);
         if (!hr && !hj)
             continue;
         mp->peak_travel_used[a] = (hr && -ur > uj) ? ur : uj;
@@ -779,7 +684,7 @@ static void store_result(vibopt_shock *w, const vibopt_problem *p, size_t idx)
         }
     for (size_t m = 0; m < w->nmt; m++) {
         vibopt_shock_mount_peak *mp = &r->mounts[m];
-        store_mount(w, &p->mounts[m], m, mp);
+        store_mount(w, p, m, mp);
         for (int a = 0; a < 3; a++) {
             r->max_utilisation = fmax(r->max_utilisation, mp->utilisation[a]);
             r->max_travel_used = fmax(r->max_travel_used, fabs(mp->peak_travel_used[a]));
@@ -804,10 +709,64 @@ vibopt_status vibopt_shock_run(vibopt_shock *w, const vibopt_problem *p, size_t 
     vibopt_status st = setup_shock(w, p, idx);
     if (st != VIBOPT_OK)
         return st;
-    scan(w);
-    polish_peaks(w, w->res[idx].t_end);
+    vibopt_shock_result *r = &w->res[idx];
+    r->integrated = vo_shock_needs_integration(w, p);
+    r->steps = 0;
+    if (r->integrated) {
+        if ((st = vo_shock_nl_run(w, p, idx)) != VIBOPT_OK)
+            return st;
+    } else {
+        vo_shock_nl_forget(w->nl, idx);
+        scan(w);
+        polish_peaks(w, r->t_end);
+    }
     store_result(w, p, idx);
     return VIBOPT_OK;
+}
+
+/* ---- operating point and laws ------------------------------------------------------ */
+
+void vo_shock_set_operating(vibopt_shock *w, const vibopt_problem *full, const double *q_op)
+{
+    w->full = full && full->nmounts == w->nmt && full->nbodies == w->nb ? full : NULL;
+    w->has_op = w->full && q_op;
+    memset(w->dop, 0, 3 * (w->nmt ? w->nmt : 1) * sizeof(double));
+    for (size_t i = 0; i < w->n; i++)
+        w->qop[i] = w->has_op ? q_op[i] : 0.0;
+    for (size_t m = 0; w->has_op && m < w->nmt; m++)
+        vo_mount_local(full, &full->mounts[m], w->qop, w->dop + 3 * m);
+}
+
+void vo_shock_force_integration(vibopt_shock *w, int on) { w->force_integration = on != 0; }
+
+const double *vo_shock_operating_deflection(const vibopt_shock *w, size_t m)
+{
+    return w->dop + 3 * m;
+}
+
+const vibopt_problem *vo_shock_law_problem(const vibopt_shock *w, const vibopt_problem *p)
+{
+    return w->full ? w->full : p;
+}
+
+int vo_shock_needs_integration(const vibopt_shock *w, const vibopt_problem *p)
+{
+    const vibopt_problem *lp = vo_shock_law_problem(w, p);
+    if (w->force_integration)
+        return 1;
+    for (size_t m = 0; m < lp->nmounts; m++)
+        for (int a = 0; a < 3; a++)
+            if (lp->mounts[m].law[a].kind != VO_LAW_LINEAR)
+                return 1;
+    return 0;
+}
+
+double vo_shock_mount_force(const vibopt_shock *w, const vibopt_problem *p, size_t m, int a,
+                            double d)
+{
+    const vo_mount *mt = &vo_shock_law_problem(w, p)->mounts[m];
+    double dt = w->has_op ? w->dop[3 * m + (size_t)a] + d : d;
+    return vo_law_force(&mt->law[a], mt->k[a], dt, NULL);
 }
 
 /* ---- exact evaluation ------------------------------------------------------ */
@@ -823,7 +782,7 @@ static size_t modal_state_at(const vibopt_shock *w, size_t idx, double t, double
         si++;
     const vo_seg *s = &seg[si];
     double tau = fmin(fmax(t - s->t0, 0), s->t1 - s->t0);
-    double a0 = seg_accel(s, s->t0);
+    double a0 = vo_shock_seg_accel(s, s->t0);
     double th = s->W * s->t0 + s->ph;
     if (s->zero) {
         for (size_t j = 0; j < nm; j++)
@@ -843,10 +802,38 @@ static size_t modal_state_at(const vibopt_shock *w, size_t idx, double t, double
     return si;
 }
 
+/* An integrated shock's response: q from the stored states, d through the mount maps. */
+static vibopt_status nl_response(const vibopt_shock *w, size_t idx, double t, double *q,
+                                 double *d)
+{
+    double *qq = w->yb[0];   /* scratch of nout >= n: the scan is over */
+    vo_shock_nl_response(w, idx, t, qq);
+    if (q)
+        memcpy(q, qq, w->n * sizeof *q);
+    for (size_t m = 0; d && m < w->nmt; m++) {
+        const double *G = w->G + 36 * m;
+        size_t b = w->ends[2 * m], to = w->ends[2 * m + 1];
+        for (size_t a = 0; a < 3; a++) {
+            double v = 0;
+            for (size_t j = 0; j < 6; j++) {
+                v += G[6 * a + j] * qq[6 * b + j];
+                if (to != VO_GROUND)
+                    v += G[18 + 6 * a + j] * qq[6 * to + j];
+            }
+            d[3 * m + a] = v;
+        }
+    }
+    return VIBOPT_OK;
+}
+
 vibopt_status vibopt_shock_response(const vibopt_shock *w, size_t idx, double t, double *q,
                                     double *d)
 {
-    if (!w || idx >= w->nshocks || w->nreached[idx] == 0)
+    if (!w || idx >= w->nshocks)
+        return VIBOPT_EARG;
+    if (vo_shock_nl_has(w->nl, idx))
+        return nl_response(w, idx, t, q, d);
+    if (w->nreached[idx] == 0)
         return VIBOPT_EARG;
     double complex *h = w->hb[0];   /* scratch: the scan is over */
     modal_state_at(w, idx, t, h);

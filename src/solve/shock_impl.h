@@ -1,0 +1,145 @@
+/* solve/shock_impl.h: the shock workspace's insides, shared by the exact modal path
+ * (shock.c), the pulse segments (shock_pulse.c) and the time integration of nonlinear
+ * mounts (shock_nl.c) (internal). */
+#ifndef VO_SHOCK_IMPL_H
+#define VO_SHOCK_IMPL_H
+
+#include <complex.h>
+#include "vibopt/shock.h"
+#include "model/problem_impl.h"
+#include "solve/cmodes.h"
+
+typedef struct vo_seg {
+    double t0, t1;          /* s: span of the segment */
+    double h;               /* s: its uniform scan step */
+    size_t nsteps;          /* scan steps over the span */
+    int sine;               /* 1: a(t) is a sine, 0: a(t) is linear */
+    int zero;               /* 1: a(t) = 0 (free vibration, no forced term) */
+    double a0, a1;          /* linear: a = a0 + a1 (t - t0) */
+    double P;               /* sine: amplitude of a = P sin(W t + ph) */
+    double W;               /* sine: angular frequency, rad/s */
+    double ph;              /* sine: phase, rad */
+    size_t coef;            /* index of its step coefficients (shared when equal) */
+} vo_seg;
+
+/* The per-shock arrays (segments, segment-start states, output coefficients) are kept for
+ * every shock, not only the last one run, so that the exact response of any shock can be
+ * sampled after the analysis (the CSV time histories) without running it again; the
+ * pointers seg, hseg, cr and ci view the slices of the shock being run. */
+struct vibopt_shock {
+    size_t n;               /* DOFs: 6 per body */
+    size_t nb;              /* bodies */
+    size_t nmt;             /* mounts */
+    size_t nout;            /* outputs: n body DOFs, then 3 local deflections per mount */
+    size_t nshocks;         /* shocks of the problem the workspace was made for */
+    size_t N;               /* size of the first-order (state) form: 2 n */
+    vo_cmodes *cm;          /* complex modes of the planned design */
+    double *G;              /* nmt x 36: Gb then Gt (row-major 3x6 each) */
+    size_t *ends;           /* nmt x 2: each mount's body and to (VO_GROUND) */
+    int planned;            /* 1 after a successful vibopt_shock_plan */
+    /* per-shock setup (filled by peaks) */
+    double *g;              /* n: load pattern per unit a(t) */
+    double complex *beta;   /* N: modal participation of g */
+    double complex *c;      /* nm x nout: c[j * nout + k], output k's share of mode j */
+    double *cr, *ci;        /* nm x nout: real and imaginary parts of c (view of cr_all, ci_all) */
+    double *dr, *di;        /* nm x nout: real and imaginary parts of c lambda (for y') */
+    double *cab;            /* nm x nout: |c| (for the free-vibration envelope) */
+    double *habs;           /* nm: |h| at an envelope check */
+    double *sa;             /* nout: sum over modes of Re c (the a(t) term of y') */
+    vo_seg *seg;            /* segcap: segments of the shock being run (view of seg_all) */
+    size_t segcap;          /* segments one shock may need */
+    size_t nseg;            /* segments of the shock being run */
+    double complex *E, *F1, *F2;   /* segcap x N step coefficients */
+    double complex *hseg;          /* segcap x N: h at each segment start (view of hseg_all) */
+    double complex *hb[3];         /* rolling modal states */
+    double *yb[3];                 /* rolling outputs */
+    double *mx, *tmx;              /* nout: running largest y (>= 0) and its time */
+    double *mn, *tmn;              /* nout: running most negative y (<= 0) and its time */
+    double tb[3];                  /* s: times of the three rolling samples */
+    double ab[3];                  /* a(t) at the three rolling samples */
+    size_t cur;                    /* shock being run or run last (VO_NONE: none) */
+    vo_seg *seg_all;               /* nshocks x segcap: every shock's segments */
+    double complex *hseg_all;      /* nshocks x segcap x N: every shock's segment states */
+    double *cr_all, *ci_all;       /* nshocks x N x nout: every shock's output coefficients */
+    size_t *nreached;              /* nshocks: segments each shock's scan entered (0: none) */
+    vibopt_shock_result *res;      /* nshocks */
+    /* the integrated path (shock_nl.c) and the operating point (vo_shock_set_operating) */
+    double *M, *C;                 /* n x n: the planned system's mass and damping */
+    unsigned long plan_id;         /* counts the plans: M^-1 of the integrator follows it */
+    const vibopt_problem *full;    /* the problem whose laws a shock obeys (NULL: the one
+                                    * run); borrowed */
+    double *qop;                   /* n: the operating point (zero when none) */
+    double *dop;                   /* 3 nmt: each mount's local deflection at qop */
+    int has_op;                    /* 1: qop was set (travel and forces on the total) */
+    int force_integration;         /* 1: integrate even a linear model (tests) */
+    struct vo_shock_nl *nl;        /* CVODE and the stored histories, made when first needed */
+    char errmsg[VO_ERRMSG_MAX];    /* last error message */
+};
+
+
+/* ---- pulse segments (shock_pulse.c) ------------------------------------------------- */
+
+/* vo_shock_add_seg: append a segment [t0, t1] to w->seg (ignored when empty or full). */
+void vo_shock_add_seg(vibopt_shock *w, double t0, double t1, int sine, double a0, double a1,
+                      double P, double W, double ph);
+
+/* vo_shock_pulse_segments: sh's pulse as segments of w->seg over [0, duration]; returns
+ * the end of the pulse. */
+double vo_shock_pulse_segments(vibopt_shock *w, const vo_shock *sh);
+
+/* vo_shock_seg_accel: a(t) of segment s (its formula, also just outside its span). */
+double vo_shock_seg_accel(const vo_seg *s, double t);
+
+/* ---- time integration (shock_nl.c) -------------------------------------------------- */
+
+typedef struct vo_shock_nl vo_shock_nl;
+
+/* vo_shock_law_problem: the problem whose mount laws shock runs of p obey: the one given
+ * to vo_shock_set_operating, else p. */
+const vibopt_problem *vo_shock_law_problem(const vibopt_shock *w, const vibopt_problem *p);
+
+/* vo_shock_needs_integration: 1 when some mount axis of the law problem is not LINEAR (or
+ * the integration is forced), so the shock is integrated in time. */
+int vo_shock_needs_integration(const vibopt_shock *w, const vibopt_problem *p);
+
+/* vo_shock_nl_run: integrate shock idx (segments and times set up in w) with CVODE from
+ * rest at the operating point; fills w->mx, tmx, mn, tmn (dynamic deflections) and keeps
+ * the states at the output times for vo_shock_nl_response. Creates w->nl when needed. */
+vibopt_status vo_shock_nl_run(vibopt_shock *w, const vibopt_problem *p, size_t idx);
+
+/* vo_shock_nl_has: 1 when shock idx's stored response is the integrated one. */
+int vo_shock_nl_has(const vo_shock_nl *nl, size_t idx);
+
+/* vo_shock_nl_forget: the stored responses belong to an older design (plan) or shock idx
+ * (VO_NONE: all) is run again by the exact path. */
+void vo_shock_nl_forget(vo_shock_nl *nl, size_t idx);
+
+/* vo_shock_nl_response: q (n) at time t of integrated shock idx: cubic Hermite between
+ * the stored states at the output steps (exact at those times). */
+void vo_shock_nl_response(const vibopt_shock *w, size_t idx, double t, double *q);
+
+void vo_shock_nl_free(vo_shock_nl *nl);
+
+/* ---- operating point and laws (shock.c) --------------------------------------------- */
+
+/* vo_shock_set_operating: shocks run after this obey the laws of full (borrowed: it must
+ * outlive the runs, with the same mounts and geometry as the problem run; NULL: the run
+ * problem's own laws) and start from the operating point q_op (n DOFs, copied; NULL: none,
+ * q = 0). With q_op, peak_travel_used and peak_force are measured on the total deflection
+ * q_op + q. Call it again whenever the design or its operating point changes. */
+void vo_shock_set_operating(vibopt_shock *w, const vibopt_problem *full, const double *q_op);
+
+/* vo_shock_force_integration: on != 0 integrates every shock in time, linear models too
+ * (the test that the integrator agrees with the exact modal solution). */
+void vo_shock_force_integration(vibopt_shock *w, int on);
+
+/* vo_shock_operating_deflection: mount m's local deflection at the operating point (3;
+ * zeros without one). */
+const double *vo_shock_operating_deflection(const vibopt_shock *w, size_t m);
+
+/* vo_shock_mount_force: the law force f (N) of mount m's axis a at the dynamic deflection
+ * d (m) of a shock, i.e. at the total deflection d_op + d (the law problem's law). */
+double vo_shock_mount_force(const vibopt_shock *w, const vibopt_problem *p, size_t m, int a,
+                            double d);
+
+#endif

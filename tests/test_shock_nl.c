@@ -1,0 +1,361 @@
+/* test_shock_nl.c: shocks integrated in time (nonlinear mounts) against the exact modal
+ * solution and against a fine fixed-step integration written here. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "vibopt/assemble.h"
+#include "vibopt/shock.h"
+#include "solve/shock_impl.h"
+#include "fixture.h"
+
+static void assert_close(double got, double want, double tol, const char *what, size_t k)
+{
+    if (!(fabs(got - want) <= tol)) {
+        print_error("%s [%zu]: got %.10g want %.10g (diff %.3g > %.3g)\n", what, k, got, want,
+                    fabs(got - want), tol);
+        fail();
+    }
+}
+
+typedef struct run {
+    vibopt_system *s;
+    vibopt_shock *w;
+} run;
+
+/* Plans p and runs every shock; integrate != 0 forces the time integration. With
+ * full/q_op the operating point is set first. */
+static run run_all(vibopt_problem *p, int integrate, const vibopt_problem *full,
+                   const double *q_op)
+{
+    run r;
+    r.s = vibopt_system_create(p);
+    assert_non_null(r.s);
+    assert_int_equal(vibopt_system_run(r.s, p), VIBOPT_OK);
+    r.w = vibopt_shock_create(p);
+    assert_non_null(r.w);
+    assert_int_equal(vibopt_shock_plan(r.w, p, r.s), VIBOPT_OK);
+    vo_shock_force_integration(r.w, integrate);
+    vo_shock_set_operating(r.w, full, q_op);
+    for (size_t i = 0; i < p->nshocks; i++) {
+        vibopt_status st = vibopt_shock_run(r.w, p, i);
+        if (st != VIBOPT_OK)
+            print_error("shock %zu: %s\n", i, vibopt_shock_errmsg(r.w));
+        assert_int_equal(st, VIBOPT_OK);
+    }
+    return r;
+}
+
+static void run_free(run *r)
+{
+    vibopt_shock_free(r->w);
+    vibopt_system_free(r->s);
+}
+
+/* Two bodies, a body-to-body mount, rotated mounts, non-proportional damping (as in
+ * test_shock.c). */
+static vibopt_problem *coupled_problem(void)
+{
+    vibopt_problem *p = fx_problem(2, 6);
+    fx_body(p, 0, "engine", 183.5, 0.02, 0.01, 0.11, 21.3, 34.7, 29.1);
+    p->bodies[0].J[1] = p->bodies[0].J[3] = -1.7;
+    fx_body(p, 1, "gearbox", 61.2, 0.45, -0.03, 0.05, 3.1, 4.4, 2.9);
+    const double pos[5][3] = {{0.23, 0.19, -0.07}, {0.21, -0.17, -0.05}, {-0.24, 0.02, 0.03},
+                              {0.61, 0.12, -0.02}, {0.35, 0.0, 0.1}};
+    const double k[5][3] = {{152e3, 133e3, 301e3}, {141e3, 161e3, 287e3}, {97e3, 88e3, 210e3},
+                            {61e3, 55e3, 120e3}, {400e3, 350e3, 500e3}};
+    const double c[5][3] = {{310, 280, 950}, {120, 90, 300}, {800, 60, 1200},
+                            {40, 210, 90}, {150, 700, 80}};
+    for (size_t i = 0; i < 5; i++)
+        fx_mount(p, i, i == 4 ? "coupling" : i == 3 ? "gb" : i == 0 ? "fl" : i == 1 ? "fr" : "rr",
+                 i == 3 ? 1 : 0, VO_GROUND, pos[i], k[i], c[i]);
+    p->mounts[4].to = 1;
+    fx_mount(p, 5, "gb2", 1, VO_GROUND, FX_V3(0.63, -0.16, 0.04), FX_V3(50e3, 45e3, 90e3),
+             FX_V3(60, 30, 20));
+    p->mounts[0].orient[0] = 0.21;
+    p->mounts[1].orient[1] = -0.33;
+    p->mounts[2].orient[2] = 0.52;
+    p->mounts[3].orient[0] = 0.1;
+    p->mounts[3].orient[2] = -0.4;
+    for (size_t i = 0; i < 6; i++)
+        for (int a = 0; a < 3; a++)
+            p->mounts[i].law[a].k_ref = p->mounts[i].k[a];
+    fx_add_shock(p, "half-sine", VO_PULSE_HALF_SINE, 12 * FX_G, 0.011, 0.2, -0.1, 1, 0);
+    fx_add_shock(p, "rect", VO_PULSE_RECTANGULAR, 4 * FX_G, 0.023, 1, 0.3, 0.2, 0);
+    fx_add_shock(p, "tri-force", VO_PULSE_TRIANGULAR, 7 * FX_G, 0.017, -0.3, 1, 0.1, 1);
+    return p;
+}
+
+/* Side value and its time agree to 0.1 % (of the output's peak, and of the time): when two
+ * crests are within that of each other either may be the larger. */
+static void check_side(double v_nl, double t_nl, double v_ex, double t_ex, double scale,
+                       const char *what, size_t k)
+{
+    assert_close(v_nl, v_ex, 1e-3 * scale, what, k);
+    if (fabs(v_ex) > 0.05 * scale && fabs(t_nl - t_ex) > 1e-3 * t_ex)
+        print_message("note: %s [%zu] at %.6g s against %.6g s (equal crests)\n", what, k,
+                      t_nl, t_ex);
+    if (fabs(v_ex) > 0.05 * scale)
+        assert_true(fabs(t_nl - t_ex) <= 1e-3 * t_ex || fabs(v_nl - v_ex) <= 1e-6 * scale);
+}
+
+static void integrator_should_agree_with_the_exact_linear_solution(void **state)
+{
+    (void)state;
+    vibopt_problem *p = coupled_problem();
+    run ex = run_all(p, 0, NULL, NULL), nl = run_all(p, 1, NULL, NULL);
+    for (size_t i = 0; i < p->nshocks; i++) {
+        const vibopt_shock_result *a = vibopt_shock_get(ex.w, i), *b = vibopt_shock_get(nl.w, i);
+        assert_int_equal(a->integrated, 0);
+        assert_int_equal(b->integrated, 1);
+        assert_true(b->steps > 100);
+        assert_true(a->t_end == b->t_end);
+        for (size_t m = 0; m < p->nmounts; m++)
+            for (int x = 0; x < 3; x++) {
+                const vibopt_shock_mount_peak *pa = &a->mounts[m], *pb = &b->mounts[m];
+                double sc = pa->peak_deflection[x];
+                size_t k = 3 * m + (size_t)x;
+                assert_true(sc > 0);
+                check_side(pb->max_deflection[x], pb->time_of_max[x], pa->max_deflection[x],
+                           pa->time_of_max[x], sc, "max", k);
+                check_side(pb->min_deflection[x], pb->time_of_min[x], pa->min_deflection[x],
+                           pa->time_of_min[x], sc, "min", k);
+                assert_close(pb->peak_force[x], pa->peak_force[x], 1e-3 * pa->peak_force[x],
+                             "peak_force", k);
+                /* linear: the force is k times the peak deflection */
+                assert_close(pa->peak_force[x], p->mounts[m].k[x] * sc, 1e-12 * pa->peak_force[x],
+                             "k d", k);
+            }
+        for (size_t bd = 0; bd < p->nbodies; bd++)
+            for (int x = 0; x < 3; x++) {
+                const vibopt_shock_body_peak *pa = &a->bodies[bd], *pb = &b->bodies[bd];
+                check_side(pb->peak_translation[x], pb->time_of_translation[x],
+                           pa->peak_translation[x], pa->time_of_translation[x],
+                           pa->peak_translation[x], "translation", 3 * bd + (size_t)x);
+                check_side(pb->peak_rotation[x], pb->time_of_rotation[x], pa->peak_rotation[x],
+                           pa->time_of_rotation[x], pa->peak_rotation[x], "rotation",
+                           3 * bd + (size_t)x);
+            }
+        /* the time histories (CSV rows, plots) agree too */
+        double qa[12], qb[12], da[18], db[18];
+        for (int j = 0; j <= 40; j++) {
+            double t = a->t_end * j / 40.0 * 0.999;
+            assert_int_equal(vibopt_shock_response(ex.w, i, t, qa, da), VIBOPT_OK);
+            assert_int_equal(vibopt_shock_response(nl.w, i, t, qb, db), VIBOPT_OK);
+            for (size_t k = 0; k < 18; k++)
+                assert_close(db[k], da[k], 1e-3 * a->mounts[k / 3].peak_deflection[k % 3],
+                             "history", k);
+        }
+    }
+    run_free(&ex);
+    run_free(&nl);
+    vibopt_problem_free(p);
+}
+
+/* ---- one snubbered axis against a fixed-step integration ---------------------------- */
+
+#define SD_MASS 250.0
+#define SD_K 300e3          /* per mount, w */
+#define SD_C 900.0          /* per mount, w */
+
+/* A body on four equal mounts symmetric about its COG in the COG plane: a vertical pulse
+ * moves it vertically only (1 DOF), each mount's w deflection being the body's z. */
+static vibopt_problem *snubbed_problem(vo_law_kind kind)
+{
+    vibopt_problem *p = fx_problem(1, 4);
+    fx_body(p, 0, "engine", SD_MASS, 0.1, -0.05, 0.3, 45, 80, 110);
+    for (size_t i = 0; i < 4; i++) {
+        double pos[3] = {0.1 + (i & 1 ? 0.25 : -0.25), -0.05 + (i & 2 ? 0.2 : -0.2), 0.3};
+        char name[8];
+        snprintf(name, sizeof name, "m%zu", i);
+        fx_mount(p, i, name, 0, VO_GROUND, pos, FX_V3(150e3, 170e3, SD_K), FX_V3(0, 0, SD_C));
+        vo_mount *m = &p->mounts[i];
+        for (int a = 0; a < 3; a++)
+            m->law[a].k_ref = m->k[a];
+        vo_law *L = &m->law[2];
+        L->kind = kind;
+        if (kind == VO_LAW_SNUBBER) {
+            L->gap_lo = -0.004;
+            L->gap_hi = 0.0025;
+            L->rate = 1.9e6;
+        } else if (kind == VO_LAW_TABLE) {
+            static const double d[5] = {-0.012, -0.005, 0, 0.004, 0.009};
+            static const double f[5] = {-0.012 * 300e3 - 8000, -0.005 * 300e3, 0, 0.004 * 300e3,
+                                        0.009 * 300e3 + 6500};
+            L->npts = 5;
+            L->d = malloc(sizeof d);
+            L->f = malloc(sizeof f);
+            memcpy(L->d, d, sizeof d);
+            memcpy(L->f, f, sizeof f);
+        }
+        m->nonlinear = kind != VO_LAW_LINEAR;
+        m->has_travel = 1;
+        for (int a = 0; a < 3; a++) {
+            m->limits.lo[a] = -0.011;
+            m->limits.hi[a] = 0.007;
+            m->travel[a] = 0.007;
+        }
+    }
+    return p;
+}
+
+typedef struct sdof {
+    const vo_law *L;
+    const vo_shock *sh;
+    double z0;              /* operating point (the mounts' w deflection there) */
+} sdof;
+
+static double sd_pulse(const vo_shock *sh, double t)
+{
+    if (t < 0 || t > sh->duration)
+        return 0;
+    if (sh->pulse == VO_PULSE_RECTANGULAR)
+        return sh->peak;
+    return sh->peak * sin(VO_PI * t / sh->duration);
+}
+
+/* z'' = -a(t) - (4 c z' + 4 (f(z0 + z) - f(z0))) / m (base input along +z) */
+static void sd_rhs(const sdof *s, double t, const double y[2], double dy[2])
+{
+    double f = vo_law_force(s->L, SD_K, s->z0 + y[0], NULL) - vo_law_force(s->L, SD_K, s->z0, NULL);
+    dy[0] = y[1];
+    dy[1] = -sd_pulse(s->sh, t) - 4 * (SD_C * y[1] + f) / SD_MASS;
+}
+
+/* Classical RK4 with step h (the pulse's end falls on a step), keeping the extremes of z:
+ * the crest between samples from the parabola through the three samples around it. */
+static void sd_rk4(const sdof *s, double t_end, double h, double *zmax, double *tmax,
+                   double *zmin, double *tmin)
+{
+    double y[2] = {0, 0}, zp = 0, zpp = 0, t = 0;
+    *zmax = *zmin = *tmax = *tmin = 0;
+    size_t nsteps = (size_t)llround(t_end / h);
+    for (size_t i = 0; i < nsteps; i++) {
+        double k1[2], k2[2], k3[2], k4[2], yt[2];
+        sd_rhs(s, t, y, k1);
+        for (int j = 0; j < 2; j++)
+            yt[j] = y[j] + 0.5 * h * k1[j];
+        sd_rhs(s, t + 0.5 * h, yt, k2);
+        for (int j = 0; j < 2; j++)
+            yt[j] = y[j] + 0.5 * h * k2[j];
+        sd_rhs(s, t + 0.5 * h, yt, k3);
+        for (int j = 0; j < 2; j++)
+            yt[j] = y[j] + h * k3[j];
+        sd_rhs(s, t + h, yt, k4);
+        for (int j = 0; j < 2; j++)
+            y[j] += h / 6 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]);
+        t = (double)(i + 1) * h;
+        if (i >= 1 && ((zp >= zpp && zp >= y[0]) || (zp <= zpp && zp <= y[0]))) {
+            double den = zpp - 2 * zp + y[0];
+            double off = den != 0 ? 0.5 * (zpp - y[0]) / den : 0;
+            double v = zp - 0.25 * (zpp - y[0]) * off, tv = t - h + off * h;
+            if (v > *zmax) {
+                *zmax = v;
+                *tmax = tv;
+            }
+            if (v < *zmin) {
+                *zmin = v;
+                *tmin = tv;
+            }
+        }
+        zpp = zp;
+        zp = y[0];
+    }
+}
+
+static void check_sdof(vo_law_kind kind, vo_pulse pulse, double peak, double dur, double z0)
+{
+    vibopt_problem *p = snubbed_problem(kind);
+    vo_shock *sh = fx_add_shock(p, "bump", pulse, peak, dur, 0, 0, 1, 0);
+    sh->t_end = 0.25;
+    double q_op[6] = {0, 0, z0, 0, 0, 0};
+    run r = run_all(p, 0, p, z0 != 0 ? q_op : NULL);
+    const vibopt_shock_result *res = vibopt_shock_get(r.w, 0);
+    assert_int_equal(res->integrated, 1);
+    sdof s = {&p->mounts[0].law[2], sh, z0};
+    double zmax, tmax, zmin, tmin;
+    sd_rk4(&s, sh->t_end, 2e-6, &zmax, &tmax, &zmin, &tmin);
+    /* the gap is really crossed: the snubber or the table's stiff end takes part */
+    assert_true(z0 + zmax > 0.0025 || z0 + zmin < -0.005);
+    double sc = fmax(zmax, -zmin);
+    for (size_t m = 0; m < 4; m++) {
+        const vibopt_shock_mount_peak *mp = &res->mounts[m];
+        assert_close(mp->max_deflection[2], zmax, 1e-3 * sc, "zmax", m);
+        assert_close(mp->min_deflection[2], zmin, 1e-3 * sc, "zmin", m);
+        assert_close(mp->time_of_max[2], tmax, 1e-3 * tmax, "tmax", m);
+        assert_close(mp->time_of_min[2], tmin, 1e-3 * tmin, "tmin", m);
+        /* the transverse axes do not move (symmetry) */
+        assert_true(mp->peak_deflection[0] < 1e-6 * sc && mp->peak_deflection[1] < 1e-6 * sc);
+        /* total deflection and the law at its extremes */
+        double hi = z0 + mp->max_deflection[2], lo = z0 + mp->min_deflection[2];
+        assert_close(mp->total_max[2], hi, 1e-15, "total_max", m);
+        assert_close(mp->total_min[2], lo, 1e-15, "total_min", m);
+        const vo_law *L = &p->mounts[m].law[2];
+        double f = fmax(fabs(vo_law_force(L, SD_K, hi, NULL)), fabs(vo_law_force(L, SD_K, lo, NULL)));
+        assert_close(mp->peak_force[2], f, 1e-12 * f, "peak_force", m);
+        double want_f = fmax(fabs(vo_law_force(L, SD_K, z0 + zmax, NULL)),
+                             fabs(vo_law_force(L, SD_K, z0 + zmin, NULL)));
+        assert_close(mp->peak_force[2], want_f, 1e-3 * want_f, "peak_force vs RK4", m);
+        double used = hi / 0.007 >= -lo / 0.011 ? hi / 0.007 : lo / 0.011;
+        assert_close(mp->peak_travel_used[2], used, 1e-12, "peak_travel_used", m);
+    }
+    run_free(&r);
+    vibopt_problem_free(p);
+}
+
+static void snubbered_axis_should_match_fixed_step_integration(void **state)
+{
+    (void)state;
+    check_sdof(VO_LAW_SNUBBER, VO_PULSE_HALF_SINE, 9 * FX_G, 0.012, 0);
+}
+
+static void table_axis_should_match_fixed_step_integration_under_a_rectangular_pulse(void **state)
+{
+    (void)state;
+    check_sdof(VO_LAW_TABLE, VO_PULSE_RECTANGULAR, 4 * FX_G, 0.02, 0);
+}
+
+static void snubbered_axis_should_start_from_the_operating_point(void **state)
+{
+    (void)state;
+    /* preloaded 2 mm into jounce: the snubber's jounce gap is 0.5 mm away */
+    check_sdof(VO_LAW_SNUBBER, VO_PULSE_HALF_SINE, 5 * FX_G, 0.012, 0.002);
+}
+
+static void integration_failure_should_name_the_shock(void **state)
+{
+    (void)state;
+    vibopt_problem *p = snubbed_problem(VO_LAW_SNUBBER);
+    for (size_t m = 0; m < 4; m++)
+        p->mounts[m].law[2].rate = NAN;   /* beyond the gap the force is not a number */
+    fx_add_shock(p, "pothole", VO_PULSE_HALF_SINE, 9 * FX_G, 0.012, 0, 0, 1, 0);
+    vibopt_system *s = vibopt_system_create(p);
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+    vibopt_shock *w = vibopt_shock_create(p);
+    assert_int_equal(vibopt_shock_plan(w, p, s), VIBOPT_OK);
+    vibopt_status st = vibopt_shock_run(w, p, 0);
+    assert_int_equal(st, VIBOPT_ENUMERIC);
+    assert_non_null(strstr(vibopt_shock_errmsg(w), "shock pothole"));
+    assert_non_null(strstr(vibopt_shock_errmsg(w), "time integration failed"));
+    assert_int_equal(vibopt_shock_get(w, 0)->valid, 0);
+    vibopt_shock_free(w);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(integrator_should_agree_with_the_exact_linear_solution),
+        cmocka_unit_test(snubbered_axis_should_match_fixed_step_integration),
+        cmocka_unit_test(table_axis_should_match_fixed_step_integration_under_a_rectangular_pulse),
+        cmocka_unit_test(snubbered_axis_should_start_from_the_operating_point),
+        cmocka_unit_test(integration_failure_should_name_the_shock),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
