@@ -6,6 +6,7 @@
 #include "vibopt/analysis.h"
 #include "model/problem_impl.h"
 #include "solve/assemble_impl.h"
+#include "solve/shock_impl.h"
 #include "core/fileio.h"
 
 /* One ",value" cell; a zero of either sign is written 0 (never "-0"). */
@@ -31,12 +32,15 @@ static void shock_header(FILE *f, const vibopt_problem *p)
     fputc('\n', f);
 }
 
-/* The elastic force of every mount, -k d per local axis (N), after the deflections. */
-static void shock_forces(FILE *f, const vibopt_problem *p, const double *d)
+/* The elastic force of every mount per local axis (N), after the deflections: -f(d) of
+ * the axis' law at the total deflection (operating point + d), -k d for a linear axis
+ * without an operating point; a snubber's knee shows in these columns. */
+static void shock_forces(FILE *f, const vibopt_problem *p, const vibopt_shock *w,
+                         const double *d)
 {
     for (size_t m = 0; m < p->nmounts; m++)
         for (int a = 0; a < 3; a++)
-            cell(f, -p->mounts[m].k[a] * d[3 * m + (size_t)a]);
+            cell(f, -vo_shock_mount_force(w, p, m, a, d[3 * m + (size_t)a]));
 }
 
 /* Rows every dt_output from 0, then t_end unless the last row already sits on it. */
@@ -52,7 +56,7 @@ static void shock_rows(FILE *f, const vibopt_problem *p, const vibopt_shock *w, 
         fprintf(f, "%.9g", t);
         for (size_t k = 0; k < nout; k++)
             cell(f, row[k]);
-        shock_forces(f, p, row + n);
+        shock_forces(f, p, w, row + n);
         fputc('\n', f);
     }
 }

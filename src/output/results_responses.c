@@ -15,6 +15,8 @@ void vo_results_shock_json(vo_json *j, const vibopt_problem *p, const vibopt_sho
     vo_json_string(j, "csv", csv);
     int ok = r && r->valid;
     vo_json_number(j, "t_end", ok ? r->t_end : NAN);
+    /* contract 6.3: integrated in time when a mount law is not linear */
+    vo_json_string(j, "method", ok && r->integrated ? "integrated" : "exact");
     vo_json_array_begin(j, "mounts");
     for (size_t m = 0; ok && m < r->nmounts; m++) {
         const vibopt_shock_mount_peak *mp = &r->mounts[m];
@@ -40,6 +42,7 @@ void vo_results_shock_json(vo_json *j, const vibopt_problem *p, const vibopt_sho
             vo_json_null(j, "utilisation");
             vo_json_null(j, "peak_travel_used");
         }
+        vo_json_vec(j, "peak_force", mp->peak_force, 3);
         vo_json_object_end(j);
     }
     vo_json_array_end(j);

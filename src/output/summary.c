@@ -291,6 +291,11 @@ static void shock_mount(FILE *out, const vibopt_problem *p, const vibopt_shock_m
     for (int a = 0; a < 3; a++)
         fprintf(out, " %7.*f", dl, sv(p, VO_Q_LENGTH, mp->peak_deflection[a], dl));
     fprintf(out, " %s", vo_show_unit(p, VO_Q_LENGTH));
+    int df = vo_summary_decimals(p, VO_Q_FORCE, 0);
+    fputs("  force", out);   /* the largest |law force| (contract 6.3) */
+    for (int a = 0; a < 3; a++)
+        fprintf(out, " %6.*f", df, sv(p, VO_Q_FORCE, mp->peak_force[a], df));
+    fprintf(out, " %s", vo_show_unit(p, VO_Q_FORCE));
     if (!mp->has_travel)
         return;
     /* signed, on the side reached: + jounce, - rebound (README "Travel") */
@@ -315,7 +320,8 @@ void vo_summary_shock(FILE *out, const vibopt_problem *p, const vibopt_shock *w,
         return;
     const char *lu = vo_show_unit(p, VO_Q_LENGTH), *au = vo_show_unit(p, VO_Q_ANGLE);
     int dl = vo_summary_decimals(p, VO_Q_LENGTH, 6), da = vo_summary_decimals(p, VO_Q_ANGLE, 6);
-    fprintf(out, "shock %s (t_end %.4g s):\n", p->shocks[idx].name, r->t_end);
+    fprintf(out, "shock %s (t_end %.4g s%s):\n", p->shocks[idx].name, r->t_end,
+            r->integrated ? ", integrated in time: nonlinear mounts" : "");
     for (size_t m = 0; m < r->nmounts; m++) {
         shock_mount(out, p, &r->mounts[m], m);
         fputc('\n', out);

@@ -7,6 +7,7 @@
 #include "vibopt/harmonic.h"
 #include "vibopt/optimize.h"
 #include "solve/analysis_impl.h"
+#include "solve/shock_impl.h"
 #include "report/report_impl.h"
 
 #define NT 400
@@ -38,10 +39,36 @@ static vibopt_status sample_shock(const vo_rep *r, size_t k, size_t idx, history
     for (size_t i = 0; st == VIBOPT_OK && i < NT; i++) {
         h->t[i] = tend * (double)i / (NT - 1);
         st = vibopt_shock_response(r->shock[k], idx, h->t[i], NULL, h->d + i * 3 * nm);
-        for (size_t j = 0; j < 3 * nm; j++)
-            h->d[i * 3 * nm + j] = len(r, h->d[i * 3 * nm + j]);
+        for (size_t j = 0; j < 3 * nm; j++) {
+            /* the total deflection, which the travel limits and snubber gaps bound */
+            double op = vo_shock_operating_deflection(r->shock[k], j / 3)[j % 3];
+            double v = h->d[i * 3 * nm + j];
+            h->d[i * 3 * nm + j] = len(r, op != 0 ? op + v : v);
+        }
     }
     return st;
+}
+
+/* Snubber gaps of the last design's laws as thin dashed lines (the region beyond them is
+ * where the snubber's rate adds). */
+static void snubber_gaps(const vo_rep *r, int axis, double tmax)
+{
+    const vibopt_problem *p = vo_shock_law_problem(r->shock[r->ndesigns - 1],
+                                                   r->p[r->ndesigns - 1]);
+    plwidth(1);
+    pllsty(2);
+    for (size_t m = 0; m < p->nmounts; m++) {
+        const vo_law *L = &p->mounts[m].law[axis];
+        if (L->kind != VO_LAW_SNUBBER)
+            continue;
+        PLFLT tx[2] = {0, tmax}, hi[2], lo[2];
+        hi[0] = hi[1] = len(r, L->gap_hi);
+        lo[0] = lo[1] = len(r, L->gap_lo);
+        plcol0(series_col[m % NCOL]);
+        plline(2, tx, hi);
+        plline(2, tx, lo);
+    }
+    pllsty(1);
 }
 
 static void shock_panel(const vo_rep *r, const history *h, int axis, const char *title)
@@ -88,11 +115,23 @@ static void shock_panel(const vo_rep *r, const history *h, int axis, const char 
         if (lo < 0)
             plline(2, tx, ny);
     }
+    snubber_gaps(r, axis, tmax);
     plwidth(1);
     for (size_t m = 0; axis == 0 && m < nm; m++) {
         plcol0(series_col[m % NCOL]);
         plmtex("rv", 1.0, 1.0 - 0.14 * (double)m, 0, p->mounts[m].name);
     }
+}
+
+static int has_snubber(const vo_rep *r)
+{
+    const vibopt_problem *p = vo_shock_law_problem(r->shock[r->ndesigns - 1],
+                                                   r->p[r->ndesigns - 1]);
+    for (size_t m = 0; m < p->nmounts; m++)
+        for (int a = 0; a < 3; a++)
+            if (p->mounts[m].law[a].kind == VO_LAW_SNUBBER)
+                return 1;
+    return 0;
 }
 
 vibopt_status vo_plot_shock(const vo_rep *r, size_t idx, const char *file)
@@ -110,9 +149,9 @@ vibopt_status vo_plot_shock(const vo_rep *r, size_t idx, const char *file)
     vo_plot pl;
     st = vo_plot_begin(&pl, r->dir, file, 800, 640, 1, 3, r->err);
     if (st == VIBOPT_OK) {
-        char title[128];
-        snprintf(title, sizeof title, "Shock %s: mount deflections and travel limits (thick lines)",
-                 r->p[0]->shocks[idx].name);
+        char title[192];
+        snprintf(title, sizeof title, "Shock %s: mount deflections and travel limits (thick lines)%s",
+                 r->p[0]->shocks[idx].name, has_snubber(r) ? ", snubber gaps dashed" : "");
         for (int a = 0; a < 3; a++)
             shock_panel(r, h, a, title);
         st = vo_plot_end(&pl, r->err);

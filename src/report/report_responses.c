@@ -12,7 +12,7 @@ static void shock_mounts(const vo_rep *r, size_t idx, vo_doc *d)
 {
     static const char *const h[] = {"mount", "design", "max u (@L)", "v", "w", "min u (@L)",
                                     "v", "w", "travel used u (%)", "v", "w", "within travel",
-                                    NULL};
+                                    "peak force u (@F)", "v", "w", NULL};
     const vibopt_problem *p = r->p[0];
     vo_rep_head(d, p, h);
     for (size_t m = 0; m < r->p[0]->nmounts; m++)
@@ -28,6 +28,7 @@ static void shock_mounts(const vo_rep *r, size_t idx, vo_doc *d)
             for (int i = 0; i < 3; i++)
                 t.hi[i] = fmax(t.hi[i], mt->travel[i]);
             vo_rep_travel_cells(d, pk->has_travel, &t, pk->peak_travel_used);
+            vo_rep_cells3(d, p, VO_Q_FORCE, pk->peak_force, 1.0);
             vo_doc_row(d);
         }
     vo_doc_table_end(d);
