@@ -156,7 +156,7 @@ static void pipeline_should_optimise_a_short_design_and_write_directly(void **st
     assert_true(progress_calls > 0);
     assert_int_equal(vibopt_pipeline_interrupted(h), 0);
     const char *files[] = {"results.json", "report.html", "report.md", "shock-bump.csv",
-                           "harmonic-unbalance.csv"};
+                           "harmonic-unbalance.csv", "mounts.csv"};
     for (size_t i = 0; i < sizeof files / sizeof *files; i++)
         assert_true(exists(dir, files[i]));
     vibopt_pipeline_free(h);

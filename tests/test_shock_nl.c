@@ -9,9 +9,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "vibopt/assemble.h"
 #include "vibopt/shock.h"
+#include "vibopt/analysis.h"
+#include "vibopt/static.h"
 #include "solve/shock_impl.h"
+#include "solve/analysis_impl.h"
+#include "output/csv.h"
 #include "fixture.h"
 
 static void assert_close(double got, double want, double tol, const char *what, size_t k)
@@ -348,6 +353,97 @@ static void integration_failure_should_name_the_shock(void **state)
     vibopt_problem_free(p);
 }
 
+/* ---- the mount specification sheet ----------------------------------------------------- */
+
+static size_t split(char *line, char **cells, size_t max)
+{
+    size_t n = 0;
+    line[strcspn(line, "\n")] = '\0';
+    for (char *c = line; n < max;) {
+        cells[n++] = c;
+        char *e = strchr(c, ',');
+        if (!e)
+            break;
+        *e = '\0';
+        c = e + 1;
+    }
+    return n;
+}
+
+/* A weight load case and a bump on the snubbered body, started from an operating point
+ * 4.5 mm into rebound (beyond the snubber's gap): mounts.csv holds the rates, the law's tangent there, the static
+ * forces as preload, the largest force over the case and the shock and both sides'
+ * largest travel shares. */
+static void mounts_csv_should_hold_the_specification_sheet(void **state)
+{
+    (void)state;
+    vibopt_problem *p = fx_with_weight(snubbed_problem(VO_LAW_SNUBBER));
+    p->gravity[2] = -FX_G;
+    p->mounts[2].part = "EM-300";
+    fx_add_shock(p, "bump", VO_PULSE_HALF_SINE, 25 * FX_G, 0.012, 0, 0, 1, 0);
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    assert_non_null(a);
+    double q_op[6] = {0, 0, -0.0045, 0, 0, 0};
+    vo_shock_set_operating(a->shock, p, q_op);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
+    const vibopt_shock_result *sr = vibopt_shock_get(vibopt_analysis_shock(a), 0);
+    const vibopt_static_case *sc = vibopt_static_get(vibopt_analysis_static(a), 0);
+    assert_int_equal(sr->integrated, 1);
+    char dir[] = "/tmp/vibopt-mounts-XXXXXX", err[VO_ERRMSG_MAX] = "", path[512];
+    assert_non_null(mkdtemp(dir));
+    assert_int_equal(vo_csv_write_mounts(p, a, dir, err), VIBOPT_OK);
+    snprintf(path, sizeof path, "%s/mounts.csv", dir);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    char line[4096], *c[64];
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_int_equal(split(line, c, 64), 28);
+    assert_string_equal(c[0], "mount");
+    assert_string_equal(c[3], "x [m]");
+    assert_string_equal(c[11], "k_w [N/m]");
+    assert_string_equal(c[14], "tangent_w [N/m]");
+    assert_string_equal(c[17], "weight.preload_w [N]");
+    assert_string_equal(c[20], "peak_force_w [N]");
+    assert_string_equal(c[23], "jounce_used_w [1]");
+    assert_string_equal(c[26], "rebound_used_w [1]");
+    assert_string_equal(c[27], "part");
+    size_t rows = 0;
+    while (fgets(line, sizeof line, f)) {
+        size_t m = rows++;
+        assert_int_equal(split(line, c, 64), 28);
+        assert_string_equal(c[0], p->mounts[m].name);
+        assert_string_equal(c[2], "ground");
+        assert_close(strtod(c[3], NULL), p->mounts[m].pos[0], 1e-12, "x", m);
+        assert_close(strtod(c[11], NULL), SD_K, 1e-6, "k_w", m);
+        /* beyond the rebound gap the tangent is the rate plus the snubber's; u is linear */
+        assert_close(strtod(c[14], NULL), SD_K + 1.9e6, 1e-6, "tangent_w", m);
+        assert_close(strtod(c[9], NULL), 150e3, 1e-6, "k_u", m);
+        double pre = sc->mounts[m].force[2];
+        assert_close(strtod(c[17], NULL), pre, 1e-8 * fabs(pre), "preload_w", m);
+        assert_true(fabs(pre - SD_MASS * FX_G / 4) < 1e-6 * SD_MASS * FX_G);
+        const vibopt_shock_mount_peak *mp = &sr->mounts[m];
+        double pf = fmax(fabs(pre), mp->peak_force[2]);
+        assert_close(strtod(c[20], NULL), pf, 1e-8 * pf, "peak_force_w", m);
+        /* the shock from the operating point reaches both sides of w's travel */
+        assert_true(mp->total_max[2] > 0 && mp->total_min[2] < 0);
+        double jw = mp->total_max[2] / 0.007, rw = -mp->total_min[2] / 0.011;
+        double ds = sc->mounts[m].deflection[2];
+        if (ds < 0)
+            rw = fmax(rw, -ds / 0.011);
+        else
+            jw = fmax(jw, ds / 0.007);
+        assert_close(strtod(c[23], NULL), jw, 1e-8, "jounce_used_w", m);
+        assert_close(strtod(c[26], NULL), rw, 1e-8, "rebound_used_w", m);
+        assert_string_equal(c[27], m == 2 ? "EM-300" : "");
+    }
+    fclose(f);
+    assert_int_equal(rows, 4);
+    remove(path);
+    rmdir(dir);
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -356,6 +452,7 @@ int main(void)
         cmocka_unit_test(table_axis_should_match_fixed_step_integration_under_a_rectangular_pulse),
         cmocka_unit_test(snubbered_axis_should_start_from_the_operating_point),
         cmocka_unit_test(integration_failure_should_name_the_shock),
+        cmocka_unit_test(mounts_csv_should_hold_the_specification_sheet),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

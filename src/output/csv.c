@@ -185,6 +185,123 @@ vibopt_status vo_csv_write_harmonic(const vibopt_problem *p, const vibopt_harmon
     return st;
 }
 
+/* ---- the mount specification sheet (mounts.csv; the report's table reads it too) ---- */
+
+/* Side shares of a signed deflection d on axis x into the running maxima. */
+static void note_sides(const vo_mount *mt, int x, double d, vo_mount_spec *sp)
+{
+    int has = 0;
+    double u = vo_travel_used(&mt->limits, x, d, &has);
+    if (!mt->has_travel || !has)
+        return;
+    if (d >= 0)
+        sp->jounce[x] = fmax(sp->jounce[x], u);
+    else
+        sp->rebound[x] = fmax(sp->rebound[x], -u);
+}
+
+void vo_mount_spec_get(const vibopt_problem *p, const vibopt_analysis *a, size_t m,
+                       vo_mount_spec *sp)
+{
+    const vibopt_shock *w = vibopt_analysis_shock(a);
+    const vibopt_problem *lp = vo_shock_law_problem(w, p);
+    const vo_mount *mt = &p->mounts[m], *lm = &lp->mounts[m];
+    const double *dop = vo_shock_operating_deflection(w, m);
+    const vibopt_static *st = (vibopt_analysis_valid(a) & VIBOPT_ANALYSIS_STATIC)
+                                  ? vibopt_analysis_static(a) : NULL;
+    int shocks = (vibopt_analysis_valid(a) & VIBOPT_ANALYSIS_SHOCK) != 0;
+    for (int x = 0; x < 3; x++) {
+        sp->k[x] = lm->k[x];
+        vo_law_force(&lm->law[x], lm->k[x], dop[x], &sp->kt[x]);
+        sp->peak_force[x] = 0;
+        /* a side without a limit has no share (NAN: an empty cell, "-") */
+        sp->jounce[x] = mt->has_travel && mt->limits.hi[x] > 0 ? 0 : NAN;
+        sp->rebound[x] = mt->has_travel && mt->limits.lo[x] < 0 ? 0 : NAN;
+        for (size_t i = 0; st && i < p->nloads; i++) {
+            const vibopt_static_mount *sm = &vibopt_static_get(st, i)->mounts[m];
+            sp->peak_force[x] = fmax(sp->peak_force[x], fabs(sm->force[x]));
+            note_sides(mt, x, sm->deflection[x], sp);
+        }
+        for (size_t i = 0; shocks && i < p->nshocks; i++) {
+            const vibopt_shock_result *r = vibopt_shock_get(w, i);
+            if (!r || !r->valid)
+                continue;
+            const vibopt_shock_mount_peak *mp = &r->mounts[m];
+            sp->peak_force[x] = fmax(sp->peak_force[x], mp->peak_force[x]);
+            note_sides(mt, x, mp->total_max[x], sp);
+            note_sides(mt, x, mp->total_min[x], sp);
+        }
+    }
+}
+
+static void mounts_header(FILE *f, const vibopt_problem *p)
+{
+    static const char *const ax = "uvw";
+    fputs("mount,body,to,x [m],y [m],z [m],a [rad],b [rad],c [rad]", f);
+    for (int x = 0; x < 3; x++)
+        fprintf(f, ",k_%c [N/m]", ax[x]);
+    for (int x = 0; x < 3; x++)
+        fprintf(f, ",tangent_%c [N/m]", ax[x]);
+    for (size_t i = 0; i < p->nloads; i++)
+        for (int x = 0; x < 3; x++)
+            fprintf(f, ",%s.preload_%c [N]", p->loads[i].name, ax[x]);
+    for (int x = 0; x < 3; x++)
+        fprintf(f, ",peak_force_%c [N]", ax[x]);
+    for (int x = 0; x < 3; x++)
+        fprintf(f, ",jounce_used_%c [1]", ax[x]);
+    for (int x = 0; x < 3; x++)
+        fprintf(f, ",rebound_used_%c [1]", ax[x]);
+    fputs(",part\n", f);
+}
+
+static void mounts_row(FILE *f, const vibopt_problem *p, const vibopt_analysis *a, size_t m)
+{
+    const vo_mount *mt = &p->mounts[m];
+    vo_mount_spec sp;
+    vo_mount_spec_get(p, a, m, &sp);
+    const vibopt_static *st = (vibopt_analysis_valid(a) & VIBOPT_ANALYSIS_STATIC)
+                                  ? vibopt_analysis_static(a) : NULL;
+    fprintf(f, "%s,%s,%s", mt->name, p->bodies[mt->body].name,
+            mt->to == VO_GROUND ? "ground" : p->bodies[mt->to].name);
+    for (int x = 0; x < 3; x++)
+        cell(f, mt->pos[x]);
+    for (int x = 0; x < 3; x++)
+        cell(f, mt->orient[x]);
+    for (int x = 0; x < 3; x++)
+        cell(f, sp.k[x]);
+    for (int x = 0; x < 3; x++)
+        cell(f, sp.kt[x]);
+    for (size_t i = 0; i < p->nloads; i++)
+        for (int x = 0; x < 3; x++) {
+            if (st)
+                cell(f, vibopt_static_get(st, i)->mounts[m].force[x]);
+            else
+                fputc(',', f);
+        }
+    for (int x = 0; x < 3; x++)
+        cell(f, sp.peak_force[x]);
+    for (int x = 0; x < 3; x++)
+        ratio_cell(f, sp.jounce[x]);
+    for (int x = 0; x < 3; x++)
+        ratio_cell(f, sp.rebound[x]);
+    fprintf(f, ",%s\n", mt->part ? mt->part : "");
+}
+
+vibopt_status vo_csv_write_mounts(const vibopt_problem *p, const vibopt_analysis *a,
+                                  const char *dir, char *err)
+{
+    vibopt_status st = vo_mkdirs(dir, err);
+    if (st != VIBOPT_OK)
+        return st;
+    vo_outfile o;
+    if ((st = vo_outfile_open(&o, dir, "mounts.csv", err)) != VIBOPT_OK)
+        return st;
+    mounts_header(o.f, p);
+    for (size_t m = 0; m < p->nmounts; m++)
+        mounts_row(o.f, p, a, m);
+    return vo_outfile_commit(&o, err);
+}
+
 vibopt_status vo_csv_write(const vibopt_run *run, const char *dir, char *err)
 {
     const vibopt_problem *p = run->final_design;
@@ -197,5 +314,5 @@ vibopt_status vo_csv_write(const vibopt_run *run, const char *dir, char *err)
         if ((st = vo_csv_write_harmonic(p, vibopt_analysis_harmonic(a), i, dir, err)) !=
             VIBOPT_OK)
             return st;
-    return VIBOPT_OK;
+    return vo_csv_write_mounts(p, a, dir, err);
 }

@@ -5,7 +5,7 @@
 #include "vibopt/results.h"
 
 /* vo_csv_write: every CSV file of run's final design into dir (created when missing):
- * shock-NAME.csv per shock, harmonic-NAME.csv per harmonic case. VIBOPT_EIO (message in
+ * shock-NAME.csv per shock, harmonic-NAME.csv per harmonic case, mounts.csv. VIBOPT_EIO (message in
  * err, VO_ERRMSG_MAX bytes) when a file cannot be written; VIBOPT_EARG when a shock or
  * harmonic case has not been run. */
 vibopt_status vo_csv_write(const vibopt_run *run, const char *dir, char *err);
@@ -23,5 +23,28 @@ vibopt_status vo_csv_write_shock(const vibopt_problem *p, const vibopt_shock *w,
  * transmissibility cells are empty for a case that applies no force (a pure moment). */
 vibopt_status vo_csv_write_harmonic(const vibopt_problem *p, const vibopt_harmonic *w,
                                     size_t idx, const char *dir, char *err);
+
+/* One mount's specification sheet over every load case and shock of an analysis (README
+ * "Output files", mounts.csv; the report's sheet shows the same). */
+typedef struct vo_mount_spec {
+    double k[3];            /* N/m: the rates as designed (the law's rate at 0) */
+    double kt[3];           /* N/m: the law's slope at the operating point (k without one) */
+    double peak_force[3];   /* N: largest |force| over the load cases and shocks (0: none) */
+    double jounce[3];       /* largest share of the jounce travel used, >= 0; NAN where the
+                             * axis has no jounce limit */
+    double rebound[3];      /* the same on the rebound side */
+} vo_mount_spec;
+
+/* vo_mount_spec_get: mount m's sheet from analysis a of p (its statics, when valid, and
+ * every valid shock: total deflections, law forces). */
+void vo_mount_spec_get(const vibopt_problem *p, const vibopt_analysis *a, size_t m,
+                       vo_mount_spec *sp);
+
+/* vo_csv_write_mounts: DIR/mounts.csv, one row per mount: name, body, to, position,
+ * orientation, rates, tangent rates, preload (mount force) per load case, peak force,
+ * jounce and rebound travel used (empty where a side has no limit), catalogue part; SI,
+ * each header cell names its unit. */
+vibopt_status vo_csv_write_mounts(const vibopt_problem *p, const vibopt_analysis *a,
+                                  const char *dir, char *err);
 
 #endif

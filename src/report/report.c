@@ -59,7 +59,7 @@ static void nav(vo_doc *d)
     static const char *const ids[][2] = {
         {"problem", "Problem"}, {"design", "Design"}, {"modes", "Modes"},
         {"cos", "Centre of stiffness"}, {"static", "Static"}, {"shock", "Shock"},
-        {"harmonic", "Harmonic"}, {"objective", "Objective"}, {"optimizer", "Optimiser"},
+        {"harmonic", "Harmonic"}, {"mounts", "Mounts"}, {"objective", "Objective"}, {"optimizer", "Optimiser"},
         {"layout", "Layout"}, {"reproducibility", "Reproducibility"}};
     fputs("<nav>", d->html);
     for (size_t i = 0; i < sizeof ids / sizeof ids[0]; i++)
@@ -124,6 +124,7 @@ static void write_body(vo_rep *r, vo_doc *d)
     vo_rep_static(r, d);
     vo_rep_shock(r, d);
     vo_rep_harmonic(r, d);
+    vo_rep_mounts(r, d);
     vo_rep_objective(r, d);
     vo_rep_optimizer(r, d);
     vo_doc_heading(d, 1, "layout", "Layout: top and side views");

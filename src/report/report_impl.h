@@ -196,6 +196,7 @@ void vo_rep_tra(vo_rep *r, vo_doc *d);  /* report_tra.c; nothing without an engi
 void vo_rep_static(vo_rep *r, vo_doc *d);
 void vo_rep_shock(vo_rep *r, vo_doc *d);
 void vo_rep_harmonic(vo_rep *r, vo_doc *d);
+void vo_rep_mounts(vo_rep *r, vo_doc *d);   /* report_mounts.c: the specification sheet */
 void vo_rep_objective(vo_rep *r, vo_doc *d);
 void vo_rep_optimizer(vo_rep *r, vo_doc *d);
 

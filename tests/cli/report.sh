@@ -32,6 +32,10 @@ done
 grep -q '| COG x (mm) |' "$T/e/report.md" && grep -q '| ku (N/mm) |' "$T/e/report.md" \
     && ok "engine.problem's report reads in mm and N/mm" || bad "engine report units"
 grep -q 'centre of rotation (mm)' "$T/e/report.md" && ok "centre of rotation in mm" || bad "centre of rotation column"
+grep -q '^## Mount specification sheet' "$T/e/report.md" && grep -q '^| preload weight (N) |' "$T/e/report.md" \
+    && head -1 "$T/e/mounts.csv" | grep -q '^mount,body,to,x \[m\],.*,weight.preload_w \[N\],.*,rebound_used_w \[1\],part$' \
+    && [ "$(wc -l <"$T/e/mounts.csv")" = 5 ] && ok "the mount specification sheet in the report and mounts.csv" \
+    || bad "mount specification sheet"
 nt=$(grep -c '<table' "$T/e/report.html"); ns=$(grep -c '<div class="scroll"><table>' "$T/e/report.html")
 [ "$nt" -gt 0 ] && [ "$nt" = "$ns" ] && grep -q 'overflow-x:auto' "$T/e/report.html" \
     && ok "every table scrolls inside the page ($nt)" || bad "tables without a scrolling wrapper ($ns of $nt)"
