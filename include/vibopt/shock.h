@@ -72,7 +72,11 @@ VIBOPT_API vibopt_status vibopt_shock_plan(vibopt_shock *w, const vibopt_problem
 
 /* vibopt_shock_run: peaks of every mount deflection and body DOF under shock
  * shock_index of p, exact to the closed-form modal response (peaks between scan points
- * are located from the exact derivative). Allocates nothing; the optimiser's fast path. */
+ * are located from the exact derivative). Allocates nothing; the optimiser's fast path.
+ * When a mount axis has a force-deflection curve (README "Shocks") the shock is
+ * integrated in time instead (SUNDIALS CVODE; the first such run allocates the
+ * integrator and the stored history); VIBOPT_ENUMERIC, naming the shock, when the
+ * integration fails. */
 VIBOPT_API vibopt_status vibopt_shock_run(vibopt_shock *w, const vibopt_problem *p,
                                             size_t shock_index);
 
@@ -83,8 +87,10 @@ VIBOPT_API const vibopt_shock_result *vibopt_shock_get(const vibopt_shock *w,
 
 /* vibopt_shock_response: the exact response at time t (0 <= t <= t_end) of shock
  * shock_index as last run by vibopt_shock_run (each shock keeps its own): q (n DOFs)
- * and/or d (3 per mount, local u v w); either may be NULL. Allocates nothing (the CSV
- * time histories and plots sample it). VIBOPT_EARG when that shock has not been run since
+ * and/or d (3 per mount, local u v w, dynamic: from the operating point); either may be
+ * NULL. Allocates nothing (the CSV time histories and plots sample it). An integrated
+ * shock gives the integrator's dense output at the output steps (dt_output, t_end) and a
+ * cubic Hermite interpolation between them. VIBOPT_EARG when that shock has not been run since
  * the last vibopt_shock_plan. */
 VIBOPT_API vibopt_status vibopt_shock_response(const vibopt_shock *w, size_t shock_index,
                                                double t, double *q, double *d);

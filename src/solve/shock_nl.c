@@ -24,7 +24,7 @@
  * on the rate taken from CVODE's dense output (CVodeGetDky), to 1e-12 of the time, and
  * the output there is noted. The CSV rows are the dense output at the output step. */
 
-#define NL_RTOL 1e-9           /* relative tolerance (the contract asks for 1e-8 or less) */
+#define NL_RTOL 1e-8           /* relative tolerance (the contract: 1e-8 or tighter) */
 #define NL_ATOL 1e-9           /* absolute tolerance, in units of the response scale */
 #define NL_MAX_STEPS 2000000   /* internal steps one shock may take */
 #define NL_REFINE 60           /* Illinois iterations at most */

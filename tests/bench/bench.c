@@ -72,6 +72,55 @@ static int shock_plan_peaks_run(bench_ctx *c, void *st)
 
 static void shock_teardown(void *st) { vibopt_shock_free(st); }
 
+/* The same shock with a snubber on every mount axis (gap -5/+5 mm, 4 times the rate beyond
+ * it): integrated in time by CVODE (solve/shock_nl.c). */
+typedef struct nl_state {
+    vibopt_problem *v;
+    vibopt_shock *w;
+} nl_state;
+
+static void shock_nl_teardown(void *st)
+{
+    nl_state *s = st;
+    if (!s)
+        return;
+    vibopt_shock_free(s->w);
+    vibopt_problem_free(s->v);
+    free(s);
+}
+
+static void *shock_nl_setup(bench_ctx *c)
+{
+    nl_state *s = c->p->nshocks ? calloc(1, sizeof *s) : NULL;
+    if (!s || !(s->v = vo_problem_view(c->p)) || !(s->w = vibopt_shock_create(s->v)) ||
+        vibopt_shock_plan(s->w, s->v, c->s) != VIBOPT_OK) {
+        shock_nl_teardown(s);
+        return NULL;
+    }
+    for (size_t m = 0; m < s->v->nmounts; m++) {
+        vo_mount *mt = &s->v->mounts[m];
+        mt->nonlinear = 1;
+        for (int a = 0; a < 3; a++) {
+            vo_law *L = &mt->law[a];
+            memset(L, 0, sizeof *L);
+            L->kind = VO_LAW_SNUBBER;
+            L->k_ref = mt->k[a];
+            L->gap_lo = -0.005;
+            L->gap_hi = 0.005;
+            L->rate = 4 * mt->k[a];
+        }
+    }
+    return s;
+}
+
+static int shock_nl_run(bench_ctx *c, void *st)
+{
+    (void)c;
+    nl_state *s = st;
+    return vibopt_shock_run(s->w, s->v, 0) == VIBOPT_OK &&
+           vibopt_shock_get(s->w, 0)->integrated;
+}
+
 /* ---- harmonic ------------------------------------------------------------------------ */
 
 static void *harmonic_setup(bench_ctx *c)
@@ -97,6 +146,8 @@ static void harmonic_teardown(void *st) { vibopt_harmonic_free(st); }
 static const bench_case cases[] = {
     {"shock peaks (planned design)", "< 100 us", shock_setup, shock_peaks_run, shock_teardown},
     {"shock plan + peaks (new design)", "", shock_setup, shock_plan_peaks_run, shock_teardown},
+    {"shock, snubbers (integrated)", "< 20 ms", shock_nl_setup, shock_nl_run,
+     shock_nl_teardown},
     {"harmonic sweep (stored)", "< 300 us", harmonic_setup, harmonic_run, harmonic_teardown},
     {"harmonic peak transmissibility", "< 300 us", harmonic_setup, harmonic_tr_run,
      harmonic_teardown},
