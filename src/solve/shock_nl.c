@@ -25,7 +25,7 @@
  * the output there is noted. The CSV rows are the dense output at the output step. */
 
 #define NL_RTOL 1e-8           /* relative tolerance (the contract: 1e-8 or tighter) */
-#define NL_ATOL 1e-9           /* absolute tolerance, in units of the response scale */
+#define NL_ATOL 1e-8           /* absolute tolerance, in units of the response scale */
 #define NL_MAX_STEPS 2000000   /* internal steps one shock may take */
 #define NL_REFINE 60           /* Illinois iterations at most */
 #define CREST_NEAR 0.8         /* refine a crest at >= 0.8 of the running extreme */
