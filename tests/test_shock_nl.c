@@ -157,6 +157,9 @@ static void integrator_should_agree_with_the_exact_linear_solution(void **state)
                              "history", k);
         }
     }
+    /* a new plan (a new design) drops the stored histories */
+    assert_int_equal(vibopt_shock_plan(nl.w, p, nl.s), VIBOPT_OK);
+    assert_int_equal(vibopt_shock_response(nl.w, 0, 0.01, NULL, NULL), VIBOPT_EARG);
     run_free(&ex);
     run_free(&nl);
     vibopt_problem_free(p);

@@ -1,6 +1,6 @@
 /* solve/shock_impl.h: the shock workspace's insides, shared by the exact modal path
- * (shock.c), the pulse segments (shock_pulse.c) and the time integration of nonlinear
- * mounts (shock_nl.c) (internal). */
+ * (shock.c), the pulse segments (shock_pulse.c), the operating point and laws (shock_op.c)
+ * and the time integration of nonlinear mounts (shock_nl.c) (internal). */
 #ifndef VO_SHOCK_IMPL_H
 #define VO_SHOCK_IMPL_H
 
@@ -94,14 +94,6 @@ double vo_shock_seg_accel(const vo_seg *s, double t);
 
 typedef struct vo_shock_nl vo_shock_nl;
 
-/* vo_shock_law_problem: the problem whose mount laws shock runs of p obey: the one given
- * to vo_shock_set_operating, else p. */
-const vibopt_problem *vo_shock_law_problem(const vibopt_shock *w, const vibopt_problem *p);
-
-/* vo_shock_needs_integration: 1 when some mount axis of the law problem is not LINEAR (or
- * the integration is forced), so the shock is integrated in time. */
-int vo_shock_needs_integration(const vibopt_shock *w, const vibopt_problem *p);
-
 /* vo_shock_nl_run: integrate shock idx (segments and times set up in w) with CVODE from
  * rest at the operating point; fills w->mx, tmx, mn, tmn (dynamic deflections) and keeps
  * the states at the output times for vo_shock_nl_response. Creates w->nl when needed. */
@@ -120,7 +112,7 @@ void vo_shock_nl_response(const vibopt_shock *w, size_t idx, double t, double *q
 
 void vo_shock_nl_free(vo_shock_nl *nl);
 
-/* ---- operating point and laws (shock.c) --------------------------------------------- */
+/* ---- operating point and laws (shock_op.c) --------------------------------------------- */
 
 /* vo_shock_set_operating: shocks run after this obey the laws of full (borrowed: it must
  * outlive the runs, with the same mounts and geometry as the problem run; NULL: the run
@@ -132,6 +124,14 @@ void vo_shock_set_operating(vibopt_shock *w, const vibopt_problem *full, const d
 /* vo_shock_force_integration: on != 0 integrates every shock in time, linear models too
  * (the test that the integrator agrees with the exact modal solution). */
 void vo_shock_force_integration(vibopt_shock *w, int on);
+
+/* vo_shock_law_problem: the problem whose mount laws shock runs of p obey: the one given
+ * to vo_shock_set_operating, else p. */
+const vibopt_problem *vo_shock_law_problem(const vibopt_shock *w, const vibopt_problem *p);
+
+/* vo_shock_needs_integration: 1 when some mount axis of the law problem is not LINEAR (or
+ * the integration is forced), so the shock is integrated in time. */
+int vo_shock_needs_integration(const vibopt_shock *w, const vibopt_problem *p);
 
 /* vo_shock_operating_deflection: mount m's local deflection at the operating point (3;
  * zeros without one). */
