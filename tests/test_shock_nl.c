@@ -350,6 +350,7 @@ static void integration_failure_should_name_the_shock(void **state)
     assert_int_equal(st, VIBOPT_ENUMERIC);
     assert_non_null(strstr(vibopt_shock_errmsg(w), "shock pothole"));
     assert_non_null(strstr(vibopt_shock_errmsg(w), "time integration failed"));
+    assert_non_null(strstr(vibopt_shock_errmsg(w), "not a finite number"));
     assert_int_equal(vibopt_shock_get(w, 0)->valid, 0);
     vibopt_shock_free(w);
     vibopt_system_free(s);

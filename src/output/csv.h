@@ -12,7 +12,8 @@ vibopt_status vo_csv_write(const vibopt_run *run, const char *dir, char *err);
 
 /* vo_csv_write_shock: DIR/shock-NAME.csv of shock idx of p (after vibopt_shock_run for
  * it): column t, every body DOF (engine.x ...), every mount's u v w (front-left.u ...),
- * rows every dt_output up to t_end, with t_end itself as the last row. */
+ * every mount's elastic force (front-left.force_u ...: minus the law at the total
+ * deflection), rows every dt_output up to t_end, with t_end itself as the last row. */
 vibopt_status vo_csv_write_shock(const vibopt_problem *p, const vibopt_shock *w, size_t idx,
                                  const char *dir, char *err);
 

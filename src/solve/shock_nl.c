@@ -49,6 +49,7 @@ struct vo_shock_nl {
     size_t *nrows, *cap;       /* nshocks */
     int *done;                 /* nshocks: 1 when rows hold the shock's response */
     char msg[256];             /* CVODE's last message */
+    char why[128];             /* what the system itself found wrong ("" when nothing) */
 };
 
 /* ---- the system ------------------------------------------------------------------------ */
@@ -79,7 +80,7 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector yd, void *ud)
     }
     /* a law that gives no number stops the run (CVODE's error test cannot see a NaN) */
     if (!finite)
-        snprintf(nl->msg, sizeof nl->msg, "a mount force is not a finite number at t = %.6g s",
+        snprintf(nl->why, sizeof nl->why, "a mount force is not a finite number at t = %.6g s; ",
                  t);
     return finite ? 0 : -1;
 }
@@ -421,8 +422,8 @@ static vibopt_status cvode_failed(vo_shock_nl *nl, vibopt_shock *w, const char *
                                   double t, int flag)
 {
     return vo_set_error(w->errmsg, VIBOPT_ENUMERIC,
-                        "shock %s: the time integration failed at t = %.6g s (CVODE %d): %s",
-                        name, t, flag, nl->msg[0] ? nl->msg : "no message");
+                        "shock %s: the time integration failed at t = %.6g s (CVODE %d): %s%s",
+                        name, t, flag, nl->why, nl->msg[0] ? nl->msg : "no message");
 }
 
 /* Integrate segment si from *t to its end; restarts CVODE at its start when a(t) jumps. */
@@ -468,7 +469,7 @@ vibopt_status vo_shock_nl_run(vibopt_shock *w, const vibopt_problem *p, size_t i
     vo_shock_nl *nl = w->nl;
     vibopt_status st;
     nl->done[idx] = 0;
-    nl->msg[0] = '\0';
+    nl->msg[0] = nl->why[0] = '\0';
     nl->w = w;
     nl->lp = vo_shock_law_problem(w, p);
     if (nl->plan_id != w->plan_id && (st = nl_mass(nl, w, name)) != VIBOPT_OK)
