@@ -24,6 +24,11 @@ typedef struct vibopt_shock_mount_peak {
     double peak_travel_used[3];  /* max / jounce or min / |rebound|, the larger in size,
                                   * signed (negative: rebound); 0 where the axis has no limit */
     int has_travel;              /* 1 when the mount has a travel: entry */
+    double peak_force[3];        /* N: largest |law force| over the shock, at the total
+                                  * deflection (operating point + dynamic) */
+    double total_max[3];         /* m: largest signed total deflection (operating point +
+                                  * max_deflection; equal to it without an operating point) */
+    double total_min[3];         /* m: most negative total deflection */
 } vibopt_shock_mount_peak;
 
 /* Peaks of one body's COG motion over [0, t_end], each axis on its own. */
@@ -39,6 +44,8 @@ typedef struct vibopt_shock_result {
     double t_end;                /* s: end of the analysed interval */
     double dt_output;            /* s: step of the CSV time history */
     double step;                 /* s: internal scan step (peaks are refined between) */
+    int integrated;              /* 1: integrated in time (nonlinear mounts), 0: exact modal */
+    size_t steps;                /* integrated: the integrator's steps (0 for the exact path) */
     double max_utilisation;      /* max over mounts with travel and axes; 0 when none */
     double max_travel_used;      /* max |peak_travel_used| over mounts and axes; 0 when none */
     size_t nmounts, nbodies;
@@ -65,7 +72,11 @@ VIBOPT_API vibopt_status vibopt_shock_plan(vibopt_shock *w, const vibopt_problem
 
 /* vibopt_shock_run: peaks of every mount deflection and body DOF under shock
  * shock_index of p, exact to the closed-form modal response (peaks between scan points
- * are located from the exact derivative). Allocates nothing; the optimiser's fast path. */
+ * are located from the exact derivative). Allocates nothing; the optimiser's fast path.
+ * When a mount axis has a force-deflection curve (README "Shocks") the shock is
+ * integrated in time instead (SUNDIALS CVODE; the first such run allocates the
+ * integrator and the stored history); VIBOPT_ENUMERIC, naming the shock, when the
+ * integration fails. */
 VIBOPT_API vibopt_status vibopt_shock_run(vibopt_shock *w, const vibopt_problem *p,
                                             size_t shock_index);
 
@@ -76,8 +87,10 @@ VIBOPT_API const vibopt_shock_result *vibopt_shock_get(const vibopt_shock *w,
 
 /* vibopt_shock_response: the exact response at time t (0 <= t <= t_end) of shock
  * shock_index as last run by vibopt_shock_run (each shock keeps its own): q (n DOFs)
- * and/or d (3 per mount, local u v w); either may be NULL. Allocates nothing (the CSV
- * time histories and plots sample it). VIBOPT_EARG when that shock has not been run since
+ * and/or d (3 per mount, local u v w, dynamic: from the operating point); either may be
+ * NULL. Allocates nothing (the CSV time histories and plots sample it). An integrated
+ * shock gives the integrator's dense output at the output steps (dt_output, t_end) and a
+ * cubic Hermite interpolation between them. VIBOPT_EARG when that shock has not been run since
  * the last vibopt_shock_plan. */
 VIBOPT_API vibopt_status vibopt_shock_response(const vibopt_shock *w, size_t shock_index,
                                                double t, double *q, double *d);
