@@ -465,16 +465,19 @@ static void modes_at_the_operating_point_should_be_those_of_the_linearised_probl
     for (int i = 0; i < 3; i++)
         assert_true(near(vibopt_analysis_stiffness_centre(a, 0)->position[i],
                          vibopt_analysis_stiffness_centre(ah, 0)->position[i], 1e-9, 1e-12));
-    /* the shock's travel is that of the total deflection: static + dynamic */
+    /* the shock obeys the curves from the operating point (integrated, contract 6.3) and its
+     * travel is that of the total deflection: static + dynamic */
     const vibopt_shock_result *s1 = vibopt_shock_get(vibopt_analysis_shock(a), 0);
     const vibopt_shock_result *s2 = vibopt_shock_get(vibopt_analysis_shock(ah), 0);
+    assert_true(s1->integrated && !s2->integrated);
     double umax = 0;
     for (size_t m = 0; m < 4; m++) {
         const vibopt_shock_mount_peak *q1 = &s1->mounts[m], *q2 = &s2->mounts[m];
-        assert_true(near(q1->max_deflection[2], q2->max_deflection[2], 1e-8, 1e-15));
         double d0 = c->mounts[m].deflection[2];
-        double up = (d0 + q2->max_deflection[2]) / 0.004;
-        double dn = (d0 + q2->min_deflection[2]) / 0.005;
+        assert_true(near(q1->total_max[2], d0 + q1->max_deflection[2], 1e-12, 1e-15));
+        assert_true(near(q1->total_min[2], d0 + q1->min_deflection[2], 1e-12, 1e-15));
+        double up = q1->total_max[2] / 0.004;
+        double dn = q1->total_min[2] / 0.005;
         double want = fabs(dn) > fabs(up) ? dn : up;
         assert_true(near(q1->peak_travel_used[2], want, 1e-8, 1e-12));
         assert_false(near(q1->peak_travel_used[2], q2->peak_travel_used[2], 1e-3, 0));

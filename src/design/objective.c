@@ -146,7 +146,7 @@ vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
      * equilibrium (a converged one takes no Newton step) */
     vo_static_set_warm(o->stat, 1);
     if (o->op)
-        vo_resp_set_operating(o->responses, vo_operating_deflection(o->op));
+        vo_resp_set_operating(o->responses, o->view, vo_operating_q(o->op));
     isolation_reference(o);
     o->res.g = o->g;
     o->res.ng = o->ng;

@@ -45,9 +45,10 @@ vibopt_status vo_resp_ground_forces(vo_responses *d, const vibopt_problem *view,
                                    const vibopt_system *s, const vibopt_modes *modes, size_t i,
                                    double *rms, double *peak);
 
-/* vo_resp_set_operating: measure the shocks' travel on the total deflection, d_op (3 per
- * mount, borrowed; it must stay valid) plus the dynamic one; NULL: the dynamic one alone. */
-void vo_resp_set_operating(vo_responses *d, const double *d_op);
+/* vo_resp_set_operating: the shocks obey full's laws (the moving design, borrowed) from the
+ * operating point q_op (borrowed, refreshed by each evaluation): travel and forces of the
+ * total deflection (contract 6.3). NULL, NULL: none. */
+void vo_resp_set_operating(vo_responses *d, const vibopt_problem *full, const double *q_op);
 
 /* Last error message of d (owned by d). */
 const char *vo_resp_errmsg(const vo_responses *d);

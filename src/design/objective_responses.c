@@ -5,12 +5,14 @@
 #include "vibopt/shock.h"
 #include "vibopt/harmonic.h"
 #include "solve/harmonic_impl.h"
+#include "solve/shock_impl.h"
 
 struct vo_responses {
     vibopt_shock *shock;
     unsigned long design, planned_design; /* the shock plan is made once per design */
     vibopt_harmonic *harm;
-    const double *d_op;   /* the operating point's mount deflections, NULL without one */
+    const vibopt_problem *full;   /* the design with its laws, NULL without an operating point */
+    const double *q_op;           /* the operating point's equilibrium, NULL without one */
     char errmsg[VO_ERRMSG_MAX];
 };
 
@@ -41,10 +43,12 @@ void vo_resp_free(vo_responses *d)
 
 const char *vo_resp_errmsg(const vo_responses *d) { return d ? d->errmsg : "no workspace"; }
 
-void vo_resp_set_operating(vo_responses *d, const double *d_op)
+void vo_resp_set_operating(vo_responses *d, const vibopt_problem *full, const double *q_op)
 {
-    if (d)
-        d->d_op = d_op;
+    if (d) {
+        d->full = full;
+        d->q_op = q_op;
+    }
 }
 
 void vo_resp_new_design(vo_responses *d)
@@ -66,10 +70,9 @@ vibopt_status vo_resp_shock(vo_responses *d, const vibopt_problem *view, const v
             return VO_ERR(d, st, "%s", vibopt_shock_errmsg(d->shock));
         d->planned_design = d->design;
     }
+    vo_shock_set_operating(d->shock, d->full, d->q_op);   /* this design's point */
     if ((st = vibopt_shock_run(d->shock, view, i)) != VIBOPT_OK)
         return VO_ERR(d, st, "%s", vibopt_shock_errmsg(d->shock));
-    if (d->d_op) /* d's own result (the getter's const guards it from the writers) */
-        vo_operating_shock_travel(view, d->d_op, (vibopt_shock_result *)vibopt_shock_get(d->shock, i));
     const vibopt_shock_result *r = vibopt_shock_get(d->shock, i);
     for (size_t m = 0; m < view->nmounts; m++) {
         const vo_mount *mt = &view->mounts[m];

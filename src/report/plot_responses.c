@@ -35,11 +35,6 @@ static vibopt_status sample_shock(const vo_rep *r, size_t k, size_t idx, history
     if (!h->d)
         return VIBOPT_ENOMEM;
     vibopt_status st = vibopt_shock_run(r->shock[k], p, idx);
-    /* the run refreshed the analysis' result: about an operating point its travel is that
-     * of the total deflection again (as the analysis left it for the tables) */
-    if (st == VIBOPT_OK && r->a[k]->op)
-        vo_operating_shock_travel(p, vo_operating_deflection(r->a[k]->op),
-                                  (vibopt_shock_result *)vibopt_shock_get(r->shock[k], idx));
     double tend = vibopt_shock_get(r->shock[k], idx)->t_end;
     for (size_t i = 0; st == VIBOPT_OK && i < NT; i++) {
         h->t[i] = tend * (double)i / (NT - 1);

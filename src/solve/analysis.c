@@ -6,6 +6,7 @@
 #include <string.h>
 #include "solve/analysis_impl.h"
 #include "solve/harmonic_impl.h"
+#include "solve/shock_impl.h"
 
 vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p)
 {
@@ -103,6 +104,10 @@ static void check_soft_modes(vibopt_analysis *a, const vibopt_problem *p)
 static vibopt_status run_shocks(vibopt_analysis *a, const vibopt_problem *p)
 {
     vibopt_status st;
+    /* the shocks obey the full problem's laws, from the operating point (contract 6.3);
+     * travel and forces are then those of the total deflection (mounts.csv's tangents too) */
+    if (a->op)
+        vo_shock_set_operating(a->shock, a->p, vo_operating_q(a->op));
     if (p->nshocks) {
         if ((st = vibopt_shock_plan(a->shock, p, a->sys)) != VIBOPT_OK)
             return VO_ERR(a, st, "shock analysis: %s", vibopt_shock_errmsg(a->shock));
@@ -110,11 +115,6 @@ static vibopt_status run_shocks(vibopt_analysis *a, const vibopt_problem *p)
             if ((st = vibopt_shock_run(a->shock, p, i)) != VIBOPT_OK)
                 return VO_ERR(a, st, "shock '%s': %s", p->shocks[i].name,
                               vibopt_shock_errmsg(a->shock));
-            /* about an operating point the travel is that of the total deflection; the
-             * result is a's own (the getter's const protects it from the writers) */
-            if (a->op)
-                vo_operating_shock_travel(p, vo_operating_deflection(a->op),
-                                          (vibopt_shock_result *)vibopt_shock_get(a->shock, i));
         }
     }
     a->valid |= VIBOPT_ANALYSIS_SHOCK;

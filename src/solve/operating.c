@@ -105,33 +105,3 @@ const vibopt_problem *vo_operating_view(const vo_operating *op) { return op->vie
 const double *vo_operating_q(const vo_operating *op) { return op->q; }
 const double *vo_operating_deflection(const vo_operating *op) { return op->d; }
 size_t vo_operating_iterations(const vo_operating *op) { return op->iterations; }
-
-/* The signed utilisation on the side reached, the larger in size of the two extremes
- * (jounce on a tie), as the shock module reports it. */
-static double side_reached(const vo_travel *lim, int a, double hi, double lo)
-{
-    int hj = 0, hr = 0;
-    double uj = vo_travel_used(lim, a, hi, &hj);
-    double ur = vo_travel_used(lim, a, lo, &hr);
-    if (!hj)
-        return hr ? ur : 0;
-    return (hr && fabs(ur) > fabs(uj)) ? ur : uj;
-}
-
-void vo_operating_shock_travel(const vibopt_problem *p, const double *d_op,
-                               vibopt_shock_result *r)
-{
-    r->max_travel_used = 0;
-    for (size_t m = 0; m < r->nmounts && m < p->nmounts; m++) {
-        vibopt_shock_mount_peak *mp = &r->mounts[m];
-        const vo_mount *mt = &p->mounts[m];
-        for (int a = 0; a < 3; a++) {
-            if (!mt->has_travel)
-                continue;
-            double d0 = d_op[3 * m + (size_t)a];
-            mp->peak_travel_used[a] = side_reached(&mt->limits, a, d0 + mp->max_deflection[a],
-                                                   d0 + mp->min_deflection[a]);
-            r->max_travel_used = fmax(r->max_travel_used, fabs(mp->peak_travel_used[a]));
-        }
-    }
-}

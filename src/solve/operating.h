@@ -31,11 +31,4 @@ const double *vo_operating_q(const vo_operating *op);
 const double *vo_operating_deflection(const vo_operating *op);
 size_t vo_operating_iterations(const vo_operating *op);
 
-/* vo_operating_shock_travel: measure a linear shock's travel on the total deflection (the
- * operating point's d_op, 3 per mount, plus the dynamic one): peak_travel_used of every
- * mount with travel and max_travel_used of r are recomputed from d_op + max_deflection and
- * d_op + min_deflection (contract 6.2). The dynamic peaks themselves stay as they are. */
-void vo_operating_shock_travel(const vibopt_problem *p, const double *d_op,
-                               vibopt_shock_result *r);
-
 #endif
