@@ -418,8 +418,9 @@ void vibopt_summary_fprint(const vibopt_run *run, FILE *out)
     fprintf(out, "vibopt %s: %s (%s)%s\n", vibopt_version(), p->name, p->file,
             run->initial ? " - optimised design" : "");
     if (p->operating_point < p->nloads)
-        fprintf(out, "Operating point: load case %s (modes, centres of stiffness, TRA, shocks "
-                     "and harmonics at its tangent rates; shock travel on the total deflection)\n",
+        fprintf(out, "Operating point: load case %s (modes, centres of stiffness, TRA and "
+                     "harmonics at its tangent rates; shocks from its equilibrium on the curves, "
+                     "travel on the total deflection)\n",
                 p->loads[p->operating_point].name);
     modes_table(p, vibopt_analysis_modes(a), out);
     ked_table(p, vibopt_analysis_modes(a), out);

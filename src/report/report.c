@@ -79,9 +79,10 @@ static void verdict(const vo_rep *r, vo_doc *d)
         vo_doc_para(d, "Analysis of %s as written (%zu bodies, %zu mounts).", p->name,
                     p->nbodies, p->nmounts);
     if (p->operating_point < p->nloads)
-        vo_doc_para(d, "Operating point: load case %s. Modes, centres of stiffness, TRA, shocks "
-                    "and harmonics are linearised about its equilibrium (each mount axis at its "
-                    "tangent rate); shock travel is measured on the total deflection.",
+        vo_doc_para(d, "Operating point: load case %s. Modes, centres of stiffness, TRA and "
+                    "harmonics are linearised about its equilibrium (each mount axis at its "
+                    "tangent rate); shocks start from that equilibrium and obey the "
+                    "force-deflection curves, their travel measured on the total deflection.",
                     p->loads[p->operating_point].name);
 }
 
