@@ -222,7 +222,8 @@ static vibopt_status parse_body(vo_pctx *c, struct fy_node *item, size_t i)
 static const char *const mount_keys[] = {"name",      "body",        "to",
                                          "position",  "orientation", "stiffness",
                                          "damping",   "loss_factor", "travel",
-                                         "part",      NULL};
+                                         "part",
+                                         "dynamic",   NULL};
 
 /* body: a body name (default: the only body). */
 static vibopt_status parse_body_ref(vo_pctx *c, struct fy_node *item, size_t *body, int *has)
@@ -304,7 +305,8 @@ static vibopt_status parse_mount(vo_pctx *c, struct fy_node *item, size_t i)
     VO_TRY(parse_mount_to(c, item, mt));
     VO_TRY(vo_pvec(c, item, "position", VO_Q_LENGTH, VO_REQ, 3, mt->pos, NULL));
     VO_TRY(vo_pvec(c, item, "orientation", VO_Q_ANGLE, 0, 3, mt->orient, NULL));
-    return parse_mount_props(c, item, mt);
+    VO_TRY(parse_mount_props(c, item, mt));
+    return vo_parse_dynamic(c, item, mt);
 }
 
 /* ---- loads ------------------------------------------------------------------------------- */

@@ -164,6 +164,10 @@ vibopt_status vo_parse_design(vo_pctx *c, struct fy_node *n);
 /* The CSV of a `pulse: table` shock (model/parse_table.c; README 'Shock tables'). */
 vibopt_status vo_parse_shock_table(vo_pctx *c, struct fy_node *file_node, vo_shock *s);
 
+/* vo_parse_dynamic: the mount's `dynamic:` block, when present, into mt->dyn and
+ * mt->dynamic (model/parse_dynamic.c; README 'Dynamic rates'). */
+vibopt_status vo_parse_dynamic(vo_pctx *c, struct fy_node *item, vo_mount *mt);
+
 /* vo_parse_root: read every top-level key of the document (model/parse.c). */
 vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root);
 

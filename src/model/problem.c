@@ -54,8 +54,10 @@ void vibopt_problem_free(vibopt_problem *p)
     free(p->warnings);
     for (size_t i = 0; i < p->nmounts; i++) {
         free(p->mounts[i].name);
-        for (int a = 0; a < 3; a++)
+        for (int a = 0; a < 3; a++) {
             vo_law_free(&p->mounts[i].law[a]);
+            vo_dyn_free(&p->mounts[i].dyn[a]);
+        }
     }
     free(p->mounts);
     free(p->file);

@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "model/units.h"
 #include "model/law.h"
+#include "model/dynamic.h"
 
 #define VO_GROUND ((size_t)-1)   /* mount.to of a body-to-ground mount; "no index" elsewhere */
 #define VO_NONE ((size_t)-1)     /* an index that is not set (a default to be resolved) */
@@ -53,6 +54,9 @@ typedef struct vo_mount {
     vo_law law[3];        /* force-deflection law per axis u v w (README 'Force-deflection
                            * curves'); LINEAR when no curve was given */
     int nonlinear;        /* 1: some axis' law is not LINEAR */
+    vo_dyn dyn[3];        /* frequency-dependent rate per axis u v w (README 'Dynamic
+                           * rates'); NONE when no dynamic: was given */
+    int dynamic;          /* 1: the mount has a dynamic: block (then eta is 0) */
     const char *part;     /* catalogue part name, NULL if none (points into vo_design) */
     vo_loc loc;           /* the mount's list item */
 } vo_mount;

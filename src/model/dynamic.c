@@ -1,0 +1,90 @@
+/* model/dynamic.c: g(f) of the three dynamic-rate forms (contract 6.4). */
+#include <math.h>
+#include <stdlib.h>
+#include "model/dynamic.h"
+
+/* ratio and eta of a table at f: linear between rows, the end rows' values outside */
+static void table_at(const vo_dyn *d, double f, double *ratio, double *eta)
+{
+    const double *R = d->rows;
+    size_t n = d->nrows;
+    if (n == 1 || f <= R[0]) {
+        *ratio = R[1];
+        *eta = R[2];
+        return;
+    }
+    if (f >= R[3 * (n - 1)]) {
+        *ratio = R[3 * (n - 1) + 1];
+        *eta = R[3 * (n - 1) + 2];
+        return;
+    }
+    size_t lo = 0, hi = n - 1;
+    while (hi - lo > 1) {
+        size_t mid = (lo + hi) / 2;
+        if (R[3 * mid] <= f)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    double t = (f - R[3 * lo]) / (R[3 * hi] - R[3 * lo]);
+    *ratio = R[3 * lo + 1] + t * (R[3 * hi + 1] - R[3 * lo + 1]);
+    *eta = R[3 * lo + 2] + t * (R[3 * hi + 2] - R[3 * lo + 2]);
+}
+
+void vo_dyn_g(const vo_dyn *d, double f, double *re, double *im)
+{
+    double ratio = 1, eta = 0;
+    switch (d->kind) {
+    case VO_DYN_CONST:
+        ratio = d->ratio;
+        eta = d->eta;
+        break;
+    case VO_DYN_TABLE:
+        table_at(d, f, &ratio, &eta);
+        break;
+    case VO_DYN_HYDRO: {
+        /* 1 + (r-1) i x / (1 + i x) = (1 + r x^2 + i (r-1) x) / (1 + x^2), x = f / fc */
+        double x = f / d->fc, den = 1 + x * x;
+        *re = (1 + d->r * x * x) / den;
+        *im = (d->r - 1) * x / den;
+        return;
+    }
+    case VO_DYN_NONE:
+        break;
+    }
+    *re = ratio;
+    *im = ratio * eta;
+}
+
+void vo_dyn_factor(const vo_dyn *d, double f, double *storage, double *loss)
+{
+    double re, im;
+    vo_dyn_g(d, f, &re, &im);
+    if (storage)
+        *storage = re;
+    if (loss)
+        *loss = im / re;   /* re > 0 for every form the reader accepts */
+}
+
+void vo_dyn_hydro_set(vo_dyn *d, double f_peak, double phi_max)
+{
+    /* tan(phi) = (r - 1) / (2 s) with s = sqrt r: s^2 - 2 tan(phi) s - 1 = 0 */
+    double t = tan(phi_max), s = t + sqrt(t * t + 1);
+    d->kind = VO_DYN_HYDRO;
+    d->f_peak = f_peak;
+    d->phi_max = phi_max;
+    d->r = s * s;
+    d->fc = f_peak * s;
+}
+
+int vo_dyn_depends_on_f(const vo_dyn *d)
+{
+    return d->kind == VO_DYN_HYDRO || (d->kind == VO_DYN_TABLE && d->nrows > 1);
+}
+
+void vo_dyn_free(vo_dyn *d)
+{
+    free(d->rows);
+    d->rows = NULL;
+    d->nrows = 0;
+}
