@@ -1,7 +1,7 @@
 /* model/dynamic.c: g(f) of the three dynamic-rate forms (contract 6.4). */
 #include <math.h>
 #include <stdlib.h>
-#include "model/dynamic.h"
+#include "model/problem_impl.h"
 
 /* ratio and eta of a table at f: linear between rows, the end rows' values outside */
 static void table_at(const vo_dyn *d, double f, double *ratio, double *eta)
@@ -87,4 +87,25 @@ void vo_dyn_free(vo_dyn *d)
     free(d->rows);
     d->rows = NULL;
     d->nrows = 0;
+}
+
+int vo_problem_has_dynamic(const vibopt_problem *p)
+{
+    for (size_t i = 0; i < p->nmounts; i++)
+        if (p->mounts[i].dynamic)
+            return 1;
+    return 0;
+}
+
+void vo_dyn_shock_rates(vo_mount *m, size_t nm, double f1)
+{
+    for (size_t i = 0; i < nm; i++)
+        for (int a = 0; a < 3; a++) {
+            if (m[i].dyn[a].kind == VO_DYN_NONE)
+                continue;
+            double storage, loss;
+            vo_dyn_factor(&m[i].dyn[a], f1, &storage, &loss);
+            m[i].k[a] *= storage;
+            m[i].c[a] += loss * m[i].k[a] / (2 * VO_PI * f1);
+        }
 }

@@ -39,6 +39,17 @@ void vo_dyn_hydro_set(vo_dyn *d, double f_peak, double phi_max);
 /* vo_dyn_depends_on_f: 1 when g varies with frequency (TABLE with >= 2 rows, HYDRO). */
 int vo_dyn_depends_on_f(const vo_dyn *d);
 
+struct vibopt_problem;
+struct vo_mount;
+
+/* vo_problem_has_dynamic: 1 when some mount of p has a dynamic: block. */
+int vo_problem_has_dynamic(const struct vibopt_problem *p);
+
+/* vo_dyn_shock_rates: the shock's mounts (contract 6.4): every axis of the nm mounts in m at
+ * its storage rate at f1 (Hz > 0), k' = k Re g(f1), and its loss as viscous damping
+ * c += eta(f1) k' / (2 pi f1); axes without a dynamic rate are left alone. */
+void vo_dyn_shock_rates(struct vo_mount *m, size_t nm, double f1);
+
 /* vo_dyn_free: frees a table's rows (the struct itself is embedded in its mount). */
 void vo_dyn_free(vo_dyn *d);
 

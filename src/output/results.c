@@ -38,6 +38,8 @@ static void mode_json(vo_json *j, const vibopt_problem *p, const vibopt_modes *r
     vo_json_object_begin(j, NULL);
     vo_json_number(j, "frequency_hz", r->freq_hz[m]);
     vo_json_number(j, "cpm", r->freq_hz[m] * 60);
+    if (r->dynamic)   /* the same mode on the static rates (README 'Dynamic rates') */
+        vo_json_number(j, "static_rate_frequency_hz", r->static_rate_hz[m]);
     vo_dof_label(p, r->dominant[m], lab, sizeof lab);
     vo_json_string(j, "dominant", lab);
     vo_json_number(j, "decoupling", r->decoupling[m]);

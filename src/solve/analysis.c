@@ -6,6 +6,7 @@
 #include <string.h>
 #include "solve/analysis_impl.h"
 #include "solve/harmonic_impl.h"
+#include "solve/modal_dynamic.h"
 
 vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p)
 {
@@ -27,6 +28,13 @@ vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p)
     a->modal = vibopt_modal_create(a->sys);
     if (!a->modal)
         goto fail;
+    if (vo_problem_has_dynamic(p)) {
+        a->mdyn = vo_modal_dyn_create(p, a->sys);
+        a->shock_view = vo_problem_view(p);
+        a->shock_sys = vibopt_system_create(p);
+        if (!a->mdyn || !a->shock_view || !a->shock_sys)
+            goto fail;
+    }
     return a;
 fail:
     vibopt_analysis_free(a);
@@ -42,6 +50,9 @@ void vibopt_analysis_free(vibopt_analysis *a)
     vibopt_static_free(a->stat);
     vibopt_shock_free(a->shock);
     vibopt_harmonic_free(a->harm);
+    vo_modal_dyn_free(a->mdyn);
+    vibopt_problem_free(a->shock_view);
+    vibopt_system_free(a->shock_sys);
     free(a->centres);
     free(a);
 }
@@ -97,11 +108,41 @@ static void check_soft_modes(vibopt_analysis *a, const vibopt_problem *p)
     }
 }
 
+/* With dynamic rates the shocks run on a view of p: each axis at its storage rate at the
+ * lowest natural frequency f1, its loss turned into viscous damping (contract 6.4). */
+static vibopt_status shock_problem(vibopt_analysis *a, const vibopt_problem **p,
+                                   const vibopt_system **s)
+{
+    if (!a->mdyn)
+        return VIBOPT_OK;
+    const vibopt_modes *r = vibopt_modal_get(a->modal);
+    double f1 = r->n ? r->freq_hz[0] : 0;
+    if (!(f1 > 0))
+        return VO_ERR(a, VIBOPT_ENUMERIC, "shock with dynamic rates: the lowest natural "
+                                          "frequency is %g Hz (a free body has no f1)", f1);
+    /* the design analysed may be another view of the same model: follow it */
+    vo_mount *own = a->shock_view->mounts;
+    *a->shock_view = **p;
+    a->shock_view->is_view = 1;
+    a->shock_view->mounts = own;
+    memcpy(own, (*p)->mounts, (*p)->nmounts * sizeof *own);
+    vo_dyn_shock_rates(a->shock_view->mounts, (*p)->nmounts, f1);
+    vibopt_status st = vibopt_system_run(a->shock_sys, a->shock_view);
+    if (st != VIBOPT_OK)
+        return VO_ERR(a, st, "shock with dynamic rates: assembly failed");
+    *p = a->shock_view;
+    *s = a->shock_sys;
+    return VIBOPT_OK;
+}
+
 static vibopt_status run_shocks(vibopt_analysis *a, const vibopt_problem *p)
 {
     vibopt_status st;
+    const vibopt_system *sys = a->sys;
+    if (p->nshocks && (st = shock_problem(a, &p, &sys)) != VIBOPT_OK)
+        return st;
     if (p->nshocks) {
-        if ((st = vibopt_shock_plan(a->shock, p, a->sys)) != VIBOPT_OK)
+        if ((st = vibopt_shock_plan(a->shock, p, sys)) != VIBOPT_OK)
             return VO_ERR(a, st, "shock analysis: %s", vibopt_shock_errmsg(a->shock));
         for (size_t i = 0; i < p->nshocks; i++)
             if ((st = vibopt_shock_run(a->shock, p, i)) != VIBOPT_OK)
@@ -153,7 +194,10 @@ vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p)
         a->valid |= VIBOPT_ANALYSIS_STATIC;
     }
     if (a->select & ~(unsigned)VIBOPT_ANALYSIS_STATIC) {
-        if ((st = vibopt_modal_run(a->modal, a->sys)) != VIBOPT_OK)
+        if (a->mdyn) {
+            if ((st = vo_modal_dyn_run(a->mdyn, a->modal, p, a->sys)) != VIBOPT_OK)
+                return VO_ERR(a, st, "%s", vo_modal_dyn_errmsg(a->mdyn));
+        } else if ((st = vibopt_modal_run(a->modal, a->sys)) != VIBOPT_OK)
             return VO_ERR(a, st, "%s", vibopt_modal_errmsg(a->modal));
         a->valid |= VIBOPT_ANALYSIS_MODES;
         check_soft_modes(a, p);

@@ -19,6 +19,10 @@ struct vibopt_analysis {
     int static_ok;               /* 0 when K was singular */
     unsigned select;             /* VIBOPT_ANALYSIS_* bits the runs compute */
     unsigned valid;              /* bits whose results belong to the last run */
+    struct vo_modal_dyn *mdyn;   /* frequency-consistent modes (NULL without dynamic rates) */
+    vibopt_problem *shock_view;  /* the shocks' mounts at the storage rates and equivalent
+                                  * viscous loss of f1 (NULL without dynamic rates) */
+    vibopt_system *shock_sys;    /* its assembled system */
     vibopt_tra tra;              /* the torque roll axis (solve/tra.c) */
     int has_tra;                 /* 1 with an engine block */
     size_t nwarnings;

@@ -35,8 +35,9 @@ static int alloc_result(vibopt_modes *r, size_t n)
     r->dominant = calloc(n, sizeof(size_t));
     r->decoupling = calloc(n, sizeof(double));
     r->cluster = calloc(n, sizeof(size_t));
+    r->static_rate_hz = calloc(n, sizeof(double));
     return r->omega2 && r->freq_hz && r->phi && r->shape && r->ked && r->dominant &&
-           r->decoupling && r->cluster;
+           r->decoupling && r->cluster && r->static_rate_hz;
 }
 
 /* Ask LAPACK for the work sizes once, so that solving never allocates. */
@@ -102,6 +103,7 @@ void vibopt_modal_free(vibopt_modal *w)
     free(w->res.dominant);
     free(w->res.decoupling);
     free(w->res.cluster);
+    free(w->res.static_rate_hz);
     free(w);
 }
 
@@ -110,6 +112,7 @@ vibopt_status vo_modal_run_fast(vibopt_modal *w, const vibopt_system *s)
     size_t n = w->n;
     lapack_int ln = w->ln, info;
     w->res.valid = 0;
+    w->res.dynamic = 0;
     memcpy(w->A, s->K, n * n * sizeof(double));
     info = LAPACKE_dsygst_work(LAPACK_COL_MAJOR, 1, 'L', ln, w->A, ln, w->L, ln);
     if (info == 0)
@@ -276,4 +279,5 @@ vibopt_status vibopt_modal_run(vibopt_modal *w, const vibopt_system *s)
 }
 
 const vibopt_modes *vibopt_modal_get(const vibopt_modal *w) { return &w->res; }
+vibopt_modes *vo_modal_result(vibopt_modal *w) { return &w->res; }
 const char *vibopt_modal_errmsg(const vibopt_modal *w) { return w->errmsg; }

@@ -12,4 +12,8 @@ vibopt_status vo_modal_run_fast(vibopt_modal *w, const vibopt_system *s);
  * alignment (does nothing when the modes are not valid). */
 void vo_modal_finish(vibopt_modal *w, const vibopt_system *s);
 
+/* vo_modal_result: w's result, writable (solve/modal_dynamic.c assembles its modes there
+ * column by column, then calls vo_modal_finish). */
+vibopt_modes *vo_modal_result(vibopt_modal *w);
+
 #endif
