@@ -5,6 +5,7 @@
 #include "design/objective_impl.h"
 #include "solve/modal_impl.h"
 #include "solve/assemble_impl.h"
+#include "solve/modal_dynamic.h"
 
 
 #define DEG (VO_PI / 180.0)
@@ -58,6 +59,22 @@ static int alloc_work(vibopt_objective *o)
            o->phi_save && o->bands && o->shock_ratio && o->shock_travel && o->hpeak;
 }
 
+/* The modes of the view's design: at frequency-consistent storage rates when mounts have
+ * dynamic rates (README 'Dynamic rates'). The message goes to o->errmsg. */
+static vibopt_status objective_modes(vibopt_objective *o)
+{
+    vibopt_status st;
+    if (o->mdyn) {
+        if ((st = vo_modal_dyn_run(o->mdyn, o->modal, o->view, o->sys)) != VIBOPT_OK)
+            return VO_ERR(o, st, "%s", vo_modal_dyn_errmsg(o->mdyn));
+        return VIBOPT_OK;
+    }
+    if ((st = vo_modal_run_fast(o->modal, o->sys)) != VIBOPT_OK)
+        return VO_ERR(o, st, "%s", vibopt_modal_errmsg(o->modal));
+    vo_modal_finish(o->modal, o->sys);
+    return VIBOPT_OK;
+}
+
 /* The isolation term's reference: the rms ground force of the design as written, on the
  * same path an evaluation takes (so the term is exactly 1 there). A failure is kept and
  * reported by every evaluation. */
@@ -79,10 +96,9 @@ static void isolation_reference(vibopt_objective *o)
     vibopt_status st = vibopt_system_run(o->sys, o->view);
     if (st != VIBOPT_OK)
         vo_set_error(o->iso_msg, st, "assembly of the design as written failed");
-    else if ((st = vo_modal_run_fast(o->modal, o->sys)) != VIBOPT_OK)
-        vo_set_error(o->iso_msg, st, "%s", vibopt_modal_errmsg(o->modal));
+    else if ((st = objective_modes(o)) != VIBOPT_OK)
+        vo_set_error(o->iso_msg, st, "%s", o->errmsg);
     if (st == VIBOPT_OK) {
-        vo_modal_finish(o->modal, o->sys);
         st = vo_resp_ground_forces(o->responses, o->view, o->sys, vibopt_modal_get(o->modal),
                                   o->iso_harm, &o->iso_ref, NULL);
         if (st != VIBOPT_OK)
@@ -118,6 +134,13 @@ vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
         goto fail;
     o->modal = vibopt_modal_create(o->sys);
     o->stat = vibopt_static_create(o->view);
+    if (vo_problem_has_dynamic(p)) {
+        o->mdyn = vo_modal_dyn_create(o->view, o->sys);
+        o->shock_view = o->need_shock ? vo_problem_view(p) : NULL;
+        o->shock_sys = o->need_shock ? vibopt_system_create(p) : NULL;
+        if (!o->mdyn || (o->need_shock && (!o->shock_view || !o->shock_sys)))
+            goto fail;
+    }
     o->responses = (o->need_shock || o->need_harm) ? vo_resp_create(p, o->need_shock, o->need_harm)
                                              : NULL;
     if (!o->modal || !o->stat || ((o->need_shock || o->need_harm) && !o->responses))
@@ -140,6 +163,9 @@ void vibopt_objective_free(vibopt_objective *o)
     vo_resp_free(o->responses);
     vibopt_static_free(o->stat);
     vibopt_modal_free(o->modal);
+    vo_modal_dyn_free(o->mdyn);
+    vibopt_problem_free(o->shock_view);
+    vibopt_system_free(o->shock_sys);
     vibopt_system_free(o->sys);
     vibopt_problem_free(o->view);
     free(o->x0);
@@ -213,11 +239,40 @@ static void penalise(vibopt_objective *o, vibopt_status st)
     r->feasible = o->ng == 0;
 }
 
+/* The shocks' problem: the view, or with dynamic rates its mounts at the storage rates and
+ * equivalent viscous loss of the lowest natural frequency f1 (contract 6.4). */
+static vibopt_status shock_problem(vibopt_objective *o, const vibopt_problem **p,
+                                   const vibopt_system **s)
+{
+    *p = o->view;
+    *s = o->sys;
+    if (!o->shock_view)
+        return VIBOPT_OK;
+    const vibopt_modes *m = vibopt_modal_get(o->modal);
+    double f1 = m->n ? m->freq_hz[0] : 0;
+    if (!(f1 > 0))
+        return VO_ERR(o, VIBOPT_ENUMERIC, "shock with dynamic rates: the lowest natural "
+                                          "frequency is %g Hz", f1);
+    memcpy(o->shock_view->mounts, o->view->mounts, o->nm * sizeof *o->view->mounts);
+    vo_dyn_shock_rates(o->shock_view->mounts, o->nm, f1);
+    vibopt_status st = vibopt_system_run(o->shock_sys, o->shock_view);
+    if (st != VIBOPT_OK)
+        return VO_ERR(o, st, "shock with dynamic rates: assembly failed");
+    *p = o->shock_view;
+    *s = o->shock_sys;
+    return VIBOPT_OK;
+}
+
 /* Shock ratios of every shock the term or the constraint names, and the term's maximum. */
 static vibopt_status shock_terms(vibopt_objective *o)
 {
     const vo_design *d = &o->p->design;
     vibopt_objective_result *r = &o->res;
+    const vibopt_problem *sp;
+    const vibopt_system *ss;
+    vibopt_status st0 = shock_problem(o, &sp, &ss);
+    if (st0 != VIBOPT_OK)
+        return st0;
     size_t ts = d->terms[VIBOPT_TERM_SHOCK_DEFLECTION].shock;
     int term_on = d->terms[VIBOPT_TERM_SHOCK_DEFLECTION].enabled;
     for (size_t s = 0; s < o->p->nshocks; s++) {
@@ -226,7 +281,7 @@ static vibopt_status shock_terms(vibopt_objective *o)
         if (!in_term && !in_cons)
             continue;
         double *ratio = o->shock_ratio + 3 * o->nm * s;
-        vibopt_status st = vo_resp_shock(o->responses, o->view, o->sys, s, ratio,
+        vibopt_status st = vo_resp_shock(o->responses, sp, ss, s, ratio,
                                          o->shock_travel + 3 * o->nm * s);
         if (st != VIBOPT_OK)
             return VO_ERR(o, st, "shock %s: %s", o->p->shocks[s].name, vo_resp_errmsg(o->responses));
@@ -343,10 +398,9 @@ vibopt_status vibopt_objective_run(vibopt_objective *o, const double *x)
     vibopt_status st = vibopt_system_run(o->sys, o->view);
     if (st != VIBOPT_OK)
         VO_ERR(o, st, "assembly of the design failed");
-    else if ((st = vo_modal_run_fast(o->modal, o->sys)) != VIBOPT_OK)
-        VO_ERR(o, st, "%s", vibopt_modal_errmsg(o->modal));
+    else
+        st = objective_modes(o);
     if (st == VIBOPT_OK) {
-        vo_modal_finish(o->modal, o->sys);
         if (o->need_static && (st = vibopt_static_run(o->stat, o->view, o->sys)) != VIBOPT_OK)
             VO_ERR(o, st, "%s", vibopt_static_errmsg(o->stat));
     }
@@ -443,7 +497,8 @@ static void frequency_rows(vibopt_objective *o, const double *x, const int *free
 {
     const vibopt_modes *m = vibopt_modal_get(o->modal);
     size_t row = 0;
-    if (!dg || m->n == 0)
+    /* with dynamic rates a mode's frequency moves its own rates: the differences stay */
+    if (!dg || m->n == 0 || o->mdyn)
         return;
     /* the frequency constraints come first in g (kind order, model/design.c) */
     for (size_t i = 0; i < o->p->design.ncons; i++) {

@@ -61,6 +61,9 @@ struct vibopt_objective {
     vibopt_modal *modal;
     vibopt_static *stat;
     vo_responses *responses;
+    struct vo_modal_dyn *mdyn;  /* frequency-consistent modes (NULL without dynamic rates) */
+    vibopt_problem *shock_view; /* the view's mounts at f1's storage rates and viscous loss */
+    vibopt_system *shock_sys;   /* (both NULL without dynamic rates or shocks) */
     size_t nbands;
     vo_band *bands;             /* the forbidden bands (model/bands.c) */
     int need_static, need_shock, need_harm;

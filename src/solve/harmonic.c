@@ -26,6 +26,8 @@ struct vibopt_harmonic {
     double *grid;           /* scratch grid for the fast path */
     size_t gridcap;
     double *nat;            /* n natural frequencies, Hz */
+    int dynamic;            /* 1: some mount axis has a dynamic rate (k*(f) per point) */
+    double dyn_anorm;       /* ||Z||_1 of the last dynamic point, formed before factoring */
     vibopt_harmonic_result *res;
     char errmsg[VO_ERRMSG_MAX];
 };
@@ -86,6 +88,7 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     w->nb = p->nbodies;
     w->nmt = p->nmounts;
     w->nh = p->nharmonics;
+    w->dynamic = vo_problem_has_dynamic(p);
     w->linv = pow(1 + sqrt(2.0), (double)n - 1);
     w->G = malloc(m * 36 * sizeof(double));
     w->T = malloc(m * 9 * sizeof(double));
@@ -262,6 +265,66 @@ static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
 static inline double mag(double complex z)
 {
     return sqrt(creal(z) * creal(z) + cimag(z) * cimag(z));
+}
+
+/* ---- frequency-dependent rates (README 'Dynamic rates') -------------------------------- */
+
+/* The complex rate of mount axis a at f (Hz): k g(f) with a dynamic rate, else k (1 + i eta). */
+static inline double complex axis_rate(const vo_mount *mt, size_t a, double f)
+{
+    if (mt->dyn[a].kind == VO_DYN_NONE)
+        return mt->k[a] * (1 + I * mt->eta);
+    double re, im;
+    vo_dyn_g(&mt->dyn[a], f, &re, &im);
+    return mt->k[a] * (re + I * im);
+}
+
+/* Z += z v v^T for the deflection row v of mount m's axis a: v is row a of Gb on the body's
+ * six DOFs and of Gt on the other end's. */
+static void add_axis(double complex *Z, size_t n, const vo_mount *mt, const double *Gb,
+                     const double *Gt, size_t a, double complex z)
+{
+    size_t ends[2] = {mt->body, mt->to};
+    const double *rows[2] = {Gb + 6 * a, Gt + 6 * a};
+    int ne = mt->to == VO_GROUND ? 1 : 2;
+    for (int e1 = 0; e1 < ne; e1++)
+        for (int e2 = 0; e2 < ne; e2++)
+            for (size_t c = 0; c < 6; c++) {
+                double complex zc = z * rows[e2][c];
+                double complex *col = Z + (6 * ends[e2] + c) * n + 6 * ends[e1];
+                for (size_t r = 0; r < 6; r++)
+                    col[r] += zc * rows[e1][r];
+            }
+}
+
+/* The dynamic stiffness at f of a model with dynamic rates: Z (built from the system, each
+ * dynamic axis at its static rate without loss, as the reader keeps eta 0 on such mounts)
+ * gets every dynamic axis' k (g(f) - 1) v v^T; returns the bound sum |re| + |im| on ||Z||_1
+ * and keeps the exact ||Z||_1 in w->dyn_anorm for the condition estimate. */
+static double dynamic_point_stiffness(vibopt_harmonic *w, const vibopt_problem *p, double f)
+{
+    size_t n = w->n;
+    for (size_t m = 0; m < w->nmt; m++) {
+        const vo_mount *mt = &p->mounts[m];
+        if (!mt->dynamic)
+            continue;
+        const double *Gb = w->G + 36 * m, *Gt = Gb + 18;
+        for (size_t a = 0; a < 3; a++)
+            if (mt->dyn[a].kind != VO_DYN_NONE)
+                add_axis(w->Z, n, mt, Gb, Gt, a, axis_rate(mt, a, f) - mt->k[a]);
+    }
+    double up = 0, exact = 0;
+    for (size_t j = 0; j < n; j++) {
+        double cu = 0, ce = 0;
+        for (size_t i = j * n; i < j * n + n; i++) {
+            cu += fabs(creal(w->Z[i])) + fabs(cimag(w->Z[i]));
+            ce += mag(w->Z[i]);
+        }
+        up = fmax(up, cu);
+        exact = fmax(exact, ce);
+    }
+    w->dyn_anorm = exact;
+    return up;
 }
 
 /* ---- one frequency --------------------------------------------------------------------- */
@@ -479,7 +542,8 @@ static void factor_point(vibopt_harmonic *w, const vibopt_system *s, double om,
         return;
     w->rcond = 1 / (anorm_up * uinv * w->linv);
     if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
-        w->rcond = 1 / (dyn_norm1(s, n, om) * small_inv_norm1(w->Z, n, w->ipiv, dinv, w->cwork));
+        w->rcond = 1 / ((w->dynamic ? w->dyn_anorm : dyn_norm1(s, n, om)) *
+                        small_inv_norm1(w->Z, n, w->ipiv, dinv, w->cwork));
 }
 
 /* The mode whose natural frequency is f, if one is (by the eigenvectors of K phi = lam M
@@ -551,6 +615,8 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
         }
         anorm_up = fmax(anorm_up, col);
     }
+    if (w->dynamic)
+        anorm_up = dynamic_point_stiffness(w, p, f);
     factor_point(w, s, om, anorm_up);
     if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
         return resonance_error(w, p, s, f);
@@ -568,11 +634,12 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
 
 /* Local deflection and transmitted local force of mount m for the solution X. */
 static void mount_response(const vibopt_harmonic *w, const vibopt_problem *p, size_t m,
-                           double om, double complex d[3], double complex fl[3])
+                           double f, double complex d[3], double complex fl[3])
 {
     const vo_mount *mt = &p->mounts[m];
     const double *Gb = w->G + 36 * m, *Gt = Gb + 18;
     const double complex *xb = w->X + 6 * mt->body;
+    double om = 2 * VO_PI * f;
     for (size_t a = 0; a < 3; a++) {
         double complex v = 0;
         for (size_t j = 0; j < 6; j++)
@@ -581,7 +648,7 @@ static void mount_response(const vibopt_harmonic *w, const vibopt_problem *p, si
             for (size_t j = 0; j < 6; j++)
                 v += Gt[6 * a + j] * w->X[6 * mt->to + j];
         d[a] = v;
-        fl[a] = (mt->k[a] * (1 + I * mt->eta) + I * om * mt->c[a]) * v;
+        fl[a] = (axis_rate(mt, a, f) + I * om * mt->c[a]) * v;
     }
 }
 
@@ -590,11 +657,10 @@ static void mount_response(const vibopt_harmonic *w, const vibopt_problem *p, si
 static double ground_force(const vibopt_harmonic *w, const vibopt_problem *p, double f,
                            vibopt_harmonic_result *r, size_t i, double applied)
 {
-    double om = 2 * VO_PI * f;
     double complex tot[3] = {0, 0, 0};
     for (size_t m = 0; m < w->nmt; m++) {
         double complex d[3], fl[3];
-        mount_response(w, p, m, om, d, fl);
+        mount_response(w, p, m, f, d, fl);
         if (p->mounts[m].to == VO_GROUND) {
             const double *T = w->T + 9 * m;
             for (size_t a = 0; a < 3; a++)
@@ -619,12 +685,12 @@ static double ground_force(const vibopt_harmonic *w, const vibopt_problem *p, do
 static double ground_force_squares(const vibopt_harmonic *w, const vibopt_problem *p, double f,
                                    double *peak)
 {
-    double om = 2 * VO_PI * f, sum = 0;
+    double sum = 0;
     for (size_t m = 0; m < w->nmt; m++) {
         if (p->mounts[m].to != VO_GROUND)
             continue;
         double complex d[3], fl[3];
-        mount_response(w, p, m, om, d, fl);
+        mount_response(w, p, m, f, d, fl);
         for (size_t a = 0; a < 3; a++) {
             double f2 = creal(fl[a] * conj(fl[a]));
             sum += f2;
