@@ -1,0 +1,483 @@
+/* test_dynamic.c: frequency-dependent rates (contract 6.4): the hydromount's closed form, a
+ * mode's fixed point against a scalar root, ratio 1 against the static modes, the harmonic
+ * against a direct complex solve, the shock's view, and the reader's three forms. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <lapacke.h>
+#include "vibopt/assemble.h"
+#include "vibopt/analysis.h"
+#include "vibopt/harmonic.h"
+#include "vibopt/shock.h"
+#include "vibopt/static.h"
+#include "solve/assemble_impl.h"
+#include "model/dynamic.h"
+#include "fixture.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+#define DEG (M_PI / 180)
+
+static void assert_rel(double got, double want, double rtol, const char *what)
+{
+    double err = fabs(got - want) / fmax(fabs(want), 1e-300);
+    if (!(err <= rtol)) {
+        print_error("%s: got %.15g want %.15g (rel err %.3g > %.3g)\n", what, got, want, err,
+                    rtol);
+        fail();
+    }
+}
+
+/* Independent of model/dynamic.c: the one-pole form as the contract writes it. */
+static double complex hydro_g(double r, double fc, double f)
+{
+    double complex s = I * f / fc;
+    return 1 + (r - 1) * s / (1 + s);
+}
+
+/* ---- the hydromount's loss angle ------------------------------------------------------ */
+
+static void hydro_loss_angle_should_peak_at_f_peak_with_phi_max(void **state)
+{
+    (void)state;
+    const double fp = 11.0, phi = 40 * DEG;
+    vo_dyn d = {0};
+    vo_dyn_hydro_set(&d, fp, phi);
+    /* the defining relations */
+    assert_rel((d.r - 1) / (2 * sqrt(d.r)), tan(phi), 1e-14, "tan(phi_max)");
+    assert_rel(d.fc, fp * sqrt(d.r), 1e-14, "fc");
+    /* scan 0.1 .. 100 Hz on a fine logarithmic grid */
+    double best = -1, fbest = 0;
+    const size_t N = 200000;
+    for (size_t i = 0; i <= N; i++) {
+        double f = 0.1 * pow(1000.0, (double)i / (double)N), re, im;
+        vo_dyn_g(&d, f, &re, &im);
+        double complex g = hydro_g(d.r, d.fc, f);
+        assert_rel(re, creal(g), 1e-13, "Re g");
+        assert_rel(im, cimag(g), 1e-13, "Im g");
+        double a = atan2(im, re);
+        if (a > best) {
+            best = a;
+            fbest = f;
+        }
+    }
+    /* the grid's step is 3.5e-5 relative: the peak lies within a step of f_peak */
+    assert_rel(fbest, fp, 4e-5, "frequency of the largest loss angle");
+    assert_true(best <= phi + 1e-13);
+    assert_rel(best, phi, 1e-8, "largest loss angle");
+    double re, im, loss;
+    vo_dyn_g(&d, fp, &re, &im);
+    assert_rel(atan2(im, re), phi, 1e-13, "loss angle at f_peak");
+    vo_dyn_factor(&d, fp, NULL, &loss);
+    assert_rel(loss, tan(phi), 1e-13, "loss factor at f_peak");
+    /* static at 0 Hz, r times stiffer far above fc */
+    vo_dyn_g(&d, 0, &re, &im);
+    assert_true(re == 1 && im == 0);
+    vo_dyn_g(&d, 1e9, &re, &im);
+    assert_rel(re, d.r, 1e-12, "high-frequency ratio");
+}
+
+static void table_should_interpolate_and_hold_its_ends(void **state)
+{
+    (void)state;
+    double rows[6] = {5, 1.15, 0.08, 50, 1.40, 0.12};
+    vo_dyn d = {.kind = VO_DYN_TABLE, .nrows = 2, .rows = rows};
+    double s, l;
+    vo_dyn_factor(&d, 2, &s, &l);
+    assert_true(s == 1.15 && l == 0.08);
+    vo_dyn_factor(&d, 80, &s, &l);
+    assert_true(s == 1.40 && l == 0.12);
+    vo_dyn_factor(&d, 23, &s, &l);   /* 40 % of the way */
+    assert_rel(s, 1.15 + 0.4 * 0.25, 1e-14, "table ratio");
+    assert_rel(l, 0.08 + 0.4 * 0.04, 1e-14, "table loss");
+}
+
+/* ---- modes ------------------------------------------------------------------------------ */
+
+/* One body on four equal mounts in its COG plane, symmetric: the vertical mode is on its own
+ * (only the w axes move in it), f_z = sqrt(4 kz Re g(f_z) / m) / 2 pi. */
+static vibopt_problem *vertical_sdof(double kz, double f_peak, double phi)
+{
+    vibopt_problem *p = fx_problem(1, 4);
+    fx_body(p, 0, "engine", 187.3, 0.01, -0.02, 0.1, 31, 55, 72);
+    for (size_t i = 0; i < 4; i++) {
+        double pos[3] = {0.01 + (i & 1 ? 0.3 : -0.3), -0.02 + (i & 2 ? 0.18 : -0.18), 0.1};
+        fx_mount(p, i, i == 0 ? "a" : i == 1 ? "b" : i == 2 ? "c" : "d", 0, VO_GROUND, pos,
+                 FX_V3(120e3, 140e3, kz), FX_V3(40, 40, 60));
+        p->mounts[i].dynamic = 1;
+        vo_dyn_hydro_set(&p->mounts[i].dyn[2], f_peak, phi);
+    }
+    return p;
+}
+
+static size_t dominant_mode(const vibopt_modes *r, size_t dof)
+{
+    size_t best = 0;
+    for (size_t m = 0; m < r->n; m++)
+        if (r->ked[m * r->n + dof] > r->ked[best * r->n + dof])
+            best = m;
+    return best;
+}
+
+static void mode_should_sit_at_the_analytic_fixed_point(void **state)
+{
+    (void)state;
+    const double kz = 231e3, m = 187.3, fp = 9.7, phi = 37 * DEG;
+    vibopt_problem *p = vertical_sdof(kz, fp, phi);
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    assert_non_null(a);
+    assert_int_equal(vibopt_analysis_select(a, VIBOPT_ANALYSIS_MODES), VIBOPT_OK);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
+    const vibopt_modes *r = vibopt_analysis_modes(a);
+    assert_int_equal(r->dynamic, 1);
+    size_t z = dominant_mode(r, 2);
+    assert_true(r->ked[z * r->n + 2] > 1 - 1e-9);
+    /* the scalar equation, solved by bisection here */
+    double t = tan(phi), s = t + sqrt(t * t + 1), rr = s * s, fc = fp * s;
+    double lo = 0, hi = 10 * sqrt(rr) * sqrt(4 * kz / m) / (2 * M_PI);
+    for (int it = 0; it < 200; it++) {
+        double f = 0.5 * (lo + hi);
+        double h = sqrt(4 * kz * creal(hydro_g(rr, fc, f)) / m) / (2 * M_PI) - f;
+        if (h > 0)
+            lo = f;
+        else
+            hi = f;
+    }
+    double f_fixed = 0.5 * (lo + hi), f_static = sqrt(4 * kz / m) / (2 * M_PI);
+    assert_rel(r->freq_hz[z], f_fixed, 1e-9, "vertical fixed point");
+    assert_rel(r->static_rate_hz[z], f_static, 1e-12, "vertical on static rates");
+    assert_true(r->freq_hz[z] > 1.05 * f_static);   /* the hydromount does stiffen it */
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
+/* Modes of p with every axis at g = 1, by the given form, against p without dynamic. */
+static void check_unit_ratio(vo_dyn_kind kind)
+{
+    vibopt_problem *p = fx_engine(0), *q = fx_engine(0);
+    double rows[6] = {5, 1, 0, 50, 1, 0};
+    for (size_t i = 0; i < p->nmounts; i++) {
+        p->mounts[i].dynamic = 1;
+        for (int ax = 0; ax < 3; ax++) {
+            vo_dyn *d = &p->mounts[i].dyn[ax];
+            d->kind = kind;
+            d->ratio = 1;
+            if (kind == VO_DYN_TABLE) {
+                d->nrows = 2;
+                d->rows = malloc(sizeof rows);
+                memcpy(d->rows, rows, sizeof rows);
+            }
+        }
+    }
+    vibopt_analysis *a = vibopt_analysis_create(p), *b = vibopt_analysis_create(q);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
+    assert_int_equal(vibopt_analysis_run(b, q), VIBOPT_OK);
+    const vibopt_modes *ra = vibopt_analysis_modes(a), *rb = vibopt_analysis_modes(b);
+    size_t n = ra->n;
+    assert_int_equal(ra->dynamic, 1);
+    assert_int_equal(rb->dynamic, 0);
+    assert_memory_equal(ra->freq_hz, rb->freq_hz, n * sizeof(double));
+    assert_memory_equal(ra->static_rate_hz, rb->freq_hz, n * sizeof(double));
+    assert_memory_equal(ra->phi, rb->phi, n * n * sizeof(double));
+    assert_memory_equal(ra->shape, rb->shape, n * n * sizeof(double));
+    assert_memory_equal(ra->ked, rb->ked, n * n * sizeof(double));
+    assert_memory_equal(ra->dominant, rb->dominant, n * sizeof(size_t));
+    /* statics never use dynamic rates */
+    const vibopt_static_case *sa = vibopt_static_get(vibopt_analysis_static(a), 0);
+    const vibopt_static_case *sb = vibopt_static_get(vibopt_analysis_static(b), 0);
+    assert_memory_equal(sa->q, sb->q, n * sizeof(double));
+    vibopt_analysis_free(a);
+    vibopt_analysis_free(b);
+    vibopt_problem_free(p);
+    vibopt_problem_free(q);
+}
+
+static void ratio_one_should_give_the_static_modes_exactly(void **state)
+{
+    (void)state;
+    check_unit_ratio(VO_DYN_CONST);   /* the one-solve path */
+    check_unit_ratio(VO_DYN_TABLE);   /* the fixed-point path */
+}
+
+static void statics_should_ignore_dynamic_rates(void **state)
+{
+    (void)state;
+    vibopt_problem *p = fx_engine(0), *q = fx_engine(0);
+    for (size_t i = 0; i < p->nmounts; i++) {
+        p->mounts[i].dynamic = 1;
+        p->mounts[i].dyn[2].kind = VO_DYN_CONST;
+        p->mounts[i].dyn[2].ratio = 1.4;
+        p->mounts[i].dyn[2].eta = 0.1;
+    }
+    vibopt_analysis *a = vibopt_analysis_create(p), *b = vibopt_analysis_create(q);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
+    assert_int_equal(vibopt_analysis_run(b, q), VIBOPT_OK);
+    const vibopt_static_case *sa = vibopt_static_get(vibopt_analysis_static(a), 0);
+    const vibopt_static_case *sb = vibopt_static_get(vibopt_analysis_static(b), 0);
+    assert_memory_equal(sa->q, sb->q, 6 * sizeof(double));
+    /* while the modes do: the constant ratio scales every w rate */
+    assert_true(vibopt_analysis_modes(a)->freq_hz[5] > vibopt_analysis_modes(b)->freq_hz[5]);
+    vibopt_analysis_free(a);
+    vibopt_analysis_free(b);
+    vibopt_problem_free(p);
+    vibopt_problem_free(q);
+}
+
+/* ---- harmonic ---------------------------------------------------------------------------- */
+
+/* The engine with a hydromount on one mount's w, a table on another's v and a constant
+ * ratio on a third's u; the fourth stays plain with a loss factor. */
+static vibopt_problem *mixed_engine(void)
+{
+    vibopt_problem *p = fx_engine(1);
+    vo_mount *m = p->mounts;
+    m[0].dynamic = 1;
+    vo_dyn_hydro_set(&m[0].dyn[2], 11, 40 * DEG);
+    m[1].dynamic = 1;
+    m[1].dyn[1].kind = VO_DYN_TABLE;
+    m[1].dyn[1].nrows = 2;
+    m[1].dyn[1].rows = malloc(6 * sizeof(double));
+    const double rows[6] = {5, 1.15, 0.08, 50, 1.40, 0.12};
+    memcpy(m[1].dyn[1].rows, rows, sizeof rows);
+    m[2].dynamic = 1;
+    m[2].dyn[0].kind = VO_DYN_CONST;
+    m[2].dyn[0].ratio = 1.3;
+    m[2].dyn[0].eta = 0.1;
+    m[3].eta = 0.07;
+    return p;
+}
+
+/* The test's own k*(f) of mount m's axis a (closed forms, not model/dynamic.c). */
+static double complex test_rate(const vo_mount *m, int a, double f)
+{
+    const vo_dyn *d = &m->dyn[a];
+    if (d->kind == VO_DYN_HYDRO) {
+        double t = tan(d->phi_max), s = t + sqrt(t * t + 1);
+        return m->k[a] * hydro_g(s * s, d->f_peak * s, f);
+    }
+    if (d->kind == VO_DYN_CONST)
+        return m->k[a] * d->ratio * (1 + I * d->eta);
+    if (d->kind == VO_DYN_TABLE) {
+        const double *R = d->rows;
+        double x = f <= R[0] ? 0 : f >= R[3] ? 1 : (f - R[0]) / (R[3] - R[0]);
+        double ratio = R[1] + x * (R[4] - R[1]), eta = R[2] + x * (R[5] - R[2]);
+        return m->k[a] * ratio * (1 + I * eta);
+    }
+    return m->k[a] * (1 + I * m->eta);
+}
+
+static void harmonic_should_match_a_direct_complex_solve(void **state)
+{
+    (void)state;
+    vibopt_problem *p = mixed_engine();
+    vibopt_system *s = vibopt_system_create(p);
+    vibopt_harmonic *w = vibopt_harmonic_create(p);
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+    assert_int_equal(vibopt_harmonic_run(w, p, s, 0), VIBOPT_OK);
+    const vibopt_harmonic_result *r = vibopt_harmonic_get(w, 0);
+    const vo_harmonic *h = &p->harmonics[0];
+    size_t pts[4] = {3, 77, 150, 280};
+    for (int t = 0; t < 4; t++) {
+        size_t i = pts[t];
+        double f = r->freq_hz[i], om = 2 * M_PI * f;
+        double complex Z[36] = {0}, X[6] = {0};
+        for (size_t k = 0; k < 36; k++)
+            Z[k] = -om * om * s->M[k];
+        for (size_t j = 0; j < p->nmounts; j++) {
+            const vo_mount *m = &p->mounts[j];
+            double Gb[18], Gt[18];
+            vo_mount_map(p, m, Gb, Gt, NULL);
+            for (int a = 0; a < 3; a++) {
+                double complex z = test_rate(m, a, f) + I * om * m->c[a];
+                for (int c = 0; c < 6; c++)
+                    for (int rr = 0; rr < 6; rr++)
+                        Z[c * 6 + rr] += z * Gb[6 * a + rr] * Gb[6 * a + c];
+            }
+        }
+        double A = h->unbalance[0] * om * om;
+        X[2] = A;   /* the unbalance along z at the COG */
+        lapack_int ipiv[6];
+        assert_int_equal(LAPACKE_zgesv(LAPACK_COL_MAJOR, 6, 1, Z, 6, ipiv, X, 6), 0);
+        for (size_t k = 0; k < 6; k++) {
+            double want = cabs(X[k]);
+            double got = r->amplitude[i * 6 + k];
+            if (want > 1e-12 * cabs(X[2]))
+                assert_rel(got, want, 1e-9, "amplitude against zgesv");
+        }
+        /* mount 0's transmitted w force: k*(f) + i w c times its deflection */
+        double Gb[18], Gt[18];
+        vo_mount_map(p, &p->mounts[0], Gb, Gt, NULL);
+        double complex dw = 0;
+        for (int c = 0; c < 6; c++)
+            dw += Gb[12 + c] * X[c];
+        double complex fw = (test_rate(&p->mounts[0], 2, f) + I * om * p->mounts[0].c[2]) * dw;
+        assert_rel(r->force[(i * p->nmounts + 0) * 3 + 2], cabs(fw), 1e-9, "mount force");
+    }
+    vibopt_harmonic_free(w);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
+/* ---- shock ------------------------------------------------------------------------------ */
+
+static void shock_should_run_at_f1_storage_rates_with_viscous_loss(void **state)
+{
+    (void)state;
+    const double ratio = 1.3, eta = 0.2;
+    vibopt_problem *p = fx_engine(1), *q = fx_engine(1);
+    for (size_t i = 0; i < p->nmounts; i++) {
+        p->mounts[i].dynamic = 1;
+        for (int a = 0; a < 3; a++) {
+            p->mounts[i].dyn[a].kind = VO_DYN_CONST;
+            p->mounts[i].dyn[a].ratio = ratio;
+            p->mounts[i].dyn[a].eta = eta;
+            q->mounts[i].k[a] *= ratio;
+        }
+    }
+    vibopt_analysis *a = vibopt_analysis_create(p), *b = vibopt_analysis_create(q);
+    assert_int_equal(vibopt_analysis_select(b, VIBOPT_ANALYSIS_MODES), VIBOPT_OK);
+    assert_int_equal(vibopt_analysis_run(b, q), VIBOPT_OK);
+    /* the constant ratio's modes are the scaled model's; f1 gives q's damping by hand */
+    double f1 = vibopt_analysis_modes(b)->freq_hz[0];
+    for (size_t i = 0; i < q->nmounts; i++)
+        for (int ax = 0; ax < 3; ax++)
+            q->mounts[i].c[ax] += eta * q->mounts[i].k[ax] / (2 * M_PI * f1);
+    assert_int_equal(vibopt_analysis_select(b, VIBOPT_ANALYSIS_ALL), VIBOPT_OK);
+    assert_int_equal(vibopt_analysis_run(b, q), VIBOPT_OK);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
+    assert_rel(vibopt_analysis_modes(a)->freq_hz[0], f1, 1e-13, "f1");
+    const vibopt_shock_result *sa = vibopt_shock_get(vibopt_analysis_shock(a), 0);
+    const vibopt_shock_result *sb = vibopt_shock_get(vibopt_analysis_shock(b), 0);
+    for (size_t i = 0; i < p->nmounts; i++)
+        for (int ax = 0; ax < 3; ax++)
+            if (sb->mounts[i].peak_deflection[ax] > 1e-9)
+                assert_rel(sa->mounts[i].peak_deflection[ax], sb->mounts[i].peak_deflection[ax],
+                           1e-10, "shock peak");
+    /* and the design itself keeps its rates and damping */
+    assert_true(p->mounts[0].k[2] == 300e3 && p->mounts[0].c[2] == 600);
+    vibopt_analysis_free(a);
+    vibopt_analysis_free(b);
+    vibopt_problem_free(p);
+    vibopt_problem_free(q);
+}
+
+/* ---- the reader ------------------------------------------------------------------------- */
+
+static const char *head =
+    "vibopt: 1\n"
+    "units: {length: mm, stiffness: N/mm}\n"
+    "bodies:\n"
+    "  - {name: e, mass: 100 kg, cog: [0, 0, 0], inertia: {Ixx: 5, Iyy: 6, Izz: 7}}\n"
+    "mounts:\n"
+    "  - {name: m1, position: [200, 150, 0], stiffness: [100, 100, 200]}\n"
+    "  - {name: m2, position: [200, -150, 0], stiffness: [100, 100, 200]}\n"
+    "  - name: m3\n"
+    "    position: [-200, 0, 0]\n"
+    "    stiffness: [100, 100, 200]\n";
+
+static vibopt_problem *load_with(const char *dynamic_line)
+{
+    char text[2048];
+    snprintf(text, sizeof text, "%s    dynamic: %s\n", head, dynamic_line);
+    vibopt_problem *p = vibopt_problem_create();
+    vibopt_status st = vibopt_problem_load_string(p, text, strlen(text), "dyn.problem");
+    if (st != VIBOPT_OK)
+        print_error("%s\n", vibopt_errmsg(p));
+    assert_int_equal(st, VIBOPT_OK);
+    return p;
+}
+
+static void reader_should_take_the_constant_form(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_with("{ratio: 1.3, loss_factor: 10%}");
+    const vo_mount *m = &p->mounts[2];
+    assert_int_equal(m->dynamic, 1);
+    assert_int_equal(p->mounts[0].dynamic, 0);
+    for (int a = 0; a < 3; a++) {
+        assert_int_equal(m->dyn[a].kind, VO_DYN_CONST);
+        assert_rel(m->dyn[a].ratio, 1.3, 1e-15, "ratio");
+        assert_rel(m->dyn[a].eta, 0.1, 1e-15, "loss factor");
+    }
+    assert_true(m->dyn[0].line == 11 && m->dyn[0].col > 0);
+    vibopt_problem_free(p);
+}
+
+static void reader_should_take_the_table_form(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_with("{table: [[5 Hz, 1.15, 0.08], [3000 rpm, 1.40, 0.12]]}");
+    const vo_mount *m = &p->mounts[2];
+    for (int a = 0; a < 3; a++) {
+        const vo_dyn *d = &m->dyn[a];
+        assert_int_equal(d->kind, VO_DYN_TABLE);
+        assert_int_equal(d->nrows, 2);
+        assert_rel(d->rows[0], 5, 1e-15, "f0");
+        assert_rel(d->rows[3], 50, 1e-15, "f1 from rpm");
+        assert_rel(d->rows[4], 1.40, 1e-15, "ratio1");
+        assert_rel(d->rows[5], 0.12, 1e-15, "eta1");
+    }
+    assert_ptr_not_equal(m->dyn[0].rows, m->dyn[1].rows);   /* each axis owns its rows */
+    vibopt_problem *c = vibopt_problem_copy(p);
+    assert_non_null(c);
+    assert_ptr_not_equal(c->mounts[2].dyn[2].rows, m->dyn[2].rows);
+    assert_memory_equal(c->mounts[2].dyn[2].rows, m->dyn[2].rows, 6 * sizeof(double));
+    vibopt_problem_free(c);
+    vibopt_problem_free(p);
+}
+
+static void reader_should_take_the_per_axis_hydro_form(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_with(
+        "{w: {hydro: {peak_frequency: 11 Hz, peak_loss_angle: 40 deg}}, u: {ratio: 1.25}}");
+    const vo_mount *m = &p->mounts[2];
+    assert_int_equal(m->dyn[0].kind, VO_DYN_CONST);
+    assert_rel(m->dyn[0].ratio, 1.25, 1e-15, "u ratio");
+    assert_true(m->dyn[0].eta == 0);
+    assert_int_equal(m->dyn[1].kind, VO_DYN_NONE);
+    assert_int_equal(m->dyn[2].kind, VO_DYN_HYDRO);
+    assert_rel(m->dyn[2].f_peak, 11, 1e-15, "f_peak");
+    assert_rel(m->dyn[2].phi_max, 40 * DEG, 1e-15, "phi_max");
+    assert_rel((m->dyn[2].r - 1) / (2 * sqrt(m->dyn[2].r)), tan(40 * DEG), 1e-14, "r");
+    assert_rel(m->dyn[2].fc, 11 * sqrt(m->dyn[2].r), 1e-14, "fc");
+    vibopt_problem_free(p);
+}
+
+static void reader_should_refuse_dynamic_with_loss_factor(void **state)
+{
+    (void)state;
+    char text[2048];
+    snprintf(text, sizeof text, "%s    loss_factor: 0.1\n    dynamic: {ratio: 1.2}\n", head);
+    vibopt_problem *p = vibopt_problem_create();
+    assert_int_equal(vibopt_problem_load_string(p, text, strlen(text), "dyn.problem"),
+                     VIBOPT_EINPUT);
+    assert_non_null(strstr(vibopt_errmsg(p), "dyn.problem:12:5: mounts[2].dynamic: give either"));
+    vibopt_problem_free(p);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(hydro_loss_angle_should_peak_at_f_peak_with_phi_max),
+        cmocka_unit_test(table_should_interpolate_and_hold_its_ends),
+        cmocka_unit_test(mode_should_sit_at_the_analytic_fixed_point),
+        cmocka_unit_test(ratio_one_should_give_the_static_modes_exactly),
+        cmocka_unit_test(statics_should_ignore_dynamic_rates),
+        cmocka_unit_test(harmonic_should_match_a_direct_complex_solve),
+        cmocka_unit_test(shock_should_run_at_f1_storage_rates_with_viscous_loss),
+        cmocka_unit_test(reader_should_take_the_constant_form),
+        cmocka_unit_test(reader_should_take_the_table_form),
+        cmocka_unit_test(reader_should_take_the_per_axis_hydro_form),
+        cmocka_unit_test(reader_should_refuse_dynamic_with_loss_factor),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
