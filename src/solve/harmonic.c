@@ -27,6 +27,8 @@ struct vibopt_harmonic {
     size_t gridcap;
     double *nat;            /* n natural frequencies, Hz */
     int dynamic;            /* 1: some mount axis has a dynamic rate (k*(f) per point) */
+    double *Kd, *Khd;       /* dynamic: K and Kh with the frequency-independent dynamic axes
+                             * at k ratio (1 + i eta) (NULL otherwise) */
     double dyn_anorm;       /* ||Z||_1 of the last dynamic point, formed before factoring */
     vibopt_harmonic_result *res;
     char errmsg[VO_ERRMSG_MAX];
@@ -103,7 +105,11 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     w->rwork = malloc(2 * n * sizeof *w->rwork);
     w->F0 = malloc(n * sizeof(double));
     w->res = calloc(w->nh ? w->nh : 1, sizeof *w->res);
-    int ok = w->G && w->T && w->Kc && w->Mc && w->ev && w->nat && w->Z && w->X && w->ipiv &&
+    if (w->dynamic) {
+        w->Kd = malloc(n * n * sizeof(double));
+        w->Khd = malloc(n * n * sizeof(double));
+    }
+    int ok = (!w->dynamic || (w->Kd && w->Khd)) && w->G && w->T && w->Kc && w->Mc && w->ev && w->nat && w->Z && w->X && w->ipiv &&
              w->cwork && w->rwork && w->F0 && w->res;
     for (size_t i = 0; ok && i < w->nh; i++) {
         size_t cap = grid_capacity(p, i);
@@ -135,6 +141,8 @@ void vibopt_harmonic_free(vibopt_harmonic *w)
     free(w->T);
     free(w->Kc);
     free(w->Mc);
+    free(w->Kd);
+    free(w->Khd);
     free(w->ev);
     free(w->nat);
     free(w->work);
@@ -240,6 +248,8 @@ static void load_scale(const vo_harmonic *h, double f, double *scale, double *ap
     }
 }
 
+static void dynamic_base(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s);
+
 /* Check the case, map the mounts, build the load and take the natural frequencies: nat_hz
  * when the caller has them (the modal module solved the same K and M), else solved here. */
 static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
@@ -254,6 +264,8 @@ static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
     for (size_t i = 0; i < w->nmt; i++)
         vo_mount_map(p, &p->mounts[i], w->G + 36 * i, w->G + 36 * i + 18, w->T + 9 * i);
     load_pattern(w, p, &p->harmonics[idx]);
+    if (w->dynamic)
+        dynamic_base(w, p, s);
     if (!nat_hz)
         return natural_frequencies(w, s);
     memcpy(w->nat, nat_hz, w->n * sizeof(double));
@@ -280,8 +292,9 @@ static inline double complex axis_rate(const vo_mount *mt, size_t a, double f)
 }
 
 /* Z += z v v^T for the deflection row v of mount m's axis a: v is row a of Gb on the body's
- * six DOFs and of Gt on the other end's. */
-static void add_axis(double complex *Z, size_t n, const vo_mount *mt, const double *Gb,
+ * six DOFs and of Gt on the other end's. Z is n x n complex, or with Zi != NULL split into
+ * real (Z as double *) and imaginary parts. */
+static void add_axis(void *Z, double *Zi, size_t n, const vo_mount *mt, const double *Gb,
                      const double *Gt, size_t a, double complex z)
 {
     size_t ends[2] = {mt->body, mt->to};
@@ -290,17 +303,42 @@ static void add_axis(double complex *Z, size_t n, const vo_mount *mt, const doub
     for (int e1 = 0; e1 < ne; e1++)
         for (int e2 = 0; e2 < ne; e2++)
             for (size_t c = 0; c < 6; c++) {
-                double complex zc = z * rows[e2][c];
-                double complex *col = Z + (6 * ends[e2] + c) * n + 6 * ends[e1];
-                for (size_t r = 0; r < 6; r++)
-                    col[r] += zc * rows[e1][r];
+                size_t o = (6 * ends[e2] + c) * n + 6 * ends[e1];
+                double zr = creal(z) * rows[e2][c], zi = cimag(z) * rows[e2][c];
+                if (Zi) {
+                    double *re = (double *)Z + o, *im = Zi + o;
+                    for (size_t r = 0; r < 6; r++) {
+                        re[r] += zr * rows[e1][r];
+                        im[r] += zi * rows[e1][r];
+                    }
+                } else {
+                    double complex *col = (double complex *)Z + o;
+                    for (size_t r = 0; r < 6; r++)
+                        col[r] += (zr + I * zi) * rows[e1][r];
+                }
             }
 }
 
-/* The dynamic stiffness at f of a model with dynamic rates: Z (built from the system, each
- * dynamic axis at its static rate without loss, as the reader keeps eta 0 on such mounts)
- * gets every dynamic axis' k (g(f) - 1) v v^T; returns the bound sum |re| + |im| on ||Z||_1
- * and keeps the exact ||Z||_1 in w->dyn_anorm for the condition estimate. */
+/* Planned once per sweep: Kd + i Khd = K + i Kh with each frequency-independent dynamic axis
+ * changed from its static rate (no loss: the reader keeps eta 0 on such mounts) to
+ * k ratio (1 + i eta). */
+static void dynamic_base(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s)
+{
+    size_t n = w->n;
+    memcpy(w->Kd, s->K, n * n * sizeof(double));
+    memcpy(w->Khd, s->Kh, n * n * sizeof(double));
+    for (size_t m = 0; m < w->nmt; m++) {
+        const vo_mount *mt = &p->mounts[m];
+        const double *Gb = w->G + 36 * m, *Gt = Gb + 18;
+        for (size_t a = 0; mt->dynamic && a < 3; a++)
+            if (mt->dyn[a].kind != VO_DYN_NONE && !vo_dyn_depends_on_f(&mt->dyn[a]))
+                add_axis(w->Kd, w->Khd, n, mt, Gb, Gt, a, axis_rate(mt, a, 0) - mt->k[a]);
+    }
+}
+
+/* The dynamic stiffness at f of a model with dynamic rates: Z (built from Kd, Khd) gets
+ * every frequency-dependent axis' k (g(f) - 1) v v^T; returns the bound sum |re| + |im| on
+ * ||Z||_1 and keeps the exact ||Z||_1 in w->dyn_anorm for the condition estimate. */
 static double dynamic_point_stiffness(vibopt_harmonic *w, const vibopt_problem *p, double f)
 {
     size_t n = w->n;
@@ -310,8 +348,8 @@ static double dynamic_point_stiffness(vibopt_harmonic *w, const vibopt_problem *
             continue;
         const double *Gb = w->G + 36 * m, *Gt = Gb + 18;
         for (size_t a = 0; a < 3; a++)
-            if (mt->dyn[a].kind != VO_DYN_NONE)
-                add_axis(w->Z, n, mt, Gb, Gt, a, axis_rate(mt, a, f) - mt->k[a]);
+            if (vo_dyn_depends_on_f(&mt->dyn[a]))
+                add_axis(w->Z, NULL, n, mt, Gb, Gt, a, axis_rate(mt, a, f) - mt->k[a]);
     }
     double up = 0, exact = 0;
     for (size_t j = 0; j < n; j++) {
@@ -606,10 +644,11 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
 {
     size_t n = w->n;
     double om = 2 * VO_PI * f, om2 = om * om, anorm_up = 0;
+    const double *K = w->dynamic ? w->Kd : s->K, *Kh = w->dynamic ? w->Khd : s->Kh;
     for (size_t j = 0; j < n; j++) {
         double col = 0;
         for (size_t i = j * n; i < j * n + n; i++) {
-            double re = s->K[i] - om2 * s->M[i], im = s->Kh[i] + om * s->C[i];
+            double re = K[i] - om2 * s->M[i], im = Kh[i] + om * s->C[i];
             w->Z[i] = re + I * im;
             col += fabs(re) + fabs(im);   /* >= |Z_ij| */
         }

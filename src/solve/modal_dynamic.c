@@ -33,10 +33,13 @@ struct vo_modal_dyn {
     double *L;             /* Cholesky factor of M (lower, column-major) */
     double *A0;            /* L^-1 K L^-T on the static rates */
     double *H;             /* n x nj: L^-1 v_j */
-    double *A, *ev, *work; /* eigenvalues-only solves of A(f) = A0 + H D(f) H^T */
-    lapack_int lwork;
-    vibopt_system *sys;    /* K'(f_r) of a converged mode (M, C, Kh unused) */
-    vibopt_modal *one;     /* its full solve */
+    double *A, *ev;        /* solves of A(f) = A0 + H D(f) H^T: vectors and values */
+    double *Y;             /* n x n: column r = the converged mode r's reduced vector */
+    double *Yp, *evp;      /* the previous mode's converged solve (a degenerate pair) */
+    double *c;             /* nj: (h_j^T y)^2 of the current vector */
+    double *work;
+    lapack_int *iwork, lwork, liwork;
+    vibopt_system *sys;    /* K' of frequency-independent rates */
     char errmsg[VO_ERRMSG_MAX];
 };
 
@@ -49,12 +52,27 @@ static size_t count_axes(const vibopt_problem *p)
     return nj;
 }
 
+/* dsyevd's work sizes once, so that a run allocates nothing. */
+static int plan_work(vo_modal_dyn *d)
+{
+    double q;
+    lapack_int iq;
+    if (LAPACKE_dsyevd_work(LAPACK_COL_MAJOR, 'V', 'L', d->ln, d->A, d->ln, d->ev, &q, -1, &iq,
+                            -1) != 0)
+        return 0;
+    d->lwork = (lapack_int)q;
+    d->liwork = iq;
+    d->work = malloc((size_t)(d->lwork > 0 ? d->lwork : 1) * sizeof(double));
+    d->iwork = malloc((size_t)(d->liwork > 0 ? d->liwork : 1) * sizeof(lapack_int));
+    return d->work && d->iwork;
+}
+
 vo_modal_dyn *vo_modal_dyn_create(const vibopt_problem *p, const vibopt_system *s)
 {
     vo_modal_dyn *d = calloc(1, sizeof *d);
     if (!d)
         return NULL;
-    size_t n = s->n, nn = n ? n * n : 1;
+    size_t n = s->n, nn = n ? n * n : 1, n1 = n ? n : 1;
     d->n = n;
     d->ln = (lapack_int)n;
     d->nj = count_axes(p);
@@ -63,21 +81,19 @@ vo_modal_dyn *vo_modal_dyn_create(const vibopt_problem *p, const vibopt_system *
     d->L = malloc(nn * sizeof(double));
     d->A0 = malloc(nn * sizeof(double));
     d->A = malloc(nn * sizeof(double));
+    d->Y = malloc(nn * sizeof(double));
+    d->Yp = malloc(nn * sizeof(double));
     d->H = malloc(n * nj1 * sizeof(double));
-    d->ev = malloc((n ? n : 1) * sizeof(double));
+    d->ev = malloc(n1 * sizeof(double));
+    d->evp = malloc(n1 * sizeof(double));
+    d->c = malloc(nj1 * sizeof(double));
     d->sys = vibopt_system_create(p);
-    d->one = vibopt_modal_create(s);
-    if (!d->ax || !d->L || !d->A0 || !d->A || !d->H || !d->ev || !d->sys || !d->one)
+    if (!d->ax || !d->L || !d->A0 || !d->A || !d->Y || !d->Yp || !d->H || !d->ev || !d->evp ||
+        !d->c || !d->sys || !plan_work(d))
         goto fail;
     memcpy(d->L, s->M, n * n * sizeof(double));
     memcpy(d->sys->M, s->M, n * n * sizeof(double));
     if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', d->ln, d->L, d->ln) != 0)
-        goto fail;
-    double q;
-    if (LAPACKE_dsyev_work(LAPACK_COL_MAJOR, 'N', 'L', d->ln, d->A, d->ln, d->ev, &q, -1) != 0)
-        goto fail;
-    d->lwork = (lapack_int)q;
-    if (!(d->work = malloc((size_t)(d->lwork > 0 ? d->lwork : 1) * sizeof(double))))
         goto fail;
     return d;
 fail:
@@ -93,11 +109,15 @@ void vo_modal_dyn_free(vo_modal_dyn *d)
     free(d->L);
     free(d->A0);
     free(d->A);
+    free(d->Y);
+    free(d->Yp);
     free(d->H);
     free(d->ev);
+    free(d->evp);
+    free(d->c);
     free(d->work);
+    free(d->iwork);
     vibopt_system_free(d->sys);
-    vibopt_modal_free(d->one);
     free(d);
 }
 
@@ -158,9 +178,11 @@ static double rate_change(const vo_modal_dyn *d, const vibopt_problem *p, size_t
     return x->k * (re - 1);
 }
 
-/* Frequency (Hz) of mode r of (K'(f), M): eigenvalues of A0 + sum_j dk_j h_j h_j^T. */
-static vibopt_status mode_frequency(vo_modal_dyn *d, const vibopt_problem *p, size_t r,
-                                    double f, double *fr)
+static double hz(double w2) { return sqrt(fmax(w2, 0)) / (2 * VO_PI); }
+
+/* Every eigenpair of (K'(f), M) in the reduced form A(f) y = w^2 y: d->ev, d->A; then the
+ * energy fractions c_j = (h_j^T y_r)^2 of mode r's vector. */
+static vibopt_status solve_at(vo_modal_dyn *d, const vibopt_problem *p, size_t r, double f)
 {
     size_t n = d->n;
     memcpy(d->A, d->A0, n * n * sizeof(double));
@@ -169,16 +191,22 @@ static vibopt_status mode_frequency(vo_modal_dyn *d, const vibopt_problem *p, si
         const double *h = d->H + j * n;
         if (dk == 0)
             continue;
-        for (size_t c = 0; c < n; c++)      /* lower triangle is what dsyev reads */
+        for (size_t c = 0; c < n; c++)      /* lower triangle is what dsyevd reads */
             for (size_t i = c; i < n; i++)
                 d->A[c * n + i] += dk * h[i] * h[c];
     }
-    lapack_int info = LAPACKE_dsyev_work(LAPACK_COL_MAJOR, 'N', 'L', d->ln, d->A, d->ln, d->ev,
-                                         d->work, d->lwork);
+    lapack_int info = LAPACKE_dsyevd_work(LAPACK_COL_MAJOR, 'V', 'L', d->ln, d->A, d->ln, d->ev,
+                                          d->work, d->lwork, d->iwork, d->liwork);
     if (info != 0 || !isfinite(d->ev[r]))
         return VO_ERR(d, VIBOPT_ENUMERIC, "mode %zu: eigen-solve at %.6g Hz failed (LAPACK "
                       "info %d)", r + 1, f, (int)info);
-    *fr = sqrt(fmax(d->ev[r], 0)) / (2 * VO_PI);
+    const double *y = d->A + r * n;
+    for (size_t j = 0; j < d->nj; j++) {
+        double s = 0;
+        for (size_t i = 0; i < n; i++)
+            s += d->H[j * n + i] * y[i];
+        d->c[j] = s * s;
+    }
     return VIBOPT_OK;
 }
 
@@ -187,43 +215,96 @@ static int converged(double x, double fx)
     return fabs(fx - x) <= VO_MODAL_DYN_RTOL * fmax(fabs(x), 1e-300);
 }
 
-/* Mode r's fixed point from its static-rate frequency f0: fixed-point steps x <- F(x) give
- * the first two points, then the secant method on h(x) = F(x) - x, falling back to a
- * fixed-point step whenever the secant step is not usable (flat h, a step off to f <= 0). */
-static vibopt_status fixed_point(vo_modal_dyn *d, const vibopt_problem *p, size_t r, double f0,
+/* The scalar model of a mode about a solve whose vector has the energy fractions d->c and
+ * whose eigenvalue is base + sum_j dk_j c_j: the Rayleigh quotient of that vector,
+ * w^2(f) = base + sum_j dk_j(f) c_j, whose error is second order in the change of the
+ * vector. Its own fixed point f = hz(w^2(f)) by the secant method from x0; returns the
+ * last iterate (a proposal: the caller checks it by an exact solve). */
+static double model_root(const vo_modal_dyn *d, const vibopt_problem *p, double base, double x0)
+{
+    double a = x0, fa = 0, b = 0, fb;
+    double w2 = base;
+    for (size_t j = 0; j < d->nj; j++)
+        w2 += rate_change(d, p, j, a) * d->c[j];
+    fa = hz(w2) - a;
+    b = a + fa;
+    for (int it = 0; it < 60; it++) {
+        w2 = base;
+        for (size_t j = 0; j < d->nj; j++)
+            w2 += rate_change(d, p, j, b) * d->c[j];
+        fb = hz(w2) - b;
+        if (fabs(fb) <= 1e-15 * b || fb == fa)
+            break;
+        double nb = b - fb * (b - a) / (fb - fa);
+        if (!(isfinite(nb) && nb > 0))
+            break;
+        a = b;
+        fa = fb;
+        b = nb;
+    }
+    return b;
+}
+
+/* base of the model about the last solve at x (mode r): its eigenvalue less the rate
+ * changes it already holds */
+static double solve_base(const vo_modal_dyn *d, const vibopt_problem *p, size_t r, double x)
+{
+    double base = d->ev[r];
+    for (size_t j = 0; j < d->nj; j++)
+        base -= rate_change(d, p, j, x) * d->c[j];
+    return base;
+}
+
+/* The first proposal of mode r: the model of its static-rate vector phi_r (c_j = (v_j^T
+ * phi_r)^2, the static solve holding no rate change), with no solve at all. */
+static double static_proposal(vo_modal_dyn *d, const vibopt_problem *p, const vibopt_modes *st,
+                              size_t r)
+{
+    const double *phi = st->phi + r * d->n;
+    for (size_t j = 0; j < d->nj; j++) {
+        const dyn_axis *x = &d->ax[j];
+        double s = 0;
+        for (size_t c = 0; c < x->cnt; c++)
+            s += x->val[c] * phi[x->idx[c]];
+        d->c[j] = s * s;
+    }
+    if (st->freq_hz[r] == 0)
+        return 0;
+    return model_root(d, p, st->omega2[r], st->freq_hz[r]);
+}
+
+/* Mode r's fixed point from the proposal x. Each step solves (K'(x), M) exactly and moves to
+ * the root of the mode's Rayleigh-quotient model there (quadratic convergence: the model's
+ * error is the square of the vector's change); when a step does not halve the residual
+ * |F(x) - x|, the secant through the last two exact points is taken instead. On success
+ * d->A, d->ev hold the converged solve and *out its frequency. */
+static vibopt_status fixed_point(vo_modal_dyn *d, const vibopt_problem *p, size_t r, double x,
                                  double *out)
 {
-    double x0 = f0, F0, x1, F1;
-    TRY(mode_frequency(d, p, r, x0, &F0));
-    if (x0 == 0 && F0 == 0) {   /* a rigid-body mode stays one */
-        *out = 0;
-        return VIBOPT_OK;
-    }
-    if (converged(x0, F0)) {
-        *out = F0;
-        return VIBOPT_OK;
-    }
-    x1 = F0;
+    double xp = 0, hp = 0;
+    int have_prev = 0;
     for (int it = 0; it < VO_MODAL_DYN_MAXIT; it++) {
-        TRY(mode_frequency(d, p, r, x1, &F1));
-        if (converged(x1, F1)) {
-            *out = F1;
+        TRY(solve_at(d, p, r, x));
+        double F = hz(d->ev[r]), h = F - x;
+        if (converged(x, F) || (x == 0 && F == 0)) {
+            *out = F;
             return VIBOPT_OK;
         }
-        double h0 = F0 - x0, h1 = F1 - x1, x2 = F1;
-        if (h1 != h0) {
-            double xs = x1 - h1 * (x1 - x0) / (h1 - h0);
-            if (isfinite(xs) && xs > 0)
-                x2 = xs;
+        double next = model_root(d, p, solve_base(d, p, r, x), x);
+        if (have_prev && !(fabs(h) <= 0.5 * fabs(hp)) && h != hp) {
+            double xs = x - h * (x - xp) / (h - hp);
+            next = (isfinite(xs) && xs > 0) ? xs : F;
         }
-        x0 = x1;
-        F0 = F1;
-        x1 = x2;
+        if (!(isfinite(next) && next >= 0))
+            next = F;
+        xp = x;
+        hp = h;
+        have_prev = 1;
+        x = next;
     }
     return VO_ERR(d, VIBOPT_ENUMERIC,
                   "mode %zu: its frequency-consistent storage rates did not converge in %d "
-                  "steps (last %.10g Hz, eigenfrequency there %.10g Hz)",
-                  r + 1, VO_MODAL_DYN_MAXIT, x1, F1);
+                  "steps (last %.10g Hz)", r + 1, VO_MODAL_DYN_MAXIT, x);
 }
 
 /* K'(f) into d->sys->K: s->K plus each dynamic axis' rate change k (Re g(f) - 1) v v^T
@@ -254,25 +335,33 @@ static int all_constant(const vibopt_problem *p)
     return 1;
 }
 
-/* Mode r of the converged problem into column r of res: its own solve, or the previous
- * mode's when the two share a frequency (one basis for a degenerate pair, not two). */
-static vibopt_status take_mode(vo_modal_dyn *d, const vibopt_problem *p, const vibopt_system *s,
-                               vibopt_modes *res, size_t r, const double *fr)
+/* Every mode's fixed point; column r of d->Y gets its reduced vector (the previous mode's
+ * solve when the two share a frequency: one basis for a degenerate pair, not two), then
+ * phi = L^-T Y in one triangular solve, as the modal module does. */
+static vibopt_status all_fixed_points(vo_modal_dyn *d, const vibopt_problem *p,
+                                      vibopt_modes *res)
 {
     size_t n = d->n;
-    double fp = fr[r ? r - 1 : 0], w2 = fr[r] * fr[r], w2p = fp * fp;
-    int reuse = r > 0 && fabs(w2 - w2p) <= VIBOPT_DEGENERATE_RTOL * fmax(w2, 1e-300);
-    if (!reuse) {
-        assemble_at(d, p, s, fr[r]);
-        vibopt_status st = vo_modal_run_fast(d->one, d->sys);
-        if (st != VIBOPT_OK)
-            return VO_ERR(d, st, "mode %zu at %.6g Hz: %s", r + 1, fr[r],
-                          vibopt_modal_errmsg(d->one));
+    for (size_t r = 0; r < n; r++) {
+        double f;
+        TRY(fixed_point(d, p, r, static_proposal(d, p, res, r), &f));
+        double w2 = d->ev[r];
+        int reuse = r > 0 && fabs(w2 - res->omega2[r - 1]) <=
+                                 VIBOPT_DEGENERATE_RTOL * fmax(fabs(w2), 1e-300);
+        const double *Ysrc = reuse ? d->Yp : d->A, *evsrc = reuse ? d->evp : d->ev;
+        res->omega2[r] = evsrc[r];
+        res->freq_hz[r] = hz(evsrc[r]);
+        memcpy(d->Y + r * n, Ysrc + r * n, n * sizeof(double));
+        if (!reuse) {
+            memcpy(d->Yp, d->A, n * n * sizeof(double));
+            memcpy(d->evp, d->ev, n * sizeof(double));
+        }
     }
-    const vibopt_modes *o = vibopt_modal_get(d->one);
-    res->omega2[r] = o->omega2[r];
-    res->freq_hz[r] = o->freq_hz[r];
-    memcpy(res->phi + r * n, o->phi + r * n, n * sizeof(double));
+    memcpy(res->phi, d->Y, n * n * sizeof(double));
+    lapack_int info = LAPACKE_dtrtrs_work(LAPACK_COL_MAJOR, 'L', 'T', 'N', d->ln, d->ln, d->L,
+                                          d->ln, res->phi, d->ln);
+    if (info != 0)
+        return VO_ERR(d, VIBOPT_ENUMERIC, "triangular solve failed (LAPACK info %d)", (int)info);
     return VIBOPT_OK;
 }
 
@@ -292,11 +381,7 @@ vibopt_status vo_modal_dyn_run(vo_modal_dyn *d, vibopt_modal *w, const vibopt_pr
         if ((st = vo_modal_run_fast(w, d->sys)) != VIBOPT_OK)
             return VO_ERR(d, st, "%s", vibopt_modal_errmsg(w));
     } else {
-        /* the fixed points go into freq_hz (static_rate_hz keeps the start points) */
-        for (size_t r = 0; r < n; r++)
-            TRY(fixed_point(d, p, r, res->static_rate_hz[r], &res->freq_hz[r]));
-        for (size_t r = 0; r < n; r++)
-            TRY(take_mode(d, p, s, res, r, res->freq_hz));
+        TRY(all_fixed_points(d, p, res));
     }
     vo_modal_finish(w, s);
     res->dynamic = 1;

@@ -10,6 +10,7 @@
 #include "vibopt/harmonic.h"
 #include "model/problem_impl.h"
 #include "solve/harmonic_impl.h"
+#include "solve/modal_dynamic.h"
 #include "../fixture.h"
 #include "bench_optimize.h"
 #include "bench_sizes.h"
@@ -92,6 +93,84 @@ static int harmonic_tr_run(bench_ctx *c, void *st)
 
 static void harmonic_teardown(void *st) { vibopt_harmonic_free(st); }
 
+/* ---- dynamic rates: the file's model with a hydromount on the front mounts' w axes and
+ * rubber (ratio 1.3, loss factor 0.1) on every other axis ----------------------------------- */
+
+typedef struct dyn_state {
+    vibopt_problem *p;
+    vibopt_system *s;
+    vibopt_modal *modal;
+    vo_modal_dyn *md;
+    vibopt_harmonic *h;
+} dyn_state;
+
+static void dyn_teardown(void *st)
+{
+    dyn_state *d = st;
+    if (!d)
+        return;
+    vibopt_harmonic_free(d->h);
+    vo_modal_dyn_free(d->md);
+    vibopt_modal_free(d->modal);
+    vibopt_system_free(d->s);
+    vibopt_problem_free(d->p);
+    free(d);
+}
+
+static void *dyn_setup(bench_ctx *c)
+{
+    dyn_state *d = calloc(1, sizeof *d);
+    if (!d || !(d->p = vibopt_problem_copy(c->p))) {
+        free(d);
+        return NULL;
+    }
+    for (size_t i = 0; i < d->p->nmounts; i++) {
+        vo_mount *m = &d->p->mounts[i];
+        m->dynamic = 1;
+        m->eta = 0;
+        for (int a = 0; a < 3; a++) {
+            m->dyn[a].kind = VO_DYN_CONST;
+            m->dyn[a].ratio = 1.3;
+            m->dyn[a].eta = 0.1;
+        }
+        if (m->pos[0] > 0)
+            vo_dyn_hydro_set(&m->dyn[2], 11, 40 * VO_PI / 180);
+    }
+    d->s = vibopt_system_create(d->p);
+    if (!d->s || vibopt_system_run(d->s, d->p) != VIBOPT_OK ||
+        !(d->modal = vibopt_modal_create(d->s)) || !(d->md = vo_modal_dyn_create(d->p, d->s)) ||
+        (d->p->nharmonics && !(d->h = vibopt_harmonic_create(d->p)))) {
+        dyn_teardown(d);
+        return NULL;
+    }
+    return d;
+}
+
+static int dyn_modes_run(bench_ctx *c, void *st)
+{
+    dyn_state *d = st;
+    (void)c;
+    return vo_modal_dyn_run(d->md, d->modal, d->p, d->s) == VIBOPT_OK;
+}
+
+static int dyn_harmonic_run(bench_ctx *c, void *st)
+{
+    dyn_state *d = st;
+    (void)c;
+    return d->h && vo_harmonic_run_nat(d->h, d->p, d->s, 0, vibopt_modal_get(d->modal)->freq_hz) ==
+                       VIBOPT_OK;
+}
+
+static void *dyn_harmonic_setup(bench_ctx *c)
+{
+    dyn_state *d = dyn_setup(c);
+    if (d && (!d->h || !dyn_modes_run(c, d))) {
+        dyn_teardown(d);
+        return NULL;
+    }
+    return d;
+}
+
 /* ---- the table: add new cases here ---------------------------------------------------- */
 
 static const bench_case cases[] = {
@@ -100,6 +179,9 @@ static const bench_case cases[] = {
     {"harmonic sweep (stored)", "< 300 us", harmonic_setup, harmonic_run, harmonic_teardown},
     {"harmonic peak transmissibility", "< 300 us", harmonic_setup, harmonic_tr_run,
      harmonic_teardown},
+    {"modes, dynamic rates (fixed points)", "< 30 us", dyn_setup, dyn_modes_run, dyn_teardown},
+    {"harmonic sweep, dynamic rates", "< 300 us", dyn_harmonic_setup, dyn_harmonic_run,
+     dyn_teardown},
 };
 
 /* Benchmarks that load the problem file themselves (run only when it loaded). */
