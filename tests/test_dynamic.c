@@ -408,6 +408,10 @@ static void reader_should_take_the_constant_form(void **state)
         assert_rel(m->dyn[a].eta, 0.1, 1e-15, "loss factor");
     }
     assert_true(m->dyn[0].line == 11 && m->dyn[0].col > 0);
+    /* the API keeps the file's rule: no loss_factor beside dynamic rates */
+    assert_int_equal(vibopt_problem_mount_set(p, 2, VIBOPT_MOUNT_LOSS_FACTOR, 0.1), VIBOPT_EARG);
+    assert_non_null(strstr(vibopt_errmsg(p), "dynamic rates"));
+    assert_int_equal(vibopt_problem_mount_set(p, 0, VIBOPT_MOUNT_LOSS_FACTOR, 0.1), VIBOPT_OK);
     vibopt_problem_free(p);
 }
 

@@ -21,7 +21,8 @@ typedef struct vibopt_harmonic_dof_peak {
 typedef struct vibopt_harmonic_mount_peak {
     double peak_deflection[3];     /* m: largest local deflection amplitude on u, v, w */
     double frequency_of_peak[3];   /* Hz */
-    double peak_force[3];          /* N: largest |(k(1 + i eta) + i w c) d| per local axis */
+    double peak_force[3];          /* N: largest |(k(1 + i eta) + i w c) d| per local axis
+                                    * (k*(f) in place of k(1 + i eta) with dynamic rates) */
     double frequency_of_force[3];  /* Hz */
     double peak_transmissibility;  /* largest |force vector| / |applied force| */
     double frequency_of_transmissibility;

@@ -122,6 +122,9 @@ static vibopt_status check_value(vibopt_problem *p, size_t m, vibopt_mount_param
     if (what >= VIBOPT_MOUNT_TRAVEL_U && value <= 0)
         return VO_ERR(p, VIBOPT_EARG, "mount '%s': %s: expected a travel > 0 m, got %g", mn, pn,
                       value);
+    if (what == VIBOPT_MOUNT_LOSS_FACTOR && value != 0 && p->mounts[m].dynamic)
+        return VO_ERR(p, VIBOPT_EARG, "mount '%s': %s: the mount has dynamic rates, whose loss "
+                                      "factors are its loss", mn, pn);
     if (what >= VIBOPT_MOUNT_KU && what <= VIBOPT_MOUNT_KW && value == 0) {
         const double *k = p->mounts[m].k;
         size_t i = (size_t)(what - VIBOPT_MOUNT_KU);

@@ -126,6 +126,13 @@ static void modes_table(const vibopt_problem *p, const vibopt_modes *r, FILE *ou
     if (r->any_degenerate)
         fprintf(out, "Note: modes marked degenerate share a frequency; their shapes are one "
                      "choice of basis, aligned with the DOF axes.\n");
+    if (r->dynamic) {   /* README 'Dynamic rates' */
+        fprintf(out, "Note: modes at their own frequency's storage rates (dynamic rates); on "
+                     "the static rates they would be at");
+        for (size_t m = 0; m < n; m++)
+            fprintf(out, "%s %.2f", m ? "," : "", r->static_rate_hz[m]);
+        fprintf(out, " Hz.\n");
+    }
     if (firing)
         fprintf(out, "Note: \"firing\" is the firing-frequency order, cylinders x 2 / strokes = "
                      "%g times the crank speed.\n",
