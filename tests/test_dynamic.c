@@ -19,6 +19,7 @@
 #include "vibopt/static.h"
 #include "solve/assemble_impl.h"
 #include "model/dynamic.h"
+#include "design/objective_impl.h"
 #include "fixture.h"
 
 #ifndef M_PI
@@ -369,6 +370,34 @@ static void shock_should_run_at_f1_storage_rates_with_viscous_loss(void **state)
     vibopt_problem_free(q);
 }
 
+/* ---- the objective ---------------------------------------------------------------------- */
+
+/* The optimiser's evaluation of the design as written sees the analysis' modes and shocks. */
+static void objective_should_follow_dynamic_rates(void **state)
+{
+    (void)state;
+    vibopt_problem *p = mixed_engine();
+    fx_engine_design(p);
+    vibopt_objective *o = vibopt_objective_create(p);
+    assert_non_null(o);
+    assert_int_equal(vibopt_objective_run(o, NULL), VIBOPT_OK);
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
+    const vibopt_modes *ro = vibopt_modal_get(o->modal), *ra = vibopt_analysis_modes(a);
+    assert_int_equal(ro->dynamic, 1);
+    for (size_t r = 0; r < ra->n; r++)
+        assert_rel(ro->freq_hz[r], ra->freq_hz[r], 1e-14, "objective's mode");
+    const vibopt_shock_result *sr = vibopt_shock_get(vibopt_analysis_shock(a), 0);
+    for (size_t m = 0; m < p->nmounts; m++)
+        for (int ax = 0; ax < 3; ax++)
+            if (sr->mounts[m].peak_deflection[ax] > 1e-9)
+                assert_rel(o->shock_ratio[3 * m + (size_t)ax] * p->mounts[m].travel[ax],
+                           sr->mounts[m].peak_deflection[ax], 1e-12, "objective's shock");
+    vibopt_analysis_free(a);
+    vibopt_objective_free(o);
+    vibopt_problem_free(p);
+}
+
 /* ---- the reader ------------------------------------------------------------------------- */
 
 static const char *head =
@@ -478,6 +507,7 @@ int main(void)
         cmocka_unit_test(statics_should_ignore_dynamic_rates),
         cmocka_unit_test(harmonic_should_match_a_direct_complex_solve),
         cmocka_unit_test(shock_should_run_at_f1_storage_rates_with_viscous_loss),
+        cmocka_unit_test(objective_should_follow_dynamic_rates),
         cmocka_unit_test(reader_should_take_the_constant_form),
         cmocka_unit_test(reader_should_take_the_table_form),
         cmocka_unit_test(reader_should_take_the_per_axis_hydro_form),
