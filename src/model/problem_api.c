@@ -122,6 +122,9 @@ static vibopt_status check_value(vibopt_problem *p, size_t m, vibopt_mount_param
     if (what >= VIBOPT_MOUNT_TRAVEL_U && value <= 0)
         return VO_ERR(p, VIBOPT_EARG, "mount '%s': %s: expected a travel > 0 m, got %g", mn, pn,
                       value);
+    if (what == VIBOPT_MOUNT_LOSS_FACTOR && value != 0 && p->mounts[m].dynamic)
+        return VO_ERR(p, VIBOPT_EARG, "mount '%s': %s: the mount has dynamic rates, whose loss "
+                                      "factors are its loss", mn, pn);
     if (what >= VIBOPT_MOUNT_KU && what <= VIBOPT_MOUNT_KW && value == 0) {
         const double *k = p->mounts[m].k;
         size_t i = (size_t)(what - VIBOPT_MOUNT_KU);
@@ -265,6 +268,8 @@ static int copy_lists(vibopt_problem *c, const vibopt_problem *p)
             const vo_law *o = &p->mounts[i].law[a];
             L->d = dup_mem(o->d, o->npts * sizeof(double), &ok);
             L->f = dup_mem(o->f, o->npts * sizeof(double), &ok);
+            vo_dyn *D = &c->mounts[i].dyn[a];
+            D->rows = dup_mem(p->mounts[i].dyn[a].rows, 3 * D->nrows * sizeof(double), &ok);
         }
     }
     for (size_t i = 0; i < c->nloads; i++)

@@ -26,6 +26,10 @@ struct vibopt_harmonic {
     double *grid;           /* scratch grid for the fast path */
     size_t gridcap;
     double *nat;            /* n natural frequencies, Hz */
+    int dynamic;            /* 1: some mount axis has a dynamic rate (k*(f) per point) */
+    double *Kd, *Khd;       /* dynamic: K and Kh with the frequency-independent dynamic axes
+                             * at k ratio (1 + i eta) (NULL otherwise) */
+    double dyn_anorm;       /* ||Z||_1 of the last dynamic point, formed before factoring */
     vibopt_harmonic_result *res;
     char errmsg[VO_ERRMSG_MAX];
 };
@@ -86,6 +90,7 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     w->nb = p->nbodies;
     w->nmt = p->nmounts;
     w->nh = p->nharmonics;
+    w->dynamic = vo_problem_has_dynamic(p);
     w->linv = pow(1 + sqrt(2.0), (double)n - 1);
     w->G = malloc(m * 36 * sizeof(double));
     w->T = malloc(m * 9 * sizeof(double));
@@ -100,7 +105,11 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     w->rwork = malloc(2 * n * sizeof *w->rwork);
     w->F0 = malloc(n * sizeof(double));
     w->res = calloc(w->nh ? w->nh : 1, sizeof *w->res);
-    int ok = w->G && w->T && w->Kc && w->Mc && w->ev && w->nat && w->Z && w->X && w->ipiv &&
+    if (w->dynamic) {
+        w->Kd = malloc(n * n * sizeof(double));
+        w->Khd = malloc(n * n * sizeof(double));
+    }
+    int ok = (!w->dynamic || (w->Kd && w->Khd)) && w->G && w->T && w->Kc && w->Mc && w->ev && w->nat && w->Z && w->X && w->ipiv &&
              w->cwork && w->rwork && w->F0 && w->res;
     for (size_t i = 0; ok && i < w->nh; i++) {
         size_t cap = grid_capacity(p, i);
@@ -132,6 +141,8 @@ void vibopt_harmonic_free(vibopt_harmonic *w)
     free(w->T);
     free(w->Kc);
     free(w->Mc);
+    free(w->Kd);
+    free(w->Khd);
     free(w->ev);
     free(w->nat);
     free(w->work);
@@ -237,6 +248,8 @@ static void load_scale(const vo_harmonic *h, double f, double *scale, double *ap
     }
 }
 
+static void dynamic_base(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s);
+
 /* Check the case, map the mounts, build the load and take the natural frequencies: nat_hz
  * when the caller has them (the modal module solved the same K and M), else solved here. */
 static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
@@ -251,6 +264,8 @@ static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
     for (size_t i = 0; i < w->nmt; i++)
         vo_mount_map(p, &p->mounts[i], w->G + 36 * i, w->G + 36 * i + 18, w->T + 9 * i);
     load_pattern(w, p, &p->harmonics[idx]);
+    if (w->dynamic)
+        dynamic_base(w, p, s);
     if (!nat_hz)
         return natural_frequencies(w, s);
     memcpy(w->nat, nat_hz, w->n * sizeof(double));
@@ -262,6 +277,92 @@ static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
 static inline double mag(double complex z)
 {
     return sqrt(creal(z) * creal(z) + cimag(z) * cimag(z));
+}
+
+/* ---- frequency-dependent rates (README 'Dynamic rates') -------------------------------- */
+
+/* The complex rate of mount axis a at f (Hz): k g(f) with a dynamic rate, else k (1 + i eta). */
+static inline double complex axis_rate(const vo_mount *mt, size_t a, double f)
+{
+    if (mt->dyn[a].kind == VO_DYN_NONE)
+        return mt->k[a] * (1 + I * mt->eta);
+    double re, im;
+    vo_dyn_g(&mt->dyn[a], f, &re, &im);
+    return mt->k[a] * (re + I * im);
+}
+
+/* Z += z v v^T for the deflection row v of mount m's axis a: v is row a of Gb on the body's
+ * six DOFs and of Gt on the other end's. Z is n x n complex, or with Zi != NULL split into
+ * real (Z as double *) and imaginary parts. */
+static void add_axis(void *Z, double *Zi, size_t n, const vo_mount *mt, const double *Gb,
+                     const double *Gt, size_t a, double complex z)
+{
+    size_t ends[2] = {mt->body, mt->to};
+    const double *rows[2] = {Gb + 6 * a, Gt + 6 * a};
+    int ne = mt->to == VO_GROUND ? 1 : 2;
+    for (int e1 = 0; e1 < ne; e1++)
+        for (int e2 = 0; e2 < ne; e2++)
+            for (size_t c = 0; c < 6; c++) {
+                size_t o = (6 * ends[e2] + c) * n + 6 * ends[e1];
+                double zr = creal(z) * rows[e2][c], zi = cimag(z) * rows[e2][c];
+                if (Zi) {
+                    double *re = (double *)Z + o, *im = Zi + o;
+                    for (size_t r = 0; r < 6; r++) {
+                        re[r] += zr * rows[e1][r];
+                        im[r] += zi * rows[e1][r];
+                    }
+                } else {
+                    double complex *col = (double complex *)Z + o;
+                    for (size_t r = 0; r < 6; r++)
+                        col[r] += (zr + I * zi) * rows[e1][r];
+                }
+            }
+}
+
+/* Planned once per sweep: Kd + i Khd = K + i Kh with each frequency-independent dynamic axis
+ * changed from its static rate (no loss: the reader keeps eta 0 on such mounts) to
+ * k ratio (1 + i eta). */
+static void dynamic_base(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s)
+{
+    size_t n = w->n;
+    memcpy(w->Kd, s->K, n * n * sizeof(double));
+    memcpy(w->Khd, s->Kh, n * n * sizeof(double));
+    for (size_t m = 0; m < w->nmt; m++) {
+        const vo_mount *mt = &p->mounts[m];
+        const double *Gb = w->G + 36 * m, *Gt = Gb + 18;
+        for (size_t a = 0; mt->dynamic && a < 3; a++)
+            if (mt->dyn[a].kind != VO_DYN_NONE && !vo_dyn_depends_on_f(&mt->dyn[a]))
+                add_axis(w->Kd, w->Khd, n, mt, Gb, Gt, a, axis_rate(mt, a, 0) - mt->k[a]);
+    }
+}
+
+/* The dynamic stiffness at f of a model with dynamic rates: Z (built from Kd, Khd) gets
+ * every frequency-dependent axis' k (g(f) - 1) v v^T; returns the bound sum |re| + |im| on
+ * ||Z||_1 and keeps the exact ||Z||_1 in w->dyn_anorm for the condition estimate. */
+static double dynamic_point_stiffness(vibopt_harmonic *w, const vibopt_problem *p, double f)
+{
+    size_t n = w->n;
+    for (size_t m = 0; m < w->nmt; m++) {
+        const vo_mount *mt = &p->mounts[m];
+        if (!mt->dynamic)
+            continue;
+        const double *Gb = w->G + 36 * m, *Gt = Gb + 18;
+        for (size_t a = 0; a < 3; a++)
+            if (vo_dyn_depends_on_f(&mt->dyn[a]))
+                add_axis(w->Z, NULL, n, mt, Gb, Gt, a, axis_rate(mt, a, f) - mt->k[a]);
+    }
+    double up = 0, exact = 0;
+    for (size_t j = 0; j < n; j++) {
+        double cu = 0, ce = 0;
+        for (size_t i = j * n; i < j * n + n; i++) {
+            cu += fabs(creal(w->Z[i])) + fabs(cimag(w->Z[i]));
+            ce += mag(w->Z[i]);
+        }
+        up = fmax(up, cu);
+        exact = fmax(exact, ce);
+    }
+    w->dyn_anorm = exact;
+    return up;
 }
 
 /* ---- one frequency --------------------------------------------------------------------- */
@@ -479,7 +580,8 @@ static void factor_point(vibopt_harmonic *w, const vibopt_system *s, double om,
         return;
     w->rcond = 1 / (anorm_up * uinv * w->linv);
     if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
-        w->rcond = 1 / (dyn_norm1(s, n, om) * small_inv_norm1(w->Z, n, w->ipiv, dinv, w->cwork));
+        w->rcond = 1 / ((w->dynamic ? w->dyn_anorm : dyn_norm1(s, n, om)) *
+                        small_inv_norm1(w->Z, n, w->ipiv, dinv, w->cwork));
 }
 
 /* The mode whose natural frequency is f, if one is (by the eigenvectors of K phi = lam M
@@ -542,15 +644,18 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
 {
     size_t n = w->n;
     double om = 2 * VO_PI * f, om2 = om * om, anorm_up = 0;
+    const double *K = w->dynamic ? w->Kd : s->K, *Kh = w->dynamic ? w->Khd : s->Kh;
     for (size_t j = 0; j < n; j++) {
         double col = 0;
         for (size_t i = j * n; i < j * n + n; i++) {
-            double re = s->K[i] - om2 * s->M[i], im = s->Kh[i] + om * s->C[i];
+            double re = K[i] - om2 * s->M[i], im = Kh[i] + om * s->C[i];
             w->Z[i] = re + I * im;
             col += fabs(re) + fabs(im);   /* >= |Z_ij| */
         }
         anorm_up = fmax(anorm_up, col);
     }
+    if (w->dynamic)
+        anorm_up = dynamic_point_stiffness(w, p, f);
     factor_point(w, s, om, anorm_up);
     if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
         return resonance_error(w, p, s, f);
@@ -568,11 +673,12 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
 
 /* Local deflection and transmitted local force of mount m for the solution X. */
 static void mount_response(const vibopt_harmonic *w, const vibopt_problem *p, size_t m,
-                           double om, double complex d[3], double complex fl[3])
+                           double f, double complex d[3], double complex fl[3])
 {
     const vo_mount *mt = &p->mounts[m];
     const double *Gb = w->G + 36 * m, *Gt = Gb + 18;
     const double complex *xb = w->X + 6 * mt->body;
+    double om = 2 * VO_PI * f;
     for (size_t a = 0; a < 3; a++) {
         double complex v = 0;
         for (size_t j = 0; j < 6; j++)
@@ -581,7 +687,7 @@ static void mount_response(const vibopt_harmonic *w, const vibopt_problem *p, si
             for (size_t j = 0; j < 6; j++)
                 v += Gt[6 * a + j] * w->X[6 * mt->to + j];
         d[a] = v;
-        fl[a] = (mt->k[a] * (1 + I * mt->eta) + I * om * mt->c[a]) * v;
+        fl[a] = (axis_rate(mt, a, f) + I * om * mt->c[a]) * v;
     }
 }
 
@@ -590,11 +696,10 @@ static void mount_response(const vibopt_harmonic *w, const vibopt_problem *p, si
 static double ground_force(const vibopt_harmonic *w, const vibopt_problem *p, double f,
                            vibopt_harmonic_result *r, size_t i, double applied)
 {
-    double om = 2 * VO_PI * f;
     double complex tot[3] = {0, 0, 0};
     for (size_t m = 0; m < w->nmt; m++) {
         double complex d[3], fl[3];
-        mount_response(w, p, m, om, d, fl);
+        mount_response(w, p, m, f, d, fl);
         if (p->mounts[m].to == VO_GROUND) {
             const double *T = w->T + 9 * m;
             for (size_t a = 0; a < 3; a++)
@@ -619,12 +724,12 @@ static double ground_force(const vibopt_harmonic *w, const vibopt_problem *p, do
 static double ground_force_squares(const vibopt_harmonic *w, const vibopt_problem *p, double f,
                                    double *peak)
 {
-    double om = 2 * VO_PI * f, sum = 0;
+    double sum = 0;
     for (size_t m = 0; m < w->nmt; m++) {
         if (p->mounts[m].to != VO_GROUND)
             continue;
         double complex d[3], fl[3];
-        mount_response(w, p, m, om, d, fl);
+        mount_response(w, p, m, f, d, fl);
         for (size_t a = 0; a < 3; a++) {
             double f2 = creal(fl[a] * conj(fl[a]));
             sum += f2;
