@@ -46,6 +46,10 @@ typedef struct vibopt_harmonic_result {
     vibopt_harmonic_mount_peak *mounts;       /* nmounts */
     double peak_transmissibility;             /* NaN when there is no applied force */
     double frequency_of_peak_transmissibility;
+    int is_order;                  /* 1: an engine-order sweep (grid equally spaced in speed) */
+    double order;                  /* its order: freq_hz[i] = order * speed[i] */
+    double *speed;                 /* npoints: engine speed, rev/s (rpm / 60); an order sweep's
+                                    * only (NULL otherwise) */
 } vibopt_harmonic_result;
 
 typedef struct vibopt_harmonic vibopt_harmonic;

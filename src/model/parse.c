@@ -448,7 +448,8 @@ static vibopt_status parse_shock(vo_pctx *c, struct fy_node *item, size_t i)
 /* ---- harmonics --------------------------------------------------------------------------- */
 
 static const char *const harmonic_keys[] = {"name",   "body",  "unbalance", "direction", "force",
-                                            "moment", "at",    "range",     "points",    NULL};
+                                            "moment", "at",    "range",     "points",
+                                            "order",  "speed", "crank_torque", NULL};
 
 static vibopt_status parse_unbalance(vo_pctx *c, struct fy_node *item, vo_harmonic *h)
 {
@@ -478,8 +479,13 @@ static vibopt_status parse_excitation(vo_pctx *c, struct fy_node *item, vo_harmo
     if (ku && (kf || km))
         return key_err(c, item, kf ? "force" : "moment",
                        "give either unbalance (with direction) or force/moment, not both");
+    if (!ku && !kf && !km && h->ncrank) {
+        h->kind = VO_HARM_FORCE;   /* a crank torque alone */
+        return kd ? key_err(c, item, "direction", "only used with unbalance") : VIBOPT_OK;
+    }
     if (!ku && !kf && !km)
-        return vo_perr(c, item, "missing required key 'unbalance' (or 'force'/'moment')");
+        return vo_perr(c, item,
+                       "missing required key 'unbalance' (or 'force'/'moment'/'crank_torque')");
     if (ku)
         return parse_unbalance(c, item, h);
     if (kd)
@@ -489,7 +495,7 @@ static vibopt_status parse_excitation(vo_pctx *c, struct fy_node *item, vo_harmo
     VO_TRY(vo_pvec(c, item, "force", VO_Q_FORCE, 0, 3, h->force, &has_f));
     VO_TRY(vo_pvec(c, item, "moment", VO_Q_MOMENT, 0, 3, h->moment, &has_m));
     for (int i = 0; i < 3; i++)
-        if (h->force[i] != 0 || h->moment[i] != 0)
+        if (h->force[i] != 0 || h->moment[i] != 0 || h->ncrank)
             return VIBOPT_OK;
     return key_err(c, item, kf ? "force" : "moment", "force and moment are all zero");
 }
@@ -502,15 +508,9 @@ static vibopt_status parse_harmonic(vo_pctx *c, struct fy_node *item, size_t i)
     VO_TRY(vo_pcheck_keys(c, item, harmonic_keys));
     VO_TRY(vo_pname(c, item, "name", c->p->harmonics, i, sizeof *h, "harmonic"));
     VO_TRY(parse_body_ref(c, item, &h->body, NULL));
+    VO_TRY(vo_parse_harmonic_sweep(c, item, h));
     VO_TRY(parse_excitation(c, item, h));
     VO_TRY(vo_pvec(c, item, "at", VO_Q_LENGTH, 0, 3, h->at, &h->has_at));
-    VO_TRY(vo_pvec(c, item, "range", VO_Q_FREQUENCY, VO_REQ | VO_NONNEG, 2, h->range, NULL));
-    if (!(h->range[0] < h->range[1])) {
-        char msg[160];
-        snprintf(msg, sizeof msg, "expected [f0, f1] with f0 < f1, got [%g, %g] Hz", h->range[0],
-                 h->range[1]);
-        return key_err(c, item, "range", msg);
-    }
     VO_TRY(vo_pint(c, item, "points", 2, 1000000, 0, &points, NULL));
     h->points = (size_t)points;
     return VIBOPT_OK;

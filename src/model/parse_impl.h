@@ -132,6 +132,10 @@ vibopt_status vo_plist(vo_pctx *c, struct fy_node *map, const char *key, unsigne
  * *bands (2 per pair) / *nbands. */
 vibopt_status vo_pbands(vo_pctx *c, struct fy_node *n, double **bands, size_t *nbands);
 
+/* vo_parse_harmonic_sweep (model/parse_orders.c): harmonic item's range:, or order: with
+ * speed:, and its crank_torque: into h. */
+vibopt_status vo_parse_harmonic_sweep(vo_pctx *c, struct fy_node *item, vo_harmonic *h);
+
 /* Out of memory: message and VIBOPT_ENOMEM. */
 vibopt_status vo_pnomem(vo_pctx *c);
 

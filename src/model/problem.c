@@ -73,8 +73,11 @@ void vibopt_problem_free(vibopt_problem *p)
         free(p->shocks[i].table_a);
     }
     free(p->shocks);
-    for (size_t i = 0; i < p->nharmonics; i++)
+    for (size_t i = 0; i < p->nharmonics; i++) {
         free(p->harmonics[i].name);
+        free(p->harmonics[i].crank_speed);
+        free(p->harmonics[i].crank_torque);
+    }
     free(p->harmonics);
     free(p->engine.orders);
     free(p->engine.avoid);

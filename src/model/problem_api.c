@@ -264,8 +264,13 @@ static int copy_lists(vibopt_problem *c, const vibopt_problem *p)
     }
     for (size_t i = 0; i < c->nloads; i++)
         c->loads[i].name = dup_str(p->loads[i].name, &ok);
-    for (size_t i = 0; i < c->nharmonics; i++)
-        c->harmonics[i].name = dup_str(p->harmonics[i].name, &ok);
+    for (size_t i = 0; i < c->nharmonics; i++) {
+        vo_harmonic *h = &c->harmonics[i];
+        const vo_harmonic *o = &p->harmonics[i];
+        h->name = dup_str(o->name, &ok);
+        h->crank_speed = dup_mem(o->crank_speed, o->ncrank * sizeof(double), &ok);
+        h->crank_torque = dup_mem(o->crank_torque, o->ncrank * sizeof(double), &ok);
+    }
     for (size_t i = 0; i < c->nshocks; i++) {
         vo_shock *s = &c->shocks[i];
         const vo_shock *o = &p->shocks[i];

@@ -109,10 +109,23 @@ typedef struct vo_harmonic {
     double moment[3];     /* N m, fixed amplitude (kind FORCE) */
     double at[3];         /* m, global point of the force */
     int has_at;           /* 0: at the body's COG */
-    double range[2];      /* Hz */
+    double range[2];      /* Hz; an order sweep's is order * speed */
     size_t points;        /* equally spaced grid points (natural frequencies are added) */
     vo_loc loc;           /* the harmonic's list item */
+    /* Engine-order sweep (model/parse_orders.c, README 'Harmonics'): the grid is equally
+     * spaced in engine speed and every frequency is order * speed. */
+    int is_order;         /* 1: order + speed were given instead of range */
+    double order;         /* > 0, multiple of the crank speed */
+    double speed[2];      /* engine speed, revolutions per second (rpm / 60), lo < hi */
+    /* crank_torque: a moment about the engine's crank_axis (default x), in phase with the
+     * rest of the excitation; ncrank rows, 1 for a constant (crank_speed unused then). */
+    size_t ncrank;        /* 0: no crank torque */
+    double *crank_speed;  /* rev/s, strictly increasing */
+    double *crank_torque; /* N m at each crank_speed; linear between, constant outside */
 } vo_harmonic;
+
+/* Crank torque (N m) of h at engine speed n (rev/s); 0 without one. */
+double vo_harmonic_crank_torque(const vo_harmonic *h, double n);
 
 /* The engine block (README 'Engine and forbidden bands'). */
 typedef struct vo_engine {

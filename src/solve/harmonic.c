@@ -22,8 +22,10 @@ struct vibopt_harmonic {
     double *rwork;          /* 2n: zgecon, the small systems' bound; M phi of a resonant mode */
     double rcond;           /* reciprocal condition number of the last point's Z */
     double linv;            /* (1 + sqrt 2)^(n-1) >= ||L^-1||_1 of any small LU (factor_point) */
-    double *F0;             /* n: load pattern */
-    double *grid;           /* scratch grid for the fast path */
+    double *F0;             /* n: the load vector of the current grid point */
+    double *P, *Pc;         /* n: the load pattern (force, moment or unbalance direction) and
+                             * the generalised force of a unit crank torque */
+    double *grid, *gridn;   /* scratch grid (Hz, engine speed rev/s) for the fast paths */
     size_t gridcap;
     double *nat;            /* n natural frequencies, Hz */
     vibopt_harmonic_result *res;
@@ -66,6 +68,7 @@ static void free_result(vibopt_harmonic_result *r)
     free(r->natural_hz);
     free(r->peaks);
     free(r->mounts);
+    free(r->speed);
 }
 
 static size_t grid_capacity(const vibopt_problem *p, size_t i)
@@ -99,20 +102,25 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     w->cwork = malloc(2 * n * sizeof *w->cwork);
     w->rwork = malloc(2 * n * sizeof *w->rwork);
     w->F0 = malloc(n * sizeof(double));
+    w->P = malloc(n * sizeof(double));
+    w->Pc = malloc(n * sizeof(double));
     w->res = calloc(w->nh ? w->nh : 1, sizeof *w->res);
     int ok = w->G && w->T && w->Kc && w->Mc && w->ev && w->nat && w->Z && w->X && w->ipiv &&
-             w->cwork && w->rwork && w->F0 && w->res;
+             w->cwork && w->rwork && w->F0 && w->P && w->Pc && w->res;
     for (size_t i = 0; ok && i < w->nh; i++) {
         size_t cap = grid_capacity(p, i);
         ok = alloc_result(&w->res[i], cap, n, p->nmounts);
+        if (ok && p->harmonics[i].is_order)
+            ok = (w->res[i].speed = malloc(cap * sizeof(double))) != NULL;
         if (cap > w->gridcap)
             w->gridcap = cap;
     }
     if (ok) {
         w->grid = malloc((w->gridcap ? w->gridcap : 1) * sizeof(double));
+        w->gridn = malloc((w->gridcap ? w->gridcap : 1) * sizeof(double));
         double q = 0;
         lapack_int ln = (lapack_int)n;
-        ok = w->grid && LAPACKE_dsygv_work(LAPACK_COL_MAJOR, 1, 'N', 'L', ln, w->Kc, ln, w->Mc,
+        ok = w->grid && w->gridn && LAPACKE_dsygv_work(LAPACK_COL_MAJOR, 1, 'N', 'L', ln, w->Kc, ln, w->Mc,
                                            ln, w->ev, &q, -1) == 0;
         w->lwork = (size_t)q + 1;
         ok = ok && (w->work = malloc(w->lwork * sizeof(double))) != NULL;
@@ -141,7 +149,10 @@ void vibopt_harmonic_free(vibopt_harmonic *w)
     free(w->cwork);
     free(w->rwork);
     free(w->F0);
+    free(w->P);
+    free(w->Pc);
     free(w->grid);
+    free(w->gridn);
     if (w->res)
         for (size_t i = 0; i < w->nh; i++)
             free_result(&w->res[i]);
@@ -176,51 +187,72 @@ static vibopt_status natural_frequencies(vibopt_harmonic *w, const vibopt_system
     return VIBOPT_OK;
 }
 
-/* points equally spaced over the range merged with the natural frequencies inside it
- * (both ascending), near-duplicates dropped. Returns the count written to f. */
-static size_t build_grid(const vibopt_harmonic *w, const vo_harmonic *h, double *f,
-                         size_t *nnat, double *nat_out)
+/* pts abscissae equally spaced over [x0, x1] merged with the natural frequencies' own
+ * abscissae nat[k] / div inside it (both ascending), near-duplicates dropped: x[] gets the
+ * abscissae, f[] the frequencies (div * x, or the natural frequency itself). With div 1 the
+ * abscissae are the frequencies (a frequency sweep), with div = order the engine speeds. */
+static size_t merge_grid(const double *nat, size_t nn, double x0, double x1, size_t pts,
+                         double div, double *x, double *f, size_t *nnat, double *nat_out)
 {
-    double f0 = h->range[0], f1 = h->range[1];
-    size_t pts = h->points ? h->points : 1, i = 0, k = 0, cnt = 0;
-    double tol = 1e-9 * fmax(fabs(f1), fabs(f0));
+    size_t i = 0, k = 0, cnt = 0;
+    double tol = 1e-9 * fmax(fabs(x1), fabs(x0)), last_nat = 0;
     *nnat = 0;
-    while (k < w->n && w->nat[k] < f0)
+    while (k < nn && nat[k] / div < x0)
         k++;
-    while (i < pts || (k < w->n && w->nat[k] <= f1)) {
-        double fe = i < pts ? (pts > 1 ? f0 + (f1 - f0) * (double)i / (double)(pts - 1) : f0)
+    while (i < pts || (k < nn && nat[k] / div <= x1)) {
+        double xe = i < pts ? (pts > 1 ? x0 + (x1 - x0) * (double)i / (double)(pts - 1) : x0)
                             : INFINITY;
-        double fn = (k < w->n && w->nat[k] <= f1) ? w->nat[k] : INFINITY;
-        double v;
-        if (fn <= fe) {
-            v = fn;
+        double xn = (k < nn && nat[k] / div <= x1) ? nat[k] / div : INFINITY;
+        double v, fv;
+        if (xn <= xe) {
+            v = xn;
+            fv = nat[k];
+            if (nat_out && (*nnat == 0 || fabs(last_nat - v) > tol)) {
+                nat_out[(*nnat)++] = fv;
+                last_nat = v;
+            }
             k++;
-            if (nat_out && (*nnat == 0 || fabs(nat_out[*nnat - 1] - v) > tol))
-                nat_out[(*nnat)++] = v;
         } else {
-            v = fe;
+            v = xe;
+            fv = div * xe;
             i++;
         }
-        if (cnt > 0 && fabs(v - f[cnt - 1]) <= tol)
+        if (cnt > 0 && fabs(v - x[cnt - 1]) <= tol)
             continue;
-        f[cnt++] = v;
+        x[cnt] = v;
+        f[cnt++] = fv;
     }
     return cnt;
 }
 
+size_t vo_harmonic_grid(const vo_harmonic *h, const double *nat, size_t nn, double *f,
+                        double *speed, size_t *nnat, double *nat_out)
+{
+    size_t pts = h->points ? h->points : 1;
+    if (!h->is_order)
+        return merge_grid(nat, nn, h->range[0], h->range[1], pts, 1.0, f, f, nnat, nat_out);
+    return merge_grid(nat, nn, h->speed[0], h->speed[1], pts, h->order, speed, f, nnat,
+                      nat_out);
+}
+
+/* The unit patterns of case h: P (force and moment as given, or the unbalance direction) and
+ * Pc (a unit moment about the crank axis, when h has a crank torque). */
 static void load_pattern(vibopt_harmonic *w, const vibopt_problem *p, const vo_harmonic *h)
 {
     const vo_body *b = &p->bodies[h->body];
     const double *at = h->has_at ? h->at : b->cog;
     double zero[3] = {0, 0, 0};
-    memset(w->F0, 0, w->n * sizeof(double));
+    memset(w->P, 0, w->n * sizeof(double));
+    memset(w->Pc, 0, w->n * sizeof(double));
     if (h->kind == VO_HARM_UNBALANCE)
-        vo_point_load(p, h->body, at, h->dir, zero, w->F0);
+        vo_point_load(p, h->body, at, h->dir, zero, w->P);
     else
-        vo_point_load(p, h->body, at, h->force, h->moment, w->F0);
+        vo_point_load(p, h->body, at, h->force, h->moment, w->P);
+    if (h->ncrank)
+        vo_point_load(p, h->body, at, zero, p->engine.crank_axis, w->Pc);
 }
 
-/* Load scale and |applied force| at frequency f (Hz). */
+/* Load scale of P and |applied force| at frequency f (Hz). */
 static void load_scale(const vo_harmonic *h, double f, double *scale, double *applied)
 {
     if (h->kind == VO_HARM_UNBALANCE) {
@@ -235,6 +267,24 @@ static void load_scale(const vo_harmonic *h, double f, double *scale, double *ap
         *applied = sqrt(h->force[0] * h->force[0] + h->force[1] * h->force[1] +
                         h->force[2] * h->force[2]);
     }
+}
+
+/* The load vector w->F0 of case h at frequency f (Hz) and engine speed n (rev/s, order
+ * sweeps; the crank torque's table is over it), and |applied force| (the crank torque is a
+ * moment: it adds none). Every part is in phase. */
+static void point_load(vibopt_harmonic *w, const vo_harmonic *h, double f, double n,
+                       double *applied)
+{
+    double scale;
+    load_scale(h, f, &scale, applied);
+    if (!h->ncrank) {
+        for (size_t i = 0; i < w->n; i++)
+            w->F0[i] = scale * w->P[i];
+        return;
+    }
+    double t = vo_harmonic_crank_torque(h, n);
+    for (size_t i = 0; i < w->n; i++)
+        w->F0[i] = scale * w->P[i] + t * w->Pc[i];
 }
 
 /* Check the case, map the mounts, build the load and take the natural frequencies: nat_hz
@@ -706,13 +756,16 @@ vibopt_status vo_harmonic_run_nat(vibopt_harmonic *w, const vibopt_problem *p,
     const vo_harmonic *h = &p->harmonics[idx];
     vibopt_harmonic_result *r = &w->res[idx];
     r->valid = 0;
-    r->npoints = build_grid(w, h, r->freq_hz, &r->nnatural, r->natural_hz);
+    r->npoints = vo_harmonic_grid(h, w->nat, w->n, r->freq_hz, r->speed, &r->nnatural,
+                                  r->natural_hz);
+    r->is_order = h->is_order;
+    r->order = h->is_order ? h->order : 0;
     reset_peaks(r);
     size_t n = w->n;
     for (size_t i = 0; i < r->npoints; i++) {
-        double f = r->freq_hz[i], scale, applied;
-        load_scale(h, f, &scale, &applied);
-        st = solve_point(w, p, s, f, scale);
+        double f = r->freq_hz[i], applied;
+        point_load(w, h, f, r->speed ? r->speed[i] : 0, &applied);
+        st = solve_point(w, p, s, f, 1.0);
         if (st != VIBOPT_OK)
             return st;
         for (size_t k = 0; k < n; k++) {
@@ -746,14 +799,14 @@ vibopt_status vo_harmonic_peak_transmissibility_nat(vibopt_harmonic *w, const vi
     if (st != VIBOPT_OK)
         return st;
     const vo_harmonic *h = &p->harmonics[idx];
-    size_t nnat = 0, np = build_grid(w, h, w->grid, &nnat, NULL);
+    size_t nnat = 0, np = vo_harmonic_grid(h, w->nat, w->n, w->grid, w->gridn, &nnat, NULL);
     double best = -1, fbest = NAN;
     for (size_t i = 0; i < np; i++) {
-        double f = w->grid[i], scale, applied;
-        load_scale(h, f, &scale, &applied);
+        double f = w->grid[i], applied;
+        point_load(w, h, f, w->gridn[i], &applied);
         if (!(applied > 0))
             continue;
-        st = solve_point(w, p, s, f, scale);
+        st = solve_point(w, p, s, f, 1.0);
         if (st != VIBOPT_OK)
             return st;
         upd(ground_force(w, p, f, NULL, 0, applied) / applied, f, &best, &fbest);
@@ -774,14 +827,14 @@ vibopt_status vo_harmonic_ground_forces_nat(vibopt_harmonic *w, const vibopt_pro
     if (st != VIBOPT_OK)
         return st;
     const vo_harmonic *h = &p->harmonics[idx];
-    size_t nnat = 0, np = build_grid(w, h, w->grid, &nnat, NULL);
+    size_t nnat = 0, np = vo_harmonic_grid(h, w->nat, w->n, w->grid, w->gridn, &nnat, NULL);
     double sum = 0;
     if (peak)
         memset(peak, 0, 3 * w->nmt * sizeof *peak);
     for (size_t i = 0; i < np; i++) {
-        double f = w->grid[i], scale, applied;
-        load_scale(h, f, &scale, &applied);
-        if ((st = solve_point(w, p, s, f, scale)) != VIBOPT_OK)
+        double f = w->grid[i], applied;
+        point_load(w, h, f, w->gridn[i], &applied);
+        if ((st = solve_point(w, p, s, f, 1.0)) != VIBOPT_OK)
             return st;
         sum += ground_force_squares(w, p, f, peak);
     }

@@ -5,6 +5,7 @@
 #define VO_HARMONIC_IMPL_H
 
 #include "vibopt/harmonic.h"
+#include "model/problem_impl.h"
 
 /* Peak over case idx's grid of |sum of ground-mount forces| / |applied force| (the
  * `transmissibility` term) and its frequency (Hz, may be NULL). Stores nothing in the
@@ -37,5 +38,15 @@ vibopt_status vo_harmonic_peak_transmissibility_nat(vibopt_harmonic *w, const vi
 vibopt_status vo_harmonic_ground_forces_nat(vibopt_harmonic *w, const vibopt_problem *p,
                                             const vibopt_system *s, size_t idx,
                                             const double *nat_hz, double *rms, double *peak);
+
+/* vo_harmonic_grid: the grid of case h (README 'Harmonics'): points equally spaced over its
+ * range (a frequency sweep) or its speed range (an order sweep), merged with the nn natural
+ * frequencies nat (Hz, ascending; those inside the range, or whose exciting speed
+ * f_n / order is inside the speed range). f gets the frequencies (Hz), speed (order sweeps
+ * only, else unused and may be NULL) the engine speeds (rev/s); both hold at least
+ * points + nn. nat_out (may be NULL) gets the *nnat natural frequencies on the grid.
+ * Returns the number of grid points. */
+size_t vo_harmonic_grid(const vo_harmonic *h, const double *nat, size_t nn, double *f,
+                        double *speed, size_t *nnat, double *nat_out);
 
 #endif
