@@ -83,9 +83,9 @@ vibopt_status vo_csv_write_shock(const vibopt_problem *p, const vibopt_shock *w,
     return st;
 }
 
-static void harmonic_header(FILE *f, const vibopt_problem *p)
+static void harmonic_header(FILE *f, const vibopt_problem *p, const vibopt_harmonic_result *r)
 {
-    fputs("frequency_hz", f);
+    fputs(r->is_order ? "frequency_hz,speed_rpm" : "frequency_hz", f);   /* an order sweep's */
     for (size_t k = 0; k < 6 * p->nbodies; k++) {
         char lab[160];
         vo_dof_label(p, k, lab, sizeof lab);
@@ -136,6 +136,8 @@ static void harmonic_rows(FILE *f, const vibopt_problem *p, const vibopt_harmoni
     size_t n = r->n, nm = r->nmounts;
     for (size_t i = 0; i < r->npoints; i++) {
         fprintf(f, "%.9g", r->freq_hz[i]);
+        if (r->is_order)
+            fprintf(f, ",%.9g", 60 * r->speed[i]);
         for (size_t k = 0; k < n; k++) {
             cell(f, r->amplitude[i * n + k]);
             cell(f, r->phase[i * n + k]);
@@ -173,7 +175,7 @@ vibopt_status vo_csv_write_harmonic(const vibopt_problem *p, const vibopt_harmon
     vo_outfile o;
     st = vo_outfile_open(&o, dir, name, err);
     if (st == VIBOPT_OK) {
-        harmonic_header(o.f, p);
+        harmonic_header(o.f, p, r);
         harmonic_rows(o.f, p, r, x, x + r->n);
         st = vo_outfile_commit(&o, err);
     }

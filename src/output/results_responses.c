@@ -55,6 +55,20 @@ void vo_results_shock_json(vo_json *j, const vibopt_problem *p, const vibopt_sho
     vo_json_object_end(j);
 }
 
+/* 20 log10(F / 1 N) per axis; null (NaN) for an axis that passes no force. */
+static void force_db(const double F[3], double db[3])
+{
+    for (int a = 0; a < 3; a++)
+        db[a] = F[a] > 0 ? 20 * log10(F[a]) : NAN;
+}
+
+/* Engine speeds (rev/s) of an order sweep's peaks at frequencies f (Hz): f / order. */
+static void speeds_of(const vibopt_harmonic_result *r, const double f[3], double n[3])
+{
+    for (int a = 0; a < 3; a++)
+        n[a] = f[a] / r->order;
+}
+
 void vo_results_harmonic_json(vo_json *j, const vibopt_problem *p, const vibopt_harmonic *w,
                               size_t idx)
 {
@@ -66,6 +80,11 @@ void vo_results_harmonic_json(vo_json *j, const vibopt_problem *p, const vibopt_
     vo_json_string(j, "name", p->harmonics[idx].name);
     vo_json_string(j, "csv", csv);
     vo_json_vec(j, "natural_frequencies_hz", ok ? r->natural_hz : NULL, ok ? r->nnatural : 0);
+    const vo_harmonic *h = &p->harmonics[idx];
+    if (h->is_order) {   /* engine speeds in rev/s (rpm / 60), as every frequency in Hz */
+        vo_json_number(j, "order", h->order);
+        vo_json_vec(j, "speed", h->speed, 2);
+    }
     vo_json_array_begin(j, "peaks");
     for (size_t k = 0; ok && k < r->n; k++) {
         char lab[160];
@@ -74,6 +93,8 @@ void vo_results_harmonic_json(vo_json *j, const vibopt_problem *p, const vibopt_
         vo_json_string(j, "dof", lab);
         vo_json_number(j, "frequency_hz", r->peaks[k].frequency_hz);
         vo_json_number(j, "amplitude", r->peaks[k].amplitude);
+        if (r->is_order)
+            vo_json_number(j, "speed", r->peaks[k].frequency_hz / r->order);
         vo_json_object_end(j);
     }
     vo_json_array_end(j);
@@ -86,6 +107,13 @@ void vo_results_harmonic_json(vo_json *j, const vibopt_problem *p, const vibopt_
         vo_json_vec(j, "frequency_of_peak", mp->frequency_of_peak, 3);
         vo_json_vec(j, "peak_force", mp->peak_force, 3);
         vo_json_vec(j, "frequency_of_force", mp->frequency_of_force, 3);
+        double db[3], n[3];
+        force_db(mp->peak_force, db);
+        vo_json_vec(j, "peak_force_db", db, 3);
+        if (r->is_order) {
+            speeds_of(r, mp->frequency_of_force, n);
+            vo_json_vec(j, "speed_of_force", n, 3);
+        }
         vo_json_number(j, "peak_transmissibility", mp->peak_transmissibility);
         vo_json_number(j, "frequency_of_peak_transmissibility",
                        mp->frequency_of_transmissibility);

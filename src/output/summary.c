@@ -337,14 +337,35 @@ void vo_summary_shock(FILE *out, const vibopt_problem *p, const vibopt_shock *w,
 static void peak_where(const vibopt_harmonic_result *r, size_t k, char *buf, size_t len)
 {
     double f = r->peaks[k].frequency_hz;
+    char at[48];
+    if (r->is_order)   /* an order sweep's point is an engine speed */
+        snprintf(at, sizeof at, "%.0f rpm, %.3f Hz", 60 * f / r->order, f);
+    else
+        snprintf(at, sizeof at, "%.3f Hz", f);
     if (!(r->peaks[k].amplitude > 0))
         snprintf(buf, len, "(not excited)");
     else if (f <= r->freq_hz[0])
-        snprintf(buf, len, "at the range start (%.3f Hz): no resonance in the range", f);
+        snprintf(buf, len, "at the range start (%s): no resonance in the range", at);
     else if (f >= r->freq_hz[r->npoints - 1])
-        snprintf(buf, len, "at the range end (%.3f Hz): no resonance in the range", f);
+        snprintf(buf, len, "at the range end (%s): no resonance in the range", at);
     else
-        snprintf(buf, len, "at %.3f Hz", f);
+        snprintf(buf, len, "at %s", at);
+}
+
+/* An order sweep's mount forces: each axis' peak in dB re 1 N and the speed of the peak. */
+static void order_force_lines(FILE *out, const vibopt_problem *p,
+                              const vibopt_harmonic_result *r)
+{
+    for (size_t m = 0; m < r->nmounts; m++) {
+        const vibopt_harmonic_mount_peak *mp = &r->mounts[m];
+        fprintf(out, "  %-16s peak force u v w =", p->mounts[m].name);
+        for (int a = 0; a < 3; a++)
+            if (mp->peak_force[a] > 0)
+                fprintf(out, " %.1f dB at %.0f rpm%s", 20 * log10(mp->peak_force[a]),
+                        60 * mp->frequency_of_force[a] / r->order, a < 2 ? "," : "\n");
+            else
+                fprintf(out, " - (none)%s", a < 2 ? "," : "\n");
+    }
 }
 
 void vo_summary_harmonic(FILE *out, const vibopt_problem *p, const vibopt_harmonic *w,
@@ -355,8 +376,13 @@ void vo_summary_harmonic(FILE *out, const vibopt_problem *p, const vibopt_harmon
         return;
     const vo_harmonic *h = &p->harmonics[idx];
     const char *lu = vo_show_unit(p, VO_Q_LENGTH), *fu = vo_show_unit(p, VO_Q_FORCE);
-    fprintf(out, "harmonic %s (%.4g-%.4g Hz, %zu points):\n", h->name, h->range[0], h->range[1],
-            r->npoints);
+    if (h->is_order)
+        fprintf(out, "harmonic %s (order %g, %.4g-%.4g rpm = %.4g-%.4g Hz, %zu points):\n",
+                h->name, h->order, 60 * h->speed[0], 60 * h->speed[1], h->range[0],
+                h->range[1], r->npoints);
+    else
+        fprintf(out, "harmonic %s (%.4g-%.4g Hz, %zu points):\n", h->name, h->range[0],
+                h->range[1], r->npoints);
     for (size_t k = 0; k < r->n; k++) {
         char lab[160], where[96];
         vo_dof_label(p, k, lab, sizeof lab);
@@ -375,6 +401,8 @@ void vo_summary_harmonic(FILE *out, const vibopt_problem *p, const vibopt_harmon
                 vo_show_value(p, VO_Q_FORCE, mp->peak_force[1]),
                 vo_show_value(p, VO_Q_FORCE, mp->peak_force[2]), fu);
     }
+    if (h->is_order)
+        order_force_lines(out, p, r);
     if (isfinite(r->peak_transmissibility))
         fprintf(out, "  peak transmissibility %.4g at %.3f Hz\n", r->peak_transmissibility,
                 r->frequency_of_peak_transmissibility);
