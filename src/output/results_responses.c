@@ -62,11 +62,13 @@ static void force_db(const double F[3], double db[3])
         db[a] = F[a] > 0 ? 20 * log10(F[a]) : NAN;
 }
 
-/* Engine speeds (rev/s) of an order sweep's peaks at frequencies f (Hz): f / order. */
-static void speeds_of(const vibopt_harmonic_result *r, const double f[3], double n[3])
+/* Engine speeds (rev/s) of an order sweep's force peaks: f / order; null (NaN) for an axis
+ * that passes no force (its peak has no speed). */
+static void speeds_of(const vibopt_harmonic_result *r, const vibopt_harmonic_mount_peak *mp,
+                      double n[3])
 {
     for (int a = 0; a < 3; a++)
-        n[a] = f[a] / r->order;
+        n[a] = mp->peak_force[a] > 0 ? mp->frequency_of_force[a] / r->order : NAN;
 }
 
 void vo_results_harmonic_json(vo_json *j, const vibopt_problem *p, const vibopt_harmonic *w,
@@ -111,7 +113,7 @@ void vo_results_harmonic_json(vo_json *j, const vibopt_problem *p, const vibopt_
         force_db(mp->peak_force, db);
         vo_json_vec(j, "peak_force_db", db, 3);
         if (r->is_order) {
-            speeds_of(r, mp->frequency_of_force, n);
+            speeds_of(r, mp, n);
             vo_json_vec(j, "speed_of_force", n, 3);
         }
         vo_json_number(j, "peak_transmissibility", mp->peak_transmissibility);
