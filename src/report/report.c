@@ -124,6 +124,7 @@ static void write_body(vo_rep *r, vo_doc *d)
     vo_rep_static(r, d);
     vo_rep_shock(r, d);
     vo_rep_harmonic(r, d);
+    vo_rep_orders(r, d);   /* only with an order sweep */
     vo_rep_objective(r, d);
     vo_rep_optimizer(r, d);
     vo_doc_heading(d, 1, "layout", "Layout: top and side views");

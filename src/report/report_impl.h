@@ -209,4 +209,17 @@ vibopt_status vo_plot_harmonic(const vo_rep *r, size_t idx, const char *file);
 int vo_harmonic_applies_force(const vo_rep *r, size_t idx);
 vibopt_status vo_plot_convergence(const vo_rep *r, size_t idx, const char *file);
 
+/* Engine-order sweeps (report_orders.c): an order as text ("2", "0.5") into buf;
+ * 1 when h has a force or moment vector besides any crank torque; the section with the
+ * mount force against engine speed per order and the Campbell diagram (nothing without an
+ * order sweep); a DOF's or a force's peak frequency f of sweep x as the table shows it (an
+ * order sweep's in rpm) into buf. */
+const char *vo_rep_order_text(const vo_harmonic *h, char *buf, size_t len);
+int vo_harmonic_has_vector(const vo_harmonic *h);
+void vo_rep_orders(vo_rep *r, vo_doc *d);
+const char *vo_rep_peak_at(const struct vibopt_harmonic_result *x, double f, char *buf,
+                           size_t len);
+vibopt_status vo_plot_order_forces(const vo_rep *r, size_t idx, const char *file);
+vibopt_status vo_plot_campbell(const vo_rep *r, size_t idx, const char *file);
+
 #endif

@@ -93,8 +93,10 @@ void vo_rep_shock(vo_rep *r, vo_doc *d)
 static void harmonic_peaks(const vo_rep *r, size_t idx, vo_doc *d)
 {
     static const char *const h[] = {"DOF", "design", "peak at (Hz)", "amplitude", "unit", NULL};
-    char lab[160];
-    vo_doc_table_head(d, h);
+    static const char *const ho[] = {"DOF", "design", "peak at (rpm)", "amplitude", "unit",
+                                     NULL};
+    char lab[160], at[48];
+    vo_doc_table_head(d, r->p[0]->harmonics[idx].is_order ? ho : h);
     for (size_t k6 = 0; k6 < 6 * r->p[0]->nbodies; k6++)
         for (size_t k = 0; k < r->ndesigns; k++) {
             const vibopt_harmonic_result *x = vibopt_harmonic_get(r->harm[k], idx);
@@ -108,7 +110,7 @@ static void harmonic_peaks(const vo_rep *r, size_t idx, vo_doc *d)
                               : x->npoints && fp == x->freq_hz[0] ? " (range start)"
                               : x->npoints && fp == x->freq_hz[x->npoints - 1] ? " (range end)"
                                                                                : "";
-            vo_doc_cell(d, "%.3f%s", fp, end);
+            vo_doc_cell(d, "%s%s", vo_rep_peak_at(x, fp, at, sizeof at), end);
             vo_quantity q = rot ? VO_Q_ANGLE : VO_Q_LENGTH;
             vo_doc_cell(d, "%.4g", vo_show_value(r->p[0], q, x->peaks[k6].amplitude));
             vo_doc_cell(d, "%s", vo_show_unit(r->p[0], q));
@@ -121,7 +123,10 @@ static void harmonic_mounts(const vo_rep *r, size_t idx, vo_doc *d)
 {
     static const char *const h[] = {"mount", "design", "peak force u (@F)", "v", "w",
                                     "peak transmissibility", "at (Hz)", NULL};
-    vo_rep_head(d, r->p[0], h);
+    static const char *const ho[] = {"mount", "design", "peak force u (@F)", "v", "w",
+                                     "peak transmissibility", "at (rpm)", NULL};
+    char at[48];
+    vo_rep_head(d, r->p[0], r->p[0]->harmonics[idx].is_order ? ho : h);
     for (size_t m = 0; m < r->p[0]->nmounts; m++)
         for (size_t k = 0; k < r->ndesigns; k++) {
             const vibopt_harmonic_result *x = vibopt_harmonic_get(r->harm[k], idx);
@@ -131,7 +136,11 @@ static void harmonic_mounts(const vo_rep *r, size_t idx, vo_doc *d)
             vo_rep_cells3(d, r->p[0], VO_Q_FORCE, pk->peak_force, 0.1);
             if (isfinite(pk->peak_transmissibility)) {
                 vo_doc_cell(d, "%.3f", pk->peak_transmissibility);
-                vo_doc_cell(d, "%.2f", pk->frequency_of_transmissibility);
+                if (x->is_order)
+                    vo_doc_cell(d, "%s", vo_rep_peak_at(x, pk->frequency_of_transmissibility, at,
+                                                        sizeof at));
+                else
+                    vo_doc_cell(d, "%.2f", pk->frequency_of_transmissibility);
             } else { /* no force part in the excitation: no ratio to show */
                 vo_doc_cell(d, "-");
                 vo_doc_cell(d, "-");

@@ -127,14 +127,18 @@ static void harmonic_amplitude(const vibopt_problem *p, const vo_harmonic *x, vo
     if (x->kind == VO_HARM_UNBALANCE) {
         snprintf(text, sizeof text, "%.4g..%.4g @U", vo_show_value(p, VO_Q_UNBALANCE,
                  x->unbalance[0]), vo_show_value(p, VO_Q_UNBALANCE, x->unbalance[1]));
+    } else if (x->ncrank && !vo_harmonic_has_vector(x)) {   /* a crank torque alone */
+        snprintf(text, sizeof text, "crank torque %.4g..%.4g @M",
+                 vo_show_value(p, VO_Q_MOMENT, x->crank_torque[0]),
+                 vo_show_value(p, VO_Q_MOMENT, x->crank_torque[x->ncrank - 1]));
     } else {
         double f[3], m[3];
         for (int i = 0; i < 3; i++) {
             f[i] = vo_show_value(p, VO_Q_FORCE, x->force[i]);
             m[i] = vo_show_value(p, VO_Q_MOMENT, x->moment[i]);
         }
-        snprintf(text, sizeof text, "F [%.3g %.3g %.3g] @F, M [%.3g %.3g %.3g] @M", f[0], f[1],
-                 f[2], m[0], m[1], m[2]);
+        snprintf(text, sizeof text, "F [%.3g %.3g %.3g] @F, M [%.3g %.3g %.3g] @M%s", f[0], f[1],
+                 f[2], m[0], m[1], m[2], x->ncrank ? " + crank torque" : "");
     }
     char out[VO_DOC_CELL];
     vo_rep_unitstr(out, sizeof out, p, text);
@@ -153,10 +157,19 @@ static void harmonics_table(const vibopt_problem *p, vo_doc *d)
         const vo_harmonic *x = &p->harmonics[i];
         vo_doc_cell(d, "%s", x->name);
         vo_doc_cell(d, "%s", p->bodies[x->body].name);
-        vo_doc_cell(d, "%s", x->kind == VO_HARM_UNBALANCE ? "unbalance" : "force/moment");
+        char ord[32] = "";
+        if (x->is_order)
+            vo_rep_order_text(x, ord, sizeof ord);
+        const char *kind = x->kind == VO_HARM_UNBALANCE ? "unbalance"
+                           : vo_harmonic_has_vector(x) ? "force/moment"
+                                                       : "crank torque";
+        vo_doc_cell(d, "%s%s%s", kind, x->is_order ? ", order " : "", ord);
         harmonic_amplitude(p, x, d);
-        vo_doc_cell(d, "%.2f", x->range[0]);
-        vo_doc_cell(d, "%.2f", x->range[1]);
+        for (int e = 0; e < 2; e++)   /* an order sweep's ends are engine speeds */
+            if (x->is_order)
+                vo_doc_cell(d, "%.2f (%.0f rpm)", x->range[e], 60 * x->speed[e]);
+            else
+                vo_doc_cell(d, "%.2f", x->range[e]);
         vo_doc_cell(d, "%zu", x->points);
         vo_doc_row(d);
     }

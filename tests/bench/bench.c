@@ -12,6 +12,7 @@
 #include "solve/harmonic_impl.h"
 #include "../fixture.h"
 #include "bench_optimize.h"
+#include "bench_orders.h"
 #include "bench_sizes.h"
 
 #define SAMPLES 301
@@ -103,7 +104,8 @@ static const bench_case cases[] = {
 };
 
 /* Benchmarks that load the problem file themselves (run only when it loaded). */
-static void (*const file_cases[])(const char *path) = {bench_optimize, bench_sizes};
+static void (*const file_cases[])(const char *path) = {bench_optimize, bench_sizes,
+                                                       bench_orders};
 
 static void run_case(bench_ctx *c, const bench_case *bc)
 {

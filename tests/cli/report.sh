@@ -95,7 +95,18 @@ grep -q "^Study: 3 variants" "$T/out" && grep -q "^  hard-shock " "$T/out" && gr
 
 # a monotone harmonic response peaks at the start of the grid: the report says so
 "$VIBOPT" --analyze --quiet --no-plots problems/fwd-pendulum.problem --out "$T/fwd-range" >/dev/null 2>&1
-grep -q "powertrain.x | design | 23.333 (range start)" "$T/fwd-range/report.md" \
-    && ok "report: a peak at the range start is named so" || bad "report: range start not named"
+grep -q "powertrain.x | design | 600.0 (range start)" "$T/fwd-range/report.md" \
+    && ok "report: a peak at the range start is named so (an order sweep's in rpm)" || bad "report: range start not named"
+# the order sweeps' section: forces in dB against speed per order and the Campbell diagram
+"$VIBOPT" --analyze --quiet problems/fwd-pendulum.problem --out "$T/fwd-orders" >/dev/null 2>&1
+grep -q "^## Engine orders: mount forces against engine speed" "$T/fwd-orders/report.md" \
+    && grep -q "| peak at (rpm) |" "$T/fwd-orders/report.md" \
+    && [ -s "$T/fwd-orders/plot-orders-1.svg" ] && [ -s "$T/fwd-orders/plot-campbell.svg" ] \
+    && grep -q "Campbell diagram" "$T/fwd-orders/report.html" \
+    && ok "report: order sweeps in rpm, forces against speed and a Campbell diagram" \
+    || bad "report: no order section or plots"
+"$VIBOPT" --analyze --quiet problems/engine.problem --out "$T/engine-noorders" >/dev/null 2>&1
+grep -q "Engine orders\|Campbell" "$T/engine-noorders/report.md" \
+    && bad "report: an order section without order sweeps" || ok "report: no order section without order sweeps"
 
 [ "$fails" = 0 ] && echo "report.sh: all passed" || { echo "report.sh: $fails failed"; exit 1; }
