@@ -208,8 +208,10 @@ static void bands_table(const vo_rep *r, vo_doc *d)
         vo_doc_cell(d, "frequency window");
         vo_doc_cell(d, "-");
         vo_doc_cell(d, "%s", "every mode inside");
-        vo_doc_cell(d, "%.2f - %.2f", c->has_min ? c->min : 0.0,
-                    c->has_max ? c->max : INFINITY);
+        if (c->has_max)
+            vo_doc_cell(d, "%.2f - %.2f", c->has_min ? c->min : 0.0, c->max);
+        else   /* no upper limit: say so, never "inf" */
+            vo_doc_cell(d, "%.2f and above", c->min);
         vo_doc_row(d);
     }
     vo_doc_table_end(d);
