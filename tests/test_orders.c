@@ -587,6 +587,37 @@ static void reader_should_store_order_sweeps_in_si(void **state)
     vibopt_problem_free(p);
 }
 
+/* Speeds without a unit are Hz (revolutions per second): [600, 1000] is a plausibility
+ * warning that names the key, as engine.idle's is; with rpm there is none. */
+static void reader_should_warn_of_bare_speeds(void **state)
+{
+    (void)state;
+    const char *head = "vibopt: 1\n"
+                       "bodies: [{name: pt, mass: 160, cog: [0, 0, 0], inertia: {Ixx: 6.5, "
+                       "Iyy: 4.8, Izz: 6}}]\n"
+                       "mounts:\n"
+                       "  - {name: a, body: pt, position: [0.2, 0.2, 0], stiffness: [1e5, 1e5, 2e5]}\n"
+                       "  - {name: b, body: pt, position: [0.2, -0.2, 0], stiffness: [1e5, 1e5, 2e5]}\n"
+                       "  - {name: c, body: pt, position: [-0.2, 0, 0.1], stiffness: [1e5, 1e5, 2e5]}\n"
+                       "harmonics:\n";
+    const char *item[2] = {"  - {name: h, order: 2, speed: [600, 1000], crank_torque: 10}\n",
+                            "  - {name: h, order: 2, speed: [600 rpm, 1000 rpm], crank_torque: 10}\n"};
+    for (int i = 0; i < 2; i++) {
+        char text[1024];
+        snprintf(text, sizeof text, "%s%s", head, item[i]);
+        vibopt_problem *p = vibopt_problem_create();
+        assert_int_equal(vibopt_problem_load_string(p, text, strlen(text), "w.problem"),
+                         VIBOPT_OK);
+        int found = 0;
+        for (size_t k = 0; k < vibopt_problem_warning_count(p); k++)
+            found |= strstr(vibopt_problem_warning(p, k),
+                            "harmonics[0].speed: up to 1000 Hz (60000 rpm): bare speeds are "
+                            "Hz") != NULL;
+        assert_int_equal(found, i == 0);
+        vibopt_problem_free(p);
+    }
+}
+
 /* The refusals name FILE:LINE:COLUMN and the key (tests/bad/order-*.problem has one file
  * each; these check a few of them in the API too). */
 static void reader_should_refuse_bad_order_sweeps(void **state)
@@ -640,6 +671,7 @@ int main(void)
         cmocka_unit_test(peak_force_and_db_should_match_one_mount_by_hand),
         cmocka_unit_test(csv_should_have_speed_rpm_for_order_sweeps_only),
         cmocka_unit_test(reader_should_store_order_sweeps_in_si),
+        cmocka_unit_test(reader_should_warn_of_bare_speeds),
         cmocka_unit_test(reader_should_refuse_bad_order_sweeps),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

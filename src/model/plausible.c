@@ -16,6 +16,7 @@
 #define IDLE_MAX 50.0           /* Hz: 3000 rpm; [750, 850] read as Hz gives 850 */
 #define CRUISE_MAX 250.0        /* Hz: 15000 rpm */
 #define RANGE_MAX 1000.0        /* Hz: a harmonic sweep beyond this was written in rpm */
+#define SPEED_MAX 400.0         /* Hz: 24000 rpm; an order sweep's [600, 1000] read as Hz */
 
 static vibopt_status warn(vibopt_problem *p, vo_loc at, const char *fmt, ...)
 #if defined(__GNUC__)
@@ -94,7 +95,12 @@ static vibopt_status check_speeds(vibopt_problem *p)
                     "Hz; write the unit, e.g. [2000 rpm, 3000 rpm]", e->cruise[1],
                     60 * e->cruise[1]));
     for (size_t i = 0; i < p->nharmonics; i++)
-        if (p->harmonics[i].range[1] > RANGE_MAX)
+        if (p->harmonics[i].is_order) {   /* an order sweep's speeds, as engine.cruise's */
+            if (p->harmonics[i].speed[1] > SPEED_MAX)
+                VO_TRY(warn(p, p->harmonics[i].loc, "harmonics[%zu].speed: up to %g Hz (%g "
+                            "rpm): bare speeds are Hz; write the unit, e.g. [600 rpm, 1000 "
+                            "rpm]", i, p->harmonics[i].speed[1], 60 * p->harmonics[i].speed[1]));
+        } else if (p->harmonics[i].range[1] > RANGE_MAX)
             VO_TRY(warn(p, p->harmonics[i].loc, "harmonics[%zu].range: up to %g Hz: was it "
                         "written in rpm? write the unit (rpm)", i, p->harmonics[i].range[1]));
     return VIBOPT_OK;

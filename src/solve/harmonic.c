@@ -235,21 +235,26 @@ size_t vo_harmonic_grid(const vo_harmonic *h, const double *nat, size_t nn, doub
                       nat_out);
 }
 
-/* The unit patterns of case h: P (force and moment as given, or the unbalance direction) and
- * Pc (a unit moment about the crank axis, when h has a crank torque). */
-static void load_pattern(vibopt_harmonic *w, const vibopt_problem *p, const vo_harmonic *h)
+void vo_harmonic_patterns(const vibopt_problem *p, const vo_harmonic *h, double *P,
+                          double *Pc)
 {
     const vo_body *b = &p->bodies[h->body];
     const double *at = h->has_at ? h->at : b->cog;
     double zero[3] = {0, 0, 0};
-    memset(w->P, 0, w->n * sizeof(double));
-    memset(w->Pc, 0, w->n * sizeof(double));
+    size_t n = 6 * p->nbodies;
+    memset(P, 0, n * sizeof(double));
+    memset(Pc, 0, n * sizeof(double));
     if (h->kind == VO_HARM_UNBALANCE)
-        vo_point_load(p, h->body, at, h->dir, zero, w->P);
+        vo_point_load(p, h->body, at, h->dir, zero, P);
     else
-        vo_point_load(p, h->body, at, h->force, h->moment, w->P);
+        vo_point_load(p, h->body, at, h->force, h->moment, P);
     if (h->ncrank)
-        vo_point_load(p, h->body, at, zero, p->engine.crank_axis, w->Pc);
+        vo_point_load(p, h->body, at, zero, p->engine.crank_axis, Pc);
+}
+
+static void load_pattern(vibopt_harmonic *w, const vibopt_problem *p, const vo_harmonic *h)
+{
+    vo_harmonic_patterns(p, h, w->P, w->Pc);
 }
 
 /* Load scale of P and |applied force| at frequency f (Hz). */
@@ -272,17 +277,23 @@ static void load_scale(const vo_harmonic *h, double f, double *scale, double *ap
 /* The load vector w->F0 of case h at frequency f (Hz) and engine speed n (rev/s, order
  * sweeps; the crank torque's table is over it), and |applied force| (the crank torque is a
  * moment: it adds none). Every part is in phase. */
+void vo_harmonic_excitation(const vo_harmonic *h, double f, double n, double *scale,
+                            double *torque, double *applied)
+{
+    load_scale(h, f, scale, applied);
+    *torque = vo_harmonic_crank_torque(h, n);
+}
+
 static void point_load(vibopt_harmonic *w, const vo_harmonic *h, double f, double n,
                        double *applied)
 {
-    double scale;
-    load_scale(h, f, &scale, applied);
-    if (!h->ncrank) {
+    double scale, t;
+    vo_harmonic_excitation(h, f, n, &scale, &t, applied);
+    if (!h->ncrank) {   /* F0 = scale P exactly, as before crank torques existed */
         for (size_t i = 0; i < w->n; i++)
             w->F0[i] = scale * w->P[i];
         return;
     }
-    double t = vo_harmonic_crank_torque(h, n);
     for (size_t i = 0; i < w->n; i++)
         w->F0[i] = scale * w->P[i] + t * w->Pc[i];
 }

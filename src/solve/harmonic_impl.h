@@ -49,4 +49,16 @@ vibopt_status vo_harmonic_ground_forces_nat(vibopt_harmonic *w, const vibopt_pro
 size_t vo_harmonic_grid(const vo_harmonic *h, const double *nat, size_t nn, double *f,
                         double *speed, size_t *nnat, double *nat_out);
 
+/* The load of case h at a grid point is scale * P + torque * Pc (all parts in phase):
+ * vo_harmonic_patterns fills P (the force and moment as given, or the unbalance direction)
+ * and Pc (the generalised force of a unit moment about the crank axis; zero without a crank
+ * torque), each 6 nbodies long; vo_harmonic_excitation gives the point's scale (A w^2 for an
+ * unbalance, 1 otherwise), crank torque (N m, 0 without one) and |applied force| (N; a crank
+ * torque adds none) at frequency f (Hz) and engine speed n (rev/s; unused by a frequency
+ * sweep). The one definition of a sweep's load, for every solution path. */
+void vo_harmonic_patterns(const vibopt_problem *p, const vo_harmonic *h, double *P,
+                          double *Pc);
+void vo_harmonic_excitation(const vo_harmonic *h, double f, double n, double *scale,
+                            double *torque, double *applied);
+
 #endif
