@@ -156,9 +156,9 @@ static void order_sweep_should_equal_the_frequency_sweep_at_order_times_speed(vo
      * sweep over [n0, n1] is the frequency sweep over [order n0, order n1] point by point */
     vibopt_problem *p = fx_engine(0);
     double order = 2.5, n0 = 4.1, n1 = 15.3;
-    vo_harmonic *hf = fx_add_harmonic(p, "freq", 0, order * n0, order * n1, 37);
-    vo_harmonic *ho = add_order(p, "ord", order, n0, n1, 37);
-    for (vo_harmonic *h = hf; h <= ho; h++) {
+    fx_add_harmonic(p, "freq", 0, order * n0, order * n1, 37);
+    add_order(p, "ord", order, n0, n1, 37);   /* (moves the array: index it afterwards) */
+    for (vo_harmonic *h = p->harmonics; h < p->harmonics + 2; h++) {
         memcpy(h->force, FX_V3(3.2, 0, 41.5), sizeof h->force);
         memcpy(h->moment, FX_V3(5.1, 12.7, -7.3), sizeof h->moment);
     }
