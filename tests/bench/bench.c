@@ -14,6 +14,7 @@
 #include "bench_optimize.h"
 #include "bench_orders.h"
 #include "bench_sizes.h"
+#include "bench_newton.h"
 
 #define SAMPLES 301
 
@@ -105,7 +106,7 @@ static const bench_case cases[] = {
 
 /* Benchmarks that load the problem file themselves (run only when it loaded). */
 static void (*const file_cases[])(const char *path) = {bench_optimize, bench_sizes,
-                                                       bench_orders};
+                                                       bench_newton, bench_orders};
 
 static void run_case(bench_ctx *c, const bench_case *bc)
 {
