@@ -137,6 +137,10 @@ vibopt_status vo_plist(vo_pctx *c, struct fy_node *map, const char *key, unsigne
  * *bands (2 per pair) / *nbands. */
 vibopt_status vo_pbands(vo_pctx *c, struct fy_node *n, double **bands, size_t *nbands);
 
+/* vo_parse_harmonic_sweep (model/parse_orders.c): harmonic item's range:, or order: with
+ * speed:, and its crank_torque: into h. */
+vibopt_status vo_parse_harmonic_sweep(vo_pctx *c, struct fy_node *item, vo_harmonic *h);
+
 /* vo_pshow: an SI value as a person reads it, in the file's default unit of q ("110 N/mm",
  * 6 significant digits) into buf; returns buf. */
 const char *vo_pshow(const vo_pctx *c, vo_quantity q, double si, char *buf, size_t len);

@@ -5,6 +5,7 @@
 #define VO_HARMONIC_IMPL_H
 
 #include "vibopt/harmonic.h"
+#include "model/problem_impl.h"
 
 /* Peak over case idx's grid of |sum of ground-mount forces| / |applied force| (the
  * `transmissibility` term) and its frequency (Hz, may be NULL). Stores nothing in the
@@ -37,5 +38,27 @@ vibopt_status vo_harmonic_peak_transmissibility_nat(vibopt_harmonic *w, const vi
 vibopt_status vo_harmonic_ground_forces_nat(vibopt_harmonic *w, const vibopt_problem *p,
                                             const vibopt_system *s, size_t idx,
                                             const double *nat_hz, double *rms, double *peak);
+
+/* vo_harmonic_grid: the grid of case h (README 'Harmonics'): points equally spaced over its
+ * range (a frequency sweep) or its speed range (an order sweep), merged with the nn natural
+ * frequencies nat (Hz, ascending; those inside the range, or whose exciting speed
+ * f_n / order is inside the speed range). f gets the frequencies (Hz), speed (order sweeps
+ * only, else unused and may be NULL) the engine speeds (rev/s); both hold at least
+ * points + nn. nat_out (may be NULL) gets the *nnat natural frequencies on the grid.
+ * Returns the number of grid points. */
+size_t vo_harmonic_grid(const vo_harmonic *h, const double *nat, size_t nn, double *f,
+                        double *speed, size_t *nnat, double *nat_out);
+
+/* The load of case h at a grid point is scale * P + torque * Pc (all parts in phase):
+ * vo_harmonic_patterns fills P (the force and moment as given, or the unbalance direction)
+ * and Pc (the generalised force of a unit moment about the crank axis; zero without a crank
+ * torque), each 6 nbodies long; vo_harmonic_excitation gives the point's scale (A w^2 for an
+ * unbalance, 1 otherwise), crank torque (N m, 0 without one) and |applied force| (N; a crank
+ * torque adds none) at frequency f (Hz) and engine speed n (rev/s; unused by a frequency
+ * sweep). The one definition of a sweep's load, for every solution path. */
+void vo_harmonic_patterns(const vibopt_problem *p, const vo_harmonic *h, double *P,
+                          double *Pc);
+void vo_harmonic_excitation(const vo_harmonic *h, double f, double n, double *scale,
+                            double *torque, double *applied);
 
 #endif

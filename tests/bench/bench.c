@@ -13,6 +13,7 @@
 #include "solve/modal_dynamic.h"
 #include "../fixture.h"
 #include "bench_optimize.h"
+#include "bench_orders.h"
 #include "bench_sizes.h"
 #include "bench_newton.h"
 
@@ -237,7 +238,8 @@ static const bench_case cases[] = {
 };
 
 /* Benchmarks that load the problem file themselves (run only when it loaded). */
-static void (*const file_cases[])(const char *path) = {bench_optimize, bench_sizes, bench_newton};
+static void (*const file_cases[])(const char *path) = {bench_optimize, bench_sizes,
+                                                       bench_newton, bench_orders};
 
 static void run_case(bench_ctx *c, const bench_case *bc)
 {
