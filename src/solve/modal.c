@@ -1,9 +1,11 @@
-/* solve/modal.c: K phi = w^2 M phi through M's Cholesky factor (dsygst + dsyevd), KED, labels. */
+/* solve/modal.c: K phi = w^2 M phi through M's Cholesky factor (dsygst + dsyevd, or Jacobi
+ * for at most two bodies), KED, labels. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <lapacke.h>
 #include "solve/modal_impl.h"
+#include "solve/jacobi.h"
 #include "model/problem_impl.h"
 
 struct vibopt_modal {
@@ -105,11 +107,44 @@ void vibopt_modal_free(vibopt_modal *w)
     free(w);
 }
 
-vibopt_status vo_modal_run_fast(vibopt_modal *w, const vibopt_system *s)
+/* Up to VO_JACOBI_MAX DOFs: A = L^-1 K L^-T and phi = L^-T Y by plain substitution around
+ * the Jacobi solve, since LAPACK's call overhead dominates at this size (README, "How
+ * vibopt computes"). Returns 0 when Jacobi declined (the LAPACK path then runs). */
+static int run_small(vibopt_modal *w, const vibopt_system *s)
+{
+    size_t n = w->n;
+    const double *L = w->L, *K = s->K;
+    double *Y = w->Mphi, *A = w->A, *phi = w->res.phi; /* Mphi is free until the KED */
+    for (size_t c = 0; c < n; c++)    /* Y = L^-1 K */
+        for (size_t i = 0; i < n; i++) {
+            double v = K[c * n + i];
+            for (size_t k = 0; k < i; k++)
+                v -= L[k * n + i] * Y[c * n + k];
+            Y[c * n + i] = v / L[i * n + i];
+        }
+    for (size_t c = 0; c < n; c++)    /* A = L^-1 Y^T = L^-1 K L^-T (K symmetric) */
+        for (size_t i = 0; i < n; i++) {
+            double v = Y[i * n + c];
+            for (size_t k = 0; k < i; k++)
+                v -= L[k * n + i] * A[c * n + k];
+            A[c * n + i] = v / L[i * n + i];
+        }
+    if (vo_jacobi_eigen(n, A, w->res.omega2) != 0)
+        return 0;
+    for (size_t c = 0; c < n; c++)    /* phi = L^-T Y: back substitution */
+        for (size_t i = n; i-- > 0;) {
+            double v = A[c * n + i];
+            for (size_t k = i + 1; k < n; k++)
+                v -= L[i * n + k] * phi[c * n + k];
+            phi[c * n + i] = v / L[i * n + i];
+        }
+    return 1;
+}
+
+static vibopt_status run_lapack(vibopt_modal *w, const vibopt_system *s)
 {
     size_t n = w->n;
     lapack_int ln = w->ln, info;
-    w->res.valid = 0;
     memcpy(w->A, s->K, n * n * sizeof(double));
     info = LAPACKE_dsygst_work(LAPACK_COL_MAJOR, 1, 'L', ln, w->A, ln, w->L, ln);
     if (info == 0)
@@ -122,6 +157,18 @@ vibopt_status vo_modal_run_fast(vibopt_modal *w, const vibopt_system *s)
     info = LAPACKE_dtrtrs_work(LAPACK_COL_MAJOR, 'L', 'T', 'N', ln, ln, w->L, ln, w->res.phi, ln);
     if (info != 0)
         return VO_ERR(w, VIBOPT_ENUMERIC, "triangular solve failed (LAPACK info %d)", (int)info);
+    return VIBOPT_OK;
+}
+
+vibopt_status vo_modal_run_fast(vibopt_modal *w, const vibopt_system *s)
+{
+    size_t n = w->n;
+    w->res.valid = 0;
+    if (n > VO_JACOBI_MAX || !run_small(w, s)) {
+        vibopt_status st = run_lapack(w, s);
+        if (st != VIBOPT_OK)
+            return st;
+    }
     for (size_t r = 0; r < n; r++) {
         double w2 = w->res.omega2[r];
         if (!isfinite(w2))

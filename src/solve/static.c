@@ -6,6 +6,7 @@
 #include <lapacke.h>
 #include "vibopt/static.h"
 #include "solve/assemble_impl.h"
+#include "solve/chol.h"
 
 /* Farthest centre of rotation reported, in units of the body's RMS mount distance. */
 #define VO_CENTER_OF_ROTATION_MAX 1000.0
@@ -179,15 +180,13 @@ vibopt_status vibopt_static_run(vibopt_static *w, const vibopt_problem *p,
     if (n != s->n || w->ncases != p->nloads)
         return VO_ERR(w, VIBOPT_EARG, "static workspace does not match the problem");
     memcpy(w->Kf, s->K, n * n * sizeof(double));
-    lapack_int ln = (lapack_int)n;
     w->rcond = 0;
-    if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', ln, w->Kf, ln) != 0)
+    /* solve/chol.c: by hand for one or two bodies (LAPACK's overhead dominates there) */
+    if (vo_chol_factor(n, w->Kf) != 0)
         return singular_error(w, p, s);
     /* a factor that exists can still give astronomically large deflections: refuse a K
      * whose condition makes the solution meaningless (README, "Static load cases") */
-    double anorm = LAPACKE_dlansy_work(LAPACK_COL_MAJOR, '1', 'L', ln, s->K, ln, w->cwork);
-    if (LAPACKE_dpocon_work(LAPACK_COL_MAJOR, 'L', ln, w->Kf, ln, anorm, &w->rcond, w->cwork,
-                            w->iwork) != 0 ||
+    if (vo_chol_rcond(n, s->K, w->Kf, &w->rcond, w->cwork, w->iwork) != 0 ||
         !(w->rcond >= VO_STATIC_RCOND_MIN))
         return singular_error(w, p, s);
     if (w->ncases == 0)
@@ -196,8 +195,7 @@ vibopt_status vibopt_static_run(vibopt_static *w, const vibopt_problem *p,
         load_vector(p, &p->loads[i], w->cases[i].f);
         memcpy(w->rhs + i * n, w->cases[i].f, n * sizeof(double));
     }
-    if (LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'L', ln, (lapack_int)w->ncases, w->Kf, ln, w->rhs,
-                            ln) != 0)
+    if (vo_chol_solve(n, w->ncases, w->Kf, w->rhs) != 0)
         return VO_ERR(w, VIBOPT_ENUMERIC, "static solve failed");
     for (size_t i = 0; i < w->ncases; i++) {
         vibopt_static_case *c = &w->cases[i];

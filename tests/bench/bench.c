@@ -142,6 +142,9 @@ static void run_case(bench_ctx *c, const bench_case *bc)
 int main(int argc, char **argv)
 {
     bench_ctx c = {NULL, NULL};
+    if (getenv("VIBOPT_BENCH_EVALS"))   /* N objective evaluations only, for callgrind */
+        return bench_objective_count(argc > 1 ? argv[1] : "",
+                                     (size_t)strtoul(getenv("VIBOPT_BENCH_EVALS"), NULL, 10));
     if (getenv("VIBOPT_BENCH_CHAIN")) {   /* one generated chain only, for a profiler */
         bench_sizes(argc > 1 ? argv[1] : "");
         return 0;

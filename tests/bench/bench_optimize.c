@@ -58,37 +58,89 @@ static double bench_evals(const vibopt_problem *p, int gradient, size_t *count)
     return rate;
 }
 
-void bench_optimize(const char *problem_path)
+/* The modal + static design of p: its shock term and shock constraints switched off.
+ * Returns the constraint array to restore (kept must be freed by the caller). */
+typedef struct bench_strip {
+    vo_constraint *all, *kept;
+    size_t nall;
+    int term;
+} bench_strip;
+
+static void bench_strip_shock(vibopt_problem *p, bench_strip *b)
+{
+    vo_term *ts = &p->design.terms[VIBOPT_TERM_SHOCK_DEFLECTION];
+    b->all = p->design.cons;
+    b->nall = p->design.ncons;
+    b->kept = calloc(b->nall + 1, sizeof *b->kept);
+    b->term = ts->enabled;
+    size_t nkept = 0;
+    for (size_t i = 0; b->kept && i < b->nall; i++)
+        if (b->all[i].kind != VIBOPT_CONS_SHOCK_DEFLECTION && b->all[i].kind != VIBOPT_CONS_TRAVEL)
+            b->kept[nkept++] = b->all[i];
+    ts->enabled = 0;
+    p->design.cons = b->kept ? b->kept : b->all;
+    p->design.ncons = b->kept ? nkept : b->nall;
+}
+
+static void bench_restore(vibopt_problem *p, bench_strip *b)
+{
+    p->design.terms[VIBOPT_TERM_SHOCK_DEFLECTION].enabled = b->term;
+    p->design.cons = b->all;
+    p->design.ncons = b->nall;
+    free(b->kept);
+}
+
+static vibopt_problem *bench_load(const char *problem_path)
 {
     vibopt_problem *p = vibopt_problem_create();
     if (!p || vibopt_problem_load(p, problem_path) != VIBOPT_OK) {
         printf("bench_optimize: %s\n", p ? vibopt_errmsg(p) : "out of memory");
         vibopt_problem_free(p);
-        return;
+        return NULL;
     }
     if (!p->design.present) {
         printf("bench_optimize: %s has no design section\n", problem_path);
         vibopt_problem_free(p);
-        return;
+        return NULL;
     }
-    vo_term *ts = &p->design.terms[VIBOPT_TERM_SHOCK_DEFLECTION];
-    /* the modal + static figure runs without the shock term and the shock constraints */
-    vo_constraint *all = p->design.cons, *kept = calloc(p->design.ncons + 1, sizeof *kept);
-    size_t nall = p->design.ncons, nkept = 0;
-    for (size_t i = 0; kept && i < nall; i++)
-        if (all[i].kind != VIBOPT_CONS_SHOCK_DEFLECTION && all[i].kind != VIBOPT_CONS_TRAVEL)
-            kept[nkept++] = all[i];
-    int te = ts->enabled;
+    return p;
+}
+
+int bench_objective_count(const char *problem_path, size_t count)
+{
+    vibopt_problem *p = bench_load(problem_path);
+    if (!p)
+        return 1;
+    bench_strip b;
+    bench_strip_shock(p, &b);
+    vibopt_objective *o = vibopt_objective_create(p);
+    double *x = calloc(p->design.nvars ? p->design.nvars : 1, sizeof *x), sum = 0;
+    for (size_t n = 0; o && x && n < count; n++) {
+        bench_point(p, n + 1, x);
+        vibopt_objective_run(o, x);
+        sum += vibopt_objective_get(o)->objective;
+    }
+    printf("%zu modal + static evaluations, sum of objectives %.17g\n", count, sum);
+    free(x);
+    vibopt_objective_free(o);
+    bench_restore(p, &b);
+    vibopt_problem_free(p);
+    return 0;
+}
+
+void bench_optimize(const char *problem_path)
+{
+    vibopt_problem *p = bench_load(problem_path);
+    if (!p)
+        return;
+    bench_strip b;
     size_t n;
-    ts->enabled = 0;
-    p->design.cons = kept ? kept : all;
-    p->design.ncons = kept ? nkept : nall;
+    /* the modal + static figure runs without the shock term and the shock constraints */
+    bench_strip_shock(p, &b);
     double r1 = bench_evals(p, 0, &n);
-    printf("objective, modal + static terms:  %10.0f evaluations/s (%zu; target 50000)\n", r1, n);
-    ts->enabled = te;
-    p->design.cons = all;
-    p->design.ncons = nall;
-    free(kept);
+    printf("objective, modal + static terms:  %10.0f evaluations/s (%zu; target 200000)\n", r1,
+           n);
+    bench_restore(p, &b);
     double r2 = bench_evals(p, 0, &n);
     printf("objective, with the shock term:   %10.0f evaluations/s (%zu; target 5000)\n", r2, n);
     double r3 = bench_evals(p, 1, &n);

@@ -1,0 +1,164 @@
+/* solve/chol.c: K = L L^T, K^-1 B and K's condition estimate; by hand up to
+ * VO_CHOL_SMALL, LAPACK above.
+ *
+ * Why by hand: for the 6 x 6 stiffness of one body, dpotrf + dlansy + dpocon + dpotrs cost
+ * about 24 000 instructions, mostly LAPACK's argument checks, machine-constant queries and
+ * dlatrs' overflow guards, against about 2 500 here; the static solve runs in every objective
+ * evaluation. The arithmetic is the textbook one (Golub and Van Loan, algorithm 4.2.1) and
+ * the condition estimate follows dlacn2 step by step (Higham, ACM TOMS 14, 1988), so the
+ * estimate is dpocon's to rounding. The one difference: dpocon rescales a solve that would
+ * overflow; here that estimate is 0 (the matrix is then refused as singular either way). */
+#include <math.h>
+#include <string.h>
+#include "solve/chol.h"
+
+#define ITMAX 5 /* dlacn2's iteration limit */
+
+lapack_int vo_chol_factor(size_t n, double *A)
+{
+    if (n > VO_CHOL_SMALL)
+        return LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, A, (lapack_int)n);
+    for (size_t j = 0; j < n; j++) {
+        double d = A[j * n + j];
+        for (size_t k = 0; k < j; k++)
+            d -= A[k * n + j] * A[k * n + j];
+        if (!(d > 0)) /* as dpotrf: not positive, or NaN */
+            return (lapack_int)j + 1;
+        d = sqrt(d);
+        A[j * n + j] = d;
+        for (size_t i = j + 1; i < n; i++) {
+            double v = A[j * n + i];
+            for (size_t k = 0; k < j; k++)
+                v -= A[k * n + i] * A[k * n + j];
+            A[j * n + i] = v / d;
+        }
+    }
+    return 0;
+}
+
+/* x := L^-T L^-1 x (n <= VO_CHOL_SMALL). */
+static void solve1(size_t n, const double *L, double *x)
+{
+    for (size_t i = 0; i < n; i++) {
+        double v = x[i];
+        for (size_t k = 0; k < i; k++)
+            v -= L[k * n + i] * x[k];
+        x[i] = v / L[i * n + i];
+    }
+    for (size_t i = n; i-- > 0;) {
+        double v = x[i];
+        for (size_t k = i + 1; k < n; k++)
+            v -= L[i * n + k] * x[k];
+        x[i] = v / L[i * n + i];
+    }
+}
+
+lapack_int vo_chol_solve(size_t n, size_t nrhs, const double *L, double *B)
+{
+    if (n > VO_CHOL_SMALL)
+        return LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, (lapack_int)nrhs, L,
+                                   (lapack_int)n, B, (lapack_int)n);
+    for (size_t c = 0; c < nrhs; c++)
+        solve1(n, L, B + c * n);
+    return 0;
+}
+
+static double asum(size_t n, const double *x)
+{
+    double s = 0;
+    for (size_t i = 0; i < n; i++)
+        s += fabs(x[i]);
+    return s;
+}
+
+static size_t iamax(size_t n, const double *x)
+{
+    size_t j = 0;
+    for (size_t i = 1; i < n; i++)
+        if (fabs(x[i]) > fabs(x[j]))
+            j = i;
+    return j;
+}
+
+/* x := sign(x) (dlacn2: x >= 0 gives +1); returns 1 when that equals the signs in isgn. */
+static int take_signs(size_t n, double *x, lapack_int *isgn, int compare_only)
+{
+    int same = 1;
+    for (size_t i = 0; i < n; i++) {
+        lapack_int s = x[i] >= 0 ? 1 : -1;
+        same &= s == isgn[i];
+        if (!compare_only) {
+            x[i] = (double)s;
+            isgn[i] = s;
+        }
+    }
+    return same;
+}
+
+/* ||K^-1||_1 by dlacn2's iteration with K^-1 applied directly (it is symmetric, so
+ * dlacn2's A x and A^T x are the same solve). */
+static double inverse_norm1(size_t n, const double *L, double *x, double *v, lapack_int *isgn)
+{
+    for (size_t i = 0; i < n; i++)
+        x[i] = 1.0 / (double)n;
+    solve1(n, L, x);
+    if (n == 1)
+        return fabs(x[0]);
+    double est = asum(n, x);
+    take_signs(n, x, isgn, 0);
+    solve1(n, L, x);
+    size_t j = iamax(n, x);
+    for (int iter = 2;; iter++) {
+        memset(x, 0, n * sizeof(double));
+        x[j] = 1;
+        solve1(n, L, x);
+        memcpy(v, x, n * sizeof(double));
+        double estold = est;
+        est = asum(n, v);
+        if (take_signs(n, x, isgn, 1) || est <= estold)
+            break; /* repeated sign vector (converged), or cycling */
+        take_signs(n, x, isgn, 0);
+        solve1(n, L, x);
+        size_t jlast = j;
+        j = iamax(n, x);
+        if (!(x[jlast] != fabs(x[j]) && iter < ITMAX))
+            break;
+    }
+    double altsgn = 1;
+    for (size_t i = 0; i < n; i++) {
+        x[i] = altsgn * (1.0 + (double)i / (double)(n - 1));
+        altsgn = -altsgn;
+    }
+    solve1(n, L, x);
+    double temp = 2.0 * (asum(n, x) / (double)(3 * n));
+    return temp > est ? temp : est;
+}
+
+lapack_int vo_chol_rcond(size_t n, const double *K, const double *L, double *rcond,
+                         double *work, lapack_int *iwork)
+{
+    lapack_int ln = (lapack_int)n;
+    if (n > VO_CHOL_SMALL) {
+        double anorm = LAPACKE_dlansy_work(LAPACK_COL_MAJOR, '1', 'L', ln, K, ln, work);
+        return LAPACKE_dpocon_work(LAPACK_COL_MAJOR, 'L', ln, L, ln, anorm, rcond, work, iwork);
+    }
+    *rcond = 0;
+    if (n == 0) {
+        *rcond = 1;
+        return 0;
+    }
+    double anorm = 0; /* 1-norm of the lower triangle's symmetric matrix, as dlansy */
+    for (size_t j = 0; j < n; j++) {
+        double s = 0;
+        for (size_t i = 0; i < n; i++)
+            s += fabs(i >= j ? K[j * n + i] : K[i * n + j]);
+        if (s > anorm || isnan(s))
+            anorm = s;
+    }
+    if (!(anorm > 0) || !isfinite(anorm))
+        return 0;
+    double ainvnm = inverse_norm1(n, L, work, work + n, iwork);
+    if (ainvnm != 0 && isfinite(ainvnm))
+        *rcond = (1.0 / ainvnm) / anorm;
+    return 0;
+}
