@@ -16,6 +16,7 @@ extern "C" {
 typedef struct vibopt_system {
     size_t n;
     double *M, *K, *C, *Kh;
+    struct vibopt_system_maps *maps; /* internal: the mounts' maps of the last run */
 } vibopt_system;
 
 /* vibopt_system_create: allocate for p's size (p borrowed); NULL when out of memory. */

@@ -309,7 +309,7 @@ static void modal_static_terms(vibopt_objective *o, const vibopt_modes *m)
     double *t = o->res.terms;
     const vo_term *dec = &d->terms[VIBOPT_TERM_DECOUPLING];
     t[VIBOPT_TERM_DECOUPLING] = vo_term_decoupling(m, dec->dofs, dec->ndofs);
-    t[VIBOPT_TERM_CENTER_OF_STIFFNESS] = vo_term_center_of_stiffness(o->view);
+    t[VIBOPT_TERM_CENTER_OF_STIFFNESS] = vo_term_center_of_stiffness(o->view, o->sys);
     t[VIBOPT_TERM_FREQUENCY_PLACEMENT] = vo_term_frequency_placement(m, o->bands, o->nbands);
     size_t load = d->terms[VIBOPT_TERM_TILT].load;
     t[VIBOPT_TERM_TILT] = (o->need_static && load < o->p->nloads)

@@ -90,8 +90,11 @@ void vo_objective_apply(vibopt_objective *o, const double *x);
 /* Terms and constraints of an evaluated design (objective_terms.c). */
 double vo_term_decoupling(const vibopt_modes *m, const size_t *dofs, size_t ndofs);
 double vo_best_fraction(const vibopt_modes *m, size_t dof);
-double vo_term_center_of_stiffness(const vibopt_problem *p);
+double vo_term_center_of_stiffness(const vibopt_problem *p, const vibopt_system *s);
 int vo_center_of_stiffness_fast(const vibopt_problem *p, size_t body, double c[3]);
+/* vo_center_of_stiffness_fast with the mount axes of s, assembled from p (s may be NULL). */
+int vo_center_of_stiffness_sys(const vibopt_problem *p, const vibopt_system *s, size_t body,
+                               double c[3]);
 double vo_term_frequency_placement(const vibopt_modes *m, const vo_band *bands, size_t nbands);
 /* vo_term_tra_alignment: the TRA of p's engine body into *t (solve/tra.c) and the term
  * roll_mode_angle / 10 deg + axis_offset / L (L the body's RMS mount distance). */

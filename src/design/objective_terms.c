@@ -47,8 +47,14 @@ static int solve3(const double A[9], const double b[3], double x[3])
  * equations of the same 9x3 system. */
 int vo_center_of_stiffness_fast(const vibopt_problem *p, size_t body, double c[3])
 {
+    return vo_center_of_stiffness_sys(p, NULL, body, c);
+}
+
+int vo_center_of_stiffness_sys(const vibopt_problem *p, const vibopt_system *s, size_t body,
+                               double c[3])
+{
     double D[27], A[9];
-    vo_cos_system(p, body, D, A);
+    vo_cos_system_maps(p, s, body, D, A);
     double N[9] = {0}, rhs[3] = {0};
     for (int r = 0; r < 9; r++)
         for (int i = 0; i < 3; i++) {
@@ -61,14 +67,14 @@ int vo_center_of_stiffness_fast(const vibopt_problem *p, size_t body, double c[3
 
 /* Mean over bodies of |c - cog| / L, L the RMS distance of the body's mounts from its
  * COG; bodies without mounts or with a singular translational stiffness are skipped. */
-double vo_term_center_of_stiffness(const vibopt_problem *p)
+double vo_term_center_of_stiffness(const vibopt_problem *p, const vibopt_system *s)
 {
     double sum = 0;
     size_t cnt = 0;
     for (size_t b = 0; b < p->nbodies; b++) {
         const double *g = p->bodies[b].cog;
         double c[3], L = vo_body_mount_rms(p, b);
-        if (L <= 0 || !vo_center_of_stiffness_fast(p, b, c))
+        if (L <= 0 || !vo_center_of_stiffness_sys(p, s, b, c))
             continue;
         double d = sqrt((c[0] - g[0]) * (c[0] - g[0]) + (c[1] - g[1]) * (c[1] - g[1]) +
                         (c[2] - g[2]) * (c[2] - g[2]));

@@ -19,7 +19,14 @@ vibopt_system *vibopt_system_create(const vibopt_problem *p)
     s->K = calloc(nn, sizeof(double));
     s->C = calloc(nn, sizeof(double));
     s->Kh = calloc(nn, sizeof(double));
-    if (!s->M || !s->K || !s->C || !s->Kh) {
+    s->maps = calloc(1, sizeof *s->maps);
+    size_t nm = p->nmounts ? p->nmounts : 1;
+    if (s->maps) {
+        s->maps->nmounts = p->nmounts;
+        s->maps->G = malloc(36 * nm * sizeof(double));
+        s->maps->T = malloc(9 * nm * sizeof(double));
+    }
+    if (!s->M || !s->K || !s->C || !s->Kh || !s->maps || !s->maps->G || !s->maps->T) {
         vibopt_system_free(s);
         return NULL;
     }
@@ -34,6 +41,11 @@ void vibopt_system_free(vibopt_system *s)
     free(s->K);
     free(s->C);
     free(s->Kh);
+    if (s->maps) {
+        free(s->maps->G);
+        free(s->maps->T);
+        free(s->maps);
+    }
     free(s);
 }
 
@@ -77,10 +89,9 @@ void vo_mount_map(const vibopt_problem *p, const vo_mount *m, double Gb[18], dou
                               Tl[2 * 3 + i] * E[2 * 6 + j]);
 }
 
-void vo_mount_local(const vibopt_problem *p, const vo_mount *m, const double *q, double out[3])
+static void local_from_map(const vo_mount *m, const double *Gb, const double *Gt,
+                           const double *q, double out[3])
 {
-    double Gb[18], Gt[18];
-    vo_mount_map(p, m, Gb, Gt, NULL);
     const double *qb = q + 6 * m->body;
     for (int i = 0; i < 3; i++) {
         double s = 0;
@@ -92,6 +103,24 @@ void vo_mount_local(const vibopt_problem *p, const vo_mount *m, const double *q,
                 s += Gt[i * 6 + j] * qt[j];
         }
         out[i] = s;
+    }
+}
+
+void vo_mount_local(const vibopt_problem *p, const vo_mount *m, const double *q, double out[3])
+{
+    double Gb[18], Gt[18];
+    vo_mount_map(p, m, Gb, Gt, NULL);
+    local_from_map(m, Gb, Gt, q, out);
+}
+
+void vo_system_mount_local(const vibopt_system *s, const vibopt_problem *p, size_t i,
+                           const double *q, double out[3])
+{
+    if (s->maps && s->maps->nmounts == p->nmounts) {
+        const double *G = s->maps->G + 36 * i;
+        local_from_map(&p->mounts[i], G, G + 18, q, out);
+    } else {
+        vo_mount_local(p, &p->mounts[i], q, out);
     }
 }
 
@@ -112,25 +141,50 @@ void vo_point_load(const vibopt_problem *p, size_t b, const double P[3], const d
 static void add_block(double *A, size_t n, size_t bi, size_t bj, const double G1[18],
                       const double G2[18], const double k[3], double scale)
 {
-    for (int a = 0; a < 6; a++)
-        for (int c = 0; c < 6; c++) {
-            double v = k[0] * G1[a] * G2[c] + k[1] * G1[6 + a] * G2[6 + c] +
-                       k[2] * G1[12 + a] * G2[12 + c];
-            /* column-major: element (row, col) at col * n + row */
-            A[(6 * bj + (size_t)c) * n + 6 * bi + (size_t)a] += scale * v;
-        }
+    double kg[18]; /* s diag(k) G1, row-major 3x6 */
+    for (int a = 0; a < 6; a++) {
+        kg[a] = scale * k[0] * G1[a];
+        kg[6 + a] = scale * k[1] * G1[6 + a];
+        kg[12 + a] = scale * k[2] * G1[12 + a];
+    }
+    for (int c = 0; c < 6; c++) {
+        /* column-major: element (row, col) at col * n + row */
+        double *col = A + (6 * bj + (size_t)c) * n + 6 * bi;
+        for (int a = 0; a < 6; a++)
+            col[a] += kg[a] * G2[c] + kg[6 + a] * G2[6 + c] + kg[12 + a] * G2[12 + c];
+    }
 }
 
 /* Add one mount's local diagonal property (stiffness or damping) to A. */
+/* A diagonal block G^T diag(k) G is symmetric: one triangle computed, the other copied. */
+static void add_diag_block(double *A, size_t n, size_t b, const double G[18], const double k[3],
+                           double scale)
+{
+    double kg[18];
+    for (int a = 0; a < 6; a++) {
+        kg[a] = scale * k[0] * G[a];
+        kg[6 + a] = scale * k[1] * G[6 + a];
+        kg[12 + a] = scale * k[2] * G[12 + a];
+    }
+    double *D = A + 6 * b * n + 6 * b;
+    for (size_t c = 0; c < 6; c++)
+        for (size_t a = c; a < 6; a++) {
+            double v = kg[a] * G[c] + kg[6 + a] * G[6 + c] + kg[12 + a] * G[12 + c];
+            D[c * n + a] += v;
+            if (a != c)
+                D[a * n + c] += v;
+        }
+}
+
 static void add_mount(double *A, size_t n, const vo_mount *m, const double Gb[18],
                       const double Gt[18], const double k[3], double scale)
 {
-    add_block(A, n, m->body, m->body, Gb, Gb, k, scale);
+    add_diag_block(A, n, m->body, Gb, k, scale);
     if (m->to == VO_GROUND)
         return;
     add_block(A, n, m->body, m->to, Gb, Gt, k, scale);
     add_block(A, n, m->to, m->body, Gt, Gb, k, scale);
-    add_block(A, n, m->to, m->to, Gt, Gt, k, scale);
+    add_diag_block(A, n, m->to, Gt, k, scale);
 }
 
 /* Rounding in the block products can differ in the last bit between (i, j) and (j, i);
@@ -167,10 +221,12 @@ vibopt_status vibopt_system_run(vibopt_system *s, const vibopt_problem *p)
     memset(s->K, 0, n * n * sizeof(double));
     memset(s->C, 0, n * n * sizeof(double));
     memset(s->Kh, 0, n * n * sizeof(double));
+    if (!s->maps || s->maps->nmounts != p->nmounts)
+        return VIBOPT_EARG;
     for (size_t i = 0; i < p->nmounts; i++) {
         const vo_mount *m = &p->mounts[i];
-        double Gb[18], Gt[18];
-        vo_mount_map(p, m, Gb, Gt, NULL);
+        double *Gb = s->maps->G + 36 * i, *Gt = Gb + 18;
+        vo_mount_map(p, m, Gb, Gt, s->maps->T + 9 * i);
         add_mount(s->K, n, m, Gb, Gt, m->k, 1.0);
         if (m->c[0] != 0 || m->c[1] != 0 || m->c[2] != 0)
             add_mount(s->C, n, m, Gb, Gt, m->c, 1.0);
@@ -191,10 +247,8 @@ static void rmat(const double r[3], double R[9])
     R[6] = r[1];  R[7] = -r[0]; R[8] = 0;
 }
 
-void vo_mount_global_k(const vo_mount *m, double Kp[9])
+static void global_k(const vo_mount *m, const double T[9], double Kp[9])
 {
-    double T[9];
-    vo_rotation(m->orient, T);
     for (int a = 0; a < 3; a++)
         for (int b = 0; b < 3; b++)
             Kp[a * 3 + b] = T[a * 3 + 0] * m->k[0] * T[b * 3 + 0] +
@@ -202,19 +256,31 @@ void vo_mount_global_k(const vo_mount *m, double Kp[9])
                             T[a * 3 + 2] * m->k[2] * T[b * 3 + 2];
 }
 
+void vo_mount_global_k(const vo_mount *m, double Kp[9])
+{
+    double T[9];
+    vo_rotation(m->orient, T);
+    global_k(m, T, Kp);
+}
+
 /* sum_p K_p R(p - c) = A - Ktt R(c) is linear in c: the 9 equations vec(Ktt R(c)) = vec(A)
  * (R is linear in its argument; README 'How vibopt computes'). Column j of D is
  * vec(Ktt R(e_j)). */
-void vo_cos_system(const vibopt_problem *p, size_t body, double D[27], double rhs[9])
+void vo_cos_system_maps(const vibopt_problem *p, const vibopt_system *s, size_t body,
+                        double D[27], double rhs[9])
 {
     double Ktt[9] = {0};
+    int cached = s && s->maps && s->maps->nmounts == p->nmounts;
     memset(rhs, 0, 9 * sizeof(double));
     for (size_t i = 0; i < p->nmounts; i++) {
         const vo_mount *m = &p->mounts[i];
         if (m->body != body && m->to != body)
             continue;
         double Kp[9], R[9];
-        vo_mount_global_k(m, Kp);
+        if (cached)
+            global_k(m, s->maps->T + 9 * i, Kp);
+        else
+            vo_mount_global_k(m, Kp);
         rmat(m->pos, R);
         for (int a = 0; a < 9; a++)
             Ktt[a] += Kp[a];
@@ -232,6 +298,11 @@ void vo_cos_system(const vibopt_problem *p, size_t body, double D[27], double rh
                 D[(a * 3 + b) * 3 + j] = Ktt[a * 3] * R[b] + Ktt[a * 3 + 1] * R[3 + b] +
                                          Ktt[a * 3 + 2] * R[6 + b];
     }
+}
+
+void vo_cos_system(const vibopt_problem *p, size_t body, double D[27], double rhs[9])
+{
+    vo_cos_system_maps(p, NULL, body, D, rhs);
 }
 
 /* Solved in the least-squares sense with an SVD (dgelsd), robust to a poorly conditioned

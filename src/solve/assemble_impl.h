@@ -3,6 +3,20 @@
 #define VO_ASSEMBLE_IMPL_H
 
 #include "model/problem_impl.h"
+#include "vibopt/assemble.h"
+
+/* The mounts' kinematics of the design a system was last assembled from: each analysis of
+ * that design reads them instead of rebuilding them (vibopt_system_run fills them). */
+struct vibopt_system_maps {
+    size_t nmounts;
+    double *G; /* 36 per mount: Gb then Gt, as vo_mount_map */
+    double *T; /* 9 per mount: the local axes, as vo_mount_map */
+};
+
+/* Local deflection [u v w] of mount i of p for the DOF vector q, through s's maps when s
+ * was assembled from p (same mount count; otherwise built here as vo_mount_local does). */
+void vo_system_mount_local(const vibopt_system *s, const vibopt_problem *p, size_t i,
+                           const double *q, double out[3]);
 
 /* Mount m's local-deflection map: d_local = Gb q_body + Gt q_to, with Gb, Gt 3x6
  * row-major (Gt already carries the minus sign; zero when m goes to ground).
@@ -24,5 +38,9 @@ void vo_mount_global_k(const vo_mount *m, double Kp[9]);
 
 /* The 9x3 least-squares system D c = rhs (row-major) of body's centre of stiffness. */
 void vo_cos_system(const vibopt_problem *p, size_t body, double D[27], double rhs[9]);
+
+/* vo_cos_system through the mount axes of s when s (may be NULL) was assembled from p. */
+void vo_cos_system_maps(const vibopt_problem *p, const vibopt_system *s, size_t body,
+                        double D[27], double rhs[9]);
 
 #endif

@@ -21,6 +21,7 @@ struct vibopt_modal {
     double *svdwork;
     lapack_int lsvdwork;
     lapack_int *jpvt;
+    size_t *lfirst, *llast; /* L's envelope: row i from column lfirst[i], column i to row llast[i] */
     vibopt_modes res;
     char errmsg[VO_ERRMSG_MAX];
 };
@@ -78,6 +79,23 @@ vibopt_modal *vibopt_modal_create(const vibopt_system *s)
     memcpy(w->L, s->M, n * n * sizeof(double));
     if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', w->ln, w->L, w->ln) != 0)
         goto fail; /* M not positive definite: the parser rejects such inertia */
+    /* M is block diagonal (m I and J per body), so L is mostly zeros: the substitutions of
+     * the small path skip them (exactly: only zero products are left out) */
+    w->lfirst = malloc((n ? n : 1) * sizeof(size_t));
+    w->llast = malloc((n ? n : 1) * sizeof(size_t));
+    if (!w->lfirst || !w->llast)
+        goto fail;
+    for (size_t i = 0; i < n; i++) {
+        w->lfirst[i] = i;
+        w->llast[i] = i;
+    }
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = j + 1; i < n; i++)
+            if (w->L[j * n + i] != 0) {
+                if (j < w->lfirst[i])
+                    w->lfirst[i] = j;
+                w->llast[j] = i;
+            }
     return w;
 fail:
     vibopt_modal_free(w);
@@ -96,6 +114,8 @@ void vibopt_modal_free(vibopt_modal *w)
     free(w->svd);
     free(w->svdwork);
     free(w->jpvt);
+    free(w->lfirst);
+    free(w->llast);
     free(w->res.omega2);
     free(w->res.freq_hz);
     free(w->res.phi);
@@ -118,14 +138,14 @@ static int run_small(vibopt_modal *w, const vibopt_system *s)
     for (size_t c = 0; c < n; c++)    /* Y = L^-1 K */
         for (size_t i = 0; i < n; i++) {
             double v = K[c * n + i];
-            for (size_t k = 0; k < i; k++)
+            for (size_t k = w->lfirst[i]; k < i; k++)
                 v -= L[k * n + i] * Y[c * n + k];
             Y[c * n + i] = v / L[i * n + i];
         }
     for (size_t c = 0; c < n; c++)    /* A = L^-1 Y^T = L^-1 K L^-T (K symmetric) */
         for (size_t i = 0; i < n; i++) {
             double v = Y[i * n + c];
-            for (size_t k = 0; k < i; k++)
+            for (size_t k = w->lfirst[i]; k < i; k++)
                 v -= L[k * n + i] * A[c * n + k];
             A[c * n + i] = v / L[i * n + i];
         }
@@ -134,7 +154,7 @@ static int run_small(vibopt_modal *w, const vibopt_system *s)
     for (size_t c = 0; c < n; c++)    /* phi = L^-T Y: back substitution */
         for (size_t i = n; i-- > 0;) {
             double v = A[c * n + i];
-            for (size_t k = i + 1; k < n; k++)
+            for (size_t k = i + 1; k <= w->llast[i]; k++)
                 v -= L[i * n + k] * phi[c * n + k];
             phi[c * n + i] = v / L[i * n + i];
         }
@@ -252,13 +272,13 @@ static void compute_ked(vibopt_modal *w, const vibopt_system *s)
     vibopt_modes *r = &w->res;
     /* Mphi = M phi; M is block-diagonal (one 6x6 block per body), so n^2 * 6, not n^3 */
     for (size_t c = 0; c < n; c++)
-        for (size_t i = 0; i < n; i++) {
-            size_t b0 = i - i % 6;
-            double acc = 0;
-            for (size_t k = b0; k < b0 + 6 && k < n; k++)
-                acc += s->M[k * n + i] * r->phi[c * n + k];
-            w->Mphi[c * n + i] = acc;
-        }
+        for (size_t b0 = 0; b0 < n; b0 += 6)
+            for (size_t i = b0; i < b0 + 6; i++) {
+                double acc = 0;
+                for (size_t k = b0; k < b0 + 6; k++)
+                    acc += s->M[k * n + i] * r->phi[c * n + k];
+                w->Mphi[c * n + i] = acc;
+            }
     for (size_t c = 0; c < n; c++) {
         double tot = 0;
         for (size_t k = 0; k < n; k++)

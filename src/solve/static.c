@@ -204,7 +204,7 @@ vibopt_status vibopt_static_run(vibopt_static *w, const vibopt_problem *p,
             body_result(p, b, c->q, &c->bodies[b]);
         for (size_t m = 0; m < p->nmounts; m++) {
             vibopt_static_mount *r = &c->mounts[m];
-            vo_mount_local(p, &p->mounts[m], c->q, r->deflection);
+            vo_system_mount_local(s, p, m, c->q, r->deflection);
             r->has_travel = p->mounts[m].has_travel;
             for (int k = 0; k < 3; k++) {
                 int has;
