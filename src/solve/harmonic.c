@@ -8,6 +8,7 @@
 #include "vibopt/harmonic.h"
 #include "solve/assemble_impl.h"
 #include "solve/harmonic_impl.h"
+#include "solve/harmonic_modal.h"
 
 
 struct vibopt_harmonic {
@@ -26,6 +27,7 @@ struct vibopt_harmonic {
     double *grid;           /* scratch grid for the fast path */
     size_t gridcap;
     double *nat;            /* n natural frequencies, Hz */
+    vo_hmodal *hm;          /* above SMALL_N: modal superposition (solve/harmonic_modal.c) */
     vibopt_harmonic_result *res;
     char errmsg[VO_ERRMSG_MAX];
 };
@@ -117,6 +119,8 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
         w->lwork = (size_t)q + 1;
         ok = ok && (w->work = malloc(w->lwork * sizeof(double))) != NULL;
     }
+    if (ok && n >= VO_HMODAL_MIN_DOFS && w->nh)
+        ok = (w->hm = vo_hmodal_create(n)) != NULL;
     if (!ok) {
         vibopt_harmonic_free(w);
         return NULL;
@@ -128,6 +132,7 @@ void vibopt_harmonic_free(vibopt_harmonic *w)
 {
     if (!w)
         return;
+    vo_hmodal_free(w->hm);
     free(w->G);
     free(w->T);
     free(w->Kc);
@@ -251,6 +256,11 @@ static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
     for (size_t i = 0; i < w->nmt; i++)
         vo_mount_map(p, &p->mounts[i], w->G + 36 * i, w->G + 36 * i + 18, w->T + 9 * i);
     load_pattern(w, p, &p->harmonics[idx]);
+    if (w->hm) { /* a sweep too short to repay the eigendecomposition stays direct */
+        const vo_harmonic *h = &p->harmonics[idx];
+        vo_hmodal_new_sweep(w->hm, h->points >= VO_HMODAL_MIN_POINTS ? w->F0 : NULL,
+                            2 * VO_PI * h->range[0], 2 * VO_PI * h->range[1]);
+    }
     if (!nat_hz)
         return natural_frequencies(w, s);
     memcpy(w->nat, nat_hz, w->n * sizeof(double));
@@ -542,6 +552,11 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
 {
     size_t n = w->n;
     double om = 2 * VO_PI * f, om2 = om * om, anorm_up = 0;
+    /* The one dispatch: a large system with frequency-independent matrices by complex modal
+     * superposition (n^2 per point), which hands back the points and designs it cannot take
+     * (README, "How vibopt computes") */
+    if (w->hm && vo_hmodal_point(w->hm, s, om, scale, w->X))
+        return VIBOPT_OK;
     for (size_t j = 0; j < n; j++) {
         double col = 0;
         for (size_t i = j * n; i < j * n + n; i++) {

@@ -145,6 +145,10 @@ int main(int argc, char **argv)
     if (getenv("VIBOPT_BENCH_EVALS"))   /* N objective evaluations only, for callgrind */
         return bench_objective_count(argc > 1 ? argv[1] : "",
                                      (size_t)strtoul(getenv("VIBOPT_BENCH_EVALS"), NULL, 10));
+    if (getenv("VIBOPT_BENCH_SWEEP")) {   /* the chain-100 sweep only */
+        bench_sweep();
+        return 0;
+    }
     if (getenv("VIBOPT_BENCH_CHAIN")) {   /* one generated chain only, for a profiler */
         bench_sizes(argc > 1 ? argv[1] : "");
         return 0;
@@ -170,6 +174,7 @@ int main(int argc, char **argv)
     if (argc > 1 && strcmp(src, argv[1]) == 0)
         for (size_t i = 0; i < sizeof file_cases / sizeof file_cases[0]; i++)
             file_cases[i](argv[1]);
+    bench_sweep();
     vibopt_system_free(c.s);
     vibopt_problem_free(c.p);
     return 0;

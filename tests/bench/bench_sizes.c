@@ -227,7 +227,7 @@ static void sz_add(sz_buf *b, const char *fmt, ...)
  * ground), with the weight case, a 10 g 10 ms half-sine base shock analysed over 100 ms (the
  * default window, 5 periods of the lowest mode, is ~10 s for 100 bodies), a 100-point unbalance
  * sweep on the top body and a design moving the top body's two mount pairs along x. */
-static void sz_chain_text(sz_buf *b, size_t nb, size_t max_evaluations)
+static void sz_chain_text(sz_buf *b, size_t nb, size_t max_evaluations, size_t points)
 {
     static const double px[4] = {-0.32, 0.28, -0.32, 0.28}, py[4] = {-0.2, -0.2, 0.2, 0.2};
     sz_add(b, "vibopt: 1\nname: chain-%zu\nbodies:\n", nb);
@@ -249,8 +249,8 @@ static void sz_chain_text(sz_buf *b, size_t nb, size_t max_evaluations)
               "shocks:\n  - {name: bump, pulse: half-sine, peak: 10 g, duration: 10 ms, "
               "direction: z, input: base, t_end: 100 ms}\n"
               "harmonics:\n  - {name: unbalance, body: b%zu, unbalance: 0.002 kg*m, "
-              "direction: z, range: [2 Hz, 60 Hz], points: 100}\n",
-           nb - 1);
+              "direction: z, range: [2 Hz, 60 Hz], points: %zu}\n",
+           nb - 1, points);
     sz_add(b, "design:\n  variables:\n"
               "    - {name: front-x, mounts: [m%zu-1, m%zu-3], param: position.x, min: 0.2, "
               "max: 0.45}\n"
@@ -278,7 +278,7 @@ static void sz_in_child(const char *label, const char *path, size_t nb, int no_f
             st = vibopt_problem_load(p, path);
         } else {
             sz_buf b = {NULL, 0, 0};
-            sz_chain_text(&b, nb, nb >= 100 ? 40 : 400);
+            sz_chain_text(&b, nb, nb >= 100 ? 40 : 400, 100);
             st = b.s ? vibopt_problem_load_string(p, b.s, b.len, "chain.problem")
                      : VIBOPT_ENOMEM;
             free(b.s);
@@ -301,6 +301,51 @@ static void sz_in_child(const char *label, const char *path, size_t nb, int no_f
     if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
         printf("%-10s failed (%s %d)\n", label, WIFSIGNALED(status) ? "signal" : "status",
                WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status));
+}
+
+/* Wall time of one sweep of the nb-body chain's harmonic with `points` points. */
+static double sz_sweep_seconds(size_t nb, size_t points)
+{
+    sz_buf b = {NULL, 0, 0};
+    sz_chain_text(&b, nb, 40, points);
+    vibopt_problem *p = vibopt_problem_create();
+    double t = -1;
+    if (p && b.s && vibopt_problem_load_string(p, b.s, b.len, "chain.problem") == VIBOPT_OK) {
+        vibopt_system *s = vibopt_system_create(p);
+        vibopt_harmonic *h = vibopt_harmonic_create(p);
+        if (s && h && vibopt_system_run(s, p) == VIBOPT_OK) {
+            double t0 = sz_now();
+            if (vibopt_harmonic_run(h, p, s, 0) == VIBOPT_OK)
+                t = sz_now() - t0;
+        }
+        vibopt_harmonic_free(h);
+        vibopt_system_free(s);
+    }
+    vibopt_problem_free(p);
+    free(b.s);
+    return t;
+}
+
+void bench_sweep_nb(size_t nb, size_t points);
+void bench_sweep_nb(size_t nb, size_t points)
+{
+    clock_t c0 = clock();
+    double t = sz_sweep_seconds(nb, points);
+    printf("chain-%zu, %zu points: %.3f s wall, %.3f s cpu\n", nb, points, t,
+           (double)(clock() - c0) / CLOCKS_PER_SEC);
+}
+
+void bench_sweep(void)
+{
+    /* below VO_HMODAL_MIN_POINTS the sweep stays direct: the 100-point figure is the
+     * direct path's (a 1000-point direct sweep would take about ten times as long) */
+    printf("\nharmonic sweep of chain-100 (600 DOFs):");
+    fflush(stdout);
+    double td = sz_sweep_seconds(100, 100);
+    printf(" direct, 100 points: %.2f s (%.1f ms per point);", td, 1e3 * td / 100);
+    fflush(stdout);
+    double tm = sz_sweep_seconds(100, 1000);
+    printf(" modal superposition, 1000 points: %.2f s (target < 5 s)\n", tm);
 }
 
 void bench_sizes(const char *problem_path)

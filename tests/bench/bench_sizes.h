@@ -9,4 +9,8 @@
  * process that ran the row. */
 void bench_sizes(const char *problem_path);
 
+/* bench_sweep: wall time of the 100-body chain's harmonic sweep, 100 points on the direct
+ * path and 1000 points by complex modal superposition. */
+void bench_sweep(void);
+
 #endif
