@@ -10,6 +10,8 @@
 #include <cmocka.h>
 #include <lapacke.h>
 #include "vibopt/harmonic.h"
+#include "vibopt/objective.h"
+#include "solve/harmonic_impl.h"
 #include "solve/harmonic_modal.h"
 #include "solve/assemble_impl.h"
 #include "fixture.h"
@@ -200,12 +202,63 @@ static void modal_path_should_refuse_what_it_cannot_represent(void **state)
     vibopt_problem_free(p);
 }
 
+/* The transmissibility and isolation terms of one harmonic from one sweep: the same bits as
+ * the two separate sweeps (each objective below runs only one of them). */
+static void one_sweep_should_give_both_terms_bitwise(void **state)
+{
+    (void)state;
+    vibopt_problem *p = fx_engine(1);
+    fx_var(p, "x", VO_PARAM_POS_X, 0.1, 0.3, 1, (size_t)0, 1.0);
+    fx_term(p, VIBOPT_TERM_ISOLATION, 1);
+    fx_term(p, VIBOPT_TERM_TRANSMISSIBILITY, 1);
+    vibopt_objective *both = vibopt_objective_create(p);
+    p->design.terms[VIBOPT_TERM_ISOLATION].enabled = 0;
+    vibopt_objective *tr = vibopt_objective_create(p);
+    p->design.terms[VIBOPT_TERM_ISOLATION].enabled = 1;
+    p->design.terms[VIBOPT_TERM_TRANSMISSIBILITY].enabled = 0;
+    vibopt_objective *iso = vibopt_objective_create(p);
+    assert_non_null(both);
+    assert_non_null(tr);
+    assert_non_null(iso);
+    for (int k = 0; k < 5; k++) {
+        double x = 0.12 + 0.0385 * k;
+        assert_int_equal(vibopt_objective_run(both, &x), VIBOPT_OK);
+        assert_int_equal(vibopt_objective_run(tr, &x), VIBOPT_OK);
+        assert_int_equal(vibopt_objective_run(iso, &x), VIBOPT_OK);
+        const vibopt_objective_result *rb = vibopt_objective_get(both);
+        assert_true(rb->terms[VIBOPT_TERM_TRANSMISSIBILITY] ==
+                    vibopt_objective_get(tr)->terms[VIBOPT_TERM_TRANSMISSIBILITY]);
+        assert_true(rb->transmissibility_hz == vibopt_objective_get(tr)->transmissibility_hz);
+        assert_true(rb->terms[VIBOPT_TERM_ISOLATION] ==
+                    vibopt_objective_get(iso)->terms[VIBOPT_TERM_ISOLATION]);
+    }
+    vibopt_objective_free(both);
+    vibopt_objective_free(tr);
+    vibopt_objective_free(iso);
+    /* and the harmonic module's combined sweep, per-mount peaks included */
+    p->design.terms[VIBOPT_TERM_TRANSMISSIBILITY].enabled = 1;
+    vibopt_system *s = assemble(p);
+    vibopt_harmonic *w = vibopt_harmonic_create(p);
+    double pk1, hz1, rms1, pk2, hz2, rms2, peak1[12], peak2[12];
+    assert_int_equal(vo_harmonic_both_nat(w, p, s, 0, NULL, &pk1, &hz1, &rms1, peak1),
+                     VIBOPT_OK);
+    assert_int_equal(vo_harmonic_peak_transmissibility_nat(w, p, s, 0, NULL, &pk2, &hz2),
+                     VIBOPT_OK);
+    assert_int_equal(vo_harmonic_ground_forces_nat(w, p, s, 0, NULL, &rms2, peak2), VIBOPT_OK);
+    assert_true(pk1 == pk2 && hz1 == hz2 && rms1 == rms2 && pk1 > 0);
+    assert_memory_equal(peak1, peak2, sizeof peak1);
+    vibopt_harmonic_free(w);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(modal_sweep_should_equal_direct_solve_on_chains),
         cmocka_unit_test(harmonic_run_should_use_the_modal_path_exactly),
         cmocka_unit_test(modal_path_should_refuse_what_it_cannot_represent),
+        cmocka_unit_test(one_sweep_should_give_both_terms_bitwise),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -122,6 +122,13 @@ vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
                                              : NULL;
     if (!o->modal || !o->stat || ((o->need_shock || o->need_harm) && !o->responses))
         goto fail;
+    /* transmissibility first, then the ground forces of the same harmonic: one sweep */
+    size_t th = p->design.terms[VIBOPT_TERM_TRANSMISSIBILITY].harmonic;
+    for (size_t h = 0; o->need_harm && p->design.terms[VIBOPT_TERM_TRANSMISSIBILITY].enabled &&
+                       h < p->nharmonics; h++)
+        if ((th == VO_NONE || th == h) &&
+            (h == o->iso_harm || vo_constraints_use_harmonic(&p->design, h)))
+            vo_resp_share_sweep(o->responses, h);
     isolation_reference(o);
     o->res.g = o->g;
     o->res.ng = o->ng;

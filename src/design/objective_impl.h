@@ -19,6 +19,10 @@ typedef struct vo_responses vo_responses;
 vo_responses *vo_resp_create(const vibopt_problem *p, int need_shock, int need_harm);
 void vo_resp_free(vo_responses *d);
 
+/* vo_resp_share_sweep: harmonic i's transmissibility and ground forces are both needed for
+ * each design, transmissibility first: one sweep gives both (the second call reads it). */
+void vo_resp_share_sweep(vo_responses *d, size_t i);
+
 /* vo_resp_new_design: the design changed (the next shock call re-plans its modes). */
 void vo_resp_new_design(vo_responses *d);
 

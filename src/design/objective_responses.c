@@ -1,6 +1,7 @@
 /* design/objective_responses.c: the shock and harmonic quantities the objective needs, planned once. */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 #include "design/objective_impl.h"
 #include "vibopt/shock.h"
 #include "vibopt/harmonic.h"
@@ -10,6 +11,12 @@ struct vo_responses {
     vibopt_shock *shock;
     unsigned long design, planned_design; /* the shock plan is made once per design */
     vibopt_harmonic *harm;
+    /* harmonics whose transmissibility and ground forces are both needed: one sweep gives
+     * both, the ground forces kept for the design it was made for */
+    size_t nh, nm;
+    int *share;
+    unsigned long *swept;    /* the design the kept ground forces belong to (0: none) */
+    double *rms, *peak;      /* nh and 3 nm per harmonic */
     char errmsg[VO_ERRMSG_MAX];
 };
 
@@ -23,6 +30,15 @@ vo_responses *vo_resp_create(const vibopt_problem *p, int need_shock, int need_h
         goto fail;
     if (need_harm && !(d->harm = vibopt_harmonic_create(p)))
         goto fail;
+    d->nh = p->nharmonics;
+    d->nm = p->nmounts;
+    size_t nh = d->nh ? d->nh : 1;
+    d->share = calloc(nh, sizeof *d->share);
+    d->swept = calloc(nh, sizeof *d->swept);
+    d->rms = calloc(nh, sizeof *d->rms);
+    d->peak = calloc(nh * 3 * (d->nm ? d->nm : 1), sizeof *d->peak);
+    if (!d->share || !d->swept || !d->rms || !d->peak)
+        goto fail;
     return d;
 fail:
     vo_resp_free(d);
@@ -35,6 +51,10 @@ void vo_resp_free(vo_responses *d)
         return;
     vibopt_shock_free(d->shock);
     vibopt_harmonic_free(d->harm);
+    free(d->share);
+    free(d->swept);
+    free(d->rms);
+    free(d->peak);
     free(d);
 }
 
@@ -73,6 +93,12 @@ vibopt_status vo_resp_shock(vo_responses *d, const vibopt_problem *view, const v
     return VIBOPT_OK;
 }
 
+void vo_resp_share_sweep(vo_responses *d, size_t i)
+{
+    if (d && i < d->nh)
+        d->share[i] = 1;
+}
+
 /* --- transmissibility: the harmonic module's peak-only sweep ------------------------- */
 
 /* The natural frequencies on the grid are the modal module's (same K and M), and only the
@@ -87,8 +113,18 @@ vibopt_status vo_resp_transmissibility(vo_responses *d, const vibopt_problem *vi
         return VO_ERR(d, VIBOPT_EARG, "harmonic workspace not planned");
     const double *nat = (modes && modes->n == s->n) ? modes->freq_hz : NULL;
     double pk = 0, hz = 0;
-    vibopt_status st =
-        vo_harmonic_peak_transmissibility_nat(d->harm, view, s, i, nat, &pk, &hz);
+    vibopt_status st;
+    if (i < d->nh && d->share[i]) {
+        d->swept[i] = 0;
+        st = vo_harmonic_both_nat(d->harm, view, s, i, nat, &pk, &hz, &d->rms[i],
+                                  d->peak + 3 * d->nm * i);
+        if (st == VIBOPT_OK)
+            d->swept[i] = d->design;
+        if (st == VIBOPT_OK && pk < 0) /* as the peak-only sweep's "no applied force" */
+            st = VIBOPT_EINPUT;
+    } else {
+        st = vo_harmonic_peak_transmissibility_nat(d->harm, view, s, i, nat, &pk, &hz);
+    }
     if (st == VIBOPT_EINPUT) /* a pure moment applies no force: no transmissibility */
         return VIBOPT_OK;
     if (st != VIBOPT_OK)
@@ -110,7 +146,14 @@ vibopt_status vo_resp_ground_forces(vo_responses *d, const vibopt_problem *view,
         return VO_ERR(d, VIBOPT_EARG, "harmonic workspace not planned");
     const double *nat = (modes && modes->n == s->n) ? modes->freq_hz : NULL;
     double r = 0;
-    vibopt_status st = vo_harmonic_ground_forces_nat(d->harm, view, s, i, nat, &r, peak);
+    vibopt_status st = VIBOPT_OK;
+    if (i < d->nh && d->share[i] && d->swept[i] == d->design) { /* swept with the peak */
+        r = d->rms[i];
+        if (peak)
+            memcpy(peak, d->peak + 3 * d->nm * i, 3 * d->nm * sizeof *peak);
+    } else {
+        st = vo_harmonic_ground_forces_nat(d->harm, view, s, i, nat, &r, peak);
+    }
     if (st != VIBOPT_OK)
         return VO_ERR(d, st, "%s", vibopt_harmonic_errmsg(d->harm));
     if (!isfinite(r))

@@ -804,3 +804,29 @@ vibopt_status vo_harmonic_ground_forces_nat(vibopt_harmonic *w, const vibopt_pro
         *rms = np ? sqrt(sum / (double)np) : 0;
     return VIBOPT_OK;
 }
+
+vibopt_status vo_harmonic_both_nat(vibopt_harmonic *w, const vibopt_problem *p,
+                                   const vibopt_system *s, size_t idx, const double *nat_hz,
+                                   double *tr_peak, double *tr_hz, double *rms, double *peak)
+{
+    vibopt_status st = prepare(w, p, s, idx, nat_hz);
+    if (st != VIBOPT_OK)
+        return st;
+    const vo_harmonic *h = &p->harmonics[idx];
+    size_t nnat = 0, np = build_grid(w, h, w->grid, &nnat, NULL);
+    double best = -1, fbest = NAN, sum = 0;
+    memset(peak, 0, 3 * w->nmt * sizeof *peak);
+    for (size_t i = 0; i < np; i++) {
+        double f = w->grid[i], scale, applied;
+        load_scale(h, f, &scale, &applied);
+        if ((st = solve_point(w, p, s, f, scale)) != VIBOPT_OK)
+            return st;
+        if (applied > 0)
+            upd(ground_force(w, p, f, NULL, 0, applied) / applied, f, &best, &fbest);
+        sum += ground_force_squares(w, p, f, peak);
+    }
+    *tr_peak = best;
+    *tr_hz = fbest;
+    *rms = np ? sqrt(sum / (double)np) : 0;
+    return VIBOPT_OK;
+}

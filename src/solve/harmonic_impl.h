@@ -38,4 +38,13 @@ vibopt_status vo_harmonic_ground_forces_nat(vibopt_harmonic *w, const vibopt_pro
                                             const vibopt_system *s, size_t idx,
                                             const double *nat_hz, double *rms, double *peak);
 
+/* vo_harmonic_both_nat: one sweep of case idx giving what
+ * vo_harmonic_peak_transmissibility_nat and vo_harmonic_ground_forces_nat give (bitwise the
+ * same numbers: the same points solved the same way), for an objective that needs both:
+ * *tr_peak -1 when no point applies a force (else the peak, at *tr_hz), *rms, and peak
+ * (3 nmounts, required). Allocates nothing. */
+vibopt_status vo_harmonic_both_nat(vibopt_harmonic *w, const vibopt_problem *p,
+                                   const vibopt_system *s, size_t idx, const double *nat_hz,
+                                   double *tr_peak, double *tr_hz, double *rms, double *peak);
+
 #endif

@@ -326,15 +326,6 @@ static double sz_sweep_seconds(size_t nb, size_t points)
     return t;
 }
 
-void bench_sweep_nb(size_t nb, size_t points);
-void bench_sweep_nb(size_t nb, size_t points)
-{
-    clock_t c0 = clock();
-    double t = sz_sweep_seconds(nb, points);
-    printf("chain-%zu, %zu points: %.3f s wall, %.3f s cpu\n", nb, points, t,
-           (double)(clock() - c0) / CLOCKS_PER_SEC);
-}
-
 void bench_sweep(void)
 {
     /* below VO_HMODAL_MIN_POINTS the sweep stays direct: the 100-point figure is the
