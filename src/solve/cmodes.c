@@ -4,6 +4,7 @@
 #include <string.h>
 #include <lapacke.h>
 #include "solve/cmodes.h"
+#include "solve/chol.h"
 #include "model/problem_impl.h"
 
 /* Smallest reciprocal condition number (1-norm, zgecon) of the eigenvector matrix V for
@@ -83,10 +84,40 @@ void vo_cmodes_free(vo_cmodes *cm)
     free(cm);
 }
 
+/* X := L^-1 S L^-T for one or two bodies by two substitutions (Y = L^-1 S, X = L^-1 Y^T),
+ * as the modal solve does: dsygst's call overhead is most of its cost at this size. */
+static void congruence_small(const vo_cmodes *cm, double *X, const double *S)
+{
+    size_t n = cm->n;
+    const double *L = cm->L;
+    double *Y = cm->VR; /* free until the eigen-solve */
+    for (size_t c = 0; c < n; c++)
+        for (size_t i = 0; i < n; i++) {
+            double v = S[c * n + i];
+            for (size_t k = 0; k < i; k++)
+                v -= L[k * n + i] * Y[c * n + k];
+            Y[c * n + i] = v / L[i * n + i];
+        }
+    for (size_t c = 0; c < n; c++)
+        for (size_t i = 0; i < n; i++) {
+            double v = Y[i * n + c];
+            for (size_t k = 0; k < i; k++)
+                v -= L[k * n + i] * X[c * n + k];
+            X[c * n + i] = v / L[i * n + i];
+        }
+    for (size_t j = 0; j < n; j++) /* exactly symmetric, as the dsygst path's mirror */
+        for (size_t i = j + 1; i < n; i++)
+            X[i * n + j] = X[j * n + i] = 0.5 * (X[i * n + j] + X[j * n + i]);
+}
+
 /* X := L^-1 X L^-T (dsygst fills the lower triangle only; mirror it). */
 static vibopt_status congruence(vo_cmodes *cm, double *X, const double *src)
 {
     size_t n = cm->n;
+    if (n <= VO_CHOL_SMALL) {
+        congruence_small(cm, X, src);
+        return VIBOPT_OK;
+    }
     memcpy(X, src, n * n * sizeof(double));
     lapack_int ln = (lapack_int)n;
     if (LAPACKE_dsygst_work(LAPACK_COL_MAJOR, 1, 'L', ln, X, ln, cm->L, ln) != 0)
@@ -113,7 +144,7 @@ static vibopt_status factor_inputs(vo_cmodes *cm, const double *M, const double 
     }
     /* K must be positive definite: a singular K leaves a rigid-body mode free */
     memcpy(cm->A, K, n * n * sizeof(double));
-    if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', ln, cm->A, ln) != 0)
+    if (vo_chol_factor(n, cm->A) != 0) /* by hand up to 12 DOFs (solve/chol.c) */
         return vo_set_error(msg, VIBOPT_ESINGULAR,
                             "stiffness matrix is singular (an unrestrained DOF)");
     if (congruence(cm, cm->Kt, K) != VIBOPT_OK || congruence(cm, cm->Ct, C) != VIBOPT_OK)

@@ -112,7 +112,10 @@ int bench_objective_count(const char *problem_path, size_t count)
     if (!p)
         return 1;
     bench_strip b;
+    int shock = getenv("VIBOPT_BENCH_WITH_SHOCK") != NULL; /* the engine's shock term kept */
     bench_strip_shock(p, &b);
+    if (shock)
+        bench_restore(p, &b);
     vibopt_objective *o = vibopt_objective_create(p);
     double *x = calloc(p->design.nvars ? p->design.nvars : 1, sizeof *x), sum = 0;
     for (size_t n = 0; o && x && n < count; n++) {
@@ -120,10 +123,12 @@ int bench_objective_count(const char *problem_path, size_t count)
         vibopt_objective_run(o, x);
         sum += vibopt_objective_get(o)->objective;
     }
-    printf("%zu modal + static evaluations, sum of objectives %.17g\n", count, sum);
+    printf("%zu %s evaluations, sum of objectives %.17g\n", count,
+           shock ? "modal + static + shock" : "modal + static", sum);
     free(x);
     vibopt_objective_free(o);
-    bench_restore(p, &b);
+    if (!shock)
+        bench_restore(p, &b);
     vibopt_problem_free(p);
     return 0;
 }

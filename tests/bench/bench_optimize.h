@@ -11,7 +11,8 @@
 void bench_optimize(const char *problem_path);
 
 /* bench_objective_count: exactly count modal + static objective evaluations of
- * problem_path's design (shock term and constraints off), for an instruction counter
+ * problem_path's design (shock term and constraints off; kept with VIBOPT_BENCH_WITH_SHOCK set), for an
+ * instruction counter
  * (VIBOPT_BENCH_EVALS=N ./build/bench FILE under valgrind --tool=callgrind); prints the sum
  * of the objectives (a check that the work was done). Returns 0 on success. */
 int bench_objective_count(const char *problem_path, size_t count);
