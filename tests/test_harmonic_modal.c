@@ -23,7 +23,7 @@ static vibopt_problem *chain(size_t nb, double eta, double damping)
     static const double px[4] = {-0.32, 0.28, -0.32, 0.28}, py[4] = {-0.2, -0.2, 0.2, 0.2};
     vibopt_problem *p = fx_problem(nb, 4 * nb);
     for (size_t i = 0; i < nb; i++) {
-        char name[32];
+        char name[64];
         snprintf(name, sizeof name, "b%zu", i);
         fx_body(p, i, name, 40 + 3.1 * (double)i, 0.01 * (double)i, 0, 0.5 * (double)i,
                 1.2 + 0.07 * (double)i, 2.1, 2.6 - 0.05 * (double)i);
