@@ -170,6 +170,13 @@ vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
     vo_static_set_warm(o->stat, 1);
     if (o->op)
         vo_resp_set_operating(o->responses, o->view, vo_operating_q(o->op));
+    /* transmissibility first, then the ground forces of the same harmonic: one sweep */
+    size_t th = p->design.terms[VIBOPT_TERM_TRANSMISSIBILITY].harmonic;
+    for (size_t h = 0; o->need_harm && p->design.terms[VIBOPT_TERM_TRANSMISSIBILITY].enabled &&
+                       h < p->nharmonics; h++)
+        if ((th == VO_NONE || th == h) &&
+            (h == o->iso_harm || vo_constraints_use_harmonic(&p->design, h)))
+            vo_resp_share_sweep(o->responses, h);
     isolation_reference(o);
     o->res.g = o->g;
     o->res.ng = o->ng;
@@ -390,7 +397,7 @@ static void modal_static_terms(vibopt_objective *o, const vibopt_modes *m)
     double *t = o->res.terms;
     const vo_term *dec = &d->terms[VIBOPT_TERM_DECOUPLING];
     t[VIBOPT_TERM_DECOUPLING] = vo_term_decoupling(m, dec->dofs, dec->ndofs);
-    t[VIBOPT_TERM_CENTER_OF_STIFFNESS] = vo_term_center_of_stiffness(o->lin);
+    t[VIBOPT_TERM_CENTER_OF_STIFFNESS] = vo_term_center_of_stiffness(o->lin, o->sys);
     t[VIBOPT_TERM_FREQUENCY_PLACEMENT] = vo_term_frequency_placement(m, o->bands, o->nbands);
     size_t load = d->terms[VIBOPT_TERM_TILT].load;
     t[VIBOPT_TERM_TILT] = (o->need_static && load < o->p->nloads)

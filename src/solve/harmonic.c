@@ -8,6 +8,7 @@
 #include "vibopt/harmonic.h"
 #include "solve/assemble_impl.h"
 #include "solve/harmonic_impl.h"
+#include "solve/harmonic_modal.h"
 
 
 struct vibopt_harmonic {
@@ -32,6 +33,8 @@ struct vibopt_harmonic {
     double *Kd, *Khd;       /* dynamic: K and Kh with the frequency-independent dynamic axes
                              * at k ratio (1 + i eta) (NULL otherwise) */
     double dyn_anorm;       /* ||Z||_1 of the last dynamic point, formed before factoring */
+    vo_hmodal *hm;          /* above SMALL_N: modal superposition (solve/harmonic_modal.c) */
+    double pt_scale;        /* the current grid point's factor on P (no crank torque) */
     vibopt_harmonic_result *res;
     char errmsg[VO_ERRMSG_MAX];
 };
@@ -135,6 +138,8 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
         w->lwork = (size_t)q + 1;
         ok = ok && (w->work = malloc(w->lwork * sizeof(double))) != NULL;
     }
+    if (ok && n >= VO_HMODAL_MIN_DOFS && w->nh)
+        ok = (w->hm = vo_hmodal_create(n)) != NULL;
     if (!ok) {
         vibopt_harmonic_free(w);
         return NULL;
@@ -146,6 +151,7 @@ void vibopt_harmonic_free(vibopt_harmonic *w)
 {
     if (!w)
         return;
+    vo_hmodal_free(w->hm);
     free(w->G);
     free(w->T);
     free(w->Kc);
@@ -303,6 +309,7 @@ static void point_load(vibopt_harmonic *w, const vo_harmonic *h, double f, doubl
 {
     double scale, t;
     vo_harmonic_excitation(h, f, n, &scale, &t, applied);
+    w->pt_scale = scale;
     if (!h->ncrank) {   /* F0 = scale P exactly, as before crank torques existed */
         for (size_t i = 0; i < w->n; i++)
             w->F0[i] = scale * w->P[i];
@@ -328,6 +335,14 @@ static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
     load_pattern(w, p, &p->harmonics[idx]);
     if (w->dynamic)
         dynamic_base(w, p, s);
+    if (w->hm) { /* a sweep too short to repay the eigendecomposition stays direct, and so
+                  * does one whose load is not one fixed pattern (a crank torque over speed) or
+                  * whose rates depend on frequency */
+        const vo_harmonic *h = &p->harmonics[idx];
+        int fixed = h->points >= VO_HMODAL_MIN_POINTS && !h->ncrank && !w->dynamic;
+        vo_hmodal_new_sweep(w->hm, fixed ? w->P : NULL, 2 * VO_PI * h->range[0],
+                            2 * VO_PI * h->range[1]);
+    }
     if (!nat_hz)
         return natural_frequencies(w, s);
     memcpy(w->nat, nat_hz, w->n * sizeof(double));
@@ -706,6 +721,11 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
 {
     size_t n = w->n;
     double om = 2 * VO_PI * f, om2 = om * om, anorm_up = 0;
+    /* The one dispatch: a large system with frequency-independent matrices by complex modal
+     * superposition (n^2 per point) of the sweep's pattern P times this point's factor, which
+     * hands back the points and designs it cannot take (README, "How vibopt computes") */
+    if (w->hm && vo_hmodal_point(w->hm, s, om, scale * w->pt_scale, w->X))
+        return VIBOPT_OK;
     const double *K = w->dynamic ? w->Kd : s->K, *Kh = w->dynamic ? w->Khd : s->Kh;
     for (size_t j = 0; j < n; j++) {
         double col = 0;
@@ -957,5 +977,31 @@ vibopt_status vo_harmonic_ground_forces_nat(vibopt_harmonic *w, const vibopt_pro
     }
     if (rms)
         *rms = np ? sqrt(sum / (double)np) : 0;
+    return VIBOPT_OK;
+}
+
+vibopt_status vo_harmonic_both_nat(vibopt_harmonic *w, const vibopt_problem *p,
+                                   const vibopt_system *s, size_t idx, const double *nat_hz,
+                                   double *tr_peak, double *tr_hz, double *rms, double *peak)
+{
+    vibopt_status st = prepare(w, p, s, idx, nat_hz);
+    if (st != VIBOPT_OK)
+        return st;
+    const vo_harmonic *h = &p->harmonics[idx];
+    size_t nnat = 0, np = vo_harmonic_grid(h, w->nat, w->n, w->grid, w->gridn, &nnat, NULL);
+    double best = -1, fbest = NAN, sum = 0;
+    memset(peak, 0, 3 * w->nmt * sizeof *peak);
+    for (size_t i = 0; i < np; i++) {
+        double f = w->grid[i], applied;
+        point_load(w, h, f, w->gridn[i], &applied);
+        if ((st = solve_point(w, p, s, f, 1.0)) != VIBOPT_OK)
+            return st;
+        if (applied > 0)
+            upd(ground_force(w, p, f, NULL, 0, applied) / applied, f, &best, &fbest);
+        sum += ground_force_squares(w, p, f, peak);
+    }
+    *tr_peak = best;
+    *tr_hz = fbest;
+    *rms = np ? sqrt(sum / (double)np) : 0;
     return VIBOPT_OK;
 }

@@ -335,6 +335,22 @@ static int all_constant(const vibopt_problem *p)
     return 1;
 }
 
+/* 1 when every axis' storage ratio is 1 at every frequency (ratio 1 written, whatever the
+ * loss): K'(f) = K, so the static-rate modes are the answer, to the last bit. */
+static int storage_is_static(const vibopt_problem *p)
+{
+    for (size_t i = 0; i < p->nmounts; i++)
+        for (int a = 0; a < 3; a++) {
+            const vo_dyn *x = &p->mounts[i].dyn[a];
+            if (x->kind == VO_DYN_HYDRO || (x->kind == VO_DYN_CONST && x->ratio != 1))
+                return 0;
+            for (size_t k = 0; x->kind == VO_DYN_TABLE && k < x->nrows; k++)
+                if (x->rows[3 * k + 1] != 1)
+                    return 0;
+        }
+    return 1;
+}
+
 /* Every mode's fixed point; column r of d->Y gets its reduced vector (the previous mode's
  * solve when the two share a frequency: one basis for a degenerate pair, not two), then
  * phi = L^-T Y in one triangular solve, as the modal module does. */
@@ -375,7 +391,9 @@ vibopt_status vo_modal_dyn_run(vo_modal_dyn *d, vibopt_modal *w, const vibopt_pr
     vibopt_modes *res = vo_modal_result(w);
     memcpy(res->static_rate_hz, res->freq_hz, n * sizeof(double));
     TRY(plan_design(d, p, s));
-    if (all_constant(p)) {
+    if (storage_is_static(p)) {
+        ; /* the modes just solved are the storage-rate modes */
+    } else if (all_constant(p)) {
         /* frequency-independent rates: one problem holds every mode */
         assemble_at(d, p, s, 0);
         if ((st = vo_modal_run_fast(w, d->sys)) != VIBOPT_OK)

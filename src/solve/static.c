@@ -10,6 +10,7 @@
 #include "solve/internal.h"
 #include "solve/newton.h"
 #include "solve/static_impl.h"
+#include "solve/chol.h"
 
 /* Farthest centre of rotation reported, in units of the body's RMS mount distance. */
 #define VO_CENTER_OF_ROTATION_MAX 1000.0
@@ -200,28 +201,26 @@ static void body_result(const vibopt_problem *p, size_t b, const double *q,
 static vibopt_status factor_checked(vibopt_static *w, const vibopt_problem *p, const double *K)
 {
     size_t n = w->n;
-    lapack_int ln = (lapack_int)n;
     memcpy(w->Kf, K, n * n * sizeof(double));
     w->rcond = 0;
-    if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', ln, w->Kf, ln) != 0)
+    /* solve/chol.c: by hand for one or two bodies (LAPACK's overhead dominates there) */
+    if (vo_chol_factor(n, w->Kf) != 0)
         return singular_error(w, p, K);
-    double anorm = LAPACKE_dlansy_work(LAPACK_COL_MAJOR, '1', 'L', ln, K, ln, w->cwork);
-    if (LAPACKE_dpocon_work(LAPACK_COL_MAJOR, 'L', ln, w->Kf, ln, anorm, &w->rcond, w->cwork,
-                            w->iwork) != 0 ||
+    if (vo_chol_rcond(n, K, w->Kf, &w->rcond, w->cwork, w->iwork) != 0 ||
         !(w->rcond >= VO_STATIC_RCOND_MIN))
         return singular_error(w, p, K);
     return VIBOPT_OK;
 }
 
 /* Bodies and mounts of a solved case: the laws' forces and slopes at the deflection. */
-static void case_result(const vibopt_problem *p, vibopt_static_case *c)
+static void case_result(const vibopt_problem *p, const vibopt_system *s, vibopt_static_case *c)
 {
     for (size_t b = 0; b < p->nbodies; b++)
         body_result(p, b, c->q, &c->bodies[b]);
     for (size_t m = 0; m < p->nmounts; m++) {
         vibopt_static_mount *r = &c->mounts[m];
         const vo_mount *mt = &p->mounts[m];
-        vo_mount_local(p, mt, c->q, r->deflection);
+        vo_system_mount_local(s, p, m, c->q, r->deflection); /* s's maps: same geometry */
         r->has_travel = mt->has_travel;
         for (int k = 0; k < 3; k++) {
             int has;
@@ -245,7 +244,6 @@ static int any_nonlinear(const vibopt_problem *p)
 static vibopt_status run_linear(vibopt_static *w, const vibopt_problem *p, const vibopt_system *s)
 {
     size_t n = w->n;
-    lapack_int ln = (lapack_int)n;
     vibopt_status st = factor_checked(w, p, s->K);
     if (st != VIBOPT_OK || w->ncases == 0)
         return st;
@@ -253,21 +251,21 @@ static vibopt_status run_linear(vibopt_static *w, const vibopt_problem *p, const
         vo_static_load_vector(p, &p->loads[i], w->cases[i].f);
         memcpy(w->rhs + i * n, w->cases[i].f, n * sizeof(double));
     }
-    if (LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'L', ln, (lapack_int)w->ncases, w->Kf, ln, w->rhs,
-                            ln) != 0)
+    if (vo_chol_solve(n, w->ncases, w->Kf, w->rhs) != 0)
         return VO_ERR(w, VIBOPT_ENUMERIC, "static solve failed");
     for (size_t i = 0; i < w->ncases; i++) {
         vibopt_static_case *c = &w->cases[i];
         memcpy(c->q, w->rhs + i * n, n * sizeof(double));
         c->iterations = 0;
-        case_result(p, c);
+        case_result(p, s, c);
     }
     return VIBOPT_OK;
 }
 
 /* Nonlinear mounts: K at zero deflection is checked as the linear path checks it (the free
  * DOFs of a singular one are named), then each case is Newton's equilibrium. */
-static vibopt_status run_nonlinear(vibopt_static *w, const vibopt_problem *p)
+static vibopt_status run_nonlinear(vibopt_static *w, const vibopt_problem *p,
+                                   const vibopt_system *s)
 {
     size_t n = w->n;
     memset(w->rhs, 0, n * sizeof(double));
@@ -286,7 +284,7 @@ static vibopt_status run_nonlinear(vibopt_static *w, const vibopt_problem *p)
         if (st != VIBOPT_OK)
             return VO_ERR(w, st, "load case '%s': %s", p->loads[i].name, msg);
         w->have_q[i] = 1;
-        case_result(p, c);
+        case_result(p, s, c);
     }
     return VIBOPT_OK;
 }
@@ -297,7 +295,7 @@ vibopt_status vibopt_static_run(vibopt_static *w, const vibopt_problem *p,
     if (w->n != s->n || w->n != 6 * p->nbodies || w->ncases != p->nloads ||
         w->nmounts != p->nmounts)
         return VO_ERR(w, VIBOPT_EARG, "static workspace does not match the problem");
-    return any_nonlinear(p) ? run_nonlinear(w, p) : run_linear(w, p, s);
+    return any_nonlinear(p) ? run_nonlinear(w, p, s) : run_linear(w, p, s);
 }
 
 const vibopt_static_case *vibopt_static_get(const vibopt_static *w, size_t i)
