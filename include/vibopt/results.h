@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include "vibopt/analysis.h"
 #include "vibopt/optimize.h"
+#include "vibopt/robust.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -18,6 +19,8 @@ typedef struct vibopt_run {
     const vibopt_analysis *initial;     /* analysis of problem when optimised, else NULL */
     const vibopt_optimize_result *opt;  /* optimiser result, NULL if none */
     int feasible;
+    const vibopt_robustness *robustness; /* tolerance Monte Carlo of final_design, NULL
+                                          * without tolerances: (README 'Robust design') */
 } vibopt_run;
 
 /* vibopt_results_fprint: results.json of run (README, "results.json"; all values SI) to out

@@ -5,6 +5,7 @@
 #include "design/objective_impl.h"
 #include "solve/modal_impl.h"
 #include "solve/assemble_impl.h"
+#include "model/tolerance.h"
 
 
 #define DEG (VO_PI / 180.0)
@@ -123,6 +124,9 @@ vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
     if (!o->modal || !o->stat || ((o->need_shock || o->need_harm) && !o->responses))
         goto fail;
     isolation_reference(o);
+    if (p->robust.present && p->tol.present && p->design.present &&
+        !(o->robust = vo_robust_obj_create(o)))
+        goto fail;
     o->res.g = o->g;
     o->res.ng = o->ng;
     o->res.checks = o->checks;
@@ -137,6 +141,7 @@ void vibopt_objective_free(vibopt_objective *o)
 {
     if (!o)
         return;
+    vo_robust_obj_free(o->robust);
     vo_resp_free(o->responses);
     vibopt_static_free(o->stat);
     vibopt_modal_free(o->modal);
@@ -198,6 +203,8 @@ void vo_objective_apply(vibopt_objective *o, const double *x)
                 }
             }
         }
+    if (o->perturb) /* a tolerance sample: production scatter on top of the design */
+        vo_tol_perturb_mounts(mt, o->nm, o->perturb);
 }
 
 static void penalise(vibopt_objective *o, vibopt_status st)
@@ -359,6 +366,10 @@ vibopt_status vibopt_objective_run(vibopt_objective *o, const double *x)
     }
     modal_static_terms(o, m);
     finish_result(o);
+    if (o->robust && (st = vo_robust_obj_eval(o->robust, o, x ? x : o->x0)) != VIBOPT_OK) {
+        penalise(o, st);
+        return st;
+    }
     return VIBOPT_OK;
 }
 
@@ -504,7 +515,8 @@ vibopt_status vibopt_objective_gradient(vibopt_objective *o, const double *x, co
     vibopt_status st2 = vibopt_objective_run(o, x);
     if (st != VIBOPT_OK || st2 != VIBOPT_OK)
         return st != VIBOPT_OK ? st : st2;
-    frequency_rows(o, x, free, dg);
+    if (!o->robust) /* the eigenvalue sensitivity is the nominal design's, not the sample's */
+        frequency_rows(o, x, free, dg);
     vo_objective_apply(o, x);
     return VIBOPT_OK;
 }

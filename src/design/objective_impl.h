@@ -80,8 +80,24 @@ struct vibopt_objective {
     vibopt_check *checks;
     vibopt_objective_result res;
     size_t nevals;              /* evaluations since creation (gradients count theirs) */
+    /* robust design (design/robust_obj.c) */
+    const double *perturb;      /* a tolerance sample point applied after the variables
+                                 * (model/tolerance.h), NULL = none */
+    struct vo_robust_obj *robust; /* with robust: the sample every run also evaluates; its
+                                 * statistics replace objective, g and checks (owned) */
     char errmsg[VO_ERRMSG_MAX];
 };
+
+/* Robust objective (design/robust_obj.c): the sample's objectives for nominal objective o,
+ * planned once; NULL when out of memory or a sample cannot be assembled. */
+struct vo_robust_obj *vo_robust_obj_create(const vibopt_objective *o);
+void vo_robust_obj_free(struct vo_robust_obj *r);
+
+/* vo_robust_obj_eval: evaluate design x on every sample point (the objective o just
+ * evaluated x nominally) and replace o's objective with the robust one (mean, mean + K sd or
+ * worst over the sample), each g with mean + z sd, each check's value with mean + z sd
+ * (max) or mean - z sd (min). A failing sample fails the evaluation (message in o). */
+vibopt_status vo_robust_obj_eval(struct vo_robust_obj *r, vibopt_objective *o, const double *x);
 
 /* Apply x (length nvars) to o->view: mounts = base, then positions, orientations and
  * direct stiffnesses, then stiffness.scale factors. */

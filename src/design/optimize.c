@@ -1,13 +1,13 @@
 /* design/optimize.c: multistart NLopt runs over a problem's design variables. */
 #include <ctype.h>
 #include <math.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include "design/optimize_impl.h"
 #include "design/check_text.h"
+#include "core/qmc.h"
 
 #define DEFAULT_MAXEVAL 20000
 #define MIN_RUN_EVALS 50
@@ -285,41 +285,15 @@ vibopt_status vibopt_optimize_set_max_time(vibopt_optimizer *h, double seconds)
 
 /* --- multistart ------------------------------------------------------------------------ */
 
-static const unsigned halton_primes[] = {2,  3,  5,  7,  11, 13, 17, 19, 23, 29, 31,
-                                         37, 41, 43, 47, 53, 59, 61, 67, 71, 73, 79};
-#define NPRIMES (sizeof halton_primes / sizeof *halton_primes)
-
-static double radical_inverse(size_t i, unsigned b)
+/* The next multistart point of q (core/qmc.h: Sobol over the free variables, rotated by
+ * the seed) scaled into the bounds; fixed variables keep x0. */
+static void start_point(const vibopt_optimizer *h, vo_qmc *q, const double *x0, double *u,
+                        double *x)
 {
-    double f = 1, r = 0;
-    for (; i; i /= b) {
-        f /= b;
-        r += f * (double)(i % b);
-    }
-    return r;
-}
-
-static uint64_t splitmix64(uint64_t *s)
-{
-    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
-
-/* Start k (1-based) of the Halton sequence over the free variables, scrambled by a
- * Cranley-Patterson shift per dimension drawn from the seed; fixed variables keep x0. */
-static void halton_point(const vibopt_optimizer *h, size_t k, const double *x0, double *x)
-{
-    uint64_t s = (uint64_t)h->opt.seed;
     memcpy(x, x0, h->nv * sizeof(double));
-    for (size_t d = 0; d < h->nfree; d++) {
-        double shift = (double)(splitmix64(&s) >> 11) * 0x1.0p-53;
-        double u = radical_inverse(k, halton_primes[d % NPRIMES]) + shift;
-        if (u >= 1)
-            u -= 1;
-        x[h->map[d]] = h->lb[d] + u * (h->ub[d] - h->lb[d]);
-    }
+    vo_qmc_next(q, u);
+    for (size_t d = 0; d < h->nfree; d++)
+        x[h->map[d]] = h->lb[d] + u[d] * (h->ub[d] - h->lb[d]);
 }
 
 void vo_opt_stage_fill(vibopt_opt_stage *s, const vibopt_objective_result *r)
@@ -371,14 +345,24 @@ static vibopt_status multistart(vibopt_optimizer *h, const double *x0)
     plan_budget(h);
     vibopt_status st = vo_opt_local_run(h, x0);
     double *xs = h->df; /* scratch: a run reads its start before its first evaluation */
+    int want = o->starts && h->nfree;
+    vo_qmc *q = want ? vo_qmc_create(h->nfree, o->seed, 0) : NULL;
+    double *u = want ? malloc(h->nfree * sizeof *u) : NULL;
+    if (want && (!q || !u)) {
+        vo_qmc_free(q);
+        free(u);
+        return VO_ERR(h, VIBOPT_ENOMEM, "out of memory planning the start points");
+    }
     for (size_t k = 1; st == VIBOPT_OK && k <= o->starts && !h->stop && h->nfree; k++) {
         if (vo_opt_evals(h) >= h->budget)
             break;
         if (h->max_time > 0 && vo_opt_now() - h->t_start > h->max_time)
             break;
-        halton_point(h, k, x0, xs);
+        start_point(h, q, x0, u, xs);
         st = vo_opt_local_run(h, xs);
     }
+    vo_qmc_free(q);
+    free(u);
     return st;
 }
 

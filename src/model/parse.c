@@ -12,7 +12,7 @@
 static const char *const top_keys[] = {"vibopt", "name",      "units",  "gravity",
                                        "bodies", "mounts",    "loads",  "shocks",
                                        "harmonics", "engine", "design", "study",
-                                       NULL};
+                                       "tolerances", "robust", NULL};
 
 /* ---- units, version, name ---------------------------------------------------------------- */
 
@@ -564,6 +564,7 @@ vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
         VO_TRY(vo_parse_study(c, n ? n : k));
         vo_ppop(c, m);
     }
+    VO_TRY(vo_parse_robust(c, root));
     return VIBOPT_OK;
 }
 

@@ -164,6 +164,10 @@ vibopt_status vo_parse_design(vo_pctx *c, struct fy_node *n);
 /* The CSV of a `pulse: table` shock (model/parse_table.c; README 'Shock tables'). */
 vibopt_status vo_parse_shock_table(vo_pctx *c, struct fy_node *file_node, vo_shock *s);
 
+/* vo_parse_robust: the top-level `tolerances:` and `robust:` (model/parse_robust.c; README
+ * 'Robust design'); fills the robust defaults whether or not the blocks are present. */
+vibopt_status vo_parse_robust(vo_pctx *c, struct fy_node *root);
+
 /* vo_parse_root: read every top-level key of the document (model/parse.c). */
 vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root);
 

@@ -198,8 +198,8 @@ typedef struct vo_constraint {
 typedef struct vo_optimizer {
     char algorithm[64];   /* "auto" or an NLopt name */
     size_t max_evaluations; /* total over all starts */
-    size_t starts;        /* Halton start points besides the design as written */
-    unsigned long seed;   /* scrambles the Halton sequence */
+    size_t starts;        /* quasi-random start points besides the design as written */
+    unsigned long seed;   /* rotates the start points' Sobol sequence (core/qmc.h) */
     double xtol_rel, ftol_rel; /* NLopt stopping tolerances of each local run */
     double max_time;      /* s, 0 = none */
     vo_loc loc;           /* the optimizer: value (for algorithm errors) */
@@ -242,6 +242,34 @@ typedef struct vo_study_def {
 /* vo_study_def_free: releases def and all it owns; NULL allowed. */
 void vo_study_def_free(vo_study_def *def);
 
+/* tolerances: (README 'Robust design'): the production scatter of the model's parameters.
+ * Each value is 3 sigma of a normal law, or the half-width of a uniform one; 0 = exact. */
+typedef struct vo_tolerances {
+    int present;          /* 1: the file has tolerances: (an analysis then runs the sample) */
+    int uniform;          /* distribution: 0 normal, 1 uniform */
+    double stiffness;     /* fraction of every mount axis rate, independently */
+    double position;      /* m, every mount coordinate */
+    double orientation;   /* rad, every mount angle */
+    double mass;          /* fraction of every body's mass */
+    double inertia;       /* fraction: scales every body's inertia tensor */
+    double cog;           /* m, every COG coordinate */
+    vo_loc loc;           /* the tolerances: value */
+} vo_tolerances;
+
+/* The robust objective's form (robust.objective). */
+typedef enum vo_robust_form { VO_ROBUST_MEAN, VO_ROBUST_MEAN_SD, VO_ROBUST_WORST } vo_robust_form;
+
+/* robust: (README 'Robust design'): the sample and what the optimiser makes of it. */
+typedef struct vo_robust {
+    int present;          /* 1: the file has robust: (needs tolerances:) */
+    size_t samples;       /* quasi-random sample size, >= 2 (default 64) */
+    unsigned long seed;   /* fixes the sample (default 1) */
+    vo_robust_form form;  /* objective: mean | mean + K sd | worst (default mean + 2 sd) */
+    double k;             /* K of mean + K sd */
+    double yield;         /* in (0, 1): constraints hold at mean + z sd, z = Phi^-1(yield) */
+    vo_loc loc;           /* the robust: value */
+} vo_robust;
+
 /* The whole problem (README 'File, frame and names'). */
 struct vibopt_problem {
     char *file;           /* path as given */
@@ -262,6 +290,9 @@ struct vibopt_problem {
     int is_view;          /* 1: only mounts is owned (see vo_problem_view) */
     size_t nwarnings;     /* plausibility warnings of the reader (model/plausible.c) */
     char **warnings;      /* "FILE:LINE:COLUMN: key: text", owned */
+    /* robust design (helper "robust"; plain values, copied with the struct) */
+    vo_tolerances tol;    /* tol.present 0 when absent */
+    vo_robust robust;     /* robust.present 0 when absent; defaults filled when tol is given */
     char errmsg[VO_ERRMSG_MAX]; /* the last failure's message (vibopt_errmsg) */
 };
 

@@ -195,6 +195,8 @@ static void run_json(vo_json *j, const vibopt_run *run)
         design_block(j, run->problem, run->initial);
         vo_json_object_end(j);
     }
+    if (run->robustness)
+        vo_results_robust_json(j, run->robustness);
     vo_json_object_end(j);
 }
 

@@ -9,6 +9,7 @@
 #include "vibopt/shock.h"
 #include "vibopt/harmonic.h"
 #include "vibopt/optimize.h"
+#include "vibopt/robust.h"
 
 /* One element of the "shock" array for shock shock_index (after vibopt_shock_run):
  * {"name", "csv", "t_end", "mounts": [{"name", "peak_deflection", "time_of_peak",
@@ -32,5 +33,12 @@ void vo_results_harmonic_json(vo_json *j, const vibopt_problem *p, const vibopt_
  * when a catalogue was used. All values SI. */
 void vo_results_optimize_json(vo_json *j, const vibopt_problem *p,
                               const vibopt_optimize_result *r);
+
+/* vo_results_robust_json: "robustness": {samples, seed, distribution, sequence, parameters,
+ * metrics: [{name, mean, sd, min, max, p01, p99, limit and bound when constrained}],
+ * constraints: [{name, yield, and after a robust optimisation yield_fresh,
+ * deterministic_yield, deterministic_yield_fresh}], optimization (robust optimisation
+ * only)} (output/results_robust.c). */
+void vo_results_robust_json(vo_json *j, const vibopt_robustness *r);
 
 #endif

@@ -11,6 +11,7 @@
 #include "core/fileio.h"
 #include "output/csv.h"
 #include "output/results.h"
+#include "design/robust.h"
 
 struct vibopt_pipeline {
     const vibopt_problem *p;
@@ -19,6 +20,9 @@ struct vibopt_pipeline {
     vibopt_optimizer *volatile running;   /* the optimisation under way, for stop requests */
     vibopt_analysis *a[2];                /* the design as given (when optimised), the final */
     int analysed[2];                      /* a[i] ended well: its warnings count */
+    vibopt_robustness *robust;            /* tolerance Monte Carlo of the final design */
+    vibopt_problem *det_p;                /* robust optimisation: the file without robust: */
+    vibopt_optimizer *det_opt;            /* and its (deterministic) optimisation */
     vibopt_run run;
     int have_run;
     char dir[VO_PATH_MAX];
@@ -90,6 +94,12 @@ static void reset(vibopt_pipeline *h)
         h->a[i] = NULL;
         h->analysed[i] = 0;
     }
+    vibopt_robustness_free(h->robust);
+    h->robust = NULL;
+    vibopt_optimize_free(h->det_opt);
+    h->det_opt = NULL;
+    vibopt_problem_free(h->det_p);
+    h->det_p = NULL;
     memset(&h->run, 0, sizeof h->run);
     h->have_run = 0;
     h->dir[0] = '\0';
@@ -151,6 +161,50 @@ static vibopt_status analyse(vibopt_pipeline *h, int i, const vibopt_problem *q)
     return VIBOPT_OK;
 }
 
+/* The deterministic optimum of a robust file: the same file optimised without robust:
+ * (its yields are shown beside the robust optimum's); NULL in *det when it found none. */
+static vibopt_status deterministic(vibopt_pipeline *h, const vibopt_problem **det, int *feasible)
+{
+    *det = NULL;
+    *feasible = 0;
+    if (!(h->det_p = vo_robust_deterministic(h->p)) ||
+        !(h->det_opt = vibopt_optimize_create(h->det_p, NULL)))
+        return vo_set_error(h->errmsg, VIBOPT_ENOMEM, "out of memory");
+    h->running = h->det_opt;
+    vibopt_status st = vibopt_optimize_run(h->det_opt);
+    h->running = NULL;
+    if (st != VIBOPT_OK && st != VIBOPT_EINFEASIBLE)
+        return vo_set_error(h->errmsg, st, "deterministic optimisation: %s",
+                            vibopt_optimize_errmsg(h->det_opt));
+    *det = vibopt_optimize_design(h->det_opt);
+    *feasible = st == VIBOPT_OK;
+    return VIBOPT_OK;
+}
+
+/* With tolerances: the Monte Carlo of the final design fin; after a robust optimisation
+ * also the fresh sample and the deterministic optimum beside it. */
+static vibopt_status robustness(vibopt_pipeline *h, const vibopt_problem *fin, int optimised)
+{
+    char msg[VO_ERRMSG_MAX] = "";
+    if (!h->p->tol.present)
+        return VIBOPT_OK;
+    vibopt_status st = vo_robust_analyse(h->p, fin, NULL, &h->robust, msg);
+    if (st != VIBOPT_OK)
+        return vo_set_error(h->errmsg, st, "tolerances: %s", msg);
+    if (!optimised || !h->p->robust.present)
+        return VIBOPT_OK;
+    const vibopt_problem *det;
+    int det_ok;
+    if ((st = deterministic(h, &det, &det_ok)) != VIBOPT_OK)
+        return st;
+    if (h->det_opt && vibopt_optimize_get(h->det_opt)->interrupted)
+        det = NULL; /* an interrupted run is no optimum to compare with */
+    st = vo_robust_compare(h->p, fin, det, det_ok, NULL, h->robust, msg);
+    if (st != VIBOPT_OK)
+        return vo_set_error(h->errmsg, st, "robust: %s", msg);
+    return VIBOPT_OK;
+}
+
 /* Write everything into a staging directory and swap it in (the command's way). */
 static vibopt_status write_staged(vibopt_pipeline *h, char *err)
 {
@@ -208,10 +262,12 @@ vibopt_status vibopt_pipeline_run(vibopt_pipeline *h)
     vibopt_status st = optimised ? analyse(h, 0, h->p) : VIBOPT_OK;
     if (st == VIBOPT_OK)
         st = analyse(h, 1, fin);
+    if (st == VIBOPT_OK)
+        st = robustness(h, fin, optimised);
     if (st != VIBOPT_OK)
         return st;
     const vibopt_optimize_result *r = optimised ? vibopt_optimize_get(h->opt) : NULL;
-    vibopt_run run = {h->p, fin, h->a[1], h->a[0], r, r ? r->feasible : 1};
+    vibopt_run run = {h->p, fin, h->a[1], h->a[0], r, r ? r->feasible : 1, h->robust};
     h->run = run;
     h->have_run = 1;
     st = write_outputs(h);
