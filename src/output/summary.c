@@ -408,6 +408,10 @@ void vibopt_summary_fprint(const vibopt_run *run, FILE *out)
         fputc('\n', out);
         vibopt_optimize_summary(out, run->problem, (const vibopt_optimize_result *)run->opt);
     }
+    if (run->robustness) {
+        fputc('\n', out);
+        vo_summary_robust(out, p, run->robustness);
+    }
 }
 
 void vibopt_problem_describe(const vibopt_problem *p, FILE *out)

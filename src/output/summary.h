@@ -16,6 +16,12 @@ void vo_summary_shock(FILE *out, const vibopt_problem *p, const vibopt_shock *w,
 void vo_summary_harmonic(FILE *out, const vibopt_problem *p, const vibopt_harmonic *w,
                          size_t idx);
 
+/* vo_summary_robust: the tolerance Monte Carlo r of p's final design: every metric's mean,
+ * sd, 1st and 99th percentile (the modes' decoupling only when constrained), the yield
+ * table and, after a robust optimisation, the robust objectives (output/summary_robust.c). */
+struct vibopt_robustness;
+void vo_summary_robust(FILE *out, const vibopt_problem *p, const struct vibopt_robustness *r);
+
 /* vo_summary_decimals: how many decimals show quantity q in p's display unit to the
  * resolution of 10^-si_decimals SI units (lengths to 1e-6 m: 3 in mm, 6 in m); >= 0. */
 int vo_summary_decimals(const vibopt_problem *p, vo_quantity q, int si_decimals);

@@ -54,7 +54,7 @@ static void rep_init(vo_rep *r, const vibopt_run *run, const char *dir,
         r->nbands = VO_REP_MAXBANDS;
 }
 
-static void nav(vo_doc *d)
+static void nav(const vo_rep *r, vo_doc *d)
 {
     static const char *const ids[][2] = {
         {"problem", "Problem"}, {"design", "Design"}, {"modes", "Modes"},
@@ -64,6 +64,8 @@ static void nav(vo_doc *d)
     fputs("<nav>", d->html);
     for (size_t i = 0; i < sizeof ids / sizeof ids[0]; i++)
         fprintf(d->html, "<a href=\"#%s\">%s</a>", ids[i][0], ids[i][1]);
+    if (r->run->robustness)
+        fputs("<a href=\"#robustness\">Robustness</a>", d->html);
     fputs("</nav>\n", d->html);
 }
 
@@ -114,7 +116,7 @@ static void write_body(vo_rep *r, vo_doc *d)
     char title[256];
     snprintf(title, sizeof title, "vibopt report: %s", r->p[0]->name);
     vo_doc_begin(d, title);
-    nav(d);
+    nav(r, d);
     verdict(r, d);
     vo_rep_problem(r, d);
     vo_rep_design(r, d);
@@ -126,6 +128,7 @@ static void write_body(vo_rep *r, vo_doc *d)
     vo_rep_harmonic(r, d);
     vo_rep_objective(r, d);
     vo_rep_optimizer(r, d);
+    vo_rep_robust(r, d);
     vo_doc_heading(d, 1, "layout", "Layout: top and side views");
     vo_rep_plot(r, d, vo_plot_layout, 0, "plot-layout.svg",
                 "Mount positions, COG and centre of stiffness seen from above and from the "
