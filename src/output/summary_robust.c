@@ -82,5 +82,7 @@ void vo_summary_robust(FILE *out, const vibopt_problem *p, const vibopt_robustne
             fprintf(out, "; deterministic optimum %.6g%s", r->det_robust_objective,
                     r->det_feasible ? "" : " (infeasible)");
         fputc('\n', out);
+        fprintf(out, "  (the optimisation's objective and constraint values above are these "
+                     "robust ones; its terms are the nominal design's)\n");
     }
 }
