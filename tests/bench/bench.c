@@ -13,6 +13,7 @@
 #include "../fixture.h"
 #include "bench_optimize.h"
 #include "bench_sizes.h"
+#include "bench_robust.h"
 
 #define SAMPLES 301
 
@@ -103,7 +104,7 @@ static const bench_case cases[] = {
 };
 
 /* Benchmarks that load the problem file themselves (run only when it loaded). */
-static void (*const file_cases[])(const char *path) = {bench_optimize, bench_sizes};
+static void (*const file_cases[])(const char *path) = {bench_optimize, bench_robust, bench_sizes};
 
 static void run_case(bench_ctx *c, const bench_case *bc)
 {
