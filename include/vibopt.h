@@ -13,6 +13,7 @@
 #include "vibopt/objective.h"
 #include "vibopt/optimize.h"
 #include "vibopt/analysis.h"
+#include "vibopt/robust.h"
 #include "vibopt/results.h"
 #include "vibopt/summary.h"
 #include "vibopt/report.h"

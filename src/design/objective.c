@@ -6,6 +6,7 @@
 #include "solve/modal_impl.h"
 #include "solve/assemble_impl.h"
 #include "model/tolerance.h"
+#include "core/parallel.h"
 
 
 #define DEG (VO_PI / 180.0)
@@ -95,6 +96,27 @@ static void isolation_reference(vibopt_objective *o)
     o->iso_status = st;
 }
 
+/* With robust: a plain objective on each of the sample's problems, the mounts' scatter as
+ * its perturb hook, dividing the isolation term by the nominal design as written's. */
+static int robust_create(vibopt_objective *o)
+{
+    if (!(o->robust = vo_robust_obj_create(o->p, o->ng, o->nchecks)))
+        return 0;
+    size_t n = vo_robust_obj_n(o->robust);
+    if (!(o->samples = calloc(n, sizeof *o->samples)))
+        return 0;
+    for (size_t i = 0; i < n; i++) {
+        vibopt_objective *s = vibopt_objective_create(vo_robust_obj_problem(o->robust, i));
+        if (!(o->samples[i] = s))
+            return 0;
+        s->perturb = vo_robust_obj_point(o->robust, i);
+        s->iso_ref = o->iso_ref;
+        s->iso_status = o->iso_status;
+        memcpy(s->iso_msg, o->iso_msg, sizeof s->iso_msg);
+    }
+    return 1;
+}
+
 vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
 {
     vibopt_objective *o = calloc(1, sizeof *o);
@@ -124,8 +146,7 @@ vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
     if (!o->modal || !o->stat || ((o->need_shock || o->need_harm) && !o->responses))
         goto fail;
     isolation_reference(o);
-    if (p->robust.present && p->tol.present && p->design.present &&
-        !(o->robust = vo_robust_obj_create(o)))
+    if (p->robust.present && p->tol.present && p->design.present && !robust_create(o))
         goto fail;
     o->res.g = o->g;
     o->res.ng = o->ng;
@@ -141,6 +162,9 @@ void vibopt_objective_free(vibopt_objective *o)
 {
     if (!o)
         return;
+    for (size_t i = 0; o->samples && i < vo_robust_obj_n(o->robust); i++)
+        vibopt_objective_free(o->samples[i]);
+    free(o->samples);
     vo_robust_obj_free(o->robust);
     vo_resp_free(o->responses);
     vibopt_static_free(o->stat);
@@ -342,6 +366,41 @@ static void finish_result(vibopt_objective *o)
     r->status = VIBOPT_OK;
 }
 
+/* One sample point of the robust objective: design x on it, into its row. */
+typedef struct robust_ctx {
+    vibopt_objective *o;
+    const double *x;
+} robust_ctx;
+
+static vibopt_status robust_item(void *ctx, size_t i, int w, double *row, char *msg)
+{
+    const robust_ctx *c = ctx;
+    vibopt_objective *s = c->o->samples[i];
+    (void)w; /* each point has its own workspace: any worker may run it */
+    /* the catalogue stage swaps parts into the nominal base: the sample follows */
+    memcpy(s->base, c->o->base, s->nm * sizeof *s->base);
+    vibopt_status st = vibopt_objective_run(s, c->x);
+    if (st != VIBOPT_OK)
+        return vo_set_error(msg, st, "tolerance sample %zu: %s", i + 1, s->errmsg);
+    vo_robust_obj_row(c->o->robust, &s->res, row);
+    return VIBOPT_OK;
+}
+
+/* The robust objective (README 'Robust design'): x on the whole sample, whose statistics
+ * replace the nominal objective, g and checks. Serial inside one evaluation: the
+ * optimiser's parallel level is the multistart. */
+static vibopt_status robust_run(vibopt_objective *o, const double *x)
+{
+    char msg[VO_ERRMSG_MAX] = "";
+    robust_ctx c = {o, x};
+    vibopt_status st = vo_map(NULL, vo_robust_obj_n(o->robust), vo_robust_obj_width(o->robust),
+                              robust_item, &c, vo_robust_obj_rows(o->robust), msg);
+    if (st != VIBOPT_OK)
+        return vo_set_error(o->errmsg, st, "%s", msg);
+    vo_robust_obj_finish(o->robust, &o->p->robust, &o->res, o->g, o->checks);
+    return VIBOPT_OK;
+}
+
 vibopt_status vibopt_objective_run(vibopt_objective *o, const double *x)
 {
     vo_objective_apply(o, x ? x : o->x0);
@@ -366,7 +425,7 @@ vibopt_status vibopt_objective_run(vibopt_objective *o, const double *x)
     }
     modal_static_terms(o, m);
     finish_result(o);
-    if (o->robust && (st = vo_robust_obj_eval(o->robust, o, x ? x : o->x0)) != VIBOPT_OK) {
+    if (o->robust && (st = robust_run(o, x ? x : o->x0)) != VIBOPT_OK) {
         penalise(o, st);
         return st;
     }

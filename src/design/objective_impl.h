@@ -80,24 +80,33 @@ struct vibopt_objective {
     vibopt_check *checks;
     vibopt_objective_result res;
     size_t nevals;              /* evaluations since creation (gradients count theirs) */
-    /* robust design (design/robust_obj.c) */
+    /* robust design (README 'Robust design') */
     const double *perturb;      /* a tolerance sample point applied after the variables
                                  * (model/tolerance.h), NULL = none */
-    struct vo_robust_obj *robust; /* with robust: the sample every run also evaluates; its
-                                 * statistics replace objective, g and checks (owned) */
+    struct vo_robust_obj *robust; /* with robust: the sample's problems and rows (owned) */
+    struct vibopt_objective **samples; /* and a plain objective on each (owned) */
     char errmsg[VO_ERRMSG_MAX];
 };
 
-/* Robust objective (design/robust_obj.c): the sample's objectives for nominal objective o,
- * planned once; NULL when out of memory or a sample cannot be assembled. */
-struct vo_robust_obj *vo_robust_obj_create(const vibopt_objective *o);
-void vo_robust_obj_free(struct vo_robust_obj *r);
-
-/* vo_robust_obj_eval: evaluate design x on every sample point (the objective o just
- * evaluated x nominally) and replace o's objective with the robust one (mean, mean + K sd or
- * worst over the sample), each g with mean + z sd, each check's value with mean + z sd
- * (max) or mean - z sd (min). A failing sample fails the evaluation (message in o). */
-vibopt_status vo_robust_obj_eval(struct vo_robust_obj *r, vibopt_objective *o, const double *x);
+/* The robust objective's sample and statistics (design/robust_obj.c; the objective
+ * evaluates the sample). vo_robust_obj_create: robust.samples perturbed problems of p (bodies
+ * scattered; the mounts' scatter is each objective's perturb hook), rows for ng g values and
+ * nchecks checks; NULL when out of memory. */
+typedef struct vo_robust_obj vo_robust_obj;
+vo_robust_obj *vo_robust_obj_create(const vibopt_problem *p, size_t ng, size_t nchecks);
+void vo_robust_obj_free(vo_robust_obj *r);
+size_t vo_robust_obj_n(const vo_robust_obj *r);
+size_t vo_robust_obj_width(const vo_robust_obj *r);
+double *vo_robust_obj_rows(vo_robust_obj *r);   /* n x width, owned by r */
+const vibopt_problem *vo_robust_obj_problem(const vo_robust_obj *r, size_t i);
+const double *vo_robust_obj_point(const vo_robust_obj *r, size_t i);
+/* vo_robust_obj_row: one sample's evaluation into its row (width doubles). */
+void vo_robust_obj_row(const vo_robust_obj *r, const vibopt_objective_result *res, double *row);
+/* vo_robust_obj_finish: from the rows, the robust objective (mean, mean + K sd or worst over
+ * the sample) into res, each g as mean + z sd, each check's value as mean + z sd (max) or
+ * mean - z sd (min) with its satisfied flag; z = Phi^-1(robust.yield). */
+void vo_robust_obj_finish(const vo_robust_obj *r, const vo_robust *rb,
+                          vibopt_objective_result *res, double *g, vibopt_check *checks);
 
 /* Apply x (length nvars) to o->view: mounts = base, then positions, orientations and
  * direct stiffnesses, then stiffness.scale factors. */
