@@ -11,6 +11,7 @@
 #include "design/robust.h"
 #include "design/objective_impl.h"
 #include "model/tolerance.h"
+#include "solve/operating.h"
 
 /* Where each quantity sits in a sample's row. */
 typedef struct mc_layout {
@@ -66,8 +67,10 @@ static vibopt_status shock_row(const mc_ctx *c, vibopt_problem *sp, vibopt_objec
     vibopt_status st = resp && ratio ? VIBOPT_OK : VIBOPT_ENOMEM;
     if (st != VIBOPT_OK)
         vo_set_error(msg, st, "out of memory");
+    else if (o->op) /* travel on the total deflection, as the objective measures it */
+        vo_resp_set_operating(resp, vo_operating_deflection(o->op));
     for (size_t s = 0; st == VIBOPT_OK && s < c->L.nshocks; s++) {
-        st = vo_resp_shock(resp, o->view, o->sys, s, ratio, ratio + 3 * nm);
+        st = vo_resp_shock(resp, o->lin, o->sys, s, ratio, ratio + 3 * nm);
         if (st != VIBOPT_OK) {
             vo_set_error(msg, st, "shock %s: %s", c->q->shocks[s].name, vo_resp_errmsg(resp));
             break;
