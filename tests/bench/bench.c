@@ -15,6 +15,7 @@
 #include "bench_optimize.h"
 #include "bench_orders.h"
 #include "bench_sizes.h"
+#include "bench_robust.h"
 #include "bench_newton.h"
 
 #define SAMPLES 301
@@ -238,7 +239,7 @@ static const bench_case cases[] = {
 };
 
 /* Benchmarks that load the problem file themselves (run only when it loaded). */
-static void (*const file_cases[])(const char *path) = {bench_optimize, bench_sizes,
+static void (*const file_cases[])(const char *path) = {bench_optimize, bench_robust, bench_sizes,
                                                        bench_newton, bench_orders};
 
 static void run_case(bench_ctx *c, const bench_case *bc)
