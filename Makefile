@@ -36,7 +36,8 @@ REPORT_STAGES := report run study
 LIB_SRC  := $(foreach d,$(STAGES),$(wildcard src/$(d)/*.c))
 CORE_SRC := $(foreach d,$(filter-out $(REPORT_STAGES),$(STAGES)),$(wildcard src/$(d)/*.c))
 REP_SRC  := $(foreach d,$(filter $(REPORT_STAGES),$(STAGES)),$(wildcard src/$(d)/*.c))
-CLI_SRC  := $(wildcard src/cli/*.c)
+# src/cli/mpi.c is vibopt-mpi's alone (make mpi): the library and vibopt know no MPI
+CLI_SRC  := $(filter-out src/cli/mpi.c,$(wildcard src/cli/*.c))
 TEST_SRC := $(wildcard tests/test_*.c)
 BENCH_SRC:= $(wildcard tests/bench/*.c)
 # headers of the tests, bench and fuzz targets (the library's come from -MMD)
@@ -63,7 +64,7 @@ TESTS    := $(TEST_SRC:tests/%.c=$(B)/tests/%)
 ATESTS   := $(TEST_SRC:tests/%.c=$(B)/asan-tests/%)
 
 
-.PHONY: all libs demo check install uninstall clean deps bench fuzz _demo _check _bench tests
+.PHONY: all libs demo check install uninstall clean deps bench fuzz _demo _check _bench tests mpi
 .DEFAULT_GOAL := all
 
 all: vibopt libs
@@ -142,6 +143,23 @@ libvibopt-report.so.$(SOMAJOR) libvibopt-report.so: $(SO_REP)
 
 vibopt: $(CLI_OBJ) $(STATIC_LIBS)
 	$(CC) $(OPT) $(LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC_LIBS) $(LIBS)
+
+# vibopt-mpi: the same command built with mpicc, its distributor in src/cli/mpi.c (README,
+# "On a cluster"); the libraries are the ones vibopt links, without MPI.
+MPICC    ?= mpicc
+MPI_OBJ  := $(B)/mpi/cli/main.o $(B)/mpi/cli/mpi.o
+
+$(B)/mpi/cli/%.o: src/cli/%.c
+	@mkdir -p $(dir $@)
+	$(MPICC) $(CPPFLAGS_ALL) -DVIBOPT_MPI $(DEPFLAGS) $(WARN) $(OPT) $(VIS) $(CFLAGS) -c $< -o $@
+
+-include $(MPI_OBJ:.o=.d)
+
+vibopt-mpi: $(MPI_OBJ) $(STATIC_LIBS)
+	$(MPICC) $(OPT) $(LDFLAGS) -o $@ $(MPI_OBJ) $(STATIC_LIBS) $(LIBS)
+
+mpi: deps
+	@$(MAKE) --no-print-directory -j$(JOBS) vibopt-mpi
 
 # prefix relative to the .pc file, so a staged (DESTDIR) or moved prefix works as installed
 PC_HEAD = 'prefix=$${pcfiledir}/../..\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\n'
@@ -232,7 +250,7 @@ uninstall:
 	rm -rf $(DESTDIR)$(PREFIX)/include/vibopt
 
 clean:
-	rm -rf $(B) $(STATIC_LIBS) $(SHARED_LIBS) vibopt vibopt.pc vibopt-report.pc
+	rm -rf $(B) $(STATIC_LIBS) $(SHARED_LIBS) vibopt vibopt-mpi vibopt.pc vibopt-report.pc
 
 # --- fuzzing (clang libFuzzer) -------------------------------------------------
 # make fuzz FUZZ_SECONDS=N [FUZZ_TARGET=problem|table]

@@ -8,6 +8,7 @@
 #include "vibopt/status.h"
 #include "vibopt/problem.h"
 #include "vibopt/objective.h"
+#include "vibopt/parallel.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -22,6 +23,10 @@ typedef struct vibopt_optimize_cfg {
     vibopt_progress_fn progress;  /* NULL: no progress reports */
     void *progress_user;
     size_t progress_every;        /* 0: 500 */
+    int jobs;                     /* threads for the multistart runs (0 or 1: this thread
+                                   * alone); the result is the same for every value */
+    const vibopt_distributor *dist;   /* NULL, or the MPI ranks to spread the runs over
+                                   * (borrowed; vibopt/parallel.h) */
 } vibopt_optimize_cfg;
 
 /* A design variable before and after. */
@@ -38,6 +43,7 @@ typedef struct vibopt_opt_point {
     size_t evaluation;
     double objective;
     int feasible;
+    double max_violation;         /* of that best design (0 when feasible) */
 } vibopt_opt_point;
 
 /* One evaluated design (initial, continuous optimum or catalogue optimum). */
@@ -145,6 +151,12 @@ VIBOPT_API vibopt_status vibopt_optimize_set_starts(vibopt_optimizer *h, size_t 
 
 /* vibopt_optimize_set_seed: seed of the starts and of NLopt's stochastic algorithms. */
 VIBOPT_API void vibopt_optimize_set_seed(vibopt_optimizer *h, unsigned long seed);
+
+/* vibopt_optimize_set_jobs: threads for the multistart runs (>= 1, else VIBOPT_EARG); each
+ * start is a local run with its own objective workspace, and the starts are combined in
+ * start order as one thread would, evaluation budget included: the result does not
+ * depend on the number. */
+VIBOPT_API vibopt_status vibopt_optimize_set_jobs(vibopt_optimizer *h, int jobs);
 
 /* vibopt_optimize_set_max_time: wall-clock limit in s (0 = none); finite and >= 0, else
  * VIBOPT_EARG. */

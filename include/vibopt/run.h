@@ -8,6 +8,7 @@
 #include "vibopt/problem.h"
 #include "vibopt/optimize.h"
 #include "vibopt/results.h"
+#include "vibopt/parallel.h"
 
 typedef struct vibopt_pipeline vibopt_pipeline;
 
@@ -28,6 +29,13 @@ typedef struct vibopt_pipeline_cfg {
     vibopt_progress_fn progress;   /* optimiser progress (NULL: none) */
     void *progress_user;
     size_t progress_every;    /* 0: the optimiser's default */
+    int jobs;                 /* threads for the parallel work (multistart runs; 0 or 1:
+                               * this thread alone); the outputs are the same for every
+                               * value */
+    const vibopt_distributor *dist;   /* NULL, or the MPI ranks to spread the work over
+                               * (vibopt/parallel.h): every rank makes the same run, rank 0
+                               * alone writes the files, and every rank returns the same
+                               * status and message */
 } vibopt_pipeline_cfg;
 
 /* vibopt_pipeline_create: a run of p (borrowed, must outlive the pipeline) as cfg says (cfg

@@ -6,6 +6,9 @@
 #include <string.h>
 #include <unistd.h>
 #include "vibopt.h"
+#ifdef VIBOPT_MPI
+#include "cli/mpi.h"
+#endif
 
 /* The run under way, for the SIGINT handler (the command's only global). */
 static vibopt_pipeline *volatile running_pipeline;
@@ -34,6 +37,9 @@ enum { EXIT_INTERRUPTED = 130 };
 
 typedef struct cli_opts {
     int check, analyze, json, quiet, resume, no_plots;
+    int jobs;                       /* --jobs N, default the online CPUs */
+    int jobs_given;
+    const vibopt_distributor *dist; /* the MPI ranks (vibopt-mpi), else NULL */
     char cmdline[4096];             /* for the report's reproducibility line */
     const char *out;
     int nfiles;
@@ -53,27 +59,70 @@ static void usage(FILE *f)
             "  --quiet       print nothing but errors\n"
             "  --resume      a study keeps the variants finished by an earlier run\n"
             "  --no-plots    reports without plots\n"
+            "  --jobs N      threads for multistart runs, samples, study variants and\n"
+            "                Pareto points (default: the online CPUs, here %d); the\n"
+            "                results are the same for every N\n"
             "  --help        this text\n"
             "  --version     print the version\n\n"
             "exit status: 0 done, 1 bad input, 2 usage, 3 optimisation ended infeasible,\n"
-            "4 numerical failure, 130 study interrupted\n");
+            "4 numerical failure, 130 study interrupted\n", vibopt_default_jobs());
 }
 
+/* --jobs N: a whole number >= 1 (0 or junk is a usage error). */
+static int parse_jobs(const char *v, int *jobs)
+{
+    char *end = NULL;
+    long n = v && *v ? strtol(v, &end, 10) : 0;
+    if (!v || !*v || *end || n < 1 || n > 4096) {
+        fprintf(stderr, "vibopt: --jobs needs a whole number of threads from 1 to 4096, got "
+                        "'%s'\n", v ? v : "");
+        return EXIT_USAGE;
+    }
+    *jobs = (int)n;
+    return 0;
+}
+
+/* The reproducibility line of the reports: the command as typed, less what cannot change
+ * a result (--jobs N; vibopt-mpi is named vibopt, whose outputs it reproduces), so that the
+ * reports too are the same for every thread and rank count. */
+static void record_command(int argc, char **argv, cli_opts *o)
+{
+    for (int i = 0; i < argc; i++) {
+        if (i > 0 && !strcmp(argv[i], "--jobs")) {
+            i++;
+            continue;
+        }
+        if (i > 0 && !strncmp(argv[i], "--jobs=", 7))
+            continue;
+        char name[1024];
+        snprintf(name, sizeof name, "%s", argv[i]);
+        size_t len = strlen(name);
+        if (i == 0 && o->dist && len > 4 && !strcmp(name + len - 4, "-mpi"))
+            name[len - 4] = '\0';
+        size_t used = strlen(o->cmdline);
+        int q = strchr(name, ' ') != NULL;
+        snprintf(o->cmdline + used, sizeof o->cmdline - used, "%s%s%s%s", used ? " " : "",
+                 q ? "'" : "", name, q ? "'" : "");
+    }
+}
+
+/* o->dist is set by the caller (the MPI build) before. */
 static int parse_args(int argc, char **argv, cli_opts *o)
 {
-    memset(o, 0, sizeof *o);
     o->files = calloc((size_t)argc, sizeof *o->files);
     if (!o->files)
         return EXIT_NUMERIC;
-    for (int i = 0; i < argc; i++) {
-        size_t used = strlen(o->cmdline);
-        int q = strchr(argv[i], ' ') != NULL;
-        snprintf(o->cmdline + used, sizeof o->cmdline - used, "%s%s%s%s", i ? " " : "",
-                 q ? "'" : "", argv[i], q ? "'" : "");
-    }
+    o->jobs = vibopt_default_jobs();
+    record_command(argc, argv, o);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
-        if (!strcmp(a, "--check"))
+        if (!strcmp(a, "--jobs") || !strncmp(a, "--jobs=", 7)) {
+            int rc = parse_jobs(a[6] == '=' ? a + 7 : (i + 1 < argc ? argv[++i] : NULL),
+                                &o->jobs);
+            if (rc)
+                return rc;
+            o->jobs_given = 1;
+        } else if (!strcmp(a, "--check"))
             o->check = 1;
         else if (!strcmp(a, "--analyze") || !strcmp(a, "--analyse"))
             o->analyze = 1;
@@ -227,6 +276,8 @@ static int run_problem(const cli_opts *o, const vibopt_problem *p)
     cfg.no_plots = o->no_plots;
     cfg.stage_output = 1;
     cfg.keep_study = o->resume;
+    cfg.jobs = o->jobs;
+    cfg.dist = o->dist;
     if (vibopt_problem_has_design(p) && !o->analyze && !o->quiet && isatty(fileno(stderr))) {
         cfg.progress = progress;
         cfg.progress_user = (void *)vibopt_problem_name(p);
@@ -272,6 +323,56 @@ static int check(const cli_opts *o, vibopt_problem *p)
     return EXIT_DONE;
 }
 
+/* FNV-1a of the file's bytes (0 when unreadable): enough to tell two copies apart. */
+static unsigned long long file_hash(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    unsigned long long h = 14695981039346656037ull;
+    int c;
+    if (!f)
+        return 0;
+    while ((c = getc(f)) != EOF)
+        h = (h ^ (unsigned char)c) * 1099511628211ull;
+    fclose(f);
+    return h;
+}
+
+/* An MPI run: every rank must have loaded the same file, or every rank stops with the
+ * message of the lowest rank that could not (a node without the shared filesystem, a
+ * copy that differs): no rank goes on alone to wait for the others forever. */
+static vibopt_status ranks_agree(const cli_opts *o, const char *path, vibopt_status st,
+                                 char *msg, size_t cap)
+{
+    const vibopt_distributor *d = o->dist;
+    size_t n = (size_t)d->size;
+    double *rows = calloc(2 * n, sizeof *rows);
+    if (!rows)
+        return VIBOPT_ENOMEM;
+    unsigned long long h = file_hash(path);
+    rows[2 * (size_t)d->rank] = (double)(h >> 32); /* two exact 32-bit halves */
+    rows[2 * (size_t)d->rank + 1] = (double)(h & 0xffffffffull);
+    int bad = d->allgather(d->ctx, rows, n, 2);
+    if (!bad && st == VIBOPT_OK && (rows[0] != rows[2 * (size_t)d->rank] ||
+                                    rows[1] != rows[2 * (size_t)d->rank + 1])) {
+        st = VIBOPT_EINPUT;
+        snprintf(msg, cap, "%s: this rank's copy is not rank 0's: every rank must read the "
+                 "same file (on a cluster, from a shared filesystem)", path);
+    }
+    free(rows);
+    char text[1024];
+    snprintf(text, sizeof text, "rank %d: %.990s", d->rank, msg);
+    size_t key = st == VIBOPT_OK ? (size_t)-1 : (size_t)d->rank;
+    int s = (int)st;
+    if (bad || d->agree(d->ctx, &key, &s, text, sizeof text) != 0) {
+        snprintf(msg, cap, "MPI: the ranks could not compare their problem files");
+        return VIBOPT_EIO;
+    }
+    if (key == (size_t)-1)
+        return VIBOPT_OK;
+    snprintf(msg, cap, "%.1000s", text);
+    return (vibopt_status)s;
+}
+
 static int run_file(const cli_opts *o, const char *path)
 {
     vibopt_problem *p = vibopt_problem_create();
@@ -280,11 +381,16 @@ static int run_file(const cli_opts *o, const char *path)
         return EXIT_NUMERIC;
     }
     vibopt_status st = vibopt_problem_load(p, path);
+    char msg[1024];
+    snprintf(msg, sizeof msg, "%s", st == VIBOPT_OK ? "" : vibopt_errmsg(p));
+    if (o->dist && o->dist->size > 1)
+        st = ranks_agree(o, path, st, msg, sizeof msg);
     int rc;
-    for (size_t i = 0; st == VIBOPT_OK && i < vibopt_problem_warning_count(p); i++)
+    for (size_t i = 0; st == VIBOPT_OK && !(o->dist && o->dist->rank > 0) &&
+                       i < vibopt_problem_warning_count(p); i++)
         fprintf(stderr, "vibopt: warning: %s\n", vibopt_problem_warning(p, i));
     if (st != VIBOPT_OK) {
-        fprintf(stderr, "vibopt: %s\n", vibopt_errmsg(p));
+        fprintf(stderr, "vibopt: %s\n", msg);
         rc = exit_code(st);
     } else if (o->check) {
         rc = check(o, p);
@@ -295,19 +401,44 @@ static int run_file(const cli_opts *o, const char *path)
     return rc;
 }
 
-int main(int argc, char **argv)
+/* The command; o->dist already set in an MPI run. */
+static int run_command(int argc, char **argv, cli_opts *o, int local_ranks)
 {
-    cli_opts o;
-    int rc = parse_args(argc, argv, &o);
-    if (rc != 0) {
-        free(o.files);
+    int rc = parse_args(argc, argv, o);
+    if (rc != 0)
         return rc < 0 ? EXIT_DONE : rc;
+    if (!o->jobs_given && local_ranks > 1) /* ranks sharing a node share its CPUs */
+        o->jobs = o->jobs / local_ranks > 1 ? o->jobs / local_ranks : 1;
+    if (o->dist && o->dist->rank > 0) { /* rank 0 speaks; the others only report failures */
+        o->quiet = 1;
+        o->json = 0;
     }
-    for (int i = 0; i < o.nfiles; i++) {
-        int r = run_file(&o, o.files[i]);
+    for (int i = 0; i < o->nfiles; i++) {
+        int r = run_file(o, o->files[i]);
         if (r > rc)
             rc = r;
     }
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    cli_opts o;
+    int local = 1;
+    memset(&o, 0, sizeof o);
+#ifdef VIBOPT_MPI
+    vibopt_distributor dist;
+    char msg[512];
+    if (cli_mpi_start(&argc, &argv, &dist, &local, msg, sizeof msg) != 0) {
+        fprintf(stderr, "vibopt: %s\n", msg);
+        return EXIT_NUMERIC;
+    }
+    o.dist = &dist;
+#endif
+    int rc = run_command(argc, argv, &o, local);
     free(o.files);
+#ifdef VIBOPT_MPI
+    cli_mpi_end();
+#endif
     return rc;
 }

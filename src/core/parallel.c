@@ -1,20 +1,262 @@
-/* core/parallel.c: vo_map (serial for now; the thread pool replaces the loop). */
+/* core/parallel.c: vo_map, a map of work items over POSIX threads and MPI ranks.
+ *
+ * Threads: one pool per outermost vo_map call, on its caller's stack: jobs - 1 tokens,
+ * each the right to start a helper thread. A map (outermost or nested inside an item)
+ * starts a helper whenever it hands out an item while a token is free and items remain,
+ * so the threads a finished outer map no longer needs go to the nested maps still
+ * running (a study's last variant gets both cores for its multistart). The pool is found
+ * by nested maps through a thread-local pointer set only while a map runs: no state
+ * outlives a call. Rows are written by the item alone, so the schedule never shows. */
+#include <limits.h>
+#include <pthread.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
 #include "core/error.h"
 #include "core/parallel.h"
 
+typedef struct vo_pool {
+    pthread_mutex_t lock;
+    int jobs;                 /* threads in all, the outermost caller's included */
+    int tokens;               /* helper threads that may still be started */
+} vo_pool;
+
+/* One vo_map call (outermost or nested). */
+typedef struct vo_run {
+    vo_pool *pool;
+    size_t n, width;
+    const size_t *items;      /* the items of this rank (NULL: 0 .. n-1) */
+    size_t nitems;
+    vo_item_fn fn;
+    vo_done_fn done;
+    void *ctx;
+    double *rows;
+    size_t next;              /* next position in the item list */
+    size_t fail;              /* lowest failing item (SIZE_MAX: none) */
+    vibopt_status fail_st;
+    char *msg;
+    int nhelpers;             /* started (all joined before the call returns) */
+    pthread_t *threads;       /* pool->jobs - 1 slots */
+} vo_run;
+
+/* The pool of the map this thread is working in (NULL outside any map). */
+static _Thread_local vo_pool *tls_pool;
+
+int vibopt_default_jobs(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n > 1 ? (n > INT_MAX ? INT_MAX : (int)n) : 1;
+}
+
+static int exec_jobs(const vo_exec *ex) { return ex && ex->jobs > 1 ? ex->jobs : 1; }
+
 int vo_exec_workers(const vo_exec *ex)
 {
-    return ex && ex->jobs > 1 ? ex->jobs : 1;
+    return tls_pool ? tls_pool->jobs : exec_jobs(ex);
+}
+
+int vo_exec_nested(void) { return tls_pool != NULL; }
+
+static int distributed(const vo_exec *ex)
+{
+    return ex && ex->dist && ex->dist->size > 1 && !tls_pool;
+}
+
+int vo_exec_writer(const vo_exec *ex)
+{
+    return !ex || !ex->dist || ex->dist->rank == 0;
+}
+
+static void *helper_main(void *arg);
+
+/* Start a helper for r (a token is taken); on failure the token goes back. */
+static void start_helper(vo_run *r)
+{
+    if (pthread_create(&r->threads[r->nhelpers], NULL, helper_main, r) == 0) {
+        r->nhelpers++; /* only the map's own participants change it, under the lock */
+        return;
+    }
+    r->pool->tokens++;
+}
+
+/* Take the next item (SIZE_MAX: none left, or past the lowest failure: those items cannot
+ * change the outcome) and, when a token is free and items remain, start a helper. */
+static size_t take(vo_run *r)
+{
+    pthread_mutex_lock(&r->pool->lock);
+    size_t i = SIZE_MAX;
+    if (r->next < r->nitems) {
+        size_t k = r->next++;
+        i = r->items ? r->items[k] : k;
+        if (i > r->fail)
+            i = SIZE_MAX;
+    }
+    if (i != SIZE_MAX && r->next < r->nitems && r->pool->tokens > 0 &&
+        r->nhelpers < r->pool->jobs - 1) {
+        r->pool->tokens--;
+        start_helper(r);
+    }
+    pthread_mutex_unlock(&r->pool->lock);
+    return i;
+}
+
+/* Work on r's items as worker w until none is left. */
+static void participate(vo_run *r, int w)
+{
+    char msg[VO_ERRMSG_MAX];
+    size_t i;
+    while ((i = take(r)) != SIZE_MAX) {
+        msg[0] = '\0';
+        double *row = r->rows + i * r->width;
+        vibopt_status st = r->fn(r->ctx, i, w, row, msg);
+        pthread_mutex_lock(&r->pool->lock);
+        if (st != VIBOPT_OK && i < r->fail) {
+            r->fail = i;
+            r->fail_st = st;
+            memcpy(r->msg, msg, VO_ERRMSG_MAX);
+            r->msg[VO_ERRMSG_MAX - 1] = '\0';
+        } else if (st == VIBOPT_OK && r->done) {
+            r->done(r->ctx, i, row);
+        }
+        pthread_mutex_unlock(&r->pool->lock);
+    }
+}
+
+/* A helper's worker index: its slot + 1 (the map's caller is worker 0). */
+static void *helper_main(void *arg)
+{
+    vo_run *r = arg;
+    pthread_mutex_lock(&r->pool->lock);
+    int w = 0;
+    for (int k = 0; k < r->nhelpers; k++)
+        if (pthread_equal(r->threads[k], pthread_self()))
+            w = k + 1;
+    pthread_mutex_unlock(&r->pool->lock);
+    tls_pool = r->pool;
+    participate(r, w);
+    pthread_mutex_lock(&r->pool->lock);
+    r->pool->tokens++;
+    pthread_mutex_unlock(&r->pool->lock);
+    return NULL;
+}
+
+/* Run the items of r on this thread and on helpers, then join the helpers. */
+static void run_items(vo_run *r)
+{
+    participate(r, 0);
+    for (int k = 0; k < r->nhelpers; k++)
+        pthread_join(r->threads[k], NULL);
+}
+
+/* The items of this rank, i % size == rank (NULL when out of memory: *count 0). */
+static size_t *rank_items(const vibopt_distributor *d, size_t n, size_t *count)
+{
+    size_t rank = (size_t)d->rank, size = (size_t)d->size;
+    size_t m = n > rank ? (n - rank + size - 1) / size : 0;
+    size_t *it = malloc((m ? m : 1) * sizeof *it);
+    *count = it ? m : 0;
+    for (size_t k = 0; it && k < m; k++)
+        it[k] = rank + k * size;
+    return it;
+}
+
+/* Run r on this thread's pool, or on a fresh one when this is the outermost map. */
+static void run_on_pool(vo_run *r, int jobs)
+{
+    vo_pool own;
+    int outer = tls_pool == NULL;
+    if (outer) {
+        pthread_mutex_init(&own.lock, NULL);
+        own.jobs = jobs;
+        own.tokens = jobs - 1;
+        tls_pool = &own;
+    }
+    r->pool = tls_pool;
+    r->threads = r->pool->jobs > 1 ? malloc((size_t)(r->pool->jobs - 1) * sizeof *r->threads)
+                                   : NULL;
+    if (!r->threads) { /* no room to record helpers: this thread does all the work */
+        pthread_mutex_lock(&r->pool->lock);
+        r->nhelpers = r->pool->jobs; /* take() then starts none */
+        pthread_mutex_unlock(&r->pool->lock);
+        participate(r, 0);
+    } else {
+        run_items(r);
+    }
+    free(r->threads);
+    if (outer) {
+        tls_pool = NULL;
+        pthread_mutex_destroy(&own.lock);
+    }
+}
+
+/* The ranks' rows and outcome, made the same on every rank. */
+static vibopt_status gather(const vibopt_distributor *d, vo_run *r, char *msg)
+{
+    size_t key = r->fail;
+    int st = (int)r->fail_st;
+    if (d->agree(d->ctx, &key, &st, msg, VO_ERRMSG_MAX) != 0)
+        return vo_set_error(msg, VIBOPT_EIO, "MPI: the ranks could not exchange their status");
+    if (key != SIZE_MAX)
+        return (vibopt_status)st;
+    if (d->allgather(d->ctx, r->rows, r->n, r->width) != 0)
+        return vo_set_error(msg, VIBOPT_EIO, "MPI: the ranks could not exchange their results");
+    return VIBOPT_OK;
+}
+
+vibopt_status vo_map_notify(const vo_exec *ex, size_t n, size_t width, vo_item_fn fn,
+                            vo_done_fn done, void *ctx, double *rows, char *msg)
+{
+    vo_run r;
+    memset(&r, 0, sizeof r);
+    r.n = r.nitems = n;
+    r.width = width;
+    r.fn = fn;
+    r.done = done;
+    r.ctx = ctx;
+    r.rows = rows;
+    r.fail = SIZE_MAX;
+    r.fail_st = VIBOPT_OK;
+    r.msg = msg;
+    int spread = distributed(ex);
+    size_t *mine = NULL;
+    if (spread && !(mine = rank_items(ex->dist, n, &r.nitems)))
+        r.fail = 0, r.fail_st = vo_set_error(msg, VIBOPT_ENOMEM, "out of memory");
+    r.items = mine;
+    if (r.fail == SIZE_MAX && (exec_jobs(ex) > 1 || tls_pool))
+        run_on_pool(&r, exec_jobs(ex));
+    else if (r.fail == SIZE_MAX) { /* serial: no pool, no thread-local state */
+        for (size_t k = 0; k < r.nitems && r.fail == SIZE_MAX; k++) {
+            size_t i = mine ? mine[k] : k;
+            vibopt_status st = fn(ctx, i, 0, rows + i * width, msg);
+            if (st != VIBOPT_OK)
+                r.fail = i, r.fail_st = st;
+            else if (done)
+                done(ctx, i, rows + i * width);
+        }
+    }
+    free(mine);
+    if (spread)
+        return gather(ex->dist, &r, msg);
+    return r.fail_st;
 }
 
 vibopt_status vo_map(const vo_exec *ex, size_t n, size_t width, vo_item_fn fn, void *ctx,
                      double *rows, char *msg)
 {
-    (void)ex;
-    for (size_t i = 0; i < n; i++) {
-        vibopt_status st = fn(ctx, i, 0, rows + i * width, msg);
-        if (st != VIBOPT_OK)
-            return st;
-    }
-    return VIBOPT_OK;
+    return vo_map_notify(ex, n, width, fn, NULL, ctx, rows, msg);
+}
+
+vibopt_status vo_exec_agree(const vo_exec *ex, vibopt_status st, char *msg)
+{
+    if (!ex || !ex->dist || ex->dist->size <= 1 || tls_pool)
+        return st;
+    const vibopt_distributor *d = ex->dist;
+    size_t key = st == VIBOPT_OK ? SIZE_MAX : (size_t)d->rank;
+    int s = (int)st;
+    if (st == VIBOPT_OK)
+        msg[0] = '\0';
+    if (d->agree(d->ctx, &key, &s, msg, VO_ERRMSG_MAX) != 0)
+        return vo_set_error(msg, VIBOPT_EIO, "MPI: the ranks could not exchange their status");
+    return key == SIZE_MAX ? VIBOPT_OK : (vibopt_status)s;
 }

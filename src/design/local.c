@@ -34,6 +34,7 @@ static void history_push(vibopt_optimizer *h)
     pt->evaluation = vo_opt_evals(h);
     pt->objective = h->best.f;
     pt->feasible = h->best.feasible;
+    pt->max_violation = h->best.viol;
 }
 
 void vo_opt_consider(vibopt_optimizer *h, const double *x)

@@ -164,6 +164,8 @@ vibopt_optimizer *vibopt_optimize_create(const vibopt_problem *p, const vibopt_o
     h->opt = p->design.opt;
     if (cfg)
         h->cfg = *cfg;
+    h->ex.jobs = h->cfg.jobs > 1 ? h->cfg.jobs : 1;
+    h->ex.dist = h->cfg.dist;
     h->obj = vibopt_objective_create(p);
     if (!h->obj)
         goto fail;
@@ -216,8 +218,12 @@ vibopt_status vibopt_optimize_check(vibopt_optimizer *h)
 
 void vibopt_optimize_request_stop(vibopt_optimizer *h)
 {
-    if (h)
-        h->stop = 1;
+    if (!h)
+        return;
+    h->stop = 1;
+    for (int w = 0; w < h->nworkers; w++) /* the runs under way in worker handles */
+        if (h->workers[w])
+            h->workers[w]->stop = 1;
 }
 
 const vibopt_optimize_result *vibopt_optimize_get(const vibopt_optimizer *h)
@@ -269,6 +275,14 @@ vibopt_status vibopt_optimize_set_starts(vibopt_optimizer *h, size_t starts)
         return VO_ERR(h, VIBOPT_EARG, "vibopt_optimize_set_starts: expected at most 1000000, "
                       "got %zu", starts);
     h->opt.starts = starts;
+    return VIBOPT_OK;
+}
+
+vibopt_status vibopt_optimize_set_jobs(vibopt_optimizer *h, int jobs)
+{
+    if (jobs < 1)
+        return VO_ERR(h, VIBOPT_EARG, "vibopt_optimize_set_jobs: expected >= 1, got %d", jobs);
+    h->ex.jobs = jobs;
     return VIBOPT_OK;
 }
 
@@ -369,6 +383,10 @@ static vibopt_status multistart(vibopt_optimizer *h, const double *x0)
 {
     const vo_optimizer *o = &h->opt;
     plan_budget(h);
+    /* threads or ranks: the same result as the loop below (design/multistart.c) */
+    if (h->nfree && o->starts &&
+        (vo_exec_workers(&h->ex) > 1 || (h->ex.dist && h->ex.dist->size > 1)))
+        return vo_opt_parallel_starts(h, x0, halton_point);
     vibopt_status st = vo_opt_local_run(h, x0);
     double *xs = h->df; /* scratch: a run reads its start before its first evaluation */
     for (size_t k = 1; st == VIBOPT_OK && k <= o->starts && !h->stop && h->nfree; k++) {

@@ -7,6 +7,7 @@
 #include <nlopt.h>
 #include "vibopt/optimize.h"
 #include "design/objective_impl.h"
+#include "core/parallel.h"
 
 /* How an algorithm is run: main, optionally inside AUGLAG or with a subsidiary. */
 typedef struct vo_alg_plan {
@@ -64,7 +65,22 @@ struct vibopt_optimizer {
     vibopt_problem *cont_view;  /* the same for the continuous optimum (catalogue stage) */
     double *xcont;              /* continuous optimum (full) */
     char errmsg[VO_ERRMSG_MAX]; /* the last failure's message (vibopt_optimize_errmsg) */
+    vo_exec ex;                 /* threads and ranks for the multistart (cfg.jobs, dist) */
+    vibopt_optimizer **workers; /* per worker of the parallel multistart (NULL: none yet),
+                                 * for stop requests; nworkers slots */
+    int nworkers;
 };
+
+/* A start point: start k (1-based) of the well-spread sequence over the free variables
+ * into x (full vector), fixed variables at x0. */
+typedef void (*vo_opt_start_fn)(const vibopt_optimizer *h, size_t k, const double *x0,
+                                double *x);
+
+/* Multistart over threads and ranks (design/multistart.c): the design as written (start 0)
+ * and starts 1..opt.starts, each a local run in a worker handle of its own, combined in
+ * start order into h exactly as the serial loop would (the best design, its history and
+ * the evaluation budget). For h->nfree > 0. */
+vibopt_status vo_opt_parallel_starts(vibopt_optimizer *h, const double *x0, vo_opt_start_fn at);
 
 /* NLopt stopping tolerances of a local run when design.optimizer gives xtol_rel or ftol_rel
  * as 0 (the reader's own defaults are 1e-6 and 1e-9; see README, 'Optimiser'). */

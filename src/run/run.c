@@ -9,6 +9,7 @@
 #include "vibopt/report.h"
 #include "core/error.h"
 #include "core/fileio.h"
+#include "core/parallel.h"
 #include "output/csv.h"
 #include "output/results.h"
 
@@ -121,7 +122,8 @@ vibopt_status vibopt_pipeline_check(vibopt_pipeline *h)
 /* Optimise h->p; *design receives the optimised design. OK or EINFEASIBLE go on. */
 static vibopt_status optimise(vibopt_pipeline *h, const vibopt_problem **design)
 {
-    vibopt_optimize_cfg oc = {h->cfg.progress, h->cfg.progress_user, h->cfg.progress_every};
+    vibopt_optimize_cfg oc = {h->cfg.progress, h->cfg.progress_user, h->cfg.progress_every,
+                              h->cfg.jobs, h->cfg.dist};
     h->opt = vibopt_optimize_create(h->p, &oc);
     if (!h->opt)
         return vo_set_error(h->errmsg, VIBOPT_ENOMEM, "out of memory");
@@ -183,10 +185,16 @@ static vibopt_status write_outputs(vibopt_pipeline *h)
         h->dir[0] = '\0';
         return vo_set_error(h->errmsg, VIBOPT_EARG, "%s", err);
     }
-    if (h->cfg.stage_output)
+    vo_exec ex = {1, h->cfg.dist};
+    if (!vo_exec_writer(&ex))
+        st = VIBOPT_OK;         /* an MPI run: rank 0 writes */
+    else if (h->cfg.stage_output)
         st = write_staged(h, err);
     else if ((st = vo_mkdirs(h->dir, err)) == VIBOPT_OK)
         st = write_files(h, h->dir, err);
+    /* every rank learns how the writing went, and none goes on (to a study writing into
+     * the same directory) before the results are in place */
+    st = vo_exec_agree(&ex, st, err);
     if (st != VIBOPT_OK)
         vo_set_error(h->errmsg, st, "%s", err);
     return st;

@@ -1,0 +1,17 @@
+/* cli/mpi.h: vibopt-mpi's MPI layer: the library's distributor (vibopt/parallel.h) on
+ * MPI_COMM_WORLD. Compiled only into vibopt-mpi (make mpi). */
+#ifndef VO_CLI_MPI_H
+#define VO_CLI_MPI_H
+
+#include "vibopt/parallel.h"
+
+/* cli_mpi_start: MPI_Init (argc, argv as main got them) and fill d; *local is the number
+ * of ranks on this node (for the default thread count). 0 when done, else MPI failed (its
+ * text in msg, cap bytes). */
+int cli_mpi_start(int *argc, char ***argv, vibopt_distributor *d, int *local, char *msg,
+                  size_t cap);
+
+/* cli_mpi_end: MPI_Finalize. */
+void cli_mpi_end(void);
+
+#endif
