@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include "vibopt/status.h"
 #include "vibopt/problem.h"
+#include "vibopt/parallel.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -37,6 +38,15 @@ typedef struct vibopt_study_cfg {
     void *progress_user;
     const volatile sig_atomic_t *stop;   /* non-zero (e.g. set by SIGINT) stops the study
                                           * soon; what has finished stays written */
+    int jobs;                 /* threads: variants and Pareto points run side by side
+                               * (0 or 1: one after the other); every file is the same
+                               * for every value. With more than one thread (or rank),
+                               * progress is reported only as each item finishes, from
+                               * the thread that ran it, one report at a time. */
+    const vibopt_distributor *dist;   /* NULL, or the MPI ranks (vibopt/parallel.h): each
+                               * variant runs on one rank and writes its own directory
+                               * (dir must be on a filesystem every rank shares), rank 0
+                               * writes the study's pages; every rank returns the same */
 } vibopt_study_cfg;
 
 /* The key figures of one variant (all SI; NaN where not applicable). */

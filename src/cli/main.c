@@ -200,7 +200,7 @@ static int run_study(const cli_opts *o, const vibopt_problem *p, const char *dir
     snprintf(sdir, sizeof sdir, "%s/study", dir);
     vibopt_study_cfg cfg = {sdir, o->cmdline, o->resume, o->no_plots,
                             !o->quiet && isatty(STDERR_FILENO) ? study_progress : NULL, NULL,
-                            &study_stop};
+                            &study_stop, o->jobs, o->dist};
     vibopt_study *s = vibopt_study_create(p, &cfg);
     if (!s) {
         fprintf(stderr, "vibopt: out of memory\n");

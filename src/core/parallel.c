@@ -40,8 +40,17 @@ typedef struct vo_run {
     pthread_t *threads;       /* pool->jobs - 1 slots */
 } vo_run;
 
-/* The pool of the map this thread is working in (NULL outside any map). */
+/* The pool of the map this thread is working in (NULL outside any map, or in a serial
+ * one), and how deep in items this thread is (a serial map's items count too): only a
+ * map outside every item may use the ranks. */
 static _Thread_local vo_pool *tls_pool;
+static _Thread_local int tls_depth;
+
+/* The lock of vo_serial_lock: state of the process because what it guards (PLplot) is. */
+static pthread_mutex_t serial_lock = PTHREAD_MUTEX_INITIALIZER;
+
+void vo_serial_lock(void) { pthread_mutex_lock(&serial_lock); }
+void vo_serial_unlock(void) { pthread_mutex_unlock(&serial_lock); }
 
 int vibopt_default_jobs(void)
 {
@@ -56,11 +65,11 @@ int vo_exec_workers(const vo_exec *ex)
     return tls_pool ? tls_pool->jobs : exec_jobs(ex);
 }
 
-int vo_exec_nested(void) { return tls_pool != NULL; }
+int vo_exec_nested(void) { return tls_pool != NULL || tls_depth > 0; }
 
 static int distributed(const vo_exec *ex)
 {
-    return ex && ex->dist && ex->dist->size > 1 && !tls_pool;
+    return ex && ex->dist && ex->dist->size > 1 && !vo_exec_nested();
 }
 
 int vo_exec_writer(const vo_exec *ex)
@@ -109,7 +118,9 @@ static void participate(vo_run *r, int w)
     while ((i = take(r)) != SIZE_MAX) {
         msg[0] = '\0';
         double *row = r->rows + i * r->width;
+        tls_depth++;
         vibopt_status st = r->fn(r->ctx, i, w, row, msg);
+        tls_depth--;
         pthread_mutex_lock(&r->pool->lock);
         if (st != VIBOPT_OK && i < r->fail) {
             r->fail = i;
@@ -195,13 +206,12 @@ static vibopt_status gather(const vibopt_distributor *d, vo_run *r, char *msg)
 {
     size_t key = r->fail;
     int st = (int)r->fail_st;
-    if (d->agree(d->ctx, &key, &st, msg, VO_ERRMSG_MAX) != 0)
-        return vo_set_error(msg, VIBOPT_EIO, "MPI: the ranks could not exchange their status");
-    if (key != SIZE_MAX)
-        return (vibopt_status)st;
+    /* the rows first, also after a failure: those up to the lowest failing item are kept */
     if (d->allgather(d->ctx, r->rows, r->n, r->width) != 0)
         return vo_set_error(msg, VIBOPT_EIO, "MPI: the ranks could not exchange their results");
-    return VIBOPT_OK;
+    if (d->agree(d->ctx, &key, &st, msg, VO_ERRMSG_MAX) != 0)
+        return vo_set_error(msg, VIBOPT_EIO, "MPI: the ranks could not exchange their status");
+    return key != SIZE_MAX ? (vibopt_status)st : VIBOPT_OK;
 }
 
 vibopt_status vo_map_notify(const vo_exec *ex, size_t n, size_t width, vo_item_fn fn,
@@ -228,7 +238,9 @@ vibopt_status vo_map_notify(const vo_exec *ex, size_t n, size_t width, vo_item_f
     else if (r.fail == SIZE_MAX) { /* serial: no pool, no thread-local state */
         for (size_t k = 0; k < r.nitems && r.fail == SIZE_MAX; k++) {
             size_t i = mine ? mine[k] : k;
+            tls_depth++;
             vibopt_status st = fn(ctx, i, 0, rows + i * width, msg);
+            tls_depth--;
             if (st != VIBOPT_OK)
                 r.fail = i, r.fail_st = st;
             else if (done)
@@ -249,7 +261,7 @@ vibopt_status vo_map(const vo_exec *ex, size_t n, size_t width, vo_item_fn fn, v
 
 vibopt_status vo_exec_agree(const vo_exec *ex, vibopt_status st, char *msg)
 {
-    if (!ex || !ex->dist || ex->dist->size <= 1 || tls_pool)
+    if (!ex || !ex->dist || ex->dist->size <= 1 || vo_exec_nested())
         return st;
     const vibopt_distributor *d = ex->dist;
     size_t key = st == VIBOPT_OK ? SIZE_MAX : (size_t)d->rank;

@@ -32,8 +32,9 @@ typedef struct vo_exec {
 int vo_exec_workers(const vo_exec *ex);
 
 /* vo_map: rows[i * width ...] = item i for i < n. On failure the status and message of the
- * lowest failing item (msg, VO_ERRMSG_MAX bytes), whatever the scheduling; the rows are
- * then undefined. ex NULL: serial.
+ * lowest failing item (msg, VO_ERRMSG_MAX bytes), whatever the scheduling; the rows of
+ * the items up to that one hold what the items wrote, the others are undefined (items past
+ * a failure may not run). ex NULL: serial.
  * Threads: the calling thread is worker 0 and up to jobs - 1 helper threads take the
  * items in increasing order as they become free. A vo_map called from inside an item
  * shares the outer map's threads (it gets a helper only when one is idle) and is never
@@ -58,5 +59,11 @@ int vo_exec_writer(const vo_exec *ex);
 
 /* vo_exec_nested: 1 inside an item of a running vo_map (on any of its threads). */
 int vo_exec_nested(void);
+
+/* vo_serial_lock / vo_serial_unlock: the process's one lock, around calls into a library
+ * that keeps global state and so must never run on two threads at once (PLplot's current
+ * stream: report/plot.c holds it from vo_plot_begin to vo_plot_end). Not recursive. */
+void vo_serial_lock(void);
+void vo_serial_unlock(void);
 
 #endif

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <plplot.h>
+#include "core/parallel.h"
 #include "report/report_impl.h"
 
 #ifndef VO_PLOT_DEVICE
@@ -35,13 +36,20 @@ vibopt_status vo_plot_begin(vo_plot *pl, const char *dir, const char *name, int 
 {
     PLINT r[VO_C_NCOLORS], g[VO_C_NCOLORS], b[VO_C_NCOLORS];
     pl->open = 0;
-    if (!have_device(VO_PLOT_DEVICE))
+    /* PLplot's current stream is global: one plot at a time in the process (study variants
+     * write their reports side by side); held until vo_plot_end */
+    vo_serial_lock();
+    if (!have_device(VO_PLOT_DEVICE)) {
+        vo_serial_unlock();
         return vo_set_error(err, VIBOPT_EIO, "%s/%s: PLplot has no %s device (install the "
                             "PLplot cairo driver, plplot-driver-cairo)", dir, name,
                             VO_PLOT_DEVICE);
+    }
     vibopt_status st = vo_outfile_open(&pl->out, dir, name, err);
-    if (st != VIBOPT_OK)
+    if (st != VIBOPT_OK) {
+        vo_serial_unlock();
         return st;
+    }
     /* PLplot writes the file itself: keep only the temporary's name */
     fclose(pl->out.f);
     pl->out.f = NULL;
@@ -75,6 +83,7 @@ vibopt_status vo_plot_end(vo_plot *pl, char *err)
     plend1();
     plsstrm((PLINT)pl->old_stream);
     pl->open = 0;
+    vo_serial_unlock();
     FILE *f = fopen(pl->out.tmp, "rb");
     long size = -1;
     if (f && fseek(f, 0, SEEK_END) == 0)

@@ -1,7 +1,14 @@
 /* study/items.c: what every study item (variant or Pareto point) shares: its problem, progress
  * reports and the stop request. */
 #include <math.h>
+#include "core/parallel.h"
 #include "study/study_run_impl.h"
+
+int vo_study_parallel(const vibopt_study *s)
+{
+    vo_exec ex = {s->cfg.jobs, s->cfg.dist};
+    return vo_exec_workers(&ex) > 1 || (s->cfg.dist && s->cfg.dist->size > 1);
+}
 
 int vo_study_stopped(const vibopt_study *s) { return s->cfg.stop && *s->cfg.stop; }
 

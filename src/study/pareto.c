@@ -7,6 +7,7 @@
 #include <nlopt.h>
 #include "vibopt/objective.h"
 #include "core/fileio.h"
+#include "core/parallel.h"
 #include "report/report_impl.h"
 #include "study/study_impl.h"
 #include "study/study_run_impl.h"
@@ -23,6 +24,7 @@ typedef struct sweep {
     double best;               /* best term x of a feasible design at this point */
     double *last;             /* x of the last evaluation (n) */
     int have_last;
+    int quiet;                /* 1: no progress reports (points side by side) */
 } sweep;
 
 /* Evaluate at x unless x was the last point (COBYLA asks f and g at the same x). */
@@ -38,7 +40,7 @@ static const vibopt_objective_result *at(sweep *w, const double *x)
         if (r->status == VIBOPT_OK && r->feasible && (!w->bounded || r->terms[d->y] <= w->eps) &&
             (isnan(w->best) || r->terms[d->x] < w->best))
             w->best = r->terms[d->x];
-        if (w->evals % 50 == 0) {
+        if (w->evals % 50 == 0 && !w->quiet) {
             w->s->prog.evaluations = w->evals - w->e0;
             w->s->prog.best = w->best;
             vo_study_report(w->s);
@@ -126,26 +128,6 @@ static void sweep_free(sweep *w)
     free(w->last);
 }
 
-static vibopt_status store_point(sweep *w, vibopt_study_point *pt, const double *x, double eps,
-                                 size_t evals)
-{
-    w->have_last = 0;
-    const vibopt_objective_result *r = at(w, x);
-    pt->index = (size_t)(pt - w->s->res.points) + 1;
-    pt->status = r->status;
-    pt->epsilon = eps;
-    pt->x = r->terms[w->s->def->x];
-    pt->y = r->terms[w->s->def->y];
-    pt->objective = r->objective;
-    pt->feasible = r->feasible && pt->y <= eps + 1e-6 * fmax(1, fabs(eps));
-    pt->evaluations = evals;
-    pt->vars = malloc(w->n * sizeof *pt->vars);
-    if (!pt->vars)
-        return VIBOPT_ENOMEM;
-    memcpy(pt->vars, x, w->n * sizeof *x);
-    return VIBOPT_OK;
-}
-
 /* Rank of the design at x for epsilon eps: feasible ones first, then by term x. */
 static double score(sweep *w, const double *x, double eps)
 {
@@ -190,16 +172,156 @@ static void dominance_pass(vibopt_study_result *r, size_t n)
         }
 }
 
-/* The anchors, then each epsilon from y(x-optimum) down to min y, warm-started. */
-static vibopt_status run_sweep(sweep *w, vibopt_study *s)
+/* A point's row: status, epsilon, x, y, objective, feasible, evaluations, the design. */
+enum { P_ST, P_EPS, P_X, P_Y, P_OBJ, P_FEAS, P_EVALS, P_VARS };
+
+/* The points side by side: each starts from the x-anchor (and, when that ends infeasible,
+ * from the y-anchor), so a point does not depend on the one before it. */
+typedef struct points_ctx {
+    vibopt_study *s;
+    const vibopt_problem *q;
+    sweep *w;                 /* per worker; [0] is the anchors' own sweep */
+    int *ready;
+    const double *xx, *xa;    /* the anchors: minimum of x alone, minimum of y alone */
+    double ymin, ymax, yscale;
+    size_t width;
+} points_ctx;
+
+static sweep *point_sweep(points_ctx *c, int wk)
+{
+    sweep *w = &c->w[wk];
+    if (!c->ready[wk]) {
+        if (sweep_init(w, c->s, c->q) != VIBOPT_OK)
+            return NULL;
+        w->yscale = c->yscale;
+        c->ready[wk] = 1;
+    }
+    w->quiet = vo_study_parallel(c->s);
+    return w;
+}
+
+static vibopt_status point_item(void *ctx, size_t i, int wk, double *row, char *msg)
+{
+    points_ctx *c = ctx;
+    const vo_study_def *d = c->s->def;
+    sweep *w = point_sweep(c, wk);
+    if (!w)
+        return vo_set_error(msg, VIBOPT_ENOMEM, "Pareto sweep: cannot set up the objective");
+    double *x = row + P_VARS, *tmp = malloc((w->n ? w->n : 1) * sizeof *tmp);
+    if (!tmp)
+        return vo_set_error(msg, VIBOPT_ENOMEM, "out of memory");
+    if (!w->quiet) {
+        char name[32];
+        snprintf(name, sizeof name, "pareto-%zu", i + 1);
+        vo_study_begin_item(c->s, d->nvariants + i, name);
+    }
+    size_t e0 = w->e0 = w->evals;
+    w->best = NAN;
+    double eps = c->ymax - (c->ymax - c->ymin) * (double)i / (double)(d->points - 1);
+    memcpy(x, c->xx, w->n * sizeof *x);
+    if (i > 0)
+        solve_point(w, x, c->xa, tmp, eps);
+    free(tmp);
+    if (vo_study_stopped(c->s))
+        return vo_set_error(msg, VIBOPT_EINTERRUPTED, "interrupted");
+    size_t evals = w->evals - e0;
+    w->have_last = 0;
+    const vibopt_objective_result *r = at(w, x);
+    row[P_ST] = r->status;
+    row[P_EPS] = eps;
+    row[P_X] = r->terms[d->x];
+    row[P_Y] = r->terms[d->y];
+    row[P_OBJ] = r->objective;
+    row[P_FEAS] = r->feasible && row[P_Y] <= eps + 1e-6 * fmax(1, fabs(eps));
+    row[P_EVALS] = (double)evals;
+    return VIBOPT_OK;
+}
+
+/* The progress record of a finished point (points side by side). */
+static void point_done(void *ctx, size_t i, const double *row)
+{
+    points_ctx *c = ctx;
+    vibopt_study *s = c->s;
+    if (vo_study_parallel(s)) {
+        char name[32];
+        snprintf(name, sizeof name, "pareto-%zu", i + 1);
+        vo_study_begin_item(s, s->def->nvariants + i, name);
+    }
+    s->prog.evaluations = (size_t)row[P_EVALS];
+    s->prog.best = row[P_X];
+    s->prog.finished = 1;
+    vo_study_report(s);
+}
+
+/* The points up to the first that failed, from their rows, in order. */
+static vibopt_status keep_points(vibopt_study *s, const double *rows, size_t width, size_t n,
+                                 size_t nvars, vibopt_status st)
+{
+    for (size_t i = 0; i < n; i++) {
+        const double *row = rows + i * width;
+        if (st != VIBOPT_OK && row[P_EVALS] < 0)
+            break; /* the failed point: the serial sweep ends there too */
+        vibopt_study_point *pt = &s->res.points[s->res.npoints];
+        pt->index = s->res.npoints + 1;
+        pt->status = (vibopt_status)(int)row[P_ST];
+        pt->epsilon = row[P_EPS];
+        pt->x = row[P_X];
+        pt->y = row[P_Y];
+        pt->objective = row[P_OBJ];
+        pt->feasible = row[P_FEAS] != 0;
+        pt->evaluations = (size_t)row[P_EVALS];
+        pt->vars = malloc((nvars ? nvars : 1) * sizeof *pt->vars);
+        if (!pt->vars)
+            return VIBOPT_ENOMEM;
+        memcpy(pt->vars, row + P_VARS, nvars * sizeof *pt->vars);
+        s->res.npoints++;
+    }
+    return st;
+}
+
+static vibopt_status run_points(points_ctx *c, int nw)
+{
+    size_t n = c->s->def->points;
+    double *rows = malloc(n * c->width * sizeof *rows);
+    c->ready = calloc((size_t)nw, sizeof *c->ready);
+    sweep *ws = calloc((size_t)nw, sizeof *ws);
+    if (!rows || !c->ready || !ws) {
+        free(rows);
+        free(c->ready);
+        free(ws);
+        return VIBOPT_ENOMEM;
+    }
+    ws[0] = *c->w;            /* the anchors' sweep is worker 0's */
+    c->ready[0] = 1;
+    sweep *anchors = c->w;
+    c->w = ws;
+    for (size_t i = 0; i < n; i++)
+        rows[i * c->width + P_EVALS] = -1; /* not run */
+    vo_exec ex = {c->s->cfg.jobs, c->s->cfg.dist};
+    char msg[VO_ERRMSG_MAX] = "";
+    vibopt_status st = vo_map_notify(&ex, n, c->width, point_item, point_done, c, rows, msg);
+    if (st != VIBOPT_OK && st != VIBOPT_EINTERRUPTED)
+        vo_set_error(c->s->errmsg, st, "%s", msg);
+    st = keep_points(c->s, rows, c->width, n, anchors->n, st);
+    *anchors = ws[0];
+    for (int k = 1; k < nw; k++)
+        if (c->ready[k])
+            sweep_free(&ws[k]);
+    free(ws);
+    free(c->ready);
+    free(rows);
+    return st;
+}
+
+/* The anchors, then each epsilon from y(x-optimum) down to min y. */
+static vibopt_status run_sweep(sweep *w, vibopt_study *s, const vibopt_problem *q)
 {
     const vo_study_def *d = s->def;
-    double *x = malloc(3 * w->n * sizeof *x), *xa = x + w->n, *tmp = xa + w->n;
+    double *x = malloc(2 * w->n * sizeof *x), *xa = x + w->n;
     if (!x)
         return VIBOPT_ENOMEM;
     memcpy(x, vibopt_objective_initial(w->o), w->n * sizeof *x);
     memcpy(xa, x, w->n * sizeof *x);
-    vibopt_status st = VIBOPT_OK;
     vo_study_begin_item(s, d->nvariants, "pareto anchors");
     w->best = NAN;
     solve(w, xa, d->y, 0, 0);               /* min y alone */
@@ -209,28 +331,9 @@ static vibopt_status run_sweep(sweep *w, vibopt_study *s)
     if (ymax < ymin)
         ymax = ymin;
     w->yscale = fmax(ymax - ymin, 1e-9 * fmax(1, fabs(ymax)));
-    for (size_t i = 0; st == VIBOPT_OK && i < d->points; i++) {
-        char name[32];
-        snprintf(name, sizeof name, "pareto-%zu", i + 1);
-        vo_study_begin_item(s, d->nvariants + i, name);
-        w->e0 = w->evals;
-        w->best = NAN;
-        double eps = ymax - (ymax - ymin) * (double)i / (double)(d->points - 1);
-        if (i > 0)
-            solve_point(w, x, xa, tmp, eps);
-        if (vo_study_stopped(s)) {
-            st = VIBOPT_EINTERRUPTED;
-            break;
-        }
-        st = store_point(w, &s->res.points[s->res.npoints], x, eps, w->evals - w->e0);
-        if (st == VIBOPT_OK)
-            s->res.npoints++;
-        s->prog.evaluations = w->evals - w->e0;
-        if (s->res.npoints) /* a failed first point leaves none to show */
-            s->prog.best = s->res.points[s->res.npoints - 1].x;
-        s->prog.finished = 1;
-        vo_study_report(s);
-    }
+    vo_exec ex = {s->cfg.jobs, s->cfg.dist};
+    points_ctx c = {s, q, w, NULL, x, xa, ymin, ymax, w->yscale, P_VARS + w->n};
+    vibopt_status st = run_points(&c, vo_exec_workers(&ex));
     dominance_pass(&s->res, w->n);
     free(x);
     return st;
@@ -312,7 +415,8 @@ static vibopt_status finish_front(vibopt_study *s, const vibopt_problem *q, char
     if (!v)
         return vo_set_error(err, VIBOPT_ENOMEM, "out of memory");
     r->pareto_status = vo_pareto_front(r->points, r->npoints, r->nvars, v, &r->pareto_counts);
-    vibopt_status st = write_csv(s, q, v, err);
+    vo_exec ex = {1, s->cfg.dist};
+    vibopt_status st = vo_exec_writer(&ex) ? write_csv(s, q, v, err) : VIBOPT_OK; /* rank 0 */
     keep_front(r, v);
     free(v);
     return st;
@@ -343,7 +447,7 @@ vibopt_status vo_study_pareto(vibopt_study *s)
         r->nvars = w.n;
         for (size_t j = 0; j < w.n; j++)
             r->var_names[j] = s->p->design.nvars == w.n ? s->p->design.vars[j].name : "?";
-        st = run_sweep(&w, s);
+        st = run_sweep(&w, s, q);
         vibopt_status cs = finish_front(s, q, err);
         if (st == VIBOPT_OK)
             st = cs;

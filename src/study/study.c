@@ -4,6 +4,7 @@
 #include <string.h>
 #include "vibopt/run.h"
 #include "core/fileio.h"
+#include "core/parallel.h"
 #include "core/sha256.h"
 #include "study/study_impl.h"
 #include "study/study_run_impl.h"
@@ -52,14 +53,23 @@ void vibopt_study_free(vibopt_study *s)
 const vibopt_study_result *vibopt_study_get(const vibopt_study *s) { return &s->res; }
 const char *vibopt_study_errmsg(const vibopt_study *s) { return s->errmsg; }
 
+/* One variant under way: its pipeline, for stop requests. */
+typedef struct vo_item_run {
+    vibopt_study *s;
+    vibopt_pipeline *h;
+} vo_item_run;
+
 static void on_progress(void *user, size_t evals, double best)
 {
-    vibopt_study *s = user;
-    s->prog.evaluations = evals;
-    s->prog.best = best;
-    vo_study_report(s);
-    if (vo_study_stopped(s) && s->cur_run)
-        vibopt_pipeline_request_stop(s->cur_run);
+    vo_item_run *it = user;
+    vibopt_study *s = it->s;
+    if (!vo_study_parallel(s)) { /* s->prog belongs to this variant alone */
+        s->prog.evaluations = evals;
+        s->prog.best = best;
+        vo_study_report(s);
+    }
+    if (vo_study_stopped(s) && it->h)
+        vibopt_pipeline_request_stop(it->h);
 }
 
 /* Optimise (when q has a design), analyse and write into vdir through the run pipeline, and
@@ -67,21 +77,23 @@ static void on_progress(void *user, size_t evals, double best)
 static vibopt_status run_problem(vibopt_study *s, const vibopt_problem *q,
                                  vibopt_study_variant *v, const char *vdir, char *err)
 {
+    vo_item_run it = {s, NULL};
     vibopt_pipeline_cfg pc = {0};
     pc.dir = vdir;
     pc.command_line = s->cfg.command_line;
     pc.problem_path = s->p->file;
     pc.no_plots = s->cfg.no_plots;
     pc.progress = on_progress;
-    pc.progress_user = s;
+    pc.progress_user = &it;
     pc.progress_every = 100;
+    pc.jobs = s->cfg.jobs; /* inside a variant item its multistart shares the study's threads */
     v->optimised = vibopt_problem_has_design(q);
     vibopt_pipeline *h = vibopt_pipeline_create(q, &pc);
     if (!h)
         return vo_set_error(err, VIBOPT_ENOMEM, "out of memory");
-    s->cur_run = h;
+    it.h = h;
     vibopt_status st = vibopt_pipeline_run(h);
-    s->cur_run = NULL;
+    it.h = NULL;
     const vibopt_run *run = vibopt_pipeline_get(h);
     if (st == VIBOPT_EINFEASIBLE) /* a finished variant; its status says it */
         st = VIBOPT_OK;
@@ -97,20 +109,20 @@ static vibopt_status run_problem(vibopt_study *s, const vibopt_problem *q,
     return st;
 }
 
-static vibopt_status run_variant(vibopt_study *s, size_t i)
+/* Variant i into v (a copy of its entry; the caller stores it), the failure's message in
+ * msg. EINTERRUPTED: not finished (a resumed run does it again). */
+static vibopt_status run_variant(vibopt_study *s, size_t i, vibopt_study_variant *v, char *msg)
 {
     const vo_variant *var = &s->def->variants[i];
-    vibopt_study_variant *v = &s->res.variants[i];
     char vdir[VO_PATH_MAX], hash[65], err[VO_ERRMSG_MAX] = "";
     snprintf(vdir, sizeof vdir, "%s/variants/%s", s->cfg.dir, var->name);
     snprintf(v->report, sizeof v->report, "variants/%s/report.html", var->name);
     vo_sha256_hex(var->text, var->len, hash);
-    vo_study_begin_item(s, i, var->name);
+    if (!vo_study_parallel(s))
+        vo_study_begin_item(s, i, var->name);
     if (s->cfg.resume && vo_study_load_variant(vdir, v, hash)) {
         v->name = var->name;
         v->skipped = 1;
-        s->prog.finished = s->prog.skipped = 1;
-        vo_study_report(s);
         return VIBOPT_OK;
     }
     vibopt_problem *q = NULL;
@@ -121,7 +133,7 @@ static vibopt_status run_variant(vibopt_study *s, size_t i)
         st = run_problem(s, q, v, vdir, err);
     vibopt_problem_free(q);
     if (st == VIBOPT_EINTERRUPTED)
-        return st;                 /* not finished: a resumed run does it again */
+        return vo_set_error(msg, st, "interrupted");
     if (st != VIBOPT_OK) {
         v->status = st;
         /* the variant keeps the message's head (err is longer than the field) */
@@ -130,11 +142,70 @@ static vibopt_status run_variant(vibopt_study *s, size_t i)
         v->message[len] = '\0';
     }
     vibopt_status sv = vo_study_save_variant(vdir, v, hash, err);
-    s->prog.finished = 1;
-    vo_study_report(s);
     if (sv != VIBOPT_OK)
-        return vo_set_error(s->errmsg, sv, "%s", err);
-    return st == VIBOPT_EIO ? vo_set_error(s->errmsg, st, "%s", err) : VIBOPT_OK;
+        return vo_set_error(msg, sv, "%s", err);
+    return st == VIBOPT_EIO ? vo_set_error(msg, st, "%s", err) : VIBOPT_OK;
+}
+
+/* A variant's row: its entry's bytes (plain data but the name, set again from the study),
+ * so that a variant run on another rank arrives bit for bit. */
+#define VARIANT_WIDTH ((sizeof(vibopt_study_variant) + sizeof(double) - 1) / sizeof(double))
+#define ROW_WIDTH (VARIANT_WIDTH + 1) /* and the item's status */
+
+static vibopt_status variant_item(void *ctx, size_t i, int w, double *row, char *msg)
+{
+    vibopt_study *s = ctx;
+    vibopt_study_variant v;
+    (void)w;
+    memset(&v, 0, sizeof v);
+    v.name = s->def->variants[i].name;
+    vibopt_status st = vo_study_stopped(s) ? vo_set_error(msg, VIBOPT_EINTERRUPTED, "interrupted")
+                                           : run_variant(s, i, &v, msg);
+    memcpy(row, &v, sizeof v);
+    row[VARIANT_WIDTH] = (double)st;
+    return st;
+}
+
+/* The progress record of a finished variant (from its row). */
+static void variant_done(void *ctx, size_t i, const double *row)
+{
+    vibopt_study *s = ctx;
+    vibopt_study_variant v;
+    memcpy(&v, row, sizeof v);
+    if (vo_study_parallel(s)) {
+        vo_study_begin_item(s, i, s->def->variants[i].name);
+        s->prog.evaluations = v.evaluations;
+        s->prog.best = v.objective_final;
+    }
+    s->prog.finished = 1;
+    s->prog.skipped = v.skipped;
+    vo_study_report(s);
+}
+
+/* Every variant, side by side over the threads and ranks; the table as the serial loop
+ * leaves it: the variants up to the first that failed or was interrupted. */
+static vibopt_status run_variants(vibopt_study *s)
+{
+    size_t n = s->def->nvariants;
+    if (n == 0)
+        return VIBOPT_OK;
+    double *rows = calloc(n * ROW_WIDTH, sizeof *rows);
+    if (!rows)
+        return vo_set_error(s->errmsg, VIBOPT_ENOMEM, "out of memory");
+    vo_exec ex = {s->cfg.jobs, s->cfg.dist};
+    char msg[VO_ERRMSG_MAX] = "";
+    vibopt_status st = vo_map_notify(&ex, n, ROW_WIDTH, variant_item, variant_done, s, rows, msg);
+    for (size_t i = 0; i < n; i++) {
+        vibopt_study_variant *v = &s->res.variants[i];
+        memcpy(v, rows + i * ROW_WIDTH, sizeof *v);
+        v->name = s->def->variants[i].name;
+        if (rows[i * ROW_WIDTH + VARIANT_WIDTH] != VIBOPT_OK)
+            break; /* the first failure: the serial loop ends here too */
+    }
+    free(rows);
+    if (st != VIBOPT_OK)
+        vo_set_error(s->errmsg, st, "%s", msg);
+    return st;
 }
 
 vibopt_status vibopt_study_run(vibopt_study *s)
@@ -143,19 +214,18 @@ vibopt_status vibopt_study_run(vibopt_study *s)
     vibopt_status st = vo_mkdirs(s->cfg.dir, err);
     if (st != VIBOPT_OK)
         return vo_set_error(s->errmsg, st, "%s", err);
-    for (size_t i = 0; st == VIBOPT_OK && i < s->def->nvariants; i++) {
-        if (vo_study_stopped(s))
-            st = VIBOPT_EINTERRUPTED;
-        else
-            st = run_variant(s, i);
-    }
+    st = run_variants(s);
     if (st == VIBOPT_OK && s->def->has_pareto)
         st = vo_study_pareto(s);
     s->res.interrupted = st == VIBOPT_EINTERRUPTED;
     if (st == VIBOPT_EINTERRUPTED)
         vo_set_error(s->errmsg, st, "interrupted: the finished variants are written in %s",
                      s->cfg.dir);
-    vibopt_status wst = vo_study_write_pages(&s->res, s->p, s->cfg.dir, !s->cfg.no_plots, err);
+    vo_exec ex = {1, s->cfg.dist};
+    vibopt_status wst = VIBOPT_OK;
+    if (vo_exec_writer(&ex))   /* an MPI run: rank 0 writes the pages */
+        wst = vo_study_write_pages(&s->res, s->p, s->cfg.dir, !s->cfg.no_plots, err);
+    wst = vo_exec_agree(&ex, wst, err);
     if (wst != VIBOPT_OK && st == VIBOPT_OK)
         st = vo_set_error(s->errmsg, wst, "%s", err);
     return st;

@@ -11,11 +11,13 @@ struct vibopt_study {
     vibopt_study_cfg cfg;
     vibopt_study_result res;
     vibopt_study_progress prog;
-    vibopt_pipeline *cur_run;    /* the running variant, for stop requests */
     char errmsg[VO_ERRMSG_MAX];
 };
 
-/* study/items.c: 1 when the caller asked the study to stop. */
+/* study/items.c: 1 when items run side by side (threads or ranks): s->prog is then
+ * written only by the finished-item reports, one at a time. */
+int vo_study_parallel(const vibopt_study *s);
+/* 1 when the caller asked the study to stop. */
 int vo_study_stopped(const vibopt_study *s);
 /* Send the progress record to the caller's callback (if any). */
 void vo_study_report(vibopt_study *s);
