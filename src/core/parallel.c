@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+#include "core/blas.h"
 #include "core/error.h"
 #include "core/parallel.h"
 
@@ -178,6 +179,9 @@ static void run_on_pool(vo_run *r, int jobs)
     vo_pool own;
     int outer = tls_pool == NULL;
     if (outer) {
+        /* BLAS one thread per worker, set before any helper exists (the setting is the
+         * process's: setting it while workers call BLAS would race) */
+        vo_blas_single_thread();
         pthread_mutex_init(&own.lock, NULL);
         own.jobs = jobs;
         own.tokens = jobs - 1;

@@ -2,6 +2,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <plplot.h>
 #include "core/parallel.h"
@@ -76,6 +77,56 @@ vibopt_status vo_plot_begin(vo_plot *pl, const char *dir, const char *name, int 
     return VIBOPT_OK;
 }
 
+/* cairo names an SVG's drawing group after a counter of the whole process ("surface51"):
+ * the name would tell how many plots this process drew before, so that the bytes of a plot
+ * depended on what ran before it (study variants side by side, or on another MPI rank).
+ * Renumbered by first appearance within the file (surface1, ...). 0 when done. */
+static int svg_renumber(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return -1;
+    char *buf = NULL;
+    long n = -1;
+    if (fseek(f, 0, SEEK_END) == 0 && (n = ftell(f)) >= 0 && fseek(f, 0, SEEK_SET) == 0)
+        buf = malloc((size_t)n + 1);
+    size_t got = buf ? fread(buf, 1, (size_t)n, f) : 0;
+    fclose(f);
+    if (!buf || got != (size_t)n) {
+        free(buf);
+        return -1;
+    }
+    buf[n] = '\0';
+    f = fopen(path, "wb");
+    if (!f) {
+        free(buf);
+        return -1;
+    }
+    enum { MAXIDS = 256 };
+    unsigned long ids[MAXIDS];
+    size_t nids = 0;
+    const char *p = buf, *hit;
+    while ((hit = strstr(p, "surface")) != NULL) {
+        const char *d = hit + 7, *e = d;
+        while (*e >= '0' && *e <= '9')
+            e++;
+        fwrite(p, 1, (size_t)(d - p), f);
+        if (e > d) {
+            unsigned long id = strtoul(d, NULL, 10);
+            size_t k = 0;
+            while (k < nids && ids[k] != id)
+                k++;
+            if (k == nids && nids < MAXIDS)
+                ids[nids++] = id;
+            fprintf(f, "%zu", k + 1);
+        }
+        p = e;
+    }
+    fputs(p, f);
+    free(buf);
+    return fclose(f) == 0 ? 0 : -1;
+}
+
 vibopt_status vo_plot_end(vo_plot *pl, char *err)
 {
     if (!pl->open)
@@ -94,6 +145,11 @@ vibopt_status vo_plot_end(vo_plot *pl, char *err)
         remove(pl->out.tmp);
         return vo_set_error(err, VIBOPT_EIO, "%s: PLplot (svgcairo) wrote nothing",
                             pl->out.path);
+    }
+    if (strstr(VO_PLOT_DEVICE, "svg") && svg_renumber(pl->out.tmp) != 0) {
+        remove(pl->out.tmp);
+        return vo_set_error(err, VIBOPT_EIO, "%s: cannot rewrite the plot: %s", pl->out.path,
+                            strerror(errno));
     }
     if (rename(pl->out.tmp, pl->out.path) != 0) {
         int e = errno;
