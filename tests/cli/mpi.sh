@@ -1,0 +1,89 @@
+#!/bin/sh
+# mpi.sh: vibopt-mpi (make mpi) under `mpirun -n 3` writes what vibopt writes (contract 9),
+# a rank that cannot read the problem stops every rank with its message (no hang), and
+# --resume continues a study under MPI from the variants a run left.
+# usage: sh tests/cli/mpi.sh ./vibopt   (from the repository root)
+VIBOPT=${1:-./vibopt}
+. "$(dirname "$0")/common.shlib"
+MPI=./vibopt-mpi
+# OpenMPI refuses root without being told (this machine's tests run as root)
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+# no network probing in a container: ranks on one host talk through shared memory
+export OMPI_MCA_btl=self,vader OMPI_MCA_btl_vader_single_copy_mechanism=none
+if ! command -v mpirun >/dev/null 2>&1 || ! command -v mpicc >/dev/null 2>&1; then
+    bad "OpenMPI (mpicc, mpirun) is missing: make deps installs it"
+    echo "mpi.sh: $fails failed"; exit 1
+fi
+make --no-print-directory mpi >"$T/make.out" 2>&1 && [ -x "$MPI" ] && ok "make mpi builds vibopt-mpi" ||
+    { bad "make mpi"; cat "$T/make.out"; echo "mpi.sh: $fails failed"; exit 1; }
+run_mpi() { timeout 300 mpirun --oversubscribe -n "$@"; }
+
+# quick versions of the examples: the same keys, smaller budgets
+sed -e 's/max_evaluations: 20000/max_evaluations: 1500/' -e 's/starts: 16/starts: 4/' \
+    -e 's/max_evaluations: 300/max_evaluations: 80/' problems/engine-study.problem >"$T/study.problem"
+sed -e 's/max_evaluations: 20000/max_evaluations: 3000/' problems/engine.problem >"$T/engine.problem"
+
+# every file of $1 in $2, equal ("time (s)", the wall clock of the optimisation, aside)
+same_tree() {
+    (cd "$1" && find . -type f | sort) >"$T/f1"; (cd "$2" && find . -type f | sort) >"$T/f2"
+    cmp -s "$T/f1" "$T/f2" || { diff "$T/f1" "$T/f2"; return 1; }
+    while read -r f; do
+        grep -v "time (s)" "$1/$f" >"$T/a"; grep -v "time (s)" "$2/$f" >"$T/b"
+        cmp -s "$T/a" "$T/b" || { echo "  differs: $f"; return 1; }
+    done <"$T/f1"
+}
+
+for prob in "$T/engine.problem" "$T/study.problem"; do
+    name=$(basename "$prob" .problem)
+    rm -rf "$T/out"; "$VIBOPT" --quiet --jobs 1 "$prob" --out "$T/out"; mv "$T/out" "$T/$name-serial"
+    rm -rf "$T/out"; run_mpi 3 "$MPI" --quiet --jobs 1 "$prob" --out "$T/out" >"$T/mpi.out" 2>&1
+    rc=$?
+    [ $rc = 0 ] || { bad "$name: mpirun -n 3 exit $rc"; cat "$T/mpi.out"; }
+    mv "$T/out" "$T/$name-mpi" 2>/dev/null
+    same_tree "$T/$name-serial" "$T/$name-mpi" && ok "$name: mpirun -n 3 vibopt-mpi writes what vibopt writes" ||
+        bad "$name: the MPI run's files differ"
+done
+rm -rf "$T/out"; run_mpi 2 "$MPI" --quiet --jobs 2 "$T/study.problem" --out "$T/out" >"$T/mpi.out" 2>&1
+mv "$T/out" "$T/study-mpi2" 2>/dev/null
+same_tree "$T/study-serial" "$T/study-mpi2" && ok "study: 2 ranks of 2 threads write the same" ||
+    bad "study: 2 ranks of 2 threads differ"
+
+# a rank whose copy of the problem is missing (a node without the shared filesystem):
+# every rank says so and fails, and nothing is left waiting
+run_mpi 2 "$MPI" --quiet problems/prism.problem --out "$T/bad" : -n 1 "$MPI" --quiet \
+    "$T/nowhere/prism.problem" --out "$T/bad" >"$T/mpi.out" 2>&1
+rc=$?
+[ $rc != 0 ] && [ $rc != 124 ] && ok "a rank that cannot read its file fails the run (exit $rc)" ||
+    bad "a failing rank: exit $rc"
+[ "$(grep -c "rank 2: .*nowhere/prism.problem" "$T/mpi.out")" = 3 ] &&
+    ok "every rank reports rank 2's failure" || { bad "the failure is not on every rank"; cat "$T/mpi.out"; }
+[ ! -e "$T/bad" ] && ok "nothing written" || bad "a failed MPI run wrote results"
+# a rank whose copy differs
+sed 's/mass: 1000 kg/mass: 1001 kg/' problems/prism.problem >"$T/prism-other.problem"
+cmp -s problems/prism.problem "$T/prism-other.problem" && bad "the test's copy does not differ"
+run_mpi 1 "$MPI" --quiet problems/prism.problem --out "$T/bad" : -n 1 "$MPI" --quiet \
+    "$T/prism-other.problem" --out "$T/bad" >"$T/mpi.out" 2>&1
+rc=$?
+[ $rc != 0 ] && [ $rc != 124 ] && grep -q "not rank 0's" "$T/mpi.out" &&
+    ok "a rank with another copy of the file fails the run" || { bad "a differing copy: exit $rc"; cat "$T/mpi.out"; }
+
+# --resume under MPI after a run that did not finish (one variant missing, the pages
+# gone): the kept variants are not run again, the missing one is, and the files are those
+# of a serial --resume from the same state
+unfinished() { # the state a run that failed after the first variants leaves
+    rm -rf "$T/out"; cp -r "$T/study-serial" "$T/out"
+    rm -rf "$T/out/study/variants/shock-15g" "$T/out/study/study.html" "$T/out/study/study.csv"
+}
+unfinished
+"$VIBOPT" --quiet --jobs 1 --resume "$T/study.problem" --out "$T/out"; mv "$T/out" "$T/res-serial"
+unfinished
+run_mpi 3 "$MPI" --quiet --jobs 1 --resume "$T/study.problem" --out "$T/out" >"$T/mpi.out" 2>&1 ||
+    { bad "mpirun --resume"; cat "$T/mpi.out"; }
+mv "$T/out" "$T/res-mpi"
+same_tree "$T/res-serial" "$T/res-mpi" && ok "--resume under MPI writes what vibopt --resume writes" ||
+    bad "--resume under MPI differs"
+grep -q "^shock-15g,.*,0,variants/shock-15g/report.html" "$T/res-mpi/study/study.csv" &&
+    grep -q "^low-idle,.*,1,variants/low-idle/report.html" "$T/res-mpi/study/study.csv" &&
+    ok "the missing variant ran, the finished ones were kept" || { bad "what --resume kept"; cat "$T/res-mpi/study/study.csv"; }
+
+[ "$fails" = 0 ] && echo "mpi.sh: all passed" || { echo "mpi.sh: $fails failed"; exit 1; }
