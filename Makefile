@@ -217,8 +217,9 @@ $(B)/bench: $(BENCH_SRC) $(STATIC_LIBS) $(HDRS)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS_ALL) $(WARN) -O2 -g $(CFLAGS) $(BENCH_SRC) -o $@ $(STATIC_LIBS) $(LIBS)
 
-_bench: $(B)/bench
+_bench: $(B)/bench vibopt
 	OPENBLAS_NUM_THREADS=1 ./$(B)/bench problems/engine.problem
+	sh tests/bench/jobs.sh ./vibopt
 
 bench: deps
 	@$(MAKE) --no-print-directory OPT=-O2 _bench

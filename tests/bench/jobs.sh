@@ -1,0 +1,42 @@
+#!/bin/sh
+# jobs.sh: wall-clock speed-up of --jobs 2 over --jobs 1 (and of 2 MPI ranks over 1 when
+# vibopt-mpi is built) on the multistart optimisation and the trade study (make bench; not a
+# test). The outputs are the same for every count (tests/cli/jobs.sh, tests/cli/mpi.sh).
+# usage: sh tests/bench/jobs.sh ./vibopt
+VIBOPT=${1:-./vibopt}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+export OMPI_MCA_btl=self,vader OMPI_MCA_btl_vader_single_copy_mechanism=none
+
+secs() { # wall-clock seconds of a command (outputs to $T)
+    t0=$(date +%s.%N)
+    "$@" >/dev/null 2>"$T/err" || { echo "bench: failed: $*" >&2; cat "$T/err" >&2; }
+    t1=$(date +%s.%N)
+    echo "$t0 $t1" | awk '{printf "%.2f", $2 - $1}'
+}
+line() { # what, t1, t2, label
+    echo "$2 $3" | awk -v w="$1" -v l="$4" '{printf "  %-34s %8.2f s %8.2f s   %s %.2fx\n", w, $1, $2, l, $1 / $2}'
+}
+
+cases="problems/engine.problem:multistart-optimisation problems/engine-study.problem:study"
+[ -f problems/engine-robust.problem ] && cases="$cases problems/engine-robust.problem:robust-monte-carlo"
+echo "parallel speed-up (wall clock; $(nproc) online CPUs; load $(cut -d' ' -f1 /proc/loadavg))"
+echo "  case                                --jobs 1  --jobs 2   speed-up"
+for c in $cases; do
+    f=${c%%:*}; name=${c#*:}
+    a=$(secs "$VIBOPT" --quiet --jobs 1 "$f" --out "$T/o1")
+    b=$(secs "$VIBOPT" --quiet --jobs 2 "$f" --out "$T/o2")
+    line "$name" "$a" "$b" "x2 threads:"
+done
+if [ -x ./vibopt-mpi ] && command -v mpirun >/dev/null 2>&1; then
+    echo "  case                                1 rank    2 ranks    speed-up (--jobs 1 per rank)"
+    for c in $cases; do
+        f=${c%%:*}; name=${c#*:}
+        a=$(secs mpirun --oversubscribe -n 1 ./vibopt-mpi --quiet --jobs 1 "$f" --out "$T/m1")
+        b=$(secs mpirun --oversubscribe -n 2 ./vibopt-mpi --quiet --jobs 1 "$f" --out "$T/m2")
+        line "$name" "$a" "$b" "x2 ranks:"
+    done
+else
+    echo "  (vibopt-mpi not built: make mpi for the rank counts)"
+fi
