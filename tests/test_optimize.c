@@ -317,7 +317,7 @@ static void stop_request_should_keep_the_best_design_so_far(void **state)
     fx_engine_design(p);
     fx_optimizer(p, "auto", 100000, 50, 1);
     stopper s = {NULL, 0, 0};
-    vibopt_optimize_cfg cfg = {stop_soon, &s, 100};
+    vibopt_optimize_cfg cfg = {stop_soon, &s, 100, 0, NULL};
     vibopt_optimizer *h = vibopt_optimize_create(p, &cfg);
     s.h = h;
     vibopt_status st = vibopt_optimize_run(h);

@@ -12,6 +12,7 @@
 #include <cmocka.h>
 #include "core/error.h"
 #include "core/parallel.h"
+#include "vibopt.h"
 
 #define N 41
 #define W 3
@@ -227,6 +228,56 @@ static void ranks_should_all_get_every_row_and_the_lowest_failure(void **state)
     }
 }
 
+/* ---- the multistart: the same result for every thread count ---- */
+
+static void optimise(vibopt_problem *p, const char *alg, size_t budget, int jobs,
+                     vibopt_optimize_result *out, vibopt_opt_point *hist, double *vars)
+{
+    vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
+    assert_non_null(h);
+    assert_int_equal(vibopt_optimize_set_algorithm(h, alg), VIBOPT_OK);
+    assert_int_equal(vibopt_optimize_set_max_evaluations(h, budget), VIBOPT_OK);
+    assert_int_equal(vibopt_optimize_set_starts(h, 9), VIBOPT_OK);
+    assert_int_equal(vibopt_optimize_set_jobs(h, jobs), VIBOPT_OK);
+    vibopt_status st = vibopt_optimize_run(h);
+    assert_true(st == VIBOPT_OK || st == VIBOPT_EINFEASIBLE);
+    const vibopt_optimize_result *r = vibopt_optimize_get(h);
+    *out = *r;
+    memcpy(hist, r->history, r->nhistory * sizeof *hist);
+    for (size_t i = 0; i < r->nvars; i++)
+        vars[i] = r->vars[i].final;
+    vibopt_optimize_free(h);
+}
+
+static void multistart_should_not_depend_on_the_thread_count(void **state)
+{
+    (void)state;
+    vibopt_problem *p = vibopt_problem_create();
+    assert_int_equal(vibopt_problem_load(p, "../problems/engine.problem"), VIBOPT_OK);
+    /* a roomy budget; one so tight that the starts' shares interact (10 runs of at least
+     * 50 evaluations in 420); a gradient method whose evaluations come in batches */
+    const char *algs[] = {"auto", "auto", "LD_MMA"};
+    size_t budgets[] = {2000, 420, 900};
+    static vibopt_opt_point h1[VIBOPT_HISTORY_MAX], h2[VIBOPT_HISTORY_MAX];
+    double v1[64], v2[64];
+    for (int c = 0; c < 3; c++) {
+        vibopt_optimize_result r1, r2;
+        optimise(p, algs[c], budgets[c], 1, &r1, h1, v1);
+        assert_true(r1.evaluations <= budgets[c] + 64); /* + the catalogue's re-checks */
+        for (int jobs = 2; jobs <= 5; jobs += 3) {
+            optimise(p, algs[c], budgets[c], jobs, &r2, h2, v2);
+            assert_int_equal(r1.evaluations, r2.evaluations);
+            assert_int_equal(r1.runs, r2.runs);
+            assert_int_equal(r1.nhistory, r2.nhistory);
+            assert_memory_equal(h1, h2, r1.nhistory * sizeof *h1);
+            assert_memory_equal(v1, v2, r1.nvars * sizeof *v1);
+            assert_memory_equal(&r1.final.objective, &r2.final.objective, sizeof(double));
+            assert_string_equal(r1.stop_reason, r2.stop_reason);
+        }
+    }
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -234,6 +285,7 @@ int main(void)
         cmocka_unit_test(map_should_report_the_lowest_failing_item_whatever_the_schedule),
         cmocka_unit_test(nested_maps_should_share_the_threads_and_keep_their_rows),
         cmocka_unit_test(ranks_should_all_get_every_row_and_the_lowest_failure),
+        cmocka_unit_test(multistart_should_not_depend_on_the_thread_count),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

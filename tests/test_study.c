@@ -89,7 +89,7 @@ static vibopt_status run(const vibopt_problem *p, const char *dir, int resume, w
 {
     /* plots only in the first full run: they cost time and are tested in test_report */
     vibopt_study_cfg cfg = {dir, "vibopt --study", resume, resume || w->stop_after, on_progress,
-                            w, &w->stop};
+                            w, &w->stop, 0, NULL};
     vibopt_study *s = vibopt_study_create(p, &cfg);
     assert_non_null(s);
     vibopt_status st = vibopt_study_run(s);
