@@ -29,27 +29,14 @@ typedef struct ms_ctx {
     size_t width;
 } ms_ctx;
 
-/* The worker handle w (created on first use; only worker w touches slot w). */
-static vibopt_optimizer *worker(ms_ctx *c, int w)
+/* Make worker o ready for one run as the first of h's vibopt_optimize_run: h's settings,
+ * free variables and base mounts, a fresh best and count. */
+static void worker_reset(vibopt_optimizer *o, const vibopt_optimizer *h)
 {
-    vibopt_optimizer *h = c->h, *o = h->workers[w];
-    if (o)
-        return o;
-    vibopt_optimize_cfg cfg = {0};
-    o = vibopt_optimize_create(h->p, &cfg);
-    if (!o)
-        return NULL;
     o->opt = h->opt;
     o->plan = h->plan;
     vo_opt_set_free(o, NULL);
     memcpy(o->obj->base, h->obj->base, h->p->nmounts * sizeof *o->obj->base);
-    h->workers[w] = o;
-    return o;
-}
-
-/* Make o ready for one run as the first of a fresh vibopt_optimize_run. */
-static void worker_reset(vibopt_optimizer *o, const vibopt_optimizer *h)
-{
     o->stop = h->stop;
     o->evals0 = o->obj->nevals;
     o->budget = h->budget;
@@ -96,12 +83,7 @@ static vibopt_status start_item(void *ctx, size_t k, int w, double *row, char *m
     (void)msg;
     if (h->stop || (h->max_time > 0 && vo_opt_now() - h->t_start > h->max_time))
         return VIBOPT_OK; /* not run: the combination ends before it */
-    vibopt_optimizer *o = worker(c, w);
-    if (!o) {
-        row[R_RAN] = 1;
-        row[R_ST] = VIBOPT_ENOMEM; /* the master's own run says it */
-        return VIBOPT_OK;
-    }
+    vibopt_optimizer *o = h->workers[w];
     worker_reset(o, h);
     double *xs = o->df; /* the worker's scratch, read before its first evaluation */
     if (k == 0)
@@ -212,24 +194,12 @@ vibopt_status vo_opt_parallel_starts(vibopt_optimizer *h, const double *x0, vo_o
     /* a derivative-free run improves at most once per evaluation: run_maxeval points */
     c.hcap = h->run_maxeval < VIBOPT_HISTORY_MAX ? h->run_maxeval : VIBOPT_HISTORY_MAX;
     c.width = R_HEAD + h->nv + PT * c.hcap;
-    int nw = vo_exec_workers(&h->ex);
     double *rows = malloc(n * c.width * sizeof *rows);
-    h->workers = calloc((size_t)nw, sizeof *h->workers);
-    vibopt_status st = rows && h->workers ? VIBOPT_OK : VIBOPT_ENOMEM;
-    if (st == VIBOPT_OK) {
-        h->nworkers = nw;
-        st = vo_map(&h->ex, n, c.width, start_item, &c, rows, h->errmsg);
-    } else {
-        VO_ERR(h, st, "out of memory for the parallel multistart");
-    }
+    if (!rows)
+        return VO_ERR(h, VIBOPT_ENOMEM, "out of memory for the parallel multistart");
+    vibopt_status st = vo_map(&h->ex, n, c.width, start_item, &c, rows, h->errmsg);
     if (st == VIBOPT_OK)
         st = combine(h, &c, rows);
-    int nfree = h->nworkers;
-    h->nworkers = 0; /* no stop request reaches a freed worker */
-    for (int w = 0; w < nfree; w++)
-        vibopt_optimize_free(h->workers[w]);
-    free(h->workers);
-    h->workers = NULL;
     free(rows);
     return st;
 }

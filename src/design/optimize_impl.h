@@ -66,8 +66,8 @@ struct vibopt_optimizer {
     double *xcont;              /* continuous optimum (full) */
     char errmsg[VO_ERRMSG_MAX]; /* the last failure's message (vibopt_optimize_errmsg) */
     vo_exec ex;                 /* threads and ranks for the multistart (cfg.jobs, dist) */
-    vibopt_optimizer **workers; /* per worker of the parallel multistart (NULL: none yet),
-                                 * for stop requests; nworkers slots */
+    vibopt_optimizer **workers; /* per worker of the parallel multistart, nworkers of them
+                                 * (also for stop requests) */
     int nworkers;
 };
 
@@ -77,9 +77,10 @@ typedef void (*vo_opt_start_fn)(const vibopt_optimizer *h, size_t k, const doubl
                                 double *x);
 
 /* Multistart over threads and ranks (design/multistart.c): the design as written (start 0)
- * and starts 1..opt.starts, each a local run in a worker handle of its own, combined in
- * start order into h exactly as the serial loop would (the best design, its history and
- * the evaluation budget). For h->nfree > 0. */
+ * and starts 1..opt.starts, each a local run in a worker handle of its own (h->workers,
+ * one per vo_exec_workers(&h->ex), made by the caller), combined in start order into h
+ * exactly as the serial loop would (the best design, its history and the evaluation
+ * budget). For h->nfree > 0. */
 vibopt_status vo_opt_parallel_starts(vibopt_optimizer *h, const double *x0, vo_opt_start_fn at);
 
 /* NLopt stopping tolerances of a local run when design.optimizer gives xtol_rel or ftol_rel
