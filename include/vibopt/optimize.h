@@ -16,7 +16,9 @@ extern "C" {
 
 /* Progress callback: called every cfg.progress_every evaluations with the evaluations so far
  * and the best objective found (of a feasible design when there is one). Must not call
- * back into the optimiser, except vibopt_optimize_request_stop. */
+ * back into the optimiser, except vibopt_optimize_request_stop. With cfg.jobs > 1 (or
+ * ranks) it is also called as each multistart run ends, from the thread that ran it (one
+ * call at a time), with the evaluations and best objective of the runs ended so far. */
 typedef void (*vibopt_progress_fn)(void *user, size_t evaluations, double best_objective);
 
 typedef struct vibopt_optimize_cfg {

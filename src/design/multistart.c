@@ -27,6 +27,8 @@ typedef struct ms_ctx {
     vo_opt_start_fn at;
     size_t hcap;              /* improvements a row holds */
     size_t width;
+    size_t done_evals;        /* of the runs finished so far (progress while they run) */
+    double done_best;
 } ms_ctx;
 
 /* Make worker o ready for one run as the first of h's vibopt_optimize_run: h's settings,
@@ -93,6 +95,23 @@ static vibopt_status start_item(void *ctx, size_t k, int w, double *row, char *m
     vibopt_status st = vo_opt_local_run(o, xs);
     fill_row(c, o, st, row);
     return VIBOPT_OK;
+}
+
+/* While the runs are under way: the caller's progress callback as each run ends (from the
+ * thread that ran it, one at a time), with the evaluations of the runs ended so far and
+ * their best objective; it is also where a study sees its stop request. */
+static void start_done(void *ctx, size_t k, const double *row)
+{
+    ms_ctx *c = ctx;
+    const vibopt_optimizer *h = c->h;
+    (void)k;
+    if (row[R_RAN] == 0)
+        return;
+    c->done_evals += (size_t)row[R_EVALS];
+    if (row[R_HAVE] != 0 && row[R_F] < c->done_best)
+        c->done_best = row[R_F];
+    if (h->cfg.progress)
+        h->cfg.progress(h->cfg.progress_user, c->done_evals, c->done_best);
 }
 
 /* The order of vo_opt_consider. */
@@ -189,7 +208,7 @@ static vibopt_status combine(vibopt_optimizer *h, const ms_ctx *c, const double 
 
 vibopt_status vo_opt_parallel_starts(vibopt_optimizer *h, const double *x0, vo_opt_start_fn at)
 {
-    ms_ctx c = {h, x0, at, 0, 0};
+    ms_ctx c = {h, x0, at, 0, 0, 0, HUGE_VAL};
     size_t n = h->opt.starts + 1;
     /* a derivative-free run improves at most once per evaluation: run_maxeval points */
     c.hcap = h->run_maxeval < VIBOPT_HISTORY_MAX ? h->run_maxeval : VIBOPT_HISTORY_MAX;
@@ -197,7 +216,8 @@ vibopt_status vo_opt_parallel_starts(vibopt_optimizer *h, const double *x0, vo_o
     double *rows = malloc(n * c.width * sizeof *rows);
     if (!rows)
         return VO_ERR(h, VIBOPT_ENOMEM, "out of memory for the parallel multistart");
-    vibopt_status st = vo_map(&h->ex, n, c.width, start_item, &c, rows, h->errmsg);
+    vibopt_status st = vo_map_notify(&h->ex, n, c.width, start_item, start_done, &c, rows,
+                                     h->errmsg);
     if (st == VIBOPT_OK)
         st = combine(h, &c, rows);
     free(rows);
