@@ -73,8 +73,8 @@ static int parse_jobs(const char *v, int *jobs)
 {
     char *end = NULL;
     long n = v && *v ? strtol(v, &end, 10) : 0;
-    if (!v || !*v || *end || n < 1 || n > 4096) {
-        fprintf(stderr, "vibopt: --jobs needs a whole number of threads from 1 to 4096, got "
+    if (!v || !*v || *end || n < 1 || n > 1024) {
+        fprintf(stderr, "vibopt: --jobs needs a whole number of threads from 1 to 1024, got "
                         "'%s'\n", v ? v : "");
         return EXIT_USAGE;
     }

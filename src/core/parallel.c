@@ -9,6 +9,7 @@
  * outlives a call. Rows are written by the item alone, so the schedule never shows. */
 #include <limits.h>
 #include <pthread.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,6 +17,10 @@
 #include "core/blas.h"
 #include "core/error.h"
 #include "core/parallel.h"
+
+/* Helper threads one map may start (the stack array below); more jobs still count for the
+ * workspaces, and the other maps of the pool may use the rest. */
+#define VO_MAP_HELPERS 1023
 
 typedef struct vo_pool {
     pthread_mutex_t lock;
@@ -38,7 +43,8 @@ typedef struct vo_run {
     vibopt_status fail_st;
     char *msg;
     int nhelpers;             /* started (all joined before the call returns) */
-    pthread_t *threads;       /* pool->jobs - 1 slots */
+    int maxhelpers;           /* min(pool->jobs - 1, VO_MAP_HELPERS) */
+    pthread_t threads[VO_MAP_HELPERS];  /* on the stack: a map allocates nothing */
 } vo_run;
 
 /* The pool of the map this thread is working in (NULL outside any map, or in a serial
@@ -103,7 +109,7 @@ static size_t take(vo_run *r)
             i = SIZE_MAX;
     }
     if (i != SIZE_MAX && r->next < r->nitems && r->pool->tokens > 0 &&
-        r->nhelpers < r->pool->jobs - 1) {
+        r->nhelpers < r->maxhelpers) {
         r->pool->tokens--;
         start_helper(r);
     }
@@ -188,17 +194,8 @@ static void run_on_pool(vo_run *r, int jobs)
         tls_pool = &own;
     }
     r->pool = tls_pool;
-    r->threads = r->pool->jobs > 1 ? malloc((size_t)(r->pool->jobs - 1) * sizeof *r->threads)
-                                   : NULL;
-    if (!r->threads) { /* no room to record helpers: this thread does all the work */
-        pthread_mutex_lock(&r->pool->lock);
-        r->nhelpers = r->pool->jobs; /* take() then starts none */
-        pthread_mutex_unlock(&r->pool->lock);
-        participate(r, 0);
-    } else {
-        run_items(r);
-    }
-    free(r->threads);
+    r->maxhelpers = r->pool->jobs - 1 < VO_MAP_HELPERS ? r->pool->jobs - 1 : VO_MAP_HELPERS;
+    run_items(r);
     if (outer) {
         tls_pool = NULL;
         pthread_mutex_destroy(&own.lock);
@@ -222,7 +219,7 @@ vibopt_status vo_map_notify(const vo_exec *ex, size_t n, size_t width, vo_item_f
                             vo_done_fn done, void *ctx, double *rows, char *msg)
 {
     vo_run r;
-    memset(&r, 0, sizeof r);
+    memset(&r, 0, offsetof(vo_run, threads)); /* the thread slots are written as used */
     r.n = r.nitems = n;
     r.width = width;
     r.fn = fn;
