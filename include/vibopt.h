@@ -11,6 +11,7 @@
 #include "vibopt/harmonic.h"
 #include "vibopt/tra.h"
 #include "vibopt/objective.h"
+#include "vibopt/parallel.h"
 #include "vibopt/optimize.h"
 #include "vibopt/analysis.h"
 #include "vibopt/results.h"
