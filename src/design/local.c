@@ -34,6 +34,7 @@ static void history_push(vibopt_optimizer *h)
     pt->evaluation = vo_opt_evals(h);
     pt->objective = h->best.f;
     pt->feasible = h->best.feasible;
+    pt->max_violation = h->best.viol;
 }
 
 void vo_opt_consider(vibopt_optimizer *h, const double *x)
@@ -192,6 +193,7 @@ vibopt_status vo_opt_local_run(vibopt_optimizer *h, const double *x0)
 {
     memcpy(h->x, x0, h->nv * sizeof(double));
     h->res.runs++;
+    vo_objective_forget(h->obj); /* a run's evaluations depend on its start alone */
     if (h->nfree == 0) {
         vibopt_objective_run(h->obj, h->x);
         vo_opt_consider(h, h->x);

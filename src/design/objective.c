@@ -674,3 +674,12 @@ vibopt_status vibopt_objective_gradient(vibopt_objective *o, const double *x, co
     vo_objective_apply(o, x);
     return VIBOPT_OK;
 }
+
+void vo_objective_forget(vibopt_objective *o)
+{
+    vo_static_forget(o->stat);
+    if (o->op)
+        vo_operating_forget(o->op);
+    for (size_t i = 0; o->samples && i < vo_robust_obj_n(o->robust); i++)
+        vo_objective_forget(o->samples[i]);
+}

@@ -128,6 +128,11 @@ void vo_robust_obj_finish(const vo_robust_obj *r, const vo_robust *rb,
  * direct stiffnesses, then stiffness.scale factors. */
 void vo_objective_apply(vibopt_objective *o, const double *x);
 
+/* vo_objective_forget: drop the warm starts (the nonlinear load cases' and the operating
+ * point's last equilibria, the robust samples' too): each local run of the optimiser starts
+ * cold, so its evaluations are the same whichever thread or rank ran the runs before it. */
+void vo_objective_forget(vibopt_objective *o);
+
 /* Terms and constraints of an evaluated design (objective_terms.c). */
 double vo_term_decoupling(const vibopt_modes *m, const size_t *dofs, size_t ndofs);
 double vo_best_fraction(const vibopt_modes *m, size_t dof);

@@ -164,6 +164,8 @@ vibopt_optimizer *vibopt_optimize_create(const vibopt_problem *p, const vibopt_o
     h->opt = p->design.opt;
     if (cfg)
         h->cfg = *cfg;
+    h->ex.jobs = h->cfg.jobs > 1 ? h->cfg.jobs : 1;
+    h->ex.dist = h->cfg.dist;
     h->obj = vibopt_objective_create(p);
     if (!h->obj)
         goto fail;
@@ -189,6 +191,7 @@ void vibopt_optimize_free(vibopt_optimizer *h)
     free(h->ub);
     free(h->xr);
     free(h->df);
+    free(h->start_u);
     free(h->dg);
     free(h->cx);
     free(h->cdf);
@@ -216,8 +219,12 @@ vibopt_status vibopt_optimize_check(vibopt_optimizer *h)
 
 void vibopt_optimize_request_stop(vibopt_optimizer *h)
 {
-    if (h)
-        h->stop = 1;
+    if (!h)
+        return;
+    h->stop = 1;
+    for (int w = 0; w < h->nworkers; w++) /* the runs under way in worker handles */
+        if (h->workers[w])
+            h->workers[w]->stop = 1;
 }
 
 const vibopt_optimize_result *vibopt_optimize_get(const vibopt_optimizer *h)
@@ -272,6 +279,14 @@ vibopt_status vibopt_optimize_set_starts(vibopt_optimizer *h, size_t starts)
     return VIBOPT_OK;
 }
 
+vibopt_status vibopt_optimize_set_jobs(vibopt_optimizer *h, int jobs)
+{
+    if (jobs < 1)
+        return VO_ERR(h, VIBOPT_EARG, "vibopt_optimize_set_jobs: expected >= 1, got %d", jobs);
+    h->ex.jobs = jobs;
+    return VIBOPT_OK;
+}
+
 void vibopt_optimize_set_seed(vibopt_optimizer *h, unsigned long seed) { h->opt.seed = seed; }
 
 vibopt_status vibopt_optimize_set_max_time(vibopt_optimizer *h, double seconds)
@@ -285,15 +300,35 @@ vibopt_status vibopt_optimize_set_max_time(vibopt_optimizer *h, double seconds)
 
 /* --- multistart ------------------------------------------------------------------------ */
 
-/* The next multistart point of q (core/qmc.h: Sobol over the free variables, rotated by
- * the seed) scaled into the bounds; fixed variables keep x0. */
-static void start_point(const vibopt_optimizer *h, vo_qmc *q, const double *x0, double *u,
-                        double *x)
+/* Start k (1-based) of the multistart: the k-th point of the start sequence scaled into the
+ * bounds; fixed variables keep x0. */
+static void start_point(const vibopt_optimizer *h, size_t k, const double *x0, double *x)
 {
+    const double *u = h->start_u + (k - 1) * h->nfree;
     memcpy(x, x0, h->nv * sizeof(double));
-    vo_qmc_next(q, u);
     for (size_t d = 0; d < h->nfree; d++)
         x[h->map[d]] = h->lb[d] + u[d] * (h->ub[d] - h->lb[d]);
+}
+
+/* The start sequence (core/qmc.h: Sobol over the free variables, rotated by the seed), all
+ * starts at once so that threads and ranks can take any of them. */
+static vibopt_status plan_starts(vibopt_optimizer *h)
+{
+    size_t ns = h->opt.starts, nf = h->nfree;
+    free(h->start_u);
+    h->start_u = NULL;
+    if (!ns || !nf)
+        return VIBOPT_OK;
+    vo_qmc *q = vo_qmc_create(nf, h->opt.seed, 0);
+    h->start_u = malloc(ns * nf * sizeof *h->start_u);
+    if (!q || !h->start_u) {
+        vo_qmc_free(q);
+        return VO_ERR(h, VIBOPT_ENOMEM, "out of memory planning the start points");
+    }
+    for (size_t k = 0; k < ns; k++)
+        vo_qmc_next(q, h->start_u + k * nf);
+    vo_qmc_free(q);
+    return VIBOPT_OK;
 }
 
 void vo_opt_stage_fill(vibopt_opt_stage *s, const vibopt_objective_result *r)
@@ -339,30 +374,54 @@ static void plan_catalogue_budget(vibopt_optimizer *h)
     h->run_maxeval = combos && left / combos > 1 ? left / combos : 1;
 }
 
+/* The multistart on threads and ranks: a worker handle per thread (its own objective
+ * workspace), then design/multistart.c. */
+static vibopt_status parallel_multistart(vibopt_optimizer *h, const double *x0)
+{
+    int nw = vo_exec_workers(&h->ex);
+    vibopt_optimizer **w = calloc((size_t)nw, sizeof *w);
+    vibopt_status st = w ? VIBOPT_OK : VIBOPT_ENOMEM;
+    for (int k = 0; st == VIBOPT_OK && k < nw; k++) {
+        vibopt_optimize_cfg quiet = {0}; /* progress comes from h as the runs combine */
+        if (!(w[k] = vibopt_optimize_create(h->p, &quiet)))
+            st = VIBOPT_ENOMEM;
+    }
+    if (st == VIBOPT_OK) {
+        h->workers = w;
+        h->nworkers = nw;
+        st = vo_opt_parallel_starts(h, x0, start_point);
+        h->nworkers = 0; /* no stop request reaches a freed worker */
+        h->workers = NULL;
+    } else {
+        VO_ERR(h, st, "out of memory for the workers of the multistart");
+    }
+    for (int k = 0; w && k < nw; k++)
+        vibopt_optimize_free(w[k]);
+    free(w);
+    return st;
+}
+
 static vibopt_status multistart(vibopt_optimizer *h, const double *x0)
 {
     const vo_optimizer *o = &h->opt;
     plan_budget(h);
-    vibopt_status st = vo_opt_local_run(h, x0);
+    vibopt_status st = plan_starts(h);
+    if (st != VIBOPT_OK)
+        return st;
+    /* threads or ranks: the same result as the loop below (design/multistart.c) */
+    if (h->nfree && o->starts &&
+        (vo_exec_workers(&h->ex) > 1 || (h->ex.dist && h->ex.dist->size > 1)))
+        return parallel_multistart(h, x0);
+    st = vo_opt_local_run(h, x0);
     double *xs = h->df; /* scratch: a run reads its start before its first evaluation */
-    int want = o->starts && h->nfree;
-    vo_qmc *q = want ? vo_qmc_create(h->nfree, o->seed, 0) : NULL;
-    double *u = want ? malloc(h->nfree * sizeof *u) : NULL;
-    if (want && (!q || !u)) {
-        vo_qmc_free(q);
-        free(u);
-        return VO_ERR(h, VIBOPT_ENOMEM, "out of memory planning the start points");
-    }
     for (size_t k = 1; st == VIBOPT_OK && k <= o->starts && !h->stop && h->nfree; k++) {
         if (vo_opt_evals(h) >= h->budget)
             break;
         if (h->max_time > 0 && vo_opt_now() - h->t_start > h->max_time)
             break;
-        start_point(h, q, x0, u, xs);
+        start_point(h, k, x0, xs);
         st = vo_opt_local_run(h, xs);
     }
-    vo_qmc_free(q);
-    free(u);
     return st;
 }
 

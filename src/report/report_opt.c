@@ -170,7 +170,6 @@ void vo_rep_optimizer(vo_rep *r, vo_doc *d)
     ROW("starts", "%zu", o->starts);
     ROW("local runs", "%zu", o->runs);
     ROW("evaluations", "%zu", o->evaluations);
-    ROW("time (s)", "%.3f", o->time_s);
     ROW("seed", "%lu", o->seed);
     ROW("stop reason", "%s", o->stop_reason ? o->stop_reason : "-");
     ROW("interrupted", "%s", o->interrupted ? "yes (best design so far)" : "-");

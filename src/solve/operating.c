@@ -77,6 +77,8 @@ static void linearise(vo_operating *op, const vibopt_problem *p)
     }
 }
 
+void vo_operating_forget(vo_operating *op) { op->have_q = 0; }
+
 vibopt_status vo_operating_run(vo_operating *op, const vibopt_problem *p, int warm, char *msg,
                                size_t len)
 {

@@ -20,6 +20,9 @@ void vo_operating_free(vo_operating *op);
  * operating point of op, and rebuild the linearised view from p's mounts. VIBOPT_ENUMERIC
  * (or VIBOPT_ESINGULAR) when the equilibrium is not found, the message naming the load case
  * in msg (len bytes). Allocates nothing. */
+/* vo_operating_forget: the next warm run starts from q = 0 (see vo_static_forget). */
+void vo_operating_forget(vo_operating *op);
+
 vibopt_status vo_operating_run(vo_operating *op, const vibopt_problem *p, int warm, char *msg,
                                size_t len);
 

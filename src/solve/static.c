@@ -107,6 +107,12 @@ void vibopt_static_free(vibopt_static *w)
 
 void vo_static_set_warm(vibopt_static *w, int on) { w->warm = on != 0; }
 
+void vo_static_forget(vibopt_static *w)
+{
+    for (size_t i = 0; i < w->ncases; i++)
+        w->have_q[i] = 0;
+}
+
 void vo_static_set_max_iter(vibopt_static *w, size_t max_iter)
 {
     vo_newton_set_max_iter(w->newton, max_iter);

@@ -14,6 +14,10 @@ void vo_static_load_vector(const vibopt_problem *p, const vo_load *L, double *F)
  * designs follow each other closely. The default is 0 (every run from q = 0). */
 void vo_static_set_warm(vibopt_static *w, int on);
 
+/* vo_static_forget: the next run starts every case from q = 0 again (warm or not), so that a
+ * sequence of runs does not depend on what ran before it. */
+void vo_static_forget(vibopt_static *w);
+
 /* vo_static_set_max_iter: Newton steps per load step (vo_newton_set_max_iter; tests). */
 void vo_static_set_max_iter(vibopt_static *w, size_t max_iter);
 
