@@ -519,6 +519,7 @@ static vibopt_status infeasible_error(vibopt_optimizer *h)
 static void finish(vibopt_optimizer *h, const double *x0, const double *xf)
 {
     vibopt_optimize_result *r = &h->res;
+    vo_objective_forget(h->obj); /* the same numbers whichever handle ran the searches */
     vibopt_objective_run(h->obj, xf);
     h->evals0++; /* xf was evaluated by the search: not a new evaluation */
     vo_opt_stage_fill(&r->final, vibopt_objective_get(h->obj));
@@ -577,6 +578,7 @@ vibopt_status vibopt_optimize_run(vibopt_optimizer *h)
     if ((st = multistart(h, x0)) != VIBOPT_OK)
         return st;
     memcpy(h->xcont, h->best.x, h->nv * sizeof(double));
+    vo_objective_forget(h->obj);
     vibopt_objective_run(h->obj, h->xcont);
     h->evals0++; /* a design already evaluated: not a new evaluation of the budget */
     vo_opt_stage_fill(&h->res.continuous, vibopt_objective_get(h->obj));

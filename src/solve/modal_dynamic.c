@@ -5,6 +5,7 @@
 #include <string.h>
 #include <lapacke.h>
 #include "solve/modal_dynamic.h"
+#include "solve/jacobi.h"
 #include "solve/modal_impl.h"
 #include "solve/assemble_impl.h"
 
@@ -182,7 +183,9 @@ static double hz(double w2) { return sqrt(fmax(w2, 0)) / (2 * VO_PI); }
 
 /* Every eigenpair of (K'(f), M) in the reduced form A(f) y = w^2 y: d->ev, d->A; then the
  * energy fractions c_j = (h_j^T y_r)^2 of mode r's vector. */
-static vibopt_status solve_at(vo_modal_dyn *d, const vibopt_problem *p, size_t r, double f)
+/* d->A = A(f), the lower triangle (what dsyevd reads) and, when mirror, the upper one too
+ * (what the small-matrix Jacobi reads). */
+static void form_at(vo_modal_dyn *d, const vibopt_problem *p, double f, int mirror)
 {
     size_t n = d->n;
     memcpy(d->A, d->A0, n * n * sizeof(double));
@@ -191,12 +194,27 @@ static vibopt_status solve_at(vo_modal_dyn *d, const vibopt_problem *p, size_t r
         const double *h = d->H + j * n;
         if (dk == 0)
             continue;
-        for (size_t c = 0; c < n; c++)      /* lower triangle is what dsyevd reads */
+        for (size_t c = 0; c < n; c++)
             for (size_t i = c; i < n; i++)
                 d->A[c * n + i] += dk * h[i] * h[c];
     }
-    lapack_int info = LAPACKE_dsyevd_work(LAPACK_COL_MAJOR, 'V', 'L', d->ln, d->A, d->ln, d->ev,
-                                          d->work, d->lwork, d->iwork, d->liwork);
+    for (size_t c = 0; mirror && c < n; c++)
+        for (size_t i = c + 1; i < n; i++)
+            d->A[i * n + c] = d->A[c * n + i];
+}
+
+static vibopt_status solve_at(vo_modal_dyn *d, const vibopt_problem *p, size_t r, double f)
+{
+    size_t n = d->n;
+    lapack_int info = 0;
+    /* up to 12 DOFs the modal module's Jacobi path (LAPACK's call overhead dominates there);
+     * LAPACK when it declines */
+    form_at(d, p, f, n <= VO_JACOBI_MAX);
+    if (n > VO_JACOBI_MAX || vo_jacobi_eigen(n, d->A, d->ev) != 0) {
+        form_at(d, p, f, 0);
+        info = LAPACKE_dsyevd_work(LAPACK_COL_MAJOR, 'V', 'L', d->ln, d->A, d->ln, d->ev,
+                                   d->work, d->lwork, d->iwork, d->liwork);
+    }
     if (info != 0 || !isfinite(d->ev[r]))
         return VO_ERR(d, VIBOPT_ENUMERIC, "mode %zu: eigen-solve at %.6g Hz failed (LAPACK "
                       "info %d)", r + 1, f, (int)info);

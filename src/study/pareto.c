@@ -8,6 +8,7 @@
 #include "vibopt/objective.h"
 #include "core/fileio.h"
 #include "core/parallel.h"
+#include "design/objective_impl.h"
 #include "report/report_impl.h"
 #include "study/study_impl.h"
 #include "study/study_run_impl.h"
@@ -80,6 +81,7 @@ static void solve(sweep *w, double *x, int minimise, int bounded, double eps)
     w->bounded = bounded;
     w->eps = eps;
     w->have_last = 0;
+    vo_objective_forget(w->o); /* a point's run depends on its start alone (any worker) */
     nlopt_remove_inequality_constraints(w->opt);
     nlopt_set_min_objective(w->opt, f_obj, w);
     unsigned m = (unsigned)(w->ng + (size_t)bounded);
