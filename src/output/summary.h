@@ -22,6 +22,10 @@ void vo_summary_harmonic(FILE *out, const vibopt_problem *p, const vibopt_harmon
 struct vibopt_robustness;
 void vo_summary_robust(FILE *out, const vibopt_problem *p, const struct vibopt_robustness *r);
 
+/* vo_robust_quantity: the quantity a Monte Carlo metric of kind q (VIBOPT_RQ_*) is shown as
+ * in the file's units (fractions as percent). */
+vo_quantity vo_robust_quantity(int q);
+
 /* vo_summary_decimals: how many decimals show quantity q in p's display unit to the
  * resolution of 10^-si_decimals SI units (lengths to 1e-6 m: 3 in mm, 6 in m); >= 0. */
 int vo_summary_decimals(const vibopt_problem *p, vo_quantity q, int si_decimals);

@@ -5,8 +5,7 @@
 #include "output/summary.h"
 #include "vibopt/robust.h"
 
-/* The file's quantity of a metric (fractions as percent). */
-static vo_quantity quantity_of(int q)
+vo_quantity vo_robust_quantity(int q)
 {
     switch (q) {
     case VIBOPT_RQ_FREQUENCY: return VO_Q_FREQUENCY;
@@ -20,7 +19,7 @@ static vo_quantity quantity_of(int q)
 
 static void metric_line(FILE *out, const vibopt_problem *p, const vibopt_robust_metric *m)
 {
-    vo_quantity q = quantity_of(m->quantity);
+    vo_quantity q = vo_robust_quantity(m->quantity);
     char a[48], b[48], c[48], d[48];
     fprintf(out, "  %-44s %14s %14s %14s %14s", m->name, vo_show(a, sizeof a, p, q, m->mean, 4),
             vo_show(b, sizeof b, p, q, m->sd, 3), vo_show(c, sizeof c, p, q, m->p01, 4),

@@ -6,21 +6,10 @@
 #include <string.h>
 #include <plplot.h>
 #include "report/report_impl.h"
+#include "output/summary.h"
 #include "vibopt/robust.h"
 
 #define NBINS 16
-
-static vo_quantity quantity_of(int q)
-{
-    switch (q) {
-    case VIBOPT_RQ_FREQUENCY: return VO_Q_FREQUENCY;
-    case VIBOPT_RQ_LENGTH: return VO_Q_LENGTH;
-    case VIBOPT_RQ_ANGLE: return VO_Q_ANGLE;
-    case VIBOPT_RQ_FORCE: return VO_Q_FORCE;
-    case VIBOPT_RQ_FRACTION: return VO_Q_PERCENT;
-    default: return VO_Q_NONE;
-    }
-}
 
 static int is_frequency(const vibopt_robust_metric *m)
 {
@@ -30,7 +19,7 @@ static int is_frequency(const vibopt_robust_metric *m)
 /* One histogram panel of metric m (values in p's units), its limit as a vertical line. */
 static void histogram(const vibopt_problem *p, const vibopt_robust_metric *m, size_t n)
 {
-    vo_quantity q = quantity_of(m->quantity);
+    vo_quantity q = vo_robust_quantity(m->quantity);
     PLFLT x[NBINS], y[NBINS] = {0}, v[2], lo, hi, top = 1;
     PLFLT *val = malloc(n * sizeof *val);
     if (!val)
@@ -112,7 +101,7 @@ static void metric_table(vo_doc *d, const vibopt_problem *p, const vibopt_robust
     vo_doc_table_head(d, head);
     for (size_t k = 0; k < rb->nmetrics; k++) {
         const vibopt_robust_metric *m = &rb->metrics[k];
-        vo_quantity q = quantity_of(m->quantity);
+        vo_quantity q = vo_robust_quantity(m->quantity);
         const double v[6] = {m->mean, m->sd, m->min, m->max, m->p01, m->p99};
         vo_doc_cell(d, "%s", m->name);
         vo_doc_cell(d, "%s", vo_show_unit(p, q));

@@ -102,6 +102,27 @@ static double eval_us(const vibopt_problem *p, int gradient)
     return 1e6 * (t - t0) / (double)n;
 }
 
+/* The issue's comparison is of modal + static evaluations: p's shock term and shock
+ * constraints off (a travel constraint keeps its load cases). */
+static void modal_static_only(vibopt_problem *p)
+{
+    vo_design *d = &p->design;
+    size_t k = 0;
+    d->terms[VIBOPT_TERM_SHOCK_DEFLECTION].enabled = 0;
+    for (size_t i = 0; i < d->ncons; i++) {
+        vo_constraint *c = &d->cons[i];
+        if (c->kind == VIBOPT_CONS_TRAVEL)
+            c->nshocks = 0;
+        if (c->kind == VIBOPT_CONS_SHOCK_DEFLECTION ||
+            (c->kind == VIBOPT_CONS_TRAVEL && c->nloads == 0)) {
+            free(c->dofs), free(c->loads), free(c->shocks);
+            continue;
+        }
+        d->cons[k++] = *c;
+    }
+    d->ncons = k;
+}
+
 void bench_newton(const char *problem_path)
 {
     vibopt_problem *lin = vibopt_problem_create(), *nl = vibopt_problem_create();
@@ -122,8 +143,11 @@ void bench_newton(const char *problem_path)
            "budget < 20 us)\n", us1, it1);
     if (lin->design.present) {
         nl->operating_point = 0;
+        modal_static_only(lin);
+        modal_static_only(nl);
         double e0 = eval_us(lin, 0), e1 = eval_us(nl, 0);
         double g0 = eval_us(lin, 1), g1 = eval_us(nl, 1);
+        printf("(modal + static terms and constraints: the shock term and constraints off)\n");
         printf("design evaluation, linear (today)      %9.2f us\n", e0);
         printf("design evaluation, operating point     %9.2f us  (%.2fx; budget < 2x)\n", e1,
                e1 / e0);
