@@ -30,6 +30,8 @@ static void modes_table(const vo_rep *r, const vibopt_problem *p, const vibopt_m
     vo_doc_cell(d, "mode");
     vo_doc_cell(d, "frequency (Hz)");
     vo_doc_cell(d, "CPM");
+    if (m->dynamic) /* README 'Dynamic rates': the same mode on the static rates */
+        vo_doc_cell(d, "at static rates (Hz)");
     vo_doc_cell(d, "dominant DOF");
     vo_doc_cell(d, "decoupling (%%)");
     vo_doc_cell(d, "forbidden band");
@@ -39,6 +41,8 @@ static void modes_table(const vo_rep *r, const vibopt_problem *p, const vibopt_m
         vo_doc_cell(d, "%zu", i + 1);
         vo_doc_cell(d, "%.3f", m->freq_hz[i]);
         vo_doc_cell(d, "%.0f", 60 * m->freq_hz[i]);
+        if (m->dynamic)
+            vo_doc_cell(d, "%.3f", m->static_rate_hz[i]);
         vo_doc_cell(d, "%s", lab);
         vo_doc_cell(d, "%.1f", 100 * m->decoupling[i]);
         band_cell(r, m->freq_hz[i], d);
