@@ -14,7 +14,6 @@ struct vo_operating {
     vibopt_problem *view;   /* the linearised problem (owns only its mounts) */
     double *F;              /* n: the operating load case's load */
     double *q;              /* n: its equilibrium */
-    double *d;              /* 3 nm: local deflections there */
     int have_q;             /* q is a converged equilibrium (warm starts) */
     size_t iterations;
 };
@@ -30,8 +29,7 @@ vo_operating *vo_operating_create(const vibopt_problem *p)
     op->view = vo_problem_view(p);
     op->F = calloc(op->n ? op->n : 1, sizeof(double));
     op->q = calloc(op->n ? op->n : 1, sizeof(double));
-    op->d = calloc(3 * (op->nm ? op->nm : 1), sizeof(double));
-    if (!op->newton || !op->view || !op->F || !op->q || !op->d) {
+    if (!op->newton || !op->view || !op->F || !op->q) {
         vo_operating_free(op);
         return NULL;
     }
@@ -46,7 +44,6 @@ void vo_operating_free(vo_operating *op)
     vibopt_problem_free(op->view);
     free(op->F);
     free(op->q);
-    free(op->d);
     free(op);
 }
 
@@ -63,10 +60,11 @@ static void linearise(vo_operating *op, const vibopt_problem *p)
     memcpy(mounts, p->mounts, op->nm * sizeof *mounts);
     for (size_t m = 0; m < op->nm; m++) {
         vo_mount *mt = &mounts[m];
-        vo_mount_local(p, &p->mounts[m], op->q, op->d + 3 * m);
+        double d[3];
+        vo_mount_local(p, &p->mounts[m], op->q, d);
         for (int a = 0; a < 3; a++) {
             double t;
-            vo_law_force(&p->mounts[m].law[a], p->mounts[m].k[a], op->d[3 * m + (size_t)a], &t);
+            vo_law_force(&p->mounts[m].law[a], p->mounts[m].k[a], d[a], &t);
             vo_law lin = {0};
             lin.kind = VO_LAW_LINEAR;
             lin.k_ref = t;
@@ -105,5 +103,4 @@ vibopt_status vo_operating_run(vo_operating *op, const vibopt_problem *p, int wa
 
 const vibopt_problem *vo_operating_view(const vo_operating *op) { return op->view; }
 const double *vo_operating_q(const vo_operating *op) { return op->q; }
-const double *vo_operating_deflection(const vo_operating *op) { return op->d; }
 size_t vo_operating_iterations(const vo_operating *op) { return op->iterations; }

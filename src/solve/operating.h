@@ -27,11 +27,10 @@ vibopt_status vo_operating_run(vo_operating *op, const vibopt_problem *p, int wa
                                size_t len);
 
 /* The linearised view of the last successful run (owned by op; its k[] are the tangent
- * rates, every law LINEAR), the equilibrium q_op (6 nbodies), the mounts' local deflections
- * there (3 nmounts) and the Newton steps the run took. */
+ * rates, every law LINEAR), the equilibrium q_op (6 nbodies) and the Newton steps the run
+ * took. */
 const vibopt_problem *vo_operating_view(const vo_operating *op);
 const double *vo_operating_q(const vo_operating *op);
-const double *vo_operating_deflection(const vo_operating *op);
 size_t vo_operating_iterations(const vo_operating *op);
 
 #endif
