@@ -9,6 +9,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 #include <cmocka.h>
 #include "core/error.h"
 #include "core/parallel.h"
@@ -122,6 +123,70 @@ static void nested_maps_should_share_the_threads_and_keep_their_rows(void **stat
         for (int i = 0; i < 5; i++)
             assert_memory_equal(o.inner[i], ref, sizeof ref);
     }
+}
+
+/* ---- a caller out of items lends its thread ---- */
+
+#define LEND_ITEMS 24
+typedef struct lend {
+    pthread_mutex_t lock;
+    int active, most;                     /* items running at once, the most seen */
+    pthread_t who[LEND_ITEMS];            /* the thread of each inner item */
+} lend;
+
+static vibopt_status lend_inner(void *ctx, size_t i, int w, double *row, char *msg)
+{
+    lend *l = ctx;
+    (void)w;
+    (void)msg;
+    pthread_mutex_lock(&l->lock);
+    l->who[i] = pthread_self();
+    if (++l->active > l->most)
+        l->most = l->active;
+    pthread_mutex_unlock(&l->lock);
+    struct timespec ms = {0, 5000000};
+    nanosleep(&ms, NULL);
+    pthread_mutex_lock(&l->lock);
+    l->active--;
+    pthread_mutex_unlock(&l->lock);
+    row[0] = (double)i;
+    return VIBOPT_OK;
+}
+
+/* Item 0 is short (the map's caller takes it), item 1 a nested map of many short items
+ * (the helper takes it): once the caller has no item left its thread must serve the nested
+ * map, and never more than jobs items run at once. */
+static vibopt_status lend_outer(void *ctx, size_t i, int w, double *row, char *msg)
+{
+    lend *l = ctx;
+    (void)w;
+    row[0] = 0;
+    if (i == 0) { /* long enough for the helper to have taken item 1 */
+        struct timespec t = {0, 20000000};
+        nanosleep(&t, NULL);
+        return VIBOPT_OK;
+    }
+    double rows[LEND_ITEMS];
+    return vo_map(NULL, LEND_ITEMS, 1, lend_inner, l, rows, msg);
+}
+
+static void a_caller_out_of_items_should_lend_its_thread_to_a_nested_map(void **state)
+{
+    (void)state;
+    static lend l;
+    memset(&l, 0, sizeof l);
+    pthread_mutex_init(&l.lock, NULL);
+    vo_exec ex = {2, NULL};
+    double rows[2];
+    char msg[VO_ERRMSG_MAX] = "";
+    assert_int_equal(vo_map(&ex, 2, 1, lend_outer, &l, rows, msg), VIBOPT_OK);
+    int threads = 1;
+    for (int i = 1; i < LEND_ITEMS; i++)
+        if (!pthread_equal(l.who[i], l.who[0]))
+            threads = 2;
+    assert_int_equal(threads, 2);
+    assert_int_equal(l.most, 2);
+    pthread_mutex_destroy(&l.lock);
 }
 
 /* ---- three ranks in one process: each a thread with its own distributor ---- */
@@ -284,6 +349,7 @@ int main(void)
         cmocka_unit_test(map_should_give_the_same_rows_for_every_thread_count),
         cmocka_unit_test(map_should_report_the_lowest_failing_item_whatever_the_schedule),
         cmocka_unit_test(nested_maps_should_share_the_threads_and_keep_their_rows),
+        cmocka_unit_test(a_caller_out_of_items_should_lend_its_thread_to_a_nested_map),
         cmocka_unit_test(ranks_should_all_get_every_row_and_the_lowest_failure),
         cmocka_unit_test(multistart_should_not_depend_on_the_thread_count),
     };

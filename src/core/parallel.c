@@ -24,6 +24,7 @@
 
 typedef struct vo_pool {
     pthread_mutex_t lock;
+    pthread_cond_t freed;     /* a token came back */
     int jobs;                 /* threads in all, the outermost caller's included */
     int tokens;               /* helper threads that may still be started */
 } vo_pool;
@@ -86,6 +87,14 @@ int vo_exec_writer(const vo_exec *ex)
 
 static void *helper_main(void *arg);
 
+static void give_token(vo_pool *pool)
+{
+    pthread_mutex_lock(&pool->lock);
+    pool->tokens++;
+    pthread_cond_signal(&pool->freed);
+    pthread_mutex_unlock(&pool->lock);
+}
+
 /* Start a helper for r (a token is taken); on failure the token goes back. */
 static void start_helper(vo_run *r)
 {
@@ -93,7 +102,8 @@ static void start_helper(vo_run *r)
         r->nhelpers++; /* only the map's own participants change it, under the lock */
         return;
     }
-    r->pool->tokens++;
+    r->pool->tokens++; /* under the pool's lock (take) */
+    pthread_cond_signal(&r->pool->freed);
 }
 
 /* Take the next item (SIZE_MAX: none left, or past the lowest failure: those items cannot
@@ -153,18 +163,28 @@ static void *helper_main(void *arg)
     pthread_mutex_unlock(&r->pool->lock);
     tls_pool = r->pool;
     participate(r, w);
-    pthread_mutex_lock(&r->pool->lock);
-    r->pool->tokens++;
-    pthread_mutex_unlock(&r->pool->lock);
+    give_token(r->pool);
     return NULL;
 }
 
-/* Run the items of r on this thread and on helpers, then join the helpers. */
+/* Run the items of r on this thread and on helpers, then join the helpers. While it waits
+ * for them the caller's thread is idle: its token is lent to the pool, so that a nested
+ * map still running on a helper (a study's longest variant, a start's tolerance sample)
+ * can start a thread in its place; it takes a token back before it goes on, so that no
+ * more than jobs threads ever work at once. */
 static void run_items(vo_run *r)
 {
     participate(r, 0);
+    if (r->nhelpers == 0)
+        return;
+    give_token(r->pool);
     for (int k = 0; k < r->nhelpers; k++)
         pthread_join(r->threads[k], NULL);
+    pthread_mutex_lock(&r->pool->lock);
+    while (r->pool->tokens == 0)
+        pthread_cond_wait(&r->pool->freed, &r->pool->lock);
+    r->pool->tokens--;
+    pthread_mutex_unlock(&r->pool->lock);
 }
 
 /* The items of this rank, i % size == rank (NULL when out of memory: *count 0). */
@@ -189,6 +209,7 @@ static void run_on_pool(vo_run *r, int jobs)
          * process's: setting it while workers call BLAS would race) */
         vo_blas_single_thread();
         pthread_mutex_init(&own.lock, NULL);
+        pthread_cond_init(&own.freed, NULL);
         own.jobs = jobs;
         own.tokens = jobs - 1;
         tls_pool = &own;
@@ -199,6 +220,7 @@ static void run_on_pool(vo_run *r, int jobs)
     if (outer) {
         tls_pool = NULL;
         pthread_mutex_destroy(&own.lock);
+        pthread_cond_destroy(&own.freed);
     }
 }
 

@@ -475,13 +475,15 @@ static vibopt_status robust_item(void *ctx, size_t i, int w, double *row, char *
 }
 
 /* The robust objective (README 'Robust design'): x on the whole sample, whose statistics
- * replace the nominal objective, g and checks. Serial inside one evaluation: the
- * optimiser's parallel level is the multistart. */
+ * replace the nominal objective, g and checks. The points go over o->jobs threads; inside a
+ * multistart's run they share its threads, taking those the other runs leave idle. The
+ * statistics read the rows in sample order: the same for every schedule. */
 static vibopt_status robust_run(vibopt_objective *o, const double *x)
 {
     char msg[VO_ERRMSG_MAX] = "";
     robust_ctx c = {o, x};
-    vibopt_status st = vo_map(NULL, vo_robust_obj_n(o->robust), vo_robust_obj_width(o->robust),
+    vo_exec ex = {o->jobs, NULL};
+    vibopt_status st = vo_map(&ex, vo_robust_obj_n(o->robust), vo_robust_obj_width(o->robust),
                               robust_item, &c, vo_robust_obj_rows(o->robust), msg);
     if (st != VIBOPT_OK)
         return vo_set_error(o->errmsg, st, "%s", msg);

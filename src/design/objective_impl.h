@@ -101,6 +101,7 @@ struct vibopt_objective {
                                  * (model/tolerance.h), NULL = none */
     struct vo_robust_obj *robust; /* with robust: the sample's problems and rows (owned) */
     struct vibopt_objective **samples; /* and a plain objective on each (owned) */
+    int jobs;                   /* threads for the sample's points (0, 1: this one) */
     char errmsg[VO_ERRMSG_MAX];
 };
 

@@ -352,14 +352,17 @@ static size_t catalogue_combos(const vibopt_optimizer *h)
 
 /* max_evaluations is a hard cap on every evaluation of the optimisation: the continuous
  * search leaves a reserve for the catalogue stage (at least one evaluation per part
- * combination, at most half the budget), and each run gets an equal share of the rest. */
+ * combination, at most half the budget), and each run gets an equal share of the rest. The
+ * shares add up to no more than the rest, so a derivative-free run's cap never depends on
+ * what the runs before it used: the multistart's runs can go side by side and each is the
+ * serial loop's run (design/multistart.c). */
 static void plan_budget(vibopt_optimizer *h)
 {
     const vo_optimizer *o = &h->opt;
     size_t runs = o->starts + 1, budget = o->max_evaluations ? o->max_evaluations : DEFAULT_MAXEVAL;
     size_t combos = catalogue_combos(h), reserve = combos < budget / 2 ? combos : budget / 2;
     h->budget = budget - reserve;
-    size_t share = budget / runs; /* the cap, not the share, keeps the reserve */
+    size_t share = h->budget / runs;
     h->run_maxeval = share > MIN_RUN_EVALS ? share : MIN_RUN_EVALS;
 }
 
@@ -405,6 +408,7 @@ static vibopt_status multistart(vibopt_optimizer *h, const double *x0)
 {
     const vo_optimizer *o = &h->opt;
     plan_budget(h);
+    h->obj->jobs = h->ex.jobs; /* the runs done on h: a robust sample over the threads */
     vibopt_status st = plan_starts(h);
     if (st != VIBOPT_OK)
         return st;

@@ -286,6 +286,10 @@ int main(int argc, char **argv)
         bench_sweep();
         return 0;
     }
+    if (getenv("VIBOPT_BENCH_ROBUST")) {   /* the Monte Carlo and robust rows only */
+        bench_robust(argc > 1 ? argv[1] : "");
+        return 0;
+    }
     if (getenv("VIBOPT_BENCH_CHAIN")) {   /* one generated chain only, for a profiler */
         bench_sizes(argc > 1 ? argv[1] : "");
         return 0;

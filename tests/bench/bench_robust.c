@@ -1,5 +1,5 @@
 /* bench_robust.c: the tolerance Monte Carlo and the robust optimisation of engine.problem
- * (README 'Performance'); serial until vo_map runs threads. */
+ * (README 'Performance'), on one thread and on two. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 #include <time.h>
@@ -7,11 +7,13 @@
 #include "vibopt/optimize.h"
 #include "model/problem_impl.h"
 #include "design/robust.h"
+#include "core/parallel.h"
 #include "bench_robust.h"
 
 #define SAMPLES 64
 #define STARTS 16
-#define ROBUST_EVALS 800   /* robust evaluations: each is SAMPLES + 1 objective evaluations */
+#define ROBUST_EVALS 800
+#define MC_LARGE 2048     /* the Monte Carlo timed on one and two threads */   /* robust evaluations: each is SAMPLES + 1 objective evaluations */
 
 static double bench_now(void)
 {
@@ -39,6 +41,45 @@ static void tolerate(vibopt_problem *p)
     r->yield = 0.9;
 }
 
+/* The Monte Carlo of n points on jobs threads: wall seconds (negative on failure). */
+static double monte_carlo(vibopt_problem *p, size_t n, int jobs)
+{
+    char msg[VO_ERRMSG_MAX];
+    vibopt_robustness *r = NULL;
+    vo_exec ex = {jobs, NULL};
+    p->robust.samples = n;
+    double t0 = bench_now();
+    vibopt_status st = vo_robust_analyse(p, p, &ex, &r, msg);
+    double t = bench_now() - t0;
+    vibopt_robustness_free(r);
+    p->robust.samples = SAMPLES;
+    if (st != VIBOPT_OK)
+        printf("bench_robust: Monte Carlo: %s\n", msg);
+    return st == VIBOPT_OK ? t : -1;
+}
+
+/* The robust optimisation on jobs threads: prints its line, returns its wall seconds. */
+static double robust_optimisation(const vibopt_problem *p, int jobs)
+{
+    vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
+    if (!h || vibopt_optimize_set_jobs(h, jobs) != VIBOPT_OK) {
+        vibopt_optimize_free(h);
+        return -1;
+    }
+    double t0 = bench_now();
+    vibopt_status st = vibopt_optimize_run(h);
+    double t = bench_now() - t0;
+    const vibopt_optimize_result *o = vibopt_optimize_get(h);
+    printf("robust optimisation, --jobs %d (%d samples, %zu starts, %zu robust evaluations = "
+           "%zu analyses, shock term included): %.2f s, robust objective %.4g -> %.4g, %s%s\n",
+           jobs, SAMPLES, o->starts, o->evaluations, o->evaluations * (SAMPLES + 1), t,
+           o->initial.objective, o->final.objective,
+           st == VIBOPT_OK ? "feasible" : vibopt_strerror(st),
+           jobs == 2 ? " (target < 20 s)" : "");
+    vibopt_optimize_free(h);
+    return t;
+}
+
 void bench_robust(const char *problem_path)
 {
     vibopt_problem *p = vibopt_problem_create();
@@ -48,28 +89,16 @@ void bench_robust(const char *problem_path)
         return;
     }
     tolerate(p);
-    char msg[VO_ERRMSG_MAX];
-    vibopt_robustness *r = NULL;
-    double t0 = bench_now();
-    vibopt_status st = vo_robust_analyse(p, p, NULL, &r, msg);
-    printf("Monte Carlo, %d samples (modes, static, shock, constraints): %.3f s%s%s\n", SAMPLES,
-           bench_now() - t0, st == VIBOPT_OK ? "" : ": ", st == VIBOPT_OK ? "" : msg);
-    vibopt_robustness_free(r);
+    printf("Monte Carlo, %d samples (modes, static, shock, constraints): %.3f s\n", SAMPLES,
+           monte_carlo(p, SAMPLES, 1));
+    double t1 = monte_carlo(p, MC_LARGE, 1), t2 = monte_carlo(p, MC_LARGE, 2);
+    printf("Monte Carlo, %d samples: --jobs 1 %.3f s, --jobs 2 %.3f s: %.2fx (target 1.7x)\n",
+           MC_LARGE, t1, t2, t1 / t2);
     p->robust.present = 1;
     p->design.opt.starts = STARTS;
     p->design.opt.max_evaluations = ROBUST_EVALS;
-    vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
-    if (h) {
-        t0 = bench_now();
-        st = vibopt_optimize_run(h);
-        double t = bench_now() - t0;
-        const vibopt_optimize_result *o = vibopt_optimize_get(h);
-        printf("robust optimisation (%d samples, %zu starts, %zu robust evaluations = %zu "
-               "analyses, shock term included): %.2f s, robust objective %.4g -> %.4g, %s "
-               "(target < 20 s with --jobs 2)\n", SAMPLES, o->starts, o->evaluations,
-               o->evaluations * (SAMPLES + 1), t, o->initial.objective, o->final.objective,
-               st == VIBOPT_OK ? "feasible" : vibopt_strerror(st));
-    }
-    vibopt_optimize_free(h);
+    t1 = robust_optimisation(p, 1);
+    t2 = robust_optimisation(p, 2);
+    printf("robust optimisation --jobs 1 -> 2: %.2fx (target 1.7x)\n", t1 / t2);
     vibopt_problem_free(p);
 }
