@@ -256,6 +256,53 @@ static void yield_should_be_full_without_scatter(void **state)
     vibopt_problem_free(p);
 }
 
+/* With dynamic rates a shock runs on the storage rates at f1 (contract 6.4): the Monte
+ * Carlo's shock rows too, so without scatter every sample gives the analysis' value, which
+ * the static rates would miss by the rubber's stiffening. */
+static void monte_carlo_shock_should_run_on_the_dynamic_rates(void **state)
+{
+    (void)state;
+    vibopt_problem *p = bounce_problem(0, 0, 4);
+    loose_design(p);
+    fx_add_shock(p, "bump", VO_PULSE_HALF_SINE, 10 * 9.80665, 0.01, 0, 0, 1, 0);
+    for (size_t i = 0; i < p->nmounts; i++) {
+        vo_mount *m = &p->mounts[i];
+        m->has_travel = 1;
+        for (int a = 0; a < 3; a++) {
+            m->travel[a] = 0.01;
+            m->limits.lo[a] = -0.01;
+            m->limits.hi[a] = 0.01;
+        }
+    }
+    char msg[VO_ERRMSG_MAX];
+    vibopt_robustness *r = NULL;
+    assert_int_equal(vo_robust_analyse(p, p, NULL, &r, msg), VIBOPT_OK);
+    double static_rates = metric(r, "shock.bump.max_travel_used")->mean;
+    vibopt_robustness_free(r);
+    for (size_t i = 0; i < p->nmounts; i++) {
+        vo_mount *m = &p->mounts[i];
+        m->dynamic = 1;
+        m->eta = 0;
+        for (int a = 0; a < 3; a++) {
+            m->dyn[a].kind = VO_DYN_CONST;
+            m->dyn[a].ratio = 1.4;
+            m->dyn[a].eta = 0.1;
+        }
+    }
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    assert_non_null(a);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
+    double nominal = vibopt_shock_get(vibopt_analysis_shock(a), 0)->max_travel_used;
+    vibopt_analysis_free(a);
+    assert_int_equal(vo_robust_analyse(p, p, NULL, &r, msg), VIBOPT_OK);
+    const vibopt_robust_metric *m = metric(r, "shock.bump.max_travel_used");
+    assert_true(m->sd == 0);
+    assert_true(fabs(m->mean - nominal) <= 1e-12 * nominal);
+    assert_true(fabs(static_rates - nominal) > 0.05 * nominal);
+    vibopt_robustness_free(r);
+    vibopt_problem_free(p);
+}
+
 /* The optimiser's robust objective (design variables applied, then each sample's scatter)
  * and the Monte Carlo's (the design frozen, then the scatter) are two routes to one number. */
 static void robust_objective_should_equal_the_monte_carlo(void **state)
@@ -373,6 +420,7 @@ int main(void)
         cmocka_unit_test(bounce_squared_should_follow_the_sample_rates),
         cmocka_unit_test(bounce_squared_should_match_the_law_on_a_large_sample),
         cmocka_unit_test(yield_should_be_full_without_scatter),
+        cmocka_unit_test(monte_carlo_shock_should_run_on_the_dynamic_rates),
         cmocka_unit_test(robust_objective_should_equal_the_monte_carlo),
         cmocka_unit_test(same_seed_should_give_the_same_numbers),
         cmocka_unit_test(robust_optimum_should_beat_the_deterministic_on_its_objective),

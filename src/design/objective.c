@@ -179,9 +179,11 @@ vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
     o->stat = vibopt_static_create(o->view);
     if (vo_problem_has_dynamic(p)) {
         o->mdyn = vo_modal_dyn_create(o->view, o->sys);
-        o->shock_view = o->need_shock ? vo_problem_view(p) : NULL;
-        o->shock_sys = o->need_shock ? vibopt_system_create(p) : NULL;
-        if (!o->mdyn || (o->need_shock && (!o->shock_view || !o->shock_sys)))
+        /* with any shock, not only a shock term: the Monte Carlo's shock rows run on it */
+        int shocks = p->nshocks > 0;
+        o->shock_view = shocks ? vo_problem_view(p) : NULL;
+        o->shock_sys = shocks ? vibopt_system_create(p) : NULL;
+        if (!o->mdyn || (shocks && (!o->shock_view || !o->shock_sys)))
             goto fail;
     }
     o->responses = (o->need_shock || o->need_harm) ? vo_resp_create(p, o->need_shock, o->need_harm)
@@ -305,8 +307,8 @@ static void penalise(vibopt_objective *o, vibopt_status st)
 
 /* The shocks' problem: the view, or with dynamic rates its mounts at the storage rates and
  * equivalent viscous loss of the lowest natural frequency f1 (contract 6.4). */
-static vibopt_status shock_problem(vibopt_objective *o, const vibopt_problem **p,
-                                   const vibopt_system **s)
+vibopt_status vo_objective_shock_problem(vibopt_objective *o, const vibopt_problem **p,
+                                         const vibopt_system **s)
 {
     *p = o->lin;
     *s = o->sys;
@@ -334,7 +336,7 @@ static vibopt_status shock_terms(vibopt_objective *o)
     vibopt_objective_result *r = &o->res;
     const vibopt_problem *sp;
     const vibopt_system *ss;
-    vibopt_status st0 = shock_problem(o, &sp, &ss);
+    vibopt_status st0 = vo_objective_shock_problem(o, &sp, &ss);
     if (st0 != VIBOPT_OK)
         return st0;
     size_t ts = d->terms[VIBOPT_TERM_SHOCK_DEFLECTION].shock;

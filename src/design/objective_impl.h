@@ -134,6 +134,13 @@ void vo_objective_apply(vibopt_objective *o, const double *x);
  * cold, so its evaluations are the same whichever thread or rank ran the runs before it. */
 void vo_objective_forget(vibopt_objective *o);
 
+/* vo_objective_shock_problem: the problem and system o's shocks run on after its last
+ * evaluation: o->lin, or with dynamic rates the storage rates and equivalent viscous loss at
+ * the lowest natural frequency (contract 6.4; o's modes must be those of that evaluation).
+ * The one definition, for the shock term and for the Monte Carlo's shock rows. */
+vibopt_status vo_objective_shock_problem(vibopt_objective *o, const vibopt_problem **p,
+                                         const vibopt_system **s);
+
 /* Terms and constraints of an evaluated design (objective_terms.c). */
 double vo_term_decoupling(const vibopt_modes *m, const size_t *dofs, size_t ndofs);
 double vo_best_fraction(const vibopt_modes *m, size_t dof);

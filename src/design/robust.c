@@ -69,8 +69,12 @@ static vibopt_status shock_row(const mc_ctx *c, vibopt_problem *sp, vibopt_objec
         vo_set_error(msg, st, "out of memory");
     else if (o->op) /* travel on the total deflection, as the objective measures it */
         vo_resp_set_operating(resp, o->view, vo_operating_q(o->op));
+    const vibopt_problem *shp = NULL;
+    const vibopt_system *shs = NULL;
+    if (st == VIBOPT_OK && (st = vo_objective_shock_problem(o, &shp, &shs)) != VIBOPT_OK)
+        vo_set_error(msg, st, "%s", o->errmsg);
     for (size_t s = 0; st == VIBOPT_OK && s < c->L.nshocks; s++) {
-        st = vo_resp_shock(resp, o->lin, o->sys, s, ratio, ratio + 3 * nm);
+        st = vo_resp_shock(resp, shp, shs, s, ratio, ratio + 3 * nm);
         if (st != VIBOPT_OK) {
             vo_set_error(msg, st, "shock %s: %s", c->q->shocks[s].name, vo_resp_errmsg(resp));
             break;
