@@ -1,7 +1,8 @@
 #!/bin/sh
 # jobs.sh: --jobs N changes the time a run takes, never a byte of what it writes (contract
 # 9): the multistart optimisation of engine.problem, the same with a budget so tight that
-# the starts' budgets interact, and the trade study of engine-study.problem, each run with
+# the starts' budgets interact, the trade study of engine-study.problem and the robust
+# optimisation and Monte Carlo of engine-robust.problem, each run with
 # --jobs 1, 2 and 7 and every file written compared.
 # usage: sh tests/cli/jobs.sh ./vibopt   (from the repository root)
 VIBOPT=${1:-./vibopt}
@@ -40,7 +41,10 @@ same_tree() {
     echo "  ($n files)"
 }
 
-for prob in problems/engine.problem "$T/tight.problem" "$T/engine-study.problem"; do
+# engine-robust.problem: a robust optimisation (each evaluation's tolerance sample shares the
+# threads the runs leave idle) and the Monte Carlo of its result
+for prob in problems/engine.problem "$T/tight.problem" "$T/engine-study.problem" \
+    problems/engine-robust.problem; do
     name=$(basename "$prob" .problem)
     for j in 1 2 7; do
         rm -rf "$T/out"
