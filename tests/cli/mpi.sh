@@ -1,5 +1,6 @@
 #!/bin/sh
-# mpi.sh: vibopt-mpi (make mpi) under `mpirun -n 3` writes what vibopt writes (contract 9),
+# mpi.sh: vibopt-mpi (make mpi) under `mpirun -n 3` writes what vibopt writes (contract 9: a
+# multistart, a study, a robust optimisation and its Monte Carlo),
 # a rank that cannot read the problem stops every rank with its message (no hang), and
 # --resume continues a study under MPI from the variants a run left.
 # usage: sh tests/cli/mpi.sh ./vibopt   (from the repository root)
@@ -32,7 +33,7 @@ same_tree() {
     done <"$T/f1"
 }
 
-for prob in "$T/engine.problem" "$T/study.problem"; do
+for prob in "$T/engine.problem" "$T/study.problem" problems/engine-robust.problem; do
     name=$(basename "$prob" .problem)
     rm -rf "$T/out"; "$VIBOPT" --quiet --jobs 1 "$prob" --out "$T/out"; mv "$T/out" "$T/$name-serial"
     rm -rf "$T/out"; run_mpi 3 "$MPI" --quiet --jobs 1 "$prob" --out "$T/out" >"$T/mpi.out" 2>&1
