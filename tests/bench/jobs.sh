@@ -1,7 +1,8 @@
 #!/bin/sh
 # jobs.sh: wall-clock speed-up of --jobs 2 over --jobs 1 (and of 2 MPI ranks over 1 when
 # vibopt-mpi is built) on the multistart optimisation and the trade study (make bench; not a
-# test). The outputs are the same for every count (tests/cli/jobs.sh, tests/cli/mpi.sh).
+# test) and on the robust example (its optimisation, and its Monte Carlo alone on 1024 points).
+# The outputs are the same for every count (tests/cli/jobs.sh, tests/cli/mpi.sh).
 # usage: sh tests/bench/jobs.sh ./vibopt
 VIBOPT=${1:-./vibopt}
 T=$(mktemp -d)
@@ -20,21 +21,30 @@ line() { # what, t1, t2, label
 }
 
 cases="problems/engine.problem:multistart-optimisation problems/engine-study.problem:study"
-[ -f problems/engine-robust.problem ] && cases="$cases problems/engine-robust.problem:robust-monte-carlo"
+[ -f problems/engine-robust.problem ] && cases="$cases problems/engine-robust.problem:robust-optimisation"
+# the tolerance Monte Carlo alone: engine-robust.problem's design as written on 1024 points
+# (--analyze; --no-plots, since PLplot draws one plot at a time whatever the thread count)
+if [ -f problems/engine-robust.problem ]; then
+    sed 's/^  samples: 8$/  samples: 1024/' problems/engine-robust.problem >"$T/mc.problem"
+    grep -q "samples: 1024" "$T/mc.problem" && cases="$cases $T/mc.problem:monte-carlo-1024"
+fi
+flags() { # the options of a case
+    case "$1" in monte-carlo-*) echo "--analyze --no-plots" ;; *) echo "" ;; esac
+}
 echo "parallel speed-up (wall clock; $(nproc) online CPUs; load $(cut -d' ' -f1 /proc/loadavg))"
 echo "  case                                --jobs 1  --jobs 2   speed-up"
 for c in $cases; do
     f=${c%%:*}; name=${c#*:}
-    a=$(secs "$VIBOPT" --quiet --jobs 1 "$f" --out "$T/o1")
-    b=$(secs "$VIBOPT" --quiet --jobs 2 "$f" --out "$T/o2")
+    a=$(secs "$VIBOPT" --quiet $(flags "$name") --jobs 1 "$f" --out "$T/o1")
+    b=$(secs "$VIBOPT" --quiet $(flags "$name") --jobs 2 "$f" --out "$T/o2")
     line "$name" "$a" "$b" "x2 threads:"
 done
 if [ -x ./vibopt-mpi ] && command -v mpirun >/dev/null 2>&1; then
     echo "  case                                1 rank    2 ranks    speed-up (--jobs 1 per rank)"
     for c in $cases; do
         f=${c%%:*}; name=${c#*:}
-        a=$(secs mpirun --oversubscribe -n 1 ./vibopt-mpi --quiet --jobs 1 "$f" --out "$T/m1")
-        b=$(secs mpirun --oversubscribe -n 2 ./vibopt-mpi --quiet --jobs 1 "$f" --out "$T/m2")
+        a=$(secs mpirun --oversubscribe -n 1 ./vibopt-mpi --quiet $(flags "$name") --jobs 1 "$f" --out "$T/m1")
+        b=$(secs mpirun --oversubscribe -n 2 ./vibopt-mpi --quiet $(flags "$name") --jobs 1 "$f" --out "$T/m2")
         line "$name" "$a" "$b" "x2 ranks:"
     done
 else
