@@ -300,6 +300,13 @@ static void monte_carlo_shock_should_run_on_the_dynamic_rates(void **state)
     assert_true(fabs(m->mean - nominal) <= 1e-12 * nominal);
     assert_true(fabs(static_rates - nominal) > 0.05 * nominal);
     vibopt_robustness_free(r);
+    /* with a shock term each sample's row reads the peaks its objective ran: the same */
+    fx_term(p, VIBOPT_TERM_SHOCK_DEFLECTION, 1);
+    p->design.terms[VIBOPT_TERM_SHOCK_DEFLECTION].shock = VO_NONE;
+    assert_int_equal(vo_robust_analyse(p, p, NULL, &r, msg), VIBOPT_OK);
+    m = metric(r, "shock.bump.max_travel_used");
+    assert_true(m->sd == 0 && fabs(m->mean - nominal) <= 1e-12 * nominal);
+    vibopt_robustness_free(r);
     vibopt_problem_free(p);
 }
 

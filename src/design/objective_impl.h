@@ -27,6 +27,9 @@ void vo_resp_share_sweep(vo_responses *d, size_t i);
 /* vo_resp_new_design: the design changed (the next shock call re-plans its modes). */
 void vo_resp_new_design(vo_responses *d);
 
+/* vo_resp_has_shock: 1 when d was created with a shock workspace. */
+int vo_resp_has_shock(const vo_responses *d);
+
 /* vo_resp_shock: peak |local deflection| / travel of every mount axis under shock i of the
  * design view, into ratio[3 * mount + axis] (travel 10 mm where the mount has none; the
  * shock_deflection term and constraint), and the size of the travel used on the side

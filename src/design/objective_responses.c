@@ -11,6 +11,8 @@
 struct vo_responses {
     vibopt_shock *shock;
     unsigned long design, planned_design; /* the shock plan is made once per design */
+    size_t ns;
+    unsigned long *ran;           /* per shock: the design its stored peaks are of (0: none) */
     vibopt_harmonic *harm;
     const vibopt_problem *full;   /* the design with its laws, NULL without an operating point */
     const double *q_op;           /* the operating point's equilibrium, NULL without one */
@@ -33,6 +35,9 @@ vo_responses *vo_resp_create(const vibopt_problem *p, int need_shock, int need_h
         goto fail;
     if (need_harm && !(d->harm = vibopt_harmonic_create(p)))
         goto fail;
+    d->ns = p->nshocks;
+    if (!(d->ran = calloc(d->ns ? d->ns : 1, sizeof *d->ran)))
+        goto fail;
     d->nh = p->nharmonics;
     d->nm = p->nmounts;
     size_t nh = d->nh ? d->nh : 1;
@@ -53,6 +58,7 @@ void vo_resp_free(vo_responses *d)
     if (!d)
         return;
     vibopt_shock_free(d->shock);
+    free(d->ran);
     vibopt_harmonic_free(d->harm);
     free(d->share);
     free(d->swept);
@@ -79,10 +85,14 @@ void vo_resp_new_design(vo_responses *d)
 
 /* --- shock: the shock module's exact modal peaks ----------------------------------- */
 
+int vo_resp_has_shock(const vo_responses *d) { return d && d->shock; }
+
+/* A shock already run for this design (the objective's term, then the Monte Carlo's row of
+ * the same sample) is read again, not run again. */
 vibopt_status vo_resp_shock(vo_responses *d, const vibopt_problem *view, const vibopt_system *s,
                            size_t i, double *ratio, double *travel)
 {
-    if (!d->shock)
+    if (!d->shock || i >= d->ns)
         return VO_ERR(d, VIBOPT_EARG, "shock workspace not planned");
     vibopt_status st = VIBOPT_OK;
     if (d->planned_design != d->design) {
@@ -91,8 +101,9 @@ vibopt_status vo_resp_shock(vo_responses *d, const vibopt_problem *view, const v
         d->planned_design = d->design;
     }
     vo_shock_set_operating(d->shock, d->full, d->q_op);   /* this design's point */
-    if ((st = vibopt_shock_run(d->shock, view, i)) != VIBOPT_OK)
+    if (d->ran[i] != d->design && (st = vibopt_shock_run(d->shock, view, i)) != VIBOPT_OK)
         return VO_ERR(d, st, "%s", vibopt_shock_errmsg(d->shock));
+    d->ran[i] = d->design;
     const vibopt_shock_result *r = vibopt_shock_get(d->shock, i);
     for (size_t m = 0; m < view->nmounts; m++) {
         const vo_mount *mt = &view->mounts[m];

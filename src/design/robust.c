@@ -62,13 +62,16 @@ static vibopt_status shock_row(const mc_ctx *c, vibopt_problem *sp, vibopt_objec
                                double *row, char *msg)
 {
     size_t nm = c->q->nmounts;
-    vo_responses *resp = vo_resp_create(sp, 1, 0);
+    /* the objective's own responses when it has them: the shocks its terms ran are read
+     * again, not run again */
+    vo_responses *own = vo_resp_has_shock(o->responses) ? NULL : vo_resp_create(sp, 1, 0);
+    vo_responses *resp = own ? own : o->responses;
     double *ratio = malloc(6 * (nm ? nm : 1) * sizeof *ratio);
-    vibopt_status st = resp && ratio ? VIBOPT_OK : VIBOPT_ENOMEM;
+    vibopt_status st = vo_resp_has_shock(resp) && ratio ? VIBOPT_OK : VIBOPT_ENOMEM;
     if (st != VIBOPT_OK)
         vo_set_error(msg, st, "out of memory");
-    else if (o->op) /* travel on the total deflection, as the objective measures it */
-        vo_resp_set_operating(resp, o->view, vo_operating_q(o->op));
+    else if (own && o->op) /* travel on the total deflection, as the objective measures it */
+        vo_resp_set_operating(own, o->view, vo_operating_q(o->op));
     const vibopt_problem *shp = NULL;
     const vibopt_system *shs = NULL;
     if (st == VIBOPT_OK && (st = vo_objective_shock_problem(o, &shp, &shs)) != VIBOPT_OK)
@@ -85,7 +88,7 @@ static vibopt_status shock_row(const mc_ctx *c, vibopt_problem *sp, vibopt_objec
         row[c->L.shock + s] = t;
     }
     free(ratio);
-    vo_resp_free(resp);
+    vo_resp_free(own);
     return st;
 }
 
