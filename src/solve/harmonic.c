@@ -32,7 +32,10 @@ struct vibopt_harmonic {
     int dynamic;            /* 1: some mount axis has a dynamic rate (k*(f) per point) */
     double *Kd, *Khd;       /* dynamic: K and Kh with the frequency-independent dynamic axes
                              * at k ratio (1 + i eta) (NULL otherwise) */
-    double dyn_anorm;       /* ||Z||_1 of the last dynamic point, formed before factoring */
+    double complex *Zb;     /* dynamic: n x n scratch, Z rebuilt for its exact 1-norm */
+    double complex *rate;   /* 3 nmounts: each mount axis' complex rate at the current point,
+                             * k g(f) or k (1 + i eta) (axis_rate) */
+    size_t *fdep, nfdep;    /* the axes 3 m + a whose rate depends on frequency */
     vo_hmodal *hm;          /* above SMALL_N: modal superposition (solve/harmonic_modal.c) */
     double pt_scale;        /* the current grid point's factor on P (no crank torque) */
     vibopt_harmonic_result *res;
@@ -113,13 +116,16 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     w->P = malloc(n * sizeof(double));
     w->Pc = malloc(n * sizeof(double));
     w->res = calloc(w->nh ? w->nh : 1, sizeof *w->res);
+    w->rate = malloc(3 * m * sizeof *w->rate);
+    w->fdep = malloc(3 * m * sizeof *w->fdep);
     if (w->dynamic) {
         w->Kd = malloc(n * n * sizeof(double));
         w->Khd = malloc(n * n * sizeof(double));
+        w->Zb = malloc(n * n * sizeof *w->Zb);
     }
-    int ok = (!w->dynamic || (w->Kd && w->Khd)) && w->G && w->T && w->Kc && w->Mc && w->ev &&
-             w->nat && w->Z && w->X && w->ipiv && w->cwork && w->rwork && w->F0 && w->P &&
-             w->Pc && w->res;
+    int ok = (!w->dynamic || (w->Kd && w->Khd && w->Zb)) && w->G && w->T && w->Kc && w->Mc &&
+             w->ev && w->nat && w->Z && w->X && w->ipiv && w->cwork && w->rwork && w->F0 &&
+             w->P && w->Pc && w->res && w->rate && w->fdep;
     for (size_t i = 0; ok && i < w->nh; i++) {
         size_t cap = grid_capacity(p, i);
         ok = alloc_result(&w->res[i], cap, n, p->nmounts);
@@ -158,6 +164,9 @@ void vibopt_harmonic_free(vibopt_harmonic *w)
     free(w->Mc);
     free(w->Kd);
     free(w->Khd);
+    free(w->Zb);
+    free(w->rate);
+    free(w->fdep);
     free(w->ev);
     free(w->nat);
     free(w->work);
@@ -293,6 +302,7 @@ static void load_scale(const vo_harmonic *h, double f, double *scale, double *ap
 }
 
 static void dynamic_base(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s);
+static void mount_rates(vibopt_harmonic *w, const vibopt_problem *p);
 
 /* The load vector w->F0 of case h at frequency f (Hz) and engine speed n (rev/s, order
  * sweeps; the crank torque's table is over it), and |applied force| (the crank torque is a
@@ -333,6 +343,7 @@ static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
     for (size_t i = 0; i < w->nmt; i++)
         vo_mount_map(p, &p->mounts[i], w->G + 36 * i, w->G + 36 * i + 18, w->T + 9 * i);
     load_pattern(w, p, &p->harmonics[idx]);
+    mount_rates(w, p);
     if (w->dynamic)
         dynamic_base(w, p, s);
     if (w->hm) { /* a sweep too short to repay the eigendecomposition stays direct, and so
@@ -356,6 +367,21 @@ static inline double mag(double complex z)
     return sqrt(creal(z) * creal(z) + cimag(z) * cimag(z));
 }
 
+/* fmax(a, b) for an a that is never NaN (fmax is a library call; a NaN b leaves a, as
+ * fmax does). */
+static inline double maxd(double a, double b)
+{
+    return b > a ? b : a;
+}
+
+/* The per-point loops below (assembly, LU, solves, mount outputs) do their complex
+ * arithmetic by hand on the real and imaginary parts (a double complex is two doubles in a
+ * row, C11 6.2.5), operation for operation as GCC expands the C99 operators they replace:
+ * (a + ib)(c + id) = (ac - bd) + i(ad + bc), a real times a complex part by part, and
+ * re + I im = (re + 0 im) + i im. So the numbers are the complex expressions' bit for bit,
+ * signed zeros included (an exactly zero response's phase is 0, -0 or pi by them), without
+ * the NaN check after every product and the reloads that complex pointers cost. */
+
 /* ---- frequency-dependent rates (README 'Dynamic rates') -------------------------------- */
 
 /* The complex rate of mount axis a at f (Hz): k g(f) with a dynamic rate, else k (1 + i eta). */
@@ -368,10 +394,9 @@ static inline double complex axis_rate(const vo_mount *mt, size_t a, double f)
     return mt->k[a] * (re + I * im);
 }
 
-/* Z += z v v^T for the deflection row v of mount m's axis a: v is row a of Gb on the body's
- * six DOFs and of Gt on the other end's. Z is n x n complex, or with Zi != NULL split into
- * real (Z as double *) and imaginary parts. */
-static void add_axis(void *Z, double *Zi, size_t n, const vo_mount *mt, const double *Gb,
+/* Zr + i Zi += z v v^T for the deflection row v of mount m's axis a: v is row a of Gb on
+ * the body's six DOFs and of Gt on the other end's; Zr and Zi are n x n real. */
+static void add_axis(double *Zr, double *Zi, size_t n, const vo_mount *mt, const double *Gb,
                      const double *Gt, size_t a, double complex z)
 {
     size_t ends[2] = {mt->body, mt->to};
@@ -382,16 +407,10 @@ static void add_axis(void *Z, double *Zi, size_t n, const vo_mount *mt, const do
             for (size_t c = 0; c < 6; c++) {
                 size_t o = (6 * ends[e2] + c) * n + 6 * ends[e1];
                 double zr = creal(z) * rows[e2][c], zi = cimag(z) * rows[e2][c];
-                if (Zi) {
-                    double *re = (double *)Z + o, *im = Zi + o;
-                    for (size_t r = 0; r < 6; r++) {
-                        re[r] += zr * rows[e1][r];
-                        im[r] += zi * rows[e1][r];
-                    }
-                } else {
-                    double complex *col = (double complex *)Z + o;
-                    for (size_t r = 0; r < 6; r++)
-                        col[r] += (zr + I * zi) * rows[e1][r];
+                double *re = Zr + o, *im = Zi + o;
+                for (size_t r = 0; r < 6; r++) {
+                    re[r] += zr * rows[e1][r];
+                    im[r] += zi * rows[e1][r];
                 }
             }
 }
@@ -413,33 +432,102 @@ static void dynamic_base(vibopt_harmonic *w, const vibopt_problem *p, const vibo
     }
 }
 
-/* The dynamic stiffness at f of a model with dynamic rates: Z (built from Kd, Khd) gets
- * every frequency-dependent axis' k (g(f) - 1) v v^T; returns the bound sum |re| + |im| on
- * ||Z||_1 and keeps the exact ||Z||_1 in w->dyn_anorm for the condition estimate. */
-static double dynamic_point_stiffness(vibopt_harmonic *w, const vibopt_problem *p, double f)
+/* Planned once per sweep: every mount axis' complex rate (those that vary with frequency
+ * are set again at every point by point_rates), and the list of the varying ones. */
+static void mount_rates(vibopt_harmonic *w, const vibopt_problem *p)
+{
+    w->nfdep = 0;
+    for (size_t m = 0; m < w->nmt; m++)
+        for (size_t a = 0; a < 3; a++) {
+            const vo_mount *mt = &p->mounts[m];
+            w->rate[3 * m + a] = axis_rate(mt, a, 0);
+            if (vo_dyn_depends_on_f(&mt->dyn[a]))
+                w->fdep[w->nfdep++] = 3 * m + a;
+        }
+}
+
+/* The rates of the frequency-dependent axes at f (Hz). */
+static void point_rates(vibopt_harmonic *w, const vibopt_problem *p, double f)
+{
+    for (size_t q = 0; q < w->nfdep; q++) {
+        size_t m = w->fdep[q] / 3, a = w->fdep[q] % 3;
+        w->rate[w->fdep[q]] = axis_rate(&p->mounts[m], a, f);
+    }
+}
+
+/* Z += z v v^T for the deflection row v of mount m's axis a (add_axis' complex form, its
+ * arithmetic by hand: (zr + I zi) g = ((zr + 0 zi) g, zi g)). */
+static void add_axis_point(double complex *Zc, size_t n, const vo_mount *mt, const double *Gb,
+                           const double *Gt, size_t a, double complex z)
+{
+    size_t ends[2] = {mt->body, mt->to};
+    const double *rows[2] = {Gb + 6 * a, Gt + 6 * a};
+    int ne = mt->to == VO_GROUND ? 1 : 2;
+    double *Z = (double *)Zc;
+    for (int e1 = 0; e1 < ne; e1++)
+        for (int e2 = 0; e2 < ne; e2++)
+            for (size_t c = 0; c < 6; c++) {
+                double *col = Z + 2 * ((6 * ends[e2] + c) * n + 6 * ends[e1]);
+                const double *v = rows[e1];
+                double zi = cimag(z) * rows[e2][c], zr = creal(z) * rows[e2][c] + 0.0 * zi;
+                for (size_t r = 0; r < 6; r++) {
+                    col[2 * r] += zr * v[r];
+                    col[2 * r + 1] += zi * v[r];
+                }
+            }
+}
+
+/* Z (the base, built from Kd, Khd) gets every frequency-dependent axis' k (g(f) - 1) v v^T,
+ * at the rates point_rates set. */
+static void dynamic_axes(const vibopt_harmonic *w, const vibopt_problem *p, double complex *Z)
+{
+    for (size_t q = 0; q < w->nfdep; q++) {
+        size_t m = w->fdep[q] / 3, a = w->fdep[q] % 3;
+        const vo_mount *mt = &p->mounts[m];
+        if (mt->dynamic)
+            add_axis_point(Z, w->n, mt, w->G + 36 * m, w->G + 36 * m + 18, a,
+                           w->rate[w->fdep[q]] - mt->k[a]);
+    }
+}
+
+/* The bound sum |re| + |im| on ||Z||_1 (exact: 0) or ||Z||_1 itself (exact: 1). */
+static double z_norm1(const double complex *Zc, size_t n, int exact)
+{
+    const double *Z = (const double *)Zc;
+    double nrm = 0;
+    for (size_t j = 0; j < n; j++) {
+        double col = 0;
+        for (size_t i = 2 * j * n; i < 2 * (j * n + n); i += 2)
+            col += exact ? sqrt(Z[i] * Z[i] + Z[i + 1] * Z[i + 1]) : fabs(Z[i]) + fabs(Z[i + 1]);
+        nrm = maxd(nrm, col);
+    }
+    return nrm;
+}
+
+/* The dynamic stiffness K + i Kh - w^2 M + i w C at om into Z (with dynamic rates: from
+ * Kd, Khd, plus the frequency-dependent axes at the current rates); returns the bound on
+ * ||Z||_1 of z_norm1. */
+static double assemble_point(const vibopt_harmonic *w, const vibopt_problem *p,
+                             const vibopt_system *s, double om, double complex *Zc)
 {
     size_t n = w->n;
-    for (size_t m = 0; m < w->nmt; m++) {
-        const vo_mount *mt = &p->mounts[m];
-        if (!mt->dynamic)
-            continue;
-        const double *Gb = w->G + 36 * m, *Gt = Gb + 18;
-        for (size_t a = 0; a < 3; a++)
-            if (vo_dyn_depends_on_f(&mt->dyn[a]))
-                add_axis(w->Z, NULL, n, mt, Gb, Gt, a, axis_rate(mt, a, f) - mt->k[a]);
-    }
-    double up = 0, exact = 0;
+    double om2 = om * om, anorm_up = 0, *Z = (double *)Zc;
+    const double *K = w->dynamic ? w->Kd : s->K, *Kh = w->dynamic ? w->Khd : s->Kh;
+    const double *M = s->M, *C = s->C;
     for (size_t j = 0; j < n; j++) {
-        double cu = 0, ce = 0;
+        double col = 0;
         for (size_t i = j * n; i < j * n + n; i++) {
-            cu += fabs(creal(w->Z[i])) + fabs(cimag(w->Z[i]));
-            ce += mag(w->Z[i]);
+            double re = K[i] - om2 * M[i], im = Kh[i] + om * C[i];
+            Z[2 * i] = re + 0.0 * im;   /* re + I im */
+            Z[2 * i + 1] = im;
+            col += fabs(re) + fabs(im);   /* >= |Z_ij| */
         }
-        up = fmax(up, cu);
-        exact = fmax(exact, ce);
+        anorm_up = maxd(anorm_up, col);
     }
-    w->dyn_anorm = exact;
-    return up;
+    if (!w->dynamic)
+        return anorm_up;
+    dynamic_axes(w, p, Zc);
+    return z_norm1(Zc, n, 0);
 }
 
 /* ---- one frequency --------------------------------------------------------------------- */
@@ -463,16 +551,17 @@ static double dynamic_point_stiffness(vibopt_harmonic *w, const vibopt_problem *
  * ||U^-1||_1 <= max_k y_k with M(U)^T y = e, a forward substitution on U's columns as they
  * become final; |re| + |im| >= |z| keeps it a bound without square roots. y: n scratch.
  * Returns 1 on an exact zero pivot (singular), else 0. Hand-written for speed at small n. */
-static int small_lu_factor(double complex *A, size_t n, lapack_int *piv, double complex *dinv,
-                           double *y, double *uinv)
+static int small_lu_factor(double complex *Ac, size_t n, lapack_int *piv,
+                           double complex *dinvc, double *y, double *uinv)
 {
+    double *A = (double *)Ac, *dinv = (double *)dinvc, u = 0;
     *uinv = 0;
     for (size_t k = 0; k < n; k++) {
+        double *ck = A + 2 * k * n;   /* column k */
         size_t p = k;
         double best = 0;
         for (size_t i = k; i < n; i++) {
-            double complex v = A[k * n + i];
-            double a = fabs(creal(v)) + fabs(cimag(v));   /* zgetf2's |.|_1 choice */
+            double a = fabs(ck[2 * i]) + fabs(ck[2 * i + 1]);   /* zgetf2's |.|_1 choice */
             if (a > best) {
                 best = a;
                 p = i;
@@ -483,48 +572,75 @@ static int small_lu_factor(double complex *A, size_t n, lapack_int *piv, double 
             return 1;
         if (p != k)
             for (size_t j = 0; j < n; j++) {
-                double complex t = A[j * n + k];
-                A[j * n + k] = A[j * n + p];
-                A[j * n + p] = t;
+                double *cj = A + 2 * j * n, tr = cj[2 * k], ti = cj[2 * k + 1];
+                cj[2 * k] = cj[2 * p];
+                cj[2 * k + 1] = cj[2 * p + 1];
+                cj[2 * p] = tr;
+                cj[2 * p + 1] = ti;
             }
-        double complex inv = dinv[k] = 1.0 / A[k * n + k];
-        double sy = 1;
+        double complex inv = 1.0 / CMPLX(ck[2 * k], ck[2 * k + 1]);
+        double ir = creal(inv), ii = cimag(inv), sy = 1;
+        dinv[2 * k] = ir;
+        dinv[2 * k + 1] = ii;
         for (size_t i = 0; i < k; i++)
-            sy += (fabs(creal(A[k * n + i])) + fabs(cimag(A[k * n + i]))) * y[i];
-        y[k] = sy * (fabs(creal(inv)) + fabs(cimag(inv)));
-        *uinv = fmax(*uinv, y[k]);
-        for (size_t i = k + 1; i < n; i++)
-            A[k * n + i] *= inv;
+            sy += (fabs(ck[2 * i]) + fabs(ck[2 * i + 1])) * y[i];
+        y[k] = sy * (fabs(ir) + fabs(ii));
+        u = maxd(u, y[k]);
+        for (size_t i = k + 1; i < n; i++) {
+            double ar = ck[2 * i], ai = ck[2 * i + 1];
+            ck[2 * i] = ar * ir - ai * ii;
+            ck[2 * i + 1] = ar * ii + ai * ir;
+        }
         for (size_t j = k + 1; j < n; j++) {
-            double complex akj = A[j * n + k];
-            if (akj == 0)
+            double *cj = A + 2 * j * n, br = cj[2 * k], bi = cj[2 * k + 1];
+            if (br == 0 && bi == 0)
                 continue;
-            for (size_t i = k + 1; i < n; i++)
-                A[j * n + i] -= A[k * n + i] * akj;
+            for (size_t i = k + 1; i < n; i++) {
+                double ar = ck[2 * i], ai = ck[2 * i + 1];
+                cj[2 * i] -= ar * br - ai * bi;
+                cj[2 * i + 1] -= ar * bi + ai * br;
+            }
         }
     }
+    *uinv = u;
     return 0;
 }
 
 /* b = A^-1 b with the factors of small_lu_factor: the row swaps first (L is stored in the
  * final row order, as zgetrs expects), then L and U. */
-static void small_solve(const double complex *A, size_t n, const lapack_int *piv,
-                        const double complex *dinv, double complex *b)
+static void small_solve(const double complex *Ac, size_t n, const lapack_int *piv,
+                        const double complex *dinvc, double complex *bc)
 {
+    const double *A = (const double *)Ac, *dinv = (const double *)dinvc;
+    double *b = (double *)bc;
     for (size_t k = 0; k < n; k++) {
         size_t p = (size_t)piv[k];
-        double complex t = b[k];
-        b[k] = b[p];
-        b[p] = t;
+        double tr = b[2 * k], ti = b[2 * k + 1];
+        b[2 * k] = b[2 * p];
+        b[2 * k + 1] = b[2 * p + 1];
+        b[2 * p] = tr;
+        b[2 * p + 1] = ti;
     }
-    for (size_t k = 0; k < n; k++)
-        for (size_t i = k + 1; i < n; i++)
-            b[i] -= A[k * n + i] * b[k];
+    for (size_t k = 0; k < n; k++) {
+        const double *ck = A + 2 * k * n;
+        double br = b[2 * k], bi = b[2 * k + 1];
+        for (size_t i = k + 1; i < n; i++) {
+            double ar = ck[2 * i], ai = ck[2 * i + 1];
+            b[2 * i] -= ar * br - ai * bi;
+            b[2 * i + 1] -= ar * bi + ai * br;
+        }
+    }
     for (size_t k = n; k-- > 0;) {
-        double complex s = b[k];
-        for (size_t j = k + 1; j < n; j++)
-            s -= A[j * n + k] * b[j];
-        b[k] = s * dinv[k];
+        double sr = b[2 * k], si = b[2 * k + 1];
+        for (size_t j = k + 1; j < n; j++) {
+            double ar = A[2 * (j * n + k)], ai = A[2 * (j * n + k) + 1];
+            double xr = b[2 * j], xi = b[2 * j + 1];
+            sr -= ar * xr - ai * xi;
+            si -= ar * xi + ai * xr;
+        }
+        double dr = dinv[2 * k], di = dinv[2 * k + 1];
+        b[2 * k] = sr * dr - si * di;
+        b[2 * k + 1] = sr * di + si * dr;
     }
 }
 
@@ -637,8 +753,8 @@ static double dyn_norm1(const vibopt_system *s, size_t n, double om)
  * on |re| + |im| keeps |l_ij| <= sqrt 2; M(L)^-1 is largest with every |l_ij| at that):
  * when the bound clears the threshold the estimate could only say the same, and it would
  * cost some five solves more per point. */
-static void factor_point(vibopt_harmonic *w, const vibopt_system *s, double om,
-                         double anorm_up)
+static void factor_point(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s,
+                         double om, double anorm_up)
 {
     size_t n = w->n;
     lapack_int ln = (lapack_int)n;
@@ -656,9 +772,15 @@ static void factor_point(vibopt_harmonic *w, const vibopt_system *s, double om,
     if (small_lu_factor(w->Z, n, w->ipiv, dinv, w->rwork, &uinv) != 0)
         return;
     w->rcond = 1 / (anorm_up * uinv * w->linv);
-    if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
-        w->rcond = 1 / ((w->dynamic ? w->dyn_anorm : dyn_norm1(s, n, om)) *
-                        small_inv_norm1(w->Z, n, w->ipiv, dinv, w->cwork));
+    if (w->rcond >= VO_HARMONIC_RCOND_MIN)
+        return;
+    double anorm;   /* ||Z||_1 exactly: Z itself holds its factors by now */
+    if (w->dynamic) {
+        assemble_point(w, p, s, om, w->Zb);
+        anorm = z_norm1(w->Zb, n, 1);
+    } else
+        anorm = dyn_norm1(s, n, om);
+    w->rcond = 1 / (anorm * small_inv_norm1(w->Z, n, w->ipiv, dinv, w->cwork));
 }
 
 /* The mode whose natural frequency is f, if one is (by the eigenvectors of K phi = lam M
@@ -720,29 +842,20 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
                                  const vibopt_system *s, double f, double scale)
 {
     size_t n = w->n;
-    double om = 2 * VO_PI * f, om2 = om * om, anorm_up = 0;
+    double om = 2 * VO_PI * f, *X = (double *)w->X;
+    point_rates(w, p, f);
     /* The one dispatch: a large system with frequency-independent matrices by complex modal
      * superposition (n^2 per point) of the sweep's pattern P times this point's factor, which
      * hands back the points and designs it cannot take (README, "How vibopt computes") */
     if (w->hm && vo_hmodal_point(w->hm, s, om, scale * w->pt_scale, w->X))
         return VIBOPT_OK;
-    const double *K = w->dynamic ? w->Kd : s->K, *Kh = w->dynamic ? w->Khd : s->Kh;
-    for (size_t j = 0; j < n; j++) {
-        double col = 0;
-        for (size_t i = j * n; i < j * n + n; i++) {
-            double re = K[i] - om2 * s->M[i], im = Kh[i] + om * s->C[i];
-            w->Z[i] = re + I * im;
-            col += fabs(re) + fabs(im);   /* >= |Z_ij| */
-        }
-        anorm_up = fmax(anorm_up, col);
-    }
-    if (w->dynamic)
-        anorm_up = dynamic_point_stiffness(w, p, f);
-    factor_point(w, s, om, anorm_up);
+    factor_point(w, p, s, om, assemble_point(w, p, s, om, w->Z));
     if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
         return resonance_error(w, p, s, f);
-    for (size_t i = 0; i < n; i++)
-        w->X[i] = scale * w->F0[i];
+    for (size_t i = 0; i < n; i++) {
+        X[2 * i] = scale * w->F0[i];
+        X[2 * i + 1] = 0;
+    }
     if (n <= SMALL_N) {
         small_solve(w->Z, n, w->ipiv, w->cwork + n, w->X);
         return VIBOPT_OK;
@@ -753,24 +866,39 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
     return VIBOPT_OK;
 }
 
-/* Local deflection and transmitted local force of mount m for the solution X. */
+/* Local deflection d and transmitted local force fl of mount m for the solution X, each
+ * three complex numbers as (re, im) pairs, at the rates of the current point. */
 static void mount_response(const vibopt_harmonic *w, const vibopt_problem *p, size_t m,
-                           double f, double complex d[3], double complex fl[3])
+                           double f, double d[6], double fl[6])
 {
     const vo_mount *mt = &p->mounts[m];
-    const double *Gb = w->G + 36 * m, *Gt = Gb + 18;
-    const double complex *xb = w->X + 6 * mt->body;
+    const double *Gb = w->G + 36 * m, *Gt = Gb + 18, *X = (const double *)w->X;
+    const double *xb = X + 12 * mt->body, *xt = mt->to != VO_GROUND ? X + 12 * mt->to : NULL;
     double om = 2 * VO_PI * f;
     for (size_t a = 0; a < 3; a++) {
-        double complex v = 0;
-        for (size_t j = 0; j < 6; j++)
-            v += Gb[6 * a + j] * xb[j];
-        if (mt->to != VO_GROUND)
-            for (size_t j = 0; j < 6; j++)
-                v += Gt[6 * a + j] * w->X[6 * mt->to + j];
-        d[a] = v;
-        fl[a] = (axis_rate(mt, a, f) + I * om * mt->c[a]) * v;
+        double vr = 0, vi = 0;
+        for (size_t j = 0; j < 6; j++) {
+            vr += Gb[6 * a + j] * xb[2 * j];
+            vi += Gb[6 * a + j] * xb[2 * j + 1];
+        }
+        if (xt)
+            for (size_t j = 0; j < 6; j++) {
+                vr += Gt[6 * a + j] * xt[2 * j];
+                vi += Gt[6 * a + j] * xt[2 * j + 1];
+            }
+        double complex z = w->rate[3 * m + a] + I * om * mt->c[a];
+        double zr = creal(z), zi = cimag(z);
+        d[2 * a] = vr;
+        d[2 * a + 1] = vi;
+        fl[2 * a] = zr * vr - zi * vi;
+        fl[2 * a + 1] = zr * vi + zi * vr;
     }
+}
+
+/* |z|^2 of the pair z[0], z[1], as creal(z conj(z)) */
+static inline double abs2(const double *z)
+{
+    return z[0] * z[0] + z[1] * z[1];
 }
 
 /* |sum over ground mounts of T f_local| for the solution X (fills per-mount data when
@@ -778,26 +906,31 @@ static void mount_response(const vibopt_harmonic *w, const vibopt_problem *p, si
 static double ground_force(const vibopt_harmonic *w, const vibopt_problem *p, double f,
                            vibopt_harmonic_result *r, size_t i, double applied)
 {
-    double complex tot[3] = {0, 0, 0};
+    double tot[6] = {0, 0, 0, 0, 0, 0};
     for (size_t m = 0; m < w->nmt; m++) {
-        double complex d[3], fl[3];
+        int ground = p->mounts[m].to == VO_GROUND;
+        if (!r && !ground)
+            continue;
+        double d[6], fl[6];
         mount_response(w, p, m, f, d, fl);
-        if (p->mounts[m].to == VO_GROUND) {
+        if (ground) {
             const double *T = w->T + 9 * m;
             for (size_t a = 0; a < 3; a++)
-                tot[a] += T[3 * a] * fl[0] + T[3 * a + 1] * fl[1] + T[3 * a + 2] * fl[2];
+                for (size_t c = 0; c < 2; c++)
+                    tot[2 * a + c] += T[3 * a] * fl[c] + T[3 * a + 1] * fl[2 + c] +
+                                      T[3 * a + 2] * fl[4 + c];
         }
         if (!r)
             continue;
         double fm = 0;
         for (size_t a = 0; a < 3; a++) {
-            r->deflection[(i * w->nmt + m) * 3 + a] = mag(d[a]);
-            r->force[(i * w->nmt + m) * 3 + a] = mag(fl[a]);
-            fm += creal(fl[a] * conj(fl[a]));
+            r->deflection[(i * w->nmt + m) * 3 + a] = sqrt(abs2(d + 2 * a));
+            r->force[(i * w->nmt + m) * 3 + a] = sqrt(abs2(fl + 2 * a));
+            fm += abs2(fl + 2 * a);
         }
         r->transmissibility[i * w->nmt + m] = applied > 0 ? sqrt(fm) / applied : NAN;
     }
-    return sqrt(creal(tot[0] * conj(tot[0]) + tot[1] * conj(tot[1]) + tot[2] * conj(tot[2])));
+    return sqrt(abs2(tot) + abs2(tot + 2) + abs2(tot + 4));
 }
 
 /* sum over ground mounts and local axes of |transmitted force|^2 for the solution X (the
@@ -810,13 +943,13 @@ static double ground_force_squares(const vibopt_harmonic *w, const vibopt_proble
     for (size_t m = 0; m < w->nmt; m++) {
         if (p->mounts[m].to != VO_GROUND)
             continue;
-        double complex d[3], fl[3];
+        double d[6], fl[6];
         mount_response(w, p, m, f, d, fl);
         for (size_t a = 0; a < 3; a++) {
-            double f2 = creal(fl[a] * conj(fl[a]));
+            double f2 = abs2(fl + 2 * a);
             sum += f2;
             if (peak)
-                peak[3 * m + a] = fmax(peak[3 * m + a], sqrt(f2));
+                peak[3 * m + a] = maxd(peak[3 * m + a], sqrt(f2));
         }
     }
     return sum;

@@ -249,6 +249,14 @@ static void run_case(bench_ctx *c, const bench_case *bc)
         printf("%-36s %12s\n", bc->name, "n/a");
         return;
     }
+    if (getenv("VIBOPT_BENCH_REPS")) {   /* N untimed runs, for callgrind */
+        size_t reps = (size_t)strtoul(getenv("VIBOPT_BENCH_REPS"), NULL, 10);
+        for (size_t k = 0; k < reps; k++)
+            bc->run(c, st);
+        if (bc->teardown)
+            bc->teardown(st);
+        return;
+    }
     if (!bc->run(c, st)) {   /* warm-up, and a check that it works at all */
         printf("%-36s %12s\n", bc->name, "FAILED");
         if (bc->teardown)
@@ -306,8 +314,16 @@ int main(int argc, char **argv)
         return 1;
     }
     printf("vibopt bench: %s; median of %d samples\n", src, SAMPLES);
+    /* VIBOPT_BENCH_ONLY=TEXT: only the table rows whose name contains TEXT, nothing else */
+    const char *only = getenv("VIBOPT_BENCH_ONLY");
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++)
-        run_case(&c, &cases[i]);
+        if (!only || strstr(cases[i].name, only))
+            run_case(&c, &cases[i]);
+    if (only) {
+        vibopt_system_free(c.s);
+        vibopt_problem_free(c.p);
+        return 0;
+    }
     if (argc > 1 && strcmp(src, argv[1]) == 0)
         for (size_t i = 0; i < sizeof file_cases / sizeof file_cases[0]; i++)
             file_cases[i](argv[1]);
