@@ -1,5 +1,6 @@
 /* solve/harmonic.c: frequency response (K + i Kh - w^2 M + i w C) X = F(w) on a planned grid. */
 #include <complex.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -542,9 +543,46 @@ static double assemble_point(const vibopt_harmonic *w, const vibopt_problem *p,
  * rounding error amplified by 1 / rcond (README, "Harmonics"). As the static solve's. */
 #define VO_HARMONIC_RCOND_MIN 1e-12
 
+/* 1 / (c + i d) as GCC's __divdc3 computes it for 1 / z (libgcc 12: both parts scaled by
+ * 2^52, then Smith's method, its subnormal-ratio variant included), in line: the call is
+ * a fifth of an LU's cost at 6 x 6. |c| + |d| outside [2^-900, 2^900] goes to the call,
+ * whose further scalings this leaves out. */
+static void recip(double c, double d, double *x, double *y)
+{
+    const double S = 0x1p52;
+    double s = fabs(c) + fabs(d);
+    if (!(s > 0x1p-900 && s < 0x1p900)) {
+        double complex z = 1.0 / CMPLX(c, d);
+        *x = creal(z);
+        *y = cimag(z);
+        return;
+    }
+    c *= S;
+    d *= S;
+    if (fabs(c) < fabs(d)) {
+        double ratio = c / d, den = c * ratio + d;
+        if (fabs(ratio) > DBL_MIN) {
+            *x = (S * ratio + 0.0) / den;
+            *y = (0.0 * ratio - S) / den;
+        } else {
+            *x = (c * (S / d) + 0.0) / den;
+            *y = (c * (0.0 / d) - S) / den;
+        }
+    } else {
+        double ratio = d / c, den = d * ratio + c;
+        if (fabs(ratio) > DBL_MIN) {
+            *x = (0.0 * ratio + S) / den;
+            *y = (0.0 - S * ratio) / den;
+        } else {
+            *x = (S + d * (0.0 / c)) / den;
+            *y = (0.0 - d * (S / c)) / den;
+        }
+    }
+}
+
 /* Factor A (n x n column-major, overwritten) as P A = L U by Gaussian elimination with
  * partial pivoting, LAPACK's zgetf2 in LAPACK's storage (piv[k]: row swapped with k), and
- * dinv[k] = 1 / U_kk (complex division is a library call: the solves multiply instead).
+ * dinv[k] = 1 / U_kk (recip: the solves multiply instead of dividing).
  * On the way, *uinv gets an upper bound on ||U^-1||_1: |T^-1| <= M(T)^-1 elementwise for
  * the comparison matrix M(T) of a triangular T (|t_kk| on the diagonal, -|t_ij| off it;
  * Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., Thm 8.12), so
@@ -578,8 +616,8 @@ static int small_lu_factor(double complex *Ac, size_t n, lapack_int *piv,
                 cj[2 * p] = tr;
                 cj[2 * p + 1] = ti;
             }
-        double complex inv = 1.0 / CMPLX(ck[2 * k], ck[2 * k + 1]);
-        double ir = creal(inv), ii = cimag(inv), sy = 1;
+        double ir, ii, sy = 1;
+        recip(ck[2 * k], ck[2 * k + 1], &ir, &ii);
         dinv[2 * k] = ir;
         dinv[2 * k + 1] = ii;
         for (size_t i = 0; i < k; i++)
