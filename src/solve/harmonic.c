@@ -11,6 +11,11 @@
 #include "solve/harmonic_impl.h"
 #include "solve/harmonic_modal.h"
 
+/* Systems up to this size use the in-line LU and condition estimate below: LAPACK's call
+ * overhead (zgesv on a 6 x 6 costs ~0.5 us, zgecon several times the in-line LU, more than the
+ * arithmetic) dominates the 300-point sweep. */
+#define SMALL_N 12
+
 
 struct vibopt_harmonic {
     size_t n, nb, nmt, nh;
@@ -33,10 +38,13 @@ struct vibopt_harmonic {
     int dynamic;            /* 1: some mount axis has a dynamic rate (k*(f) per point) */
     double *Kd, *Khd;       /* dynamic: K and Kh with the frequency-independent dynamic axes
                              * at k ratio (1 + i eta) (NULL otherwise) */
-    double complex *Zb;     /* dynamic: n x n scratch, Z rebuilt for its exact 1-norm */
+    double complex *Zb;     /* up to SMALL_N: n x n scratch, Z rebuilt for its exact 1-norm */
     double complex *rate;   /* 3 nmounts: each mount axis' complex rate at the current point,
                              * k g(f) or k (1 + i eta) (axis_rate) */
     size_t *fdep, nfdep;    /* the axes 3 m + a whose rate depends on frequency */
+    double *csum;           /* 4n: column sums of |K|, |M|, |Kh|, |C| (Kd, Khd with dynamic
+                             * rates), for the bound on ||Z||_1 */
+    double *fw;             /* 12 per fdep axis: |v_c| ||v||_1 for its columns (bound) */
     vo_hmodal *hm;          /* above SMALL_N: modal superposition (solve/harmonic_modal.c) */
     double pt_scale;        /* the current grid point's factor on P (no crank torque) */
     vibopt_harmonic_result *res;
@@ -119,14 +127,18 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     w->res = calloc(w->nh ? w->nh : 1, sizeof *w->res);
     w->rate = malloc(3 * m * sizeof *w->rate);
     w->fdep = malloc(3 * m * sizeof *w->fdep);
+    w->csum = malloc(4 * n * sizeof *w->csum);
+    w->fw = malloc(36 * m * sizeof *w->fw);
     if (w->dynamic) {
         w->Kd = malloc(n * n * sizeof(double));
         w->Khd = malloc(n * n * sizeof(double));
-        w->Zb = malloc(n * n * sizeof *w->Zb);
     }
-    int ok = (!w->dynamic || (w->Kd && w->Khd && w->Zb)) && w->G && w->T && w->Kc && w->Mc &&
+    if (n <= SMALL_N)
+        w->Zb = malloc(n * n * sizeof *w->Zb);
+    int ok = (!w->dynamic || (w->Kd && w->Khd)) && (n > SMALL_N || w->Zb) && w->G && w->T &&
+             w->Kc && w->Mc &&
              w->ev && w->nat && w->Z && w->X && w->ipiv && w->cwork && w->rwork && w->F0 &&
-             w->P && w->Pc && w->res && w->rate && w->fdep;
+             w->P && w->Pc && w->res && w->rate && w->fdep && w->csum && w->fw;
     for (size_t i = 0; ok && i < w->nh; i++) {
         size_t cap = grid_capacity(p, i);
         ok = alloc_result(&w->res[i], cap, n, p->nmounts);
@@ -168,6 +180,8 @@ void vibopt_harmonic_free(vibopt_harmonic *w)
     free(w->Zb);
     free(w->rate);
     free(w->fdep);
+    free(w->csum);
+    free(w->fw);
     free(w->ev);
     free(w->nat);
     free(w->work);
@@ -304,6 +318,7 @@ static void load_scale(const vo_harmonic *h, double f, double *scale, double *ap
 
 static void dynamic_base(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s);
 static void mount_rates(vibopt_harmonic *w, const vibopt_problem *p);
+static void plan_bound(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s);
 
 /* The load vector w->F0 of case h at frequency f (Hz) and engine speed n (rev/s, order
  * sweeps; the crank torque's table is over it), and |applied force| (the crank torque is a
@@ -347,6 +362,7 @@ static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
     mount_rates(w, p);
     if (w->dynamic)
         dynamic_base(w, p, s);
+    plan_bound(w, p, s);
     if (w->hm) { /* a sweep too short to repay the eigendecomposition stays direct, and so
                   * does one whose load is not one fixed pattern (a crank torque over speed) or
                   * whose rates depend on frequency */
@@ -465,17 +481,27 @@ static void add_axis_point(double complex *Zc, size_t n, const vo_mount *mt, con
     const double *rows[2] = {Gb + 6 * a, Gt + 6 * a};
     int ne = mt->to == VO_GROUND ? 1 : 2;
     double *Z = (double *)Zc;
-    for (int e1 = 0; e1 < ne; e1++)
+    for (int e1 = 0; e1 < ne; e1++) {
+        const double *v = rows[e1];
+        double v0 = v[0], v1 = v[1], v2 = v[2], v3 = v[3], v4 = v[4], v5 = v[5];
         for (int e2 = 0; e2 < ne; e2++)
             for (size_t c = 0; c < 6; c++) {
                 double *col = Z + 2 * ((6 * ends[e2] + c) * n + 6 * ends[e1]);
-                const double *v = rows[e1];
                 double zi = cimag(z) * rows[e2][c], zr = creal(z) * rows[e2][c] + 0.0 * zi;
-                for (size_t r = 0; r < 6; r++) {
-                    col[2 * r] += zr * v[r];
-                    col[2 * r + 1] += zi * v[r];
-                }
+                col[0] += zr * v0;
+                col[1] += zi * v0;
+                col[2] += zr * v1;
+                col[3] += zi * v1;
+                col[4] += zr * v2;
+                col[5] += zi * v2;
+                col[6] += zr * v3;
+                col[7] += zi * v3;
+                col[8] += zr * v4;
+                col[9] += zi * v4;
+                col[10] += zr * v5;
+                col[11] += zi * v5;
             }
+    }
 }
 
 /* Z (the base, built from Kd, Khd) gets every frequency-dependent axis' k (g(f) - 1) v v^T,
@@ -491,52 +517,101 @@ static void dynamic_axes(const vibopt_harmonic *w, const vibopt_problem *p, doub
     }
 }
 
-/* The bound sum |re| + |im| on ||Z||_1 (exact: 0) or ||Z||_1 itself (exact: 1). */
-static double z_norm1(const double complex *Zc, size_t n, int exact)
+/* ||Z||_1 */
+static double z_norm1(const double complex *Zc, size_t n)
 {
     const double *Z = (const double *)Zc;
     double nrm = 0;
     for (size_t j = 0; j < n; j++) {
         double col = 0;
         for (size_t i = 2 * j * n; i < 2 * (j * n + n); i += 2)
-            col += exact ? sqrt(Z[i] * Z[i] + Z[i + 1] * Z[i + 1]) : fabs(Z[i]) + fabs(Z[i + 1]);
+            col += sqrt(Z[i] * Z[i] + Z[i + 1] * Z[i + 1]);
         nrm = maxd(nrm, col);
     }
     return nrm;
 }
 
 /* The dynamic stiffness K + i Kh - w^2 M + i w C at om into Z (with dynamic rates: from
- * Kd, Khd, plus the frequency-dependent axes at the current rates); returns the bound on
- * ||Z||_1 of z_norm1. */
-static double assemble_point(const vibopt_harmonic *w, const vibopt_problem *p,
-                             const vibopt_system *s, double om, double complex *Zc)
+ * Kd, Khd, plus the frequency-dependent axes at the current rates). */
+static void assemble_point(const vibopt_harmonic *w, const vibopt_problem *p,
+                           const vibopt_system *s, double om, double complex *Zc)
 {
     size_t n = w->n;
-    double om2 = om * om, anorm_up = 0, *Z = (double *)Zc;
+    double om2 = om * om, *Z = (double *)Zc;
     const double *K = w->dynamic ? w->Kd : s->K, *Kh = w->dynamic ? w->Khd : s->Kh;
     const double *M = s->M, *C = s->C;
-    for (size_t j = 0; j < n; j++) {
-        double col = 0;
-        for (size_t i = j * n; i < j * n + n; i++) {
-            double re = K[i] - om2 * M[i], im = Kh[i] + om * C[i];
-            Z[2 * i] = re + 0.0 * im;   /* re + I im */
-            Z[2 * i + 1] = im;
-            col += fabs(re) + fabs(im);   /* >= |Z_ij| */
-        }
-        anorm_up = maxd(anorm_up, col);
+    for (size_t i = 0; i < n * n; i++) {
+        double re = K[i] - om2 * M[i], im = Kh[i] + om * C[i];
+        Z[2 * i] = re + 0.0 * im;   /* re + I im */
+        Z[2 * i + 1] = im;
     }
-    if (!w->dynamic)
-        return anorm_up;
-    dynamic_axes(w, p, Zc);
-    return z_norm1(Zc, n, 0);
+    if (w->dynamic)
+        dynamic_axes(w, p, Zc);
+}
+
+static double col_abs_sum(const double *A, size_t n, size_t j)
+{
+    double s = 0;
+    for (size_t i = j * n; i < j * n + n; i++)
+        s += fabs(A[i]);
+    return s;
+}
+
+/* Planned once per sweep: what norm1_bound needs (after mount_rates and dynamic_base). */
+static void plan_bound(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s)
+{
+    size_t n = w->n;
+    const double *K = w->dynamic ? w->Kd : s->K, *Kh = w->dynamic ? w->Khd : s->Kh;
+    for (size_t j = 0; j < n; j++) {
+        w->csum[j] = col_abs_sum(K, n, j);
+        w->csum[n + j] = col_abs_sum(s->M, n, j);
+        w->csum[2 * n + j] = col_abs_sum(Kh, n, j);
+        w->csum[3 * n + j] = col_abs_sum(s->C, n, j);
+    }
+    for (size_t q = 0; q < w->nfdep; q++) {
+        size_t m = w->fdep[q] / 3, a = w->fdep[q] % 3;
+        const double *rows[2] = {w->G + 36 * m + 6 * a, w->G + 36 * m + 18 + 6 * a};
+        int ne = p->mounts[m].to == VO_GROUND ? 1 : 2;
+        double v1 = 0;
+        for (int e = 0; e < ne; e++)
+            for (size_t c = 0; c < 6; c++)
+                v1 += fabs(rows[e][c]);
+        for (int e = 0; e < 2; e++)
+            for (size_t c = 0; c < 6; c++)
+                w->fw[12 * q + 6 * (size_t)e + c] = e < ne ? fabs(rows[e][c]) * v1 : 0;
+    }
+}
+
+/* An upper bound on ||Z||_1 at om by the triangle inequality, column by column:
+ * |K| + w^2 |M| + |Kh| + w |C|, and |z| |v_c| ||v||_1 for each frequency-dependent axis'
+ * z v v^T. It only decides whether the condition estimate is needed (factor_point), so its
+ * looseness against the exact norm (a factor below 2 or so, where K - w^2 M cancels) costs
+ * at most an estimate more; it is n + 12 per axis operations against n^2. */
+static double norm1_bound(const vibopt_harmonic *w, const vibopt_problem *p, double om)
+{
+    size_t n = w->n;
+    double col[SMALL_N], om2 = om * om, up = 0;
+    const double *cs = w->csum;
+    for (size_t j = 0; j < n; j++)
+        col[j] = cs[j] + om2 * cs[n + j] + cs[2 * n + j] + om * cs[3 * n + j];
+    for (size_t q = 0; q < w->nfdep; q++) {
+        size_t m = w->fdep[q] / 3, a = w->fdep[q] % 3;
+        const vo_mount *mt = &p->mounts[m];
+        if (!mt->dynamic)
+            continue;
+        double complex z = w->rate[w->fdep[q]] - mt->k[a];
+        double az = fabs(creal(z)) + fabs(cimag(z));
+        size_t ends[2] = {mt->body, mt->to};
+        for (int e = 0; e < (mt->to == VO_GROUND ? 1 : 2); e++)
+            for (size_t c = 0; c < 6; c++)
+                col[6 * ends[e] + c] += az * w->fw[12 * q + 6 * (size_t)e + c];
+    }
+    for (size_t j = 0; j < n; j++)
+        up = maxd(up, col[j]);
+    return up;
 }
 
 /* ---- one frequency --------------------------------------------------------------------- */
-
-/* Systems up to this size use the in-line LU and condition estimate below: LAPACK's call
- * overhead (zgesv on a 6 x 6 costs ~0.5 us, zgecon several times the in-line LU, more than the
- * arithmetic) dominates the 300-point sweep. */
-#define SMALL_N 12
 
 /* Smallest reciprocal condition number of the dynamic stiffness for which a grid point's
  * response is meaningful: below it (an undamped resonance on the grid) the solution is
@@ -769,30 +844,14 @@ static double small_inv_norm1(const double complex *A, size_t n, const lapack_in
     return fmax(est, 2 * norm1(x, n) / (double)(3 * n));
 }
 
-/* ||Z||_1 of the dynamic stiffness at om, from the system (Z itself is factored by now). */
-static double dyn_norm1(const vibopt_system *s, size_t n, double om)
-{
-    double anorm = 0, om2 = om * om;
-    for (size_t j = 0; j < n; j++) {
-        double col = 0;
-        for (size_t i = j * n; i < j * n + n; i++) {
-            double re = s->K[i] - om2 * s->M[i], im = s->Kh[i] + om * s->C[i];
-            col += sqrt(re * re + im * im);
-        }
-        anorm = fmax(anorm, col);
-    }
-    return anorm;
-}
-
-/* Factor w->Z (the dynamic stiffness at om; anorm_up an upper bound on its 1-norm) in
- * place and estimate its reciprocal condition number in the 1-norm: w->rcond, 0 when a
+/* Factor w->Z (the dynamic stiffness at om) in place and estimate its reciprocal condition number in the 1-norm: w->rcond, 0 when a
  * pivot is exactly zero. A small system first gets a certified lower bound on rcond,
  * with ||A^-1||_1 <= ||U^-1||_1 ||L^-1||_1 and ||L^-1||_1 <= (1 + sqrt 2)^(n-1) (pivoting
  * on |re| + |im| keeps |l_ij| <= sqrt 2; M(L)^-1 is largest with every |l_ij| at that):
  * when the bound clears the threshold the estimate could only say the same, and it would
  * cost some five solves more per point. */
 static void factor_point(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s,
-                         double om, double anorm_up)
+                         double om)
 {
     size_t n = w->n;
     lapack_int ln = (lapack_int)n;
@@ -809,16 +868,11 @@ static void factor_point(vibopt_harmonic *w, const vibopt_problem *p, const vibo
     double uinv;
     if (small_lu_factor(w->Z, n, w->ipiv, dinv, w->rwork, &uinv) != 0)
         return;
-    w->rcond = 1 / (anorm_up * uinv * w->linv);
+    w->rcond = 1 / (norm1_bound(w, p, om) * uinv * w->linv);
     if (w->rcond >= VO_HARMONIC_RCOND_MIN)
         return;
-    double anorm;   /* ||Z||_1 exactly: Z itself holds its factors by now */
-    if (w->dynamic) {
-        assemble_point(w, p, s, om, w->Zb);
-        anorm = z_norm1(w->Zb, n, 1);
-    } else
-        anorm = dyn_norm1(s, n, om);
-    w->rcond = 1 / (anorm * small_inv_norm1(w->Z, n, w->ipiv, dinv, w->cwork));
+    assemble_point(w, p, s, om, w->Zb);   /* for ||Z||_1: Z holds its factors by now */
+    w->rcond = 1 / (z_norm1(w->Zb, n) * small_inv_norm1(w->Z, n, w->ipiv, dinv, w->cwork));
 }
 
 /* The mode whose natural frequency is f, if one is (by the eigenvectors of K phi = lam M
@@ -887,7 +941,8 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
      * hands back the points and designs it cannot take (README, "How vibopt computes") */
     if (w->hm && vo_hmodal_point(w->hm, s, om, scale * w->pt_scale, w->X))
         return VIBOPT_OK;
-    factor_point(w, p, s, om, assemble_point(w, p, s, om, w->Z));
+    assemble_point(w, p, s, om, w->Z);
+    factor_point(w, p, s, om);
     if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
         return resonance_error(w, p, s, f);
     for (size_t i = 0; i < n; i++) {
@@ -906,28 +961,42 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
 
 /* Local deflection d and transmitted local force fl of mount m for the solution X, each
  * three complex numbers as (re, im) pairs, at the rates of the current point. */
+/* d += G x for the three rows of G (3 x 6) and the six complex DOFs x of one body, in
+ * scalars: each axis' sum in the order j = 0..5, as written per axis */
+static inline void deflect(const double *G, const double *x, double d[6])
+{
+    double d0r = d[0], d0i = d[1], d1r = d[2], d1i = d[3], d2r = d[4], d2i = d[5];
+    for (size_t j = 0; j < 6; j++) {
+        double xr = x[2 * j], xi = x[2 * j + 1];
+        d0r += G[j] * xr;
+        d0i += G[j] * xi;
+        d1r += G[6 + j] * xr;
+        d1i += G[6 + j] * xi;
+        d2r += G[12 + j] * xr;
+        d2i += G[12 + j] * xi;
+    }
+    d[0] = d0r;
+    d[1] = d0i;
+    d[2] = d1r;
+    d[3] = d1i;
+    d[4] = d2r;
+    d[5] = d2i;
+}
+
 static void mount_response(const vibopt_harmonic *w, const vibopt_problem *p, size_t m,
                            double f, double d[6], double fl[6])
 {
     const vo_mount *mt = &p->mounts[m];
-    const double *Gb = w->G + 36 * m, *Gt = Gb + 18, *X = (const double *)w->X;
-    const double *xb = X + 12 * mt->body, *xt = mt->to != VO_GROUND ? X + 12 * mt->to : NULL;
+    const double *X = (const double *)w->X;
     double om = 2 * VO_PI * f;
+    for (size_t a = 0; a < 6; a++)
+        d[a] = 0;
+    deflect(w->G + 36 * m, X + 12 * mt->body, d);
+    if (mt->to != VO_GROUND)
+        deflect(w->G + 36 * m + 18, X + 12 * mt->to, d);
     for (size_t a = 0; a < 3; a++) {
-        double vr = 0, vi = 0;
-        for (size_t j = 0; j < 6; j++) {
-            vr += Gb[6 * a + j] * xb[2 * j];
-            vi += Gb[6 * a + j] * xb[2 * j + 1];
-        }
-        if (xt)
-            for (size_t j = 0; j < 6; j++) {
-                vr += Gt[6 * a + j] * xt[2 * j];
-                vi += Gt[6 * a + j] * xt[2 * j + 1];
-            }
         double complex z = w->rate[3 * m + a] + I * om * mt->c[a];
-        double zr = creal(z), zi = cimag(z);
-        d[2 * a] = vr;
-        d[2 * a + 1] = vi;
+        double zr = creal(z), zi = cimag(z), vr = d[2 * a], vi = d[2 * a + 1];
         fl[2 * a] = zr * vr - zi * vi;
         fl[2 * a + 1] = zr * vi + zi * vr;
     }
