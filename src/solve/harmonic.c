@@ -655,9 +655,70 @@ static void recip(double c, double d, double *x, double *y)
     }
 }
 
+/* The pivot of column c (2n doubles) from row k on: zgetf2's first largest |re| + |im|. */
+static size_t pivot_row(const double *c, size_t k, size_t n, double *best)
+{
+    size_t p = k;
+    *best = 0;
+    for (size_t i = k; i < n; i++) {
+        double a = fabs(c[2 * i]) + fabs(c[2 * i + 1]);
+        if (a > *best) {
+            *best = a;
+            p = i;
+        }
+    }
+    return p;
+}
+
+static void swap_rows(double *A, size_t ncol, size_t n, size_t k, size_t p)
+{
+    for (size_t j = 0; j < ncol; j++) {
+        double *cj = A + 2 * j * n, tr = cj[2 * k], ti = cj[2 * k + 1];
+        cj[2 * k] = cj[2 * p];
+        cj[2 * k + 1] = cj[2 * p + 1];
+        cj[2 * p] = tr;
+        cj[2 * p + 1] = ti;
+    }
+}
+
+/* c -= (ar + i ai)(br + i bi) on the pair c[0], c[1] */
+static inline void sub_product(double *c, double ar, double ai, double br, double bi)
+{
+    c[0] -= ar * br - ai * bi;
+    c[1] -= ar * bi + ai * br;
+}
+
+/* cj[i] -= ck[i] (br + i bi) for rows k < i < n */
+static inline void update_column(const double *ck, double *cj, size_t k, size_t n, double br,
+                                 double bi)
+{
+    for (size_t i = k + 1; i < n; i++)
+        sub_product(cj + 2 * i, ck[2 * i], ck[2 * i + 1], br, bi);
+}
+
+/* update_column with pivot_row's search of the updated column from row k + 1 on the way */
+static inline size_t update_column_pivot(const double *ck, double *cj, size_t k, size_t n,
+                                         double br, double bi, double *best)
+{
+    size_t p = k + 1;
+    *best = 0;
+    for (size_t i = k + 1; i < n; i++) {
+        sub_product(cj + 2 * i, ck[2 * i], ck[2 * i + 1], br, bi);
+        double a = fabs(cj[2 * i]) + fabs(cj[2 * i + 1]);
+        if (a > *best) {
+            *best = a;
+            p = i;
+        }
+    }
+    return p;
+}
+
 /* Factor A (n x n column-major, overwritten) as P A = L U by Gaussian elimination with
  * partial pivoting, LAPACK's zgetf2 in LAPACK's storage (piv[k]: row swapped with k), and
- * dinv[k] = 1 / U_kk (recip: the solves multiply instead of dividing).
+ * dinv[k] = 1 / U_kk (recip: the solves multiply instead of dividing). With b != NULL
+ * (n complex) the elimination carries b along, leaving L^-1 P b in it for small_back_solve:
+ * the same operations on every element, in the same order, as small_solve's swaps and
+ * forward substitution afterwards (each row takes its swaps and updates with it).
  * On the way, *uinv gets an upper bound on ||U^-1||_1: |T^-1| <= M(T)^-1 elementwise for
  * the comparison matrix M(T) of a triangular T (|t_kk| on the diagonal, -|t_ij| off it;
  * Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., Thm 8.12), so
@@ -665,32 +726,21 @@ static void recip(double c, double d, double *x, double *y)
  * become final; |re| + |im| >= |z| keeps it a bound without square roots. y: n scratch.
  * Returns 1 on an exact zero pivot (singular), else 0. Hand-written for speed at small n. */
 static int small_lu_factor(double complex *Ac, size_t n, lapack_int *piv,
-                           double complex *dinvc, double *y, double *uinv)
+                           double complex *dinvc, double *y, double *uinv, double complex *bc)
 {
-    double *A = (double *)Ac, *dinv = (double *)dinvc, u = 0;
+    double *A = (double *)Ac, *dinv = (double *)dinvc, *b = (double *)bc, u = 0, best;
+    size_t p = pivot_row(A, 0, n, &best);
     *uinv = 0;
     for (size_t k = 0; k < n; k++) {
         double *ck = A + 2 * k * n;   /* column k */
-        size_t p = k;
-        double best = 0;
-        for (size_t i = k; i < n; i++) {
-            double a = fabs(ck[2 * i]) + fabs(ck[2 * i + 1]);   /* zgetf2's |.|_1 choice */
-            if (a > best) {
-                best = a;
-                p = i;
-            }
-        }
         piv[k] = (lapack_int)p;
         if (best == 0)
             return 1;
-        if (p != k)
-            for (size_t j = 0; j < n; j++) {
-                double *cj = A + 2 * j * n, tr = cj[2 * k], ti = cj[2 * k + 1];
-                cj[2 * k] = cj[2 * p];
-                cj[2 * k + 1] = cj[2 * p + 1];
-                cj[2 * p] = tr;
-                cj[2 * p + 1] = ti;
-            }
+        if (p != k) {
+            swap_rows(A, n, n, k, p);
+            if (b)
+                swap_rows(b, 1, n, k, p);
+        }
         double ir, ii, sy = 1;
         recip(ck[2 * k], ck[2 * k + 1], &ir, &ii);
         dinv[2 * k] = ir;
@@ -704,45 +754,26 @@ static int small_lu_factor(double complex *Ac, size_t n, lapack_int *piv,
             ck[2 * i] = ar * ir - ai * ii;
             ck[2 * i + 1] = ar * ii + ai * ir;
         }
+        if (b)   /* b's multiplier is never skipped when zero: small_solve's is not */
+            update_column(ck, b, k, n, b[2 * k], b[2 * k + 1]);
         for (size_t j = k + 1; j < n; j++) {
             double *cj = A + 2 * j * n, br = cj[2 * k], bi = cj[2 * k + 1];
-            if (br == 0 && bi == 0)
-                continue;
-            for (size_t i = k + 1; i < n; i++) {
-                double ar = ck[2 * i], ai = ck[2 * i + 1];
-                cj[2 * i] -= ar * br - ai * bi;
-                cj[2 * i + 1] -= ar * bi + ai * br;
-            }
+            if (fabs(br) + fabs(bi) == 0) {   /* both parts zero (a NaN goes on) */
+                if (j == k + 1)
+                    p = pivot_row(cj, j, n, &best);
+            } else if (j == k + 1)
+                p = update_column_pivot(ck, cj, k, n, br, bi, &best);
+            else
+                update_column(ck, cj, k, n, br, bi);
         }
     }
     *uinv = u;
     return 0;
 }
 
-/* b = A^-1 b with the factors of small_lu_factor: the row swaps first (L is stored in the
- * final row order, as zgetrs expects), then L and U. */
-static void small_solve(const double complex *Ac, size_t n, const lapack_int *piv,
-                        const double complex *dinvc, double complex *bc)
+/* b = U^-1 b with the factors of small_lu_factor. */
+static void small_back_solve(const double *A, size_t n, const double *dinv, double *b)
 {
-    const double *A = (const double *)Ac, *dinv = (const double *)dinvc;
-    double *b = (double *)bc;
-    for (size_t k = 0; k < n; k++) {
-        size_t p = (size_t)piv[k];
-        double tr = b[2 * k], ti = b[2 * k + 1];
-        b[2 * k] = b[2 * p];
-        b[2 * k + 1] = b[2 * p + 1];
-        b[2 * p] = tr;
-        b[2 * p + 1] = ti;
-    }
-    for (size_t k = 0; k < n; k++) {
-        const double *ck = A + 2 * k * n;
-        double br = b[2 * k], bi = b[2 * k + 1];
-        for (size_t i = k + 1; i < n; i++) {
-            double ar = ck[2 * i], ai = ck[2 * i + 1];
-            b[2 * i] -= ar * br - ai * bi;
-            b[2 * i + 1] -= ar * bi + ai * br;
-        }
-    }
     for (size_t k = n; k-- > 0;) {
         double sr = b[2 * k], si = b[2 * k + 1];
         for (size_t j = k + 1; j < n; j++) {
@@ -755,6 +786,21 @@ static void small_solve(const double complex *Ac, size_t n, const lapack_int *pi
         b[2 * k] = sr * dr - si * di;
         b[2 * k + 1] = sr * di + si * dr;
     }
+}
+
+/* b = A^-1 b with the factors of small_lu_factor: the row swaps first (L is stored in the
+ * final row order, as zgetrs expects), then L and U. */
+static void small_solve(const double complex *Ac, size_t n, const lapack_int *piv,
+                        const double complex *dinvc, double complex *bc)
+{
+    const double *A = (const double *)Ac;
+    double *b = (double *)bc;
+    for (size_t k = 0; k < n; k++)
+        if ((size_t)piv[k] != k)
+            swap_rows(b, 1, n, k, (size_t)piv[k]);
+    for (size_t k = 0; k < n; k++)
+        update_column(A + 2 * k * n, b, k, n, b[2 * k], b[2 * k + 1]);
+    small_back_solve(A, n, (const double *)dinvc, b);
 }
 
 /* b = A^-H b with the factors of small_lu_factor: A^H = U^H L^H P, so U^H, L^H, then the
@@ -844,8 +890,9 @@ static double small_inv_norm1(const double complex *A, size_t n, const lapack_in
     return fmax(est, 2 * norm1(x, n) / (double)(3 * n));
 }
 
-/* Factor w->Z (the dynamic stiffness at om) in place and estimate its reciprocal condition number in the 1-norm: w->rcond, 0 when a
- * pivot is exactly zero. A small system first gets a certified lower bound on rcond,
+/* Factor w->Z (the dynamic stiffness at om) in place and estimate its reciprocal condition
+ * number in the 1-norm: w->rcond, 0 when a pivot is exactly zero. A small system carries
+ * w->X (the load) through the elimination, and first gets a certified lower bound on rcond,
  * with ||A^-1||_1 <= ||U^-1||_1 ||L^-1||_1 and ||L^-1||_1 <= (1 + sqrt 2)^(n-1) (pivoting
  * on |re| + |im| keeps |l_ij| <= sqrt 2; M(L)^-1 is largest with every |l_ij| at that):
  * when the bound clears the threshold the estimate could only say the same, and it would
@@ -866,7 +913,7 @@ static void factor_point(vibopt_harmonic *w, const vibopt_problem *p, const vibo
     }
     double complex *dinv = w->cwork + n;
     double uinv;
-    if (small_lu_factor(w->Z, n, w->ipiv, dinv, w->rwork, &uinv) != 0)
+    if (small_lu_factor(w->Z, n, w->ipiv, dinv, w->rwork, &uinv, w->X) != 0)
         return;
     w->rcond = 1 / (norm1_bound(w, p, om) * uinv * w->linv);
     if (w->rcond >= VO_HARMONIC_RCOND_MIN)
@@ -942,15 +989,15 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
     if (w->hm && vo_hmodal_point(w->hm, s, om, scale * w->pt_scale, w->X))
         return VIBOPT_OK;
     assemble_point(w, p, s, om, w->Z);
-    factor_point(w, p, s, om);
-    if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
-        return resonance_error(w, p, s, f);
     for (size_t i = 0; i < n; i++) {
         X[2 * i] = scale * w->F0[i];
         X[2 * i + 1] = 0;
     }
+    factor_point(w, p, s, om);   /* a small system's forward substitution included */
+    if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
+        return resonance_error(w, p, s, f);
     if (n <= SMALL_N) {
-        small_solve(w->Z, n, w->ipiv, w->cwork + n, w->X);
+        small_back_solve((const double *)w->Z, n, (const double *)(w->cwork + n), X);
         return VIBOPT_OK;
     }
     lapack_int ln = (lapack_int)n;
