@@ -1076,13 +1076,15 @@ static double ground_force(const vibopt_harmonic *w, const vibopt_problem *p, do
         }
         if (!r)
             continue;
-        double fm = 0;
-        for (size_t a = 0; a < 3; a++) {
-            r->deflection[(i * w->nmt + m) * 3 + a] = sqrt(abs2(d + 2 * a));
-            r->force[(i * w->nmt + m) * 3 + a] = sqrt(abs2(fl + 2 * a));
-            fm += abs2(fl + 2 * a);
-        }
-        r->transmissibility[i * w->nmt + m] = applied > 0 ? sqrt(fm) / applied : NAN;
+        double *def = r->deflection + (i * w->nmt + m) * 3, *frc = r->force + (i * w->nmt + m) * 3;
+        double f0 = abs2(fl), f1 = abs2(fl + 2), f2 = abs2(fl + 4);
+        def[0] = sqrt(abs2(d));
+        def[1] = sqrt(abs2(d + 2));
+        def[2] = sqrt(abs2(d + 4));
+        frc[0] = sqrt(f0);
+        frc[1] = sqrt(f1);
+        frc[2] = sqrt(f2);
+        r->transmissibility[i * w->nmt + m] = applied > 0 ? sqrt(f0 + f1 + f2) / applied : NAN;
     }
     return sqrt(abs2(tot) + abs2(tot + 2) + abs2(tot + 4));
 }
