@@ -16,6 +16,14 @@
  * arithmetic) dominates the 300-point sweep. */
 #define SMALL_N 12
 
+/* The per-point output of a mount is small and called for every mount at every point:
+ * GCC does not inline it by itself. */
+#if defined(__GNUC__)
+#define VO_HOT_INLINE inline __attribute__((always_inline))
+#else
+#define VO_HOT_INLINE inline
+#endif
+
 
 struct vibopt_harmonic {
     size_t n, nb, nmt, nh;
@@ -1030,8 +1038,8 @@ static inline void deflect(const double *G, const double *x, double d[6])
     d[5] = d2i;
 }
 
-static void mount_response(const vibopt_harmonic *w, const vibopt_problem *p, size_t m,
-                           double f, double d[6], double fl[6])
+static VO_HOT_INLINE void mount_response(const vibopt_harmonic *w, const vibopt_problem *p,
+                                         size_t m, double f, double d[6], double fl[6])
 {
     const vo_mount *mt = &p->mounts[m];
     const double *X = (const double *)w->X;
