@@ -1,0 +1,291 @@
+/* test_harmonic_point.c: the in-line per-point path of small harmonic sweeps (assembly, LU,
+ * solve, mount outputs done by hand on the real and imaginary parts) held to the C99
+ * complex code it replaced, reproduced here as it was. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "vibopt/assemble.h"
+#include "vibopt/harmonic.h"
+#include "solve/assemble_impl.h"
+#include "solve/harmonic_impl.h"
+#include "fixture.h"
+
+/* With GCC 12's complex lowering and libgcc's __divdc3 (the toolchain the library's hand
+ * arithmetic mirrors) the two paths agree bit for bit, signed zeros included (a DOF the load
+ * does not move has phase 0, -0 or pi by them); elsewhere to rounding. */
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12
+#define BITWISE 1
+#else
+#define BITWISE 0
+#endif
+
+static void same(double got, double want, const char *what, size_t i)
+{
+    int ok = BITWISE ? memcmp(&got, &want, sizeof got) == 0 || (isnan(got) && isnan(want))
+                     : fabs(got - want) <= 1e-12 * fabs(want) + 1e-300 ||
+                           (isnan(got) && isnan(want));
+    if (!ok) {
+        print_error("%s at point %zu: got %a want %a\n", what, i, got, want);
+        fail();
+    }
+}
+
+/* ---- the replaced code, as it was (C99 complex) -------------------------------------- */
+
+static int old_lu(double complex *A, size_t n, int *piv, double complex *dinv)
+{
+    for (size_t k = 0; k < n; k++) {
+        size_t p = k;
+        double best = 0;
+        for (size_t i = k; i < n; i++) {
+            double a = fabs(creal(A[k * n + i])) + fabs(cimag(A[k * n + i]));
+            if (a > best) {
+                best = a;
+                p = i;
+            }
+        }
+        piv[k] = (int)p;
+        if (best == 0)
+            return 1;
+        if (p != k)
+            for (size_t j = 0; j < n; j++) {
+                double complex t = A[j * n + k];
+                A[j * n + k] = A[j * n + p];
+                A[j * n + p] = t;
+            }
+        double complex inv = dinv[k] = 1.0 / A[k * n + k];
+        for (size_t i = k + 1; i < n; i++)
+            A[k * n + i] *= inv;
+        for (size_t j = k + 1; j < n; j++) {
+            double complex akj = A[j * n + k];
+            if (akj == 0)
+                continue;
+            for (size_t i = k + 1; i < n; i++)
+                A[j * n + i] -= A[k * n + i] * akj;
+        }
+    }
+    return 0;
+}
+
+static void old_solve(const double complex *A, size_t n, const int *piv,
+                      const double complex *dinv, double complex *b)
+{
+    for (size_t k = 0; k < n; k++) {
+        size_t p = (size_t)piv[k];
+        double complex t = b[k];
+        b[k] = b[p];
+        b[p] = t;
+    }
+    for (size_t k = 0; k < n; k++)
+        for (size_t i = k + 1; i < n; i++)
+            b[i] -= A[k * n + i] * b[k];
+    for (size_t k = n; k-- > 0;) {
+        double complex s = b[k];
+        for (size_t j = k + 1; j < n; j++)
+            s -= A[j * n + k] * b[j];
+        b[k] = s * dinv[k];
+    }
+}
+
+static double mag(double complex z)
+{
+    return sqrt(creal(z) * creal(z) + cimag(z) * cimag(z));
+}
+
+/* One grid point of the direct path as it was: X, then every mount's deflection and force
+ * and the total ground force, checked against the stored row i of r. */
+static void check_point(const vibopt_problem *p, const vibopt_system *s,
+                        const vibopt_harmonic_result *r, size_t i, const double *P, double *G,
+                        double *T)
+{
+    size_t n = s->n;
+    double f = r->freq_hz[i], om = 2 * VO_PI * f, om2 = om * om;
+    double complex Z[144], X[12], dinv[12];
+    int piv[12];
+    for (size_t k = 0; k < n * n; k++) {
+        double re = s->K[k] - om2 * s->M[k], im = s->Kh[k] + om * s->C[k];
+        Z[k] = re + I * im;
+    }
+    double scale, torque, applied;
+    vo_harmonic_excitation(&p->harmonics[0], f, 0, &scale, &torque, &applied);
+    for (size_t k = 0; k < n; k++)
+        X[k] = 1.0 * (scale * P[k]);
+    assert_int_equal(old_lu(Z, n, piv, dinv), 0);
+    old_solve(Z, n, piv, dinv, X);
+    for (size_t k = 0; k < n; k++) {
+        same(r->amplitude[i * n + k], mag(X[k]), "amplitude", i);
+        same(r->phase[i * n + k], carg(X[k]), "phase", i);
+    }
+    double complex tot[3] = {0, 0, 0};
+    for (size_t m = 0; m < p->nmounts; m++) {
+        const vo_mount *mt = &p->mounts[m];
+        const double *Gb = G + 36 * m, *Gt = Gb + 18, *Tm = T + 9 * m;
+        double complex d[3], fl[3];
+        double fm = 0;
+        for (size_t a = 0; a < 3; a++) {
+            double complex v = 0;
+            for (size_t j = 0; j < 6; j++)
+                v += Gb[6 * a + j] * X[6 * mt->body + j];
+            if (mt->to != VO_GROUND)
+                for (size_t j = 0; j < 6; j++)
+                    v += Gt[6 * a + j] * X[6 * mt->to + j];
+            d[a] = v;
+            fl[a] = (mt->k[a] * (1 + I * mt->eta) + I * om * mt->c[a]) * v;
+            same(r->deflection[(i * p->nmounts + m) * 3 + a], mag(d[a]), "deflection", i);
+            same(r->force[(i * p->nmounts + m) * 3 + a], mag(fl[a]), "force", i);
+            fm += creal(fl[a] * conj(fl[a]));
+        }
+        same(r->transmissibility[i * p->nmounts + m], applied > 0 ? sqrt(fm) / applied : NAN,
+             "mount transmissibility", i);
+        if (mt->to == VO_GROUND)
+            for (size_t a = 0; a < 3; a++)
+                tot[a] += Tm[3 * a] * fl[0] + Tm[3 * a + 1] * fl[1] + Tm[3 * a + 2] * fl[2];
+    }
+    double g = sqrt(creal(tot[0] * conj(tot[0]) + tot[1] * conj(tot[1]) + tot[2] * conj(tot[2])));
+    same(r->total_transmissibility[i], applied > 0 ? g / applied : NAN, "transmissibility", i);
+}
+
+/* ---- designs ------------------------------------------------------------------------- */
+
+static uint64_t rng = 0x9e3779b97f4a7c15u;
+static double uniform(void)
+{
+    rng ^= rng << 13;
+    rng ^= rng >> 7;
+    rng ^= rng << 17;
+    return (double)(rng >> 11) / 9007199254740992.0;
+}
+
+/* The engine's design as written (symmetric: half its DOFs exactly at rest), then designs
+ * turned, moved and damped at random: some axes undamped, a loss factor or none, and damping
+ * a millionth of the usual (where the in-line bound on the condition number fails and the
+ * Hager-Higham estimate decides, at the natural frequencies on the grid). */
+static void perturb(vibopt_problem *p, int trial)
+{
+    if (trial == 0)
+        return;
+    for (size_t m = 0; m < p->nmounts; m++) {
+        vo_mount *mt = &p->mounts[m];
+        for (int a = 0; a < 3; a++) {
+            if (trial % 2) {
+                mt->pos[a] += 0.04 * (uniform() - 0.5);
+                mt->orient[a] = 0.5 * (uniform() - 0.5);
+            }
+            mt->k[a] *= 0.5 + 1.5 * uniform();
+            mt->c[a] *= uniform() < 0.25 ? 0 : 2 * uniform();
+            if (trial % 5 == 4)
+                mt->c[a] *= 1e-6;
+        }
+        mt->eta = trial % 3 == 2 ? 0.12 * uniform() * (trial % 5 == 4 ? 1e-6 : 1) : 0;
+    }
+}
+
+static void compare_designs(vibopt_problem *p0, int trials)
+{
+    size_t n = 6 * p0->nbodies;
+    double P[12], Pc[12], *G = malloc(36 * p0->nmounts * sizeof *G);
+    double *T = malloc(9 * p0->nmounts * sizeof *T);
+    assert_true(n <= 12 && G && T);
+    for (int trial = 0; trial < trials; trial++) {
+        vibopt_problem *p = vibopt_problem_copy(p0);
+        perturb(p, trial);
+        vibopt_system *s = vibopt_system_create(p);
+        vibopt_harmonic *w = vibopt_harmonic_create(p);
+        assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+        vibopt_status st = vibopt_harmonic_run(w, p, s, 0);
+        if (st != VIBOPT_OK) {   /* an undamped mode on the grid: refused, as it was */
+            assert_int_equal(st, VIBOPT_ESINGULAR);
+        } else {
+            const vibopt_harmonic_result *r = vibopt_harmonic_get(w, 0);
+            for (size_t m = 0; m < p->nmounts; m++)
+                vo_mount_map(p, &p->mounts[m], G + 36 * m, G + 36 * m + 18, T + 9 * m);
+            vo_harmonic_patterns(p, &p->harmonics[0], P, Pc);
+            for (size_t i = 0; i < r->npoints; i++)
+                check_point(p, s, r, i, P, G, T);
+        }
+        vibopt_harmonic_free(w);
+        vibopt_system_free(s);
+        vibopt_problem_free(p);
+    }
+    free(G);
+    free(T);
+}
+
+static void harmonic_points_should_equal_the_complex_code_on_one_body(void **state)
+{
+    (void)state;
+    vibopt_problem *p = fx_engine(1);
+    compare_designs(p, 30);
+    vibopt_problem_free(p);
+}
+
+/* Two bodies (12 DOFs, the in-line path's largest): mounts between them, a force load. */
+static void harmonic_points_should_equal_the_complex_code_on_two_bodies(void **state)
+{
+    (void)state;
+    vibopt_problem *p = fx_problem(2, 6);
+    fx_body(p, 0, "engine", 183.5, 0.02, 0.01, 0.11, 21.3, 34.7, 29.1);
+    fx_body(p, 1, "subframe", 38.7, 0.1, 0.0, -0.2, 2.2, 1.3, 3.4);
+    for (size_t i = 0; i < 6; i++) {
+        double pos[3] = {0.3 * cos(1.1 * (double)i), 0.25 * sin(1.1 * (double)i),
+                         -0.1 + 0.03 * (double)i};
+        char nm[8];
+        snprintf(nm, sizeof nm, "m%zu", i);
+        fx_mount(p, i, nm, i < 3 ? 0 : 1, i < 3 ? 1 : VO_GROUND, pos,
+                 FX_V3(1.1e5 + 9e3 * (double)i, 0.9e5, 2.1e5), FX_V3(120, 80, 410));
+    }
+    vo_harmonic *h = fx_add_harmonic(p, "shaker", 0, 1, 40, 120);
+    h->force[0] = 37.5;
+    h->force[2] = -12.25;
+    h->moment[1] = 3.5;
+    compare_designs(p, 30);
+    vibopt_problem_free(p);
+}
+
+/* Dynamic rates without any loss or damping: the undamped modes on the grid are refused
+ * (the exact ||Z||_1 for the estimate is rebuilt from the dynamic axes), and a little loss
+ * on the rubber lets the same sweep through. */
+static void harmonic_should_refuse_undamped_dynamic_rates(void **state)
+{
+    (void)state;
+    vibopt_problem *p = fx_engine(1);
+    for (size_t m = 0; m < p->nmounts; m++) {
+        vo_mount *mt = &p->mounts[m];
+        mt->dynamic = 1;
+        for (int a = 0; a < 3; a++) {
+            mt->c[a] = 0;
+            mt->dyn[a].kind = VO_DYN_CONST;
+            mt->dyn[a].ratio = 1;
+            mt->dyn[a].eta = 0;
+        }
+    }
+    vibopt_system *s = vibopt_system_create(p);
+    vibopt_harmonic *w = vibopt_harmonic_create(p);
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+    assert_int_equal(vibopt_harmonic_run(w, p, s, 0), VIBOPT_ESINGULAR);
+    assert_non_null(strstr(vibopt_harmonic_errmsg(w), "undamped resonance of mode"));
+    for (size_t m = 0; m < p->nmounts; m++)
+        for (int a = 0; a < 3; a++)
+            p->mounts[m].dyn[a].eta = 0.01;
+    assert_int_equal(vibopt_harmonic_run(w, p, s, 0), VIBOPT_OK);
+    vibopt_harmonic_free(w);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(harmonic_points_should_equal_the_complex_code_on_one_body),
+        cmocka_unit_test(harmonic_points_should_equal_the_complex_code_on_two_bodies),
+        cmocka_unit_test(harmonic_should_refuse_undamped_dynamic_rates),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
