@@ -592,9 +592,10 @@ static void plan_bound(vibopt_harmonic *w, const vibopt_problem *p, const vibopt
 
 /* An upper bound on ||Z||_1 at om by the triangle inequality, column by column:
  * |K| + w^2 |M| + |Kh| + w |C|, and |z| |v_c| ||v||_1 for each frequency-dependent axis'
- * z v v^T. It only decides whether the condition estimate is needed (factor_point), so its
- * looseness against the exact norm (a factor below 2 or so, where K - w^2 M cancels) costs
- * at most an estimate more; it is n + 12 per axis operations against n^2. */
+ * z v v^T: n + 12 per axis operations against the n^2 of the entries. It only decides
+ * whether the condition estimate is needed (factor_point), which then decides alone, so
+ * its looseness where K - w^2 M cancels costs at most an estimate more at such a point
+ * (4 more in some 4 x 10^5 points of randomised designs, against the sum of |Z_ij|). */
 static double norm1_bound(const vibopt_harmonic *w, const vibopt_problem *p, double om)
 {
     size_t n = w->n;
