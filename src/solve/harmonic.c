@@ -1,5 +1,6 @@
 /* solve/harmonic.c: frequency response (K + i Kh - w^2 M + i w C) X = F(w) on a planned grid. */
 #include <complex.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -9,6 +10,19 @@
 #include "solve/assemble_impl.h"
 #include "solve/harmonic_impl.h"
 #include "solve/harmonic_modal.h"
+
+/* Systems up to this size use the in-line LU and condition estimate below: LAPACK's call
+ * overhead (zgesv on a 6 x 6 costs ~0.5 us, zgecon several times the in-line LU, more than the
+ * arithmetic) dominates the 300-point sweep. */
+#define SMALL_N 12
+
+/* The per-point output of a mount is small and called for every mount at every point:
+ * GCC does not inline it by itself. */
+#if defined(__GNUC__)
+#define VO_HOT_INLINE inline __attribute__((always_inline))
+#else
+#define VO_HOT_INLINE inline
+#endif
 
 
 struct vibopt_harmonic {
@@ -32,7 +46,13 @@ struct vibopt_harmonic {
     int dynamic;            /* 1: some mount axis has a dynamic rate (k*(f) per point) */
     double *Kd, *Khd;       /* dynamic: K and Kh with the frequency-independent dynamic axes
                              * at k ratio (1 + i eta) (NULL otherwise) */
-    double dyn_anorm;       /* ||Z||_1 of the last dynamic point, formed before factoring */
+    double complex *Zb;     /* up to SMALL_N: n x n scratch, Z rebuilt for its exact 1-norm */
+    double complex *rate;   /* 3 nmounts: each mount axis' complex rate at the current point,
+                             * k g(f) or k (1 + i eta) (axis_rate) */
+    size_t *fdep, nfdep;    /* the axes 3 m + a whose rate depends on frequency */
+    double *csum;           /* 4n: column sums of |K|, |M|, |Kh|, |C| (Kd, Khd with dynamic
+                             * rates), for the bound on ||Z||_1 */
+    double *fw;             /* 12 per fdep axis: |v_c| ||v||_1 for its columns (bound) */
     vo_hmodal *hm;          /* above SMALL_N: modal superposition (solve/harmonic_modal.c) */
     double pt_scale;        /* the current grid point's factor on P (no crank torque) */
     vibopt_harmonic_result *res;
@@ -113,13 +133,20 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     w->P = malloc(n * sizeof(double));
     w->Pc = malloc(n * sizeof(double));
     w->res = calloc(w->nh ? w->nh : 1, sizeof *w->res);
+    w->rate = malloc(3 * m * sizeof *w->rate);
+    w->fdep = malloc(3 * m * sizeof *w->fdep);
+    w->csum = malloc(4 * n * sizeof *w->csum);
+    w->fw = malloc(36 * m * sizeof *w->fw);
     if (w->dynamic) {
         w->Kd = malloc(n * n * sizeof(double));
         w->Khd = malloc(n * n * sizeof(double));
     }
-    int ok = (!w->dynamic || (w->Kd && w->Khd)) && w->G && w->T && w->Kc && w->Mc && w->ev &&
-             w->nat && w->Z && w->X && w->ipiv && w->cwork && w->rwork && w->F0 && w->P &&
-             w->Pc && w->res;
+    if (n <= SMALL_N)
+        w->Zb = malloc(n * n * sizeof *w->Zb);
+    int ok = (!w->dynamic || (w->Kd && w->Khd)) && (n > SMALL_N || w->Zb) && w->G && w->T &&
+             w->Kc && w->Mc &&
+             w->ev && w->nat && w->Z && w->X && w->ipiv && w->cwork && w->rwork && w->F0 &&
+             w->P && w->Pc && w->res && w->rate && w->fdep && w->csum && w->fw;
     for (size_t i = 0; ok && i < w->nh; i++) {
         size_t cap = grid_capacity(p, i);
         ok = alloc_result(&w->res[i], cap, n, p->nmounts);
@@ -158,6 +185,11 @@ void vibopt_harmonic_free(vibopt_harmonic *w)
     free(w->Mc);
     free(w->Kd);
     free(w->Khd);
+    free(w->Zb);
+    free(w->rate);
+    free(w->fdep);
+    free(w->csum);
+    free(w->fw);
     free(w->ev);
     free(w->nat);
     free(w->work);
@@ -293,6 +325,8 @@ static void load_scale(const vo_harmonic *h, double f, double *scale, double *ap
 }
 
 static void dynamic_base(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s);
+static void mount_rates(vibopt_harmonic *w, const vibopt_problem *p);
+static void plan_bound(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s);
 
 /* The load vector w->F0 of case h at frequency f (Hz) and engine speed n (rev/s, order
  * sweeps; the crank torque's table is over it), and |applied force| (the crank torque is a
@@ -333,8 +367,10 @@ static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
     for (size_t i = 0; i < w->nmt; i++)
         vo_mount_map(p, &p->mounts[i], w->G + 36 * i, w->G + 36 * i + 18, w->T + 9 * i);
     load_pattern(w, p, &p->harmonics[idx]);
+    mount_rates(w, p);
     if (w->dynamic)
         dynamic_base(w, p, s);
+    plan_bound(w, p, s);
     if (w->hm) { /* a sweep too short to repay the eigendecomposition stays direct, and so
                   * does one whose load is not one fixed pattern (a crank torque over speed) or
                   * whose rates depend on frequency */
@@ -356,6 +392,21 @@ static inline double mag(double complex z)
     return sqrt(creal(z) * creal(z) + cimag(z) * cimag(z));
 }
 
+/* fmax(a, b) for an a that is never NaN (fmax is a library call; a NaN b leaves a, as
+ * fmax does). */
+static inline double maxd(double a, double b)
+{
+    return b > a ? b : a;
+}
+
+/* The per-point loops below (assembly, LU, solves, mount outputs) do their complex
+ * arithmetic by hand on the real and imaginary parts (a double complex is two doubles in a
+ * row, C11 6.2.5), operation for operation as GCC expands the C99 operators they replace:
+ * (a + ib)(c + id) = (ac - bd) + i(ad + bc), a real times a complex part by part, and
+ * re + I im = (re + 0 im) + i im. So the numbers are the complex expressions' bit for bit,
+ * signed zeros included (an exactly zero response's phase is 0, -0 or pi by them), without
+ * the NaN check after every product and the reloads that complex pointers cost. */
+
 /* ---- frequency-dependent rates (README 'Dynamic rates') -------------------------------- */
 
 /* The complex rate of mount axis a at f (Hz): k g(f) with a dynamic rate, else k (1 + i eta). */
@@ -368,10 +419,9 @@ static inline double complex axis_rate(const vo_mount *mt, size_t a, double f)
     return mt->k[a] * (re + I * im);
 }
 
-/* Z += z v v^T for the deflection row v of mount m's axis a: v is row a of Gb on the body's
- * six DOFs and of Gt on the other end's. Z is n x n complex, or with Zi != NULL split into
- * real (Z as double *) and imaginary parts. */
-static void add_axis(void *Z, double *Zi, size_t n, const vo_mount *mt, const double *Gb,
+/* Zr + i Zi += z v v^T for the deflection row v of mount m's axis a: v is row a of Gb on
+ * the body's six DOFs and of Gt on the other end's; Zr and Zi are n x n real. */
+static void add_axis(double *Zr, double *Zi, size_t n, const vo_mount *mt, const double *Gb,
                      const double *Gt, size_t a, double complex z)
 {
     size_t ends[2] = {mt->body, mt->to};
@@ -382,16 +432,10 @@ static void add_axis(void *Z, double *Zi, size_t n, const vo_mount *mt, const do
             for (size_t c = 0; c < 6; c++) {
                 size_t o = (6 * ends[e2] + c) * n + 6 * ends[e1];
                 double zr = creal(z) * rows[e2][c], zi = cimag(z) * rows[e2][c];
-                if (Zi) {
-                    double *re = (double *)Z + o, *im = Zi + o;
-                    for (size_t r = 0; r < 6; r++) {
-                        re[r] += zr * rows[e1][r];
-                        im[r] += zi * rows[e1][r];
-                    }
-                } else {
-                    double complex *col = (double complex *)Z + o;
-                    for (size_t r = 0; r < 6; r++)
-                        col[r] += (zr + I * zi) * rows[e1][r];
+                double *re = Zr + o, *im = Zi + o;
+                for (size_t r = 0; r < 6; r++) {
+                    re[r] += zr * rows[e1][r];
+                    im[r] += zi * rows[e1][r];
                 }
             }
 }
@@ -413,119 +457,359 @@ static void dynamic_base(vibopt_harmonic *w, const vibopt_problem *p, const vibo
     }
 }
 
-/* The dynamic stiffness at f of a model with dynamic rates: Z (built from Kd, Khd) gets
- * every frequency-dependent axis' k (g(f) - 1) v v^T; returns the bound sum |re| + |im| on
- * ||Z||_1 and keeps the exact ||Z||_1 in w->dyn_anorm for the condition estimate. */
-static double dynamic_point_stiffness(vibopt_harmonic *w, const vibopt_problem *p, double f)
+/* Planned once per sweep: every mount axis' complex rate (those that vary with frequency
+ * are set again at every point by point_rates), and the list of the varying ones. */
+static void mount_rates(vibopt_harmonic *w, const vibopt_problem *p)
+{
+    w->nfdep = 0;
+    for (size_t m = 0; m < w->nmt; m++)
+        for (size_t a = 0; a < 3; a++) {
+            const vo_mount *mt = &p->mounts[m];
+            w->rate[3 * m + a] = axis_rate(mt, a, 0);
+            if (vo_dyn_depends_on_f(&mt->dyn[a]))
+                w->fdep[w->nfdep++] = 3 * m + a;
+        }
+}
+
+/* The rates of the frequency-dependent axes at f (Hz). */
+static void point_rates(vibopt_harmonic *w, const vibopt_problem *p, double f)
+{
+    for (size_t q = 0; q < w->nfdep; q++) {
+        size_t m = w->fdep[q] / 3, a = w->fdep[q] % 3;
+        w->rate[w->fdep[q]] = axis_rate(&p->mounts[m], a, f);
+    }
+}
+
+/* Z += z v v^T for the deflection row v of mount m's axis a (add_axis' complex form, its
+ * arithmetic by hand: (zr + I zi) g = ((zr + 0 zi) g, zi g)). */
+static void add_axis_point(double complex *Zc, size_t n, const vo_mount *mt, const double *Gb,
+                           const double *Gt, size_t a, double complex z)
+{
+    size_t ends[2] = {mt->body, mt->to};
+    const double *rows[2] = {Gb + 6 * a, Gt + 6 * a};
+    int ne = mt->to == VO_GROUND ? 1 : 2;
+    double *Z = (double *)Zc;
+    for (int e1 = 0; e1 < ne; e1++) {
+        const double *v = rows[e1];
+        double v0 = v[0], v1 = v[1], v2 = v[2], v3 = v[3], v4 = v[4], v5 = v[5];
+        for (int e2 = 0; e2 < ne; e2++)
+            for (size_t c = 0; c < 6; c++) {
+                double *col = Z + 2 * ((6 * ends[e2] + c) * n + 6 * ends[e1]);
+                double zi = cimag(z) * rows[e2][c], zr = creal(z) * rows[e2][c] + 0.0 * zi;
+                col[0] += zr * v0;
+                col[1] += zi * v0;
+                col[2] += zr * v1;
+                col[3] += zi * v1;
+                col[4] += zr * v2;
+                col[5] += zi * v2;
+                col[6] += zr * v3;
+                col[7] += zi * v3;
+                col[8] += zr * v4;
+                col[9] += zi * v4;
+                col[10] += zr * v5;
+                col[11] += zi * v5;
+            }
+    }
+}
+
+/* Z (the base, built from Kd, Khd) gets every frequency-dependent axis' k (g(f) - 1) v v^T,
+ * at the rates point_rates set. */
+static void dynamic_axes(const vibopt_harmonic *w, const vibopt_problem *p, double complex *Z)
+{
+    for (size_t q = 0; q < w->nfdep; q++) {
+        size_t m = w->fdep[q] / 3, a = w->fdep[q] % 3;
+        const vo_mount *mt = &p->mounts[m];
+        if (mt->dynamic)
+            add_axis_point(Z, w->n, mt, w->G + 36 * m, w->G + 36 * m + 18, a,
+                           w->rate[w->fdep[q]] - mt->k[a]);
+    }
+}
+
+/* ||Z||_1 */
+static double z_norm1(const double complex *Zc, size_t n)
+{
+    const double *Z = (const double *)Zc;
+    double nrm = 0;
+    for (size_t j = 0; j < n; j++) {
+        double col = 0;
+        for (size_t i = 2 * j * n; i < 2 * (j * n + n); i += 2)
+            col += sqrt(Z[i] * Z[i] + Z[i + 1] * Z[i + 1]);
+        nrm = maxd(nrm, col);
+    }
+    return nrm;
+}
+
+/* The dynamic stiffness K + i Kh - w^2 M + i w C at om into Z (with dynamic rates: from
+ * Kd, Khd, plus the frequency-dependent axes at the current rates). */
+static void assemble_point(const vibopt_harmonic *w, const vibopt_problem *p,
+                           const vibopt_system *s, double om, double complex *Zc)
 {
     size_t n = w->n;
-    for (size_t m = 0; m < w->nmt; m++) {
+    double om2 = om * om, *Z = (double *)Zc;
+    const double *K = w->dynamic ? w->Kd : s->K, *Kh = w->dynamic ? w->Khd : s->Kh;
+    const double *M = s->M, *C = s->C;
+    for (size_t i = 0; i < n * n; i++) {
+        double re = K[i] - om2 * M[i], im = Kh[i] + om * C[i];
+        Z[2 * i] = re + 0.0 * im;   /* re + I im */
+        Z[2 * i + 1] = im;
+    }
+    if (w->dynamic)
+        dynamic_axes(w, p, Zc);
+}
+
+static double col_abs_sum(const double *A, size_t n, size_t j)
+{
+    double s = 0;
+    for (size_t i = j * n; i < j * n + n; i++)
+        s += fabs(A[i]);
+    return s;
+}
+
+/* Planned once per sweep: what norm1_bound needs (after mount_rates and dynamic_base). */
+static void plan_bound(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s)
+{
+    size_t n = w->n;
+    const double *K = w->dynamic ? w->Kd : s->K, *Kh = w->dynamic ? w->Khd : s->Kh;
+    for (size_t j = 0; j < n; j++) {
+        w->csum[j] = col_abs_sum(K, n, j);
+        w->csum[n + j] = col_abs_sum(s->M, n, j);
+        w->csum[2 * n + j] = col_abs_sum(Kh, n, j);
+        w->csum[3 * n + j] = col_abs_sum(s->C, n, j);
+    }
+    for (size_t q = 0; q < w->nfdep; q++) {
+        size_t m = w->fdep[q] / 3, a = w->fdep[q] % 3;
+        const double *rows[2] = {w->G + 36 * m + 6 * a, w->G + 36 * m + 18 + 6 * a};
+        int ne = p->mounts[m].to == VO_GROUND ? 1 : 2;
+        double v1 = 0;
+        for (int e = 0; e < ne; e++)
+            for (size_t c = 0; c < 6; c++)
+                v1 += fabs(rows[e][c]);
+        for (int e = 0; e < 2; e++)
+            for (size_t c = 0; c < 6; c++)
+                w->fw[12 * q + 6 * (size_t)e + c] = e < ne ? fabs(rows[e][c]) * v1 : 0;
+    }
+}
+
+/* An upper bound on ||Z||_1 at om by the triangle inequality, column by column:
+ * |K| + w^2 |M| + |Kh| + w |C|, and |z| |v_c| ||v||_1 for each frequency-dependent axis'
+ * z v v^T: n + 12 per axis operations against the n^2 of the entries. It only decides
+ * whether the condition estimate is needed (factor_point), which then decides alone, so
+ * its looseness where K - w^2 M cancels costs at most an estimate more at such a point
+ * (4 more in some 4 x 10^5 points of randomised designs, against the sum of |Z_ij|). */
+static double norm1_bound(const vibopt_harmonic *w, const vibopt_problem *p, double om)
+{
+    size_t n = w->n;
+    double col[SMALL_N], om2 = om * om, up = 0;
+    const double *cs = w->csum;
+    for (size_t j = 0; j < n; j++)
+        col[j] = cs[j] + om2 * cs[n + j] + cs[2 * n + j] + om * cs[3 * n + j];
+    for (size_t q = 0; q < w->nfdep; q++) {
+        size_t m = w->fdep[q] / 3, a = w->fdep[q] % 3;
         const vo_mount *mt = &p->mounts[m];
         if (!mt->dynamic)
             continue;
-        const double *Gb = w->G + 36 * m, *Gt = Gb + 18;
-        for (size_t a = 0; a < 3; a++)
-            if (vo_dyn_depends_on_f(&mt->dyn[a]))
-                add_axis(w->Z, NULL, n, mt, Gb, Gt, a, axis_rate(mt, a, f) - mt->k[a]);
+        double complex z = w->rate[w->fdep[q]] - mt->k[a];
+        double az = fabs(creal(z)) + fabs(cimag(z));
+        size_t ends[2] = {mt->body, mt->to};
+        for (int e = 0; e < (mt->to == VO_GROUND ? 1 : 2); e++)
+            for (size_t c = 0; c < 6; c++)
+                col[6 * ends[e] + c] += az * w->fw[12 * q + 6 * (size_t)e + c];
     }
-    double up = 0, exact = 0;
-    for (size_t j = 0; j < n; j++) {
-        double cu = 0, ce = 0;
-        for (size_t i = j * n; i < j * n + n; i++) {
-            cu += fabs(creal(w->Z[i])) + fabs(cimag(w->Z[i]));
-            ce += mag(w->Z[i]);
-        }
-        up = fmax(up, cu);
-        exact = fmax(exact, ce);
-    }
-    w->dyn_anorm = exact;
+    for (size_t j = 0; j < n; j++)
+        up = maxd(up, col[j]);
     return up;
 }
 
 /* ---- one frequency --------------------------------------------------------------------- */
-
-/* Systems up to this size use the in-line LU and condition estimate below: LAPACK's call
- * overhead (zgesv on a 6 x 6 costs ~0.5 us, zgecon several times the in-line LU, more than the
- * arithmetic) dominates the 300-point sweep. */
-#define SMALL_N 12
 
 /* Smallest reciprocal condition number of the dynamic stiffness for which a grid point's
  * response is meaningful: below it (an undamped resonance on the grid) the solution is
  * rounding error amplified by 1 / rcond (README, "Harmonics"). As the static solve's. */
 #define VO_HARMONIC_RCOND_MIN 1e-12
 
+/* 1 / (c + i d) as GCC's __divdc3 computes it for 1 / z (libgcc 12: both parts scaled by
+ * 2^52, then Smith's method, its subnormal-ratio variant included), in line: the call is
+ * a fifth of an LU's cost at 6 x 6. |c| + |d| outside [2^-900, 2^900] goes to the call,
+ * whose further scalings this leaves out. */
+static void recip(double c, double d, double *x, double *y)
+{
+    const double S = 0x1p52;
+    double s = fabs(c) + fabs(d);
+    if (!(s > 0x1p-900 && s < 0x1p900)) {
+        double complex z = 1.0 / CMPLX(c, d);
+        *x = creal(z);
+        *y = cimag(z);
+        return;
+    }
+    c *= S;
+    d *= S;
+    if (fabs(c) < fabs(d)) {
+        double ratio = c / d, den = c * ratio + d;
+        if (fabs(ratio) > DBL_MIN) {
+            *x = (S * ratio + 0.0) / den;
+            *y = (0.0 * ratio - S) / den;
+        } else {
+            *x = (c * (S / d) + 0.0) / den;
+            *y = (c * (0.0 / d) - S) / den;
+        }
+    } else {
+        double ratio = d / c, den = d * ratio + c;
+        if (fabs(ratio) > DBL_MIN) {
+            *x = (0.0 * ratio + S) / den;
+            *y = (0.0 - S * ratio) / den;
+        } else {
+            *x = (S + d * (0.0 / c)) / den;
+            *y = (0.0 - d * (S / c)) / den;
+        }
+    }
+}
+
+/* The pivot of column c (2n doubles) from row k on: zgetf2's first largest |re| + |im|. */
+static size_t pivot_row(const double *c, size_t k, size_t n, double *best)
+{
+    size_t p = k;
+    *best = 0;
+    for (size_t i = k; i < n; i++) {
+        double a = fabs(c[2 * i]) + fabs(c[2 * i + 1]);
+        if (a > *best) {
+            *best = a;
+            p = i;
+        }
+    }
+    return p;
+}
+
+static void swap_rows(double *A, size_t ncol, size_t n, size_t k, size_t p)
+{
+    for (size_t j = 0; j < ncol; j++) {
+        double *cj = A + 2 * j * n, tr = cj[2 * k], ti = cj[2 * k + 1];
+        cj[2 * k] = cj[2 * p];
+        cj[2 * k + 1] = cj[2 * p + 1];
+        cj[2 * p] = tr;
+        cj[2 * p + 1] = ti;
+    }
+}
+
+/* c -= (ar + i ai)(br + i bi) on the pair c[0], c[1] */
+static inline void sub_product(double *c, double ar, double ai, double br, double bi)
+{
+    c[0] -= ar * br - ai * bi;
+    c[1] -= ar * bi + ai * br;
+}
+
+/* cj[i] -= ck[i] (br + i bi) for rows k < i < n */
+static inline void update_column(const double *ck, double *cj, size_t k, size_t n, double br,
+                                 double bi)
+{
+    for (size_t i = k + 1; i < n; i++)
+        sub_product(cj + 2 * i, ck[2 * i], ck[2 * i + 1], br, bi);
+}
+
+/* update_column with pivot_row's search of the updated column from row k + 1 on the way */
+static inline size_t update_column_pivot(const double *ck, double *cj, size_t k, size_t n,
+                                         double br, double bi, double *best)
+{
+    size_t p = k + 1;
+    *best = 0;
+    for (size_t i = k + 1; i < n; i++) {
+        sub_product(cj + 2 * i, ck[2 * i], ck[2 * i + 1], br, bi);
+        double a = fabs(cj[2 * i]) + fabs(cj[2 * i + 1]);
+        if (a > *best) {
+            *best = a;
+            p = i;
+        }
+    }
+    return p;
+}
+
 /* Factor A (n x n column-major, overwritten) as P A = L U by Gaussian elimination with
  * partial pivoting, LAPACK's zgetf2 in LAPACK's storage (piv[k]: row swapped with k), and
- * dinv[k] = 1 / U_kk (complex division is a library call: the solves multiply instead).
+ * dinv[k] = 1 / U_kk (recip: the solves multiply instead of dividing). With b != NULL
+ * (n complex) the elimination carries b along, leaving L^-1 P b in it for small_back_solve:
+ * the same operations on every element, in the same order, as small_solve's swaps and
+ * forward substitution afterwards (each row takes its swaps and updates with it).
  * On the way, *uinv gets an upper bound on ||U^-1||_1: |T^-1| <= M(T)^-1 elementwise for
  * the comparison matrix M(T) of a triangular T (|t_kk| on the diagonal, -|t_ij| off it;
  * Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., Thm 8.12), so
  * ||U^-1||_1 <= max_k y_k with M(U)^T y = e, a forward substitution on U's columns as they
  * become final; |re| + |im| >= |z| keeps it a bound without square roots. y: n scratch.
  * Returns 1 on an exact zero pivot (singular), else 0. Hand-written for speed at small n. */
-static int small_lu_factor(double complex *A, size_t n, lapack_int *piv, double complex *dinv,
-                           double *y, double *uinv)
+static int small_lu_factor(double complex *Ac, size_t n, lapack_int *piv,
+                           double complex *dinvc, double *y, double *uinv, double complex *bc)
 {
+    double *A = (double *)Ac, *dinv = (double *)dinvc, *b = (double *)bc, u = 0, best;
+    size_t p = pivot_row(A, 0, n, &best);
     *uinv = 0;
     for (size_t k = 0; k < n; k++) {
-        size_t p = k;
-        double best = 0;
-        for (size_t i = k; i < n; i++) {
-            double complex v = A[k * n + i];
-            double a = fabs(creal(v)) + fabs(cimag(v));   /* zgetf2's |.|_1 choice */
-            if (a > best) {
-                best = a;
-                p = i;
-            }
-        }
+        double *ck = A + 2 * k * n;   /* column k */
         piv[k] = (lapack_int)p;
         if (best == 0)
             return 1;
-        if (p != k)
-            for (size_t j = 0; j < n; j++) {
-                double complex t = A[j * n + k];
-                A[j * n + k] = A[j * n + p];
-                A[j * n + p] = t;
-            }
-        double complex inv = dinv[k] = 1.0 / A[k * n + k];
-        double sy = 1;
+        if (p != k) {
+            swap_rows(A, n, n, k, p);
+            if (b)
+                swap_rows(b, 1, n, k, p);
+        }
+        double ir, ii, sy = 1;
+        recip(ck[2 * k], ck[2 * k + 1], &ir, &ii);
+        dinv[2 * k] = ir;
+        dinv[2 * k + 1] = ii;
         for (size_t i = 0; i < k; i++)
-            sy += (fabs(creal(A[k * n + i])) + fabs(cimag(A[k * n + i]))) * y[i];
-        y[k] = sy * (fabs(creal(inv)) + fabs(cimag(inv)));
-        *uinv = fmax(*uinv, y[k]);
-        for (size_t i = k + 1; i < n; i++)
-            A[k * n + i] *= inv;
+            sy += (fabs(ck[2 * i]) + fabs(ck[2 * i + 1])) * y[i];
+        y[k] = sy * (fabs(ir) + fabs(ii));
+        u = maxd(u, y[k]);
+        for (size_t i = k + 1; i < n; i++) {
+            double ar = ck[2 * i], ai = ck[2 * i + 1];
+            ck[2 * i] = ar * ir - ai * ii;
+            ck[2 * i + 1] = ar * ii + ai * ir;
+        }
+        if (b)   /* b's multiplier is never skipped when zero: small_solve's is not */
+            update_column(ck, b, k, n, b[2 * k], b[2 * k + 1]);
         for (size_t j = k + 1; j < n; j++) {
-            double complex akj = A[j * n + k];
-            if (akj == 0)
-                continue;
-            for (size_t i = k + 1; i < n; i++)
-                A[j * n + i] -= A[k * n + i] * akj;
+            double *cj = A + 2 * j * n, br = cj[2 * k], bi = cj[2 * k + 1];
+            if (fabs(br) + fabs(bi) == 0) {   /* both parts zero (a NaN goes on) */
+                if (j == k + 1)
+                    p = pivot_row(cj, j, n, &best);
+            } else if (j == k + 1)
+                p = update_column_pivot(ck, cj, k, n, br, bi, &best);
+            else
+                update_column(ck, cj, k, n, br, bi);
         }
     }
+    *uinv = u;
     return 0;
+}
+
+/* b = U^-1 b with the factors of small_lu_factor. */
+static void small_back_solve(const double *A, size_t n, const double *dinv, double *b)
+{
+    for (size_t k = n; k-- > 0;) {
+        double sr = b[2 * k], si = b[2 * k + 1];
+        for (size_t j = k + 1; j < n; j++) {
+            double ar = A[2 * (j * n + k)], ai = A[2 * (j * n + k) + 1];
+            double xr = b[2 * j], xi = b[2 * j + 1];
+            sr -= ar * xr - ai * xi;
+            si -= ar * xi + ai * xr;
+        }
+        double dr = dinv[2 * k], di = dinv[2 * k + 1];
+        b[2 * k] = sr * dr - si * di;
+        b[2 * k + 1] = sr * di + si * dr;
+    }
 }
 
 /* b = A^-1 b with the factors of small_lu_factor: the row swaps first (L is stored in the
  * final row order, as zgetrs expects), then L and U. */
-static void small_solve(const double complex *A, size_t n, const lapack_int *piv,
-                        const double complex *dinv, double complex *b)
+static void small_solve(const double complex *Ac, size_t n, const lapack_int *piv,
+                        const double complex *dinvc, double complex *bc)
 {
-    for (size_t k = 0; k < n; k++) {
-        size_t p = (size_t)piv[k];
-        double complex t = b[k];
-        b[k] = b[p];
-        b[p] = t;
-    }
+    const double *A = (const double *)Ac;
+    double *b = (double *)bc;
     for (size_t k = 0; k < n; k++)
-        for (size_t i = k + 1; i < n; i++)
-            b[i] -= A[k * n + i] * b[k];
-    for (size_t k = n; k-- > 0;) {
-        double complex s = b[k];
-        for (size_t j = k + 1; j < n; j++)
-            s -= A[j * n + k] * b[j];
-        b[k] = s * dinv[k];
-    }
+        if ((size_t)piv[k] != k)
+            swap_rows(b, 1, n, k, (size_t)piv[k]);
+    for (size_t k = 0; k < n; k++)
+        update_column(A + 2 * k * n, b, k, n, b[2 * k], b[2 * k + 1]);
+    small_back_solve(A, n, (const double *)dinvc, b);
 }
 
 /* b = A^-H b with the factors of small_lu_factor: A^H = U^H L^H P, so U^H, L^H, then the
@@ -615,30 +899,15 @@ static double small_inv_norm1(const double complex *A, size_t n, const lapack_in
     return fmax(est, 2 * norm1(x, n) / (double)(3 * n));
 }
 
-/* ||Z||_1 of the dynamic stiffness at om, from the system (Z itself is factored by now). */
-static double dyn_norm1(const vibopt_system *s, size_t n, double om)
-{
-    double anorm = 0, om2 = om * om;
-    for (size_t j = 0; j < n; j++) {
-        double col = 0;
-        for (size_t i = j * n; i < j * n + n; i++) {
-            double re = s->K[i] - om2 * s->M[i], im = s->Kh[i] + om * s->C[i];
-            col += sqrt(re * re + im * im);
-        }
-        anorm = fmax(anorm, col);
-    }
-    return anorm;
-}
-
-/* Factor w->Z (the dynamic stiffness at om; anorm_up an upper bound on its 1-norm) in
- * place and estimate its reciprocal condition number in the 1-norm: w->rcond, 0 when a
- * pivot is exactly zero. A small system first gets a certified lower bound on rcond,
+/* Factor w->Z (the dynamic stiffness at om) in place and estimate its reciprocal condition
+ * number in the 1-norm: w->rcond, 0 when a pivot is exactly zero. A small system carries
+ * w->X (the load) through the elimination, and first gets a certified lower bound on rcond,
  * with ||A^-1||_1 <= ||U^-1||_1 ||L^-1||_1 and ||L^-1||_1 <= (1 + sqrt 2)^(n-1) (pivoting
  * on |re| + |im| keeps |l_ij| <= sqrt 2; M(L)^-1 is largest with every |l_ij| at that):
  * when the bound clears the threshold the estimate could only say the same, and it would
  * cost some five solves more per point. */
-static void factor_point(vibopt_harmonic *w, const vibopt_system *s, double om,
-                         double anorm_up)
+static void factor_point(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s,
+                         double om)
 {
     size_t n = w->n;
     lapack_int ln = (lapack_int)n;
@@ -653,12 +922,13 @@ static void factor_point(vibopt_harmonic *w, const vibopt_system *s, double om,
     }
     double complex *dinv = w->cwork + n;
     double uinv;
-    if (small_lu_factor(w->Z, n, w->ipiv, dinv, w->rwork, &uinv) != 0)
+    if (small_lu_factor(w->Z, n, w->ipiv, dinv, w->rwork, &uinv, w->X) != 0)
         return;
-    w->rcond = 1 / (anorm_up * uinv * w->linv);
-    if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
-        w->rcond = 1 / ((w->dynamic ? w->dyn_anorm : dyn_norm1(s, n, om)) *
-                        small_inv_norm1(w->Z, n, w->ipiv, dinv, w->cwork));
+    w->rcond = 1 / (norm1_bound(w, p, om) * uinv * w->linv);
+    if (w->rcond >= VO_HARMONIC_RCOND_MIN)
+        return;
+    assemble_point(w, p, s, om, w->Zb);   /* for ||Z||_1: Z holds its factors by now */
+    w->rcond = 1 / (z_norm1(w->Zb, n) * small_inv_norm1(w->Z, n, w->ipiv, dinv, w->cwork));
 }
 
 /* The mode whose natural frequency is f, if one is (by the eigenvectors of K phi = lam M
@@ -720,31 +990,23 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
                                  const vibopt_system *s, double f, double scale)
 {
     size_t n = w->n;
-    double om = 2 * VO_PI * f, om2 = om * om, anorm_up = 0;
+    double om = 2 * VO_PI * f, *X = (double *)w->X;
+    point_rates(w, p, f);
     /* The one dispatch: a large system with frequency-independent matrices by complex modal
      * superposition (n^2 per point) of the sweep's pattern P times this point's factor, which
      * hands back the points and designs it cannot take (README, "How vibopt computes") */
     if (w->hm && vo_hmodal_point(w->hm, s, om, scale * w->pt_scale, w->X))
         return VIBOPT_OK;
-    const double *K = w->dynamic ? w->Kd : s->K, *Kh = w->dynamic ? w->Khd : s->Kh;
-    for (size_t j = 0; j < n; j++) {
-        double col = 0;
-        for (size_t i = j * n; i < j * n + n; i++) {
-            double re = K[i] - om2 * s->M[i], im = Kh[i] + om * s->C[i];
-            w->Z[i] = re + I * im;
-            col += fabs(re) + fabs(im);   /* >= |Z_ij| */
-        }
-        anorm_up = fmax(anorm_up, col);
+    assemble_point(w, p, s, om, w->Z);
+    for (size_t i = 0; i < n; i++) {
+        X[2 * i] = scale * w->F0[i];
+        X[2 * i + 1] = 0;
     }
-    if (w->dynamic)
-        anorm_up = dynamic_point_stiffness(w, p, f);
-    factor_point(w, s, om, anorm_up);
+    factor_point(w, p, s, om);   /* a small system's forward substitution included */
     if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
         return resonance_error(w, p, s, f);
-    for (size_t i = 0; i < n; i++)
-        w->X[i] = scale * w->F0[i];
     if (n <= SMALL_N) {
-        small_solve(w->Z, n, w->ipiv, w->cwork + n, w->X);
+        small_back_solve((const double *)w->Z, n, (const double *)(w->cwork + n), X);
         return VIBOPT_OK;
     }
     lapack_int ln = (lapack_int)n;
@@ -753,24 +1015,53 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
     return VIBOPT_OK;
 }
 
-/* Local deflection and transmitted local force of mount m for the solution X. */
-static void mount_response(const vibopt_harmonic *w, const vibopt_problem *p, size_t m,
-                           double f, double complex d[3], double complex fl[3])
+/* Local deflection d and transmitted local force fl of mount m for the solution X, each
+ * three complex numbers as (re, im) pairs, at the rates of the current point. */
+/* d += G x for the three rows of G (3 x 6) and the six complex DOFs x of one body, in
+ * scalars: each axis' sum in the order j = 0..5, as written per axis */
+static inline void deflect(const double *G, const double *x, double d[6])
+{
+    double d0r = d[0], d0i = d[1], d1r = d[2], d1i = d[3], d2r = d[4], d2i = d[5];
+    for (size_t j = 0; j < 6; j++) {
+        double xr = x[2 * j], xi = x[2 * j + 1];
+        d0r += G[j] * xr;
+        d0i += G[j] * xi;
+        d1r += G[6 + j] * xr;
+        d1i += G[6 + j] * xi;
+        d2r += G[12 + j] * xr;
+        d2i += G[12 + j] * xi;
+    }
+    d[0] = d0r;
+    d[1] = d0i;
+    d[2] = d1r;
+    d[3] = d1i;
+    d[4] = d2r;
+    d[5] = d2i;
+}
+
+static VO_HOT_INLINE void mount_response(const vibopt_harmonic *w, const vibopt_problem *p,
+                                         size_t m, double f, double d[6], double fl[6])
 {
     const vo_mount *mt = &p->mounts[m];
-    const double *Gb = w->G + 36 * m, *Gt = Gb + 18;
-    const double complex *xb = w->X + 6 * mt->body;
+    const double *X = (const double *)w->X;
     double om = 2 * VO_PI * f;
+    for (size_t a = 0; a < 6; a++)
+        d[a] = 0;
+    deflect(w->G + 36 * m, X + 12 * mt->body, d);
+    if (mt->to != VO_GROUND)
+        deflect(w->G + 36 * m + 18, X + 12 * mt->to, d);
     for (size_t a = 0; a < 3; a++) {
-        double complex v = 0;
-        for (size_t j = 0; j < 6; j++)
-            v += Gb[6 * a + j] * xb[j];
-        if (mt->to != VO_GROUND)
-            for (size_t j = 0; j < 6; j++)
-                v += Gt[6 * a + j] * w->X[6 * mt->to + j];
-        d[a] = v;
-        fl[a] = (axis_rate(mt, a, f) + I * om * mt->c[a]) * v;
+        double complex z = w->rate[3 * m + a] + I * om * mt->c[a];
+        double zr = creal(z), zi = cimag(z), vr = d[2 * a], vi = d[2 * a + 1];
+        fl[2 * a] = zr * vr - zi * vi;
+        fl[2 * a + 1] = zr * vi + zi * vr;
     }
+}
+
+/* |z|^2 of the pair z[0], z[1], as creal(z conj(z)) */
+static inline double abs2(const double *z)
+{
+    return z[0] * z[0] + z[1] * z[1];
 }
 
 /* |sum over ground mounts of T f_local| for the solution X (fills per-mount data when
@@ -778,26 +1069,33 @@ static void mount_response(const vibopt_harmonic *w, const vibopt_problem *p, si
 static double ground_force(const vibopt_harmonic *w, const vibopt_problem *p, double f,
                            vibopt_harmonic_result *r, size_t i, double applied)
 {
-    double complex tot[3] = {0, 0, 0};
+    double tot[6] = {0, 0, 0, 0, 0, 0};
     for (size_t m = 0; m < w->nmt; m++) {
-        double complex d[3], fl[3];
+        int ground = p->mounts[m].to == VO_GROUND;
+        if (!r && !ground)
+            continue;
+        double d[6], fl[6];
         mount_response(w, p, m, f, d, fl);
-        if (p->mounts[m].to == VO_GROUND) {
+        if (ground) {
             const double *T = w->T + 9 * m;
             for (size_t a = 0; a < 3; a++)
-                tot[a] += T[3 * a] * fl[0] + T[3 * a + 1] * fl[1] + T[3 * a + 2] * fl[2];
+                for (size_t c = 0; c < 2; c++)
+                    tot[2 * a + c] += T[3 * a] * fl[c] + T[3 * a + 1] * fl[2 + c] +
+                                      T[3 * a + 2] * fl[4 + c];
         }
         if (!r)
             continue;
-        double fm = 0;
-        for (size_t a = 0; a < 3; a++) {
-            r->deflection[(i * w->nmt + m) * 3 + a] = mag(d[a]);
-            r->force[(i * w->nmt + m) * 3 + a] = mag(fl[a]);
-            fm += creal(fl[a] * conj(fl[a]));
-        }
-        r->transmissibility[i * w->nmt + m] = applied > 0 ? sqrt(fm) / applied : NAN;
+        double *def = r->deflection + (i * w->nmt + m) * 3, *frc = r->force + (i * w->nmt + m) * 3;
+        double f0 = abs2(fl), f1 = abs2(fl + 2), f2 = abs2(fl + 4);
+        def[0] = sqrt(abs2(d));
+        def[1] = sqrt(abs2(d + 2));
+        def[2] = sqrt(abs2(d + 4));
+        frc[0] = sqrt(f0);
+        frc[1] = sqrt(f1);
+        frc[2] = sqrt(f2);
+        r->transmissibility[i * w->nmt + m] = applied > 0 ? sqrt(f0 + f1 + f2) / applied : NAN;
     }
-    return sqrt(creal(tot[0] * conj(tot[0]) + tot[1] * conj(tot[1]) + tot[2] * conj(tot[2])));
+    return sqrt(abs2(tot) + abs2(tot + 2) + abs2(tot + 4));
 }
 
 /* sum over ground mounts and local axes of |transmitted force|^2 for the solution X (the
@@ -810,13 +1108,13 @@ static double ground_force_squares(const vibopt_harmonic *w, const vibopt_proble
     for (size_t m = 0; m < w->nmt; m++) {
         if (p->mounts[m].to != VO_GROUND)
             continue;
-        double complex d[3], fl[3];
+        double d[6], fl[6];
         mount_response(w, p, m, f, d, fl);
         for (size_t a = 0; a < 3; a++) {
-            double f2 = creal(fl[a] * conj(fl[a]));
+            double f2 = abs2(fl + 2 * a);
             sum += f2;
             if (peak)
-                peak[3 * m + a] = fmax(peak[3 * m + a], sqrt(f2));
+                peak[3 * m + a] = maxd(peak[3 * m + a], sqrt(f2));
         }
     }
     return sum;
