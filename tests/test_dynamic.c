@@ -18,6 +18,7 @@
 #include "vibopt/shock.h"
 #include "vibopt/static.h"
 #include "solve/assemble_impl.h"
+#include "solve/modal_dynamic.h"
 #include "model/dynamic.h"
 #include "design/objective_impl.h"
 #include "fixture.h"
@@ -230,6 +231,188 @@ static void statics_should_ignore_dynamic_rates(void **state)
     vibopt_analysis_free(b);
     vibopt_problem_free(p);
     vibopt_problem_free(q);
+}
+
+/* ---- the fast path against the reference path ------------------------------------------ */
+
+/* The bench's model (tests/bench/bench.c, dyn_setup): every axis ratio 1.3 / loss 0.1, a
+ * hydromount on the front mounts' w axes. */
+static vibopt_problem *bench_dynamic(void)
+{
+    vibopt_problem *p = fx_engine(0);
+    for (size_t i = 0; i < p->nmounts; i++) {
+        vo_mount *m = &p->mounts[i];
+        m->dynamic = 1;
+        for (int a = 0; a < 3; a++) {
+            m->dyn[a].kind = VO_DYN_CONST;
+            m->dyn[a].ratio = 1.3;
+            m->dyn[a].eta = 0.1;
+        }
+        if (m->pos[0] > 0)
+            vo_dyn_hydro_set(&m->dyn[2], 11, 40 * DEG);
+    }
+    return p;
+}
+
+/* A deterministic generator for the random models (no libc rand: the same on every host). */
+static double lcg(uint64_t *s)
+{
+    *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(*s >> 11) / 9007199254740992.0;
+}
+
+static double between(uint64_t *s, double lo, double hi) { return lo + (hi - lo) * lcg(s); }
+
+/* One axis' random form: none, a constant ratio, a table of 2-3 rows or a hydromount. */
+static void random_form(vo_dyn *d, uint64_t *s)
+{
+    int kind = (int)(4 * lcg(s));
+    if (kind == 1) {
+        d->kind = VO_DYN_CONST;
+        d->ratio = between(s, 1.05, 1.6);
+        d->eta = between(s, 0, 0.2);
+    } else if (kind == 2) {
+        d->kind = VO_DYN_TABLE;
+        d->nrows = 2 + (size_t)(2 * lcg(s));
+        d->rows = malloc(3 * d->nrows * sizeof(double));
+        double f = between(s, 1, 6), ratio = between(s, 1, 1.3);
+        for (size_t k = 0; k < d->nrows; k++) {
+            d->rows[3 * k] = f;
+            d->rows[3 * k + 1] = ratio;
+            d->rows[3 * k + 2] = between(s, 0, 0.2);
+            f += between(s, 3, 30);
+            ratio += between(s, 0, 0.4);
+        }
+    } else if (kind == 3) {
+        vo_dyn_hydro_set(d, between(s, 4, 25), between(s, 10, 60) * DEG);
+    }
+}
+
+/* nb bodies in a chain (body 0 on 4 ground mounts, each further body on 3 mounts to the one
+ * before), random masses, inertias, positions, orientations, rates and forms. */
+static vibopt_problem *random_dynamic(uint64_t seed, size_t nb)
+{
+    uint64_t s = seed;
+    size_t nm = 4 + 3 * (nb - 1);
+    vibopt_problem *p = fx_problem(nb, nm);
+    for (size_t b = 0; b < nb; b++)
+        fx_body(p, b, b ? "sub" : "engine", between(&s, 20, 300), between(&s, -0.05, 0.05),
+                between(&s, -0.05, 0.05), 0.3 * (double)b + between(&s, -0.05, 0.05),
+                between(&s, 2, 60), between(&s, 2, 80), between(&s, 2, 110));
+    for (size_t i = 0; i < nm; i++) {
+        size_t body = i < 4 ? 0 : 1 + (i - 4) / 3, to = i < 4 ? VO_GROUND : body - 1;
+        double pos[3] = {between(&s, -0.4, 0.4), between(&s, -0.3, 0.3),
+                         0.3 * (double)body - 0.15 + between(&s, -0.05, 0.05)};
+        double k[3] = {between(&s, 5e4, 4e5), between(&s, 5e4, 4e5), between(&s, 1e5, 8e5)};
+        fx_mount(p, i, "m", body, to, pos, k, NULL);
+        vo_mount *m = &p->mounts[i];
+        for (int a = 0; a < 3; a++)
+            m->orient[a] = between(&s, -0.6, 0.6);
+        m->dynamic = 1;
+        for (int a = 0; a < 3; a++)
+            random_form(&m->dyn[a], &s);
+    }
+    return p;
+}
+
+static double col_max(const double *x, size_t n)
+{
+    double m = 0;
+    for (size_t i = 0; i < n; i++)
+        m = fmax(m, fabs(x[i]));
+    return m;
+}
+
+/* The modes of p by the fast path and by the reference path: frequencies to 1e-10 relative,
+ * vectors (each column against its largest entry) to 1e-8, labels alike. A run that fell
+ * back must equal the reference bit for bit. Returns 1 when the fast path took p. */
+static int check_fast_path(vibopt_problem *p)
+{
+    vibopt_system *s = vibopt_system_create(p);
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+    vibopt_modal *wf = vibopt_modal_create(s), *we = vibopt_modal_create(s);
+    vo_modal_dyn *df = vo_modal_dyn_create(p, s), *de = vo_modal_dyn_create(p, s);
+    assert_true(wf && we && df && de);
+    vo_modal_dyn_set_exact(de, 1);
+    assert_int_equal(vo_modal_dyn_run(df, wf, p, s), VIBOPT_OK);
+    assert_int_equal(vo_modal_dyn_run(de, we, p, s), VIBOPT_OK);
+    assert_int_equal(vo_modal_dyn_fallbacks(de), 1);
+    int fast = vo_modal_dyn_fallbacks(df) == 0;
+    const vibopt_modes *rf = vibopt_modal_get(wf), *re = vibopt_modal_get(we);
+    size_t n = rf->n;
+    assert_int_equal(rf->dynamic, 1);
+    assert_memory_equal(rf->static_rate_hz, re->static_rate_hz, n * sizeof(double));
+    if (!fast) {
+        assert_memory_equal(rf->freq_hz, re->freq_hz, n * sizeof(double));
+        assert_memory_equal(rf->phi, re->phi, n * n * sizeof(double));
+    }
+    for (size_t r = 0; r < n; r++) {
+        assert_rel(rf->freq_hz[r], re->freq_hz[r], 1e-10, "fast path's frequency");
+        const double *a = rf->phi + r * n, *b = re->phi + r * n;
+        double scale = col_max(b, n);
+        for (size_t i = 0; i < n; i++)
+            if (!(fabs(a[i] - b[i]) <= 1e-8 * scale)) {
+                print_error("mode %zu dof %zu: %.15g against %.15g\n", r, i, a[i], b[i]);
+                fail();
+            }
+        assert_int_equal(rf->dominant[r], re->dominant[r]);
+    }
+    vo_modal_dyn_free(df);
+    vo_modal_dyn_free(de);
+    vibopt_modal_free(wf);
+    vibopt_modal_free(we);
+    vibopt_system_free(s);
+    return fast;
+}
+
+static void fast_path_should_match_the_reference_on_the_bench_model(void **state)
+{
+    (void)state;
+    vibopt_problem *p = bench_dynamic();
+    assert_int_equal(check_fast_path(p), 1);   /* and it is the fast path that ran */
+    vibopt_problem_free(p);
+}
+
+static void fast_path_should_match_the_reference_on_random_models(void **state)
+{
+    (void)state;
+    size_t runs = 0, fast = 0;
+    for (size_t nb = 1; nb <= 3; nb++)
+        for (uint64_t seed = 1; seed <= 40; seed++) {
+            vibopt_problem *p = random_dynamic(seed * 7919 + nb, nb);
+            int any = 0;
+            for (size_t i = 0; i < p->nmounts; i++)
+                for (int a = 0; a < 3; a++)
+                    any |= vo_dyn_depends_on_f(&p->mounts[i].dyn[a]);
+            if (any) {   /* else the one-solve path runs, not a fixed point */
+                runs++;
+                fast += (size_t)check_fast_path(p);
+            }
+            vibopt_problem_free(p);
+        }
+    /* the test holds the fast path, not only its fallback */
+    assert_true(runs >= 100 && fast >= runs * 9 / 10);
+}
+
+/* A symmetric body on a square of equal mounts: its lateral and rocking pairs are
+ * degenerate, so the fast path declines and the reference path's one basis per pair runs. */
+static void degenerate_pair_should_take_the_reference_path(void **state)
+{
+    (void)state;
+    vibopt_problem *p = fx_problem(1, 4);
+    fx_body(p, 0, "cube", 120, 0, 0, 0, 9, 9, 14);
+    for (size_t i = 0; i < 4; i++) {
+        double pos[3] = {i & 1 ? 0.2 : -0.2, i & 2 ? 0.2 : -0.2, -0.05};
+        fx_mount(p, i, "m", 0, VO_GROUND, pos, FX_V3(1.5e5, 1.5e5, 3e5), NULL);
+        p->mounts[i].dynamic = 1;
+        for (int a = 0; a < 2; a++) {
+            p->mounts[i].dyn[a].kind = VO_DYN_CONST;
+            p->mounts[i].dyn[a].ratio = 1.25;
+        }
+        vo_dyn_hydro_set(&p->mounts[i].dyn[2], 9, 35 * DEG);
+    }
+    assert_int_equal(check_fast_path(p), 0);
+    vibopt_problem_free(p);
 }
 
 /* ---- harmonic ---------------------------------------------------------------------------- */
@@ -505,6 +688,9 @@ int main(void)
         cmocka_unit_test(mode_should_sit_at_the_analytic_fixed_point),
         cmocka_unit_test(ratio_one_should_give_the_static_modes_exactly),
         cmocka_unit_test(statics_should_ignore_dynamic_rates),
+        cmocka_unit_test(fast_path_should_match_the_reference_on_the_bench_model),
+        cmocka_unit_test(fast_path_should_match_the_reference_on_random_models),
+        cmocka_unit_test(degenerate_pair_should_take_the_reference_path),
         cmocka_unit_test(harmonic_should_match_a_direct_complex_solve),
         cmocka_unit_test(shock_should_run_at_f1_storage_rates_with_viscous_loss),
         cmocka_unit_test(objective_should_follow_dynamic_rates),

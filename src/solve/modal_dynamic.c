@@ -1,5 +1,16 @@
 /* solve/modal_dynamic.c: each mode at its own frequency-consistent storage rates (contract
- * 6.4): f_r = r-th eigenfrequency of (K'(f_r), M), solved by a safeguarded secant method. */
+ * 6.4): f_r = r-th eigenfrequency of (K'(f_r), M), solved by a safeguarded secant method.
+ *
+ * Two paths compute the same fixed points. The fast one works in the basis of the static
+ * modes P0 (P0^T M P0 = I, P0^T K P0 = diag w0^2), where K'(f) is the small matrix
+ * A(f) = diag(w0^2) + G D(f) G^T, G = P0^T V, and moves one vector per mode: each step a
+ * Rayleigh-quotient (shift-and-invert) step on A(x) instead of a full eigen-solve, then the
+ * mode's Rayleigh-quotient model for the next x. The converged pair is certified to be the
+ * r-th of A(x) by Sylvester's law of inertia (LDL^T counts just below and above it, with a
+ * margin of VO_MODAL_DYN_GAP that a near-degenerate pair fails). The reference path (every
+ * step a full eigen-solve of the Cholesky-reduced problem) runs whenever a mode does not
+ * certify, two modes are degenerate, or a static mode has no frequency. */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -41,6 +52,20 @@ struct vo_modal_dyn {
     double *work;
     lapack_int *iwork, lwork, liwork;
     vibopt_system *sys;    /* K' of frequency-independent rates */
+    /* the fast path, in the static modes' basis (file comment) */
+    double *P0, *lam0;     /* n x n, n: the static modes and their w^2 */
+    double *G;             /* n x nj: column j = P0^T v_j */
+    double *dkc;           /* nj: rate change of a frequency-independent axis (else 0) */
+    size_t *var, nvar;     /* the frequency-dependent axes */
+    double *dkv;           /* nvar: their rate changes at the last x formed */
+    double *Ac;            /* n x n: diag(lam0) + the independent axes' G D G^T */
+    double *At, *F;        /* n x n: A(x) and an LDL^T factor of a shifted, permuted A(x) */
+    double *Z, *wz;        /* n x n, n: mode r's converged z and w^2 */
+    double *z, *u, *tmp;   /* n, n, 2n: the current vector, the solve's, scratch */
+    size_t *pm;            /* n: the LDL^T's elimination order */
+    double anorm;          /* ||A(x)||_F >= ||A(x)||_2 */
+    int exact;             /* 1: the reference path only (vo_modal_dyn_set_exact) */
+    size_t fallbacks;      /* runs the reference path took since create */
     char errmsg[VO_ERRMSG_MAX];
 };
 
@@ -89,8 +114,25 @@ vo_modal_dyn *vo_modal_dyn_create(const vibopt_problem *p, const vibopt_system *
     d->evp = malloc(n1 * sizeof(double));
     d->c = malloc(nj1 * sizeof(double));
     d->sys = vibopt_system_create(p);
+    d->P0 = malloc(nn * sizeof(double));
+    d->lam0 = malloc(n1 * sizeof(double));
+    d->G = malloc(n * nj1 * sizeof(double));
+    d->dkc = malloc(nj1 * sizeof(double));
+    d->var = malloc(nj1 * sizeof(size_t));
+    d->dkv = malloc(nj1 * sizeof(double));
+    d->Ac = malloc(nn * sizeof(double));
+    d->At = malloc(nn * sizeof(double));
+    d->F = malloc(nn * sizeof(double));
+    d->Z = malloc(nn * sizeof(double));
+    d->wz = malloc(n1 * sizeof(double));
+    d->z = malloc(n1 * sizeof(double));
+    d->u = malloc(n1 * sizeof(double));
+    d->tmp = malloc(2 * n1 * sizeof(double));
+    d->pm = malloc(n1 * sizeof(size_t));
     if (!d->ax || !d->L || !d->A0 || !d->A || !d->Y || !d->Yp || !d->H || !d->ev || !d->evp ||
-        !d->c || !d->sys || !plan_work(d))
+        !d->c || !d->sys || !plan_work(d) || !d->P0 || !d->lam0 || !d->G || !d->dkc ||
+        !d->var || !d->dkv || !d->Ac || !d->At || !d->F || !d->Z || !d->wz || !d->z || !d->u ||
+        !d->tmp || !d->pm)
         goto fail;
     memcpy(d->L, s->M, n * n * sizeof(double));
     memcpy(d->sys->M, s->M, n * n * sizeof(double));
@@ -119,16 +161,25 @@ void vo_modal_dyn_free(vo_modal_dyn *d)
     free(d->work);
     free(d->iwork);
     vibopt_system_free(d->sys);
+    double *fast[] = {d->P0, d->lam0, d->G, d->dkc, d->dkv, d->Ac, d->At, d->F, d->Z, d->wz,
+                      d->z, d->u, d->tmp};
+    for (size_t i = 0; i < sizeof fast / sizeof fast[0]; i++)
+        free(fast[i]);
+    free(d->var);
+    free(d->pm);
     free(d);
 }
 
+void vo_modal_dyn_set_exact(vo_modal_dyn *d, int exact) { d->exact = exact != 0; }
+
+size_t vo_modal_dyn_fallbacks(const vo_modal_dyn *d) { return d->fallbacks; }
+
 const char *vo_modal_dyn_errmsg(const vo_modal_dyn *d) { return d ? d->errmsg : "no workspace"; }
 
-/* The dynamic axes of p's current design: rows v_j, rates, H = L^-1 V and A0. */
-static vibopt_status plan_design(vo_modal_dyn *d, const vibopt_problem *p, const vibopt_system *s)
+/* The dynamic axes of p's current design: rows v_j and rates. */
+static vibopt_status plan_rows(vo_modal_dyn *d, const vibopt_problem *p)
 {
-    size_t n = d->n, j = 0;
-    memset(d->H, 0, n * (d->nj ? d->nj : 1) * sizeof(double));
+    size_t j = 0;
     for (size_t i = 0; i < p->nmounts; i++) {
         const vo_mount *m = &p->mounts[i];
         double Gb[18], Gt[18];
@@ -151,13 +202,22 @@ static vibopt_status plan_design(vo_modal_dyn *d, const vibopt_problem *p, const
                     x->val[x->cnt++] = Gt[6 * a + (int)c];
                 }
             }
-            for (size_t c = 0; c < x->cnt; c++)
-                d->H[j * n + x->idx[c]] += x->val[c];
             j++;
         }
     }
     if (j != d->nj)
         return VO_ERR(d, VIBOPT_EARG, "the design has fewer dynamic axes than planned");
+    return VIBOPT_OK;
+}
+
+/* The reference path's reduced problem: H = L^-1 V and A0 = L^-1 K L^-T. */
+static vibopt_status plan_reduced(vo_modal_dyn *d, const vibopt_system *s)
+{
+    size_t n = d->n;
+    memset(d->H, 0, n * (d->nj ? d->nj : 1) * sizeof(double));
+    for (size_t j = 0; j < d->nj; j++)
+        for (size_t c = 0; c < d->ax[j].cnt; c++)
+            d->H[j * n + d->ax[j].idx[c]] += d->ax[j].val[c];
     lapack_int info = d->nj ? LAPACKE_dtrtrs_work(LAPACK_COL_MAJOR, 'L', 'N', 'N', d->ln,
                                                   (lapack_int)d->nj, d->L, d->ln, d->H, d->ln)
                             : 0;
@@ -399,6 +459,347 @@ static vibopt_status all_fixed_points(vo_modal_dyn *d, const vibopt_problem *p,
     return VIBOPT_OK;
 }
 
+/* ---- the fast path (file comment) ------------------------------------------------------ */
+
+/* The static modes' basis: P0, lam0, G = P0^T V, the axes split by frequency dependence,
+ * and Ac = diag(lam0) + sum over the frequency-independent axes of dk_j g_j g_j^T. */
+static void plan_modal(vo_modal_dyn *d, const vibopt_problem *p, const vibopt_modes *st)
+{
+    size_t n = d->n;
+    memcpy(d->P0, st->phi, n * n * sizeof(double));
+    memcpy(d->lam0, st->omega2, n * sizeof(double));
+    memset(d->Ac, 0, n * n * sizeof(double));
+    for (size_t i = 0; i < n; i++)
+        d->Ac[i * n + i] = d->lam0[i];
+    d->nvar = 0;
+    for (size_t j = 0; j < d->nj; j++) {
+        const dyn_axis *x = &d->ax[j];
+        double *g = d->G + j * n;
+        for (size_t r = 0; r < n; r++) {
+            double acc = 0;
+            for (size_t c = 0; c < x->cnt; c++)
+                acc += x->val[c] * d->P0[r * n + x->idx[c]];
+            g[r] = acc;
+        }
+        d->dkc[j] = 0;
+        if (vo_dyn_depends_on_f(&p->mounts[x->mount].dyn[x->axis])) {
+            d->var[d->nvar++] = j;
+            continue;
+        }
+        double dk = d->dkc[j] = rate_change(d, p, j, 0);
+        for (size_t c = 0; c < n; c++)
+            for (size_t i = 0; i < n; i++)
+                d->Ac[c * n + i] += dk * (g[i] * g[c]);
+    }
+}
+
+/* d->At = A(x) (both triangles, exactly symmetric), d->dkv the dependent axes' changes. */
+static void form_fast(vo_modal_dyn *d, const vibopt_problem *p, double x)
+{
+    size_t n = d->n;
+    memcpy(d->At, d->Ac, n * n * sizeof(double));
+    for (size_t k = 0; k < d->nvar; k++) {
+        double dk = d->dkv[k] = rate_change(d, p, d->var[k], x);
+        const double *g = d->G + d->var[k] * n;
+        for (size_t c = 0; c < n; c++)
+            for (size_t i = 0; i < n; i++)
+                d->At[c * n + i] += dk * (g[i] * g[c]);
+    }
+    double ss = 0;
+    for (size_t i = 0; i < n * n; i++)
+        ss += d->At[i] * d->At[i];
+    d->anorm = sqrt(ss);
+}
+
+/* d->pm = the order in which the LDL^T below eliminates: mode r last, so that the pivot
+ * near zero (the shift sits at mode r's eigenvalue) comes last and causes no growth. */
+static void set_order(vo_modal_dyn *d, size_t r)
+{
+    size_t n = d->n;
+    for (size_t k = 0; k + 1 < n; k++)
+        d->pm[k] = k < r ? k : k + 1;
+    d->pm[n - 1] = r;
+}
+
+/* LDL^T of P (A(x) - s I) P^T into d->F (L below the diagonal, D on it; P the order
+ * d->pm). A pivot smaller than floor in magnitude is set to +-floor (floor 0: an exact zero
+ * fails). *neg = the count of negative pivots, which by Sylvester's law is the count of
+ * eigenvalues below s of the matrix the factors represent, A(x) + E with ||E||_2 <= *err
+ * (the componentwise bound |E| <= gamma_n |L||D||L^T|, whose entries Cauchy-Schwarz bounds
+ * by the largest diagonal one). Returns 0, -1 on a zero or non-finite pivot. */
+static inline int ldl_core(vo_modal_dyn *d, size_t n, double s, double floor, size_t *neg,
+                           double *err)
+{
+    double *F = d->F, *w = d->tmp, worst = 0;
+    for (size_t c = 0; c < n; c++) {
+        const double *a = d->At + d->pm[c] * n;
+        for (size_t i = c; i < n; i++)
+            F[c * n + i] = a[d->pm[i]];
+        F[c * n + c] -= s;
+    }
+    *neg = 0;
+    for (size_t j = 0; j < n; j++) {
+        double *col = F + j * n, row = 0;
+        for (size_t k = 0; k < j; k++) {   /* column j -= L[:, k] (L_jk D_k) */
+            double l = F[k * n + j], wk = w[k] = l * F[k * n + k];
+            row += fabs(l * wk);
+            for (size_t i = j; i < n; i++)
+                col[i] -= F[k * n + i] * wk;
+        }
+        double dj = col[j];
+        if (!isfinite(dj) || (dj == 0 && floor == 0))
+            return -1;
+        if (fabs(dj) < floor)
+            dj = dj < 0 ? -floor : floor;
+        col[j] = dj;
+        *neg += dj < 0;
+        row += fabs(dj);
+        worst = row > worst ? row : worst;
+        double inv = 1 / dj;
+        for (size_t i = j + 1; i < n; i++)
+            col[i] *= inv;
+    }
+    double nd = (double)n;
+    *err = 2 * nd * nd * DBL_EPSILON * worst;
+    return 0;
+}
+
+static int ldl_shifted(vo_modal_dyn *d, double s, double floor, size_t *neg, double *err)
+{
+    /* one body is the common case: a constant order lets the compiler unroll */
+    return d->n == 6 ? ldl_core(d, 6, s, floor, neg, err) : ldl_core(d, d->n, s, floor, neg, err);
+}
+
+/* d->u = (A(x) - s I)^-1 d->z from the factor of ldl_shifted. */
+static void ldl_solve(vo_modal_dyn *d)
+{
+    size_t n = d->n;
+    const double *F = d->F;
+    double *b = d->tmp;
+    for (size_t k = 0; k < n; k++)
+        b[k] = d->z[d->pm[k]];
+    for (size_t k = 0; k < n; k++)
+        for (size_t i = k + 1; i < n; i++)
+            b[i] -= F[k * n + i] * b[k];
+    for (size_t i = 0; i < n; i++)
+        b[i] /= F[i * n + i];
+    for (size_t i = n; i-- > 0;)
+        for (size_t k = i + 1; k < n; k++)
+            b[i] -= F[i * n + k] * b[k];
+    for (size_t k = 0; k < n; k++)
+        d->u[d->pm[k]] = b[k];
+}
+
+/* rho = z^T A(x) z and ||A(x) z - rho z|| of the unit vector z, plus its rounding (the
+ * product's error is at most gamma_n || |A| |z| || <= gamma_n ||A||_F). */
+static double rayleigh(const vo_modal_dyn *d, const double *z, double *res)
+{
+    size_t n = d->n;
+    double rho = 0, rr = 0, *y = d->tmp + n;
+    memset(y, 0, n * sizeof(double));
+    for (size_t k = 0; k < n; k++)
+        for (size_t i = 0; i < n; i++)
+            y[i] += d->At[k * n + i] * z[k];
+    for (size_t i = 0; i < n; i++)
+        rho += z[i] * y[i];
+    for (size_t i = 0; i < n; i++) {
+        double e = y[i] - rho * z[i];
+        rr += e * e;
+    }
+    *res = sqrt(rr) + 2 * (double)(n + 2) * DBL_EPSILON * d->anorm;
+    return rho;
+}
+
+/* One shift-and-invert step on A(x) from d->z at the shift sigma; d->z normalised. */
+static int rqi_step(vo_modal_dyn *d, double sigma)
+{
+    size_t n = d->n, neg;
+    double err;
+    if (ldl_shifted(d, sigma, DBL_EPSILON * d->anorm, &neg, &err) != 0)
+        return -1;
+    ldl_solve(d);
+    double nu = 0;
+    for (size_t i = 0; i < n; i++)
+        nu += d->u[i] * d->u[i];
+    nu = sqrt(nu);
+    if (!(nu > 0 && isfinite(nu)))
+        return -1;
+    for (size_t i = 0; i < n; i++)
+        d->z[i] = d->u[i] / nu;
+    return 0;
+}
+
+/* 1 when (rho, z) with residual res is certified the r-th eigenpair of A(x): exactly r
+ * eigenvalues below rho - delta and r + 1 below rho + delta, delta = VO_MODAL_DYN_GAP rho,
+ * the factors' error and the residual well inside delta. Then the other eigenvalues lie
+ * beyond delta / 2 of rho, so |w_r^2 - rho| <= res^2 / (delta / 2), which must be far
+ * below the tolerance. -1 when the pair is certified another index's (the vector went to a
+ * neighbour), 0 when nothing is certified. */
+static int certify(vo_modal_dyn *d, size_t r, double rho, double res)
+{
+    double delta = VO_MODAL_DYN_GAP * rho, elo, ehi;
+    size_t nlo, nhi;
+    if (!(rho > 0) || res > 0.25 * delta ||
+        res * res > 0.5 * delta * 1e-3 * VO_MODAL_DYN_RTOL * rho)
+        return 0;
+    if (ldl_shifted(d, rho - delta, 0, &nlo, &elo) != 0 || elo > 0.25 * delta ||
+        ldl_shifted(d, rho + delta, 0, &nhi, &ehi) != 0 || ehi > 0.25 * delta ||
+        nhi != nlo + 1)
+        return 0;
+    return nlo == r ? 1 : -1;
+}
+
+/* d->z = the r-th eigenvector of A(x) by a full eigen-solve (the repair of a vector that
+ * went to a neighbour); 0, or -1 when the solve fails. */
+static int full_vector(vo_modal_dyn *d, size_t r)
+{
+    size_t n = d->n;
+    lapack_int info = 0;
+    memcpy(d->A, d->At, n * n * sizeof(double));
+    if (n > VO_JACOBI_MAX || vo_jacobi_eigen(n, d->A, d->ev) != 0) {
+        memcpy(d->A, d->At, n * n * sizeof(double));
+        info = LAPACKE_dsyevd_work(LAPACK_COL_MAJOR, 'V', 'L', d->ln, d->A, d->ln, d->ev,
+                                   d->work, d->lwork, d->iwork, d->liwork);
+    }
+    if (info != 0)
+        return -1;
+    memcpy(d->z, d->A + r * n, n * sizeof(double));
+    return 0;
+}
+
+/* w^2(f) of the model about vector d->c: base + the dependent axes' changes at f. */
+static double fast_w2(const vo_modal_dyn *d, const vibopt_problem *p, double base, double f)
+{
+    double w2 = base;
+    for (size_t k = 0; k < d->nvar; k++)
+        w2 += rate_change(d, p, d->var[k], f) * d->c[d->var[k]];
+    return w2;
+}
+
+/* model_root on the dependent axes only (the others' changes are in base). */
+static double fast_root(const vo_modal_dyn *d, const vibopt_problem *p, double base, double x0)
+{
+    double a = x0, fa = hz(fast_w2(d, p, base, a)) - a, b = a + fa, fb;
+    for (int it = 0; it < 60; it++) {
+        fb = hz(fast_w2(d, p, base, b)) - b;
+        if (fabs(fb) <= 1e-15 * b || fb == fa)
+            break;
+        double nb = b - fb * (b - a) / (fb - fa);
+        if (!(isfinite(nb) && nb > 0))
+            break;
+        a = b;
+        fa = fb;
+        b = nb;
+    }
+    return b;
+}
+
+/* d->c of the dependent axes for d->z, and the model's base about A(x): rho less the
+ * dependent axes' changes at x it holds. */
+static double fast_base(vo_modal_dyn *d, double rho)
+{
+    size_t n = d->n;
+    double base = rho;
+    for (size_t k = 0; k < d->nvar; k++) {
+        size_t j = d->var[k];
+        const double *g = d->G + j * n;
+        double s = 0;
+        for (size_t i = 0; i < n; i++)
+            s += g[i] * d->z[i];
+        d->c[j] = s * s;
+        base -= d->dkv[k] * d->c[j];
+    }
+    return base;
+}
+
+/* Mode r by the fast path: from the static mode (z = e_r, its model's root as the first x),
+ * the steps of fixed_point with a Rayleigh-quotient step on A(x) for the exact solve.
+ * Returns 1 with d->Z column r and d->wz[r] when certified, 0 otherwise. */
+static int fast_mode(vo_modal_dyn *d, const vibopt_problem *p, const vibopt_modes *st,
+                     size_t r)
+{
+    size_t n = d->n;
+    if (!(d->lam0[r] > 0 && st->freq_hz[r] > 0))
+        return 0;
+    double base = d->lam0[r];
+    for (size_t j = 0; j < d->nj; j++) {
+        double g = d->G[j * n + r];
+        d->c[j] = g * g;
+        base += d->dkc[j] * d->c[j];
+    }
+    memset(d->z, 0, n * sizeof(double));
+    d->z[r] = 1;
+    set_order(d, r);
+    double x = fast_root(d, p, base, st->freq_hz[r]), xp = 0, hp = 0;
+    int have_prev = 0, repair = 0, repaired = 0;
+    for (int it = 0; it < VO_MODAL_DYN_FAST_MAXIT; it++) {
+        if (!(isfinite(x) && x > 0))
+            return 0;
+        form_fast(d, p, x);
+        /* the shift: at the fixed point w^2 = (2 pi x)^2, and x is the root of the model,
+         * z's Rayleigh quotient on A(x) */
+        double om = 2 * VO_PI * x;
+        if (repair ? full_vector(d, r) != 0 : rqi_step(d, om * om) != 0)
+            return 0;
+        repair = 0;
+        double res, rho = rayleigh(d, d->z, &res), F = hz(rho), h = F - x;
+        double tau = fmax(1e-12 * rho, 16 * (double)n * DBL_EPSILON * d->anorm);
+        if (converged(x, F) && res <= tau) {
+            int c = certify(d, r, rho, res);
+            if (c == 1) {
+                memcpy(d->Z + r * n, d->z, n * sizeof(double));
+                d->wz[r] = rho;
+                return 1;
+            }
+            if (c == 0 || repaired)
+                return 0;
+            repair = repaired = 1;   /* a neighbour's fixed point: once from mode r's vector */
+            have_prev = 0;
+            continue;
+        }
+        double next = fast_root(d, p, fast_base(d, rho), x);
+        if (have_prev && !(fabs(h) <= 0.5 * fabs(hp)) && h != hp) {
+            double xs = x - h * (x - xp) / (h - hp);
+            next = (isfinite(xs) && xs > 0) ? xs : F;
+        }
+        if (!(isfinite(next) && next >= 0))
+            next = F;
+        xp = x;
+        hp = h;
+        have_prev = 1;
+        x = next;
+    }
+    return 0;
+}
+
+/* Every mode by the fast path into res (phi = P0 Z), or 0 with res untouched when some
+ * mode does not certify or two are degenerate (the reference path then runs). */
+static int fast_fixed_points(vo_modal_dyn *d, const vibopt_problem *p, vibopt_modes *res)
+{
+    size_t n = d->n;
+    plan_modal(d, p, res);
+    for (size_t r = 0; r < n; r++) {
+        if (!fast_mode(d, p, res, r))
+            return 0;
+        if (r > 0 && fabs(d->wz[r] - d->wz[r - 1]) <=
+                         VIBOPT_DEGENERATE_RTOL * fmax(fabs(d->wz[r]), 1e-300))
+            return 0;
+    }
+    for (size_t r = 0; r < n; r++) {
+        res->omega2[r] = d->wz[r];
+        res->freq_hz[r] = hz(d->wz[r]);
+        double *ph = res->phi + r * n;
+        const double *zr = d->Z + r * n;
+        for (size_t i = 0; i < n; i++) {
+            double acc = 0;
+            for (size_t k = 0; k < n; k++)
+                acc += d->P0[k * n + i] * zr[k];
+            ph[i] = acc;
+        }
+    }
+    return 1;
+}
+
 vibopt_status vo_modal_dyn_run(vo_modal_dyn *d, vibopt_modal *w, const vibopt_problem *p,
                                const vibopt_system *s)
 {
@@ -408,7 +809,7 @@ vibopt_status vo_modal_dyn_run(vo_modal_dyn *d, vibopt_modal *w, const vibopt_pr
         return VO_ERR(d, st, "%s", vibopt_modal_errmsg(w));
     vibopt_modes *res = vo_modal_result(w);
     memcpy(res->static_rate_hz, res->freq_hz, n * sizeof(double));
-    TRY(plan_design(d, p, s));
+    TRY(plan_rows(d, p));
     if (storage_is_static(p)) {
         ; /* the modes just solved are the storage-rate modes */
     } else if (all_constant(p)) {
@@ -416,7 +817,9 @@ vibopt_status vo_modal_dyn_run(vo_modal_dyn *d, vibopt_modal *w, const vibopt_pr
         assemble_at(d, p, s, 0);
         if ((st = vo_modal_run_fast(w, d->sys)) != VIBOPT_OK)
             return VO_ERR(d, st, "%s", vibopt_modal_errmsg(w));
-    } else {
+    } else if (d->exact || !fast_fixed_points(d, p, res)) {
+        d->fallbacks++;
+        TRY(plan_reduced(d, s));
         TRY(all_fixed_points(d, p, res));
     }
     vo_modal_finish(w, s);

@@ -11,6 +11,12 @@
 /* Most iterations one mode may take before it is a numerical failure. */
 #define VO_MODAL_DYN_MAXIT 100
 
+/* Most steps one mode may take on the fast path before the reference path takes over. */
+#define VO_MODAL_DYN_FAST_MAXIT 25
+/* The fast path's margin: a mode certifies only when no other eigenvalue of its A(f_r) lies
+ * within this fraction of its own (a near-degenerate pair goes to the reference path). */
+#define VO_MODAL_DYN_GAP 1e-4
+
 typedef struct vo_modal_dyn vo_modal_dyn;
 
 /* vo_modal_dyn_create: plan for p's dynamic mount axes and the mass matrix of s (both
@@ -28,6 +34,14 @@ void vo_modal_dyn_free(vo_modal_dyn *d);
  * mode does not converge in VO_MODAL_DYN_MAXIT steps. */
 vibopt_status vo_modal_dyn_run(vo_modal_dyn *d, vibopt_modal *w, const vibopt_problem *p,
                                const vibopt_system *s);
+
+/* vo_modal_dyn_set_exact: exact != 0 makes every run take the reference path (each step a
+ * full eigen-solve), which the fast path is tested against. */
+void vo_modal_dyn_set_exact(vo_modal_dyn *d, int exact);
+
+/* vo_modal_dyn_fallbacks: how many runs since create took the reference path (set_exact,
+ * or a mode the fast path did not certify). */
+size_t vo_modal_dyn_fallbacks(const vo_modal_dyn *d);
 
 /* Last error message (owned by d). */
 const char *vo_modal_dyn_errmsg(const vo_modal_dyn *d);
