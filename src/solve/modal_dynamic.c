@@ -59,10 +59,12 @@ struct vo_modal_dyn {
     size_t *var, nvar;     /* the frequency-dependent axes */
     double *dkv;           /* nvar: their rate changes at the last x formed */
     double *Ac;            /* n x n: diag(lam0) + the independent axes' G D G^T */
-    double *At, *F;        /* n x n: A(x) and an LDL^T factor of a shifted, permuted A(x) */
+    double *Ap, *Gp;       /* n x n, n x nvar: Ac and the dependent axes' G in mode r's order */
+    double *At, *F, *W;    /* n x n: A(x) in that order; L and L D of an LDL^T of A(x) - s I */
+    double *dp;            /* n: its D */
     double *Z, *wz;        /* n x n, n: mode r's converged z and w^2 */
-    double *z, *u, *tmp;   /* n, n, 2n: the current vector, the solve's, scratch */
-    size_t *pm;            /* n: the LDL^T's elimination order */
+    double *z, *u, *tmp;   /* n: the current vector, the solve's, scratch */
+    size_t *pm;            /* n: mode r's order (set_order) */
     double anorm;          /* ||A(x)||_F >= ||A(x)||_2 */
     int exact;             /* 1: the reference path only (vo_modal_dyn_set_exact) */
     size_t fallbacks;      /* runs the reference path took since create */
@@ -122,17 +124,22 @@ vo_modal_dyn *vo_modal_dyn_create(const vibopt_problem *p, const vibopt_system *
     d->dkv = malloc(nj1 * sizeof(double));
     d->Ac = malloc(nn * sizeof(double));
     d->At = malloc(nn * sizeof(double));
+    d->W = malloc(nn * sizeof(double));
+    d->dp = malloc(n1 * sizeof(double));
+    d->Ap = malloc(nn * sizeof(double));
+    d->Gp = malloc(n * nj1 * sizeof(double));
     d->F = malloc(nn * sizeof(double));
     d->Z = malloc(nn * sizeof(double));
     d->wz = malloc(n1 * sizeof(double));
     d->z = malloc(n1 * sizeof(double));
     d->u = malloc(n1 * sizeof(double));
-    d->tmp = malloc(2 * n1 * sizeof(double));
+    d->tmp = malloc(n1 * sizeof(double));
     d->pm = malloc(n1 * sizeof(size_t));
     if (!d->ax || !d->L || !d->A0 || !d->A || !d->Y || !d->Yp || !d->H || !d->ev || !d->evp ||
         !d->c || !d->sys || !plan_work(d) || !d->P0 || !d->lam0 || !d->G || !d->dkc ||
         !d->var || !d->dkv || !d->Ac || !d->At || !d->F || !d->Z || !d->wz || !d->z || !d->u ||
-        !d->tmp || !d->pm)
+        !d->tmp || !d->pm || !d->Ap || !d->Gp ||
+        !d->W || !d->dp)
         goto fail;
     memcpy(d->L, s->M, n * n * sizeof(double));
     memcpy(d->sys->M, s->M, n * n * sizeof(double));
@@ -162,7 +169,7 @@ void vo_modal_dyn_free(vo_modal_dyn *d)
     free(d->iwork);
     vibopt_system_free(d->sys);
     double *fast[] = {d->P0, d->lam0, d->G, d->dkc, d->dkv, d->Ac, d->At, d->F, d->Z, d->wz,
-                      d->z, d->u, d->tmp};
+                      d->z, d->u, d->tmp, d->Ap, d->Gp, d->W, d->dp};
     for (size_t i = 0; i < sizeof fast / sizeof fast[0]; i++)
         free(fast[i]);
     free(d->var);
@@ -234,8 +241,8 @@ static vibopt_status plan_reduced(vo_modal_dyn *d, const vibopt_system *s)
 static double rate_change(const vo_modal_dyn *d, const vibopt_problem *p, size_t j, double f)
 {
     const dyn_axis *x = &d->ax[j];
-    double re;
-    vo_dyn_factor(&p->mounts[x->mount].dyn[x->axis], f, &re, NULL);
+    double re, im;
+    vo_dyn_g(&p->mounts[x->mount].dyn[x->axis], f, &re, &im);
     return x->k * (re - 1);
 }
 
@@ -475,11 +482,11 @@ static void plan_modal(vo_modal_dyn *d, const vibopt_problem *p, const vibopt_mo
     for (size_t j = 0; j < d->nj; j++) {
         const dyn_axis *x = &d->ax[j];
         double *g = d->G + j * n;
-        for (size_t r = 0; r < n; r++) {
-            double acc = 0;
-            for (size_t c = 0; c < x->cnt; c++)
-                acc += x->val[c] * d->P0[r * n + x->idx[c]];
-            g[r] = acc;
+        memset(g, 0, n * sizeof(double));
+        for (size_t c = 0; c < x->cnt; c++) {
+            const double v = x->val[c], *row = d->P0 + x->idx[c];
+            for (size_t r = 0; r < n; r++)
+                g[r] += v * row[r * n];
         }
         d->dkc[j] = 0;
         if (vo_dyn_depends_on_f(&p->mounts[x->mount].dyn[x->axis])) {
@@ -488,106 +495,113 @@ static void plan_modal(vo_modal_dyn *d, const vibopt_problem *p, const vibopt_mo
         }
         double dk = d->dkc[j] = rate_change(d, p, j, 0);
         for (size_t c = 0; c < n; c++)
-            for (size_t i = 0; i < n; i++)
+            for (size_t i = c; i < n; i++)
                 d->Ac[c * n + i] += dk * (g[i] * g[c]);
     }
 }
 
-/* d->At = A(x) (both triangles, exactly symmetric), d->dkv the dependent axes' changes. */
-static void form_fast(vo_modal_dyn *d, const vibopt_problem *p, double x)
-{
-    size_t n = d->n;
-    memcpy(d->At, d->Ac, n * n * sizeof(double));
-    for (size_t k = 0; k < d->nvar; k++) {
-        double dk = d->dkv[k] = rate_change(d, p, d->var[k], x);
-        const double *g = d->G + d->var[k] * n;
-        for (size_t c = 0; c < n; c++)
-            for (size_t i = 0; i < n; i++)
-                d->At[c * n + i] += dk * (g[i] * g[c]);
-    }
-    double ss = 0;
-    for (size_t i = 0; i < n * n; i++)
-        ss += d->At[i] * d->At[i];
-    d->anorm = sqrt(ss);
-}
-
-/* d->pm = the order in which the LDL^T below eliminates: mode r last, so that the pivot
- * near zero (the shift sits at mode r's eigenvalue) comes last and causes no growth. */
+/* Mode r's own order of the basis, mode r last (d->pm: position -> static mode), so that in
+ * the LDL^T below the pivot near zero (the shift sits at mode r's eigenvalue) comes last
+ * and causes no growth: d->Ap and d->Gp are Ac and the dependent axes' G in that order. */
 static void set_order(vo_modal_dyn *d, size_t r)
 {
     size_t n = d->n;
     for (size_t k = 0; k + 1 < n; k++)
         d->pm[k] = k < r ? k : k + 1;
     d->pm[n - 1] = r;
+    for (size_t c = 0; c < n; c++)
+        for (size_t i = c; i < n; i++) {
+            size_t a = d->pm[i], b = d->pm[c];
+            d->Ap[c * n + i] = a >= b ? d->Ac[b * n + a] : d->Ac[a * n + b];
+        }
+    for (size_t k = 0; k < d->nvar; k++)
+        for (size_t i = 0; i < n; i++)
+            d->Gp[k * n + i] = d->G[d->var[k] * n + d->pm[i]];
 }
 
-/* LDL^T of P (A(x) - s I) P^T into d->F (L below the diagonal, D on it; P the order
- * d->pm). A pivot smaller than floor in magnitude is set to +-floor (floor 0: an exact zero
- * fails). *neg = the count of negative pivots, which by Sylvester's law is the count of
- * eigenvalues below s of the matrix the factors represent, A(x) + E with ||E||_2 <= *err
- * (the componentwise bound |E| <= gamma_n |L||D||L^T|, whose entries Cauchy-Schwarz bounds
- * by the largest diagonal one). Returns 0, -1 on a zero or non-finite pivot. */
-static inline int ldl_core(vo_modal_dyn *d, size_t n, double s, double floor, size_t *neg,
-                           double *err)
+/* d->At = A(x) in mode r's order (lower triangle), d->dkv the dependent axes' changes,
+ * d->anorm its Frobenius norm. */
+static void form_fast(vo_modal_dyn *d, const vibopt_problem *p, double x)
 {
-    double *F = d->F, *w = d->tmp, worst = 0;
-    for (size_t c = 0; c < n; c++) {
-        const double *a = d->At + d->pm[c] * n;
-        for (size_t i = c; i < n; i++)
-            F[c * n + i] = a[d->pm[i]];
-        F[c * n + c] -= s;
-    }
-    *neg = 0;
-    for (size_t j = 0; j < n; j++) {
-        double *col = F + j * n, row = 0;
-        for (size_t k = 0; k < j; k++) {   /* column j -= L[:, k] (L_jk D_k) */
-            double l = F[k * n + j], wk = w[k] = l * F[k * n + k];
-            row += fabs(l * wk);
-            for (size_t i = j; i < n; i++)
-                col[i] -= F[k * n + i] * wk;
+    size_t n = d->n;
+    memcpy(d->At, d->Ap, n * n * sizeof(double));
+    for (size_t k = 0; k < d->nvar; k++) {
+        double dk = d->dkv[k] = rate_change(d, p, d->var[k], x);
+        const double *g = d->Gp + k * n;
+        for (size_t c = 0; c < n; c++) {
+            double gc = dk * g[c];
+            for (size_t i = c; i < n; i++)
+                d->At[c * n + i] += gc * g[i];
         }
-        double dj = col[j];
-        if (!isfinite(dj) || (dj == 0 && floor == 0))
+    }
+    double ss = 0, sd = 0;
+    for (size_t c = 0; c < n; c++) {
+        sd += d->At[c * n + c] * d->At[c * n + c];
+        for (size_t i = c + 1; i < n; i++)
+            ss += d->At[c * n + i] * d->At[c * n + i];
+    }
+    d->anorm = sqrt(2 * ss + sd);
+}
+
+/* LDL^T of A(x) - s I (mode r's order), by rows (Crout: each entry one dot product):
+ * d->F[i n + k] = L_ik (k < i), d->W[i n + k] = L_ik D_k, d->dp = D. A pivot smaller than
+ * floor in magnitude is set to +-floor (floor 0: an exact zero fails). *neg = the count of
+ * negative pivots, which by Sylvester's law is the count of eigenvalues below s of the
+ * matrix the factors represent, A(x) + E with ||E||_2 <= *err (the componentwise bound
+ * |E| <= gamma_n |L||D||L^T|, whose entries Cauchy-Schwarz bounds by the largest diagonal
+ * one). Returns 0, -1 on a zero or non-finite pivot. */
+static int ldl_shifted(vo_modal_dyn *d, double s, double floor, size_t *neg, double *err)
+{
+    size_t n = d->n;
+    double *L = d->F, *W = d->W, *D = d->dp, worst = 0;
+    *neg = 0;
+    for (size_t i = 0; i < n; i++) {
+        double *Li = L + i * n, *Wi = W + i * n;
+        for (size_t j = 0; j < i; j++) {
+            const double *Wj = W + j * n;
+            double acc = d->At[j * n + i];
+            for (size_t k = 0; k < j; k++)
+                acc -= Li[k] * Wj[k];
+            Wi[j] = acc;
+            Li[j] = acc / D[j];
+        }
+        double di = d->At[i * n + i] - s, row = 0;
+        for (size_t k = 0; k < i; k++) {
+            double t = Li[k] * Wi[k];
+            di -= t;
+            row += fabs(t);
+        }
+        if (!isfinite(di) || (di == 0 && floor == 0))
             return -1;
-        if (fabs(dj) < floor)
-            dj = dj < 0 ? -floor : floor;
-        col[j] = dj;
-        *neg += dj < 0;
-        row += fabs(dj);
+        if (fabs(di) < floor)
+            di = di < 0 ? -floor : floor;
+        D[i] = di;
+        *neg += di < 0;
+        row += fabs(di);
         worst = row > worst ? row : worst;
-        double inv = 1 / dj;
-        for (size_t i = j + 1; i < n; i++)
-            col[i] *= inv;
     }
     double nd = (double)n;
     *err = 2 * nd * nd * DBL_EPSILON * worst;
     return 0;
 }
 
-static int ldl_shifted(vo_modal_dyn *d, double s, double floor, size_t *neg, double *err)
-{
-    /* one body is the common case: a constant order lets the compiler unroll */
-    return d->n == 6 ? ldl_core(d, 6, s, floor, neg, err) : ldl_core(d, d->n, s, floor, neg, err);
-}
-
 /* d->u = (A(x) - s I)^-1 d->z from the factor of ldl_shifted. */
 static void ldl_solve(vo_modal_dyn *d)
 {
     size_t n = d->n;
-    const double *F = d->F;
-    double *b = d->tmp;
-    for (size_t k = 0; k < n; k++)
-        b[k] = d->z[d->pm[k]];
-    for (size_t k = 0; k < n; k++)
-        for (size_t i = k + 1; i < n; i++)
-            b[i] -= F[k * n + i] * b[k];
+    const double *L = d->F;
+    double *b = d->u;
+    for (size_t i = 0; i < n; i++) {
+        double acc = d->z[i];
+        for (size_t k = 0; k < i; k++)
+            acc -= L[i * n + k] * b[k];
+        b[i] = acc;
+    }
     for (size_t i = 0; i < n; i++)
-        b[i] /= F[i * n + i];
-    for (size_t i = n; i-- > 0;)
-        for (size_t k = i + 1; k < n; k++)
-            b[i] -= F[i * n + k] * b[k];
-    for (size_t k = 0; k < n; k++)
-        d->u[d->pm[k]] = b[k];
+        b[i] /= d->dp[i];
+    for (size_t k = n; k-- > 0;)
+        for (size_t i = 0; i < k; i++)
+            b[i] -= L[k * n + i] * b[k];
 }
 
 /* rho = z^T A(x) z and ||A(x) z - rho z|| of the unit vector z, plus its rounding (the
@@ -595,11 +609,17 @@ static void ldl_solve(vo_modal_dyn *d)
 static double rayleigh(const vo_modal_dyn *d, const double *z, double *res)
 {
     size_t n = d->n;
-    double rho = 0, rr = 0, *y = d->tmp + n;
+    const double *A = d->At;
+    double rho = 0, rr = 0, *y = d->tmp;
     memset(y, 0, n * sizeof(double));
-    for (size_t k = 0; k < n; k++)
-        for (size_t i = 0; i < n; i++)
-            y[i] += d->At[k * n + i] * z[k];
+    for (size_t c = 0; c < n; c++) {
+        double yc = A[c * n + c] * z[c], zc = z[c];
+        for (size_t i = c + 1; i < n; i++) {
+            yc += A[c * n + i] * z[i];
+            y[i] += A[c * n + i] * zc;
+        }
+        y[c] += yc;
+    }
     for (size_t i = 0; i < n; i++)
         rho += z[i] * y[i];
     for (size_t i = 0; i < n; i++) {
@@ -624,8 +644,9 @@ static int rqi_step(vo_modal_dyn *d, double sigma)
     nu = sqrt(nu);
     if (!(nu > 0 && isfinite(nu)))
         return -1;
+    double inv = 1 / nu;
     for (size_t i = 0; i < n; i++)
-        d->z[i] = d->u[i] / nu;
+        d->z[i] = d->u[i] * inv;
     return 0;
 }
 
@@ -655,11 +676,15 @@ static int full_vector(vo_modal_dyn *d, size_t r)
 {
     size_t n = d->n;
     lapack_int info = 0;
-    memcpy(d->A, d->At, n * n * sizeof(double));
-    if (n > VO_JACOBI_MAX || vo_jacobi_eigen(n, d->A, d->ev) != 0) {
-        memcpy(d->A, d->At, n * n * sizeof(double));
-        info = LAPACKE_dsyevd_work(LAPACK_COL_MAJOR, 'V', 'L', d->ln, d->A, d->ln, d->ev,
-                                   d->work, d->lwork, d->iwork, d->liwork);
+    for (int pass = 0; pass < 2; pass++) {   /* both triangles: Jacobi reads the upper */
+        for (size_t c = 0; c < n; c++)
+            for (size_t i = c; i < n; i++)
+                d->A[c * n + i] = d->A[i * n + c] = d->At[c * n + i];
+        if (pass == 0 && n <= VO_JACOBI_MAX && vo_jacobi_eigen(n, d->A, d->ev) == 0)
+            break;
+        if (pass == 1)
+            info = LAPACKE_dsyevd_work(LAPACK_COL_MAJOR, 'V', 'L', d->ln, d->A, d->ln, d->ev,
+                                       d->work, d->lwork, d->iwork, d->liwork);
     }
     if (info != 0)
         return -1;
@@ -667,19 +692,21 @@ static int full_vector(vo_modal_dyn *d, size_t r)
     return 0;
 }
 
-/* w^2(f) of the model about vector d->c: base + the dependent axes' changes at f. */
+/* w^2(f) of the model about the vector d->c: base + the dependent axes' changes at f. */
 static double fast_w2(const vo_modal_dyn *d, const vibopt_problem *p, double base, double f)
 {
     double w2 = base;
     for (size_t k = 0; k < d->nvar; k++)
-        w2 += rate_change(d, p, d->var[k], f) * d->c[d->var[k]];
+        w2 += rate_change(d, p, d->var[k], f) * d->c[k];
     return w2;
 }
 
-/* model_root on the dependent axes only (the others' changes are in base). */
-static double fast_root(const vo_modal_dyn *d, const vibopt_problem *p, double base, double x0)
+/* model_root on the dependent axes only (the others' changes are in base), from x0 whose
+ * model value w0 = fast_w2(base, x0) the caller knows. */
+static double fast_root(const vo_modal_dyn *d, const vibopt_problem *p, double base, double x0,
+                        double w0)
 {
-    double a = x0, fa = hz(fast_w2(d, p, base, a)) - a, b = a + fa, fb;
+    double a = x0, fa = hz(w0) - a, b = a + fa, fb;
     for (int it = 0; it < 60; it++) {
         fb = hz(fast_w2(d, p, base, b)) - b;
         if (fabs(fb) <= 1e-15 * b || fb == fa)
@@ -694,43 +721,55 @@ static double fast_root(const vo_modal_dyn *d, const vibopt_problem *p, double b
     return b;
 }
 
-/* d->c of the dependent axes for d->z, and the model's base about A(x): rho less the
+/* d->c (k-th dependent axis) for d->z, and the model's base about A(x): rho less the
  * dependent axes' changes at x it holds. */
 static double fast_base(vo_modal_dyn *d, double rho)
 {
     size_t n = d->n;
     double base = rho;
     for (size_t k = 0; k < d->nvar; k++) {
-        size_t j = d->var[k];
-        const double *g = d->G + j * n;
+        const double *g = d->Gp + k * n;
         double s = 0;
         for (size_t i = 0; i < n; i++)
             s += g[i] * d->z[i];
-        d->c[j] = s * s;
-        base -= d->dkv[k] * d->c[j];
+        d->c[k] = s * s;
+        base -= d->dkv[k] * d->c[k];
     }
     return base;
 }
 
-/* Mode r by the fast path: from the static mode (z = e_r, its model's root as the first x),
- * the steps of fixed_point with a Rayleigh-quotient step on A(x) for the exact solve.
- * Returns 1 with d->Z column r and d->wz[r] when certified, 0 otherwise. */
+/* The first x of mode r: the root of its static vector's model (as static_proposal). */
+static double fast_start(vo_modal_dyn *d, const vibopt_problem *p, const vibopt_modes *st,
+                         size_t r)
+{
+    size_t n = d->n;
+    double base = d->lam0[r];
+    for (size_t j = 0; j < d->nj; j++) {
+        double g = d->G[j * n + r];
+        base += d->dkc[j] * (g * g);
+    }
+    for (size_t k = 0; k < d->nvar; k++) {
+        double g = d->G[d->var[k] * n + r];
+        d->c[k] = g * g;
+    }
+    double x0 = st->freq_hz[r];
+    return fast_root(d, p, base, x0, fast_w2(d, p, base, x0));
+}
+
+/* Mode r by the fast path: from the static mode (its model's root the first x), the steps
+ * of fixed_point with a Rayleigh-quotient step on A(x) for the exact solve (a full solve
+ * once when the pair certified is a neighbour's). Returns 1 with d->Z column r and
+ * d->wz[r] when certified, 0 otherwise. */
 static int fast_mode(vo_modal_dyn *d, const vibopt_problem *p, const vibopt_modes *st,
                      size_t r)
 {
     size_t n = d->n;
     if (!(d->lam0[r] > 0 && st->freq_hz[r] > 0))
         return 0;
-    double base = d->lam0[r];
-    for (size_t j = 0; j < d->nj; j++) {
-        double g = d->G[j * n + r];
-        d->c[j] = g * g;
-        base += d->dkc[j] * d->c[j];
-    }
-    memset(d->z, 0, n * sizeof(double));
-    d->z[r] = 1;
     set_order(d, r);
-    double x = fast_root(d, p, base, st->freq_hz[r]), xp = 0, hp = 0;
+    memset(d->z, 0, n * sizeof(double));
+    d->z[n - 1] = 1;   /* the static mode r, last in its order */
+    double x = fast_start(d, p, st, r), xp = 0, hp = 0;
     int have_prev = 0, repair = 0, repaired = 0;
     for (int it = 0; it < VO_MODAL_DYN_FAST_MAXIT; it++) {
         if (!(isfinite(x) && x > 0))
@@ -747,7 +786,8 @@ static int fast_mode(vo_modal_dyn *d, const vibopt_problem *p, const vibopt_mode
         if (converged(x, F) && res <= tau) {
             int c = certify(d, r, rho, res);
             if (c == 1) {
-                memcpy(d->Z + r * n, d->z, n * sizeof(double));
+                for (size_t i = 0; i < n; i++)
+                    d->Z[r * n + d->pm[i]] = d->z[i];
                 d->wz[r] = rho;
                 return 1;
             }
@@ -757,7 +797,7 @@ static int fast_mode(vo_modal_dyn *d, const vibopt_problem *p, const vibopt_mode
             have_prev = 0;
             continue;
         }
-        double next = fast_root(d, p, fast_base(d, rho), x);
+        double next = fast_root(d, p, fast_base(d, rho), x, rho);
         if (have_prev && !(fabs(h) <= 0.5 * fabs(hp)) && h != hp) {
             double xs = x - h * (x - xp) / (h - hp);
             next = (isfinite(xs) && xs > 0) ? xs : F;
