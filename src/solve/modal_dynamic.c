@@ -61,11 +61,12 @@ struct vo_modal_dyn {
     double *Ac;            /* n x n: diag(lam0) + the independent axes' G D G^T */
     double *Ap, *Gp;       /* n x n, n x nvar: Ac and the dependent axes' G in mode r's order */
     double *At, *F, *W;    /* n x n: A(x) in that order; L and L D of an LDL^T of A(x) - s I */
-    double *dp;            /* n: its D */
+    double *dp;            /* 2n: its D and 1 / D */
     double *Z, *wz;        /* n x n, n: mode r's converged z and w^2 */
     double *z, *u, *tmp;   /* n: the current vector, the solve's, scratch */
     size_t *pm;            /* n: mode r's order (set_order) */
-    double anorm;          /* ||A(x)||_F >= ||A(x)||_2 */
+    double anorm;          /* a bound on ||A(x)||_2: ||Ac||_F + sum |dk_k| ||g_k||^2 */
+    double acf, *gn2;      /* ||Ac||_F, nvar: ||g_k||^2 */
     int exact;             /* 1: the reference path only (vo_modal_dyn_set_exact) */
     size_t fallbacks;      /* runs the reference path took since create */
     char errmsg[VO_ERRMSG_MAX];
@@ -125,7 +126,8 @@ vo_modal_dyn *vo_modal_dyn_create(const vibopt_problem *p, const vibopt_system *
     d->Ac = malloc(nn * sizeof(double));
     d->At = malloc(nn * sizeof(double));
     d->W = malloc(nn * sizeof(double));
-    d->dp = malloc(n1 * sizeof(double));
+    d->gn2 = malloc(nj1 * sizeof(double));
+    d->dp = malloc(2 * n1 * sizeof(double));
     d->Ap = malloc(nn * sizeof(double));
     d->Gp = malloc(n * nj1 * sizeof(double));
     d->F = malloc(nn * sizeof(double));
@@ -139,7 +141,7 @@ vo_modal_dyn *vo_modal_dyn_create(const vibopt_problem *p, const vibopt_system *
         !d->c || !d->sys || !plan_work(d) || !d->P0 || !d->lam0 || !d->G || !d->dkc ||
         !d->var || !d->dkv || !d->Ac || !d->At || !d->F || !d->Z || !d->wz || !d->z || !d->u ||
         !d->tmp || !d->pm || !d->Ap || !d->Gp ||
-        !d->W || !d->dp)
+        !d->W || !d->dp || !d->gn2)
         goto fail;
     memcpy(d->L, s->M, n * n * sizeof(double));
     memcpy(d->sys->M, s->M, n * n * sizeof(double));
@@ -169,7 +171,7 @@ void vo_modal_dyn_free(vo_modal_dyn *d)
     free(d->iwork);
     vibopt_system_free(d->sys);
     double *fast[] = {d->P0, d->lam0, d->G, d->dkc, d->dkv, d->Ac, d->At, d->F, d->Z, d->wz,
-                      d->z, d->u, d->tmp, d->Ap, d->Gp, d->W, d->dp};
+                      d->z, d->u, d->tmp, d->Ap, d->Gp, d->W, d->dp, d->gn2};
     for (size_t i = 0; i < sizeof fast / sizeof fast[0]; i++)
         free(fast[i]);
     free(d->var);
@@ -246,7 +248,7 @@ static double rate_change(const vo_modal_dyn *d, const vibopt_problem *p, size_t
     return x->k * (re - 1);
 }
 
-static double hz(double w2) { return sqrt(fmax(w2, 0)) / (2 * VO_PI); }
+static double hz(double w2) { return sqrt(w2 > 0 ? w2 : 0) / (2 * VO_PI); }
 
 /* Every eigenpair of (K'(f), M) in the reduced form A(f) y = w^2 y: d->ev, d->A; then the
  * energy fractions c_j = (h_j^T y_r)^2 of mode r's vector. */
@@ -490,6 +492,10 @@ static void plan_modal(vo_modal_dyn *d, const vibopt_problem *p, const vibopt_mo
         }
         d->dkc[j] = 0;
         if (vo_dyn_depends_on_f(&p->mounts[x->mount].dyn[x->axis])) {
+            double g2 = 0;
+            for (size_t r = 0; r < n; r++)
+                g2 += g[r] * g[r];
+            d->gn2[d->nvar] = g2;
             d->var[d->nvar++] = j;
             continue;
         }
@@ -498,6 +504,13 @@ static void plan_modal(vo_modal_dyn *d, const vibopt_problem *p, const vibopt_mo
             for (size_t i = c; i < n; i++)
                 d->Ac[c * n + i] += dk * (g[i] * g[c]);
     }
+    double ss = 0, sd = 0;
+    for (size_t c = 0; c < n; c++) {
+        sd += d->Ac[c * n + c] * d->Ac[c * n + c];
+        for (size_t i = c + 1; i < n; i++)
+            ss += d->Ac[c * n + i] * d->Ac[c * n + i];
+    }
+    d->acf = sqrt(2 * ss + sd);
 }
 
 /* Mode r's own order of the basis, mode r last (d->pm: position -> static mode), so that in
@@ -520,13 +533,15 @@ static void set_order(vo_modal_dyn *d, size_t r)
 }
 
 /* d->At = A(x) in mode r's order (lower triangle), d->dkv the dependent axes' changes,
- * d->anorm its Frobenius norm. */
+ * d->anorm the bound on its norm. */
 static void form_fast(vo_modal_dyn *d, const vibopt_problem *p, double x)
 {
     size_t n = d->n;
     memcpy(d->At, d->Ap, n * n * sizeof(double));
+    d->anorm = d->acf;
     for (size_t k = 0; k < d->nvar; k++) {
         double dk = d->dkv[k] = rate_change(d, p, d->var[k], x);
+        d->anorm += fabs(dk) * d->gn2[k];
         const double *g = d->Gp + k * n;
         for (size_t c = 0; c < n; c++) {
             double gc = dk * g[c];
@@ -534,17 +549,10 @@ static void form_fast(vo_modal_dyn *d, const vibopt_problem *p, double x)
                 d->At[c * n + i] += gc * g[i];
         }
     }
-    double ss = 0, sd = 0;
-    for (size_t c = 0; c < n; c++) {
-        sd += d->At[c * n + c] * d->At[c * n + c];
-        for (size_t i = c + 1; i < n; i++)
-            ss += d->At[c * n + i] * d->At[c * n + i];
-    }
-    d->anorm = sqrt(2 * ss + sd);
 }
 
 /* LDL^T of A(x) - s I (mode r's order), by rows (Crout: each entry one dot product):
- * d->F[i n + k] = L_ik (k < i), d->W[i n + k] = L_ik D_k, d->dp = D. A pivot smaller than
+ * d->F[i n + k] = L_ik (k < i), d->W[i n + k] = L_ik D_k, d->dp = D, 1 / D. A pivot smaller than
  * floor in magnitude is set to +-floor (floor 0: an exact zero fails). *neg = the count of
  * negative pivots, which by Sylvester's law is the count of eigenvalues below s of the
  * matrix the factors represent, A(x) + E with ||E||_2 <= *err (the componentwise bound
@@ -553,7 +561,7 @@ static void form_fast(vo_modal_dyn *d, const vibopt_problem *p, double x)
 static int ldl_shifted(vo_modal_dyn *d, double s, double floor, size_t *neg, double *err)
 {
     size_t n = d->n;
-    double *L = d->F, *W = d->W, *D = d->dp, worst = 0;
+    double *L = d->F, *W = d->W, *D = d->dp, *Dinv = d->dp + n, worst = 0;
     *neg = 0;
     for (size_t i = 0; i < n; i++) {
         double *Li = L + i * n, *Wi = W + i * n;
@@ -563,7 +571,7 @@ static int ldl_shifted(vo_modal_dyn *d, double s, double floor, size_t *neg, dou
             for (size_t k = 0; k < j; k++)
                 acc -= Li[k] * Wj[k];
             Wi[j] = acc;
-            Li[j] = acc / D[j];
+            Li[j] = acc * Dinv[j];
         }
         double di = d->At[i * n + i] - s, row = 0;
         for (size_t k = 0; k < i; k++) {
@@ -576,6 +584,7 @@ static int ldl_shifted(vo_modal_dyn *d, double s, double floor, size_t *neg, dou
         if (fabs(di) < floor)
             di = di < 0 ? -floor : floor;
         D[i] = di;
+        Dinv[i] = 1 / di;
         *neg += di < 0;
         row += fabs(di);
         worst = row > worst ? row : worst;
@@ -598,7 +607,7 @@ static void ldl_solve(vo_modal_dyn *d)
         b[i] = acc;
     }
     for (size_t i = 0; i < n; i++)
-        b[i] /= d->dp[i];
+        b[i] *= d->dp[n + i];   /* 1 / D_i */
     for (size_t k = n; k-- > 0;)
         for (size_t i = 0; i < k; i++)
             b[i] -= L[k * n + i] * b[k];
