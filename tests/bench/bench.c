@@ -306,8 +306,15 @@ int main(int argc, char **argv)
         return 1;
     }
     printf("vibopt bench: %s; median of %d samples\n", src, SAMPLES);
+    const char *only = getenv("VIBOPT_BENCH_ONLY");   /* the table's rows naming it, alone */
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++)
-        run_case(&c, &cases[i]);
+        if (!only || strstr(cases[i].name, only))
+            run_case(&c, &cases[i]);
+    if (only) {
+        vibopt_system_free(c.s);
+        vibopt_problem_free(c.p);
+        return 0;
+    }
     if (argc > 1 && strcmp(src, argv[1]) == 0)
         for (size_t i = 0; i < sizeof file_cases / sizeof file_cases[0]; i++)
             file_cases[i](argv[1]);
