@@ -356,6 +356,12 @@ static int check_fast_path(vibopt_problem *p)
                 fail();
             }
         assert_int_equal(rf->dominant[r], re->dominant[r]);
+        /* phi^T M phi = 1, M block-diagonal by body */
+        double mm = 0;
+        for (size_t i = 0; i < n; i++)
+            for (size_t k = 6 * (i / 6); k < 6 * (i / 6) + 6; k++)
+                mm += a[i] * s->M[k * n + i] * a[k];
+        assert_rel(mm, 1, 1e-12, "phi^T M phi");
     }
     vo_modal_dyn_free(df);
     vo_modal_dyn_free(de);
