@@ -470,6 +470,11 @@ static vibopt_status all_fixed_points(vo_modal_dyn *d, const vibopt_problem *p,
 
 /* ---- the fast path (file comment) ------------------------------------------------------ */
 
+/* The small kernels below come twice: for one body (n = 6, the common case) with n a
+ * constant, which with their loops unrolled loses the loop overhead that is most of their
+ * cost at this size (about 2x fewer instructions), and for any n. */
+#define UNROLL _Pragma("GCC unroll 12")
+
 /* The static modes' basis: P0, lam0, G = P0^T V, the axes split by frequency dependence,
  * and Ac = diag(lam0) + sum over the frequency-independent axes of dk_j g_j g_j^T. */
 static void plan_modal(vo_modal_dyn *d, const vibopt_problem *p, const vibopt_modes *st)
@@ -534,21 +539,30 @@ static void set_order(vo_modal_dyn *d, size_t r)
 
 /* d->At = A(x) in mode r's order (lower triangle), d->dkv the dependent axes' changes,
  * d->anorm the bound on its norm. */
-static void form_fast(vo_modal_dyn *d, const vibopt_problem *p, double x)
+static inline void form_n(vo_modal_dyn *d, const vibopt_problem *p, double x, const size_t n)
 {
-    size_t n = d->n;
     memcpy(d->At, d->Ap, n * n * sizeof(double));
     d->anorm = d->acf;
     for (size_t k = 0; k < d->nvar; k++) {
         double dk = d->dkv[k] = rate_change(d, p, d->var[k], x);
         d->anorm += fabs(dk) * d->gn2[k];
         const double *g = d->Gp + k * n;
+UNROLL
         for (size_t c = 0; c < n; c++) {
             double gc = dk * g[c];
+UNROLL
             for (size_t i = c; i < n; i++)
                 d->At[c * n + i] += gc * g[i];
         }
     }
+}
+
+static void form_fast(vo_modal_dyn *d, const vibopt_problem *p, double x)
+{
+    if (d->n == 6)
+        form_n(d, p, x, 6);
+    else
+        form_n(d, p, x, d->n);
 }
 
 /* LDL^T of A(x) - s I (mode r's order), by rows (Crout: each entry one dot product):
@@ -558,22 +572,26 @@ static void form_fast(vo_modal_dyn *d, const vibopt_problem *p, double x)
  * matrix the factors represent, A(x) + E with ||E||_2 <= *err (the componentwise bound
  * |E| <= gamma_n |L||D||L^T|, whose entries Cauchy-Schwarz bounds by the largest diagonal
  * one). Returns 0, -1 on a zero or non-finite pivot. */
-static int ldl_shifted(vo_modal_dyn *d, double s, double floor, size_t *neg, double *err)
+static inline int ldl_n(vo_modal_dyn *d, const size_t n, double s, double floor, size_t *neg,
+                        double *err)
 {
-    size_t n = d->n;
     double *L = d->F, *W = d->W, *D = d->dp, *Dinv = d->dp + n, worst = 0;
     *neg = 0;
+UNROLL
     for (size_t i = 0; i < n; i++) {
         double *Li = L + i * n, *Wi = W + i * n;
+UNROLL
         for (size_t j = 0; j < i; j++) {
             const double *Wj = W + j * n;
             double acc = d->At[j * n + i];
+UNROLL
             for (size_t k = 0; k < j; k++)
                 acc -= Li[k] * Wj[k];
             Wi[j] = acc;
             Li[j] = acc * Dinv[j];
         }
         double di = d->At[i * n + i] - s, row = 0;
+UNROLL
         for (size_t k = 0; k < i; k++) {
             double t = Li[k] * Wi[k];
             di -= t;
@@ -594,49 +612,75 @@ static int ldl_shifted(vo_modal_dyn *d, double s, double floor, size_t *neg, dou
     return 0;
 }
 
-/* d->u = (A(x) - s I)^-1 d->z from the factor of ldl_shifted. */
-static void ldl_solve(vo_modal_dyn *d)
+static int ldl_shifted(vo_modal_dyn *d, double s, double floor, size_t *neg, double *err)
 {
-    size_t n = d->n;
+    return d->n == 6 ? ldl_n(d, 6, s, floor, neg, err) : ldl_n(d, d->n, s, floor, neg, err);
+}
+
+/* d->u = (A(x) - s I)^-1 d->z from the factor of ldl_shifted. */
+static inline void ldl_solve_n(vo_modal_dyn *d, const size_t n)
+{
     const double *L = d->F;
     double *b = d->u;
+UNROLL
     for (size_t i = 0; i < n; i++) {
         double acc = d->z[i];
+UNROLL
         for (size_t k = 0; k < i; k++)
             acc -= L[i * n + k] * b[k];
         b[i] = acc;
     }
+UNROLL
     for (size_t i = 0; i < n; i++)
         b[i] *= d->dp[n + i];   /* 1 / D_i */
+UNROLL
     for (size_t k = n; k-- > 0;)
+UNROLL
         for (size_t i = 0; i < k; i++)
             b[i] -= L[k * n + i] * b[k];
 }
 
+static void ldl_solve(vo_modal_dyn *d)
+{
+    if (d->n == 6)
+        ldl_solve_n(d, 6);
+    else
+        ldl_solve_n(d, d->n);
+}
+
 /* rho = z^T A(x) z and ||A(x) z - rho z|| of the unit vector z, plus its rounding (the
  * product's error is at most gamma_n || |A| |z| || <= gamma_n ||A||_F). */
-static double rayleigh(const vo_modal_dyn *d, const double *z, double *res)
+static inline double rayleigh_n(const vo_modal_dyn *d, const double *z, double *res,
+                                const size_t n)
 {
-    size_t n = d->n;
     const double *A = d->At;
     double rho = 0, rr = 0, *y = d->tmp;
     memset(y, 0, n * sizeof(double));
+UNROLL
     for (size_t c = 0; c < n; c++) {
         double yc = A[c * n + c] * z[c], zc = z[c];
+UNROLL
         for (size_t i = c + 1; i < n; i++) {
             yc += A[c * n + i] * z[i];
             y[i] += A[c * n + i] * zc;
         }
         y[c] += yc;
     }
+UNROLL
     for (size_t i = 0; i < n; i++)
         rho += z[i] * y[i];
+UNROLL
     for (size_t i = 0; i < n; i++) {
         double e = y[i] - rho * z[i];
         rr += e * e;
     }
     *res = sqrt(rr) + 2 * (double)(n + 2) * DBL_EPSILON * d->anorm;
     return rho;
+}
+
+static double rayleigh(const vo_modal_dyn *d, const double *z, double *res)
+{
+    return d->n == 6 ? rayleigh_n(d, z, res, 6) : rayleigh_n(d, z, res, d->n);
 }
 
 /* One shift-and-invert step on A(x) from d->z at the shift sigma; d->z normalised. */
