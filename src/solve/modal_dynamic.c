@@ -473,7 +473,11 @@ static vibopt_status all_fixed_points(vo_modal_dyn *d, const vibopt_problem *p,
 /* The small kernels below come twice: for one body (n = 6, the common case) with n a
  * constant, which with their loops unrolled loses the loop overhead that is most of their
  * cost at this size (about 2x fewer instructions), and for any n. */
+#if defined(__GNUC__) && !defined(__clang__)
 #define UNROLL _Pragma("GCC unroll 12")
+#else
+#define UNROLL   /* Clang: its own heuristics (the pragma warns where it does not apply) */
+#endif
 
 /* The static modes' basis: P0, lam0, G = P0^T V, the axes split by frequency dependence,
  * and Ac = diag(lam0) + sum over the frequency-independent axes of dk_j g_j g_j^T. */
