@@ -1,5 +1,16 @@
 /* solve/modal_dynamic.c: each mode at its own frequency-consistent storage rates (contract
- * 6.4): f_r = r-th eigenfrequency of (K'(f_r), M), solved by a safeguarded secant method. */
+ * 6.4): f_r = r-th eigenfrequency of (K'(f_r), M), solved by a safeguarded secant method.
+ *
+ * Two paths compute the same fixed points. The fast one works in the basis of the static
+ * modes P0 (P0^T M P0 = I, P0^T K P0 = diag w0^2), where K'(f) is the small matrix
+ * A(f) = diag(w0^2) + G D(f) G^T, G = P0^T V, and moves one vector per mode: each step a
+ * Rayleigh-quotient (shift-and-invert) step on A(x) instead of a full eigen-solve, then the
+ * mode's Rayleigh-quotient model for the next x. The converged pair is certified to be the
+ * r-th of A(x) by Sylvester's law of inertia (LDL^T counts just below and above it, with a
+ * margin of VO_MODAL_DYN_GAP that a near-degenerate pair fails). The reference path (every
+ * step a full eigen-solve of the Cholesky-reduced problem) runs whenever a mode does not
+ * certify, two modes are degenerate, or a static mode has no frequency. */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -41,6 +52,23 @@ struct vo_modal_dyn {
     double *work;
     lapack_int *iwork, lwork, liwork;
     vibopt_system *sys;    /* K' of frequency-independent rates */
+    /* the fast path, in the static modes' basis (file comment) */
+    double *P0, *lam0;     /* n x n, n: the static modes and their w^2 */
+    double *G;             /* n x nj: column j = P0^T v_j */
+    double *dkc;           /* nj: rate change of a frequency-independent axis (else 0) */
+    size_t *var, nvar;     /* the frequency-dependent axes */
+    double *dkv;           /* nvar: their rate changes at the last x formed */
+    double *Ac;            /* n x n: diag(lam0) + the independent axes' G D G^T */
+    double *Ap, *Gp;       /* n x n, n x nvar: Ac and the dependent axes' G in mode r's order */
+    double *At, *F, *W;    /* n x n: A(x) in that order; L and L D of an LDL^T of A(x) - s I */
+    double *dp;            /* 2n: its D and 1 / D */
+    double *Z, *wz;        /* n x n, n: mode r's converged z and w^2 */
+    double *z, *u, *tmp;   /* n: the current vector, the solve's, scratch */
+    size_t *pm;            /* n: mode r's order (set_order) */
+    double anorm;          /* a bound on ||A(x)||_2: ||Ac||_F + sum |dk_k| ||g_k||^2 */
+    double acf, *gn2;      /* ||Ac||_F, nvar: ||g_k||^2 */
+    int exact;             /* 1: the reference path only (vo_modal_dyn_set_exact) */
+    size_t fallbacks;      /* runs the reference path took since create */
     char errmsg[VO_ERRMSG_MAX];
 };
 
@@ -89,8 +117,31 @@ vo_modal_dyn *vo_modal_dyn_create(const vibopt_problem *p, const vibopt_system *
     d->evp = malloc(n1 * sizeof(double));
     d->c = malloc(nj1 * sizeof(double));
     d->sys = vibopt_system_create(p);
+    d->P0 = malloc(nn * sizeof(double));
+    d->lam0 = malloc(n1 * sizeof(double));
+    d->G = malloc(n * nj1 * sizeof(double));
+    d->dkc = malloc(nj1 * sizeof(double));
+    d->var = malloc(nj1 * sizeof(size_t));
+    d->dkv = malloc(nj1 * sizeof(double));
+    d->Ac = malloc(nn * sizeof(double));
+    d->At = malloc(nn * sizeof(double));
+    d->W = malloc(nn * sizeof(double));
+    d->gn2 = malloc(nj1 * sizeof(double));
+    d->dp = malloc(2 * n1 * sizeof(double));
+    d->Ap = malloc(nn * sizeof(double));
+    d->Gp = malloc(n * nj1 * sizeof(double));
+    d->F = malloc(nn * sizeof(double));
+    d->Z = malloc(nn * sizeof(double));
+    d->wz = malloc(n1 * sizeof(double));
+    d->z = malloc(n1 * sizeof(double));
+    d->u = malloc(n1 * sizeof(double));
+    d->tmp = malloc(n1 * sizeof(double));
+    d->pm = malloc(n1 * sizeof(size_t));
     if (!d->ax || !d->L || !d->A0 || !d->A || !d->Y || !d->Yp || !d->H || !d->ev || !d->evp ||
-        !d->c || !d->sys || !plan_work(d))
+        !d->c || !d->sys || !plan_work(d) || !d->P0 || !d->lam0 || !d->G || !d->dkc ||
+        !d->var || !d->dkv || !d->Ac || !d->At || !d->F || !d->Z || !d->wz || !d->z || !d->u ||
+        !d->tmp || !d->pm || !d->Ap || !d->Gp ||
+        !d->W || !d->dp || !d->gn2)
         goto fail;
     memcpy(d->L, s->M, n * n * sizeof(double));
     memcpy(d->sys->M, s->M, n * n * sizeof(double));
@@ -119,16 +170,25 @@ void vo_modal_dyn_free(vo_modal_dyn *d)
     free(d->work);
     free(d->iwork);
     vibopt_system_free(d->sys);
+    double *fast[] = {d->P0, d->lam0, d->G, d->dkc, d->dkv, d->Ac, d->At, d->F, d->Z, d->wz,
+                      d->z, d->u, d->tmp, d->Ap, d->Gp, d->W, d->dp, d->gn2};
+    for (size_t i = 0; i < sizeof fast / sizeof fast[0]; i++)
+        free(fast[i]);
+    free(d->var);
+    free(d->pm);
     free(d);
 }
 
+void vo_modal_dyn_set_exact(vo_modal_dyn *d, int exact) { d->exact = exact != 0; }
+
+size_t vo_modal_dyn_fallbacks(const vo_modal_dyn *d) { return d->fallbacks; }
+
 const char *vo_modal_dyn_errmsg(const vo_modal_dyn *d) { return d ? d->errmsg : "no workspace"; }
 
-/* The dynamic axes of p's current design: rows v_j, rates, H = L^-1 V and A0. */
-static vibopt_status plan_design(vo_modal_dyn *d, const vibopt_problem *p, const vibopt_system *s)
+/* The dynamic axes of p's current design: rows v_j and rates. */
+static vibopt_status plan_rows(vo_modal_dyn *d, const vibopt_problem *p)
 {
-    size_t n = d->n, j = 0;
-    memset(d->H, 0, n * (d->nj ? d->nj : 1) * sizeof(double));
+    size_t j = 0;
     for (size_t i = 0; i < p->nmounts; i++) {
         const vo_mount *m = &p->mounts[i];
         double Gb[18], Gt[18];
@@ -151,13 +211,22 @@ static vibopt_status plan_design(vo_modal_dyn *d, const vibopt_problem *p, const
                     x->val[x->cnt++] = Gt[6 * a + (int)c];
                 }
             }
-            for (size_t c = 0; c < x->cnt; c++)
-                d->H[j * n + x->idx[c]] += x->val[c];
             j++;
         }
     }
     if (j != d->nj)
         return VO_ERR(d, VIBOPT_EARG, "the design has fewer dynamic axes than planned");
+    return VIBOPT_OK;
+}
+
+/* The reference path's reduced problem: H = L^-1 V and A0 = L^-1 K L^-T. */
+static vibopt_status plan_reduced(vo_modal_dyn *d, const vibopt_system *s)
+{
+    size_t n = d->n;
+    memset(d->H, 0, n * (d->nj ? d->nj : 1) * sizeof(double));
+    for (size_t j = 0; j < d->nj; j++)
+        for (size_t c = 0; c < d->ax[j].cnt; c++)
+            d->H[j * n + d->ax[j].idx[c]] += d->ax[j].val[c];
     lapack_int info = d->nj ? LAPACKE_dtrtrs_work(LAPACK_COL_MAJOR, 'L', 'N', 'N', d->ln,
                                                   (lapack_int)d->nj, d->L, d->ln, d->H, d->ln)
                             : 0;
@@ -174,12 +243,12 @@ static vibopt_status plan_design(vo_modal_dyn *d, const vibopt_problem *p, const
 static double rate_change(const vo_modal_dyn *d, const vibopt_problem *p, size_t j, double f)
 {
     const dyn_axis *x = &d->ax[j];
-    double re;
-    vo_dyn_factor(&p->mounts[x->mount].dyn[x->axis], f, &re, NULL);
+    double re, im;
+    vo_dyn_g(&p->mounts[x->mount].dyn[x->axis], f, &re, &im);
     return x->k * (re - 1);
 }
 
-static double hz(double w2) { return sqrt(fmax(w2, 0)) / (2 * VO_PI); }
+static double hz(double w2) { return sqrt(w2 > 0 ? w2 : 0) / (2 * VO_PI); }
 
 /* Every eigenpair of (K'(f), M) in the reduced form A(f) y = w^2 y: d->ev, d->A; then the
  * energy fractions c_j = (h_j^T y_r)^2 of mode r's vector. */
@@ -399,6 +468,435 @@ static vibopt_status all_fixed_points(vo_modal_dyn *d, const vibopt_problem *p,
     return VIBOPT_OK;
 }
 
+/* ---- the fast path (file comment) ------------------------------------------------------ */
+
+/* The small kernels below come twice: for one body (n = 6, the common case) with n a
+ * constant, which with their loops unrolled loses the loop overhead that is most of their
+ * cost at this size (about 2x fewer instructions), and for any n. */
+#if defined(__GNUC__) && !defined(__clang__)
+#define UNROLL _Pragma("GCC unroll 12")
+#else
+#define UNROLL   /* Clang: its own heuristics (the pragma warns where it does not apply) */
+#endif
+
+/* The static modes' basis: P0, lam0, G = P0^T V, the axes split by frequency dependence,
+ * and Ac = diag(lam0) + sum over the frequency-independent axes of dk_j g_j g_j^T. */
+static void plan_modal(vo_modal_dyn *d, const vibopt_problem *p, const vibopt_modes *st)
+{
+    size_t n = d->n;
+    memcpy(d->P0, st->phi, n * n * sizeof(double));
+    memcpy(d->lam0, st->omega2, n * sizeof(double));
+    memset(d->Ac, 0, n * n * sizeof(double));
+    for (size_t i = 0; i < n; i++)
+        d->Ac[i * n + i] = d->lam0[i];
+    d->nvar = 0;
+    for (size_t j = 0; j < d->nj; j++) {
+        const dyn_axis *x = &d->ax[j];
+        double *g = d->G + j * n;
+        memset(g, 0, n * sizeof(double));
+        for (size_t c = 0; c < x->cnt; c++) {
+            const double v = x->val[c], *row = d->P0 + x->idx[c];
+            for (size_t r = 0; r < n; r++)
+                g[r] += v * row[r * n];
+        }
+        d->dkc[j] = 0;
+        if (vo_dyn_depends_on_f(&p->mounts[x->mount].dyn[x->axis])) {
+            double g2 = 0;
+            for (size_t r = 0; r < n; r++)
+                g2 += g[r] * g[r];
+            d->gn2[d->nvar] = g2;
+            d->var[d->nvar++] = j;
+            continue;
+        }
+        double dk = d->dkc[j] = rate_change(d, p, j, 0);
+        for (size_t c = 0; c < n; c++)
+            for (size_t i = c; i < n; i++)
+                d->Ac[c * n + i] += dk * (g[i] * g[c]);
+    }
+    double ss = 0, sd = 0;
+    for (size_t c = 0; c < n; c++) {
+        sd += d->Ac[c * n + c] * d->Ac[c * n + c];
+        for (size_t i = c + 1; i < n; i++)
+            ss += d->Ac[c * n + i] * d->Ac[c * n + i];
+    }
+    d->acf = sqrt(2 * ss + sd);
+}
+
+/* Mode r's own order of the basis, mode r last (d->pm: position -> static mode), so that in
+ * the LDL^T below the pivot near zero (the shift sits at mode r's eigenvalue) comes last
+ * and causes no growth: d->Ap and d->Gp are Ac and the dependent axes' G in that order. */
+static void set_order(vo_modal_dyn *d, size_t r)
+{
+    size_t n = d->n;
+    for (size_t k = 0; k + 1 < n; k++)
+        d->pm[k] = k < r ? k : k + 1;
+    d->pm[n - 1] = r;
+    for (size_t c = 0; c < n; c++)
+        for (size_t i = c; i < n; i++) {
+            size_t a = d->pm[i], b = d->pm[c];
+            d->Ap[c * n + i] = a >= b ? d->Ac[b * n + a] : d->Ac[a * n + b];
+        }
+    for (size_t k = 0; k < d->nvar; k++)
+        for (size_t i = 0; i < n; i++)
+            d->Gp[k * n + i] = d->G[d->var[k] * n + d->pm[i]];
+}
+
+/* d->At = A(x) in mode r's order (lower triangle), d->dkv the dependent axes' changes,
+ * d->anorm the bound on its norm. */
+static inline void form_n(vo_modal_dyn *d, const vibopt_problem *p, double x, const size_t n)
+{
+    memcpy(d->At, d->Ap, n * n * sizeof(double));
+    d->anorm = d->acf;
+    for (size_t k = 0; k < d->nvar; k++) {
+        double dk = d->dkv[k] = rate_change(d, p, d->var[k], x);
+        d->anorm += fabs(dk) * d->gn2[k];
+        const double *g = d->Gp + k * n;
+UNROLL
+        for (size_t c = 0; c < n; c++) {
+            double gc = dk * g[c];
+UNROLL
+            for (size_t i = c; i < n; i++)
+                d->At[c * n + i] += gc * g[i];
+        }
+    }
+}
+
+static void form_fast(vo_modal_dyn *d, const vibopt_problem *p, double x)
+{
+    if (d->n == 6)
+        form_n(d, p, x, 6);
+    else
+        form_n(d, p, x, d->n);
+}
+
+/* LDL^T of A(x) - s I (mode r's order), by rows (Crout: each entry one dot product):
+ * d->F[i n + k] = L_ik (k < i), d->W[i n + k] = L_ik D_k, d->dp = D, 1 / D. A pivot smaller than
+ * floor in magnitude is set to +-floor (floor 0: an exact zero fails). *neg = the count of
+ * negative pivots, which by Sylvester's law is the count of eigenvalues below s of the
+ * matrix the factors represent, A(x) + E with ||E||_2 <= *err (the componentwise bound
+ * |E| <= gamma_n |L||D||L^T|, whose entries Cauchy-Schwarz bounds by the largest diagonal
+ * one). Returns 0, -1 on a zero or non-finite pivot. */
+static inline int ldl_n(vo_modal_dyn *d, const size_t n, double s, double floor, size_t *neg,
+                        double *err)
+{
+    double *L = d->F, *W = d->W, *D = d->dp, *Dinv = d->dp + n, worst = 0;
+    *neg = 0;
+UNROLL
+    for (size_t i = 0; i < n; i++) {
+        double *Li = L + i * n, *Wi = W + i * n;
+UNROLL
+        for (size_t j = 0; j < i; j++) {
+            const double *Wj = W + j * n;
+            double acc = d->At[j * n + i];
+UNROLL
+            for (size_t k = 0; k < j; k++)
+                acc -= Li[k] * Wj[k];
+            Wi[j] = acc;
+            Li[j] = acc * Dinv[j];
+        }
+        double di = d->At[i * n + i] - s, row = 0;
+UNROLL
+        for (size_t k = 0; k < i; k++) {
+            double t = Li[k] * Wi[k];
+            di -= t;
+            row += fabs(t);
+        }
+        if (!isfinite(di) || (di == 0 && floor == 0))
+            return -1;
+        if (fabs(di) < floor)
+            di = di < 0 ? -floor : floor;
+        D[i] = di;
+        Dinv[i] = 1 / di;
+        *neg += di < 0;
+        row += fabs(di);
+        worst = row > worst ? row : worst;
+    }
+    double nd = (double)n;
+    *err = 2 * nd * nd * DBL_EPSILON * worst;
+    return 0;
+}
+
+static int ldl_shifted(vo_modal_dyn *d, double s, double floor, size_t *neg, double *err)
+{
+    return d->n == 6 ? ldl_n(d, 6, s, floor, neg, err) : ldl_n(d, d->n, s, floor, neg, err);
+}
+
+/* d->u = (A(x) - s I)^-1 d->z from the factor of ldl_shifted. */
+static inline void ldl_solve_n(vo_modal_dyn *d, const size_t n)
+{
+    const double *L = d->F;
+    double *b = d->u;
+UNROLL
+    for (size_t i = 0; i < n; i++) {
+        double acc = d->z[i];
+UNROLL
+        for (size_t k = 0; k < i; k++)
+            acc -= L[i * n + k] * b[k];
+        b[i] = acc;
+    }
+UNROLL
+    for (size_t i = 0; i < n; i++)
+        b[i] *= d->dp[n + i];   /* 1 / D_i */
+UNROLL
+    for (size_t k = n; k-- > 0;)
+UNROLL
+        for (size_t i = 0; i < k; i++)
+            b[i] -= L[k * n + i] * b[k];
+}
+
+static void ldl_solve(vo_modal_dyn *d)
+{
+    if (d->n == 6)
+        ldl_solve_n(d, 6);
+    else
+        ldl_solve_n(d, d->n);
+}
+
+/* rho = z^T A(x) z and ||A(x) z - rho z|| of the unit vector z, plus its rounding (the
+ * product's error is at most gamma_n || |A| |z| || <= gamma_n ||A||_F). */
+static inline double rayleigh_n(const vo_modal_dyn *d, const double *z, double *res,
+                                const size_t n)
+{
+    const double *A = d->At;
+    double rho = 0, rr = 0, *y = d->tmp;
+    memset(y, 0, n * sizeof(double));
+UNROLL
+    for (size_t c = 0; c < n; c++) {
+        double yc = A[c * n + c] * z[c], zc = z[c];
+UNROLL
+        for (size_t i = c + 1; i < n; i++) {
+            yc += A[c * n + i] * z[i];
+            y[i] += A[c * n + i] * zc;
+        }
+        y[c] += yc;
+    }
+UNROLL
+    for (size_t i = 0; i < n; i++)
+        rho += z[i] * y[i];
+UNROLL
+    for (size_t i = 0; i < n; i++) {
+        double e = y[i] - rho * z[i];
+        rr += e * e;
+    }
+    *res = sqrt(rr) + 2 * (double)(n + 2) * DBL_EPSILON * d->anorm;
+    return rho;
+}
+
+static double rayleigh(const vo_modal_dyn *d, const double *z, double *res)
+{
+    return d->n == 6 ? rayleigh_n(d, z, res, 6) : rayleigh_n(d, z, res, d->n);
+}
+
+/* One shift-and-invert step on A(x) from d->z at the shift sigma; d->z normalised. */
+static int rqi_step(vo_modal_dyn *d, double sigma)
+{
+    size_t n = d->n, neg;
+    double err;
+    if (ldl_shifted(d, sigma, DBL_EPSILON * d->anorm, &neg, &err) != 0)
+        return -1;
+    ldl_solve(d);
+    double nu = 0;
+    for (size_t i = 0; i < n; i++)
+        nu += d->u[i] * d->u[i];
+    nu = sqrt(nu);
+    if (!(nu > 0 && isfinite(nu)))
+        return -1;
+    double inv = 1 / nu;
+    for (size_t i = 0; i < n; i++)
+        d->z[i] = d->u[i] * inv;
+    return 0;
+}
+
+/* 1 when (rho, z) with residual res is certified the r-th eigenpair of A(x): exactly r
+ * eigenvalues below rho - delta and r + 1 below rho + delta, delta = VO_MODAL_DYN_GAP rho,
+ * the factors' error and the residual well inside delta. Then the other eigenvalues lie
+ * beyond delta / 2 of rho, so |w_r^2 - rho| <= res^2 / (delta / 2), which must be far
+ * below the tolerance. -1 when the pair is certified another index's (the vector went to a
+ * neighbour), 0 when nothing is certified. */
+static int certify(vo_modal_dyn *d, size_t r, double rho, double res)
+{
+    double delta = VO_MODAL_DYN_GAP * rho, elo, ehi;
+    size_t nlo, nhi;
+    if (!(rho > 0) || res > 0.25 * delta ||
+        res * res > 0.5 * delta * 1e-3 * VO_MODAL_DYN_RTOL * rho)
+        return 0;
+    if (ldl_shifted(d, rho - delta, 0, &nlo, &elo) != 0 || elo > 0.25 * delta ||
+        ldl_shifted(d, rho + delta, 0, &nhi, &ehi) != 0 || ehi > 0.25 * delta ||
+        nhi != nlo + 1)
+        return 0;
+    return nlo == r ? 1 : -1;
+}
+
+/* d->z = the r-th eigenvector of A(x) by a full eigen-solve (the repair of a vector that
+ * went to a neighbour); 0, or -1 when the solve fails. */
+static int full_vector(vo_modal_dyn *d, size_t r)
+{
+    size_t n = d->n;
+    lapack_int info = 0;
+    for (int pass = 0; pass < 2; pass++) {   /* both triangles: Jacobi reads the upper */
+        for (size_t c = 0; c < n; c++)
+            for (size_t i = c; i < n; i++)
+                d->A[c * n + i] = d->A[i * n + c] = d->At[c * n + i];
+        if (pass == 0 && n <= VO_JACOBI_MAX && vo_jacobi_eigen(n, d->A, d->ev) == 0)
+            break;
+        if (pass == 1)
+            info = LAPACKE_dsyevd_work(LAPACK_COL_MAJOR, 'V', 'L', d->ln, d->A, d->ln, d->ev,
+                                       d->work, d->lwork, d->iwork, d->liwork);
+    }
+    if (info != 0)
+        return -1;
+    memcpy(d->z, d->A + r * n, n * sizeof(double));
+    return 0;
+}
+
+/* w^2(f) of the model about the vector d->c: base + the dependent axes' changes at f. */
+static double fast_w2(const vo_modal_dyn *d, const vibopt_problem *p, double base, double f)
+{
+    double w2 = base;
+    for (size_t k = 0; k < d->nvar; k++)
+        w2 += rate_change(d, p, d->var[k], f) * d->c[k];
+    return w2;
+}
+
+/* model_root on the dependent axes only (the others' changes are in base), from x0 whose
+ * model value w0 = fast_w2(base, x0) the caller knows. */
+static double fast_root(const vo_modal_dyn *d, const vibopt_problem *p, double base, double x0,
+                        double w0)
+{
+    double a = x0, fa = hz(w0) - a, b = a + fa, fb;
+    for (int it = 0; it < 60; it++) {
+        fb = hz(fast_w2(d, p, base, b)) - b;
+        if (fabs(fb) <= 1e-15 * b || fb == fa)
+            break;
+        double nb = b - fb * (b - a) / (fb - fa);
+        if (!(isfinite(nb) && nb > 0))
+            break;
+        a = b;
+        fa = fb;
+        b = nb;
+    }
+    return b;
+}
+
+/* d->c (k-th dependent axis) for d->z, and the model's base about A(x): rho less the
+ * dependent axes' changes at x it holds. */
+static double fast_base(vo_modal_dyn *d, double rho)
+{
+    size_t n = d->n;
+    double base = rho;
+    for (size_t k = 0; k < d->nvar; k++) {
+        const double *g = d->Gp + k * n;
+        double s = 0;
+        for (size_t i = 0; i < n; i++)
+            s += g[i] * d->z[i];
+        d->c[k] = s * s;
+        base -= d->dkv[k] * d->c[k];
+    }
+    return base;
+}
+
+/* The first x of mode r: the root of its static vector's model (as static_proposal). */
+static double fast_start(vo_modal_dyn *d, const vibopt_problem *p, const vibopt_modes *st,
+                         size_t r)
+{
+    size_t n = d->n;
+    double base = d->lam0[r];
+    for (size_t j = 0; j < d->nj; j++) {
+        double g = d->G[j * n + r];
+        base += d->dkc[j] * (g * g);
+    }
+    for (size_t k = 0; k < d->nvar; k++) {
+        double g = d->G[d->var[k] * n + r];
+        d->c[k] = g * g;
+    }
+    double x0 = st->freq_hz[r];
+    return fast_root(d, p, base, x0, fast_w2(d, p, base, x0));
+}
+
+/* Mode r by the fast path: from the static mode (its model's root the first x), the steps
+ * of fixed_point with a Rayleigh-quotient step on A(x) for the exact solve (a full solve
+ * once when the pair certified is a neighbour's). Returns 1 with d->Z column r and
+ * d->wz[r] when certified, 0 otherwise. */
+static int fast_mode(vo_modal_dyn *d, const vibopt_problem *p, const vibopt_modes *st,
+                     size_t r)
+{
+    size_t n = d->n;
+    if (!(d->lam0[r] > 0 && st->freq_hz[r] > 0))
+        return 0;
+    set_order(d, r);
+    memset(d->z, 0, n * sizeof(double));
+    d->z[n - 1] = 1;   /* the static mode r, last in its order */
+    double x = fast_start(d, p, st, r), xp = 0, hp = 0;
+    int have_prev = 0, repair = 0, repaired = 0;
+    for (int it = 0; it < VO_MODAL_DYN_FAST_MAXIT; it++) {
+        if (!(isfinite(x) && x > 0))
+            return 0;
+        form_fast(d, p, x);
+        /* the shift: at the fixed point w^2 = (2 pi x)^2, and x is the root of the model,
+         * z's Rayleigh quotient on A(x) */
+        double om = 2 * VO_PI * x;
+        if (repair ? full_vector(d, r) != 0 : rqi_step(d, om * om) != 0)
+            return 0;
+        repair = 0;
+        double res, rho = rayleigh(d, d->z, &res), F = hz(rho), h = F - x;
+        double tau = fmax(1e-12 * rho, 16 * (double)n * DBL_EPSILON * d->anorm);
+        if (converged(x, F) && res <= tau) {
+            int c = certify(d, r, rho, res);
+            if (c == 1) {
+                for (size_t i = 0; i < n; i++)
+                    d->Z[r * n + d->pm[i]] = d->z[i];
+                d->wz[r] = rho;
+                return 1;
+            }
+            if (c == 0 || repaired)
+                return 0;
+            repair = repaired = 1;   /* a neighbour's fixed point: once from mode r's vector */
+            have_prev = 0;
+            continue;
+        }
+        double next = fast_root(d, p, fast_base(d, rho), x, rho);
+        if (have_prev && !(fabs(h) <= 0.5 * fabs(hp)) && h != hp) {
+            double xs = x - h * (x - xp) / (h - hp);
+            next = (isfinite(xs) && xs > 0) ? xs : F;
+        }
+        if (!(isfinite(next) && next >= 0))
+            next = F;
+        xp = x;
+        hp = h;
+        have_prev = 1;
+        x = next;
+    }
+    return 0;
+}
+
+/* Every mode by the fast path into res (phi = P0 Z), or 0 with res untouched when some
+ * mode does not certify or two are degenerate (the reference path then runs). */
+static int fast_fixed_points(vo_modal_dyn *d, const vibopt_problem *p, vibopt_modes *res)
+{
+    size_t n = d->n;
+    plan_modal(d, p, res);
+    for (size_t r = 0; r < n; r++) {
+        if (!fast_mode(d, p, res, r))
+            return 0;
+        if (r > 0 && fabs(d->wz[r] - d->wz[r - 1]) <=
+                         VIBOPT_DEGENERATE_RTOL * fmax(fabs(d->wz[r]), 1e-300))
+            return 0;
+    }
+    for (size_t r = 0; r < n; r++) {
+        res->omega2[r] = d->wz[r];
+        res->freq_hz[r] = hz(d->wz[r]);
+        double *ph = res->phi + r * n;
+        const double *zr = d->Z + r * n;
+        for (size_t i = 0; i < n; i++) {
+            double acc = 0;
+            for (size_t k = 0; k < n; k++)
+                acc += d->P0[k * n + i] * zr[k];
+            ph[i] = acc;
+        }
+    }
+    return 1;
+}
+
 vibopt_status vo_modal_dyn_run(vo_modal_dyn *d, vibopt_modal *w, const vibopt_problem *p,
                                const vibopt_system *s)
 {
@@ -408,7 +906,7 @@ vibopt_status vo_modal_dyn_run(vo_modal_dyn *d, vibopt_modal *w, const vibopt_pr
         return VO_ERR(d, st, "%s", vibopt_modal_errmsg(w));
     vibopt_modes *res = vo_modal_result(w);
     memcpy(res->static_rate_hz, res->freq_hz, n * sizeof(double));
-    TRY(plan_design(d, p, s));
+    TRY(plan_rows(d, p));
     if (storage_is_static(p)) {
         ; /* the modes just solved are the storage-rate modes */
     } else if (all_constant(p)) {
@@ -416,7 +914,9 @@ vibopt_status vo_modal_dyn_run(vo_modal_dyn *d, vibopt_modal *w, const vibopt_pr
         assemble_at(d, p, s, 0);
         if ((st = vo_modal_run_fast(w, d->sys)) != VIBOPT_OK)
             return VO_ERR(d, st, "%s", vibopt_modal_errmsg(w));
-    } else {
+    } else if (d->exact || !fast_fixed_points(d, p, res)) {
+        d->fallbacks++;
+        TRY(plan_reduced(d, s));
         TRY(all_fixed_points(d, p, res));
     }
     vo_modal_finish(w, s);
