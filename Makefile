@@ -193,10 +193,10 @@ $(B)/asan-tests/%: tests/%.c $(B)/libvibopt-asan.a $(HDRS)
 
 tests: $(TESTS) $(ATESTS) vibopt libs
 
+# the runs in two lanes side by side (tests/tools/lanes.sh), one per core
 _check: tests
-	@set -e; export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 OPENBLAS_NUM_THREADS=1; \
-	for t in $(TESTS) $(ATESTS); do echo "== $$t"; (cd tests && ../$$t); done; \
-	for s in tests/cli/*.sh; do [ -f "$$s" ] || continue; echo "== $$s"; sh "$$s" ./vibopt; done
+	@export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 OPENBLAS_NUM_THREADS=1; \
+	sh tests/tools/lanes.sh $(B)/check $(TESTS) $(ATESTS)
 	@echo "make check: all tests passed"
 
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
