@@ -18,18 +18,29 @@
 
 #define MAX_SWEEPS 60
 
-/* One plane rotation's update of the pair (a(i,j), a(k,l)), column-major order n. */
-static void rotate(double *a, size_t n, size_t i, size_t j, size_t k, size_t l, double s,
-                   double tau)
+/* Every step is inlined into a body per order (see vo_jacobi_eigen) */
+#if defined(__GNUC__)
+#define JACOBI_STEP static inline __attribute__((always_inline))
+#else
+#define JACOBI_STEP static inline
+#endif
+
+/* x' = x - s (y + x tau), y' = y + s (x - y tau) for len pairs of two distinct columns
+ * (restrict: the compiler may then pair the updates in vector registers, same bits). */
+JACOBI_STEP void rotate_pairs(double *restrict x, double *restrict y, size_t len, double s,
+                              double tau)
 {
-    double g = a[j * n + i], h = a[l * n + k];
-    a[j * n + i] = g - s * (h + g * tau);
-    a[l * n + k] = h + s * (g - h * tau);
+    for (size_t j = 0; j < len; j++) {
+        double xj = x[j], yj = y[j];
+        x[j] = xj - s * (yj + xj * tau);
+        y[j] = yj + s * (xj - yj * tau);
+    }
 }
 
-/* Zero a(p,q) (p < q) by a rotation of rows and columns p, q; the upper triangle holds a. */
-static void annihilate(double *a, double *v, size_t n, size_t p, size_t q, double *d,
-                       double *z)
+/* Zero a(p,q) (p < q) by a rotation of rows and columns p, q; the upper triangle holds a
+ * (column-major, a(i,j) at j n + i). */
+JACOBI_STEP void annihilate(double *a, double *v, size_t n, size_t p, size_t q, double *d,
+                            double *z)
 {
     double apq = a[q * n + p], g = 100.0 * fabs(apq), h = d[q] - d[p], t;
     if (fabs(h) + g == fabs(h)) {
@@ -47,18 +58,44 @@ static void annihilate(double *a, double *v, size_t n, size_t p, size_t q, doubl
     d[p] -= h;
     d[q] += h;
     a[q * n + p] = 0;
-    for (size_t j = 0; j < p; j++)
-        rotate(a, n, j, p, j, q, s, tau);
-    for (size_t j = p + 1; j < q; j++)
-        rotate(a, n, p, j, j, q, s, tau);
-    for (size_t j = q + 1; j < n; j++)
-        rotate(a, n, p, j, q, j, s, tau);
-    for (size_t j = 0; j < n; j++)
-        rotate(v, n, j, p, j, q, s, tau);
+    rotate_pairs(a + p * n, a + q * n, p, s, tau);     /* a(j,p), a(j,q), j < p */
+    for (size_t j = p + 1; j < q; j++) {    /* a(p,j) in column j, a(j,q) in column q */
+        double x = a[j * n + p], y = a[q * n + j];
+        a[j * n + p] = x - s * (y + x * tau);
+        a[q * n + j] = y + s * (x - y * tau);
+    }
+    for (size_t j = q + 1; j < n; j++) {    /* a(p,j), a(q,j): both in column j */
+        double *aj = a + j * n, x = aj[p], y = aj[q];
+        aj[p] = x - s * (y + x * tau);
+        aj[q] = y + s * (x - y * tau);
+    }
+    rotate_pairs(v + p * n, v + q * n, n, s, tau);     /* v's columns p and q */
 }
 
-/* The sweeps over the upper triangle of a; v accumulates the rotations. 0 on convergence. */
-static int sweeps(double *a, double *v, size_t n, double *d)
+/* Sum of |a(p,q)| over the upper triangle, columns in order. */
+JACOBI_STEP double off_sum(const double *a, size_t n)
+{
+    double sm = 0;
+    for (size_t q = 1; q < n; q++)
+        for (size_t p = 0; p < q; p++)
+            sm += fabs(a[q * n + p]);
+    return sm;
+}
+
+/* 1 when the strict upper triangle is all zero (the same as off_sum(a) == 0). */
+JACOBI_STEP int off_zero(const double *a, size_t n)
+{
+    for (size_t q = 1; q < n; q++)
+        for (size_t p = 0; p < q; p++)
+            if (a[q * n + p] != 0)
+                return 0;
+    return 1;
+}
+
+/* The sweeps over the upper triangle of a; v accumulates the rotations. 0 on convergence.
+ * The first sweeps rotate only the large entries (Rutishauser's threshold); from the fifth
+ * on an entry below the rounding of both its diagonal entries is set to zero instead. */
+JACOBI_STEP int sweeps(double *a, double *v, size_t n, double *d)
 {
     double b[VO_JACOBI_MAX], z[VO_JACOBI_MAX];
     for (size_t i = 0; i < n; i++) {
@@ -66,20 +103,26 @@ static int sweeps(double *a, double *v, size_t n, double *d)
         z[i] = 0;
     }
     for (int sweep = 1; sweep <= MAX_SWEEPS; sweep++) {
-        double sm = 0;
-        for (size_t q = 1; q < n; q++)
-            for (size_t p = 0; p < q; p++)
-                sm += fabs(a[q * n + p]);
-        if (sm == 0)
+        double tresh = 0.0;
+        if (sweep < 4) {
+            double sm = off_sum(a, n);
+            if (sm == 0)
+                return 0;
+            tresh = 0.2 * sm / (double)(n * n);
+        } else if (off_zero(a, n)) {
             return 0;
-        /* the first sweeps rotate only the large entries (Rutishauser's threshold) */
-        double tresh = sweep < 4 ? 0.2 * sm / (double)(n * n) : 0.0;
+        }
         for (size_t p = 0; p + 1 < n; p++)
             for (size_t q = p + 1; q < n; q++) {
-                double g = 100.0 * fabs(a[q * n + p]);
+                double apq = a[q * n + p];
+                if (apq == 0) {
+                    a[q * n + p] = 0; /* as the rounding test below would (-0 too) */
+                    continue;
+                }
+                double g = 100.0 * fabs(apq);
                 if (sweep > 4 && fabs(d[p]) + g == fabs(d[p]) && fabs(d[q]) + g == fabs(d[q]))
                     a[q * n + p] = 0; /* below the rounding of both diagonal entries */
-                else if (fabs(a[q * n + p]) > tresh)
+                else if (fabs(apq) > tresh)
                     annihilate(a, v, n, p, q, d, z);
             }
         for (size_t i = 0; i < n; i++) {
@@ -92,7 +135,7 @@ static int sweeps(double *a, double *v, size_t n, double *d)
 }
 
 /* Ascending eigenvalues (stable insertion sort), each eigenvector's largest entry positive. */
-static void sort_and_sign(size_t n, const double *d, const double *v, double *A, double *w)
+JACOBI_STEP void sort_and_sign(size_t n, const double *d, const double *v, double *A, double *w)
 {
     size_t idx[VO_JACOBI_MAX];
     for (size_t i = 0; i < n; i++) {
@@ -116,15 +159,17 @@ static void sort_and_sign(size_t n, const double *d, const double *v, double *A,
     }
 }
 
-int vo_jacobi_eigen(size_t n, double *A, double *w)
+JACOBI_STEP int eigen(size_t n, double *A, double *w)
 {
     double a[VO_JACOBI_MAX * VO_JACOBI_MAX], v[VO_JACOBI_MAX * VO_JACOBI_MAX];
     double d[VO_JACOBI_MAX];
     if (n > VO_JACOBI_MAX)
         return -1;
+    double nf = 0; /* x - x is NaN exactly when x is not finite */
     for (size_t k = 0; k < n * n; k++)
-        if (!isfinite(A[k]))
-            return -1;
+        nf += A[k] - A[k];
+    if (nf != 0 || isnan(nf))
+        return -1;
     memcpy(a, A, n * n * sizeof(double));
     memset(v, 0, n * n * sizeof(double));
     for (size_t i = 0; i < n; i++)
@@ -133,4 +178,13 @@ int vo_jacobi_eigen(size_t n, double *A, double *w)
         return -1;
     sort_and_sign(n, d, v, A, w);
     return 0;
+}
+
+int vo_jacobi_eigen(size_t n, double *A, double *w)
+{
+    /* one body: with the order a constant the compiler unrolls the short loops and drops
+     * the index arithmetic (the same operations in the same order: the same bits) */
+    if (n == 6)
+        return eigen(6, A, w);
+    return eigen(n, A, w);
 }
