@@ -143,6 +143,7 @@ static int robust_create(vibopt_objective *o)
         if (!(o->samples[i] = s))
             return 0;
         s->perturb = vo_robust_obj_point(o->robust, i);
+        s->robust_sample = 1;
         s->iso_ref = o->iso_ref;
         s->iso_status = o->iso_status;
         memcpy(s->iso_msg, o->iso_msg, sizeof s->iso_msg);
@@ -489,6 +490,17 @@ static vibopt_status robust_run(vibopt_objective *o, const double *x)
     return VIBOPT_OK;
 }
 
+/* The system of the design: without shocks and harmonics the modes and statics need no
+ * damping, and its assembly is a third of the stiffness's cost again; a Monte Carlo sample
+ * (design/robust.c sets perturb on objectives of its own) reads the system's damping after
+ * the run for its shocks. */
+static vibopt_status assemble(vibopt_objective *o)
+{
+    if (o->need_shock || o->need_harm || (o->perturb && !o->robust_sample))
+        return vibopt_system_run(o->sys, o->lin);
+    return vo_system_run_stiffness(o->sys, o->lin);
+}
+
 vibopt_status vibopt_objective_run(vibopt_objective *o, const double *x)
 {
     vo_objective_apply(o, x ? x : o->x0);
@@ -499,7 +511,7 @@ vibopt_status vibopt_objective_run(vibopt_objective *o, const double *x)
     vibopt_status st = linearise(o, o->errmsg);
     if (st != VIBOPT_OK)
         ; /* the message names the operating point's load case */
-    else if ((st = vibopt_system_run(o->sys, o->lin)) != VIBOPT_OK)
+    else if ((st = assemble(o)) != VIBOPT_OK)
         VO_ERR(o, st, "assembly of the design failed");
     else
         st = objective_modes(o);

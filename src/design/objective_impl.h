@@ -77,6 +77,7 @@ struct vibopt_objective {
     size_t nbands;
     vo_band *bands;             /* the forbidden bands (model/bands.c) */
     int need_static, need_shock, need_harm;
+    int robust_sample;          /* 1: one of a robust objective's samples (its own) */
     size_t iso_harm;            /* isolation: the harmonic (VO_NONE when the term is off) */
     double iso_ref;             /* its rms ground force for the design as written, N */
     vibopt_status iso_status;   /* of the reference sweep; its message in iso_msg */

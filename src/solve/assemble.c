@@ -25,11 +25,16 @@ vibopt_system *vibopt_system_create(const vibopt_problem *p)
         s->maps->nmounts = p->nmounts;
         s->maps->G = malloc(36 * nm * sizeof(double));
         s->maps->T = malloc(9 * nm * sizeof(double));
+        s->maps->orient = malloc(3 * nm * sizeof(double));
     }
-    if (!s->M || !s->K || !s->C || !s->Kh || !s->maps || !s->maps->G || !s->maps->T) {
+    if (!s->M || !s->K || !s->C || !s->Kh || !s->maps || !s->maps->G || !s->maps->T ||
+        !s->maps->orient) {
         vibopt_system_free(s);
         return NULL;
     }
+    for (size_t i = 0; i < 3 * nm; i++)
+        s->maps->orient[i] = NAN; /* no rotation computed yet */
+    s->maps->damping = 1;         /* C and Kh: zero, as calloc left them */
     return s;
 }
 
@@ -44,49 +49,54 @@ void vibopt_system_free(vibopt_system *s)
     if (s->maps) {
         free(s->maps->G);
         free(s->maps->T);
+        free(s->maps->orient);
         free(s->maps);
     }
     free(s);
 }
 
-/* E = [I3, R(r)] with R(r) = -[r]x, so that E q = x + alpha x r. Row-major 3x6. */
-static void point_map(const double r[3], double E[18])
+/* G = sign T^T E with E = [I3, R(r)], R(r) = -[r]x (so that E q = x + alpha x r): row i of
+ * G is column i of T, then t x r in the rotation columns. T row-major, G row-major 3x6.
+ * The products with E's zeros are left out: only zero terms go, so G is the full
+ * product's to the bit (but for the sign of an exact zero). */
+static void point_map(const double T[9], const double r[3], double sign, double G[18])
 {
-    memset(E, 0, 18 * sizeof(double));
-    E[0] = E[7] = E[14] = 1.0;
-    E[3] = 0;      E[4] = r[2];  E[5] = -r[1];
-    E[9] = -r[2];  E[10] = 0;    E[11] = r[0];
-    E[15] = r[1];  E[16] = -r[0]; E[17] = 0;
+    for (int i = 0; i < 3; i++) {
+        double t0 = T[0 * 3 + i], t1 = T[1 * 3 + i], t2 = T[2 * 3 + i];
+        double *g = G + 6 * i;
+        g[0] = sign * t0;
+        g[1] = sign * t1;
+        g[2] = sign * t2;
+        g[3] = sign * (t1 * -r[2] + t2 * r[1]);
+        g[4] = sign * (t0 * r[2] + t2 * -r[0]);
+        g[5] = sign * (t0 * -r[1] + t1 * r[0]);
+    }
+}
+
+/* vo_mount_map with m's rotation T (row-major) already at hand. */
+static void mount_map_t(const vibopt_problem *p, const vo_mount *m, const double T[9],
+                        double Gb[18], double Gt[18])
+{
+    const double *cb = p->bodies[m->body].cog;
+    double r[3] = {m->pos[0] - cb[0], m->pos[1] - cb[1], m->pos[2] - cb[2]};
+    point_map(T, r, 1.0, Gb);
+    if (m->to == VO_GROUND) {
+        memset(Gt, 0, 18 * sizeof(double));
+        return;
+    }
+    const double *ct = p->bodies[m->to].cog;
+    double rt[3] = {m->pos[0] - ct[0], m->pos[1] - ct[1], m->pos[2] - ct[2]};
+    point_map(T, rt, -1.0, Gt);
 }
 
 void vo_mount_map(const vibopt_problem *p, const vo_mount *m, double Gb[18], double Gt[18],
                   double T[9])
 {
-    double Tl[9], E[18], r[3];
+    double Tl[9];
     vo_rotation(m->orient, Tl);
     if (T)
         memcpy(T, Tl, sizeof Tl);
-    const vo_body *b = &p->bodies[m->body];
-    for (int i = 0; i < 3; i++)
-        r[i] = m->pos[i] - b->cog[i];
-    point_map(r, E);
-    /* G = T^T E */
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 6; j++)
-            Gb[i * 6 + j] = Tl[0 * 3 + i] * E[0 * 6 + j] + Tl[1 * 3 + i] * E[1 * 6 + j] +
-                            Tl[2 * 3 + i] * E[2 * 6 + j];
-    if (m->to == VO_GROUND) {
-        memset(Gt, 0, 18 * sizeof(double));
-        return;
-    }
-    const vo_body *c = &p->bodies[m->to];
-    for (int i = 0; i < 3; i++)
-        r[i] = m->pos[i] - c->cog[i];
-    point_map(r, E);
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 6; j++)
-            Gt[i * 6 + j] = -(Tl[0 * 3 + i] * E[0 * 6 + j] + Tl[1 * 3 + i] * E[1 * 6 + j] +
-                              Tl[2 * 3 + i] * E[2 * 6 + j]);
+    mount_map_t(p, m, Tl, Gb, Gt);
 }
 
 static void local_from_map(const vo_mount *m, const double *Gb, const double *Gt,
@@ -155,25 +165,28 @@ static void add_block(double *A, size_t n, size_t bi, size_t bj, const double G1
     }
 }
 
-/* Add one mount's local diagonal property (stiffness or damping) to A. */
-/* A diagonal block G^T diag(k) G is symmetric: one triangle computed, the other copied. */
-static void add_diag_block(double *A, size_t n, size_t b, const double G[18], const double k[3],
-                           double scale)
+/* Add one mount's local diagonal property (stiffness or damping) to A: the diagonal block
+ * G^T diag(k) G, symmetric, into its lower triangle only (symmetrize copies it up). */
+static void add_diag_block(double *restrict A, size_t n, size_t b, const double G[18],
+                           const double k[3], double scale)
 {
     double kg[18];
+    double k0 = scale * k[0], k1 = scale * k[1], k2 = scale * k[2];
     for (int a = 0; a < 6; a++) {
-        kg[a] = scale * k[0] * G[a];
-        kg[6 + a] = scale * k[1] * G[6 + a];
-        kg[12 + a] = scale * k[2] * G[12 + a];
+        kg[a] = k0 * G[a];
+        kg[6 + a] = k1 * G[6 + a];
+        kg[12 + a] = k2 * G[12 + a];
     }
     double *D = A + 6 * b * n + 6 * b;
-    for (size_t c = 0; c < 6; c++)
-        for (size_t a = c; a < 6; a++) {
-            double v = kg[a] * G[c] + kg[6 + a] * G[6 + c] + kg[12 + a] * G[12 + c];
-            D[c * n + a] += v;
-            if (a != c)
-                D[a * n + c] += v;
-        }
+    /* unrolled whole, the compiler pairs the column's entries in vector registers */
+#pragma GCC unroll 6
+    for (size_t c = 0; c < 6; c++) {
+        double g0 = G[c], g1 = G[6 + c], g2 = G[12 + c];
+        double *col = D + c * n;
+#pragma GCC unroll 6
+        for (size_t a = c; a < 6; a++)
+            col[a] += kg[a] * g0 + kg[6 + a] * g1 + kg[12 + a] * g2;
+    }
 }
 
 static void add_mount(double *A, size_t n, const vo_mount *m, const double Gb[18],
@@ -187,15 +200,21 @@ static void add_mount(double *A, size_t n, const vo_mount *m, const double Gb[18
     add_diag_block(A, n, m->to, Gt, k, scale);
 }
 
-/* Rounding in the block products can differ in the last bit between (i, j) and (j, i);
- * the eigen-solvers and the tests expect exact symmetry. */
+/* The upper triangle from the lower: copied in the diagonal blocks (add_diag_block fills
+ * only their lower triangle), averaged elsewhere, where rounding in the block products can
+ * differ in the last bit between (i, j) and (j, i); the eigen-solvers and the tests expect
+ * exact symmetry. */
 static void symmetrize(double *A, size_t n)
 {
-    for (size_t j = 0; j < n; j++)
-        for (size_t i = j + 1; i < n; i++) {
+    for (size_t j = 0; j < n; j++) {
+        size_t bend = j - j % 6 + 6; /* end of j's diagonal block */
+        for (size_t i = j + 1; i < bend; i++)
+            A[i * n + j] = A[j * n + i];
+        for (size_t i = bend; i < n; i++) {
             double v = 0.5 * (A[j * n + i] + A[i * n + j]);
             A[j * n + i] = A[i * n + j] = v;
         }
+    }
 }
 
 static void assemble_mass(vibopt_system *s, const vibopt_problem *p)
@@ -212,31 +231,54 @@ static void assemble_mass(vibopt_system *s, const vibopt_problem *p)
     }
 }
 
-vibopt_status vibopt_system_run(vibopt_system *s, const vibopt_problem *p)
+/* M, K and the maps of p's design; C and Kh too when damping, else both NaN (read by
+ * mistake they show in every result instead of passing for a design's damping). */
+static vibopt_status system_run(vibopt_system *s, const vibopt_problem *p, int damping)
 {
-    size_t n = s->n;
-    if (n != 6 * p->nbodies)
+    size_t n = s->n, nn = n * n;
+    if (n != 6 * p->nbodies || !s->maps || s->maps->nmounts != p->nmounts)
         return VIBOPT_EARG;
     assemble_mass(s, p);
-    memset(s->K, 0, n * n * sizeof(double));
-    memset(s->C, 0, n * n * sizeof(double));
-    memset(s->Kh, 0, n * n * sizeof(double));
-    if (!s->maps || s->maps->nmounts != p->nmounts)
-        return VIBOPT_EARG;
+    memset(s->K, 0, nn * sizeof(double));
+    if (damping) {
+        memset(s->C, 0, nn * sizeof(double));
+        memset(s->Kh, 0, nn * sizeof(double));
+    } else if (s->maps->damping) { /* once: they stay NaN until a full run */
+        for (size_t i = 0; i < nn; i++)
+            s->C[i] = s->Kh[i] = NAN;
+    }
+    s->maps->damping = damping;
     for (size_t i = 0; i < p->nmounts; i++) {
         const vo_mount *m = &p->mounts[i];
-        double *Gb = s->maps->G + 36 * i, *Gt = Gb + 18;
-        vo_mount_map(p, m, Gb, Gt, s->maps->T + 9 * i);
+        double *Gb = s->maps->G + 36 * i, *Gt = Gb + 18, *T = s->maps->T + 9 * i;
+        double *key = s->maps->orient + 3 * i;
+        if (memcmp(key, m->orient, sizeof m->orient) != 0) { /* a design moves it */
+            vo_rotation(m->orient, T);
+            memcpy(key, m->orient, sizeof m->orient);
+        }
+        mount_map_t(p, m, T, Gb, Gt);
         add_mount(s->K, n, m, Gb, Gt, m->k, 1.0);
-        if (m->c[0] != 0 || m->c[1] != 0 || m->c[2] != 0)
+        if (damping && (m->c[0] != 0 || m->c[1] != 0 || m->c[2] != 0))
             add_mount(s->C, n, m, Gb, Gt, m->c, 1.0);
-        if (m->eta != 0)
+        if (damping && m->eta != 0)
             add_mount(s->Kh, n, m, Gb, Gt, m->k, m->eta);
     }
     symmetrize(s->K, n);
-    symmetrize(s->C, n);
-    symmetrize(s->Kh, n);
+    if (damping) {
+        symmetrize(s->C, n);
+        symmetrize(s->Kh, n);
+    }
     return VIBOPT_OK;
+}
+
+vibopt_status vibopt_system_run(vibopt_system *s, const vibopt_problem *p)
+{
+    return system_run(s, p, 1);
+}
+
+vibopt_status vo_system_run_stiffness(vibopt_system *s, const vibopt_problem *p)
+{
+    return system_run(s, p, 0);
 }
 
 /* R(r) = -[r]x of README 'What the results mean' (centre of stiffness), row-major. */

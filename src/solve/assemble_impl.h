@@ -11,7 +11,15 @@ struct vibopt_system_maps {
     size_t nmounts;
     double *G; /* 36 per mount: Gb then Gt, as vo_mount_map */
     double *T; /* 9 per mount: the local axes, as vo_mount_map */
+    double *orient; /* 3 per mount: the orientation T was computed from (NaN: none yet);
+                     * T is recomputed only when the orientation changes */
+    int damping;    /* 1: C and Kh are of the last run's design; 0: NaN (a stiffness run) */
 };
+
+/* vo_system_run_stiffness: vibopt_system_run for M, K and the maps only, C and Kh set to
+ * NaN: for the objective's loops that need no damping (modes and statics). Allocates
+ * nothing. */
+vibopt_status vo_system_run_stiffness(vibopt_system *s, const vibopt_problem *p);
 
 /* Local deflection [u v w] of mount i of p for the DOF vector q, through s's maps when s
  * was assembled from p (same mount count; otherwise built here as vo_mount_local does). */
