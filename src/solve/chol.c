@@ -14,10 +14,18 @@
 
 #define ITMAX 5 /* dlacn2's iteration limit */
 
-lapack_int vo_chol_factor(size_t n, double *A)
+/* Every step is inlined into a body per order: with the order of one body (6) a constant
+ * the compiler unrolls the short loops (the same operations in the same order: the same
+ * bits). */
+#if defined(__GNUC__)
+#define CHOL_STEP static inline __attribute__((always_inline))
+#else
+#define CHOL_STEP static inline
+#endif
+
+CHOL_STEP lapack_int factor_n(size_t n, double *A)
 {
-    if (n > VO_CHOL_SMALL)
-        return LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, A, (lapack_int)n);
+#pragma GCC unroll 6
     for (size_t j = 0; j < n; j++) {
         double d = A[j * n + j];
         for (size_t k = 0; k < j; k++)
@@ -36,15 +44,24 @@ lapack_int vo_chol_factor(size_t n, double *A)
     return 0;
 }
 
-/* x := L^-T L^-1 x (n <= VO_CHOL_SMALL). */
-static void solve1(size_t n, const double *L, double *x)
+lapack_int vo_chol_factor(size_t n, double *A)
 {
+    if (n > VO_CHOL_SMALL)
+        return LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, A, (lapack_int)n);
+    return n == 6 ? factor_n(6, A) : factor_n(n, A);
+}
+
+/* x := L^-T L^-1 x (n <= VO_CHOL_SMALL). */
+CHOL_STEP void solve1(size_t n, const double *restrict L, double *restrict x)
+{
+#pragma GCC unroll 6
     for (size_t i = 0; i < n; i++) {
         double v = x[i];
         for (size_t k = 0; k < i; k++)
             v -= L[k * n + i] * x[k];
         x[i] = v / L[i * n + i];
     }
+#pragma GCC unroll 6
     for (size_t i = n; i-- > 0;) {
         double v = x[i];
         for (size_t k = i + 1; k < n; k++)
@@ -59,21 +76,26 @@ lapack_int vo_chol_solve(size_t n, size_t nrhs, const double *L, double *B)
         return LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, (lapack_int)nrhs, L,
                                    (lapack_int)n, B, (lapack_int)n);
     for (size_t c = 0; c < nrhs; c++)
-        solve1(n, L, B + c * n);
+        if (n == 6)
+            solve1(6, L, B + c * 6);
+        else
+            solve1(n, L, B + c * n);
     return 0;
 }
 
-static double asum(size_t n, const double *x)
+CHOL_STEP double asum(size_t n, const double *x)
 {
     double s = 0;
+#pragma GCC unroll 6
     for (size_t i = 0; i < n; i++)
         s += fabs(x[i]);
     return s;
 }
 
-static size_t iamax(size_t n, const double *x)
+CHOL_STEP size_t iamax(size_t n, const double *x)
 {
     size_t j = 0;
+#pragma GCC unroll 6
     for (size_t i = 1; i < n; i++)
         if (fabs(x[i]) > fabs(x[j]))
             j = i;
@@ -81,9 +103,10 @@ static size_t iamax(size_t n, const double *x)
 }
 
 /* x := sign(x) (dlacn2: x >= 0 gives +1); returns 1 when that equals the signs in isgn. */
-static int take_signs(size_t n, double *x, lapack_int *isgn, int compare_only)
+CHOL_STEP int take_signs(size_t n, double *x, lapack_int *isgn, int compare_only)
 {
     int same = 1;
+#pragma GCC unroll 6
     for (size_t i = 0; i < n; i++) {
         lapack_int s = x[i] >= 0 ? 1 : -1;
         same &= s == isgn[i];
@@ -97,7 +120,7 @@ static int take_signs(size_t n, double *x, lapack_int *isgn, int compare_only)
 
 /* ||K^-1||_1 by dlacn2's iteration with K^-1 applied directly (it is symmetric, so
  * dlacn2's A x and A^T x are the same solve). */
-static double inverse_norm1(size_t n, const double *L, double *x, double *v, lapack_int *isgn)
+CHOL_STEP double inverse_norm1(size_t n, const double *L, double *x, double *v, lapack_int *isgn)
 {
     for (size_t i = 0; i < n; i++)
         x[i] = 1.0 / (double)n;
@@ -134,20 +157,16 @@ static double inverse_norm1(size_t n, const double *L, double *x, double *v, lap
     return temp > est ? temp : est;
 }
 
-lapack_int vo_chol_rcond(size_t n, const double *K, const double *L, double *rcond,
-                         double *work, lapack_int *iwork)
+CHOL_STEP lapack_int rcond_n(size_t n, const double *K, const double *L, double *rcond,
+                             double *work, lapack_int *iwork)
 {
-    lapack_int ln = (lapack_int)n;
-    if (n > VO_CHOL_SMALL) {
-        double anorm = LAPACKE_dlansy_work(LAPACK_COL_MAJOR, '1', 'L', ln, K, ln, work);
-        return LAPACKE_dpocon_work(LAPACK_COL_MAJOR, 'L', ln, L, ln, anorm, rcond, work, iwork);
-    }
     *rcond = 0;
     if (n == 0) {
         *rcond = 1;
         return 0;
     }
     double anorm = 0; /* 1-norm of the lower triangle's symmetric matrix, as dlansy */
+#pragma GCC unroll 6
     for (size_t j = 0; j < n; j++) {
         double s = 0;
         for (size_t i = 0; i < n; i++)
@@ -161,4 +180,15 @@ lapack_int vo_chol_rcond(size_t n, const double *K, const double *L, double *rco
     if (ainvnm != 0 && isfinite(ainvnm))
         *rcond = (1.0 / ainvnm) / anorm;
     return 0;
+}
+
+lapack_int vo_chol_rcond(size_t n, const double *K, const double *L, double *rcond,
+                         double *work, lapack_int *iwork)
+{
+    lapack_int ln = (lapack_int)n;
+    if (n > VO_CHOL_SMALL) {
+        double anorm = LAPACKE_dlansy_work(LAPACK_COL_MAJOR, '1', 'L', ln, K, ln, work);
+        return LAPACKE_dpocon_work(LAPACK_COL_MAJOR, 'L', ln, L, ln, anorm, rcond, work, iwork);
+    }
+    return n == 6 ? rcond_n(6, K, L, rcond, work, iwork) : rcond_n(n, K, L, rcond, work, iwork);
 }

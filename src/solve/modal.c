@@ -8,6 +8,14 @@
 #include "solve/jacobi.h"
 #include "model/problem_impl.h"
 
+/* The small-matrix steps are inlined into a body per order: with the order of one body a
+ * constant the compiler unrolls the short loops (the same operations: the same bits). */
+#if defined(__GNUC__)
+#define SMALL_STEP static inline __attribute__((always_inline))
+#else
+#define SMALL_STEP static inline
+#endif
+
 struct vibopt_modal {
     size_t n;
     lapack_int ln;
@@ -22,6 +30,7 @@ struct vibopt_modal {
     lapack_int lsvdwork;
     lapack_int *jpvt;
     size_t *lfirst, *llast; /* L's envelope: row i from column lfirst[i], column i to row llast[i] */
+    int rigid_m;        /* 1: M is m I3 then J per body, nothing else (assemble_mass's) */
     vibopt_modes res;
     char errmsg[VO_ERRMSG_MAX];
 };
@@ -64,6 +73,21 @@ static int plan_work(vibopt_modal *w)
     return w->work && w->iwork && w->svdwork && w->svd && w->jpvt;
 }
 
+/* 1 when each body's 6x6 block of M is m I3 then J, nothing coupling translation and
+ * rotation (as assemble_mass builds it; the KED then skips the zero products). */
+static int rigid_mass(const double *M, size_t n)
+{
+    for (size_t b0 = 0; b0 < n; b0 += 6)
+        for (size_t c = b0; c < b0 + 6; c++)
+            for (size_t i = b0; i < b0 + 6; i++) {
+                int rot_c = c >= b0 + 3, rot_i = i >= b0 + 3;
+                if (rot_c != rot_i || (!rot_c && i != c))
+                    if (M[c * n + i] != 0)
+                        return 0;
+            }
+    return 1;
+}
+
 vibopt_modal *vibopt_modal_create(const vibopt_system *s)
 {
     vibopt_modal *w = calloc(1, sizeof *w);
@@ -97,6 +121,7 @@ vibopt_modal *vibopt_modal_create(const vibopt_system *s)
                     w->lfirst[i] = j;
                 w->llast[j] = i;
             }
+    w->rigid_m = rigid_mass(s->M, n);
     return w;
 fail:
     vibopt_modal_free(w);
@@ -132,9 +157,8 @@ void vibopt_modal_free(vibopt_modal *w)
 /* Up to VO_JACOBI_MAX DOFs: A = L^-1 K L^-T and phi = L^-T Y by plain substitution around
  * the Jacobi solve, since LAPACK's call overhead dominates at this size (README, "How
  * vibopt computes"). Returns 0 when Jacobi declined (the LAPACK path then runs). */
-static int run_small(vibopt_modal *w, const vibopt_system *s)
+SMALL_STEP int run_small_n(vibopt_modal *w, const vibopt_system *s, size_t n)
 {
-    size_t n = w->n;
     const double *L = w->L, *K = s->K;
     double *Y = w->Mphi, *A = w->A, *phi = w->res.phi; /* Mphi is free until the KED */
     for (size_t c = 0; c < n; c++)    /* Y = L^-1 K */
@@ -161,6 +185,11 @@ static int run_small(vibopt_modal *w, const vibopt_system *s)
             phi[c * n + i] = v / L[i * n + i];
         }
     return 1;
+}
+
+static int run_small(vibopt_modal *w, const vibopt_system *s)
+{
+    return w->n == 6 ? run_small_n(w, s, 6) : run_small_n(w, s, w->n);
 }
 
 static vibopt_status run_lapack(vibopt_modal *w, const vibopt_system *s)
@@ -269,38 +298,62 @@ static void align_cluster(vibopt_modal *w, size_t c0, size_t m)
         memcpy(P + j * n, Pt + j * n, n * sizeof(double));
 }
 
-static void compute_ked(vibopt_modal *w, const vibopt_system *s)
+/* Mphi = M phi; M is block-diagonal (one 6x6 block per body), so n^2 * 6, not n^3. With
+ * M as assemble_mass builds it (rigid_m) a translational row has one product and a
+ * rotational row three: the ones left out are exact zeros. */
+SMALL_STEP void mass_phi_n(const vibopt_modal *w, const double *M, const double *phi,
+                           double *Mphi, size_t n)
 {
-    size_t n = w->n;
-    vibopt_modes *r = &w->res;
-    /* Mphi = M phi; M is block-diagonal (one 6x6 block per body), so n^2 * 6, not n^3 */
-    for (size_t c = 0; c < n; c++)
-        for (size_t b0 = 0; b0 < n; b0 += 6)
-            for (size_t i = b0; i < b0 + 6; i++) {
-                double acc = 0;
-                for (size_t k = b0; k < b0 + 6; k++)
-                    acc += s->M[k * n + i] * r->phi[c * n + k];
-                w->Mphi[c * n + i] = acc;
-            }
     for (size_t c = 0; c < n; c++) {
+        const double *ph = phi + c * n;
+        double *mp = Mphi + c * n;
+        for (size_t b0 = 0; b0 < n; b0 += 6) {
+            if (!w->rigid_m) {
+                for (size_t i = b0; i < b0 + 6; i++) {
+                    double acc = 0;
+                    for (size_t k = b0; k < b0 + 6; k++)
+                        acc += M[k * n + i] * ph[k];
+                    mp[i] = acc;
+                }
+                continue;
+            }
+            for (size_t i = b0; i < b0 + 3; i++)
+                mp[i] = M[i * n + i] * ph[i];
+            const double *J3 = M + (b0 + 3) * n, *J4 = J3 + n, *J5 = J4 + n;
+            for (size_t i = b0 + 3; i < b0 + 6; i++)
+                mp[i] = J3[i] * ph[b0 + 3] + J4[i] * ph[b0 + 4] + J5[i] * ph[b0 + 5];
+        }
+    }
+}
+
+SMALL_STEP void compute_ked_n(vibopt_modal *w, const vibopt_system *s, size_t n)
+{
+    vibopt_modes *r = &w->res;
+    mass_phi_n(w, s->M, r->phi, w->Mphi, n);
+    for (size_t c = 0; c < n; c++) {
+        const double *ph = r->phi + c * n, *mp = w->Mphi + c * n;
+        double *ked = r->ked + c * n;
         double tot = 0;
         for (size_t k = 0; k < n; k++)
-            tot += r->phi[c * n + k] * w->Mphi[c * n + k];
+            tot += ph[k] * mp[k];
         size_t best = 0;
+        double kbest = 0;
         for (size_t k = 0; k < n; k++) {
-            r->ked[c * n + k] = r->phi[c * n + k] * w->Mphi[c * n + k] / tot;
-            if (r->ked[c * n + k] > r->ked[c * n + best])
+            double e = ph[k] * mp[k] / tot;
+            ked[k] = e;
+            if (k == 0 || e > kbest) {
                 best = k;
+                kbest = e;
+            }
         }
         r->dominant[c] = best;
-        r->decoupling[c] = r->ked[c * n + best];
+        r->decoupling[c] = kbest;
     }
 }
 
 /* shape: largest |component| scaled to +1; phi gets the same sign so both agree. */
-static void compute_shapes(vibopt_modes *r)
+SMALL_STEP void compute_shapes_n(vibopt_modes *r, size_t n)
 {
-    size_t n = r->n;
     for (size_t c = 0; c < n; c++) {
         double *ph = r->phi + c * n, *sh = r->shape + c * n;
         size_t imax = 0;
@@ -316,6 +369,22 @@ static void compute_shapes(vibopt_modes *r)
             sh[k] = a > 0 ? ph[k] / a : 0;
         sh[imax] = 1.0;
     }
+}
+
+static void compute_ked(vibopt_modal *w, const vibopt_system *s)
+{
+    if (w->n == 6)
+        compute_ked_n(w, s, 6);
+    else
+        compute_ked_n(w, s, w->n);
+}
+
+static void compute_shapes(vibopt_modes *r)
+{
+    if (r->n == 6)
+        compute_shapes_n(r, 6);
+    else
+        compute_shapes_n(r, r->n);
 }
 
 void vo_modal_finish(vibopt_modal *w, const vibopt_system *s)
