@@ -56,11 +56,19 @@ int vo_center_of_stiffness_sys(const vibopt_problem *p, const vibopt_system *s, 
     double D[27], A[9];
     vo_cos_system_maps(p, s, body, D, A);
     double N[9] = {0}, rhs[3] = {0};
+    /* D's row (a, b) is zero in column b (vo_cos_system_maps): those products are left out,
+     * exact zeros all (unrolled, the test is the compiler's, not the loop's) */
+#pragma GCC unroll 9
     for (int r = 0; r < 9; r++)
+#pragma GCC unroll 3
         for (int i = 0; i < 3; i++) {
+            if (r % 3 == i)
+                continue;
             rhs[i] += D[r * 3 + i] * A[r];
+#pragma GCC unroll 3
             for (int j = 0; j < 3; j++)
-                N[i * 3 + j] += D[r * 3 + i] * D[r * 3 + j];
+                if (r % 3 != j)
+                    N[i * 3 + j] += D[r * 3 + i] * D[r * 3 + j];
         }
     return solve3(N, rhs, c);
 }

@@ -281,21 +281,20 @@ vibopt_status vo_system_run_stiffness(vibopt_system *s, const vibopt_problem *p)
     return system_run(s, p, 0);
 }
 
-/* R(r) = -[r]x of README 'What the results mean' (centre of stiffness), row-major. */
-static void rmat(const double r[3], double R[9])
-{
-    R[0] = 0;     R[1] = r[2];  R[2] = -r[1];
-    R[3] = -r[2]; R[4] = 0;     R[5] = r[0];
-    R[6] = r[1];  R[7] = -r[0]; R[8] = 0;
-}
-
 static void global_k(const vo_mount *m, const double T[9], double Kp[9])
 {
+    double tk[9], k0 = m->k[0], k1 = m->k[1], k2 = m->k[2]; /* T diag(k), row-major */
+    for (int a = 0; a < 3; a++) {
+        tk[a * 3 + 0] = T[a * 3 + 0] * k0;
+        tk[a * 3 + 1] = T[a * 3 + 1] * k1;
+        tk[a * 3 + 2] = T[a * 3 + 2] * k2;
+    }
+#pragma GCC unroll 3
     for (int a = 0; a < 3; a++)
+#pragma GCC unroll 3
         for (int b = 0; b < 3; b++)
-            Kp[a * 3 + b] = T[a * 3 + 0] * m->k[0] * T[b * 3 + 0] +
-                            T[a * 3 + 1] * m->k[1] * T[b * 3 + 1] +
-                            T[a * 3 + 2] * m->k[2] * T[b * 3 + 2];
+            Kp[a * 3 + b] = tk[a * 3 + 0] * T[b * 3 + 0] + tk[a * 3 + 1] * T[b * 3 + 1] +
+                            tk[a * 3 + 2] * T[b * 3 + 2];
 }
 
 void vo_mount_global_k(const vo_mount *m, double Kp[9])
@@ -307,38 +306,41 @@ void vo_mount_global_k(const vo_mount *m, double Kp[9])
 
 /* sum_p K_p R(p - c) = A - Ktt R(c) is linear in c: the 9 equations vec(Ktt R(c)) = vec(A)
  * (R is linear in its argument; README 'How vibopt computes'). Column j of D is
- * vec(Ktt R(e_j)). */
+ * vec(Ktt R(e_j)). R's zeros (its diagonal; all but two entries of R(e_j)) are left out of
+ * the products: only zero terms go, so the sums are the full products' to the bit (but for
+ * the sign of an exact zero). */
 void vo_cos_system_maps(const vibopt_problem *p, const vibopt_system *s, size_t body,
                         double D[27], double rhs[9])
 {
-    double Ktt[9] = {0};
+    double K[9] = {0}; /* Ktt, row-major */
     int cached = s && s->maps && s->maps->nmounts == p->nmounts;
     memset(rhs, 0, 9 * sizeof(double));
     for (size_t i = 0; i < p->nmounts; i++) {
         const vo_mount *m = &p->mounts[i];
         if (m->body != body && m->to != body)
             continue;
-        double Kp[9], R[9];
+        double Kp[9];
+        const double *r = m->pos;
         if (cached)
             global_k(m, s->maps->T + 9 * i, Kp);
         else
             vo_mount_global_k(m, Kp);
-        rmat(m->pos, R);
         for (int a = 0; a < 9; a++)
-            Ktt[a] += Kp[a];
-        for (int a = 0; a < 3; a++)
-            for (int b = 0; b < 3; b++)
-                rhs[a * 3 + b] += Kp[a * 3] * R[b] + Kp[a * 3 + 1] * R[3 + b] +
-                                  Kp[a * 3 + 2] * R[6 + b];
+            K[a] += Kp[a];
+        for (int a = 0; a < 3; a++) { /* rhs += Kp R(r), R(r) = -[r]x (README 'What the
+                                        * results mean', centre of stiffness) */
+            const double *k = Kp + 3 * a;
+            rhs[a * 3 + 0] += k[1] * -r[2] + k[2] * r[1];
+            rhs[a * 3 + 1] += k[0] * r[2] + k[2] * -r[0];
+            rhs[a * 3 + 2] += k[0] * -r[1] + k[1] * r[0];
+        }
     }
-    for (int j = 0; j < 3; j++) {
-        double e[3] = {0, 0, 0}, R[9];
-        e[j] = 1;
-        rmat(e, R);
-        for (int a = 0; a < 3; a++)
-            for (int b = 0; b < 3; b++)
-                D[(a * 3 + b) * 3 + j] = Ktt[a * 3] * R[b] + Ktt[a * 3 + 1] * R[3 + b] +
-                                         Ktt[a * 3 + 2] * R[6 + b];
+    for (int a = 0; a < 3; a++) {
+        const double *k = K + 3 * a;
+        double *d = D + 9 * a; /* rows (a, b), b = 0..2, of three columns j */
+        d[0 * 3 + 0] = 0;     d[0 * 3 + 1] = k[2];  d[0 * 3 + 2] = -k[1];
+        d[1 * 3 + 0] = -k[2]; d[1 * 3 + 1] = 0;     d[1 * 3 + 2] = k[0];
+        d[2 * 3 + 0] = k[1];  d[2 * 3 + 1] = -k[0]; d[2 * 3 + 2] = 0;
     }
 }
 
