@@ -92,6 +92,26 @@ JACOBI_STEP int off_zero(const double *a, size_t n)
     return 1;
 }
 
+/* 1 when a(p,q) is below the rounding of both d[p] and d[q] (the test of the late sweeps). */
+JACOBI_STEP int negligible(double apq, double dp, double dq)
+{
+    double g = 100.0 * fabs(apq);
+    return fabs(dp) + g == fabs(dp) && fabs(dq) + g == fabs(dq);
+}
+
+/* 1 when every off-diagonal entry is zero or negligible: the next sweep would only set them
+ * to zero, changing neither d nor v, and the one after would find nothing left. */
+JACOBI_STEP int all_negligible(const double *a, size_t n, const double *d)
+{
+    for (size_t p = 0; p + 1 < n; p++)
+        for (size_t q = p + 1; q < n; q++) {
+            double apq = a[q * n + p];
+            if (apq != 0 && !negligible(apq, d[p], d[q]))
+                return 0;
+        }
+    return 1;
+}
+
 /* The sweeps over the upper triangle of a; v accumulates the rotations. 0 on convergence.
  * The first sweeps rotate only the large entries (Rutishauser's threshold); from the fifth
  * on an entry below the rounding of both its diagonal entries is set to zero instead. */
@@ -103,38 +123,46 @@ JACOBI_STEP int sweeps(double *a, double *v, size_t n, double *d)
         z[i] = 0;
     }
     for (int sweep = 1; sweep <= MAX_SWEEPS; sweep++) {
-        double tresh = 0.0;
-        if (sweep < 4) {
-            double sm = off_sum(a, n);
-            if (sm == 0)
+        if (sweep <= 4) {
+            double tresh = 0.0;
+            if (sweep < 4) {
+                double sm = off_sum(a, n);
+                if (sm == 0)
+                    return 0;
+                tresh = 0.2 * sm / (double)(n * n);
+            } else if (off_zero(a, n)) {
                 return 0;
-            tresh = 0.2 * sm / (double)(n * n);
-        } else if (off_zero(a, n)) {
-            return 0;
-        }
-        for (size_t p = 0; p + 1 < n; p++)
-            for (size_t q = p + 1; q < n; q++) {
-                double apq = a[q * n + p];
-                if (apq == 0) {
-                    a[q * n + p] = 0; /* as the rounding test below would (-0 too) */
-                    continue;
-                }
-                double g = 100.0 * fabs(apq);
-                if (sweep > 4 && fabs(d[p]) + g == fabs(d[p]) && fabs(d[q]) + g == fabs(d[q]))
-                    a[q * n + p] = 0; /* below the rounding of both diagonal entries */
-                else if (fabs(apq) > tresh)
-                    annihilate(a, v, n, p, q, d, z);
             }
+            for (size_t p = 0; p + 1 < n; p++)
+                for (size_t q = p + 1; q < n; q++)
+                    if (fabs(a[q * n + p]) > tresh)
+                        annihilate(a, v, n, p, q, d, z);
+        } else {
+            if (off_zero(a, n))
+                return 0;
+            for (size_t p = 0; p + 1 < n; p++)
+                for (size_t q = p + 1; q < n; q++) {
+                    double apq = a[q * n + p];
+                    if (apq == 0 || negligible(apq, d[p], d[q]))
+                        a[q * n + p] = 0; /* below the rounding of both diagonal entries */
+                    else
+                        annihilate(a, v, n, p, q, d, z);
+                }
+        }
         for (size_t i = 0; i < n; i++) {
             b[i] += z[i];
             d[i] = b[i];
             z[i] = 0;
         }
+        /* the two sweeps that would only zero what is left and then find nothing */
+        if (sweep >= 4 && sweep + 2 <= MAX_SWEEPS && all_negligible(a, n, d))
+            return 0;
     }
     return -1;
 }
 
-/* Ascending eigenvalues (stable insertion sort), each eigenvector's largest entry positive. */
+/* Ascending eigenvalues (stable insertion sort), each eigenvector's largest entry (the
+ * first of equal ones) positive. */
 JACOBI_STEP void sort_and_sign(size_t n, const double *d, const double *v, double *A, double *w)
 {
     size_t idx[VO_JACOBI_MAX];
@@ -148,11 +176,13 @@ JACOBI_STEP void sort_and_sign(size_t n, const double *d, const double *v, doubl
     }
     for (size_t c = 0; c < n; c++) {
         const double *src = v + idx[c] * n;
-        size_t big = 0;
+        double big = src[0], abig = fabs(big);
         for (size_t k = 1; k < n; k++)
-            if (fabs(src[k]) > fabs(src[big]))
-                big = k;
-        double sg = src[big] < 0 ? -1.0 : 1.0;
+            if (fabs(src[k]) > abig) {
+                big = src[k];
+                abig = fabs(big);
+            }
+        double sg = big < 0 ? -1.0 : 1.0;
         w[c] = d[idx[c]];
         for (size_t k = 0; k < n; k++)
             A[c * n + k] = sg * src[k];
