@@ -196,8 +196,9 @@ JACOBI_STEP int eigen(size_t n, double *A, double *w)
     if (n > VO_JACOBI_MAX)
         return -1;
     double nf = 0; /* x - x is NaN exactly when x is not finite */
-    for (size_t k = 0; k < n * n; k++)
-        nf += A[k] - A[k];
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = 0; i <= j; i++)
+            nf += A[j * n + i] - A[j * n + i];
     if (nf != 0 || isnan(nf))
         return -1;
     memcpy(a, A, n * n * sizeof(double));

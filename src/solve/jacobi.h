@@ -12,7 +12,7 @@
  * LAPACK's dsyevd('V') returns them: w ascending, A overwritten by orthonormal eigenvectors
  * in the same order. Each eigenvector's largest component (the first of equal ones) is made
  * positive, so the result does not depend on rotation order signs. Returns 0, or -1 when n
- * is too large, an entry is not finite, or the sweeps did not converge (the caller then
+ * is too large, an entry of the upper triangle is not finite, or the sweeps did not converge (the caller then
  * solves with LAPACK; A and w are then undefined). Allocates nothing. */
 int vo_jacobi_eigen(size_t n, double *A, double *w);
 

@@ -162,14 +162,18 @@ SMALL_STEP int run_small_n(vibopt_modal *w, const vibopt_system *s, size_t n)
     const double *L = w->L, *K = s->K;
     double *Y = w->Mphi, *A = w->A, *phi = w->res.phi; /* Mphi is free until the KED */
     for (size_t c = 0; c < n; c++)    /* Y = L^-1 K */
+#pragma GCC unroll 6
         for (size_t i = 0; i < n; i++) {
             double v = K[c * n + i];
             for (size_t k = w->lfirst[i]; k < i; k++)
                 v -= L[k * n + i] * Y[c * n + k];
             Y[c * n + i] = v / L[i * n + i];
         }
-    for (size_t c = 0; c < n; c++)    /* A = L^-1 Y^T = L^-1 K L^-T (K symmetric) */
-        for (size_t i = 0; i < n; i++) {
+    /* A = L^-1 Y^T = L^-1 K L^-T (K symmetric); its upper triangle only (what Jacobi
+     * reads), each column's rows down to the diagonal needing none below it */
+    for (size_t c = 0; c < n; c++)
+#pragma GCC unroll 6
+        for (size_t i = 0; i <= c; i++) {
             double v = Y[i * n + c];
             for (size_t k = w->lfirst[i]; k < i; k++)
                 v -= L[k * n + i] * A[c * n + k];
@@ -178,6 +182,7 @@ SMALL_STEP int run_small_n(vibopt_modal *w, const vibopt_system *s, size_t n)
     if (vo_jacobi_eigen(n, A, w->res.omega2) != 0)
         return 0;
     for (size_t c = 0; c < n; c++)    /* phi = L^-T Y: back substitution */
+#pragma GCC unroll 6
         for (size_t i = n; i-- > 0;) {
             double v = A[c * n + i];
             for (size_t k = i + 1; k <= w->llast[i]; k++)
@@ -334,10 +339,12 @@ SMALL_STEP void compute_ked_n(vibopt_modal *w, const vibopt_system *s, size_t n)
         const double *ph = r->phi + c * n, *mp = w->Mphi + c * n;
         double *ked = r->ked + c * n;
         double tot = 0;
+#pragma GCC unroll 6
         for (size_t k = 0; k < n; k++)
             tot += ph[k] * mp[k];
         size_t best = 0;
         double kbest = 0;
+#pragma GCC unroll 6
         for (size_t k = 0; k < n; k++) {
             double e = ph[k] * mp[k] / tot;
             ked[k] = e;
@@ -357,14 +364,20 @@ SMALL_STEP void compute_shapes_n(vibopt_modes *r, size_t n)
     for (size_t c = 0; c < n; c++) {
         double *ph = r->phi + c * n, *sh = r->shape + c * n;
         size_t imax = 0;
+        double a = ph[0];
+#pragma GCC unroll 6
         for (size_t k = 1; k < n; k++)
-            if (fabs(ph[k]) > fabs(ph[imax]) * (1 + 1e-12))
+            if (fabs(ph[k]) > fabs(a) * (1 + 1e-12)) {
                 imax = k;
-        double a = ph[imax];
-        if (a < 0)
+                a = ph[k];
+            }
+        if (a < 0) {
+#pragma GCC unroll 6
             for (size_t k = 0; k < n; k++)
                 ph[k] = -ph[k];
+        }
         a = fabs(a);
+#pragma GCC unroll 6
         for (size_t k = 0; k < n; k++)
             sh[k] = a > 0 ? ph[k] / a : 0;
         sh[imax] = 1.0;
