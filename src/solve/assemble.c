@@ -102,13 +102,15 @@ void vo_mount_map(const vibopt_problem *p, const vo_mount *m, double Gb[18], dou
 static void local_from_map(const vo_mount *m, const double *Gb, const double *Gt,
                            const double *q, double out[3])
 {
-    const double *qb = q + 6 * m->body;
+    const double *qb = q + 6 * m->body, *qt = m->to != VO_GROUND ? q + 6 * m->to : NULL;
+#pragma GCC unroll 3
     for (int i = 0; i < 3; i++) {
         double s = 0;
+#pragma GCC unroll 6
         for (int j = 0; j < 6; j++)
             s += Gb[i * 6 + j] * qb[j];
-        if (m->to != VO_GROUND) {
-            const double *qt = q + 6 * m->to;
+        if (qt) {
+#pragma GCC unroll 6
             for (int j = 0; j < 6; j++)
                 s += Gt[i * 6 + j] * qt[j];
         }

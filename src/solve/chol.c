@@ -122,6 +122,7 @@ CHOL_STEP int take_signs(size_t n, double *x, lapack_int *isgn, int compare_only
  * dlacn2's A x and A^T x are the same solve). */
 CHOL_STEP double inverse_norm1(size_t n, const double *L, double *x, double *v, lapack_int *isgn)
 {
+#pragma GCC unroll 6
     for (size_t i = 0; i < n; i++)
         x[i] = 1.0 / (double)n;
     solve1(n, L, x);
@@ -132,10 +133,13 @@ CHOL_STEP double inverse_norm1(size_t n, const double *L, double *x, double *v, 
     solve1(n, L, x);
     size_t j = iamax(n, x);
     for (int iter = 2;; iter++) {
-        memset(x, 0, n * sizeof(double));
-        x[j] = 1;
+#pragma GCC unroll 6
+        for (size_t i = 0; i < n; i++)
+            x[i] = i == j ? 1.0 : 0.0;
         solve1(n, L, x);
-        memcpy(v, x, n * sizeof(double));
+#pragma GCC unroll 6
+        for (size_t i = 0; i < n; i++)
+            v[i] = x[i];
         double estold = est;
         est = asum(n, v);
         if (take_signs(n, x, isgn, 1) || est <= estold)
@@ -148,6 +152,7 @@ CHOL_STEP double inverse_norm1(size_t n, const double *L, double *x, double *v, 
             break;
     }
     double altsgn = 1;
+#pragma GCC unroll 6
     for (size_t i = 0; i < n; i++) {
         x[i] = altsgn * (1.0 + (double)i / (double)(n - 1));
         altsgn = -altsgn;
@@ -169,6 +174,7 @@ CHOL_STEP lapack_int rcond_n(size_t n, const double *K, const double *L, double 
 #pragma GCC unroll 6
     for (size_t j = 0; j < n; j++) {
         double s = 0;
+#pragma GCC unroll 6
         for (size_t i = 0; i < n; i++)
             s += fabs(i >= j ? K[j * n + i] : K[i * n + j]);
         if (s > anorm || isnan(s))
