@@ -243,9 +243,9 @@ static void find_clusters(vibopt_modes *r)
     r->any_degenerate = 0;
     for (size_t i = 0; i < r->n; i++) {
         r->cluster[i] = i;
-        double big = fabs(r->omega2[i]), lo = 1e-3 * scale; /* finite: as fmax */
+        double big = fabs(r->omega2[i]), lo = 1e-3 * scale;
         if (i > 0 && fabs(r->omega2[i] - r->omega2[i - 1]) <=
-                         VIBOPT_DEGENERATE_RTOL * (big > lo ? big : lo)) {
+                         VIBOPT_DEGENERATE_RTOL * (big > lo || isnan(lo) ? big : lo)) { /* fmax */
             r->cluster[i] = r->cluster[i - 1];
             r->any_degenerate = 1;
         }
