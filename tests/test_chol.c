@@ -100,11 +100,51 @@ static void chol_should_refuse_indefinite_matrices_as_dpotrf(void **state)
     assert_int_equal(vo_chol_factor(1, N), 1);
 }
 
+/* The exact 1 / (||K||_1 ||(L L^T)^-1||_1) of the computed factor L (dpotri's inverse). */
+static double exact_rcond(size_t n, const double *K, const double *L)
+{
+    double Ki[NMAX * NMAX];
+    lapack_int ln = (lapack_int)n;
+    memcpy(Ki, L, n * n * sizeof(double));
+    assert_int_equal(LAPACKE_dpotri(LAPACK_COL_MAJOR, 'L', ln, Ki, ln), 0);
+    double inorm = 0, anorm = LAPACKE_dlansy(LAPACK_COL_MAJOR, '1', 'L', ln, K, ln);
+    for (size_t j = 0; j < n; j++) {
+        double s = 0;
+        for (size_t i = 0; i < n; i++)
+            s += fabs(i >= j ? Ki[j * n + i] : Ki[i * n + j]);
+        inorm = fmax(inorm, s);
+    }
+    return 1 / (anorm * inorm);
+}
+
+static void rcond_bound_should_stay_below_the_exact_value_and_the_estimate(void **state)
+{
+    (void)state;
+    double K[NMAX * NMAX], L[NMAX * NMAX], work[3 * NMAX], worst = 1;
+    lapack_int iwork[NMAX];
+    for (int t = 0; t < 3000; t++) {
+        size_t n = 1 + (size_t)t % NMAX;
+        random_spd(n, t % 4 == 0 ? 1e-9 : 0.1, t % 3 == 0 ? 8.0 : 0.0, K);
+        memcpy(L, K, n * n * sizeof(double));
+        assert_int_equal(vo_chol_factor(n, L), 0);
+        double b = vo_chol_rcond_bound(n, K, L, work), re, rx = exact_rcond(n, K, L);
+        assert_int_equal(vo_chol_rcond(n, K, L, &re, work, iwork), 0);
+        if (!(b > 0 && b <= rx && b <= re * (1 + 1e-6)))
+            fail_msg("n %zu: bound %.17g, exact %.17g, estimate %.17g", n, b, rx, re);
+        if (t % 4 != 0 && t % 3 != 0) /* well conditioned: the bound is of use */
+            worst = fmin(worst, b / rx);
+    }
+    print_message("rcond bound / exact, well conditioned, worst: %.3g\n", worst);
+    assert_true(worst > 1e-3);
+    assert_true(vo_chol_rcond_bound(NMAX + 1, K, L, work) == 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(chol_should_match_lapack_on_random_spd_matrices),
         cmocka_unit_test(chol_should_refuse_indefinite_matrices_as_dpotrf),
+        cmocka_unit_test(rcond_bound_should_stay_below_the_exact_value_and_the_estimate),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -6,14 +6,21 @@
 
 #define DEG (VO_PI / 180.0)
 
+/* vo_best_fraction over n modes (inlined with n = 6, one body, unrolled). */
+static inline double best_fraction_n(const double *ked, size_t n, size_t dof)
+{
+    double best = 0;
+#pragma GCC unroll 6
+    for (size_t r = 0; r < n; r++)
+        if (ked[r * n + dof] > best)
+            best = ked[r * n + dof];
+    return best;
+}
+
 /* Largest energy fraction of DOF k over the modes: E[k][r(k)]. */
 double vo_best_fraction(const vibopt_modes *m, size_t dof)
 {
-    double best = 0;
-    for (size_t r = 0; r < m->n; r++)
-        if (m->ked[r * m->n + dof] > best)
-            best = m->ked[r * m->n + dof];
-    return best;
+    return m->n == 6 ? best_fraction_n(m->ked, 6, dof) : best_fraction_n(m->ked, m->n, dof);
 }
 
 double vo_term_decoupling(const vibopt_modes *m, const size_t *dofs, size_t ndofs)

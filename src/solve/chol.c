@@ -198,3 +198,56 @@ lapack_int vo_chol_rcond(size_t n, const double *K, const double *L, double *rco
     }
     return n == 6 ? rcond_n(6, K, L, rcond, work, iwork) : rcond_n(n, K, L, rcond, work, iwork);
 }
+
+/* ||L^-1||_inf bounded through the comparison matrix M(L) (|l_ii| on the diagonal, -|l_ij|
+ * below): |L^-1| <= M(L)^-1 entrywise, so ||L^-1||_inf <= max_i (M(L)^-1 e)_i, and the
+ * transposed solve bounds ||L^-1||_1. Every term positive: the sums round by n eps at most.
+ * y: n scratch. */
+CHOL_STEP double inv_bound_n(size_t n, const double *L, double *y, int transposed)
+{
+    double big = 0;
+    if (!transposed) {
+#pragma GCC unroll 6
+        for (size_t i = 0; i < n; i++) {
+            double v = 1;
+            for (size_t k = 0; k < i; k++)
+                v += fabs(L[k * n + i]) * y[k];
+            y[i] = v / fabs(L[i * n + i]);
+            big = y[i] > big ? y[i] : big;
+        }
+    } else {
+#pragma GCC unroll 6
+        for (size_t i = n; i-- > 0;) {
+            double v = 1;
+            for (size_t k = i + 1; k < n; k++)
+                v += fabs(L[i * n + k]) * y[k];
+            y[i] = v / fabs(L[i * n + i]);
+            big = y[i] > big ? y[i] : big;
+        }
+    }
+    return big;
+}
+
+CHOL_STEP double rcond_bound_n(size_t n, const double *K, const double *L, double *work)
+{
+    double anorm = 0;
+#pragma GCC unroll 6
+    for (size_t j = 0; j < n; j++) {
+        double s = 0;
+#pragma GCC unroll 6
+        for (size_t i = 0; i < n; i++)
+            s += fabs(i >= j ? K[j * n + i] : K[i * n + j]);
+        if (s > anorm || isnan(s))
+            anorm = s;
+    }
+    double b = anorm * inv_bound_n(n, L, work, 0) * inv_bound_n(n, L, work, 1);
+    /* the rounding of the bound itself (relative 4 n eps at most) taken off */
+    return n > 0 && b > 0 && isfinite(b) ? (1 - 1e-13) / b : 0;
+}
+
+double vo_chol_rcond_bound(size_t n, const double *K, const double *L, double *work)
+{
+    if (n > VO_CHOL_SMALL)
+        return 0;
+    return n == 6 ? rcond_bound_n(6, K, L, work) : rcond_bound_n(n, K, L, work);
+}

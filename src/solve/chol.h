@@ -21,6 +21,14 @@ lapack_int vo_chol_factor(size_t n, double *A);
 lapack_int vo_chol_rcond(size_t n, const double *K, const double *L, double *rcond,
                          double *work, lapack_int *iwork);
 
+/* A certified lower bound on 1 / (||K||_1 ||(L L^T)^-1||_1), K as vo_chol_rcond takes it:
+ * ||(L L^T)^-1||_1 <= ||L^-1||_1 ||L^-1||_inf, each bounded by one solve with L's
+ * comparison matrix (Higham, "Accuracy and Stability of Numerical Algorithms", 2nd ed.,
+ * section 8.3). vo_chol_rcond's estimate is of the same factor from below, so it is at
+ * least this bound to the rounding of its solves; about a fifth of its cost. 0 when not
+ * available (n > VO_CHOL_SMALL, a zero or non-finite norm). work: n doubles. */
+double vo_chol_rcond_bound(size_t n, const double *K, const double *L, double *work);
+
 /* B (n x nrhs column-major) := K^-1 B with K = L L^T, as dpotrs 'L'. Returns 0 or info. */
 lapack_int vo_chol_solve(size_t n, size_t nrhs, const double *L, double *B);
 

@@ -25,7 +25,9 @@ struct vibopt_static {
     lapack_int levwork;
     double *cwork;              /* 3n: norm and condition estimate (dlansy, dpocon) */
     lapack_int *iwork;          /* n: dpocon */
-    double rcond;               /* reciprocal condition number of K, last solve */
+    double rcond;               /* reciprocal condition number of K, last solve: dpocon's
+                                 * estimate, or a lower bound when that clears the
+                                 * threshold (vo_chol_rcond_bound) */
     double *K0;                 /* n x n: K at zero deflection (nonlinear mounts) */
     double *fint;               /* n: scratch of the internal force */
     vo_newton *newton;          /* the nonlinear equilibrium's workspace */
@@ -212,6 +214,11 @@ static vibopt_status factor_checked(vibopt_static *w, const vibopt_problem *p, c
     /* solve/chol.c: by hand for one or two bodies (LAPACK's overhead dominates there) */
     if (vo_chol_factor(n, w->Kf) != 0)
         return singular_error(w, p, K);
+    /* a certified bound that clears the threshold with room for the estimate's rounding:
+     * the estimate could only agree (rcond is read only by the error message) */
+    w->rcond = vo_chol_rcond_bound(n, K, w->Kf, w->cwork);
+    if (w->rcond >= 2 * VO_STATIC_RCOND_MIN)
+        return VIBOPT_OK;
     if (vo_chol_rcond(n, K, w->Kf, &w->rcond, w->cwork, w->iwork) != 0 ||
         !(w->rcond >= VO_STATIC_RCOND_MIN))
         return singular_error(w, p, K);
