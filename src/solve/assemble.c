@@ -327,8 +327,10 @@ void vo_cos_system_maps(const vibopt_problem *p, const vibopt_system *s, size_t 
             global_k(m, s->maps->T + 9 * i, Kp);
         else
             vo_mount_global_k(m, Kp);
+#pragma GCC unroll 9
         for (int a = 0; a < 9; a++)
             K[a] += Kp[a];
+#pragma GCC unroll 3
         for (int a = 0; a < 3; a++) { /* rhs += Kp R(r), R(r) = -[r]x (README 'What the
                                         * results mean', centre of stiffness) */
             const double *k = Kp + 3 * a;

@@ -76,7 +76,9 @@ JACOBI_STEP void annihilate(double *a, double *v, size_t n, size_t p, size_t q, 
 JACOBI_STEP double off_sum(const double *a, size_t n)
 {
     double sm = 0;
+#pragma GCC unroll 12
     for (size_t q = 1; q < n; q++)
+#pragma GCC unroll 12
         for (size_t p = 0; p < q; p++)
             sm += fabs(a[q * n + p]);
     return sm;
@@ -103,7 +105,9 @@ JACOBI_STEP int negligible(double apq, double dp, double dq)
  * to zero, changing neither d nor v, and the one after would find nothing left. */
 JACOBI_STEP int all_negligible(const double *a, size_t n, const double *d)
 {
+#pragma GCC unroll 12
     for (size_t p = 0; p + 1 < n; p++)
+#pragma GCC unroll 12
         for (size_t q = p + 1; q < n; q++) {
             double apq = a[q * n + p];
             if (apq != 0 && !negligible(apq, d[p], d[q]))
@@ -149,6 +153,7 @@ JACOBI_STEP int sweeps(double *a, double *v, size_t n, double *d)
                         annihilate(a, v, n, p, q, d, z);
                 }
         }
+#pragma GCC unroll 6
         for (size_t i = 0; i < n; i++) {
             b[i] += z[i];
             d[i] = b[i];
@@ -177,6 +182,7 @@ JACOBI_STEP void sort_and_sign(size_t n, const double *d, const double *v, doubl
     for (size_t c = 0; c < n; c++) {
         const double *src = v + idx[c] * n;
         double big = src[0], abig = fabs(big);
+#pragma GCC unroll 6
         for (size_t k = 1; k < n; k++)
             if (fabs(src[k]) > abig) {
                 big = src[k];
@@ -184,6 +190,7 @@ JACOBI_STEP void sort_and_sign(size_t n, const double *d, const double *v, doubl
             }
         double sg = big < 0 ? -1.0 : 1.0;
         w[c] = d[idx[c]];
+#pragma GCC unroll 6
         for (size_t k = 0; k < n; k++)
             A[c * n + k] = sg * src[k];
     }
