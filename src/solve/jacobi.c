@@ -30,6 +30,7 @@
 JACOBI_STEP void rotate_pairs(double *restrict x, double *restrict y, size_t len, double s,
                               double tau)
 {
+#pragma GCC unroll 12
     for (size_t j = 0; j < len; j++) {
         double xj = x[j], yj = y[j];
         x[j] = xj - s * (yj + xj * tau);
@@ -37,8 +38,12 @@ JACOBI_STEP void rotate_pairs(double *restrict x, double *restrict y, size_t len
     }
 }
 
-/* Zero a(p,q) (p < q) by a rotation of rows and columns p, q; the upper triangle holds a
- * (column-major, a(i,j) at j n + i). */
+/* Zero a(p,q) (p < q) by a rotation of rows and columns p, q. a is held whole, both
+ * triangles equal (column-major, a(i,j) at j n + i): columns p and q are rotated as pairs
+ * over all n rows, then copied into rows p and q (loops of a fixed length, unrolled and
+ * without the branches of the triangle's three). Every upper entry gets the operations of
+ * the classical triangle-only update; the diagonal of a is not used (d holds it), so the
+ * pairs that touch it or a(p,q) are left as they come and a(p,q) is set to zero. */
 JACOBI_STEP void annihilate(double *a, double *v, size_t n, size_t p, size_t q, double *d,
                             double *z)
 {
@@ -47,9 +52,8 @@ JACOBI_STEP void annihilate(double *a, double *v, size_t n, size_t p, size_t q, 
         t = apq / h; /* theta so large that t = 1 / (2 theta) to rounding */
     } else {
         double theta = 0.5 * h / apq;
-        t = 1.0 / (fabs(theta) + sqrt(1.0 + theta * theta));
-        if (theta < 0)
-            t = -t;
+        /* the sign as a factor, not a branch (-1 / x is -(1 / x) exactly) */
+        t = (theta < 0 ? -1.0 : 1.0) / (fabs(theta) + sqrt(1.0 + theta * theta));
     }
     double c = 1.0 / sqrt(1.0 + t * t), s = t * c, tau = s / (1.0 + c);
     h = t * apq;
@@ -57,17 +61,13 @@ JACOBI_STEP void annihilate(double *a, double *v, size_t n, size_t p, size_t q, 
     z[q] += h;
     d[p] -= h;
     d[q] += h;
-    a[q * n + p] = 0;
-    rotate_pairs(a + p * n, a + q * n, p, s, tau);     /* a(j,p), a(j,q), j < p */
-    for (size_t j = p + 1; j < q; j++) {    /* a(p,j) in column j, a(j,q) in column q */
-        double x = a[j * n + p], y = a[q * n + j];
-        a[j * n + p] = x - s * (y + x * tau);
-        a[q * n + j] = y + s * (x - y * tau);
-    }
-    for (size_t j = q + 1; j < n; j++) {    /* a(p,j), a(q,j): both in column j */
-        double *aj = a + j * n, x = aj[p], y = aj[q];
-        aj[p] = x - s * (y + x * tau);
-        aj[q] = y + s * (x - y * tau);
+    double *ap = a + p * n, *aq = a + q * n;
+    rotate_pairs(ap, aq, n, s, tau);
+    ap[q] = aq[p] = 0;
+#pragma GCC unroll 12
+    for (size_t j = 0; j < n; j++) {
+        a[j * n + p] = ap[j];
+        a[j * n + q] = aq[j];
     }
     rotate_pairs(v + p * n, v + q * n, n, s, tau);     /* v's columns p and q */
 }
@@ -208,7 +208,11 @@ JACOBI_STEP int eigen(size_t n, double *A, double *w)
             nf += A[j * n + i] - A[j * n + i];
     if (nf != 0 || isnan(nf))
         return -1;
-    memcpy(a, A, n * n * sizeof(double));
+#pragma GCC unroll 12
+    for (size_t j = 0; j < n; j++)  /* a whole from A's upper triangle */
+#pragma GCC unroll 12
+        for (size_t i = 0; i <= j; i++)
+            a[j * n + i] = a[i * n + j] = A[j * n + i];
     memset(v, 0, n * n * sizeof(double));
     for (size_t i = 0; i < n; i++)
         v[i * n + i] = 1.0;
