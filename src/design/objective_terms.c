@@ -6,14 +6,21 @@
 
 #define DEG (VO_PI / 180.0)
 
+/* vo_best_fraction over n modes (inlined with n = 6, one body, unrolled). */
+static inline double best_fraction_n(const double *ked, size_t n, size_t dof)
+{
+    double best = 0;
+#pragma GCC unroll 6
+    for (size_t r = 0; r < n; r++)
+        if (ked[r * n + dof] > best)
+            best = ked[r * n + dof];
+    return best;
+}
+
 /* Largest energy fraction of DOF k over the modes: E[k][r(k)]. */
 double vo_best_fraction(const vibopt_modes *m, size_t dof)
 {
-    double best = 0;
-    for (size_t r = 0; r < m->n; r++)
-        if (m->ked[r * m->n + dof] > best)
-            best = m->ked[r * m->n + dof];
-    return best;
+    return m->n == 6 ? best_fraction_n(m->ked, 6, dof) : best_fraction_n(m->ked, m->n, dof);
 }
 
 double vo_term_decoupling(const vibopt_modes *m, const size_t *dofs, size_t ndofs)
@@ -56,11 +63,19 @@ int vo_center_of_stiffness_sys(const vibopt_problem *p, const vibopt_system *s, 
     double D[27], A[9];
     vo_cos_system_maps(p, s, body, D, A);
     double N[9] = {0}, rhs[3] = {0};
+    /* D's row (a, b) is zero in column b (vo_cos_system_maps): those products are left out,
+     * exact zeros all (unrolled, the test is the compiler's, not the loop's) */
+#pragma GCC unroll 9
     for (int r = 0; r < 9; r++)
+#pragma GCC unroll 3
         for (int i = 0; i < 3; i++) {
+            if (r % 3 == i)
+                continue;
             rhs[i] += D[r * 3 + i] * A[r];
+#pragma GCC unroll 3
             for (int j = 0; j < 3; j++)
-                N[i * 3 + j] += D[r * 3 + i] * D[r * 3 + j];
+                if (r % 3 != j)
+                    N[i * 3 + j] += D[r * 3 + i] * D[r * 3 + j];
         }
     return solve3(N, rhs, c);
 }
