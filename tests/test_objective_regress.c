@@ -1,5 +1,6 @@
 /* test_objective_regress.c: the objective of the shipped problems at fixed designs against
- * the values the code gave before the speed work of 2026-12-16 (issue 13 item 5), to 1e-12.
+ * the values the code gave before the speed work of 2026-12-16 (issue 13 item 5), to 1e-12 (the
+ * dynamic-rate example to 1e-9: see case_rtol).
  *
  * The table below was printed by this file with VIBOPT_REGRESS_PRINT=1 from the code as it
  * stood before the small-matrix paths were specialised (main at 7d78ad5); a faster path must
@@ -11,6 +12,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <cmocka.h>
 #include "vibopt/objective.h"
 #include "design/objective_impl.h"
@@ -279,6 +281,15 @@ static void run_case(const char *file, int strip, double v[NPTS][NVAL], size_t *
     vibopt_problem_free(p);
 }
 
+/* fwd-pendulum has dynamic rates: its modes are frequency-consistent fixed points, each
+ * converged to VO_MODAL_DYN_RTOL (1e-10) and since the dynamic modes' own speed work reached
+ * by another route (solve/modal_dynamic.c; test_dynamic.c holds the two routes together), so
+ * its values may move by some 1e-11; every other case is held to RTOL. */
+static double case_rtol(const regress_case *c)
+{
+    return strcmp(c->file, "fwd-pendulum.problem") == 0 ? fmax(RTOL, 1e-9) : RTOL;
+}
+
 static void objective_should_match_the_values_before_the_speed_work(void **state)
 {
     (void)state;
@@ -290,7 +301,7 @@ static void objective_should_match_the_values_before_the_speed_work(void **state
         for (size_t k = 0; k < NPTS; k++)
             for (size_t i = 0; i < nval; i++) {
                 double ref = cases[c].v[k][i], d = fabs(v[k][i] - ref);
-                if (!(d <= RTOL * fabs(ref) + 1e-300)) {
+                if (!(d <= case_rtol(&cases[c]) * fabs(ref) + 1e-300)) {
                     printf("%s%s design %zu value %zu: %.17g, before %.17g\n", cases[c].file,
                            cases[c].strip_shock ? " (modal + static)" : "", k, i, v[k][i], ref);
                     fail();
