@@ -169,8 +169,9 @@ static vibopt_status deterministic(vibopt_pipeline *h, const vibopt_problem **de
 {
     *det = NULL;
     *feasible = 0;
+    vibopt_optimize_cfg oc = {NULL, NULL, 0, h->cfg.jobs, h->cfg.dist}; /* quiet, spread */
     if (!(h->det_p = vo_robust_deterministic(h->p)) ||
-        !(h->det_opt = vibopt_optimize_create(h->det_p, NULL)))
+        !(h->det_opt = vibopt_optimize_create(h->det_p, &oc)))
         return vo_set_error(h->errmsg, VIBOPT_ENOMEM, "out of memory");
     h->running = h->det_opt;
     vibopt_status st = vibopt_optimize_run(h->det_opt);
@@ -190,7 +191,8 @@ static vibopt_status robustness(vibopt_pipeline *h, const vibopt_problem *fin, i
     char msg[VO_ERRMSG_MAX] = "";
     if (!h->p->tol.present)
         return VIBOPT_OK;
-    vibopt_status st = vo_robust_analyse(h->p, fin, NULL, &h->robust, msg);
+    vo_exec ex = {h->cfg.jobs > 1 ? h->cfg.jobs : 1, h->cfg.dist}; /* the samples spread */
+    vibopt_status st = vo_robust_analyse(h->p, fin, &ex, &h->robust, msg);
     if (st != VIBOPT_OK)
         return vo_set_error(h->errmsg, st, "tolerances: %s", msg);
     if (!optimised || !h->p->robust.present)
@@ -201,7 +203,7 @@ static vibopt_status robustness(vibopt_pipeline *h, const vibopt_problem *fin, i
         return st;
     if (h->det_opt && vibopt_optimize_get(h->det_opt)->interrupted)
         det = NULL; /* an interrupted run is no optimum to compare with */
-    st = vo_robust_compare(h->p, fin, det, det_ok, NULL, h->robust, msg);
+    st = vo_robust_compare(h->p, fin, det, det_ok, &ex, h->robust, msg);
     if (st != VIBOPT_OK)
         return vo_set_error(h->errmsg, st, "robust: %s", msg);
     return VIBOPT_OK;
