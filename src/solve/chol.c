@@ -162,15 +162,11 @@ CHOL_STEP double inverse_norm1(size_t n, const double *L, double *x, double *v, 
     return temp > est ? temp : est;
 }
 
-CHOL_STEP lapack_int rcond_n(size_t n, const double *K, const double *L, double *rcond,
-                             double *work, lapack_int *iwork)
+/* The 1-norm of the symmetric matrix whose lower triangle K holds, as dlansy (a NaN entry
+ * makes it NaN). */
+CHOL_STEP double sym_norm1(size_t n, const double *K)
 {
-    *rcond = 0;
-    if (n == 0) {
-        *rcond = 1;
-        return 0;
-    }
-    double anorm = 0; /* 1-norm of the lower triangle's symmetric matrix, as dlansy */
+    double anorm = 0;
 #pragma GCC unroll 6
     for (size_t j = 0; j < n; j++) {
         double s = 0;
@@ -180,6 +176,18 @@ CHOL_STEP lapack_int rcond_n(size_t n, const double *K, const double *L, double 
         if (s > anorm || isnan(s))
             anorm = s;
     }
+    return anorm;
+}
+
+CHOL_STEP lapack_int rcond_n(size_t n, const double *K, const double *L, double *rcond,
+                             double *work, lapack_int *iwork)
+{
+    *rcond = 0;
+    if (n == 0) {
+        *rcond = 1;
+        return 0;
+    }
+    double anorm = sym_norm1(n, K);
     if (!(anorm > 0) || !isfinite(anorm))
         return 0;
     double ainvnm = inverse_norm1(n, L, work, work + n, iwork);
@@ -230,16 +238,7 @@ CHOL_STEP double inv_bound_n(size_t n, const double *L, double *y, int transpose
 
 CHOL_STEP double rcond_bound_n(size_t n, const double *K, const double *L, double *work)
 {
-    double anorm = 0;
-#pragma GCC unroll 6
-    for (size_t j = 0; j < n; j++) {
-        double s = 0;
-#pragma GCC unroll 6
-        for (size_t i = 0; i < n; i++)
-            s += fabs(i >= j ? K[j * n + i] : K[i * n + j]);
-        if (s > anorm || isnan(s))
-            anorm = s;
-    }
+    double anorm = sym_norm1(n, K);
     double b = anorm * inv_bound_n(n, L, work, 0) * inv_bound_n(n, L, work, 1);
     /* the rounding of the bound itself (relative 4 n eps at most) taken off */
     return n > 0 && b > 0 && isfinite(b) ? (1 - 1e-13) / b : 0;
