@@ -189,6 +189,65 @@ static void a_caller_out_of_items_should_lend_its_thread_to_a_nested_map(void **
     pthread_mutex_destroy(&l.lock);
 }
 
+/* ---- a token that comes back goes to a running map at once ---- */
+
+typedef struct prompt {
+    pthread_mutex_t lock;
+    int first_running;                    /* inner item 0 (the long one) is under way */
+    int overlapped;                       /* another inner item started meanwhile */
+} prompt;
+
+static vibopt_status prompt_inner(void *ctx, size_t i, int w, double *row, char *msg)
+{
+    prompt *c = ctx;
+    (void)w;
+    (void)msg;
+    pthread_mutex_lock(&c->lock);
+    if (i == 0)
+        c->first_running = 1;
+    else if (c->first_running)
+        c->overlapped = 1;
+    pthread_mutex_unlock(&c->lock);
+    struct timespec t = {0, i == 0 ? 300000000 : 5000000};
+    nanosleep(&t, NULL);
+    pthread_mutex_lock(&c->lock);
+    if (i == 0)
+        c->first_running = 0;
+    pthread_mutex_unlock(&c->lock);
+    row[0] = (double)i;
+    return VIBOPT_OK;
+}
+
+/* Item 1's nested map starts while no token is free, on its long first item; when the
+ * caller ends item 0 its thread must take the nested map's next item then, not once the
+ * long item is over (a study's last variant inside its first long multistart run). */
+static vibopt_status prompt_outer(void *ctx, size_t i, int w, double *row, char *msg)
+{
+    (void)w;
+    row[0] = 0;
+    if (i == 0) {
+        struct timespec t = {0, 30000000};
+        nanosleep(&t, NULL);
+        return VIBOPT_OK;
+    }
+    double rows[3];
+    return vo_map(NULL, 3, 1, prompt_inner, ctx, rows, msg);
+}
+
+static void a_returned_token_should_go_to_a_running_map_at_once(void **state)
+{
+    (void)state;
+    static prompt c;
+    memset(&c, 0, sizeof c);
+    pthread_mutex_init(&c.lock, NULL);
+    vo_exec ex = {2, NULL};
+    double rows[2];
+    char msg[VO_ERRMSG_MAX] = "";
+    assert_int_equal(vo_map(&ex, 2, 1, prompt_outer, &c, rows, msg), VIBOPT_OK);
+    assert_int_equal(c.overlapped, 1);
+    pthread_mutex_destroy(&c.lock);
+}
+
 /* ---- three ranks in one process: each a thread with its own distributor ---- */
 
 #define RANKS 3
@@ -295,8 +354,10 @@ static void ranks_should_all_get_every_row_and_the_lowest_failure(void **state)
 
 /* ---- the multistart: the same result for every thread count ---- */
 
+/* parts[m]: the part chosen for mount m (names in p's catalogue, which outlives h) */
 static void optimise(vibopt_problem *p, const char *alg, size_t budget, int jobs,
-                     vibopt_optimize_result *out, vibopt_opt_point *hist, double *vars)
+                     vibopt_optimize_result *out, vibopt_opt_point *hist, double *vars,
+                     const char **parts)
 {
     vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
     assert_non_null(h);
@@ -311,10 +372,15 @@ static void optimise(vibopt_problem *p, const char *alg, size_t budget, int jobs
     memcpy(hist, r->history, r->nhistory * sizeof *hist);
     for (size_t i = 0; i < r->nvars; i++)
         vars[i] = r->vars[i].final;
+    assert_true(r->nmounts <= 16);
+    for (size_t m = 0; m < r->nmounts; m++)
+        parts[m] = r->parts[m];
+    out->parts = NULL; /* freed with h */
     vibopt_optimize_free(h);
 }
 
-static void multistart_should_not_depend_on_the_thread_count(void **state)
+/* engine.problem has a catalogue: its part combinations go side by side as well */
+static void multistart_and_catalogue_should_not_depend_on_the_thread_count(void **state)
 {
     (void)state;
     vibopt_problem *p = vibopt_problem_create();
@@ -325,12 +391,13 @@ static void multistart_should_not_depend_on_the_thread_count(void **state)
     size_t budgets[] = {2000, 420, 900};
     static vibopt_opt_point h1[VIBOPT_HISTORY_MAX], h2[VIBOPT_HISTORY_MAX];
     double v1[64], v2[64];
+    const char *pa1[16], *pa2[16];
     for (int c = 0; c < 3; c++) {
         vibopt_optimize_result r1, r2;
-        optimise(p, algs[c], budgets[c], 1, &r1, h1, v1);
+        optimise(p, algs[c], budgets[c], 1, &r1, h1, v1, pa1);
         assert_true(r1.evaluations <= budgets[c] + 64); /* + the catalogue's re-checks */
         for (int jobs = 2; jobs <= 5; jobs += 3) {
-            optimise(p, algs[c], budgets[c], jobs, &r2, h2, v2);
+            optimise(p, algs[c], budgets[c], jobs, &r2, h2, v2, pa2);
             assert_int_equal(r1.evaluations, r2.evaluations);
             assert_int_equal(r1.runs, r2.runs);
             assert_int_equal(r1.nhistory, r2.nhistory);
@@ -338,6 +405,11 @@ static void multistart_should_not_depend_on_the_thread_count(void **state)
             assert_memory_equal(v1, v2, r1.nvars * sizeof *v1);
             assert_memory_equal(&r1.final.objective, &r2.final.objective, sizeof(double));
             assert_string_equal(r1.stop_reason, r2.stop_reason);
+            assert_true(r1.has_catalogue && r2.has_catalogue);
+            for (size_t m = 0; m < r1.nmounts; m++) {
+                assert_non_null(pa1[m]);
+                assert_ptr_equal(pa1[m], pa2[m]);
+            }
         }
     }
     vibopt_problem_free(p);
@@ -350,8 +422,9 @@ int main(void)
         cmocka_unit_test(map_should_report_the_lowest_failing_item_whatever_the_schedule),
         cmocka_unit_test(nested_maps_should_share_the_threads_and_keep_their_rows),
         cmocka_unit_test(a_caller_out_of_items_should_lend_its_thread_to_a_nested_map),
+        cmocka_unit_test(a_returned_token_should_go_to_a_running_map_at_once),
         cmocka_unit_test(ranks_should_all_get_every_row_and_the_lowest_failure),
-        cmocka_unit_test(multistart_should_not_depend_on_the_thread_count),
+        cmocka_unit_test(multistart_and_catalogue_should_not_depend_on_the_thread_count),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -3,10 +3,12 @@
  * Threads: one pool per outermost vo_map call, on its caller's stack: jobs - 1 tokens,
  * each the right to start a helper thread. A map (outermost or nested inside an item)
  * starts a helper whenever it hands out an item while a token is free and items remain,
- * so the threads a finished outer map no longer needs go to the nested maps still
- * running (a study's last variant gets both cores for its multistart). The pool is found
- * by nested maps through a thread-local pointer set only while a map runs: no state
- * outlives a call. Rows are written by the item alone, so the schedule never shows. */
+ * and a token that comes back goes at once to the newest map still holding items, so the
+ * threads a finished outer map no longer needs go to the nested maps still running (a
+ * study's last variant gets both cores for its multistart the moment the other variants
+ * end, not when its own next run begins). The pool is found by nested maps through a
+ * thread-local pointer set only while a map runs: no state outlives a call. Rows are
+ * written by the item alone, so the schedule never shows. */
 #include <limits.h>
 #include <pthread.h>
 #include <stddef.h>
@@ -22,11 +24,14 @@
  * workspaces, and the other maps of the pool may use the rest. */
 #define VO_MAP_HELPERS 1023
 
+struct vo_run;
+
 typedef struct vo_pool {
     pthread_mutex_t lock;
     pthread_cond_t freed;     /* a token came back */
     int jobs;                 /* threads in all, the outermost caller's included */
     int tokens;               /* helper threads that may still be started */
+    struct vo_run *open;      /* the maps that may still start helpers, newest first */
 } vo_pool;
 
 /* One vo_map call (outermost or nested). */
@@ -45,6 +50,8 @@ typedef struct vo_run {
     char *msg;
     int nhelpers;             /* started (all joined before the call returns) */
     int maxhelpers;           /* min(pool->jobs - 1, VO_MAP_HELPERS) */
+    int closed;               /* an item was refused: no helper starts any more */
+    struct vo_run *older;     /* the pool's open list */
     pthread_t threads[VO_MAP_HELPERS];  /* on the stack: a map allocates nothing */
 } vo_run;
 
@@ -87,23 +94,52 @@ int vo_exec_writer(const vo_exec *ex)
 
 static void *helper_main(void *arg);
 
-static void give_token(vo_pool *pool)
+/* r may take one more helper now (under the pool's lock). */
+static int wants_helper(const vo_run *r)
 {
-    pthread_mutex_lock(&pool->lock);
-    pool->tokens++;
-    pthread_cond_signal(&pool->freed);
-    pthread_mutex_unlock(&pool->lock);
+    return !r->closed && r->next < r->nitems && r->nhelpers < r->maxhelpers;
 }
 
-/* Start a helper for r (a token is taken); on failure the token goes back. */
+/* Start a helper for r (a token is taken; under the pool's lock); on failure the token
+ * goes back to the waiters, not to another map (a thread that cannot start now would fail
+ * again). */
 static void start_helper(vo_run *r)
 {
     if (pthread_create(&r->threads[r->nhelpers], NULL, helper_main, r) == 0) {
-        r->nhelpers++; /* only the map's own participants change it, under the lock */
+        r->nhelpers++; /* changed under the lock only, and never after r is closed */
         return;
     }
-    r->pool->tokens++; /* under the pool's lock (take) */
+    r->pool->tokens++;
     pthread_cond_signal(&r->pool->freed);
+}
+
+/* A token back to the pool: to the newest open map that has items left, or to the waiters. */
+static void give_token(vo_pool *pool)
+{
+    pthread_mutex_lock(&pool->lock);
+    vo_run *r = pool->open;
+    while (r && !wants_helper(r))
+        r = r->older;
+    if (r) {
+        start_helper(r);
+    } else {
+        pool->tokens++;
+        pthread_cond_signal(&pool->freed);
+    }
+    pthread_mutex_unlock(&pool->lock);
+}
+
+/* Take r off the pool's open list (under the lock): it starts no helper from now on. */
+static void close_run(vo_run *r)
+{
+    if (r->closed)
+        return;
+    r->closed = 1;
+    for (vo_run **p = &r->pool->open; *p; p = &(*p)->older)
+        if (*p == r) {
+            *p = r->older;
+            break;
+        }
 }
 
 /* Take the next item (SIZE_MAX: none left, or past the lowest failure: those items cannot
@@ -118,8 +154,9 @@ static size_t take(vo_run *r)
         if (i > r->fail)
             i = SIZE_MAX;
     }
-    if (i != SIZE_MAX && r->next < r->nitems && r->pool->tokens > 0 &&
-        r->nhelpers < r->maxhelpers) {
+    if (i == SIZE_MAX) {
+        close_run(r);
+    } else if (r->pool->tokens > 0 && wants_helper(r)) {
         r->pool->tokens--;
         start_helper(r);
     }
@@ -174,7 +211,11 @@ static void *helper_main(void *arg)
  * more than jobs threads ever work at once. */
 static void run_items(vo_run *r)
 {
-    participate(r, 0);
+    pthread_mutex_lock(&r->pool->lock);
+    r->older = r->pool->open;
+    r->pool->open = r;
+    pthread_mutex_unlock(&r->pool->lock);
+    participate(r, 0); /* returns once take closed r: nhelpers is final */
     if (r->nhelpers == 0)
         return;
     give_token(r->pool);
@@ -212,6 +253,7 @@ static void run_on_pool(vo_run *r, int jobs)
         pthread_cond_init(&own.freed, NULL);
         own.jobs = jobs;
         own.tokens = jobs - 1;
+        own.open = NULL;
         tls_pool = &own;
     }
     r->pool = tls_pool;

@@ -1,9 +1,10 @@
-/* design/multistart.c: the multistart's local runs spread over threads and MPI ranks, with
- * the result of the serial loop bit for bit.
+/* design/multistart.c: a stage's local runs (the multistart's starts, the catalogue's part
+ * combinations) spread over threads and MPI ranks, with the result of the serial loop bit
+ * for bit.
  *
- * Each start runs in a worker handle of its own (its own objective and NLopt state) as if
+ * Each run goes in a worker handle of its own (its own objective and NLopt state) as if
  * it were the first run: the same caps, the whole budget left. The rows are then combined
- * in start order into the master handle: a run's improvements of its own best are replayed
+ * in run order into the master handle: a run's improvements of its own best are replayed
  * against the global best (the order "better" is strict and transitive, so exactly those
  * that improved the global best in the serial loop do so here), its evaluations added to
  * the count. A run whose serial twin would have seen a smaller budget (the runs before it
@@ -23,8 +24,7 @@ enum { R_RAN, R_ST, R_EVALS, R_RC, R_HAVE, R_FEAS, R_F, R_VIOL, R_NHIST, R_OVER,
 
 typedef struct ms_ctx {
     vibopt_optimizer *h;
-    const double *x0;
-    vo_opt_start_fn at;
+    const vo_opt_runs *runs;
     size_t hcap;              /* improvements a row holds */
     size_t width;
     size_t done_evals;        /* of the runs finished so far (progress while they run) */
@@ -88,10 +88,8 @@ static vibopt_status start_item(void *ctx, size_t k, int w, double *row, char *m
     vibopt_optimizer *o = h->workers[w];
     worker_reset(o, h);
     double *xs = o->df; /* the worker's scratch, read before its first evaluation */
-    if (k == 0)
-        memcpy(xs, c->x0, h->nv * sizeof(double));
-    else
-        c->at(h, k, c->x0, xs);
+    if (!c->runs->setup(c->runs->ctx, h, o, w, k, xs))
+        return VIBOPT_OK; /* not a run of the stage (combine skips it too) */
     vibopt_status st = vo_opt_local_run(o, xs);
     fill_row(c, o, st, row);
     return VIBOPT_OK;
@@ -181,24 +179,25 @@ static void progress(vibopt_optimizer *h)
 /* The serial loop over the rows. */
 static vibopt_status combine(vibopt_optimizer *h, const ms_ctx *c, const double *rows)
 {
+    const vo_opt_runs *runs = c->runs;
     double *xs = h->df;
-    for (size_t k = 0; k <= h->opt.starts; k++) {
+    for (size_t k = 0; k < runs->n; k++) {
         const double *row = rows + k * c->width;
-        if (k > 0 && vo_opt_evals(h) >= h->budget)
+        if (runs->budget_ends && k > 0 && vo_opt_evals(h) >= h->budget)
             break;
+        if (!runs->setup(runs->ctx, h, h, -1, k, xs))
+            continue;
         if (row[R_RAN] == 0) /* stopped or out of time before it began */
             break;
         if (exact(h, row)) {
             replay(h, row);
         } else {
-            if (k == 0)
-                memcpy(xs, c->x0, h->nv * sizeof(double));
-            else
-                c->at(h, k, c->x0, xs);
             vibopt_status st = vo_opt_local_run(h, xs);
             if (st != VIBOPT_OK)
                 return st;
         }
+        if (runs->after)
+            runs->after(runs->ctx, h, k);
         progress(h);
         if (row[R_STOP] != 0)
             break;
@@ -206,20 +205,49 @@ static vibopt_status combine(vibopt_optimizer *h, const ms_ctx *c, const double 
     return VIBOPT_OK;
 }
 
-vibopt_status vo_opt_parallel_starts(vibopt_optimizer *h, const double *x0, vo_opt_start_fn at)
+static vibopt_status map_and_combine(vibopt_optimizer *h, const vo_opt_runs *runs)
 {
-    ms_ctx c = {h, x0, at, 0, 0, 0, HUGE_VAL};
-    size_t n = h->opt.starts + 1;
+    ms_ctx c = {h, runs, 0, 0, runs->progress_base, HUGE_VAL};
     /* a derivative-free run improves at most once per evaluation: run_maxeval points */
     c.hcap = h->run_maxeval < VIBOPT_HISTORY_MAX ? h->run_maxeval : VIBOPT_HISTORY_MAX;
     c.width = R_HEAD + h->nv + PT * c.hcap;
-    double *rows = malloc(n * c.width * sizeof *rows);
+    double *rows = malloc(runs->n * c.width * sizeof *rows);
     if (!rows)
-        return VO_ERR(h, VIBOPT_ENOMEM, "out of memory for the parallel multistart");
-    vibopt_status st = vo_map_notify(&h->ex, n, c.width, start_item, start_done, &c, rows,
-                                     h->errmsg);
+        return VO_ERR(h, VIBOPT_ENOMEM, "out of memory for the parallel runs");
+    vibopt_status st = vo_map_notify(&h->ex, runs->n, c.width, start_item, start_done, &c,
+                                     rows, h->errmsg);
     if (st == VIBOPT_OK)
         st = combine(h, &c, rows);
     free(rows);
     return st;
+}
+
+vibopt_status vo_opt_parallel_runs(vibopt_optimizer *h, const vo_opt_runs *runs)
+{
+    int nw = vo_exec_workers(&h->ex);
+    vibopt_optimizer **w = calloc((size_t)nw, sizeof *w);
+    vibopt_status st = w ? VIBOPT_OK : VIBOPT_ENOMEM;
+    for (int k = 0; st == VIBOPT_OK && k < nw; k++) {
+        vibopt_optimize_cfg quiet = {0}; /* progress comes from h as the runs combine */
+        if (!(w[k] = vibopt_optimize_create(h->p, &quiet)))
+            st = VIBOPT_ENOMEM;
+    }
+    if (st == VIBOPT_OK) {
+        h->workers = w;
+        h->nworkers = nw;
+        st = map_and_combine(h, runs);
+        h->nworkers = 0; /* no stop request reaches a freed worker */
+        h->workers = NULL;
+    } else {
+        VO_ERR(h, st, "out of memory for the workers of the parallel runs");
+    }
+    for (int k = 0; w && k < nw; k++)
+        vibopt_optimize_free(w[k]);
+    free(w);
+    return st;
+}
+
+int vo_opt_spread(const vibopt_optimizer *h)
+{
+    return vo_exec_workers(&h->ex) > 1 || (h->ex.dist && h->ex.dist->size > 1);
 }

@@ -377,31 +377,18 @@ static void plan_catalogue_budget(vibopt_optimizer *h)
     h->run_maxeval = combos && left / combos > 1 ? left / combos : 1;
 }
 
-/* The multistart on threads and ranks: a worker handle per thread (its own objective
- * workspace), then design/multistart.c. */
-static vibopt_status parallel_multistart(vibopt_optimizer *h, const double *x0)
+/* The multistart's run k: the design as written, then the start sequence. */
+static int start_setup(void *ctx, const vibopt_optimizer *h, vibopt_optimizer *target, int w,
+                       size_t k, double *x)
 {
-    int nw = vo_exec_workers(&h->ex);
-    vibopt_optimizer **w = calloc((size_t)nw, sizeof *w);
-    vibopt_status st = w ? VIBOPT_OK : VIBOPT_ENOMEM;
-    for (int k = 0; st == VIBOPT_OK && k < nw; k++) {
-        vibopt_optimize_cfg quiet = {0}; /* progress comes from h as the runs combine */
-        if (!(w[k] = vibopt_optimize_create(h->p, &quiet)))
-            st = VIBOPT_ENOMEM;
-    }
-    if (st == VIBOPT_OK) {
-        h->workers = w;
-        h->nworkers = nw;
-        st = vo_opt_parallel_starts(h, x0, start_point);
-        h->nworkers = 0; /* no stop request reaches a freed worker */
-        h->workers = NULL;
-    } else {
-        VO_ERR(h, st, "out of memory for the workers of the multistart");
-    }
-    for (int k = 0; w && k < nw; k++)
-        vibopt_optimize_free(w[k]);
-    free(w);
-    return st;
+    const double *x0 = ctx;
+    (void)target;
+    (void)w;
+    if (k == 0)
+        memcpy(x, x0, h->nv * sizeof(double));
+    else
+        start_point(h, k, x0, x);
+    return 1;
 }
 
 static vibopt_status multistart(vibopt_optimizer *h, const double *x0)
@@ -413,9 +400,10 @@ static vibopt_status multistart(vibopt_optimizer *h, const double *x0)
     if (st != VIBOPT_OK)
         return st;
     /* threads or ranks: the same result as the loop below (design/multistart.c) */
-    if (h->nfree && o->starts &&
-        (vo_exec_workers(&h->ex) > 1 || (h->ex.dist && h->ex.dist->size > 1)))
-        return parallel_multistart(h, x0);
+    if (h->nfree && o->starts && vo_opt_spread(h)) {
+        vo_opt_runs runs = {o->starts + 1, start_setup, NULL, 1, 0, (void *)x0};
+        return vo_opt_parallel_runs(h, &runs);
+    }
     st = vo_opt_local_run(h, x0);
     double *xs = h->df; /* scratch: a run reads its start before its first evaluation */
     for (size_t k = 1; st == VIBOPT_OK && k <= o->starts && !h->stop && h->nfree; k++) {

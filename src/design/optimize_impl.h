@@ -66,24 +66,35 @@ struct vibopt_optimizer {
     double *xcont;              /* continuous optimum (full) */
     char errmsg[VO_ERRMSG_MAX]; /* the last failure's message (vibopt_optimize_errmsg) */
     vo_exec ex;                 /* threads and ranks for the multistart (cfg.jobs, dist) */
-    vibopt_optimizer **workers; /* per worker of the parallel multistart, nworkers of them
+    vibopt_optimizer **workers; /* per worker of the parallel runs, nworkers of them
                                  * (also for stop requests) */
     int nworkers;
     double *start_u;            /* opt.starts x nfree points in [0, 1) of the start sequence
                                  * (core/qmc.h), made by the multistart */
 };
 
-/* A start point: start k (1-based) of the well-spread sequence over the free variables
- * into x (full vector), fixed variables at x0. */
-typedef void (*vo_opt_start_fn)(const vibopt_optimizer *h, size_t k, const double *x0,
-                                double *x);
+/* A stage's local runs side by side (design/multistart.c): run k (k < n) goes in a worker
+ * handle of its own (one per vo_exec_workers(&h->ex), made there) or on another rank, and
+ * the rows are combined in run order into h exactly as the serial loop "for each k:
+ * setup(h, h, k); local run; after(h, k)" would leave it (the best design, its history, the
+ * evaluation count and budget). setup makes target (h itself, w = -1, or a worker just reset
+ * from h, w its index) ready for run k and writes its start (full vector) into x; 0 when k
+ * is no run (a repeated part combination: skipped on both sides). It reads h, never writes
+ * it unless target is h. after (may be NULL) sees h once run k is combined. */
+typedef struct vo_opt_runs {
+    size_t n;
+    int (*setup)(void *ctx, const vibopt_optimizer *h, vibopt_optimizer *target, int w,
+                 size_t k, double *x);
+    void (*after)(void *ctx, vibopt_optimizer *h, size_t k);
+    int budget_ends;            /* the loop ends once h's budget is spent (the multistart) */
+    size_t progress_base;       /* evaluations the progress reports start from */
+    void *ctx;
+} vo_opt_runs;
 
-/* Multistart over threads and ranks (design/multistart.c): the design as written (start 0)
- * and starts 1..opt.starts, each a local run in a worker handle of its own (h->workers,
- * one per vo_exec_workers(&h->ex), made by the caller), combined in start order into h
- * exactly as the serial loop would (the best design, its history and the evaluation
- * budget). For h->nfree > 0. */
-vibopt_status vo_opt_parallel_starts(vibopt_optimizer *h, const double *x0, vo_opt_start_fn at);
+vibopt_status vo_opt_parallel_runs(vibopt_optimizer *h, const vo_opt_runs *runs);
+
+/* 1 when h's runs can go side by side (more than one thread, or ranks). */
+int vo_opt_spread(const vibopt_optimizer *h);
 
 /* NLopt stopping tolerances of a local run when design.optimizer gives xtol_rel or ftol_rel
  * as 0 (the reader's own defaults are 1e-6 and 1e-9; see README, 'Optimiser'). */
