@@ -31,12 +31,22 @@ fi
 flags() { # the options of a case
     case "$1" in monte-carlo-*) echo "--analyze --no-plots" ;; *) echo "" ;; esac
 }
-echo "parallel speed-up (wall clock; $(nproc) online CPUs; load $(cut -d' ' -f1 /proc/loadavg))"
+# each case REPS times (VIBOPT_BENCH_JOBS_REPS, default 2), --jobs 1 and 2 alternating so
+# that a slow minute of this virtual machine falls on both; the best time of each
+REPS=${VIBOPT_BENCH_JOBS_REPS:-2}
+best() { # the smaller of two times ("" counts as none)
+    if [ -z "$1" ]; then echo "$2"; else echo "$1 $2" | awk '{print ($1 < $2) ? $1 : $2}'; fi
+}
+echo "parallel speed-up (wall clock, best of $REPS alternating runs; $(nproc) online CPUs; load $(cut -d' ' -f1 /proc/loadavg))"
 echo "  case                                --jobs 1  --jobs 2   speed-up"
 for c in $cases; do
     f=${c%%:*}; name=${c#*:}
-    a=$(secs "$VIBOPT" --quiet $(flags "$name") --jobs 1 "$f" --out "$T/o1")
-    b=$(secs "$VIBOPT" --quiet $(flags "$name") --jobs 2 "$f" --out "$T/o2")
+    a=""; b=""; r=0
+    while [ "$r" -lt "$REPS" ]; do
+        a=$(best "$a" "$(secs "$VIBOPT" --quiet $(flags "$name") --jobs 1 "$f" --out "$T/o1")")
+        b=$(best "$b" "$(secs "$VIBOPT" --quiet $(flags "$name") --jobs 2 "$f" --out "$T/o2")")
+        r=$((r + 1))
+    done
     line "$name" "$a" "$b" "x2 threads:"
 done
 if [ -x ./vibopt-mpi ] && command -v mpirun >/dev/null 2>&1; then
