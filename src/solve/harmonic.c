@@ -664,138 +664,20 @@ static void recip(double c, double d, double *x, double *y)
     }
 }
 
-/* The pivot of column c (2n doubles) from row k on: zgetf2's first largest |re| + |im|. */
-static size_t pivot_row(const double *c, size_t k, size_t n, double *best)
-{
-    size_t p = k;
-    *best = 0;
-    for (size_t i = k; i < n; i++) {
-        double a = fabs(c[2 * i]) + fabs(c[2 * i + 1]);
-        if (a > *best) {
-            *best = a;
-            p = i;
-        }
-    }
-    return p;
-}
-
-static void swap_rows(double *A, size_t ncol, size_t n, size_t k, size_t p)
-{
-    for (size_t j = 0; j < ncol; j++) {
-        double *cj = A + 2 * j * n, tr = cj[2 * k], ti = cj[2 * k + 1];
-        cj[2 * k] = cj[2 * p];
-        cj[2 * k + 1] = cj[2 * p + 1];
-        cj[2 * p] = tr;
-        cj[2 * p + 1] = ti;
-    }
-}
-
-/* c -= (ar + i ai)(br + i bi) on the pair c[0], c[1] */
-static inline void sub_product(double *c, double ar, double ai, double br, double bi)
-{
-    c[0] -= ar * br - ai * bi;
-    c[1] -= ar * bi + ai * br;
-}
-
-/* cj[i] -= ck[i] (br + i bi) for rows k < i < n */
-static inline void update_column(const double *ck, double *cj, size_t k, size_t n, double br,
-                                 double bi)
-{
-    for (size_t i = k + 1; i < n; i++)
-        sub_product(cj + 2 * i, ck[2 * i], ck[2 * i + 1], br, bi);
-}
-
-/* update_column with pivot_row's search of the updated column from row k + 1 on the way */
-static inline size_t update_column_pivot(const double *ck, double *cj, size_t k, size_t n,
-                                         double br, double bi, double *best)
-{
-    size_t p = k + 1;
-    *best = 0;
-    for (size_t i = k + 1; i < n; i++) {
-        sub_product(cj + 2 * i, ck[2 * i], ck[2 * i + 1], br, bi);
-        double a = fabs(cj[2 * i]) + fabs(cj[2 * i + 1]);
-        if (a > *best) {
-            *best = a;
-            p = i;
-        }
-    }
-    return p;
-}
-
-/* Factor A (n x n column-major, overwritten) as P A = L U by Gaussian elimination with
- * partial pivoting, LAPACK's zgetf2 in LAPACK's storage (piv[k]: row swapped with k), and
- * dinv[k] = 1 / U_kk (recip: the solves multiply instead of dividing). With b != NULL
- * (n complex) the elimination carries b along, leaving L^-1 P b in it for small_back_solve:
- * the same operations on every element, in the same order, as small_solve's swaps and
- * forward substitution afterwards (each row takes its swaps and updates with it).
- * On the way, *uinv gets an upper bound on ||U^-1||_1: |T^-1| <= M(T)^-1 elementwise for
- * the comparison matrix M(T) of a triangular T (|t_kk| on the diagonal, -|t_ij| off it;
- * Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., Thm 8.12), so
- * ||U^-1||_1 <= max_k y_k with M(U)^T y = e, a forward substitution on U's columns as they
- * become final; |re| + |im| >= |z| keeps it a bound without square roots. y: n scratch.
- * Returns 1 on an exact zero pivot (singular), else 0. Hand-written for speed at small n. */
-static int small_lu_factor(double complex *Ac, size_t n, lapack_int *piv,
-                           double complex *dinvc, double *y, double *uinv, double complex *bc)
-{
-    double *A = (double *)Ac, *dinv = (double *)dinvc, *b = (double *)bc, u = 0, best;
-    size_t p = pivot_row(A, 0, n, &best);
-    *uinv = 0;
-    for (size_t k = 0; k < n; k++) {
-        double *ck = A + 2 * k * n;   /* column k */
-        piv[k] = (lapack_int)p;
-        if (best == 0)
-            return 1;
-        if (p != k) {
-            swap_rows(A, n, n, k, p);
-            if (b)
-                swap_rows(b, 1, n, k, p);
-        }
-        double ir, ii, sy = 1;
-        recip(ck[2 * k], ck[2 * k + 1], &ir, &ii);
-        dinv[2 * k] = ir;
-        dinv[2 * k + 1] = ii;
-        for (size_t i = 0; i < k; i++)
-            sy += (fabs(ck[2 * i]) + fabs(ck[2 * i + 1])) * y[i];
-        y[k] = sy * (fabs(ir) + fabs(ii));
-        u = maxd(u, y[k]);
-        for (size_t i = k + 1; i < n; i++) {
-            double ar = ck[2 * i], ai = ck[2 * i + 1];
-            ck[2 * i] = ar * ir - ai * ii;
-            ck[2 * i + 1] = ar * ii + ai * ir;
-        }
-        if (b)   /* b's multiplier is never skipped when zero: small_solve's is not */
-            update_column(ck, b, k, n, b[2 * k], b[2 * k + 1]);
-        for (size_t j = k + 1; j < n; j++) {
-            double *cj = A + 2 * j * n, br = cj[2 * k], bi = cj[2 * k + 1];
-            if (fabs(br) + fabs(bi) == 0) {   /* both parts zero (a NaN goes on) */
-                if (j == k + 1)
-                    p = pivot_row(cj, j, n, &best);
-            } else if (j == k + 1)
-                p = update_column_pivot(ck, cj, k, n, br, bi, &best);
-            else
-                update_column(ck, cj, k, n, br, bi);
-        }
-    }
-    *uinv = u;
-    return 0;
-}
-
-/* b = U^-1 b with the factors of small_lu_factor. */
-static void small_back_solve(const double *A, size_t n, const double *dinv, double *b)
-{
-    for (size_t k = n; k-- > 0;) {
-        double sr = b[2 * k], si = b[2 * k + 1];
-        for (size_t j = k + 1; j < n; j++) {
-            double ar = A[2 * (j * n + k)], ai = A[2 * (j * n + k) + 1];
-            double xr = b[2 * j], xi = b[2 * j + 1];
-            sr -= ar * xr - ai * xi;
-            si -= ar * xi + ai * xr;
-        }
-        double dr = dinv[2 * k], di = dinv[2 * k + 1];
-        b[2 * k] = sr * dr - si * di;
-        b[2 * k + 1] = sr * di + si * dr;
-    }
-}
+/* The small LU twice (solve/harmonic_lu.h): plain names for any small n, and *_6 with its
+ * loops unrolled for one body (n = 6; called only with that constant). */
+#define VO_LU(name) name
+#define VO_LU_STATIC static inline
+#define VO_LU_UNROLL
+#include "solve/harmonic_lu.h"
+#define VO_LU(name) name##_6
+#define VO_LU_STATIC static VO_HOT_INLINE
+#if defined(__GNUC__)
+#define VO_LU_UNROLL _Pragma("GCC unroll 6")
+#else
+#define VO_LU_UNROLL
+#endif
+#include "solve/harmonic_lu.h"
 
 /* b = A^-1 b with the factors of small_lu_factor: the row swaps first (L is stored in the
  * final row order, as zgetrs expects), then L and U. */
@@ -922,7 +804,9 @@ static void factor_point(vibopt_harmonic *w, const vibopt_problem *p, const vibo
     }
     double complex *dinv = w->cwork + n;
     double uinv;
-    if (small_lu_factor(w->Z, n, w->ipiv, dinv, w->rwork, &uinv, w->X) != 0)
+    int singular = n == 6 ? small_lu_factor_6(w->Z, 6, w->ipiv, dinv, w->rwork, &uinv, w->X)
+                          : small_lu_factor(w->Z, n, w->ipiv, dinv, w->rwork, &uinv, w->X);
+    if (singular)
         return;
     w->rcond = 1 / (norm1_bound(w, p, om) * uinv * w->linv);
     if (w->rcond >= VO_HARMONIC_RCOND_MIN)
@@ -1005,6 +889,10 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
     factor_point(w, p, s, om);   /* a small system's forward substitution included */
     if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
         return resonance_error(w, p, s, f);
+    if (n == 6) {   /* one body: the unrolled copy at its constant size */
+        small_back_solve_6((const double *)w->Z, 6, (const double *)(w->cwork + n), X);
+        return VIBOPT_OK;
+    }
     if (n <= SMALL_N) {
         small_back_solve((const double *)w->Z, n, (const double *)(w->cwork + n), X);
         return VIBOPT_OK;
