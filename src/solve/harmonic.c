@@ -23,6 +23,13 @@
 #else
 #define VO_HOT_INLINE inline
 #endif
+/* Before a loop of a few fixed iterations on the per-point path: GCC at -O2 keeps such loops
+ * rolled, and their counting costs as much as their arithmetic. */
+#if defined(__GNUC__)
+#define VO_UNROLL_SMALL _Pragma("GCC unroll 6")
+#else
+#define VO_UNROLL_SMALL
+#endif
 
 
 struct vibopt_harmonic {
@@ -512,6 +519,30 @@ static void add_axis_point(double complex *Zc, size_t n, const vo_mount *mt, con
     }
 }
 
+/* add_axis_point for one body (n = 6; every mount goes to ground, so v is row a of Gb
+ * alone): the same operations on the same elements, its loop unrolled. */
+static VO_HOT_INLINE void add_axis_one_body(double *Z, const double *v, double complex z)
+{
+    double v0 = v[0], v1 = v[1], v2 = v[2], v3 = v[3], v4 = v[4], v5 = v[5];
+    VO_UNROLL_SMALL
+    for (size_t c = 0; c < 6; c++) {
+        double *col = Z + 12 * c;
+        double zi = cimag(z) * v[c], zr = creal(z) * v[c] + 0.0 * zi;
+        col[0] += zr * v0;
+        col[1] += zi * v0;
+        col[2] += zr * v1;
+        col[3] += zi * v1;
+        col[4] += zr * v2;
+        col[5] += zi * v2;
+        col[6] += zr * v3;
+        col[7] += zi * v3;
+        col[8] += zr * v4;
+        col[9] += zi * v4;
+        col[10] += zr * v5;
+        col[11] += zi * v5;
+    }
+}
+
 /* Z (the base, built from Kd, Khd) gets every frequency-dependent axis' k (g(f) - 1) v v^T,
  * at the rates point_rates set. */
 static void dynamic_axes(const vibopt_harmonic *w, const vibopt_problem *p, double complex *Z)
@@ -519,7 +550,11 @@ static void dynamic_axes(const vibopt_harmonic *w, const vibopt_problem *p, doub
     for (size_t q = 0; q < w->nfdep; q++) {
         size_t m = w->fdep[q] / 3, a = w->fdep[q] % 3;
         const vo_mount *mt = &p->mounts[m];
-        if (mt->dynamic)
+        if (!mt->dynamic)
+            continue;
+        if (w->n == 6)
+            add_axis_one_body((double *)Z, w->G + 36 * m + 6 * a, w->rate[w->fdep[q]] - mt->k[a]);
+        else
             add_axis_point(Z, w->n, mt, w->G + 36 * m, w->G + 36 * m + 18, a,
                            w->rate[w->fdep[q]] - mt->k[a]);
     }
@@ -539,6 +574,19 @@ static double z_norm1(const double complex *Zc, size_t n)
     return nrm;
 }
 
+/* Z = K - w^2 M + i (Kh + w C) entry by entry over nn entries (re + I im by hand). */
+static VO_HOT_INLINE void assemble_base(double *Z, const double *K, const double *M,
+                                        const double *Kh, const double *C, size_t nn,
+                                        double om, double om2)
+{
+    VO_UNROLL_SMALL
+    for (size_t i = 0; i < nn; i++) {
+        double re = K[i] - om2 * M[i], im = Kh[i] + om * C[i];
+        Z[2 * i] = re + 0.0 * im;   /* re + I im */
+        Z[2 * i + 1] = im;
+    }
+}
+
 /* The dynamic stiffness K + i Kh - w^2 M + i w C at om into Z (with dynamic rates: from
  * Kd, Khd, plus the frequency-dependent axes at the current rates). */
 static void assemble_point(const vibopt_harmonic *w, const vibopt_problem *p,
@@ -547,12 +595,10 @@ static void assemble_point(const vibopt_harmonic *w, const vibopt_problem *p,
     size_t n = w->n;
     double om2 = om * om, *Z = (double *)Zc;
     const double *K = w->dynamic ? w->Kd : s->K, *Kh = w->dynamic ? w->Khd : s->Kh;
-    const double *M = s->M, *C = s->C;
-    for (size_t i = 0; i < n * n; i++) {
-        double re = K[i] - om2 * M[i], im = Kh[i] + om * C[i];
-        Z[2 * i] = re + 0.0 * im;   /* re + I im */
-        Z[2 * i + 1] = im;
-    }
+    if (n == 6)   /* one body: the loop at its constant length, unrolled */
+        assemble_base(Z, K, s->M, Kh, s->C, 36, om, om2);
+    else
+        assemble_base(Z, K, s->M, Kh, s->C, n * n, om, om2);
     if (w->dynamic)
         dynamic_axes(w, p, Zc);
 }
@@ -910,6 +956,7 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
 static inline void deflect(const double *G, const double *x, double d[6])
 {
     double d0r = d[0], d0i = d[1], d1r = d[2], d1i = d[3], d2r = d[4], d2i = d[5];
+    VO_UNROLL_SMALL
     for (size_t j = 0; j < 6; j++) {
         double xr = x[2 * j], xi = x[2 * j + 1];
         d0r += G[j] * xr;
@@ -933,11 +980,13 @@ static VO_HOT_INLINE void mount_response(const vibopt_harmonic *w, const vibopt_
     const vo_mount *mt = &p->mounts[m];
     const double *X = (const double *)w->X;
     double om = 2 * VO_PI * f;
+    VO_UNROLL_SMALL
     for (size_t a = 0; a < 6; a++)
         d[a] = 0;
     deflect(w->G + 36 * m, X + 12 * mt->body, d);
     if (mt->to != VO_GROUND)
         deflect(w->G + 36 * m + 18, X + 12 * mt->to, d);
+    VO_UNROLL_SMALL
     for (size_t a = 0; a < 3; a++) {
         double complex z = w->rate[3 * m + a] + I * om * mt->c[a];
         double zr = creal(z), zi = cimag(z), vr = d[2 * a], vi = d[2 * a + 1];
@@ -966,7 +1015,9 @@ static double ground_force(const vibopt_harmonic *w, const vibopt_problem *p, do
         mount_response(w, p, m, f, d, fl);
         if (ground) {
             const double *T = w->T + 9 * m;
+            VO_UNROLL_SMALL
             for (size_t a = 0; a < 3; a++)
+                VO_UNROLL_SMALL
                 for (size_t c = 0; c < 2; c++)
                     tot[2 * a + c] += T[3 * a] * fl[c] + T[3 * a + 1] * fl[2 + c] +
                                       T[3 * a + 2] * fl[4 + c];
@@ -998,6 +1049,7 @@ static double ground_force_squares(const vibopt_harmonic *w, const vibopt_proble
             continue;
         double d[6], fl[6];
         mount_response(w, p, m, f, d, fl);
+        VO_UNROLL_SMALL
         for (size_t a = 0; a < 3; a++) {
             double f2 = abs2(fl + 2 * a);
             sum += f2;
