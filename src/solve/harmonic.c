@@ -32,6 +32,26 @@
 #endif
 
 
+/* Two doubles in one SSE register (GCC's and Clang's vector extension): each lane the same
+ * IEEE operation as the scalar code's, so the same numbers bit for bit, in half the
+ * instructions where the per-point loops treat (re, im) or neighbouring entries alike. */
+#if defined(__GNUC__)
+#define VO_PAIRS 1
+typedef double vo_pair __attribute__((vector_size(16)));
+static inline vo_pair pair_load(const double *x)
+{
+    vo_pair v;
+    memcpy(&v, x, sizeof v);
+    return v;
+}
+static inline void pair_store(double *x, vo_pair v)
+{
+    memcpy(x, &v, sizeof v);
+}
+#else
+#define VO_PAIRS 0
+#endif
+
 struct vibopt_harmonic {
     size_t n, nb, nmt, nh;
     double *G;              /* nmt x 36: Gb, Gt */
@@ -520,11 +540,25 @@ static void add_axis_point(double complex *Zc, size_t n, const vo_mount *mt, con
 }
 
 /* add_axis_point for one body (n = 6; every mount goes to ground, so v is row a of Gb
- * alone): the same operations on the same elements, its loop unrolled. */
+ * alone): the same operations on the same elements, its loop unrolled, each complex entry
+ * one pair (zr v_r, zi v_r). */
 static VO_HOT_INLINE void add_axis_one_body(double *Z, const double *v, double complex z)
 {
-    double v0 = v[0], v1 = v[1], v2 = v[2], v3 = v[3], v4 = v[4], v5 = v[5];
+#if VO_PAIRS
+    vo_pair vv[6];
     VO_UNROLL_SMALL
+    for (size_t r = 0; r < 6; r++)
+        vv[r] = (vo_pair){v[r], v[r]};
+    VO_UNROLL_SMALL
+    for (size_t c = 0; c < 6; c++) {
+        double zi = cimag(z) * v[c], zr = creal(z) * v[c] + 0.0 * zi;
+        vo_pair zz = {zr, zi};
+        VO_UNROLL_SMALL
+        for (size_t r = 0; r < 6; r++)
+            pair_store(Z + 12 * c + 2 * r, pair_load(Z + 12 * c + 2 * r) + zz * vv[r]);
+    }
+#else
+    double v0 = v[0], v1 = v[1], v2 = v[2], v3 = v[3], v4 = v[4], v5 = v[5];
     for (size_t c = 0; c < 6; c++) {
         double *col = Z + 12 * c;
         double zi = cimag(z) * v[c], zr = creal(z) * v[c] + 0.0 * zi;
@@ -541,6 +575,7 @@ static VO_HOT_INLINE void add_axis_one_body(double *Z, const double *v, double c
         col[10] += zr * v5;
         col[11] += zi * v5;
     }
+#endif
 }
 
 /* Z (the base, built from Kd, Khd) gets every frequency-dependent axis' k (g(f) - 1) v v^T,
@@ -574,17 +609,30 @@ static double z_norm1(const double complex *Zc, size_t n)
     return nrm;
 }
 
-/* Z = K - w^2 M + i (Kh + w C) entry by entry over nn entries (re + I im by hand). */
+/* Z = K - w^2 M + i (Kh + w C) entry by entry over nn entries (re + I im by hand; nn is
+ * even: 36 per body squared). With pairs, two entries' real parts at once and two
+ * imaginary parts at once, then interleaved. */
 static VO_HOT_INLINE void assemble_base(double *Z, const double *K, const double *M,
                                         const double *Kh, const double *C, size_t nn,
                                         double om, double om2)
 {
+#if VO_PAIRS
+    const vo_pair o = {om, om}, o2 = {om2, om2}, zero = {0.0, 0.0};
     VO_UNROLL_SMALL
+    for (size_t i = 0; i < nn; i += 2) {
+        vo_pair re = pair_load(K + i) - o2 * pair_load(M + i);
+        vo_pair im = pair_load(Kh + i) + o * pair_load(C + i);
+        re = re + zero * im;   /* re + I im */
+        pair_store(Z + 2 * i, (vo_pair){re[0], im[0]});
+        pair_store(Z + 2 * i + 2, (vo_pair){re[1], im[1]});
+    }
+#else
     for (size_t i = 0; i < nn; i++) {
         double re = K[i] - om2 * M[i], im = Kh[i] + om * C[i];
         Z[2 * i] = re + 0.0 * im;   /* re + I im */
         Z[2 * i + 1] = im;
     }
+#endif
 }
 
 /* The dynamic stiffness K + i Kh - w^2 M + i w C at om into Z (with dynamic rates: from
