@@ -1022,6 +1022,26 @@ static inline void deflect(const double *G, const double *x, double d[6])
     d[5] = d2i;
 }
 
+/* tot[a] += sum over b of T[3 a + b] fl[b] for the three complex (re, im) axes of a ground
+ * mount: its local force in the global frame, added to the total */
+static inline void rotate_add(const double *T, const double fl[6], double tot[6])
+{
+#if VO_PAIRS
+    vo_pair f0 = pair_load(fl), f1 = pair_load(fl + 2), f2 = pair_load(fl + 4);
+    VO_UNROLL_SMALL
+    for (size_t a = 0; a < 3; a++) {
+        vo_pair t0 = {T[3 * a], T[3 * a]}, t1 = {T[3 * a + 1], T[3 * a + 1]},
+                t2 = {T[3 * a + 2], T[3 * a + 2]};
+        pair_store(tot + 2 * a, pair_load(tot + 2 * a) + (t0 * f0 + t1 * f1 + t2 * f2));
+    }
+#else
+    for (size_t a = 0; a < 3; a++)
+        for (size_t c = 0; c < 2; c++)
+            tot[2 * a + c] += T[3 * a] * fl[c] + T[3 * a + 1] * fl[2 + c] +
+                              T[3 * a + 2] * fl[4 + c];
+#endif
+}
+
 static VO_HOT_INLINE void mount_response(const vibopt_harmonic *w, const vibopt_problem *p,
                                          size_t m, double f, double d[6], double fl[6])
 {
@@ -1061,15 +1081,8 @@ static double ground_force(const vibopt_harmonic *w, const vibopt_problem *p, do
             continue;
         double d[6], fl[6];
         mount_response(w, p, m, f, d, fl);
-        if (ground) {
-            const double *T = w->T + 9 * m;
-            VO_UNROLL_SMALL
-            for (size_t a = 0; a < 3; a++)
-                VO_UNROLL_SMALL
-                for (size_t c = 0; c < 2; c++)
-                    tot[2 * a + c] += T[3 * a] * fl[c] + T[3 * a + 1] * fl[2 + c] +
-                                      T[3 * a + 2] * fl[4 + c];
-        }
+        if (ground)
+            rotate_add(w->T + 9 * m, fl, tot);
         if (!r)
             continue;
         double *def = r->deflection + (i * w->nmt + m) * 3, *frc = r->force + (i * w->nmt + m) * 3;
