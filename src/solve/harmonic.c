@@ -725,7 +725,7 @@ static double norm1_bound(const vibopt_harmonic *w, const vibopt_problem *p, dou
  * 2^52, then Smith's method, its subnormal-ratio variant included), in line: the call is
  * a fifth of an LU's cost at 6 x 6. |c| + |d| outside [2^-900, 2^900] goes to the call,
  * whose further scalings this leaves out. */
-static void recip(double c, double d, double *x, double *y)
+static VO_HOT_INLINE void recip(double c, double d, double *x, double *y)
 {
     const double S = 0x1p52;
     double s = fabs(c) + fabs(d);

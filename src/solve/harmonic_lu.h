@@ -118,7 +118,7 @@ VO_LU_STATIC int VO_LU(small_lu_factor)(double complex *Ac, size_t n, lapack_int
         VO_LU_UNROLL
         for (size_t j = k + 1; j < n; j++) {
             double *cj = A + 2 * j * n, br = cj[2 * k], bi = cj[2 * k + 1];
-            if (fabs(br) + fabs(bi) == 0) {   /* both parts zero (a NaN goes on) */
+            if (br == 0 && bi == 0) {   /* both parts zero (a NaN goes on) */
                 if (j == k + 1)
                     p = VO_LU(pivot_row)(cj, j, n, &best);
             } else if (j == k + 1)
