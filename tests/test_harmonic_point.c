@@ -1,6 +1,7 @@
 /* test_harmonic_point.c: the in-line per-point path of small harmonic sweeps (assembly, LU,
- * solve, mount outputs done by hand on the real and imaginary parts) held to the C99
- * complex code it replaced, reproduced here as it was. */
+ * solve, mount outputs done by hand on the real and imaginary parts; for one body unrolled,
+ * partly on pairs of doubles, dynamic rates included) held to the C99 complex code it
+ * replaced, reproduced here as it was. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -99,20 +100,74 @@ static double mag(double complex z)
     return sqrt(creal(z) * creal(z) + cimag(z) * cimag(z));
 }
 
+/* A mount axis' complex rate at f as the library writes it (solve/harmonic.c axis_rate). */
+static double complex rate_of(const vo_mount *mt, size_t a, double f)
+{
+    if (mt->dyn[a].kind == VO_DYN_NONE)
+        return mt->k[a] * (1 + I * mt->eta);
+    double re, im;
+    vo_dyn_g(&mt->dyn[a], f, &re, &im);
+    return mt->k[a] * (re + I * im);
+}
+
+/* Z += (rate at f - k) v v^T for every dynamic axis of p's mounts (one body: v is row a of
+ * Gb), as the code before the one-body path did it: the frequency-independent axes into
+ * the real base Kd, Khd first (once per sweep), then the frequency-dependent ones into the
+ * complex Z, each entry (z v_c) v_r. */
+static void dynamic_base(const vibopt_problem *p, const double *G, size_t n, double *Kd,
+                         double *Khd)
+{
+    for (size_t m = 0; m < p->nmounts; m++) {
+        const vo_mount *mt = &p->mounts[m];
+        for (size_t a = 0; mt->dynamic && a < 3; a++) {
+            if (mt->dyn[a].kind == VO_DYN_NONE || vo_dyn_depends_on_f(&mt->dyn[a]))
+                continue;
+            const double *v = G + 36 * m + 6 * a;
+            double complex z = rate_of(mt, a, 0) - mt->k[a];
+            for (size_t c = 0; c < 6; c++)
+                for (size_t r = 0; r < 6; r++) {
+                    Kd[c * n + r] += creal(z) * v[c] * v[r];
+                    Khd[c * n + r] += cimag(z) * v[c] * v[r];
+                }
+        }
+    }
+}
+
+static void dynamic_axes(const vibopt_problem *p, const double *G, size_t n, double f,
+                         double complex *Z)
+{
+    for (size_t m = 0; m < p->nmounts; m++) {
+        const vo_mount *mt = &p->mounts[m];
+        for (size_t a = 0; mt->dynamic && a < 3; a++) {
+            if (!vo_dyn_depends_on_f(&mt->dyn[a]))
+                continue;
+            const double *v = G + 36 * m + 6 * a;
+            double complex z = rate_of(mt, a, f) - mt->k[a];
+            for (size_t c = 0; c < 6; c++) {
+                double zi = cimag(z) * v[c];
+                double complex zc = CMPLX(creal(z) * v[c] + 0.0 * zi, zi);
+                for (size_t r = 0; r < 6; r++)
+                    Z[c * n + r] += zc * v[r];
+            }
+        }
+    }
+}
+
 /* One grid point of the direct path as it was: X, then every mount's deflection and force
  * and the total ground force, checked against the stored row i of r. */
 static void check_point(const vibopt_problem *p, const vibopt_system *s,
                         const vibopt_harmonic_result *r, size_t i, const double *P, double *G,
-                        double *T)
+                        double *T, const double *Kd, const double *Khd)
 {
     size_t n = s->n;
     double f = r->freq_hz[i], om = 2 * VO_PI * f, om2 = om * om;
     double complex Z[144], X[12], dinv[12];
     int piv[12];
     for (size_t k = 0; k < n * n; k++) {
-        double re = s->K[k] - om2 * s->M[k], im = s->Kh[k] + om * s->C[k];
+        double re = Kd[k] - om2 * s->M[k], im = Khd[k] + om * s->C[k];
         Z[k] = re + I * im;
     }
+    dynamic_axes(p, G, n, f, Z);
     double scale, torque, applied;
     vo_harmonic_excitation(&p->harmonics[0], f, 0, &scale, &torque, &applied);
     for (size_t k = 0; k < n; k++)
@@ -137,7 +192,7 @@ static void check_point(const vibopt_problem *p, const vibopt_system *s,
                 for (size_t j = 0; j < 6; j++)
                     v += Gt[6 * a + j] * X[6 * mt->to + j];
             d[a] = v;
-            fl[a] = (mt->k[a] * (1 + I * mt->eta) + I * om * mt->c[a]) * v;
+            fl[a] = (rate_of(mt, a, f) + I * om * mt->c[a]) * v;
             same(r->deflection[(i * p->nmounts + m) * 3 + a], mag(d[a]), "deflection", i);
             same(r->force[(i * p->nmounts + m) * 3 + a], mag(fl[a]), "force", i);
             fm += creal(fl[a] * conj(fl[a]));
@@ -187,15 +242,38 @@ static void perturb(vibopt_problem *p, int trial)
     }
 }
 
-static void compare_designs(vibopt_problem *p0, int trials)
+/* Dynamic rates on every mount (the reader sets eta 0 on such a mount): trial 0 as the
+ * bench (a hydromount on the front mounts' w axes, ratio 1.3 and loss factor 0.1 on every
+ * other axis), later trials a random form per axis (none, constant or hydromount). */
+static void dynamic_rates(vibopt_problem *p, int trial)
+{
+    for (size_t m = 0; m < p->nmounts; m++) {
+        vo_mount *mt = &p->mounts[m];
+        mt->dynamic = 1;
+        mt->eta = 0;
+        for (int a = 0; a < 3; a++) {
+            double u = trial ? uniform() : (a == 2 && mt->pos[0] > 0 ? 0.9 : 0.5);
+            mt->dyn[a].kind = u < 0.15 ? VO_DYN_NONE : VO_DYN_CONST;
+            mt->dyn[a].ratio = trial ? 1 + 0.6 * uniform() : 1.3;
+            mt->dyn[a].eta = trial ? 0.2 * uniform() : 0.1;
+            if (u > 0.65)
+                vo_dyn_hydro_set(&mt->dyn[a], trial ? 6 + 20 * uniform() : 11,
+                                 (trial ? 15 + 50 * uniform() : 40) * VO_PI / 180);
+        }
+    }
+}
+
+static void compare_designs(vibopt_problem *p0, int trials, int dynamic)
 {
     size_t n = 6 * p0->nbodies;
-    double P[12], Pc[12], *G = malloc(36 * p0->nmounts * sizeof *G);
+    double P[12], Pc[12], Kd[144], Khd[144], *G = malloc(36 * p0->nmounts * sizeof *G);
     double *T = malloc(9 * p0->nmounts * sizeof *T);
     assert_true(n <= 12 && G && T);
     for (int trial = 0; trial < trials; trial++) {
         vibopt_problem *p = vibopt_problem_copy(p0);
         perturb(p, trial);
+        if (dynamic)
+            dynamic_rates(p, trial);
         vibopt_system *s = vibopt_system_create(p);
         vibopt_harmonic *w = vibopt_harmonic_create(p);
         assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
@@ -207,8 +285,12 @@ static void compare_designs(vibopt_problem *p0, int trials)
             for (size_t m = 0; m < p->nmounts; m++)
                 vo_mount_map(p, &p->mounts[m], G + 36 * m, G + 36 * m + 18, T + 9 * m);
             vo_harmonic_patterns(p, &p->harmonics[0], P, Pc);
+            memcpy(Kd, s->K, n * n * sizeof *Kd);
+            memcpy(Khd, s->Kh, n * n * sizeof *Khd);
+            if (vo_problem_has_dynamic(p))
+                dynamic_base(p, G, n, Kd, Khd);
             for (size_t i = 0; i < r->npoints; i++)
-                check_point(p, s, r, i, P, G, T);
+                check_point(p, s, r, i, P, G, T, Kd, Khd);
         }
         vibopt_harmonic_free(w);
         vibopt_system_free(s);
@@ -222,7 +304,18 @@ static void harmonic_points_should_equal_the_complex_code_on_one_body(void **sta
 {
     (void)state;
     vibopt_problem *p = fx_engine(1);
-    compare_designs(p, 30);
+    compare_designs(p, 30, 0);
+    vibopt_problem_free(p);
+}
+
+/* The same with dynamic rates (the one-body path's unrolled assembly of the
+ * frequency-dependent axes): the bench's hydromounts and rubber, then loss angles, peaks,
+ * ratios and the axes that carry which form drawn at random. */
+static void harmonic_points_should_equal_the_complex_code_with_dynamic_rates(void **state)
+{
+    (void)state;
+    vibopt_problem *p = fx_engine(1);
+    compare_designs(p, 30, 1);
     vibopt_problem_free(p);
 }
 
@@ -245,7 +338,7 @@ static void harmonic_points_should_equal_the_complex_code_on_two_bodies(void **s
     h->force[0] = 37.5;
     h->force[2] = -12.25;
     h->moment[1] = 3.5;
-    compare_designs(p, 30);
+    compare_designs(p, 30, 0);
     vibopt_problem_free(p);
 }
 
@@ -284,6 +377,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(harmonic_points_should_equal_the_complex_code_on_one_body),
+        cmocka_unit_test(harmonic_points_should_equal_the_complex_code_with_dynamic_rates),
         cmocka_unit_test(harmonic_points_should_equal_the_complex_code_on_two_bodies),
         cmocka_unit_test(harmonic_should_refuse_undamped_dynamic_rates),
     };
