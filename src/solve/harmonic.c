@@ -35,7 +35,7 @@
 /* Two doubles in one SSE register (GCC's and Clang's vector extension): each lane the same
  * IEEE operation as the scalar code's, so the same numbers bit for bit, in half the
  * instructions where the per-point loops treat (re, im) or neighbouring entries alike. */
-#if defined(__GNUC__)
+#if defined(__GNUC__) && !defined(VO_NO_PAIRS)   /* -DVO_NO_PAIRS: the scalar code */
 #define VO_PAIRS 1
 typedef double vo_pair __attribute__((vector_size(16)));
 static inline vo_pair pair_load(const double *x)
