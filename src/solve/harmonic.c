@@ -23,7 +23,34 @@
 #else
 #define VO_HOT_INLINE inline
 #endif
+/* Before a loop of a few fixed iterations on the per-point path: GCC at -O2 keeps such loops
+ * rolled, and their counting costs as much as their arithmetic. */
+#if defined(__GNUC__)
+#define VO_UNROLL_SMALL _Pragma("GCC unroll 6")
+#else
+#define VO_UNROLL_SMALL
+#endif
 
+
+/* Two doubles in one SSE register (GCC's and Clang's vector extension): each lane the same
+ * IEEE operation as the scalar code's, so the same numbers bit for bit, in half the
+ * instructions where the per-point loops treat (re, im) or neighbouring entries alike. */
+#if defined(__GNUC__) && !defined(VO_NO_PAIRS)   /* -DVO_NO_PAIRS: the scalar code */
+#define VO_PAIRS 1
+typedef double vo_pair __attribute__((vector_size(16)));
+static inline vo_pair pair_load(const double *x)
+{
+    vo_pair v;
+    memcpy(&v, x, sizeof v);
+    return v;
+}
+static inline void pair_store(double *x, vo_pair v)
+{
+    memcpy(x, &v, sizeof v);
+}
+#else
+#define VO_PAIRS 0
+#endif
 
 struct vibopt_harmonic {
     size_t n, nb, nmt, nh;
@@ -512,6 +539,45 @@ static void add_axis_point(double complex *Zc, size_t n, const vo_mount *mt, con
     }
 }
 
+/* add_axis_point for one body (n = 6; every mount goes to ground, so v is row a of Gb
+ * alone): the same operations on the same elements, its loop unrolled, each complex entry
+ * one pair (zr v_r, zi v_r). */
+static VO_HOT_INLINE void add_axis_one_body(double *Z, const double *v, double complex z)
+{
+#if VO_PAIRS
+    vo_pair vv[6];
+    VO_UNROLL_SMALL
+    for (size_t r = 0; r < 6; r++)
+        vv[r] = (vo_pair){v[r], v[r]};
+    VO_UNROLL_SMALL
+    for (size_t c = 0; c < 6; c++) {
+        double zi = cimag(z) * v[c], zr = creal(z) * v[c] + 0.0 * zi;
+        vo_pair zz = {zr, zi};
+        VO_UNROLL_SMALL
+        for (size_t r = 0; r < 6; r++)
+            pair_store(Z + 12 * c + 2 * r, pair_load(Z + 12 * c + 2 * r) + zz * vv[r]);
+    }
+#else
+    double v0 = v[0], v1 = v[1], v2 = v[2], v3 = v[3], v4 = v[4], v5 = v[5];
+    for (size_t c = 0; c < 6; c++) {
+        double *col = Z + 12 * c;
+        double zi = cimag(z) * v[c], zr = creal(z) * v[c] + 0.0 * zi;
+        col[0] += zr * v0;
+        col[1] += zi * v0;
+        col[2] += zr * v1;
+        col[3] += zi * v1;
+        col[4] += zr * v2;
+        col[5] += zi * v2;
+        col[6] += zr * v3;
+        col[7] += zi * v3;
+        col[8] += zr * v4;
+        col[9] += zi * v4;
+        col[10] += zr * v5;
+        col[11] += zi * v5;
+    }
+#endif
+}
+
 /* Z (the base, built from Kd, Khd) gets every frequency-dependent axis' k (g(f) - 1) v v^T,
  * at the rates point_rates set. */
 static void dynamic_axes(const vibopt_harmonic *w, const vibopt_problem *p, double complex *Z)
@@ -519,7 +585,11 @@ static void dynamic_axes(const vibopt_harmonic *w, const vibopt_problem *p, doub
     for (size_t q = 0; q < w->nfdep; q++) {
         size_t m = w->fdep[q] / 3, a = w->fdep[q] % 3;
         const vo_mount *mt = &p->mounts[m];
-        if (mt->dynamic)
+        if (!mt->dynamic)
+            continue;
+        if (w->n == 6)
+            add_axis_one_body((double *)Z, w->G + 36 * m + 6 * a, w->rate[w->fdep[q]] - mt->k[a]);
+        else
             add_axis_point(Z, w->n, mt, w->G + 36 * m, w->G + 36 * m + 18, a,
                            w->rate[w->fdep[q]] - mt->k[a]);
     }
@@ -539,6 +609,32 @@ static double z_norm1(const double complex *Zc, size_t n)
     return nrm;
 }
 
+/* Z = K - w^2 M + i (Kh + w C) entry by entry over nn entries (re + I im by hand; nn is
+ * even: 36 per body squared). With pairs, two entries' real parts at once and two
+ * imaginary parts at once, then interleaved. */
+static VO_HOT_INLINE void assemble_base(double *Z, const double *K, const double *M,
+                                        const double *Kh, const double *C, size_t nn,
+                                        double om, double om2)
+{
+#if VO_PAIRS
+    const vo_pair o = {om, om}, o2 = {om2, om2}, zero = {0.0, 0.0};
+    VO_UNROLL_SMALL
+    for (size_t i = 0; i < nn; i += 2) {
+        vo_pair re = pair_load(K + i) - o2 * pair_load(M + i);
+        vo_pair im = pair_load(Kh + i) + o * pair_load(C + i);
+        re = re + zero * im;   /* re + I im */
+        pair_store(Z + 2 * i, (vo_pair){re[0], im[0]});
+        pair_store(Z + 2 * i + 2, (vo_pair){re[1], im[1]});
+    }
+#else
+    for (size_t i = 0; i < nn; i++) {
+        double re = K[i] - om2 * M[i], im = Kh[i] + om * C[i];
+        Z[2 * i] = re + 0.0 * im;   /* re + I im */
+        Z[2 * i + 1] = im;
+    }
+#endif
+}
+
 /* The dynamic stiffness K + i Kh - w^2 M + i w C at om into Z (with dynamic rates: from
  * Kd, Khd, plus the frequency-dependent axes at the current rates). */
 static void assemble_point(const vibopt_harmonic *w, const vibopt_problem *p,
@@ -547,12 +643,10 @@ static void assemble_point(const vibopt_harmonic *w, const vibopt_problem *p,
     size_t n = w->n;
     double om2 = om * om, *Z = (double *)Zc;
     const double *K = w->dynamic ? w->Kd : s->K, *Kh = w->dynamic ? w->Khd : s->Kh;
-    const double *M = s->M, *C = s->C;
-    for (size_t i = 0; i < n * n; i++) {
-        double re = K[i] - om2 * M[i], im = Kh[i] + om * C[i];
-        Z[2 * i] = re + 0.0 * im;   /* re + I im */
-        Z[2 * i + 1] = im;
-    }
+    if (n == 6)   /* one body: the loop at its constant length, unrolled */
+        assemble_base(Z, K, s->M, Kh, s->C, 36, om, om2);
+    else
+        assemble_base(Z, K, s->M, Kh, s->C, n * n, om, om2);
     if (w->dynamic)
         dynamic_axes(w, p, Zc);
 }
@@ -631,7 +725,7 @@ static double norm1_bound(const vibopt_harmonic *w, const vibopt_problem *p, dou
  * 2^52, then Smith's method, its subnormal-ratio variant included), in line: the call is
  * a fifth of an LU's cost at 6 x 6. |c| + |d| outside [2^-900, 2^900] goes to the call,
  * whose further scalings this leaves out. */
-static void recip(double c, double d, double *x, double *y)
+static VO_HOT_INLINE void recip(double c, double d, double *x, double *y)
 {
     const double S = 0x1p52;
     double s = fabs(c) + fabs(d);
@@ -664,138 +758,20 @@ static void recip(double c, double d, double *x, double *y)
     }
 }
 
-/* The pivot of column c (2n doubles) from row k on: zgetf2's first largest |re| + |im|. */
-static size_t pivot_row(const double *c, size_t k, size_t n, double *best)
-{
-    size_t p = k;
-    *best = 0;
-    for (size_t i = k; i < n; i++) {
-        double a = fabs(c[2 * i]) + fabs(c[2 * i + 1]);
-        if (a > *best) {
-            *best = a;
-            p = i;
-        }
-    }
-    return p;
-}
-
-static void swap_rows(double *A, size_t ncol, size_t n, size_t k, size_t p)
-{
-    for (size_t j = 0; j < ncol; j++) {
-        double *cj = A + 2 * j * n, tr = cj[2 * k], ti = cj[2 * k + 1];
-        cj[2 * k] = cj[2 * p];
-        cj[2 * k + 1] = cj[2 * p + 1];
-        cj[2 * p] = tr;
-        cj[2 * p + 1] = ti;
-    }
-}
-
-/* c -= (ar + i ai)(br + i bi) on the pair c[0], c[1] */
-static inline void sub_product(double *c, double ar, double ai, double br, double bi)
-{
-    c[0] -= ar * br - ai * bi;
-    c[1] -= ar * bi + ai * br;
-}
-
-/* cj[i] -= ck[i] (br + i bi) for rows k < i < n */
-static inline void update_column(const double *ck, double *cj, size_t k, size_t n, double br,
-                                 double bi)
-{
-    for (size_t i = k + 1; i < n; i++)
-        sub_product(cj + 2 * i, ck[2 * i], ck[2 * i + 1], br, bi);
-}
-
-/* update_column with pivot_row's search of the updated column from row k + 1 on the way */
-static inline size_t update_column_pivot(const double *ck, double *cj, size_t k, size_t n,
-                                         double br, double bi, double *best)
-{
-    size_t p = k + 1;
-    *best = 0;
-    for (size_t i = k + 1; i < n; i++) {
-        sub_product(cj + 2 * i, ck[2 * i], ck[2 * i + 1], br, bi);
-        double a = fabs(cj[2 * i]) + fabs(cj[2 * i + 1]);
-        if (a > *best) {
-            *best = a;
-            p = i;
-        }
-    }
-    return p;
-}
-
-/* Factor A (n x n column-major, overwritten) as P A = L U by Gaussian elimination with
- * partial pivoting, LAPACK's zgetf2 in LAPACK's storage (piv[k]: row swapped with k), and
- * dinv[k] = 1 / U_kk (recip: the solves multiply instead of dividing). With b != NULL
- * (n complex) the elimination carries b along, leaving L^-1 P b in it for small_back_solve:
- * the same operations on every element, in the same order, as small_solve's swaps and
- * forward substitution afterwards (each row takes its swaps and updates with it).
- * On the way, *uinv gets an upper bound on ||U^-1||_1: |T^-1| <= M(T)^-1 elementwise for
- * the comparison matrix M(T) of a triangular T (|t_kk| on the diagonal, -|t_ij| off it;
- * Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., Thm 8.12), so
- * ||U^-1||_1 <= max_k y_k with M(U)^T y = e, a forward substitution on U's columns as they
- * become final; |re| + |im| >= |z| keeps it a bound without square roots. y: n scratch.
- * Returns 1 on an exact zero pivot (singular), else 0. Hand-written for speed at small n. */
-static int small_lu_factor(double complex *Ac, size_t n, lapack_int *piv,
-                           double complex *dinvc, double *y, double *uinv, double complex *bc)
-{
-    double *A = (double *)Ac, *dinv = (double *)dinvc, *b = (double *)bc, u = 0, best;
-    size_t p = pivot_row(A, 0, n, &best);
-    *uinv = 0;
-    for (size_t k = 0; k < n; k++) {
-        double *ck = A + 2 * k * n;   /* column k */
-        piv[k] = (lapack_int)p;
-        if (best == 0)
-            return 1;
-        if (p != k) {
-            swap_rows(A, n, n, k, p);
-            if (b)
-                swap_rows(b, 1, n, k, p);
-        }
-        double ir, ii, sy = 1;
-        recip(ck[2 * k], ck[2 * k + 1], &ir, &ii);
-        dinv[2 * k] = ir;
-        dinv[2 * k + 1] = ii;
-        for (size_t i = 0; i < k; i++)
-            sy += (fabs(ck[2 * i]) + fabs(ck[2 * i + 1])) * y[i];
-        y[k] = sy * (fabs(ir) + fabs(ii));
-        u = maxd(u, y[k]);
-        for (size_t i = k + 1; i < n; i++) {
-            double ar = ck[2 * i], ai = ck[2 * i + 1];
-            ck[2 * i] = ar * ir - ai * ii;
-            ck[2 * i + 1] = ar * ii + ai * ir;
-        }
-        if (b)   /* b's multiplier is never skipped when zero: small_solve's is not */
-            update_column(ck, b, k, n, b[2 * k], b[2 * k + 1]);
-        for (size_t j = k + 1; j < n; j++) {
-            double *cj = A + 2 * j * n, br = cj[2 * k], bi = cj[2 * k + 1];
-            if (fabs(br) + fabs(bi) == 0) {   /* both parts zero (a NaN goes on) */
-                if (j == k + 1)
-                    p = pivot_row(cj, j, n, &best);
-            } else if (j == k + 1)
-                p = update_column_pivot(ck, cj, k, n, br, bi, &best);
-            else
-                update_column(ck, cj, k, n, br, bi);
-        }
-    }
-    *uinv = u;
-    return 0;
-}
-
-/* b = U^-1 b with the factors of small_lu_factor. */
-static void small_back_solve(const double *A, size_t n, const double *dinv, double *b)
-{
-    for (size_t k = n; k-- > 0;) {
-        double sr = b[2 * k], si = b[2 * k + 1];
-        for (size_t j = k + 1; j < n; j++) {
-            double ar = A[2 * (j * n + k)], ai = A[2 * (j * n + k) + 1];
-            double xr = b[2 * j], xi = b[2 * j + 1];
-            sr -= ar * xr - ai * xi;
-            si -= ar * xi + ai * xr;
-        }
-        double dr = dinv[2 * k], di = dinv[2 * k + 1];
-        b[2 * k] = sr * dr - si * di;
-        b[2 * k + 1] = sr * di + si * dr;
-    }
-}
+/* The small LU twice (solve/harmonic_lu.h): plain names for any small n, and *_6 with its
+ * loops unrolled for one body (n = 6; called only with that constant). */
+#define VO_LU(name) name
+#define VO_LU_STATIC static inline
+#define VO_LU_UNROLL
+#include "solve/harmonic_lu.h"
+#define VO_LU(name) name##_6
+#define VO_LU_STATIC static VO_HOT_INLINE
+#if defined(__GNUC__)
+#define VO_LU_UNROLL _Pragma("GCC unroll 6")
+#else
+#define VO_LU_UNROLL
+#endif
+#include "solve/harmonic_lu.h"
 
 /* b = A^-1 b with the factors of small_lu_factor: the row swaps first (L is stored in the
  * final row order, as zgetrs expects), then L and U. */
@@ -922,7 +898,9 @@ static void factor_point(vibopt_harmonic *w, const vibopt_problem *p, const vibo
     }
     double complex *dinv = w->cwork + n;
     double uinv;
-    if (small_lu_factor(w->Z, n, w->ipiv, dinv, w->rwork, &uinv, w->X) != 0)
+    int singular = n == 6 ? small_lu_factor_6(w->Z, 6, w->ipiv, dinv, w->rwork, &uinv, w->X)
+                          : small_lu_factor(w->Z, n, w->ipiv, dinv, w->rwork, &uinv, w->X);
+    if (singular)
         return;
     w->rcond = 1 / (norm1_bound(w, p, om) * uinv * w->linv);
     if (w->rcond >= VO_HARMONIC_RCOND_MIN)
@@ -1005,6 +983,10 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
     factor_point(w, p, s, om);   /* a small system's forward substitution included */
     if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
         return resonance_error(w, p, s, f);
+    if (n == 6) {   /* one body: the unrolled copy at its constant size */
+        small_back_solve_6((const double *)w->Z, 6, (const double *)(w->cwork + n), X);
+        return VIBOPT_OK;
+    }
     if (n <= SMALL_N) {
         small_back_solve((const double *)w->Z, n, (const double *)(w->cwork + n), X);
         return VIBOPT_OK;
@@ -1022,6 +1004,7 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
 static inline void deflect(const double *G, const double *x, double d[6])
 {
     double d0r = d[0], d0i = d[1], d1r = d[2], d1i = d[3], d2r = d[4], d2i = d[5];
+    VO_UNROLL_SMALL
     for (size_t j = 0; j < 6; j++) {
         double xr = x[2 * j], xi = x[2 * j + 1];
         d0r += G[j] * xr;
@@ -1039,17 +1022,39 @@ static inline void deflect(const double *G, const double *x, double d[6])
     d[5] = d2i;
 }
 
+/* tot[a] += sum over b of T[3 a + b] fl[b] for the three complex (re, im) axes of a ground
+ * mount: its local force in the global frame, added to the total */
+static inline void rotate_add(const double *T, const double fl[6], double tot[6])
+{
+#if VO_PAIRS
+    vo_pair f0 = pair_load(fl), f1 = pair_load(fl + 2), f2 = pair_load(fl + 4);
+    VO_UNROLL_SMALL
+    for (size_t a = 0; a < 3; a++) {
+        vo_pair t0 = {T[3 * a], T[3 * a]}, t1 = {T[3 * a + 1], T[3 * a + 1]},
+                t2 = {T[3 * a + 2], T[3 * a + 2]};
+        pair_store(tot + 2 * a, pair_load(tot + 2 * a) + (t0 * f0 + t1 * f1 + t2 * f2));
+    }
+#else
+    for (size_t a = 0; a < 3; a++)
+        for (size_t c = 0; c < 2; c++)
+            tot[2 * a + c] += T[3 * a] * fl[c] + T[3 * a + 1] * fl[2 + c] +
+                              T[3 * a + 2] * fl[4 + c];
+#endif
+}
+
 static VO_HOT_INLINE void mount_response(const vibopt_harmonic *w, const vibopt_problem *p,
                                          size_t m, double f, double d[6], double fl[6])
 {
     const vo_mount *mt = &p->mounts[m];
     const double *X = (const double *)w->X;
     double om = 2 * VO_PI * f;
+    VO_UNROLL_SMALL
     for (size_t a = 0; a < 6; a++)
         d[a] = 0;
     deflect(w->G + 36 * m, X + 12 * mt->body, d);
     if (mt->to != VO_GROUND)
         deflect(w->G + 36 * m + 18, X + 12 * mt->to, d);
+    VO_UNROLL_SMALL
     for (size_t a = 0; a < 3; a++) {
         double complex z = w->rate[3 * m + a] + I * om * mt->c[a];
         double zr = creal(z), zi = cimag(z), vr = d[2 * a], vi = d[2 * a + 1];
@@ -1076,13 +1081,8 @@ static double ground_force(const vibopt_harmonic *w, const vibopt_problem *p, do
             continue;
         double d[6], fl[6];
         mount_response(w, p, m, f, d, fl);
-        if (ground) {
-            const double *T = w->T + 9 * m;
-            for (size_t a = 0; a < 3; a++)
-                for (size_t c = 0; c < 2; c++)
-                    tot[2 * a + c] += T[3 * a] * fl[c] + T[3 * a + 1] * fl[2 + c] +
-                                      T[3 * a + 2] * fl[4 + c];
-        }
+        if (ground)
+            rotate_add(w->T + 9 * m, fl, tot);
         if (!r)
             continue;
         double *def = r->deflection + (i * w->nmt + m) * 3, *frc = r->force + (i * w->nmt + m) * 3;
@@ -1110,6 +1110,7 @@ static double ground_force_squares(const vibopt_harmonic *w, const vibopt_proble
             continue;
         double d[6], fl[6];
         mount_response(w, p, m, f, d, fl);
+        VO_UNROLL_SMALL
         for (size_t a = 0; a < 3; a++) {
             double f2 = abs2(fl + 2 * a);
             sum += f2;
