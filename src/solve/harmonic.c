@@ -1193,6 +1193,8 @@ vibopt_status vo_harmonic_run_nat(vibopt_harmonic *w, const vibopt_problem *p,
     r->valid = 0;
     r->npoints = vo_harmonic_grid(h, w->nat, w->n, r->freq_hz, r->speed, &r->nnatural,
                                   r->natural_hz);
+    if (w->hm)
+        vo_hmodal_expect(w->hm, r->freq_hz, r->npoints);
     r->is_order = h->is_order;
     r->order = h->is_order ? h->order : 0;
     reset_peaks(r);
@@ -1235,6 +1237,8 @@ vibopt_status vo_harmonic_peak_transmissibility_nat(vibopt_harmonic *w, const vi
         return st;
     const vo_harmonic *h = &p->harmonics[idx];
     size_t nnat = 0, np = vo_harmonic_grid(h, w->nat, w->n, w->grid, w->gridn, &nnat, NULL);
+    if (w->hm)
+        vo_hmodal_expect(w->hm, w->grid, np);
     double best = -1, fbest = NAN;
     for (size_t i = 0; i < np; i++) {
         double f = w->grid[i], applied;
@@ -1263,6 +1267,8 @@ vibopt_status vo_harmonic_ground_forces_nat(vibopt_harmonic *w, const vibopt_pro
         return st;
     const vo_harmonic *h = &p->harmonics[idx];
     size_t nnat = 0, np = vo_harmonic_grid(h, w->nat, w->n, w->grid, w->gridn, &nnat, NULL);
+    if (w->hm)
+        vo_hmodal_expect(w->hm, w->grid, np);
     double sum = 0;
     if (peak)
         memset(peak, 0, 3 * w->nmt * sizeof *peak);
@@ -1287,6 +1293,8 @@ vibopt_status vo_harmonic_both_nat(vibopt_harmonic *w, const vibopt_problem *p,
         return st;
     const vo_harmonic *h = &p->harmonics[idx];
     size_t nnat = 0, np = vo_harmonic_grid(h, w->nat, w->n, w->grid, w->gridn, &nnat, NULL);
+    if (w->hm)
+        vo_hmodal_expect(w->hm, w->grid, np);
     double best = -1, fbest = NAN, sum = 0;
     memset(peak, 0, 3 * w->nmt * sizeof *peak);
     for (size_t i = 0; i < np; i++) {

@@ -28,11 +28,15 @@
 #include <lapacke.h>
 #include <cblas.h>
 #include "solve/harmonic_modal.h"
+#include "core/error.h"
 
 #define DEFECT_MIN 1e-6
 #define CLUSTER_RTOL 1e-6
 #define CHECK_RTOL 1e-8
 #define RESONANCE_RTOL 1e-8
+/* Grid points superposed by one matrix product: U (n x 2nm, megabytes for hundreds of
+ * DOFs) is then read and packed once per block instead of once per point. */
+#define BLOCK 64
 
 struct vo_hmodal {
     size_t n, N, nm;
@@ -42,6 +46,7 @@ struct vo_hmodal {
     double om_check[3];      /* the sweep's first, middle and last angular frequency */
     double *Ks, *Ms, *Cs;    /* the system of the eigen-part, compared bitwise */
     double *L, *Kt, *Ct, *A, *wr, *wi, *VR, *work;
+    double *tau, *bal;       /* N: dgehrd's reflectors, dgebal's scaling */
     size_t lwork;
     double *P, *CP;          /* n x 2nm: [Re p_j | Im p_j] and Ct times them */
     double complex *lam, *a; /* nm */
@@ -49,8 +54,39 @@ struct vo_hmodal {
     double *U;               /* n x 2nm: [Re u_j | Im u_j] */
     double *g, *W, *Y;       /* n: L^-1 F0; 2nm x 2; n x 2 */
     double complex *Z, *Xd;  /* check: n x n dynamic stiffness, n solution */
+    const double *grid;      /* the sweep's frequencies (Hz, borrowed), or NULL */
+    size_t ngrid, next;      /* their count; the index the next point should have */
+    size_t b0, bn;           /* the block in Yb: grid points b0 .. b0 + bn - 1 */
+    double *Wb, *Yb;         /* 2N x 2 BLOCK, n x 2 BLOCK: W and Y of a block of points */
+    unsigned char ok[BLOCK]; /* 0 for a block point at an undamped resonance */
     lapack_int *ipiv;
 };
+
+/* LAPACK's Hessenberg QR (the one dhseqr calls above 75 rows), called directly for its
+ * ILOZ/IHIZ: it then applies its rotations to rows ILOZ..IHIZ of Z only. */
+extern void dlaqr0_(const int *wantt, const int *wantz, const int *n, const int *ilo,
+                    const int *ihi, double *h, const int *ldh, double *wr, double *wi,
+                    const int *iloz, const int *ihiz, double *z, const int *ldz, double *work,
+                    const int *lwork, int *info);
+
+/* The workspace (in doubles) of the Schur steps below, from LAPACK's own queries; 0 when a
+ * query fails or the order does not fit an int. */
+static size_t schur_workspace(vo_hmodal *h)
+{
+    if (h->N > 46000) /* N^2 must fit an int for LAPACK */
+        return 0;
+    int N = (int)h->N, n = (int)h->n, one = 1, t = 1, lw = -1, info = 0;
+    double q[3] = {0, 0, 0};
+    if (LAPACKE_dgehrd_work(LAPACK_COL_MAJOR, N, 1, N, h->A, N, h->tau, q, -1) != 0 ||
+        LAPACKE_dormhr_work(LAPACK_COL_MAJOR, 'R', 'N', n, N, 1, N, h->A, N, h->tau, h->CP, n,
+                            q + 1, -1) != 0)
+        return 0;
+    dlaqr0_(&t, &t, &N, &one, &N, h->A, &N, h->wr, h->wi, &one, &n, h->CP, &n, q + 2, &lw,
+            &info);
+    if (info != 0)
+        return 0;
+    return (size_t)fmax(fmax(q[0], q[1]), fmax(q[2], 3.0 * N)) + 1;
+}
 
 vo_hmodal *vo_hmodal_create(size_t n)
 {
@@ -72,6 +108,8 @@ vo_hmodal *vo_hmodal_create(size_t n)
     h->VR = malloc(N * N * sizeof(double));
     h->wr = malloc(N * sizeof(double));
     h->wi = malloc(N * sizeof(double));
+    h->tau = malloc(N * sizeof(double));
+    h->bal = malloc(N * sizeof(double));
     h->P = malloc(n * 2 * N * sizeof(double));
     h->CP = malloc(n * 2 * N * sizeof(double));
     h->U = malloc(n * 2 * N * sizeof(double));
@@ -84,15 +122,12 @@ vo_hmodal *vo_hmodal_create(size_t n)
     h->Z = malloc(nn * sizeof *h->Z);
     h->Xd = malloc(n * sizeof *h->Xd);
     h->ipiv = malloc(n * sizeof *h->ipiv);
-    double q = 0, dummy = 0;
+    h->Wb = malloc(2 * N * 2 * BLOCK * sizeof(double));
+    h->Yb = malloc(n * 2 * BLOCK * sizeof(double));
     if (!h->Ks || !h->Ms || !h->Cs || !h->L || !h->Kt || !h->Ct || !h->A || !h->VR || !h->wr ||
-        !h->wi || !h->P || !h->CP || !h->U || !h->lam || !h->a || !h->pair || !h->g || !h->W ||
-        !h->Y || !h->Z || !h->Xd || !h->ipiv ||
-        LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', (lapack_int)N, h->A, (lapack_int)N,
-                           h->wr, h->wi, &dummy, 1, h->VR, (lapack_int)N, &q, -1) != 0)
-        goto fail;
-    h->lwork = (size_t)q + 1;
-    if (!(h->work = malloc(h->lwork * sizeof(double))))
+        !h->wi || !h->tau || !h->bal || !h->P || !h->CP || !h->U || !h->lam || !h->a ||
+        !h->pair || !h->g || !h->W || !h->Y || !h->Z || !h->Xd || !h->ipiv || !h->Wb || !h->Yb ||
+        !(h->lwork = schur_workspace(h)) || !(h->work = malloc(h->lwork * sizeof(double))))
         goto fail;
     return h;
 fail:
@@ -114,6 +149,8 @@ void vo_hmodal_free(vo_hmodal *h)
     free(h->VR);
     free(h->wr);
     free(h->wi);
+    free(h->tau);
+    free(h->bal);
     free(h->work);
     free(h->P);
     free(h->CP);
@@ -127,6 +164,8 @@ void vo_hmodal_free(vo_hmodal *h)
     free(h->Z);
     free(h->Xd);
     free(h->ipiv);
+    free(h->Wb);
+    free(h->Yb);
     free(h);
 }
 
@@ -137,6 +176,15 @@ void vo_hmodal_new_sweep(vo_hmodal *h, const double *F0, double om0, double om1)
     h->om_check[0] = om0;
     h->om_check[1] = 0.5 * (om0 + om1);
     h->om_check[2] = om1;
+    h->grid = NULL;
+    h->ngrid = h->next = h->bn = 0;
+}
+
+void vo_hmodal_expect(vo_hmodal *h, const double *freq_hz, size_t np)
+{
+    h->grid = freq_hz;
+    h->ngrid = np;
+    h->next = h->bn = 0;
 }
 
 /* X := L^-1 X L^-T, both triangles (dsygst fills the lower one). */
@@ -165,7 +213,62 @@ static double norm1(const double *X, size_t n)
     return best;
 }
 
-/* Modes of the first-order form: eigenvalues with Im >= 0 and the tops p of their vectors. */
+static double dot(const double *x, const double *y, size_t n)
+{
+    double s = 0;
+    for (size_t i = 0; i < n; i++)
+        s += x[i] * y[i];
+    return s;
+}
+
+/* The real Schur form A = Q T Q^T of the balanced first-order matrix in A, and Zt = the top
+ * n rows of Q in CP (n x N). dgeev's steps (dgebal, dgehrd, dorghr, dhseqr) except that
+ * only the rows of Q that the displacements need are formed and rotated: the top half of
+ * every eigenvector is all the superposition uses, and Q's bottom half is half the work
+ * of the QR sweeps' accumulation. Scaling only (no permutation), so the top rows stay on
+ * top; the scale factors are left in bal. */
+static int schur_top(vo_hmodal *h)
+{
+    int N = (int)h->N, n = (int)h->n, t = 1, lw = (int)h->lwork, info = 0;
+    lapack_int ilo = 1, ihi = N;
+    double *A = h->A, *Zt = h->CP;
+    if (LAPACKE_dgebal_work(LAPACK_COL_MAJOR, 'S', N, A, N, &ilo, &ihi, h->bal) != 0 ||
+        LAPACKE_dgehrd_work(LAPACK_COL_MAJOR, N, ilo, ihi, A, N, h->tau, h->work, lw) != 0)
+        return 0;
+    memset(Zt, 0, h->n * h->N * sizeof(double));
+    for (size_t i = 0; i < h->n; i++)
+        Zt[i * h->n + i] = 1.0;
+    if (LAPACKE_dormhr_work(LAPACK_COL_MAJOR, 'R', 'N', n, N, ilo, ihi, A, N, h->tau, Zt, n,
+                            h->work, lw) != 0)
+        return 0;
+    for (size_t j = 0; j + 2 < h->N; j++) /* the reflectors below the subdiagonal, now used */
+        memset(A + j * h->N + j + 2, 0, (h->N - j - 2) * sizeof(double));
+    int lo = (int)ilo, hi = (int)ihi, one = 1;
+    dlaqr0_(&t, &t, &N, &lo, &hi, A, &N, h->wr, h->wi, &one, &n, Zt, &n, h->work, &lw, &info);
+    return info == 0;
+}
+
+/* The top halves of the eigenvectors, unbalanced, into U (n x N, dgeev's column layout):
+ * Zt times T's eigenvectors (upper triangular: dtrevc puts a pair's real part on the
+ * block's first row and its imaginary part on the second). */
+static int eigvec_top(vo_hmodal *h)
+{
+    lapack_int N = (lapack_int)h->N, n = (lapack_int)h->n, m = 0;
+    double dummy = 0;
+    if (LAPACKE_dtrevc_work(LAPACK_COL_MAJOR, 'R', 'A', NULL, N, h->A, N, &dummy, 1, h->VR, N,
+                            N, &m, h->work) != 0)
+        return 0;
+    memcpy(h->U, h->CP, h->n * h->N * sizeof(double));
+    cblas_dtrmm(CblasColMajor, CblasRight, CblasUpper, CblasNoTrans, CblasNonUnit, n, N, 1.0,
+                h->VR, N, h->U, n);
+    for (size_t j = 0; j < h->N; j++)
+        for (size_t i = 0; i < h->n; i++)
+            h->U[j * h->n + i] *= h->bal[i];
+    return 1;
+}
+
+/* Modes of the first-order form: eigenvalues with Im >= 0 and the tops p of their vectors
+ * (each scaled to unit norm: the residues do not depend on the scale). */
 static int decompose(vo_hmodal *h)
 {
     size_t n = h->n, N = h->N;
@@ -178,36 +281,33 @@ static int decompose(vo_hmodal *h)
             A[j * N + n + i] = -h->Kt[j * n + i];
             A[(n + j) * N + n + i] = -h->Ct[j * n + i];
         }
-    double dummy = 0;
-    if (LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', (lapack_int)N, A, (lapack_int)N, h->wr,
-                           h->wi, &dummy, 1, h->VR, (lapack_int)N, h->work,
-                           (lapack_int)h->lwork) != 0)
+    if (!schur_top(h) || !eigvec_top(h))
         return 0;
     size_t nm = 0;
     for (size_t j = 0; j < N; j++) {
         int pr = h->wi[j] != 0;
         if (pr && (h->wi[j] < 0 || j + 1 >= N))
-            return 0; /* dgeev puts the Im > 0 member first; anything else is not expected */
+            return 0; /* the Schur form puts the Im > 0 member first; anything else is not expected */
+        double *re = h->P + nm * n, *im = h->P + (N + nm) * n;
+        memcpy(re, h->U + j * n, n * sizeof(double));
+        if (pr)
+            memcpy(im, h->U + (j + 1) * n, n * sizeof(double));
+        else
+            memset(im, 0, n * sizeof(double));
+        double nrm = sqrt(dot(re, re, n) + dot(im, im, n));
+        if (!(nrm > 0))
+            return 0;
+        for (size_t i = 0; i < n; i++) {
+            re[i] /= nrm;
+            im[i] /= nrm;
+        }
         h->lam[nm] = h->wr[j] + I * h->wi[j];
         h->pair[nm] = pr;
-        memcpy(h->P + nm * n, h->VR + j * N, n * sizeof(double));
-        if (pr)
-            memcpy(h->P + (N + nm) * n, h->VR + (j + 1) * N, n * sizeof(double));
-        else
-            memset(h->P + (N + nm) * n, 0, n * sizeof(double));
         nm++;
         j += (size_t)pr;
     }
     h->nm = nm;
     return 1;
-}
-
-static double dot(const double *x, const double *y, size_t n)
-{
-    double s = 0;
-    for (size_t i = 0; i < n; i++)
-        s += x[i] * y[i];
-    return s;
 }
 
 /* p_k^T B p_j (non-conjugate) for the complex columns of P (B = I) or of CP (B = Ct). */
@@ -295,10 +395,11 @@ static int plan_load(vo_hmodal *h)
                                (lapack_int)n) == 0;
 }
 
-/* The superposition at om, unscaled; 0 when om is at an undamped resonance. */
-static int superpose(vo_hmodal *h, double om, double complex *X)
+/* The two columns of W for om (the second at w + ld); 0 when om is at an undamped
+ * resonance. */
+static int weights(const vo_hmodal *h, double om, double *w, size_t ld)
 {
-    size_t n = h->n, nm = h->nm;
+    size_t nm = h->nm;
     double complex s = I * om;
     for (size_t j = 0; j < nm; j++) {
         double complex l = h->lam[j], d = s - l;
@@ -307,15 +408,59 @@ static int superpose(vo_hmodal *h, double om, double complex *X)
         double complex al = 1 / d, be = h->pair[j] ? 1 / (s - conj(l)) : 0;
         double complex sum = al + be, dif = al - be;
         /* [Ur | Ui] W = [Re X | Im X]: Re X = Ur Re(sum) - Ui Im(dif), Im X = Ur Im(sum) + Ui Re(dif) */
-        h->W[j] = creal(sum);
-        h->W[nm + j] = -cimag(dif);
-        h->W[2 * nm + j] = cimag(sum);
-        h->W[3 * nm + j] = creal(dif);
+        w[j] = creal(sum);
+        w[nm + j] = -cimag(dif);
+        w[ld + j] = cimag(sum);
+        w[ld + nm + j] = creal(dif);
     }
+    return 1;
+}
+
+/* The superposition at om, unscaled; 0 when om is at an undamped resonance. */
+static int superpose(vo_hmodal *h, double om, double complex *X)
+{
+    size_t n = h->n, nm = h->nm;
+    if (!weights(h, om, h->W, 2 * nm))
+        return 0;
     cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)n, 2, (int)(2 * nm), 1.0, h->U,
                 (int)n, h->W, (int)(2 * nm), 0.0, h->Y, (int)n);
     for (size_t i = 0; i < n; i++)
         X[i] = h->Y[i] + I * h->Y[n + i];
+    return 1;
+}
+
+/* Yb: the superposition at the expected grid points b0 .. b0 + BLOCK - 1 (or to the end),
+ * one product for all of them; a point at a resonance gets a zero column and ok 0. */
+static void superpose_block(vo_hmodal *h, size_t b0)
+{
+    size_t n = h->n, ld = 2 * h->nm, bn = h->ngrid - b0 < BLOCK ? h->ngrid - b0 : BLOCK;
+    for (size_t k = 0; k < bn; k++) {
+        double *w = h->Wb + 2 * k * ld;
+        h->ok[k] = (unsigned char)weights(h, 2 * VO_PI * h->grid[b0 + k], w, ld);
+        if (!h->ok[k])
+            memset(w, 0, 2 * ld * sizeof(double));
+    }
+    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)n, (int)(2 * bn), (int)ld, 1.0,
+                h->U, (int)n, h->Wb, (int)ld, 0.0, h->Yb, (int)n);
+    h->b0 = b0;
+    h->bn = bn;
+}
+
+/* The superposition at om from the block of expected points, when om is the next one
+ * expected: 1 written, 0 at a resonance, -1 when om is not the next grid point. */
+static int from_block(vo_hmodal *h, double om, double complex *X)
+{
+    if (!h->grid || h->next >= h->ngrid || om != 2 * VO_PI * h->grid[h->next])
+        return -1;
+    size_t i = h->next++;
+    if (!(h->bn && i >= h->b0 && i < h->b0 + h->bn))
+        superpose_block(h, i);
+    size_t k = i - h->b0, n = h->n;
+    if (!h->ok[k])
+        return 0;
+    const double *re = h->Yb + 2 * k * n, *im = re + n;
+    for (size_t r = 0; r < n; r++)
+        X[r] = re[r] + I * im[r];
     return 1;
 }
 
@@ -359,7 +504,12 @@ int vo_hmodal_point(vo_hmodal *h, const vibopt_system *s, double om, double scal
     if (h->state == 0)
         h->state = (h->F0 && s->n == h->n && plan_system(h, s) && plan_load(h) && check(h, s))
                    ? 1 : -1;
-    if (h->state != 1 || !superpose(h, om, X))
+    if (h->state != 1)
+        return 0;
+    int got = from_block(h, om, X);
+    if (got < 0)
+        got = superpose(h, om, X);
+    if (!got)
         return 0;
     for (size_t i = 0; i < h->n; i++)
         X[i] *= scale;

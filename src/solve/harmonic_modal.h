@@ -24,6 +24,12 @@ void vo_hmodal_free(vo_hmodal *h);
  * until the sweep ends; NULL: every point of the sweep is refused). */
 void vo_hmodal_new_sweep(vo_hmodal *h, const double *F0, double om0, double om1);
 
+/* The sweep's points will be asked for in this order: freq_hz (Hz, np of them, borrowed
+ * until the sweep ends), so that they can be superposed in blocks (one matrix product for
+ * many points). A point asked for out of this order is superposed alone. Call after
+ * vo_hmodal_new_sweep, which forgets the points. */
+void vo_hmodal_expect(vo_hmodal *h, const double *freq_hz, size_t np);
+
 /* X = scale (K - om^2 M + i om C)^-1 F0 for s's matrices by modal superposition. Returns 1
  * when X was written, 0 when the caller must solve this point directly: s has hysteretic
  * damping (Kh != 0: i Kh is frequency-dependent in the first-order form), K or M is not

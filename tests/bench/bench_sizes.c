@@ -332,9 +332,13 @@ void bench_sweep(void)
      * direct path's (a 1000-point direct sweep would take about ten times as long) */
     printf("\nharmonic sweep of chain-100 (600 DOFs):");
     fflush(stdout);
-    double td = sz_sweep_seconds(100, 100);
-    printf(" direct, 100 points: %.2f s (%.1f ms per point);", td, 1e3 * td / 100);
-    fflush(stdout);
+    /* VIBOPT_BENCH_SWEEP=modal: the modal superposition's row only (for a profiler) */
+    const char *only = getenv("VIBOPT_BENCH_SWEEP");
+    if (!only || strcmp(only, "modal") != 0) {
+        double td = sz_sweep_seconds(100, 100);
+        printf(" direct, 100 points: %.2f s (%.1f ms per point);", td, 1e3 * td / 100);
+        fflush(stdout);
+    }
     double tm = sz_sweep_seconds(100, 1000);
     printf(" modal superposition, 1000 points: %.2f s (target < 5 s)\n", tm);
 }
