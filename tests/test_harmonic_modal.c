@@ -120,6 +120,57 @@ static void modal_sweep_should_equal_direct_solve_on_chains(void **state)
     sweep_should_equal_direct_solve(10, 30.0);  /* heavily damped: some modes overdamped */
 }
 
+/* A 20-body chain (240 first-order states: LAPACK's multishift QR with deflation windows,
+ * its rotations applied to the top rows of Q only) over an expected grid of 150 points,
+ * superposed in blocks, with a point off the grid asked for in between (superposed alone):
+ * each equal to the direct solve to 1e-9 and the block's points to the point-by-point
+ * superposition to 1e-12. */
+static void block_sweep_should_equal_direct_solve_in_and_out_of_order(void **state)
+{
+    (void)state;
+    const size_t nb = 20, np = 150;
+    vibopt_problem *p = chain(nb, 0, 1.0);
+    vibopt_system *s = assemble(p);
+    size_t n = s->n;
+    double *F = calloc(n, sizeof *F), *grid = malloc(np * sizeof *grid);
+    double complex *X = malloc(n * sizeof *X), *Xr = malloc(n * sizeof *Xr),
+                   *Xs = malloc(n * sizeof *Xs);
+    vo_hmodal *h = vo_hmodal_create(n), *single = vo_hmodal_create(n);
+    assert_non_null(h);
+    assert_non_null(single);
+    vo_point_load(p, nb - 1, FX_V3(0.1, 0.05, 0.5 * (double)nb), FX_V3(0.3, -0.2, 1),
+                  FX_V3(0, 2.385, 0), F);
+    for (size_t i = 0; i < np; i++)
+        grid[i] = 0.7 + 49.3 * (double)i / (double)(np - 1);
+    vo_hmodal_new_sweep(h, F, 2 * VO_PI * grid[0], 2 * VO_PI * grid[np - 1]);
+    vo_hmodal_expect(h, grid, np);
+    vo_hmodal_new_sweep(single, F, 2 * VO_PI * grid[0], 2 * VO_PI * grid[np - 1]);
+    double worst = 0, worst_single = 0;
+    for (size_t i = 0; i <= np; i++) {
+        /* after grid point 99, 23.85 Hz (not the next grid point) */
+        double f = i < 100 ? grid[i] : i == 100 ? 23.85 : grid[i - 1], om = 2 * VO_PI * f;
+        assert_int_equal(vo_hmodal_point(h, s, om, 1.0, X), 1);
+        assert_int_equal(vo_hmodal_point(single, s, om, 1.0, Xs), 1);
+        direct(s, om, F, Xr);
+        worst = fmax(worst, rel_diff(n, X, Xr));
+        worst_single = fmax(worst_single, rel_diff(n, X, Xs));
+    }
+    print_message("%zu bodies, blocks: against direct %.3g, against point by point %.3g\n", nb,
+                  worst, worst_single);
+    if (!(worst <= 1e-9) || !(worst_single <= 1e-12))
+        fail_msg("blocks against direct %.3g, against point by point %.3g", worst,
+                 worst_single);
+    vo_hmodal_free(h);
+    vo_hmodal_free(single);
+    free(F);
+    free(grid);
+    free(X);
+    free(Xr);
+    free(Xs);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
 /* Through vibopt_harmonic_run: a 400-point unbalance sweep (the modal path) against the
  * direct solve at every grid frequency, amplitudes and phases of every DOF. */
 static void harmonic_run_should_use_the_modal_path_exactly(void **state)
@@ -256,6 +307,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(modal_sweep_should_equal_direct_solve_on_chains),
+        cmocka_unit_test(block_sweep_should_equal_direct_solve_in_and_out_of_order),
         cmocka_unit_test(harmonic_run_should_use_the_modal_path_exactly),
         cmocka_unit_test(modal_path_should_refuse_what_it_cannot_represent),
         cmocka_unit_test(one_sweep_should_give_both_terms_bitwise),
