@@ -2,7 +2,8 @@
  *
  * Method. With M = L L^T and p = L^T q, the modes of the quadratic eigenproblem
  * (lambda^2 I + lambda Ct + Kt) p = 0 (Kt = L^-1 K L^-T, Ct = L^-1 C L^-T) are those of the
- * first-order matrix [[0, I], [-Kt, -Ct]] (2n, one dgeev; solve/cmodes.c forms the same).
+ * first-order matrix [[0, I], [-Kt, -Ct]] (2n; solve/cmodes.c forms the same; one real Schur
+ * decomposition, of which only the eigenvectors' top halves p are formed: schur_top).
  * For symmetric K, C and M the left eigenvectors are the right ones, and
  *   (K + s C + s^2 M)^-1 = sum_j x_j x_j^T / ((s - lambda_j) a_j),  a_j = x_j^T (2 lambda_j M + C) x_j
  * over all 2n semisimple eigenvalues (Tisseur and Meerbergen, SIAM Review 43, 2001, section
@@ -18,7 +19,7 @@
  * by an a_j near zero (|a_j| < DEFECT_MIN ||p||^2 (2 |lambda| + ||Ct||): the left and right
  * eigenvectors nearly orthogonal, as at critical damping); two modes closer than
  * CLUSTER_RTOL whose eigenvectors are not a-orthogonal (the formula needs it within a
- * repeated eigenvalue, where dgeev's basis is arbitrary); and when the superposition
+ * repeated eigenvalue, where the eigenvector basis is arbitrary); and when the superposition
  * disagrees with a direct LU by more than CHECK_RTOL (of the largest response) at the
  * sweep's first, middle or last frequency: the bounds above are necessary conditions, the
  * check is the proof on the problem at hand. */
