@@ -189,7 +189,7 @@ static vibopt_status run_combos(vibopt_optimizer *h, cat_ctx *k)
     size_t runs = 0;
     for (size_t c = 0; c < k->ncombo; c++)
         runs += !repeat(k, c);
-    if (runs < 2 || !free_after_snap(h) || !vo_opt_spread(h))
+    if (runs < 2 || !free_after_snap(h) || !h->workers)
         return serial_combos(h, k);
     vo_opt_runs spec = {k->ncombo, combo_setup, combo_after, 0, vo_opt_evals(h), k};
     return vo_opt_parallel_runs(h, &spec);

@@ -224,27 +224,9 @@ static vibopt_status map_and_combine(vibopt_optimizer *h, const vo_opt_runs *run
 
 vibopt_status vo_opt_parallel_runs(vibopt_optimizer *h, const vo_opt_runs *runs)
 {
-    int nw = vo_exec_workers(&h->ex);
-    vibopt_optimizer **w = calloc((size_t)nw, sizeof *w);
-    vibopt_status st = w ? VIBOPT_OK : VIBOPT_ENOMEM;
-    for (int k = 0; st == VIBOPT_OK && k < nw; k++) {
-        vibopt_optimize_cfg quiet = {0}; /* progress comes from h as the runs combine */
-        if (!(w[k] = vibopt_optimize_create(h->p, &quiet)))
-            st = VIBOPT_ENOMEM;
-    }
-    if (st == VIBOPT_OK) {
-        h->workers = w;
-        h->nworkers = nw;
-        st = map_and_combine(h, runs);
-        h->nworkers = 0; /* no stop request reaches a freed worker */
-        h->workers = NULL;
-    } else {
-        VO_ERR(h, st, "out of memory for the workers of the parallel runs");
-    }
-    for (int k = 0; w && k < nw; k++)
-        vibopt_optimize_free(w[k]);
-    free(w);
-    return st;
+    if (!h->workers || h->nworkers < vo_exec_workers(&h->ex))
+        return VO_ERR(h, VIBOPT_ENOMEM, "no worker handles for the parallel runs");
+    return map_and_combine(h, runs);
 }
 
 int vo_opt_spread(const vibopt_optimizer *h)

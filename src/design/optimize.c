@@ -400,7 +400,7 @@ static vibopt_status multistart(vibopt_optimizer *h, const double *x0)
     if (st != VIBOPT_OK)
         return st;
     /* threads or ranks: the same result as the loop below (design/multistart.c) */
-    if (h->nfree && o->starts && vo_opt_spread(h)) {
+    if (h->nfree && o->starts && h->workers) {
         vo_opt_runs runs = {o->starts + 1, start_setup, NULL, 1, 0, (void *)x0};
         return vo_opt_parallel_runs(h, &runs);
     }
@@ -553,6 +553,35 @@ static void reset_result(vibopt_optimizer *h)
     memcpy(h->obj->base, h->p->mounts, h->p->nmounts * sizeof *h->obj->base);
 }
 
+/* A worker handle per thread (its own objective workspace) for the stages whose runs go
+ * side by side (design/multistart.c), made once for the multistart and the catalogue. */
+static vibopt_status make_workers(vibopt_optimizer *h)
+{
+    int nw = vo_exec_workers(&h->ex);
+    if (!(h->workers = calloc((size_t)nw, sizeof *h->workers)))
+        return VO_ERR(h, VIBOPT_ENOMEM, "out of memory for the workers of the parallel runs");
+    h->nworkers = nw;
+    for (int k = 0; k < nw; k++) {
+        vibopt_optimize_cfg quiet = {0}; /* progress comes from h as the runs combine */
+        if (!(h->workers[k] = vibopt_optimize_create(h->p, &quiet)))
+            return VO_ERR(h, VIBOPT_ENOMEM, "out of memory for the workers of the parallel runs");
+    }
+    return VIBOPT_OK;
+}
+
+static void free_workers(vibopt_optimizer *h)
+{
+    vibopt_optimizer **w = h->workers;
+    int nw = h->nworkers;
+    h->nworkers = 0; /* no stop request reaches a freed worker */
+    h->workers = NULL;
+    for (int k = 0; w && k < nw; k++)
+        vibopt_optimize_free(w[k]);
+    free(w);
+}
+
+static vibopt_status run_stages(vibopt_optimizer *h);
+
 vibopt_status vibopt_optimize_run(vibopt_optimizer *h)
 {
     h->t_start = vo_opt_now();
@@ -561,6 +590,20 @@ vibopt_status vibopt_optimize_run(vibopt_optimizer *h)
     vibopt_status st = plan_algorithm(h);
     if (st != VIBOPT_OK)
         return st;
+    int side_by_side = (h->nfree && h->opt.starts) || h->p->design.nparts;
+    if (side_by_side && vo_opt_spread(h) && (st = make_workers(h)) != VIBOPT_OK) {
+        free_workers(h);
+        return st;
+    }
+    st = run_stages(h);
+    free_workers(h);
+    return st;
+}
+
+/* The initial design, the multistart, the catalogue, the final design. */
+static vibopt_status run_stages(vibopt_optimizer *h)
+{
+    vibopt_status st;
     const double *x0 = vibopt_objective_initial(h->obj);
     if ((st = vibopt_objective_run(h->obj, x0)) != VIBOPT_OK)
         return VO_ERR(h, st, "initial design: %s", vibopt_objective_errmsg(h->obj));

@@ -74,7 +74,8 @@ struct vibopt_optimizer {
 };
 
 /* A stage's local runs side by side (design/multistart.c): run k (k < n) goes in a worker
- * handle of its own (one per vo_exec_workers(&h->ex), made there) or on another rank, and
+ * handle of its own (h->workers, one per vo_exec_workers(&h->ex), made by
+ * vibopt_optimize_run when vo_opt_spread(h)) or on another rank, and
  * the rows are combined in run order into h exactly as the serial loop "for each k:
  * setup(h, h, k); local run; after(h, k)" would leave it (the best design, its history, the
  * evaluation count and budget). setup makes target (h itself, w = -1, or a worker just reset
