@@ -88,6 +88,10 @@ VIBOPT_API const vibopt_problem *vibopt_objective_design(const vibopt_objective 
 /* Message of the last failure (owned by o; "" when none). */
 VIBOPT_API const char *vibopt_objective_errmsg(const vibopt_objective *o);
 
+/* vibopt_objective_set_jobs: threads for a robust objective's tolerance sample (jobs <= 1:
+ * the calling thread alone, the default); the values are the same for every count. */
+VIBOPT_API void vibopt_objective_set_jobs(vibopt_objective *o, int jobs);
+
 #ifdef __cplusplus
 }
 #endif

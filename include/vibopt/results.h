@@ -21,6 +21,9 @@ typedef struct vibopt_run {
     int feasible;
     const vibopt_robustness *robustness; /* tolerance Monte Carlo of final_design, NULL
                                           * without tolerances: (README 'Robust design') */
+    int jobs;                           /* threads the writers may use for what they still
+                                         * evaluate (the report's robust objective of a
+                                         * design not optimised); 0 or 1: one */
 } vibopt_run;
 
 /* vibopt_results_fprint: results.json of run (README, "results.json"; all values SI) to out

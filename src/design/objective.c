@@ -691,6 +691,11 @@ vibopt_status vibopt_objective_gradient(vibopt_objective *o, const double *x, co
     return VIBOPT_OK;
 }
 
+void vibopt_objective_set_jobs(vibopt_objective *o, int jobs)
+{
+    o->jobs = jobs > 1 ? jobs : 1;
+}
+
 void vo_objective_forget(vibopt_objective *o)
 {
     vo_static_forget(o->stat);

@@ -112,6 +112,8 @@ static stage from_opt(const vibopt_opt_stage *o)
 static void evaluated(vo_rep *r, vo_doc *d)
 {
     vibopt_objective *o = vibopt_objective_create(r->run->problem);
+    if (o) /* a robust objective's sample: as many points as the Monte Carlo's */
+        vibopt_objective_set_jobs(o, r->run->jobs);
     if (!o || vibopt_objective_run(o, NULL) != VIBOPT_OK) {
         vo_doc_para(d, "The objective could not be evaluated: %s",
                     o ? vibopt_objective_errmsg(o) : "out of memory");

@@ -277,7 +277,8 @@ vibopt_status vibopt_pipeline_run(vibopt_pipeline *h)
     if (st != VIBOPT_OK)
         return st;
     const vibopt_optimize_result *r = optimised ? vibopt_optimize_get(h->opt) : NULL;
-    vibopt_run run = {h->p, fin, h->a[1], h->a[0], r, r ? r->feasible : 1, h->robust};
+    vibopt_run run = {h->p, fin, h->a[1], h->a[0], r, r ? r->feasible : 1, h->robust,
+                      h->cfg.jobs};
     h->run = run;
     h->have_run = 1;
     st = write_outputs(h);

@@ -64,4 +64,19 @@ grep -q '"evaluations": 600' "$T/tight-1/results.json" 2>/dev/null ||
     python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r['optimization']['evaluations'] <= 600" \
     "$T/tight-1/results.json" && ok "the tight budget holds" || bad "the tight budget is exceeded"
 
+# --analyze of the robust file: its Monte Carlo, and the report's robust objective of the
+# design as written (its tolerance sample on the --jobs threads too)
+for j in 1 2 7; do
+    rm -rf "$T/out"
+    "$VIBOPT" --quiet --analyze --no-plots --jobs "$j" problems/engine-robust.problem \
+        --out "$T/out" 2>"$T/err" || { bad "engine-robust --analyze --jobs $j failed"; cat "$T/err"; }
+    mv "$T/out" "$T/analyze-$j"
+done
+grep -q "Objective terms" "$T/analyze-1/report.md" && ok "the analysed report evaluates the objective" ||
+    bad "the analysed report has no objective terms"
+for j in 2 7; do
+    same_tree "$T/analyze-1" "$T/analyze-$j" && ok "engine-robust --analyze: --jobs $j writes what --jobs 1 writes" ||
+        bad "engine-robust --analyze: --jobs $j differs from --jobs 1"
+done
+
 [ "$fails" = 0 ] && echo "jobs.sh: all passed" || { echo "jobs.sh: $fails failed"; exit 1; }
