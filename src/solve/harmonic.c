@@ -507,6 +507,25 @@ static void point_rates(vibopt_harmonic *w, const vibopt_problem *p, double f)
     }
 }
 
+/* col[2 r] += zr v[r], col[2 r + 1] += zi v[r] for the six rows of one body's block */
+static inline void add_column6(double *col, double zr, double zi, const double *v)
+{
+    /* loaded once: the compiler must assume that col may alias v */
+    double v0 = v[0], v1 = v[1], v2 = v[2], v3 = v[3], v4 = v[4], v5 = v[5];
+    col[0] += zr * v0;
+    col[1] += zi * v0;
+    col[2] += zr * v1;
+    col[3] += zi * v1;
+    col[4] += zr * v2;
+    col[5] += zi * v2;
+    col[6] += zr * v3;
+    col[7] += zi * v3;
+    col[8] += zr * v4;
+    col[9] += zi * v4;
+    col[10] += zr * v5;
+    col[11] += zi * v5;
+}
+
 /* Z += z v v^T for the deflection row v of mount m's axis a (add_axis' complex form, its
  * arithmetic by hand: (zr + I zi) g = ((zr + 0 zi) g, zi g)). */
 static void add_axis_point(double complex *Zc, size_t n, const vo_mount *mt, const double *Gb,
@@ -518,23 +537,11 @@ static void add_axis_point(double complex *Zc, size_t n, const vo_mount *mt, con
     double *Z = (double *)Zc;
     for (int e1 = 0; e1 < ne; e1++) {
         const double *v = rows[e1];
-        double v0 = v[0], v1 = v[1], v2 = v[2], v3 = v[3], v4 = v[4], v5 = v[5];
         for (int e2 = 0; e2 < ne; e2++)
             for (size_t c = 0; c < 6; c++) {
                 double *col = Z + 2 * ((6 * ends[e2] + c) * n + 6 * ends[e1]);
                 double zi = cimag(z) * rows[e2][c], zr = creal(z) * rows[e2][c] + 0.0 * zi;
-                col[0] += zr * v0;
-                col[1] += zi * v0;
-                col[2] += zr * v1;
-                col[3] += zi * v1;
-                col[4] += zr * v2;
-                col[5] += zi * v2;
-                col[6] += zr * v3;
-                col[7] += zi * v3;
-                col[8] += zr * v4;
-                col[9] += zi * v4;
-                col[10] += zr * v5;
-                col[11] += zi * v5;
+                add_column6(col, zr, zi, v);
             }
     }
 }
@@ -558,22 +565,10 @@ static VO_HOT_INLINE void add_axis_one_body(double *Z, const double *v, double c
             pair_store(Z + 12 * c + 2 * r, pair_load(Z + 12 * c + 2 * r) + zz * vv[r]);
     }
 #else
-    double v0 = v[0], v1 = v[1], v2 = v[2], v3 = v[3], v4 = v[4], v5 = v[5];
     for (size_t c = 0; c < 6; c++) {
         double *col = Z + 12 * c;
         double zi = cimag(z) * v[c], zr = creal(z) * v[c] + 0.0 * zi;
-        col[0] += zr * v0;
-        col[1] += zi * v0;
-        col[2] += zr * v1;
-        col[3] += zi * v1;
-        col[4] += zr * v2;
-        col[5] += zi * v2;
-        col[6] += zr * v3;
-        col[7] += zi * v3;
-        col[8] += zr * v4;
-        col[9] += zi * v4;
-        col[10] += zr * v5;
-        col[11] += zi * v5;
+        add_column6(col, zr, zi, v);
     }
 #endif
 }
