@@ -229,7 +229,3 @@ vibopt_status vo_opt_parallel_runs(vibopt_optimizer *h, const vo_opt_runs *runs)
     return map_and_combine(h, runs);
 }
 
-int vo_opt_spread(const vibopt_optimizer *h)
-{
-    return vo_exec_workers(&h->ex) > 1 || (h->ex.dist && h->ex.dist->size > 1);
-}

@@ -582,6 +582,12 @@ static void free_workers(vibopt_optimizer *h)
 
 static vibopt_status run_stages(vibopt_optimizer *h);
 
+/* 1 when h's runs can go side by side (more than one thread, or ranks). */
+static int spread(const vibopt_optimizer *h)
+{
+    return vo_exec_workers(&h->ex) > 1 || (h->ex.dist && h->ex.dist->size > 1);
+}
+
 vibopt_status vibopt_optimize_run(vibopt_optimizer *h)
 {
     h->t_start = vo_opt_now();
@@ -591,7 +597,7 @@ vibopt_status vibopt_optimize_run(vibopt_optimizer *h)
     if (st != VIBOPT_OK)
         return st;
     int side_by_side = (h->nfree && h->opt.starts) || h->p->design.nparts;
-    if (side_by_side && vo_opt_spread(h) && (st = make_workers(h)) != VIBOPT_OK) {
+    if (side_by_side && spread(h) && (st = make_workers(h)) != VIBOPT_OK) {
         free_workers(h);
         return st;
     }

@@ -75,7 +75,7 @@ struct vibopt_optimizer {
 
 /* A stage's local runs side by side (design/multistart.c): run k (k < n) goes in a worker
  * handle of its own (h->workers, one per vo_exec_workers(&h->ex), made by
- * vibopt_optimize_run when vo_opt_spread(h)) or on another rank, and
+ * vibopt_optimize_run when there are threads or ranks) or on another rank, and
  * the rows are combined in run order into h exactly as the serial loop "for each k:
  * setup(h, h, k); local run; after(h, k)" would leave it (the best design, its history, the
  * evaluation count and budget). setup makes target (h itself, w = -1, or a worker just reset
@@ -93,9 +93,6 @@ typedef struct vo_opt_runs {
 } vo_opt_runs;
 
 vibopt_status vo_opt_parallel_runs(vibopt_optimizer *h, const vo_opt_runs *runs);
-
-/* 1 when h's runs can go side by side (more than one thread, or ranks). */
-int vo_opt_spread(const vibopt_optimizer *h);
 
 /* NLopt stopping tolerances of a local run when design.optimizer gives xtol_rel or ftol_rel
  * as 0 (the reader's own defaults are 1e-6 and 1e-9; see README, 'Optimiser'). */
