@@ -2,6 +2,7 @@
 #include <complex.h>
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -77,11 +78,20 @@ struct vibopt_harmonic {
     double complex *rate;   /* 3 nmounts: each mount axis' complex rate at the current point,
                              * k g(f) or k (1 + i eta) (axis_rate) */
     size_t *fdep, nfdep;    /* the axes 3 m + a whose rate depends on frequency */
-    double *csum;           /* 4n: column sums of |K|, |M|, |Kh|, |C| (Kd, Khd with dynamic
+    double *csum;           /* 4: ||K||_1, ||M||_1, ||Kh||_1, ||C||_1 (Kd, Khd with dynamic
                              * rates), for the bound on ||Z||_1 */
-    double *fw;             /* 12 per fdep axis: |v_c| ||v||_1 for its columns (bound) */
+    double *fw;             /* per fdep axis: ||v v^T||_1 of its deflection row (bound) */
     vo_hmodal *hm;          /* above SMALL_N: modal superposition (solve/harmonic_modal.c) */
     double pt_scale;        /* the current grid point's factor on P (no crank torque) */
+    /* two points side by side (solve/harmonic_pair.h), small systems only: */
+    double *Zp, *Xp, *dinvp;   /* 4 n n, 4 n, 4 n: the pair's matrix, load, 1 / U_kk */
+    double *basep;          /* 8 n n: the sweep's K, M, Kh, C entries as pairs (pair_plan) */
+    double complex *X1;     /* n: the second point's solution, waiting for its turn */
+    double complex *rate1;  /* 3 nmounts: the second point's rates (swapped with rate) */
+    double *F0b;            /* n: the second point's load */
+    size_t pair_next;       /* the grid point X1 holds, SIZE_MAX when none */
+    int pairs;              /* 1: pair the points where they can go together */
+    size_t npaired, nalone; /* points solved in pairs / alone, since create */
     vibopt_harmonic_result *res;
     char errmsg[VO_ERRMSG_MAX];
 };
@@ -162,15 +172,26 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     w->res = calloc(w->nh ? w->nh : 1, sizeof *w->res);
     w->rate = malloc(3 * m * sizeof *w->rate);
     w->fdep = malloc(3 * m * sizeof *w->fdep);
-    w->csum = malloc(4 * n * sizeof *w->csum);
-    w->fw = malloc(36 * m * sizeof *w->fw);
+    w->csum = malloc(4 * sizeof *w->csum);
+    w->fw = malloc(3 * m * sizeof *w->fw);
     if (w->dynamic) {
         w->Kd = malloc(n * n * sizeof(double));
         w->Khd = malloc(n * n * sizeof(double));
     }
     if (n <= SMALL_N)
         w->Zb = malloc(n * n * sizeof *w->Zb);
+    w->pairs = VO_PAIRS && n <= SMALL_N;
+    if (w->pairs) {
+        w->Zp = malloc(4 * n * n * sizeof *w->Zp);
+        w->basep = malloc(8 * n * n * sizeof *w->basep);
+        w->Xp = malloc(4 * n * sizeof *w->Xp);
+        w->dinvp = malloc(4 * n * sizeof *w->dinvp);
+        w->X1 = malloc(n * sizeof *w->X1);
+        w->rate1 = malloc(3 * m * sizeof *w->rate1);
+        w->F0b = malloc(n * sizeof *w->F0b);
+    }
     int ok = (!w->dynamic || (w->Kd && w->Khd)) && (n > SMALL_N || w->Zb) && w->G && w->T &&
+             (!w->pairs || (w->Zp && w->basep && w->Xp && w->dinvp && w->X1 && w->rate1 && w->F0b)) &&
              w->Kc && w->Mc &&
              w->ev && w->nat && w->Z && w->X && w->ipiv && w->cwork && w->rwork && w->F0 &&
              w->P && w->Pc && w->res && w->rate && w->fdep && w->csum && w->fw;
@@ -213,6 +234,13 @@ void vibopt_harmonic_free(vibopt_harmonic *w)
     free(w->Kd);
     free(w->Khd);
     free(w->Zb);
+    free(w->Zp);
+    free(w->basep);
+    free(w->Xp);
+    free(w->dinvp);
+    free(w->X1);
+    free(w->rate1);
+    free(w->F0b);
     free(w->rate);
     free(w->fdep);
     free(w->csum);
@@ -354,6 +382,7 @@ static void load_scale(const vo_harmonic *h, double f, double *scale, double *ap
 static void dynamic_base(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s);
 static void mount_rates(vibopt_harmonic *w, const vibopt_problem *p);
 static void plan_bound(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s);
+static void pair_plan(vibopt_harmonic *w, const vibopt_system *s);
 
 /* The load vector w->F0 of case h at frequency f (Hz) and engine speed n (rev/s, order
  * sweeps; the crank torque's table is over it), and |applied force| (the crank torque is a
@@ -398,6 +427,9 @@ static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
     if (w->dynamic)
         dynamic_base(w, p, s);
     plan_bound(w, p, s);
+    w->pair_next = SIZE_MAX;
+    if (w->pairs)
+        pair_plan(w, s);
     if (w->hm) { /* a sweep too short to repay the eigendecomposition stays direct, and so
                   * does one whose load is not one fixed pattern (a crank torque over speed) or
                   * whose rates depend on frequency */
@@ -493,17 +525,20 @@ static void mount_rates(vibopt_harmonic *w, const vibopt_problem *p)
         for (size_t a = 0; a < 3; a++) {
             const vo_mount *mt = &p->mounts[m];
             w->rate[3 * m + a] = axis_rate(mt, a, 0);
+            if (w->rate1)   /* the axes that do not vary stay equal in both */
+                w->rate1[3 * m + a] = w->rate[3 * m + a];
             if (vo_dyn_depends_on_f(&mt->dyn[a]))
                 w->fdep[w->nfdep++] = 3 * m + a;
         }
 }
 
-/* The rates of the frequency-dependent axes at f (Hz). */
-static void point_rates(vibopt_harmonic *w, const vibopt_problem *p, double f)
+/* The rates of the frequency-dependent axes at f (Hz) into rate (3 nmounts). */
+static void point_rates(const vibopt_harmonic *w, const vibopt_problem *p, double f,
+                        double complex *rate)
 {
     for (size_t q = 0; q < w->nfdep; q++) {
         size_t m = w->fdep[q] / 3, a = w->fdep[q] % 3;
-        w->rate[w->fdep[q]] = axis_rate(&p->mounts[m], a, f);
+        rate[w->fdep[q]] = axis_rate(&p->mounts[m], a, f);
     }
 }
 
@@ -654,58 +689,59 @@ static double col_abs_sum(const double *A, size_t n, size_t j)
     return s;
 }
 
-/* Planned once per sweep: what norm1_bound needs (after mount_rates and dynamic_base). */
+static double max_col_abs_sum(const double *A, size_t n)
+{
+    double up = 0;
+    for (size_t j = 0; j < n; j++)
+        up = maxd(up, col_abs_sum(A, n, j));
+    return up;
+}
+
+/* Planned once per sweep: what norm1_bound needs (after mount_rates and dynamic_base):
+ * ||K||_1, ||M||_1, ||Kh||_1, ||C||_1 (Kd, Khd with dynamic rates), and per
+ * frequency-dependent axis ||v v^T||_1 = ||v||_1 max |v_c| of its deflection row v. */
 static void plan_bound(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s)
 {
     size_t n = w->n;
     const double *K = w->dynamic ? w->Kd : s->K, *Kh = w->dynamic ? w->Khd : s->Kh;
-    for (size_t j = 0; j < n; j++) {
-        w->csum[j] = col_abs_sum(K, n, j);
-        w->csum[n + j] = col_abs_sum(s->M, n, j);
-        w->csum[2 * n + j] = col_abs_sum(Kh, n, j);
-        w->csum[3 * n + j] = col_abs_sum(s->C, n, j);
-    }
+    w->csum[0] = max_col_abs_sum(K, n);
+    w->csum[1] = max_col_abs_sum(s->M, n);
+    w->csum[2] = max_col_abs_sum(Kh, n);
+    w->csum[3] = max_col_abs_sum(s->C, n);
     for (size_t q = 0; q < w->nfdep; q++) {
         size_t m = w->fdep[q] / 3, a = w->fdep[q] % 3;
         const double *rows[2] = {w->G + 36 * m + 6 * a, w->G + 36 * m + 18 + 6 * a};
         int ne = p->mounts[m].to == VO_GROUND ? 1 : 2;
-        double v1 = 0;
+        double v1 = 0, vmax = 0;
         for (int e = 0; e < ne; e++)
-            for (size_t c = 0; c < 6; c++)
+            for (size_t c = 0; c < 6; c++) {
                 v1 += fabs(rows[e][c]);
-        for (int e = 0; e < 2; e++)
-            for (size_t c = 0; c < 6; c++)
-                w->fw[12 * q + 6 * (size_t)e + c] = e < ne ? fabs(rows[e][c]) * v1 : 0;
+                vmax = maxd(vmax, fabs(rows[e][c]));
+            }
+        w->fw[q] = v1 * vmax;
     }
 }
 
-/* An upper bound on ||Z||_1 at om by the triangle inequality, column by column:
- * |K| + w^2 |M| + |Kh| + w |C|, and |z| |v_c| ||v||_1 for each frequency-dependent axis'
- * z v v^T: n + 12 per axis operations against the n^2 of the entries. It only decides
- * whether the condition estimate is needed (factor_point), which then decides alone, so
- * its looseness where K - w^2 M cancels costs at most an estimate more at such a point
- * (4 more in some 4 x 10^5 points of randomised designs, against the sum of |Z_ij|). */
-static double norm1_bound(const vibopt_harmonic *w, const vibopt_problem *p, double om)
+/* An upper bound on ||Z||_1 at om by the triangle inequality over the matrices:
+ * ||K||_1 + w^2 ||M||_1 + ||Kh||_1 + w ||C||_1, and (|re z| + |im z|) ||v v^T||_1 for each
+ * frequency-dependent axis' z v v^T: a few operations per point against the n^2 of the
+ * entries. It only decides whether the condition estimate is needed (factor_point), never
+ * what is decided: the estimate's reciprocal condition number is never below the one this
+ * bound certifies (its ||Z^-1||_1 is a lower bound, this ||Z||_1 an upper one), so where the
+ * bound is loose (K - w^2 M cancelling near a resonance) it costs an estimate more. */
+static double norm1_bound(const vibopt_harmonic *w, const vibopt_problem *p, double om,
+                          const double complex *rate)
 {
-    size_t n = w->n;
-    double col[SMALL_N], om2 = om * om, up = 0;
     const double *cs = w->csum;
-    for (size_t j = 0; j < n; j++)
-        col[j] = cs[j] + om2 * cs[n + j] + cs[2 * n + j] + om * cs[3 * n + j];
+    double up = cs[0] + om * om * cs[1] + cs[2] + om * cs[3];
     for (size_t q = 0; q < w->nfdep; q++) {
         size_t m = w->fdep[q] / 3, a = w->fdep[q] % 3;
         const vo_mount *mt = &p->mounts[m];
         if (!mt->dynamic)
             continue;
-        double complex z = w->rate[w->fdep[q]] - mt->k[a];
-        double az = fabs(creal(z)) + fabs(cimag(z));
-        size_t ends[2] = {mt->body, mt->to};
-        for (int e = 0; e < (mt->to == VO_GROUND ? 1 : 2); e++)
-            for (size_t c = 0; c < 6; c++)
-                col[6 * ends[e] + c] += az * w->fw[12 * q + 6 * (size_t)e + c];
+        double complex z = rate[w->fdep[q]] - mt->k[a];
+        up += (fabs(creal(z)) + fabs(cimag(z))) * w->fw[q];
     }
-    for (size_t j = 0; j < n; j++)
-        up = maxd(up, col[j]);
     return up;
 }
 
@@ -897,7 +933,7 @@ static void factor_point(vibopt_harmonic *w, const vibopt_problem *p, const vibo
                           : small_lu_factor(w->Z, n, w->ipiv, dinv, w->rwork, &uinv, w->X);
     if (singular)
         return;
-    w->rcond = 1 / (norm1_bound(w, p, om) * uinv * w->linv);
+    w->rcond = 1 / (norm1_bound(w, p, om, w->rate) * uinv * w->linv);
     if (w->rcond >= VO_HARMONIC_RCOND_MIN)
         return;
     assemble_point(w, p, s, om, w->Zb);   /* for ||Z||_1: Z holds its factors by now */
@@ -964,7 +1000,7 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
 {
     size_t n = w->n;
     double om = 2 * VO_PI * f, *X = (double *)w->X;
-    point_rates(w, p, f);
+    point_rates(w, p, f, w->rate);
     /* The one dispatch: a large system with frequency-independent matrices by complex modal
      * superposition (n^2 per point) of the sweep's pattern P times this point's factor, which
      * hands back the points and designs it cannot take (README, "How vibopt computes") */
@@ -990,6 +1026,76 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
     if (LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', ln, 1, w->Z, ln, w->ipiv, w->X, ln) != 0)
         return VO_ERR(w, VIBOPT_ENUMERIC, "harmonic: solve failed at %.6g Hz", f);
     return VIBOPT_OK;
+}
+
+#include "solve/harmonic_pair.h"
+
+/* Points i and i + 1 of grid f (speeds n, may be NULL) side by side (harmonic_pair.h): point
+ * i's solution in w->X at its rates (w->rate) and load, point i + 1's kept in w->X1 and
+ * w->rate1 for point_solution's next call; 0 where the pair did not go through (nothing
+ * kept; w->F0 and w->rate are point i's all the same). */
+static int solve_two(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s,
+                     const vo_harmonic *h, const double *f, const double *n, size_t i,
+                     double *applied)
+{
+#if VO_PAIRS
+    double other;
+    point_load(w, h, f[i + 1], n ? n[i + 1] : 0, &other);
+    memcpy(w->F0b, w->F0, w->n * sizeof *w->F0b);
+    point_load(w, h, f[i], n ? n[i] : 0, applied);
+    point_rates(w, p, f[i + 1], w->rate1);
+    point_rates(w, p, f[i], w->rate);
+    const double *F[2] = {w->F0, w->F0b};
+    double complex *rate[2] = {w->rate, w->rate1}, *X[2] = {w->X, w->X1};
+    int ok = w->n == 6 ? pair_solve(w, p, s, f + i, F, rate, X, 6)
+                       : pair_solve(w, p, s, f + i, F, rate, X, w->n);
+    if (ok)
+        w->pair_next = i + 1;
+    return ok;
+#else
+    (void)w, (void)p, (void)s, (void)h, (void)f, (void)n, (void)i, (void)applied;
+    return 0;
+#endif
+}
+
+/* The solution of grid point i (of np; frequencies f in Hz, engine speeds n in rev/s or
+ * NULL) into w->X, at its rates in w->rate, with its |applied force|: the second of a pair
+ * solved at point i - 1, or a pair from here where two points can go together, else the
+ * point alone. Every path gives the same numbers bit for bit. */
+static vibopt_status point_solution(vibopt_harmonic *w, const vibopt_problem *p,
+                                    const vibopt_system *s, const vo_harmonic *h,
+                                    const double *f, const double *n, size_t np, size_t i,
+                                    double *applied)
+{
+    if (w->pair_next == i) {
+        w->pair_next = SIZE_MAX;
+        point_load(w, h, f[i], n ? n[i] : 0, applied);
+        double complex *t = w->rate;
+        w->rate = w->rate1;
+        w->rate1 = t;
+        memcpy(w->X, w->X1, w->n * sizeof *w->X);
+        w->npaired++;
+        return VIBOPT_OK;
+    }
+    w->pair_next = SIZE_MAX;
+    if (w->pairs && !w->hm && i + 1 < np && solve_two(w, p, s, h, f, n, i, applied)) {
+        w->npaired++;
+        return VIBOPT_OK;
+    }
+    w->nalone++;
+    point_load(w, h, f[i], n ? n[i] : 0, applied);
+    return solve_point(w, p, s, f[i], 1.0);
+}
+
+void vo_harmonic_set_pairs(vibopt_harmonic *w, int on)
+{
+    w->pairs = on && VO_PAIRS && w->n <= SMALL_N;
+}
+
+void vo_harmonic_pair_counts(const vibopt_harmonic *w, size_t *paired, size_t *alone)
+{
+    *paired = w->npaired;
+    *alone = w->nalone;
 }
 
 /* Local deflection d and transmitted local force fl of mount m for the solution X, each
@@ -1197,8 +1303,7 @@ vibopt_status vo_harmonic_run_nat(vibopt_harmonic *w, const vibopt_problem *p,
     size_t n = w->n;
     for (size_t i = 0; i < r->npoints; i++) {
         double f = r->freq_hz[i], applied;
-        point_load(w, h, f, r->speed ? r->speed[i] : 0, &applied);
-        st = solve_point(w, p, s, f, 1.0);
+        st = point_solution(w, p, s, h, r->freq_hz, r->speed, r->npoints, i, &applied);
         if (st != VIBOPT_OK)
             return st;
         for (size_t k = 0; k < n; k++) {
@@ -1237,11 +1342,11 @@ vibopt_status vo_harmonic_peak_transmissibility_nat(vibopt_harmonic *w, const vi
         vo_hmodal_expect(w->hm, w->grid, np);
     double best = -1, fbest = NAN;
     for (size_t i = 0; i < np; i++) {
-        double f = w->grid[i], applied;
-        point_load(w, h, f, w->gridn[i], &applied);
+        double f = w->grid[i], applied, scale, torque;
+        vo_harmonic_excitation(h, f, w->gridn[i], &scale, &torque, &applied);
         if (!(applied > 0))
             continue;
-        st = solve_point(w, p, s, f, 1.0);
+        st = point_solution(w, p, s, h, w->grid, w->gridn, np, i, &applied);
         if (st != VIBOPT_OK)
             return st;
         upd(ground_force(w, p, f, NULL, 0, applied) / applied, f, &best, &fbest);
@@ -1270,8 +1375,8 @@ vibopt_status vo_harmonic_ground_forces_nat(vibopt_harmonic *w, const vibopt_pro
         memset(peak, 0, 3 * w->nmt * sizeof *peak);
     for (size_t i = 0; i < np; i++) {
         double f = w->grid[i], applied;
-        point_load(w, h, f, w->gridn[i], &applied);
-        if ((st = solve_point(w, p, s, f, 1.0)) != VIBOPT_OK)
+        st = point_solution(w, p, s, h, w->grid, w->gridn, np, i, &applied);
+        if (st != VIBOPT_OK)
             return st;
         sum += ground_force_squares(w, p, f, peak);
     }
@@ -1295,8 +1400,8 @@ vibopt_status vo_harmonic_both_nat(vibopt_harmonic *w, const vibopt_problem *p,
     memset(peak, 0, 3 * w->nmt * sizeof *peak);
     for (size_t i = 0; i < np; i++) {
         double f = w->grid[i], applied;
-        point_load(w, h, f, w->gridn[i], &applied);
-        if ((st = solve_point(w, p, s, f, 1.0)) != VIBOPT_OK)
+        st = point_solution(w, p, s, h, w->grid, w->gridn, np, i, &applied);
+        if (st != VIBOPT_OK)
             return st;
         if (applied > 0)
             upd(ground_force(w, p, f, NULL, 0, applied) / applied, f, &best, &fbest);

@@ -70,4 +70,11 @@ vibopt_status vo_harmonic_both_nat(vibopt_harmonic *w, const vibopt_problem *p,
                                    const vibopt_system *s, size_t idx, const double *nat_hz,
                                    double *tr_peak, double *tr_hz, double *rms, double *peak);
 
+/* Small systems solve two grid points side by side where they can (bitwise the numbers
+ * of one point at a time): vo_harmonic_set_pairs(w, 0) solves every point alone, 1 pairs
+ * again (the default); vo_harmonic_pair_counts gives how many points w solved either way
+ * since it was created. For tests and the benchmark. */
+void vo_harmonic_set_pairs(vibopt_harmonic *w, int on);
+void vo_harmonic_pair_counts(const vibopt_harmonic *w, size_t *paired, size_t *alone);
+
 #endif
