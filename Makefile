@@ -23,6 +23,10 @@ CPPFLAGS_ALL = -D_POSIX_C_SOURCE=200809L -DVIBOPT_BUILD -DVIBOPT_VERSION_STRING=
                -Iinclude -Isrc $(shell $(PKG_CONFIG) --cflags $(LIB_PKGS))
 OPT      ?= -O2 -g
 VIS      := -fvisibility=hidden
+# The library reads errno after no math function, so sqrt and friends need not set it: GCC
+# then emits the bare instruction instead of a test and a call after every square root
+# (a tenth of a small harmonic sweep's mount outputs). The numbers are the same.
+MATH     := -fno-math-errno
 LIBS     = $(shell $(PKG_CONFIG) --libs $(LIB_PKGS)) $(SUNDIALS_LIBS) -lpthread -lm
 CORE_LIBS = $(shell $(PKG_CONFIG) --libs $(CORE_PKGS)) $(SUNDIALS_LIBS) -lpthread -lm
 TLIBS    = $(shell $(PKG_CONFIG) --libs $(TEST_PKGS))
@@ -101,15 +105,15 @@ deps:
 # --- library and command ---------------------------------------------------
 $(B)/obj/%.o: src/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS_ALL) $(DEPFLAGS) $(WARN) $(OPT) $(VIS) $(CFLAGS) -c $< -o $@
+	$(CC) $(CPPFLAGS_ALL) $(DEPFLAGS) $(WARN) $(OPT) $(MATH) $(VIS) $(CFLAGS) -c $< -o $@
 
 $(B)/asan/%.o: src/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS_ALL) $(DEPFLAGS) $(WARN) -O1 -g $(SAN) $(CFLAGS) -c $< -o $@
+	$(CC) $(CPPFLAGS_ALL) $(DEPFLAGS) $(WARN) -O1 -g $(MATH) $(SAN) $(CFLAGS) -c $< -o $@
 
 $(B)/pic/%.o: src/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS_ALL) $(DEPFLAGS) $(WARN) $(OPT) $(VIS) -fPIC $(CFLAGS) -c $< -o $@
+	$(CC) $(CPPFLAGS_ALL) $(DEPFLAGS) $(WARN) $(OPT) $(MATH) $(VIS) -fPIC $(CFLAGS) -c $< -o $@
 
 -include $(LIB_OBJ:.o=.d) $(ALIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(CORE_PIC:.o=.d) $(REP_PIC:.o=.d)
 
@@ -151,7 +155,7 @@ MPI_OBJ  := $(B)/mpi/cli/main.o $(B)/mpi/cli/mpi.o
 
 $(B)/mpi/cli/%.o: src/cli/%.c
 	@mkdir -p $(dir $@)
-	$(MPICC) $(CPPFLAGS_ALL) -DVIBOPT_MPI $(DEPFLAGS) $(WARN) $(OPT) $(VIS) $(CFLAGS) -c $< -o $@
+	$(MPICC) $(CPPFLAGS_ALL) -DVIBOPT_MPI $(DEPFLAGS) $(WARN) $(OPT) $(MATH) $(VIS) $(CFLAGS) -c $< -o $@
 
 -include $(MPI_OBJ:.o=.d)
 

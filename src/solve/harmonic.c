@@ -52,10 +52,12 @@ static inline void pair_store(double *x, vo_pair v)
 #else
 #define VO_PAIRS 0
 #endif
+#define VO_GD (VO_PAIRS ? 72 : 36)   /* doubles of w->Gd per mount */
 
 struct vibopt_harmonic {
     size_t n, nb, nmt, nh;
     double *G;              /* nmt x 36: Gb, Gt */
+    double *Gd;             /* nmt x VO_GD: G for deflect (each entry doubled with pairs) */
     double *T;              /* nmt x 9 */
     double *Kc, *Mc, *ev, *work;   /* dsygv: natural frequencies */
     size_t lwork;
@@ -156,6 +158,7 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     w->dynamic = vo_problem_has_dynamic(p);
     w->linv = pow(1 + sqrt(2.0), (double)n - 1);
     w->G = malloc(m * 36 * sizeof(double));
+    w->Gd = malloc(m * VO_GD * sizeof(double));
     w->T = malloc(m * 9 * sizeof(double));
     w->Kc = malloc(n * n * sizeof(double));
     w->Mc = malloc(n * n * sizeof(double));
@@ -190,7 +193,7 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
         w->rate1 = malloc(3 * m * sizeof *w->rate1);
         w->F0b = malloc(n * sizeof *w->F0b);
     }
-    int ok = (!w->dynamic || (w->Kd && w->Khd)) && (n > SMALL_N || w->Zb) && w->G && w->T &&
+    int ok = (!w->dynamic || (w->Kd && w->Khd)) && (n > SMALL_N || w->Zb) && w->G && w->Gd && w->T &&
              (!w->pairs || (w->Zp && w->basep && w->Xp && w->dinvp && w->X1 && w->rate1 && w->F0b)) &&
              w->Kc && w->Mc &&
              w->ev && w->nat && w->Z && w->X && w->ipiv && w->cwork && w->rwork && w->F0 &&
@@ -228,6 +231,7 @@ void vibopt_harmonic_free(vibopt_harmonic *w)
         return;
     vo_hmodal_free(w->hm);
     free(w->G);
+    free(w->Gd);
     free(w->T);
     free(w->Kc);
     free(w->Mc);
@@ -422,6 +426,9 @@ static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
         return VO_ERR(w, VIBOPT_EARG, "harmonic %s: no body", p->harmonics[idx].name);
     for (size_t i = 0; i < w->nmt; i++)
         vo_mount_map(p, &p->mounts[i], w->G + 36 * i, w->G + 36 * i + 18, w->T + 9 * i);
+    for (size_t e = 0; e < 36 * w->nmt; e++)
+        for (size_t c = 0; c < VO_GD / 36; c++)
+            w->Gd[VO_GD / 36 * e + c] = w->G[e];
     load_pattern(w, p, &p->harmonics[idx]);
     mount_rates(w, p);
     if (w->dynamic)
@@ -1104,8 +1111,20 @@ void vo_harmonic_pair_counts(const vibopt_harmonic *w, size_t *paired, size_t *a
  * scalars: each axis' sum in the order j = 0..5, as written per axis */
 static inline void deflect(const double *G, const double *x, double d[6])
 {
-    double d0r = d[0], d0i = d[1], d1r = d[2], d1i = d[3], d2r = d[4], d2i = d[5];
+#if VO_PAIRS   /* G doubled (w->Gp): each axis' (re, im) as one pair */
+    vo_pair d0 = pair_load(d), d1 = pair_load(d + 2), d2 = pair_load(d + 4);
     VO_UNROLL_SMALL
+    for (size_t j = 0; j < 6; j++) {
+        vo_pair xj = pair_load(x + 2 * j);
+        d0 += pair_load(G + 2 * j) * xj;
+        d1 += pair_load(G + 12 + 2 * j) * xj;
+        d2 += pair_load(G + 24 + 2 * j) * xj;
+    }
+    pair_store(d, d0);
+    pair_store(d + 2, d1);
+    pair_store(d + 4, d2);
+#else
+    double d0r = d[0], d0i = d[1], d1r = d[2], d1i = d[3], d2r = d[4], d2i = d[5];
     for (size_t j = 0; j < 6; j++) {
         double xr = x[2 * j], xi = x[2 * j + 1];
         d0r += G[j] * xr;
@@ -1121,6 +1140,7 @@ static inline void deflect(const double *G, const double *x, double d[6])
     d[3] = d1i;
     d[4] = d2r;
     d[5] = d2i;
+#endif
 }
 
 /* tot[a] += sum over b of T[3 a + b] fl[b] for the three complex (re, im) axes of a ground
@@ -1152,9 +1172,9 @@ static VO_HOT_INLINE void mount_response(const vibopt_harmonic *w, const vibopt_
     VO_UNROLL_SMALL
     for (size_t a = 0; a < 6; a++)
         d[a] = 0;
-    deflect(w->G + 36 * m, X + 12 * mt->body, d);
+    deflect(w->Gd + VO_GD * m, X + 12 * mt->body, d);
     if (mt->to != VO_GROUND)
-        deflect(w->G + 36 * m + 18, X + 12 * mt->to, d);
+        deflect(w->Gd + VO_GD * m + VO_GD / 2, X + 12 * mt->to, d);
     VO_UNROLL_SMALL
     for (size_t a = 0; a < 3; a++) {
         double complex z = w->rate[3 * m + a] + I * om * mt->c[a];
