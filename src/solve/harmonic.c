@@ -1035,76 +1035,6 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
     return VIBOPT_OK;
 }
 
-#include "solve/harmonic_pair.h"
-
-/* Points i and i + 1 of grid f (speeds n, may be NULL) side by side (harmonic_pair.h): point
- * i's solution in w->X at its rates (w->rate) and load, point i + 1's kept in w->X1 and
- * w->rate1 for point_solution's next call; 0 where the pair did not go through (nothing
- * kept; w->F0 and w->rate are point i's all the same). */
-static int solve_two(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s,
-                     const vo_harmonic *h, const double *f, const double *n, size_t i,
-                     double *applied)
-{
-#if VO_PAIRS
-    double other;
-    point_load(w, h, f[i + 1], n ? n[i + 1] : 0, &other);
-    memcpy(w->F0b, w->F0, w->n * sizeof *w->F0b);
-    point_load(w, h, f[i], n ? n[i] : 0, applied);
-    point_rates(w, p, f[i + 1], w->rate1);
-    point_rates(w, p, f[i], w->rate);
-    const double *F[2] = {w->F0, w->F0b};
-    double complex *rate[2] = {w->rate, w->rate1}, *X[2] = {w->X, w->X1};
-    int ok = w->n == 6 ? pair_solve(w, p, s, f + i, F, rate, X, 6)
-                       : pair_solve(w, p, s, f + i, F, rate, X, w->n);
-    if (ok)
-        w->pair_next = i + 1;
-    return ok;
-#else
-    (void)w, (void)p, (void)s, (void)h, (void)f, (void)n, (void)i, (void)applied;
-    return 0;
-#endif
-}
-
-/* The solution of grid point i (of np; frequencies f in Hz, engine speeds n in rev/s or
- * NULL) into w->X, at its rates in w->rate, with its |applied force|: the second of a pair
- * solved at point i - 1, or a pair from here where two points can go together, else the
- * point alone. Every path gives the same numbers bit for bit. */
-static vibopt_status point_solution(vibopt_harmonic *w, const vibopt_problem *p,
-                                    const vibopt_system *s, const vo_harmonic *h,
-                                    const double *f, const double *n, size_t np, size_t i,
-                                    double *applied)
-{
-    if (w->pair_next == i) {
-        w->pair_next = SIZE_MAX;
-        point_load(w, h, f[i], n ? n[i] : 0, applied);
-        double complex *t = w->rate;
-        w->rate = w->rate1;
-        w->rate1 = t;
-        memcpy(w->X, w->X1, w->n * sizeof *w->X);
-        w->npaired++;
-        return VIBOPT_OK;
-    }
-    w->pair_next = SIZE_MAX;
-    if (w->pairs && !w->hm && i + 1 < np && solve_two(w, p, s, h, f, n, i, applied)) {
-        w->npaired++;
-        return VIBOPT_OK;
-    }
-    w->nalone++;
-    point_load(w, h, f[i], n ? n[i] : 0, applied);
-    return solve_point(w, p, s, f[i], 1.0);
-}
-
-void vo_harmonic_set_pairs(vibopt_harmonic *w, int on)
-{
-    w->pairs = on && VO_PAIRS && w->n <= SMALL_N;
-}
-
-void vo_harmonic_pair_counts(const vibopt_harmonic *w, size_t *paired, size_t *alone)
-{
-    *paired = w->npaired;
-    *alone = w->nalone;
-}
-
 /* Local deflection d and transmitted local force fl of mount m for the solution X, each
  * three complex numbers as (re, im) pairs, at the rates of the current point. */
 /* d += G x for the three rows of G (3 x 6) and the six complex DOFs x of one body, in
@@ -1242,6 +1172,91 @@ static double ground_force_squares(const vibopt_harmonic *w, const vibopt_proble
     return sum;
 }
 
+#include "solve/harmonic_pair.h"
+
+/* Points i and i + 1 of grid f (Hz; engine speeds n in rev/s, or NULL) side by side
+ * (harmonic_pair.h): their solutions in the lanes of w->Xp at the rates in w->rate and
+ * w->rate1, their |applied force| in applied[0], applied[1]; 0 where the pair did not go
+ * through (w->F0 and w->rate are point i's all the same). Only where pairs_here says. */
+static int solve_two(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s,
+                     const vo_harmonic *h, const double *f, const double *n, size_t i,
+                     double applied[2])
+{
+#if VO_PAIRS
+    point_load(w, h, f[i + 1], n ? n[i + 1] : 0, &applied[1]);
+    memcpy(w->F0b, w->F0, w->n * sizeof *w->F0b);
+    point_load(w, h, f[i], n ? n[i] : 0, &applied[0]);
+    point_rates(w, p, f[i + 1], w->rate1);
+    point_rates(w, p, f[i], w->rate);
+    const double *F[2] = {w->F0, w->F0b};
+    double complex *rate[2] = {w->rate, w->rate1};
+    int ok = w->n == 6 ? pair_solve(w, p, s, f + i, F, rate, 6)
+                       : pair_solve(w, p, s, f + i, F, rate, w->n);
+    w->npaired += ok ? 2 : 0;
+    return ok;
+#else
+    (void)w, (void)p, (void)s, (void)h, (void)f, (void)n, (void)i, (void)applied;
+    return 0;
+#endif
+}
+
+/* whether points i and i + 1 of np may be tried side by side */
+static int pairs_here(const vibopt_harmonic *w, size_t i, size_t np)
+{
+    return w->pairs && !w->hm && i + 1 < np;
+}
+
+/* Grid point i solved alone into w->X (point_solution's names). */
+static vibopt_status point_alone(vibopt_harmonic *w, const vibopt_problem *p,
+                                 const vibopt_system *s, const vo_harmonic *h, const double *f,
+                                 const double *n, size_t i, double *applied)
+{
+    w->nalone++;
+    point_load(w, h, f[i], n ? n[i] : 0, applied);
+    return solve_point(w, p, s, f[i], 1.0);
+}
+
+/* The solution of grid point i (of np; frequencies f in Hz, engine speeds n in rev/s or
+ * NULL) into w->X, at its rates in w->rate, with its |applied force|, for a sweep that takes
+ * its points one by one: the second of a pair solved at point i - 1 (kept in w->X1 and
+ * w->rate1), or a pair from here where two points can go together, else the point alone.
+ * Every path gives the same numbers bit for bit. */
+static vibopt_status point_solution(vibopt_harmonic *w, const vibopt_problem *p,
+                                    const vibopt_system *s, const vo_harmonic *h,
+                                    const double *f, const double *n, size_t np, size_t i,
+                                    double *applied)
+{
+    if (w->pair_next == i) {
+        w->pair_next = SIZE_MAX;
+        point_load(w, h, f[i], n ? n[i] : 0, applied);
+        double complex *t = w->rate;
+        w->rate = w->rate1;
+        w->rate1 = t;
+        memcpy(w->X, w->X1, w->n * sizeof *w->X);
+        return VIBOPT_OK;
+    }
+    w->pair_next = SIZE_MAX;
+    double two[2];
+    if (pairs_here(w, i, np) && solve_two(w, p, s, h, f, n, i, two)) {
+        *applied = two[0];
+        pair_unpack(w, w->X, w->X1);
+        w->pair_next = i + 1;
+        return VIBOPT_OK;
+    }
+    return point_alone(w, p, s, h, f, n, i, applied);
+}
+
+void vo_harmonic_set_pairs(vibopt_harmonic *w, int on)
+{
+    w->pairs = on && VO_PAIRS && w->n <= SMALL_N;
+}
+
+void vo_harmonic_pair_counts(const vibopt_harmonic *w, size_t *paired, size_t *alone)
+{
+    *paired = w->npaired;
+    *alone = w->nalone;
+}
+
 /* ---- sweeps ------------------------------------------------------------------------------- */
 
 static void upd(double v, double f, double *best, double *fbest)
@@ -1322,8 +1337,15 @@ vibopt_status vo_harmonic_run_nat(vibopt_harmonic *w, const vibopt_problem *p,
     reset_peaks(r);
     size_t n = w->n;
     for (size_t i = 0; i < r->npoints; i++) {
-        double f = r->freq_hz[i], applied;
-        st = point_solution(w, p, s, h, r->freq_hz, r->speed, r->npoints, i, &applied);
+        double f = r->freq_hz[i], applied, two[2];
+        if (pairs_here(w, i, r->npoints) &&
+            solve_two(w, p, s, h, r->freq_hz, r->speed, i, two)) {
+            pair_outputs(w, p, r->freq_hz + i, r, i, two);
+            collect_peaks(r, i);
+            collect_peaks(r, ++i);
+            continue;
+        }
+        st = point_alone(w, p, s, h, r->freq_hz, r->speed, i, &applied);
         if (st != VIBOPT_OK)
             return st;
         for (size_t k = 0; k < n; k++) {

@@ -18,11 +18,25 @@
 
 #if VO_PAIRS
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 typedef long long vo_ipair __attribute__((vector_size(16)));
 
 static inline vo_pair pair_dup(double x)
 {
     return (vo_pair){x, x};
+}
+
+/* sqrt of each lane (correctly rounded either way: the same numbers as sqrt) */
+static inline vo_pair pair_sqrt(vo_pair v)
+{
+#if defined(__SSE2__)
+    return (vo_pair)_mm_sqrt_pd((__m128d)v);
+#else
+    return (vo_pair){sqrt(v[0]), sqrt(v[1])};
+#endif
 }
 
 /* fabs of each lane (clears the sign bits, as fabs does) */
@@ -222,13 +236,13 @@ static VO_HOT_INLINE void pair_assemble(const vibopt_harmonic *w, const vibopt_p
 }
 
 /* Points f[0] and f[1] (Hz) with loads F[0], F[1] and rates rate[0], rate[1]: their
- * solutions into X[0], X[1] (n complex each), or 0 where the two cannot go side by side
- * (the caller then solves f[0] alone). Both factorisations' bounds must clear the
- * threshold, as factor_point's first test. */
+ * solutions into the lanes of w->Xp, or 0 where the two cannot go side by side (the caller
+ * then solves f[0] alone). Both factorisations' bounds must clear the threshold, as
+ * factor_point's first test. */
 static VO_HOT_INLINE int pair_solve(vibopt_harmonic *w, const vibopt_problem *p,
                                     const vibopt_system *s, const double f[2],
                                     const double *const F[2], double complex *const rate[2],
-                                    double complex *const X[2], size_t n)
+                                    size_t n)
 {
     double om[2] = {2 * VO_PI * f[0], 2 * VO_PI * f[1]}, uinv[2];
     double *Z = w->Zp, *b = w->Xp;
@@ -241,20 +255,135 @@ static VO_HOT_INLINE int pair_solve(vibopt_harmonic *w, const vibopt_problem *p,
     }
     if (pair_lu(Z, n, w->ipiv, w->dinvp, b, uinv))
         return 0;
-    for (int l = 0; l < 2; l++)
+    for (size_t l = 0; l < 2; l++)
         if (!(1 / (norm1_bound(w, p, om[l], rate[l]) * uinv[l] * w->linv) >=
               VO_HARMONIC_RCOND_MIN))
             return 0;
     pair_back_solve(Z, n, w->dinvp, b);
-    for (size_t l = 0; l < 2; l++) {
-        double *x = (double *)X[l];
+    return 1;
+}
+
+/* The lanes of w->Xp into X0 and X1 (n complex each). */
+static void pair_unpack(const vibopt_harmonic *w, double complex *X0, double complex *X1)
+{
+    double *x[2] = {(double *)X0, (double *)X1};
+    for (size_t l = 0; l < 2; l++)
+        for (size_t i = 0; i < w->n; i++) {
+            x[l][2 * i] = w->Xp[4 * i + l];
+            x[l][2 * i + 1] = w->Xp[4 * i + 2 + l];
+        }
+}
+
+/* ---- the two points' outputs (vo_harmonic_run_nat's, from w->Xp and the lanes' rates) --- */
+
+/* deflect in both lanes: d[2 a], d[2 a + 1] += the real and imaginary part of row a of G
+ * (doubled, w->Gd) times the six DOFs x (pair storage) */
+static VO_HOT_INLINE void pair_deflect(const double *G, const double *x, vo_pair d[6])
+{
+    VO_UNROLL_SMALL
+    for (size_t j = 0; j < 6; j++) {
+        vo_pair xr = pair_load(x + 4 * j), xi = pair_load(x + 4 * j + 2);
         VO_UNROLL_SMALL
-        for (size_t i = 0; i < n; i++) {
-            x[2 * i] = b[4 * i + l];
-            x[2 * i + 1] = b[4 * i + 2 + l];
+        for (size_t a = 0; a < 3; a++) {
+            vo_pair g = pair_load(G + 12 * a + 2 * j);
+            d[2 * a] += g * xr;
+            d[2 * a + 1] += g * xi;
         }
     }
-    return 1;
+}
+
+/* mount_response in both lanes (lane l at om[l] with its rates rate[l]) */
+static VO_HOT_INLINE void pair_mount_response(const vibopt_harmonic *w, const vibopt_problem *p,
+                                              size_t m, const double om[2],
+                                              double complex *const rate[2], vo_pair d[6],
+                                              vo_pair fl[6])
+{
+    const vo_mount *mt = &p->mounts[m];
+    VO_UNROLL_SMALL
+    for (size_t a = 0; a < 6; a++)
+        d[a] = pair_dup(0);
+    pair_deflect(w->Gd + VO_GD * m, w->Xp + 24 * mt->body, d);
+    if (mt->to != VO_GROUND)
+        pair_deflect(w->Gd + VO_GD * m + VO_GD / 2, w->Xp + 24 * mt->to, d);
+    VO_UNROLL_SMALL
+    for (size_t a = 0; a < 3; a++) {
+        double complex z0 = rate[0][3 * m + a] + I * om[0] * mt->c[a];
+        double complex z1 = rate[1][3 * m + a] + I * om[1] * mt->c[a];
+        vo_pair zr = {creal(z0), creal(z1)}, zi = {cimag(z0), cimag(z1)};
+        fl[2 * a] = zr * d[2 * a] - zi * d[2 * a + 1];
+        fl[2 * a + 1] = zr * d[2 * a + 1] + zi * d[2 * a];
+    }
+}
+
+static inline void pair_put(double *x0, double *x1, vo_pair v)
+{
+    *x0 = v[0];
+    *x1 = v[1];
+}
+
+/* One mount's deflections, forces and transmissibility at rows i and i + 1 of r; its force
+ * added to tot (three axes' (re, im) pairs) when it goes to ground, as rotate_add. */
+static VO_HOT_INLINE void pair_mount_outputs(const vibopt_harmonic *w, const vibopt_problem *p,
+                                             size_t m, const double om[2],
+                                             double complex *const rate[2],
+                                             vibopt_harmonic_result *r, size_t i,
+                                             const double applied[2], vo_pair tot[6])
+{
+    size_t nm = w->nmt;
+    vo_pair d[6], fl[6], f2[3];
+    pair_mount_response(w, p, m, om, rate, d, fl);
+    if (p->mounts[m].to == VO_GROUND) {
+        const double *T = w->T + 9 * m;
+        VO_UNROLL_SMALL
+        for (size_t a = 0; a < 3; a++)
+            for (size_t c = 0; c < 2; c++)
+                tot[2 * a + c] += pair_dup(T[3 * a]) * fl[c] + pair_dup(T[3 * a + 1]) * fl[2 + c] +
+                                  pair_dup(T[3 * a + 2]) * fl[4 + c];
+    }
+    double *def0 = r->deflection + (i * nm + m) * 3, *def1 = def0 + 3 * nm;
+    double *frc0 = r->force + (i * nm + m) * 3, *frc1 = frc0 + 3 * nm;
+    VO_UNROLL_SMALL
+    for (size_t a = 0; a < 3; a++) {
+        f2[a] = fl[2 * a] * fl[2 * a] + fl[2 * a + 1] * fl[2 * a + 1];
+        pair_put(def0 + a, def1 + a, pair_sqrt(d[2 * a] * d[2 * a] + d[2 * a + 1] * d[2 * a + 1]));
+        pair_put(frc0 + a, frc1 + a, pair_sqrt(f2[a]));
+    }
+    vo_pair t = pair_sqrt(f2[0] + f2[1] + f2[2]);
+    for (size_t l = 0; l < 2; l++)
+        r->transmissibility[(i + l) * nm + m] = applied[l] > 0 ? t[l] / applied[l] : NAN;
+}
+
+/* What vo_harmonic_run_nat records of points i and i + 1 (frequencies f[0], f[1] in Hz)
+ * after pair_solve: amplitudes and phases, the mounts' outputs, the totals; the scalar
+ * path's numbers bit for bit (ground_force, mag, carg). */
+static VO_HOT_INLINE void pair_outputs(const vibopt_harmonic *w, const vibopt_problem *p,
+                                       const double f[2], vibopt_harmonic_result *r, size_t i,
+                                       const double applied[2])
+{
+    size_t n = w->n;
+    double om[2] = {2 * VO_PI * f[0], 2 * VO_PI * f[1]};
+    double complex *rate[2] = {w->rate, w->rate1};
+    const double *x = w->Xp;
+    VO_UNROLL_SMALL
+    for (size_t k = 0; k < n; k++) {
+        vo_pair re = pair_load(x + 4 * k), im = pair_load(x + 4 * k + 2);
+        pair_put(r->amplitude + i * n + k, r->amplitude + (i + 1) * n + k,
+                 pair_sqrt(re * re + im * im));
+        r->phase[i * n + k] = atan2(im[0], re[0]);   /* carg */
+        r->phase[(i + 1) * n + k] = atan2(im[1], re[1]);
+    }
+    vo_pair tot[6];
+    VO_UNROLL_SMALL
+    for (size_t a = 0; a < 6; a++)
+        tot[a] = pair_dup(0);
+    for (size_t m = 0; m < w->nmt; m++)
+        pair_mount_outputs(w, p, m, om, rate, r, i, applied, tot);
+    vo_pair g = pair_sqrt(tot[0] * tot[0] + tot[1] * tot[1] + (tot[2] * tot[2] + tot[3] * tot[3]) +
+                          (tot[4] * tot[4] + tot[5] * tot[5]));
+    for (size_t l = 0; l < 2; l++) {
+        r->applied[i + l] = applied[l];
+        r->total_transmissibility[i + l] = applied[l] > 0 ? g[l] / applied[l] : NAN;
+    }
 }
 
 #endif
