@@ -20,15 +20,21 @@ SUNDIALS_LIBS := -lsundials_cvode -lsundials_sunlinsoldense -lsundials_sunmatrix
 WARN     := -std=c11 -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
             -Wmissing-prototypes -Wconversion
 CPPFLAGS_ALL = -D_POSIX_C_SOURCE=200809L -DVIBOPT_BUILD -DVIBOPT_VERSION_STRING='"$(VERSION)"' \
-               -Iinclude -Isrc $(shell $(PKG_CONFIG) --cflags $(LIB_PKGS))
+               -Iinclude -Isrc $(shell $(PKG_CONFIG) --cflags $(LIB_PKGS)) \
+               $(if $(MVEC),-DVO_HAVE_MVEC)
 OPT      ?= -O2 -g
 VIS      := -fvisibility=hidden
 # The library reads errno after no math function, so sqrt and friends need not set it: GCC
 # then emits the bare instruction instead of a test and a call after every square root
 # (a tenth of a small harmonic sweep's mount outputs). The numbers are the same.
 MATH     := -fno-math-errno
-LIBS     = $(shell $(PKG_CONFIG) --libs $(LIB_PKGS)) $(SUNDIALS_LIBS) -lpthread -lm
-CORE_LIBS = $(shell $(PKG_CONFIG) --libs $(CORE_PKGS)) $(SUNDIALS_LIBS) -lpthread -lm
+# glibc's vector math library (libmvec, part of libc6-dev; its two-lane atan2 since glibc
+# 2.35 on x86-64): the small harmonic sweeps' phases two at a time (solve/harmonic_pair.h).
+# Where the probe does not link, they are computed one at a time with carg.
+MVEC_PROBE := '\043include <emmintrin.h>\n__m128d _ZGVbN2vv_atan2(__m128d, __m128d);\nint main(void) { return (int)_mm_cvtsd_f64(_ZGVbN2vv_atan2(_mm_set1_pd(0), _mm_set1_pd(1))); }\n'
+MVEC     := $(shell printf $(MVEC_PROBE) | $(CC) -x c - -o /dev/null -lmvec 2>/dev/null && echo -lmvec)
+LIBS     = $(shell $(PKG_CONFIG) --libs $(LIB_PKGS)) $(SUNDIALS_LIBS) -lpthread $(MVEC) -lm
+CORE_LIBS = $(shell $(PKG_CONFIG) --libs $(CORE_PKGS)) $(SUNDIALS_LIBS) -lpthread $(MVEC) -lm
 TLIBS    = $(shell $(PKG_CONFIG) --libs $(TEST_PKGS))
 SAN      := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 
@@ -169,8 +175,8 @@ mpi: deps
 PC_HEAD = 'prefix=$${pcfiledir}/../..\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\n'
 
 vibopt.pc: Makefile
-	@printf $(PC_HEAD)'Name: vibopt\nDescription: engine-mount layout design (analysis and optimisation)\nVersion: %s\nRequires.private: %s\nLibs: -L$${libdir} -lvibopt\nLibs.private: %s -lpthread -lm\nCflags: -I$${includedir}\n' \
-	  '$(VERSION)' '$(CORE_PKGS)' '$(SUNDIALS_LIBS)' > $@
+	@printf $(PC_HEAD)'Name: vibopt\nDescription: engine-mount layout design (analysis and optimisation)\nVersion: %s\nRequires.private: %s\nLibs: -L$${libdir} -lvibopt\nLibs.private: %s -lpthread %s -lm\nCflags: -I$${includedir}\n' \
+	  '$(VERSION)' '$(CORE_PKGS)' '$(SUNDIALS_LIBS)' '$(MVEC)' > $@
 
 vibopt-report.pc: Makefile
 	@printf $(PC_HEAD)'Name: vibopt-report\nDescription: engine-mount layout design: reports, plots and trade studies\nVersion: %s\nRequires: vibopt\nRequires.private: plplot\nLibs: -L$${libdir} -lvibopt-report\nCflags: -I$${includedir}\n' \

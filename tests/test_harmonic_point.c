@@ -38,6 +38,24 @@ static void same(double got, double want, const char *what, size_t i)
     }
 }
 
+/* Phases: where the build links glibc's vector atan2 (VO_HAVE_MVEC, solve/harmonic_pair.h)
+ * the library takes them two at a time from it, within 2 ulp of carg and on the same side
+ * of every axis (the sign bit kept: 0, -0 and pi stay apart); otherwise as same(). */
+static void same_phase(double got, double want, size_t i)
+{
+#if defined(VO_HAVE_MVEC)
+    int64_t g, w;
+    memcpy(&g, &got, sizeof g);
+    memcpy(&w, &want, sizeof w);
+    if ((isnan(got) && isnan(want)) || (signbit(got) == signbit(want) && llabs(g - w) <= 2))
+        return;
+    print_error("phase at point %zu: got %a want %a (more than 2 ulp)\n", i, got, want);
+    fail();
+#else
+    same(got, want, "phase", i);
+#endif
+}
+
 /* ---- the replaced code, as it was (C99 complex) -------------------------------------- */
 
 static int old_lu(double complex *A, size_t n, int *piv, double complex *dinv)
@@ -176,7 +194,7 @@ static void check_point(const vibopt_problem *p, const vibopt_system *s,
     old_solve(Z, n, piv, dinv, X);
     for (size_t k = 0; k < n; k++) {
         same(r->amplitude[i * n + k], mag(X[k]), "amplitude", i);
-        same(r->phase[i * n + k], carg(X[k]), "phase", i);
+        same_phase(r->phase[i * n + k], carg(X[k]), i);
     }
     double complex tot[3] = {0, 0, 0};
     for (size_t m = 0; m < p->nmounts; m++) {
@@ -320,9 +338,8 @@ static void harmonic_points_should_equal_the_complex_code_with_dynamic_rates(voi
 }
 
 /* Two bodies (12 DOFs, the in-line path's largest): mounts between them, a force load. */
-static void harmonic_points_should_equal_the_complex_code_on_two_bodies(void **state)
+static vibopt_problem *two_body_problem(void)
 {
-    (void)state;
     vibopt_problem *p = fx_problem(2, 6);
     fx_body(p, 0, "engine", 183.5, 0.02, 0.01, 0.11, 21.3, 34.7, 29.1);
     fx_body(p, 1, "subframe", 38.7, 0.1, 0.0, -0.2, 2.2, 1.3, 3.4);
@@ -338,6 +355,13 @@ static void harmonic_points_should_equal_the_complex_code_on_two_bodies(void **s
     h->force[0] = 37.5;
     h->force[2] = -12.25;
     h->moment[1] = 3.5;
+    return p;
+}
+
+static void harmonic_points_should_equal_the_complex_code_on_two_bodies(void **state)
+{
+    (void)state;
+    vibopt_problem *p = two_body_problem();
     compare_designs(p, 30, 0);
     vibopt_problem_free(p);
 }
@@ -373,6 +397,154 @@ static void harmonic_should_refuse_undamped_dynamic_rates(void **state)
     vibopt_problem_free(p);
 }
 
+/* ---- two points side by side (solve/harmonic_pair.h) against one by one ------------------- */
+
+static void same_array(const double *a, const double *b, size_t n, const char *what)
+{
+    if (n && memcmp(a, b, n * sizeof *a) != 0) {
+        for (size_t i = 0; i < n; i++)
+            if (memcmp(a + i, b + i, sizeof *a) != 0)
+                print_error("%s[%zu]: paired %a alone %a\n", what, i, a[i], b[i]);
+        fail();
+    }
+}
+
+typedef struct sweep_copy {
+    vibopt_status st, st_tr, st_gf, st_both;
+    size_t np;
+    double *rows;   /* every per-point array of the result, one after another */
+    double tr[2], gf, both[4], peak[3 * 8], peak_both[3 * 8];
+} sweep_copy;
+
+/* Every driver of case 0 on w (pairs as set), its outputs kept in c. */
+static void run_all(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s,
+                    sweep_copy *c)
+{
+    assert_true(p->nmounts <= 8);
+    c->st = vibopt_harmonic_run(w, p, s, 0);
+    const vibopt_harmonic_result *r = vibopt_harmonic_get(w, 0);
+    size_t np = c->np = c->st == VIBOPT_OK ? r->npoints : 0, n = r->n, nm = r->nmounts;
+    size_t len[8] = {np, np, np * n, np * n, 3 * np * nm, 3 * np * nm, np * nm, np};
+    const double *src[8] = {r->freq_hz,    r->applied,    r->amplitude,
+                            r->phase,      r->deflection, r->force,
+                            r->transmissibility, r->total_transmissibility};
+    size_t tot = 0;
+    for (int k = 0; k < 8; k++)
+        tot += len[k];
+    c->rows = malloc((tot ? tot : 1) * sizeof *c->rows);
+    assert_non_null(c->rows);
+    for (int k = 0, at = 0; k < 8; at += (int)len[k], k++)
+        memcpy(c->rows + at, src[k], len[k] * sizeof *c->rows);
+    c->st_tr = vo_harmonic_peak_transmissibility(w, p, s, 0, &c->tr[0], &c->tr[1]);
+    c->st_gf = vo_harmonic_ground_forces_nat(w, p, s, 0, NULL, &c->gf, c->peak);
+    c->st_both = vo_harmonic_both_nat(w, p, s, 0, NULL, &c->both[0], &c->both[1], &c->both[2],
+                                      c->peak_both);
+}
+
+/* Each design's sweeps with points paired and alone: the same statuses and every number bit
+ * for bit; *paired and *alone count the points the paired runs solved either way. */
+static void compare_pairs(vibopt_problem *p0, int trials, int dynamic, size_t *paired,
+                          size_t *alone)
+{
+    *paired = *alone = 0;
+    for (int trial = 0; trial < trials; trial++) {
+        vibopt_problem *p = vibopt_problem_copy(p0);
+        perturb(p, trial);
+        if (dynamic)
+            dynamic_rates(p, trial);
+        vibopt_system *s = vibopt_system_create(p);
+        vibopt_harmonic *w = vibopt_harmonic_create(p);
+        assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+        sweep_copy a, b;
+        size_t p0c, a0c, p1c, a1c;
+        vo_harmonic_pair_counts(w, &p0c, &a0c);
+        run_all(w, p, s, &a);
+        vo_harmonic_pair_counts(w, &p1c, &a1c);
+        *paired += p1c - p0c;
+        *alone += a1c - a0c;
+        vo_harmonic_set_pairs(w, 0);
+        run_all(w, p, s, &b);
+        vo_harmonic_pair_counts(w, &p0c, &a0c);
+        assert_int_equal(p0c, p1c);   /* pairs off: nothing paired */
+        assert_int_equal(a.st, b.st);
+        assert_int_equal(a.np, b.np);
+        size_t nm = p->nmounts, n = s->n, tot = a.np * (3 + 2 * n + 7 * nm);
+        same_array(a.rows, b.rows, tot, "sweep");
+        assert_int_equal(a.st_tr, b.st_tr);
+        assert_int_equal(a.st_gf, b.st_gf);
+        assert_int_equal(a.st_both, b.st_both);
+        if (a.st_tr == VIBOPT_OK)
+            same_array(a.tr, b.tr, 2, "peak transmissibility");
+        if (a.st_gf == VIBOPT_OK) {
+            same_array(&a.gf, &b.gf, 1, "rms ground force");
+            same_array(a.peak, b.peak, 3 * nm, "peak ground force");
+        }
+        if (a.st_both == VIBOPT_OK) {
+            same_array(a.both, b.both, 3, "both");
+            same_array(a.peak_both, b.peak_both, 3 * nm, "both peaks");
+        }
+        free(a.rows);
+        free(b.rows);
+        vibopt_harmonic_free(w);
+        vibopt_system_free(s);
+        vibopt_problem_free(p);
+    }
+}
+
+/* One body, stored and dynamic rates: most points go in pairs, and the sweeps are the
+ * one-by-one sweeps bit for bit, every driver's. */
+static void paired_points_should_equal_points_alone_on_one_body(void **state)
+{
+    (void)state;
+    vibopt_problem *p = fx_engine(1);
+    size_t paired, alone;
+    compare_pairs(p, 30, 0, &paired, &alone);
+    assert_true(paired > 4 * alone);
+    compare_pairs(p, 30, 1, &paired, &alone);
+    assert_true(paired > 4 * alone);
+    vibopt_problem_free(p);
+}
+
+/* An order sweep with a crank-torque table and a 2nd-order force, on one body with dynamic
+ * rates: the load differs from point to point in each lane. */
+static void paired_points_should_equal_points_alone_on_an_order_sweep(void **state)
+{
+    (void)state;
+    vibopt_problem *p = fx_engine(1);
+    vo_harmonic *h = &p->harmonics[0];
+    double n0 = 10, n1 = 60, sp[3] = {10, 30, 60}, tq[3] = {40, 110, 60};
+    h->is_order = 1;
+    h->order = 2;
+    h->speed[0] = n0;
+    h->speed[1] = n1;
+    h->range[0] = 2 * n0;
+    h->range[1] = 2 * n1;
+    h->ncrank = 3;
+    h->crank_speed = malloc(sizeof sp);
+    h->crank_torque = malloc(sizeof tq);
+    assert_true(h->crank_speed && h->crank_torque);
+    memcpy(h->crank_speed, sp, sizeof sp);
+    memcpy(h->crank_torque, tq, sizeof tq);
+    size_t paired, alone;
+    compare_pairs(p, 20, 1, &paired, &alone);
+    assert_true(paired > 4 * alone);
+    vibopt_problem_free(p);
+}
+
+/* Two bodies (n = 12, mounts between them): the general-n pair path. Undamped designs and
+ * their refusals included (perturb's trials), so pairs that give up are exercised too. */
+static void paired_points_should_equal_points_alone_on_two_bodies(void **state)
+{
+    (void)state;
+    vibopt_problem *p = two_body_problem();
+    size_t paired, alone;
+    compare_pairs(p, 30, 0, &paired, &alone);
+    assert_true(paired > 0 && alone > 0);
+    compare_pairs(p, 30, 1, &paired, &alone);
+    assert_true(paired > 0);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -380,6 +552,9 @@ int main(void)
         cmocka_unit_test(harmonic_points_should_equal_the_complex_code_with_dynamic_rates),
         cmocka_unit_test(harmonic_points_should_equal_the_complex_code_on_two_bodies),
         cmocka_unit_test(harmonic_should_refuse_undamped_dynamic_rates),
+        cmocka_unit_test(paired_points_should_equal_points_alone_on_one_body),
+        cmocka_unit_test(paired_points_should_equal_points_alone_on_an_order_sweep),
+        cmocka_unit_test(paired_points_should_equal_points_alone_on_two_bodies),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1200,6 +1200,25 @@ static int solve_two(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_s
 #endif
 }
 
+/* amp[k] = |X_k| and ph[k] = arg X_k for the n complex X: with pairs the phases of X_k and
+ * X_k+1 together (n is even), by pair_atan2 as pair_outputs takes them; else carg. */
+static void amplitudes_phases(const double complex *X, size_t n, double *amp, double *ph)
+{
+    for (size_t k = 0; k < n; k++)
+        amp[k] = mag(X[k]);
+#if VO_PAIRS
+    for (size_t k = 0; k + 1 < n; k += 2) {
+        vo_pair a = pair_atan2((vo_pair){cimag(X[k]), cimag(X[k + 1])},
+                               (vo_pair){creal(X[k]), creal(X[k + 1])});
+        ph[k] = a[0];
+        ph[k + 1] = a[1];
+    }
+#else
+    for (size_t k = 0; k < n; k++)
+        ph[k] = carg(X[k]);
+#endif
+}
+
 /* whether points i and i + 1 of np may be tried side by side */
 static int pairs_here(const vibopt_harmonic *w, size_t i, size_t np)
 {
@@ -1348,10 +1367,7 @@ vibopt_status vo_harmonic_run_nat(vibopt_harmonic *w, const vibopt_problem *p,
         st = point_alone(w, p, s, h, r->freq_hz, r->speed, i, &applied);
         if (st != VIBOPT_OK)
             return st;
-        for (size_t k = 0; k < n; k++) {
-            r->amplitude[i * n + k] = mag(w->X[k]);
-            r->phase[i * n + k] = carg(w->X[k]);
-        }
+        amplitudes_phases(w->X, n, r->amplitude + i * n, r->phase + i * n);
         r->applied[i] = applied;
         double g = ground_force(w, p, f, r, i, applied);
         r->total_transmissibility[i] = applied > 0 ? g / applied : NAN;

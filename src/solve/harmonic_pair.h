@@ -39,6 +39,23 @@ static inline vo_pair pair_sqrt(vo_pair v)
 #endif
 }
 
+/* atan2 of each lane: glibc's vector math library where the build found it (VO_HAVE_MVEC,
+ * the Makefile's probe: the x86-64 vector ABI's two-lane SSE variant, within 2 ulp of atan2
+ * and a fifth of its cost), else atan2 lane by lane. Every phase of a small sweep goes
+ * through here, so they are the same numbers whichever path solved the point. */
+#if defined(VO_HAVE_MVEC) && defined(__SSE2__)
+__m128d _ZGVbN2vv_atan2(__m128d y, __m128d x);
+static inline vo_pair pair_atan2(vo_pair y, vo_pair x)
+{
+    return (vo_pair)_ZGVbN2vv_atan2((__m128d)y, (__m128d)x);
+}
+#else
+static inline vo_pair pair_atan2(vo_pair y, vo_pair x)
+{
+    return (vo_pair){atan2(y[0], x[0]), atan2(y[1], x[1])};
+}
+#endif
+
 /* fabs of each lane (clears the sign bits, as fabs does) */
 static inline vo_pair pair_abs(vo_pair v)
 {
@@ -355,7 +372,7 @@ static VO_HOT_INLINE void pair_mount_outputs(const vibopt_harmonic *w, const vib
 
 /* What vo_harmonic_run_nat records of points i and i + 1 (frequencies f[0], f[1] in Hz)
  * after pair_solve: amplitudes and phases, the mounts' outputs, the totals; the scalar
- * path's numbers bit for bit (ground_force, mag, carg). */
+ * path's numbers bit for bit (ground_force, mag, amplitudes_phases). */
 static VO_HOT_INLINE void pair_outputs(const vibopt_harmonic *w, const vibopt_problem *p,
                                        const double f[2], vibopt_harmonic_result *r, size_t i,
                                        const double applied[2])
@@ -369,8 +386,7 @@ static VO_HOT_INLINE void pair_outputs(const vibopt_harmonic *w, const vibopt_pr
         vo_pair re = pair_load(x + 4 * k), im = pair_load(x + 4 * k + 2);
         pair_put(r->amplitude + i * n + k, r->amplitude + (i + 1) * n + k,
                  pair_sqrt(re * re + im * im));
-        r->phase[i * n + k] = atan2(im[0], re[0]);   /* carg */
-        r->phase[(i + 1) * n + k] = atan2(im[1], re[1]);
+        pair_put(r->phase + i * n + k, r->phase + (i + 1) * n + k, pair_atan2(im, re));
     }
     vo_pair tot[6];
     VO_UNROLL_SMALL
