@@ -92,11 +92,19 @@ struct vibopt_harmonic {
     double complex *rate1;  /* 3 nmounts: the second point's rates (swapped with rate) */
     double *F0b;            /* n: the second point's load */
     size_t pair_next;       /* the grid point X1 holds, SIZE_MAX when none */
+    size_t lanes;           /* phases taken this many at a time (vo_phases) */
     int pairs;              /* 1: pair the points where they can go together */
     size_t npaired, nalone; /* points solved in pairs / alone, since create */
     vibopt_harmonic_result *res;
     char errmsg[VO_ERRMSG_MAX];
 };
+
+/* how many phases vo_phases takes at once (solve/harmonic_pair.h) */
+#if VO_PAIRS
+static size_t phase_lanes(void);
+#else
+#define phase_lanes() 1
+#endif
 
 /* ---- lifetime ---------------------------------------------------------------------- */
 
@@ -184,6 +192,7 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     if (n <= SMALL_N)
         w->Zb = malloc(n * n * sizeof *w->Zb);
     w->pairs = VO_PAIRS && n <= SMALL_N;
+    w->lanes = VO_PAIRS ? phase_lanes() : 1;
     if (w->pairs) {
         w->Zp = malloc(4 * n * n * sizeof *w->Zp);
         w->basep = malloc(8 * n * n * sizeof *w->basep);
@@ -1200,20 +1209,25 @@ static int solve_two(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_s
 #endif
 }
 
-/* amp[k] = |X_k| and ph[k] = arg X_k for the n complex X: with pairs the phases of X_k and
- * X_k+1 together (n is even), by pair_atan2 as pair_outputs takes them; else carg. */
-static void amplitudes_phases(const double complex *X, size_t n, double *amp, double *ph)
+/* amp[k] = |X_k| and ph[k] = arg X_k for the n complex X: the phases by vo_phases as
+ * pair_outputs takes them (with pairs), else carg. */
+static void amplitudes_phases(const vibopt_harmonic *w, const double complex *X, size_t n,
+                              double *amp, double *ph)
 {
     for (size_t k = 0; k < n; k++)
         amp[k] = mag(X[k]);
 #if VO_PAIRS
-    for (size_t k = 0; k + 1 < n; k += 2) {
-        vo_pair a = pair_atan2((vo_pair){cimag(X[k]), cimag(X[k + 1])},
-                               (vo_pair){creal(X[k]), creal(X[k + 1])});
-        ph[k] = a[0];
-        ph[k + 1] = a[1];
+    for (size_t k = 0; k < n; k += 4) {   /* 4: a whole number of lanes */
+        size_t m = n - k < 4 ? n - k : 4;
+        double xr[4], xi[4];
+        for (size_t j = 0; j < m; j++) {
+            xr[j] = creal(X[k + j]);
+            xi[j] = cimag(X[k + j]);
+        }
+        vo_phases(xi, xr, m, w->lanes, ph + k);
     }
 #else
+    (void)w;
     for (size_t k = 0; k < n; k++)
         ph[k] = carg(X[k]);
 #endif
@@ -1367,7 +1381,7 @@ vibopt_status vo_harmonic_run_nat(vibopt_harmonic *w, const vibopt_problem *p,
         st = point_alone(w, p, s, h, r->freq_hz, r->speed, i, &applied);
         if (st != VIBOPT_OK)
             return st;
-        amplitudes_phases(w->X, n, r->amplitude + i * n, r->phase + i * n);
+        amplitudes_phases(w, w->X, n, r->amplitude + i * n, r->phase + i * n);
         r->applied[i] = applied;
         double g = ground_force(w, p, f, r, i, applied);
         r->total_transmissibility[i] = applied > 0 ? g / applied : NAN;

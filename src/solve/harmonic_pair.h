@@ -39,22 +39,75 @@ static inline vo_pair pair_sqrt(vo_pair v)
 #endif
 }
 
-/* atan2 of each lane: glibc's vector math library where the build found it (VO_HAVE_MVEC,
- * the Makefile's probe: the x86-64 vector ABI's two-lane SSE variant, within 2 ulp of atan2
- * and a fifth of its cost), else atan2 lane by lane. Every phase of a small sweep goes
- * through here, so they are the same numbers whichever path solved the point. */
+/* Phases by glibc's vector math library where the build found it (VO_HAVE_MVEC, the
+ * Makefile's probe): the x86-64 vector ABI's four-lane AVX2 variant of atan2 where the
+ * processor has AVX2, else its two-lane SSE one; within 2 ulp of atan2 at a fraction of its
+ * time (the polynomial's chain of dependent steps serves four values at once). Every phase
+ * of a small sweep goes through vo_phases with the workspace's lane count, so a value's
+ * phase is the same number whichever path solved its point. */
 #if defined(VO_HAVE_MVEC) && defined(__SSE2__)
+#include <immintrin.h>
 __m128d _ZGVbN2vv_atan2(__m128d y, __m128d x);
-static inline vo_pair pair_atan2(vo_pair y, vo_pair x)
+__attribute__((target("avx2"))) __m256d _ZGVdN4vv_atan2(__m256d y, __m256d x);
+
+__attribute__((target("avx2"))) static void atan2_by4(const double *y, const double *x,
+                                                      double *out)
 {
-    return (vo_pair)_ZGVbN2vv_atan2((__m128d)y, (__m128d)x);
+    _mm256_storeu_pd(out, _ZGVdN4vv_atan2(_mm256_loadu_pd(y), _mm256_loadu_pd(x)));
+}
+
+static void atan2_by2(const double *y, const double *x, double *out)
+{
+    _mm_storeu_pd(out, _ZGVbN2vv_atan2(_mm_loadu_pd(y), _mm_loadu_pd(x)));
+}
+
+static size_t phase_lanes(void)
+{
+    return __builtin_cpu_supports("avx2") ? 4 : 2;
 }
 #else
-static inline vo_pair pair_atan2(vo_pair y, vo_pair x)
+static void atan2_by4(const double *y, const double *x, double *out)
 {
-    return (vo_pair){atan2(y[0], x[0]), atan2(y[1], x[1])};
+    for (size_t j = 0; j < 4; j++)
+        out[j] = atan2(y[j], x[j]);
+}
+
+static void atan2_by2(const double *y, const double *x, double *out)
+{
+    atan2_by4(y, x, out);   /* unused: phase_lanes says 1 */
+}
+
+static size_t phase_lanes(void)
+{
+    return 1;
 }
 #endif
+
+/* out[i] = arg(x[i] + i y[i]) for cnt values, `lanes` (phase_lanes) at a time; a short last
+ * group is padded with its first value. */
+static void vo_phases(const double *y, const double *x, size_t cnt, size_t lanes, double *out)
+{
+    size_t i = 0;
+    for (; lanes == 4 && i + 4 <= cnt; i += 4)   /* whole groups in place */
+        atan2_by4(y + i, x + i, out + i);
+    for (; lanes == 2 && i + 2 <= cnt; i += 2)
+        atan2_by2(y + i, x + i, out + i);
+    for (; i < cnt; i += lanes) {
+        size_t m = cnt - i < lanes ? cnt - i : lanes;
+        double yy[4], xx[4], oo[4];
+        for (size_t j = 0; j < lanes; j++) {
+            yy[j] = y[i + (j < m ? j : 0)];
+            xx[j] = x[i + (j < m ? j : 0)];
+        }
+        if (lanes == 4)
+            atan2_by4(yy, xx, oo);
+        else if (lanes == 2)
+            atan2_by2(yy, xx, oo);
+        else
+            oo[0] = atan2(yy[0], xx[0]);
+        memcpy(out + i, oo, m * sizeof *out);
+    }
+}
 
 /* fabs of each lane (clears the sign bits, as fabs does) */
 static inline vo_pair pair_abs(vo_pair v)
@@ -381,13 +434,16 @@ static VO_HOT_INLINE void pair_outputs(const vibopt_harmonic *w, const vibopt_pr
     double om[2] = {2 * VO_PI * f[0], 2 * VO_PI * f[1]};
     double complex *rate[2] = {w->rate, w->rate1};
     const double *x = w->Xp;
+    double xr[2 * SMALL_N], xi[2 * SMALL_N];   /* the two rows' parts, for vo_phases */
     VO_UNROLL_SMALL
     for (size_t k = 0; k < n; k++) {
         vo_pair re = pair_load(x + 4 * k), im = pair_load(x + 4 * k + 2);
         pair_put(r->amplitude + i * n + k, r->amplitude + (i + 1) * n + k,
                  pair_sqrt(re * re + im * im));
-        pair_put(r->phase + i * n + k, r->phase + (i + 1) * n + k, pair_atan2(im, re));
+        pair_put(xr + k, xr + n + k, re);
+        pair_put(xi + k, xi + n + k, im);
     }
+    vo_phases(xi, xr, 2 * n, w->lanes, r->phase + i * n);   /* rows i and i + 1 in a row */
     vo_pair tot[6];
     VO_UNROLL_SMALL
     for (size_t a = 0; a < 6; a++)
