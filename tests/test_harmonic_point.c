@@ -281,6 +281,29 @@ static void dynamic_rates(vibopt_problem *p, int trial)
     }
 }
 
+/* Trial `trial` of p0 (perturbed; dynamic rates when asked), assembled, and its harmonic
+ * workspace; free_trial frees the three. */
+static void make_trial(const vibopt_problem *p0, int trial, int dynamic, vibopt_problem **p,
+                       vibopt_system **s, vibopt_harmonic **w)
+{
+    *p = vibopt_problem_copy(p0);
+    assert_non_null(*p);
+    perturb(*p, trial);
+    if (dynamic)
+        dynamic_rates(*p, trial);
+    *s = vibopt_system_create(*p);
+    *w = vibopt_harmonic_create(*p);
+    assert_true(*s && *w);
+    assert_int_equal(vibopt_system_run(*s, *p), VIBOPT_OK);
+}
+
+static void free_trial(vibopt_problem *p, vibopt_system *s, vibopt_harmonic *w)
+{
+    vibopt_harmonic_free(w);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
 static void compare_designs(vibopt_problem *p0, int trials, int dynamic)
 {
     size_t n = 6 * p0->nbodies;
@@ -288,13 +311,10 @@ static void compare_designs(vibopt_problem *p0, int trials, int dynamic)
     double *T = malloc(9 * p0->nmounts * sizeof *T);
     assert_true(n <= 12 && G && T);
     for (int trial = 0; trial < trials; trial++) {
-        vibopt_problem *p = vibopt_problem_copy(p0);
-        perturb(p, trial);
-        if (dynamic)
-            dynamic_rates(p, trial);
-        vibopt_system *s = vibopt_system_create(p);
-        vibopt_harmonic *w = vibopt_harmonic_create(p);
-        assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+        vibopt_problem *p;
+        vibopt_system *s;
+        vibopt_harmonic *w;
+        make_trial(p0, trial, dynamic, &p, &s, &w);
         vibopt_status st = vibopt_harmonic_run(w, p, s, 0);
         if (st != VIBOPT_OK) {   /* an undamped mode on the grid: refused, as it was */
             assert_int_equal(st, VIBOPT_ESINGULAR);
@@ -310,9 +330,7 @@ static void compare_designs(vibopt_problem *p0, int trials, int dynamic)
             for (size_t i = 0; i < r->npoints; i++)
                 check_point(p, s, r, i, P, G, T, Kd, Khd);
         }
-        vibopt_harmonic_free(w);
-        vibopt_system_free(s);
-        vibopt_problem_free(p);
+        free_trial(p, s, w);
     }
     free(G);
     free(T);
@@ -448,13 +466,10 @@ static void compare_pairs(vibopt_problem *p0, int trials, int dynamic, size_t *p
 {
     *paired = *alone = 0;
     for (int trial = 0; trial < trials; trial++) {
-        vibopt_problem *p = vibopt_problem_copy(p0);
-        perturb(p, trial);
-        if (dynamic)
-            dynamic_rates(p, trial);
-        vibopt_system *s = vibopt_system_create(p);
-        vibopt_harmonic *w = vibopt_harmonic_create(p);
-        assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+        vibopt_problem *p;
+        vibopt_system *s;
+        vibopt_harmonic *w;
+        make_trial(p0, trial, dynamic, &p, &s, &w);
         sweep_copy a, b;
         size_t p0c, a0c, p1c, a1c;
         vo_harmonic_pair_counts(w, &p0c, &a0c);
@@ -485,9 +500,7 @@ static void compare_pairs(vibopt_problem *p0, int trials, int dynamic, size_t *p
         }
         free(a.rows);
         free(b.rows);
-        vibopt_harmonic_free(w);
-        vibopt_system_free(s);
-        vibopt_problem_free(p);
+        free_trial(p, s, w);
     }
 }
 
