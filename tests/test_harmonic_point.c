@@ -422,7 +422,7 @@ static void same_array(const double *a, const double *b, size_t n, const char *w
     if (n && memcmp(a, b, n * sizeof *a) != 0) {
         for (size_t i = 0; i < n; i++)
             if (memcmp(a + i, b + i, sizeof *a) != 0)
-                print_error("%s[%zu]: paired %a alone %a\n", what, i, a[i], b[i]);
+                print_error("%s[%zu]: side by side %a alone %a\n", what, i, a[i], b[i]);
         fail();
     }
 }
@@ -459,68 +459,90 @@ static void run_all(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_sy
                                       c->peak_both);
 }
 
-/* Each design's sweeps with points paired and alone: the same statuses and every number bit
- * for bit; *paired and *alone count the points the paired runs solved either way. */
-static void compare_pairs(vibopt_problem *p0, int trials, int dynamic, size_t *paired,
-                          size_t *alone)
+/* The same statuses and every number bit for bit */
+static void same_sweeps(const sweep_copy *a, const sweep_copy *b, size_t n, size_t nm)
 {
-    *paired = *alone = 0;
+    assert_int_equal(a->st, b->st);
+    assert_int_equal(a->np, b->np);
+    same_array(a->rows, b->rows, a->np * (3 + 2 * n + 7 * nm), "sweep");
+    assert_int_equal(a->st_tr, b->st_tr);
+    assert_int_equal(a->st_gf, b->st_gf);
+    assert_int_equal(a->st_both, b->st_both);
+    if (a->st_tr == VIBOPT_OK)
+        same_array(a->tr, b->tr, 2, "peak transmissibility");
+    if (a->st_gf == VIBOPT_OK) {
+        same_array(&a->gf, &b->gf, 1, "rms ground force");
+        same_array(a->peak, b->peak, 3 * nm, "peak ground force");
+    }
+    if (a->st_both == VIBOPT_OK) {
+        same_array(a->both, b->both, 3, "both");
+        same_array(a->peak_both, b->peak_both, 3 * nm, "both peaks");
+    }
+}
+
+/* run_all with at most `lanes` points side by side, adding how many points it solved alone,
+ * in pairs and in fours to counts */
+static void run_lanes(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s,
+                      size_t lanes, sweep_copy *c, size_t counts[3])
+{
+    size_t c0[3], c1[3];
+    vo_harmonic_set_lanes(w, lanes);
+    vo_harmonic_lane_counts(w, c0);
+    run_all(w, p, s, c);
+    vo_harmonic_lane_counts(w, c1);
+    for (int k = 0; k < 3; k++)
+        counts[k] += c1[k] - c0[k];
+}
+
+/* Each design's sweeps with points in fours (where the processor has AVX2), in pairs and
+ * alone: the same statuses and every number bit for bit. c4 and c2 count the points the
+ * runs of at most four and of at most two solved alone, in pairs and in fours. */
+static void compare_lanes(vibopt_problem *p0, int trials, int dynamic, size_t c4[3],
+                          size_t c2[3])
+{
+    size_t c1[3] = {0, 0, 0};
+    for (int k = 0; k < 3; k++)
+        c4[k] = c2[k] = 0;
     for (int trial = 0; trial < trials; trial++) {
         vibopt_problem *p;
         vibopt_system *s;
         vibopt_harmonic *w;
         make_trial(p0, trial, dynamic, &p, &s, &w);
-        sweep_copy a, b;
-        size_t p0c, a0c, p1c, a1c;
-        vo_harmonic_pair_counts(w, &p0c, &a0c);
-        run_all(w, p, s, &a);
-        vo_harmonic_pair_counts(w, &p1c, &a1c);
-        *paired += p1c - p0c;
-        *alone += a1c - a0c;
-        vo_harmonic_set_pairs(w, 0);
-        run_all(w, p, s, &b);
-        vo_harmonic_pair_counts(w, &p0c, &a0c);
-        assert_int_equal(p0c, p1c);   /* pairs off: nothing paired */
-        assert_int_equal(a.st, b.st);
-        assert_int_equal(a.np, b.np);
-        size_t nm = p->nmounts, n = s->n, tot = a.np * (3 + 2 * n + 7 * nm);
-        same_array(a.rows, b.rows, tot, "sweep");
-        assert_int_equal(a.st_tr, b.st_tr);
-        assert_int_equal(a.st_gf, b.st_gf);
-        assert_int_equal(a.st_both, b.st_both);
-        if (a.st_tr == VIBOPT_OK)
-            same_array(a.tr, b.tr, 2, "peak transmissibility");
-        if (a.st_gf == VIBOPT_OK) {
-            same_array(&a.gf, &b.gf, 1, "rms ground force");
-            same_array(a.peak, b.peak, 3 * nm, "peak ground force");
-        }
-        if (a.st_both == VIBOPT_OK) {
-            same_array(a.both, b.both, 3, "both");
-            same_array(a.peak_both, b.peak_both, 3 * nm, "both peaks");
-        }
-        free(a.rows);
+        sweep_copy a4, a2, b;
+        run_lanes(w, p, s, 4, &a4, c4);
+        run_lanes(w, p, s, 2, &a2, c2);
+        run_lanes(w, p, s, 1, &b, c1);
+        assert_int_equal(c1[1] + c1[2], 0);   /* one at a time: nothing side by side */
+        assert_int_equal(c2[2], 0);
+        same_sweeps(&a4, &b, s->n, p->nmounts);
+        same_sweeps(&a2, &b, s->n, p->nmounts);
+        free(a4.rows);
+        free(a2.rows);
         free(b.rows);
         free_trial(p, s, w);
     }
 }
 
-/* One body, stored and dynamic rates: most points go in pairs, and the sweeps are the
- * one-by-one sweeps bit for bit, every driver's. */
-static void paired_points_should_equal_points_alone_on_one_body(void **state)
+/* One body, stored and dynamic rates: most points go in fours (in pairs with at most two),
+ * and the sweeps are the one-by-one sweeps bit for bit, every driver's. */
+static void points_side_by_side_should_equal_points_alone_on_one_body(void **state)
 {
     (void)state;
     vibopt_problem *p = fx_engine(1);
-    size_t paired, alone;
-    compare_pairs(p, 30, 0, &paired, &alone);
-    assert_true(paired > 4 * alone);
-    compare_pairs(p, 30, 1, &paired, &alone);
-    assert_true(paired > 4 * alone);
+    size_t c4[3], c2[3];
+    for (int dynamic = 0; dynamic < 2; dynamic++) {
+        compare_lanes(p, 30, dynamic, c4, c2);
+        if (vo_harmonic_lanes_here() >= 2)
+            assert_true(c2[1] > 4 * c2[0]);
+        if (vo_harmonic_lanes_here() == 4)
+            assert_true(c4[2] > 4 * (c4[0] + c4[1]) && c4[1] > 0);
+    }
     vibopt_problem_free(p);
 }
 
 /* An order sweep with a crank-torque table and a 2nd-order force, on one body with dynamic
  * rates: the load differs from point to point in each lane. */
-static void paired_points_should_equal_points_alone_on_an_order_sweep(void **state)
+static void points_side_by_side_should_equal_points_alone_on_an_order_sweep(void **state)
 {
     (void)state;
     vibopt_problem *p = fx_engine(1);
@@ -538,23 +560,30 @@ static void paired_points_should_equal_points_alone_on_an_order_sweep(void **sta
     assert_true(h->crank_speed && h->crank_torque);
     memcpy(h->crank_speed, sp, sizeof sp);
     memcpy(h->crank_torque, tq, sizeof tq);
-    size_t paired, alone;
-    compare_pairs(p, 20, 1, &paired, &alone);
-    assert_true(paired > 4 * alone);
+    size_t c4[3], c2[3];
+    compare_lanes(p, 20, 1, c4, c2);
+    if (vo_harmonic_lanes_here() >= 2)
+        assert_true(c2[1] > 4 * c2[0]);
+    if (vo_harmonic_lanes_here() == 4)
+        assert_true(c4[2] > 4 * (c4[0] + c4[1]));
     vibopt_problem_free(p);
 }
 
-/* Two bodies (n = 12, mounts between them): the general-n pair path. Undamped designs and
- * their refusals included (perturb's trials), so pairs that give up are exercised too. */
-static void paired_points_should_equal_points_alone_on_two_bodies(void **state)
+/* Two bodies (n = 12, mounts between them): the general-n lanes. Undamped designs and their
+ * refusals included (perturb's trials), so groups that give up are exercised too. */
+static void points_side_by_side_should_equal_points_alone_on_two_bodies(void **state)
 {
     (void)state;
     vibopt_problem *p = two_body_problem();
-    size_t paired, alone;
-    compare_pairs(p, 30, 0, &paired, &alone);
-    assert_true(paired > 0 && alone > 0);
-    compare_pairs(p, 30, 1, &paired, &alone);
-    assert_true(paired > 0);
+    size_t c4[3], c2[3];
+    for (int dynamic = 0; dynamic < 2; dynamic++) {
+        compare_lanes(p, 30, dynamic, c4, c2);
+        assert_true(dynamic || c2[0] > 0);   /* some refused or parted */
+        if (vo_harmonic_lanes_here() >= 2)
+            assert_true(c2[1] > 0);
+        if (vo_harmonic_lanes_here() == 4)
+            assert_true(c4[2] > 0);
+    }
     vibopt_problem_free(p);
 }
 
@@ -565,9 +594,9 @@ int main(void)
         cmocka_unit_test(harmonic_points_should_equal_the_complex_code_with_dynamic_rates),
         cmocka_unit_test(harmonic_points_should_equal_the_complex_code_on_two_bodies),
         cmocka_unit_test(harmonic_should_refuse_undamped_dynamic_rates),
-        cmocka_unit_test(paired_points_should_equal_points_alone_on_one_body),
-        cmocka_unit_test(paired_points_should_equal_points_alone_on_an_order_sweep),
-        cmocka_unit_test(paired_points_should_equal_points_alone_on_two_bodies),
+        cmocka_unit_test(points_side_by_side_should_equal_points_alone_on_one_body),
+        cmocka_unit_test(points_side_by_side_should_equal_points_alone_on_an_order_sweep),
+        cmocka_unit_test(points_side_by_side_should_equal_points_alone_on_two_bodies),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

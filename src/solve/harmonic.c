@@ -52,12 +52,21 @@ static inline void pair_store(double *x, vo_pair v)
 #else
 #define VO_PAIRS 0
 #endif
-#define VO_GD (VO_PAIRS ? 72 : 36)   /* doubles of w->Gd per mount */
+/* Four points side by side on AVX2 (solve/harmonic_pair.h) where GCC builds for x86-64 and
+ * the processor has it at run time; -DVO_NO_QUAD builds without. */
+#if VO_PAIRS && defined(__x86_64__) && !defined(__clang__) && !defined(VO_NO_QUAD)
+#define VO_QUAD 1
+#else
+#define VO_QUAD 0
+#endif
+#define VO_LMAX (VO_QUAD ? 4 : VO_PAIRS ? 2 : 1)   /* the most points side by side */
+#define VO_DUP VO_LMAX   /* copies of each planned entry (w->basep, w->Gd) */
+#define VO_GD (36 * VO_DUP)   /* doubles of w->Gd per mount */
 
 struct vibopt_harmonic {
     size_t n, nb, nmt, nh;
     double *G;              /* nmt x 36: Gb, Gt */
-    double *Gd;             /* nmt x VO_GD: G for deflect (each entry doubled with pairs) */
+    double *Gd;             /* nmt x VO_GD: G for deflect, each entry VO_DUP times over */
     double *T;              /* nmt x 9 */
     double *Kc, *Mc, *ev, *work;   /* dsygv: natural frequencies */
     size_t lwork;
@@ -85,26 +94,36 @@ struct vibopt_harmonic {
     double *fw;             /* per fdep axis: ||v v^T||_1 of its deflection row (bound) */
     vo_hmodal *hm;          /* above SMALL_N: modal superposition (solve/harmonic_modal.c) */
     double pt_scale;        /* the current grid point's factor on P (no crank torque) */
-    /* two points side by side (solve/harmonic_pair.h), small systems only: */
-    double *Zp, *Xp, *dinvp;   /* 4 n n, 4 n, 4 n: the pair's matrix, load, 1 / U_kk */
-    double *basep;          /* 8 n n: the sweep's K, M, Kh, C entries as pairs (pair_plan) */
-    double complex *X1;     /* n: the second point's solution, waiting for its turn */
-    double complex *rate1;  /* 3 nmounts: the second point's rates (swapped with rate) */
-    double *F0b;            /* n: the second point's load */
-    size_t pair_next;       /* the grid point X1 holds, SIZE_MAX when none */
+    /* points side by side (solve/harmonic_pair.h), small systems only; L = VO_LMAX: */
+    double *Zp, *Xp, *dinvp;   /* 2L n n, 2L n, 2L n: the lanes' matrix, load, 1 / U_kk */
+    double *basep;          /* 4 VO_DUP n n: the sweep's K, M, Kh, C entries (lanes_plan) */
+    double complex *Xs;     /* (L - 1) n: the other lanes' solutions, waiting for their turn */
+    double complex *rates[VO_LMAX];   /* the other lanes' rates ([0] unused: w->rate) */
+    double *F0s;            /* (L - 1) n: the other lanes' loads */
+    size_t grp_first, grp_next, grp_end;   /* points grp_first.. grp_end solved together;
+                                            * grp_next the next one point_solution serves */
+    size_t lanes_max;       /* 1, 2 or 4: the most points to solve side by side */
     size_t lanes;           /* phases taken this many at a time (vo_phases) */
-    int pairs;              /* 1: pair the points where they can go together */
-    size_t npaired, nalone; /* points solved in pairs / alone, since create */
+    size_t counts[3];       /* points solved alone, in pairs, in fours, since create */
     vibopt_harmonic_result *res;
     char errmsg[VO_ERRMSG_MAX];
 };
 
-/* how many phases vo_phases takes at once (solve/harmonic_pair.h) */
+/* how many phases vo_phases takes at once, and how many points go side by side at most,
+ * on this processor (solve/harmonic_pair.h) */
 #if VO_PAIRS
 static size_t phase_lanes(void);
 #else
 #define phase_lanes() 1
 #endif
+static size_t lanes_here(void)
+{
+#if VO_QUAD
+    return __builtin_cpu_supports("avx2") ? 4 : 2;
+#else
+    return VO_LMAX;
+#endif
+}
 
 /* ---- lifetime ---------------------------------------------------------------------- */
 
@@ -191,19 +210,23 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     }
     if (n <= SMALL_N)
         w->Zb = malloc(n * n * sizeof *w->Zb);
-    w->pairs = VO_PAIRS && n <= SMALL_N;
     w->lanes = VO_PAIRS ? phase_lanes() : 1;
-    if (w->pairs) {
-        w->Zp = malloc(4 * n * n * sizeof *w->Zp);
-        w->basep = malloc(8 * n * n * sizeof *w->basep);
-        w->Xp = malloc(4 * n * sizeof *w->Xp);
-        w->dinvp = malloc(4 * n * sizeof *w->dinvp);
-        w->X1 = malloc(n * sizeof *w->X1);
-        w->rate1 = malloc(3 * m * sizeof *w->rate1);
-        w->F0b = malloc(n * sizeof *w->F0b);
+    w->lanes_max = n <= SMALL_N ? lanes_here() : 1;
+    int lanes_ok = 1;
+    if (VO_LMAX > 1 && n <= SMALL_N) {
+        size_t L = VO_LMAX;
+        w->Zp = malloc(2 * L * n * n * sizeof *w->Zp);
+        w->basep = malloc(4 * VO_DUP * n * n * sizeof *w->basep);
+        w->Xp = malloc(2 * L * n * sizeof *w->Xp);
+        w->dinvp = malloc(2 * L * n * sizeof *w->dinvp);
+        w->Xs = malloc((L - 1) * n * sizeof *w->Xs);
+        w->F0s = malloc((L - 1) * n * sizeof *w->F0s);
+        lanes_ok = w->Zp && w->basep && w->Xp && w->dinvp && w->Xs && w->F0s;
+        for (size_t l = 1; l < L; l++)
+            lanes_ok = lanes_ok && (w->rates[l] = malloc(3 * m * sizeof *w->rates[l])) != NULL;
     }
     int ok = (!w->dynamic || (w->Kd && w->Khd)) && (n > SMALL_N || w->Zb) && w->G && w->Gd && w->T &&
-             (!w->pairs || (w->Zp && w->basep && w->Xp && w->dinvp && w->X1 && w->rate1 && w->F0b)) &&
+             lanes_ok &&
              w->Kc && w->Mc &&
              w->ev && w->nat && w->Z && w->X && w->ipiv && w->cwork && w->rwork && w->F0 &&
              w->P && w->Pc && w->res && w->rate && w->fdep && w->csum && w->fw;
@@ -251,9 +274,10 @@ void vibopt_harmonic_free(vibopt_harmonic *w)
     free(w->basep);
     free(w->Xp);
     free(w->dinvp);
-    free(w->X1);
-    free(w->rate1);
-    free(w->F0b);
+    free(w->Xs);
+    free(w->F0s);
+    for (size_t l = 1; l < VO_LMAX; l++)
+        free(w->rates[l]);
     free(w->rate);
     free(w->fdep);
     free(w->csum);
@@ -395,7 +419,9 @@ static void load_scale(const vo_harmonic *h, double f, double *scale, double *ap
 static void dynamic_base(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s);
 static void mount_rates(vibopt_harmonic *w, const vibopt_problem *p);
 static void plan_bound(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s);
-static void pair_plan(vibopt_harmonic *w, const vibopt_system *s);
+#if VO_PAIRS
+static void lanes_plan(vibopt_harmonic *w, const vibopt_system *s);
+#endif
 
 /* The load vector w->F0 of case h at frequency f (Hz) and engine speed n (rev/s, order
  * sweeps; the crank torque's table is over it), and |applied force| (the crank torque is a
@@ -443,9 +469,11 @@ static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
     if (w->dynamic)
         dynamic_base(w, p, s);
     plan_bound(w, p, s);
-    w->pair_next = SIZE_MAX;
-    if (w->pairs)
-        pair_plan(w, s);
+    w->grp_end = 0;
+#if VO_PAIRS
+    if (w->Zp)
+        lanes_plan(w, s);
+#endif
     if (w->hm) { /* a sweep too short to repay the eigendecomposition stays direct, and so
                   * does one whose load is not one fixed pattern (a crank torque over speed) or
                   * whose rates depend on frequency */
@@ -541,8 +569,9 @@ static void mount_rates(vibopt_harmonic *w, const vibopt_problem *p)
         for (size_t a = 0; a < 3; a++) {
             const vo_mount *mt = &p->mounts[m];
             w->rate[3 * m + a] = axis_rate(mt, a, 0);
-            if (w->rate1)   /* the axes that do not vary stay equal in both */
-                w->rate1[3 * m + a] = w->rate[3 * m + a];
+            for (size_t l = 1; l < VO_LMAX; l++)   /* the axes that do not vary: equal */
+                if (w->rates[l])
+                    w->rates[l][3 * m + a] = w->rate[3 * m + a];
             if (vo_dyn_depends_on_f(&mt->dyn[a]))
                 w->fdep[w->nfdep++] = 3 * m + a;
         }
@@ -1050,14 +1079,14 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
  * scalars: each axis' sum in the order j = 0..5, as written per axis */
 static inline void deflect(const double *G, const double *x, double d[6])
 {
-#if VO_PAIRS   /* G doubled (w->Gp): each axis' (re, im) as one pair */
+#if VO_PAIRS   /* G's entries VO_DUP times over (w->Gd): each axis' (re, im) as one pair */
     vo_pair d0 = pair_load(d), d1 = pair_load(d + 2), d2 = pair_load(d + 4);
     VO_UNROLL_SMALL
     for (size_t j = 0; j < 6; j++) {
         vo_pair xj = pair_load(x + 2 * j);
-        d0 += pair_load(G + 2 * j) * xj;
-        d1 += pair_load(G + 12 + 2 * j) * xj;
-        d2 += pair_load(G + 24 + 2 * j) * xj;
+        d0 += pair_load(G + VO_DUP * j) * xj;
+        d1 += pair_load(G + VO_DUP * (6 + j)) * xj;
+        d2 += pair_load(G + VO_DUP * (12 + j)) * xj;
     }
     pair_store(d, d0);
     pair_store(d + 2, d1);
@@ -1183,34 +1212,85 @@ static double ground_force_squares(const vibopt_harmonic *w, const vibopt_proble
 
 #include "solve/harmonic_pair.h"
 
-/* Points i and i + 1 of grid f (Hz; engine speeds n in rev/s, or NULL) side by side
- * (harmonic_pair.h): their solutions in the lanes of w->Xp at the rates in w->rate and
- * w->rate1, their |applied force| in applied[0], applied[1]; 0 where the pair did not go
- * through (w->F0 and w->rate are point i's all the same). Only where pairs_here says. */
-static int solve_two(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s,
-                     const vo_harmonic *h, const double *f, const double *n, size_t i,
-                     double applied[2])
+#if VO_PAIRS
+/* The lanes' rate arrays: w->rate for the first, then the others' */
+static void lane_rates(vibopt_harmonic *w, double complex *rate[VO_LMAX])
+{
+    rate[0] = w->rate;
+    for (size_t l = 1; l < VO_LMAX; l++)
+        rate[l] = w->rates[l];
+}
+#endif
+
+/* Points i.. i + L - 1 of grid f (Hz; engine speeds n in rev/s, or NULL) side by side, L 2
+ * or 4 (harmonic_pair.h): their solutions in the lanes of w->Xp at the rates of lane_rates,
+ * their |applied force| in applied[l]; 0 where they did not go through (w->F0 and w->rate
+ * are point i's all the same). */
+static int solve_group(vibopt_harmonic *w, const vibopt_problem *p, const vo_harmonic *h,
+                       const double *f, const double *n, size_t i, size_t L, double *applied)
 {
 #if VO_PAIRS
-    point_load(w, h, f[i + 1], n ? n[i + 1] : 0, &applied[1]);
-    memcpy(w->F0b, w->F0, w->n * sizeof *w->F0b);
-    point_load(w, h, f[i], n ? n[i] : 0, &applied[0]);
-    point_rates(w, p, f[i + 1], w->rate1);
-    point_rates(w, p, f[i], w->rate);
-    const double *F[2] = {w->F0, w->F0b};
-    double complex *rate[2] = {w->rate, w->rate1};
-    int ok = w->n == 6 ? pair_solve(w, p, s, f + i, F, rate, 6)
-                       : pair_solve(w, p, s, f + i, F, rate, w->n);
-    w->npaired += ok ? 2 : 0;
+    const double *F[VO_LMAX];
+    double complex *rate[VO_LMAX];
+    lane_rates(w, rate);
+    for (size_t l = L; l-- > 0;) {   /* point i's load last: it stays in w->F0 */
+        point_load(w, h, f[i + l], n ? n[i + l] : 0, &applied[l]);
+        F[l] = l ? memcpy(w->F0s + (l - 1) * w->n, w->F0, w->n * sizeof *w->F0) : w->F0;
+        point_rates(w, p, f[i + l], rate[l]);
+    }
+    int ok;
+#if VO_QUAD
+    if (L == 4)
+        ok = w->n == 6 ? lanes4_solve6(w, p, f + i, F, rate) : lanes4_solven(w, p, f + i, F, rate);
+    else
+#endif
+        ok = w->n == 6 ? lanes2_solve6(w, p, f + i, F, rate) : lanes2_solven(w, p, f + i, F, rate);
+    w->counts[L == 4 ? 2 : 1] += ok ? L : 0;
     return ok;
 #else
-    (void)w, (void)p, (void)s, (void)h, (void)f, (void)n, (void)i, (void)applied;
+    (void)w, (void)p, (void)h, (void)f, (void)n, (void)i, (void)L, (void)applied;
     return 0;
 #endif
 }
 
+/* How many points from grid point i of np went side by side (4, 2, or 0 when none), tried
+ * four first where the processor takes four, then two. */
+static size_t solve_together(vibopt_harmonic *w, const vibopt_problem *p, const vo_harmonic *h,
+                             const double *f, const double *n, size_t np, size_t i,
+                             double *applied)
+{
+    if (w->hm)
+        return 0;
+    for (size_t L = w->lanes_max; L >= 2; L /= 2)
+        if (i + L <= np && solve_group(w, p, h, f, n, i, L, applied))
+            return L;
+    return 0;
+}
+
+/* The lanes' outputs of the L points from row i (vo_harmonic_run_nat's, after
+ * solve_together). */
+static void outputs_together(vibopt_harmonic *w, const vibopt_problem *p,
+                             vibopt_harmonic_result *r, size_t i, size_t L, const double *applied)
+{
+#if VO_PAIRS
+    double complex *rate[VO_LMAX];
+    lane_rates(w, rate);
+#if VO_QUAD
+    if (L == 4) {
+        lanes4_outputs_of(w, p, r->freq_hz + i, rate, r, i, applied);
+        return;
+    }
+#else
+    (void)L;
+#endif
+    lanes2_outputs_of(w, p, r->freq_hz + i, rate, r, i, applied);
+#else
+    (void)w, (void)p, (void)r, (void)i, (void)L, (void)applied;
+#endif
+}
+
 /* amp[k] = |X_k| and ph[k] = arg X_k for the n complex X: the phases by vo_phases as
- * pair_outputs takes them (with pairs), else carg. */
+ * the lanes' outputs take them (with pairs), else carg. */
 static void amplitudes_phases(const vibopt_harmonic *w, const double complex *X, size_t n,
                               double *amp, double *ph)
 {
@@ -1233,61 +1313,86 @@ static void amplitudes_phases(const vibopt_harmonic *w, const double complex *X,
 #endif
 }
 
-/* whether points i and i + 1 of np may be tried side by side */
-static int pairs_here(const vibopt_harmonic *w, size_t i, size_t np)
-{
-    return w->pairs && !w->hm && i + 1 < np;
-}
-
 /* Grid point i solved alone into w->X (point_solution's names). */
 static vibopt_status point_alone(vibopt_harmonic *w, const vibopt_problem *p,
                                  const vibopt_system *s, const vo_harmonic *h, const double *f,
                                  const double *n, size_t i, double *applied)
 {
-    w->nalone++;
+    w->counts[0]++;
     point_load(w, h, f[i], n ? n[i] : 0, applied);
     return solve_point(w, p, s, f[i], 1.0);
 }
 
+/* The lanes of w->Xp into w->X (the first) and w->Xs (the others) */
+static void unpack_together(vibopt_harmonic *w, size_t L)
+{
+#if VO_PAIRS
+    double complex *X[VO_LMAX];
+    X[0] = w->X;
+    for (size_t l = 1; l < VO_LMAX; l++)
+        X[l] = w->Xs + (l - 1) * w->n;
+#if VO_QUAD
+    if (L == 4) {
+        lanes4_unpack(w, X);
+        return;
+    }
+#else
+    (void)L;
+#endif
+    lanes2_unpack(w, X);
+#else
+    (void)w, (void)L;
+#endif
+}
+
 /* The solution of grid point i (of np; frequencies f in Hz, engine speeds n in rev/s or
  * NULL) into w->X, at its rates in w->rate, with its |applied force|, for a sweep that takes
- * its points one by one: the second of a pair solved at point i - 1 (kept in w->X1 and
- * w->rate1), or a pair from here where two points can go together, else the point alone.
- * Every path gives the same numbers bit for bit. */
+ * its points one by one: one of a group solved with an earlier point (kept in w->Xs and
+ * w->rates), or a group from here where points can go together, else the point alone. Every
+ * path gives the same numbers bit for bit. */
 static vibopt_status point_solution(vibopt_harmonic *w, const vibopt_problem *p,
                                     const vibopt_system *s, const vo_harmonic *h,
                                     const double *f, const double *n, size_t np, size_t i,
                                     double *applied)
 {
-    if (w->pair_next == i) {
-        w->pair_next = SIZE_MAX;
+    if (i == w->grp_next && i < w->grp_end) {   /* lane l of the group */
+        size_t l = i - w->grp_first;
+        w->grp_next++;
         point_load(w, h, f[i], n ? n[i] : 0, applied);
-        double complex *t = w->rate;
-        w->rate = w->rate1;
-        w->rate1 = t;
-        memcpy(w->X, w->X1, w->n * sizeof *w->X);
+        double complex *t = w->rate;   /* the arrays only trade places */
+        w->rate = w->rates[l];
+        w->rates[l] = t;
+        memcpy(w->X, w->Xs + (l - 1) * w->n, w->n * sizeof *w->X);
         return VIBOPT_OK;
     }
-    w->pair_next = SIZE_MAX;
-    double two[2];
-    if (pairs_here(w, i, np) && solve_two(w, p, s, h, f, n, i, two)) {
-        *applied = two[0];
-        pair_unpack(w, w->X, w->X1);
-        w->pair_next = i + 1;
+    w->grp_end = 0;
+    double a[VO_LMAX];
+    size_t L = solve_together(w, p, h, f, n, np, i, a);
+    if (L) {
+        *applied = a[0];
+        unpack_together(w, L);
+        w->grp_first = i;
+        w->grp_next = i + 1;
+        w->grp_end = i + L;
         return VIBOPT_OK;
     }
     return point_alone(w, p, s, h, f, n, i, applied);
 }
 
-void vo_harmonic_set_pairs(vibopt_harmonic *w, int on)
+size_t vo_harmonic_lanes_here(void)
 {
-    w->pairs = on && VO_PAIRS && w->n <= SMALL_N;
+    return lanes_here();
 }
 
-void vo_harmonic_pair_counts(const vibopt_harmonic *w, size_t *paired, size_t *alone)
+void vo_harmonic_set_lanes(vibopt_harmonic *w, size_t lanes)
 {
-    *paired = w->npaired;
-    *alone = w->nalone;
+    size_t here = w->n <= SMALL_N ? lanes_here() : 1;
+    w->lanes_max = lanes >= 4 ? here : lanes >= 2 && here >= 2 ? 2 : 1;
+}
+
+void vo_harmonic_lane_counts(const vibopt_harmonic *w, size_t counts[3])
+{
+    memcpy(counts, w->counts, sizeof w->counts);
 }
 
 /* ---- sweeps ------------------------------------------------------------------------------- */
@@ -1370,12 +1475,13 @@ vibopt_status vo_harmonic_run_nat(vibopt_harmonic *w, const vibopt_problem *p,
     reset_peaks(r);
     size_t n = w->n;
     for (size_t i = 0; i < r->npoints; i++) {
-        double f = r->freq_hz[i], applied, two[2];
-        if (pairs_here(w, i, r->npoints) &&
-            solve_two(w, p, s, h, r->freq_hz, r->speed, i, two)) {
-            pair_outputs(w, p, r->freq_hz + i, r, i, two);
-            collect_peaks(r, i);
-            collect_peaks(r, ++i);
+        double f = r->freq_hz[i], applied, a[VO_LMAX];
+        size_t L = solve_together(w, p, h, r->freq_hz, r->speed, r->npoints, i, a);
+        if (L) {
+            outputs_together(w, p, r, i, L, a);
+            for (size_t l = 0; l < L; l++)
+                collect_peaks(r, i + l);
+            i += L - 1;   /* and the loop's: past them all */
             continue;
         }
         st = point_alone(w, p, s, h, r->freq_hz, r->speed, i, &applied);

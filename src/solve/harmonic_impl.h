@@ -70,11 +70,14 @@ vibopt_status vo_harmonic_both_nat(vibopt_harmonic *w, const vibopt_problem *p,
                                    const vibopt_system *s, size_t idx, const double *nat_hz,
                                    double *tr_peak, double *tr_hz, double *rms, double *peak);
 
-/* Small systems solve two grid points side by side where they can (bitwise the numbers
- * of one point at a time): vo_harmonic_set_pairs(w, 0) solves every point alone, 1 pairs
- * again (the default); vo_harmonic_pair_counts gives how many points w solved either way
- * since it was created. For tests and the benchmark. */
-void vo_harmonic_set_pairs(vibopt_harmonic *w, int on);
-void vo_harmonic_pair_counts(const vibopt_harmonic *w, size_t *paired, size_t *alone);
+/* Small systems solve grid points side by side where they can (bitwise the numbers of one
+ * point at a time): four on a processor with AVX2, else two. vo_harmonic_set_lanes(w, L)
+ * takes at most L at a time (1: every point alone; 2: pairs; 4: the default, as many as the
+ * processor takes); vo_harmonic_lane_counts gives how many points w solved alone, in pairs
+ * and in fours since it was created; vo_harmonic_lanes_here the most points this build takes
+ * together on this processor (1, 2 or 4). For tests and the benchmark. */
+size_t vo_harmonic_lanes_here(void);
+void vo_harmonic_set_lanes(vibopt_harmonic *w, size_t lanes);
+void vo_harmonic_lane_counts(const vibopt_harmonic *w, size_t counts[3]);
 
 #endif
