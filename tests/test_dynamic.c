@@ -21,6 +21,8 @@
 #include "solve/modal_dynamic.h"
 #include "model/dynamic.h"
 #include "design/objective_impl.h"
+#include "design/robust.h"
+#include "vibopt/tra.h"
 #include "fixture.h"
 
 #ifndef M_PI
@@ -587,6 +589,142 @@ static void objective_should_follow_dynamic_rates(void **state)
     vibopt_problem_free(p);
 }
 
+/* ---- rates at an operating point (contract part three: k*(f) = k_t g(f) everywhere) ------- */
+
+/* The contract's example: a 100 kg block on four mounts sitting in their snubbers under its
+ * weight (k 150 N/mm, 850 N/mm more past 0.4 mm: tangent 1000 N/mm, 0.185 mm past the gap),
+ * every axis with ratio 1.4. Symmetric, mounts in the COG plane: bounce is a pure z mode,
+ * roll (about the crank axis x) a pure alpha mode. */
+static const char *snubbed_block =
+    "vibopt: 1\n"
+    "units: {length: mm, stiffness: N/mm}\n"
+    "bodies:\n"
+    "  - {name: block, mass: 100 kg, cog: [0, 0, 0], inertia: {Ixx: 3, Iyy: 12, Izz: 9}}\n"
+    "mounts:\n"
+    "%s"
+    "loads:\n"
+    "  - {name: weight, gravity: true}\n"
+    "operating_point: weight\n"
+    "engine: {body: block, cylinders: 4, strokes: 4, crank_axis: x}\n"
+    "harmonics:\n"
+    "  - {name: sweep, body: block, force: [0, 0, 100 N], range: [20 Hz, 60 Hz], points: 5}\n"
+    "%s";
+
+static vibopt_problem *load_snubbed_block(const char *tail)
+{
+    char mounts[2048] = "", text[4096];
+    for (int i = 0; i < 4; i++) {
+        char one[400];
+        snprintf(one, sizeof one,
+                 "  - name: m%d\n"
+                 "    position: [%d, %d, 0]\n"
+                 "    stiffness: [120, 120, 150]\n"
+                 "    curves: {w: {snubber: {gap: [-0.4, 0.4], rate: 850}}}\n"
+                 "    dynamic: {ratio: 1.4, loss_factor: 0.1}\n",
+                 i + 1, i & 1 ? 250 : -250, i & 2 ? 150 : -150);
+        strcat(mounts, one);
+    }
+    snprintf(text, sizeof text, snubbed_block, mounts, tail);
+    vibopt_problem *p = vibopt_problem_create();
+    vibopt_status st = vibopt_problem_load_string(p, text, strlen(text), "snub.problem");
+    if (st != VIBOPT_OK)
+        print_error("%s\n", vibopt_errmsg(p));
+    assert_int_equal(st, VIBOPT_OK);
+    return p;
+}
+
+/* f = sqrt(1.4 k / I) / 2 pi of a decoupled DOF with static stiffness k at the tangent rates */
+static double hz_of(double k, double inertia) { return sqrt(1.4 * k / inertia) / (2 * M_PI); }
+#define BOUNCE_HZ hz_of(4e6, 100)                 /* 37.66 Hz, the contract's number */
+#define ROLL_HZ hz_of(4e6 * 0.15 * 0.15, 3)       /* w axes at y = +-150 mm */
+
+/* The mode whose energy is mostly in DOF dof (0-5). */
+static size_t mode_in(const vibopt_modes *m, size_t dof)
+{
+    for (size_t r = 0; r < m->n; r++)
+        if (m->dominant[r] == dof && m->decoupling[r] > 0.999)
+            return r;
+    fail_msg("no mode in DOF %zu", dof);
+    return 0;
+}
+
+static void operating_point_modes_should_use_k_t_g(void **state)
+{
+    (void)state;
+    assert_rel(BOUNCE_HZ, 37.66, 2e-4, "the contract's example");
+    vibopt_problem *p = load_snubbed_block("");
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    assert_non_null(a);
+    vibopt_status st = vibopt_analysis_run(a, p);
+    if (st != VIBOPT_OK)
+        print_error("%s\n", vibopt_analysis_errmsg(a));
+    assert_int_equal(st, VIBOPT_OK);
+    /* the modes table (and with it KED, labels, bands, the frequency map and the Campbell
+     * diagram, which all read these modes) */
+    const vibopt_modes *m = vibopt_analysis_modes(a);
+    assert_int_equal(m->dynamic, 1);
+    size_t rz = mode_in(m, 2), rx = mode_in(m, 3);
+    assert_rel(m->freq_hz[rz], BOUNCE_HZ, 1e-9, "bounce at k_t g");
+    assert_rel(m->static_rate_hz[rz], sqrt(4e6 / 100) / (2 * M_PI), 1e-9, "static-rate bounce");
+    assert_rel(m->freq_hz[rx], ROLL_HZ, 1e-9, "roll at k_t g");
+    /* the TRA block's roll mode */
+    const vibopt_tra *t = vibopt_analysis_tra(a);
+    assert_non_null(t);
+    assert_int_equal(t->roll_mode, rx);
+    assert_rel(t->roll_mode_frequency_hz, ROLL_HZ, 1e-9, "TRA roll-mode frequency");
+    /* the natural frequencies the harmonic grid holds */
+    const vibopt_harmonic_result *h = vibopt_harmonic_get(vibopt_analysis_harmonic(a), 0);
+    int on_grid = 0;
+    for (size_t i = 0; i < h->nnatural; i++)
+        on_grid |= fabs(h->natural_hz[i] - BOUNCE_HZ) <= 1e-9 * BOUNCE_HZ;
+    assert_true(on_grid);
+    int point = 0;
+    for (size_t i = 0; i < h->npoints; i++)
+        point |= fabs(h->freq_hz[i] - BOUNCE_HZ) <= 1e-9 * BOUNCE_HZ;
+    assert_true(point);
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
+/* The optimiser's evaluation and the Monte Carlo (a scatter of 1e-9 of the rates) see the
+ * same 37.66 Hz as the analysis. */
+static void operating_point_objective_and_monte_carlo_should_use_k_t_g(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_snubbed_block(
+        "design:\n"
+        "  variables:\n"
+        "    - {name: s, mounts: [m1, m2, m3, m4], param: stiffness.scale, min: 0.5, max: 2}\n"
+        "  objective: {decoupling: {weight: 1}}\n"
+        "  constraints: {frequency: {min: 5 Hz}}\n"
+        "tolerances: {stiffness: 1e-7%, distribution: normal}\n"
+        "robust: {samples: 3, seed: 5}\n");
+    vibopt_objective *o = vibopt_objective_create(p);
+    assert_non_null(o);
+    assert_int_equal(vibopt_objective_run(o, NULL), VIBOPT_OK);
+    const vibopt_modes *m = vibopt_modal_get(o->modal);
+    size_t rz = mode_in(m, 2);
+    assert_rel(m->freq_hz[rz], BOUNCE_HZ, 1e-9, "the objective's bounce");
+    vibopt_robustness *r = NULL;
+    char msg[VO_ERRMSG_MAX] = "";
+    vibopt_status st = vo_robust_analyse(p, p, NULL, &r, msg);
+    if (st != VIBOPT_OK)
+        print_error("%s\n", msg);
+    assert_int_equal(st, VIBOPT_OK);
+    char name[32];
+    snprintf(name, sizeof name, "mode%zu.frequency_hz", rz + 1);
+    int seen = 0;
+    for (size_t k = 0; k < r->nmetrics; k++)
+        if (strcmp(r->metrics[k].name, name) == 0) {
+            seen = 1;
+            assert_rel(r->metrics[k].mean, BOUNCE_HZ, 1e-8, "the Monte Carlo's bounce");
+        }
+    assert_true(seen);
+    vibopt_robustness_free(r);
+    vibopt_objective_free(o);
+    vibopt_problem_free(p);
+}
+
 /* ---- the reader ------------------------------------------------------------------------- */
 
 static const char *head =
@@ -700,6 +838,8 @@ int main(void)
         cmocka_unit_test(harmonic_should_match_a_direct_complex_solve),
         cmocka_unit_test(shock_should_run_at_f1_storage_rates_with_viscous_loss),
         cmocka_unit_test(objective_should_follow_dynamic_rates),
+        cmocka_unit_test(operating_point_modes_should_use_k_t_g),
+        cmocka_unit_test(operating_point_objective_and_monte_carlo_should_use_k_t_g),
         cmocka_unit_test(reader_should_take_the_constant_form),
         cmocka_unit_test(reader_should_take_the_table_form),
         cmocka_unit_test(reader_should_take_the_per_axis_hydro_form),

@@ -220,8 +220,10 @@ vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p)
         return st;
     const vibopt_problem *lp = a->lin;
     if (a->select & ~(unsigned)VIBOPT_ANALYSIS_STATIC) {
+        /* k*(f) = k_t g(f), k_t the tangent rates of the system just assembled from lp
+         * (contract part three): the dynamic modes read their rates from lp, not p */
         if (a->mdyn) {
-            if ((st = vo_modal_dyn_run(a->mdyn, a->modal, p, a->sys)) != VIBOPT_OK)
+            if ((st = vo_modal_dyn_run(a->mdyn, a->modal, lp, a->sys)) != VIBOPT_OK)
                 return VO_ERR(a, st, "%s", vo_modal_dyn_errmsg(a->mdyn));
         } else if ((st = vibopt_modal_run(a->modal, a->sys)) != VIBOPT_OK)
             return VO_ERR(a, st, "%s", vibopt_modal_errmsg(a->modal));

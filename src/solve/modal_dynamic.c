@@ -185,13 +185,20 @@ size_t vo_modal_dyn_fallbacks(const vo_modal_dyn *d) { return d->fallbacks; }
 
 const char *vo_modal_dyn_errmsg(const vo_modal_dyn *d) { return d ? d->errmsg : "no workspace"; }
 
-/* The dynamic axes of p's current design: rows v_j and rates. */
+/* The dynamic axes of p's current design: rows v_j and rates k_t (p is the problem s was
+ * assembled from: at an operating point its linearised view). */
 static vibopt_status plan_rows(vo_modal_dyn *d, const vibopt_problem *p)
 {
     size_t j = 0;
     for (size_t i = 0; i < p->nmounts; i++) {
         const vo_mount *m = &p->mounts[i];
         double Gb[18], Gt[18];
+        /* the rates k_t below must be those s was assembled with: at an operating point the
+         * linearised view's tangents, never a curve's nominal k */
+        if (m->nonlinear && p->operating_point != VO_NONE)
+            return VO_ERR(d, VIBOPT_EARG, "dynamic rates at an operating point: mount %s has "
+                          "a curve; the modes need the operating point's linearised view",
+                          m->name);
         vo_mount_map(p, m, Gb, Gt, NULL);
         for (int a = 0; a < 3; a++) {
             if (m->dyn[a].kind == VO_DYN_NONE)
@@ -239,7 +246,7 @@ static vibopt_status plan_reduced(vo_modal_dyn *d, const vibopt_system *s)
     return VIBOPT_OK;
 }
 
-/* The change of axis j's rate from static to storage at f: k (Re g(f) - 1). */
+/* The change of axis j's rate from static to storage at f: k_t (Re g(f) - 1). */
 static double rate_change(const vo_modal_dyn *d, const vibopt_problem *p, size_t j, double f)
 {
     const dyn_axis *x = &d->ax[j];

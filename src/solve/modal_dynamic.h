@@ -29,9 +29,11 @@ void vo_modal_dyn_free(vo_modal_dyn *d);
 /* vo_modal_dyn_run: the static-rate modes of s (assembled from p) into w, their frequencies
  * kept in static_rate_hz, then every mode replaced by its own fixed point: mode r (by index
  * in frequency order) at K'(f_r), the stiffness with each dynamic axis at its storage rate
- * k Re g(f_r); shapes, KED and labels from those problems (modes->dynamic = 1). Allocates
- * nothing. VIBOPT_ENUMERIC (message in vo_modal_dyn_errmsg) when an eigen-solve fails or a
- * mode does not converge in VO_MODAL_DYN_MAXIT steps. */
+ * k_t Re g(f_r), k_t the rate p holds (contract part three: at an operating point p must
+ * be its linearised view, whose rates are the tangents; a p with curves and an operating
+ * point is VIBOPT_EARG); shapes, KED and labels from those problems (modes->dynamic = 1).
+ * Allocates nothing. VIBOPT_ENUMERIC (message in vo_modal_dyn_errmsg) when an eigen-solve
+ * fails or a mode does not converge in VO_MODAL_DYN_MAXIT steps. */
 vibopt_status vo_modal_dyn_run(vo_modal_dyn *d, vibopt_modal *w, const vibopt_problem *p,
                                const vibopt_system *s);
 
