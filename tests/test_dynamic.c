@@ -824,6 +824,33 @@ static void reader_should_refuse_dynamic_with_loss_factor(void **state)
     vibopt_problem_free(p);
 }
 
+/* A one-pole hydromount's r follows from its peak loss angle: the reader warns when r > 3
+ * (40 deg: 4.6, 50 deg: 7.5), naming the mount and the form's place, and not at 25 deg
+ * (r = 2.46). */
+static void reader_should_warn_of_a_large_one_pole_ratio(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *form, *want;
+    } cases[] = {
+        {"{w: {hydro: {peak_frequency: 11 Hz, peak_loss_angle: 40 deg}}}",
+         "dyn.problem:11:19: mounts[2].dynamic: the one-pole hydromount of axis w (peak loss "
+         "angle 40 deg at 11 Hz) implies a high-frequency ratio r = 4.6 (above 3)"},
+        {"{hydro: {peak_frequency: 9 Hz, peak_loss_angle: 50 deg}}",
+         "mounts[2].dynamic: the one-pole hydromount of every axis (peak loss angle 50 deg at "
+         "9 Hz) implies a high-frequency ratio r = 7.5 (above 3)"},
+        {"{w: {hydro: {peak_frequency: 11 Hz, peak_loss_angle: 25 deg}}}", NULL},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        vibopt_problem *p = load_with(cases[i].form);
+        size_t n = vibopt_problem_warning_count(p);
+        assert_int_equal(n, cases[i].want ? 1 : 0);
+        if (cases[i].want && !strstr(vibopt_problem_warning(p, 0), cases[i].want))
+            fail_msg("warning '%s' lacks '%s'", vibopt_problem_warning(p, 0), cases[i].want);
+        vibopt_problem_free(p);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -844,6 +871,7 @@ int main(void)
         cmocka_unit_test(reader_should_take_the_table_form),
         cmocka_unit_test(reader_should_take_the_per_axis_hydro_form),
         cmocka_unit_test(reader_should_refuse_dynamic_with_loss_factor),
+        cmocka_unit_test(reader_should_warn_of_a_large_one_pole_ratio),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -256,7 +256,8 @@ static void reader_should_default_the_crank_axis_to_x(void **state)
         "  - {name: a, position: [0.2, 0.2, 0], stiffness: [1e5, 1e5, 2e5]}\n"
         "  - {name: b, position: [0.2, -0.2, 0], stiffness: [1e5, 1e5, 2e5]}\n"
         "  - {name: c, position: [-0.2, 0, 0], stiffness: [1e5, 1e5, 2e5]}\n"
-        "loads: [{name: t, crank_torque: 320 N*m}]\n");
+        "loads: [{name: t, crank_torque: 320 N*m}]\n"
+        "engine: {cylinders: 4}\n");   /* a crank torque needs one (contract part three) */
     near(p->loads[0].moment[0], 320, 0, "about x");
     near(p->loads[0].moment[1], 0, 0, "y");
     assert_int_equal(p->loads[0].body, 0);

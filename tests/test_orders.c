@@ -604,7 +604,8 @@ static void reader_should_warn_of_bare_speeds(void **state)
                             "  - {name: h, order: 2, speed: [600 rpm, 1000 rpm], crank_torque: 10}\n"};
     for (int i = 0; i < 2; i++) {
         char text[1024];
-        snprintf(text, sizeof text, "%s%s", head, item[i]);
+        /* an order sweep needs an engine block (contract part three) */
+        snprintf(text, sizeof text, "%s%sengine: {cylinders: 4}\n", head, item[i]);
         vibopt_problem *p = vibopt_problem_create();
         assert_int_equal(vibopt_problem_load_string(p, text, strlen(text), "w.problem"),
                          VIBOPT_OK);

@@ -348,6 +348,8 @@ static vibopt_status parse_crank_torque(vo_pctx *c, struct fy_node *item, vo_loa
     VO_TRY(vo_pnum(c, item, "crank_torque", VO_Q_MOMENT, 0, &ld->crank_torque, has));
     if (*has && ld->crank_torque == 0)
         return key_err(c, item, "crank_torque", "must not be zero (leave the key out)");
+    if (*has && !c->has_engine)
+        return key_err(c, item, "crank_torque", VO_NEEDS_ENGINE);
     return VIBOPT_OK;
 }
 
@@ -611,6 +613,7 @@ vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
     VO_TRY(parse_units(c, root));
     VO_TRY(parse_name(c, root));
     VO_TRY(parse_gravity(c, root));
+    c->has_engine = (vo_pget(root, "engine", &k), k != NULL);
     VO_TRY(vo_plist(c, root, "bodies", VO_REQ, "body", sizeof *p->bodies, (void **)&p->bodies,
                     &p->nbodies, parse_body));
     struct fy_node *design_key, *design = vo_pget(root, "design", &design_key);

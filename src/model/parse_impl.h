@@ -29,7 +29,14 @@ typedef struct vo_pctx {
     char path[VO_PATH_MAX];     /* key path of the value being read, e.g. "mounts[2].stiffness" */
     size_t plen;                /* strlen(path) */
     vo_loc loc;                 /* fallback location: the key being read */
+    int has_engine;             /* the document has an engine: block (read after the loads
+                                 * and harmonics, which need its crank axis) */
 } vo_pctx;
+
+/* The message of a crank torque or an order sweep in a file without an engine: block
+ * (contract part three: they need its crank axis). */
+#define VO_NEEDS_ENGINE "needs an engine: block (the crank axis it acts about), e.g. " \
+                        "engine: {cylinders: 4, crank_axis: x}"
 
 /* A saved key path (vo_ppush_* returns it, vo_ppop restores it). */
 typedef struct vo_pmark {

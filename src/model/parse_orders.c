@@ -54,6 +54,8 @@ static vibopt_status parse_sweep(vo_pctx *c, struct fy_node *item, vo_harmonic *
     }
     h->is_order = 1;
     VO_TRY(vo_pnum(c, item, "order", VO_Q_NONE, VO_POS, &h->order, NULL));
+    if (!c->has_engine)
+        return key_error(c, item, "order", "an engine-order sweep " VO_NEEDS_ENGINE);
     VO_TRY(parse_speed(c, item, h));
     h->range[0] = h->order * h->speed[0];
     h->range[1] = h->order * h->speed[1];
@@ -124,6 +126,8 @@ static vibopt_status parse_crank(vo_pctx *c, struct fy_node *item, vo_harmonic *
         if (h->crank_torque[0] == 0)
             return vo_perr(c, v, "must not be zero");
     }
+    if (!c->has_engine)
+        return vo_perr(c, k, VO_NEEDS_ENGINE);
     vo_ppop(c, m);
     return VIBOPT_OK;
 }

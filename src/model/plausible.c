@@ -18,6 +18,8 @@
 #define RANGE_MAX 1000.0        /* Hz: a harmonic sweep beyond this was written in rpm */
 #define SPEED_MAX 400.0         /* Hz: 24000 rpm; an order sweep's [600, 1000] read as Hz */
 #define CURVE_REACH_MAX 0.5     /* m: no mount deflects this far; a table in mm read as m */
+#define HYDRO_R_MAX 3.0         /* a one-pole hydromount's implied high-frequency ratio above
+                                 * this overstates the rate far above fc (contract 10.3) */
 
 static vibopt_status warn(vibopt_problem *p, vo_loc at, const char *fmt, ...)
 #if defined(__GNUC__)
@@ -108,6 +110,37 @@ static vibopt_status check_curves(vibopt_problem *p)
     return VIBOPT_OK;
 }
 
+/* The one-pole hydromount's r = g(inf) follows from its peak loss angle alone; a large one
+ * (50 deg gives 7.5) makes the mount that much stiffer at every high frequency. One warning
+ * per form written (a form given for every axis is one). */
+static vibopt_status check_hydro(vibopt_problem *p)
+{
+    for (size_t i = 0; i < p->nmounts; i++)
+        for (int a = 0; a < 3; a++) {
+            const vo_dyn *d = p->mounts[i].dyn;
+            if (d[a].kind != VO_DYN_HYDRO || !(d[a].r > HYDRO_R_MAX))
+                continue;
+            int dup = 0, every = 1;
+            for (int b = 0; b < 3; b++) {
+                int same = d[b].kind == VO_DYN_HYDRO && d[b].line == d[a].line &&
+                           d[b].col == d[a].col;
+                dup |= b < a && same;
+                every &= same;
+            }
+            if (dup)
+                continue;
+            char axis[16];
+            snprintf(axis, sizeof axis, every ? "every axis" : "axis %c", "uvw"[a]);
+            VO_TRY(warn(p, (vo_loc){d[a].line, d[a].col}, "mounts[%zu].dynamic: the one-pole "
+                        "hydromount of %s (peak loss angle %.3g deg at %.4g Hz) implies a "
+                        "high-frequency ratio r = %.2g (above %g): far above fc = %.4g Hz its "
+                        "storage rate is %.2g times the static; check the loss angle or give a "
+                        "measured table", i, axis, d[a].phi_max * 180 / VO_PI, d[a].f_peak,
+                        d[a].r, HYDRO_R_MAX, d[a].fc, d[a].r));
+        }
+    return VIBOPT_OK;
+}
+
 static vibopt_status check_speeds(vibopt_problem *p)
 {
     const vo_engine *e = &p->engine;
@@ -135,6 +168,7 @@ vibopt_status vo_plausibility(vibopt_problem *p)
     VO_TRY(check_bodies(p));
     VO_TRY(check_mounts(p));
     VO_TRY(check_curves(p));
+    VO_TRY(check_hydro(p));
     VO_TRY(check_speeds(p));
     if (p->gravity[2] > 0)
         VO_TRY(warn(p, p->gravity_loc, "gravity: points up (+z); z is up in the global frame, "

@@ -8,6 +8,7 @@
 #include "solve/harmonic_impl.h"
 #include "solve/shock_impl.h"
 #include "solve/modal_dynamic.h"
+#include "solve/assemble_impl.h"
 
 vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p)
 {
@@ -185,6 +186,70 @@ static vibopt_status run_responses(vibopt_analysis *a, const vibopt_problem *p)
     return st;
 }
 
+/* ---- operating point at a kink (contract part three) ---------------------------------- */
+
+#define KINK_TRAVEL 0.01   /* within 1 % of the axis' travel on that side ... */
+#define KINK_MIN 1e-4      /* ... or 0.1 mm, whichever is larger */
+
+/* Knot j of law L (0-based; the snubber's two gaps, a table's interior points): its
+ * position *x and the rates below (*lo) and above (*hi) it, N/m at the axis' rate k (a
+ * table's forces scale by k / k_ref). Returns 0 when L has no knot j. A table's end points
+ * are no knots: its end segments are extended. */
+static int law_knot(const vo_law *L, double k, size_t j, double *x, double *lo, double *hi)
+{
+    double s = L->k_ref > 0 ? k / L->k_ref : 1.0;
+    if (L->kind == VO_LAW_SNUBBER) {
+        if (j > 1)
+            return 0;
+        double out = k + s * L->rate;
+        *x = j == 0 ? L->gap_lo : L->gap_hi;
+        *lo = j == 0 ? out : k;
+        *hi = j == 0 ? k : out;
+        return 1;
+    }
+    if (L->kind != VO_LAW_TABLE || j + 2 >= L->npts)
+        return 0;
+    size_t i = j + 1;
+    *x = L->d[i];
+    *lo = s * (L->f[i] - L->f[i - 1]) / (L->d[i] - L->d[i - 1]);
+    *hi = s * (L->f[i + 1] - L->f[i]) / (L->d[i + 1] - L->d[i]);
+    return 1;
+}
+
+/* The window around a knot: 1 % of the travel on the side of d, at least 0.1 mm. */
+static double kink_window(const vo_mount *m, int a, double d)
+{
+    double t = d < 0 ? -m->limits.lo[a] : m->limits.hi[a];
+    return m->has_travel && isfinite(t) && t > 0 ? fmax(KINK_TRAVEL * t, KINK_MIN) : KINK_MIN;
+}
+
+/* Warn for every curved axis whose operating-point deflection lies within the window of a
+ * knot: its tangent rate there (which the modes and responses use) is one side's, and a
+ * vibration of that size already sees the other's. */
+static void check_kinks(vibopt_analysis *a, const vibopt_problem *p)
+{
+    const double *q = vo_operating_q(a->op);
+    for (size_t i = 0; i < p->nmounts; i++) {
+        const vo_mount *m = &p->mounts[i];
+        double d[3];
+        if (!m->nonlinear)
+            continue;
+        vo_mount_local(p, m, q, d);
+        for (int ax = 0; ax < 3; ax++) {
+            double x, lo, hi, w = kink_window(m, ax, d[ax]);
+            for (size_t j = 0; law_knot(&m->law[ax], m->k[ax], j, &x, &lo, &hi); j++)
+                if (lo != hi && fabs(d[ax] - x) <= w)
+                    warn(a, "operating point '%s': mount %s axis %c sits %.3g mm from the "
+                         "%s at %.4g mm, where the tangent rate is %.4g N/mm below and "
+                         "%.4g N/mm above; the modes and responses use %.4g N/mm",
+                         p->loads[p->operating_point].name, m->name, "uvw"[ax],
+                         1e3 * fabs(d[ax] - x), m->law[ax].kind == VO_LAW_SNUBBER
+                         ? "snubber gap" : "curve's knot", 1e3 * x, 1e-3 * lo, 1e-3 * hi,
+                         1e-3 * vo_operating_view(a->op)->mounts[i].k[ax]);
+        }
+    }
+}
+
 /* The operating point's equilibrium of p (statics keep the full problem) and the system
  * linearised there, on which every other analysis runs. */
 static vibopt_status run_operating_point(vibopt_analysis *a, const vibopt_problem *p)
@@ -194,6 +259,7 @@ static vibopt_status run_operating_point(vibopt_analysis *a, const vibopt_proble
     if (st != VIBOPT_OK)
         return VO_ERR(a, st, "%s", msg);
     a->lin = vo_operating_view(a->op);
+    check_kinks(a, p);
     if ((st = vibopt_system_run(a->sys, a->lin)) != VIBOPT_OK)
         return VO_ERR(a, st, "assembly at the operating point failed");
     return VIBOPT_OK;

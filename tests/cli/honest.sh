@@ -72,7 +72,10 @@ for t in (r["tra"], r["initial"]["tra"]):
                       "roll_mode_angle", "axis_offset"}, t
 PY
 expect_rc 0 "the FWD pendulum example is valid" "$VIBOPT" --check problems/fwd-pendulum.problem
-grep -q "warning" "$T/err" && bad "fwd-pendulum.problem warned: $(cat "$T/err")" || ok "fwd-pendulum.problem: no warning"
+# its only warning: the one-pole hydromount's 40 deg peak loss angle implies r = 4.6 (> 3,
+# contract 10.3); the file says so too ("some 4.6 times stiffer ... far above that")
+[ "$(grep -c "warning" "$T/err")" = 1 ] && grep -q "warning: problems/fwd-pendulum.problem:44:19: mounts\[0\].dynamic: the one-pole hydromount of axis w .* r = 4.6 (above 3)" "$T/err" \
+    && ok "fwd-pendulum.problem: the one-pole hydromount's r = 4.6 is its only warning" || bad "fwd-pendulum.problem warned: $(cat "$T/err")"
 expect_rc 0 "the FWD pendulum example analyses" "$VIBOPT" --analyze --quiet --no-plots problems/fwd-pendulum.problem --out "$T/fwd"
 python3 - "$T/fwd/results.json" <<'PY' && ok "fwd-pendulum: \"tra\" with a unit direction and torque_decoupling in (0, 1]" || bad "fwd-pendulum: \"tra\""
 import json, math, sys
