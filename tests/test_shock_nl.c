@@ -17,6 +17,7 @@
 #include "solve/shock_impl.h"
 #include "solve/analysis_impl.h"
 #include "output/csv.h"
+#include "design/objective_impl.h"
 #include "fixture.h"
 
 static void assert_close(double got, double want, double tol, const char *what, size_t k)
@@ -216,6 +217,7 @@ typedef struct sdof {
     const vo_law *L;
     const vo_shock *sh;
     double z0;              /* operating point (the mounts' w deflection there) */
+    double kdyn, cdyn;      /* per mount: dynamic increment (Re g - 1) k_t, its viscous loss */
 } sdof;
 
 static double sd_pulse(const vo_shock *sh, double t)
@@ -227,12 +229,13 @@ static double sd_pulse(const vo_shock *sh, double t)
     return sh->peak * sin(VO_PI * t / sh->duration);
 }
 
-/* z'' = -a(t) - (4 c z' + 4 (f(z0 + z) - f(z0))) / m (base input along +z) */
+/* z'' = -a(t) - (4 (c + cdyn) z' + 4 (f(z0 + z) - f(z0) + kdyn z)) / m (base input along
+ * +z; kdyn and cdyn the contract's rule for dynamic rates on a curve, written here) */
 static void sd_rhs(const sdof *s, double t, const double y[2], double dy[2])
 {
     double f = vo_law_force(s->L, SD_K, s->z0 + y[0], NULL) - vo_law_force(s->L, SD_K, s->z0, NULL);
     dy[0] = y[1];
-    dy[1] = -sd_pulse(s->sh, t) - 4 * (SD_C * y[1] + f) / SD_MASS;
+    dy[1] = -sd_pulse(s->sh, t) - 4 * ((SD_C + s->cdyn) * y[1] + f + s->kdyn * y[0]) / SD_MASS;
 }
 
 /* Classical RK4 with step h (the pulse's end falls on a step), keeping the extremes of z:
@@ -285,7 +288,7 @@ static void check_sdof(vo_law_kind kind, vo_pulse pulse, double peak, double dur
     run r = run_all(p, 0, p, z0 != 0 ? q_op : NULL);
     const vibopt_shock_result *res = vibopt_shock_get(r.w, 0);
     assert_int_equal(res->integrated, 1);
-    sdof s = {&p->mounts[0].law[2], sh, z0};
+    sdof s = {&p->mounts[0].law[2], sh, z0, 0, 0};
     double zmax, tmax, zmin, tmin;
     sd_rk4(&s, sh->t_end, 2e-6, &zmax, &tmax, &zmin, &tmin);
     /* the gap is really crossed: the snubber or the table's stiff end takes part */
@@ -355,6 +358,157 @@ static void integration_failure_should_name_the_shock(void **state)
     vibopt_shock_free(w);
     vibopt_system_free(s);
     vibopt_problem_free(p);
+}
+
+/* ---- dynamic rates on a curved axis (contract part three) ------------------------------- */
+
+#define DY_RATIO 1.4
+#define DY_ETA 0.1
+#define DY_PRELOAD 9200.0   /* N down in all: each w axis 0.5 mm past the -4 mm gap */
+
+/* The snubbered body preloaded into its rebound snubber (tangent k_t = 2.2e6 N/m per w
+ * axis) as its operating point, each w axis with ratio 1.4 and loss factor 0.1; the lowest
+ * mode is yaw on the linear u and v axes (no dynamic rates there), so f1 is known by hand. */
+static vibopt_problem *dynamic_snubbed(double peak, int with_op)
+{
+    vibopt_problem *p = fx_with_weight(snubbed_problem(VO_LAW_SNUBBER));
+    p->gravity[2] = -FX_G;
+    p->loads[0].body = 0;
+    p->loads[0].force[2] = -(DY_PRELOAD - SD_MASS * FX_G);
+    p->operating_point = with_op ? 0 : VO_NONE;
+    for (size_t m = 0; m < 4; m++) {
+        p->mounts[m].dynamic = 1;
+        p->mounts[m].dyn[2].kind = VO_DYN_CONST;
+        p->mounts[m].dyn[2].ratio = DY_RATIO;
+        p->mounts[m].dyn[2].eta = DY_ETA;
+    }
+    /* base pulse downwards: the body lifts out of the snubber first */
+    vo_shock *sh = fx_add_shock(p, "bump", VO_PULSE_HALF_SINE, peak, 0.010, 0, 0, -1, 0);
+    sh->t_end = 0.25;
+    return p;
+}
+
+/* The independent numbers: z_op past the gap, k_t, f1 (yaw: u at |y| = 0.2, v at |x| =
+ * 0.25 from the COG), and the rule's increment and viscous damping per mount. */
+static void dynamic_by_hand(int with_op, double *z0, double *kt, double *f1, double *kdyn,
+                            double *cdyn)
+{
+    const double rate = 1.9e6, gap = -0.004;
+    *z0 = with_op ? (-DY_PRELOAD / 4 + rate * gap) / (SD_K + rate) : 0;
+    *kt = with_op ? SD_K + rate : SD_K;
+    *f1 = sqrt(4 * (150e3 * 0.2 * 0.2 + 170e3 * 0.25 * 0.25) / 110) / (2 * VO_PI);
+    *kdyn = (DY_RATIO - 1) * *kt;
+    *cdyn = DY_RATIO * DY_ETA * *kt / (2 * VO_PI * *f1);
+}
+
+static const vibopt_shock_result *analyse(vibopt_analysis **a, const vibopt_problem *p)
+{
+    *a = vibopt_analysis_create(p);
+    assert_non_null(*a);
+    vibopt_status st = vibopt_analysis_run(*a, p);
+    if (st != VIBOPT_OK)
+        print_error("%s\n", vibopt_analysis_errmsg(*a));
+    assert_int_equal(st, VIBOPT_OK);
+    return vibopt_shock_get(vibopt_analysis_shock(*a), 0);
+}
+
+/* A 10 g bump takes the axes out of the snubber and back: the integrated shock equals a
+ * fixed-step integration of f(d) + (Re g - 1) k_t (d - d_op) + viscous Im g k_t / (2 pi f1). */
+static void check_dynamic_sdof(int with_op, double peak)
+{
+    double z0, kt, f1, kdyn, cdyn;
+    dynamic_by_hand(with_op, &z0, &kt, &f1, &kdyn, &cdyn);
+    vibopt_problem *p = dynamic_snubbed(peak, with_op);
+    vibopt_analysis *a;
+    const vibopt_shock_result *res = analyse(&a, p);
+    assert_int_equal(res->integrated, 1);
+    assert_close(vibopt_analysis_modes(a)->freq_hz[0], f1, 1e-9 * f1, "f1", 0);
+    vo_shock down = p->shocks[0];   /* sd_rhs takes the pulse along +z */
+    down.peak = -down.peak;
+    sdof s = {&p->mounts[0].law[2], &down, z0, kdyn, cdyn};
+    double zmax, tmax, zmin, tmin;
+    sd_rk4(&s, p->shocks[0].t_end, 2e-6, &zmax, &tmax, &zmin, &tmin);
+    /* the law's kink is crossed: out of the snubber, or into one from the middle */
+    assert_true(with_op ? z0 + zmax > -0.004 : zmax > 0.0025 || zmin < -0.004);
+    double sc = fmax(zmax, -zmin);
+    for (size_t m = 0; m < 4; m++) {
+        const vibopt_shock_mount_peak *mp = &res->mounts[m];
+        assert_close(mp->total_max[2] - mp->max_deflection[2], z0, 1e-12, "d_op", m);
+        assert_close(mp->max_deflection[2], zmax, 1e-5 * sc, "zmax", m);
+        assert_close(mp->min_deflection[2], zmin, 1e-5 * sc, "zmin", m);
+        assert_close(mp->time_of_max[2], tmax, 1e-4 * tmax, "tmax", m);
+        /* the elastic force includes the dynamic increment */
+        const vo_law *L = &p->mounts[m].law[2];
+        double f = fmax(fabs(vo_law_force(L, SD_K, z0 + zmax, NULL) + kdyn * zmax),
+                        fabs(vo_law_force(L, SD_K, z0 + zmin, NULL) + kdyn * zmin));
+        assert_close(mp->peak_force[2], f, 1e-4 * f, "peak_force", m);
+    }
+    /* the optimiser's evaluation of the design as written runs the same shock */
+    fx_var(p, "k", VO_PARAM_K_SCALE, 0.5, 2.0, 4, (size_t)0, 1.0, (size_t)1, 1.0, (size_t)2,
+           1.0, (size_t)3, 1.0);
+    fx_term(p, VIBOPT_TERM_SHOCK_DEFLECTION, 1);
+    vibopt_objective *o = vibopt_objective_create(p);
+    assert_non_null(o);
+    assert_int_equal(vibopt_objective_run(o, NULL), VIBOPT_OK);
+    for (size_t m = 0; m < 4; m++)
+        assert_close(o->shock_ratio[3 * m + 2] * p->mounts[m].travel[2],
+                     res->mounts[m].peak_deflection[2],
+                     1e-12 * res->mounts[m].peak_deflection[2], "objective's shock", m);
+    vibopt_objective_free(o);
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
+static void dynamic_rate_on_a_curve_should_match_fixed_step_integration(void **state)
+{
+    (void)state;
+    check_dynamic_sdof(1, 10 * FX_G);
+}
+
+/* Without an operating point d_op = 0 and k_t is the slope at 0: the increment is
+ * (Re g - 1) k d, not the whole curve scaled by Re g. */
+static void dynamic_rate_on_a_curve_without_operating_point_should_match_too(void **state)
+{
+    (void)state;
+    check_dynamic_sdof(0, 9 * FX_G);
+}
+
+/* A bump too small to leave the snubber's segment: the curved model is the linear k_t g(f1)
+ * model, which the exact modal path solves on a twin with linear w axes at k_t. */
+static void small_shock_on_a_curve_should_equal_the_linear_k_t_g_model(void **state)
+{
+    (void)state;
+    double z0, kt, f1, kdyn, cdyn;
+    dynamic_by_hand(1, &z0, &kt, &f1, &kdyn, &cdyn);
+    vibopt_problem *p = dynamic_snubbed(0.02 * FX_G, 1);
+    vibopt_problem *q = snubbed_problem(VO_LAW_LINEAR);
+    for (size_t m = 0; m < 4; m++) {
+        q->mounts[m].k[2] = q->mounts[m].law[2].k_ref = kt;
+        q->mounts[m].dynamic = 1;
+        q->mounts[m].dyn[2] = p->mounts[m].dyn[2];
+    }
+    vo_shock *sh = fx_add_shock(q, "bump", VO_PULSE_HALF_SINE, 0.02 * FX_G, 0.010, 0, 0, -1, 0);
+    sh->t_end = 0.25;
+    vibopt_analysis *a, *b;
+    const vibopt_shock_result *rp = analyse(&a, p), *rq = analyse(&b, q);
+    assert_int_equal(rp->integrated, 1);
+    assert_int_equal(rq->integrated, 0);
+    for (size_t m = 0; m < 4; m++) {
+        const vibopt_shock_mount_peak *mp = &rp->mounts[m], *mq = &rq->mounts[m];
+        double sc = mq->peak_deflection[2];
+        assert_true(z0 + mp->max_deflection[2] < -0.004);   /* never out of the snubber */
+        assert_close(mp->max_deflection[2], mq->max_deflection[2], 1e-5 * sc, "max", m);
+        assert_close(mp->min_deflection[2], mq->min_deflection[2], 1e-5 * sc, "min", m);
+        /* the force about the operating point is k_t Re g(f1) d */
+        double f_op = vo_law_force(&p->mounts[m].law[2], SD_K, z0, NULL);
+        double want = fmax(fabs(f_op + DY_RATIO * kt * mq->max_deflection[2]),
+                           fabs(f_op + DY_RATIO * kt * mq->min_deflection[2]));
+        assert_close(mp->peak_force[2], want, 1e-6 * want, "peak_force", m);
+    }
+    vibopt_analysis_free(a);
+    vibopt_analysis_free(b);
+    vibopt_problem_free(p);
+    vibopt_problem_free(q);
 }
 
 /* ---- the mount specification sheet ----------------------------------------------------- */
@@ -457,6 +611,9 @@ int main(void)
         cmocka_unit_test(snubbered_axis_should_start_from_the_operating_point),
         cmocka_unit_test(integration_failure_should_name_the_shock),
         cmocka_unit_test(mounts_csv_should_hold_the_specification_sheet),
+        cmocka_unit_test(dynamic_rate_on_a_curve_should_match_fixed_step_integration),
+        cmocka_unit_test(dynamic_rate_on_a_curve_without_operating_point_should_match_too),
+        cmocka_unit_test(small_shock_on_a_curve_should_equal_the_linear_k_t_g_model),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -194,8 +194,9 @@ vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
     /* designs follow each other closely: each nonlinear load case starts from its last
      * equilibrium (a converged one takes no Newton step) */
     vo_static_set_warm(o->stat, 1);
-    if (o->op)
-        vo_resp_set_operating(o->responses, o->view, vo_operating_q(o->op));
+    /* the shocks obey the design's laws (not the shock view's dynamic rates), from the
+     * operating point when there is one */
+    vo_resp_set_operating(o->responses, o->view, o->op ? vo_operating_q(o->op) : NULL);
     /* transmissibility first, then the ground forces of the same harmonic: one sweep */
     size_t th = p->design.terms[VIBOPT_TERM_TRANSMISSIBILITY].harmonic;
     for (size_t h = 0; o->need_harm && p->design.terms[VIBOPT_TERM_TRANSMISSIBILITY].enabled &&

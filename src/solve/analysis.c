@@ -144,9 +144,12 @@ static vibopt_status run_shocks(vibopt_analysis *a, const vibopt_problem *p)
 {
     vibopt_status st;
     /* the shocks obey the full problem's laws, from the operating point (contract 6.3);
-     * travel and forces are then those of the total deflection (mounts.csv's tangents too) */
-    if (a->op)
-        vo_shock_set_operating(a->shock, a->p, vo_operating_q(a->op));
+     * travel and forces are then those of the total deflection (mounts.csv's tangents too).
+     * With dynamic rates also without one: the shock view's rates are the dynamic ones, and
+     * its curves must not be scaled by them (the increment is (Re g - 1) k_t d, contract
+     * part three) */
+    if (a->op || a->mdyn)
+        vo_shock_set_operating(a->shock, a->p, a->op ? vo_operating_q(a->op) : NULL);
     const vibopt_system *sys = a->sys;
     if (p->nshocks && (st = shock_problem(a, &p, &sys)) != VIBOPT_OK)
         return st;

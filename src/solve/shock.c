@@ -75,7 +75,13 @@ vibopt_shock *vibopt_shock_create(const vibopt_problem *p)
     w->cm = vo_cmodes_create(w->n);
     w->G = malloc((w->nmt ? w->nmt : 1) * 36 * sizeof(double));
     w->ends = malloc((w->nmt ? w->nmt : 1) * 2 * sizeof *w->ends);
-    w->dop = calloc((w->nmt ? w->nmt : 1) * 3, sizeof(double));
+    w->dop = calloc((w->nmt ? w->nmt : 1) * 9, sizeof(double));   /* dop, kplan, kdyn */
+    if (w->dop) {
+        w->kplan = w->dop + 3 * w->nmt;
+        w->kdyn = w->kplan + 3 * w->nmt;
+        for (size_t j = 0; j < 3 * w->nmt; j++)
+            w->kplan[j] = NAN;
+    }
     w->qop = calloc(w->n, sizeof(double));
     w->M = malloc(w->n * w->n * sizeof(double));
     w->C = malloc(w->n * w->n * sizeof(double));
@@ -183,6 +189,7 @@ vibopt_status vibopt_shock_plan(vibopt_shock *w, const vibopt_problem *p,
     }
     memcpy(w->M, s->M, w->n * w->n * sizeof *w->M);
     memcpy(w->C, s->C, w->n * w->n * sizeof *w->C);
+    vo_shock_plan_rates(w, p);
     w->plan_id++;
     vibopt_status st = vo_cmodes_compute(w->cm, s->M, s->K, s->C, w->errmsg);
     if (st != VIBOPT_OK)
@@ -710,6 +717,7 @@ vibopt_status vibopt_shock_run(vibopt_shock *w, const vibopt_problem *p, size_t 
     if (st != VIBOPT_OK)
         return st;
     vibopt_shock_result *r = &w->res[idx];
+    vo_shock_dynamic_rates(w, p);
     r->integrated = vo_shock_needs_integration(w, p);
     r->steps = 0;
     if (r->integrated) {

@@ -71,6 +71,11 @@ struct vibopt_shock {
     double *qop;                   /* n: the operating point (zero when none) */
     double *dop;                   /* 3 nmt: each mount's local deflection at qop */
     int has_op;                    /* 1: qop was set (travel and forces on the total) */
+    double *kplan;                 /* 3 nmt: the planned system's rate of each axis with a
+                                    * dynamic form (k_t Re g(f1) in the analyses' shock view),
+                                    * NAN on the others */
+    double *kdyn;                  /* 3 nmt: each axis' dynamic increment (Re g(f1) - 1) k_t
+                                    * of the shock being run (vo_shock_dynamic_rates) */
     int force_integration;         /* 1: integrate even a linear model (tests) */
     struct vo_shock_nl *nl;        /* CVODE and the stored histories, made when first needed */
     char errmsg[VO_ERRMSG_MAX];    /* last error message */
@@ -137,9 +142,26 @@ int vo_shock_needs_integration(const vibopt_shock *w, const vibopt_problem *p);
  * zeros without one). */
 const double *vo_shock_operating_deflection(const vibopt_shock *w, size_t m);
 
-/* vo_shock_mount_force: the law force f (N) of mount m's axis a at the dynamic deflection
- * d (m) of a shock, i.e. at the total deflection d_op + d (the law problem's law). */
+/* vo_shock_mount_force: the elastic force (N) of mount m's axis a at the dynamic deflection
+ * d (m) of a shock: the law problem's law at the total deflection d_op + d plus the
+ * dynamic increment kdyn d (contract part three). */
 double vo_shock_mount_force(const vibopt_shock *w, const vibopt_problem *p, size_t m, int a,
                             double d);
+
+/* vo_shock_plan_rates: note the rates of p (the problem the system being planned was
+ * assembled from) on its axes with a dynamic form, in w->kplan. */
+void vo_shock_plan_rates(vibopt_shock *w, const vibopt_problem *p);
+
+/* vo_shock_dynamic_rates: w->kdyn for a run of p. Shock on curved axes with dynamic rates
+ * (contract part three): the axis force is the curve f(d) plus (Re g(f1) - 1) k_t (d - d_op)
+ * plus the viscous Im g(f1) k_t / (2 pi f1) that the planned system's C holds. The planned
+ * rate of a dynamic axis is k_t Re g(f1) (the analyses' shock view) and k_t is the law's
+ * tangent at d_op, so the increment is their difference; zero on axes without a dynamic
+ * form, and wherever the law problem is the planned one (it then holds the rates itself). */
+void vo_shock_dynamic_rates(vibopt_shock *w, const vibopt_problem *p);
+
+/* vo_shock_dynamic_force: f += G^T (kdyn . G q) for the dynamic DOF vector q (n), and
+ * K += G^T diag(kdyn) G (n x n column-major) when K != NULL. */
+void vo_shock_dynamic_force(const vibopt_shock *w, const double *q, double *f, double *K);
 
 #endif

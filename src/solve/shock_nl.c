@@ -12,10 +12,12 @@
 #include "solve/internal.h"
 
 /* Method (contract 6.3). The state y = [q; v] (q relative to the operating point) obeys
- *   q' = v,  v' = M^-1 (g a(t) - C v - (f_int(q_op + q) - f_int(q_op))),
+ *   q' = v,  v' = M^-1 (g a(t) - C v - (f_int(q_op + q) - f_int(q_op)) - G^T Kd G q),
+ * Kd the dynamic increments (Re g(f1) - 1) k_t of the axes with dynamic rates (contract part
+ * three; vo_shock_dynamic_rates: C then holds their viscous Im g(f1) k_t / (2 pi f1)),
  * g the load pattern of the linear shock (-M r for a base input, +M r for a force) and a(t)
  * the same pulse segments. CVODE integrates it with BDF and a dense direct solver whose
- * Jacobian is analytic: [[0, I], [-M^-1 Kt(q_op + q), -M^-1 C]], Kt the mounts' tangent
+ * Jacobian is analytic: [[0, I], [-M^-1 (Kt(q_op + q) + G^T Kd G), -M^-1 C]], Kt the mounts' tangent
  * stiffness (solve/internal.c). Each pulse segment is integrated up to its end as a stop
  * time; where a(t) jumps (the end of a rectangular pulse) the integrator restarts there.
  * Peaks: after every internal step each output's rate (body DOF velocity or mount
@@ -63,6 +65,7 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector yd, void *ud)
     for (size_t i = 0; i < n; i++)
         nl->qt[i] = nl->w->qop[i] + q[i];
     vo_internal_force(nl->lp, nl->qt, nl->fint, NULL, NULL, NULL);
+    vo_shock_dynamic_force(nl->w, q, nl->fint, NULL);
     double a = vo_shock_seg_accel(nl->seg, t);
     for (size_t i = 0; i < n; i++)
         nl->r[i] = g[i] * a - (nl->fint[i] - nl->fop[i]);
@@ -95,6 +98,7 @@ static int jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud, N_
     for (size_t i = 0; i < n; i++)
         nl->qt[i] = nl->w->qop[i] + q[i];
     vo_internal_force(nl->lp, nl->qt, nl->fint, nl->Kt, NULL, NULL);
+    vo_shock_dynamic_force(nl->w, q, nl->fint, nl->Kt);
     SUNMatZero(J);
     double *Jd = SUNDenseMatrix_Data(J);   /* column-major, leading dimension N */
     for (size_t i = 0; i < n; i++)

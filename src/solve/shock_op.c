@@ -1,5 +1,6 @@
 /* solve/shock_op.c: what both shock paths read about the mounts: the operating point a shock
  * starts from and the problem whose force-deflection laws it obeys. */
+#include <math.h>
 #include <string.h>
 #include "solve/assemble_impl.h"
 #include "solve/shock_impl.h"
@@ -44,5 +45,57 @@ double vo_shock_mount_force(const vibopt_shock *w, const vibopt_problem *p, size
 {
     const vo_mount *mt = &vo_shock_law_problem(w, p)->mounts[m];
     double dt = w->has_op ? w->dop[3 * m + (size_t)a] + d : d;
-    return vo_law_force(&mt->law[a], mt->k[a], dt, NULL);
+    return vo_law_force(&mt->law[a], mt->k[a], dt, NULL) + w->kdyn[3 * m + (size_t)a] * d;
+}
+
+void vo_shock_plan_rates(vibopt_shock *w, const vibopt_problem *p)
+{
+    for (size_t m = 0; m < w->nmt; m++)
+        for (int a = 0; a < 3; a++)
+            w->kplan[3 * m + (size_t)a] =
+                p->mounts[m].dyn[a].kind != VO_DYN_NONE ? p->mounts[m].k[a] : NAN;
+}
+
+void vo_shock_dynamic_rates(vibopt_shock *w, const vibopt_problem *p)
+{
+    const vibopt_problem *lp = vo_shock_law_problem(w, p);
+    for (size_t m = 0; m < w->nmt; m++)
+        for (int a = 0; a < 3; a++) {
+            size_t j = 3 * m + (size_t)a;
+            const vo_mount *mt = &lp->mounts[m];
+            double kt;
+            w->kdyn[j] = 0;
+            if (lp == p || isnan(w->kplan[j]))
+                continue;
+            vo_law_force(&mt->law[a], mt->k[a], w->dop[j], &kt);
+            w->kdyn[j] = w->kplan[j] - kt;
+        }
+}
+
+void vo_shock_dynamic_force(const vibopt_shock *w, const double *q, double *f, double *K)
+{
+    size_t n = w->n;
+    for (size_t m = 0; m < w->nmt; m++) {
+        size_t ends[2] = {w->ends[2 * m], w->ends[2 * m + 1]};
+        int ne = ends[1] == VO_GROUND ? 1 : 2;
+        for (int a = 0; a < 3; a++) {
+            double kd = w->kdyn[3 * m + (size_t)a];
+            if (kd == 0)
+                continue;
+            const double *rows[2] = {w->G + 36 * m + 6 * a, w->G + 36 * m + 18 + 6 * a};
+            double d = 0;
+            for (int e = 0; e < ne; e++)
+                for (size_t c = 0; c < 6; c++)
+                    d += rows[e][c] * q[6 * ends[e] + c];
+            for (int e = 0; e < ne; e++)
+                for (size_t c = 0; c < 6; c++)
+                    f[6 * ends[e] + c] += rows[e][c] * kd * d;
+            for (int e1 = 0; K && e1 < ne; e1++)
+                for (int e2 = 0; e2 < ne; e2++)
+                    for (size_t c = 0; c < 6; c++)
+                        for (size_t r = 0; r < 6; r++)
+                            K[(6 * ends[e2] + c) * n + 6 * ends[e1] + r] +=
+                                kd * rows[e1][r] * rows[e2][c];
+        }
+    }
 }
