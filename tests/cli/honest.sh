@@ -77,6 +77,7 @@ expect_rc 0 "the FWD pendulum example is valid" "$VIBOPT" --check problems/fwd-p
 [ "$(grep -c "warning" "$T/err")" = 1 ] && grep -q "warning: problems/fwd-pendulum.problem:44:19: mounts\[0\].dynamic: the one-pole hydromount of axis w .* r = 4.6 (above 3)" "$T/err" \
     && ok "fwd-pendulum.problem: the one-pole hydromount's r = 4.6 is its only warning" || bad "fwd-pendulum.problem warned: $(cat "$T/err")"
 expect_rc 0 "the FWD pendulum example analyses" "$VIBOPT" --analyze --quiet --no-plots problems/fwd-pendulum.problem --out "$T/fwd"
+python3 tests/tools/fwd_modes.py "$T/fwd/results.json" && ok "fwd-pendulum: the modes, the TRA roll mode and the sweeps' natural frequencies at k_t g(f) (independent check)" || bad "fwd-pendulum: modes not at k_t g(f)"
 python3 - "$T/fwd/results.json" <<'PY' && ok "fwd-pendulum: \"tra\" with a unit direction and torque_decoupling in (0, 1]" || bad "fwd-pendulum: \"tra\""
 import json, math, sys
 t = json.load(open(sys.argv[1]))["tra"]

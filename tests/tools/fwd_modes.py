@@ -1,0 +1,107 @@
+# fwd_modes.py: an independent check that problems/fwd-pendulum.problem's analysis modes follow
+# the contract's rule for dynamic rates at an operating point, k*(f) = k_t g(f) (part three):
+# k_t from results.json's tangent_stiffness at the operating point (weight), the mounts'
+# positions and orientations from its design block, the body and the dynamic forms as the
+# problem file writes them (below); pure Python (Cholesky, Jacobi), each mode iterated to its
+# own frequency. usage: python3 tests/tools/fwd_modes.py results.json (exit 1 on a mismatch)
+import json, math, sys
+r = json.load(open(sys.argv[1]))
+m = 168.0
+I = [[13.2, 0.82, -1.9], [0.82, 8.1, 0.61], [-1.9, 0.61, 12.4]]
+# products of inertia in CAD convention (Ixy = integral of x y dm): tensor has -Ixy off-diagonal
+J = [[I[0][0], -I[0][1], -I[0][2]], [-I[1][0], I[1][1], -I[1][2]], [-I[2][0], -I[2][1], I[2][2]]]
+cog = [0.012, -0.035, 0.028]
+names = ["engine-hydromount", "transmission-mount", "torque-rod"]
+dm = {d["name"]: d for d in r["design"]["mounts"]}
+mounts = [(n, dm[n]["position"], dm[n]["orientation"]) for n in names]
+# g(f): the hydromount's w one-pole form (11 Hz, 40 deg), its u v ratio 1.3; the
+# transmission mount 1.25, the torque rod 1.4 (storage ratios; the loss does not move modes)
+t = math.tan(40 * math.pi / 180); s = t + math.sqrt(t * t + 1); rh, fch = s * s, 11 * s
+def g(mi, a, f):
+    if mi == 0:
+        if a == 2:
+            x = f / fch; return (1 + rh * x * x) / (1 + x * x)
+        return 1.3
+    return 1.25 if mi == 1 else 1.4
+st = next(c for c in r["static"] if c["load"] == "weight")
+kt = [next(x for x in st["mounts"] if x["name"] == n)["tangent_stiffness"] for n in names]
+def rot(a, b, c):
+    ca, sa, cb, sb, cc, sc = math.cos(a), math.sin(a), math.cos(b), math.sin(b), math.cos(c), math.sin(c)
+    Rx = [[1, 0, 0], [0, ca, -sa], [0, sa, ca]]; Ry = [[cb, 0, sb], [0, 1, 0], [-sb, 0, cb]]
+    Rz = [[cc, -sc, 0], [sc, cc, 0], [0, 0, 1]]
+    mm = lambda A, B: [[sum(A[i][k] * B[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+    return mm(Rz, mm(Ry, Rx))
+def K_at(f):
+    K = [[0.0] * 6 for _ in range(6)]
+    for mi, (nm, pos, ori) in enumerate(mounts):
+        T = rot(*ori); rr = [pos[i] - cog[i] for i in range(3)]
+        # global displacement at the mount: x + theta x r = A q, A = [I | -[r]x]
+        A = [[1, 0, 0, 0, rr[2], -rr[1]], [0, 1, 0, -rr[2], 0, rr[0]], [0, 0, 1, rr[1], -rr[0], 0]]
+        Gl = [[sum(T[k][a] * A[k][j] for k in range(3)) for j in range(6)] for a in range(3)]  # T^T A
+        for a in range(3):
+            k = kt[mi][a] * g(mi, a, f)
+            for i in range(6):
+                for j in range(6):
+                    K[i][j] += k * Gl[a][i] * Gl[a][j]
+    return K
+M = [[0.0] * 6 for _ in range(6)]
+for i in range(3): M[i][i] = m
+for i in range(3):
+    for j in range(3): M[3 + i][3 + j] = J[i][j]
+def chol(A):
+    n = len(A); L = [[0.0] * n for _ in range(n)]
+    for i in range(n):
+        for j in range(i + 1):
+            s_ = A[i][j] - sum(L[i][k] * L[j][k] for k in range(j))
+            L[i][j] = math.sqrt(s_) if i == j else s_ / L[j][j]
+    return L
+def inv_lower(L):
+    n = len(L); X = [[0.0] * n for _ in range(n)]
+    for c in range(n):
+        for i in range(n):
+            s_ = (1.0 if i == c else 0.0) - sum(L[i][k] * X[k][c] for k in range(i))
+            X[i][c] = s_ / L[i][i]
+    return X
+Li = inv_lower(chol(M))
+def eig(K):
+    n = 6
+    A = [[sum(Li[i][a] * K[a][b] * Li[j][b] for a in range(n) for b in range(n)) for j in range(n)] for i in range(n)]
+    for sweep in range(100):
+        off = sum(A[i][j] ** 2 for i in range(n) for j in range(n) if i != j)
+        if off < 1e-30 * sum(A[i][i] ** 2 for i in range(n)): break
+        for p in range(n):
+            for q in range(p + 1, n):
+                if A[p][q] == 0: continue
+                th = 0.5 * math.atan2(2 * A[p][q], A[q][q] - A[p][p]); c, s_ = math.cos(th), math.sin(th)
+                for k in range(n):
+                    akp, akq = A[k][p], A[k][q]; A[k][p], A[k][q] = c * akp - s_ * akq, s_ * akp + c * akq
+                for k in range(n):
+                    apk, aqk = A[p][k], A[q][k]; A[p][k], A[q][k] = c * apk - s_ * aqk, s_ * apk + c * aqk
+    return sorted(math.sqrt(max(A[i][i], 0)) / (2 * math.pi) for i in range(n))
+ok = True
+fs = []
+for rmode in range(6):
+    f = eig(K_at(0))[rmode]
+    for it in range(200):
+        fn = eig(K_at(f))[rmode]
+        if abs(fn - f) < 1e-12 * f: break
+        f = fn
+    got = r["modes"][rmode]["frequency_hz"]
+    good = abs(got - f) <= 1e-7 * f   # results.json keeps 10 digits
+    if not good:
+        print("fwd_modes: mode %d: vibopt %.9f Hz, k_t g(f) gives %.9f Hz" % (rmode + 1, got, f))
+    ok &= good
+    fs.append(f)
+# the TRA block's roll mode (1-based in results.json) at the same rule
+tra = r["tra"]
+fr = fs[tra["roll_mode"] - 1]
+if not abs(tra["roll_mode_frequency_hz"] - fr) <= 1e-7 * fr:
+    print("fwd_modes: TRA roll mode %.9f Hz, k_t g(f) gives %.9f Hz" % (tra["roll_mode_frequency_hz"], fr))
+    ok = False
+# the natural frequencies a sweep puts on its grid
+for h in r["harmonic"]:
+    for v in h["natural_frequencies_hz"]:
+        if not any(abs(v - x) <= 1e-7 * x for x in fs):
+            print("fwd_modes: harmonic %s: natural frequency %.9f Hz is no k_t g(f) mode" % (h["name"], v))
+            ok = False
+sys.exit(0 if ok else 1)
