@@ -443,6 +443,12 @@ static void check_dynamic_sdof(int with_op, double peak)
                         fabs(vo_law_force(L, SD_K, z0 + zmin, NULL) + kdyn * zmin));
         assert_close(mp->peak_force[2], f, 1e-4 * f, "peak_force", m);
     }
+    /* the report runs the shock again on the design itself: the same response */
+    vibopt_shock_mount_peak first = res->mounts[0];
+    assert_int_equal(vibopt_shock_run(a->shock, p, 0), VIBOPT_OK);
+    assert_true(res->mounts[0].max_deflection[2] == first.max_deflection[2] &&
+                res->mounts[0].min_deflection[2] == first.min_deflection[2] &&
+                res->mounts[0].peak_force[2] == first.peak_force[2]);
     /* the optimiser's evaluation of the design as written runs the same shock */
     fx_var(p, "k", VO_PARAM_K_SCALE, 0.5, 2.0, 4, (size_t)0, 1.0, (size_t)1, 1.0, (size_t)2,
            1.0, (size_t)3, 1.0);

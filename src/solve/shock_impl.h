@@ -157,7 +157,8 @@ void vo_shock_plan_rates(vibopt_shock *w, const vibopt_problem *p);
  * plus the viscous Im g(f1) k_t / (2 pi f1) that the planned system's C holds. The planned
  * rate of a dynamic axis is k_t Re g(f1) (the analyses' shock view) and k_t is the law's
  * tangent at d_op, so the increment is their difference; zero on axes without a dynamic
- * form, and wherever the law problem is the planned one (it then holds the rates itself). */
+ * form, and where the law problem is the planned one (its laws hold the rates themselves).
+ * p itself does not enter: a run of the design problem (the report's) gives the same. */
 void vo_shock_dynamic_rates(vibopt_shock *w, const vibopt_problem *p);
 
 /* vo_shock_dynamic_force: f += G^T (kdyn . G q) for the dynamic DOF vector q (n), and

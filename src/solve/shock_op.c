@@ -65,7 +65,7 @@ void vo_shock_dynamic_rates(vibopt_shock *w, const vibopt_problem *p)
             const vo_mount *mt = &lp->mounts[m];
             double kt;
             w->kdyn[j] = 0;
-            if (lp == p || isnan(w->kplan[j]))
+            if (isnan(w->kplan[j]))
                 continue;
             vo_law_force(&mt->law[a], mt->k[a], w->dop[j], &kt);
             w->kdyn[j] = w->kplan[j] - kt;
