@@ -31,7 +31,7 @@ struct vibopt_analysis {
     vibopt_tra tra;              /* the torque roll axis (solve/tra.c) */
     int has_tra;                 /* 1 with an engine block */
     size_t nwarnings;
-    char warnings[VO_MAX_WARNINGS][256];
+    char warnings[VO_MAX_WARNINGS][512];   /* a kink warning names a load case and a mount */
     char errmsg[VO_ERRMSG_MAX];
 };
 
