@@ -136,6 +136,31 @@ static void static_should_name_free_dofs_of_unrestrained_body(void **state)
     vibopt_problem_free(p);
 }
 
+/* One mount off the COG, turned: the null space's basis mixes the rotations, yet each free
+ * DOF is named once (the issue's "pt.rz, pt.rx, pt.rx"). */
+static void static_should_name_each_free_dof_once(void **state)
+{
+    (void)state;
+    vibopt_problem *p = fx_with_weight(fx_problem(1, 1));
+    fx_body(p, 0, "pt", 150, 0, 0, 0, 8, 10, 12);
+    fx_mount(p, 0, "only", 0, VO_GROUND, FX_V3(0.5, 0, 0), FX_V3(1.8e5, 1.5e5, 3.2e5), NULL);
+    p->mounts[0].orient[0] = 45 * VO_PI / 180;
+    vibopt_system *s = vibopt_system_create(p);
+    vibopt_system_run(s, p);
+    vibopt_static *w = vibopt_static_create(p);
+    assert_int_equal(vibopt_static_run(w, p, s), VIBOPT_ESINGULAR);
+    const char *msg = vibopt_static_errmsg(w);
+    const char *dofs[3] = {"pt.rx", "pt.ry", "pt.rz"};
+    for (int d = 0; d < 3; d++) {
+        const char *at = strstr(msg, dofs[d]);
+        assert_non_null(at);
+        assert_null(strstr(at + 1, dofs[d]));
+    }
+    vibopt_static_free(w);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
 static void static_should_refuse_nearly_singular_stiffness(void **state)
 {
     (void)state;
@@ -232,6 +257,7 @@ int main(void)
         cmocka_unit_test(assemble_should_match_hand_built_body_to_body_matrix),
         cmocka_unit_test(static_should_match_hand_calculation_for_symmetric_prism),
         cmocka_unit_test(static_should_name_free_dofs_of_unrestrained_body),
+        cmocka_unit_test(static_should_name_each_free_dof_once),
         cmocka_unit_test(static_should_refuse_nearly_singular_stiffness),
         cmocka_unit_test(center_of_rotation_should_be_absent_when_farther_than_1000_L),
         cmocka_unit_test(center_of_stiffness_should_be_weighted_centroid_for_equal_ratios),

@@ -134,10 +134,13 @@ void vo_static_load_vector(const vibopt_problem *p, const vo_load *L, double *F)
     }
 }
 
-/* Name the DOFs in the near-null space of K: the eigenvectors of tiny eigenvalues. */
+/* Name the DOFs in the near-null space of K, each once: the eigenvectors of tiny eigenvalues
+ * span it in an arbitrary basis, so each DOF's share of it (the diagonal of its projector,
+ * sum over those vectors of the component squared) ranks the DOFs, and as many of them as
+ * the null space has dimensions are named, largest share first. */
 static vibopt_status singular_error(vibopt_static *w, const vibopt_problem *p, const double *K)
 {
-    size_t n = w->n;
+    size_t n = w->n, nnull = 0;
     double *A = w->Kf, *ev = w->ev; /* the failed factor's buffer is free again */
     memcpy(A, K, n * n * sizeof(double));
     char list[512] = "";
@@ -145,11 +148,20 @@ static vibopt_status singular_error(vibopt_static *w, const vibopt_problem *p, c
     if (LAPACKE_dsyev_work(LAPACK_COL_MAJOR, 'V', 'L', (lapack_int)n, A, (lapack_int)n, ev,
                            w->evwork, w->levwork) == 0) {
         double kmax = fmax(fabs(ev[n - 1]), 1e-300);
-        for (size_t r = 0; r < n && ev[r] <= 1e-10 * kmax; r++) {
+        while (nnull < n && ev[nnull] <= 1e-10 * kmax)
+            nnull++;
+        /* ev is free once the null count is known: it takes the shares */
+        for (size_t k = 0; k < n; k++) {
+            ev[k] = 0;
+            for (size_t r = 0; r < nnull; r++)
+                ev[k] += A[r * n + k] * A[r * n + k];
+        }
+        for (size_t r = 0; r < nnull; r++) {
             size_t big = 0;
             for (size_t k = 1; k < n; k++)
-                if (fabs(A[r * n + k]) > fabs(A[r * n + big]))
+                if (ev[k] > ev[big])
                     big = k;
+            ev[big] = -1; /* named */
             char lab[160];
             vo_dof_label(p, big, lab, sizeof lab);
             int m = snprintf(list + len, sizeof list - len, "%s%s", len ? ", " : "", lab);
