@@ -372,7 +372,7 @@ static void engine_problem_file_should_optimise_to_a_feasible_catalogue_design(v
     vo_json j;
     vo_json_init(&j, f, 0);
     vo_json_object_begin(&j, NULL);
-    vo_results_optimize_json(&j, p, r);
+    vo_results_optimize_json(&j, p, r, r->feasible);
     vo_json_object_end(&j);
     fclose(f);
     const char *keys[] = {"\"optimization\":{\"algorithm\":\"LN_COBYLA\"", "\"evaluations\":",

@@ -387,6 +387,57 @@ static const char design_yaml[] =
     "tolerances: {stiffness: 12%, position: 4 mm, mass: 3%}\n"
     "robust: {samples: 8, seed: 5, objective: mean + 2 sd, yield: 95%}\n";
 
+/* Feasible means what the table shows (contract part three): rows whose g values pass at
+ * mean + z sd while the printed check (a bands depth clamped at 0, limit 0) fails at
+ * mean + z sd make the design infeasible; with every printed check passing it is feasible. */
+static void robust_feasibility_should_follow_the_printed_checks(void **state)
+{
+    (void)state;
+    char msg[512];
+    vibopt_problem *p = load_with("tolerances: {stiffness: 10%}\n"
+                                  "robust: {samples: 8, seed: 3, objective: mean, yield: 90%}\n",
+                                  msg, sizeof msg);
+    assert_non_null(p);
+    vo_robust_obj *r = vo_robust_obj_create(p, 2, 1);
+    assert_non_null(r);
+    size_t n = vo_robust_obj_n(r), w = vo_robust_obj_width(r);
+    assert_int_equal(n, 8);
+    assert_int_equal(w, 5);
+    for (int pass = 0; pass < 2; pass++) {
+        double *rows = vo_robust_obj_rows(r);
+        for (size_t i = 0; i < n; i++) {
+            double *row = rows + i * w;
+            row[0] = 0.25 + 0.01 * (double)i;      /* objective */
+            row[1] = -0.30 + 0.002 * (double)i;    /* g: a mode's depth, well outside */
+            row[2] = -0.05;                        /* g: another constraint */
+            /* the check: one point of eight 0.4 Hz inside the band (pass 0), none (pass 1) */
+            row[3] = pass == 0 && i == 5 ? 0.4 : 0.0;
+            row[4] = row[3] <= 0;
+        }
+        vibopt_objective_result res;
+        memset(&res, 0, sizeof res);
+        double g[2];
+        vibopt_check ck = {0};
+        ck.name = "bands";
+        ck.bound = "max";
+        ck.limit = 0;
+        vo_robust_obj_finish(r, &p->robust, &res, g, &ck);
+        assert_true(g[0] < 0 && g[1] < 0);      /* the optimiser's g all pass */
+        if (pass == 0) {
+            assert_true(ck.value > 0.1);        /* mean 0.05 + 1.28 sd 0.141 */
+            assert_false(ck.satisfied);
+            assert_false(res.feasible);
+            assert_true(res.max_violation > 0.1);
+        } else {
+            assert_true(ck.value == 0 && ck.satisfied);
+            assert_true(res.feasible);
+            assert_true(res.max_violation == 0);
+        }
+    }
+    vo_robust_obj_free(r);
+    vibopt_problem_free(p);
+}
+
 static void robust_optimum_should_beat_the_deterministic_on_its_objective(void **state)
 {
     (void)state;
@@ -430,6 +481,7 @@ int main(void)
         cmocka_unit_test(monte_carlo_shock_should_run_on_the_dynamic_rates),
         cmocka_unit_test(robust_objective_should_equal_the_monte_carlo),
         cmocka_unit_test(same_seed_should_give_the_same_numbers),
+        cmocka_unit_test(robust_feasibility_should_follow_the_printed_checks),
         cmocka_unit_test(robust_optimum_should_beat_the_deterministic_on_its_objective),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

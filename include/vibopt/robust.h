@@ -40,6 +40,8 @@ typedef struct vibopt_robust_yield {
     double fresh;         /* on the fresh sample (robust optimisation only, else -1) */
     double det;           /* the deterministic optimum on the sample (else -1) */
     double det_fresh;     /* the deterministic optimum on the fresh sample (else -1) */
+    int yield_short;      /* 1: fresh is below robust.yield ("yield short": the design is
+                           * infeasible, contract part three) */
 } vibopt_robust_yield;
 
 /* The tolerance Monte Carlo of a run's final design. */
@@ -63,6 +65,7 @@ typedef struct vibopt_robustness {
     int has_det;          /* 1: the deterministic optimum was found (det fields hold) */
     int det_feasible;     /* it met its (deterministic) constraints */
     double det_robust_objective; /* its robust objective on the same sample */
+    size_t yield_short;   /* constraints whose fresh yield is below yield_target */
 } vibopt_robustness;
 
 /* vibopt_robustness_free: NULL allowed. */

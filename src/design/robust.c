@@ -394,8 +394,12 @@ vibopt_status vo_robust_compare(const vibopt_problem *p, const vibopt_problem *f
     r->fresh_samples = nf;
     /* the fresh sample: the points after the sample's, rotated by the next shifts */
     vibopt_status st = vo_robust_yields(p, fin, nf, n, 1, ex, y, NULL, msg);
-    for (size_t k = 0; st == VIBOPT_OK && k < ny; k++)
+    for (size_t k = 0; st == VIBOPT_OK && k < ny; k++) {
         r->yields[k].fresh = y[k];
+        /* a yield is a count over nf: 1e-9 keeps k / nf == target from reading short */
+        r->yields[k].yield_short = y[k] < r->yield_target - 1e-9;
+        r->yield_short += (size_t)r->yields[k].yield_short;
+    }
     if (st == VIBOPT_OK && det) {
         r->has_det = 1;
         r->det_feasible = det_feasible;
@@ -409,6 +413,26 @@ vibopt_status vo_robust_compare(const vibopt_problem *p, const vibopt_problem *f
     }
     free(y);
     return st;
+}
+
+size_t vo_robust_short_text(const vibopt_robustness *r, char *buf, size_t len)
+{
+    if (len)
+        buf[0] = '\0';
+    if (!r || !r->optimised || !r->yield_short || !len)
+        return r && r->optimised ? r->yield_short : 0;
+    int m = snprintf(buf, len, "yield short on the fresh sample of %zu (target %.4g%%):",
+                     r->fresh_samples, 100 * r->yield_target);
+    size_t at = m > 0 ? (size_t)m : 0, named = 0;
+    for (size_t k = 0; k < r->nyields && at < len; k++) {
+        const vibopt_robust_yield *y = &r->yields[k];
+        if (!y->yield_short)
+            continue;
+        m = snprintf(buf + at, len - at, "%s %s %.1f%%", named++ ? ";" : "", y->name,
+                     100 * y->fresh);
+        at += m > 0 ? (size_t)m : 0;
+    }
+    return r->yield_short;
 }
 
 vibopt_problem *vo_robust_deterministic(const vibopt_problem *p)

@@ -31,6 +31,11 @@ vibopt_status vo_robust_compare(const vibopt_problem *p, const vibopt_problem *f
                                 const vibopt_problem *det, int det_feasible, const vo_exec *ex,
                                 vibopt_robustness *r, char *msg);
 
+/* vo_robust_short_text: after vo_robust_compare, the constraints whose fresh-sample yield
+ * is below robust.yield ("yield short on the fresh sample of 80 (target 90%): bands max
+ * 72.5%") into buf ("" when none); returns how many. */
+size_t vo_robust_short_text(const vibopt_robustness *r, char *buf, size_t len);
+
 /* vo_robust_deterministic: a deep copy of p without robust: (its optimum is the
  * deterministic one); NULL when out of memory. Free with vibopt_problem_free. */
 vibopt_problem *vo_robust_deterministic(const vibopt_problem *p);

@@ -97,24 +97,29 @@ static double robust_objective(const vo_robust_obj *r, const vo_robust *rb)
     return rb->form == VO_ROBUST_MEAN ? m : m + rb->k * col_sd(r, 0);
 }
 
+/* The g values steer the optimiser; feasible and max_violation are judged on the checks
+ * (the values the console, report and results.json print, contract part three): the robust
+ * check of an aggregate (the worst mount, a bands depth clamped at 0) is not the largest
+ * robust g, so the two can disagree, and the printed one decides. */
 void vo_robust_obj_finish(const vo_robust_obj *r, const vo_robust *rb,
                           vibopt_objective_result *res, double *g, vibopt_check *checks)
 {
     res->objective = robust_objective(r, rb);
-    double gmax = 0;
-    for (size_t i = 0; i < r->ng; i++) {
+    for (size_t i = 0; i < r->ng; i++)
         g[i] = col_mean(r, 1 + i) + r->z * col_sd(r, 1 + i);
-        gmax = fmax(gmax, g[i]);
-    }
-    res->max_violation = gmax;
-    res->feasible = gmax <= VIBOPT_FEASIBILITY_TOL;
+    double vmax = 0;
+    int all = 1;
     for (size_t k = 0; k < r->nchecks; k++) {
         vibopt_check *c = &checks[k];
         int is_max = strcmp(c->bound, "max") == 0;
         double m = col_mean(r, 1 + r->ng + k), sd = col_sd(r, 1 + r->ng + k);
         double scale = c->limit > 0 ? c->limit : 1.0;
         c->value = is_max ? m + r->z * sd : m - r->z * sd;
-        c->satisfied = (is_max ? c->value - c->limit : c->limit - c->value) / scale <=
-                       VIBOPT_FEASIBILITY_TOL;
+        double v = (is_max ? c->value - c->limit : c->limit - c->value) / scale;
+        c->satisfied = v <= VIBOPT_FEASIBILITY_TOL;
+        all = all && c->satisfied;
+        vmax = fmax(vmax, v);
     }
+    res->feasible = all;
+    res->max_violation = all ? 0 : vmax;
 }

@@ -197,7 +197,8 @@ static void run_json(vo_json *j, const vibopt_run *run)
         vo_json_null(j, "operating_point");
     design_block(j, run->final_design, run->final);
     if (run->opt)
-        vo_results_optimize_json(j, run->problem, (const vibopt_optimize_result *)run->opt);
+        vo_results_optimize_json(j, run->problem, (const vibopt_optimize_result *)run->opt,
+                                 run->feasible);
     if (run->initial) {
         vo_json_object_begin(j, "initial");
         design_block(j, run->problem, run->initial);

@@ -30,13 +30,14 @@ void vo_results_harmonic_json(vo_json *j, const vibopt_problem *p, const vibopt_
  * the object j is in: algorithm, evaluations, objective_initial/final, terms (final) and
  * terms_initial, constraints (final; constraints_initial too), variables, stop_reason,
  * interrupted, feasible, seed, starts, runs, tra, history, and "parts" and "continuous"
- * when a catalogue was used. All values SI. */
+ * when a catalogue was used. All values SI. feasible: the run's verdict (r->feasible, and
+ * after a robust optimisation no fresh yield short). */
 void vo_results_optimize_json(vo_json *j, const vibopt_problem *p,
-                              const vibopt_optimize_result *r);
+                              const vibopt_optimize_result *r, int feasible);
 
 /* vo_results_robust_json: "robustness": {samples, seed, distribution, sequence, parameters,
  * metrics: [{name, mean, sd, min, max, p01, p99, limit and bound when constrained}],
- * constraints: [{name, yield, and after a robust optimisation yield_fresh,
+ * constraints: [{name, yield, and after a robust optimisation yield_fresh, yield_short,
  * deterministic_yield, deterministic_yield_fresh}], optimization (robust optimisation
  * only)} (output/results_robust.c). */
 void vo_results_robust_json(vo_json *j, const vibopt_robustness *r);

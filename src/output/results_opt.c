@@ -96,7 +96,7 @@ static void json_continuous(vo_json *j, const vibopt_optimize_result *r)
 }
 
 void vo_results_optimize_json(vo_json *j, const vibopt_problem *p,
-                              const vibopt_optimize_result *r)
+                              const vibopt_optimize_result *r, int feasible)
 {
     vo_json_object_begin(j, "optimization");
     vo_json_string(j, "algorithm", r->algorithm);
@@ -111,7 +111,7 @@ void vo_results_optimize_json(vo_json *j, const vibopt_problem *p,
     json_variables(j, r);
     vo_json_string(j, "stop_reason", r->stop_reason ? r->stop_reason : "");
     vo_json_bool(j, "interrupted", r->interrupted);
-    vo_json_bool(j, "feasible", r->feasible);
+    vo_json_bool(j, "feasible", feasible);
     /* no wall-clock time here: the same file and seed must give the same results.json
      * (the time is in the summary and the report) */
     vo_json_int(j, "seed", (long long)r->seed);

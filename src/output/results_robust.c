@@ -35,6 +35,7 @@ static void yield_json(vo_json *j, const vibopt_robustness *r, const vibopt_robu
     vo_json_number(j, "yield", y->yield);
     if (r->optimised) {
         share(j, "yield_fresh", y->fresh);
+        vo_json_bool(j, "yield_short", y->yield_short);
         if (r->has_det) {
             share(j, "deterministic_yield", y->det);
             share(j, "deterministic_yield_fresh", y->det_fresh);

@@ -6,6 +6,7 @@
 #include "vibopt/summary.h"
 #include "output/summary.h"
 #include "solve/analysis_impl.h"
+#include "design/robust.h"
 
 int vo_summary_decimals(const vibopt_problem *p, vo_quantity q, int si_decimals)
 {
@@ -472,8 +473,12 @@ void vibopt_summary_fprint(const vibopt_run *run, FILE *out)
         vo_summary_harmonic(out, p, vibopt_analysis_harmonic(a), i);
     }
     if (run->opt) {
+        const vibopt_robustness *rb = run->robustness;
+        char ys[512];
+        vo_robust_short_text(rb, ys, sizeof ys);
         fputc('\n', out);
-        vibopt_optimize_summary(out, run->problem, (const vibopt_optimize_result *)run->opt);
+        vo_optimize_summary(out, run->problem, (const vibopt_optimize_result *)run->opt,
+                            run->feasible, rb && rb->optimised ? rb->objective : NULL, ys);
     }
     if (run->robustness) {
         fputc('\n', out);

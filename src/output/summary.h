@@ -26,6 +26,21 @@ void vo_summary_robust(FILE *out, const vibopt_problem *p, const struct vibopt_r
  * in the file's units (fractions as percent). */
 vo_quantity vo_robust_quantity(int q);
 
+/* vo_optimize_summary: vibopt_optimize_summary of a run: its result line says feasible
+ * (the run's verdict: the checks and, after a robust optimisation, the fresh yields) and
+ * yield_short (NULL or "": none); with robust (the robust objective's name, "mean + 2 sd";
+ * NULL: a deterministic optimisation) the objective line leads with the nominal objective. */
+struct vibopt_optimize_result;
+void vo_optimize_summary(FILE *out, const vibopt_problem *p,
+                         const struct vibopt_optimize_result *r, int feasible,
+                         const char *robust, const char *yield_short);
+
+/* vo_opt_nominal_objective: the weighted sum of stage s's (nominal) terms, the objective a
+ * deterministic optimisation would give it. */
+struct vibopt_opt_stage;
+double vo_opt_nominal_objective(const struct vibopt_optimize_result *r,
+                                const struct vibopt_opt_stage *s);
+
 /* vo_summary_decimals: how many decimals show quantity q in p's display unit to the
  * resolution of 10^-si_decimals SI units (lengths to 1e-6 m: 3 in mm, 6 in m); >= 0. */
 int vo_summary_decimals(const vibopt_problem *p, vo_quantity q, int si_decimals);

@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "vibopt/summary.h"
+#include "output/summary.h"
 #include "model/problem_impl.h"
 #include "design/check_text.h"
 
@@ -40,9 +41,26 @@ static void summary_variables(FILE *out, const vibopt_problem *p, const vibopt_o
     }
 }
 
-static void summary_terms(FILE *out, const vibopt_optimize_result *r)
+double vo_opt_nominal_objective(const vibopt_optimize_result *r, const vibopt_opt_stage *s)
 {
-    fprintf(out, "  objective: %.6g -> %.6g\n", r->initial.objective, r->final.objective);
+    double f = 0;
+    for (int t = 0; t < VIBOPT_NTERMS; t++)
+        if (r->enabled[t])
+            f += r->weights[t] * s->terms[t];
+    return f;
+}
+
+/* The objective line: with robust: the nominal objective (the weighted nominal terms below
+ * it) leads, the robust one follows by its name (contract part three, "Headlines"). */
+static void summary_terms(FILE *out, const vibopt_optimize_result *r, const char *robust)
+{
+    if (robust)
+        fprintf(out, "  objective (nominal terms): %.6g -> %.6g; robust objective (%s): %.6g -> "
+                     "%.6g\n", vo_opt_nominal_objective(r, &r->initial),
+                vo_opt_nominal_objective(r, &r->final), robust, r->initial.objective,
+                r->final.objective);
+    else
+        fprintf(out, "  objective: %.6g -> %.6g\n", r->initial.objective, r->final.objective);
     for (int t = 0; t < VIBOPT_NTERMS; t++) {
         if (!r->enabled[t])
             continue;
@@ -73,14 +91,15 @@ static void summary_checks(FILE *out, const vibopt_problem *p, const vibopt_opti
     }
 }
 
-void vibopt_optimize_summary(FILE *out, const vibopt_problem *p, const vibopt_optimize_result *r)
+void vo_optimize_summary(FILE *out, const vibopt_problem *p, const vibopt_optimize_result *r,
+                         int feasible, const char *robust, const char *yield_short)
 {
     fprintf(out, "optimisation: %s (requested %s), %zu starts + initial, %zu runs, %zu "
                  "evaluations, %.2f s; %s%s\n", r->algorithm, r->requested, r->starts, r->runs,
             r->evaluations, r->time_s, r->stop_reason ? r->stop_reason : "",
             r->interrupted ? " (interrupted: best design so far)" : "");
     summary_variables(out, p, r);
-    summary_terms(out, r);
+    summary_terms(out, r, robust);
     summary_checks(out, p, r);
     const vibopt_tra *t = &r->final.tra;
     fprintf(out, "  torque roll axis [%.3f %.3f %.3f]; roll mode %zu (%.2f Hz) at %.2f deg "
@@ -94,5 +113,11 @@ void vibopt_optimize_summary(FILE *out, const vibopt_problem *p, const vibopt_op
             fprintf(out, " %s=%s", p->mounts[m].name, r->parts[m] ? r->parts[m] : "-");
         fputc('\n', out);
     }
-    fprintf(out, "  result: %s\n", r->feasible ? "feasible" : "INFEASIBLE");
+    fprintf(out, "  result: %s%s%s\n", feasible ? "feasible" : "INFEASIBLE",
+            yield_short && yield_short[0] ? ": " : "", yield_short ? yield_short : "");
+}
+
+void vibopt_optimize_summary(FILE *out, const vibopt_problem *p, const vibopt_optimize_result *r)
+{
+    vo_optimize_summary(out, p, r, r->feasible, NULL, NULL);
 }

@@ -59,6 +59,8 @@ static void yield_table(FILE *out, const vibopt_robustness *r)
                 pct(out, y->det);
                 pct(out, y->det_fresh);
             }
+            if (y->yield_short)
+                fputs("  yield short", out);
         }
         fputc('\n', out);
     }
@@ -81,7 +83,9 @@ void vo_summary_robust(FILE *out, const vibopt_problem *p, const vibopt_robustne
             fprintf(out, "; deterministic optimum %.6g%s", r->det_robust_objective,
                     r->det_feasible ? "" : " (infeasible)");
         fputc('\n', out);
-        fprintf(out, "  (the optimisation's objective and constraint values above are these "
-                     "robust ones; its terms are the nominal design's)\n");
+        fprintf(out, "  (the optimisation's constraint values above are the robust ones, mean "
+                     "+/- z sd on the sample; its terms and nominal objective the nominal design's;"
+                     " a fresh yield below %.4g%% is yield short: infeasible)\n",
+                100 * r->yield_target);
     }
 }

@@ -7,6 +7,8 @@
 #include "vibopt/harmonic.h"
 #include "solve/analysis_impl.h"
 #include "report/report_impl.h"
+#include "output/summary.h"
+#include "vibopt/robust.h"
 
 /* Shock and harmonic responses of each design, for the tables and plots: the analysis has
  * computed them already; the plots re-run a shock (same design) for its time history. */
@@ -73,7 +75,15 @@ static void verdict(const vo_rep *r, vo_doc *d)
 {
     const vibopt_problem *p = r->p[r->ndesigns - 1];
     const vibopt_optimize_result *o = r->opt;
-    if (o)
+    const vibopt_robustness *rb = r->run->robustness;
+    if (o && rb && rb->optimised) /* the nominal objective leads (contract, "Headlines") */
+        vo_doc_para(d, "Optimised design of %s: %s; objective (nominal terms) %.4g -> %.4g, "
+                    "robust objective (%s) %.4g -> %.4g after %zu evaluations (%s).", p->name,
+                    r->run->feasible ? "feasible" : "INFEASIBLE",
+                    vo_opt_nominal_objective(o, &o->initial), vo_opt_nominal_objective(o, &o->final),
+                    rb->objective, o->initial.objective, o->final.objective, o->evaluations,
+                    o->algorithm);
+    else if (o)
         vo_doc_para(d, "Optimised design of %s: %s; objective %.4g -> %.4g after %zu "
                     "evaluations (%s).", p->name, r->run->feasible ? "feasible" : "INFEASIBLE",
                     o->initial.objective, o->final.objective, o->evaluations, o->algorithm);

@@ -3,6 +3,8 @@
 #include <string.h>
 #include "vibopt/objective.h"
 #include "vibopt/optimize.h"
+#include "vibopt/robust.h"
+#include "design/robust.h"
 #include "solve/analysis_impl.h"
 #include "report/report_impl.h"
 
@@ -34,8 +36,11 @@ static void cons_value(vo_doc *d, const vibopt_problem *p, int cons, double si)
     vo_doc_cell(d, "%.4g", vo_show_value(p, cons_quantity(cons), si));
 }
 
+/* The terms, their weighted values and the objective; with robust (the robust objective's
+ * name) the objective row is the nominal one (the weighted terms' sum) and the robust
+ * objective follows by its name (contract part three, "Headlines"). */
 static void terms_table(vo_doc *d, const int *enabled, const double *weights, const stage *s,
-                        size_t ns, const char *const *labels)
+                        size_t ns, const char *const *labels, const char *robust)
 {
     vo_doc_table(d);
     vo_doc_cell(d, "term");
@@ -56,13 +61,26 @@ static void terms_table(vo_doc *d, const int *enabled, const double *weights, co
             vo_doc_cell(d, "%.4g", weights[t] * s[k].terms[t]);
         vo_doc_row(d);
     }
-    vo_doc_cell(d, "objective");
+    vo_doc_cell(d, robust ? "objective (nominal)" : "objective");
     vo_doc_cell(d, "-");
-    for (size_t k = 0; k < ns; k++)
-        vo_doc_cell(d, "%.4g", s[k].objective);
+    for (size_t k = 0; k < ns; k++) {
+        double f = 0;
+        for (int t = 0; robust && t < VIBOPT_NTERMS; t++)
+            f += enabled[t] ? weights[t] * s[k].terms[t] : 0;
+        vo_doc_cell(d, "%.4g", robust ? f : s[k].objective);
+    }
     for (size_t k = 0; k < ns; k++)
         vo_doc_cell(d, "-");
     vo_doc_row(d);
+    if (robust) {
+        vo_doc_cell(d, "robust objective (%s)", robust);
+        vo_doc_cell(d, "-");
+        for (size_t k = 0; k < ns; k++)
+            vo_doc_cell(d, "%.4g", s[k].objective);
+        for (size_t k = 0; k < ns; k++)
+            vo_doc_cell(d, "-");
+        vo_doc_row(d);
+    }
     vo_doc_table_end(d);
 }
 
@@ -127,7 +145,9 @@ static void evaluated(vo_rep *r, vo_doc *d)
     stage s = {x->terms, x->objective, x->feasible, x->nchecks, x->checks};
     const char *lab[1] = {"as given"};
     vo_doc_heading(d, 2, "terms", "Objective terms");
-    terms_table(d, x->enabled, w, &s, 1, lab);
+    char form[48];
+    vo_robust_form_text(&r->run->problem->robust, form, sizeof form);
+    terms_table(d, x->enabled, w, &s, 1, lab, r->run->problem->robust.present ? form : NULL);
     vo_doc_heading(d, 2, "constraints", "Constraints");
     checks_table(d, r->run->problem, &s, 1, lab);
     vibopt_objective_free(o);
@@ -149,10 +169,16 @@ void vo_rep_objective(vo_rep *r, vo_doc *d)
     const char *lab[3] = {"as given", "optimised", "continuous optimum"};
     size_t ns = o->has_catalogue ? 3 : 2;
     vo_doc_heading(d, 2, "terms", "Objective terms");
-    terms_table(d, o->enabled, o->weights, s, ns, lab);
+    const vibopt_robustness *rb = r->run->robustness;
+    terms_table(d, o->enabled, o->weights, s, ns, lab, rb && rb->optimised ? rb->objective : NULL);
     vo_doc_heading(d, 2, "constraints", "Constraints");
     checks_table(d, r->run->problem, s, ns, lab);
-    vo_doc_para(d, "The optimised design is %s.", o->feasible ? "feasible" : "INFEASIBLE");
+    if (rb && rb->optimised)
+        vo_doc_para(d, "The constraint values are the robust ones (mean +/- %.3g sd over the "
+                    "sample).", rb->z);
+    vo_doc_para(d, "The optimised design is %s%s.", r->run->feasible ? "feasible" : "INFEASIBLE",
+                !r->run->feasible && o->feasible ? ": a constraint's fresh-sample yield is short"
+                                                 : "");
 }
 
 void vo_rep_optimizer(vo_rep *r, vo_doc *d)

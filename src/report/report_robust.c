@@ -142,7 +142,10 @@ static void yield_table(vo_doc *d, const vibopt_robustness *rb)
         vo_doc_cell(d, "%s", y->name);
         share_cell(d, y->yield);
         if (rb->optimised) {
-            share_cell(d, y->fresh);
+            if (y->yield_short)
+                vo_doc_cell(d, "%.1f %% yield short", 100 * y->fresh);
+            else
+                share_cell(d, y->fresh);
             if (rb->has_det) {
                 share_cell(d, y->det);
                 share_cell(d, y->det_fresh);
@@ -171,9 +174,10 @@ void vo_rep_robust(vo_rep *r, vo_doc *d)
     }
     if (rb->optimised) {
         vo_doc_para(d, "Robust optimisation: objective %s over the sample, every constraint at "
-                    "mean + %.3g sd (a %.4g %% yield under a normal spread). Robust objective "
-                    "of the optimum: %.6g.", rb->objective, rb->z, 100 * rb->yield_target,
-                    rb->robust_objective);
+                    "mean + %.3g sd (a %.4g %% yield under a normal spread); a constraint "
+                    "whose fresh-sample yield is below %.4g %% is yield short and makes the "
+                    "design infeasible. Robust objective of the optimum: %.6g.", rb->objective,
+                    rb->z, 100 * rb->yield_target, 100 * rb->yield_target, rb->robust_objective);
         if (rb->has_det)
             vo_doc_para(d, "The deterministic optimum of the same file (optimised without "
                         "robust:) scores %.6g on the same sample%s.", rb->det_robust_objective,

@@ -277,13 +277,18 @@ vibopt_status vibopt_pipeline_run(vibopt_pipeline *h)
     if (st != VIBOPT_OK)
         return st;
     const vibopt_optimize_result *r = optimised ? vibopt_optimize_get(h->opt) : NULL;
-    vibopt_run run = {h->p, fin, h->a[1], h->a[0], r, r ? r->feasible : 1, h->robust,
-                      h->cfg.jobs};
+    char ys[VO_ERRMSG_MAX / 2]; /* a robust optimum's fresh yields short: infeasible too */
+    size_t nshort = vo_robust_short_text(h->robust, ys, sizeof ys);
+    int feasible = (r ? r->feasible : 1) && !nshort;
+    vibopt_run run = {h->p, fin, h->a[1], h->a[0], r, feasible, h->robust, h->cfg.jobs};
     h->run = run;
     h->have_run = 1;
     st = write_outputs(h);
     if (st == VIBOPT_OK && ost == VIBOPT_EINFEASIBLE)
-        st = vo_set_error(h->errmsg, ost, "%s", vibopt_optimize_errmsg(h->opt));
+        st = vo_set_error(h->errmsg, ost, "%.*s%s%s", VO_ERRMSG_MAX / 2 - 8,
+                          vibopt_optimize_errmsg(h->opt), nshort ? "; " : "", ys);
+    else if (st == VIBOPT_OK && !feasible)
+        st = vo_set_error(h->errmsg, VIBOPT_EINFEASIBLE, "optimisation ended infeasible: %s", ys);
     return st;
 }
 

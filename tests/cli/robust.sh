@@ -11,6 +11,24 @@ P=problems/engine-robust.problem
 expect_rc 0 "robust optimisation of $P" "$VIBOPT" "$P" --out "$T/r1"
 grep -q "yield (share of the sample" "$T/out" && ok "console: yield table" || bad "console: no yield table"
 grep -q "deterministic optimum" "$T/out" && ok "console: deterministic optimum beside" || bad "console: no deterministic optimum"
+# headlines (issue 20 item 6): the nominal objective leads, the robust one is named
+cp "$T/out" "$T/r1.txt"
+python3 - "$T/r1.txt" "$T/r1/results.json" "$T/r1/report.md" <<'PY' && ok "headlines: nominal objective first, the robust one by name" || bad "headlines"
+import json, re, sys
+txt, d, md = open(sys.argv[1]).read(), json.load(open(sys.argv[2])), open(sys.argv[3]).read()
+o = d["optimization"]
+w = {"decoupling": 1, "center_of_stiffness": 0.2, "tilt": 0.2, "frequency_placement": 1, "shock_deflection": 0.2}
+nom = [sum(w[k] * v for k, v in o[t].items()) for t in ("terms_initial", "terms")]
+m = re.search(r"^  objective \(nominal terms\): (\S+) -> (\S+); robust objective \(mean \+ 2 sd\): (\S+) -> (\S+)$", txt, re.M)
+assert m, "console objective line"
+f = [float(x) for x in m.groups()]
+assert abs(f[0] - nom[0]) <= 1e-5 * nom[0] and abs(f[1] - nom[1]) <= 1e-5 * nom[1], (f, nom)
+assert abs(f[3] - o["objective_final"]) <= 1e-5 * f[3] and f[1] != f[3], (f, o["objective_final"])
+assert not re.search(r"^  objective: ", txt, re.M), "the robust value presented as the objective"
+first = next(l for l in md.split("\n") if l.startswith("Optimised design of"))
+assert "objective (nominal terms) %.4g -> %.4g, robust objective (mean + 2 sd)" % tuple(nom) in first, first
+assert "| objective (nominal) |" in md and "| robust objective (mean + 2 sd) |" in md
+PY
 python3 - "$T/r1/results.json" <<'PY' && ok "results.json robustness block" || bad "results.json robustness block"
 import json, sys
 d = json.load(open(sys.argv[1]))
@@ -42,6 +60,38 @@ grep -q 'id="robustness"' "$T/r1/report.html" && ok "report: robustness section"
 for f in plot-robust-frequencies.svg plot-robust-constraints.svg; do
     grep -q "</svg>" "$T/r1/$f" 2>/dev/null && ok "report: $f" || bad "report: $f missing"
 done
+
+# feasible means what the table shows (issue 20 item 3): the robust optimum at the idle
+# firing band's edge; no "FAIL" beside "feasible", a fresh yield below robust.yield is
+# "yield short" and infeasible (exit 3), in the console, the report and results.json alike
+B=tests/problems/robust-bands.problem
+expect_rc 3 "robust optimum with a yield short: infeasible" "$VIBOPT" --no-plots "$B" --out "$T/rb"
+sed -n '/^optimisation:/,/^  result:/p' "$T/out" >"$T/rb.opt"
+if grep -q "^  result: feasible" "$T/rb.opt" && grep -q -- "-> FAIL" "$T/rb.opt"; then
+    bad "console: FAIL and feasible for the same design"
+else
+    ok "console: no FAIL beside feasible"
+fi
+grep -q "^  result: INFEASIBLE: yield short on the fresh sample of 80 (target 90%): bands max" "$T/rb.opt" \
+    && ok "console: result INFEASIBLE, yield short named" || bad "console result line: $(grep result: "$T/rb.opt")"
+grep -q "^    bands max .*  yield short$" "$T/out" && ok "console: the yield table marks yield short" \
+    || bad "console: no yield short mark"
+grep -q "optimisation ended infeasible: yield short on the fresh sample of 80" "$T/err" \
+    && ok "stderr names the yield short" || bad "stderr: $(cat "$T/err")"
+grep -q "The optimised design is INFEASIBLE" "$T/rb/report.md" && grep -q "| bands max | .* yield short |" "$T/rb/report.md" \
+    && ok "report: INFEASIBLE, yield short" || bad "report verdict"
+python3 - "$T/rb/results.json" <<'PY' && ok "results.json: feasible is the checks and the fresh yields" || bad "results.json feasible"
+import json, sys
+d = json.load(open(sys.argv[1]))
+o, r = d["optimization"], d["robustness"]
+checks = all(c["satisfied"] for c in o["constraints"])
+short = [c["name"] for c in r["constraints"] if c["yield_short"]]
+for c in r["constraints"]:
+    assert c["yield_short"] == (c["yield_fresh"] < 0.9 - 1e-9), c
+assert short, r["constraints"]
+assert d["feasible"] is False and o["feasible"] is False, (d["feasible"], o["feasible"])
+assert d["feasible"] == (checks and not short)
+PY
 
 # same file, same seed: the same numbers (the timing aside)
 "$VIBOPT" --quiet "$P" --out "$T/r2" >/dev/null 2>&1
