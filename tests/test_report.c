@@ -428,9 +428,9 @@ static void report_should_flag_bands_travel_and_subjects(void **state)
     assert_non_null(strstr(md, "| forbidden band |"));
     /* static travel: per axis, signed, FAIL where beyond 100 % */
     assert_true(md_row(md, "### Load case weight", "fl", row, sizeof row));
-    assert_non_null(strstr(row, "| -123 FAIL | FAIL |"));
+    assert_non_null(strstr(row, "| -123 compression FAIL | FAIL |")); /* w: the default compression side */
     assert_true(md_row(md, "### Load case weight", "fr", row, sizeof row));
-    assert_non_null(strstr(row, "| -41 | pass |"));
+    assert_non_null(strstr(row, "| -41 compression | pass |"));
     /* the checks name their load case; bands in Hz, travel in % */
     assert_true(md_row(md, "### Constraints", "static\\_deflection | weight", row, sizeof row));
     assert_non_null(strstr(row, "| max | 5 | mm | 2.452 | pass |"));

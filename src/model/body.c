@@ -24,5 +24,20 @@ double vo_travel_used(const vo_travel *t, int a, double d, int *has)
     *has = lim > 0;
     if (!(lim > 0))
         return 0.0;
-    return d / lim; /* d < 0 gives a negative share: the rebound side */
+    return d / lim; /* d < 0 gives a negative share: the negative side */
+}
+
+int vo_mount_compression(const vo_mount *m, int a)
+{
+    if (m->compression[a])
+        return m->compression[a] < 0 ? -1 : 1;
+    return a == 2 ? -1 : 0;
+}
+
+const char *vo_travel_side(const vo_mount *m, int a, double sign)
+{
+    int c = vo_mount_compression(m, a), s = sign < 0 ? -1 : 1;
+    if (!c)
+        return s < 0 ? "-" : "+";
+    return c == s ? "compression" : "extension";
 }

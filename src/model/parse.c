@@ -223,7 +223,7 @@ static const char *const mount_keys[] = {"name",      "body",        "to",
                                          "position",  "orientation", "stiffness",
                                          "damping",   "loss_factor", "travel",
                                          "part",      "curves",      "dynamic",
-                                         NULL};
+                                         "compression", NULL};
 
 /* body: a body name (default: the only body). */
 static vibopt_status parse_body_ref(vo_pctx *c, struct fy_node *item, size_t *body, int *has)
@@ -286,6 +286,39 @@ static vibopt_status parse_mount_curves(vo_pctx *c, struct fy_node *item, vo_mou
     return VIBOPT_OK;
 }
 
+/* compression: {w: negative}: per axis the side whose deflection compresses the mount
+ * (contract part three, "Travel sides"). */
+static vibopt_status parse_compression(vo_pctx *c, struct fy_node *item, vo_mount *mt)
+{
+    static const char *const axes[] = {"u", "v", "w", NULL};
+    struct fy_node *k, *v = vo_pderef(vo_pget(item, "compression", &k));
+    if (!k)
+        return VIBOPT_OK;
+    vo_pmark m = vo_ppush_key(c, "compression", k);
+    if (!v || !fy_node_is_mapping(v))
+        return vo_perr(c, v ? v : k, "expected a mapping of axes to negative or positive, "
+                                     "e.g. {w: negative}");
+    VO_TRY(vo_pcheck_keys(c, v, axes));
+    for (int a = 0; a < 3; a++) {
+        const char *s;
+        size_t len;
+        int has;
+        VO_TRY(vo_pstr(c, v, axes[a], 0, &s, &len, &has));
+        if (!has)
+            continue;
+        if (len == 8 && (memcmp(s, "negative", 8) == 0 || memcmp(s, "positive", 8) == 0)) {
+            mt->compression[a] = (signed char)(s[0] == 'n' ? -1 : 1);
+            continue;
+        }
+        struct fy_node *ak, *av = vo_pget(v, axes[a], &ak);
+        vo_ppush_key(c, axes[a], ak);
+        return vo_perr(c, av, "expected negative or positive, got '%.*s'",
+                       (int)(len > 40 ? 40 : len), s);
+    }
+    vo_ppop(c, m);
+    return VIBOPT_OK;
+}
+
 /* stiffness, damping and travel, from the mount or else from its catalogue part */
 static vibopt_status parse_mount_props(vo_pctx *c, struct fy_node *item, vo_mount *mt)
 {
@@ -317,6 +350,7 @@ static vibopt_status parse_mount_props(vo_pctx *c, struct fy_node *item, vo_moun
         mt->limits = part->limits;
         mt->has_travel = 1;
     }
+    VO_TRY(parse_compression(c, item, mt));
     VO_TRY(parse_mount_curves(c, item, mt, part));
     return vo_pnum(c, item, "loss_factor", VO_Q_NONE, VO_NONNEG, &mt->eta, NULL);
 }

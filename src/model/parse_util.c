@@ -718,7 +718,8 @@ static vibopt_status travel_axis(vo_pctx *c, struct fy_node *n, vo_travel *t, in
     VO_TRY(vo_pvec_node(c, n, VO_Q_LENGTH, 0, 2, lh));
     char lo[64], hi[64];
     if (!(lh[0] < 0 && lh[1] > 0))
-        return vo_perr(c, n, "expected [rebound, jounce] with rebound < 0 < jounce, got "
+        return vo_perr(c, n, "expected [lo, hi], the negative and positive side's limits, "
+                       "with lo < 0 < hi, got "
                        "[%s, %s]", vo_pshow(c, VO_Q_LENGTH, lh[0], lo, sizeof lo),
                        vo_pshow(c, VO_Q_LENGTH, lh[1], hi, sizeof hi));
     t->lo[a] = lh[0];

@@ -21,12 +21,13 @@ typedef struct vo_loc {
     int line, col;        /* of the value's first character */
 } vo_loc;
 
-/* Travel limits of a mount, per local axis u v w: rebound lo < 0 and jounce hi > 0 (m);
+/* Travel limits of a mount, per local axis u v w: lo < 0 and hi > 0 (m), the negative and
+ * positive deflection's (which side compresses: vo_mount_compression);
  * 0 on both sides where the axis has none. The symmetric form `travel: [t, t, t]` is
  * lo = -t, hi = t (README, "Mounts"). */
 typedef struct vo_travel {
-    double lo[3];         /* m, rebound limit (negative), 0 = none */
-    double hi[3];         /* m, jounce limit (positive), 0 = none */
+    double lo[3];         /* m, negative side's limit, 0 = none */
+    double hi[3];         /* m, positive side's limit, 0 = none */
 } vo_travel;
 
 /* A rigid body (README 'Bodies'). */
@@ -49,8 +50,10 @@ typedef struct vo_mount {
     double c[3];          /* N s/m along u v w */
     double eta;           /* hysteretic loss factor */
     double travel[3];     /* m: min(-lo, hi) per axis, for peak |deflection| ratios; 0 = none */
-    vo_travel limits;     /* rebound and jounce limits per axis */
+    vo_travel limits;     /* negative- and positive-side limits per axis */
     int has_travel;       /* 1: travel was given (by the mount or its part) */
+    signed char compression[3]; /* compression: per axis: -1 negative, +1 positive, 0 the
+                           * default (negative for w, none for u, v): vo_mount_compression */
     vo_law law[3];        /* force-deflection law per axis u v w (README 'Force-deflection
                            * curves'); LINEAR when no curve was given */
     int nonlinear;        /* 1: some axis' law is not LINEAR */
@@ -349,8 +352,17 @@ double vo_band_depth(const vo_band *bands, size_t nbands, double f);
 int vo_band_containing(const vo_band *bands, size_t nbands, double f, size_t *which);
 
 /* vo_travel_used: the signed utilisation of deflection d (m) on axis a: d / hi for d >= 0,
- * -d / lo (negative: the rebound side) for d < 0; 0 when that side has no limit (*has 0). */
+ * -d / lo (negative: the negative side) for d < 0; 0 when that side has no limit (*has 0). */
 double vo_travel_used(const vo_travel *t, int a, double d, int *has);
+
+/* vo_mount_compression: the side of axis a (0 u, 1 v, 2 w) whose deflection compresses the
+ * mount: -1 negative, +1 positive, 0 unknown (compression: per axis; default negative for
+ * w, none for u and v; contract part three, "Travel sides"). */
+int vo_mount_compression(const vo_mount *m, int a);
+
+/* vo_travel_side: the name of axis a's side of sign (< 0 negative, else positive):
+ * "compression" or "extension" where the compression side is known, else "-" or "+". */
+const char *vo_travel_side(const vo_mount *m, int a, double sign);
 
 /* vo_show_value: an SI value of quantity q in p's display unit (the units: block; angles
  * deg; fractions as percent); vo_show_unit: that unit's symbol ("mm", "N/mm", "deg", "%";

@@ -197,9 +197,9 @@ static void note_sides(const vo_mount *mt, int x, double d, vo_mount_spec *sp)
     if (!mt->has_travel || !has)
         return;
     if (d >= 0)
-        sp->jounce[x] = fmax(sp->jounce[x], u);
+        sp->used_pos[x] = fmax(sp->used_pos[x], u);
     else
-        sp->rebound[x] = fmax(sp->rebound[x], -u);
+        sp->used_neg[x] = fmax(sp->used_neg[x], -u);
 }
 
 void vo_mount_spec_get(const vibopt_problem *p, const vibopt_analysis *a, size_t m,
@@ -217,8 +217,8 @@ void vo_mount_spec_get(const vibopt_problem *p, const vibopt_analysis *a, size_t
         vo_law_force(&lm->law[x], lm->k[x], dop[x], &sp->kt[x]);
         sp->peak_force[x] = 0;
         /* a side without a limit has no share (NAN: an empty cell, "-") */
-        sp->jounce[x] = mt->has_travel && mt->limits.hi[x] > 0 ? 0 : NAN;
-        sp->rebound[x] = mt->has_travel && mt->limits.lo[x] < 0 ? 0 : NAN;
+        sp->used_pos[x] = mt->has_travel && mt->limits.hi[x] > 0 ? 0 : NAN;
+        sp->used_neg[x] = mt->has_travel && mt->limits.lo[x] < 0 ? 0 : NAN;
         for (size_t i = 0; st && i < p->nloads; i++) {
             const vibopt_static_mount *sm = &vibopt_static_get(st, i)->mounts[m];
             sp->peak_force[x] = fmax(sp->peak_force[x], fabs(sm->force[x]));
@@ -249,10 +249,13 @@ static void mounts_header(FILE *f, const vibopt_problem *p)
             fprintf(f, ",%s.preload_%c [N]", p->loads[i].name, ax[x]);
     for (int x = 0; x < 3; x++)
         fprintf(f, ",peak_force_%c [N]", ax[x]);
+    /* the sides by the deflection's sign, and which one compresses (contract part three) */
     for (int x = 0; x < 3; x++)
-        fprintf(f, ",jounce_used_%c [1]", ax[x]);
+        fprintf(f, ",travel_used_neg_%c [1]", ax[x]);
     for (int x = 0; x < 3; x++)
-        fprintf(f, ",rebound_used_%c [1]", ax[x]);
+        fprintf(f, ",travel_used_pos_%c [1]", ax[x]);
+    for (int x = 0; x < 3; x++)
+        fprintf(f, ",compression_%c", ax[x]);
     fputs(",part\n", f);
 }
 
@@ -283,9 +286,13 @@ static void mounts_row(FILE *f, const vibopt_problem *p, const vibopt_analysis *
     for (int x = 0; x < 3; x++)
         cell(f, sp.peak_force[x]);
     for (int x = 0; x < 3; x++)
-        ratio_cell(f, sp.jounce[x]);
+        ratio_cell(f, sp.used_neg[x]);
     for (int x = 0; x < 3; x++)
-        ratio_cell(f, sp.rebound[x]);
+        ratio_cell(f, sp.used_pos[x]);
+    for (int x = 0; x < 3; x++) {
+        int c = vo_mount_compression(mt, x);
+        fprintf(f, ",%s", c < 0 ? "negative" : c > 0 ? "positive" : "");
+    }
     fprintf(f, ",%s\n", mt->part ? mt->part : "");
 }
 

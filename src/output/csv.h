@@ -31,9 +31,9 @@ typedef struct vo_mount_spec {
     double k[3];            /* N/m: the rates as designed (the law's rate at 0) */
     double kt[3];           /* N/m: the law's slope at the operating point (k without one) */
     double peak_force[3];   /* N: largest |force| over the load cases and shocks (0: none) */
-    double jounce[3];       /* largest share of the jounce travel used, >= 0; NAN where the
-                             * axis has no jounce limit */
-    double rebound[3];      /* the same on the rebound side */
+    double used_pos[3];     /* largest share of the positive side's travel used, >= 0; NAN
+                             * where that side has no limit */
+    double used_neg[3];     /* the same on the negative side */
 } vo_mount_spec;
 
 /* vo_mount_spec_get: mount m's sheet from analysis a of p (its statics, when valid, and
@@ -43,8 +43,9 @@ void vo_mount_spec_get(const vibopt_problem *p, const vibopt_analysis *a, size_t
 
 /* vo_csv_write_mounts: DIR/mounts.csv, one row per mount: name, body, to, position,
  * orientation, rates, tangent rates, preload (mount force) per load case, peak force,
- * jounce and rebound travel used (empty where a side has no limit), catalogue part; SI,
- * each header cell names its unit. */
+ * travel used on the negative and the positive side (empty where a side has no limit),
+ * the compressing side per axis (negative, positive or empty), catalogue part; SI, each
+ * header cell names its unit. */
 vibopt_status vo_csv_write_mounts(const vibopt_problem *p, const vibopt_analysis *a,
                                   const char *dir, char *err);
 

@@ -6,6 +6,34 @@
 #include "core/fileio.h"
 #include "core/json.h"
 
+/* "travel": [[lo, hi], [lo, hi], [lo, hi]] per axis u v w (m; null on a side without a
+ * limit), and "compression": per axis "negative", "positive" or null (the side whose
+ * deflection compresses the mount; contract part three, "Travel sides"). */
+static void travel_json(vo_json *j, const vo_mount *m)
+{
+    vo_json_array_begin(j, "travel");
+    for (int a = 0; a < 3; a++) {
+        double lh[2] = {m->limits.lo[a] < 0 ? m->limits.lo[a] : NAN,
+                        m->limits.hi[a] > 0 ? m->limits.hi[a] : NAN}; /* NaN -> null */
+        vo_json_vec(j, NULL, lh, 2);
+    }
+    vo_json_array_end(j);
+}
+
+static void compression_json(vo_json *j, const vo_mount *m)
+{
+    static const char *const side[3] = {"negative", NULL, "positive"};
+    vo_json_array_begin(j, "compression");
+    for (int a = 0; a < 3; a++) {
+        const char *c = side[vo_mount_compression(m, a) + 1];
+        if (c)
+            vo_json_string(j, NULL, c);
+        else
+            vo_json_null(j, NULL);
+    }
+    vo_json_array_end(j);
+}
+
 static void design_json(vo_json *j, const vibopt_problem *p)
 {
     vo_json_object_begin(j, "design");
@@ -22,7 +50,8 @@ static void design_json(vo_json *j, const vibopt_problem *p)
         vo_json_vec(j, "damping", m->c, 3);
         vo_json_number(j, "loss_factor", m->eta);
         if (m->has_travel)
-            vo_json_vec(j, "travel", m->travel, 3);
+            travel_json(j, m);
+        compression_json(j, m);
         if (m->part)
             vo_json_string(j, "part", m->part);
         vo_json_object_end(j);

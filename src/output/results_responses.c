@@ -36,7 +36,7 @@ void vo_results_shock_json(vo_json *j, const vibopt_problem *p, const vibopt_sho
         vo_json_vec(j, "time_of_min", mp->time_of_min, 3);
         if (mp->has_travel) {
             vo_json_vec(j, "utilisation", u, 3);
-            /* README "Travel": signed, on the side reached (+ jounce, - rebound) */
+            /* README "Travel": signed, on the side reached (the sign of the deflection) */
             vo_json_vec(j, "peak_travel_used", used, 3);
         } else {
             vo_json_null(j, "utilisation");

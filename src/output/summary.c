@@ -6,6 +6,7 @@
 #include "vibopt/summary.h"
 #include "output/summary.h"
 #include "solve/analysis_impl.h"
+#include "solve/shock_impl.h"
 #include "design/robust.h"
 
 int vo_summary_decimals(const vibopt_problem *p, vo_quantity q, int si_decimals)
@@ -215,9 +216,37 @@ static void static_body(const vibopt_problem *p, const vibopt_static_body *r, si
         fprintf(out, "  %*s  centre of rotation: none (pure translation)\n", pad, "");
 }
 
-/* The travel used per axis (signed, % of the limit on the deflected side), "-" where that
- * side has no limit, and FAIL beyond 100 %. */
-static void travel_cells(const vo_mount *mt, const double d[3], int has_travel, FILE *out)
+/* Room for a side's name on axis a: where some mount of p knows which side compresses. */
+static int side_width(const vibopt_problem *p, int a)
+{
+    for (size_t m = 0; m < p->nmounts; m++)
+        if (vo_mount_compression(&p->mounts[m], a))
+            return 12;
+    return 0;
+}
+
+/* One axis' travel used: signed % of the limit on the deflected side, then that side's name
+ * where the mount knows which side compresses (contract part three, "Travel sides": the
+ * sign alone says it elsewhere); a share that prints as 0 has no side. */
+static void travel_cell(FILE *out, const vibopt_problem *p, const vo_mount *mt, int a, double u,
+                        int has)
+{
+    int wid = a < 2 ? side_width(p, a) : 0; /* the last axis is not padded */
+    if (!has) {
+        fprintf(out, "       -%*s", wid, "");
+        return;
+    }
+    double v = z(100 * u, 0.1);
+    const char *side = vo_mount_compression(mt, a) && v != 0 ? vo_travel_side(mt, a, u) : "";
+    char cell[16];
+    snprintf(cell, sizeof cell, "%s%s", side[0] ? " " : "", side);
+    fprintf(out, " %6.1f%%%-*s", v, wid, cell);
+}
+
+/* The travel used per axis of deflection d, "-" where that side has no limit, FAIL beyond
+ * 100 %. */
+static void travel_cells(const vibopt_problem *p, const vo_mount *mt, const double d[3],
+                         int has_travel, FILE *out)
 {
     if (!has_travel) {
         fputs("  no travel", out);
@@ -228,12 +257,8 @@ static void travel_cells(const vo_mount *mt, const double d[3], int has_travel, 
     for (int a = 0; a < 3; a++) {
         int has = 0;
         double u = vo_travel_used(&mt->limits, a, d[a], &has);
-        if (has) {
-            fprintf(out, " %6.1f%%", z(100 * u, 0.1));
-            fail |= fabs(u) > 1;
-        } else {
-            fputs("       -", out);
-        }
+        travel_cell(out, p, mt, a, u, has);
+        fail |= has && fabs(u) > 1;
     }
     if (fail)
         fputs("  FAIL", out);
@@ -304,7 +329,7 @@ static void static_case(const vibopt_problem *p, const vibopt_static_case *c, si
         fputc(' ', out);
         for (int a = 0; a < 3; a++)
             fprintf(out, " %9.*f", df, sv(p, VO_Q_FORCE, d->force[a], df));
-        travel_cells(mt, d->deflection, d->has_travel, out);
+        travel_cells(p, mt, d->deflection, d->has_travel, out);
         fputc('\n', out);
     }
     static_tangents(p, c, out);
@@ -312,33 +337,56 @@ static void static_case(const vibopt_problem *p, const vibopt_static_case *c, si
 
 /* ---- dynamics ------------------------------------------------------------------------ */
 
-static void shock_mount(FILE *out, const vibopt_problem *p, const vibopt_shock_mount_peak *mp,
+void vo_shock_extreme_get(const vibopt_problem *p, const vibopt_shock *w, size_t idx, size_t m,
+                          vo_shock_extreme *e)
+{
+    const vibopt_shock_mount_peak *mp = &vibopt_shock_get(w, idx)->mounts[m];
+    const vo_mount *mt = &p->mounts[m];
+    e->fail = 0;
+    for (int a = 0; a < 3; a++) {
+        int hi = mp->total_max[a] >= -mp->total_min[a];
+        e->deflection[a] = hi ? mp->total_max[a] : mp->total_min[a];
+        e->force[a] = vo_shock_mount_force(w, p, m, a,
+                                           hi ? mp->max_deflection[a] : mp->min_deflection[a]);
+        e->has[a] = e->other_has[a] = 0;
+        e->used[a] = e->other_used[a] = 0;
+        if (!mt->has_travel)
+            continue;
+        e->used[a] = vo_travel_used(&mt->limits, a, e->deflection[a], &e->has[a]);
+        e->other_used[a] = vo_travel_used(&mt->limits, a, hi ? mp->total_min[a] : mp->total_max[a],
+                                          &e->other_has[a]);
+        e->fail |= (e->has[a] && fabs(e->used[a]) > 1) ||
+                   (e->other_has[a] && fabs(e->other_used[a]) > 1);
+    }
+}
+
+/* One mount's shock line: per axis the extreme of the total deflection, the force and the
+ * travel used at that instant and side (contract part three, "One reference state per
+ * line"); a larger share of the other side's travel is named after it. */
+static void shock_mount(FILE *out, const vibopt_problem *p, const vibopt_shock *w, size_t idx,
                         size_t m)
 {
-    int dl = vo_summary_decimals(p, VO_Q_LENGTH, 6);
-    fprintf(out, "  %-16s peak u v w =", p->mounts[m].name);
+    vo_shock_extreme e;
+    vo_shock_extreme_get(p, w, idx, m, &e);
+    const vo_mount *mt = &p->mounts[m];
+    int dl = vo_summary_decimals(p, VO_Q_LENGTH, 6), df = vo_summary_decimals(p, VO_Q_FORCE, 0);
+    fprintf(out, "  %-16s u v w =", mt->name);
     for (int a = 0; a < 3; a++)
-        fprintf(out, " %7.*f", dl, sv(p, VO_Q_LENGTH, mp->peak_deflection[a], dl));
-    fprintf(out, " %s", vo_show_unit(p, VO_Q_LENGTH));
-    int df = vo_summary_decimals(p, VO_Q_FORCE, 0);
-    fputs("  force", out);   /* the largest |law force| (contract 6.3) */
+        fprintf(out, " %7.*f", dl, sv(p, VO_Q_LENGTH, e.deflection[a], dl));
+    fprintf(out, " %s  force", vo_show_unit(p, VO_Q_LENGTH));
     for (int a = 0; a < 3; a++)
-        fprintf(out, " %6.*f", df, sv(p, VO_Q_FORCE, mp->peak_force[a], df));
+        fprintf(out, " %6.*f", df, sv(p, VO_Q_FORCE, e.force[a], df));
     fprintf(out, " %s", vo_show_unit(p, VO_Q_FORCE));
-    if (!mp->has_travel)
+    if (!mt->has_travel)
         return;
-    /* signed, on the side reached: + jounce, - rebound (README "Travel") */
     fputs("  travel used", out);
-    int fail = 0;
-    for (int a = 0; a < 3; a++) {
-        if (mp->utilisation[a] >= 0) {
-            fprintf(out, " %6.1f%%", z(100 * mp->peak_travel_used[a], 0.1));
-            fail |= fabs(mp->peak_travel_used[a]) > 1;
-        } else {
-            fputs("      -", out);
-        }
-    }
-    if (fail)
+    for (int a = 0; a < 3; a++)
+        travel_cell(out, p, mt, a, e.used[a], e.has[a]);
+    for (int a = 0; a < 3; a++)
+        if (e.other_has[a] && fabs(e.other_used[a]) > fabs(e.used[a]))
+            fprintf(out, "; %c on the %s side %.1f%%", "uvw"[a],
+                    vo_travel_side(mt, a, e.other_used[a]), z(100 * e.other_used[a], 0.1));
+    if (e.fail)
         fputs("  FAIL (exceeds travel)", out);
 }
 
@@ -349,10 +397,11 @@ void vo_summary_shock(FILE *out, const vibopt_problem *p, const vibopt_shock *w,
         return;
     const char *lu = vo_show_unit(p, VO_Q_LENGTH), *au = vo_show_unit(p, VO_Q_ANGLE);
     int dl = vo_summary_decimals(p, VO_Q_LENGTH, 6), da = vo_summary_decimals(p, VO_Q_ANGLE, 6);
-    fprintf(out, "shock %s (t_end %.4g s%s):\n", p->shocks[idx].name, r->t_end,
+    fprintf(out, "shock %s (t_end %.4g s%s): per mount axis the extreme total deflection, "
+                 "the force and the travel used there\n", p->shocks[idx].name, r->t_end,
             r->integrated ? ", integrated in time: nonlinear mounts" : "");
     for (size_t m = 0; m < r->nmounts; m++) {
-        shock_mount(out, p, &r->mounts[m], m);
+        shock_mount(out, p, w, idx, m);
         fputc('\n', out);
     }
     for (size_t b = 0; b < r->nbodies; b++) {

@@ -11,6 +11,22 @@
  * and the body peaks, for shock idx (nothing before vibopt_shock_run has run for it). */
 void vo_summary_shock(FILE *out, const vibopt_problem *p, const vibopt_shock *w, size_t idx);
 
+/* The extreme of a mount's total deflection per axis over a shock, and what belongs to the
+ * same instant and side (contract part three, "One reference state per line"). */
+typedef struct vo_shock_extreme {
+    double deflection[3];  /* m: total_max or total_min, the larger in size, signed */
+    double force[3];       /* N: the law force at that deflection (signed like it) */
+    double used[3];        /* travel used at that deflection (signed share) */
+    int has[3];            /* that side has a limit */
+    double other_used[3];  /* the other extreme's share of its own side */
+    int other_has[3];
+    int fail;              /* some side's share beyond 1 */
+} vo_shock_extreme;
+
+/* vo_shock_extreme_get: e for mount m of shock idx (after vibopt_shock_run of w on p). */
+void vo_shock_extreme_get(const vibopt_problem *p, const vibopt_shock *w, size_t idx, size_t m,
+                          vo_shock_extreme *e);
+
 /* vo_summary_harmonic: a few lines on out: DOF peaks, mount peaks and the peak
  * transmissibility of case idx (nothing before vibopt_harmonic_run has run for it). */
 void vo_summary_harmonic(FILE *out, const vibopt_problem *p, const vibopt_harmonic *w,

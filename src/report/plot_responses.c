@@ -100,7 +100,7 @@ static void shock_panel(const vo_rep *r, const history *h, int axis, const char 
             plwidth(k == last ? 1.5 : 0.8);
             plline(NT, h[k].t, y);
         }
-    /* jounce and rebound limits solid and thick: PLplot draws a dashed line as one path
+    /* both sides' limits solid and thick: PLplot draws a dashed line as one path
      * per dash */
     plwidth(2.5);
     for (size_t m = 0; m < nm; m++) {

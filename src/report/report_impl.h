@@ -83,9 +83,11 @@ void vo_rep_head(vo_doc *d, const vibopt_problem *p, const char *const *h);
 /* The engine's firing-frequency order, cylinders * 2 / strokes (what "firing" resolves to). */
 double vo_rep_firing_order(const vo_engine *e);
 
-/* Per axis the signed travel used in % (+ jounce, - rebound) with "FAIL" beyond 100 %,
- * then pass/FAIL over the axes; "-" where there is no limit (report_modes.c). */
-void vo_rep_travel_cells(vo_doc *d, int has_travel, const vo_travel *t, const double *used);
+/* Per axis the signed travel used in % (the side named where mt knows which compresses)
+ * with "FAIL" beyond 100 %, then pass/FAIL over the axes (FAIL too when fail); "-" where
+ * there is no limit (report_modes.c). */
+void vo_rep_travel_cells(vo_doc *d, const vo_mount *mt, int has_travel, const vo_travel *t,
+                         const double *used, int fail);
 
 /* Resolutions (SI) of the report's tables: 0.001 mm, 0.1 mm, 0.1 N/mm, 0.0001 deg ... */
 #define VO_RES_FINE 1e-6

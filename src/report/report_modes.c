@@ -158,19 +158,24 @@ static void static_bodies(const vo_rep *r, size_t lc, vo_doc *d)
     vo_doc_table_end(d);
 }
 
-/* Per axis the signed travel used (%, + jounce, - rebound, "FAIL" beyond 100 %), then
- * pass/FAIL over the axes; "-" for an axis or a mount without limits. */
-void vo_rep_travel_cells(vo_doc *d, int has_travel, const vo_travel *t, const double *used)
+/* Per axis the signed travel used (%, the side named "compression" or "extension" where
+ * mount mt knows which side compresses, "FAIL" beyond 100 %), then pass/FAIL over the axes
+ * (fail: a failure found elsewhere, e.g. on the other side); "-" for an axis or a mount
+ * without limits. */
+void vo_rep_travel_cells(vo_doc *d, const vo_mount *mt, int has_travel, const vo_travel *t,
+                         const double *used, int fail)
 {
-    int fail = 0;
     for (int i = 0; i < 3; i++) {
         if (!has_travel || (t->lo[i] == 0 && t->hi[i] == 0)) {
             vo_doc_cell(d, "-");
             continue;
         }
         int over = fabs(used[i]) > 1;
+        double v = 100 * used[i];
         fail |= over;
-        vo_doc_cell(d, "%.0f%s", 100 * used[i], over ? " FAIL" : "");
+        int named = vo_mount_compression(mt, i) && fabs(v) >= 0.5;
+        vo_doc_cell(d, "%.0f%s%s%s", fabs(v) < 0.5 ? 0.0 : v, named ? " " : "",
+                    named ? vo_travel_side(mt, i, v) : "", over ? " FAIL" : "");
     }
     vo_doc_cell(d, "%s", !has_travel ? "-" : fail ? "FAIL" : "pass");
 }
@@ -191,7 +196,7 @@ static void static_mounts(const vo_rep *r, size_t lc, vo_doc *d)
             vo_doc_cell(d, "%s", r->label[k]);
             vo_rep_cells3(d, p, VO_Q_LENGTH, y->deflection, VO_RES_FINE);
             vo_rep_cells3(d, p, VO_Q_FORCE, y->force, 0.1);
-            vo_rep_travel_cells(d, y->has_travel, &mt->limits, y->travel_used);
+            vo_rep_travel_cells(d, mt, y->has_travel, &mt->limits, y->travel_used, 0);
             vo_doc_row(d);
         }
     vo_doc_table_end(d);

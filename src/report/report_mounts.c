@@ -16,13 +16,20 @@ static void row3(vo_doc *d, const vibopt_problem *p, const char *label, vo_quant
     vo_doc_row(d);
 }
 
-/* Travel shares in %, "-" where that side has no limit. */
-static void share_row(vo_doc *d, const vibopt_problem *p, const char *label, const double *v)
+/* Travel shares of one side (sign < 0: the negative) in %, "-" where that side has no
+ * limit, each named "compression" or "extension" where the mount knows which side
+ * compresses (contract part three, "Travel sides"). */
+static void share_row(vo_doc *d, const vibopt_problem *p, const vo_mount *mt, double sign,
+                      const double *v)
 {
-    vo_doc_cell(d, "%s", label);
+    vo_doc_cell(d, "travel used, %s side (%%)", sign < 0 ? "-" : "+");
     for (int x = 0; x < 3; x++) {
+        char num[48];
         if (isnan(v[x]))
             vo_doc_cell(d, "-");
+        else if (vo_mount_compression(mt, x))
+            vo_doc_cell(d, "%s %s", vo_rep_num(num, sizeof num, p, VO_Q_PERCENT, v[x], 1e-3),
+                        vo_travel_side(mt, x, sign));
         else
             vo_rep_cell(d, p, VO_Q_PERCENT, v[x], 1e-3);
     }
@@ -56,8 +63,8 @@ static void mount_sheet(const vo_rep *r, vo_doc *d, size_t m)
                  vibopt_static_get(vibopt_analysis_static(a), i)->mounts[m].force, 1.0);
         }
     row3(d, p, "peak force, every case and shock (@F)", VO_Q_FORCE, sp.peak_force, 1.0);
-    share_row(d, p, "jounce travel used (%)", sp.jounce);
-    share_row(d, p, "rebound travel used (%)", sp.rebound);
+    share_row(d, p, mt, -1, sp.used_neg);
+    share_row(d, p, mt, 1, sp.used_pos);
     vo_doc_table_end(d);
 }
 

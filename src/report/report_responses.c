@@ -5,30 +5,39 @@
 #include "vibopt/harmonic.h"
 #include "solve/analysis_impl.h"
 #include "report/report_impl.h"
+#include "output/summary.h"
 
-/* Per mount axis the largest jounce-side (max) and rebound-side (min) deflection and the
- * signed travel used on the side reached (the larger share of the two). */
+/* Per mount axis the extreme of the total deflection, the force and the travel used at
+ * that instant and side (contract part three, "One reference state per line"); the other
+ * side's share where it is the larger. */
 static void shock_mounts(const vo_rep *r, size_t idx, vo_doc *d)
 {
-    static const char *const h[] = {"mount", "design", "max u (@L)", "v", "w", "min u (@L)",
-                                    "v", "w", "travel used u (%)", "v", "w", "within travel",
-                                    "peak force u (@F)", "v", "w", NULL};
+    static const char *const h[] = {"mount", "design", "extreme u (@L)", "v", "w",
+                                    "force there u (@F)", "v", "w", "travel used there u (%)",
+                                    "v", "w", "within travel", "other side (%)", NULL};
     const vibopt_problem *p = r->p[0];
     vo_rep_head(d, p, h);
     for (size_t m = 0; m < r->p[0]->nmounts; m++)
         for (size_t k = 0; k < r->ndesigns; k++) {
-            const vibopt_shock_result *s = vibopt_shock_get(r->shock[k], idx);
-            const vibopt_shock_mount_peak *pk = &s->mounts[m];
+            vo_shock_extreme e;
+            vo_shock_extreme_get(r->p[k], r->shock[k], idx, m, &e);
+            const vibopt_shock_mount_peak *pk = &vibopt_shock_get(r->shock[k], idx)->mounts[m];
             const vo_mount *mt = &r->p[k]->mounts[m];
             vo_doc_cell(d, "%s", mt->name);
             vo_doc_cell(d, "%s", r->label[k]);
-            vo_rep_cells3(d, p, VO_Q_LENGTH, pk->max_deflection, VO_RES_FINE);
-            vo_rep_cells3(d, p, VO_Q_LENGTH, pk->min_deflection, VO_RES_FINE);
-            vo_travel t = mt->limits;   /* "-" where the axis has no limit */
-            for (int i = 0; i < 3; i++)
-                t.hi[i] = fmax(t.hi[i], mt->travel[i]);
-            vo_rep_travel_cells(d, pk->has_travel, &t, pk->peak_travel_used);
-            vo_rep_cells3(d, p, VO_Q_FORCE, pk->peak_force, 1.0);
+            vo_rep_cells3(d, p, VO_Q_LENGTH, e.deflection, VO_RES_FINE);
+            vo_rep_cells3(d, p, VO_Q_FORCE, e.force, 1.0);
+            vo_rep_travel_cells(d, mt, pk->has_travel, &mt->limits, e.used, e.fail);
+            char other[96] = "";
+            size_t at = 0;
+            for (int a = 0; a < 3 && at < sizeof other; a++)
+                if (e.other_has[a] && fabs(e.other_used[a]) > fabs(e.used[a])) {
+                    int n = snprintf(other + at, sizeof other - at, "%s%c: %.0f %s",
+                                     at ? "; " : "", "uvw"[a], 100 * e.other_used[a],
+                                     vo_travel_side(mt, a, e.other_used[a]));
+                    at += n > 0 ? (size_t)n : 0;
+                }
+            vo_doc_cell(d, "%s", other[0] ? other : "-");
             vo_doc_row(d);
         }
     vo_doc_table_end(d);
@@ -77,10 +86,12 @@ void vo_rep_shock(vo_rep *r, vo_doc *d)
         snprintf(title, sizeof title, "Shock %s", s->name);
         snprintf(id, sizeof id, "shock-%zu", i + 1);
         vo_doc_heading(d, 2, id, title);
-        vo_doc_para(d, "Extremes over [0, %.3f s] of the response from rest: per axis the "
-                    "largest (jounce side) and most negative (rebound side) deflection. Travel "
-                    "used is the larger of max / jounce limit and min / rebound limit, signed "
-                    "(+ jounce, - rebound); FAIL beyond 100 %%.",
+        vo_doc_para(d, "Over [0, %.3f s] of the response: per mount axis the extreme of the "
+                    "total deflection (the larger in size of its maximum and minimum), the "
+                    "force and the travel used at that instant and side, signed by the "
+                    "deflection (the side named compression or extension where the mount "
+                    "says which side compresses: by default the negative side of w); FAIL "
+                    "beyond 100 %% of either side, a larger share of the other side beside.",
                     vibopt_shock_get(r->shock[r->ndesigns - 1], i)->t_end);
         shock_mounts(r, i, d);
         shock_bodies(r, i, d);

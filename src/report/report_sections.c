@@ -18,18 +18,21 @@ static void cell_g(vo_doc *d, const vibopt_problem *p, vo_quantity q, double si,
     vo_doc_cell(d, "%.*g", sig, vo_show_value(p, q, si));
 }
 
-/* A mount axis' travel: "rebound / jounce" limits, "-" without any. */
-static void travel_cell(vo_doc *d, const vibopt_problem *p, const vo_travel *t, int a)
+/* A mount axis' travel: the negative / positive side's limits, each named "compression" or
+ * "extension" where the mount knows which side compresses; "-" without any. */
+static void travel_cell(vo_doc *d, const vibopt_problem *p, const vo_mount *m, int a)
 {
+    const vo_travel *t = &m->limits;
     char lo[32], hi[32];
     if (t->lo[a] == 0 && t->hi[a] == 0) {
         vo_doc_cell(d, "-");
         return;
     }
-    vo_doc_cell(d, "%s / %s", t->lo[a] ? vo_rep_num(lo, sizeof lo, p, VO_Q_LENGTH, t->lo[a],
-                                                    VO_RES_LEN) : "-",
-                t->hi[a] ? vo_rep_num(hi, sizeof hi, p, VO_Q_LENGTH, t->hi[a], VO_RES_LEN)
-                         : "-");
+    int named = vo_mount_compression(m, a) != 0;
+    vo_doc_cell(d, "%s%s%s / %s%s%s", named ? vo_travel_side(m, a, -1) : "", named ? " " : "",
+                t->lo[a] ? vo_rep_num(lo, sizeof lo, p, VO_Q_LENGTH, t->lo[a], VO_RES_LEN) : "-",
+                named ? vo_travel_side(m, a, 1) : "", named ? " " : "",
+                t->hi[a] ? vo_rep_num(hi, sizeof hi, p, VO_Q_LENGTH, t->hi[a], VO_RES_LEN) : "-");
 }
 
 /* ---- problem ---- */
@@ -60,7 +63,7 @@ static void mounts_table(const vibopt_problem *p, vo_doc *d)
 {
     static const char *const h[] = {"mount", "body", "to", "ku (@K)", "kv", "kw",
                                     "cu (@C)", "cv", "cw", "loss factor",
-                                    "travel u, rebound / jounce (@L)", "v", "w", NULL};
+                                    "travel u, - / + side (@L)", "v", "w", NULL};
     vo_rep_head(d, p, h);
     for (size_t i = 0; i < p->nmounts; i++) {
         const vo_mount *m = &p->mounts[i];
@@ -72,7 +75,7 @@ static void mounts_table(const vibopt_problem *p, vo_doc *d)
         vo_doc_cell(d, "%.3g", m->eta);
         for (int k = 0; k < 3; k++)
             if (m->has_travel)
-                travel_cell(d, p, &m->limits, k);
+                travel_cell(d, p, m, k);
             else
                 vo_doc_cell(d, "-");
         vo_doc_row(d);

@@ -114,7 +114,7 @@ has "$T/prism.txt" "Position x y z (m)" "SI file: the table heads say m"
 "$VIBOPT" --analyze --no-plots tests/problems/constraint-lists.problem --out "$T/cl" >"$T/cl.txt" 2>&1
 has "$T/cl.txt" "Frequency in Z = 10.07 Hz (604 CPM)" "constraint-lists: vertical mode"
 grep -q "Frequency in Z = 10.07 Hz.*IN avoid band 9.5-11.0 Hz" "$T/cl.txt" && ok "mode in the avoid band flagged" || bad "band flag"
-grep -q "^  fl .* -2.452 .*-122.6%  FAIL" "$T/cl.txt" && ok "static travel used -122.6 % FAIL (rebound 2 mm)" || bad "static travel FAIL"
+grep -q "^  fl .* -2.452 .*-122.6% compression  FAIL" "$T/cl.txt" && ok "static travel used -122.6 % FAIL on the compression side (2 mm)" || bad "static travel FAIL"
 has "$T/cl.txt" "Position x y z (mm)" "mm file: the table heads say mm"
 python3 - "$T/cl/results.json" <<'PY' && ok "travel_used per mount and load case" || bad "travel_used in results.json"
 import json, sys
@@ -167,7 +167,46 @@ YAML
 grep -q "Frequency in beta = 22.15 Hz.*IN idle firing band 21.0-33.0 Hz" "$T/pt.txt" && ok "mode in the idle firing band flagged" || bad "firing band flag"
 has "$T/pt.txt" 'Note: "firing" is the firing-frequency order' "firing order explained"
 has "$T/pt.txt" "Note: with products of inertia a share can be slightly negative" "KED note on products of inertia"
-grep -q "^  c  .*travel used .*269.4%  FAIL" "$T/pt.txt" && ok "shock travel FAIL" || bad "shock travel FAIL"
+grep -q "^  c  .*travel used .*-269.4% compression  FAIL" "$T/pt.txt" && ok "shock travel FAIL" || bad "shock travel FAIL"
+# one reference state per line (issue 20 item 6): each shock line's deflection, force and
+# travel used belong to the same instant and side, the extreme of the total deflection; with
+# c.w limited to [-3, 2] mm its extreme (-2.69 mm, 90 % of the compression side) is not the
+# side of its largest share (+2.67 mm, 133 % of the extension side), which is named after it
+sed 's/w: \[-1, 6\]/w: [-3, 2]/' "$T/pt.problem" >"$T/pt2.problem"
+"$VIBOPT" --analyze --no-plots "$T/pt2.problem" --out "$T/pt2" >"$T/pt2.txt" 2>&1
+python3 - "$T/pt.txt" "$T/pt/results.json" "$T/pt2.txt" "$T/pt2/results.json" <<'PY' && ok "shock lines: deflection, force and travel used of one instant and side" || bad "shock lines mix instants or sides"
+import json, re, sys
+k = {"a": [200, 200, 600], "b": [200, 200, 600], "c": [200, 200, 600]}            # N/mm
+lim = {"a": [[-8, 8], [-8, 8], [-6, 6]], "c": [[-5, 5], None, [-3, 2]]}
+for txt, res, cw in ((sys.argv[1], sys.argv[2], [-1, 6]), (sys.argv[3], sys.argv[4], [-3, 2])):
+    lim["c"][2] = cw
+    mounts = {m["name"]: m for m in json.load(open(res))["shock"][0]["mounts"]}
+    lines = [l for l in open(txt) if re.match(r"^  [abc] +u v w =", l)]
+    assert len(lines) == 3, lines
+    for l in lines:
+        name = l.split()[0]
+        nums = re.match(r"^  \S+ +u v w = +(\S+) +(\S+) +(\S+) mm  force +(\S+) +(\S+) +(\S+) N", l)
+        d = [float(x) for x in nums.groups()[:3]]
+        f = [float(x) for x in nums.groups()[3:]]
+        m = mounts[name]
+        for a in range(3):
+            ext = max(m["max_deflection"][a], m["min_deflection"][a], key=abs) * 1e3
+            assert abs(d[a] - ext) < 1.5e-3, (name, a, d, ext)
+            assert abs(f[a] - k[name][a] * d[a]) <= 0.002 * abs(f[a]) + 1, (name, a, f, d)
+        if name not in lim:
+            continue
+        used = re.findall(r"(-?\d+\.\d)% ?(compression|extension)?|  +(-)(?= |$)", l.split("travel used")[1].split(";")[0])
+        for a, u in enumerate(used):
+            if u[2] == "-" or lim[name][a] is None:
+                continue
+            share = float(u[0]) / 100
+            side = lim[name][a][0 if d[a] < 0 else 1]
+            assert abs(share - d[a] / abs(side)) < 2e-3, (name, a, share, d[a], side)
+            if a == 2 and share != 0:
+                assert u[1] == ("compression" if d[a] < 0 else "extension"), (name, u)
+c2 = next(l for l in open(sys.argv[3]) if re.match(r"^  c +u v w =", l))
+assert "-89.8% compression; w on the extension side 133.3%  FAIL" in c2, c2
+PY
 has "$T/pt.txt" "pt.z                 peak   0.02976 mm  at the range start (30.000 Hz)" "monotone response: at the range start"
 head -1 "$T/pt/harmonic-shake.csv" | grep -q "a.force_u.phase,a.force_v.phase,a.force_w.phase" \
     && ok "mount force phases in the harmonic CSV" || bad "harmonic CSV force phases"

@@ -33,7 +33,7 @@ grep -q '| COG x (mm) |' "$T/e/report.md" && grep -q '| ku (N/mm) |' "$T/e/repor
     && ok "engine.problem's report reads in mm and N/mm" || bad "engine report units"
 grep -q 'centre of rotation (mm)' "$T/e/report.md" && ok "centre of rotation in mm" || bad "centre of rotation column"
 grep -q '^## Mount specification sheet' "$T/e/report.md" && grep -q '^| preload weight (N) |' "$T/e/report.md" \
-    && head -1 "$T/e/mounts.csv" | grep -q '^mount,body,to,x \[m\],.*,weight.preload_w \[N\],.*,rebound_used_w \[1\],part$' \
+    && head -1 "$T/e/mounts.csv" | grep -q '^mount,body,to,x \[m\],.*,weight.preload_w \[N\],.*,travel_used_neg_w \[1\],.*,travel_used_pos_w \[1\],compression_u,compression_v,compression_w,part$' \
     && [ "$(wc -l <"$T/e/mounts.csv")" = 5 ] && ok "the mount specification sheet in the report and mounts.csv" \
     || bad "mount specification sheet"
 nt=$(grep -c '<table' "$T/e/report.html"); ns=$(grep -c '<div class="scroll"><table>' "$T/e/report.html")
@@ -45,13 +45,60 @@ grep -q '| COG x (m) |' "$T/m/report.md" && ! grep -q '(mm)' "$T/m/report.md" \
 grep -q '| pure translation |' "$T/m/report.md" && ok "pure translation without a centre of rotation" || bad "pure translation"
 "$VIBOPT" --quiet --analyze tests/problems/constraint-lists.problem --out "$T/c" >"$T/out" 2>"$T/err"
 grep -q 'inside avoid band 9.50 - 11.00 Hz' "$T/c/report.md" && ok "a mode inside an avoid band is flagged" || bad "band flag"
-grep '^| fl | design |' "$T/c/report.md" | grep -q -- '-123 FAIL | FAIL |' && ok "static travel beyond 100 % is a FAIL" || bad "static travel FAIL"
+grep '^| fl | design |' "$T/c/report.md" | grep -q -- '-123 compression FAIL | FAIL |' && ok "static travel beyond 100 % is a FAIL" || bad "static travel FAIL"
 grep -q '^| bands | - | max | 0 | Hz |' "$T/c/report.md" && ok "the bands constraint in Hz" || bad "bands constraint unit"
 nz=0
 for f in "$T/e/report.md" "$T/m/report.md" "$T/c/report.md"; do
     grep -E -q '(^|[^[:alnum:].])-0(\.0*)?([^[:digit:].e]|$)' "$f" && { bad "negative zero in $f"; nz=1; }
 done
 [ "$nz" = 0 ] && ok "no negative zero in the reports"
+
+# travel sides (issue 20 item 4): results.json keeps both sides of every axis; the sides are
+# named by compression (default: the negative side of w) in the console, the report's mount
+# table, the static table and the specification sheet, and compression: {w: positive} turns
+# the names round
+cat > "$T/sides.problem" <<'YAML'
+vibopt: 1
+name: sides
+units: {length: mm, stiffness: N/mm}
+bodies: [{name: b, mass: 150, cog: [0, 0, 0], inertia: {Ixx: 8, Iyy: 10, Izz: 9}}]
+mounts:
+  - {name: up, position: [300, 200, -50], stiffness: [200, 200, 600], travel: {w: [-12, 9]}}
+  - {name: hang, position: [300, -200, -50], stiffness: [200, 200, 600], travel: {u: [-4, 5], w: [-12, 9]},
+     compression: {w: positive}}
+  - {name: free, position: [-300, 0, 80], stiffness: [200, 200, 600]}
+loads: [{name: weight, gravity: true}]
+YAML
+"$VIBOPT" --analyze "$T/sides.problem" --out "$T/sd" >"$T/sd.txt" 2>"$T/err" || { bad "sides: exit $?"; cat "$T/err"; }
+python3 - "$T/sd/results.json" "$T/sd.txt" "$T/sd/report.md" "$T/sd/mounts.csv" <<'PY' && ok "travel sides: both kept in results.json, named by compression everywhere" || bad "travel sides"
+import csv, json, re, sys
+r = json.load(open(sys.argv[1]))
+m = {x["name"]: x for x in r["design"]["mounts"]}
+assert m["up"]["travel"] == [[None, None], [None, None], [-0.012, 0.009]], m["up"]["travel"]
+assert m["hang"]["travel"] == [[-0.004, 0.005], [None, None], [-0.012, 0.009]], m["hang"]["travel"]
+assert "travel" not in m["free"]
+assert m["up"]["compression"] == [None, None, "negative"] and m["hang"]["compression"] == [None, None, "positive"]
+assert m["free"]["compression"] == [None, None, "negative"]
+txt, md = open(sys.argv[2]).read(), open(sys.argv[3]).read()
+up = re.search(r"^  up .*$", txt, re.M).group(0)
+hang = re.search(r"^  hang .*$", txt, re.M).group(0)
+assert re.search(r"-\d+\.\d% compression$", up), up          # weight compresses w: the negative side
+assert re.search(r"-\d+\.\d% extension$", hang), hang        # a hanging mount: the negative side extends
+assert "| compression -12.0 / extension 9.0 |" in md and "| extension -12.0 / compression 9.0 |" in md
+assert "| -4.0 / 5.0 |" in md
+assert re.search(r"^\| up \| design \|.* compression \| pass \|$", md, re.M)
+assert re.search(r"^\| hang \| design \|.* extension \| pass \|$", md, re.M)
+sheet = md.split("### hang")[1]
+assert re.search(r"^\| travel used, - side \(%\) \| [0-9.]+ \| - \| [0-9.]+ extension \|$", sheet, re.M), sheet
+assert re.search(r"^\| travel used, \+ side \(%\) \| [0-9.]+ \| - \| 0\.0 compression \|$", sheet, re.M), sheet
+assert "jounce" not in md and "rebound" not in md and "jounce" not in txt and "rebound" not in txt
+rows = {x["mount"]: x for x in csv.DictReader(open(sys.argv[4]))}
+assert rows["hang"]["compression_w"] == "positive" and rows["up"]["compression_w"] == "negative"
+assert rows["hang"]["compression_u"] == "" and rows["up"]["travel_used_neg_u [1]"] == ""
+u = float(rows["up"]["travel_used_neg_w [1]"])
+d = next(x for x in r["static"][0]["mounts"] if x["name"] == "up")["deflection"][2]
+assert abs(u - (-d) / 0.012) < 1e-9, (u, d)
+PY
 
 # a full run: optimisation, report, then the study in DIR/study
 "$VIBOPT" --quiet "$P" --out "$T/s" >"$T/out" 2>"$T/err"; rc=$?
