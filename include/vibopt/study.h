@@ -58,7 +58,8 @@ typedef struct vibopt_study_variant {
     int skipped;              /* 1: taken from an earlier run (resume) */
     double objective_initial, objective_final;
     size_t evaluations;
-    char binding[128];        /* the constraint with the least margin, e.g. "tilt max" */
+    char binding[128];        /* the constraint with the least margin, e.g. "tilt max
+                               * (weight)"; a satisfied check of limit 0 (bands) never */
     double binding_margin;    /* its margin as a fraction of the limit (< 0: violated) */
     double f_min_hz, f_max_hz;
     double min_decoupling;    /* smallest decoupling over the modes */
@@ -71,6 +72,13 @@ typedef struct vibopt_study_variant {
                                * the shock_deflection constraint (10 mm without a travel) */
     char shock_name[64];      /* the shock of shock_utilisation */
     double transmissibility;  /* largest total transmissibility over the harmonics */
+    double isolation_rms_force; /* N: the largest over the harmonics of the rms over the grid
+                               * of the ground-mount forces (what the isolation term
+                               * measures before its reference) */
+    char isolation_harmonic[64]; /* the harmonic of isolation_rms_force */
+    double peak_mount_force;  /* N: the largest |force| of a mount axis over the load cases
+                               * and shocks (the specification sheet's peak force) */
+    char peak_force_mount[64]; /* the mount of peak_mount_force */
     char worse[128];          /* why objective_final > objective_initial ("" when not) */
     char report[256];         /* report path relative to the study directory */
     char message[256];        /* failure message, "" when none */
@@ -82,7 +90,12 @@ typedef struct vibopt_study_point {
     vibopt_status status;
     double epsilon, x, y, objective;
     int feasible;             /* every constraint of the file and y <= epsilon hold */
-    size_t evaluations;
+    size_t evaluations;       /* every design evaluation of the point, its search's and its
+                               * final one: at most pareto.max_evaluations */
+    int why_infeasible;       /* 0 feasible, 1 the analysis failed (status), 2 a constraint
+                               * violated (violated: its index among the checks), 3 y above
+                               * epsilon */
+    size_t violated;
     double *vars;             /* the design (nvars values, SI), owned by the result */
 } vibopt_study_point;
 

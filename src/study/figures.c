@@ -9,22 +9,50 @@
 #include "vibopt/harmonic.h"
 #include "solve/analysis_impl.h"
 #include "design/objective_impl.h"
+#include "solve/harmonic_impl.h"
+#include "output/csv.h"
 #include "core/fileio.h"
 #include "study/study_impl.h"
 
-/* The check with the least margin (fraction of its limit; < 0 when violated). */
+/* The check with the least margin (fraction of its limit; < 0 when violated), named with
+ * its subject. A satisfied check whose limit is 0 (the bands check: no mode inside a band,
+ * depth 0 against limit 0) has no margin as a fraction of its limit and does not bind. */
 static void binding(vibopt_study_variant *v, const vibopt_check *c, size_t n)
 {
     v->binding_margin = NAN;
     snprintf(v->binding, sizeof v->binding, "-");
     for (size_t i = 0; i < n; i++) {
+        if (c[i].limit == 0 && c[i].satisfied)
+            continue;
         double scale = fabs(c[i].limit) > 0 ? fabs(c[i].limit) : 1;
         double m = (strcmp(c[i].bound, "min") == 0 ? c[i].value - c[i].limit
                                                    : c[i].limit - c[i].value) / scale;
         if (isnan(v->binding_margin) || m < v->binding_margin) {
             v->binding_margin = m;
-            snprintf(v->binding, sizeof v->binding, "%s %s", c[i].name, c[i].bound);
+            if (c[i].subject)
+                snprintf(v->binding, sizeof v->binding, "%s %s (%s)", c[i].name, c[i].bound,
+                         c[i].subject);
+            else
+                snprintf(v->binding, sizeof v->binding, "%s %s", c[i].name, c[i].bound);
         }
+    }
+}
+
+/* The largest mount force over the load cases and shocks (the specification sheet's peak
+ * force) and its mount. */
+static void peak_force(vibopt_study_variant *v, const vibopt_problem *p, const vibopt_analysis *a)
+{
+    v->peak_mount_force = p->nmounts && (p->nloads || p->nshocks) ? 0 : NAN;
+    v->peak_force_mount[0] = '\0';
+    for (size_t m = 0; m < p->nmounts && isfinite(v->peak_mount_force); m++) {
+        vo_mount_spec sp;
+        vo_mount_spec_get(p, a, m, &sp);
+        for (int x = 0; x < 3; x++)
+            if (sp.peak_force[x] > v->peak_mount_force || !v->peak_force_mount[0]) {
+                v->peak_mount_force = fmax(v->peak_mount_force, sp.peak_force[x]);
+                snprintf(v->peak_force_mount, sizeof v->peak_force_mount, "%s",
+                         p->mounts[m].name);
+            }
     }
 }
 
@@ -93,13 +121,22 @@ static void dynamics(vibopt_study_variant *v, const vibopt_problem *p, const vib
                 shock_ratio(v, p, vibopt_shock_get(w, i), i);
     }
     vibopt_shock_free(w);
+    v->isolation_rms_force = NAN;
+    v->isolation_harmonic[0] = '\0';
     vibopt_harmonic *h = p->nharmonics ? vibopt_harmonic_create(p) : NULL;
     for (size_t i = 0; h && i < p->nharmonics; i++)
         if (vibopt_harmonic_run(h, p, s, i) == VIBOPT_OK) {
-            double t = vibopt_harmonic_get(h, i)->peak_transmissibility;
+            double t = vibopt_harmonic_get(h, i)->peak_transmissibility, rms = NAN;
             if (isfinite(t))
                 v->transmissibility = isnan(v->transmissibility) ? t
                                                                  : fmax(v->transmissibility, t);
+            /* what the isolation term measures, before its reference: the rms ground force */
+            if (vo_harmonic_ground_forces_nat(h, p, s, i, NULL, &rms, NULL) == VIBOPT_OK &&
+                isfinite(rms) && !(rms <= v->isolation_rms_force)) {
+                v->isolation_rms_force = rms;
+                snprintf(v->isolation_harmonic, sizeof v->isolation_harmonic, "%s",
+                         p->harmonics[i].name);
+            }
         }
     vibopt_harmonic_free(h);
 }
@@ -155,6 +192,7 @@ void vo_study_figures(vibopt_study_variant *v, const vibopt_problem *p,
     }
     modal_static(v, p, a);
     dynamics(v, p, a);
+    peak_force(v, p, a);
 }
 
 /* ---- the record of a finished variant ---- */
@@ -170,10 +208,14 @@ vibopt_status vo_study_save_variant(const char *vdir, const vibopt_study_variant
             (int)v->status, v->optimised, v->feasible, v->evaluations);
     fprintf(o.f, "objective_initial=%.17g\nobjective_final=%.17g\nbinding_margin=%.17g\n"
             "f_min_hz=%.17g\nf_max_hz=%.17g\nmin_decoupling=%.17g\nmax_deflection=%.17g\n"
-            "max_tilt=%.17g\nshock_utilisation=%.17g\ntransmissibility=%.17g\n",
+            "max_tilt=%.17g\nshock_utilisation=%.17g\ntransmissibility=%.17g\n"
+            "isolation_rms_force=%.17g\npeak_mount_force=%.17g\n",
             v->objective_initial, v->objective_final, v->binding_margin, v->f_min_hz,
             v->f_max_hz, v->min_decoupling, v->max_deflection, v->max_tilt,
-            v->shock_utilisation, v->transmissibility);
+            v->shock_utilisation, v->transmissibility, v->isolation_rms_force,
+            v->peak_mount_force);
+    fprintf(o.f, "isolation_harmonic=%s\npeak_force_mount=%s\n", v->isolation_harmonic,
+            v->peak_force_mount);
     fprintf(o.f, "binding=%s\ndeflection_load=%s\ntilt_load=%s\nshock_name=%s\nworse=%s\n"
             "report=%s\nmessage=%s\n", v->binding, v->deflection_load, v->tilt_load,
             v->shock_name, v->worse, v->report, v->message);
@@ -191,7 +233,9 @@ static const field fields[] = {
     F(optimised, 'i'), F(feasible, 'i'), F(evaluations, 'z'), F(objective_initial, 'd'),
     F(objective_final, 'd'), F(binding_margin, 'd'), F(f_min_hz, 'd'), F(f_max_hz, 'd'),
     F(min_decoupling, 'd'), F(max_deflection, 'd'), F(max_tilt, 'd'),
-    F(shock_utilisation, 'd'), F(transmissibility, 'd'), F(binding, 's'),
+    F(shock_utilisation, 'd'), F(transmissibility, 'd'), F(isolation_rms_force, 'd'),
+    F(peak_mount_force, 'd'), F(isolation_harmonic, 's'), F(peak_force_mount, 's'),
+    F(binding, 's'),
     F(deflection_load, 's'), F(tilt_load, 's'), F(shock_name, 's'), F(worse, 's'),
     F(report, 's'), F(message, 's')};
 #undef F

@@ -1,6 +1,7 @@
 /* study/pareto.c: epsilon-constraint Pareto sweep between two objective terms (NLopt COBYLA
  * on the objective module: minimise term x subject to the file's constraints and
  * term y <= epsilon, epsilon stepped from y at the x-optimum down to y's own minimum). */
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,6 +10,7 @@
 #include "core/fileio.h"
 #include "core/parallel.h"
 #include "design/objective_impl.h"
+#include "design/check_text.h"
 #include "report/report_impl.h"
 #include "study/study_impl.h"
 #include "study/study_run_impl.h"
@@ -74,9 +76,11 @@ static void f_cons(unsigned m, double *g, unsigned n, const double *x, double *g
         g[w->ng] = (r->terms[w->s->def->y] - w->eps) / w->yscale;
 }
 
-/* One local optimisation from x (updated in place). */
-static void solve(sweep *w, double *x, int minimise, int bounded, double eps)
+/* One local optimisation from x (updated in place) of at most cap evaluations (0: none). */
+static void solve(sweep *w, double *x, int minimise, int bounded, double eps, size_t cap)
 {
+    if (!cap)
+        return;
     w->minimise = minimise;
     w->bounded = bounded;
     w->eps = eps;
@@ -92,6 +96,7 @@ static void solve(sweep *w, double *x, int minimise, int bounded, double eps)
         free(tol);
     }
     double f;
+    nlopt_set_maxeval(w->opt, cap > INT_MAX ? INT_MAX : (int)cap);
     nlopt_optimize(w->opt, x, &f);
 }
 
@@ -141,16 +146,21 @@ static double score(sweep *w, const double *x, double eps)
 }
 
 /* Minimise x under y <= eps from the previous point; when that ends infeasible, try again
- * from the y-anchor (which satisfies y <= eps) and keep the better. */
-static void solve_point(sweep *w, double *x, const double *xa, double *tmp, double eps)
+ * from the y-anchor (which satisfies y <= eps) and keep the better. Every evaluation, the
+ * searches' and the scores', within budget (contract part three: budgets are hard caps):
+ * the second search gets what the first left. */
+static void solve_point(sweep *w, double *x, const double *xa, double *tmp, double eps,
+                        size_t budget)
 {
     const vo_study_def *d = w->s->def;
-    solve(w, x, d->x, 1, eps);
+    size_t e0 = w->evals;
+    solve(w, x, d->x, 1, eps, budget > 1 ? budget - 1 : 0); /* 1 left for its score */
     double sx = score(w, x, eps);
-    if (sx < 1e12 || vo_study_stopped(w->s))
+    size_t used = w->evals - e0;
+    if (sx < 1e12 || vo_study_stopped(w->s) || used + 2 > budget)
         return;
     memcpy(tmp, xa, w->n * sizeof *tmp);
-    solve(w, tmp, d->x, 1, eps);
+    solve(w, tmp, d->x, 1, eps, budget - used - 1);
     if (score(w, tmp, eps) < sx)
         memcpy(x, tmp, w->n * sizeof *x);
 }
@@ -170,12 +180,32 @@ static void dominance_pass(vibopt_study_result *r, size_t n)
             a->y = b->y;
             a->objective = b->objective;
             a->feasible = 1;
+            a->why_infeasible = 0;
             memcpy(a->vars, b->vars, n * sizeof *a->vars);
         }
 }
 
-/* A point's row: status, epsilon, x, y, objective, feasible, evaluations, the design. */
-enum { P_ST, P_EPS, P_X, P_Y, P_OBJ, P_FEAS, P_EVALS, P_VARS };
+/* The check violated the most (its scaled excess), 0 when none is. */
+static size_t worst_check(const vibopt_objective_result *r)
+{
+    size_t k = 0;
+    double worst = -INFINITY;
+    for (size_t i = 0; i < r->nchecks; i++) {
+        const vibopt_check *c = &r->checks[i];
+        double scale = fabs(c->limit) > 0 ? fabs(c->limit) : 1;
+        double v = (strcmp(c->bound, "min") == 0 ? c->limit - c->value : c->value - c->limit) /
+                   scale;
+        if (!c->satisfied && v > worst) {
+            worst = v;
+            k = i;
+        }
+    }
+    return k;
+}
+
+/* A point's row: status, epsilon, x, y, objective, feasible, evaluations, why infeasible,
+ * the check violated the most, the design. */
+enum { P_ST, P_EPS, P_X, P_Y, P_OBJ, P_FEAS, P_EVALS, P_WHY, P_CHECK, P_VARS };
 
 /* The points side by side: each starts from the x-anchor (and, when that ends infeasible,
  * from the y-anchor), so a point does not depend on the one before it. */
@@ -187,6 +217,7 @@ typedef struct points_ctx {
     const double *xx, *xa;    /* the anchors: minimum of x alone, minimum of y alone */
     double ymin, ymax, yscale;
     size_t width;
+    size_t x_evals;           /* the x-anchor's search: point 1's (it is point 1's design) */
 } points_ctx;
 
 static sweep *point_sweep(points_ctx *c, int wk)
@@ -221,12 +252,11 @@ static vibopt_status point_item(void *ctx, size_t i, int wk, double *row, char *
     w->best = NAN;
     double eps = c->ymax - (c->ymax - c->ymin) * (double)i / (double)(d->points - 1);
     memcpy(x, c->xx, w->n * sizeof *x);
-    if (i > 0)
-        solve_point(w, x, c->xa, tmp, eps);
+    if (i > 0) /* one evaluation kept back for the point's own, below */
+        solve_point(w, x, c->xa, tmp, eps, d->max_evaluations - 1);
     free(tmp);
     if (vo_study_stopped(c->s))
         return vo_set_error(msg, VIBOPT_EINTERRUPTED, "interrupted");
-    size_t evals = w->evals - e0;
     w->have_last = 0;
     const vibopt_objective_result *r = at(w, x);
     row[P_ST] = r->status;
@@ -234,8 +264,11 @@ static vibopt_status point_item(void *ctx, size_t i, int wk, double *row, char *
     row[P_X] = r->terms[d->x];
     row[P_Y] = r->terms[d->y];
     row[P_OBJ] = r->objective;
-    row[P_FEAS] = r->feasible && row[P_Y] <= eps + 1e-6 * fmax(1, fabs(eps));
-    row[P_EVALS] = (double)evals;
+    int above = !(row[P_Y] <= eps + 1e-6 * fmax(1, fabs(eps)));
+    row[P_FEAS] = r->feasible && !above;
+    row[P_EVALS] = (double)(w->evals - e0 + (i == 0 ? c->x_evals : 0));
+    row[P_WHY] = r->status != VIBOPT_OK ? 1 : !r->feasible ? 2 : above ? 3 : 0;
+    row[P_CHECK] = (double)worst_check(r);
     return VIBOPT_OK;
 }
 
@@ -272,6 +305,8 @@ static vibopt_status keep_points(vibopt_study *s, const double *rows, size_t wid
         pt->objective = row[P_OBJ];
         pt->feasible = row[P_FEAS] != 0;
         pt->evaluations = (size_t)row[P_EVALS];
+        pt->why_infeasible = (int)row[P_WHY];
+        pt->violated = (size_t)row[P_CHECK];
         pt->vars = malloc((nvars ? nvars : 1) * sizeof *pt->vars);
         if (!pt->vars)
             return VIBOPT_ENOMEM;
@@ -326,24 +361,50 @@ static vibopt_status run_sweep(sweep *w, vibopt_study *s, const vibopt_problem *
     memcpy(xa, x, w->n * sizeof *x);
     vo_study_begin_item(s, d->nvariants, "pareto anchors");
     w->best = NAN;
-    solve(w, xa, d->y, 0, 0);               /* min y alone */
+    size_t B = d->max_evaluations;
+    solve(w, xa, d->y, 0, 0, B - 1);        /* min y alone, then its own evaluation */
     double ymin = at(w, xa)->terms[d->y];
-    solve(w, x, d->x, 0, 0);                /* min x alone */
-    double ymax = at(w, x)->terms[d->y];
+    size_t e0 = w->evals;
+    solve(w, x, d->x, 0, 0, B - 2);         /* min x alone: point 1, whose own evaluation */
+    double ymax = at(w, x)->terms[d->y];    /* comes after */
     if (ymax < ymin)
         ymax = ymin;
     w->yscale = fmax(ymax - ymin, 1e-9 * fmax(1, fabs(ymax)));
     vo_exec ex = {s->cfg.jobs, s->cfg.dist};
-    points_ctx c = {s, q, w, NULL, x, xa, ymin, ymax, w->yscale, P_VARS + w->n};
+    points_ctx c = {s, q, w, NULL, x, xa, ymin, ymax, w->yscale, P_VARS + w->n, w->evals - e0};
     vibopt_status st = run_points(&c, vo_exec_workers(&ex));
     dominance_pass(&s->res, w->n);
     free(x);
     return st;
 }
 
-/* The verdict column of pareto.csv, in words. */
-static void verdict_text(const vibopt_study_result *r, const vo_pareto_verdict *v, char *buf,
-                         size_t size)
+/* Why a point is infeasible, in words: the analysis failed, a constraint (the one violated
+ * the most, checks: the objective's checks, any evaluation's) or y above epsilon. */
+static void infeasible_text(const vibopt_study_result *r, const vibopt_study_point *pt,
+                            const vibopt_objective_result *checks, char *buf, size_t size)
+{
+    char lab[160] = "a constraint";
+    if (checks && pt->violated < checks->nchecks) {
+        const vibopt_check *c = &checks->checks[pt->violated];
+        char l[128];
+        vo_check_label(c, l, sizeof l);
+        snprintf(lab, sizeof lab, "%s %s", l, c->bound);
+    }
+    switch (pt->why_infeasible) {
+    case 1: snprintf(buf, size, "dropped: failed (%s)", vibopt_strerror(pt->status)); break;
+    case 2: snprintf(buf, size, "dropped: infeasible: %s violated", lab); break;
+    case 3:
+        snprintf(buf, size, "dropped: infeasible: %s %.4g above epsilon %.4g",
+                 vibopt_term_name(r->pareto_y), pt->y, pt->epsilon);
+        break;
+    default: snprintf(buf, size, "dropped: infeasible"); break;
+    }
+}
+
+/* The verdict column of pareto.csv, in words (pt: the point judged). */
+static void verdict_text(const vibopt_study_result *r, const vibopt_study_point *pt,
+                         const vo_pareto_verdict *v, const vibopt_objective_result *checks,
+                         char *buf, size_t size)
 {
     const vibopt_study_point *by = &r->points[v->by];
     switch (v->why) {
@@ -353,7 +414,7 @@ static void verdict_text(const vibopt_study_result *r, const vo_pareto_verdict *
                                       ? "on the front (one goal flat: practically no conflict)"
                                       : "kept; no front: one design is best for both goals");
         break;
-    case VO_PARETO_INFEASIBLE: snprintf(buf, size, "dropped: infeasible"); break;
+    case VO_PARETO_INFEASIBLE: infeasible_text(r, pt, checks, buf, size); break;
     case VO_PARETO_DUPLICATE:
         snprintf(buf, size, "dropped: the same design as point %zu", by->index);
         break;
@@ -363,7 +424,8 @@ static void verdict_text(const vibopt_study_result *r, const vo_pareto_verdict *
 
 /* Every swept point with its verdict (r->points still holds the whole sweep). */
 static vibopt_status write_csv(const vibopt_study *s, const vibopt_problem *q,
-                               const vo_pareto_verdict *v, char *err)
+                               const vo_pareto_verdict *v, const vibopt_objective_result *checks,
+                               char *err)
 {
     vo_outfile o;
     const vibopt_study_result *r = &s->res;
@@ -377,8 +439,8 @@ static vibopt_status write_csv(const vibopt_study *s, const vibopt_problem *q,
     fputc('\n', o.f);
     for (size_t i = 0; i < r->npoints; i++) {
         const vibopt_study_point *pt = &r->points[i];
-        char why[96];
-        verdict_text(r, &v[i], why, sizeof why);
+        char why[256];
+        verdict_text(r, pt, &v[i], checks, why, sizeof why);
         fprintf(o.f, "%zu,%.10g,%.10g,%.10g,%.10g,%d,%zu,%s", pt->index, pt->epsilon, pt->x,
                 pt->y, pt->objective, pt->feasible, pt->evaluations, why);
         for (size_t j = 0; j < q->design.nvars; j++)
@@ -410,7 +472,8 @@ static void keep_front(vibopt_study_result *r, const vo_pareto_verdict *v)
 }
 
 /* Filter the sweep to its front, write pareto.csv (every swept point and its verdict). */
-static vibopt_status finish_front(vibopt_study *s, const vibopt_problem *q, char *err)
+static vibopt_status finish_front(vibopt_study *s, const vibopt_problem *q,
+                                  const vibopt_objective_result *checks, char *err)
 {
     vibopt_study_result *r = &s->res;
     vo_pareto_verdict *v = calloc(r->npoints ? r->npoints : 1, sizeof *v);
@@ -418,7 +481,7 @@ static vibopt_status finish_front(vibopt_study *s, const vibopt_problem *q, char
         return vo_set_error(err, VIBOPT_ENOMEM, "out of memory");
     r->pareto_status = vo_pareto_front(r->points, r->npoints, r->nvars, v, &r->pareto_counts);
     vo_exec ex = {1, s->cfg.dist};
-    vibopt_status st = vo_exec_writer(&ex) ? write_csv(s, q, v, err) : VIBOPT_OK; /* rank 0 */
+    vibopt_status st = vo_exec_writer(&ex) ? write_csv(s, q, v, checks, err) : VIBOPT_OK; /* rank 0 */
     keep_front(r, v);
     free(v);
     return st;
@@ -450,7 +513,7 @@ vibopt_status vo_study_pareto(vibopt_study *s)
         for (size_t j = 0; j < w.n; j++)
             r->var_names[j] = s->p->design.nvars == w.n ? s->p->design.vars[j].name : "?";
         st = run_sweep(&w, s, q);
-        vibopt_status cs = finish_front(s, q, err);
+        vibopt_status cs = finish_front(s, q, vibopt_objective_get(w.o), err);
         if (st == VIBOPT_OK)
             st = cs;
     }

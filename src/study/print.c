@@ -19,7 +19,7 @@ static const char *shown(char *buf, size_t len, const vibopt_problem *p, vo_quan
 
 static void variant_row(const vibopt_study_variant *v, const vibopt_problem *p, FILE *out)
 {
-    char obj[48], defl[112], tilt[48], shock[32];
+    char obj[48], defl[112], tilt[48], shock[32], iso[48], pf[112];
     if (isfinite(v->objective_initial) && isfinite(v->objective_final) && v->optimised)
         snprintf(obj, sizeof obj, "%.4g -> %.4g", v->objective_initial, v->objective_final);
     else if (isfinite(v->objective_final))
@@ -39,10 +39,14 @@ static void variant_row(const vibopt_study_variant *v, const vibopt_problem *p, 
         snprintf(shock, sizeof shock, "%.1f%%", 100 * v->shock_utilisation);
     else
         snprintf(shock, sizeof shock, "-");
+    shown(iso, sizeof iso, p, VO_Q_FORCE, v->isolation_rms_force);
+    snprintf(pf, sizeof pf, "%s%s%s%s", shown(d, sizeof d, p, VO_Q_FORCE, v->peak_mount_force),
+             v->peak_force_mount[0] ? " (" : "", v->peak_force_mount,
+             v->peak_force_mount[0] ? ")" : "");
     const char *feas = v->status == VIBOPT_OK || v->status == VIBOPT_EINFEASIBLE
                            ? (v->feasible ? "yes" : "no") : "failed";
-    fprintf(out, "  %-14.14s %-8s %-19s %-22.22s %6.2f-%-6.2f %-20s %-10s %s\n", v->name, feas,
-            obj, v->binding, v->f_min_hz, v->f_max_hz, defl, tilt, shock);
+    fprintf(out, "  %-14.14s %-8s %-19s %-30.30s %6.2f-%-6.2f %-20s %-10s %-12s %-12s %s\n",
+            v->name, feas, obj, v->binding, v->f_min_hz, v->f_max_hz, defl, tilt, shock, iso, pf);
 }
 
 static void pareto_lines(const vibopt_study_result *r, FILE *out)
@@ -65,8 +69,9 @@ void vibopt_study_fprint(const vibopt_study_result *r, const vibopt_problem *p, 
         return;
     fprintf(out, "Study: %zu variant%s%s\n", r->nvariants, r->nvariants == 1 ? "" : "s",
             r->interrupted ? " (interrupted: the unfinished ones are not listed)" : "");
-    fprintf(out, "  %-14s %-8s %-19s %-22s %-13s %-20s %-10s %s\n", "variant", "feasible",
-            "objective", "binds", "f (Hz)", "static |d| (load)", "tilt", "shock/travel");
+    fprintf(out, "  %-14s %-8s %-19s %-30s %-13s %-20s %-10s %-12s %-12s %s\n", "variant",
+            "feasible", "objective", "binds", "f (Hz)", "static |d| (load)", "tilt",
+            "shock/travel", "isolation", "peak force (mount)");
     for (size_t i = 0; i < r->nvariants; i++) {
         const vibopt_study_variant *v = &r->variants[i];
         if (r->interrupted && !v->report[0])
@@ -74,7 +79,9 @@ void vibopt_study_fprint(const vibopt_study_result *r, const vibopt_problem *p, 
         variant_row(v, p, out);
     }
     fprintf(out, "  (static |d| and tilt: the worst mount and load case; shock: peak / travel of the "
-            "worst mount, axis and shock)\n");
+            "worst mount, axis and shock; isolation: rms ground-mount force over the worst "
+            "harmonic's grid; peak force: the largest mount axis force over the load cases and "
+            "shocks)\n");
     for (size_t i = 0; i < r->nvariants; i++) {
         const vibopt_study_variant *v = &r->variants[i];
         if (v->worse[0])

@@ -101,7 +101,9 @@ static vibopt_status run_problem(vibopt_study *s, const vibopt_problem *q,
         vo_set_error(err, st, "%s", vibopt_pipeline_errmsg(h));
     if (run) {
         vo_study_figures(v, run->final_design, run->final, run->opt);
-        v->status = run->opt && !run->opt->feasible ? VIBOPT_EINFEASIBLE : VIBOPT_OK;
+        if (run->opt) /* the run's verdict: the checks and a robust optimum's fresh yields */
+            v->feasible = run->feasible;
+        v->status = run->opt && !run->feasible ? VIBOPT_EINFEASIBLE : VIBOPT_OK;
         if (st == VIBOPT_OK && vibopt_pipeline_interrupted(h))
             st = VIBOPT_EINTERRUPTED;
     }

@@ -51,7 +51,8 @@ static vibopt_status write_csv(const vibopt_study_result *r, const char *dir, ch
     fprintf(o.f, "variant,status,optimised,feasible,objective_initial,objective_final,"
             "evaluations,binding,binding_margin,f_min_hz,f_max_hz,min_decoupling,"
             "max_static_deflection_m,static_deflection_load,max_tilt_rad,tilt_load,"
-            "shock_utilisation,shock,transmissibility,worse_because,resumed,report\n");
+            "shock_utilisation,shock,transmissibility,isolation_rms_force_n,isolation_harmonic,"
+            "peak_mount_force_n,peak_force_mount,worse_because,resumed,report\n");
     for (size_t i = 0; i < r->nvariants; i++) {
         const vibopt_study_variant *v = &r->variants[i];
         fprintf(o.f, "%s,%s,%d,%d", v->name, status_text(v), v->optimised, v->feasible);
@@ -69,6 +70,10 @@ static vibopt_status write_csv(const vibopt_study_result *r, const char *dir, ch
         csv_num(o.f, ",", v->shock_utilisation);
         fprintf(o.f, ",%s", v->shock_name);
         csv_num(o.f, ",", v->transmissibility);
+        csv_num(o.f, ",", v->isolation_rms_force);
+        fprintf(o.f, ",%s", v->isolation_harmonic);
+        csv_num(o.f, ",", v->peak_mount_force);
+        fprintf(o.f, ",%s", v->peak_force_mount);
         fputc(',', o.f);
         csv_text(o.f, v->worse);
         fprintf(o.f, ",%d,%s\n", v->skipped, v->report);
@@ -98,15 +103,18 @@ static void num_of(vo_doc *d, int decimals, double v, const char *what)
 
 static void variants_table(vo_doc *d, const vibopt_study_result *r, const vibopt_problem *p)
 {
-    char hd[64];
+    char hd[64], hi[80], hf[64];
     snprintf(hd, sizeof hd, "static deflection |d|, worst load (%s)",
              vo_show_unit(p, VO_Q_LENGTH));
+    snprintf(hi, sizeof hi, "isolation: rms ground force, worst harmonic (%s)",
+             vo_show_unit(p, VO_Q_FORCE));
+    snprintf(hf, sizeof hf, "peak mount force (%s)", vo_show_unit(p, VO_Q_FORCE));
     const char *const h[] = {"variant", "feasible", "objective as given",
                              "objective optimised", "why worse", "evaluations", "binds",
                              "margin (%)", "f min (Hz)", "f max (Hz)",
                              "min decoupling (%)", hd, "tilt, worst load (deg)",
                              "shock peak / travel, worst shock (%)", "transmissibility",
-                             "report", NULL};
+                             hi, hf, "report", NULL};
     vo_doc_table_head(d, h);
     for (size_t i = 0; i < r->nvariants; i++) {
         const vibopt_study_variant *v = &r->variants[i];
@@ -126,6 +134,8 @@ static void variants_table(vo_doc *d, const vibopt_study_result *r, const vibopt
         num_of(d, 3, vo_show_value(p, VO_Q_ANGLE, v->max_tilt), v->tilt_load);
         num_of(d, 1, 100 * v->shock_utilisation, v->shock_name);
         num(d, "%.3f", v->transmissibility);
+        num_of(d, 1, vo_show_value(p, VO_Q_FORCE, v->isolation_rms_force), v->isolation_harmonic);
+        num_of(d, 0, vo_show_value(p, VO_Q_FORCE, v->peak_mount_force), v->peak_force_mount);
         vo_doc_cell(d, "%s", v->report);
         vo_doc_row(d);
     }

@@ -126,6 +126,17 @@ for row in csv.DictReader(open(os.path.join(d, "study.csv"))):
     su = max((u, s["name"]) for s in r["shock"] for m in s["mounts"] for u in m["utilisation"])
     assert abs(float(row["shock_utilisation"]) - su[0]) <= 1e-5 * su[0], (row, su)
     assert row["shock"] == su[1], row
+    # the new columns (issue 20 item 6): isolation = rms over the worst harmonic's grid of
+    # the ground-mount forces; peak mount force over the load cases and shocks
+    hc = list(csv.DictReader(open(os.path.join(d, "variants", row["variant"], "harmonic-unbalance.csv"))))
+    ms = [m["name"] for m in r["design"]["mounts"]]
+    rms = math.sqrt(sum(sum(float(h["%s.force_%s" % (m, a)]) ** 2 for m in ms for a in "uvw") for h in hc) / len(hc))
+    assert abs(float(row["isolation_rms_force_n"]) - rms) <= 1e-5 * rms and row["isolation_harmonic"] == "unbalance", (row, rms)
+    fs = [(abs(f), m["name"]) for s in r["static"] for m in s["mounts"] for f in m["force"]]
+    fs += [(f, m["name"]) for s in r["shock"] for m in s["mounts"] for f in m["peak_force"]]
+    pf = max(f for f, _ in fs)
+    assert abs(float(row["peak_mount_force_n"]) - pf) <= 1e-5 * pf, (row, pf)
+    assert row["peak_force_mount"] in [n for f, n in fs if f >= pf * (1 - 1e-9)], (row, fs)
 # pareto.csv: every swept point with its verdict; the kept ones form a front
 pts = list(csv.DictReader(open(os.path.join(d, "pareto.csv"))))
 xk, yk = list(pts[0].keys())[2:4]
@@ -135,6 +146,37 @@ for a in front:
     for b in front:
         if a is not b:
             assert not (float(b[xk]) <= float(a[xk]) and float(b[yk]) <= float(a[yk])), (a, b)
+PY
+# budgets are hard caps (issue 20 item 6): a small Pareto budget holds for every point, the
+# anchors' search included; the variants keep design.optimizer.max_evaluations; pareto.csv
+# says why a point was dropped; the "binds" column never names a bands check met at 0
+sed -e 's/^    max_evaluations: 200/    max_evaluations: 12/' -e 's/^    max_evaluations: 120/    max_evaluations: 15/' \
+    -e 's/static_deflection: {load: weight, max: 5 mm}/static_deflection: {load: weight, max: 5 mm}\n    bands: {}/' "$P" >"$T/budget.problem"
+"$VIBOPT" --quiet --no-plots "$T/budget.problem" --out "$T/b" >/dev/null 2>"$T/err"; rc=$?
+[ "$rc" = 0 ] || [ "$rc" = 3 ] || { bad "budget study exit $rc"; cat "$T/err"; }
+python3 - "$T/b/study" <<'PY' && ok "Pareto points and variants within max_evaluations; drops explained; binds not bands at 0" || bad "study budgets, drops or binds"
+import csv, json, os, sys
+d = sys.argv[1]
+pts = list(csv.DictReader(open(os.path.join(d, "pareto.csv"))))
+assert len(pts) == 5 and all(0 < int(p["evaluations"]) <= 12 for p in pts), [p["evaluations"] for p in pts]
+for p in pts:
+    f = p["front"]
+    assert f != "dropped: infeasible", p               # always with its reason
+    if f.startswith("dropped: infeasible"):
+        assert " violated" in f or " above epsilon " in f, f
+for row in csv.DictReader(open(os.path.join(d, "study.csv"))):
+    assert int(row["evaluations"]) <= 15, row
+    r = json.load(open(os.path.join(d, "variants", row["variant"], "results.json")))
+    cons = r["optimization"]["constraints"]
+    bands = next(c for c in cons if c["name"] == "bands")
+    if bands["satisfied"]:
+        assert not row["binding"].startswith("bands"), row
+    def margin(c):
+        s = abs(c["limit"]) or 1
+        return ((c["value"] - c["limit"]) if c["bound"] == "min" else (c["limit"] - c["value"])) / s
+    m = min((margin(c), c) for c in cons if not (c["limit"] == 0 and c["satisfied"]))
+    want = "%s %s" % (m[1]["name"], m[1]["bound"]) + (" (%s)" % m[1]["subject"] if "subject" in m[1] else "")
+    assert row["binding"] == want and abs(float(row["binding_margin"]) - m[0]) < 1e-5, (row, want, m)
 PY
 touch "$T/s/study/variants/baseline/marker"
 "$VIBOPT" --resume "$P" --out "$T/s" >"$T/out" 2>"$T/err"; rc=$?
