@@ -557,6 +557,16 @@ static void layout_labels_should_not_overlap(void **state)
     /* a label at the right edge goes to the left rather than out of the frame */
     vo_lbox b = vo_labels_place(&L, 690, 250, 10, "rlab");
     assert_true(b.x1 <= 690);
+    /* a flat window where no place beside the point fits (every ring sticks out above or
+     * below): the label is moved into the window, not drawn across the frame */
+    const double flat[4] = {-500, 700, -30, 30};
+    vo_labels F;
+    vo_labels_setup(&F, 20, 40, flat);
+    for (int k = 0; k < 2; k++) {
+        vo_lbox c = vo_labels_place(&F, k ? 680.0 : -100.0, 25, 12, "rlabefgh");
+        assert_true(c.x0 >= flat[0] && c.x1 <= flat[1] && c.y0 >= flat[2] && c.y1 <= flat[3]);
+        assert_true(fabs((c.x1 - c.x0) - 240) < 1e-9 && fabs((c.y1 - c.y0) - 40) < 1e-9);
+    }
 }
 
 int main(void)

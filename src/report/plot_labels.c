@@ -79,6 +79,27 @@ static vo_lbox place(char c, double x, double y, double w, double h, double gap,
     }
 }
 
+/* Box b moved (not resized) into the window, a box wider or taller than it at its low edge:
+ * a label is never drawn across the frame or off the page. */
+static vo_lbox clamp_box(const vo_labels *L, vo_lbox b)
+{
+    double dx = b.x0 < L->lim[0] ? L->lim[0] - b.x0 : b.x1 > L->lim[1] ? L->lim[1] - b.x1 : 0;
+    double dy = b.y0 < L->lim[2] ? L->lim[2] - b.y0 : b.y1 > L->lim[3] ? L->lim[3] - b.y1 : 0;
+    b.x0 += dx;
+    b.x1 += dx;
+    b.y0 += dy;
+    b.y1 += dy;
+    if (b.x0 < L->lim[0]) { /* wider than the window */
+        b.x1 += L->lim[0] - b.x0;
+        b.x0 = L->lim[0];
+    }
+    if (b.y0 < L->lim[2]) {
+        b.y1 += L->lim[2] - b.y0;
+        b.y0 = L->lim[2];
+    }
+    return b;
+}
+
 vo_lbox vo_labels_place(vo_labels *L, double x, double y, size_t nchars, const char *order)
 {
     double w = L->cw * (double)nchars, h = L->ch, gap = 0.8 * L->cw;
@@ -94,6 +115,8 @@ vo_lbox vo_labels_place(vo_labels *L, double x, double y, size_t nchars, const c
                 pick = b;
             }
         }
+    if (!isfinite(best)) /* no place beside the point lies inside: shift the first into it */
+        pick = clamp_box(L, pick);
     add(L, pick);
     return pick;
 }
