@@ -569,6 +569,66 @@ static void layout_labels_should_not_overlap(void **state)
     }
 }
 
+/* The Campbell diagram's frequency axis takes in every order line over the whole speed
+ * window (the FWD pendulum: a sweep to 6000 rpm, the 2nd order there at 200 Hz, far above
+ * the modes' 1.6 x), and its labels stay apart and inside. */
+static void campbell_window_should_cover_the_order_lines(void **state)
+{
+    (void)state;
+    vibopt_problem *p = vibopt_problem_create();
+    assert_int_equal(vibopt_problem_load(p, "../problems/fwd-pendulum.problem"), VIBOPT_OK);
+    const double modes[6] = {6.4, 8.1, 9.7, 12.3, 14.9, 21.7}, o[2] = {1, 2};
+    double xmax, ymax;
+    vo_campbell_window(p, modes, 6, o, 2, &xmax, &ymax);
+    assert_true(fabs(xmax - 1.05 * 6000) < 1e-9); /* free-force-2nd sweeps to 6000 rpm */
+    for (int j = 0; j < 2; j++)
+        assert_true(ymax >= o[j] * xmax / 60);  /* each line reaches the right edge inside */
+    assert_true(ymax >= 1.6 * 21.7);
+    const double lim[4] = {0, xmax, 0, ymax};
+    vo_labels L;
+    vo_labels_setup(&L, 0.012 * xmax, 0.035 * ymax, lim);
+    vo_lbox b[8];
+    vo_campbell_labels(&L, modes, 6, o, 2, xmax, ymax, b);
+    for (int i = 0; i < 8; i++) {
+        assert_true(b[i].x0 >= 0 && b[i].x1 <= xmax && b[i].y0 >= 0 && b[i].y1 <= ymax);
+        for (int k = 0; k < i; k++) {
+            double w = fmin(b[i].x1, b[k].x1) - fmax(b[i].x0, b[k].x0);
+            double h = fmin(b[i].y1, b[k].y1) - fmax(b[i].y0, b[k].y0);
+            if (w > 0 && h > 0)
+                fail_msg("Campbell labels %d and %d overlap", k, i);
+        }
+    }
+    vibopt_problem_free(p);
+}
+
+/* The convergence plot's "best" never rises: an infeasible start (5, 4), the first
+ * feasible design (6, above: a run of its own), a catalogue re-optimisation scoring 5.8
+ * after 5.5 (not a rise of the best), an infeasible design after feasible ones (not the
+ * best). */
+static void convergence_best_should_never_rise(void **state)
+{
+    (void)state;
+    vibopt_opt_point h[] = {{1, 5.0, 0, 0.2}, {2, 4.0, 0, 0.1}, {3, 6.0, 1, 0},
+                            {4, 5.5, 1, 0},   {5, 5.8, 1, 0},   {6, 3.0, 0, 0.3},
+                            {7, 5.2, 1, 0}};
+    vibopt_optimize_result o;
+    memset(&o, 0, sizeof o);
+    o.history = h;
+    o.nhistory = sizeof h / sizeof h[0];
+    double x[8], y[8];
+    int f[8];
+    size_t n = vo_convergence_series(&o, x, y, f);
+    const double want_y[] = {5.0, 4.0, 6.0, 5.5, 5.5, 5.2};
+    const int want_f[] = {0, 0, 1, 1, 1, 1};
+    assert_int_equal(n, 6);
+    for (size_t i = 0; i < n; i++) {
+        assert_true(y[i] == want_y[i] && f[i] == want_f[i]);
+        if (i > 0 && f[i] == f[i - 1])
+            assert_true(y[i] <= y[i - 1]);
+    }
+    assert_true(x[5] == 7);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -583,6 +643,8 @@ int main(void)
         cmocka_unit_test(report_should_have_no_negative_zero_and_scroll_its_tables),
         cmocka_unit_test(report_should_explain_ked_signs_and_the_firing_order),
         cmocka_unit_test(layout_labels_should_not_overlap),
+        cmocka_unit_test(campbell_window_should_cover_the_order_lines),
+        cmocka_unit_test(convergence_best_should_never_rise),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <plplot.h>
 #include "vibopt/harmonic.h"
 #include "solve/analysis_impl.h"
@@ -144,6 +145,60 @@ static void speed_band(const double band[2], double ytop, int color, const char 
     plschr(0, 0.8);
 }
 
+void vo_campbell_window(const vibopt_problem *p, const double *modes_hz, size_t nmodes,
+                        const double *o, size_t no, double *xmax, double *ymax)
+{
+    double fmax_n = 0;
+    for (size_t i = 0; i < nmodes; i++)
+        fmax_n = fmax(fmax_n, modes_hz[i]);
+    *xmax = campbell_speed_max(p);
+    *ymax = fmax_n > 0 ? 1.6 * fmax_n : 50;
+    /* every order line over the whole speed window, with room above its end for its label */
+    for (size_t j = 0; j < no; j++)
+        *ymax = fmax(*ymax, 1.08 * o[j] * *xmax / 60);
+}
+
+void vo_campbell_labels(vo_labels *L, const double *modes_hz, size_t nmodes, const double *o,
+                        size_t no, double xmax, double ymax, vo_lbox *boxes)
+{
+    /* the modes' labels in a column at the right, each on its line where it can be, pushed
+     * up off the one below (modes a few Hz apart), the column then pushed down to fit */
+    double h = L->ch, top = -INFINITY, shift = 0;
+    size_t first = no;
+    for (size_t i = 0; i < nmodes; i++) {
+        boxes[first + i] = (vo_lbox){0, 0, 0, 0};
+        if (!(modes_hz[i] > 0 && modes_hz[i] < ymax))
+            continue;
+        char lab[32];
+        double w = L->cw * (double)snprintf(lab, sizeof lab, "%.1f Hz", modes_hz[i]);
+        double y0 = fmax(modes_hz[i] + 0.1 * h, top); /* modes_hz ascends: a column */
+        boxes[first + i] = (vo_lbox){xmax - w - 0.5 * L->cw, xmax - 0.5 * L->cw, y0, y0 + h};
+        top = y0 + h;
+    }
+    if (top > ymax)
+        shift = top - ymax;
+    for (size_t i = 0; i < nmodes; i++) {
+        vo_lbox *b = &boxes[first + i];
+        if (b->x1 <= b->x0)
+            continue;
+        b->y0 -= shift;
+        b->y1 -= shift;
+        vo_labels_marker(L, 0.5 * (b->x0 + b->x1), 0.5 * (b->y0 + b->y1),
+                         0.5 * (b->x1 - b->x0) / L->cw, 0.5 * h / L->ch);
+    }
+    /* the lines' crossings: the order labels keep off them too */
+    for (size_t i = 0; i < nmodes; i++)
+        for (size_t j = 0; j < no; j++)
+            if (60 * modes_hz[i] / o[j] <= xmax)
+                vo_labels_marker(L, 60 * modes_hz[i] / o[j], modes_hz[i], 0.8, 0.5);
+    for (size_t j = 0; j < no; j++) { /* "x2" by the line's end */
+        char lab[32];
+        size_t n = (size_t)snprintf(lab, sizeof lab, "x%g", o[j]);
+        double xe = fmin(xmax, 60 * ymax / o[j]);
+        boxes[j] = vo_labels_place(L, xe, o[j] * xe / 60, n, "hgblar");
+    }
+}
+
 /* The natural frequencies of design k as horizontal lines (the last design bold, in
  * colour; the design as given thin grey), with the crossings of the order lines. */
 static void campbell_modes(const vo_rep *r, size_t k, const double *o, size_t no, double xmax,
@@ -164,11 +219,6 @@ static void campbell_modes(const vo_rep *r, size_t k, const double *o, size_t no
         plwidth(1);
         if (!last)
             continue;
-        char lab[32];
-        snprintf(lab, sizeof lab, "%.1f Hz", f);
-        plschr(0, 0.6);
-        plptex(0.995 * xmax, f + 0.012 * ymax, 0, 0, 1, lab);
-        plschr(0, 0.8);
         for (size_t j = 0; j < no; j++) {   /* the speed at which order j excites mode i */
             double n = 60 * f / o[j];
             if (n <= xmax) {
@@ -179,20 +229,49 @@ static void campbell_modes(const vo_rep *r, size_t k, const double *o, size_t no
     }
 }
 
+/* The order and mode labels, none over another nor over a crossing (vo_campbell_labels). */
+static void campbell_texts(const vibopt_modes *md, const double *o, size_t no, double xmax,
+                           double ymax)
+{
+    size_t nm = md ? md->n : 0;
+    vo_lbox *b = malloc((no + nm + 1) * sizeof *b);
+    if (!b)
+        return;
+    vo_labels L;
+    vo_labels_init(&L, 0.6, 1, 1);
+    vo_campbell_labels(&L, nm ? md->freq_hz : NULL, nm, o, no, xmax, ymax, b);
+    for (size_t j = 0; j < no + nm; j++) {
+        char lab[32];
+        if (j < no) {
+            snprintf(lab, sizeof lab, "x%g", o[j]);
+            plcol0(order_col[(j + 2) % NOCOL]);
+        } else if (md->freq_hz[j - no] > 0 && md->freq_hz[j - no] < ymax) {
+            snprintf(lab, sizeof lab, "%.1f Hz", md->freq_hz[j - no]);
+            plcol0(VO_C_BEFORE);
+        } else {
+            continue;
+        }
+        plptex(b[j].x0, 0.5 * (b[j].y0 + b[j].y1), 1, 0, 0, lab);
+    }
+    plschr(0, 0.8);
+    free(b);
+}
+
 vibopt_status vo_plot_campbell(const vo_rep *r, size_t idx, const char *file)
 {
     (void)idx;
     const vibopt_problem *p = r->p[r->ndesigns - 1];
-    double o[MAX_ORDERS], fmax_n = 0, xmax = campbell_speed_max(p);
+    double o[MAX_ORDERS], xmax, ymax;
     size_t no = campbell_orders(p, o);
+    const vibopt_modes *last = vibopt_analysis_modes(r->a[r->ndesigns - 1]);
+    double fall[2 * 6 * 64];
+    size_t nf = 0;
     for (size_t k = 0; k < r->ndesigns; k++) {
         const vibopt_modes *md = vibopt_analysis_modes(r->a[k]);
-        for (size_t i = 0; md && i < md->n; i++)
-            fmax_n = fmax(fmax_n, md->freq_hz[i]);
+        for (size_t i = 0; md && i < md->n && nf < sizeof fall / sizeof *fall; i++)
+            fall[nf++] = md->freq_hz[i];
     }
-    double ymax = fmax_n > 0 ? 1.6 * fmax_n : 50;
-    for (size_t j = 0; p->engine.has_idle && j < no; j++)   /* show the idle excitation */
-        ymax = fmax(ymax, 1.15 * o[j] * p->engine.idle[1]);
+    vo_campbell_window(p, fall, nf, o, no, &xmax, &ymax);
     vo_plot pl;
     vibopt_status st = vo_plot_begin(&pl, r->dir, file, 760, 480, 1, 1, r->err);
     if (st != VIBOPT_OK)
@@ -207,18 +286,16 @@ vibopt_status vo_plot_campbell(const vo_rep *r, size_t idx, const char *file)
     plcol0(VO_C_FG);
     plbox("bcnst", 0, 0, "bcnstv", 0, 0);
     pllab("engine speed (rpm)", "frequency (Hz)", "Campbell diagram");
-    for (size_t j = 0; j < no; j++) {   /* f = order rpm / 60, clipped to the window */
+    for (size_t j = 0; j < no; j++) {   /* f = order rpm / 60, inside the window */
         double xe = fmin(xmax, 60 * ymax / o[j]);
         PLFLT x[2] = {0, xe}, y[2] = {0, o[j] * xe / 60};
         plcol0(order_col[(j + 2) % NOCOL]);
         plwidth(1.2);
         plline(2, x, y);
         plwidth(1);
-        char lab[32];
-        snprintf(lab, sizeof lab, "x%g", o[j]);
-        plptex(xe - 0.01 * xmax, y[1] - 0.05 * ymax, 0, 0, 1, lab);   /* left of the end */
     }
     for (size_t k = 0; k < r->ndesigns; k++)
         campbell_modes(r, k, o, no, xmax, ymax);
+    campbell_texts(last, o, no, xmax, ymax);
     return vo_plot_end(&pl, r->err);
 }

@@ -256,46 +256,99 @@ vibopt_status vo_plot_harmonic(const vo_rep *r, size_t idx, const char *file)
 
 /* ---- convergence ---- */
 
+size_t vo_convergence_series(const vibopt_optimize_result *o, double *x, double *y, int *feasible)
+{
+    size_t k = 0;
+    double best_f = INFINITY, best_i = INFINITY;
+    int any_feasible = 0;
+    for (size_t i = 0; i < o->nhistory; i++) {
+        const vibopt_opt_point *h = &o->history[i];
+        if (h->feasible) {
+            any_feasible = 1;
+            best_f = fmin(best_f, h->objective);
+        } else if (!any_feasible) {
+            best_i = fmin(best_i, h->objective);
+        } else {
+            continue; /* a feasible design is already the best */
+        }
+        x[k] = (double)h->evaluation;
+        y[k] = h->feasible ? best_f : best_i;
+        feasible[k++] = h->feasible;
+    }
+    return k;
+}
+
+/* One run of the series (same feasibility), as a line with its points. */
+static void convergence_run(const PLFLT *x, const PLFLT *y, size_t n, int feasible)
+{
+    plcol0(feasible ? VO_C_GREEN : VO_C_AFTER);
+    plwidth(1.5);
+    if (n > 1)
+        plline((PLINT)n, x, y);
+    plwidth(1);
+    plpoin((PLINT)n, x, y, 17);
+}
+
 vibopt_status vo_plot_convergence(const vo_rep *r, size_t idx, const char *file)
 {
     const vibopt_optimize_result *o = r->opt;
     (void)idx;
-    size_t n = o->nhistory;
-    PLFLT *x = calloc(2 * (n ? n : 1), sizeof *x);
-    if (!x)
+    size_t n = o->nhistory + 1; /* and the final design */
+    PLFLT *x = calloc(2 * n, sizeof *x);
+    int *feas = calloc(n, sizeof *feas);
+    if (!x || !feas) {
+        free(x);
+        free(feas);
         return vo_set_error(r->err, VIBOPT_ENOMEM, "out of memory");
+    }
     PLFLT *y = x + n;
+    n = vo_convergence_series(o, x, y, feas);
+    /* the catalogue's final design may score above the continuous best: its own marker */
+    int fin = o->has_catalogue && o->evaluations > 0;
+    double fx = (double)o->evaluations, fy = o->final.objective;
     /* log scale only when the objective falls by more than a decade (labels are decades) */
     double lo = INFINITY, hi = 0;
     int logy = 1;
-    for (size_t i = 0; i < n; i++) {
-        logy &= o->history[i].objective > 0 && isfinite(o->history[i].objective);
-        lo = fmin(lo, o->history[i].objective);
-        hi = fmax(hi, o->history[i].objective);
+    for (size_t i = 0; i < n + (size_t)fin; i++) {
+        double v = i < n ? y[i] : fy;
+        logy &= v > 0 && isfinite(v);
+        lo = fmin(lo, v);
+        hi = fmax(hi, v);
     }
     logy = logy && hi > 20 * lo;
-    for (size_t i = 0; i < n; i++) {
-        x[i] = (double)o->history[i].evaluation;
-        y[i] = logy ? log10(o->history[i].objective) : o->history[i].objective;
+    for (size_t i = 0; logy && i < n; i++)
+        y[i] = log10(y[i]);
+    if (logy)
+        fy = log10(fy);
+    if (fin) { /* in the window's ranges, after the series */
+        x[n] = fx;
+        y[n] = fy;
     }
     double lim[4];
-    vo_plot_range(x, n, 0.02, &lim[0], &lim[1]);
-    vo_plot_range(y, n, 0.05, &lim[2], &lim[3]);
+    vo_plot_range(x, n + (size_t)fin, 0.02, &lim[0], &lim[1]);
+    vo_plot_range(y, n + (size_t)fin, 0.05, &lim[2], &lim[3]);
     vo_plot pl;
     vibopt_status st = vo_plot_begin(&pl, r->dir, file, 800, 400, 1, 1, r->err);
     if (st == VIBOPT_OK) {
         plenv(lim[0], lim[1], lim[2], lim[3], 0, logy ? 20 : 0);
         pllab("design evaluations", "best objective (dimensionless)", "Optimiser convergence");
-        plcol0(VO_C_BEFORE);
-        plwidth(1.5);
-        plline((PLINT)n, x, y);
-        plwidth(1);
-        for (size_t i = 0; i < n; i++) {
-            plcol0(o->history[i].feasible ? VO_C_GREEN : VO_C_AFTER);
-            plpoin(1, &x[i], &y[i], 17);
+        size_t a = 0;
+        while (a < n) { /* the infeasible run first (before any feasible design), then the rest */
+            size_t b = a;
+            while (b < n && feas[b] == feas[a])
+                b++;
+            convergence_run(x + a, y + a, b - a, feas[a]);
+            a = b;
+        }
+        if (fin) {
+            plcol0(VO_C_FG);
+            plssym(0, 1.6);
+            plpoin(1, &x[n], &y[n], 4);
+            plssym(0, 1.0);
         }
         st = vo_plot_end(&pl, r->err);
     }
     free(x);
+    free(feas);
     return st;
 }

@@ -225,5 +225,24 @@ const char *vo_rep_peak_at(const struct vibopt_harmonic_result *x, double f, cha
                            size_t len);
 vibopt_status vo_plot_order_forces(const vo_rep *r, size_t idx, const char *file);
 vibopt_status vo_plot_campbell(const vo_rep *r, size_t idx, const char *file);
+/* vo_convergence_series: the convergence plot's points from o's history into x
+ * (evaluations), y (best objective) and feasible (o->nhistory room each); returns how many.
+ * y is the best objective of a feasible design so far, or, before the first feasible
+ * design, of an infeasible one: never rising within either run (a catalogue design scoring
+ * above the continuous best is not in it: the plot marks the final design apart). */
+struct vibopt_optimize_result;
+size_t vo_convergence_series(const struct vibopt_optimize_result *o, double *x, double *y,
+                             int *feasible);
+/* vo_campbell_window: the Campbell diagram's speed (rpm) and frequency (Hz) axes' tops for
+ * p, the natural frequencies modes_hz of every design drawn and the no orders o: the
+ * frequency axis takes in every order line over the whole speed window, with room for its
+ * label, and the modes. vo_campbell_labels: the boxes of the order labels ("x2", no of them,
+ * at each line's end) then of the mode labels ("12.3 Hz", nmodes, at the right; an empty box
+ * for a mode outside the window) into boxes, placed by L, none over another label or a
+ * crossing of an order line and a mode. */
+void vo_campbell_window(const vibopt_problem *p, const double *modes_hz, size_t nmodes,
+                        const double *o, size_t no, double *xmax, double *ymax);
+void vo_campbell_labels(vo_labels *L, const double *modes_hz, size_t nmodes, const double *o,
+                        size_t no, double xmax, double ymax, vo_lbox *boxes);
 
 #endif

@@ -207,9 +207,13 @@ void vo_rep_optimizer(vo_rep *r, vo_doc *d)
     if (o->nhistory > 1)
         vo_rep_plot(r, d, vo_plot_convergence, 0, "plot-convergence.svg",
                     o->has_catalogue
-                        ? "Best objective found against design evaluations (green: feasible). "
-                          "The last points are the catalogue stage: the continuous optimum's "
-                          "mounts are snapped to the nearest catalogue parts and the rest "
-                          "re-optimised, so the best objective may rise there."
-                        : "Best objective found against design evaluations (green: feasible).");
+                        ? "Best objective found against design evaluations (green: the "
+                          "best feasible design so far; orange: the best before any design was "
+                          "feasible); it never rises. The hollow square is the final "
+                          "catalogue design: the continuous optimum's mounts snapped to "
+                          "catalogue parts and the rest re-optimised, which may score above "
+                          "the continuous best."
+                        : "Best objective found against design evaluations (green: the best "
+                          "feasible design so far; orange: the best before any design was "
+                          "feasible); it never rises.");
 }
