@@ -500,8 +500,16 @@ void vibopt_summary_fprint(const vibopt_run *run, FILE *out)
 {
     const vibopt_problem *p = run->final_design;
     const vibopt_analysis *a = run->final;
-    fprintf(out, "vibopt %s: %s (%s)%s\n", vibopt_version(), p->name, p->file,
+    fprintf(out, "vibopt %s: %s (%s)%s", vibopt_version(), p->name, p->file,
             run->initial ? " - optimised design" : "");
+    const vibopt_optimize_result *o = run->opt;
+    const vibopt_robustness *rb = run->robustness;
+    if (o && rb && rb->optimised) /* the headline: nominal first (contract, "Headlines") */
+        fprintf(out, ", %s: objective (nominal terms) %.6g -> %.6g, robust objective (%s) "
+                     "%.6g -> %.6g", run->feasible ? "feasible" : "INFEASIBLE",
+                vo_opt_nominal_objective(o, &o->initial), vo_opt_nominal_objective(o, &o->final),
+                rb->objective, o->initial.objective, o->final.objective);
+    fputc('\n', out);
     if (p->operating_point < p->nloads)
         fprintf(out, "Operating point: load case %s (modes, centres of stiffness, TRA and "
                      "harmonics at its tangent rates; shocks from its equilibrium on the curves, "
@@ -522,7 +530,6 @@ void vibopt_summary_fprint(const vibopt_run *run, FILE *out)
         vo_summary_harmonic(out, p, vibopt_analysis_harmonic(a), i);
     }
     if (run->opt) {
-        const vibopt_robustness *rb = run->robustness;
         char ys[512];
         vo_robust_short_text(rb, ys, sizeof ys);
         fputc('\n', out);

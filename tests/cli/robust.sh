@@ -25,6 +25,8 @@ f = [float(x) for x in m.groups()]
 assert abs(f[0] - nom[0]) <= 1e-5 * nom[0] and abs(f[1] - nom[1]) <= 1e-5 * nom[1], (f, nom)
 assert abs(f[3] - o["objective_final"]) <= 1e-5 * f[3] and f[1] != f[3], (f, o["objective_final"])
 assert not re.search(r"^  objective: ", txt, re.M), "the robust value presented as the objective"
+head = txt.split("\n")[0]
+assert head.endswith("- optimised design, feasible: objective (nominal terms) %s -> %s, robust objective (mean + 2 sd) %s -> %s" % m.groups()), head
 first = next(l for l in md.split("\n") if l.startswith("Optimised design of"))
 assert "objective (nominal terms) %.4g -> %.4g, robust objective (mean + 2 sd)" % tuple(nom) in first, first
 assert "| objective (nominal) |" in md and "| robust objective (mean + 2 sd) |" in md
