@@ -764,10 +764,13 @@ static void shock_should_keep_both_sides_and_the_share_of_the_side_reached(void 
     assert_non_null(ptu);
     assert_non_null(strstr(buf, "\"min_deflection\":["));
     free(buf);
-    /* the console shows the signed share, FAIL only beyond 100 % */
+    /* the console: the extreme total deflection, its force and the share of its side
+     * (one instant, contract part three), the other side's larger share named after it;
+     * FAIL only beyond 100 % */
     buf = shock_summary_text(p, r.w, 0);
-    assert_non_null(strstr(buf, "travel used      -      -   80.0%"));
-    assert_non_null(strstr(buf, "travel used      -      -  -66.7%"));
+    assert_non_null(strstr(buf, "travel used       -       -  -50.0% compression; w on the "
+                                "extension side 80.0%"));
+    assert_non_null(strstr(buf, "travel used       -       -  -66.7% compression\n"));
     assert_null(strstr(buf, "FAIL"));
     free(buf);
     run_free(&r);

@@ -401,20 +401,22 @@ static void mounts_csv_should_hold_the_specification_sheet(void **state)
     assert_non_null(f);
     char line[4096], *c[64];
     assert_non_null(fgets(line, sizeof line, f));
-    assert_int_equal(split(line, c, 64), 28);
+    assert_int_equal(split(line, c, 64), 31);
     assert_string_equal(c[0], "mount");
     assert_string_equal(c[3], "x [m]");
     assert_string_equal(c[11], "k_w [N/m]");
     assert_string_equal(c[14], "tangent_w [N/m]");
     assert_string_equal(c[17], "weight.preload_w [N]");
     assert_string_equal(c[20], "peak_force_w [N]");
-    assert_string_equal(c[23], "jounce_used_w [1]");
-    assert_string_equal(c[26], "rebound_used_w [1]");
-    assert_string_equal(c[27], "part");
+    /* the sides by the deflection's sign, and which one compresses (contract part three) */
+    assert_string_equal(c[23], "travel_used_neg_w [1]");
+    assert_string_equal(c[26], "travel_used_pos_w [1]");
+    assert_string_equal(c[29], "compression_w");
+    assert_string_equal(c[30], "part");
     size_t rows = 0;
     while (fgets(line, sizeof line, f)) {
         size_t m = rows++;
-        assert_int_equal(split(line, c, 64), 28);
+        assert_int_equal(split(line, c, 64), 31);
         assert_string_equal(c[0], p->mounts[m].name);
         assert_string_equal(c[2], "ground");
         assert_close(strtod(c[3], NULL), p->mounts[m].pos[0], 1e-12, "x", m);
@@ -436,9 +438,11 @@ static void mounts_csv_should_hold_the_specification_sheet(void **state)
             rw = fmax(rw, -ds / 0.011);
         else
             jw = fmax(jw, ds / 0.007);
-        assert_close(strtod(c[23], NULL), jw, 1e-8, "jounce_used_w", m);
-        assert_close(strtod(c[26], NULL), rw, 1e-8, "rebound_used_w", m);
-        assert_string_equal(c[27], m == 2 ? "EM-300" : "");
+        assert_close(strtod(c[26], NULL), jw, 1e-8, "travel_used_pos_w", m);
+        assert_close(strtod(c[23], NULL), rw, 1e-8, "travel_used_neg_w", m);
+        assert_string_equal(c[27], "");             /* u, v: no compression side */
+        assert_string_equal(c[29], "negative");     /* w: the default */
+        assert_string_equal(c[30], m == 2 ? "EM-300" : "");
     }
     fclose(f);
     assert_int_equal(rows, 4);

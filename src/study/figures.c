@@ -258,6 +258,8 @@ int vo_study_load_variant(const char *vdir, vibopt_study_variant *v, const char 
     FILE *f = fopen(path, "r");
     if (!f)
         return 0;
+    /* a record of an older vibopt lacks these: not applicable rather than a quiet 0 */
+    v->isolation_rms_force = v->peak_mount_force = NAN;
     int ok = fgets(line, sizeof line, f) && !strncmp(line, "hash=", 5) &&
              !strncmp(line + 5, hash, 64);
     while (ok && fgets(line, sizeof line, f)) {
