@@ -85,9 +85,9 @@ double vo_rep_firing_order(const vo_engine *e);
 
 /* Per axis the signed travel used in % (the side named where mt knows which compresses)
  * with "FAIL" beyond 100 %, then pass/FAIL over the axes (FAIL too when fail); "-" where
- * there is no limit (report_modes.c). */
+ * there is no limit or the side reached has none (has[i] 0) (report_modes.c). */
 void vo_rep_travel_cells(vo_doc *d, const vo_mount *mt, int has_travel, const vo_travel *t,
-                         const double *used, int fail);
+                         const double *used, const int *has, int fail);
 
 /* Resolutions (SI) of the report's tables: 0.001 mm, 0.1 mm, 0.1 N/mm, 0.0001 deg ... */
 #define VO_RES_FINE 1e-6

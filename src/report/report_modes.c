@@ -161,12 +161,12 @@ static void static_bodies(const vo_rep *r, size_t lc, vo_doc *d)
 /* Per axis the signed travel used (%, the side named "compression" or "extension" where
  * mount mt knows which side compresses, "FAIL" beyond 100 %), then pass/FAIL over the axes
  * (fail: a failure found elsewhere, e.g. on the other side); "-" for an axis or a mount
- * without limits. */
+ * without limits, or where the side reached has none (has[i] 0). */
 void vo_rep_travel_cells(vo_doc *d, const vo_mount *mt, int has_travel, const vo_travel *t,
-                         const double *used, int fail)
+                         const double *used, const int *has, int fail)
 {
     for (int i = 0; i < 3; i++) {
-        if (!has_travel || (t->lo[i] == 0 && t->hi[i] == 0)) {
+        if (!has_travel || (t->lo[i] == 0 && t->hi[i] == 0) || !has[i]) {
             vo_doc_cell(d, "-");
             continue;
         }
@@ -196,7 +196,10 @@ static void static_mounts(const vo_rep *r, size_t lc, vo_doc *d)
             vo_doc_cell(d, "%s", r->label[k]);
             vo_rep_cells3(d, p, VO_Q_LENGTH, y->deflection, VO_RES_FINE);
             vo_rep_cells3(d, p, VO_Q_FORCE, y->force, 0.1);
-            vo_rep_travel_cells(d, mt, y->has_travel, &mt->limits, y->travel_used, 0);
+            int has[3];
+            for (int i = 0; i < 3; i++) /* "-" where the side reached has no limit */
+                vo_travel_used(&mt->limits, i, y->deflection[i], &has[i]);
+            vo_rep_travel_cells(d, mt, y->has_travel, &mt->limits, y->travel_used, has, 0);
             vo_doc_row(d);
         }
     vo_doc_table_end(d);

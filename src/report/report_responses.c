@@ -27,7 +27,7 @@ static void shock_mounts(const vo_rep *r, size_t idx, vo_doc *d)
             vo_doc_cell(d, "%s", r->label[k]);
             vo_rep_cells3(d, p, VO_Q_LENGTH, e.deflection, VO_RES_FINE);
             vo_rep_cells3(d, p, VO_Q_FORCE, e.force, 1.0);
-            vo_rep_travel_cells(d, mt, pk->has_travel, &mt->limits, e.used, e.fail);
+            vo_rep_travel_cells(d, mt, pk->has_travel, &mt->limits, e.used, e.has, e.fail);
             char other[96] = "";
             size_t at = 0;
             for (int a = 0; a < 3 && at < sizeof other; a++)
