@@ -397,7 +397,7 @@ static void infeasible_text(const vibopt_study_result *r, const vibopt_study_poi
         snprintf(buf, size, "dropped: infeasible: %s %.4g above epsilon %.4g",
                  vibopt_term_name(r->pareto_y), pt->y, pt->epsilon);
         break;
-    default: snprintf(buf, size, "dropped: infeasible"); break;
+    default: snprintf(buf, size, "dropped: a goal could not be computed"); break;
     }
 }
 
