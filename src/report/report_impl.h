@@ -83,9 +83,11 @@ void vo_rep_head(vo_doc *d, const vibopt_problem *p, const char *const *h);
 /* The engine's firing-frequency order, cylinders * 2 / strokes (what "firing" resolves to). */
 double vo_rep_firing_order(const vo_engine *e);
 
-/* Per axis the signed travel used in % (+ jounce, - rebound) with "FAIL" beyond 100 %,
- * then pass/FAIL over the axes; "-" where there is no limit (report_modes.c). */
-void vo_rep_travel_cells(vo_doc *d, int has_travel, const vo_travel *t, const double *used);
+/* Per axis the signed travel used in % (the side named where mt knows which compresses)
+ * with "FAIL" beyond 100 %, then pass/FAIL over the axes (FAIL too when fail); "-" where
+ * there is no limit or the side reached has none (has[i] 0) (report_modes.c). */
+void vo_rep_travel_cells(vo_doc *d, const vo_mount *mt, int has_travel, const vo_travel *t,
+                         const double *used, const int *has, int fail);
 
 /* Resolutions (SI) of the report's tables: 0.001 mm, 0.1 mm, 0.1 N/mm, 0.0001 deg ... */
 #define VO_RES_FINE 1e-6
@@ -223,5 +225,24 @@ const char *vo_rep_peak_at(const struct vibopt_harmonic_result *x, double f, cha
                            size_t len);
 vibopt_status vo_plot_order_forces(const vo_rep *r, size_t idx, const char *file);
 vibopt_status vo_plot_campbell(const vo_rep *r, size_t idx, const char *file);
+/* vo_convergence_series: the convergence plot's points from o's history into x
+ * (evaluations), y (best objective) and feasible (o->nhistory room each); returns how many.
+ * y is the best objective of a feasible design so far, or, before the first feasible
+ * design, of an infeasible one: never rising within either run (a catalogue design scoring
+ * above the continuous best is not in it: the plot marks the final design apart). */
+struct vibopt_optimize_result;
+size_t vo_convergence_series(const struct vibopt_optimize_result *o, double *x, double *y,
+                             int *feasible);
+/* vo_campbell_window: the Campbell diagram's speed (rpm) and frequency (Hz) axes' tops for
+ * p, the natural frequencies modes_hz of every design drawn and the no orders o: the
+ * frequency axis takes in every order line over the whole speed window, with room for its
+ * label, and the modes. vo_campbell_labels: the boxes of the order labels ("x2", no of them,
+ * at each line's end) then of the mode labels ("12.3 Hz", nmodes, at the right; an empty box
+ * for a mode outside the window) into boxes, placed by L, none over another label or a
+ * crossing of an order line and a mode. */
+void vo_campbell_window(const vibopt_problem *p, const double *modes_hz, size_t nmodes,
+                        const double *o, size_t no, double *xmax, double *ymax);
+void vo_campbell_labels(vo_labels *L, const double *modes_hz, size_t nmodes, const double *o,
+                        size_t no, double xmax, double ymax, vo_lbox *boxes);
 
 #endif
