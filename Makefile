@@ -197,6 +197,15 @@ $(B)/tests/readme_example.c: README.md
 
 $(B)/tests/test_api $(B)/asan-tests/test_api: $(B)/tests/readme_example.c
 
+# test_args calls every function the shared libraries export, with NULL arguments: the
+# calls are generated from their export list and the public prototypes
+$(B)/tests/null_calls.inc: tests/tools/null_calls.py $(SO_CORE) $(SO_REP) $(HDRS)
+	@mkdir -p $(dir $@)
+	nm -D --defined-only $(SO_CORE) $(SO_REP) | python3 tests/tools/null_calls.py include > $@.tmp
+	mv $@.tmp $@
+
+$(B)/tests/test_args $(B)/asan-tests/test_args: $(B)/tests/null_calls.inc libs
+
 $(B)/asan-tests/%: tests/%.c $(B)/libvibopt-asan.a $(HDRS)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS_ALL) -I$(B)/tests $(WARN) -O1 -g $(SAN) $(CFLAGS) $< -o $@ $(B)/libvibopt-asan.a $(TLIBS) $(LIBS)

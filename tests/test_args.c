@@ -1,0 +1,198 @@
+/* test_args.c: every exported function refuses NULL, out-of-range and non-finite arguments
+ * with its documented result (include/vibopt.h, "Arguments"). The NULL calls are generated
+ * from the shared libraries' export list (tests/tools/null_calls.py, build/tests/null_calls.inc),
+ * so a new function is covered; each runs in a child process so a crash names its function. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <float.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include "vibopt.h"
+
+#define PROBLEM "problems/study-engine.problem"
+
+typedef struct null_call {
+    const char *name;   /* the exported function */
+    const char *what;   /* which arguments are NULL, or why there is no call */
+    int (*call)(void);  /* 1 when the result is the documented one; NULL: cannot be called */
+} null_call;
+
+/* --- valid arguments for the calls that set one argument NULL ----------------------------- */
+typedef struct factory {
+    const char *type;
+    void *value;
+} factory;
+
+static factory values[32];
+static size_t nvalues;
+static char text_buf[256] = "x";
+static double doubles[4096];
+static int ints[64];
+static vibopt_tra tra;
+static vibopt_optimize_cfg opt_cfg;
+static vibopt_pipeline_cfg pipe_cfg;
+static vibopt_report_cfg report_cfg;
+static vibopt_study_cfg study_cfg;
+static vibopt_study_result study_result;
+static vibopt_run run;
+
+static void add(const char *type, void *value)
+{
+    assert_non_null(value);
+    assert_true(nvalues < sizeof values / sizeof values[0]);
+    values[nvalues].type = type;
+    values[nvalues++].value = value;
+}
+
+/* A valid value of a pointer argument's base type; the test fails for an unknown type. */
+static void *V(const char *type)
+{
+    for (size_t i = 0; i < nvalues; i++)
+        if (strcmp(values[i].type, type) == 0)
+            return values[i].value;
+    fprintf(stderr, "test_args: no valid value of type %s (add one to make_values)\n", type);
+    _exit(3);
+}
+
+static void make_values(void)
+{
+    vibopt_problem *p = vibopt_problem_create();
+    assert_int_equal(vibopt_problem_load(p, PROBLEM), VIBOPT_OK);
+    vibopt_system *s = vibopt_system_create(p);
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+    vibopt_modal *m = vibopt_modal_create(s);
+    assert_int_equal(vibopt_modal_run(m, s), VIBOPT_OK);
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
+    vibopt_optimizer *o = vibopt_optimize_create(p, NULL);
+    add("vibopt_problem", p);
+    add("vibopt_system", s);
+    add("vibopt_modal", m);
+    add("vibopt_modes", (void *)vibopt_modal_get(m));
+    add("vibopt_analysis", a);
+    add("vibopt_static", vibopt_static_create(p));
+    add("vibopt_shock", vibopt_shock_create(p));
+    add("vibopt_harmonic", vibopt_harmonic_create(p));
+    add("vibopt_objective", vibopt_objective_create(p));
+    add("vibopt_optimizer", o);
+    add("vibopt_optimize_result", (void *)vibopt_optimize_get(o));
+    add("vibopt_pipeline", vibopt_pipeline_create(p, NULL));
+    add("vibopt_study", vibopt_study_create(p, NULL));
+    run = (vibopt_run){.problem = p, .final_design = p, .final = a, .feasible = 1};
+    add("vibopt_run", &run);
+    add("vibopt_study_result", &study_result);
+    add("vibopt_tra", &tra);
+    add("vibopt_optimize_cfg", &opt_cfg);
+    add("vibopt_pipeline_cfg", &pipe_cfg);
+    add("vibopt_report_cfg", &report_cfg);
+    add("vibopt_study_cfg", &study_cfg);
+    add("char", text_buf);
+    add("double", doubles);
+    add("int", ints);
+    add("FILE", fopen("/dev/null", "w"));
+}
+
+#include "null_calls.inc"
+
+#define NCALLS (sizeof null_calls / sizeof null_calls[0])
+#define NEXPORTS (sizeof null_exports / sizeof null_exports[0])
+
+/* Runs one call in a child: 0 when it gave the documented result, else why not. */
+static const char *run_child(const null_call *c, int *sig)
+{
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid == 0) {
+        static const int sigs[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT};
+        for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++)
+            signal(sigs[i], SIG_DFL); /* cmocka's handlers would go on after a crash */
+        _exit(c->call() ? 0 : 1);
+    }
+    int ws = 0;
+    if (pid < 0 || waitpid(pid, &ws, 0) != pid)
+        return "fork failed";
+    if (WIFSIGNALED(ws)) {
+        *sig = WTERMSIG(ws);
+        return "crashed";
+    }
+    if (WEXITSTATUS(ws) == 1)
+        return "returned other than the documented result";
+    return WEXITSTATUS(ws) == 0 ? NULL : "failed (ASan, a missing test value)";
+}
+
+static void every_exported_function_should_refuse_null_arguments(void **state)
+{
+    (void)state;
+    make_values();
+    size_t bad = 0;
+    for (size_t i = 0; i < NCALLS; i++) {
+        const null_call *c = &null_calls[i];
+        int sig = 0;
+        const char *why = c->call ? run_child(c, &sig) : c->what;
+        if (why) {
+            print_error("%s (%s): %s%s%.0d\n", c->name, c->what, why, sig ? ", signal " : "",
+                        sig);
+            bad++;
+        }
+    }
+    if (bad)
+        fail_msg("%zu of %zu NULL-argument calls misbehaved", bad, NCALLS);
+}
+
+static int exported(const char *name)
+{
+    for (size_t i = 0; i < NEXPORTS; i++)
+        if (strcmp(null_exports[i], name) == 0)
+            return 1;
+    return 0;
+}
+
+static int called(const char *name)
+{
+    for (size_t i = 0; i < NCALLS; i++)
+        if (strcmp(null_calls[i].name, name) == 0 && null_calls[i].call)
+            return 1;
+    return 0;
+}
+
+/* The libraries as built now (not as the generator saw them) export exactly the functions
+ * the test calls. */
+static void the_calls_should_cover_the_export_list(void **state)
+{
+    (void)state;
+    FILE *f = popen("nm -D --defined-only ../libvibopt.so ../libvibopt-report.so", "r");
+    assert_non_null(f);
+    char line[512], name[256], type[8];
+    size_t n = 0, bad = 0;
+    while (fgets(line, sizeof line, f)) {
+        if (sscanf(line, "%*s %7s %255s", type, name) != 2 || strcmp(type, "T") != 0 ||
+            strncmp(name, "vibopt_", 7) != 0)
+            continue;
+        n++;
+        if (!exported(name) || !called(name)) {
+            print_error("%s: exported but not called (rebuild build/tests/null_calls.inc)\n",
+                        name);
+            bad++;
+        }
+    }
+    assert_int_equal(pclose(f), 0);
+    assert_int_equal(bad, 0);
+    assert_int_equal(n, NEXPORTS);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(every_exported_function_should_refuse_null_arguments),
+        cmocka_unit_test(the_calls_should_cover_the_export_list),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
