@@ -157,6 +157,7 @@ static int alloc_handle(vibopt_optimizer *h)
 
 vibopt_optimizer *vibopt_optimize_create(const vibopt_problem *p, const vibopt_optimize_cfg *cfg)
 {
+    VO_ARG(p, NULL);
     vibopt_optimizer *h = calloc(1, sizeof *h);
     if (!h)
         return NULL;
@@ -213,6 +214,7 @@ void vibopt_optimize_free(vibopt_optimizer *h)
 
 vibopt_status vibopt_optimize_check(vibopt_optimizer *h)
 {
+    VO_ARG(h, VIBOPT_EARG);
     vo_opt_set_free(h, NULL);
     return plan_algorithm(h);
 }
@@ -229,25 +231,28 @@ void vibopt_optimize_request_stop(vibopt_optimizer *h)
 
 const vibopt_optimize_result *vibopt_optimize_get(const vibopt_optimizer *h)
 {
-    return &h->res;
+    return h ? &h->res : NULL;
 }
 
 const vibopt_problem *vibopt_optimize_design(const vibopt_optimizer *h)
 {
+    VO_ARG(h, NULL);
     return h->res.evaluations ? h->design_view : NULL;
 }
 
 const vibopt_problem *vibopt_optimize_continuous_design(const vibopt_optimizer *h)
 {
+    VO_ARG(h, NULL);
     return h->res.evaluations ? h->cont_view : NULL;
 }
 
-const char *vibopt_optimize_errmsg(const vibopt_optimizer *h) { return h ? h->errmsg : ""; }
+const char *vibopt_optimize_errmsg(const vibopt_optimizer *h) { return h ? h->errmsg : VO_NO_HANDLE; }
 
 /* --- settings from code ------------------------------------------------------------------ */
 
 vibopt_status vibopt_optimize_set_algorithm(vibopt_optimizer *h, const char *name)
 {
+    VO_ARG(h, VIBOPT_EARG);
     if (!name)
         return VO_ERR(h, VIBOPT_EARG, "vibopt_optimize_set_algorithm: no name");
     if (strlen(name) >= sizeof h->opt.algorithm)
@@ -264,6 +269,7 @@ vibopt_status vibopt_optimize_set_algorithm(vibopt_optimizer *h, const char *nam
 
 vibopt_status vibopt_optimize_set_max_evaluations(vibopt_optimizer *h, size_t n)
 {
+    VO_ARG(h, VIBOPT_EARG);
     if (n == 0)
         return VO_ERR(h, VIBOPT_EARG, "vibopt_optimize_set_max_evaluations: expected >= 1");
     h->opt.max_evaluations = n;
@@ -272,6 +278,7 @@ vibopt_status vibopt_optimize_set_max_evaluations(vibopt_optimizer *h, size_t n)
 
 vibopt_status vibopt_optimize_set_starts(vibopt_optimizer *h, size_t starts)
 {
+    VO_ARG(h, VIBOPT_EARG);
     if (starts > 1000000)
         return VO_ERR(h, VIBOPT_EARG, "vibopt_optimize_set_starts: expected at most 1000000, "
                       "got %zu", starts);
@@ -281,16 +288,18 @@ vibopt_status vibopt_optimize_set_starts(vibopt_optimizer *h, size_t starts)
 
 vibopt_status vibopt_optimize_set_jobs(vibopt_optimizer *h, int jobs)
 {
+    VO_ARG(h, VIBOPT_EARG);
     if (jobs < 1)
         return VO_ERR(h, VIBOPT_EARG, "vibopt_optimize_set_jobs: expected >= 1, got %d", jobs);
     h->ex.jobs = jobs;
     return VIBOPT_OK;
 }
 
-void vibopt_optimize_set_seed(vibopt_optimizer *h, unsigned long seed) { h->opt.seed = seed; }
+void vibopt_optimize_set_seed(vibopt_optimizer *h, unsigned long seed) { if (h) h->opt.seed = seed; }
 
 vibopt_status vibopt_optimize_set_max_time(vibopt_optimizer *h, double seconds)
 {
+    VO_ARG(h, VIBOPT_EARG);
     if (!(seconds >= 0) || !isfinite(seconds))
         return VO_ERR(h, VIBOPT_EARG, "vibopt_optimize_set_max_time: expected a finite time "
                       ">= 0 s, got %g", seconds);
@@ -590,6 +599,7 @@ static int spread(const vibopt_optimizer *h)
 
 vibopt_status vibopt_optimize_run(vibopt_optimizer *h)
 {
+    VO_ARG(h, VIBOPT_EARG);
     h->t_start = vo_opt_now();
     reset_result(h);
     vo_opt_set_free(h, NULL);

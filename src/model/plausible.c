@@ -146,5 +146,5 @@ size_t vibopt_problem_warning_count(const vibopt_problem *p) { return p ? p->nwa
 
 const char *vibopt_problem_warning(const vibopt_problem *p, size_t i)
 {
-    return p && i < p->nwarnings ? p->warnings[i] : "";
+    return p && i < p->nwarnings ? p->warnings[i] : NULL;
 }

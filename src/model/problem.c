@@ -129,10 +129,10 @@ void vo_mount_take_part(vo_mount *m, const vo_part *q)
     m->part = q->name;
 }
 
-const char *vibopt_errmsg(const vibopt_problem *p) { return p ? p->errmsg : "no problem"; }
-const char *vibopt_problem_name(const vibopt_problem *p) { return p->name ? p->name : ""; }
-size_t vibopt_problem_dofs(const vibopt_problem *p) { return 6 * p->nbodies; }
-int vibopt_problem_has_design(const vibopt_problem *p) { return p->design.present; }
+const char *vibopt_errmsg(const vibopt_problem *p) { return p ? p->errmsg : VO_NO_HANDLE; }
+const char *vibopt_problem_name(const vibopt_problem *p) { return !p ? NULL : p->name ? p->name : ""; }
+size_t vibopt_problem_dofs(const vibopt_problem *p) { return p ? 6 * p->nbodies : 0; }
+int vibopt_problem_has_design(const vibopt_problem *p) { return p ? p->design.present : 0; }
 
 void vo_dof_label(const vibopt_problem *p, size_t dof, char *buf, size_t len)
 {

@@ -210,6 +210,7 @@ static void run_json(vo_json *j, const vibopt_run *run)
 
 void vibopt_results_fprint(const vibopt_run *run, FILE *out)
 {
+    VO_ARG_VOID(run && run->problem && run->final_design && run->final && out);
     vo_json j;
     vo_json_init(&j, out, 1);
     run_json(&j, run);

@@ -448,6 +448,7 @@ void vo_summary_harmonic(FILE *out, const vibopt_problem *p, const vibopt_harmon
 
 void vibopt_summary_fprint(const vibopt_run *run, FILE *out)
 {
+    VO_ARG_VOID(run && run->final_design && run->final && out);
     const vibopt_problem *p = run->final_design;
     const vibopt_analysis *a = run->final;
     fprintf(out, "vibopt %s: %s (%s)%s\n", vibopt_version(), p->name, p->file,
@@ -483,6 +484,7 @@ void vibopt_summary_fprint(const vibopt_run *run, FILE *out)
 
 void vibopt_problem_describe(const vibopt_problem *p, FILE *out)
 {
+    VO_ARG_VOID(p && out);
     fprintf(out, "%s: %s: ok: %zu bodies, %zu mounts, %zu load cases, %zu shocks, %zu harmonics%s\n",
             p->file, p->name, p->nbodies, p->nmounts, p->nloads, p->nshocks, p->nharmonics,
             p->design.present ? ", design section" : "");

@@ -75,6 +75,7 @@ static void summary_checks(FILE *out, const vibopt_problem *p, const vibopt_opti
 
 void vibopt_optimize_summary(FILE *out, const vibopt_problem *p, const vibopt_optimize_result *r)
 {
+    VO_ARG_VOID(out && p && r);
     fprintf(out, "optimisation: %s (requested %s), %zu starts + initial, %zu runs, %zu "
                  "evaluations, %.2f s; %s%s\n", r->algorithm, r->requested, r->starts, r->runs,
             r->evaluations, r->time_s, r->stop_reason ? r->stop_reason : "",

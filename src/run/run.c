@@ -117,6 +117,7 @@ void vibopt_pipeline_free(vibopt_pipeline *h)
 
 vibopt_status vibopt_pipeline_check(vibopt_pipeline *h)
 {
+    VO_ARG(h, VIBOPT_EARG);
     reset(h);
     if (!vibopt_problem_has_design(h->p))
         return VIBOPT_OK;
@@ -258,6 +259,7 @@ static vibopt_status write_outputs(vibopt_pipeline *h)
 
 vibopt_status vibopt_pipeline_run(vibopt_pipeline *h)
 {
+    VO_ARG(h, VIBOPT_EARG);
     /* the whole file is valid or nothing runs: an analysis-only run must refuse a design
      * section the optimiser would refuse (e.g. an unknown algorithm), as --check does */
     vibopt_status cst = h->cfg.analyze_only ? vibopt_pipeline_check(h) : VIBOPT_OK;
@@ -289,18 +291,21 @@ vibopt_status vibopt_pipeline_run(vibopt_pipeline *h)
 
 const vibopt_run *vibopt_pipeline_get(const vibopt_pipeline *h)
 {
+    VO_ARG(h, NULL);
     return h->have_run ? &h->run : NULL;
 }
 
-const char *vibopt_pipeline_dir(const vibopt_pipeline *h) { return h->dir; }
+const char *vibopt_pipeline_dir(const vibopt_pipeline *h) { return h ? h->dir : NULL; }
 
 int vibopt_pipeline_interrupted(const vibopt_pipeline *h)
 {
+    VO_ARG(h, 0);
     return h->opt && vibopt_optimize_get(h->opt)->interrupted;
 }
 
 size_t vibopt_pipeline_warning_count(const vibopt_pipeline *h)
 {
+    VO_ARG(h, 0);
     size_t n = 0;
     for (int i = 0; i < 2; i++)
         if (h->analysed[i])
@@ -310,6 +315,7 @@ size_t vibopt_pipeline_warning_count(const vibopt_pipeline *h)
 
 const char *vibopt_pipeline_warning(const vibopt_pipeline *h, size_t i)
 {
+    VO_ARG(h, NULL);
     for (int k = 0; k < 2; k++) {
         size_t n = h->analysed[k] ? vibopt_analysis_warning_count(h->a[k]) : 0;
         if (i < n)
@@ -321,10 +327,11 @@ const char *vibopt_pipeline_warning(const vibopt_pipeline *h, size_t i)
 
 int vibopt_pipeline_request_stop(vibopt_pipeline *h)
 {
+    VO_ARG(h, 0);
     vibopt_optimizer *o = h->running;
     if (o)
         vibopt_optimize_request_stop(o);
     return o != NULL;
 }
 
-const char *vibopt_pipeline_errmsg(const vibopt_pipeline *h) { return h->errmsg; }
+const char *vibopt_pipeline_errmsg(const vibopt_pipeline *h) { return h ? h->errmsg : VO_NO_HANDLE; }

@@ -11,6 +11,7 @@
 
 vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p)
 {
+    VO_ARG(p, NULL);
     vibopt_analysis *a = calloc(1, sizeof *a);
     if (!a)
         return NULL;
@@ -201,6 +202,8 @@ static vibopt_status run_operating_point(vibopt_analysis *a, const vibopt_proble
 
 vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p)
 {
+    VO_ARG(a, VIBOPT_EARG);
+    VO_ARG_MSG(a, p, "vibopt_analysis_run: no problem (NULL)");
     vibopt_status st;
     a->p = a->lin = p;
     a->nwarnings = 0;
@@ -236,32 +239,37 @@ vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p)
     return run_responses(a, lp);
 }
 
-const vibopt_system *vibopt_analysis_system(const vibopt_analysis *a) { return a->sys; }
+const vibopt_system *vibopt_analysis_system(const vibopt_analysis *a) { return a ? a->sys : NULL; }
 const vibopt_modes *vibopt_analysis_modes(const vibopt_analysis *a)
 {
+    VO_ARG(a, NULL);
     return vibopt_modal_get(a->modal);
 }
-const vibopt_static *vibopt_analysis_static(const vibopt_analysis *a) { return a->stat; }
+const vibopt_static *vibopt_analysis_static(const vibopt_analysis *a) { return a ? a->stat : NULL; }
 const vibopt_stiffness_centre *vibopt_analysis_stiffness_centre(const vibopt_analysis *a, size_t body)
 {
+    VO_ARG(a, NULL);
     return body < a->p->nbodies ? &a->centres[body] : NULL;
 }
-const char *vibopt_analysis_errmsg(const vibopt_analysis *a) { return a->errmsg; }
+const char *vibopt_analysis_errmsg(const vibopt_analysis *a) { return a ? a->errmsg : VO_NO_HANDLE; }
 const vibopt_tra *vibopt_analysis_tra(const vibopt_analysis *a)
 {
+    VO_ARG(a, NULL);
     return a->has_tra ? &a->tra : NULL;
 }
 
-size_t vibopt_analysis_warning_count(const vibopt_analysis *a) { return a->nwarnings; }
+size_t vibopt_analysis_warning_count(const vibopt_analysis *a) { return a ? a->nwarnings : 0; }
 const char *vibopt_analysis_warning(const vibopt_analysis *a, size_t i)
 {
+    VO_ARG(a, NULL);
     return i < a->nwarnings ? a->warnings[i] : NULL;
 }
-const vibopt_shock *vibopt_analysis_shock(const vibopt_analysis *a) { return a->shock; }
-const vibopt_harmonic *vibopt_analysis_harmonic(const vibopt_analysis *a) { return a->harm; }
+const vibopt_shock *vibopt_analysis_shock(const vibopt_analysis *a) { return a ? a->shock : NULL; }
+const vibopt_harmonic *vibopt_analysis_harmonic(const vibopt_analysis *a) { return a ? a->harm : NULL; }
 
 vibopt_status vibopt_analysis_select(vibopt_analysis *a, unsigned analyses)
 {
+    VO_ARG(a, VIBOPT_EARG);
     if (analyses & ~(unsigned)VIBOPT_ANALYSIS_ALL)
         return VO_ERR(a, VIBOPT_EARG, "vibopt_analysis_select: unknown analysis bits 0x%x",
                       analyses & ~(unsigned)VIBOPT_ANALYSIS_ALL);

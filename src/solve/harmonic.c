@@ -304,7 +304,7 @@ void vibopt_harmonic_free(vibopt_harmonic *w)
 
 const char *vibopt_harmonic_errmsg(const vibopt_harmonic *w)
 {
-    return w ? w->errmsg : "no workspace";
+    return w ? w->errmsg : VO_NO_HANDLE;
 }
 
 const vibopt_harmonic_result *vibopt_harmonic_get(const vibopt_harmonic *w, size_t i)
@@ -1454,6 +1454,8 @@ static void finish_peaks(vibopt_harmonic_result *r)
 vibopt_status vibopt_harmonic_run(vibopt_harmonic *w, const vibopt_problem *p,
                                   const vibopt_system *s, size_t idx)
 {
+    VO_ARG(w, VIBOPT_EARG);
+    VO_ARG_MSG(w, p && s, "vibopt_harmonic_run: no problem or system (NULL)");
     return vo_harmonic_run_nat(w, p, s, idx, NULL);
 }
 

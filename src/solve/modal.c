@@ -90,6 +90,7 @@ static int rigid_mass(const double *M, size_t n)
 
 vibopt_modal *vibopt_modal_create(const vibopt_system *s)
 {
+    VO_ARG(s, NULL);
     vibopt_modal *w = calloc(1, sizeof *w);
     if (!w)
         return NULL;
@@ -422,12 +423,14 @@ void vo_modal_finish(vibopt_modal *w, const vibopt_system *s)
 
 vibopt_status vibopt_modal_run(vibopt_modal *w, const vibopt_system *s)
 {
+    VO_ARG(w, VIBOPT_EARG);
+    VO_ARG_MSG(w, s && s->n == w->n, "vibopt_modal_run: no system (NULL), or not of the planned size");
     vibopt_status st = vo_modal_run_fast(w, s);
     if (st == VIBOPT_OK)
         vo_modal_finish(w, s);
     return st;
 }
 
-const vibopt_modes *vibopt_modal_get(const vibopt_modal *w) { return &w->res; }
+const vibopt_modes *vibopt_modal_get(const vibopt_modal *w) { return w ? &w->res : NULL; }
 vibopt_modes *vo_modal_result(vibopt_modal *w) { return &w->res; }
-const char *vibopt_modal_errmsg(const vibopt_modal *w) { return w->errmsg; }
+const char *vibopt_modal_errmsg(const vibopt_modal *w) { return w ? w->errmsg : VO_NO_HANDLE; }

@@ -159,7 +159,7 @@ void vibopt_shock_free(vibopt_shock *w)
     free(w);
 }
 
-const char *vibopt_shock_errmsg(const vibopt_shock *w) { return w ? w->errmsg : "no workspace"; }
+const char *vibopt_shock_errmsg(const vibopt_shock *w) { return w ? w->errmsg : VO_NO_HANDLE; }
 
 const vibopt_shock_result *vibopt_shock_get(const vibopt_shock *w, size_t i)
 {
@@ -169,6 +169,8 @@ const vibopt_shock_result *vibopt_shock_get(const vibopt_shock *w, size_t i)
 vibopt_status vibopt_shock_plan(vibopt_shock *w, const vibopt_problem *p,
                                 const vibopt_system *s)
 {
+    VO_ARG(w, VIBOPT_EARG);
+    VO_ARG_MSG(w, p && s, "vibopt_shock_plan: no problem or system (NULL)");
     w->planned = 0;
     w->cur = VO_NONE;
     for (size_t i = 0; i < w->nshocks; i++)
@@ -695,6 +697,8 @@ static void store_result(vibopt_shock *w, const vibopt_problem *p, size_t idx)
 
 vibopt_status vibopt_shock_run(vibopt_shock *w, const vibopt_problem *p, size_t idx)
 {
+    VO_ARG(w, VIBOPT_EARG);
+    VO_ARG_MSG(w, p, "vibopt_shock_run: no problem (NULL)");
     if (!w->planned)
         return VO_ERR(w, VIBOPT_EARG, "shock: vibopt_shock_plan has not succeeded");
     if (idx >= w->nshocks || idx >= p->nshocks)
@@ -786,6 +790,7 @@ vibopt_status vibopt_shock_response(const vibopt_shock *w, size_t idx, double t,
 {
     if (!w || idx >= w->nshocks)
         return VIBOPT_EARG;
+    VO_ARG(isfinite(t) && t >= 0, VIBOPT_EARG);
     if (vo_shock_nl_has(w->nl, idx))
         return nl_response(w, idx, t, q, d);
     if (w->nreached[idx] == 0)

@@ -39,6 +39,7 @@ struct vibopt_static {
 
 vibopt_static *vibopt_static_create(const vibopt_problem *p)
 {
+    VO_ARG(p, NULL);
     vibopt_static *w = calloc(1, sizeof *w);
     if (!w)
         return NULL;
@@ -305,6 +306,8 @@ static vibopt_status run_nonlinear(vibopt_static *w, const vibopt_problem *p,
 vibopt_status vibopt_static_run(vibopt_static *w, const vibopt_problem *p,
                                   const vibopt_system *s)
 {
+    VO_ARG(w, VIBOPT_EARG);
+    VO_ARG_MSG(w, p && s, "vibopt_static_run: no problem or system (NULL)");
     if (w->n != s->n || w->n != 6 * p->nbodies || w->ncases != p->nloads ||
         w->nmounts != p->nmounts)
         return VO_ERR(w, VIBOPT_EARG, "static workspace does not match the problem");
@@ -313,7 +316,8 @@ vibopt_status vibopt_static_run(vibopt_static *w, const vibopt_problem *p,
 
 const vibopt_static_case *vibopt_static_get(const vibopt_static *w, size_t i)
 {
+    VO_ARG(w, NULL);
     return i < w->ncases ? &w->cases[i] : NULL;
 }
 
-const char *vibopt_static_errmsg(const vibopt_static *w) { return w->errmsg; }
+const char *vibopt_static_errmsg(const vibopt_static *w) { return w ? w->errmsg : VO_NO_HANDLE; }

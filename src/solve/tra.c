@@ -84,6 +84,7 @@ static void roll_axis(const vibopt_problem *p, const vibopt_modes *m, vibopt_tra
 vibopt_status vibopt_tra_compute(const vibopt_problem *p, size_t body, const vibopt_modes *m,
                                  vibopt_tra *t)
 {
+    VO_ARG(t, VIBOPT_EARG);
     memset(t, 0, sizeof *t);
     if (!p || !m || body >= p->nbodies || m->n < 6 * (body + 1))
         return VIBOPT_EARG;

@@ -16,6 +16,7 @@ int vibopt_problem_has_study(const vibopt_problem *p)
 
 vibopt_study *vibopt_study_create(const vibopt_problem *p, const vibopt_study_cfg *cfg)
 {
+    VO_ARG(p, NULL);
     if (!vibopt_problem_has_study(p))
         return NULL;
     vibopt_study *s = calloc(1, sizeof *s);
@@ -50,8 +51,8 @@ void vibopt_study_free(vibopt_study *s)
     free(s);
 }
 
-const vibopt_study_result *vibopt_study_get(const vibopt_study *s) { return &s->res; }
-const char *vibopt_study_errmsg(const vibopt_study *s) { return s->errmsg; }
+const vibopt_study_result *vibopt_study_get(const vibopt_study *s) { return s ? &s->res : NULL; }
+const char *vibopt_study_errmsg(const vibopt_study *s) { return s ? s->errmsg : VO_NO_HANDLE; }
 
 /* One variant under way: its pipeline, for stop requests. */
 typedef struct vo_item_run {
@@ -210,6 +211,7 @@ static vibopt_status run_variants(vibopt_study *s)
 
 vibopt_status vibopt_study_run(vibopt_study *s)
 {
+    VO_ARG(s, VIBOPT_EARG);
     char err[VO_ERRMSG_MAX] = "";
     vibopt_status st = vo_mkdirs(s->cfg.dir, err);
     if (st != VIBOPT_OK)

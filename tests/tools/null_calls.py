@@ -24,7 +24,7 @@ NULLABLE = {
     ("vibopt_shock_response", "q"), ("vibopt_shock_response", "d"),
     ("vibopt_objective_gradient", "free"), ("vibopt_objective_gradient", "df"),
     ("vibopt_objective_gradient", "dg"), ("vibopt_problem_load_string", "filename"),
-    ("vibopt_problem_dof_label", "buf"),
+    ("vibopt_problem_dof_label", "buf"), ("vibopt_objective_run", "x"),
 }
 # Results for NULL that differ from the rule of the return type.
 SPECIAL = {
