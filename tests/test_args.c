@@ -188,11 +188,125 @@ static void the_calls_should_cover_the_export_list(void **state)
     assert_int_equal(n, NEXPORTS);
 }
 
+/* --- out-of-range indices and non-finite values ------------------------------------------ */
+
+static vibopt_problem *load(void)
+{
+    vibopt_problem *p = vibopt_problem_create();
+    assert_int_equal(vibopt_problem_load(p, PROBLEM), VIBOPT_OK);
+    return p;
+}
+
+static void indices_out_of_range_should_give_the_documented_result(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load();
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
+    size_t big = 1000;
+    double c[3];
+    vibopt_tra t;
+    assert_null(vibopt_analysis_stiffness_centre(a, big));
+    assert_null(vibopt_analysis_warning(a, big));
+    assert_null(vibopt_shock_get(vibopt_analysis_shock(a), big));
+    assert_null(vibopt_harmonic_get(vibopt_analysis_harmonic(a), big));
+    assert_null(vibopt_static_get(vibopt_analysis_static(a), big));
+    assert_null(vibopt_problem_warning(p, big));
+    assert_null(vibopt_problem_item_name(p, VIBOPT_MOUNTS, big));
+    assert_null(vibopt_problem_item_name(p, (vibopt_item)99, 0));
+    assert_int_equal(vibopt_problem_count(p, (vibopt_item)99), 0);
+    assert_true(isnan(vibopt_problem_mount_get(p, big, VIBOPT_MOUNT_KU)));
+    assert_true(isnan(vibopt_problem_mount_get(p, 0, (vibopt_mount_param)99)));
+    assert_null(vibopt_mount_param_name((vibopt_mount_param)99));
+    assert_string_equal(vibopt_term_name(99), "");
+    assert_string_equal(vibopt_constraint_name(-1), "");
+    assert_string_equal(vibopt_strerror((vibopt_status)99), "unknown status");
+    assert_non_null(vibopt_pareto_status_text((vibopt_pareto_status)99));
+    assert_int_equal(vibopt_center_of_stiffness(p, big, c), VIBOPT_EARG);
+    assert_int_equal(vibopt_tra_compute(p, big, vibopt_analysis_modes(a), &t), VIBOPT_EARG);
+    assert_int_equal(vibopt_problem_mount_set(p, big, VIBOPT_MOUNT_KU, 1e5), VIBOPT_EARG);
+    assert_int_equal(vibopt_problem_dof_label(p, big, (char *)c, sizeof c), 0);
+    const vibopt_shock *sh = vibopt_analysis_shock(a);
+    assert_int_equal(vibopt_shock_response(sh, big, 0.01, NULL, NULL), VIBOPT_EARG);
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
+/* A system of one problem run on a problem of another size is refused, not overrun. */
+static void a_system_should_refuse_a_problem_of_another_size(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load(), *q = vibopt_problem_create();
+    assert_int_equal(vibopt_problem_load(q, "problems/full.problem"), VIBOPT_OK);
+    assert_true(vibopt_problem_dofs(q) != vibopt_problem_dofs(p));
+    vibopt_system *s = vibopt_system_create(p);
+    assert_int_equal(vibopt_system_run(s, q), VIBOPT_EARG);
+    vibopt_system_free(s);
+    vibopt_problem_free(q);
+    vibopt_problem_free(p);
+}
+
+static void non_finite_and_implausible_values_should_be_refused(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load();
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
+    const vibopt_shock *sh = vibopt_analysis_shock(a);
+    double q[64];
+    assert_int_equal(vibopt_shock_response(sh, 0, 0.01, q, NULL), VIBOPT_OK);
+    assert_int_equal(vibopt_shock_response(sh, 0, NAN, q, NULL), VIBOPT_EARG);
+    assert_int_equal(vibopt_shock_response(sh, 0, INFINITY, q, NULL), VIBOPT_EARG);
+    assert_int_equal(vibopt_shock_response(sh, 0, -1.0, q, NULL), VIBOPT_EARG);
+    /* the setter applies the reader's limits: DBL_MAX rates, a mount 1e300 m out */
+    static const struct {
+        vibopt_mount_param what;
+        double value;
+        const char *text;
+    } refused[] = {
+        {VIBOPT_MOUNT_KU, DBL_MAX, "stiffness.u: 1.79769e+308 N/m is implausibly large"},
+        {VIBOPT_MOUNT_CW, 1e300, "damping.w: 1e+300 N*s/m is implausibly large"},
+        {VIBOPT_MOUNT_X, 1e300, "position.x: 1e+300 m is implausibly large"},
+        {VIBOPT_MOUNT_LOSS_FACTOR, 1e308, "loss_factor: 1e+308 is implausibly large"},
+        {VIBOPT_MOUNT_TRAVEL_W, 5e-324, "travel.w: 4.94066e-324 m is implausibly small"},
+        {VIBOPT_MOUNT_A, NAN, "orientation.a: expected a finite number"},
+    };
+    double before = vibopt_problem_mount_get(p, 0, VIBOPT_MOUNT_KU);
+    for (size_t i = 0; i < sizeof refused / sizeof refused[0]; i++) {
+        assert_int_equal(vibopt_problem_mount_set(p, 0, refused[i].what, refused[i].value),
+                         VIBOPT_EARG);
+        if (!strstr(vibopt_errmsg(p), refused[i].text))
+            fail_msg("%s: message '%s' lacks '%s'", vibopt_mount_param_name(refused[i].what),
+                     vibopt_errmsg(p), refused[i].text);
+    }
+    assert_true(vibopt_problem_mount_get(p, 0, VIBOPT_MOUNT_KU) == before);
+    assert_int_equal(vibopt_problem_mount_set(p, 0, VIBOPT_MOUNT_KU, 2.385e5), VIBOPT_OK);
+    /* optimiser settings and design vectors */
+    vibopt_optimizer *o = vibopt_optimize_create(p, NULL);
+    assert_int_equal(vibopt_optimize_set_max_time(o, NAN), VIBOPT_EARG);
+    assert_int_equal(vibopt_optimize_set_max_time(o, INFINITY), VIBOPT_EARG);
+    vibopt_objective *obj = vibopt_objective_create(p);
+    size_t nv = vibopt_objective_nvars(obj);
+    assert_true(nv > 0 && nv <= 64);
+    memcpy(q, vibopt_objective_initial(obj), nv * sizeof q[0]);
+    q[nv - 1] = NAN;
+    assert_int_equal(vibopt_objective_run(obj, q), VIBOPT_EARG);
+    assert_non_null(strstr(vibopt_objective_errmsg(obj), "not finite"));
+    assert_int_equal(vibopt_objective_gradient(obj, q, NULL, NULL, NULL), VIBOPT_EARG);
+    vibopt_objective_free(obj);
+    vibopt_optimize_free(o);
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(every_exported_function_should_refuse_null_arguments),
         cmocka_unit_test(the_calls_should_cover_the_export_list),
+        cmocka_unit_test(indices_out_of_range_should_give_the_documented_result),
+        cmocka_unit_test(a_system_should_refuse_a_problem_of_another_size),
+        cmocka_unit_test(non_finite_and_implausible_values_should_be_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

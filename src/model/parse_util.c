@@ -245,10 +245,24 @@ static void as_written(const vo_pctx *c, vo_quantity q, const char *s, size_t le
         snprintf(buf, blen, "%.*s", (int)(len > 48 ? 48 : len), s);
 }
 
+/* The last key of c's path ("ratio" of "mounts[0].dynamic.ratio", "position" of
+ * "mounts[1].position[2]") into buf; NULL when the path has none. */
+static const char *last_key(const vo_pctx *c, char *buf, size_t blen)
+{
+    const char *dot = strrchr(c->path, '.');
+    const char *k = dot ? dot + 1 : c->path;
+    size_t n = strcspn(k, "[");
+    if (n == 0 || n >= blen)
+        return NULL;
+    memcpy(buf, k, n);
+    buf[n] = '\0';
+    return buf;
+}
+
 vibopt_status vo_pnum_node(vo_pctx *c, struct fy_node *n, vo_quantity q, unsigned flags,
                            double *out)
 {
-    char what[96], err[VO_UNITS_ERR_MAX], got[96];
+    char what[96], err[VO_UNITS_ERR_MAX], got[96], key[64];
     const char *s;
     size_t len;
     double v;
@@ -262,6 +276,8 @@ vibopt_status vo_pnum_node(vo_pctx *c, struct fy_node *n, vo_quantity q, unsigne
         return vo_perr(c, n, "must be %s, got %s", (flags & VO_POS) ? "positive" : "non-negative",
                        got);
     }
+    if (!vo_units_plausible(q, last_key(c, key, sizeof key), v, err, sizeof err))
+        return vo_perr(c, n, "%s", err);
     *out = v;
     return VIBOPT_OK;
 }

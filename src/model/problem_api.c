@@ -81,6 +81,12 @@ static const char *const param_names[VIBOPT_MOUNT_NPARAMS] = {
     "damping.v",   "damping.w",   "loss_factor", "travel.u",    "travel.v",
     "travel.w"};
 
+/* The quantity of each parameter, for the reader's plausibility limits (model/units.c). */
+static const vo_quantity param_quantity[VIBOPT_MOUNT_NPARAMS] = {
+    VO_Q_LENGTH,    VO_Q_LENGTH,    VO_Q_LENGTH,    VO_Q_ANGLE,   VO_Q_ANGLE,  VO_Q_ANGLE,
+    VO_Q_STIFFNESS, VO_Q_STIFFNESS, VO_Q_STIFFNESS, VO_Q_DAMPING, VO_Q_DAMPING, VO_Q_DAMPING,
+    VO_Q_NONE,      VO_Q_LENGTH,    VO_Q_LENGTH,    VO_Q_LENGTH};
+
 const char *vibopt_mount_param_name(vibopt_mount_param what)
 {
     return (unsigned)what < VIBOPT_MOUNT_NPARAMS ? param_names[what] : NULL;
@@ -116,6 +122,10 @@ static vibopt_status check_value(vibopt_problem *p, size_t m, vibopt_mount_param
     if (!isfinite(value))
         return VO_ERR(p, VIBOPT_EARG, "mount '%s': %s: expected a finite number, got %g", mn,
                       pn, value);
+    char why[VO_UNITS_ERR_MAX];
+    if (!vo_units_plausible(param_quantity[what], what == VIBOPT_MOUNT_LOSS_FACTOR ?
+                            "loss_factor" : NULL, value, why, sizeof why))
+        return VO_ERR(p, VIBOPT_EARG, "mount '%s': %s: %s", mn, pn, why);
     if (what >= VIBOPT_MOUNT_KU && what <= VIBOPT_MOUNT_LOSS_FACTOR && value < 0)
         return VO_ERR(p, VIBOPT_EARG, "mount '%s': %s: expected a value >= 0, got %g", mn, pn,
                       value);

@@ -103,6 +103,59 @@ static const quantity_def quantity_table[VO_NQUANTITIES] = {
     [VO_Q_UNBALANCE] = {"unbalance", "an unbalance", "unbalance", "kg*m kg*mm g*cm g*mm"},
 };
 
+/* Plausibility limits in SI: the largest magnitude a value of each quantity may have, and
+ * the smallest a non-zero one may have. Far beyond any powertrain or test rig (a 1 km mount,
+ * a 10000 t body, 1e13 N/m), so only a slip (1e300 mm, 5e-324 kg) reaches them, and within
+ * them every matrix the solvers build stays finite: LAPACK never sees an overflow. */
+static const struct {
+    double min, max;
+    const char *si;
+} limit_table[VO_NQUANTITIES] = {
+    [VO_Q_NONE] = {1e-30, 1e12, ""},
+    [VO_Q_LENGTH] = {1e-12, 1e3, "m"},
+    [VO_Q_MASS] = {1e-6, 1e7, "kg"},
+    [VO_Q_FORCE] = {1e-30, 1e10, "N"},
+    [VO_Q_MOMENT] = {1e-30, 1e10, "N*m"},
+    [VO_Q_STIFFNESS] = {1e-30, 1e13, "N/m"},
+    [VO_Q_ROT_STIFFNESS] = {1e-30, 1e13, "N*m/rad"},
+    [VO_Q_DAMPING] = {1e-30, 1e10, "N*s/m"},
+    [VO_Q_INERTIA] = {1e-12, 1e9, "kg*m^2"},
+    [VO_Q_ACCELERATION] = {1e-30, 1e7, "m/s^2"},
+    [VO_Q_TIME] = {1e-12, 1e7, "s"},
+    [VO_Q_FREQUENCY] = {1e-9, 1e7, "Hz"},
+    [VO_Q_ANGLE] = {1e-30, 1e4, "rad"},
+    [VO_Q_PERCENT] = {1e-30, 1e6, ""},
+    [VO_Q_UNBALANCE] = {1e-30, 1e4, "kg*m"},
+};
+
+/* Dimensionless keys with a ceiling of their own: a dynamic-to-static ratio (elastomers and
+ * hydromounts: 1 to 3) and a loss factor (0.05 to 1.5). */
+static const struct {
+    const char *key;
+    double max;
+} key_limits[] = {
+    {"ratio", 100}, {"high_frequency_ratio", 100}, {"loss_factor", 10},
+};
+
+int vo_units_plausible(vo_quantity q, const char *key, double v, char *why, size_t len)
+{
+    double lo = limit_table[q].min, hi = limit_table[q].max, a = fabs(v);
+    const char *si = limit_table[q].si, *sp = si[0] ? " " : "";
+    const char *hint = si[0] ? "; is the unit right?" : "";
+    for (size_t i = 0; key && q == VO_Q_NONE && i < sizeof key_limits / sizeof key_limits[0]; i++)
+        if (strcmp(key, key_limits[i].key) == 0)
+            hi = key_limits[i].max;
+    if (a > hi)
+        snprintf(why, len, "%g%s%s is implausibly large (the limit is %g%s%s%s)", v, sp, si,
+                 hi, sp, si, hint);
+    else if (v != 0 && a < lo)
+        snprintf(why, len, "%g%s%s is implausibly small (a non-zero %s is at least %g%s%s%s)",
+                 v, sp, si, vo_quantity_name(q), lo, sp, si, hint);
+    else
+        return 1;
+    return 0;
+}
+
 void vo_units_init(vo_units *u)
 {
     for (int q = 0; q < VO_NQUANTITIES; q++) {

@@ -274,15 +274,26 @@ static vibopt_status system_run(vibopt_system *s, const vibopt_problem *p, int d
     return VIBOPT_OK;
 }
 
+/* st, or VIBOPT_ENUMERIC when an assembled matrix holds a non-finite entry: every solver
+ * hands them to LAPACK, where a NaN or an infinity is an argument error (README,
+ * "Plausibility limits": within the load-time limits the sums cannot overflow). */
+static vibopt_status finite_system(const vibopt_system *s, vibopt_status st, int damping)
+{
+    size_t nn = s->n * s->n;
+    int ok = vo_all_finite(s->M, nn) && vo_all_finite(s->K, nn) &&
+             (!damping || (vo_all_finite(s->C, nn) && vo_all_finite(s->Kh, nn)));
+    return st == VIBOPT_OK && !ok ? VIBOPT_ENUMERIC : st;
+}
+
 vibopt_status vibopt_system_run(vibopt_system *s, const vibopt_problem *p)
 {
     VO_ARG(s && p && s->n == 6 * p->nbodies, VIBOPT_EARG);
-    return system_run(s, p, 1);
+    return finite_system(s, system_run(s, p, 1), 1);
 }
 
 vibopt_status vo_system_run_stiffness(vibopt_system *s, const vibopt_problem *p)
 {
-    return system_run(s, p, 0);
+    return finite_system(s, system_run(s, p, 0), 0);
 }
 
 static void global_k(const vo_mount *m, const double T[9], double Kp[9])

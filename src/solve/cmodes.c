@@ -256,6 +256,10 @@ vibopt_status vo_cmodes_compute(vo_cmodes *cm, const double *M, const double *K,
     if (st != VIBOPT_OK)
         return st;
     build_state_matrix(cm);
+    /* a NaN or infinity would reach dgeev's scaling as an argument error (XERBLA) */
+    if (!vo_all_finite(cm->A, cm->N * cm->N))
+        return vo_set_error(msg, VIBOPT_ENUMERIC, "the state matrix of the shock has a "
+                            "non-finite entry (M, K or C out of range)");
     double dummy = 0;
     lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', lN, cm->A, lN, cm->wr,
                                          cm->wi, &dummy, 1, cm->VR, lN, cm->work,
