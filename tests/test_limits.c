@@ -159,7 +159,7 @@ static void limits_should_refuse_strings_longer_than_4096_bytes(void **state)
     for (int i = 0; i < 5000; i++)
         sb_add(&b, "a");
     sb_add(&b, "\"\n");
-    expect_load(b.s, b.len, VIBOPT_EINPUT, "limits.problem:2:8: a text of 5000 bytes");
+    expect_load(b.s, b.len, VIBOPT_EINPUT, "limits.problem:2:8: name: a text of 5000 bytes");
     free(b.s);
 }
 

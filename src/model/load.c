@@ -142,6 +142,10 @@ static vibopt_status parse_document(vibopt_problem *p, vo_pctx *c, const char *t
 {
     struct fy_diag_cfg dc;
     diag_sink sink = {""};
+    /* a UTF-8 byte order mark (Windows editors save one) is no part of the text, nor a
+     * column of line 1 */
+    if (len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0)
+        text += 3, len -= 3;
     /* libfyaml 0.7 can loop forever on malformed UTF-8 (e.g. after a '%'): check first */
     VO_TRY(vo_pcheck_text(c, text, len));
     fy_diag_cfg_default(&dc);
@@ -199,7 +203,7 @@ vibopt_status vibopt_problem_load_string(vibopt_problem *p, const char *text, si
     if (p->file || p->nbodies || p->nmounts || p->name)
         return VO_ERR(p, VIBOPT_EARG, "%s: the problem to load into is not empty", filename);
     if (len > VO_FILE_MAX)
-        return VO_ERR(p, VIBOPT_EINPUT, "%s: file too large (%zu bytes; the limit is 16 MiB)",
+        return VO_ERR(p, VIBOPT_EINPUT, "%s:1:1: file too large (%zu bytes; the limit is 16 MiB)",
                       filename, len);
     p->errmsg[0] = '\0';
     memset(&c, 0, sizeof c);
@@ -229,6 +233,8 @@ vibopt_status vibopt_problem_load(vibopt_problem *p, const char *path)
     if (!path)
         return VO_ERR(p, VIBOPT_EARG, "no file name");
     vibopt_status st = vo_pread_file(path, &buf, &len, err, sizeof err);
+    if (st == VIBOPT_EINPUT) /* too large: the file has lines, so the message names one */
+        return VO_ERR(p, st, "%s:1:1: %s", path, err);
     if (st != VIBOPT_OK)
         return VO_ERR(p, st, "%s: %s", path, err);
     st = vibopt_problem_load_string(p, buf, len, path);

@@ -81,21 +81,50 @@ static vibopt_status walk_scalar(tree_walk *w, struct fy_node *n)
     return VIBOPT_OK;
 }
 
+/* The key path follows the walk, so that a message names the key (e.g. a tag's). */
+static vo_pmark push_key(vo_pctx *c, struct fy_node *key)
+{
+    char buf[64] = "?";
+    size_t len = 0;
+    const char *s = fy_node_is_scalar(key) ? fy_node_get_scalar(key, &len) : NULL;
+    if (s)
+        snprintf(buf, sizeof buf, "%.*s", (int)(len < sizeof buf ? len : sizeof buf - 1), s);
+    return vo_ppush_key(c, buf, key);
+}
+
 static vibopt_status walk_children(tree_walk *w, struct fy_node *n, int depth)
 {
     void *it = NULL;
+    size_t i = 0;
     if (fy_node_is_sequence(n)) {
         struct fy_node *item;
-        while ((item = fy_node_sequence_iterate(n, &it)) != NULL)
+        while ((item = fy_node_sequence_iterate(n, &it)) != NULL) {
+            vo_pmark m = vo_ppush_index(w->c, i++, item);
             VO_TRY(walk(w, item, depth + 1));
+            vo_ppop(w->c, m);
+        }
     } else if (fy_node_is_mapping(n)) {
         struct fy_node_pair *pr;
         while ((pr = fy_node_mapping_iterate(n, &it)) != NULL) {
             VO_TRY(walk(w, fy_node_pair_key(pr), depth + 1));
+            vo_pmark m = push_key(w->c, fy_node_pair_key(pr));
             VO_TRY(walk(w, fy_node_pair_value(pr), depth + 1));
+            vo_ppop(w->c, m);
         }
     }
     return VIBOPT_OK;
+}
+
+/* A tag (`!foo 250 kg`, `!!str`) would be dropped by the reader, which reads every value by
+ * its key: refused rather than ignored (README, "Problem files are YAML"). */
+static vibopt_status check_tag(tree_walk *w, struct fy_node *n)
+{
+    size_t len = 0;
+    const char *tag = fy_node_get_tag(n, &len);
+    if (!tag || len == 0)
+        return VIBOPT_OK;
+    return vo_perr(w->c, n, "YAML tag '%.*s': a problem file uses no tags (remove it)",
+                   (int)(len > 48 ? 48 : len), tag);
 }
 
 static vibopt_status walk(tree_walk *w, struct fy_node *n, int depth)
@@ -112,6 +141,7 @@ static vibopt_status walk(tree_walk *w, struct fy_node *n, int depth)
                        "values nested deeper than %d levels once aliases are followed (an alias "
                        "inside its own anchor?)",
                        VO_DEPTH_MAX);
+    VO_TRY(check_tag(w, n));
     if (fy_node_is_alias(n)) {
         struct fy_node *target = fy_node_resolve_alias(n);
         /* an unknown anchor is reported where the reader meets it */

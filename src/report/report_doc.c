@@ -51,14 +51,16 @@ static void html_text(FILE *f, const char *s)
     }
 }
 
-static void md_text(FILE *f, const char *s, int in_table)
+/* Markdown-special characters are backslash-escaped (CommonMark escapes any ASCII
+ * punctuation), so text from the user (a problem path, --out, the command line) shows as
+ * written, as html_text does for report.html: no emphasis, link, code span, table cell,
+ * raw HTML (<...>) or entity (&...;). */
+static void md_text(FILE *f, const char *s)
 {
     for (; *s; s++) {
-        if (*s == '|' && in_table)
-            fputs("\\|", f);
-        else if (*s == '*' || *s == '_' || *s == '`' || *s == '[' || *s == ']')
+        if (strchr("\\*_`[]<>|&", *s))
             fprintf(f, "\\%c", *s);
-        else if (*s == '\n')
+        else if (*s == '\n' || *s == '\r')
             fputc(' ', f);
         else
             fputc(*s, f);
@@ -78,7 +80,7 @@ void vo_doc_begin(vo_doc *d, const char *title)
     html_text(d->html, title);
     fputs("</h1>\n", d->html);
     fputs("# ", d->md);
-    md_text(d->md, title, 0);
+    md_text(d->md, title);
     fputs("\n\n", d->md);
 }
 
@@ -97,7 +99,7 @@ void vo_doc_heading(vo_doc *d, int level, const char *id, const char *text)
     html_text(d->html, text);
     fprintf(d->html, "</h%d>\n", level + 1);
     fprintf(d->md, "%.*s ", level + 1, "####");
-    md_text(d->md, text, 0);
+    md_text(d->md, text);
     fputs("\n\n", d->md);
 }
 
@@ -112,7 +114,7 @@ void vo_doc_para(vo_doc *d, const char *fmt, ...)
     fputs("<p>", d->html);
     html_text(d->html, buf);
     fputs("</p>\n", d->html);
-    md_text(d->md, buf, 0);
+    md_text(d->md, buf);
     fputs("\n\n", d->md);
 }
 
@@ -124,7 +126,7 @@ void vo_doc_link(vo_doc *d, const char *url, const char *text)
     html_text(d->html, text);
     fputs("</a></p>\n", d->html);
     fputs("[", d->md);
-    md_text(d->md, text, 0);
+    md_text(d->md, text);
     fprintf(d->md, "](%s)\n\n", url);
 }
 
@@ -168,7 +170,7 @@ void vo_doc_row(vo_doc *d)
         html_text(d->html, d->cells[i]);
         fprintf(d->html, "</%s>", tag);
         fputc(' ', d->md);
-        md_text(d->md, d->cells[i], 1);
+        md_text(d->md, d->cells[i]);
         fputs(" |", d->md);
     }
     fputs("</tr>\n", d->html);
@@ -248,7 +250,7 @@ void vo_doc_plot(vo_doc *d, const char *file, const char *caption)
     html_text(d->html, caption);
     fputs("</div>\n</div>\n", d->html);
     fputs("![", d->md);
-    md_text(d->md, caption, 0);
+    md_text(d->md, caption);
     fprintf(d->md, "](%s)\n\n", file);
 }
 

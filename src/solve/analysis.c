@@ -113,6 +113,18 @@ static void check_soft_modes(vibopt_analysis *a, const vibopt_problem *p)
     }
 }
 
+/* A time history holds at most 20000 steps of t_end: a finer step was raised, which the
+ * engineer who wrote it should hear (the peaks do not depend on it). */
+static void check_step(vibopt_analysis *a, const vibopt_problem *p, size_t i)
+{
+    const vo_shock *sh = &p->shocks[i];
+    const vibopt_shock_result *r = vibopt_shock_get(a->shock, i);
+    if (sh->dt > 0 && r && r->dt_output > sh->dt)
+        warn(a, "%s:%d:%d: shocks[%zu].step: %.4g s is finer than t_end / 20000 (t_end %.4g s); "
+             "the time history is written every %.4g s", p->file ? p->file : "problem",
+             sh->loc.line, sh->loc.col, i, sh->dt, r->t_end, r->dt_output);
+}
+
 /* With dynamic rates the shocks run on a view of p: each axis at its storage rate at the
  * lowest natural frequency f1, its loss turned into viscous damping (contract 6.4). */
 static vibopt_status shock_problem(vibopt_analysis *a, const vibopt_problem **p,
@@ -157,6 +169,7 @@ static vibopt_status run_shocks(vibopt_analysis *a, const vibopt_problem *p)
             if ((st = vibopt_shock_run(a->shock, p, i)) != VIBOPT_OK)
                 return VO_ERR(a, st, "shock '%s': %s", p->shocks[i].name,
                               vibopt_shock_errmsg(a->shock));
+            check_step(a, p, i);
         }
     }
     a->valid |= VIBOPT_ANALYSIS_SHOCK;
