@@ -25,7 +25,9 @@ VIBOPT_API vibopt_system *vibopt_system_create(const vibopt_problem *p);
 /* vibopt_system_free: NULL allowed. */
 VIBOPT_API void vibopt_system_free(vibopt_system *s);
 
-/* vibopt_system_run: fill M, K, C, Kh from p's current design. Allocates nothing. */
+/* vibopt_system_run: fill M, K, C, Kh from p's current design. Allocates nothing.
+ * VIBOPT_EARG when p is not of s's size; VIBOPT_ENUMERIC when an entry is not finite (which
+ * the reader's plausibility limits rule out for a loaded problem). */
 VIBOPT_API vibopt_status vibopt_system_run(vibopt_system *s, const vibopt_problem *p);
 
 /* vibopt_center_of_stiffness: the point c of body b minimising

@@ -67,7 +67,8 @@ VIBOPT_API size_t vibopt_objective_ng(const vibopt_objective *o);
 VIBOPT_API const double *vibopt_objective_initial(const vibopt_objective *o);
 
 /* vibopt_objective_run: apply x (length nvars, SI; NULL = the design as written) and
- * evaluate every term and constraint. Allocates nothing. Returns the analyses' status;
+ * evaluate every term and constraint. Allocates nothing. Returns VIBOPT_EARG when a value
+ * of x is not finite, else the analyses' status;
  * vibopt_objective_get() then holds the values (penalties when not OK). */
 VIBOPT_API vibopt_status vibopt_objective_run(vibopt_objective *o, const double *x);
 
@@ -75,6 +76,7 @@ VIBOPT_API vibopt_status vibopt_objective_run(vibopt_objective *o, const double 
  * (ng x nvars, row-major: dg[i * nvars + j]), for the variables with free[j] != 0 (NULL:
  * all; others get 0). Frequency-constraint rows use the eigenvalue sensitivity
  * phi^T dK phi where the eigenvalue is simple, every other entry central differences.
+ * x is required (VIBOPT_EARG when NULL or not finite).
  * Either output may be NULL. Leaves o evaluated at x. Allocates nothing. */
 VIBOPT_API vibopt_status vibopt_objective_gradient(vibopt_objective *o, const double *x,
                                                    const int *free, double *df, double *dg);

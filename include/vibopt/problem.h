@@ -46,7 +46,8 @@ VIBOPT_API int vibopt_problem_has_design(const vibopt_problem *p);
 VIBOPT_API void vibopt_problem_describe(const vibopt_problem *p, FILE *out);
 
 /* Plausibility warnings of the last load ("FILE:LINE:COLUMN: key: text", owned by p):
- * values that are valid but look like a slip (mm read as m, rpm read as Hz, ...). */
+ * values that are valid but look like a slip (mm read as m, rpm read as Hz, ...). The
+ * warning is NULL when i is out of range. */
 VIBOPT_API size_t vibopt_problem_warning_count(const vibopt_problem *p);
 VIBOPT_API const char *vibopt_problem_warning(const vibopt_problem *p, size_t i);
 
@@ -113,7 +114,9 @@ VIBOPT_API double vibopt_problem_mount_get(const vibopt_problem *p, size_t m,
 /* vibopt_problem_mount_set: set parameter `what` of mount m to value (SI), as if the file
  * had said so. Checked as the file is: finite; stiffness, damping and loss factor >= 0 with
  * not all three stiffnesses zero; travel > 0. Setting a stiffness or damping drops the
- * mount's catalogue part (it no longer describes the mount). Returns VIBOPT_OK, or
+ * mount's catalogue part (it no longer describes the mount). The reader's plausibility
+ * limits hold too (vibopt(5), "Plausibility limits": a position within 1 km, a stiffness at
+ * most 1e13 N/m, a loss factor at most 10, ...). Returns VIBOPT_OK, or
  * VIBOPT_EARG with vibopt_errmsg(p) saying what was wrong (p unchanged). Analyses and
  * optimisers created from p read the new value at their next run (optimisers: the next
  * vibopt_optimize_create). */

@@ -91,7 +91,7 @@ VIBOPT_API const vibopt_shock_result *vibopt_shock_get(const vibopt_shock *w,
  * NULL. Allocates nothing (the CSV time histories and plots sample it). An integrated
  * shock gives the integrator's dense output at the output steps (dt_output, t_end) and a
  * cubic Hermite interpolation between them. VIBOPT_EARG when that shock has not been run since
- * the last vibopt_shock_plan. */
+ * the last vibopt_shock_plan, and when t is not finite or negative. */
 VIBOPT_API vibopt_status vibopt_shock_response(const vibopt_shock *w, size_t shock_index,
                                                double t, double *q, double *d);
 

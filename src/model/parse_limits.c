@@ -116,7 +116,7 @@ static vibopt_status walk_children(tree_walk *w, struct fy_node *n, int depth)
 }
 
 /* A tag (`!foo 250 kg`, `!!str`) would be dropped by the reader, which reads every value by
- * its key: refused rather than ignored (README, "Problem files are YAML"). */
+ * its key: refused rather than ignored. */
 static vibopt_status check_tag(tree_walk *w, struct fy_node *n)
 {
     size_t len = 0;

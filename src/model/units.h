@@ -67,7 +67,7 @@ int vo_units_lookup(vo_quantity q, const char *unit, size_t len, double *scale);
 vibopt_status vo_units_parse(const vo_units *u, vo_quantity q, const char *text, size_t len,
                              double *out, char err[VO_UNITS_ERR_MAX]);
 
-/* vo_units_plausible: 1 when v (SI) of quantity q is within the plausibility limits (README,
+/* vo_units_plausible: 1 when v (SI) of quantity q is within the plausibility limits (vibopt(5),
  * "Plausibility limits"): |v| at most the quantity's ceiling (key, the last key of the value's
  * path, may tighten it: "ratio", "loss_factor"; NULL: none) and, when v != 0, at least its
  * floor. Else 0 with the reason in why (len bytes). */

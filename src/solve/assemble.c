@@ -275,7 +275,7 @@ static vibopt_status system_run(vibopt_system *s, const vibopt_problem *p, int d
 }
 
 /* st, or VIBOPT_ENUMERIC when an assembled matrix holds a non-finite entry: every solver
- * hands them to LAPACK, where a NaN or an infinity is an argument error (README,
+ * hands them to LAPACK, where a NaN or an infinity is an argument error (vibopt(5),
  * "Plausibility limits": within the load-time limits the sums cannot overflow). */
 static vibopt_status finite_system(const vibopt_system *s, vibopt_status st, int damping)
 {
