@@ -5,10 +5,11 @@
 VIBOPT=${1:-./vibopt}
 . "$(dirname "$0")/common.shlib"
 
-# a mass or inertia of 5e-324, ratio or loss_factor 1e308, a mount 1e300 mm out: exit 1 with
+# a mass or inertia of 5e-324, ratio or loss_factor 1e308 (on a shock: "dgeev failed (info -6)"
+# and XERBLA's lines on stderr before), a mount 1e300 mm out: exit 1 with
 # FILE:LINE:COLUMN: key, the message alone on stderr (no XERBLA line), nothing written
-for n in mass inertia ratio loss-factor position; do
-    f=tests/bad/implausible-$n.problem
+for f in tests/bad/implausible-*.problem; do
+    n=${f#tests/bad/implausible-}; n=${n%.problem}
     expect_rc 1 "$n: refused at load" "$VIBOPT" --analyze "$f" --out "$T/$n"
     want=$(sed -n '1s/^# expect: //p' "$f")
     if [ "$(wc -l <"$T/err")" -eq 1 ] && grep -qF "vibopt: $f:" "$T/err" && grep -qF "$want" "$T/err"; then
@@ -16,6 +17,7 @@ for n in mass inertia ratio loss-factor position; do
     else
         bad "$n: stderr is not the one message"; cat "$T/err"
     fi
+    cat "$T/out" "$T/err" | grep -q "On entry to" && bad "$n: LAPACK's XERBLA printed" || ok "$n: nothing from LAPACK"
     [ ! -e "$T/$n" ] && ok "$n: nothing written" || bad "$n: a results directory was written"
 done
 
