@@ -204,7 +204,7 @@ $(B)/tests/null_calls.inc: tests/tools/null_calls.py $(SO_CORE) $(SO_REP) $(HDRS
 	nm -D --defined-only $(SO_CORE) $(SO_REP) | python3 tests/tools/null_calls.py include > $@.tmp
 	mv $@.tmp $@
 
-$(B)/tests/test_args $(B)/asan-tests/test_args: $(B)/tests/null_calls.inc libs
+$(B)/tests/test_args $(B)/asan-tests/test_args: $(B)/tests/null_calls.inc libvibopt.so libvibopt-report.so
 
 $(B)/asan-tests/%: tests/%.c $(B)/libvibopt-asan.a $(HDRS)
 	@mkdir -p $(dir $@)
