@@ -253,9 +253,18 @@ void vibopt_objective_free(vibopt_objective *o)
 size_t vibopt_objective_nvars(const vibopt_objective *o) { return o ? o->nvars : 0; }
 size_t vibopt_objective_ng(const vibopt_objective *o) { return o ? o->ng : 0; }
 const double *vibopt_objective_initial(const vibopt_objective *o) { return o ? o->x0 : NULL; }
-const vibopt_objective_result *vibopt_objective_get(const vibopt_objective *o) { return o ? &o->res : NULL; }
-const vibopt_problem *vibopt_objective_design(const vibopt_objective *o) { return o ? o->view : NULL; }
-const char *vibopt_objective_errmsg(const vibopt_objective *o) { return o ? o->errmsg : VO_NO_HANDLE; }
+const vibopt_objective_result *vibopt_objective_get(const vibopt_objective *o)
+{
+    return o ? &o->res : NULL;
+}
+const vibopt_problem *vibopt_objective_design(const vibopt_objective *o)
+{
+    return o ? o->view : NULL;
+}
+const char *vibopt_objective_errmsg(const vibopt_objective *o)
+{
+    return o ? o->errmsg : VO_NO_HANDLE;
+}
 
 /* The field of mount m that parameter par sets (NULL for stiffness.scale). */
 static double *param_slot(vo_mount *m, vo_param par)
@@ -509,7 +518,8 @@ static vibopt_status assemble(vibopt_objective *o)
 vibopt_status vibopt_objective_run(vibopt_objective *o, const double *x)
 {
     VO_ARG(o, VIBOPT_EARG);
-    VO_ARG_MSG(o, !x || vo_all_finite(x, o->nvars), "vibopt_objective_run: a design variable is not finite");
+    VO_ARG_MSG(o, !x || vo_all_finite(x, o->nvars),
+               "vibopt_objective_run: a design variable is not finite");
     vo_objective_apply(o, x ? x : o->x0);
     vo_resp_new_design(o->responses);
     o->nevals++;
@@ -669,7 +679,8 @@ vibopt_status vibopt_objective_gradient(vibopt_objective *o, const double *x, co
                                         double *df, double *dg)
 {
     VO_ARG(o, VIBOPT_EARG);
-    VO_ARG_MSG(o, x && vo_all_finite(x, o->nvars), "vibopt_objective_gradient: no design (NULL) or a variable not finite");
+    VO_ARG_MSG(o, x && vo_all_finite(x, o->nvars),
+               "vibopt_objective_gradient: no design (NULL) or a variable not finite");
     size_t nv = o->nvars;
     if (df)
         memset(df, 0, nv * sizeof(double));

@@ -246,7 +246,10 @@ const vibopt_problem *vibopt_optimize_continuous_design(const vibopt_optimizer *
     return h->res.evaluations ? h->cont_view : NULL;
 }
 
-const char *vibopt_optimize_errmsg(const vibopt_optimizer *h) { return h ? h->errmsg : VO_NO_HANDLE; }
+const char *vibopt_optimize_errmsg(const vibopt_optimizer *h)
+{
+    return h ? h->errmsg : VO_NO_HANDLE;
+}
 
 /* --- settings from code ------------------------------------------------------------------ */
 
@@ -295,7 +298,11 @@ vibopt_status vibopt_optimize_set_jobs(vibopt_optimizer *h, int jobs)
     return VIBOPT_OK;
 }
 
-void vibopt_optimize_set_seed(vibopt_optimizer *h, unsigned long seed) { if (h) h->opt.seed = seed; }
+void vibopt_optimize_set_seed(vibopt_optimizer *h, unsigned long seed)
+{
+    VO_ARG_VOID(h);
+    h->opt.seed = seed;
+}
 
 vibopt_status vibopt_optimize_set_max_time(vibopt_optimizer *h, double seconds)
 {

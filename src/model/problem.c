@@ -130,7 +130,10 @@ void vo_mount_take_part(vo_mount *m, const vo_part *q)
 }
 
 const char *vibopt_errmsg(const vibopt_problem *p) { return p ? p->errmsg : VO_NO_HANDLE; }
-const char *vibopt_problem_name(const vibopt_problem *p) { return !p ? NULL : p->name ? p->name : ""; }
+const char *vibopt_problem_name(const vibopt_problem *p)
+{
+    return !p ? NULL : p->name ? p->name : "";
+}
 size_t vibopt_problem_dofs(const vibopt_problem *p) { return p ? 6 * p->nbodies : 0; }
 int vibopt_problem_has_design(const vibopt_problem *p) { return p ? p->design.present : 0; }
 

@@ -334,4 +334,7 @@ int vibopt_pipeline_request_stop(vibopt_pipeline *h)
     return o != NULL;
 }
 
-const char *vibopt_pipeline_errmsg(const vibopt_pipeline *h) { return h ? h->errmsg : VO_NO_HANDLE; }
+const char *vibopt_pipeline_errmsg(const vibopt_pipeline *h)
+{
+    return h ? h->errmsg : VO_NO_HANDLE;
+}

@@ -264,7 +264,10 @@ const vibopt_stiffness_centre *vibopt_analysis_stiffness_centre(const vibopt_ana
     VO_ARG(a, NULL);
     return body < a->p->nbodies ? &a->centres[body] : NULL;
 }
-const char *vibopt_analysis_errmsg(const vibopt_analysis *a) { return a ? a->errmsg : VO_NO_HANDLE; }
+const char *vibopt_analysis_errmsg(const vibopt_analysis *a)
+{
+    return a ? a->errmsg : VO_NO_HANDLE;
+}
 const vibopt_tra *vibopt_analysis_tra(const vibopt_analysis *a)
 {
     VO_ARG(a, NULL);
@@ -278,7 +281,10 @@ const char *vibopt_analysis_warning(const vibopt_analysis *a, size_t i)
     return i < a->nwarnings ? a->warnings[i] : NULL;
 }
 const vibopt_shock *vibopt_analysis_shock(const vibopt_analysis *a) { return a ? a->shock : NULL; }
-const vibopt_harmonic *vibopt_analysis_harmonic(const vibopt_analysis *a) { return a ? a->harm : NULL; }
+const vibopt_harmonic *vibopt_analysis_harmonic(const vibopt_analysis *a)
+{
+    return a ? a->harm : NULL;
+}
 
 vibopt_status vibopt_analysis_select(vibopt_analysis *a, unsigned analyses)
 {

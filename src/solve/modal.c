@@ -424,7 +424,8 @@ void vo_modal_finish(vibopt_modal *w, const vibopt_system *s)
 vibopt_status vibopt_modal_run(vibopt_modal *w, const vibopt_system *s)
 {
     VO_ARG(w, VIBOPT_EARG);
-    VO_ARG_MSG(w, s && s->n == w->n, "vibopt_modal_run: no system (NULL), or not of the planned size");
+    VO_ARG_MSG(w, s && s->n == w->n,
+               "vibopt_modal_run: no system (NULL), or not of the planned size");
     vibopt_status st = vo_modal_run_fast(w, s);
     if (st == VIBOPT_OK)
         vo_modal_finish(w, s);
