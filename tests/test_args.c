@@ -232,6 +232,36 @@ static void indices_out_of_range_should_give_the_documented_result(void **state)
     vibopt_problem_free(p);
 }
 
+/* A run whose problem, design or analysis is missing is refused by every writer. */
+static void a_run_with_a_part_missing_should_be_refused(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load();
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
+    char err[256] = "";
+    vibopt_report_cfg cfg = {.no_plots = 1, .errbuf = err, .errlen = sizeof err};
+    FILE *out = fopen("/dev/null", "w");
+    assert_non_null(out);
+    const vibopt_run runs[] = {
+        {.problem = NULL, .final_design = p, .final = a},
+        {.problem = p, .final_design = NULL, .final = a},
+        {.problem = p, .final_design = p, .final = NULL},
+    };
+    for (size_t i = 0; i < sizeof runs / sizeof runs[0]; i++) {
+        vibopt_results_fprint(&runs[i], out);
+        vibopt_summary_fprint(&runs[i], out);
+        if (!runs[i].final_design)
+            continue; /* the report of a run without final_design shows the problem as given */
+        assert_int_equal(vibopt_report_write(&runs[i], "/tmp/vibopt-test-args-never", &cfg),
+                         VIBOPT_EARG);
+    }
+    assert_int_equal(access("/tmp/vibopt-test-args-never", F_OK), -1);
+    fclose(out);
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
 /* A system of one problem run on a problem of another size is refused, not overrun. */
 static void a_system_should_refuse_a_problem_of_another_size(void **state)
 {
@@ -285,6 +315,9 @@ static void non_finite_and_implausible_values_should_be_refused(void **state)
     vibopt_optimizer *o = vibopt_optimize_create(p, NULL);
     assert_int_equal(vibopt_optimize_set_max_time(o, NAN), VIBOPT_EARG);
     assert_int_equal(vibopt_optimize_set_max_time(o, INFINITY), VIBOPT_EARG);
+    assert_int_equal(vibopt_optimize_set_max_time(o, DBL_MAX), VIBOPT_EARG);
+    assert_non_null(strstr(vibopt_optimize_errmsg(o), "implausibly large"));
+    assert_int_equal(vibopt_optimize_set_max_time(o, 3600), VIBOPT_OK);
     vibopt_objective *obj = vibopt_objective_create(p);
     size_t nv = vibopt_objective_nvars(obj);
     assert_true(nv > 0 && nv <= 64);
@@ -306,6 +339,7 @@ int main(void)
         cmocka_unit_test(the_calls_should_cover_the_export_list),
         cmocka_unit_test(indices_out_of_range_should_give_the_documented_result),
         cmocka_unit_test(a_system_should_refuse_a_problem_of_another_size),
+        cmocka_unit_test(a_run_with_a_part_missing_should_be_refused),
         cmocka_unit_test(non_finite_and_implausible_values_should_be_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -307,9 +307,12 @@ void vibopt_optimize_set_seed(vibopt_optimizer *h, unsigned long seed)
 vibopt_status vibopt_optimize_set_max_time(vibopt_optimizer *h, double seconds)
 {
     VO_ARG(h, VIBOPT_EARG);
+    char why[VO_UNITS_ERR_MAX];
     if (!(seconds >= 0) || !isfinite(seconds))
         return VO_ERR(h, VIBOPT_EARG, "vibopt_optimize_set_max_time: expected a finite time "
                       ">= 0 s, got %g", seconds);
+    if (!vo_units_plausible(VO_Q_TIME, "max_time", seconds, why, sizeof why))
+        return VO_ERR(h, VIBOPT_EARG, "vibopt_optimize_set_max_time: %s", why);
     h->opt.max_time = seconds;
     return VIBOPT_OK;
 }

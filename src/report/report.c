@@ -164,8 +164,9 @@ vibopt_status vibopt_report_write(const vibopt_run *run, const char *dir,
     vibopt_status st = r ? VIBOPT_OK : VIBOPT_ENOMEM;
     if (!r)
         snprintf(err, sizeof err, "out of memory");
-    if (st == VIBOPT_OK && (!run || !run->final || !dir))
-        st = vo_set_error(err, VIBOPT_EARG, "vibopt_report_write: run, final and dir needed");
+    if (st == VIBOPT_OK && (!run || !run->problem || !run->final || !dir))
+        st = vo_set_error(err, VIBOPT_EARG, "vibopt_report_write: run, problem, final and dir "
+                          "needed");
     if (st == VIBOPT_OK)
         st = vo_mkdirs(dir, err);
     if (st == VIBOPT_OK) {
