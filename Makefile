@@ -157,7 +157,7 @@ vibopt: $(CLI_OBJ) $(STATIC_LIBS)
 # vibopt-mpi: the same command built with mpicc, its distributor in src/cli/mpi.c (README,
 # "On a cluster"); the libraries are the ones vibopt links, without MPI.
 MPICC    ?= mpicc
-MPI_OBJ  := $(B)/mpi/cli/main.o $(B)/mpi/cli/mpi.o
+MPI_OBJ  := $(B)/mpi/cli/main.o $(B)/mpi/cli/mpi.o $(B)/mpi/cli/xerbla.o
 
 $(B)/mpi/cli/%.o: src/cli/%.c
 	@mkdir -p $(dir $@)
