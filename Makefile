@@ -157,7 +157,7 @@ vibopt: $(CLI_OBJ) $(STATIC_LIBS)
 # vibopt-mpi: the same command built with mpicc, its distributor in src/cli/mpi.c (README,
 # "On a cluster"); the libraries are the ones vibopt links, without MPI.
 MPICC    ?= mpicc
-MPI_OBJ  := $(B)/mpi/cli/main.o $(B)/mpi/cli/mpi.o
+MPI_OBJ  := $(B)/mpi/cli/main.o $(B)/mpi/cli/mpi.o $(B)/mpi/cli/xerbla.o
 
 $(B)/mpi/cli/%.o: src/cli/%.c
 	@mkdir -p $(dir $@)
@@ -196,6 +196,15 @@ $(B)/tests/readme_example.c: README.md
 	$(README_EXAMPLE) > $@.tmp && test -s $@.tmp && mv $@.tmp $@
 
 $(B)/tests/test_api $(B)/asan-tests/test_api: $(B)/tests/readme_example.c
+
+# test_args calls every function the shared libraries export, with NULL arguments: the
+# calls are generated from their export list and the public prototypes
+$(B)/tests/null_calls.inc: tests/tools/null_calls.py $(SO_CORE) $(SO_REP) $(HDRS)
+	@mkdir -p $(dir $@)
+	nm -D --defined-only $(SO_CORE) $(SO_REP) | python3 tests/tools/null_calls.py include > $@.tmp
+	mv $@.tmp $@
+
+$(B)/tests/test_args $(B)/asan-tests/test_args: $(B)/tests/null_calls.inc libvibopt.so libvibopt-report.so
 
 $(B)/asan-tests/%: tests/%.c $(B)/libvibopt-asan.a $(HDRS)
 	@mkdir -p $(dir $@)

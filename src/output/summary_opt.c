@@ -94,6 +94,7 @@ static void summary_checks(FILE *out, const vibopt_problem *p, const vibopt_opti
 void vo_optimize_summary(FILE *out, const vibopt_problem *p, const vibopt_optimize_result *r,
                          int feasible, const char *robust, const char *yield_short)
 {
+    VO_ARG_VOID(out && p && r);
     fprintf(out, "optimisation: %s (requested %s), %zu starts + initial, %zu runs, %zu "
                  "evaluations, %.2f s; %s%s\n", r->algorithm, r->requested, r->starts, r->runs,
             r->evaluations, r->time_s, r->stop_reason ? r->stop_reason : "",

@@ -9,6 +9,7 @@
 
 vibopt_system *vibopt_system_create(const vibopt_problem *p)
 {
+    VO_ARG(p, NULL);
     vo_blas_single_thread(); /* every analysis and objective starts with a system */
     vibopt_system *s = calloc(1, sizeof *s);
     if (!s)
@@ -273,14 +274,26 @@ static vibopt_status system_run(vibopt_system *s, const vibopt_problem *p, int d
     return VIBOPT_OK;
 }
 
+/* st, or VIBOPT_ENUMERIC when an assembled matrix holds a non-finite entry: every solver
+ * hands them to LAPACK, where a NaN or an infinity is an argument error (vibopt(5),
+ * "Plausibility limits": within the load-time limits the sums cannot overflow). */
+static vibopt_status finite_system(const vibopt_system *s, vibopt_status st, int damping)
+{
+    size_t nn = s->n * s->n;
+    int ok = vo_all_finite(s->M, nn) && vo_all_finite(s->K, nn) &&
+             (!damping || (vo_all_finite(s->C, nn) && vo_all_finite(s->Kh, nn)));
+    return st == VIBOPT_OK && !ok ? VIBOPT_ENUMERIC : st;
+}
+
 vibopt_status vibopt_system_run(vibopt_system *s, const vibopt_problem *p)
 {
-    return system_run(s, p, 1);
+    VO_ARG(s && p && s->n == 6 * p->nbodies, VIBOPT_EARG);
+    return finite_system(s, system_run(s, p, 1), 1);
 }
 
 vibopt_status vo_system_run_stiffness(vibopt_system *s, const vibopt_problem *p)
 {
-    return system_run(s, p, 0);
+    return finite_system(s, system_run(s, p, 0), 0);
 }
 
 static void global_k(const vo_mount *m, const double T[9], double Kp[9])
@@ -357,6 +370,7 @@ void vo_cos_system(const vibopt_problem *p, size_t body, double D[27], double rh
  * stiffness; the optimiser's allocation-free variant uses the normal equations. */
 vibopt_status vibopt_center_of_stiffness(const vibopt_problem *p, size_t body, double c[3])
 {
+    VO_ARG(p && c && body < p->nbodies, VIBOPT_EARG);
     double D[27], rhs[9], sv[3];
     vo_cos_system(p, body, D, rhs);
     lapack_int rank;
