@@ -299,6 +299,40 @@ static void harmonic_grid_should_hold_natural_frequencies_once(void **state)
     vibopt_problem_free(p);
 }
 
+/* Issue 21 item 1: a range whose equally spaced points overflow ((x1 - x0) i = inf) made
+ * the merge read past nat[] and write past the grid. Whatever the numbers, the merge stays
+ * inside both: at most points + nn entries, nothing beyond them touched. */
+static void harmonic_grid_should_stay_inside_its_arrays_whatever_the_range(void **state)
+{
+    (void)state;
+    enum { NN = 6, PTS = 100, CAP = PTS + NN, GUARD = 64 };
+    const double nat[NN] = {0.7, 1.1, 2.3, 4.5, 9.1, 17.3};
+    const double tops[] = {1e308, 2e306, 1e307, INFINITY, NAN};
+    for (size_t t = 0; t < sizeof tops / sizeof tops[0]; t++)
+        for (int order = 0; order < 2; order++) {
+            vo_harmonic h;
+            memset(&h, 0, sizeof h);
+            h.points = PTS;
+            h.is_order = order;
+            h.order = order ? 2 : 0;
+            double *x = order ? h.speed : h.range;
+            x[0] = order ? 10 : 0.5;
+            x[1] = tops[t];
+            double f[CAP + GUARD], sp[CAP + GUARD], nat_out[NN + GUARD];
+            for (size_t i = 0; i < CAP + GUARD; i++)
+                f[i] = sp[i] = -1234.5;
+            for (size_t i = 0; i < NN + GUARD; i++)
+                nat_out[i] = -1234.5;
+            size_t nnat = 99, np = vo_harmonic_grid(&h, nat, NN, f, sp, &nnat, nat_out);
+            assert_true(np <= CAP);
+            assert_true(nnat <= NN);
+            for (size_t i = CAP; i < CAP + GUARD; i++)
+                assert_true(f[i] == -1234.5 && sp[i] == -1234.5);
+            for (size_t i = NN; i < NN + GUARD; i++)
+                assert_true(nat_out[i] == -1234.5);
+        }
+}
+
 static void harmonic_fast_transmissibility_should_equal_full_sweep(void **state)
 {
     (void)state;
@@ -537,6 +571,7 @@ int main(void)
         cmocka_unit_test(harmonic_dynamic_compliance_should_be_reciprocal),
         cmocka_unit_test(harmonic_should_match_real_form_solve_above_twelve_dofs),
         cmocka_unit_test(harmonic_grid_should_hold_natural_frequencies_once),
+        cmocka_unit_test(harmonic_grid_should_stay_inside_its_arrays_whatever_the_range),
         cmocka_unit_test(harmonic_fast_transmissibility_should_equal_full_sweep),
         cmocka_unit_test(harmonic_should_refuse_an_undamped_resonance_on_the_grid),
         cmocka_unit_test(harmonic_should_refuse_an_undamped_resonance_above_twelve_dofs),

@@ -587,11 +587,11 @@ static vibopt_status parse_harmonic(vo_pctx *c, struct fy_node *item, size_t i)
     VO_TRY(vo_pcheck_keys(c, item, harmonic_keys));
     VO_TRY(vo_pname(c, item, "name", c->p->harmonics, i, sizeof *h, "harmonic"));
     VO_TRY(parse_body_ref(c, item, &h->body, NULL));
+    VO_TRY(vo_pint(c, item, "points", 2, 1000000, 0, &points, NULL));
+    h->points = (size_t)points;
     VO_TRY(vo_parse_harmonic_sweep(c, item, h));
     VO_TRY(parse_excitation(c, item, h));
     VO_TRY(vo_pvec(c, item, "at", VO_Q_LENGTH, 0, 3, h->at, &h->has_at));
-    VO_TRY(vo_pint(c, item, "points", 2, 1000000, 0, &points, NULL));
-    h->points = (size_t)points;
     return VIBOPT_OK;
 }
 

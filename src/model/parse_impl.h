@@ -138,7 +138,8 @@ vibopt_status vo_plist(vo_pctx *c, struct fy_node *map, const char *key, unsigne
 vibopt_status vo_pbands(vo_pctx *c, struct fy_node *n, double **bands, size_t *nbands);
 
 /* vo_parse_harmonic_sweep (model/parse_orders.c): harmonic item's range:, or order: with
- * speed:, and its crank_torque: into h. */
+ * speed:, and its crank_torque: into h; h->points must be read already (a sweep whose grid
+ * cannot be formed is refused, problem_impl.h VO_HARMONIC_FREQ_MAX). */
 vibopt_status vo_parse_harmonic_sweep(vo_pctx *c, struct fy_node *item, vo_harmonic *h);
 
 /* vo_pshow: an SI value as a person reads it, in the file's default unit of q ("110 N/mm",

@@ -1,5 +1,6 @@
 /* model/parse_orders.c: a harmonic's sweep (range:, or order: with speed:) and its crank
  * torque (README 'Harmonics'), for model/parse.c's harmonic reader. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include "model/parse_impl.h"
@@ -128,9 +129,45 @@ static vibopt_status parse_crank(vo_pctx *c, struct fy_node *item, vo_harmonic *
     return VIBOPT_OK;
 }
 
+/* The sweep's grid is formed in doubles (solve/harmonic.c): its frequencies within
+ * VO_HARMONIC_FREQ_MAX, every point x0 + (x1 - x0) i / (points - 1) finite, and neighbours
+ * at least 2 VO_HARMONIC_GRID_RTOL x1 apart (closer ones would merge into one point). */
+static vibopt_status check_grid(vo_pctx *c, struct fy_node *item, const vo_harmonic *h)
+{
+    const char *key = h->is_order ? "speed" : "range";
+    const double *x = h->is_order ? h->speed : h->range;
+    double gaps = (double)(h->points > 1 ? h->points - 1 : 1), step = (x[1] - x[0]) / gaps;
+    char msg[240];
+    if (!(h->range[1] <= VO_HARMONIC_FREQ_MAX)) {
+        if (h->is_order)
+            snprintf(msg, sizeof msg, "up to %g %s at order %g is %g Hz: a sweep reaches at "
+                     "most %g Hz (a rigid-body mount model means nothing beyond)",
+                     isfinite(60 * x[1]) ? 60 * x[1] : x[1], isfinite(60 * x[1]) ? "rpm" : "Hz",
+                     h->order, h->range[1], VO_HARMONIC_FREQ_MAX);
+        else
+            snprintf(msg, sizeof msg, "up to %g Hz: a sweep reaches at most %g Hz (a "
+                     "rigid-body mount model means nothing beyond)", x[1], VO_HARMONIC_FREQ_MAX);
+        return key_error(c, item, key, msg);
+    }
+    if (!isfinite((x[1] - x[0]) * gaps)) {
+        snprintf(msg, sizeof msg, "its %zu points cannot be formed in double precision",
+                 h->points);
+        return key_error(c, item, key, msg);
+    }
+    if (!(step >= 2 * VO_HARMONIC_GRID_RTOL * x[1])) {
+        snprintf(msg, sizeof msg, "%zu points %.3g %s apart, closer than %g of the top %s: "
+                 "give fewer points or a wider range", h->points, h->is_order ? 60 * step : step,
+                 h->is_order ? "rpm" : "Hz", 2 * VO_HARMONIC_GRID_RTOL,
+                 h->is_order ? "speed" : "frequency");
+        return key_error(c, item, key, msg);
+    }
+    return VIBOPT_OK;
+}
+
 vibopt_status vo_parse_harmonic_sweep(vo_pctx *c, struct fy_node *item, vo_harmonic *h)
 {
     VO_TRY(parse_sweep(c, item, h));
+    VO_TRY(check_grid(c, item, h));
     return parse_crank(c, item, h);
 }
 

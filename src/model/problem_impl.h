@@ -104,6 +104,14 @@ typedef struct vo_shock {
 /* A harmonic's excitation: a rotating unbalance (force A w^2) or a fixed force/moment. */
 typedef enum vo_harm_kind { VO_HARM_UNBALANCE, VO_HARM_FORCE } vo_harm_kind;
 
+/* A sweep's grid (solve/harmonic.c merge_grid): abscissae closer than this share of the
+ * largest one are one point. The parser refuses a sweep whose equally spaced points would
+ * not stay at least twice this far apart, or whose frequencies reach beyond
+ * VO_HARMONIC_FREQ_MAX, a limit far above any rigid-body mount model's reach that keeps
+ * w^2 M and every grid point finite (model/parse_orders.c). */
+#define VO_HARMONIC_GRID_RTOL 1e-9
+#define VO_HARMONIC_FREQ_MAX 1e6   /* Hz */
+
 /* A frequency sweep (README 'Harmonics'). */
 typedef struct vo_harmonic {
     char *name;           /* unique among the harmonics */

@@ -332,24 +332,31 @@ static vibopt_status natural_frequencies(vibopt_harmonic *w, const vibopt_system
 /* pts abscissae equally spaced over [x0, x1] merged with the natural frequencies' own
  * abscissae nat[k] / div inside it (both ascending), near-duplicates dropped: x[] gets the
  * abscissae, f[] the frequencies (div * x, or the natural frequency itself). With div 1 the
- * abscissae are the frequencies (a frequency sweep), with div = order the engine speeds. */
+ * abscissae are the frequencies (a frequency sweep), with div = order the engine speeds.
+ * Bounded by construction whatever the numbers (the parser refuses a range whose points
+ * cannot be formed, model/parse_orders.c): nat is read below nn only, and each pass takes
+ * one equally spaced point or one natural frequency, so x[], f[] get at most pts + nn
+ * entries (their capacity, vo_harmonic_grid) and nat_out at most nn. */
 static size_t merge_grid(const double *nat, size_t nn, double x0, double x1, size_t pts,
                          double div, double *x, double *f, size_t *nnat, double *nat_out)
 {
-    size_t i = 0, k = 0, cnt = 0;
-    double tol = 1e-9 * fmax(fabs(x1), fabs(x0)), last_nat = 0;
+    size_t i = 0, k = 0, cnt = 0, cap = pts + nn;
+    double tol = VO_HARMONIC_GRID_RTOL * fmax(fabs(x1), fabs(x0)), last_nat = 0;
     *nnat = 0;
     while (k < nn && nat[k] / div < x0)
         k++;
-    while (i < pts || (k < nn && nat[k] / div <= x1)) {
-        double xe = i < pts ? (pts > 1 ? x0 + (x1 - x0) * (double)i / (double)(pts - 1) : x0)
-                            : INFINITY;
-        double xn = (k < nn && nat[k] / div <= x1) ? nat[k] / div : INFINITY;
+    while (cnt < cap) {
+        int have_e = i < pts, have_n = k < nn && nat[k] / div <= x1;
+        if (!have_e && !have_n)
+            break;
+        double xe = have_e ? (pts > 1 ? x0 + (x1 - x0) * (double)i / (double)(pts - 1) : x0)
+                           : 0;
+        double xn = have_n ? nat[k] / div : 0;
         double v, fv;
-        if (xn <= xe) {
+        if (have_n && (!have_e || xn <= xe)) {
             v = xn;
             fv = nat[k];
-            if (nat_out && (*nnat == 0 || fabs(last_nat - v) > tol)) {
+            if (nat_out && *nnat < nn && (*nnat == 0 || fabs(last_nat - v) > tol)) {
                 nat_out[(*nnat)++] = fv;
                 last_nat = v;
             }
