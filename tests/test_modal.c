@@ -5,7 +5,9 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include <cblas.h>
 #include "vibopt/modal.h"
+#include "solve/modal_impl.h"
 #include "fixture.h"
 
 static const double TWO_PI = 2 * VO_PI;
@@ -195,6 +197,103 @@ static void modal_should_align_degenerate_modes_with_dof_axes(void **state)
     vibopt_problem_free(p);
 }
 
+/* nb identical prisms (1000 kg; 10, 20, 30 kg m^2), each on its own four mounts: each of
+ * the six frequencies nb-fold degenerate. */
+static vibopt_problem *identical_bodies(size_t nb)
+{
+    vibopt_problem *p = fx_problem(nb, 4 * nb);
+    const double xy[4][2] = {{1, 2}, {1, -2}, {-1, 2}, {-1, -2}};
+    for (size_t b = 0; b < nb; b++) {
+        char name[32];
+        snprintf(name, sizeof name, "body%zu", b);
+        fx_body(p, b, name, 1000, 0, 0, 0, 10, 20, 30);
+        for (size_t i = 0; i < 4; i++) {
+            snprintf(name, sizeof name, "m%zu_%zu", b, i);
+            fx_mount(p, 4 * b + i, name, b, VO_GROUND, FX_V3(xy[i][0], xy[i][1], 0),
+                     FX_V3(10000, 20000, 30000), NULL);
+        }
+    }
+    return p;
+}
+
+/* Every mode an eigenvector, ||K phi - w^2 M phi|| <= 1e-9 ||K||_1 ||phi||, phi^T M phi = I
+ * to 1e-10, and (with_ked) each KED finite and summing to 1. Returns the modes that fail. */
+static size_t check_modes(const vibopt_system *s, const vibopt_modes *r, int with_ked)
+{
+    size_t n = r->n, bad = 0;
+    int ln = (int)n;
+    double *KP = malloc(n * n * sizeof(double)), *MP = malloc(n * n * sizeof(double));
+    double *G = malloc(n * n * sizeof(double)), knorm = 0;
+    assert_true(KP && MP && G);
+    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, ln, ln, ln, 1, s->K, ln, r->phi, ln,
+                0, KP, ln);
+    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, ln, ln, ln, 1, s->M, ln, r->phi, ln,
+                0, MP, ln);
+    cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, ln, ln, ln, 1, r->phi, ln, MP, ln, 0,
+                G, ln);
+    for (size_t c = 0; c < n; c++) {
+        double col = 0;
+        for (size_t i = 0; i < n; i++)
+            col += fabs(s->K[c * n + i]);
+        knorm = fmax(knorm, col);
+    }
+    for (size_t c = 0; c < n; c++) {
+        double res = 0, pn = 0, orth = 0, ksum = 0;
+        int ked_ok = 1;
+        for (size_t i = 0; i < n; i++) {
+            double e = KP[c * n + i] - r->omega2[c] * MP[c * n + i];
+            res += e * e;
+            pn += r->phi[c * n + i] * r->phi[c * n + i];
+            orth = fmax(orth, fabs(G[c * n + i] - (i == c ? 1 : 0)));
+            if (with_ked) {
+                ked_ok &= isfinite(r->ked[c * n + i]);
+                ksum += r->ked[c * n + i];
+            }
+        }
+        if (with_ked)
+            ked_ok &= fabs(ksum - 1) <= 1e-10 && isfinite(r->decoupling[c]);
+        if (!(sqrt(res) <= 1e-9 * knorm * sqrt(pn)) || !(orth <= 1e-10) || !ked_ok) {
+            if (bad < 3)
+                print_error("mode %zu: residual %.3g of ||K|| ||phi||, |phi^T M phi - I| %.3g, "
+                            "KED sum %.6g\n", c + 1, sqrt(res) / (knorm * sqrt(pn)), orth, ksum);
+            bad++;
+        }
+    }
+    free(KP);
+    free(MP);
+    free(G);
+    return bad;
+}
+
+static void check_identical_bodies(size_t nb)
+{
+    vibopt_problem *p = identical_bodies(nb);
+    vibopt_system *s;
+    vibopt_modal *w;
+    solve(p, &s, &w);
+    const vibopt_modes *r = vibopt_modal_get(w);
+    assert_true(r->any_degenerate);
+    size_t bad = check_modes(s, r, 1);
+    if (bad)
+        print_error("%zu bodies: %zu of %zu modes fail\n", nb, bad, r->n);
+    assert_int_equal(bad, 0);
+    /* the objective's fast route: frequencies and phi only */
+    assert_int_equal(vo_modal_run_fast(w, s), VIBOPT_OK);
+    assert_int_equal(check_modes(s, vibopt_modal_get(w), 0), 0);
+    vibopt_modal_free(w);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
+/* Issue 21 item 5: at 100 identical bodies 11 of 600 modes came back with a shape that was
+ * no eigenvector and a NaN KED (clusters of more than 64 modes were aligned on 64 rows). */
+static void modal_should_keep_every_mode_of_large_degenerate_clusters(void **state)
+{
+    (void)state;
+    check_identical_bodies(100);
+    check_identical_bodies(150);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -202,6 +301,7 @@ int main(void)
         cmocka_unit_test(modal_should_satisfy_orthogonality_and_ked_sums),
         cmocka_unit_test(modal_should_be_invariant_under_rigid_motion_of_the_model),
         cmocka_unit_test(modal_should_align_degenerate_modes_with_dof_axes),
+        cmocka_unit_test(modal_should_keep_every_mode_of_large_degenerate_clusters),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

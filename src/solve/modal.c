@@ -29,6 +29,7 @@ struct vibopt_modal {
     double *svdwork;
     lapack_int lsvdwork;
     lapack_int *jpvt;
+    lapack_int *rows;   /* n: a cluster's chosen DOFs (align_cluster) */
     size_t *lfirst, *llast; /* L's envelope: row i from column lfirst[i], column i to row llast[i] */
     int rigid_m;        /* 1: M is m I3 then J per body, nothing else (assemble_mass's) */
     vibopt_modes res;
@@ -69,8 +70,9 @@ static int plan_work(vibopt_modal *w)
     w->lsvdwork = (lapack_int)(8 * w->n + 64);
     w->svdwork = malloc((size_t)w->lsvdwork * sizeof(double));
     w->svd = malloc((4 * w->n * w->n + 2 * w->n) * sizeof(double));
-    w->jpvt = malloc(w->n * sizeof(lapack_int));
-    return w->work && w->iwork && w->svdwork && w->svd && w->jpvt;
+    w->jpvt = malloc((w->n ? w->n : 1) * sizeof(lapack_int));
+    w->rows = malloc((w->n ? w->n : 1) * sizeof(lapack_int));
+    return w->work && w->iwork && w->svdwork && w->svd && w->jpvt && w->rows;
 }
 
 /* 1 when each body's 6x6 block of M is m I3 then J, nothing coupling translation and
@@ -140,6 +142,7 @@ void vibopt_modal_free(vibopt_modal *w)
     free(w->svd);
     free(w->svdwork);
     free(w->jpvt);
+    free(w->rows);
     free(w->lfirst);
     free(w->llast);
     free(w->res.omega2);
@@ -255,15 +258,17 @@ static void find_clusters(vibopt_modes *r)
 /* Rotate the m mass-normalised modes phi[:, c0..c0+m) within their degenerate subspace so
  * that each is as close as possible to one DOF axis: pick m DOFs by pivoted QR of the
  * block's rows, and apply the orthogonal polar factor that makes that m x m block
- * symmetric positive definite (diagonal when the axes are exactly representable). */
+ * symmetric positive definite (diagonal when the axes are exactly representable). Any m up
+ * to n: a cluster of 100 identical bodies' modes is rotated whole (an earlier cap of 64
+ * chosen rows against the SVD's m x m broke such clusters' shapes, issue 21 item 5). */
 static void align_cluster(vibopt_modal *w, size_t c0, size_t m)
 {
     size_t n = w->n;
     double *P = w->res.phi + c0 * n;
     double *Pt = w->svd;                 /* m x n: P^T, column-major */
-    double *S = Pt + n * n;              /* m x m */
+    double *S = Pt + n * n;              /* m x m; then Q */
     double *U = S + n * n, *VT = U + n * n, *tau = VT + n * n, *sv = tau + n;
-    lapack_int lm = (lapack_int)m, ln = (lapack_int)n;
+    lapack_int lm = (lapack_int)m, ln = (lapack_int)n, *rows = w->rows;
     for (size_t k = 0; k < n; k++)
         for (size_t j = 0; j < m; j++)
             Pt[k * m + j] = P[j * n + k];
@@ -272,35 +277,37 @@ static void align_cluster(vibopt_modal *w, size_t c0, size_t m)
                             w->lsvdwork) != 0)
         return;
     /* sort the chosen DOFs so the rotated modes keep DOF order */
-    lapack_int rows[64];
-    size_t mm = m < 64 ? m : 64;
-    for (size_t j = 0; j < mm; j++)
+    for (size_t j = 0; j < m; j++)
         rows[j] = w->jpvt[j] - 1;
-    for (size_t a = 1; a < mm; a++)
+    for (size_t a = 1; a < m; a++)
         for (size_t b = a; b > 0 && rows[b - 1] > rows[b]; b--) {
             lapack_int t = rows[b];
             rows[b] = rows[b - 1];
             rows[b - 1] = t;
         }
-    for (size_t i = 0; i < mm; i++)
-        for (size_t j = 0; j < mm; j++)
-            S[j * mm + i] = P[j * n + (size_t)rows[i]];
+    for (size_t i = 0; i < m; i++)
+        for (size_t j = 0; j < m; j++)
+            S[j * m + i] = P[j * n + (size_t)rows[i]];
     if (LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'A', 'A', lm, lm, S, lm, sv, U, lm, VT, lm,
                             w->svdwork, w->lsvdwork) != 0)
         return;
-    /* Q = V U^T; P <- P Q (written into Pt as scratch, n x m column-major) */
+    /* Q = V U^T into S (dgesvd is done with it): (V U^T)[l][j] = sum_t V[l][t] U[j][t] */
+    for (size_t j = 0; j < m; j++)
+        for (size_t l = 0; l < m; l++) {
+            double q = 0;
+            for (size_t t = 0; t < m; t++)
+                q += VT[l * m + t] * U[t * m + j];
+            S[j * m + l] = q;
+        }
+    /* P <- P Q (written into Pt as scratch, n x m column-major) */
     for (size_t k = 0; k < n; k++)
-        for (size_t j = 0; j < mm; j++) {
+        for (size_t j = 0; j < m; j++) {
             double acc = 0;
-            for (size_t l = 0; l < mm; l++) {
-                double q = 0;
-                for (size_t t = 0; t < mm; t++)
-                    q += VT[l * mm + t] * U[t * mm + j]; /* (V U^T)[l][j] = sum_t V[l][t] U[j][t] */
-                acc += P[l * n + k] * q;
-            }
+            for (size_t l = 0; l < m; l++)
+                acc += P[l * n + k] * S[j * m + l];
             Pt[j * n + k] = acc;
         }
-    for (size_t j = 0; j < mm; j++)
+    for (size_t j = 0; j < m; j++)
         memcpy(P + j * n, Pt + j * n, n * sizeof(double));
 }
 
