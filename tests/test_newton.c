@@ -355,6 +355,69 @@ static void a_load_case_that_does_not_converge_should_be_enumeric_naming_it(void
     vibopt_problem_free(p);
 }
 
+/* The snubbered prism with its load case replaced by a force of fz (N) at the COG. */
+static vibopt_problem *pushed_prism(double fz)
+{
+    vibopt_problem *p = snubbered_prism();
+    vo_load *l = &p->loads[0];
+    free(l->name);
+    l->name = fx_strdup("push");
+    l->gravity = 0;
+    l->body = 0;
+    l->force[2] = fz;
+    return p;
+}
+
+/* Issue 21 item 3: above ~1.3e154 N ||F||^2 overflowed, the criterion `rn <= 1e-10 * inf`
+ * accepted q = 0 "in 0 Newton steps", and the operating point's modes ran at the unloaded
+ * rates. Each mount carries a quarter, beyond its gap: w = (-F/4 + r lo) / (k + r). */
+static void a_load_beyond_1e154_newtons_should_be_solved_not_accepted_at_zero(void **state)
+{
+    (void)state;
+    const double F = 1.4e154;
+    vibopt_problem *p = pushed_prism(-F);
+    vibopt_static *w = solve(p, VIBOPT_OK);
+    const vibopt_static_case *c = vibopt_static_get(w, 0);
+    double wz = (-F / 4 - 1e6 * 0.002) / (30000 + 1e6);
+    assert_true(c->iterations >= 1);
+    assert_true(near(c->q[2], wz, 1e-10, 0));
+    for (size_t m = 0; m < 4; m++)
+        assert_true(near(c->mounts[m].force[2], F / 4, 1e-10, 0));
+    /* the operating point linearises at the loaded tangent rates */
+    p->operating_point = 0;
+    vo_operating *op = vo_operating_create(p);
+    char msg[VO_ERRMSG_MAX];
+    assert_int_equal(vo_operating_run(op, p, 0, msg, sizeof msg), VIBOPT_OK);
+    assert_true(near(vo_operating_q(op)[2], wz, 1e-10, 0));
+    for (size_t m = 0; m < 4; m++)
+        assert_true(near(vo_operating_view(op)->mounts[m].k[2], 30000 + 1e6, 1e-12, 0));
+    vo_operating_free(op);
+    vibopt_static_free(w);
+    vibopt_problem_free(p);
+}
+
+/* Finite inputs whose response overflows: refused naming the load case, never a quiet
+ * zero or inf (nonlinear and linear mounts alike). */
+static void a_load_whose_response_overflows_should_be_enumeric_naming_the_case(void **state)
+{
+    (void)state;
+    vibopt_problem *p = pushed_prism(-1e160);   /* |q| ~ 2.5e154 m */
+    vibopt_static *w = solve(p, VIBOPT_ENUMERIC);
+    assert_non_null(strstr(vibopt_static_errmsg(w), "load case 'push'"));
+    assert_non_null(strstr(vibopt_static_errmsg(w), "cannot be represented"));
+    vibopt_static_free(w);
+    vibopt_problem_free(p);
+    for (int linear = 0; linear < 2; linear++) {
+        p = linear ? fx_prism() : snubbered_prism();
+        p->gravity[2] = -1e308;   /* m g = inf */
+        w = solve(p, VIBOPT_ENUMERIC);
+        assert_non_null(strstr(vibopt_static_errmsg(w), "load case 'weight'"));
+        assert_non_null(strstr(vibopt_static_errmsg(w), "not finite"));
+        vibopt_static_free(w);
+        vibopt_problem_free(p);
+    }
+}
+
 /* A progressive table at the prism's COG (in rebound, kinks at -0.5 mm * 1.5^j, the slope
  * 1.6 times steeper past each): the equilibrium is the root of the scalar equation
  * 4 kz w + f(w) = -m g, found here by bisection. */
@@ -554,6 +617,8 @@ int main(void)
         cmocka_unit_test(a_linear_model_should_give_the_linear_solution_through_newton),
         cmocka_unit_test(a_load_case_that_does_not_converge_should_be_enumeric_naming_it),
         cmocka_unit_test(load_stepping_should_reach_the_equilibrium_when_newton_stalls),
+        cmocka_unit_test(a_load_beyond_1e154_newtons_should_be_solved_not_accepted_at_zero),
+        cmocka_unit_test(a_load_whose_response_overflows_should_be_enumeric_naming_the_case),
         cmocka_unit_test(modes_at_the_operating_point_should_be_those_of_the_linearised_problem),
         cmocka_unit_test(outputs_should_name_the_operating_point_and_the_tangent_rates),
     };

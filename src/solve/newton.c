@@ -1,5 +1,6 @@
 /* solve/newton.c: Newton's method with a backtracking line search for the mounts' static
  * equilibrium, load stepping when it stalls (contract 6.2). */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -71,12 +72,29 @@ void vo_newton_set_max_iter(vo_newton *w, size_t max_iter)
     w->max_iter = max_iter ? max_iter : VO_NEWTON_MAX_ITER;
 }
 
+/* ||x||_2 that neither overflows nor underflows (issue 21 item 3: a load above 1.3e154 N
+ * squared to inf, and `rn <= tol * inf` accepted q = 0). The plain sum where it is safe
+ * (the same bits as before), else scaled by the largest |x_i| as LAPACK's dnrm2 does;
+ * NaN when some x_i is NaN, inf only when some x_i is. */
 static double norm2(const double *x, size_t n)
 {
     double s = 0;
     for (size_t i = 0; i < n; i++)
         s += x[i] * x[i];
-    return sqrt(s);
+    if (s < DBL_MAX && s > 0x1p-900)
+        return sqrt(s);
+    double big = 0;
+    for (size_t i = 0; i < n; i++) {
+        double a = fabs(x[i]);
+        if (!(a <= big))   /* NaN too */
+            big = a;
+    }
+    if (!(big > 0) || !isfinite(big))
+        return big;
+    s = 0;
+    for (size_t i = 0; i < n; i++)
+        s += (x[i] / big) * (x[i] / big);
+    return big * sqrt(s);
 }
 
 /* r = fint(q) - F (and Kt at q when Kt != NULL); returns ||r||; *fbig the largest mount force magnitude. */
@@ -86,13 +104,12 @@ static double residual(vo_newton *w, const vibopt_problem *p, const double *F, c
     vo_internal_force(p, q, r, Kt, w->d, w->kt);
     double big = 0;
     for (size_t m = 0; m < w->nm; m++) {
-        double f2 = 0;
+        double f[3];
         for (int a = 0; a < 3; a++) {
             const vo_mount *mt = &p->mounts[m];
-            double f = vo_law_force(&mt->law[a], mt->k[a], w->d[3 * m + (size_t)a], NULL);
-            f2 += f * f;
+            f[a] = vo_law_force(&mt->law[a], mt->k[a], w->d[3 * m + (size_t)a], NULL);
         }
-        big = fmax(big, sqrt(f2));
+        big = fmax(big, norm2(f, 3));
     }
     *fbig = big;
     for (size_t i = 0; i < w->n; i++)
@@ -117,7 +134,9 @@ static void swap(double **a, double **b)
 }
 
 /* Newton from q for load F: 1 converged, 0 stalled or out of steps, -1 Kt not positive
- * definite. *rn the last residual norm, *scale the load scale there. */
+ * definite, -2 the residual or the load scale at the start is not finite (the response
+ * cannot be represented: no iterate is accepted whose residual is not below a finite one).
+ * *rn the last residual norm, *scale the load scale there. */
 static int newton(vo_newton *w, const vibopt_problem *p, const double *F, double *q,
                   size_t *iters, double *rn, double *scale)
 {
@@ -128,9 +147,11 @@ static int newton(vo_newton *w, const vibopt_problem *p, const double *F, double
     *rn = residual(w, p, F, q, w->r, NULL, &fbig);
     for (size_t it = 0;; it++) {
         *scale = fmax(fn, fbig);
+        if (!isfinite(*rn) || !isfinite(*scale))
+            return -2;
         if (*rn <= VO_NEWTON_TOL * *scale)
             return 1;
-        if (it >= w->max_iter || !isfinite(*rn))
+        if (it >= w->max_iter)
             return 0;
         vo_internal_force(p, q, w->r_try, w->Kt, NULL, NULL);
         if (direction(w) != 0)
@@ -190,6 +211,15 @@ vibopt_status vo_newton_solve(vo_newton *w, const vibopt_problem *p, const doubl
     if (ok == 1)
         return VIBOPT_OK;
     memcpy(q, w->q0, n * sizeof(double));
+    if (ok == -2) {
+        double fn = norm2(F, n);
+        char what[64] = "a load vector that is not finite";
+        if (isfinite(fn))
+            snprintf(what, sizeof what, "a load of %.3g N, N m", fn);
+        snprintf(msg, len, "the response cannot be represented in double precision (%s: the "
+                 "residual of the equilibrium overflows)", what);
+        return VIBOPT_ENUMERIC;
+    }
     if (ok < 0) {
         snprintf(msg, len, "the tangent stiffness is not positive definite");
         return VIBOPT_ESINGULAR;

@@ -14,6 +14,9 @@
 
 /* Farthest centre of rotation reported, in units of the body's RMS mount distance. */
 #define VO_CENTER_OF_ROTATION_MAX 1000.0
+/* Largest |q| (m, rad) of a static response: its square, which outputs form, stays finite
+ * with room (sqrt(DBL_MAX) = 1.3e154). */
+#define VO_STATIC_Q_MAX 1e150
 /* Smallest reciprocal condition number of K for which a static solution is meaningful. */
 #define VO_STATIC_RCOND_MIN 1e-12
 
@@ -245,6 +248,35 @@ static void case_result(const vibopt_problem *p, const vibopt_system *s, vibopt_
     }
 }
 
+/* A solved case's response must be representable: the load and every mount's force and
+ * rate finite, every DOF within VO_STATIC_Q_MAX (m, rad) so that the squares the outputs
+ * form (tilt, centre of rotation, norms) stay finite. Finite inputs whose products overflow
+ * (issue 21 item 3) are refused naming the case and what overflowed. */
+static vibopt_status check_representable(vibopt_static *w, const vibopt_problem *p, size_t i)
+{
+    const vibopt_static_case *c = &w->cases[i];
+    const char *name = p->loads[i].name;
+    char lab[160];
+    for (size_t k = 0; k < w->n; k++)
+        if (!isfinite(c->f[k]))
+            return VO_ERR(w, VIBOPT_ENUMERIC, "load case '%s': the load vector is not finite "
+                          "(its inputs' products overflow double precision)", name);
+    for (size_t k = 0; k < w->n; k++)
+        if (!(fabs(c->q[k]) <= VO_STATIC_Q_MAX)) {
+            vo_dof_label(p, k, lab, sizeof lab);
+            return VO_ERR(w, VIBOPT_ENUMERIC, "load case '%s': the response cannot be "
+                          "represented: %s moves %.3g (m or rad), beyond %g", name, lab,
+                          c->q[k], VO_STATIC_Q_MAX);
+        }
+    for (size_t m = 0; m < w->nmounts; m++)
+        for (int a = 0; a < 3; a++)
+            if (!isfinite(c->mounts[m].force[a]) || !isfinite(c->mounts[m].tangent_stiffness[a]))
+                return VO_ERR(w, VIBOPT_ENUMERIC, "load case '%s': the response cannot be "
+                              "represented: mount %s's force or rate along %c is not finite",
+                              name, p->mounts[m].name, "uvw"[a]);
+    return VIBOPT_OK;
+}
+
 static int any_nonlinear(const vibopt_problem *p)
 {
     for (size_t m = 0; m < p->nmounts; m++)
@@ -271,6 +303,8 @@ static vibopt_status run_linear(vibopt_static *w, const vibopt_problem *p, const
         memcpy(c->q, w->rhs + i * n, n * sizeof(double));
         c->iterations = 0;
         case_result(p, s, c);
+        if ((st = check_representable(w, p, i)) != VIBOPT_OK)
+            return st;
     }
     return VIBOPT_OK;
 }
@@ -296,8 +330,10 @@ static vibopt_status run_nonlinear(vibopt_static *w, const vibopt_problem *p,
         st = vo_newton_solve(w->newton, p, c->f, c->q, &c->iterations, msg, sizeof msg);
         if (st != VIBOPT_OK)
             return VO_ERR(w, st, "load case '%s': %s", p->loads[i].name, msg);
-        w->have_q[i] = 1;
         case_result(p, s, c);
+        if ((st = check_representable(w, p, i)) != VIBOPT_OK)
+            return st;
+        w->have_q[i] = 1;
     }
     return VIBOPT_OK;
 }
