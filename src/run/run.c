@@ -11,6 +11,7 @@
 #include "core/fileio.h"
 #include "core/parallel.h"
 #include "output/csv.h"
+#include "output/finite.h"
 #include "output/results.h"
 #include "design/robust.h"
 
@@ -279,6 +280,9 @@ vibopt_status vibopt_pipeline_run(vibopt_pipeline *h)
     const vibopt_optimize_result *r = optimised ? vibopt_optimize_get(h->opt) : NULL;
     vibopt_run run = {h->p, fin, h->a[1], h->a[0], r, r ? r->feasible : 1, h->robust,
                       h->cfg.jobs};
+    char ferr[VO_ERRMSG_MAX];   /* nothing written, nothing printed, with a non-finite output */
+    if ((st = vo_finite_check_run(&run, ferr, sizeof ferr)) != VIBOPT_OK)
+        return vo_set_error(h->errmsg, st, "%s: %s", vibopt_problem_name(fin), ferr);
     h->run = run;
     h->have_run = 1;
     st = write_outputs(h);
