@@ -299,13 +299,15 @@ static void align_cluster(vibopt_modal *w, size_t c0, size_t m)
                 q += VT[l * m + t] * U[t * m + j];
             S[j * m + l] = q;
         }
-    /* P <- P Q (written into Pt as scratch, n x m column-major) */
-    for (size_t k = 0; k < n; k++)
-        for (size_t j = 0; j < m; j++) {
-            double acc = 0;
-            for (size_t l = 0; l < m; l++)
-                acc += P[l * n + k] * S[j * m + l];
-            Pt[j * n + k] = acc;
+    /* P <- P Q (written into Pt as scratch, n x m column-major); each entry summed over l in
+     * order from 0, the innermost loop running down the columns (contiguous) */
+    memset(Pt, 0, n * m * sizeof(double));
+    for (size_t j = 0; j < m; j++)
+        for (size_t l = 0; l < m; l++) {
+            const double q = S[j * m + l], *pl = P + l * n;
+            double *out = Pt + j * n;
+            for (size_t k = 0; k < n; k++)
+                out[k] += pl[k] * q;
         }
     for (size_t j = 0; j < m; j++)
         memcpy(P + j * n, Pt + j * n, n * sizeof(double));
