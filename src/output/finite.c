@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include "output/finite.h"
 #include "vibopt/analysis.h"
 #include "vibopt/harmonic.h"
@@ -13,12 +14,14 @@
 #include "vibopt/static.h"
 #include "vibopt/tra.h"
 #include "model/problem_impl.h"
+#include "solve/shock_impl.h"
 
 /* The walk: which design (with an optimisation: "design as given: "), where the message goes. */
 typedef struct fcheck {
     const char *design;
     char *err;
     size_t len;
+    vibopt_status st;   /* VIBOPT_ENUMERIC, or VIBOPT_ENOMEM */
 } fcheck;
 
 static int fail(fcheck *c, const char *fmt, ...)
@@ -168,6 +171,42 @@ static int check_shock(fcheck *c, const vibopt_problem *p, const vibopt_shock_re
     return 0;
 }
 
+/* The time history shock-NAME.csv holds (output/csv.c): every DOF and mount deflection and
+ * force at each output step and at t_end. */
+static int check_shock_history(fcheck *c, const vibopt_problem *p, const vibopt_shock *w,
+                               size_t idx, const vibopt_shock_result *r)
+{
+    size_t n = 6 * p->nbodies, nout = n + 3 * p->nmounts;
+    if (!(r->dt_output > 0) || !isfinite(r->t_end) || vibopt_shock_response(w, idx, 0, NULL, NULL))
+        return 0;   /* the writer refuses such a shock itself */
+    double *row = malloc(nout * sizeof *row);
+    if (!row) {
+        c->st = VIBOPT_ENOMEM;
+        return fail(c, "shock '%s': out of memory", p->shocks[idx].name);
+    }
+    size_t nrows = (size_t)floor(r->t_end / r->dt_output + 1e-9) + 1, bad = nout;
+    double t = 0;
+    for (size_t i = 0; i <= nrows && bad == nout; i++) {
+        t = i < nrows ? (double)i * r->dt_output : r->t_end;
+        vibopt_shock_response(w, idx, t, row, row + n);
+        bad = first_bad(row, nout);
+        for (size_t k = 0; bad == nout && k < 3 * p->nmounts; k++)
+            if (!isfinite(vo_shock_mount_force(w, p, k / 3, (int)(k % 3), row[n + k])))
+                bad = n + k;
+    }
+    free(row);
+    if (bad == nout)
+        return 0;
+    if (bad < n) {
+        char lab[160];
+        vo_dof_label(p, bad, lab, sizeof lab);
+        return fail(c, "shock '%s': the motion of %s is not finite at %.6g s", p->shocks[idx].name,
+                    lab, t);
+    }
+    return fail(c, "shock '%s': mount %s's deflection or force along %c is not finite at %.6g s",
+                p->shocks[idx].name, p->mounts[(bad - n) / 3].name, AXES[(bad - n) % 3], t);
+}
+
 /* The excitation keys of harmonic h, for the message: "force, crank_torque". */
 static const char *excitation(const vo_harmonic *h, char *buf, size_t len)
 {
@@ -272,7 +311,9 @@ static int check_dynamics(fcheck *c, const vibopt_problem *p, const vibopt_analy
     const vibopt_shock *sw = vibopt_analysis_shock(a);
     const vibopt_harmonic *hw = vibopt_analysis_harmonic(a);
     for (size_t i = 0; sw && (valid & VIBOPT_ANALYSIS_SHOCK) && i < p->nshocks; i++)
-        if (check_shock(c, p, vibopt_shock_get(sw, i), p->shocks[i].name))
+        if (check_shock(c, p, vibopt_shock_get(sw, i), p->shocks[i].name) ||
+            (vibopt_shock_get(sw, i)->valid &&
+             check_shock_history(c, p, sw, i, vibopt_shock_get(sw, i))))
             return 1;
     for (size_t i = 0; hw && (valid & VIBOPT_ANALYSIS_HARMONIC) && i < p->nharmonics; i++)
         if (check_harmonic(c, p, vibopt_harmonic_get(hw, i), &p->harmonics[i]))
@@ -353,19 +394,19 @@ static int check_robustness(fcheck *c, const vibopt_robustness *r)
 
 vibopt_status vo_finite_check_run(const vibopt_run *run, char *err, size_t len)
 {
-    fcheck c = {"", err, len};
+    fcheck c = {"", err, len, VIBOPT_ENUMERIC};
     if (!run)
         return VIBOPT_OK;
     if (run->initial) {
         c.design = "design as given: ";
         if (check_analysis(&c, run->problem, run->initial))
-            return VIBOPT_ENUMERIC;
+            return c.st;
         c.design = "optimised design: ";
     }
     if (check_analysis(&c, run->final_design, run->final))
-        return VIBOPT_ENUMERIC;
+        return c.st;
     c.design = "";
     if (check_optimisation(&c, run->opt) || check_robustness(&c, run->robustness))
-        return VIBOPT_ENUMERIC;
+        return c.st;
     return VIBOPT_OK;
 }
