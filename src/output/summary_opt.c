@@ -120,5 +120,6 @@ void vo_optimize_summary(FILE *out, const vibopt_problem *p, const vibopt_optimi
 
 void vibopt_optimize_summary(FILE *out, const vibopt_problem *p, const vibopt_optimize_result *r)
 {
+    VO_ARG_VOID(out && p && r);
     vo_optimize_summary(out, p, r, r->feasible, NULL, NULL);
 }

@@ -1,7 +1,8 @@
 #!/bin/sh
 # finite.sh: finite inputs whose products overflow (issue 21, items 1, 3 and 4) never reach
-# an output as nan or inf: each is refused at load (exit 1) or by the analysis or the check
-# of every computed output before writing (exit 4), with a message naming the key, load
+# an output as nan or inf: each is refused at load by the plausibility limits (exit 1,
+# naming the key); the check of every computed output before writing (exit 4) is
+# test_finite.c's, on planted values, with a message naming the key, load
 # case or analysis, and no results directory is written.
 # usage: sh tests/cli/finite.sh ./vibopt   (from the repository root)
 VIBOPT=${1:-./vibopt}
@@ -36,36 +37,25 @@ case_() {
 }
 
 { prism ""; printf 'harmonics:\n  - {name: h, body: prism, force: [0, 0, 100], range: [0.5 Hz, 1e308 Hz], points: 100}\n'; } >"$T/range-1e308.problem"
-case_ range-1e308 1 "harmonics[0].range: up to 1e+308 Hz"
+case_ range-1e308 1 "harmonics[0].range[1]: 1e+308 Hz is implausibly large"
 { prism ""; printf 'harmonics:\n  - {name: h, body: prism, force: [0, 0, 100], order: 2, speed: [600 rpm, 1e308 Hz], points: 100}\n'; } >"$T/speed-1e308.problem"
-case_ speed-1e308 1 "harmonics[0].speed: up to 1e+308 Hz"
+case_ speed-1e308 1 "harmonics[0].speed[1]: 1e+308 Hz is implausibly large"
 
 { prism "$CURVE"; printf 'loads:\n  - {name: push, body: prism, force: [0, 0, -1e160 N]}\noperating_point: push\n'; } >"$T/load-1e160.problem"
-case_ load-1e160 4 "load case 'push': the response cannot be represented"
+case_ load-1e160 1 "loads[0].force[2]: -1e+160 N is implausibly large"
 
 { prism ""; printf 'gravity: [0, 0, -1e308]\nloads:\n  - {name: weight, gravity: true}\n'; } >"$T/gravity.problem"
-case_ gravity 4 "load case 'weight': the load vector is not finite"
+case_ gravity 1 "gravity[2]: -1e+308 m/s^2 is implausibly large"
 { prism "$CURVE"; printf 'gravity: [0, 0, -1e308]\nloads:\n  - {name: weight, gravity: true}\n'; } >"$T/gravity-curved.problem"
-case_ gravity-curved 4 "load case 'weight': the response cannot be represented"
+case_ gravity-curved 1 "gravity[2]: -1e+308 m/s^2 is implausibly large"
 { prism ""; printf 'loads:\n  - {name: torque, body: prism, crank_torque: 1e308 N*m}\n'; } >"$T/load-torque.problem"
-case_ load-torque 4 "load case 'torque': the response cannot be represented"
+case_ load-torque 1 "loads[0].crank_torque: 1e+308 N*m is implausibly large"
 { prism ""; printf 'harmonics:\n  - {name: idle, body: prism, force: [0, 0, 100], crank_torque: 1e308 N*m, range: [0.5 Hz, 15 Hz], points: 50}\n'; } >"$T/harmonic-torque.problem"
-case_ harmonic-torque 4 "harmonic 'idle': prism.rx's amplitude or phase is not finite at 0.5 Hz (excitation: force, crank_torque)"
+case_ harmonic-torque 1 "harmonics[0].crank_torque: 1e+308 N*m is implausibly large"
 
-# a load just above 1.3e154 N is solved (its square overflowed once, and q = 0 was taken)
+# a load just above 1.3e154 N: refused at load by the plausibility limits; the Newton
+# norms that once overflowed there are tested in test_newton.c
 { prism "$CURVE"; printf 'loads:\n  - {name: push, body: prism, force: [0, 0, -1.4e154 N]}\noperating_point: push\n'; } >"$T/load-1.4e154.problem"
-"$VIBOPT" --analyze --no-plots "$T/load-1.4e154.problem" --out "$T/big" >"$T/console" 2>"$T/err"
-rc=$?
-if [ "$rc" = 0 ] && python3 - "$T/big/results.json" <<'PY'
-import json, sys
-r = json.load(open(sys.argv[1]))
-s = json.dumps(r)
-assert "NaN" not in s and "Infinity" not in s
-PY
-then
-    grep -q "in 0 Newton steps" "$T/console" && bad "1.4e154 N: accepted at q = 0" || ok "1.4e154 N: solved (exit 0)"
-else
-    bad "1.4e154 N: exit $rc $(cat "$T/err")"
-fi
+case_ load-1.4e154 1 "loads[0].force[2]: -1.4e+154 N is implausibly large"
 
 [ "$fails" = 0 ] && echo "finite.sh: all passed" || { echo "finite.sh: $fails failed"; exit 1; }
