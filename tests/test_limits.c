@@ -190,6 +190,61 @@ static void limits_should_refuse_tables_over_a_million_rows(void **state)
     unlink(path);
 }
 
+/* A one-body problem whose mount m0-0 has a w table of npoints points through [0, 0] with
+ * the axis' rate (4e5 N/m). */
+static void curve_problem(sbuf *b, size_t npoints)
+{
+    sb_add(b, "vibopt: 1\nname: curve\nbodies:\n  - {name: b, mass: 12.5, cog: [0, 0, 0], "
+              "inertia: {Ixx: 1.2, Iyy: 1.5, Izz: 1.9}}\nmounts:\n");
+    for (int k = 0; k < 4; k++)
+        sb_add(b, "  - name: m%d\n    body: b\n    position: [%d.25, %d.5, 0]\n"
+                  "    stiffness: [2e5, 2e5, 4e5]\n", k, k & 1 ? 1 : -1, k & 2 ? 1 : -1);
+    sb_add(b, "    curves:\n      w: [");
+    for (size_t i = 0; i < npoints; i++) {
+        long k = (long)i - (long)(npoints / 2);
+        sb_add(b, "%s[%ld.0e-6, %ld.0e-1]", i ? ", " : "", k, 4 * k);
+    }
+    sb_add(b, "]\n");
+}
+
+static void limits_should_accept_10000_curve_points_and_refuse_10001(void **state)
+{
+    (void)state;
+    sbuf b = {0};
+    curve_problem(&b, 10000);
+    expect_load(b.s, b.len, VIBOPT_OK, NULL);
+    b.len = 0;
+    curve_problem(&b, 10001);
+    expect_load(b.s, b.len, VIBOPT_EINPUT, "mounts[3].curves.w: too many points: 10001 (at most 10000)");
+    free(b.s);
+}
+
+/* A small problem with a study of n variants (and the baseline). */
+static void study_problem(sbuf *b, size_t n)
+{
+    chain(b, 1, 4);
+    sb_add(b, "study:\n  variants:\n");
+    for (size_t i = 0; i < n; i++)
+        sb_add(b, "    - {name: v%zu, set: {\"mounts[m0-1].stiffness\": [%zu, 2e5, 4e5]}}\n", i,
+               100000 + i);
+}
+
+static void limits_should_accept_10000_study_variants_and_refuse_10001(void **state)
+{
+    (void)state;
+    sbuf b = {0};
+    study_problem(&b, 10000);
+    vibopt_problem *p = vibopt_problem_create();
+    assert_int_equal(vibopt_problem_load_string(p, b.s, b.len, "limits.problem"), VIBOPT_OK);
+    assert_true(vibopt_problem_has_study(p));
+    vibopt_problem_free(p);
+    b.len = 0;
+    study_problem(&b, 10001);
+    expect_load(b.s, b.len, VIBOPT_EINPUT,
+                "limits.problem:12:8: study.variants: too many entries: 10001 (at most 10000");
+    free(b.s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -200,6 +255,8 @@ int main(void)
         cmocka_unit_test(limits_should_refuse_an_alias_bomb_without_expanding_it),
         cmocka_unit_test(limits_should_refuse_strings_longer_than_4096_bytes),
         cmocka_unit_test(limits_should_refuse_tables_over_a_million_rows),
+        cmocka_unit_test(limits_should_accept_10000_curve_points_and_refuse_10001),
+        cmocka_unit_test(limits_should_accept_10000_study_variants_and_refuse_10001),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -83,6 +83,8 @@ static vibopt_status parse_table(vo_pctx *c, struct fy_node *n, vo_law *L, int a
     if (count < 2)
         return vo_perr(c, n, "a table needs at least 2 points [[deflection, force], ...], got %zu",
                        count);
+    if (count > VO_LIST_MAX) /* the limit of every list of the file */
+        return vo_perr(c, n, "too many points: %zu (at most %d)", count, VO_LIST_MAX);
     L->d = malloc(count * sizeof *L->d);
     L->f = malloc(count * sizeof *L->f);
     if (!L->d || !L->f)

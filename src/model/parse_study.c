@@ -159,15 +159,26 @@ static vibopt_status apply_one(vo_pctx *c, struct fy_document *doc, struct fy_no
     return VIBOPT_OK;
 }
 
-vibopt_status vo_study_variant_text(vo_pctx *c, struct fy_node *study, struct fy_node *set,
-                                    size_t upto, char **text, size_t *len)
+/* The file without its study section: what every variant starts from (cloned once, so that
+ * building n variants costs n copies of the problem, not n copies of the n-variant file). */
+static struct fy_document *base_document(struct fy_node *study)
 {
     struct fy_document *doc = fy_document_clone(fy_node_document(study));
     struct fy_node *root = doc ? fy_document_root(doc) : NULL;
-    if (!root)
-        return vo_pnomem(c);
-    if (fy_node_mapping_lookup_pair_by_string(root, "study", 5) &&
-        remove_key(doc, root, "study", 5) != 0) {
+    if (!root || (fy_node_mapping_lookup_pair_by_string(root, "study", 5) &&
+                  remove_key(doc, root, "study", 5) != 0)) {
+        fy_document_destroy(doc);
+        return NULL;
+    }
+    return doc;
+}
+
+/* The text of base with the first `upto` overrides of set applied. */
+static vibopt_status variant_text(vo_pctx *c, struct fy_document *base, struct fy_node *set,
+                                  size_t upto, char **text, size_t *len)
+{
+    struct fy_document *doc = fy_document_clone(base);
+    if (!doc || !fy_document_root(doc)) {
         fy_document_destroy(doc);
         return vo_pnomem(c);
     }
@@ -192,16 +203,27 @@ vibopt_status vo_study_variant_text(vo_pctx *c, struct fy_node *study, struct fy
     return st;
 }
 
+vibopt_status vo_study_variant_text(vo_pctx *c, struct fy_node *study, struct fy_node *set,
+                                    size_t upto, char **text, size_t *len)
+{
+    struct fy_document *base = base_document(study);
+    if (!base)
+        return vo_pnomem(c);
+    vibopt_status st = variant_text(c, base, set, upto, text, len);
+    fy_document_destroy(base);
+    return st;
+}
+
 /* The text of variant v: the file with every override of set applied (the reader in
  * model/load.c then loads it, blaming an invalid one on its first bad override). */
-static vibopt_status build_variant(vo_pctx *c, struct fy_node *study, struct fy_node *set,
+static vibopt_status build_variant(vo_pctx *c, struct fy_document *base, struct fy_node *set,
                                    vo_variant *v)
 {
     int n = set ? fy_node_mapping_item_count(set) : 0;
-    return vo_study_variant_text(c, study, set, (size_t)n, &v->text, &v->len);
+    return variant_text(c, base, set, (size_t)n, &v->text, &v->len);
 }
 
-static vibopt_status parse_variant(vo_pctx *c, struct fy_node *study, struct fy_node *item,
+static vibopt_status parse_variant(vo_pctx *c, struct fy_document *base, struct fy_node *item,
                                    vo_study_def *d, size_t i)
 {
     static const char *const keys[] = {"name", "set", NULL};
@@ -215,8 +237,31 @@ static vibopt_status parse_variant(vo_pctx *c, struct fy_node *study, struct fy_
         return vo_perr(c, set, "expected a mapping of path: value overrides");
     }
     vo_pmark m = k ? vo_ppush_key(c, "set", k) : (vo_pmark){c->plen, c->loc};
-    VO_TRY(build_variant(c, study, k ? set : NULL, &d->variants[i]));
+    VO_TRY(build_variant(c, base, k ? set : NULL, &d->variants[i]));
     vo_ppop(c, m);
+    return VIBOPT_OK;
+}
+
+/* The baseline (when asked for) and the listed variants, each built from base. */
+static vibopt_status build_variants(vo_pctx *c, struct fy_document *base, struct fy_node *list,
+                                    vo_study_def *d, int baseline)
+{
+    if (baseline) {
+        d->variants[0].name = strdup("baseline");
+        d->nvariants = 1;
+        d->has_baseline = 1;
+        if (!d->variants[0].name)
+            return vo_pnomem(c);
+        VO_TRY(build_variant(c, base, NULL, &d->variants[0]));
+    }
+    void *it = NULL;
+    struct fy_node *item;
+    for (size_t i = 0; list && (item = fy_node_sequence_iterate(list, &it)) != NULL; i++) {
+        vo_pmark mi = vo_ppush_index(c, i, item);
+        d->nvariants++;
+        VO_TRY(parse_variant(c, base, vo_pderef(item), d, d->nvariants - 1));
+        vo_ppop(c, mi);
+    }
     return VIBOPT_OK;
 }
 
@@ -225,35 +270,24 @@ static vibopt_status parse_variants(vo_pctx *c, struct fy_node *study, vo_study_
 {
     struct fy_node *k, *list = vo_pget(study, "variants", &k);
     size_t n = 0;
+    vo_pmark m = k ? vo_ppush_key(c, "variants", k) : (vo_pmark){c->plen, c->loc};
     if (k) {
-        vo_pmark m = vo_ppush_key(c, "variants", k);
         VO_TRY(vo_pseq_node(c, list, &n));
-        vo_ppop(c, m);
+        if (n > VO_LIST_MAX) /* the limit of every list of the file */
+            return vo_perr(c, vo_pderef(list), "too many entries: %zu (at most %d, one variant "
+                           "each)", n, VO_LIST_MAX);
+    } else if (!baseline) {
+        return vo_perr(c, study, "a study needs variants");
     }
     d->variants = calloc(n + 1, sizeof *d->variants);
-    if (!d->variants)
+    struct fy_document *base = d->variants ? base_document(study) : NULL;
+    if (!base)
         return vo_pnomem(c);
-    if (baseline) {
-        d->variants[0].name = strdup("baseline");
-        d->nvariants = 1;
-        d->has_baseline = 1;
-        if (!d->variants[0].name)
-            return vo_pnomem(c);
-        VO_TRY(build_variant(c, study, NULL, &d->variants[0]));
-    }
-    if (!k)
-        return d->nvariants ? VIBOPT_OK : vo_perr(c, study, "a study needs variants");
-    vo_pmark m = vo_ppush_key(c, "variants", k);
-    void *it = NULL;
-    struct fy_node *item;
-    for (size_t i = 0; (item = fy_node_sequence_iterate(vo_pderef(list), &it)) != NULL; i++) {
-        vo_pmark mi = vo_ppush_index(c, i, item);
-        d->nvariants++;
-        VO_TRY(parse_variant(c, study, vo_pderef(item), d, d->nvariants - 1));
-        vo_ppop(c, mi);
-    }
-    vo_ppop(c, m);
-    return VIBOPT_OK;
+    vibopt_status st = build_variants(c, base, k ? vo_pderef(list) : NULL, d, baseline);
+    fy_document_destroy(base);
+    if (st == VIBOPT_OK)
+        vo_ppop(c, m);
+    return st;
 }
 
 static vibopt_status term_ref(vo_pctx *c, struct fy_node *map, const char *key, int *out)
