@@ -30,8 +30,9 @@ static void progress(void *user, size_t evaluations, double best)
             evaluations, best);
 }
 
-/* Exit statuses (README, "Running it"). */
-enum { EXIT_DONE = 0, EXIT_INPUT = 1, EXIT_USAGE = 2, EXIT_INFEASIBLE = 3, EXIT_NUMERIC = 4 };
+/* Exit statuses (README, "Running it"; vibopt(1), EXIT STATUS). */
+enum { EXIT_DONE = 0, EXIT_INPUT = 1, EXIT_USAGE = 2, EXIT_INFEASIBLE = 3, EXIT_NUMERIC = 4,
+       EXIT_IO = 5 };
 /* An interrupted study: the shell's convention for SIGINT (the format lists no code for it). */
 enum { EXIT_INTERRUPTED = 130 };
 
@@ -65,7 +66,8 @@ static void usage(FILE *f)
             "  --help        this text\n"
             "  --version     print the version\n\n"
             "exit status: 0 done, 1 bad input, 2 usage, 3 optimisation ended infeasible,\n"
-            "4 numerical failure, 130 study interrupted\n", vibopt_default_jobs());
+            "4 numerical failure, 5 results not written (an I/O failure: a full disk, ...),\n"
+            "130 study interrupted\n", vibopt_default_jobs());
 }
 
 /* --jobs N: a whole number >= 1 (0 or junk is a usage error). */
@@ -164,15 +166,28 @@ static int parse_args(int argc, char **argv, cli_opts *o)
     return 0;
 }
 
+/* The exit status of a library status (VIBOPT_EIO: writing the results failed). */
 static int exit_code(vibopt_status st)
 {
     switch (st) {
     case VIBOPT_OK: return EXIT_DONE;
-    case VIBOPT_EINPUT:
-    case VIBOPT_EIO: return EXIT_INPUT;
+    case VIBOPT_EINPUT: return EXIT_INPUT;
+    case VIBOPT_EARG: return EXIT_USAGE;
+    case VIBOPT_EIO: return EXIT_IO;
     case VIBOPT_EINFEASIBLE: return EXIT_INFEASIBLE;
-    default: return EXIT_NUMERIC;
+    case VIBOPT_ENOMEM:
+    case VIBOPT_ESINGULAR:
+    case VIBOPT_ENUMERIC:
+    case VIBOPT_EINTERRUPTED: return EXIT_NUMERIC;
     }
+    return EXIT_NUMERIC;
+}
+
+/* Reading the problem file: a file that cannot be read is bad input, like one that is
+ * not a valid problem. */
+static int load_exit_code(vibopt_status st)
+{
+    return st == VIBOPT_EIO ? EXIT_INPUT : exit_code(st);
 }
 
 static volatile sig_atomic_t study_stop;
@@ -238,12 +253,14 @@ static void print_run(const cli_opts *o, const vibopt_run *run, const char *dir)
         fprintf(say, "\nResults: %s/results.json\nReport: %s/report.html\n", dir, dir);
 }
 
-/* The exit status of a failed run. Once both analyses have ended (the run exists) a
- * failure is one of writing the outputs, a numerical-failure exit like any failed output. */
+/* The exit status of a failed run: a results directory that may not be used is a usage
+ * error of --out (refused before anything is computed), a file that could not be written an
+ * I/O failure; what else fails once both analyses have ended (the run exists) is a failed
+ * output (out of memory, a non-finite value), a numerical-failure exit. */
 static int failure_code(vibopt_status st, const vibopt_pipeline *h)
 {
-    if (st == VIBOPT_EARG) /* a results directory that may not be used: a usage error of --out */
-        return EXIT_USAGE;
+    if (st == VIBOPT_EARG || st == VIBOPT_EIO)
+        return exit_code(st);
     return vibopt_pipeline_get(h) ? EXIT_NUMERIC : exit_code(st);
 }
 
@@ -391,7 +408,7 @@ static int run_file(const cli_opts *o, const char *path)
         fprintf(stderr, "vibopt: warning: %s\n", vibopt_problem_warning(p, i));
     if (st != VIBOPT_OK) {
         fprintf(stderr, "vibopt: %s\n", msg);
-        rc = exit_code(st);
+        rc = load_exit_code(st);
     } else if (o->check) {
         rc = check(o, p);
     } else {

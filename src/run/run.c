@@ -53,7 +53,37 @@ static vibopt_status stage_end(const char *stage, const char *dir, char *err)
     return st;
 }
 
-static void stage_abort(const char *stage) { vo_rmtree(stage); }
+/* Before any computing: the results directory may be used (the checks of the write, made
+ * early so that a refusal costs no run); every rank learns the writer's verdict. */
+static vibopt_status output_usable(vibopt_pipeline *h)
+{
+    char err[VO_ERRMSG_MAX] = "";
+    if (!h->cfg.stage_output)
+        return VIBOPT_OK;
+    if (!h->cfg.dir)
+        return vo_set_error(h->errmsg, VIBOPT_EARG, "no results directory given");
+    vibopt_status st = out_path(&h->cfg, h->dir, err);
+    vo_exec ex = {1, h->cfg.dist};
+    if (st == VIBOPT_OK && vo_exec_writer(&ex))
+        st = vo_output_check(h->dir, h->cfg.problem_path ? h->cfg.problem_path : h->p->file,
+                             h->cfg.keep_study, err);
+    st = vo_exec_agree(&ex, st, err);
+    h->dir[0] = '\0';
+    if (st != VIBOPT_OK)
+        vo_set_error(h->errmsg, st, "%s", err);
+    return st;
+}
+
+/* Remove the stage after a failure; a study carried into it goes back to dir first. */
+static void stage_abort_keeping(const char *stage, const char *dir, int moved)
+{
+    char olds[VO_PATH_MAX + 8], news[VO_PATH_MAX + 8];
+    snprintf(olds, sizeof olds, "%s/study", dir);
+    snprintf(news, sizeof news, "%s/study", stage);
+    if (moved && rename(news, olds) != 0)
+        vo_rmtree(news);
+    vo_rmtree(stage);
+}
 
 /* results.json, the CSV histories and the report of the run into dir. */
 static vibopt_status write_files(const vibopt_pipeline *h, const char *dir, char *err)
@@ -209,24 +239,61 @@ static vibopt_status robustness(vibopt_pipeline *h, const vibopt_problem *fin, i
     return VIBOPT_OK;
 }
 
+/* Paths in msg that name a file of the stage name it where it was to go (dir). */
+static void unstage_message(char *msg, const char *stage, const char *dir)
+{
+    char out[VO_ERRMSG_MAX];
+    size_t n = strlen(stage), used = 0;
+    const char *s = msg, *hit;
+    while ((hit = strstr(s, stage)) != NULL && used < sizeof out) {
+        used += (size_t)snprintf(out + used, sizeof out - used, "%.*s%s", (int)(hit - s), s, dir);
+        s = hit + n;
+    }
+    if (s != msg && used < sizeof out) {
+        snprintf(out + used, sizeof out - used, "%s", s);
+        snprintf(msg, VO_ERRMSG_MAX, "%s", out);
+    }
+}
+
+/* --resume: DIR/study into the stage, so that the finished variants survive the swap. A link
+ * or special file met in it is refused (nothing is written through a link planted in the
+ * results). *moved: the study is in the stage (put back should the write fail). */
+static vibopt_status carry_study(const char *dir, const char *stage, int *moved, char *err)
+{
+    char olds[VO_PATH_MAX + 8], news[VO_PATH_MAX + 8];
+    snprintf(olds, sizeof olds, "%s/study", dir);
+    snprintf(news, sizeof news, "%s/study", stage);
+    *moved = 0;
+    vibopt_status st = vo_tree_plain(olds, err);
+    if (st != VIBOPT_OK)
+        return st;
+    if (rename(olds, news) != 0)
+        return errno == ENOENT ? VIBOPT_OK /* no study yet: fine */
+                               : vo_set_error(err, VIBOPT_EIO, "%s: cannot keep the finished "
+                                              "study: %s", olds, strerror(errno));
+    *moved = 1;
+    /* checked again where it now is: a link planted between the check and the move */
+    return vo_tree_plain(news, err);
+}
+
 /* Write everything into a staging directory and swap it in (the command's way). */
 static vibopt_status write_staged(vibopt_pipeline *h, char *err)
 {
     char stage[VO_PATH_MAX];
-    if (stage_begin(h->dir, stage, err) != VIBOPT_OK)
-        return VIBOPT_EARG;   /* a directory vibopt may not replace: the caller's argument */
-    vibopt_status st = write_files(h, stage, err);
-    if (st == VIBOPT_OK && h->cfg.keep_study) { /* finished study variants survive the swap */
-        char olds[VO_PATH_MAX + 8], news[VO_PATH_MAX + 8];
-        snprintf(olds, sizeof olds, "%s/study", h->dir);
-        snprintf(news, sizeof news, "%s/study", stage);
-        if (rename(olds, news) != 0 && errno != ENOENT) /* no study yet: fine */
-            st = vo_set_error(err, VIBOPT_EIO, "%s: cannot keep the finished study: %s", olds,
-                              strerror(errno));
-    }
+    int moved = 0;
+    vibopt_status st = stage_begin(h->dir, stage, err);
+    if (st != VIBOPT_OK)
+        return st;   /* VIBOPT_EARG: a directory vibopt may not replace, the caller's argument */
+    st = write_files(h, stage, err);
+    if (st == VIBOPT_OK && h->cfg.keep_study)
+        st = carry_study(h->dir, stage, &moved, err);
     if (st == VIBOPT_OK)
-        return stage_end(stage, h->dir, err);
-    stage_abort(stage);
+        st = vo_manifest_write(stage, err);
+    if (st == VIBOPT_OK)
+        st = stage_end(stage, h->dir, err);
+    else
+        stage_abort_keeping(stage, h->dir, moved);
+    unstage_message(err, stage, h->dir);
     return st;
 }
 
@@ -264,6 +331,8 @@ vibopt_status vibopt_pipeline_run(vibopt_pipeline *h)
     if (cst != VIBOPT_OK)
         return cst;
     reset(h);
+    if ((cst = output_usable(h)) != VIBOPT_OK)
+        return cst;
     const vibopt_problem *fin = h->p;
     int optimised = vibopt_problem_has_design(h->p) && !h->cfg.analyze_only;
     vibopt_status ost = optimised ? optimise(h, &fin) : VIBOPT_OK;

@@ -168,12 +168,18 @@ vibopt_status vo_study_save_variant(const char *vdir, const vibopt_study_variant
         return st;
     fprintf(o.f, "hash=%s\nstatus=%d\noptimised=%d\nfeasible=%d\nevaluations=%zu\n", hash,
             (int)v->status, v->optimised, v->feasible, v->evaluations);
-    fprintf(o.f, "objective_initial=%.17g\nobjective_final=%.17g\nbinding_margin=%.17g\n"
-            "f_min_hz=%.17g\nf_max_hz=%.17g\nmin_decoupling=%.17g\nmax_deflection=%.17g\n"
-            "max_tilt=%.17g\nshock_utilisation=%.17g\ntransmissibility=%.17g\n",
-            v->objective_initial, v->objective_final, v->binding_margin, v->f_min_hz,
-            v->f_max_hz, v->min_decoupling, v->max_deflection, v->max_tilt,
-            v->shock_utilisation, v->transmissibility);
+    const double nums[] = {v->objective_initial, v->objective_final, v->binding_margin,
+                           v->f_min_hz, v->f_max_hz, v->min_decoupling, v->max_deflection,
+                           v->max_tilt, v->shock_utilisation, v->transmissibility};
+    static const char *const keys[] = {"objective_initial", "objective_final",
+                                       "binding_margin", "f_min_hz", "f_max_hz",
+                                       "min_decoupling", "max_deflection", "max_tilt",
+                                       "shock_utilisation", "transmissibility"};
+    for (size_t i = 0; i < sizeof nums / sizeof nums[0]; i++)
+        if (isfinite(nums[i])) /* a figure that does not apply is empty, never "nan" */
+            fprintf(o.f, "%s=%.17g\n", keys[i], nums[i]);
+        else
+            fprintf(o.f, "%s=\n", keys[i]);
     fprintf(o.f, "binding=%s\ndeflection_load=%s\ntilt_load=%s\nshock_name=%s\nworse=%s\n"
             "report=%s\nmessage=%s\n", v->binding, v->deflection_load, v->tilt_load,
             v->shock_name, v->worse, v->report, v->message);
@@ -200,7 +206,7 @@ static void set_field(vibopt_study_variant *v, const field *f, const char *val)
 {
     char *at = (char *)v + f->off;
     switch (f->type) {
-    case 'd': *(double *)(void *)at = strtod(val, NULL); break;
+    case 'd': *(double *)(void *)at = val[0] ? strtod(val, NULL) : NAN; break;
     case 'i': *(int *)(void *)at = atoi(val); break;
     case 'z': *(size_t *)(void *)at = (size_t)strtoull(val, NULL, 10); break;
     default: snprintf(at, f->size, "%s", val); break;
@@ -211,7 +217,7 @@ int vo_study_load_variant(const char *vdir, vibopt_study_variant *v, const char 
 {
     char path[VO_PATH_MAX], line[1024];
     snprintf(path, sizeof path, "%s/variant.txt", vdir);
-    FILE *f = fopen(path, "r");
+    FILE *f = vo_fopen_nofollow(path); /* a link planted in the results is not read */
     if (!f)
         return 0;
     int ok = fgets(line, sizeof line, f) && !strncmp(line, "hash=", 5) &&

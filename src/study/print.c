@@ -17,9 +17,20 @@ static const char *shown(char *buf, size_t len, const vibopt_problem *p, vo_quan
     return buf;
 }
 
+/* A variant that ran and failed: no figures (its reason follows the table). */
+static int failed(const vibopt_study_variant *v)
+{
+    return v->status != VIBOPT_OK && v->status != VIBOPT_EINFEASIBLE;
+}
+
 static void variant_row(const vibopt_study_variant *v, const vibopt_problem *p, FILE *out)
 {
     char obj[48], defl[112], tilt[48], shock[32];
+    if (failed(v)) {
+        fprintf(out, "  %-14.14s %-8s (no figures: the reason is below the table)\n", v->name,
+                "failed");
+        return;
+    }
     if (isfinite(v->objective_initial) && isfinite(v->objective_final) && v->optimised)
         snprintf(obj, sizeof obj, "%.4g -> %.4g", v->objective_initial, v->objective_final);
     else if (isfinite(v->objective_final))
@@ -69,8 +80,8 @@ void vibopt_study_fprint(const vibopt_study_result *r, const vibopt_problem *p, 
             "objective", "binds", "f (Hz)", "static |d| (load)", "tilt", "shock/travel");
     for (size_t i = 0; i < r->nvariants; i++) {
         const vibopt_study_variant *v = &r->variants[i];
-        if (r->interrupted && !v->report[0])
-            continue;
+        if (r->interrupted && !v->report[0] && !failed(v))
+            continue; /* not finished */
         variant_row(v, p, out);
     }
     fprintf(out, "  (static |d| and tilt: the worst mount and load case; shock: peak / travel of the "

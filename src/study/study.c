@@ -1,5 +1,6 @@
 /* study/study.c: runs a trade study: each variant loaded, then optimised, analysed and reported
  * by the run pipeline (run.h). */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "vibopt/run.h"
@@ -34,7 +35,7 @@ vibopt_study *vibopt_study_create(const vibopt_problem *p, const vibopt_study_cf
         return NULL;
     }
     for (size_t i = 0; i < s->def->nvariants; i++)
-        s->res.variants[i].name = s->def->variants[i].name;
+        vo_study_variant_absent(&s->res.variants[i], s->def->variants[i].name);
     return s;
 }
 
@@ -109,38 +110,76 @@ static vibopt_status run_problem(vibopt_study *s, const vibopt_problem *q,
     return st;
 }
 
+/* A variant without figures: every number absent (NaN), every text empty. */
+void vo_study_variant_absent(vibopt_study_variant *v, const char *name)
+{
+    memset(v, 0, sizeof *v);
+    v->name = name;
+    v->objective_initial = v->objective_final = v->binding_margin = NAN;
+    v->f_min_hz = v->f_max_hz = v->min_decoupling = v->max_deflection = NAN;
+    v->max_tilt = v->shock_utilisation = v->transmissibility = NAN;
+}
+
+/* v failed with st: no figures, no report to link, the message's head as its reason. */
+static void variant_failed(vibopt_study_variant *v, vibopt_status st, const char *err)
+{
+    int optimised = v->optimised;
+    vo_study_variant_absent(v, v->name);
+    v->status = st;
+    v->optimised = optimised;
+    size_t len = strnlen(err, sizeof v->message - 1); /* err is longer than the field */
+    memcpy(v->message, err, len);
+    v->message[len] = '\0';
+}
+
+/* A finished variant of an earlier run whose problem text is unchanged: kept (a failed one
+ * runs again: its failure may have been the disk's). */
+static int kept_variant(const char *vdir, vibopt_study_variant *v, const char *hash)
+{
+    if (vo_study_load_variant(vdir, v, hash) &&
+        (v->status == VIBOPT_OK || v->status == VIBOPT_EINFEASIBLE))
+        return 1;
+    vo_study_variant_absent(v, v->name);
+    return 0;
+}
+
+/* DIR/variants/NAME, no link followed below the study directory. */
+static vibopt_status variant_dir(const vibopt_study *s, const char *name, char *vdir,
+                                 char *err)
+{
+    snprintf(vdir, VO_PATH_MAX, "%s/variants", s->cfg.dir);
+    vibopt_status st = vo_mkdir_plain(vdir, err);
+    snprintf(vdir, VO_PATH_MAX, "%s/variants/%s", s->cfg.dir, name);
+    return st == VIBOPT_OK ? vo_mkdir_plain(vdir, err) : st;
+}
+
 /* Variant i into v (a copy of its entry; the caller stores it), the failure's message in
  * msg. EINTERRUPTED: not finished (a resumed run does it again). */
 static vibopt_status run_variant(vibopt_study *s, size_t i, vibopt_study_variant *v, char *msg)
 {
     const vo_variant *var = &s->def->variants[i];
     char vdir[VO_PATH_MAX], hash[65], err[VO_ERRMSG_MAX] = "";
-    snprintf(vdir, sizeof vdir, "%s/variants/%s", s->cfg.dir, var->name);
-    snprintf(v->report, sizeof v->report, "variants/%s/report.html", var->name);
+    vibopt_status st = variant_dir(s, var->name, vdir, err);
+    if (st != VIBOPT_OK)
+        return vo_set_error(msg, st, "%s", err);
     vo_sha256_hex(var->text, var->len, hash);
     if (!vo_study_parallel(s))
         vo_study_begin_item(s, i, var->name);
-    if (s->cfg.resume && vo_study_load_variant(vdir, v, hash)) {
+    if (s->cfg.resume && kept_variant(vdir, v, hash)) {
         v->name = var->name;
         v->skipped = 1;
         return VIBOPT_OK;
     }
+    snprintf(v->report, sizeof v->report, "variants/%s/report.html", var->name);
     vibopt_problem *q = NULL;
-    vibopt_status st = vo_mkdirs(vdir, err);
-    if (st == VIBOPT_OK)
-        st = vo_study_load(s, i, &q, err);
+    st = vo_study_load(s, i, &q, err);
     if (st == VIBOPT_OK)
         st = run_problem(s, q, v, vdir, err);
     vibopt_problem_free(q);
     if (st == VIBOPT_EINTERRUPTED)
         return vo_set_error(msg, st, "interrupted");
-    if (st != VIBOPT_OK) {
-        v->status = st;
-        /* the variant keeps the message's head (err is longer than the field) */
-        size_t len = strnlen(err, sizeof v->message - 1);
-        memcpy(v->message, err, len);
-        v->message[len] = '\0';
-    }
+    if (st != VIBOPT_OK)
+        variant_failed(v, st, err);
     vibopt_status sv = vo_study_save_variant(vdir, v, hash, err);
     if (sv != VIBOPT_OK)
         return vo_set_error(msg, sv, "%s", err);
@@ -157,8 +196,7 @@ static vibopt_status variant_item(void *ctx, size_t i, int w, double *row, char 
     vibopt_study *s = ctx;
     vibopt_study_variant v;
     (void)w;
-    memset(&v, 0, sizeof v);
-    v.name = s->def->variants[i].name;
+    vo_study_variant_absent(&v, s->def->variants[i].name);
     vibopt_status st = vo_study_stopped(s) ? vo_set_error(msg, VIBOPT_EINTERRUPTED, "interrupted")
                                            : run_variant(s, i, &v, msg);
     memcpy(row, &v, sizeof v);
@@ -208,10 +246,26 @@ static vibopt_status run_variants(vibopt_study *s)
     return st;
 }
 
+/* The first variant that failed (by its place in the study, whatever ran first), as the
+ * study's status: the study ends as its worst variant, OK when none failed. */
+static vibopt_status first_failure(vibopt_study *s)
+{
+    for (size_t i = 0; i < s->res.nvariants; i++) {
+        const vibopt_study_variant *v = &s->res.variants[i];
+        if (v->status != VIBOPT_OK && v->status != VIBOPT_EINFEASIBLE)
+            return vo_set_error(s->errmsg, v->status, "variant %s failed: %s", v->name,
+                                v->message);
+    }
+    return VIBOPT_OK;
+}
+
 vibopt_status vibopt_study_run(vibopt_study *s)
 {
     char err[VO_ERRMSG_MAX] = "";
+    /* the study directory itself may not be a link (as the results directory) */
     vibopt_status st = vo_mkdirs(s->cfg.dir, err);
+    if (st == VIBOPT_OK)
+        st = vo_mkdir_plain(s->cfg.dir, err);
     if (st != VIBOPT_OK)
         return vo_set_error(s->errmsg, st, "%s", err);
     st = run_variants(s);
@@ -228,5 +282,7 @@ vibopt_status vibopt_study_run(vibopt_study *s)
     wst = vo_exec_agree(&ex, wst, err);
     if (wst != VIBOPT_OK && st == VIBOPT_OK)
         st = vo_set_error(s->errmsg, wst, "%s", err);
+    if (st == VIBOPT_OK)
+        st = first_failure(s);
     return st;
 }

@@ -16,6 +16,9 @@ void vo_study_figures(vibopt_study_variant *v, const vibopt_problem *p,
  * infeasible as given, catalogue snapping, an interruption, or where the optimiser ended. */
 void vo_study_worse(char *buf, size_t len, const struct vibopt_optimize_result *o);
 
+/* v as a variant without figures (numbers NaN, texts empty), named name (study/study.c). */
+void vo_study_variant_absent(vibopt_study_variant *v, const char *name);
+
 /* Write or read DIR/variants/NAME/variant.txt (key figures and the text's hash). */
 vibopt_status vo_study_save_variant(const char *vdir, const vibopt_study_variant *v,
                                     const char *hash, char *err);

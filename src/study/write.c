@@ -5,6 +5,12 @@
 #include "report/report_impl.h"
 #include "study/study_impl.h"
 
+/* A variant that ran and failed: no figures, no report. */
+static int failed(const vibopt_study_variant *v)
+{
+    return v->status != VIBOPT_OK && v->status != VIBOPT_EINFEASIBLE;
+}
+
 static const char *status_text(const vibopt_study_variant *v)
 {
     if (v->status == VIBOPT_OK)
@@ -51,13 +57,16 @@ static vibopt_status write_csv(const vibopt_study_result *r, const char *dir, ch
     fprintf(o.f, "variant,status,optimised,feasible,objective_initial,objective_final,"
             "evaluations,binding,binding_margin,f_min_hz,f_max_hz,min_decoupling,"
             "max_static_deflection_m,static_deflection_load,max_tilt_rad,tilt_load,"
-            "shock_utilisation,shock,transmissibility,worse_because,resumed,report\n");
+            "shock_utilisation,shock,transmissibility,worse_because,resumed,report,failure\n");
     for (size_t i = 0; i < r->nvariants; i++) {
         const vibopt_study_variant *v = &r->variants[i];
         fprintf(o.f, "%s,%s,%d,%d", v->name, status_text(v), v->optimised, v->feasible);
         csv_numf(o.f, ",", v->objective_initial, 10);
         csv_numf(o.f, ",", v->objective_final, 10);
-        fprintf(o.f, ",%zu,%s", v->evaluations, v->binding);
+        if (failed(v)) /* no figures: empty cells */
+            fprintf(o.f, ",,%s", v->binding);
+        else
+            fprintf(o.f, ",%zu,%s", v->evaluations, v->binding);
         csv_num(o.f, ",", v->binding_margin);
         csv_numf(o.f, ",", v->f_min_hz, 10);
         csv_numf(o.f, ",", v->f_max_hz, 10);
@@ -71,7 +80,9 @@ static vibopt_status write_csv(const vibopt_study_result *r, const char *dir, ch
         csv_num(o.f, ",", v->transmissibility);
         fputc(',', o.f);
         csv_text(o.f, v->worse);
-        fprintf(o.f, ",%d,%s\n", v->skipped, v->report);
+        fprintf(o.f, ",%d,%s,", v->skipped, v->report);
+        csv_text(o.f, v->message);
+        fputc('\n', o.f);
     }
     return vo_outfile_commit(&o, err);
 }
@@ -116,7 +127,10 @@ static void variants_table(vo_doc *d, const vibopt_study_result *r, const vibopt
         num(d, "%.4g", v->objective_initial);
         num(d, "%.4g", v->objective_final);
         vo_doc_cell(d, "%s", v->worse[0] ? v->worse : "-");
-        vo_doc_cell(d, "%zu", v->evaluations);
+        if (failed(v))
+            vo_doc_cell(d, "-");
+        else
+            vo_doc_cell(d, "%zu", v->evaluations);
         vo_doc_cell(d, "%s", v->binding);
         num(d, "%.1f", 100 * v->binding_margin);
         num(d, "%.2f", v->f_min_hz);
@@ -126,7 +140,7 @@ static void variants_table(vo_doc *d, const vibopt_study_result *r, const vibopt
         num_of(d, 3, vo_show_value(p, VO_Q_ANGLE, v->max_tilt), v->tilt_load);
         num_of(d, 1, 100 * v->shock_utilisation, v->shock_name);
         num(d, "%.3f", v->transmissibility);
-        vo_doc_cell(d, "%s", v->report);
+        vo_doc_cell(d, "%s", v->report[0] ? v->report : "-"); /* a failed one has none */
         vo_doc_row(d);
     }
     vo_doc_table_end(d);
@@ -137,7 +151,7 @@ static void variants_table(vo_doc *d, const vibopt_study_result *r, const vibopt
                  v->skipped ? " (from an earlier run)" : "");
         if (v->message[0])
             vo_doc_para(d, "%s: %s", v->name, v->message);
-        else
+        else if (v->report[0]) /* never a link to a report that was not written */
             vo_doc_link(d, v->report, text);
     }
 }
