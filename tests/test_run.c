@@ -7,6 +7,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <cmocka.h>
@@ -228,6 +230,96 @@ static void pipeline_check_should_name_a_bad_algorithm(void **state)
     vibopt_pipeline_free(NULL);
 }
 
+/* Refusals come before any computing: the run does not exist afterwards. */
+static void expect_refused(const vibopt_problem *p, vibopt_pipeline_cfg c, const char *what)
+{
+    vibopt_pipeline *h = vibopt_pipeline_create(p, &c);
+    assert_int_equal(vibopt_pipeline_run(h), VIBOPT_EARG);
+    assert_null(vibopt_pipeline_get(h));
+    if (!strstr(vibopt_pipeline_errmsg(h), what))
+        fail_msg("message '%s' lacks '%s'", vibopt_pipeline_errmsg(h), what);
+    vibopt_pipeline_free(h);
+}
+
+static void pipeline_should_refuse_an_unusable_directory_before_computing(void **state)
+{
+    (void)state;
+    char dir[300], link[320], file[320];
+    vibopt_problem *p = load("problems/soft-x.problem");
+    expect_refused(p, cfg_in("", NULL, 1), "empty directory name");
+    expect_refused(p, cfg_in("", "soft", 1), "empty directory name");
+    snprintf(dir, sizeof dir, "%s/.", tmp);
+    expect_refused(p, cfg_in(dir, NULL, 1), "must end in a name");
+    snprintf(dir, sizeof dir, "%s/..", tmp);
+    expect_refused(p, cfg_in(dir, NULL, 1), "must end in a name");
+    expect_refused(p, cfg_in("/", NULL, 1), "must end in a name");
+    vibopt_pipeline_cfg none = {0};
+    none.stage_output = 1;
+    expect_refused(p, none, "no results directory given");
+    /* the input file inside the results directory */
+    snprintf(dir, sizeof dir, "%s/holds-input", tmp);
+    vibopt_pipeline_cfg c = cfg_in(dir, NULL, 1);
+    vibopt_pipeline *h = vibopt_pipeline_create(p, &c);
+    assert_int_equal(vibopt_pipeline_run(h), VIBOPT_OK);
+    vibopt_pipeline_free(h);
+    snprintf(file, sizeof file, "%s/in.problem", dir);
+    FILE *f = fopen(file, "w");
+    assert_non_null(f);
+    fputs("vibopt: 1\n", f);
+    fclose(f);
+    c.problem_path = file;
+    expect_refused(p, c, "holds the input file");
+    assert_true(exists(dir, "in.problem"));
+    /* --resume with a link in the study: refused, naming it */
+    unlink(file);
+    snprintf(link, sizeof link, "%s/study", dir);
+    assert_int_equal(symlink(tmp, link), 0);
+    c = cfg_in(dir, NULL, 1);
+    c.keep_study = 1;
+    expect_refused(p, c, "study: a symbolic link");
+    vibopt_problem_free(p);
+}
+
+/* A file that cannot be written (a file-size limit stands in for a full disk): VIBOPT_EIO,
+ * the message names the file where it was to go, the previous results stay. */
+static void pipeline_should_report_a_failed_write_as_eio_naming_the_file(void **state)
+{
+    (void)state;
+    char dir[300], want[340], before[8192], after[8192];
+    snprintf(dir, sizeof dir, "%s/full", tmp);
+    vibopt_problem *p = load("problems/soft-x.problem");
+    vibopt_pipeline_cfg c = cfg_in(dir, NULL, 1);
+    vibopt_pipeline *h = vibopt_pipeline_create(p, &c);
+    assert_int_equal(vibopt_pipeline_run(h), VIBOPT_OK);
+    snprintf(want, sizeof want, "%s/results.json", dir);
+    FILE *f = fopen(want, "r");
+    assert_non_null(f);
+    size_t n0 = fread(before, 1, sizeof before, f);
+    fclose(f);
+    struct rlimit old, small = {2048, 2048};
+    assert_int_equal(getrlimit(RLIMIT_FSIZE, &old), 0);
+    small.rlim_max = old.rlim_max;
+    void (*was)(int) = signal(SIGXFSZ, SIG_IGN);
+    assert_int_equal(setrlimit(RLIMIT_FSIZE, &small), 0);
+    vibopt_status st = vibopt_pipeline_run(h);
+    setrlimit(RLIMIT_FSIZE, &old);
+    signal(SIGXFSZ, was);
+    assert_int_equal(st, VIBOPT_EIO);
+    const char *msg = vibopt_pipeline_errmsg(h);
+    snprintf(want, sizeof want, "%s/", dir);
+    if (strncmp(msg, want, strlen(want)) != 0 || !strstr(msg, "write failed: File too large") ||
+        strstr(msg, ".new."))
+        fail_msg("message: %s", msg);
+    snprintf(want, sizeof want, "%s/results.json", dir);
+    f = fopen(want, "r");
+    assert_non_null(f);
+    size_t n1 = fread(after, 1, sizeof after, f);
+    fclose(f);
+    assert_true(n0 == n1 && memcmp(before, after, n0) == 0);
+    vibopt_pipeline_free(h);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -236,6 +328,8 @@ int main(void)
         cmocka_unit_test(pipeline_should_optimise_a_short_design_and_write_directly),
         cmocka_unit_test(pipeline_should_write_the_best_design_when_stopped),
         cmocka_unit_test(pipeline_check_should_name_a_bad_algorithm),
+        cmocka_unit_test(pipeline_should_refuse_an_unusable_directory_before_computing),
+        cmocka_unit_test(pipeline_should_report_a_failed_write_as_eio_naming_the_file),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

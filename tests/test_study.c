@@ -222,6 +222,51 @@ static vibopt_status load_text(vibopt_problem **p, const char *study)
     return vibopt_problem_load_string(*p, text, strlen(text), "mem.problem");
 }
 
+/* A variant that cannot be analysed: no figures (NaN), no report to link, its reason, and
+ * the study's status; a resumed study runs it again and keeps the finished ones. */
+static void study_should_report_a_failed_variant_without_figures(void **state)
+{
+    (void)state;
+    char dir[256];
+    snprintf(dir, sizeof dir, "/tmp/vibopt-test-study-failed-%ld", (long)getpid());
+    vibopt_problem *p;
+    vibopt_status st = load_text(&p,
+        "study:\n"
+        "  variants:\n"
+        "    - name: one-mount\n"
+        "      set: {\"mounts[m2]\": null, \"mounts[m3]\": null, \"mounts[m4]\": null}\n"
+        "    - name: stiff\n"
+        "      set: {\"mounts[m1].stiffness\": [2e5, 2e5, 4e5]}\n");
+    if (st != VIBOPT_OK)
+        fail_msg("%s", vibopt_errmsg(p));
+    watch w = {0};
+    vibopt_study *s;
+    assert_int_equal(run(p, dir, 0, &w, &s), VIBOPT_ESINGULAR);
+    assert_non_null(strstr(vibopt_study_errmsg(s), "variant one-mount failed: "));
+    const vibopt_study_result *r = vibopt_study_get(s);
+    assert_int_equal(r->nvariants, 3);
+    const vibopt_study_variant *v = &r->variants[1];
+    assert_string_equal(v->name, "one-mount");
+    assert_int_equal(v->status, VIBOPT_ESINGULAR);
+    assert_true(isnan(v->f_min_hz) && isnan(v->f_max_hz) && isnan(v->max_deflection));
+    assert_true(isnan(v->max_tilt) && isnan(v->min_decoupling) && isnan(v->objective_final));
+    assert_string_equal(v->report, "");
+    assert_non_null(strstr(v->message, "singular"));
+    assert_int_equal(r->variants[2].status, VIBOPT_OK);   /* the study went on */
+    assert_string_equal(r->variants[2].report, "variants/stiff/report.html");
+    assert_true(exists(dir, "study.csv") && exists(dir, "variants/stiff/report.html"));
+    assert_false(exists(dir, "variants/one-mount/report.html"));
+    vibopt_study_free(s);
+    watch w2 = {0};
+    assert_int_equal(run(p, dir, 1, &w2, &s), VIBOPT_ESINGULAR);
+    assert_int_equal(w2.skipped, 2); /* baseline and stiff kept, one-mount run again */
+    assert_true(isnan(vibopt_study_get(s)->variants[1].f_min_hz));
+    assert_true(isnan(vibopt_study_get(s)->variants[2].objective_final)); /* read back absent */
+    vibopt_study_free(s);
+    vibopt_problem_free(p);
+    rm_rf(dir);
+}
+
 static void study_overrides_should_set_delete_and_append(void **state)
 {
     (void)state;
@@ -482,6 +527,7 @@ int main(void)
         cmocka_unit_test(study_should_run_three_variants_and_a_five_point_pareto_sweep),
         cmocka_unit_test(study_should_stop_and_keep_the_finished_variants),
         cmocka_unit_test(study_overrides_should_set_delete_and_append),
+        cmocka_unit_test(study_should_report_a_failed_variant_without_figures),
         cmocka_unit_test(study_override_errors_should_point_at_the_override),
         cmocka_unit_test(pareto_front_should_drop_duplicates_dominated_and_infeasible_points),
         cmocka_unit_test(pareto_front_should_say_when_there_is_no_front),

@@ -59,7 +59,7 @@ static vibopt_status output_usable(vibopt_pipeline *h)
 {
     char err[VO_ERRMSG_MAX] = "";
     if (!h->cfg.stage_output)
-        return VIBOPT_OK;
+        return VIBOPT_OK; /* a study variant's directory, or none (refused when writing) */
     if (!h->cfg.dir)
         return vo_set_error(h->errmsg, VIBOPT_EARG, "no results directory given");
     vibopt_status st = out_path(&h->cfg, h->dir, err);
