@@ -11,6 +11,19 @@
 #include <unistd.h>
 #include "core/fileio.h"
 
+void vo_host_tag(char *buf, size_t len)
+{
+    char h[256] = "";
+    if (gethostname(h, sizeof h - 1) != 0 || !h[0])
+        snprintf(h, sizeof h, "localhost");
+    size_t j = 0;
+    for (size_t i = 0; h[i] && j + 1 < len && j < 64; i++)
+        buf[j++] = (h[i] >= 'a' && h[i] <= 'z') || (h[i] >= 'A' && h[i] <= 'Z') ||
+                           (h[i] >= '0' && h[i] <= '9') || h[i] == '-' || h[i] == '.'
+                       ? h[i] : '_';
+    buf[j] = '\0';
+}
+
 vibopt_status vo_outfile_open(vo_outfile *o, const char *dir, const char *name, char *errbuf)
 {
     o->f = NULL;
@@ -19,7 +32,10 @@ vibopt_status vo_outfile_open(vo_outfile *o, const char *dir, const char *name, 
     if (!name[0] || strchr(name, '/') || !strcmp(name, ".") || !strcmp(name, ".."))
         return vo_set_error(errbuf, VIBOPT_EIO, "%s: refusing output name '%s'", dir, name);
     int n1 = snprintf(o->path, sizeof o->path, "%s/%s", dir, name);
-    int n2 = snprintf(o->tmp, sizeof o->tmp, "%s/.%s.tmp.%ld", dir, name, (long)getpid());
+    char host[72];
+    vo_host_tag(host, sizeof host);
+    int n2 = snprintf(o->tmp, sizeof o->tmp, "%s/.%s.tmp.%ld.%s", dir, name, (long)getpid(),
+                      host);
     if (n1 < 0 || n2 < 0 || (size_t)n2 >= sizeof o->tmp)
         return vo_set_error(errbuf, VIBOPT_EIO, "%s/%s: path too long", dir, name);
     /* O_EXCL | O_NOFOLLOW: a link planted under the temporary's name is not followed */

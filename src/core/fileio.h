@@ -14,7 +14,11 @@ typedef struct vo_outfile {
     char tmp[VO_PATH_MAX];
 } vo_outfile;
 
-/* Open DIR/NAME for writing through a temporary DIR/.NAME.tmp.PID. On failure returns
+/* This host's name as it goes into temporary names: letters, digits, '-' and '.' only (at
+ * most 64 characters). */
+void vo_host_tag(char *buf, size_t len);
+
+/* Open DIR/NAME for writing through a temporary DIR/.NAME.tmp.PID.HOST. On failure returns
  * VIBOPT_EIO with a message in errbuf (VO_ERRMSG_MAX bytes). */
 vibopt_status vo_outfile_open(vo_outfile *o, const char *dir, const char *name, char *errbuf);
 
@@ -66,6 +70,11 @@ vibopt_status vo_output_dir(const char *base, const char *name, char *dir, size_
 /* Put the staged results in place of final_dir atomically (rename, or an exchange with
  * renameat2 when final_dir exists), then delete the previous results. */
 vibopt_status vo_stage_commit(const char *stage, const char *final_dir, char *errbuf);
+
+/* Remove the temporaries DIR/.NAME.tmp.PID.HOST (or the older .NAME.tmp.PID) that processes
+ * of this host no longer running left behind (killed while writing into DIR directly, as a
+ * study does). */
+void vo_clean_stale_temporaries(const char *dir);
 
 /* No symbolic link, special file or unreadable entry at or below dir (absent: fine);
  * VIBOPT_EARG naming the first one met. */

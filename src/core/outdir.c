@@ -49,20 +49,6 @@ vibopt_status vo_output_name_check(const char *dir, char *errbuf)
     return VIBOPT_OK;
 }
 
-/* This host's name as it goes into a stage's name: letters, digits, '-' and '.' only. */
-static void host_tag(char *buf, size_t len)
-{
-    char h[256] = "";
-    if (gethostname(h, sizeof h - 1) != 0 || !h[0])
-        snprintf(h, sizeof h, "localhost");
-    size_t j = 0;
-    for (size_t i = 0; h[i] && j + 1 < len && j < 64; i++)
-        buf[j++] = (h[i] >= 'a' && h[i] <= 'z') || (h[i] >= 'A' && h[i] <= 'Z') ||
-                           (h[i] >= '0' && h[i] <= '9') || h[i] == '-' || h[i] == '.'
-                       ? h[i] : '_';
-    buf[j] = '\0';
-}
-
 /* ---- what is in a results directory ------------------------------------------------------ */
 
 typedef struct names {
@@ -390,12 +376,31 @@ static int stale_stage(const char *tail, const char *host)
     return pid != (long)getpid() && kill((pid_t)pid, 0) != 0 && errno == ESRCH;
 }
 
+void vo_clean_stale_temporaries(const char *dir)
+{
+    char host[72], path[2 * VO_PATH_MAX];
+    names have = {0};
+    vo_host_tag(host, sizeof host);
+    if (list_dir(dir, &have) == 0)
+        for (size_t i = 0; i < have.n; i++) {
+            const char *e = have.v[i], *at = e;
+            int stale = 0;
+            while (e[0] == '.' && !stale && (at = strstr(at + 1, ".tmp.")) != NULL)
+                stale = stale_stage(at + 5, host);
+            struct stat st;
+            snprintf(path, sizeof path, "%s/%s", dir, e);
+            if (stale && lstat(path, &st) == 0 && S_ISREG(st.st_mode))
+                unlink(path);
+        }
+    names_free(&have);
+}
+
 /* Remove the stages of final_dir that processes killed while writing left behind. */
 static void clean_stale_stages(const char *parent, const char *base)
 {
     char prefix[VO_PATH_MAX + 8], host[72], path[2 * VO_PATH_MAX];
     names have = {0};
-    host_tag(host, sizeof host);
+    vo_host_tag(host, sizeof host);
     snprintf(prefix, sizeof prefix, ".%s.new.", base);
     size_t n = strlen(prefix);
     if (list_dir(parent[0] ? parent : ".", &have) == 0)
@@ -419,7 +424,7 @@ vibopt_status vo_stage_create(const char *final_dir, char *stage, size_t len, ch
         return st;
     /* the stage sits beside the final directory so that rename stays on one file system */
     split_final(final_dir, parent, sizeof parent, base, sizeof base);
-    host_tag(host, sizeof host);
+    vo_host_tag(host, sizeof host);
     int w = snprintf(stage, len, "%s%s.%s.new.%ld.%s", parent,
                      parent[0] && strcmp(parent, "/") ? "/" : "", base, (long)getpid(), host);
     if (w < 0 || (size_t)w >= len)

@@ -44,13 +44,10 @@ static vibopt_status stage_begin(const char *dir, char *stage, char *err)
     return vo_stage_create(dir, stage, VO_PATH_MAX, err);
 }
 
-/* Swap the staged results into place (the stage is removed on failure). */
+/* Swap the staged results into place (on failure the stage is left to the caller). */
 static vibopt_status stage_end(const char *stage, const char *dir, char *err)
 {
-    vibopt_status st = vo_stage_commit(stage, dir, err);
-    if (st != VIBOPT_OK)
-        vo_rmtree(stage);
-    return st;
+    return vo_stage_commit(stage, dir, err);
 }
 
 /* Before any computing: the results directory may be used (the checks of the write, made
@@ -291,7 +288,7 @@ static vibopt_status write_staged(vibopt_pipeline *h, char *err)
         st = vo_manifest_write(stage, err);
     if (st == VIBOPT_OK)
         st = stage_end(stage, h->dir, err);
-    else
+    if (st != VIBOPT_OK)
         stage_abort_keeping(stage, h->dir, moved);
     unstage_message(err, stage, h->dir);
     return st;

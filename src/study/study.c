@@ -150,7 +150,9 @@ static vibopt_status variant_dir(const vibopt_study *s, const char *name, char *
     snprintf(vdir, VO_PATH_MAX, "%s/variants", s->cfg.dir);
     vibopt_status st = vo_mkdir_plain(vdir, err);
     snprintf(vdir, VO_PATH_MAX, "%s/variants/%s", s->cfg.dir, name);
-    return st == VIBOPT_OK ? vo_mkdir_plain(vdir, err) : st;
+    if (st == VIBOPT_OK && (st = vo_mkdir_plain(vdir, err)) == VIBOPT_OK)
+        vo_clean_stale_temporaries(vdir); /* of a run killed while writing this variant */
+    return st;
 }
 
 /* Variant i into v (a copy of its entry; the caller stores it), the failure's message in
@@ -268,6 +270,7 @@ vibopt_status vibopt_study_run(vibopt_study *s)
         st = vo_mkdir_plain(s->cfg.dir, err);
     if (st != VIBOPT_OK)
         return vo_set_error(s->errmsg, st, "%s", err);
+    vo_clean_stale_temporaries(s->cfg.dir);
     st = run_variants(s);
     if (st == VIBOPT_OK && s->def->has_pareto)
         st = vo_study_pareto(s);

@@ -157,6 +157,20 @@ expect_rc 0 "a run into st/o" "$VIBOPT" --quiet --analyze "$PRISM" --out "$T/st/
     ok "the stages of a live process stay" || bad "a live process's stage was removed"
 [ -d "$T/st/.o.new.$dead.another-host" ] && [ -d "$T/st/.p.new.$dead" ] &&
     ok "another host's stage and another directory's stay" || bad "removed a stage not ours"
+# and the temporaries a killed study left in the directories it writes directly
+for f in ".results.json.tmp.$dead" ".results.json.tmp.$dead.$host" ".report.md.tmp.$live.$host"; do
+    echo half >"$T/R/study/variants/stiff/$f"
+done
+echo half >"$T/R/study/.study.csv.tmp.$dead.$host"
+echo half >"$T/R/study/.study.csv.tmp.$dead.another-host"
+expect_rc 4 "the study resumed over a killed run's temporaries" "$VIBOPT" --quiet --resume "$T/s.problem" --out "$T/R"
+[ ! -e "$T/R/study/variants/stiff/.results.json.tmp.$dead" ] &&
+    [ ! -e "$T/R/study/variants/stiff/.results.json.tmp.$dead.$host" ] &&
+    [ ! -e "$T/R/study/.study.csv.tmp.$dead.$host" ] &&
+    ok "the temporaries of a dead process are removed" || bad "stale temporaries left: $(ls -a "$T/R/study" "$T/R/study/variants/stiff")"
+[ -f "$T/R/study/variants/stiff/.report.md.tmp.$live.$host" ] && [ -f "$T/R/study/.study.csv.tmp.$dead.another-host" ] &&
+    ok "a live process's and another host's temporaries stay" || bad "removed a temporary not ours"
+rm -f "$T/R/study/variants/stiff/.report.md.tmp.$live.$host" "$T/R/study/.study.csv.tmp.$dead.another-host"
 kill $live 2>/dev/null
 rm -rf "$T/st"/.o.new.*
 for d in 0.05 0.1 0.2 0.3; do
@@ -240,7 +254,9 @@ for n in (10000, 10001):
         for i in range(n):
             f.write('    - {name: v%d, set: {"mounts[m1].stiffness": [%d, 1e5, 2e5]}}\n' % (i, 100000 + i))
 PY
-expect_rc 0 "--check of 10000 variants" "$VIBOPT" --check --quiet "$T/v10000.problem"
+# (a guard, not a measurement: quadratic reading took minutes; make bench times it)
+to=; command -v timeout >/dev/null 2>&1 && to="timeout 120"
+expect_rc 0 "--check of 10000 variants" $to "$VIBOPT" --check --quiet "$T/v10000.problem"
 expect_rc 1 "--check of 10001 variants is refused" "$VIBOPT" --check --quiet "$T/v10001.problem"
 grep -q "v10001.problem:[0-9]*:[0-9]*: study.variants: too many entries: 10001 (at most 10000" "$T/err" &&
     ok "the refusal names FILE:LINE:COLUMN and the key" || bad "message: $(cat "$T/err")"
