@@ -58,10 +58,14 @@ VIBOPT_API vibopt_status vibopt_pipeline_check(vibopt_pipeline *h);
  *   VIBOPT_OK;
  *   VIBOPT_EINFEASIBLE: everything is written, the optimised design violates constraints
  *     (named in the message);
- *   VIBOPT_EARG: the results directory may not be used (a bad name, a link, or a non-empty
- *     directory vibopt did not write); nothing written;
+ *   VIBOPT_EARG: the results directory may not be used (a bad name: "", ".", ".." or "/"
+ *     at its end; a link; a non-empty directory without results.json or holding files vibopt
+ *     did not write, named in the message; one holding the problem file; with keep_study a
+ *     link or special file below DIR/study); with stage_output found before anything is
+ *     computed (vibopt_pipeline_get is then NULL), and again when swapping in; nothing written;
  *   the optimiser's or an analysis's failure (nothing written), or a write failure
- *     (VIBOPT_EIO, VIBOPT_ENOMEM; with stage_output the previous results stay).
+ *     (VIBOPT_EIO, naming the file where it was to go, not the staging directory;
+ *     VIBOPT_ENOMEM; with stage_output the previous results stay).
  * The message is in vibopt_pipeline_errmsg. May be called again (it starts afresh). */
 VIBOPT_API vibopt_status vibopt_pipeline_run(vibopt_pipeline *h);
 

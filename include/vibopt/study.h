@@ -135,9 +135,12 @@ VIBOPT_API void vibopt_study_free(vibopt_study *s);
 
 /* vibopt_study_run: run every variant in turn (optimising those with a design section),
  * writing DIR/variants/NAME/{results.json, report.html, report.md, ...} as each ends, then
- * the Pareto sweep (DIR/pareto.csv), then DIR/study.html and DIR/study.csv. Returns
- * VIBOPT_OK when every variant ran (infeasible ones included), VIBOPT_EINTERRUPTED when
- * stopped (the pages then list what finished), VIBOPT_EIO, or the first failure. */
+ * the Pareto sweep (DIR/pareto.csv), then DIR/study.html and DIR/study.csv. A variant that
+ * fails has no figures (NaN), no report, its reason in message, and the study goes on.
+ * Returns VIBOPT_OK when every variant ran (infeasible ones included), VIBOPT_EINTERRUPTED
+ * when stopped (the pages then list what finished), VIBOPT_EIO (a file not written; the
+ * study stops), VIBOPT_EARG (a link met below DIR, never written through), else the status
+ * of the first variant (in the study's order) that failed, with the pages written. */
 VIBOPT_API vibopt_status vibopt_study_run(vibopt_study *s);
 
 /* The results so far (owned by s). */

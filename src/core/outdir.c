@@ -279,6 +279,10 @@ vibopt_status vo_tree_plain(const char *dir, char *errbuf)
     if (lstat(dir, &st) != 0)
         return errno == ENOENT ? VIBOPT_OK
                                : vo_set_error(errbuf, VIBOPT_EIO, "%s: %s", dir, strerror(errno));
+    if (!S_ISDIR(st.st_mode)) /* a link, or a file where vibopt keeps a directory */
+        return vo_set_error(errbuf, VIBOPT_EARG,
+                            "%s: a symbolic link or not a directory inside the results; vibopt "
+                            "writes through no link: remove it (or run without --resume)", dir);
     int rc = find_unplain(dir, &st, bad, sizeof bad);
     if (rc == 0)
         return VIBOPT_OK;
