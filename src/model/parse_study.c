@@ -223,13 +223,54 @@ static vibopt_status build_variant(vo_pctx *c, struct fy_document *base, struct 
     return variant_text(c, base, set, (size_t)n, &v->text, &v->len);
 }
 
+/* The variants' names by hash (open addressing, slots hold index + 1), so that telling a
+ * duplicate costs one look-up, not a scan of every name before it. */
+typedef struct name_set {
+    size_t *slot;
+    size_t mask;
+} name_set;
+
+static size_t name_hash(const char *s)
+{
+    size_t h = 14695981039346656037u & (size_t)-1;
+    for (; *s; s++)
+        h = (h ^ (unsigned char)*s) * (size_t)1099511628211u;
+    return h;
+}
+
+/* Add variant i's name; the index of the variant already so named, else VO_NONE. */
+static size_t name_set_add(name_set *ns, const vo_variant *v, size_t i)
+{
+    size_t h = name_hash(v[i].name) & ns->mask;
+    for (; ns->slot[h]; h = (h + 1) & ns->mask)
+        if (!strcmp(v[ns->slot[h] - 1].name, v[i].name))
+            return ns->slot[h] - 1;
+    ns->slot[h] = i + 1;
+    return VO_NONE;
+}
+
+/* The variant's name: a safe name, not used by an earlier variant (the baseline included). */
+static vibopt_status variant_name(vo_pctx *c, struct fy_node *item, vo_study_def *d, size_t i,
+                                  name_set *ns)
+{
+    struct fy_node *k;
+    VO_TRY(vo_pname(c, item, "name", d->variants + i, 0, sizeof *d->variants, "variant"));
+    size_t first = name_set_add(ns, d->variants, i);
+    if (first == VO_NONE)
+        return VIBOPT_OK;
+    struct fy_node *v = vo_pget(item, "name", &k);
+    vo_ppush_key(c, "name", k);
+    return vo_perr(c, v, "duplicate variant name '%s' (already used by item %zu)",
+                   d->variants[i].name, first);
+}
+
 static vibopt_status parse_variant(vo_pctx *c, struct fy_document *base, struct fy_node *item,
-                                   vo_study_def *d, size_t i)
+                                   vo_study_def *d, size_t i, name_set *ns)
 {
     static const char *const keys[] = {"name", "set", NULL};
     struct fy_node *k, *set;
     VO_TRY(vo_pcheck_keys(c, item, keys));
-    VO_TRY(vo_pname(c, item, "name", d->variants, i, sizeof *d->variants, "variant"));
+    VO_TRY(variant_name(c, item, d, i, ns));
     d->variants[i].loc = vo_pnode_loc(c, item);
     set = vo_pderef(vo_pget(item, "set", &k));
     if (k && set && !fy_node_is_mapping(set)) {
@@ -244,7 +285,7 @@ static vibopt_status parse_variant(vo_pctx *c, struct fy_document *base, struct 
 
 /* The baseline (when asked for) and the listed variants, each built from base. */
 static vibopt_status build_variants(vo_pctx *c, struct fy_document *base, struct fy_node *list,
-                                    vo_study_def *d, int baseline)
+                                    vo_study_def *d, int baseline, name_set *ns)
 {
     if (baseline) {
         d->variants[0].name = strdup("baseline");
@@ -252,6 +293,7 @@ static vibopt_status build_variants(vo_pctx *c, struct fy_document *base, struct
         d->has_baseline = 1;
         if (!d->variants[0].name)
             return vo_pnomem(c);
+        name_set_add(ns, d->variants, 0);
         VO_TRY(build_variant(c, base, NULL, &d->variants[0]));
     }
     void *it = NULL;
@@ -259,7 +301,7 @@ static vibopt_status build_variants(vo_pctx *c, struct fy_document *base, struct
     for (size_t i = 0; list && (item = fy_node_sequence_iterate(list, &it)) != NULL; i++) {
         vo_pmark mi = vo_ppush_index(c, i, item);
         d->nvariants++;
-        VO_TRY(parse_variant(c, base, vo_pderef(item), d, d->nvariants - 1));
+        VO_TRY(parse_variant(c, base, vo_pderef(item), d, d->nvariants - 1, ns));
         vo_ppop(c, mi);
     }
     return VIBOPT_OK;
@@ -280,11 +322,18 @@ static vibopt_status parse_variants(vo_pctx *c, struct fy_node *study, vo_study_
         return vo_perr(c, study, "a study needs variants");
     }
     d->variants = calloc(n + 1, sizeof *d->variants);
-    struct fy_document *base = d->variants ? base_document(study) : NULL;
-    if (!base)
+    name_set ns = {NULL, 0};
+    while (ns.mask < 2 * (n + 1)) /* at most half full */
+        ns.mask = 2 * ns.mask + 1;
+    ns.slot = calloc(ns.mask + 1, sizeof *ns.slot);
+    struct fy_document *base = d->variants && ns.slot ? base_document(study) : NULL;
+    if (!base) {
+        free(ns.slot);
         return vo_pnomem(c);
-    vibopt_status st = build_variants(c, base, k ? vo_pderef(list) : NULL, d, baseline);
+    }
+    vibopt_status st = build_variants(c, base, k ? vo_pderef(list) : NULL, d, baseline, &ns);
     fy_document_destroy(base);
+    free(ns.slot);
     if (st == VIBOPT_OK)
         vo_ppop(c, m);
     return st;
