@@ -187,15 +187,15 @@ static vibopt_status replaceable(const char *dir, int *exists, char *errbuf)
         return vo_set_error(errbuf, VIBOPT_EIO, "%s: cannot read: %s", dir, strerror(errno));
     }
     char foreign[512];
-    int results = listed(&have, "results.json");
-    size_t nf = have.n ? foreign_files(dir, &have, foreign, sizeof foreign) : 0;
+    int results = listed(&have, "results.json"), empty = have.n == 0;
+    size_t nf = results ? foreign_files(dir, &have, foreign, sizeof foreign) : 0;
     names_free(&have);
-    if (nf == 0)
-        return VIBOPT_OK;
-    if (!results)
+    if (!empty && !results)
         return vo_set_error(errbuf, VIBOPT_EARG,
                             "%s: exists, is not empty and holds no results.json; refusing to "
                             "replace it (choose another --out)", dir);
+    if (nf == 0)
+        return VIBOPT_OK;
     return vo_set_error(errbuf, VIBOPT_EARG,
                         "%s: holds %zu file%s vibopt did not write (%s); replacing the results "
                         "would remove %s: move %s or choose another --out", dir, nf,

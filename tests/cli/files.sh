@@ -50,6 +50,11 @@ expect_rc 0 "--out with a trailing slash is the directory" "$VIBOPT" --quiet --a
 [ -f "$T/slash/results.json" ] && ok "written into it" || bad "no results in $T/slash"
 
 # ---- the input file and files vibopt did not write are never deleted ---------------------
+mkdir -p "$T/own"
+echo mine >"$T/own/report.md"
+expect_rc 2 "a directory without results.json is refused, whatever its files are named" \
+    "$VIBOPT" --quiet --analyze "$PRISM" --out "$T/own"
+[ "$(cat "$T/own/report.md")" = mine ] || bad "own/report.md changed"
 mkdir -p "$T/D"
 "$VIBOPT" --quiet --analyze "$PRISM" --out "$T/D" || bad "first run into D"
 cp "$PRISM" "$T/D/my.problem"
