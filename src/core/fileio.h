@@ -53,9 +53,10 @@ vibopt_status vo_output_name_check(const char *dir, char *errbuf);
 vibopt_status vo_output_check(const char *final_dir, const char *input, int carry_study,
                               char *errbuf);
 
-/* A fresh staging directory beside final_dir, named .NAME.new.PID.HOST (refused, VIBOPT_EARG,
- * as vo_output_check without input), after removing the stages of final_dir that processes of
- * this host no longer running left behind (a kill -9 while writing). */
+/* A fresh staging directory beside final_dir, named .NAME.new.PID.HOST, after removing the
+ * stages of final_dir that processes of this host no longer running left behind (a kill -9
+ * while writing). Refused (VIBOPT_EARG) when final_dir's name or contents forbid replacing
+ * it, as in vo_output_check; VIBOPT_EIO when the stage cannot be made. */
 vibopt_status vo_stage_create(const char *final_dir, char *stage, size_t len, char *errbuf);
 
 /* Write stage/.vibopt-files: the sorted names at the stage's top level. */
