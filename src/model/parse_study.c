@@ -159,15 +159,26 @@ static vibopt_status apply_one(vo_pctx *c, struct fy_document *doc, struct fy_no
     return VIBOPT_OK;
 }
 
-vibopt_status vo_study_variant_text(vo_pctx *c, struct fy_node *study, struct fy_node *set,
-                                    size_t upto, char **text, size_t *len)
+/* The file without its study section: what every variant starts from (cloned once, so that
+ * building n variants costs n copies of the problem, not n copies of the n-variant file). */
+static struct fy_document *base_document(struct fy_node *study)
 {
     struct fy_document *doc = fy_document_clone(fy_node_document(study));
     struct fy_node *root = doc ? fy_document_root(doc) : NULL;
-    if (!root)
-        return vo_pnomem(c);
-    if (fy_node_mapping_lookup_pair_by_string(root, "study", 5) &&
-        remove_key(doc, root, "study", 5) != 0) {
+    if (!root || (fy_node_mapping_lookup_pair_by_string(root, "study", 5) &&
+                  remove_key(doc, root, "study", 5) != 0)) {
+        fy_document_destroy(doc);
+        return NULL;
+    }
+    return doc;
+}
+
+/* The text of base with the first `upto` overrides of set applied. */
+static vibopt_status variant_text(vo_pctx *c, struct fy_document *base, struct fy_node *set,
+                                  size_t upto, char **text, size_t *len)
+{
+    struct fy_document *doc = fy_document_clone(base);
+    if (!doc || !fy_document_root(doc)) {
         fy_document_destroy(doc);
         return vo_pnomem(c);
     }
@@ -192,22 +203,74 @@ vibopt_status vo_study_variant_text(vo_pctx *c, struct fy_node *study, struct fy
     return st;
 }
 
+vibopt_status vo_study_variant_text(vo_pctx *c, struct fy_node *study, struct fy_node *set,
+                                    size_t upto, char **text, size_t *len)
+{
+    struct fy_document *base = base_document(study);
+    if (!base)
+        return vo_pnomem(c);
+    vibopt_status st = variant_text(c, base, set, upto, text, len);
+    fy_document_destroy(base);
+    return st;
+}
+
 /* The text of variant v: the file with every override of set applied (the reader in
  * model/load.c then loads it, blaming an invalid one on its first bad override). */
-static vibopt_status build_variant(vo_pctx *c, struct fy_node *study, struct fy_node *set,
+static vibopt_status build_variant(vo_pctx *c, struct fy_document *base, struct fy_node *set,
                                    vo_variant *v)
 {
     int n = set ? fy_node_mapping_item_count(set) : 0;
-    return vo_study_variant_text(c, study, set, (size_t)n, &v->text, &v->len);
+    return variant_text(c, base, set, (size_t)n, &v->text, &v->len);
 }
 
-static vibopt_status parse_variant(vo_pctx *c, struct fy_node *study, struct fy_node *item,
-                                   vo_study_def *d, size_t i)
+/* The variants' names by hash (open addressing, slots hold index + 1), so that telling a
+ * duplicate costs one look-up, not a scan of every name before it. */
+typedef struct name_set {
+    size_t *slot;
+    size_t mask;
+} name_set;
+
+static size_t name_hash(const char *s)
+{
+    size_t h = 14695981039346656037u & (size_t)-1;
+    for (; *s; s++)
+        h = (h ^ (unsigned char)*s) * (size_t)1099511628211u;
+    return h;
+}
+
+/* Add variant i's name; the index of the variant already so named, else VO_NONE. */
+static size_t name_set_add(name_set *ns, const vo_variant *v, size_t i)
+{
+    size_t h = name_hash(v[i].name) & ns->mask;
+    for (; ns->slot[h]; h = (h + 1) & ns->mask)
+        if (!strcmp(v[ns->slot[h] - 1].name, v[i].name))
+            return ns->slot[h] - 1;
+    ns->slot[h] = i + 1;
+    return VO_NONE;
+}
+
+/* The variant's name: a safe name, not used by an earlier variant (the baseline included). */
+static vibopt_status variant_name(vo_pctx *c, struct fy_node *item, vo_study_def *d, size_t i,
+                                  name_set *ns)
+{
+    struct fy_node *k;
+    VO_TRY(vo_pname(c, item, "name", d->variants + i, 0, sizeof *d->variants, "variant"));
+    size_t first = name_set_add(ns, d->variants, i);
+    if (first == VO_NONE)
+        return VIBOPT_OK;
+    struct fy_node *v = vo_pget(item, "name", &k);
+    vo_ppush_key(c, "name", k);
+    return vo_perr(c, v, "duplicate variant name '%s' (already used by item %zu)",
+                   d->variants[i].name, first);
+}
+
+static vibopt_status parse_variant(vo_pctx *c, struct fy_document *base, struct fy_node *item,
+                                   vo_study_def *d, size_t i, name_set *ns)
 {
     static const char *const keys[] = {"name", "set", NULL};
     struct fy_node *k, *set;
     VO_TRY(vo_pcheck_keys(c, item, keys));
-    VO_TRY(vo_pname(c, item, "name", d->variants, i, sizeof *d->variants, "variant"));
+    VO_TRY(variant_name(c, item, d, i, ns));
     d->variants[i].loc = vo_pnode_loc(c, item);
     set = vo_pderef(vo_pget(item, "set", &k));
     if (k && set && !fy_node_is_mapping(set)) {
@@ -215,8 +278,32 @@ static vibopt_status parse_variant(vo_pctx *c, struct fy_node *study, struct fy_
         return vo_perr(c, set, "expected a mapping of path: value overrides");
     }
     vo_pmark m = k ? vo_ppush_key(c, "set", k) : (vo_pmark){c->plen, c->loc};
-    VO_TRY(build_variant(c, study, k ? set : NULL, &d->variants[i]));
+    VO_TRY(build_variant(c, base, k ? set : NULL, &d->variants[i]));
     vo_ppop(c, m);
+    return VIBOPT_OK;
+}
+
+/* The baseline (when asked for) and the listed variants, each built from base. */
+static vibopt_status build_variants(vo_pctx *c, struct fy_document *base, struct fy_node *list,
+                                    vo_study_def *d, int baseline, name_set *ns)
+{
+    if (baseline) {
+        d->variants[0].name = strdup("baseline");
+        d->nvariants = 1;
+        d->has_baseline = 1;
+        if (!d->variants[0].name)
+            return vo_pnomem(c);
+        name_set_add(ns, d->variants, 0);
+        VO_TRY(build_variant(c, base, NULL, &d->variants[0]));
+    }
+    void *it = NULL;
+    struct fy_node *item;
+    for (size_t i = 0; list && (item = fy_node_sequence_iterate(list, &it)) != NULL; i++) {
+        vo_pmark mi = vo_ppush_index(c, i, item);
+        d->nvariants++;
+        VO_TRY(parse_variant(c, base, vo_pderef(item), d, d->nvariants - 1, ns));
+        vo_ppop(c, mi);
+    }
     return VIBOPT_OK;
 }
 
@@ -225,35 +312,31 @@ static vibopt_status parse_variants(vo_pctx *c, struct fy_node *study, vo_study_
 {
     struct fy_node *k, *list = vo_pget(study, "variants", &k);
     size_t n = 0;
+    vo_pmark m = k ? vo_ppush_key(c, "variants", k) : (vo_pmark){c->plen, c->loc};
     if (k) {
-        vo_pmark m = vo_ppush_key(c, "variants", k);
         VO_TRY(vo_pseq_node(c, list, &n));
-        vo_ppop(c, m);
+        if (n > VO_LIST_MAX) /* the limit of every list of the file */
+            return vo_perr(c, vo_pderef(list), "too many entries: %zu (at most %d, one variant "
+                           "each)", n, VO_LIST_MAX);
+    } else if (!baseline) {
+        return vo_perr(c, study, "a study needs variants");
     }
     d->variants = calloc(n + 1, sizeof *d->variants);
-    if (!d->variants)
+    name_set ns = {NULL, 0};
+    while (ns.mask < 2 * (n + 1)) /* at most half full */
+        ns.mask = 2 * ns.mask + 1;
+    ns.slot = calloc(ns.mask + 1, sizeof *ns.slot);
+    struct fy_document *base = d->variants && ns.slot ? base_document(study) : NULL;
+    if (!base) {
+        free(ns.slot);
         return vo_pnomem(c);
-    if (baseline) {
-        d->variants[0].name = strdup("baseline");
-        d->nvariants = 1;
-        d->has_baseline = 1;
-        if (!d->variants[0].name)
-            return vo_pnomem(c);
-        VO_TRY(build_variant(c, study, NULL, &d->variants[0]));
     }
-    if (!k)
-        return d->nvariants ? VIBOPT_OK : vo_perr(c, study, "a study needs variants");
-    vo_pmark m = vo_ppush_key(c, "variants", k);
-    void *it = NULL;
-    struct fy_node *item;
-    for (size_t i = 0; (item = fy_node_sequence_iterate(vo_pderef(list), &it)) != NULL; i++) {
-        vo_pmark mi = vo_ppush_index(c, i, item);
-        d->nvariants++;
-        VO_TRY(parse_variant(c, study, vo_pderef(item), d, d->nvariants - 1));
-        vo_ppop(c, mi);
-    }
-    vo_ppop(c, m);
-    return VIBOPT_OK;
+    vibopt_status st = build_variants(c, base, k ? vo_pderef(list) : NULL, d, baseline, &ns);
+    fy_document_destroy(base);
+    free(ns.slot);
+    if (st == VIBOPT_OK)
+        vo_ppop(c, m);
+    return st;
 }
 
 static vibopt_status term_ref(vo_pctx *c, struct fy_node *map, const char *key, int *out)
