@@ -16,6 +16,7 @@ cp "$T/out" "$T/r1.txt"
 python3 - "$T/r1.txt" "$T/r1/results.json" "$T/r1/report.md" <<'PY' && ok "headlines: nominal objective first, the robust one by name" || bad "headlines"
 import json, re, sys
 txt, d, md = open(sys.argv[1]).read(), json.load(open(sys.argv[2])), open(sys.argv[3]).read()
+md = re.sub(r"\\(.)", r"\1", md)  # the report escapes markdown's special characters
 o = d["optimization"]
 w = {"decoupling": 1, "center_of_stiffness": 0.2, "tilt": 0.2, "frequency_placement": 1, "shock_deflection": 0.2}
 nom = [sum(w[k] * v for k, v in o[t].items()) for t in ("terms_initial", "terms")]
