@@ -43,9 +43,12 @@ STAGES   := core model solve design output report run study
 # the stages of libvibopt-report (the rest is libvibopt); a stage listed here but not in
 # STAGES (or the other way round) is simply absent
 REPORT_STAGES := report run study
-LIB_SRC  := $(foreach d,$(STAGES),$(wildcard src/$(d)/*.c))
-CORE_SRC := $(foreach d,$(filter-out $(REPORT_STAGES),$(STAGES)),$(wildcard src/$(d)/*.c))
-REP_SRC  := $(foreach d,$(filter $(REPORT_STAGES),$(STAGES)),$(wildcard src/$(d)/*.c))
+# a *_source.c is a body written once and included by small translation units (style.md), not
+# one itself
+STAGE_SRC = $(filter-out %_source.c,$(wildcard $(foreach d,$(1),src/$(d)/*.c)))
+LIB_SRC  := $(call STAGE_SRC,$(STAGES))
+CORE_SRC := $(call STAGE_SRC,$(filter-out $(REPORT_STAGES),$(STAGES)))
+REP_SRC  := $(call STAGE_SRC,$(filter $(REPORT_STAGES),$(STAGES)))
 # src/cli/mpi.c is vibopt-mpi's alone (make mpi): the library and vibopt know no MPI
 CLI_SRC  := $(filter-out src/cli/mpi.c,$(wildcard src/cli/*.c))
 TEST_SRC := $(wildcard tests/test_*.c)

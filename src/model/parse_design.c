@@ -777,7 +777,7 @@ static vibopt_status parse_constraint_kind(vo_pctx *c, struct fy_node *v, vibopt
     VO_TRY(vo_pseq_node(c, v, &count));
     if (count == 0)
         return vo_perr(c, v, "an empty list: give at least one %s constraint",
-                       vibopt_constraint_name(id));
+                       vibopt_constraint_name((int)id));
     for (size_t i = 0; (item = fy_node_sequence_iterate(v, &it)) != NULL; i++) {
         vo_pmark mi = vo_ppush_index(c, i, item);
         VO_TRY(parse_constraint(c, vo_pderef(item), id));

@@ -26,9 +26,9 @@ static void travel_cell(vo_doc *d, const vibopt_problem *p, const vo_travel *t, 
         vo_doc_cell(d, "-");
         return;
     }
-    vo_doc_cell(d, "%s / %s", t->lo[a] ? vo_rep_num(lo, sizeof lo, p, VO_Q_LENGTH, t->lo[a],
+    vo_doc_cell(d, "%s / %s", t->lo[a] != 0 ? vo_rep_num(lo, sizeof lo, p, VO_Q_LENGTH, t->lo[a],
                                                     VO_RES_LEN) : "-",
-                t->hi[a] ? vo_rep_num(hi, sizeof hi, p, VO_Q_LENGTH, t->hi[a], VO_RES_LEN)
+                t->hi[a] != 0 ? vo_rep_num(hi, sizeof hi, p, VO_Q_LENGTH, t->hi[a], VO_RES_LEN)
                          : "-");
 }
 

@@ -11,111 +11,10 @@
 #include "solve/assemble_impl.h"
 #include "solve/harmonic_impl.h"
 #include "solve/harmonic_modal.h"
+#include "solve/harmonic_work.h"
 
-/* Systems up to this size use the in-line LU and condition estimate below: LAPACK's call
- * overhead (zgesv on a 6 x 6 costs ~0.5 us, zgecon several times the in-line LU, more than the
- * arithmetic) dominates the 300-point sweep. */
-#define SMALL_N 12
-
-/* The per-point output of a mount is small and called for every mount at every point:
- * GCC does not inline it by itself. */
-#if defined(__GNUC__)
-#define VO_HOT_INLINE inline __attribute__((always_inline))
-#else
-#define VO_HOT_INLINE inline
-#endif
-/* Before a loop of a few fixed iterations on the per-point path: GCC at -O2 keeps such loops
- * rolled, and their counting costs as much as their arithmetic. */
-#if defined(__GNUC__)
-#define VO_UNROLL_SMALL _Pragma("GCC unroll 6")
-#else
-#define VO_UNROLL_SMALL
-#endif
-
-
-/* Two doubles in one SSE register (GCC's and Clang's vector extension): each lane the same
- * IEEE operation as the scalar code's, so the same numbers bit for bit, in half the
- * instructions where the per-point loops treat (re, im) or neighbouring entries alike. */
-#if defined(__GNUC__) && !defined(VO_NO_PAIRS)   /* -DVO_NO_PAIRS: the scalar code */
-#define VO_PAIRS 1
-typedef double vo_pair __attribute__((vector_size(16)));
-static inline vo_pair pair_load(const double *x)
-{
-    vo_pair v;
-    memcpy(&v, x, sizeof v);
-    return v;
-}
-static inline void pair_store(double *x, vo_pair v)
-{
-    memcpy(x, &v, sizeof v);
-}
-#else
-#define VO_PAIRS 0
-#endif
-/* Four points side by side on AVX2 (solve/harmonic_pair.h) where GCC builds for x86-64 and
- * the processor has it at run time; -DVO_NO_QUAD builds without. */
-#if VO_PAIRS && defined(__x86_64__) && !defined(__clang__) && !defined(VO_NO_QUAD)
-#define VO_QUAD 1
-#else
-#define VO_QUAD 0
-#endif
-#define VO_LMAX (VO_QUAD ? 4 : VO_PAIRS ? 2 : 1)   /* the most points side by side */
-#define VO_DUP VO_LMAX   /* copies of each planned entry (w->basep, w->Gd) */
-#define VO_GD (36 * VO_DUP)   /* doubles of w->Gd per mount */
-
-struct vibopt_harmonic {
-    size_t n, nb, nmt, nh;
-    double *G;              /* nmt x 36: Gb, Gt */
-    double *Gd;             /* nmt x VO_GD: G for deflect, each entry VO_DUP times over */
-    double *T;              /* nmt x 9 */
-    double *Kc, *Mc, *ev, *work;   /* dsygv: natural frequencies */
-    size_t lwork;
-    double complex *Z, *X;  /* n x n dynamic stiffness, n solution */
-    lapack_int *ipiv;       /* n: LU pivots */
-    double complex *cwork;  /* 2n: condition estimate (zgecon, or the in-line one) */
-    double *rwork;          /* 2n: zgecon, the small systems' bound; M phi of a resonant mode */
-    double rcond;           /* reciprocal condition number of the last point's Z */
-    double linv;            /* (1 + sqrt 2)^(n-1) >= ||L^-1||_1 of any small LU (factor_point) */
-    double *F0;             /* n: the load vector of the current grid point */
-    double *P, *Pc;         /* n: the load pattern (force, moment or unbalance direction) and
-                             * the generalised force of a unit crank torque */
-    double *grid, *gridn;   /* scratch grid (Hz, engine speed rev/s) for the fast paths */
-    size_t gridcap;
-    double *nat;            /* n natural frequencies, Hz */
-    int dynamic;            /* 1: some mount axis has a dynamic rate (k*(f) per point) */
-    double *Kd, *Khd;       /* dynamic: K and Kh with the frequency-independent dynamic axes
-                             * at k ratio (1 + i eta) (NULL otherwise) */
-    double complex *Zb;     /* up to SMALL_N: n x n scratch, Z rebuilt for its exact 1-norm */
-    double complex *rate;   /* 3 nmounts: each mount axis' complex rate at the current point,
-                             * k g(f) or k (1 + i eta) (axis_rate) */
-    size_t *fdep, nfdep;    /* the axes 3 m + a whose rate depends on frequency */
-    double *csum;           /* 4: ||K||_1, ||M||_1, ||Kh||_1, ||C||_1 (Kd, Khd with dynamic
-                             * rates), for the bound on ||Z||_1 */
-    double *fw;             /* per fdep axis: ||v v^T||_1 of its deflection row (bound) */
-    vo_hmodal *hm;          /* above SMALL_N: modal superposition (solve/harmonic_modal.c) */
-    double pt_scale;        /* the current grid point's factor on P (no crank torque) */
-    /* points side by side (solve/harmonic_pair.h), small systems only; L = VO_LMAX: */
-    double *Zp, *Xp, *dinvp;   /* 2L n n, 2L n, 2L n: the lanes' matrix, load, 1 / U_kk */
-    double *basep;          /* 4 VO_DUP n n: the sweep's K, M, Kh, C entries (lanes_plan) */
-    double complex *Xs;     /* (L - 1) n: the other lanes' solutions, waiting for their turn */
-    double complex *rates[VO_LMAX];   /* the other lanes' rates ([0] unused: w->rate) */
-    double *F0s;            /* (L - 1) n: the other lanes' loads */
-    size_t grp_first, grp_next, grp_end;   /* points grp_first.. grp_end solved together;
-                                            * grp_next the next one point_solution serves */
-    size_t lanes_max;       /* 1, 2 or 4: the most points to solve side by side */
-    size_t lanes;           /* phases taken this many at a time (vo_phases) */
-    size_t counts[3];       /* points solved alone, in pairs, in fours, since create */
-    vibopt_harmonic_result *res;
-    char errmsg[VO_ERRMSG_MAX];
-};
-
-/* how many phases vo_phases takes at once, and how many points go side by side at most,
- * on this processor (solve/harmonic_pair.h) */
-#if VO_PAIRS
-static size_t phase_lanes(void);
-#else
-#define phase_lanes() 1
-#endif
+/* how many points go side by side at most on this processor: the one place the lanes'
+ * instance is chosen (solve/harmonic_lanes2.c, solve/harmonic_lanes4.c) */
 static size_t lanes_here(void)
 {
 #if VO_QUAD
@@ -210,7 +109,7 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     }
     if (n <= SMALL_N)
         w->Zb = malloc(n * n * sizeof *w->Zb);
-    w->lanes = VO_PAIRS ? phase_lanes() : 1;
+    w->lanes = VO_PAIRS ? vo_phase_lanes() : 1;
     w->lanes_max = n <= SMALL_N ? lanes_here() : 1;
     int lanes_ok = 1;
     if (VO_LMAX > 1 && n <= SMALL_N) {
@@ -419,9 +318,6 @@ static void load_scale(const vo_harmonic *h, double f, double *scale, double *ap
 static void dynamic_base(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s);
 static void mount_rates(vibopt_harmonic *w, const vibopt_problem *p);
 static void plan_bound(vibopt_harmonic *w, const vibopt_problem *p, const vibopt_system *s);
-#if VO_PAIRS
-static void lanes_plan(vibopt_harmonic *w, const vibopt_system *s);
-#endif
 
 /* The load vector w->F0 of case h at frequency f (Hz) and engine speed n (rev/s, order
  * sweeps; the crank torque's table is over it), and |applied force| (the crank torque is a
@@ -472,7 +368,7 @@ static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
     w->grp_end = 0;
 #if VO_PAIRS
     if (w->Zp)
-        lanes_plan(w, s);
+        vo_lanes_plan(w, s);
 #endif
     if (w->hm) { /* a sweep too short to repay the eigendecomposition stays direct, and so
                   * does one whose load is not one fixed pattern (a crank torque over speed) or
@@ -486,20 +382,6 @@ static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
         return natural_frequencies(w, s);
     memcpy(w->nat, nat_hz, w->n * sizeof(double));
     return VIBOPT_OK;
-}
-
-/* |z| without hypot's overflow care (physical responses are far from overflow; hypot
- * costs as much as the rest of a point's outputs). */
-static inline double mag(double complex z)
-{
-    return sqrt(creal(z) * creal(z) + cimag(z) * cimag(z));
-}
-
-/* fmax(a, b) for an a that is never NaN (fmax is a library call; a NaN b leaves a, as
- * fmax does). */
-static inline double maxd(double a, double b)
-{
-    return b > a ? b : a;
 }
 
 /* The per-point loops below (assembly, LU, solves, mount outputs) do their complex
@@ -767,189 +649,7 @@ static void plan_bound(vibopt_harmonic *w, const vibopt_problem *p, const vibopt
     }
 }
 
-/* An upper bound on ||Z||_1 at om by the triangle inequality over the matrices:
- * ||K||_1 + w^2 ||M||_1 + ||Kh||_1 + w ||C||_1, and (|re z| + |im z|) ||v v^T||_1 for each
- * frequency-dependent axis' z v v^T: a few operations per point against the n^2 of the
- * entries. It only decides whether the condition estimate is needed (factor_point), never
- * what is decided: the estimate's reciprocal condition number is never below the one this
- * bound certifies (its ||Z^-1||_1 is a lower bound, this ||Z||_1 an upper one), so where the
- * bound is loose (K - w^2 M cancelling near a resonance) it costs an estimate more. */
-static double norm1_bound(const vibopt_harmonic *w, const vibopt_problem *p, double om,
-                          const double complex *rate)
-{
-    const double *cs = w->csum;
-    double up = cs[0] + om * om * cs[1] + cs[2] + om * cs[3];
-    for (size_t q = 0; q < w->nfdep; q++) {
-        size_t m = w->fdep[q] / 3, a = w->fdep[q] % 3;
-        const vo_mount *mt = &p->mounts[m];
-        if (!mt->dynamic)
-            continue;
-        double complex z = rate[w->fdep[q]] - mt->k[a];
-        up += (fabs(creal(z)) + fabs(cimag(z))) * w->fw[q];
-    }
-    return up;
-}
-
 /* ---- one frequency --------------------------------------------------------------------- */
-
-/* Smallest reciprocal condition number of the dynamic stiffness for which a grid point's
- * response is meaningful: below it (an undamped resonance on the grid) the solution is
- * rounding error amplified by 1 / rcond (README, "Harmonics"). As the static solve's. */
-#define VO_HARMONIC_RCOND_MIN 1e-12
-
-/* 1 / (c + i d) as GCC's __divdc3 computes it for 1 / z (libgcc 12: both parts scaled by
- * 2^52, then Smith's method, its subnormal-ratio variant included), in line: the call is
- * a fifth of an LU's cost at 6 x 6. |c| + |d| outside [2^-900, 2^900] goes to the call,
- * whose further scalings this leaves out. */
-static VO_HOT_INLINE void recip(double c, double d, double *x, double *y)
-{
-    const double S = 0x1p52;
-    double s = fabs(c) + fabs(d);
-    if (!(s > 0x1p-900 && s < 0x1p900)) {
-        double complex z = 1.0 / CMPLX(c, d);
-        *x = creal(z);
-        *y = cimag(z);
-        return;
-    }
-    c *= S;
-    d *= S;
-    if (fabs(c) < fabs(d)) {
-        double ratio = c / d, den = c * ratio + d;
-        if (fabs(ratio) > DBL_MIN) {
-            *x = (S * ratio + 0.0) / den;
-            *y = (0.0 * ratio - S) / den;
-        } else {
-            *x = (c * (S / d) + 0.0) / den;
-            *y = (c * (0.0 / d) - S) / den;
-        }
-    } else {
-        double ratio = d / c, den = d * ratio + c;
-        if (fabs(ratio) > DBL_MIN) {
-            *x = (0.0 * ratio + S) / den;
-            *y = (0.0 - S * ratio) / den;
-        } else {
-            *x = (S + d * (0.0 / c)) / den;
-            *y = (0.0 - d * (S / c)) / den;
-        }
-    }
-}
-
-/* The small LU twice (solve/harmonic_lu.h): plain names for any small n, and *_6 with its
- * loops unrolled for one body (n = 6; called only with that constant). */
-#define VO_LU(name) name
-#define VO_LU_STATIC static inline
-#define VO_LU_UNROLL
-#include "solve/harmonic_lu.h"
-#define VO_LU(name) name##_6
-#define VO_LU_STATIC static VO_HOT_INLINE
-#if defined(__GNUC__)
-#define VO_LU_UNROLL _Pragma("GCC unroll 6")
-#else
-#define VO_LU_UNROLL
-#endif
-#include "solve/harmonic_lu.h"
-
-/* b = A^-1 b with the factors of small_lu_factor: the row swaps first (L is stored in the
- * final row order, as zgetrs expects), then L and U. */
-static void small_solve(const double complex *Ac, size_t n, const lapack_int *piv,
-                        const double complex *dinvc, double complex *bc)
-{
-    const double *A = (const double *)Ac;
-    double *b = (double *)bc;
-    for (size_t k = 0; k < n; k++)
-        if ((size_t)piv[k] != k)
-            swap_rows(b, 1, n, k, (size_t)piv[k]);
-    for (size_t k = 0; k < n; k++)
-        update_column(A + 2 * k * n, b, k, n, b[2 * k], b[2 * k + 1]);
-    small_back_solve(A, n, (const double *)dinvc, b);
-}
-
-/* b = A^-H b with the factors of small_lu_factor: A^H = U^H L^H P, so U^H, L^H, then the
- * swaps undone in reverse order. */
-static void small_solve_h(const double complex *A, size_t n, const lapack_int *piv,
-                          const double complex *dinv, double complex *b)
-{
-    for (size_t k = 0; k < n; k++) {
-        double complex s = b[k];
-        for (size_t i = 0; i < k; i++)
-            s -= conj(A[k * n + i]) * b[i];
-        b[k] = s * conj(dinv[k]);
-    }
-    for (size_t k = n; k-- > 0;) {
-        double complex s = b[k];
-        for (size_t i = k + 1; i < n; i++)
-            s -= conj(A[k * n + i]) * b[i];
-        b[k] = s;
-    }
-    for (size_t k = n; k-- > 0;) {
-        size_t p = (size_t)piv[k];
-        double complex t = b[k];
-        b[k] = b[p];
-        b[p] = t;
-    }
-}
-
-static double norm1(const double complex *x, size_t n)
-{
-    double s = 0;
-    for (size_t i = 0; i < n; i++)
-        s += mag(x[i]);
-    return s;
-}
-
-static inline double mag2(double complex z)
-{
-    return creal(z) * creal(z) + cimag(z) * cimag(z);
-}
-
-/* x_i = x_i / |x_i| (1 where x_i is 0), then x = A^-H x; returns argmax |x_i|. */
-static size_t sign_solve_h(const double complex *A, size_t n, const lapack_int *piv,
-                           const double complex *dinv, double complex *x)
-{
-    for (size_t i = 0; i < n; i++) {
-        double a = mag(x[i]);
-        x[i] = a > 0 ? x[i] * (1 / a) : 1;
-    }
-    small_solve_h(A, n, piv, dinv, x);
-    size_t j = 0;
-    for (size_t i = 1; i < n; i++)
-        if (mag2(x[i]) > mag2(x[j]))
-            j = i;
-    return j;
-}
-
-/* ||A^-1||_1 estimated from the factors by Hager's method as refined by Higham (LAPACK's
- * zlacn2, which zgecon uses): a lower bound, in practice within a factor of a few; five
- * or so O(n^2) solves. x: n scratch. */
-static double small_inv_norm1(const double complex *A, size_t n, const lapack_int *piv,
-                              const double complex *dinv, double complex *x)
-{
-    for (size_t i = 0; i < n; i++)
-        x[i] = 1.0 / (double)n;
-    small_solve(A, n, piv, dinv, x);
-    if (n == 1)
-        return mag(x[0]);
-    double est = norm1(x, n);
-    size_t j = sign_solve_h(A, n, piv, dinv, x);
-    for (int iter = 2; iter <= 5; iter++) {
-        memset(x, 0, n * sizeof *x);
-        x[j] = 1;
-        small_solve(A, n, piv, dinv, x);
-        double old = est;
-        est = norm1(x, n);
-        if (!(est > old))
-            break;
-        size_t jlast = j;
-        j = sign_solve_h(A, n, piv, dinv, x);
-        if (mag2(x[jlast]) == mag2(x[j]))
-            break;
-    }
-    /* the alternating-sign vector catches the matrices the iteration underestimates */
-    for (size_t i = 0; i < n; i++)
-        x[i] = (i % 2 ? -1.0 : 1.0) * (1 + (double)i / (double)(n - 1));
-    small_solve(A, n, piv, dinv, x);
-    return fmax(est, 2 * norm1(x, n) / (double)(3 * n));
-}
 
 /* Factor w->Z (the dynamic stiffness at om) in place and estimate its reciprocal condition
  * number in the 1-norm: w->rcond, 0 when a pivot is exactly zero. A small system carries
@@ -974,15 +674,15 @@ static void factor_point(vibopt_harmonic *w, const vibopt_problem *p, const vibo
     }
     double complex *dinv = w->cwork + n;
     double uinv;
-    int singular = n == 6 ? small_lu_factor_6(w->Z, 6, w->ipiv, dinv, w->rwork, &uinv, w->X)
-                          : small_lu_factor(w->Z, n, w->ipiv, dinv, w->rwork, &uinv, w->X);
+    int singular = n == 6 ? vo_small_lu_factor_6(w->Z, w->ipiv, dinv, w->rwork, &uinv, w->X)
+                             : vo_small_lu_factor(w->Z, n, w->ipiv, dinv, w->rwork, &uinv, w->X);
     if (singular)
         return;
     w->rcond = 1 / (norm1_bound(w, p, om, w->rate) * uinv * w->linv);
     if (w->rcond >= VO_HARMONIC_RCOND_MIN)
         return;
     assemble_point(w, p, s, om, w->Zb);   /* for ||Z||_1: Z holds its factors by now */
-    w->rcond = 1 / (z_norm1(w->Zb, n) * small_inv_norm1(w->Z, n, w->ipiv, dinv, w->cwork));
+    w->rcond = 1 / (z_norm1(w->Zb, n) * vo_small_inv_norm1(w->Z, n, w->ipiv, dinv, w->cwork));
 }
 
 /* The mode whose natural frequency is f, if one is (by the eigenvectors of K phi = lam M
@@ -1060,11 +760,11 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
     if (!(w->rcond >= VO_HARMONIC_RCOND_MIN))
         return resonance_error(w, p, s, f);
     if (n == 6) {   /* one body: the unrolled copy at its constant size */
-        small_back_solve_6((const double *)w->Z, 6, (const double *)(w->cwork + n), X);
+        vo_small_back_solve_6((const double *)w->Z, (const double *)(w->cwork + n), X);
         return VIBOPT_OK;
     }
     if (n <= SMALL_N) {
-        small_back_solve((const double *)w->Z, n, (const double *)(w->cwork + n), X);
+        vo_small_back_solve((const double *)w->Z, n, (const double *)(w->cwork + n), X);
         return VIBOPT_OK;
     }
     lapack_int ln = (lapack_int)n;
@@ -1210,8 +910,6 @@ static double ground_force_squares(const vibopt_harmonic *w, const vibopt_proble
     return sum;
 }
 
-#include "solve/harmonic_pair.h"
-
 #if VO_PAIRS
 /* The lanes' rate arrays: w->rate for the first, then the others' */
 static void lane_rates(vibopt_harmonic *w, double complex *rate[VO_LMAX])
@@ -1223,7 +921,7 @@ static void lane_rates(vibopt_harmonic *w, double complex *rate[VO_LMAX])
 #endif
 
 /* Points i.. i + L - 1 of grid f (Hz; engine speeds n in rev/s, or NULL) side by side, L 2
- * or 4 (harmonic_pair.h): their solutions in the lanes of w->Xp at the rates of lane_rates,
+ * or 4 (solve/harmonic_lanes_source.c): their solutions in the lanes of w->Xp at the rates of lane_rates,
  * their |applied force| in applied[l]; 0 where they did not go through (w->F0 and w->rate
  * are point i's all the same). */
 static int solve_group(vibopt_harmonic *w, const vibopt_problem *p, const vo_harmonic *h,
@@ -1241,10 +939,10 @@ static int solve_group(vibopt_harmonic *w, const vibopt_problem *p, const vo_har
     int ok;
 #if VO_QUAD
     if (L == 4)
-        ok = w->n == 6 ? lanes4_solve6(w, p, f + i, F, rate) : lanes4_solven(w, p, f + i, F, rate);
+        ok = w->n == 6 ? vo_lanes4_solve6(w, p, f + i, F, rate) : vo_lanes4_solven(w, p, f + i, F, rate);
     else
 #endif
-        ok = w->n == 6 ? lanes2_solve6(w, p, f + i, F, rate) : lanes2_solven(w, p, f + i, F, rate);
+        ok = w->n == 6 ? vo_lanes2_solve6(w, p, f + i, F, rate) : vo_lanes2_solven(w, p, f + i, F, rate);
     w->counts[L == 4 ? 2 : 1] += ok ? L : 0;
     return ok;
 #else
@@ -1277,13 +975,13 @@ static void outputs_together(vibopt_harmonic *w, const vibopt_problem *p,
     lane_rates(w, rate);
 #if VO_QUAD
     if (L == 4) {
-        lanes4_outputs_of(w, p, r->freq_hz + i, rate, r, i, applied);
+        vo_lanes4_outputs_of(w, p, r->freq_hz + i, rate, r, i, applied);
         return;
     }
 #else
     (void)L;
 #endif
-    lanes2_outputs_of(w, p, r->freq_hz + i, rate, r, i, applied);
+    vo_lanes2_outputs_of(w, p, r->freq_hz + i, rate, r, i, applied);
 #else
     (void)w, (void)p, (void)r, (void)i, (void)L, (void)applied;
 #endif
@@ -1333,13 +1031,13 @@ static void unpack_together(vibopt_harmonic *w, size_t L)
         X[l] = w->Xs + (l - 1) * w->n;
 #if VO_QUAD
     if (L == 4) {
-        lanes4_unpack(w, X);
+        vo_lanes4_unpack(w, X);
         return;
     }
 #else
     (void)L;
 #endif
-    lanes2_unpack(w, X);
+    vo_lanes2_unpack(w, X);
 #else
     (void)w, (void)L;
 #endif

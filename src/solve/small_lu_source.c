@@ -1,11 +1,12 @@
-/* solve/harmonic_lu.h: the small systems' complex LU with partial pivoting (the load's
+/* solve/small_lu_source.c: the small systems' complex LU with partial pivoting (the load's
  * forward substitution carried along) and its back substitution, written once and included
- * by solve/harmonic.c twice, as GSL includes its templates_on.h sources once per type:
- * plainly for any n <= SMALL_N, and with VO_LU_UNROLL before every loop for the one-body
- * call at the constant n = 6, where every bound is then a constant and the loops unroll
- * completely. The same operations in the same order either way: the same numbers, bit for
- * bit. No include guard, on purpose; the includer defines VO_LU(name), VO_LU_STATIC and
- * VO_LU_UNROLL, and this file undefines them. */
+ * by solve/small_lu.c twice, as GSL includes its templates_on.h sources once per type:
+ * plainly for any n, and with VO_LU_UNROLL before every loop for the one-body call at the
+ * constant n = 6, where every bound is then a constant and the loops unroll completely. The
+ * same operations in the same order either way: the same numbers, bit for bit. Not a
+ * translation unit of its own (the Makefile leaves *_source.c out); no include guard, on
+ * purpose; the includer defines VO_LU(name), VO_LU_STATIC and VO_LU_UNROLL, and this file
+ * undefines them. */
 
 /* The pivot of column c (2n doubles) from row k on: zgetf2's first largest |re| + |im|. */
 VO_LU_STATIC size_t VO_LU(pivot_row)(const double *c, size_t k, size_t n, double *best)
@@ -71,9 +72,9 @@ VO_LU_STATIC size_t VO_LU(update_column_pivot)(const double *ck, double *cj, siz
 
 /* Factor A (n x n column-major, overwritten) as P A = L U by Gaussian elimination with
  * partial pivoting, LAPACK's zgetf2 in LAPACK's storage (piv[k]: row swapped with k), and
- * dinv[k] = 1 / U_kk (recip: the solves multiply instead of dividing). With b != NULL
+ * dinv[k] = 1 / U_kk (vo_recip: the solves multiply instead of dividing). With b != NULL
  * (n complex) the elimination carries b along, leaving L^-1 P b in it for small_back_solve:
- * the same operations on every element, in the same order, as small_solve's swaps and
+ * the same operations on every element, in the same order, as vo_small_solve's swaps and
  * forward substitution afterwards (each row takes its swaps and updates with it).
  * On the way, *uinv gets an upper bound on ||U^-1||_1: |T^-1| <= M(T)^-1 elementwise for
  * the comparison matrix M(T) of a triangular T (|t_kk| on the diagonal, -|t_ij| off it;
@@ -99,7 +100,7 @@ VO_LU_STATIC int VO_LU(small_lu_factor)(double complex *Ac, size_t n, lapack_int
                 VO_LU(swap_rows)(b, 1, n, k, p);
         }
         double ir, ii, sy = 1;
-        recip(ck[2 * k], ck[2 * k + 1], &ir, &ii);
+        vo_recip(ck[2 * k], ck[2 * k + 1], &ir, &ii);
         dinv[2 * k] = ir;
         dinv[2 * k + 1] = ii;
         VO_LU_UNROLL
@@ -113,7 +114,7 @@ VO_LU_STATIC int VO_LU(small_lu_factor)(double complex *Ac, size_t n, lapack_int
             ck[2 * i] = ar * ir - ai * ii;
             ck[2 * i + 1] = ar * ii + ai * ir;
         }
-        if (b)   /* b's multiplier is never skipped when zero: small_solve's is not */
+        if (b)   /* b's multiplier is never skipped when zero: vo_small_solve's is not */
             VO_LU(update_column)(ck, b, k, n, b[2 * k], b[2 * k + 1]);
         VO_LU_UNROLL
         for (size_t j = k + 1; j < n; j++) {

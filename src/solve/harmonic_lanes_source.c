@@ -1,15 +1,24 @@
-/* solve/harmonic_lanes.h: VO_L grid points of a small sweep side by side, each double of the
- * scalar per-point path one lane of a vector of VO_L doubles (lane l: point i + l). Written
- * once and included by solve/harmonic_pair.h once per lane count, as solve/harmonic_lu.h is:
- * VO_L 2 (SSE2's pairs) and, where the build has it, VO_L 4 under GCC's avx2 target (AVX2's
- * four doubles; no FMA, so the same IEEE operations). The includer defines VO_L and
- * VO_LN(name) (the names of this instance); this file undefines them.
+/* solve/harmonic_lanes_source.c: VO_L grid points of a small sweep side by side, each double
+ * of the scalar per-point path (solve/harmonic.c: assembly, the in-line LU with its load, the
+ * certified condition bound, the back substitution, the outputs) one lane of a vector of VO_L
+ * doubles (lane l: point i + l). Written once and included once per lane count, as
+ * solve/small_lu_source.c is: VO_L 2 (SSE2's pairs, solve/harmonic_lanes2.c) and, where the
+ * build has it, VO_L 4 under GCC's avx2 target (AVX2's four doubles; no FMA, so the same IEEE
+ * operations; solve/harmonic_lanes4.c). The includer defines VO_L and VO_LN(name) (the names
+ * of this instance); this file undefines them. Not a translation unit of its own (the
+ * Makefile leaves *_source.c out).
+ *
+ * Why: a 6 x 6 complex LU is a chain of dependent steps (pivot search, two divisions,
+ * scaling, update) that leaves most of the core idle, and its arithmetic is scalar;
+ * independent points fill both the chain's gaps and the vectors' other lanes.
  *
  * Storage: complex entry e of a lane matrix or vector is VO_S = 2 VO_L doubles from VO_S e:
  * the lanes' real parts, then their imaginary parts. Each lane runs exactly the scalar
- * code's operations on its own numbers (solve/harmonic.c), so the outputs are the one-by-one
- * path's bit for bit; where the scalar code would branch differently for two lanes the
- * instance gives up (returns 0 or 1 as said) and the caller tries fewer points. */
+ * code's operations on its own numbers, so the outputs are the one-by-one path's bit for
+ * bit; where the scalar code would branch differently for two lanes (another pivot row, an
+ * exact zero multiplier in some lanes only, a zero pivot, a bound that does not clear the
+ * threshold so the condition estimate or the resonance error is needed) the instance gives
+ * up (returns 0 or 1 as said) and the caller tries fewer points, down to one alone. */
 
 #define VO_S (2 * VO_L)
 #define VO_V VO_LN(vec)
@@ -128,7 +137,7 @@ static VO_HOT_INLINE void VO_LN(pivot_step)(double *ck, size_t k, size_t n, doub
     VO_V IR, II, sy = VO_LN(dup)(1);
     for (size_t l = 0; l < VO_L; l++) {
         double ir, ii;
-        recip(ck[VO_S * k + l], ck[VO_S * k + VO_L + l], &ir, &ii);
+        vo_recip(ck[VO_S * k + l], ck[VO_S * k + VO_L + l], &ir, &ii);
         IR[l] = ir;
         II[l] = ii;
     }
@@ -314,7 +323,7 @@ static VO_HOT_INLINE int VO_LN(solve)(vibopt_harmonic *w, const vibopt_problem *
 }
 
 /* The lanes of w->Xp into X[l] (n complex each). */
-static void VO_LN(unpack)(const vibopt_harmonic *w, double complex *const X[VO_L])
+void VO_LN(unpack)(const vibopt_harmonic *w, double complex *const X[VO_L])
 {
     for (size_t l = 0; l < VO_L; l++) {
         double *x = (double *)X[l];
@@ -440,19 +449,19 @@ static VO_HOT_INLINE void VO_LN(outputs)(const vibopt_harmonic *w, const vibopt_
 /* The instance's entry points, called from code of another target (so never inlined into
  * it): the solve at n = 6 (every loop at its constant length) and at any small n, the
  * outputs. */
-static int VO_LN(solve6)(vibopt_harmonic *w, const vibopt_problem *p, const double f[VO_L],
+int VO_LN(solve6)(vibopt_harmonic *w, const vibopt_problem *p, const double f[VO_L],
                          const double *const F[VO_L], double complex *const rate[VO_L])
 {
     return VO_LN(solve)(w, p, f, F, rate, 6);
 }
 
-static int VO_LN(solven)(vibopt_harmonic *w, const vibopt_problem *p, const double f[VO_L],
+int VO_LN(solven)(vibopt_harmonic *w, const vibopt_problem *p, const double f[VO_L],
                          const double *const F[VO_L], double complex *const rate[VO_L])
 {
     return VO_LN(solve)(w, p, f, F, rate, w->n);
 }
 
-static void VO_LN(outputs_of)(const vibopt_harmonic *w, const vibopt_problem *p,
+void VO_LN(outputs_of)(const vibopt_harmonic *w, const vibopt_problem *p,
                               const double f[VO_L], double complex *const rate[VO_L],
                               vibopt_harmonic_result *r, size_t i, const double applied[VO_L])
 {
