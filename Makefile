@@ -12,7 +12,8 @@ LIB_PKGS    := $(CORE_PKGS) plplot
 TEST_PKGS   := cmocka
 DEBIAN_PKGS := pkg-config libnlopt-dev liblapacke-dev libopenblas-dev libfyaml-dev \
                libcmocka-dev libplplot-dev plplot-driver-cairo valgrind \
-               python3 man-db libsundials-dev libgsl-dev libopenmpi-dev openmpi-bin
+               python3 man-db libsundials-dev libgsl-dev libopenmpi-dev openmpi-bin \
+               clang libclang-rt-14-dev
 # SUNDIALS ships no pkg-config file: its libraries by name (CVODE, dense matrix and solver)
 SUNDIALS_LIBS := -lsundials_cvode -lsundials_sunlinsoldense -lsundials_sunmatrixdense \
                  -lsundials_nvecserial
@@ -77,7 +78,8 @@ TESTS    := $(TEST_SRC:tests/%.c=$(B)/tests/%)
 ATESTS   := $(TEST_SRC:tests/%.c=$(B)/asan-tests/%)
 
 
-.PHONY: all libs demo check install uninstall clean deps bench fuzz _demo _check _bench tests mpi
+.PHONY: all libs demo check install uninstall clean deps bench fuzz _demo _check _bench tests mpi \
+        variants
 .DEFAULT_GOAL := all
 
 all: vibopt libs
@@ -94,6 +96,7 @@ deps:
 	command -v valgrind >/dev/null 2>&1 || missing="$$missing valgrind"; \
 	command -v python3 >/dev/null 2>&1 || missing="$$missing python3"; \
 	command -v man >/dev/null 2>&1 || missing="$$missing man-db"; \
+	command -v $(CLANG) >/dev/null 2>&1 || missing="$$missing clang"; \
 	[ -f /usr/include/cvode/cvode.h ] && [ -f /usr/include/sunmatrix/sunmatrix_dense.h ] || \
 	  missing="$$missing libsundials-dev"; \
 	command -v mpicc >/dev/null 2>&1 && command -v mpirun >/dev/null 2>&1 || \
@@ -206,16 +209,65 @@ $(B)/asan-tests/%: tests/%.c $(B)/libvibopt-asan.a $(HDRS)
 
 tests: $(TESTS) $(ATESTS) vibopt libs
 
+# --- the other builds make check runs the harmonic tests in ---------------------------------
+# clang (warnings are errors here: the library, the command and the tests stay clean with
+# both compilers), and GCC with -DVO_NO_PAIRS (the scalar code alone) and -DVO_NO_QUAD (no
+# AVX2 lanes): every variant the harmonic module can be built as. The variant builds compile
+# only the harmonic module's translation units, linked ahead of libvibopt.a.
+HARMONIC_TESTS := test_harmonic test_harmonic_point test_harmonic_modal test_small_lu
+HARMONIC_SRC := $(filter-out %_source.c,$(wildcard src/solve/harmonic*.c)) src/solve/small_lu.c
+VARIANTS     := nopairs noquad
+VFLAGS_nopairs := -DVO_NO_PAIRS
+VFLAGS_noquad  := -DVO_NO_QUAD
+CLANG_WARN   := $(WARN) -Werror
+CL           := $(B)/clang
+VTESTS   := $(foreach v,clang $(VARIANTS),$(HARMONIC_TESTS:%=$(B)/$(v)/tests/%))
+
+$(CL)/obj/%.o: src/%.c
+	@mkdir -p $(dir $@)
+	$(CLANG) $(CPPFLAGS_ALL) $(DEPFLAGS) $(CLANG_WARN) $(OPT) $(MATH) $(VIS) $(CFLAGS) -c $< -o $@
+
+$(CL)/libvibopt.a: $(CORE_SRC:src/%.c=$(CL)/obj/%.o)
+	rm -f $@ && ar rcs $@ $^
+
+$(CL)/libvibopt-report.a: $(REP_SRC:src/%.c=$(CL)/obj/%.o)
+	rm -f $@ && ar rcs $@ $^
+
+CL_LIBS := $(CL)/libvibopt-report.a $(CL)/libvibopt.a
+
+$(CL)/vibopt: $(CLI_SRC:src/%.c=$(CL)/obj/%.o) $(CL_LIBS)
+	$(CLANG) $(OPT) $(LDFLAGS) -o $@ $(filter %.o,$^) $(CL_LIBS) $(LIBS)
+
+$(CL)/tests/%: tests/%.c $(CL_LIBS) $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CLANG) $(CPPFLAGS_ALL) -I$(B)/tests $(CLANG_WARN) -O1 -g $(CFLAGS) $< -o $@ $(CL_LIBS) $(TLIBS) $(LIBS)
+
+define VARIANT_RULES
+$(B)/$(1)/obj/%.o: src/%.c
+	@mkdir -p $$(dir $$@)
+	$$(CC) $$(CPPFLAGS_ALL) $$(VFLAGS_$(1)) $$(DEPFLAGS) $$(WARN) $$(OPT) $$(MATH) $$(VIS) $$(CFLAGS) -c $$< -o $$@
+
+$(B)/$(1)/tests/%: tests/%.c $$(HARMONIC_SRC:src/%.c=$(B)/$(1)/obj/%.o) $$(STATIC_LIBS) $$(HDRS)
+	@mkdir -p $$(dir $$@)
+	$$(CC) $$(CPPFLAGS_ALL) $$(VFLAGS_$(1)) -I$(B)/tests $$(WARN) -O1 -g $$(CFLAGS) $$< -o $$@ \
+	  $$(HARMONIC_SRC:src/%.c=$(B)/$(1)/obj/%.o) $$(STATIC_LIBS) $$(TLIBS) $$(LIBS)
+endef
+$(foreach v,$(VARIANTS),$(eval $(call VARIANT_RULES,$(v))))
+
+-include $(wildcard $(CL)/obj/*/*.d $(foreach v,$(VARIANTS),$(B)/$(v)/obj/*/*.d))
+
+variants: $(VTESTS) $(CL)/vibopt
+
 # the runs in two lanes side by side (tests/tools/lanes.sh), one per core
-_check: tests
+_check: tests variants
 	@export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 OPENBLAS_NUM_THREADS=1; \
-	sh tests/tools/lanes.sh $(B)/check $(TESTS) $(ATESTS)
+	sh tests/tools/lanes.sh $(B)/check $(TESTS) $(ATESTS) $(VTESTS)
 	@echo "make check: all tests passed"
 
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
 check: deps
-	@$(MAKE) --no-print-directory -j$(JOBS) tests
+	@$(MAKE) --no-print-directory -j$(JOBS) tests variants
 	@$(MAKE) --no-print-directory _check
 
 _demo: vibopt
@@ -270,7 +322,9 @@ clean:
 # make fuzz FUZZ_SECONDS=N [FUZZ_TARGET=problem|table]
 FUZZ_SECONDS ?= 60
 FUZZ_TARGET  ?= problem
-FUZZ_FLAGS   := -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+# (-Wno-pass-failed: at -O1 clang does not always unroll where the harmonic code asks it to)
+FUZZ_FLAGS   := -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
+                -Wno-pass-failed
 FUZZ_CORPUS  := $(B)/fuzz/corpus-$(FUZZ_TARGET)
 
 $(B)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_SRC) $(HDRS)

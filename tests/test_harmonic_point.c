@@ -16,6 +16,7 @@
 #include "vibopt/harmonic.h"
 #include "solve/assemble_impl.h"
 #include "solve/harmonic_impl.h"
+#include "solve/small_lu.h"   /* VO_CMPLX */
 #include "fixture.h"
 
 /* With GCC 12's complex lowering and libgcc's __divdc3 (the toolchain the library's hand
@@ -163,7 +164,7 @@ static void dynamic_axes(const vibopt_problem *p, const double *G, size_t n, dou
             double complex z = rate_of(mt, a, f) - mt->k[a];
             for (size_t c = 0; c < 6; c++) {
                 double zi = cimag(z) * v[c];
-                double complex zc = CMPLX(creal(z) * v[c] + 0.0 * zi, zi);
+                double complex zc = VO_CMPLX(creal(z) * v[c] + 0.0 * zi, zi);
                 for (size_t r = 0; r < 6; r++)
                     Z[c * n + r] += zc * v[r];
             }

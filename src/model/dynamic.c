@@ -79,7 +79,34 @@ void vo_dyn_hydro_set(vo_dyn *d, double f_peak, double phi_max)
 
 int vo_dyn_depends_on_f(const vo_dyn *d)
 {
-    return d->kind == VO_DYN_HYDRO || (d->kind == VO_DYN_TABLE && d->nrows > 1);
+    switch (d->kind) {
+    case VO_DYN_HYDRO:
+        return 1;
+    case VO_DYN_TABLE:
+        return d->nrows > 1;
+    case VO_DYN_NONE:
+    case VO_DYN_CONST:
+        break;
+    }
+    return 0;
+}
+
+int vo_dyn_storage_static(const vo_dyn *d)
+{
+    switch (d->kind) {
+    case VO_DYN_NONE:
+        return 1;
+    case VO_DYN_CONST:
+        return d->ratio == 1;
+    case VO_DYN_TABLE:
+        for (size_t k = 0; k < d->nrows; k++)
+            if (d->rows[3 * k + 1] != 1)
+                return 0;
+        return 1;
+    case VO_DYN_HYDRO:   /* Re g = (1 + r x^2) / (1 + x^2) is 1 only at f = 0 (or r = 1) */
+        return 0;
+    }
+    return 0;
 }
 
 void vo_dyn_free(vo_dyn *d)

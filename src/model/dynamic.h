@@ -39,6 +39,10 @@ void vo_dyn_hydro_set(vo_dyn *d, double f_peak, double phi_max);
 /* vo_dyn_depends_on_f: 1 when g varies with frequency (TABLE with >= 2 rows, HYDRO). */
 int vo_dyn_depends_on_f(const vo_dyn *d);
 
+/* vo_dyn_storage_static: 1 when the storage ratio Re g(f) is 1 at every frequency (NONE, a
+ * ratio of 1 written, whatever the loss), so K'(f) = K. */
+int vo_dyn_storage_static(const vo_dyn *d);
+
 struct vibopt_problem;
 struct vo_mount;
 

@@ -28,8 +28,13 @@ static double table_slope(const vo_law *L, size_t i)
 
 double vo_law_slope0(const vo_law *L)
 {
-    if (L->kind != VO_LAW_TABLE)
+    switch (L->kind) {
+    case VO_LAW_LINEAR:
+    case VO_LAW_SNUBBER:
         return L->k_ref;
+    case VO_LAW_TABLE:
+        break;
+    }
     size_t i = segment(L, 0.0);
     /* 0 is a table point: the segment found starts there unless 0 is the last point */
     if (L->d[i] == 0.0 && i > 0)
@@ -41,7 +46,7 @@ double vo_law_slope0(const vo_law *L)
 
 double vo_law_force(const vo_law *L, double k, double d, double *tangent)
 {
-    double s = L->k_ref > 0 ? k / L->k_ref : 1.0, f, t;
+    double s = L->k_ref > 0 ? k / L->k_ref : 1.0, f = k * d, t = k;
     switch (L->kind) {
     case VO_LAW_TABLE: {
         size_t i = segment(L, d);
@@ -64,9 +69,7 @@ double vo_law_force(const vo_law *L, double k, double d, double *tangent)
             t += s * L->rate;
         }
         break;
-    default:
-        f = k * d;
-        t = k;
+    case VO_LAW_LINEAR:
         break;
     }
     if (tangent)

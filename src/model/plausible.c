@@ -88,10 +88,14 @@ static vibopt_status check_mounts(vibopt_problem *p)
 /* How far a law reaches: its largest |deflection| point or gap edge, m (0 when linear). */
 static double law_reach(const vo_law *L)
 {
-    if (L->kind == VO_LAW_SNUBBER)
+    switch (L->kind) {
+    case VO_LAW_SNUBBER:
         return fmax(-L->gap_lo, L->gap_hi);
-    if (L->kind == VO_LAW_TABLE)
+    case VO_LAW_TABLE:
         return fmax(-L->d[0], L->d[L->npts - 1]);
+    case VO_LAW_LINEAR:
+        break;
+    }
     return 0;
 }
 

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+#include <sys/stat.h>
 #include "fuzz_path.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
