@@ -146,6 +146,15 @@ VIBOPT_API const vibopt_study_result *vibopt_study_get(const vibopt_study *s);
 /* Last error message (owned by s; "" when none). */
 VIBOPT_API const char *vibopt_study_errmsg(const vibopt_study *s);
 
+/* vibopt_study_kept: how many of the study's variants a --resume run (cfg.resume) would keep
+ * now: those finished in cfg.dir with their problem text unchanged. *count (may be NULL)
+ * gets the number of variants, names (cap bytes, may be NULL) their names joined by ", ",
+ * cut short when it does not fit. Reads only the files finished variants wrote, so it may
+ * be called from another thread while vibopt_study_run runs (vibopt-mpi does, when another
+ * rank ended). */
+VIBOPT_API size_t vibopt_study_kept(const vibopt_study *s, size_t *count, char *names,
+                                    size_t cap);
+
 /* vibopt_pareto_status_text: the status in words, for pages and consoles (static text). */
 VIBOPT_API const char *vibopt_pareto_status_text(vibopt_pareto_status st);
 

@@ -211,7 +211,13 @@ static int run_study(const cli_opts *o, const vibopt_problem *p, const char *dir
     sa.sa_handler = on_study_sigint;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &old);
+#ifdef VIBOPT_MPI
+    cli_mpi_guard(s, sdir); /* a rank killed: the others say what --resume keeps */
+#endif
     vibopt_status st = vibopt_study_run(s);
+#ifdef VIBOPT_MPI
+    cli_mpi_guard(NULL, NULL);
+#endif
     sigaction(SIGINT, &old, NULL);
     if (st != VIBOPT_OK)
         fprintf(stderr, "vibopt: study: %s\n", vibopt_study_errmsg(s));

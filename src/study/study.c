@@ -51,6 +51,31 @@ void vibopt_study_free(vibopt_study *s)
 }
 
 const vibopt_study_result *vibopt_study_get(const vibopt_study *s) { return &s->res; }
+
+size_t vibopt_study_kept(const vibopt_study *s, size_t *count, char *names, size_t cap)
+{
+    size_t kept = 0, used = 0;
+    if (names && cap)
+        names[0] = '\0';
+    for (size_t i = 0; i < s->def->nvariants; i++) {
+        const vo_variant *var = &s->def->variants[i];
+        char vdir[VO_PATH_MAX], hash[65];
+        vibopt_study_variant v;
+        memset(&v, 0, sizeof v);
+        snprintf(vdir, sizeof vdir, "%s/variants/%s", s->cfg.dir, var->name);
+        vo_sha256_hex(var->text, var->len, hash);
+        if (!vo_study_load_variant(vdir, &v, hash))
+            continue;
+        if (names && used < cap) {
+            int w = snprintf(names + used, cap - used, "%s%s", kept ? ", " : "", var->name);
+            used += w > 0 ? (size_t)w : 0;
+        }
+        kept++;
+    }
+    if (count)
+        *count = s->def->nvariants;
+    return kept;
+}
 const char *vibopt_study_errmsg(const vibopt_study *s) { return s->errmsg; }
 
 /* One variant under way: its pipeline, for stop requests. */

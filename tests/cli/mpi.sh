@@ -1,8 +1,9 @@
 #!/bin/sh
 # mpi.sh: vibopt-mpi (make mpi) under `mpirun -n 3` writes what vibopt writes (contract 9: a
 # multistart, a study, a robust optimisation and its Monte Carlo),
-# a rank that cannot read the problem stops every rank with its message (no hang), and
-# --resume continues a study under MPI from the variants a run left.
+# a rank that cannot read the problem stops every rank with its message (no hang),
+# --resume continues a study under MPI from the variants a run left, and after a rank is
+# killed the others say which variants are kept and that --resume continues.
 # usage: sh tests/cli/mpi.sh ./vibopt   (from the repository root)
 VIBOPT=${1:-./vibopt}
 . "$(dirname "$0")/common.shlib"
@@ -85,5 +86,58 @@ same_tree "$T/res-serial" "$T/res-mpi" && ok "--resume under MPI writes what vib
 grep -q "^shock-15g,.*,0,variants/shock-15g/report.html" "$T/res-mpi/study/study.csv" &&
     grep -q "^low-idle,.*,1,variants/low-idle/report.html" "$T/res-mpi/study/study.csv" &&
     ok "the missing variant ran, the finished ones were kept" || { bad "what --resume kept"; cat "$T/res-mpi/study/study.csv"; }
+
+# a rank killed in the middle of a study: mpirun ends the others, which say which variants
+# are kept and that --resume continues; --resume then writes what a serial run writes
+rank_pid() { # the pid of rank $1 of the run writing into $2
+    for p in /proc/[0-9]*; do
+        case "$(tr '\0' ' ' <"$p/cmdline")" in
+        *vibopt-mpi*"$2"*) tr '\0' '\n' <"$p/environ" | grep -qx "OMPI_COMM_WORLD_RANK=$1" &&
+            echo "${p#/proc/}" && return 0 ;;
+        esac
+    done 2>/dev/null
+    return 1
+}
+rm -rf "$T/out"
+run_mpi 3 "$MPI" --quiet --jobs 1 "$T/study.problem" --out "$T/out" >"$T/kill.out" 2>&1 &
+mpirun_pid=$!
+i=0   # until three variants of six have finished (or 120 s)
+while [ "$(ls "$T"/out/study/variants/*/variant.txt 2>/dev/null | wc -l)" -lt 3 ] && [ $i -lt 1200 ]; do
+    sleep 0.1; i=$((i + 1))
+done
+victim=$(rank_pid 1 "$T/out")
+[ -n "$victim" ] && kill -9 "$victim"
+wait $mpirun_pid
+rc=$?
+if [ -z "$victim" ]; then
+    bad "no rank 1 to kill (the study ended before three variants finished?)"; cat "$T/kill.out"
+else
+    [ $rc != 0 ] && [ $rc != 124 ] && ok "a killed rank ends the run (exit $rc)" || bad "a killed rank: exit $rc"
+    grep "^vibopt: rank [02]: stopped by SIGTERM" "$T/kill.out" >"$T/said"
+    [ "$(cut -d: -f2 "$T/said" | sort -u | wc -l)" = 2 ] &&
+        ok "both surviving ranks say they were stopped" || { bad "the survivors' message"; cat "$T/kill.out"; }
+    if grep -q "variants finished and are kept in $T/out/study/variants (.*); the same command with --resume continues from them" "$T/said"; then
+        ok "they say which variants are kept and that --resume continues"
+    else
+        bad "the kept variants or --resume are not said"; cat "$T/said"
+    fi
+    listed=$(sed -n 's/.*variants (\(.*\)); the same.*/\1/p' "$T/said" | tr ',' '\n' | tr -d ' ' | sort -u)
+    missing=""
+    for v in $listed; do [ -f "$T/out/study/variants/$v/variant.txt" ] || missing="$missing $v"; done
+    [ -n "$listed" ] && [ -z "$missing" ] && ok "every variant said kept is finished on disk" ||
+        bad "said kept but not finished:$missing"
+    rm -rf "$T/killed" "$T/kill-serial"; cp -r "$T/out" "$T/killed"
+    "$VIBOPT" --quiet --jobs 1 --resume "$T/study.problem" --out "$T/out"   # the same state
+    mv "$T/out" "$T/kill-serial"; mv "$T/killed" "$T/out"                    # resumed serially
+    run_mpi 3 "$MPI" --quiet --jobs 1 --resume "$T/study.problem" --out "$T/out" >"$T/mpi.out" 2>&1 ||
+        { bad "mpirun --resume after the kill"; cat "$T/mpi.out"; }
+    same_tree "$T/kill-serial" "$T/out" &&
+        ok "--resume under MPI after the kill writes what vibopt --resume writes" ||
+        bad "--resume after the kill differs"
+    for v in $listed; do
+        grep -q "^$v,.*,1,variants/$v/report.html" "$T/out/study/study.csv" ||
+            bad "$v was said kept but ran again"
+    done
+fi
 
 [ "$fails" = 0 ] && echo "mpi.sh: all passed" || { echo "mpi.sh: $fails failed"; exit 1; }
