@@ -38,7 +38,8 @@ typedef struct vibopt_modes {
 typedef struct vibopt_modal vibopt_modal;
 
 /* vibopt_modal_create: plan for system s (M is factored now; s borrowed). NULL on
- * out-of-memory or when M is not positive definite (see vibopt_modal_create_status). */
+ * out-of-memory or when M is not positive definite (the problem reader rejects such
+ * inertia, so for a system of a loaded problem NULL means out of memory). */
 VIBOPT_API vibopt_modal *vibopt_modal_create(const vibopt_system *s);
 
 /* vibopt_modal_free: NULL allowed. */

@@ -1,4 +1,4 @@
-/* run.h: the whole run of one problem (optimise, analyse both designs, write results.json,
+/* vibopt/run.h: the whole run of one problem (optimise, analyse both designs, write results.json,
  * the CSV histories and the report), used by the vibopt command and by each study variant. */
 #ifndef VIBOPT_RUN_H
 #define VIBOPT_RUN_H
