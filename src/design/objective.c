@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "design/objective_impl.h"
+#include "design/term_impl.h"
 #include "solve/modal_impl.h"
 #include "solve/assemble_impl.h"
 #include "solve/static_impl.h"
@@ -11,7 +12,6 @@
 #include "core/parallel.h"
 
 
-#define DEG (VO_PI / 180.0)
 #define PENALTY_F 1e6   /* objective of a design whose analyses failed */
 #define PENALTY_G 1e3   /* and its constraint values */
 
@@ -21,19 +21,21 @@ static void plan_needs(vibopt_objective *o)
     const vo_design *d = &o->p->design;
     o->need_static = o->p->nloads > 0;
     int shock_cons = 0;
+    unsigned needs = 0;   /* of the enabled terms (design/term_*.c) */
+    for (int t = 0; t < VIBOPT_NTERMS; t++)
+        needs |= d->terms[t].enabled ? vo_terms[t].impl->needs : 0;
     for (size_t i = 0; i < d->ncons; i++)
         shock_cons |= d->cons[i].kind == VIBOPT_CONS_SHOCK_DEFLECTION ||
                       (d->cons[i].kind == VIBOPT_CONS_TRAVEL && d->cons[i].nshocks);
-    o->need_shock = (d->terms[VIBOPT_TERM_SHOCK_DEFLECTION].enabled || shock_cons) &&
-                    o->p->nshocks > 0;
-    o->need_harm = d->terms[VIBOPT_TERM_TRANSMISSIBILITY].enabled && o->p->nharmonics > 0;
+    o->need_shock = ((needs & VO_NEEDS_SHOCK) || shock_cons) && o->p->nshocks > 0;
+    o->need_harm = (needs & VO_NEEDS_SWEEP) && o->p->nharmonics > 0;
     /* isolation: the term's harmonic, or the only one when the term was switched on
      * without the reader (a study's goal) */
     const vo_term *iso = &d->terms[VIBOPT_TERM_ISOLATION];
     o->iso_harm = !iso->enabled ? VO_NONE
                   : iso->harmonic < o->p->nharmonics ? iso->harmonic
                   : o->p->nharmonics == 1 ? 0 : VO_NONE;
-    o->need_harm |= o->iso_harm != VO_NONE;
+    o->need_harm |= (needs & VO_NEEDS_GROUND_FORCES) && o->iso_harm != VO_NONE;
     for (size_t h = 0; h < o->p->nharmonics; h++)
         o->need_harm |= vo_constraints_use_harmonic(d, h);
     for (int t = 0; t < VIBOPT_NTERMS; t++)
@@ -56,10 +58,13 @@ static int alloc_work(vibopt_objective *o)
     o->nshock_ratio = 3 * o->nm * o->p->nshocks;
     o->shock_ratio = calloc(o->nshock_ratio ? o->nshock_ratio : 1, sizeof(double));
     o->shock_travel = calloc(o->nshock_ratio ? o->nshock_ratio : 1, sizeof(double));
-    size_t nhp = 3 * o->nm * o->p->nharmonics;
+    size_t nhp = 3 * o->nm * o->p->nharmonics, nh1 = o->p->nharmonics ? o->p->nharmonics : 1;
     o->hpeak = calloc(nhp ? nhp : 1, sizeof(double));
+    o->tpeak = calloc(nh1, sizeof(double));
+    o->tpeak_hz = calloc(nh1, sizeof(double));
     return o->x0 && o->xs && o->base && o->g && o->g0 && o->gp && o->gm && o->checks &&
-           o->phi_save && o->bands && o->shock_ratio && o->shock_travel && o->hpeak;
+           o->phi_save && o->bands && o->shock_ratio && o->shock_travel && o->hpeak &&
+           o->tpeak && o->tpeak_hz;
 }
 
 /* The design's operating point (contract 6.2): its equilibrium, warm-started from the last
@@ -246,6 +251,8 @@ void vibopt_objective_free(vibopt_objective *o)
     free(o->shock_ratio);
     free(o->shock_travel);
     free(o->hpeak);
+    free(o->tpeak);
+    free(o->tpeak_hz);
     free(o);
 }
 
@@ -330,7 +337,7 @@ vibopt_status vo_objective_shock_problem(vibopt_objective *o, const vibopt_probl
     return VIBOPT_OK;
 }
 
-/* Shock ratios of every shock the term or the constraint names, and the term's maximum. */
+/* Shock ratios of every shock the term or the constraint names (the term: term_shock_deflection.c). */
 static vibopt_status shock_terms(vibopt_objective *o)
 {
     const vo_design *d = &o->p->design;
@@ -352,21 +359,17 @@ static vibopt_status shock_terms(vibopt_objective *o)
                                          o->shock_travel + 3 * o->nm * s);
         if (st != VIBOPT_OK)
             return VO_ERR(o, st, "shock %s: %s", o->p->shocks[s].name, vo_resp_errmsg(o->responses));
-        double *term = &r->terms[VIBOPT_TERM_SHOCK_DEFLECTION];
-        for (size_t i = 0; i < 3 * o->nm; i++) {
+        for (size_t i = 0; i < 3 * o->nm; i++)
             r->shock_ratio = fmax(r->shock_ratio, ratio[i]);
-            if (in_term)
-                *term = fmax(*term, ratio[i]);
-        }
     }
     return VIBOPT_OK;
 }
 
-/* Largest peak transmissibility over the harmonics the term names, and its frequency
- * (a harmonic without a force has none: the reader allows it only among others). */
-static vibopt_status transmissibility_term(vibopt_objective *o, const vibopt_modes *m)
+/* Peak transmissibility and its frequency of each harmonic the term names, into o->tpeak
+ * and o->tpeak_hz (a harmonic without a force has none: the reader allows it only among
+ * others; the term: term_transmissibility.c). */
+static vibopt_status transmissibility_sweeps(vibopt_objective *o, const vibopt_modes *m)
 {
-    vibopt_objective_result *r = &o->res;
     size_t th = o->p->design.terms[VIBOPT_TERM_TRANSMISSIBILITY].harmonic;
     for (size_t h = 0; h < o->p->nharmonics; h++) {
         if (th != VO_NONE && th != h)
@@ -376,16 +379,14 @@ static vibopt_status transmissibility_term(vibopt_objective *o, const vibopt_mod
         if (st != VIBOPT_OK)
             return VO_ERR(o, st, "harmonic %s: %s", o->p->harmonics[h].name,
                           vo_resp_errmsg(o->responses));
-        if (peak > r->terms[VIBOPT_TERM_TRANSMISSIBILITY]) {
-            r->terms[VIBOPT_TERM_TRANSMISSIBILITY] = peak;
-            r->transmissibility_hz = hz;
-        }
+        o->tpeak[h] = peak;
+        o->tpeak_hz[h] = hz;
     }
     return VIBOPT_OK;
 }
 
 /* Ground forces of the harmonics the isolation term and the transmitted_force constraints
- * name, one sweep each: the term is the rms over the design as written's. */
+ * name, one sweep each: the term's rms into o->iso_rms (the term: term_isolation.c). */
 static vibopt_status ground_force_terms(vibopt_objective *o, const vibopt_modes *m)
 {
     const vo_design *d = &o->p->design;
@@ -402,7 +403,7 @@ static vibopt_status ground_force_terms(vibopt_objective *o, const vibopt_modes 
             return VO_ERR(o, st, "harmonic %s: %s", o->p->harmonics[h].name,
                           vo_resp_errmsg(o->responses));
         if (iso)
-            o->res.terms[VIBOPT_TERM_ISOLATION] = rms / o->iso_ref;
+            o->iso_rms = rms;
     }
     return VIBOPT_OK;
 }
@@ -418,26 +419,18 @@ static vibopt_status run_responses(vibopt_objective *o, const vibopt_modes *m)
     r->terms[VIBOPT_TERM_ISOLATION] = 0;
     vibopt_status st = o->need_shock ? shock_terms(o) : VIBOPT_OK;
     if (st == VIBOPT_OK && o->need_harm && d->terms[VIBOPT_TERM_TRANSMISSIBILITY].enabled)
-        st = transmissibility_term(o, m);
+        st = transmissibility_sweeps(o, m);
     if (st == VIBOPT_OK)
         st = ground_force_terms(o, m);
     return st;
 }
 
-/* Terms of the modal and static results. */
-static void modal_static_terms(vibopt_objective *o, const vibopt_modes *m)
+/* Every term's value from the evaluation's analyses, by its file (the descriptor table,
+ * design/term_impl.h); every term the problem allows is computed, enabled or not. */
+static void term_values(vibopt_objective *o, const vibopt_modes *m)
 {
-    const vo_design *d = &o->p->design;
-    double *t = o->res.terms;
-    const vo_term *dec = &d->terms[VIBOPT_TERM_DECOUPLING];
-    t[VIBOPT_TERM_DECOUPLING] = vo_term_decoupling(m, dec->dofs, dec->ndofs);
-    t[VIBOPT_TERM_CENTER_OF_STIFFNESS] = vo_term_center_of_stiffness(o->lin, o->sys);
-    t[VIBOPT_TERM_FREQUENCY_PLACEMENT] = vo_term_frequency_placement(m, o->bands, o->nbands);
-    size_t load = d->terms[VIBOPT_TERM_TILT].load;
-    t[VIBOPT_TERM_TILT] = (o->need_static && load < o->p->nloads)
-                          ? vo_max_tilt(o->view, vibopt_static_get(o->stat, load)) / DEG
-                          : 0;
-    t[VIBOPT_TERM_TRA_ALIGNMENT] = vo_term_tra_alignment(o->lin, m, &o->res.tra);
+    for (int t = 0; t < VIBOPT_NTERMS; t++)
+        o->res.terms[t] = vo_terms[t].impl->eval(o, m);
 }
 
 static void finish_result(vibopt_objective *o)
@@ -530,7 +523,7 @@ vibopt_status vibopt_objective_run(vibopt_objective *o, const double *x)
         penalise(o, st);
         return st;
     }
-    modal_static_terms(o, m);
+    term_values(o, m);
     finish_result(o);
     if (o->robust && (st = robust_run(o, x ? x : o->x0)) != VIBOPT_OK) {
         penalise(o, st);

@@ -87,6 +87,9 @@ struct vibopt_objective {
     char iso_msg[VO_ERRMSG_MAX];
     double *hpeak;              /* per harmonic, per mount, per axis: peak ground force, N
                                  * (the harmonics a transmitted_force constraint names) */
+    double *tpeak, *tpeak_hz;   /* per harmonic: peak transmissibility and its frequency (Hz)
+                                 * (the harmonics the transmissibility term names) */
+    double iso_rms;             /* the isolation harmonic's rms ground force, N */
     size_t nshock_ratio;        /* 3 * nm * (number of shocks evaluated) */
     double *shock_ratio;        /* per shock, per mount, per axis */
     double *shock_travel;       /* the same: |travel used| on the side reached (0: no limit) */

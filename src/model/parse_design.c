@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "model/parse_impl.h"
+#include "model/terms_impl.h"
 
 /* ---- engine ------------------------------------------------------------------------------ */
 
@@ -496,18 +497,6 @@ static vibopt_status need_some(vo_pctx *c, struct fy_node *n, size_t count, cons
     return VIBOPT_OK;
 }
 
-/* keys each term accepts (besides weight) */
-static const char *const term_keys[VIBOPT_NTERMS][3] = {
-    [VIBOPT_TERM_DECOUPLING] = {"weight", "dofs", NULL},
-    [VIBOPT_TERM_CENTER_OF_STIFFNESS] = {"weight", NULL, NULL},
-    [VIBOPT_TERM_TILT] = {"weight", "load", NULL},
-    [VIBOPT_TERM_FREQUENCY_PLACEMENT] = {"weight", "avoid", NULL},
-    [VIBOPT_TERM_SHOCK_DEFLECTION] = {"weight", "shock", NULL},
-    [VIBOPT_TERM_TRANSMISSIBILITY] = {"weight", "harmonic", NULL},
-    [VIBOPT_TERM_TRA_ALIGNMENT] = {"weight", NULL, NULL},
-    [VIBOPT_TERM_ISOLATION] = {"weight", "harmonic", NULL},
-};
-
 /* 1 when harmonic h applies a force (an unbalance, or a force besides any moment). */
 static int harmonic_has_force(const vo_harmonic *h)
 {
@@ -587,9 +576,13 @@ static vibopt_status term_options(vo_pctx *c, struct fy_node *n, vibopt_term id,
                                  "[[a, b], ...]");
         return VIBOPT_OK;
     }
-    default:
+    case VIBOPT_TERM_CENTER_OF_STIFFNESS:
+    case VIBOPT_TERM_TRA_ALIGNMENT:
         return VIBOPT_OK;
+    case VIBOPT_NTERMS:   /* not a term */
+        break;
     }
+    return VIBOPT_OK;
 }
 
 static vibopt_status parse_term(vo_pctx *c, struct fy_node *key, struct fy_node *n,
@@ -603,7 +596,8 @@ static vibopt_status parse_term(vo_pctx *c, struct fy_node *key, struct fy_node 
     if (n && fy_node_is_scalar(n)) /* "decoupling: 0.5": the weight */
         VO_TRY(vo_pnum_node(c, n, VO_Q_NONE, VO_NONNEG, &t->weight));
     else {
-        VO_TRY(vo_pcheck_keys(c, n, term_keys[id]));
+        const char *keys[3] = {"weight", vo_term_option((int)id), NULL};   /* the term's row */
+        VO_TRY(vo_pcheck_keys(c, n, keys));
         VO_TRY(vo_pnum(c, n, "weight", VO_Q_NONE, VO_NONNEG, &t->weight, NULL));
     }
     return term_options(c, fy_node_is_mapping(n) ? n : NULL, id, t);

@@ -3,6 +3,7 @@
 #include <string.h>
 #include "vibopt/terms.h"
 #include "model/parse_impl.h"
+#include "model/terms_impl.h"
 
 /* One step of an override path: a key, [index], [name] or [+] (append). */
 typedef struct vo_step {
@@ -269,9 +270,7 @@ static vibopt_status term_ref(vo_pctx *c, struct fy_node *map, const char *key, 
         }
     struct fy_node *v = vo_pget(map, key, &k);
     vo_ppush_key(c, key, k);
-    return vo_perr(c, v, "unknown objective term '%.*s' (decoupling, center_of_stiffness, "
-                   "tilt, frequency_placement, shock_deflection, transmissibility, "
-                   "tra_alignment)", (int)len, s);
+    return vo_perr(c, v, "unknown objective term '%.*s' (%s)", (int)len, s, vo_term_list());
 }
 
 static vibopt_status parse_pareto(vo_pctx *c, struct fy_node *n, vo_study_def *d)

@@ -129,16 +129,14 @@ const char *vo_pareto_why(vo_pareto_why_t why)
     }
 }
 
+/* "LABEL (UNIT)" of every term, from its row (vibopt/terms.h) */
+static const char *const axis_labels[VIBOPT_NTERMS] = {
+#define VO_X_AXIS(id, key, option, label, unit) [id] = label " (" unit ")",
+    VIBOPT_TERM_LIST(VO_X_AXIS)
+#undef VO_X_AXIS
+};
+
 const char *vo_pareto_axis_label(int t)
 {
-    switch (t) {
-    case VIBOPT_TERM_DECOUPLING: return "decoupling term, 1 - energy fraction (-)";
-    case VIBOPT_TERM_CENTER_OF_STIFFNESS: return "centre-of-stiffness offset / mount radius (-)";
-    case VIBOPT_TERM_TILT: return "tilt term, static tilt / 1 deg (-)";
-    case VIBOPT_TERM_FREQUENCY_PLACEMENT: return "frequency placement term (-)";
-    case VIBOPT_TERM_SHOCK_DEFLECTION: return "shock term, peak deflection / travel (-)";
-    case VIBOPT_TERM_TRANSMISSIBILITY: return "transmissibility term, force ratio (-)";
-    case VIBOPT_TERM_TRA_ALIGNMENT: return "TRA alignment term, angle / 10 deg (-)";
-    default: return "term (-)";
-    }
+    return t >= 0 && t < VIBOPT_NTERMS ? axis_labels[t] : "";
 }
