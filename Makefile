@@ -30,7 +30,7 @@ VIS      := -fvisibility=hidden
 # (a tenth of a small harmonic sweep's mount outputs). The numbers are the same.
 MATH     := -fno-math-errno
 # glibc's vector math library (libmvec, part of libc6-dev; its two-lane atan2 since glibc
-# 2.35 on x86-64): the small harmonic sweeps' phases two at a time (solve/harmonic_pair.h).
+# 2.35 on x86-64): the small harmonic sweeps' phases two at a time (solve/harmonic_phases.c).
 # Where the probe does not link, they are computed one at a time with carg.
 MVEC_PROBE := '\043include <emmintrin.h>\n__m128d _ZGVbN2vv_atan2(__m128d, __m128d);\nint main(void) { return (int)_mm_cvtsd_f64(_ZGVbN2vv_atan2(_mm_set1_pd(0), _mm_set1_pd(1))); }\n'
 MVEC     := $(shell printf $(MVEC_PROBE) | $(CC) -x c - -o /dev/null -lmvec 2>/dev/null && echo -lmvec)

@@ -39,7 +39,7 @@ static void same(double got, double want, const char *what, size_t i)
     }
 }
 
-/* Phases: where the build links glibc's vector atan2 (VO_HAVE_MVEC, solve/harmonic_pair.h)
+/* Phases: where the build links glibc's vector atan2 (VO_HAVE_MVEC, solve/harmonic_phases.c)
  * the library takes them two at a time from it, within 2 ulp of carg and on the same side
  * of every axis (the sign bit kept: 0, -0 and pi stay apart); otherwise as same(). */
 static void same_phase(double got, double want, size_t i)
@@ -416,7 +416,7 @@ static void harmonic_should_refuse_undamped_dynamic_rates(void **state)
     vibopt_problem_free(p);
 }
 
-/* ---- two points side by side (solve/harmonic_pair.h) against one by one ------------------- */
+/* ---- two points side by side (solve/harmonic_lanes2.c) against one by one ------------------- */
 
 static void same_array(const double *a, const double *b, size_t n, const char *what)
 {
