@@ -446,24 +446,24 @@ static VO_HOT_INLINE void VO_LN(outputs)(const vibopt_harmonic *w, const vibopt_
     }
 }
 
-/* The instance's entry points, called from code of another target (so never inlined into
- * it): the solve at n = 6 (every loop at its constant length) and at any small n, the
- * outputs. */
+/* The instance's entry points (declared in solve/harmonic_work.h, called by solve/harmonic.c,
+ * of another translation unit and, for four lanes, another target): the solve at n = 6
+ * (every loop at its constant length) and at any small n, the outputs. */
 int VO_LN(solve6)(vibopt_harmonic *w, const vibopt_problem *p, const double f[VO_L],
-                         const double *const F[VO_L], double complex *const rate[VO_L])
+                  const double *const F[VO_L], double complex *const rate[VO_L])
 {
     return VO_LN(solve)(w, p, f, F, rate, 6);
 }
 
 int VO_LN(solven)(vibopt_harmonic *w, const vibopt_problem *p, const double f[VO_L],
-                         const double *const F[VO_L], double complex *const rate[VO_L])
+                  const double *const F[VO_L], double complex *const rate[VO_L])
 {
     return VO_LN(solve)(w, p, f, F, rate, w->n);
 }
 
 void VO_LN(outputs_of)(const vibopt_harmonic *w, const vibopt_problem *p,
-                              const double f[VO_L], double complex *const rate[VO_L],
-                              vibopt_harmonic_result *r, size_t i, const double applied[VO_L])
+                       const double f[VO_L], double complex *const rate[VO_L],
+                       vibopt_harmonic_result *r, size_t i, const double applied[VO_L])
 {
     VO_LN(outputs)(w, p, f, rate, r, i, applied);
 }
