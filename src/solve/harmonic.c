@@ -675,7 +675,7 @@ static void factor_point(vibopt_harmonic *w, const vibopt_problem *p, const vibo
     double complex *dinv = w->cwork + n;
     double uinv;
     int singular = n == 6 ? vo_small_lu_factor_6(w->Z, w->ipiv, dinv, w->rwork, &uinv, w->X)
-                             : vo_small_lu_factor(w->Z, n, w->ipiv, dinv, w->rwork, &uinv, w->X);
+                          : vo_small_lu_factor(w->Z, n, w->ipiv, dinv, w->rwork, &uinv, w->X);
     if (singular)
         return;
     w->rcond = 1 / (norm1_bound(w, p, om, w->rate) * uinv * w->linv);
@@ -921,9 +921,9 @@ static void lane_rates(vibopt_harmonic *w, double complex *rate[VO_LMAX])
 #endif
 
 /* Points i.. i + L - 1 of grid f (Hz; engine speeds n in rev/s, or NULL) side by side, L 2
- * or 4 (solve/harmonic_lanes_source.c): their solutions in the lanes of w->Xp at the rates of lane_rates,
- * their |applied force| in applied[l]; 0 where they did not go through (w->F0 and w->rate
- * are point i's all the same). */
+ * or 4 (solve/harmonic_lanes_source.c): their solutions in the lanes of w->Xp at the rates
+ * of lane_rates, their |applied force| in applied[l]; 0 where they did not go through (w->F0
+ * and w->rate are point i's all the same). */
 static int solve_group(vibopt_harmonic *w, const vibopt_problem *p, const vo_harmonic *h,
                        const double *f, const double *n, size_t i, size_t L, double *applied)
 {
@@ -939,10 +939,12 @@ static int solve_group(vibopt_harmonic *w, const vibopt_problem *p, const vo_har
     int ok;
 #if VO_QUAD
     if (L == 4)
-        ok = w->n == 6 ? vo_lanes4_solve6(w, p, f + i, F, rate) : vo_lanes4_solven(w, p, f + i, F, rate);
+        ok = w->n == 6 ? vo_lanes4_solve6(w, p, f + i, F, rate)
+                       : vo_lanes4_solven(w, p, f + i, F, rate);
     else
 #endif
-        ok = w->n == 6 ? vo_lanes2_solve6(w, p, f + i, F, rate) : vo_lanes2_solven(w, p, f + i, F, rate);
+        ok = w->n == 6 ? vo_lanes2_solve6(w, p, f + i, F, rate)
+                       : vo_lanes2_solven(w, p, f + i, F, rate);
     w->counts[L == 4 ? 2 : 1] += ok ? L : 0;
     return ok;
 #else
