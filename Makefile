@@ -12,7 +12,8 @@ LIB_PKGS    := $(CORE_PKGS) plplot
 TEST_PKGS   := cmocka
 DEBIAN_PKGS := pkg-config libnlopt-dev liblapacke-dev libopenblas-dev libfyaml-dev \
                libcmocka-dev libplplot-dev plplot-driver-cairo valgrind \
-               python3 man-db libsundials-dev libgsl-dev libopenmpi-dev openmpi-bin
+               python3 man-db libsundials-dev libgsl-dev libopenmpi-dev openmpi-bin \
+               clang libclang-rt-14-dev
 # SUNDIALS ships no pkg-config file: its libraries by name (CVODE, dense matrix and solver)
 SUNDIALS_LIBS := -lsundials_cvode -lsundials_sunlinsoldense -lsundials_sunmatrixdense \
                  -lsundials_nvecserial
@@ -29,7 +30,7 @@ VIS      := -fvisibility=hidden
 # (a tenth of a small harmonic sweep's mount outputs). The numbers are the same.
 MATH     := -fno-math-errno
 # glibc's vector math library (libmvec, part of libc6-dev; its two-lane atan2 since glibc
-# 2.35 on x86-64): the small harmonic sweeps' phases two at a time (solve/harmonic_pair.h).
+# 2.35 on x86-64): the small harmonic sweeps' phases two at a time (solve/harmonic_phases.c).
 # Where the probe does not link, they are computed one at a time with carg.
 MVEC_PROBE := '\043include <emmintrin.h>\n__m128d _ZGVbN2vv_atan2(__m128d, __m128d);\nint main(void) { return (int)_mm_cvtsd_f64(_ZGVbN2vv_atan2(_mm_set1_pd(0), _mm_set1_pd(1))); }\n'
 MVEC     := $(shell printf $(MVEC_PROBE) | $(CC) -x c - -o /dev/null -lmvec 2>/dev/null && echo -lmvec)
@@ -43,9 +44,12 @@ STAGES   := core model solve design output report run study
 # the stages of libvibopt-report (the rest is libvibopt); a stage listed here but not in
 # STAGES (or the other way round) is simply absent
 REPORT_STAGES := report run study
-LIB_SRC  := $(foreach d,$(STAGES),$(wildcard src/$(d)/*.c))
-CORE_SRC := $(foreach d,$(filter-out $(REPORT_STAGES),$(STAGES)),$(wildcard src/$(d)/*.c))
-REP_SRC  := $(foreach d,$(filter $(REPORT_STAGES),$(STAGES)),$(wildcard src/$(d)/*.c))
+# a *_source.c is a body written once and included by small translation units (style.md), not
+# one itself
+STAGE_SRC = $(filter-out %_source.c,$(wildcard $(foreach d,$(1),src/$(d)/*.c)))
+LIB_SRC  := $(call STAGE_SRC,$(STAGES))
+CORE_SRC := $(call STAGE_SRC,$(filter-out $(REPORT_STAGES),$(STAGES)))
+REP_SRC  := $(call STAGE_SRC,$(filter $(REPORT_STAGES),$(STAGES)))
 # src/cli/mpi.c is vibopt-mpi's alone (make mpi): the library and vibopt know no MPI
 CLI_SRC  := $(filter-out src/cli/mpi.c,$(wildcard src/cli/*.c))
 TEST_SRC := $(wildcard tests/test_*.c)
@@ -74,7 +78,8 @@ TESTS    := $(TEST_SRC:tests/%.c=$(B)/tests/%)
 ATESTS   := $(TEST_SRC:tests/%.c=$(B)/asan-tests/%)
 
 
-.PHONY: all libs demo check install uninstall clean deps bench fuzz _demo _check _bench tests mpi
+.PHONY: all libs demo check install uninstall clean deps bench fuzz _demo _check _bench tests mpi \
+        variants
 .DEFAULT_GOAL := all
 
 all: vibopt libs
@@ -91,6 +96,7 @@ deps:
 	command -v valgrind >/dev/null 2>&1 || missing="$$missing valgrind"; \
 	command -v python3 >/dev/null 2>&1 || missing="$$missing python3"; \
 	command -v man >/dev/null 2>&1 || missing="$$missing man-db"; \
+	command -v $(CLANG) >/dev/null 2>&1 || missing="$$missing clang"; \
 	[ -f /usr/include/cvode/cvode.h ] && [ -f /usr/include/sunmatrix/sunmatrix_dense.h ] || \
 	  missing="$$missing libsundials-dev"; \
 	command -v mpicc >/dev/null 2>&1 && command -v mpirun >/dev/null 2>&1 || \
@@ -212,16 +218,65 @@ $(B)/asan-tests/%: tests/%.c $(B)/libvibopt-asan.a $(HDRS)
 
 tests: $(TESTS) $(ATESTS) vibopt libs
 
+# --- the other builds make check runs the harmonic tests in ---------------------------------
+# clang (warnings are errors here: the library, the command and the tests stay clean with
+# both compilers), and GCC with -DVO_NO_PAIRS (the scalar code alone) and -DVO_NO_QUAD (no
+# AVX2 lanes): every variant the harmonic module can be built as. The variant builds compile
+# only the harmonic module's translation units, linked ahead of libvibopt.a.
+HARMONIC_TESTS := test_harmonic test_harmonic_point test_harmonic_modal test_small_lu
+HARMONIC_SRC := $(filter-out %_source.c,$(wildcard src/solve/harmonic*.c)) src/solve/small_lu.c
+VARIANTS     := nopairs noquad
+VFLAGS_nopairs := -DVO_NO_PAIRS
+VFLAGS_noquad  := -DVO_NO_QUAD
+CLANG_WARN   := $(WARN) -Werror
+CL           := $(B)/clang
+VTESTS   := $(foreach v,clang $(VARIANTS),$(HARMONIC_TESTS:%=$(B)/$(v)/tests/%))
+
+$(CL)/obj/%.o: src/%.c
+	@mkdir -p $(dir $@)
+	$(CLANG) $(CPPFLAGS_ALL) $(DEPFLAGS) $(CLANG_WARN) $(OPT) $(MATH) $(VIS) $(CFLAGS) -c $< -o $@
+
+$(CL)/libvibopt.a: $(CORE_SRC:src/%.c=$(CL)/obj/%.o)
+	rm -f $@ && ar rcs $@ $^
+
+$(CL)/libvibopt-report.a: $(REP_SRC:src/%.c=$(CL)/obj/%.o)
+	rm -f $@ && ar rcs $@ $^
+
+CL_LIBS := $(CL)/libvibopt-report.a $(CL)/libvibopt.a
+
+$(CL)/vibopt: $(CLI_SRC:src/%.c=$(CL)/obj/%.o) $(CL_LIBS)
+	$(CLANG) $(OPT) $(LDFLAGS) -o $@ $(filter %.o,$^) $(CL_LIBS) $(LIBS)
+
+$(CL)/tests/%: tests/%.c $(CL_LIBS) $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CLANG) $(CPPFLAGS_ALL) -I$(B)/tests $(CLANG_WARN) -O1 -g $(CFLAGS) $< -o $@ $(CL_LIBS) $(TLIBS) $(LIBS)
+
+define VARIANT_RULES
+$(B)/$(1)/obj/%.o: src/%.c
+	@mkdir -p $$(dir $$@)
+	$$(CC) $$(CPPFLAGS_ALL) $$(VFLAGS_$(1)) $$(DEPFLAGS) $$(WARN) $$(OPT) $$(MATH) $$(VIS) $$(CFLAGS) -c $$< -o $$@
+
+$(B)/$(1)/tests/%: tests/%.c $$(HARMONIC_SRC:src/%.c=$(B)/$(1)/obj/%.o) $$(STATIC_LIBS) $$(HDRS)
+	@mkdir -p $$(dir $$@)
+	$$(CC) $$(CPPFLAGS_ALL) $$(VFLAGS_$(1)) -I$(B)/tests $$(WARN) -O1 -g $$(CFLAGS) $$< -o $$@ \
+	  $$(HARMONIC_SRC:src/%.c=$(B)/$(1)/obj/%.o) $$(STATIC_LIBS) $$(TLIBS) $$(LIBS)
+endef
+$(foreach v,$(VARIANTS),$(eval $(call VARIANT_RULES,$(v))))
+
+-include $(wildcard $(CL)/obj/*/*.d $(foreach v,$(VARIANTS),$(B)/$(v)/obj/*/*.d))
+
+variants: $(VTESTS) $(CL)/vibopt
+
 # the runs in two lanes side by side (tests/tools/lanes.sh), one per core
-_check: tests
+_check: tests variants
 	@export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 OPENBLAS_NUM_THREADS=1; \
-	sh tests/tools/lanes.sh $(B)/check $(TESTS) $(ATESTS)
+	sh tests/tools/lanes.sh $(B)/check $(TESTS) $(ATESTS) $(VTESTS)
 	@echo "make check: all tests passed"
 
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
 check: deps
-	@$(MAKE) --no-print-directory -j$(JOBS) tests
+	@$(MAKE) --no-print-directory -j$(JOBS) tests variants
 	@$(MAKE) --no-print-directory _check
 
 _demo: vibopt
@@ -276,7 +331,9 @@ clean:
 # make fuzz FUZZ_SECONDS=N [FUZZ_TARGET=problem|table]
 FUZZ_SECONDS ?= 60
 FUZZ_TARGET  ?= problem
-FUZZ_FLAGS   := -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+# (-Wno-pass-failed: at -O1 clang does not always unroll where the harmonic code asks it to)
+FUZZ_FLAGS   := -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
+                -Wno-pass-failed
 FUZZ_CORPUS  := $(B)/fuzz/corpus-$(FUZZ_TARGET)
 
 $(B)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_SRC) $(HDRS)

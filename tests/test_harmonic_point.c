@@ -16,6 +16,7 @@
 #include "vibopt/harmonic.h"
 #include "solve/assemble_impl.h"
 #include "solve/harmonic_impl.h"
+#include "solve/small_lu.h"   /* VO_CMPLX */
 #include "fixture.h"
 
 /* With GCC 12's complex lowering and libgcc's __divdc3 (the toolchain the library's hand
@@ -38,7 +39,7 @@ static void same(double got, double want, const char *what, size_t i)
     }
 }
 
-/* Phases: where the build links glibc's vector atan2 (VO_HAVE_MVEC, solve/harmonic_pair.h)
+/* Phases: where the build links glibc's vector atan2 (VO_HAVE_MVEC, solve/harmonic_phases.c)
  * the library takes them two at a time from it, within 2 ulp of carg and on the same side
  * of every axis (the sign bit kept: 0, -0 and pi stay apart); otherwise as same(). */
 static void same_phase(double got, double want, size_t i)
@@ -163,7 +164,7 @@ static void dynamic_axes(const vibopt_problem *p, const double *G, size_t n, dou
             double complex z = rate_of(mt, a, f) - mt->k[a];
             for (size_t c = 0; c < 6; c++) {
                 double zi = cimag(z) * v[c];
-                double complex zc = CMPLX(creal(z) * v[c] + 0.0 * zi, zi);
+                double complex zc = VO_CMPLX(creal(z) * v[c] + 0.0 * zi, zi);
                 for (size_t r = 0; r < 6; r++)
                     Z[c * n + r] += zc * v[r];
             }
@@ -415,7 +416,7 @@ static void harmonic_should_refuse_undamped_dynamic_rates(void **state)
     vibopt_problem_free(p);
 }
 
-/* ---- two points side by side (solve/harmonic_pair.h) against one by one ------------------- */
+/* ---- two points side by side (solve/harmonic_lanes2.c) against one by one ------------------- */
 
 static void same_array(const double *a, const double *b, size_t n, const char *what)
 {
