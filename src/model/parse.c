@@ -12,14 +12,14 @@
 static const char *const top_keys[] = {"vibopt", "name",      "units",  "gravity",
                                        "bodies", "mounts",    "loads",  "shocks",
                                        "harmonics", "engine", "design", "study",
-                                       "operating_point", "tolerances", "robust", NULL};
+                                       "operating_point", "tolerances", "robust", "links", NULL};
 
 /* ---- units, version, name ---------------------------------------------------------------- */
 
 static const char *const units_keys[] = {"length", "mass", "force", "moment", "stiffness",
                                          "rotational_stiffness", "damping", "inertia",
                                          "acceleration", "time", "frequency", "angle",
-                                         "unbalance", NULL};
+                                         "unbalance", "rotational_damping", NULL};
 
 static vibopt_status parse_units(vo_pctx *c, struct fy_node *root)
 {
@@ -124,7 +124,7 @@ static const char *const inertia_keys[] = {"Ixx", "Iyy", "Izz", "Ixy", "Ixz", "I
 
 /* Principal moments ascending; positive definite; the largest not above the sum of the other
  * two (a real mass distribution: I1 + I2 >= I3). */
-static vibopt_status check_tensor(vo_pctx *c, struct fy_node *n, const double J[9])
+vibopt_status vo_pcheck_tensor(vo_pctx *c, struct fy_node *n, const double J[9])
 {
     double A[9], w[3];
     memcpy(A, J, sizeof A);
@@ -183,7 +183,7 @@ static vibopt_status parse_inertia_tensor(vo_pctx *c, struct fy_node *n, double 
     return VIBOPT_OK;
 }
 
-static vibopt_status parse_inertia(vo_pctx *c, struct fy_node *item, vo_body *b)
+vibopt_status vo_parse_inertia(vo_pctx *c, struct fy_node *item, double J[9])
 {
     struct fy_node *k1, *k2, *n1 = vo_pget(item, "inertia", &k1);
     struct fy_node *n2 = vo_pget(item, "inertia_tensor", &k2);
@@ -195,8 +195,8 @@ static vibopt_status parse_inertia(vo_pctx *c, struct fy_node *item, vo_body *b)
         return vo_perr(c, item, "missing required key 'inertia' (or 'inertia_tensor')");
     vo_pmark m = vo_ppush_key(c, k1 ? "inertia" : "inertia_tensor", k1 ? k1 : k2);
     struct fy_node *n = k1 ? n1 : n2;
-    VO_TRY(k1 ? parse_inertia_map(c, n, b->J) : parse_inertia_tensor(c, n, b->J));
-    VO_TRY(check_tensor(c, n, b->J));
+    VO_TRY(k1 ? parse_inertia_map(c, n, J) : parse_inertia_tensor(c, n, J));
+    VO_TRY(vo_pcheck_tensor(c, n, J));
     vo_ppop(c, m);
     return VIBOPT_OK;
 }
@@ -214,7 +214,7 @@ static vibopt_status parse_body(vo_pctx *c, struct fy_node *item, size_t i)
     }
     VO_TRY(vo_pnum(c, item, "mass", VO_Q_MASS, VO_REQ | VO_POS, &b->mass, NULL));
     VO_TRY(vo_pvec(c, item, "cog", VO_Q_LENGTH, VO_REQ, 3, b->cog, NULL));
-    return parse_inertia(c, item, b);
+    return vo_parse_inertia(c, item, b->J);
 }
 
 /* ---- mounts ------------------------------------------------------------------------------ */
@@ -223,7 +223,14 @@ static const char *const mount_keys[] = {"name",      "body",        "to",
                                          "position",  "orientation", "stiffness",
                                          "damping",   "loss_factor", "travel",
                                          "part",      "curves",      "dynamic",
+                                         "rotational_stiffness",    "rotational_damping",
                                          NULL};
+
+/* A link's bushing (contract 10.5): a mount's keys but for where it sits and how it turns,
+ * which the link gives. */
+const char *const vo_bushing_keys[] = {"stiffness", "damping", "loss_factor", "travel", "part",
+                                       "curves", "dynamic", "rotational_stiffness",
+                                       "rotational_damping", NULL};
 
 /* body: a body name (default: the only body). */
 static vibopt_status parse_body_ref(vo_pctx *c, struct fy_node *item, size_t *body, int *has)
@@ -232,8 +239,8 @@ static vibopt_status parse_body_ref(vo_pctx *c, struct fy_node *item, size_t *bo
     int h;
     *body = VO_NONE;
     VO_TRY(vo_pref(c, item, "body", "body", p->bodies, p->nbodies, sizeof *p->bodies,
-                   p->nbodies == 1 ? 0 : VO_REQ, body, &h));
-    if (!h && p->nbodies == 1)
+                   c->nbodies_written == 1 ? 0 : VO_REQ, body, &h));
+    if (!h && c->nbodies_written == 1)
         *body = 0;
     if (has)
         *has = h;
@@ -321,6 +328,25 @@ static vibopt_status parse_mount_props(vo_pctx *c, struct fy_node *item, vo_moun
     return vo_pnum(c, item, "loss_factor", VO_Q_NONE, VO_NONNEG, &mt->eta, NULL);
 }
 
+/* rotational_stiffness, rotational_damping (contract 10.4): about u v w, >= 0 */
+static vibopt_status parse_mount_rotational(vo_pctx *c, struct fy_node *item, vo_mount *mt)
+{
+    VO_TRY(vo_pvec(c, item, "rotational_stiffness", VO_Q_ROT_STIFFNESS, VO_NONNEG, 3, mt->kr,
+                   NULL));
+    VO_TRY(vo_pvec(c, item, "rotational_damping", VO_Q_ROT_DAMPING, VO_NONNEG, 3, mt->cr, NULL));
+    mt->rotational = 0;
+    for (int a = 0; a < 3; a++)
+        mt->rotational |= mt->kr[a] != 0 || mt->cr[a] != 0;
+    return VIBOPT_OK;
+}
+
+vibopt_status vo_parse_mount_props(vo_pctx *c, struct fy_node *item, vo_mount *mt)
+{
+    VO_TRY(parse_mount_props(c, item, mt));
+    VO_TRY(parse_mount_rotational(c, item, mt));
+    return vo_parse_dynamic(c, item, mt);
+}
+
 static vibopt_status parse_mount(vo_pctx *c, struct fy_node *item, size_t i)
 {
     vo_mount *mt = &c->p->mounts[i];
@@ -331,8 +357,7 @@ static vibopt_status parse_mount(vo_pctx *c, struct fy_node *item, size_t i)
     VO_TRY(parse_mount_to(c, item, mt));
     VO_TRY(vo_pvec(c, item, "position", VO_Q_LENGTH, VO_REQ, 3, mt->pos, NULL));
     VO_TRY(vo_pvec(c, item, "orientation", VO_Q_ANGLE, 0, 3, mt->orient, NULL));
-    VO_TRY(parse_mount_props(c, item, mt));
-    return vo_parse_dynamic(c, item, mt);
+    return vo_parse_mount_props(c, item, mt);
 }
 
 /* ---- loads ------------------------------------------------------------------------------- */
@@ -367,7 +392,7 @@ static vibopt_status parse_load(vo_pctx *c, struct fy_node *item, size_t i)
     VO_TRY(parse_crank_torque(c, item, ld, &has_t));
     VO_TRY(vo_pvec(c, item, "at", VO_Q_LENGTH, 0, 3, ld->at, &ld->has_at));
     if (has_f || has_m) {
-        if (c->p->nbodies > 1 && !vo_pget(item, "body", NULL))
+        if (c->nbodies_written > 1 && !vo_pget(item, "body", NULL))
             return vo_perr(c, item,
                            "missing required key 'body' (the body the force/moment acts on)");
         return parse_body_ref(c, item, &ld->body, NULL);
@@ -616,6 +641,7 @@ vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
     c->has_engine = (vo_pget(root, "engine", &k), k != NULL);
     VO_TRY(vo_plist(c, root, "bodies", VO_REQ, "body", sizeof *p->bodies, (void **)&p->bodies,
                     &p->nbodies, parse_body));
+    c->nbodies_written = p->nbodies;
     struct fy_node *design_key, *design = vo_pget(root, "design", &design_key);
     vo_parse_design_defaults(&p->design, &p->engine);
     if (design_key) {
@@ -625,6 +651,7 @@ vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
     }
     VO_TRY(vo_plist(c, root, "mounts", VO_REQ, "mount", sizeof *p->mounts, (void **)&p->mounts,
                     &p->nmounts, parse_mount));
+    VO_TRY(vo_parse_links(c, root));
     VO_TRY(vo_plist(c, root, "loads", 0, "load", sizeof *p->loads, (void **)&p->loads,
                     &p->nloads, parse_load));
     VO_TRY(parse_operating_point(c, root));

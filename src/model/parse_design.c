@@ -272,6 +272,26 @@ static vibopt_status parse_var_mounts(vo_pctx *c, struct fy_node *item, vo_varia
     return VIBOPT_OK;
 }
 
+/* A link's bushing sits where the link's ends are and turns with the rod (contract 10.5):
+ * a variable may change its rates, not move or turn it (the link's body would not follow). */
+static vibopt_status check_link_param(vo_pctx *c, struct fy_node *item, const vo_variable *v,
+                                      size_t pi)
+{
+    if (v->param >= VO_PARAM_K_U)
+        return VIBOPT_OK;
+    for (size_t i = 0; i < v->nmounts; i++) {
+        const vo_mount *m = &c->p->mounts[v->mounts[i]];
+        if (!m->link_end)
+            continue;
+        struct fy_node *k, *n = vo_pget(item, "param", &k);
+        vo_ppush_key(c, "param", k);
+        return vo_perr(c, n, "mount '%s' is a link's bushing: the link's ends place and turn "
+                             "it, so %s cannot move it (stiffness.u|v|w and stiffness.scale "
+                             "can vary it)", m->name, params[pi].name);
+    }
+    return VIBOPT_OK;
+}
+
 static vibopt_status parse_signs(vo_pctx *c, struct fy_node *item, vo_variable *v)
 {
     struct fy_node *k, *n = vo_pget(item, "signs", &k), *e;
@@ -402,6 +422,7 @@ static vibopt_status parse_variable(vo_pctx *c, struct fy_node *item, size_t i)
     VO_TRY(vo_pname(c, item, "name", c->p->design.vars, i, sizeof *v, "variable"));
     VO_TRY(parse_param(c, item, v, &pi));
     VO_TRY(parse_var_mounts(c, item, v));
+    VO_TRY(check_link_param(c, item, v, pi));
     VO_TRY(parse_signs(c, item, v));
     VO_TRY(vo_pnum(c, item, "min", params[pi].q, VO_REQ, &v->min, NULL));
     VO_TRY(vo_pnum(c, item, "max", params[pi].q, VO_REQ, &v->max, NULL));

@@ -31,6 +31,8 @@ typedef struct vo_pctx {
     vo_loc loc;                 /* fallback location: the key being read */
     int has_engine;             /* the document has an engine: block (read after the loads
                                  * and harmonics, which need its crank axis) */
+    size_t nbodies_written;     /* bodies of `bodies:` (the links' follow them): "the only
+                                 * body" a reference may leave out is one of these */
 } vo_pctx;
 
 /* The message of a crank torque or an order sweep in a file without an engine: block
@@ -187,6 +189,19 @@ vibopt_status vo_parse_shock_table(vo_pctx *c, struct fy_node *file_node, vo_sho
 /* vo_parse_dynamic: the mount's `dynamic:` block, when present, into mt->dyn and
  * mt->dynamic (model/parse_dynamic.c; README 'Dynamic rates'). */
 vibopt_status vo_parse_dynamic(vo_pctx *c, struct fy_node *item, vo_mount *mt);
+
+/* model/parse.c: a mount's properties (stiffness .. rotational rates, dynamic:) from item;
+ * vo_parse_inertia: a body's inertia: or inertia_tensor: into J (global axes) and
+ * vo_pcheck_tensor: J positive definite and a real mass distribution, errors at n;
+ * vo_bushing_keys: what a link's bushing may say. */
+vibopt_status vo_parse_mount_props(vo_pctx *c, struct fy_node *item, vo_mount *mt);
+vibopt_status vo_parse_inertia(vo_pctx *c, struct fy_node *item, double J[9]);
+vibopt_status vo_pcheck_tensor(vo_pctx *c, struct fy_node *n, const double J[9]);
+extern const char *const vo_bushing_keys[];
+
+/* model/parse_links.c: `links:` (contract 10.5), each appended to the bodies as a rigid
+ * body and to the mounts as NAME.from and NAME.to. */
+vibopt_status vo_parse_links(vo_pctx *c, struct fy_node *root);
 
 /* vo_parse_robust: the top-level `tolerances:` and `robust:` (model/parse_robust.c; README
  * 'Robust design'); fills the robust defaults whether or not the blocks are present. */

@@ -59,6 +59,14 @@ typedef struct vo_mount {
     int dynamic;          /* 1: the mount has a dynamic: block (then eta is 0) */
     const char *part;     /* catalogue part name, NULL if none (points into vo_design) */
     vo_loc loc;           /* the mount's list item */
+    /* contract 10.4: torsional springs and dampers on the rotation difference of the two
+     * ends, about the local axes u v w; frequency-independent, no dynamic form, no loss
+     * factor (solve/assemble.c) */
+    double kr[3];         /* N m/rad about u v w */
+    double cr[3];         /* N m s/rad about u v w */
+    int rotational;       /* 1: some kr or cr is not 0 */
+    int link_end;         /* contract 10.5: 0 a mount as written; 1, 2 the from, to bushing
+                           * of a link (then body is the link's body, to the body it holds) */
 } vo_mount;
 
 /* A static load case (README 'Static load cases'). */

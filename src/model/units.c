@@ -73,6 +73,10 @@ static const unit_def unit_table[] = {
     {VO_Q_UNBALANCE, "kg*mm", 1e-3},
     {VO_Q_UNBALANCE, "g*cm", 1e-5},
     {VO_Q_UNBALANCE, "g*mm", 1e-6},
+    {VO_Q_ROT_DAMPING, "N*m*s/rad", 1.0},
+    {VO_Q_ROT_DAMPING, "Nm*s/rad", 1.0},
+    {VO_Q_ROT_DAMPING, "N*mm*s/rad", 1e-3},
+    {VO_Q_ROT_DAMPING, "N*m*s/deg", 180.0 / VO_PI},
 };
 #define N_UNITS (sizeof unit_table / sizeof unit_table[0])
 
@@ -101,6 +105,8 @@ static const quantity_def quantity_table[VO_NQUANTITIES] = {
     [VO_Q_ANGLE] = {"angle", "an angle", "angle", "deg rad"},
     [VO_Q_PERCENT] = {"percentage", "a percentage", NULL, "% (or a plain fraction)"},
     [VO_Q_UNBALANCE] = {"unbalance", "an unbalance", "unbalance", "kg*m kg*mm g*cm g*mm"},
+    [VO_Q_ROT_DAMPING] = {"rotational damping", "a rotational damping", "rotational_damping",
+                          "N*m*s/rad N*mm*s/rad N*m*s/deg"},
 };
 
 void vo_units_init(vo_units *u)

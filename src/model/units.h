@@ -22,6 +22,7 @@ typedef enum vo_quantity {
     VO_Q_ANGLE,
     VO_Q_PERCENT,
     VO_Q_UNBALANCE,
+    VO_Q_ROT_DAMPING,     /* N m s/rad (contract 10.4) */
     VO_NQUANTITIES
 } vo_quantity;
 
@@ -47,7 +48,8 @@ const char *vo_quantity_a(vo_quantity q);
 const char *vo_quantity_units(vo_quantity q);
 
 /* vo_quantity_from_key: the quantity a `units:` block key names (length mass force moment
- * stiffness rotational_stiffness damping inertia acceleration time frequency angle unbalance);
+ * stiffness rotational_stiffness damping inertia acceleration time frequency angle unbalance
+ * rotational_damping);
  * VO_NQUANTITIES when key is not one of them. */
 vo_quantity vo_quantity_from_key(const char *key);
 

@@ -130,6 +130,7 @@ static void static_case_json(vo_json *j, const vibopt_problem *p, const vibopt_s
         vo_json_string(j, "name", p->mounts[m].name);
         vo_json_vec(j, "deflection", c->mounts[m].deflection, 3);
         vo_json_vec(j, "force", c->mounts[m].force, 3);
+        vo_json_vec(j, "moment", c->mounts[m].moment, 3);
         vo_json_vec(j, "tangent_stiffness", c->mounts[m].tangent_stiffness, 3);
         travel_used_json(j, &p->mounts[m], &c->mounts[m]);
         vo_json_object_end(j);

@@ -73,6 +73,31 @@ static void point_map(const double T[9], const double r[3], double sign, double 
     }
 }
 
+static void local_from_map(const vo_mount *m, const double *Gb, const double *Gt,
+                           const double *q, double out[3]);
+
+void vo_mount_rot_map(const vo_mount *m, const double T[9], double Hb[18], double Ht[18])
+{
+    memset(Hb, 0, 18 * sizeof(double));
+    memset(Ht, 0, 18 * sizeof(double));
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            Hb[6 * i + 3 + j] = T[3 * j + i];
+            if (m->to != VO_GROUND)
+                Ht[6 * i + 3 + j] = -T[3 * j + i];
+        }
+}
+
+void vo_mount_rot_local(const vibopt_problem *p, const vo_mount *m, const double *q,
+                        double out[3])
+{
+    double T[9], Hb[18], Ht[18];
+    (void)p;
+    vo_rotation(m->orient, T);
+    vo_mount_rot_map(m, T, Hb, Ht);
+    local_from_map(m, Hb, Ht, q, out);
+}
+
 /* vo_mount_map with m's rotation T (row-major) already at hand. */
 static void mount_map_t(const vibopt_problem *p, const vo_mount *m, const double T[9],
                         double Gb[18], double Gt[18])
@@ -233,6 +258,17 @@ static void assemble_mass(vibopt_system *s, const vibopt_problem *p)
     }
 }
 
+/* Contract 10.4: Kr = E_r^T T diag(kr) T^T E_r on the rotation difference of the two ends,
+ * and the damping cr likewise; no loss factor, no dynamic form (frequency-independent). */
+static void add_rotational(vibopt_system *s, const vo_mount *m, const double T[9], int damping)
+{
+    double Hb[18], Ht[18];
+    vo_mount_rot_map(m, T, Hb, Ht);
+    add_mount(s->K, s->n, m, Hb, Ht, m->kr, 1.0);
+    if (damping)
+        add_mount(s->C, s->n, m, Hb, Ht, m->cr, 1.0);
+}
+
 /* M, K and the maps of p's design; C and Kh too when damping, else both NaN (read by
  * mistake they show in every result instead of passing for a design's damping). */
 static vibopt_status system_run(vibopt_system *s, const vibopt_problem *p, int damping)
@@ -264,6 +300,8 @@ static vibopt_status system_run(vibopt_system *s, const vibopt_problem *p, int d
             add_mount(s->C, n, m, Gb, Gt, m->c, 1.0);
         if (damping && m->eta != 0)
             add_mount(s->Kh, n, m, Gb, Gt, m->k, m->eta);
+        if (m->rotational)
+            add_rotational(s, m, T, damping);
     }
     symmetrize(s->K, n);
     if (damping) {

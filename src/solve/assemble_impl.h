@@ -32,6 +32,15 @@ void vo_system_mount_local(const vibopt_system *s, const vibopt_problem *p, size
 void vo_mount_map(const vibopt_problem *p, const vo_mount *m, double Gb[18], double Gt[18],
                   double T[9]);
 
+/* Mount m's rotational map (contract 10.4): the rotation difference of its ends about its
+ * local axes, theta = Hb q_body + Ht q_to, Hb = T^T E_r (zero translation columns), Ht =
+ * -Hb (zero when m goes to ground); T row-major, columns u v w. */
+void vo_mount_rot_map(const vo_mount *m, const double T[9], double Hb[18], double Ht[18]);
+
+/* That rotation difference [a b c] (rad) of mount m for the DOF vector q. */
+void vo_mount_rot_local(const vibopt_problem *p, const vo_mount *m, const double *q,
+                        double out[3]);
+
 /* Local deflection [u v w] of mount m for the DOF vector q (length 6 n). */
 void vo_mount_local(const vibopt_problem *p, const vo_mount *m, const double *q,
                     double out[3]);

@@ -35,6 +35,33 @@ static void add_force(double *fint, size_t b, const double G[18], const double f
         fint[6 * b + (size_t)j] += G[j] * fl[0] + G[6 + j] * fl[1] + G[12 + j] * fl[2];
 }
 
+static void add_pair(double *Kt, size_t n, const vo_mount *m, const double Gb[18],
+                     const double Gt[18], const double k[3])
+{
+    add_tangent(Kt, n, m->body, m->body, Gb, Gb, k);
+    if (m->to != VO_GROUND) {
+        add_tangent(Kt, n, m->body, m->to, Gb, Gt, k);
+        add_tangent(Kt, n, m->to, m->body, Gt, Gb, k);
+        add_tangent(Kt, n, m->to, m->to, Gt, Gt, k);
+    }
+}
+
+static void add_rotational(double *fint, double *Kt, size_t n, const vo_mount *m,
+                           const double *q)
+{
+    double T[9], Hb[18], Ht[18], th[3], ml[3];
+    vo_rotation(m->orient, T);
+    vo_mount_rot_map(m, T, Hb, Ht);
+    local_deflection(m, Hb, Ht, q, th);
+    for (int a = 0; a < 3; a++)
+        ml[a] = m->kr[a] * th[a];
+    add_force(fint, m->body, Hb, ml);
+    if (m->to != VO_GROUND)
+        add_force(fint, m->to, Ht, ml);
+    if (Kt)
+        add_pair(Kt, n, m, Hb, Ht, m->kr);
+}
+
 void vo_internal_force(const vibopt_problem *p, const double *q, double *fint, double *Kt,
                        double *d, double *kt)
 {
@@ -57,14 +84,10 @@ void vo_internal_force(const vibopt_problem *p, const double *q, double *fint, d
             if (kt)
                 memcpy(kt + 3 * i, tl, sizeof tl);
         }
-        if (!Kt)
-            continue;
-        add_tangent(Kt, n, m->body, m->body, Gb, Gb, tl);
-        if (m->to != VO_GROUND) {
-            add_tangent(Kt, n, m->body, m->to, Gb, Gt, tl);
-            add_tangent(Kt, n, m->to, m->body, Gt, Gb, tl);
-            add_tangent(Kt, n, m->to, m->to, Gt, Gt, tl);
-        }
+        if (Kt)
+            add_pair(Kt, n, m, Gb, Gt, tl);
+        if (m->rotational) /* contract 10.4: linear torsional springs kr */
+            add_rotational(fint, Kt, n, m, q);
     }
     if (Kt) /* rounding of the block products may differ between (i, j) and (j, i) */
         for (size_t j = 0; j < n; j++)

@@ -242,6 +242,11 @@ static void case_result(const vibopt_problem *p, const vibopt_system *s, vibopt_
                                         &r->tangent_stiffness[k]);
             r->travel_used[k] = vo_travel_used(&mt->limits, k, r->deflection[k], &has);
         }
+        double th[3] = {0, 0, 0};
+        if (mt->rotational)
+            vo_mount_rot_local(p, mt, c->q, th);
+        for (int k = 0; k < 3; k++)
+            r->moment[k] = -mt->kr[k] * th[k];
     }
 }
 
