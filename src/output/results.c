@@ -21,6 +21,10 @@ static void design_json(vo_json *j, const vibopt_problem *p)
         vo_json_vec(j, "stiffness", m->k, 3);
         vo_json_vec(j, "damping", m->c, 3);
         vo_json_number(j, "loss_factor", m->eta);
+        if (m->rotational) { /* contract 10.4 */
+            vo_json_vec(j, "rotational_stiffness", m->kr, 3);
+            vo_json_vec(j, "rotational_damping", m->cr, 3);
+        }
         if (m->has_travel)
             vo_json_vec(j, "travel", m->travel, 3);
         if (m->part)
