@@ -354,10 +354,12 @@ static void examples_should_carry_their_curves(void **state)
 {
     (void)state;
     vibopt_problem *p = load_file("../problems/fwd-pendulum.problem");
-    const vo_mount *rod = &p->mounts[2];
+    /* the torque rod is a link: its subframe-eye bushing, u along the rod, carries the snubber */
+    const vo_mount *rod = &p->mounts[3];
+    assert_string_equal(rod->name, "torque-rod.to");
     assert_int_equal(rod->law[0].kind, VO_LAW_SNUBBER);
-    near(rod->law[0].gap_hi, 0.006, 1e-15, "the rod snubs at 6 mm in push");
-    near(rod->law[0].gap_lo, -0.008, 1e-15, "and 8 mm in pull");
+    near(rod->law[0].gap_lo, -0.006, 1e-15, "the rod snubs at 6 mm in pull (drive)");
+    near(rod->law[0].gap_hi, 0.008, 1e-15, "and 8 mm in push (reverse)");
     assert_int_equal(p->mounts[0].law[2].kind, VO_LAW_TABLE);
     near(vo_law_slope0(&p->mounts[0].law[2]), p->mounts[0].k[2], 1e-2, "slope at 0");
     size_t wot = vibopt_problem_find(p, VIBOPT_LOADS, "wot-1st");

@@ -144,7 +144,7 @@ static const regress_case cases[] = {
    11.78110663971774, 0.95919997430231396, 11.874301662482267, 0.93956860925602848,
    16.487225154656866, 0.99682868263656532},
 }},
-{"fwd-pendulum.problem", 0, 49, {
+{"../tests/problems/fwd-pendulum-mount.problem", 0, 49, {
   {1, 0.32245059782504182, 0.17596257924170725, 0,
    0, 0, 0, 3.5674812670842178,
    1, -0.46211616431078079, -0.97997184307254681, -0.93916411035276215,
@@ -281,13 +281,15 @@ static void run_case(const char *file, int strip, double v[NPTS][NVAL], size_t *
     vibopt_problem_free(p);
 }
 
-/* fwd-pendulum has dynamic rates: its modes are frequency-consistent fixed points, each
+/* fwd-pendulum has dynamic rates (its entry is the file as it stood before its torque rod
+ * became a link, kept as tests/problems/fwd-pendulum-mount.problem: the old code had no
+ * links, so the link version has no values from before the speed work): its modes are frequency-consistent fixed points, each
  * converged to VO_MODAL_DYN_RTOL (1e-10) and since the dynamic modes' own speed work reached
  * by another route (solve/modal_dynamic.c; test_dynamic.c holds the two routes together), so
  * its values may move by some 1e-11; every other case is held to RTOL. */
 static double case_rtol(const regress_case *c)
 {
-    return strcmp(c->file, "fwd-pendulum.problem") == 0 ? fmax(RTOL, 1e-9) : RTOL;
+    return strstr(c->file, "fwd-pendulum") ? fmax(RTOL, 1e-9) : RTOL;
 }
 
 static void objective_should_match_the_values_before_the_speed_work(void **state)
@@ -314,7 +316,8 @@ static void objective_should_match_the_values_before_the_speed_work(void **state
 static int print_table(void)
 {
     static const struct { const char *file; int strip; } list[] = {
-        {"engine.problem", 1}, {"engine.problem", 0}, {"fwd-pendulum.problem", 0},
+        {"engine.problem", 1}, {"engine.problem", 0},
+        {"../tests/problems/fwd-pendulum-mount.problem", 0},
         {"engine-subframe.problem", 1},
     };
     for (size_t c = 0; c < sizeof list / sizeof list[0]; c++) {

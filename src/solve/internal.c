@@ -47,10 +47,9 @@ static void add_pair(double *Kt, size_t n, const vo_mount *m, const double Gb[18
 }
 
 static void add_rotational(double *fint, double *Kt, size_t n, const vo_mount *m,
-                           const double *q)
+                           const double T[9], const double *q)
 {
-    double T[9], Hb[18], Ht[18], th[3], ml[3];
-    vo_rotation(m->orient, T);
+    double Hb[18], Ht[18], th[3], ml[3];
     vo_mount_rot_map(m, T, Hb, Ht);
     local_deflection(m, Hb, Ht, q, th);
     for (int a = 0; a < 3; a++)
@@ -71,8 +70,8 @@ void vo_internal_force(const vibopt_problem *p, const double *q, double *fint, d
         memset(Kt, 0, n * n * sizeof(double));
     for (size_t i = 0; i < p->nmounts; i++) {
         const vo_mount *m = &p->mounts[i];
-        double Gb[18], Gt[18], dl[3], fl[3], tl[3];
-        vo_mount_map(p, m, Gb, Gt, NULL);
+        double Gb[18], Gt[18], dl[3], fl[3], tl[3], T[9];
+        vo_mount_map(p, m, Gb, Gt, T);
         local_deflection(m, Gb, Gt, q, dl);
         for (int a = 0; a < 3; a++)
             fl[a] = vo_law_force(&m->law[a], m->k[a], dl[a], &tl[a]);
@@ -87,7 +86,7 @@ void vo_internal_force(const vibopt_problem *p, const double *q, double *fint, d
         if (Kt)
             add_pair(Kt, n, m, Gb, Gt, tl);
         if (m->rotational) /* contract 10.4: linear torsional springs kr */
-            add_rotational(fint, Kt, n, m, q);
+            add_rotational(fint, Kt, n, m, T, q);
     }
     if (Kt) /* rounding of the block products may differ between (i, j) and (j, i) */
         for (size_t j = 0; j < n; j++)

@@ -240,7 +240,8 @@ static const bench_case cases[] = {
 
 /* Benchmarks that load the problem file themselves (run only when it loaded). */
 static void (*const file_cases[])(const char *path) = {bench_optimize, bench_robust, bench_sizes,
-                                                       bench_newton, bench_orders};
+                                                       bench_newton, bench_orders,
+                                                       bench_links};
 
 static void run_case(bench_ctx *c, const bench_case *bc)
 {
@@ -296,6 +297,10 @@ int main(int argc, char **argv)
     }
     if (getenv("VIBOPT_BENCH_ROBUST")) {   /* the Monte Carlo and robust rows only */
         bench_robust(argc > 1 ? argv[1] : "");
+        return 0;
+    }
+    if (getenv("VIBOPT_BENCH_LINKS")) {   /* the link-vs-mount pendulum row only */
+        bench_links("");
         return 0;
     }
     if (getenv("VIBOPT_BENCH_CHAIN")) {   /* one generated chain only, for a profiler */

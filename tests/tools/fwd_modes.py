@@ -4,18 +4,31 @@
 # positions and orientations from its design block, the body and the dynamic forms as the
 # problem file writes them (below); pure Python (Cholesky, Jacobi), each mode iterated to its
 # own frequency. usage: python3 tests/tools/fwd_modes.py results.json (exit 1 on a mismatch)
+# The torque rod is a link (contract 10.5): its body (1.3 kg, COG at the midpoint of the
+# ends the file writes, inertia m L^2 / 12 across and m r^2 / 2, r = 10 mm, about the rod)
+# is rebuilt here from the file's numbers as I_t (1 - e e^T) + I_r e e^T; its bushings'
+# rotational rates (results.json design.mounts[].rotational_stiffness) act on the rotation
+# difference of their ends, at no dynamic form (contract 10.4).
 import json, math, sys
 r = json.load(open(sys.argv[1]))
-m = 168.0
 I = [[13.2, 0.82, -1.9], [0.82, 8.1, 0.61], [-1.9, 0.61, 12.4]]
 # products of inertia in CAD convention (Ixy = integral of x y dm): tensor has -Ixy off-diagonal
 J = [[I[0][0], -I[0][1], -I[0][2]], [-I[1][0], I[1][1], -I[1][2]], [-I[2][0], -I[2][1], I[2][2]]]
-cog = [0.012, -0.035, 0.028]
-names = ["engine-hydromount", "transmission-mount", "torque-rod"]
+ends = [[-0.330, 0.060, -0.270], [-0.510, 0.060, -0.290]]   # the link's from and to
+mr = 1.3
+L = math.sqrt(sum((ends[1][i] - ends[0][i]) ** 2 for i in range(3)))
+e = [(ends[1][i] - ends[0][i]) / L for i in range(3)]
+It, Ir = mr * L * L / 12, mr * 0.01 ** 2 / 2
+Jr = [[It * ((i == j) - e[i] * e[j]) + Ir * e[i] * e[j] for j in range(3)] for i in range(3)]
+bodies = {"powertrain": (0, 168.0, J, [0.012, -0.035, 0.028]),
+          "torque-rod": (1, mr, Jr, [(ends[0][i] + ends[1][i]) / 2 for i in range(3)])}
+n = 6 * len(bodies)
+names = ["engine-hydromount", "transmission-mount", "torque-rod.from", "torque-rod.to"]
 dm = {d["name"]: d for d in r["design"]["mounts"]}
-mounts = [(n, dm[n]["position"], dm[n]["orientation"]) for n in names]
+assert [d["name"] for d in r["design"]["mounts"]] == names, list(dm)
 # g(f): the hydromount's w one-pole form (11 Hz, 40 deg), its u v ratio 1.3; the
-# transmission mount 1.25, the torque rod 1.4 (storage ratios; the loss does not move modes)
+# transmission mount 1.25, the rod's bushings 1.4 (storage ratios; the loss does not move
+# modes)
 t = math.tan(40 * math.pi / 180); s = t + math.sqrt(t * t + 1); rh, fch = s * s, 11 * s
 def g(mi, a, f):
     if mi == 0:
@@ -24,30 +37,51 @@ def g(mi, a, f):
         return 1.3
     return 1.25 if mi == 1 else 1.4
 st = next(c for c in r["static"] if c["load"] == "weight")
-kt = [next(x for x in st["mounts"] if x["name"] == n)["tangent_stiffness"] for n in names]
+kt = [next(x for x in st["mounts"] if x["name"] == nm)["tangent_stiffness"] for nm in names]
+kr = [dm[nm].get("rotational_stiffness", [0, 0, 0]) for nm in names]
+assert kr[2][0] > 0 and kr[0] == [0, 0, 0], kr
 def rot(a, b, c):
     ca, sa, cb, sb, cc, sc = math.cos(a), math.sin(a), math.cos(b), math.sin(b), math.cos(c), math.sin(c)
     Rx = [[1, 0, 0], [0, ca, -sa], [0, sa, ca]]; Ry = [[cb, 0, sb], [0, 1, 0], [-sb, 0, cb]]
     Rz = [[cc, -sc, 0], [sc, cc, 0], [0, 0, 1]]
     mm = lambda A, B: [[sum(A[i][k] * B[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
     return mm(Rz, mm(Ry, Rx))
-def K_at(f):
-    K = [[0.0] * 6 for _ in range(6)]
-    for mi, (nm, pos, ori) in enumerate(mounts):
-        T = rot(*ori); rr = [pos[i] - cog[i] for i in range(3)]
+def rows(nm):
+    """The mount's local translational and rotational rows over all n DOFs."""
+    d = dm[nm]; T = rot(*d["orientation"]); pos = d["position"]
+    tr = [[0.0] * n for _ in range(3)]; ro = [[0.0] * n for _ in range(3)]
+    for end, sign in ((d["body"], 1.0), (d["to"], -1.0)):
+        if end == "ground":
+            continue
+        bi, _, _, cog = bodies[end]; rr = [pos[i] - cog[i] for i in range(3)]
         # global displacement at the mount: x + theta x r = A q, A = [I | -[r]x]
         A = [[1, 0, 0, 0, rr[2], -rr[1]], [0, 1, 0, -rr[2], 0, rr[0]], [0, 0, 1, rr[1], -rr[0], 0]]
-        Gl = [[sum(T[k][a] * A[k][j] for k in range(3)) for j in range(6)] for a in range(3)]  # T^T A
         for a in range(3):
-            k = kt[mi][a] * g(mi, a, f)
-            for i in range(6):
-                for j in range(6):
-                    K[i][j] += k * Gl[a][i] * Gl[a][j]
+            for j in range(6):
+                tr[a][6 * bi + j] += sign * sum(T[k][a] * A[k][j] for k in range(3))  # T^T A
+            for j in range(3):
+                ro[a][6 * bi + 3 + j] += sign * T[j][a]                               # T^T E_r
+    return tr, ro
+R = [rows(nm) for nm in names]
+def K_at(f):
+    K = [[0.0] * n for _ in range(n)]
+    for mi in range(len(names)):
+        tr, ro = R[mi]
+        for a in range(3):
+            for G, k in ((tr[a], kt[mi][a] * g(mi, a, f)), (ro[a], kr[mi][a])):
+                if k == 0:
+                    continue
+                for i in range(n):
+                    if G[i] == 0:
+                        continue
+                    for j in range(n):
+                        K[i][j] += k * G[i] * G[j]
     return K
-M = [[0.0] * 6 for _ in range(6)]
-for i in range(3): M[i][i] = m
-for i in range(3):
-    for j in range(3): M[3 + i][3 + j] = J[i][j]
+M = [[0.0] * n for _ in range(n)]
+for bi, m, Jb, _ in bodies.values():
+    for i in range(3):
+        M[6 * bi + i][6 * bi + i] = m
+        for j in range(3): M[6 * bi + 3 + i][6 * bi + 3 + j] = Jb[i][j]
 def chol(A):
     n = len(A); L = [[0.0] * n for _ in range(n)]
     for i in range(n):
@@ -64,7 +98,6 @@ def inv_lower(L):
     return X
 Li = inv_lower(chol(M))
 def eig(K):
-    n = 6
     A = [[sum(Li[i][a] * K[a][b] * Li[j][b] for a in range(n) for b in range(n)) for j in range(n)] for i in range(n)]
     for sweep in range(100):
         off = sum(A[i][j] ** 2 for i in range(n) for j in range(n) if i != j)
@@ -80,7 +113,7 @@ def eig(K):
     return sorted(math.sqrt(max(A[i][i], 0)) / (2 * math.pi) for i in range(n))
 ok = True
 fs = []
-for rmode in range(6):
+for rmode in range(n):
     f = eig(K_at(0))[rmode]
     for it in range(200):
         fn = eig(K_at(f))[rmode]
