@@ -15,6 +15,7 @@
 #include "vibopt/static.h"
 #include "vibopt/modal.h"
 #include "vibopt/harmonic.h"
+#include "vibopt/objective.h"
 #include "model/problem_impl.h"
 
 static vibopt_problem *load_text(const char *text)
@@ -359,6 +360,47 @@ static void design_should_vary_a_bushings_rates_but_not_move_it(void **state)
     vibopt_problem_free(p);
 }
 
+/* The shipped example's link against the same rod written out as a body and two mounts
+ * (tests/problems/fwd-pendulum-rod-body.problem, generated with the independent formulas
+ * of hand_text): the objective and every constraint value at the design as written and at
+ * a moved one agree. */
+static void objective_should_match_for_the_link_written_out(void **state)
+{
+    (void)state;
+    const char *files[2] = {"../problems/fwd-pendulum.problem",
+                            "../tests/problems/fwd-pendulum-rod-body.problem"};
+    double val[2][2][64];
+    size_t ng = 0;
+    for (int f = 0; f < 2; f++) {
+        vibopt_problem *p = vibopt_problem_create();
+        if (vibopt_problem_load(p, files[f]) != VIBOPT_OK)
+            fail_msg("%s", vibopt_errmsg(p));
+        vibopt_objective *o = vibopt_objective_create(p);
+        assert_non_null(o);
+        size_t nv = vibopt_objective_nvars(o);
+        double x[8];
+        assert_true(nv == 3);
+        memcpy(x, vibopt_objective_initial(o), nv * sizeof *x);
+        for (int k = 0; k < 2; k++) {
+            if (k)
+                x[0] *= 1.37, x[1] *= 0.81; /* rod-k and rod-eye-k */
+            assert_int_equal(vibopt_objective_run(o, x), VIBOPT_OK);
+            const vibopt_objective_result *r = vibopt_objective_get(o);
+            ng = r->ng;
+            assert_true(ng + 1 <= 64);
+            val[f][k][0] = r->objective;
+            for (size_t i = 0; i < ng; i++)
+                val[f][k][1 + i] = r->g[i];
+        }
+        vibopt_objective_free(o);
+        vibopt_problem_free(p);
+    }
+    for (int k = 0; k < 2; k++)
+        for (size_t i = 0; i <= ng; i++)
+            near(val[0][k][i], val[1][k][i], 1e-9, 1e-12, i ? "constraint g" : "objective");
+    assert_true(val[0][0][0] != val[0][1][0]); /* the move changed it */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -366,6 +408,7 @@ int main(void)
         cmocka_unit_test(link_default_inertia_should_be_the_slender_rods),
         cmocka_unit_test(link_errors_should_name_the_link_and_the_key),
         cmocka_unit_test(design_should_vary_a_bushings_rates_but_not_move_it),
+        cmocka_unit_test(objective_should_match_for_the_link_written_out),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -16,6 +16,7 @@
 #include "vibopt/modal.h"
 #include "vibopt/harmonic.h"
 #include "vibopt/shock.h"
+#include "vibopt/analysis.h"
 #include "model/problem_impl.h"
 
 #define PI 3.14159265358979323846
@@ -209,6 +210,32 @@ static void modes_should_be_sqrt_kr_over_inertia(void **state)
     vibopt_problem_free(p);
 }
 
+/* The same body on a rubber bushing (ratio 1.5): the frequency-consistent modes stiffen
+ * the translational rates only; the rotational modes stay sqrt(k_r / I). */
+static void dynamic_modes_should_leave_the_rotational_rates_static(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_text(
+        "vibopt: 1\n"
+        "bodies:\n"
+        "  - {name: block, mass: 12.5, cog: [0, 0, 0], inertia: {Ixx: 0.21, Iyy: 0.34, Izz: 0.47}}\n"
+        "mounts:\n"
+        "  - {name: bush, position: [0, 0, 0], stiffness: [1.9e5, 2.6e5, 3.3e5],\n"
+        "     rotational_stiffness: [410, 1230, 2980], dynamic: {ratio: 1.5, loss_factor: 0.1}}\n");
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    assert_non_null(a);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
+    const vibopt_modes *md = vibopt_analysis_modes(a);
+    assert_int_equal(md->dynamic, 1);
+    double want[6] = {sqrt(410 / 0.21), sqrt(1230 / 0.34), sqrt(2980 / 0.47),
+                      sqrt(1.5 * 1.9e5 / 12.5), sqrt(1.5 * 2.6e5 / 12.5),
+                      sqrt(1.5 * 3.3e5 / 12.5)};
+    for (int i = 0; i < 6; i++) /* already ascending */
+        near(md->freq_hz[i], want[i] / (2 * PI), 1e-9, 0, "f at k_t g(f) and k_r");
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
 /* A moment sweep about x on that body: rx = M / (kr - w^2 I + i w cr), the single DOF. */
 static void harmonic_should_follow_the_torsional_oscillator(void **state)
 {
@@ -395,6 +422,7 @@ int main(void)
         cmocka_unit_test(assemble_should_add_hand_built_rotational_rates),
         cmocka_unit_test(static_torque_should_twist_by_the_rotational_rates_only),
         cmocka_unit_test(modes_should_be_sqrt_kr_over_inertia),
+        cmocka_unit_test(dynamic_modes_should_leave_the_rotational_rates_static),
         cmocka_unit_test(harmonic_should_follow_the_torsional_oscillator),
         cmocka_unit_test(harmonic_modal_path_should_see_the_rotational_rates),
         cmocka_unit_test(shock_paths_should_agree_with_rotational_rates),

@@ -190,7 +190,7 @@ vibopt_status vo_parse_shock_table(vo_pctx *c, struct fy_node *file_node, vo_sho
  * mt->dynamic (model/parse_dynamic.c; README 'Dynamic rates'). */
 vibopt_status vo_parse_dynamic(vo_pctx *c, struct fy_node *item, vo_mount *mt);
 
-/* model/parse.c: a mount's properties (stiffness .. rotational rates, dynamic:) from item;
+/* model/parse_mount.c: a mount's properties (stiffness .. rotational rates, dynamic:) from item;
  * vo_parse_inertia: a body's inertia: or inertia_tensor: into J (global axes) and
  * vo_pcheck_tensor: J positive definite and a real mass distribution, errors at n;
  * vo_bushing_keys: what a link's bushing may say. */
