@@ -360,6 +360,24 @@ static void design_should_vary_a_bushings_rates_but_not_move_it(void **state)
     vibopt_problem_free(p);
 }
 
+/* Warnings of the reader name a bushing by its place in the file, and a light rod is no
+ * "very light powertrain". */
+static void warnings_should_name_the_links_bushing(void **state)
+{
+    (void)state;
+    char text[8192];
+    snprintf(text, sizeof text, "%s%s" LINK_HEAD ENDS "    mass: 0.3\n"
+             "    bushings: {from: {stiffness: [8e5, 6e4, 6e4], rotational_stiffness: [20, 5, 5]},\n"
+             "               to: {stiffness: [800, 600, 600]}}\n", head, mounts);
+    vibopt_problem *p = load_text(text);
+    size_t n = vibopt_problem_warning_count(p);
+    assert_int_equal(n, 1);
+    const char *w = vibopt_problem_warning(p, 0);
+    if (!strstr(w, "links.problem:20:21: links[0].bushings.to.stiffness: rates of at most 800 N/m"))
+        fail_msg("%s", w);
+    vibopt_problem_free(p);
+}
+
 /* The shipped example's link against the same rod written out as a body and two mounts
  * (tests/problems/fwd-pendulum-rod-body.problem, generated with the independent formulas
  * of hand_text): the objective and every constraint value at the design as written and at
@@ -408,6 +426,7 @@ int main(void)
         cmocka_unit_test(link_default_inertia_should_be_the_slender_rods),
         cmocka_unit_test(link_errors_should_name_the_link_and_the_key),
         cmocka_unit_test(design_should_vary_a_bushings_rates_but_not_move_it),
+        cmocka_unit_test(warnings_should_name_the_links_bushing),
         cmocka_unit_test(objective_should_match_for_the_link_written_out),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -111,6 +111,7 @@ static vibopt_status parse_bushings(vo_pctx *c, struct fy_node *item, vo_mount *
             return vo_perr(c, n, "missing required key '%s' (the bushing at the link's %s end)",
                            end_names[e], end_names[e]);
         vo_pmark me = vo_ppush_key(c, end_names[e], ke);
+        ms[e].loc = vo_pnode_loc(c, ne); /* where the bushing's own numbers are */
         VO_TRY(vo_pcheck_keys(c, ne, vo_bushing_keys));
         VO_TRY(vo_parse_mount_props(c, ne, &ms[e]));
         vo_ppop(c, me);

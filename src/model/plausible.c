@@ -48,21 +48,55 @@ static vibopt_status warn(vibopt_problem *p, vo_loc at, const char *fmt, ...)
 
 static double norm3(const double v[3]) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
+/* Bodies written in bodies: (the links' follow them, one each: contract 10.5). */
+static size_t written_bodies(const vibopt_problem *p)
+{
+    size_t links = 0;
+    for (size_t i = 0; i < p->nmounts; i++)
+        links += p->mounts[i].link_end == 1;
+    return p->nbodies - links;
+}
+
+/* The key path of body b or mount i as the file writes it: bodies[b] or links[k], mounts[i]
+ * or links[k].bushings.from|to (into buf, returned). */
+static const char *body_path(const vibopt_problem *p, size_t b, char *buf, size_t len)
+{
+    size_t nw = written_bodies(p);
+    snprintf(buf, len, b < nw ? "bodies[%zu]" : "links[%zu]", b < nw ? b : b - nw);
+    return buf;
+}
+
+static const char *mount_path(const vibopt_problem *p, size_t i, char *buf, size_t len)
+{
+    const vo_mount *m = &p->mounts[i];
+    if (!m->link_end) {
+        snprintf(buf, len, "mounts[%zu]", i);
+        return buf;
+    }
+    char lk[32];
+    snprintf(buf, len, "%s.bushings.%s", body_path(p, m->body, lk, sizeof lk),
+             m->link_end == 1 ? "from" : "to");
+    return buf;
+}
+
 static vibopt_status check_bodies(vibopt_problem *p)
 {
+    size_t nw = written_bodies(p);
     for (size_t b = 0; b < p->nbodies; b++) {
         const vo_body *bd = &p->bodies[b];
         double imax = fmax(bd->J[0], fmax(bd->J[4], bd->J[8]));
-        if (bd->mass < MASS_MIN)
-            VO_TRY(warn(p, bd->loc, "bodies[%zu].mass: %g kg is very light for a powertrain "
-                        "(bare masses are kg; was it tonnes?)", b, bd->mass));
+        char at[48];
+        body_path(p, b, at, sizeof at);
+        if (bd->mass < MASS_MIN && b < nw) /* a link's rod is light */
+            VO_TRY(warn(p, bd->loc, "%s.mass: %g kg is very light for a powertrain "
+                        "(bare masses are kg; was it tonnes?)", at, bd->mass));
         if (sqrt(imax / bd->mass) > GYRATION_MAX)
-            VO_TRY(warn(p, bd->loc, "bodies[%zu].inertia: a radius of gyration of %.3g m for "
+            VO_TRY(warn(p, bd->loc, "%s.inertia: a radius of gyration of %.3g m for "
                         "%g kg: bare inertias are kg*m^2 (were they kg*mm^2? write the unit)",
-                        b, sqrt(imax / bd->mass), bd->mass));
+                        at, sqrt(imax / bd->mass), bd->mass));
         if (norm3(bd->cog) > DISTANCE_MAX)
-            VO_TRY(warn(p, bd->loc, "bodies[%zu].cog: %.4g m from the origin: bare lengths are "
-                        "metres (for mm add units: {length: mm})", b, norm3(bd->cog)));
+            VO_TRY(warn(p, bd->loc, "%s.cog: %.4g m from the origin: bare lengths are "
+                        "metres (for mm add units: {length: mm})", at, norm3(bd->cog)));
     }
     return VIBOPT_OK;
 }
@@ -75,14 +109,16 @@ static vibopt_status check_mounts(vibopt_problem *p)
         double d[3] = {m->pos[0] - g[0], m->pos[1] - g[1], m->pos[2] - g[2]};
         /* the stiffest axis: one soft or zero axis is a design choice (a torque rod) */
         double kmax = fmax(m->k[0], fmax(m->k[1], m->k[2]));
+        char at[64];
+        mount_path(p, i, at, sizeof at);
         if (norm3(d) > DISTANCE_MAX)
-            VO_TRY(warn(p, m->loc, "mounts[%zu].position: %.4g m from the COG of %s: bare "
-                        "lengths are metres (for mm add units: {length: mm})", i, norm3(d),
+            VO_TRY(warn(p, m->loc, "%s.position: %.4g m from the COG of %s: bare "
+                        "lengths are metres (for mm add units: {length: mm})", at, norm3(d),
                         p->bodies[m->body].name));
         if (kmax > 0 && kmax < RATE_MIN)
-            VO_TRY(warn(p, m->loc, "mounts[%zu].stiffness: rates of at most %g N/m are very "
+            VO_TRY(warn(p, m->loc, "%s.stiffness: rates of at most %g N/m are very "
                         "soft for an engine mount: bare rates are N/m (for N/mm add units: "
-                        "{stiffness: N/mm})", i, kmax));
+                        "{stiffness: N/mm})", at, kmax));
     }
     return VIBOPT_OK;
 }
@@ -102,10 +138,12 @@ static vibopt_status check_curves(vibopt_problem *p)
     for (size_t i = 0; i < p->nmounts; i++)
         for (int a = 0; a < 3; a++) {
             const vo_law *L = &p->mounts[i].law[a];
+            char at[64];
             if (law_reach(L) > CURVE_REACH_MAX)
-                VO_TRY(warn(p, (vo_loc){L->line, L->col}, "mounts[%zu].curves.%c: reaches "
+                VO_TRY(warn(p, (vo_loc){L->line, L->col}, "%s.curves.%c: reaches "
                             "%.4g m of deflection: bare lengths are metres (for mm add units: "
-                            "{length: mm})", i, "uvw"[a], law_reach(L)));
+                            "{length: mm})", mount_path(p, i, at, sizeof at), "uvw"[a],
+                            law_reach(L)));
         }
     return VIBOPT_OK;
 }
@@ -129,13 +167,13 @@ static vibopt_status check_hydro(vibopt_problem *p)
             }
             if (dup)
                 continue;
-            char axis[16];
+            char axis[16], at[64];
             snprintf(axis, sizeof axis, every ? "every axis" : "axis %c", "uvw"[a]);
-            VO_TRY(warn(p, (vo_loc){d[a].line, d[a].col}, "mounts[%zu].dynamic: the one-pole "
+            VO_TRY(warn(p, (vo_loc){d[a].line, d[a].col}, "%s.dynamic: the one-pole "
                         "hydromount of %s (peak loss angle %.3g deg at %.4g Hz) implies a "
                         "high-frequency ratio r = %.2g (above %g): far above fc = %.4g Hz its "
                         "storage rate is %.2g times the static; check the loss angle or give a "
-                        "measured table", i, axis, d[a].phi_max * 180 / VO_PI, d[a].f_peak,
+                        "measured table", mount_path(p, i, at, sizeof at), axis, d[a].phi_max * 180 / VO_PI, d[a].f_peak,
                         d[a].r, HYDRO_R_MAX, d[a].fc, d[a].r));
         }
     return VIBOPT_OK;
