@@ -91,6 +91,12 @@ static vibopt_status parse_link_inertia(vo_pctx *c, struct fy_node *item, vo_bod
                               T[3 * i + 2] * d[2] * T[3 * j + 2];
     struct fy_node *k, *v = vo_pget(item, "mass", &k);
     vo_pmark m = vo_ppush_key(c, "mass", k);
+    /* 2 m L^2 / 12 >= m r^2 / 2: a real mass distribution needs L >= sqrt(3) r */
+    if (!(L >= sqrt(3.0) * LINK_RADIUS))
+        return vo_perr(c, v, "a link %.3g mm long is too short for the slender rod's inertia "
+                             "(m L^2 / 12 across, m r^2 / 2 about it, r = %g mm, needs L >= "
+                             "%.3g mm): give its inertia", 1e3 * L, 1e3 * LINK_RADIUS,
+                       1e3 * sqrt(3.0) * LINK_RADIUS);
     VO_TRY(vo_pcheck_tensor(c, v, b->J));
     vo_ppop(c, m);
     return VIBOPT_OK;
