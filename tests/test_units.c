@@ -219,6 +219,21 @@ static void units_should_name_quantities_and_keys(void **state)
     assert_false(vo_units_lookup(VO_Q_FREQUENCY, "g", 1, &v));
 }
 
+/* Every quantity has its plausibility row: 1 SI unit passes, 1e300 does not (a quantity
+ * added without its row once read a NULL unit and crashed the reader). */
+static void units_should_have_plausibility_limits_for_every_quantity(void **state)
+{
+    (void)state;
+    char why[256];
+    for (int q = 0; q < VO_NQUANTITIES; q++) {
+        why[0] = '\0';
+        if (!vo_units_plausible((vo_quantity)q, NULL, 1.0, why, sizeof why))
+            fail_msg("quantity %s: 1 refused: %s", vo_quantity_name((vo_quantity)q), why);
+        assert_int_equal(vo_units_plausible((vo_quantity)q, NULL, 1e300, why, sizeof why), 0);
+        assert_non_null(strstr(why, "implausibly large"));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -229,6 +244,7 @@ int main(void)
         cmocka_unit_test(units_should_reject_a_unit_of_another_quantity),
         cmocka_unit_test(units_should_reject_non_finite_and_malformed_numbers),
         cmocka_unit_test(units_should_name_quantities_and_keys),
+        cmocka_unit_test(units_should_have_plausibility_limits_for_every_quantity),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

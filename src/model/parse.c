@@ -1,25 +1,22 @@
 /* model/parse.c: the .problem reader: YAML/JSON document, top level, bodies, mounts, loads,
  * shocks and harmonics (design and engine are in parse_design.c). */
-#include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "model/parse_impl.h"
 
-#define TOL_REL 1e-9            /* inertia symmetry, positive definiteness, triangle inequality */
-
 static const char *const top_keys[] = {"vibopt", "name",      "units",  "gravity",
                                        "bodies", "mounts",    "loads",  "shocks",
                                        "harmonics", "engine", "design", "study",
-                                       "operating_point", "tolerances", "robust", NULL};
+                                       "operating_point", "tolerances", "robust", "links", NULL};
 
 /* ---- units, version, name ---------------------------------------------------------------- */
 
 static const char *const units_keys[] = {"length", "mass", "force", "moment", "stiffness",
                                          "rotational_stiffness", "damping", "inertia",
                                          "acceleration", "time", "frequency", "angle",
-                                         "unbalance", NULL};
+                                         "unbalance", "rotational_damping", NULL};
 
 static vibopt_status parse_units(vo_pctx *c, struct fy_node *root)
 {
@@ -120,87 +117,6 @@ static vibopt_status parse_gravity(vo_pctx *c, struct fy_node *root)
 /* ---- bodies ------------------------------------------------------------------------------ */
 
 static const char *const body_keys[] = {"name", "mass", "cog", "inertia", "inertia_tensor", NULL};
-static const char *const inertia_keys[] = {"Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz", NULL};
-
-/* Principal moments ascending; positive definite; the largest not above the sum of the other
- * two (a real mass distribution: I1 + I2 >= I3). */
-static vibopt_status check_tensor(vo_pctx *c, struct fy_node *n, const double J[9])
-{
-    double A[9], w[3];
-    memcpy(A, J, sizeof A);
-    if (LAPACKE_dsyev(LAPACK_ROW_MAJOR, 'N', 'U', 3, A, 3, w) != 0 || !isfinite(w[2]))
-        return vo_perr(c, n, "cannot compute the principal moments of inertia");
-    if (!(w[2] > 0) || !(w[0] > TOL_REL * w[2]))
-        return vo_perr(c, n,
-                       "the inertia tensor must be positive definite, got principal moments "
-                       "%.6g, %.6g, %.6g kg m^2",
-                       w[0], w[1], w[2]);
-    if (w[0] + w[1] < w[2] * (1 - TOL_REL))
-        return vo_perr(c, n,
-                       "principal moments %.6g, %.6g, %.6g kg m^2 violate the triangle "
-                       "inequality (the largest may not exceed the sum of the other two)",
-                       w[0], w[1], w[2]);
-    return VIBOPT_OK;
-}
-
-static vibopt_status parse_inertia_map(vo_pctx *c, struct fy_node *n, double J[9])
-{
-    double mom[6] = {0, 0, 0, 0, 0, 0};
-    VO_TRY(vo_pcheck_keys(c, n, inertia_keys));
-    for (int i = 0; i < 6; i++)
-        VO_TRY(vo_pnum(c, n, inertia_keys[i], VO_Q_INERTIA, i < 3 ? VO_REQ | VO_POS : 0, &mom[i],
-                       NULL));
-    /* products Ixy = integral x*y dm (CAD convention) enter the tensor negated */
-    const double T[9] = {mom[0],  -mom[3], -mom[4], -mom[3], mom[1],
-                         -mom[5], -mom[4], -mom[5], mom[2]};
-    memcpy(J, T, sizeof T);
-    return VIBOPT_OK;
-}
-
-static vibopt_status parse_inertia_tensor(vo_pctx *c, struct fy_node *n, double J[9])
-{
-    size_t rows;
-    void *it = NULL;
-    struct fy_node *row;
-    char d[96];
-    VO_TRY(vo_pseq_node(c, n, &rows));
-    if (rows != 3)
-        return vo_perr(c, n, "expected 3 rows [[..], [..], [..]], got %s",
-                       vo_pdescribe(n, d, sizeof d));
-    for (size_t i = 0; (row = fy_node_sequence_iterate(n, &it)) != NULL; i++) {
-        vo_pmark m = vo_ppush_index(c, i, row);
-        VO_TRY(vo_pvec_node(c, row, VO_Q_INERTIA, 0, 3, &J[3 * i]));
-        vo_ppop(c, m);
-    }
-    double big = 0;
-    for (int i = 0; i < 9; i++)
-        big = fmax(big, fabs(J[i]));
-    for (int i = 0; i < 3; i++)
-        for (int j = i + 1; j < 3; j++)
-            if (fabs(J[3 * i + j] - J[3 * j + i]) > TOL_REL * big)
-                return vo_perr(c, n, "must be symmetric, got [%d][%d] = %g but [%d][%d] = %g", i,
-                               j, J[3 * i + j], j, i, J[3 * j + i]);
-    return VIBOPT_OK;
-}
-
-static vibopt_status parse_inertia(vo_pctx *c, struct fy_node *item, vo_body *b)
-{
-    struct fy_node *k1, *k2, *n1 = vo_pget(item, "inertia", &k1);
-    struct fy_node *n2 = vo_pget(item, "inertia_tensor", &k2);
-    if (k1 && k2) {
-        vo_ppush_key(c, "inertia_tensor", k2);
-        return vo_perr(c, k2, "give either inertia or inertia_tensor, not both");
-    }
-    if (!k1 && !k2)
-        return vo_perr(c, item, "missing required key 'inertia' (or 'inertia_tensor')");
-    vo_pmark m = vo_ppush_key(c, k1 ? "inertia" : "inertia_tensor", k1 ? k1 : k2);
-    struct fy_node *n = k1 ? n1 : n2;
-    VO_TRY(k1 ? parse_inertia_map(c, n, b->J) : parse_inertia_tensor(c, n, b->J));
-    VO_TRY(check_tensor(c, n, b->J));
-    vo_ppop(c, m);
-    return VIBOPT_OK;
-}
-
 static vibopt_status parse_body(vo_pctx *c, struct fy_node *item, size_t i)
 {
     vo_body *b = &c->p->bodies[i];
@@ -214,7 +130,7 @@ static vibopt_status parse_body(vo_pctx *c, struct fy_node *item, size_t i)
     }
     VO_TRY(vo_pnum(c, item, "mass", VO_Q_MASS, VO_REQ | VO_POS, &b->mass, NULL));
     VO_TRY(vo_pvec(c, item, "cog", VO_Q_LENGTH, VO_REQ, 3, b->cog, NULL));
-    return parse_inertia(c, item, b);
+    return vo_parse_inertia(c, item, b->J);
 }
 
 /* ---- mounts ------------------------------------------------------------------------------ */
@@ -223,7 +139,9 @@ static const char *const mount_keys[] = {"name",      "body",        "to",
                                          "position",  "orientation", "stiffness",
                                          "damping",   "loss_factor", "travel",
                                          "part",      "curves",      "dynamic",
-                                         "compression", NULL};
+                                         "rotational_stiffness",    "rotational_damping",
+                                         "compression",
+                                         NULL};
 
 /* body: a body name (default: the only body). */
 static vibopt_status parse_body_ref(vo_pctx *c, struct fy_node *item, size_t *body, int *has)
@@ -232,8 +150,8 @@ static vibopt_status parse_body_ref(vo_pctx *c, struct fy_node *item, size_t *bo
     int h;
     *body = VO_NONE;
     VO_TRY(vo_pref(c, item, "body", "body", p->bodies, p->nbodies, sizeof *p->bodies,
-                   p->nbodies == 1 ? 0 : VO_REQ, body, &h));
-    if (!h && p->nbodies == 1)
+                   c->nbodies_written == 1 ? 0 : VO_REQ, body, &h));
+    if (!h && c->nbodies_written == 1)
         *body = 0;
     if (has)
         *has = h;
@@ -261,100 +179,6 @@ static vibopt_status parse_mount_to(vo_pctx *c, struct fy_node *item, vo_mount *
     return VIBOPT_OK;
 }
 
-/* The mount's curves, or else its part's (copied: each mount owns its tables; the part's
- * k_ref stays the part's rate, so a stiffness the mount writes scales the part's curve). */
-static vibopt_status parse_mount_curves(vo_pctx *c, struct fy_node *item, vo_mount *mt,
-                                        const vo_part *part)
-{
-    int has;
-    VO_TRY(vo_pcurves(c, item, mt->k, mt->law, &has));
-    if (!has && part && part->has_curves) {
-        for (int a = 0; a < 3; a++) {
-            if (part->law[a].kind != VO_LAW_LINEAR && !(mt->k[a] > 0)) {
-                struct fy_node *k, *v = vo_pget(item, "stiffness", &k);
-                vo_ppush_key(c, "stiffness", k);
-                return vo_perr(c, v, "the rate along %c is 0, but part '%s' has a curve on "
-                                     "that axis", "uvw"[a], part->name);
-            }
-            if (!vo_law_copy(&mt->law[a], &part->law[a]))
-                return vo_pnomem(c);
-        }
-    }
-    mt->nonlinear = 0;
-    for (int a = 0; a < 3; a++)
-        mt->nonlinear |= mt->law[a].kind != VO_LAW_LINEAR;
-    return VIBOPT_OK;
-}
-
-/* compression: {w: negative}: per axis the side whose deflection compresses the mount
- * (contract part three, "Travel sides"). */
-static vibopt_status parse_compression(vo_pctx *c, struct fy_node *item, vo_mount *mt)
-{
-    static const char *const axes[] = {"u", "v", "w", NULL};
-    struct fy_node *k, *v = vo_pderef(vo_pget(item, "compression", &k));
-    if (!k)
-        return VIBOPT_OK;
-    vo_pmark m = vo_ppush_key(c, "compression", k);
-    if (!v || !fy_node_is_mapping(v))
-        return vo_perr(c, v ? v : k, "expected a mapping of axes to negative or positive, "
-                                     "e.g. {w: negative}");
-    VO_TRY(vo_pcheck_keys(c, v, axes));
-    for (int a = 0; a < 3; a++) {
-        const char *s;
-        size_t len;
-        int has;
-        VO_TRY(vo_pstr(c, v, axes[a], 0, &s, &len, &has));
-        if (!has)
-            continue;
-        if (len == 8 && (memcmp(s, "negative", 8) == 0 || memcmp(s, "positive", 8) == 0)) {
-            mt->compression[a] = (signed char)(s[0] == 'n' ? -1 : 1);
-            continue;
-        }
-        struct fy_node *ak, *av = vo_pget(v, axes[a], &ak);
-        vo_ppush_key(c, axes[a], ak);
-        return vo_perr(c, av, "expected negative or positive, got '%.*s'",
-                       (int)(len > 40 ? 40 : len), s);
-    }
-    vo_ppop(c, m);
-    return VIBOPT_OK;
-}
-
-/* stiffness, damping and travel, from the mount or else from its catalogue part */
-static vibopt_status parse_mount_props(vo_pctx *c, struct fy_node *item, vo_mount *mt)
-{
-    const vo_design *d = &c->p->design;
-    const vo_part *part = NULL;
-    size_t pi = VO_NONE;
-    int has_part, has_k, has_c;
-    VO_TRY(vo_pref(c, item, "part", "catalogue part", d->parts, d->nparts, sizeof *d->parts, 0,
-                   &pi, &has_part));
-    if (has_part) {
-        part = &d->parts[pi];
-        mt->part = part->name;
-    }
-    VO_TRY(vo_pvec(c, item, "stiffness", VO_Q_STIFFNESS, part ? VO_NONNEG : VO_NONNEG | VO_REQ,
-                   3, mt->k, &has_k));
-    if (has_k && mt->k[0] == 0 && mt->k[1] == 0 && mt->k[2] == 0) {
-        struct fy_node *k, *v = vo_pget(item, "stiffness", &k);
-        vo_ppush_key(c, "stiffness", k);
-        return vo_perr(c, v, "must not be all zero");
-    }
-    if (!has_k)
-        memcpy(mt->k, part->k, sizeof mt->k);
-    VO_TRY(vo_pvec(c, item, "damping", VO_Q_DAMPING, VO_NONNEG, 3, mt->c, &has_c));
-    if (!has_c && part && part->has_damping)
-        memcpy(mt->c, part->c, sizeof mt->c);
-    VO_TRY(vo_ptravel(c, item, &mt->limits, mt->travel, &mt->has_travel));
-    if (!mt->has_travel && part && part->has_travel) {
-        memcpy(mt->travel, part->travel, sizeof mt->travel);
-        mt->limits = part->limits;
-        mt->has_travel = 1;
-    }
-    VO_TRY(parse_compression(c, item, mt));
-    VO_TRY(parse_mount_curves(c, item, mt, part));
-    return vo_pnum(c, item, "loss_factor", VO_Q_NONE, VO_NONNEG, &mt->eta, NULL);
-}
-
 static vibopt_status parse_mount(vo_pctx *c, struct fy_node *item, size_t i)
 {
     vo_mount *mt = &c->p->mounts[i];
@@ -365,8 +189,7 @@ static vibopt_status parse_mount(vo_pctx *c, struct fy_node *item, size_t i)
     VO_TRY(parse_mount_to(c, item, mt));
     VO_TRY(vo_pvec(c, item, "position", VO_Q_LENGTH, VO_REQ, 3, mt->pos, NULL));
     VO_TRY(vo_pvec(c, item, "orientation", VO_Q_ANGLE, 0, 3, mt->orient, NULL));
-    VO_TRY(parse_mount_props(c, item, mt));
-    return vo_parse_dynamic(c, item, mt);
+    return vo_parse_mount_props(c, item, mt);
 }
 
 /* ---- loads ------------------------------------------------------------------------------- */
@@ -401,7 +224,7 @@ static vibopt_status parse_load(vo_pctx *c, struct fy_node *item, size_t i)
     VO_TRY(parse_crank_torque(c, item, ld, &has_t));
     VO_TRY(vo_pvec(c, item, "at", VO_Q_LENGTH, 0, 3, ld->at, &ld->has_at));
     if (has_f || has_m) {
-        if (c->p->nbodies > 1 && !vo_pget(item, "body", NULL))
+        if (c->nbodies_written > 1 && !vo_pget(item, "body", NULL))
             return vo_perr(c, item,
                            "missing required key 'body' (the body the force/moment acts on)");
         return parse_body_ref(c, item, &ld->body, NULL);
@@ -650,6 +473,7 @@ vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
     c->has_engine = (vo_pget(root, "engine", &k), k != NULL);
     VO_TRY(vo_plist(c, root, "bodies", VO_REQ, "body", sizeof *p->bodies, (void **)&p->bodies,
                     &p->nbodies, parse_body));
+    c->nbodies_written = p->nbodies;
     struct fy_node *design_key, *design = vo_pget(root, "design", &design_key);
     vo_parse_design_defaults(&p->design, &p->engine);
     if (design_key) {
@@ -659,6 +483,7 @@ vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
     }
     VO_TRY(vo_plist(c, root, "mounts", VO_REQ, "mount", sizeof *p->mounts, (void **)&p->mounts,
                     &p->nmounts, parse_mount));
+    VO_TRY(vo_parse_links(c, root));
     VO_TRY(vo_plist(c, root, "loads", 0, "load", sizeof *p->loads, (void **)&p->loads,
                     &p->nloads, parse_load));
     VO_TRY(parse_operating_point(c, root));

@@ -73,6 +73,10 @@ static const unit_def unit_table[] = {
     {VO_Q_UNBALANCE, "kg*mm", 1e-3},
     {VO_Q_UNBALANCE, "g*cm", 1e-5},
     {VO_Q_UNBALANCE, "g*mm", 1e-6},
+    {VO_Q_ROT_DAMPING, "N*m*s/rad", 1.0},
+    {VO_Q_ROT_DAMPING, "Nm*s/rad", 1.0},
+    {VO_Q_ROT_DAMPING, "N*mm*s/rad", 1e-3},
+    {VO_Q_ROT_DAMPING, "N*m*s/deg", 180.0 / VO_PI},
 };
 #define N_UNITS (sizeof unit_table / sizeof unit_table[0])
 
@@ -101,6 +105,8 @@ static const quantity_def quantity_table[VO_NQUANTITIES] = {
     [VO_Q_ANGLE] = {"angle", "an angle", "angle", "deg rad"},
     [VO_Q_PERCENT] = {"percentage", "a percentage", NULL, "% (or a plain fraction)"},
     [VO_Q_UNBALANCE] = {"unbalance", "an unbalance", "unbalance", "kg*m kg*mm g*cm g*mm"},
+    [VO_Q_ROT_DAMPING] = {"rotational damping", "a rotational damping", "rotational_damping",
+                          "N*m*s/rad N*mm*s/rad N*m*s/deg"},
 };
 
 /* Plausibility limits in SI: the largest magnitude a value of each quantity may have, and
@@ -126,6 +132,7 @@ static const struct {
     [VO_Q_ANGLE] = {1e-30, 1e4, "rad"},
     [VO_Q_PERCENT] = {1e-30, 1e6, ""},
     [VO_Q_UNBALANCE] = {1e-30, 1e4, "kg*m"},
+    [VO_Q_ROT_DAMPING] = {1e-30, 1e10, "N*m*s/rad"},
 };
 
 /* Dimensionless keys with a ceiling of their own: a dynamic-to-static ratio (elastomers and
@@ -139,6 +146,11 @@ static const struct {
 
 int vo_units_plausible(vo_quantity q, const char *key, double v, char *why, size_t len)
 {
+    /* a quantity without its row would read min = max = 0 and a NULL unit: never silently */
+    if (!limit_table[q].si) {
+        snprintf(why, len, "internal: quantity %d has no plausibility limits", (int)q);
+        return 0;
+    }
     double lo = limit_table[q].min, hi = limit_table[q].max, a = fabs(v);
     const char *si = limit_table[q].si, *sp = si[0] ? " " : "";
     const char *hint = si[0] ? "; is the unit right?" : "";
