@@ -1,6 +1,7 @@
 /* model/dynamic.c: g(f) of the three dynamic-rate forms (contract 6.4). */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 #include "model/problem_impl.h"
 
 /* ratio and eta of a table at f: linear between rows, the end rows' values outside */
@@ -94,7 +95,28 @@ int vo_problem_has_dynamic(const vibopt_problem *p)
     for (size_t i = 0; i < p->nmounts; i++)
         if (p->mounts[i].dynamic)
             return 1;
+    /* a catalogue part with dynamic: may be taken by any mount: the optimiser's workspaces
+     * (made once from p) must then hold the dynamic rates */
+    for (size_t i = 0; p->design.present && i < p->design.nparts; i++)
+        if (p->design.parts[i].has_dynamic)
+            return 1;
     return 0;
+}
+
+int vo_dyn_copy(vo_dyn *dst, const vo_dyn *src)
+{
+    *dst = *src;
+    dst->rows = NULL;
+    if (src->kind != VO_DYN_TABLE || !src->nrows)
+        return 1;
+    dst->rows = malloc(3 * src->nrows * sizeof(double));
+    if (!dst->rows) {
+        dst->nrows = 0;
+        dst->kind = VO_DYN_NONE;
+        return 0;
+    }
+    memcpy(dst->rows, src->rows, 3 * src->nrows * sizeof(double));
+    return 1;
 }
 
 void vo_dyn_shock_rates(vo_mount *m, size_t nm, double f1)

@@ -50,6 +50,10 @@ int vo_problem_has_dynamic(const struct vibopt_problem *p);
  * c += eta(f1) k' / (2 pi f1); axes without a dynamic rate are left alone. */
 void vo_dyn_shock_rates(struct vo_mount *m, size_t nm, double f1);
 
+/* vo_dyn_copy: *dst = *src with dst owning a copy of the table's rows; 0 when out of
+ * memory (dst is then NONE and owns nothing), else 1. dst must own nothing. */
+int vo_dyn_copy(vo_dyn *dst, const vo_dyn *src);
+
 /* vo_dyn_free: frees a table's rows (the struct itself is embedded in its mount). */
 void vo_dyn_free(vo_dyn *d);
 

@@ -12,7 +12,8 @@
 static const char *const top_keys[] = {"vibopt", "name",      "units",  "gravity",
                                        "bodies", "mounts",    "loads",  "shocks",
                                        "harmonics", "engine", "design", "study",
-                                       "operating_point", "tolerances", "robust", NULL};
+                                       "operating_point", "tolerances", "robust",
+                                       "spec_frequencies", NULL};
 
 /* ---- units, version, name ---------------------------------------------------------------- */
 
@@ -355,6 +356,24 @@ static vibopt_status parse_mount_props(vo_pctx *c, struct fy_node *item, vo_moun
     return vo_pnum(c, item, "loss_factor", VO_Q_NONE, VO_NONNEG, &mt->eta, NULL);
 }
 
+/* A mount naming a part with dynamic: and giving neither dynamic: nor loss_factor has the
+ * part's forms (its own win, as with curves). */
+static vibopt_status take_part_dynamic(vo_pctx *c, struct fy_node *item, vo_mount *mt)
+{
+    const vo_design *d = &c->p->design;
+    const vo_part *q = NULL;
+    for (size_t i = 0; mt->part && i < d->nparts; i++)
+        if (d->parts[i].name == mt->part)
+            q = &d->parts[i];
+    if (!q || !q->has_dynamic || mt->dynamic || vo_pget(item, "loss_factor", NULL))
+        return VIBOPT_OK;
+    mt->dynamic = 1;
+    for (int a = 0; a < 3; a++)
+        if (!vo_dyn_copy(&mt->dyn[a], &q->dyn[a]))
+            return vo_pnomem(c);
+    return VIBOPT_OK;
+}
+
 static vibopt_status parse_mount(vo_pctx *c, struct fy_node *item, size_t i)
 {
     vo_mount *mt = &c->p->mounts[i];
@@ -366,7 +385,8 @@ static vibopt_status parse_mount(vo_pctx *c, struct fy_node *item, size_t i)
     VO_TRY(vo_pvec(c, item, "position", VO_Q_LENGTH, VO_REQ, 3, mt->pos, NULL));
     VO_TRY(vo_pvec(c, item, "orientation", VO_Q_ANGLE, 0, 3, mt->orient, NULL));
     VO_TRY(parse_mount_props(c, item, mt));
-    return vo_parse_dynamic(c, item, mt);
+    VO_TRY(vo_parse_dynamic(c, item, mt));
+    return take_part_dynamic(c, item, mt);
 }
 
 /* ---- loads ------------------------------------------------------------------------------- */
@@ -683,6 +703,7 @@ vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
         vo_ppop(c, m);
     }
     VO_TRY(vo_parse_robust(c, root));
+    VO_TRY(vo_parse_spec_frequencies(c, root));
     return VIBOPT_OK;
 }
 

@@ -142,8 +142,49 @@ vibopt_status vo_parse_engine(vo_pctx *c, struct fy_node *n)
 
 static const char *const design_keys[] = {"variables",   "catalogue", "objective",
                                           "constraints", "optimizer", NULL};
-static const char *const part_keys[] = {"part", "stiffness", "damping", "travel", "curves",
+static const char *const part_keys[] = {"part",    "stiffness",
+                                        "damping", "travel",
+                                        "curves",  "dynamic",
+                                        "rotational_stiffness", "attachment",
                                         NULL};
+
+/* dynamic: of a part, read by the mounts' reader into a scratch mount carrying the part's
+ * rates (a form written against the axis' rate sees the part's); the forms then belong to
+ * the part, also when the reader failed half-way (the problem frees them). */
+static vibopt_status parse_part_dynamic(vo_pctx *c, struct fy_node *item, vo_part *pt)
+{
+    vo_mount scratch;
+    memset(&scratch, 0, sizeof scratch);
+    memcpy(scratch.k, pt->k, sizeof scratch.k);
+    vibopt_status st = vo_parse_dynamic(c, item, &scratch);
+    memcpy(pt->dyn, scratch.dyn, sizeof pt->dyn);
+    pt->has_dynamic = scratch.dynamic;
+    return st;
+}
+
+/* rotational_stiffness (contract 10.4) and attachment (10.6) of a part: read and checked
+ * here, but refused while the mounts of this build carry neither (a part whose rates a
+ * mount could not take would be silently ignored). Once vo_mount has them, the refusals go
+ * and vo_mount_take_part copies kr (and the attachment) like the curves. */
+static vibopt_status parse_part_unsupported(vo_pctx *c, struct fy_node *item, vo_part *pt)
+{
+    struct fy_node *k;
+    VO_TRY(vo_pvec(c, item, "rotational_stiffness", VO_Q_ROT_STIFFNESS, VO_NONNEG, 3, pt->kr,
+                   &pt->has_rotational));
+    if (pt->has_rotational) {
+        vo_pget(item, "rotational_stiffness", &k);
+        vo_ppush_key(c, "rotational_stiffness", k);
+        return vo_perr(c, k, "a catalogue part's rotational rates need mounts with "
+                             "rotational_stiffness (contract 10.4), which this vibopt does "
+                             "not have yet");
+    }
+    if (vo_pget(item, "attachment", &k), k) {
+        vo_ppush_key(c, "attachment", k);
+        return vo_perr(c, k, "a catalogue part's attachment needs mounts with an attachment "
+                             "(contract 10.6), which this vibopt does not have yet");
+    }
+    return VIBOPT_OK;
+}
 
 static vibopt_status parse_part(vo_pctx *c, struct fy_node *item, size_t i)
 {
@@ -158,7 +199,9 @@ static vibopt_status parse_part(vo_pctx *c, struct fy_node *item, size_t i)
     }
     VO_TRY(vo_pvec(c, item, "damping", VO_Q_DAMPING, VO_NONNEG, 3, pt->c, &pt->has_damping));
     VO_TRY(vo_pcurves(c, item, pt->k, pt->law, &pt->has_curves));
-    return vo_ptravel(c, item, &pt->limits, pt->travel, &pt->has_travel);
+    VO_TRY(vo_ptravel(c, item, &pt->limits, pt->travel, &pt->has_travel));
+    VO_TRY(parse_part_dynamic(c, item, pt));
+    return parse_part_unsupported(c, item, pt);
 }
 
 vibopt_status vo_parse_catalogue(vo_pctx *c, struct fy_node *design)

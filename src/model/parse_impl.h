@@ -188,6 +188,9 @@ vibopt_status vo_parse_shock_table(vo_pctx *c, struct fy_node *file_node, vo_sho
  * mt->dynamic (model/parse_dynamic.c; README 'Dynamic rates'). */
 vibopt_status vo_parse_dynamic(vo_pctx *c, struct fy_node *item, vo_mount *mt);
 
+/* spec_frequencies: at the top level (contract 10.7) into p->spec (model/parse_spec.c). */
+vibopt_status vo_parse_spec_frequencies(vo_pctx *c, struct fy_node *root);
+
 /* vo_parse_robust: the top-level `tolerances:` and `robust:` (model/parse_robust.c; README
  * 'Robust design'); fills the robust defaults whether or not the blocks are present. */
 vibopt_status vo_parse_robust(vo_pctx *c, struct fy_node *root);

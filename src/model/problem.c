@@ -29,8 +29,10 @@ static void free_design(vo_design *d)
     free(d->vars);
     for (size_t i = 0; i < d->nparts; i++) {
         free(d->parts[i].name);
-        for (int a = 0; a < 3; a++)
+        for (int a = 0; a < 3; a++) {
             vo_law_free(&d->parts[i].law[a]);
+            vo_dyn_free(&d->parts[i].dyn[a]);
+        }
     }
     free(d->parts);
     for (int t = 0; t < VIBOPT_NTERMS; t++)
@@ -125,6 +127,12 @@ void vo_mount_take_part(vo_mount *m, const vo_part *q)
         m->nonlinear = 0;
         for (int a = 0; a < 3; a++)
             m->nonlinear |= q->law[a].kind != VO_LAW_LINEAR;
+    }
+    if (q->has_dynamic) {
+        /* the part's own loss: it replaces the mount's dynamic: and loss_factor */
+        memcpy(m->dyn, q->dyn, sizeof m->dyn);
+        m->dynamic = 1;
+        m->eta = 0;
     }
     m->part = q->name;
 }

@@ -332,8 +332,10 @@ static int copy_design(vo_design *d, const vo_design *o)
     }
     for (size_t i = 0; i < d->nparts; i++) {
         d->parts[i].name = dup_str(o->parts[i].name, &ok);
-        for (int a = 0; a < 3; a++)
+        for (int a = 0; a < 3; a++) {
             ok &= vo_law_copy(&d->parts[i].law[a], &o->parts[i].law[a]);
+            ok &= vo_dyn_copy(&d->parts[i].dyn[a], &o->parts[i].dyn[a]);
+        }
     }
     return ok;
 }

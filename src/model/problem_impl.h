@@ -15,6 +15,7 @@
 
 #define VO_GROUND ((size_t)-1)   /* mount.to of a body-to-ground mount; "no index" elsewhere */
 #define VO_NONE ((size_t)-1)     /* an index that is not set (a default to be resolved) */
+#define VO_SPEC_MAX 16           /* most spec_frequencies (contract 10.7) */
 
 /* Where a value came from in the problem file (1-based; 0 = unknown). */
 typedef struct vo_loc {
@@ -185,6 +186,14 @@ typedef struct vo_part {
     int has_travel;       /* 1: the part gives travel */
     vo_law law[3];        /* the part's curves (k_ref = the part's rate), owned by the part */
     int has_curves;       /* 1: the part gives curves: (they replace the mount's) */
+    vo_dyn dyn[3];        /* the part's dynamic: forms per axis (contract 10.7 item 8), owned
+                           * by the part; NONE on an axis it leaves out */
+    int has_dynamic;      /* 1: the part gives dynamic: (it replaces the mount's dynamic: and
+                           * loss_factor when the part is taken) */
+    /* rotational_stiffness (contract 10.4) as the part writes it; read and checked, refused
+     * until mounts carry rotational rates (model/parse_design.c) */
+    double kr[3];         /* N m/rad about u v w */
+    int has_rotational;   /* 1: the part gives it */
 } vo_part;
 
 /* An objective term (README 'Objective terms'), indexed by vibopt_term. */
@@ -319,6 +328,11 @@ struct vibopt_problem {
     /* robust design (helper "robust"; plain values, copied with the struct) */
     vo_tolerances tol;    /* tol.present 0 when absent */
     vo_robust robust;     /* robust.present 0 when absent; defaults filled when tol is given */
+    /* spec_frequencies: (contract 10.7): where mounts.csv gives every axis' storage rate and
+     * loss angle; nspec 0: the default (model/spec.h: vo_spec_frequencies) */
+    size_t nspec;
+    double spec[VO_SPEC_MAX]; /* Hz, > 0, strictly increasing */
+    vo_loc spec_loc;      /* of the spec_frequencies: key */
     char errmsg[VO_ERRMSG_MAX]; /* the last failure's message (vibopt_errmsg) */
 };
 

@@ -5,6 +5,7 @@
 #include "output/csv.h"
 #include "vibopt/analysis.h"
 #include "model/problem_impl.h"
+#include "model/spec.h"
 #include "solve/assemble_impl.h"
 #include "solve/shock_impl.h"
 #include "core/fileio.h"
@@ -236,6 +237,52 @@ void vo_mount_spec_get(const vibopt_problem *p, const vibopt_analysis *a, size_t
     }
 }
 
+/* The mount model's columns (contract 10.7): per side the travel limit and the snubber
+ * gap, then the storage rate and loss angle at each spec frequency. */
+static void spec_header(FILE *f, const vibopt_problem *p)
+{
+    static const char *const ax = "uvw", *const side[2] = {"neg", "pos"};
+    double fs[VO_SPEC_MAX];
+    size_t nf = vo_spec_frequencies(p, fs);
+    for (int s = 0; s < 2; s++)
+        for (int x = 0; x < 3; x++)
+            fprintf(f, ",travel_%s_%c [m]", side[s], ax[x]);
+    for (int s = 0; s < 2; s++)
+        for (int x = 0; x < 3; x++)
+            fprintf(f, ",gap_%s_%c [m]", side[s], ax[x]);
+    for (size_t i = 0; i < nf; i++) {
+        for (int x = 0; x < 3; x++)
+            fprintf(f, ",storage_rate_%c_%.6gHz [N/m]", ax[x], fs[i]);
+        for (int x = 0; x < 3; x++)
+            fprintf(f, ",loss_angle_%c_%.6gHz [rad]", ax[x], fs[i]);
+    }
+}
+
+/* One mount's cells of spec_header: an empty cell where a side has no limit or an axis no
+ * snubber; the rates about the tangent rates kt (N/m) at the operating point. */
+static void spec_row(FILE *f, const vibopt_problem *p, const vo_mount *mt, const double *kt)
+{
+    double fs[VO_SPEC_MAX];
+    size_t nf = vo_spec_frequencies(p, fs);
+    for (int x = 0; x < 3; x++)
+        ratio_cell(f, mt->has_travel && mt->limits.lo[x] < 0 ? mt->limits.lo[x] : NAN);
+    for (int x = 0; x < 3; x++)
+        ratio_cell(f, mt->has_travel && mt->limits.hi[x] > 0 ? mt->limits.hi[x] : NAN);
+    for (int x = 0; x < 3; x++)
+        ratio_cell(f, mt->law[x].kind == VO_LAW_SNUBBER ? mt->law[x].gap_lo : NAN);
+    for (int x = 0; x < 3; x++)
+        ratio_cell(f, mt->law[x].kind == VO_LAW_SNUBBER ? mt->law[x].gap_hi : NAN);
+    for (size_t i = 0; i < nf; i++) {
+        vo_axis_rate r[3];
+        for (int x = 0; x < 3; x++)
+            vo_axis_rate_at(mt, x, kt[x], fs[i], &r[x]);
+        for (int x = 0; x < 3; x++)
+            cell(f, r[x].storage);
+        for (int x = 0; x < 3; x++)
+            ratio_cell(f, r[x].angle);
+    }
+}
+
 static void mounts_header(FILE *f, const vibopt_problem *p)
 {
     static const char *const ax = "uvw";
@@ -249,6 +296,7 @@ static void mounts_header(FILE *f, const vibopt_problem *p)
             fprintf(f, ",%s.preload_%c [N]", p->loads[i].name, ax[x]);
     for (int x = 0; x < 3; x++)
         fprintf(f, ",peak_force_%c [N]", ax[x]);
+    spec_header(f, p);
     /* the sides by the deflection's sign, and which one compresses (contract part three) */
     for (int x = 0; x < 3; x++)
         fprintf(f, ",travel_used_neg_%c [1]", ax[x]);
@@ -285,6 +333,7 @@ static void mounts_row(FILE *f, const vibopt_problem *p, const vibopt_analysis *
         }
     for (int x = 0; x < 3; x++)
         cell(f, sp.peak_force[x]);
+    spec_row(f, p, mt, sp.kt);
     for (int x = 0; x < 3; x++)
         ratio_cell(f, sp.used_neg[x]);
     for (int x = 0; x < 3; x++)

@@ -43,7 +43,9 @@ void vo_mount_spec_get(const vibopt_problem *p, const vibopt_analysis *a, size_t
 
 /* vo_csv_write_mounts: DIR/mounts.csv, one row per mount: name, body, to, position,
  * orientation, rates, tangent rates, preload (mount force) per load case, peak force,
- * travel used on the negative and the positive side (empty where a side has no limit),
+ * the travel limit and the snubber gap of each side (travel_neg_u ... gap_pos_w, empty
+ * where there is none), the storage rate and loss angle at each spec frequency
+ * (storage_rate_u_25Hz ..., loss_angle_w_100Hz: k* = kt g(f), model/spec.h), travel used on the negative and the positive side (empty where a side has no limit),
  * the compressing side per axis (negative, positive or empty), catalogue part; SI, each
  * header cell names its unit. */
 vibopt_status vo_csv_write_mounts(const vibopt_problem *p, const vibopt_analysis *a,

@@ -80,6 +80,12 @@ void vo_rep_unitstr(char *out, size_t len, const vibopt_problem *p, const char *
 /* vo_doc_table_head with the tokens of vo_rep_unitstr replaced. */
 void vo_rep_head(vo_doc *d, const vibopt_problem *p, const char *const *h);
 
+/* The mount model's per-axis texts (report_mounts.c, contract 10.7): an axis' law
+ * ("linear", "table, 5 knots ...", "snubber: gaps ... rate ...") and its dynamic form with
+ * its parameters and derived values ("one-pole hydro: ... r = ..., fc = ..."), into buf. */
+void vo_rep_law_text(char *buf, size_t len, const vibopt_problem *p, const vo_law *L);
+void vo_rep_dyn_text(char *buf, size_t len, const vibopt_problem *p, const vo_dyn *d);
+
 /* The engine's firing-frequency order, cylinders * 2 / strokes (what "firing" resolves to). */
 double vo_rep_firing_order(const vo_engine *e);
 
@@ -212,6 +218,18 @@ vibopt_status vo_plot_harmonic(const vo_rep *r, size_t idx, const char *file);
 /* 1 when harmonic idx applies a force (so it has a transmissibility); 0 for a pure moment. */
 int vo_harmonic_applies_force(const vo_rep *r, size_t idx);
 vibopt_status vo_plot_convergence(const vo_rep *r, size_t idx, const char *file);
+
+/* The dynamic-rate plot of mount axis idx = 3 m + axis (plot_dynamic.c): |k*| (N/mm) and
+ * loss angle (deg) against frequency, log f. vo_dyn_window: its frequency axis (Hz),
+ * whole decades taking in, with a factor 2 to spare, every harmonic sweep, spec frequency,
+ * the idle firing frequency and the form's own frequencies (table rows, hydro peak and fc).
+ * vo_dyn_series: n >= 2 points
+ * log-spaced over [flo, fhi] into f (Hz), kmag (|k*|, N/mm) and angle (deg, NAN where
+ * k* = 0) of axis a of mt about tangent rate kt (N/m). */
+vibopt_status vo_plot_dyn_rate(const vo_rep *r, size_t idx, const char *file);
+void vo_dyn_window(const vibopt_problem *p, const vo_dyn *d, double *flo, double *fhi);
+void vo_dyn_series(const vo_mount *mt, int a, double kt, double flo, double fhi, size_t n,
+                   double *f, double *kmag, double *angle);
 
 /* Engine-order sweeps (report_orders.c): an order as text ("2", "0.5") into buf;
  * 1 when h has a force or moment vector besides any crank torque; the section with the
