@@ -39,7 +39,8 @@ typedef struct dyn_axis {
 } dyn_axis;
 
 struct vo_modal_dyn {
-    size_t n, nj;          /* DOFs, dynamic axes */
+    size_t n, nj;          /* DOFs, dynamic axes of the current design */
+    size_t cap;            /* most dynamic axes a design can have (count_axes) */
     lapack_int ln;
     dyn_axis *ax;          /* nj */
     double *L;             /* Cholesky factor of M (lower, column-major) */
@@ -72,12 +73,18 @@ struct vo_modal_dyn {
     char errmsg[VO_ERRMSG_MAX];
 };
 
+/* The most dynamic axes a design of p can have: a mount's axis is one when the mount has a
+ * form there or a catalogue part it may take has (the optimiser's catalogue stage). */
 static size_t count_axes(const vibopt_problem *p)
 {
     size_t nj = 0;
     for (size_t i = 0; i < p->nmounts; i++)
-        for (int a = 0; a < 3; a++)
-            nj += p->mounts[i].dyn[a].kind != VO_DYN_NONE;
+        for (int a = 0; a < 3; a++) {
+            int dyn = p->mounts[i].dyn[a].kind != VO_DYN_NONE;
+            for (size_t q = 0; p->design.present && q < p->design.nparts; q++)
+                dyn |= p->design.parts[q].dyn[a].kind != VO_DYN_NONE;
+            nj += dyn ? 1u : 0u;
+        }
     return nj;
 }
 
@@ -104,8 +111,8 @@ vo_modal_dyn *vo_modal_dyn_create(const vibopt_problem *p, const vibopt_system *
     size_t n = s->n, nn = n ? n * n : 1, n1 = n ? n : 1;
     d->n = n;
     d->ln = (lapack_int)n;
-    d->nj = count_axes(p);
-    size_t nj1 = d->nj ? d->nj : 1;
+    d->nj = d->cap = count_axes(p);
+    size_t nj1 = d->cap ? d->cap : 1;
     d->ax = calloc(nj1, sizeof *d->ax);
     d->L = malloc(nn * sizeof(double));
     d->A0 = malloc(nn * sizeof(double));
@@ -203,7 +210,7 @@ static vibopt_status plan_rows(vo_modal_dyn *d, const vibopt_problem *p)
         for (int a = 0; a < 3; a++) {
             if (m->dyn[a].kind == VO_DYN_NONE)
                 continue;
-            if (j >= d->nj)
+            if (j >= d->cap)
                 return VO_ERR(d, VIBOPT_EARG, "the design has more dynamic axes than planned");
             dyn_axis *x = &d->ax[j];
             x->mount = i;
@@ -221,8 +228,7 @@ static vibopt_status plan_rows(vo_modal_dyn *d, const vibopt_problem *p)
             j++;
         }
     }
-    if (j != d->nj)
-        return VO_ERR(d, VIBOPT_EARG, "the design has fewer dynamic axes than planned");
+    d->nj = j; /* this design's (a catalogue part may bring fewer than planned) */
     return VIBOPT_OK;
 }
 
