@@ -538,6 +538,7 @@ static size_t split(char *line, char **cells, size_t max)
  * 4.5 mm into rebound (beyond the snubber's gap): mounts.csv holds the rates, the law's tangent there, the static
  * forces as preload, the largest force over the case and the shock and both sides'
  * largest travel shares. */
+#define X 18
 static void mounts_csv_should_hold_the_specification_sheet(void **state)
 {
     (void)state;
@@ -561,7 +562,9 @@ static void mounts_csv_should_hold_the_specification_sheet(void **state)
     assert_non_null(f);
     char line[4096], *c[64];
     assert_non_null(fgets(line, sizeof line, f));
-    assert_int_equal(split(line, c, 64), 31);
+    /* after the peak forces: 12 travel and gap sides, then at the one spec frequency (no
+     * engine: 100 Hz) 3 storage rates and 3 loss angles (contract 10.7); X shifts by them */
+    assert_int_equal(split(line, c, 64), 31 + 18);
     assert_string_equal(c[0], "mount");
     assert_string_equal(c[3], "x [m]");
     assert_string_equal(c[11], "k_w [N/m]");
@@ -569,14 +572,19 @@ static void mounts_csv_should_hold_the_specification_sheet(void **state)
     assert_string_equal(c[17], "weight.preload_w [N]");
     assert_string_equal(c[20], "peak_force_w [N]");
     /* the sides by the deflection's sign, and which one compresses (contract part three) */
-    assert_string_equal(c[23], "travel_used_neg_w [1]");
-    assert_string_equal(c[26], "travel_used_pos_w [1]");
-    assert_string_equal(c[29], "compression_w");
-    assert_string_equal(c[30], "part");
+    assert_string_equal(c[23], "travel_neg_w [m]");
+    assert_string_equal(c[29], "gap_neg_w [m]");
+    assert_string_equal(c[32], "gap_pos_w [m]");
+    assert_string_equal(c[35], "storage_rate_w_100Hz [N/m]");
+    assert_string_equal(c[38], "loss_angle_w_100Hz [rad]");
+    assert_string_equal(c[23 + X], "travel_used_neg_w [1]");
+    assert_string_equal(c[26 + X], "travel_used_pos_w [1]");
+    assert_string_equal(c[29 + X], "compression_w");
+    assert_string_equal(c[30 + X], "part");
     size_t rows = 0;
     while (fgets(line, sizeof line, f)) {
         size_t m = rows++;
-        assert_int_equal(split(line, c, 64), 31);
+        assert_int_equal(split(line, c, 64), 31 + X);
         assert_string_equal(c[0], p->mounts[m].name);
         assert_string_equal(c[2], "ground");
         assert_close(strtod(c[3], NULL), p->mounts[m].pos[0], 1e-12, "x", m);
@@ -598,11 +606,21 @@ static void mounts_csv_should_hold_the_specification_sheet(void **state)
             rw = fmax(rw, -ds / 0.011);
         else
             jw = fmax(jw, ds / 0.007);
-        assert_close(strtod(c[26], NULL), jw, 1e-8, "travel_used_pos_w", m);
-        assert_close(strtod(c[23], NULL), rw, 1e-8, "travel_used_neg_w", m);
-        assert_string_equal(c[27], "");             /* u, v: no compression side */
-        assert_string_equal(c[29], "negative");     /* w: the default */
-        assert_string_equal(c[30], m == 2 ? "EM-300" : "");
+        assert_close(strtod(c[26 + X], NULL), jw, 1e-8, "travel_used_pos_w", m);
+        assert_close(strtod(c[23 + X], NULL), rw, 1e-8, "travel_used_neg_w", m);
+        assert_string_equal(c[27 + X], "");             /* u, v: no compression side */
+        assert_string_equal(c[29 + X], "negative");     /* w: the default */
+        assert_string_equal(c[30 + X], m == 2 ? "EM-300" : "");
+        /* the sides as written, the snubber's gaps, and the rate at 100 Hz about the
+         * tangent (no dynamic form: k_t, loss angle atan(eta)) */
+        assert_close(strtod(c[23], NULL), -0.011, 1e-12, "travel_neg_w", m);
+        assert_close(strtod(c[26], NULL), 0.007, 1e-12, "travel_pos_w", m);
+        const vo_law *L = &p->mounts[m].law[2];
+        assert_close(strtod(c[29], NULL), L->gap_lo, 1e-12, "gap_neg_w", m);
+        assert_close(strtod(c[32], NULL), L->gap_hi, 1e-12, "gap_pos_w", m);
+        assert_string_equal(c[27], "");                 /* u: no snubber, no gap */
+        assert_close(strtod(c[35], NULL), SD_K + 1.9e6, 1e-8, "storage_rate_w_100Hz", m);
+        assert_close(strtod(c[38], NULL), atan(p->mounts[m].eta), 1e-12, "loss_angle_w", m);
     }
     fclose(f);
     assert_int_equal(rows, 4);

@@ -211,4 +211,77 @@ grep -q "at static rates" "$T/engine-noorders/report.md" \
     && bad "report: a static-rate column without dynamic rates" \
     || ok "report: no static-rate column without dynamic rates"
 
+# the mount model (contract 10.7): per axis the law, travel per side, the dynamic form with
+# its derived values, k' and loss angle at the idle firing frequency and the spec
+# frequencies; a |k*| / loss-angle plot per dynamic axis and none for the others; mounts.csv
+# the same at spec_frequencies
+cat > "$T/model.problem" <<'YAML'
+vibopt: 1
+name: model
+units: {length: mm, stiffness: N/mm}
+bodies: [{name: b, mass: 120, cog: [0, 0, 0], inertia: {Ixx: 6, Iyy: 9, Izz: 8}}]
+mounts:
+  - {name: hydro, position: [300, 200, -50], stiffness: [200, 200, 300], damping: [100, 100, 100],
+     curves: {w: {snubber: {gap: [-9, 6], rate: 1500}}}, travel: {w: [-12, 9]},
+     dynamic: {w: {hydro: {peak_frequency: 11 Hz, peak_loss_angle: 40 deg}}}}
+  - {name: rubber, position: [300, -200, -50], stiffness: [200, 200, 300], damping: [100, 100, 100],
+     dynamic: {ratio: 1.3, loss_factor: 0.1}}
+  - {name: plain, position: [-300, 0, 80], stiffness: [200, 200, 300], damping: [100, 100, 100], loss_factor: 0.05}
+loads: [{name: weight, gravity: true}]
+harmonics: [{name: shake, body: b, force: [0, 0, 100 N], range: [3 Hz, 80 Hz], points: 40}]
+engine: {body: b, cylinders: 4, idle: [750 rpm, 850 rpm]}
+spec_frequencies: [10 Hz, 25 Hz, 100 Hz]
+YAML
+"$VIBOPT" --analyze --quiet "$T/model.problem" --out "$T/mm" >"$T/out" 2>"$T/err" || { bad "model: exit $?"; cat "$T/err"; }
+R="$T/mm/report.md"
+grep -q '^| law | linear | linear | snubber: gaps -9 mm / 6 mm, rate 1500 N/mm |$' "$R" \
+    && grep -q '^| travel, - side (mm) | - | - | -12.0 compression |$' "$R" \
+    && grep -q '^| travel, + side (mm) | - | - | 9.0 extension |$' "$R" \
+    && grep -q '^| dynamic form | none (static rate) | none (static rate) | one-pole hydro: peak 11 Hz at 40 deg; r = 4.599, fc = 23.59 Hz |$' "$R" \
+    && grep -q "^| k' at idle firing 25 Hz (N/mm) | 200.0 | 200.0 | [0-9.]* |$" "$R" \
+    && grep -q "^| loss angle at idle firing 25 Hz (deg) | 0.00 | 0.00 | 31.74 |$" "$R" \
+    && grep -q "^| k' at 10 Hz (N/mm) |" "$R" && grep -q "^| loss angle at 100 Hz (deg) | 5.71 | 5.71 | 5.71 |$" "$R" \
+    && grep -q "^| loss angle at 100 Hz (deg) | 2.86 | 2.86 | 2.86 |$" "$R" \
+    && grep -q 'Idle firing frequency: 25 Hz' "$R" \
+    && ok "report: the mount model per axis (law, travel sides, dynamic form, k' and loss angle)" \
+    || bad "report: mount model rows"
+have=$(cd "$T/mm" && ls plot-rate-*.svg 2>/dev/null | tr '\n' ' ')
+want="plot-rate-1-w.svg plot-rate-2-u.svg plot-rate-2-v.svg plot-rate-2-w.svg "
+n=0
+for f in $want; do
+    [ "$(wc -c <"$T/mm/$f")" -gt 5000 ] && grep -q "</svg>" "$T/mm/$f" && grep -q "](${f})" "$R" && n=$((n + 1))
+done
+[ "$have" = "$want" ] && [ "$n" = 4 ] \
+    && ok "a |k*| and loss-angle plot per dynamic mount axis ($have)" || bad "rate plots: have '$have', want '$want' ($n drawn)"
+python3 - "$T/mm/mounts.csv" <<'PY' && ok "mounts.csv: storage rate and loss angle at the spec frequencies, travel and gaps per side" || bad "mounts.csv mount model columns"
+import csv, math, sys
+rows = {r["mount"]: r for r in csv.DictReader(open(sys.argv[1]))}
+h = rows["hydro"]
+t = math.tan(math.radians(40)); s = t + math.sqrt(t * t + 1); r = s * s; fc = 11 * s
+kt = float(h["tangent_w [N/m]"])
+for f in (10, 25, 100):
+    x = f / fc
+    g = 1 + (r - 1) * complex(x * x, x) / (1 + x * x)
+    assert abs(float(h["storage_rate_w_%dHz [N/m]" % f]) - kt * g.real) < 1e-7 * kt, f
+    assert abs(float(h["loss_angle_w_%dHz [rad]" % f]) - math.atan2(g.imag, g.real)) < 1e-8, f
+    assert float(h["loss_angle_u_%dHz [rad]" % f]) == 0
+    assert abs(float(rows["rubber"]["storage_rate_v_%dHz [N/m]" % f]) - 1.3 * 2e5) < 1e-3
+    assert abs(float(rows["plain"]["loss_angle_w_%dHz [rad]" % f]) - math.atan(0.05)) < 1e-9
+assert h["travel_neg_w [m]"] == "-0.012" and h["travel_pos_w [m]"] == "0.009" and h["travel_neg_u [m]"] == ""
+assert h["gap_neg_w [m]"] == "-0.009" and h["gap_pos_w [m]"] == "0.006" and h["gap_neg_v [m]"] == ""
+assert "storage_rate_w_25Hz [N/m]" in rows["plain"] and not any("Hz" in k and "_50Hz" in k for k in h)
+PY
+# a table law's knots and a dynamic table's rows are listed under the sheet
+grep -q "^Knots of the w law of engine-hydromount:" "$T/fwd-orders/report.md" \
+    && grep -q "^| 8 | 12.0 | 5400 |$" "$T/fwd-orders/report.md" \
+    && [ "$(ls "$T/fwd-orders" | grep -c '^plot-rate-')" = 9 ] \
+    && ok "report: a table law's knots listed; fwd-pendulum's 9 dynamic axes plotted" || bad "table knots or fwd-pendulum rate plots"
+# no engine: no idle firing frequency, said so; spec_frequencies default to 100 Hz alone
+grep -q "^| law |" "$T/m/report.md" && grep -q "No idle firing frequency" "$T/m/report.md" \
+    && grep -q "^| k' at 100 Hz (N/m) |" "$T/m/report.md" && ! grep -q "idle firing [0-9]" "$T/m/report.md" \
+    && head -1 "$T/m/mounts.csv" | grep -q ',storage_rate_u_100Hz \[N/m\],' \
+    && ! ls "$T/m" | grep -q plot-rate \
+    && ok "no engine: no idle firing frequency, 100 Hz alone, no rate plot without dynamic rates" \
+    || bad "mount model without an engine"
+
 [ "$fails" = 0 ] && echo "report.sh: all passed" || { echo "report.sh: $fails failed"; exit 1; }
