@@ -227,6 +227,8 @@ mounts:
   - {name: rubber, position: [300, -200, -50], stiffness: [200, 200, 300], damping: [100, 100, 100],
      dynamic: {ratio: 1.3, loss_factor: 0.1}}
   - {name: plain, position: [-300, 0, 80], stiffness: [200, 200, 300], damping: [100, 100, 100], loss_factor: 0.05}
+  - {name: tabled, position: [-300, 0, -80], stiffness: [20, 20, 30], damping: [100, 100, 100],
+     dynamic: {w: {table: [[5 Hz, 1.15, 0.08], [50 Hz, 1.40, 0.12]]}}}
 loads: [{name: weight, gravity: true}]
 harmonics: [{name: shake, body: b, force: [0, 0, 100 N], range: [3 Hz, 80 Hz], points: 40}]
 engine: {body: b, cylinders: 4, idle: [750 rpm, 850 rpm]}
@@ -243,15 +245,18 @@ grep -q '^| law | linear | linear | snubber: gaps -9 mm / 6 mm, rate 1500 N/mm |
     && grep -q "^| k' at 10 Hz (N/mm) |" "$R" && grep -q "^| loss angle at 100 Hz (deg) | 5.71 | 5.71 | 5.71 |$" "$R" \
     && grep -q "^| loss angle at 100 Hz (deg) | 2.86 | 2.86 | 2.86 |$" "$R" \
     && grep -q 'Idle firing frequency: 25 Hz' "$R" \
+    && grep -q '^| dynamic form | none (static rate) | none (static rate) | table, 2 rows 5-50 Hz (listed below) |$' "$R" \
+    && grep -q '^Rows of the w dynamic table of tabled:' "$R" && grep -q '^| 2 | 50 | 1.4 | 0.12 |$' "$R" \
+    && grep -q "^| k' at idle firing 25 Hz (N/mm) | 20.0 | 20.0 | 37.8 |$" "$R" \
     && ok "report: the mount model per axis (law, travel sides, dynamic form, k' and loss angle)" \
     || bad "report: mount model rows"
 have=$(cd "$T/mm" && ls plot-rate-*.svg 2>/dev/null | tr '\n' ' ')
-want="plot-rate-1-w.svg plot-rate-2-u.svg plot-rate-2-v.svg plot-rate-2-w.svg "
+want="plot-rate-1-w.svg plot-rate-2-u.svg plot-rate-2-v.svg plot-rate-2-w.svg plot-rate-4-w.svg "
 n=0
 for f in $want; do
     [ "$(wc -c <"$T/mm/$f")" -gt 5000 ] && grep -q "</svg>" "$T/mm/$f" && grep -q "](${f})" "$R" && n=$((n + 1))
 done
-[ "$have" = "$want" ] && [ "$n" = 4 ] \
+[ "$have" = "$want" ] && [ "$n" = 5 ] \
     && ok "a |k*| and loss-angle plot per dynamic mount axis ($have)" || bad "rate plots: have '$have', want '$want' ($n drawn)"
 python3 - "$T/mm/mounts.csv" <<'PY' && ok "mounts.csv: storage rate and loss angle at the spec frequencies, travel and gaps per side" || bad "mounts.csv mount model columns"
 import csv, math, sys
