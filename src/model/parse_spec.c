@@ -1,5 +1,7 @@
 /* model/parse_spec.c: the top-level spec_frequencies: list (contract 10.7), the
  * frequencies at which mounts.csv gives every mount axis' storage rate and loss angle. */
+#include <stdio.h>
+#include <string.h>
 #include "model/parse_impl.h"
 
 vibopt_status vo_parse_spec_frequencies(vo_pctx *c, struct fy_node *root)
@@ -24,6 +26,14 @@ vibopt_status vo_parse_spec_frequencies(vo_pctx *c, struct fy_node *root)
         if (i > 0 && !(f > p->spec[i - 1]))
             return vo_perr(c, x, "the frequencies must increase strictly, got %g Hz after %g Hz",
                            f, p->spec[i - 1]);
+        /* mounts.csv names its columns by the frequency to 6 significant digits */
+        char a[32], b[32];
+        snprintf(a, sizeof a, "%.6g", f);
+        snprintf(b, sizeof b, "%.6g", i > 0 ? p->spec[i - 1] : 0.0);
+        if (i > 0 && strcmp(a, b) == 0)
+            return vo_perr(c, x, "%.9g Hz and %.9g Hz are the same to 6 significant digits "
+                                 "(mounts.csv's column names): give them further apart",
+                           p->spec[i - 1], f);
         p->spec[i] = f;
         vo_ppop(c, mi);
     }

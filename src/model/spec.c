@@ -23,10 +23,12 @@ size_t vo_spec_frequencies(const vibopt_problem *p, double out[VO_SPEC_MAX])
     }
     double fi;
     size_t n = 0;
-    if (vo_idle_firing_hz(p, &fi) && fi < SPEC_DEFAULT_HZ)
+    /* an idle firing frequency within 1e-6 of 100 Hz would name the same columns */
+    int idle = vo_idle_firing_hz(p, &fi) && fabs(fi - SPEC_DEFAULT_HZ) > 1e-6 * SPEC_DEFAULT_HZ;
+    if (idle && fi < SPEC_DEFAULT_HZ)
         out[n++] = fi;
     out[n++] = SPEC_DEFAULT_HZ;
-    if (vo_idle_firing_hz(p, &fi) && fi > SPEC_DEFAULT_HZ)
+    if (idle && fi > SPEC_DEFAULT_HZ)
         out[n++] = fi;
     return n;
 }

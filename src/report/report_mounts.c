@@ -233,6 +233,11 @@ static void mount_sheet(vo_rep *r, vo_doc *d, size_t m)
         char file[64], cap[192];
         if (mt->dyn[x].kind == VO_DYN_NONE)
             continue;
+        if (!(sp.kt[x] > 0)) {  /* k* = 0 at every f: nothing to draw, no loss angle */
+            vo_doc_para(d, "Axis %c of %s has no rate (k_t = 0): no rate plot.", "uvw"[x],
+                        mt->name);
+            continue;
+        }
         snprintf(file, sizeof file, "plot-rate-%zu-%c.svg", m + 1, "uvw"[x]);
         snprintf(cap, sizeof cap, "Mount %s, axis %c: |k*| = k_t |g(f)| (N/mm) and the loss "
                  "angle arg g(f) (deg) against frequency, k_t the tangent rate at the "

@@ -229,6 +229,8 @@ mounts:
   - {name: plain, position: [-300, 0, 80], stiffness: [200, 200, 300], damping: [100, 100, 100], loss_factor: 0.05}
   - {name: tabled, position: [-300, 0, -80], stiffness: [20, 20, 30], damping: [100, 100, 100],
      dynamic: {w: {table: [[5 Hz, 1.15, 0.08], [50 Hz, 1.40, 0.12]]}}}
+  - {name: zero, position: [0, 0, -80], stiffness: [0, 20, 30], damping: [100, 100, 100],
+     dynamic: {u: {ratio: 1.2, loss_factor: 0.1}}}
 loads: [{name: weight, gravity: true}]
 harmonics: [{name: shake, body: b, force: [0, 0, 100 N], range: [3 Hz, 80 Hz], points: 40}]
 engine: {body: b, cylinders: 4, idle: [750 rpm, 850 rpm]}
@@ -257,7 +259,8 @@ for f in $want; do
     [ "$(wc -c <"$T/mm/$f")" -gt 5000 ] && grep -q "</svg>" "$T/mm/$f" && grep -q "](${f})" "$R" && n=$((n + 1))
 done
 [ "$have" = "$want" ] && [ "$n" = 5 ] \
-    && ok "a |k*| and loss-angle plot per dynamic mount axis ($have)" || bad "rate plots: have '$have', want '$want' ($n drawn)"
+    && grep -q '^Axis u of zero has no rate (k\\_t = 0): no rate plot.$' "$R" \
+    && ok "a |k*| and loss-angle plot per dynamic mount axis ($have), none on an axis without rate" || bad "rate plots: have '$have', want '$want' ($n drawn)"
 python3 - "$T/mm/mounts.csv" <<'PY' && ok "mounts.csv: storage rate and loss angle at the spec frequencies, travel and gaps per side" || bad "mounts.csv mount model columns"
 import csv, math, sys
 rows = {r["mount"]: r for r in csv.DictReader(open(sys.argv[1]))}
@@ -274,6 +277,7 @@ for f in (10, 25, 100):
     assert abs(float(rows["plain"]["loss_angle_w_%dHz [rad]" % f]) - math.atan(0.05)) < 1e-9
 assert h["travel_neg_w [m]"] == "-0.012" and h["travel_pos_w [m]"] == "0.009" and h["travel_neg_u [m]"] == ""
 assert h["gap_neg_w [m]"] == "-0.009" and h["gap_pos_w [m]"] == "0.006" and h["gap_neg_v [m]"] == ""
+assert rows["zero"]["storage_rate_u_25Hz [N/m]"] == "0" and rows["zero"]["loss_angle_u_25Hz [rad]"] == ""
 assert "storage_rate_w_25Hz [N/m]" in rows["plain"] and not any("Hz" in k and "_50Hz" in k for k in h)
 PY
 # a table law's knots and a dynamic table's rows are listed under the sheet
