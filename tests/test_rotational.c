@@ -416,12 +416,51 @@ static void shock_paths_should_agree_with_rotational_rates(void **state)
         fail_msg("the rotational rates change the pitch: %g with, %g without", a, c);
 }
 
+/* A catalogue part's rotational rates (contract 10.4, 10.8 of part three): a mount naming
+ * the part takes them, unless it gives its own; the optimiser's choice of the part gives
+ * them too (vo_mount_take_part). The block's modes are then sqrt(k_r / I). */
+static void catalogue_part_should_bring_its_rotational_rates(void **state)
+{
+    (void)state;
+    static const char text[] =
+        "vibopt: 1\n"
+        "bodies:\n"
+        "  - {name: block, mass: 12.5, cog: [0, 0, 0], inertia: {Ixx: 0.21, Iyy: 0.34, Izz: 0.47}}\n"
+        "mounts:\n"
+        "  - {name: bush, position: [0, 0, 0], part: R1}\n"
+        "  - {name: own, position: [0.1, 0, 0], part: R1, rotational_stiffness: [7, 8, 9]}\n"
+        "  - {name: plain, position: [0, 0.1, 0], stiffness: [1e5, 1e5, 1e5]}\n"
+        "design:\n"
+        "  variables:\n"
+        "    - {name: x, mounts: [plain], param: position.x, min: -0.1, max: 0.1}\n"
+        "  catalogue:\n"
+        "    - {part: R1, stiffness: [1.9e5, 2.6e5, 3.3e5], rotational_stiffness: [410, 1230, 2980],\n"
+        "       rotational_damping: [0.5, 0.25, 0.125]}\n"
+        "  objective: {decoupling: {weight: 1}}\n";
+    vibopt_problem *p = load_text(text);
+    const vo_mount *m = &p->mounts[0];
+    assert_true(m->rotational);
+    near(m->kr[0], 410, 0, 0, "kr from the part");
+    near(m->kr[2], 2980, 0, 0, "kr from the part");
+    near(m->cr[1], 0.25, 0, 0, "cr from the part");
+    near(p->mounts[1].kr[0], 7, 0, 0, "a mount's own kr wins");
+    near(p->mounts[1].cr[0], 0, 0, 0, "... with its own (absent) damping");
+    vo_mount plain = p->mounts[2];
+    assert_false(plain.rotational);
+    vo_mount_take_part(&plain, &p->design.parts[0]);
+    assert_true(plain.rotational);
+    near(plain.kr[1], 1230, 0, 0, "the optimiser's choice of the part");
+    near(plain.cr[2], 0.125, 0, 0, "the optimiser's choice of the part");
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(assemble_should_add_hand_built_rotational_rates),
         cmocka_unit_test(static_torque_should_twist_by_the_rotational_rates_only),
         cmocka_unit_test(modes_should_be_sqrt_kr_over_inertia),
+        cmocka_unit_test(catalogue_part_should_bring_its_rotational_rates),
         cmocka_unit_test(dynamic_modes_should_leave_the_rotational_rates_static),
         cmocka_unit_test(harmonic_should_follow_the_torsional_oscillator),
         cmocka_unit_test(harmonic_modal_path_should_see_the_rotational_rates),

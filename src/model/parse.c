@@ -9,7 +9,8 @@
 static const char *const top_keys[] = {"vibopt", "name",      "units",  "gravity",
                                        "bodies", "mounts",    "loads",  "shocks",
                                        "harmonics", "engine", "design", "study",
-                                       "operating_point", "tolerances", "robust", "links", NULL};
+                                       "operating_point", "tolerances", "robust", "links",
+                                       "spec_frequencies", NULL};
 
 /* ---- units, version, name ---------------------------------------------------------------- */
 
@@ -508,6 +509,7 @@ vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
         vo_ppop(c, m);
     }
     VO_TRY(vo_parse_robust(c, root));
+    VO_TRY(vo_parse_spec_frequencies(c, root));
     return VIBOPT_OK;
 }
 

@@ -198,12 +198,40 @@ static vibopt_status parse_mount_props(vo_pctx *c, struct fy_node *item, vo_moun
 /* rotational_stiffness, rotational_damping (contract 10.4): about u v w, >= 0 */
 static vibopt_status parse_mount_rotational(vo_pctx *c, struct fy_node *item, vo_mount *mt)
 {
+    int has_k, has_c;
     VO_TRY(vo_pvec(c, item, "rotational_stiffness", VO_Q_ROT_STIFFNESS, VO_NONNEG, 3, mt->kr,
-                   NULL));
-    VO_TRY(vo_pvec(c, item, "rotational_damping", VO_Q_ROT_DAMPING, VO_NONNEG, 3, mt->cr, NULL));
+                   &has_k));
+    VO_TRY(vo_pvec(c, item, "rotational_damping", VO_Q_ROT_DAMPING, VO_NONNEG, 3, mt->cr,
+                   &has_c));
+    const vo_part *q = NULL; /* a part's rotational rates, where the mount gives none */
+    for (size_t i = 0; mt->part && i < c->p->design.nparts; i++)
+        if (c->p->design.parts[i].name == mt->part)
+            q = &c->p->design.parts[i];
+    if (q && q->has_rotational && !has_k && !has_c) {
+        vo_mount_take_rotational(mt, q);
+        return VIBOPT_OK;
+    }
     mt->rotational = 0;
     for (int a = 0; a < 3; a++)
         mt->rotational |= mt->kr[a] != 0 || mt->cr[a] != 0;
+    return VIBOPT_OK;
+}
+
+/* A mount naming a part with dynamic: and giving neither dynamic: nor loss_factor has the
+ * part's forms (its own win, as with curves). */
+static vibopt_status take_part_dynamic(vo_pctx *c, struct fy_node *item, vo_mount *mt)
+{
+    const vo_design *d = &c->p->design;
+    const vo_part *q = NULL;
+    for (size_t i = 0; mt->part && i < d->nparts; i++)
+        if (d->parts[i].name == mt->part)
+            q = &d->parts[i];
+    if (!q || !q->has_dynamic || mt->dynamic || vo_pget(item, "loss_factor", NULL))
+        return VIBOPT_OK;
+    mt->dynamic = 1;
+    for (int a = 0; a < 3; a++)
+        if (!vo_dyn_copy(&mt->dyn[a], &q->dyn[a]))
+            return vo_pnomem(c);
     return VIBOPT_OK;
 }
 
@@ -211,5 +239,6 @@ vibopt_status vo_parse_mount_props(vo_pctx *c, struct fy_node *item, vo_mount *m
 {
     VO_TRY(parse_mount_props(c, item, mt));
     VO_TRY(parse_mount_rotational(c, item, mt));
-    return vo_parse_dynamic(c, item, mt);
+    VO_TRY(vo_parse_dynamic(c, item, mt));
+    return take_part_dynamic(c, item, mt);
 }

@@ -29,8 +29,10 @@ static void free_design(vo_design *d)
     free(d->vars);
     for (size_t i = 0; i < d->nparts; i++) {
         free(d->parts[i].name);
-        for (int a = 0; a < 3; a++)
+        for (int a = 0; a < 3; a++) {
             vo_law_free(&d->parts[i].law[a]);
+            vo_dyn_free(&d->parts[i].dyn[a]);
+        }
     }
     free(d->parts);
     for (int t = 0; t < VIBOPT_NTERMS; t++)
@@ -126,7 +128,24 @@ void vo_mount_take_part(vo_mount *m, const vo_part *q)
         for (int a = 0; a < 3; a++)
             m->nonlinear |= q->law[a].kind != VO_LAW_LINEAR;
     }
+    if (q->has_dynamic) {
+        /* the part's own loss: it replaces the mount's dynamic: and loss_factor */
+        memcpy(m->dyn, q->dyn, sizeof m->dyn);
+        m->dynamic = 1;
+        m->eta = 0;
+    }
+    if (q->has_rotational)
+        vo_mount_take_rotational(m, q);
     m->part = q->name;
+}
+
+void vo_mount_take_rotational(vo_mount *m, const vo_part *q)
+{
+    memcpy(m->kr, q->kr, sizeof m->kr);
+    memcpy(m->cr, q->cr, sizeof m->cr);
+    m->rotational = 0;
+    for (int a = 0; a < 3; a++)
+        m->rotational |= m->kr[a] != 0 || m->cr[a] != 0;
 }
 
 const char *vibopt_errmsg(const vibopt_problem *p) { return p ? p->errmsg : VO_NO_HANDLE; }
