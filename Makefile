@@ -347,7 +347,7 @@ _fuzz: $(B)/fuzz/fuzz_$(FUZZ_TARGET)
 	 else cp problems/*.problem tests/bad/*.problem tests/problems/*.problem $(FUZZ_CORPUS)/; fi 2>/dev/null || true
 	cd tests && ../$(B)/fuzz/fuzz_$(FUZZ_TARGET) -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
 	  -artifact_prefix=../$(B)/fuzz/artifacts/ -print_final_stats=1 \
-	  -rss_limit_mb=2048 -max_len=65536 $(if $(filter problem,$(FUZZ_TARGET)),-dict=fuzz/problem.dict) \
+	  -rss_limit_mb=2048 -max_len=65536 -dict=fuzz/$(FUZZ_TARGET).dict \
 	  ../$(FUZZ_CORPUS) fuzz/regressions$(if $(filter table,$(FUZZ_TARGET)),-table)
 
 fuzz: deps
