@@ -12,7 +12,7 @@
 static const char *const top_keys[] = {"vibopt", "name",      "units",  "gravity",
                                        "bodies", "mounts",    "loads",  "shocks",
                                        "harmonics", "engine", "design", "study",
-                                       "operating_point", "tolerances", "robust", NULL};
+                                       "operating_point", "tolerances", "robust", "events", NULL};
 
 /* ---- units, version, name ---------------------------------------------------------------- */
 
@@ -672,6 +672,7 @@ vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
         vo_ppop(c, m);
     }
     resolve_crank_torques(p);
+    VO_TRY(vo_parse_events(c, root));
     if (design_key) {
         vo_pmark m = vo_ppush_key(c, "design", design_key);
         VO_TRY(vo_parse_design(c, design));

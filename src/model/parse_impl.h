@@ -192,6 +192,10 @@ vibopt_status vo_parse_dynamic(vo_pctx *c, struct fy_node *item, vo_mount *mt);
  * 'Robust design'); fills the robust defaults whether or not the blocks are present. */
 vibopt_status vo_parse_robust(vo_pctx *c, struct fy_node *root);
 
+/* vo_parse_events: the top-level `events:` list into c->p->events (model/parse_events.c;
+ * README 'Drive events'); after the engine block and the loads. */
+vibopt_status vo_parse_events(vo_pctx *c, struct fy_node *root);
+
 /* vo_parse_root: read every top-level key of the document (model/parse.c). */
 vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root);
 

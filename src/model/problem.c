@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "model/problem_impl.h"
+#include "model/event.h"
 
 const char *const vo_dof_names[6] = {"x", "y", "z", "rx", "ry", "rz"};
 
@@ -89,6 +90,7 @@ void vibopt_problem_free(vibopt_problem *p)
     free(p->engine.avoid);
     free_design(&p->design);
     vo_study_def_free(p->study);
+    vo_event_list_free(p->events, p->nevents);
     free(p);
 }
 

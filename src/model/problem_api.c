@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "model/problem_impl.h"
+#include "model/event.h"
 
 /* --- counts and names -------------------------------------------------------------------- */
 
@@ -398,6 +399,8 @@ vibopt_problem *vibopt_problem_copy(const vibopt_problem *p)
     c->errmsg[0] = '\0';
     c->study = NULL;
     int ok = 1;
+    c->events = vo_event_list_copy(p->events, p->nevents, &ok);
+    c->nevents = c->events ? p->nevents : 0;
     c->file = dup_str(p->file, &ok);
     c->name = dup_str(p->name, &ok);
     c->engine.orders = dup_mem(p->engine.orders, p->engine.norders * sizeof(double), &ok);

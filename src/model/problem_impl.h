@@ -320,6 +320,8 @@ struct vibopt_problem {
     vo_tolerances tol;    /* tol.present 0 when absent */
     vo_robust robust;     /* robust.present 0 when absent; defaults filled when tol is given */
     char errmsg[VO_ERRMSG_MAX]; /* the last failure's message (vibopt_errmsg) */
+    size_t nevents;       /* drive events (helper "events"; model/event.h) */
+    struct vo_event *events;
 };
 
 /* A forbidden band of the engine block (engine speed range x order, widened by the margin)

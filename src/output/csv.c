@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include "output/csv.h"
+#include "output/results_events.h"
 #include "vibopt/analysis.h"
 #include "model/problem_impl.h"
 #include "solve/assemble_impl.h"
@@ -323,5 +324,7 @@ vibopt_status vo_csv_write(const vibopt_run *run, const char *dir, char *err)
         if ((st = vo_csv_write_harmonic(p, vibopt_analysis_harmonic(a), i, dir, err)) !=
             VIBOPT_OK)
             return st;
+    if ((st = vo_csv_write_events(p, a, dir, err)) != VIBOPT_OK)
+        return st;
     return vo_csv_write_mounts(p, a, dir, err);
 }

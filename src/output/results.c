@@ -2,6 +2,7 @@
 #include <math.h>
 #include "output/results.h"
 #include "output/results_impl.h"
+#include "output/results_events.h"
 #include "solve/analysis_impl.h"
 #include "core/fileio.h"
 #include "core/json.h"
@@ -211,6 +212,7 @@ static void design_block(vo_json *j, const vibopt_problem *p, const vibopt_analy
     for (size_t i = 0; i < p->nharmonics; i++)
         vo_results_harmonic_json(j, p, vibopt_analysis_harmonic(a), i);
     vo_json_array_end(j);
+    vo_results_events_json(j, p, a);
 }
 
 static void run_json(vo_json *j, const vibopt_run *run)

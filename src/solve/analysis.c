@@ -9,6 +9,7 @@
 #include "solve/shock_impl.h"
 #include "solve/modal_dynamic.h"
 #include "solve/assemble_impl.h"
+#include "solve/event.h"
 
 vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p)
 {
@@ -24,6 +25,8 @@ vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p)
     a->shock = vibopt_shock_create(p);
     a->harm = vibopt_harmonic_create(p);
     if (!a->sys || !a->stat || !a->centres || !a->shock || !a->harm)
+        goto fail;
+    if (p->nevents && !(a->events = vo_events_create(p)))
         goto fail;
     if (p->operating_point != VO_NONE && !(a->op = vo_operating_create(p)))
         goto fail;
@@ -59,6 +62,7 @@ void vibopt_analysis_free(vibopt_analysis *a)
     vo_modal_dyn_free(a->mdyn);
     vibopt_problem_free(a->shock_view);
     vibopt_system_free(a->shock_sys);
+    vo_events_free(a->events);
     free(a->centres);
     free(a);
 }
@@ -164,7 +168,8 @@ static vibopt_status run_shocks(vibopt_analysis *a, const vibopt_problem *p)
     if (a->op || a->mdyn)
         vo_shock_set_operating(a->shock, a->p, a->op ? vo_operating_q(a->op) : NULL);
     const vibopt_system *sys = a->sys;
-    if (p->nshocks && (st = shock_problem(a, &p, &sys)) != VIBOPT_OK)
+    const vibopt_problem *lin = p;
+    if ((p->nshocks || a->events) && (st = shock_problem(a, &p, &sys)) != VIBOPT_OK)
         return st;
     if (p->nshocks) {
         if ((st = vibopt_shock_plan(a->shock, p, sys)) != VIBOPT_OK)
@@ -176,6 +181,11 @@ static vibopt_status run_shocks(vibopt_analysis *a, const vibopt_problem *p)
             check_step(a, p, i);
         }
     }
+    /* drive events on the same planned system, from their start equilibria (contract 11.2) */
+    if (a->events && !(a->valid & VIBOPT_ANALYSIS_STATIC))
+        return VO_ERR(a, VIBOPT_EARG, "drive events need the static analysis (their start)");
+    if (a->events && (st = vo_events_run(a->events, a->p, lin, p, sys, a->stat, a->errmsg)))
+        return st;
     a->valid |= VIBOPT_ANALYSIS_SHOCK;
     return VIBOPT_OK;
 }

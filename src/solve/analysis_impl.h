@@ -33,6 +33,7 @@ struct vibopt_analysis {
     size_t nwarnings;
     char warnings[VO_MAX_WARNINGS][512];   /* a kink warning names a load case and a mount */
     char errmsg[VO_ERRMSG_MAX];
+    struct vo_events *events;    /* drive events (solve/event.h); NULL without any */
 };
 
 #endif

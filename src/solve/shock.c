@@ -58,6 +58,11 @@ static int alloc_results(vibopt_shock *w)
 
 vibopt_shock *vibopt_shock_create(const vibopt_problem *p)
 {
+    return p ? vo_shock_create_slots(p, p->nshocks, seg_capacity(p)) : NULL;
+}
+
+vibopt_shock *vo_shock_create_slots(const vibopt_problem *p, size_t nslots, size_t segcap)
+{
     if (!p || p->nbodies == 0)
         return NULL;
     vibopt_shock *w = calloc(1, sizeof *w);
@@ -68,8 +73,8 @@ vibopt_shock *vibopt_shock_create(const vibopt_problem *p)
     w->nb = p->nbodies;
     w->nmt = p->nmounts;
     w->nout = w->n + 3 * p->nmounts;
-    w->nshocks = p->nshocks;
-    w->segcap = seg_capacity(p);
+    w->nshocks = nslots;
+    w->segcap = segcap < 4 ? 4 : segcap;
     w->cur = VO_NONE;
     size_t N = w->N, no = w->nout, nsc = w->segcap * N, ns = w->nshocks ? w->nshocks : 1;
     w->cm = vo_cmodes_create(w->n);
@@ -680,7 +685,7 @@ static void store_mount(const vibopt_shock *w, const vibopt_problem *p, size_t m
     }
 }
 
-static void store_result(vibopt_shock *w, const vibopt_problem *p, size_t idx)
+void vo_shock_store_result(vibopt_shock *w, const vibopt_problem *p, size_t idx)
 {
     vibopt_shock_result *r = &w->res[idx];
     r->max_utilisation = 0;
@@ -732,7 +737,7 @@ vibopt_status vibopt_shock_run(vibopt_shock *w, const vibopt_problem *p, size_t 
         scan(w);
         polish_peaks(w, r->t_end);
     }
-    store_result(w, p, idx);
+    vo_shock_store_result(w, p, idx);
     return VIBOPT_OK;
 }
 

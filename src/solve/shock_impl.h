@@ -104,6 +104,43 @@ typedef struct vo_shock_nl vo_shock_nl;
  * the states at the output times for vo_shock_nl_response. Creates w->nl when needed. */
 vibopt_status vo_shock_nl_run(vibopt_shock *w, const vibopt_problem *p, size_t idx);
 
+/* What a drive event (solve/event.c) puts in place of a shock's pulse: its forcing a(t)
+ * (times the load pattern w->g; NULL: the segments' own a(t)), the response scale x (m) the
+ * absolute tolerances are taken from (NL_ATOL x on translations, x / L on rotations), a
+ * restart of the integrator at every segment boundary (where a(t) has a kink), and a hook
+ * called after every internal step [t0, t1] (the dense output is then valid over it). */
+typedef struct vo_shock_forcing {
+    double (*accel)(const void *ctx, double t);
+    const void *ctx;
+    double scale;
+    int restart;
+    void (*step)(void *ctx, double t0, double t1);
+    void *step_ctx;
+} vo_shock_forcing;
+
+/* vo_shock_nl_integrate: vo_shock_nl_run for slot idx of w, named name in messages, with
+ * the forcing fc (NULL: the shock's pulse, as vo_shock_nl_run). */
+vibopt_status vo_shock_nl_integrate(vibopt_shock *w, const vibopt_problem *p, size_t idx,
+                                    const char *name, const vo_shock_forcing *fc);
+
+/* vo_shock_nl_dense: the k-th derivative (0: the state [q; v], 1: [v; v']) of the state
+ * at t inside the last internal step (N values into y); vo_shock_nl_state: the state at
+ * the end of the last step. Only from a vo_shock_forcing step hook. */
+void vo_shock_nl_dense(const vibopt_shock *w, double t, int k, double *y);
+const double *vo_shock_nl_state(const vibopt_shock *w);
+
+/* vo_shock_nl_rows: the stored rows [t, y (N)] of integrated slot idx (*nrows of them, at
+ * every output step from 0 and at t_end); NULL when it has none. */
+const double *vo_shock_nl_rows(const vibopt_shock *w, size_t idx, size_t *nrows);
+
+/* vo_shock_create_slots: a workspace for p's bodies and mounts with nslots result slots
+ * and room for segcap segments each (drive events; vibopt_shock_create is this with p's
+ * shocks). */
+vibopt_shock *vo_shock_create_slots(const vibopt_problem *p, size_t nslots, size_t segcap);
+
+/* vo_shock_store_result: slot idx's peaks (w->mx ...) into w->res[idx] (after a run). */
+void vo_shock_store_result(vibopt_shock *w, const vibopt_problem *p, size_t idx);
+
 /* vo_shock_nl_has: 1 when shock idx's stored response is the integrated one. */
 int vo_shock_nl_has(const vo_shock_nl *nl, size_t idx);
 

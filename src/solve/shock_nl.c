@@ -47,6 +47,8 @@ struct vo_shock_nl {
     vibopt_shock *w;           /* the shock being run */
     const vibopt_problem *lp;  /* whose laws it obeys */
     const vo_seg *seg;         /* its current segment */
+    const vo_shock_forcing *fc;  /* a drive event's forcing (NULL: the shock's pulse) */
+    const char *what;          /* "shock" or "event", for messages */
     double **rows;             /* nshocks: [t, y (N)] per output time */
     size_t *nrows, *cap;       /* nshocks */
     int *done;                 /* nshocks: 1 when rows hold the shock's response */
@@ -66,7 +68,8 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector yd, void *ud)
         nl->qt[i] = nl->w->qop[i] + q[i];
     vo_internal_force(nl->lp, nl->qt, nl->fint, NULL, NULL, NULL);
     vo_shock_dynamic_force(nl->w, q, nl->fint, NULL);
-    double a = vo_shock_seg_accel(nl->seg, t);
+    double a = nl->fc && nl->fc->accel ? nl->fc->accel(nl->fc->ctx, t)
+                                       : vo_shock_seg_accel(nl->seg, t);
     for (size_t i = 0; i < n; i++)
         nl->r[i] = g[i] * a - (nl->fint[i] - nl->fop[i]);
     for (size_t j = 0; j < n; j++)
@@ -236,8 +239,8 @@ static vibopt_status nl_mass(vo_shock_nl *nl, vibopt_shock *w, const char *name)
         info = LAPACKE_dpotri(LAPACK_COL_MAJOR, 'L', ln, nl->Minv, ln);
     if (info != 0)
         return vo_set_error(w->errmsg, VIBOPT_ENUMERIC,
-                            "shock %s: the mass matrix is not positive definite (LAPACK %d)",
-                            name, (int)info);
+                            "%s %s: the mass matrix is not positive definite (LAPACK %d)",
+                            nl->what, name, (int)info);
     for (size_t j = 0; j < n; j++)
         for (size_t i = j + 1; i < n; i++)
             nl->Minv[i * n + j] = nl->Minv[j * n + i];
@@ -268,6 +271,8 @@ static void nl_tolerances(vo_shock_nl *nl, const vibopt_shock *w, const vibopt_p
         T = s->t1;
     }
     double x = P * fmin(1 / (w1 * w1), T / w1);
+    if (nl->fc)
+        x = nl->fc->scale;   /* the event knows its own response scale */
     if (!(x > 0))
         x = 1e-6;   /* no pulse: nothing moves, any scale will do */
     double *at = N_VGetArrayPointer(nl->atol);
@@ -386,7 +391,7 @@ static vibopt_status nl_rows(vo_shock_nl *nl, vibopt_shock *w, size_t idx, const
         double *rows = realloc(nl->rows[idx], need * (nl->N + 1) * sizeof(double));
         if (!rows)
             return vo_set_error(w->errmsg, VIBOPT_ENOMEM,
-                                "shock %s: out of memory for the time history", name);
+                                "%s %s: out of memory for the time history", nl->what, name);
         nl->rows[idx] = rows;
         nl->cap[idx] = need;
     }
@@ -426,8 +431,8 @@ static vibopt_status cvode_failed(vo_shock_nl *nl, vibopt_shock *w, const char *
                                   double t, int flag)
 {
     return vo_set_error(w->errmsg, VIBOPT_ENUMERIC,
-                        "shock %s: the time integration failed at t = %.6g s (CVODE %d): %s%s",
-                        name, t, flag, nl->why, nl->msg[0] ? nl->msg : "no message");
+                        "%s %s: the time integration failed at t = %.6g s (CVODE %d): %s%s",
+                        nl->what, name, t, flag, nl->why, nl->msg[0] ? nl->msg : "no message");
 }
 
 /* Integrate segment si from *t to its end; restarts CVODE at its start when a(t) jumps. */
@@ -439,7 +444,7 @@ static vibopt_status nl_segment(vo_shock_nl *nl, size_t idx, size_t si, double *
     double a_prev = si ? vo_shock_seg_accel(&w->seg[si - 1], w->seg[si - 1].t1) : 0;
     double a_here = vo_shock_seg_accel(s, s->t0);
     nl->seg = s;
-    if (si == 0 || a_prev != a_here) {
+    if (si == 0 || a_prev != a_here || (nl->fc && nl->fc->restart)) {
         int flag = CVodeReInit(nl->mem, *t, nl->y);
         if (flag != CV_SUCCESS)
             return cvode_failed(nl, w, name, *t, flag);
@@ -452,11 +457,13 @@ static vibopt_status nl_segment(vo_shock_nl *nl, size_t idx, size_t si, double *
             return cvode_failed(nl, w, name, *t, flag);
         if (++*steps > NL_MAX_STEPS)
             return vo_set_error(w->errmsg, VIBOPT_ENUMERIC,
-                                "shock %s: the time integration needs more than %d steps up to "
+                                "%s %s: the time integration needs more than %d steps up to "
                                 "t = %.6g s; check t_end and the stiffnesses",
-                                name, NL_MAX_STEPS, *t);
+                                nl->what, name, NL_MAX_STEPS, *t);
         step_rows(nl, idx, t0, *t, next);
         step_peaks(nl, t0, *t);
+        if (nl->fc && nl->fc->step)
+            nl->fc->step(nl->fc->step_ctx, t0, *t);
         if (flag == CV_TSTOP_RETURN)
             break;
     }
@@ -466,12 +473,20 @@ static vibopt_status nl_segment(vo_shock_nl *nl, size_t idx, size_t si, double *
 
 vibopt_status vo_shock_nl_run(vibopt_shock *w, const vibopt_problem *p, size_t idx)
 {
-    const char *name = p->shocks[idx].name;
+    return vo_shock_nl_integrate(w, p, idx, p->shocks[idx].name, NULL);
+}
+
+vibopt_status vo_shock_nl_integrate(vibopt_shock *w, const vibopt_problem *p, size_t idx,
+                                    const char *name, const vo_shock_forcing *fc)
+{
+    const char *what = fc ? "event" : "shock";
     if (!w->nl && !(w->nl = nl_create(w)))
-        return VO_ERR(w, VIBOPT_ENOMEM, "shock %s: out of memory for the time integration",
-                      name);
+        return VO_ERR(w, VIBOPT_ENOMEM, "%s %s: out of memory for the time integration",
+                      what, name);
     vo_shock_nl *nl = w->nl;
     vibopt_status st;
+    nl->fc = fc;
+    nl->what = what;
     nl->done[idx] = 0;
     nl->msg[0] = nl->why[0] = '\0';
     nl->w = w;
@@ -498,7 +513,25 @@ vibopt_status vo_shock_nl_run(vibopt_shock *w, const vibopt_problem *p, size_t i
     return VIBOPT_OK;
 }
 
+void vo_shock_nl_dense(const vibopt_shock *w, double t, int k, double *y)
+{
+    vo_shock_nl *nl = w->nl;
+    CVodeGetDky(nl->mem, t, k, nl->yi);
+    memcpy(y, N_VGetArrayPointer(nl->yi), nl->N * sizeof *y);
+}
+
+const double *vo_shock_nl_state(const vibopt_shock *w)
+{
+    return N_VGetArrayPointer(w->nl->y);
+}
+
 /* ---- the stored response --------------------------------------------------------------- */
+
+const double *vo_shock_nl_rows(const vibopt_shock *w, size_t idx, size_t *nrows)
+{
+    *nrows = vo_shock_nl_has(w->nl, idx) ? w->nl->nrows[idx] : 0;
+    return *nrows ? w->nl->rows[idx] : NULL;
+}
 
 void vo_shock_nl_response(const vibopt_shock *w, size_t idx, double t, double *q)
 {
