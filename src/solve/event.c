@@ -26,6 +26,11 @@
  * the speed crosses a row of the torque table), where M(t) has kinks; the integrator
  * restarts there. */
 
+/* rtol: an undamped or lightly damped powertrain rings for the whole event and BDF's phase
+ * error grows with the steps: 1e-8 per step left 1e-5 over 0.4 s of an undamped pitch, so
+ * the events run 100 times tighter (the contract asks 1e-6 against an independent
+ * integration) */
+#define EVENT_RTOL 1e-10
 #define CREST_NEAR 0.8    /* refine a force crest at >= 0.8 of its running maximum */
 #define REFINE_MAX 60
 #define SEG_MAX 100000    /* kink boundaries kept per event, at most */
@@ -378,7 +383,7 @@ static vibopt_status run_one(vo_events *ev, const vibopt_problem *full,
         ev->fmax[j] = ev->tfmax[j] = 0;
     ev->cur = idx;
     ev->first = 1;
-    vo_shock_forcing fc = {event_moment, e, event_scale(w, full, e), 1, on_step, ev};
+    vo_shock_forcing fc = {event_moment, e, event_scale(w, full, e), 1, on_step, ev, EVENT_RTOL};
     vibopt_status st = vo_shock_nl_integrate(w, plan, idx, e->name, &fc);
     if (st != VIBOPT_OK)
         return vo_set_error(errmsg, st, "%s", vibopt_shock_errmsg(w));

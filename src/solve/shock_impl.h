@@ -107,8 +107,9 @@ vibopt_status vo_shock_nl_run(vibopt_shock *w, const vibopt_problem *p, size_t i
 /* What a drive event (solve/event.c) puts in place of a shock's pulse: its forcing a(t)
  * (times the load pattern w->g; NULL: the segments' own a(t)), the response scale x (m) the
  * absolute tolerances are taken from (NL_ATOL x on translations, x / L on rotations), a
- * restart of the integrator at every segment boundary (where a(t) has a kink), and a hook
- * called after every internal step [t0, t1] (the dense output is then valid over it). */
+ * restart of the integrator at every segment boundary (where a(t) has a kink), a hook
+ * called after every internal step [t0, t1] (the dense output is then valid over it) and
+ * the relative tolerance. */
 typedef struct vo_shock_forcing {
     double (*accel)(const void *ctx, double t);
     const void *ctx;
@@ -116,6 +117,7 @@ typedef struct vo_shock_forcing {
     int restart;
     void (*step)(void *ctx, double t0, double t1);
     void *step_ctx;
+    double rtol;           /* relative tolerance (0: the shock's 1e-8) */
 } vo_shock_forcing;
 
 /* vo_shock_nl_integrate: vo_shock_nl_run for slot idx of w, named name in messages, with

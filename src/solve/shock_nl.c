@@ -276,15 +276,16 @@ static void nl_tolerances(vo_shock_nl *nl, const vibopt_shock *w, const vibopt_p
     if (!(x > 0))
         x = 1e-6;   /* no pulse: nothing moves, any scale will do */
     double *at = N_VGetArrayPointer(nl->atol);
+    double af = nl->fc && nl->fc->rtol > 0 ? nl->fc->rtol : NL_ATOL;   /* atol / x */
     for (size_t b = 0; b < w->nb; b++) {
         double L = vo_body_mount_rms(p, b);
         for (size_t i = 0; i < 6; i++) {
-            double tol = NL_ATOL * (i < 3 || !(L > 0) ? x : x / L);
+            double tol = af * (i < 3 || !(L > 0) ? x : x / L);
             at[6 * b + i] = tol;
             at[nl->n + 6 * b + i] = tol * w1;
         }
     }
-    CVodeSVtolerances(nl->mem, NL_RTOL, nl->atol);
+    CVodeSVtolerances(nl->mem, nl->fc && nl->fc->rtol > 0 ? nl->fc->rtol : NL_RTOL, nl->atol);
 }
 
 /* Output k (a body DOF, then 3 local deflections per mount) of a DOF-space vector x. */
