@@ -8,6 +8,7 @@
 #include "solve/analysis_impl.h"
 #include "solve/shock_impl.h"
 #include "design/robust.h"
+#include "output/summary_events.h"
 
 int vo_summary_decimals(const vibopt_problem *p, vo_quantity q, int si_decimals)
 {
@@ -530,6 +531,7 @@ void vibopt_summary_fprint(const vibopt_run *run, FILE *out)
         fputc('\n', out);
         vo_summary_harmonic(out, p, vibopt_analysis_harmonic(a), i);
     }
+    vo_summary_events(out, p, a);
     if (run->opt) {
         char ys[512];
         vo_robust_short_text(rb, ys, sizeof ys);
@@ -546,7 +548,9 @@ void vibopt_summary_fprint(const vibopt_run *run, FILE *out)
 void vibopt_problem_describe(const vibopt_problem *p, FILE *out)
 {
     VO_ARG_VOID(p && out);
-    fprintf(out, "%s: %s: ok: %zu bodies, %zu mounts, %zu load cases, %zu shocks, %zu harmonics%s\n",
-            p->file, p->name, p->nbodies, p->nmounts, p->nloads, p->nshocks, p->nharmonics,
-            p->design.present ? ", design section" : "");
+    fprintf(out, "%s: %s: ok: %zu bodies, %zu mounts, %zu load cases, %zu shocks, %zu harmonics",
+            p->file, p->name, p->nbodies, p->nmounts, p->nloads, p->nshocks, p->nharmonics);
+    if (p->nevents)
+        fprintf(out, ", %zu events", p->nevents);
+    fprintf(out, "%s\n", p->design.present ? ", design section" : "");
 }
