@@ -12,6 +12,7 @@
 #include "vibopt/analysis.h"
 #include "vibopt/assemble.h"
 #include "vibopt/static.h"
+#include "vibopt/optimize.h"
 #include "solve/analysis_impl.h"
 #include "solve/event.h"
 
@@ -487,6 +488,68 @@ static void crank_angle_should_be_the_exact_integral_of_the_speed(void **state)
     vibopt_problem_free(p);
 }
 
+/* ---- the optimiser holds a design to its tip-in travel -------------------------------- */
+
+/* Softer mounts isolate the 2nd-order torque better (the isolation term falls with the
+ * scale); the lightly damped ramp overshoots the static deflection, so the event's travel,
+ * not a static load's, decides how soft the mounts may go. */
+static const char *const OPT_EVENTS =
+    "harmonics:\n"
+    "  - {name: h2, body: pt, order: 2, speed: [1500 rpm, 3000 rpm], points: 21,\n"
+    "     crank_torque: 50 N*m}\n"
+    "events:\n"
+    "  - {name: tip-in, crank_torque: [[0 s, 0 N*m], [0.02 s, 600 N*m]], duration: 0.4 s}\n"
+    "design:\n"
+    "  variables:\n"
+    "    - {name: k, mounts: [m1, m2, m3, m4], param: stiffness.scale, min: 0.2, max: 2}\n"
+    "  objective: {isolation: {harmonic: h2}}\n"
+    "  optimizer: {starts: 2, max_evaluations: 300, seed: 3}\n";
+
+static double event_travel(const vibopt_problem *p)
+{
+    vibopt_analysis *a = analyse(p);
+    double u = vo_events_get(a->events, 0)->max_travel_used;
+    vibopt_analysis_free(a);
+    return u;
+}
+
+static void optimiser_should_hold_the_design_to_its_event_travel(void **state)
+{
+    (void)state;
+    char text[8192], both[8400];
+    snprintf(text, sizeof text, "%s%s", block_text(", damping: [200, 200, 300], travel: [10 mm, "
+                                                   "10 mm, 4 mm]", ""), OPT_EVENTS);
+    snprintf(both, sizeof both, "%s  constraints: {travel: {events: [tip-in], max: 100%%}}\n",
+             text);
+    /* without the constraint the softest design goes far past its travel */
+    vibopt_problem *p = load(text);
+    vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
+    assert_non_null(h);
+    assert_int_equal(vibopt_optimize_run(h), VIBOPT_OK);
+    double free_travel = event_travel(vibopt_optimize_design(h));
+    assert_true(free_travel > 1.5);
+    vibopt_optimize_free(h);
+    vibopt_problem_free(p);
+    /* with it the optimum sits on the limit: active, and held */
+    p = load(both);
+    h = vibopt_optimize_create(p, NULL);
+    assert_non_null(h);
+    assert_int_equal(vibopt_optimize_run(h), VIBOPT_OK);
+    const vibopt_optimize_result *r = vibopt_optimize_get(h);
+    assert_true(r->feasible);
+    double u = event_travel(vibopt_optimize_design(h));
+    assert_true(u <= 1 + 1e-4);
+    assert_true(u > 0.99);
+    /* and it is the event that binds: the held torque's static deflection A theta =
+     * 600 / (4 s KW A) uses well under the 4 mm */
+    double sc = r->vars[0].final, u_static = 600 / (4 * sc * KW * A) / 0.004;
+    assert_true(sc > 0.2 + 1e-3 && u_static < 0.8 * u);
+    assert_true(r->final.nchecks >= 1);
+    assert_close(r->final.checks[0].value, u, 1e-9, "the check is the event's travel", 0);
+    vibopt_optimize_free(h);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -496,6 +559,7 @@ int main(void)
         cmocka_unit_test(order_event_should_match_rk4_on_a_linear_model),
         cmocka_unit_test(constant_torque_event_should_settle_at_the_static_solution),
         cmocka_unit_test(crank_angle_should_be_the_exact_integral_of_the_speed),
+        cmocka_unit_test(optimiser_should_hold_the_design_to_its_event_travel),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

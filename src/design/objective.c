@@ -182,7 +182,7 @@ vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
     if (vo_problem_has_dynamic(p)) {
         o->mdyn = vo_modal_dyn_create(o->view, o->sys);
         /* with any shock, not only a shock term: the Monte Carlo's shock rows run on it */
-        int shocks = p->nshocks > 0;
+        int shocks = p->nshocks > 0 || vo_objective_events_needed(p);
         o->shock_view = shocks ? vo_problem_view(p) : NULL;
         o->shock_sys = shocks ? vibopt_system_create(p) : NULL;
         if (!o->mdyn || (shocks && (!o->shock_view || !o->shock_sys)))
@@ -190,7 +190,8 @@ vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
     }
     o->responses = (o->need_shock || o->need_harm) ? vo_resp_create(p, o->need_shock, o->need_harm)
                                              : NULL;
-    if (!o->modal || !o->stat || ((o->need_shock || o->need_harm) && !o->responses))
+    if (!o->modal || !o->stat || ((o->need_shock || o->need_harm) && !o->responses) ||
+        !vo_objective_events_create(o))
         goto fail;
     /* designs follow each other closely: each nonlinear load case starts from its last
      * equilibrium (a converged one takes no Newton step) */
@@ -227,6 +228,7 @@ void vibopt_objective_free(vibopt_objective *o)
     free(o->samples);
     vo_robust_obj_free(o->robust);
     vo_resp_free(o->responses);
+    vo_objective_events_free(o);
     vo_operating_free(o->op);
     vibopt_static_free(o->stat);
     vibopt_modal_free(o->modal);
@@ -432,6 +434,8 @@ static vibopt_status run_responses(vibopt_objective *o, const vibopt_modes *m)
         st = transmissibility_term(o, m);
     if (st == VIBOPT_OK)
         st = ground_force_terms(o, m);
+    if (st == VIBOPT_OK && o->events)
+        st = vo_objective_events_run(o);
     return st;
 }
 
@@ -511,7 +515,7 @@ static vibopt_status robust_run(vibopt_objective *o, const double *x)
  * the run for its shocks. */
 static vibopt_status assemble(vibopt_objective *o)
 {
-    if (o->need_shock || o->need_harm || (o->perturb && !o->robust_sample))
+    if (o->need_shock || o->need_harm || o->events || (o->perturb && !o->robust_sample))
         return vibopt_system_run(o->sys, o->lin);
     return vo_system_run_stiffness(o->sys, o->lin);
 }

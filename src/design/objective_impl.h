@@ -107,7 +107,20 @@ struct vibopt_objective {
     struct vibopt_objective **samples; /* and a plain objective on each (owned) */
     int jobs;                   /* threads for the sample's points (0, 1: this one) */
     char errmsg[VO_ERRMSG_MAX];
+    /* drive events named by constraints (design/objective_events.c); NULL without */
+    struct vo_events *events;
+    double *ev_travel, *ev_force; /* per event, mount, axis: |travel used|, peak force */
 };
+
+/* Drive events of the constraints (design/objective_events.c): vo_objective_uses_event: a
+ * travel or transmitted_force constraint of p lists event e; vo_objective_events_needed: some
+ * constraint lists one; _create (0: out of memory) and _free o's workspace for them;
+ * _run: each listed event of the design just evaluated into ev_travel and ev_force. */
+int vo_objective_uses_event(const vibopt_problem *p, size_t e);
+int vo_objective_events_needed(const vibopt_problem *p);
+int vo_objective_events_create(vibopt_objective *o);
+void vo_objective_events_free(vibopt_objective *o);
+vibopt_status vo_objective_events_run(vibopt_objective *o);
 
 /* The robust objective's sample and statistics (design/robust_obj.c; the objective
  * evaluates the sample). vo_robust_obj_create: robust.samples perturbed problems of p (bodies

@@ -3,6 +3,7 @@
 #include <string.h>
 #include "design/objective_impl.h"
 #include "solve/assemble_impl.h"
+#include "model/event.h"
 
 #define DEG (VO_PI / 180.0)
 
@@ -177,13 +178,13 @@ static void cons_size(const vibopt_objective *o, const vo_constraint *c, size_t 
         ng = c->has_max ? 3 * o->nm * shock_count(p, c->shock) : 0;
         break;
     case VIBOPT_CONS_TRAVEL:
-        ng = 3 * o->nm * (c->nloads + c->nshocks);
+        ng = 3 * o->nm * (c->nloads + c->nshocks + c->nevents);
         break;
     case VIBOPT_CONS_BANDS:
         ng = o->nbands ? o->n : 0;
         break;
     case VIBOPT_CONS_TRANSMITTED_FORCE:
-        ng = c->has_max && c->harmonic < p->nharmonics ? 3 * o->nm : 0;
+        ng = c->has_max ? 3 * o->nm * ((c->harmonic < p->nharmonics) + c->nevents) : 0;
         break;
     default:
         break;
@@ -306,11 +307,14 @@ static void eval_shock(vibopt_objective *o, const vo_constraint *c, size_t *g, s
 static void eval_travel(vibopt_objective *o, const vo_constraint *c, size_t *g, size_t *k)
 {
     double worst = 0;
-    for (size_t i = 0; i < c->nloads + c->nshocks; i++) {
+    size_t nls = c->nloads + c->nshocks;
+    for (size_t i = 0; i < nls + c->nevents; i++) {
         const vibopt_static_case *sc =
             i < c->nloads ? vibopt_static_get(o->stat, c->loads[i]) : NULL;
-        const double *used =
-            sc ? NULL : o->shock_travel + 3 * o->nm * c->shocks[i - c->nloads];
+        /* a drive event's: the largest share over the event, total deflection (11.2) */
+        const double *used = sc ? NULL
+                             : i < nls ? o->shock_travel + 3 * o->nm * c->shocks[i - c->nloads]
+                                       : o->ev_travel + 3 * o->nm * c->events[i - nls];
         for (size_t m = 0; m < o->nm; m++)
             for (int a = 0; a < 3; a++) {
                 const vo_mount *mt = &o->view->mounts[m];
@@ -348,17 +352,23 @@ static void eval_bands(vibopt_objective *o, const vo_constraint *c, size_t *g, s
 static void eval_transmitted_force(vibopt_objective *o, const vo_constraint *c, size_t *g,
                                    size_t *k)
 {
-    const double *peak = o->hpeak + 3 * o->nm * c->harmonic;
+    int harm = c->harmonic < o->p->nharmonics;
     double worst = 0;
-    for (size_t m = 0; m < o->nm; m++)
-        for (size_t a = 0; a < 3; a++) {
-            int ground = o->view->mounts[m].to == VO_GROUND;
-            double f = peak[3 * m + a];
-            o->g[(*g)++] = ground ? (f - c->max) / scale_of(c->max) : -1.0;
-            worst = fmax(worst, ground ? f : 0);
-        }
-    add_check(o, k, c, "max", o->p->harmonics[c->harmonic].name, worst, c->max,
-              (worst - c->max) / scale_of(c->max));
+    /* the harmonic's grid, then each drive event listed (peak elastic + damping force) */
+    for (size_t i = 0; i < (size_t)harm + c->nevents; i++) {
+        const double *peak = harm && i == 0 ? o->hpeak + 3 * o->nm * c->harmonic
+                                            : o->ev_force + 3 * o->nm * c->events[i - (size_t)harm];
+        for (size_t m = 0; m < o->nm; m++)
+            for (size_t a = 0; a < 3; a++) {
+                int ground = o->view->mounts[m].to == VO_GROUND;
+                double f = peak[3 * m + a];
+                o->g[(*g)++] = ground ? (f - c->max) / scale_of(c->max) : -1.0;
+                worst = fmax(worst, ground ? f : 0);
+            }
+    }
+    const char *subject = harm ? o->p->harmonics[c->harmonic].name
+                          : c->nevents == 1 ? o->p->events[c->events[0]].name : NULL;
+    add_check(o, k, c, "max", subject, worst, c->max, (worst - c->max) / scale_of(c->max));
 }
 
 void vo_constraints_eval(vibopt_objective *o)

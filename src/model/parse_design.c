@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "model/parse_impl.h"
+#include "model/event.h"
 
 /* ---- engine ------------------------------------------------------------------------------ */
 
@@ -637,15 +638,15 @@ static vibopt_status parse_objective(vo_pctx *c, struct fy_node *design)
     return VIBOPT_OK;
 }
 
-static const char *const cons_keys[VIBOPT_NCONS][4] = {
-    [VIBOPT_CONS_FREQUENCY] = {"min", "max", NULL, NULL},
-    [VIBOPT_CONS_DECOUPLING] = {"min", "dofs", NULL, NULL},
-    [VIBOPT_CONS_STATIC_DEFLECTION] = {"load", "max", NULL, NULL},
-    [VIBOPT_CONS_TILT] = {"load", "max", NULL, NULL},
-    [VIBOPT_CONS_SHOCK_DEFLECTION] = {"shock", "max", NULL, NULL},
-    [VIBOPT_CONS_TRAVEL] = {"loads", "shocks", "max", NULL},
-    [VIBOPT_CONS_BANDS] = {NULL, NULL, NULL, NULL},
-    [VIBOPT_CONS_TRANSMITTED_FORCE] = {"harmonic", "max", NULL, NULL},
+static const char *const cons_keys[VIBOPT_NCONS][5] = {
+    [VIBOPT_CONS_FREQUENCY] = {"min", "max", NULL},
+    [VIBOPT_CONS_DECOUPLING] = {"min", "dofs", NULL},
+    [VIBOPT_CONS_STATIC_DEFLECTION] = {"load", "max", NULL},
+    [VIBOPT_CONS_TILT] = {"load", "max", NULL},
+    [VIBOPT_CONS_SHOCK_DEFLECTION] = {"shock", "max", NULL},
+    [VIBOPT_CONS_TRAVEL] = {"loads", "shocks", "events", "max", NULL},
+    [VIBOPT_CONS_BANDS] = {NULL},
+    [VIBOPT_CONS_TRANSMITTED_FORCE] = {"harmonic", "events", "max", NULL},
 };
 
 static vibopt_status parse_cons_frequency(vo_pctx *c, struct fy_node *n, vo_constraint *k)
@@ -698,8 +699,10 @@ static vibopt_status parse_cons_travel(vo_pctx *c, struct fy_node *n, vo_constra
                           &k->loads, &k->nloads));
     VO_TRY(parse_ref_list(c, n, "shocks", "shock", p->shocks, p->nshocks, sizeof *p->shocks,
                           &k->shocks, &k->nshocks));
-    if (!k->nloads && !k->nshocks)
-        return vo_perr(c, n, "expected loads: [...] and/or shocks: [...] to check");
+    VO_TRY(parse_ref_list(c, n, "events", "drive event", p->events, p->nevents,
+                          sizeof *p->events, &k->events, &k->nevents));
+    if (!k->nloads && !k->nshocks && !k->nevents)
+        return vo_perr(c, n, "expected loads: [...], shocks: [...] and/or events: [...] to check");
     int any = 0;
     for (size_t m = 0; m < p->nmounts; m++)
         any |= p->mounts[m].has_travel;
@@ -746,7 +749,12 @@ static vibopt_status parse_cons_options(vo_pctx *c, struct fy_node *n, vo_constr
         return VIBOPT_OK;
     }
     case VIBOPT_CONS_TRANSMITTED_FORCE:
-        VO_TRY(parse_one_harmonic(c, n, &k->harmonic));
+        /* over a harmonic's grid and/or the drive events listed (contract 11.2) */
+        VO_TRY(parse_ref_list(c, n, "events", "drive event", p->events, p->nevents,
+                              sizeof *p->events, &k->events, &k->nevents));
+        k->harmonic = VO_NONE;
+        if (!k->nevents || vo_pget(n, "harmonic", NULL))
+            VO_TRY(parse_one_harmonic(c, n, &k->harmonic));
         return vo_pnum(c, n, "max", VO_Q_FORCE, VO_REQ | VO_POS, &k->max, &k->has_max);
     default:
         return VIBOPT_OK;

@@ -40,6 +40,7 @@ static void free_design(vo_design *d)
         free(d->cons[c].dofs);
         free(d->cons[c].loads);
         free(d->cons[c].shocks);
+        free(d->cons[c].events);
     }
     free(d->cons);
 }

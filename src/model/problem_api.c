@@ -323,6 +323,7 @@ static int copy_design(vo_design *d, const vo_design *o)
         c->dofs = dup_mem(oc->dofs, oc->ndofs * sizeof(size_t), &ok);
         c->loads = dup_mem(oc->loads, oc->nloads * sizeof(size_t), &ok);
         c->shocks = dup_mem(oc->shocks, oc->nshocks * sizeof(size_t), &ok);
+        c->events = dup_mem(oc->events, oc->nevents * sizeof(size_t), &ok);
     }
     for (size_t i = 0; i < d->nvars; i++) {
         vo_variable *v = &d->vars[i];

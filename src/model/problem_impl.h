@@ -216,6 +216,8 @@ typedef struct vo_constraint {
     size_t nshocks;       /* travel: the shocks checked */
     size_t *shocks;       /* nshocks shock indices */
     vo_loc loc;           /* the constraint's value */
+    size_t nevents;       /* travel, transmitted_force: the drive events checked */
+    size_t *events;       /* nevents event indices */
 } vo_constraint;
 
 /* design.optimizer (README 'Optimiser'). */

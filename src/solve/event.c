@@ -394,10 +394,8 @@ static vibopt_status run_one(vo_events *ev, const vibopt_problem *full,
     return VIBOPT_OK;
 }
 
-vibopt_status vo_events_run(vo_events *ev, const vibopt_problem *full,
-                            const vibopt_problem *lin, const vibopt_problem *plan,
-                            const vibopt_system *sys, const vibopt_static *stat,
-                            char *errmsg)
+vibopt_status vo_events_plan(vo_events *ev, const vibopt_problem *full,
+                             const vibopt_problem *plan, const vibopt_system *sys, char *errmsg)
 {
     if (!ev || !full || full->nevents != ev->nev)
         return vo_set_error(errmsg, VIBOPT_EARG, "events: workspace does not match the problem");
@@ -410,10 +408,27 @@ vibopt_status vo_events_run(vo_events *ev, const vibopt_problem *full,
     for (size_t m = 0; m < ev->nmt; m++)
         for (size_t a = 0; a < 3; a++)
             ev->cax[3 * m + a] = plan->mounts[m].c[a];
-    for (size_t i = 0; i < ev->nev; i++)
-        if ((st = run_one(ev, full, lin, plan, stat, i, errmsg)) != VIBOPT_OK)
-            return st;
     return VIBOPT_OK;
+}
+
+vibopt_status vo_events_run_one(vo_events *ev, const vibopt_problem *lin,
+                                const vibopt_problem *plan, const vibopt_static *stat,
+                                size_t idx, char *errmsg)
+{
+    if (!ev || !ev->full || idx >= ev->nev)
+        return vo_set_error(errmsg, VIBOPT_EARG, "events: not planned, or no event %zu", idx);
+    return run_one(ev, ev->full, lin, plan, stat, idx, errmsg);
+}
+
+vibopt_status vo_events_run(vo_events *ev, const vibopt_problem *full,
+                            const vibopt_problem *lin, const vibopt_problem *plan,
+                            const vibopt_system *sys, const vibopt_static *stat,
+                            char *errmsg)
+{
+    vibopt_status st = vo_events_plan(ev, full, plan, sys, errmsg);
+    for (size_t i = 0; st == VIBOPT_OK && i < ev->nev; i++)
+        st = run_one(ev, full, lin, plan, stat, i, errmsg);
+    return st;
 }
 
 /* ---- the time history ---------------------------------------------------------------- */

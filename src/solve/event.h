@@ -57,6 +57,14 @@ vibopt_status vo_events_run(vo_events *ev, const vibopt_problem *full,
                             const vibopt_system *sys, const vibopt_static *stat,
                             char *errmsg);
 
+/* vo_events_plan + vo_events_run_one: the same in two steps, for a caller that needs only
+ * some events (the optimiser's constraints): plan once per design, then run event idx. */
+vibopt_status vo_events_plan(vo_events *ev, const vibopt_problem *full,
+                             const vibopt_problem *plan, const vibopt_system *sys, char *errmsg);
+vibopt_status vo_events_run_one(vo_events *ev, const vibopt_problem *lin,
+                                const vibopt_problem *plan, const vibopt_static *stat,
+                                size_t idx, char *errmsg);
+
 /* vo_events_get: event i's result (NULL when out of range). */
 const vo_event_result *vo_events_get(const vo_events *ev, size_t i);
 
