@@ -66,6 +66,8 @@ static void nav(const vo_rep *r, vo_doc *d)
     fputs("<nav>", d->html);
     for (size_t i = 0; i < sizeof ids / sizeof ids[0]; i++)
         fprintf(d->html, "<a href=\"#%s\">%s</a>", ids[i][0], ids[i][1]);
+    if (r->p[0]->nevents)
+        fputs("<a href=\"#events\">Events</a>", d->html);
     if (r->run->robustness)
         fputs("<a href=\"#robustness\">Robustness</a>", d->html);
     fputs("</nav>\n", d->html);
@@ -142,6 +144,7 @@ static void write_body(vo_rep *r, vo_doc *d)
     vo_rep_static(r, d);
     vo_rep_shock(r, d);
     vo_rep_harmonic(r, d);
+    vo_rep_events(r, d);
     vo_rep_mounts(r, d);
     vo_rep_orders(r, d);   /* only with an order sweep */
     vo_rep_objective(r, d);
