@@ -17,6 +17,7 @@
 #include "bench_sizes.h"
 #include "bench_robust.h"
 #include "bench_newton.h"
+#include "bench_events.h"
 
 #define SAMPLES 301
 
@@ -240,7 +241,8 @@ static const bench_case cases[] = {
 
 /* Benchmarks that load the problem file themselves (run only when it loaded). */
 static void (*const file_cases[])(const char *path) = {bench_optimize, bench_robust, bench_sizes,
-                                                       bench_newton, bench_orders};
+                                                       bench_newton, bench_orders,
+                                                       bench_events};
 
 static void run_case(bench_ctx *c, const bench_case *bc)
 {
@@ -296,6 +298,10 @@ int main(int argc, char **argv)
     }
     if (getenv("VIBOPT_BENCH_ROBUST")) {   /* the Monte Carlo and robust rows only */
         bench_robust(argc > 1 ? argv[1] : "");
+        return 0;
+    }
+    if (getenv("VIBOPT_BENCH_EVENTS")) {   /* the pendulum's drive events only */
+        bench_events("");
         return 0;
     }
     if (getenv("VIBOPT_BENCH_CHAIN")) {   /* one generated chain only, for a profiler */

@@ -58,7 +58,7 @@ done
 [ "$same" = 1 ] && ok "results.json and event CSVs identical for --jobs 1 and 2" || bad "outputs differ with --jobs"
 
 # a constraint naming an event the file does not have
-sed 's/events: \[tip-in, tip-out\]/events: [tip-inn]/' "$f" >"$T/bad.problem"
+sed "s/travel: {loads: \[weight, wot-1st, wot-reverse\]/travel: {loads: [weight], events: [tip-inn]/" "$f" >"$T/bad.problem"
 expect_rc 1 "a travel constraint naming an unknown event is refused" "$VIBOPT" --check "$T/bad.problem"
 grep -q "design.constraints.travel.events\[0\]: expected the name of a drive event" "$T/err" \
     && ok "the message names the key" || { bad "message"; cat "$T/err"; }
