@@ -434,8 +434,12 @@ static vibopt_status run_responses(vibopt_objective *o, const vibopt_modes *m)
         st = transmissibility_term(o, m);
     if (st == VIBOPT_OK)
         st = ground_force_terms(o, m);
-    if (st == VIBOPT_OK && o->events)
-        st = vo_objective_events_run(o);
+    if (st == VIBOPT_OK && o->events) {
+        const vibopt_problem *sp;
+        const vibopt_system *ss;
+        if ((st = vo_objective_shock_problem(o, &sp, &ss)) == VIBOPT_OK)
+            st = vo_objective_events_run(o, sp, ss);
+    }
     return st;
 }
 

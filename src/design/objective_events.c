@@ -51,13 +51,10 @@ void vo_objective_events_free(vibopt_objective *o)
     free(o->ev_travel);
 }
 
-vibopt_status vo_objective_events_run(vibopt_objective *o)
+vibopt_status vo_objective_events_run(vibopt_objective *o, const vibopt_problem *sp,
+                                      const vibopt_system *ss)
 {
-    const vibopt_problem *sp;
-    const vibopt_system *ss;
-    vibopt_status st = vo_objective_shock_problem(o, &sp, &ss);
-    if (st == VIBOPT_OK)
-        st = vo_events_plan(o->events, o->view, sp, ss, o->errmsg);
+    vibopt_status st = vo_events_plan(o->events, o->view, sp, ss, o->errmsg);
     for (size_t e = 0; st == VIBOPT_OK && e < o->p->nevents; e++) {
         if (!vo_objective_uses_event(o->p, e))
             continue;

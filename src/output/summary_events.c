@@ -1,13 +1,25 @@
 /* output/summary_events.c: the console lines of drive events (contract 11.2). */
 #include <math.h>
-#include "output/summary.h"
 #include "output/summary_events.h"
 #include "solve/analysis_impl.h"
 #include "solve/event.h"
 
+/* As summary.c's (not called from here: summary.c calls this file). */
+static double zd(double v, int decimals)
+{
+    return fabs(v) < 0.5 * pow(10, -decimals) ? 0.0 : v;
+}
+
+static int decimals(const vibopt_problem *p, vo_quantity q, int si_decimals)
+{
+    double s = vo_show_value(p, q, 1.0);
+    int d = si_decimals - (s > 0 ? (int)lround(log10(s)) : 0);
+    return d > 0 ? d : 0;
+}
+
 static double sv(const vibopt_problem *p, vo_quantity q, double si, int d)
 {
-    return vo_summary_z(vo_show_value(p, q, si), d);
+    return zd(vo_show_value(p, q, si), d);
 }
 
 /* Per axis the extreme total deflection that uses most travel (the larger in size where
@@ -16,7 +28,7 @@ static double sv(const vibopt_problem *p, vo_quantity q, double si, int d)
 static void travel_line(FILE *out, const vibopt_problem *p, const vo_mount *mt,
                         const vo_event_mount *em)
 {
-    int dl = vo_summary_decimals(p, VO_Q_LENGTH, 6), fail = 0;
+    int dl = decimals(p, VO_Q_LENGTH, 6), fail = 0;
     double d[3], t[3];
     for (int a = 0; a < 3; a++) {
         int neg;
@@ -37,7 +49,7 @@ static void travel_line(FILE *out, const vibopt_problem *p, const vo_mount *mt,
         fputs("  travel used", out);
         for (int a = 0; a < 3; a++) {
             if (em->has_travel[a])
-                fprintf(out, " %.1f%%", vo_summary_z(100 * em->peak_travel_used[a], 1));
+                fprintf(out, " %.1f%%", zd(100 * em->peak_travel_used[a], 1));
             else
                 fputs(" -", out);
         }
@@ -48,7 +60,7 @@ static void travel_line(FILE *out, const vibopt_problem *p, const vo_mount *mt,
 
 static void force_line(FILE *out, const vibopt_problem *p, const vo_event_mount *em)
 {
-    int df = vo_summary_decimals(p, VO_Q_FORCE, 0);
+    int df = decimals(p, VO_Q_FORCE, 0);
     fprintf(out, "  %-18s peak force (elastic + damping) u v w =", "");
     for (int a = 0; a < 3; a++)
         fprintf(out, " %.*f", df, sv(p, VO_Q_FORCE, em->peak_force[a], df));
@@ -61,7 +73,7 @@ static void event_lines(FILE *out, const vibopt_problem *p, const vo_event_resul
 {
     const vo_event *e = &p->events[idx];
     const char *lu = vo_show_unit(p, VO_Q_LENGTH), *au = vo_show_unit(p, VO_Q_ANGLE);
-    int dl = vo_summary_decimals(p, VO_Q_LENGTH, 6), da = vo_summary_decimals(p, VO_Q_ANGLE, 6);
+    int dl = decimals(p, VO_Q_LENGTH, 6), da = decimals(p, VO_Q_ANGLE, 6);
     fprintf(out, "event %s (%s, from %s%s, %.4g s, %zu steps): per mount axis the total "
                  "deflection that uses most travel, then the peak force\n",
             e->name, e->kind == VO_EVENT_ORDER ? "order event" : "crank torque",
