@@ -13,6 +13,7 @@
 #include "vibopt/assemble.h"
 #include "vibopt/static.h"
 #include "vibopt/optimize.h"
+#include "vibopt/objective.h"
 #include "solve/analysis_impl.h"
 #include "solve/event.h"
 
@@ -550,6 +551,48 @@ static void optimiser_should_hold_the_design_to_its_event_travel(void **state)
     vibopt_problem_free(p);
 }
 
+/* The objective's transmitted_force and travel checks over an event are the analysis'
+ * peaks of the same design. */
+static void constraints_should_read_the_event_peaks(void **state)
+{
+    (void)state;
+    char text[8400];
+    snprintf(text, sizeof text, "%s%s  constraints:\n"
+             "    transmitted_force: {events: [tip-in], max: 2000 N}\n"
+             "    travel: {events: [tip-in], max: 100%%}\n",
+             block_text(", damping: [200, 200, 300], travel: [10 mm, 10 mm, 4 mm]", ""),
+             OPT_EVENTS);
+    vibopt_problem *p = load(text);
+    vibopt_objective *o = vibopt_objective_create(p);
+    assert_non_null(o);
+    assert_int_equal(vibopt_objective_run(o, NULL), VIBOPT_OK);
+    const vibopt_objective_result *res = vibopt_objective_get(o);
+    vibopt_analysis *a = analyse(p);
+    const vo_event_result *r = vo_events_get(a->events, 0);
+    double fpk = 0;
+    for (size_t m = 0; m < 4; m++)
+        for (size_t ax = 0; ax < 3; ax++)
+            fpk = fmax(fpk, r->mounts[m].peak_force[ax]);
+    int seen = 0;
+    for (size_t k = 0; k < res->nchecks; k++) {
+        const vibopt_check *c = &res->checks[k];
+        if (c->cons == VIBOPT_CONS_TRANSMITTED_FORCE) {
+            assert_close(c->value, fpk, 1e-9 * fpk, "transmitted_force", k);
+            assert_string_equal(c->subject, "tip-in");
+            assert_int_equal(c->satisfied, fpk <= 2000);
+            seen |= 1;
+        } else if (c->cons == VIBOPT_CONS_TRAVEL) {
+            assert_close(c->value, r->max_travel_used, 1e-12, "travel", k);
+            seen |= 2;
+        }
+    }
+    assert_int_equal(seen, 3);
+    assert_true(fpk > 1000);   /* the force check is a real one: about 600 N*m / (2 A) */
+    vibopt_analysis_free(a);
+    vibopt_objective_free(o);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -560,6 +603,7 @@ int main(void)
         cmocka_unit_test(constant_torque_event_should_settle_at_the_static_solution),
         cmocka_unit_test(crank_angle_should_be_the_exact_integral_of_the_speed),
         cmocka_unit_test(optimiser_should_hold_the_design_to_its_event_travel),
+        cmocka_unit_test(constraints_should_read_the_event_peaks),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
