@@ -702,7 +702,7 @@ static vibopt_status parse_cons_travel(vo_pctx *c, struct fy_node *n, vo_constra
     VO_TRY(parse_ref_list(c, n, "events", "drive event", p->events, p->nevents,
                           sizeof *p->events, &k->events, &k->nevents));
     if (!k->nloads && !k->nshocks && !k->nevents)
-        return vo_perr(c, n, "expected loads: [...], shocks: [...] and/or events: [...] to check");
+        return vo_perr(c, n, "expected loads: [...] and/or shocks: [...] (or events: [...]) to check");
     int any = 0;
     for (size_t m = 0; m < p->nmounts; m++)
         any |= p->mounts[m].has_travel;
