@@ -444,7 +444,12 @@ static void constant_torque_event_should_settle_at_the_static_solution(void **st
         "events:\n"
         "  - {name: held, start: idle, crank_torque: [[0 s, 0 N*m], [0.02 s, -1100 N*m]],\n"
         "     duration: 3 s, output_step: 10 ms}\n");
-    vibopt_analysis *a = analyse(p);
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    assert_non_null(a);
+    /* the shocks alone selected: the events' start equilibria are solved all the same */
+    assert_int_equal(vibopt_analysis_select(a, VIBOPT_ANALYSIS_SHOCK), VIBOPT_OK);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
+    assert_true(vibopt_analysis_valid(a) & VIBOPT_ANALYSIS_STATIC);
     const vibopt_static_case *s0 = vibopt_static_get(vibopt_analysis_static(a), 0);
     const vibopt_static_case *s1 = vibopt_static_get(vibopt_analysis_static(a), 1);
     size_t nr = vo_events_nrows(a->events, 0);

@@ -378,6 +378,9 @@ vibopt_status vibopt_analysis_select(vibopt_analysis *a, unsigned analyses)
     /* shocks are integrated and sweeps gridded on the modes */
     if (analyses & (VIBOPT_ANALYSIS_SHOCK | VIBOPT_ANALYSIS_HARMONIC))
         analyses |= VIBOPT_ANALYSIS_MODES;
+    /* drive events run with the shocks, from their start load cases' equilibria */
+    if ((analyses & VIBOPT_ANALYSIS_SHOCK) && a->events)
+        analyses |= VIBOPT_ANALYSIS_STATIC;
     a->select = analyses;
     return VIBOPT_OK;
 }
