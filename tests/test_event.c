@@ -598,6 +598,31 @@ static void constraints_should_read_the_event_peaks(void **state)
     vibopt_problem_free(p);
 }
 
+/* start: default the event's operating_point, itself default the top-level one. */
+static void start_should_default_to_the_operating_point(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load(block_text("",
+        "loads:\n  - {name: weight, gravity: true}\n  - {name: pre, crank_torque: 155 N*m}\n"
+        "operating_point: weight\n"
+        "events:\n"
+        "  - {name: a, crank_torque: [[0 s, 0 N*m], [0.1 s, 10 N*m]], duration: 0.2 s}\n"
+        "  - {name: b, operating_point: pre, crank_torque: [[0 s, 1 N*m]], duration: 0.2 s}\n"
+        "  - {name: c, start: none, crank_torque: [[0 s, 1 N*m]], duration: 0.2 s}\n"
+        "  - {name: d, operating_point: none, start: pre, crank_torque: [[0 s, 1 N*m]],\n"
+        "     duration: 0.2 s}\n"));
+    assert_int_equal(p->nevents, 4);
+    assert_int_equal(p->events[0].start, 0);
+    assert_int_equal(p->events[0].op, 0);
+    assert_int_equal(p->events[1].start, 1);
+    assert_int_equal(p->events[1].op, 1);
+    assert_true(p->events[2].start == VO_NONE && p->events[2].op == 0);
+    assert_true(p->events[3].start == 1 && p->events[3].op == VO_NONE);
+    assert_int_equal(p->events[0].body, 0);
+    assert_close(p->events[0].step, 1e-3, 0, "default output_step", 0);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -609,6 +634,7 @@ int main(void)
         cmocka_unit_test(crank_angle_should_be_the_exact_integral_of_the_speed),
         cmocka_unit_test(optimiser_should_hold_the_design_to_its_event_travel),
         cmocka_unit_test(constraints_should_read_the_event_peaks),
+        cmocka_unit_test(start_should_default_to_the_operating_point),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -19,6 +19,8 @@ typedef struct vo_event {
     size_t body;          /* the body the crank moment acts on (default the engine's) */
     size_t start;         /* load case it starts from at rest; VO_NONE: from rest unloaded */
     int start_given;      /* 1: start: was written (a load case or none) */
+    size_t op;            /* its operating point (contract 11.1): operating_point:, default
+                           * the top-level one; VO_NONE: none. The default of start. */
     double duration;      /* s, > 0 */
     double step;          /* s: output_step of event-NAME.csv (default 1 ms) */
     double order;         /* order events: > 0 */

@@ -10,8 +10,9 @@
 #define EVENT_ROWS_MAX 1000        /* rows of any one table of an event */
 #define EVENT_OUTPUT_ROWS_MAX 1e6  /* duration / output_step: rows of event-NAME.csv */
 
-static const char *const event_keys[] = {"name", "body", "start", "crank_torque", "order",
-                                         "speed", "duration", "output_step", NULL};
+static const char *const event_keys[] = {"name", "body", "start", "operating_point",
+                                         "crank_torque", "order", "speed", "duration",
+                                         "output_step", NULL};
 
 /* The units of a table's two columns and how its rows are named in messages. */
 typedef struct table_kind {
@@ -152,28 +153,39 @@ static vibopt_status parse_torque(vo_pctx *c, struct fy_node *item, vo_event *e)
     return read_table(c, item, "crank_torque", &TORQUE_TIME, nt, e->torque_x, e->torque_m);
 }
 
-/* start: a load case or none; absent: the top-level operating point (or none). */
-static vibopt_status parse_start(vo_pctx *c, struct fy_node *item, vo_event *e)
+/* map[key]: a load case or none (a load case of that name wins) into *out; absent: *out
+ * untouched, *has 0. */
+static vibopt_status load_or_none(vo_pctx *c, struct fy_node *item, const char *key,
+                                  size_t *out, int *has)
 {
     vibopt_problem *p = c->p;
-    struct fy_node *k, *v = vo_pget(item, "start", &k);
-    e->start = p->operating_point;
+    struct fy_node *k, *v = vo_pget(item, key, &k);
+    *has = k != NULL;
     if (!k)
         return VIBOPT_OK;
-    e->start_given = 1;
     v = vo_pderef(v);
     if (v && fy_node_is_scalar(v)) {
         size_t len;
         const char *s = fy_node_get_scalar(v, &len);
-        if (len == 4 && s && !strncmp(s, "none", 4) && vo_pfind(p->loads, p->nloads,
-                                                               sizeof *p->loads, s, len) ==
-                                                         VO_NONE) {
-            e->start = VO_NONE;
+        if (len == 4 && s && !strncmp(s, "none", 4) &&
+            vo_pfind(p->loads, p->nloads, sizeof *p->loads, s, len) == VO_NONE) {
+            *out = VO_NONE;
             return VIBOPT_OK;
         }
     }
-    return vo_pref(c, item, "start", "load case", p->loads, p->nloads, sizeof *p->loads,
-                   0, &e->start, NULL);
+    return vo_pref(c, item, key, "load case", p->loads, p->nloads, sizeof *p->loads, 0, out,
+                   NULL);
+}
+
+/* operating_point: the event's (contract 11.1), default the top-level one; start: the load
+ * case it starts from at rest, default its operating point (11.2); either may be none. */
+static vibopt_status parse_start(vo_pctx *c, struct fy_node *item, vo_event *e)
+{
+    int has;
+    e->op = c->p->operating_point;
+    VO_TRY(load_or_none(c, item, "operating_point", &e->op, &has));
+    e->start = e->op;
+    return load_or_none(c, item, "start", &e->start, &e->start_given);
 }
 
 static vibopt_status parse_event(vo_pctx *c, struct fy_node *item, size_t i)

@@ -39,6 +39,11 @@ static void event_json(vo_json *j, const vibopt_problem *p, const vo_event_resul
         vo_json_string(j, "start", p->loads[e->start].name);
     else
         vo_json_null(j, "start");
+    /* the operating point of each analysis (contract 11.1) */
+    if (e->op != VO_NONE)
+        vo_json_string(j, "operating_point", p->loads[e->op].name);
+    else
+        vo_json_null(j, "operating_point");
     vo_json_string(j, "body", p->bodies[e->body].name);
     vo_json_string(j, "csv", csv);
     vo_json_number(j, "duration", e->duration);

@@ -6,8 +6,8 @@
 #include "vibopt/analysis.h"
 #include "model/problem_impl.h"
 
-/* vo_results_events_json: "events": [{name, kind (torque | order), start (load case or
- * null), body, csv, duration, output_step, steps, max_travel_used, mounts: [{name,
+/* vo_results_events_json: "events": [{name, kind (torque | order), start and
+ * operating_point (load cases or null), body, csv, duration, output_step, steps, max_travel_used, mounts: [{name,
  * start_deflection, peak_force, time_of_peak_force, peak_travel_used (signed, total
  * deflection; null per axis without a limit on the side reached), time_of_peak_travel_used,
  * max_deflection, time_of_max, min_deflection, time_of_min}], bodies: [{name,
