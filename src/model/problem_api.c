@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "model/problem_impl.h"
+#include "model/event.h"
 
 /* --- counts and names -------------------------------------------------------------------- */
 
@@ -322,6 +323,7 @@ static int copy_design(vo_design *d, const vo_design *o)
         c->dofs = dup_mem(oc->dofs, oc->ndofs * sizeof(size_t), &ok);
         c->loads = dup_mem(oc->loads, oc->nloads * sizeof(size_t), &ok);
         c->shocks = dup_mem(oc->shocks, oc->nshocks * sizeof(size_t), &ok);
+        c->events = dup_mem(oc->events, oc->nevents * sizeof(size_t), &ok);
     }
     for (size_t i = 0; i < d->nvars; i++) {
         vo_variable *v = &d->vars[i];
@@ -400,6 +402,8 @@ vibopt_problem *vibopt_problem_copy(const vibopt_problem *p)
     c->errmsg[0] = '\0';
     c->study = NULL;
     int ok = 1;
+    c->events = vo_event_list_copy(p->events, p->nevents, &ok);
+    c->nevents = c->events ? p->nevents : 0;
     c->file = dup_str(p->file, &ok);
     c->name = dup_str(p->name, &ok);
     c->engine.orders = dup_mem(p->engine.orders, p->engine.norders * sizeof(double), &ok);

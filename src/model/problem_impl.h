@@ -242,6 +242,8 @@ typedef struct vo_constraint {
     size_t nshocks;       /* travel: the shocks checked */
     size_t *shocks;       /* nshocks shock indices */
     vo_loc loc;           /* the constraint's value */
+    size_t nevents;       /* travel, transmitted_force: the drive events checked */
+    size_t *events;       /* nevents event indices */
 } vo_constraint;
 
 /* design.optimizer (README 'Optimiser'). */
@@ -351,6 +353,8 @@ struct vibopt_problem {
     double spec[VO_SPEC_MAX]; /* Hz, > 0, strictly increasing */
     vo_loc spec_loc;      /* of the spec_frequencies: key */
     char errmsg[VO_ERRMSG_MAX]; /* the last failure's message (vibopt_errmsg) */
+    size_t nevents;       /* drive events (helper "events"; model/event.h) */
+    struct vo_event *events;
 };
 
 /* A forbidden band of the engine block (engine speed range x order, widened by the margin)

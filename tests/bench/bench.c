@@ -18,6 +18,7 @@
 #include "bench_robust.h"
 #include "bench_newton.h"
 #include "bench_study.h"
+#include "bench_events.h"
 
 #define SAMPLES 301
 
@@ -242,7 +243,7 @@ static const bench_case cases[] = {
 /* Benchmarks that load the problem file themselves (run only when it loaded). */
 static void (*const file_cases[])(const char *path) = {bench_optimize, bench_robust, bench_sizes,
                                                        bench_newton, bench_orders, bench_study,
-                                                       bench_links};
+                                                       bench_links, bench_events};
 
 static void run_case(bench_ctx *c, const bench_case *bc)
 {
@@ -306,6 +307,10 @@ int main(int argc, char **argv)
     }
     if (getenv("VIBOPT_BENCH_LINKS")) {   /* the link-vs-mount pendulum row only */
         bench_links("");
+        return 0;
+    }
+    if (getenv("VIBOPT_BENCH_EVENTS")) {   /* the pendulum's drive events only */
+        bench_events("");
         return 0;
     }
     if (getenv("VIBOPT_BENCH_CHAIN")) {   /* one generated chain only, for a profiler */

@@ -283,8 +283,8 @@ PY
 # a table law's knots and a dynamic table's rows are listed under the sheet
 grep -q "^Knots of the w law of engine-hydromount:" "$T/fwd-orders/report.md" \
     && grep -q "^| 8 | 12.0 | 5400 |$" "$T/fwd-orders/report.md" \
-    && [ "$(ls "$T/fwd-orders" | grep -c '^plot-rate-')" = 9 ] \
-    && ok "report: a table law's knots listed; fwd-pendulum's 9 dynamic axes plotted" || bad "table knots or fwd-pendulum rate plots"
+    && [ "$(ls "$T/fwd-orders" | grep -c '^plot-rate-')" = 12 ] \
+    && ok "report: a table law's knots listed; fwd-pendulum's 12 dynamic axes plotted" || bad "table knots or fwd-pendulum rate plots"
 # no engine: no idle firing frequency, said so; spec_frequencies default to 100 Hz alone
 grep -q "^| law |" "$T/m/report.md" && grep -q "No idle firing frequency" "$T/m/report.md" \
     && grep -q "^| k' at 100 Hz (N/m) |" "$T/m/report.md" && ! grep -q "idle firing [0-9]" "$T/m/report.md" \
