@@ -51,6 +51,9 @@ typedef struct vibopt_harmonic_result {
     double order;                  /* its order: freq_hz[i] = order * speed[i] */
     double *speed;                 /* npoints: engine speed, rev/s (rpm / 60); an order sweep's
                                     * only (NULL otherwise) */
+    double *isolation_db;          /* npoints x 3 nmounts: 20 log10 |1 + kb*(f) / km*(f)| per
+                                    * local axis of each mount with an attachment (NaN on the
+                                    * others); NULL when no mount has one (contract 10.6) */
 } vibopt_harmonic_result;
 
 typedef struct vibopt_harmonic vibopt_harmonic;

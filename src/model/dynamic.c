@@ -92,7 +92,7 @@ void vo_dyn_free(vo_dyn *d)
 int vo_problem_has_dynamic(const vibopt_problem *p)
 {
     for (size_t i = 0; i < p->nmounts; i++)
-        if (p->mounts[i].dynamic)
+        if (p->mounts[i].dynamic || p->mounts[i].att.dynamic)   /* 10.6: the attachment's */
             return 1;
     return 0;
 }

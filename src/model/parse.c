@@ -223,7 +223,7 @@ static const char *const mount_keys[] = {"name",      "body",        "to",
                                          "position",  "orientation", "stiffness",
                                          "damping",   "loss_factor", "travel",
                                          "part",      "curves",      "dynamic",
-                                         "compression", NULL};
+                                         "compression", "attachment", NULL};
 
 /* body: a body name (default: the only body). */
 static vibopt_status parse_body_ref(vo_pctx *c, struct fy_node *item, size_t *body, int *has)
@@ -366,7 +366,8 @@ static vibopt_status parse_mount(vo_pctx *c, struct fy_node *item, size_t i)
     VO_TRY(vo_pvec(c, item, "position", VO_Q_LENGTH, VO_REQ, 3, mt->pos, NULL));
     VO_TRY(vo_pvec(c, item, "orientation", VO_Q_ANGLE, 0, 3, mt->orient, NULL));
     VO_TRY(parse_mount_props(c, item, mt));
-    return vo_parse_dynamic(c, item, mt);
+    VO_TRY(vo_parse_dynamic(c, item, mt));
+    return vo_parse_attach(c, item, mt);
 }
 
 /* ---- loads ------------------------------------------------------------------------------- */
@@ -664,6 +665,7 @@ vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
     VO_TRY(parse_operating_point(c, root));
     VO_TRY(vo_plist(c, root, "shocks", 0, "shock", sizeof *p->shocks, (void **)&p->shocks,
                     &p->nshocks, parse_shock));
+    VO_TRY(vo_parse_attach_shocks(c));
     VO_TRY(vo_plist(c, root, "harmonics", 0, "harmonic", sizeof *p->harmonics,
                     (void **)&p->harmonics, &p->nharmonics, parse_harmonic));
     if ((n = vo_pget(root, "engine", &k)), k) {

@@ -188,6 +188,13 @@ vibopt_status vo_parse_shock_table(vo_pctx *c, struct fy_node *file_node, vo_sho
  * mt->dynamic (model/parse_dynamic.c; README 'Dynamic rates'). */
 vibopt_status vo_parse_dynamic(vo_pctx *c, struct fy_node *item, vo_mount *mt);
 
+/* vo_parse_attach: the mount's `attachment:` block, when present, into mt->att
+ * (model/parse_attach.c; contract 10.6); after the mount's rates are known. */
+vibopt_status vo_parse_attach(vo_pctx *c, struct fy_node *item, vo_mount *mt);
+/* vo_parse_attach_shocks: once the shocks are read, refuse a shock on a model whose series
+ * pairs carry damping or a dynamic rate (their exact series needs an internal state). */
+vibopt_status vo_parse_attach_shocks(vo_pctx *c);
+
 /* vo_parse_robust: the top-level `tolerances:` and `robust:` (model/parse_robust.c; README
  * 'Robust design'); fills the robust defaults whether or not the blocks are present. */
 vibopt_status vo_parse_robust(vo_pctx *c, struct fy_node *root);

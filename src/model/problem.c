@@ -62,6 +62,7 @@ void vibopt_problem_free(vibopt_problem *p)
             vo_law_free(&p->mounts[i].law[a]);
             vo_dyn_free(&p->mounts[i].dyn[a]);
         }
+        vo_attach_free(&p->mounts[i].att);
     }
     free(p->mounts);
     free(p->file);

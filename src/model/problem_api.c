@@ -280,6 +280,8 @@ static int copy_lists(vibopt_problem *c, const vibopt_problem *p)
             L->f = dup_mem(o->f, o->npts * sizeof(double), &ok);
             vo_dyn *D = &c->mounts[i].dyn[a];
             D->rows = dup_mem(p->mounts[i].dyn[a].rows, 3 * D->nrows * sizeof(double), &ok);
+            vo_dyn *B = &c->mounts[i].att.dyn[a];
+            B->rows = dup_mem(p->mounts[i].att.dyn[a].rows, 3 * B->nrows * sizeof(double), &ok);
         }
     }
     for (size_t i = 0; i < c->nloads; i++)

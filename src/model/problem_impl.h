@@ -12,6 +12,7 @@
 #include "model/units.h"
 #include "model/law.h"
 #include "model/dynamic.h"
+#include "model/attach.h"
 
 #define VO_GROUND ((size_t)-1)   /* mount.to of a body-to-ground mount; "no index" elsewhere */
 #define VO_NONE ((size_t)-1)     /* an index that is not set (a default to be resolved) */
@@ -62,6 +63,8 @@ typedef struct vo_mount {
     int dynamic;          /* 1: the mount has a dynamic: block (then eta is 0) */
     const char *part;     /* catalogue part name, NULL if none (points into vo_design) */
     vo_loc loc;           /* the mount's list item */
+    vo_attach att;        /* attachment: the body-side structure in series (contract 10.6);
+                           * att.present 0 when absent (model/attach.h) */
 } vo_mount;
 
 /* A static load case (README 'Static load cases'). */

@@ -100,6 +100,8 @@ static void harmonic_header(FILE *f, const vibopt_problem *p, const vibopt_harmo
         fprintf(f, ",%s.u,%s.v,%s.w,%s.force_u,%s.force_v,%s.force_w,%s.transmissibility", nm,
                 nm, nm, nm, nm, nm, nm);
         fprintf(f, ",%s.force_u.phase,%s.force_v.phase,%s.force_w.phase", nm, nm, nm);
+        if (r->isolation_db && p->mounts[m].att.present)   /* contract 10.6 */
+            fprintf(f, ",%s.isolation_db_u,%s.isolation_db_v,%s.isolation_db_w", nm, nm, nm);
     }
     fputs(",transmissibility\n", f);
 }
@@ -129,7 +131,9 @@ static void force_phase(const vibopt_problem *p, const vibopt_harmonic_result *r
     vo_mount_local(p, mt, xr, dr);
     vo_mount_local(p, mt, xi, di);
     for (int a = 0; a < 3; a++) {
-        double complex fl = (mt->k[a] * (1 + I * mt->eta) + I * om * mt->c[a]) * (dr[a] + I * di[a]);
+        double complex z = mt->att.present ? vo_attach_axis_z(mt, a, r->freq_hz[i])
+                                           : mt->k[a] * (1 + I * mt->eta) + I * om * mt->c[a];
+        double complex fl = z * (dr[a] + I * di[a]);
         ph[a] = cabs(fl) > 0 ? carg(fl) : 0.0;
     }
 }
@@ -156,6 +160,8 @@ static void harmonic_rows(FILE *f, const vibopt_problem *p, const vibopt_harmoni
             force_phase(p, r, i, m, xr, xi, ph);
             for (int a = 0; a < 3; a++)
                 cell(f, ph[a]);
+            for (size_t a = 0; r->isolation_db && p->mounts[m].att.present && a < 3; a++)
+                cell(f, r->isolation_db[(i * nm + m) * 3 + a]);
         }
         ratio_cell(f, r->total_transmissibility[i]);
         fputc('\n', f);

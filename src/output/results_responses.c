@@ -122,6 +122,12 @@ void vo_results_harmonic_json(vo_json *j, const vibopt_problem *p, const vibopt_
         vo_json_number(j, "peak_transmissibility", mp->peak_transmissibility);
         vo_json_number(j, "frequency_of_peak_transmissibility",
                        mp->frequency_of_transmissibility);
+        if (r->isolation_db) {   /* contract 10.6: the grid's minimum, null without attachment */
+            double iso[3];
+            for (int a = 0; a < 3; a++)
+                iso[a] = vo_attach_isolation_min(r->isolation_db, r->npoints, r->nmounts, m, a);
+            vo_json_vec(j, "isolation_db", iso, 3);
+        }
         vo_json_object_end(j);
     }
     vo_json_array_end(j);

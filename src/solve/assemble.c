@@ -260,7 +260,8 @@ static vibopt_status system_run(vibopt_system *s, const vibopt_problem *p, int d
             memcpy(key, m->orient, sizeof m->orient);
         }
         mount_map_t(p, m, T, Gb, Gt);
-        add_mount(s->K, n, m, Gb, Gt, m->k, 1.0);
+        double ke[3];   /* with an attachment, the series pair's rates (contract 10.6) */
+        add_mount(s->K, n, m, Gb, Gt, vo_attach_static_rates(m, ke), 1.0);
         if (damping && (m->c[0] != 0 || m->c[1] != 0 || m->c[2] != 0))
             add_mount(s->C, n, m, Gb, Gt, m->c, 1.0);
         if (damping && m->eta != 0)

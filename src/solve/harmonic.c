@@ -162,6 +162,7 @@ static void free_result(vibopt_harmonic_result *r)
     free(r->peaks);
     free(r->mounts);
     free(r->speed);
+    free(r->isolation_db);
 }
 
 static size_t grid_capacity(const vibopt_problem *p, size_t i)
@@ -182,7 +183,7 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     w->nb = p->nbodies;
     w->nmt = p->nmounts;
     w->nh = p->nharmonics;
-    w->dynamic = vo_problem_has_dynamic(p);
+    w->dynamic = vo_problem_has_dynamic(p) || vo_problem_has_attach(p);
     w->linv = pow(1 + sqrt(2.0), (double)n - 1);
     w->G = malloc(m * 36 * sizeof(double));
     w->Gd = malloc(m * VO_GD * sizeof(double));
@@ -235,6 +236,8 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
         ok = alloc_result(&w->res[i], cap, n, p->nmounts);
         if (ok && p->harmonics[i].is_order)
             ok = (w->res[i].speed = malloc(cap * sizeof(double))) != NULL;
+        if (ok && vo_problem_has_attach(p))   /* contract 10.6 */
+            ok = (w->res[i].isolation_db = malloc(cap * 3 * p->nmounts * sizeof(double))) != NULL;
         if (cap > w->gridcap)
             w->gridcap = cap;
     }
@@ -515,6 +518,8 @@ static inline double maxd(double a, double b)
 /* The complex rate of mount axis a at f (Hz): k g(f) with a dynamic rate, else k (1 + i eta). */
 static inline double complex axis_rate(const vo_mount *mt, size_t a, double f)
 {
+    if (mt->att.present)   /* the series pair's, less the mount's damping C adds back */
+        return vo_attach_axis_z(mt, (int)a, f) - I * (2 * VO_PI * f * mt->c[a]);
     if (mt->dyn[a].kind == VO_DYN_NONE)
         return mt->k[a] * (1 + I * mt->eta);
     double re, im;
@@ -554,7 +559,9 @@ static void dynamic_base(vibopt_harmonic *w, const vibopt_problem *p, const vibo
     for (size_t m = 0; m < w->nmt; m++) {
         const vo_mount *mt = &p->mounts[m];
         const double *Gb = w->G + 36 * m, *Gt = Gb + 18;
-        for (size_t a = 0; mt->dynamic && a < 3; a++)
+        for (size_t a = 0; mt->att.present && a < 3; a++)   /* base k + i w c, as a dynamic axis' */
+            add_axis(w->Kd, w->Khd, n, mt, Gb, Gt, a, vo_attach_base_change(mt, (int)a));
+        for (size_t a = 0; mt->dynamic && !mt->att.present && a < 3; a++)
             if (mt->dyn[a].kind != VO_DYN_NONE && !vo_dyn_depends_on_f(&mt->dyn[a]))
                 add_axis(w->Kd, w->Khd, n, mt, Gb, Gt, a, axis_rate(mt, a, 0) - mt->k[a]);
     }
@@ -572,7 +579,7 @@ static void mount_rates(vibopt_harmonic *w, const vibopt_problem *p)
             for (size_t l = 1; l < VO_LMAX; l++)   /* the axes that do not vary: equal */
                 if (w->rates[l])
                     w->rates[l][3 * m + a] = w->rate[3 * m + a];
-            if (vo_dyn_depends_on_f(&mt->dyn[a]))
+            if (vo_dyn_depends_on_f(&mt->dyn[a]) || mt->att.present)
                 w->fdep[w->nfdep++] = 3 * m + a;
         }
 }
@@ -660,7 +667,7 @@ static void dynamic_axes(const vibopt_harmonic *w, const vibopt_problem *p, doub
     for (size_t q = 0; q < w->nfdep; q++) {
         size_t m = w->fdep[q] / 3, a = w->fdep[q] % 3;
         const vo_mount *mt = &p->mounts[m];
-        if (!mt->dynamic)
+        if (!mt->dynamic && !mt->att.present)
             continue;
         if (w->n == 6)
             add_axis_one_body((double *)Z, w->G + 36 * m + 6 * a, w->rate[w->fdep[q]] - mt->k[a]);
@@ -782,7 +789,7 @@ static double norm1_bound(const vibopt_harmonic *w, const vibopt_problem *p, dou
     for (size_t q = 0; q < w->nfdep; q++) {
         size_t m = w->fdep[q] / 3, a = w->fdep[q] % 3;
         const vo_mount *mt = &p->mounts[m];
-        if (!mt->dynamic)
+        if (!mt->dynamic && !mt->att.present)
             continue;
         double complex z = rate[w->fdep[q]] - mt->k[a];
         up += (fabs(creal(z)) + fabs(cimag(z))) * w->fw[q];
@@ -1496,6 +1503,8 @@ vibopt_status vo_harmonic_run_nat(vibopt_harmonic *w, const vibopt_problem *p,
         collect_peaks(r, i);
     }
     finish_peaks(r);
+    if (r->isolation_db)   /* at the rates the sweep ran on (an operating point's tangents) */
+        vo_attach_isolation_grid(p, r->freq_hz, r->npoints, r->isolation_db);
     r->valid = 1;
     w->errmsg[0] = '\0';
     return VIBOPT_OK;

@@ -256,7 +256,7 @@ static VO_HOT_INLINE void VO_LN(assemble)(const vibopt_harmonic *w, const vibopt
     for (size_t q = 0; w->dynamic && q < w->nfdep; q++) {
         size_t m = w->fdep[q] / 3, a = w->fdep[q] % 3;
         const vo_mount *mt = &p->mounts[m];
-        if (!mt->dynamic)
+        if (!mt->dynamic && !mt->att.present)
             continue;
         VO_V zre, zim;
         VO_LN(rate_lanes)(rate, w->fdep[q], mt->k[a], &zre, &zim);

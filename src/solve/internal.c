@@ -48,7 +48,7 @@ void vo_internal_force(const vibopt_problem *p, const double *q, double *fint, d
         vo_mount_map(p, m, Gb, Gt, NULL);
         local_deflection(m, Gb, Gt, q, dl);
         for (int a = 0; a < 3; a++)
-            fl[a] = vo_law_force(&m->law[a], m->k[a], dl[a], &tl[a]);
+            fl[a] = vo_attach_force(m, a, dl[a], &tl[a], NULL);   /* the series pair */
         add_force(fint, m->body, Gb, fl);
         if (m->to != VO_GROUND)
             add_force(fint, m->to, Gt, fl);

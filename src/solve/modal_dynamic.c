@@ -77,7 +77,7 @@ static size_t count_axes(const vibopt_problem *p)
     size_t nj = 0;
     for (size_t i = 0; i < p->nmounts; i++)
         for (int a = 0; a < 3; a++)
-            nj += p->mounts[i].dyn[a].kind != VO_DYN_NONE;
+            nj += (size_t)vo_attach_axis_dynamic(&p->mounts[i], a);
     return nj;
 }
 
@@ -201,7 +201,7 @@ static vibopt_status plan_rows(vo_modal_dyn *d, const vibopt_problem *p)
                           m->name);
         vo_mount_map(p, m, Gb, Gt, NULL);
         for (int a = 0; a < 3; a++) {
-            if (m->dyn[a].kind == VO_DYN_NONE)
+            if (!vo_attach_axis_dynamic(m, a))
                 continue;
             if (j >= d->nj)
                 return VO_ERR(d, VIBOPT_EARG, "the design has more dynamic axes than planned");
@@ -250,8 +250,13 @@ static vibopt_status plan_reduced(vo_modal_dyn *d, const vibopt_system *s)
 static double rate_change(const vo_modal_dyn *d, const vibopt_problem *p, size_t j, double f)
 {
     const dyn_axis *x = &d->ax[j];
+    const vo_mount *m = &p->mounts[x->mount];
+    if (m->att.present) {   /* the series pair's storage rate less the static one in K */
+        double ke[3];
+        return vo_attach_storage(m, x->axis, f) - vo_attach_static_rates(m, ke)[x->axis];
+    }
     double re, im;
-    vo_dyn_g(&p->mounts[x->mount].dyn[x->axis], f, &re, &im);
+    vo_dyn_g(&m->dyn[x->axis], f, &re, &im);
     return x->k * (re - 1);
 }
 
@@ -424,7 +429,7 @@ static int all_constant(const vibopt_problem *p)
 {
     for (size_t i = 0; i < p->nmounts; i++)
         for (int a = 0; a < 3; a++)
-            if (vo_dyn_depends_on_f(&p->mounts[i].dyn[a]))
+            if (vo_attach_axis_depends_on_f(&p->mounts[i], a))
                 return 0;
     return 1;
 }
@@ -436,6 +441,8 @@ static int storage_is_static(const vibopt_problem *p)
     for (size_t i = 0; i < p->nmounts; i++)
         for (int a = 0; a < 3; a++) {
             const vo_dyn *x = &p->mounts[i].dyn[a];
+            if (p->mounts[i].att.present && vo_attach_axis_dynamic(&p->mounts[i], a))
+                return 0;
             if (x->kind == VO_DYN_HYDRO || (x->kind == VO_DYN_CONST && x->ratio != 1))
                 return 0;
             for (size_t k = 0; x->kind == VO_DYN_TABLE && k < x->nrows; k++)
@@ -507,7 +514,7 @@ static void plan_modal(vo_modal_dyn *d, const vibopt_problem *p, const vibopt_mo
                 g[r] += v * row[r * n];
         }
         d->dkc[j] = 0;
-        if (vo_dyn_depends_on_f(&p->mounts[x->mount].dyn[x->axis])) {
+        if (vo_attach_axis_depends_on_f(&p->mounts[x->mount], x->axis)) {
             double g2 = 0;
             for (size_t r = 0; r < n; r++)
                 g2 += g[r] * g[r];

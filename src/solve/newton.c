@@ -89,7 +89,7 @@ static double residual(vo_newton *w, const vibopt_problem *p, const double *F, c
         double f2 = 0;
         for (int a = 0; a < 3; a++) {
             const vo_mount *mt = &p->mounts[m];
-            double f = vo_law_force(&mt->law[a], mt->k[a], w->d[3 * m + (size_t)a], NULL);
+            double f = vo_attach_force(mt, a, w->d[3 * m + (size_t)a], NULL, NULL);
             f2 += f * f;
         }
         big = fmax(big, sqrt(f2));

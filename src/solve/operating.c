@@ -63,8 +63,9 @@ static void linearise(vo_operating *op, const vibopt_problem *p)
         double d[3];
         vo_mount_local(p, &p->mounts[m], op->q, d);
         for (int a = 0; a < 3; a++) {
-            double t;
-            vo_law_force(&p->mounts[m].law[a], p->mounts[m].k[a], d[a], &t);
+            double t, dm;   /* the mount's own tangent, at its share of the pair's deflection */
+            vo_attach_force(&p->mounts[m], a, d[a], NULL, &dm);
+            vo_law_force(&p->mounts[m].law[a], p->mounts[m].k[a], dm, &t);
             vo_law lin = {0};
             lin.kind = VO_LAW_LINEAR;
             lin.k_ref = t;

@@ -251,8 +251,8 @@ static void case_result(const vibopt_problem *p, const vibopt_system *s, vibopt_
         for (int k = 0; k < 3; k++) {
             int has;
             /* a linear law gives k d, so this is exactly -k * d there */
-            r->force[k] = -vo_law_force(&mt->law[k], mt->k[k], r->deflection[k],
-                                        &r->tangent_stiffness[k]);
+            r->force[k] = -vo_attach_force(mt, k, r->deflection[k], &r->tangent_stiffness[k],
+                                           NULL);   /* with an attachment: the series pair's */
             r->travel_used[k] = vo_travel_used(&mt->limits, k, r->deflection[k], &has);
         }
     }

@@ -1,0 +1,174 @@
+/* model/attach.c: the series pair of a mount and its attachment (contract 10.6). */
+#include <complex.h>
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include "model/problem_impl.h"
+
+/* inner solve of the series pair: steps before giving up bracketing (bisection halves the
+ * bracket each time, so 200 reach any double) */
+#define ATTACH_MAX_ITER 200
+
+double complex vo_mount_series_rate(double complex zm, double complex zb)
+{
+    double complex s = zm + zb;
+    if (s == 0)
+        return 0;
+    return zm * zb / s;
+}
+
+const double *vo_attach_static_rates(const vo_mount *m, double ke[3])
+{
+    if (!m->att.present)
+        return m->k;
+    for (int a = 0; a < 3; a++) {
+        double km = m->k[a], kb = m->att.k[a];
+        ke[a] = km > 0 ? km * kb / (km + kb) : 0;
+    }
+    return ke;
+}
+
+static double complex g_of(const vo_dyn *d, double f)
+{
+    double re, im;
+    vo_dyn_g(d, f, &re, &im);
+    return re + I * im;
+}
+
+double complex vo_attach_mount_z(const vo_mount *m, int a, double f)
+{
+    double complex g = m->dyn[a].kind == VO_DYN_NONE ? 1 + I * m->eta : g_of(&m->dyn[a], f);
+    return m->k[a] * g + I * (2 * VO_PI * f * m->c[a]);
+}
+
+double complex vo_attach_side_z(const vo_mount *m, int a, double f)
+{
+    return m->att.k[a] * g_of(&m->att.dyn[a], f) + I * (2 * VO_PI * f * m->att.c[a]);
+}
+
+double complex vo_attach_axis_z(const vo_mount *m, int a, double f)
+{
+    double complex zm = vo_attach_mount_z(m, a, f);
+    return m->att.present ? vo_mount_series_rate(zm, vo_attach_side_z(m, a, f)) : zm;
+}
+
+double vo_attach_storage(const vo_mount *m, int a, double f)
+{
+    double complex zm = m->k[a] * g_of(&m->dyn[a], f);
+    if (!m->att.present)
+        return creal(zm);
+    return creal(vo_mount_series_rate(zm, m->att.k[a] * g_of(&m->att.dyn[a], f)));
+}
+
+double vo_attach_isolation_db(const vo_mount *m, int a, double f)
+{
+    return 20 * log10(cabs(1 + vo_attach_side_z(m, a, f) / vo_attach_mount_z(m, a, f)));
+}
+
+int vo_attach_axis_dynamic(const vo_mount *m, int a)
+{
+    return m->dyn[a].kind != VO_DYN_NONE || (m->att.present && m->att.dyn[a].kind != VO_DYN_NONE);
+}
+
+int vo_attach_axis_depends_on_f(const vo_mount *m, int a)
+{
+    return vo_dyn_depends_on_f(&m->dyn[a]) ||
+           (m->att.present && vo_dyn_depends_on_f(&m->att.dyn[a]));
+}
+
+/* The mount's deflection x of the pair at d: the root of r(x) = f_m(x) + kb x - kb d, which
+ * increases strictly and changes sign between 0 and d; Newton's steps, a bisection where a
+ * step leaves the bracket (a table's knot can make Newton cycle between two segments). */
+static double split(const vo_law *L, double k, double kb, double d)
+{
+    double lo = fmin(0, d), hi = fmax(0, d), t0;
+    vo_law_force(L, k, 0, &t0);
+    double x = d * kb / (kb + t0);
+    for (int it = 0; it < ATTACH_MAX_ITER; it++) {
+        double t, r = vo_law_force(L, k, x, &t) + kb * (x - d);
+        if (r == 0)
+            return x;
+        if (r > 0)
+            hi = x;
+        else
+            lo = x;
+        double nx = x - r / (t + kb);
+        if (!(nx > lo && nx < hi))
+            nx = 0.5 * (lo + hi);
+        if (fabs(nx - x) <= 2 * DBL_EPSILON * fabs(x) || nx == lo || nx == hi)
+            return nx;
+        x = nx;
+    }
+    return x;
+}
+
+double vo_attach_force(const vo_mount *m, int a, double d, double *tangent, double *dm)
+{
+    const vo_law *L = &m->law[a];
+    if (!m->att.present) {
+        if (dm)
+            *dm = d;
+        return vo_law_force(L, m->k[a], d, tangent);
+    }
+    double kb = m->att.k[a], x = d, t;
+    if (L->kind == VO_LAW_LINEAR) {
+        double km = m->k[a];
+        t = km;
+        x = km > 0 ? d * kb / (km + kb) : d;
+    } else {
+        x = split(L, m->k[a], kb, d);
+        vo_law_force(L, m->k[a], x, &t);
+    }
+    if (dm)
+        *dm = x;
+    if (tangent)
+        *tangent = t > 0 ? t * kb / (t + kb) : 0;
+    /* kb (d - x): the attachment's side of the pair, equal to f_m(x) at the root, and the
+     * exact linear series force k kb d / (k + kb) for a linear law */
+    return kb * (d - x);
+}
+
+double complex vo_attach_base_change(const vo_mount *m, int a)
+{
+    double ke[3];
+    vo_attach_static_rates(m, ke);
+    double eta = m->dyn[a].kind == VO_DYN_NONE ? m->eta : 0;
+    return (m->k[a] - ke[a]) - I * (m->k[a] * eta);
+}
+
+int vo_problem_has_attach(const vibopt_problem *p)
+{
+    for (size_t i = 0; i < p->nmounts; i++)
+        if (p->mounts[i].att.present)
+            return 1;
+    return 0;
+}
+
+void vo_attach_isolation_grid(const vibopt_problem *p, const double *f, size_t np,
+                              double *out)
+{
+    size_t nm = p->nmounts;
+    for (size_t i = 0; i < np; i++)
+        for (size_t m = 0; m < nm; m++)
+            for (int a = 0; a < 3; a++)
+                out[(i * nm + m) * 3 + (size_t)a] =
+                    p->mounts[m].att.present ? vo_attach_isolation_db(&p->mounts[m], a, f[i])
+                                             : NAN;
+}
+
+double vo_attach_isolation_min(const double *iso, size_t np, size_t nm, size_t m, int a)
+{
+    double lo = NAN;
+    for (size_t i = 0; iso && i < np; i++) {
+        double v = iso[(i * nm + m) * 3 + (size_t)a];
+        if (!isnan(v) && !(v >= lo))
+            lo = v;
+    }
+    return lo;
+}
+
+void vo_attach_free(vo_attach *t)
+{
+    for (int a = 0; a < 3; a++)
+        vo_dyn_free(&t->dyn[a]);
+}

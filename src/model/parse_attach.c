@@ -1,0 +1,84 @@
+/* model/parse_attach.c: a mount's `attachment:` block, the body-side structure in series
+ * with the mount (contract 10.6), read into vo_mount.att. */
+#include <stdio.h>
+#include <string.h>
+#include "model/parse_impl.h"
+
+static const char *const attach_keys[] = {"stiffness", "damping", "dynamic", NULL};
+
+/* attachment.dynamic through the mount's own dynamic-form reader (a scratch mount holds
+ * the forms; their tables move into the attachment). */
+static vibopt_status parse_attach_dynamic(vo_pctx *c, struct fy_node *n, vo_attach *t)
+{
+    vo_mount tmp;
+    memset(&tmp, 0, sizeof tmp);
+    vibopt_status st = vo_parse_dynamic(c, n, &tmp);
+    memcpy(t->dyn, tmp.dyn, sizeof t->dyn);   /* owned by t from here, freed with it */
+    t->dynamic = tmp.dynamic;
+    return st;
+}
+
+/* every mount axis needs a rate for the pair (and its isolation_db) to mean anything */
+static vibopt_status check_mount_rates(vo_pctx *c, struct fy_node *k, const vo_mount *mt)
+{
+    for (int a = 0; a < 3; a++)
+        if (!(mt->k[a] > 0))
+            return vo_perr(c, k, "the mount's stiffness along %c is 0: an attachment needs a "
+                                 "mount rate > 0 on every axis", "uvw"[a]);
+    return VIBOPT_OK;
+}
+
+vibopt_status vo_parse_attach(vo_pctx *c, struct fy_node *item, vo_mount *mt)
+{
+    char desc[96];
+    struct fy_node *k, *n = vo_pderef(vo_pget(item, "attachment", &k));
+    if (!k)
+        return VIBOPT_OK;
+    vo_pmark m = vo_ppush_key(c, "attachment", k);
+    if (!n || !fy_node_is_mapping(n))
+        return vo_perr(c, n ? n : k, "expected a mapping {stiffness: [ku, kv, kw], damping: "
+                                     "[..], dynamic: ..}, got %s",
+                       vo_pdescribe(n, desc, sizeof desc));
+    vo_attach *t = &mt->att;
+    vo_loc at = vo_pnode_loc(c, n);
+    t->line = at.line;
+    t->col = at.col;
+    VO_TRY(vo_pcheck_keys(c, n, attach_keys));
+    VO_TRY(vo_pvec(c, n, "stiffness", VO_Q_STIFFNESS, VO_REQ | VO_POS, 3, t->k, NULL));
+    VO_TRY(vo_pvec(c, n, "damping", VO_Q_DAMPING, VO_NONNEG, 3, t->c, NULL));
+    VO_TRY(parse_attach_dynamic(c, n, t));
+    VO_TRY(check_mount_rates(c, k, mt));
+    t->present = 1;
+    vo_ppop(c, m);
+    return VIBOPT_OK;
+}
+
+/* 1 when axis a of m's pair has damping or a dynamic form on either side */
+static int pair_damped(const vo_mount *m, int a)
+{
+    return m->c[a] > 0 || m->att.c[a] > 0 || vo_attach_axis_dynamic(m, a);
+}
+
+vibopt_status vo_parse_attach_shocks(vo_pctx *c)
+{
+    const vibopt_problem *p = c->p;
+    if (p->nshocks == 0)
+        return VIBOPT_OK;
+    for (size_t i = 0; i < p->nmounts; i++) {
+        const vo_mount *m = &p->mounts[i];
+        for (int a = 0; m->att.present && a < 3; a++) {
+            if (!pair_damped(m, a))
+                continue;
+            int w = snprintf(c->path, sizeof c->path, "mounts[%zu].attachment", i);
+            c->plen = w > 0 && (size_t)w < sizeof c->path ? (size_t)w : 0;
+            c->loc = (vo_loc){m->att.line, m->att.col};
+            return vo_perr(c, NULL, "shocks (%s first) cannot take damping or a dynamic rate "
+                                    "in series with an attachment (along %c): the series pair "
+                                    "needs an internal state the shock solver does not have; "
+                                    "leave damping and dynamic off this mount and its "
+                                    "attachment, or the shocks out",
+                           p->shocks[0].name, "uvw"[a]);
+        }
+    }
+    return VIBOPT_OK;
+}
