@@ -1,0 +1,268 @@
+/* test_attach.c: attachment compliance (contract 10.6): the series pair against closed
+ * forms and independent solves written here: the series SDOF's mode and static deflection
+ * (and the pair's split), isolation_db with dynamic forms on both sides, a harmonic response
+ * against a complex SDOF, a curved mount in series against a scalar root, a shock against
+ * an RK4 on the linear series pair. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "vibopt/analysis.h"
+#include "vibopt/harmonic.h"
+#include "vibopt/modal.h"
+#include "vibopt/shock.h"
+#include "vibopt/static.h"
+#include "model/problem_impl.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static void assert_rel(double got, double want, double rtol, const char *what)
+{
+    double err = fabs(got - want) / fmax(fabs(want), 1e-300);
+    if (!(err <= rtol)) {
+        print_error("%s: got %.15g want %.15g (rel err %.3g > %.3g)\n", what, got, want, err,
+                    rtol);
+        fail();
+    }
+}
+
+/* Four equal mounts in the COG's plane, at the corners of a square: the vertical bounce
+ * (z) is a decoupled SDOF of mass M on 4 series pairs. MOUNT is the rest of each mount. */
+#define MASS 100.0
+static const char *four_mounts(char *buf, size_t len, const char *mount, const char *extra)
+{
+    static const char *const pos[4] = {"[100, 100, 0]", "[-100, 100, 0]", "[100, -100, 0]",
+                                       "[-100, -100, 0]"};
+    int w = snprintf(buf, len, "vibopt: 1\nunits: {length: mm, stiffness: N/mm, damping: "
+                               "N*s/mm}\nbodies:\n  - {name: b, mass: 100 kg, cog: [0, 0, 0], "
+                               "inertia: {Ixx: 10, Iyy: 10, Izz: 10}}\nmounts:\n");
+    for (int i = 0; i < 4; i++)
+        w += snprintf(buf + w, len - (size_t)w, "  - {name: m%d, position: %s, %s}\n", i,
+                      pos[i], mount);
+    snprintf(buf + w, len - (size_t)w, "loads:\n  - {name: weight, gravity: true}\n%s", extra);
+    return buf;
+}
+
+static vibopt_problem *load(const char *text)
+{
+    vibopt_problem *p = vibopt_problem_create();
+    vibopt_status st = vibopt_problem_load_string(p, text, strlen(text), "attach.problem");
+    if (st != VIBOPT_OK)
+        print_error("%s\n", vibopt_errmsg(p));
+    assert_int_equal(st, VIBOPT_OK);
+    return p;
+}
+
+static vibopt_analysis *analyse(const vibopt_problem *p)
+{
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    assert_non_null(a);
+    vibopt_status st = vibopt_analysis_run(a, p);
+    if (st != VIBOPT_OK)
+        print_error("%s\n", vibopt_analysis_errmsg(a));
+    assert_int_equal(st, VIBOPT_OK);
+    return a;
+}
+
+/* the mode whose shape is mostly z (DOF 2) */
+static double bounce_hz(const vibopt_modes *m)
+{
+    for (size_t r = 0; r < m->n; r++)
+        if (m->dominant[r] == 2)
+            return m->freq_hz[r];
+    fail();
+    return 0;
+}
+
+static void series_sdof_should_have_the_series_rate_mode_and_static_deflection(void **state)
+{
+    (void)state;
+    char buf[4096];
+    const double km = 100e3, kb = 400e3, ke = km * kb / (km + kb);
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, "stiffness: [100, 100, 100], "
+                                         "attachment: {stiffness: [400, 400, 400]}", ""));
+    vibopt_analysis *a = analyse(p);
+    assert_rel(bounce_hz(vibopt_analysis_modes(a)), sqrt(4 * ke / MASS) / (2 * M_PI), 1e-10,
+               "bounce = sqrt(4 k_eff / m) / 2 pi");
+    const vibopt_static_case *c = vibopt_static_get(vibopt_analysis_static(a), 0);
+    double F = MASS * 9.80665 / 4;
+    assert_rel(c->mounts[0].deflection[2], -F / ke, 1e-12, "pair deflection m g / (4 k_eff)");
+    assert_rel(c->mounts[0].force[2], F, 1e-12, "pair force m g / 4");
+    assert_rel(c->mounts[0].tangent_stiffness[2], ke, 1e-12, "pair tangent");
+    double dm, f = vo_attach_force(&p->mounts[0], 2, -F / ke, NULL, &dm);
+    assert_rel(dm, -F / km, 1e-12, "the mount's share d_m = F / k_m");
+    assert_rel(-F / ke - dm, -F / kb, 1e-12, "the attachment's share d_b = F / k_b");
+    assert_rel(f, -F, 1e-12, "force of the split");
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
+/* independent of model/: the hydro one-pole and a two-row table, as the contract writes them */
+static double complex hydro_g(double fp, double phi, double f)
+{
+    double t = tan(phi), s = t + sqrt(t * t + 1), r = s * s, fc = fp * s;
+    double complex x = I * f / fc;
+    return 1 + (r - 1) * x / (1 + x);
+}
+
+static double complex table_g(double f)
+{
+    double x = f <= 5 ? 0 : f >= 50 ? 1 : (f - 5) / 45;
+    double ratio = 1.1 + x * (1.5 - 1.1), eta = 0.02 + x * (0.08 - 0.02);
+    return ratio * (1 + I * eta);
+}
+
+#define DYN_MOUNT "stiffness: [100, 100, 100], damping: [0.2, 0.2, 0.2], " \
+                  "dynamic: {hydro: {peak_frequency: 11 Hz, peak_loss_angle: 35 deg}}, " \
+                  "attachment: {stiffness: [400, 400, 400], damping: [0.5, 0.5, 0.5], " \
+                  "dynamic: {table: [[5 Hz, 1.1, 0.02], [50 Hz, 1.5, 0.08]]}}"
+
+static double complex zm_of(double f)
+{
+    return 100e3 * hydro_g(11, 35 * M_PI / 180, f) + I * 2 * M_PI * f * 200;
+}
+
+static double complex zb_of(double f)
+{
+    return 400e3 * table_g(f) + I * 2 * M_PI * f * 500;
+}
+
+static void isolation_db_should_be_20_log10_of_one_plus_kb_over_km(void **state)
+{
+    (void)state;
+    char buf[4096];
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, DYN_MOUNT, ""));
+    const double fs[5] = {0.5, 5, 11.3, 27.4, 80};
+    for (int i = 0; i < 5; i++)
+        for (int a = 0; a < 3; a++)
+            assert_rel(vo_attach_isolation_db(&p->mounts[1], a, fs[i]),
+                       20 * log10(cabs(1 + zb_of(fs[i]) / zm_of(fs[i]))), 1e-12,
+                       "isolation_db");
+    vibopt_problem_free(p);
+}
+
+/* the bounce SDOF's complex response to a vertical force F0: X = F0 / (4 z_eff - w^2 M) */
+static void harmonic_should_match_a_complex_sdof(void **state)
+{
+    (void)state;
+    char buf[4096];
+    const char *h = "harmonics:\n  - {name: h, body: b, force: [0, 0, 100 N], range: [1 Hz, "
+                    "60 Hz], points: 57}\n";
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, DYN_MOUNT, h));
+    vibopt_analysis *a = analyse(p);
+    const vibopt_harmonic_result *r = vibopt_harmonic_get(vibopt_analysis_harmonic(a), 0);
+    assert_non_null(r->isolation_db);
+    double lo = INFINITY;
+    for (size_t i = 0; i < r->npoints; i++) {
+        double f = r->freq_hz[i], om = 2 * M_PI * f;
+        double complex zm = zm_of(f), zb = zb_of(f), ze = zm * zb / (zm + zb);
+        double complex X = 100 / (4 * ze - om * om * MASS);
+        assert_rel(r->amplitude[i * 6 + 2], cabs(X), 1e-9, "z amplitude");
+        assert_rel(r->force[(i * 4 + 0) * 3 + 2], cabs(ze * X), 1e-9, "pair force");
+        double iso = 20 * log10(cabs(1 + zb / zm));
+        assert_rel(r->isolation_db[(i * 4 + 3) * 3 + 2], iso, 1e-12, "isolation_db at a point");
+        lo = fmin(lo, iso);
+    }
+    assert_rel(vo_attach_isolation_min(r->isolation_db, r->npoints, 4, 3, 2), lo, 1e-15,
+               "isolation_db minimum");
+    /* the frequency-consistent bounce: f = sqrt(4 Re(series of k g(f) and kb gb(f)) / M) / 2 pi */
+    double fb = bounce_hz(vibopt_analysis_modes(a));
+    double complex gm = 100e3 * hydro_g(11, 35 * M_PI / 180, fb), gb = 400e3 * table_g(fb);
+    assert_rel(fb, sqrt(4 * creal(gm * gb / (gm + gb)) / MASS) / (2 * M_PI), 1e-9,
+               "frequency-consistent bounce of the series pair");
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
+/* the snubber law of the contract, inverted by bisection: f(d) = F */
+static double snub(double d)
+{
+    const double k = 100e3, lo = -2e-3, hi = 2e-3, rate = 900e3;
+    return k * d + rate * fmax(0, d - hi) + rate * fmin(0, d - lo);
+}
+
+static void curved_mount_in_series_should_match_a_scalar_solve(void **state)
+{
+    (void)state;
+    char buf[4096];
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, "stiffness: [100, 100, 100], "
+                                         "curves: {w: {snubber: {gap: [-2, 2], rate: 900}}}, "
+                                         "attachment: {stiffness: [400, 400, 400]}", ""));
+    /* a heavier body: 3 g on it takes every mount into its snubber */
+    p->bodies[0].mass = 300;
+    vibopt_analysis *a = analyse(p);
+    const vibopt_static_case *c = vibopt_static_get(vibopt_analysis_static(a), 0);
+    double F = -300 * 9.80665 / 4, x0 = -1, x1 = 0;   /* the mount's force -F at d_m */
+    for (int it = 0; it < 200; it++) {
+        double x = 0.5 * (x0 + x1);
+        if (snub(x) < F)
+            x0 = x;
+        else
+            x1 = x;
+    }
+    double dm = 0.5 * (x0 + x1), d = dm + F / 400e3;
+    assert_true(dm < -2e-3);   /* in the snubber */
+    assert_rel(c->mounts[2].deflection[2], d, 1e-9, "pair deflection");
+    assert_rel(c->mounts[2].force[2], -F, 1e-9, "pair force");
+    double t = 1000e3, kb = 400e3;
+    assert_rel(c->mounts[2].tangent_stiffness[2], t * kb / (t + kb), 1e-12, "series tangent");
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
+/* z'' = -(4 ke / M) z - a(t) (base input, z relative to the ground), from rest; the half-sine
+ * pulse a(t) = A sin(pi t / T) for t < T */
+static double rk4_peak(double w2, double A, double T, double t_end)
+{
+    const size_t N = 400000;
+    double h = t_end / (double)N, z = 0, v = 0, peak = 0;
+    for (size_t i = 0; i < N; i++) {
+        double t = (double)i * h;
+#define ACC(tt, zz) (-w2 * (zz) - ((tt) < T ? A * sin(M_PI * (tt) / T) : 0))
+        double k1z = v, k1v = ACC(t, z);
+        double k2z = v + 0.5 * h * k1v, k2v = ACC(t + 0.5 * h, z + 0.5 * h * k1z);
+        double k3z = v + 0.5 * h * k2v, k3v = ACC(t + 0.5 * h, z + 0.5 * h * k2z);
+        double k4z = v + h * k3v, k4v = ACC(t + h, z + h * k3z);
+#undef ACC
+        z += h / 6 * (k1z + 2 * k2z + 2 * k3z + k4z);
+        v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+        peak = fmax(peak, fabs(z));
+    }
+    return peak;
+}
+
+static void shock_should_match_an_rk4_on_the_linear_series_pair(void **state)
+{
+    (void)state;
+    char buf[4096];
+    const char *s = "shocks:\n  - {name: bump, pulse: half-sine, peak: 5 g, duration: 12 ms, "
+                    "direction: z, input: base, t_end: 0.3 s}\n";
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, "stiffness: [100, 100, 100], "
+                                         "attachment: {stiffness: [400, 400, 400]}", s));
+    vibopt_analysis *a = analyse(p);
+    const vibopt_shock_result *r = vibopt_shock_get(vibopt_analysis_shock(a), 0);
+    double ke = 80e3, peak = rk4_peak(4 * ke / MASS, 5 * 9.80665, 0.012, 0.3);
+    assert_rel(r->mounts[0].peak_deflection[2], peak, 1e-3, "peak pair deflection vs RK4");
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(series_sdof_should_have_the_series_rate_mode_and_static_deflection),
+        cmocka_unit_test(isolation_db_should_be_20_log10_of_one_plus_kb_over_km),
+        cmocka_unit_test(harmonic_should_match_a_complex_sdof),
+        cmocka_unit_test(curved_mount_in_series_should_match_a_scalar_solve),
+        cmocka_unit_test(shock_should_match_an_rk4_on_the_linear_series_pair),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
