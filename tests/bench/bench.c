@@ -14,6 +14,7 @@
 #include "../fixture.h"
 #include "bench_optimize.h"
 #include "bench_orders.h"
+#include "bench_attach.h"
 #include "bench_sizes.h"
 #include "bench_robust.h"
 #include "bench_newton.h"
@@ -240,7 +241,8 @@ static const bench_case cases[] = {
 
 /* Benchmarks that load the problem file themselves (run only when it loaded). */
 static void (*const file_cases[])(const char *path) = {bench_optimize, bench_robust, bench_sizes,
-                                                       bench_newton, bench_orders};
+                                                       bench_newton, bench_orders,
+                                                       bench_attach};
 
 static void run_case(bench_ctx *c, const bench_case *bc)
 {
