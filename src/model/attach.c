@@ -78,27 +78,33 @@ int vo_attach_axis_depends_on_f(const vo_mount *m, int a)
 
 /* The mount's deflection x of the pair at d: the root of r(x) = f_m(x) + kb x - kb d, which
  * increases strictly and changes sign between 0 and d; Newton's steps, a bisection where a
- * step leaves the bracket (a table's knot can make Newton cycle between two segments). */
-static double split(const vo_law *L, double k, double kb, double d)
+ * step leaves the bracket (a table's knot can make Newton cycle between two segments). A
+ * table or snubber is linear between knots, so a step that lands on the segment whose slope
+ * it took is the root (to rounding): two law evaluations in the common case. *t receives the
+ * mount's tangent at the root. */
+static double split(const vo_law *L, double k, double kb, double d, double *t)
 {
-    double lo = fmin(0, d), hi = fmax(0, d), t0;
-    vo_law_force(L, k, 0, &t0);
-    double x = d * kb / (kb + t0);
-    for (int it = 0; it < ATTACH_MAX_ITER; it++) {
-        double t, r = vo_law_force(L, k, x, &t) + kb * (x - d);
-        if (r == 0)
-            return x;
+    double lo = fmin(0, d), hi = fmax(0, d);
+    double x = d * kb / (kb + k), tx, r = vo_law_force(L, k, x, &tx) + kb * (x - d);
+    for (int it = 0; it < ATTACH_MAX_ITER && r != 0; it++) {
         if (r > 0)
             hi = x;
         else
             lo = x;
-        double nx = x - r / (t + kb);
+        double nx = x - r / (tx + kb), tn;
         if (!(nx > lo && nx < hi))
             nx = 0.5 * (lo + hi);
-        if (fabs(nx - x) <= 2 * DBL_EPSILON * fabs(x) || nx == lo || nx == hi)
+        double rn = vo_law_force(L, k, nx, &tn) + kb * (nx - d);
+        int same = tn == tx && fabs(rn) <= 1e-12 * kb * fabs(d);   /* on the root's segment */
+        if (same || fabs(nx - x) <= 2 * DBL_EPSILON * fabs(x) || nx == lo || nx == hi) {
+            *t = tn;
             return nx;
+        }
         x = nx;
+        tx = tn;
+        r = rn;
     }
+    *t = tx;
     return x;
 }
 
@@ -116,8 +122,7 @@ double vo_attach_force(const vo_mount *m, int a, double d, double *tangent, doub
         t = km;
         x = km > 0 ? d * kb / (km + kb) : d;
     } else {
-        x = split(L, m->k[a], kb, d);
-        vo_law_force(L, m->k[a], x, &t);
+        x = split(L, m->k[a], kb, d, &t);
     }
     if (dm)
         *dm = x;
