@@ -92,11 +92,13 @@ static double split(const vo_law *L, double k, double kb, double d, double *t)
         else
             lo = x;
         double nx = x - r / (tx + kb), tn;
+        if (fabs(nx - x) <= 2 * DBL_EPSILON * fabs(x))   /* x is the root to rounding */
+            break;
         if (!(nx > lo && nx < hi))
             nx = 0.5 * (lo + hi);
         double rn = vo_law_force(L, k, nx, &tn) + kb * (nx - d);
         int same = tn == tx && fabs(rn) <= 1e-12 * kb * fabs(d);   /* on the root's segment */
-        if (same || fabs(nx - x) <= 2 * DBL_EPSILON * fabs(x) || nx == lo || nx == hi) {
+        if (same || nx == lo || nx == hi) {
             *t = tn;
             return nx;
         }
