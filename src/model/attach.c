@@ -11,10 +11,14 @@
 
 double complex vo_mount_series_rate(double complex zm, double complex zb)
 {
-    double complex s = zm + zb;
-    if (s == 0)
+    /* zm zb conj(s) / |s|^2 by hand: the rates are far from overflow, and C's complex
+     * division (its Annex G care) costs as much as the rest of a grid point's axis */
+    double ar = creal(zm), ai = cimag(zm), br = creal(zb), bi = cimag(zb);
+    double sr = ar + br, si = ai + bi, s2 = sr * sr + si * si;
+    if (s2 == 0)
         return 0;
-    return zm * zb / s;
+    double pr = ar * br - ai * bi, pi = ar * bi + ai * br;
+    return (pr * sr + pi * si) / s2 + I * ((pi * sr - pr * si) / s2);
 }
 
 const double *vo_attach_static_rates(const vo_mount *m, double ke[3])
