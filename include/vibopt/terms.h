@@ -44,7 +44,8 @@ typedef enum vibopt_term {
     X(VIBOPT_CONS_SHOCK_DEFLECTION, "shock_deflection")     \
     X(VIBOPT_CONS_TRAVEL, "travel")                           \
     X(VIBOPT_CONS_BANDS, "bands")                             \
-    X(VIBOPT_CONS_TRANSMITTED_FORCE, "transmitted_force")
+    X(VIBOPT_CONS_TRANSMITTED_FORCE, "transmitted_force")     \
+    X(VIBOPT_CONS_ISOLATION_DB, "isolation_db")
 
 typedef enum vibopt_cons {
 #define VIBOPT_X_CONS(id, name) id,

@@ -12,6 +12,7 @@ vo_quantity vo_check_quantity(int cons)
     case VIBOPT_CONS_STATIC_DEFLECTION: return VO_Q_LENGTH;
     case VIBOPT_CONS_TILT: return VO_Q_ANGLE;
     case VIBOPT_CONS_TRANSMITTED_FORCE: return VO_Q_FORCE;
+    case VIBOPT_CONS_ISOLATION_DB: return VO_Q_NONE;   /* dB */
     default: return VO_Q_PERCENT;
     }
 }
@@ -27,6 +28,8 @@ double vo_check_show(const vibopt_problem *p, int cons, double si)
 const char *vo_check_unit(const vibopt_problem *p, int cons)
 {
     vo_quantity q = vo_check_quantity(cons);
+    if (cons == VIBOPT_CONS_ISOLATION_DB)
+        return "dB";
     return q == VO_Q_FREQUENCY ? "Hz" : vo_show_unit(p, q);
 }
 

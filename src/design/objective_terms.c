@@ -185,6 +185,9 @@ static void cons_size(const vibopt_objective *o, const vo_constraint *c, size_t 
     case VIBOPT_CONS_TRANSMITTED_FORCE:
         ng = c->has_max && c->harmonic < p->nharmonics ? 3 * o->nm : 0;
         break;
+    case VIBOPT_CONS_ISOLATION_DB:
+        ng = c->has_min && c->harmonic < p->nharmonics ? 3 * o->nm : 0;
+        break;
     default:
         break;
     }
@@ -361,6 +364,26 @@ static void eval_transmitted_force(vibopt_objective *o, const vo_constraint *c, 
               (worst - c->max) / scale_of(c->max));
 }
 
+/* isolation_db (contract 10.6): every axis of the mounts with an attachment at least min dB
+ * at every grid point of the harmonic (at the rates the modes ran on); the others give an
+ * inactive -1. The check reports the smallest. */
+static void eval_isolation_db(vibopt_objective *o, const vo_constraint *c, size_t *g, size_t *k)
+{
+    const vibopt_modes *md = vibopt_modal_get(o->modal);
+    const vo_harmonic *h = &o->p->harmonics[c->harmonic];
+    double worst = INFINITY, s = fmax(fabs(c->min), 1.0);
+    for (size_t m = 0; m < o->nm; m++)
+        for (int a = 0; a < 3; a++) {
+            const vo_mount *mt = &o->lin->mounts[m];
+            double v = mt->att.present
+                           ? vo_attach_isolation_sweep_min(mt, a, h, md->freq_hz, md->n)
+                           : NAN;
+            o->g[(*g)++] = mt->att.present ? (c->min - v) / s : -1.0;
+            worst = mt->att.present ? fmin(worst, v) : worst;
+        }
+    add_check(o, k, c, "min", h->name, worst, c->min, (c->min - worst) / s);
+}
+
 void vo_constraints_eval(vibopt_objective *o)
 {
     size_t g = 0, k = 0;
@@ -379,6 +402,7 @@ void vo_constraints_eval(vibopt_objective *o)
         case VIBOPT_CONS_TRAVEL: eval_travel(o, c, &g, &k); break;
         case VIBOPT_CONS_BANDS: eval_bands(o, c, &g, &k); break;
         case VIBOPT_CONS_TRANSMITTED_FORCE: eval_transmitted_force(o, c, &g, &k); break;
+        case VIBOPT_CONS_ISOLATION_DB: eval_isolation_db(o, c, &g, &k); break;
         default: break;
         }
     }

@@ -239,6 +239,7 @@ static int check_quantity(int cons)
     case VIBOPT_CONS_STATIC_DEFLECTION: return VIBOPT_RQ_LENGTH;
     case VIBOPT_CONS_TILT: return VIBOPT_RQ_ANGLE;
     case VIBOPT_CONS_TRANSMITTED_FORCE: return VIBOPT_RQ_FORCE;
+    case VIBOPT_CONS_ISOLATION_DB: return VIBOPT_RQ_OTHER;   /* dB */
     default: return VIBOPT_RQ_FRACTION;
     }
 }

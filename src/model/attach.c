@@ -178,6 +178,24 @@ double vo_attach_isolation_min(const double *iso, size_t np, size_t nm, size_t m
     return lo;
 }
 
+double vo_attach_isolation_sweep_min(const vo_mount *m, int a, const vo_harmonic *h,
+                                     const double *nat, size_t nn)
+{
+    size_t pts = h->points ? h->points : 1;
+    /* abscissae: frequencies, or an order sweep's engine speeds (f = order x) */
+    double x0 = h->is_order ? h->speed[0] : h->range[0];
+    double x1 = h->is_order ? h->speed[1] : h->range[1], div = h->is_order ? h->order : 1;
+    double lo = INFINITY;
+    for (size_t i = 0; i < pts; i++) {
+        double x = pts > 1 ? x0 + (x1 - x0) * (double)i / (double)(pts - 1) : x0;
+        lo = fmin(lo, vo_attach_isolation_db(m, a, div * x));
+    }
+    for (size_t k = 0; nat && k < nn; k++)
+        if (nat[k] / div >= x0 && nat[k] / div <= x1)
+            lo = fmin(lo, vo_attach_isolation_db(m, a, nat[k]));
+    return lo;
+}
+
 void vo_attach_free(vo_attach *t)
 {
     for (int a = 0; a < 3; a++)

@@ -78,6 +78,13 @@ void vo_attach_isolation_grid(const struct vibopt_problem *p, const double *f, s
  * without an attachment. */
 double vo_attach_isolation_min(const double *iso, size_t np, size_t nm, size_t m, int a);
 
+struct vo_harmonic;
+/* vo_attach_isolation_sweep_min: the smallest isolation_db of mount m's axis a over harmonic
+ * h's grid (its equally spaced points and the nn natural frequencies nat (Hz, ascending)
+ * inside it, as vo_harmonic_grid makes it), without storing the grid. */
+double vo_attach_isolation_sweep_min(const struct vo_mount *m, int a, const struct vo_harmonic *h,
+                                     const double *nat, size_t nn);
+
 /* vo_attach_free: frees the attachment's dynamic tables. */
 void vo_attach_free(vo_attach *t);
 

@@ -82,3 +82,12 @@ vibopt_status vo_parse_attach_shocks(vo_pctx *c)
     }
     return VIBOPT_OK;
 }
+
+vibopt_status vo_parse_cons_isolation(vo_pctx *c, struct fy_node *n, vo_constraint *k)
+{
+    if (!vo_problem_has_attach(c->p))
+        return vo_perr(c, n, "no mount has an attachment: isolation_db is the isolation "
+                             "across a mount and its attachment (give a mount attachment: "
+                             "{stiffness: [..]})");
+    return vo_pnum(c, n, "min", VO_Q_NONE, VO_REQ, &k->min, &k->has_min);
+}

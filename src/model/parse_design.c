@@ -646,6 +646,7 @@ static const char *const cons_keys[VIBOPT_NCONS][4] = {
     [VIBOPT_CONS_TRAVEL] = {"loads", "shocks", "max", NULL},
     [VIBOPT_CONS_BANDS] = {NULL, NULL, NULL, NULL},
     [VIBOPT_CONS_TRANSMITTED_FORCE] = {"harmonic", "max", NULL, NULL},
+    [VIBOPT_CONS_ISOLATION_DB] = {"harmonic", "min", NULL, NULL},
 };
 
 static vibopt_status parse_cons_frequency(vo_pctx *c, struct fy_node *n, vo_constraint *k)
@@ -748,6 +749,9 @@ static vibopt_status parse_cons_options(vo_pctx *c, struct fy_node *n, vo_constr
     case VIBOPT_CONS_TRANSMITTED_FORCE:
         VO_TRY(parse_one_harmonic(c, n, &k->harmonic));
         return vo_pnum(c, n, "max", VO_Q_FORCE, VO_REQ | VO_POS, &k->max, &k->has_max);
+    case VIBOPT_CONS_ISOLATION_DB:   /* contract 10.6 (model/parse_attach.c) */
+        VO_TRY(parse_one_harmonic(c, n, &k->harmonic));
+        return vo_parse_cons_isolation(c, n, k);
     default:
         return VIBOPT_OK;
     }

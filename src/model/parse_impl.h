@@ -194,6 +194,9 @@ vibopt_status vo_parse_attach(vo_pctx *c, struct fy_node *item, vo_mount *mt);
 /* vo_parse_attach_shocks: once the shocks are read, refuse a shock on a model whose series
  * pairs carry damping or a dynamic rate (their exact series needs an internal state). */
 vibopt_status vo_parse_attach_shocks(vo_pctx *c);
+/* vo_parse_cons_isolation: the isolation_db constraint's min (dB, required) at n; an error
+ * when no mount has an attachment. */
+vibopt_status vo_parse_cons_isolation(vo_pctx *c, struct fy_node *n, vo_constraint *k);
 
 /* vo_parse_robust: the top-level `tolerances:` and `robust:` (model/parse_robust.c; README
  * 'Robust design'); fills the robust defaults whether or not the blocks are present. */

@@ -211,7 +211,7 @@ typedef struct vo_constraint {
                            * bands: max 0 (Hz) */
     size_t load;          /* static_deflection, tilt */
     size_t shock;         /* shock_deflection (VO_NONE = all) */
-    size_t harmonic;      /* transmitted_force: the harmonic */
+    size_t harmonic;      /* transmitted_force, isolation_db: the harmonic */
     size_t ndofs;         /* decoupling: global DOF indices (0 = all) */
     size_t *dofs;         /* ndofs entries */
     size_t nloads;        /* travel: the load cases checked */

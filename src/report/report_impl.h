@@ -181,6 +181,10 @@ typedef struct vo_rep {
     vo_band bands[VO_REP_MAXBANDS];
 } vo_rep;
 
+/* vo_rep_isolation: harmonic idx's isolation_db table of the mounts with an attachment
+ * (report/report_attach.c); nothing without attachments. */
+void vo_rep_isolation(const vo_rep *r, size_t idx, vo_doc *d);
+
 /* A plot: writes DIR/file for item idx (a shock or harmonic case; else ignored). */
 typedef vibopt_status (*vo_plot_fn)(const vo_rep *r, size_t idx, const char *file);
 

@@ -27,6 +27,7 @@ static vo_quantity cons_quantity(int cons)
     case VIBOPT_CONS_STATIC_DEFLECTION: return VO_Q_LENGTH;
     case VIBOPT_CONS_TILT: return VO_Q_ANGLE;
     case VIBOPT_CONS_TRANSMITTED_FORCE: return VO_Q_FORCE;
+    case VIBOPT_CONS_ISOLATION_DB: return VO_Q_NONE;   /* dB */
     default: return VO_Q_PERCENT;
     }
 }
@@ -109,7 +110,8 @@ static void checks_table(vo_doc *d, const vibopt_problem *p, const stage *s, siz
         vo_doc_cell(d, "%s", c->subject ? c->subject : "-");
         vo_doc_cell(d, "%s", c->bound);
         cons_value(d, p, c->cons, c->limit);
-        vo_doc_cell(d, "%s", q == VO_Q_NONE ? "Hz" : vo_show_unit(p, q));
+        vo_doc_cell(d, "%s", c->cons == VIBOPT_CONS_ISOLATION_DB ? "dB"
+                             : q == VO_Q_NONE ? "Hz" : vo_show_unit(p, q));
         for (size_t k = 0; k < ns; k++) {
             const vibopt_check *ck = i < s[k].nchecks ? &s[k].checks[i] : c;
             cons_value(d, p, c->cons, ck->value);

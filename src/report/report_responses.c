@@ -193,6 +193,7 @@ void vo_rep_harmonic(vo_rep *r, vo_doc *d)
                            "objective term rates them.");
         harmonic_peaks(r, i, d);
         harmonic_mounts(r, i, d);
+        vo_rep_isolation(r, i, d);   /* with attachments (report/report_attach.c) */
         snprintf(file, sizeof file, "plot-harmonic-%zu.svg", i + 1);
         vo_rep_plot(r, d, vo_plot_harmonic, i, file,
                     force ? "Amplitude of the COG translations and the total force "
