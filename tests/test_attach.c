@@ -16,6 +16,7 @@
 #include "vibopt/analysis.h"
 #include "vibopt/harmonic.h"
 #include "vibopt/modal.h"
+#include "vibopt/objective.h"
 #include "vibopt/shock.h"
 #include "vibopt/static.h"
 #include "model/problem_impl.h"
@@ -255,6 +256,50 @@ static void shock_should_match_an_rk4_on_the_linear_series_pair(void **state)
     vibopt_problem_free(p);
 }
 
+/* the design block with isolation_db {harmonic: h, min: MIN} on the SDOF with a loss factor */
+static vibopt_problem *iso_design(double min)
+{
+    char buf[4096], extra[1024];
+    snprintf(extra, sizeof extra,
+             "harmonics:\n  - {name: h, body: b, force: [0, 0, 100 N], range: [1 Hz, 30 Hz], "
+             "points: 30}\ndesign:\n  variables:\n    - {name: ks, mounts: [m0, m1, m2, m3], "
+             "param: stiffness.scale, min: 0.3, max: 2}\n  objective:\n    decoupling: "
+             "{weight: 1}\n  constraints:\n    isolation_db: {harmonic: h, min: %g}\n", min);
+    return load(four_mounts(buf, sizeof buf, "stiffness: [100, 100, 100], loss_factor: 0.1, "
+                            "attachment: {stiffness: [400, 400, 400]}", extra));
+}
+
+/* with k* = k (1 + i 0.1) and kb real, |1 + kb / k*| is the same at every frequency */
+static void isolation_db_constraint_should_be_active_below_and_inactive_above(void **state)
+{
+    (void)state;
+    double want = 20 * log10(cabs(1 + 4 / (1 + 0.1 * I)));   /* 13.94 dB */
+    const double mins[2] = {10, 20};
+    for (int t = 0; t < 2; t++) {
+        vibopt_problem *p = iso_design(mins[t]);
+        vibopt_objective *o = vibopt_objective_create(p);
+        assert_non_null(o);
+        assert_int_equal(vibopt_objective_run(o, vibopt_objective_initial(o)), VIBOPT_OK);
+        const vibopt_objective_result *r = vibopt_objective_get(o);
+        assert_int_equal(r->nchecks, 1);
+        assert_string_equal(r->checks[0].name, "isolation_db");
+        assert_rel(r->checks[0].value, want, 1e-12, "smallest isolation_db");
+        assert_int_equal(r->checks[0].satisfied, t == 0);
+        assert_int_equal(r->feasible, t == 0);
+        assert_int_equal(r->ng, 12);
+        for (size_t i = 0; i < r->ng; i++)
+            assert_rel(r->g[i], (mins[t] - want) / mins[t], 1e-12, "scaled g");
+        /* a softer mount isolates more: at scale 0.3, 20 log10 |1 + 4 / (0.3 (1 + 0.1 i))| */
+        double x = 0.3;
+        assert_int_equal(vibopt_objective_run(o, &x), VIBOPT_OK);
+        assert_rel(vibopt_objective_get(o)->checks[0].value,
+                   20 * log10(cabs(1 + 4 / (0.3 * (1 + 0.1 * I)))), 1e-12, "softer mount");
+        assert_int_equal(vibopt_objective_get(o)->checks[0].satisfied, 1);
+        vibopt_objective_free(o);
+        vibopt_problem_free(p);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -263,6 +308,7 @@ int main(void)
         cmocka_unit_test(harmonic_should_match_a_complex_sdof),
         cmocka_unit_test(curved_mount_in_series_should_match_a_scalar_solve),
         cmocka_unit_test(shock_should_match_an_rk4_on_the_linear_series_pair),
+        cmocka_unit_test(isolation_db_constraint_should_be_active_below_and_inactive_above),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
