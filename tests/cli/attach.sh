@@ -1,0 +1,28 @@
+#!/bin/sh
+# attach.sh: attachment compliance at the command level (contract 10.6): results.json's
+# isolation_db per mount and harmonic (null for a mount without attachment), the CSV's
+# MOUNT.isolation_db_u|v|w columns, and nothing of it in a file without attachments.
+# usage: sh tests/cli/attach.sh ./vibopt   (from the repository root)
+VIBOPT=${1:-./vibopt}
+. "$(dirname "$0")/common.shlib"
+
+expect_rc 0 "the series SDOF analyses" "$VIBOPT" --analyze --quiet --no-plots tests/problems/attach-sdof.problem --out "$T/a"
+python3 - "$T/a" <<'PY' && ok "isolation_db in results.json and the CSV" || bad "isolation_db outputs"
+import csv, json, math, sys
+d = sys.argv[1]
+r = json.load(open(d + "/results.json"))
+want = 20 * math.log10(abs(1 + 4 / (1 + 0.1j)))   # |1 + kb / (k (1 + i eta))|, every frequency
+ms = r["harmonic"][0]["mounts"]
+for m in ms[:3]:
+    assert all(abs(v - want) < 1e-8 for v in m["isolation_db"]), m
+assert ms[3]["isolation_db"] == [None, None, None], ms[3]
+rows = list(csv.DictReader(open(d + "/harmonic-h.csv")))
+assert "m4.isolation_db_u" not in rows[0]
+for row in rows:
+    for a in "uvw":
+        assert abs(float(row["m1.isolation_db_" + a]) - want) < 1e-6, row
+PY
+expect_rc 0 "a file without attachments analyses" "$VIBOPT" --analyze --quiet --no-plots tests/problems/torque-idle.problem --out "$T/p"
+grep -q isolation_db "$T/p/results.json" "$T"/p/*.csv && bad "isolation_db written without attachments" || ok "no isolation_db without attachments"
+
+[ "$fails" = 0 ] && echo "attach.sh: all passed" || { echo "attach.sh: $fails failed"; exit 1; }
