@@ -219,15 +219,30 @@ static void curved_mount_in_series_should_match_a_scalar_solve(void **state)
     vibopt_problem_free(p);
 }
 
-/* z'' = -(4 ke / M) z - a(t) (base input, z relative to the ground), from rest; the half-sine
- * pulse a(t) = A sin(pi t / T) for t < T */
+/* the vertical force of one series pair of a snubber mount (k, gap g, rate) and kb at the
+ * pair's deflection d, in closed form: inside the gap F = k kb / (k + kb) d, beyond it the
+ * mount's deflection x solves k x + rate (x - g) = kb (d - x) (and the mirror image) */
+static double pair_force(double d)
+{
+    const double k = 100e3, kb = 400e3, g = 2e-3, rate = 900e3;
+    double knee = g * (k + kb) / kb;
+    if (fabs(d) <= knee)
+        return k * kb / (k + kb) * d;
+    double s = d > 0 ? 1 : -1, x = (kb * fabs(d) + rate * g) / (k + rate + kb);
+    return s * kb * (fabs(d) - x);
+}
+
+/* z'' = -(4 / M) F(z) - a(t) (base input, z relative to the ground), from rest; the
+ * half-sine pulse a(t) = A sin(pi t / T) for t < T; F = ke z, or the snubber pair's when
+ * w2 is 0 */
 static double rk4_peak(double w2, double A, double T, double t_end)
 {
     const size_t N = 400000;
     double h = t_end / (double)N, z = 0, v = 0, peak = 0;
     for (size_t i = 0; i < N; i++) {
         double t = (double)i * h;
-#define ACC(tt, zz) (-w2 * (zz) - ((tt) < T ? A * sin(M_PI * (tt) / T) : 0))
+#define ACC(tt, zz) (-(w2 > 0 ? w2 * (zz) : 4 / MASS * pair_force(zz)) - \
+                     ((tt) < T ? A * sin(M_PI * (tt) / T) : 0))
         double k1z = v, k1v = ACC(t, z);
         double k2z = v + 0.5 * h * k1v, k2v = ACC(t + 0.5 * h, z + 0.5 * h * k1z);
         double k3z = v + 0.5 * h * k2v, k3v = ACC(t + 0.5 * h, z + 0.5 * h * k2z);
@@ -252,6 +267,7 @@ static void shock_should_match_an_rk4_on_the_linear_series_pair(void **state)
     const vibopt_shock_result *r = vibopt_shock_get(vibopt_analysis_shock(a), 0);
     double ke = 80e3, peak = rk4_peak(4 * ke / MASS, 5 * 9.80665, 0.012, 0.3);
     assert_rel(r->mounts[0].peak_deflection[2], peak, 1e-3, "peak pair deflection vs RK4");
+    assert_rel(r->mounts[0].peak_force[2], ke * peak, 1e-3, "peak pair force k_eff d");
     vibopt_analysis_free(a);
     vibopt_problem_free(p);
 }
@@ -300,6 +316,28 @@ static void isolation_db_constraint_should_be_active_below_and_inactive_above(vo
     }
 }
 
+/* the integrated shock (CVODE) on a snubber in series with its attachment against the RK4
+ * of the closed-form pair law; the pulse takes the pair past its knee */
+static void curved_shock_should_match_an_rk4_on_the_series_law(void **state)
+{
+    (void)state;
+    char buf[4096];
+    const char *s = "shocks:\n  - {name: bump, pulse: half-sine, peak: 10 g, duration: 12 ms, "
+                    "direction: z, input: base, t_end: 0.3 s}\n";
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, "stiffness: [100, 100, 100], "
+                                         "curves: {w: {snubber: {gap: [-2, 2], rate: 900}}}, "
+                                         "attachment: {stiffness: [400, 400, 400]}", s));
+    vibopt_analysis *a = analyse(p);
+    const vibopt_shock_result *r = vibopt_shock_get(vibopt_analysis_shock(a), 0);
+    assert_int_equal(r->integrated, 1);
+    double peak = rk4_peak(0, 10 * 9.80665, 0.012, 0.3);
+    assert_true(peak > 2.5e-3);   /* past the knee g (k + kb) / kb */
+    assert_rel(r->mounts[0].peak_deflection[2], peak, 1e-3, "peak pair deflection vs RK4");
+    assert_rel(r->mounts[0].peak_force[2], fabs(pair_force(peak)), 2e-3, "peak pair force");
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -309,6 +347,7 @@ int main(void)
         cmocka_unit_test(curved_mount_in_series_should_match_a_scalar_solve),
         cmocka_unit_test(shock_should_match_an_rk4_on_the_linear_series_pair),
         cmocka_unit_test(isolation_db_constraint_should_be_active_below_and_inactive_above),
+        cmocka_unit_test(curved_shock_should_match_an_rk4_on_the_series_law),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -220,7 +220,9 @@ void vo_mount_spec_get(const vibopt_problem *p, const vibopt_analysis *a, size_t
     int shocks = (vibopt_analysis_valid(a) & VIBOPT_ANALYSIS_SHOCK) != 0;
     for (int x = 0; x < 3; x++) {
         sp->k[x] = lm->k[x];
-        vo_law_force(&lm->law[x], lm->k[x], dop[x], &sp->kt[x]);
+        double dm;   /* the mount's own share of the deflection (an attachment's pair) */
+        vo_attach_force(lm, x, dop[x], NULL, &dm);
+        vo_law_force(&lm->law[x], lm->k[x], dm, &sp->kt[x]);
         sp->peak_force[x] = 0;
         /* a side without a limit has no share (NAN: an empty cell, "-") */
         sp->used_pos[x] = mt->has_travel && mt->limits.hi[x] > 0 ? 0 : NAN;

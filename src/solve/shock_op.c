@@ -45,7 +45,8 @@ double vo_shock_mount_force(const vibopt_shock *w, const vibopt_problem *p, size
 {
     const vo_mount *mt = &vo_shock_law_problem(w, p)->mounts[m];
     double dt = w->has_op ? w->dop[3 * m + (size_t)a] + d : d;
-    return vo_law_force(&mt->law[a], mt->k[a], dt, NULL) + w->kdyn[3 * m + (size_t)a] * d;
+    /* with an attachment the series pair's force (contract 10.6) */
+    return vo_attach_force(mt, a, dt, NULL, NULL) + w->kdyn[3 * m + (size_t)a] * d;
 }
 
 void vo_shock_plan_rates(vibopt_shock *w, const vibopt_problem *p)
