@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "vibopt/analysis.h"
+#include "vibopt/assemble.h"
 #include "vibopt/harmonic.h"
 #include "vibopt/modal.h"
 #include "vibopt/objective.h"
@@ -338,6 +339,56 @@ static void curved_shock_should_match_an_rk4_on_the_series_law(void **state)
     vibopt_problem_free(p);
 }
 
+/* the centre of stiffness of mounts with attachments is that of mounts of the series rates
+ * (an attachment on two of the four, so that the centre moves off the middle) */
+static void centre_of_stiffness_should_use_the_series_rates(void **state)
+{
+    (void)state;
+    const char *head = "vibopt: 1\nunits: {length: mm, stiffness: N/mm}\nbodies:\n  - {name: b, "
+                       "mass: 100 kg, cog: [0, 0, 0], inertia: {Ixx: 10, Iyy: 10, Izz: 10}}\n"
+                       "mounts:\n";
+    const char *att = "  - {name: a1, position: [100, 100, -20], orientation: [0, 10, 0], "
+                      "stiffness: [100, 150, 200], attachment: {stiffness: [400, 300, 200]}}\n"
+                      "  - {name: a2, position: [-100, 100, -20], stiffness: [100, 150, 200], "
+                      "attachment: {stiffness: [400, 300, 200]}}\n";
+    const char *eff = "  - {name: a1, position: [100, 100, -20], orientation: [0, 10, 0], "
+                      "stiffness: [80, 100, 100]}\n  - {name: a2, position: [-100, 100, -20], "
+                      "stiffness: [80, 100, 100]}\n";
+    const char *rest = "  - {name: b1, position: [100, -100, -20], stiffness: [100, 150, 200]}\n"
+                       "  - {name: b2, position: [-100, -100, -20], stiffness: [100, 150, 200]}\n";
+    char t1[2048], t2[2048];
+    snprintf(t1, sizeof t1, "%s%s%s", head, att, rest);
+    snprintf(t2, sizeof t2, "%s%s%s", head, eff, rest);
+    vibopt_problem *p1 = load(t1), *p2 = load(t2);
+    double c1[3], c2[3];
+    assert_int_equal(vibopt_center_of_stiffness(p1, 0, c1), VIBOPT_OK);
+    assert_int_equal(vibopt_center_of_stiffness(p2, 0, c2), VIBOPT_OK);
+    assert_true(fabs(c2[1]) > 1e-3);   /* off the middle */
+    for (int j = 0; j < 3; j++)
+        assert_rel(c1[j], c2[j], 1e-12, "centre of stiffness");
+    vibopt_problem_free(p1);
+    vibopt_problem_free(p2);
+}
+
+/* at an operating point the kink warning measures the mount's own deflection: each mount
+ * carries k g = 200 N at d_m = 2 mm (its snubber gap), the pair's deflection is 2.5 mm */
+static void kink_warning_should_measure_the_mount_share_of_the_pair(void **state)
+{
+    (void)state;
+    char buf[4096];
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, "stiffness: [100, 100, 100], "
+                                         "curves: {w: {snubber: {gap: [-2, 2], rate: 900}}}, "
+                                         "attachment: {stiffness: [400, 400, 400]}",
+                                         "operating_point: weight\n"));
+    p->bodies[0].mass = 4 * 200 / 9.80665 * 1.0001;   /* just past the gap */
+    vibopt_analysis *a = analyse(p);
+    size_t nw = vibopt_analysis_warning_count(a);
+    assert_int_equal(nw, 4);
+    assert_non_null(strstr(vibopt_analysis_warning(a, 0), "snubber gap"));
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -348,6 +399,8 @@ int main(void)
         cmocka_unit_test(shock_should_match_an_rk4_on_the_linear_series_pair),
         cmocka_unit_test(isolation_db_constraint_should_be_active_below_and_inactive_above),
         cmocka_unit_test(curved_shock_should_match_an_rk4_on_the_series_law),
+        cmocka_unit_test(centre_of_stiffness_should_use_the_series_rates),
+        cmocka_unit_test(kink_warning_should_measure_the_mount_share_of_the_pair),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

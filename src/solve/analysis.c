@@ -252,6 +252,8 @@ static void check_kinks(vibopt_analysis *a, const vibopt_problem *p)
         if (!m->nonlinear)
             continue;
         vo_mount_local(p, m, q, d);
+        for (int ax = 0; ax < 3; ax++)   /* the mount's own share of an attachment's pair */
+            vo_attach_force(m, ax, d[ax], NULL, &d[ax]);
         for (int ax = 0; ax < 3; ax++) {
             double x, lo, hi, w = kink_window(m, ax, d[ax]);
             for (size_t j = 0; law_knot(&m->law[ax], m->k[ax], j, &x, &lo, &hi); j++)

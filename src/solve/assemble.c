@@ -299,7 +299,9 @@ vibopt_status vo_system_run_stiffness(vibopt_system *s, const vibopt_problem *p)
 
 static void global_k(const vo_mount *m, const double T[9], double Kp[9])
 {
-    double tk[9], k0 = m->k[0], k1 = m->k[1], k2 = m->k[2]; /* T diag(k), row-major */
+    double ke[3];   /* with an attachment, the series pair's rates (contract 10.6) */
+    const double *k = vo_attach_static_rates(m, ke);
+    double tk[9], k0 = k[0], k1 = k[1], k2 = k[2]; /* T diag(k), row-major */
     for (int a = 0; a < 3; a++) {
         tk[a * 3 + 0] = T[a * 3 + 0] * k0;
         tk[a * 3 + 1] = T[a * 3 + 1] * k1;
