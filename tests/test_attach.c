@@ -20,6 +20,8 @@
 #include "vibopt/objective.h"
 #include "vibopt/shock.h"
 #include "vibopt/static.h"
+#include "solve/assemble_impl.h"
+#include <lapacke.h>
 #include "model/problem_impl.h"
 
 #ifndef M_PI
@@ -389,6 +391,99 @@ static void kink_warning_should_measure_the_mount_share_of_the_pair(void **state
     vibopt_problem_free(p);
 }
 
+/* nb bodies in a chain, each on two ground mounts, and a mount from each body to the next,
+ * every mount with a damped attachment; the harmonic (points of it) against a direct complex
+ * solve written here: Z = -w^2 M + sum of z_eff(f) g g^T over the mount axes */
+static void chain_should_match_a_direct_complex_solve(size_t nb, size_t points)
+{
+    char text[8192];
+    int w = snprintf(text, sizeof text, "vibopt: 1\nunits: {length: mm, stiffness: N/mm, damping: "
+                                        "N*s/mm}\nbodies:\n");
+    for (size_t b = 0; b < nb; b++)
+        w += snprintf(text + w, sizeof text - (size_t)w, "  - {name: b%zu, mass: %g kg, cog: "
+                      "[%zu, 0, 0], inertia: {Ixx: 2.1, Iyy: 3.3, Izz: 4.2, Ixy: 0.1}}\n", b,
+                      20.0 + 7.0 * (double)b, 500 * b);
+    w += snprintf(text + w, sizeof text - (size_t)w, "mounts:\n");
+    for (size_t b = 0; b < nb; b++) {
+        for (int s2 = -1; s2 <= 1; s2 += 2)
+            w += snprintf(text + w, sizeof text - (size_t)w,
+                          "  - {name: g%zu%c, body: b%zu, position: [%zu, %d, -50], orientation: "
+                          "[5, -8, 12], stiffness: [60, 80, 120], damping: [0.1, 0.1, 0.2], "
+                          "dynamic: {ratio: 1.2, loss_factor: 0.1}, attachment: {stiffness: "
+                          "[300, 500, 700], damping: [0.3, 0.2, 0.1], dynamic: {hydro: "
+                          "{peak_frequency: 9 Hz, peak_loss_angle: 20 deg}}}}\n",
+                          b, s2 < 0 ? 'r' : 'l', b, 500 * b + 40, 150 * s2);
+        if (b + 1 < nb)
+            w += snprintf(text + w, sizeof text - (size_t)w,
+                          "  - {name: c%zu, body: b%zu, to: b%zu, position: [%zu, 0, 30], "
+                          "stiffness: [200, 150, 100], loss_factor: 0.15, attachment: {stiffness: "
+                          "[900, 800, 700]}}\n", b, b, b + 1, 500 * b + 250);
+    }
+    snprintf(text + w, sizeof text - (size_t)w,
+             "harmonics:\n  - {name: h, body: b0, force: [10 N, 20 N, 100 N], moment: [0, 3 N*m, "
+             "0], range: [2 Hz, 40 Hz], points: %zu}\n", points);
+    vibopt_problem *p = load(text);
+    vibopt_analysis *a = analyse(p);
+    const vibopt_harmonic_result *r = vibopt_harmonic_get(vibopt_analysis_harmonic(a), 0);
+    const vibopt_system *sys = vibopt_analysis_system(a);
+    size_t n = 6 * nb, probe[4] = {1, points / 3, points / 2 + 1, r->npoints - 2};
+    double complex *Z = malloc(n * n * sizeof *Z), *X = malloc(n * sizeof *X);
+    lapack_int *ipiv = malloc(n * sizeof *ipiv);
+    for (int t = 0; t < 4; t++) {
+        size_t i = probe[t];
+        double f = r->freq_hz[i], om = 2 * M_PI * f;
+        for (size_t k = 0; k < n * n; k++)
+            Z[k] = -om * om * sys->M[k];
+        for (size_t j = 0; j < p->nmounts; j++) {
+            const vo_mount *m = &p->mounts[j];
+            double Gb[18], Gt[18], g[108] = {0};
+            vo_mount_map(p, m, Gb, Gt, NULL);
+            for (int ax = 0; ax < 3; ax++) {
+                double complex zm = m->dyn[ax].kind != VO_DYN_NONE
+                                        ? m->k[ax] * 1.2 * (1 + 0.1 * I)
+                                        : m->k[ax] * (1 + 0.15 * I);
+                zm += I * om * m->c[ax];
+                double complex gb = 1, zb;
+                if (m->att.dynamic)
+                    gb = hydro_g(9, 20 * M_PI / 180, f);
+                zb = m->att.k[ax] * gb + I * om * m->att.c[ax];
+                double complex ze = zm * zb / (zm + zb);
+                for (size_t c = 0; c < n; c++)
+                    g[c] = 0;
+                for (size_t c = 0; c < 6; c++) {
+                    g[6 * m->body + c] += Gb[6 * ax + (int)c];
+                    if (m->to != VO_GROUND)
+                        g[6 * m->to + c] += Gt[6 * ax + (int)c];
+                }
+                for (size_t c = 0; c < n; c++)
+                    for (size_t rr = 0; rr < n; rr++)
+                        Z[c * n + rr] += ze * g[rr] * g[c];
+            }
+        }
+        for (size_t k = 0; k < n; k++)
+            X[k] = 0;
+        X[0] = 10, X[1] = 20, X[2] = 100, X[4] = 3;
+        assert_int_equal(LAPACKE_zgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, Z, (lapack_int)n,
+                                       ipiv, X, (lapack_int)n), 0);
+        for (size_t k = 0; k < n; k++)
+            assert_rel(r->amplitude[i * n + k], cabs(X[k]), 1e-8, "chain DOF amplitude");
+    }
+    free(Z);
+    free(X);
+    free(ipiv);
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
+/* two bodies (n = 12: the small systems' lanes) and three (n = 18, 210 points: where the
+ * modal superposition would take a sweep without attachments) */
+static void harmonic_of_body_to_body_attachments_should_match_a_direct_solve(void **state)
+{
+    (void)state;
+    chain_should_match_a_direct_complex_solve(2, 61);
+    chain_should_match_a_direct_complex_solve(3, 210);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -401,6 +496,7 @@ int main(void)
         cmocka_unit_test(curved_shock_should_match_an_rk4_on_the_series_law),
         cmocka_unit_test(centre_of_stiffness_should_use_the_series_rates),
         cmocka_unit_test(kink_warning_should_measure_the_mount_share_of_the_pair),
+        cmocka_unit_test(harmonic_of_body_to_body_attachments_should_match_a_direct_solve),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
