@@ -21,6 +21,7 @@
 #include "vibopt/shock.h"
 #include "vibopt/static.h"
 #include "solve/assemble_impl.h"
+#include "solve/harmonic_impl.h"
 #include <lapacke.h>
 #include "model/problem_impl.h"
 
@@ -177,6 +178,21 @@ static void harmonic_should_match_a_complex_sdof(void **state)
     }
     assert_rel(vo_attach_isolation_min(r->isolation_db, r->npoints, 4, 3, 2), lo, 1e-15,
                "isolation_db minimum");
+    size_t counts[3];   /* the side-by-side lanes took points, where the processor has them */
+    vo_harmonic_lane_counts(vibopt_analysis_harmonic(a), counts);
+    if (vo_harmonic_lanes_here() > 1)
+        assert_true(counts[1] + counts[2] > 0);
+    /* every point alone gives the lanes' numbers bit for bit */
+    vibopt_harmonic *one = vibopt_harmonic_create(p);
+    vo_harmonic_set_lanes(one, 1);
+    assert_int_equal(vo_harmonic_run_nat(one, p, vibopt_analysis_system(a), 0,
+                                         vibopt_analysis_modes(a)->freq_hz), VIBOPT_OK);
+    const vibopt_harmonic_result *r1 = vibopt_harmonic_get(one, 0);
+    assert_int_equal(r1->npoints, r->npoints);
+    assert_memory_equal(r1->freq_hz, r->freq_hz, r->npoints * sizeof(double));
+    assert_memory_equal(r1->amplitude, r->amplitude, r->npoints * 6 * sizeof(double));
+    assert_memory_equal(r1->force, r->force, r->npoints * 12 * sizeof(double));
+    vibopt_harmonic_free(one);
     /* the frequency-consistent bounce: f = sqrt(4 Re(series of k g(f) and kb gb(f)) / M) / 2 pi */
     double fb = bounce_hz(vibopt_analysis_modes(a));
     double complex gm = 100e3 * hydro_g(11, 35 * M_PI / 180, fb), gb = 400e3 * table_g(fb);
