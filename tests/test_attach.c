@@ -500,6 +500,25 @@ static void harmonic_of_body_to_body_attachments_should_match_a_direct_solve(voi
     chain_should_match_a_direct_complex_solve(3, 210);
 }
 
+/* the library's setter keeps the reader's rules: no zero rate on an attached mount, no
+ * damping in series with an attachment when the problem has shocks */
+static void mount_set_should_keep_the_attachment_rules(void **state)
+{
+    (void)state;
+    char buf[4096];
+    const char *s = "shocks:\n  - {name: bump, pulse: half-sine, peak: 5 g, duration: 12 ms, "
+                    "direction: z}\n";
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, "stiffness: [100, 100, 100], "
+                                         "attachment: {stiffness: [400, 400, 400]}", s));
+    assert_int_equal(vibopt_problem_mount_set(p, 1, VIBOPT_MOUNT_KV, 0), VIBOPT_EARG);
+    assert_non_null(strstr(vibopt_errmsg(p), "attachment"));
+    assert_int_equal(vibopt_problem_mount_set(p, 1, VIBOPT_MOUNT_CW, 300), VIBOPT_EARG);
+    assert_non_null(strstr(vibopt_errmsg(p), "series"));
+    assert_true(vibopt_problem_mount_get(p, 1, VIBOPT_MOUNT_CW) == 0);   /* unchanged */
+    assert_int_equal(vibopt_problem_mount_set(p, 1, VIBOPT_MOUNT_KV, 120e3), VIBOPT_OK);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -513,6 +532,7 @@ int main(void)
         cmocka_unit_test(centre_of_stiffness_should_use_the_series_rates),
         cmocka_unit_test(kink_warning_should_measure_the_mount_share_of_the_pair),
         cmocka_unit_test(harmonic_of_body_to_body_attachments_should_match_a_direct_solve),
+        cmocka_unit_test(mount_set_should_keep_the_attachment_rules),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
