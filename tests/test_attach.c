@@ -519,6 +519,38 @@ static void mount_set_should_keep_the_attachment_rules(void **state)
     vibopt_problem_free(p);
 }
 
+/* the analytic rows of a frequency constraint (phi^T dK/dx phi) differentiate the series
+ * rates: against a central difference of the constraint taken here */
+static void frequency_gradient_should_differentiate_the_series_rates(void **state)
+{
+    (void)state;
+    const char *text =
+        "vibopt: 1\nunits: {length: mm, stiffness: N/mm}\nbodies:\n  - {name: b, mass: 100 kg, "
+        "cog: [0, 0, 0], inertia: {Ixx: 10, Iyy: 14, Izz: 18}}\nmounts:\n"
+        "  - {name: m0, position: [100, 100, -30], stiffness: [100, 150, 200], attachment: "
+        "{stiffness: [400, 300, 500]}}\n"
+        "  - {name: m1, position: [-100, 100, -30], stiffness: [100, 150, 200], attachment: "
+        "{stiffness: [400, 300, 500]}}\n"
+        "  - {name: m2, position: [100, -120, -30], stiffness: [100, 150, 200]}\n"
+        "  - {name: m3, position: [-100, -120, -30], stiffness: [100, 150, 200]}\n"
+        "design:\n  variables:\n    - {name: ks, mounts: [m0, m1], param: stiffness.scale, "
+        "min: 0.3, max: 3}\n  objective:\n    decoupling: {weight: 1}\n  constraints:\n"
+        "    frequency: {min: 20 Hz}\n";
+    vibopt_problem *p = load(text);
+    vibopt_objective *o = vibopt_objective_create(p);
+    assert_non_null(o);
+    assert_int_equal(vibopt_objective_ng(o), 1);
+    double x = 1.3, h = 1e-5, gp, gm, dg;
+    assert_int_equal(vibopt_objective_run(o, (double[]){x + h}), VIBOPT_OK);
+    gp = vibopt_objective_get(o)->g[0];
+    assert_int_equal(vibopt_objective_run(o, (double[]){x - h}), VIBOPT_OK);
+    gm = vibopt_objective_get(o)->g[0];
+    assert_int_equal(vibopt_objective_gradient(o, &x, NULL, NULL, &dg), VIBOPT_OK);
+    assert_rel(dg, (gp - gm) / (2 * h), 1e-6, "d(frequency constraint)/d(stiffness scale)");
+    vibopt_objective_free(o);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -533,6 +565,7 @@ int main(void)
         cmocka_unit_test(kink_warning_should_measure_the_mount_share_of_the_pair),
         cmocka_unit_test(harmonic_of_body_to_body_attachments_should_match_a_direct_solve),
         cmocka_unit_test(mount_set_should_keep_the_attachment_rules),
+        cmocka_unit_test(frequency_gradient_should_differentiate_the_series_rates),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -569,9 +569,10 @@ static double mode_energy(const vibopt_objective *o, const double *phi)
     double e = 0;
     for (size_t j = 0; j < o->nm; j++) {
         const vo_mount *m = &o->view->mounts[j];
-        double d[3];
+        double d[3], ke[3];
+        const double *k = vo_attach_static_rates(m, ke);   /* an attachment's series rates */
         vo_mount_local(o->view, m, phi, d);
-        e += m->k[0] * d[0] * d[0] + m->k[1] * d[1] * d[1] + m->k[2] * d[2] * d[2];
+        e += k[0] * d[0] * d[0] + k[1] * d[1] * d[1] + k[2] * d[2] * d[2];
     }
     return e;
 }
@@ -587,7 +588,8 @@ static int mode_simple(const vibopt_modes *m, size_t r)
 
 /* d(w_r^2)/dx_j = phi_r^T dK/dx_j phi_r for the view's mode r (saved in phi), by a central
  * difference of the mount energies: exact for positions and stiffnesses, on which K is
- * quadratic or linear, and O(h^2) for orientations. */
+ * quadratic or linear, and O(h^2) for orientations (and for the rate of a mount with an
+ * attachment, whose series rate is not linear in it). */
 static double eigen_sensitivity(vibopt_objective *o, const double *x, size_t j, const double *phi)
 {
     double h = fd_step(&o->p->design.vars[j], x[j]);
