@@ -99,7 +99,7 @@ vibopt_status vo_parse_inertia(vo_pctx *c, struct fy_node *item, double J[9])
  * which the link gives. */
 const char *const vo_bushing_keys[] = {"stiffness", "damping", "loss_factor", "travel", "part",
                                        "curves", "dynamic", "rotational_stiffness",
-                                       "rotational_damping", "compression", NULL};
+                                       "rotational_damping", "compression", "attachment", NULL};
 
 /* The mount's curves, or else its part's (copied: each mount owns its tables; the part's
  * k_ref stays the part's rate, so a stiffness the mount writes scales the part's curve). */
@@ -240,5 +240,6 @@ vibopt_status vo_parse_mount_props(vo_pctx *c, struct fy_node *item, vo_mount *m
     VO_TRY(parse_mount_props(c, item, mt));
     VO_TRY(parse_mount_rotational(c, item, mt));
     VO_TRY(vo_parse_dynamic(c, item, mt));
-    return take_part_dynamic(c, item, mt);
+    VO_TRY(take_part_dynamic(c, item, mt));
+    return vo_parse_attach(c, item, mt);
 }

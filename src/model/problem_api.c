@@ -136,6 +136,15 @@ static vibopt_status check_value(vibopt_problem *p, size_t m, vibopt_mount_param
     if (what == VIBOPT_MOUNT_LOSS_FACTOR && value != 0 && p->mounts[m].dynamic)
         return VO_ERR(p, VIBOPT_EARG, "mount '%s': %s: the mount has dynamic rates, whose loss "
                                       "factors are its loss", mn, pn);
+    if (p->mounts[m].att.present) {   /* the reader's rules of an attachment (10.6) */
+        if (what >= VIBOPT_MOUNT_KU && what <= VIBOPT_MOUNT_KW && value == 0)
+            return VO_ERR(p, VIBOPT_EARG, "mount '%s': %s: the mount has an attachment, its "
+                                          "rates must stay above 0", mn, pn);
+        if (what >= VIBOPT_MOUNT_CU && what <= VIBOPT_MOUNT_CW && value > 0 && p->nshocks)
+            return VO_ERR(p, VIBOPT_EARG, "mount '%s': %s: the mount has an attachment and the "
+                                          "problem has shocks, which cannot take damping in "
+                                          "series with an attachment", mn, pn);
+    }
     if (what >= VIBOPT_MOUNT_KU && what <= VIBOPT_MOUNT_KW && value == 0) {
         const double *k = p->mounts[m].k;
         size_t i = (size_t)(what - VIBOPT_MOUNT_KU);
@@ -281,6 +290,8 @@ static int copy_lists(vibopt_problem *c, const vibopt_problem *p)
             L->f = dup_mem(o->f, o->npts * sizeof(double), &ok);
             vo_dyn *D = &c->mounts[i].dyn[a];
             D->rows = dup_mem(p->mounts[i].dyn[a].rows, 3 * D->nrows * sizeof(double), &ok);
+            vo_dyn *B = &c->mounts[i].att.dyn[a];
+            B->rows = dup_mem(p->mounts[i].att.dyn[a].rows, 3 * B->nrows * sizeof(double), &ok);
         }
     }
     for (size_t i = 0; i < c->nloads; i++)

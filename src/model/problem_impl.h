@@ -12,6 +12,7 @@
 #include "model/units.h"
 #include "model/law.h"
 #include "model/dynamic.h"
+#include "model/attach.h"
 
 #define VO_GROUND ((size_t)-1)   /* mount.to of a body-to-ground mount; "no index" elsewhere */
 #define VO_NONE ((size_t)-1)     /* an index that is not set (a default to be resolved) */
@@ -71,6 +72,8 @@ typedef struct vo_mount {
     int rotational;       /* 1: some kr or cr is not 0 */
     int link_end;         /* contract 10.5: 0 a mount as written; 1, 2 the from, to bushing
                            * of a link (then body is the link's body, to the body it holds) */
+    vo_attach att;        /* attachment: the body-side structure in series (contract 10.6);
+                           * att.present 0 when absent (model/attach.h) */
 } vo_mount;
 
 /* A static load case (README 'Static load cases'). */
@@ -234,7 +237,7 @@ typedef struct vo_constraint {
                            * bands: max 0 (Hz) */
     size_t load;          /* static_deflection, tilt */
     size_t shock;         /* shock_deflection (VO_NONE = all) */
-    size_t harmonic;      /* transmitted_force: the harmonic */
+    size_t harmonic;      /* transmitted_force, isolation_db: the harmonic */
     size_t ndofs;         /* decoupling: global DOF indices (0 = all) */
     size_t *dofs;         /* ndofs entries */
     size_t nloads;        /* travel: the load cases checked */

@@ -296,7 +296,8 @@ static vibopt_status system_run(vibopt_system *s, const vibopt_problem *p, int d
             memcpy(key, m->orient, sizeof m->orient);
         }
         mount_map_t(p, m, T, Gb, Gt);
-        add_mount(s->K, n, m, Gb, Gt, m->k, 1.0);
+        double ke[3];   /* with an attachment, the series pair's rates (contract 10.6) */
+        add_mount(s->K, n, m, Gb, Gt, vo_attach_static_rates(m, ke), 1.0);
         if (damping && (m->c[0] != 0 || m->c[1] != 0 || m->c[2] != 0))
             add_mount(s->C, n, m, Gb, Gt, m->c, 1.0);
         if (damping && m->eta != 0)
@@ -336,7 +337,9 @@ vibopt_status vo_system_run_stiffness(vibopt_system *s, const vibopt_problem *p)
 
 static void global_k(const vo_mount *m, const double T[9], double Kp[9])
 {
-    double tk[9], k0 = m->k[0], k1 = m->k[1], k2 = m->k[2]; /* T diag(k), row-major */
+    double ke[3];   /* with an attachment, the series pair's rates (contract 10.6) */
+    const double *k = vo_attach_static_rates(m, ke);
+    double tk[9], k0 = k[0], k1 = k[1], k2 = k[2]; /* T diag(k), row-major */
     for (int a = 0; a < 3; a++) {
         tk[a * 3 + 0] = T[a * 3 + 0] * k0;
         tk[a * 3 + 1] = T[a * 3 + 1] * k1;

@@ -137,7 +137,7 @@ static inline double norm1_bound(const vibopt_harmonic *w, const vibopt_problem 
     for (size_t q = 0; q < w->nfdep; q++) {
         size_t m = w->fdep[q] / 3, a = w->fdep[q] % 3;
         const vo_mount *mt = &p->mounts[m];
-        if (!mt->dynamic)
+        if (!mt->dynamic && !mt->att.present)
             continue;
         double complex z = rate[w->fdep[q]] - mt->k[a];
         up += (fabs(creal(z)) + fabs(cimag(z))) * w->fw[q];

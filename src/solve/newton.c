@@ -107,7 +107,7 @@ static double residual(vo_newton *w, const vibopt_problem *p, const double *F, c
         double f[3];
         for (int a = 0; a < 3; a++) {
             const vo_mount *mt = &p->mounts[m];
-            f[a] = vo_law_force(&mt->law[a], mt->k[a], w->d[3 * m + (size_t)a], NULL);
+            f[a] = vo_attach_force(mt, a, w->d[3 * m + (size_t)a], NULL, NULL);
         }
         big = fmax(big, norm2(f, 3));
     }

@@ -1,0 +1,571 @@
+/* test_attach.c: attachment compliance (contract 10.6): the series pair against closed
+ * forms and independent solves written here: the series SDOF's mode and static deflection
+ * (and the pair's split), isolation_db with dynamic forms on both sides, a harmonic response
+ * against a complex SDOF, a curved mount in series against a scalar root, a shock against
+ * an RK4 on the linear series pair. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "vibopt/analysis.h"
+#include "vibopt/assemble.h"
+#include "vibopt/harmonic.h"
+#include "vibopt/modal.h"
+#include "vibopt/objective.h"
+#include "vibopt/shock.h"
+#include "vibopt/static.h"
+#include "solve/assemble_impl.h"
+#include "solve/harmonic_impl.h"
+#include <lapacke.h>
+#include "model/problem_impl.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static void assert_rel(double got, double want, double rtol, const char *what)
+{
+    double err = fabs(got - want) / fmax(fabs(want), 1e-300);
+    if (!(err <= rtol)) {
+        print_error("%s: got %.15g want %.15g (rel err %.3g > %.3g)\n", what, got, want, err,
+                    rtol);
+        fail();
+    }
+}
+
+/* Four equal mounts in the COG's plane, at the corners of a square: the vertical bounce
+ * (z) is a decoupled SDOF of mass M on 4 series pairs. MOUNT is the rest of each mount. */
+#define MASS 100.0
+static const char *four_mounts(char *buf, size_t len, const char *mount, const char *extra)
+{
+    static const char *const pos[4] = {"[100, 100, 0]", "[-100, 100, 0]", "[100, -100, 0]",
+                                       "[-100, -100, 0]"};
+    int w = snprintf(buf, len, "vibopt: 1\nunits: {length: mm, stiffness: N/mm, damping: "
+                               "N*s/mm}\nbodies:\n  - {name: b, mass: 100 kg, cog: [0, 0, 0], "
+                               "inertia: {Ixx: 10, Iyy: 10, Izz: 10}}\nmounts:\n");
+    for (int i = 0; i < 4; i++)
+        w += snprintf(buf + w, len - (size_t)w, "  - {name: m%d, position: %s, %s}\n", i,
+                      pos[i], mount);
+    snprintf(buf + w, len - (size_t)w, "loads:\n  - {name: weight, gravity: true}\n%s", extra);
+    return buf;
+}
+
+static vibopt_problem *load(const char *text)
+{
+    vibopt_problem *p = vibopt_problem_create();
+    vibopt_status st = vibopt_problem_load_string(p, text, strlen(text), "attach.problem");
+    if (st != VIBOPT_OK)
+        print_error("%s\n", vibopt_errmsg(p));
+    assert_int_equal(st, VIBOPT_OK);
+    return p;
+}
+
+static vibopt_analysis *analyse(const vibopt_problem *p)
+{
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    assert_non_null(a);
+    vibopt_status st = vibopt_analysis_run(a, p);
+    if (st != VIBOPT_OK)
+        print_error("%s\n", vibopt_analysis_errmsg(a));
+    assert_int_equal(st, VIBOPT_OK);
+    return a;
+}
+
+/* the mode whose shape is mostly z (DOF 2) */
+static double bounce_hz(const vibopt_modes *m)
+{
+    for (size_t r = 0; r < m->n; r++)
+        if (m->dominant[r] == 2)
+            return m->freq_hz[r];
+    fail();
+    return 0;
+}
+
+static void series_sdof_should_have_the_series_rate_mode_and_static_deflection(void **state)
+{
+    (void)state;
+    char buf[4096];
+    const double km = 100e3, kb = 400e3, ke = km * kb / (km + kb);
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, "stiffness: [100, 100, 100], "
+                                         "attachment: {stiffness: [400, 400, 400]}", ""));
+    vibopt_analysis *a = analyse(p);
+    assert_rel(bounce_hz(vibopt_analysis_modes(a)), sqrt(4 * ke / MASS) / (2 * M_PI), 1e-10,
+               "bounce = sqrt(4 k_eff / m) / 2 pi");
+    const vibopt_static_case *c = vibopt_static_get(vibopt_analysis_static(a), 0);
+    double F = MASS * 9.80665 / 4;
+    assert_rel(c->mounts[0].deflection[2], -F / ke, 1e-12, "pair deflection m g / (4 k_eff)");
+    assert_rel(c->mounts[0].force[2], F, 1e-12, "pair force m g / 4");
+    assert_rel(c->mounts[0].tangent_stiffness[2], ke, 1e-12, "pair tangent");
+    double dm, f = vo_attach_force(&p->mounts[0], 2, -F / ke, NULL, &dm);
+    assert_rel(dm, -F / km, 1e-12, "the mount's share d_m = F / k_m");
+    assert_rel(-F / ke - dm, -F / kb, 1e-12, "the attachment's share d_b = F / k_b");
+    assert_rel(f, -F, 1e-12, "force of the split");
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
+/* independent of model/: the hydro one-pole and a two-row table, as the contract writes them */
+static double complex hydro_g(double fp, double phi, double f)
+{
+    double t = tan(phi), s = t + sqrt(t * t + 1), r = s * s, fc = fp * s;
+    double complex x = I * f / fc;
+    return 1 + (r - 1) * x / (1 + x);
+}
+
+static double complex table_g(double f)
+{
+    double x = f <= 5 ? 0 : f >= 50 ? 1 : (f - 5) / 45;
+    double ratio = 1.1 + x * (1.5 - 1.1), eta = 0.02 + x * (0.08 - 0.02);
+    return ratio * (1 + I * eta);
+}
+
+#define DYN_MOUNT "stiffness: [100, 100, 100], damping: [0.2, 0.2, 0.2], " \
+                  "dynamic: {hydro: {peak_frequency: 11 Hz, peak_loss_angle: 35 deg}}, " \
+                  "attachment: {stiffness: [400, 400, 400], damping: [0.5, 0.5, 0.5], " \
+                  "dynamic: {table: [[5 Hz, 1.1, 0.02], [50 Hz, 1.5, 0.08]]}}"
+
+static double complex zm_of(double f)
+{
+    return 100e3 * hydro_g(11, 35 * M_PI / 180, f) + I * 2 * M_PI * f * 200;
+}
+
+static double complex zb_of(double f)
+{
+    return 400e3 * table_g(f) + I * 2 * M_PI * f * 500;
+}
+
+static void isolation_db_should_be_20_log10_of_one_plus_kb_over_km(void **state)
+{
+    (void)state;
+    char buf[4096];
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, DYN_MOUNT, ""));
+    const double fs[5] = {0.5, 5, 11.3, 27.4, 80};
+    for (int i = 0; i < 5; i++)
+        for (int a = 0; a < 3; a++)
+            assert_rel(vo_attach_isolation_db(&p->mounts[1], a, fs[i]),
+                       20 * log10(cabs(1 + zb_of(fs[i]) / zm_of(fs[i]))), 1e-12,
+                       "isolation_db");
+    vibopt_problem_free(p);
+}
+
+/* the bounce SDOF's complex response to a vertical force F0: X = F0 / (4 z_eff - w^2 M) */
+static void harmonic_should_match_a_complex_sdof(void **state)
+{
+    (void)state;
+    char buf[4096];
+    const char *h = "harmonics:\n  - {name: h, body: b, force: [0, 0, 100 N], range: [1 Hz, "
+                    "60 Hz], points: 57}\n";
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, DYN_MOUNT, h));
+    vibopt_analysis *a = analyse(p);
+    const vibopt_harmonic_result *r = vibopt_harmonic_get(vibopt_analysis_harmonic(a), 0);
+    assert_non_null(r->isolation_db);
+    double lo = INFINITY;
+    for (size_t i = 0; i < r->npoints; i++) {
+        double f = r->freq_hz[i], om = 2 * M_PI * f;
+        double complex zm = zm_of(f), zb = zb_of(f), ze = zm * zb / (zm + zb);
+        double complex X = 100 / (4 * ze - om * om * MASS);
+        assert_rel(r->amplitude[i * 6 + 2], cabs(X), 1e-9, "z amplitude");
+        assert_rel(r->force[(i * 4 + 0) * 3 + 2], cabs(ze * X), 1e-9, "pair force");
+        double iso = 20 * log10(cabs(1 + zb / zm));
+        assert_rel(r->isolation_db[(i * 4 + 3) * 3 + 2], iso, 1e-12, "isolation_db at a point");
+        lo = fmin(lo, iso);
+    }
+    assert_rel(vo_attach_isolation_min(r->isolation_db, r->npoints, 4, 3, 2), lo, 1e-15,
+               "isolation_db minimum");
+    size_t counts[3];   /* the side-by-side lanes took points, where the processor has them */
+    vo_harmonic_lane_counts(vibopt_analysis_harmonic(a), counts);
+    if (vo_harmonic_lanes_here() > 1)
+        assert_true(counts[1] + counts[2] > 0);
+    /* every point alone gives the lanes' numbers bit for bit */
+    vibopt_harmonic *one = vibopt_harmonic_create(p);
+    vo_harmonic_set_lanes(one, 1);
+    assert_int_equal(vo_harmonic_run_nat(one, p, vibopt_analysis_system(a), 0,
+                                         vibopt_analysis_modes(a)->freq_hz), VIBOPT_OK);
+    const vibopt_harmonic_result *r1 = vibopt_harmonic_get(one, 0);
+    assert_int_equal(r1->npoints, r->npoints);
+    assert_memory_equal(r1->freq_hz, r->freq_hz, r->npoints * sizeof(double));
+    assert_memory_equal(r1->amplitude, r->amplitude, r->npoints * 6 * sizeof(double));
+    assert_memory_equal(r1->force, r->force, r->npoints * 12 * sizeof(double));
+    vibopt_harmonic_free(one);
+    /* the frequency-consistent bounce: f = sqrt(4 Re(series of k g(f) and kb gb(f)) / M) / 2 pi */
+    double fb = bounce_hz(vibopt_analysis_modes(a));
+    double complex gm = 100e3 * hydro_g(11, 35 * M_PI / 180, fb), gb = 400e3 * table_g(fb);
+    assert_rel(fb, sqrt(4 * creal(gm * gb / (gm + gb)) / MASS) / (2 * M_PI), 1e-9,
+               "frequency-consistent bounce of the series pair");
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
+/* the snubber law of the contract, inverted by bisection: f(d) = F */
+static double snub(double d)
+{
+    const double k = 100e3, lo = -2e-3, hi = 2e-3, rate = 900e3;
+    return k * d + rate * fmax(0, d - hi) + rate * fmin(0, d - lo);
+}
+
+static void curved_mount_in_series_should_match_a_scalar_solve(void **state)
+{
+    (void)state;
+    char buf[4096];
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, "stiffness: [100, 100, 100], "
+                                         "curves: {w: {snubber: {gap: [-2, 2], rate: 900}}}, "
+                                         "attachment: {stiffness: [400, 400, 400]}", ""));
+    /* a heavier body: 3 g on it takes every mount into its snubber */
+    p->bodies[0].mass = 300;
+    vibopt_analysis *a = analyse(p);
+    const vibopt_static_case *c = vibopt_static_get(vibopt_analysis_static(a), 0);
+    double F = -300 * 9.80665 / 4, x0 = -1, x1 = 0;   /* the mount's force -F at d_m */
+    for (int it = 0; it < 200; it++) {
+        double x = 0.5 * (x0 + x1);
+        if (snub(x) < F)
+            x0 = x;
+        else
+            x1 = x;
+    }
+    double dm = 0.5 * (x0 + x1), d = dm + F / 400e3;
+    assert_true(dm < -2e-3);   /* in the snubber */
+    assert_rel(c->mounts[2].deflection[2], d, 1e-9, "pair deflection");
+    assert_rel(c->mounts[2].force[2], -F, 1e-9, "pair force");
+    double t = 1000e3, kb = 400e3;
+    assert_rel(c->mounts[2].tangent_stiffness[2], t * kb / (t + kb), 1e-12, "series tangent");
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
+/* the vertical force of one series pair of a snubber mount (k, gap g, rate) and kb at the
+ * pair's deflection d, in closed form: inside the gap F = k kb / (k + kb) d, beyond it the
+ * mount's deflection x solves k x + rate (x - g) = kb (d - x) (and the mirror image) */
+static double pair_force(double d)
+{
+    const double k = 100e3, kb = 400e3, g = 2e-3, rate = 900e3;
+    double knee = g * (k + kb) / kb;
+    if (fabs(d) <= knee)
+        return k * kb / (k + kb) * d;
+    double s = d > 0 ? 1 : -1, x = (kb * fabs(d) + rate * g) / (k + rate + kb);
+    return s * kb * (fabs(d) - x);
+}
+
+/* z'' = -(4 / M) F(z) - a(t) (base input, z relative to the ground), from rest; the
+ * half-sine pulse a(t) = A sin(pi t / T) for t < T; F = ke z, or the snubber pair's when
+ * w2 is 0 */
+static double rk4_peak(double w2, double A, double T, double t_end)
+{
+    const size_t N = 400000;
+    double h = t_end / (double)N, z = 0, v = 0, peak = 0;
+    for (size_t i = 0; i < N; i++) {
+        double t = (double)i * h;
+#define ACC(tt, zz) (-(w2 > 0 ? w2 * (zz) : 4 / MASS * pair_force(zz)) - \
+                     ((tt) < T ? A * sin(M_PI * (tt) / T) : 0))
+        double k1z = v, k1v = ACC(t, z);
+        double k2z = v + 0.5 * h * k1v, k2v = ACC(t + 0.5 * h, z + 0.5 * h * k1z);
+        double k3z = v + 0.5 * h * k2v, k3v = ACC(t + 0.5 * h, z + 0.5 * h * k2z);
+        double k4z = v + h * k3v, k4v = ACC(t + h, z + h * k3z);
+#undef ACC
+        z += h / 6 * (k1z + 2 * k2z + 2 * k3z + k4z);
+        v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+        peak = fmax(peak, fabs(z));
+    }
+    return peak;
+}
+
+static void shock_should_match_an_rk4_on_the_linear_series_pair(void **state)
+{
+    (void)state;
+    char buf[4096];
+    const char *s = "shocks:\n  - {name: bump, pulse: half-sine, peak: 5 g, duration: 12 ms, "
+                    "direction: z, input: base, t_end: 0.3 s}\n";
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, "stiffness: [100, 100, 100], "
+                                         "attachment: {stiffness: [400, 400, 400]}", s));
+    vibopt_analysis *a = analyse(p);
+    const vibopt_shock_result *r = vibopt_shock_get(vibopt_analysis_shock(a), 0);
+    double ke = 80e3, peak = rk4_peak(4 * ke / MASS, 5 * 9.80665, 0.012, 0.3);
+    assert_rel(r->mounts[0].peak_deflection[2], peak, 1e-3, "peak pair deflection vs RK4");
+    assert_rel(r->mounts[0].peak_force[2], ke * peak, 1e-3, "peak pair force k_eff d");
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
+/* the design block with isolation_db {harmonic: h, min: MIN} on the SDOF with a loss factor */
+static vibopt_problem *iso_design(double min)
+{
+    char buf[4096], extra[1024];
+    snprintf(extra, sizeof extra,
+             "harmonics:\n  - {name: h, body: b, force: [0, 0, 100 N], range: [1 Hz, 30 Hz], "
+             "points: 30}\ndesign:\n  variables:\n    - {name: ks, mounts: [m0, m1, m2, m3], "
+             "param: stiffness.scale, min: 0.3, max: 2}\n  objective:\n    decoupling: "
+             "{weight: 1}\n  constraints:\n    isolation_db: {harmonic: h, min: %g}\n", min);
+    return load(four_mounts(buf, sizeof buf, "stiffness: [100, 100, 100], loss_factor: 0.1, "
+                            "attachment: {stiffness: [400, 400, 400]}", extra));
+}
+
+/* with k* = k (1 + i 0.1) and kb real, |1 + kb / k*| is the same at every frequency */
+static void isolation_db_constraint_should_be_active_below_and_inactive_above(void **state)
+{
+    (void)state;
+    double want = 20 * log10(cabs(1 + 4 / (1 + 0.1 * I)));   /* 13.94 dB */
+    const double mins[2] = {10, 20};
+    for (int t = 0; t < 2; t++) {
+        vibopt_problem *p = iso_design(mins[t]);
+        vibopt_objective *o = vibopt_objective_create(p);
+        assert_non_null(o);
+        assert_int_equal(vibopt_objective_run(o, vibopt_objective_initial(o)), VIBOPT_OK);
+        const vibopt_objective_result *r = vibopt_objective_get(o);
+        assert_int_equal(r->nchecks, 1);
+        assert_string_equal(r->checks[0].name, "isolation_db");
+        assert_rel(r->checks[0].value, want, 1e-12, "smallest isolation_db");
+        assert_int_equal(r->checks[0].satisfied, t == 0);
+        assert_int_equal(r->feasible, t == 0);
+        assert_int_equal(r->ng, 12);
+        for (size_t i = 0; i < r->ng; i++)
+            assert_rel(r->g[i], (mins[t] - want) / mins[t], 1e-12, "scaled g");
+        /* a softer mount isolates more: at scale 0.3, 20 log10 |1 + 4 / (0.3 (1 + 0.1 i))| */
+        double x = 0.3;
+        assert_int_equal(vibopt_objective_run(o, &x), VIBOPT_OK);
+        assert_rel(vibopt_objective_get(o)->checks[0].value,
+                   20 * log10(cabs(1 + 4 / (0.3 * (1 + 0.1 * I)))), 1e-12, "softer mount");
+        assert_int_equal(vibopt_objective_get(o)->checks[0].satisfied, 1);
+        vibopt_objective_free(o);
+        vibopt_problem_free(p);
+    }
+}
+
+/* the integrated shock (CVODE) on a snubber in series with its attachment against the RK4
+ * of the closed-form pair law; the pulse takes the pair past its knee */
+static void curved_shock_should_match_an_rk4_on_the_series_law(void **state)
+{
+    (void)state;
+    char buf[4096];
+    const char *s = "shocks:\n  - {name: bump, pulse: half-sine, peak: 10 g, duration: 12 ms, "
+                    "direction: z, input: base, t_end: 0.3 s}\n";
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, "stiffness: [100, 100, 100], "
+                                         "curves: {w: {snubber: {gap: [-2, 2], rate: 900}}}, "
+                                         "attachment: {stiffness: [400, 400, 400]}", s));
+    vibopt_analysis *a = analyse(p);
+    const vibopt_shock_result *r = vibopt_shock_get(vibopt_analysis_shock(a), 0);
+    assert_int_equal(r->integrated, 1);
+    double peak = rk4_peak(0, 10 * 9.80665, 0.012, 0.3);
+    assert_true(peak > 2.5e-3);   /* past the knee g (k + kb) / kb */
+    assert_rel(r->mounts[0].peak_deflection[2], peak, 1e-3, "peak pair deflection vs RK4");
+    assert_rel(r->mounts[0].peak_force[2], fabs(pair_force(peak)), 2e-3, "peak pair force");
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
+/* the centre of stiffness of mounts with attachments is that of mounts of the series rates
+ * (an attachment on two of the four, so that the centre moves off the middle) */
+static void centre_of_stiffness_should_use_the_series_rates(void **state)
+{
+    (void)state;
+    const char *head = "vibopt: 1\nunits: {length: mm, stiffness: N/mm}\nbodies:\n  - {name: b, "
+                       "mass: 100 kg, cog: [0, 0, 0], inertia: {Ixx: 10, Iyy: 10, Izz: 10}}\n"
+                       "mounts:\n";
+    const char *att = "  - {name: a1, position: [100, 100, -20], orientation: [0, 10, 0], "
+                      "stiffness: [100, 150, 200], attachment: {stiffness: [400, 300, 200]}}\n"
+                      "  - {name: a2, position: [-100, 100, -20], stiffness: [100, 150, 200], "
+                      "attachment: {stiffness: [400, 300, 200]}}\n";
+    const char *eff = "  - {name: a1, position: [100, 100, -20], orientation: [0, 10, 0], "
+                      "stiffness: [80, 100, 100]}\n  - {name: a2, position: [-100, 100, -20], "
+                      "stiffness: [80, 100, 100]}\n";
+    const char *rest = "  - {name: b1, position: [100, -100, -20], stiffness: [100, 150, 200]}\n"
+                       "  - {name: b2, position: [-100, -100, -20], stiffness: [100, 150, 200]}\n";
+    char t1[2048], t2[2048];
+    snprintf(t1, sizeof t1, "%s%s%s", head, att, rest);
+    snprintf(t2, sizeof t2, "%s%s%s", head, eff, rest);
+    vibopt_problem *p1 = load(t1), *p2 = load(t2);
+    double c1[3], c2[3];
+    assert_int_equal(vibopt_center_of_stiffness(p1, 0, c1), VIBOPT_OK);
+    assert_int_equal(vibopt_center_of_stiffness(p2, 0, c2), VIBOPT_OK);
+    assert_true(fabs(c2[1]) > 1e-3);   /* off the middle */
+    for (int j = 0; j < 3; j++)
+        assert_rel(c1[j], c2[j], 1e-12, "centre of stiffness");
+    vibopt_problem_free(p1);
+    vibopt_problem_free(p2);
+}
+
+/* at an operating point the kink warning measures the mount's own deflection: each mount
+ * carries k g = 200 N at d_m = 2 mm (its snubber gap), the pair's deflection is 2.5 mm */
+static void kink_warning_should_measure_the_mount_share_of_the_pair(void **state)
+{
+    (void)state;
+    char buf[4096];
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, "stiffness: [100, 100, 100], "
+                                         "curves: {w: {snubber: {gap: [-2, 2], rate: 900}}}, "
+                                         "attachment: {stiffness: [400, 400, 400]}",
+                                         "operating_point: weight\n"));
+    p->bodies[0].mass = 4 * 200 / 9.80665 * 1.0001;   /* just past the gap */
+    vibopt_analysis *a = analyse(p);
+    size_t nw = vibopt_analysis_warning_count(a);
+    assert_int_equal(nw, 4);
+    assert_non_null(strstr(vibopt_analysis_warning(a, 0), "snubber gap"));
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
+/* nb bodies in a chain, each on two ground mounts, and a mount from each body to the next,
+ * every mount with a damped attachment; the harmonic (points of it) against a direct complex
+ * solve written here: Z = -w^2 M + sum of z_eff(f) g g^T over the mount axes */
+static void chain_should_match_a_direct_complex_solve(size_t nb, size_t points)
+{
+    char text[8192];
+    int w = snprintf(text, sizeof text, "vibopt: 1\nunits: {length: mm, stiffness: N/mm, damping: "
+                                        "N*s/mm}\nbodies:\n");
+    for (size_t b = 0; b < nb; b++)
+        w += snprintf(text + w, sizeof text - (size_t)w, "  - {name: b%zu, mass: %g kg, cog: "
+                      "[%zu, 0, 0], inertia: {Ixx: 2.1, Iyy: 3.3, Izz: 4.2, Ixy: 0.1}}\n", b,
+                      20.0 + 7.0 * (double)b, 500 * b);
+    w += snprintf(text + w, sizeof text - (size_t)w, "mounts:\n");
+    for (size_t b = 0; b < nb; b++) {
+        for (int s2 = -1; s2 <= 1; s2 += 2)
+            w += snprintf(text + w, sizeof text - (size_t)w,
+                          "  - {name: g%zu%c, body: b%zu, position: [%zu, %d, -50], orientation: "
+                          "[5, -8, 12], stiffness: [60, 80, 120], damping: [0.1, 0.1, 0.2], "
+                          "dynamic: {ratio: 1.2, loss_factor: 0.1}, attachment: {stiffness: "
+                          "[300, 500, 700], damping: [0.3, 0.2, 0.1], dynamic: {hydro: "
+                          "{peak_frequency: 9 Hz, peak_loss_angle: 20 deg}}}}\n",
+                          b, s2 < 0 ? 'r' : 'l', b, 500 * b + 40, 150 * s2);
+        if (b + 1 < nb)
+            w += snprintf(text + w, sizeof text - (size_t)w,
+                          "  - {name: c%zu, body: b%zu, to: b%zu, position: [%zu, 0, 30], "
+                          "stiffness: [200, 150, 100], loss_factor: 0.15, attachment: {stiffness: "
+                          "[900, 800, 700]}}\n", b, b, b + 1, 500 * b + 250);
+    }
+    snprintf(text + w, sizeof text - (size_t)w,
+             "harmonics:\n  - {name: h, body: b0, force: [10 N, 20 N, 100 N], moment: [0, 3 N*m, "
+             "0], range: [2 Hz, 40 Hz], points: %zu}\n", points);
+    vibopt_problem *p = load(text);
+    vibopt_analysis *a = analyse(p);
+    const vibopt_harmonic_result *r = vibopt_harmonic_get(vibopt_analysis_harmonic(a), 0);
+    const vibopt_system *sys = vibopt_analysis_system(a);
+    size_t n = 6 * nb, probe[4] = {1, points / 3, points / 2 + 1, r->npoints - 2};
+    double complex *Z = malloc(n * n * sizeof *Z), *X = malloc(n * sizeof *X);
+    lapack_int *ipiv = malloc(n * sizeof *ipiv);
+    for (int t = 0; t < 4; t++) {
+        size_t i = probe[t];
+        double f = r->freq_hz[i], om = 2 * M_PI * f;
+        for (size_t k = 0; k < n * n; k++)
+            Z[k] = -om * om * sys->M[k];
+        for (size_t j = 0; j < p->nmounts; j++) {
+            const vo_mount *m = &p->mounts[j];
+            double Gb[18], Gt[18], g[108] = {0};
+            vo_mount_map(p, m, Gb, Gt, NULL);
+            for (int ax = 0; ax < 3; ax++) {
+                double complex zm = m->dyn[ax].kind != VO_DYN_NONE
+                                        ? m->k[ax] * 1.2 * (1 + 0.1 * I)
+                                        : m->k[ax] * (1 + 0.15 * I);
+                zm += I * om * m->c[ax];
+                double complex gb = 1, zb;
+                if (m->att.dynamic)
+                    gb = hydro_g(9, 20 * M_PI / 180, f);
+                zb = m->att.k[ax] * gb + I * om * m->att.c[ax];
+                double complex ze = zm * zb / (zm + zb);
+                for (size_t c = 0; c < n; c++)
+                    g[c] = 0;
+                for (size_t c = 0; c < 6; c++) {
+                    g[6 * m->body + c] += Gb[6 * ax + (int)c];
+                    if (m->to != VO_GROUND)
+                        g[6 * m->to + c] += Gt[6 * ax + (int)c];
+                }
+                for (size_t c = 0; c < n; c++)
+                    for (size_t rr = 0; rr < n; rr++)
+                        Z[c * n + rr] += ze * g[rr] * g[c];
+            }
+        }
+        for (size_t k = 0; k < n; k++)
+            X[k] = 0;
+        X[0] = 10, X[1] = 20, X[2] = 100, X[4] = 3;
+        assert_int_equal(LAPACKE_zgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, Z, (lapack_int)n,
+                                       ipiv, X, (lapack_int)n), 0);
+        for (size_t k = 0; k < n; k++)
+            assert_rel(r->amplitude[i * n + k], cabs(X[k]), 1e-8, "chain DOF amplitude");
+    }
+    free(Z);
+    free(X);
+    free(ipiv);
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
+/* two bodies (n = 12: the small systems' lanes) and three (n = 18, 210 points: where the
+ * modal superposition would take a sweep without attachments) */
+static void harmonic_of_body_to_body_attachments_should_match_a_direct_solve(void **state)
+{
+    (void)state;
+    chain_should_match_a_direct_complex_solve(2, 61);
+    chain_should_match_a_direct_complex_solve(3, 210);
+}
+
+/* the library's setter keeps the reader's rules: no zero rate on an attached mount, no
+ * damping in series with an attachment when the problem has shocks */
+static void mount_set_should_keep_the_attachment_rules(void **state)
+{
+    (void)state;
+    char buf[4096];
+    const char *s = "shocks:\n  - {name: bump, pulse: half-sine, peak: 5 g, duration: 12 ms, "
+                    "direction: z}\n";
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, "stiffness: [100, 100, 100], "
+                                         "attachment: {stiffness: [400, 400, 400]}", s));
+    assert_int_equal(vibopt_problem_mount_set(p, 1, VIBOPT_MOUNT_KV, 0), VIBOPT_EARG);
+    assert_non_null(strstr(vibopt_errmsg(p), "attachment"));
+    assert_int_equal(vibopt_problem_mount_set(p, 1, VIBOPT_MOUNT_CW, 300), VIBOPT_EARG);
+    assert_non_null(strstr(vibopt_errmsg(p), "series"));
+    assert_true(vibopt_problem_mount_get(p, 1, VIBOPT_MOUNT_CW) == 0);   /* unchanged */
+    assert_int_equal(vibopt_problem_mount_set(p, 1, VIBOPT_MOUNT_KV, 120e3), VIBOPT_OK);
+    vibopt_problem_free(p);
+}
+
+/* the analytic rows of a frequency constraint (phi^T dK/dx phi) differentiate the series
+ * rates: against a central difference of the constraint taken here */
+static void frequency_gradient_should_differentiate_the_series_rates(void **state)
+{
+    (void)state;
+    const char *text =
+        "vibopt: 1\nunits: {length: mm, stiffness: N/mm}\nbodies:\n  - {name: b, mass: 100 kg, "
+        "cog: [0, 0, 0], inertia: {Ixx: 10, Iyy: 14, Izz: 18}}\nmounts:\n"
+        "  - {name: m0, position: [100, 100, -30], stiffness: [100, 150, 200], attachment: "
+        "{stiffness: [400, 300, 500]}}\n"
+        "  - {name: m1, position: [-100, 100, -30], stiffness: [100, 150, 200], attachment: "
+        "{stiffness: [400, 300, 500]}}\n"
+        "  - {name: m2, position: [100, -120, -30], stiffness: [100, 150, 200]}\n"
+        "  - {name: m3, position: [-100, -120, -30], stiffness: [100, 150, 200]}\n"
+        "design:\n  variables:\n    - {name: ks, mounts: [m0, m1], param: stiffness.scale, "
+        "min: 0.3, max: 3}\n  objective:\n    decoupling: {weight: 1}\n  constraints:\n"
+        "    frequency: {min: 20 Hz}\n";
+    vibopt_problem *p = load(text);
+    vibopt_objective *o = vibopt_objective_create(p);
+    assert_non_null(o);
+    assert_int_equal(vibopt_objective_ng(o), 1);
+    double x = 1.3, h = 1e-5, gp, gm, dg;
+    assert_int_equal(vibopt_objective_run(o, (double[]){x + h}), VIBOPT_OK);
+    gp = vibopt_objective_get(o)->g[0];
+    assert_int_equal(vibopt_objective_run(o, (double[]){x - h}), VIBOPT_OK);
+    gm = vibopt_objective_get(o)->g[0];
+    assert_int_equal(vibopt_objective_gradient(o, &x, NULL, NULL, &dg), VIBOPT_OK);
+    assert_rel(dg, (gp - gm) / (2 * h), 1e-6, "d(frequency constraint)/d(stiffness scale)");
+    vibopt_objective_free(o);
+    vibopt_problem_free(p);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(series_sdof_should_have_the_series_rate_mode_and_static_deflection),
+        cmocka_unit_test(isolation_db_should_be_20_log10_of_one_plus_kb_over_km),
+        cmocka_unit_test(harmonic_should_match_a_complex_sdof),
+        cmocka_unit_test(curved_mount_in_series_should_match_a_scalar_solve),
+        cmocka_unit_test(shock_should_match_an_rk4_on_the_linear_series_pair),
+        cmocka_unit_test(isolation_db_constraint_should_be_active_below_and_inactive_above),
+        cmocka_unit_test(curved_shock_should_match_an_rk4_on_the_series_law),
+        cmocka_unit_test(centre_of_stiffness_should_use_the_series_rates),
+        cmocka_unit_test(kink_warning_should_measure_the_mount_share_of_the_pair),
+        cmocka_unit_test(harmonic_of_body_to_body_attachments_should_match_a_direct_solve),
+        cmocka_unit_test(mount_set_should_keep_the_attachment_rules),
+        cmocka_unit_test(frequency_gradient_should_differentiate_the_series_rates),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
