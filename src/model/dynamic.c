@@ -1,6 +1,7 @@
-/* model/dynamic.c: g(f) of the three dynamic-rate forms (contract 6.4). */
+/* model/dynamic.c: g(f) of the dynamic-rate forms (contract 6.4, 10.1 to 10.3). */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 #include "model/problem_impl.h"
 
 /* ratio and eta of a table at f: linear between rows, the end rows' values outside */
@@ -31,6 +32,38 @@ static void table_at(const vo_dyn *d, double f, double *ratio, double *eta)
     *eta = R[3 * lo + 2] + t * (R[3 * hi + 2] - R[3 * lo + 2]);
 }
 
+/* The inertia-track model: rho + (r - rho) (b^2 - x^2 + 2 i zeta x) / (1 - x^2 + 2 i zeta x) */
+static void track_at(const vo_dyn *d, double f, double *re, double *im)
+{
+    double x = f / d->ft, nr = d->b * d->b - x * x, dr = 1 - x * x, q = 2 * d->zeta * x;
+    double den = dr * dr + q * q;
+    /* (nr + i q) / (dr + i q) = ((nr dr + q^2) + i q (dr - nr)) / den */
+    *re = d->rho + (d->r - d->rho) * (nr * dr + q * q) / den;
+    *im = (d->r - d->rho) * q * (dr - nr) / den;
+}
+
+/* The entry interval of an amplitude list at A: g = (1 - t) g[lo] + t g[lo + 1] */
+static void ampl_at(const vo_dyn *d, double f, double A, double *re, double *im)
+{
+    size_t n = d->nampl, lo = 0;
+    if (n == 1 || !(A > d->ampl[0])) {
+        vo_dyn_g(&d->entry[0], f, re, im);
+        return;
+    }
+    if (A >= d->ampl[n - 1]) {
+        vo_dyn_g(&d->entry[n - 1], f, re, im);
+        return;
+    }
+    while (lo + 2 < n && d->ampl[lo + 1] <= A)
+        lo++;
+    double t = log(A / d->ampl[lo]) / log(d->ampl[lo + 1] / d->ampl[lo]);
+    double r0, i0, r1, i1;
+    vo_dyn_g(&d->entry[lo], f, &r0, &i0);
+    vo_dyn_g(&d->entry[lo + 1], f, &r1, &i1);
+    *re = r0 + t * (r1 - r0);
+    *im = i0 + t * (i1 - i0);
+}
+
 void vo_dyn_g(const vo_dyn *d, double f, double *re, double *im)
 {
     double ratio = 1, eta = 0;
@@ -41,7 +74,15 @@ void vo_dyn_g(const vo_dyn *d, double f, double *re, double *im)
         break;
     case VO_DYN_TABLE:
         table_at(d, f, &ratio, &eta);
+        if (d->angle)
+            eta = tan(eta);
         break;
+    case VO_DYN_TRACK:
+        track_at(d, f, re, im);
+        return;
+    case VO_DYN_AMPL:
+        ampl_at(d, f, d->a_modes, re, im);
+        return;
     case VO_DYN_HYDRO: {
         /* 1 + (r-1) i x / (1 + i x) = (1 + r x^2 + i (r-1) x) / (1 + x^2), x = f / fc */
         double x = f / d->fc, den = 1 + x * x;
@@ -54,6 +95,14 @@ void vo_dyn_g(const vo_dyn *d, double f, double *re, double *im)
     }
     *re = ratio;
     *im = ratio * eta;
+}
+
+void vo_dyn_g_amp(const vo_dyn *d, double f, double A, double *re, double *im)
+{
+    if (d->kind == VO_DYN_AMPL)
+        ampl_at(d, f, A, re, im);
+    else
+        vo_dyn_g(d, f, re, im);
 }
 
 void vo_dyn_factor(const vo_dyn *d, double f, double *storage, double *loss)
@@ -77,9 +126,48 @@ void vo_dyn_hydro_set(vo_dyn *d, double f_peak, double phi_max)
     d->fc = f_peak * s;
 }
 
+void vo_dyn_track_set(vo_dyn *d, double ft, double zeta, double fn, double r)
+{
+    d->kind = VO_DYN_TRACK;
+    d->ft = ft;
+    d->zeta = zeta;
+    d->fn = fn;
+    d->r = r;
+    d->b = fn / ft;
+    d->rho = (1 - r * d->b * d->b) / (1 - d->b * d->b);
+}
+
 int vo_dyn_depends_on_f(const vo_dyn *d)
 {
-    return d->kind == VO_DYN_HYDRO || (d->kind == VO_DYN_TABLE && d->nrows > 1);
+    return d->kind == VO_DYN_HYDRO || d->kind == VO_DYN_TRACK || d->kind == VO_DYN_AMPL ||
+           (d->kind == VO_DYN_TABLE && d->nrows > 1);
+}
+
+int vo_dyn_copy(vo_dyn *dst, const vo_dyn *src)
+{
+    *dst = *src;
+    dst->rows = NULL;
+    dst->ampl = NULL;
+    dst->entry = NULL;
+    if (src->rows) {
+        if (!(dst->rows = malloc(3 * src->nrows * sizeof(double))))
+            goto fail;
+        memcpy(dst->rows, src->rows, 3 * src->nrows * sizeof(double));
+    }
+    if (src->entry) {
+        dst->ampl = malloc(src->nampl * sizeof(double));
+        dst->entry = calloc(src->nampl, sizeof *dst->entry);
+        if (!dst->ampl || !dst->entry)
+            goto fail;
+        memcpy(dst->ampl, src->ampl, src->nampl * sizeof(double));
+        for (size_t i = 0; i < src->nampl; i++)
+            if (!vo_dyn_copy(&dst->entry[i], &src->entry[i]))
+                goto fail;
+    }
+    return 1;
+fail:
+    vo_dyn_free(dst);
+    return 0;
 }
 
 void vo_dyn_free(vo_dyn *d)
@@ -87,6 +175,13 @@ void vo_dyn_free(vo_dyn *d)
     free(d->rows);
     d->rows = NULL;
     d->nrows = 0;
+    for (size_t i = 0; d->entry && i < d->nampl; i++)
+        vo_dyn_free(&d->entry[i]);
+    free(d->entry);
+    free(d->ampl);
+    d->entry = NULL;
+    d->ampl = NULL;
+    d->nampl = 0;
 }
 
 int vo_problem_has_dynamic(const vibopt_problem *p)
@@ -97,15 +192,25 @@ int vo_problem_has_dynamic(const vibopt_problem *p)
     return 0;
 }
 
+int vo_problem_has_ampl(const vibopt_problem *p)
+{
+    for (size_t i = 0; i < p->nmounts; i++)
+        for (int a = 0; a < 3; a++)
+            if (p->mounts[i].dyn[a].kind == VO_DYN_AMPL)
+                return 1;
+    return 0;
+}
+
 void vo_dyn_shock_rates(vo_mount *m, size_t nm, double f1)
 {
     for (size_t i = 0; i < nm; i++)
         for (int a = 0; a < 3; a++) {
             if (m[i].dyn[a].kind == VO_DYN_NONE)
                 continue;
-            double storage, loss;
-            vo_dyn_factor(&m[i].dyn[a], f1, &storage, &loss);
-            m[i].k[a] *= storage;
-            m[i].c[a] += loss * m[i].k[a] / (2 * VO_PI * f1);
+            const vo_dyn *d = &m[i].dyn[a];
+            double re, im;
+            vo_dyn_g_amp(d, f1, d->kind == VO_DYN_AMPL ? d->a_shock : 0, &re, &im);
+            m[i].k[a] *= re;
+            m[i].c[a] += (im / re) * m[i].k[a] / (2 * VO_PI * f1);
         }
 }

@@ -12,7 +12,8 @@
 static const char *const top_keys[] = {"vibopt", "name",      "units",  "gravity",
                                        "bodies", "mounts",    "loads",  "shocks",
                                        "harmonics", "engine", "design", "study",
-                                       "operating_point", "tolerances", "robust", NULL};
+                                       "operating_point", "tolerances", "robust",
+                                       "dynamic_amplitude", NULL};
 
 /* ---- units, version, name ---------------------------------------------------------------- */
 
@@ -659,6 +660,7 @@ vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
     }
     VO_TRY(vo_plist(c, root, "mounts", VO_REQ, "mount", sizeof *p->mounts, (void **)&p->mounts,
                     &p->nmounts, parse_mount));
+    VO_TRY(vo_parse_dynamic_amplitude(c, root));
     VO_TRY(vo_plist(c, root, "loads", 0, "load", sizeof *p->loads, (void **)&p->loads,
                     &p->nloads, parse_load));
     VO_TRY(parse_operating_point(c, root));

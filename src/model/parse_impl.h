@@ -188,6 +188,9 @@ vibopt_status vo_parse_shock_table(vo_pctx *c, struct fy_node *file_node, vo_sho
 /* vo_parse_dynamic: the mount's `dynamic:` block, when present, into mt->dyn and
  * mt->dynamic (model/parse_dynamic.c; README 'Dynamic rates'). */
 vibopt_status vo_parse_dynamic(vo_pctx *c, struct fy_node *item, vo_mount *mt);
+/* vo_parse_dynamic_amplitude: the top-level `dynamic_amplitude: {modes: A, shock: A}` onto
+ * every amplitude-dependent axis (model/parse_dynamic.c; contract 10.2); after the mounts. */
+vibopt_status vo_parse_dynamic_amplitude(vo_pctx *c, struct fy_node *root);
 
 /* vo_parse_robust: the top-level `tolerances:` and `robust:` (model/parse_robust.c; README
  * 'Robust design'); fills the robust defaults whether or not the blocks are present. */

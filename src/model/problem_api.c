@@ -278,8 +278,8 @@ static int copy_lists(vibopt_problem *c, const vibopt_problem *p)
             const vo_law *o = &p->mounts[i].law[a];
             L->d = dup_mem(o->d, o->npts * sizeof(double), &ok);
             L->f = dup_mem(o->f, o->npts * sizeof(double), &ok);
-            vo_dyn *D = &c->mounts[i].dyn[a];
-            D->rows = dup_mem(p->mounts[i].dyn[a].rows, 3 * D->nrows * sizeof(double), &ok);
+            if (!vo_dyn_copy(&c->mounts[i].dyn[a], &p->mounts[i].dyn[a]))
+                ok = 0;
         }
     }
     for (size_t i = 0; i < c->nloads; i++)

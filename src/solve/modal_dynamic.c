@@ -436,7 +436,8 @@ static int storage_is_static(const vibopt_problem *p)
     for (size_t i = 0; i < p->nmounts; i++)
         for (int a = 0; a < 3; a++) {
             const vo_dyn *x = &p->mounts[i].dyn[a];
-            if (x->kind == VO_DYN_HYDRO || (x->kind == VO_DYN_CONST && x->ratio != 1))
+            if (x->kind == VO_DYN_HYDRO || x->kind == VO_DYN_TRACK || x->kind == VO_DYN_AMPL ||
+                (x->kind == VO_DYN_CONST && x->ratio != 1))
                 return 0;
             for (size_t k = 0; x->kind == VO_DYN_TABLE && k < x->nrows; k++)
                 if (x->rows[3 * k + 1] != 1)
