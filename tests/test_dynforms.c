@@ -1,0 +1,405 @@
+/* test_dynforms.c: the mount as a supplier specifies it (contract 10.1 to 10.3): the
+ * inertia-track hydromount against its closed form and an SDOF response, a measured table
+ * [frequency, storage_rate, loss_angle] against its [frequency, ratio, loss_factor]
+ * equivalent, amplitude lists (log-amplitude interpolation; modes at the first entry or at
+ * dynamic_amplitude.modes, shocks at the last or at dynamic_amplitude.shock) and the
+ * reader's new keys. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "vibopt/assemble.h"
+#include "vibopt/analysis.h"
+#include "vibopt/harmonic.h"
+#include "vibopt/shock.h"
+#include "model/dynamic.h"
+#include "fixture.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+#define DEG (M_PI / 180)
+
+static void assert_rel(double got, double want, double rtol, const char *what)
+{
+    double err = fabs(got - want) / fmax(fabs(want), 1e-300);
+    if (!(err <= rtol)) {
+        print_error("%s: got %.15g want %.15g (rel err %.3g > %.3g)\n", what, got, want, err,
+                    rtol);
+        fail();
+    }
+}
+
+/* Independent of model/dynamic.c: the track model as the contract writes it, in complex
+ * arithmetic. */
+static double complex track_g(double ft, double zeta, double fn, double r, double f)
+{
+    double x = f / ft, b = fn / ft, rho = (1 - r * b * b) / (1 - b * b);
+    double complex q = 2 * I * zeta * x;
+    return rho + (r - rho) * (b * b - x * x + q) / (1 - x * x + q);
+}
+
+/* ---- the problems ---------------------------------------------------------------------- */
+
+/* One 100 kg body on four equal mounts in its COG plane (symmetric: a vertical force at the
+ * COG moves it vertically only, every w axis by the same deflection), viscous damping on u
+ * and v only;
+ * every mount gets the same dynamic: form, then the tail's top-level text. */
+static const char *sdof_fmt =
+    "vibopt: 1\n"
+    "units: {length: mm, stiffness: N/mm}\n"
+    "bodies:\n"
+    "  - {name: e, mass: 100 kg, cog: [0, 0, 0], inertia: {Ixx: 5, Iyy: 6, Izz: 7}}\n"
+    "mounts:\n"
+    "  - {name: m1, position: [200, 150, 0], stiffness: [100, 100, 250], damping: [300, 300, 0], dynamic: %s}\n"
+    "  - {name: m2, position: [200, -150, 0], stiffness: [100, 100, 250], damping: [300, 300, 0], dynamic: %s}\n"
+    "  - {name: m3, position: [-200, 150, 0], stiffness: [100, 100, 250], damping: [300, 300, 0], dynamic: %s}\n"
+    "  - {name: m4, position: [-200, -150, 0], stiffness: [100, 100, 250], damping: [300, 300, 0], dynamic: %s}\n"
+    "%s";
+
+#define KW 250e3   /* N/m: every mount's w rate */
+#define MASS 100.0
+
+static vibopt_problem *load_sdof(const char *dyn, const char *tail)
+{
+    char text[8192];
+    snprintf(text, sizeof text, sdof_fmt, dyn, dyn, dyn, dyn, tail);
+    vibopt_problem *p = vibopt_problem_create();
+    vibopt_status st = vibopt_problem_load_string(p, text, strlen(text), "dyn.problem");
+    if (st != VIBOPT_OK)
+        print_error("%s\n", vibopt_errmsg(p));
+    assert_int_equal(st, VIBOPT_OK);
+    return p;
+}
+
+static const char *harmonic_tail =
+    "harmonics:\n"
+    "  - {name: h, body: e, force: [0, 0, 100 N], range: [2 Hz, 80 Hz], points: 120}\n";
+
+/* the mode whose KED is mostly z (DOF 2) */
+static size_t bounce_mode(const vibopt_modes *r)
+{
+    size_t best = 0;
+    for (size_t m = 0; m < r->n; m++)
+        if (r->ked[m * r->n + 2] > r->ked[best * r->n + 2])
+            best = m;
+    return best;
+}
+
+static double bounce_hz(vibopt_problem *p)
+{
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    assert_non_null(a);
+    assert_int_equal(vibopt_analysis_select(a, VIBOPT_ANALYSIS_MODES), VIBOPT_OK);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
+    const vibopt_modes *r = vibopt_analysis_modes(a);
+    double f = r->freq_hz[bounce_mode(r)];
+    vibopt_analysis_free(a);
+    return f;
+}
+
+/* the scalar bounce fixed point f = sqrt(4 KW Re g(f) / m) / 2 pi, g given, by bisection */
+static double bounce_fixed_point(double (*re_g)(double f, const void *arg), const void *arg)
+{
+    double lo = 0.01, hi = 200;
+    for (int it = 0; it < 200; it++) {
+        double f = 0.5 * (lo + hi);
+        if (sqrt(4 * KW * re_g(f, arg) / MASS) / (2 * M_PI) - f > 0)
+            lo = f;
+        else
+            hi = f;
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* ---- 10.3: the inertia track ----------------------------------------------------------- */
+
+static void track_should_follow_its_closed_form_from_1_to_r(void **state)
+{
+    (void)state;
+    const double ft = 11, zeta = 0.01, fn = 7, r = 2.2;
+    vo_dyn d = {0};
+    vo_dyn_track_set(&d, ft, zeta, fn, r);
+    assert_int_equal(d.kind, VO_DYN_TRACK);
+    assert_rel(d.b, fn / ft, 1e-15, "b");
+    assert_rel(d.rho, (1 - r * (fn / ft) * (fn / ft)) / (1 - (fn / ft) * (fn / ft)), 1e-15,
+               "rho");
+    double re, im;
+    vo_dyn_g(&d, 0, &re, &im);
+    assert_true(re == 1 && im == 0);   /* g(0) = 1 exactly */
+    vo_dyn_g(&d, 1e7, &re, &im);
+    assert_rel(re, r, 1e-10, "g(inf) = r");
+    assert_true(fabs(im) < 1e-6);
+    /* every point of a fine grid against the complex closed form; the smallest |g| */
+    double gmin = INFINITY, fmin = 0;
+    for (size_t i = 0; i <= 20000; i++) {
+        double f = 0.1 * pow(1000.0, (double)i / 20000.0);
+        vo_dyn_g(&d, f, &re, &im);
+        double complex g = track_g(ft, zeta, fn, r, f);
+        assert_rel(re, creal(g), 1e-12, "Re g");
+        assert_rel(im, cimag(g), 1e-11, "Im g");
+        assert_true(im >= 0);   /* a passive mount: the loss angle is never negative */
+        if (cabs(g) < gmin) {
+            gmin = cabs(g);
+            fmin = f;
+        }
+    }
+    /* The notch: with rho as the contract defines it, rho (1 - x^2) + (r - rho)(b^2 - x^2)
+     * = 1 - r x^2, so g = (1 - r x^2 + 2 i zeta r x) / (1 - x^2 + 2 i zeta x): for small zeta
+     * the dip of |g| sits at x = 1 / sqrt(r), f = ft / sqrt(r) (7.42 Hz here, near the
+     * written fn = 7 Hz; see notes/dynforms.md), far below the static rate. */
+    assert_rel(fmin, ft / sqrt(r), 2e-3, "the notch");
+    assert_true(gmin < 0.1);
+    /* and the dynamic stiffening far above the track: the contract's r, not the one-pole's */
+    vo_dyn_g(&d, 100, &re, &im);
+    assert_rel(re, r, 0.02, "storage ratio at 100 Hz");
+}
+
+/* The SDOF response with the track form on every w axis against (K* - w^2 m) X = F in a
+ * scalar complex solve written here. */
+static void track_sdof_response_should_match_a_scalar_complex_solve(void **state)
+{
+    (void)state;
+    const char *form = "{w: {hydro: {track_frequency: 11 Hz, track_damping: 0.3, "
+                       "notch_frequency: 7 Hz, high_frequency_ratio: 2.2}}}";
+    vibopt_problem *p = load_sdof(form, harmonic_tail);
+    const vo_dyn *d = &p->mounts[0].dyn[2];
+    assert_int_equal(d->kind, VO_DYN_TRACK);
+    assert_true(d->ft == 11 && d->zeta == 0.3 && d->fn == 7 && d->r == 2.2);
+    vibopt_system *s = vibopt_system_create(p);
+    vibopt_harmonic *w = vibopt_harmonic_create(p);
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+    assert_int_equal(vibopt_harmonic_run(w, p, s, 0), VIBOPT_OK);
+    const vibopt_harmonic_result *r = vibopt_harmonic_get(w, 0);
+    for (size_t i = 0; i < r->npoints; i++) {
+        double f = r->freq_hz[i], om = 2 * M_PI * f;
+        double complex X = 100 / (4 * KW * track_g(11, 0.3, 7, 2.2, f) - om * om * MASS);
+        assert_rel(r->amplitude[i * 6 + 2], cabs(X), 1e-9, "vertical amplitude");
+        assert_rel(r->deflection[(i * 4 + 0) * 3 + 2], cabs(X), 1e-9, "w deflection");
+        assert_rel(r->force[(i * 4 + 1) * 3 + 2], cabs(KW * track_g(11, 0.3, 7, 2.2, f) * X),
+                   1e-9, "w force");
+    }
+    vibopt_harmonic_free(w);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
+/* ---- 10.1: measured tables ------------------------------------------------------------- */
+
+static void storage_table_should_match_its_ratio_equivalent(void **state)
+{
+    (void)state;
+    /* storage_rate = ratio k_s (k_s = 250 N/mm on w, 100 on u, v) and tan(loss_angle) =
+     * loss_factor; a constant angle, so that the two coincide between the rows too */
+    const double phi = 9 * DEG, eta = tan(phi);
+    char ratio_form[512];
+    snprintf(ratio_form, sizeof ratio_form,
+             "{w: {table: [[5 Hz, 1.2, %.17g], [100 Hz, 1.6, %.17g]]}}", eta, eta);
+    vibopt_problem *p = load_sdof("{w: {table: {columns: [frequency, storage_rate, loss_angle], "
+                                  "rows: [[5 Hz, 300 N/mm, 9 deg], [100 Hz, 400 N/mm, 9 deg]]}}}",
+                                  harmonic_tail);
+    vibopt_problem *q = load_sdof(ratio_form, harmonic_tail);
+    const vo_dyn *d = &p->mounts[2].dyn[2];
+    assert_int_equal(d->kind, VO_DYN_TABLE);
+    assert_true(d->storage == 1 && d->angle == 1);
+    assert_rel(d->rows[1], 1.2, 1e-15, "storage 300 N/mm / 250 N/mm");
+    assert_rel(d->rows[2], phi, 1e-15, "angle");
+    for (double f = 1; f < 150; f *= 1.37) {
+        double re, im, re2, im2;
+        vo_dyn_g(d, f, &re, &im);
+        vo_dyn_g(&q->mounts[2].dyn[2], f, &re2, &im2);
+        assert_rel(re, re2, 1e-15, "Re g");
+        assert_rel(im, im2, 1e-14, "Im g");
+    }
+    assert_rel(bounce_hz(p), bounce_hz(q), 1e-12, "bounce");
+    vibopt_system *sp = vibopt_system_create(p), *sq = vibopt_system_create(q);
+    vibopt_harmonic *wp = vibopt_harmonic_create(p), *wq = vibopt_harmonic_create(q);
+    assert_int_equal(vibopt_system_run(sp, p), VIBOPT_OK);
+    assert_int_equal(vibopt_system_run(sq, q), VIBOPT_OK);
+    assert_int_equal(vibopt_harmonic_run(wp, p, sp, 0), VIBOPT_OK);
+    assert_int_equal(vibopt_harmonic_run(wq, q, sq, 0), VIBOPT_OK);
+    const vibopt_harmonic_result *rp = vibopt_harmonic_get(wp, 0), *rq = vibopt_harmonic_get(wq, 0);
+    assert_int_equal(rp->npoints, rq->npoints);
+    for (size_t i = 0; i < rp->npoints; i++)
+        assert_rel(rp->amplitude[i * 6 + 2], rq->amplitude[i * 6 + 2], 1e-12, "amplitude");
+    vibopt_harmonic_free(wp);
+    vibopt_harmonic_free(wq);
+    vibopt_system_free(sp);
+    vibopt_system_free(sq);
+    vibopt_problem_free(p);
+    vibopt_problem_free(q);
+}
+
+/* The loss angle column is interpolated as an angle (contract 10.1: each column linear in
+ * frequency), not as its tangent. */
+static void loss_angle_should_interpolate_as_an_angle(void **state)
+{
+    (void)state;
+    double rows[6] = {10, 1.0, 10 * DEG, 30, 2.0, 40 * DEG};
+    vo_dyn d = {.kind = VO_DYN_TABLE, .nrows = 2, .rows = rows, .angle = 1};
+    double re, im;
+    vo_dyn_g(&d, 20, &re, &im);
+    assert_rel(re, 1.5, 1e-15, "storage ratio half way");
+    assert_rel(atan2(im, re), 25 * DEG, 1e-14, "loss angle half way");
+    vo_dyn_g(&d, 3, &re, &im);
+    assert_rel(atan2(im, re), 10 * DEG, 1e-14, "held below");
+    vo_dyn_g(&d, 300, &re, &im);
+    assert_rel(re, 2.0, 1e-15, "held above");
+}
+
+/* ---- 10.2: amplitude lists ------------------------------------------------------------- */
+
+static double re_const(double f, const void *arg)
+{
+    (void)f;
+    return *(const double *)arg;
+}
+
+static const char *ampl_form = "{w: {amplitudes: [{amplitude: 0.1 mm, ratio: 1.05, "
+                               "loss_factor: 0.04}, {amplitude: 1 mm, ratio: 1.6, "
+                               "loss_factor: 0.3}]}}";
+
+static void amplitude_list_should_interpolate_in_log_amplitude(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_sdof(ampl_form, "");
+    const vo_dyn *d = &p->mounts[0].dyn[2];
+    assert_int_equal(d->kind, VO_DYN_AMPL);
+    assert_int_equal(d->nampl, 2);
+    assert_rel(d->ampl[0], 1e-4, 1e-15, "first amplitude");
+    assert_rel(d->ampl[1], 1e-3, 1e-15, "last amplitude");
+    assert_true(d->a_modes == d->ampl[0] && d->a_shock == d->ampl[1]);
+    assert_int_equal(p->mounts[0].dyn[0].kind, VO_DYN_NONE);
+    double re, im;
+    /* sqrt(0.1 mm * 1 mm) is half way in log(amplitude) */
+    vo_dyn_g_amp(d, 30, sqrt(1e-4 * 1e-3), &re, &im);
+    assert_rel(re, 0.5 * (1.05 + 1.6), 1e-14, "Re g half way");
+    assert_rel(im, 0.5 * (1.05 * 0.04 + 1.6 * 0.3), 1e-14, "Im g half way");
+    vo_dyn_g_amp(d, 30, 1e-4 * pow(10, 0.25), &re, &im);
+    assert_rel(re, 1.05 + 0.25 * (1.6 - 1.05), 1e-14, "Re g a quarter of the way");
+    vo_dyn_g_amp(d, 30, 1e-6, &re, &im);   /* the ends hold */
+    assert_true(re == 1.05 && im == 1.05 * 0.04);
+    vo_dyn_g_amp(d, 30, 1, &re, &im);
+    assert_true(re == 1.6 && im == 1.6 * 0.3);
+    vo_dyn_g(d, 30, &re, &im);   /* vo_dyn_g: at the modes' amplitude, the first entry */
+    assert_true(re == 1.05);
+    /* the copy owns its own amplitudes and entries */
+    vibopt_problem *c = vibopt_problem_copy(p);
+    assert_non_null(c);
+    const vo_dyn *e = &c->mounts[0].dyn[2];
+    assert_ptr_not_equal(e->ampl, d->ampl);
+    assert_ptr_not_equal(e->entry, d->entry);
+    assert_true(e->nampl == 2 && e->ampl[1] == d->ampl[1] && e->entry[1].ratio == 1.6);
+    vibopt_problem_free(c);
+    vibopt_problem_free(p);
+}
+
+/* Modes use the first entry; dynamic_amplitude: {modes: A} picks another amplitude. */
+static void modes_should_use_the_first_entry_or_the_chosen_amplitude(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_sdof(ampl_form, "");
+    double want = 1.05;
+    assert_rel(bounce_hz(p), bounce_fixed_point(re_const, &want), 1e-9, "first entry");
+    vibopt_problem_free(p);
+    p = load_sdof(ampl_form, "dynamic_amplitude: {modes: 0.31622776601683794 mm}\n");
+    assert_rel(p->mounts[3].dyn[2].a_modes, 3.1622776601683794e-4, 1e-15, "a_modes");
+    want = 0.5 * (1.05 + 1.6);
+    assert_rel(bounce_hz(p), bounce_fixed_point(re_const, &want), 1e-9, "chosen amplitude");
+    vibopt_problem_free(p);
+}
+
+/* Shocks take the last entry (dynamic_amplitude: {shock: A} another): the shock's mounts at
+ * k Re g(f1, A) with c += Im g(f1, A) k / (2 pi f1). */
+static void shock_rates_should_use_the_last_entry_or_the_chosen_amplitude(void **state)
+{
+    (void)state;
+    const char *tails[2] = {"", "dynamic_amplitude: {shock: 0.1 mm}\n"};
+    const double ratio[2] = {1.6, 1.05}, eta[2] = {0.3, 0.04};
+    for (int t = 0; t < 2; t++) {
+        vibopt_problem *p = load_sdof(ampl_form, tails[t]);
+        vo_mount m[4];
+        memcpy(m, p->mounts, sizeof m);
+        const double f1 = 13.7;
+        vo_dyn_shock_rates(m, 4, f1);
+        for (int i = 0; i < 4; i++) {
+            assert_rel(m[i].k[2], KW * ratio[t], 1e-15, "shock storage rate");
+            assert_rel(m[i].c[2], ratio[t] * eta[t] * KW / (2 * M_PI * f1), 1e-14,
+                       "shock viscous loss");
+            assert_true(m[i].k[0] == 100e3 && m[i].c[0] == 300);
+        }
+        vibopt_problem_free(p);
+    }
+    /* and the whole shock analysis runs on them: the same peaks as a plain ratio 1.6 mount
+     * whose loss is the last entry's, with f1 from the first entry's modes */
+    const char *shock = "shocks:\n  - {name: bump, pulse: half-sine, peak: 5 g, duration: 10 ms, "
+                        "direction: z}\n";
+    vibopt_problem *p = load_sdof(ampl_form, shock);
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    assert_int_equal(vibopt_analysis_select(a, VIBOPT_ANALYSIS_ALL), VIBOPT_OK);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
+    const vibopt_modes *mr = vibopt_analysis_modes(a);
+    double first = 1.05, f1 = mr->freq_hz[0];
+    assert_rel(mr->freq_hz[bounce_mode(mr)], bounce_fixed_point(re_const, &first), 1e-9,
+               "bounce at the first entry");
+    /* the SDOF under a half-sine base pulse at k' = 4 KW 1.6, c = 4 * 1.6 * 0.3 KW / 2 pi f1 */
+    const vibopt_shock_result *sr = vibopt_shock_get(vibopt_analysis_shock(a), 0);
+    assert_non_null(sr);
+    double peak = sr->mounts[0].peak_deflection[2];
+    /* the linear SDOF by a fine explicit integration here */
+    double k = 4 * KW * 1.6, c = 4 * KW * 1.6 * 0.3 / (2 * M_PI * f1), x = 0, v = 0, best = 0;
+    const double T = 0.01, A = 5 * 9.80665, dt = 1e-6;
+    for (double tt = 0; tt < 0.5; tt += dt) {
+        double ab = tt < T ? A * sin(M_PI * tt / T) : 0;
+        /* relative coordinate: m x'' + c x' + k x = -m a_base */
+        double acc = (-MASS * ab - c * v - k * x) / MASS;
+        v += acc * dt;
+        x += v * dt;
+        if (fabs(x) > best)
+            best = fabs(x);
+    }
+    assert_rel(peak, best, 2e-3, "shock peak deflection against an SDOF integration");
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
+/* ---- the reader ------------------------------------------------------------------------ */
+
+static void reader_should_take_every_axis_storage_rate_per_axis(void **state)
+{
+    (void)state;
+    /* one table for every axis: each axis' ratio is the storage rate over its own stiffness */
+    vibopt_problem *p = load_sdof("{table: {columns: [frequency, storage_rate, loss_factor], "
+                                  "rows: [[10 Hz, 500 N/mm, 0.1]]}}", "");
+    const vo_mount *m = &p->mounts[1];
+    assert_rel(m->dyn[0].rows[1], 5.0, 1e-15, "u: 500 / 100");
+    assert_rel(m->dyn[2].rows[1], 2.0, 1e-15, "w: 500 / 250");
+    assert_true(m->dyn[2].angle == 0 && m->dyn[2].rows[2] == 0.1);
+    assert_ptr_not_equal(m->dyn[0].rows, m->dyn[1].rows);
+    vibopt_problem_free(p);
+    /* columns left out: the part-two columns */
+    p = load_sdof("{table: {rows: [[10 Hz, 1.3, 0.1]]}}", "");
+    assert_true(p->mounts[0].dyn[1].rows[1] == 1.3 && p->mounts[0].dyn[1].storage == 0);
+    vibopt_problem_free(p);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(track_should_follow_its_closed_form_from_1_to_r),
+        cmocka_unit_test(track_sdof_response_should_match_a_scalar_complex_solve),
+        cmocka_unit_test(storage_table_should_match_its_ratio_equivalent),
+        cmocka_unit_test(loss_angle_should_interpolate_as_an_angle),
+        cmocka_unit_test(amplitude_list_should_interpolate_in_log_amplitude),
+        cmocka_unit_test(modes_should_use_the_first_entry_or_the_chosen_amplitude),
+        cmocka_unit_test(shock_rates_should_use_the_last_entry_or_the_chosen_amplitude),
+        cmocka_unit_test(reader_should_take_every_axis_storage_rate_per_axis),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
