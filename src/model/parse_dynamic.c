@@ -52,9 +52,11 @@ static vibopt_status read_storage(vo_pctx *c, struct fy_node *x, const table_col
                                   double *ratio)
 {
     double k;
+    char buf[48];
     VO_TRY(vo_pnum_node(c, x, VO_Q_STIFFNESS, 0, &k));
     if (!(k > 0))
-        return vo_perr(c, x, "a storage rate must be > 0, got %g N/m", k);
+        return vo_perr(c, x, "a storage rate must be > 0, got %s",
+                       vo_pshow(c, VO_Q_STIFFNESS, k, buf, sizeof buf));
     if (!(tc->ks > 0))
         return vo_perr(c, x, "a storage rate needs the axis' stiffness > 0 (its ratio is "
                              "storage_rate / stiffness); the axis' stiffness is 0");
