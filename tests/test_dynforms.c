@@ -19,6 +19,7 @@
 #include "vibopt/harmonic.h"
 #include "vibopt/shock.h"
 #include "model/dynamic.h"
+#include "solve/harmonic_ampl.h"
 #include "fixture.h"
 
 #ifndef M_PI
@@ -369,6 +370,59 @@ static void shock_rates_should_use_the_last_entry_or_the_chosen_amplitude(void *
     vibopt_problem_free(p);
 }
 
+/* ---- the fixed point's iteration on maps written here ------------------------------- */
+
+/* d_q(A) = c_q - s (A_q - 1e-4): a linear map whose slope -s makes the plain iteration
+ * diverge for s > 1 (1.5: the error grows by 1.5 a step); the fixed point is
+ * A_q = (c_q + s 1e-4) / (1 + s). */
+typedef struct lin_map {
+    double s, c[4], last[4];
+    int calls;
+} lin_map;
+
+static vibopt_status lin_solve(void *ctx, const double *A, double *d)
+{
+    lin_map *m = ctx;
+    m->calls++;
+    memcpy(m->last, A, sizeof m->last);
+    for (int q = 0; q < 4; q++)
+        d[q] = m->c[q] - m->s * (A[q] - 1e-4);
+    return VIBOPT_OK;
+}
+
+static void fixed_point_should_converge_where_the_plain_iteration_diverges(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_sdof(ampl_form, "");
+    vo_hampl *h = vo_hampl_create(p);
+    assert_non_null(h);
+    assert_int_equal(vo_hampl_count(h), 4);
+    assert_int_equal(vo_hampl_axis(h, 1), 3 * 1 + 2);
+    char msg[512] = "";
+    lin_map m = {1.5, {2e-4, 1.5e-4, 2.5e-4, 1.8e-4}, {0}, 0};
+    assert_int_equal(vo_hampl_solve(h, p, "h", 10, lin_solve, &m, msg, sizeof msg), VIBOPT_OK);
+    /* the last call's amplitudes are the answer: their map agrees with them to 1e-8 */
+    const double A[4] = {(2e-4 + 1.5e-4) / 2.5, (1.5e-4 + 1.5e-4) / 2.5,
+                         (2.5e-4 + 1.5e-4) / 2.5, (1.8e-4 + 1.5e-4) / 2.5};
+    assert_true(m.calls <= 5);   /* plain, then secant: exact on a linear map */
+    assert_int_equal(vo_hampl_iterations(h), m.calls);
+    for (int q = 0; q < 4; q++)
+        assert_rel(m.last[q], A[q], 1e-8, "the last solve at the root");
+    /* too few solves: the numerical failure names harmonic, frequency, mount and axis */
+    vo_hampl_set_maxit(h, 2);
+    m.calls = 0;
+    assert_int_equal(vo_hampl_solve(h, p, "idle", 25.5, lin_solve, &m, msg, sizeof msg),
+                     VIBOPT_ENUMERIC);
+    assert_int_equal(m.calls, 2);
+    if (!strstr(msg, "harmonic idle: the amplitude-dependent rates do not converge at 25.5 Hz: "
+                     "mount m"))
+        fail_msg("message: %s", msg);
+    assert_non_null(strstr(msg, ", axis w: its rate taken at"));
+    assert_non_null(strstr(msg, "after 2 solves"));
+    vo_hampl_free(h);
+    vibopt_problem_free(p);
+}
+
 /* ---- the reader ------------------------------------------------------------------------ */
 
 static void reader_should_take_every_axis_storage_rate_per_axis(void **state)
@@ -399,6 +453,7 @@ int main(void)
         cmocka_unit_test(amplitude_list_should_interpolate_in_log_amplitude),
         cmocka_unit_test(modes_should_use_the_first_entry_or_the_chosen_amplitude),
         cmocka_unit_test(shock_rates_should_use_the_last_entry_or_the_chosen_amplitude),
+        cmocka_unit_test(fixed_point_should_converge_where_the_plain_iteration_diverges),
         cmocka_unit_test(reader_should_take_every_axis_storage_rate_per_axis),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1,0 +1,48 @@
+/* solve/harmonic_ampl.h: the harmonic responses of amplitude-dependent rates (contract 10.2,
+ * internal). At every grid point each amplitude axis' rate belongs to its own response
+ * amplitude |d|: the fixed point A = |d(A)|, from the first entries, to 1e-8 relative. */
+#ifndef VO_HARMONIC_AMPL_H
+#define VO_HARMONIC_AMPL_H
+
+#include <stddef.h>
+#include "vibopt/status.h"
+
+struct vibopt_problem;
+typedef struct vo_hampl vo_hampl;
+
+#define VO_HAMPL_TOL 1e-8     /* relative agreement of every amplitude with its |d| */
+#define VO_HAMPL_MAXIT 100    /* solves per grid point before it is a numerical failure */
+
+/* One solve at the amplitudes A (one per amplitude axis, m): the rates of those axes at A,
+ * the point solved, d[q] = |local deflection| of axis q (m). */
+typedef vibopt_status (*vo_hampl_solve_fn)(void *ctx, const double *A, double *d);
+
+/* vo_hampl_create: the amplitude axes of p (VO_DYN_AMPL, mount-major, u v w) and the
+ * iteration's storage; NULL when out of memory or when p has none. */
+vo_hampl *vo_hampl_create(const struct vibopt_problem *p);
+void vo_hampl_free(vo_hampl *h);
+
+/* the number of amplitude axes and axis q's index 3 mount + axis */
+size_t vo_hampl_count(const vo_hampl *h);
+size_t vo_hampl_axis(const vo_hampl *h, size_t q);
+
+/* vo_hampl_set_maxit: at most maxit solves per point (>= 1; VO_HAMPL_MAXIT by default; for
+ * the tests of the failure). */
+void vo_hampl_set_maxit(vo_hampl *h, int maxit);
+
+/* vo_hampl_solve: the fixed point at frequency f (Hz) of harmonic `name`: solve calls
+ * until every |d| agrees with the amplitude its rate was taken at to VO_HAMPL_TOL relative
+ * (the last call's solution is the answer: its rates belong to amplitudes within the
+ * tolerance of its own |d|). A plain first step A <- |d(A)|, then per-axis secant steps on
+ * the residual |d(A)| - A (Anderson mixing of depth one), damped after growth; negative
+ * proposals halved towards zero.
+ * VIBOPT_ENUMERIC with msg ("harmonic NAME: at F Hz ... mount M, axis a ...") when maxit
+ * solves do not converge; solve's own failure is passed on (msg untouched). */
+vibopt_status vo_hampl_solve(vo_hampl *h, const struct vibopt_problem *p, const char *name,
+                             double f, vo_hampl_solve_fn solve, void *ctx, char *msg,
+                             size_t len);
+
+/* vo_hampl_iterations: solves used at the last point (for the tests and the bench). */
+int vo_hampl_iterations(const vo_hampl *h);
+
+#endif
