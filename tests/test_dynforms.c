@@ -443,6 +443,26 @@ static void reader_should_take_every_axis_storage_rate_per_axis(void **state)
     vibopt_problem_free(p);
 }
 
+/* The one-pole form's r > 3 warning holds inside an amplitude list too, once per entry
+ * written (a list given to every axis is one). */
+static void reader_should_warn_of_a_large_one_pole_ratio_in_an_entry(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_sdof("{amplitudes: [{amplitude: 0.1 mm, ratio: 1.05}, "
+                                  "{amplitude: 1 mm, hydro: {peak_frequency: 9 Hz, "
+                                  "peak_loss_angle: 50 deg}}]}", "");
+    assert_int_equal(vibopt_problem_warning_count(p), 4);   /* one per mount */
+    const char *w = vibopt_problem_warning(p, 0);
+    if (!strstr(w, "mounts[0].dynamic: the one-pole hydromount of every axis, amplitude entry "
+                   "1 (peak loss angle 50 deg at 9 Hz) implies a high-frequency ratio r = 7.5"))
+        fail_msg("warning: %s", w);
+    vibopt_problem_free(p);
+    p = load_sdof("{w: {amplitudes: [{amplitude: 0.1 mm, hydro: {peak_frequency: 9 Hz, "
+                  "peak_loss_angle: 25 deg}}]}}", "");
+    assert_int_equal(vibopt_problem_warning_count(p), 0);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -455,6 +475,7 @@ int main(void)
         cmocka_unit_test(shock_rates_should_use_the_last_entry_or_the_chosen_amplitude),
         cmocka_unit_test(fixed_point_should_converge_where_the_plain_iteration_diverges),
         cmocka_unit_test(reader_should_take_every_axis_storage_rate_per_axis),
+        cmocka_unit_test(reader_should_warn_of_a_large_one_pole_ratio_in_an_entry),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

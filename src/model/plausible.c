@@ -112,31 +112,42 @@ static vibopt_status check_curves(vibopt_problem *p)
 
 /* The one-pole hydromount's r = g(inf) follows from its peak loss angle alone; a large one
  * (50 deg gives 7.5) makes the mount that much stiffer at every high frequency. One warning
- * per form written (a form given for every axis is one). */
+ * per form written (a form given for every axis is one), an amplitude list's entries
+ * each. */
+static vibopt_status warn_one_pole(vibopt_problem *p, size_t i, const char *axis,
+                                   const char *entry, const vo_dyn *d)
+{
+    if (d->kind != VO_DYN_HYDRO || !(d->r > HYDRO_R_MAX))
+        return VIBOPT_OK;
+    return warn(p, (vo_loc){d->line, d->col}, "mounts[%zu].dynamic: the one-pole "
+                "hydromount of %s%s (peak loss angle %.3g deg at %.4g Hz) implies a "
+                "high-frequency ratio r = %.2g (above %g): far above fc = %.4g Hz its "
+                "storage rate is %.2g times the static; check the loss angle or give a "
+                "measured table", i, axis, entry, d->phi_max * 180 / VO_PI, d->f_peak, d->r,
+                HYDRO_R_MAX, d->fc, d->r);
+}
+
 static vibopt_status check_hydro(vibopt_problem *p)
 {
     for (size_t i = 0; i < p->nmounts; i++)
         for (int a = 0; a < 3; a++) {
             const vo_dyn *d = p->mounts[i].dyn;
-            if (d[a].kind != VO_DYN_HYDRO || !(d[a].r > HYDRO_R_MAX))
-                continue;
             int dup = 0, every = 1;
             for (int b = 0; b < 3; b++) {
-                int same = d[b].kind == VO_DYN_HYDRO && d[b].line == d[a].line &&
+                int same = d[b].kind == d[a].kind && d[b].line == d[a].line &&
                            d[b].col == d[a].col;
                 dup |= b < a && same;
                 every &= same;
             }
             if (dup)
                 continue;
-            char axis[16];
+            char axis[16], entry[48] = "";
             snprintf(axis, sizeof axis, every ? "every axis" : "axis %c", "uvw"[a]);
-            VO_TRY(warn(p, (vo_loc){d[a].line, d[a].col}, "mounts[%zu].dynamic: the one-pole "
-                        "hydromount of %s (peak loss angle %.3g deg at %.4g Hz) implies a "
-                        "high-frequency ratio r = %.2g (above %g): far above fc = %.4g Hz its "
-                        "storage rate is %.2g times the static; check the loss angle or give a "
-                        "measured table", i, axis, d[a].phi_max * 180 / VO_PI, d[a].f_peak,
-                        d[a].r, HYDRO_R_MAX, d[a].fc, d[a].r));
+            VO_TRY(warn_one_pole(p, i, axis, "", &d[a]));
+            for (size_t e = 0; d[a].kind == VO_DYN_AMPL && e < d[a].nampl; e++) {
+                snprintf(entry, sizeof entry, ", amplitude entry %zu", e);
+                VO_TRY(warn_one_pole(p, i, axis, entry, &d[a].entry[e]));
+            }
         }
     return VIBOPT_OK;
 }
