@@ -30,9 +30,9 @@ static void travel_cell(vo_doc *d, const vibopt_problem *p, const vo_mount *m, i
     }
     int named = vo_mount_compression(m, a) != 0;
     vo_doc_cell(d, "%s%s%s / %s%s%s", named ? vo_travel_side(m, a, -1) : "", named ? " " : "",
-                t->lo[a] ? vo_rep_num(lo, sizeof lo, p, VO_Q_LENGTH, t->lo[a], VO_RES_LEN) : "-",
+                t->lo[a] != 0 ? vo_rep_num(lo, sizeof lo, p, VO_Q_LENGTH, t->lo[a], VO_RES_LEN) : "-",
                 named ? vo_travel_side(m, a, 1) : "", named ? " " : "",
-                t->hi[a] ? vo_rep_num(hi, sizeof hi, p, VO_Q_LENGTH, t->hi[a], VO_RES_LEN) : "-");
+                t->hi[a] != 0 ? vo_rep_num(hi, sizeof hi, p, VO_Q_LENGTH, t->hi[a], VO_RES_LEN) : "-");
 }
 
 /* ---- problem ---- */
