@@ -20,6 +20,7 @@
 #include "vibopt/shock.h"
 #include "model/dynamic.h"
 #include "solve/harmonic_ampl.h"
+#include "solve/harmonic_impl.h"
 #include "fixture.h"
 
 #ifndef M_PI
@@ -423,6 +424,144 @@ static void fixed_point_should_converge_where_the_plain_iteration_diverges(void 
     vibopt_problem_free(p);
 }
 
+/* ---- the amplitude fixed point of a harmonic response -------------------------------- */
+
+/* ampl_form's g at amplitude A, written here: Re and Im of the two constant entries
+ * linear in log(A) between 0.1 mm and 1 mm, held outside */
+static double complex ampl_g(double A)
+{
+    double t = log(A / 1e-4) / log(10.0);
+    t = t < 0 ? 0 : t > 1 ? 1 : t;
+    double complex g0 = 1.05 * (1 + 0.04 * I), g1 = 1.6 * (1 + 0.3 * I);
+    return g0 + t * (g1 - g0);
+}
+
+/* the SDOF's response amplitude at f for the rates at amplitude A, minus A */
+static double sdof_residual(double f, double F, double A)
+{
+    double om = 2 * M_PI * f;
+    return F / cabs(4 * KW * ampl_g(A) - om * om * MASS) - A;
+}
+
+/* every root of sdof_residual on (1e-7, 1) m by a log scan and bisection; their count */
+static size_t sdof_roots(double f, double F, double *roots, size_t max)
+{
+    size_t n = 0;
+    double a = 1e-7, ha = sdof_residual(f, F, a);
+    for (int k = 1; k <= 3000; k++) {
+        double b = 1e-7 * pow(1e7, k / 3000.0), hb = sdof_residual(f, F, b);
+        if ((ha > 0) != (hb > 0) && n < max) {
+            double lo = a, hi = b;
+            for (int it = 0; it < 200; it++) {
+                double mid = sqrt(lo * hi);
+                if ((sdof_residual(f, F, mid) > 0) == (ha > 0))
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            roots[n++] = sqrt(lo * hi);
+        }
+        a = b;
+        ha = hb;
+    }
+    return n;
+}
+
+static const char *ampl_tail =
+    "harmonics:\n"
+    "  - {name: h, body: e, force: [0, 0, 250 N], range: [2 Hz, 60 Hz], points: 300}\n";
+
+/* Every grid point's w amplitude against the scalar fixed point of the SDOF written here:
+ * |d| = F / |4 k g(f, |d|) - w^2 m|, the rate at the amplitude it gives. */
+static void harmonic_should_sit_at_the_scalar_amplitude_fixed_point(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_sdof(ampl_form, ampl_tail);
+    vibopt_system *s = vibopt_system_create(p);
+    vibopt_harmonic *w = vibopt_harmonic_create(p);
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+    assert_int_equal(vibopt_harmonic_run(w, p, s, 0), VIBOPT_OK);
+    const vibopt_harmonic_result *r = vibopt_harmonic_get(w, 0);
+    size_t spanned = 0;
+    double lo = INFINITY, hi = 0;
+    for (size_t i = 0; i < r->npoints; i++) {
+        double f = r->freq_hz[i], A = r->deflection[(i * 4 + 0) * 3 + 2];
+        double roots[8];
+        size_t nr = sdof_roots(f, 250, roots, 8);
+        assert_true(nr >= 1);
+        /* the response is a root of the scalar equation (the one, where it is unique) */
+        size_t best = 0;
+        for (size_t k = 1; k < nr; k++)
+            if (fabs(roots[k] - A) < fabs(roots[best] - A))
+                best = k;
+        assert_rel(A, roots[best], 1e-7, "the SDOF's amplitude fixed point");
+        for (size_t mnt = 1; mnt < 4; mnt++)
+            assert_rel(r->deflection[(i * 4 + mnt) * 3 + 2], A, 1e-9, "every mount alike");
+        /* and the force is the rate at that amplitude times it */
+        assert_rel(r->force[(i * 4 + 0) * 3 + 2], cabs(KW * ampl_g(A)) * A, 1e-7, "w force");
+        spanned += A > 1.2e-4 && A < 0.8e-3;
+        lo = fmin(lo, A);
+        hi = fmax(hi, A);
+    }
+    /* the sweep does reach between the entries, where the rate moves with the amplitude */
+    assert_true(spanned > 20);
+    assert_true(lo < 1e-4 && hi > 1e-4);
+    vibopt_harmonic_free(w);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
+/* The objective's harmonic terms take the same fixed point: the peak transmissibility
+ * without stored results is the stored sweep's. */
+static void objective_terms_should_use_the_same_fixed_point(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_sdof(ampl_form, ampl_tail);
+    vibopt_system *s = vibopt_system_create(p);
+    vibopt_harmonic *w = vibopt_harmonic_create(p);
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+    assert_int_equal(vibopt_harmonic_run(w, p, s, 0), VIBOPT_OK);
+    const vibopt_harmonic_result *r = vibopt_harmonic_get(w, 0);
+    double best = 0;
+    for (size_t i = 0; i < r->npoints; i++)
+        best = fmax(best, r->total_transmissibility[i]);
+    double peak, fpk;
+    assert_int_equal(vo_harmonic_peak_transmissibility(w, p, s, 0, &peak, &fpk), VIBOPT_OK);
+    assert_rel(peak, best, 1e-14, "peak transmissibility");
+    assert_rel(peak, r->peak_transmissibility, 1e-14, "the result's peak");
+    size_t counts[3];
+    vo_harmonic_lane_counts(w, counts);
+    assert_true(counts[1] == 0 && counts[2] == 0);   /* every point alone */
+    vibopt_harmonic_free(w);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
+/* Not converging: VIBOPT_ENUMERIC naming harmonic, frequency, mount and axis. */
+static void harmonic_should_fail_naming_the_axis_that_does_not_converge(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_sdof(ampl_form, ampl_tail);
+    vibopt_system *s = vibopt_system_create(p);
+    vibopt_harmonic *w = vibopt_harmonic_create(p);
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+    vo_harmonic_set_ampl_maxit(w, 3);
+    assert_int_equal(vibopt_harmonic_run(w, p, s, 0), VIBOPT_ENUMERIC);
+    const char *msg = vibopt_harmonic_errmsg(w);
+    if (!strstr(msg, "harmonic h: the amplitude-dependent rates do not converge at 2 Hz: mount "
+                     "m1, axis w: its rate taken at"))
+        fail_msg("message: %s", msg);
+    assert_non_null(strstr(msg, "after 3 solves"));
+    assert_int_equal(vibopt_harmonic_get(w, 0)->valid, 0);
+    /* the default converges, in a few solves a point */
+    vo_harmonic_set_ampl_maxit(w, VO_HAMPL_MAXIT);
+    assert_int_equal(vibopt_harmonic_run(w, p, s, 0), VIBOPT_OK);
+    assert_true(vo_harmonic_ampl_iterations(w) >= 2 && vo_harmonic_ampl_iterations(w) < 30);
+    vibopt_harmonic_free(w);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
 /* ---- the reader ------------------------------------------------------------------------ */
 
 static void reader_should_take_every_axis_storage_rate_per_axis(void **state)
@@ -474,6 +613,9 @@ int main(void)
         cmocka_unit_test(modes_should_use_the_first_entry_or_the_chosen_amplitude),
         cmocka_unit_test(shock_rates_should_use_the_last_entry_or_the_chosen_amplitude),
         cmocka_unit_test(fixed_point_should_converge_where_the_plain_iteration_diverges),
+        cmocka_unit_test(harmonic_should_sit_at_the_scalar_amplitude_fixed_point),
+        cmocka_unit_test(objective_terms_should_use_the_same_fixed_point),
+        cmocka_unit_test(harmonic_should_fail_naming_the_axis_that_does_not_converge),
         cmocka_unit_test(reader_should_take_every_axis_storage_rate_per_axis),
         cmocka_unit_test(reader_should_warn_of_a_large_one_pole_ratio_in_an_entry),
     };

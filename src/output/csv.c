@@ -100,6 +100,9 @@ static void harmonic_header(FILE *f, const vibopt_problem *p, const vibopt_harmo
         fprintf(f, ",%s.u,%s.v,%s.w,%s.force_u,%s.force_v,%s.force_w,%s.transmissibility", nm,
                 nm, nm, nm, nm, nm, nm);
         fprintf(f, ",%s.force_u.phase,%s.force_v.phase,%s.force_w.phase", nm, nm, nm);
+        for (int a = 0; a < 3; a++)   /* contract 10.2: where the axis' rate is by amplitude */
+            if (p->mounts[m].dyn[a].kind == VO_DYN_AMPL)
+                fprintf(f, ",%s.amplitude_%c", nm, "uvw"[a]);
     }
     fputs(",transmissibility\n", f);
 }
@@ -156,6 +159,10 @@ static void harmonic_rows(FILE *f, const vibopt_problem *p, const vibopt_harmoni
             force_phase(p, r, i, m, xr, xi, ph);
             for (int a = 0; a < 3; a++)
                 cell(f, ph[a]);
+            /* the amplitude the axis' rate belongs to: its converged |d| (contract 10.2) */
+            for (size_t a = 0; a < 3; a++)
+                if (p->mounts[m].dyn[a].kind == VO_DYN_AMPL)
+                    cell(f, r->deflection[(i * nm + m) * 3 + a]);
         }
         ratio_cell(f, r->total_transmissibility[i]);
         fputc('\n', f);

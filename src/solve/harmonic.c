@@ -149,6 +149,8 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     }
     if (ok && n >= VO_HMODAL_MIN_DOFS && w->nh)
         ok = (w->hm = vo_hmodal_create(n)) != NULL;
+    if (ok && vo_problem_has_ampl(p))
+        ok = (w->ampl = vo_hampl_create(p)) != NULL;
     if (!ok) {
         vibopt_harmonic_free(w);
         return NULL;
@@ -161,6 +163,7 @@ void vibopt_harmonic_free(vibopt_harmonic *w)
     if (!w)
         return;
     vo_hmodal_free(w->hm);
+    vo_hampl_free(w->ampl);
     free(w->G);
     free(w->Gd);
     free(w->T);
@@ -367,6 +370,7 @@ static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
     for (size_t e = 0; e < 36 * w->nmt; e++)
         for (size_t c = 0; c < VO_GD / 36; c++)
             w->Gd[VO_GD / 36 * e + c] = w->G[e];
+    w->hname = p->harmonics[idx].name;
     load_pattern(w, p, &p->harmonics[idx]);
     mount_rates(w, p);
     if (w->dynamic)
@@ -745,14 +749,14 @@ static vibopt_status resonance_error(vibopt_harmonic *w, const vibopt_problem *p
                   f, rc, VO_HARMONIC_RCOND_MIN, what);
 }
 
-/* X = H(w) F0 * scale by LU of the complex symmetric dynamic stiffness, refused when the
- * dynamic stiffness is too ill-conditioned for the solution to mean anything. */
-static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
+/* X = H(w) F0 * scale by LU of the complex symmetric dynamic stiffness at the rates in
+ * w->rate, refused when the dynamic stiffness is too ill-conditioned for the solution to mean
+ * anything. */
+static vibopt_status solve_rates(vibopt_harmonic *w, const vibopt_problem *p,
                                  const vibopt_system *s, double f, double scale)
 {
     size_t n = w->n;
     double om = 2 * VO_PI * f, *X = (double *)w->X;
-    point_rates(w, p, f, w->rate);
     /* The one dispatch: a large system with frequency-independent matrices by complex modal
      * superposition (n^2 per point) of the sweep's pattern P times this point's factor, which
      * hands back the points and designs it cannot take (README, "How vibopt computes") */
@@ -857,6 +861,60 @@ static VO_HOT_INLINE void mount_response(const vibopt_harmonic *w, const vibopt_
         fl[2 * a] = zr * vr - zi * vi;
         fl[2 * a + 1] = zr * vi + zi * vr;
     }
+}
+
+/* ---- amplitude-dependent rates (contract 10.2) ----------------------------------------- */
+
+typedef struct ampl_ctx {
+    vibopt_harmonic *w;
+    const vibopt_problem *p;
+    const vibopt_system *s;
+    double f, scale;
+} ampl_ctx;
+
+/* The fixed point's one solve (solve/harmonic_ampl.h): each amplitude axis' rate
+ * k_t g(f, A_q), the point solved, d[q] = |local deflection| of axis q. */
+static vibopt_status ampl_solve(void *ctx, const double *A, double *d)
+{
+    const ampl_ctx *c = ctx;
+    vibopt_harmonic *w = c->w;
+    size_t na = vo_hampl_count(w->ampl);
+    for (size_t q = 0; q < na; q++) {
+        size_t j = vo_hampl_axis(w->ampl, q);
+        const vo_mount *mt = &c->p->mounts[j / 3];
+        double re, im;
+        vo_dyn_g_amp(&mt->dyn[j % 3], c->f, A[q], &re, &im);
+        w->rate[j] = mt->k[j % 3] * (re + I * im);
+    }
+    vibopt_status st = solve_rates(w, c->p, c->s, c->f, c->scale);
+    if (st != VIBOPT_OK)
+        return st;
+    const double *X = (const double *)w->X;
+    for (size_t q = 0; q < na; q++) {
+        size_t j = vo_hampl_axis(w->ampl, q), m = j / 3, a = j % 3;
+        const vo_mount *mt = &c->p->mounts[m];
+        double dl[6] = {0, 0, 0, 0, 0, 0};
+        deflect(w->Gd + VO_GD * m, X + 12 * mt->body, dl);
+        if (mt->to != VO_GROUND)
+            deflect(w->Gd + VO_GD * m + VO_GD / 2, X + 12 * mt->to, dl);
+        d[q] = sqrt(dl[2 * a] * dl[2 * a] + dl[2 * a + 1] * dl[2 * a + 1]);
+    }
+    return VIBOPT_OK;
+}
+
+/* The solution of one grid point at f (Hz) into w->X, its rates into w->rate: with
+ * amplitude-dependent axes their fixed point (each rate at its own |d|), else one solve. */
+static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
+                                 const vibopt_system *s, double f, double scale)
+{
+    point_rates(w, p, f, w->rate);
+    if (!w->ampl)
+        return solve_rates(w, p, s, f, scale);
+    ampl_ctx c = {w, p, s, f, scale};
+    char msg[VO_ERRMSG_MAX];
+    msg[0] = '\0';
+    vibopt_status st = vo_hampl_solve(w->ampl, p, w->hname, f, ampl_solve, &c, msg, sizeof msg);
+    return st != VIBOPT_OK && msg[0] ? VO_ERR(w, st, "%s", msg) : st;
 }
 
 /* |z|^2 of the pair z[0], z[1], as creal(z conj(z)) */
@@ -966,7 +1024,7 @@ static size_t solve_together(vibopt_harmonic *w, const vibopt_problem *p, const 
                              const double *f, const double *n, size_t np, size_t i,
                              double *applied)
 {
-    if (w->hm)
+    if (w->hm || w->ampl)   /* amplitude-dependent rates: every point by its fixed point */
         return 0;
     for (size_t L = w->lanes_max; L >= 2; L /= 2)
         if (i + L <= np && solve_group(w, p, h, f, n, i, L, applied))
@@ -1089,6 +1147,16 @@ static vibopt_status point_solution(vibopt_harmonic *w, const vibopt_problem *p,
 size_t vo_harmonic_lanes_here(void)
 {
     return lanes_here();
+}
+
+void vo_harmonic_set_ampl_maxit(vibopt_harmonic *w, int maxit)
+{
+    vo_hampl_set_maxit(w->ampl, maxit);
+}
+
+int vo_harmonic_ampl_iterations(const vibopt_harmonic *w)
+{
+    return vo_hampl_iterations(w->ampl);
 }
 
 void vo_harmonic_set_lanes(vibopt_harmonic *w, size_t lanes)

@@ -76,6 +76,15 @@ vibopt_status vo_harmonic_both_nat(vibopt_harmonic *w, const vibopt_problem *p,
  * processor takes); vo_harmonic_lane_counts gives how many points w solved alone, in pairs
  * and in fours since it was created; vo_harmonic_lanes_here the most points this build takes
  * together on this processor (1, 2 or 4). For tests and the benchmark. */
+/* vo_harmonic_set_ampl_maxit: at most maxit solves per grid point for the amplitude fixed
+ * point (solve/harmonic_ampl.h; VO_HAMPL_MAXIT by default); no effect without amplitude-
+ * dependent rates. For the tests of the failure. */
+void vo_harmonic_set_ampl_maxit(vibopt_harmonic *w, int maxit);
+
+/* vo_harmonic_ampl_iterations: solves of the last grid point's fixed point (0 without
+ * amplitude-dependent rates). For the tests and the benchmark. */
+int vo_harmonic_ampl_iterations(const vibopt_harmonic *w);
+
 size_t vo_harmonic_lanes_here(void);
 void vo_harmonic_set_lanes(vibopt_harmonic *w, size_t lanes);
 void vo_harmonic_lane_counts(const vibopt_harmonic *w, size_t counts[3]);

@@ -10,6 +10,7 @@
 #include <lapacke.h>
 #include "vibopt/harmonic.h"
 #include "solve/assemble_impl.h"
+#include "solve/harmonic_ampl.h"
 #include "solve/harmonic_modal.h"
 #include "solve/small_lu.h"
 
@@ -87,6 +88,9 @@ struct vibopt_harmonic {
                              * rates), for the bound on ||Z||_1 */
     double *fw;             /* per fdep axis: ||v v^T||_1 of its deflection row (bound) */
     vo_hmodal *hm;          /* above SMALL_N: modal superposition (solve/harmonic_modal.c) */
+    vo_hampl *ampl;         /* amplitude-dependent axes (solve/harmonic_ampl.c; NULL: none):
+                             * every point by its fixed point, alone, never by the lanes */
+    const char *hname;      /* the current case's name, for the fixed point's message */
     double pt_scale;        /* the current grid point's factor on P (no crank torque) */
     /* points side by side (solve/harmonic_lanes_source.c), small systems only; L = VO_LMAX: */
     double *Zp, *Xp, *dinvp;   /* 2L n n, 2L n, 2L n: the lanes' matrix, load, 1 / U_kk */
