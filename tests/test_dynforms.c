@@ -405,7 +405,7 @@ static void fixed_point_should_converge_where_the_plain_iteration_diverges(void 
     /* the last call's amplitudes are the answer: their map agrees with them to 1e-8 */
     const double A[4] = {(2e-4 + 1.5e-4) / 2.5, (1.5e-4 + 1.5e-4) / 2.5,
                          (2.5e-4 + 1.5e-4) / 2.5, (1.8e-4 + 1.5e-4) / 2.5};
-    assert_true(m.calls <= 5);   /* plain, then secant: exact on a linear map */
+    assert_true(m.calls <= 12);   /* plain, then secant steps in log A */
     assert_int_equal(vo_hampl_iterations(h), m.calls);
     for (int q = 0; q < 4; q++)
         assert_rel(m.last[q], A[q], 1e-8, "the last solve at the root");
@@ -556,7 +556,7 @@ static void harmonic_should_fail_naming_the_axis_that_does_not_converge(void **s
     /* the default converges, in a few solves a point */
     vo_harmonic_set_ampl_maxit(w, VO_HAMPL_MAXIT);
     assert_int_equal(vibopt_harmonic_run(w, p, s, 0), VIBOPT_OK);
-    assert_true(vo_harmonic_ampl_iterations(w) >= 2 && vo_harmonic_ampl_iterations(w) < 30);
+    assert_true(vo_harmonic_ampl_iterations(w) >= 1 && vo_harmonic_ampl_iterations(w) < 30);
     vibopt_harmonic_free(w);
     vibopt_system_free(s);
     vibopt_problem_free(p);

@@ -1159,6 +1159,11 @@ int vo_harmonic_ampl_iterations(const vibopt_harmonic *w)
     return vo_hampl_iterations(w->ampl);
 }
 
+void vo_harmonic_ampl_totals(const vibopt_harmonic *w, size_t *solves, size_t *points)
+{
+    vo_hampl_totals(w->ampl, solves, points);
+}
+
 void vo_harmonic_set_lanes(vibopt_harmonic *w, size_t lanes)
 {
     size_t here = w->n <= SMALL_N ? lanes_here() : 1;

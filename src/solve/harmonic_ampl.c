@@ -1,25 +1,37 @@
 /* solve/harmonic_ampl.c: the amplitude fixed point of a harmonic grid point (contract 10.2).
  *
  * Each amplitude axis q has a rate k g(f, A_q) that belongs to its own response amplitude:
- * A_q = |d_q(A)|. From A = the first entries' amplitudes, every step solves the point at
- * the current A (the caller's solve) and takes the residual r = |d(A)| - A. The first step
- * is plain (A <- |d|); the others are secant steps on each axis' residual r_q(A_q) (Anderson
- * mixing of depth one, axis by axis), which converge where the plain iteration's slope is
- * steeper than 1 (strongly softening rates near a resonance) and in a few steps where it
- * converges anyway; after a secant step that made |r| grow, a damped half step. An amplitude a step would make negative is halved instead. Converged when every |r_q| <= 1e-8
- * max(A_q, |d_q|): the last solve is the answer. */
+ * A_q = |d_q(A)|. The rate depends on A_q only through t_q = A_q clamped to the entries'
+ * range [A_first, A_last] (the end entries hold outside), so the iteration runs on
+ * u = log t in that box: from the first entries (u = log A_first), each step solves the point
+ * at t = exp(u) (the caller's solve) and takes g = log clamp(|d|), the residual f = g - u.
+ * The first step is plain (u <- g); the following are Anderson mixing of depth up to 5 on the
+ * whole vector (u <- g - dG gamma, gamma the least-squares fit of f by the last differences
+ * dF; the log makes the rates linear in u between entries), clamped to the box. A step after
+ * which |f| grew halves the mixing (u <- u + beta f, down to 1/64) and restarts the history;
+ * a step that would not move (a degenerate history) is the plain one. The plain iteration alone diverges
+ * where rates soften strongly with amplitude near a resonance (its slope below -1); Anderson
+ * converges there, and in a few steps where the plain one would anyway.
+ * Converged when every |clamp(|d_q|) - t_q| <= 1e-8 max(t_q, clamp(|d_q|)): then the rate of
+ * every axis is that of its own |d| to 1e-8 (exactly where |d| lies beyond an end entry),
+ * and the last solve is the answer. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include "solve/harmonic_ampl.h"
 #include "model/problem_impl.h"
 
+#define DEPTH 5   /* Anderson's history */
+
 struct vo_hampl {
     size_t na;
     size_t *axis;      /* na: 3 mount + axis */
-    double *A0;        /* na: the first entries' amplitudes (the start at every point) */
-    double *x, *d, *r, *xp, *rp;   /* na each: amplitudes, |d|, residual, the previous two */
+    double *lo, *hi;   /* na: log of the first and last entries' amplitudes (the box) */
+    double *u, *g, *t, *d;        /* na each: log t, log clamp |d|, t, |d| */
+    double *G, *F;     /* (DEPTH + 1) na each: the last iterates' g and f, ring by k */
+    double *Q;         /* DEPTH na: the differences of f orthonormalised (anderson) */
     int maxit, iters;
+    size_t total, points;   /* solves and points since create */
 };
 
 vo_hampl *vo_hampl_create(const vibopt_problem *p)
@@ -36,22 +48,27 @@ vo_hampl *vo_hampl_create(const vibopt_problem *p)
     h->na = na;
     h->maxit = VO_HAMPL_MAXIT;
     h->axis = malloc(na * sizeof *h->axis);
-    h->A0 = malloc(6 * na * sizeof(double));
-    if (!h->axis || !h->A0) {
+    h->lo = malloc((6 + 2 * (DEPTH + 1) + DEPTH) * na * sizeof(double));
+    if (!h->axis || !h->lo) {
         vo_hampl_free(h);
         return NULL;
     }
-    h->x = h->A0 + na;
-    h->d = h->x + na;
-    h->r = h->d + na;
-    h->xp = h->r + na;
-    h->rp = h->xp + na;
+    h->hi = h->lo + na;
+    h->u = h->hi + na;
+    h->g = h->u + na;
+    h->t = h->g + na;
+    h->d = h->t + na;
+    h->G = h->d + na;
+    h->F = h->G + (DEPTH + 1) * na;
+    h->Q = h->F + (DEPTH + 1) * na;
     size_t q = 0;
     for (size_t i = 0; i < p->nmounts; i++)
         for (size_t a = 0; a < 3; a++)
             if (p->mounts[i].dyn[a].kind == VO_DYN_AMPL) {
+                const vo_dyn *d = &p->mounts[i].dyn[a];
                 h->axis[q] = 3 * i + a;
-                h->A0[q++] = p->mounts[i].dyn[a].ampl[0];
+                h->lo[q] = log(d->ampl[0]);
+                h->hi[q++] = log(d->ampl[d->nampl - 1]);
             }
     return h;
 }
@@ -61,7 +78,7 @@ void vo_hampl_free(vo_hampl *h)
     if (!h)
         return;
     free(h->axis);
-    free(h->A0);
+    free(h->lo);
     free(h);
 }
 
@@ -69,17 +86,28 @@ size_t vo_hampl_count(const vo_hampl *h) { return h ? h->na : 0; }
 size_t vo_hampl_axis(const vo_hampl *h, size_t q) { return h->axis[q]; }
 int vo_hampl_iterations(const vo_hampl *h) { return h ? h->iters : 0; }
 
+void vo_hampl_totals(const vo_hampl *h, size_t *solves, size_t *points)
+{
+    *solves = h ? h->total : 0;
+    *points = h ? h->points : 0;
+}
+
 void vo_hampl_set_maxit(vo_hampl *h, int maxit)
 {
     if (h)
         h->maxit = maxit >= 1 ? maxit : 1;
 }
 
-/* |r_q| relative to the larger of A_q and |d_q| (0 when both are 0) */
+static double clampd(double x, double lo, double hi)
+{
+    return x < lo ? lo : x > hi ? hi : x;
+}
+
+/* axis q's relative difference between its amplitude t and its clamped response */
 static double rel(const vo_hampl *h, size_t q)
 {
-    double s = fmax(fabs(h->x[q]), fabs(h->d[q]));
-    return s > 0 ? fabs(h->r[q]) / s : 0;
+    double c = clampd(h->d[q], exp(h->lo[q]), exp(h->hi[q])), s = fmax(h->t[q], c);
+    return s > 0 ? fabs(c - h->t[q]) / s : 0;
 }
 
 static double norm2(const double *v, size_t n)
@@ -90,24 +118,64 @@ static double norm2(const double *v, size_t n)
     return s;
 }
 
-/* The next amplitudes into h->x from the current x, r and (when mix) the previous xp, rp:
- * per axis a secant step on r_q(A_q) (the plain step where the secant is flat), or, when
- * damp, half the plain step; the current ones become the previous. */
-static void step(vo_hampl *h, int mix, int damp)
+/* The next u from the m (<= DEPTH) differences of the history ending at slot k, with mixing
+ * beta: gamma the least-squares fit of F_k by the differences dF (modified Gram-Schmidt; a
+ * difference the others already span to 1e-10 is left out), u = g_k - dG gamma -
+ * (1 - beta)(F_k - dF gamma); m = 0 is the (damped) plain step u + beta F_k. Clamped to the
+ * box. */
+static void anderson(vo_hampl *h, size_t k, size_t m, double beta)
 {
-    for (size_t q = 0; q < h->na; q++) {
-        double x = h->x[q], r = h->r[q], dr = r - h->rp[q], next = x + r;
-        if (damp)
-            next = x + 0.5 * r;
-        else if (mix && dr != 0)
-            next = x - r * (x - h->xp[q]) / dr;
-        if (!isfinite(next))
-            next = h->d[q];
-        if (next < 0)
-            next = 0.5 * x;
-        h->xp[q] = x;
-        h->rp[q] = r;
-        h->x[q] = next;
+    size_t n = h->na, R = DEPTH + 1;
+    const double *Fk = h->F + (k % R) * n, *Gk = h->G + (k % R) * n;
+    double Rm[DEPTH][DEPTH], c[DEPTH], gam[DEPTH];
+    int keep[DEPTH];
+    for (size_t j = 0; j < m; j++) {   /* column j: F_{k-j} - F_{k-j-1} */
+        const double *a = h->F + ((k - j) % R) * n, *b = h->F + ((k - j - 1) % R) * n;
+        double *qj = h->Q + j * n, n0 = 0, nj = 0;
+        for (size_t q = 0; q < n; q++) {
+            qj[q] = a[q] - b[q];
+            n0 += qj[q] * qj[q];
+        }
+        for (size_t i = 0; i < j; i++) {
+            Rm[i][j] = 0;
+            if (!keep[i])
+                continue;
+            const double *qi = h->Q + i * n;
+            double r = 0;
+            for (size_t q = 0; q < n; q++)
+                r += qi[q] * qj[q];
+            Rm[i][j] = r;
+            for (size_t q = 0; q < n; q++)
+                qj[q] -= r * qi[q];
+        }
+        for (size_t q = 0; q < n; q++)
+            nj += qj[q] * qj[q];
+        keep[j] = nj > 1e-20 * n0 && nj > 0;
+        Rm[j][j] = keep[j] ? sqrt(nj) : 1;
+        for (size_t q = 0; keep[j] && q < n; q++)
+            qj[q] /= Rm[j][j];
+        c[j] = 0;
+        for (size_t q = 0; keep[j] && q < n; q++)
+            c[j] += qj[q] * Fk[q];
+    }
+    for (size_t j = m; j-- > 0;) {   /* R gamma = Q^T F_k over the kept columns */
+        gam[j] = 0;
+        if (!keep[j])
+            continue;
+        double v = c[j];
+        for (size_t i = j + 1; i < m; i++)
+            v -= keep[i] ? Rm[j][i] * gam[i] : 0;
+        gam[j] = v / Rm[j][j];
+    }
+    for (size_t q = 0; q < n; q++) {
+        double g = Gk[q], f = Fk[q];
+        for (size_t j = 0; j < m; j++) {
+            size_t s1 = ((k - j) % R) * n + q, s0 = ((k - j - 1) % R) * n + q;
+            g -= (h->G[s1] - h->G[s0]) * gam[j];
+            f -= (h->F[s1] - h->F[s0]) * gam[j];
+        }
+        double u = g - (1 - beta) * f;
+        h->u[q] = isfinite(u) ? clampd(u, h->lo[q], h->hi[q]) : Gk[q];
     }
 }
 
@@ -115,39 +183,59 @@ vibopt_status vo_hampl_solve(vo_hampl *h, const vibopt_problem *p, const char *n
                              double f, vo_hampl_solve_fn solve, void *ctx, char *msg,
                              size_t len)
 {
-    size_t n = h->na;
+    size_t n = h->na, R = DEPTH + 1, m = 0;
     for (size_t q = 0; q < n; q++)
-        h->x[q] = h->A0[q];
-    double last = INFINITY;
-    int secant = 0;   /* the current amplitudes came from a secant step */
+        h->u[q] = h->lo[q];
+    double last = INFINITY, beta = 1;
+    h->points++;
     for (h->iters = 1; h->iters <= h->maxit; h->iters++) {
-        vibopt_status st = solve(ctx, h->x, h->d);
+        size_t k = (size_t)h->iters - 1;
+        double *Gk = h->G + (k % R) * n, *Fk = h->F + (k % R) * n;
+        for (size_t q = 0; q < n; q++)
+            h->t[q] = exp(h->u[q]);
+        h->total++;
+        vibopt_status st = solve(ctx, h->t, h->d);
         if (st != VIBOPT_OK)
             return st;
         int done = 1;
         for (size_t q = 0; q < n; q++) {
-            h->r[q] = h->d[q] - h->x[q];
+            double c = clampd(h->d[q], exp(h->lo[q]), exp(h->hi[q]));
+            Gk[q] = clampd(log(c), h->lo[q], h->hi[q]);
+            Fk[q] = Gk[q] - h->u[q];
             done &= rel(h, q) <= VO_HAMPL_TOL;
         }
         if (done)
             return VIBOPT_OK;
         if (h->iters == h->maxit)
             break;
-        double now = norm2(h->r, n);
-        int grew = secant && now > last;
-        secant = h->iters > 1 && !grew;
-        step(h, secant, grew);
+        double now = norm2(Fk, n);
+        if (now > last) {   /* growth: a damped plain step, the history from here */
+            beta = fmax(0.5 * beta, 1.0 / 64);
+            m = 0;
+        } else {
+            m = m < DEPTH && m < k ? m + 1 : m;
+        }
         last = now;
+        double moved = 0;
+        for (size_t q = 0; q < n; q++)
+            h->t[q] = h->u[q];   /* t: scratch until the next solve */
+        anderson(h, k, m, beta);
+        for (size_t q = 0; q < n; q++)
+            moved = fmax(moved, fabs(h->u[q] - h->t[q]));
+        if (!(moved > 1e-14)) {   /* stalled (a degenerate history): the plain step */
+            m = 0;
+            anderson(h, k, 0, beta);
+        }
     }
-    h->iters = h->maxit;
     size_t worst = 0;
     for (size_t q = 1; q < n; q++)
         if (rel(h, q) > rel(h, worst))
             worst = q;
-    size_t m = h->axis[worst] / 3, a = h->axis[worst] % 3;
+    size_t mt = h->axis[worst] / 3, a = h->axis[worst] % 3;
     snprintf(msg, len, "harmonic %s: the amplitude-dependent rates do not converge at %.6g Hz: "
              "mount %s, axis %c: its rate taken at %.6g m gives a response of %.6g m (relative "
-             "difference %.3g > %g) after %d solves", name, f, p->mounts[m].name, "uvw"[a],
-             h->x[worst], h->d[worst], rel(h, worst), VO_HAMPL_TOL, h->maxit);
+             "difference %.3g > %g) after %d solves", name, f, p->mounts[mt].name, "uvw"[a],
+             h->t[worst], h->d[worst], rel(h, worst), VO_HAMPL_TOL, h->maxit);
+    h->iters = h->maxit;
     return VIBOPT_ENUMERIC;
 }

@@ -31,12 +31,10 @@ size_t vo_hampl_axis(const vo_hampl *h, size_t q);
 void vo_hampl_set_maxit(vo_hampl *h, int maxit);
 
 /* vo_hampl_solve: the fixed point at frequency f (Hz) of harmonic `name`: solve calls
- * until every |d| agrees with the amplitude its rate was taken at to VO_HAMPL_TOL relative
- * (the last call's solution is the answer: its rates belong to amplitudes within the
- * tolerance of its own |d|). A plain first step A <- |d(A)|, then per-axis secant steps on
- * the residual |d(A)| - A (Anderson mixing of depth one), damped after growth; negative
- * proposals halved towards zero.
- * VIBOPT_ENUMERIC with msg ("harmonic NAME: at F Hz ... mount M, axis a ...") when maxit
+ * until every amplitude agrees with its axis' |d| (clamped to the entries' range, beyond
+ * which the rate holds) to VO_HAMPL_TOL relative; the last call's solution is the answer.
+ * Plain first step, then Anderson mixing in log amplitude (see the source's head comment).
+ * VIBOPT_ENUMERIC with msg ("harmonic NAME: ... at F Hz: mount M, axis a: ...") when maxit
  * solves do not converge; solve's own failure is passed on (msg untouched). */
 vibopt_status vo_hampl_solve(vo_hampl *h, const struct vibopt_problem *p, const char *name,
                              double f, vo_hampl_solve_fn solve, void *ctx, char *msg,
@@ -44,5 +42,7 @@ vibopt_status vo_hampl_solve(vo_hampl *h, const struct vibopt_problem *p, const 
 
 /* vo_hampl_iterations: solves used at the last point (for the tests and the bench). */
 int vo_hampl_iterations(const vo_hampl *h);
+/* vo_hampl_totals: solves and grid points since create (0 and 0 for NULL). */
+void vo_hampl_totals(const vo_hampl *h, size_t *solves, size_t *points);
 
 #endif

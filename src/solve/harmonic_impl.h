@@ -84,6 +84,8 @@ void vo_harmonic_set_ampl_maxit(vibopt_harmonic *w, int maxit);
 /* vo_harmonic_ampl_iterations: solves of the last grid point's fixed point (0 without
  * amplitude-dependent rates). For the tests and the benchmark. */
 int vo_harmonic_ampl_iterations(const vibopt_harmonic *w);
+/* vo_harmonic_ampl_totals: the fixed points' solves and grid points since create. */
+void vo_harmonic_ampl_totals(const vibopt_harmonic *w, size_t *solves, size_t *points);
 
 size_t vo_harmonic_lanes_here(void);
 void vo_harmonic_set_lanes(vibopt_harmonic *w, size_t lanes);

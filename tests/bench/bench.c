@@ -18,6 +18,7 @@
 #include "bench_robust.h"
 #include "bench_newton.h"
 #include "bench_study.h"
+#include "bench_ampl.h"
 
 #define SAMPLES 301
 
@@ -241,7 +242,8 @@ static const bench_case cases[] = {
 
 /* Benchmarks that load the problem file themselves (run only when it loaded). */
 static void (*const file_cases[])(const char *path) = {bench_optimize, bench_robust, bench_sizes,
-                                                       bench_newton, bench_orders, bench_study};
+                                                       bench_newton, bench_orders, bench_study,
+                                                       bench_ampl};
 
 static void run_case(bench_ctx *c, const bench_case *bc)
 {

@@ -1,0 +1,62 @@
+#!/bin/sh
+# dynforms.sh: the mount as a supplier specifies it (contract 10.1 to 10.3) at the command
+# level: amplitude-dependent rates add MOUNT.amplitude_u|v|w to the harmonic CSV (the
+# converged amplitude, the axis' own |d|), measured tables and the inertia track run, and a
+# bad new key is refused with FILE:LINE:COLUMN, exit 1, nothing written.
+# usage: sh tests/cli/dynforms.sh ./vibopt   (from the repository root)
+VIBOPT=${1:-./vibopt}
+. "$(dirname "$0")/common.shlib"
+
+cat >"$T/amp.problem" <<'P'
+vibopt: 1
+units: {length: mm, stiffness: N/mm}
+bodies:
+  - {name: e, mass: 100 kg, cog: [0, 0, 0], inertia: {Ixx: 5, Iyy: 6, Izz: 7}}
+mounts:
+  - name: m1
+    position: [200, 150, 0]
+    stiffness: [100, 100, 250]
+    damping: [300, 300, 0]
+    dynamic:
+      w:
+        amplitudes:
+          - {amplitude: 0.1 mm, ratio: 1.05, loss_factor: 0.04}
+          - {amplitude: 1 mm, hydro: {track_frequency: 11 Hz, track_damping: 0.3,
+                                      notch_frequency: 7 Hz, high_frequency_ratio: 2.2}}
+  - name: m2
+    position: [200, -150, 0]
+    stiffness: [100, 100, 250]
+    damping: [300, 300, 0]
+    dynamic: {w: {table: {columns: [frequency, storage_rate, loss_angle],
+                          rows: [[5 Hz, 230 N/mm, 4 deg], [20 Hz, 260 N/mm, 9 deg]]}}}
+  - {name: m3, position: [-200, 150, 0], stiffness: [100, 100, 250], damping: [300, 300, 300]}
+  - {name: m4, position: [-200, -150, 0], stiffness: [100, 100, 250], damping: [300, 300, 300]}
+harmonics:
+  - {name: h, body: e, force: [0, 0, 250 N], range: [2 Hz, 60 Hz], points: 80}
+P
+
+expect_rc 0 "amplitude-dependent rates analysed" "$VIBOPT" --analyze "$T/amp.problem" --out "$T/o1"
+csv="$T/o1/harmonic-h.csv"
+if [ -f "$csv" ]; then
+    head -1 "$csv" | tr ',' '\n' >"$T/cols"
+    grep -qx 'm1.amplitude_w' "$T/cols" && ok "m1.amplitude_w in the CSV" || bad "no m1.amplitude_w"
+    grep -q 'amplitude_u\|amplitude_v\|m2.amplitude\|m3.amplitude' "$T/cols" &&
+        bad "an amplitude column for an axis without amplitudes" || ok "no other amplitude column"
+    # the amplitude column is the axis' converged |d|: equal to m1.w on every row
+    awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "m1.w") a = i; if ($i == "m1.amplitude_w") b = i } next }
+             { n++; if ($a != $b || $b + 0 <= 0) bad++ }
+             END { exit !(a && b && n > 0 && !bad) }' "$csv" &&
+        ok "m1.amplitude_w equals m1.w on every row" || bad "m1.amplitude_w differs from m1.w"
+else
+    bad "no harmonic-h.csv"
+fi
+
+# a bad new key: exit 1, FILE:LINE:COLUMN, nothing written
+sed 's/{amplitude: 1 mm, hydro/{amplitude: 0.05 mm, hydro/' "$T/amp.problem" >"$T/bad.problem"
+expect_rc 1 "decreasing amplitudes refused" "$VIBOPT" --analyze "$T/bad.problem" --out "$T/o2"
+grep -q "bad.problem:14:25: mounts\[0\].dynamic.w.amplitudes\[1\].amplitude: the amplitudes must increase strictly" "$T/err" &&
+    ok "the message names FILE:LINE:COLUMN and the key" || { bad "message"; cat "$T/err"; }
+[ -e "$T/o2" ] && bad "an output directory was written" || ok "nothing written"
+
+[ "$fails" = 0 ] && echo "dynforms.sh: all passed" || echo "dynforms.sh: $fails failed"
+[ "$fails" = 0 ]
