@@ -562,6 +562,62 @@ static void harmonic_should_fail_naming_the_axis_that_does_not_converge(void **s
     vibopt_problem_free(p);
 }
 
+/* engine.problem (300 points, unbalance to 15 Hz) with every axis of every mount an
+ * amplitude list that softens strongly across a resonance, read from the file with the
+ * dynamic: line added after each mount's travel: */
+static vibopt_problem *load_engine_with(const char *form)
+{
+    FILE *f = fopen("../problems/engine.problem", "r");
+    assert_non_null(f);
+    static char text[65536];
+    size_t len = 0;
+    char line[512];
+    while (fgets(line, sizeof line, f)) {
+        len += (size_t)snprintf(text + len, sizeof text - len, "%s", line);
+        if (strstr(line, "travel: [9, 9, 6]"))
+            len += (size_t)snprintf(text + len, sizeof text - len, "    dynamic: %s\n", form);
+        assert_true(len < sizeof text - 1024);
+    }
+    fclose(f);
+    vibopt_problem *p = vibopt_problem_create();
+    vibopt_status st = vibopt_problem_load_string(p, text, len, "engine-ampl.problem");
+    if (st != VIBOPT_OK)
+        print_error("%s\n", vibopt_errmsg(p));
+    assert_int_equal(st, VIBOPT_OK);
+    return p;
+}
+
+/* Where the plain iteration diverges and a mixing that restarts at every growth stalls
+ * (these two did, at 10.05 Hz the second): every point converges, each rate belonging to
+ * its own |d| (the CSV's amplitude) to 1e-8 as the fixed point's check says. */
+static void harmonic_should_converge_on_strongly_softening_rates(void **state)
+{
+    (void)state;
+    static const char *forms[] = {
+        "{amplitudes: [{amplitude: 0.01 mm, ratio: 3.0, loss_factor: 0.05}, {amplitude: 0.1 mm, "
+        "ratio: 1.5, loss_factor: 0.2}, {amplitude: 1 mm, ratio: 0.6, loss_factor: 0.4}]}",
+        "{amplitudes: [{amplitude: 0.05 mm, ratio: 1.05, loss_factor: 0.04}, {amplitude: 0.3 mm, "
+        "hydro: {track_frequency: 8 Hz, track_damping: 0.1, notch_frequency: 5 Hz, "
+        "high_frequency_ratio: 2.5}}, {amplitude: 2 mm, ratio: 2.5, loss_factor: 0.6}]}",
+    };
+    for (size_t c = 0; c < 2; c++) {
+        vibopt_problem *p = load_engine_with(forms[c]);
+        vibopt_system *s = vibopt_system_create(p);
+        vibopt_harmonic *w = vibopt_harmonic_create(p);
+        assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+        vibopt_status st = vibopt_harmonic_run(w, p, s, 0);
+        if (st != VIBOPT_OK)
+            fail_msg("form %zu: %s", c, vibopt_harmonic_errmsg(w));
+        size_t solves, points;
+        vo_harmonic_ampl_totals(w, &solves, &points);
+        assert_int_equal(points, vibopt_harmonic_get(w, 0)->npoints);
+        assert_true(solves < 20 * points);
+        vibopt_harmonic_free(w);
+        vibopt_system_free(s);
+        vibopt_problem_free(p);
+    }
+}
+
 /* ---- the reader ------------------------------------------------------------------------ */
 
 static void reader_should_take_every_axis_storage_rate_per_axis(void **state)
@@ -616,6 +672,7 @@ int main(void)
         cmocka_unit_test(harmonic_should_sit_at_the_scalar_amplitude_fixed_point),
         cmocka_unit_test(objective_terms_should_use_the_same_fixed_point),
         cmocka_unit_test(harmonic_should_fail_naming_the_axis_that_does_not_converge),
+        cmocka_unit_test(harmonic_should_converge_on_strongly_softening_rates),
         cmocka_unit_test(reader_should_take_every_axis_storage_rate_per_axis),
         cmocka_unit_test(reader_should_warn_of_a_large_one_pole_ratio_in_an_entry),
     };

@@ -8,8 +8,10 @@
  * The first step is plain (u <- g); the following are Anderson mixing of depth up to 5 on the
  * whole vector (u <- g - dG gamma, gamma the least-squares fit of f by the last differences
  * dF; the log makes the rates linear in u between entries), clamped to the box. A step after
- * which |f| grew halves the mixing (u <- u + beta f, down to 1/64) and restarts the history;
- * a step that would not move (a degenerate history) is the plain one. The plain iteration alone diverges
+ * which |f| grew halves the mixing beta (the step u - dU gamma + beta (f - dF gamma), down to
+ * 1/4; doubled again after a decrease), and a second growth in a row restarts the history
+ * (a plain damped step u + beta f); a step that would not move (a degenerate history) is the
+ * plain one. The plain iteration alone diverges
  * where rates soften strongly with amplitude near a resonance (its slope below -1); Anderson
  * converges there, and in a few steps where the plain one would anyway.
  * Converged when every |clamp(|d_q|) - t_q| <= 1e-8 max(t_q, clamp(|d_q|)): then the rate of
@@ -187,6 +189,7 @@ vibopt_status vo_hampl_solve(vo_hampl *h, const vibopt_problem *p, const char *n
     for (size_t q = 0; q < n; q++)
         h->u[q] = h->lo[q];
     double last = INFINITY, beta = 1;
+    int grew = 0;
     h->points++;
     for (h->iters = 1; h->iters <= h->maxit; h->iters++) {
         size_t k = (size_t)h->iters - 1;
@@ -209,11 +212,14 @@ vibopt_status vo_hampl_solve(vo_hampl *h, const vibopt_problem *p, const char *n
         if (h->iters == h->maxit)
             break;
         double now = norm2(Fk, n);
-        if (now > last) {   /* growth: a damped plain step, the history from here */
-            beta = fmax(0.5 * beta, 1.0 / 64);
-            m = 0;
+        if (now > last) {   /* growth: less mixing; twice running, the history from here */
+            beta = fmax(0.5 * beta, 0.25);
+            m = grew ? 0 : m < DEPTH && m < k ? m + 1 : m;
+            grew = 1;
         } else {
+            beta = fmin(2 * beta, 1);
             m = m < DEPTH && m < k ? m + 1 : m;
+            grew = 0;
         }
         last = now;
         double moved = 0;
