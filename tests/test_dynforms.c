@@ -381,8 +381,9 @@ typedef struct lin_map {
     int calls;
 } lin_map;
 
-static vibopt_status lin_solve(void *ctx, const double *A, double *d)
+static vibopt_status lin_solve(void *ctx, const double *A, const double *lnA, double *d)
 {
+    (void)lnA;
     lin_map *m = ctx;
     m->calls++;
     memcpy(m->last, A, sizeof m->last);

@@ -42,23 +42,36 @@ static void track_at(const vo_dyn *d, double f, double *re, double *im)
     *im = (d->r - d->rho) * q * (dr - nr) / den;
 }
 
-/* The entry interval of an amplitude list at A: g = (1 - t) g[lo] + t g[lo + 1] */
-static void ampl_at(const vo_dyn *d, double f, double A, double *re, double *im)
+void vo_dyn_ampl_weight(const vo_dyn *d, double A, size_t *lo, double *t)
 {
-    size_t n = d->nampl, lo = 0;
+    size_t n = d->nampl, k = 0;
+    *t = 0;
     if (n == 1 || !(A > d->ampl[0])) {
-        vo_dyn_g(&d->entry[0], f, re, im);
+        *lo = 0;
         return;
     }
     if (A >= d->ampl[n - 1]) {
-        vo_dyn_g(&d->entry[n - 1], f, re, im);
+        *lo = n - 1;
         return;
     }
-    while (lo + 2 < n && d->ampl[lo + 1] <= A)
-        lo++;
-    double t = log(A / d->ampl[lo]) / log(d->ampl[lo + 1] / d->ampl[lo]);
-    double r0, i0, r1, i1;
+    while (k + 2 < n && d->ampl[k + 1] <= A)
+        k++;
+    *lo = k;
+    *t = log(A / d->ampl[k]) / log(d->ampl[k + 1] / d->ampl[k]);
+}
+
+/* An amplitude list at A: g = (1 - t) g[lo] + t g[lo + 1] (vo_dyn_ampl_weight) */
+static void ampl_at(const vo_dyn *d, double f, double A, double *re, double *im)
+{
+    size_t lo;
+    double t, r0, i0, r1, i1;
+    vo_dyn_ampl_weight(d, A, &lo, &t);
     vo_dyn_g(&d->entry[lo], f, &r0, &i0);
+    if (t == 0) {
+        *re = r0;
+        *im = i0;
+        return;
+    }
     vo_dyn_g(&d->entry[lo + 1], f, &r1, &i1);
     *re = r0 + t * (r1 - r0);
     *im = i0 + t * (i1 - i0);

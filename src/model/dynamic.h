@@ -51,6 +51,11 @@ void vo_dyn_g(const vo_dyn *d, double f, double *re, double *im);
  * every other form as vo_dyn_g (it does not depend on A). */
 void vo_dyn_g_amp(const vo_dyn *d, double f, double A, double *re, double *im);
 
+/* vo_dyn_ampl_weight: where A (m) lies in the amplitude list d (AMPL): g(f, A) =
+ * (1 - t) g_lo(f) + t g_lo+1(f), t in [0, 1) linear in log A; t = 0 and lo the end entry
+ * outside the list. */
+void vo_dyn_ampl_weight(const vo_dyn *d, double A, size_t *lo, double *t);
+
 /* vo_dyn_track_set: fill a TRACK d from ft (Hz > 0), zeta (> 0), fn (Hz, 0 < fn < ft) and
  * r (> 0): b and rho. The caller checks rho > 0. */
 void vo_dyn_track_set(vo_dyn *d, double ft, double zeta, double fn, double r);

@@ -476,7 +476,8 @@ static void point_rates(const vibopt_harmonic *w, const vibopt_problem *p, doubl
 {
     for (size_t q = 0; q < w->nfdep; q++) {
         size_t m = w->fdep[q] / 3, a = w->fdep[q] % 3;
-        rate[w->fdep[q]] = axis_rate(&p->mounts[m], a, f);
+        if (p->mounts[m].dyn[a].kind != VO_DYN_AMPL)   /* set by their fixed point */
+            rate[w->fdep[q]] = axis_rate(&p->mounts[m], a, f);
     }
 }
 
@@ -873,18 +874,17 @@ typedef struct ampl_ctx {
 } ampl_ctx;
 
 /* The fixed point's one solve (solve/harmonic_ampl.h): each amplitude axis' rate
- * k_t g(f, A_q), the point solved, d[q] = |local deflection| of axis q. */
-static vibopt_status ampl_solve(void *ctx, const double *A, double *d)
+ * k_t g(f, A_q) (vo_hampl_rate), the point solved, d[q] = |local deflection| of axis q. */
+static vibopt_status ampl_solve(void *ctx, const double *A, const double *lnA, double *d)
 {
+    (void)A;   /* the rates interpolate in log amplitude */
     const ampl_ctx *c = ctx;
     vibopt_harmonic *w = c->w;
     size_t na = vo_hampl_count(w->ampl);
     for (size_t q = 0; q < na; q++) {
-        size_t j = vo_hampl_axis(w->ampl, q);
-        const vo_mount *mt = &c->p->mounts[j / 3];
         double re, im;
-        vo_dyn_g_amp(&mt->dyn[j % 3], c->f, A[q], &re, &im);
-        w->rate[j] = mt->k[j % 3] * (re + I * im);
+        vo_hampl_rate(w->ampl, q, lnA[q], &re, &im);
+        w->rate[vo_hampl_axis(w->ampl, q)] = re + I * im;
     }
     vibopt_status st = solve_rates(w, c->p, c->s, c->f, c->scale);
     if (st != VIBOPT_OK)

@@ -32,6 +32,10 @@ struct vo_hampl {
     double *u, *g, *t, *d;        /* na each: log t, log clamp |d|, t, |d| */
     double *G, *F;     /* (DEPTH + 1) na each: the last iterates' g and f, ring by k */
     double *Q;         /* DEPTH na: the differences of f orthonormalised (anderson) */
+    size_t *off;       /* na + 1: axis q's entries at off[q] .. off[q + 1] in gre, gim */
+    double *gre, *gim; /* k_t g_e(f) of every entry at the current point (vo_hampl_solve) */
+    double *la;        /* log of every entry's amplitude, by off */
+    double *A0, *A1;   /* na: the first and last entries' amplitudes (m) */
     int maxit, iters;
     size_t total, points;   /* solves and points since create */
 };
@@ -49,9 +53,20 @@ vo_hampl *vo_hampl_create(const vibopt_problem *p)
         return NULL;
     h->na = na;
     h->maxit = VO_HAMPL_MAXIT;
+    size_t ne = 0;
+    for (size_t i = 0; i < p->nmounts; i++)
+        for (int a = 0; a < 3; a++)
+            if (p->mounts[i].dyn[a].kind == VO_DYN_AMPL)
+                ne += p->mounts[i].dyn[a].nampl;
     h->axis = malloc(na * sizeof *h->axis);
+    h->off = malloc((na + 1) * sizeof *h->off);
+    h->gre = malloc((3 * ne + 2 * na) * sizeof(double));
+    h->gim = h->gre ? h->gre + ne : NULL;
+    h->la = h->gre ? h->gim + ne : NULL;
+    h->A0 = h->gre ? h->la + ne : NULL;
+    h->A1 = h->gre ? h->A0 + na : NULL;
     h->lo = malloc((6 + 2 * (DEPTH + 1) + DEPTH) * na * sizeof(double));
-    if (!h->axis || !h->lo) {
+    if (!h->axis || !h->lo || !h->off || !h->gre) {
         vo_hampl_free(h);
         return NULL;
     }
@@ -64,11 +79,17 @@ vo_hampl *vo_hampl_create(const vibopt_problem *p)
     h->F = h->G + (DEPTH + 1) * na;
     h->Q = h->F + (DEPTH + 1) * na;
     size_t q = 0;
+    h->off[0] = 0;
     for (size_t i = 0; i < p->nmounts; i++)
         for (size_t a = 0; a < 3; a++)
             if (p->mounts[i].dyn[a].kind == VO_DYN_AMPL) {
                 const vo_dyn *d = &p->mounts[i].dyn[a];
                 h->axis[q] = 3 * i + a;
+                h->off[q + 1] = h->off[q] + d->nampl;
+                for (size_t e = 0; e < d->nampl; e++)
+                    h->la[h->off[q] + e] = log(d->ampl[e]);
+                h->A0[q] = d->ampl[0];
+                h->A1[q] = d->ampl[d->nampl - 1];
                 h->lo[q] = log(d->ampl[0]);
                 h->hi[q++] = log(d->ampl[d->nampl - 1]);
             }
@@ -80,6 +101,8 @@ void vo_hampl_free(vo_hampl *h)
     if (!h)
         return;
     free(h->axis);
+    free(h->off);
+    free(h->gre);
     free(h->lo);
     free(h);
 }
@@ -92,6 +115,42 @@ void vo_hampl_totals(const vo_hampl *h, size_t *solves, size_t *points)
 {
     *solves = h ? h->total : 0;
     *points = h ? h->points : 0;
+}
+
+void vo_hampl_rate(const vo_hampl *h, size_t q, double lnA, double *re, double *im)
+{
+    /* vo_dyn_ampl_weight's interval and weight, in log amplitude */
+    size_t e = h->off[q], last = h->off[q + 1] - 1;
+    double t = 0;
+    if (lnA >= h->la[last]) {
+        e = last;
+    } else if (lnA > h->la[e]) {
+        while (e + 2 <= last && h->la[e + 1] <= lnA)
+            e++;
+        t = (lnA - h->la[e]) / (h->la[e + 1] - h->la[e]);
+    }
+    *re = h->gre[e];
+    *im = h->gim[e];
+    if (t != 0) {
+        *re += t * (h->gre[e + 1] - h->gre[e]);
+        *im += t * (h->gim[e + 1] - h->gim[e]);
+    }
+}
+
+/* every entry's k_t g_e(f) of every axis into gre, gim */
+static void entry_rates(vo_hampl *h, const vibopt_problem *p, double f)
+{
+    for (size_t q = 0; q < h->na; q++) {
+        const vo_mount *mt = &p->mounts[h->axis[q] / 3];
+        size_t a = h->axis[q] % 3;
+        const vo_dyn *d = &mt->dyn[a];
+        for (size_t e = 0; e < d->nampl; e++) {
+            double re, im;
+            vo_dyn_g(&d->entry[e], f, &re, &im);
+            h->gre[h->off[q] + e] = mt->k[a] * re;
+            h->gim[h->off[q] + e] = mt->k[a] * im;
+        }
+    }
 }
 
 void vo_hampl_set_maxit(vo_hampl *h, int maxit)
@@ -108,7 +167,7 @@ static double clampd(double x, double lo, double hi)
 /* axis q's relative difference between its amplitude t and its clamped response */
 static double rel(const vo_hampl *h, size_t q)
 {
-    double c = clampd(h->d[q], exp(h->lo[q]), exp(h->hi[q])), s = fmax(h->t[q], c);
+    double c = clampd(h->d[q], h->A0[q], h->A1[q]), s = fmax(h->t[q], c);
     return s > 0 ? fabs(c - h->t[q]) / s : 0;
 }
 
@@ -177,7 +236,8 @@ static void anderson(vo_hampl *h, size_t k, size_t m, double beta)
             f -= (h->F[s1] - h->F[s0]) * gam[j];
         }
         double u = g - (1 - beta) * f;
-        h->u[q] = isfinite(u) ? clampd(u, h->lo[q], h->hi[q]) : Gk[q];
+        /* outside the box (or not finite): this axis' plain step, which lies inside */
+        h->u[q] = isfinite(u) && u >= h->lo[q] && u <= h->hi[q] ? u : Gk[q];
     }
 }
 
@@ -190,6 +250,7 @@ vibopt_status vo_hampl_solve(vo_hampl *h, const vibopt_problem *p, const char *n
         h->u[q] = h->lo[q];
     double last = INFINITY, beta = 1;
     int grew = 0;
+    entry_rates(h, p, f);
     h->points++;
     for (h->iters = 1; h->iters <= h->maxit; h->iters++) {
         size_t k = (size_t)h->iters - 1;
@@ -197,15 +258,16 @@ vibopt_status vo_hampl_solve(vo_hampl *h, const vibopt_problem *p, const char *n
         for (size_t q = 0; q < n; q++)
             h->t[q] = exp(h->u[q]);
         h->total++;
-        vibopt_status st = solve(ctx, h->t, h->d);
+        vibopt_status st = solve(ctx, h->t, h->u, h->d);
         if (st != VIBOPT_OK)
             return st;
         int done = 1;
         for (size_t q = 0; q < n; q++) {
-            double c = clampd(h->d[q], exp(h->lo[q]), exp(h->hi[q]));
+            double c = clampd(h->d[q], h->A0[q], h->A1[q]);
             Gk[q] = clampd(log(c), h->lo[q], h->hi[q]);
             Fk[q] = Gk[q] - h->u[q];
-            done &= rel(h, q) <= VO_HAMPL_TOL;
+            /* |c - t| / max(c, t) = 1 - exp(-|f|) <= |f| */
+            done &= fabs(Fk[q]) <= VO_HAMPL_TOL;
         }
         if (done)
             return VIBOPT_OK;

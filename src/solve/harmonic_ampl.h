@@ -13,9 +13,10 @@ typedef struct vo_hampl vo_hampl;
 #define VO_HAMPL_TOL 1e-8     /* relative agreement of every amplitude with its |d| */
 #define VO_HAMPL_MAXIT 100    /* solves per grid point before it is a numerical failure */
 
-/* One solve at the amplitudes A (one per amplitude axis, m): the rates of those axes at A,
- * the point solved, d[q] = |local deflection| of axis q (m). */
-typedef vibopt_status (*vo_hampl_solve_fn)(void *ctx, const double *A, double *d);
+/* One solve at the amplitudes A (one per amplitude axis, m; lnA their logs): the rates of
+ * those axes at A, the point solved, d[q] = |local deflection| of axis q (m). */
+typedef vibopt_status (*vo_hampl_solve_fn)(void *ctx, const double *A, const double *lnA,
+                                           double *d);
 
 /* vo_hampl_create: the amplitude axes of p (VO_DYN_AMPL, mount-major, u v w) and the
  * iteration's storage; NULL when out of memory or when p has none. */
@@ -25,6 +26,11 @@ void vo_hampl_free(vo_hampl *h);
 /* the number of amplitude axes and axis q's index 3 mount + axis */
 size_t vo_hampl_count(const vo_hampl *h);
 size_t vo_hampl_axis(const vo_hampl *h, size_t q);
+
+/* vo_hampl_rate: k_t g(f, A) of amplitude axis q (re, im) at lnA = log A and the frequency
+ * of the current vo_hampl_solve, from its entries' rates computed once at the point's start
+ * (the solve callback's rates; the interpolation of vo_dyn_ampl_weight in log A). */
+void vo_hampl_rate(const vo_hampl *h, size_t q, double lnA, double *re, double *im);
 
 /* vo_hampl_set_maxit: at most maxit solves per point (>= 1; VO_HAMPL_MAXIT by default; for
  * the tests of the failure). */
