@@ -416,7 +416,7 @@ static void fixed_point_should_converge_where_the_plain_iteration_diverges(void 
     assert_int_equal(vo_hampl_solve(h, p, "idle", 25.5, lin_solve, &m, msg, sizeof msg),
                      VIBOPT_ENUMERIC);
     assert_int_equal(m.calls, 2);
-    if (!strstr(msg, "harmonic idle: the amplitude-dependent rates do not converge at 25.5 Hz: "
+    if (!strstr(msg, "the amplitude-dependent rates of harmonic idle do not converge at 25.5 Hz: "
                      "mount m"))
         fail_msg("message: %s", msg);
     assert_non_null(strstr(msg, ", axis w: its rate taken at"));
@@ -549,7 +549,7 @@ static void harmonic_should_fail_naming_the_axis_that_does_not_converge(void **s
     vo_harmonic_set_ampl_maxit(w, 3);
     assert_int_equal(vibopt_harmonic_run(w, p, s, 0), VIBOPT_ENUMERIC);
     const char *msg = vibopt_harmonic_errmsg(w);
-    if (!strstr(msg, "harmonic h: the amplitude-dependent rates do not converge at 2 Hz: mount "
+    if (!strstr(msg, "the amplitude-dependent rates of harmonic h do not converge at 2 Hz: mount "
                      "m1, axis w: its rate taken at"))
         fail_msg("message: %s", msg);
     assert_non_null(strstr(msg, "after 3 solves"));

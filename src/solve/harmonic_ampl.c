@@ -4,19 +4,21 @@
  * A_q = |d_q(A)|. The rate depends on A_q only through t_q = A_q clamped to the entries'
  * range [A_first, A_last] (the end entries hold outside), so the iteration runs on
  * u = log t in that box: from the first entries (u = log A_first), each step solves the point
- * at t = exp(u) (the caller's solve) and takes g = log clamp(|d|), the residual f = g - u.
+ * at t = exp(u) (the caller's solve, with every entry's rate at f computed once a point and
+ * interpolated in u) and takes g = log clamp(|d|), the residual f = g - u.
  * The first step is plain (u <- g); the following are Anderson mixing of depth up to 5 on the
- * whole vector (u <- g - dG gamma, gamma the least-squares fit of f by the last differences
- * dF; the log makes the rates linear in u between entries), clamped to the box. A step after
- * which |f| grew halves the mixing beta (the step u - dU gamma + beta (f - dF gamma), down to
- * 1/4; doubled again after a decrease), and a second growth in a row restarts the history
- * (a plain damped step u + beta f); a step that would not move (a degenerate history) is the
- * plain one. The plain iteration alone diverges
- * where rates soften strongly with amplitude near a resonance (its slope below -1); Anderson
- * converges there, and in a few steps where the plain one would anyway.
- * Converged when every |clamp(|d_q|) - t_q| <= 1e-8 max(t_q, clamp(|d_q|)): then the rate of
- * every axis is that of its own |d| to 1e-8 (exactly where |d| lies beyond an end entry),
- * and the last solve is the answer. */
+ * whole vector (u <- g - dG gamma - (1 - beta)(f - dF gamma), gamma the least-squares fit
+ * of f by the last differences dF; the log makes the rates linear in u between entries); an
+ * axis whose proposal leaves the box takes its plain step g_q instead (clamping it stalls at
+ * the box's end). A step after which |f| grew halves the mixing beta (down to 1/4; doubled
+ * again after a decrease), and a second growth in a row restarts the history (a damped
+ * plain step u + beta f); a step that would not move (a degenerate history) is the plain
+ * one. The plain iteration alone diverges where rates soften strongly with amplitude near a
+ * resonance (its slope below -1); the mixing converges there, and in a few steps where the
+ * plain one would anyway.
+ * Converged when every |g_q - u_q| <= 1e-8, so |clamp(|d_q|) - t_q| <= 1e-8
+ * max(t_q, clamp(|d_q|)): the rate of every axis is that of its own |d| to 1e-8 (exactly
+ * where |d| lies beyond an end entry), and the last solve is the answer. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -182,8 +184,8 @@ static double norm2(const double *v, size_t n)
 /* The next u from the m (<= DEPTH) differences of the history ending at slot k, with mixing
  * beta: gamma the least-squares fit of F_k by the differences dF (modified Gram-Schmidt; a
  * difference the others already span to 1e-10 is left out), u = g_k - dG gamma -
- * (1 - beta)(F_k - dF gamma); m = 0 is the (damped) plain step u + beta F_k. Clamped to the
- * box. */
+ * (1 - beta)(F_k - dF gamma); m = 0 is the (damped) plain step u + beta F_k. An axis
+ * whose proposal leaves the box takes its plain step g_k instead. */
 static void anderson(vo_hampl *h, size_t k, size_t m, double beta)
 {
     size_t n = h->na, R = DEPTH + 1;
@@ -300,7 +302,7 @@ vibopt_status vo_hampl_solve(vo_hampl *h, const vibopt_problem *p, const char *n
         if (rel(h, q) > rel(h, worst))
             worst = q;
     size_t mt = h->axis[worst] / 3, a = h->axis[worst] % 3;
-    snprintf(msg, len, "harmonic %s: the amplitude-dependent rates do not converge at %.6g Hz: "
+    snprintf(msg, len, "the amplitude-dependent rates of harmonic %s do not converge at %.6g Hz: "
              "mount %s, axis %c: its rate taken at %.6g m gives a response of %.6g m (relative "
              "difference %.3g > %g) after %d solves", name, f, p->mounts[mt].name, "uvw"[a],
              h->t[worst], h->d[worst], rel(h, worst), VO_HAMPL_TOL, h->maxit);

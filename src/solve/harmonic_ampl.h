@@ -40,8 +40,9 @@ void vo_hampl_set_maxit(vo_hampl *h, int maxit);
  * until every amplitude agrees with its axis' |d| (clamped to the entries' range, beyond
  * which the rate holds) to VO_HAMPL_TOL relative; the last call's solution is the answer.
  * Plain first step, then Anderson mixing in log amplitude (see the source's head comment).
- * VIBOPT_ENUMERIC with msg ("harmonic NAME: ... at F Hz: mount M, axis a: ...") when maxit
- * solves do not converge; solve's own failure is passed on (msg untouched). */
+ * VIBOPT_ENUMERIC with msg ("the amplitude-dependent rates of harmonic NAME do not
+ * converge at F Hz: mount M, axis a: ...") when maxit solves do not converge; solve's own
+ * failure is passed on (msg untouched). */
 vibopt_status vo_hampl_solve(vo_hampl *h, const struct vibopt_problem *p, const char *name,
                              double f, vo_hampl_solve_fn solve, void *ctx, char *msg,
                              size_t len);

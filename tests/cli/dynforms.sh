@@ -58,5 +58,16 @@ grep -q "bad.problem:14:25: mounts\[0\].dynamic.w.amplitudes\[1\].amplitude: the
     ok "the message names FILE:LINE:COLUMN and the key" || { bad "message"; cat "$T/err"; }
 [ -e "$T/o2" ] && bad "an output directory was written" || ok "nothing written"
 
+# not converging (an extreme softening: ratio 5 at 0.001 mm to 0.2 at 10 mm, almost no loss,
+# on engine.problem's w axes, near its resonance): exit 4, the message names harmonic,
+# frequency, mount and axis, nothing written. (Should the iteration one day converge here,
+# this case needs a harder one.)
+awk '{print} /travel: \[9, 9, 6\]/ {print "    dynamic: {w: {amplitudes: [{amplitude: 0.001 mm, ratio: 5}, {amplitude: 10 mm, ratio: 0.2, loss_factor: 0.01}]}}"}' \
+    problems/engine.problem >"$T/soft.problem"
+expect_rc 4 "a fixed point that does not converge" "$VIBOPT" --analyze "$T/soft.problem" --out "$T/o3"
+grep -q "the amplitude-dependent rates of harmonic unbalance do not converge at [0-9.]* Hz: mount [a-z-]*, axis w: its rate taken at" "$T/err" &&
+    ok "the message names harmonic, frequency, mount and axis" || { bad "message"; cat "$T/err"; }
+[ -e "$T/o3" ] && bad "an output directory was written" || ok "nothing written"
+
 [ "$fails" = 0 ] && echo "dynforms.sh: all passed" || echo "dynforms.sh: $fails failed"
 [ "$fails" = 0 ]
