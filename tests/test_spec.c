@@ -206,6 +206,27 @@ static void report_texts_should_name_each_law_and_form_with_its_values(void **st
     d.nrows = 2;
     vo_rep_dyn_text(buf, sizeof buf, p, &d);
     assert_string_equal(buf, "table, 2 rows 5-50 Hz (listed below)");
+    /* the track model's derived values: b = 7 / 11 = 0.6364, rho = (1 - 2.2 b^2) / (1 - b^2)
+     * = 0.10909 / 0.59504 = 0.1833 */
+    memset(&d, 0, sizeof d);
+    vo_dyn_track_set(&d, 11, 0.3, 7, 2.2);
+    d.kind = VO_DYN_TRACK;
+    vo_rep_dyn_text(buf, sizeof buf, p, &d);
+    assert_string_equal(buf, "inertia-track hydro: track 11 Hz, damping 0.3, notch 7 Hz, "
+                             "r = 2.2; b = 0.6364, rho = 0.1833");
+    vo_dyn entry[2];
+    double ampl[2] = {5e-5, 1e-3};
+    memset(entry, 0, sizeof entry);
+    memset(&d, 0, sizeof d);
+    d.kind = VO_DYN_AMPL;
+    d.nampl = 2;
+    d.ampl = ampl;
+    d.entry = entry;
+    d.a_modes = ampl[0];
+    d.a_shock = ampl[1];
+    vo_rep_dyn_text(buf, sizeof buf, p, &d);
+    assert_string_equal(buf, "by amplitude: 2 entries, 0.05 mm to 1 mm (modes at the first, "
+                             "shocks at the last)");
     vibopt_problem_free(p);
 }
 

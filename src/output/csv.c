@@ -104,6 +104,9 @@ static void harmonic_header(FILE *f, const vibopt_problem *p, const vibopt_harmo
         fprintf(f, ",%s.force_u.phase,%s.force_v.phase,%s.force_w.phase", nm, nm, nm);
         if (r->isolation_db && p->mounts[m].att.present)   /* contract 10.6 */
             fprintf(f, ",%s.isolation_db_u,%s.isolation_db_v,%s.isolation_db_w", nm, nm, nm);
+        for (int a = 0; a < 3; a++)   /* contract 10.2: where the axis' rate is by amplitude */
+            if (p->mounts[m].dyn[a].kind == VO_DYN_AMPL)
+                fprintf(f, ",%s.amplitude_%c", nm, "uvw"[a]);
     }
     fputs(",transmissibility\n", f);
 }
@@ -164,6 +167,10 @@ static void harmonic_rows(FILE *f, const vibopt_problem *p, const vibopt_harmoni
                 cell(f, ph[a]);
             for (size_t a = 0; r->isolation_db && p->mounts[m].att.present && a < 3; a++)
                 cell(f, r->isolation_db[(i * nm + m) * 3 + a]);
+            /* the amplitude the axis' rate belongs to: its converged |d| (contract 10.2) */
+            for (size_t a = 0; a < 3; a++)
+                if (p->mounts[m].dyn[a].kind == VO_DYN_AMPL)
+                    cell(f, r->deflection[(i * nm + m) * 3 + a]);
         }
         ratio_cell(f, r->total_transmissibility[i]);
         fputc('\n', f);

@@ -33,6 +33,16 @@ static void form_frequencies(const vo_dyn *d, double *lo, double *hi)
         widen(d->f_peak, lo, hi);
         widen(d->fc, lo, hi);
         return;
+    case VO_DYN_TRACK:   /* the track's resonance, its notch and the dip at ft / sqrt r */
+        widen(d->ft, lo, hi);
+        widen(d->fn, lo, hi);
+        if (d->r > 0)
+            widen(d->ft / sqrt(d->r), lo, hi);
+        return;
+    case VO_DYN_AMPL:    /* every entry's frequencies */
+        for (size_t i = 0; i < d->nampl; i++)
+            form_frequencies(&d->entry[i], lo, hi);
+        return;
     }
 }
 

@@ -46,6 +46,19 @@ void vo_rep_dyn_text(char *buf, size_t len, const vibopt_problem *p, const vo_dy
         snprintf(buf, len, "one-pole hydro: peak %.4g Hz at %s; r = %.4g, fc = %.4g Hz",
                  d->f_peak, vo_show(a, sizeof a, p, VO_Q_ANGLE, d->phi_max, 4), d->r, d->fc);
         return;
+    case VO_DYN_TRACK:
+        snprintf(buf, len, "inertia-track hydro: track %.4g Hz, damping %.4g, notch %.4g Hz, "
+                 "r = %.4g; b = %.4g, rho = %.4g", d->ft, d->zeta, d->fn, d->r, d->b, d->rho);
+        return;
+    case VO_DYN_AMPL: {
+        char lo[64], hi[64];
+        snprintf(buf, len, "by amplitude: %zu entries, %s to %s (modes at the %s, shocks at "
+                 "the %s)", d->nampl, vo_show(lo, sizeof lo, p, VO_Q_LENGTH, d->ampl[0], 4),
+                 vo_show(hi, sizeof hi, p, VO_Q_LENGTH, d->ampl[d->nampl - 1], 4),
+                 d->a_modes == d->ampl[0] ? "first" : "chosen amplitude",
+                 d->a_shock == d->ampl[d->nampl - 1] ? "last" : "chosen amplitude");
+        return;
+    }
     }
     snprintf(buf, len, "?");   /* not reached: every kind has its case above */
 }

@@ -20,6 +20,7 @@
 #include "bench_newton.h"
 #include "bench_study.h"
 #include "bench_events.h"
+#include "bench_ampl.h"
 
 #define SAMPLES 301
 
@@ -244,7 +245,7 @@ static const bench_case cases[] = {
 /* Benchmarks that load the problem file themselves (run only when it loaded). */
 static void (*const file_cases[])(const char *path) = {bench_optimize, bench_robust, bench_sizes,
                                                        bench_newton, bench_orders, bench_study,
-                                                       bench_links, bench_events, bench_attach};
+                                                       bench_links, bench_events, bench_attach, bench_ampl};
 
 static void run_case(bench_ctx *c, const bench_case *bc)
 {
