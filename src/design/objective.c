@@ -62,15 +62,18 @@ static int alloc_work(vibopt_objective *o)
            o->phi_save && o->bands && o->shock_ratio && o->shock_travel && o->hpeak;
 }
 
-/* The design's operating point (contract 6.2): its equilibrium, warm-started from the last
- * evaluation's, and the view linearised there, on which the modes and responses run; the
- * design view itself without an operating point. */
+/* The design's operating point (contract 6.2) for its modes, modes.operating_point
+ * (contract 11.1): its equilibrium, warm-started from the last evaluation's, and the view
+ * linearised there, on which the modes and responses run; the design view itself without
+ * an operating point. (The reader refuses an objective whose shocks or harmonics run at
+ * another state, model/parse.c.) */
 static vibopt_status linearise(vibopt_objective *o, char *msg)
 {
     o->lin = o->view;
     if (!o->op)
         return VIBOPT_OK;
-    vibopt_status st = vo_operating_run(o->op, o->view, 1, msg, VO_ERRMSG_MAX);
+    vibopt_status st = vo_operating_run_at(o->op, o->view, vo_state_of(o->p, &o->p->modes_op),
+                                           1, msg, VO_ERRMSG_MAX);
     if (st == VIBOPT_OK)
         o->lin = vo_operating_view(o->op);
     return st;
@@ -175,7 +178,8 @@ vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
     o->sys = o->view ? vibopt_system_create(o->view) : NULL;
     if (!o->sys || vibopt_system_run(o->sys, o->view) != VIBOPT_OK)
         goto fail;
-    if (p->operating_point != VO_NONE && !(o->op = vo_operating_create(p)))
+    if ((p->operating_point != VO_NONE || vo_state_of(p, &p->modes_op) != VO_NONE) &&
+        !(o->op = vo_operating_create(p)))
         goto fail;
     o->modal = vibopt_modal_create(o->sys);
     o->stat = vibopt_static_create(o->view);
@@ -197,7 +201,7 @@ vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
     vo_static_set_warm(o->stat, 1);
     /* the shocks obey the design's laws (not the shock view's dynamic rates), from the
      * operating point when there is one */
-    vo_resp_set_operating(o->responses, o->view, o->op ? vo_operating_q(o->op) : NULL);
+    vo_resp_set_operating(o->responses, o->view, vo_objective_q_op(o));
     /* transmissibility first, then the ground forces of the same harmonic: one sweep */
     size_t th = p->design.terms[VIBOPT_TERM_TRANSMISSIBILITY].harmonic;
     for (size_t h = 0; o->need_harm && p->design.terms[VIBOPT_TERM_TRANSMISSIBILITY].enabled &&
@@ -315,6 +319,12 @@ static void penalise(vibopt_objective *o, vibopt_status st)
         o->checks[k].satisfied = 0;
     r->max_violation = o->ng ? PENALTY_G : 0;
     r->feasible = o->ng == 0;
+}
+
+const double *vo_objective_q_op(const vibopt_objective *o)
+{
+    return o->op && vo_state_of(o->p, &o->p->modes_op) != VO_NONE ? vo_operating_q(o->op)
+                                                                   : NULL;
 }
 
 /* The shocks' problem: the view, or with dynamic rates its mounts at the storage rates and
@@ -702,7 +712,7 @@ vibopt_status vibopt_objective_gradient(vibopt_objective *o, const double *x, co
     /* the analytic rows differentiate K of the design's rates; about an operating point K
      * also moves with the equilibrium, and with robust: the rows would be the nominal
      * design's, not the sample's: the central differences stay there */
-    if (!o->op && !o->robust)
+    if (!vo_objective_q_op(o) && !o->robust)
         frequency_rows(o, x, free, dg);
     vo_objective_apply(o, x);
     return VIBOPT_OK;

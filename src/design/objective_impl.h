@@ -145,6 +145,11 @@ void vo_objective_forget(vibopt_objective *o);
 vibopt_status vo_objective_shock_problem(vibopt_objective *o, const vibopt_problem **p,
                                          const vibopt_system **s);
 
+/* vo_objective_q_op: the equilibrium o's modes and responses start from (owned by o,
+ * refreshed by each evaluation): that of modes.operating_point (contract 11.1), NULL when
+ * that state is none. */
+const double *vo_objective_q_op(const vibopt_objective *o);
+
 /* Terms and constraints of an evaluated design (objective_terms.c). */
 double vo_term_decoupling(const vibopt_modes *m, const size_t *dofs, size_t ndofs);
 double vo_best_fraction(const vibopt_modes *m, size_t dof);

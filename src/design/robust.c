@@ -71,7 +71,7 @@ static vibopt_status shock_row(const mc_ctx *c, vibopt_problem *sp, vibopt_objec
     if (st != VIBOPT_OK)
         vo_set_error(msg, st, "out of memory");
     else if (own) /* the design's laws, travel on the total deflection, as the objective's */
-        vo_resp_set_operating(own, o->view, o->op ? vo_operating_q(o->op) : NULL);
+        vo_resp_set_operating(own, o->view, vo_objective_q_op(o));
     const vibopt_problem *shp = NULL;
     const vibopt_system *shs = NULL;
     if (st == VIBOPT_OK && (st = vo_objective_shock_problem(o, &shp, &shs)) != VIBOPT_OK)

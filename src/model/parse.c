@@ -12,7 +12,7 @@
 static const char *const top_keys[] = {"vibopt", "name",      "units",  "gravity",
                                        "bodies", "mounts",    "loads",  "shocks",
                                        "harmonics", "engine", "design", "study",
-                                       "operating_point", "tolerances", "robust", NULL};
+                                       "operating_point", "modes", "tolerances", "robust", NULL};
 
 /* ---- units, version, name ---------------------------------------------------------------- */
 
@@ -460,10 +460,54 @@ static vibopt_status parse_operating_point(vo_pctx *c, struct fy_node *root)
     return VIBOPT_OK;
 }
 
+/* An analysis' own operating_point: LOADCASE or none (contract 11.1) in map; absent: the
+ * top-level one. */
+static vibopt_status parse_state_ref(vo_pctx *c, struct fy_node *map, vo_state_ref *r)
+{
+    vibopt_problem *p = c->p;
+    struct fy_node *k, *v = vo_pget(map, "operating_point", &k);
+    const char *s;
+    size_t len;
+    int has;
+    r->given = 0;
+    if (!k)
+        return VIBOPT_OK;
+    r->given = 1;
+    r->loc = vo_pnode_loc(c, k);
+    if (v && fy_node_is_scalar(v) && (s = fy_node_get_scalar(v, &len)) && len == 4 &&
+        memcmp(s, "none", 4) == 0) {
+        r->load = VO_NONE;
+        return VIBOPT_OK;
+    }
+    return vo_pref(c, map, "operating_point", "load case (or none)", p->loads, p->nloads,
+                   sizeof *p->loads, 0, &r->load, &has);
+}
+
+/* modes: {operating_point: ...}: the state of the modes, centres of stiffness, TRA and
+ * the objective's modal terms (contract 11.1). */
+static const char *const modes_keys[] = {"operating_point", NULL};
+
+static vibopt_status parse_modes(vo_pctx *c, struct fy_node *root)
+{
+    struct fy_node *k, *n = vo_pget(root, "modes", &k);
+    char d[96];
+    c->p->modes_op.given = 0;
+    if (!k)
+        return VIBOPT_OK;
+    vo_pmark m = vo_ppush_key(c, "modes", k);
+    if (!n || !fy_node_is_mapping(n))
+        return vo_perr(c, n ? n : k, "expected a mapping {operating_point: LOADCASE}, got %s",
+                       vo_pdescribe(n, d, sizeof d));
+    VO_TRY(vo_pcheck_keys(c, n, modes_keys));
+    VO_TRY(parse_state_ref(c, n, &c->p->modes_op));
+    vo_ppop(c, m);
+    return VIBOPT_OK;
+}
+
 /* ---- shocks ------------------------------------------------------------------------------ */
 
 static const char *const shock_keys[] = {"name", "pulse", "peak", "duration", "direction",
-                                         "input", "t_end", "step", "file", NULL};
+                                         "input", "t_end", "step", "file", "operating_point", NULL};
 
 static const struct {
     const char *name;
@@ -557,14 +601,15 @@ static vibopt_status parse_shock(vo_pctx *c, struct fy_node *item, size_t i)
         return key_err(c, item, "t_end", "must not be shorter than the pulse duration");
     if (has_end && has_dt && s->dt > s->t_end)
         return key_err(c, item, "step", "must not be longer than t_end");
-    return VIBOPT_OK;
+    return parse_state_ref(c, item, &s->op);
 }
 
 /* ---- harmonics --------------------------------------------------------------------------- */
 
 static const char *const harmonic_keys[] = {"name",   "body",  "unbalance", "direction", "force",
                                             "moment", "at",    "range",     "points",
-                                            "order",  "speed", "crank_torque", NULL};
+                                            "order",  "speed", "crank_torque",
+                                            "operating_point", NULL};
 
 static vibopt_status parse_unbalance(vo_pctx *c, struct fy_node *item, vo_harmonic *h)
 {
@@ -628,6 +673,82 @@ static vibopt_status parse_harmonic(vo_pctx *c, struct fy_node *item, size_t i)
     VO_TRY(vo_parse_harmonic_sweep(c, item, h));
     VO_TRY(parse_excitation(c, item, h));
     VO_TRY(vo_pvec(c, item, "at", VO_Q_LENGTH, 0, 3, h->at, &h->has_at));
+    return parse_state_ref(c, item, &h->op);
+}
+
+/* ---- operating states the objective cannot follow (contract 11.1) ----------------------- */
+
+/* 1 when the objective evaluates shock i: a shock_deflection term or constraint, a travel
+ * constraint naming it, or the tolerance Monte Carlo (its shock rows take every shock). */
+static int objective_uses_shock(const vibopt_problem *p, size_t i)
+{
+    const vo_design *d = &p->design;
+    const vo_term *t = &d->terms[VIBOPT_TERM_SHOCK_DEFLECTION];
+    if (p->tol.present || (d->present && t->enabled && (t->shock == VO_NONE || t->shock == i)))
+        return 1;
+    for (size_t k = 0; d->present && k < d->ncons; k++) {
+        const vo_constraint *c = &d->cons[k];
+        if (c->kind == VIBOPT_CONS_SHOCK_DEFLECTION && (c->shock == VO_NONE || c->shock == i))
+            return 1;
+        for (size_t j = 0; c->kind == VIBOPT_CONS_TRAVEL && j < c->nshocks; j++)
+            if (c->shocks[j] == i)
+                return 1;
+    }
+    return 0;
+}
+
+/* 1 when the objective sweeps harmonic i: the transmissibility or isolation term, or a
+ * transmitted_force constraint naming it. */
+static int objective_uses_harmonic(const vibopt_problem *p, size_t i)
+{
+    const vo_design *d = &p->design;
+    const vo_term *t = &d->terms[VIBOPT_TERM_TRANSMISSIBILITY];
+    const vo_term *iso = &d->terms[VIBOPT_TERM_ISOLATION];
+    size_t ih = iso->harmonic < p->nharmonics ? iso->harmonic : p->nharmonics == 1 ? 0 : VO_NONE;
+    if (!d->present)
+        return 0;
+    if ((t->enabled && (t->harmonic == VO_NONE || t->harmonic == i)) || (iso->enabled && ih == i))
+        return 1;
+    for (size_t k = 0; k < d->ncons; k++)
+        if (d->cons[k].kind == VIBOPT_CONS_TRANSMITTED_FORCE && d->cons[k].harmonic == i)
+            return 1;
+    return 0;
+}
+
+/* The error at list[i].operating_point (or, when the item inherits the top-level one, at
+ * modes.operating_point): the objective runs its shocks and sweeps at the modes' state. */
+static vibopt_status state_err(vo_pctx *c, struct fy_node *root, const char *list, size_t i,
+                               const vo_state_ref *r, const char *what)
+{
+    const vibopt_problem *p = c->p;
+    size_t ms = vo_state_of(p, &p->modes_op);
+    const char *mname = ms == VO_NONE ? "none" : p->loads[ms].name;
+    struct fy_node *k, *n = vo_pget(root, r->given ? list : "modes", &k);
+    vo_ppush_key(c, r->given ? list : "modes", k);
+    if (r->given) {
+        struct fy_node *item = vo_pderef(fy_node_sequence_get_by_index(n, (int)i));
+        vo_ppush_index(c, i, item);
+        n = item;
+    }
+    vo_pget(n, "operating_point", &k);
+    vo_ppush_key(c, "operating_point", k);
+    return vo_perr(c, k, "the design's objective (or the tolerance Monte Carlo) evaluates %s "
+                   "'%s' at the modes' operating point (%s), not at its own (%s); give both "
+                   "the same operating point", what, list[0] == 's'
+                   ? p->shocks[i].name : p->harmonics[i].name, mname,
+                   vo_state_of(p, r) == VO_NONE ? "none" : p->loads[vo_state_of(p, r)].name);
+}
+
+static vibopt_status check_objective_states(vo_pctx *c, struct fy_node *root)
+{
+    const vibopt_problem *p = c->p;
+    size_t ms = vo_state_of(p, &p->modes_op);
+    for (size_t i = 0; i < p->nshocks; i++)
+        if (vo_state_of(p, &p->shocks[i].op) != ms && objective_uses_shock(p, i))
+            return state_err(c, root, "shocks", i, &p->shocks[i].op, "shock");
+    for (size_t i = 0; i < p->nharmonics; i++)
+        if (vo_state_of(p, &p->harmonics[i].op) != ms && objective_uses_harmonic(p, i))
+            return state_err(c, root, "harmonics", i, &p->harmonics[i].op, "harmonic");
     return VIBOPT_OK;
 }
 
@@ -662,6 +783,7 @@ vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
     VO_TRY(vo_plist(c, root, "loads", 0, "load", sizeof *p->loads, (void **)&p->loads,
                     &p->nloads, parse_load));
     VO_TRY(parse_operating_point(c, root));
+    VO_TRY(parse_modes(c, root));
     VO_TRY(vo_plist(c, root, "shocks", 0, "shock", sizeof *p->shocks, (void **)&p->shocks,
                     &p->nshocks, parse_shock));
     VO_TRY(vo_plist(c, root, "harmonics", 0, "harmonic", sizeof *p->harmonics,
@@ -683,6 +805,6 @@ vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
         vo_ppop(c, m);
     }
     VO_TRY(vo_parse_robust(c, root));
-    return VIBOPT_OK;
+    return check_objective_states(c, root);
 }
 

@@ -173,3 +173,27 @@ void vo_study_def_free(vo_study_def *def)
     free(d->variants);
     free(d);
 }
+
+size_t vo_state_of(const vibopt_problem *p, const vo_state_ref *r)
+{
+    return r && r->given ? r->load : p->operating_point;
+}
+
+const char *vo_state_name(const vibopt_problem *p, size_t load)
+{
+    return load < p->nloads ? p->loads[load].name : "none";
+}
+
+int vo_problem_has_states(const vibopt_problem *p)
+{
+    size_t top = p->operating_point;
+    if (vo_state_of(p, &p->modes_op) != top)
+        return 1;
+    for (size_t i = 0; i < p->nshocks; i++)
+        if (vo_state_of(p, &p->shocks[i].op) != top)
+            return 1;
+    for (size_t i = 0; i < p->nharmonics; i++)
+        if (vo_state_of(p, &p->harmonics[i].op) != top)
+            return 1;
+    return 0;
+}

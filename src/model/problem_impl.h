@@ -87,6 +87,15 @@ typedef enum vo_pulse {
     VO_PULSE_TABLE
 } vo_pulse;
 
+/* An analysis' own operating_point: (contract 11.1). Not written (given 0, as calloc
+ * leaves it): the top-level operating_point, resolved when used (vo_state_of), so that a
+ * program changing p->operating_point moves it too. */
+typedef struct vo_state_ref {
+    int given;            /* 1: operating_point: was written for this analysis */
+    size_t load;          /* then: its load case, VO_NONE for none */
+    vo_loc loc;           /* where it was written */
+} vo_state_ref;
+
 /* A shock pulse (README 'Shocks', 'Shock tables'). */
 typedef struct vo_shock {
     char *name;           /* unique among the shocks */
@@ -102,6 +111,7 @@ typedef struct vo_shock {
     double *table_t;      /* s, strictly increasing */
     double *table_a;      /* m/s^2 */
     vo_loc loc;           /* the shock's list item */
+    vo_state_ref op;      /* its own operating_point: (contract 11.1) */
 } vo_shock;
 
 /* A harmonic's excitation: a rotating unbalance (force A w^2) or a fixed force/moment. */
@@ -129,6 +139,7 @@ typedef struct vo_harmonic {
     double range[2];      /* Hz; an order sweep's is order * speed */
     size_t points;        /* equally spaced grid points (natural frequencies are added) */
     vo_loc loc;           /* the harmonic's list item */
+    vo_state_ref op;      /* its own operating_point: (contract 11.1) */
     /* Engine-order sweep (model/parse_orders.c, README 'Harmonics'): the grid is equally
      * spaced in engine speed and every frequency is order * speed. */
     int is_order;         /* 1: order + speed were given instead of range */
@@ -320,6 +331,8 @@ struct vibopt_problem {
     vo_design design;     /* design.present 0 when absent */
     size_t operating_point; /* load case index of operating_point:, VO_NONE when absent */
     vo_loc operating_point_loc; /* where operating_point: was written */
+    vo_state_ref modes_op; /* modes: {operating_point:}: the state of the modes, centres of
+                           * stiffness, TRA and the objective's modal terms (contract 11.1) */
     vo_study_def *study;  /* the `study:` section, NULL when absent */
     int is_view;          /* 1: only mounts is owned (see vo_problem_view) */
     size_t nwarnings;     /* plausibility warnings of the reader (model/plausible.c) */
@@ -384,6 +397,17 @@ const char *vo_show(char *buf, size_t len, const vibopt_problem *p, vo_quantity 
 /* vo_body_mount_rms: L, the RMS distance from body b's COG of the mounts attached to it
  * (either end); 0 when it has none (model/body.c). */
 double vo_body_mount_rms(const vibopt_problem *p, size_t b);
+
+/* vo_state_of: the load case whose equilibrium an analysis with reference r runs at
+ * (VO_NONE: none, the problem as written): r's own, else p's operating_point. */
+size_t vo_state_of(const vibopt_problem *p, const vo_state_ref *r);
+
+/* vo_state_name: load case load's name, "none" for VO_NONE (static text or p's). */
+const char *vo_state_name(const vibopt_problem *p, size_t load);
+
+/* vo_problem_has_states: 1 when some analysis (the modes, a shock, a harmonic) runs at
+ * another operating point than the top-level one (contract 11.1). */
+int vo_problem_has_states(const vibopt_problem *p);
 
 /* vo_plausibility: warn (p->warnings) about the classic slips a valid file can still hold:
  * millimetres or N/mm read as metres or N/m, rpm read as Hz, a mass in tonnes, inertia in

@@ -68,6 +68,7 @@ vibopt_status vo_csv_write_shock(const vibopt_problem *p, const vibopt_shock *w,
     size_t n = 6 * p->nbodies, nout = n + 3 * p->nmounts;
     if (!r || !r->valid || idx >= p->nshocks || vibopt_shock_response(w, idx, 0, NULL, NULL))
         return vo_set_error(err, VIBOPT_EARG, "shock: shock %zu has not been run", idx);
+    w = vo_shock_of(w, idx);   /* its own operating point's forces (contract 11.1) */
     char name[VO_PATH_MAX];
     snprintf(name, sizeof name, "shock-%s.csv", p->shocks[idx].name);
     vibopt_status st = vo_mkdirs(dir, err);

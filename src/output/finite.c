@@ -179,6 +179,7 @@ static int check_shock_history(fcheck *c, const vibopt_problem *p, const vibopt_
     size_t n = 6 * p->nbodies, nout = n + 3 * p->nmounts;
     if (!(r->dt_output > 0) || !isfinite(r->t_end) || vibopt_shock_response(w, idx, 0, NULL, NULL))
         return 0;   /* the writer refuses such a shock itself */
+    w = vo_shock_of(w, idx);   /* its own operating point's forces (contract 11.1) */
     double *row = malloc(nout * sizeof *row);
     if (!row) {
         c->st = VIBOPT_ENOMEM;

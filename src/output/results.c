@@ -224,6 +224,9 @@ static void run_json(vo_json *j, const vibopt_run *run)
         vo_json_string(j, "operating_point", run->problem->loads[run->problem->operating_point].name);
     else
         vo_json_null(j, "operating_point");
+    /* the state of the modes, centres of stiffness and TRA (contract 11.1) */
+    vo_results_state_json(j, "modes_operating_point", run->problem,
+                          vo_state_of(run->problem, &run->problem->modes_op));
     design_block(j, run->final_design, run->final);
     if (run->opt)
         vo_results_optimize_json(j, run->problem, (const vibopt_optimize_result *)run->opt,

@@ -11,8 +11,12 @@
 #include "vibopt/optimize.h"
 #include "vibopt/robust.h"
 
+/* vo_results_state_json: key: the name of load case load of p, null for none (VO_NONE):
+ * the operating point an analysis ran at (contract 11.1). */
+void vo_results_state_json(vo_json *j, const char *key, const vibopt_problem *p, size_t load);
+
 /* One element of the "shock" array for shock shock_index (after vibopt_shock_run):
- * {"name", "csv", "t_end", "mounts": [{"name", "peak_deflection", "time_of_peak",
+ * {"name", "operating_point", "csv", "t_end", "mounts": [{"name", "peak_deflection", "time_of_peak",
  * "max_deflection", "time_of_max", "min_deflection", "time_of_min", "utilisation" and
  * "peak_travel_used" (signed, on the side reached; both null where no travel)}], "bodies":
  * [{"name", "peak_translation", "peak_rotation"}]}. */
@@ -20,7 +24,7 @@ void vo_results_shock_json(vo_json *j, const vibopt_problem *p, const vibopt_sho
                            size_t shock_index);
 
 /* One element of the "harmonic" array (after vibopt_harmonic_run for idx):
- * {"name", "csv", "peaks": [{"dof", "frequency_hz", "amplitude"}], "mounts": [{"name",
+ * {"name", "operating_point", "csv", "peaks": [{"dof", "frequency_hz", "amplitude"}], "mounts": [{"name",
  * "peak_deflection", "frequency_of_peak", "peak_force", "peak_transmissibility"}],
  * "peak_transmissibility", "frequency_of_peak_transmissibility"}. */
 void vo_results_harmonic_json(vo_json *j, const vibopt_problem *p, const vibopt_harmonic *w,

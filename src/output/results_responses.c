@@ -4,6 +4,14 @@
 #include "model/problem_impl.h"
 #include "core/fileio.h"
 
+void vo_results_state_json(vo_json *j, const char *key, const vibopt_problem *p, size_t load)
+{
+    if (load < p->nloads)
+        vo_json_string(j, key, p->loads[load].name);
+    else
+        vo_json_null(j, key);
+}
+
 void vo_results_shock_json(vo_json *j, const vibopt_problem *p, const vibopt_shock *w,
                            size_t idx)
 {
@@ -12,6 +20,7 @@ void vo_results_shock_json(vo_json *j, const vibopt_problem *p, const vibopt_sho
     snprintf(csv, sizeof csv, "shock-%s.csv", p->shocks[idx].name);
     vo_json_object_begin(j, NULL);
     vo_json_string(j, "name", p->shocks[idx].name);
+    vo_results_state_json(j, "operating_point", p, vo_state_of(p, &p->shocks[idx].op));
     vo_json_string(j, "csv", csv);
     int ok = r && r->valid;
     vo_json_number(j, "t_end", ok ? r->t_end : NAN);
@@ -83,6 +92,7 @@ void vo_results_harmonic_json(vo_json *j, const vibopt_problem *p, const vibopt_
     int ok = r && r->valid;
     vo_json_object_begin(j, NULL);
     vo_json_string(j, "name", p->harmonics[idx].name);
+    vo_results_state_json(j, "operating_point", p, vo_state_of(p, &p->harmonics[idx].op));
     vo_json_string(j, "csv", csv);
     vo_json_vec(j, "natural_frequencies_hz", ok ? r->natural_hz : NULL, ok ? r->nnatural : 0);
     const vo_harmonic *h = &p->harmonics[idx];

@@ -342,6 +342,7 @@ void vo_shock_extreme_get(const vibopt_problem *p, const vibopt_shock *w, size_t
 {
     const vibopt_shock_mount_peak *mp = &vibopt_shock_get(w, idx)->mounts[m];
     const vo_mount *mt = &p->mounts[m];
+    w = vo_shock_of(w, idx);   /* its own operating point's forces (contract 11.1) */
     e->fail = 0;
     for (int a = 0; a < 3; a++) {
         int hi = mp->total_max[a] >= -mp->total_min[a];
@@ -496,6 +497,27 @@ void vo_summary_harmonic(FILE *out, const vibopt_problem *p, const vibopt_harmon
 
 /* ---- the whole run -------------------------------------------------------------------- */
 
+/* One line per analysis naming its operating point, when they are not all the top-level
+ * one (contract 11.1). */
+static void state_lines(const vibopt_problem *p, FILE *out)
+{
+    if (!vo_problem_has_states(p))
+        return;
+    fprintf(out, "Operating points of the analyses (top level: %s; at a load case the modes, "
+                 "centres of stiffness, TRA and harmonics use the tangent rates of its "
+                 "equilibrium, shocks start from it on the curves, travel on the total "
+                 "deflection; none: the mounts as written, rates at zero deflection):\n",
+            vo_state_name(p, p->operating_point));
+    fprintf(out, "  modes, centres of stiffness, TRA: %s\n",
+            vo_state_name(p, vo_state_of(p, &p->modes_op)));
+    for (size_t i = 0; i < p->nshocks; i++)
+        fprintf(out, "  shock %s: %s\n", p->shocks[i].name,
+                vo_state_name(p, vo_state_of(p, &p->shocks[i].op)));
+    for (size_t i = 0; i < p->nharmonics; i++)
+        fprintf(out, "  harmonic %s: %s\n", p->harmonics[i].name,
+                vo_state_name(p, vo_state_of(p, &p->harmonics[i].op)));
+}
+
 void vibopt_summary_fprint(const vibopt_run *run, FILE *out)
 {
     VO_ARG_VOID(run && run->final_design && run->final && out);
@@ -511,11 +533,12 @@ void vibopt_summary_fprint(const vibopt_run *run, FILE *out)
                 vo_opt_nominal_objective(o, &o->initial), vo_opt_nominal_objective(o, &o->final),
                 rb->objective, o->initial.objective, o->final.objective);
     fputc('\n', out);
-    if (p->operating_point < p->nloads)
+    if (p->operating_point < p->nloads && !vo_problem_has_states(p))
         fprintf(out, "Operating point: load case %s (modes, centres of stiffness, TRA and "
                      "harmonics at its tangent rates; shocks from its equilibrium on the curves, "
                      "travel on the total deflection)\n",
                 p->loads[p->operating_point].name);
+    state_lines(p, out);
     modes_table(p, vibopt_analysis_modes(a), out);
     ked_table(p, vibopt_analysis_modes(a), out);
     cos_lines(p, a, out);

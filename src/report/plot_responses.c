@@ -41,7 +41,7 @@ static vibopt_status sample_shock(const vo_rep *r, size_t k, size_t idx, history
         st = vibopt_shock_response(r->shock[k], idx, h->t[i], NULL, h->d + i * 3 * nm);
         for (size_t j = 0; j < 3 * nm; j++) {
             /* the total deflection, which the travel limits and snubber gaps bound */
-            double op = vo_shock_operating_deflection(r->shock[k], j / 3)[j % 3];
+            double op = vo_shock_operating_deflection(vo_shock_of(r->shock[k], idx), j / 3)[j % 3];
             double v = h->d[i * 3 * nm + j];
             h->d[i * 3 * nm + j] = len(r, op != 0 ? op + v : v);
         }

@@ -90,12 +90,36 @@ static void verdict(const vo_rep *r, vo_doc *d)
     else
         vo_doc_para(d, "Analysis of %s as written (%zu bodies, %zu mounts).", p->name,
                     p->nbodies, p->nmounts);
-    if (p->operating_point < p->nloads)
+    if (p->operating_point < p->nloads && !vo_problem_has_states(p))
         vo_doc_para(d, "Operating point: load case %s. Modes, centres of stiffness, TRA and "
                     "harmonics are linearised about its equilibrium (each mount axis at its "
                     "tangent rate); shocks start from that equilibrium and obey the "
                     "force-deflection curves, their travel measured on the total deflection.",
                     p->loads[p->operating_point].name);
+    if (vo_problem_has_states(p)) {   /* each analysis' own (contract 11.1) */
+        static const char *const h[] = {"Analysis", "Operating point", NULL};
+        vo_doc_para(d, "Operating points of the analyses (top level: %s). At a load case the "
+                    "modes, centres of stiffness, TRA and harmonics are linearised about its "
+                    "equilibrium (each mount axis at its tangent rate), shocks start from "
+                    "that equilibrium and obey the force-deflection curves, their travel "
+                    "measured on the total deflection; none: the mounts as written, rates at "
+                    "zero deflection.", vo_state_name(p, p->operating_point));
+        vo_doc_table_head(d, h);
+        vo_doc_cell(d, "modes, centres of stiffness, TRA");
+        vo_doc_cell(d, "%s", vo_state_name(p, vo_state_of(p, &p->modes_op)));
+        vo_doc_row(d);
+        for (size_t i = 0; i < p->nshocks; i++) {
+            vo_doc_cell(d, "shock %s", p->shocks[i].name);
+            vo_doc_cell(d, "%s", vo_state_name(p, vo_state_of(p, &p->shocks[i].op)));
+            vo_doc_row(d);
+        }
+        for (size_t i = 0; i < p->nharmonics; i++) {
+            vo_doc_cell(d, "harmonic %s", p->harmonics[i].name);
+            vo_doc_cell(d, "%s", vo_state_name(p, vo_state_of(p, &p->harmonics[i].op)));
+            vo_doc_row(d);
+        }
+        vo_doc_table_end(d);
+    }
 }
 
 static void reproducibility(vo_rep *r, vo_doc *d)

@@ -10,6 +10,62 @@
 #include "solve/modal_dynamic.h"
 #include "solve/assemble_impl.h"
 
+/* Slot i's workspaces: a system assembled from p (M is fixed by the bodies, so each
+ * modal plan, the Cholesky of M, is made once here), its modes and, when a shock starts
+ * from its state, a shock workspace (the analysis' own for the top-level state). */
+static int slot_create(vibopt_analysis *a, const vibopt_problem *p, size_t i)
+{
+    vo_slot *sl = &a->slots[i];
+    sl->load = vo_states_at(a->states, i)->load;
+    for (size_t k = 0; k < p->nshocks; k++)
+        sl->nshocks += vo_states_index(a->states, vo_state_of(p, &p->shocks[k].op)) == i;
+    for (size_t k = 0; k < p->nharmonics; k++)
+        sl->nharmonics += vo_states_index(a->states, vo_state_of(p, &p->harmonics[k].op)) == i;
+    sl->sys = vibopt_system_create(p);
+    if (!sl->sys || vibopt_system_run(sl->sys, p) != VIBOPT_OK)
+        return 0;
+    if (!(sl->modal = vibopt_modal_create(sl->sys)))
+        return 0;
+    if (i == a->top)
+        sl->shock = a->shock;
+    else if (sl->nshocks && !(sl->shock = vibopt_shock_create(p)))
+        return 0;
+    if (vo_problem_has_dynamic(p)) {
+        sl->mdyn = vo_modal_dyn_create(p, sl->sys);
+        sl->shock_view = vo_problem_view(p);
+        sl->shock_sys = vibopt_system_create(p);
+        if (!sl->mdyn || !sl->shock_view || !sl->shock_sys)
+            return 0;
+    }
+    return 1;
+}
+
+static void slot_free(vibopt_analysis *a, vo_slot *sl)
+{
+    vibopt_system_free(sl->sys);
+    vibopt_modal_free(sl->modal);
+    if (sl->shock != a->shock)
+        vibopt_shock_free(sl->shock);
+    vo_modal_dyn_free(sl->mdyn);
+    vibopt_problem_free(sl->shock_view);
+    vibopt_system_free(sl->shock_sys);
+}
+
+/* Each shock runs on the workspace of its own state's slot (contract 11.1). */
+static int make_routes(vibopt_analysis *a, const vibopt_problem *p)
+{
+    a->route = calloc(p->nshocks ? p->nshocks : 1, sizeof *a->route);
+    if (!a->route)
+        return 0;
+    for (size_t k = 0; k < p->nshocks; k++) {
+        vibopt_shock *w = a->slots[vo_states_index(a->states,
+                                                   vo_state_of(p, &p->shocks[k].op))].shock;
+        a->route[k] = w != a->shock ? w : NULL;
+    }
+    vo_shock_set_route(a->shock, a->route);
+    return 1;
+}
+
 vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p)
 {
     VO_ARG(p, NULL);
@@ -18,28 +74,25 @@ vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p)
         return NULL;
     a->p = a->lin = p;
     a->select = VIBOPT_ANALYSIS_ALL;
-    a->sys = vibopt_system_create(p);
     a->stat = vibopt_static_create(p);
     a->centres = calloc(p->nbodies ? p->nbodies : 1, sizeof *a->centres);
     a->shock = vibopt_shock_create(p);
     a->harm = vibopt_harmonic_create(p);
-    if (!a->sys || !a->stat || !a->centres || !a->shock || !a->harm)
+    a->states = vo_states_create(p);
+    if (!a->stat || !a->centres || !a->shock || !a->harm || !a->states)
         goto fail;
-    if (p->operating_point != VO_NONE && !(a->op = vo_operating_create(p)))
+    a->nslots = vo_states_count(a->states);
+    a->top = vo_states_index(a->states, p->operating_point);
+    a->slots = calloc(a->nslots, sizeof *a->slots);
+    if (!a->slots)
         goto fail;
-    /* M is fixed by the bodies, so the modal plan (Cholesky of M) is made once here */
-    if (vibopt_system_run(a->sys, p) != VIBOPT_OK)
-        goto fail;
-    a->modal = vibopt_modal_create(a->sys);
-    if (!a->modal)
-        goto fail;
-    if (vo_problem_has_dynamic(p)) {
-        a->mdyn = vo_modal_dyn_create(p, a->sys);
-        a->shock_view = vo_problem_view(p);
-        a->shock_sys = vibopt_system_create(p);
-        if (!a->mdyn || !a->shock_view || !a->shock_sys)
+    for (size_t i = 0; i < a->nslots; i++)
+        if (!slot_create(a, p, i))
             goto fail;
-    }
+    if (!make_routes(a, p))
+        goto fail;
+    a->sys = a->slots[0].sys;
+    a->modal = a->slots[0].modal;
     return a;
 fail:
     vibopt_analysis_free(a);
@@ -50,15 +103,14 @@ void vibopt_analysis_free(vibopt_analysis *a)
 {
     if (!a)
         return;
-    vibopt_system_free(a->sys);
-    vibopt_modal_free(a->modal);
+    for (size_t i = 0; a->slots && i < a->nslots; i++)
+        slot_free(a, &a->slots[i]);
+    free(a->slots);
+    free(a->route);
+    vo_states_free(a->states);
     vibopt_static_free(a->stat);
     vibopt_shock_free(a->shock);
     vibopt_harmonic_free(a->harm);
-    vo_operating_free(a->op);
-    vo_modal_dyn_free(a->mdyn);
-    vibopt_problem_free(a->shock_view);
-    vibopt_system_free(a->shock_sys);
     free(a->centres);
     free(a);
 }
@@ -127,79 +179,103 @@ static void check_step(vibopt_analysis *a, const vibopt_problem *p, size_t i)
 }
 
 /* With dynamic rates the shocks run on a view of p: each axis at its storage rate at the
- * lowest natural frequency f1, its loss turned into viscous damping (contract 6.4). */
-static vibopt_status shock_problem(vibopt_analysis *a, const vibopt_problem **p,
+ * lowest natural frequency f1 of their state, its loss turned into viscous damping
+ * (contract 6.4). */
+static vibopt_status shock_problem(vibopt_analysis *a, vo_slot *sl, const vibopt_problem **p,
                                    const vibopt_system **s)
 {
-    if (!a->mdyn)
+    if (!sl->mdyn)
         return VIBOPT_OK;
-    const vibopt_modes *r = vibopt_modal_get(a->modal);
+    const vibopt_modes *r = vibopt_modal_get(sl->modal);
     double f1 = r->n ? r->freq_hz[0] : 0;
     if (!(f1 > 0))
         return VO_ERR(a, VIBOPT_ENUMERIC, "shock with dynamic rates: the lowest natural "
                                           "frequency is %g Hz (a free body has no f1)", f1);
     /* the design analysed may be another view of the same model: follow it */
-    vo_mount *own = a->shock_view->mounts;
-    *a->shock_view = **p;
-    a->shock_view->is_view = 1;
-    a->shock_view->mounts = own;
+    vo_mount *own = sl->shock_view->mounts;
+    *sl->shock_view = **p;
+    sl->shock_view->is_view = 1;
+    sl->shock_view->mounts = own;
     memcpy(own, (*p)->mounts, (*p)->nmounts * sizeof *own);
-    vo_dyn_shock_rates(a->shock_view->mounts, (*p)->nmounts, f1);
-    vibopt_status st = vibopt_system_run(a->shock_sys, a->shock_view);
+    vo_dyn_shock_rates(sl->shock_view->mounts, (*p)->nmounts, f1);
+    vibopt_status st = vibopt_system_run(sl->shock_sys, sl->shock_view);
     if (st != VIBOPT_OK)
         return VO_ERR(a, st, "shock with dynamic rates: assembly failed");
-    *p = a->shock_view;
-    *s = a->shock_sys;
+    *p = sl->shock_view;
+    *s = sl->shock_sys;
     return VIBOPT_OK;
 }
 
-static vibopt_status run_shocks(vibopt_analysis *a, const vibopt_problem *p)
+/* The shocks of slot i: planned on its state's system, each from its equilibrium. */
+static vibopt_status run_slot_shocks(vibopt_analysis *a, size_t i)
 {
+    vo_slot *sl = &a->slots[i];
+    const vibopt_problem *p = sl->lin, *full = a->p;
+    const vibopt_system *sys = sl->sys;
     vibopt_status st;
     /* the shocks obey the full problem's laws, from the operating point (contract 6.3);
      * travel and forces are then those of the total deflection (mounts.csv's tangents too).
      * With dynamic rates also without one: the shock view's rates are the dynamic ones, and
      * its curves must not be scaled by them (the increment is (Re g - 1) k_t d, contract
      * part three) */
-    if (a->op || a->mdyn)
-        vo_shock_set_operating(a->shock, a->p, a->op ? vo_operating_q(a->op) : NULL);
-    const vibopt_system *sys = a->sys;
-    if (p->nshocks && (st = shock_problem(a, &p, &sys)) != VIBOPT_OK)
+    if (sl->q || sl->mdyn)
+        vo_shock_set_operating(sl->shock, full, sl->q);
+    if (!sl->nshocks)
+        return VIBOPT_OK;
+    if ((st = shock_problem(a, sl, &p, &sys)) != VIBOPT_OK)
         return st;
-    if (p->nshocks) {
-        if ((st = vibopt_shock_plan(a->shock, p, sys)) != VIBOPT_OK)
-            return VO_ERR(a, st, "shock analysis: %s", vibopt_shock_errmsg(a->shock));
-        for (size_t i = 0; i < p->nshocks; i++) {
-            if ((st = vibopt_shock_run(a->shock, p, i)) != VIBOPT_OK)
-                return VO_ERR(a, st, "shock '%s': %s", p->shocks[i].name,
-                              vibopt_shock_errmsg(a->shock));
-            check_step(a, p, i);
-        }
+    if ((st = vibopt_shock_plan(sl->shock, p, sys)) != VIBOPT_OK)
+        return VO_ERR(a, st, "shock analysis: %s", vibopt_shock_errmsg(sl->shock));
+    for (size_t k = 0; k < p->nshocks; k++) {
+        if (vo_states_index(a->states, vo_state_of(full, &full->shocks[k].op)) != i)
+            continue;
+        if ((st = vibopt_shock_run(sl->shock, p, k)) != VIBOPT_OK)
+            return VO_ERR(a, st, "shock '%s': %s", p->shocks[k].name,
+                          vibopt_shock_errmsg(sl->shock));
+        check_step(a, p, k);
     }
+    return VIBOPT_OK;
+}
+
+static vibopt_status run_shocks(vibopt_analysis *a)
+{
+    vibopt_status st;
+    /* the analysis' own workspace holds the top-level state (mounts.csv's tangents) even
+     * where every shock starts from another */
+    if (a->slots[a->top].shock == a->shock && (st = run_slot_shocks(a, a->top)) != VIBOPT_OK)
+        return st;
+    for (size_t i = 0; i < a->nslots; i++)
+        if (i != a->top && a->slots[i].nshocks && (st = run_slot_shocks(a, i)) != VIBOPT_OK)
+            return st;
     a->valid |= VIBOPT_ANALYSIS_SHOCK;
     return VIBOPT_OK;
 }
 
-static vibopt_status run_harmonics(vibopt_analysis *a, const vibopt_problem *p)
+static vibopt_status run_harmonics(vibopt_analysis *a)
 {
     vibopt_status st;
-    /* the sweeps put the natural frequencies the modal solve found on their grids */
-    const double *nat = vibopt_modal_get(a->modal)->freq_hz;
-    for (size_t i = 0; i < p->nharmonics; i++)
-        if ((st = vo_harmonic_run_nat(a->harm, p, a->sys, i, nat)) != VIBOPT_OK)
+    const vibopt_problem *p = a->p;
+    for (size_t i = 0; i < p->nharmonics; i++) {
+        /* each sweep at its own state's system, with the natural frequencies of that
+         * state's (frequency-consistent) modes on its grid */
+        const vo_slot *sl = &a->slots[vo_states_index(a->states,
+                                                      vo_state_of(p, &p->harmonics[i].op))];
+        const double *nat = vibopt_modal_get(sl->modal)->freq_hz;
+        if ((st = vo_harmonic_run_nat(a->harm, sl->lin, sl->sys, i, nat)) != VIBOPT_OK)
             return VO_ERR(a, st, "harmonic '%s': %s", p->harmonics[i].name,
                           vibopt_harmonic_errmsg(a->harm));
+    }
     a->valid |= VIBOPT_ANALYSIS_HARMONIC;
     return VIBOPT_OK;
 }
 
-static vibopt_status run_responses(vibopt_analysis *a, const vibopt_problem *p)
+static vibopt_status run_responses(vibopt_analysis *a)
 {
     vibopt_status st = VIBOPT_OK;
     if (a->select & VIBOPT_ANALYSIS_SHOCK)
-        st = run_shocks(a, p);
+        st = run_shocks(a);
     if (st == VIBOPT_OK && (a->select & VIBOPT_ANALYSIS_HARMONIC))
-        st = run_harmonics(a, p);
+        st = run_harmonics(a);
     return st;
 }
 
@@ -240,12 +316,12 @@ static double kink_window(const vo_mount *m, int a, double d)
     return m->has_travel && isfinite(t) && t > 0 ? fmax(KINK_TRAVEL * t, KINK_MIN) : KINK_MIN;
 }
 
-/* Warn for every curved axis whose operating-point deflection lies within the window of a
+/* Warn for every curved axis whose deflection at state x lies within the window of a
  * knot: its tangent rate there (which the modes and responses use) is one side's, and a
  * vibration of that size already sees the other's. */
-static void check_kinks(vibopt_analysis *a, const vibopt_problem *p)
+static void check_kinks(vibopt_analysis *a, const vibopt_problem *p, const vo_state *x)
 {
-    const double *q = vo_operating_q(a->op);
+    const double *q = x->q;
     for (size_t i = 0; i < p->nmounts; i++) {
         const vo_mount *m = &p->mounts[i];
         double d[3];
@@ -253,33 +329,63 @@ static void check_kinks(vibopt_analysis *a, const vibopt_problem *p)
             continue;
         vo_mount_local(p, m, q, d);
         for (int ax = 0; ax < 3; ax++) {
-            double x, lo, hi, w = kink_window(m, ax, d[ax]);
-            for (size_t j = 0; law_knot(&m->law[ax], m->k[ax], j, &x, &lo, &hi); j++)
-                if (lo != hi && fabs(d[ax] - x) <= w)
+            double kx, lo, hi, w = kink_window(m, ax, d[ax]);
+            for (size_t j = 0; law_knot(&m->law[ax], m->k[ax], j, &kx, &lo, &hi); j++)
+                if (lo != hi && fabs(d[ax] - kx) <= w)
                     warn(a, "operating point '%s': mount %s axis %c sits %.3g mm from the "
                          "%s at %.4g mm, where the tangent rate is %.4g N/mm below and "
                          "%.4g N/mm above; the modes and responses use %.4g N/mm",
-                         p->loads[p->operating_point].name, m->name, "uvw"[ax],
-                         1e3 * fabs(d[ax] - x), m->law[ax].kind == VO_LAW_SNUBBER
-                         ? "snubber gap" : "curve's knot", 1e3 * x, 1e-3 * lo, 1e-3 * hi,
-                         1e-3 * vo_operating_view(a->op)->mounts[i].k[ax]);
+                         p->loads[x->load].name, m->name, "uvw"[ax],
+                         1e3 * fabs(d[ax] - kx), m->law[ax].kind == VO_LAW_SNUBBER
+                         ? "snubber gap" : "curve's knot", 1e3 * kx, 1e-3 * lo, 1e-3 * hi,
+                         1e-3 * x->view->mounts[i].k[ax]);
         }
     }
 }
 
-/* The operating point's equilibrium of p (statics keep the full problem) and the system
- * linearised there, on which every other analysis runs. */
-static vibopt_status run_operating_point(vibopt_analysis *a, const vibopt_problem *p)
+/* Every operating state's equilibrium of p (statics keep the full problem) and each used
+ * slot's system linearised there, on which the other analyses run (contract 11.1). */
+static vibopt_status run_states(vibopt_analysis *a, const vibopt_problem *p)
 {
     char msg[VO_ERRMSG_MAX];
-    vibopt_status st = vo_operating_run(a->op, p, 0, msg, sizeof msg);
+    vibopt_status st = vo_states_run(a->states, p, 0, msg, sizeof msg);
     if (st != VIBOPT_OK)
         return VO_ERR(a, st, "%s", msg);
-    a->lin = vo_operating_view(a->op);
-    check_kinks(a, p);
-    if ((st = vibopt_system_run(a->sys, a->lin)) != VIBOPT_OK)
-        return VO_ERR(a, st, "assembly at the operating point failed");
+    for (size_t i = 0; i < a->nslots; i++) {
+        const vo_state *x = vo_states_at(a->states, i);
+        vo_slot *sl = &a->slots[i];
+        sl->lin = x->view;
+        sl->q = x->q;
+        if (x->load == VO_NONE)
+            continue;   /* the system of p as written: assembled already (slot 0) */
+        check_kinks(a, p, x);
+        if ((st = vibopt_system_run(sl->sys, sl->lin)) != VIBOPT_OK)
+            return VO_ERR(a, st, "assembly at the operating point failed");
+    }
     return VIBOPT_OK;
+}
+
+/* Slot i's modes (frequency-consistent with dynamic rates): k*(f) = k_t g(f), k_t the
+ * tangent rates of the system just assembled from its view (contract part three). */
+static vibopt_status slot_modes(vibopt_analysis *a, size_t i)
+{
+    vo_slot *sl = &a->slots[i];
+    vibopt_status st;
+    if (sl->mdyn) {
+        if ((st = vo_modal_dyn_run(sl->mdyn, sl->modal, sl->lin, sl->sys)) != VIBOPT_OK)
+            return VO_ERR(a, st, "%s", vo_modal_dyn_errmsg(sl->mdyn));
+    } else if ((st = vibopt_modal_run(sl->modal, sl->sys)) != VIBOPT_OK)
+        return VO_ERR(a, st, "%s", vibopt_modal_errmsg(sl->modal));
+    return VIBOPT_OK;
+}
+
+/* 1 when slot i's modes are needed: the modes' own, and those of a state that a selected
+ * shock or harmonic runs at. */
+static int slot_needs_modes(const vibopt_analysis *a, size_t i)
+{
+    const vo_slot *sl = &a->slots[i];
+    return i == 0 || (sl->nshocks && (a->select & VIBOPT_ANALYSIS_SHOCK)) ||
+           (sl->nharmonics && (a->select & VIBOPT_ANALYSIS_HARMONIC));
 }
 
 vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p)
@@ -301,17 +407,16 @@ vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p)
             return VO_ERR(a, st, "%s", vibopt_static_errmsg(a->stat));
         a->valid |= VIBOPT_ANALYSIS_STATIC;
     }
-    if (a->op && (st = run_operating_point(a, p)) != VIBOPT_OK)
+    for (size_t i = 1; i < a->nslots; i++)   /* slot 0's is a->sys, assembled above */
+        if ((st = vibopt_system_run(a->slots[i].sys, p)) != VIBOPT_OK)
+            return VO_ERR(a, st, "assembly failed");
+    if ((st = run_states(a, p)) != VIBOPT_OK)
         return st;
-    const vibopt_problem *lp = a->lin;
+    const vibopt_problem *lp = a->lin = a->slots[0].lin;
     if (a->select & ~(unsigned)VIBOPT_ANALYSIS_STATIC) {
-        /* k*(f) = k_t g(f), k_t the tangent rates of the system just assembled from lp
-         * (contract part three): the dynamic modes read their rates from lp, not p */
-        if (a->mdyn) {
-            if ((st = vo_modal_dyn_run(a->mdyn, a->modal, lp, a->sys)) != VIBOPT_OK)
-                return VO_ERR(a, st, "%s", vo_modal_dyn_errmsg(a->mdyn));
-        } else if ((st = vibopt_modal_run(a->modal, a->sys)) != VIBOPT_OK)
-            return VO_ERR(a, st, "%s", vibopt_modal_errmsg(a->modal));
+        for (size_t i = 0; i < a->nslots; i++)
+            if (slot_needs_modes(a, i) && (st = slot_modes(a, i)) != VIBOPT_OK)
+                return st;
         a->valid |= VIBOPT_ANALYSIS_MODES;
         check_soft_modes(a, lp);
     }
@@ -320,7 +425,7 @@ vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p)
                  vibopt_tra_compute(lp, lp->engine.body,
                                                          vibopt_modal_get(a->modal),
                                                          &a->tra) == VIBOPT_OK;
-    return run_responses(a, lp);
+    return run_responses(a);
 }
 
 const vibopt_system *vibopt_analysis_system(const vibopt_analysis *a) { return a ? a->sys : NULL; }

@@ -15,6 +15,7 @@ struct vo_operating {
     double *F;              /* n: the operating load case's load */
     double *q;              /* n: its equilibrium */
     int have_q;             /* q is a converged equilibrium (warm starts) */
+    size_t lc;              /* the load case of the last run (VO_NONE: none) */
     size_t iterations;
 };
 
@@ -48,8 +49,9 @@ void vo_operating_free(vo_operating *op)
 }
 
 /* The view: p's header and mounts, each axis at its tangent rate with a linear law (the
- * view IS the linearised system: a table left in it would be scaled by k / k_ref again). */
-static void linearise(vo_operating *op, const vibopt_problem *p)
+ * view IS the linearised system: a table left in it would be scaled by k / k_ref again).
+ * For lc VO_NONE the mounts as written (laws and rates at zero deflection, contract 6.2). */
+static void linearise(vo_operating *op, const vibopt_problem *p, size_t lc)
 {
     vibopt_problem *v = op->view;
     vo_mount *mounts = v->mounts;
@@ -57,8 +59,9 @@ static void linearise(vo_operating *op, const vibopt_problem *p)
     v->is_view = 1;
     v->errmsg[0] = '\0';
     v->mounts = mounts;
+    v->operating_point = lc;
     memcpy(mounts, p->mounts, op->nm * sizeof *mounts);
-    for (size_t m = 0; m < op->nm; m++) {
+    for (size_t m = 0; lc != VO_NONE && m < op->nm; m++) {
         vo_mount *mt = &mounts[m];
         double d[3];
         vo_mount_local(p, &p->mounts[m], op->q, d);
@@ -80,10 +83,23 @@ void vo_operating_forget(vo_operating *op) { op->have_q = 0; }
 vibopt_status vo_operating_run(vo_operating *op, const vibopt_problem *p, int warm, char *msg,
                                size_t len)
 {
-    size_t lc = p->operating_point;
-    if (lc >= p->nloads || 6 * p->nbodies != op->n || p->nmounts != op->nm) {
+    return vo_operating_run_at(op, p, p->operating_point, warm, msg, len);
+}
+
+vibopt_status vo_operating_run_at(vo_operating *op, const vibopt_problem *p, size_t lc,
+                                  int warm, char *msg, size_t len)
+{
+    if ((lc != VO_NONE && lc >= p->nloads) || 6 * p->nbodies != op->n || p->nmounts != op->nm) {
         snprintf(msg, len, "operating point: no such load case or a workspace of another size");
         return VIBOPT_EARG;
+    }
+    op->lc = lc;
+    if (lc == VO_NONE) {   /* no operating point: q = 0, the mounts as written */
+        memset(op->q, 0, op->n * sizeof(double));
+        op->have_q = 0;
+        op->iterations = 0;
+        linearise(op, p, lc);
+        return VIBOPT_OK;
     }
     vo_static_load_vector(p, &p->loads[lc], op->F);
     if (!(warm && op->have_q))
@@ -97,10 +113,11 @@ vibopt_status vo_operating_run(vo_operating *op, const vibopt_problem *p, int wa
         return st;
     }
     op->have_q = 1;
-    linearise(op, p);
+    linearise(op, p, lc);
     return VIBOPT_OK;
 }
 
 const vibopt_problem *vo_operating_view(const vo_operating *op) { return op->view; }
 const double *vo_operating_q(const vo_operating *op) { return op->q; }
 size_t vo_operating_iterations(const vo_operating *op) { return op->iterations; }
+size_t vo_operating_load(const vo_operating *op) { return op->lc; }

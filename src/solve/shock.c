@@ -167,9 +167,11 @@ void vibopt_shock_free(vibopt_shock *w)
 
 const char *vibopt_shock_errmsg(const vibopt_shock *w) { return w ? w->errmsg : VO_NO_HANDLE; }
 
+#define routed vo_shock_of   /* the workspace holding shock i (contract 11.1) */
+
 const vibopt_shock_result *vibopt_shock_get(const vibopt_shock *w, size_t i)
 {
-    return (w && i < w->nshocks) ? &w->res[i] : NULL;
+    return (w && i < w->nshocks) ? &routed(w, i)->res[i] : NULL;
 }
 
 vibopt_status vibopt_shock_plan(vibopt_shock *w, const vibopt_problem *p,
@@ -706,6 +708,13 @@ vibopt_status vibopt_shock_run(vibopt_shock *w, const vibopt_problem *p, size_t 
 {
     VO_ARG(w, VIBOPT_EARG);
     VO_ARG_MSG(w, p, "vibopt_shock_run: no problem (NULL)");
+    if (routed(w, idx) != w) {   /* planned at the shock's own operating point */
+        vibopt_shock *r = w->route[idx];
+        vibopt_status st = vibopt_shock_run(r, p, idx);
+        if (st != VIBOPT_OK)
+            return VO_ERR(w, st, "%s", r->errmsg);
+        return VIBOPT_OK;
+    }
     if (!w->planned)
         return VO_ERR(w, VIBOPT_EARG, "shock: vibopt_shock_plan has not succeeded");
     if (idx >= w->nshocks || idx >= p->nshocks)
@@ -798,6 +807,8 @@ vibopt_status vibopt_shock_response(const vibopt_shock *w, size_t idx, double t,
 {
     if (!w || idx >= w->nshocks)
         return VIBOPT_EARG;
+    if (routed(w, idx) != w)
+        return vibopt_shock_response(routed(w, idx), idx, t, q, d);
     VO_ARG(isfinite(t) && t >= 0, VIBOPT_EARG);
     if (vo_shock_nl_has(w->nl, idx))
         return nl_response(w, idx, t, q, d);

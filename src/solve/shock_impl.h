@@ -78,6 +78,9 @@ struct vibopt_shock {
                                     * of the shock being run (vo_shock_dynamic_rates) */
     int force_integration;         /* 1: integrate even a linear model (tests) */
     struct vo_shock_nl *nl;        /* CVODE and the stored histories, made when first needed */
+    vibopt_shock *const *route;    /* nshocks: the workspace that runs and holds shock i at
+                                    * its own operating point (NULL entries, or route NULL:
+                                    * w itself); borrowed (vo_shock_set_route) */
     char errmsg[VO_ERRMSG_MAX];    /* last error message */
 };
 
@@ -125,6 +128,17 @@ void vo_shock_nl_free(vo_shock_nl *nl);
  * q = 0). With q_op, peak_travel_used and peak_force are measured on the total deflection
  * q_op + q. Call it again whenever the design or its operating point changes. */
 void vo_shock_set_operating(vibopt_shock *w, const vibopt_problem *full, const double *q_op);
+
+/* vo_shock_set_route: shock i is run (vibopt_shock_run), read (vibopt_shock_get) and
+ * sampled (vibopt_shock_response) on route[i] when that is not NULL: a workspace made for
+ * the same problem, planned for shock i's own operating point (contract 11.1). route
+ * (nshocks entries, or NULL: none) and its workspaces are borrowed and must outlive w's use.
+ * The internal readers (operating deflection, law problem, mount forces) stay w's own: call
+ * them on vo_shock_of(w, i) for shock i. */
+void vo_shock_set_route(vibopt_shock *w, vibopt_shock *const *route);
+
+/* vo_shock_of: the workspace that ran and holds shock idx (w, or its route's). */
+const vibopt_shock *vo_shock_of(const vibopt_shock *w, size_t idx);
 
 /* vo_shock_force_integration: on != 0 integrates every shock in time, linear models too
  * (the test that the integrator agrees with the exact modal solution). */

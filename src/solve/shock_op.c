@@ -18,6 +18,13 @@ void vo_shock_set_operating(vibopt_shock *w, const vibopt_problem *full, const d
 
 void vo_shock_force_integration(vibopt_shock *w, int on) { w->force_integration = on != 0; }
 
+void vo_shock_set_route(vibopt_shock *w, vibopt_shock *const *route) { w->route = route; }
+
+const vibopt_shock *vo_shock_of(const vibopt_shock *w, size_t idx)
+{
+    return w->route && idx < w->nshocks && w->route[idx] ? w->route[idx] : w;
+}
+
 const double *vo_shock_operating_deflection(const vibopt_shock *w, size_t m)
 {
     return w->dop + 3 * m;
