@@ -1,6 +1,7 @@
 # fwd_modes.py: an independent check that problems/fwd-pendulum.problem's analysis modes follow
 # the contract's rule for dynamic rates at an operating point, k*(f) = k_t g(f) (part three):
-# k_t from results.json's tangent_stiffness at the operating point (weight), the mounts'
+# k_t from results.json's tangent_stiffness at each analysis' operating point (the modes' at
+# modes_operating_point, each sweep's at its own: contract 11.1), the mounts'
 # positions and orientations from its design block, the body and the dynamic forms as the
 # problem file writes them (below); pure Python (Cholesky, Jacobi), each mode iterated to its
 # own frequency. usage: python3 tests/tools/fwd_modes.py results.json (exit 1 on a mismatch)
@@ -23,15 +24,16 @@ def g(mi, a, f):
             x = f / fch; return (1 + rh * x * x) / (1 + x * x)
         return 1.3
     return 1.25 if mi == 1 else 1.4
-st = next(c for c in r["static"] if c["load"] == "weight")
-kt = [next(x for x in st["mounts"] if x["name"] == n)["tangent_stiffness"] for n in names]
+def tangents(load):
+    st = next(c for c in r["static"] if c["load"] == load)
+    return [next(x for x in st["mounts"] if x["name"] == n)["tangent_stiffness"] for n in names]
 def rot(a, b, c):
     ca, sa, cb, sb, cc, sc = math.cos(a), math.sin(a), math.cos(b), math.sin(b), math.cos(c), math.sin(c)
     Rx = [[1, 0, 0], [0, ca, -sa], [0, sa, ca]]; Ry = [[cb, 0, sb], [0, 1, 0], [-sb, 0, cb]]
     Rz = [[cc, -sc, 0], [sc, cc, 0], [0, 0, 1]]
     mm = lambda A, B: [[sum(A[i][k] * B[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
     return mm(Rz, mm(Ry, Rx))
-def K_at(f):
+def K_at(f, kt):
     K = [[0.0] * 6 for _ in range(6)]
     for mi, (nm, pos, ori) in enumerate(mounts):
         T = rot(*ori); rr = [pos[i] - cog[i] for i in range(3)]
@@ -78,30 +80,36 @@ def eig(K):
                 for k in range(n):
                     apk, aqk = A[p][k], A[q][k]; A[p][k], A[q][k] = c * apk - s_ * aqk, s_ * apk + c * aqk
     return sorted(math.sqrt(max(A[i][i], 0)) / (2 * math.pi) for i in range(n))
+def modes_at(load):   # each mode iterated to its own frequency at load's tangents
+    kt, fs = tangents(load), []
+    for rmode in range(6):
+        f = eig(K_at(0, kt))[rmode]
+        for it in range(200):
+            fn = eig(K_at(f, kt))[rmode]
+            if abs(fn - f) < 1e-12 * f: break
+            f = fn
+        fs.append(f)
+    return fs
 ok = True
-fs = []
+fs = modes_at(r["modes_operating_point"])
 for rmode in range(6):
-    f = eig(K_at(0))[rmode]
-    for it in range(200):
-        fn = eig(K_at(f))[rmode]
-        if abs(fn - f) < 1e-12 * f: break
-        f = fn
+    f = fs[rmode]
     got = r["modes"][rmode]["frequency_hz"]
     good = abs(got - f) <= 1e-7 * f   # results.json keeps 10 digits
     if not good:
         print("fwd_modes: mode %d: vibopt %.9f Hz, k_t g(f) gives %.9f Hz" % (rmode + 1, got, f))
     ok &= good
-    fs.append(f)
 # the TRA block's roll mode (1-based in results.json) at the same rule
 tra = r["tra"]
 fr = fs[tra["roll_mode"] - 1]
 if not abs(tra["roll_mode_frequency_hz"] - fr) <= 1e-7 * fr:
     print("fwd_modes: TRA roll mode %.9f Hz, k_t g(f) gives %.9f Hz" % (tra["roll_mode_frequency_hz"], fr))
     ok = False
-# the natural frequencies a sweep puts on its grid
+# the natural frequencies a sweep puts on its grid: the modes at its own operating point
 for h in r["harmonic"]:
+    hs = modes_at(h["operating_point"])
     for v in h["natural_frequencies_hz"]:
-        if not any(abs(v - x) <= 1e-7 * x for x in fs):
+        if not any(abs(v - x) <= 1e-7 * x for x in hs):
             print("fwd_modes: harmonic %s: natural frequency %.9f Hz is no k_t g(f) mode" % (h["name"], v))
             ok = False
 sys.exit(0 if ok else 1)
