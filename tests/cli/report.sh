@@ -202,9 +202,10 @@ grep -q "^## Engine orders: mount forces against engine speed" "$T/fwd-orders/re
 grep -q "Engine orders\|Campbell" "$T/engine-noorders/report.md" \
     && bad "report: an order section without order sweeps" || ok "report: no order section without order sweeps"
 # dynamic rates: each mode's frequency on the static rates beside it (the pendulum's first
-# mode is 6.42 Hz on its static rates and above that on the storage rates), none without
+# mode, at idle in Drive, is 6.416 Hz on its static rates and above that on the storage
+# rates), none without
 grep -q "| at static rates (Hz) |" "$T/fwd-orders/report.md" \
-    && grep -q "^| 1 | [0-9.]* | [0-9]* | 6.42[0-9] |" "$T/fwd-orders/report.md" \
+    && grep -q "^| 1 | 7.308 | [0-9]* | 6.416 |" "$T/fwd-orders/report.md" \
     && ok "report: modes at dynamic rates show the static-rate frequency" \
     || bad "report: no static-rate frequency beside the dynamic-rate modes"
 grep -q "at static rates" "$T/engine-noorders/report.md" \

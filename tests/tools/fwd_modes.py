@@ -99,6 +99,13 @@ for rmode in range(6):
     if not good:
         print("fwd_modes: mode %d: vibopt %.9f Hz, k_t g(f) gives %.9f Hz" % (rmode + 1, got, f))
     ok &= good
+# the static-rate frequencies beside them (f = 0: the tangents alone), as sets
+st0 = eig(K_at(0, tangents(r["modes_operating_point"])))
+got0 = sorted(m_["static_rate_frequency_hz"] for m_ in r["modes"])
+for a_, b_ in zip(got0, st0):
+    if not abs(a_ - b_) <= 1e-7 * b_:
+        print("fwd_modes: static-rate frequency %.9f Hz, the tangents give %.9f Hz" % (a_, b_))
+        ok = False
 # the TRA block's roll mode (1-based in results.json) at the same rule
 tra = r["tra"]
 fr = fs[tra["roll_mode"] - 1]
