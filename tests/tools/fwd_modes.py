@@ -33,7 +33,7 @@ def rot(a, b, c):
     Rz = [[cc, -sc, 0], [sc, cc, 0], [0, 0, 1]]
     mm = lambda A, B: [[sum(A[i][k] * B[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
     return mm(Rz, mm(Ry, Rx))
-def K_at(f, kt):
+def K_at(f, kt, static=False):   # static: the tangent rates alone (g = 1)
     K = [[0.0] * 6 for _ in range(6)]
     for mi, (nm, pos, ori) in enumerate(mounts):
         T = rot(*ori); rr = [pos[i] - cog[i] for i in range(3)]
@@ -41,7 +41,7 @@ def K_at(f, kt):
         A = [[1, 0, 0, 0, rr[2], -rr[1]], [0, 1, 0, -rr[2], 0, rr[0]], [0, 0, 1, rr[1], -rr[0], 0]]
         Gl = [[sum(T[k][a] * A[k][j] for k in range(3)) for j in range(6)] for a in range(3)]  # T^T A
         for a in range(3):
-            k = kt[mi][a] * g(mi, a, f)
+            k = kt[mi][a] * (1.0 if static else g(mi, a, f))
             for i in range(6):
                 for j in range(6):
                     K[i][j] += k * Gl[a][i] * Gl[a][j]
@@ -99,8 +99,8 @@ for rmode in range(6):
     if not good:
         print("fwd_modes: mode %d: vibopt %.9f Hz, k_t g(f) gives %.9f Hz" % (rmode + 1, got, f))
     ok &= good
-# the static-rate frequencies beside them (f = 0: the tangents alone), as sets
-st0 = eig(K_at(0, tangents(r["modes_operating_point"])))
+# the static-rate frequencies beside them (the tangents alone), as sets
+st0 = eig(K_at(0, tangents(r["modes_operating_point"]), static=True))
 got0 = sorted(m_["static_rate_frequency_hz"] for m_ in r["modes"])
 for a_, b_ in zip(got0, st0):
     if not abs(a_ - b_) <= 1e-7 * b_:
