@@ -36,8 +36,9 @@ static void time_event(vibopt_analysis *a, const vibopt_problem *p, const char *
     for (size_t i = 0; i < p->nevents; i++)
         if (strcmp(p->events[i].name, name) == 0)
             idx = i;
-    const vibopt_problem *plan = a->shock_view ? a->shock_view : a->lin;
-    const vibopt_system *sys = a->shock_view ? a->shock_sys : a->sys;
+    const vo_slot *sl = &a->slots[a->top];   /* the top-level state's: the events' */
+    const vibopt_problem *plan = sl->shock_view ? sl->shock_view : sl->lin;
+    const vibopt_system *sys = sl->shock_view ? sl->shock_sys : sl->sys;
     char err[1024];
     double t[EV_SAMPLES];
     if (idx == p->nevents || vo_events_plan(a->events, p, plan, sys, err) != VIBOPT_OK) {
@@ -46,7 +47,7 @@ static void time_event(vibopt_analysis *a, const vibopt_problem *p, const char *
     }
     for (size_t k = 0; k < EV_SAMPLES; k++) {
         double t0 = ev_now();
-        if (vo_events_run_one(a->events, a->lin, plan, a->stat, idx, err) != VIBOPT_OK) {
+        if (vo_events_run_one(a->events, sl->lin, plan, a->stat, idx, err) != VIBOPT_OK) {
             printf("event %s: %s\n", name, err);
             return;
         }
