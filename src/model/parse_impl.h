@@ -205,6 +205,9 @@ extern const char *const vo_bushing_keys[];
 vibopt_status vo_parse_links(vo_pctx *c, struct fy_node *root);
 /* spec_frequencies: at the top level (contract 10.7) into p->spec (model/parse_spec.c). */
 vibopt_status vo_parse_spec_frequencies(vo_pctx *c, struct fy_node *root);
+/* sensitivity: {} at the top level (contract 12.1) into p->sensitivity
+ * (model/parse_sensitivity.c). */
+vibopt_status vo_parse_sensitivity(vo_pctx *c, struct fy_node *root);
 
 /* vo_parse_robust: the top-level `tolerances:` and `robust:` (model/parse_robust.c; README
  * 'Robust design'); fills the robust defaults whether or not the blocks are present. */

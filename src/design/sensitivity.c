@@ -1,0 +1,479 @@
+/* design/sensitivity.c: derivatives and elasticities of a design's metrics (contract 12.1).
+ * The metrics are those of the analysis the outputs report, read by the Monte Carlo's rules
+ * (design/robust.c: the same names, the same largest deflection and travel use); each
+ * parameter moves a copy of the design's mounts, and each derivative is a central difference
+ * of that analysis (a forward one for a rate of zero), except the frequencies of simple modes
+ * of a linear model, which come from the eigenvalue sensitivity
+ * d(w^2)/dp = phi^T dK/dp phi (phi mass-normalised, dK/dp from the mount energies). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "vibopt/sensitivity.h"
+#include "vibopt/analysis.h"
+#include "vibopt/harmonic.h"
+#include "vibopt/modal.h"
+#include "vibopt/static.h"
+#include "vibopt/tra.h"
+#include "core/error.h"
+#include "design/objective_impl.h"
+#include "model/problem_impl.h"
+#include "solve/assemble_impl.h"
+
+
+/* What a parameter moves: a mount slot (no design) or a design variable. */
+typedef struct sens_param {
+    size_t mount;         /* no design: the mount */
+    int slot;             /* no design: 0..2 rate u v w, 3..5 position x y z */
+    const vo_variable *var; /* with a design: the variable (then mount/slot unused) */
+    double value;         /* SI at the design */
+    double step;          /* difference step */
+    int forward;          /* 1: forward difference (a rate of zero) */
+} sens_param;
+
+struct vibopt_sensitivity {
+    const vibopt_problem *p;
+    vibopt_problem *view;     /* p with its own mounts, moved per parameter */
+    vibopt_analysis *a;
+    sens_param *par;
+    double *x;                /* design variables (nvars) */
+    size_t nvars;
+    size_t nmodes, nloads, ntra, *orders, norders;
+    int travel;               /* a mount gives travel: travel use is a metric */
+    double *mp, *mm;          /* metric vectors of the two sides */
+    double *phi;              /* the design's mode shapes (nmodes x ndof) */
+    size_t ndof;
+    vibopt_sensitivity_result res;
+    int have;
+    char errmsg[VO_ERRMSG_MAX];
+};
+
+static const char *const slot_key[6] = {"stiffness.u", "stiffness.v", "stiffness.w",
+                                        "position.x",  "position.y",  "position.z"};
+static const char *const slot_word[6] = {"u rate", "v rate", "w rate",
+                                         "x position", "y position", "z position"};
+
+static char *dup_printf(const char *fmt, const char *a, const char *b)
+{
+    int n = snprintf(NULL, 0, fmt, a, b);
+    char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    if (s)
+        snprintf(s, (size_t)n + 1, fmt, a, b);
+    return s;
+}
+
+/* ---- parameters ------------------------------------------------------------------------ */
+
+/* The mount field of variable parameter par (NULL for stiffness.scale). */
+static double *var_slot(vo_mount *m, vo_param par)
+{
+    if (par <= VO_PARAM_POS_Z)
+        return &m->pos[par - VO_PARAM_POS_X];
+    if (par <= VO_PARAM_ORI_C)
+        return &m->orient[par - VO_PARAM_ORI_A];
+    if (par <= VO_PARAM_K_W)
+        return &m->k[par - VO_PARAM_K_U];
+    return NULL;
+}
+
+/* Move the view's mounts to the design with parameter j at value v (the others as p). */
+static void apply(vibopt_sensitivity *s, size_t j, double v)
+{
+    vo_mount *mt = s->view->mounts;
+    memcpy(mt, s->p->mounts, s->p->nmounts * sizeof *mt);
+    const sens_param *q = &s->par[j];
+    if (!q->var) {
+        double *f = q->slot < 3 ? &mt[q->mount].k[q->slot] : &mt[q->mount].pos[q->slot - 3];
+        *f = v;
+        return;
+    }
+    for (size_t i = 0; i < q->var->nmounts; i++) {
+        vo_mount *m = &mt[q->var->mounts[i]];
+        double *f = var_slot(m, q->var->param);
+        if (f)
+            *f = q->var->signs[i] * v;
+        else /* a factor on the rates: from the design's value to v */
+            for (int a = 0; a < 3; a++)
+                m->k[a] *= v / q->value;
+    }
+}
+
+/* The difference step: 1e-6 of a rate, 1e-6 of max(|x|, 1 m) for a coordinate, 1e-6 of a
+ * variable's range (1e-7 of max(|x|, 1e-3) without one); a rate of zero steps forward by
+ * 1e-6 of the mount's largest rate (1 N/m when it has none). */
+static void step_of(const vibopt_sensitivity *s, sens_param *q)
+{
+    q->forward = 0;
+    if (q->var) {
+        double range = q->var->max - q->var->min;
+        q->step = range > 0 ? 1e-6 * range : 1e-7 * fmax(fabs(q->value), 1e-3);
+        int rate = q->var->param >= VO_PARAM_K_U;
+        q->forward = rate && q->value - q->step <= 0;
+        return;
+    }
+    if (q->slot >= 3) {
+        q->step = 1e-6 * fmax(fabs(q->value), 1.0);
+        return;
+    }
+    const double *k = s->p->mounts[q->mount].k;
+    double big = fmax(fmax(k[0], k[1]), k[2]);
+    q->step = q->value > 0 ? 1e-6 * q->value : 1e-6 * (big > 0 ? big : 1.0);
+    q->forward = !(q->value > 0);
+}
+
+static int make_params(vibopt_sensitivity *s)
+{
+    const vibopt_problem *p = s->p;
+    size_t n = s->nvars ? s->nvars : 6 * p->nmounts;
+    vibopt_sensitivity_result *r = &s->res;
+    r->nparams = n;
+    s->par = calloc(n ? n : 1, sizeof *s->par);
+    r->params = calloc(n ? n : 1, sizeof *r->params);
+    r->param_labels = calloc(n ? n : 1, sizeof *r->param_labels);
+    r->param_value = calloc(n ? n : 1, sizeof *r->param_value);
+    if (!s->par || !r->params || !r->param_labels || !r->param_value)
+        return 0;
+    for (size_t j = 0; j < n; j++) {
+        sens_param *q = &s->par[j];
+        if (s->nvars) {
+            q->var = &p->design.vars[j];
+            q->value = s->x[j];
+            r->params[j] = dup_printf("%s%s", q->var->name, "");
+            r->param_labels[j] = dup_printf("%s%s", q->var->name, "");
+        } else {
+            q->mount = j / 6;
+            q->slot = (int)(j % 6);
+            const vo_mount *m = &p->mounts[q->mount];
+            q->value = q->slot < 3 ? m->k[q->slot] : m->pos[q->slot - 3];
+            r->params[j] = dup_printf("mounts[%s].%s", m->name, slot_key[q->slot]);
+            r->param_labels[j] = dup_printf("%s %s", m->name, slot_word[q->slot]);
+        }
+        if (!r->params[j] || !r->param_labels[j])
+            return 0;
+        r->param_value[j] = q->value;
+        step_of(s, q);
+    }
+    return 1;
+}
+
+/* ---- metrics --------------------------------------------------------------------------- */
+
+static int any_travel(const vibopt_problem *q)
+{
+    for (size_t m = 0; m < q->nmounts; m++)
+        if (q->mounts[m].has_travel)
+            return 1;
+    return 0;
+}
+
+static size_t metric_count(const vibopt_sensitivity *s)
+{
+    return 2 * s->nmodes + s->nloads * (s->travel ? 2u : 1u) + s->ntra + s->norders;
+}
+
+/* The metrics' names, in the table's order (the Monte Carlo's names, contract 8). */
+static int name_metrics(vibopt_sensitivity *s)
+{
+    const vibopt_problem *p = s->p;
+    size_t k = 0;
+    char **nm = s->res.metrics;
+    char buf[48];
+    for (size_t r = 0; r < s->nmodes; r++) {
+        snprintf(buf, sizeof buf, "mode%zu", r + 1);
+        nm[k++] = dup_printf("%s.%s", buf, "frequency_hz");
+        nm[k++] = dup_printf("%s.%s", buf, "decoupling");
+    }
+    for (size_t l = 0; l < s->nloads; l++) {
+        nm[k++] = dup_printf("static.%s.%s", p->loads[l].name, "max_deflection");
+        if (s->travel)
+            nm[k++] = dup_printf("static.%s.%s", p->loads[l].name, "max_travel_used");
+    }
+    if (s->ntra)
+        nm[k++] = dup_printf("tra.%s%s", "roll_mode_angle", "");
+    for (size_t o = 0; o < s->norders; o++)
+        nm[k++] = dup_printf("order.%s.%s", p->harmonics[s->orders[o]].name, "max_mount_force");
+    for (size_t i = 0; i < k; i++)
+        if (!nm[i])
+            return 0;
+    return 1;
+}
+
+/* Largest mount force amplitude of a sweep over mounts and local axes (N). */
+static double sweep_force(const vibopt_harmonic_result *h)
+{
+    double f = 0;
+    for (size_t m = 0; m < h->nmounts; m++)
+        for (int a = 0; a < 3; a++)
+            f = fmax(f, h->mounts[m].peak_force[a]);
+    return f;
+}
+
+/* The metrics of the analysis of the view's mounts into out. */
+static vibopt_status evaluate(vibopt_sensitivity *s, double *out)
+{
+    vibopt_status st = vibopt_analysis_run(s->a, s->view);
+    if (st != VIBOPT_OK)
+        return VO_ERR(s, st, "%s", vibopt_analysis_errmsg(s->a));
+    const vibopt_modes *m = vibopt_analysis_modes(s->a);
+    size_t k = 0;
+    if (m->n != s->nmodes)
+        return VO_ERR(s, VIBOPT_ENUMERIC, "the number of modes changed with a parameter");
+    for (size_t r = 0; r < s->nmodes; r++) {
+        out[k++] = m->freq_hz[r];
+        out[k++] = m->decoupling[r];
+    }
+    for (size_t l = 0; l < s->nloads; l++) {
+        const vibopt_static_case *c = vibopt_static_get(vibopt_analysis_static(s->a), l);
+        double def = 0, trav = 0;
+        for (size_t j = 0; j < s->p->nmounts; j++) {
+            def = fmax(def, vo_mount_deflection(c, j));
+            for (int a = 0; a < 3; a++)
+                trav = fmax(trav, fabs(c->mounts[j].travel_used[a]));
+        }
+        out[k++] = def;
+        if (s->travel)
+            out[k++] = trav;
+    }
+    if (s->ntra) {
+        const vibopt_tra *t = vibopt_analysis_tra(s->a);
+        if (!t)
+            return VO_ERR(s, VIBOPT_ENUMERIC, "the torque roll axis could not be computed");
+        out[k++] = t->roll_mode_angle;
+    }
+    for (size_t o = 0; o < s->norders; o++)
+        out[k++] = sweep_force(vibopt_harmonic_get(vibopt_analysis_harmonic(s->a), s->orders[o]));
+    for (size_t i = 0; i < k; i++)
+        if (!isfinite(out[i]))
+            return VO_ERR(s, VIBOPT_ENUMERIC, "metric %s is not finite", s->res.metrics[i]);
+    return VIBOPT_OK;
+}
+
+/* ---- analytic frequencies -------------------------------------------------------------- */
+
+/* The eigenvalue sensitivity holds where K is the mounts' linear rates: no curves, no
+ * dynamic rates, no operating point. */
+static int linear_model(const vibopt_problem *p)
+{
+    if (p->operating_point != VO_NONE)
+        return 0;
+    for (size_t m = 0; m < p->nmounts; m++)
+        if (p->mounts[m].nonlinear || p->mounts[m].dynamic)
+            return 0;
+    return 1;
+}
+
+static int mode_simple(const vibopt_modes *m, size_t r)
+{
+    double tol = 1e-6 * fmax(fabs(m->omega2[r]), 1e-9);
+    return (r == 0 || m->omega2[r] - m->omega2[r - 1] > tol) &&
+           (r + 1 == m->n || m->omega2[r + 1] - m->omega2[r] > tol);
+}
+
+/* phi^T K phi of the view's mounts (zero-length springs: sum of k d^2 per local axis). */
+static double mode_energy(const vibopt_sensitivity *s, const double *phi)
+{
+    double e = 0;
+    for (size_t j = 0; j < s->view->nmounts; j++) {
+        const vo_mount *m = &s->view->mounts[j];
+        double d[3];
+        vo_mount_local(s->view, m, phi, d);
+        e += m->k[0] * d[0] * d[0] + m->k[1] * d[1] * d[1] + m->k[2] * d[2] * d[2];
+    }
+    return e;
+}
+
+/* df_r/dp_j = phi_r^T dK/dp_j phi_r / (8 pi^2 f_r), dK/dp_j phi from the energies at p +- h
+ * (exact for rates and coordinates, on which K is linear or quadratic). */
+static void analytic_frequencies(vibopt_sensitivity *s, const vibopt_modes *m, size_t j)
+{
+    const sens_param *q = &s->par[j];
+    vibopt_sensitivity_result *r = &s->res;
+    for (size_t md = 0; md < s->nmodes; md++) {
+        double f = r->metric_value[2 * md];
+        if (!mode_simple(m, md) || !(f > 0))
+            continue;
+        const double *phi = s->phi + md * s->ndof;
+        double lo = q->forward ? q->value : q->value - q->step;
+        apply(s, j, q->value + q->step);
+        double ep = mode_energy(s, phi);
+        apply(s, j, lo);
+        double em = mode_energy(s, phi);
+        double dw2 = (ep - em) / (q->forward ? q->step : 2 * q->step);
+        size_t e = 2 * md * r->nparams + j;
+        r->derivative[e] = dw2 / (8 * VO_PI * VO_PI * f);
+        r->analytic[e] = 1;
+    }
+}
+
+/* ---- the run --------------------------------------------------------------------------- */
+
+static void free_result(vibopt_sensitivity_result *r)
+{
+    for (size_t j = 0; r->params && j < r->nparams; j++) {
+        free(r->params[j]);
+        free(r->param_labels[j]);
+    }
+    for (size_t i = 0; r->metrics && i < r->nmetrics; i++)
+        free(r->metrics[i]);
+    free(r->params);
+    free(r->param_labels);
+    free(r->param_value);
+    free(r->metrics);
+    free(r->metric_value);
+    free(r->derivative);
+    free(r->elasticity);
+    free(r->analytic);
+    memset(r, 0, sizeof *r);
+}
+
+vibopt_sensitivity *vibopt_sensitivity_create(const vibopt_problem *p, const double *x)
+{
+    if (!p)
+        return NULL;
+    vibopt_sensitivity *s = calloc(1, sizeof *s);
+    if (!s)
+        return NULL;
+    s->p = p;
+    s->nvars = p->design.present ? p->design.nvars : 0;
+    s->x = malloc((s->nvars ? s->nvars : 1) * sizeof *s->x);
+    s->view = vo_problem_view(p);
+    s->a = s->view ? vibopt_analysis_create(s->view) : NULL;
+    if (!s->x || !s->a) {
+        vibopt_sensitivity_free(s);
+        return NULL;
+    }
+    for (size_t i = 0; i < s->nvars; i++)
+        s->x[i] = x ? x[i] : p->design.vars[i].initial;
+    return s;
+}
+
+void vibopt_sensitivity_free(vibopt_sensitivity *s)
+{
+    if (!s)
+        return;
+    free_result(&s->res);
+    vibopt_analysis_free(s->a);
+    vibopt_problem_free(s->view);
+    free(s->par);
+    free(s->x);
+    free(s->orders);
+    free(s->mp);
+    free(s->mm);
+    free(s->phi);
+    free(s);
+}
+
+/* The table's shape from the analysis of the design itself. */
+static vibopt_status plan(vibopt_sensitivity *s)
+{
+    const vibopt_problem *p = s->p;
+    unsigned sel = VIBOPT_ANALYSIS_MODES | VIBOPT_ANALYSIS_STATIC;
+    s->orders = malloc((p->nharmonics ? p->nharmonics : 1) * sizeof *s->orders);
+    if (!s->orders || !make_params(s))
+        return VO_ERR(s, VIBOPT_ENOMEM, "out of memory");
+    for (size_t h = 0; h < p->nharmonics; h++)
+        if (p->harmonics[h].is_order)
+            s->orders[s->norders++] = h;
+    if (s->norders)
+        sel |= VIBOPT_ANALYSIS_HARMONIC;
+    vibopt_analysis_select(s->a, sel);
+    memcpy(s->view->mounts, p->mounts, p->nmounts * sizeof *p->mounts);
+    vibopt_status st = vibopt_analysis_run(s->a, s->view);
+    if (st != VIBOPT_OK)
+        return VO_ERR(s, st, "%s", vibopt_analysis_errmsg(s->a));
+    const vibopt_modes *m = vibopt_analysis_modes(s->a);
+    s->nmodes = m->n;
+    s->ndof = m->n;
+    s->nloads = p->nloads;
+    s->travel = any_travel(p);
+    s->ntra = vibopt_analysis_tra(s->a) != NULL;
+    vibopt_sensitivity_result *r = &s->res;
+    size_t nm = metric_count(s), np = r->nparams, ne = nm * np;
+    r->nmetrics = nm;
+    r->metrics = calloc(nm ? nm : 1, sizeof *r->metrics);
+    r->metric_value = calloc(nm ? nm : 1, sizeof *r->metric_value);
+    r->derivative = calloc(ne ? ne : 1, sizeof *r->derivative);
+    r->elasticity = calloc(ne ? ne : 1, sizeof *r->elasticity);
+    r->analytic = calloc(ne ? ne : 1, 1);
+    s->mp = malloc((nm ? nm : 1) * sizeof *s->mp);
+    s->mm = malloc((nm ? nm : 1) * sizeof *s->mm);
+    s->phi = malloc((s->nmodes > 0 ? s->nmodes * s->ndof : 1) * sizeof *s->phi);
+    if (!r->metrics || !r->metric_value || !r->derivative || !r->elasticity || !r->analytic ||
+        !s->mp || !s->mm || !s->phi || !name_metrics(s))
+        return VO_ERR(s, VIBOPT_ENOMEM, "out of memory");
+    memcpy(s->phi, m->phi, s->nmodes * s->ndof * sizeof *s->phi);
+    return VIBOPT_OK;
+}
+
+/* Column j: the central (forward) difference of every metric. */
+static vibopt_status column(vibopt_sensitivity *s, size_t j)
+{
+    sens_param *q = &s->par[j];
+    vibopt_sensitivity_result *r = &s->res;
+    apply(s, j, q->value + q->step);
+    vibopt_status st = evaluate(s, s->mp);
+    if (st == VIBOPT_OK && !q->forward) {
+        apply(s, j, q->value - q->step);
+        st = evaluate(s, s->mm);
+    } else if (st == VIBOPT_OK) {
+        memcpy(s->mm, r->metric_value, r->nmetrics * sizeof *s->mm);
+    }
+    if (st != VIBOPT_OK)
+        return VO_ERR(s, st, "%s moved by %g: %.900s", r->params[j], q->step, s->errmsg);
+    double den = q->forward ? q->step : 2 * q->step;
+    for (size_t i = 0; i < r->nmetrics; i++)
+        r->derivative[i * r->nparams + j] = (s->mp[i] - s->mm[i]) / den;
+    return VIBOPT_OK;
+}
+
+vibopt_status vibopt_sensitivity_run(vibopt_sensitivity *s)
+{
+    VO_ARG(s, VIBOPT_EARG);
+    s->have = 0;
+    s->errmsg[0] = '\0';
+    free_result(&s->res);
+    free(s->par);
+    free(s->orders);
+    free(s->mp);
+    free(s->mm);
+    free(s->phi);
+    s->par = NULL, s->orders = NULL, s->mp = s->mm = s->phi = NULL;
+    s->norders = 0;
+    vibopt_status st = plan(s);
+    vibopt_sensitivity_result *r = &s->res;
+    if (st == VIBOPT_OK) {
+        memcpy(s->view->mounts, s->p->mounts, s->p->nmounts * sizeof *s->p->mounts);
+        st = evaluate(s, r->metric_value);
+    }
+    for (size_t j = 0; st == VIBOPT_OK && j < r->nparams; j++)
+        st = column(s, j);
+    if (st != VIBOPT_OK)
+        return st;
+    if (linear_model(s->p)) {
+        /* the design's modes again (the columns left the last perturbation's) */
+        memcpy(s->view->mounts, s->p->mounts, s->p->nmounts * sizeof *s->p->mounts);
+        if ((st = evaluate(s, s->mp)) != VIBOPT_OK)
+            return st;
+        for (size_t j = 0; j < r->nparams; j++)
+            analytic_frequencies(s, vibopt_analysis_modes(s->a), j);
+    }
+    for (size_t i = 0; i < r->nmetrics; i++)
+        for (size_t j = 0; j < r->nparams; j++) {
+            size_t e = i * r->nparams + j;
+            double m = r->metric_value[i];
+            r->elasticity[e] = m != 0 ? r->param_value[j] / m * r->derivative[e] : NAN;
+        }
+    memcpy(s->view->mounts, s->p->mounts, s->p->nmounts * sizeof *s->p->mounts);
+    s->have = 1;
+    return VIBOPT_OK;
+}
+
+const vibopt_sensitivity_result *vibopt_sensitivity_get(const vibopt_sensitivity *s)
+{
+    return s && s->have ? &s->res : NULL;
+}
+
+const char *vibopt_sensitivity_errmsg(const vibopt_sensitivity *s)
+{
+    return s ? s->errmsg : VO_NO_HANDLE;
+}
