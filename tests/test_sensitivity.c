@@ -1,0 +1,211 @@
+/* test_sensitivity.c: the sensitivity table (contract 12.1) against central differences of
+ * the analysis made here independently (other steps, the objective's own design moves), on
+ * engine.problem (its 8 design variables) and a small hand model without a design (every
+ * mount rate and coordinate, an order sweep, the TRA). */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+#include <cmocka.h>
+#include "vibopt/analysis.h"
+#include "vibopt/harmonic.h"
+#include "vibopt/modal.h"
+#include "vibopt/sensitivity.h"
+#include "vibopt/static.h"
+#include "vibopt/tra.h"
+#include "design/objective_impl.h"
+#include "model/problem_impl.h"
+
+/* A metric of the analysis a of q by its name (the contract's rules, written out again). */
+static double metric_by_name(const vibopt_analysis *a, const vibopt_problem *q, const char *nm)
+{
+    const vibopt_modes *m = vibopt_analysis_modes(a);
+    size_t r;
+    char what[64], load[64];
+    if (sscanf(nm, "mode%zu.%63s", &r, what) == 2)
+        return strcmp(what, "frequency_hz") == 0 ? m->freq_hz[r - 1] : m->decoupling[r - 1];
+    if (strcmp(nm, "tra.roll_mode_angle") == 0)
+        return vibopt_analysis_tra(a)->roll_mode_angle;
+    for (size_t l = 0; l < q->nloads; l++) {
+        snprintf(load, sizeof load, "static.%s.", q->loads[l].name);
+        if (strncmp(nm, load, strlen(load)) != 0)
+            continue;
+        const vibopt_static_case *c = vibopt_static_get(vibopt_analysis_static(a), l);
+        int trav = strstr(nm, "travel") != NULL;
+        double v = 0;
+        for (size_t j = 0; j < q->nmounts; j++)
+            for (int ax = 0; ax < 3; ax++)
+                v = fmax(v, trav ? fabs(c->mounts[j].travel_used[ax])
+                                 : ax == 0 ? vo_mount_deflection(c, j) : 0);
+        return v;
+    }
+    for (size_t h = 0; h < q->nharmonics; h++) {
+        snprintf(load, sizeof load, "order.%s.max_mount_force", q->harmonics[h].name);
+        if (strcmp(nm, load) != 0)
+            continue;
+        const vibopt_harmonic_result *hr = vibopt_harmonic_get(vibopt_analysis_harmonic(a), h);
+        double f = 0;
+        for (size_t j = 0; j < hr->nmounts; j++)
+            for (int ax = 0; ax < 3; ax++)
+                f = fmax(f, hr->mounts[j].peak_force[ax]);
+        return f;
+    }
+    fail_msg("unknown metric %s", nm);
+    return NAN;
+}
+
+/* Entry (i, j) agrees with the reference: 1e-5 relative, or within 1e-6 of elasticity
+ * (entries that are differencing noise around zero, e.g. a symmetric layout's couplings). */
+static void check_entry(const vibopt_sensitivity_result *r, size_t i, size_t j, double ref)
+{
+    double d = r->derivative[i * r->nparams + j];
+    double floor = 1e-6 * fabs(r->metric_value[i] / (r->param_value[j] ? r->param_value[j] : 1));
+    double tol = 1e-5 * fmax(fabs(d), fabs(ref)) + floor;
+    if (!(fabs(d - ref) <= tol))
+        fail_msg("d %s / d %s = %.10g, central difference %.10g (tolerance %.3g)",
+                 r->metrics[i], r->params[j], d, ref, tol);
+    double e = r->elasticity[i * r->nparams + j];
+    if (r->metric_value[i] == 0)
+        assert_true(isnan(e));
+    else
+        assert_true(fabs(e - r->param_value[j] / r->metric_value[i] * d) <= 1e-12 * fabs(e) + 1e-300);
+}
+
+static const char hand[] =
+    "vibopt: 1\n"
+    "units: {length: mm, stiffness: N/mm}\n"
+    "bodies:\n"
+    "  - {name: block, mass: 120 kg, cog: [10, 5, 30],\n"
+    "     inertia: {Ixx: 6, Iyy: 9, Izz: 11, Ixy: 0.3, Ixz: 0, Iyz: 0}}\n"
+    "mounts:\n"
+    "  - {name: front-left, body: block, position: [200, 150, -50], stiffness: [120, 140, 260],\n"
+    "     damping: [0.2, 0.2, 0.4], travel: [8, 8, 6]}\n"
+    "  - {name: front-right, body: block, position: [210, -140, -45], stiffness: [130, 110, 280],\n"
+    "     damping: [0.2, 0.2, 0.4], travel: [8, 8, 6]}\n"
+    "  - {name: rear, body: block, position: [-240, 10, -20], orientation: [0, 20 deg, 0],\n"
+    "     stiffness: [90, 160, 310], damping: [0.2, 0.2, 0.4], travel: [8, 8, 6]}\n"
+    "loads:\n"
+    "  - {name: weight, gravity: true}\n"
+    "harmonics:\n"
+    "  - {name: free-2nd, body: block, order: 2, speed: [600 rpm, 3000 rpm], points: 40,\n"
+    "     unbalance: 0.005 kg*m, direction: z}\n"
+    "engine: {body: block, cylinders: 4, strokes: 4, crank_axis: x, idle: [750 rpm, 850 rpm],\n"
+    "         orders: [firing]}\n"
+    "sensitivity: {}\n";
+
+static vibopt_problem *load_text(const char *text)
+{
+    vibopt_problem *p = vibopt_problem_create();
+    assert_non_null(p);
+    vibopt_status st = vibopt_problem_load_string(p, text, strlen(text), "hand.problem");
+    if (st != VIBOPT_OK)
+        fail_msg("%s", vibopt_errmsg(p));
+    return p;
+}
+
+static void sensitivity_should_match_central_differences_without_design(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_text(hand);
+    assert_int_equal(p->sensitivity, 1);
+    vibopt_sensitivity *s = vibopt_sensitivity_create(p, NULL);
+    assert_non_null(s);
+    if (vibopt_sensitivity_run(s) != VIBOPT_OK)
+        fail_msg("%s", vibopt_sensitivity_errmsg(s));
+    const vibopt_sensitivity_result *r = vibopt_sensitivity_get(s);
+    assert_int_equal(r->nparams, 18);
+    assert_string_equal(r->params[0], "mounts[front-left].stiffness.u");
+    assert_string_equal(r->params[5], "mounts[front-left].position.z");
+    assert_string_equal(r->params[14], "mounts[rear].stiffness.w");
+    assert_string_equal(r->param_labels[14], "rear w rate");
+    /* 6 modes x 2, weight x 2, the TRA, the order sweep */
+    assert_int_equal(r->nmetrics, 16);
+    assert_string_equal(r->metrics[0], "mode1.frequency_hz");
+    assert_string_equal(r->metrics[13], "static.weight.max_travel_used");
+    assert_string_equal(r->metrics[14], "tra.roll_mode_angle");
+    assert_string_equal(r->metrics[15], "order.free-2nd.max_mount_force");
+    size_t nan_free = 0;
+    vibopt_problem *v = vo_problem_view(p);
+    vibopt_analysis *a = vibopt_analysis_create(v);
+    for (size_t j = 0; j < r->nparams; j++) {
+        size_t mt = j / 6, sl = j % 6;
+        double *f = sl < 3 ? &v->mounts[mt].k[sl] : &v->mounts[mt].pos[sl - 3];
+        double x = *f, h = sl < 3 ? 1e-4 * x : 1e-4 * fmax(fabs(x), 0.1), mp[16], mm[16];
+        *f = x + h;
+        assert_int_equal(vibopt_analysis_run(a, v), VIBOPT_OK);
+        for (size_t i = 0; i < r->nmetrics; i++)
+            mp[i] = metric_by_name(a, v, r->metrics[i]);
+        *f = x - h;
+        assert_int_equal(vibopt_analysis_run(a, v), VIBOPT_OK);
+        for (size_t i = 0; i < r->nmetrics; i++)
+            mm[i] = metric_by_name(a, v, r->metrics[i]);
+        *f = x;
+        for (size_t i = 0; i < r->nmetrics; i++) {
+            check_entry(r, i, j, (mp[i] - mm[i]) / (2 * h));
+            nan_free += isfinite(r->elasticity[i * r->nparams + j]) != 0;
+        }
+    }
+    assert_int_equal(nan_free, r->nmetrics * r->nparams);
+    /* the frequencies of the linear model came from the eigenvalue sensitivity */
+    assert_int_equal(r->analytic[0], 1);
+    assert_int_equal(r->analytic[1 * r->nparams], 0);
+    vibopt_analysis_free(a);
+    vibopt_problem_free(v);
+    vibopt_sensitivity_free(s);
+    vibopt_problem_free(p);
+}
+
+static void sensitivity_should_match_central_differences_of_the_design_variables(void **state)
+{
+    (void)state;
+    vibopt_problem *p = vibopt_problem_create();
+    if (vibopt_problem_load(p, "../problems/engine.problem") != VIBOPT_OK)
+        fail_msg("%s", vibopt_errmsg(p));
+    vibopt_sensitivity *s = vibopt_sensitivity_create(p, NULL);
+    assert_non_null(s);
+    if (vibopt_sensitivity_run(s) != VIBOPT_OK)
+        fail_msg("%s", vibopt_sensitivity_errmsg(s));
+    const vibopt_sensitivity_result *r = vibopt_sensitivity_get(s);
+    assert_int_equal(r->nparams, 8);
+    assert_string_equal(r->params[0], "front-x");
+    assert_string_equal(r->params[7], "rear-stiffness");
+    assert_int_equal(r->nmetrics, 6 * 2 + 2 + 1);
+    vibopt_objective *o = vibopt_objective_create(p);
+    assert_non_null(o);
+    const vibopt_problem *v = vibopt_objective_design(o);
+    vibopt_analysis *a = vibopt_analysis_create(v);
+    double x[8], mp[15], mm[15];
+    memcpy(x, vibopt_objective_initial(o), sizeof x);
+    for (size_t j = 0; j < 8; j++) {
+        double x0 = x[j], h = 1e-4 * (p->design.vars[j].max - p->design.vars[j].min);
+        x[j] = x0 + h;
+        vo_objective_apply(o, x);
+        assert_int_equal(vibopt_analysis_run(a, v), VIBOPT_OK);
+        for (size_t i = 0; i < r->nmetrics; i++)
+            mp[i] = metric_by_name(a, v, r->metrics[i]);
+        x[j] = x0 - h;
+        vo_objective_apply(o, x);
+        assert_int_equal(vibopt_analysis_run(a, v), VIBOPT_OK);
+        for (size_t i = 0; i < r->nmetrics; i++)
+            mm[i] = metric_by_name(a, v, r->metrics[i]);
+        x[j] = x0;
+        for (size_t i = 0; i < r->nmetrics; i++)
+            check_entry(r, i, j, (mp[i] - mm[i]) / (2 * h));
+    }
+    vibopt_analysis_free(a);
+    vibopt_objective_free(o);
+    vibopt_sensitivity_free(s);
+    vibopt_problem_free(p);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(sensitivity_should_match_central_differences_without_design),
+        cmocka_unit_test(sensitivity_should_match_central_differences_of_the_design_variables),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
