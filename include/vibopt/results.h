@@ -6,6 +6,7 @@
 #include "vibopt/analysis.h"
 #include "vibopt/optimize.h"
 #include "vibopt/robust.h"
+#include "vibopt/sensitivity.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -24,6 +25,8 @@ typedef struct vibopt_run {
     int jobs;                           /* threads the writers may use for what they still
                                          * evaluate (the report's robust objective of a
                                          * design not optimised); 0 or 1: one */
+    const vibopt_sensitivity_result *sensitivity; /* of final_design (contract 12.1), NULL
+                                                   * without sensitivity: / --sensitivity */
 } vibopt_run;
 
 /* vibopt_results_fprint: results.json of run (README, "results.json"; all values SI) to out

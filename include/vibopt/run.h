@@ -36,6 +36,8 @@ typedef struct vibopt_pipeline_cfg {
                                * (vibopt/parallel.h): every rank makes the same run, rank 0
                                * alone writes the files, and every rank returns the same
                                * status and message */
+    int sensitivity;          /* 1: the sensitivity table of the final design (contract 12.1)
+                               * even without sensitivity: in the file */
 } vibopt_pipeline_cfg;
 
 /* vibopt_pipeline_create: a run of p (borrowed, must outlive the pipeline) as cfg says (cfg

@@ -38,6 +38,7 @@ enum { EXIT_INTERRUPTED = 130 };
 
 typedef struct cli_opts {
     int check, analyze, json, quiet, resume, no_plots;
+    int sensitivity;                /* --sensitivity (contract 12.1) */
     int jobs;                       /* --jobs N, default the online CPUs */
     int jobs_given;
     const vibopt_distributor *dist; /* the MPI ranks (vibopt-mpi), else NULL */
@@ -60,6 +61,7 @@ static void usage(FILE *f)
             "  --quiet       print nothing but errors\n"
             "  --resume      a study keeps the variants finished by an earlier run\n"
             "  --no-plots    reports without plots\n"
+            "  --sensitivity derivatives and elasticities of the metrics (as sensitivity: {})\n"
             "  --jobs N      threads for multistart runs, samples, study variants and\n"
             "                Pareto points (default: the online CPUs, here %d); the\n"
             "                results are the same for every N\n"
@@ -136,6 +138,8 @@ static int parse_args(int argc, char **argv, cli_opts *o)
             o->resume = 1;
         else if (!strcmp(a, "--no-plots"))
             o->no_plots = 1;
+        else if (!strcmp(a, "--sensitivity"))
+            o->sensitivity = 1;
         else if (!strcmp(a, "--out")) {
             if (++i >= argc) {
                 fprintf(stderr, "vibopt: --out needs a directory\n");
@@ -297,6 +301,7 @@ static int run_problem(const cli_opts *o, const vibopt_problem *p)
     cfg.command_line = o->cmdline;
     cfg.analyze_only = o->analyze;
     cfg.no_plots = o->no_plots;
+    cfg.sensitivity = o->sensitivity;
     cfg.stage_output = 1;
     cfg.keep_study = o->resume;
     cfg.jobs = o->jobs;

@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include "output/csv.h"
+#include "output/results_sensitivity.h"
 #include "vibopt/analysis.h"
 #include "model/problem_impl.h"
 #include "model/spec.h"
@@ -372,5 +373,7 @@ vibopt_status vo_csv_write(const vibopt_run *run, const char *dir, char *err)
         if ((st = vo_csv_write_harmonic(p, vibopt_analysis_harmonic(a), i, dir, err)) !=
             VIBOPT_OK)
             return st;
+    if (run->sensitivity && (st = vo_csv_write_sensitivity(run->sensitivity, dir, err)) != VIBOPT_OK)
+        return st;
     return vo_csv_write_mounts(p, a, dir, err);
 }

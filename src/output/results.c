@@ -2,6 +2,7 @@
 #include <math.h>
 #include "output/results.h"
 #include "output/results_impl.h"
+#include "output/results_sensitivity.h"
 #include "solve/analysis_impl.h"
 #include "core/fileio.h"
 #include "core/json.h"
@@ -240,6 +241,8 @@ static void run_json(vo_json *j, const vibopt_run *run)
     }
     if (run->robustness)
         vo_results_robust_json(j, run->robustness);
+    if (run->sensitivity)
+        vo_results_sensitivity_json(j, run->sensitivity);
     vo_json_object_end(j);
 }
 

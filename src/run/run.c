@@ -14,6 +14,7 @@
 #include "output/finite.h"
 #include "output/results.h"
 #include "design/robust.h"
+#include "vibopt/sensitivity.h"
 
 struct vibopt_pipeline {
     const vibopt_problem *p;
@@ -23,6 +24,7 @@ struct vibopt_pipeline {
     vibopt_analysis *a[2];                /* the design as given (when optimised), the final */
     int analysed[2];                      /* a[i] ended well: its warnings count */
     vibopt_robustness *robust;            /* tolerance Monte Carlo of the final design */
+    vibopt_sensitivity *sens;             /* its sensitivity table (contract 12.1), or NULL */
     vibopt_problem *det_p;                /* robust optimisation: the file without robust: */
     vibopt_optimizer *det_opt;            /* and its (deterministic) optimisation */
     vibopt_run run;
@@ -125,6 +127,8 @@ static void reset(vibopt_pipeline *h)
     }
     vibopt_robustness_free(h->robust);
     h->robust = NULL;
+    vibopt_sensitivity_free(h->sens);
+    h->sens = NULL;
     vibopt_optimize_free(h->det_opt);
     h->det_opt = NULL;
     vibopt_problem_free(h->det_p);
@@ -189,6 +193,27 @@ static vibopt_status analyse(vibopt_pipeline *h, int i, const vibopt_problem *q)
         return vo_set_error(h->errmsg, st, "%s: %s", vibopt_problem_name(q),
                             vibopt_analysis_errmsg(h->a[i]));
     h->analysed[i] = 1;
+    return VIBOPT_OK;
+}
+
+/* With sensitivity: (or --sensitivity): the table of the final design fin, its design
+ * variables at the optimiser's final values (r, NULL when not optimised: as written). */
+static vibopt_status sensitivities(vibopt_pipeline *h, const vibopt_problem *fin,
+                                   const vibopt_optimize_result *r)
+{
+    double *x = NULL;
+    size_t nv = r ? r->nvars : 0;
+    if (nv && !(x = malloc(nv * sizeof *x)))
+        return vo_set_error(h->errmsg, VIBOPT_ENOMEM, "sensitivity: out of memory");
+    for (size_t i = 0; i < nv; i++)
+        x[i] = r->vars[i].final;
+    h->sens = vibopt_sensitivity_create(fin, x);
+    free(x);
+    if (!h->sens)
+        return vo_set_error(h->errmsg, VIBOPT_ENOMEM, "sensitivity: out of memory");
+    vibopt_status st = vibopt_sensitivity_run(h->sens);
+    if (st != VIBOPT_OK)
+        return vo_set_error(h->errmsg, st, "sensitivity: %s", vibopt_sensitivity_errmsg(h->sens));
     return VIBOPT_OK;
 }
 
@@ -343,13 +368,16 @@ vibopt_status vibopt_pipeline_run(vibopt_pipeline *h)
         st = analyse(h, 1, fin);
     if (st == VIBOPT_OK)
         st = robustness(h, fin, optimised);
+    const vibopt_optimize_result *r = optimised ? vibopt_optimize_get(h->opt) : NULL;
+    if (st == VIBOPT_OK && (h->cfg.sensitivity || h->p->sensitivity))
+        st = sensitivities(h, fin, r);
     if (st != VIBOPT_OK)
         return st;
-    const vibopt_optimize_result *r = optimised ? vibopt_optimize_get(h->opt) : NULL;
     char ys[VO_ERRMSG_MAX / 2]; /* a robust optimum's fresh yields short: infeasible too */
     size_t nshort = vo_robust_short_text(h->robust, ys, sizeof ys);
     int feasible = (r ? r->feasible : 1) && !nshort;
-    vibopt_run run = {h->p, fin, h->a[1], h->a[0], r, feasible, h->robust, h->cfg.jobs};
+    vibopt_run run = {h->p, fin, h->a[1], h->a[0], r, feasible, h->robust, h->cfg.jobs,
+                      vibopt_sensitivity_get(h->sens)};
     char ferr[VO_ERRMSG_MAX];   /* nothing written, nothing printed, with a non-finite output */
     if ((st = vo_finite_check_run(&run, ferr, sizeof ferr)) != VIBOPT_OK)
         return vo_set_error(h->errmsg, st, "%s: %s", vibopt_problem_name(fin), ferr);
