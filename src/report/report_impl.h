@@ -208,6 +208,9 @@ void vo_rep_mounts(vo_rep *r, vo_doc *d);   /* report_mounts.c: the specificatio
 void vo_rep_objective(vo_rep *r, vo_doc *d);
 void vo_rep_optimizer(vo_rep *r, vo_doc *d);
 void vo_rep_robust(vo_rep *r, vo_doc *d);  /* report_robust.c; nothing without tolerances */
+/* report_sensitivity.c and its heat map (plot_sensitivity.c); nothing without a table */
+void vo_rep_sensitivity(vo_rep *r, vo_doc *d);
+vibopt_status vo_plot_sensitivity(const vo_rep *r, size_t idx, const char *file);
 
 /* Plots (plot_charts.c, plot_layout.c, plot_responses.c). */
 vibopt_status vo_plot_freqmap(const vo_rep *r, size_t idx, const char *file);
