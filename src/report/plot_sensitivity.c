@@ -30,7 +30,7 @@ static void cell(double x0, double y0, double e, double emax, int numbers)
     }
     if (numbers && isfinite(e)) {
         char lab[32];
-        snprintf(lab, sizeof lab, "%+.2f", e);
+        snprintf(lab, sizeof lab, "%+.2f", fabs(e) < 0.005 ? 0.0 : e);
         plcol0(fabs(e) > 0.6 * emax ? VO_C_BG : VO_C_FG);
         plptex(x0 + 0.5, y0 + 0.35, 0, 0, 0.5, lab);
     }
@@ -41,7 +41,7 @@ vibopt_status vo_plot_sensitivity(const vo_rep *r, size_t idx, const char *file)
     (void)idx;
     const vibopt_sensitivity_result *s = r->run->sensitivity;
     size_t np = s->nparams, nm = s->nmetrics;
-    int w = 320 + 46 * (int)np, h = 200 + 22 * (int)nm;
+    int w = 320 + 46 * (int)np, h = 150 + 22 * (int)nm;
     vo_plot pl;
     vibopt_status st = vo_plot_begin(&pl, r->dir, file, w < 700 ? 700 : w, h, 1, 1, r->err);
     if (st != VIBOPT_OK)
@@ -51,7 +51,7 @@ vibopt_status vo_plot_sensitivity(const vo_rep *r, size_t idx, const char *file)
     plscmap1l(1, 3, pos, rr, gg, bb, NULL);
     double emax = scale_of(s);
     pladv(0);
-    plvpor(0.3, 0.97, 160.0 / h, 1 - 40.0 / h);
+    plvpor(0.3, 0.97, 120.0 / h, 1 - 30.0 / h);
     plwind(0, (double)(np ? np : 1), 0, (double)(nm ? nm : 1));
     plschr(0, 0.6);
     for (size_t i = 0; i < nm; i++)
