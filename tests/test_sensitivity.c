@@ -8,6 +8,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <cmocka.h>
 #include "vibopt/analysis.h"
@@ -158,28 +159,28 @@ static void sensitivity_should_match_central_differences_without_design(void **s
     vibopt_problem_free(p);
 }
 
-static void sensitivity_should_match_central_differences_of_the_design_variables(void **state)
+/* Every entry of path's table (its design variables) against central differences of the
+ * analysis with steps 1e-4 of each variable's range, the design moved by the objective. */
+static void check_design_file(const char *path, size_t nvars)
 {
-    (void)state;
     vibopt_problem *p = vibopt_problem_create();
-    if (vibopt_problem_load(p, "../problems/engine.problem") != VIBOPT_OK)
+    if (vibopt_problem_load(p, path) != VIBOPT_OK)
         fail_msg("%s", vibopt_errmsg(p));
     vibopt_sensitivity *s = vibopt_sensitivity_create(p, NULL);
     assert_non_null(s);
     if (vibopt_sensitivity_run(s) != VIBOPT_OK)
         fail_msg("%s", vibopt_sensitivity_errmsg(s));
     const vibopt_sensitivity_result *r = vibopt_sensitivity_get(s);
-    assert_int_equal(r->nparams, 8);
-    assert_string_equal(r->params[0], "front-x");
-    assert_string_equal(r->params[7], "rear-stiffness");
-    assert_int_equal(r->nmetrics, 6 * 2 + 2 + 1);
+    assert_int_equal(r->nparams, nvars);
     vibopt_objective *o = vibopt_objective_create(p);
     assert_non_null(o);
     const vibopt_problem *v = vibopt_objective_design(o);
     vibopt_analysis *a = vibopt_analysis_create(v);
-    double x[8], mp[15], mm[15];
-    memcpy(x, vibopt_objective_initial(o), sizeof x);
-    for (size_t j = 0; j < 8; j++) {
+    double *x = malloc(nvars * sizeof *x), *mp = malloc(r->nmetrics * sizeof *mp),
+           *mm = malloc(r->nmetrics * sizeof *mm);
+    assert_true(a && x && mp && mm);
+    memcpy(x, vibopt_objective_initial(o), nvars * sizeof *x);
+    for (size_t j = 0; j < nvars; j++) {
         double x0 = x[j], h = 1e-4 * (p->design.vars[j].max - p->design.vars[j].min);
         x[j] = x0 + h;
         vo_objective_apply(o, x);
@@ -195,10 +196,37 @@ static void sensitivity_should_match_central_differences_of_the_design_variables
         for (size_t i = 0; i < r->nmetrics; i++)
             check_entry(r, i, j, (mp[i] - mm[i]) / (2 * h));
     }
+    free(x);
+    free(mp);
+    free(mm);
     vibopt_analysis_free(a);
     vibopt_objective_free(o);
     vibopt_sensitivity_free(s);
     vibopt_problem_free(p);
+}
+
+static void sensitivity_should_match_central_differences_of_the_design_variables(void **state)
+{
+    (void)state;
+    vibopt_problem *p = vibopt_problem_create();
+    assert_int_equal(vibopt_problem_load(p, "../problems/engine.problem"), VIBOPT_OK);
+    vibopt_sensitivity *s = vibopt_sensitivity_create(p, NULL);
+    assert_int_equal(vibopt_sensitivity_run(s), VIBOPT_OK);
+    const vibopt_sensitivity_result *r = vibopt_sensitivity_get(s);
+    assert_string_equal(r->params[0], "front-x");
+    assert_string_equal(r->params[7], "rear-stiffness");
+    assert_int_equal(r->nmetrics, 6 * 2 + 2 + 1);
+    vibopt_sensitivity_free(s);
+    vibopt_problem_free(p);
+    check_design_file("../problems/engine.problem", 8);
+}
+
+/* Curves, dynamic rates, an operating point, links and order sweeps: the differences of the
+ * analysis the outputs report. */
+static void sensitivity_should_match_central_differences_on_a_nonlinear_model(void **state)
+{
+    (void)state;
+    check_design_file("../problems/fwd-pendulum.problem", 3);
 }
 
 int main(void)
@@ -206,6 +234,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(sensitivity_should_match_central_differences_without_design),
         cmocka_unit_test(sensitivity_should_match_central_differences_of_the_design_variables),
+        cmocka_unit_test(sensitivity_should_match_central_differences_on_a_nonlinear_model),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
