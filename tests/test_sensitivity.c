@@ -75,6 +75,56 @@ static void check_entry(const vibopt_sensitivity_result *r, size_t i, size_t j, 
         assert_true(fabs(e - r->param_value[j] / r->metric_value[i] * d) <= 1e-12 * fabs(e) + 1e-300);
 }
 
+/* Sets the parameter under test to a value (the view analysed below follows). */
+typedef void (*set_fn)(void *ctx, double value);
+
+/* The metrics of the analysis a of v with the parameter at value into out. */
+static void metrics_at(set_fn set, void *ctx, double value, vibopt_analysis *a,
+                       const vibopt_problem *v, const vibopt_sensitivity_result *r, double *out)
+{
+    set(ctx, value);
+    if (vibopt_analysis_run(a, v) != VIBOPT_OK)
+        fail_msg("%s", vibopt_analysis_errmsg(a));
+    for (size_t i = 0; i < r->nmetrics; i++)
+        out[i] = metric_by_name(a, v, r->metrics[i]);
+}
+
+/* The reference: central differences with steps h and h/2, Richardson-extrapolated
+ * ((4 D(h/2) - D(h)) / 3, error O(h^4)), so that close modes (whose eigenvalues and
+ * vectors curve strongly) do not spoil the check; then every entry of column j checked. */
+static void check_column(set_fn set, void *ctx, double x, double h, vibopt_analysis *a,
+                         const vibopt_problem *v, const vibopt_sensitivity_result *r, size_t j)
+{
+    size_t n = r->nmetrics;
+    double *m = malloc(4 * n * sizeof *m);
+    assert_non_null(m);
+    metrics_at(set, ctx, x + h, a, v, r, m);
+    metrics_at(set, ctx, x - h, a, v, r, m + n);
+    metrics_at(set, ctx, x + h / 2, a, v, r, m + 2 * n);
+    metrics_at(set, ctx, x - h / 2, a, v, r, m + 3 * n);
+    set(ctx, x);
+    for (size_t i = 0; i < n; i++) {
+        double d1 = (m[i] - m[n + i]) / (2 * h), d2 = (m[2 * n + i] - m[3 * n + i]) / h;
+        check_entry(r, i, j, (4 * d2 - d1) / 3);
+    }
+    free(m);
+}
+
+static void set_slot(void *ctx, double value) { *(double *)ctx = value; }
+
+typedef struct design_ctx {
+    vibopt_objective *o;
+    double *x;
+    size_t j;
+} design_ctx;
+
+static void set_design(void *ctx, double value)
+{
+    design_ctx *c = ctx;
+    c->x[c->j] = value;
+    vo_objective_apply(c->o, c->x);
+}
+
 static const char hand[] =
     "vibopt: 1\n"
     "units: {length: mm, stiffness: N/mm}\n"
@@ -87,7 +137,16 @@ static const char hand[] =
     "  - {name: front-right, body: block, position: [210, -140, -45], stiffness: [130, 110, 280],\n"
     "     damping: [0.2, 0.2, 0.4], travel: [8, 8, 6]}\n"
     "  - {name: rear, body: block, position: [-240, 10, -20], orientation: [0, 20 deg, 0],\n"
-    "     stiffness: [90, 160, 310], damping: [0.2, 0.2, 0.4], travel: [8, 8, 6]}\n"
+    "     stiffness: [90, 160, 310], damping: [0.2, 0.2, 0.4], travel: [8, 8, 6],\n"
+    "     rotational_stiffness: [40, 30, 20]}\n"
+    "links:\n"
+    "  - name: rod\n"
+    "    from: {body: block, position: [300, 0, 50]}\n"
+    "    to: {body: ground, position: [450, 20, 40]}\n"
+    "    mass: 1 kg\n"
+    "    bushings:\n"
+    "      from: {stiffness: [500, 40, 40], damping: [0.1, 0.1, 0.1], rotational_stiffness: [10, 3, 3]}\n"
+    "      to: {stiffness: [700, 50, 50], damping: [0.1, 0.1, 0.1], rotational_stiffness: [10, 3, 3]}\n"
     "loads:\n"
     "  - {name: weight, gravity: true}\n"
     "harmonics:\n"
@@ -117,42 +176,36 @@ static void sensitivity_should_match_central_differences_without_design(void **s
     if (vibopt_sensitivity_run(s) != VIBOPT_OK)
         fail_msg("%s", vibopt_sensitivity_errmsg(s));
     const vibopt_sensitivity_result *r = vibopt_sensitivity_get(s);
-    assert_int_equal(r->nparams, 18);
+    assert_int_equal(r->nparams, 30);
     assert_string_equal(r->params[0], "mounts[front-left].stiffness.u");
     assert_string_equal(r->params[5], "mounts[front-left].position.z");
     assert_string_equal(r->params[14], "mounts[rear].stiffness.w");
     assert_string_equal(r->param_labels[14], "rear w rate");
-    /* 6 modes x 2, weight x 2, the TRA, the order sweep */
-    assert_int_equal(r->nmetrics, 16);
+    assert_string_equal(r->params[29], "mounts[rod.to].position.z");
+    /* 12 modes x 2 (the block and the rod), weight x 2, the TRA, the order sweep */
+    assert_int_equal(r->nmetrics, 28);
     assert_string_equal(r->metrics[0], "mode1.frequency_hz");
-    assert_string_equal(r->metrics[13], "static.weight.max_travel_used");
-    assert_string_equal(r->metrics[14], "tra.roll_mode_angle");
-    assert_string_equal(r->metrics[15], "order.free-2nd.max_mount_force");
+    assert_string_equal(r->metrics[25], "static.weight.max_travel_used");
+    assert_string_equal(r->metrics[26], "tra.roll_mode_angle");
+    assert_string_equal(r->metrics[27], "order.free-2nd.max_mount_force");
     size_t nan_free = 0;
     vibopt_problem *v = vo_problem_view(p);
     vibopt_analysis *a = vibopt_analysis_create(v);
     for (size_t j = 0; j < r->nparams; j++) {
         size_t mt = j / 6, sl = j % 6;
         double *f = sl < 3 ? &v->mounts[mt].k[sl] : &v->mounts[mt].pos[sl - 3];
-        double x = *f, h = sl < 3 ? 1e-4 * x : 1e-4 * fmax(fabs(x), 0.1), mp[16], mm[16];
-        *f = x + h;
-        assert_int_equal(vibopt_analysis_run(a, v), VIBOPT_OK);
+        double x = *f, h = sl < 3 ? 1e-5 * x : 1e-5 * fmax(fabs(x), 0.1);
+        check_column(set_slot, f, x, h, a, v, r, j);
         for (size_t i = 0; i < r->nmetrics; i++)
-            mp[i] = metric_by_name(a, v, r->metrics[i]);
-        *f = x - h;
-        assert_int_equal(vibopt_analysis_run(a, v), VIBOPT_OK);
-        for (size_t i = 0; i < r->nmetrics; i++)
-            mm[i] = metric_by_name(a, v, r->metrics[i]);
-        *f = x;
-        for (size_t i = 0; i < r->nmetrics; i++) {
-            check_entry(r, i, j, (mp[i] - mm[i]) / (2 * h));
             nan_free += isfinite(r->elasticity[i * r->nparams + j]) != 0;
-        }
     }
     assert_int_equal(nan_free, r->nmetrics * r->nparams);
-    /* the frequencies of the linear model came from the eigenvalue sensitivity */
-    assert_int_equal(r->analytic[0], 1);
-    assert_int_equal(r->analytic[1 * r->nparams], 0);
+    /* the linear model's frequencies and decouplings came from the eigen-sensitivities (the
+     * near-degenerate rod modes 7/8 and 9/10 included), the rest from differences */
+    for (size_t i = 0; i < 24; i++)
+        for (size_t j = 0; j < r->nparams; j++)
+            assert_int_equal(r->analytic[i * r->nparams + j], 1);
+    assert_int_equal(r->analytic[24 * r->nparams], 0);
     vibopt_analysis_free(a);
     vibopt_problem_free(v);
     vibopt_sensitivity_free(s);
@@ -160,7 +213,7 @@ static void sensitivity_should_match_central_differences_without_design(void **s
 }
 
 /* Every entry of path's table (its design variables) against central differences of the
- * analysis with steps 1e-4 of each variable's range, the design moved by the objective. */
+ * analysis with steps of 1e-4 of each variable's range, the design moved by the objective. */
 static void check_design_file(const char *path, size_t nvars)
 {
     vibopt_problem *p = vibopt_problem_create();
@@ -176,29 +229,16 @@ static void check_design_file(const char *path, size_t nvars)
     assert_non_null(o);
     const vibopt_problem *v = vibopt_objective_design(o);
     vibopt_analysis *a = vibopt_analysis_create(v);
-    double *x = malloc(nvars * sizeof *x), *mp = malloc(r->nmetrics * sizeof *mp),
-           *mm = malloc(r->nmetrics * sizeof *mm);
-    assert_true(a && x && mp && mm);
+    double *x = malloc(nvars * sizeof *x);
+    assert_true(a && x);
     memcpy(x, vibopt_objective_initial(o), nvars * sizeof *x);
+    design_ctx c = {o, x, 0};
     for (size_t j = 0; j < nvars; j++) {
-        double x0 = x[j], h = 1e-4 * (p->design.vars[j].max - p->design.vars[j].min);
-        x[j] = x0 + h;
-        vo_objective_apply(o, x);
-        assert_int_equal(vibopt_analysis_run(a, v), VIBOPT_OK);
-        for (size_t i = 0; i < r->nmetrics; i++)
-            mp[i] = metric_by_name(a, v, r->metrics[i]);
-        x[j] = x0 - h;
-        vo_objective_apply(o, x);
-        assert_int_equal(vibopt_analysis_run(a, v), VIBOPT_OK);
-        for (size_t i = 0; i < r->nmetrics; i++)
-            mm[i] = metric_by_name(a, v, r->metrics[i]);
-        x[j] = x0;
-        for (size_t i = 0; i < r->nmetrics; i++)
-            check_entry(r, i, j, (mp[i] - mm[i]) / (2 * h));
+        c.j = j;
+        check_column(set_design, &c, x[j], 1e-4 * (p->design.vars[j].max - p->design.vars[j].min),
+                     a, v, r, j);
     }
     free(x);
-    free(mp);
-    free(mm);
     vibopt_analysis_free(a);
     vibopt_objective_free(o);
     vibopt_sensitivity_free(s);

@@ -3,8 +3,9 @@
  * (design/robust.c: the same names, the same largest deflection and travel use); each
  * parameter moves a copy of the design's mounts, and each derivative is a central difference
  * of that analysis (a forward one for a rate of zero), except the frequencies of simple modes
- * of a linear model, which come from the eigenvalue sensitivity
- * d(w^2)/dp = phi^T dK/dp phi (phi mass-normalised, dK/dp from the mount energies). */
+ * of a linear model, whose frequencies and decouplings come from the eigenvalue and
+ * eigenvector sensitivities (d(w^2)/dp = phi^T dK/dp phi, dphi over the complete modal
+ * basis; dK/dp a difference of the assembled K). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,7 +19,7 @@
 #include "core/error.h"
 #include "design/objective_impl.h"
 #include "model/problem_impl.h"
-#include "solve/assemble_impl.h"
+#include "vibopt/assemble.h"
 
 
 /* What a parameter moves: a mount slot (no design) or a design variable. */
@@ -35,6 +36,7 @@ struct vibopt_sensitivity {
     const vibopt_problem *p;
     vibopt_problem *view;     /* p with its own mounts, moved per parameter */
     vibopt_analysis *a;
+    vibopt_system *sys;       /* the assembly differenced for dK/dp */
     sens_param *par;
     double *x;                /* design variables (nvars) */
     size_t nvars;
@@ -42,6 +44,8 @@ struct vibopt_sensitivity {
     int travel;               /* a mount gives travel: travel use is a metric */
     double *mp, *mm;          /* metric vectors of the two sides */
     double *phi;              /* the design's mode shapes (nmodes x ndof) */
+    double *omega2;           /* and eigenvalues */
+    double *dK, *work;        /* dK/dp (ndof x ndof) and scratch (as large) */
     size_t ndof;
     vibopt_sensitivity_result res;
     int have;
@@ -269,40 +273,98 @@ static int mode_simple(const vibopt_modes *m, size_t r)
            (r + 1 == m->n || m->omega2[r + 1] - m->omega2[r] > tol);
 }
 
-/* phi^T K phi of the view's mounts (zero-length springs: sum of k d^2 per local axis). */
-static double mode_energy(const vibopt_sensitivity *s, const double *phi)
+/* The assembled K of the view into out (n x n). */
+static vibopt_status assembled_k(vibopt_sensitivity *s, double *out)
 {
-    double e = 0;
-    for (size_t j = 0; j < s->view->nmounts; j++) {
-        const vo_mount *m = &s->view->mounts[j];
-        double d[3];
-        vo_mount_local(s->view, m, phi, d);
-        e += m->k[0] * d[0] * d[0] + m->k[1] * d[1] * d[1] + m->k[2] * d[2] * d[2];
-    }
-    return e;
+    vibopt_status st = vibopt_system_run(s->sys, s->view);
+    if (st == VIBOPT_OK)
+        memcpy(out, s->sys->K, s->ndof * s->ndof * sizeof *out);
+    return st;
 }
 
-/* df_r/dp_j = phi_r^T dK/dp_j phi_r / (8 pi^2 f_r), dK/dp_j phi from the energies at p +- h
- * (exact for rates and coordinates, on which K is linear or quadratic). */
-static void analytic_frequencies(vibopt_sensitivity *s, const vibopt_modes *m, size_t j)
+/* dK/dp_j: the central (forward) difference of the assembled K (every rate, rotational ones
+ * and links included, as the modal solve sees them): exact for rates (K is linear in them)
+ * and coordinates (quadratic), O(h^2) for angles. */
+static vibopt_status stiffness_derivative(vibopt_sensitivity *s, size_t j)
 {
     const sens_param *q = &s->par[j];
-    vibopt_sensitivity_result *r = &s->res;
-    for (size_t md = 0; md < s->nmodes; md++) {
-        double f = r->metric_value[2 * md];
-        if (!mode_simple(m, md) || !(f > 0))
-            continue;
-        const double *phi = s->phi + md * s->ndof;
-        double lo = q->forward ? q->value : q->value - q->step;
-        apply(s, j, q->value + q->step);
-        double ep = mode_energy(s, phi);
-        apply(s, j, lo);
-        double em = mode_energy(s, phi);
-        double dw2 = (ep - em) / (q->forward ? q->step : 2 * q->step);
-        size_t e = 2 * md * r->nparams + j;
-        r->derivative[e] = dw2 / (8 * VO_PI * VO_PI * f);
-        r->analytic[e] = 1;
+    size_t nn = s->ndof * s->ndof;
+    apply(s, j, q->value + q->step);
+    vibopt_status st = assembled_k(s, s->dK);
+    apply(s, j, q->forward ? q->value : q->value - q->step);
+    if (st != VIBOPT_OK || (st = assembled_k(s, s->work)) != VIBOPT_OK)
+        return VO_ERR(s, st, "%s: assembly failed", s->res.params[j]);
+    double den = q->forward ? q->step : 2 * q->step;
+    for (size_t i = 0; i < nn; i++)
+        s->dK[i] = (s->dK[i] - s->work[i]) / den;
+    return VIBOPT_OK;
+}
+
+/* y = A x, A n x n column-major. */
+static void matvec(const double *A, const double *x, double *y, size_t n)
+{
+    for (size_t r = 0; r < n; r++) {
+        double acc = 0;
+        for (size_t c = 0; c < n; c++)
+            acc += A[c * n + r] * x[c];
+        y[r] = acc;
     }
+}
+
+static double dot(const double *a, const double *b, size_t n)
+{
+    double acc = 0;
+    for (size_t i = 0; i < n; i++)
+        acc += a[i] * b[i];
+    return acc;
+}
+
+/* Mode md's frequency and decoupling derivatives in column j (a simple mode; M does not
+ * move with a mount, phi mass-normalised over the complete basis of modes):
+ * d(w_r^2) = phi_r^T dK phi_r, df_r = d(w_r^2) / (8 pi^2 f_r), dphi_r = sum over s != r of
+ * phi_s (phi_s^T dK phi_r) / (w_r^2 - w_s^2), and the decoupling (the dominant DOF k's KED
+ * phi_k (M phi)_k) moves by dphi_k (M phi)_k + phi_k (M dphi)_k. */
+static void mode_derivatives(vibopt_sensitivity *s, const vibopt_modes *m, size_t md, size_t j)
+{
+    size_t n = s->ndof, k = m->dominant[md];
+    vibopt_sensitivity_result *r = &s->res;
+    const double *phi = s->phi + md * n, *M = s->sys->M;
+    double *w = s->work, *dphi = w + n, *mp = dphi + n, *mdp = mp + n;
+    matvec(s->dK, phi, w, n);
+    double dw2 = dot(phi, w, n), f = r->metric_value[2 * md];
+    for (size_t i = 0; i < n; i++)
+        dphi[i] = 0;
+    for (size_t o = 0; o < n; o++) {
+        if (o == md)
+            continue;
+        const double *ps = s->phi + o * n;
+        double c = dot(ps, w, n) / (s->omega2[md] - s->omega2[o]);
+        for (size_t i = 0; i < n; i++)
+            dphi[i] += c * ps[i];
+    }
+    matvec(M, phi, mp, n);
+    matvec(M, dphi, mdp, n);
+    size_t ef = 2 * md * r->nparams + j, ed = ef + r->nparams;
+    r->derivative[ef] = dw2 / (8 * VO_PI * VO_PI * f);
+    r->analytic[ef] = 1;
+    r->derivative[ed] = dphi[k] * mp[k] + phi[k] * mdp[k];
+    r->analytic[ed] = 1;
+}
+
+/* The analytic entries of column j: every simple mode of positive frequency. */
+static vibopt_status analytic_modes(vibopt_sensitivity *s, const vibopt_modes *m, size_t j)
+{
+    vibopt_status st = stiffness_derivative(s, j);
+    if (st != VIBOPT_OK)
+        return st;
+    /* back to the design (its M, for the KED) */
+    apply(s, j, s->par[j].value);
+    if ((st = vibopt_system_run(s->sys, s->view)) != VIBOPT_OK)
+        return VO_ERR(s, st, "assembly failed");
+    for (size_t md = 0; md < s->nmodes; md++)
+        if (mode_simple(m, md) && s->res.metric_value[2 * md] > 0)
+            mode_derivatives(s, m, md, j);
+    return VIBOPT_OK;
 }
 
 /* ---- the run --------------------------------------------------------------------------- */
@@ -338,7 +400,8 @@ vibopt_sensitivity *vibopt_sensitivity_create(const vibopt_problem *p, const dou
     s->x = malloc((s->nvars ? s->nvars : 1) * sizeof *s->x);
     s->view = vo_problem_view(p);
     s->a = s->view ? vibopt_analysis_create(s->view) : NULL;
-    if (!s->x || !s->a) {
+    s->sys = s->view ? vibopt_system_create(s->view) : NULL;
+    if (!s->x || !s->a || !s->sys) {
         vibopt_sensitivity_free(s);
         return NULL;
     }
@@ -353,6 +416,7 @@ void vibopt_sensitivity_free(vibopt_sensitivity *s)
         return;
     free_result(&s->res);
     vibopt_analysis_free(s->a);
+    vibopt_system_free(s->sys);
     vibopt_problem_free(s->view);
     free(s->par);
     free(s->x);
@@ -360,6 +424,9 @@ void vibopt_sensitivity_free(vibopt_sensitivity *s)
     free(s->mp);
     free(s->mm);
     free(s->phi);
+    free(s->omega2);
+    free(s->dK);
+    free(s->work);
     free(s);
 }
 
@@ -397,11 +464,16 @@ static vibopt_status plan(vibopt_sensitivity *s)
     r->analytic = calloc(ne ? ne : 1, 1);
     s->mp = malloc((nm ? nm : 1) * sizeof *s->mp);
     s->mm = malloc((nm ? nm : 1) * sizeof *s->mm);
-    s->phi = malloc((s->nmodes > 0 ? s->nmodes * s->ndof : 1) * sizeof *s->phi);
+    size_t nn = s->ndof * s->ndof > 4 * s->ndof ? s->ndof * s->ndof : 4 * s->ndof;
+    s->phi = malloc((nn ? nn : 1) * sizeof *s->phi);
+    s->omega2 = malloc((s->nmodes ? s->nmodes : 1) * sizeof *s->omega2);
+    s->dK = malloc((nn ? nn : 1) * sizeof *s->dK);
+    s->work = malloc((nn ? nn : 1) * sizeof *s->work);
     if (!r->metrics || !r->metric_value || !r->derivative || !r->elasticity || !r->analytic ||
-        !s->mp || !s->mm || !s->phi || !name_metrics(s))
+        !s->mp || !s->mm || !s->phi || !s->omega2 || !s->dK || !s->work || !name_metrics(s))
         return VO_ERR(s, VIBOPT_ENOMEM, "out of memory");
     memcpy(s->phi, m->phi, s->nmodes * s->ndof * sizeof *s->phi);
+    memcpy(s->omega2, m->omega2, s->nmodes * sizeof *s->omega2);
     return VIBOPT_OK;
 }
 
@@ -437,7 +509,10 @@ vibopt_status vibopt_sensitivity_run(vibopt_sensitivity *s)
     free(s->mp);
     free(s->mm);
     free(s->phi);
-    s->par = NULL, s->orders = NULL, s->mp = s->mm = s->phi = NULL;
+    free(s->omega2);
+    free(s->dK);
+    free(s->work);
+    s->par = NULL, s->orders = NULL, s->mp = s->mm = s->phi = s->omega2 = s->dK = s->work = NULL;
     s->norders = 0;
     vibopt_status st = plan(s);
     vibopt_sensitivity_result *r = &s->res;
@@ -449,13 +524,15 @@ vibopt_status vibopt_sensitivity_run(vibopt_sensitivity *s)
         st = column(s, j);
     if (st != VIBOPT_OK)
         return st;
-    if (linear_model(s->p)) {
+    if (linear_model(s->p) && s->sys->n == s->ndof) {
         /* the design's modes again (the columns left the last perturbation's) */
         memcpy(s->view->mounts, s->p->mounts, s->p->nmounts * sizeof *s->p->mounts);
         if ((st = evaluate(s, s->mp)) != VIBOPT_OK)
             return st;
-        for (size_t j = 0; j < r->nparams; j++)
-            analytic_frequencies(s, vibopt_analysis_modes(s->a), j);
+        for (size_t j = 0; st == VIBOPT_OK && j < r->nparams; j++)
+            st = analytic_modes(s, vibopt_analysis_modes(s->a), j);
+        if (st != VIBOPT_OK)
+            return st;
     }
     for (size_t i = 0; i < r->nmetrics; i++)
         for (size_t j = 0; j < r->nparams; j++) {
