@@ -26,6 +26,7 @@
 #include "vibopt/optimize.h"
 #include "vibopt/analysis.h"
 #include "vibopt/robust.h"
+#include "vibopt/sensitivity.h"
 #include "vibopt/results.h"
 #include "vibopt/summary.h"
 #include "vibopt/report.h"
