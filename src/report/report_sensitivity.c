@@ -36,6 +36,8 @@ static void sentences(vo_doc *d, const vibopt_sensitivity_result *s)
         char words[200];
         size_t best = s->nparams;
         metric_words(s->metrics[i], words, sizeof words);
+        if (strncmp(words, "the ", 4) == 0) /* a sentence's first word */
+            words[0] = 'T';
         for (size_t j = 0; j < s->nparams; j++) {
             double e = s->elasticity[i * s->nparams + j];
             if (isfinite(e) && (best == s->nparams ||

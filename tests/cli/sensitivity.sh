@@ -51,6 +51,7 @@ mounts:
   - {name: front, body: block, position: [240, 0, -20], stiffness: [90, 160, 310], travel: [8, 8, 6]}
 loads:
   - {name: weight, gravity: true}
+  - {name: nothing, body: block, force: [0, 0, 0]}
 sensitivity: {}
 EOF2
 expect_rc 0 "sensitivity: {} without a design" "$VIBOPT" --quiet "$T/hand.problem" --out "$T/h"
@@ -60,20 +61,31 @@ s = json.load(open(sys.argv[1]))["sensitivity"]
 want = ["mounts[%s].%s" % (m, k) for m in ("rear-left", "rear-right", "front")
         for k in ("stiffness.u", "stiffness.v", "stiffness.w", "position.x", "position.y", "position.z")]
 assert s["parameters"] == want, s["parameters"]
-assert s["metrics"][-2:] == ["static.weight.max_deflection", "static.weight.max_travel_used"]
+assert s["metrics"][-4:] == ["static.weight.max_deflection", "static.weight.max_travel_used",
+                             "static.nothing.max_deflection", "static.nothing.max_travel_used"]
+# a metric of 0 has a derivative (0 here) and no elasticity: null, never nan or 0
+assert s["elasticity"][-1] == [None] * 18 and s["derivative"][-1] == [0] * 18
 i = s["metrics"].index("static.weight.max_deflection")
 # the weight's deflection goes as 1/k: its elasticities to all the rates sum to -1
 assert abs(sum(s["elasticity"][i][j] for j in range(18) if j % 6 < 3) + 1) < 1e-6
 # a coordinate of 0 has an elasticity of 0, never null (the metric is not 0)
 assert s["elasticity"][i][16] == 0 or abs(s["elasticity"][i][16]) < 1e-12
 PY
-grep -q "depends most on rear-left w rate\|depends most on rear-right w rate\|depends most on front w rate" "$T/h/report.md" && ok "report names mount and axis" || bad "report: no mount-axis sentence"
+grep -q "^The largest deflection under weight depends most on front w rate: -1.00.$" "$T/h/report.md" && ok "report names mount and axis" || bad "report: no mount-axis sentence"
+grep -q "^The largest deflection under nothing is 0 here: it has no elasticity.$" "$T/h/report.md" && ok "report: a metric of 0 has no elasticity" || bad "report: metric of 0"
+grep -q "^static.nothing.max_deflection,0,0,,0,," "$T/h/sensitivity.csv" && ok "sensitivity.csv: an empty elasticity where the metric is 0" || bad "sensitivity.csv: metric of 0"
+
+# the same bytes for every --jobs
+"$VIBOPT" --quiet --no-plots --jobs 1 "$T/hand.problem" --out "$T/j1" >/dev/null 2>&1
+"$VIBOPT" --quiet --no-plots --jobs 2 "$T/hand.problem" --out "$T/j2" >/dev/null 2>&1
+cmp -s "$T/j1/sensitivity.csv" "$T/j2/sensitivity.csv" && cmp -s "$T/j1/results.json" "$T/j2/results.json" \
+    && ok "--jobs 1 and 2: the same sensitivity.csv and results.json" || bad "outputs differ with --jobs"
 
 # a bad sensitivity: is refused before anything runs
 cp "$T/hand.problem" "$T/bad.problem"
 sed -i 's/^sensitivity: {}$/sensitivity: {steps: 3}/' "$T/bad.problem"
 expect_rc 1 "an unknown key in sensitivity:" "$VIBOPT" --quiet "$T/bad.problem" --out "$T/b"
-grep -q "bad.problem:11:15: sensitivity: unknown key 'steps'" "$T/err" && ok "FILE:LINE:COLUMN message" || { bad "message"; cat "$T/err"; }
+grep -q "bad.problem:12:15: sensitivity: unknown key 'steps'" "$T/err" && ok "FILE:LINE:COLUMN message" || { bad "message"; cat "$T/err"; }
 [ -e "$T/b" ] && bad "results written for a bad file" || ok "nothing written"
 
 # without the key or the flag: no table
