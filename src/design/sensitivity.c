@@ -319,6 +319,20 @@ static double dot(const double *a, const double *b, size_t n)
     return acc;
 }
 
+/* Entry e (parameter j) becomes the analytic value a unless it is grossly off the central
+ * difference already there (more than 1e-3 relative, beyond 1e-6 of elasticity): then the
+ * model holds something the eigen-sensitivity does not see, and the difference stays. */
+static void take_analytic(vibopt_sensitivity *s, size_t e, size_t j, double a)
+{
+    vibopt_sensitivity_result *r = &s->res;
+    double c = r->derivative[e], m = r->metric_value[e / r->nparams], p = r->param_value[j];
+    double floor = 1e-6 * fabs(m / (p != 0 ? p : 1));
+    if (!isfinite(a) || fabs(a - c) > 1e-3 * fmax(fabs(a), fabs(c)) + floor)
+        return;
+    r->derivative[e] = a;
+    r->analytic[e] = 1;
+}
+
 /* Mode md's frequency and decoupling derivatives in column j (a simple mode; M does not
  * move with a mount, phi mass-normalised over the complete basis of modes):
  * d(w_r^2) = phi_r^T dK phi_r, df_r = d(w_r^2) / (8 pi^2 f_r), dphi_r = sum over s != r of
@@ -345,10 +359,8 @@ static void mode_derivatives(vibopt_sensitivity *s, const vibopt_modes *m, size_
     matvec(M, phi, mp, n);
     matvec(M, dphi, mdp, n);
     size_t ef = 2 * md * r->nparams + j, ed = ef + r->nparams;
-    r->derivative[ef] = dw2 / (8 * VO_PI * VO_PI * f);
-    r->analytic[ef] = 1;
-    r->derivative[ed] = dphi[k] * mp[k] + phi[k] * mdp[k];
-    r->analytic[ed] = 1;
+    take_analytic(s, ef, j, dw2 / (8 * VO_PI * VO_PI * f));
+    take_analytic(s, ed, j, dphi[k] * mp[k] + phi[k] * mdp[k]);
 }
 
 /* The analytic entries of column j: every simple mode of positive frequency. */
