@@ -201,11 +201,13 @@ static void sensitivity_should_match_central_differences_without_design(void **s
     }
     assert_int_equal(nan_free, r->nmetrics * r->nparams);
     /* the linear model's frequencies and decouplings came from the eigen-sensitivities (the
-     * near-degenerate rod modes 7/8 and 9/10 included), the rest from differences */
-    for (size_t i = 0; i < 24; i++)
+     * near-degenerate rod modes 7/8 and 9/10 included), its statics from dq = -K^-1 dK q,
+     * the TRA angle and the sweep's force from differences */
+    for (size_t i = 0; i < 26; i++)
         for (size_t j = 0; j < r->nparams; j++)
             assert_int_equal(r->analytic[i * r->nparams + j], 1);
-    assert_int_equal(r->analytic[24 * r->nparams], 0);
+    assert_int_equal(r->analytic[26 * r->nparams], 0);
+    assert_int_equal(r->analytic[27 * r->nparams], 0);
     vibopt_analysis_free(a);
     vibopt_problem_free(v);
     vibopt_sensitivity_free(s);

@@ -20,6 +20,8 @@
 #include "design/objective_impl.h"
 #include "model/problem_impl.h"
 #include "vibopt/assemble.h"
+#include "solve/assemble_impl.h"
+#include "solve/chol.h"
 
 
 /* What a parameter moves: a mount slot (no design) or a design variable. */
@@ -46,6 +48,9 @@ struct vibopt_sensitivity {
     double *phi;              /* the design's mode shapes (nmodes x ndof) */
     double *omega2;           /* and eigenvalues */
     double *dK, *work;        /* dK/dp (ndof x ndof) and scratch (as large) */
+    double *L, *q0, *dq;      /* linear statics: K's Cholesky factor, each load case's q, dq */
+    double *gp, *gm;          /* the mounts' local deflections of q0 at p +- h (nloads x nm x 3) */
+    int statics;              /* 1: the static entries come from dq = -K^-1 dK q */
     size_t ndof;
     vibopt_sensitivity_result res;
     int have;
@@ -363,6 +368,92 @@ static void mode_derivatives(vibopt_sensitivity *s, const vibopt_modes *m, size_
     take_analytic(s, ed, j, dphi[k] * mp[k] + phi[k] * mdp[k]);
 }
 
+/* The mounts' local deflections of every load case's q0 for the view's mounts into g. */
+static void local_deflections(vibopt_sensitivity *s, double *g)
+{
+    size_t nm = s->view->nmounts;
+    for (size_t l = 0; l < s->nloads; l++)
+        for (size_t jm = 0; jm < nm; jm++)
+            vo_mount_local(s->view, &s->view->mounts[jm], s->q0 + l * s->ndof,
+                           g + 3 * (l * nm + jm));
+}
+
+/* Linear statics at the design (the analysis holds it): K's factor and each q, when the
+ * static solve's mount deflections are the local maps of q (else statics stay differences). */
+static void plan_statics(vibopt_sensitivity *s)
+{
+    size_t n = s->ndof, nm = s->view->nmounts;
+    const vibopt_system *sys = vibopt_analysis_system(s->a);
+    const vibopt_static *w = vibopt_analysis_static(s->a);
+    s->statics = 0;
+    if (!s->nloads || !sys || sys->n != n || !(vibopt_analysis_valid(s->a) & VIBOPT_ANALYSIS_STATIC))
+        return;
+    memcpy(s->L, sys->K, n * n * sizeof *s->L);
+    if (vo_chol_factor(n, s->L) != 0)
+        return;
+    for (size_t l = 0; l < s->nloads; l++)
+        memcpy(s->q0 + l * n, vibopt_static_get(w, l)->q, n * sizeof *s->q0);
+    local_deflections(s, s->gp);
+    for (size_t l = 0; l < s->nloads; l++)
+        for (size_t jm = 0; jm < nm; jm++) {
+            const double *d = vibopt_static_get(w, l)->mounts[jm].deflection;
+            const double *g = s->gp + 3 * (l * nm + jm);
+            for (int a = 0; a < 3; a++)
+                if (!(fabs(g[a] - d[a]) <= 1e-9 * fabs(d[a]) + 1e-15))
+                    return;
+        }
+    s->statics = 1;
+}
+
+/* Column j's static entries: dq = -K^-1 dK q per load case, each mount's local deflection
+ * moving by G dq plus (for a parameter of its own) dG q (a difference of the local map at
+ * fixed q: exact for coordinates, on which G is linear); the largest deflection |d| and
+ * travel use |d_a / limit| differentiated at their active mount and axis. */
+static vibopt_status analytic_statics(vibopt_sensitivity *s, size_t j)
+{
+    const sens_param *q = &s->par[j];
+    size_t n = s->ndof, nm = s->view->nmounts;
+    vibopt_sensitivity_result *r = &s->res;
+    const vibopt_static *w = vibopt_analysis_static(s->a);
+    apply(s, j, q->value + q->step);
+    local_deflections(s, s->gp);
+    apply(s, j, q->forward ? q->value : q->value - q->step);
+    local_deflections(s, s->gm);
+    apply(s, j, q->value);
+    double den = q->forward ? q->step : 2 * q->step;
+    size_t row = 2 * s->nmodes;
+    for (size_t l = 0; l < s->nloads; l++, row += s->travel ? 2u : 1u) {
+        matvec(s->dK, s->q0 + l * n, s->dq, n);
+        for (size_t i = 0; i < n; i++)
+            s->dq[i] = -s->dq[i];
+        if (vo_chol_solve(n, 1, s->L, s->dq) != 0)
+            return VO_ERR(s, VIBOPT_ENUMERIC, "%s: the static solve failed", r->params[j]);
+        const vibopt_static_case *c = vibopt_static_get(w, l);
+        double best = -1, dbest = 0, tbest = -1, dtbest = 0;
+        for (size_t jm = 0; jm < nm; jm++) {
+            const double *d = c->mounts[jm].deflection, *tu = c->mounts[jm].travel_used;
+            double dd[3], len = vo_mount_deflection(c, jm);
+            vo_mount_local(s->view, &s->view->mounts[jm], s->dq, dd);
+            const double *gp = s->gp + 3 * (l * nm + jm), *gm = s->gm + 3 * (l * nm + jm);
+            for (int a = 0; a < 3; a++)
+                dd[a] += (gp[a] - gm[a]) / den;
+            if (len > best) {
+                best = len;
+                dbest = len > 0 ? (d[0] * dd[0] + d[1] * dd[1] + d[2] * dd[2]) / len : 0;
+            }
+            for (int a = 0; a < 3; a++)
+                if (fabs(tu[a]) > tbest) {
+                    tbest = fabs(tu[a]);
+                    dtbest = d[a] != 0 ? (tu[a] > 0 ? 1 : -1) * tu[a] / d[a] * dd[a] : 0;
+                }
+        }
+        take_analytic(s, row * r->nparams + j, j, dbest);
+        if (s->travel)
+            take_analytic(s, (row + 1) * r->nparams + j, j, dtbest);
+    }
+    return VIBOPT_OK;
+}
+
 /* The analytic entries of column j: every simple mode of positive frequency. */
 static vibopt_status analytic_modes(vibopt_sensitivity *s, const vibopt_modes *m, size_t j)
 {
@@ -376,7 +467,7 @@ static vibopt_status analytic_modes(vibopt_sensitivity *s, const vibopt_modes *m
     for (size_t md = 0; md < s->nmodes; md++)
         if (mode_simple(m, md) && s->res.metric_value[2 * md] > 0)
             mode_derivatives(s, m, md, j);
-    return VIBOPT_OK;
+    return s->statics ? analytic_statics(s, j) : VIBOPT_OK;
 }
 
 /* ---- the run --------------------------------------------------------------------------- */
@@ -439,6 +530,11 @@ void vibopt_sensitivity_free(vibopt_sensitivity *s)
     free(s->omega2);
     free(s->dK);
     free(s->work);
+    free(s->L);
+    free(s->q0);
+    free(s->dq);
+    free(s->gp);
+    free(s->gm);
     free(s);
 }
 
@@ -481,8 +577,15 @@ static vibopt_status plan(vibopt_sensitivity *s)
     s->omega2 = malloc((s->nmodes ? s->nmodes : 1) * sizeof *s->omega2);
     s->dK = malloc((nn ? nn : 1) * sizeof *s->dK);
     s->work = malloc((nn ? nn : 1) * sizeof *s->work);
+    size_t nq = s->nloads * s->ndof, ng = 3 * s->nloads * p->nmounts;
+    s->L = malloc((nn ? nn : 1) * sizeof *s->L);
+    s->q0 = malloc((nq ? nq : 1) * sizeof *s->q0);
+    s->dq = malloc((s->ndof ? s->ndof : 1) * sizeof *s->dq);
+    s->gp = malloc((ng ? ng : 1) * sizeof *s->gp);
+    s->gm = malloc((ng ? ng : 1) * sizeof *s->gm);
     if (!r->metrics || !r->metric_value || !r->derivative || !r->elasticity || !r->analytic ||
-        !s->mp || !s->mm || !s->phi || !s->omega2 || !s->dK || !s->work || !name_metrics(s))
+        !s->mp || !s->mm || !s->phi || !s->omega2 || !s->dK || !s->work || !s->L || !s->q0 ||
+        !s->dq || !s->gp || !s->gm || !name_metrics(s))
         return VO_ERR(s, VIBOPT_ENOMEM, "out of memory");
     memcpy(s->phi, m->phi, s->nmodes * s->ndof * sizeof *s->phi);
     memcpy(s->omega2, m->omega2, s->nmodes * sizeof *s->omega2);
@@ -524,7 +627,14 @@ vibopt_status vibopt_sensitivity_run(vibopt_sensitivity *s)
     free(s->omega2);
     free(s->dK);
     free(s->work);
+    free(s->L);
+    free(s->q0);
+    free(s->dq);
+    free(s->gp);
+    free(s->gm);
     s->par = NULL, s->orders = NULL, s->mp = s->mm = s->phi = s->omega2 = s->dK = s->work = NULL;
+    s->L = s->q0 = s->dq = s->gp = s->gm = NULL;
+    s->statics = 0;
     s->norders = 0;
     vibopt_status st = plan(s);
     vibopt_sensitivity_result *r = &s->res;
@@ -541,6 +651,7 @@ vibopt_status vibopt_sensitivity_run(vibopt_sensitivity *s)
         memcpy(s->view->mounts, s->p->mounts, s->p->nmounts * sizeof *s->p->mounts);
         if ((st = evaluate(s, s->mp)) != VIBOPT_OK)
             return st;
+        plan_statics(s);
         for (size_t j = 0; st == VIBOPT_OK && j < r->nparams; j++)
             st = analytic_modes(s, vibopt_analysis_modes(s->a), j);
         if (st != VIBOPT_OK)
