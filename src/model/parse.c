@@ -11,7 +11,8 @@ static const char *const top_keys[] = {"vibopt", "name",      "units",  "gravity
                                        "harmonics", "engine", "design", "study",
                                        "operating_point", "tolerances", "robust", "links",
                                        "spec_frequencies", "events",
-                                       "dynamic_amplitude", "modes", NULL};
+                                       "dynamic_amplitude", "modes",
+                                       "sensitivity", NULL};
 
 /* ---- units, version, name ---------------------------------------------------------------- */
 
@@ -636,6 +637,7 @@ vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
     }
     VO_TRY(vo_parse_robust(c, root));
     VO_TRY(vo_parse_spec_frequencies(c, root));
+    VO_TRY(vo_parse_sensitivity(c, root));
     return check_objective_states(c, root);
 }
 

@@ -217,6 +217,9 @@ vibopt_status vo_parse_attach_shocks(vo_pctx *c);
 /* vo_parse_cons_isolation: the isolation_db constraint's min (dB, required) at n; an error
  * when no mount has an attachment. */
 vibopt_status vo_parse_cons_isolation(vo_pctx *c, struct fy_node *n, vo_constraint *k);
+/* sensitivity: {} at the top level (contract 12.1) into p->sensitivity
+ * (model/parse_sensitivity.c). */
+vibopt_status vo_parse_sensitivity(vo_pctx *c, struct fy_node *root);
 
 /* vo_parse_robust: the top-level `tolerances:` and `robust:` (model/parse_robust.c; README
  * 'Robust design'); fills the robust defaults whether or not the blocks are present. */

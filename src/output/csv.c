@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include "output/csv.h"
 #include "output/results_events.h"
+#include "output/results_sensitivity.h"
 #include "vibopt/analysis.h"
 #include "model/problem_impl.h"
 #include "model/spec.h"
@@ -390,6 +391,9 @@ vibopt_status vo_csv_write(const vibopt_run *run, const char *dir, char *err)
             VIBOPT_OK)
             return st;
     if ((st = vo_csv_write_events(p, a, dir, err)) != VIBOPT_OK)
+        return st;
+    if (run->sensitivity &&
+        (st = vo_csv_write_sensitivity(run->sensitivity, dir, err)) != VIBOPT_OK)
         return st;
     return vo_csv_write_mounts(p, a, dir, err);
 }
