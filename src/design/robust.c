@@ -58,7 +58,7 @@ static void static_row(const vibopt_problem *q, const vibopt_static_case *c, dou
 }
 
 /* The shocks of sample problem sp on the objective's analysed design. */
-static vibopt_status shock_row(const mc_ctx *c, vibopt_problem *sp, vibopt_objective *o,
+static vibopt_status shock_row(const mc_ctx *c, const vibopt_problem *sp, vibopt_objective *o,
                                double *row, char *msg)
 {
     size_t nm = c->q->nmounts;
@@ -293,6 +293,51 @@ static size_t metric_plan(const vibopt_problem *q, const mc_layout *L, const vib
     }
 #undef ADD
     return k;
+}
+
+/* ---- the metrics of one evaluated design, for the design of experiments ------------------ */
+
+size_t vo_robust_metric_plan(const vibopt_problem *q, const vibopt_objective *o,
+                             vibopt_robust_metric *meta)
+{
+    mc_layout L;
+    layout(&L, q, o->nchecks);
+    size_t n = metric_plan(q, &L, o, NULL, NULL);
+    size_t *cols = meta ? calloc(n ? n : 1, sizeof *cols) : NULL;
+    if (meta && !cols)
+        return 0;
+    if (meta)
+        metric_plan(q, &L, o, meta, cols);
+    free(cols);
+    return n;
+}
+
+vibopt_status vo_robust_metric_row(const vibopt_problem *q, vibopt_objective *o, double *vals,
+                                   char *msg)
+{
+    mc_ctx c;
+    memset(&c, 0, sizeof c);
+    c.q = q;
+    layout(&c.L, q, o->nchecks);
+    size_t n = metric_plan(q, &c.L, o, NULL, NULL);
+    double *row = calloc(c.L.width, sizeof *row);
+    size_t *cols = calloc(n ? n : 1, sizeof *cols);
+    vibopt_robust_metric *meta = calloc(n ? n : 1, sizeof *meta);
+    vibopt_status st = row && cols && meta ? VIBOPT_OK : VIBOPT_ENOMEM;
+    if (st != VIBOPT_OK)
+        vo_set_error(msg, st, "out of memory");
+    if (st == VIBOPT_OK) {
+        metric_plan(q, &c.L, o, meta, cols);
+        fill_row(&c, o, row);
+        if (c.L.nshocks)
+            st = shock_row(&c, q, o, row, msg);
+    }
+    for (size_t k = 0; st == VIBOPT_OK && k < n; k++)
+        vals[k] = row[cols[k]];
+    free(row);
+    free(cols);
+    free(meta);
+    return st;
 }
 
 static vibopt_status build_result(const vibopt_problem *p, const mc_ctx *c, const double *rows,

@@ -5,6 +5,7 @@
 
 #include "vibopt/robust.h"
 #include "core/parallel.h"
+#include "vibopt/objective.h"
 #include "model/problem_impl.h"
 
 /* vo_robust_analyse: the Monte Carlo of design q (p: the problem as loaded: its tolerances,
@@ -39,6 +40,18 @@ size_t vo_robust_short_text(const vibopt_robustness *r, char *buf, size_t len);
 /* vo_robust_deterministic: a deep copy of p without robust: (its optimum is the
  * deterministic one); NULL when out of memory. Free with vibopt_problem_free. */
 vibopt_problem *vo_robust_deterministic(const vibopt_problem *p);
+
+/* vo_robust_metric_plan: the metrics of contract 8 (and each check's value, named
+ * constraint.NAME[.SUBJECT].BOUND) of designs evaluated by o (created on q), in the
+ * robustness block's order, into meta (names, quantities, limits; NULL: count only);
+ * returns the count (0 when out of memory with meta). One rule with the Monte Carlo. */
+size_t vo_robust_metric_plan(const vibopt_problem *q, const vibopt_objective *o,
+                             vibopt_robust_metric *meta);
+
+/* vo_robust_metric_row: the values of those metrics after vibopt_objective_run(o, ..) into
+ * vals (the plan's count): the shocks are run again when o's terms ran none. */
+vibopt_status vo_robust_metric_row(const vibopt_problem *q, vibopt_objective *o, double *vals,
+                                   char *msg);
 
 /* vo_robust_form_text: "mean", "worst", "mean + 2 sd" into buf. */
 void vo_robust_form_text(const vo_robust *r, char *buf, size_t len);

@@ -210,6 +210,10 @@ vibopt_status vo_parse_spec_frequencies(vo_pctx *c, struct fy_node *root);
  * 'Robust design'); fills the robust defaults whether or not the blocks are present. */
 vibopt_status vo_parse_robust(vo_pctx *c, struct fy_node *root);
 
+/* vo_parse_doe: the top-level `doe:` and `measured:` (model/parse_doe.c; contract 12.2,
+ * 12.3); after the design and the bodies are read. */
+vibopt_status vo_parse_doe(vo_pctx *c, struct fy_node *root);
+
 /* vo_parse_root: read every top-level key of the document (model/parse.c). */
 vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root);
 

@@ -91,6 +91,7 @@ void vibopt_problem_free(vibopt_problem *p)
     free(p->engine.avoid);
     free_design(&p->design);
     vo_study_def_free(p->study);
+    vo_measured_free(&p->measured);
     free(p);
 }
 

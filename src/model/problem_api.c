@@ -407,6 +407,7 @@ vibopt_problem *vibopt_problem_copy(const vibopt_problem *p)
     ok &= copy_lists(c, p);
     ok &= copy_design(&c->design, &p->design);
     ok &= copy_warnings(c, p);
+    ok &= vo_measured_copy(&c->measured, &p->measured, 6 * p->nbodies);
     if (ok)
         relink_parts(c, p);
     if (ok && p->study)

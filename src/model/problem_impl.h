@@ -320,6 +320,34 @@ typedef struct vo_robust {
     vo_loc loc;           /* the robust: value */
 } vo_robust;
 
+/* doe: (contract 12.2): how the design variables' box is sampled (model/parse_doe.c). */
+typedef enum vo_doe_method { VO_DOE_LHS, VO_DOE_SOBOL, VO_DOE_FACTORIAL } vo_doe_method;
+typedef struct vo_doe {
+    int present;          /* 1: the file has doe: (needs design.variables) */
+    vo_doe_method method; /* lhs (default) | sobol | factorial */
+    size_t samples;       /* points of lhs and sobol (default 100); factorial: levels^n */
+    size_t levels;        /* factorial levels per variable, >= 2 (default 3) */
+    unsigned long seed;   /* lhs strata and sobol rotation (default 1) */
+    vo_loc loc;           /* the doe: value */
+} vo_doe;
+
+/* measured: (contract 12.3): measured modes; shape NULL when not given (per DOF, 6 per body,
+ * the proportions of the SI DOF vector like results.json modes[].shape). */
+typedef struct vo_measured_mode {
+    double freq_hz;
+    double *shape;        /* 6 nbodies values, owned; NULL: none */
+} vo_measured_mode;
+typedef struct vo_measured {
+    size_t nmodes;        /* 0: no measured: */
+    vo_measured_mode *modes;
+    int has_shapes;       /* 1: every mode has a shape (all or none) */
+} vo_measured;
+
+/* vo_measured_copy: deep copy of a into c (1 on success; c empty otherwise);
+ * vo_measured_free: release what m owns (model/parse_doe.c). */
+int vo_measured_copy(vo_measured *c, const vo_measured *a, size_t ndof);
+void vo_measured_free(vo_measured *m);
+
 /* The whole problem (README 'File, frame and names'). */
 struct vibopt_problem {
     char *file;           /* path as given */
@@ -350,6 +378,8 @@ struct vibopt_problem {
     size_t nspec;
     double spec[VO_SPEC_MAX]; /* Hz, > 0, strictly increasing */
     vo_loc spec_loc;      /* of the spec_frequencies: key */
+    vo_doe doe;           /* doe: (contract 12.2; plain values) */
+    vo_measured measured; /* measured: (contract 12.3; owned) */
     char errmsg[VO_ERRMSG_MAX]; /* the last failure's message (vibopt_errmsg) */
 };
 

@@ -1,0 +1,73 @@
+/* vibopt/doe.h: the design of experiments over the design variables' box (contract 12.2):
+ * every point's metrics (contract 8 names), constraint values, feasibility and objective, the
+ * best feasible point and the main effects. */
+#ifndef VIBOPT_DOE_H
+#define VIBOPT_DOE_H
+
+#include <stddef.h>
+#include "vibopt/status.h"
+#include "vibopt/problem.h"
+#include "vibopt/parallel.h"
+#include "vibopt/robust.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Bins of a main effect for lhs and sobol (equal widths over the variable's box); a
+ * factorial's bins are its levels. */
+#define VIBOPT_DOE_BINS 5
+
+/* What a design of experiments produced (all SI; owned by the handle). */
+typedef struct vibopt_doe_result {
+    const char *method;          /* "lhs", "sobol" or "factorial" */
+    unsigned long seed;
+    size_t levels;               /* factorial levels (0 otherwise) */
+    size_t npoints, nvars, nmetrics;
+    const char *const *var_names;/* nvars: the design variables (borrowed from the problem) */
+    const int *var_quantity;     /* nvars: the vibopt_robust_quantity-like unit kind, see
+                                  * doe.c (VO_Q_* of model/units.h) */
+    const double *lo, *hi;       /* nvars: the box */
+    const double *x;             /* npoints x nvars, point-major */
+    const vibopt_robust_metric *metrics; /* nmetrics: name, quantity, limit (values NULL) */
+    const double *values;        /* npoints x nmetrics */
+    const int *feasible;         /* npoints: every constraint met (the optimiser's rule) */
+    const double *objective;     /* npoints: the weighted objective of design.objective */
+    int has_objective;           /* 1: design.objective enables a term */
+    size_t best;                 /* lowest objective among the feasible points (lowest index
+                                  * on a tie); (size_t)-1 when no point is feasible or there
+                                  * is no objective */
+    size_t nfeasible;
+    size_t nbins;                /* per variable */
+    const double *bin_x;         /* nvars x nbins: the bins' centres (factorial: levels) */
+    const size_t *bin_count;     /* nvars x nbins: points in each bin */
+    const double *effect;        /* (nvars x nmetrics) x nbins: mean metric per bin,
+                                  * effect[(v * nmetrics + m) * nbins + b]; meaningful only
+                                  * where bin_count > 0 */
+} vibopt_doe_result;
+
+typedef struct vibopt_doe vibopt_doe;
+
+/* vibopt_doe_create: the DOE of p's doe: block (p borrowed, must outlive the handle); NULL
+ * when out of memory or p has no doe: block. */
+VIBOPT_API vibopt_doe *vibopt_doe_create(const vibopt_problem *p);
+
+/* vibopt_doe_run: evaluate every point on jobs threads (<= 1: this one) and, with dist, over
+ * the MPI ranks (every rank returns the same result). The same bits whatever jobs and ranks.
+ * A point whose analysis fails fails the run (message names the point). */
+VIBOPT_API vibopt_status vibopt_doe_run(vibopt_doe *d, int jobs, const vibopt_distributor *dist);
+
+/* The result of the last successful run, NULL before one. */
+VIBOPT_API const vibopt_doe_result *vibopt_doe_get(const vibopt_doe *d);
+
+/* The last failure's message ("" when none). */
+VIBOPT_API const char *vibopt_doe_errmsg(const vibopt_doe *d);
+
+/* vibopt_doe_free: NULL allowed. */
+VIBOPT_API void vibopt_doe_free(vibopt_doe *d);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
