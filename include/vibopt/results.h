@@ -6,6 +6,8 @@
 #include "vibopt/analysis.h"
 #include "vibopt/optimize.h"
 #include "vibopt/robust.h"
+#include "vibopt/doe.h"
+#include "vibopt/correlate.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -24,6 +26,10 @@ typedef struct vibopt_run {
     int jobs;                           /* threads the writers may use for what they still
                                          * evaluate (the report's robust objective of a
                                          * design not optimised); 0 or 1: one */
+    const vibopt_doe_result *doe;       /* design of experiments (contract 12.2), NULL
+                                         * without doe: */
+    const vibopt_correlation *correlation; /* the final design's modes against measured:
+                                         * (contract 12.3), NULL without it */
 } vibopt_run;
 
 /* vibopt_results_fprint: results.json of run (README, "results.json"; all values SI) to out

@@ -201,6 +201,13 @@ static vibopt_status doe_item(void *ctx, size_t i, int w, double *row, char *msg
     if ((st = vo_robust_metric_row(d->plain, o, row, m2)) != VIBOPT_OK)
         return vo_set_error(msg, st, "doe point %zu: %s", i + 1, m2);
     const vibopt_objective_result *res = vibopt_objective_get(o);
+    for (size_t k = 0; k < nm; k++)
+        if (!isfinite(row[k]))
+            return vo_set_error(msg, VIBOPT_ENUMERIC, "doe point %zu: %s is not finite", i + 1,
+                                d->metrics[k].name);
+    if (!isfinite(res->objective))
+        return vo_set_error(msg, VIBOPT_ENUMERIC, "doe point %zu: the objective is not finite",
+                            i + 1);
     row[nm] = res->feasible;
     row[nm + 1] = res->objective;
     return VIBOPT_OK;
@@ -230,6 +237,11 @@ static vibopt_status setup(vibopt_doe *d, int workers)
         if (!(d->obj[w] = vibopt_objective_create(d->plain)))
             return vo_set_error(d->errmsg, VIBOPT_ENOMEM,
                                 "doe: out of memory or a singular mass matrix");
+    /* the checks carry their names once evaluated: the design as written names them */
+    vibopt_status st = vibopt_objective_run(d->obj[0], NULL);
+    if (st != VIBOPT_OK)
+        return vo_set_error(d->errmsg, st, "doe: the design as written: %s",
+                            vibopt_objective_errmsg(d->obj[0]));
     size_t nm = vo_robust_metric_plan(d->plain, d->obj[0], NULL), nb = d->r.nbins;
     d->r.nmetrics = nm;
     d->names = calloc(nv, sizeof *d->names);

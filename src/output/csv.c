@@ -372,5 +372,7 @@ vibopt_status vo_csv_write(const vibopt_run *run, const char *dir, char *err)
         if ((st = vo_csv_write_harmonic(p, vibopt_analysis_harmonic(a), i, dir, err)) !=
             VIBOPT_OK)
             return st;
+    if (run->doe && (st = vo_csv_write_doe(run->problem, run->doe, dir, err)) != VIBOPT_OK)
+        return st;
     return vo_csv_write_mounts(p, a, dir, err);
 }

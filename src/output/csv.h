@@ -10,6 +10,12 @@
  * harmonic case has not been run. */
 vibopt_status vo_csv_write(const vibopt_run *run, const char *dir, char *err);
 
+/* vo_csv_write_doe: DIR/doe.csv of a design of experiments (output/csv_doe.c): point (1-based),
+ * each variable in p's units ("NAME [mm]"), each metric by name (SI), feasible (0/1) and
+ * objective (empty without design.objective terms). */
+vibopt_status vo_csv_write_doe(const vibopt_problem *p, const vibopt_doe_result *r,
+                               const char *dir, char *err);
+
 /* vo_csv_write_shock: DIR/shock-NAME.csv of shock idx of p (after vibopt_shock_run for
  * it): column t, every body DOF (engine.x ...), every mount's u v w (front-left.u ...),
  * every mount's elastic force (front-left.force_u ...: minus the law at the total

@@ -240,6 +240,10 @@ static void run_json(vo_json *j, const vibopt_run *run)
     }
     if (run->robustness)
         vo_results_robust_json(j, run->robustness);
+    if (run->doe)
+        vo_results_doe_json(j, run->doe);
+    if (run->correlation)
+        vo_results_correlation_json(j, run->correlation);
     vo_json_object_end(j);
 }
 

@@ -10,6 +10,8 @@
 #include "vibopt/harmonic.h"
 #include "vibopt/optimize.h"
 #include "vibopt/robust.h"
+#include "vibopt/doe.h"
+#include "vibopt/correlate.h"
 
 /* One element of the "shock" array for shock shock_index (after vibopt_shock_run):
  * {"name", "csv", "t_end", "mounts": [{"name", "peak_deflection", "time_of_peak",
@@ -41,5 +43,14 @@ void vo_results_optimize_json(vo_json *j, const vibopt_problem *p,
  * deterministic_yield, deterministic_yield_fresh}], optimization (robust optimisation
  * only)} (output/results_robust.c). */
 void vo_results_robust_json(vo_json *j, const vibopt_robustness *r);
+
+/* vo_results_doe_json: "doe": {method, points, seed or levels, csv, variables [{name, min,
+ * max}], metrics [names], feasible_points, has_objective, best (null or {point, objective,
+ * variables, metrics}), main_effects [{variable, bins, counts, metrics [{name, mean}]}]};
+ * vo_results_correlation_json: "correlation": {paired_by, pairs [{measured, mode,
+ * measured_hz, computed_hz, frequency_error_percent, mac}], mac (rows: measured; null
+ * without shapes)} (output/results_doe.c). */
+void vo_results_doe_json(vo_json *j, const vibopt_doe_result *r);
+void vo_results_correlation_json(vo_json *j, const vibopt_correlation *c);
 
 #endif

@@ -14,6 +14,7 @@
 #include "output/finite.h"
 #include "output/results.h"
 #include "design/robust.h"
+#include "model/problem_impl.h"
 
 struct vibopt_pipeline {
     const vibopt_problem *p;
@@ -23,6 +24,8 @@ struct vibopt_pipeline {
     vibopt_analysis *a[2];                /* the design as given (when optimised), the final */
     int analysed[2];                      /* a[i] ended well: its warnings count */
     vibopt_robustness *robust;            /* tolerance Monte Carlo of the final design */
+    vibopt_doe *doe;                      /* doe: (contract 12.2) of the design as given */
+    vibopt_correlation *corr;             /* measured: (contract 12.3) of the final design */
     vibopt_problem *det_p;                /* robust optimisation: the file without robust: */
     vibopt_optimizer *det_opt;            /* and its (deterministic) optimisation */
     vibopt_run run;
@@ -125,6 +128,10 @@ static void reset(vibopt_pipeline *h)
     }
     vibopt_robustness_free(h->robust);
     h->robust = NULL;
+    vibopt_doe_free(h->doe);
+    h->doe = NULL;
+    vibopt_correlation_free(h->corr);
+    h->corr = NULL;
     vibopt_optimize_free(h->det_opt);
     h->det_opt = NULL;
     vibopt_problem_free(h->det_p);
@@ -238,6 +245,43 @@ static vibopt_status robustness(vibopt_pipeline *h, const vibopt_problem *fin, i
     return VIBOPT_OK;
 }
 
+/* doe: the design of experiments over the box of the design as given (threads and ranks);
+ * measured: the final design's modes against the measured ones. */
+static vibopt_status workflow(vibopt_pipeline *h)
+{
+    char msg[VO_ERRMSG_MAX] = "";
+    if (h->p->doe.present) {
+        if (!(h->doe = vibopt_doe_create(h->p)))
+            return vo_set_error(h->errmsg, VIBOPT_ENOMEM, "doe: out of memory");
+        vibopt_status st = vibopt_doe_run(h->doe, h->cfg.jobs, h->cfg.dist);
+        if (st != VIBOPT_OK)
+            return vo_set_error(h->errmsg, st, "%s", vibopt_doe_errmsg(h->doe));
+    }
+    const vo_measured *ms = &h->p->measured;
+    if (!ms->nmodes)
+        return VIBOPT_OK;
+    const vibopt_modes *m = vibopt_analysis_modes(h->a[1]);
+    size_t n = m->n;
+    double *hz = malloc(ms->nmodes * sizeof *hz);
+    double *sh = ms->has_shapes ? malloc(ms->nmodes * n * sizeof *sh) : NULL;
+    vibopt_status st = hz && (sh || !ms->has_shapes) ? VIBOPT_OK : VIBOPT_ENOMEM;
+    for (size_t i = 0; st == VIBOPT_OK && i < ms->nmodes; i++) {
+        hz[i] = ms->modes[i].freq_hz;
+        if (sh)
+            memcpy(sh + i * n, ms->modes[i].shape, n * sizeof *sh);
+    }
+    if (st == VIBOPT_OK)
+        st = vibopt_correlate(n, ms->nmodes, hz, sh, n, m->freq_hz, m->shape, &h->corr, msg,
+                              sizeof msg);
+    else
+        snprintf(msg, sizeof msg, "out of memory");
+    free(hz);
+    free(sh);
+    if (st != VIBOPT_OK)
+        return vo_set_error(h->errmsg, st, "measured: %s", msg);
+    return VIBOPT_OK;
+}
+
 /* Paths in msg that name a file of the stage name it where it was to go (dir). */
 static void unstage_message(char *msg, const char *stage, const char *dir)
 {
@@ -343,13 +387,16 @@ vibopt_status vibopt_pipeline_run(vibopt_pipeline *h)
         st = analyse(h, 1, fin);
     if (st == VIBOPT_OK)
         st = robustness(h, fin, optimised);
+    if (st == VIBOPT_OK)
+        st = workflow(h);
     if (st != VIBOPT_OK)
         return st;
     const vibopt_optimize_result *r = optimised ? vibopt_optimize_get(h->opt) : NULL;
     char ys[VO_ERRMSG_MAX / 2]; /* a robust optimum's fresh yields short: infeasible too */
     size_t nshort = vo_robust_short_text(h->robust, ys, sizeof ys);
     int feasible = (r ? r->feasible : 1) && !nshort;
-    vibopt_run run = {h->p, fin, h->a[1], h->a[0], r, feasible, h->robust, h->cfg.jobs};
+    vibopt_run run = {h->p, fin, h->a[1], h->a[0], r, feasible, h->robust, h->cfg.jobs,
+                      vibopt_doe_get(h->doe), h->corr};
     char ferr[VO_ERRMSG_MAX];   /* nothing written, nothing printed, with a non-finite output */
     if ((st = vo_finite_check_run(&run, ferr, sizeof ferr)) != VIBOPT_OK)
         return vo_set_error(h->errmsg, st, "%s: %s", vibopt_problem_name(fin), ferr);
