@@ -68,6 +68,10 @@ static void nav(const vo_rep *r, vo_doc *d)
         fprintf(d->html, "<a href=\"#%s\">%s</a>", ids[i][0], ids[i][1]);
     if (r->run->robustness)
         fputs("<a href=\"#robustness\">Robustness</a>", d->html);
+    if (r->run->doe)
+        fputs("<a href=\"#doe\">DOE</a>", d->html);
+    if (r->run->correlation)
+        fputs("<a href=\"#correlation\">Correlation</a>", d->html);
     fputs("</nav>\n", d->html);
 }
 
@@ -147,6 +151,8 @@ static void write_body(vo_rep *r, vo_doc *d)
     vo_rep_objective(r, d);
     vo_rep_optimizer(r, d);
     vo_rep_robust(r, d);
+    vo_rep_doe(r, d);
+    vo_rep_correlation(r, d);
     vo_doc_heading(d, 1, "layout", "Layout: top and side views");
     vo_rep_plot(r, d, vo_plot_layout, 0, "plot-layout.svg",
                 "Mount positions, COG and centre of stiffness seen from above and from the "

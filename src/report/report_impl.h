@@ -208,6 +208,8 @@ void vo_rep_mounts(vo_rep *r, vo_doc *d);   /* report_mounts.c: the specificatio
 void vo_rep_objective(vo_rep *r, vo_doc *d);
 void vo_rep_optimizer(vo_rep *r, vo_doc *d);
 void vo_rep_robust(vo_rep *r, vo_doc *d);  /* report_robust.c; nothing without tolerances */
+void vo_rep_doe(vo_rep *r, vo_doc *d);     /* report_doe.c; nothing without doe: */
+void vo_rep_correlation(vo_rep *r, vo_doc *d); /* report_doe.c; nothing without measured: */
 
 /* Plots (plot_charts.c, plot_layout.c, plot_responses.c). */
 vibopt_status vo_plot_freqmap(const vo_rep *r, size_t idx, const char *file);
