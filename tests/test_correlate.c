@@ -1,0 +1,139 @@
+/* test_correlate.c: correlation with measured modes (contract 12.3): MAC, pairing by MAC and
+ * by frequency order, frequency errors, bad arguments, and the pipeline's block. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+#include <cmocka.h>
+#include "vibopt/correlate.h"
+#include "vibopt/analysis.h"
+#include "fixture.h"
+
+static void mac_of_a_mode_with_itself_should_be_one(void **state)
+{
+    (void)state;
+    const double a[6] = {0.3, -1, 0.2, 0.05, 0, 0.7};
+    double b[6];
+    for (int k = 0; k < 6; k++)
+        b[k] = -2.5 * a[k]; /* scale and sign do not matter */
+    assert_true(fabs(vibopt_mac(a, a, 6) - 1) < 1e-15);
+    assert_true(fabs(vibopt_mac(a, b, 6) - 1) < 1e-15);
+}
+
+static void mac_of_orthogonal_modes_should_be_zero(void **state)
+{
+    (void)state;
+    const double a[6] = {1, 1, 0, 0, 2, 0}, b[6] = {1, -1, 3, 0, 0, 0};
+    assert_true(vibopt_mac(a, b, 6) == 0);
+    const double c[6] = {1, 0, 0, 0, 0, 0}, d[6] = {1, 1, 0, 0, 0, 0};
+    assert_true(fabs(vibopt_mac(c, d, 6) - 0.5) < 1e-15);
+    const double z[6] = {0};
+    assert_true(vibopt_mac(a, z, 6) < 0); /* no MAC */
+}
+
+/* The computed modes of the prism, the measured ones the same shapes in another order. */
+static void pairing_should_find_permuted_measured_modes(void **state)
+{
+    (void)state;
+    vibopt_problem *p = fx_prism();
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
+    const vibopt_modes *m = vibopt_analysis_modes(a);
+    size_t n = m->n;
+    const size_t perm[4] = {4, 1, 5, 0};
+    double hz[4], shape[4 * 6];
+    assert_int_equal(n, 6);
+    for (size_t i = 0; i < 4; i++) {
+        hz[i] = 1.1 * m->freq_hz[perm[i]];
+        for (size_t k = 0; k < n; k++)
+            shape[i * n + k] = 3 * m->shape[perm[i] * n + k] + 1e-3 * (double)k;
+    }
+    vibopt_correlation *c = NULL;
+    char msg[256];
+    assert_int_equal(vibopt_correlate(n, 4, hz, shape, n, m->freq_hz, m->shape, &c, msg,
+                                      sizeof msg), VIBOPT_OK);
+    assert_true(c->has_shapes);
+    for (size_t i = 0; i < 4; i++) {
+        assert_int_equal(c->pair[i], perm[i]);
+        assert_true(c->pair_mac[i] > 0.99);
+        assert_true(fabs(c->error_pct[i] - 100 * (1 / 1.1 - 1)) < 1e-9);
+        assert_true(c->computed_hz[i] == m->freq_hz[perm[i]]);
+        for (size_t j = 0; j < n; j++) /* the matrix is the MAC of each pair of shapes */
+            assert_true(fabs(c->mac[i * n + j] -
+                             vibopt_mac(shape + i * n, m->shape + j * n, n)) < 1e-15);
+    }
+    vibopt_correlation_free(c);
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
+static void pairing_should_take_the_largest_mac_first(void **state)
+{
+    (void)state;
+    /* measured 0 is close to computed 0 (MAC 0.8) but measured 1 is computed 0 itself: the
+     * greedy pairing gives computed 0 to measured 1 and measured 0 gets computed 1 */
+    const double calc_hz[2] = {5, 8};
+    const double calc[2 * 2] = {1, 0, 0, 1};
+    const double meas_hz[2] = {5, 5.2};
+    const double meas[2 * 2] = {1, 0.5, 1, 0};
+    vibopt_correlation *c = NULL;
+    char msg[256];
+    assert_int_equal(vibopt_correlate(2, 2, meas_hz, meas, 2, calc_hz, calc, &c, msg,
+                                      sizeof msg), VIBOPT_OK);
+    assert_int_equal(c->pair[1], 0);
+    assert_int_equal(c->pair[0], 1);
+    assert_true(fabs(c->pair_mac[0] - 0.2) < 1e-15);
+    assert_true(fabs(c->error_pct[0] - 100 * (8 - 5) / 5.0) < 1e-12);
+    vibopt_correlation_free(c);
+}
+
+static void frequency_only_should_pair_in_frequency_order(void **state)
+{
+    (void)state;
+    const double calc_hz[4] = {4, 6, 9, 12};
+    const double meas_hz[3] = {9.5, 4.2, 6.6};
+    vibopt_correlation *c = NULL;
+    char msg[256];
+    assert_int_equal(vibopt_correlate(6, 3, meas_hz, NULL, 4, calc_hz, NULL, &c, msg,
+                                      sizeof msg), VIBOPT_OK);
+    assert_false(c->has_shapes);
+    assert_null(c->mac);
+    assert_int_equal(c->pair[0], 2);
+    assert_int_equal(c->pair[1], 0);
+    assert_int_equal(c->pair[2], 1);
+    assert_true(fabs(c->error_pct[0] - 100 * (9 - 9.5) / 9.5) < 1e-12);
+    assert_true(fabs(c->error_pct[1] - 100 * (4 - 4.2) / 4.2) < 1e-12);
+    vibopt_correlation_free(c);
+}
+
+static void correlate_should_refuse_bad_arguments(void **state)
+{
+    (void)state;
+    const double hz[2] = {4, 6}, bad[1] = {-1}, zero[2] = {0, 0}, calc[4] = {1, 0, 0, 1};
+    vibopt_correlation *c = NULL;
+    char msg[256];
+    assert_int_equal(vibopt_correlate(2, 3, hz, NULL, 2, hz, NULL, &c, msg, sizeof msg),
+                     VIBOPT_EARG); /* more measured than computed */
+    assert_int_equal(vibopt_correlate(2, 1, bad, NULL, 2, hz, NULL, &c, msg, sizeof msg),
+                     VIBOPT_EARG);
+    assert_int_equal(vibopt_correlate(2, 1, hz, zero, 2, hz, calc, &c, msg, sizeof msg),
+                     VIBOPT_EARG);
+    assert_non_null(strstr(msg, "all zero"));
+    assert_null(c);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(mac_of_a_mode_with_itself_should_be_one),
+        cmocka_unit_test(mac_of_orthogonal_modes_should_be_zero),
+        cmocka_unit_test(pairing_should_find_permuted_measured_modes),
+        cmocka_unit_test(pairing_should_take_the_largest_mac_first),
+        cmocka_unit_test(frequency_only_should_pair_in_frequency_order),
+        cmocka_unit_test(correlate_should_refuse_bad_arguments),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
