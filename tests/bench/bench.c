@@ -16,6 +16,7 @@
 #include "bench_orders.h"
 #include "bench_sizes.h"
 #include "bench_robust.h"
+#include "bench_doe.h"
 #include "bench_newton.h"
 #include "bench_study.h"
 
@@ -242,7 +243,7 @@ static const bench_case cases[] = {
 /* Benchmarks that load the problem file themselves (run only when it loaded). */
 static void (*const file_cases[])(const char *path) = {bench_optimize, bench_robust, bench_sizes,
                                                        bench_newton, bench_orders, bench_study,
-                                                       bench_links};
+                                                       bench_links, bench_doe};
 
 static void run_case(bench_ctx *c, const bench_case *bc)
 {
@@ -298,6 +299,10 @@ int main(int argc, char **argv)
     }
     if (getenv("VIBOPT_BENCH_ROBUST")) {   /* the Monte Carlo and robust rows only */
         bench_robust(argc > 1 ? argv[1] : "");
+        return 0;
+    }
+    if (getenv("VIBOPT_BENCH_DOE")) {   /* the 10000-point DOE only */
+        bench_doe(argc > 1 ? argv[1] : "");
         return 0;
     }
     if (getenv("VIBOPT_BENCH_STUDY")) {   /* the 10000-variant study's reading only */
