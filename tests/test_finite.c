@@ -26,7 +26,7 @@ static void analysed(planted *t)
     t->a = vibopt_analysis_create(t->p);
     assert_non_null(t->a);
     assert_int_equal(vibopt_analysis_run(t->a, t->p), VIBOPT_OK);
-    vibopt_run run = {t->p, t->p, t->a, NULL, NULL, 1, NULL, 1};
+    vibopt_run run = {t->p, t->p, t->a, NULL, NULL, 1, NULL, 1, NULL, NULL};
     t->run = run;
 }
 

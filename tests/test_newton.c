@@ -561,7 +561,7 @@ static char *run_text(const vibopt_problem *p, const vibopt_analysis *a, int jso
     char *buf = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&buf, &len);
-    vibopt_run run = {p, p, a, NULL, NULL, 1, NULL, 1};
+    vibopt_run run = {p, p, a, NULL, NULL, 1, NULL, 1, NULL, NULL};
     if (json)
         vibopt_results_fprint(&run, f);
     else

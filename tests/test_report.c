@@ -110,7 +110,7 @@ static void fixture_load(fixture *f, const char *path, int optimise)
     f->a1 = vibopt_analysis_create(fin);
     assert_int_equal(vibopt_analysis_run(f->a1, fin), VIBOPT_OK);
     const vibopt_optimize_result *o = f->h ? vibopt_optimize_get(f->h) : NULL;
-    vibopt_run r = {f->p, fin, f->a1, f->a0, o, o ? o->feasible : 1, NULL, 1};
+    vibopt_run r = {f->p, fin, f->a1, f->a0, o, o ? o->feasible : 1, NULL, 1, NULL, NULL};
     f->run = r;
 }
 

@@ -122,7 +122,7 @@ static void results_should_never_contain_nan_or_infinity(void **state)
     vibopt_problem *p = fx_prism();
     vibopt_analysis *a = vibopt_analysis_create(p);
     assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
-    vibopt_run run = {p, p, a, NULL, NULL, 1, NULL, 1};
+    vibopt_run run = {p, p, a, NULL, NULL, 1, NULL, 1, NULL, NULL};
     char *buf = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&buf, &len);
