@@ -125,6 +125,41 @@ static void correlate_should_refuse_bad_arguments(void **state)
     assert_null(c);
 }
 
+/* measured: read in file units, kept by a copy (deep: both free cleanly). */
+static void measured_modes_should_be_read_and_copied(void **state)
+{
+    (void)state;
+    static const char text[] =
+        "vibopt: 1\n"
+        "units: {frequency: Hz}\n"
+        "bodies:\n"
+        "  - {name: b, mass: 10 kg, cog: [0, 0, 0], inertia: {Ixx: 1, Iyy: 1, Izz: 1}}\n"
+        "mounts:\n"
+        "  - {name: m1, body: b, position: [0.1, 0.1, 0], stiffness: [1e4, 1e4, 1e4]}\n"
+        "  - {name: m2, body: b, position: [-0.1, 0.1, 0], stiffness: [1e4, 1e4, 1e4]}\n"
+        "  - {name: m3, body: b, position: [0, -0.1, 0], stiffness: [1e4, 1e4, 1e4]}\n"
+        "measured:\n"
+        "  modes:\n"
+        "    - {frequency: 360 cpm, shape: [0, 0, 1, 0, 0, 0]}\n"
+        "    - {frequency: 8 Hz, shape: [1, 0, 0, 0, 0.5, 0]}\n";
+    vibopt_problem *p = vibopt_problem_create();
+    vibopt_status st = vibopt_problem_load_string(p, text, strlen(text), "m.problem");
+    if (st != VIBOPT_OK)
+        print_error("%s\n", vibopt_errmsg(p));
+    assert_int_equal(st, VIBOPT_OK);
+    assert_int_equal(p->measured.nmodes, 2);
+    assert_true(p->measured.has_shapes);
+    assert_true(fabs(p->measured.modes[0].freq_hz - 6) < 1e-12);
+    vibopt_problem *c = vibopt_problem_copy(p);
+    assert_non_null(c);
+    assert_int_equal(c->measured.nmodes, 2);
+    assert_true(c->measured.modes[1].shape != p->measured.modes[1].shape);
+    assert_memory_equal(c->measured.modes[1].shape, p->measured.modes[1].shape,
+                        6 * sizeof(double));
+    vibopt_problem_free(p);
+    vibopt_problem_free(c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -134,6 +169,7 @@ int main(void)
         cmocka_unit_test(pairing_should_take_the_largest_mac_first),
         cmocka_unit_test(frequency_only_should_pair_in_frequency_order),
         cmocka_unit_test(correlate_should_refuse_bad_arguments),
+        cmocka_unit_test(measured_modes_should_be_read_and_copied),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
