@@ -26,6 +26,8 @@
 #include "vibopt/optimize.h"
 #include "vibopt/analysis.h"
 #include "vibopt/robust.h"
+#include "vibopt/doe.h"
+#include "vibopt/correlate.h"
 #include "vibopt/results.h"
 #include "vibopt/summary.h"
 #include "vibopt/report.h"

@@ -32,6 +32,7 @@ static void mac_of_orthogonal_modes_should_be_zero(void **state)
     assert_true(fabs(vibopt_mac(c, d, 6) - 0.5) < 1e-15);
     const double z[6] = {0};
     assert_true(vibopt_mac(a, z, 6) < 0); /* no MAC */
+    assert_true(isnan(vibopt_mac(NULL, a, 6)));
 }
 
 /* The computed modes of the prism, the measured ones the same shapes in another order. */
@@ -53,8 +54,8 @@ static void pairing_should_find_permuted_measured_modes(void **state)
     }
     vibopt_correlation *c = NULL;
     char msg[256];
-    assert_int_equal(vibopt_correlate(n, 4, hz, shape, n, m->freq_hz, m->shape, &c, msg,
-                                      sizeof msg), VIBOPT_OK);
+    c = vibopt_correlate(n, 4, hz, shape, n, m->freq_hz, m->shape, msg, sizeof msg);
+    assert_non_null(c);
     assert_true(c->has_shapes);
     for (size_t i = 0; i < 4; i++) {
         assert_int_equal(c->pair[i], perm[i]);
@@ -81,8 +82,8 @@ static void pairing_should_take_the_largest_mac_first(void **state)
     const double meas[2 * 2] = {1, 0.5, 1, 0};
     vibopt_correlation *c = NULL;
     char msg[256];
-    assert_int_equal(vibopt_correlate(2, 2, meas_hz, meas, 2, calc_hz, calc, &c, msg,
-                                      sizeof msg), VIBOPT_OK);
+    c = vibopt_correlate(2, 2, meas_hz, meas, 2, calc_hz, calc, msg, sizeof msg);
+    assert_non_null(c);
     assert_int_equal(c->pair[1], 0);
     assert_int_equal(c->pair[0], 1);
     assert_true(fabs(c->pair_mac[0] - 0.2) < 1e-15);
@@ -97,8 +98,8 @@ static void frequency_only_should_pair_in_frequency_order(void **state)
     const double meas_hz[3] = {9.5, 4.2, 6.6};
     vibopt_correlation *c = NULL;
     char msg[256];
-    assert_int_equal(vibopt_correlate(6, 3, meas_hz, NULL, 4, calc_hz, NULL, &c, msg,
-                                      sizeof msg), VIBOPT_OK);
+    c = vibopt_correlate(6, 3, meas_hz, NULL, 4, calc_hz, NULL, msg, sizeof msg);
+    assert_non_null(c);
     assert_false(c->has_shapes);
     assert_null(c->mac);
     assert_int_equal(c->pair[0], 2);
@@ -113,16 +114,14 @@ static void correlate_should_refuse_bad_arguments(void **state)
 {
     (void)state;
     const double hz[2] = {4, 6}, bad[1] = {-1}, zero[2] = {0, 0}, calc[4] = {1, 0, 0, 1};
-    vibopt_correlation *c = NULL;
     char msg[256];
-    assert_int_equal(vibopt_correlate(2, 3, hz, NULL, 2, hz, NULL, &c, msg, sizeof msg),
-                     VIBOPT_EARG); /* more measured than computed */
-    assert_int_equal(vibopt_correlate(2, 1, bad, NULL, 2, hz, NULL, &c, msg, sizeof msg),
-                     VIBOPT_EARG);
-    assert_int_equal(vibopt_correlate(2, 1, hz, zero, 2, hz, calc, &c, msg, sizeof msg),
-                     VIBOPT_EARG);
+    /* more measured than computed modes */
+    assert_null(vibopt_correlate(2, 3, hz, NULL, 2, hz, NULL, msg, sizeof msg));
+    assert_null(vibopt_correlate(2, 1, bad, NULL, 2, hz, NULL, msg, sizeof msg));
+    assert_non_null(strstr(msg, "not positive"));
+    assert_null(vibopt_correlate(2, 1, hz, zero, 2, hz, calc, msg, sizeof msg));
     assert_non_null(strstr(msg, "all zero"));
-    assert_null(c);
+    assert_null(vibopt_correlate(2, 1, hz, NULL, 2, NULL, NULL, NULL, 0));
 }
 
 /* measured: read in file units, kept by a copy (deep: both free cleanly). */

@@ -52,7 +52,7 @@ static const vibopt_doe_result *run(vibopt_doe **d, const vibopt_problem *p, int
 {
     *d = vibopt_doe_create(p);
     assert_non_null(*d);
-    vibopt_status st = vibopt_doe_run(*d, jobs, NULL);
+    vibopt_status st = vibopt_doe_run(*d, jobs);
     if (st != VIBOPT_OK)
         print_error("%s\n", vibopt_doe_errmsg(*d));
     assert_int_equal(st, VIBOPT_OK);

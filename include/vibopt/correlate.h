@@ -11,7 +11,7 @@ extern "C" {
 #endif
 
 /* vibopt_mac: |a.b|^2 / ((a.a)(b.b)) with the plain inner product over n DOF values (not
- * mass-weighted); in [0, 1]; -1 when a or b is all zero (no MAC). */
+ * mass-weighted); in [0, 1]; -1 when a or b is all zero (no MAC); NaN when a or b is NULL. */
 VIBOPT_API double vibopt_mac(const double *a, const double *b, size_t n);
 
 /* A correlation: per measured mode (in the given order) its computed partner. */
@@ -32,12 +32,13 @@ typedef struct vibopt_correlation {
  * largest MAC left in the matrix pairs its measured and computed mode, both leave, and so on
  * (ties: the lower measured, then the lower computed index); a measured mode whose shape
  * has no MAC is an error. Without shapes the k-th lowest measured frequency pairs with the
- * k-th computed mode. *out: new, free with vibopt_correlation_free. VIBOPT_EARG on bad
- * arguments (msg says which), VIBOPT_ENOMEM. */
-VIBOPT_API vibopt_status vibopt_correlate(size_t ndof, size_t nm, const double *meas_hz,
-                                          const double *meas_shape, size_t nc,
-                                          const double *calc_hz, const double *calc_shape,
-                                          vibopt_correlation **out, char *msg, size_t msglen);
+ * k-th computed mode. Returns a new correlation (free with vibopt_correlation_free), or NULL
+ * with the reason in msg (msglen bytes; msg may be NULL) for bad arguments or no memory. */
+VIBOPT_API vibopt_correlation *vibopt_correlate(size_t ndof, size_t nm, const double *meas_hz,
+                                                const double *meas_shape, size_t nc,
+                                                const double *calc_hz,
+                                                const double *calc_shape, char *msg,
+                                                size_t msglen);
 
 VIBOPT_API void vibopt_correlation_free(vibopt_correlation *c);
 

@@ -7,7 +7,6 @@
 #include <stddef.h>
 #include "vibopt/status.h"
 #include "vibopt/problem.h"
-#include "vibopt/parallel.h"
 #include "vibopt/robust.h"
 
 #ifdef __cplusplus
@@ -52,10 +51,10 @@ typedef struct vibopt_doe vibopt_doe;
  * when out of memory or p has no doe: block. */
 VIBOPT_API vibopt_doe *vibopt_doe_create(const vibopt_problem *p);
 
-/* vibopt_doe_run: evaluate every point on jobs threads (<= 1: this one) and, with dist, over
- * the MPI ranks (every rank returns the same result). The same bits whatever jobs and ranks.
- * A point whose analysis fails fails the run (message names the point). */
-VIBOPT_API vibopt_status vibopt_doe_run(vibopt_doe *d, int jobs, const vibopt_distributor *dist);
+/* vibopt_doe_run: evaluate every point on jobs threads (<= 1: this one); the same bits
+ * whatever jobs (the run pipeline also spreads the points over MPI ranks, with the same
+ * bits). A point whose analysis fails fails the run (message names the point). */
+VIBOPT_API vibopt_status vibopt_doe_run(vibopt_doe *d, int jobs);
 
 /* The result of the last successful run, NULL before one. */
 VIBOPT_API const vibopt_doe_result *vibopt_doe_get(const vibopt_doe *d);

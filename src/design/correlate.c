@@ -8,6 +8,8 @@
 
 double vibopt_mac(const double *a, const double *b, size_t n)
 {
+    if (!a || !b)
+        return NAN;
     double ab = 0, aa = 0, bb = 0;
     for (size_t k = 0; k < n; k++) {
         ab += a[k] * b[k];
@@ -33,11 +35,10 @@ void vibopt_correlation_free(vibopt_correlation *c)
     free(c);
 }
 
-static vibopt_status fail(char *msg, size_t len, vibopt_status st, const char *text)
+static void say(char *msg, size_t len, const char *text)
 {
     if (msg && len)
         snprintf(msg, len, "%s", text);
-    return st;
 }
 
 /* Greedy: the largest MAC among the free rows and columns, again and again. */
@@ -76,18 +77,21 @@ static void pair_by_order(vibopt_correlation *c, unsigned char *used)
     }
 }
 
-vibopt_status vibopt_correlate(size_t ndof, size_t nm, const double *meas_hz,
-                               const double *meas_shape, size_t nc, const double *calc_hz,
-                               const double *calc_shape, vibopt_correlation **out, char *msg,
-                               size_t msglen)
+vibopt_correlation *vibopt_correlate(size_t ndof, size_t nm, const double *meas_hz,
+                                     const double *meas_shape, size_t nc,
+                                     const double *calc_hz, const double *calc_shape, char *msg,
+                                     size_t msglen)
 {
-    if (!out || !meas_hz || !calc_hz || (meas_shape && !calc_shape) || nm == 0 || nm > nc)
-        return fail(msg, msglen, VIBOPT_EARG,
-                    "correlation needs 1 to the computed count of measured modes");
-    *out = NULL;
+    if (!meas_hz || !calc_hz || (meas_shape && !calc_shape) || nm == 0 || nm > nc || !ndof) {
+        say(msg, msglen, "correlation needs frequencies and 1 to the computed count of "
+                         "measured modes");
+        return NULL;
+    }
     for (size_t i = 0; i < nm; i++)
-        if (!(meas_hz[i] > 0) || !isfinite(meas_hz[i]))
-            return fail(msg, msglen, VIBOPT_EARG, "a measured frequency is not positive");
+        if (!(meas_hz[i] > 0) || !isfinite(meas_hz[i])) {
+            say(msg, msglen, "a measured frequency is not positive");
+            return NULL;
+        }
     vibopt_correlation *c = calloc(1, sizeof *c);
     unsigned char *ru = calloc(nm, 1), *cu = calloc(nc, 1);
     if (c) {
@@ -109,18 +113,21 @@ vibopt_status vibopt_correlate(size_t ndof, size_t nm, const double *meas_hz,
         free(ru);
         free(cu);
         vibopt_correlation_free(c);
-        return fail(msg, msglen, VIBOPT_ENOMEM, "out of memory");
+        say(msg, msglen, "out of memory");
+        return NULL;
     }
     memcpy(c->measured_hz, meas_hz, nm * sizeof *meas_hz);
-    vibopt_status st = VIBOPT_OK;
-    for (size_t i = 0; meas_shape && i < nm && st == VIBOPT_OK; i++)
-        for (size_t j = 0; j < nc && st == VIBOPT_OK; j++) {
+    int ok = 1;
+    for (size_t i = 0; meas_shape && i < nm && ok; i++)
+        for (size_t j = 0; j < nc && ok; j++) {
             double m = vibopt_mac(meas_shape + i * ndof, calc_shape + j * ndof, ndof);
-            if (m < 0)
-                st = fail(msg, msglen, VIBOPT_EARG, "a mode shape is all zero (no MAC)");
+            if (!(m >= 0)) {
+                say(msg, msglen, "a mode shape is all zero (no MAC)");
+                ok = 0;
+            }
             c->mac[i * nc + j] = m;
         }
-    if (st == VIBOPT_OK) {
+    if (ok) {
         if (meas_shape)
             pair_by_mac(c, ru, cu);
         else
@@ -134,10 +141,9 @@ vibopt_status vibopt_correlate(size_t ndof, size_t nm, const double *meas_hz,
     }
     free(ru);
     free(cu);
-    if (st != VIBOPT_OK) {
+    if (!ok) {
         vibopt_correlation_free(c);
-        return st;
+        return NULL;
     }
-    *out = c;
-    return VIBOPT_OK;
+    return c;
 }

@@ -15,6 +15,7 @@
 #include "core/qmc.h"
 #include "design/objective_impl.h"
 #include "design/robust.h"
+#include "design/doe.h"
 #include "model/units.h"
 
 struct vibopt_doe {
@@ -338,14 +339,20 @@ static void publish(vibopt_doe *d)
     d->have = 1;
 }
 
-vibopt_status vibopt_doe_run(vibopt_doe *d, int jobs, const vibopt_distributor *dist)
+vibopt_status vibopt_doe_run(vibopt_doe *d, int jobs)
 {
     VO_ARG(d, VIBOPT_EARG);
+    vo_exec ex = {jobs > 1 ? jobs : 1, NULL};
+    return vo_doe_run(d, &ex);
+}
+
+vibopt_status vo_doe_run(vibopt_doe *d, const vo_exec *ex)
+{
+    VO_ARG(d && ex, VIBOPT_EARG);
     release(d);
     memset(&d->r, 0, sizeof d->r);
     d->errmsg[0] = '\0';
-    vo_exec ex = {jobs > 1 ? jobs : 1, dist};
-    vibopt_status st = setup(d, vo_exec_workers(&ex));
+    vibopt_status st = setup(d, vo_exec_workers(ex));
     if (st == VIBOPT_OK)
         st = make_points(d);
     size_t width = d->r.nmetrics + 2;
@@ -353,7 +360,7 @@ vibopt_status vibopt_doe_run(vibopt_doe *d, int jobs, const vibopt_distributor *
     if (st == VIBOPT_OK && !rows)
         st = vo_set_error(d->errmsg, VIBOPT_ENOMEM, "doe: out of memory");
     if (st == VIBOPT_OK)
-        st = vo_map(&ex, d->r.npoints, width, doe_item, d, rows, d->errmsg);
+        st = vo_map(ex, d->r.npoints, width, doe_item, d, rows, d->errmsg);
     if (st == VIBOPT_OK) {
         summarise(d, rows);
         publish(d);

@@ -14,6 +14,7 @@
 #include "output/finite.h"
 #include "output/results.h"
 #include "design/robust.h"
+#include "design/doe.h"
 #include "model/problem_impl.h"
 
 struct vibopt_pipeline {
@@ -253,7 +254,8 @@ static vibopt_status workflow(vibopt_pipeline *h)
     if (h->p->doe.present) {
         if (!(h->doe = vibopt_doe_create(h->p)))
             return vo_set_error(h->errmsg, VIBOPT_ENOMEM, "doe: out of memory");
-        vibopt_status st = vibopt_doe_run(h->doe, h->cfg.jobs, h->cfg.dist);
+        vo_exec ex = {h->cfg.jobs > 1 ? h->cfg.jobs : 1, h->cfg.dist}; /* the points spread */
+        vibopt_status st = vo_doe_run(h->doe, &ex);
         if (st != VIBOPT_OK)
             return vo_set_error(h->errmsg, st, "%s", vibopt_doe_errmsg(h->doe));
     }
@@ -270,10 +272,11 @@ static vibopt_status workflow(vibopt_pipeline *h)
         if (sh)
             memcpy(sh + i * n, ms->modes[i].shape, n * sizeof *sh);
     }
-    if (st == VIBOPT_OK)
-        st = vibopt_correlate(n, ms->nmodes, hz, sh, n, m->freq_hz, m->shape, &h->corr, msg,
-                              sizeof msg);
-    else
+    if (st == VIBOPT_OK &&
+        !(h->corr = vibopt_correlate(n, ms->nmodes, hz, sh, n, m->freq_hz, m->shape, msg,
+                                     sizeof msg)))
+        st = VIBOPT_EARG;
+    else if (st != VIBOPT_OK)
         snprintf(msg, sizeof msg, "out of memory");
     free(hz);
     free(sh);

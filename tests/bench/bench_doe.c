@@ -51,7 +51,7 @@ void bench_doe(const char *problem_path)
     char dir[] = "/tmp/vibopt-bench-doe-XXXXXX", err[VO_ERRMSG_MAX] = "";
     vibopt_doe *d = keep && mkdtemp(dir) ? vibopt_doe_create(p) : NULL;
     double t0 = bench_now();
-    vibopt_status st = d ? vibopt_doe_run(d, 2, NULL) : VIBOPT_ENOMEM;
+    vibopt_status st = d ? vibopt_doe_run(d, 2) : VIBOPT_ENOMEM;
     if (st == VIBOPT_OK)
         st = vo_csv_write_doe(p, vibopt_doe_get(d), dir, err);
     double t = bench_now() - t0;
