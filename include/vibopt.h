@@ -27,6 +27,8 @@
 #include "vibopt/analysis.h"
 #include "vibopt/robust.h"
 #include "vibopt/sensitivity.h"
+#include "vibopt/doe.h"
+#include "vibopt/correlate.h"
 #include "vibopt/results.h"
 #include "vibopt/summary.h"
 #include "vibopt/report.h"

@@ -7,6 +7,8 @@
 #include "vibopt/optimize.h"
 #include "vibopt/robust.h"
 #include "vibopt/sensitivity.h"
+#include "vibopt/doe.h"
+#include "vibopt/correlate.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -27,6 +29,10 @@ typedef struct vibopt_run {
                                          * design not optimised); 0 or 1: one */
     const vibopt_sensitivity_result *sensitivity; /* of final_design (contract 12.1), NULL
                                                    * without sensitivity: / --sensitivity */
+    const vibopt_doe_result *doe;       /* design of experiments (contract 12.2), NULL
+                                         * without doe: */
+    const vibopt_correlation *correlation; /* the final design's modes against measured:
+                                         * (contract 12.3), NULL without it */
 } vibopt_run;
 
 /* vibopt_results_fprint: results.json of run (README, "results.json"; all values SI) to out

@@ -95,6 +95,7 @@ void vibopt_problem_free(vibopt_problem *p)
     free_design(&p->design);
     vo_study_def_free(p->study);
     vo_event_list_free(p->events, p->nevents);
+    vo_measured_free(&p->measured);
     free(p);
 }
 

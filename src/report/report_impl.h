@@ -216,6 +216,8 @@ void vo_rep_events(vo_rep *r, vo_doc *d);  /* report_events.c; nothing without e
 /* report_sensitivity.c and its heat map (plot_sensitivity.c); nothing without a table */
 void vo_rep_sensitivity(vo_rep *r, vo_doc *d);
 vibopt_status vo_plot_sensitivity(const vo_rep *r, size_t idx, const char *file);
+void vo_rep_doe(vo_rep *r, vo_doc *d);     /* report_doe.c; nothing without doe: */
+void vo_rep_correlation(vo_rep *r, vo_doc *d); /* report_doe.c; nothing without measured: */
 
 /* Plots (plot_charts.c, plot_layout.c, plot_responses.c). */
 vibopt_status vo_plot_freqmap(const vo_rep *r, size_t idx, const char *file);
