@@ -36,6 +36,8 @@ typedef struct vibopt_pipeline_cfg {
                                * (vibopt/parallel.h): every rank makes the same run, rank 0
                                * alone writes the files, and every rank returns the same
                                * status and message */
+    unsigned export_formats;  /* vibopt_export_format bits (vibopt/export.h) of the decks to
+                               * write beside results.json, besides the file's export: */
 } vibopt_pipeline_cfg;
 
 /* vibopt_pipeline_create: a run of p (borrowed, must outlive the pipeline) as cfg says (cfg

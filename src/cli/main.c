@@ -6,6 +6,7 @@
 #include <string.h>
 #include <unistd.h>
 #include "vibopt.h"
+#include "vibopt/export.h"
 #ifdef VIBOPT_MPI
 #include "cli/mpi.h"
 #endif
@@ -40,6 +41,7 @@ typedef struct cli_opts {
     int check, analyze, json, quiet, resume, no_plots;
     int jobs;                       /* --jobs N, default the online CPUs */
     int jobs_given;
+    unsigned export_formats;        /* --export LIST (vibopt/export.h bits) */
     const vibopt_distributor *dist; /* the MPI ranks (vibopt-mpi), else NULL */
     char cmdline[4096];             /* for the report's reproducibility line */
     const char *out;
@@ -60,6 +62,8 @@ static void usage(FILE *f)
             "  --quiet       print nothing but errors\n"
             "  --resume      a study keeps the variants finished by an earlier run\n"
             "  --no-plots    reports without plots\n"
+            "  --export LIST also write finite-element decks: nastran (model.bdf),\n"
+            "                calculix (model.inp), comma-separated\n"
             "  --jobs N      threads for multistart runs, samples, study variants and\n"
             "                Pareto points (default: the online CPUs, here %d); the\n"
             "                results are the same for every N\n"
@@ -136,6 +140,19 @@ static int parse_args(int argc, char **argv, cli_opts *o)
             o->resume = 1;
         else if (!strcmp(a, "--no-plots"))
             o->no_plots = 1;
+        else if (!strcmp(a, "--export") || !strncmp(a, "--export=", 9)) {
+            const char *v = a[8] == '=' ? a + 9 : (i + 1 < argc ? argv[++i] : NULL);
+            char msg[256];
+            if (!v) {
+                fprintf(stderr, "vibopt: --export needs a list of formats (%s)\n",
+                        vibopt_export_known());
+                return EXIT_USAGE;
+            }
+            if (vibopt_export_parse_list(v, &o->export_formats, msg, sizeof msg) != VIBOPT_OK) {
+                fprintf(stderr, "vibopt: --export: %s\n", msg);
+                return EXIT_USAGE;
+            }
+        }
         else if (!strcmp(a, "--out")) {
             if (++i >= argc) {
                 fprintf(stderr, "vibopt: --out needs a directory\n");
@@ -297,6 +314,7 @@ static int run_problem(const cli_opts *o, const vibopt_problem *p)
     cfg.command_line = o->cmdline;
     cfg.analyze_only = o->analyze;
     cfg.no_plots = o->no_plots;
+    cfg.export_formats = o->export_formats;
     cfg.stage_output = 1;
     cfg.keep_study = o->resume;
     cfg.jobs = o->jobs;

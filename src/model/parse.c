@@ -10,7 +10,7 @@ static const char *const top_keys[] = {"vibopt", "name",      "units",  "gravity
                                        "bodies", "mounts",    "loads",  "shocks",
                                        "harmonics", "engine", "design", "study",
                                        "operating_point", "tolerances", "robust", "links",
-                                       "spec_frequencies", NULL};
+                                       "spec_frequencies", "export", NULL};
 
 /* ---- units, version, name ---------------------------------------------------------------- */
 
@@ -510,6 +510,7 @@ vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
     }
     VO_TRY(vo_parse_robust(c, root));
     VO_TRY(vo_parse_spec_frequencies(c, root));
+    VO_TRY(vo_parse_export(c, root));
     return VIBOPT_OK;
 }
 

@@ -205,6 +205,8 @@ extern const char *const vo_bushing_keys[];
 vibopt_status vo_parse_links(vo_pctx *c, struct fy_node *root);
 /* spec_frequencies: at the top level (contract 10.7) into p->spec (model/parse_spec.c). */
 vibopt_status vo_parse_spec_frequencies(vo_pctx *c, struct fy_node *root);
+/* export: at the top level (contract 12.4) into p->export_formats (model/parse_export.c). */
+vibopt_status vo_parse_export(vo_pctx *c, struct fy_node *root);
 
 /* vo_parse_robust: the top-level `tolerances:` and `robust:` (model/parse_robust.c; README
  * 'Robust design'); fills the robust defaults whether or not the blocks are present. */

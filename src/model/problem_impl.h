@@ -350,6 +350,7 @@ struct vibopt_problem {
     size_t nspec;
     double spec[VO_SPEC_MAX]; /* Hz, > 0, strictly increasing */
     vo_loc spec_loc;      /* of the spec_frequencies: key */
+    unsigned export_formats; /* export: (contract 12.4), vibopt_export_format bits; 0 none */
     char errmsg[VO_ERRMSG_MAX]; /* the last failure's message (vibopt_errmsg) */
 };
 

@@ -13,6 +13,7 @@
 #include "output/csv.h"
 #include "output/finite.h"
 #include "output/results.h"
+#include "output/export.h"
 #include "design/robust.h"
 
 struct vibopt_pipeline {
@@ -89,6 +90,8 @@ static vibopt_status write_files(const vibopt_pipeline *h, const char *dir, char
     vibopt_status st = vo_results_write(&h->run, dir, err);
     if (st == VIBOPT_OK)
         st = vo_csv_write(&h->run, dir, err);
+    if (st == VIBOPT_OK)
+        st = vo_export_write(&h->run, h->cfg.export_formats | h->p->export_formats, dir, err);
     if (st == VIBOPT_OK) {
         vibopt_report_cfg rc = {h->cfg.command_line, h->cfg.problem_path, h->cfg.no_plots, err,
                                 VO_ERRMSG_MAX};

@@ -1,0 +1,39 @@
+/* output/export.h: the finite-element deck writers (contract 12.4; internal). One row of the
+ * table in export.c and one file per format. */
+#ifndef VO_OUTPUT_EXPORT_H
+#define VO_OUTPUT_EXPORT_H
+
+#include <stdio.h>
+#include "vibopt/export.h"
+#include "vibopt/results.h"
+#include "model/problem_impl.h"
+
+/* The model as both decks number it (the numbering is written into each deck's comments):
+ * body b's COG node b+1; mount i's end on its body nb+1+2i, its other end nb+2+2i (on the
+ * body `to:`, or a ground point); the rest per format. */
+typedef struct vo_export_model {
+    const vibopt_problem *p;  /* the rates to write: the operating point's linearised view
+                               * (tangent rates) or the design's own (linear) rates */
+    int tangent;              /* 1: p's rates are an operating point's tangent rates */
+    const char *op_name;      /* the operating point's load case, NULL without one */
+    double *T;                /* 9 per mount: row-major rotation, columns u v w (global) */
+    double *F;                /* 6 nb per load case: the generalised load at the COGs */
+    double f_max;             /* Hz: the highest mode of p at these rates (0: unknown) */
+} vo_export_model;
+
+static inline int vo_export_cog(const vo_export_model *x, size_t b) { (void)x; return (int)b + 1; }
+static inline int vo_export_end(const vo_export_model *x, size_t i, int end)
+{
+    return (int)(x->p->nbodies + 1 + 2 * i) + end;
+}
+
+typedef vibopt_status (*vo_export_fn)(const vo_export_model *x, FILE *f, char *err);
+
+vibopt_status vo_export_nastran(const vo_export_model *x, FILE *f, char *err);
+vibopt_status vo_export_calculix(const vo_export_model *x, FILE *f, char *err);
+
+/* vo_export_write: the decks of mask's formats for run's final design into dir (VIBOPT_EIO
+ * with the file named in err, VO_ERRMSG_MAX bytes; VIBOPT_ENOMEM). Nothing when mask is 0. */
+vibopt_status vo_export_write(const vibopt_run *run, unsigned mask, const char *dir, char *err);
+
+#endif
