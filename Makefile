@@ -13,7 +13,7 @@ TEST_PKGS   := cmocka
 DEBIAN_PKGS := pkg-config libnlopt-dev liblapacke-dev libopenblas-dev libfyaml-dev \
                libcmocka-dev libplplot-dev plplot-driver-cairo valgrind \
                python3 man-db libsundials-dev libgsl-dev libopenmpi-dev openmpi-bin \
-               clang libclang-rt-14-dev
+               clang libclang-rt-14-dev calculix-ccx
 # SUNDIALS ships no pkg-config file: its libraries by name (CVODE, dense matrix and solver)
 SUNDIALS_LIBS := -lsundials_cvode -lsundials_sunlinsoldense -lsundials_sunmatrixdense \
                  -lsundials_nvecserial
@@ -96,6 +96,7 @@ deps:
 	command -v valgrind >/dev/null 2>&1 || missing="$$missing valgrind"; \
 	command -v python3 >/dev/null 2>&1 || missing="$$missing python3"; \
 	command -v man >/dev/null 2>&1 || missing="$$missing man-db"; \
+	command -v ccx >/dev/null 2>&1 || missing="$$missing calculix-ccx"; \
 	command -v $(CLANG) >/dev/null 2>&1 || missing="$$missing clang"; \
 	[ -f /usr/include/cvode/cvode.h ] && [ -f /usr/include/sunmatrix/sunmatrix_dense.h ] || \
 	  missing="$$missing libsundials-dev"; \
