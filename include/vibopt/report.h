@@ -17,6 +17,7 @@ typedef struct vibopt_report_cfg {
     int no_plots;             /* 1: tables only (no PLplot) */
     char *errbuf;             /* receives the message on failure (may be NULL) */
     size_t errlen;
+    int summary_only;         /* 1: the executive summary alone (one page, no plots) */
 } vibopt_report_cfg;
 
 /* vibopt_report_write: write DIR/report.html, DIR/report.md and the plots they show

@@ -36,6 +36,7 @@ typedef struct vibopt_pipeline_cfg {
                                * (vibopt/parallel.h): every rank makes the same run, rank 0
                                * alone writes the files, and every rank returns the same
                                * status and message */
+    int summary_only;         /* 1: reports of the executive summary alone (--summary-only) */
     unsigned export_formats;  /* vibopt_export_format bits (vibopt/export.h) of the decks to
                                * write beside results.json, besides the file's export: */
 } vibopt_pipeline_cfg;

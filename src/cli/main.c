@@ -42,6 +42,7 @@ typedef struct cli_opts {
     int jobs;                       /* --jobs N, default the online CPUs */
     int jobs_given;
     unsigned export_formats;        /* --export LIST (vibopt/export.h bits) */
+    int summary_only;               /* --summary-only */
     const vibopt_distributor *dist; /* the MPI ranks (vibopt-mpi), else NULL */
     char cmdline[4096];             /* for the report's reproducibility line */
     const char *out;
@@ -62,6 +63,7 @@ static void usage(FILE *f)
             "  --quiet       print nothing but errors\n"
             "  --resume      a study keeps the variants finished by an earlier run\n"
             "  --no-plots    reports without plots\n"
+            "  --summary-only  reports of the executive summary alone (one page)\n"
             "  --export LIST also write finite-element decks: nastran (model.bdf),\n"
             "                calculix (model.inp), comma-separated\n"
             "  --jobs N      threads for multistart runs, samples, study variants and\n"
@@ -140,6 +142,8 @@ static int parse_args(int argc, char **argv, cli_opts *o)
             o->resume = 1;
         else if (!strcmp(a, "--no-plots"))
             o->no_plots = 1;
+        else if (!strcmp(a, "--summary-only"))
+            o->summary_only = 1;
         else if (!strcmp(a, "--export") || !strncmp(a, "--export=", 9)) {
             const char *v = a[8] == '=' ? a + 9 : (i + 1 < argc ? argv[++i] : NULL);
             char msg[256];
@@ -315,6 +319,7 @@ static int run_problem(const cli_opts *o, const vibopt_problem *p)
     cfg.analyze_only = o->analyze;
     cfg.no_plots = o->no_plots;
     cfg.export_formats = o->export_formats;
+    cfg.summary_only = o->summary_only;
     cfg.stage_output = 1;
     cfg.keep_study = o->resume;
     cfg.jobs = o->jobs;

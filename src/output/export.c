@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/fileio.h"
 
+/* A format: its name (model/export_names.c gives it its bit), its deck and its writer. */
 typedef struct vo_export_format {
     const char *name;     /* as --export and export: spell it */
     const char *file;     /* the deck it writes into the results directory */
@@ -20,43 +21,6 @@ static const vo_export_format formats[] = {
     {"calculix", "model.inp", vo_export_calculix},
 };
 #define NFORMATS (sizeof formats / sizeof formats[0])
-
-unsigned vibopt_export_format(const char *name, size_t len)
-{
-    if (!name)
-        return 0;
-    for (size_t i = 0; i < NFORMATS; i++)
-        if (strlen(formats[i].name) == len && strncmp(formats[i].name, name, len) == 0)
-            return 1u << i;
-    return 0;
-}
-
-const char *vibopt_export_known(void) { return "nastran, calculix"; }
-
-vibopt_status vibopt_export_parse_list(const char *list, unsigned *mask, char *msg, size_t len)
-{
-    VO_ARG(list && mask, VIBOPT_EARG);
-    *mask = 0;
-    unsigned m = 0;
-    const char *s = list;
-    for (;;) {
-        size_t n = strcspn(s, ",");
-        unsigned bit = vibopt_export_format(s, n);
-        if (!bit) {
-            if (msg && len)
-                snprintf(msg, len, n ? "unknown export format '%.*s' (known: %s)"
-                                     : "empty export format%.*s (known: %s)",
-                         (int)(n > 64 ? 64 : n), s, vibopt_export_known());
-            return VIBOPT_EARG;
-        }
-        m |= bit;
-        if (s[n] == '\0')
-            break;
-        s += n + 1;
-    }
-    *mask = m;
-    return VIBOPT_OK;
-}
 
 static void model_free(vo_export_model *x)
 {
@@ -117,9 +81,11 @@ vibopt_status vo_export_write(const vibopt_run *run, unsigned mask, const char *
     vibopt_status st = model_make(run, &x, err);
     if (st != VIBOPT_OK)
         return st;
-    for (size_t i = 0; i < NFORMATS && st == VIBOPT_OK; i++)
-        if (mask & (1u << i))
+    for (size_t i = 0; i < NFORMATS && st == VIBOPT_OK; i++) {
+        const char *nm = formats[i].name;
+        if (mask & vibopt_export_format(nm, strlen(nm)))
             st = write_one(&formats[i], &x, dir, err);
+    }
     model_free(&x);
     return st;
 }

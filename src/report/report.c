@@ -134,6 +134,12 @@ static void write_body(vo_rep *r, vo_doc *d)
     vo_doc_begin(d, title);
     nav(r, d);
     verdict(r, d);
+    vo_rep_summary(r, d);
+    if (r->cfg && r->cfg->summary_only) { /* --summary-only: one page, no plots */
+        reproducibility(r, d);
+        vo_doc_end(d);
+        return;
+    }
     vo_rep_problem(r, d);
     vo_rep_design(r, d);
     vo_rep_modes(r, d);

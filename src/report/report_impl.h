@@ -197,6 +197,8 @@ void vo_rep_plot(vo_rep *r, vo_doc *d, vo_plot_fn fn, size_t idx, const char *fi
 
 /* Sections (report_sections.c, report_responses.c, report_opt.c). */
 void vo_rep_problem(vo_rep *r, vo_doc *d);
+/* The executive summary table (report_summary.c), first after the verdict. */
+void vo_rep_summary(vo_rep *r, vo_doc *d);
 void vo_rep_design(vo_rep *r, vo_doc *d);
 void vo_rep_modes(vo_rep *r, vo_doc *d);
 void vo_rep_stiffness_centres(vo_rep *r, vo_doc *d);

@@ -94,7 +94,7 @@ static vibopt_status write_files(const vibopt_pipeline *h, const char *dir, char
         st = vo_export_write(&h->run, h->cfg.export_formats | h->p->export_formats, dir, err);
     if (st == VIBOPT_OK) {
         vibopt_report_cfg rc = {h->cfg.command_line, h->cfg.problem_path, h->cfg.no_plots, err,
-                                VO_ERRMSG_MAX};
+                                VO_ERRMSG_MAX, h->cfg.summary_only};
         st = vibopt_report_write(&h->run, dir, &rc);
     }
     return st;
