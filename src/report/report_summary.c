@@ -253,9 +253,10 @@ void vo_rep_summary(vo_rep *r, vo_doc *d)
     yield_rows(&s, r->run->robustness);
     feasible_row(&s, r);
     vo_doc_table_end(d);
-    vo_doc_para(d, "Of the %s design. Forces in dB are 20 log10(F / 1 N), F the largest "
-                   "mount's force amplitude (the norm of its u v w amplitudes).",
-                r->label[k]);
+    vo_doc_para(d, "Values of the %s. Forces in dB are 20 log10(F / 1 N), F the largest "
+                   "mount's force amplitude at the idle firing frequency (the norm of its u v w "
+                   "amplitudes).",
+                r->ndesigns > 1 ? "optimised design" : "design as written");
     if (s.missing[0])
         vo_doc_para(d, "Left out for want of input: %s.", s.missing);
 }
