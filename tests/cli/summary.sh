@@ -25,7 +25,7 @@ grep -q 'id="summary"' "$T/e/report.html" && ok "report.html has the summary" ||
 # --summary-only: one page
 expect_rc 0 "engine --summary-only" "$VIBOPT" --analyze --quiet --summary-only problems/engine.problem --out "$T/s"
 python3 "$CHECK" "$T/s" >"$T/out" 2>&1 && ok "summary-only: $(cat "$T/out")" || bad "$(cat "$T/out")"
-grep -q "^## Modes\|^## Problem\|plot-" "$T/s/report.md" && bad "--summary-only kept detailed sections or plots" ||
+grep -q "^## Modes\|^## The problem\|plot-" "$T/s/report.md" && bad "--summary-only kept detailed sections or plots" ||
     ok "--summary-only has no detailed sections or plots"
 ls "$T/s" | grep -q '\.svg$' && bad "--summary-only drew plots" || ok "no plot files"
 [ "$(wc -l <"$T/s/report.md")" -lt 60 ] && ok "one page ($(wc -l <"$T/s/report.md") lines)" || bad "summary-only report too long"
