@@ -31,5 +31,6 @@
 #include "vibopt/report.h"
 #include "vibopt/run.h"
 #include "vibopt/study.h"
+#include "vibopt/export.h"
 
 #endif

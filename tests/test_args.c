@@ -36,6 +36,7 @@ static size_t nvalues;
 static char text_buf[256] = "x";
 static double doubles[4096];
 static int ints[64];
+static unsigned uints[64];
 static vibopt_tra tra;
 static vibopt_optimize_cfg opt_cfg;
 static vibopt_pipeline_cfg pipe_cfg;
@@ -97,6 +98,7 @@ static void make_values(void)
     add("char", text_buf);
     add("double", doubles);
     add("int", ints);
+    add("unsigned", uints);
     add("FILE", fopen("/dev/null", "w"));
 }
 

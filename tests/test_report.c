@@ -130,7 +130,7 @@ static void fixture_free(fixture *f)
 static void write_report(fixture *f, const char *dir)
 {
     char err[VO_ERRMSG_MAX] = "";
-    vibopt_report_cfg cfg = {"vibopt " PROBLEM, PROBLEM, 0, err, sizeof err};
+    vibopt_report_cfg cfg = {"vibopt " PROBLEM, PROBLEM, 0, err, sizeof err, 0};
     mkdir(dir, 0777);
     if (vo_results_write(&f->run, dir, err) != VIBOPT_OK)
         fail_msg("results: %s", err);
@@ -331,7 +331,7 @@ static void report_should_fail_cleanly_when_the_directory_cannot_be_made(void **
     fixture f;
     char err[1024] = "";
     fixture_make(&f, 0);
-    vibopt_report_cfg cfg = {NULL, NULL, 1, err, sizeof err};
+    vibopt_report_cfg cfg = {NULL, NULL, 1, err, sizeof err, 0};
     assert_int_equal(vibopt_report_write(&f.run, "/proc/vibopt-no/such", &cfg), VIBOPT_EIO);
     assert_non_null(strstr(err, "/proc/vibopt-no"));
     assert_int_equal(vibopt_report_write(NULL, "/tmp", &cfg), VIBOPT_EARG);
