@@ -37,6 +37,7 @@ static char text_buf[256] = "x";
 static double doubles[4096];
 static int ints[64];
 static size_t sizes[64];
+static unsigned uints[64];
 static vibopt_tra tra;
 static vibopt_optimize_cfg opt_cfg;
 static vibopt_pipeline_cfg pipe_cfg;
@@ -99,6 +100,7 @@ static void make_values(void)
     add("double", doubles);
     add("int", ints);
     add("size_t", sizes);
+    add("unsigned", uints);
     add("FILE", fopen("/dev/null", "w"));
 }
 

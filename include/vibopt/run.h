@@ -38,6 +38,9 @@ typedef struct vibopt_pipeline_cfg {
                                * status and message */
     int sensitivity;          /* 1: the sensitivity table of the final design (contract 12.1)
                                * even without sensitivity: in the file */
+    int summary_only;         /* 1: reports of the executive summary alone (--summary-only) */
+    unsigned export_formats;  /* vibopt_export_format bits (vibopt/export.h) of the decks to
+                               * write beside results.json, besides the file's export: */
 } vibopt_pipeline_cfg;
 
 /* vibopt_pipeline_create: a run of p (borrowed, must outlive the pipeline) as cfg says (cfg

@@ -12,7 +12,8 @@ static const char *const top_keys[] = {"vibopt", "name",      "units",  "gravity
                                        "operating_point", "tolerances", "robust", "links",
                                        "spec_frequencies", "events",
                                        "dynamic_amplitude", "modes",
-                                       "sensitivity", "doe", "measured", NULL};
+                                       "sensitivity", "doe", "measured",
+                                       "export", NULL};
 
 /* ---- units, version, name ---------------------------------------------------------------- */
 
@@ -639,6 +640,7 @@ vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
     VO_TRY(vo_parse_spec_frequencies(c, root));
     VO_TRY(vo_parse_sensitivity(c, root));
     VO_TRY(vo_parse_doe(c, root));
+    VO_TRY(vo_parse_export(c, root));
     return check_objective_states(c, root);
 }
 

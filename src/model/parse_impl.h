@@ -220,6 +220,8 @@ vibopt_status vo_parse_cons_isolation(vo_pctx *c, struct fy_node *n, vo_constrai
 /* sensitivity: {} at the top level (contract 12.1) into p->sensitivity
  * (model/parse_sensitivity.c). */
 vibopt_status vo_parse_sensitivity(vo_pctx *c, struct fy_node *root);
+/* export: at the top level (contract 12.4) into p->export_formats (model/parse_export.c). */
+vibopt_status vo_parse_export(vo_pctx *c, struct fy_node *root);
 
 /* vo_parse_robust: the top-level `tolerances:` and `robust:` (model/parse_robust.c; README
  * 'Robust design'); fills the robust defaults whether or not the blocks are present. */

@@ -399,6 +399,7 @@ struct vibopt_problem {
     int sensitivity;      /* 1: the file has sensitivity: {} (contract 12.1) */
     vo_doe doe;           /* doe: (contract 12.2; plain values) */
     vo_measured measured; /* measured: (contract 12.3; owned) */
+    unsigned export_formats; /* export: (contract 12.4), vibopt_export_format bits; 0 none */
     char errmsg[VO_ERRMSG_MAX]; /* the last failure's message (vibopt_errmsg) */
     size_t nevents;       /* drive events (helper "events"; model/event.h) */
     struct vo_event *events;
