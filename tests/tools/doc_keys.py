@@ -1,0 +1,194 @@
+#!/usr/bin/env python3
+"""doc_keys.py: the problem format's manual page, vibopt-problem(5), documents every key.
+
+usage: python3 tests/tools/doc_keys.py PAGE SRCDIR EXAMPLE...
+  PAGE     src/cli/vibopt-problem.5
+  SRCDIR   src/model (every *.c file is read)
+  EXAMPLE  problem files (problems/*.problem)
+
+1. Every key table of the reader (the NULL-terminated `static const char *const NAME[] = {..}`
+   arrays whose name ends in `keys`, and the objective's and constraints' names in terms.c) is
+   read from the sources, and each of its keys must appear in bold (a .B/.BR/.BI argument or
+   \\fB...\\f) in the section of the page that describes that table (TABLE_SECTION below).
+2. Every call of vo_pcheck_keys must use a table this script reads, so a key list added
+   another way cannot pass unseen.
+3. Every key of every example file must appear in bold somewhere in the page.
+Exits 1 with one line per missing key.
+"""
+import glob
+import os
+import re
+import sys
+
+import yaml
+
+# the section (.SH or .SS heading, as rendered) that documents each key table, by
+# "FILE:ARRAY:FIRST KEY"
+TABLE_SECTION = {
+    "parse.c:top_keys:vibopt": "TOP LEVEL",
+    "parse.c:units_keys:length": "UNITS",
+    "parse.c:body_keys:name": "BODIES",
+    "parse.c:inertia_keys:Ixx": "BODIES",
+    "parse.c:mount_keys:name": "MOUNTS",
+    "parse.c:load_keys:name": "LOAD CASES",
+    "parse.c:shock_keys:name": "SHOCKS",
+    "parse.c:harmonic_keys:name": "HARMONICS",
+    "parse_util.c:axis_keys:u": "MOUNTS",
+    "parse_curves.c:axis_keys:u": "Force-deflection curves",
+    "parse_curves.c:snubber_keys:snubber": "Force-deflection curves",
+    "parse_curves.c:snubber_inner_keys:gap": "Force-deflection curves",
+    "parse_dynamic.c:form_keys:ratio": "Dynamic rates",
+    "parse_dynamic.c:axis_keys:u": "Dynamic rates",
+    "parse_dynamic.c:hydro_keys:peak_frequency": "Dynamic rates",
+    "parse_design.c:engine_keys:cylinders": "ENGINE",
+    "parse_design.c:design_keys:variables": "DESIGN",
+    "parse_design.c:part_keys:part": "Catalogue",
+    "parse_design.c:variable_keys:name": "Design variables",
+    "parse_design.c:term_keys:weight": "Objective",
+    "parse_design.c:cons_keys:min": "Constraints",
+    "parse_design.c:optimizer_keys:algorithm": "Optimiser",
+    "terms.c:term_names:decoupling": "Objective",
+    "terms.c:cons_names:frequency": "Constraints",
+    "parse_robust.c:tol_keys:stiffness": "ROBUST DESIGN",
+    "parse_robust.c:robust_keys:samples": "ROBUST DESIGN",
+    "parse_study.c:keys:name": "STUDY",
+    "parse_study.c:keys:x": "STUDY",
+    "parse_study.c:keys:variants": "STUDY",
+}
+
+ARRAY = re.compile(r"static\s+const\s+char\s*\*\s*const\s+(\w+)\s*((?:\[[^\]]*\])+)\s*=\s*\{(.*?)\};",
+                   re.S)
+CALL = re.compile(r"vo_pcheck_keys\s*\(\s*[^,]+,\s*[^,]+,\s*([^)]+?)\s*\)")
+
+
+def tables(srcdir):
+    """{label: [keys]} of every key table, and the problems found on the way."""
+    out, problems = {}, []
+    for path in sorted(glob.glob(os.path.join(srcdir, "*.c"))):
+        f = os.path.basename(path)
+        text = open(path).read()
+        names = set()
+        for m in ARRAY.finditer(text):
+            name = m.group(1)
+            if not (name.endswith("keys") or (f == "terms.c" and name.endswith("_names"))):
+                continue
+            keys = re.findall(r'"([^"\\]*)"', m.group(3))
+            if not keys:
+                continue
+            names.add(name)
+            label = "%s:%s:%s" % (f, name, keys[0])
+            out.setdefault(label, [])
+            out[label] += [k for k in keys if k not in out[label]]
+        for m in CALL.finditer(text):
+            arg = m.group(1)
+            if "*" in arg:
+                continue  # the definition of vo_pcheck_keys itself
+            base = re.match(r"\w+", arg).group(0)
+            if base in names:
+                continue
+            if f == "parse_design.c" and arg == "names":
+                continue  # filled from terms.c's term_names / cons_names, read above
+            line = text.count("\n", 0, m.start()) + 1
+            problems.append("%s/%s:%d: vo_pcheck_keys(..., %s): a key list this test cannot read "
+                            "(name it NAME_keys, a static const char *const array)"
+                            % (srcdir, f, line, arg))
+    return out, problems
+
+
+def unroff(s):
+    return (s.replace("\\-", "-").replace("\\e", "\\").replace("\\&", "").replace("\\~", " ")
+            .replace("\\(mu", "x").replace("\\(aq", "'"))
+
+
+def args(line):
+    """The arguments of a macro line, quotes honoured."""
+    return [a[1:-1] if a.startswith('"') else a for a in re.findall(r'"[^"]*"|\S+', line)]
+
+
+def sections(page):
+    """{heading: [bold texts]} of every .SH and .SS section (each up to the next heading)."""
+    out, cur = {}, None
+    for line in open(page):
+        line = line.rstrip("\n")
+        m = re.match(r"\.(SH|SS)\s+(.*)", line)
+        if m:
+            cur = unroff(m.group(2).strip('"'))
+            out.setdefault(cur, [])
+            continue
+        if cur is None or line.startswith('.\\"'):
+            continue
+        bold = []
+        m = re.match(r"\.(B|BR|RB|BI|IB)\s+(.*)", line)
+        if m:
+            a = args(m.group(2))
+            if m.group(1) == "B":
+                bold.append(" ".join(a))
+            else:
+                first = 0 if m.group(1) in ("BR", "BI") else 1
+                bold += a[first::2]
+        bold += re.findall(r"\\fB(.*?)(?=\\f[RPI]|$)", line)
+        out[cur] += [unroff(b) for b in bold]
+    return out
+
+
+def has(bolds, key):
+    word = re.compile(r"(^|[^A-Za-z0-9_])" + re.escape(key) + r"([^A-Za-z0-9_]|$)")
+    return any(word.search(b) for b in bolds)
+
+
+def example_keys(path):
+    """Every mapping key of a problem file (not the paths under a study variant's set:)."""
+    keys = set()
+
+    def walk(v, parent):
+        if isinstance(v, dict):
+            for k, x in v.items():
+                if parent != "set":
+                    keys.add(str(k))
+                walk(x, str(k))
+        elif isinstance(v, list):
+            for x in v:
+                walk(x, parent)
+
+    walk(yaml.safe_load(open(path)), None)
+    return keys
+
+
+def main(argv):
+    page, srcdir, examples = argv[1], argv[2], argv[3:]
+    secs = sections(page)
+    found, problems = tables(srcdir)
+    if len(found) < 20:
+        problems.append("only %d key tables found in %s" % (len(found), srcdir))
+    nkeys = 0
+    for label, keys in sorted(found.items()):
+        sec = TABLE_SECTION.get(label)
+        if sec is None:
+            problems.append("key table %s (%s) has no section of %s: add it to TABLE_SECTION "
+                            "in %s" % (label, ", ".join(keys), page, argv[0]))
+            continue
+        if sec not in secs:
+            problems.append("%s: no section '%s' (for %s)" % (page, sec, label))
+            continue
+        for k in keys:
+            nkeys += 1
+            if not has(secs[sec], k):
+                problems.append("%s: key '%s' (%s) is not in section '%s'" % (page, k, label, sec))
+    allbold = [b for v in secs.values() for b in v]
+    nex = 0
+    for ex in examples:
+        for k in sorted(example_keys(ex)):
+            nex += 1
+            if not has(allbold, k):
+                problems.append("%s: key '%s' of %s is not in the page" % (page, k, ex))
+    for p in problems:
+        print("  FAIL: " + p)
+    if problems:
+        return 1
+    print("  ok: %d keys of %d reader tables, each in its section; %d example keys (%d files)"
+          % (nkeys, len(found), nex, len(examples)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
