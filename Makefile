@@ -12,7 +12,8 @@ LIB_PKGS    := $(CORE_PKGS) plplot
 TEST_PKGS   := cmocka
 DEBIAN_PKGS := pkg-config libnlopt-dev liblapacke-dev libopenblas-dev libfyaml-dev \
                libcmocka-dev libplplot-dev plplot-driver-cairo valgrind \
-               python3 man-db libsundials-dev libgsl-dev libopenmpi-dev openmpi-bin
+               python3 python3-jsonschema man-db libsundials-dev libgsl-dev libopenmpi-dev \
+               openmpi-bin
 # SUNDIALS ships no pkg-config file: its libraries by name (CVODE, dense matrix and solver)
 SUNDIALS_LIBS := -lsundials_cvode -lsundials_sunlinsoldense -lsundials_sunmatrixdense \
                  -lsundials_nvecserial
@@ -68,16 +69,33 @@ SO_REP   := libvibopt-report.so.$(VERSION)
 STATIC_LIBS := libvibopt-report.a libvibopt.a
 SHARED_LIBS := $(SO_CORE) libvibopt.so.$(SOMAJOR) libvibopt.so \
                $(SO_REP) libvibopt-report.so.$(SOMAJOR) libvibopt-report.so
+# the manual pages by section; vibopt-internals(7) is built (its map of the sources is
+# generated from each file's first comment, so that it cannot miss a file)
 MAN1     := src/cli/vibopt.1
+MAN3     := src/cli/libvibopt.3
+MAN5     := src/cli/vibopt-problem.5 src/cli/vibopt-results.5
+MAN7     := $(B)/man/vibopt-internals.7
+MANPAGES := $(MAN1) $(MAN3) $(MAN5) $(MAN7)
+SCHEMA   := src/cli/vibopt-results.schema.json
 CLI_OBJ  := $(CLI_SRC:src/cli/%.c=$(B)/obj/cli/%.o)
 TESTS    := $(TEST_SRC:tests/%.c=$(B)/tests/%)
 ATESTS   := $(TEST_SRC:tests/%.c=$(B)/asan-tests/%)
 
 
-.PHONY: all libs demo check install uninstall clean deps bench fuzz _demo _check _bench tests mpi
+.PHONY: all libs demo check install uninstall clean deps bench fuzz _demo _check _bench tests mpi man
 .DEFAULT_GOAL := all
 
-all: vibopt libs
+all: vibopt libs man
+
+man: $(MAN7)
+
+SRC_FILES := $(wildcard include/*.h include/vibopt/*.h src/*/*.c src/*/*.h)
+
+$(B)/man/vibopt-internals.7: src/cli/vibopt-internals.7.in tests/tools/srcmap.sh $(SRC_FILES)
+	@mkdir -p $(dir $@)
+	sh tests/tools/srcmap.sh > $@.map || :   # a file without its comment: tests/cli/doc.sh fails
+	awk 'FNR == NR { map = map $$0 "\n"; next } /^\.\\" @MAP@$$/ { printf "%s", map; next } { print }' \
+	  $@.map $< > $@.tmp && rm -f $@.map && mv $@.tmp $@
 
 libs: $(STATIC_LIBS) $(SHARED_LIBS) vibopt.pc vibopt-report.pc
 
@@ -90,6 +108,7 @@ deps:
 	  $(PKG_CONFIG) --exists $$p 2>/dev/null || missing="$$missing $$p"; done; \
 	command -v valgrind >/dev/null 2>&1 || missing="$$missing valgrind"; \
 	command -v python3 >/dev/null 2>&1 || missing="$$missing python3"; \
+	python3 -c 'import jsonschema' >/dev/null 2>&1 || missing="$$missing python3-jsonschema"; \
 	command -v man >/dev/null 2>&1 || missing="$$missing man-db"; \
 	[ -f /usr/include/cvode/cvode.h ] && [ -f /usr/include/sunmatrix/sunmatrix_dense.h ] || \
 	  missing="$$missing libsundials-dev"; \
@@ -187,21 +206,25 @@ $(B)/tests/%: tests/%.c $(STATIC_LIBS) $(HDRS)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS_ALL) -I$(B)/tests $(WARN) -O1 -g $(CFLAGS) $< -o $@ $(STATIC_LIBS) $(TLIBS) $(LIBS)
 
-# the README's library example, as tests/test_api.c and tests/cli/install.sh compile it: the
-# first C block of its "Using the library" section
-README_EXAMPLE = awk '/^\#\# Using the library/ {s = 1} s && /^```c$$/ {c = 1; next} c && /^```$$/ {exit} c {print}' README.md
+# the library's examples, as tests/test_api.c and tests/cli/install.sh compile them: the
+# README's ("The library in ten lines of C", its first C block) and libvibopt(3)'s sweep.c
+README_EXAMPLE = awk '/^\#\# The library in ten lines/ {s = 1} s && /^```c$$/ {c = 1; next} c && /^```$$/ {exit} c {print}' README.md
 
 $(B)/tests/readme_example.c: README.md
 	@mkdir -p $(dir $@)
 	$(README_EXAMPLE) > $@.tmp && test -s $@.tmp && mv $@.tmp $@
 
-$(B)/tests/test_api $(B)/asan-tests/test_api: $(B)/tests/readme_example.c
+$(B)/tests/sweep_example.c: src/cli/libvibopt.3 tests/tools/man_example.sh
+	@mkdir -p $(dir $@)
+	sh tests/tools/man_example.sh $< sweep.c > $@.tmp && test -s $@.tmp && mv $@.tmp $@
+
+$(B)/tests/test_api $(B)/asan-tests/test_api: $(B)/tests/readme_example.c $(B)/tests/sweep_example.c
 
 $(B)/asan-tests/%: tests/%.c $(B)/libvibopt-asan.a $(HDRS)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS_ALL) -I$(B)/tests $(WARN) -O1 -g $(SAN) $(CFLAGS) $< -o $@ $(B)/libvibopt-asan.a $(TLIBS) $(LIBS)
 
-tests: $(TESTS) $(ATESTS) vibopt libs
+tests: $(TESTS) $(ATESTS) vibopt libs man
 
 # the runs in two lanes side by side (tests/tools/lanes.sh), one per core
 _check: tests
@@ -236,11 +259,12 @@ bench: deps
 
 # --- install -------------------------------------------------------------------
 LIBDIR_I := $(DESTDIR)$(PREFIX)/lib
-MANDIR_I := $(DESTDIR)$(PREFIX)/share/man/man1
+MANDIR_I := $(DESTDIR)$(PREFIX)/share/man
+DATADIR_I := $(DESTDIR)$(PREFIX)/share/vibopt
 
-install: vibopt libs
+install: vibopt libs man
 	install -d $(DESTDIR)$(PREFIX)/bin $(LIBDIR_I)/pkgconfig $(DESTDIR)$(PREFIX)/include/vibopt \
-	  $(MANDIR_I)
+	  $(MANDIR_I)/man1 $(MANDIR_I)/man3 $(MANDIR_I)/man5 $(MANDIR_I)/man7 $(DATADIR_I)
 	install -m 755 vibopt $(DESTDIR)$(PREFIX)/bin/vibopt
 	install -m 644 $(STATIC_LIBS) $(LIBDIR_I)/
 	install -m 755 $(SO_CORE) $(SO_REP) $(LIBDIR_I)/
@@ -251,14 +275,20 @@ install: vibopt libs
 	install -m 644 vibopt.pc vibopt-report.pc $(LIBDIR_I)/pkgconfig/
 	install -m 644 include/vibopt.h $(DESTDIR)$(PREFIX)/include/vibopt.h
 	install -m 644 include/vibopt/*.h $(DESTDIR)$(PREFIX)/include/vibopt/
-	install -m 644 $(MAN1) $(MANDIR_I)/vibopt.1
+	install -m 644 $(MAN1) $(MANDIR_I)/man1/
+	install -m 644 $(MAN3) $(MANDIR_I)/man3/
+	install -m 644 $(MAN5) $(MANDIR_I)/man5/
+	install -m 644 $(MAN7) $(MANDIR_I)/man7/
+	install -m 644 $(SCHEMA) $(DATADIR_I)/
 
 uninstall:
 	rm -f $(DESTDIR)$(PREFIX)/bin/vibopt $(DESTDIR)$(PREFIX)/include/vibopt.h \
 	      $(addprefix $(LIBDIR_I)/,$(STATIC_LIBS) $(SHARED_LIBS)) \
 	      $(LIBDIR_I)/pkgconfig/vibopt.pc $(LIBDIR_I)/pkgconfig/vibopt-report.pc \
-	      $(MANDIR_I)/vibopt.1
+	      $(foreach m,$(MANPAGES),$(MANDIR_I)/man$(subst .,,$(suffix $(m)))/$(notdir $(m))) \
+	      $(DATADIR_I)/$(notdir $(SCHEMA))
 	rm -rf $(DESTDIR)$(PREFIX)/include/vibopt
+	-rmdir $(DATADIR_I) 2>/dev/null
 
 clean:
 	rm -rf $(B) $(STATIC_LIBS) $(SHARED_LIBS) vibopt vibopt-mpi vibopt.pc vibopt-report.pc

@@ -1,5 +1,6 @@
-/* test_api.c: the README's library example (extracted from README.md by the Makefile),
- * compiled and run against the public API only, and the prism through the same API. */
+/* test_api.c: the library's examples, the README's (its "The library in ten lines of C")
+ * and libvibopt(3)'s sweep.c (both extracted by the Makefile), compiled and run against the
+ * public API only, and the prism through the same API. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -9,10 +10,16 @@
 #include <stdio.h>
 #include "vibopt.h"
 
-/* the example is a whole program: its main becomes a function here */
+/* each example is a whole program: its main becomes a function here */
 int readme_example_main(int argc, char **argv);
+int sweep_example_main(int argc, char **argv);
 #define main readme_example_main
 #include "readme_example.c"
+#undef main
+#define main sweep_example_main
+#define failed sweep_failed   /* the programs are one translation unit here */
+#include "sweep_example.c"
+#undef failed
 #undef main
 
 static int run_example(const char *path, const char *mount)
@@ -21,15 +28,31 @@ static int run_example(const char *path, const char *mount)
     snprintf(file, sizeof file, "%s", path);
     snprintf(name, sizeof name, "%s", mount);
     char *argv[] = {prog, file, name, NULL};
-    return readme_example_main(3, argv);
+    return sweep_example_main(3, argv);
 }
 
-static void readme_example_should_sweep_and_optimise_the_engine(void **state)
+static int run_readme(const char *path)
+{
+    char prog[] = "modes", file[256];
+    snprintf(file, sizeof file, "%s", path);
+    char *argv[] = {prog, file, NULL};
+    return readme_example_main(path ? 2 : 1, argv);
+}
+
+static void sweep_example_should_sweep_and_optimise_the_engine(void **state)
 {
     (void)state;
     assert_int_equal(run_example("../problems/engine.problem", "front-left"), 0);
     assert_int_equal(run_example("../problems/engine.problem", "no-such-mount"), 1);
     assert_int_equal(run_example("bad/neg-mass.problem", "front-left"), 1);
+}
+
+static void readme_example_should_print_the_modes(void **state)
+{
+    (void)state;
+    assert_int_equal(run_readme("../problems/prism.problem"), 0);
+    assert_int_equal(run_readme("bad/neg-mass.problem"), 1);
+    assert_int_equal(run_readme(NULL), 2);
 }
 
 /* The library example of earlier READMEs: load, analyse, read the modes. */
@@ -61,7 +84,8 @@ static void api_should_analyse_the_prism(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(readme_example_should_sweep_and_optimise_the_engine),
+        cmocka_unit_test(sweep_example_should_sweep_and_optimise_the_engine),
+        cmocka_unit_test(readme_example_should_print_the_modes),
         cmocka_unit_test(api_should_analyse_the_prism),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
