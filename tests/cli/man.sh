@@ -1,10 +1,13 @@
 #!/bin/sh
-# man.sh: the manual page src/cli/vibopt.1 renders with man-db without warnings and lists
-# every option of `vibopt --help`.
+# man.sh: every manual page (vibopt(1), libvibopt(3), vibopt-problem(5), vibopt-results(5)
+# and the built vibopt-internals(7)) renders with man-db and with groff -ww without any
+# warning and without a line wider than the 80 columns it is rendered for, has the sections
+# a page needs, and vibopt(1) lists every option of `vibopt --help`.
 # usage: sh tests/cli/man.sh ./vibopt   (from the repository root)
 VIBOPT=${1:-./vibopt}
 . "$(dirname "$0")/common.shlib"
 PAGE=${MANPAGE:-src/cli/vibopt.1}
+PAGES=${MANPAGES:-"src/cli/vibopt.1 src/cli/libvibopt.3 src/cli/vibopt-problem.5 src/cli/vibopt-results.5 build/man/vibopt-internals.7"}
 
 if ! command -v man >/dev/null 2>&1; then
     echo "  FAIL: 'man' is not installed: this check needs man-db (Debian package man-db;"
@@ -12,6 +15,22 @@ if ! command -v man >/dev/null 2>&1; then
     exit 1
 fi
 export MANWIDTH=80 MANPAGER=cat PAGER=cat LC_ALL=C
+
+for pg in $PAGES; do
+    if [ ! -f "$pg" ]; then bad "$pg does not exist (make man builds vibopt-internals.7)"; continue; fi
+    man --warnings -l "$pg" >"$T/r" 2>"$T/w"
+    groff -man -ww -z "$pg" 2>>"$T/w"
+    if [ -s "$T/w" ]; then bad "$pg: warnings:"; cat "$T/w"; else ok "$pg renders without warnings"; fi
+    awk -v p="$pg" 'length > 80 { print "  FAIL: " p ": a line of " length " columns: " $0; n++ }
+                    END { exit n > 0 }' "$T/r" || fails=$((fails + 1))
+    for sec in NAME DESCRIPTION "SEE ALSO"; do
+        grep -q "^$sec" "$T/r" || bad "$pg has no $sec section"
+    done
+done
+# the checks can fail: a page with a bad macro warns
+printf '.TH T 1\n.SH NAME\nt \\- t\n.SH DESCRIPTION\n.XX oops\n' >"$T/bad.1"
+{ man --warnings -l "$T/bad.1"; groff -man -ww -z "$T/bad.1"; } 2>&1 >/dev/null | grep -q . ||
+    bad "a planted unknown macro gives no warning"
 
 if man -l "$PAGE" >"$T/page" 2>"$T/err" && [ -s "$T/page" ]; then
     ok "man -l $PAGE renders"
