@@ -242,6 +242,22 @@ static const bench_case cases[] = {
 static void (*const file_cases[])(const char *path) = {bench_optimize, bench_robust, bench_sizes,
                                                        bench_newton, bench_orders};
 
+/* "target < 100 us: met" (or "NOT met") for a median of t seconds against a target "< X us"
+ * (us, ms or s); "no target" when there is none. Static text, overwritten by the next call. */
+static const char *verdict(const char *target, double t)
+{
+    static char buf[64];
+    double v;
+    char unit[3] = "";
+    if (!target[0])
+        return "no target";
+    if (sscanf(target, "< %lf %2s", &v, unit) != 2)
+        return target;
+    double scale = !strcmp(unit, "us") ? 1e-6 : !strcmp(unit, "ms") ? 1e-3 : 1;
+    snprintf(buf, sizeof buf, "target %s: %s", target, t < v * scale ? "met" : "NOT met");
+    return buf;
+}
+
 static void run_case(bench_ctx *c, const bench_case *bc)
 {
     void *st = bc->setup ? bc->setup(c) : NULL;
@@ -278,8 +294,8 @@ static void run_case(bench_ctx *c, const bench_case *bc)
         samples[i] = (now() - a) / (double)batch;
     }
     qsort(samples, SAMPLES, sizeof samples[0], cmp_double);
-    printf("%-36s %9.2f us   (min %.2f, budget %s)\n", bc->name, 1e6 * samples[SAMPLES / 2],
-           1e6 * samples[0], bc->budget[0] ? bc->budget : "-");
+    printf("%-36s %9.2f us   (min %.2f; %s)\n", bc->name, 1e6 * samples[SAMPLES / 2],
+           1e6 * samples[0], verdict(bc->budget, samples[SAMPLES / 2]));
     if (bc->teardown)
         bc->teardown(st);
 }

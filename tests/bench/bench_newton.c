@@ -138,9 +138,9 @@ void bench_newton(const char *problem_path)
     double us0 = static_case_us(nl, 0, &it0), us1 = static_case_us(nl, 1e-4, &it1);
     printf("(CPU time; the file's mounts with snubbers)\n");
     printf("nonlinear static, converged point      %9.2f us / load case (%.2f Newton steps; "
-           "budget < 20 us)\n", us0, it0);
+           "target < 20 us: %s)\n", us0, it0, us0 < 20 ? "met" : "NOT met");
     printf("nonlinear static, neighbouring design  %9.2f us / load case (%.2f Newton steps; "
-           "budget < 20 us)\n", us1, it1);
+           "target < 20 us: %s)\n", us1, it1, us1 < 20 ? "met" : "NOT met");
     if (lin->design.present) {
         nl->operating_point = 0;
         modal_static_only(lin);
@@ -148,11 +148,12 @@ void bench_newton(const char *problem_path)
         double e0 = eval_us(lin, 0), e1 = eval_us(nl, 0);
         double g0 = eval_us(lin, 1), g1 = eval_us(nl, 1);
         printf("(modal + static terms and constraints: the shock term and constraints off)\n");
-        printf("design evaluation, linear (today)      %9.2f us\n", e0);
-        printf("design evaluation, operating point     %9.2f us  (%.2fx; budget < 2x)\n", e1,
-               e1 / e0);
-        printf("gradient, linear (today)               %9.2f us\n", g0);
-        printf("gradient, operating point              %9.2f us  (%.2fx)\n", g1, g1 / g0);
+        printf("design evaluation, linear              %9.2f us  (no target)\n", e0);
+        printf("design evaluation, operating point     %9.2f us  (%.2fx; target < 2x: %s)\n",
+               e1, e1 / e0, e1 < 2 * e0 ? "met" : "NOT met");
+        printf("gradient, linear                       %9.2f us  (no target)\n", g0);
+        printf("gradient, operating point              %9.2f us  (%.2fx; no target)\n", g1,
+               g1 / g0);
     }
     vibopt_problem_free(lin);
     vibopt_problem_free(nl);

@@ -143,13 +143,15 @@ void bench_optimize(const char *problem_path)
     /* the modal + static figure runs without the shock term and the shock constraints */
     bench_strip_shock(p, &b);
     double r1 = bench_evals(p, 0, &n);
-    printf("objective, modal + static terms:  %10.0f evaluations/s (%zu; target 200000)\n", r1,
-           n);
+    printf("objective, modal + static terms:  %10.0f evaluations/s (%zu; target >= 200000/s: "
+           "%s)\n", r1, n, r1 >= 200000 ? "met" : "NOT met");
     bench_restore(p, &b);
     double r2 = bench_evals(p, 0, &n);
-    printf("objective, with the shock term:   %10.0f evaluations/s (%zu; target 5000)\n", r2, n);
+    printf("objective, with the shock term:   %10.0f evaluations/s (%zu; target >= 5000/s: %s)\n",
+           r2, n, r2 >= 5000 ? "met" : "NOT met");
     double r3 = bench_evals(p, 1, &n);
-    printf("objective gradient (%zu variables): %8.0f gradients/s\n", p->design.nvars, r3);
+    printf("objective gradient (%zu variables): %8.0f gradients/s (no target)\n", p->design.nvars,
+           r3);
     vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
     if (h) {
         double t0 = bench_now();
@@ -157,9 +159,9 @@ void bench_optimize(const char *problem_path)
         double t = bench_now() - t0;
         const vibopt_optimize_result *r = vibopt_optimize_get(h);
         printf("optimisation (%s, %zu starts, %zu runs): %.3f s, %zu evaluations, objective "
-               "%.4g -> %.4g, %s (target < 2 s)\n", r->algorithm, r->starts, r->runs, t,
+               "%.4g -> %.4g, %s (target < 2 s: %s)\n", r->algorithm, r->starts, r->runs, t,
                r->evaluations, r->initial.objective, r->final.objective,
-               st == VIBOPT_OK ? "feasible" : vibopt_strerror(st));
+               st == VIBOPT_OK ? "feasible" : vibopt_strerror(st), t < 2 ? "met" : "NOT met");
     }
     vibopt_optimize_free(h);
     vibopt_problem_free(p);

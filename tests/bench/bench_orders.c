@@ -30,9 +30,9 @@ void bench_orders(const char *unused)
     const vibopt_optimize_result *r = h ? vibopt_optimize_get(h) : NULL;
     if (r)
         printf("pendulum optimisation with isolation (%s, %zu runs): %.3f s, %zu evaluations, "
-               "objective %.4g -> %.4g, %s (target < 5 s)\n", r->algorithm, r->runs, t,
+               "objective %.4g -> %.4g, %s (target < 5 s: %s)\n", r->algorithm, r->runs, t,
                r->evaluations, r->initial.objective, r->final.objective,
-               st == VIBOPT_OK ? "feasible" : vibopt_strerror(st));
+               st == VIBOPT_OK ? "feasible" : vibopt_strerror(st), t < 5 ? "met" : "NOT met");
     else
         printf("bench_orders: %s\n", vibopt_strerror(st));
     vibopt_optimize_free(h);

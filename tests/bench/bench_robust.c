@@ -75,7 +75,8 @@ static double robust_optimisation(const vibopt_problem *p, int jobs)
            jobs, SAMPLES, o->starts, o->evaluations, o->evaluations * (SAMPLES + 1), t,
            o->initial.objective, o->final.objective,
            st == VIBOPT_OK ? "feasible" : vibopt_strerror(st),
-           jobs == 2 ? " (target < 20 s)" : "");
+           jobs != 2 ? " (target at --jobs 2)" : t < 20 ? " (target < 20 s: met)"
+                                                         : " (target < 20 s: NOT met)");
     vibopt_optimize_free(h);
     return t;
 }
@@ -89,16 +90,17 @@ void bench_robust(const char *problem_path)
         return;
     }
     tolerate(p);
-    printf("Monte Carlo, %d samples (modes, static, shock, constraints): %.3f s\n", SAMPLES,
-           monte_carlo(p, SAMPLES, 1));
+    printf("Monte Carlo, %d samples (modes, static, shock, constraints): %.3f s (no target)\n",
+           SAMPLES, monte_carlo(p, SAMPLES, 1));
     double t1 = monte_carlo(p, MC_LARGE, 1), t2 = monte_carlo(p, MC_LARGE, 2);
-    printf("Monte Carlo, %d samples: --jobs 1 %.3f s, --jobs 2 %.3f s: %.2fx (target 1.7x)\n",
-           MC_LARGE, t1, t2, t1 / t2);
+    printf("Monte Carlo, %d samples: --jobs 1 %.3f s, --jobs 2 %.3f s: %.2fx (target >= 1.7x: "
+           "%s)\n", MC_LARGE, t1, t2, t1 / t2, t1 >= 1.7 * t2 ? "met" : "NOT met");
     p->robust.present = 1;
     p->design.opt.starts = STARTS;
     p->design.opt.max_evaluations = ROBUST_EVALS;
     t1 = robust_optimisation(p, 1);
     t2 = robust_optimisation(p, 2);
-    printf("robust optimisation --jobs 1 -> 2: %.2fx (target 1.7x)\n", t1 / t2);
+    printf("robust optimisation --jobs 1 -> 2: %.2fx (target >= 1.7x: %s)\n", t1 / t2,
+           t1 >= 1.7 * t2 ? "met" : "NOT met");
     vibopt_problem_free(p);
 }

@@ -336,17 +336,19 @@ void bench_sweep(void)
     const char *only = getenv("VIBOPT_BENCH_SWEEP");
     if (!only || strcmp(only, "modal") != 0) {
         double td = sz_sweep_seconds(100, 100);
-        printf(" direct, 100 points: %.2f s (%.1f ms per point);", td, 1e3 * td / 100);
+        printf(" direct, 100 points: %.2f s (%.1f ms per point; no target);", td,
+               1e3 * td / 100);
         fflush(stdout);
     }
     double tm = sz_sweep_seconds(100, 1000);
-    printf(" modal superposition, 1000 points: %.2f s (target < 5 s)\n", tm);
+    printf(" modal superposition, 1000 points: %.2f s (target < 5 s: %s)\n", tm,
+           tm < 5 ? "met" : "NOT met");
 }
 
 void bench_sizes(const char *problem_path)
 {
     printf("\ncost per call by model size (median; optimisation: wall time / evaluations;"
-           " peak RSS of the row's process)\n");
+           " peak RSS of the row's process; no targets: how the cost grows)\n");
     printf("%-10s %5s %11s %11s %11s %11s %11s %11s %10s %15s %10s\n", "model", "DOFs",
            "assemble", "modal", "static", "shock", "shock peaks", "harmonic", "evals/s",
            "optimisation", "peak RSS");

@@ -16,8 +16,14 @@ secs() { # wall-clock seconds of a command (outputs to $T)
     t1=$(date +%s.%N)
     echo "$t0 $t1" | awk '{printf "%.2f", $2 - $1}'
 }
-line() { # what, t1, t2, label
-    echo "$2 $3" | awk -v w="$1" -v l="$4" '{printf "  %-34s %8.2f s %8.2f s   %s %.2fx\n", w, $1, $2, l, $1 / $2}'
+line() { # what, t1, t2, label, target speed-up ("" for none)
+    echo "$2 $3" | awk -v w="$1" -v l="$4" -v g="$5" '{
+        s = $1 / $2
+        t = g == "" ? "no target" : sprintf("target >= %sx: %s", g, s >= g ? "met" : "NOT met")
+        printf "  %-34s %8.2f s %8.2f s   %s %.2fx (%s)\n", w, $1, $2, l, s, t }'
+}
+target() { # the speed-up target of a case on two threads
+    case "$1" in study) echo 1.7 ;; *) echo "" ;; esac
 }
 
 cases="problems/engine.problem:multistart-optimisation problems/engine-study.problem:study"
@@ -47,7 +53,7 @@ for c in $cases; do
         b=$(best "$b" "$(secs "$VIBOPT" --quiet $(flags "$name") --jobs 2 "$f" --out "$T/o2")")
         r=$((r + 1))
     done
-    line "$name" "$a" "$b" "x2 threads:"
+    line "$name" "$a" "$b" "x2 threads:" "$(target "$name")"
 done
 if [ -x ./vibopt-mpi ] && command -v mpirun >/dev/null 2>&1; then
     echo "  case                                1 rank    2 ranks    speed-up (--jobs 1 per rank)"
