@@ -173,8 +173,8 @@ libvibopt-report.so.$(SOMAJOR) libvibopt-report.so: $(SO_REP)
 vibopt: $(CLI_OBJ) $(STATIC_LIBS)
 	$(CC) $(OPT) $(LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC_LIBS) $(LIBS)
 
-# vibopt-mpi: the same command built with mpicc, its distributor in src/cli/mpi.c (README,
-# "On a cluster"); the libraries are the ones vibopt links, without MPI.
+# vibopt-mpi: the same command built with mpicc, its distributor in src/cli/mpi.c (vibopt(1),
+# ON A CLUSTER); the libraries are the ones vibopt links, without MPI.
 MPICC    ?= mpicc
 MPI_OBJ  := $(B)/mpi/cli/main.o $(B)/mpi/cli/mpi.o
 
