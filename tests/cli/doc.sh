@@ -17,7 +17,7 @@ SCHEMA=src/cli/vibopt-results.schema.json
 python3 -c 'import yaml' 2>/dev/null || { echo "  FAIL: python3-yaml is needed"; exit 1; }
 
 # vibopt-problem(5) against the reader and the examples
-if python3 tests/tools/doc_keys.py "$P5" src/model problems/*.problem >"$T/out"; then
+if python3 tests/tools/doc_keys.py "$P5" src/model problems/*.problem tests/problems/*.problem >"$T/out"; then
     cat "$T/out"
 else
     cat "$T/out"; bad "vibopt-problem(5) lacks keys"

@@ -7,7 +7,8 @@ usage: python3 tests/tools/doc_keys.py PAGE SRCDIR EXAMPLE...
   EXAMPLE  problem files (problems/*.problem)
 
 1. Every key table of the reader (the NULL-terminated `static const char *const NAME[] = {..}`
-   arrays whose name ends in `keys`, and the objective's and constraints' names in terms.c) is
+   arrays whose name ends in `keys` or that are passed to vo_pcheck_keys, and the objective's
+   and constraints' names in terms.c) is
    read from the sources, and each of its keys must appear in bold (a .B/.BR/.BI argument or
    \\fB...\\f) in the section of the page that describes that table (TABLE_SECTION below).
 2. Every call of vo_pcheck_keys must use a table this script reads, so a key list added
@@ -30,6 +31,7 @@ TABLE_SECTION = {
     "parse.c:body_keys:name": "BODIES",
     "parse.c:inertia_keys:Ixx": "BODIES",
     "parse.c:mount_keys:name": "MOUNTS",
+    "parse.c:axes:u": "MOUNTS",  # compression: {u, v, w}
     "parse.c:load_keys:name": "LOAD CASES",
     "parse.c:shock_keys:name": "SHOCKS",
     "parse.c:harmonic_keys:name": "HARMONICS",
@@ -68,9 +70,11 @@ def tables(srcdir):
         f = os.path.basename(path)
         text = open(path).read()
         names = set()
+        checked = {re.match(r"\w+", m.group(1)).group(0) for m in CALL.finditer(text)}
         for m in ARRAY.finditer(text):
             name = m.group(1)
-            if not (name.endswith("keys") or (f == "terms.c" and name.endswith("_names"))):
+            if not (name.endswith("keys") or name in checked or
+                    (f == "terms.c" and name.endswith("_names"))):
                 continue
             keys = re.findall(r'"([^"\\]*)"', m.group(3))
             if not keys:
@@ -90,7 +94,7 @@ def tables(srcdir):
                 continue  # filled from terms.c's term_names / cons_names, read above
             line = text.count("\n", 0, m.start()) + 1
             problems.append("%s/%s:%d: vo_pcheck_keys(..., %s): a key list this test cannot read "
-                            "(name it NAME_keys, a static const char *const array)"
+                            "(make it a static const char *const array of string literals)"
                             % (srcdir, f, line, arg))
     return out, problems
 
