@@ -31,7 +31,7 @@ grep -q "key 'peak_loss_angle'" "$T/out" && ok "a key missing from the page fail
 # a key added to a reader table, and a new key table
 mkdir -p "$T/model"
 cp src/model/*.c "$T/model/"
-sed 's/"loss_factor", "travel",/"loss_factor", "travel", "frobnicate",/' src/model/parse.c >"$T/model/parse.c"
+sed 's/\(static const char \*const mount_keys\[\] = {\)/\1"frobnicate", /' src/model/parse.c >"$T/model/parse.c"
 grep -q frobnicate "$T/model/parse.c" || bad "could not plant a key in parse.c's mount_keys"
 python3 tests/tools/doc_keys.py "$P5" "$T/model" >"$T/out" && bad "a new mount key passes"
 grep -q "key 'frobnicate'" "$T/out" && ok "a key the reader accepts but the page lacks fails" ||

@@ -24,35 +24,35 @@ import sys
 import yaml
 
 # the section (.SH or .SS heading, as rendered) that documents each key table, by
-# "FILE:ARRAY:FIRST KEY"
+# "FILE:ARRAY" ("FILE:ARRAY:FIRST KEY" where a file has several arrays of one name)
 TABLE_SECTION = {
-    "parse.c:top_keys:vibopt": "TOP LEVEL",
-    "parse.c:units_keys:length": "UNITS",
-    "parse.c:body_keys:name": "BODIES",
-    "parse.c:inertia_keys:Ixx": "BODIES",
-    "parse.c:mount_keys:name": "MOUNTS",
-    "parse.c:axes:u": "MOUNTS",  # compression: {u, v, w}
-    "parse.c:load_keys:name": "LOAD CASES",
-    "parse.c:shock_keys:name": "SHOCKS",
-    "parse.c:harmonic_keys:name": "HARMONICS",
-    "parse_util.c:axis_keys:u": "MOUNTS",
-    "parse_curves.c:axis_keys:u": "Force-deflection curves",
-    "parse_curves.c:snubber_keys:snubber": "Force-deflection curves",
-    "parse_curves.c:snubber_inner_keys:gap": "Force-deflection curves",
-    "parse_dynamic.c:form_keys:ratio": "Dynamic rates",
-    "parse_dynamic.c:axis_keys:u": "Dynamic rates",
-    "parse_dynamic.c:hydro_keys:peak_frequency": "Dynamic rates",
-    "parse_design.c:engine_keys:cylinders": "ENGINE",
-    "parse_design.c:design_keys:variables": "DESIGN",
-    "parse_design.c:part_keys:part": "Catalogue",
-    "parse_design.c:variable_keys:name": "Design variables",
-    "parse_design.c:term_keys:weight": "Objective",
-    "parse_design.c:cons_keys:min": "Constraints",
-    "parse_design.c:optimizer_keys:algorithm": "Optimiser",
-    "terms.c:term_names:decoupling": "Objective",
-    "terms.c:cons_names:frequency": "Constraints",
-    "parse_robust.c:tol_keys:stiffness": "ROBUST DESIGN",
-    "parse_robust.c:robust_keys:samples": "ROBUST DESIGN",
+    "parse.c:top_keys": "TOP LEVEL",
+    "parse.c:units_keys": "UNITS",
+    "parse.c:body_keys": "BODIES",
+    "parse.c:inertia_keys": "BODIES",
+    "parse.c:mount_keys": "MOUNTS",
+    "parse.c:axes": "MOUNTS",  # the compression axes u, v, w
+    "parse.c:load_keys": "LOAD CASES",
+    "parse.c:shock_keys": "SHOCKS",
+    "parse.c:harmonic_keys": "HARMONICS",
+    "parse_util.c:axis_keys": "MOUNTS",
+    "parse_curves.c:axis_keys": "Force-deflection curves",
+    "parse_curves.c:snubber_keys": "Force-deflection curves",
+    "parse_curves.c:snubber_inner_keys": "Force-deflection curves",
+    "parse_dynamic.c:form_keys": "Dynamic rates",
+    "parse_dynamic.c:axis_keys": "Dynamic rates",
+    "parse_dynamic.c:hydro_keys": "Dynamic rates",
+    "parse_design.c:engine_keys": "ENGINE",
+    "parse_design.c:design_keys": "DESIGN",
+    "parse_design.c:part_keys": "Catalogue",
+    "parse_design.c:variable_keys": "Design variables",
+    "parse_design.c:term_keys": "Objective",
+    "parse_design.c:cons_keys": "Constraints",
+    "parse_design.c:optimizer_keys": "Optimiser",
+    "terms.c:term_names": "Objective",
+    "terms.c:cons_names": "Constraints",
+    "parse_robust.c:tol_keys": "ROBUST DESIGN",
+    "parse_robust.c:robust_keys": "ROBUST DESIGN",
     "parse_study.c:keys:name": "STUDY",
     "parse_study.c:keys:x": "STUDY",
     "parse_study.c:keys:variants": "STUDY",
@@ -70,6 +70,9 @@ def tables(srcdir):
         f = os.path.basename(path)
         text = open(path).read()
         names = set()
+        count = {}
+        for m in ARRAY.finditer(text):
+            count[m.group(1)] = count.get(m.group(1), 0) + 1
         checked = {re.match(r"\w+", m.group(1)).group(0) for m in CALL.finditer(text)}
         for m in ARRAY.finditer(text):
             name = m.group(1)
@@ -80,7 +83,8 @@ def tables(srcdir):
             if not keys:
                 continue
             names.add(name)
-            label = "%s:%s:%s" % (f, name, keys[0])
+            # FILE:ARRAY, and the first key where one file has several arrays of that name
+            label = "%s:%s" % (f, name) if count[name] == 1 else "%s:%s:%s" % (f, name, keys[0])
             out.setdefault(label, [])
             out[label] += [k for k in keys if k not in out[label]]
         for m in CALL.finditer(text):
