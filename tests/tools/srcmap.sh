@@ -21,6 +21,8 @@ function desc(file,    line, text, done) {
     }
     close(file)
     sub(/^[-A-Za-z0-9_.\/]+: */, "", text)   # "model/parse.c: ..." -> "..."
+    gsub(/ *\(README[^)]*\)/, "", text)      # sections of the old README, now gone
+    gsub(/; README \047[^\047]*\047/, "", text)
     return text
 }
 function roff(s) {
