@@ -288,7 +288,7 @@ uninstall:
 	      $(foreach m,$(MANPAGES),$(MANDIR_I)/man$(subst .,,$(suffix $(m)))/$(notdir $(m))) \
 	      $(DATADIR_I)/$(notdir $(SCHEMA))
 	rm -rf $(DESTDIR)$(PREFIX)/include/vibopt
-	-rmdir $(DATADIR_I) 2>/dev/null
+	rmdir $(DATADIR_I) 2>/dev/null || :
 
 clean:
 	rm -rf $(B) $(STATIC_LIBS) $(SHARED_LIBS) vibopt vibopt-mpi vibopt.pc vibopt-report.pc
