@@ -2,7 +2,7 @@
 # man.sh: every manual page (vibopt(1), libvibopt(3), vibopt-problem(5), vibopt-results(5)
 # and the built vibopt-internals(7)) renders with man-db and with groff -ww without any
 # warning and without a line wider than the 80 columns it is rendered for, has the sections
-# a page needs, and vibopt(1) lists every option of `vibopt --help`.
+# a page needs, and vibopt(1) lists every option and every exit status of `vibopt --help`.
 # usage: sh tests/cli/man.sh ./vibopt   (from the repository root)
 VIBOPT=${1:-./vibopt}
 . "$(dirname "$0")/common.shlib"
@@ -57,5 +57,15 @@ for o in $opts; do
     fi
 done
 [ -n "$opts" ] && [ "$fails" = "$before" ] && ok "every option of --help is in OPTIONS ($(echo $opts | wc -w))"
+
+# every exit status of the usage text ("exit status: 0 done, 1 bad input, ...") is in EXIT STATUS
+codes=$(sed -n '/^exit status:/,$p' "$T/help" | grep -o '\(^\|[:,] \)[0-9][0-9]* ' | grep -o '[0-9][0-9]*')
+[ -n "$codes" ] || bad "no exit status found in vibopt --help"
+sed -n '/^EXIT STATUS/,/^[A-Z]/p' "$T/page" >"$T/exit"
+before=$fails
+for c in $codes; do
+    grep -qE "^ +$c( |\$)" "$T/exit" || bad "exit status $c of --help is missing from the page's EXIT STATUS"
+done
+[ -n "$codes" ] && [ "$fails" = "$before" ] && ok "every exit status of --help is in EXIT STATUS ($(echo $codes | tr '\n' ' '))"
 
 [ "$fails" = 0 ] && echo "man.sh: all passed" || { echo "man.sh: $fails failed"; exit 1; }
