@@ -12,8 +12,8 @@ LIB_PKGS    := $(CORE_PKGS) plplot
 TEST_PKGS   := cmocka
 DEBIAN_PKGS := pkg-config libnlopt-dev liblapacke-dev libopenblas-dev libfyaml-dev \
                libcmocka-dev libplplot-dev plplot-driver-cairo valgrind \
-               python3 python3-jsonschema man-db libsundials-dev libgsl-dev libopenmpi-dev \
-               openmpi-bin
+               python3 python3-jsonschema python3-yaml man-db libsundials-dev libgsl-dev \
+               libopenmpi-dev openmpi-bin
 # SUNDIALS ships no pkg-config file: its libraries by name (CVODE, dense matrix and solver)
 SUNDIALS_LIBS := -lsundials_cvode -lsundials_sunlinsoldense -lsundials_sunmatrixdense \
                  -lsundials_nvecserial
@@ -109,6 +109,7 @@ deps:
 	command -v valgrind >/dev/null 2>&1 || missing="$$missing valgrind"; \
 	command -v python3 >/dev/null 2>&1 || missing="$$missing python3"; \
 	python3 -c 'import jsonschema' >/dev/null 2>&1 || missing="$$missing python3-jsonschema"; \
+	python3 -c 'import yaml' >/dev/null 2>&1 || missing="$$missing python3-yaml"; \
 	command -v man >/dev/null 2>&1 || missing="$$missing man-db"; \
 	[ -f /usr/include/cvode/cvode.h ] && [ -f /usr/include/sunmatrix/sunmatrix_dense.h ] || \
 	  missing="$$missing libsundials-dev"; \
