@@ -3,7 +3,8 @@
 # - vibopt-problem(5): every key of every key table of the reader (src/model/*.c) in the
 #   page's section for it, and every key the examples use (tests/tools/doc_keys.py); a key
 #   taken out of the page, a key added to a reader table and a new table each fail it;
-# - the page's complete example (EXAMPLES) validates and analyses;
+# - every example of the page is YAML, and its complete example (EXAMPLES) validates and
+#   analyses;
 # - vibopt-results(5): every key of the results schema and every column of mounts.csv,
 #   study.csv and pareto.csv (tests/tools/doc_results.py); a key taken out fails it;
 # - vibopt-internals(7): its map lists every file of include/ and src/ with its first
@@ -41,6 +42,11 @@ printf 'static const char *const widget_keys[] = {"spin", NULL};\n' >"$T/model/p
 python3 tests/tools/doc_keys.py "$P5" "$T/model" >"$T/out" && bad "a new key table passes"
 grep -q "parse_widget.c:widget_keys" "$T/out" && ok "a key table without a section fails" ||
     bad "the new table is not named: $(cat "$T/out")"
+
+# every example of the page is YAML (a broken one fails)
+python3 tests/tools/man_yaml.py "$P5" UNITS >"$T/out" && cat "$T/out" || { cat "$T/out"; bad "vibopt-problem(5) examples"; }
+sed 's/^    dynamic: {ratio: 1.3, loss_factor: 0.1}$/    dynamic: {ratio: [1.3, loss_factor: 0.1}/' "$P5" >"$T/y.5"
+python3 tests/tools/man_yaml.py "$T/y.5" UNITS >/dev/null && bad "a broken example passes man_yaml.py"
 
 # the page's complete example
 sh tests/tools/man_example.sh "$P5" small.problem >"$T/small.problem"
