@@ -5,6 +5,7 @@
 #   taken out of the page, a key added to a reader table and a new table each fail it;
 # - every example of the page is YAML, and its complete example (EXAMPLES) validates and
 #   analyses;
+# - the README's first problem optimises to what the README says;
 # - vibopt-results(5): every key of the results schema and every column of mounts.csv,
 #   study.csv and pareto.csv (tests/tools/doc_results.py); a key taken out fails it;
 # - vibopt-internals(7): its map lists every file of include/ and src/ with its first
@@ -54,6 +55,27 @@ sh tests/tools/man_example.sh "$P5" small.problem >"$T/small.problem"
 expect_rc 0 "vibopt-problem(5)'s example validates" "$VIBOPT" --check "$T/small.problem"
 expect_rc 0 "vibopt-problem(5)'s example analyses" "$VIBOPT" --analyze --quiet --no-plots \
     "$T/small.problem" --out "$T/small"
+
+# the README's first problem does what the README says of it (the four yaml blocks, joined)
+python3 - "$T" <<'PY' || bad "the README's first problem could not be extracted"
+import re, sys
+s = open("README.md").read()
+open(sys.argv[1] + "/first.problem", "w").write("".join(re.findall(r"```yaml\n(.*?)```", s, re.S)))
+PY
+expect_rc 0 "the README's first problem optimises" "$VIBOPT" --quiet --no-plots --jobs 2 \
+    "$T/first.problem" --out "$T/first"
+python3 - "$T/first/results.json" <<'PY' && ok "its optimum is the README's (y +-140 mm, 0.9 of the rate, idle force 0.78)" ||
+import json, sys
+r = json.load(open(sys.argv[1]))
+o = r["optimization"]
+v = {x["name"]: x["final"] for x in o["variables"]}
+assert r["feasible"] and o["feasible"]
+assert 0.135 < v["front-y"] < 0.145, v
+assert 0.85 < v["front-k"] < 0.95, v
+assert 0.73 < o["terms"]["isolation"] < 0.83, o["terms"]
+assert abs(r["modes"][0]["frequency_hz"] - 5) < 0.05, r["modes"][0]
+PY
+    bad "the README's first problem no longer ends where the README says"
 
 # vibopt-results(5) against the schema and the CSV headers of an optimised study
 expect_rc 0 "a small study runs" "$VIBOPT" --quiet --no-plots --jobs 2 \
