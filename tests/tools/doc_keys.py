@@ -58,22 +58,26 @@ TABLE_SECTION = {
     "parse_study.c:keys:variants": "STUDY",
 }
 
-ARRAY = re.compile(r"static\s+const\s+char\s*\*\s*const\s+(\w+)\s*((?:\[[^\]]*\])+)\s*=\s*\{(.*?)\};",
-                   re.S)
+ARRAY = re.compile(r"(?:static\s+)?const\s+char\s*\*\s*const\s+(\w+)\s*((?:\[[^\]]*\])+)\s*=\s*"
+                   r"\{(.*?)\};", re.S)
 CALL = re.compile(r"vo_pcheck_keys\s*\(\s*[^,]+,\s*[^,]+,\s*([^)]+?)\s*\)")
 
 
 def tables(srcdir):
     """{label: [keys]} of every key table, and the problems found on the way."""
     out, problems = {}, []
-    for path in sorted(glob.glob(os.path.join(srcdir, "*.c"))):
-        f = os.path.basename(path)
-        text = open(path).read()
-        names = set()
+    files = {os.path.basename(p): open(p).read() for p in sorted(glob.glob(os.path.join(srcdir, "*.c")))}
+    calls = {}   # file: [(line, argument)] of every vo_pcheck_keys call
+    for f, text in files.items():
+        for m in CALL.finditer(text):
+            if "*" not in m.group(1):   # not the definition of vo_pcheck_keys itself
+                calls.setdefault(f, []).append((text.count("\n", 0, m.start()) + 1, m.group(1)))
+    checked = {re.match(r"\w+", a).group(0) for c in calls.values() for _, a in c}
+    names = set()   # every array read (a table passed to vo_pcheck_keys may live in another file)
+    for f, text in files.items():
         count = {}
         for m in ARRAY.finditer(text):
             count[m.group(1)] = count.get(m.group(1), 0) + 1
-        checked = {re.match(r"\w+", m.group(1)).group(0) for m in CALL.finditer(text)}
         for m in ARRAY.finditer(text):
             name = m.group(1)
             if not (name.endswith("keys") or name in checked or
@@ -87,18 +91,15 @@ def tables(srcdir):
             label = "%s:%s" % (f, name) if count[name] == 1 else "%s:%s:%s" % (f, name, keys[0])
             out.setdefault(label, [])
             out[label] += [k for k in keys if k not in out[label]]
-        for m in CALL.finditer(text):
-            arg = m.group(1)
-            if "*" in arg:
-                continue  # the definition of vo_pcheck_keys itself
+    for f, c in calls.items():
+        for line, arg in c:
             base = re.match(r"\w+", arg).group(0)
             if base in names:
                 continue
             if f == "parse_design.c" and arg == "names":
                 continue  # filled from terms.c's term_names / cons_names, read above
-            line = text.count("\n", 0, m.start()) + 1
             problems.append("%s/%s:%d: vo_pcheck_keys(..., %s): a key list this test cannot read "
-                            "(make it a static const char *const array of string literals)"
+                            "(make it a const char *const array of string literals)"
                             % (srcdir, f, line, arg))
     return out, problems
 
