@@ -8,6 +8,7 @@
 # - the README's first problem optimises to what the README says;
 # - vibopt-results(5): every key of the results schema and every column of mounts.csv,
 #   study.csv and pareto.csv (tests/tools/doc_results.py); a key taken out fails it;
+# - libvibopt(3): every public function of include/vibopt/*.h (tests/tools/api_names.py);
 # - vibopt-internals(7): its map lists every file of include/ and src/ with its first
 #   comment (tests/tools/srcmap.sh; the Makefile builds the page with it).
 # usage: sh tests/cli/doc.sh ./vibopt   (from the repository root, after make)
@@ -90,6 +91,17 @@ python3 tests/tools/doc_results.py "$T/r.5" "$SCHEMA" "$T/study" >"$T/out" &&
     bad "a page without torque_decoupling passes"
 grep -q "'torque_decoupling'" "$T/out" && ok "a results.json key missing from the page fails" ||
     bad "the missing field is not named: $(cat "$T/out")"
+
+# libvibopt(3): every public function of include/ is in the page
+if python3 tests/tools/api_names.py include src/cli/libvibopt.3 >"$T/out"; then
+    cat "$T/out"
+else
+    cat "$T/out"; bad "libvibopt(3) lacks public functions"
+fi
+sed 's/vibopt_shock_response/vibopt_shock_reply/g' src/cli/libvibopt.3 >"$T/l.3"
+python3 tests/tools/api_names.py include "$T/l.3" >"$T/out" && bad "a page without vibopt_shock_response passes"
+grep -q "vibopt_shock_response" "$T/out" && ok "a public function missing from libvibopt(3) fails" ||
+    bad "the missing function is not named: $(cat "$T/out")"
 
 # vibopt-internals(7): the map has every file, each with its first comment
 if sh tests/tools/srcmap.sh >"$T/map"; then
