@@ -7,8 +7,9 @@ usage: python3 tests/tools/doc_results.py PAGE SCHEMA RESULTSDIR
   RESULTSDIR  the results of a run with a study (mounts.csv, study/study.csv, study/pareto.csv)
 
 Every property name of the schema (at any depth), and every column of mounts.csv,
-study.csv and pareto.csv (names of load cases, variables and terms replaced by their
-placeholders), must appear in bold in the page. Exits 1 with one line per missing name.
+study.csv, pareto.csv and the shock and harmonic CSV files (names of load cases, DOFs,
+mounts, variables and terms replaced by their placeholders), must appear in bold in the
+page. Exits 1 with one line per missing name.
 """
 import csv
 import json
@@ -64,6 +65,29 @@ def main(argv):
         cols += 1
         if not has(bold, name) and not has(bold, c):
             missing.append("mounts.csv column '%s'" % c)
+    # shock-*.csv and harmonic-*.csv: "t", "engine.x" (a DOF), "front-left.force_u",
+    # "engine.x.amplitude", ...: the DOF or mount name as the page's DOF / MOUNT, the axes v
+    # and w as u
+    dofs = set(results["dofs"])
+    mounts = {m["name"] for m in results["design"]["mounts"]}
+    import glob
+    for f in sorted(glob.glob(os.path.join(res, "shock-*.csv")) +
+                    glob.glob(os.path.join(res, "harmonic-*.csv"))):
+        for c in header(f):
+            cols += 1
+            if c in dofs:
+                continue  # "every DOF"
+            name = c
+            for d in dofs:
+                if c.startswith(d + "."):
+                    name = c[len(d):]
+            for m in mounts:
+                if c.startswith(m + "."):
+                    name = c[len(m):]
+            name = re.sub(r"_[vw]\b", "_u", name)
+            name = re.sub(r"^\.[vw]$", ".u", name)
+            if not has(bold, name):
+                missing.append("%s column '%s'" % (os.path.basename(f), c))
     variables = [v["name"] for v in results.get("optimization", {}).get("variables", [])]
     terms = ["decoupling", "center_of_stiffness", "tilt", "frequency_placement",
              "shock_deflection", "transmissibility", "tra_alignment", "isolation"]
