@@ -51,6 +51,9 @@ TABLE_SECTION = {
     "parse_design.c:optimizer_keys": "Optimiser",
     "terms.c:term_names": "Objective",
     "terms.c:cons_names": "Constraints",
+    "terms.h:VIBOPT_TERM_LIST": "Objective",
+    "terms.h:VIBOPT_TERM_LIST options": "Objective",
+    "terms.h:VIBOPT_CONS_LIST": "Constraints",
     "parse_robust.c:tol_keys": "ROBUST DESIGN",
     "parse_robust.c:robust_keys": "ROBUST DESIGN",
     "parse_study.c:keys:name": "STUDY",
@@ -63,6 +66,30 @@ ARRAY = re.compile(r"(?:static\s+)?const\s+char\s*\*\s*const\s+(\w+)\s*((?:\[[^\
 CALL = re.compile(r"vo_pcheck_keys\s*\(\s*[^,]+,\s*[^,]+,\s*([^)]+?)\s*\)")
 
 
+TERM_ROW = re.compile(r'X\(\s*VIBOPT_TERM_\w+\s*,\s*"?(\w+)"?\s*,\s*(NULL|"\w*")')
+CONS_ROW = re.compile(r'X\(\s*VIBOPT_CONS_\w+\s*,\s*"(\w+)"')
+
+
+def list_macros(srcdir):
+    """The objective terms (with their option keys) and constraint kinds of the X-macro rows
+    VIBOPT_TERM_LIST / VIBOPT_CONS_LIST in include/vibopt/terms.h, where those tables live
+    once the reader takes them from there."""
+    out = {}
+    path = os.path.join(srcdir, "..", "..", "include", "vibopt", "terms.h")
+    if not os.path.exists(path):
+        return out
+    text = open(path).read()
+    terms = TERM_ROW.findall(text)
+    if terms:
+        out["terms.h:VIBOPT_TERM_LIST"] = [t for t, _ in terms]
+        out["terms.h:VIBOPT_TERM_LIST options"] = ["weight"] + sorted(
+            {o.strip('"') for _, o in terms if o != "NULL" and o.strip('"')})
+    cons = CONS_ROW.findall(text)
+    if cons:
+        out["terms.h:VIBOPT_CONS_LIST"] = cons
+    return out
+
+
 def tables(srcdir):
     """{label: [keys]} of every key table, and the problems found on the way."""
     out, problems = {}, []
@@ -73,7 +100,8 @@ def tables(srcdir):
             if "*" not in m.group(1):   # not the definition of vo_pcheck_keys itself
                 calls.setdefault(f, []).append((text.count("\n", 0, m.start()) + 1, m.group(1)))
     checked = {re.match(r"\w+", a).group(0) for c in calls.values() for _, a in c}
-    names = set()   # every array read (a table passed to vo_pcheck_keys may live in another file)
+    local = {}      # file: the static arrays read from it
+    extern = set()  # the arrays without static, which other files may use
     for f, text in files.items():
         count = {}
         for m in ARRAY.finditer(text):
@@ -86,18 +114,26 @@ def tables(srcdir):
             keys = re.findall(r'"([^"\\]*)"', m.group(3))
             if not keys:
                 continue
-            names.add(name)
+            if m.group(0).startswith("static"):
+                local.setdefault(f, set()).add(name)
+            else:
+                extern.add(name)
             # FILE:ARRAY, and the first key where one file has several arrays of that name
             label = "%s:%s" % (f, name) if count[name] == 1 else "%s:%s:%s" % (f, name, keys[0])
             out.setdefault(label, [])
             out[label] += [k for k in keys if k not in out[label]]
+    macros = list_macros(srcdir)
+    out.update(macros)
     for f, c in calls.items():
         for line, arg in c:
             base = re.match(r"\w+", arg).group(0)
-            if base in names:
+            if base in local.get(f, ()) or base in extern:
                 continue
-            if f == "parse_design.c" and arg == "names":
-                continue  # filled from terms.c's term_names / cons_names, read above
+            # the objective's and constraints' names and a term's option keys, filled from
+            # terms.c's arrays or from the rows of include/vibopt/terms.h (read above)
+            if f == "parse_design.c" and arg in ("names", "keys") and (
+                    macros or "terms.c:term_names" in out):
+                continue
             problems.append("%s/%s:%d: vo_pcheck_keys(..., %s): a key list this test cannot read "
                             "(make it a const char *const array of string literals)"
                             % (srcdir, f, line, arg))
