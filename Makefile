@@ -174,8 +174,8 @@ libvibopt-report.so.$(SOMAJOR) libvibopt-report.so: $(SO_REP)
 vibopt: $(CLI_OBJ) $(STATIC_LIBS)
 	$(CC) $(OPT) $(LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC_LIBS) $(LIBS)
 
-# vibopt-mpi: the same command built with mpicc, its distributor in src/cli/mpi.c (vibopt(1),
-# ON A CLUSTER); the libraries are the ones vibopt links, without MPI.
+# vibopt-mpi: the same command built with mpicc, its distributor in src/cli/mpi.c (README,
+# "On a cluster"); the libraries are the ones vibopt links, without MPI.
 MPICC    ?= mpicc
 MPI_OBJ  := $(B)/mpi/cli/main.o $(B)/mpi/cli/mpi.o
 
@@ -207,19 +207,22 @@ $(B)/tests/%: tests/%.c $(STATIC_LIBS) $(HDRS)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS_ALL) -I$(B)/tests $(WARN) -O1 -g $(CFLAGS) $< -o $@ $(STATIC_LIBS) $(TLIBS) $(LIBS)
 
-# the library's examples, as tests/test_api.c and tests/cli/install.sh compile them: the
-# README's ("The library in ten lines of C", its first C block) and libvibopt(3)'s sweep.c
+# libvibopt(3)'s example sweep.c, as tests/test_api.c and tests/cli/install.sh compile it
+$(B)/tests/sweep_example.c: src/cli/libvibopt.3 tests/tools/man_example.sh
+	@mkdir -p $(dir $@)
+	sh tests/tools/man_example.sh $< sweep.c > $@.tmp && test -s $@.tmp && mv $@.tmp $@
+
+$(B)/tests/test_api $(B)/asan-tests/test_api: $(B)/tests/sweep_example.c
+
+# the README's library example, as tests/test_api.c and tests/cli/install.sh compile it: the
+# first C block of its "The library in ten lines of C" section
 README_EXAMPLE = awk '/^\#\# The library in ten lines/ {s = 1} s && /^```c$$/ {c = 1; next} c && /^```$$/ {exit} c {print}' README.md
 
 $(B)/tests/readme_example.c: README.md
 	@mkdir -p $(dir $@)
 	$(README_EXAMPLE) > $@.tmp && test -s $@.tmp && mv $@.tmp $@
 
-$(B)/tests/sweep_example.c: src/cli/libvibopt.3 tests/tools/man_example.sh
-	@mkdir -p $(dir $@)
-	sh tests/tools/man_example.sh $< sweep.c > $@.tmp && test -s $@.tmp && mv $@.tmp $@
-
-$(B)/tests/test_api $(B)/asan-tests/test_api: $(B)/tests/readme_example.c $(B)/tests/sweep_example.c
+$(B)/tests/test_api $(B)/asan-tests/test_api: $(B)/tests/readme_example.c
 
 $(B)/asan-tests/%: tests/%.c $(B)/libvibopt-asan.a $(HDRS)
 	@mkdir -p $(dir $@)

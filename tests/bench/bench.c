@@ -48,6 +48,22 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* "target < 100 us: met" (or "NOT met") for a median of t seconds against a target "< X us"
+ * (us, ms or s); "no target" when there is none. Static text, overwritten by the next call. */
+static const char *verdict(const char *target, double t)
+{
+    static char buf[64];
+    double v;
+    char unit[3] = "";
+    if (!target[0])
+        return "no target";
+    if (sscanf(target, "< %lf %2s", &v, unit) != 2)
+        return target;
+    double scale = !strcmp(unit, "us") ? 1e-6 : !strcmp(unit, "ms") ? 1e-3 : 1;
+    snprintf(buf, sizeof buf, "target %s: %s", target, t < v * scale ? "met" : "NOT met");
+    return buf;
+}
+
 /* ---- shock ------------------------------------------------------------------------- */
 
 static void *shock_setup(bench_ctx *c)
@@ -241,22 +257,6 @@ static const bench_case cases[] = {
 /* Benchmarks that load the problem file themselves (run only when it loaded). */
 static void (*const file_cases[])(const char *path) = {bench_optimize, bench_robust, bench_sizes,
                                                        bench_newton, bench_orders};
-
-/* "target < 100 us: met" (or "NOT met") for a median of t seconds against a target "< X us"
- * (us, ms or s); "no target" when there is none. Static text, overwritten by the next call. */
-static const char *verdict(const char *target, double t)
-{
-    static char buf[64];
-    double v;
-    char unit[3] = "";
-    if (!target[0])
-        return "no target";
-    if (sscanf(target, "< %lf %2s", &v, unit) != 2)
-        return target;
-    double scale = !strcmp(unit, "us") ? 1e-6 : !strcmp(unit, "ms") ? 1e-3 : 1;
-    snprintf(buf, sizeof buf, "target %s: %s", target, t < v * scale ? "met" : "NOT met");
-    return buf;
-}
 
 static void run_case(bench_ctx *c, const bench_case *bc)
 {
