@@ -23,39 +23,46 @@ import sys
 
 import yaml
 
-# the section (.SH or .SS heading, as rendered) that documents each key table, by
-# "FILE:ARRAY" ("FILE:ARRAY:FIRST KEY" where a file has several arrays of one name)
+# the section (.SH or .SS heading, as rendered) that documents each key table: by its
+# array's name, or by "FILE:ARRAY" ("FILE:ARRAY:FIRST KEY" where a file has several arrays
+# of one name) where several files use the name
 TABLE_SECTION = {
-    "parse.c:top_keys": "TOP LEVEL",
-    "parse.c:units_keys": "UNITS",
-    "parse.c:body_keys": "BODIES",
-    "parse.c:inertia_keys": "BODIES",
-    "parse.c:mount_keys": "MOUNTS",
-    "parse.c:axes": "MOUNTS",  # the compression axes u, v, w
-    "parse.c:load_keys": "LOAD CASES",
-    "parse.c:shock_keys": "SHOCKS",
-    "parse.c:harmonic_keys": "HARMONICS",
-    "parse_util.c:axis_keys": "MOUNTS",
-    "parse_curves.c:axis_keys": "Force-deflection curves",
-    "parse_curves.c:snubber_keys": "Force-deflection curves",
-    "parse_curves.c:snubber_inner_keys": "Force-deflection curves",
-    "parse_dynamic.c:form_keys": "Dynamic rates",
-    "parse_dynamic.c:axis_keys": "Dynamic rates",
-    "parse_dynamic.c:hydro_keys": "Dynamic rates",
-    "parse_design.c:engine_keys": "ENGINE",
-    "parse_design.c:design_keys": "DESIGN",
-    "parse_design.c:part_keys": "Catalogue",
-    "parse_design.c:variable_keys": "Design variables",
-    "parse_design.c:term_keys": "Objective",
-    "parse_design.c:cons_keys": "Constraints",
-    "parse_design.c:optimizer_keys": "Optimiser",
-    "terms.c:term_names": "Objective",
-    "terms.c:cons_names": "Constraints",
+    # by array name, wherever it is defined
+    "top_keys": "TOP LEVEL",
+    "units_keys": "UNITS",
+    "body_keys": "BODIES",
+    "inertia_keys": "BODIES",
+    "mount_keys": "MOUNTS",
+    "axes": "MOUNTS",  # the compression axes u, v, w
+    "load_keys": "LOAD CASES",
+    "shock_keys": "SHOCKS",
+    "harmonic_keys": "HARMONICS",
+    "snubber_keys": "Force-deflection curves",
+    "snubber_inner_keys": "Force-deflection curves",
+    "form_keys": "Dynamic rates",
+    "hydro_keys": "Dynamic rates",
+    "engine_keys": "ENGINE",
+    "design_keys": "DESIGN",
+    "part_keys": "Catalogue",
+    "variable_keys": "Design variables",
+    "term_keys": "Objective",
+    "cons_keys": "Constraints",
+    "optimizer_keys": "Optimiser",
+    "term_names": "Objective",
+    "cons_names": "Constraints",
+    "tol_keys": "ROBUST DESIGN",
+    "robust_keys": "ROBUST DESIGN",
+    "vo_bushing_keys": "LINKS",
+    "link_keys": "LINKS",
+    "end_keys": "LINKS",
+    "bushings_keys": "LINKS",
     "terms.h:VIBOPT_TERM_LIST": "Objective",
     "terms.h:VIBOPT_TERM_LIST options": "Objective",
     "terms.h:VIBOPT_CONS_LIST": "Constraints",
-    "parse_robust.c:tol_keys": "ROBUST DESIGN",
-    "parse_robust.c:robust_keys": "ROBUST DESIGN",
+    # names that several files use: FILE:ARRAY (and the first key for several in one file)
+    "parse_util.c:axis_keys": "MOUNTS",  # travel: {u, v, w}
+    "parse_curves.c:axis_keys": "Force-deflection curves",
+    "parse_dynamic.c:axis_keys": "Dynamic rates",
     "parse_study.c:keys:name": "STUDY",
     "parse_study.c:keys:x": "STUDY",
     "parse_study.c:keys:variants": "STUDY",
@@ -207,7 +214,8 @@ def main(argv):
         problems.append("only %d key tables found in %s" % (len(found), srcdir))
     nkeys = 0
     for label, keys in sorted(found.items()):
-        sec = TABLE_SECTION.get(label)
+        # FILE:ARRAY[:FIRST KEY] first, then the array's name alone
+        sec = TABLE_SECTION.get(label) or TABLE_SECTION.get(label.split(":")[1])
         if sec is None:
             problems.append("key table %s (%s) has no section of %s: add it to TABLE_SECTION "
                             "in %s" % (label, ", ".join(keys), page, argv[0]))
