@@ -106,7 +106,8 @@ def tables(srcdir):
         for m in CALL.finditer(text):
             if "*" not in m.group(1):   # not the definition of vo_pcheck_keys itself
                 calls.setdefault(f, []).append((text.count("\n", 0, m.start()) + 1, m.group(1)))
-    checked = {re.match(r"\w+", a).group(0) for c in calls.values() for _, a in c}
+    checked = {f: {re.match(r"\w+", a).group(0) for _, a in c} for f, c in calls.items()}
+    checked_anywhere = set().union(*checked.values()) if checked else set()
     local = {}      # file: the static arrays read from it
     extern = set()  # the arrays without static, which other files may use
     for f, text in files.items():
@@ -115,13 +116,14 @@ def tables(srcdir):
             count[m.group(1)] = count.get(m.group(1), 0) + 1
         for m in ARRAY.finditer(text):
             name = m.group(1)
-            if not (name.endswith("keys") or name in checked or
-                    (f == "terms.c" and name.endswith("_names"))):
+            static = m.group(0).startswith("static")
+            used = name in checked.get(f, ()) or (not static and name in checked_anywhere)
+            if not (name.endswith("keys") or used or (f == "terms.c" and name.endswith("_names"))):
                 continue
             keys = re.findall(r'"([^"\\]*)"', m.group(3))
             if not keys:
                 continue
-            if m.group(0).startswith("static"):
+            if static:
                 local.setdefault(f, set()).add(name)
             else:
                 extern.add(name)
@@ -135,6 +137,10 @@ def tables(srcdir):
         for line, arg in c:
             base = re.match(r"\w+", arg).group(0)
             if base in local.get(f, ()) or base in extern:
+                continue
+            # a parameter of the reading function (const char *const *keys): the caller
+            # passes one of the tables read above
+            if re.search(r"const\s+char\s*\*\s*const\s*\*\s*" + base + r"\b", files[f]):
                 continue
             # the objective's and constraints' names and a term's option keys, filled from
             # terms.c's arrays or from the rows of include/vibopt/terms.h (read above)

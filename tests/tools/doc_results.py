@@ -58,6 +58,9 @@ def main(argv):
         if dot and load in loads:
             name = "." + rest  # the page: LOAD (italic) .preload_u (bold)
         name = re.sub(r"_[vw]$", "_u", name)
+        # a spec frequency's columns: "storage_rate_v_25Hz" -> "storage_rate_u_" (the page:
+        # storage_rate_u_ (bold) F (italic) Hz)
+        name = re.sub(r"_[uvw]_[0-9.e+-]+Hz$", "_u_", name)
         if name in ("y", "z"):
             name = "x"
         if name in ("b", "c"):
