@@ -12,11 +12,12 @@ LIB_PKGS    := $(CORE_PKGS) plplot
 TEST_PKGS   := cmocka
 DEBIAN_PKGS := pkg-config libnlopt-dev liblapacke-dev libopenblas-dev libfyaml-dev \
                libcmocka-dev libplplot-dev plplot-driver-cairo valgrind \
-               python3 python3-jsonschema python3-yaml man-db libsundials-dev libgsl-dev \
-               libopenmpi-dev openmpi-bin
+               python3 man-db libsundials-dev libgsl-dev libopenmpi-dev openmpi-bin
 # SUNDIALS ships no pkg-config file: its libraries by name (CVODE, dense matrix and solver)
 SUNDIALS_LIBS := -lsundials_cvode -lsundials_sunlinsoldense -lsundials_sunmatrixdense \
                  -lsundials_nvecserial
+# the documentation's tests: the results schema (jsonschema), the examples' keys (yaml)
+DEBIAN_PKGS += python3-jsonschema python3-yaml
 
 WARN     := -std=c11 -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
             -Wmissing-prototypes -Wconversion
@@ -82,11 +83,12 @@ TESTS    := $(TEST_SRC:tests/%.c=$(B)/tests/%)
 ATESTS   := $(TEST_SRC:tests/%.c=$(B)/asan-tests/%)
 
 
-.PHONY: all libs demo check install uninstall clean deps bench fuzz _demo _check _bench tests mpi man
+.PHONY: all libs demo check install uninstall clean deps bench fuzz _demo _check _bench tests mpi
 .DEFAULT_GOAL := all
 
 all: vibopt libs man
 
+.PHONY: man
 man: $(MAN7)
 
 SRC_FILES := $(wildcard include/*.h include/vibopt/*.h src/*/*.c src/*/*.h)
