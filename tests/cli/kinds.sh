@@ -12,7 +12,7 @@ trap 'rm -rf "$tmp"' EXIT
 fails=0
 cp -r src include "$tmp"/ || exit 1
 sed -i 's|^\(    VO_LAW_SNUBBER\)\( *\)/\*|\1, VO_LAW_PLANTED\2/*|' "$tmp/src/model/law.h"
-sed -i 's|^\(    VO_DYN_HYDRO\)\( *\)/\*|\1, VO_DYN_PLANTED\2/*|' "$tmp/src/model/dynamic.h"
+sed -i 's|^\(    VO_DYN_AMPL\)\( *\)/\*|\1, VO_DYN_PLANTED\2/*|' "$tmp/src/model/dynamic.h"
 sed -i 's|^\(      "isolation term, rms ground force / as written", "-")\)$|\1 \\\
     X(VIBOPT_TERM_PLANTED, planted, NULL, "planted term", "-")|' "$tmp/include/vibopt/terms.h"
 grep -q VO_LAW_PLANTED "$tmp/src/model/law.h" && grep -q VO_DYN_PLANTED "$tmp/src/model/dynamic.h" &&
