@@ -1,6 +1,8 @@
 /* model/parse_limits.c: bounds on what the problem reader accepts before it interprets anything:
  * UTF-8 text, nesting depth, alias-expanded size and string lengths. */
+#include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include "model/parse_impl.h"
 
@@ -63,10 +65,22 @@ vibopt_status vo_pcheck_text(vo_pctx *c, const char *text, size_t len)
 /* Walk of the document as the reader sees it, aliases followed: every node counts once
  * per path that reaches it, so a "billion laughs" document exceeds the budget after at
  * most VO_NODES_MAX steps instead of expanding. */
+/* An anchored value already walked: how many values it expands to and how deep it nests,
+ * so that every further alias of it costs one lookup, not a walk (an alias bomb of a few
+ * hundred bytes names a million values: walking each took seconds under the sanitizers). */
+typedef struct alias_memo {
+    struct fy_node *target;
+    size_t count;
+    int height;
+} alias_memo;
+
 typedef struct tree_walk {
     vo_pctx *c;
     size_t nodes;
     struct fy_node *alias;      /* outermost alias being expanded: where messages point */
+    int deepest;                /* the deepest level reached so far */
+    alias_memo *memo;           /* open addressing on the target's address; cap a power of 2 */
+    size_t nmemo, cap;
 } tree_walk;
 
 static vibopt_status walk(tree_walk *w, struct fy_node *n, int depth);
@@ -127,33 +141,100 @@ static vibopt_status check_tag(tree_walk *w, struct fy_node *n)
                    (int)(len > 48 ? 48 : len), tag);
 }
 
+static size_t memo_slot(const tree_walk *w, const struct fy_node *n)
+{
+    size_t h = (size_t)((uintptr_t)n >> 4) * (size_t)0x9E3779B97F4A7C15ull, i = h & (w->cap - 1);
+    while (w->memo[i].target && w->memo[i].target != n)
+        i = (i + 1) & (w->cap - 1);
+    return i;
+}
+
+/* Remember target's expansion; 0 when out of memory (the walk then simply walks again). */
+static int memo_put(tree_walk *w, struct fy_node *n, size_t count, int height)
+{
+    if (2 * (w->nmemo + 1) > w->cap) {
+        size_t cap = w->cap ? 2 * w->cap : 64;
+        alias_memo *old = w->memo, *m = calloc(cap, sizeof *m);
+        if (!m)
+            return 0;
+        size_t ocap = w->cap;
+        w->memo = m;
+        w->cap = cap;
+        for (size_t i = 0; i < ocap; i++)
+            if (old[i].target)
+                w->memo[memo_slot(w, old[i].target)] = old[i];
+        free(old);
+    }
+    alias_memo *e = &w->memo[memo_slot(w, n)];
+    w->nmemo += !e->target;
+    *e = (alias_memo){n, count, height};
+    return 1;
+}
+
+static vibopt_status too_many(tree_walk *w, struct fy_node *n)
+{
+    return vo_perr(w->c, w->alias ? w->alias : n,
+                   "the document has more than %d values once its aliases are expanded "
+                   "(an alias bomb?)",
+                   VO_NODES_MAX);
+}
+
+static vibopt_status too_deep(tree_walk *w, struct fy_node *n)
+{
+    return vo_perr(w->c, n,
+                   "values nested deeper than %d levels once aliases are followed (an alias "
+                   "inside its own anchor?)",
+                   VO_DEPTH_MAX);
+}
+
+/* An alias of target at depth: its expansion counted and checked, walked only the first
+ * time (its values' own checks, tags and lengths, are then done). */
+static vibopt_status walk_alias(tree_walk *w, struct fy_node *n, struct fy_node *target,
+                                int depth)
+{
+    int outer = !w->alias;
+    if (outer)
+        w->alias = n;
+    vibopt_status st = VIBOPT_OK;
+    const alias_memo *e = w->cap ? &w->memo[memo_slot(w, target)] : NULL;
+    if (e && e->target) {
+        if (w->nodes + e->count > VO_NODES_MAX)
+            return too_many(w, n);
+        if (depth + 1 + e->height > VO_DEPTH_MAX)
+            return too_deep(w, n);
+        w->nodes += e->count;
+        w->deepest = depth + 1 + e->height > w->deepest ? depth + 1 + e->height : w->deepest;
+    } else {
+        size_t before = w->nodes;
+        int deepest = w->deepest;
+        w->deepest = depth + 1;
+        st = walk(w, target, depth + 1);
+        if (st == VIBOPT_OK)
+            (void)memo_put(w, target, w->nodes - before, w->deepest - (depth + 1));
+        w->deepest = w->deepest > deepest ? w->deepest : deepest;
+    }
+    if (outer && st == VIBOPT_OK)
+        w->alias = NULL;
+    return st;
+}
+
 static vibopt_status walk(tree_walk *w, struct fy_node *n, int depth)
 {
     if (!n)
         return VIBOPT_OK;
+    if (depth > w->deepest)
+        w->deepest = depth;
     if (++w->nodes > VO_NODES_MAX)
-        return vo_perr(w->c, w->alias ? w->alias : n,
-                       "the document has more than %d values once its aliases are expanded "
-                       "(an alias bomb?)",
-                       VO_NODES_MAX);
+        return too_many(w, n);
     if (depth > VO_DEPTH_MAX)
-        return vo_perr(w->c, n,
-                       "values nested deeper than %d levels once aliases are followed (an alias "
-                       "inside its own anchor?)",
-                       VO_DEPTH_MAX);
+        return too_deep(w, n);
     VO_TRY(check_tag(w, n));
     if (fy_node_is_alias(n)) {
         struct fy_node *target = fy_node_resolve_alias(n);
         /* an unknown anchor is reported where the reader meets it */
         if (!target || target == n)
             return VIBOPT_OK;
-        int outer = !w->alias;
-        if (outer)
-            w->alias = n;
-        vibopt_status st = walk(w, target, depth + 1);
-        if (outer && st == VIBOPT_OK)
-            w->alias = NULL;
-        return st;
+        return walk_alias(w, n, target, depth);
     }
     if (fy_node_is_scalar(n))
         return walk_scalar(w, n);
@@ -162,10 +243,11 @@ static vibopt_status walk(tree_walk *w, struct fy_node *n, int depth)
 
 vibopt_status vo_pcheck_tree(vo_pctx *c, struct fy_node *root)
 {
-    tree_walk w = {c, 0, NULL};
+    tree_walk w = {c, 0, NULL, 0, NULL, 0, 0};
     c->plen = 0;
     c->path[0] = '\0';
     vibopt_status st = walk(&w, root, 0);
+    free(w.memo);
     c->plen = 0;
     c->path[0] = '\0';
     return st;
