@@ -181,8 +181,9 @@ static vibopt_status parse_part_rotational(vo_pctx *c, struct fy_node *item, vo_
     pt->has_rotational = has_k || has_c;
     if (vo_pget(item, "attachment", &k), k) {
         vo_ppush_key(c, "attachment", k);
-        return vo_perr(c, k, "a catalogue part's attachment needs mounts with an attachment "
-                             "(contract 10.6), which this vibopt does not have yet");
+        return vo_perr(c, k, "a catalogue part carries no attachment: the structure a mount "
+                             "is bolted to belongs to the mount (give it the mount's "
+                             "attachment:)");
     }
     return VIBOPT_OK;
 }
