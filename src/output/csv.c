@@ -18,7 +18,7 @@ static void cell(FILE *f, double v)
     fprintf(f, ",%.9g", v == 0 ? 0.0 : v);
 }
 
-void vo_csv_time_header(FILE *f, const vibopt_problem *p)
+static void shock_header(FILE *f, const vibopt_problem *p)
 {
     fputs("t", f);
     for (size_t k = 0; k < 6 * p->nbodies; k++) {
@@ -83,7 +83,7 @@ vibopt_status vo_csv_write_shock(const vibopt_problem *p, const vibopt_shock *w,
     vo_outfile o;
     st = vo_outfile_open(&o, dir, name, err);
     if (st == VIBOPT_OK) {
-        vo_csv_time_header(o.f, p);
+        shock_header(o.f, p);
         shock_rows(o.f, p, w, idx, r, row, n, nout);
         st = vo_outfile_commit(&o, err);
     }
