@@ -18,23 +18,6 @@ static void cell(FILE *f, double v)
     fprintf(f, ",%.9g", v == 0 ? 0.0 : v);
 }
 
-static void shock_header(FILE *f, const vibopt_problem *p)
-{
-    fputs("t", f);
-    for (size_t k = 0; k < 6 * p->nbodies; k++) {
-        char lab[160];
-        vo_dof_label(p, k, lab, sizeof lab);
-        fprintf(f, ",%s", lab);
-    }
-    for (size_t m = 0; m < p->nmounts; m++)
-        fprintf(f, ",%s.u,%s.v,%s.w", p->mounts[m].name, p->mounts[m].name, p->mounts[m].name);
-    for (size_t m = 0; m < p->nmounts; m++) {
-        const char *nm = p->mounts[m].name;
-        fprintf(f, ",%s.force_u,%s.force_v,%s.force_w", nm, nm, nm);
-    }
-    fputc('\n', f);
-}
-
 /* The elastic force of every mount per local axis (N), after the deflections: -f(d) of
  * the axis' law at the total deflection (operating point + d), -k d for a linear axis
  * without an operating point; a snubber's knee shows in these columns. */
@@ -83,7 +66,7 @@ vibopt_status vo_csv_write_shock(const vibopt_problem *p, const vibopt_shock *w,
     vo_outfile o;
     st = vo_outfile_open(&o, dir, name, err);
     if (st == VIBOPT_OK) {
-        shock_header(o.f, p);
+        vo_csv_time_header(o.f, p);
         shock_rows(o.f, p, w, idx, r, row, n, nout);
         st = vo_outfile_commit(&o, err);
     }

@@ -57,4 +57,8 @@ void vo_mount_spec_get(const vibopt_problem *p, const vibopt_analysis *a, size_t
 vibopt_status vo_csv_write_mounts(const vibopt_problem *p, const vibopt_analysis *a,
                                   const char *dir, char *err);
 
+/* vo_csv_time_header: the header of a time history (output/csv_time.c): t, every DOF,
+ * every mount's deflections u v w, then its forces. */
+void vo_csv_time_header(FILE *f, const vibopt_problem *p);
+
 #endif

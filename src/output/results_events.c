@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include "output/results_events.h"
+#include "output/csv.h"
 #include "solve/analysis_impl.h"
 #include "solve/event.h"
 #include "core/fileio.h"
@@ -87,23 +88,6 @@ static void cell(FILE *f, double v)
     fprintf(f, ",%.9g", v == 0 ? 0.0 : v);
 }
 
-static void event_header(FILE *f, const vibopt_problem *p)
-{
-    fputs("t", f);
-    for (size_t k = 0; k < 6 * p->nbodies; k++) {
-        char lab[160];
-        vo_dof_label(p, k, lab, sizeof lab);
-        fprintf(f, ",%s", lab);
-    }
-    for (size_t m = 0; m < p->nmounts; m++)
-        fprintf(f, ",%s.u,%s.v,%s.w", p->mounts[m].name, p->mounts[m].name, p->mounts[m].name);
-    for (size_t m = 0; m < p->nmounts; m++) {
-        const char *nm = p->mounts[m].name;
-        fprintf(f, ",%s.force_u,%s.force_v,%s.force_w", nm, nm, nm);
-    }
-    fputc('\n', f);
-}
-
 static vibopt_status write_event(const vibopt_problem *p, const vo_events *ev, size_t idx,
                                  const char *dir, char *err)
 {
@@ -118,7 +102,7 @@ static vibopt_status write_event(const vibopt_problem *p, const vo_events *ev, s
     vo_outfile o;
     vibopt_status st = vo_outfile_open(&o, dir, name, err);
     if (st == VIBOPT_OK) {
-        event_header(o.f, p);
+        vo_csv_time_header(o.f, p);
         for (size_t r = 0; r < nr; r++) {
             vo_events_row(ev, idx, r, row);
             fprintf(o.f, "%.9g", row[0]);
