@@ -1,4 +1,4 @@
-/* src/output/csv_time.c: the header of a time-history CSV (shock-NAME.csv, event-NAME.csv),
+/* output/csv_time.c: the header of a time-history CSV (shock-NAME.csv, event-NAME.csv),
  * written once for both writers (below them, so neither calls into the other). */
 #include <stdio.h>
 #include "output/csv.h"
