@@ -291,6 +291,120 @@ static void shock_should_match_an_rk4_on_the_linear_series_pair(void **state)
     vibopt_problem_free(p);
 }
 
+/* A damped mount on a near-rigid attachment (kb = 1e8 km) integrates with its node as a
+ * state and gives the shock of the same mount without attachment (the exact modal path): the
+ * pair's compliance shifts the peaks by about km / kb. */
+static void damped_pair_on_a_rigid_attachment_should_match_the_mount_alone(void **state)
+{
+    (void)state;
+    char buf[4096];
+    const char *s = "shocks:\n  - {name: bump, pulse: half-sine, peak: 5 g, duration: 12 ms, "
+                    "direction: z, input: base, t_end: 0.3 s}\n";
+    const char *mount = "stiffness: [100, 100, 100], damping: [0.3, 0.3, 0.3]";
+    char rigid[256];
+    snprintf(rigid, sizeof rigid, "%s, attachment: {stiffness: [1e10, 1e10, 1e10]}", mount);
+    vibopt_problem *p0 = load(four_mounts(buf, sizeof buf, mount, s));
+    vibopt_problem *p1 = load(four_mounts(buf, sizeof buf, rigid, s));
+    vibopt_analysis *a0 = analyse(p0), *a1 = analyse(p1);
+    const vibopt_shock_result *r0 = vibopt_shock_get(vibopt_analysis_shock(a0), 0);
+    const vibopt_shock_result *r1 = vibopt_shock_get(vibopt_analysis_shock(a1), 0);
+    assert_int_equal(r0->integrated, 0);
+    assert_int_equal(r1->integrated, 1);   /* the node is a state */
+    const vibopt_shock_mount_peak *m0 = &r0->mounts[0], *m1 = &r1->mounts[0];
+    assert_rel(m1->max_deflection[2], m0->max_deflection[2], 1e-6, "largest deflection");
+    assert_rel(m1->min_deflection[2], m0->min_deflection[2], 1e-6, "most negative deflection");
+    assert_rel(m1->time_of_max[2], m0->time_of_max[2], 1e-6, "time of the largest");
+    assert_rel(m1->peak_force[2], m0->peak_force[2], 1e-6, "peak force");
+    assert_rel(r1->bodies[0].peak_translation[2], r0->bodies[0].peak_translation[2], 1e-6,
+               "body's peak z");
+    vibopt_analysis_free(a0);
+    vibopt_analysis_free(a1);
+    vibopt_problem_free(p0);
+    vibopt_problem_free(p1);
+}
+
+/* The bounce of the four damped series pairs written here as a 3-state system: z the pair's
+ * deflection (the body relative to the base), v = z', x the mount's own deflection (the
+ * node), per pair (cm + cb) x' = kb (z - x) + cb v - km x, the pair's force f = km x + cm x',
+ * M v' = -4 f - M a(t). Classical RK4 at h (the node's time constant (cm + cb) / (km + kb)
+ * is 1 ms); out: z at the times ts and the extremes of z. */
+#define PAIR_KM 100e3
+#define PAIR_KB 400e3
+#define PAIR_CM 300.0
+#define PAIR_CB 200.0
+static void pair_rk4_rhs(double t, const double y[3], double A, double T, double dy[3])
+{
+    double c = PAIR_CM + PAIR_CB;
+    double xd = (PAIR_KB * (y[0] - y[2]) + PAIR_CB * y[1] - PAIR_KM * y[2]) / c;
+    double f = PAIR_KM * y[2] + PAIR_CM * xd;
+    dy[0] = y[1];
+    dy[1] = -4 * f / MASS - (t < T ? A * sin(M_PI * t / T) : 0);
+    dy[2] = xd;
+}
+
+static void pair_rk4(double A, double T, double t_end, const double *ts, size_t nt, double *zs,
+                     double *zmax, double *zmin)
+{
+    const size_t N = 300000;
+    double h = t_end / (double)N, y[3] = {0, 0, 0}, k[4][3], yt[3];
+    size_t it = 0;
+    *zmax = *zmin = 0;
+    for (size_t i = 0; i < N; i++) {
+        double t = (double)i * h;
+        while (it < nt && fabs(ts[it] - t) < 0.5 * h)
+            zs[it++] = y[0];
+        pair_rk4_rhs(t, y, A, T, k[0]);
+        for (int j = 0; j < 3; j++)
+            yt[j] = y[j] + 0.5 * h * k[0][j];
+        pair_rk4_rhs(t + 0.5 * h, yt, A, T, k[1]);
+        for (int j = 0; j < 3; j++)
+            yt[j] = y[j] + 0.5 * h * k[1][j];
+        pair_rk4_rhs(t + 0.5 * h, yt, A, T, k[2]);
+        for (int j = 0; j < 3; j++)
+            yt[j] = y[j] + h * k[2][j];
+        pair_rk4_rhs(t + h, yt, A, T, k[3]);
+        for (int j = 0; j < 3; j++)
+            y[j] += h / 6 * (k[0][j] + 2 * k[1][j] + 2 * k[2][j] + k[3][j]);
+        *zmax = fmax(*zmax, y[0]);
+        *zmin = fmin(*zmin, y[0]);
+    }
+}
+
+static void damped_series_pair_shock_should_match_an_rk4_with_the_node_as_a_state(void **state)
+{
+    (void)state;
+    char buf[4096];
+    const char *s = "shocks:\n  - {name: bump, pulse: half-sine, peak: 5 g, duration: 12 ms, "
+                    "direction: z, input: base, t_end: 0.3 s, step: 1 ms}\n";
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, "stiffness: [100, 100, 100], "
+                                         "damping: [0.3, 0.3, 0.3], attachment: {stiffness: "
+                                         "[400, 400, 400], damping: [0.2, 0.2, 0.2]}", s));
+    vibopt_analysis *a = analyse(p);
+    const vibopt_shock *w = vibopt_analysis_shock(a);
+    const vibopt_shock_result *r = vibopt_shock_get(w, 0);
+    assert_int_equal(r->integrated, 1);
+    const double ts[4] = {0.01, 0.03, 0.08, 0.2};
+    double zs[4], zmax, zmin;
+    pair_rk4(5 * 9.80665, 0.012, 0.3, ts, 4, zs, &zmax, &zmin);
+    assert_true(zmin < -1e-3 && zmax > 1e-4);   /* it swings both ways */
+    assert_rel(r->mounts[0].max_deflection[2], zmax, 1e-6, "largest pair deflection vs RK4");
+    assert_rel(r->mounts[0].min_deflection[2], zmin, 1e-6, "most negative vs RK4");
+    for (int i = 0; i < 4; i++) {
+        double q[6], d[12];
+        assert_int_equal(vibopt_shock_response(w, 0, ts[i], q, d), VIBOPT_OK);
+        double err = fabs(d[2] - zs[i]) / -zmin;
+        if (!(err <= 1e-6)) {
+            print_error("z(%g s): got %.12g want %.12g\n", ts[i], d[2], zs[i]);
+            fail();
+        }
+    }
+    /* the force of the outputs: the pair's elastic law (dashpots left out), here linear */
+    double ke = PAIR_KM * PAIR_KB / (PAIR_KM + PAIR_KB);
+    assert_rel(r->mounts[0].peak_force[2], ke * -zmin, 1e-6, "peak force k_e |d|");
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
 /* the design block with isolation_db {harmonic: h, min: MIN} on the SDOF with a loss factor */
 static vibopt_problem *iso_design(double min)
 {
@@ -500,8 +614,8 @@ static void harmonic_of_body_to_body_attachments_should_match_a_direct_solve(voi
     chain_should_match_a_direct_complex_solve(3, 210);
 }
 
-/* the library's setter keeps the reader's rules: no zero rate on an attached mount, no
- * damping in series with an attachment when the problem has shocks */
+/* the library's setter keeps the reader's rules: no zero rate on an attached mount; damping
+ * in series with an attachment is taken also when the problem has shocks (the pair's node) */
 static void mount_set_should_keep_the_attachment_rules(void **state)
 {
     (void)state;
@@ -512,9 +626,8 @@ static void mount_set_should_keep_the_attachment_rules(void **state)
                                          "attachment: {stiffness: [400, 400, 400]}", s));
     assert_int_equal(vibopt_problem_mount_set(p, 1, VIBOPT_MOUNT_KV, 0), VIBOPT_EARG);
     assert_non_null(strstr(vibopt_errmsg(p), "attachment"));
-    assert_int_equal(vibopt_problem_mount_set(p, 1, VIBOPT_MOUNT_CW, 300), VIBOPT_EARG);
-    assert_non_null(strstr(vibopt_errmsg(p), "series"));
-    assert_true(vibopt_problem_mount_get(p, 1, VIBOPT_MOUNT_CW) == 0);   /* unchanged */
+    assert_int_equal(vibopt_problem_mount_set(p, 1, VIBOPT_MOUNT_CW, 300), VIBOPT_OK);
+    assert_true(vibopt_problem_mount_get(p, 1, VIBOPT_MOUNT_CW) == 300);
     assert_int_equal(vibopt_problem_mount_set(p, 1, VIBOPT_MOUNT_KV, 120e3), VIBOPT_OK);
     vibopt_problem_free(p);
 }
@@ -559,6 +672,8 @@ int main(void)
         cmocka_unit_test(harmonic_should_match_a_complex_sdof),
         cmocka_unit_test(curved_mount_in_series_should_match_a_scalar_solve),
         cmocka_unit_test(shock_should_match_an_rk4_on_the_linear_series_pair),
+        cmocka_unit_test(damped_pair_on_a_rigid_attachment_should_match_the_mount_alone),
+        cmocka_unit_test(damped_series_pair_shock_should_match_an_rk4_with_the_node_as_a_state),
         cmocka_unit_test(isolation_db_constraint_should_be_active_below_and_inactive_above),
         cmocka_unit_test(curved_shock_should_match_an_rk4_on_the_series_law),
         cmocka_unit_test(centre_of_stiffness_should_use_the_series_rates),

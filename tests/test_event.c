@@ -240,6 +240,59 @@ static void event_should_match_rk4_damped_ramp(void **state)
                   &s, 0, 0.5, 1e-6);
 }
 
+/* The damped ramp again with every mount on a near-rigid attachment (kb = 4e6 kw): the
+ * damped series pair's node is a state of the integration, and the event's rows, peak pitch
+ * and peak forces (elastic + damping, the pair's transmitted force) stay the RK4's. */
+static void event_should_match_rk4_damped_ramp_through_a_rigid_attachment(void **state)
+{
+    (void)state;
+    const double tt[] = {0, 0.031, 0.2}, mm[] = {0, 612.5, -240};
+    pitch s = {1350, 0, 0, 0, tt, mm, 3};
+    compare_pitch(block_text(", damping: [0, 0, 1350], attachment: {stiffness: [1e12, 1e12, "
+                             "1e12]}",
+                             "events:\n  - {name: ramp, crank_torque: [[0 s, 0 N*m], "
+                             "[0.031 s, 612.5 N*m], [0.2 s, -240 N*m]], duration: 0.5 s}\n"),
+                  &s, 0, 0.5, 1e-6);
+}
+
+/* An undamped mount on a soft attachment is the series rate ke = kw kb / (kw + kb): the
+ * event's motion and forces equal those of mounts of rate ke without attachment (the force
+ * is the pair's, not the mount's law at the pair's deflection). */
+static void event_on_an_attached_mount_should_match_the_series_rate(void **state)
+{
+    (void)state;
+    const char *ev = "events:\n  - {name: ramp, crank_torque: [[0 s, 0 N*m], [0.031 s, 612.5 "
+                     "N*m], [0.2 s, -240 N*m]], duration: 0.3 s}\n";
+    vibopt_problem *p1 = load(block_text(", attachment: {stiffness: [480e3, 440e3, 720e3]}", ev));
+    vibopt_analysis *a1 = analyse(p1);
+    const char *series = "vibopt: 1\nbodies:\n  - {name: pt, mass: 100 kg, cog: [0, 0, 0], "
+                         "inertia: {Ixx: 4.1, Iyy: 6.3, Izz: 7.7}}\nmounts:\n";
+    char buf[4096];
+    int w = snprintf(buf, sizeof buf, "%s", series);
+    const char *pos[4] = {"[0.25, 0.18, 0]", "[0.25, -0.18, 0]", "[-0.25, 0.18, 0]",
+                          "[-0.25, -0.18, 0]"};
+    for (int m = 0; m < 4; m++)   /* 120e3 | 480e3, 110e3 | 440e3, 240e3 | 720e3 */
+        w += snprintf(buf + w, sizeof buf - (size_t)w, "  - {name: m%d, body: pt, position: %s, "
+                      "stiffness: [96e3, 88e3, 180e3]}\n", m + 1, pos[m]);
+    snprintf(buf + w, sizeof buf - (size_t)w, "engine: {cylinders: 4, crank_axis: y}\n%s", ev);
+    vibopt_problem *p0 = load(buf);
+    vibopt_analysis *a0 = analyse(p0);
+    const vo_event_result *r0 = vo_events_get(a0->events, 0), *r1 = vo_events_get(a1->events, 0);
+    double pk = r0->bodies[0].peak_rotation[1];
+    assert_true(pk > 1e-4);
+    assert_close(r1->bodies[0].peak_rotation[1], pk, 1e-6 * pk, "peak pitch", 0);
+    for (size_t m = 0; m < 4; m++) {
+        double F = r0->mounts[m].peak_force[2];
+        assert_close(r1->mounts[m].peak_force[2], F, 1e-6 * F, "peak force w", m);
+        assert_close(r1->mounts[m].total_max[2], r0->mounts[m].total_max[2],
+                     1e-6 * r0->mounts[m].total_max[2], "largest pair deflection", m);
+    }
+    vibopt_analysis_free(a0);
+    vibopt_analysis_free(a1);
+    vibopt_problem_free(p0);
+    vibopt_problem_free(p1);
+}
+
 /* theta_s of the start moment M0: 4 A f(A theta) = M0, by bisection. */
 static double start_theta(const pitch *s)
 {
@@ -628,6 +681,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(event_should_match_the_closed_form_ramp_response_undamped),
         cmocka_unit_test(event_should_match_rk4_damped_ramp),
+        cmocka_unit_test(event_should_match_rk4_damped_ramp_through_a_rigid_attachment),
+        cmocka_unit_test(event_on_an_attached_mount_should_match_the_series_rate),
         cmocka_unit_test(event_should_match_rk4_in_the_snubbers_from_a_start_load),
         cmocka_unit_test(order_event_should_match_rk4_on_a_linear_model),
         cmocka_unit_test(constant_torque_event_should_settle_at_the_static_solution),

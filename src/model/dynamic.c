@@ -253,16 +253,23 @@ int vo_problem_has_ampl(const vibopt_problem *p)
     return 0;
 }
 
+/* k *= Re g(f1), c += Im g(f1) k / (2 pi f1) for the form d (NONE: left alone) */
+static void shock_rate(const vo_dyn *d, double f1, double *k, double *c)
+{
+    if (d->kind == VO_DYN_NONE)
+        return;
+    double re, im;
+    vo_dyn_g_amp(d, f1, d->kind == VO_DYN_AMPL ? d->a_shock : 0, &re, &im);
+    *k *= re;
+    *c += (im / re) * *k / (2 * VO_PI * f1);
+}
+
 void vo_dyn_shock_rates(vo_mount *m, size_t nm, double f1)
 {
     for (size_t i = 0; i < nm; i++)
         for (int a = 0; a < 3; a++) {
-            if (m[i].dyn[a].kind == VO_DYN_NONE)
-                continue;
-            const vo_dyn *d = &m[i].dyn[a];
-            double re, im;
-            vo_dyn_g_amp(d, f1, d->kind == VO_DYN_AMPL ? d->a_shock : 0, &re, &im);
-            m[i].k[a] *= re;
-            m[i].c[a] += (im / re) * m[i].k[a] / (2 * VO_PI * f1);
+            shock_rate(&m[i].dyn[a], f1, &m[i].k[a], &m[i].c[a]);
+            if (m[i].att.present)   /* the attachment's own form (contract 10.6) */
+                shock_rate(&m[i].att.dyn[a], f1, &m[i].att.k[a], &m[i].att.c[a]);
         }
 }

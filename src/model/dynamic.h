@@ -93,7 +93,8 @@ int vo_problem_has_ampl(const struct vibopt_problem *p);
 /* vo_dyn_shock_rates: the shock's mounts (contract 6.4): every axis of the nm mounts in m at
  * its storage rate at f1 (Hz > 0), k' = k Re g(f1), and its loss as viscous damping
  * c += eta(f1) k' / (2 pi f1); axes without a dynamic rate are left alone. An AMPL axis is
- * taken at its a_shock (contract 10.2). */
+ * taken at its a_shock (contract 10.2). An attachment's axis with its own form is taken the
+ * same way (att.k, att.c; contract 10.6). */
 void vo_dyn_shock_rates(struct vo_mount *m, size_t nm, double f1);
 
 /* vo_dyn_free: frees a table's rows, an amplitude list's amplitudes and entries (the struct

@@ -616,7 +616,6 @@ vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
     VO_TRY(parse_modes(c, root));
     VO_TRY(vo_plist(c, root, "shocks", 0, "shock", sizeof *p->shocks, (void **)&p->shocks,
                     &p->nshocks, parse_shock));
-    VO_TRY(vo_parse_attach_shocks(c));
     VO_TRY(vo_plist(c, root, "harmonics", 0, "harmonic", sizeof *p->harmonics,
                     (void **)&p->harmonics, &p->nharmonics, parse_harmonic));
     if ((n = vo_pget(root, "engine", &k)), k) {

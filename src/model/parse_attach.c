@@ -1,6 +1,5 @@
 /* model/parse_attach.c: a mount's `attachment:` block, the body-side structure in series
  * with the mount (contract 10.6), read into vo_mount.att. */
-#include <stdio.h>
 #include <string.h>
 #include "model/parse_impl.h"
 
@@ -50,36 +49,6 @@ vibopt_status vo_parse_attach(vo_pctx *c, struct fy_node *item, vo_mount *mt)
     VO_TRY(check_mount_rates(c, k, mt));
     t->present = 1;
     vo_ppop(c, m);
-    return VIBOPT_OK;
-}
-
-/* 1 when axis a of m's pair has damping or a dynamic form on either side */
-static int pair_damped(const vo_mount *m, int a)
-{
-    return m->c[a] > 0 || m->att.c[a] > 0 || vo_attach_axis_dynamic(m, a);
-}
-
-vibopt_status vo_parse_attach_shocks(vo_pctx *c)
-{
-    const vibopt_problem *p = c->p;
-    if (p->nshocks == 0)
-        return VIBOPT_OK;
-    for (size_t i = 0; i < p->nmounts; i++) {
-        const vo_mount *m = &p->mounts[i];
-        for (int a = 0; m->att.present && a < 3; a++) {
-            if (!pair_damped(m, a))
-                continue;
-            int w = snprintf(c->path, sizeof c->path, "mounts[%zu].attachment", i);
-            c->plen = w > 0 && (size_t)w < sizeof c->path ? (size_t)w : 0;
-            c->loc = (vo_loc){m->att.line, m->att.col};
-            return vo_perr(c, NULL, "shocks (%s first) cannot take damping or a dynamic rate "
-                                    "in series with an attachment (along %c): the series pair "
-                                    "needs an internal state the shock solver does not have; "
-                                    "leave damping and dynamic off this mount and its "
-                                    "attachment, or the shocks out",
-                           p->shocks[0].name, "uvw"[a]);
-        }
-    }
     return VIBOPT_OK;
 }
 

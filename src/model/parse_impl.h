@@ -211,9 +211,6 @@ vibopt_status vo_parse_spec_frequencies(vo_pctx *c, struct fy_node *root);
 /* vo_parse_attach: the mount's `attachment:` block, when present, into mt->att
  * (model/parse_attach.c; contract 10.6); after the mount's rates are known. */
 vibopt_status vo_parse_attach(vo_pctx *c, struct fy_node *item, vo_mount *mt);
-/* vo_parse_attach_shocks: once the shocks are read, refuse a shock on a model whose series
- * pairs carry damping or a dynamic rate (their exact series needs an internal state). */
-vibopt_status vo_parse_attach_shocks(vo_pctx *c);
 /* vo_parse_cons_isolation: the isolation_db constraint's min (dB, required) at n; an error
  * when no mount has an attachment. */
 vibopt_status vo_parse_cons_isolation(vo_pctx *c, struct fy_node *n, vo_constraint *k);

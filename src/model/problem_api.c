@@ -140,10 +140,6 @@ static vibopt_status check_value(vibopt_problem *p, size_t m, vibopt_mount_param
         if (what >= VIBOPT_MOUNT_KU && what <= VIBOPT_MOUNT_KW && value == 0)
             return VO_ERR(p, VIBOPT_EARG, "mount '%s': %s: the mount has an attachment, its "
                                           "rates must stay above 0", mn, pn);
-        if (what >= VIBOPT_MOUNT_CU && what <= VIBOPT_MOUNT_CW && value > 0 && p->nshocks)
-            return VO_ERR(p, VIBOPT_EARG, "mount '%s': %s: the mount has an attachment and the "
-                                          "problem has shocks, which cannot take damping in "
-                                          "series with an attachment", mn, pn);
     }
     if (what >= VIBOPT_MOUNT_KU && what <= VIBOPT_MOUNT_KW && value == 0) {
         const double *k = p->mounts[m].k;

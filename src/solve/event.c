@@ -24,7 +24,10 @@
  * both ends, and a crest of |F| near its running maximum is refined to the zero of F' by
  * the Illinois method. The segments end at the table rows (and, for an order event, where
  * the speed crosses a row of the torque table), where M(t) has kinks; the integrator
- * restarts there. */
+ * restarts there. A mount with an attachment (contract 10.6) gives its series pair's force:
+ * the static pair's where the pair has neither damping nor a dynamic rate, else its node's
+ * (solve/shock_node.c: the transmitted force with the dashpots, the node's x a state of the
+ * integration when the pair is damped). */
 
 /* rtol: an undamped or lightly damped powertrain rings for the whole event and BDF's phase
  * error grows with the steps: 1e-8 per step left 1e-5 over 0.4 s of an undamped pitch, so
@@ -45,7 +48,7 @@ struct vo_events {
     double *cax;                /* 3 nmt: each axis' damping in the planned system */
     double *fmax, *tfmax;       /* 3 nmt: running max |F| and its time */
     double *F0, *dF0, *F1, *dF1;  /* 3 nmt: F and F' at the step's ends */
-    double *y, *yd;             /* N: dense state and its derivative */
+    double *y, *yd;             /* 2 n + 3 nmt: dense state [q; v; x] and its derivative */
     const vibopt_problem *full; /* the laws (borrowed for the run and the rows) */
     size_t cur;                 /* event being run */
     int first;                  /* 1 before the first step of a run */
@@ -78,7 +81,7 @@ vo_events *vo_events_create(const vibopt_problem *p)
     ev->res = calloc(ev->nev, sizeof *ev->res);
     ev->mounts = calloc(ev->nev * (ev->nmt ? ev->nmt : 1), sizeof *ev->mounts);
     ev->bodies = calloc(ev->nev * p->nbodies, sizeof *ev->bodies);
-    ev->dstart = calloc(2 * ev->nev * m3 + 7 * m3 + 4 * ev->n, sizeof(double));
+    ev->dstart = calloc(2 * ev->nev * m3 + 9 * m3 + 4 * ev->n, sizeof(double));
     if (!ev->w || !ev->res || !ev->mounts || !ev->bodies || !ev->dstart) {
         vo_events_free(ev);
         return NULL;
@@ -93,7 +96,7 @@ vo_events *vo_events_create(const vibopt_problem *p)
     ev->F1 = ev->dF0 + m3;
     ev->dF1 = ev->F1 + m3;
     ev->y = ev->dF1 + m3;
-    ev->yd = ev->y + 2 * ev->n;
+    ev->yd = ev->y + 2 * ev->n + m3;
     for (size_t i = 0; i < ev->nev; i++) {
         ev->res[i].mounts = ev->mounts + i * ev->nmt;
         ev->res[i].bodies = ev->bodies + i * p->nbodies;
@@ -123,36 +126,46 @@ const vo_event_result *vo_events_get(const vo_events *ev, size_t i)
 /* Local deflection of mount m's axis a for the DOF vector x (n). */
 static double axis_of(const vibopt_shock *w, const double *x, size_t m, size_t a)
 {
-    size_t b = w->ends[2 * m], to = w->ends[2 * m + 1];
-    const double *G = w->G + 36 * m + 6 * a;
-    double s = 0;
-    for (size_t j = 0; j < 6; j++) {
-        s += G[j] * x[6 * b + j];
-        if (to != VO_GROUND)
-            s += G[18 + j] * x[6 * to + j];
-    }
-    return s;
+    return vo_shock_axis(w, x, m, (int)a);
 }
 
-/* F (elastic + damping) and F' of every mount axis for the state y = [q; v] and its
- * derivative yd = [v; v'] (yd NULL: F only) of event i. */
-static void axis_forces(const vo_events *ev, size_t i, const double *y, const double *yd,
-                        double *F, double *dF)
+/* F (elastic + damping) of axis j = 3 m + a of event i for the state y = [q; v; x] and,
+ * when yd = [v; v'; x'] is given, its rate *dF. A series pair (contract 10.6) gives its
+ * pair's force: the static pair's, or its node's. */
+static void axis_force(const vo_events *ev, size_t i, size_t j, const double *y,
+                       const double *yd, double *F, double *dF)
 {
     const vibopt_shock *w = ev->w;
     const double *ds = ev->dstart + 3 * ev->nmt * i, *kd = ev->kdyn + 3 * ev->nmt * i;
-    size_t n = ev->n;
-    for (size_t m = 0; m < ev->nmt; m++) {
-        const vo_mount *mt = &ev->full->mounts[m];
-        for (size_t a = 0; a < 3; a++) {
-            size_t j = 3 * m + a;
-            double d = axis_of(w, y, m, a), dd = axis_of(w, y + n, m, a), kt;
-            F[j] = vo_law_force(&mt->law[a], mt->k[a], ds[j] + d, &kt) + kd[j] * d +
-                   ev->cax[j] * dd;
-            if (yd)
-                dF[j] = (kt + kd[j]) * dd + ev->cax[j] * axis_of(w, yd + n, m, a);
-        }
+    size_t n = ev->n, m = j / 3, a = j % 3;
+    const vo_mount *mt = &ev->full->mounts[m];
+    double d = axis_of(w, y, m, a), dd = axis_of(w, y + n, m, a), kt;
+    const vo_node *nd = vo_shock_node_of(w, m, (int)a);
+    if (nd) {
+        vo_node_eval e;
+        vo_shock_node_eval(w, ev->full, nd, d, dd, nd->ode ? y[2 * n + nd->ix] : 0, &e);
+        *F = e.f;
+        if (!yd)
+            return;
+        double xd = nd->ode ? yd[2 * n + nd->ix] : 0;
+        /* the mount's side with the dense output's x': f = F + kd x + cm x' (e.f takes x'
+         * from the balance, whose kb (d - x) loses digits to a stiff attachment) */
+        if (nd->ode)
+            *F = e.f + nd->cm * (xd - e.g);
+        *dF = e.dfd * dd + e.dfv * axis_of(w, yd + n, m, a) + e.dfx * (nd->ode ? xd : 0);
+        return;
     }
+    *F = vo_attach_force(mt, (int)a, ds[j] + d, &kt, NULL) + kd[j] * d + ev->cax[j] * dd;
+    if (yd)
+        *dF = (kt + kd[j]) * dd + ev->cax[j] * axis_of(w, yd + n, m, a);
+}
+
+/* F and F' of every mount axis (yd NULL: F only) of event i. */
+static void axis_forces(const vo_events *ev, size_t i, const double *y, const double *yd,
+                        double *F, double *dF)
+{
+    for (size_t j = 0; j < 3 * ev->nmt; j++)
+        axis_force(ev, i, j, y, yd, &F[j], yd ? &dF[j] : NULL);
 }
 
 static void note_force(vo_events *ev, size_t j, double F, double t)
@@ -182,13 +195,7 @@ static void refine_force(vo_events *ev, size_t j, double a, double b, double ga,
         vo_shock_nl_dense(ev->w, c, 0, ev->y);
         vo_shock_nl_dense(ev->w, c, 1, ev->yd);
         double Fc, dFc;
-        size_t m = j / 3, ax = j % 3;
-        const vo_mount *mt = &ev->full->mounts[m];
-        const double *ds = ev->dstart + 3 * ev->nmt * ev->cur;
-        const double *kd = ev->kdyn + 3 * ev->nmt * ev->cur;
-        double d = axis_of(ev->w, ev->y, m, ax), dd = axis_of(ev->w, ev->y + ev->n, m, ax), kt;
-        Fc = vo_law_force(&mt->law[ax], mt->k[ax], ds[j] + d, &kt) + kd[j] * d + ev->cax[j] * dd;
-        dFc = (kt + kd[j]) * dd + ev->cax[j] * axis_of(ev->w, ev->yd + ev->n, m, ax);
+        axis_force(ev, ev->cur, j, ev->y, ev->yd, &Fc, &dFc);
         note_force(ev, j, Fc, c);
         if (dFc == 0)
             break;
@@ -303,11 +310,23 @@ static void event_kdyn(vo_events *ev, const vibopt_problem *lin, size_t idx)
             const vo_mount *mt = &ev->full->mounts[m];
             double kl = lin->mounts[m].k[a], kt;
             kd[j] = 0;
-            if (isnan(w->kplan[j]) || !(kl > 0))
+            if (isnan(w->kplan[j]) || !(kl > 0) || vo_shock_node_of(w, m, (int)a))
                 continue;
             vo_law_force(&mt->law[a], mt->k[a], ds[j], &kt);
             kd[j] = (w->kplan[j] / kl - 1) * kt;
         }
+    /* a series pair's node: k_t is its mount's own tangent at its share of the start */
+    for (size_t i = 0; i < w->nnode; i++) {
+        vo_node *nd = &w->node[i];
+        size_t j = 3 * nd->m + (size_t)nd->a;
+        const vo_mount *mt = &ev->full->mounts[nd->m];
+        double kl = lin->mounts[nd->m].k[nd->a], kt;
+        nd->kd = 0;
+        if (isnan(w->kplan[j]) || !(kl > 0))
+            continue;
+        vo_law_force(&mt->law[nd->a], mt->k[nd->a], nd->xop, &kt);
+        nd->kd = (w->kplan[j] / kl - 1) * kt;
+    }
     memcpy(w->kdyn, kd, 3 * ev->nmt * sizeof *kd);
 }
 
@@ -445,7 +464,7 @@ void vo_events_row(const vo_events *ev, size_t i, size_t r, double *row)
 {
     size_t nr, n = ev->n, m3 = 3 * ev->nmt;
     const double *rows = vo_shock_nl_rows(ev->w, i, &nr);
-    const double *y = rows + r * (2 * n + 1) + 1;
+    const double *y = rows + r * (vo_shock_nl_width(ev->w->nl) + 1) + 1;
     row[0] = y[-1];
     memcpy(row + 1, y, n * sizeof *row);
     const double *ds = ev->dstart + m3 * i;

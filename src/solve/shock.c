@@ -88,6 +88,7 @@ vibopt_shock *vo_shock_create_slots(const vibopt_problem *p, size_t nslots, size
             w->kplan[j] = NAN;
     }
     w->qop = calloc(w->n, sizeof(double));
+    w->node = malloc(3 * (w->nmt ? w->nmt : 1) * sizeof *w->node);
     w->M = malloc(w->n * w->n * sizeof(double));
     w->C = malloc(w->n * w->n * sizeof(double));
     w->g = malloc(w->n * sizeof(double));
@@ -115,7 +116,7 @@ vibopt_shock *vo_shock_create_slots(const vibopt_problem *p, size_t nslots, size
     int ok = w->cm && w->G && w->g && w->beta && w->c && w->cr_all && w->ci_all && w->dr &&
              w->di && w->cab && w->habs && w->sa && w->seg_all && w->nreached && w->E &&
              w->F1 && w->F2 && w->hseg_all && w->mx && w->ends && w->dop && w->qop && w->M &&
-             w->C;
+             w->C && w->node;
     for (int i = 0; i < 3; i++) {
         w->hb[i] = malloc(N * sizeof *w->hb[i]);
         w->yb[i] = malloc(no * sizeof(double));
@@ -138,6 +139,7 @@ void vibopt_shock_free(vibopt_shock *w)
     free(w->ends);
     free(w->dop);
     free(w->qop);
+    free(w->node);
     free(w->M);
     free(w->C);
     free(w->g);
@@ -198,9 +200,14 @@ vibopt_status vibopt_shock_plan(vibopt_shock *w, const vibopt_problem *p,
     }
     memcpy(w->M, s->M, w->n * w->n * sizeof *w->M);
     memcpy(w->C, s->C, w->n * w->n * sizeof *w->C);
+    vo_shock_nodes_plan(w, p);   /* series pairs with an internal node: C without their share */
+    if (w->nl && vo_shock_nl_width(w->nl) != w->N + w->nxode) {
+        vo_shock_nl_free(w->nl);   /* another number of node states: a new integrator */
+        w->nl = NULL;
+    }
     vo_shock_plan_rates(w, p);
     w->plan_id++;
-    vibopt_status st = vo_cmodes_compute(w->cm, s->M, s->K, s->C, w->errmsg);
+    vibopt_status st = vo_cmodes_compute(w->cm, s->M, s->K, w->C, w->errmsg);
     if (st != VIBOPT_OK)
         return st;
     w->planned = 1;

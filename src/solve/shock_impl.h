@@ -9,6 +9,38 @@
 #include "model/problem_impl.h"
 #include "solve/cmodes.h"
 
+/* An axis whose series pair (mount + attachment, contract 10.6) has damping or a dynamic
+ * rate on either side: the massless node between mount and attachment is an internal
+ * coordinate x (the mount's own dynamic deflection; the pair's is d). Mount side:
+ *   f_m = F(x_op + x) + kd x + cm x',
+ * attachment side: f_b = f_op + kb (d - x) + cb (d' - x'), F the mount's law at its current
+ * rate, kd its dynamic increment (Re g(f1) - 1) k_t(x_op), kb and cm, cb the planned
+ * (storage) rates and dampings, f_op = F(x_op). With cm + cb > 0 (an ODE node) f_m = f_b is
+ * the first-order ODE (cm + cb) x' = f_op + kb (d - x) + cb d' - F(x_op + x) - kd x, a state
+ * of the integration; without damping (a dynamic rate only: an algebraic node) x solves
+ * F(x_op + x) + kd x = f_op + kb (d - x) (solve/shock_node.c). */
+typedef struct vo_node {
+    size_t m;               /* mount */
+    int a;                  /* its local axis */
+    int ode;                /* 1: damped: x is the state's entry 2 n + ix */
+    size_t ix;              /* its index among the ODE nodes */
+    double cm, cb;          /* planned damping of the mount's and the attachment's side */
+    double kb;              /* planned attachment rate (kb Re gb(f1) with a dynamic form) */
+    double kd;              /* the mount's dynamic increment (per run) */
+    double xop, fop;        /* per run: the mount's own deflection and force at the
+                             * operating point */
+} vo_node;
+
+/* What a node gives for the pair's dynamic deflection d, its rate dv and (ODE) the node's
+ * x: the pair's force f (a restoring force along the axis, as a law's), the static pair's
+ * force fs and tangent ts at the same total deflection (what vo_internal_force counts for
+ * the axis), and the partial derivatives of f and (ODE) x' = g. */
+typedef struct vo_node_eval {
+    double f, fs, ts;
+    double dfd, dfv, dfx;   /* df / dd, df / dd', df / dx */
+    double g, gd, gv, gx;   /* x', dx' / dd, dx' / dd', dx' / dx (ODE nodes) */
+} vo_node_eval;
+
 typedef struct vo_seg {
     double t0, t1;          /* s: span of the segment */
     double h;               /* s: its uniform scan step */
@@ -77,6 +109,9 @@ struct vibopt_shock {
     double *kdyn;                  /* 3 nmt: each axis' dynamic increment (Re g(f1) - 1) k_t
                                     * of the shock being run (vo_shock_dynamic_rates) */
     int force_integration;         /* 1: integrate even a linear model (tests) */
+    vo_node *node;                 /* 3 nmt: the attached axes with an internal node */
+    size_t nnode;                  /* of them in use (vo_shock_nodes_plan) */
+    size_t nxode;                  /* of them ODE nodes: the integration's extra states */
     struct vo_shock_nl *nl;        /* CVODE and the stored histories, made when first needed */
     vibopt_shock *const *route;    /* nshocks: the workspace that runs and holds shock i at
                                     * its own operating point (NULL entries, or route NULL:
@@ -128,13 +163,13 @@ typedef struct vo_shock_forcing {
 vibopt_status vo_shock_nl_integrate(vibopt_shock *w, const vibopt_problem *p, size_t idx,
                                     const char *name, const vo_shock_forcing *fc);
 
-/* vo_shock_nl_dense: the k-th derivative (0: the state [q; v], 1: [v; v']) of the state
- * at t inside the last internal step (N values into y); vo_shock_nl_state: the state at
+/* vo_shock_nl_dense: the k-th derivative (0: the state [q; v; x], 1: [v; v'; x']) of the
+ * state at t inside the last internal step (N + nxode values into y: x the ODE nodes'); vo_shock_nl_state: the state at
  * the end of the last step. Only from a vo_shock_forcing step hook. */
 void vo_shock_nl_dense(const vibopt_shock *w, double t, int k, double *y);
 const double *vo_shock_nl_state(const vibopt_shock *w);
 
-/* vo_shock_nl_rows: the stored rows [t, y (N)] of integrated slot idx (*nrows of them, at
+/* vo_shock_nl_rows: the stored rows [t, y (N + nxode)] of integrated slot idx (*nrows of them, at
  * every output step from 0 and at t_end); NULL when it has none. */
 const double *vo_shock_nl_rows(const vibopt_shock *w, size_t idx, size_t *nrows);
 
@@ -158,6 +193,9 @@ void vo_shock_nl_forget(vo_shock_nl *nl, size_t idx);
 void vo_shock_nl_response(const vibopt_shock *w, size_t idx, double t, double *q);
 
 void vo_shock_nl_free(vo_shock_nl *nl);
+
+/* vo_shock_nl_width: the integrator's state size, 2 n + the ODE nodes it was made for. */
+size_t vo_shock_nl_width(const vo_shock_nl *nl);
 
 /* ---- operating point and laws (shock_op.c) --------------------------------------------- */
 
@@ -217,5 +255,43 @@ void vo_shock_dynamic_rates(vibopt_shock *w, const vibopt_problem *p);
 /* vo_shock_dynamic_force: f += G^T (kdyn . G q) for the dynamic DOF vector q (n), and
  * K += G^T diag(kdyn) G (n x n column-major) when K != NULL. */
 void vo_shock_dynamic_force(const vibopt_shock *w, const double *q, double *f, double *K);
+
+/* ---- series pairs with an internal node (shock_node.c) ------------------------------- */
+
+/* vo_shock_nodes_plan: the node axes of the planned problem p (an attachment and, on that
+ * axis, damping or a dynamic form on either side) with their planned rates, and w->C without
+ * the mounts' damping of the ODE nodes (the assembly puts it across the whole pair; the node
+ * carries it). Called by vibopt_shock_plan after w->C is copied, before the complex modes. */
+void vo_shock_nodes_plan(vibopt_shock *w, const vibopt_problem *p);
+
+/* vo_shock_nodes_run: each node's operating point (x_op, f_op) on the law problem lp and
+ * its dynamic increment kd = kplan - k_t(x_op) (kplan the planned mount rate of a dynamic
+ * axis); w->kdyn is set to 0 on the node axes (the node holds their increments). */
+void vo_shock_nodes_run(vibopt_shock *w, const vibopt_problem *lp);
+
+/* vo_shock_node_eval: node nd of w on the law problem lp at the pair's dynamic deflection
+ * d, its rate dv and the node's state x (ODE nodes; ignored by algebraic ones). f is NaN
+ * when an algebraic node's balance has no root (a dynamic increment that makes the mount's
+ * law decrease). */
+void vo_shock_node_eval(const vibopt_shock *w, const vibopt_problem *lp, const vo_node *nd,
+                        double d, double dv, double x, vo_node_eval *e);
+
+/* vo_shock_node_static: the pair's elastic force of node nd at the dynamic deflection d
+ * with the dashpots left out: the algebraic balance F(x_op + x) + kd x = f_op + kb (d - x)
+ * (the force of the outputs; NaN when it has no root); *tangent (may be NULL) its slope. */
+double vo_shock_node_static(const vibopt_shock *w, const vibopt_problem *lp, const vo_node *nd,
+                            double d, double *tangent);
+
+/* vo_shock_node_of: the node of mount m's axis a (NULL: the axis has none). */
+const vo_node *vo_shock_node_of(const vibopt_shock *w, size_t m, int a);
+
+/* vo_shock_axis: mount m's axis a of the DOF vector x (the local deflection G x). */
+double vo_shock_axis(const vibopt_shock *w, const double *x, size_t m, int a);
+
+/* vo_shock_axis_add: f += s G^T e_a of mount m's axis a (both ends). */
+void vo_shock_axis_add(const vibopt_shock *w, size_t m, int a, double s, double *f);
+
+/* vo_shock_axis_outer: K += s G_a^T G_a (n x n column-major) of mount m's axis a. */
+void vo_shock_axis_outer(const vibopt_shock *w, size_t m, int a, double s, double *K);
 
 #endif

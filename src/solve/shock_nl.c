@@ -24,9 +24,16 @@
  * deflection rate, from the state's v) is compared with the previous step's; a sign
  * change on a crest or trough near the running extreme is refined by the Illinois method
  * on the rate taken from CVODE's dense output (CVodeGetDky), to 1e-12 of the time, and
- * the output there is noted. The CSV rows are the dense output at the output step. */
+ * the output there is noted. The CSV rows are the dense output at the output step.
+ * A series pair with damping (contract 10.6) adds its node's coordinate x to the state,
+ * y = [q; v; x], with x' from the node's balance and the pair's force in place of the
+ * static pair's (solve/shock_node.c); the Jacobian gains the node's rows and columns. */
 
 #define NL_RTOL 1e-8           /* relative tolerance (the contract: 1e-8 or tighter) */
+/* with a series pair's node in the state (contract 10.6): 1e-8 left 2e-6 on the peaks of a
+ * damped linear pair against RK4 and the exact modal path, where the drive events' 1e-10
+ * leaves below 1e-7 (tests/test_attach.c) */
+#define NL_RTOL_NODE 1e-10
 #define NL_ATOL 1e-8           /* absolute tolerance, in units of the response scale */
 #define NL_MAX_STEPS 2000000   /* internal steps one shock may take */
 #define NL_REFINE 60           /* Illinois iterations at most */
@@ -42,6 +49,7 @@ struct vo_shock_nl {
     unsigned long plan_id;     /* plan whose M^-1 is held (0: none) */
     double *Minv, *MinvC;      /* n x n column-major */
     double *fop, *fint, *qt, *r, *Kt;  /* n, n, n, n, n x n scratch */
+    double *u;                 /* n scratch (a node's G^T) */
     double *out[2], *vel[2];   /* nout: outputs and their rates, previous and current step */
     double *outbuf;            /* the block out and vel point into (they swap each step) */
     vibopt_shock *w;           /* the shock being run */
@@ -58,6 +66,58 @@ struct vo_shock_nl {
 
 /* ---- the system ------------------------------------------------------------------------ */
 
+/* The series pairs' nodes (solve/shock_node.c): fint gets each node's force f in place of
+ * the static pair's fs, and the ODE nodes' rates go into yd's entries after [q'; v']; q is
+ * [q; v; x]. 0 when a force is not a finite number. */
+static int node_forces(vo_shock_nl *nl, const double *q, double *yd)
+{
+    const vibopt_shock *w = nl->w;
+    size_t n = nl->n;
+    int finite = 1;
+    for (size_t i = 0; i < w->nnode; i++) {
+        const vo_node *nd = &w->node[i];
+        vo_node_eval e;
+        double d = vo_shock_axis(w, q, nd->m, nd->a), dv = vo_shock_axis(w, q + n, nd->m, nd->a);
+        vo_shock_node_eval(w, nl->lp, nd, d, dv, nd->ode ? q[2 * n + nd->ix] : 0, &e);
+        vo_shock_axis_add(w, nd->m, nd->a, e.f - e.fs, nl->fint);
+        if (nd->ode)
+            yd[2 * n + nd->ix] = e.g;
+        finite &= isfinite(e.f) && isfinite(e.g);
+    }
+    return finite;
+}
+
+/* The Jacobian's node terms: Kt += G^T (df/dd - ts) G (the static pair's tangent that
+ * vo_internal_force put there goes), and the ODE nodes' columns (dv'/dx = -M^-1 G^T df/dx)
+ * and rows (dx'/dq = gd G, dx'/dv = gv G, dx'/dx = gx) of J; df/dd' is constant and in
+ * M^-1 C (nl_mass). */
+static void node_jacobian(vo_shock_nl *nl, const double *q, double *Jd)
+{
+    const vibopt_shock *w = nl->w;
+    size_t n = nl->n, N = nl->N;
+    for (size_t i = 0; i < w->nnode; i++) {
+        const vo_node *nd = &w->node[i];
+        vo_node_eval e;
+        double d = vo_shock_axis(w, q, nd->m, nd->a), dv = vo_shock_axis(w, q + n, nd->m, nd->a);
+        vo_shock_node_eval(w, nl->lp, nd, d, dv, nd->ode ? q[2 * n + nd->ix] : 0, &e);
+        vo_shock_axis_outer(w, nd->m, nd->a, e.dfd - e.ts, nl->Kt);
+        if (!nd->ode)
+            continue;
+        size_t col = 2 * n + nd->ix;
+        memset(nl->u, 0, n * sizeof *nl->u);
+        vo_shock_axis_add(w, nd->m, nd->a, 1, nl->u);   /* G^T e_a */
+        for (size_t r = 0; r < n; r++) {
+            double s = 0;
+            for (size_t k = 0; k < n; k++)
+                s += nl->Minv[k * n + r] * nl->u[k];
+            Jd[col * N + n + r] = -s * e.dfx;
+            Jd[r * N + col] = e.gd * nl->u[r];
+            Jd[(n + r) * N + col] = e.gv * nl->u[r];
+        }
+        Jd[col * N + col] = e.gx;
+    }
+}
+
 static int rhs(sunrealtype t, N_Vector y, N_Vector yd, void *ud)
 {
     vo_shock_nl *nl = ud;
@@ -68,6 +128,7 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector yd, void *ud)
         nl->qt[i] = nl->w->qop[i] + q[i];
     vo_internal_force(nl->lp, nl->qt, nl->fint, NULL, NULL, NULL);
     vo_shock_dynamic_force(nl->w, q, nl->fint, NULL);
+    int finite = node_forces(nl, q, dq);
     double a = nl->fc && nl->fc->accel ? nl->fc->accel(nl->fc->ctx, t)
                                        : vo_shock_seg_accel(nl->seg, t);
     for (size_t i = 0; i < n; i++)
@@ -75,7 +136,6 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector yd, void *ud)
     for (size_t j = 0; j < n; j++)
         for (size_t i = 0; i < n; i++)
             nl->r[i] -= nl->w->C[j * n + i] * v[j];
-    int finite = 1;
     for (size_t i = 0; i < n; i++) {
         double s = 0;
         for (size_t j = 0; j < n; j++)
@@ -104,6 +164,7 @@ static int jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud, N_
     vo_shock_dynamic_force(nl->w, q, nl->fint, nl->Kt);
     SUNMatZero(J);
     double *Jd = SUNDenseMatrix_Data(J);   /* column-major, leading dimension N */
+    node_jacobian(nl, q, Jd);
     for (size_t i = 0; i < n; i++)
         Jd[(n + i) * N + i] = 1;
     for (size_t j = 0; j < n; j++)
@@ -187,11 +248,11 @@ static vo_shock_nl *nl_create(const vibopt_shock *w)
     if (!nl)
         return NULL;
     nl->n = w->n;
-    nl->N = w->N;
+    nl->N = w->N + w->nxode;
     nl->nout = w->nout;
     nl->nshocks = w->nshocks;
     size_t n = w->n, ns = w->nshocks ? w->nshocks : 1;
-    nl->Minv = malloc((3 * n * n + 4 * n) * sizeof(double));
+    nl->Minv = malloc((3 * n * n + 5 * n) * sizeof(double));
     nl->outbuf = nl->out[0] = malloc(4 * w->nout * sizeof(double));
     nl->rows = calloc(ns, sizeof *nl->rows);
     nl->nrows = calloc(ns, sizeof *nl->nrows);
@@ -208,11 +269,14 @@ static vo_shock_nl *nl_create(const vibopt_shock *w)
     nl->fint = nl->fop + n;
     nl->qt = nl->fint + n;
     nl->r = nl->qt + n;
+    nl->u = nl->r + n;
     nl->out[1] = nl->out[0] + w->nout;
     nl->vel[0] = nl->out[1] + w->nout;
     nl->vel[1] = nl->vel[0] + w->nout;
     return nl;
 }
+
+size_t vo_shock_nl_width(const vo_shock_nl *nl) { return nl->N; }
 
 int vo_shock_nl_has(const vo_shock_nl *nl, size_t idx)
 {
@@ -244,11 +308,19 @@ static vibopt_status nl_mass(vo_shock_nl *nl, vibopt_shock *w, const char *name)
     for (size_t j = 0; j < n; j++)
         for (size_t i = j + 1; i < n; i++)
             nl->Minv[i * n + j] = nl->Minv[j * n + i];
+    /* C with each ODE node's constant df/dd' = cm cb / (cm + cb) (the Jacobian's; the
+     * right-hand side takes the node's force whole), Kt as scratch */
+    memcpy(nl->Kt, w->C, n * n * sizeof(double));
+    for (size_t i = 0; i < w->nnode; i++) {
+        const vo_node *nd = &w->node[i];
+        if (nd->ode)
+            vo_shock_axis_outer(w, nd->m, nd->a, nd->cm * nd->cb / (nd->cm + nd->cb), nl->Kt);
+    }
     for (size_t j = 0; j < n; j++)
         for (size_t i = 0; i < n; i++) {
             double s = 0;
             for (size_t k = 0; k < n; k++)
-                s += nl->Minv[k * n + i] * w->C[j * n + k];
+                s += nl->Minv[k * n + i] * nl->Kt[j * n + k];
             nl->MinvC[j * n + i] = s;
         }
     nl->plan_id = w->plan_id;
@@ -276,7 +348,8 @@ static void nl_tolerances(vo_shock_nl *nl, const vibopt_shock *w, const vibopt_p
     if (!(x > 0))
         x = 1e-6;   /* no pulse: nothing moves, any scale will do */
     double *at = N_VGetArrayPointer(nl->atol);
-    double af = nl->fc && nl->fc->rtol > 0 ? nl->fc->rtol : NL_ATOL;   /* atol / x */
+    double rtol = nl->fc && nl->fc->rtol > 0 ? nl->fc->rtol : w->nxode ? NL_RTOL_NODE : NL_RTOL;
+    double af = nl->fc && nl->fc->rtol > 0 ? nl->fc->rtol : w->nxode ? NL_RTOL_NODE : NL_ATOL;
     for (size_t b = 0; b < w->nb; b++) {
         double L = vo_body_mount_rms(p, b);
         for (size_t i = 0; i < 6; i++) {
@@ -285,7 +358,9 @@ static void nl_tolerances(vo_shock_nl *nl, const vibopt_shock *w, const vibopt_p
             at[nl->n + 6 * b + i] = tol * w1;
         }
     }
-    CVodeSVtolerances(nl->mem, nl->fc && nl->fc->rtol > 0 ? nl->fc->rtol : NL_RTOL, nl->atol);
+    for (size_t i = 2 * nl->n; i < nl->N; i++)
+        at[i] = af * x;   /* a node's coordinate: a deflection */
+    CVodeSVtolerances(nl->mem, rtol, nl->atol);   /* af: atol / x */
 }
 
 /* Output k (a body DOF, then 3 local deflections per mount) of a DOF-space vector x. */

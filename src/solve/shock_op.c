@@ -38,7 +38,7 @@ const vibopt_problem *vo_shock_law_problem(const vibopt_shock *w, const vibopt_p
 int vo_shock_needs_integration(const vibopt_shock *w, const vibopt_problem *p)
 {
     const vibopt_problem *lp = vo_shock_law_problem(w, p);
-    if (w->force_integration)
+    if (w->force_integration || w->nxode)   /* a damped series pair's node is a state */
         return 1;
     for (size_t m = 0; m < lp->nmounts; m++)
         for (int a = 0; a < 3; a++)
@@ -50,7 +50,11 @@ int vo_shock_needs_integration(const vibopt_shock *w, const vibopt_problem *p)
 double vo_shock_mount_force(const vibopt_shock *w, const vibopt_problem *p, size_t m, int a,
                             double d)
 {
-    const vo_mount *mt = &vo_shock_law_problem(w, p)->mounts[m];
+    const vibopt_problem *lp = vo_shock_law_problem(w, p);
+    const vo_mount *mt = &lp->mounts[m];
+    const vo_node *nd = vo_shock_node_of(w, m, a);
+    if (nd)   /* a series pair with a node: its elastic force, the dashpots left out */
+        return vo_shock_node_static(w, lp, nd, d, NULL);
     double dt = w->has_op ? w->dop[3 * m + (size_t)a] + d : d;
     /* with an attachment the series pair's force (contract 10.6) */
     return vo_attach_force(mt, a, dt, NULL, NULL) + w->kdyn[3 * m + (size_t)a] * d;
@@ -78,6 +82,7 @@ void vo_shock_dynamic_rates(vibopt_shock *w, const vibopt_problem *p)
             vo_law_force(&mt->law[a], mt->k[a], w->dop[j], &kt);
             w->kdyn[j] = w->kplan[j] - kt;
         }
+    vo_shock_nodes_run(w, lp);   /* a node's increment is its mount's own */
 }
 
 void vo_shock_dynamic_force(const vibopt_shock *w, const double *q, double *f, double *K)
