@@ -326,24 +326,26 @@ static void damped_pair_on_a_rigid_attachment_should_match_the_mount_alone(void 
 /* The bounce of the four damped series pairs written here as a 3-state system: z the pair's
  * deflection (the body relative to the base), v = z', x the mount's own deflection (the
  * node), per pair (cm + cb) x' = kb (z - x) + cb v - km x, the pair's force f = km x + cm x',
- * M v' = -4 f - M a(t). Classical RK4 at h (the node's time constant (cm + cb) / (km + kb)
- * is 1 ms); out: z at the times ts and the extremes of z. */
+ * M v' = -4 f - M a(t). Classical RK4 at h = 1 us (the node's time constant
+ * (cm + cb) / (km + kb) is about 1 ms); out: z at the times ts and the extremes of z. */
+typedef struct pair {
+    double km, kb, cm, cb;
+} pair;
 #define PAIR_KM 100e3
 #define PAIR_KB 400e3
-#define PAIR_CM 300.0
-#define PAIR_CB 200.0
-static void pair_rk4_rhs(double t, const double y[3], double A, double T, double dy[3])
+static void pair_rk4_rhs(const pair *P, double t, const double y[3], double A, double T,
+                         double dy[3])
 {
-    double c = PAIR_CM + PAIR_CB;
-    double xd = (PAIR_KB * (y[0] - y[2]) + PAIR_CB * y[1] - PAIR_KM * y[2]) / c;
-    double f = PAIR_KM * y[2] + PAIR_CM * xd;
+    double c = P->cm + P->cb;
+    double xd = (P->kb * (y[0] - y[2]) + P->cb * y[1] - P->km * y[2]) / c;
+    double f = P->km * y[2] + P->cm * xd;
     dy[0] = y[1];
     dy[1] = -4 * f / MASS - (t < T ? A * sin(M_PI * t / T) : 0);
     dy[2] = xd;
 }
 
-static void pair_rk4(double A, double T, double t_end, const double *ts, size_t nt, double *zs,
-                     double *zmax, double *zmin)
+static void pair_rk4(const pair *P, double A, double T, double t_end, const double *ts,
+                     size_t nt, double *zs, double *zmax, double *zmin)
 {
     const size_t N = 300000;
     double h = t_end / (double)N, y[3] = {0, 0, 0}, k[4][3], yt[3];
@@ -353,16 +355,16 @@ static void pair_rk4(double A, double T, double t_end, const double *ts, size_t 
         double t = (double)i * h;
         while (it < nt && fabs(ts[it] - t) < 0.5 * h)
             zs[it++] = y[0];
-        pair_rk4_rhs(t, y, A, T, k[0]);
+        pair_rk4_rhs(P, t, y, A, T, k[0]);
         for (int j = 0; j < 3; j++)
             yt[j] = y[j] + 0.5 * h * k[0][j];
-        pair_rk4_rhs(t + 0.5 * h, yt, A, T, k[1]);
+        pair_rk4_rhs(P, t + 0.5 * h, yt, A, T, k[1]);
         for (int j = 0; j < 3; j++)
             yt[j] = y[j] + 0.5 * h * k[1][j];
-        pair_rk4_rhs(t + 0.5 * h, yt, A, T, k[2]);
+        pair_rk4_rhs(P, t + 0.5 * h, yt, A, T, k[2]);
         for (int j = 0; j < 3; j++)
             yt[j] = y[j] + h * k[2][j];
-        pair_rk4_rhs(t + h, yt, A, T, k[3]);
+        pair_rk4_rhs(P, t + h, yt, A, T, k[3]);
         for (int j = 0; j < 3; j++)
             y[j] += h / 6 * (k[0][j] + 2 * k[1][j] + 2 * k[2][j] + k[3][j]);
         *zmax = fmax(*zmax, y[0]);
@@ -370,22 +372,21 @@ static void pair_rk4(double A, double T, double t_end, const double *ts, size_t 
     }
 }
 
-static void damped_series_pair_shock_should_match_an_rk4_with_the_node_as_a_state(void **state)
+/* the bounce shock of the four mounts MOUNT against pair_rk4 of P: the pair's extremes, and
+ * z at four times, to 1e-6 */
+static void compare_pair_shock(const char *mount, const pair *P)
 {
-    (void)state;
     char buf[4096];
     const char *s = "shocks:\n  - {name: bump, pulse: half-sine, peak: 5 g, duration: 12 ms, "
                     "direction: z, input: base, t_end: 0.3 s, step: 1 ms}\n";
-    vibopt_problem *p = load(four_mounts(buf, sizeof buf, "stiffness: [100, 100, 100], "
-                                         "damping: [0.3, 0.3, 0.3], attachment: {stiffness: "
-                                         "[400, 400, 400], damping: [0.2, 0.2, 0.2]}", s));
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, mount, s));
     vibopt_analysis *a = analyse(p);
     const vibopt_shock *w = vibopt_analysis_shock(a);
     const vibopt_shock_result *r = vibopt_shock_get(w, 0);
     assert_int_equal(r->integrated, 1);
     const double ts[4] = {0.01, 0.03, 0.08, 0.2};
     double zs[4], zmax, zmin;
-    pair_rk4(5 * 9.80665, 0.012, 0.3, ts, 4, zs, &zmax, &zmin);
+    pair_rk4(P, 5 * 9.80665, 0.012, 0.3, ts, 4, zs, &zmax, &zmin);
     assert_true(zmin < -1e-3 && zmax > 1e-4);   /* it swings both ways */
     assert_rel(r->mounts[0].max_deflection[2], zmax, 1e-6, "largest pair deflection vs RK4");
     assert_rel(r->mounts[0].min_deflection[2], zmin, 1e-6, "most negative vs RK4");
@@ -399,10 +400,43 @@ static void damped_series_pair_shock_should_match_an_rk4_with_the_node_as_a_stat
         }
     }
     /* the force of the outputs: the pair's elastic law (dashpots left out), here linear */
-    double ke = PAIR_KM * PAIR_KB / (PAIR_KM + PAIR_KB);
+    double ke = P->km * P->kb / (P->km + P->kb);
     assert_rel(r->mounts[0].peak_force[2], ke * -zmin, 1e-6, "peak force k_e |d|");
     vibopt_analysis_free(a);
     vibopt_problem_free(p);
+}
+
+static void damped_series_pair_shock_should_match_an_rk4_with_the_node_as_a_state(void **state)
+{
+    (void)state;
+    const pair P = {PAIR_KM, PAIR_KB, 300, 200};
+    compare_pair_shock("stiffness: [100, 100, 100], damping: [0.3, 0.3, 0.3], attachment: "
+                       "{stiffness: [400, 400, 400], damping: [0.2, 0.2, 0.2]}", &P);
+}
+
+/* The shock rule on a dynamic mount in series (contract part three, 6.4): the mount at
+ * k Re g(f1) = 1.3 k with the viscous Im g(f1) k / (2 pi f1) = 0.13 k / (2 pi f1), the
+ * attachment at its own storage rate kb Re gb(f1) = 1.1 kb with 0.055 kb / (2 pi f1), f1
+ * the lowest frequency-consistent mode: the rocking of the square block,
+ * I w^2 = 4 ke' (100 mm)^2 with ke' the modes' storage rate of the pair, the real part of the
+ * series of 1.3 k (1 + 0.1 i) and 1.1 kb (1 + 0.05 i) (contract 10.6). */
+static void dynamic_series_pair_shock_should_follow_the_shock_rule(void **state)
+{
+    (void)state;
+    double km = 1.3 * PAIR_KM, kb = 1.1 * PAIR_KB;
+    double complex zm = km * (1 + 0.1 * I), zb = kb * (1 + 0.05 * I);
+    double ke = creal(zm * zb / (zm + zb)), f1 = sqrt(4 * ke * 0.01 / 10) / (2 * M_PI);
+    const pair P = {km, kb, 0.1 * km / (2 * M_PI * f1), 0.05 * kb / (2 * M_PI * f1)};
+    char buf[4096];
+    const char *mount = "stiffness: [100, 100, 100], dynamic: {ratio: 1.3, loss_factor: 0.1}, "
+                        "attachment: {stiffness: [400, 400, 400], dynamic: {ratio: 1.1, "
+                        "loss_factor: 0.05}}";
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, mount, ""));
+    vibopt_analysis *a = analyse(p);
+    assert_rel(vibopt_analysis_modes(a)->freq_hz[0], f1, 1e-9, "f1: the rocking");
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+    compare_pair_shock(mount, &P);
 }
 
 /* the design block with isolation_db {harmonic: h, min: MIN} on the SDOF with a loss factor */
@@ -674,6 +708,7 @@ int main(void)
         cmocka_unit_test(shock_should_match_an_rk4_on_the_linear_series_pair),
         cmocka_unit_test(damped_pair_on_a_rigid_attachment_should_match_the_mount_alone),
         cmocka_unit_test(damped_series_pair_shock_should_match_an_rk4_with_the_node_as_a_state),
+        cmocka_unit_test(dynamic_series_pair_shock_should_follow_the_shock_rule),
         cmocka_unit_test(isolation_db_constraint_should_be_active_below_and_inactive_above),
         cmocka_unit_test(curved_shock_should_match_an_rk4_on_the_series_law),
         cmocka_unit_test(centre_of_stiffness_should_use_the_series_rates),

@@ -1,7 +1,8 @@
 #!/bin/sh
 # attach.sh: attachment compliance at the command level (contract 10.6): results.json's
 # isolation_db per mount and harmonic (null for a mount without attachment), the CSV's
-# MOUNT.isolation_db_u|v|w columns, and nothing of it in a file without attachments.
+# MOUNT.isolation_db_u|v|w columns, nothing of it in a file without attachments, and a shock
+# on a damped series pair.
 # usage: sh tests/cli/attach.sh ./vibopt   (from the repository root)
 VIBOPT=${1:-./vibopt}
 . "$(dirname "$0")/common.shlib"
@@ -24,5 +25,18 @@ for row in rows:
 PY
 expect_rc 0 "a file without attachments analyses" "$VIBOPT" --analyze --quiet --no-plots tests/problems/torque-idle.problem --out "$T/p"
 grep -q isolation_db "$T/p/results.json" "$T"/p/*.csv && bad "isolation_db written without attachments" || ok "no isolation_db without attachments"
+
+# a shock on a damped series pair (refused before: "needs an internal state") is integrated
+# with the pair's node as a state
+expect_rc 0 "a shock on a damped series pair analyses" "$VIBOPT" --analyze --quiet --no-plots tests/problems/attach-shock-damped.problem --out "$T/d"
+python3 - "$T/d" <<'PY' && ok "the damped pair's shock is integrated, its peaks finite" || bad "damped pair's shock"
+import json, math, sys
+r = json.load(open(sys.argv[1] + "/results.json"))
+s = r["shock"][0]
+assert s["method"] == "integrated", s["method"]
+for m in s["mounts"]:
+    assert all(math.isfinite(v) and v > 0 for v in m["peak_force"]), m
+    assert all(math.isfinite(v) and v > 0 for v in m["peak_deflection"]), m
+PY
 
 [ "$fails" = 0 ] && echo "attach.sh: all passed" || { echo "attach.sh: $fails failed"; exit 1; }
