@@ -18,6 +18,7 @@
 #include "vibopt/harmonic.h"
 #include "vibopt/modal.h"
 #include "vibopt/objective.h"
+#include "vibopt/optimize.h"
 #include "vibopt/shock.h"
 #include "vibopt/static.h"
 #include "solve/assemble_impl.h"
@@ -698,6 +699,74 @@ static void frequency_gradient_should_differentiate_the_series_rates(void **stat
     vibopt_problem_free(p);
 }
 
+/* the frequency-consistent modes of two problems, equal to 1e-12 */
+static void assert_same_modes(const vibopt_problem *p0, const vibopt_problem *p1)
+{
+    vibopt_analysis *a0 = analyse(p0), *a1 = analyse(p1);
+    const vibopt_modes *m0 = vibopt_analysis_modes(a0), *m1 = vibopt_analysis_modes(a1);
+    assert_int_equal(m0->n, m1->n);
+    for (size_t r = 0; r < m0->n; r++)
+        assert_rel(m1->freq_hz[r], m0->freq_hz[r], 1e-12, "mode");
+    vibopt_analysis_free(a0);
+    vibopt_analysis_free(a1);
+}
+
+/* A catalogue part may carry attachment: (issue 23 item 8): a mount naming it and writing
+ * none takes it, with its dynamic form, and gives the modes of the same mount with the
+ * attachment written on it. */
+#define PART_ATT "attachment: {stiffness: [400, 300, 500], damping: [0.1, 0.1, 0.1], " \
+                 "dynamic: {ratio: 1.2, loss_factor: 0.08}}"
+static void part_attachment_should_give_the_modes_of_the_written_attachment(void **state)
+{
+    (void)state;
+    char buf[4096];
+    const char *design = "design:\n  variables:\n    - {name: ks, mounts: [m0, m1, m2, m3], "
+                         "param: stiffness.scale, min: 0.5, max: 2}\n  catalogue:\n"
+                         "    - {part: EM-A, stiffness: [100, 120, 140], " PART_ATT "}\n"
+                         "  objective:\n    decoupling: {weight: 1}\n";
+    vibopt_problem *p0 = load(four_mounts(buf, sizeof buf, "stiffness: [100, 120, 140], "
+                                          PART_ATT, design));
+    vibopt_problem *p1 = load(four_mounts(buf, sizeof buf, "part: EM-A", design));
+    assert_true(p1->mounts[2].att.present);
+    assert_true(p1->mounts[2].att.dynamic);
+    assert_rel(p1->mounts[2].att.k[1], 300e3, 1e-15, "the part's attachment rate");
+    assert_same_modes(p0, p1);
+    vibopt_problem_free(p0);
+    vibopt_problem_free(p1);
+}
+
+/* The optimiser snapping mounts without attachment to a part with one gives them the part's
+ * attachment: the design's bounce is that of the series pair. */
+static void optimiser_should_take_the_part_attachment(void **state)
+{
+    (void)state;
+    char buf[4096];
+    const char *design = "design:\n  variables:\n    - {name: ks, mounts: [m0, m1, m2, m3], "
+                         "param: stiffness.scale, min: 0.5, max: 2}\n  catalogue:\n"
+                         "    - {part: EM-A, stiffness: [100, 100, 100], attachment: "
+                         "{stiffness: [400, 400, 400]}}\n"
+                         "  objective:\n    decoupling: {weight: 1}\n"
+                         "  optimizer: {max_evaluations: 30, starts: 1}\n";
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, "stiffness: [150, 150, 150]", design));
+    assert_false(p->mounts[0].att.present);
+    vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
+    assert_non_null(h);
+    assert_int_equal(vibopt_optimize_run(h), VIBOPT_OK);
+    const vibopt_problem *d = vibopt_optimize_design(h);
+    const double ke = 100e3 * 400e3 / 500e3;
+    for (size_t m = 0; m < 4; m++) {
+        assert_string_equal(d->mounts[m].part, "EM-A");
+        assert_true(d->mounts[m].att.present);
+        assert_rel(d->mounts[m].att.k[2], 400e3, 1e-15, "the part's attachment on the design");
+    }
+    vibopt_analysis *a = analyse(d);
+    assert_rel(bounce_hz(vibopt_analysis_modes(a)), sqrt(4 * ke / MASS) / (2 * M_PI), 1e-10,
+               "the design's bounce: the series pair of the part");
+    vibopt_analysis_free(a);
+    vibopt_optimize_free(h);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -716,6 +785,8 @@ int main(void)
         cmocka_unit_test(harmonic_of_body_to_body_attachments_should_match_a_direct_solve),
         cmocka_unit_test(mount_set_should_keep_the_attachment_rules),
         cmocka_unit_test(frequency_gradient_should_differentiate_the_series_rates),
+        cmocka_unit_test(part_attachment_should_give_the_modes_of_the_written_attachment),
+        cmocka_unit_test(optimiser_should_take_the_part_attachment),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

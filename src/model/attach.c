@@ -152,6 +152,11 @@ int vo_problem_has_attach(const vibopt_problem *p)
     for (size_t i = 0; i < p->nmounts; i++)
         if (p->mounts[i].att.present)
             return 1;
+    /* a catalogue part's attachment may be taken by any mount: the optimiser's workspaces
+     * (made once from p) must then hold the series pairs */
+    for (size_t i = 0; p->design.present && i < p->design.nparts; i++)
+        if (p->design.parts[i].att.present)
+            return 1;
     return 0;
 }
 

@@ -65,7 +65,8 @@ double vo_attach_force(const struct vo_mount *m, int a, double d, double *tangen
 double _Complex vo_attach_base_change(const struct vo_mount *m, int a);
 
 struct vibopt_problem;
-/* vo_problem_has_attach: 1 when some mount of p has an attachment. */
+/* vo_problem_has_attach: 1 when some mount of p, or some catalogue part a mount may take,
+ * has an attachment. */
 int vo_problem_has_attach(const struct vibopt_problem *p);
 
 /* vo_attach_isolation_grid: out[(i nmounts + m) 3 + a] = vo_attach_isolation_db of every

@@ -239,7 +239,7 @@ int vo_problem_has_dynamic(const vibopt_problem *p)
     /* a catalogue part with dynamic: may be taken by any mount: the optimiser's workspaces
      * (made once from p) must then hold the dynamic rates */
     for (size_t i = 0; p->design.present && i < p->design.nparts; i++)
-        if (p->design.parts[i].has_dynamic)
+        if (p->design.parts[i].has_dynamic || p->design.parts[i].att.dynamic)
             return 1;
     return 0;
 }

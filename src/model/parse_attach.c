@@ -6,11 +6,13 @@
 static const char *const attach_keys[] = {"stiffness", "damping", "dynamic", NULL};
 
 /* attachment.dynamic through the mount's own dynamic-form reader (a scratch mount holds
- * the forms; their tables move into the attachment). */
+ * the forms, with the attachment's rates, which a table's storage rates are divided by;
+ * their tables move into the attachment). */
 static vibopt_status parse_attach_dynamic(vo_pctx *c, struct fy_node *n, vo_attach *t)
 {
     vo_mount tmp;
     memset(&tmp, 0, sizeof tmp);
+    memcpy(tmp.k, t->k, sizeof tmp.k);
     vibopt_status st = vo_parse_dynamic(c, n, &tmp);
     memcpy(t->dyn, tmp.dyn, sizeof t->dyn);   /* owned by t from here, freed with it */
     t->dynamic = tmp.dynamic;
@@ -18,16 +20,20 @@ static vibopt_status parse_attach_dynamic(vo_pctx *c, struct fy_node *n, vo_atta
 }
 
 /* every mount axis needs a rate for the pair (and its isolation_db) to mean anything */
-static vibopt_status check_mount_rates(vo_pctx *c, struct fy_node *k, const vo_mount *mt)
+static vibopt_status check_rates(vo_pctx *c, struct fy_node *k, const double rate[3],
+                                 const char *whose)
 {
     for (int a = 0; a < 3; a++)
-        if (!(mt->k[a] > 0))
-            return vo_perr(c, k, "the mount's stiffness along %c is 0: an attachment needs a "
-                                 "mount rate > 0 on every axis", "uvw"[a]);
+        if (!(rate[a] > 0))
+            return vo_perr(c, k, "the %s stiffness along %c is 0: an attachment needs a "
+                                 "mount rate > 0 on every axis", whose, "uvw"[a]);
     return VIBOPT_OK;
 }
 
-vibopt_status vo_parse_attach(vo_pctx *c, struct fy_node *item, vo_mount *mt)
+/* item's attachment: into t (t->present 0 when item has none), the rates rate (the mount's
+ * or the part's, named whose in messages) checked > 0 */
+static vibopt_status parse_block(vo_pctx *c, struct fy_node *item, const double rate[3],
+                                 const char *whose, vo_attach *t)
 {
     char desc[96];
     struct fy_node *k, *n = vo_pderef(vo_pget(item, "attachment", &k));
@@ -38,7 +44,6 @@ vibopt_status vo_parse_attach(vo_pctx *c, struct fy_node *item, vo_mount *mt)
         return vo_perr(c, n ? n : k, "expected a mapping {stiffness: [ku, kv, kw], damping: "
                                      "[..], dynamic: ..}, got %s",
                        vo_pdescribe(n, desc, sizeof desc));
-    vo_attach *t = &mt->att;
     vo_loc at = vo_pnode_loc(c, n);
     t->line = at.line;
     t->col = at.col;
@@ -46,10 +51,67 @@ vibopt_status vo_parse_attach(vo_pctx *c, struct fy_node *item, vo_mount *mt)
     VO_TRY(vo_pvec(c, n, "stiffness", VO_Q_STIFFNESS, VO_REQ | VO_POS, 3, t->k, NULL));
     VO_TRY(vo_pvec(c, n, "damping", VO_Q_DAMPING, VO_NONNEG, 3, t->c, NULL));
     VO_TRY(parse_attach_dynamic(c, n, t));
-    VO_TRY(check_mount_rates(c, k, mt));
+    VO_TRY(check_rates(c, k, rate, whose));
     t->present = 1;
     vo_ppop(c, m);
     return VIBOPT_OK;
+}
+
+vibopt_status vo_parse_part_attach(vo_pctx *c, struct fy_node *item, vo_part *pt)
+{
+    return parse_block(c, item, pt->k, "part's", &pt->att);
+}
+
+/* The part mt names, when it has an attachment and the mount writes none: the part's, its
+ * forms copied (the mount owns its tables). */
+static vibopt_status take_part_attach(vo_pctx *c, struct fy_node *item, vo_mount *mt)
+{
+    const vo_design *d = &c->p->design;
+    const vo_part *q = NULL;
+    for (size_t i = 0; mt->part && i < d->nparts; i++)
+        if (d->parts[i].name == mt->part)
+            q = &d->parts[i];
+    if (mt->att.present || !q || !q->att.present)
+        return VIBOPT_OK;
+    mt->att = q->att;
+    memset(mt->att.dyn, 0, sizeof mt->att.dyn);   /* none of q's tables, even on a failure */
+    for (int a = 0; a < 3; a++)
+        if (!vo_dyn_copy(&mt->att.dyn[a], &q->att.dyn[a]))
+            return vo_pnomem(c);
+    struct fy_node *k;
+    vo_pget(item, "part", &k);
+    vo_pmark m = vo_ppush_key(c, "part", k);
+    VO_TRY(check_rates(c, k, mt->k, "mount's (its part carries an attachment)"));
+    vo_ppop(c, m);
+    return VIBOPT_OK;
+}
+
+/* A mount with an attachment may be given any part of the catalogue by the optimiser: a
+ * part with a zero rate would leave the pair without a mount rate on that axis. */
+static vibopt_status check_catalogue(vo_pctx *c, struct fy_node *item, const vo_mount *mt)
+{
+    const vo_design *d = &c->p->design;
+    for (size_t i = 0; mt->att.present && i < d->nparts; i++)
+        for (int a = 0; a < 3; a++) {
+            if (d->parts[i].k[a] > 0)
+                continue;
+            struct fy_node *k;
+            const char *key = "attachment";   /* the mount's own, else the part's it took */
+            if (vo_pget(item, key, &k), !k)
+                vo_pget(item, key = "part", &k);
+            vo_ppush_key(c, key, k);
+            return vo_perr(c, k, "catalogue part '%s' has stiffness 0 along %c and the "
+                                 "optimiser may give it to this mount, whose attachment needs "
+                                 "a mount rate > 0 on every axis", d->parts[i].name, "uvw"[a]);
+        }
+    return VIBOPT_OK;
+}
+
+vibopt_status vo_parse_attach(vo_pctx *c, struct fy_node *item, vo_mount *mt)
+{
+    VO_TRY(parse_block(c, item, mt->k, "mount's", &mt->att));
+    VO_TRY(take_part_attach(c, item, mt));
+    return check_catalogue(c, item, mt);
 }
 
 vibopt_status vo_parse_cons_isolation(vo_pctx *c, struct fy_node *n, vo_constraint *k)

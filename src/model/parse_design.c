@@ -164,28 +164,18 @@ static vibopt_status parse_part_dynamic(vo_pctx *c, struct fy_node *item, vo_par
     return st;
 }
 
-/* rotational_stiffness (contract 10.4) and attachment (10.6) of a part: read and checked
- * here, but refused while the mounts of this build carry neither (a part whose rates a
- * mount could not take would be silently ignored). Once vo_mount has them, the refusals go
- * and vo_mount_take_part copies kr (and the attachment) like the curves. */
-/* A part's rotational rates (contract 10.4, what a 6-DOF bushing's data sheet gives); an
- * attachment belongs to where a mount is bolted, not to the part, and is refused. */
+/* A part's rotational rates (contract 10.4, what a 6-DOF bushing's data sheet gives) and
+ * its attachment (10.6: a part sold with its bracket); vo_mount_take_part gives both to the
+ * mount the optimiser snaps to the part. */
 static vibopt_status parse_part_rotational(vo_pctx *c, struct fy_node *item, vo_part *pt)
 {
-    struct fy_node *k;
     int has_k, has_c;
     VO_TRY(vo_pvec(c, item, "rotational_stiffness", VO_Q_ROT_STIFFNESS, VO_NONNEG, 3, pt->kr,
                    &has_k));
     VO_TRY(vo_pvec(c, item, "rotational_damping", VO_Q_ROT_DAMPING, VO_NONNEG, 3, pt->cr,
                    &has_c));
     pt->has_rotational = has_k || has_c;
-    if (vo_pget(item, "attachment", &k), k) {
-        vo_ppush_key(c, "attachment", k);
-        return vo_perr(c, k, "a catalogue part carries no attachment: the structure a mount "
-                             "is bolted to belongs to the mount (give it the mount's "
-                             "attachment:)");
-    }
-    return VIBOPT_OK;
+    return vo_parse_part_attach(c, item, pt);
 }
 
 static vibopt_status parse_part(vo_pctx *c, struct fy_node *item, size_t i)

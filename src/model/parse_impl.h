@@ -211,6 +211,9 @@ vibopt_status vo_parse_spec_frequencies(vo_pctx *c, struct fy_node *root);
 /* vo_parse_attach: the mount's `attachment:` block, when present, into mt->att
  * (model/parse_attach.c; contract 10.6); after the mount's rates are known. */
 vibopt_status vo_parse_attach(vo_pctx *c, struct fy_node *item, vo_mount *mt);
+/* vo_parse_part_attach: a catalogue part's `attachment:` into pt->att (model/parse_attach.c),
+ * after the part's rates; a mount naming the part and writing none takes it. */
+vibopt_status vo_parse_part_attach(vo_pctx *c, struct fy_node *item, vo_part *pt);
 /* vo_parse_cons_isolation: the isolation_db constraint's min (dB, required) at n; an error
  * when no mount has an attachment. */
 vibopt_status vo_parse_cons_isolation(vo_pctx *c, struct fy_node *n, vo_constraint *k);

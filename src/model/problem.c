@@ -34,6 +34,7 @@ static void free_design(vo_design *d)
             vo_law_free(&d->parts[i].law[a]);
             vo_dyn_free(&d->parts[i].dyn[a]);
         }
+        vo_attach_free(&d->parts[i].att);
     }
     free(d->parts);
     for (int t = 0; t < VIBOPT_NTERMS; t++)
@@ -141,6 +142,8 @@ void vo_mount_take_part(vo_mount *m, const vo_part *q)
     }
     if (q->has_rotational)
         vo_mount_take_rotational(m, q);
+    if (q->att.present)   /* the part's attachment replaces the mount's (tables shared) */
+        m->att = q->att;
     m->part = q->name;
 }
 

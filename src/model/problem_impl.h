@@ -225,6 +225,8 @@ typedef struct vo_part {
     double kr[3];         /* N m/rad about u v w */
     double cr[3];         /* N m s/rad about u v w */
     int has_rotational;   /* 1: the part gives rotational_stiffness or rotational_damping */
+    vo_attach att;        /* the part's attachment: (contract 10.6; att.present 0 without),
+                           * its dynamic tables owned by the part */
 } vo_part;
 
 /* An objective term (README 'Objective terms'), indexed by vibopt_term. */
@@ -486,8 +488,8 @@ void vo_rotation(const double abc[3], double T[9]);
 extern const char *const vo_dof_names[6];
 
 /* vo_mount_take_part: what choosing catalogue part q does to mount m (README 'Catalogue'):
- * q's rates, and its damping, travel and curves where q has them. The curves' tables are
- * q's, shared, not copied: use it on working copies of mounts that free no tables (the
+ * q's rates, and its damping, travel, curves, dynamic forms, rotational rates and attachment
+ * where q has them. The curves' and forms' tables are q's, shared, not copied: use it on working copies of mounts that free no tables (the
  * optimiser's base mounts, a view's mounts), never on a problem's own mounts. */
 void vo_mount_take_part(vo_mount *m, const vo_part *q);
 /* vo_mount_take_rotational: the part's rotational rates on m (q->has_rotational). */
