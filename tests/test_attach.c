@@ -506,6 +506,77 @@ static void curved_shock_should_match_an_rk4_on_the_series_law(void **state)
     vibopt_problem_free(p);
 }
 
+/* the snubber pair's force with the shock rule's dynamic increment on the mount (ratio 1.3,
+ * no loss: the pair has no damping, its node is algebraic): the mount's law plus
+ * 0.3 k x (k_t = k at the unloaded state, inside the gap) in series with kb, in closed form */
+static double pair_force_dyn(double d)
+{
+    const double k = 100e3, kb = 400e3, g = 2e-3, rate = 900e3, kd = 0.3 * k;
+    double knee = g * (k + kd + kb) / kb;
+    if (fabs(d) <= knee)
+        return (k + kd) * kb / (k + kd + kb) * d;
+    double s = d > 0 ? 1 : -1, x = (kb * fabs(d) + rate * g) / (k + kd + rate + kb);
+    return s * kb * (fabs(d) - x);
+}
+
+static double rk4_peak_of(double (*F)(double), double A, double T, double t_end)
+{
+    const size_t N = 400000;
+    double h = t_end / (double)N, z = 0, v = 0, peak = 0;
+    for (size_t i = 0; i < N; i++) {
+        double t = (double)i * h;
+#define ACC(tt, zz) (-4 / MASS * F(zz) - ((tt) < T ? A * sin(M_PI * (tt) / T) : 0))
+        double k1z = v, k1v = ACC(t, z);
+        double k2z = v + 0.5 * h * k1v, k2v = ACC(t + 0.5 * h, z + 0.5 * h * k1z);
+        double k3z = v + 0.5 * h * k2v, k3v = ACC(t + 0.5 * h, z + 0.5 * h * k2z);
+        double k4z = v + h * k3v, k4v = ACC(t + h, z + h * k3z);
+#undef ACC
+        z += h / 6 * (k1z + 2 * k2z + 2 * k3z + k4z);
+        v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+        peak = fmax(peak, fabs(z));
+    }
+    return peak;
+}
+
+/* a curved mount with a lossless dynamic rate in series (an algebraic node) against RK4 on
+ * the closed-form pair law */
+static void curved_dynamic_pair_shock_should_match_an_rk4_on_the_series_law(void **state)
+{
+    (void)state;
+    char buf[4096];
+    const char *s = "shocks:\n  - {name: bump, pulse: half-sine, peak: 10 g, duration: 12 ms, "
+                    "direction: z, input: base, t_end: 0.3 s}\n";
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, "stiffness: [100, 100, 100], "
+                                         "curves: {w: {snubber: {gap: [-2, 2], rate: 900}}}, "
+                                         "dynamic: {ratio: 1.3, loss_factor: 0}, "
+                                         "attachment: {stiffness: [400, 400, 400]}", s));
+    vibopt_analysis *a = analyse(p);
+    const vibopt_shock_result *r = vibopt_shock_get(vibopt_analysis_shock(a), 0);
+    assert_int_equal(r->integrated, 1);
+    double peak = rk4_peak_of(pair_force_dyn, 10 * 9.80665, 0.012, 0.3);
+    assert_true(peak > 2.5e-3);   /* past the knee */
+    assert_rel(r->mounts[0].peak_deflection[2], peak, 1e-6, "peak pair deflection vs RK4");
+    assert_rel(r->mounts[0].peak_force[2], fabs(pair_force_dyn(peak)), 1e-6, "peak pair force");
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
+/* an attachment's storage_rate table is divided by the attachment's own rate: g_b = K'/k_b
+ * (1 + i tan phi), seen in isolation_db at a row's frequency */
+static void attachment_storage_table_should_divide_by_its_own_rate(void **state)
+{
+    (void)state;
+    char buf[4096];
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, "stiffness: [100, 100, 100], "
+                                         "attachment: {stiffness: [400, 400, 400], dynamic: "
+                                         "{table: {columns: [frequency, storage_rate, "
+                                         "loss_angle], rows: [[5 Hz, 420 N/mm, 2 deg], "
+                                         "[20 Hz, 480 N/mm, 4 deg]]}}}", ""));
+    double want = 20 * log10(cabs(1 + 480e3 * (1 + I * tan(4 * M_PI / 180)) / 100e3));
+    assert_rel(vo_attach_isolation_db(&p->mounts[0], 2, 20), want, 1e-12, "isolation_db");
+    vibopt_problem_free(p);
+}
+
 /* the centre of stiffness of mounts with attachments is that of mounts of the series rates
  * (an attachment on two of the four, so that the centre moves off the middle) */
 static void centre_of_stiffness_should_use_the_series_rates(void **state)
@@ -780,6 +851,8 @@ int main(void)
         cmocka_unit_test(dynamic_series_pair_shock_should_follow_the_shock_rule),
         cmocka_unit_test(isolation_db_constraint_should_be_active_below_and_inactive_above),
         cmocka_unit_test(curved_shock_should_match_an_rk4_on_the_series_law),
+        cmocka_unit_test(curved_dynamic_pair_shock_should_match_an_rk4_on_the_series_law),
+        cmocka_unit_test(attachment_storage_table_should_divide_by_its_own_rate),
         cmocka_unit_test(centre_of_stiffness_should_use_the_series_rates),
         cmocka_unit_test(kink_warning_should_measure_the_mount_share_of_the_pair),
         cmocka_unit_test(harmonic_of_body_to_body_attachments_should_match_a_direct_solve),
