@@ -255,6 +255,72 @@ static void event_should_match_rk4_damped_ramp_through_a_rigid_attachment(void *
                   &s, 0, 0.5, 1e-6);
 }
 
+/* The pitch on damped series pairs: each w axis a mount (KW, cm) in series with a soft
+ * attachment (kb, cb), the node x of each pair (the mount's own deflection) a third state:
+ * (cm + cb) x' = kb (A th - x) + cb A th' - KW x, the pair's transmitted force
+ * f = KW x + cm x', I th'' = M(t) - 4 A f. RK4 at h = 1 us; the rows' pitch, the peak
+ * pitch and the peak forces (dashpots included) to 1e-6. */
+#define SP_KB 600e3
+#define SP_CM 800.0
+#define SP_CB 300.0
+static void series_pitch_rhs(const pitch *s, double t, const double y[3], double dy[3],
+                             double *f)
+{
+    double xd = (SP_KB * (A * y[0] - y[2]) + SP_CB * A * y[1] - KW * y[2]) / (SP_CM + SP_CB);
+    *f = KW * y[2] + SP_CM * xd;
+    dy[0] = y[1];
+    dy[1] = (table_at(s, t) - 4 * A * *f) / IYY;
+    dy[2] = xd;
+}
+
+static void event_on_damped_series_pairs_should_match_an_rk4_with_the_nodes(void **state)
+{
+    (void)state;
+    const double tt[] = {0, 0.031, 0.2}, mm[] = {0, 612.5, -240}, T = 0.5, dt = 1e-3;
+    pitch s = {0, 0, 0, 0, tt, mm, 3};
+    const size_t N = 500000, stride = 1000, nout = 501;
+    double h = T / (double)N, y[3] = {0, 0, 0}, k[4][3], yt[3], f, th[501], Fmax = 0, pk = 0;
+    th[0] = 0;
+    for (size_t i = 0; i < N; i++) {
+        double t = (double)i * h;
+        series_pitch_rhs(&s, t, y, k[0], &f);
+        Fmax = fmax(Fmax, fabs(f));
+        for (int j = 0; j < 3; j++)
+            yt[j] = y[j] + 0.5 * h * k[0][j];
+        series_pitch_rhs(&s, t + 0.5 * h, yt, k[1], &f);
+        for (int j = 0; j < 3; j++)
+            yt[j] = y[j] + 0.5 * h * k[1][j];
+        series_pitch_rhs(&s, t + 0.5 * h, yt, k[2], &f);
+        for (int j = 0; j < 3; j++)
+            yt[j] = y[j] + h * k[2][j];
+        series_pitch_rhs(&s, t + h, yt, k[3], &f);
+        for (int j = 0; j < 3; j++)
+            y[j] += h / 6 * (k[0][j] + 2 * k[1][j] + 2 * k[2][j] + k[3][j]);
+        pk = fmax(pk, fabs(y[0]));
+        if ((i + 1) % stride == 0)
+            th[(i + 1) / stride] = y[0];
+    }
+    vibopt_problem *p = load(block_text(", damping: [0, 0, 800 N*s/m], attachment: {stiffness: "
+                                        "[1e6, 1e6, 600e3], damping: [0, 0, 300 N*s/m]}",
+                                        "events:\n  - {name: ramp, crank_torque: [[0 s, 0 N*m], "
+                                        "[0.031 s, 612.5 N*m], [0.2 s, -240 N*m]], duration: "
+                                        "0.5 s}\n"));
+    vibopt_analysis *a = analyse(p);
+    const vo_event_result *r = vo_events_get(a->events, 0);
+    assert_int_equal(vo_events_nrows(a->events, 0), nout);
+    double row[1 + 6 + 24];
+    for (size_t i = 0; i < nout; i += 10) {
+        vo_events_row(a->events, 0, i, row);
+        assert_close(row[0], (double)i * dt, 1e-12, "row time", i);
+        assert_close(row[1 + 4], th[i], 1e-6 * pk, "pitch row", i);
+    }
+    assert_close(r->bodies[0].peak_rotation[1], pk, 1e-6 * pk, "peak pitch", 0);
+    for (size_t m = 0; m < 4; m++)
+        assert_close(r->mounts[m].peak_force[2], Fmax, 1e-6 * Fmax, "peak force w", m);
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
 /* An undamped mount on a soft attachment is the series rate ke = kw kb / (kw + kb): the
  * event's motion and forces equal those of mounts of rate ke without attachment (the force
  * is the pair's, not the mount's law at the pair's deflection). */
@@ -683,6 +749,7 @@ int main(void)
         cmocka_unit_test(event_should_match_rk4_damped_ramp),
         cmocka_unit_test(event_should_match_rk4_damped_ramp_through_a_rigid_attachment),
         cmocka_unit_test(event_on_an_attached_mount_should_match_the_series_rate),
+        cmocka_unit_test(event_on_damped_series_pairs_should_match_an_rk4_with_the_nodes),
         cmocka_unit_test(event_should_match_rk4_in_the_snubbers_from_a_start_load),
         cmocka_unit_test(order_event_should_match_rk4_on_a_linear_model),
         cmocka_unit_test(constant_torque_event_should_settle_at_the_static_solution),
