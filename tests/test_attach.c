@@ -2,7 +2,9 @@
  * forms and independent solves written here: the series SDOF's mode and static deflection
  * (and the pair's split), isolation_db with dynamic forms on both sides, a harmonic response
  * against a complex SDOF, a curved mount in series against a scalar root, a shock against
- * an RK4 on the linear series pair. */
+ * an RK4 on the linear series pair; shocks on pairs with damping or dynamic rates (the node
+ * between mount and attachment a state) against RK4s of the 3-state system and the
+ * rigid-attachment limit; a catalogue part's attachment (modes, the optimiser's design). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
