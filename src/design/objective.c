@@ -69,9 +69,9 @@ static int alloc_work(vibopt_objective *o)
 
 /* The design's operating point (contract 6.2) for its modes, modes.operating_point
  * (contract 11.1): its equilibrium, warm-started from the last evaluation's, and the view
- * linearised there, on which the modes and responses run; the design view itself without
- * an operating point. (The reader refuses an objective whose shocks or harmonics run at
- * another state, model/parse.c.) */
+ * linearised there, on which the modes and the responses of that state run; the design
+ * view itself without an operating point. The shocks, sweeps and events of other states
+ * run on their own (design/objective_states.c). */
 static vibopt_status linearise(vibopt_objective *o, char *msg)
 {
     o->lin = o->view;
@@ -117,7 +117,7 @@ static void isolation_reference(vibopt_objective *o)
         return;
     }
     vo_objective_apply(o, o->x0);
-    vo_resp_new_design(o->responses);
+    vo_ostates_new_design(o);
     vibopt_status st = linearise(o, o->iso_msg);
     if (st != VIBOPT_OK)
         ; /* the message names the operating point's load case */
@@ -125,16 +125,30 @@ static void isolation_reference(vibopt_objective *o)
         vo_set_error(o->iso_msg, st, "assembly of the design as written failed");
     else if ((st = objective_modes(o)) != VIBOPT_OK)
         vo_set_error(o->iso_msg, st, "%s", o->errmsg);
-    if (st == VIBOPT_OK) {
-        st = vo_resp_ground_forces(o->responses, o->lin, o->sys, vibopt_modal_get(o->modal),
+    vo_ostates_main(o, st);
+    vo_ostate *x = NULL;
+    if (st == VIBOPT_OK && (st = vo_objective_harmonic_state(o, o->iso_harm, &x)) != VIBOPT_OK)
+        vo_set_error(o->iso_msg, st, "%s", o->errmsg);
+    if (st == VIBOPT_OK) {   /* at the harmonic's own state (contract 11.1) */
+        st = vo_resp_ground_forces(x->resp, x->lin, x->sys, vibopt_modal_get(x->modal),
                                   o->iso_harm, &o->iso_ref, NULL);
         if (st != VIBOPT_OK)
-            vo_set_error(o->iso_msg, st, "%s", vo_resp_errmsg(o->responses));
+            vo_set_error(o->iso_msg, st, "%s", vo_resp_errmsg(x->resp));
     }
     if (st == VIBOPT_OK && !(o->iso_ref > 0))
         st = vo_set_error(o->iso_msg, VIBOPT_EINPUT, "the design as written passes no force "
                                                      "to ground");
     o->iso_status = st;
+}
+
+/* The responses workspace of harmonic h's state. */
+static vo_responses *harmonic_resp(const vibopt_objective *o, size_t h)
+{
+    size_t load = vo_state_of(o->p, &o->p->harmonics[h].op);
+    for (size_t i = 0; i < o->nstates; i++)
+        if (o->states[i].load == load)
+            return i ? o->states[i].resp : o->responses;
+    return NULL;
 }
 
 /* With robust: a plain objective on each of the sample's problems, the mounts' scatter as
@@ -200,7 +214,7 @@ vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
     o->responses = (o->need_shock || o->need_harm) ? vo_resp_create(p, o->need_shock, o->need_harm)
                                              : NULL;
     if (!o->modal || !o->stat || ((o->need_shock || o->need_harm) && !o->responses) ||
-        !vo_objective_events_create(o))
+        !vo_objective_events_create(o) || !vo_ostates_create(o))
         goto fail;
     /* designs follow each other closely: each nonlinear load case starts from its last
      * equilibrium (a converged one takes no Newton step) */
@@ -208,13 +222,14 @@ vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
     /* the shocks obey the design's laws (not the shock view's dynamic rates), from the
      * operating point when there is one */
     vo_resp_set_operating(o->responses, o->view, vo_objective_q_op(o));
-    /* transmissibility first, then the ground forces of the same harmonic: one sweep */
+    /* transmissibility first, then the ground forces of the same harmonic: one sweep (on
+     * the workspace of the harmonic's state) */
     size_t th = p->design.terms[VIBOPT_TERM_TRANSMISSIBILITY].harmonic;
     for (size_t h = 0; o->need_harm && p->design.terms[VIBOPT_TERM_TRANSMISSIBILITY].enabled &&
                        h < p->nharmonics; h++)
         if ((th == VO_NONE || th == h) &&
             (h == o->iso_harm || vo_constraints_use_harmonic(&p->design, h)))
-            vo_resp_share_sweep(o->responses, h);
+            vo_resp_share_sweep(harmonic_resp(o, h), h);
     isolation_reference(o);
     if (p->robust.present && p->tol.present && p->design.present && !robust_create(o))
         goto fail;
@@ -236,6 +251,7 @@ void vibopt_objective_free(vibopt_objective *o)
         vibopt_objective_free(o->samples[i]);
     free(o->samples);
     vo_robust_obj_free(o->robust);
+    vo_ostates_free(o);
     vo_resp_free(o->responses);
     vo_objective_events_free(o);
     vo_operating_free(o->op);
@@ -341,35 +357,15 @@ const double *vo_objective_q_op(const vibopt_objective *o)
 vibopt_status vo_objective_shock_problem(vibopt_objective *o, const vibopt_problem **p,
                                          const vibopt_system **s)
 {
-    *p = o->lin;
-    *s = o->sys;
-    if (!o->shock_view)
-        return VIBOPT_OK;
-    const vibopt_modes *m = vibopt_modal_get(o->modal);
-    double f1 = m->n ? m->freq_hz[0] : 0;
-    if (!(f1 > 0))
-        return VO_ERR(o, VIBOPT_ENUMERIC, "shock with dynamic rates: the lowest natural "
-                                          "frequency is %g Hz", f1);
-    memcpy(o->shock_view->mounts, o->lin->mounts, o->nm * sizeof *o->lin->mounts);
-    vo_dyn_shock_rates(o->shock_view->mounts, o->nm, f1);
-    vibopt_status st = vibopt_system_run(o->shock_sys, o->shock_view);
-    if (st != VIBOPT_OK)
-        return VO_ERR(o, st, "shock with dynamic rates: assembly failed");
-    *p = o->shock_view;
-    *s = o->shock_sys;
-    return VIBOPT_OK;
+    return vo_ostate_shock_problem(o, &o->states[0], p, s);
 }
 
-/* Shock ratios of every shock the term or the constraint names (the term: term_shock_deflection.c). */
+/* Shock ratios of every shock the term or the constraint names, each at its own state
+ * (the term: term_shock_deflection.c). */
 static vibopt_status shock_terms(vibopt_objective *o)
 {
     const vo_design *d = &o->p->design;
     vibopt_objective_result *r = &o->res;
-    const vibopt_problem *sp;
-    const vibopt_system *ss;
-    vibopt_status st0 = vo_objective_shock_problem(o, &sp, &ss);
-    if (st0 != VIBOPT_OK)
-        return st0;
     size_t ts = d->terms[VIBOPT_TERM_SHOCK_DEFLECTION].shock;
     int term_on = d->terms[VIBOPT_TERM_SHOCK_DEFLECTION].enabled;
     for (size_t s = 0; s < o->p->nshocks; s++) {
@@ -378,10 +374,9 @@ static vibopt_status shock_terms(vibopt_objective *o)
         if (!in_term && !in_cons)
             continue;
         double *ratio = o->shock_ratio + 3 * o->nm * s;
-        vibopt_status st = vo_resp_shock(o->responses, sp, ss, s, ratio,
-                                         o->shock_travel + 3 * o->nm * s);
+        vibopt_status st = vo_objective_shock_at(o, s, ratio, o->shock_travel + 3 * o->nm * s);
         if (st != VIBOPT_OK)
-            return VO_ERR(o, st, "shock %s: %s", o->p->shocks[s].name, vo_resp_errmsg(o->responses));
+            return st;
         for (size_t i = 0; i < 3 * o->nm; i++)
             r->shock_ratio = fmax(r->shock_ratio, ratio[i]);
     }
@@ -389,19 +384,24 @@ static vibopt_status shock_terms(vibopt_objective *o)
 }
 
 /* Peak transmissibility and its frequency of each harmonic the term names, into o->tpeak
- * and o->tpeak_hz (a harmonic without a force has none: the reader allows it only among
- * others; the term: term_transmissibility.c). */
-static vibopt_status transmissibility_sweeps(vibopt_objective *o, const vibopt_modes *m)
+ * and o->tpeak_hz, each swept at its own state (a harmonic without a force has none: the
+ * reader allows it only among others; the term: term_transmissibility.c). */
+static vibopt_status transmissibility_sweeps(vibopt_objective *o)
 {
     size_t th = o->p->design.terms[VIBOPT_TERM_TRANSMISSIBILITY].harmonic;
     for (size_t h = 0; h < o->p->nharmonics; h++) {
         if (th != VO_NONE && th != h)
             continue;
         double peak, hz;
-        vibopt_status st = vo_resp_transmissibility(o->responses, o->lin, o->sys, m, h, &peak, &hz);
+        vo_ostate *x;
+        vibopt_status st = vo_objective_harmonic_state(o, h, &x);
+        if (st != VIBOPT_OK)
+            return st;
+        st = vo_resp_transmissibility(x->resp, x->lin, x->sys, vibopt_modal_get(x->modal), h,
+                                      &peak, &hz);
         if (st != VIBOPT_OK)
             return VO_ERR(o, st, "harmonic %s: %s", o->p->harmonics[h].name,
-                          vo_resp_errmsg(o->responses));
+                          vo_resp_errmsg(x->resp));
         o->tpeak[h] = peak;
         o->tpeak_hz[h] = hz;
     }
@@ -409,8 +409,10 @@ static vibopt_status transmissibility_sweeps(vibopt_objective *o, const vibopt_m
 }
 
 /* Ground forces of the harmonics the isolation term and the transmitted_force constraints
- * name, one sweep each: the term's rms into o->iso_rms (the term: term_isolation.c). */
-static vibopt_status ground_force_terms(vibopt_objective *o, const vibopt_modes *m)
+ * name, one sweep each at its own state: the term's rms into o->iso_rms (the term:
+ * term_isolation.c); the states of the isolation_db constraints' harmonics are run too
+ * (their constraint reads the mounts and modes there). */
+static vibopt_status ground_force_terms(vibopt_objective *o)
 {
     const vo_design *d = &o->p->design;
     int iso_on = d->terms[VIBOPT_TERM_ISOLATION].enabled;
@@ -421,17 +423,31 @@ static vibopt_status ground_force_terms(vibopt_objective *o, const vibopt_modes 
         if (!iso && !cons)
             continue;
         double rms, *peak = cons ? o->hpeak + 3 * o->nm * h : NULL;
-        vibopt_status st = vo_resp_ground_forces(o->responses, o->lin, o->sys, m, h, &rms, peak);
+        vo_ostate *x;
+        vibopt_status st = vo_objective_harmonic_state(o, h, &x);
+        if (st != VIBOPT_OK)
+            return st;
+        st = vo_resp_ground_forces(x->resp, x->lin, x->sys, vibopt_modal_get(x->modal), h, &rms,
+                                   peak);
         if (st != VIBOPT_OK)
             return VO_ERR(o, st, "harmonic %s: %s", o->p->harmonics[h].name,
-                          vo_resp_errmsg(o->responses));
+                          vo_resp_errmsg(x->resp));
         if (iso)
             o->iso_rms = rms;
+    }
+    for (size_t i = 0; i < d->ncons; i++) {
+        vo_ostate *x;
+        const vo_constraint *c = &d->cons[i];
+        vibopt_status st = VIBOPT_OK;
+        if (c->kind == VIBOPT_CONS_ISOLATION_DB && c->has_min && c->harmonic < o->p->nharmonics)
+            st = vo_objective_harmonic_state(o, c->harmonic, &x);
+        if (st != VIBOPT_OK)
+            return st;
     }
     return VIBOPT_OK;
 }
 
-static vibopt_status run_responses(vibopt_objective *o, const vibopt_modes *m)
+static vibopt_status run_responses(vibopt_objective *o)
 {
     vibopt_objective_result *r = &o->res;
     const vo_design *d = &o->p->design;
@@ -442,9 +458,9 @@ static vibopt_status run_responses(vibopt_objective *o, const vibopt_modes *m)
     r->terms[VIBOPT_TERM_ISOLATION] = 0;
     vibopt_status st = o->need_shock ? shock_terms(o) : VIBOPT_OK;
     if (st == VIBOPT_OK && o->need_harm && d->terms[VIBOPT_TERM_TRANSMISSIBILITY].enabled)
-        st = transmissibility_sweeps(o, m);
+        st = transmissibility_sweeps(o);
     if (st == VIBOPT_OK)
-        st = ground_force_terms(o, m);
+        st = ground_force_terms(o);
     if (st == VIBOPT_OK && o->events) {
         const vibopt_problem *sp;
         const vibopt_system *ss;
@@ -533,7 +549,7 @@ vibopt_status vibopt_objective_run(vibopt_objective *o, const double *x)
     VO_ARG_MSG(o, !x || vo_all_finite(x, o->nvars),
                "vibopt_objective_run: a design variable is not finite");
     vo_objective_apply(o, x ? x : o->x0);
-    vo_resp_new_design(o->responses);
+    vo_ostates_new_design(o);
     o->nevals++;
     /* the operating point first: the modes and responses are linearised there, the
      * statics keep the full (nonlinear) design */
@@ -544,13 +560,14 @@ vibopt_status vibopt_objective_run(vibopt_objective *o, const double *x)
         VO_ERR(o, st, "assembly of the design failed");
     else
         st = objective_modes(o);
+    vo_ostates_main(o, st);
     if (st == VIBOPT_OK) {
         if (o->need_static && (st = vibopt_static_run(o->stat, o->view, o->sys)) != VIBOPT_OK)
             VO_ERR(o, st, "%s", vibopt_static_errmsg(o->stat));
     }
     const vibopt_modes *m = vibopt_modal_get(o->modal);
     if (st == VIBOPT_OK)
-        st = run_responses(o, m);
+        st = run_responses(o);
     if (st != VIBOPT_OK) {
         penalise(o, st);
         return st;
@@ -732,6 +749,7 @@ void vo_objective_forget(vibopt_objective *o)
     vo_static_forget(o->stat);
     if (o->op)
         vo_operating_forget(o->op);
+    vo_ostates_forget(o);
     for (size_t i = 0; o->samples && i < vo_robust_obj_n(o->robust); i++)
         vo_objective_forget(o->samples[i]);
 }

@@ -63,6 +63,28 @@ const char *vo_resp_errmsg(const vo_responses *d);
 /* Travel used for shock ratios when a mount has none: 10 mm (README, 'Objective terms'). */
 #define VO_DEFAULT_TRAVEL 0.01
 
+/* One operating state the objective's shocks, sweeps or drive events run at (contract
+ * 11.1; design/objective_states.c), linearised once per evaluated design as
+ * vibopt_analysis_run linearises its slots. */
+typedef struct vo_ostate {
+    size_t load;                /* its load case; VO_NONE: none */
+    int own;                    /* 1: the workspaces are its own; 0: the modes' state, whose
+                                 * are the objective's (sys, modal, responses, ...) */
+    vo_operating *op;           /* its equilibrium (NULL: none on a design without any) */
+    const vibopt_problem *lin;  /* after a run: the design linearised there */
+    const double *q;            /* its equilibrium, NULL for none */
+    vibopt_system *sys;         /* assembled from lin */
+    vibopt_modal *modal;        /* its modes (frequency-consistent with dynamic rates) */
+    struct vo_modal_dyn *mdyn;
+    vibopt_problem *shock_view; /* lin's mounts at f1's storage rates (dynamic rates only) */
+    vibopt_system *shock_sys;
+    vo_responses *resp;         /* its shocks and sweeps the terms and constraints name */
+    vo_responses *mc;           /* made on first use by the Monte Carlo's shock rows */
+    unsigned long epoch;        /* the design it was run for (the objective's epoch) */
+    unsigned long sp_epoch;     /* the design its shock view was made for */
+    vibopt_status st;           /* of that run */
+} vo_ostate;
+
 struct vibopt_objective {
     const vibopt_problem *p;
     vibopt_problem *view;       /* p with mounts = base + variables */
@@ -113,7 +135,39 @@ struct vibopt_objective {
     /* drive events named by constraints (design/objective_events.c); NULL without */
     struct vo_events *events;
     double *ev_travel, *ev_force; /* per event, mount, axis: |travel used|, peak force */
+    /* the operating states (design/objective_states.c): [0] the modes', then the others */
+    size_t nstates;
+    vo_ostate *states;
+    unsigned long epoch;        /* bumped by every design applied for an evaluation */
 };
+
+/* The operating states of o (design/objective_states.c). _create: one per distinct state a
+ * shock, harmonic or event of p names (0: out of memory); _new_design: a design was
+ * applied (every state runs again on first use); _main: the modes' state is o's own
+ * linearisation just made (status st); _forget: drop the warm starts. */
+int vo_ostates_create(vibopt_objective *o);
+void vo_ostates_free(vibopt_objective *o);
+void vo_ostates_new_design(vibopt_objective *o);
+void vo_ostates_main(vibopt_objective *o, vibopt_status st);
+void vo_ostates_forget(vibopt_objective *o);
+
+/* vo_objective_state: state load of the design applied, run on first use for it (its
+ * equilibrium warm from the last, view, system, modes; never twice per design) into *x.
+ * The message goes to o->errmsg. */
+vibopt_status vo_objective_state(vibopt_objective *o, size_t load, vo_ostate **x);
+/* vo_objective_harmonic_state: the state harmonic h runs at. */
+vibopt_status vo_objective_harmonic_state(vibopt_objective *o, size_t h, vo_ostate **x);
+
+/* vo_ostate_shock_problem: the problem and system the shocks of state x run on: x->lin, or
+ * with dynamic rates the storage rates and equivalent viscous loss at x's lowest natural
+ * frequency (contract 6.4), made once per design. */
+vibopt_status vo_ostate_shock_problem(vibopt_objective *o, vo_ostate *x,
+                                      const vibopt_problem **p, const vibopt_system **s);
+
+/* vo_objective_shock_at: shock s of the design applied, at its own state (its ratios and
+ * travel as vo_resp_shock gives them): read again when the terms ran it for this design. */
+vibopt_status vo_objective_shock_at(vibopt_objective *o, size_t s, double *ratio,
+                                    double *travel);
 
 /* Drive events of the constraints (design/objective_events.c): vo_objective_uses_event: a
  * travel or transmitted_force constraint of p lists event e; vo_objective_events_needed: some
@@ -156,10 +210,9 @@ void vo_objective_apply(vibopt_objective *o, const double *x);
  * cold, so its evaluations are the same whichever thread or rank ran the runs before it. */
 void vo_objective_forget(vibopt_objective *o);
 
-/* vo_objective_shock_problem: the problem and system o's shocks run on after its last
- * evaluation: o->lin, or with dynamic rates the storage rates and equivalent viscous loss at
- * the lowest natural frequency (contract 6.4; o's modes must be those of that evaluation).
- * The one definition, for the shock term and for the Monte Carlo's shock rows. */
+/* vo_objective_shock_problem: vo_ostate_shock_problem of the modes' state (o->lin, or with
+ * dynamic rates the storage rates and viscous loss at its lowest natural frequency, contract
+ * 6.4) after o's last evaluation. */
 vibopt_status vo_objective_shock_problem(vibopt_objective *o, const vibopt_problem **p,
                                          const vibopt_system **s);
 

@@ -252,16 +252,20 @@ static void eval_transmitted_force(vibopt_objective *o, const vo_constraint *c, 
 }
 
 /* isolation_db (contract 10.6): every axis of the mounts with an attachment at least min dB
- * at every grid point of the harmonic (at the rates the modes ran on); the others give an
- * inactive -1. The check reports the smallest. */
+ * at every grid point of the harmonic (at the rates and natural frequencies of the
+ * harmonic's own state, run by ground_force_terms); the others give an inactive -1. The
+ * check reports the smallest. */
 static void eval_isolation_db(vibopt_objective *o, const vo_constraint *c, size_t *g, size_t *k)
 {
-    const vibopt_modes *md = vibopt_modal_get(o->modal);
+    vo_ostate *x = NULL;
+    vo_objective_harmonic_state(o, c->harmonic, &x);   /* run for this design already */
+    const vibopt_modes *md = vibopt_modal_get(x ? x->modal : o->modal);
+    const vibopt_problem *lin = x ? x->lin : o->lin;
     const vo_harmonic *h = &o->p->harmonics[c->harmonic];
     double worst = INFINITY, s = fmax(fabs(c->min), 1.0);
     for (size_t m = 0; m < o->nm; m++)
         for (int a = 0; a < 3; a++) {
-            const vo_mount *mt = &o->lin->mounts[m];
+            const vo_mount *mt = &lin->mounts[m];
             double v = mt->att.present
                            ? vo_attach_isolation_sweep_min(mt, a, h, md->freq_hz, md->n)
                            : NAN;

@@ -57,29 +57,18 @@ static void static_row(const vibopt_problem *q, const vibopt_static_case *c, dou
     }
 }
 
-/* The shocks of sample problem sp on the objective's analysed design. */
-static vibopt_status shock_row(const mc_ctx *c, const vibopt_problem *sp, vibopt_objective *o,
-                               double *row, char *msg)
+/* The shocks on the objective's analysed design, each at its own operating state
+ * (contract 11.1), as its terms run them: those the terms ran are read again. */
+static vibopt_status shock_row(const mc_ctx *c, vibopt_objective *o, double *row, char *msg)
 {
     size_t nm = c->q->nmounts;
-    /* the objective's own responses when it has them: the shocks its terms ran are read
-     * again, not run again */
-    vo_responses *own = vo_resp_has_shock(o->responses) ? NULL : vo_resp_create(sp, 1, 0);
-    vo_responses *resp = own ? own : o->responses;
     double *ratio = malloc(6 * (nm ? nm : 1) * sizeof *ratio);
-    vibopt_status st = vo_resp_has_shock(resp) && ratio ? VIBOPT_OK : VIBOPT_ENOMEM;
+    vibopt_status st = ratio ? VIBOPT_OK : VIBOPT_ENOMEM;
     if (st != VIBOPT_OK)
         vo_set_error(msg, st, "out of memory");
-    else if (own) /* the design's laws, travel on the total deflection, as the objective's */
-        vo_resp_set_operating(own, o->view, vo_objective_q_op(o));
-    const vibopt_problem *shp = NULL;
-    const vibopt_system *shs = NULL;
-    if (st == VIBOPT_OK && (st = vo_objective_shock_problem(o, &shp, &shs)) != VIBOPT_OK)
-        vo_set_error(msg, st, "%s", o->errmsg);
     for (size_t s = 0; st == VIBOPT_OK && s < c->L.nshocks; s++) {
-        st = vo_resp_shock(resp, shp, shs, s, ratio, ratio + 3 * nm);
-        if (st != VIBOPT_OK) {
-            vo_set_error(msg, st, "shock %s: %s", c->q->shocks[s].name, vo_resp_errmsg(resp));
+        if ((st = vo_objective_shock_at(o, s, ratio, ratio + 3 * nm)) != VIBOPT_OK) {
+            vo_set_error(msg, st, "%s", o->errmsg);
             break;
         }
         double t = 0;
@@ -88,7 +77,6 @@ static vibopt_status shock_row(const mc_ctx *c, const vibopt_problem *sp, vibopt
         row[c->L.shock + s] = t;
     }
     free(ratio);
-    vo_resp_free(own);
     return st;
 }
 
@@ -137,7 +125,7 @@ static vibopt_status mc_item(void *ctx, size_t i, int w, double *row, char *msg)
         fill_row(c, o, row);
     if (st == VIBOPT_OK && c->L.nshocks) {
         char m2[VO_ERRMSG_MAX];
-        if ((st = shock_row(c, sp, o, row, m2)) != VIBOPT_OK)
+        if ((st = shock_row(c, o, row, m2)) != VIBOPT_OK)
             vo_set_error(msg, st, "tolerance sample %zu: %s", i + 1, m2);
     }
     vibopt_objective_free(o);
@@ -331,7 +319,7 @@ vibopt_status vo_robust_metric_row(const vibopt_problem *q, vibopt_objective *o,
         metric_plan(q, &c.L, o, meta, cols);
         fill_row(&c, o, row);
         if (c.L.nshocks)
-            st = shock_row(&c, q, o, row, msg);
+            st = shock_row(&c, o, row, msg);
     }
     for (size_t k = 0; st == VIBOPT_OK && k < n; k++)
         vals[k] = row[cols[k]];

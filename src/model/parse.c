@@ -503,82 +503,6 @@ static vibopt_status parse_harmonic(vo_pctx *c, struct fy_node *item, size_t i)
     return parse_state_ref(c, item, &h->op);
 }
 
-/* ---- operating states the objective cannot follow (contract 11.1) ----------------------- */
-
-/* 1 when the objective evaluates shock i: a shock_deflection term or constraint, a travel
- * constraint naming it, or the tolerance Monte Carlo (its shock rows take every shock). */
-static int objective_uses_shock(const vibopt_problem *p, size_t i)
-{
-    const vo_design *d = &p->design;
-    const vo_term *t = &d->terms[VIBOPT_TERM_SHOCK_DEFLECTION];
-    if (p->tol.present || (d->present && t->enabled && (t->shock == VO_NONE || t->shock == i)))
-        return 1;
-    for (size_t k = 0; d->present && k < d->ncons; k++) {
-        const vo_constraint *c = &d->cons[k];
-        if (c->kind == VIBOPT_CONS_SHOCK_DEFLECTION && (c->shock == VO_NONE || c->shock == i))
-            return 1;
-        for (size_t j = 0; c->kind == VIBOPT_CONS_TRAVEL && j < c->nshocks; j++)
-            if (c->shocks[j] == i)
-                return 1;
-    }
-    return 0;
-}
-
-/* 1 when the objective sweeps harmonic i: the transmissibility or isolation term, or a
- * transmitted_force constraint naming it. */
-static int objective_uses_harmonic(const vibopt_problem *p, size_t i)
-{
-    const vo_design *d = &p->design;
-    const vo_term *t = &d->terms[VIBOPT_TERM_TRANSMISSIBILITY];
-    const vo_term *iso = &d->terms[VIBOPT_TERM_ISOLATION];
-    size_t ih = iso->harmonic < p->nharmonics ? iso->harmonic : p->nharmonics == 1 ? 0 : VO_NONE;
-    if (!d->present)
-        return 0;
-    if ((t->enabled && (t->harmonic == VO_NONE || t->harmonic == i)) || (iso->enabled && ih == i))
-        return 1;
-    for (size_t k = 0; k < d->ncons; k++)
-        if (d->cons[k].kind == VIBOPT_CONS_TRANSMITTED_FORCE && d->cons[k].harmonic == i)
-            return 1;
-    return 0;
-}
-
-/* The error at list[i].operating_point (or, when the item inherits the top-level one, at
- * modes.operating_point): the objective runs its shocks and sweeps at the modes' state. */
-static vibopt_status state_err(vo_pctx *c, struct fy_node *root, const char *list, size_t i,
-                               const vo_state_ref *r, const char *what)
-{
-    const vibopt_problem *p = c->p;
-    size_t ms = vo_state_of(p, &p->modes_op);
-    const char *mname = ms == VO_NONE ? "none" : p->loads[ms].name;
-    struct fy_node *k, *n = vo_pget(root, r->given ? list : "modes", &k);
-    vo_ppush_key(c, r->given ? list : "modes", k);
-    if (r->given) {
-        struct fy_node *item = vo_pderef(fy_node_sequence_get_by_index(n, (int)i));
-        vo_ppush_index(c, i, item);
-        n = item;
-    }
-    vo_pget(n, "operating_point", &k);
-    vo_ppush_key(c, "operating_point", k);
-    return vo_perr(c, k, "the design's objective (or the tolerance Monte Carlo) evaluates %s "
-                   "'%s' at the modes' operating point (%s), not at its own (%s); give both "
-                   "the same operating point", what, list[0] == 's'
-                   ? p->shocks[i].name : p->harmonics[i].name, mname,
-                   vo_state_of(p, r) == VO_NONE ? "none" : p->loads[vo_state_of(p, r)].name);
-}
-
-static vibopt_status check_objective_states(vo_pctx *c, struct fy_node *root)
-{
-    const vibopt_problem *p = c->p;
-    size_t ms = vo_state_of(p, &p->modes_op);
-    for (size_t i = 0; i < p->nshocks; i++)
-        if (vo_state_of(p, &p->shocks[i].op) != ms && objective_uses_shock(p, i))
-            return state_err(c, root, "shocks", i, &p->shocks[i].op, "shock");
-    for (size_t i = 0; i < p->nharmonics; i++)
-        if (vo_state_of(p, &p->harmonics[i].op) != ms && objective_uses_harmonic(p, i))
-            return state_err(c, root, "harmonics", i, &p->harmonics[i].op, "harmonic");
-    return VIBOPT_OK;
-}
-
 /* ---- document ---------------------------------------------------------------------------- */
 
 vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
@@ -640,7 +564,6 @@ vibopt_status vo_parse_root(vo_pctx *c, struct fy_node *root)
     VO_TRY(vo_parse_spec_frequencies(c, root));
     VO_TRY(vo_parse_sensitivity(c, root));
     VO_TRY(vo_parse_doe(c, root));
-    VO_TRY(vo_parse_export(c, root));
-    return check_objective_states(c, root);
+    return vo_parse_export(c, root);
 }
 
