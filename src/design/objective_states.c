@@ -54,7 +54,10 @@ static int state_init(vibopt_objective *o, vo_ostate *x, size_t load)
     if ((load != VO_NONE || p->operating_point != VO_NONE) && !(x->op = vo_operating_create(p)))
         return 0;
     x->sys = vibopt_system_create(o->view);
-    x->modal = x->sys ? vibopt_modal_create(x->sys) : NULL;
+    /* the mass matrix the modal plans factor (as the objective's own system) */
+    if (!x->sys || vibopt_system_run(x->sys, o->view) != VIBOPT_OK)
+        return 0;
+    x->modal = vibopt_modal_create(x->sys);
     if (!x->sys || !x->modal)
         return 0;
     int shock = runs_shock_at(o, load), harm = runs_harmonic_at(o, load);

@@ -113,6 +113,9 @@ static vibopt_status mc_item(void *ctx, size_t i, int w, double *row, char *msg)
                      i + 1);
     if (o) {
         o->perturb = pt;
+        /* from cold, as an analysis of the perturbed design: not from the equilibria the
+         * isolation reference left (of the design without the mounts' scatter) */
+        vo_objective_forget(o);
         if (c->ref) {
             o->iso_ref = c->ref->iso_ref;
             o->iso_status = c->ref->iso_status;
