@@ -234,6 +234,54 @@ print("differs:", diffs) if diffs else None
 sys.exit(1 if diffs or a.get("evaluations", 0) < 2 else 0)
 PY
 
+# an optimisation whose objective and constraints use shocks and sweeps at states other than
+# the modes' (contract 11.1): it runs, and its final constraint values and transmissibility
+# term are those of the final design's analysis in the same results.json
+mk optS weight - push none - push none -
+sed -i 's/^    damping: \[0.1, 0.1, 0.3\]$/&\n    travel: {u: [-8, 8], v: [-8, 8], w: [-11, 11]}/' "$T/optS.problem"
+cat >>"$T/optS.problem" <<'EOF'
+design:
+  variables:
+    - {name: rear-k, mounts: [rr], param: stiffness.scale, min: 0.7, max: 1.4}
+    - {name: front-x, mounts: [fl, fr], param: position.x, min: 180, max: 240}
+  objective: {shock_deflection: {weight: 1}, transmissibility: {weight: 1, harmonic: shake},
+              isolation: {weight: 1, harmonic: shake}}
+  constraints:
+    travel: {shocks: [bump, kick], max: 100%}
+    transmitted_force: {harmonic: rock, max: 40 N}
+  optimizer: {max_evaluations: 40, seed: 2}
+EOF
+(cd "$T" && "$VIBOPT" --quiet --no-plots optS.problem --out optS >/dev/null 2>"err-optS.txt"); rc=$?
+[ $rc = 0 ] || [ $rc = 3 ] && ok "a design at several states optimises (exit $rc)" || bad "optS: exit $rc: $(cat "$T/err-optS.txt")"
+python3 - "$T/optS/results.json" <<'PY' \
+    && ok "final constraints and terms at each analysis' own state are the final analysis' (1e-9)" \
+    || bad "optimisation at several states against its final analysis"
+import json, sys
+r = json.load(open(sys.argv[1]))
+o = r["optimization"]
+sh = {s["name"]: s for s in r["shock"]}
+hm = {h["name"]: h for h in r["harmonic"]}
+states = {n: sh[n]["operating_point"] for n in ("bump", "kick")}
+states.update({n: hm[n]["operating_point"] for n in ("shake", "rock")})
+want_states = {"bump": "push", "kick": None, "shake": "push", "rock": None}
+lim = {m["name"]: m.get("travel") for m in r["design"]["mounts"]}
+travel = max(abs(u) for n in ("bump", "kick") for m in sh[n]["mounts"] if lim[m["name"]]
+             for a, u in enumerate(m["peak_travel_used"]) if lim[m["name"]][a] is not None)
+force = max(f for m in hm["rock"]["mounts"] for f in m["peak_force"])   # all on ground
+trans = hm["shake"]["peak_transmissibility"]
+c = {x["name"]: x["value"] for x in o["constraints"]}
+got = {"travel": (c["travel"], travel), "transmitted_force": (c["transmitted_force"], force),
+       "transmissibility": (o["terms"]["transmissibility"], trans)}
+bad = [f"{k}: optimisation {a!r}, analysis {b!r}" for k, (a, b) in got.items()
+       if not abs(a - b) <= 1e-9 * max(abs(a), abs(b))]
+if states != want_states:
+    bad.append(f"states {states}")
+if o["evaluations"] < 10 or travel <= 0.05 or force <= 0:
+    bad.append(f"{o['evaluations']} evaluations, travel {travel}, force {force}: no test")
+print("\n".join(bad)) if bad else None
+sys.exit(1 if bad else 0)
+PY
+
 # bad input: FILE:LINE:COLUMN naming the key, exit 1, nothing written
 mk badS weight - - zap - - - -
 mk badH weight - - - - - none zap
