@@ -461,12 +461,8 @@ static vibopt_status run_responses(vibopt_objective *o)
         st = transmissibility_sweeps(o);
     if (st == VIBOPT_OK)
         st = ground_force_terms(o);
-    if (st == VIBOPT_OK && o->events) {
-        const vibopt_problem *sp;
-        const vibopt_system *ss;
-        if ((st = vo_objective_shock_problem(o, &sp, &ss)) == VIBOPT_OK)
-            st = vo_objective_events_run(o, sp, ss);
-    }
+    if (st == VIBOPT_OK && o->events)   /* each at its own state */
+        st = vo_objective_events_run(o);
     return st;
 }
 

@@ -31,6 +31,24 @@ int vo_objective_events_needed(const vibopt_problem *p)
     return 0;
 }
 
+/* Event e of the design just evaluated, planned at its state (lin, sp), into ev_travel
+ * and ev_force. */
+static vibopt_status run_event(vibopt_objective *o, const vibopt_problem *lin,
+                               const vibopt_problem *sp, size_t e)
+{
+    vibopt_status st = vo_events_run_one(o->events, lin, sp, o->stat, e, o->errmsg);
+    if (st != VIBOPT_OK)
+        return st;
+    const vo_event_result *r = vo_events_get(o->events, e);
+    for (size_t m = 0; m < o->nm; m++)
+        for (size_t a = 0; a < 3; a++) {
+            size_t j = 3 * o->nm * e + 3 * m + a;
+            o->ev_travel[j] = r->mounts[m].has_travel[a] ? fabs(r->mounts[m].peak_travel_used[a]) : 0;
+            o->ev_force[j] = r->mounts[m].peak_force[a];
+        }
+    return VIBOPT_OK;
+}
+
 int vo_objective_events_create(vibopt_objective *o)
 {
     const vibopt_problem *p = o->p;
@@ -51,22 +69,27 @@ void vo_objective_events_free(vibopt_objective *o)
     free(o->ev_travel);
 }
 
-vibopt_status vo_objective_events_run(vibopt_objective *o, const vibopt_problem *sp,
-                                      const vibopt_system *ss)
+vibopt_status vo_objective_events_run(vibopt_objective *o)
 {
-    vibopt_status st = vo_events_plan(o->events, o->view, sp, ss, o->errmsg);
+    vibopt_status st = VIBOPT_OK;
+    /* each state's events on the design linearised there (contract 11.1): planned once */
     for (size_t e = 0; st == VIBOPT_OK && e < o->p->nevents; e++) {
-        if (!vo_objective_uses_event(o->p, e))
+        size_t load = o->p->events[e].op;
+        int first = 1;
+        for (size_t k = 0; k < e && first; k++)
+            first = !(o->p->events[k].op == load && vo_objective_uses_event(o->p, k));
+        if (!vo_objective_uses_event(o->p, e) || !first)
             continue;
-        if ((st = vo_events_run_one(o->events, o->lin, sp, o->stat, e, o->errmsg)) != VIBOPT_OK)
+        vo_ostate *x;
+        const vibopt_problem *sp;
+        const vibopt_system *ss;
+        if ((st = vo_objective_state(o, load, &x)) != VIBOPT_OK ||
+            (st = vo_ostate_shock_problem(o, x, &sp, &ss)) != VIBOPT_OK ||
+            (st = vo_events_plan(o->events, o->view, load, sp, ss, o->errmsg)) != VIBOPT_OK)
             break;
-        const vo_event_result *r = vo_events_get(o->events, e);
-        for (size_t m = 0; m < o->nm; m++)
-            for (size_t a = 0; a < 3; a++) {
-                size_t j = 3 * o->nm * e + 3 * m + a;
-                o->ev_travel[j] = r->mounts[m].has_travel[a] ? fabs(r->mounts[m].peak_travel_used[a]) : 0;
-                o->ev_force[j] = r->mounts[m].peak_force[a];
-            }
+        for (size_t k = e; st == VIBOPT_OK && k < o->p->nevents; k++)
+            if (o->p->events[k].op == load && vo_objective_uses_event(o->p, k))
+                st = run_event(o, x->lin, sp, k);
     }
     return st;
 }

@@ -173,13 +173,12 @@ vibopt_status vo_objective_shock_at(vibopt_objective *o, size_t s, double *ratio
  * travel or transmitted_force constraint of p lists event e; vo_objective_events_needed: some
  * constraint lists one; _create (0: out of memory) and _free o's workspace for them;
  * _run: each listed event of the design just evaluated into ev_travel and ev_force, on the
- * shocks' problem and system sp, ss (vo_objective_shock_problem). */
+ * shocks' problem and system of its own operating point (vo_ostate_shock_problem). */
 int vo_objective_uses_event(const vibopt_problem *p, size_t e);
 int vo_objective_events_needed(const vibopt_problem *p);
 int vo_objective_events_create(vibopt_objective *o);
 void vo_objective_events_free(vibopt_objective *o);
-vibopt_status vo_objective_events_run(vibopt_objective *o, const vibopt_problem *sp,
-                                      const vibopt_system *ss);
+vibopt_status vo_objective_events_run(vibopt_objective *o);
 
 /* The robust objective's sample and statistics (design/robust_obj.c; the objective
  * evaluates the sample). vo_robust_obj_create: robust.samples perturbed problems of p (bodies

@@ -22,6 +22,8 @@ static int slot_create(vibopt_analysis *a, const vibopt_problem *p, size_t i)
         sl->nshocks += vo_states_index(a->states, vo_state_of(p, &p->shocks[k].op)) == i;
     for (size_t k = 0; k < p->nharmonics; k++)
         sl->nharmonics += vo_states_index(a->states, vo_state_of(p, &p->harmonics[k].op)) == i;
+    for (size_t k = 0; k < p->nevents; k++)
+        sl->nevents += vo_states_index(a->states, p->events[k].op) == i;
     sl->sys = vibopt_system_create(p);
     if (!sl->sys || vibopt_system_run(sl->sys, p) != VIBOPT_OK)
         return 0;
@@ -82,6 +84,9 @@ vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p)
     a->states = vo_states_create(p);
     if (!a->stat || !a->centres || !a->shock || !a->harm || !a->states)
         goto fail;
+    for (size_t e = 0; e < p->nevents; e++)   /* each event at its own state (11.1) */
+        if (vo_states_add(a->states, p, p->events[e].op) != VIBOPT_OK)
+            goto fail;
     if (p->nevents && !(a->events = vo_events_create(p)))
         goto fail;
     a->nslots = vo_states_count(a->states);
@@ -241,19 +246,27 @@ static vibopt_status run_slot_shocks(vibopt_analysis *a, size_t i)
     return VIBOPT_OK;
 }
 
-/* Drive events (contract 11.2) on the top-level state's system (the shocks' rule for
- * dynamic rates at its f1), each from its own start equilibrium. */
+/* Drive events (contract 11.2), each on the system linearised at its own operating point
+ * (the shocks' rule for dynamic rates at that state's f1, contract 11.1), from its own
+ * start equilibrium. */
 static vibopt_status run_events(vibopt_analysis *a)
 {
-    vo_slot *sl = &a->slots[a->top];
-    const vibopt_problem *lin = sl->lin, *p = lin;
-    const vibopt_system *sys = sl->sys;
-    vibopt_status st;
     if (!(a->valid & VIBOPT_ANALYSIS_STATIC))
         return VO_ERR(a, VIBOPT_EARG, "drive events need the static analysis (their start)");
-    if ((st = shock_problem(a, sl, &p, &sys)) != VIBOPT_OK)
-        return st;
-    return vo_events_run(a->events, a->p, lin, p, sys, a->stat, a->errmsg);
+    for (size_t i = 0; i < a->nslots; i++) {
+        vo_slot *sl = &a->slots[i];
+        const vibopt_problem *lin = sl->lin, *p = lin;
+        const vibopt_system *sys = sl->sys;
+        vibopt_status st;
+        if (!sl->nevents)
+            continue;
+        if ((st = shock_problem(a, sl, &p, &sys)) != VIBOPT_OK)
+            return st;
+        if ((st = vo_events_run(a->events, a->p, sl->load, lin, p, sys, a->stat,
+                                a->errmsg)) != VIBOPT_OK)
+            return st;
+    }
+    return VIBOPT_OK;
 }
 
 static vibopt_status run_shocks(vibopt_analysis *a)
@@ -403,11 +416,11 @@ static vibopt_status slot_modes(vibopt_analysis *a, size_t i)
 }
 
 /* 1 when slot i's modes are needed: the modes' own, and those of a state that a selected
- * shock or harmonic runs at. */
+ * shock, event or harmonic runs at. */
 static int slot_needs_modes(const vibopt_analysis *a, size_t i)
 {
     const vo_slot *sl = &a->slots[i];
-    return i == 0 || (sl->nshocks && (a->select & VIBOPT_ANALYSIS_SHOCK)) ||
+    return i == 0 || ((sl->nshocks || sl->nevents) && (a->select & VIBOPT_ANALYSIS_SHOCK)) ||
            (sl->nharmonics && (a->select & VIBOPT_ANALYSIS_HARMONIC));
 }
 

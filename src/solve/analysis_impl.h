@@ -26,6 +26,7 @@ typedef struct vo_slot {
                                   * viscous loss of its f1 (NULL without dynamic rates) */
     vibopt_system *shock_sys;    /* its assembled system */
     size_t nshocks, nharmonics;  /* how many shocks and harmonics run at this state */
+    size_t nevents;              /* and drive events (their operating point, 11.1) */
 } vo_slot;
 
 struct vibopt_analysis {

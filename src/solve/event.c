@@ -37,12 +37,19 @@
 
 struct vo_events {
     size_t nev, n, nmt;
-    vibopt_shock *w;            /* one slot per event */
+    vibopt_shock *w;            /* the workspace of the event being run (one of ws) */
+    size_t ngroups;             /* the events' distinct operating points (contract 11.1) */
+    vibopt_shock **ws;          /* per group: a workspace, one slot per event, planned on
+                                 * the system linearised at that state */
+    size_t *gload;              /* per group: its state (a load case; VO_NONE: none) */
+    size_t *group;              /* per event: its group */
     vo_event_result *res;       /* nev */
     vo_event_mount *mounts;     /* nev x nmt */
     vo_event_body *bodies;      /* nev x nb */
     double *dstart, *kdyn;      /* nev x 3 nmt: start deflections, dynamic increments */
-    double *cax;                /* 3 nmt: each axis' damping in the planned system */
+    double *cax;                /* 3 nmt: each axis' damping in the planned system (the
+                                 * running event's row of cax_all) */
+    double *cax_all;            /* nev x 3 nmt: the same per event, of its own state */
     double *fmax, *tfmax;       /* 3 nmt: running max |F| and its time */
     double *F0, *dF0, *F1, *dF1;  /* 3 nmt: F and F' at the step's ends */
     double *y, *yd;             /* N: dense state and its derivative */
@@ -57,6 +64,32 @@ static size_t event_segments(const vo_event *e)
     if (e->kind == VO_EVENT_ORDER && e->ntorque > 1)
         k += e->nspeed * e->ntorque;
     return k > SEG_MAX + 3 ? SEG_MAX + 3 : k;
+}
+
+/* One workspace per distinct operating point of the events (each event's slot in its
+ * group's workspace): the plan of one state's system does not touch another's. */
+static int make_groups(vo_events *ev, const vibopt_problem *p, size_t segcap)
+{
+    ev->ws = calloc(ev->nev, sizeof *ev->ws);
+    ev->gload = calloc(ev->nev, sizeof *ev->gload);
+    ev->group = calloc(ev->nev, sizeof *ev->group);
+    if (!ev->ws || !ev->gload || !ev->group)
+        return 0;
+    for (size_t i = 0; i < ev->nev; i++) {
+        size_t g = 0;
+        while (g < ev->ngroups && ev->gload[g] != p->events[i].op)
+            g++;
+        if (g == ev->ngroups) {
+            ev->gload[g] = p->events[i].op;
+            if (!(ev->ws[g] = vo_shock_create_slots(p, ev->nev, segcap)))
+                return 0;
+            vo_shock_force_integration(ev->ws[g], 1);
+            ev->ngroups++;
+        }
+        ev->group[i] = g;
+    }
+    ev->w = ev->ws[0];
+    return 1;
 }
 
 vo_events *vo_events_create(const vibopt_problem *p)
@@ -74,19 +107,22 @@ vo_events *vo_events_create(const vibopt_problem *p)
         size_t k = event_segments(&p->events[i]);
         segcap = k > segcap ? k : segcap;
     }
-    ev->w = vo_shock_create_slots(p, ev->nev, segcap);
-    ev->res = calloc(ev->nev, sizeof *ev->res);
-    ev->mounts = calloc(ev->nev * (ev->nmt ? ev->nmt : 1), sizeof *ev->mounts);
-    ev->bodies = calloc(ev->nev * p->nbodies, sizeof *ev->bodies);
-    ev->dstart = calloc(2 * ev->nev * m3 + 7 * m3 + 4 * ev->n, sizeof(double));
-    if (!ev->w || !ev->res || !ev->mounts || !ev->bodies || !ev->dstart) {
+    if (!make_groups(ev, p, segcap)) {
         vo_events_free(ev);
         return NULL;
     }
-    vo_shock_force_integration(ev->w, 1);
+    ev->res = calloc(ev->nev, sizeof *ev->res);
+    ev->mounts = calloc(ev->nev * (ev->nmt ? ev->nmt : 1), sizeof *ev->mounts);
+    ev->bodies = calloc(ev->nev * p->nbodies, sizeof *ev->bodies);
+    ev->dstart = calloc(3 * ev->nev * m3 + 6 * m3 + 4 * ev->n, sizeof(double));
+    if (!ev->res || !ev->mounts || !ev->bodies || !ev->dstart) {
+        vo_events_free(ev);
+        return NULL;
+    }
     ev->kdyn = ev->dstart + ev->nev * m3;
-    ev->cax = ev->kdyn + ev->nev * m3;
-    ev->fmax = ev->cax + m3;
+    ev->cax_all = ev->kdyn + ev->nev * m3;
+    ev->cax = ev->cax_all;
+    ev->fmax = ev->cax_all + ev->nev * m3;
     ev->tfmax = ev->fmax + m3;
     ev->F0 = ev->tfmax + m3;
     ev->dF0 = ev->F0 + m3;
@@ -105,7 +141,11 @@ void vo_events_free(vo_events *ev)
 {
     if (!ev)
         return;
-    vibopt_shock_free(ev->w);
+    for (size_t g = 0; ev->ws && g < ev->ngroups; g++)
+        vibopt_shock_free(ev->ws[g]);
+    free(ev->ws);
+    free(ev->gload);
+    free(ev->group);
     free(ev->res);
     free(ev->mounts);
     free(ev->bodies);
@@ -139,8 +179,9 @@ static double axis_of(const vibopt_shock *w, const double *x, size_t m, size_t a
 static void axis_forces(const vo_events *ev, size_t i, const double *y, const double *yd,
                         double *F, double *dF)
 {
-    const vibopt_shock *w = ev->w;
+    const vibopt_shock *w = ev->ws[ev->group[i]];
     const double *ds = ev->dstart + 3 * ev->nmt * i, *kd = ev->kdyn + 3 * ev->nmt * i;
+    const double *cax = ev->cax_all + 3 * ev->nmt * i;
     size_t n = ev->n;
     for (size_t m = 0; m < ev->nmt; m++) {
         const vo_mount *mt = &ev->full->mounts[m];
@@ -148,9 +189,9 @@ static void axis_forces(const vo_events *ev, size_t i, const double *y, const do
             size_t j = 3 * m + a;
             double d = axis_of(w, y, m, a), dd = axis_of(w, y + n, m, a), kt;
             F[j] = vo_law_force(&mt->law[a], mt->k[a], ds[j] + d, &kt) + kd[j] * d +
-                   ev->cax[j] * dd;
+                   cax[j] * dd;
             if (yd)
-                dF[j] = (kt + kd[j]) * dd + ev->cax[j] * axis_of(w, yd + n, m, a);
+                dF[j] = (kt + kd[j]) * dd + cax[j] * axis_of(w, yd + n, m, a);
         }
     }
 }
@@ -357,8 +398,15 @@ static vibopt_status run_one(vo_events *ev, const vibopt_problem *full,
                              const vibopt_static *stat, size_t idx, char *errmsg)
 {
     const vo_event *e = &full->events[idx];
-    vibopt_shock *w = ev->w;
+    vibopt_shock *w = ev->w = ev->ws[ev->group[idx]];   /* planned at the event's state */
     const double *qs = NULL;
+    if (!w->planned)
+        return vo_set_error(errmsg, VIBOPT_EARG, "event %s: its operating point %s has not "
+                            "been planned", e->name, vo_state_name(full, e->op));
+    ev->cax = ev->cax_all + 3 * ev->nmt * idx;
+    for (size_t m = 0; m < ev->nmt; m++)
+        for (size_t a = 0; a < 3; a++)
+            ev->cax[3 * m + a] = plan->mounts[m].c[a];
     if (e->start != VO_NONE) {
         const vibopt_static_case *sc = stat ? vibopt_static_get(stat, e->start) : NULL;
         if (!sc || !sc->q)
@@ -394,20 +442,24 @@ static vibopt_status run_one(vo_events *ev, const vibopt_problem *full,
     return VIBOPT_OK;
 }
 
-vibopt_status vo_events_plan(vo_events *ev, const vibopt_problem *full,
+vibopt_status vo_events_plan(vo_events *ev, const vibopt_problem *full, size_t state,
                              const vibopt_problem *plan, const vibopt_system *sys, char *errmsg)
 {
     if (!ev || !full || full->nevents != ev->nev)
         return vo_set_error(errmsg, VIBOPT_EARG, "events: workspace does not match the problem");
+    size_t g = 0;
+    while (g < ev->ngroups && ev->gload[g] != state)
+        g++;
+    if (g == ev->ngroups)
+        return vo_set_error(errmsg, VIBOPT_EARG, "events: none runs at %s",
+                            vo_state_name(full, state));
     for (size_t i = 0; i < ev->nev; i++)
-        ev->res[i].valid = 0;
+        if (ev->group[i] == g)
+            ev->res[i].valid = 0;
     ev->full = full;
-    vibopt_status st = vibopt_shock_plan(ev->w, plan, sys);
+    vibopt_status st = vibopt_shock_plan(ev->ws[g], plan, sys);
     if (st != VIBOPT_OK)
-        return vo_set_error(errmsg, st, "events: %s", vibopt_shock_errmsg(ev->w));
-    for (size_t m = 0; m < ev->nmt; m++)
-        for (size_t a = 0; a < 3; a++)
-            ev->cax[3 * m + a] = plan->mounts[m].c[a];
+        return vo_set_error(errmsg, st, "events: %s", vibopt_shock_errmsg(ev->ws[g]));
     return VIBOPT_OK;
 }
 
@@ -420,14 +472,15 @@ vibopt_status vo_events_run_one(vo_events *ev, const vibopt_problem *lin,
     return run_one(ev, ev->full, lin, plan, stat, idx, errmsg);
 }
 
-vibopt_status vo_events_run(vo_events *ev, const vibopt_problem *full,
+vibopt_status vo_events_run(vo_events *ev, const vibopt_problem *full, size_t state,
                             const vibopt_problem *lin, const vibopt_problem *plan,
                             const vibopt_system *sys, const vibopt_static *stat,
                             char *errmsg)
 {
-    vibopt_status st = vo_events_plan(ev, full, plan, sys, errmsg);
+    vibopt_status st = vo_events_plan(ev, full, state, plan, sys, errmsg);
     for (size_t i = 0; st == VIBOPT_OK && i < ev->nev; i++)
-        st = run_one(ev, full, lin, plan, stat, i, errmsg);
+        if (full->events[i].op == state)
+            st = run_one(ev, full, lin, plan, stat, i, errmsg);
     return st;
 }
 
@@ -437,21 +490,22 @@ size_t vo_events_nrows(const vo_events *ev, size_t i)
 {
     size_t nr = 0;
     if (ev && i < ev->nev && ev->res[i].valid)
-        vo_shock_nl_rows(ev->w, i, &nr);
+        vo_shock_nl_rows(ev->ws[ev->group[i]], i, &nr);
     return nr;
 }
 
 void vo_events_row(const vo_events *ev, size_t i, size_t r, double *row)
 {
     size_t nr, n = ev->n, m3 = 3 * ev->nmt;
-    const double *rows = vo_shock_nl_rows(ev->w, i, &nr);
+    const vibopt_shock *w = ev->ws[ev->group[i]];
+    const double *rows = vo_shock_nl_rows(w, i, &nr);
     const double *y = rows + r * (2 * n + 1) + 1;
     row[0] = y[-1];
     memcpy(row + 1, y, n * sizeof *row);
     const double *ds = ev->dstart + m3 * i;
     for (size_t m = 0; m < ev->nmt; m++)
         for (size_t a = 0; a < 3; a++)
-            row[1 + n + 3 * m + a] = ds[3 * m + a] + axis_of(ev->w, y, m, a);
+            row[1 + n + 3 * m + a] = ds[3 * m + a] + axis_of(w, y, m, a);
     axis_forces(ev, i, y, NULL, row + 1 + n + m3, NULL);
     for (size_t j = 0; j < m3; j++)
         row[1 + n + m3 + j] = -row[1 + n + m3 + j];

@@ -48,18 +48,22 @@ vo_events *vo_events_create(const vibopt_problem *p);
 void vo_events_free(vo_events *ev);
 
 /* vo_events_run: every event of full (the design analysed: its laws, loads and events)
- * with the mass and damping of sys, assembled from plan (full itself, its operating-point
- * view, or the shocks' dynamic-rate view of it), lin the problem plan was made from
- * (its rates are the tangents the dynamic ratios were applied to), and the start
- * equilibria of stat (run on full). The message goes to errmsg (VO_ERRMSG_MAX). */
-vibopt_status vo_events_run(vo_events *ev, const vibopt_problem *full,
+ * whose operating point (vo_event.op, contract 11.1) is state (a load case, VO_NONE: none),
+ * with the mass and damping of sys, assembled from plan (full linearised at that state, or
+ * the shocks' dynamic-rate view of it at the state's lowest mode), lin the problem plan was
+ * made from (full linearised there: its rates are the tangents the dynamic ratios were
+ * applied to), each from its start equilibrium in stat (run on full). The events of other
+ * states keep their results (each state has its own workspace). The message goes to
+ * errmsg (VO_ERRMSG_MAX). */
+vibopt_status vo_events_run(vo_events *ev, const vibopt_problem *full, size_t state,
                             const vibopt_problem *lin, const vibopt_problem *plan,
                             const vibopt_system *sys, const vibopt_static *stat,
                             char *errmsg);
 
 /* vo_events_plan + vo_events_run_one: the same in two steps, for a caller that needs only
- * some events (the optimiser's constraints): plan once per design, then run event idx. */
-vibopt_status vo_events_plan(vo_events *ev, const vibopt_problem *full,
+ * some events (the optimiser's constraints): plan the state's workspace once per design,
+ * then run event idx (one of that state's). */
+vibopt_status vo_events_plan(vo_events *ev, const vibopt_problem *full, size_t state,
                              const vibopt_problem *plan, const vibopt_system *sys, char *errmsg);
 vibopt_status vo_events_run_one(vo_events *ev, const vibopt_problem *lin,
                                 const vibopt_problem *plan, const vibopt_static *stat,
