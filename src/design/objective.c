@@ -346,12 +346,6 @@ static void penalise(vibopt_objective *o, vibopt_status st)
     r->feasible = o->ng == 0;
 }
 
-const double *vo_objective_q_op(const vibopt_objective *o)
-{
-    return o->op && vo_state_of(o->p, &o->p->modes_op) != VO_NONE ? vo_operating_q(o->op)
-                                                                   : NULL;
-}
-
 /* The shocks' problem: the view, or with dynamic rates its mounts at the storage rates and
  * equivalent viscous loss of the lowest natural frequency f1 (contract 6.4). */
 vibopt_status vo_objective_shock_problem(vibopt_objective *o, const vibopt_problem **p,

@@ -132,6 +132,12 @@ void vo_ostates_forget(vibopt_objective *o)
             vo_operating_forget(o->states[i].op);
 }
 
+const double *vo_objective_q_op(const vibopt_objective *o)
+{
+    return o->op && vo_state_of(o->p, &o->p->modes_op) != VO_NONE ? vo_operating_q(o->op)
+                                                                   : NULL;
+}
+
 void vo_ostates_main(vibopt_objective *o, vibopt_status st)
 {
     vo_ostate *x = &o->states[0];

@@ -257,8 +257,10 @@ static void eval_transmitted_force(vibopt_objective *o, const vo_constraint *c, 
  * check reports the smallest. */
 static void eval_isolation_db(vibopt_objective *o, const vo_constraint *c, size_t *g, size_t *k)
 {
-    vo_ostate *x = NULL;
-    vo_objective_harmonic_state(o, c->harmonic, &x);   /* run for this design already */
+    const vo_ostate *x = NULL;   /* run for this design already */
+    size_t load = vo_state_of(o->p, &o->p->harmonics[c->harmonic].op);
+    for (size_t i = 0; i < o->nstates; i++)
+        x = o->states[i].load == load ? &o->states[i] : x;
     const vibopt_modes *md = vibopt_modal_get(x ? x->modal : o->modal);
     const vibopt_problem *lin = x ? x->lin : o->lin;
     const vo_harmonic *h = &o->p->harmonics[c->harmonic];
