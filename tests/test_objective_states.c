@@ -312,12 +312,39 @@ static void monte_carlo_should_run_each_shock_at_its_state(void **state)
     vibopt_problem_free(p);
 }
 
+/* Each state is linearised once per evaluated design, however many terms, constraints and
+ * Monte Carlo rows use it (the isolation reference counts one more at its state). */
+static void each_state_should_run_once_per_design(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load(MULTI);
+    vibopt_objective *o = vibopt_objective_create(p);
+    assert_non_null(o);
+    assert_int_equal(o->nstates, 3);   /* weight (the modes'), push, none */
+    const double x[2] = {1.1, 0.2};
+    double ratio[12], travel[12];
+    for (int i = 0; i < 3; i++) {
+        assert_int_equal(vibopt_objective_run(o, x), VIBOPT_OK);
+        for (size_t s = 0; s < 3; s++)   /* the Monte Carlo's rows read them again */
+            assert_int_equal(vo_objective_shock_at(o, s, ratio, travel), VIBOPT_OK);
+    }
+    for (size_t i = 1; i < o->nstates; i++) {
+        size_t want = 3 + (o->states[i].load == 1);   /* push: shake's isolation reference */
+        if (o->states[i].runs != want)
+            fail_msg("state %s: %zu runs for 3 designs", vo_state_name(p, o->states[i].load),
+                     o->states[i].runs);
+    }
+    vibopt_objective_free(o);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(objective_should_equal_the_analysis_at_each_state),
         cmocka_unit_test(objective_should_equal_the_single_state_file),
         cmocka_unit_test(monte_carlo_should_run_each_shock_at_its_state),
+        cmocka_unit_test(each_state_should_run_once_per_design),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

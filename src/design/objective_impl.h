@@ -83,6 +83,7 @@ typedef struct vo_ostate {
     unsigned long epoch;        /* the design it was run for (the objective's epoch) */
     unsigned long sp_epoch;     /* the design its shock view was made for */
     vibopt_status st;           /* of that run */
+    size_t runs;                /* runs since creation (one per design at most) */
 } vo_ostate;
 
 struct vibopt_objective {

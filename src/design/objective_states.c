@@ -162,6 +162,7 @@ static vibopt_status state_run(vibopt_objective *o, vo_ostate *x)
 {
     vibopt_status st = VIBOPT_OK;
     x->epoch = o->epoch;
+    x->runs++;
     x->lin = o->view;
     x->q = NULL;
     if (x->op && (st = vo_operating_run_at(x->op, o->view, x->load, 1, o->errmsg,
