@@ -74,11 +74,14 @@ static void event_lines(FILE *out, const vibopt_problem *p, const vo_event_resul
     const vo_event *e = &p->events[idx];
     const char *lu = vo_show_unit(p, VO_Q_LENGTH), *au = vo_show_unit(p, VO_Q_ANGLE);
     int dl = decimals(p, VO_Q_LENGTH, 6), da = decimals(p, VO_Q_ANGLE, 6);
-    fprintf(out, "event %s (%s, from %s%s, %.4g s, %zu steps): per mount axis the total "
+    char at[96] = "";   /* its operating point (contract 11.1), where not its start */
+    if (e->op != e->start)
+        snprintf(at, sizeof at, ", linearised at %s", vo_state_name(p, e->op));
+    fprintf(out, "event %s (%s, from %s%s%s, %.4g s, %zu steps): per mount axis the total "
                  "deflection that uses most travel, then the peak force\n",
             e->name, e->kind == VO_EVENT_ORDER ? "order event" : "crank torque",
             e->start != VO_NONE ? "the equilibrium of " : "rest, unloaded",
-            e->start != VO_NONE ? p->loads[e->start].name : "", e->duration, r->steps);
+            e->start != VO_NONE ? p->loads[e->start].name : "", at, e->duration, r->steps);
     for (size_t m = 0; m < p->nmounts; m++) {
         travel_line(out, p, &p->mounts[m], &r->mounts[m]);
         force_line(out, p, &r->mounts[m]);

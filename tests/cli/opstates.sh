@@ -4,7 +4,9 @@
 # byte for byte), what a file naming only that state as its top-level operating_point gives;
 # `none` gives what a file without operating_point gives; the objective's modal terms follow
 # modes.operating_point; results.json, the console and the report name each analysis' state;
-# unknown names are refused at FILE:LINE:COLUMN with nothing written.
+# the objective, its constraints and an optimisation evaluate each shock and sweep at its own
+# state; a drive event names its own operating point beside its start; unknown names are
+# refused at FILE:LINE:COLUMN with nothing written.
 # usage: sh tests/cli/opstates.sh ./vibopt   (from the repository root)
 VIBOPT=${1:-./vibopt}
 . "$(dirname "$0")/common.shlib"
@@ -281,6 +283,20 @@ if o["evaluations"] < 10 or travel <= 0.05 or force <= 0:
 print("\n".join(bad)) if bad else None
 sys.exit(1 if bad else 0)
 PY
+
+# a drive event linearised at its own operating point, from another start: the console and
+# results.json say both
+mk evS weight - - - - - - -
+cat >>"$T/evS.problem" <<'EOF'
+engine: {body: block, crank_axis: y, cylinders: 4, strokes: 4, idle: [750 rpm, 850 rpm], orders: [firing]}
+events:
+  - {name: tip, body: block, start: weight, operating_point: push, duration: 0.2 s,
+     crank_torque: [[0 s, 0 N*m], [0.04 s, 60 N*m]]}
+EOF
+(cd "$T" && "$VIBOPT" --analyze --no-plots evS.problem --out evS >"con-evS.txt" 2>"err-evS.txt") \
+    && grep -q "^event tip (crank torque, from the equilibrium of weight, linearised at push, " "$T/con-evS.txt" \
+    && python3 -c "import json,sys; e=json.load(open(sys.argv[1]))['events'][0]; sys.exit(not (e['operating_point'] == 'push' and e['start'] == 'weight'))" "$T/evS/results.json" \
+    && ok "an event's operating point and start: console and results.json" || bad "event state lines: $(cat "$T/err-evS.txt")"
 
 # bad input: FILE:LINE:COLUMN naming the key, exit 1, nothing written
 mk badS weight - - zap - - - -
