@@ -346,14 +346,6 @@ static void penalise(vibopt_objective *o, vibopt_status st)
     r->feasible = o->ng == 0;
 }
 
-/* The shocks' problem: the view, or with dynamic rates its mounts at the storage rates and
- * equivalent viscous loss of the lowest natural frequency f1 (contract 6.4). */
-vibopt_status vo_objective_shock_problem(vibopt_objective *o, const vibopt_problem **p,
-                                         const vibopt_system **s)
-{
-    return vo_ostate_shock_problem(o, &o->states[0], p, s);
-}
-
 /* Shock ratios of every shock the term or the constraint names, each at its own state
  * (the term: term_shock_deflection.c). */
 static vibopt_status shock_terms(vibopt_objective *o)

@@ -210,12 +210,6 @@ void vo_objective_apply(vibopt_objective *o, const double *x);
  * cold, so its evaluations are the same whichever thread or rank ran the runs before it. */
 void vo_objective_forget(vibopt_objective *o);
 
-/* vo_objective_shock_problem: vo_ostate_shock_problem of the modes' state (o->lin, or with
- * dynamic rates the storage rates and viscous loss at its lowest natural frequency, contract
- * 6.4) after o's last evaluation. */
-vibopt_status vo_objective_shock_problem(vibopt_objective *o, const vibopt_problem **p,
-                                         const vibopt_system **s);
-
 /* vo_objective_q_op: the equilibrium o's modes and responses start from (owned by o,
  * refreshed by each evaluation): that of modes.operating_point (contract 11.1), NULL when
  * that state is none. */
