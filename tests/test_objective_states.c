@@ -254,8 +254,8 @@ static void objective_should_equal_the_single_state_file(void **state)
             fail_msg("case %zu: %.17g at its own state, %.17g in the single-state file", c,
                      v[0], v[1]);
         if (c == 0) {   /* bump at weight instead: another value */
-            vibopt_problem *p = load(MODEL "operating_point: weight\nshocks:\n" BUMP("")
-                                         VARIABLES "  objective: {shock_deflection: {weight: 1}}\n");
+            vibopt_problem *p = load(MODEL "operating_point: weight\nshocks:\n" BUMP("") VARIABLES
+                                     "  objective: {shock_deflection: {weight: 1}}\n");
             vibopt_objective *o = vibopt_objective_create(p);
             assert_int_equal(vibopt_objective_run(o, x), VIBOPT_OK);
             other = vibopt_objective_get(o)->terms[VIBOPT_TERM_SHOCK_DEFLECTION];
@@ -338,6 +338,69 @@ static void each_state_should_run_once_per_design(void **state)
     vibopt_problem_free(p);
 }
 
+/* The isolation_db constraint of a harmonic at its own state: the attached mount's rates
+ * there and that state's natural frequencies on the grid, as the analysis' sweep. */
+static char *with_attachment(const char *text)
+{
+    static const char *curve = "     curves: {w: [[-9, -2600], [-2, -360], [0, 0], [5, 800], "
+                               "[9, 2100]]},";
+    char fr[256];   /* mount fr's curve line: the one followed by the damping line */
+    snprintf(fr, sizeof fr, "%s\n     damping: [0.1, 0.1, 0.3], travel", curve);
+    const char *at = strstr(text, fr);
+    assert_non_null(at);
+    size_t head = (size_t)(at - text) + strlen(curve);
+    const char *ins = " attachment: {stiffness: [400, 400, 400]},";
+    char *out = malloc(strlen(text) + strlen(ins) + 1);
+    assert_non_null(out);
+    memcpy(out, text, head);
+    strcpy(out + head, ins);
+    strcat(out, text + head);
+    return out;
+}
+
+static double isolation_db_of(const char *harmonic_op, int from_analysis)
+{
+    char body[2048];
+    snprintf(body, sizeof body, "%soperating_point: weight\nharmonics:\n"
+             "  - {name: shake, body: block, unbalance: 0.012 kg*m, direction: z,"
+             " range: [2 Hz, 40 Hz], points: 120%s}\n" VARIABLES
+             "  objective: {decoupling: {weight: 1}}\n"
+             "  constraints:\n    isolation_db: {harmonic: shake, min: 10}\n",
+             MODEL, harmonic_op);
+    char *text = with_attachment(body);
+    vibopt_problem *p = load(text);
+    free(text);
+    vibopt_objective *o = vibopt_objective_create(p);
+    assert_non_null(o);
+    const double x[2] = {1.2, 0.2};
+    if (vibopt_objective_run(o, x) != VIBOPT_OK)
+        fail_msg("%s", vibopt_objective_errmsg(o));
+    double v = check_named(vibopt_objective_get(o), "isolation_db")->value;
+    if (from_analysis) {
+        const vibopt_problem *d = vibopt_objective_design(o);
+        vibopt_analysis *a = analyse(d);
+        const vibopt_harmonic_result *r = vibopt_harmonic_get(vibopt_analysis_harmonic(a), 0);
+        assert_non_null(r->isolation_db);
+        double lo = INFINITY;
+        for (size_t i = 0; i < r->npoints; i++)
+            for (size_t k = 0; k < 3; k++)   /* mount fr (1): the attached one */
+                lo = fmin(lo, r->isolation_db[i * 3 * d->nmounts + 3 + k]);
+        expect_near("isolation_db", v, lo);
+        vibopt_analysis_free(a);
+    }
+    vibopt_objective_free(o);
+    vibopt_problem_free(p);
+    return v;
+}
+
+static void isolation_db_should_follow_the_harmonic_state(void **state)
+{
+    (void)state;
+    double push = isolation_db_of(AT("push"), 1), weight = isolation_db_of("", 1);
+    if (!(fabs(push - weight) > 1e-6 * fabs(weight)))
+        fail_msg("isolation_db %.17g at push and %.17g at weight: no test", push, weight);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -345,6 +408,7 @@ int main(void)
         cmocka_unit_test(objective_should_equal_the_single_state_file),
         cmocka_unit_test(monte_carlo_should_run_each_shock_at_its_state),
         cmocka_unit_test(each_state_should_run_once_per_design),
+        cmocka_unit_test(isolation_db_should_follow_the_harmonic_state),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -43,7 +43,8 @@ static vibopt_status run_event(vibopt_objective *o, const vibopt_problem *lin,
     for (size_t m = 0; m < o->nm; m++)
         for (size_t a = 0; a < 3; a++) {
             size_t j = 3 * o->nm * e + 3 * m + a;
-            o->ev_travel[j] = r->mounts[m].has_travel[a] ? fabs(r->mounts[m].peak_travel_used[a]) : 0;
+            o->ev_travel[j] =
+                r->mounts[m].has_travel[a] ? fabs(r->mounts[m].peak_travel_used[a]) : 0;
             o->ev_force[j] = r->mounts[m].peak_force[a];
         }
     return VIBOPT_OK;
