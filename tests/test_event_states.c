@@ -165,6 +165,40 @@ static void two_starts_should_each_equal_their_files(void **state)
     vibopt_problem_free(q);
 }
 
+/* Two events of one state group with different starts, on a damped series pair with a
+ * curved mount (each event's node has its own operating share and dynamic increment): each
+ * equals its single-event file, the time-history rows included (they are read after both
+ * runs, so they must not take the last run's node). */
+#define ATTACHED(EVENTS)                                                                      \
+    "vibopt: 1\n"                                                                             \
+    "units: {length: mm, stiffness: N/mm, damping: N*s/mm}\n"                                 \
+    "bodies:\n"                                                                               \
+    "  - {name: block, mass: 96.5 kg, cog: [12, -8, 40],\n"                                   \
+    "     inertia: {Ixx: 3.1, Iyy: 4.2, Izz: 3.7, Ixy: 0.11, Ixz: -0.2, Iyz: 0.07}}\n"        \
+    "mounts:\n"                                                                               \
+    "  - {name: fl, body: block, position: [210, 180, -20], stiffness: [90, 80, 170],\n"      \
+    "     curves: {w: [[-9, -2600], [-2, -360], [0, 0], [5, 800], [9, 2100]]},\n"             \
+    "     damping: [0.1, 0.1, 0.3], dynamic: {ratio: 1.3, loss_factor: 0.12},\n"              \
+    "     attachment: {stiffness: [900, 900, 1400], damping: [0.05, 0.05, 0.05]}}\n"          \
+    "  - {name: fr, body: block, position: [210, -180, -20], stiffness: [90, 80, 170]}\n"     \
+    "  - {name: rl, body: block, position: [-230, 170, -10], stiffness: [110, 70, 150]}\n"    \
+    "  - {name: rr, body: block, position: [-230, -170, -10], stiffness: [110, 70, 150]}\n"   \
+    "loads:\n"                                                                                \
+    "  - {name: weight, gravity: true}\n"                                                     \
+    "  - {name: push, gravity: true, body: block, force: [1500 N, 0, -1400 N],\n"             \
+    "     moment: [0, 35 N*m, 0]}\n"                                                          \
+    "engine: {body: block, crank_axis: y, cylinders: 4, strokes: 4,\n"                        \
+    "         idle: [750 rpm, 850 rpm], orders: [firing]}\n"                                  \
+    "operating_point: weight\nevents:\n" EVENTS
+
+static void attached_events_should_keep_their_own_nodes(void **state)
+{
+    (void)state;
+    const char *multi = ATTACHED(TIP(", start: push") DROP(", start: weight"));
+    expect_same(multi, 0, ATTACHED(TIP(", start: push")), 0);
+    expect_same(multi, 1, ATTACHED(DROP(", start: weight")), 0);
+}
+
 /* The optimiser's travel and transmitted_force constraints on an event at its own state
  * (the modes at another) are the analysis' of the same design. */
 static void event_constraints_should_equal_the_analysis(void **state)
@@ -215,6 +249,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(each_event_should_equal_its_single_state_file),
         cmocka_unit_test(two_starts_should_each_equal_their_files),
+        cmocka_unit_test(attached_events_should_keep_their_own_nodes),
         cmocka_unit_test(event_constraints_should_equal_the_analysis),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -53,6 +53,8 @@ struct vo_events {
     double *cax;                /* 3 nmt: each axis' damping in the planned system (the
                                  * running event's row of cax_all) */
     double *cax_all;            /* nev x 3 nmt: the same per event, of its own state */
+    vo_node *nodes;             /* nev x 3 nmt: each event's series-pair nodes as its run
+                                 * left them (its workspace's hold the last run's) */
     double *fmax, *tfmax;       /* 3 nmt: running max |F| and its time */
     double *F0, *dF0, *F1, *dF1;  /* 3 nmt: F and F' at the step's ends */
     double *y, *yd;             /* 2 n + 3 nmt: dense state [q; v; x] and its derivative */
@@ -117,8 +119,9 @@ vo_events *vo_events_create(const vibopt_problem *p)
     ev->res = calloc(ev->nev, sizeof *ev->res);
     ev->mounts = calloc(ev->nev * (ev->nmt ? ev->nmt : 1), sizeof *ev->mounts);
     ev->bodies = calloc(ev->nev * p->nbodies, sizeof *ev->bodies);
+    ev->nodes = calloc(ev->nev * m3, sizeof *ev->nodes);
     ev->dstart = calloc(3 * ev->nev * m3 + 8 * m3 + 4 * ev->n, sizeof(double));
-    if (!ev->res || !ev->mounts || !ev->bodies || !ev->dstart) {
+    if (!ev->res || !ev->mounts || !ev->bodies || !ev->nodes || !ev->dstart) {
         vo_events_free(ev);
         return NULL;
     }
@@ -152,6 +155,7 @@ void vo_events_free(vo_events *ev)
     free(ev->res);
     free(ev->mounts);
     free(ev->bodies);
+    free(ev->nodes);
     free(ev->dstart);
     free(ev);
 }
@@ -184,6 +188,7 @@ static void axis_force(const vo_events *ev, size_t i, size_t j, const double *y,
     const vo_node *nd = vo_shock_node_of(w, m, (int)a);
     if (nd) {
         vo_node_eval e;
+        nd = &ev->nodes[3 * ev->nmt * i + (size_t)(nd - w->node)];  /* event i's run */
         vo_shock_node_eval(w, ev->full, nd, d, dd, nd->ode ? y[2 * n + nd->ix] : 0, &e);
         *F = e.f;
         if (!yd)
@@ -369,6 +374,7 @@ static void event_kdyn(vo_events *ev, const vibopt_problem *lin, size_t idx)
         nd->kd = (w->kplan[j] / kl - 1) * kt;
     }
     memcpy(w->kdyn, kd, 3 * ev->nmt * sizeof *kd);
+    memcpy(ev->nodes + 3 * ev->nmt * idx, w->node, w->nnode * sizeof *w->node);
 }
 
 static void store_event(vo_events *ev, const vibopt_problem *plan, size_t idx)
