@@ -127,6 +127,80 @@ VIBOPT_API vibopt_status vibopt_problem_mount_set(vibopt_problem *p, size_t m,
  * range. */
 VIBOPT_API const char *vibopt_mount_param_name(vibopt_mount_param what);
 
+/* --- every model quantity by name, and the problem as a file ---------------------------- */
+
+/* Keys name a quantity as the problem file does, list items by name or index, as study
+ * variants' set: keys: "bodies[engine].mass", "mounts[front-left].stiffness",
+ * "loads[weight].force" (load_cases[..] is the same list), "tolerances.position",
+ * "gravity". libvibopt(3), "KEYS", lists the numeric keys, their counts and SI units. */
+
+/* vibopt_problem_get: the numbers of the numeric quantity at key, SI: writes min(n, cap)
+ * of them to v (NULL when cap is 0) and n to *count. VIBOPT_EARG for an unknown key or an
+ * item that does not exist, and for a structured key (curves, dynamic forms, ...: read
+ * those with vibopt_problem_get_text); the message on p (a const handle's message buffer
+ * is written like vibopt_problem_set's) names the key. */
+VIBOPT_API vibopt_status vibopt_problem_get(const vibopt_problem *p, const char *key, double *v,
+                                            size_t cap, size_t *count);
+
+/* vibopt_problem_set: set the n numbers (SI) of the numeric quantity at key, checked as the
+ * reader checks the file (signs, plausibility limits, a positive definite inertia, ...).
+ * ONLY that item changes: no mirror partner or design variable moves it (that is
+ * vibopt_problem_variable_set). A direct write, no re-read. VIBOPT_OK, or VIBOPT_EARG with
+ * the message on p naming the key (p unchanged). */
+VIBOPT_API vibopt_status vibopt_problem_set(vibopt_problem *p, const char *key, const double *v,
+                                            size_t n);
+
+/* vibopt_problem_set_text: set any key (curves, dynamic:, attachment:, a table, a whole
+ * section, a list item) to yaml, a value as the file would write it (units allowed; "~"
+ * deletes the key); the whole problem is then re-read and validated. VIBOPT_OK, or
+ * VIBOPT_EINPUT / VIBOPT_EARG with p unchanged and the message "FILE:LINE:COLUMN: key:
+ * ..." (the line and column of the edited text). Handles created from p (analyses,
+ * optimisers) must be created again after a successful edit. */
+VIBOPT_API vibopt_status vibopt_problem_set_text(vibopt_problem *p, const char *key,
+                                                 const char *yaml);
+
+/* vibopt_problem_get_text: the YAML text of key as the problem now stands (numeric changes
+ * included), malloc'd: free with vibopt_free(). NULL for an unknown key (message on p). */
+VIBOPT_API char *vibopt_problem_get_text(const vibopt_problem *p, const char *key);
+
+/* vibopt_problem_add: append a list item, a mapping in YAML text ("{name: m5, body: engine,
+ * ...}"), to the bodies, mounts or load cases (what: VIBOPT_BODIES, VIBOPT_MOUNTS,
+ * VIBOPT_LOADS); vibopt_problem_remove: remove the item called name. The problem is re-read
+ * as vibopt_problem_set_text does (p unchanged on failure; removing an item something
+ * else names is refused by the reader). VIBOPT_EARG for another kind or an unknown name. */
+VIBOPT_API vibopt_status vibopt_problem_add(vibopt_problem *p, vibopt_item what, const char *yaml);
+VIBOPT_API vibopt_status vibopt_problem_remove(vibopt_problem *p, vibopt_item what,
+                                               const char *name);
+
+/* vibopt_problem_text: the whole problem as a file, with every change made through this API
+ * or by an optimiser (p may be an optimiser's design, vibopt_optimize_design) written in:
+ * SI numbers with their unit, exact to the bit. malloc'd (vibopt_free); NULL when out of
+ * memory or for a problem not loaded from text (message on p). */
+VIBOPT_API char *vibopt_problem_text(const vibopt_problem *p);
+
+/* vibopt_problem_write: vibopt_problem_text into the file at path, atomically (a temporary
+ * in the same directory, then a rename; a symbolic link at path is replaced, never written
+ * through). The text is re-read first: a problem the reader would refuse is not written
+ * (VIBOPT_EINPUT with the reader's message). Relative table paths are written absolute, so
+ * the file works from any directory. VIBOPT_OK, or VIBOPT_EIO naming the file. */
+VIBOPT_API vibopt_status vibopt_problem_write(const vibopt_problem *p, const char *path);
+
+/* vibopt_problem_variable_set: set design variable i to value (SI, or the factor of a
+ * stiffness.scale), the named link: every mount it targets moves, mirror images with their
+ * signs, as the optimiser moves them. Checked against [min, max] and as
+ * vibopt_problem_set checks each mount. A stiffness.scale multiplies the targets' rates as
+ * they stand and reads 1 again afterwards (the rates are then "as written"). VIBOPT_EARG
+ * with a message on p (p unchanged). */
+VIBOPT_API vibopt_status vibopt_problem_variable_set(vibopt_problem *p, size_t i, double value);
+
+/* vibopt_problem_variable_get: design variable i's value (the design as it stands); NAN when
+ * i is out of range. */
+VIBOPT_API double vibopt_problem_variable_get(const vibopt_problem *p, size_t i);
+
+/* vibopt_free: frees what the library returned malloc'd (vibopt_problem_text,
+ * vibopt_problem_get_text); NULL is allowed. */
+VIBOPT_API void vibopt_free(void *ptr);
+
 #ifdef __cplusplus
 }
 #endif

@@ -190,6 +190,19 @@ static vibopt_status parse_document(vibopt_problem *p, vo_pctx *c, const char *t
     return st;
 }
 
+/* The text the problem was read from and its values as read (model/problem_text.c writes
+ * the changes since into it). */
+static vibopt_status keep_text(vibopt_problem *p, const char *text, size_t len)
+{
+    p->text = malloc(len + 1);
+    p->snap = vo_snapshot_take(p);
+    if (!p->text || !p->snap)
+        return VO_ERR(p, VIBOPT_ENOMEM, "%s: out of memory", p->file);
+    memcpy(p->text, text, len);
+    p->text[len] = '\0';
+    return VIBOPT_OK;
+}
+
 vibopt_status vibopt_problem_load_string(vibopt_problem *p, const char *text, size_t len,
                                          const char *filename)
 {
@@ -221,6 +234,8 @@ vibopt_status vibopt_problem_load_string(vibopt_problem *p, const char *text, si
     vibopt_status st = parse_document(p, &c, text, len);
     p->units = c.units;
     free(dir);
+    if (st == VIBOPT_OK)
+        st = keep_text(p, text, len);
     return st;
 }
 

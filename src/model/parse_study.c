@@ -4,141 +4,16 @@
 #include "vibopt/terms.h"
 #include "model/parse_impl.h"
 #include "model/terms_impl.h"
-
-/* One step of an override path: a key, [index], [name] or [+] (append). */
-typedef struct vo_step {
-    const char *s;
-    size_t len;
-    int bracket;
-} vo_step;
-
-/* Split "mounts[front-left].stiffness" into steps; 0 when malformed. */
-static size_t split_path(const char *s, size_t len, vo_step *st, size_t max)
-{
-    size_t n = 0, i = 0;
-    while (i < len && n < max) {
-        if (s[i] == '[') {
-            size_t j = i + 1;
-            while (j < len && s[j] != ']')
-                j++;
-            if (j >= len || j == i + 1)
-                return 0;
-            st[n++] = (vo_step){s + i + 1, j - i - 1, 1};
-            i = j + 1;
-            if (i < len && s[i] == '.')
-                i++;
-            continue;
-        }
-        size_t j = i;
-        while (j < len && s[j] != '.' && s[j] != '[')
-            j++;
-        if (j == i)
-            return 0;
-        st[n++] = (vo_step){s + i, j - i, 0};
-        i = j < len && s[j] == '.' ? j + 1 : j;
-    }
-    return i >= len ? n : 0;
-}
-
-static int scalar_is(struct fy_node *n, const char *s, size_t len)
-{
-    size_t l;
-    const char *t = n && fy_node_is_scalar(n) ? fy_node_get_scalar(n, &l) : NULL;
-    return t && l == len && !memcmp(t, s, len);
-}
-
-/* The sequence item selected by a bracket step: an index or the item whose name is s. */
-static struct fy_node *seq_item(struct fy_node *seq, const vo_step *st)
-{
-    char *end;
-    char buf[32];
-    if (st->len < sizeof buf) {
-        memcpy(buf, st->s, st->len);
-        buf[st->len] = '\0';
-        long i = strtol(buf, &end, 10);
-        if (*end == '\0' && i >= 0 && i < fy_node_sequence_item_count(seq))
-            return fy_node_sequence_get_by_index(seq, (int)i);
-    }
-    void *it = NULL;
-    struct fy_node *item;
-    while ((item = fy_node_sequence_iterate(seq, &it)) != NULL)
-        if (fy_node_is_mapping(item) &&
-            scalar_is(fy_node_mapping_lookup_by_string(item, "name", 4), st->s, st->len))
-            return item;
-    return NULL;
-}
-
-static struct fy_node *child(struct fy_node *n, const vo_step *st)
-{
-    if (!n)
-        return NULL;
-    if (st->bracket)
-        return fy_node_is_sequence(n) ? seq_item(n, st) : NULL;
-    return fy_node_is_mapping(n) ? fy_node_mapping_lookup_by_string(n, st->s, st->len) : NULL;
-}
-
-/* Remove key s from mapping map and free the pair (fy_node_mapping_remove only unlinks). */
-static int remove_key(struct fy_document *doc, struct fy_node *map, const char *s, size_t len)
-{
-    struct fy_node *k = fy_node_create_scalar_copy(doc, s, len);
-    if (!k)
-        return -1;
-    struct fy_node *v = fy_node_mapping_remove_by_key(map, k);
-    fy_node_free(v);
-    return 0;
-}
-
-/* Put v (a node of doc, NULL: delete) at the last step under parent. 0 on success. */
-static int put(struct fy_document *doc, struct fy_node *parent, const vo_step *st,
-               struct fy_node *v)
-{
-    if (st->bracket && st->len == 1 && st->s[0] == '+')
-        return v && fy_node_is_sequence(parent) ? fy_node_sequence_append(parent, v) : -1;
-    if (st->bracket) {
-        struct fy_node *old = fy_node_is_sequence(parent) ? seq_item(parent, st) : NULL;
-        if (!old || (v && fy_node_sequence_insert_before(parent, old, v) != 0))
-            return -1;
-        fy_node_sequence_remove(parent, old);
-        fy_node_free(old);
-        return 0;
-    }
-    if (!fy_node_is_mapping(parent))
-        return -1;
-    struct fy_node_pair *pr = fy_node_mapping_lookup_pair_by_string(parent, st->s, st->len);
-    if (pr && !v)
-        return remove_key(doc, parent, st->s, st->len);
-    if (pr)
-        return fy_node_pair_set_value(pr, v);
-    if (!v)
-        return -1;
-    struct fy_node *k = fy_node_create_scalar_copy(doc, st->s, st->len);
-    return k ? fy_node_mapping_append(parent, k, v) : -1;
-}
-
-/* A YAML null (core schema): absent, ~, null, Null, NULL or empty, when not quoted. */
-static int is_null(struct fy_node *n)
-{
-    static const char *const nulls[] = {"~", "null", "Null", "NULL", ""};
-    size_t len;
-    if (!n)
-        return 1;
-    if (!fy_node_is_scalar(n) || fy_node_get_style(n) != FYNS_PLAIN)
-        return 0;
-    const char *s = fy_node_get_scalar(n, &len);
-    for (size_t i = 0; s && i < sizeof nulls / sizeof nulls[0]; i++)
-        if (strlen(nulls[i]) == len && !memcmp(nulls[i], s, len))
-            return 1;
-    return 0;
-}
+#include "model/ypath.h"
 
 /* Apply one override key: value (a node of the problem file) to doc. */
 static vibopt_status apply_one(vo_pctx *c, struct fy_document *doc, struct fy_node *key,
                                struct fy_node *val)
 {
-    vo_step st[32];
+    vo_step st[VO_STEPS_MAX];
     size_t len;
     const char *s = fy_node_is_scalar(key) ? fy_node_get_scalar(key, &len) : NULL;
-    size_t n = s ? split_path(s, len, st, 32) : 0;
+    size_t n = s ? vo_split_path(s, len, st, VO_STEPS_MAX) : 0;
     if (!n)
         return vo_perr(c, key, "expected a path like mounts[front-left].stiffness or "
                        "engine.idle, got '%.*s'", s ? (int)len : 0, s ? s : "");
@@ -146,13 +21,13 @@ static vibopt_status apply_one(vo_pctx *c, struct fy_document *doc, struct fy_no
         return vo_perr(c, key, "a variant cannot override the study itself");
     struct fy_node *parent = fy_document_root(doc);
     for (size_t i = 0; i + 1 < n && parent; i++)
-        parent = child(parent, &st[i]);
+        parent = vo_ychild(parent, &st[i]);
     if (!parent)
         return vo_perr(c, key, "'%.*s': no such value in the problem file", (int)len, s);
-    struct fy_node *copy = is_null(val) ? NULL : fy_node_copy(doc, val);
-    if (!is_null(val) && !copy)
+    struct fy_node *copy = vo_yis_null(val) ? NULL : fy_node_copy(doc, val);
+    if (!vo_yis_null(val) && !copy)
         return vo_pnomem(c);
-    if (put(doc, parent, &st[n - 1], copy) != 0) {
+    if (vo_yput(doc, parent, &st[n - 1], copy) != 0) {
         fy_node_free(copy);
         return vo_perr(c, key, "'%.*s': cannot %s here (a key of a mapping, [index], [name] "
                        "or [+] of a list)", (int)len, s, copy ? "set" : "delete");
@@ -167,7 +42,7 @@ static struct fy_document *base_document(struct fy_node *study)
     struct fy_document *doc = fy_document_clone(fy_node_document(study));
     struct fy_node *root = doc ? fy_document_root(doc) : NULL;
     if (!root || (fy_node_mapping_lookup_pair_by_string(root, "study", 5) &&
-                  remove_key(doc, root, "study", 5) != 0)) {
+                  vo_yremove_key(doc, root, "study", 5) != 0)) {
         fy_document_destroy(doc);
         return NULL;
     }

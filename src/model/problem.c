@@ -96,6 +96,8 @@ void vibopt_problem_free(vibopt_problem *p)
     vo_study_def_free(p->study);
     vo_event_list_free(p->events, p->nevents);
     vo_measured_free(&p->measured);
+    free(p->text);
+    vo_snapshot_free(p->snap);
     free(p);
 }
 

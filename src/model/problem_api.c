@@ -181,23 +181,19 @@ static size_t driving_variable(const vibopt_problem *p, size_t m, vibopt_mount_p
     return VO_NONE;
 }
 
-/* A parameter driven by a variable moves the variable's starting value, and with it every
- * mount the variable links (mirror images keep their signs), as the file would have to. */
-static vibopt_status set_variable(vibopt_problem *p, size_t vi, size_t slot,
-                                  vibopt_mount_param what, double value)
+/* Only mount m changes (a mirror partner stays where it is: vibopt_problem_variable_set is
+ * the named link). A variable that drives the parameter takes the new value as its starting
+ * point when every mount it links still agrees with it (always so for a single mount). */
+static void follow_variable(vibopt_problem *p, size_t vi, vibopt_mount_param what)
 {
     vo_variable *v = &p->design.vars[vi];
-    double x = value / v->signs[slot];
-    double tol = 1e-9 * fmax(fabs(v->min), fabs(v->max)) + 1e-15;
-    if (x < v->min - tol || x > v->max + tol)
-        return VO_ERR(p, VIBOPT_EARG,
-                      "mount '%s': %s = %g is design variable '%s' = %g, outside its range "
-                      "[%g, %g]", p->mounts[v->mounts[slot]].name, param_names[what], value,
-                      v->name, x, v->min, v->max);
+    double x = *param_slot(&p->mounts[v->mounts[0]], what) / v->signs[0];
+    if (!(x >= v->min && x <= v->max))
+        return;
+    for (size_t j = 1; j < v->nmounts; j++)
+        if (*param_slot(&p->mounts[v->mounts[j]], what) != v->signs[j] * x)
+            return;
     v->initial = x;
-    for (size_t j = 0; j < v->nmounts; j++)
-        *param_slot(&p->mounts[v->mounts[j]], what) = v->signs[j] * x;
-    return VIBOPT_OK;
 }
 
 vibopt_status vibopt_problem_mount_set(vibopt_problem *p, size_t m, vibopt_mount_param what,
@@ -217,12 +213,9 @@ vibopt_status vibopt_problem_mount_set(vibopt_problem *p, size_t m, vibopt_mount
     if (st != VIBOPT_OK)
         return st;
     size_t slot = 0, vi = driving_variable(p, m, what, &slot);
-    if (vi != VO_NONE) {
-        if ((st = set_variable(p, vi, slot, what, value)) != VIBOPT_OK)
-            return st;
-    } else {
-        *param_slot(&p->mounts[m], what) = value;
-    }
+    *param_slot(&p->mounts[m], what) = value;
+    if (vi != VO_NONE)
+        follow_variable(p, vi, what);
     if (what >= VIBOPT_MOUNT_KU && what <= VIBOPT_MOUNT_CW)
         p->mounts[m].part = NULL;
     if (what >= VIBOPT_MOUNT_TRAVEL_U) {
@@ -411,6 +404,8 @@ vibopt_problem *vibopt_problem_copy(const vibopt_problem *p)
     c->is_view = 0;
     c->errmsg[0] = '\0';
     c->study = NULL;
+    c->text = NULL;
+    c->snap = NULL;
     int ok = 1;
     c->events = vo_event_list_copy(p->events, p->nevents, &ok);
     c->nevents = c->events ? p->nevents : 0;
@@ -422,6 +417,9 @@ vibopt_problem *vibopt_problem_copy(const vibopt_problem *p)
     ok &= copy_design(&c->design, &p->design);
     ok &= copy_warnings(c, p);
     ok &= vo_measured_copy(&c->measured, &p->measured, 6 * p->nbodies);
+    c->text = dup_str(p->text, &ok);
+    c->snap = vo_snapshot_copy(p->snap);
+    ok &= !p->snap || c->snap;
     if (ok)
         relink_parts(c, p);
     if (ok && p->study)

@@ -403,7 +403,18 @@ struct vibopt_problem {
     char errmsg[VO_ERRMSG_MAX]; /* the last failure's message (vibopt_errmsg) */
     size_t nevents;       /* drive events (helper "events"; model/event.h) */
     struct vo_event *events;
+    /* the problem as text (model/problem_text.c): the source it was read from, and a
+     * snapshot of every numeric key's value as read, so that the text written out carries
+     * every change made since (through the API or an optimiser's design) */
+    char *text;           /* NUL-terminated, owned (shared by a view); NULL: none */
+    struct vo_snapshot *snap; /* owned (shared by a view) */
 };
+
+/* The snapshot of p's numeric keys as loaded (model/problem_keys.c): take (NULL when out of
+ * memory), copy, free (NULL allowed). */
+struct vo_snapshot *vo_snapshot_take(const vibopt_problem *p);
+struct vo_snapshot *vo_snapshot_copy(const struct vo_snapshot *s);
+void vo_snapshot_free(struct vo_snapshot *s);
 
 /* A forbidden band of the engine block (engine speed range x order, widened by the margin)
  * or an `avoid` band; model/bands.c lists them, for the objective and every writer. */

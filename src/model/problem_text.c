@@ -1,0 +1,646 @@
+/* model/problem_text.c: the problem as text: the source kept from the load, every numeric
+ * change (API or optimiser) written back into it, key edits, adding and removing list items
+ * by re-reading the edited text, and the problem written out as a file. */
+#define _XOPEN_SOURCE 700 /* realpath */
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <libfyaml.h>
+#include "core/fileio.h"
+#include "model/problem_impl.h"
+#include "model/problem_keys.h"
+#include "model/ypath.h"
+
+#define ERR(p, ...) VO_ERR(p, VIBOPT_EARG, __VA_ARGS__)
+#define NUM_MAX 48            /* "%.17g UNIT" */
+
+static vibopt_problem *mut(const vibopt_problem *p)
+{
+    return (vibopt_problem *)(uintptr_t)p; /* the message buffer of a const handle */
+}
+
+void vibopt_free(void *ptr)
+{
+    free(ptr);
+}
+
+/* --- the document ---------------------------------------------------------------------------- */
+
+static struct fy_document *parse_text(const char *text, size_t len)
+{
+    struct fy_parse_cfg pc;
+    memset(&pc, 0, sizeof pc);
+    pc.flags = (enum fy_parse_cfg_flags)(FYPCF_QUIET | FYPCF_DEFAULT_VERSION_1_2);
+    return fy_document_build_from_string(&pc, text, len);
+}
+
+/* The SI unit written after a number of quantity q ("" for plain numbers). */
+static const char *si_unit(vo_quantity q)
+{
+    switch (q) {
+    case VO_Q_LENGTH: return " m";
+    case VO_Q_MASS: return " kg";
+    case VO_Q_FORCE: return " N";
+    case VO_Q_MOMENT: return " N*m";
+    case VO_Q_STIFFNESS: return " N/m";
+    case VO_Q_ROT_STIFFNESS: return " N*m/rad";
+    case VO_Q_DAMPING: return " N*s/m";
+    case VO_Q_ROT_DAMPING: return " N*m*s/rad";
+    case VO_Q_INERTIA: return " kg*m^2";
+    case VO_Q_ACCELERATION: return " m/s^2";
+    case VO_Q_TIME: return " s";
+    case VO_Q_FREQUENCY: return " Hz";
+    case VO_Q_ANGLE: return " rad";
+    case VO_Q_UNBALANCE: return " kg*m";
+    case VO_Q_PERCENT: case VO_Q_NONE: case VO_NQUANTITIES: return "";
+    }
+    return "";
+}
+
+/* A growing string. */
+typedef struct sbuf {
+    char *s;
+    size_t len, cap;
+    int bad;
+} sbuf;
+
+static void sb_add(sbuf *b, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+static void sb_add(sbuf *b, const char *fmt, ...)
+{
+    va_list ap;
+    for (;;) {
+        va_start(ap, fmt);
+        int w = b->bad ? 0 : vsnprintf(b->s ? b->s + b->len : NULL, b->s ? b->cap - b->len : 0,
+                                       fmt, ap);
+        va_end(ap);
+        if (b->bad || w < 0) {
+            b->bad = 1;
+            return;
+        }
+        if (b->s && b->len + (size_t)w < b->cap) {
+            b->len += (size_t)w;
+            return;
+        }
+        size_t cap = 2 * (b->cap + (size_t)w) + 64;
+        char *s = realloc(b->s, cap);
+        if (!s) {
+            b->bad = 1;
+            return;
+        }
+        b->s = s, b->cap = cap;
+    }
+}
+
+static void sb_num(sbuf *b, double v, vo_quantity q)
+{
+    sb_add(b, "%.17g%s", v == 0 ? 0.0 : v, si_unit(q));
+}
+
+static void sb_vec(sbuf *b, const double *v, size_t n, vo_quantity q)
+{
+    sb_add(b, "[");
+    for (size_t k = 0; k < n; k++) {
+        sb_add(b, k ? ", " : "");
+        sb_num(b, v[k], q);
+    }
+    sb_add(b, "]");
+}
+
+/* Set the value at path in doc to yaml (NULL: delete; absent already is fine then). */
+static int put_path(struct fy_document *doc, const char *path, const char *yaml)
+{
+    vo_step st[VO_STEPS_MAX];
+    size_t n = vo_split_path(path, strlen(path), st, VO_STEPS_MAX);
+    struct fy_node *parent = fy_document_root(doc);
+    for (size_t i = 0; n && i + 1 < n && parent; i++)
+        parent = vo_ychild(parent, &st[i]);
+    if (!n || !parent)
+        return -1;
+    if (!yaml)
+        return vo_ychild(parent, &st[n - 1]) ? vo_yput(doc, parent, &st[n - 1], NULL) : 0;
+    struct fy_node *v = fy_node_build_from_string(doc, yaml, strlen(yaml));
+    if (!v)
+        return -1;
+    if (vo_yput(doc, parent, &st[n - 1], v) != 0) {
+        fy_node_free(v);
+        return -1;
+    }
+    return 0;
+}
+
+static struct fy_node *node_at(struct fy_document *doc, const char *path)
+{
+    vo_step st[VO_STEPS_MAX];
+    size_t n = vo_split_path(path, strlen(path), st, VO_STEPS_MAX);
+    struct fy_node *node = n ? fy_document_root(doc) : NULL;
+    for (size_t i = 0; i < n && node; i++)
+        node = vo_ychild(node, &st[i]);
+    return node;
+}
+
+/* Where item i of section sec is written: "mounts[front-left]", a link's bushing
+ * "links[rod].bushings.from", "tolerances", "" for the top level. */
+static void item_path(const vibopt_problem *p, vo_key_sec sec, size_t i, char *buf, size_t len)
+{
+    switch (sec) {
+    case VO_SEC_TOP: snprintf(buf, len, "%s", ""); return;
+    case VO_SEC_TOL: snprintf(buf, len, "tolerances"); return;
+    case VO_SEC_BODY: snprintf(buf, len, "bodies[%s]", p->bodies[i].name); return;
+    case VO_SEC_LOAD: snprintf(buf, len, "loads[%s]", p->loads[i].name); return;
+    case VO_SEC_MOUNT: {
+        const vo_mount *m = &p->mounts[i];
+        if (!m->link_end) {
+            snprintf(buf, len, "mounts[%s]", m->name);
+            return;
+        }
+        const char *end = m->link_end == 1 ? "from" : "to";
+        size_t nl = strlen(m->name) - strlen(end) - 1; /* NAME.from, NAME.to */
+        snprintf(buf, len, "links[%.*s].bushings.%s", (int)nl, m->name, end);
+        return;
+    }
+    }
+}
+
+static void key_path(const vibopt_problem *p, vo_key_sec sec, size_t i, const char *key,
+                     char *buf, size_t len)
+{
+    char item[VO_KEY_TEXT_MAX];
+    item_path(p, sec, i, item, sizeof item);
+    snprintf(buf, len, "%s%s%s", item, item[0] ? "." : "", key);
+}
+
+/* The part of mount m (NULL for none). */
+static const vo_part *part_of(const vibopt_problem *p, const vo_mount *m)
+{
+    for (size_t j = 0; m->part && j < p->design.nparts; j++)
+        if (!strcmp(p->design.parts[j].name, m->part))
+            return &p->design.parts[j];
+    return NULL;
+}
+
+typedef struct sync_ctx {
+    struct fy_document *doc;
+    int failed;
+} sync_ctx;
+
+static int put_key(sync_ctx *c, const vibopt_problem *p, vo_key_sec sec, size_t i,
+                   const char *key, const char *yaml)
+{
+    char path[2 * VO_KEY_TEXT_MAX];
+    key_path(p, sec, i, key, path, sizeof path);
+    if (put_path(c->doc, path, yaml) != 0)
+        c->failed = 1;
+    return c->failed;
+}
+
+/* A catalogue part chosen for mount m (by the optimiser): name it, and drop the mount's
+ * own keys the part gives, so that the reader takes them from the part as the model did. */
+static int write_part(sync_ctx *c, const vibopt_problem *p, size_t m)
+{
+    const vo_part *q = part_of(p, &p->mounts[m]);
+    char yaml[VO_KEY_TEXT_MAX];
+    snprintf(yaml, sizeof yaml, "%s", q->name);
+    put_key(c, p, VO_SEC_MOUNT, m, "part", yaml);
+    static const struct {
+        size_t flag;
+        const char *key;
+    } drops[] = {
+        {offsetof(vo_part, has_damping), "damping"}, {offsetof(vo_part, has_travel), "travel"},
+        {offsetof(vo_part, has_curves), "curves"}, {offsetof(vo_part, has_dynamic), "dynamic"},
+        {offsetof(vo_part, has_dynamic), "loss_factor"},
+        {offsetof(vo_part, has_rotational), "rotational_stiffness"},
+        {offsetof(vo_part, has_rotational), "rotational_damping"},
+    };
+    for (size_t k = 0; k < sizeof drops / sizeof drops[0]; k++)
+        if (*(const int *)(const void *)((const char *)q + drops[k].flag))
+            put_key(c, p, VO_SEC_MOUNT, m, drops[k].key, NULL);
+    return c->failed;
+}
+
+static int write_change(void *user, const vibopt_problem *p, const vo_key_row *r, size_t i,
+                        const double *v)
+{
+    sync_ctx *c = user;
+    if (!r)
+        return write_part(c, p, i);
+    sbuf b = {NULL, 0, 0, 0};
+    const char *key = r->name;
+    const vo_mount *m = r->sec == VO_SEC_MOUNT ? &p->mounts[i] : NULL;
+    int del = 0;
+    switch (r->id) {
+    case VO_KEY_INERTIA: /* as the tensor, in place of the moments of inertia */
+        put_key(c, p, r->sec, i, "inertia", NULL);
+        key = "inertia_tensor";
+        sb_add(&b, "[");
+        for (int row = 0; row < 3; row++) {
+            sb_add(&b, row ? ", " : "");
+            sb_vec(&b, v + 3 * row, 3, r->q);
+        }
+        sb_add(&b, "]");
+        break;
+    case VO_KEY_TRAVEL:
+        del = 1;
+        sb_add(&b, "{");
+        for (int a = 0; a < 3; a++)
+            if (v[3 + a] > 0) {
+                double side[2] = {v[a], v[3 + a]};
+                sb_add(&b, "%s%c: ", del ? "" : ", ", "uvw"[a]);
+                sb_vec(&b, side, 2, r->q);
+                del = 0;
+            }
+        sb_add(&b, "}");
+        break;
+    case VO_KEY_CRANK_TORQUE:
+        del = v[0] == 0;
+        sb_num(&b, v[0], r->q);
+        break;
+    case VO_KEY_LOSS_FACTOR: { /* 0 is the default, unless it keeps a part's dynamic: out */
+        const vo_part *q = part_of(p, m);
+        del = v[0] == 0 && !(q && q->has_dynamic && !m->dynamic);
+        sb_num(&b, v[0], r->q);
+        break;
+    }
+    default:
+        if (r->n == 1)
+            sb_num(&b, v[0], r->q);
+        else
+            sb_vec(&b, v, r->n, r->q);
+        break;
+    }
+    if (b.bad)
+        c->failed = 1;
+    else
+        put_key(c, p, r->sec, i, key, del ? NULL : b.s);
+    free(b.s);
+    return c->failed;
+}
+
+/* A mount's own curve whose axis rate moved (a stiffness set or scaled): the reader checks
+ * a curve against the rate, so the curve is written scaled by k / k_ref, as the model
+ * evaluates it (model/law.h). */
+static void write_curves(sync_ctx *c, const vibopt_problem *p, size_t m)
+{
+    const vo_mount *mt = &p->mounts[m];
+    char path[2 * VO_KEY_TEXT_MAX];
+    for (int a = 0; a < 3 && !c->failed; a++) {
+        const vo_law *L = &mt->law[a];
+        char key[16];
+        snprintf(key, sizeof key, "curves.%c", "uvw"[a]);
+        key_path(p, VO_SEC_MOUNT, m, key, path, sizeof path);
+        if (L->kind == VO_LAW_LINEAR || mt->k[a] == L->k_ref || !(L->k_ref > 0) ||
+            !node_at(c->doc, path))
+            continue;
+        double s = mt->k[a] / L->k_ref;
+        sbuf b = {NULL, 0, 0, 0};
+        if (L->kind == VO_LAW_TABLE) {
+            sb_add(&b, "[");
+            for (size_t j = 0; j < L->npts; j++) {
+                sb_add(&b, j ? ", [" : "[");
+                sb_num(&b, L->d[j], VO_Q_LENGTH);
+                sb_add(&b, ", ");
+                sb_num(&b, L->f[j] * s, VO_Q_FORCE);
+                sb_add(&b, "]");
+            }
+            sb_add(&b, "]");
+        } else {
+            double gap[2] = {L->gap_lo, L->gap_hi};
+            sb_add(&b, "{snubber: {gap: ");
+            sb_vec(&b, gap, 2, VO_Q_LENGTH);
+            sb_add(&b, ", rate: ");
+            sb_num(&b, L->rate * s, VO_Q_STIFFNESS);
+            sb_add(&b, "}}");
+        }
+        if (b.bad || put_path(c->doc, path, b.s) != 0)
+            c->failed = 1;
+        free(b.s);
+    }
+}
+
+/* Shock tables by absolute path, so that the text reads the same from any directory. */
+static void absolute_tables(sync_ctx *c, const vibopt_problem *p)
+{
+    for (size_t i = 0; i < p->nshocks && !c->failed; i++) {
+        char real[PATH_MAX], path[2 * VO_KEY_TEXT_MAX];
+        if (!p->shocks[i].file || p->shocks[i].file[0] == '/' ||
+            !realpath(p->shocks[i].file, real))
+            continue;
+        snprintf(path, sizeof path, "shocks[%s].file", p->shocks[i].name);
+        struct fy_node *v = fy_node_create_scalar_copy(c->doc, real, strlen(real));
+        vo_step st[VO_STEPS_MAX];
+        size_t n = vo_split_path(path, strlen(path), st, VO_STEPS_MAX);
+        struct fy_node *parent = node_at(c->doc, "shocks");
+        parent = parent ? vo_ychild(parent, &st[1]) : NULL;
+        if (!v || n != 3 || !parent || vo_yput(c->doc, parent, &st[2], v) != 0) {
+            fy_node_free(v);
+            c->failed = 1;
+        }
+    }
+}
+
+/* The document of p as it now stands: its text with every change since the read written
+ * in. NULL with a message on p. */
+static struct fy_document *current_doc(const vibopt_problem *p, int absolute)
+{
+    if (!p->text || !p->snap) {
+        VO_ERR(mut(p), VIBOPT_EARG, "the problem was not read from a file or text: it has "
+                                    "no text to edit or write");
+        return NULL;
+    }
+    sync_ctx c = {parse_text(p->text, strlen(p->text)), 0};
+    if (!c.doc || !fy_document_root(c.doc)) {
+        fy_document_destroy(c.doc);
+        VO_ERR(mut(p), VIBOPT_ENOMEM, "out of memory");
+        return NULL;
+    }
+    int rc = vo_key_changes(p, write_change, &c);
+    for (size_t m = 0; m < p->nmounts && !c.failed && rc == 0; m++)
+        write_curves(&c, p, m);
+    if (absolute && !c.failed)
+        absolute_tables(&c, p);
+    if (rc != 0 || c.failed) {
+        fy_document_destroy(c.doc);
+        VO_ERR(mut(p), VIBOPT_ENOMEM, "%s: cannot write the changed values into the text",
+               p->file ? p->file : "problem");
+        return NULL;
+    }
+    return c.doc;
+}
+
+static char *emit(const vibopt_problem *p, struct fy_document *doc)
+{
+    char *s = fy_emit_document_to_string(doc, FYECF_DEFAULT);
+    if (!s)
+        VO_ERR(mut(p), VIBOPT_ENOMEM, "out of memory");
+    return s;
+}
+
+char *vibopt_problem_text(const vibopt_problem *p)
+{
+    VO_ARG(p, NULL);
+    struct fy_document *doc = current_doc(p, 1);
+    char *s = doc ? emit(p, doc) : NULL;
+    fy_document_destroy(doc);
+    if (s)
+        mut(p)->errmsg[0] = '\0';
+    return s;
+}
+
+char *vibopt_problem_get_text(const vibopt_problem *p, const char *key)
+{
+    VO_ARG(p, NULL);
+    if (!key) {
+        ERR(mut(p), "vibopt_problem_get_text: NULL argument");
+        return NULL;
+    }
+    struct fy_document *doc = current_doc(p, 0);
+    if (!doc)
+        return NULL;
+    struct fy_node *n = node_at(doc, key);
+    char *s = n ? fy_emit_node_to_string(n, FYECF_MODE_FLOW_ONELINE) : NULL;
+    if (!n)
+        ERR(mut(p), "%s: no such key in the problem", key);
+    else if (!s)
+        VO_ERR(mut(p), VIBOPT_ENOMEM, "out of memory");
+    else
+        mut(p)->errmsg[0] = '\0';
+    fy_document_destroy(doc);
+    return s;
+}
+
+/* --- edits: change the document, re-read it, keep the result only when valid ------------ */
+
+/* Read text as p's file would be read; on success the new problem replaces p's contents. */
+static vibopt_status reread(vibopt_problem *p, const char *text)
+{
+    vibopt_problem *q = vibopt_problem_create();
+    if (!q)
+        return VO_ERR(p, VIBOPT_ENOMEM, "out of memory");
+    vibopt_status st = vibopt_problem_load_string(q, text, strlen(text), p->file);
+    if (st != VIBOPT_OK) {
+        vo_set_error(p->errmsg, st, "%s", vibopt_errmsg(q));
+        vibopt_problem_free(q);
+        return st;
+    }
+    vibopt_problem old = *p;
+    *p = *q;
+    *q = old;
+    vibopt_problem_free(q);
+    p->errmsg[0] = '\0';
+    return VIBOPT_OK;
+}
+
+typedef int (*edit_fn)(vibopt_problem *p, struct fy_document *doc, const void *arg);
+
+static vibopt_status edit(vibopt_problem *p, edit_fn fn, const void *arg)
+{
+    if (p->is_view)
+        return ERR(p, "an optimiser's design is read-only; copy it first (vibopt_problem_copy)");
+    struct fy_document *doc = current_doc(p, 0);
+    if (!doc)
+        return VIBOPT_EARG;
+    if (fn(p, doc, arg) != 0) {
+        fy_document_destroy(doc);
+        return VIBOPT_EARG;
+    }
+    char *text = emit(p, doc);
+    fy_document_destroy(doc);
+    if (!text)
+        return VIBOPT_ENOMEM;
+    vibopt_status st = reread(p, text);
+    free(text);
+    return st;
+}
+
+typedef struct set_arg {
+    const char *key, *yaml;
+} set_arg;
+
+/* A YAML value from text: NULL with the message on p when it is not YAML. */
+static struct fy_node *value_node(vibopt_problem *p, struct fy_document *doc, const char *what,
+                                  const char *yaml)
+{
+    struct fy_document *v = parse_text(yaml, strlen(yaml));
+    struct fy_node *n = v && fy_document_root(v) ? fy_node_copy(doc, fy_document_root(v)) : NULL;
+    if (!v)
+        ERR(p, "%s: the value is not YAML: '%.60s'", what, yaml);
+    else if (!fy_document_root(v))
+        n = fy_node_create_scalar_copy(doc, "", 0); /* empty text: null */
+    fy_document_destroy(v);
+    return n;
+}
+
+static int set_text_fn(vibopt_problem *p, struct fy_document *doc, const void *arg)
+{
+    const set_arg *a = arg;
+    vo_step st[VO_STEPS_MAX];
+    size_t n = vo_split_path(a->key, strlen(a->key), st, VO_STEPS_MAX);
+    if (!n)
+        return ERR(p, "'%s': expected a key like mounts[front-left].curves", a->key), -1;
+    struct fy_node *parent = fy_document_root(doc);
+    for (size_t i = 0; i + 1 < n && parent; i++)
+        parent = vo_ychild(parent, &st[i]);
+    if (!parent)
+        return ERR(p, "%s: no such value in the problem", a->key), -1;
+    struct fy_node *v = value_node(p, doc, a->key, a->yaml);
+    if (!v)
+        return -1;
+    if (vo_yis_null(v)) {
+        fy_node_free(v);
+        v = NULL;
+    }
+    if (!v && !vo_ychild(parent, &st[n - 1]))
+        return 0; /* deleting what is absent */
+    if (vo_yput(doc, parent, &st[n - 1], v) != 0) {
+        fy_node_free(v);
+        return ERR(p, "%s: cannot %s here (a key of a mapping, [index], [name] or [+] of a "
+                      "list)", a->key, v ? "set" : "delete"), -1;
+    }
+    return 0;
+}
+
+vibopt_status vibopt_problem_set_text(vibopt_problem *p, const char *key, const char *yaml)
+{
+    VO_ARG(p, VIBOPT_EARG);
+    VO_ARG_MSG(p, key && yaml, "vibopt_problem_set_text: NULL argument");
+    set_arg a = {key, yaml};
+    return edit(p, set_text_fn, &a);
+}
+
+static const char *list_key(vibopt_item what)
+{
+    switch (what) {
+    case VIBOPT_BODIES: return "bodies";
+    case VIBOPT_MOUNTS: return "mounts";
+    case VIBOPT_LOADS: return "loads";
+    case VIBOPT_SHOCKS: case VIBOPT_HARMONICS: case VIBOPT_VARIABLES: case VIBOPT_NITEMS:
+        return NULL;
+    }
+    return NULL;
+}
+
+static int add_fn(vibopt_problem *p, struct fy_document *doc, const void *arg)
+{
+    const set_arg *a = arg;
+    struct fy_node *root = fy_document_root(doc);
+    struct fy_node *v = value_node(p, doc, a->key, a->yaml);
+    if (!v)
+        return -1;
+    if (!fy_node_is_mapping(v)) {
+        fy_node_free(v);
+        return ERR(p, "%s: expected a mapping {name: ..., ...}, got '%.60s'", a->key,
+                   a->yaml), -1;
+    }
+    struct fy_node *list = fy_node_mapping_lookup_by_string(root, a->key, FY_NT);
+    if (!list || vo_yis_null(list)) {
+        struct fy_node *seq = fy_node_create_sequence(doc);
+        struct fy_node *k = fy_node_create_scalar_copy(doc, a->key, strlen(a->key));
+        if (list)
+            vo_yremove_key(doc, root, a->key, strlen(a->key));
+        if (!seq || !k || fy_node_mapping_append(root, k, seq) != 0) {
+            fy_node_free(seq), fy_node_free(k), fy_node_free(v);
+            return VO_ERR(p, VIBOPT_ENOMEM, "out of memory"), -1;
+        }
+        list = seq;
+    }
+    if (!fy_node_is_sequence(list) || fy_node_sequence_append(list, v) != 0) {
+        fy_node_free(v);
+        return ERR(p, "%s: not a list in the problem", a->key), -1;
+    }
+    return 0;
+}
+
+vibopt_status vibopt_problem_add(vibopt_problem *p, vibopt_item what, const char *yaml)
+{
+    VO_ARG(p, VIBOPT_EARG);
+    VO_ARG_MSG(p, yaml, "vibopt_problem_add: NULL argument");
+    const char *key = list_key(what);
+    if (!key)
+        return ERR(p, "vibopt_problem_add: items of kind %d cannot be added (bodies, mounts "
+                      "and load cases can)", (int)what);
+    set_arg a = {key, yaml};
+    return edit(p, add_fn, &a);
+}
+
+static int remove_fn(vibopt_problem *p, struct fy_document *doc, const void *arg)
+{
+    const set_arg *a = arg;
+    vo_step st[2] = {{a->key, strlen(a->key), 0}, {a->yaml, strlen(a->yaml), 1}};
+    struct fy_node *list = vo_ychild(fy_document_root(doc), &st[0]);
+    if (!list || !vo_ychild(list, &st[1]))
+        return ERR(p, "%s: no item named '%s' in the file's list (a link's body or bushing "
+                      "goes with its link: remove links[..] with vibopt_problem_set_text)",
+                   a->key, a->yaml), -1;
+    return vo_yput(doc, list, &st[1], NULL) == 0 ? 0 : (ERR(p, "%s[%s]: cannot remove it",
+                                                            a->key, a->yaml), -1);
+}
+
+vibopt_status vibopt_problem_remove(vibopt_problem *p, vibopt_item what, const char *name)
+{
+    VO_ARG(p, VIBOPT_EARG);
+    VO_ARG_MSG(p, name, "vibopt_problem_remove: NULL argument");
+    const char *key = list_key(what);
+    if (!key)
+        return ERR(p, "vibopt_problem_remove: items of kind %d cannot be removed (bodies, "
+                      "mounts and load cases can)", (int)what);
+    if (vibopt_problem_find(p, what, name) == VIBOPT_NOT_FOUND)
+        return ERR(p, "%s: no item named '%s'", key, name);
+    set_arg a = {key, name};
+    return edit(p, remove_fn, &a);
+}
+
+/* --- the file -------------------------------------------------------------------------------- */
+
+vibopt_status vibopt_problem_write(const vibopt_problem *p, const char *path)
+{
+    VO_ARG(p, VIBOPT_EARG);
+    VO_ARG_MSG(mut(p), path && path[0], "vibopt_problem_write: NULL or empty path");
+    char *text = vibopt_problem_text(p);
+    if (!text)
+        return VIBOPT_ENOMEM;
+    /* a file the reader would refuse is not written */
+    vibopt_problem *q = vibopt_problem_create();
+    vibopt_status st = q ? vibopt_problem_load_string(q, text, strlen(text), path)
+                         : VIBOPT_ENOMEM;
+    if (st != VIBOPT_OK) {
+        VO_ERR(mut(p), st, "%s", q ? vibopt_errmsg(q) : "out of memory");
+        vibopt_problem_free(q);
+        free(text);
+        return st;
+    }
+    vibopt_problem_free(q);
+    char dir[VO_PATH_MAX];
+    const char *slash = strrchr(path, '/');
+    const char *name = slash ? slash + 1 : path;
+    size_t dl = slash ? (size_t)(slash - path) : 0;
+    if (dl >= sizeof dir) {
+        free(text);
+        return VO_ERR(mut(p), VIBOPT_EIO, "%s: path too long", path);
+    }
+    if (slash) {
+        memcpy(dir, path, dl ? dl : 1);
+        dir[dl ? dl : 1] = '\0';
+    } else {
+        strcpy(dir, ".");
+    }
+    vo_outfile o;
+    char err[VO_ERRMSG_MAX];
+    st = vo_outfile_open(&o, strcmp(dir, "/") ? dir : "", name, err);
+    if (st == VIBOPT_OK) {
+        fputs(text, o.f);
+        st = vo_outfile_commit(&o, err);
+    }
+    free(text);
+    if (st != VIBOPT_OK)
+        return VO_ERR(mut(p), VIBOPT_EIO, "%s", err);
+    mut(p)->errmsg[0] = '\0';
+    return VIBOPT_OK;
+}
