@@ -115,6 +115,17 @@ static void sb_vec(sbuf *b, const double *v, size_t n, vo_quantity q)
     sb_add(b, "]");
 }
 
+/* A node of doc from YAML text (which the node's document keeps: a copy is handed over). */
+static struct fy_node *build_node(struct fy_document *doc, const char *yaml)
+{
+    size_t len = strlen(yaml);
+    char *copy = malloc(len + 1);
+    if (!copy)
+        return NULL;
+    memcpy(copy, yaml, len + 1);
+    return fy_node_build_from_malloc_string(doc, copy, len);
+}
+
 /* Set the value at path in doc to yaml (NULL: delete; absent already is fine then). */
 static int put_path(struct fy_document *doc, const char *path, const char *yaml)
 {
@@ -127,7 +138,7 @@ static int put_path(struct fy_document *doc, const char *path, const char *yaml)
         return -1;
     if (!yaml)
         return vo_ychild(parent, &st[n - 1]) ? vo_yput(doc, parent, &st[n - 1], NULL) : 0;
-    struct fy_node *v = fy_node_build_from_string(doc, yaml, strlen(yaml));
+    struct fy_node *v = build_node(doc, yaml);
     if (!v)
         return -1;
     if (vo_yput(doc, parent, &st[n - 1], v) != 0) {
@@ -375,12 +386,98 @@ static struct fy_document *current_doc(const vibopt_problem *p, int absolute)
     return c.doc;
 }
 
+/* --- emitting: block style at the top, a value on one line where it fits ---------------- */
+
+#define EMIT_WIDTH 96
+
+/* n on one line, flow style ("[1 m, 2 m]", "{u: ..}", a scalar as quoted as it must be). */
+static char *one_line(struct fy_node *n)
+{
+    char *s = fy_emit_node_to_string(n, FYECF_MODE_FLOW_ONELINE);
+    size_t len = s ? strlen(s) : 0;
+    while (len && (s[len - 1] == '\n' || s[len - 1] == ' '))
+        s[--len] = '\0';
+    return s;
+}
+
+static void emit_block(sbuf *b, struct fy_node *n, size_t indent, int dash);
+
+/* A value after "key: " or "- " at column col: on that line when it fits, else below. */
+static void emit_value(sbuf *b, struct fy_node *n, size_t indent, size_t col)
+{
+    char *one = one_line(n);
+    if (!one) {
+        b->bad = 1;
+        return;
+    }
+    if (fy_node_is_scalar(n) || col + 1 + strlen(one) <= EMIT_WIDTH ||
+        (fy_node_is_mapping(n) ? fy_node_mapping_item_count(n) : fy_node_sequence_item_count(n))
+            == 0) {
+        sb_add(b, " %s\n", one);
+    } else {
+        sb_add(b, "\n");
+        emit_block(b, n, indent, 0);
+    }
+    free(one);
+}
+
+/* A mapping or sequence in block style at indent (dash: its first line follows a "- "). */
+static void emit_block(sbuf *b, struct fy_node *n, size_t indent, int dash)
+{
+    void *it = NULL;
+    int first = 1;
+    if (fy_node_is_mapping(n)) {
+        struct fy_node_pair *pr;
+        while ((pr = fy_node_mapping_iterate(n, &it)) != NULL && !b->bad) {
+            char *key = one_line(fy_node_pair_key(pr));
+            if (!key) {
+                b->bad = 1;
+                return;
+            }
+            sb_add(b, "%*s%s:", first && dash ? 0 : (int)indent, "", key);
+            emit_value(b, fy_node_pair_value(pr), indent + 2, indent + strlen(key) + 2);
+            free(key);
+            first = 0;
+        }
+        return;
+    }
+    struct fy_node *item;
+    while ((item = fy_node_sequence_iterate(n, &it)) != NULL && !b->bad) {
+        sb_add(b, "%*s-", first && dash ? 0 : (int)indent, "");
+        char *one = fy_node_is_mapping(item) ? one_line(item) : NULL;
+        if (one && strlen(one) + indent + 2 > EMIT_WIDTH && fy_node_mapping_item_count(item)) {
+            sb_add(b, " ");
+            emit_block(b, item, indent + 2, 1);
+        } else {
+            emit_value(b, item, indent + 2, indent + 1);
+        }
+        free(one);
+        first = 0;
+    }
+}
+
 static char *emit(const vibopt_problem *p, struct fy_document *doc)
 {
-    char *s = fy_emit_document_to_string(doc, FYECF_DEFAULT);
-    if (!s)
+    sbuf b = {NULL, 0, 0, 0};
+    struct fy_node *root = fy_document_root(doc);
+    /* aliases and merge keys become what they stand for: each value is emitted alone */
+    if (fy_document_resolve(doc) != 0 || !(root = fy_document_root(doc))) {
+        b.bad = 1;
+    } else if (fy_node_is_mapping(root)) {
+        emit_block(&b, root, 0, 0);
+    } else {
+        char *one = one_line(root);
+        if (one)
+            sb_add(&b, "%s\n", one);
+        b.bad |= !one;
+        free(one);
+    }
+    if (b.bad || !b.s) {
+        free(b.s);
         VO_ERR(mut(p), VIBOPT_ENOMEM, "out of memory");
-    return s;
+        return NULL;
+    }
+    return b.s;
 }
 
 char *vibopt_problem_text(const vibopt_problem *p)
@@ -405,7 +502,7 @@ char *vibopt_problem_get_text(const vibopt_problem *p, const char *key)
     if (!doc)
         return NULL;
     struct fy_node *n = node_at(doc, key);
-    char *s = n ? fy_emit_node_to_string(n, FYECF_MODE_FLOW_ONELINE) : NULL;
+    char *s = n ? one_line(n) : NULL;
     if (!n)
         ERR(mut(p), "%s: no such key in the problem", key);
     else if (!s)
@@ -468,13 +565,10 @@ typedef struct set_arg {
 static struct fy_node *value_node(vibopt_problem *p, struct fy_document *doc, const char *what,
                                   const char *yaml)
 {
-    struct fy_document *v = parse_text(yaml, strlen(yaml));
-    struct fy_node *n = v && fy_document_root(v) ? fy_node_copy(doc, fy_document_root(v)) : NULL;
-    if (!v)
+    size_t i = strspn(yaml, " \t\r\n");
+    struct fy_node *n = yaml[i] ? build_node(doc, yaml) : fy_node_create_scalar_copy(doc, "", 0);
+    if (!n)
         ERR(p, "%s: the value is not YAML: '%.60s'", what, yaml);
-    else if (!fy_document_root(v))
-        n = fy_node_create_scalar_copy(doc, "", 0); /* empty text: null */
-    fy_document_destroy(v);
     return n;
 }
 
