@@ -144,18 +144,28 @@ static void mount_set_should_check_values_as_the_file_does(void **state)
     vibopt_problem_free(p);
 }
 
-/* rear-y drives rear-left.y with sign +1 and rear-right.y with -1 within [150, 240] mm. */
-static void mount_set_should_move_the_design_variable_that_drives_it(void **state)
+/* rear-y drives rear-left.y with sign +1 and rear-right.y with -1 within [150, 240] mm: a
+ * mount setter moves that mount only (issue 26: front-left's x moved front-right's), the
+ * variable itself moves both (vibopt_problem_variable_set). */
+static void mount_set_should_move_that_mount_only(void **state)
 {
     (void)state;
     vibopt_problem *p = load(ENGINE);
     size_t rl = vibopt_problem_find(p, VIBOPT_MOUNTS, "rear-left");
     size_t rr = vibopt_problem_find(p, VIBOPT_MOUNTS, "rear-right");
+    double y_rl = vibopt_problem_mount_get(p, rl, VIBOPT_MOUNT_Y);
     assert_int_equal(vibopt_problem_mount_set(p, rr, VIBOPT_MOUNT_Y, -0.2175), VIBOPT_OK);
+    assert_true(vibopt_problem_mount_get(p, rl, VIBOPT_MOUNT_Y) == y_rl);
+    assert_close(vibopt_problem_mount_get(p, rr, VIBOPT_MOUNT_Y), -0.2175);
+    /* the named link moves both, mirror image included, and the optimiser starts there */
+    assert_int_equal(vibopt_problem_variable_set(p, 4, 0.2175), VIBOPT_OK);
+    assert_true(vibopt_problem_variable_get(p, 4) == 0.2175);
     assert_close(vibopt_problem_mount_get(p, rl, VIBOPT_MOUNT_Y), 0.2175);
     assert_close(vibopt_problem_mount_get(p, rr, VIBOPT_MOUNT_Y), -0.2175);
-    expect_rejected(p, rl, VIBOPT_MOUNT_Y, 0.3, "design variable 'rear-y'");
-    /* the optimiser starts from the moved design */
+    assert_int_equal(vibopt_problem_variable_set(p, 4, 0.3), VIBOPT_EARG);
+    assert_non_null(strstr(vibopt_errmsg(p), "'rear-y'"));
+    assert_true(vibopt_problem_variable_get(p, 4) == 0.2175);
+    assert_true(isnan(vibopt_problem_variable_get(p, 8)));
     vibopt_objective *o = vibopt_objective_create(p);
     assert_non_null(o);
     assert_close(vibopt_objective_initial(o)[4], 0.2175);
@@ -379,7 +389,7 @@ int main(void)
         cmocka_unit_test(dof_labels_should_name_the_body_and_the_axis),
         cmocka_unit_test(mount_get_should_give_si_values),
         cmocka_unit_test(mount_set_should_check_values_as_the_file_does),
-        cmocka_unit_test(mount_set_should_move_the_design_variable_that_drives_it),
+        cmocka_unit_test(mount_set_should_move_that_mount_only),
         cmocka_unit_test(copy_should_be_independent_of_the_original),
         cmocka_unit_test(copy_should_carry_every_part_of_the_format),
         cmocka_unit_test(copy_should_keep_the_study),

@@ -136,21 +136,10 @@ static vibopt_status check_row(vibopt_problem *p, const vo_key_row *r, size_t i,
         if (v[0] == 0 && v[1] == 0 && v[2] == 0)
             return ERR(p, "%s: must not be zero", key);
         return VIBOPT_OK;
-    case VO_KEY_MASS: case VO_KEY_COG:
-        if (is_link_body(p, i))
-            return ERR(p, "%s: a link's body follows from the link (set links[..] with "
-                          "vibopt_problem_set_text)", key);
+    case VO_KEY_MASS: case VO_KEY_COG: case VO_KEY_POSITION: case VO_KEY_ORIENTATION:
         return VIBOPT_OK;
     case VO_KEY_INERTIA:
-        if (is_link_body(p, i))
-            return ERR(p, "%s: a link's body follows from the link (set links[..] with "
-                          "vibopt_problem_set_text)", key);
         return check_tensor(p, key, v);
-    case VO_KEY_POSITION: case VO_KEY_ORIENTATION:
-        if (m->link_end)
-            return ERR(p, "%s: a link's bushing sits where the link puts it (set links[..] "
-                          "with vibopt_problem_set_text)", key);
-        return VIBOPT_OK;
     case VO_KEY_STIFFNESS:
         if (v[0] == 0 && v[1] == 0 && v[2] == 0)
             return ERR(p, "%s: must not be all zero", key);
@@ -473,7 +462,8 @@ vibopt_status vibopt_problem_get(const vibopt_problem *p, const char *key, doubl
         return ERR(q, "%s: the problem has no tolerances:", key);
     double buf[VO_KEY_NMAX];
     row_get(r, p, i, buf);
-    memcpy(v, buf, (cap < r->n ? cap : r->n) * sizeof *v);
+    if (cap)
+        memcpy(v, buf, (cap < r->n ? cap : r->n) * sizeof *v);
     *count = r->n;
     q->errmsg[0] = '\0';
     return VIBOPT_OK;
@@ -482,6 +472,13 @@ vibopt_status vibopt_problem_get(const vibopt_problem *p, const char *key, doubl
 vibopt_status vo_key_check(vibopt_problem *p, const vo_key_row *r, size_t i, const double *v,
                            const char *key)
 {
+    int body = r->id == VO_KEY_MASS || r->id == VO_KEY_COG || r->id == VO_KEY_INERTIA;
+    if (body && is_link_body(p, i))
+        return ERR(p, "%s: a link's body follows from the link (set links[..] with "
+                      "vibopt_problem_set_text)", key);
+    if ((r->id == VO_KEY_POSITION || r->id == VO_KEY_ORIENTATION) && p->mounts[i].link_end)
+        return ERR(p, "%s: a link's bushing sits where the link puts it (set links[..] with "
+                      "vibopt_problem_set_text)", key);
     for (size_t k = 0; k < r->n; k++) {
         char why[VO_UNITS_ERR_MAX];
         if (!isfinite(v[k]))

@@ -31,12 +31,30 @@ void vibopt_free(void *ptr)
 
 /* --- the document ---------------------------------------------------------------------------- */
 
+/* libfyaml's diagnostics are dropped: the library prints nothing (a value that is not YAML
+ * is refused with a message on the handle). */
+static void diag_drop(struct fy_diag *diag, void *user, const char *buf, size_t len)
+{
+    (void)diag, (void)user, (void)buf, (void)len;
+}
+
 static struct fy_document *parse_text(const char *text, size_t len)
 {
+    struct fy_diag_cfg dc;
+    fy_diag_cfg_default(&dc);
+    dc.fp = NULL;
+    dc.output_fn = diag_drop;
+    dc.colorize = false;
+    struct fy_diag *diag = fy_diag_create(&dc);
+    if (!diag)
+        return NULL;
     struct fy_parse_cfg pc;
     memset(&pc, 0, sizeof pc);
     pc.flags = (enum fy_parse_cfg_flags)(FYPCF_QUIET | FYPCF_DEFAULT_VERSION_1_2);
-    return fy_document_build_from_string(&pc, text, len);
+    pc.diag = diag;
+    struct fy_document *doc = fy_document_build_from_string(&pc, text, len);
+    fy_diag_unref(diag); /* the document holds its own reference */
+    return doc;
 }
 
 /* The SI unit written after a number of quantity q ("" for plain numbers). */
@@ -102,7 +120,7 @@ static void sb_add(sbuf *b, const char *fmt, ...)
 
 static void sb_num(sbuf *b, double v, vo_quantity q)
 {
-    sb_add(b, "%.17g%s", v == 0 ? 0.0 : v, si_unit(q));
+    sb_add(b, "%.17g%s", v, si_unit(q));
 }
 
 static void sb_vec(sbuf *b, const double *v, size_t n, vo_quantity q)
