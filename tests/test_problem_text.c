@@ -506,6 +506,68 @@ static void an_optimum_should_be_written_as_a_file(void **state)
     vibopt_problem_free(p);
 }
 
+/* The named link of a stiffness.scale: both targets' rates scale, the factor reads 1 after
+ * (the rates are then as written), and the text says so. */
+static void a_scale_variable_should_scale_its_targets(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load(PENDULUM), *o = load(PENDULUM);
+    size_t i = vibopt_problem_find(p, VIBOPT_VARIABLES, "upper-k");
+    assert_int_equal(vibopt_problem_variable_set(p, i, 1.25), VIBOPT_OK);
+    assert_true(vibopt_problem_variable_get(p, i) == 1.0);
+    static const char *const keys[] = {"mounts[engine-hydromount].stiffness",
+                                       "mounts[transmission-mount].stiffness",
+                                       "mounts[torque-rod.to].stiffness"};
+    for (size_t k = 0; k < 3; k++) {
+        double a[3], b[3];
+        size_t n;
+        assert_int_equal(vibopt_problem_get(p, keys[k], a, 3, &n), VIBOPT_OK);
+        assert_int_equal(vibopt_problem_get(o, keys[k], b, 3, &n), VIBOPT_OK);
+        for (size_t j = 0; j < 3; j++)
+            assert_true(a[j] == (k < 2 ? 1.25 : 1.0) * b[j]);
+    }
+    assert_int_equal(vibopt_problem_variable_set(p, i, 1.7), VIBOPT_EARG); /* max 1.6 */
+    assert_int_equal(vibopt_problem_variable_set(p, 99, 1.0), VIBOPT_EARG);
+    vibopt_problem *q = reload(p, PENDULUM);
+    assert_same_values(p, q);
+    assert_same_modes(p, q, 1e-12);
+    vibopt_problem_free(q);
+    vibopt_problem_free(o);
+    vibopt_problem_free(p);
+}
+
+/* A mount moved alone away from the mirror partner a variable links it to: the text is
+ * there, but no file is written that the reader would refuse. */
+static void a_file_the_reader_refuses_should_not_be_written(void **state)
+{
+    (void)state;
+    char dir[64], path[128];
+    temp_dir(dir, sizeof dir);
+    snprintf(path, sizeof path, "%s/broken.problem", dir);
+    vibopt_problem *p = load(ENGINE);
+    assert_int_equal(vibopt_problem_set(p, "mounts[front-left].position",
+                                        (double[]){0.23, 0.18, -0.06}, 3), VIBOPT_OK);
+    double v[3];
+    size_t n;
+    assert_int_equal(vibopt_problem_get(p, "mounts[front-right].position", v, 3, &n), VIBOPT_OK);
+    assert_true(v[0] == 0.22); /* the partner stays */
+    char *t = vibopt_problem_text(p);
+    assert_non_null(strstr(t, "0.23000000000000001 m"));
+    vibopt_free(t);
+    assert_int_equal(vibopt_problem_write(p, path), VIBOPT_EINPUT);
+    assert_non_null(strstr(vibopt_errmsg(p), "linked mounts disagree"));
+    assert_int_equal(access(path, F_OK), -1);
+    /* moved together, it is written */
+    assert_int_equal(vibopt_problem_variable_set(p, 0, 0.23), VIBOPT_OK);
+    assert_int_equal(vibopt_problem_write(p, path), VIBOPT_OK);
+    vibopt_problem *q = load(path);
+    assert_same_values(p, q);
+    assert_true(vibopt_problem_variable_get(q, 0) == 0.23);
+    vibopt_problem_free(q);
+    unlink(path), rmdir(dir);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -517,6 +579,8 @@ int main(void)
         cmocka_unit_test(add_then_remove_should_give_the_modes_back),
         cmocka_unit_test(write_then_load_should_give_the_same_problem),
         cmocka_unit_test(an_optimum_should_be_written_as_a_file),
+        cmocka_unit_test(a_scale_variable_should_scale_its_targets),
+        cmocka_unit_test(a_file_the_reader_refuses_should_not_be_written),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -116,7 +116,10 @@ VIBOPT_API double vibopt_problem_mount_get(const vibopt_problem *p, size_t m,
  * not all three stiffnesses zero; travel > 0. Setting a stiffness or damping drops the
  * mount's catalogue part (it no longer describes the mount). The reader's plausibility
  * limits hold too (vibopt(5), "Plausibility limits": a position within 1 km, a stiffness at
- * most 1e13 N/m, a loss factor at most 10, ...). Returns VIBOPT_OK, or
+ * most 1e13 N/m, a loss factor at most 10, ...). Only mount m changes: a mirror partner
+ * that a design variable links to it stays where it is (vibopt_problem_variable_set moves
+ * them together; the variable takes the new value as its start only while every mount it
+ * links still agrees). Returns VIBOPT_OK, or
  * VIBOPT_EARG with vibopt_errmsg(p) saying what was wrong (p unchanged). Analyses and
  * optimisers created from p read the new value at their next run (optimisers: the next
  * vibopt_optimize_create). */

@@ -212,19 +212,6 @@ static vibopt_status check_row(vibopt_problem *p, const vo_key_row *r, size_t i,
     return VIBOPT_OK;
 }
 
-static double *tol_slot(vibopt_problem *p, int id)
-{
-    switch ((vo_key_id)id) {
-    case VO_KEY_TOL_STIFFNESS: return &p->tol.stiffness;
-    case VO_KEY_TOL_MASS: return &p->tol.mass;
-    case VO_KEY_TOL_INERTIA: return &p->tol.inertia;
-    case VO_KEY_TOL_POSITION: return &p->tol.position;
-    case VO_KEY_TOL_ORIENTATION: return &p->tol.orientation;
-    case VO_KEY_TOL_COG: return &p->tol.cog;
-    default: return NULL;
-    }
-}
-
 /* Where the row's numbers live (contiguous), NULL for the computed ones. */
 static double *row_slot(const vo_key_row *r, vibopt_problem *p, size_t i)
 {
@@ -247,9 +234,12 @@ static double *row_slot(const vo_key_row *r, vibopt_problem *p, size_t i)
     case VO_KEY_FORCE: return p->loads[i].force;
     case VO_KEY_CRANK_TORQUE: return &p->loads[i].crank_torque;
     case VO_KEY_MOMENT: case VO_NKEYS: return NULL;
-    case VO_KEY_TOL_STIFFNESS: case VO_KEY_TOL_MASS: case VO_KEY_TOL_INERTIA:
-    case VO_KEY_TOL_POSITION: case VO_KEY_TOL_ORIENTATION: case VO_KEY_TOL_COG:
-        return tol_slot(p, r->id);
+    case VO_KEY_TOL_STIFFNESS: return &p->tol.stiffness;
+    case VO_KEY_TOL_MASS: return &p->tol.mass;
+    case VO_KEY_TOL_INERTIA: return &p->tol.inertia;
+    case VO_KEY_TOL_POSITION: return &p->tol.position;
+    case VO_KEY_TOL_ORIENTATION: return &p->tol.orientation;
+    case VO_KEY_TOL_COG: return &p->tol.cog;
     }
     return NULL;
 }

@@ -231,8 +231,13 @@ static int put_key(sync_ctx *c, const vibopt_problem *p, vo_key_sec sec, size_t 
     return c->failed;
 }
 
-/* A catalogue part chosen for mount m (by the optimiser): name it, and drop the mount's
- * own keys the part gives, so that the reader takes them from the part as the model did. */
+static int write_change(void *user, const vibopt_problem *p, const vo_key_row *r, size_t i,
+                        const double *v);
+
+/* A catalogue part chosen for mount m (by the optimiser): name it, drop the mount's curves
+ * and dynamic forms where the part gives them (the reader then takes the part's, as the
+ * model did), and write every number of the mount as it stands (whichever part it came
+ * from before). */
 static int write_part(sync_ctx *c, const vibopt_problem *p, size_t m)
 {
     const vo_part *q = part_of(p, &p->mounts[m]);
@@ -252,6 +257,19 @@ static int write_part(sync_ctx *c, const vibopt_problem *p, size_t m)
     for (size_t k = 0; k < sizeof drops / sizeof drops[0]; k++)
         if (*(const int *)(const void *)((const char *)q + drops[k].flag))
             put_key(c, p, VO_SEC_MOUNT, m, drops[k].key, NULL);
+    const vo_mount *mt = &p->mounts[m];
+    for (int r = 0; r < VO_NKEYS && !c->failed; r++) {
+        const vo_key_row *row = &vo_key_rows[r];
+        double v[VO_KEY_NMAX];
+        size_t got;
+        char key[VO_KEY_TEXT_MAX];
+        if (row->sec != VO_SEC_MOUNT || (mt->link_end && (row->id == VO_KEY_POSITION ||
+                                                          row->id == VO_KEY_ORIENTATION)))
+            continue;
+        snprintf(key, sizeof key, "mounts[%zu].%s", m, row->name);
+        if (vibopt_problem_get(p, key, v, VO_KEY_NMAX, &got) == VIBOPT_OK)
+            write_change(c, p, row, m, v);
+    }
     return c->failed;
 }
 
@@ -715,6 +733,9 @@ vibopt_status vibopt_problem_write(const vibopt_problem *p, const char *path)
 {
     VO_ARG(p, VIBOPT_EARG);
     VO_ARG_MSG(mut(p), path && path[0], "vibopt_problem_write: NULL or empty path");
+    if (!p->text)
+        return ERR(mut(p), "%s: the problem was not read from a file or text: nothing to "
+                           "write", path);
     char *text = vibopt_problem_text(p);
     if (!text)
         return VIBOPT_ENOMEM;
@@ -752,7 +773,7 @@ vibopt_status vibopt_problem_write(const vibopt_problem *p, const char *path)
     }
     free(text);
     if (st != VIBOPT_OK)
-        return VO_ERR(mut(p), VIBOPT_EIO, "%s", err);
+        return VO_ERR(mut(p), VIBOPT_EIO, "%s: cannot write the problem file (%s)", path, err);
     mut(p)->errmsg[0] = '\0';
     return VIBOPT_OK;
 }
