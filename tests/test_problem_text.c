@@ -568,6 +568,54 @@ static void a_file_the_reader_refuses_should_not_be_written(void **state)
     vibopt_problem_free(p);
 }
 
+/* The optimiser swaps every mount's part SOFT (rates, damping, travel) for HARD (rates
+ * only): the model keeps SOFT's damping and travel, and so must the file. */
+static const char catalogue_problem[] =
+    "vibopt: 1\n"
+    "name: cat\n"
+    "units: {length: mm, stiffness: N/mm, damping: N*s/mm}\n"
+    "bodies:\n"
+    "  - {name: b, mass: 100 kg, cog: [0, 0, 0], inertia: {Ixx: 10, Iyy: 12, Izz: 14}}\n"
+    "mounts:\n"
+    "  - {name: m1, position: [200, 150, 0], part: SOFT}\n"
+    "  - {name: m2, position: [200, -150, 0], part: SOFT}\n"
+    "  - {name: m3, position: [-200, 150, 0], part: SOFT}\n"
+    "  - {name: m4, position: [-200, -150, 0], part: SOFT}\n"
+    "loads:\n"
+    "  - {name: weight, gravity: true}\n"
+    "design:\n"
+    "  variables:\n"
+    "    - {name: k, mounts: [m1, m2, m3, m4], param: stiffness.scale, min: 0.5, max: 8}\n"
+    "  catalogue:\n"
+    "    - {part: SOFT, stiffness: [50, 50, 100], damping: [0.3, 0.3, 0.6], travel: [9, 9, 6]}\n"
+    "    - {part: HARD, stiffness: [400, 400, 800]}\n"
+    "  objective:\n"
+    "    frequency_placement: {weight: 1, avoid: [[1 Hz, 12 Hz]]}\n"
+    "  constraints:\n"
+    "    frequency: {min: 13 Hz}\n"
+    "  optimizer: {max_evaluations: 100, starts: 1}\n";
+
+static void a_part_chosen_should_reach_the_file(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_text(catalogue_problem, "cat.problem");
+    vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
+    assert_non_null(h);
+    assert_int_equal(vibopt_optimize_run(h), VIBOPT_OK);
+    const vibopt_problem *d = vibopt_optimize_design(h);
+    char *t = vibopt_problem_text(d);
+    assert_non_null(t);
+    assert_non_null(strstr(t, "part: HARD"));
+    assert_non_null(strstr(t, "damping: [300 N*s/m, 300 N*s/m, 600 N*s/m]"));
+    vibopt_free(t);
+    vibopt_problem *q = reload(d, "cat.problem");
+    assert_same_values(d, q);
+    assert_same_modes(d, q, 1e-12);
+    vibopt_problem_free(q);
+    vibopt_optimize_free(h);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -580,6 +628,7 @@ int main(void)
         cmocka_unit_test(write_then_load_should_give_the_same_problem),
         cmocka_unit_test(an_optimum_should_be_written_as_a_file),
         cmocka_unit_test(a_scale_variable_should_scale_its_targets),
+        cmocka_unit_test(a_part_chosen_should_reach_the_file),
         cmocka_unit_test(a_file_the_reader_refuses_should_not_be_written),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -316,6 +316,11 @@ static int write_change(void *user, const vibopt_problem *p, const vo_key_row *r
         sb_num(&b, v[0], r->q);
         break;
     }
+    case VO_KEY_FORCE: case VO_KEY_MOMENT: /* the body it acts on, as the reader needs it */
+        if (p->loads[i].body < p->nbodies)
+            put_key(c, p, r->sec, i, "body", p->bodies[p->loads[i].body].name);
+        sb_vec(&b, v, r->n, r->q);
+        break;
     default:
         if (r->n == 1)
             sb_num(&b, v[0], r->q);
