@@ -225,6 +225,7 @@ static vibopt_status parse_load(vo_pctx *c, struct fy_node *item, size_t i)
     VO_TRY(vo_pbool(c, item, "gravity", &ld->gravity, NULL));
     VO_TRY(vo_pvec(c, item, "force", VO_Q_FORCE, 0, 3, ld->force, &has_f));
     VO_TRY(vo_pvec(c, item, "moment", VO_Q_MOMENT, 0, 3, ld->moment, &has_m));
+    memcpy(ld->moment_written, ld->moment, sizeof ld->moment_written);
     VO_TRY(parse_crank_torque(c, item, ld, &has_t));
     VO_TRY(vo_pvec(c, item, "at", VO_Q_LENGTH, 0, 3, ld->at, &ld->has_at));
     if (has_f || has_m) {

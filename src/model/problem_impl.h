@@ -83,6 +83,7 @@ typedef struct vo_load {
     size_t body;          /* VO_NONE when only gravity */
     double force[3];      /* N */
     double moment[3];     /* N m, crank_torque included */
+    double moment_written[3]; /* N m, the moment: key alone (vibopt_problem_get / _set) */
     double crank_torque;  /* N m about the engine's crank axis as written (0 = none); the
                            * reader has added it to moment already */
     double at[3];         /* m, global point of the force */

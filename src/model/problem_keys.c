@@ -212,7 +212,7 @@ static vibopt_status check_row(vibopt_problem *p, const vo_key_row *r, size_t i,
     return VIBOPT_OK;
 }
 
-/* Where the row's numbers live (contiguous), NULL for the computed ones. */
+/* Where the row's numbers live (contiguous). */
 static double *row_slot(const vo_key_row *r, vibopt_problem *p, size_t i)
 {
     vo_mount *m = r->sec == VO_SEC_MOUNT ? &p->mounts[i] : NULL;
@@ -233,7 +233,8 @@ static double *row_slot(const vo_key_row *r, vibopt_problem *p, size_t i)
     case VO_KEY_ATT_DAMPING: return m->att.c;
     case VO_KEY_FORCE: return p->loads[i].force;
     case VO_KEY_CRANK_TORQUE: return &p->loads[i].crank_torque;
-    case VO_KEY_MOMENT: case VO_NKEYS: return NULL;
+    case VO_KEY_MOMENT: return p->loads[i].moment_written;
+    case VO_NKEYS: return NULL;
     case VO_KEY_TOL_STIFFNESS: return &p->tol.stiffness;
     case VO_KEY_TOL_MASS: return &p->tol.mass;
     case VO_KEY_TOL_INERTIA: return &p->tol.inertia;
@@ -247,12 +248,6 @@ static double *row_slot(const vo_key_row *r, vibopt_problem *p, size_t i)
 static void row_get(const vo_key_row *r, const vibopt_problem *p, size_t i, double *v)
 {
     vibopt_problem *q = (vibopt_problem *)(uintptr_t)p; /* read only below */
-    if (r->id == VO_KEY_MOMENT) { /* as written: the crank torque's share taken out */
-        const vo_load *ld = &p->loads[i];
-        for (int a = 0; a < 3; a++)
-            v[a] = ld->moment[a] - ld->crank_torque * p->engine.crank_axis[a];
-        return;
-    }
     memcpy(v, row_slot(r, q, i), r->n * sizeof *v);
 }
 
@@ -260,20 +255,14 @@ static void row_get(const vo_key_row *r, const vibopt_problem *p, size_t i, doub
  * torque's moment, the part a rate no longer is). */
 static void row_put(const vo_key_row *r, vibopt_problem *p, size_t i, const double *v)
 {
-    if (r->id == VO_KEY_MOMENT) {
+    memcpy(row_slot(r, p, i), v, r->n * sizeof *v);
+    if (r->id == VO_KEY_MOMENT || r->id == VO_KEY_CRANK_TORQUE) {
+        /* the model's moment: the key's plus the crank torque's, as the reader adds them */
         vo_load *ld = &p->loads[i];
-        for (int a = 0; a < 3; a++)
-            ld->moment[a] = v[a] + ld->crank_torque * p->engine.crank_axis[a];
-    } else if (r->id == VO_KEY_CRANK_TORQUE) {
-        vo_load *ld = &p->loads[i];
-        double moment[3];
-        row_get(&vo_key_rows[VO_KEY_MOMENT], p, i, moment);
-        ld->crank_torque = v[0];
-        if (ld->body == VO_NONE && v[0] != 0)
+        if (ld->body == VO_NONE && ld->crank_torque != 0)
             ld->body = p->engine.body;
-        row_put(&vo_key_rows[VO_KEY_MOMENT], p, i, moment);
-    } else {
-        memcpy(row_slot(r, p, i), v, r->n * sizeof *v);
+        for (int a = 0; a < 3; a++)
+            ld->moment[a] = ld->moment_written[a] + ld->crank_torque * p->engine.crank_axis[a];
     }
     if ((r->id == VO_KEY_FORCE || r->id == VO_KEY_MOMENT) && p->loads[i].body == VO_NONE)
         p->loads[i].body = 0; /* the only body, as the reader defaults it */
