@@ -619,6 +619,55 @@ static void harmonic_should_converge_on_strongly_softening_rates(void **state)
     }
 }
 
+/* The sweep's continuation (each point's fixed point from the last points', Newton's steps
+ * on exact updates of one factorisation) lands on the fixed point the iteration from the
+ * first entries finds, every mount axis' |d| within the fixed point's 1e-8 (to 1e-7 here:
+ * two answers each within 1e-8 of the root), in under 2.5 solves a point where that one
+ * takes over 3; the engine sweep with every axis by amplitude, and the strongly
+ * softening rates of the test above. */
+static void continuation_should_find_the_same_fixed_point_in_fewer_solves(void **state)
+{
+    (void)state;
+    static const char *forms[] = {
+        "{amplitudes: [{amplitude: 0.05 mm, ratio: 1.05, loss_factor: 0.04}, {amplitude: 1 mm, "
+        "ratio: 1.3, loss_factor: 0.1}]}",
+        "{amplitudes: [{amplitude: 0.01 mm, ratio: 3.0, loss_factor: 0.05}, {amplitude: 0.1 mm, "
+        "ratio: 1.5, loss_factor: 0.2}, {amplitude: 1 mm, ratio: 0.6, loss_factor: 0.4}]}",
+    };
+    for (size_t c = 0; c < 2; c++) {
+        vibopt_problem *p = load_engine_with(forms[c]);
+        vibopt_system *s = vibopt_system_create(p);
+        vibopt_harmonic *w[2] = {vibopt_harmonic_create(p), vibopt_harmonic_create(p)};
+        assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+        vo_harmonic_set_ampl_continuation(w[0], 0);
+        double spp[2];
+        for (int k = 0; k < 2; k++) {
+            if (vibopt_harmonic_run(w[k], p, s, 0) != VIBOPT_OK)
+                fail_msg("form %zu: %s", c, vibopt_harmonic_errmsg(w[k]));
+            size_t solves, points;
+            vo_harmonic_ampl_totals(w[k], &solves, &points);
+            spp[k] = (double)solves / (double)points;
+        }
+        const vibopt_harmonic_result *a = vibopt_harmonic_get(w[0], 0), *b = vibopt_harmonic_get(w[1], 0);
+        assert_int_equal(a->npoints, b->npoints);
+        for (size_t i = 0; i < a->npoints * p->nmounts * 3; i++) {
+            double big = 0;
+            for (size_t j = i - i % 3; j < i - i % 3 + 3; j++)
+                big = fmax(big, a->deflection[j]);
+            if (!(fabs(a->deflection[i] - b->deflection[i]) <= 1e-7 * big))
+                fail_msg("form %zu, entry %zu: %.17g against %.17g from the first entries", c, i,
+                         b->deflection[i], a->deflection[i]);
+        }
+        if (!(spp[0] > 3 && spp[1] < 2.5))
+            fail_msg("form %zu: %.2f solves a point by continuation, %.2f from the first "
+                     "entries", c, spp[1], spp[0]);
+        vibopt_harmonic_free(w[0]);
+        vibopt_harmonic_free(w[1]);
+        vibopt_system_free(s);
+        vibopt_problem_free(p);
+    }
+}
+
 /* ---- the reader ------------------------------------------------------------------------ */
 
 static void reader_should_take_every_axis_storage_rate_per_axis(void **state)
@@ -674,6 +723,7 @@ int main(void)
         cmocka_unit_test(objective_terms_should_use_the_same_fixed_point),
         cmocka_unit_test(harmonic_should_fail_naming_the_axis_that_does_not_converge),
         cmocka_unit_test(harmonic_should_converge_on_strongly_softening_rates),
+        cmocka_unit_test(continuation_should_find_the_same_fixed_point_in_fewer_solves),
         cmocka_unit_test(reader_should_take_every_axis_storage_rate_per_axis),
         cmocka_unit_test(reader_should_warn_of_a_large_one_pole_ratio_in_an_entry),
     };

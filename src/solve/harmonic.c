@@ -70,6 +70,20 @@ static size_t grid_capacity(const vibopt_problem *p, size_t i)
     return pts + 6 * p->nbodies;
 }
 
+/* the fixed point's storage for na amplitude axes (harmonic_work.h's ad, ab, aS) */
+static int ampl_alloc(vibopt_harmonic *w, size_t na)
+{
+    size_t n = w->n;
+    w->ad = malloc((na + n) * sizeof *w->ad);
+    w->ab = malloc((3 * na + n + n * na + 3 * na * na) * sizeof *w->ab);
+    w->aS = malloc(3 * na * sizeof *w->aS);
+    if (!w->ad || !w->ab || !w->aS)
+        return 0;
+    for (size_t q = 0; q < na; q++)
+        w->aS[2 * na + q] = vo_hampl_axis(w->ampl, q);
+    return 1;
+}
+
 vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
 {
     if (!p || p->nbodies == 0)
@@ -153,7 +167,7 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     if (ok && n >= VO_HMODAL_MIN_DOFS && w->nh)
         ok = (w->hm = vo_hmodal_create(n)) != NULL;
     if (ok && vo_problem_has_ampl(p))
-        ok = (w->ampl = vo_hampl_create(p)) != NULL;
+        ok = (w->ampl = vo_hampl_create(p)) != NULL && ampl_alloc(w, vo_hampl_count(w->ampl));
     if (!ok) {
         vibopt_harmonic_free(w);
         return NULL;
@@ -167,6 +181,9 @@ void vibopt_harmonic_free(vibopt_harmonic *w)
         return;
     vo_hmodal_free(w->hm);
     vo_hampl_free(w->ampl);
+    free(w->ad);
+    free(w->ab);
+    free(w->aS);
     free(w->G);
     free(w->Gd);
     free(w->T);
@@ -380,6 +397,7 @@ static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
         dynamic_base(w, p, s);
     plan_bound(w, p, s);
     w->grp_end = 0;
+    vo_hampl_restart(w->ampl);   /* every sweep's chain from its first point */
 #if VO_PAIRS
     if (w->Zp)
         vo_lanes_plan(w, s);
@@ -880,8 +898,168 @@ typedef struct ampl_ctx {
     double f, scale;
 } ampl_ctx;
 
+/* The fixed point's solves at one point share its first factorisation: the rates of the
+ * axes r of S change by D_r = rate_r - rate0_r, Z = Z0 + V D V^T (V: their deflection rows
+ * v_r as columns), so by Woodbury's identity X = X0 - Y D (I + W D)^-1 d0 with Y = Z0^-1 V,
+ * W = V^T Y and d0 = V^T X0: every solve after the first (and after the Jacobian's Y) is an
+ * exact update in |S| dimensions, each axis' deflection v_q^T X = d0_q - P_q D e with
+ * P = V_all^T Y. A pivot of I + W D below 1e-6 of its column (a large change) or an axis
+ * outside S that moved: a new factorisation. */
+/* position of amplitude axis q among Y's columns, ans when not there (the map after aS) */
+static inline size_t ab_index(const vibopt_harmonic *w, size_t na, size_t q)
+{
+    return w->ans ? w->aS[na + q] : 0;
+}
+
+/* amplitude axis q's index 3 mount + axis (vo_hampl_axis, kept after the map) */
+static inline size_t ab_axis(const vibopt_harmonic *w, size_t na, size_t q)
+{
+    return w->aS[2 * na + q];
+}
+
+static double complex *ab_rate(const vibopt_harmonic *w) { return w->ab; }
+static double complex *ab_d(const vibopt_harmonic *w, size_t na) { return w->ab + na; }
+static double complex *ab_X(const vibopt_harmonic *w, size_t na) { return w->ab + 2 * na; }
+static double complex *ab_Y(const vibopt_harmonic *w, size_t na) { return w->ab + 2 * na + w->n; }
+static double complex *ab_P(const vibopt_harmonic *w, size_t na)
+{
+    return w->ab + 2 * na + w->n + w->n * na;
+}
+
+/* A X = B for the m x m A (row-major, overwritten by its LU) and k right-hand sides B
+ * (m x k, row-major), partial pivoting on |re| + |im|; 0 when a pivot falls below 1e-6 of
+ * its column's largest entry before elimination (or is zero) */
+static int csolve(double complex *A, double complex *B, size_t m, size_t k)
+{
+    for (size_t c = 0; c < m; c++) {
+        double big = 0;
+        for (size_t i = 0; i < m; i++)
+            big = maxd(big, fabs(creal(A[i * m + c])) + fabs(cimag(A[i * m + c])));
+        size_t piv = c;
+        for (size_t i = c + 1; i < m; i++)
+            if (fabs(creal(A[i * m + c])) + fabs(cimag(A[i * m + c])) >
+                fabs(creal(A[piv * m + c])) + fabs(cimag(A[piv * m + c])))
+                piv = i;
+        double pv = fabs(creal(A[piv * m + c])) + fabs(cimag(A[piv * m + c]));
+        if (!(pv > 1e-6 * big) || !(pv > 0))
+            return 0;
+        for (size_t j = 0; piv != c && j < m; j++) {
+            double complex t = A[c * m + j];
+            A[c * m + j] = A[piv * m + j];
+            A[piv * m + j] = t;
+        }
+        for (size_t j = 0; piv != c && j < k; j++) {
+            double complex t = B[c * k + j];
+            B[c * k + j] = B[piv * k + j];
+            B[piv * k + j] = t;
+        }
+        double complex inv = conj(A[c * m + c]) / (creal(A[c * m + c]) * creal(A[c * m + c]) +
+                                                    cimag(A[c * m + c]) * cimag(A[c * m + c]));
+        A[c * m + c] = inv;   /* kept as its reciprocal for the back substitution */
+        for (size_t i = c + 1; i < m; i++) {
+            double complex l = A[i * m + c] * inv;
+            for (size_t j = c + 1; j < m; j++)
+                A[i * m + j] -= l * A[c * m + j];
+            for (size_t j = 0; j < k; j++)
+                B[i * k + j] -= l * B[c * k + j];
+        }
+    }
+    for (size_t c = m; c-- > 0;)
+        for (size_t j = 0; j < k; j++) {
+            double complex v = B[c * k + j];
+            for (size_t i = c + 1; i < m; i++)
+                v -= A[c * m + i] * B[i * k + j];
+            B[c * k + j] = v * A[c * m + c];
+        }
+    return 1;
+}
+
+/* v^T x for amplitude axis j's deflection row v (3 mount + axis) and n complex x */
+static double complex axis_dot(const vibopt_harmonic *w, const vibopt_problem *p, size_t j,
+                               const double complex *x)
+{
+    const vo_mount *mt = &p->mounts[j / 3];
+    const double *v = w->G + 36 * (j / 3) + 6 * (j % 3);
+    double complex s = 0;
+    for (size_t c = 0; c < 6; c++)
+        s += v[c] * x[6 * mt->body + c];
+    for (size_t c = 0; mt->to != VO_GROUND && c < 6; c++)
+        s += v[18 + c] * x[6 * mt->to + c];
+    return s;
+}
+
+/* The solve just made (w->X at w->rate) as the point's base: its rates and deflections
+ * (into w->ad too), no Y yet */
+static void ampl_rebase(vibopt_harmonic *w, const vibopt_problem *p)
+{
+    size_t na = vo_hampl_count(w->ampl);
+    const double *X = (const double *)w->X;
+    for (size_t q = 0; q < na; q++) {
+        size_t j = ab_axis(w, na, q), m = j / 3, a = j % 3;
+        const vo_mount *mt = &p->mounts[m];
+        double dl[6] = {0, 0, 0, 0, 0, 0};
+        deflect(w->Gd + VO_GD * m, X + 12 * mt->body, dl);
+        if (mt->to != VO_GROUND)
+            deflect(w->Gd + VO_GD * m + VO_GD / 2, X + 12 * mt->to, dl);
+        w->ad[q] = dl[2 * a] + I * dl[2 * a + 1];
+        ab_d(w, na)[q] = w->ad[q];
+        ab_rate(w)[q] = w->rate[j];
+    }
+    memcpy(ab_X(w, na), w->X, w->n * sizeof *w->X);
+    w->ans = 0;
+    w->abase = 1;
+}
+
+/* e = (I + W D)^-1 d0_S into the scratch e, D the rate changes on Y's axes into g (the
+ * same length); 0 when an axis outside them moved or I + W D is nearly singular */
+static int ab_update_factor(vibopt_harmonic *w, double complex *g, double complex *e)
+{
+    size_t na = vo_hampl_count(w->ampl), ns = w->ans;
+    const double complex *r0 = ab_rate(w);
+    double complex *P = ab_P(w, na);
+    double complex *M = P + na * na;
+    for (size_t q = 0; q < na; q++)
+        if (ab_index(w, na, q) == ns && w->rate[ab_axis(w, na, q)] != r0[q])
+            return 0;
+    for (size_t j = 0; j < ns; j++)
+        g[j] = w->rate[ab_axis(w, na, w->aS[j])] - r0[w->aS[j]];
+    for (size_t i = 0; i < ns; i++) {
+        for (size_t j = 0; j < ns; j++)
+            M[i * ns + j] = (i == j) + P[w->aS[i] * ns + j] * g[j];
+        e[i] = ab_d(w, na)[w->aS[i]];
+    }
+    return csolve(M, e, ns, 1);
+}
+
+/* w->X and w->ad at w->rate by the update from the base; 0 when it cannot (see above) */
+static int ampl_update(vibopt_harmonic *w)
+{
+    size_t na = vo_hampl_count(w->ampl), ns = w->ans, n = w->n;
+    double complex *e = ab_P(w, na) + 2 * na * na, *g = e + na + na * na - na;
+    if (!ab_update_factor(w, g, e))
+        return 0;
+    for (size_t j = 0; j < ns; j++)
+        g[j] *= e[j];   /* D e */
+    const double complex *P = ab_P(w, na), *Y = ab_Y(w, na), *X0 = ab_X(w, na),
+                         *d0 = ab_d(w, na);
+    for (size_t q = 0; q < na; q++) {
+        double complex v = d0[q];
+        for (size_t j = 0; j < ns; j++)
+            v -= P[q * ns + j] * g[j];
+        w->ad[q] = v;
+    }
+    for (size_t i = 0; i < n; i++) {
+        double complex v = X0[i];
+        for (size_t j = 0; j < ns; j++)
+            v -= Y[j * n + i] * g[j];
+        w->X[i] = v;
+    }
+    return 1;
+}
+
 /* The fixed point's one solve (solve/harmonic_ampl.h): each amplitude axis' rate
- * k_t g(f, A_q) (vo_hampl_rate), the point solved, d[q] = |local deflection| of axis q. */
+ * k_t g(f, A_q) (vo_hampl_rate), the point solved (the update of its base where it can
+ * be, else factorised), d[q] = |local deflection| of axis q. */
 static vibopt_status ampl_solve(void *ctx, const double *A, const double *lnA, double *d)
 {
     (void)A;   /* the rates interpolate in log amplitude */
@@ -891,22 +1069,119 @@ static vibopt_status ampl_solve(void *ctx, const double *A, const double *lnA, d
     for (size_t q = 0; q < na; q++) {
         double re, im;
         vo_hampl_rate(w->ampl, q, lnA[q], &re, &im);
-        w->rate[vo_hampl_axis(w->ampl, q)] = re + I * im;
+        w->rate[ab_axis(w, na, q)] = re + I * im;
     }
-    vibopt_status st = solve_rates(w, c->p, c->s, c->f, c->scale);
-    if (st != VIBOPT_OK)
-        return st;
-    const double *X = (const double *)w->X;
-    for (size_t q = 0; q < na; q++) {
-        size_t j = vo_hampl_axis(w->ampl, q), m = j / 3, a = j % 3;
-        const vo_mount *mt = &c->p->mounts[m];
-        double dl[6] = {0, 0, 0, 0, 0, 0};
-        deflect(w->Gd + VO_GD * m, X + 12 * mt->body, dl);
-        if (mt->to != VO_GROUND)
-            deflect(w->Gd + VO_GD * m + VO_GD / 2, X + 12 * mt->to, dl);
-        d[q] = sqrt(dl[2 * a] * dl[2 * a] + dl[2 * a + 1] * dl[2 * a + 1]);
+    if (!(w->abase && ampl_update(w))) {
+        vibopt_status st = solve_rates(w, c->p, c->s, c->f, c->scale);
+        if (st != VIBOPT_OK)
+            return st;
+        ampl_rebase(w, c->p);
     }
+    for (size_t q = 0; q < na; q++)
+        d[q] = mag(w->ad[q]);
     return VIBOPT_OK;
+}
+
+/* Y = Z0^-1 V and P = V_all^T Y for the m axes S by the factors in w->Z (the base's: the
+ * last factorisation); 0 when the solve fails */
+static int ampl_columns(vibopt_harmonic *w, const vibopt_problem *p, const size_t *S, size_t m)
+{
+    size_t n = w->n, na = vo_hampl_count(w->ampl);
+    double complex *Y = ab_Y(w, na), *P = ab_P(w, na);
+    lapack_int ln = (lapack_int)n;
+    for (size_t j = 0; j < m; j++) {
+        size_t ax = ab_axis(w, na, S[j]);
+        const vo_mount *mt = &p->mounts[ax / 3];
+        const double *v = w->G + 36 * (ax / 3) + 6 * (ax % 3);
+        double complex *y = Y + j * n;
+        memset(y, 0, n * sizeof *y);
+        for (size_t k = 0; k < 6; k++)
+            y[6 * mt->body + k] = v[k];
+        for (size_t k = 0; mt->to != VO_GROUND && k < 6; k++)
+            y[6 * mt->to + k] += v[18 + k];
+        if (n <= SMALL_N)
+            vo_small_solve(w->Z, n, w->ipiv, w->cwork + n, y);
+        else if (LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', ln, 1, w->Z, ln, w->ipiv, y, ln) != 0)
+            return 0;
+    }
+    for (size_t q = 0; q < na; q++)
+        for (size_t j = 0; j < m; j++)
+            P[q * m + j] = axis_dot(w, p, ab_axis(w, na, q), Y + j * n);
+    memcpy(w->aS, S, m * sizeof *S);
+    for (size_t q = 0; q < na; q++)
+        w->aS[na + q] = m;
+    for (size_t j = 0; j < m; j++)
+        w->aS[na + S[j]] = j;
+    w->ans = m;
+    return 1;
+}
+
+/* The fixed point's Jacobian at the last solve (solve/harmonic_ampl.h's vo_hampl_jac_fn):
+ * Z holds rate_r v_r v_r^T for each amplitude axis r, so dX / drate_r = -Z^-1 v_r d_r and
+ * d log|d_q| / d lnA_r = Re(-(v_q^T Z^-1 v_r) d_r s_r / d_q), s_r = drate_r / dlnA_r.
+ * At the base Z^-1 v_r = Y_r; after updates Z^-1 V = Y T, T = I - D (I + W D)^-1 W. Axes
+ * not among Y's: Y for S from a factorisation at the current rates (the base again). */
+static void ampl_jac(void *ctx, const size_t *S, size_t m, const double *lnA, double *J)
+{
+    const ampl_ctx *c = ctx;
+    vibopt_harmonic *w = c->w;
+    size_t na = vo_hampl_count(w->ampl), ns = w->ans;
+    int covered = w->abase;
+    for (size_t i = 0; covered && i < m; i++)
+        covered = ab_index(w, na, S[i]) < ns;
+    double complex *P = ab_P(w, na), *T = P + 2 * na * na + na, *g = T - na;
+    int moved = 0;
+    for (size_t q = 0; covered && q < na; q++)
+        moved |= w->rate[ab_axis(w, na, q)] != ab_rate(w)[q];
+    if (covered && moved) {   /* T = I - D (I + W D)^-1 W */
+        double complex *e = P + na * na + na * na;   /* unused by ab_update_factor's M here */
+        (void)e;
+        double complex *M = P + na * na, *B = T;
+        for (size_t j = 0; j < ns; j++)
+            g[j] = w->rate[ab_axis(w, na, w->aS[j])] - ab_rate(w)[w->aS[j]];
+        for (size_t i = 0; i < ns; i++)
+            for (size_t j = 0; j < ns; j++) {
+                M[i * ns + j] = (i == j) + P[w->aS[i] * ns + j] * g[j];
+                B[i * ns + j] = P[w->aS[i] * ns + j];
+            }
+        covered = csolve(M, B, ns, ns);
+        for (size_t i = 0; covered && i < ns; i++)
+            for (size_t j = 0; j < ns; j++)
+                B[i * ns + j] = (i == j) - g[i] * B[i * ns + j];
+    }
+    if (!covered) {   /* a factorisation at the current rates, and Y for S */
+        if (moved || !w->abase) {
+            if (solve_rates(w, c->p, c->s, c->f, c->scale) != VIBOPT_OK) {
+                memset(J, 0, m * m * sizeof *J);   /* Newton's step the plain one */
+                return;
+            }
+            ampl_rebase(w, c->p);
+        }
+        moved = 0;
+        if (!ampl_columns(w, c->p, S, m)) {
+            w->ans = 0;
+            memset(J, 0, m * m * sizeof *J);
+            return;
+        }
+        ns = m;
+    }
+    for (size_t jj = 0; jj < m; jj++) {
+        size_t r = S[jj], kr = ab_index(w, na, r);
+        double sr, si;
+        vo_hampl_slope(w->ampl, r, lnA[r], &sr, &si);
+        double complex ds = w->ad[r] * (sr + I * si);
+        for (size_t ii = 0; ii < m; ii++) {
+            size_t q = S[ii];
+            double complex dq = w->ad[q], wq = P[q * ns + kr];
+            if (moved) {
+                wq = 0;
+                for (size_t k = 0; k < ns; k++)
+                    wq += P[q * ns + k] * T[k * ns + kr];
+            }
+            double a2 = creal(dq) * creal(dq) + cimag(dq) * cimag(dq);
+            J[ii * m + jj] = a2 > 0 ? -creal(wq * ds * conj(dq)) / a2 : 0;
+        }
+    }
 }
 
 /* The solution of one grid point at f (Hz) into w->X, its rates into w->rate: with
@@ -918,9 +1193,11 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
     if (!w->ampl)
         return solve_rates(w, p, s, f, scale);
     ampl_ctx c = {w, p, s, f, scale};
+    w->abase = 0;   /* a new frequency: a new factorisation */
     char msg[VO_ERRMSG_MAX];
     msg[0] = '\0';
-    vibopt_status st = vo_hampl_solve(w->ampl, p, w->hname, f, ampl_solve, &c, msg, sizeof msg);
+    vibopt_status st = vo_hampl_solve_next(w->ampl, p, w->hname, f, ampl_solve, ampl_jac, &c,
+                                           msg, sizeof msg);
     return st != VIBOPT_OK && msg[0] ? VO_ERR(w, st, "%s", msg) : st;
 }
 
@@ -1092,7 +1369,14 @@ static vibopt_status point_alone(vibopt_harmonic *w, const vibopt_problem *p,
 {
     w->counts[0]++;
     point_load(w, h, f[i], n ? n[i] : 0, applied);
-    return solve_point(w, p, s, f[i], 1.0);
+    if (*applied > 0)
+        return solve_point(w, p, s, f[i], 1.0);
+    /* no load: a point the peak transmissibility leaves out, so no link of the amplitudes'
+     * chain (the same chain, so the same numbers, whichever sweep runs) */
+    vo_hampl_restart(w->ampl);
+    vibopt_status st = solve_point(w, p, s, f[i], 1.0);
+    vo_hampl_restart(w->ampl);
+    return st;
 }
 
 /* The lanes of w->Xp into w->X (the first) and w->Xs (the others) */
@@ -1159,6 +1443,11 @@ size_t vo_harmonic_lanes_here(void)
 void vo_harmonic_set_ampl_maxit(vibopt_harmonic *w, int maxit)
 {
     vo_hampl_set_maxit(w->ampl, maxit);
+}
+
+void vo_harmonic_set_ampl_continuation(vibopt_harmonic *w, int on)
+{
+    vo_hampl_set_continuation(w->ampl, on);
 }
 
 int vo_harmonic_ampl_iterations(const vibopt_harmonic *w)
@@ -1313,8 +1602,10 @@ vibopt_status vo_harmonic_peak_transmissibility_nat(vibopt_harmonic *w, const vi
     for (size_t i = 0; i < np; i++) {
         double f = w->grid[i], applied, scale, torque;
         vo_harmonic_excitation(h, f, w->gridn[i], &scale, &torque, &applied);
-        if (!(applied > 0))
+        if (!(applied > 0)) {
+            vo_hampl_restart(w->ampl);   /* as point_alone at a point with no load */
             continue;
+        }
         st = point_solution(w, p, s, h, w->grid, w->gridn, np, i, &applied);
         if (st != VIBOPT_OK)
             return st;

@@ -22,10 +22,12 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include "solve/harmonic_ampl.h"
 #include "model/problem_impl.h"
 
 #define DEPTH 5   /* Anderson's history */
+#define WARM_MAX 8   /* continuation: Newton's solves before the iteration from the first entries */
 
 struct vo_hampl {
     size_t na;
@@ -40,6 +42,14 @@ struct vo_hampl {
     double *A0, *A1;   /* na: the first and last entries' amplitudes (m) */
     int maxit, iters;
     size_t total, points;   /* solves and points since create */
+    /* continuation (vo_hampl_solve_next): the last two converged points of the chain */
+    double *up0, *up1;      /* na each: their u, the newer first */
+    double fp0, fp1;        /* their frequencies (Hz) */
+    int have;               /* how many of them hold (0 to 2) */
+    int cont;               /* 1: continuation on (vo_hampl_set_continuation) */
+    size_t *S;              /* na: the axes of a Newton step */
+    double *J, *A;          /* na x na: the Jacobian on S, I - J (eliminated) */
+    double *du;             /* na: the Newton step */
 };
 
 vo_hampl *vo_hampl_create(const vibopt_problem *p)
@@ -55,6 +65,7 @@ vo_hampl *vo_hampl_create(const vibopt_problem *p)
         return NULL;
     h->na = na;
     h->maxit = VO_HAMPL_MAXIT;
+    h->cont = 1;
     size_t ne = 0;
     for (size_t i = 0; i < p->nmounts; i++)
         for (int a = 0; a < 3; a++)
@@ -68,7 +79,9 @@ vo_hampl *vo_hampl_create(const vibopt_problem *p)
     h->A0 = h->gre ? h->la + ne : NULL;
     h->A1 = h->gre ? h->A0 + na : NULL;
     h->lo = malloc((6 + 2 * (DEPTH + 1) + DEPTH) * na * sizeof(double));
-    if (!h->axis || !h->lo || !h->off || !h->gre) {
+    h->up0 = malloc((3 + 2 * na) * na * sizeof(double));
+    h->S = malloc(na * sizeof *h->S);
+    if (!h->axis || !h->lo || !h->off || !h->gre || !h->up0 || !h->S) {
         vo_hampl_free(h);
         return NULL;
     }
@@ -80,6 +93,10 @@ vo_hampl *vo_hampl_create(const vibopt_problem *p)
     h->G = h->d + na;
     h->F = h->G + (DEPTH + 1) * na;
     h->Q = h->F + (DEPTH + 1) * na;
+    h->up1 = h->up0 + na;
+    h->du = h->up1 + na;
+    h->J = h->du + na;
+    h->A = h->J + na * na;
     size_t q = 0;
     h->off[0] = 0;
     for (size_t i = 0; i < p->nmounts; i++)
@@ -106,6 +123,8 @@ void vo_hampl_free(vo_hampl *h)
     free(h->off);
     free(h->gre);
     free(h->lo);
+    free(h->up0);
+    free(h->S);
     free(h);
 }
 
@@ -137,6 +156,34 @@ void vo_hampl_rate(const vo_hampl *h, size_t q, double lnA, double *re, double *
         *re += t * (h->gre[e + 1] - h->gre[e]);
         *im += t * (h->gim[e + 1] - h->gim[e]);
     }
+}
+
+void vo_hampl_slope(const vo_hampl *h, size_t q, double lnA, double *re, double *im)
+{
+    size_t e = h->off[q], last = h->off[q + 1] - 1;
+    if (e == last) {   /* one entry: the rate holds */
+        *re = *im = 0;
+        return;
+    }
+    while (e + 2 <= last && h->la[e + 1] <= lnA)   /* vo_hampl_rate's interval */
+        e++;
+    double span = h->la[e + 1] - h->la[e];
+    *re = (h->gre[e + 1] - h->gre[e]) / span;
+    *im = (h->gim[e + 1] - h->gim[e]) / span;
+}
+
+void vo_hampl_set_continuation(vo_hampl *h, int on)
+{
+    if (h) {
+        h->cont = on != 0;
+        h->have = 0;
+    }
+}
+
+void vo_hampl_restart(vo_hampl *h)
+{
+    if (h)
+        h->have = 0;
 }
 
 /* every entry's k_t g_e(f) of every axis into gre, gim */
@@ -241,6 +288,148 @@ static void anderson(vo_hampl *h, size_t k, size_t m, double beta)
         /* outside the box (or not finite): this axis' plain step, which lies inside */
         h->u[q] = isfinite(u) && u >= h->lo[q] && u <= h->hi[q] ? u : Gk[q];
     }
+}
+
+/* ---- continuation (vo_hampl_solve_next) ---------------------------------------------- */
+
+/* h->u: the last converged point's, or (two of them) the line through both at f; in the box */
+static void predict(vo_hampl *h, double f)
+{
+    double s = h->have == 2 && h->fp0 != h->fp1 ? (f - h->fp0) / (h->fp0 - h->fp1) : 0;
+    for (size_t q = 0; q < h->na; q++) {
+        double u = h->up0[q] + s * (h->up0[q] - h->up1[q]);
+        h->u[q] = isfinite(u) ? clampd(u, h->lo[q], h->hi[q]) : h->up0[q];
+    }
+}
+
+/* h->u converged at f: the newest point of the chain */
+static void record(vo_hampl *h, double f)
+{
+    memcpy(h->up1, h->up0, h->na * sizeof *h->up1);
+    memcpy(h->up0, h->u, h->na * sizeof *h->up0);
+    h->fp1 = h->fp0;
+    h->fp0 = f;
+    h->have = h->have < 2 ? h->have + 1 : 2;
+}
+
+/* A x = b for the m x m A (row-major, overwritten) by Gaussian elimination with partial
+ * pivoting, x into b; 0 when a pivot is zero or x not finite */
+static int dense_solve(double *A, double *b, size_t m)
+{
+    for (size_t k = 0; k < m; k++) {
+        size_t piv = k;
+        for (size_t i = k + 1; i < m; i++)
+            if (fabs(A[i * m + k]) > fabs(A[piv * m + k]))
+                piv = i;
+        if (!(fabs(A[piv * m + k]) > 0))
+            return 0;
+        if (piv != k) {
+            for (size_t j = 0; j < m; j++) {
+                double t = A[k * m + j];
+                A[k * m + j] = A[piv * m + j];
+                A[piv * m + j] = t;
+            }
+            double t = b[k];
+            b[k] = b[piv];
+            b[piv] = t;
+        }
+        for (size_t i = k + 1; i < m; i++) {
+            double l = A[i * m + k] / A[k * m + k];
+            for (size_t j = k + 1; j < m; j++)
+                A[i * m + j] -= l * A[k * m + j];
+            b[i] -= l * b[k];
+        }
+    }
+    int ok = 1;
+    for (size_t k = m; k-- > 0;) {
+        double v = b[k];
+        for (size_t j = k + 1; j < m; j++)
+            v -= A[k * m + j] * b[j];
+        b[k] = v / A[k * m + k];
+        ok &= isfinite(b[k]);
+    }
+    return ok;
+}
+
+/* Newton from the predictor (at most WARM_MAX solves, within maxit): 1 converged (the last
+ * solve at h->u), 0 not (the caller goes on from the first entries), -1 the solve failed
+ * (*st). Each step solves (I - J) du = f on the axes S that move: those whose |d| lies
+ * inside their box (g follows u: J's row from jac) and those not yet at their clamped g
+ * (g held: the row of I). The residual must fall at every solve. */
+static int warm(vo_hampl *h, double f, vo_hampl_solve_fn solve, vo_hampl_jac_fn jac, void *ctx,
+                vibopt_status *st)
+{
+    size_t n = h->na;
+    double *G = h->G, *F = h->F, last = INFINITY;
+    predict(h, f);
+    for (int it = 0; it < WARM_MAX && h->iters < h->maxit; it++) {
+        for (size_t q = 0; q < n; q++)
+            h->t[q] = exp(h->u[q]);
+        h->total++;
+        h->iters++;
+        *st = solve(ctx, h->t, h->u, h->d);
+        if (*st != VIBOPT_OK)
+            return -1;
+        int done = 1;
+        size_t m = 0;
+        for (size_t q = 0; q < n; q++) {
+            double c = clampd(h->d[q], h->A0[q], h->A1[q]);
+            G[q] = clampd(log(c), h->lo[q], h->hi[q]);
+            F[q] = G[q] - h->u[q];
+            done &= fabs(F[q]) <= VO_HAMPL_TOL;
+            if ((h->d[q] > h->A0[q] && h->d[q] < h->A1[q]) || F[q] != 0)
+                h->S[m++] = q;
+        }
+        if (done)
+            return 1;
+        double now = norm2(F, n);
+        if (!(now < last))
+            return 0;
+        last = now;
+        jac(ctx, h->S, m, h->u, h->J);
+        for (size_t i = 0; i < m; i++) {
+            size_t q = h->S[i];
+            int follows = h->d[q] > h->A0[q] && h->d[q] < h->A1[q];
+            for (size_t j = 0; j < m; j++)
+                h->A[i * m + j] = (i == j) - (follows ? h->J[i * m + j] : 0);
+            h->du[i] = F[q];
+        }
+        if (!dense_solve(h->A, h->du, m))
+            return 0;
+        for (size_t i = 0; i < m; i++) {
+            size_t q = h->S[i];
+            h->u[q] = clampd(h->u[q] + h->du[i], h->lo[q], h->hi[q]);
+        }
+    }
+    return 0;
+}
+
+vibopt_status vo_hampl_solve_next(vo_hampl *h, const vibopt_problem *p, const char *name,
+                                  double f, vo_hampl_solve_fn solve, vo_hampl_jac_fn jac,
+                                  void *ctx, char *msg, size_t len)
+{
+    int spent = 0;
+    if (h->have) {
+        entry_rates(h, p, f);
+        h->iters = 0;
+        vibopt_status st = VIBOPT_OK;
+        int r = warm(h, f, solve, jac, ctx, &st);
+        if (r < 0)
+            return st;
+        if (r > 0) {
+            h->points++;
+            record(h, f);
+            return VIBOPT_OK;
+        }
+        spent = h->iters;   /* not there: the contract's iteration from the first entries */
+    }
+    vibopt_status st = vo_hampl_solve(h, p, name, f, solve, ctx, msg, len);
+    h->iters += spent;
+    if (st == VIBOPT_OK && h->cont)
+        record(h, f);
+    else
+        h->have = 0;
+    return st;
 }
 
 vibopt_status vo_hampl_solve(vo_hampl *h, const vibopt_problem *p, const char *name,

@@ -18,6 +18,13 @@ typedef struct vo_hampl vo_hampl;
 typedef vibopt_status (*vo_hampl_solve_fn)(void *ctx, const double *A, const double *lnA,
                                            double *d);
 
+/* The Jacobian at the last solve on the m axes S (indices into the amplitude axes):
+ * J[i m + j] = d log|d_{S_i}| / d lnA_{S_j} at the amplitudes lnA (an axis with d = 0 a row of
+ * zeros). An approximation only slows the continuation down: the fixed point's check is
+ * the solve's own. */
+typedef void (*vo_hampl_jac_fn)(void *ctx, const size_t *S, size_t m, const double *lnA,
+                                double *J);
+
 /* vo_hampl_create: the amplitude axes of p (VO_DYN_AMPL, mount-major, u v w) and the
  * iteration's storage; NULL when out of memory or when p has none. */
 vo_hampl *vo_hampl_create(const struct vibopt_problem *p);
@@ -31,6 +38,11 @@ size_t vo_hampl_axis(const vo_hampl *h, size_t q);
  * of the current vo_hampl_solve, from its entries' rates computed once at the point's start
  * (the solve callback's rates; the interpolation of vo_dyn_ampl_weight in log A). */
 void vo_hampl_rate(const vo_hampl *h, size_t q, double lnA, double *re, double *im);
+
+/* vo_hampl_slope: d(k_t g(f, A)) / d(log A) of axis q at lnA (re, im): the slope of the
+ * interval vo_hampl_rate interpolates in (the last one at and above the last entry, the
+ * first at and below the first; 0 with one entry). */
+void vo_hampl_slope(const vo_hampl *h, size_t q, double lnA, double *re, double *im);
 
 /* vo_hampl_set_maxit: at most maxit solves per point (>= 1; VO_HAMPL_MAXIT by default; for
  * the tests of the failure). */
@@ -46,6 +58,22 @@ void vo_hampl_set_maxit(vo_hampl *h, int maxit);
 vibopt_status vo_hampl_solve(vo_hampl *h, const struct vibopt_problem *p, const char *name,
                              double f, vo_hampl_solve_fn solve, void *ctx, char *msg,
                              size_t len);
+
+/* vo_hampl_solve_next: vo_hampl_solve for the next grid point of a sweep, by continuation:
+ * Newton's iteration (jac's Jacobian) from the line through the last two converged points
+ * of the chain (the last one alone after one), to the same check; where it does not fall
+ * at every solve or not converge within 8 solves, vo_hampl_solve from the first entries
+ * (whose messages these are). The point joins the chain when it converges. */
+vibopt_status vo_hampl_solve_next(vo_hampl *h, const struct vibopt_problem *p,
+                                  const char *name, double f, vo_hampl_solve_fn solve,
+                                  vo_hampl_jac_fn jac, void *ctx, char *msg, size_t len);
+/* vo_hampl_restart: the chain empty (a sweep's start; a point left out or with no load):
+ * the next vo_hampl_solve_next starts from the first entries. NULL: nothing. */
+void vo_hampl_restart(vo_hampl *h);
+
+/* vo_hampl_set_continuation: off, vo_hampl_solve_next is vo_hampl_solve (the chain kept
+ * empty); on by default. NULL: nothing. */
+void vo_hampl_set_continuation(vo_hampl *h, int on);
 
 /* vo_hampl_iterations: solves used at the last point (for the tests and the bench). */
 int vo_hampl_iterations(const vo_hampl *h);

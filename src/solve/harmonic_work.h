@@ -90,6 +90,13 @@ struct vibopt_harmonic {
     vo_hmodal *hm;          /* above SMALL_N: modal superposition (solve/harmonic_modal.c) */
     vo_hampl *ampl;         /* amplitude-dependent axes (solve/harmonic_ampl.c; NULL: none):
                              * every point by its fixed point, alone, never by the lanes */
+    double complex *ad;     /* with ampl: each amplitude axis' local deflection at the last
+                             * solve, then n scratch (the fixed point's Jacobian) */
+    double complex *ab;     /* with ampl, the point's last factorised solve and its exact
+                             * updates (harmonic.c): rates na, d na, X n, Y n na, P na na,
+                             * M na na, e na, T na na */
+    size_t *aS, ans;        /* the amplitude axes of Y's columns, their count */
+    int abase;              /* 1: ab holds the current point's factorised solve */
     const char *hname;      /* the current case's name, for the fixed point's message */
     double pt_scale;        /* the current grid point's factor on P (no crank torque) */
     /* points side by side (solve/harmonic_lanes_source.c), small systems only; L = VO_LMAX: */

@@ -338,6 +338,10 @@ int main(int argc, char **argv)
         bench_links("");
         return 0;
     }
+    if (getenv("VIBOPT_BENCH_AMPL")) {   /* the amplitude-dependent sweep row only */
+        bench_ampl(argc > 1 ? argv[1] : "");
+        return 0;
+    }
     if (getenv("VIBOPT_BENCH_EVENTS")) {   /* the pendulum's drive events only */
         bench_events("");
         return 0;
