@@ -77,7 +77,8 @@ static int ampl_alloc(vibopt_harmonic *w, size_t na)
     w->ad = malloc((na + n) * sizeof *w->ad);
     w->ab = malloc((3 * na + n + n * na + 3 * na * na) * sizeof *w->ab);
     w->aS = malloc(3 * na * sizeof *w->aS);
-    if (!w->ad || !w->ab || !w->aS)
+    w->al = malloc(na * sizeof *w->al);
+    if (!w->ad || !w->ab || !w->aS || !w->al)
         return 0;
     for (size_t q = 0; q < na; q++)
         w->aS[2 * na + q] = vo_hampl_axis(w->ampl, q);
@@ -184,6 +185,7 @@ void vibopt_harmonic_free(vibopt_harmonic *w)
     free(w->ad);
     free(w->ab);
     free(w->aS);
+    free(w->al);
     free(w->G);
     free(w->Gd);
     free(w->T);
@@ -927,65 +929,67 @@ static double complex *ab_P(const vibopt_harmonic *w, size_t na)
 }
 
 /* A X = B for the m x m A (row-major, overwritten by its LU) and k right-hand sides B
- * (m x k, row-major), partial pivoting on |re| + |im|; 0 when a pivot falls below 1e-6 of
- * its column's largest entry before elimination (or is zero) */
-static int csolve(double complex *A, double complex *B, size_t m, size_t k)
+ * (m x k, row-major), partial pivoting on |re| + |im|, by hand on the parts; 0 when a pivot
+ * falls below 1e-6 of its column's largest entry before elimination (or is zero) */
+static int csolve(double complex *Ac, double complex *Bc, size_t m, size_t k)
 {
+    double *A = (double *)Ac, *B = (double *)Bc;
     for (size_t c = 0; c < m; c++) {
-        double big = 0;
-        for (size_t i = 0; i < m; i++)
-            big = maxd(big, fabs(creal(A[i * m + c])) + fabs(cimag(A[i * m + c])));
+        double big = 0, pv = -1;
         size_t piv = c;
-        for (size_t i = c + 1; i < m; i++)
-            if (fabs(creal(A[i * m + c])) + fabs(cimag(A[i * m + c])) >
-                fabs(creal(A[piv * m + c])) + fabs(cimag(A[piv * m + c])))
+        for (size_t i = 0; i < m; i++) {
+            double a = fabs(A[2 * (i * m + c)]) + fabs(A[2 * (i * m + c) + 1]);
+            big = maxd(big, a);
+            if (i >= c && a > pv) {
+                pv = a;
                 piv = i;
-        double pv = fabs(creal(A[piv * m + c])) + fabs(cimag(A[piv * m + c]));
+            }
+        }
         if (!(pv > 1e-6 * big) || !(pv > 0))
             return 0;
-        for (size_t j = 0; piv != c && j < m; j++) {
-            double complex t = A[c * m + j];
-            A[c * m + j] = A[piv * m + j];
-            A[piv * m + j] = t;
+        for (size_t j = 0; piv != c && j < 2 * m; j++) {
+            double t = A[2 * c * m + j];
+            A[2 * c * m + j] = A[2 * piv * m + j];
+            A[2 * piv * m + j] = t;
         }
-        for (size_t j = 0; piv != c && j < k; j++) {
-            double complex t = B[c * k + j];
-            B[c * k + j] = B[piv * k + j];
-            B[piv * k + j] = t;
+        for (size_t j = 0; piv != c && j < 2 * k; j++) {
+            double t = B[2 * c * k + j];
+            B[2 * c * k + j] = B[2 * piv * k + j];
+            B[2 * piv * k + j] = t;
         }
-        double complex inv = conj(A[c * m + c]) / (creal(A[c * m + c]) * creal(A[c * m + c]) +
-                                                    cimag(A[c * m + c]) * cimag(A[c * m + c]));
-        A[c * m + c] = inv;   /* kept as its reciprocal for the back substitution */
+        double ar = A[2 * (c * m + c)], ai = A[2 * (c * m + c) + 1], a2 = ar * ar + ai * ai;
+        double ir = ar / a2, ii = -ai / a2;
+        A[2 * (c * m + c)] = ir;   /* kept as its reciprocal for the back substitution */
+        A[2 * (c * m + c) + 1] = ii;
         for (size_t i = c + 1; i < m; i++) {
-            double complex l = A[i * m + c] * inv;
-            for (size_t j = c + 1; j < m; j++)
-                A[i * m + j] -= l * A[c * m + j];
-            for (size_t j = 0; j < k; j++)
-                B[i * k + j] -= l * B[c * k + j];
+            double xr = A[2 * (i * m + c)], xi = A[2 * (i * m + c) + 1];
+            double lr = xr * ir - xi * ii, li = xr * ii + xi * ir;
+            for (size_t j = c + 1; j < m; j++) {
+                double yr = A[2 * (c * m + j)], yi = A[2 * (c * m + j) + 1];
+                A[2 * (i * m + j)] -= lr * yr - li * yi;
+                A[2 * (i * m + j) + 1] -= lr * yi + li * yr;
+            }
+            for (size_t j = 0; j < k; j++) {
+                double yr = B[2 * (c * k + j)], yi = B[2 * (c * k + j) + 1];
+                B[2 * (i * k + j)] -= lr * yr - li * yi;
+                B[2 * (i * k + j) + 1] -= lr * yi + li * yr;
+            }
         }
     }
     for (size_t c = m; c-- > 0;)
         for (size_t j = 0; j < k; j++) {
-            double complex v = B[c * k + j];
-            for (size_t i = c + 1; i < m; i++)
-                v -= A[c * m + i] * B[i * k + j];
-            B[c * k + j] = v * A[c * m + c];
+            double vr = B[2 * (c * k + j)], vi = B[2 * (c * k + j) + 1];
+            for (size_t i = c + 1; i < m; i++) {
+                double ar = A[2 * (c * m + i)], ai = A[2 * (c * m + i) + 1];
+                double br = B[2 * (i * k + j)], bi = B[2 * (i * k + j) + 1];
+                vr -= ar * br - ai * bi;
+                vi -= ar * bi + ai * br;
+            }
+            double ir = A[2 * (c * m + c)], ii = A[2 * (c * m + c) + 1];
+            B[2 * (c * k + j)] = vr * ir - vi * ii;
+            B[2 * (c * k + j) + 1] = vr * ii + vi * ir;
         }
     return 1;
-}
-
-/* v^T x for amplitude axis j's deflection row v (3 mount + axis) and n complex x */
-static double complex axis_dot(const vibopt_harmonic *w, const vibopt_problem *p, size_t j,
-                               const double complex *x)
-{
-    const vo_mount *mt = &p->mounts[j / 3];
-    const double *v = w->G + 36 * (j / 3) + 6 * (j % 3);
-    double complex s = 0;
-    for (size_t c = 0; c < 6; c++)
-        s += v[c] * x[6 * mt->body + c];
-    for (size_t c = 0; mt->to != VO_GROUND && c < 6; c++)
-        s += v[18 + c] * x[6 * mt->to + c];
-    return s;
 }
 
 /* The solve just made (w->X at w->rate) as the point's base: its rates and deflections
@@ -1031,7 +1035,8 @@ static int ab_update_factor(vibopt_harmonic *w, double complex *g, double comple
     return csolve(M, e, ns, 1);
 }
 
-/* w->X and w->ad at w->rate by the update from the base; 0 when it cannot (see above) */
+/* w->X and w->ad at w->rate by the update from the base; 0 when it cannot (see above).
+ * The sums by hand on the parts, as the rest of the sweep (no NaN checks). */
 static int ampl_update(vibopt_harmonic *w)
 {
     size_t na = vo_hampl_count(w->ampl), ns = w->ans, n = w->n;
@@ -1040,19 +1045,29 @@ static int ampl_update(vibopt_harmonic *w)
         return 0;
     for (size_t j = 0; j < ns; j++)
         g[j] *= e[j];   /* D e */
-    const double complex *P = ab_P(w, na), *Y = ab_Y(w, na), *X0 = ab_X(w, na),
-                         *d0 = ab_d(w, na);
+    const double *P = (const double *)ab_P(w, na), *Y = (const double *)ab_Y(w, na),
+                 *X0 = (const double *)ab_X(w, na), *d0 = (const double *)ab_d(w, na),
+                 *gg = (const double *)g;
+    double *ad = (double *)w->ad, *X = (double *)w->X;
     for (size_t q = 0; q < na; q++) {
-        double complex v = d0[q];
-        for (size_t j = 0; j < ns; j++)
-            v -= P[q * ns + j] * g[j];
-        w->ad[q] = v;
+        double vr = d0[2 * q], vi = d0[2 * q + 1];
+        for (size_t j = 0; j < ns; j++) {
+            double pr = P[2 * (q * ns + j)], pi = P[2 * (q * ns + j) + 1];
+            vr -= pr * gg[2 * j] - pi * gg[2 * j + 1];
+            vi -= pr * gg[2 * j + 1] + pi * gg[2 * j];
+        }
+        ad[2 * q] = vr;
+        ad[2 * q + 1] = vi;
     }
     for (size_t i = 0; i < n; i++) {
-        double complex v = X0[i];
-        for (size_t j = 0; j < ns; j++)
-            v -= Y[j * n + i] * g[j];
-        w->X[i] = v;
+        double vr = X0[2 * i], vi = X0[2 * i + 1];
+        for (size_t j = 0; j < ns; j++) {
+            double yr = Y[2 * (j * n + i)], yi = Y[2 * (j * n + i) + 1];
+            vr -= yr * gg[2 * j] - yi * gg[2 * j + 1];
+            vi -= yr * gg[2 * j + 1] + yi * gg[2 * j];
+        }
+        X[2 * i] = vr;
+        X[2 * i + 1] = vi;
     }
     return 1;
 }
@@ -1067,9 +1082,12 @@ static vibopt_status ampl_solve(void *ctx, const double *A, const double *lnA, d
     vibopt_harmonic *w = c->w;
     size_t na = vo_hampl_count(w->ampl);
     for (size_t q = 0; q < na; q++) {
+        if (lnA[q] == w->al[q])   /* the same amplitude at this point: the same rate */
+            continue;
         double re, im;
         vo_hampl_rate(w->ampl, q, lnA[q], &re, &im);
         w->rate[ab_axis(w, na, q)] = re + I * im;
+        w->al[q] = lnA[q];
     }
     if (!(w->abase && ampl_update(w))) {
         vibopt_status st = solve_rates(w, c->p, c->s, c->f, c->scale);
@@ -1080,6 +1098,65 @@ static vibopt_status ampl_solve(void *ctx, const double *A, const double *lnA, d
     for (size_t q = 0; q < na; q++)
         d[q] = mag(w->ad[q]);
     return VIBOPT_OK;
+}
+
+/* b = Z^-1 b (n complex as 2n doubles) by the small factors in w->Z: vo_small_solve's row
+ * swaps, L and U, by hand */
+static void small_factors_solve(const vibopt_harmonic *w, double *b)
+{
+    size_t n = w->n;
+    const double *A = (const double *)w->Z, *dinv = (const double *)(w->cwork + n);
+    for (size_t k = 0; k < n; k++) {
+        size_t pk = (size_t)w->ipiv[k];
+        if (pk != k) {
+            double tr = b[2 * k], ti = b[2 * k + 1];
+            b[2 * k] = b[2 * pk];
+            b[2 * k + 1] = b[2 * pk + 1];
+            b[2 * pk] = tr;
+            b[2 * pk + 1] = ti;
+        }
+    }
+    for (size_t k = 0; k < n; k++) {
+        const double *ck = A + 2 * k * n;
+        double br = b[2 * k], bi = b[2 * k + 1];
+        for (size_t i = k + 1; i < n; i++) {
+            b[2 * i] -= ck[2 * i] * br - ck[2 * i + 1] * bi;
+            b[2 * i + 1] -= ck[2 * i] * bi + ck[2 * i + 1] * br;
+        }
+    }
+    for (size_t k = n; k-- > 0;) {
+        double sr = b[2 * k], si = b[2 * k + 1];
+        for (size_t j = k + 1; j < n; j++) {
+            double ar = A[2 * (j * n + k)], ai = A[2 * (j * n + k) + 1];
+            sr -= ar * b[2 * j] - ai * b[2 * j + 1];
+            si -= ar * b[2 * j + 1] + ai * b[2 * j];
+        }
+        b[2 * k] = sr * dinv[2 * k] - si * dinv[2 * k + 1];
+        b[2 * k + 1] = sr * dinv[2 * k + 1] + si * dinv[2 * k];
+    }
+}
+
+/* v^T y for amplitude axis j's deflection row v (3 mount + axis) and n complex y (as 2n
+ * doubles), into s[0], s[1] */
+static void axis_dot_parts(const vibopt_harmonic *w, const vibopt_problem *p, size_t j,
+                           const double *y, double *s)
+{
+    const vo_mount *mt = &p->mounts[j / 3];
+    const double *v = w->G + 36 * (j / 3) + 6 * (j % 3), *yb = y + 12 * mt->body;
+    double sr = 0, si = 0;
+    for (size_t c = 0; c < 6; c++) {
+        sr += v[c] * yb[2 * c];
+        si += v[c] * yb[2 * c + 1];
+    }
+    if (mt->to != VO_GROUND) {
+        const double *yt = y + 12 * mt->to;
+        for (size_t c = 0; c < 6; c++) {
+            sr += v[18 + c] * yt[2 * c];
+            si += v[18 + c] * yt[2 * c + 1];
+        }
+    }
+    s[0] = sr;
+    s[1] = si;
 }
 
 /* Y = Z0^-1 V and P = V_all^T Y for the m axes S by the factors in w->Z (the base's: the
@@ -1100,13 +1177,14 @@ static int ampl_columns(vibopt_harmonic *w, const vibopt_problem *p, const size_
         for (size_t k = 0; mt->to != VO_GROUND && k < 6; k++)
             y[6 * mt->to + k] += v[18 + k];
         if (n <= SMALL_N)
-            vo_small_solve(w->Z, n, w->ipiv, w->cwork + n, y);
+            small_factors_solve(w, (double *)y);
         else if (LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', ln, 1, w->Z, ln, w->ipiv, y, ln) != 0)
             return 0;
     }
     for (size_t q = 0; q < na; q++)
         for (size_t j = 0; j < m; j++)
-            P[q * m + j] = axis_dot(w, p, ab_axis(w, na, q), Y + j * n);
+            axis_dot_parts(w, p, ab_axis(w, na, q), (const double *)(Y + j * n),
+                           (double *)(P + q * m + j));
     memcpy(w->aS, S, m * sizeof *S);
     for (size_t q = 0; q < na; q++)
         w->aS[na + q] = m;
@@ -1193,7 +1271,9 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
     if (!w->ampl)
         return solve_rates(w, p, s, f, scale);
     ampl_ctx c = {w, p, s, f, scale};
-    w->abase = 0;   /* a new frequency: a new factorisation */
+    w->abase = 0;   /* a new frequency: a new factorisation, every rate set again */
+    for (size_t q = 0; q < vo_hampl_count(w->ampl); q++)
+        w->al[q] = NAN;
     char msg[VO_ERRMSG_MAX];
     msg[0] = '\0';
     vibopt_status st = vo_hampl_solve_next(w->ampl, p, w->hname, f, ampl_solve, ampl_jac, &c,
@@ -1369,14 +1449,7 @@ static vibopt_status point_alone(vibopt_harmonic *w, const vibopt_problem *p,
 {
     w->counts[0]++;
     point_load(w, h, f[i], n ? n[i] : 0, applied);
-    if (*applied > 0)
-        return solve_point(w, p, s, f[i], 1.0);
-    /* no load: a point the peak transmissibility leaves out, so no link of the amplitudes'
-     * chain (the same chain, so the same numbers, whichever sweep runs) */
-    vo_hampl_restart(w->ampl);
-    vibopt_status st = solve_point(w, p, s, f[i], 1.0);
-    vo_hampl_restart(w->ampl);
-    return st;
+    return solve_point(w, p, s, f[i], 1.0);
 }
 
 /* The lanes of w->Xp into w->X (the first) and w->Xs (the others) */
@@ -1603,7 +1676,12 @@ vibopt_status vo_harmonic_peak_transmissibility_nat(vibopt_harmonic *w, const vi
         double f = w->grid[i], applied, scale, torque;
         vo_harmonic_excitation(h, f, w->gridn[i], &scale, &torque, &applied);
         if (!(applied > 0)) {
-            vo_hampl_restart(w->ampl);   /* as point_alone at a point with no load */
+            /* no transmissibility here; with amplitude-dependent rates the point is solved
+             * all the same, a link of the fixed points' chain as in every other sweep */
+            st = w->ampl ? point_solution(w, p, s, h, w->grid, w->gridn, np, i, &applied)
+                         : VIBOPT_OK;
+            if (st != VIBOPT_OK)
+                return st;
             continue;
         }
         st = point_solution(w, p, s, h, w->grid, w->gridn, np, i, &applied);

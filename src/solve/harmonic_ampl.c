@@ -362,9 +362,9 @@ static int warm(vo_hampl *h, double f, vo_hampl_solve_fn solve, vo_hampl_jac_fn 
     size_t n = h->na;
     double *G = h->G, *F = h->F, last = INFINITY;
     predict(h, f);
+    for (size_t q = 0; q < n; q++)
+        h->t[q] = exp(h->u[q]);
     for (int it = 0; it < WARM_MAX && h->iters < h->maxit; it++) {
-        for (size_t q = 0; q < n; q++)
-            h->t[q] = exp(h->u[q]);
         h->total++;
         h->iters++;
         *st = solve(ctx, h->t, h->u, h->d);
@@ -373,11 +373,13 @@ static int warm(vo_hampl *h, double f, vo_hampl_solve_fn solve, vo_hampl_jac_fn 
         int done = 1;
         size_t m = 0;
         for (size_t q = 0; q < n; q++) {
-            double c = clampd(h->d[q], h->A0[q], h->A1[q]);
-            G[q] = clampd(log(c), h->lo[q], h->hi[q]);
+            /* lo and hi are the end entries' log: no log where |d| is beyond them */
+            int in = h->d[q] > h->A0[q] && h->d[q] < h->A1[q];
+            G[q] = in ? clampd(log(h->d[q]), h->lo[q], h->hi[q])
+                      : h->d[q] >= h->A1[q] ? h->hi[q] : h->d[q] <= h->A0[q] ? h->lo[q] : NAN;
             F[q] = G[q] - h->u[q];
             done &= fabs(F[q]) <= VO_HAMPL_TOL;
-            if ((h->d[q] > h->A0[q] && h->d[q] < h->A1[q]) || F[q] != 0)
+            if (in || F[q] != 0)
                 h->S[m++] = q;
         }
         if (done)
@@ -399,6 +401,7 @@ static int warm(vo_hampl *h, double f, vo_hampl_solve_fn solve, vo_hampl_jac_fn 
         for (size_t i = 0; i < m; i++) {
             size_t q = h->S[i];
             h->u[q] = clampd(h->u[q] + h->du[i], h->lo[q], h->hi[q]);
+            h->t[q] = exp(h->u[q]);
         }
     }
     return 0;

@@ -97,6 +97,8 @@ struct vibopt_harmonic {
                              * M na na, e na, T na na */
     size_t *aS, ans;        /* the amplitude axes of Y's columns, their count */
     int abase;              /* 1: ab holds the current point's factorised solve */
+    double *al;             /* na: the log amplitude of each axis' rate in w->rate (NaN: none
+                             * yet at this point) */
     const char *hname;      /* the current case's name, for the fixed point's message */
     double pt_scale;        /* the current grid point's factor on P (no crank torque) */
     /* points side by side (solve/harmonic_lanes_source.c), small systems only; L = VO_LMAX: */
