@@ -648,7 +648,8 @@ static void continuation_should_find_the_same_fixed_point_in_fewer_solves(void *
             vo_harmonic_ampl_totals(w[k], &solves, &points);
             spp[k] = (double)solves / (double)points;
         }
-        const vibopt_harmonic_result *a = vibopt_harmonic_get(w[0], 0), *b = vibopt_harmonic_get(w[1], 0);
+        const vibopt_harmonic_result *a = vibopt_harmonic_get(w[0], 0);
+        const vibopt_harmonic_result *b = vibopt_harmonic_get(w[1], 0);
         assert_int_equal(a->npoints, b->npoints);
         for (size_t i = 0; i < a->npoints * p->nmounts * 3; i++) {
             double big = 0;
