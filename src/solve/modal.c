@@ -198,7 +198,9 @@ SMALL_STEP int run_small_n(vibopt_modal *w, const vibopt_system *s, size_t n)
 
 static int run_small(vibopt_modal *w, const vibopt_system *s)
 {
-    return w->n == 6 ? run_small_n(w, s, 6) : run_small_n(w, s, w->n);
+    return w->n == 6    ? run_small_n(w, s, 6)
+           : w->n == 12 ? run_small_n(w, s, 12)   /* two bodies: a link's rod, a subframe */
+                        : run_small_n(w, s, w->n);
 }
 
 static vibopt_status run_lapack(vibopt_modal *w, const vibopt_system *s)

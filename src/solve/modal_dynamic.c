@@ -581,6 +581,8 @@ static void form_fast(vo_modal_dyn *d, const vibopt_problem *p, double x)
 {
     if (d->n == 6)
         form_n(d, p, x, 6);
+    else if (d->n == 12)   /* two bodies (a link's rod, a subframe) */
+        form_n(d, p, x, 12);
     else
         form_n(d, p, x, d->n);
 }
@@ -634,7 +636,9 @@ UNROLL
 
 static int ldl_shifted(vo_modal_dyn *d, double s, double floor, size_t *neg, double *err)
 {
-    return d->n == 6 ? ldl_n(d, 6, s, floor, neg, err) : ldl_n(d, d->n, s, floor, neg, err);
+    return d->n == 6    ? ldl_n(d, 6, s, floor, neg, err)
+           : d->n == 12 ? ldl_n(d, 12, s, floor, neg, err)
+                        : ldl_n(d, d->n, s, floor, neg, err);
 }
 
 /* d->u = (A(x) - s I)^-1 d->z from the factor of ldl_shifted. */
@@ -664,6 +668,8 @@ static void ldl_solve(vo_modal_dyn *d)
 {
     if (d->n == 6)
         ldl_solve_n(d, 6);
+    else if (d->n == 12)
+        ldl_solve_n(d, 12);
     else
         ldl_solve_n(d, d->n);
 }
@@ -700,7 +706,9 @@ UNROLL
 
 static double rayleigh(const vo_modal_dyn *d, const double *z, double *res)
 {
-    return d->n == 6 ? rayleigh_n(d, z, res, 6) : rayleigh_n(d, z, res, d->n);
+    return d->n == 6    ? rayleigh_n(d, z, res, 6)
+           : d->n == 12 ? rayleigh_n(d, z, res, 12)
+                        : rayleigh_n(d, z, res, d->n);
 }
 
 /* One shift-and-invert step on A(x) from d->z at the shift sigma; d->z normalised. */
