@@ -95,7 +95,10 @@ void bench_links(const char *unused)
     double a = objective_median(PENDULUM), b = objective_median(PENDULUM_BODY);
     double c = objective_median(PENDULUM_MOUNT);
     if (a > 0 && b > 0 && c > 0)
+        /* issue 23's target: the link within 1.5x of the model without it (the rod a
+         * zero-length mount); the hand-written body and mounts is the same model */
         printf("pendulum objective, rod as a link: %.1f us; as a body and two mounts: %.1f us "
-               "(ratio %.2f, target < 1.5); as one zero-length mount (6 DOFs fewer): %.1f us "
-               "(ratio %.2f)\n", 1e6 * a, 1e6 * b, a / b, 1e6 * c, a / c);
+               "(ratio %.2f); as one zero-length mount (6 DOFs fewer): %.1f us (ratio %.2f, "
+               "target < 1.5: %s)\n", 1e6 * a, 1e6 * b, a / b, 1e6 * c, a / c,
+               a / c < 1.5 ? "met" : "NOT met");
 }
