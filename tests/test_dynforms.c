@@ -425,6 +425,67 @@ static void fixed_point_should_converge_where_the_plain_iteration_diverges(void 
     vibopt_problem_free(p);
 }
 
+/* lin_solve with its Jacobian, d log d_q / d log A_q = -s A_q / d_q (diagonal), and a
+ * singular solve on demand */
+typedef struct lin_next {
+    lin_map m;
+    int fail;   /* the next call is VIBOPT_ESINGULAR */
+} lin_next;
+
+static vibopt_status lin_next_solve(void *ctx, const double *A, const double *lnA, double *d)
+{
+    lin_next *c = ctx;
+    if (c->fail) {
+        c->fail = 0;
+        c->m.calls++;
+        return VIBOPT_ESINGULAR;
+    }
+    return lin_solve(&c->m, A, lnA, d);
+}
+
+static void lin_next_jac(void *ctx, const size_t *S, size_t m, const double *lnA, double *J)
+{
+    const lin_next *c = ctx;
+    for (size_t i = 0; i < m; i++)
+        for (size_t j = 0; j < m; j++) {
+            size_t q = S[i];
+            double A = exp(lnA[q]), d = c->m.c[q] - c->m.s * (A - 1e-4);
+            J[i * m + j] = i == j ? -c->m.s * A / d : 0;
+        }
+}
+
+/* The sweep's continuation on the linear map: the first point from the first entries, the
+ * next ones by Newton from the chain in a few solves, each at its root to 1e-8; a singular
+ * solve at a predicted rate falls back to the iteration from the first entries. */
+static void continuation_should_converge_fast_and_fall_back_when_singular(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_sdof(ampl_form, "");
+    vo_hampl *h = vo_hampl_create(p);
+    assert_non_null(h);
+    char msg[512] = "";
+    lin_next c = {{1.5, {2e-4, 1.5e-4, 2.5e-4, 1.8e-4}, {0}, 0}, 0};
+    int calls[6];
+    for (int k = 0; k < 6; k++) {
+        for (int q = 0; q < 4; q++)   /* the next grid point: the map moves a little */
+            c.m.c[q] *= 1.01;
+        c.fail = k == 4;
+        c.m.calls = 0;
+        assert_int_equal(vo_hampl_solve_next(h, p, "h", 10 + k, lin_next_solve, lin_next_jac, &c,
+                                             msg, sizeof msg),
+                         VIBOPT_OK);
+        calls[k] = c.m.calls;
+        for (int q = 0; q < 4; q++)
+            assert_rel(c.m.last[q], (c.m.c[q] + 1.5e-4) / 2.5, 1e-8, "the last solve at the root");
+    }
+    assert_true(calls[0] > 4);                /* from the first entries */
+    assert_true(calls[2] <= 3 && calls[3] <= 3);   /* Newton from the line through two */
+    assert_true(calls[4] > 4);                /* singular: from the first entries again */
+    assert_true(calls[5] <= 3);               /* and the chain goes on */
+    vo_hampl_free(h);
+    vibopt_problem_free(p);
+}
+
 /* ---- the amplitude fixed point of a harmonic response -------------------------------- */
 
 /* ampl_form's g at amplitude A, written here: Re and Im of the two constant entries
@@ -725,6 +786,7 @@ int main(void)
         cmocka_unit_test(harmonic_should_fail_naming_the_axis_that_does_not_converge),
         cmocka_unit_test(harmonic_should_converge_on_strongly_softening_rates),
         cmocka_unit_test(continuation_should_find_the_same_fixed_point_in_fewer_solves),
+        cmocka_unit_test(continuation_should_converge_fast_and_fall_back_when_singular),
         cmocka_unit_test(reader_should_take_every_axis_storage_rate_per_axis),
         cmocka_unit_test(reader_should_warn_of_a_large_one_pole_ratio_in_an_entry),
     };

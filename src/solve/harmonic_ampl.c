@@ -429,7 +429,8 @@ vibopt_status vo_hampl_solve_next(vo_hampl *h, const vibopt_problem *p, const ch
         h->iters = 0;
         vibopt_status st = VIBOPT_OK;
         int r = warm(h, f, solve, jac, ctx, &st);
-        if (r < 0)
+        if (r < 0 && st != VIBOPT_ESINGULAR)   /* singular at a predicted rate: from the
+                                                * first entries, whose solves decide */
             return st;
         if (r > 0) {
             h->points++;

@@ -62,8 +62,9 @@ vibopt_status vo_hampl_solve(vo_hampl *h, const struct vibopt_problem *p, const 
 /* vo_hampl_solve_next: vo_hampl_solve for the next grid point of a sweep, by continuation:
  * Newton's iteration (jac's Jacobian) from the line through the last two converged points
  * of the chain (the last one alone after one), to the same check; where it does not fall
- * at every solve or not converge within 8 solves, vo_hampl_solve from the first entries
- * (whose messages these are). The point joins the chain when it converges. */
+ * at every solve, does not converge within 8 solves or a solve is VIBOPT_ESINGULAR,
+ * vo_hampl_solve from the first entries (whose messages and failures these are). The point
+ * joins the chain when it converges. */
 vibopt_status vo_hampl_solve_next(vo_hampl *h, const struct vibopt_problem *p,
                                   const char *name, double f, vo_hampl_solve_fn solve,
                                   vo_hampl_jac_fn jac, void *ctx, char *msg, size_t len);
