@@ -680,12 +680,55 @@ static void harmonic_should_converge_on_strongly_softening_rates(void **state)
     }
 }
 
+/* three bodies (18 DOFs: the LAPACK path), mounts between bodies, every axis by amplitude */
+static const char *three_fmt =
+    "vibopt: 1\n"
+    "units: {length: mm, stiffness: N/mm, damping: N*s/mm}\n"
+    "bodies:\n"
+    "  - {name: e, mass: 250 kg, cog: [0, 0, 350], inertia: {Ixx: 14.5, Iyy: 22, Izz: 19.5}}\n"
+    "  - {name: g, mass: 60 kg, cog: [0, 400, 300], inertia: {Ixx: 2, Iyy: 1.5, Izz: 2.5}}\n"
+    "  - {name: s, mass: 40 kg, cog: [0, 0, 120], inertia: {Ixx: 3.2, Iyy: 1.6, Izz: 4.5}}\n"
+    "mounts:\n"
+    "  - {name: ga, body: g, to: e, position: [100, 380, 320], stiffness: [800, 600, 900], "
+    "damping: [0.3, 0.3, 0.3], dynamic: %s}\n"
+    "  - {name: gb, body: g, to: s, position: [0, 450, 200], stiffness: [300, 300, 400], "
+    "damping: [0.3, 0.3, 0.3], dynamic: %s}\n"
+    "  - {name: el, body: e, to: s, position: [150, 330, 420], stiffness: [180, 120, 260], "
+    "damping: [0.25, 0.2, 0.4], dynamic: %s}\n"
+    "  - {name: er, body: e, to: s, position: [150, -330, 420], stiffness: [180, 120, 260], "
+    "damping: [0.25, 0.2, 0.4], dynamic: %s}\n"
+    "  - {name: ex, body: e, to: s, position: [-280, 0, 180], stiffness: [600, 120, 120], "
+    "damping: [0.5, 0.15, 0.15]}\n"
+    "  - {name: s1, body: s, position: [400, 500, 100], stiffness: [900, 900, 1500], "
+    "damping: [0.8, 0.8, 1.2]}\n"
+    "  - {name: s2, body: s, position: [400, -500, 100], stiffness: [900, 900, 1500], "
+    "damping: [0.8, 0.8, 1.2]}\n"
+    "  - {name: s3, body: s, position: [-400, 500, 100], stiffness: [900, 900, 1500], "
+    "damping: [0.8, 0.8, 1.2]}\n"
+    "  - {name: s4, body: s, position: [-400, -500, 100], stiffness: [900, 900, 1500], "
+    "damping: [0.8, 0.8, 1.2]}\n"
+    "harmonics:\n"
+    "  - {name: h, body: e, unbalance: 0.2533 kg*m, direction: z, range: [0.5 Hz, 15 Hz], "
+    "points: 300}\n";
+
+static vibopt_problem *load_three(const char *form)
+{
+    static char text[8192];
+    snprintf(text, sizeof text, three_fmt, form, form, form, form);
+    vibopt_problem *p = vibopt_problem_create();
+    vibopt_status st = vibopt_problem_load_string(p, text, strlen(text), "three.problem");
+    if (st != VIBOPT_OK)
+        print_error("%s\n", vibopt_errmsg(p));
+    assert_int_equal(st, VIBOPT_OK);
+    return p;
+}
+
 /* The sweep's continuation (each point's fixed point from the last points', Newton's steps
  * on exact updates of one factorisation) lands on the fixed point the iteration from the
  * first entries finds, every mount axis' |d| within the fixed point's 1e-8 (to 1e-7 here:
- * two answers each within 1e-8 of the root), in under 2.5 solves a point where that one
- * takes over 3; the engine sweep with every axis by amplitude, and the strongly
- * softening rates of the test above. */
+ * two answers each within 1e-8 of the root), in under 3 solves a point and half as many
+ * as that one takes (over 3); the engine sweep with every axis by amplitude, the strongly
+ * softening rates of the test above, and three bodies with mounts between them (18 DOFs). */
 static void continuation_should_find_the_same_fixed_point_in_fewer_solves(void **state)
 {
     (void)state;
@@ -695,8 +738,8 @@ static void continuation_should_find_the_same_fixed_point_in_fewer_solves(void *
         "{amplitudes: [{amplitude: 0.01 mm, ratio: 3.0, loss_factor: 0.05}, {amplitude: 0.1 mm, "
         "ratio: 1.5, loss_factor: 0.2}, {amplitude: 1 mm, ratio: 0.6, loss_factor: 0.4}]}",
     };
-    for (size_t c = 0; c < 2; c++) {
-        vibopt_problem *p = load_engine_with(forms[c]);
+    for (size_t c = 0; c < 3; c++) {
+        vibopt_problem *p = c < 2 ? load_engine_with(forms[c]) : load_three(forms[0]);
         vibopt_system *s = vibopt_system_create(p);
         vibopt_harmonic *w[2] = {vibopt_harmonic_create(p), vibopt_harmonic_create(p)};
         assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
@@ -720,7 +763,7 @@ static void continuation_should_find_the_same_fixed_point_in_fewer_solves(void *
                 fail_msg("form %zu, entry %zu: %.17g against %.17g from the first entries", c, i,
                          b->deflection[i], a->deflection[i]);
         }
-        if (!(spp[0] > 3 && spp[1] < 2.5))
+        if (!(spp[0] > 3 && spp[1] < 3 && spp[1] < 0.5 * spp[0]))
             fail_msg("form %zu: %.2f solves a point by continuation, %.2f from the first "
                      "entries", c, spp[1], spp[0]);
         vibopt_harmonic_free(w[0]);

@@ -1100,39 +1100,49 @@ static vibopt_status ampl_solve(void *ctx, const double *A, const double *lnA, d
     return VIBOPT_OK;
 }
 
-/* b = Z^-1 b (n complex as 2n doubles) by the small factors in w->Z: vo_small_solve's row
- * swaps, L and U, by hand */
-static void small_factors_solve(const vibopt_harmonic *w, double *b)
+/* B = Z^-1 B for k columns of n complex (column c at B + 2 n c, as doubles) by the small
+ * factors in w->Z: vo_small_solve's row swaps, L and U, by hand, every factor entry applied
+ * to all k columns at once (k independent chains) */
+static void small_factors_solve(const vibopt_harmonic *w, double *B, size_t k)
 {
-    size_t n = w->n;
+    size_t n = w->n, s = 2 * n;
     const double *A = (const double *)w->Z, *dinv = (const double *)(w->cwork + n);
-    for (size_t k = 0; k < n; k++) {
-        size_t pk = (size_t)w->ipiv[k];
-        if (pk != k) {
-            double tr = b[2 * k], ti = b[2 * k + 1];
-            b[2 * k] = b[2 * pk];
-            b[2 * k + 1] = b[2 * pk + 1];
-            b[2 * pk] = tr;
-            b[2 * pk + 1] = ti;
+    for (size_t r = 0; r < n; r++) {
+        size_t pr = (size_t)w->ipiv[r];
+        for (size_t c = 0; pr != r && c < k; c++) {
+            double *b = B + s * c, tr = b[2 * r], ti = b[2 * r + 1];
+            b[2 * r] = b[2 * pr];
+            b[2 * r + 1] = b[2 * pr + 1];
+            b[2 * pr] = tr;
+            b[2 * pr + 1] = ti;
         }
     }
-    for (size_t k = 0; k < n; k++) {
-        const double *ck = A + 2 * k * n;
-        double br = b[2 * k], bi = b[2 * k + 1];
-        for (size_t i = k + 1; i < n; i++) {
-            b[2 * i] -= ck[2 * i] * br - ck[2 * i + 1] * bi;
-            b[2 * i + 1] -= ck[2 * i] * bi + ck[2 * i + 1] * br;
+    for (size_t r = 0; r < n; r++) {
+        const double *cr = A + 2 * r * n;
+        for (size_t i = r + 1; i < n; i++) {
+            double lr = cr[2 * i], li = cr[2 * i + 1];
+            for (size_t c = 0; c < k; c++) {
+                double *b = B + s * c, br = b[2 * r], bi = b[2 * r + 1];
+                b[2 * i] -= lr * br - li * bi;
+                b[2 * i + 1] -= lr * bi + li * br;
+            }
         }
     }
-    for (size_t k = n; k-- > 0;) {
-        double sr = b[2 * k], si = b[2 * k + 1];
-        for (size_t j = k + 1; j < n; j++) {
-            double ar = A[2 * (j * n + k)], ai = A[2 * (j * n + k) + 1];
-            sr -= ar * b[2 * j] - ai * b[2 * j + 1];
-            si -= ar * b[2 * j + 1] + ai * b[2 * j];
+    for (size_t r = n; r-- > 0;) {
+        for (size_t j = r + 1; j < n; j++) {
+            double ar = A[2 * (j * n + r)], ai = A[2 * (j * n + r) + 1];
+            for (size_t c = 0; c < k; c++) {
+                double *b = B + s * c, xr = b[2 * j], xi = b[2 * j + 1];
+                b[2 * r] -= ar * xr - ai * xi;
+                b[2 * r + 1] -= ar * xi + ai * xr;
+            }
         }
-        b[2 * k] = sr * dinv[2 * k] - si * dinv[2 * k + 1];
-        b[2 * k + 1] = sr * dinv[2 * k + 1] + si * dinv[2 * k];
+        double dr = dinv[2 * r], di = dinv[2 * r + 1];
+        for (size_t c = 0; c < k; c++) {
+            double *b = B + s * c, sr = b[2 * r], si = b[2 * r + 1];
+            b[2 * r] = sr * dr - si * di;
+            b[2 * r + 1] = sr * di + si * dr;
+        }
     }
 }
 
@@ -1176,11 +1186,12 @@ static int ampl_columns(vibopt_harmonic *w, const vibopt_problem *p, const size_
             y[6 * mt->body + k] = v[k];
         for (size_t k = 0; mt->to != VO_GROUND && k < 6; k++)
             y[6 * mt->to + k] += v[18 + k];
-        if (n <= SMALL_N)
-            small_factors_solve(w, (double *)y);
-        else if (LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', ln, 1, w->Z, ln, w->ipiv, y, ln) != 0)
-            return 0;
     }
+    if (n <= SMALL_N)
+        small_factors_solve(w, (double *)Y, m);
+    else if (m && LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', ln, (lapack_int)m, w->Z, ln,
+                                      w->ipiv, Y, ln) != 0)
+        return 0;
     for (size_t q = 0; q < na; q++)
         for (size_t j = 0; j < m; j++)
             axis_dot_parts(w, p, ab_axis(w, na, q), (const double *)(Y + j * n),
