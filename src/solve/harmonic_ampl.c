@@ -18,7 +18,12 @@
  * plain one would anyway.
  * Converged when every |g_q - u_q| <= 1e-8, so |clamp(|d_q|) - t_q| <= 1e-8
  * max(t_q, clamp(|d_q|)): the rate of every axis is that of its own |d| to 1e-8 (exactly
- * where |d| lies beyond an end entry), and the last solve is the answer. */
+ * where |d| lies beyond an end entry), and the last solve is the answer.
+ * Along a sweep (vo_hampl_solve_next) a point starts instead from the line through the
+ * last two converged ones and takes Newton's steps (I - J) du = f with the caller's
+ * Jacobian J = dg/du, to the same check; where the residual does not fall at every solve,
+ * 8 solves do not converge or a solve is singular, the point goes from the first entries
+ * as above. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
