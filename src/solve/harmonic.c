@@ -904,8 +904,8 @@ typedef struct ampl_ctx {
  * axes r of S change by D_r = rate_r - rate0_r, Z = Z0 + V D V^T (V: their deflection rows
  * v_r as columns), so by Woodbury's identity X = X0 - Y D (I + W D)^-1 d0 with Y = Z0^-1 V,
  * W = V^T Y and d0 = V^T X0: every solve after the first (and after the Jacobian's Y) is an
- * exact update in |S| dimensions, each axis' deflection v_q^T X = d0_q - P_q D e with
- * P = V_all^T Y. A pivot of I + W D below 1e-6 of its column (a large change) or an axis
+ * exact update in |S| dimensions, the deflections of S's axes d0_S - W D e, the others'
+ * v_q^T X. A pivot of I + W D below 1e-6 of its column (a large change) or an axis
  * outside S that moved: a new factorisation. */
 /* position of amplitude axis q among Y's columns, ans when not there (the map after aS) */
 static inline size_t ab_index(const vibopt_harmonic *w, size_t na, size_t q)
@@ -1014,6 +1014,29 @@ static void ampl_rebase(vibopt_harmonic *w, const vibopt_problem *p)
     w->abase = 1;
 }
 
+/* v^T y for amplitude axis j's deflection row v (3 mount + axis) and n complex y (as 2n
+ * doubles), into s[0], s[1] */
+static void axis_dot_parts(const vibopt_harmonic *w, const vibopt_problem *p, size_t j,
+                           const double *y, double *s)
+{
+    const vo_mount *mt = &p->mounts[j / 3];
+    const double *v = w->G + 36 * (j / 3) + 6 * (j % 3), *yb = y + 12 * mt->body;
+    double sr = 0, si = 0;
+    for (size_t c = 0; c < 6; c++) {
+        sr += v[c] * yb[2 * c];
+        si += v[c] * yb[2 * c + 1];
+    }
+    if (mt->to != VO_GROUND) {
+        const double *yt = y + 12 * mt->to;
+        for (size_t c = 0; c < 6; c++) {
+            sr += v[18 + c] * yt[2 * c];
+            si += v[18 + c] * yt[2 * c + 1];
+        }
+    }
+    s[0] = sr;
+    s[1] = si;
+}
+
 /* e = (I + W D)^-1 d0_S into the scratch e, D the rate changes on Y's axes into g (the
  * same length); 0 when an axis outside them moved or I + W D is nearly singular */
 static int ab_update_factor(vibopt_harmonic *w, double complex *g, double complex *e)
@@ -1029,7 +1052,7 @@ static int ab_update_factor(vibopt_harmonic *w, double complex *g, double comple
         g[j] = w->rate[ab_axis(w, na, w->aS[j])] - r0[w->aS[j]];
     for (size_t i = 0; i < ns; i++) {
         for (size_t j = 0; j < ns; j++)
-            M[i * ns + j] = (i == j) + P[w->aS[i] * ns + j] * g[j];
+            M[i * ns + j] = (i == j) + P[i * ns + j] * g[j];
         e[i] = ab_d(w, na)[w->aS[i]];
     }
     return csolve(M, e, ns, 1);
@@ -1037,7 +1060,7 @@ static int ab_update_factor(vibopt_harmonic *w, double complex *g, double comple
 
 /* w->X and w->ad at w->rate by the update from the base; 0 when it cannot (see above).
  * The sums by hand on the parts, as the rest of the sweep (no NaN checks). */
-static int ampl_update(vibopt_harmonic *w)
+static int ampl_update(vibopt_harmonic *w, const vibopt_problem *p)
 {
     size_t na = vo_hampl_count(w->ampl), ns = w->ans, n = w->n;
     double complex *e = ab_P(w, na) + 2 * na * na, *g = e + na + na * na - na;
@@ -1049,16 +1072,6 @@ static int ampl_update(vibopt_harmonic *w)
                  *X0 = (const double *)ab_X(w, na), *d0 = (const double *)ab_d(w, na),
                  *gg = (const double *)g;
     double *ad = (double *)w->ad, *X = (double *)w->X;
-    for (size_t q = 0; q < na; q++) {
-        double vr = d0[2 * q], vi = d0[2 * q + 1];
-        for (size_t j = 0; j < ns; j++) {
-            double pr = P[2 * (q * ns + j)], pi = P[2 * (q * ns + j) + 1];
-            vr -= pr * gg[2 * j] - pi * gg[2 * j + 1];
-            vi -= pr * gg[2 * j + 1] + pi * gg[2 * j];
-        }
-        ad[2 * q] = vr;
-        ad[2 * q + 1] = vi;
-    }
     for (size_t i = 0; i < n; i++) {
         double vr = X0[2 * i], vi = X0[2 * i + 1];
         for (size_t j = 0; j < ns; j++) {
@@ -1068,6 +1081,21 @@ static int ampl_update(vibopt_harmonic *w)
         }
         X[2 * i] = vr;
         X[2 * i + 1] = vi;
+    }
+    for (size_t q = 0; q < na; q++) {   /* Y's axes by W, the others from X */
+        size_t k = ab_index(w, na, q);
+        if (k == ns) {
+            axis_dot_parts(w, p, ab_axis(w, na, q), X, ad + 2 * q);
+            continue;
+        }
+        double vr = d0[2 * q], vi = d0[2 * q + 1];
+        for (size_t j = 0; j < ns; j++) {
+            double pr = P[2 * (k * ns + j)], pi = P[2 * (k * ns + j) + 1];
+            vr -= pr * gg[2 * j] - pi * gg[2 * j + 1];
+            vi -= pr * gg[2 * j + 1] + pi * gg[2 * j];
+        }
+        ad[2 * q] = vr;
+        ad[2 * q + 1] = vi;
     }
     return 1;
 }
@@ -1089,7 +1117,7 @@ static vibopt_status ampl_solve(void *ctx, const double *A, const double *lnA, d
         w->rate[ab_axis(w, na, q)] = re + I * im;
         w->al[q] = lnA[q];
     }
-    if (!(w->abase && ampl_update(w))) {
+    if (!(w->abase && ampl_update(w, c->p))) {
         vibopt_status st = solve_rates(w, c->p, c->s, c->f, c->scale);
         if (st != VIBOPT_OK)
             return st;
@@ -1146,31 +1174,8 @@ static void small_factors_solve(const vibopt_harmonic *w, double *B, size_t k)
     }
 }
 
-/* v^T y for amplitude axis j's deflection row v (3 mount + axis) and n complex y (as 2n
- * doubles), into s[0], s[1] */
-static void axis_dot_parts(const vibopt_harmonic *w, const vibopt_problem *p, size_t j,
-                           const double *y, double *s)
-{
-    const vo_mount *mt = &p->mounts[j / 3];
-    const double *v = w->G + 36 * (j / 3) + 6 * (j % 3), *yb = y + 12 * mt->body;
-    double sr = 0, si = 0;
-    for (size_t c = 0; c < 6; c++) {
-        sr += v[c] * yb[2 * c];
-        si += v[c] * yb[2 * c + 1];
-    }
-    if (mt->to != VO_GROUND) {
-        const double *yt = y + 12 * mt->to;
-        for (size_t c = 0; c < 6; c++) {
-            sr += v[18 + c] * yt[2 * c];
-            si += v[18 + c] * yt[2 * c + 1];
-        }
-    }
-    s[0] = sr;
-    s[1] = si;
-}
-
-/* Y = Z0^-1 V and P = V_all^T Y for the m axes S by the factors in w->Z (the base's: the
- * last factorisation); 0 when the solve fails */
+/* Y = Z0^-1 V and W = V^T Y (m x m, at ab_P) for the m axes S by the factors in w->Z (the
+ * base's: the last factorisation); 0 when the solve fails */
 static int ampl_columns(vibopt_harmonic *w, const vibopt_problem *p, const size_t *S, size_t m)
 {
     size_t n = w->n, na = vo_hampl_count(w->ampl);
@@ -1192,10 +1197,10 @@ static int ampl_columns(vibopt_harmonic *w, const vibopt_problem *p, const size_
     else if (m && LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', ln, (lapack_int)m, w->Z, ln,
                                       w->ipiv, Y, ln) != 0)
         return 0;
-    for (size_t q = 0; q < na; q++)
+    for (size_t i = 0; i < m; i++)
         for (size_t j = 0; j < m; j++)
-            axis_dot_parts(w, p, ab_axis(w, na, q), (const double *)(Y + j * n),
-                           (double *)(P + q * m + j));
+            axis_dot_parts(w, p, ab_axis(w, na, S[i]), (const double *)(Y + j * n),
+                           (double *)(P + i * m + j));
     memcpy(w->aS, S, m * sizeof *S);
     for (size_t q = 0; q < na; q++)
         w->aS[na + q] = m;
@@ -1230,8 +1235,8 @@ static void ampl_jac(void *ctx, const size_t *S, size_t m, const double *lnA, do
             g[j] = w->rate[ab_axis(w, na, w->aS[j])] - ab_rate(w)[w->aS[j]];
         for (size_t i = 0; i < ns; i++)
             for (size_t j = 0; j < ns; j++) {
-                M[i * ns + j] = (i == j) + P[w->aS[i] * ns + j] * g[j];
-                B[i * ns + j] = P[w->aS[i] * ns + j];
+                M[i * ns + j] = (i == j) + P[i * ns + j] * g[j];
+                B[i * ns + j] = P[i * ns + j];
             }
         covered = csolve(M, B, ns, ns);
         for (size_t i = 0; covered && i < ns; i++)
@@ -1260,12 +1265,12 @@ static void ampl_jac(void *ctx, const size_t *S, size_t m, const double *lnA, do
         vo_hampl_slope(w->ampl, r, lnA[r], &sr, &si);
         double complex ds = w->ad[r] * (sr + I * si);
         for (size_t ii = 0; ii < m; ii++) {
-            size_t q = S[ii];
-            double complex dq = w->ad[q], wq = P[q * ns + kr];
+            size_t q = S[ii], kq = ab_index(w, na, q);
+            double complex dq = w->ad[q], wq = P[kq * ns + kr];
             if (moved) {
                 wq = 0;
                 for (size_t k = 0; k < ns; k++)
-                    wq += P[q * ns + k] * T[k * ns + kr];
+                    wq += P[kq * ns + k] * T[k * ns + kr];
             }
             double a2 = creal(dq) * creal(dq) + cimag(dq) * cimag(dq);
             J[ii * m + jj] = a2 > 0 ? -creal(wq * ds * conj(dq)) / a2 : 0;
