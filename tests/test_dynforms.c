@@ -425,6 +425,67 @@ static void fixed_point_should_converge_where_the_plain_iteration_diverges(void 
     vibopt_problem_free(p);
 }
 
+/* lin_solve with its Jacobian, d log d_q / d log A_q = -s A_q / d_q (diagonal), and a
+ * singular solve on demand */
+typedef struct lin_next {
+    lin_map m;
+    int fail;   /* the next call is VIBOPT_ESINGULAR */
+} lin_next;
+
+static vibopt_status lin_next_solve(void *ctx, const double *A, const double *lnA, double *d)
+{
+    lin_next *c = ctx;
+    if (c->fail) {
+        c->fail = 0;
+        c->m.calls++;
+        return VIBOPT_ESINGULAR;
+    }
+    return lin_solve(&c->m, A, lnA, d);
+}
+
+static void lin_next_jac(void *ctx, const size_t *S, size_t m, const double *lnA, double *J)
+{
+    const lin_next *c = ctx;
+    for (size_t i = 0; i < m; i++)
+        for (size_t j = 0; j < m; j++) {
+            size_t q = S[i];
+            double A = exp(lnA[q]), d = c->m.c[q] - c->m.s * (A - 1e-4);
+            J[i * m + j] = i == j ? -c->m.s * A / d : 0;
+        }
+}
+
+/* The sweep's continuation on the linear map: the first point from the first entries, the
+ * next ones by Newton from the chain in a few solves, each at its root to 1e-8; a singular
+ * solve at a predicted rate falls back to the iteration from the first entries. */
+static void continuation_should_converge_fast_and_fall_back_when_singular(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_sdof(ampl_form, "");
+    vo_hampl *h = vo_hampl_create(p);
+    assert_non_null(h);
+    char msg[512] = "";
+    lin_next c = {{1.5, {2e-4, 1.5e-4, 2.5e-4, 1.8e-4}, {0}, 0}, 0};
+    int calls[6];
+    for (int k = 0; k < 6; k++) {
+        for (int q = 0; q < 4; q++)   /* the next grid point: the map moves a little */
+            c.m.c[q] *= 1.01;
+        c.fail = k == 4;
+        c.m.calls = 0;
+        assert_int_equal(vo_hampl_solve_next(h, p, "h", 10 + k, lin_next_solve, lin_next_jac, &c,
+                                             msg, sizeof msg),
+                         VIBOPT_OK);
+        calls[k] = c.m.calls;
+        for (int q = 0; q < 4; q++)
+            assert_rel(c.m.last[q], (c.m.c[q] + 1.5e-4) / 2.5, 1e-8, "the last solve at the root");
+    }
+    assert_true(calls[0] > 4);                /* from the first entries */
+    assert_true(calls[2] <= 3 && calls[3] <= 3);   /* Newton from the line through two */
+    assert_true(calls[4] > 4);                /* singular: from the first entries again */
+    assert_true(calls[5] <= 3);               /* and the chain goes on */
+    vo_hampl_free(h);
+    vibopt_problem_free(p);
+}
+
 /* ---- the amplitude fixed point of a harmonic response -------------------------------- */
 
 /* ampl_form's g at amplitude A, written here: Re and Im of the two constant entries
@@ -619,6 +680,99 @@ static void harmonic_should_converge_on_strongly_softening_rates(void **state)
     }
 }
 
+/* three bodies (18 DOFs: the LAPACK path), mounts between bodies, every axis by amplitude */
+static const char *three_fmt =
+    "vibopt: 1\n"
+    "units: {length: mm, stiffness: N/mm, damping: N*s/mm}\n"
+    "bodies:\n"
+    "  - {name: e, mass: 250 kg, cog: [0, 0, 350], inertia: {Ixx: 14.5, Iyy: 22, Izz: 19.5}}\n"
+    "  - {name: g, mass: 60 kg, cog: [0, 400, 300], inertia: {Ixx: 2, Iyy: 1.5, Izz: 2.5}}\n"
+    "  - {name: s, mass: 40 kg, cog: [0, 0, 120], inertia: {Ixx: 3.2, Iyy: 1.6, Izz: 4.5}}\n"
+    "mounts:\n"
+    "  - {name: ga, body: g, to: e, position: [100, 380, 320], stiffness: [800, 600, 900], "
+    "damping: [0.3, 0.3, 0.3], dynamic: %s}\n"
+    "  - {name: gb, body: g, to: s, position: [0, 450, 200], stiffness: [300, 300, 400], "
+    "damping: [0.3, 0.3, 0.3], dynamic: %s}\n"
+    "  - {name: el, body: e, to: s, position: [150, 330, 420], stiffness: [180, 120, 260], "
+    "damping: [0.25, 0.2, 0.4], dynamic: %s}\n"
+    "  - {name: er, body: e, to: s, position: [150, -330, 420], stiffness: [180, 120, 260], "
+    "damping: [0.25, 0.2, 0.4], dynamic: %s}\n"
+    "  - {name: ex, body: e, to: s, position: [-280, 0, 180], stiffness: [600, 120, 120], "
+    "damping: [0.5, 0.15, 0.15]}\n"
+    "  - {name: s1, body: s, position: [400, 500, 100], stiffness: [900, 900, 1500], "
+    "damping: [0.8, 0.8, 1.2]}\n"
+    "  - {name: s2, body: s, position: [400, -500, 100], stiffness: [900, 900, 1500], "
+    "damping: [0.8, 0.8, 1.2]}\n"
+    "  - {name: s3, body: s, position: [-400, 500, 100], stiffness: [900, 900, 1500], "
+    "damping: [0.8, 0.8, 1.2]}\n"
+    "  - {name: s4, body: s, position: [-400, -500, 100], stiffness: [900, 900, 1500], "
+    "damping: [0.8, 0.8, 1.2]}\n"
+    "harmonics:\n"
+    "  - {name: h, body: e, unbalance: 0.2533 kg*m, direction: z, range: [0.5 Hz, 15 Hz], "
+    "points: 300}\n";
+
+static vibopt_problem *load_three(const char *form)
+{
+    static char text[8192];
+    snprintf(text, sizeof text, three_fmt, form, form, form, form);
+    vibopt_problem *p = vibopt_problem_create();
+    vibopt_status st = vibopt_problem_load_string(p, text, strlen(text), "three.problem");
+    if (st != VIBOPT_OK)
+        print_error("%s\n", vibopt_errmsg(p));
+    assert_int_equal(st, VIBOPT_OK);
+    return p;
+}
+
+/* The sweep's continuation (each point's fixed point from the last points', Newton's steps
+ * on exact updates of one factorisation) lands on the fixed point the iteration from the
+ * first entries finds, every mount axis' |d| within the fixed point's 1e-8 (to 1e-7 here:
+ * two answers each within 1e-8 of the root), in under 3 solves a point and half as many
+ * as that one takes (over 3); the engine sweep with every axis by amplitude, the strongly
+ * softening rates of the test above, and three bodies with mounts between them (18 DOFs). */
+static void continuation_should_find_the_same_fixed_point_in_fewer_solves(void **state)
+{
+    (void)state;
+    static const char *forms[] = {
+        "{amplitudes: [{amplitude: 0.05 mm, ratio: 1.05, loss_factor: 0.04}, {amplitude: 1 mm, "
+        "ratio: 1.3, loss_factor: 0.1}]}",
+        "{amplitudes: [{amplitude: 0.01 mm, ratio: 3.0, loss_factor: 0.05}, {amplitude: 0.1 mm, "
+        "ratio: 1.5, loss_factor: 0.2}, {amplitude: 1 mm, ratio: 0.6, loss_factor: 0.4}]}",
+    };
+    for (size_t c = 0; c < 3; c++) {
+        vibopt_problem *p = c < 2 ? load_engine_with(forms[c]) : load_three(forms[0]);
+        vibopt_system *s = vibopt_system_create(p);
+        vibopt_harmonic *w[2] = {vibopt_harmonic_create(p), vibopt_harmonic_create(p)};
+        assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+        vo_harmonic_set_ampl_continuation(w[0], 0);
+        double spp[2];
+        for (int k = 0; k < 2; k++) {
+            if (vibopt_harmonic_run(w[k], p, s, 0) != VIBOPT_OK)
+                fail_msg("form %zu: %s", c, vibopt_harmonic_errmsg(w[k]));
+            size_t solves, points;
+            vo_harmonic_ampl_totals(w[k], &solves, &points);
+            spp[k] = (double)solves / (double)points;
+        }
+        const vibopt_harmonic_result *a = vibopt_harmonic_get(w[0], 0);
+        const vibopt_harmonic_result *b = vibopt_harmonic_get(w[1], 0);
+        assert_int_equal(a->npoints, b->npoints);
+        for (size_t i = 0; i < a->npoints * p->nmounts * 3; i++) {
+            double big = 0;
+            for (size_t j = i - i % 3; j < i - i % 3 + 3; j++)
+                big = fmax(big, a->deflection[j]);
+            if (!(fabs(a->deflection[i] - b->deflection[i]) <= 1e-7 * big))
+                fail_msg("form %zu, entry %zu: %.17g against %.17g from the first entries", c, i,
+                         b->deflection[i], a->deflection[i]);
+        }
+        if (!(spp[0] > 3 && spp[1] < 3 && spp[1] < 0.5 * spp[0]))
+            fail_msg("form %zu: %.2f solves a point by continuation, %.2f from the first "
+                     "entries", c, spp[1], spp[0]);
+        vibopt_harmonic_free(w[0]);
+        vibopt_harmonic_free(w[1]);
+        vibopt_system_free(s);
+        vibopt_problem_free(p);
+    }
+}
+
 /* ---- the reader ------------------------------------------------------------------------ */
 
 static void reader_should_take_every_axis_storage_rate_per_axis(void **state)
@@ -674,6 +828,8 @@ int main(void)
         cmocka_unit_test(objective_terms_should_use_the_same_fixed_point),
         cmocka_unit_test(harmonic_should_fail_naming_the_axis_that_does_not_converge),
         cmocka_unit_test(harmonic_should_converge_on_strongly_softening_rates),
+        cmocka_unit_test(continuation_should_find_the_same_fixed_point_in_fewer_solves),
+        cmocka_unit_test(continuation_should_converge_fast_and_fall_back_when_singular),
         cmocka_unit_test(reader_should_take_every_axis_storage_rate_per_axis),
         cmocka_unit_test(reader_should_warn_of_a_large_one_pole_ratio_in_an_entry),
     };

@@ -70,6 +70,21 @@ static size_t grid_capacity(const vibopt_problem *p, size_t i)
     return pts + 6 * p->nbodies;
 }
 
+/* the fixed point's storage for na amplitude axes (harmonic_work.h's ad, ab, aS) */
+static int ampl_alloc(vibopt_harmonic *w, size_t na)
+{
+    size_t n = w->n;
+    w->ad = malloc((na + n) * sizeof *w->ad);
+    w->ab = malloc((3 * na + n + n * na + 3 * na * na) * sizeof *w->ab);
+    w->aS = malloc(3 * na * sizeof *w->aS);
+    w->al = malloc(na * sizeof *w->al);
+    if (!w->ad || !w->ab || !w->aS || !w->al)
+        return 0;
+    for (size_t q = 0; q < na; q++)
+        w->aS[2 * na + q] = vo_hampl_axis(w->ampl, q);
+    return 1;
+}
+
 vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
 {
     if (!p || p->nbodies == 0)
@@ -153,7 +168,7 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     if (ok && n >= VO_HMODAL_MIN_DOFS && w->nh)
         ok = (w->hm = vo_hmodal_create(n)) != NULL;
     if (ok && vo_problem_has_ampl(p))
-        ok = (w->ampl = vo_hampl_create(p)) != NULL;
+        ok = (w->ampl = vo_hampl_create(p)) != NULL && ampl_alloc(w, vo_hampl_count(w->ampl));
     if (!ok) {
         vibopt_harmonic_free(w);
         return NULL;
@@ -167,6 +182,10 @@ void vibopt_harmonic_free(vibopt_harmonic *w)
         return;
     vo_hmodal_free(w->hm);
     vo_hampl_free(w->ampl);
+    free(w->ad);
+    free(w->ab);
+    free(w->aS);
+    free(w->al);
     free(w->G);
     free(w->Gd);
     free(w->T);
@@ -380,6 +399,7 @@ static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
         dynamic_base(w, p, s);
     plan_bound(w, p, s);
     w->grp_end = 0;
+    vo_hampl_restart(w->ampl);   /* every sweep's chain from its first point */
 #if VO_PAIRS
     if (w->Zp)
         vo_lanes_plan(w, s);
@@ -880,8 +900,209 @@ typedef struct ampl_ctx {
     double f, scale;
 } ampl_ctx;
 
+/* The fixed point's solves at one point share its first factorisation: the rates of the
+ * axes r of S change by D_r = rate_r - rate0_r, Z = Z0 + V D V^T (V: their deflection rows
+ * v_r as columns), so by Woodbury's identity X = X0 - Y D (I + W D)^-1 d0 with Y = Z0^-1 V,
+ * W = V^T Y and d0 = V^T X0: every solve after the first (and after the Jacobian's Y) is an
+ * exact update in |S| dimensions, the deflections of S's axes d0_S - W D e, the others'
+ * v_q^T X. A pivot of I + W D below 1e-6 of its column (a large change) or an axis
+ * outside S that moved: a new factorisation. */
+/* position of amplitude axis q among Y's columns, ans when not there (the map after aS) */
+static inline size_t ab_index(const vibopt_harmonic *w, size_t na, size_t q)
+{
+    return w->ans ? w->aS[na + q] : 0;
+}
+
+/* amplitude axis q's index 3 mount + axis (vo_hampl_axis, kept after the map) */
+static inline size_t ab_axis(const vibopt_harmonic *w, size_t na, size_t q)
+{
+    return w->aS[2 * na + q];
+}
+
+static double complex *ab_rate(const vibopt_harmonic *w) { return w->ab; }
+static double complex *ab_d(const vibopt_harmonic *w, size_t na) { return w->ab + na; }
+static double complex *ab_X(const vibopt_harmonic *w, size_t na) { return w->ab + 2 * na; }
+static double complex *ab_Y(const vibopt_harmonic *w, size_t na) { return w->ab + 2 * na + w->n; }
+static double complex *ab_P(const vibopt_harmonic *w, size_t na)
+{
+    return w->ab + 2 * na + w->n + w->n * na;
+}
+
+/* A X = B for the m x m A (row-major, overwritten by its LU) and k right-hand sides B
+ * (m x k, row-major), partial pivoting on |re| + |im|, by hand on the parts; 0 when a pivot
+ * falls below 1e-6 of its column's largest entry before elimination (or is zero) */
+static int csolve(double complex *Ac, double complex *Bc, size_t m, size_t k)
+{
+    double *A = (double *)Ac, *B = (double *)Bc;
+    for (size_t c = 0; c < m; c++) {
+        double big = 0, pv = -1;
+        size_t piv = c;
+        for (size_t i = 0; i < m; i++) {
+            double a = fabs(A[2 * (i * m + c)]) + fabs(A[2 * (i * m + c) + 1]);
+            big = maxd(big, a);
+            if (i >= c && a > pv) {
+                pv = a;
+                piv = i;
+            }
+        }
+        if (!(pv > 1e-6 * big) || !(pv > 0))
+            return 0;
+        for (size_t j = 0; piv != c && j < 2 * m; j++) {
+            double t = A[2 * c * m + j];
+            A[2 * c * m + j] = A[2 * piv * m + j];
+            A[2 * piv * m + j] = t;
+        }
+        for (size_t j = 0; piv != c && j < 2 * k; j++) {
+            double t = B[2 * c * k + j];
+            B[2 * c * k + j] = B[2 * piv * k + j];
+            B[2 * piv * k + j] = t;
+        }
+        double ar = A[2 * (c * m + c)], ai = A[2 * (c * m + c) + 1], a2 = ar * ar + ai * ai;
+        double ir = ar / a2, ii = -ai / a2;
+        A[2 * (c * m + c)] = ir;   /* kept as its reciprocal for the back substitution */
+        A[2 * (c * m + c) + 1] = ii;
+        for (size_t i = c + 1; i < m; i++) {
+            double xr = A[2 * (i * m + c)], xi = A[2 * (i * m + c) + 1];
+            double lr = xr * ir - xi * ii, li = xr * ii + xi * ir;
+            for (size_t j = c + 1; j < m; j++) {
+                double yr = A[2 * (c * m + j)], yi = A[2 * (c * m + j) + 1];
+                A[2 * (i * m + j)] -= lr * yr - li * yi;
+                A[2 * (i * m + j) + 1] -= lr * yi + li * yr;
+            }
+            for (size_t j = 0; j < k; j++) {
+                double yr = B[2 * (c * k + j)], yi = B[2 * (c * k + j) + 1];
+                B[2 * (i * k + j)] -= lr * yr - li * yi;
+                B[2 * (i * k + j) + 1] -= lr * yi + li * yr;
+            }
+        }
+    }
+    for (size_t c = m; c-- > 0;)
+        for (size_t j = 0; j < k; j++) {
+            double vr = B[2 * (c * k + j)], vi = B[2 * (c * k + j) + 1];
+            for (size_t i = c + 1; i < m; i++) {
+                double ar = A[2 * (c * m + i)], ai = A[2 * (c * m + i) + 1];
+                double br = B[2 * (i * k + j)], bi = B[2 * (i * k + j) + 1];
+                vr -= ar * br - ai * bi;
+                vi -= ar * bi + ai * br;
+            }
+            double ir = A[2 * (c * m + c)], ii = A[2 * (c * m + c) + 1];
+            B[2 * (c * k + j)] = vr * ir - vi * ii;
+            B[2 * (c * k + j) + 1] = vr * ii + vi * ir;
+        }
+    return 1;
+}
+
+/* The solve just made (w->X at w->rate) as the point's base: its rates and deflections
+ * (into w->ad too), no Y yet */
+static void ampl_rebase(vibopt_harmonic *w, const vibopt_problem *p)
+{
+    size_t na = vo_hampl_count(w->ampl);
+    const double *X = (const double *)w->X;
+    for (size_t q = 0; q < na; q++) {
+        size_t j = ab_axis(w, na, q), m = j / 3, a = j % 3;
+        const vo_mount *mt = &p->mounts[m];
+        double dl[6] = {0, 0, 0, 0, 0, 0};
+        deflect(w->Gd + VO_GD * m, X + 12 * mt->body, dl);
+        if (mt->to != VO_GROUND)
+            deflect(w->Gd + VO_GD * m + VO_GD / 2, X + 12 * mt->to, dl);
+        w->ad[q] = dl[2 * a] + I * dl[2 * a + 1];
+        ab_d(w, na)[q] = w->ad[q];
+        ab_rate(w)[q] = w->rate[j];
+    }
+    memcpy(ab_X(w, na), w->X, w->n * sizeof *w->X);
+    w->ans = 0;
+    w->abase = 1;
+}
+
+/* v^T y for amplitude axis j's deflection row v (3 mount + axis) and n complex y (as 2n
+ * doubles), into s[0], s[1] */
+static void axis_dot_parts(const vibopt_harmonic *w, const vibopt_problem *p, size_t j,
+                           const double *y, double *s)
+{
+    const vo_mount *mt = &p->mounts[j / 3];
+    const double *v = w->G + 36 * (j / 3) + 6 * (j % 3), *yb = y + 12 * mt->body;
+    double sr = 0, si = 0;
+    for (size_t c = 0; c < 6; c++) {
+        sr += v[c] * yb[2 * c];
+        si += v[c] * yb[2 * c + 1];
+    }
+    if (mt->to != VO_GROUND) {
+        const double *yt = y + 12 * mt->to;
+        for (size_t c = 0; c < 6; c++) {
+            sr += v[18 + c] * yt[2 * c];
+            si += v[18 + c] * yt[2 * c + 1];
+        }
+    }
+    s[0] = sr;
+    s[1] = si;
+}
+
+/* e = (I + W D)^-1 d0_S into the scratch e, D the rate changes on Y's axes into g (the
+ * same length); 0 when an axis outside them moved or I + W D is nearly singular */
+static int ab_update_factor(vibopt_harmonic *w, double complex *g, double complex *e)
+{
+    size_t na = vo_hampl_count(w->ampl), ns = w->ans;
+    const double complex *r0 = ab_rate(w);
+    double complex *P = ab_P(w, na);
+    double complex *M = P + na * na;
+    for (size_t q = 0; q < na; q++)
+        if (ab_index(w, na, q) == ns && w->rate[ab_axis(w, na, q)] != r0[q])
+            return 0;
+    for (size_t j = 0; j < ns; j++)
+        g[j] = w->rate[ab_axis(w, na, w->aS[j])] - r0[w->aS[j]];
+    for (size_t i = 0; i < ns; i++) {
+        for (size_t j = 0; j < ns; j++)
+            M[i * ns + j] = (i == j) + P[i * ns + j] * g[j];
+        e[i] = ab_d(w, na)[w->aS[i]];
+    }
+    return csolve(M, e, ns, 1);
+}
+
+/* w->X and w->ad at w->rate by the update from the base; 0 when it cannot (see above).
+ * The sums by hand on the parts, as the rest of the sweep (no NaN checks). */
+static int ampl_update(vibopt_harmonic *w, const vibopt_problem *p)
+{
+    size_t na = vo_hampl_count(w->ampl), ns = w->ans, n = w->n;
+    double complex *e = ab_P(w, na) + 2 * na * na, *g = e + na + na * na - na;
+    if (!ab_update_factor(w, g, e))
+        return 0;
+    for (size_t j = 0; j < ns; j++)
+        g[j] *= e[j];   /* D e */
+    const double *P = (const double *)ab_P(w, na), *Y = (const double *)ab_Y(w, na),
+                 *X0 = (const double *)ab_X(w, na), *d0 = (const double *)ab_d(w, na),
+                 *gg = (const double *)g;
+    double *ad = (double *)w->ad, *X = (double *)w->X;
+    for (size_t i = 0; i < n; i++) {
+        double vr = X0[2 * i], vi = X0[2 * i + 1];
+        for (size_t j = 0; j < ns; j++) {
+            double yr = Y[2 * (j * n + i)], yi = Y[2 * (j * n + i) + 1];
+            vr -= yr * gg[2 * j] - yi * gg[2 * j + 1];
+            vi -= yr * gg[2 * j + 1] + yi * gg[2 * j];
+        }
+        X[2 * i] = vr;
+        X[2 * i + 1] = vi;
+    }
+    for (size_t q = 0; q < na; q++) {   /* Y's axes by W, the others from X */
+        size_t k = ab_index(w, na, q);
+        if (k == ns) {
+            axis_dot_parts(w, p, ab_axis(w, na, q), X, ad + 2 * q);
+            continue;
+        }
+        double vr = d0[2 * q], vi = d0[2 * q + 1];
+        for (size_t j = 0; j < ns; j++) {
+            double pr = P[2 * (k * ns + j)], pi = P[2 * (k * ns + j) + 1];
+            vr -= pr * gg[2 * j] - pi * gg[2 * j + 1];
+            vi -= pr * gg[2 * j + 1] + pi * gg[2 * j];
+        }
+        ad[2 * q] = vr;
+        ad[2 * q + 1] = vi;
+    }
+    return 1;
+}
+
 /* The fixed point's one solve (solve/harmonic_ampl.h): each amplitude axis' rate
- * k_t g(f, A_q) (vo_hampl_rate), the point solved, d[q] = |local deflection| of axis q. */
+ * k_t g(f, A_q) (vo_hampl_rate), the point solved (the update of its base where it can
+ * be, else factorised), d[q] = |local deflection| of axis q. */
 static vibopt_status ampl_solve(void *ctx, const double *A, const double *lnA, double *d)
 {
     (void)A;   /* the rates interpolate in log amplitude */
@@ -889,24 +1110,172 @@ static vibopt_status ampl_solve(void *ctx, const double *A, const double *lnA, d
     vibopt_harmonic *w = c->w;
     size_t na = vo_hampl_count(w->ampl);
     for (size_t q = 0; q < na; q++) {
+        if (lnA[q] == w->al[q])   /* the same amplitude at this point: the same rate */
+            continue;
         double re, im;
         vo_hampl_rate(w->ampl, q, lnA[q], &re, &im);
-        w->rate[vo_hampl_axis(w->ampl, q)] = re + I * im;
+        w->rate[ab_axis(w, na, q)] = re + I * im;
+        w->al[q] = lnA[q];
     }
-    vibopt_status st = solve_rates(w, c->p, c->s, c->f, c->scale);
-    if (st != VIBOPT_OK)
-        return st;
-    const double *X = (const double *)w->X;
-    for (size_t q = 0; q < na; q++) {
-        size_t j = vo_hampl_axis(w->ampl, q), m = j / 3, a = j % 3;
-        const vo_mount *mt = &c->p->mounts[m];
-        double dl[6] = {0, 0, 0, 0, 0, 0};
-        deflect(w->Gd + VO_GD * m, X + 12 * mt->body, dl);
-        if (mt->to != VO_GROUND)
-            deflect(w->Gd + VO_GD * m + VO_GD / 2, X + 12 * mt->to, dl);
-        d[q] = sqrt(dl[2 * a] * dl[2 * a] + dl[2 * a + 1] * dl[2 * a + 1]);
+    if (!(w->abase && ampl_update(w, c->p))) {
+        vibopt_status st = solve_rates(w, c->p, c->s, c->f, c->scale);
+        if (st != VIBOPT_OK)
+            return st;
+        ampl_rebase(w, c->p);
     }
+    for (size_t q = 0; q < na; q++)
+        d[q] = mag(w->ad[q]);
     return VIBOPT_OK;
+}
+
+/* B = Z^-1 B for k columns of n complex (column c at B + 2 n c, as doubles) by the small
+ * factors in w->Z: vo_small_solve's row swaps, L and U, by hand, every factor entry applied
+ * to all k columns at once (k independent chains) */
+static void small_factors_solve(const vibopt_harmonic *w, double *B, size_t k)
+{
+    size_t n = w->n, s = 2 * n;
+    const double *A = (const double *)w->Z, *dinv = (const double *)(w->cwork + n);
+    for (size_t r = 0; r < n; r++) {
+        size_t pr = (size_t)w->ipiv[r];
+        for (size_t c = 0; pr != r && c < k; c++) {
+            double *b = B + s * c, tr = b[2 * r], ti = b[2 * r + 1];
+            b[2 * r] = b[2 * pr];
+            b[2 * r + 1] = b[2 * pr + 1];
+            b[2 * pr] = tr;
+            b[2 * pr + 1] = ti;
+        }
+    }
+    for (size_t r = 0; r < n; r++) {
+        const double *cr = A + 2 * r * n;
+        for (size_t i = r + 1; i < n; i++) {
+            double lr = cr[2 * i], li = cr[2 * i + 1];
+            for (size_t c = 0; c < k; c++) {
+                double *b = B + s * c, br = b[2 * r], bi = b[2 * r + 1];
+                b[2 * i] -= lr * br - li * bi;
+                b[2 * i + 1] -= lr * bi + li * br;
+            }
+        }
+    }
+    for (size_t r = n; r-- > 0;) {
+        for (size_t j = r + 1; j < n; j++) {
+            double ar = A[2 * (j * n + r)], ai = A[2 * (j * n + r) + 1];
+            for (size_t c = 0; c < k; c++) {
+                double *b = B + s * c, xr = b[2 * j], xi = b[2 * j + 1];
+                b[2 * r] -= ar * xr - ai * xi;
+                b[2 * r + 1] -= ar * xi + ai * xr;
+            }
+        }
+        double dr = dinv[2 * r], di = dinv[2 * r + 1];
+        for (size_t c = 0; c < k; c++) {
+            double *b = B + s * c, sr = b[2 * r], si = b[2 * r + 1];
+            b[2 * r] = sr * dr - si * di;
+            b[2 * r + 1] = sr * di + si * dr;
+        }
+    }
+}
+
+/* Y = Z0^-1 V and W = V^T Y (m x m, at ab_P) for the m axes S by the factors in w->Z (the
+ * base's: the last factorisation); 0 when the solve fails */
+static int ampl_columns(vibopt_harmonic *w, const vibopt_problem *p, const size_t *S, size_t m)
+{
+    size_t n = w->n, na = vo_hampl_count(w->ampl);
+    double complex *Y = ab_Y(w, na), *P = ab_P(w, na);
+    lapack_int ln = (lapack_int)n;
+    for (size_t j = 0; j < m; j++) {
+        size_t ax = ab_axis(w, na, S[j]);
+        const vo_mount *mt = &p->mounts[ax / 3];
+        const double *v = w->G + 36 * (ax / 3) + 6 * (ax % 3);
+        double complex *y = Y + j * n;
+        memset(y, 0, n * sizeof *y);
+        for (size_t k = 0; k < 6; k++)
+            y[6 * mt->body + k] = v[k];
+        for (size_t k = 0; mt->to != VO_GROUND && k < 6; k++)
+            y[6 * mt->to + k] += v[18 + k];
+    }
+    if (n <= SMALL_N)
+        small_factors_solve(w, (double *)Y, m);
+    else if (m && LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', ln, (lapack_int)m, w->Z, ln,
+                                      w->ipiv, Y, ln) != 0)
+        return 0;
+    for (size_t i = 0; i < m; i++)
+        for (size_t j = 0; j < m; j++)
+            axis_dot_parts(w, p, ab_axis(w, na, S[i]), (const double *)(Y + j * n),
+                           (double *)(P + i * m + j));
+    memcpy(w->aS, S, m * sizeof *S);
+    for (size_t q = 0; q < na; q++)
+        w->aS[na + q] = m;
+    for (size_t j = 0; j < m; j++)
+        w->aS[na + S[j]] = j;
+    w->ans = m;
+    return 1;
+}
+
+/* The fixed point's Jacobian at the last solve (solve/harmonic_ampl.h's vo_hampl_jac_fn):
+ * Z holds rate_r v_r v_r^T for each amplitude axis r, so dX / drate_r = -Z^-1 v_r d_r and
+ * d log|d_q| / d lnA_r = Re(-(v_q^T Z^-1 v_r) d_r s_r / d_q), s_r = drate_r / dlnA_r.
+ * At the base Z^-1 v_r = Y_r; after updates Z^-1 V = Y T, T = I - D (I + W D)^-1 W. Axes
+ * not among Y's: Y for S from a factorisation at the current rates (the base again). */
+static void ampl_jac(void *ctx, const size_t *S, size_t m, const double *lnA, double *J)
+{
+    const ampl_ctx *c = ctx;
+    vibopt_harmonic *w = c->w;
+    size_t na = vo_hampl_count(w->ampl), ns = w->ans;
+    int covered = w->abase;
+    for (size_t i = 0; covered && i < m; i++)
+        covered = ab_index(w, na, S[i]) < ns;
+    double complex *P = ab_P(w, na), *T = P + 2 * na * na + na, *g = T - na;
+    int moved = 0;
+    for (size_t q = 0; covered && q < na; q++)
+        moved |= w->rate[ab_axis(w, na, q)] != ab_rate(w)[q];
+    if (covered && moved) {   /* T = I - D (I + W D)^-1 W */
+        double complex *e = P + na * na + na * na;   /* unused by ab_update_factor's M here */
+        (void)e;
+        double complex *M = P + na * na, *B = T;
+        for (size_t j = 0; j < ns; j++)
+            g[j] = w->rate[ab_axis(w, na, w->aS[j])] - ab_rate(w)[w->aS[j]];
+        for (size_t i = 0; i < ns; i++)
+            for (size_t j = 0; j < ns; j++) {
+                M[i * ns + j] = (i == j) + P[i * ns + j] * g[j];
+                B[i * ns + j] = P[i * ns + j];
+            }
+        covered = csolve(M, B, ns, ns);
+        for (size_t i = 0; covered && i < ns; i++)
+            for (size_t j = 0; j < ns; j++)
+                B[i * ns + j] = (i == j) - g[i] * B[i * ns + j];
+    }
+    if (!covered) {   /* a factorisation at the current rates, and Y for S */
+        if (moved || !w->abase) {
+            if (solve_rates(w, c->p, c->s, c->f, c->scale) != VIBOPT_OK) {
+                memset(J, 0, m * m * sizeof *J);   /* Newton's step the plain one */
+                return;
+            }
+            ampl_rebase(w, c->p);
+        }
+        moved = 0;
+        if (!ampl_columns(w, c->p, S, m)) {
+            w->ans = 0;
+            memset(J, 0, m * m * sizeof *J);
+            return;
+        }
+        ns = m;
+    }
+    for (size_t jj = 0; jj < m; jj++) {
+        size_t r = S[jj], kr = ab_index(w, na, r);
+        double sr, si;
+        vo_hampl_slope(w->ampl, r, lnA[r], &sr, &si);
+        double complex ds = w->ad[r] * (sr + I * si);
+        for (size_t ii = 0; ii < m; ii++) {
+            size_t q = S[ii], kq = ab_index(w, na, q);
+            double complex dq = w->ad[q], wq = P[kq * ns + kr];
+            if (moved) {
+                wq = 0;
+                for (size_t k = 0; k < ns; k++)
+                    wq += P[kq * ns + k] * T[k * ns + kr];
+            }
+            double a2 = creal(dq) * creal(dq) + cimag(dq) * cimag(dq);
+            J[ii * m + jj] = a2 > 0 ? -creal(wq * ds * conj(dq)) / a2 : 0;
+        }
+    }
 }
 
 /* The solution of one grid point at f (Hz) into w->X, its rates into w->rate: with
@@ -918,9 +1287,13 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
     if (!w->ampl)
         return solve_rates(w, p, s, f, scale);
     ampl_ctx c = {w, p, s, f, scale};
+    w->abase = 0;   /* a new frequency: a new factorisation, every rate set again */
+    for (size_t q = 0; q < vo_hampl_count(w->ampl); q++)
+        w->al[q] = NAN;
     char msg[VO_ERRMSG_MAX];
     msg[0] = '\0';
-    vibopt_status st = vo_hampl_solve(w->ampl, p, w->hname, f, ampl_solve, &c, msg, sizeof msg);
+    vibopt_status st = vo_hampl_solve_next(w->ampl, p, w->hname, f, ampl_solve, ampl_jac, &c,
+                                           msg, sizeof msg);
     return st != VIBOPT_OK && msg[0] ? VO_ERR(w, st, "%s", msg) : st;
 }
 
@@ -1161,6 +1534,11 @@ void vo_harmonic_set_ampl_maxit(vibopt_harmonic *w, int maxit)
     vo_hampl_set_maxit(w->ampl, maxit);
 }
 
+void vo_harmonic_set_ampl_continuation(vibopt_harmonic *w, int on)
+{
+    vo_hampl_set_continuation(w->ampl, on);
+}
+
 int vo_harmonic_ampl_iterations(const vibopt_harmonic *w)
 {
     return vo_hampl_iterations(w->ampl);
@@ -1313,8 +1691,15 @@ vibopt_status vo_harmonic_peak_transmissibility_nat(vibopt_harmonic *w, const vi
     for (size_t i = 0; i < np; i++) {
         double f = w->grid[i], applied, scale, torque;
         vo_harmonic_excitation(h, f, w->gridn[i], &scale, &torque, &applied);
-        if (!(applied > 0))
+        if (!(applied > 0)) {
+            /* no transmissibility here; with amplitude-dependent rates the point is solved
+             * all the same, a link of the fixed points' chain as in every other sweep */
+            st = w->ampl ? point_solution(w, p, s, h, w->grid, w->gridn, np, i, &applied)
+                         : VIBOPT_OK;
+            if (st != VIBOPT_OK)
+                return st;
             continue;
+        }
         st = point_solution(w, p, s, h, w->grid, w->gridn, np, i, &applied);
         if (st != VIBOPT_OK)
             return st;
