@@ -88,6 +88,8 @@ static void make_values(void)
     add("vibopt_optimize_result", (void *)vibopt_optimize_get(o));
     add("vibopt_pipeline", vibopt_pipeline_create(p, NULL));
     add("vibopt_study", vibopt_study_create(p, NULL));
+    add("vibopt_doe", vibopt_doe_create(p));
+    add("vibopt_montecarlo", vibopt_montecarlo_create(p, NULL));
     run = (vibopt_run){.problem = p, .final_design = p, .final = a, .feasible = 1};
     add("vibopt_run", &run);
     add("vibopt_study_result", &study_result);

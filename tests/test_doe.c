@@ -210,6 +210,72 @@ static void best_should_be_the_lowest_feasible_objective(void **state)
     vibopt_problem_free(p);
 }
 
+/* From code: a problem without doe: gets doe:'s defaults, and vibopt_doe_set gives the same
+ * bits as the doe: block of the same method, points and seed. */
+static void doe_set_should_act_as_the_doe_block(void **state)
+{
+    (void)state;
+    vibopt_problem *plain = load(""), *lhs = load("doe: {method: lhs, samples: 9, seed: 4}");
+    vibopt_problem *fac = load("doe: {method: factorial, levels: 3}");
+    vibopt_doe *d = vibopt_doe_create(plain), *a, *f;
+    assert_non_null(d);
+    assert_int_equal(vibopt_doe_run(d, 1), VIBOPT_OK);
+    assert_string_equal(vibopt_doe_get(d)->method, "lhs");
+    assert_int_equal(vibopt_doe_get(d)->npoints, 100);
+    assert_int_equal(vibopt_doe_set(d, "lhs", 9, 4), VIBOPT_OK);
+    assert_int_equal(vibopt_doe_run(d, 2), VIBOPT_OK);
+    const vibopt_doe_result *r = vibopt_doe_get(d), *ra = run(&a, lhs, 1);
+    assert_int_equal(r->npoints, 9);
+    assert_int_equal(r->seed, 4);
+    assert_memory_equal(r->x, ra->x, 9 * 2 * sizeof(double));
+    assert_memory_equal(r->values, ra->values, 9 * ra->nmetrics * sizeof(double));
+    assert_memory_equal(r->objective, ra->objective, 9 * sizeof(double));
+    assert_int_equal(r->best, ra->best);
+    assert_int_equal(vibopt_doe_set(d, "factorial", 3, 0), VIBOPT_OK);
+    assert_int_equal(vibopt_doe_run(d, 1), VIBOPT_OK);
+    const vibopt_doe_result *rf = run(&f, fac, 2);
+    r = vibopt_doe_get(d);
+    assert_int_equal(r->npoints, 9);
+    assert_int_equal(r->levels, 3);
+    assert_memory_equal(r->x, rf->x, 9 * 2 * sizeof(double));
+    assert_memory_equal(r->values, rf->values, 9 * rf->nmetrics * sizeof(double));
+    /* refused: the settings kept */
+    assert_int_equal(vibopt_doe_set(d, "grid", 9, 1), VIBOPT_EARG);
+    assert_non_null(strstr(vibopt_doe_errmsg(d), "expected lhs, sobol or factorial"));
+    assert_int_equal(vibopt_doe_set(d, "factorial", 1, 1), VIBOPT_EARG);
+    assert_int_equal(vibopt_doe_set(d, "factorial", 1001, 1), VIBOPT_EARG);
+    assert_int_equal(vibopt_doe_set(d, "lhs", 0, 1), VIBOPT_EARG);
+    assert_int_equal(vibopt_doe_set(d, NULL, 5, 1), VIBOPT_EARG);
+    assert_int_equal(vibopt_doe_set(NULL, "lhs", 5, 1), VIBOPT_EARG);
+    assert_int_equal(vibopt_doe_run(d, 1), VIBOPT_OK);
+    assert_string_equal(vibopt_doe_get(d)->method, "factorial");
+    vibopt_doe_free(d);
+    vibopt_doe_free(a);
+    vibopt_doe_free(f);
+    vibopt_problem_free(plain);
+    vibopt_problem_free(lhs);
+    vibopt_problem_free(fac);
+}
+
+/* An empty bin has no mean: NaN, not 0 (the convention of "not available"). */
+static void empty_bin_effect_should_be_nan(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load("doe: {method: lhs, samples: 2, seed: 1}");
+    vibopt_doe *d;
+    const vibopt_doe_result *r = run(&d, p, 1);
+    size_t empty = 0;
+    for (size_t v = 0; v < r->nvars; v++)
+        for (size_t b = 0; b < r->nbins; b++)
+            if (!r->bin_count[v * r->nbins + b]) {
+                empty++;
+                assert_true(isnan(r->effect[(v * r->nmetrics) * r->nbins + b]));
+            }
+    assert_true(empty > 0); /* 2 points in 5 bins */
+    vibopt_doe_free(d);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -219,6 +285,8 @@ int main(void)
         cmocka_unit_test(lhs_should_put_one_point_in_each_stratum),
         cmocka_unit_test(sobol_should_repeat_for_a_seed_and_move_with_it),
         cmocka_unit_test(best_should_be_the_lowest_feasible_objective),
+        cmocka_unit_test(doe_set_should_act_as_the_doe_block),
+        cmocka_unit_test(empty_bin_effect_should_be_nan),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

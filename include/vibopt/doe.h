@@ -34,22 +34,33 @@ typedef struct vibopt_doe_result {
     const double *objective;     /* npoints: the weighted objective of design.objective */
     int has_objective;           /* 1: design.objective enables a term */
     size_t best;                 /* lowest objective among the feasible points (lowest index
-                                  * on a tie); (size_t)-1 when no point is feasible or there
-                                  * is no objective */
+                                  * on a tie); VIBOPT_NOT_FOUND when no point is feasible or
+                                  * there is no objective */
     size_t nfeasible;
     size_t nbins;                /* per variable */
     const double *bin_x;         /* nvars x nbins: the bins' centres (factorial: levels) */
     const size_t *bin_count;     /* nvars x nbins: points in each bin */
     const double *effect;        /* (nvars x nmetrics) x nbins: mean metric per bin,
-                                  * effect[(v * nmetrics + m) * nbins + b]; meaningful only
-                                  * where bin_count > 0 */
+                                  * effect[(v * nmetrics + m) * nbins + b]; NaN (no mean)
+                                  * where bin_count is 0 */
 } vibopt_doe_result;
 
+/* A handle is used by one thread at a time; distinct handles, also over the same problem,
+ * may run in parallel (the problem is only read). */
 typedef struct vibopt_doe vibopt_doe;
 
-/* vibopt_doe_create: the DOE of p's doe: block (p borrowed, must outlive the handle); NULL
- * when out of memory or p has no doe: block. */
+/* vibopt_doe_create: the DOE over the box of p's design variables (p borrowed, must outlive
+ * the handle), as p's doe: block says, or without one doe:'s defaults (lhs, 100 points, seed
+ * 1; vibopt_doe_set changes them); NULL when out of memory or p has no design variables. */
 VIBOPT_API vibopt_doe *vibopt_doe_create(const vibopt_problem *p);
+
+/* vibopt_doe_set: the method from code, as doe: would set it: method "lhs", "sobol" or
+ * "factorial"; points: the sample's points for lhs and sobol (1 to 1000000), the levels per
+ * variable for a factorial (2 to 1000, at most 1000000 grid points); seed 0 to 4294967295
+ * (lhs and sobol; unused by a factorial). VIBOPT_EARG with the message on d otherwise (the
+ * settings unchanged). Applies from the next vibopt_doe_run. */
+VIBOPT_API vibopt_status vibopt_doe_set(vibopt_doe *d, const char *method, size_t points,
+                                        unsigned long seed);
 
 /* vibopt_doe_run: evaluate every point on jobs threads (<= 1: this one); the same bits
  * whatever jobs (the run pipeline also spreads the points over MPI ranks, with the same

@@ -20,6 +20,7 @@
 
 struct vibopt_doe {
     const vibopt_problem *p;
+    vo_doe s;                   /* the method: the file's doe:, or as vibopt_doe_set says */
     vibopt_problem *plain;      /* p without robust: (a DOE point is the nominal design) */
     vibopt_objective **obj;     /* one per worker */
     int nobj;
@@ -57,13 +58,61 @@ static int var_quantity(vo_param prm)
 
 vibopt_doe *vibopt_doe_create(const vibopt_problem *p)
 {
-    if (!p || !p->doe.present || !p->design.present)
+    if (!p || !p->design.present || !p->design.nvars)
         return NULL;
     vibopt_doe *d = calloc(1, sizeof *d);
     if (!d)
         return NULL;
     d->p = p;
+    d->s = p->doe;
+    if (!p->doe.present) { /* doe:'s defaults (model/parse_doe.c) */
+        d->s.method = VO_DOE_LHS;
+        d->s.samples = 100;
+        d->s.levels = 3;
+        d->s.seed = 1;
+    }
     return d;
+}
+
+/* The limits of model/parse_doe.c: doe.samples, doe.levels, the factorial grid's size and
+ * the Sobol sequence's dimensions. */
+#define DOE_SAMPLES_MAX 1000000UL
+#define DOE_LEVELS_MAX 1000UL
+#define DOE_GRID_MAX 1e6
+#define DOE_SOBOL_DIMS 40
+
+vibopt_status vibopt_doe_set(vibopt_doe *d, const char *method, size_t points, unsigned long seed)
+{
+    VO_ARG(d, VIBOPT_EARG);
+    VO_ARG_MSG(d, method, "vibopt_doe_set: no method");
+    size_t nv = d->p->design.nvars, m = 0;
+    while (m < 3 && strcmp(method, method_names[m]) != 0)
+        m++;
+    if (m == 3)
+        return VO_ERR(d, VIBOPT_EARG, "vibopt_doe_set: method '%.40s': expected lhs, sobol "
+                                      "or factorial", method);
+    if (m == VO_DOE_FACTORIAL && (points < 2 || points > DOE_LEVELS_MAX ||
+                                  pow((double)points, (double)nv) > DOE_GRID_MAX))
+        return VO_ERR(d, VIBOPT_EARG, "vibopt_doe_set: factorial of %zu levels over %zu design "
+                                      "variables: expected 2 to %lu levels and at most %.0f "
+                                      "points", points, nv, DOE_LEVELS_MAX, DOE_GRID_MAX);
+    if (m != VO_DOE_FACTORIAL && (points < 1 || points > DOE_SAMPLES_MAX))
+        return VO_ERR(d, VIBOPT_EARG, "vibopt_doe_set: %zu points: expected 1 to %lu", points,
+                      DOE_SAMPLES_MAX);
+    if (m == VO_DOE_SOBOL && nv > DOE_SOBOL_DIMS)
+        return VO_ERR(d, VIBOPT_EARG, "vibopt_doe_set: method sobol takes at most %d design "
+                                      "variables, the design has %zu; use lhs", DOE_SOBOL_DIMS,
+                      nv);
+    if (seed > 4294967295UL)
+        return VO_ERR(d, VIBOPT_EARG, "vibopt_doe_set: seed %lu: expected 0 to 4294967295",
+                      seed);
+    d->s.method = (vo_doe_method)m;
+    if (m == VO_DOE_FACTORIAL)
+        d->s.levels = points;
+    else
+        d->s.samples = points;
+    d->s.seed = seed;
+    return VIBOPT_OK;
 }
 
 static void release(vibopt_doe *d)
@@ -167,7 +216,7 @@ static void factorial_points(size_t n, size_t nv, size_t levels, const double *l
 
 static vibopt_status make_points(vibopt_doe *d)
 {
-    const vo_doe *s = &d->p->doe;
+    const vo_doe *s = &d->s;
     size_t nv = d->r.nvars, n = d->r.npoints;
     if (s->method == VO_DOE_FACTORIAL) {
         factorial_points(n, nv, s->levels, d->lo, d->hi, d->x);
@@ -217,7 +266,7 @@ static vibopt_status doe_item(void *ctx, size_t i, int w, double *row, char *msg
 static vibopt_status setup(vibopt_doe *d, int workers)
 {
     const vibopt_problem *p = d->p;
-    const vo_doe *s = &p->doe;
+    const vo_doe *s = &d->s;
     size_t nv = p->design.nvars;
     size_t n = s->method == VO_DOE_FACTORIAL
                    ? (size_t)llround(pow((double)s->levels, (double)nv))
@@ -285,7 +334,7 @@ static void summarise(vibopt_doe *d, const double *rows)
 {
     size_t n = d->r.npoints, nv = d->r.nvars, nm = d->r.nmetrics, nb = d->r.nbins;
     size_t width = nm + 2;
-    d->r.best = (size_t)-1;
+    d->r.best = VIBOPT_NOT_FOUND;
     d->r.nfeasible = 0;
     for (size_t t = 0; t < VIBOPT_NTERMS; t++)
         d->r.has_objective |= d->p->design.terms[t].enabled;
@@ -296,7 +345,7 @@ static void summarise(vibopt_doe *d, const double *rows)
         d->objective[i] = row[nm + 1];
         d->r.nfeasible += (size_t)d->feasible[i];
         if (d->feasible[i] && d->r.has_objective &&
-            (d->r.best == (size_t)-1 || d->objective[i] < d->objective[d->r.best]))
+            (d->r.best == VIBOPT_NOT_FOUND || d->objective[i] < d->objective[d->r.best]))
             d->r.best = i;
     }
     for (size_t j = 0; j < nv; j++) {
@@ -316,7 +365,7 @@ static void summarise(vibopt_doe *d, const double *rows)
             for (size_t m = 0; m < nm; m++) {
                 size_t c = d->bin_count[j * nb + b];
                 double *e = &d->effect[(j * nm + m) * nb + b];
-                *e = c ? *e / (double)c : 0;
+                *e = c ? *e / (double)c : NAN; /* no point in the bin: no mean */
             }
     }
 }

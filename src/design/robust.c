@@ -367,8 +367,16 @@ static vibopt_status build_result(const vibopt_problem *p, const mc_ctx *c, cons
         else
             snprintf(y->name, sizeof y->name, "%s %s", ck->name, ck->bound);
         y->yield = yield_of(rows + L->csat + k, L->width, n);
-        y->fresh = y->det = y->det_fresh = -1;
+        y->fresh = y->det = y->det_fresh = NAN; /* not estimated (vo_robust_compare) */
     }
+    r->det_robust_objective = NAN;
+    if (!p->robust.present) { /* no robust objective to state */
+        r->yield_target = r->z = r->robust_objective = NAN;
+        return VIBOPT_OK;
+    }
+    vo_robust_form_text(&p->robust, r->objective, sizeof r->objective);
+    r->yield_target = p->robust.yield;
+    r->z = gsl_cdf_ugaussian_Pinv(p->robust.yield);
     r->robust_objective = robust_of(&p->robust, rows + L->obj, L->width, n);
     return VIBOPT_OK;
 }

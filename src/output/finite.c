@@ -383,8 +383,11 @@ static int check_robustness(fcheck *c, const vibopt_robustness *r)
     }
     for (size_t i = 0; i < r->nyields; i++) {
         const vibopt_robust_yield *y = &r->yields[i];
+        /* fresh and det are NaN where not estimated (no robust optimisation, no
+         * deterministic optimum): only the estimated ones must be finite */
         const double x[] = {y->yield, y->fresh, y->det, y->det_fresh};
-        if (first_bad(x, 4) < 4)
+        size_t nx = r->optimised ? (r->has_det ? 4 : 2) : 1;
+        if (first_bad(x, nx) < nx)
             return fail(c, "tolerances: the yield of %s is not finite", y->name);
     }
     if (r->optimised && (!isfinite(r->robust_objective) ||

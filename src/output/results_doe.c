@@ -4,7 +4,7 @@
 
 static void best_json(vo_json *j, const vibopt_doe_result *r)
 {
-    if (r->best == (size_t)-1) {
+    if (r->best == VIBOPT_NOT_FOUND) {
         vo_json_null(j, "best");
         return;
     }

@@ -1,5 +1,6 @@
 /* output/results_robust.c: the "robustness" block of results.json (README 'Robust design';
  * contract section 8), SI like the rest. */
+#include <math.h>
 #include "output/results_impl.h"
 
 static void metric_json(vo_json *j, const vibopt_robust_metric *m)
@@ -19,10 +20,10 @@ static void metric_json(vo_json *j, const vibopt_robust_metric *m)
     vo_json_object_end(j);
 }
 
-/* A yield, or null where it was not estimated (-1). */
+/* A yield, or null where it was not estimated (NaN). */
 static void share(vo_json *j, const char *key, double v)
 {
-    if (v < 0)
+    if (isnan(v))
         vo_json_null(j, key);
     else
         vo_json_number(j, key, v);

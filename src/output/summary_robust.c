@@ -1,5 +1,6 @@
 /* output/summary_robust.c: the console's tolerance Monte Carlo: each metric's spread and the
  * yield table (README 'Robust design'), in the file's units. */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include "output/summary.h"
@@ -31,7 +32,7 @@ static void metric_line(FILE *out, const vibopt_problem *p, const vibopt_robust_
 
 static void pct(FILE *out, double v)
 {
-    if (v < 0)
+    if (isnan(v)) /* not estimated */
         fprintf(out, " %12s", "-");
     else
         fprintf(out, " %11.1f%%", 100 * v);

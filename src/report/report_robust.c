@@ -118,7 +118,7 @@ static void metric_table(vo_doc *d, const vibopt_problem *p, const vibopt_robust
 
 static void share_cell(vo_doc *d, double v)
 {
-    if (v < 0)
+    if (isnan(v)) /* not estimated */
         vo_doc_cell(d, "-");
     else
         vo_doc_cell(d, "%.1f %%", 100 * v);

@@ -25,7 +25,7 @@ NULLABLE = {
     ("vibopt_objective_gradient", "free"), ("vibopt_objective_gradient", "df"),
     ("vibopt_objective_gradient", "dg"), ("vibopt_problem_load_string", "filename"),
     ("vibopt_problem_dof_label", "buf"), ("vibopt_objective_run", "x"),
-    ("vibopt_sensitivity_create", "x"),
+    ("vibopt_sensitivity_create", "x"), ("vibopt_montecarlo_create", "x"),
 }
 # Results for NULL that differ from the rule of the return type.
 SPECIAL = {
