@@ -1,5 +1,7 @@
 # vibopt: plain GNU Makefile. Every dependency comes through pkg-config.
-VERSION     := 0.1.0
+# the version is written once, in include/vibopt/status.h (VIBOPT_VERSION_MAJOR/MINOR/PATCH)
+VERSION_PART = $(shell sed -n 's/^\#define VIBOPT_VERSION_$(1) \([0-9][0-9]*\)$$/\1/p' include/vibopt/status.h)
+VERSION     := $(call VERSION_PART,MAJOR).$(call VERSION_PART,MINOR).$(call VERSION_PART,PATCH)
 PREFIX      ?= /usr/local
 DESTDIR     ?=
 PKG_CONFIG  ?= pkg-config
@@ -22,7 +24,7 @@ DEBIAN_PKGS += python3-jsonschema python3-yaml
 
 WARN     := -std=c11 -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
             -Wmissing-prototypes -Wconversion
-CPPFLAGS_ALL = -D_POSIX_C_SOURCE=200809L -DVIBOPT_BUILD -DVIBOPT_VERSION_STRING='"$(VERSION)"' \
+CPPFLAGS_ALL = -D_POSIX_C_SOURCE=200809L -DVIBOPT_BUILD \
                -Iinclude -Isrc $(shell $(PKG_CONFIG) --cflags $(LIB_PKGS)) \
                $(if $(MVEC),-DVO_HAVE_MVEC)
 OPT      ?= -O2 -g
@@ -105,6 +107,11 @@ $(B)/man/vibopt-internals.7: src/cli/vibopt-internals.7.in tests/tools/srcmap.sh
 	  $@.map $< > $@.tmp && rm -f $@.map && mv $@.tmp $@
 
 libs: $(STATIC_LIBS) $(SHARED_LIBS) vibopt.pc vibopt-report.pc
+
+# the version, as include/vibopt/status.h writes it (tests/cli/version.sh)
+.PHONY: print-version
+print-version:
+	@echo $(VERSION)
 
 # --- setup ---------------------------------------------------------------
 # deps: install the missing Debian packages when root, otherwise say what to install.

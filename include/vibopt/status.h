@@ -33,8 +33,24 @@ typedef enum vibopt_status {
 /* vibopt_strerror: static text for a status; never NULL. */
 VIBOPT_API const char *vibopt_strerror(vibopt_status status);
 
-/* Library version string, e.g. "0.1.0"; static. */
+/* The library's version: the one place it is written (the Makefile reads it from here for
+ * the shared libraries' names and the .pc files). A program compiled against this header
+ * may compare the macros with what vibopt_version_number() says of the library it runs
+ * with. */
+#define VIBOPT_VERSION_MAJOR 0
+#define VIBOPT_VERSION_MINOR 1
+#define VIBOPT_VERSION_PATCH 0
+
+/* MAJOR * 10000 + MINOR * 100 + PATCH of the headers (VIBOPT_VERSION_NUMBER) and of the
+ * library (vibopt_version_number). */
+#define VIBOPT_VERSION_NUMBER \
+    (VIBOPT_VERSION_MAJOR * 10000 + VIBOPT_VERSION_MINOR * 100 + VIBOPT_VERSION_PATCH)
+
+/* Library version string "MAJOR.MINOR.PATCH", e.g. "0.1.0"; static. */
 VIBOPT_API const char *vibopt_version(void);
+
+/* The library's version as MAJOR * 10000 + MINOR * 100 + PATCH, e.g. 100 for 0.1.0. */
+VIBOPT_API int vibopt_version_number(void);
 
 #ifdef __cplusplus
 }

@@ -11,4 +11,13 @@ const char *vibopt_strerror(vibopt_status status)
     return "unknown status";
 }
 
-const char *vibopt_version(void) { return VIBOPT_VERSION_STRING; }
+#define VO_STR2(x) #x
+#define VO_STR(x) VO_STR2(x)
+
+const char *vibopt_version(void)
+{
+    return VO_STR(VIBOPT_VERSION_MAJOR) "." VO_STR(VIBOPT_VERSION_MINOR) "." VO_STR(
+        VIBOPT_VERSION_PATCH);
+}
+
+int vibopt_version_number(void) { return VIBOPT_VERSION_NUMBER; }
