@@ -10,6 +10,10 @@
 #include "vibopt/results.h"
 #include "vibopt/parallel.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct vibopt_pipeline vibopt_pipeline;
 
 /* How a run is made and where it is written. All pointers borrowed; they must outlive the
@@ -101,5 +105,9 @@ VIBOPT_API int vibopt_pipeline_request_stop(vibopt_pipeline *h);
 
 /* Last error message (owned by h; "" when none). */
 VIBOPT_API const char *vibopt_pipeline_errmsg(const vibopt_pipeline *h);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif
