@@ -37,3 +37,5 @@ void vo_blas_leave(int token)
         openblas_set_num_threads(guard_saved);
     pthread_mutex_unlock(&guard_lock);
 }
+
+void vo_blas_cleanup(int *token) { vo_blas_leave(*token); }

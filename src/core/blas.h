@@ -15,4 +15,14 @@ void vo_blas_single_thread(void);
 int vo_blas_enter(void);
 void vo_blas_leave(int token);
 
+/* VO_BLAS_GUARD(): the pair around a whole public function, as its first statement: enter
+ * now, leave on every return (GCC's and clang's cleanup attribute). */
+void vo_blas_cleanup(int *token);
+#if defined(__GNUC__)
+#define VO_BLAS_GUARD() \
+    int vo_blas_token_ __attribute__((cleanup(vo_blas_cleanup), unused)) = vo_blas_enter()
+#else
+#error "VO_BLAS_GUARD needs the cleanup attribute (GCC or clang)"
+#endif
+
 #endif

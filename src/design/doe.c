@@ -17,6 +17,7 @@
 #include "design/robust.h"
 #include "design/doe.h"
 #include "model/units.h"
+#include "core/blas.h"
 
 struct vibopt_doe {
     const vibopt_problem *p;
@@ -390,6 +391,7 @@ static void publish(vibopt_doe *d)
 
 vibopt_status vibopt_doe_run(vibopt_doe *d, int jobs)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(d, VIBOPT_EARG);
     vo_exec ex = {jobs > 1 ? jobs : 1, NULL};
     return vo_doe_run(d, &ex);

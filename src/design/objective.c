@@ -10,6 +10,7 @@
 #include "solve/modal_dynamic.h"
 #include "model/tolerance.h"
 #include "core/parallel.h"
+#include "core/blas.h"
 
 
 #define PENALTY_F 1e6   /* objective of a design whose analyses failed */
@@ -161,6 +162,7 @@ static int robust_create(vibopt_objective *o)
 
 vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(p, NULL);
     vibopt_objective *o = calloc(1, sizeof *o);
     if (!o)
@@ -529,6 +531,7 @@ static vibopt_status assemble(vibopt_objective *o)
 
 vibopt_status vibopt_objective_run(vibopt_objective *o, const double *x)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(o, VIBOPT_EARG);
     VO_ARG_MSG(o, !x || vo_all_finite(x, o->nvars),
                "vibopt_objective_run: a design variable is not finite");
@@ -692,6 +695,7 @@ static vibopt_status fd_column(vibopt_objective *o, const double *x, size_t j, d
 vibopt_status vibopt_objective_gradient(vibopt_objective *o, const double *x, const int *free,
                                         double *df, double *dg)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(o, VIBOPT_EARG);
     VO_ARG_MSG(o, x && vo_all_finite(x, o->nvars),
                "vibopt_objective_gradient: no design (NULL) or a variable not finite");

@@ -8,6 +8,7 @@
 #include "design/optimize_impl.h"
 #include "design/check_text.h"
 #include "core/qmc.h"
+#include "core/blas.h"
 
 #define DEFAULT_MAXEVAL 20000
 #define MIN_RUN_EVALS 50
@@ -157,6 +158,7 @@ static int alloc_handle(vibopt_optimizer *h)
 
 vibopt_optimizer *vibopt_optimize_create(const vibopt_problem *p, const vibopt_optimize_cfg *cfg)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(p, NULL);
     vibopt_optimizer *h = calloc(1, sizeof *h);
     if (!h)
@@ -214,6 +216,7 @@ void vibopt_optimize_free(vibopt_optimizer *h)
 
 vibopt_status vibopt_optimize_check(vibopt_optimizer *h)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(h, VIBOPT_EARG);
     vo_opt_set_free(h, NULL);
     return plan_algorithm(h);
@@ -609,6 +612,7 @@ static int spread(const vibopt_optimizer *h)
 
 vibopt_status vibopt_optimize_run(vibopt_optimizer *h)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(h, VIBOPT_EARG);
     h->t_start = vo_opt_now();
     reset_result(h);

@@ -22,6 +22,7 @@
 #include "vibopt/assemble.h"
 #include "solve/assemble_impl.h"
 #include "solve/chol.h"
+#include "core/blas.h"
 
 
 /* What a parameter moves: a mount slot (no design) or a design variable. */
@@ -493,6 +494,7 @@ static void free_result(vibopt_sensitivity_result *r)
 
 vibopt_sensitivity *vibopt_sensitivity_create(const vibopt_problem *p, const double *x)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     if (!p)
         return NULL;
     vibopt_sensitivity *s = calloc(1, sizeof *s);
@@ -615,6 +617,7 @@ static vibopt_status column(vibopt_sensitivity *s, size_t j)
 
 vibopt_status vibopt_sensitivity_run(vibopt_sensitivity *s)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(s, VIBOPT_EARG);
     s->have = 0;
     s->errmsg[0] = '\0';

@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "model/parse_impl.h"
+#include "core/blas.h"
 
 /* Load text as a variant's problem; 0 when valid, else the message (without the emitted
  * text's FILE:LINE:COLUMN) in msg. */
@@ -193,6 +194,7 @@ static vibopt_status parse_document(vibopt_problem *p, vo_pctx *c, const char *t
 vibopt_status vibopt_problem_load_string(vibopt_problem *p, const char *text, size_t len,
                                          const char *filename)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     vo_pctx c;
     if (!p)
         return VIBOPT_EARG;
@@ -226,6 +228,7 @@ vibopt_status vibopt_problem_load_string(vibopt_problem *p, const char *text, si
 
 vibopt_status vibopt_problem_load(vibopt_problem *p, const char *path)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     char *buf, err[160];
     size_t len;
     if (!p)

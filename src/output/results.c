@@ -7,6 +7,7 @@
 #include "solve/analysis_impl.h"
 #include "core/fileio.h"
 #include "core/json.h"
+#include "core/blas.h"
 
 /* "travel": [[lo, hi], [lo, hi], [lo, hi]] per axis u v w (m; null on a side without a
  * limit), and "compression": per axis "negative", "positive" or null (the side whose
@@ -257,6 +258,7 @@ static void run_json(vo_json *j, const vibopt_run *run)
 
 void vibopt_results_fprint(const vibopt_run *run, FILE *out)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG_VOID(run && run->problem && run->final_design && run->final && out);
     vo_json j;
     vo_json_init(&j, out, 1);

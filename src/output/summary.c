@@ -9,6 +9,7 @@
 #include "solve/shock_impl.h"
 #include "design/robust.h"
 #include "output/summary_events.h"
+#include "core/blas.h"
 
 int vo_summary_decimals(const vibopt_problem *p, vo_quantity q, int si_decimals)
 {
@@ -521,6 +522,7 @@ static void state_lines(const vibopt_problem *p, FILE *out)
 
 void vibopt_summary_fprint(const vibopt_run *run, FILE *out)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG_VOID(run && run->final_design && run->final && out);
     const vibopt_problem *p = run->final_design;
     const vibopt_analysis *a = run->final;

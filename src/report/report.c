@@ -9,6 +9,7 @@
 #include "report/report_impl.h"
 #include "output/summary.h"
 #include "vibopt/robust.h"
+#include "core/blas.h"
 
 /* Shock and harmonic responses of each design, for the tables and plots: the analysis has
  * computed them already; the plots re-run a shock (same design) for its time history. */
@@ -211,6 +212,7 @@ static vibopt_status write_files(vo_rep *r, char *err)
 vibopt_status vibopt_report_write(const vibopt_run *run, const char *dir,
                                   const vibopt_report_cfg *cfg)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     char err[VO_ERRMSG_MAX] = "";
     vo_rep *r = calloc(1, sizeof *r);
     vibopt_status st = r ? VIBOPT_OK : VIBOPT_ENOMEM;

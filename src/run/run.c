@@ -18,6 +18,7 @@
 #include "vibopt/sensitivity.h"
 #include "design/doe.h"
 #include "model/problem_impl.h"
+#include "core/blas.h"
 
 struct vibopt_pipeline {
     const vibopt_problem *p;
@@ -160,6 +161,7 @@ void vibopt_pipeline_free(vibopt_pipeline *h)
 
 vibopt_status vibopt_pipeline_check(vibopt_pipeline *h)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(h, VIBOPT_EARG);
     reset(h);
     if (!vibopt_problem_has_design(h->p))
@@ -399,6 +401,7 @@ static vibopt_status write_outputs(vibopt_pipeline *h)
 
 vibopt_status vibopt_pipeline_run(vibopt_pipeline *h)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(h, VIBOPT_EARG);
     /* the whole file is valid or nothing runs: an analysis-only run must refuse a design
      * section the optimiser would refuse (e.g. an unknown algorithm), as --check does */

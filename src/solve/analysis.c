@@ -10,6 +10,7 @@
 #include "solve/modal_dynamic.h"
 #include "solve/assemble_impl.h"
 #include "solve/event.h"
+#include "core/blas.h"
 
 /* Slot i's workspaces: a system assembled from p (M is fixed by the bodies, so each
  * modal plan, the Cholesky of M, is made once here), its modes and, when a shock starts
@@ -69,6 +70,7 @@ static int make_routes(vibopt_analysis *a, const vibopt_problem *p)
 
 vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(p, NULL);
     vibopt_analysis *a = calloc(1, sizeof *a);
     if (!a)
@@ -413,6 +415,7 @@ static int slot_needs_modes(const vibopt_analysis *a, size_t i)
 
 vibopt_status vibopt_analysis_run(vibopt_analysis *a, const vibopt_problem *p)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(a, VIBOPT_EARG);
     VO_ARG_MSG(a, p, "vibopt_analysis_run: no problem (NULL)");
     vibopt_status st;
@@ -460,6 +463,7 @@ const vibopt_modes *vibopt_analysis_modes(const vibopt_analysis *a)
 const vibopt_static *vibopt_analysis_static(const vibopt_analysis *a) { return a ? a->stat : NULL; }
 const vibopt_stiffness_centre *vibopt_analysis_stiffness_centre(const vibopt_analysis *a, size_t body)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(a, NULL);
     return body < a->p->nbodies ? &a->centres[body] : NULL;
 }
@@ -487,6 +491,7 @@ const vibopt_harmonic *vibopt_analysis_harmonic(const vibopt_analysis *a)
 
 vibopt_status vibopt_analysis_select(vibopt_analysis *a, unsigned analyses)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(a, VIBOPT_EARG);
     if (analyses & ~(unsigned)VIBOPT_ANALYSIS_ALL)
         return VO_ERR(a, VIBOPT_EARG, "vibopt_analysis_select: unknown analysis bits 0x%x",

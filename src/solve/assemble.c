@@ -9,6 +9,7 @@
 
 vibopt_system *vibopt_system_create(const vibopt_problem *p)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(p, NULL);
     vo_blas_single_thread(); /* every analysis and objective starts with a system */
     vibopt_system *s = calloc(1, sizeof *s);
@@ -326,6 +327,7 @@ static vibopt_status finite_system(const vibopt_system *s, vibopt_status st, int
 
 vibopt_status vibopt_system_run(vibopt_system *s, const vibopt_problem *p)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(s && p && s->n == 6 * p->nbodies, VIBOPT_EARG);
     return finite_system(s, system_run(s, p, 1), 1);
 }
@@ -411,6 +413,7 @@ void vo_cos_system(const vibopt_problem *p, size_t body, double D[27], double rh
  * stiffness; the optimiser's allocation-free variant uses the normal equations. */
 vibopt_status vibopt_center_of_stiffness(const vibopt_problem *p, size_t body, double c[3])
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(p && c && body < p->nbodies, VIBOPT_EARG);
     double D[27], rhs[9], sv[3];
     vo_cos_system(p, body, D, rhs);

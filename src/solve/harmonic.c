@@ -12,6 +12,7 @@
 #include "solve/harmonic_impl.h"
 #include "solve/harmonic_modal.h"
 #include "solve/harmonic_work.h"
+#include "core/blas.h"
 
 /* how many points go side by side at most on this processor: the one place the lanes'
  * instance is chosen (solve/harmonic_lanes2.c, solve/harmonic_lanes4.c) */
@@ -72,6 +73,7 @@ static size_t grid_capacity(const vibopt_problem *p, size_t i)
 
 vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     if (!p || p->nbodies == 0)
         return NULL;
     vibopt_harmonic *w = calloc(1, sizeof *w);
@@ -1241,6 +1243,7 @@ static void finish_peaks(vibopt_harmonic_result *r)
 vibopt_status vibopt_harmonic_run(vibopt_harmonic *w, const vibopt_problem *p,
                                   const vibopt_system *s, size_t idx)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(w, VIBOPT_EARG);
     VO_ARG_MSG(w, p && s, "vibopt_harmonic_run: no problem or system (NULL)");
     return vo_harmonic_run_nat(w, p, s, idx, NULL);

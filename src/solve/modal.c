@@ -7,6 +7,7 @@
 #include "solve/modal_impl.h"
 #include "solve/jacobi.h"
 #include "model/problem_impl.h"
+#include "core/blas.h"
 
 /* The small-matrix steps are inlined into a body per order: with the order of one body a
  * constant the compiler unrolls the short loops (the same operations: the same bits). */
@@ -92,6 +93,7 @@ static int rigid_mass(const double *M, size_t n)
 
 vibopt_modal *vibopt_modal_create(const vibopt_system *s)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(s, NULL);
     vibopt_modal *w = calloc(1, sizeof *w);
     if (!w)
@@ -432,6 +434,7 @@ void vo_modal_finish(vibopt_modal *w, const vibopt_system *s)
 
 vibopt_status vibopt_modal_run(vibopt_modal *w, const vibopt_system *s)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(w, VIBOPT_EARG);
     VO_ARG_MSG(w, s && s->n == w->n,
                "vibopt_modal_run: no system (NULL), or not of the planned size");

@@ -7,6 +7,7 @@
 #include "solve/assemble_impl.h"
 #include "solve/cmodes.h"
 #include "solve/shock_impl.h"
+#include "core/blas.h"
 
 /* Method. In complex modal coordinates every output (body DOF or mount deflection) is
  *   y_k(t) = Re sum_j c_kj h_j(t),  h_j' = lambda_j h_j + a(t),  h_j(0) = 0,
@@ -58,6 +59,7 @@ static int alloc_results(vibopt_shock *w)
 
 vibopt_shock *vibopt_shock_create(const vibopt_problem *p)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     return p ? vo_shock_create_slots(p, p->nshocks, seg_capacity(p)) : NULL;
 }
 
@@ -182,6 +184,7 @@ const vibopt_shock_result *vibopt_shock_get(const vibopt_shock *w, size_t i)
 vibopt_status vibopt_shock_plan(vibopt_shock *w, const vibopt_problem *p,
                                 const vibopt_system *s)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(w, VIBOPT_EARG);
     VO_ARG_MSG(w, p && s, "vibopt_shock_plan: no problem or system (NULL)");
     w->planned = 0;
@@ -711,6 +714,7 @@ void vo_shock_store_result(vibopt_shock *w, const vibopt_problem *p, size_t idx)
 
 vibopt_status vibopt_shock_run(vibopt_shock *w, const vibopt_problem *p, size_t idx)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(w, VIBOPT_EARG);
     VO_ARG_MSG(w, p, "vibopt_shock_run: no problem (NULL)");
     if (routed(w, idx) != w) {   /* planned at the shock's own operating point */
@@ -810,6 +814,7 @@ static vibopt_status nl_response(const vibopt_shock *w, size_t idx, double t, do
 vibopt_status vibopt_shock_response(const vibopt_shock *w, size_t idx, double t, double *q,
                                     double *d)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     if (!w || idx >= w->nshocks)
         return VIBOPT_EARG;
     if (routed(w, idx) != w)

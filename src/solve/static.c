@@ -11,6 +11,7 @@
 #include "solve/newton.h"
 #include "solve/static_impl.h"
 #include "solve/chol.h"
+#include "core/blas.h"
 
 /* Farthest centre of rotation reported, in units of the body's RMS mount distance. */
 #define VO_CENTER_OF_ROTATION_MAX 1000.0
@@ -42,6 +43,7 @@ struct vibopt_static {
 
 vibopt_static *vibopt_static_create(const vibopt_problem *p)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(p, NULL);
     vibopt_static *w = calloc(1, sizeof *w);
     if (!w)
@@ -359,6 +361,7 @@ static vibopt_status run_nonlinear(vibopt_static *w, const vibopt_problem *p,
 vibopt_status vibopt_static_run(vibopt_static *w, const vibopt_problem *p,
                                   const vibopt_system *s)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(w, VIBOPT_EARG);
     VO_ARG_MSG(w, p && s, "vibopt_static_run: no problem or system (NULL)");
     if (w->n != s->n || w->n != 6 * p->nbodies || w->ncases != p->nloads ||

@@ -3,6 +3,7 @@
 #include <string.h>
 #include "vibopt/tra.h"
 #include "model/problem_impl.h"
+#include "core/blas.h"
 
 static double dot3(const double a[3], const double b[3])
 {
@@ -84,6 +85,7 @@ static void roll_axis(const vibopt_problem *p, const vibopt_modes *m, vibopt_tra
 vibopt_status vibopt_tra_compute(const vibopt_problem *p, size_t body, const vibopt_modes *m,
                                  vibopt_tra *t)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(t, VIBOPT_EARG);
     memset(t, 0, sizeof *t);
     if (!p || !m || body >= p->nbodies || m->n < 6 * (body + 1))

@@ -9,6 +9,7 @@
 #include "core/sha256.h"
 #include "study/study_impl.h"
 #include "study/study_run_impl.h"
+#include "core/blas.h"
 
 int vibopt_problem_has_study(const vibopt_problem *p)
 {
@@ -292,6 +293,7 @@ static vibopt_status first_failure(vibopt_study *s)
 
 vibopt_status vibopt_study_run(vibopt_study *s)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(s, VIBOPT_EARG);
     char err[VO_ERRMSG_MAX] = "";
     /* the study directory itself may not be a link (as the results directory) */
