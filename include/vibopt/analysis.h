@@ -23,6 +23,8 @@ typedef struct vibopt_stiffness_centre {
     int ok;              /* 0 when the body's translational stiffness is singular */
 } vibopt_stiffness_centre;
 
+/* Threads: a handle is used by one thread at a time; distinct handles, also over the same
+ * problem, may run in parallel (the problem is only read; libvibopt(3), THREAD SAFETY). */
 typedef struct vibopt_analysis vibopt_analysis;
 
 /* vibopt_analysis_create: workspaces for p (borrowed; must outlive the analysis). NULL when

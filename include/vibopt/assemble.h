@@ -12,7 +12,9 @@ extern "C" {
 
 /* The assembled system, n = 6 * bodies; matrices n x n, column-major, symmetric.
  * M is mass and inertia; K stiffness; C viscous damping; Kh the stiffness of the mounts
- * weighted by their loss factor (sum of eta_p * K_p), so K(1 + i eta) = K + i Kh. */
+ * weighted by their loss factor (sum of eta_p * K_p), so K(1 + i eta) = K + i Kh. Threads:
+ * a system is filled by one thread at a time and then read by any number (libvibopt(3),
+ * THREAD SAFETY). */
 typedef struct vibopt_system {
     size_t n;
     double *M, *K, *C, *Kh;

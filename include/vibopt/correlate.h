@@ -14,7 +14,8 @@ extern "C" {
  * mass-weighted); in [0, 1]; -1 when a or b is all zero (no MAC); NaN when a or b is NULL. */
 VIBOPT_API double vibopt_mac(const double *a, const double *b, size_t n);
 
-/* A correlation: per measured mode (in the given order) its computed partner. */
+/* A correlation: per measured mode (in the given order) its computed partner. Threads: read
+ * only once made; any number of threads may read one (libvibopt(3), THREAD SAFETY). */
 typedef struct vibopt_correlation {
     size_t nmeasured, ncomputed, ndof;
     int has_shapes;       /* 1: paired by MAC, 0: by frequency order */

@@ -56,6 +56,8 @@ typedef struct vibopt_harmonic_result {
                                     * others); NULL when no mount has one (contract 10.6) */
 } vibopt_harmonic_result;
 
+/* Threads: a handle is used by one thread at a time; distinct handles, also over the same
+ * problem, may run in parallel (the problem is only read; libvibopt(3), THREAD SAFETY). */
 typedef struct vibopt_harmonic vibopt_harmonic;
 
 /* vibopt_harmonic_create: workspace and result storage for every harmonic case of p

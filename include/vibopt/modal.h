@@ -34,7 +34,9 @@ typedef struct vibopt_modes {
 /* Relative gap in w^2 below which two modes count as degenerate. */
 #define VIBOPT_DEGENERATE_RTOL 1e-6
 
-/* Modal workspace: M's Cholesky factor and LAPACK work sizes, planned once. */
+/* Modal workspace: M's Cholesky factor and LAPACK work sizes, planned once. Threads: a handle
+ * is used by one thread at a time; distinct handles, also over the same problem, may run in
+ * parallel (the problem is only read; libvibopt(3), THREAD SAFETY). */
 typedef struct vibopt_modal vibopt_modal;
 
 /* vibopt_modal_create: plan for system s (M is factored now; s borrowed). NULL on

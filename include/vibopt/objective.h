@@ -46,6 +46,8 @@ typedef struct vibopt_objective_result {
     double transmissibility_hz;/* frequency of the peak transmissibility (0 if none) */
 } vibopt_objective_result;
 
+/* Threads: a handle is used by one thread at a time; distinct handles, also over the same
+ * problem, may run in parallel (the problem is only read; libvibopt(3), THREAD SAFETY). */
 typedef struct vibopt_objective vibopt_objective;
 
 /* vibopt_objective_create: plan every workspace (system, modes, static, shock, harmonic)

@@ -88,7 +88,10 @@ typedef struct vibopt_optimize_result {
 
 #define VIBOPT_HISTORY_MAX 10000
 
-/* The optimiser handle: the problem, the objective's workspaces and the result. */
+/* The optimiser handle: the problem, the objective's workspaces and the result.
+ * vibopt_optimize_request_stop may be called from any thread or a signal handler. Threads: a
+ * handle is used by one thread at a time; distinct handles, also over the same problem, may
+ * run in parallel (the problem is only read; libvibopt(3), THREAD SAFETY). */
 typedef struct vibopt_optimizer vibopt_optimizer;
 
 /* vibopt_optimize_create: a handle for p's design section (p borrowed, must outlive the

@@ -10,7 +10,10 @@
 extern "C" {
 #endif
 
-/* A validated problem: bodies, mounts, analyses and design, all in SI. Opaque. */
+/* A validated problem: bodies, mounts, analyses and design, all in SI. Opaque. Threads: any
+ * number of threads may read one problem at once (the handles made over it only read it); a
+ * call that changes it (load, set) runs while no other thread uses it (libvibopt(3), THREAD
+ * SAFETY). */
 typedef struct vibopt_problem vibopt_problem;
 
 /* vibopt_problem_create: an empty problem; NULL when out of memory. */

@@ -14,6 +14,10 @@
 extern "C" {
 #endif
 
+/* A run of one problem. vibopt_pipeline_request_stop may be called from any thread and is
+ * async-signal-safe (a signal handler may call it). Threads: a handle is used by one thread at
+ * a time; distinct handles, also over the same problem, may run in parallel (the problem is
+ * only read; libvibopt(3), THREAD SAFETY). */
 typedef struct vibopt_pipeline vibopt_pipeline;
 
 /* How a run is made and where it is written. All pointers borrowed; they must outlive the

@@ -28,6 +28,8 @@ typedef struct vibopt_sensitivity_result {
                            * difference */
 } vibopt_sensitivity_result;
 
+/* Threads: a handle is used by one thread at a time; distinct handles, also over the same
+ * problem, may run in parallel (the problem is only read; libvibopt(3), THREAD SAFETY). */
 typedef struct vibopt_sensitivity vibopt_sensitivity;
 
 /* vibopt_sensitivity_create: the table for design p (borrowed; must outlive the handle).

@@ -53,7 +53,9 @@ typedef struct vibopt_shock_result {
     vibopt_shock_body_peak *bodies;    /* nbodies */
 } vibopt_shock_result;
 
-/* Shock workspace for p's size and shocks: complex modes, pulse segments and results. */
+/* Shock workspace for p's size and shocks: complex modes, pulse segments and results. Threads:
+ * a handle is used by one thread at a time; distinct handles, also over the same problem, may
+ * run in parallel (the problem is only read; libvibopt(3), THREAD SAFETY). */
 typedef struct vibopt_shock vibopt_shock;
 
 /* vibopt_shock_create: allocate everything the shocks of p need (p borrowed; only its

@@ -40,6 +40,8 @@ typedef struct vibopt_static_case {
                                    * mount is linear (one direct solve) */
 } vibopt_static_case;
 
+/* Threads: a handle is used by one thread at a time; distinct handles, also over the same
+ * problem, may run in parallel (the problem is only read; libvibopt(3), THREAD SAFETY). */
 typedef struct vibopt_static vibopt_static;
 
 /* vibopt_static_create: workspace for all of p's load cases; NULL when out of memory. */

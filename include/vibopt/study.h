@@ -134,6 +134,8 @@ typedef struct vibopt_study_result {
     int interrupted;          /* the stop flag was honoured */
 } vibopt_study_result;
 
+/* Threads: a handle is used by one thread at a time; distinct handles, also over the same
+ * problem, may run in parallel (the problem is only read; libvibopt(3), THREAD SAFETY). */
 typedef struct vibopt_study vibopt_study;
 
 /* 1 when p's file has a `study:` section. */
