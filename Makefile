@@ -67,8 +67,8 @@ LIB_OBJ  := $(LIB_SRC:src/%.c=$(B)/obj/%.o)
 ALIB_OBJ := $(LIB_SRC:src/%.c=$(B)/asan/%.o)
 CORE_OBJ := $(CORE_SRC:src/%.c=$(B)/obj/%.o)
 REP_OBJ  := $(REP_SRC:src/%.c=$(B)/obj/%.o)
-CORE_PIC := $(CORE_SRC:src/%.c=$(B)/pic/%.o)
-REP_PIC  := $(REP_SRC:src/%.c=$(B)/pic/%.o)
+CORE_PIC := $(CORE_SRC:src/%.c=$(B)/shared/%.o)
+REP_PIC  := $(REP_SRC:src/%.c=$(B)/shared/%.o)
 # shared libraries: real name, SONAME (the ABI number), link name
 SOMAJOR  := 0
 SO_CORE  := libvibopt.so.$(VERSION)
@@ -153,9 +153,11 @@ $(B)/asan/%.o: src/%.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS_ALL) $(DEPFLAGS) $(WARN) -O1 -g $(MATH) $(SAN) $(CFLAGS) -c $< -o $@
 
-$(B)/pic/%.o: src/%.c
+# The shared libraries' objects keep every global symbol visible to the link (what they export
+# is the version scripts' choice, below); no other library can interpose on them.
+$(B)/shared/%.o: src/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS_ALL) $(DEPFLAGS) $(WARN) $(OPT) $(MATH) $(VIS) -fPIC $(CFLAGS) -c $< -o $@
+	$(CC) $(CPPFLAGS_ALL) $(DEPFLAGS) $(WARN) $(OPT) $(MATH) -fno-semantic-interposition -fPIC $(CFLAGS) -c $< -o $@
 
 -include $(LIB_OBJ:.o=.d) $(ALIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(CORE_PIC:.o=.d) $(REP_PIC:.o=.d)
 
@@ -168,18 +170,33 @@ libvibopt-report.a: $(REP_OBJ)
 $(B)/libvibopt-asan.a: $(ALIB_OBJ)
 	rm -f $@ && ar rcs $@ $^
 
-# the PIC objects of libvibopt as an archive, for libvibopt-report.so (below)
-$(B)/libvibopt-pic.a: $(CORE_PIC)
-	rm -f $@ && ar rcs $@ $^
+# What libvibopt.so exports: the API (vibopt_*) and, privately, exactly the internal vo_
+# functions libvibopt-report.so calls (the report stages use internal functions of the lower
+# stages; libvibopt(3), PRIVATE SYMBOLS): the vo_ symbols the report objects leave undefined
+# that the core objects define. Everything else is local.
+$(B)/libvibopt.ver: $(CORE_PIC) $(REP_PIC)
+	@mkdir -p $(dir $@)
+	nm -u $(REP_PIC) | awk 'NF == 2 && $$2 ~ /^vo_/ {print $$2}' | LC_ALL=C sort -u > $@.need
+	nm -g --defined-only $(CORE_PIC) | awk 'NF == 3 && $$3 ~ /^vo_/ {print $$3}' | LC_ALL=C sort -u > $@.have
+	{ printf '{\n  global:\n    vibopt_*;\n'; LC_ALL=C comm -12 $@.need $@.have | sed 's/.*/    &;/'; \
+	  printf '  local:\n    *;\n};\n'; } > $@.tmp
+	rm -f $@.need $@.have
+	mv $@.tmp $@
 
-$(SO_CORE): $(CORE_PIC)
-	$(CC) -shared $(OPT) $(LDFLAGS) -Wl,-soname,libvibopt.so.$(SOMAJOR) -o $@ $^ $(CORE_LIBS)
+# libvibopt-report.so exports the API alone
+$(B)/libvibopt-report.ver:
+	@mkdir -p $(dir $@)
+	printf '{\n  global:\n    vibopt_*;\n  local:\n    *;\n};\n' > $@
 
-# The report stages use internal (hidden) functions of the lower stages, which libvibopt.so
-# does not export: libvibopt-report.so carries its own hidden copy of what it uses.
-$(SO_REP): $(REP_PIC) $(B)/libvibopt-pic.a
-	$(CC) -shared $(OPT) $(LDFLAGS) -Wl,-soname,libvibopt-report.so.$(SOMAJOR) -o $@ $(REP_PIC) \
-	  -Wl,--exclude-libs,libvibopt-pic.a $(B)/libvibopt-pic.a $(LIBS)
+$(SO_CORE): $(CORE_PIC) $(B)/libvibopt.ver
+	$(CC) -shared $(OPT) $(LDFLAGS) -Wl,-soname,libvibopt.so.$(SOMAJOR) \
+	  -Wl,--version-script,$(B)/libvibopt.ver -o $@ $(CORE_PIC) $(CORE_LIBS)
+
+# libvibopt-report.so needs libvibopt.so (NEEDED libvibopt.so.0) and carries no copy of it;
+# -z defs: every symbol it uses is found at link time
+$(SO_REP): $(REP_PIC) $(SO_CORE) $(B)/libvibopt-report.ver
+	$(CC) -shared $(OPT) $(LDFLAGS) -Wl,-soname,libvibopt-report.so.$(SOMAJOR) -Wl,-z,defs \
+	  -Wl,--version-script,$(B)/libvibopt-report.ver -o $@ $(REP_PIC) $(SO_CORE) $(LIBS)
 
 libvibopt.so.$(SOMAJOR) libvibopt.so: $(SO_CORE)
 	ln -sf $(SO_CORE) $@

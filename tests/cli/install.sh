@@ -46,8 +46,11 @@ readelf -d "$L/libvibopt.so.0.1.0" | grep -q 'SONAME.*\[libvibopt\.so\.0\]' \
 readelf -d "$L/libvibopt-report.so.0.1.0" | grep -q 'SONAME.*\[libvibopt-report\.so\.0\]' \
     && ok "SONAME libvibopt-report.so.0" || bad "libvibopt-report has no SONAME"
 readelf -d "$L/libvibopt.so.0.1.0" | grep -q 'NEEDED.*plplot' && bad "libvibopt.so needs PLplot"
-nm -D --defined-only "$L/libvibopt.so.0.1.0" | awk '{print $3}' | grep -v '^vibopt_' >"$T/leak"
-[ -s "$T/leak" ] && { bad "libvibopt.so exports non-vibopt_ symbols"; head "$T/leak"; }
+# besides the API, libvibopt.so exports exactly the private vo_ symbols libvibopt-report.so
+# calls (libvibopt(3), PRIVATE SYMBOLS; tests/cli/solink.sh)
+nm -D --defined-only "$L/libvibopt.so.0.1.0" | awk '{print $3}' | grep -v '^vibopt_' | sort >"$T/leak"
+nm -D --undefined-only "$L/libvibopt-report.so.0.1.0" | awk '{print $2}' | grep '^vo_' | sort >"$T/private"
+cmp -s "$T/leak" "$T/private" || { bad "libvibopt.so exports non-vibopt_ symbols libvibopt-report does not call"; diff "$T/leak" "$T/private" | head; }
 
 # pkg-config from the staged prefix (the .pc files locate it from their own directory)
 export PKG_CONFIG_PATH="$L/pkgconfig"
