@@ -31,7 +31,7 @@ static void mac_of_orthogonal_modes_should_be_zero(void **state)
     const double c[6] = {1, 0, 0, 0, 0, 0}, d[6] = {1, 1, 0, 0, 0, 0};
     assert_true(fabs(vibopt_mac(c, d, 6) - 0.5) < 1e-15);
     const double z[6] = {0};
-    assert_true(vibopt_mac(a, z, 6) < 0); /* no MAC */
+    assert_true(isnan(vibopt_mac(a, z, 6))); /* no MAC: not available */
     assert_true(isnan(vibopt_mac(NULL, a, 6)));
 }
 
@@ -58,7 +58,7 @@ static void pairing_should_find_permuted_measured_modes(void **state)
     assert_non_null(c);
     assert_true(c->has_shapes);
     for (size_t i = 0; i < 4; i++) {
-        assert_int_equal(c->pair[i], perm[i]);
+        assert_int_equal(c->pair[i], perm[i] + 1); /* 1-based */
         assert_true(c->pair_mac[i] > 0.99);
         assert_true(fabs(c->error_pct[i] - 100 * (1 / 1.1 - 1)) < 1e-9);
         assert_true(c->computed_hz[i] == m->freq_hz[perm[i]]);
@@ -84,8 +84,8 @@ static void pairing_should_take_the_largest_mac_first(void **state)
     char msg[256];
     c = vibopt_correlate(2, 2, meas_hz, meas, 2, calc_hz, calc, msg, sizeof msg);
     assert_non_null(c);
-    assert_int_equal(c->pair[1], 0);
-    assert_int_equal(c->pair[0], 1);
+    assert_int_equal(c->pair[1], 1);
+    assert_int_equal(c->pair[0], 2);
     assert_true(fabs(c->pair_mac[0] - 0.2) < 1e-15);
     assert_true(fabs(c->error_pct[0] - 100 * (8 - 5) / 5.0) < 1e-12);
     vibopt_correlation_free(c);
@@ -102,9 +102,9 @@ static void frequency_only_should_pair_in_frequency_order(void **state)
     assert_non_null(c);
     assert_false(c->has_shapes);
     assert_null(c->mac);
-    assert_int_equal(c->pair[0], 2);
-    assert_int_equal(c->pair[1], 0);
-    assert_int_equal(c->pair[2], 1);
+    assert_int_equal(c->pair[0], 3);
+    assert_int_equal(c->pair[1], 1);
+    assert_int_equal(c->pair[2], 2);
     assert_true(fabs(c->error_pct[0] - 100 * (9 - 9.5) / 9.5) < 1e-12);
     assert_true(fabs(c->error_pct[1] - 100 * (4 - 4.2) / 4.2) < 1e-12);
     vibopt_correlation_free(c);

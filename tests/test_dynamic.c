@@ -670,7 +670,7 @@ static void operating_point_modes_should_use_k_t_g(void **state)
     /* the TRA block's roll mode */
     const vibopt_tra *t = vibopt_analysis_tra(a);
     assert_non_null(t);
-    assert_int_equal(t->roll_mode, rx);
+    assert_int_equal(t->roll_mode, rx + 1); /* 1-based */
     assert_rel(t->roll_mode_frequency_hz, ROLL_HZ, 1e-9, "TRA roll-mode frequency");
     /* the natural frequencies the harmonic grid holds */
     const vibopt_harmonic_result *h = vibopt_harmonic_get(vibopt_analysis_harmonic(a), 0);

@@ -751,8 +751,9 @@ static void shock_should_keep_both_sides_and_the_share_of_the_side_reached(void 
     /* utilisation keeps its meaning, the peak over the smaller limit: 23 mm / 4.5 mm */
     assert_rel(m0->utilisation[2], -zmin / (1.25 * zmax), 1e-8, "utilisation");
     assert_true(m0->utilisation[2] > 5 * m0->peak_travel_used[2]);
-    assert_true(m0->peak_travel_used[0] == 0 && m0->utilisation[0] == -1);   /* no u limit */
-    assert_true(res->mounts[2].peak_travel_used[2] == 0 && !res->mounts[2].has_travel);
+    /* no u limit, no travel: not available, NaN (libvibopt(3), CONVENTIONS) */
+    assert_true(isnan(m0->peak_travel_used[0]) && isnan(m0->utilisation[0]));
+    assert_true(isnan(res->mounts[2].peak_travel_used[2]) && !res->mounts[2].has_travel);
     assert_rel(res->max_travel_used, 0.8, 1e-8, "max_travel_used");
     /* results.json: the signed share, null for an axis without limits */
     char *buf = shock_json_text(p, r.w, 0);

@@ -11,7 +11,7 @@ extern "C" {
 #endif
 
 /* vibopt_mac: |a.b|^2 / ((a.a)(b.b)) with the plain inner product over n DOF values (not
- * mass-weighted); in [0, 1]; -1 when a or b is all zero (no MAC); NaN when a or b is NULL. */
+ * mass-weighted); in [0, 1]; NaN when a or b is all zero (no MAC) or NULL. */
 VIBOPT_API double vibopt_mac(const double *a, const double *b, size_t n);
 
 /* A correlation: per measured mode (in the given order) its computed partner. Threads: read
@@ -20,7 +20,8 @@ typedef struct vibopt_correlation {
     size_t nmeasured, ncomputed, ndof;
     int has_shapes;       /* 1: paired by MAC, 0: by frequency order */
     double *mac;          /* nmeasured x ncomputed, row-major (NULL without shapes) */
-    size_t *pair;         /* nmeasured: the computed mode (0-based, frequency order) */
+    size_t *pair;         /* nmeasured: the computed mode's number (1-based, in frequency
+                           * order, as results.json's mode) */
     double *measured_hz;  /* nmeasured */
     double *computed_hz;  /* nmeasured: the partner's frequency */
     double *error_pct;    /* nmeasured: 100 (f_computed - f_measured) / f_measured */

@@ -42,8 +42,8 @@ typedef struct vibopt_objective_result {
     size_t nchecks;
     const vibopt_check *checks;
     vibopt_tra tra;            /* of engine.body (crank axis x without an engine block) */
-    double shock_ratio;        /* max peak / travel over mounts, axes, shocks (0 if none) */
-    double transmissibility_hz;/* frequency of the peak transmissibility (0 if none) */
+    double shock_ratio;        /* max peak / travel over mounts, axes, shocks (NaN if none) */
+    double transmissibility_hz;/* frequency of the peak transmissibility (NaN if none) */
 } vibopt_objective_result;
 
 /* Threads: a handle is used by one thread at a time; distinct handles, also over the same

@@ -20,9 +20,10 @@ typedef struct vibopt_shock_mount_peak {
     double min_deflection[3];    /* m: most negative signed deflection (<= 0; rebound side) */
     double time_of_min[3];       /* s */
     double utilisation[3];       /* peak / min(-rebound, jounce) limit (the shock_deflection
-                                  * term's ratio); -1 where the mount has no travel */
+                                  * term's ratio); NaN where the axis has no travel */
     double peak_travel_used[3];  /* max / jounce or min / |rebound|, the larger in size,
-                                  * signed (negative: rebound); 0 where the axis has no limit */
+                                  * signed (negative: rebound); NaN where the axis has no
+                                  * limit */
     int has_travel;              /* 1 when the mount has a travel: entry */
     double peak_force[3];        /* N: largest |law force| over the shock, at the total
                                   * deflection (operating point + dynamic) */
@@ -46,8 +47,9 @@ typedef struct vibopt_shock_result {
     double step;                 /* s: internal scan step (peaks are refined between) */
     int integrated;              /* 1: integrated in time (nonlinear mounts), 0: exact modal */
     size_t steps;                /* integrated: the integrator's steps (0 for the exact path) */
-    double max_utilisation;      /* max over mounts with travel and axes; 0 when none */
-    double max_travel_used;      /* max |peak_travel_used| over mounts and axes; 0 when none */
+    double max_utilisation;      /* max over mounts with travel and axes; NaN when none */
+    double max_travel_used;      /* max |peak_travel_used| over mounts and axes; NaN when
+                                  * none */
     size_t nmounts, nbodies;
     vibopt_shock_mount_peak *mounts;   /* nmounts, in problem order */
     vibopt_shock_body_peak *bodies;    /* nbodies */

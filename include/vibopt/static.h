@@ -25,7 +25,8 @@ typedef struct vibopt_static_mount {
     double tangent_stiffness[3];  /* N/m: each axis' law's slope df/dd at the equilibrium
                                    * (k for a linear axis) */
     double travel_used[3];        /* signed share of the travel on the deflected side (README,
-                                   * "Travel"): > 0 jounce, < 0 rebound; 0 without travel */
+                                   * "Travel"): > 0 jounce, < 0 rebound; NaN where the axis
+                                   * has no travel limit */
     int has_travel;               /* 1 when the mount has travel limits */
     double moment[3];             /* local a b c, N m: -k_r * (rotation difference of the ends)
                                    * (contract 10.4; 0 without rotational_stiffness) */

@@ -95,7 +95,7 @@ typedef struct vibopt_study_point {
     int why_infeasible;       /* 0 feasible, 1 the analysis failed (status), 2 a constraint
                                * violated (violated: its index among the checks), 3 y above
                                * epsilon */
-    size_t violated;
+    size_t violated;          /* VIBOPT_NOT_FOUND unless why_infeasible is 2 */
     double *vars;             /* the design (nvars values, SI), owned by the result */
 } vibopt_study_point;
 

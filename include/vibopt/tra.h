@@ -18,8 +18,10 @@ typedef struct vibopt_tra {
     double crank_axis[3];    /* e_c, unit (engine.crank_axis, default x) */
     double direction[3];     /* unit J^-1 e_c (J about the COG), direction . e_c > 0 */
     double angle_to_crank;   /* rad, between direction and e_c */
-    size_t roll_mode;        /* 0-based mode with the largest eta_r^2, eta_r = phi_r^T T
-                              * (phi mass-normalised, T a unit crank torque on the body) */
+    size_t roll_mode;        /* the number (1-based, as results.json's roll_mode) of the mode
+                              * with the largest eta_r^2, eta_r = phi_r^T T (phi
+                              * mass-normalised, T a unit crank torque on the body); 0: none
+                              * (not computed) */
     double roll_mode_frequency_hz;
     double torque_decoupling;/* max_r eta_r^2 / sum_r eta_r^2, in (0, 1] */
     double mode_axis[3];     /* unit rotation of the body in the roll mode, signed like

@@ -17,7 +17,7 @@ double vibopt_mac(const double *a, const double *b, size_t n)
         bb += b[k] * b[k];
     }
     if (!(aa > 0) || !(bb > 0))
-        return -1;
+        return NAN; /* no MAC */
     double m = ab * ab / (aa * bb);
     return m > 1 ? 1 : m;
 }
@@ -56,7 +56,7 @@ static void pair_by_mac(vibopt_correlation *c, unsigned char *row_used, unsigned
                     bj = j;
                 }
         row_used[bi] = col_used[bj] = 1;
-        c->pair[bi] = bj;
+        c->pair[bi] = bj + 1; /* the mode's number, 1-based */
     }
 }
 
@@ -73,7 +73,7 @@ static void pair_by_order(vibopt_correlation *c, unsigned char *used)
                 found = 1;
             }
         used[lo] = 1;
-        c->pair[lo] = k;
+        c->pair[lo] = k + 1;
     }
 }
 
@@ -133,10 +133,10 @@ vibopt_correlation *vibopt_correlate(size_t ndof, size_t nm, const double *meas_
         else
             pair_by_order(c, ru);
         for (size_t i = 0; i < nm; i++) {
-            c->computed_hz[i] = calc_hz[c->pair[i]];
+            c->computed_hz[i] = calc_hz[c->pair[i] - 1];
             c->error_pct[i] = 100 * (c->computed_hz[i] - meas_hz[i]) / meas_hz[i];
             if (meas_shape)
-                c->pair_mac[i] = c->mac[i * nc + c->pair[i]];
+                c->pair_mac[i] = c->mac[i * nc + c->pair[i] - 1];
         }
     }
     free(ru);

@@ -437,8 +437,8 @@ static vibopt_status run_responses(vibopt_objective *o, const vibopt_modes *m)
 {
     vibopt_objective_result *r = &o->res;
     const vo_design *d = &o->p->design;
-    r->shock_ratio = 0;
-    r->transmissibility_hz = 0;
+    r->shock_ratio = NAN;        /* none until a shock runs (fmax keeps the first value) */
+    r->transmissibility_hz = NAN; /* none until a sweep has a peak */
     r->terms[VIBOPT_TERM_SHOCK_DEFLECTION] = 0;
     r->terms[VIBOPT_TERM_TRANSMISSIBILITY] = 0;
     r->terms[VIBOPT_TERM_ISOLATION] = 0;

@@ -110,7 +110,8 @@ vibopt_status vo_resp_shock(vo_responses *d, const vibopt_problem *view, const v
         for (int a = 0; a < 3; a++) {
             double tr = (mt->has_travel && mt->travel[a] > 0) ? mt->travel[a] : VO_DEFAULT_TRAVEL;
             ratio[3 * m + (size_t)a] = r->mounts[m].peak_deflection[a] / tr;
-            travel[3 * m + (size_t)a] = fabs(r->mounts[m].peak_travel_used[a]);
+            double used = r->mounts[m].peak_travel_used[a];
+            travel[3 * m + (size_t)a] = isnan(used) ? 0 : fabs(used); /* no limit: none used */
         }
     }
     return VIBOPT_OK;

@@ -147,15 +147,20 @@ static int check_shock(fcheck *c, const vibopt_problem *p, const vibopt_shock_re
 {
     if (!r || !r->valid)
         return 0;
-    if (!isfinite(r->max_utilisation) || !isfinite(r->max_travel_used))
+    /* NaN: not available (no axis with travel); only an infinity is wrong */
+    if (isinf(r->max_utilisation) || isinf(r->max_travel_used))
         return fail(c, "shock '%s': the travel use is not finite", name);
     for (size_t m = 0; m < r->nmounts; m++) {
         const vibopt_shock_mount_peak *k = &r->mounts[m];
         for (int a = 0; a < 3; a++) {
+            const vo_mount *mt = &p->mounts[m];
+            /* utilisation is NaN (not available) only on an axis without travel, the travel
+             * used only where the axis has no limit */
+            double u = mt->has_travel && mt->travel[a] > 0 ? k->utilisation[a] : 0;
+            double used = isnan(k->peak_travel_used[a]) ? 0 : k->peak_travel_used[a];
             const double v[] = {k->peak_deflection[a], k->time_of_peak[a], k->max_deflection[a],
                                 k->time_of_max[a], k->min_deflection[a], k->time_of_min[a],
-                                k->utilisation[a], k->peak_travel_used[a], k->peak_force[a],
-                                k->total_max[a], k->total_min[a]};
+                                u, used, k->peak_force[a], k->total_max[a], k->total_min[a]};
             if (first_bad(v, sizeof v / sizeof v[0]) < sizeof v / sizeof v[0])
                 return fail(c, "shock '%s': mount %s's peak deflection or force along %c is "
                             "not finite", name, p->mounts[m].name, AXES[a]);

@@ -187,7 +187,7 @@ static void tra_json(vo_json *j, const vibopt_problem *p, const vibopt_analysis 
     vo_json_vec(j, "crank_axis", t->crank_axis, 3);
     vo_json_vec(j, "direction", t->direction, 3);
     vo_json_number(j, "angle_to_crank", t->angle_to_crank);
-    vo_json_int(j, "roll_mode", (long long)t->roll_mode + 1);
+    vo_json_int(j, "roll_mode", (long long)t->roll_mode);
     vo_json_number(j, "roll_mode_frequency_hz", t->roll_mode_frequency_hz);
     vo_json_number(j, "torque_decoupling", t->torque_decoupling);
     vo_json_vec(j, "roll_mode_axis", t->mode_axis, 3);

@@ -88,7 +88,7 @@ void vo_results_correlation_json(vo_json *j, const vibopt_correlation *c)
     for (size_t i = 0; i < c->nmeasured; i++) {
         vo_json_object_begin(j, NULL);
         vo_json_int(j, "measured", (long long)(i + 1));
-        vo_json_int(j, "mode", (long long)(c->pair[i] + 1));
+        vo_json_int(j, "mode", (long long)c->pair[i]);
         vo_json_number(j, "measured_hz", c->measured_hz[i]);
         vo_json_number(j, "computed_hz", c->computed_hz[i]);
         vo_json_number(j, "frequency_error_percent", c->error_pct[i]);

@@ -35,7 +35,7 @@ static void json_tra(vo_json *j, const vibopt_tra *t, const vibopt_tra *t0)
     vo_json_object_begin(j, "tra");
     vo_json_vec(j, "crank_axis", t->crank_axis, 3);
     vo_json_vec(j, "axis", t->direction, 3);
-    vo_json_int(j, "mode", (long long)t->roll_mode + 1);
+    vo_json_int(j, "mode", (long long)t->roll_mode);
     vo_json_number(j, "mode_frequency_hz", t->roll_mode_frequency_hz);
     vo_json_vec(j, "mode_axis", t->mode_axis, 3);
     vo_json_number(j, "angle", t->roll_mode_angle);

@@ -32,8 +32,10 @@ void vo_results_shock_json(vo_json *j, const vibopt_problem *p, const vibopt_sho
         const vo_mount *mt = &p->mounts[m];
         double u[3], used[3];
         for (int a = 0; a < 3; a++) {
-            u[a] = mp->utilisation[a] >= 0 ? mp->utilisation[a] : NAN;   /* -> null */
-            used[a] = mp->utilisation[a] >= 0 ? mp->peak_travel_used[a] : NAN;
+            /* NaN -> null; an axis with travel but no limit uses none of it: 0 */
+            u[a] = mp->utilisation[a];
+            used[a] = isnan(u[a]) ? NAN : isnan(mp->peak_travel_used[a]) ? 0
+                                                                          : mp->peak_travel_used[a];
         }
         vo_json_object_begin(j, NULL);
         vo_json_string(j, "name", mt->name);

@@ -200,7 +200,7 @@ void vo_rep_correlation(vo_rep *r, vo_doc *d)
     for (size_t i = 0; i < c->nmeasured; i++) {
         vo_doc_cell(d, "%zu", i + 1);
         vo_doc_cell(d, "%.4g", c->measured_hz[i]);
-        vo_doc_cell(d, "%zu", c->pair[i] + 1);
+        vo_doc_cell(d, "%zu", c->pair[i]);
         vo_doc_cell(d, "%.4g", c->computed_hz[i]);
         vo_doc_cell(d, "%+.2f", c->error_pct[i]);
         if (c->has_shapes)

@@ -73,15 +73,15 @@ static void roll_row(vo_sum *s, const vibopt_problem *p, const vibopt_analysis *
                      const vibopt_modes *m)
 {
     const vibopt_tra *tra = vibopt_analysis_tra(a);
-    if (!tra || !m || tra->roll_mode >= m->n || !m->decoupling) {
+    if (!tra || !m || tra->roll_mode == 0 || tra->roll_mode > m->n || !m->decoupling) {
         left_out(s, "roll-mode decoupling (no engine: block, so no torque roll axis)");
         return;
     }
     const vo_constraint *c = cons_of(p, VIBOPT_CONS_DECOUPLING);
-    double dc = m->decoupling[tra->roll_mode];
+    double dc = m->decoupling[tra->roll_mode - 1];
     char v[96], t[64];
-    snprintf(v, sizeof v, "%.1f %% (mode %zu, %.4g Hz)", 100 * dc, tra->roll_mode + 1,
-             m->freq_hz[tra->roll_mode]);
+    snprintf(v, sizeof v, "%.1f %% (mode %zu, %.4g Hz)", 100 * dc, tra->roll_mode,
+             m->freq_hz[tra->roll_mode - 1]);
     if (c && c->has_min) {
         snprintf(t, sizeof t, ">= %.1f %%", 100 * c->min);
         row(s, "roll-mode decoupling", v, t, pf(dc >= c->min));
@@ -97,12 +97,15 @@ static void static_row(vo_sum *s, const vibopt_problem *p, const vibopt_analysis
     for (size_t l = 0; w && l < p->nloads; l++) {
         const vibopt_static_case *sc = vibopt_static_get(w, l);
         for (size_t i = 0; sc && i < p->nmounts; i++)
-            for (int x = 0; sc->mounts[i].has_travel && x < 3; x++)
-                if (fabs(sc->mounts[i].travel_used[x]) > best) {
-                    best = fabs(sc->mounts[i].travel_used[x]);
+            for (int x = 0; sc->mounts[i].has_travel && x < 3; x++) {
+                double u = sc->mounts[i].travel_used[x];
+                u = isnan(u) ? 0 : fabs(u); /* an axis without a limit: none used */
+                if (u > best) {
+                    best = u;
                     bl = l;
                     bm = i;
                 }
+            }
     }
     if (best < 0) {
         left_out(s, "static (WOT) travel used (no load case, or no mount with travel:)");
@@ -124,8 +127,11 @@ static void shock_row(vo_sum *s, const vibopt_problem *p, const vibopt_analysis 
         any_travel |= p->mounts[i].has_travel;
     for (size_t k = 0; w && any_travel && k < p->nshocks; k++) {
         const vibopt_shock_result *r = vibopt_shock_get(w, k);
-        if (r && r->valid && r->max_travel_used > best) {
-            best = r->max_travel_used;
+        double used = r && r->valid ? r->max_travel_used : -1;
+        if (isnan(used)) /* mounts with travel, no axis with a limit: none used */
+            used = 0;
+        if (used > best) {
+            best = used;
             bs = k;
         }
     }

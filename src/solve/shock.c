@@ -675,8 +675,8 @@ static void store_mount(const vibopt_shock *w, const vibopt_problem *p, size_t m
         mp->total_min[a] = w->has_op ? dop[a] + w->mn[k] : w->mn[k];
         mp->peak_force[a] = fmax(fabs(vo_shock_mount_force(w, p, m, a, w->mx[k])),
                                  fabs(vo_shock_mount_force(w, p, m, a, w->mn[k])));
-        mp->utilisation[a] = -1;
-        mp->peak_travel_used[a] = 0;
+        mp->utilisation[a] = NAN;      /* not available: no travel on the axis */
+        mp->peak_travel_used[a] = NAN; /* not available: no limit on the axis */
         if (!mt->has_travel)
             continue;
         if (mt->travel[a] > 0)
@@ -693,8 +693,8 @@ static void store_mount(const vibopt_shock *w, const vibopt_problem *p, size_t m
 void vo_shock_store_result(vibopt_shock *w, const vibopt_problem *p, size_t idx)
 {
     vibopt_shock_result *r = &w->res[idx];
-    r->max_utilisation = 0;
-    r->max_travel_used = 0;
+    r->max_utilisation = NAN; /* none until an axis has them (fmax keeps a number) */
+    r->max_travel_used = NAN;
     for (size_t b = 0; b < w->nb; b++)
         for (size_t a = 0; a < 3; a++) {
             vibopt_shock_body_peak *bp = &r->bodies[b];

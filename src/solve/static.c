@@ -258,7 +258,8 @@ static void case_result(const vibopt_problem *p, const vibopt_system *s, vibopt_
             /* a linear law gives k d, so this is exactly -k * d there */
             r->force[k] = -vo_attach_force(mt, k, r->deflection[k], &r->tangent_stiffness[k],
                                            NULL);   /* with an attachment: the series pair's */
-            r->travel_used[k] = vo_travel_used(&mt->limits, k, r->deflection[k], &has);
+            double used = vo_travel_used(&mt->limits, k, r->deflection[k], &has);
+            r->travel_used[k] = has ? used : NAN; /* no limit on the axis: not available */
         }
         double th[3] = {0, 0, 0};
         if (mt->rotational)

@@ -50,23 +50,25 @@ static void inverse_times(const double J[9], const double e[3], double x[3])
 static void roll_mode(const vibopt_modes *m, size_t body, vibopt_tra *t)
 {
     double best = -1, sum = 0;
+    size_t roll = 0;
     for (size_t r = 0; r < m->n; r++) {
         double eta = dot3(m->phi + r * m->n + 6 * body + 3, t->crank_axis);
         sum += eta * eta;
         if (eta * eta > best) {
             best = eta * eta;
-            t->roll_mode = r;
+            roll = r;
         }
     }
+    t->roll_mode = roll + 1; /* the mode's number, 1-based (libvibopt(3), CONVENTIONS) */
     t->torque_decoupling = sum > 0 ? best / sum : 0;
-    t->roll_mode_frequency_hz = m->freq_hz[t->roll_mode];
+    t->roll_mode_frequency_hz = m->freq_hz[roll];
 }
 
 /* Angle and axis of the roll mode: the rigid motion u + theta x (x - cog) leaves the line
  * through cog + theta x u / |theta|^2 along theta moving only along itself. */
 static void roll_axis(const vibopt_problem *p, const vibopt_modes *m, vibopt_tra *t)
 {
-    const double *q = m->phi + t->roll_mode * m->n + 6 * t->body;
+    const double *q = m->phi + (t->roll_mode - 1) * m->n + 6 * t->body;
     double th[3] = {q[3], q[4], q[5]}, c[3];
     double th2 = dot3(th, th);
     const double *g = p->bodies[t->body].cog;

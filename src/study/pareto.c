@@ -306,7 +306,8 @@ static vibopt_status keep_points(vibopt_study *s, const double *rows, size_t wid
         pt->feasible = row[P_FEAS] != 0;
         pt->evaluations = (size_t)row[P_EVALS];
         pt->why_infeasible = (int)row[P_WHY];
-        pt->violated = (size_t)row[P_CHECK];
+        /* the check's index only where a constraint made it infeasible */
+        pt->violated = pt->why_infeasible == 2 ? (size_t)row[P_CHECK] : VIBOPT_NOT_FOUND;
         pt->vars = malloc((nvars ? nvars : 1) * sizeof *pt->vars);
         if (!pt->vars)
             return VIBOPT_ENOMEM;
