@@ -281,7 +281,7 @@ static void tra_lines(const vibopt_problem *p, const vibopt_analysis *a, FILE *o
             vo_show(ang, sizeof ang, p, VO_Q_ANGLE, t->angle_to_crank, 3));
     fprintf(out, "  roll mode %zu (%.2f Hz) takes %.1f%% of a crank torque's energy; its axis is "
                  "%s off the TRA and passes %s from the COG\n",
-            t->roll_mode + 1, t->roll_mode_frequency_hz, 100 * t->torque_decoupling,
+            t->roll_mode, t->roll_mode_frequency_hz, 100 * t->torque_decoupling,
             vo_show(rma, sizeof rma, p, VO_Q_ANGLE, t->roll_mode_angle, 3),
             vo_show(off, sizeof off, p, VO_Q_LENGTH, t->axis_offset, 3));
 }

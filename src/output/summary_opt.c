@@ -105,7 +105,7 @@ void vo_optimize_summary(FILE *out, const vibopt_problem *p, const vibopt_optimi
     const vibopt_tra *t = &r->final.tra;
     fprintf(out, "  torque roll axis [%.3f %.3f %.3f]; roll mode %zu (%.2f Hz) at %.2f deg "
                  "(initial %.2f deg)\n", z3(t->direction[0]), z3(t->direction[1]),
-            z3(t->direction[2]), t->roll_mode + 1, t->roll_mode_frequency_hz,
+            z3(t->direction[2]), t->roll_mode, t->roll_mode_frequency_hz,
             t->roll_mode_angle * DEG, r->initial.tra.roll_mode_angle * DEG);
     if (r->has_catalogue) {
         fprintf(out, "  catalogue (continuous optimum objective %.6g, %s):", r->continuous.objective,

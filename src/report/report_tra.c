@@ -17,7 +17,7 @@ static void tra_row(const vo_rep *r, size_t k, vo_doc *d)
     vo_doc_cell(d, "[%.3f, %.3f, %.3f]", c3(t->direction[0]), c3(t->direction[1]),
                 c3(t->direction[2]));
     vo_doc_cell(d, "%.2f", vo_show_value(p, VO_Q_ANGLE, t->angle_to_crank));
-    vo_doc_cell(d, "%zu (%.2f Hz)", t->roll_mode + 1, t->roll_mode_frequency_hz);
+    vo_doc_cell(d, "%zu (%.2f Hz)", t->roll_mode, t->roll_mode_frequency_hz);
     vo_doc_cell(d, "%.1f", 100 * t->torque_decoupling);
     vo_doc_cell(d, "%.2f", vo_show_value(p, VO_Q_ANGLE, t->roll_mode_angle));
     vo_doc_cell(d, "%.3g", vo_show_value(p, VO_Q_LENGTH, t->axis_offset));
