@@ -3,6 +3,9 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 #include <cmocka.h>
 #include "vibopt.h"
 #include "fixture.h"
@@ -236,6 +239,58 @@ static void engine_body_should_name_the_powertrain(void **state)
     vibopt_problem_free(p);
 }
 
+/* The roll mode is a 1-based mode number (libvibopt(3), CONVENTIONS): mode roll_mode is
+ * freq_hz[roll_mode - 1], and results.json, the console summary and the report print that
+ * number as it is. */
+static void roll_mode_should_be_the_one_based_number_every_output_prints(void **state)
+{
+    (void)state;
+    vibopt_problem *p = vibopt_problem_create();
+    assert_int_equal(vibopt_problem_load(p, "../problems/engine.problem"), VIBOPT_OK);
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);
+    const vibopt_tra *t = vibopt_analysis_tra(a);
+    const vibopt_modes *m = vibopt_analysis_modes(a);
+    assert_non_null(t);
+    assert_true(t->roll_mode >= 1 && t->roll_mode <= m->n);
+    assert_true(t->roll_mode_frequency_hz == m->freq_hz[t->roll_mode - 1]);
+    vibopt_run run = {p, p, a, NULL, NULL, 1, NULL, 1, NULL, NULL, NULL};
+    char want[64], *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    vibopt_results_fprint(&run, f);
+    fclose(f);
+    snprintf(want, sizeof want, "\"roll_mode\": %zu,", t->roll_mode);
+    if (!strstr(buf, want))
+        fail_msg("results.json lacks %s", want);
+    free(buf);
+    f = open_memstream(&buf, &len);
+    vibopt_summary_fprint(&run, f);
+    fclose(f);
+    snprintf(want, sizeof want, "roll mode %zu (", t->roll_mode);
+    if (!strstr(buf, want))
+        fail_msg("the console summary lacks '%s'", want);
+    free(buf);
+    /* the report's TRA table: "N (F Hz)" */
+    char dir[] = "/tmp/vibopt-test-tra-XXXXXX", path[64], cmd[96];
+    assert_non_null(mkdtemp(dir));
+    vibopt_report_cfg rc = {NULL, NULL, 1, NULL, 0, 0};
+    assert_int_equal(vibopt_report_write(&run, dir, &rc), VIBOPT_OK);
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    f = fopen(path, "rb");
+    assert_non_null(f);
+    static char md[1 << 20];
+    md[fread(md, 1, sizeof md - 1, f)] = '\0';
+    fclose(f);
+    snprintf(want, sizeof want, "| %zu (%.2f Hz) |", t->roll_mode, t->roll_mode_frequency_hz);
+    if (!strstr(md, want))
+        fail_msg("report.md lacks '%s'", want);
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -245,6 +300,7 @@ int main(void)
         cmocka_unit_test(analysis_should_report_the_tra_only_with_an_engine_block),
         cmocka_unit_test(tra_should_refuse_a_body_out_of_range),
         cmocka_unit_test(engine_body_should_name_the_powertrain),
+        cmocka_unit_test(roll_mode_should_be_the_one_based_number_every_output_prints),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
