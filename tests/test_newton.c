@@ -146,6 +146,13 @@ static void four_snubbered_mounts_should_each_carry_a_quarter_of_the_weight(void
         assert_true(near(r->travel_used[2], wz / 0.005, 1e-12, 0));
     }
     vibopt_static_free(w);
+    /* a side without a limit: no share of travel, NaN (libvibopt(3), CONVENTIONS), not 0 */
+    p->mounts[0].limits.lo[2] = 0;
+    w = solve(p, VIBOPT_OK);
+    c = vibopt_static_get(w, 0);
+    assert_true(isnan(c->mounts[0].travel_used[2]));
+    assert_true(near(c->mounts[1].travel_used[2], c->mounts[1].deflection[2] / 0.005, 1e-12, 0));
+    vibopt_static_free(w);
     vibopt_problem_free(p);
 }
 

@@ -47,6 +47,8 @@ static void objective_should_be_zero_on_a_decoupled_layout(void **state)
     assert_true(r->tra.roll_mode_angle < 1e-9);
     assert_true(r->objective < 1e-9);
     assert_true(r->feasible);
+    /* no shock and no sweep: their figures are not available, NaN (not 0) */
+    assert_true(isnan(r->shock_ratio) && isnan(r->transmissibility_hz));
     vibopt_objective_free(o);
     vibopt_problem_free(p);
 }

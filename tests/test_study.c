@@ -153,8 +153,11 @@ static void study_should_run_three_variants_and_a_five_point_pareto_sweep(void *
     assert_int_equal(r->pareto_counts.kept + r->pareto_counts.infeasible +
                      r->pareto_counts.duplicates + r->pareto_counts.dominated, 5);
     assert_front(r);
-    for (size_t i = 0; i < r->npoints; i++)
+    for (size_t i = 0; i < r->npoints; i++) {
         assert_true(r->points[i].y <= r->points[i].epsilon + 1e-6);
+        /* feasible: no violated check, VIBOPT_NOT_FOUND (it was 0, the first check's index) */
+        assert_true(r->points[i].violated == VIBOPT_NOT_FOUND);
+    }
     /* the figures are the constraints' and named by their case */
     assert_string_equal(r->variants[0].deflection_load, "weight");
     assert_string_equal(r->variants[2].shock_name, "bump");
