@@ -279,7 +279,8 @@ static void one_sweep_should_give_both_terms_bitwise(void **state)
         const vibopt_objective_result *rb = vibopt_objective_get(both);
         assert_true(rb->terms[VIBOPT_TERM_TRANSMISSIBILITY] ==
                     vibopt_objective_get(tr)->terms[VIBOPT_TERM_TRANSMISSIBILITY]);
-        assert_true(rb->transmissibility_hz == vibopt_objective_get(tr)->transmissibility_hz);
+        double hb = rb->transmissibility_hz, ht = vibopt_objective_get(tr)->transmissibility_hz;
+        assert_true(hb == ht || (isnan(hb) && isnan(ht))); /* NaN: no peak (a pure moment) */
         assert_true(rb->terms[VIBOPT_TERM_ISOLATION] ==
                     vibopt_objective_get(iso)->terms[VIBOPT_TERM_ISOLATION]);
     }
