@@ -42,10 +42,12 @@ typedef struct vibopt_objective_result {
     size_t nchecks;
     const vibopt_check *checks;
     vibopt_tra tra;            /* of engine.body (crank axis x without an engine block) */
-    double shock_ratio;        /* max peak / travel over mounts, axes, shocks (0 if none) */
-    double transmissibility_hz;/* frequency of the peak transmissibility (0 if none) */
+    double shock_ratio;        /* max peak / travel over mounts, axes, shocks (NaN if none) */
+    double transmissibility_hz;/* frequency of the peak transmissibility (NaN if none) */
 } vibopt_objective_result;
 
+/* Threads: a handle is used by one thread at a time; distinct handles, also over the same
+ * problem, may run in parallel (the problem is only read; libvibopt(3), THREAD SAFETY). */
 typedef struct vibopt_objective vibopt_objective;
 
 /* vibopt_objective_create: plan every workspace (system, modes, static, shock, harmonic)

@@ -25,7 +25,8 @@ typedef struct vibopt_static_mount {
     double tangent_stiffness[3];  /* N/m: each axis' law's slope df/dd at the equilibrium
                                    * (k for a linear axis) */
     double travel_used[3];        /* signed share of the travel on the deflected side (README,
-                                   * "Travel"): > 0 jounce, < 0 rebound; 0 without travel */
+                                   * "Travel"): > 0 jounce, < 0 rebound; NaN where the axis
+                                   * has no travel limit */
     int has_travel;               /* 1 when the mount has travel limits */
     double moment[3];             /* local a b c, N m: -k_r * (rotation difference of the ends)
                                    * (contract 10.4; 0 without rotational_stiffness) */
@@ -40,6 +41,8 @@ typedef struct vibopt_static_case {
                                    * mount is linear (one direct solve) */
 } vibopt_static_case;
 
+/* Threads: a handle is used by one thread at a time; distinct handles, also over the same
+ * problem, may run in parallel (the problem is only read; libvibopt(3), THREAD SAFETY). */
 typedef struct vibopt_static vibopt_static;
 
 /* vibopt_static_create: workspace for all of p's load cases; NULL when out of memory. */

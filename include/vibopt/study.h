@@ -95,7 +95,7 @@ typedef struct vibopt_study_point {
     int why_infeasible;       /* 0 feasible, 1 the analysis failed (status), 2 a constraint
                                * violated (violated: its index among the checks), 3 y above
                                * epsilon */
-    size_t violated;
+    size_t violated;          /* VIBOPT_NOT_FOUND unless why_infeasible is 2 */
     double *vars;             /* the design (nvars values, SI), owned by the result */
 } vibopt_study_point;
 
@@ -134,6 +134,8 @@ typedef struct vibopt_study_result {
     int interrupted;          /* the stop flag was honoured */
 } vibopt_study_result;
 
+/* Threads: a handle is used by one thread at a time; distinct handles, also over the same
+ * problem, may run in parallel (the problem is only read; libvibopt(3), THREAD SAFETY). */
 typedef struct vibopt_study vibopt_study;
 
 /* 1 when p's file has a `study:` section. */

@@ -10,6 +10,7 @@
 #include "solve/modal_dynamic.h"
 #include "model/tolerance.h"
 #include "core/parallel.h"
+#include "core/blas.h"
 
 
 #define PENALTY_F 1e6   /* objective of a design whose analyses failed */
@@ -175,6 +176,7 @@ static int robust_create(vibopt_objective *o)
 
 vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(p, NULL);
     vibopt_objective *o = calloc(1, sizeof *o);
     if (!o)
@@ -437,8 +439,8 @@ static vibopt_status run_responses(vibopt_objective *o)
 {
     vibopt_objective_result *r = &o->res;
     const vo_design *d = &o->p->design;
-    r->shock_ratio = 0;
-    r->transmissibility_hz = 0;
+    r->shock_ratio = NAN;        /* none until a shock runs (fmax keeps the first value) */
+    r->transmissibility_hz = NAN; /* none until a sweep has a peak */
     r->terms[VIBOPT_TERM_SHOCK_DEFLECTION] = 0;
     r->terms[VIBOPT_TERM_TRANSMISSIBILITY] = 0;
     r->terms[VIBOPT_TERM_ISOLATION] = 0;
@@ -527,6 +529,7 @@ static vibopt_status assemble(vibopt_objective *o)
 
 vibopt_status vibopt_objective_run(vibopt_objective *o, const double *x)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(o, VIBOPT_EARG);
     VO_ARG_MSG(o, !x || vo_all_finite(x, o->nvars),
                "vibopt_objective_run: a design variable is not finite");
@@ -691,6 +694,7 @@ static vibopt_status fd_column(vibopt_objective *o, const double *x, size_t j, d
 vibopt_status vibopt_objective_gradient(vibopt_objective *o, const double *x, const int *free,
                                         double *df, double *dg)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(o, VIBOPT_EARG);
     VO_ARG_MSG(o, x && vo_all_finite(x, o->nvars),
                "vibopt_objective_gradient: no design (NULL) or a variable not finite");

@@ -7,6 +7,7 @@
 #include "solve/analysis_impl.h"
 #include "core/fileio.h"
 #include "core/json.h"
+#include "core/blas.h"
 
 /* "travel": [[lo, hi], [lo, hi], [lo, hi]] per axis u v w (m; null on a side without a
  * limit), and "compression": per axis "negative", "positive" or null (the side whose
@@ -186,7 +187,7 @@ static void tra_json(vo_json *j, const vibopt_problem *p, const vibopt_analysis 
     vo_json_vec(j, "crank_axis", t->crank_axis, 3);
     vo_json_vec(j, "direction", t->direction, 3);
     vo_json_number(j, "angle_to_crank", t->angle_to_crank);
-    vo_json_int(j, "roll_mode", (long long)t->roll_mode + 1);
+    vo_json_int(j, "roll_mode", (long long)t->roll_mode);
     vo_json_number(j, "roll_mode_frequency_hz", t->roll_mode_frequency_hz);
     vo_json_number(j, "torque_decoupling", t->torque_decoupling);
     vo_json_vec(j, "roll_mode_axis", t->mode_axis, 3);
@@ -257,6 +258,7 @@ static void run_json(vo_json *j, const vibopt_run *run)
 
 void vibopt_results_fprint(const vibopt_run *run, FILE *out)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG_VOID(run && run->problem && run->final_design && run->final && out);
     vo_json j;
     vo_json_init(&j, out, 1);

@@ -9,6 +9,7 @@
 #include "solve/shock_impl.h"
 #include "design/robust.h"
 #include "output/summary_events.h"
+#include "core/blas.h"
 
 int vo_summary_decimals(const vibopt_problem *p, vo_quantity q, int si_decimals)
 {
@@ -280,7 +281,7 @@ static void tra_lines(const vibopt_problem *p, const vibopt_analysis *a, FILE *o
             vo_show(ang, sizeof ang, p, VO_Q_ANGLE, t->angle_to_crank, 3));
     fprintf(out, "  roll mode %zu (%.2f Hz) takes %.1f%% of a crank torque's energy; its axis is "
                  "%s off the TRA and passes %s from the COG\n",
-            t->roll_mode + 1, t->roll_mode_frequency_hz, 100 * t->torque_decoupling,
+            t->roll_mode, t->roll_mode_frequency_hz, 100 * t->torque_decoupling,
             vo_show(rma, sizeof rma, p, VO_Q_ANGLE, t->roll_mode_angle, 3),
             vo_show(off, sizeof off, p, VO_Q_LENGTH, t->axis_offset, 3));
 }
@@ -521,6 +522,7 @@ static void state_lines(const vibopt_problem *p, FILE *out)
 
 void vibopt_summary_fprint(const vibopt_run *run, FILE *out)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG_VOID(run && run->final_design && run->final && out);
     const vibopt_problem *p = run->final_design;
     const vibopt_analysis *a = run->final;

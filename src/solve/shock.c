@@ -7,6 +7,7 @@
 #include "solve/assemble_impl.h"
 #include "solve/cmodes.h"
 #include "solve/shock_impl.h"
+#include "core/blas.h"
 
 /* Method. In complex modal coordinates every output (body DOF or mount deflection) is
  *   y_k(t) = Re sum_j c_kj h_j(t),  h_j' = lambda_j h_j + a(t),  h_j(0) = 0,
@@ -58,6 +59,7 @@ static int alloc_results(vibopt_shock *w)
 
 vibopt_shock *vibopt_shock_create(const vibopt_problem *p)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     return p ? vo_shock_create_slots(p, p->nshocks, seg_capacity(p)) : NULL;
 }
 
@@ -184,6 +186,7 @@ const vibopt_shock_result *vibopt_shock_get(const vibopt_shock *w, size_t i)
 vibopt_status vibopt_shock_plan(vibopt_shock *w, const vibopt_problem *p,
                                 const vibopt_system *s)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(w, VIBOPT_EARG);
     VO_ARG_MSG(w, p && s, "vibopt_shock_plan: no problem or system (NULL)");
     w->planned = 0;
@@ -679,8 +682,8 @@ static void store_mount(const vibopt_shock *w, const vibopt_problem *p, size_t m
         mp->total_min[a] = w->has_op ? dop[a] + w->mn[k] : w->mn[k];
         mp->peak_force[a] = fmax(fabs(vo_shock_mount_force(w, p, m, a, w->mx[k])),
                                  fabs(vo_shock_mount_force(w, p, m, a, w->mn[k])));
-        mp->utilisation[a] = -1;
-        mp->peak_travel_used[a] = 0;
+        mp->utilisation[a] = NAN;      /* not available: no travel on the axis */
+        mp->peak_travel_used[a] = NAN; /* not available: no limit on the axis */
         if (!mt->has_travel)
             continue;
         if (mt->travel[a] > 0)
@@ -697,8 +700,8 @@ static void store_mount(const vibopt_shock *w, const vibopt_problem *p, size_t m
 void vo_shock_store_result(vibopt_shock *w, const vibopt_problem *p, size_t idx)
 {
     vibopt_shock_result *r = &w->res[idx];
-    r->max_utilisation = 0;
-    r->max_travel_used = 0;
+    r->max_utilisation = NAN; /* none until an axis has them (fmax keeps a number) */
+    r->max_travel_used = NAN;
     for (size_t b = 0; b < w->nb; b++)
         for (size_t a = 0; a < 3; a++) {
             vibopt_shock_body_peak *bp = &r->bodies[b];
@@ -718,6 +721,7 @@ void vo_shock_store_result(vibopt_shock *w, const vibopt_problem *p, size_t idx)
 
 vibopt_status vibopt_shock_run(vibopt_shock *w, const vibopt_problem *p, size_t idx)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(w, VIBOPT_EARG);
     VO_ARG_MSG(w, p, "vibopt_shock_run: no problem (NULL)");
     if (routed(w, idx) != w) {   /* planned at the shock's own operating point */
@@ -817,6 +821,7 @@ static vibopt_status nl_response(const vibopt_shock *w, size_t idx, double t, do
 vibopt_status vibopt_shock_response(const vibopt_shock *w, size_t idx, double t, double *q,
                                     double *d)
 {
+    VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     if (!w || idx >= w->nshocks)
         return VIBOPT_EARG;
     if (routed(w, idx) != w)
