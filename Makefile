@@ -19,6 +19,8 @@ SUNDIALS_LIBS := -lsundials_cvode -lsundials_sunlinsoldense -lsundials_sunmatrix
                  -lsundials_nvecserial
 # the documentation's tests: the results schema (jsonschema), the examples' keys (yaml)
 DEBIAN_PKGS += python3-jsonschema python3-yaml
+# the Python module (make python): the headers, numpy's C API and pytest for its tests
+DEBIAN_PKGS += python3-dev python3-numpy python3-pytest
 
 WARN     := -std=c11 -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
             -Wmissing-prototypes -Wconversion
@@ -117,6 +119,10 @@ deps:
 	command -v python3 >/dev/null 2>&1 || missing="$$missing python3"; \
 	python3 -c 'import jsonschema' >/dev/null 2>&1 || missing="$$missing python3-jsonschema"; \
 	python3 -c 'import yaml' >/dev/null 2>&1 || missing="$$missing python3-yaml"; \
+	[ -f "$$($(PYTHON) -c 'import sysconfig; print(sysconfig.get_config_var("INCLUDEPY"))' 2>/dev/null)/Python.h" ] || \
+	  missing="$$missing python3-dev"; \
+	$(PYTHON) -c 'import numpy' >/dev/null 2>&1 || missing="$$missing python3-numpy"; \
+	$(PYTHON) -c 'import pytest' >/dev/null 2>&1 || missing="$$missing python3-pytest"; \
 	command -v man >/dev/null 2>&1 || missing="$$missing man-db"; \
 	command -v ccx >/dev/null 2>&1 || missing="$$missing calculix-ccx"; \
 	command -v $(CLANG) >/dev/null 2>&1 || missing="$$missing clang"; \
@@ -210,6 +216,47 @@ vibopt.pc: Makefile
 vibopt-report.pc: Makefile
 	@printf $(PC_HEAD)'Name: vibopt-report\nDescription: engine-mount layout design: reports, plots and trade studies\nVersion: %s\nRequires: vibopt\nRequires.private: plplot\nLibs: -L$${libdir} -lvibopt-report\nCflags: -I$${includedir}\n' \
 	  '$(VERSION)' > $@
+
+# --- the Python module ---------------------------------------------------------
+# make python: build/python/vibopt/ (the package and its extension _vibopt, linked against
+# the build's shared libraries with a run path found from the build tree), for
+# PYTHONPATH=build/python. The interpreter: Debian's python3 with numpy where it is there.
+PYTHON   ?= $(if $(wildcard /usr/bin/python3),/usr/bin/python3,python3)
+PY_SRC   := $(wildcard src/python/*.c)
+PY_HDRS  := $(wildcard src/python/*.h)
+PY_PKG   := $(wildcard src/python/vibopt/*.py)
+PY_OUT   := $(B)/python/vibopt
+PY_EXT   = $(shell $(PYTHON) -c 'import sysconfig; print(sysconfig.get_config_var("EXT_SUFFIX"))')
+PY_CFLAGS = $(shell $(PYTHON)-config --includes 2>/dev/null || \
+              $(PYTHON) -c 'import sysconfig; print("-I" + sysconfig.get_paths()["include"])') \
+            -I$(shell $(PYTHON) -c 'import numpy; print(numpy.get_include())')
+# where make install puts the package: the interpreter's platlib under PREFIX (Debian's
+# /usr/local/lib/python3.X/dist-packages for PREFIX=/usr/local)
+PY_SITE   = $(shell $(PYTHON) src/python/sitedir.py $(PREFIX))
+PY_WARN  := -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wconversion
+PY_OBJ    = $(PY_SRC:src/python/%.c=$(B)/python/obj/%.o)
+
+$(B)/python/obj/%.o: src/python/%.c $(PY_HDRS) $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) -D_GNU_SOURCE -Iinclude $(PY_CFLAGS) $(PY_WARN) $(OPT) -fPIC -fvisibility=hidden \
+	  $(CFLAGS) -c $< -o $@
+
+# the run path: the build tree ($ORIGIN/../../..) when built, $(PREFIX)/lib when installed
+$(B)/python/_vibopt.so: $(PY_SRC:src/python/%.c=$(B)/python/obj/%.o) libvibopt.so libvibopt-report.so
+	$(CC) -shared $(OPT) $(LDFLAGS) -o $@ $(filter %.o,$^) -L. -lvibopt-report -lvibopt \
+	  -Wl,-rpath,'$$ORIGIN/../../..'
+
+$(B)/python/_vibopt-install.so: $(PY_SRC:src/python/%.c=$(B)/python/obj/%.o) libvibopt.so libvibopt-report.so
+	$(CC) -shared $(OPT) $(LDFLAGS) -o $@ $(filter %.o,$^) -L. -lvibopt-report -lvibopt \
+	  -Wl,-rpath,$(PREFIX)/lib
+
+.PHONY: python python-install-ext
+python: $(B)/python/_vibopt.so $(PY_PKG)
+	@mkdir -p $(PY_OUT)
+	cp $(PY_PKG) $(PY_OUT)/
+	cp $(B)/python/_vibopt.so $(PY_OUT)/_vibopt$(PY_EXT)
+
+# tests/cli/python.sh runs tests/python with pytest against build/python
 
 # --- tests -------------------------------------------------------------------
 $(B)/tests/%: tests/%.c $(STATIC_LIBS) $(HDRS)

@@ -1,0 +1,164 @@
+# python/vibopt/__init__.py: the vibopt Python module: load problems, analyse, optimise,
+# change any quantity by name (Problem.mounts["front-left"].stiffness = ...), write the
+# problem file back. The computing is the C extension _vibopt over libvibopt.
+"""vibopt: engine-mount layout design from Python, over libvibopt.
+
+    import vibopt
+    p = vibopt.load("problems/engine.problem")
+    r = p.analyze()
+    print(r.modes.frequency_hz, r.modes.decoupling)
+    p.mounts["front-left"].stiffness = [2e5, 2e5, 4e5]      # N/m, local u v w
+    run = p.optimize(jobs=2)
+    run.problem.write("engine-optimum.problem")
+
+Every number is SI (m, rad, kg, N, N/m, N s/m, Hz); arrays are numpy. Errors of the
+library raise vibopt.Error, with .file, .line, .column and .key when the message
+has the FILE:LINE:COLUMN: key: form. The GIL is released while the library
+computes, so analyses in several threads run side by side. See vibopt-python(3).
+"""
+from ._vibopt import Error, Results, Run, library_version, capi_stub
+from ._vibopt import Problem as _CProblem
+
+__all__ = ["load", "loads", "Problem", "Results", "Run", "Error", "Item", "Items",
+           "library_version"]
+__version__ = library_version()
+
+# the attributes an item of each list is known to have (for dir() and tab completion; the
+# library decides what a key accepts)
+_KNOWN = {
+    "mounts": ("position", "orientation", "stiffness", "damping", "loss_factor", "travel",
+               "rotational_stiffness", "rotational_damping"),
+    "bodies": ("mass", "cog", "inertia"),
+    "loads": ("force", "moment", "acceleration"),
+}
+_LIST_KEY = {"mounts": "mounts", "bodies": "bodies", "loads": "load_cases"}
+
+
+class Item:
+    """One named item of a problem list (a mount, a body, a load case).
+
+    Reading an attribute reads the quantity of that name by key path
+    ("mounts[front-left].stiffness"), SI, as a float or a numpy array; assigning
+    sets it (checked as the file is; only this item changes; vibopt.Error when
+    refused, the problem unchanged). item.text(key) / item.set_text(key, yaml) reach
+    what is not a plain list of numbers (curves, dynamic:, attachment:, ...).
+    """
+
+    __slots__ = ("_problem", "_kind", "_name")
+
+    def __init__(self, problem, kind, name):
+        object.__setattr__(self, "_problem", problem)
+        object.__setattr__(self, "_kind", kind)
+        object.__setattr__(self, "_name", name)
+
+    @property
+    def name(self):
+        """The item's name."""
+        return self._name
+
+    def key(self, attr):
+        """The key path of attribute attr of this item."""
+        return "%s[%s].%s" % (_LIST_KEY[self._kind], self._name, attr)
+
+    def __getattr__(self, attr):
+        if attr.startswith("_"):
+            raise AttributeError(attr)
+        return self._problem.get(self.key(attr))
+
+    def __setattr__(self, attr, value):
+        if attr.startswith("_") or attr == "name":
+            raise AttributeError("%s cannot be set" % attr)
+        self._problem.set(self.key(attr), value)
+
+    def text(self, attr=None):
+        """The YAML text of the item (or of one of its keys) as it now stands."""
+        key = "%s[%s]" % (_LIST_KEY[self._kind], self._name)
+        return self._problem.get_text(key + ("." + attr if attr else ""))
+
+    def set_text(self, attr, yaml):
+        """Set one of the item's keys to YAML text (units allowed)."""
+        self._problem.set_text(self.key(attr), yaml)
+
+    def __dir__(self):
+        return sorted(set(_KNOWN.get(self._kind, ())) | {"name", "key", "text", "set_text"})
+
+    def __repr__(self):
+        return "<vibopt %s %r>" % (self._kind[:-1] if self._kind != "bodies" else "body",
+                                   self._name)
+
+
+class Items:
+    """The named items of one list of a problem (mounts, bodies or load cases), in file
+    order: items["name"] is an Item; len(), iteration (names), `in`; add(yaml) and
+    del items["name"] change the list."""
+
+    def __init__(self, problem, kind):
+        self._problem = problem
+        self._kind = kind
+
+    def names(self):
+        """The names in file order."""
+        return self._problem.names(self._kind)
+
+    def __len__(self):
+        return len(self.names())
+
+    def __iter__(self):
+        return iter(self.names())
+
+    def __contains__(self, name):
+        return name in self.names()
+
+    def __getitem__(self, name):
+        if name not in self.names():
+            raise KeyError(name)
+        return Item(self._problem, self._kind, name)
+
+    def __delitem__(self, name):
+        self._problem.remove(self._kind, name)
+
+    def add(self, yaml):
+        """Add an item given as a YAML mapping (as the file would write it)."""
+        self._problem.add(self._kind, yaml)
+
+    def items(self):
+        return [(n, self[n]) for n in self.names()]
+
+    def __repr__(self):
+        return "<vibopt %s: %s>" % (self._kind, ", ".join(self.names()))
+
+
+class Problem(_CProblem):
+    __doc__ = _CProblem.__doc__ + """
+
+    p.mounts["front-left"].stiffness, p.bodies["engine"].mass, p.loads["weight"]:
+    the items by name (vibopt.Items of vibopt.Item); p.get(key) / p.set(key, value)
+    by key path; p.analyze() -> Results; p.optimize(jobs=N) -> Run;
+    p.monte_carlo(), p.sensitivity(), p.doe(); p.write(path), p.text().
+    """
+
+    @property
+    def mounts(self):
+        """The mounts by name: p.mounts["front-left"].stiffness (N/m, local u v w)."""
+        return Items(self, "mounts")
+
+    @property
+    def bodies(self):
+        """The bodies by name: p.bodies["engine"].mass (kg), .cog (m), .inertia."""
+        return Items(self, "bodies")
+
+    @property
+    def loads(self):
+        """The static load cases by name: p.loads["weight"]."""
+        return Items(self, "loads")
+
+
+def load(path):
+    """load(path) -> Problem: read and validate a .problem file (vibopt.Error when bad)."""
+    return Problem(path)
+
+
+def loads(text, filename="<string>"):
+    """loads(text, filename="<string>") -> Problem: read a problem from a string; filename
+    is used in messages and to find relative tables."""
+    return Problem(text=text, filename=filename)
