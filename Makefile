@@ -79,7 +79,7 @@ SHARED_LIBS := $(SO_CORE) libvibopt.so.$(SOMAJOR) libvibopt.so \
 # the manual pages by section; vibopt-internals(7) is built (its map of the sources is
 # generated from each file's first comment, so that it cannot miss a file)
 MAN1     := src/cli/vibopt.1
-MAN3     := src/cli/libvibopt.3
+MAN3     := src/cli/libvibopt.3 src/cli/vibopt-python.3
 MAN5     := src/cli/vibopt-problem.5 src/cli/vibopt-results.5
 MAN7     := $(B)/man/vibopt-internals.7
 MANPAGES := $(MAN1) $(MAN3) $(MAN5) $(MAN7)
@@ -293,7 +293,7 @@ $(B)/asan-tests/%: tests/%.c $(B)/libvibopt-asan.a $(HDRS)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS_ALL) -I$(B)/tests $(WARN) -O1 -g $(SAN) $(CFLAGS) $< -o $@ $(B)/libvibopt-asan.a $(TLIBS) $(LIBS)
 
-tests: $(TESTS) $(ATESTS) vibopt libs man
+tests: $(TESTS) $(ATESTS) vibopt libs man python
 
 # --- the other builds make check runs the harmonic tests in ---------------------------------
 # clang (warnings are errors here: the library, the command and the tests stay clean with
@@ -380,7 +380,7 @@ LIBDIR_I := $(DESTDIR)$(PREFIX)/lib
 MANDIR_I := $(DESTDIR)$(PREFIX)/share/man
 DATADIR_I := $(DESTDIR)$(PREFIX)/share/vibopt
 
-install: vibopt libs man
+install: vibopt libs man $(B)/python/_vibopt-install.so
 	install -d $(DESTDIR)$(PREFIX)/bin $(LIBDIR_I)/pkgconfig $(DESTDIR)$(PREFIX)/include/vibopt \
 	  $(MANDIR_I)/man1 $(MANDIR_I)/man3 $(MANDIR_I)/man5 $(MANDIR_I)/man7 $(DATADIR_I)
 	install -m 755 vibopt $(DESTDIR)$(PREFIX)/bin/vibopt
@@ -398,6 +398,9 @@ install: vibopt libs man
 	install -m 644 $(MAN5) $(MANDIR_I)/man5/
 	install -m 644 $(MAN7) $(MANDIR_I)/man7/
 	install -m 644 $(SCHEMA) $(DATADIR_I)/
+	install -d $(DESTDIR)$(PY_SITE)/vibopt
+	install -m 644 $(PY_PKG) $(DESTDIR)$(PY_SITE)/vibopt/
+	install -m 755 $(B)/python/_vibopt-install.so $(DESTDIR)$(PY_SITE)/vibopt/_vibopt$(PY_EXT)
 
 uninstall:
 	rm -f $(DESTDIR)$(PREFIX)/bin/vibopt $(DESTDIR)$(PREFIX)/include/vibopt.h \
@@ -405,7 +408,7 @@ uninstall:
 	      $(LIBDIR_I)/pkgconfig/vibopt.pc $(LIBDIR_I)/pkgconfig/vibopt-report.pc \
 	      $(foreach m,$(MANPAGES),$(MANDIR_I)/man$(subst .,,$(suffix $(m)))/$(notdir $(m))) \
 	      $(DATADIR_I)/$(notdir $(SCHEMA))
-	rm -rf $(DESTDIR)$(PREFIX)/include/vibopt
+	rm -rf $(DESTDIR)$(PREFIX)/include/vibopt $(DESTDIR)$(PY_SITE)/vibopt
 	rmdir $(DATADIR_I) 2>/dev/null || :
 
 clean:

@@ -51,6 +51,23 @@ static const char *status_name(vibopt_status st)
     return "UNKNOWN";
 }
 
+/* a key path ("mounts[front-left].stiffness", "design.optimizer.algorithm"), not a file name */
+static int looks_like_key(const char *s, size_t n)
+{
+    static const char *const file_ends[] = {".problem", ".csv", ".yaml", ".json"};
+    if (!isalpha((unsigned char)s[0]) && s[0] != '_')
+        return 0;
+    for (size_t i = 0; i < n; i++)
+        if (isspace((unsigned char)s[i]) || s[i] == '/')
+            return 0;
+    for (size_t i = 0; i < sizeof file_ends / sizeof file_ends[0]; i++) {
+        size_t k = strlen(file_ends[i]);
+        if (n >= k && !memcmp(s + n - k, file_ends[i], k))
+            return 0;
+    }
+    return 1;
+}
+
 /* "FILE:LINE:COLUMN: key: text": the first ":digits:digits: " ends the file name; the key is
  * the next word when a ": " follows it */
 static void parse_message(const char *msg, PyObject *exc)
@@ -74,7 +91,7 @@ static void parse_message(const char *msg, PyObject *exc)
         break;
     }
     const char *sep = strstr(rest, ": ");
-    if (sep && sep > rest && !memchr(rest, ' ', (size_t)(sep - rest)))
+    if (sep && sep > rest && looks_like_key(rest, (size_t)(sep - rest)))
         key = PyUnicode_FromStringAndSize(rest, sep - rest);
     PyObject *ln = line >= 0 ? PyLong_FromLong(line) : Py_NewRef(Py_None);
     PyObject *cl = col >= 0 ? PyLong_FromLong(col) : Py_NewRef(Py_None);

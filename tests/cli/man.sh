@@ -7,7 +7,7 @@
 VIBOPT=${1:-./vibopt}
 . "$(dirname "$0")/common.shlib"
 PAGE=${MANPAGE:-src/cli/vibopt.1}
-PAGES=${MANPAGES:-"src/cli/vibopt.1 src/cli/libvibopt.3 src/cli/vibopt-problem.5 src/cli/vibopt-results.5 build/man/vibopt-internals.7"}
+PAGES=${MANPAGES:-"src/cli/vibopt.1 src/cli/libvibopt.3 src/cli/vibopt-python.3 src/cli/vibopt-problem.5 src/cli/vibopt-results.5 build/man/vibopt-internals.7"}
 
 if ! command -v man >/dev/null 2>&1; then
     echo "  FAIL: 'man' is not installed: this check needs man-db (Debian package man-db;"

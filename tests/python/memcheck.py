@@ -1,0 +1,28 @@
+# tests/python/memcheck.py: a short tour of the module for valgrind (tests/cli/python.sh
+# runs it under memcheck): load, an error, analyses with and without a selection, changes,
+# results.json, a copy, the sensitivity table and a short optimisation. Not a pytest file.
+import sys
+
+import vibopt
+
+path = sys.argv[1]
+p = vibopt.load(path)
+try:
+    vibopt.loads("vibopt: 1\nname: x\nbodies: 3\n", filename="bad.problem")
+except vibopt.Error as e:
+    assert e.line == 3
+r = p.analyze()
+j = r.json
+f = r.modes.frequency_hz, r.static["weight"].deflection, r.harmonic["unbalance"].amplitude
+s = r.shock["vertical-shock"].peak_deflection, r.tra, r.center_of_stiffness
+p.mounts["front-left"].stiffness = [2e5, 2e5, 4e5]
+try:
+    p.mounts["front-left"].stiffness = [-1, 0, 0]
+except vibopt.Error:
+    pass
+q = p.copy()
+for _ in range(3):
+    r2 = q.analyze(analyses=("modes", "static"))
+del r
+sens = p.sensitivity()
+print("memcheck.py: ok", len(j), f[0][0], sens.derivative.shape)
