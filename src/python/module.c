@@ -720,7 +720,7 @@ PyMODINIT_FUNC PyInit__vibopt(void)
         "(else None); e.status names the library's status (EINPUT, EARG, ...).",
         NULL, NULL);
     if (!simple_namespace || !vp_Error || PyType_Ready(&vp_ProblemType) < 0 ||
-        PyType_Ready(&vp_ResultsType) < 0 || PyType_Ready(&vp_RunType) < 0)
+        PyType_Ready(&vp_ResultsType) < 0 || PyType_Ready(&vp_RecordType) < 0 || PyType_Ready(&vp_RunType) < 0)
         return Py_DECREF(m), NULL;
     Py_INCREF(vp_Error);
     PyModule_AddObject(m, "Error", vp_Error);

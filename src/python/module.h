@@ -65,6 +65,15 @@ PyObject *vp_results_new(PyObject *owner, vp_state *st, vibopt_analysis *own,
                          const vibopt_analysis *a, const vibopt_problem *p,
                          const vibopt_run *run);
 
+/* Records (record.c): a view of one C result struct, its attributes built when read; keep
+ * (a reference taken) keeps base alive */
+typedef enum vp_record_kind {
+    VP_REC_MODES, VP_REC_STATIC, VP_REC_SHOCK, VP_REC_HARMONIC, VP_REC_HARMONIC_MOUNTS
+} vp_record_kind;
+extern PyTypeObject vp_RecordType;
+PyObject *vp_record_new(PyObject *keep, const vibopt_problem *p, vp_record_kind kind,
+                        const void *base);
+
 /* the studies (studies.c): Problem methods */
 PyObject *vp_problem_optimize(ProblemObject *self, PyObject *args, PyObject *kw);
 PyObject *vp_problem_monte_carlo(ProblemObject *self, PyObject *args, PyObject *kw);

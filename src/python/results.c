@@ -16,7 +16,8 @@ typedef struct ResultsObject {
     const vibopt_problem *p;
     int has_run;
     vibopt_run run;
-    PyObject *modes, *statics, *shocks, *harmonics, *json;   /* built on first use */
+    PyObject *json;           /* built on first use (the records are built on each use:
+                               * they hold the Results, which must not hold them) */
 } ResultsObject;
 
 PyObject *vp_results_new(PyObject *owner, vp_state *st, vibopt_analysis *own,
@@ -38,7 +39,7 @@ PyObject *vp_results_new(PyObject *owner, vp_state *st, vibopt_analysis *own,
     r->has_run = run != NULL;
     if (run)
         r->run = *run;
-    r->modes = r->statics = r->shocks = r->harmonics = r->json = NULL;
+    r->json = NULL;
     return (PyObject *)r;
 }
 
@@ -52,10 +53,6 @@ static void results_dealloc(ResultsObject *r)
     }
     vp_state_decref(r->st);
     Py_XDECREF(r->owner);
-    Py_XDECREF(r->modes);
-    Py_XDECREF(r->statics);
-    Py_XDECREF(r->shocks);
-    Py_XDECREF(r->harmonics);
     Py_XDECREF(r->json);
     PyObject_Free(r);
 }
@@ -69,270 +66,61 @@ static int valid(const ResultsObject *r, unsigned bit, const char *what)
     return 0;
 }
 
-static PyObject *labels(const vibopt_problem *p, size_t n)
-{
-    PyObject *l = PyList_New((Py_ssize_t)n);
-    for (size_t k = 0; l && k < n; k++) {
-        char buf[300];
-        vibopt_problem_dof_label(p, k, buf, sizeof buf);
-        PyObject *s = PyUnicode_FromString(buf);
-        if (!s)
-            return Py_DECREF(l), NULL;
-        PyList_SET_ITEM(l, (Py_ssize_t)k, s);
-    }
-    return l;
-}
-
-/* --- modes --------------------------------------------------------------------------------- */
-
-static PyObject *make_modes(const ResultsObject *r)
-{
-    const vibopt_modes *m = vibopt_analysis_modes(r->a);
-    size_t n = m->n;
-    PyObject *d = PyDict_New();
-    if (!d)
-        return NULL;
-    PyObject *dom = PyList_New((Py_ssize_t)n);
-    for (size_t i = 0; dom && i < n; i++) {
-        char buf[300];
-        vibopt_problem_dof_label(r->p, m->dominant[i], buf, sizeof buf);
-        PyObject *s = PyUnicode_FromString(buf);
-        if (!s)
-            Py_CLEAR(dom);
-        else
-            PyList_SET_ITEM(dom, (Py_ssize_t)i, s);
-    }
-    if (vp_put(d, "frequency_hz", vp_array1(m->freq_hz, n)) < 0 ||
-        vp_put(d, "omega2", vp_array1(m->omega2, n)) < 0 ||
-        vp_put(d, "ked", vp_array2(m->ked, n, n)) < 0 ||
-        vp_put(d, "shape", vp_array2(m->shape, n, n)) < 0 ||
-        vp_put(d, "phi", vp_array2(m->phi, n, n)) < 0 ||
-        vp_put(d, "decoupling", vp_array1(m->decoupling, n)) < 0 ||
-        vp_put(d, "dominant", dom) < 0 ||
-        vp_put(d, "dominant_index", vp_array_size(m->dominant, n)) < 0 ||
-        vp_put(d, "cluster", vp_array_size(m->cluster, n)) < 0 ||
-        vp_put(d, "dofs", labels(r->p, n)) < 0 ||
-        vp_put(d, "dynamic", PyBool_FromLong(m->dynamic)) < 0 ||
-        vp_put(d, "static_rate_hz", m->dynamic ? vp_array1(m->static_rate_hz, n)
-                                               : Py_NewRef(Py_None)) < 0)
-        return Py_DECREF(d), NULL;
-    return vp_namespace(d);
-}
+/* --- modes, static load cases, shocks, harmonic sweeps: records by name ----------------------- */
 
 static PyObject *results_modes(ResultsObject *r, void *unused)
 {
     (void)unused;
-    if (!r->modes && valid(r, VIBOPT_ANALYSIS_MODES, "modes"))
-        r->modes = make_modes(r);
-    return Py_XNewRef(r->modes);
-}
-
-/* --- per-item tables: fields of a C struct array as (items x width) arrays ------------------ */
-
-typedef struct field {
-    const char *name;
-    size_t offset;
-    size_t width;   /* doubles per item at offset */
-} field;
-
-/* d[f.name] = (n x width) array of the doubles at f.offset in n structs of size `size` */
-static int put_fields(PyObject *d, const void *base, size_t n, size_t size, const field *f,
-                      size_t nf)
-{
-    for (size_t k = 0; k < nf; k++) {
-        npy_intp dims[2] = {(npy_intp)n, (npy_intp)f[k].width};
-        PyObject *a = vp_array(NULL, f[k].width == 1 ? 1 : 2, dims);
-        if (!a)
-            return -1;
-        double *out = PyArray_DATA((PyArrayObject *)a);
-        for (size_t i = 0; i < n; i++)
-            memcpy(out + i * f[k].width, (const char *)base + i * size + f[k].offset,
-                   f[k].width * sizeof(double));
-        if (vp_put(d, f[k].name, a) < 0)
-            return -1;
-    }
-    return 0;
-}
-
-static PyObject *names_of(const vibopt_problem *p, vibopt_item what)
-{
-    size_t n = vibopt_problem_count(p, what);
-    PyObject *l = PyList_New((Py_ssize_t)n);
-    for (size_t i = 0; l && i < n; i++) {
-        PyObject *s = PyUnicode_FromString(vibopt_problem_item_name(p, what, i));
-        if (!s)
-            return Py_DECREF(l), NULL;
-        PyList_SET_ITEM(l, (Py_ssize_t)i, s);
-    }
-    return l;
-}
-
-#define F(type, member, w) {#member, offsetof(type, member), w}
-
-/* --- static -------------------------------------------------------------------------------- */
-
-static const field static_body_fields[] = {
-    F(vibopt_static_body, translation, 3), F(vibopt_static_body, rotation, 3),
-    F(vibopt_static_body, tilt, 1)};
-static const field static_mount_fields[] = {
-    F(vibopt_static_mount, deflection, 3), F(vibopt_static_mount, force, 3),
-    F(vibopt_static_mount, tangent_stiffness, 3), F(vibopt_static_mount, travel_used, 3),
-    F(vibopt_static_mount, moment, 3)};
-
-static PyObject *static_case(const ResultsObject *r, const vibopt_static_case *c)
-{
-    size_t nb = vibopt_problem_count(r->p, VIBOPT_BODIES);
-    size_t nm = vibopt_problem_count(r->p, VIBOPT_MOUNTS);
-    size_t n = vibopt_problem_dofs(r->p);
-    PyObject *d = PyDict_New();
-    if (!d)
+    if (!valid(r, VIBOPT_ANALYSIS_MODES, "modes"))
         return NULL;
-    PyObject *cor = vp_array2(NULL, nb, 3);
-    for (size_t b = 0; cor && b < nb; b++)
-        for (int k = 0; k < 3; k++)
-            ((double *)PyArray_DATA((PyArrayObject *)cor))[3 * b + (size_t)k] =
-                c->bodies[b].has_center_of_rotation ? c->bodies[b].center_of_rotation[k] : NAN;
-    if (vp_put(d, "q", vp_array1(c->q, n)) < 0 || vp_put(d, "f", vp_array1(c->f, n)) < 0 ||
-        put_fields(d, c->bodies, nb, sizeof *c->bodies, static_body_fields, 3) < 0 ||
-        vp_put(d, "center_of_rotation", cor) < 0 ||
-        put_fields(d, c->mounts, nm, sizeof *c->mounts, static_mount_fields, 5) < 0 ||
-        vp_put(d, "iterations", PyLong_FromSize_t(c->iterations)) < 0 ||
-        vp_put(d, "bodies", names_of(r->p, VIBOPT_BODIES)) < 0 ||
-        vp_put(d, "mounts", names_of(r->p, VIBOPT_MOUNTS)) < 0)
-        return Py_DECREF(d), NULL;
-    return vp_namespace(d);
+    return vp_record_new((PyObject *)r, r->p, VP_REC_MODES, vibopt_analysis_modes(r->a));
 }
+
+/* name -> record of each item of the list `what`, item i's struct from get(w, i) */
+typedef const void *(*item_get)(const void *w, size_t i);
+
+static PyObject *records(ResultsObject *r, vibopt_item what, vp_record_kind kind,
+                         const void *w, item_get get)
+{
+    PyObject *d = PyDict_New();
+    for (size_t i = 0; d && i < vibopt_problem_count(r->p, what); i++) {
+        PyObject *c = vp_record_new((PyObject *)r, r->p, kind, get(w, i));
+        if (!c || PyDict_SetItemString(d, vibopt_problem_item_name(r->p, what, i), c) < 0)
+            Py_CLEAR(d);
+        Py_XDECREF(c);
+    }
+    return d;
+}
+
+static const void *static_item(const void *w, size_t i) { return vibopt_static_get(w, i); }
+static const void *shock_item(const void *w, size_t i) { return vibopt_shock_get(w, i); }
+static const void *harmonic_item(const void *w, size_t i) { return vibopt_harmonic_get(w, i); }
 
 static PyObject *results_static(ResultsObject *r, void *unused)
 {
     (void)unused;
-    if (r->statics || !valid(r, VIBOPT_ANALYSIS_STATIC, "static"))
-        return Py_XNewRef(r->statics);
-    const vibopt_static *w = vibopt_analysis_static(r->a);
-    PyObject *d = PyDict_New();
-    for (size_t i = 0; d && i < vibopt_problem_count(r->p, VIBOPT_LOADS); i++) {
-        PyObject *c = static_case(r, vibopt_static_get(w, i));
-        if (!c || PyDict_SetItemString(d, vibopt_problem_item_name(r->p, VIBOPT_LOADS, i), c) < 0)
-            Py_CLEAR(d);
-        Py_XDECREF(c);
-    }
-    r->statics = d;
-    return Py_XNewRef(d);
-}
-
-/* --- shocks -------------------------------------------------------------------------------- */
-
-static const field shock_mount_fields[] = {
-    F(vibopt_shock_mount_peak, peak_deflection, 3), F(vibopt_shock_mount_peak, time_of_peak, 3),
-    F(vibopt_shock_mount_peak, max_deflection, 3), F(vibopt_shock_mount_peak, time_of_max, 3),
-    F(vibopt_shock_mount_peak, min_deflection, 3), F(vibopt_shock_mount_peak, time_of_min, 3),
-    F(vibopt_shock_mount_peak, utilisation, 3), F(vibopt_shock_mount_peak, peak_travel_used, 3),
-    F(vibopt_shock_mount_peak, peak_force, 3), F(vibopt_shock_mount_peak, total_max, 3),
-    F(vibopt_shock_mount_peak, total_min, 3)};
-static const field shock_body_fields[] = {
-    F(vibopt_shock_body_peak, peak_translation, 3),
-    F(vibopt_shock_body_peak, time_of_translation, 3),
-    F(vibopt_shock_body_peak, peak_rotation, 3), F(vibopt_shock_body_peak, time_of_rotation, 3)};
-
-static PyObject *shock_case(const ResultsObject *r, const vibopt_shock_result *s)
-{
-    PyObject *d = PyDict_New();
-    if (!d)
+    if (!valid(r, VIBOPT_ANALYSIS_STATIC, "static"))
         return NULL;
-    if (vp_put(d, "t_end", PyFloat_FromDouble(s->t_end)) < 0 ||
-        vp_put(d, "dt_output", PyFloat_FromDouble(s->dt_output)) < 0 ||
-        vp_put(d, "step", PyFloat_FromDouble(s->step)) < 0 ||
-        vp_put(d, "integrated", PyBool_FromLong(s->integrated)) < 0 ||
-        vp_put(d, "steps", PyLong_FromSize_t(s->steps)) < 0 ||
-        vp_put(d, "max_utilisation", PyFloat_FromDouble(s->max_utilisation)) < 0 ||
-        vp_put(d, "max_travel_used", PyFloat_FromDouble(s->max_travel_used)) < 0 ||
-        put_fields(d, s->mounts, s->nmounts, sizeof *s->mounts, shock_mount_fields, 11) < 0 ||
-        put_fields(d, s->bodies, s->nbodies, sizeof *s->bodies, shock_body_fields, 4) < 0 ||
-        vp_put(d, "bodies", names_of(r->p, VIBOPT_BODIES)) < 0 ||
-        vp_put(d, "mounts", names_of(r->p, VIBOPT_MOUNTS)) < 0)
-        return Py_DECREF(d), NULL;
-    return vp_namespace(d);
+    return records(r, VIBOPT_LOADS, VP_REC_STATIC, vibopt_analysis_static(r->a),
+                   static_item);
 }
 
 static PyObject *results_shock(ResultsObject *r, void *unused)
 {
     (void)unused;
-    if (r->shocks || !valid(r, VIBOPT_ANALYSIS_SHOCK, "shock"))
-        return Py_XNewRef(r->shocks);
-    const vibopt_shock *w = vibopt_analysis_shock(r->a);
-    PyObject *d = PyDict_New();
-    for (size_t i = 0; d && i < vibopt_problem_count(r->p, VIBOPT_SHOCKS); i++) {
-        PyObject *c = shock_case(r, vibopt_shock_get(w, i));
-        if (!c || PyDict_SetItemString(d, vibopt_problem_item_name(r->p, VIBOPT_SHOCKS, i), c) < 0)
-            Py_CLEAR(d);
-        Py_XDECREF(c);
-    }
-    r->shocks = d;
-    return Py_XNewRef(d);
-}
-
-/* --- harmonic sweeps ------------------------------------------------------------------------ */
-
-static const field harm_mount_fields[] = {
-    F(vibopt_harmonic_mount_peak, peak_deflection, 3),
-    F(vibopt_harmonic_mount_peak, frequency_of_peak, 3),
-    F(vibopt_harmonic_mount_peak, peak_force, 3),
-    F(vibopt_harmonic_mount_peak, frequency_of_force, 3),
-    F(vibopt_harmonic_mount_peak, peak_transmissibility, 1),
-    F(vibopt_harmonic_mount_peak, frequency_of_transmissibility, 1)};
-static const field harm_dof_fields[] = {
-    {"peak_frequency_hz", offsetof(vibopt_harmonic_dof_peak, frequency_hz), 1},
-    {"peak_amplitude", offsetof(vibopt_harmonic_dof_peak, amplitude), 1}};
-
-static PyObject *harmonic_case(const ResultsObject *r, const vibopt_harmonic_result *h)
-{
-    size_t np = h->npoints, n = h->n, nm = h->nmounts;
-    npy_intp d3[3] = {(npy_intp)np, (npy_intp)nm, 3};
-    PyObject *d = PyDict_New(), *mp = PyDict_New();
-    if (!d || !mp)
-        return Py_XDECREF(d), Py_XDECREF(mp), NULL;
-    if (vp_put(d, "frequency_hz", vp_array1(h->freq_hz, np)) < 0 ||
-        vp_put(d, "applied", vp_array1(h->applied, np)) < 0 ||
-        vp_put(d, "amplitude", vp_array2(h->amplitude, np, n)) < 0 ||
-        vp_put(d, "phase", vp_array2(h->phase, np, n)) < 0 ||
-        vp_put(d, "deflection", vp_array(h->deflection, 3, d3)) < 0 ||
-        vp_put(d, "force", vp_array(h->force, 3, d3)) < 0 ||
-        vp_put(d, "transmissibility", vp_array2(h->transmissibility, np, nm)) < 0 ||
-        vp_put(d, "total_transmissibility", vp_array1(h->total_transmissibility, np)) < 0 ||
-        vp_put(d, "natural_hz", vp_array1(h->natural_hz, h->nnatural)) < 0 ||
-        put_fields(d, h->peaks, n, sizeof *h->peaks, harm_dof_fields, 2) < 0 ||
-        vp_put(d, "peak_transmissibility", PyFloat_FromDouble(h->peak_transmissibility)) < 0 ||
-        vp_put(d, "frequency_of_peak_transmissibility",
-               PyFloat_FromDouble(h->frequency_of_peak_transmissibility)) < 0 ||
-        vp_put(d, "order", h->is_order ? PyFloat_FromDouble(h->order) : Py_NewRef(Py_None)) < 0 ||
-        vp_put(d, "speed", h->speed ? vp_array1(h->speed, np) : Py_NewRef(Py_None)) < 0 ||
-        vp_put(d, "isolation_db", h->isolation_db ? vp_array(h->isolation_db, 3, d3)
-                                                  : Py_NewRef(Py_None)) < 0 ||
-        put_fields(mp, h->mounts, nm, sizeof *h->mounts, harm_mount_fields, 6) < 0 ||
-        vp_put(d, "mount_peaks", vp_namespace(Py_NewRef(mp))) < 0 ||
-        vp_put(d, "dofs", labels(r->p, n)) < 0 ||
-        vp_put(d, "mounts", names_of(r->p, VIBOPT_MOUNTS)) < 0)
-        return Py_DECREF(d), Py_DECREF(mp), NULL;
-    Py_DECREF(mp);
-    return vp_namespace(d);
+    if (!valid(r, VIBOPT_ANALYSIS_SHOCK, "shock"))
+        return NULL;
+    return records(r, VIBOPT_SHOCKS, VP_REC_SHOCK, vibopt_analysis_shock(r->a),
+                   shock_item);
 }
 
 static PyObject *results_harmonic(ResultsObject *r, void *unused)
 {
     (void)unused;
-    if (r->harmonics || !valid(r, VIBOPT_ANALYSIS_HARMONIC, "harmonic"))
-        return Py_XNewRef(r->harmonics);
-    const vibopt_harmonic *w = vibopt_analysis_harmonic(r->a);
-    PyObject *d = PyDict_New();
-    for (size_t i = 0; d && i < vibopt_problem_count(r->p, VIBOPT_HARMONICS); i++) {
-        PyObject *c = harmonic_case(r, vibopt_harmonic_get(w, i));
-        if (!c ||
-            PyDict_SetItemString(d, vibopt_problem_item_name(r->p, VIBOPT_HARMONICS, i), c) < 0)
-            Py_CLEAR(d);
-        Py_XDECREF(c);
-    }
-    r->harmonics = d;
-    return Py_XNewRef(d);
+    if (!valid(r, VIBOPT_ANALYSIS_HARMONIC, "harmonic"))
+        return NULL;
+    return records(r, VIBOPT_HARMONICS, VP_REC_HARMONIC,
+                   vibopt_analysis_harmonic(r->a), harmonic_item);
 }
 
 /* --- torque roll axis, centres of stiffness, warnings --------------------------------------- */
