@@ -246,11 +246,7 @@ $(B)/python/_vibopt.so: $(PY_SRC:src/python/%.c=$(B)/python/obj/%.o) libvibopt.s
 	$(CC) -shared $(OPT) $(LDFLAGS) -o $@ $(filter %.o,$^) -L. -lvibopt-report -lvibopt \
 	  -Wl,-rpath,'$$ORIGIN/../../..'
 
-$(B)/python/_vibopt-install.so: $(PY_SRC:src/python/%.c=$(B)/python/obj/%.o) libvibopt.so libvibopt-report.so
-	$(CC) -shared $(OPT) $(LDFLAGS) -o $@ $(filter %.o,$^) -L. -lvibopt-report -lvibopt \
-	  -Wl,-rpath,$(PREFIX)/lib
-
-.PHONY: python python-install-ext
+.PHONY: python
 python: $(B)/python/_vibopt.so $(PY_PKG)
 	@mkdir -p $(PY_OUT)
 	cp $(PY_PKG) $(PY_OUT)/
@@ -368,9 +364,15 @@ $(B)/bench: $(BENCH_SRC) $(STATIC_LIBS) $(HDRS)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS_ALL) $(WARN) -O2 -g $(CFLAGS) $(BENCH_SRC) -o $@ $(STATIC_LIBS) $(LIBS)
 
-_bench: $(B)/bench vibopt
+_bench: $(B)/bench vibopt python $(B)/python/bench_loop
 	OPENBLAS_NUM_THREADS=1 ./$(B)/bench problems/engine.problem
 	sh tests/bench/jobs.sh ./vibopt
+	sh tests/bench/python.sh
+
+# the C side of the Python row (tests/bench/python.sh)
+$(B)/python/bench_loop: tests/python/bench_loop.c libvibopt.so $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) -std=c11 $(WARN) -O2 -Iinclude $(CFLAGS) $< -o $@ -L. -lvibopt -Wl,-rpath,'$$ORIGIN/../..'
 
 bench: deps
 	@$(MAKE) --no-print-directory OPT=-O2 _bench
@@ -380,7 +382,8 @@ LIBDIR_I := $(DESTDIR)$(PREFIX)/lib
 MANDIR_I := $(DESTDIR)$(PREFIX)/share/man
 DATADIR_I := $(DESTDIR)$(PREFIX)/share/vibopt
 
-install: vibopt libs man $(B)/python/_vibopt-install.so
+# (the installed extension is linked here, its run path being PREFIX/lib)
+install: vibopt libs man python
 	install -d $(DESTDIR)$(PREFIX)/bin $(LIBDIR_I)/pkgconfig $(DESTDIR)$(PREFIX)/include/vibopt \
 	  $(MANDIR_I)/man1 $(MANDIR_I)/man3 $(MANDIR_I)/man5 $(MANDIR_I)/man7 $(DATADIR_I)
 	install -m 755 vibopt $(DESTDIR)$(PREFIX)/bin/vibopt
@@ -398,6 +401,8 @@ install: vibopt libs man $(B)/python/_vibopt-install.so
 	install -m 644 $(MAN5) $(MANDIR_I)/man5/
 	install -m 644 $(MAN7) $(MANDIR_I)/man7/
 	install -m 644 $(SCHEMA) $(DATADIR_I)/
+	$(CC) -shared $(OPT) $(LDFLAGS) -o $(B)/python/_vibopt-install.so $(PY_OBJ) -L. \
+	  -lvibopt-report -lvibopt -Wl,-rpath,$(PREFIX)/lib
 	install -d $(DESTDIR)$(PY_SITE)/vibopt
 	install -m 644 $(PY_PKG) $(DESTDIR)$(PY_SITE)/vibopt/
 	install -m 755 $(B)/python/_vibopt-install.so $(DESTDIR)$(PY_SITE)/vibopt/_vibopt$(PY_EXT)

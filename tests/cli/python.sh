@@ -59,6 +59,27 @@ else
     bad "the README's C example does not build"; cat "$T/err"
 fi
 
+# make install into a prefix: the package in the interpreter's site directory under it,
+# importable from elsewhere, its extension loading the prefix's libvibopt.so
+root=$PWD
+if ${MAKE:-make} --no-print-directory -s install PREFIX="$T/prefix" >"$T/log" 2>&1; then
+    site=$("$PYTHON" src/python/sitedir.py "$T/prefix")
+    if (cd / && PYTHONPATH="$site" "$PYTHON" -c '
+import sys, vibopt
+assert vibopt.__file__.startswith(sys.argv[1]), vibopt.__file__
+m = vibopt.load(sys.argv[2]).analyze().modes
+libs = {l.split()[-1] for l in open("/proc/self/maps") if "libvibopt.so" in l}
+assert libs == {sys.argv[3] + "/lib/libvibopt.so.0.1.0"}, libs
+print(len(m.frequency_hz))' "$site" "$root/problems/engine.problem" "$T/prefix") >"$T/out" 2>"$T/err" &&
+        [ "$(cat "$T/out")" = 6 ]; then
+        ok "make install PREFIX=...: the module imports from $site and loads the prefix's libvibopt"
+    else
+        bad "the installed module"; cat "$T/out" "$T/err"
+    fi
+else
+    bad "make install PREFIX=$T/prefix"; cat "$T/log"
+fi
+
 # memcheck: the records that name libvibopt or the module (Python's own are not ours)
 if command -v valgrind >/dev/null; then
     PYTHONMALLOC=malloc valgrind -q --leak-check=full --show-leak-kinds=definite \
