@@ -654,9 +654,12 @@ static PyMethodDef problem_methods[] = {
      "mount's rates and\nposition): .params, .metrics, .derivative[metric, param], "
      ".elasticity, ..."},
     {"doe", (PyCFunction)(void (*)(void))vp_problem_doe, METH_VARARGS | METH_KEYWORDS,
-     "doe(jobs=1) -> namespace\n\nThe design of experiments of the file's doe: block: every "
-     "point's\nvariables .x, metrics .values, .feasible, .objective, the .best point and\n"
-     "the main effects."},
+     "doe(*, method=None, points=None, seed=None, jobs=1) -> namespace\n\nThe design of "
+     "experiments over the design variables' box, as the file's doe:\nblock says (or its "
+     "defaults), or as method ('lhs', 'sobol', 'factorial'),\npoints (the sample's points, a "
+     "factorial's levels) and seed say (given any,\nthe others take doe:'s defaults: lhs, 100, "
+     "1): every point's variables .x,\nmetrics .values, .feasible, .objective, the .best point "
+     "and the main effects."},
     {NULL, NULL, 0, NULL}};
 
 static PyGetSetDef problem_getset[] = {
@@ -730,6 +733,5 @@ PyMODINIT_FUNC PyInit__vibopt(void)
     PyModule_AddObject(m, "Results", (PyObject *)&vp_ResultsType);
     Py_INCREF(&vp_RunType);
     PyModule_AddObject(m, "Run", (PyObject *)&vp_RunType);
-    PyModule_AddIntConstant(m, "capi_stub", vp_capi_stub);
     return m;
 }

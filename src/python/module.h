@@ -106,7 +106,5 @@ vp_mc *vp_mc_run(const vibopt_problem *p, size_t samples, unsigned long seed, in
                  vibopt_status *st, char *msg, size_t len);
 const vibopt_robustness *vp_mc_get(const vp_mc *mc);
 void vp_mc_free(vp_mc *mc);
-/* 1 while the by-name calls are this module's own temporary stand-in (mount numbers only) */
-extern const int vp_capi_stub;
 
 #endif

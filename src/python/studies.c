@@ -363,24 +363,36 @@ static PyObject *doe_table(const vibopt_doe_result *t)
 
 PyObject *vp_problem_doe(ProblemObject *self, PyObject *args, PyObject *kw)
 {
-    static char *names[] = {"jobs", NULL};
+    static char *names[] = {"method", "points", "seed", "jobs", NULL};
+    const char *method = NULL;
+    Py_ssize_t points = 0;
+    unsigned long seed = 0;
+    PyObject *seed_o = Py_None;
     int jobs = 1;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "|i", names, &jobs))
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "|$znOi", names, &method, &points, &seed_o, &jobs))
         return NULL;
-    if (jobs < 1)
-        return PyErr_Format(PyExc_ValueError, "jobs=%d: at least 1", jobs);
+    if (jobs < 1 || points < 0)
+        return PyErr_Format(PyExc_ValueError, "doe(): jobs >= 1 and points >= 0");
+    if (seed_o != Py_None && (seed = PyLong_AsUnsignedLong(seed_o)) == (unsigned long)-1 &&
+        PyErr_Occurred())
+        return NULL;
     vp_state *st = self->st;
     st->refs++;
     vibopt_status rc = VIBOPT_ENOMEM;
     vibopt_doe *d;
+    int set = method || points || seed_o != Py_None;
     Py_BEGIN_ALLOW_THREADS
     d = vibopt_doe_create(st->p);
-    if (d)
+    rc = !d ? VIBOPT_EARG : VIBOPT_OK;
+    if (d && set)   /* given any, what is not given takes doe:'s defaults */
+        rc = vibopt_doe_set(d, method ? method : "lhs", points ? (size_t)points : 100,
+                            seed_o != Py_None ? seed : 1);
+    if (rc == VIBOPT_OK)
         rc = vibopt_doe_run(d, jobs);
     Py_END_ALLOW_THREADS
     PyObject *r = rc == VIBOPT_OK ? doe_table(vibopt_doe_get(d))
-                  : vp_raise(d ? rc : VIBOPT_EARG,
-                             d ? vibopt_doe_errmsg(d) : "doe(): the problem has no doe: block");
+                  : vp_raise(rc, d ? vibopt_doe_errmsg(d)
+                                   : "doe(): the problem has no design variables");
     vibopt_doe_free(d);
     vp_state_decref(st);
     return r;

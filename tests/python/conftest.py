@@ -38,9 +38,3 @@ def engine_text():
 def command():
     """The vibopt command of this tree (tests/cli/python.sh passes it as VIBOPT)."""
     return os.path.abspath(os.environ.get("VIBOPT", os.path.join(ROOT, "vibopt")))
-
-
-# the tests that need the library's by-name API (vibopt_problem_get & co.), which this
-# build's src/python/capi_new.c stands in for with mount numbers only
-needs_byname = pytest.mark.skipif(bool(vibopt.capi_stub),
-                                  reason="the library's by-name API is not merged yet")

@@ -1,11 +1,11 @@
 # tests/python/test_items.py: a problem's items by name (Problem.mounts["front-left"] and
 # its settable attributes, bodies, load cases), get/set by key path, and what the
-# by-name library API adds (text, write, set_text, add, remove; skipped until merged).
+# by-name library API adds (text, write, set_text, add, remove).
 import numpy as np
 import pytest
 
 import vibopt
-from conftest import needs_byname, problem_path
+from conftest import problem_path
 
 
 def test_mount_attributes(engine):
@@ -14,7 +14,8 @@ def test_mount_attributes(engine):
     assert np.allclose(fl.position, [0.22, 0.18, -0.06])
     assert np.allclose(fl.stiffness, [150e3, 150e3, 300e3])
     assert np.allclose(fl.damping, [300, 300, 600])
-    assert np.allclose(fl.travel, [0.009, 0.009, 0.006])
+    # the travel per side: rebound (negative) u v w, then jounce u v w
+    assert np.allclose(fl.travel, [-0.009, -0.009, -0.006, 0.009, 0.009, 0.006])
     assert np.allclose(fl.orientation, [0, 0, 0])
     assert fl.loss_factor == 0
     before = engine.analyze().modes.frequency_hz
@@ -54,7 +55,6 @@ def test_copy_is_independent(engine):
     assert isinstance(c, vibopt.Problem)
 
 
-@needs_byname
 def test_bodies_and_loads(engine):
     e = engine.bodies["engine"]
     assert e.mass == 250
@@ -64,7 +64,6 @@ def test_bodies_and_loads(engine):
     assert list(engine.loads) == ["weight"]
 
 
-@needs_byname
 def test_set_changes_one_mount_only(engine):
     # front-x links front-left and front-right (a mirror design variable): the setter
     # moves the one mount named, variable_set moves both
@@ -75,7 +74,6 @@ def test_set_changes_one_mount_only(engine):
     assert engine.mounts["front-right"].position[0] == pytest.approx(0.27)
 
 
-@needs_byname
 def test_write_text_roundtrip(engine, tmp_path):
     engine.mounts["front-left"].stiffness = [2e5, 2e5, 4e5]
     path = tmp_path / "changed.problem"
@@ -86,7 +84,6 @@ def test_write_text_roundtrip(engine, tmp_path):
     assert "front-left" in engine.text()
 
 
-@needs_byname
 def test_add_remove_set_text(engine):
     engine.mounts.add("{name: extra, body: engine, position: [0, 0, -0.1], "
                       "stiffness: [1e5, 1e5, 1e5]}")
@@ -101,18 +98,8 @@ def test_add_remove_set_text(engine):
     assert e.value.key is not None and e.value.line is not None
 
 
-def test_byname_stub_says_so(engine):
-    if not vibopt.capi_stub:
-        pytest.skip("the library's by-name API is merged")
-    with pytest.raises(vibopt.Error) as e:
-        engine.text()
-    assert "not available" in str(e.value)
-
-
 def test_optimum_written_in_one_call(engine_run, tmp_path):
     run = engine_run
-    if vibopt.capi_stub:
-        pytest.skip("Problem.write needs the library's by-name API")
     path = tmp_path / "optimum.problem"
     run.problem.write(str(path))
     back = vibopt.load(str(path))

@@ -63,21 +63,43 @@ def test_doe_matches_command(engine, engine_text, command, tmp_path):
     assert np.allclose(best["variables"], d.x[d.best], rtol=1e-9)
     assert np.allclose(best["metrics"], d.values[d.best], rtol=1e-9)
     assert np.isclose(best["objective"], d.objective[d.best], rtol=1e-9)
+    # from code: the method, points and seed given (the file has no doe: block)
+    s = engine.doe(method="sobol", points=8, seed=3)
+    assert s.method == "sobol" and s.x.shape == (8, 8) and s.seed == 3
+    assert ((s.x >= s.lo) & (s.x <= s.hi)).all()
+    again = vibopt.loads(text + "", filename=str(path)).doe(method="sobol", points=8, seed=3,
+                                                            jobs=1)
+    assert (again.values == s.values).all()
     with pytest.raises(vibopt.Error):
-        engine.doe()   # no doe: block
+        engine.doe(method="grid", points=8)
+    with pytest.raises(vibopt.Error):
+        vibopt.load(problem_path("prism.problem")).doe()   # no design variables
 
 
 def test_monte_carlo(command, tmp_path):
     path = problem_path("engine-robust.problem")
     p = vibopt.load(path)
     mc = p.monte_carlo(jobs=2)
-    assert mc.samples > 1 and mc.distribution == "normal"
+    assert mc.samples == 8 and mc.seed == 7 and mc.distribution == "normal"
     m = mc.metrics["mode1.frequency_hz"]
     assert m.values.shape == (mc.samples,)
     assert np.isclose(m.mean, m.values.mean(), rtol=1e-12)
     assert m.min == m.values.min() and m.max == m.values.max()
     assert mc.yields and all(0 <= y <= 1 for y in mc.yields.values())
+    # the command's robustness section of the design as written: the same statistics
+    want = command_json(command, path, tmp_path, "--analyze")["robustness"]
+    assert want["samples"] == mc.samples and want["parameters"] == mc.parameters
+    for jm in want["metrics"]:
+        got = mc.metrics[jm["name"]]
+        for k in ("mean", "sd", "min", "max", "p01", "p99"):
+            assert np.isclose(getattr(got, k), jm[k], rtol=1e-9), (jm["name"], k)
+    # the same bits on one thread; other samples and seed from code
     again = p.monte_carlo(jobs=1)
     assert (again.metrics["mode1.frequency_hz"].values == m.values).all()
+    more = p.monte_carlo(samples=32, seed=11, jobs=2)
+    assert more.samples == 32 and more.seed == 11
+    assert more.metrics["mode1.frequency_hz"].values.shape == (32,)
     with pytest.raises(vibopt.Error):
-        vibopt.load(problem_path("prism.problem")).monte_carlo()
+        p.monte_carlo(samples=1)
+    with pytest.raises(vibopt.Error):
+        vibopt.load(problem_path("prism.problem")).monte_carlo()   # no tolerances:

@@ -16,7 +16,7 @@ library raise vibopt.Error, with .file, .line, .column and .key when the message
 has the FILE:LINE:COLUMN: key: form. The GIL is released while the library
 computes, so analyses in several threads run side by side. See vibopt-python(3).
 """
-from ._vibopt import Error, Results, Run, library_version, capi_stub
+from ._vibopt import Error, Results, Run, library_version
 from ._vibopt import Problem as _CProblem
 
 __all__ = ["load", "loads", "Problem", "Results", "Run", "Error", "Item", "Items",
@@ -31,7 +31,7 @@ _KNOWN = {
     "bodies": ("mass", "cog", "inertia"),
     "loads": ("force", "moment", "acceleration"),
 }
-_LIST_KEY = {"mounts": "mounts", "bodies": "bodies", "loads": "load_cases"}
+_LIST_KEY = {"mounts": "mounts", "bodies": "bodies", "loads": "loads"}
 
 
 class Item:
