@@ -1,6 +1,7 @@
 # tests/python/memcheck.py: a short tour of the module for valgrind (tests/cli/python.sh
-# runs it under memcheck): load, an error, analyses with and without a selection, changes,
-# results.json, a copy, the sensitivity table and a short optimisation. Not a pytest file.
+# runs it under memcheck): load, an error, analyses with and without a selection, changes by
+# key and by text, results.json, a copy, the problem as text, a small DOE and the sensitivity
+# table. Not a pytest file.
 import sys
 
 import vibopt
@@ -24,5 +25,13 @@ q = p.copy()
 for _ in range(3):
     r2 = q.analyze(analyses=("modes", "static"))
 del r
+q.set_text("mounts[front-left].stiffness", "[200, 200, 400]")
+try:
+    q.set_text("mounts[front-left].stiffness", "[a, b]")
+except vibopt.Error:
+    pass
+text = q.text()
+q.variables["front-x"] = 0.25
+run = q.doe(method="lhs", points=4, seed=2)
 sens = p.sensitivity()
-print("memcheck.py: ok", len(j), f[0][0], sens.derivative.shape)
+print("memcheck.py: ok", len(j), f[0][0], sens.derivative.shape, len(text), run.x.shape)

@@ -72,6 +72,14 @@ def test_set_changes_one_mount_only(engine):
     engine.variable_set("front-x", 0.27)
     assert engine.mounts["front-left"].position[0] == pytest.approx(0.27)
     assert engine.mounts["front-right"].position[0] == pytest.approx(0.27)
+    assert list(engine.variables)[:2] == ["front-x", "front-y"]
+    engine.variables["front-y"] = 0.2      # the mirror: front-right's y is -0.2
+    assert engine.variables["front-y"] == pytest.approx(0.2)
+    assert engine.mounts["front-right"].position[1] == pytest.approx(-0.2)
+    with pytest.raises(vibopt.Error):
+        engine.variables["front-y"] = 10.0     # outside [min, max]
+    with pytest.raises(KeyError):
+        engine.variables["nowhere"]
 
 
 def test_write_text_roundtrip(engine, tmp_path):

@@ -20,7 +20,7 @@ from ._vibopt import Error, Results, Run, library_version
 from ._vibopt import Problem as _CProblem
 
 __all__ = ["load", "loads", "Problem", "Results", "Run", "Error", "Item", "Items",
-           "library_version"]
+           "Variables", "library_version"]
 __version__ = library_version()
 
 # the attributes an item of each list is known to have (for dir() and tab completion; the
@@ -128,14 +128,52 @@ class Items:
         return "<vibopt %s: %s>" % (self._kind, ", ".join(self.names()))
 
 
+class Variables:
+    """The design variables of a problem by name (the design: section's links), in file
+    order: variables["front-x"] is the value (SI, or a stiffness factor); assigning it moves
+    every target of the variable, mirror partners too (Problem.variable_set)."""
+
+    def __init__(self, problem):
+        self._problem = problem
+
+    def names(self):
+        """The names in file order."""
+        return self._problem.names("variables")
+
+    def __len__(self):
+        return len(self.names())
+
+    def __iter__(self):
+        return iter(self.names())
+
+    def __contains__(self, name):
+        return name in self.names()
+
+    def __getitem__(self, name):
+        if name not in self.names():
+            raise KeyError(name)
+        return self._problem.variable_get(name)
+
+    def __setitem__(self, name, value):
+        if name not in self.names():
+            raise KeyError(name)
+        self._problem.variable_set(name, value)
+
+    def __repr__(self):
+        return "<vibopt variables: %s>" % ", ".join(
+            "%s=%g" % (n, self[n]) for n in self.names())
+
+
 class Problem(_CProblem):
     __doc__ = _CProblem.__doc__ + """
 
-    p.mounts["front-left"].stiffness, p.bodies["engine"].mass, p.loads["weight"]:
-    the items by name (vibopt.Items of vibopt.Item); p.get(key) / p.set(key, value)
-    by key path; p.analyze() -> Results; p.optimize(jobs=N) -> Run;
-    p.monte_carlo(), p.sensitivity(), p.doe(); p.write(path), p.text().
-    """
+p.mounts["front-left"].stiffness, p.bodies["engine"].mass, p.loads["weight"]: the
+items by name (vibopt.Items of vibopt.Item); p.variables["front-x"]: the design
+variables; p.get(key) / p.set(key, value) by key path; p.analyze() -> Results;
+p.optimize(jobs=N) -> Run; p.monte_carlo(), p.sensitivity(), p.doe();
+p.write(path), p.text().
+"""
+    __slots__ = ()
 
     @property
     def mounts(self):
@@ -146,6 +184,11 @@ class Problem(_CProblem):
     def bodies(self):
         """The bodies by name: p.bodies["engine"].mass (kg), .cog (m), .inertia."""
         return Items(self, "bodies")
+
+    @property
+    def variables(self):
+        """The design variables by name: p.variables["front-x"] = 0.25 moves both front mounts."""
+        return Variables(self)
 
     @property
     def loads(self):
