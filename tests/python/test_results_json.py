@@ -6,6 +6,7 @@ import os
 import subprocess
 
 import numpy as np
+import pytest
 
 import vibopt
 from conftest import problem_path
@@ -82,6 +83,17 @@ def test_optimize_same_for_any_jobs(engine, engine_run):
     b = engine_run
     assert (a.results.modes.frequency_hz == b.results.modes.frequency_hz).all()
     assert a.optimization.evaluations == b.optimization.evaluations
+
+
+def test_optimize_settings_from_code(engine):
+    run = engine.optimize(algorithm="LN_SBPLX", starts=2, max_evaluations=600, seed=5)
+    o = run.optimization
+    assert "LN_SBPLX" in o.algorithm and o.starts == 2 and o.seed == 5
+    assert o.evaluations <= 700
+    assert "starts: 16" in engine.get_text("design.optimizer")   # the problem as it was
+    with pytest.raises(vibopt.Error) as e:
+        engine.optimize(algorithm="NOPE")
+    assert e.value.key == "design.optimizer.algorithm"
 
 
 def test_optimize_without_design_refused():

@@ -185,6 +185,24 @@ p.write(path), p.text().
         """The bodies by name: p.bodies["engine"].mass (kg), .cog (m), .inertia."""
         return Items(self, "bodies")
 
+    def optimize(self, jobs=1, sensitivity=False, **optimizer):
+        """optimize(jobs=1, sensitivity=False, **optimizer) -> Run
+
+        Optimise the design section as the vibopt command does (the same numbers,
+        whatever jobs), analyse both designs and everything the file asks for.
+        Keywords of design.optimizer (algorithm="LN_SBPLX", max_evaluations=2000,
+        starts=4, seed=3, ...) override the file's for this run, on a copy (this
+        problem is not changed). Run.problem is the optimum as a Problem (write it
+        with .write(path)), Run.results its Results, Run.json all of results.json.
+        """
+        p = self
+        if optimizer:
+            p = self.copy()
+            for key, value in optimizer.items():
+                p.set_text("design.optimizer." + key,
+                           value if isinstance(value, str) else repr(value))
+        return _CProblem.optimize(p, jobs=jobs, sensitivity=sensitivity)
+
     @property
     def variables(self):
         """The design variables by name: p.variables["front-x"] = 0.25 moves both front mounts."""
