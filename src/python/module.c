@@ -83,7 +83,7 @@ static void parse_message(const char *msg, PyObject *exc)
         long k = strtol(e1 + 1, &e2, 10);
         if (*e2 != ':')
             continue;
-        file = PyUnicode_FromStringAndSize(msg, c - msg);
+        file = PyUnicode_DecodeUTF8(msg, c - msg, "replace");
         line = l, col = k;
         rest = e2 + 1;
         while (*rest == ' ')
@@ -111,12 +111,13 @@ PyObject *vp_raise(vibopt_status st, const char *msg)
 {
     if (!msg || !msg[0])
         msg = vibopt_strerror(st);
-    PyObject *exc = PyObject_CallFunction(vp_Error, "s", msg);
+    /* a file name need not be UTF-8: its bytes are shown replaced, not refused */
+    PyObject *m = PyUnicode_DecodeUTF8(msg, (Py_ssize_t)strlen(msg), "replace");
+    PyObject *exc = m ? PyObject_CallOneArg(vp_Error, m) : NULL;
     if (!exc)
-        return NULL;
+        return Py_XDECREF(m), NULL;
     parse_message(msg, exc);
     PyObject *s = PyUnicode_FromString(status_name(st));
-    PyObject *m = PyUnicode_FromString(msg);
     PyObject_SetAttrString(exc, "status", s ? s : Py_None);
     PyObject_SetAttrString(exc, "message", m ? m : Py_None);
     Py_XDECREF(s);
@@ -220,16 +221,22 @@ static void problem_dealloc(ProblemObject *self)
 static int problem_init(ProblemObject *self, PyObject *args, PyObject *kw)
 {
     static char *names[] = {"path", "text", "filename", NULL};
+    PyObject *path_o = Py_None, *bytes = NULL;
     const char *path = NULL, *text = NULL, *filename = "<string>";
     Py_ssize_t len = 0;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "|z$z#s", names, &path, &text, &len, &filename))
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "|O$z#s", names, &path_o, &text, &len, &filename))
         return -1;
-    if (path && text) {
+    if (path_o != Py_None && text) {
         PyErr_SetString(PyExc_TypeError, "Problem(): a path or text=, not both");
         return -1;
     }
+    /* the path as the file system's bytes (os.fsencode) */
+    if (path_o != Py_None && !PyUnicode_FSConverter(path_o, &bytes))
+        return -1;
+    path = bytes ? PyBytes_AS_STRING(bytes) : NULL;
     vibopt_problem *p = vibopt_problem_create();
     if (!p) {
+        Py_XDECREF(bytes);
         PyErr_NoMemory();
         return -1;
     }
@@ -240,6 +247,7 @@ static int problem_init(ProblemObject *self, PyObject *args, PyObject *kw)
                   : vibopt_problem_load_string(p, text, (size_t)len, filename);
         Py_END_ALLOW_THREADS
     }
+    Py_XDECREF(bytes);
     if (st != VIBOPT_OK) {
         vp_raise(st, vibopt_errmsg(p));
         vibopt_problem_free(p);

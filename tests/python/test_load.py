@@ -62,3 +62,18 @@ def test_help_is_useful():
                 vibopt.Results.modes, vibopt.Results.json, vibopt.Run, vibopt.load,
                 vibopt.loads, vibopt.Error, vibopt.Item, vibopt.Items):
         assert obj.__doc__ and len(obj.__doc__) > 20, obj
+
+
+def test_error_non_utf8_file_name(tmp_path):
+    path = tmp_path / b"bad\xff.problem".decode("utf-8", "surrogateescape")
+    path.write_text("vibopt: 1\nname: x\nbodies: 3\n")
+    with pytest.raises(vibopt.Error) as e:
+        vibopt.load(str(path))
+    assert e.value.line == 3 and e.value.key == "bodies"
+    assert e.value.file.endswith("bad\ufffd.problem")
+
+
+def test_load_path_like():
+    import pathlib
+    p = vibopt.load(pathlib.Path(problem_path("prism.problem")))
+    assert p.name and p.analyze(analyses="modes").modes.frequency_hz.size == len(p.dofs)
