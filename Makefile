@@ -257,6 +257,7 @@ PY_CFLAGS = $(shell $(PYTHON)-config --includes 2>/dev/null || \
 # where make install puts the package: the interpreter's platlib under PREFIX (Debian's
 # /usr/local/lib/python3.X/dist-packages for PREFIX=/usr/local)
 PY_SITE   = $(shell $(PYTHON) src/python/sitedir.py $(PREFIX))
+# the project's warnings but -Wpedantic: numpy's C API macros cast object pointers to functions
 PY_WARN  := -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wconversion
 PY_OBJ    = $(PY_SRC:src/python/%.c=$(B)/python/obj/%.o)
 
