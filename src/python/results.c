@@ -139,7 +139,7 @@ static PyObject *results_tra(ResultsObject *r, void *unused)
         vp_put(d, "crank_axis", vp_array1(t->crank_axis, 3)) < 0 ||
         vp_put(d, "direction", vp_array1(t->direction, 3)) < 0 ||
         vp_put(d, "angle_to_crank", PyFloat_FromDouble(t->angle_to_crank)) < 0 ||
-        vp_put(d, "roll_mode", PyLong_FromSize_t(t->roll_mode + 1)) < 0 ||
+        vp_put(d, "roll_mode", PyLong_FromSize_t(t->roll_mode)) < 0 ||
         vp_put(d, "roll_mode_frequency_hz", PyFloat_FromDouble(t->roll_mode_frequency_hz)) < 0 ||
         vp_put(d, "torque_decoupling", PyFloat_FromDouble(t->torque_decoupling)) < 0 ||
         vp_put(d, "mode_axis", vp_array1(t->mode_axis, 3)) < 0 ||
