@@ -21,6 +21,8 @@ SUNDIALS_LIBS := -lsundials_cvode -lsundials_sunlinsoldense -lsundials_sunmatrix
                  -lsundials_nvecserial
 # the documentation's tests: the results schema (jsonschema), the examples' keys (yaml)
 DEBIAN_PKGS += python3-jsonschema python3-yaml
+# the Python module (make python): the headers, numpy's C API and pytest for its tests
+DEBIAN_PKGS += python3-dev python3-numpy python3-pytest
 
 WARN     := -std=c11 -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
             -Wmissing-prototypes -Wconversion
@@ -79,7 +81,7 @@ SHARED_LIBS := $(SO_CORE) libvibopt.so.$(SOMAJOR) libvibopt.so \
 # the manual pages by section; vibopt-internals(7) is built (its map of the sources is
 # generated from each file's first comment, so that it cannot miss a file)
 MAN1     := src/cli/vibopt.1
-MAN3     := src/cli/libvibopt.3
+MAN3     := src/cli/libvibopt.3 src/cli/vibopt-python.3
 MAN5     := src/cli/vibopt-problem.5 src/cli/vibopt-results.5
 MAN7     := $(B)/man/vibopt-internals.7
 MANPAGES := $(MAN1) $(MAN3) $(MAN5) $(MAN7)
@@ -124,6 +126,10 @@ deps:
 	command -v python3 >/dev/null 2>&1 || missing="$$missing python3"; \
 	python3 -c 'import jsonschema' >/dev/null 2>&1 || missing="$$missing python3-jsonschema"; \
 	python3 -c 'import yaml' >/dev/null 2>&1 || missing="$$missing python3-yaml"; \
+	[ -f "$$($(PYTHON) -c 'import sysconfig; print(sysconfig.get_config_var("INCLUDEPY"))' 2>/dev/null)/Python.h" ] || \
+	  missing="$$missing python3-dev"; \
+	$(PYTHON) -c 'import numpy' >/dev/null 2>&1 || missing="$$missing python3-numpy"; \
+	$(PYTHON) -c 'import pytest' >/dev/null 2>&1 || missing="$$missing python3-pytest"; \
 	command -v man >/dev/null 2>&1 || missing="$$missing man-db"; \
 	command -v ccx >/dev/null 2>&1 || missing="$$missing calculix-ccx"; \
 	command -v $(CLANG) >/dev/null 2>&1 || missing="$$missing clang"; \
@@ -235,6 +241,44 @@ vibopt-report.pc: Makefile
 	@printf $(PC_HEAD)'Name: vibopt-report\nDescription: engine-mount layout design: reports, plots and trade studies\nVersion: %s\nRequires: vibopt\nRequires.private: plplot\nLibs: -L$${libdir} -lvibopt-report\nCflags: -I$${includedir}\n' \
 	  '$(VERSION)' > $@
 
+# --- the Python module ---------------------------------------------------------
+# make python: build/python/vibopt/ (the package and its extension _vibopt, linked against
+# the build's shared libraries with a run path found from the build tree), for
+# PYTHONPATH=build/python. The interpreter: Debian's python3 with numpy where it is there.
+PYTHON   ?= $(if $(wildcard /usr/bin/python3),/usr/bin/python3,python3)
+PY_SRC   := $(wildcard src/python/*.c)
+PY_HDRS  := $(wildcard src/python/*.h)
+PY_PKG   := $(wildcard src/python/vibopt/*.py)
+PY_OUT   := $(B)/python/vibopt
+PY_EXT   = $(shell $(PYTHON) -c 'import sysconfig; print(sysconfig.get_config_var("EXT_SUFFIX"))')
+PY_CFLAGS = $(shell $(PYTHON)-config --includes 2>/dev/null || \
+              $(PYTHON) -c 'import sysconfig; print("-I" + sysconfig.get_paths()["include"])') \
+            -I$(shell $(PYTHON) -c 'import numpy; print(numpy.get_include())')
+# where make install puts the package: the interpreter's platlib under PREFIX (Debian's
+# /usr/local/lib/python3.X/dist-packages for PREFIX=/usr/local)
+PY_SITE   = $(shell $(PYTHON) src/python/sitedir.py $(PREFIX))
+# the project's warnings but -Wpedantic: numpy's C API macros cast object pointers to functions
+PY_WARN  := -std=c11 -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wconversion
+PY_OBJ    = $(PY_SRC:src/python/%.c=$(B)/python/obj/%.o)
+
+$(B)/python/obj/%.o: src/python/%.c $(PY_HDRS) $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) -D_GNU_SOURCE -Iinclude $(PY_CFLAGS) $(PY_WARN) $(OPT) -fPIC -fvisibility=hidden \
+	  $(CFLAGS) -c $< -o $@
+
+# the run path: the build tree ($ORIGIN/../../..) when built, $(PREFIX)/lib when installed
+$(B)/python/_vibopt.so: $(PY_SRC:src/python/%.c=$(B)/python/obj/%.o) libvibopt.so libvibopt-report.so
+	$(CC) -shared $(OPT) $(LDFLAGS) -o $@ $(filter %.o,$^) -L. -lvibopt-report -lvibopt \
+	  -Wl,-rpath,'$$ORIGIN/../../..'
+
+.PHONY: python
+python: $(B)/python/_vibopt.so $(PY_PKG)
+	@mkdir -p $(PY_OUT)
+	cp $(PY_PKG) $(PY_OUT)/
+	cp $(B)/python/_vibopt.so $(PY_OUT)/_vibopt$(PY_EXT)
+
+# tests/cli/python.sh runs tests/python with pytest against build/python
+
 # --- tests -------------------------------------------------------------------
 $(B)/tests/%: tests/%.c $(STATIC_LIBS) $(HDRS)
 	@mkdir -p $(dir $@)
@@ -270,7 +314,7 @@ $(B)/asan-tests/%: tests/%.c $(B)/libvibopt-asan.a $(HDRS)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS_ALL) -I$(B)/tests $(WARN) -O1 -g $(SAN) $(CFLAGS) $< -o $@ $(B)/libvibopt-asan.a $(TLIBS) $(LIBS)
 
-tests: $(TESTS) $(ATESTS) vibopt libs man
+tests: $(TESTS) $(ATESTS) vibopt libs man python
 
 # --- the other builds make check runs the harmonic tests in ---------------------------------
 # clang (warnings are errors here: the library, the command and the tests stay clean with
@@ -345,9 +389,15 @@ $(B)/bench: $(BENCH_SRC) $(STATIC_LIBS) $(HDRS)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS_ALL) $(WARN) -O2 -g $(CFLAGS) $(BENCH_SRC) -o $@ $(STATIC_LIBS) $(LIBS)
 
-_bench: $(B)/bench vibopt
+_bench: $(B)/bench vibopt python $(B)/python/bench_loop
 	OPENBLAS_NUM_THREADS=1 ./$(B)/bench problems/engine.problem
 	sh tests/bench/jobs.sh ./vibopt
+	sh tests/bench/python.sh
+
+# the C side of the Python row (tests/bench/python.sh)
+$(B)/python/bench_loop: tests/python/bench_loop.c libvibopt.so $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) -std=c11 $(WARN) -O2 -Iinclude $(CFLAGS) $< -o $@ -L. -lvibopt -Wl,-rpath,'$$ORIGIN/../..'
 
 bench: deps
 	@$(MAKE) --no-print-directory OPT=-O2 _bench
@@ -357,7 +407,8 @@ LIBDIR_I := $(DESTDIR)$(PREFIX)/lib
 MANDIR_I := $(DESTDIR)$(PREFIX)/share/man
 DATADIR_I := $(DESTDIR)$(PREFIX)/share/vibopt
 
-install: vibopt libs man
+# (the installed extension is linked here, its run path being PREFIX/lib)
+install: vibopt libs man python
 	install -d $(DESTDIR)$(PREFIX)/bin $(LIBDIR_I)/pkgconfig $(DESTDIR)$(PREFIX)/include/vibopt \
 	  $(MANDIR_I)/man1 $(MANDIR_I)/man3 $(MANDIR_I)/man5 $(MANDIR_I)/man7 $(DATADIR_I)
 	install -m 755 vibopt $(DESTDIR)$(PREFIX)/bin/vibopt
@@ -375,6 +426,11 @@ install: vibopt libs man
 	install -m 644 $(MAN5) $(MANDIR_I)/man5/
 	install -m 644 $(MAN7) $(MANDIR_I)/man7/
 	install -m 644 $(SCHEMA) $(DATADIR_I)/
+	$(CC) -shared $(OPT) $(LDFLAGS) -o $(B)/python/_vibopt-install.so $(PY_OBJ) -L. \
+	  -lvibopt-report -lvibopt -Wl,-rpath,$(PREFIX)/lib
+	install -d $(DESTDIR)$(PY_SITE)/vibopt
+	install -m 644 $(PY_PKG) $(DESTDIR)$(PY_SITE)/vibopt/
+	install -m 755 $(B)/python/_vibopt-install.so $(DESTDIR)$(PY_SITE)/vibopt/_vibopt$(PY_EXT)
 
 uninstall:
 	rm -f $(DESTDIR)$(PREFIX)/bin/vibopt $(DESTDIR)$(PREFIX)/include/vibopt.h \
@@ -382,7 +438,7 @@ uninstall:
 	      $(LIBDIR_I)/pkgconfig/vibopt.pc $(LIBDIR_I)/pkgconfig/vibopt-report.pc \
 	      $(foreach m,$(MANPAGES),$(MANDIR_I)/man$(subst .,,$(suffix $(m)))/$(notdir $(m))) \
 	      $(DATADIR_I)/$(notdir $(SCHEMA))
-	rm -rf $(DESTDIR)$(PREFIX)/include/vibopt
+	rm -rf $(DESTDIR)$(PREFIX)/include/vibopt $(DESTDIR)$(PY_SITE)/vibopt
 	rmdir $(DATADIR_I) 2>/dev/null || :
 
 clean:
