@@ -75,10 +75,15 @@ static vibopt_status design_at(const vibopt_montecarlo *mc, const vibopt_problem
     *q = NULL;
     if (!vo_all_finite(mc->x, p->design.nvars))
         return vo_set_error(msg, VIBOPT_EARG, "design variables: a value is not finite");
-    vibopt_objective *o = vibopt_objective_create(p);
+    /* the plain objective places the variables (without robust: it plans no sample) */
+    vibopt_problem *plain = vo_problem_view(p);
+    if (plain)
+        plain->robust.present = 0;
+    vibopt_objective *o = plain ? vibopt_objective_create(plain) : NULL;
     vibopt_problem *v = o ? vo_problem_view(base) : NULL;
     if (!v) {
         vibopt_objective_free(o);
+        vibopt_problem_free(plain);
         return vo_set_error(msg, VIBOPT_ENOMEM, "out of memory or a singular mass matrix");
     }
     vo_objective_apply(o, mc->x);
@@ -90,6 +95,7 @@ static vibopt_status design_at(const vibopt_montecarlo *mc, const vibopt_problem
                 v->mounts[var->mounts[j]].part = NULL;
     }
     vibopt_objective_free(o);
+    vibopt_problem_free(plain);
     *q = v;
     return VIBOPT_OK;
 }
