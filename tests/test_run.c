@@ -224,6 +224,16 @@ static void pipeline_check_should_name_a_bad_algorithm(void **state)
     h = vibopt_pipeline_create(p, NULL);
     assert_int_equal(vibopt_pipeline_check(h), VIBOPT_OK);
     assert_int_equal(vibopt_pipeline_run(h), VIBOPT_EARG);
+    assert_null(vibopt_pipeline_get(h));        /* refused before computing */
+    vibopt_pipeline_free(h);
+    /* a cfg without a directory: a run in memory, computed and not written */
+    vibopt_pipeline_cfg mem = {0};
+    mem.no_plots = 1;
+    h = vibopt_pipeline_create(p, &mem);
+    assert_int_equal(vibopt_pipeline_run(h), VIBOPT_OK);
+    assert_non_null(vibopt_pipeline_get(h));
+    assert_non_null(vibopt_pipeline_get(h)->final);
+    assert_string_equal(vibopt_pipeline_dir(h), "");
     vibopt_pipeline_free(h);
     vibopt_problem_free(p);
     assert_null(vibopt_pipeline_create(NULL, NULL));

@@ -98,7 +98,7 @@ VIBOPT_API size_t vibopt_problem_dof_label(const vibopt_problem *p, size_t k, ch
 
 /* A mount's parameters: position (m, global), orientation angles (rad; the local axes are
  * the columns of Rz(c) Ry(b) Rx(a)), stiffness (N/m) and viscous damping (N s/m) along the
- * local u v w, the hysteretic loss factor, and the travel (m; 0 where none is given). */
+ * local u v w, the hysteretic loss factor, and the travel (m; NaN where none is given). */
 typedef enum vibopt_mount_param {
     VIBOPT_MOUNT_X, VIBOPT_MOUNT_Y, VIBOPT_MOUNT_Z,
     VIBOPT_MOUNT_A, VIBOPT_MOUNT_B, VIBOPT_MOUNT_C,

@@ -21,9 +21,11 @@ extern "C" {
 typedef struct vibopt_pipeline vibopt_pipeline;
 
 /* How a run is made and where it is written. All pointers borrowed; they must outlive the
- * pipeline. */
+ * pipeline. dir NULL (stage_output 0): a run in memory, everything computed and nothing
+ * written (vibopt_pipeline_get holds it; the status is VIBOPT_OK or VIBOPT_EINFEASIBLE). */
 typedef struct vibopt_pipeline_cfg {
-    const char *dir;          /* results directory (the base, see subdir) */
+    const char *dir;          /* results directory (the base, see subdir); NULL: none, a
+                               * run in memory */
     const char *subdir;       /* NULL: write into dir itself; else into dir/subdir, which
                                * must be a plain file-name component (e.g. the problem name) */
     const char *command_line; /* the reports' reproducibility line (NULL: none) */

@@ -112,7 +112,8 @@ double vibopt_problem_mount_get(const vibopt_problem *p, size_t m, vibopt_mount_
 {
     if (!p || m >= p->nmounts || (unsigned)what >= VIBOPT_MOUNT_NPARAMS)
         return NAN;
-    return *param_slot(&p->mounts[m], what);
+    double v = *param_slot(&p->mounts[m], what);
+    return what >= VIBOPT_MOUNT_TRAVEL_U && v == 0 ? NAN : v; /* no travel: not available */
 }
 
 /* What the file accepts for the value (see model/parse.c's parse_mount_props). */

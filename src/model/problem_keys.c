@@ -153,10 +153,6 @@ static vibopt_status check_row(vibopt_problem *p, const vo_key_row *r, size_t i,
         }
         return VIBOPT_OK;
     case VO_KEY_DAMPING:
-        for (int a = 0; a < 3; a++)
-            if (v[a] > 0 && m->att.present && p->nshocks)
-                return ERR(p, "%s: the mount has an attachment and the problem has shocks, "
-                              "which cannot take damping in series with an attachment", key);
         return VIBOPT_OK;
     case VO_KEY_LOSS_FACTOR:
         if (v[0] != 0 && m->dynamic)
@@ -166,7 +162,7 @@ static vibopt_status check_row(vibopt_problem *p, const vo_key_row *r, size_t i,
     case VO_KEY_TRAVEL:
         for (int a = 0; a < 3; a++)
             if (!(v[a] == 0 && v[3 + a] == 0) && !(v[a] < 0 && v[3 + a] > 0))
-                return ERR(p, "%s: the %c axis: expected lo < 0 < hi (or 0, 0 for no travel), "
+                return ERR(p, "%s: the %c axis: expected lo < 0 < hi (or NaN, NaN for no travel), "
                               "got %g, %g m", key, "uvw"[a], v[a], v[3 + a]);
         return VIBOPT_OK;
     case VO_KEY_ATT_STIFFNESS: case VO_KEY_ATT_DAMPING:
@@ -176,10 +172,6 @@ static vibopt_status check_row(vibopt_problem *p, const vo_key_row *r, size_t i,
         for (int a = 0; r->id == VO_KEY_ATT_STIFFNESS && a < 3; a++)
             if (!(v[a] > 0))
                 return ERR(p, "%s: expected values > 0, got %g along %c", key, v[a], "uvw"[a]);
-        for (int a = 0; r->id == VO_KEY_ATT_DAMPING && a < 3; a++)
-            if (v[a] > 0 && p->nshocks)
-                return ERR(p, "%s: the problem has shocks, which cannot take damping in "
-                              "series with an attachment", key);
         return VIBOPT_OK;
     case VO_KEY_FORCE: case VO_KEY_MOMENT:
         if (p->loads[i].body == VO_NONE && p->nbodies != 1)
@@ -441,6 +433,9 @@ vibopt_status vibopt_problem_get(const vibopt_problem *p, const char *key, doubl
         return ERR(q, "%s: the problem has no tolerances:", key);
     double buf[VO_KEY_NMAX];
     row_get(r, p, i, buf);
+    for (int a = 0; r->id == VO_KEY_TRAVEL && a < 3; a++)
+        if (buf[a] == 0 && buf[3 + a] == 0)
+            buf[a] = buf[3 + a] = NAN;  /* no travel on the axis: not available */
     if (cap)
         memcpy(v, buf, (cap < r->n ? cap : r->n) * sizeof *v);
     *count = r->n;
@@ -511,6 +506,14 @@ vibopt_status vibopt_problem_set(vibopt_problem *p, const char *key, const doubl
         return st;
     if (n != r->n)
         return ERR(p, "%s: expected %zu numbers, got %zu", key, r->n, n);
+    double tv[6];
+    if (r->id == VO_KEY_TRAVEL) {   /* NaN, NaN: no travel on the axis, as get says it */
+        memcpy(tv, v, sizeof tv);
+        for (int a = 0; a < 3; a++)
+            if (isnan(tv[a]) && isnan(tv[3 + a]))
+                tv[a] = tv[3 + a] = 0;
+        v = tv;
+    }
     if ((st = vo_key_check(p, r, i, v, key)) != VIBOPT_OK)
         return st;
     row_put(r, p, i, v);

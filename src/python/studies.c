@@ -141,13 +141,12 @@ PyTypeObject vp_RunType = {
     .tp_getset = run_getset,
 };
 
-/* the pipeline's run without a directory: everything computed, then the write refused
- * ("no results directory given"), which is not an error here */
+/* the pipeline's run in memory (a cfg without dir: nothing written); an infeasible optimum
+ * is a result here (Run.feasible says so), not an error */
 static vibopt_status pipeline_run(vibopt_pipeline *pl)
 {
     vibopt_status st = vibopt_pipeline_run(pl);
-    const vibopt_run *run = vibopt_pipeline_get(pl);
-    if (run && st == VIBOPT_EARG)
+    if (st == VIBOPT_EINFEASIBLE && vibopt_pipeline_get(pl))
         return VIBOPT_OK;
     return st;
 }

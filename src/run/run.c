@@ -23,6 +23,7 @@
 struct vibopt_pipeline {
     const vibopt_problem *p;
     vibopt_pipeline_cfg cfg;
+    int check_only;                       /* created without a cfg: vibopt_pipeline_check only */
     vibopt_optimizer *opt;
     vibopt_optimizer *volatile running;   /* the optimisation under way, for stop requests */
     vibopt_analysis *a[2];                /* the design as given (when optimised), the final */
@@ -64,8 +65,10 @@ static vibopt_status stage_end(const char *stage, const char *dir, char *err)
 static vibopt_status output_usable(vibopt_pipeline *h)
 {
     char err[VO_ERRMSG_MAX] = "";
+    if (h->check_only)
+        return vo_set_error(h->errmsg, VIBOPT_EARG, "no results directory given");
     if (!h->cfg.stage_output)
-        return VIBOPT_OK; /* a study variant's directory, or none (refused when writing) */
+        return VIBOPT_OK; /* a study variant's directory, or none (a run in memory) */
     if (!h->cfg.dir)
         return vo_set_error(h->errmsg, VIBOPT_EARG, "no results directory given");
     vibopt_status st = out_path(&h->cfg, h->dir, err);
@@ -119,6 +122,7 @@ vibopt_pipeline *vibopt_pipeline_create(const vibopt_problem *p, const vibopt_pi
     h->p = p;
     if (cfg)
         h->cfg = *cfg;
+    h->check_only = !cfg;
     return h;
 }
 
@@ -378,6 +382,8 @@ static vibopt_status write_outputs(vibopt_pipeline *h)
 {
     char err[VO_ERRMSG_MAX] = "";
     vibopt_status st;
+    if (!h->cfg.dir && !h->check_only)
+        return VIBOPT_OK;       /* a run in memory (a cfg without dir): nothing to write */
     if (!h->cfg.dir)
         return vo_set_error(h->errmsg, VIBOPT_EARG, "no results directory given");
     if (out_path(&h->cfg, h->dir, err) != VIBOPT_OK) {
@@ -405,7 +411,8 @@ vibopt_status vibopt_pipeline_run(vibopt_pipeline *h)
     VO_ARG(h, VIBOPT_EARG);
     /* the whole file is valid or nothing runs: an analysis-only run must refuse a design
      * section the optimiser would refuse (e.g. an unknown algorithm), as --check does */
-    vibopt_status cst = h->cfg.analyze_only ? vibopt_pipeline_check(h) : VIBOPT_OK;
+    vibopt_status cst = h->cfg.analyze_only || h->check_only ? vibopt_pipeline_check(h)
+                                                             : VIBOPT_OK;
     if (cst != VIBOPT_OK)
         return cst;
     reset(h);
