@@ -41,6 +41,10 @@ fi
 awk '/^## The library in ten lines/ {s = 1} s && /^```c$/ {c = 1; next} c && /^```$/ {exit} c {print}' \
     README.md >"$T/modes.c"
 sh tests/tools/man_example.sh src/cli/vibopt-python.3 modes.py >"$T/modes.py"
+awk '/^## And in Python/ {s = 1} s && /^```python$/ {c = 1; next} c && /^```$/ {exit} c {print}' \
+    README.md >"$T/readme.py"
+cmp -s "$T/readme.py" "$T/modes.py" && ok "the README's Python example is vibopt-python(3)'s modes.py" ||
+    { bad "the README's Python example differs from vibopt-python(3)'s modes.py"; diff "$T/readme.py" "$T/modes.py"; }
 n=$(grep -c . "$T/modes.py")
 [ "$n" -gt 0 ] && [ "$n" -le 10 ] && ok "modes.py: $n lines" || bad "modes.py has $n lines (ten at most)"
 if ${CC:-cc} -std=c11 -Iinclude "$T/modes.c" -o "$T/modes" -L. -lvibopt -Wl,-rpath,"$PWD" 2>"$T/err"; then
