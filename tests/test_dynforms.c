@@ -425,18 +425,20 @@ static void fixed_point_should_converge_where_the_plain_iteration_diverges(void 
     vibopt_problem_free(p);
 }
 
-/* lin_solve with its Jacobian, d log d_q / d log A_q = -s A_q / d_q (diagonal), and a
- * singular solve on demand */
+/* lin_solve with its Jacobian, d log d_q / d log A_q = -s A_q / d_q (diagonal), a
+ * singular solve on demand, and the first call's amplitudes */
 typedef struct lin_next {
     lin_map m;
-    int fail;   /* the next call is VIBOPT_ESINGULAR */
+    int fail;   /* call number fail (1 the first) is VIBOPT_ESINGULAR; 0 none */
+    double first[4];
 } lin_next;
 
 static vibopt_status lin_next_solve(void *ctx, const double *A, const double *lnA, double *d)
 {
     lin_next *c = ctx;
-    if (c->fail) {
-        c->fail = 0;
+    if (c->m.calls == 0)
+        memcpy(c->first, A, sizeof c->first);
+    if (c->fail && c->m.calls + 1 == c->fail) {
         c->m.calls++;
         return VIBOPT_ESINGULAR;
     }
@@ -454,34 +456,48 @@ static void lin_next_jac(void *ctx, const size_t *S, size_t m, const double *lnA
         }
 }
 
-/* The sweep's continuation on the linear map: the first point from the first entries, the
- * next ones by Newton from the chain in a few solves, each at its root to 1e-8; a singular
- * solve at a predicted rate falls back to the iteration from the first entries. */
-static void continuation_should_converge_fast_and_fall_back_when_singular(void **state)
+/* Newton from the first entries on the linear map: every point starts at the first
+ * entries' amplitudes (0.1 mm), whatever came before, and reaches its root to 1e-8 in fewer
+ * solves than the plain iteration; a point solved again takes the same solves; a singular
+ * solve at a Newton iterate's rates falls back to the plain iteration (more solves, the
+ * same root); Newton off is the plain iteration itself. */
+static void newton_should_start_at_the_first_entries_and_fall_back_when_singular(void **state)
 {
     (void)state;
     vibopt_problem *p = load_sdof(ampl_form, "");
     vo_hampl *h = vo_hampl_create(p);
     assert_non_null(h);
     char msg[512] = "";
-    lin_next c = {{1.5, {2e-4, 1.5e-4, 2.5e-4, 1.8e-4}, {0}, 0}, 0};
-    int calls[6];
+    lin_next c = {{1.5, {2e-4, 1.5e-4, 2.5e-4, 1.8e-4}, {0}, 0}, 0, {0}};
+    int calls[6], plain[6];
     for (int k = 0; k < 6; k++) {
         for (int q = 0; q < 4; q++)   /* the next grid point: the map moves a little */
-            c.m.c[q] *= 1.01;
-        c.fail = k == 4;
-        c.m.calls = 0;
-        assert_int_equal(vo_hampl_solve_next(h, p, "h", 10 + k, lin_next_solve, lin_next_jac, &c,
-                                             msg, sizeof msg),
-                         VIBOPT_OK);
-        calls[k] = c.m.calls;
-        for (int q = 0; q < 4; q++)
-            assert_rel(c.m.last[q], (c.m.c[q] + 1.5e-4) / 2.5, 1e-8, "the last solve at the root");
+            c.m.c[q] *= k == 3 ? 1 / 1.01 : 1.01;   /* the fourth point is the second again */
+        for (int on = 0; on < 2; on++) {
+            vo_hampl_set_newton(h, on);
+            c.fail = on && k == 4 ? 2 : 0;   /* the first Newton step's solve */
+            c.m.calls = 0;
+            assert_int_equal(vo_hampl_solve_newton(h, p, "h", 10 + k, lin_next_solve,
+                                                   lin_next_jac, NULL, &c, msg, sizeof msg),
+                             VIBOPT_OK);
+            (on ? calls : plain)[k] = c.m.calls;
+            assert_int_equal(vo_hampl_iterations(h), c.m.calls);
+            for (int q = 0; q < 4; q++) {
+                assert_rel(c.first[q], 1e-4, 1e-15, "from the first entries");
+                assert_rel(c.m.last[q], (c.m.c[q] + 1.5e-4) / 2.5, 1e-8,
+                           "the last solve at the root");
+            }
+        }
     }
-    assert_true(calls[0] > 4);                /* from the first entries */
-    assert_true(calls[2] <= 3 && calls[3] <= 3);   /* Newton from the line through two */
-    assert_true(calls[4] > 4);                /* singular: from the first entries again */
-    assert_true(calls[5] <= 3);               /* and the chain goes on */
+    for (int k = 0; k < 6; k++)
+        if (k != 4 && !(calls[k] <= 6 && calls[k] < plain[k]))
+            fail_msg("point %d: %d solves by Newton, %d by the plain iteration", k, calls[k],
+                     plain[k]);
+    assert_int_equal(calls[3], calls[1]);   /* nothing kept from the points before */
+    assert_int_equal(calls[4], 2 + plain[4]);   /* singular: the plain iteration after */
+    size_t solves, points;
+    vo_hampl_totals(h, &solves, &points);
+    assert_int_equal(points, 12);
     vo_hampl_free(h);
     vibopt_problem_free(p);
 }
@@ -723,13 +739,13 @@ static vibopt_problem *load_three(const char *form)
     return p;
 }
 
-/* The sweep's continuation (each point's fixed point from the last points', Newton's steps
- * on exact updates of one factorisation) lands on the fixed point the iteration from the
- * first entries finds, every mount axis' |d| within the fixed point's 1e-8 (to 1e-7 here:
- * two answers each within 1e-8 of the root), in under 3 solves a point and half as many
- * as that one takes (over 3); the engine sweep with every axis by amplitude, the strongly
- * softening rates of the test above, and three bodies with mounts between them (18 DOFs). */
-static void continuation_should_find_the_same_fixed_point_in_fewer_solves(void **state)
+/* The default (each point's fixed point from its first entries by Newton's steps on exact
+ * updates of one factorisation) lands on the fixed point the plain iteration from the first
+ * entries finds, every mount axis' |d| within the fixed point's 1e-8 (to 1e-7 here: two
+ * answers each within 1e-8 of the root), in fewer solves a point; the engine sweep with
+ * every axis by amplitude, the strongly softening rates of the test above, and three bodies
+ * with mounts between them (18 DOFs, the LAPACK path). */
+static void newton_should_find_the_same_fixed_point_in_fewer_solves(void **state)
 {
     (void)state;
     static const char *forms[] = {
@@ -743,7 +759,7 @@ static void continuation_should_find_the_same_fixed_point_in_fewer_solves(void *
         vibopt_system *s = vibopt_system_create(p);
         vibopt_harmonic *w[2] = {vibopt_harmonic_create(p), vibopt_harmonic_create(p)};
         assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
-        vo_harmonic_set_ampl_continuation(w[0], 0);
+        vo_harmonic_set_ampl_newton(w[0], 0);
         double spp[2];
         for (int k = 0; k < 2; k++) {
             if (vibopt_harmonic_run(w[k], p, s, 0) != VIBOPT_OK)
@@ -760,12 +776,14 @@ static void continuation_should_find_the_same_fixed_point_in_fewer_solves(void *
             for (size_t j = i - i % 3; j < i - i % 3 + 3; j++)
                 big = fmax(big, a->deflection[j]);
             if (!(fabs(a->deflection[i] - b->deflection[i]) <= 1e-7 * big))
-                fail_msg("form %zu, entry %zu: %.17g against %.17g from the first entries", c, i,
-                         b->deflection[i], a->deflection[i]);
+                fail_msg("form %zu, entry %zu: %.17g by Newton against %.17g by the plain "
+                         "iteration", c, i, b->deflection[i], a->deflection[i]);
         }
-        if (!(spp[0] > 3 && spp[1] < 3 && spp[1] < 0.5 * spp[0]))
-            fail_msg("form %zu: %.2f solves a point by continuation, %.2f from the first "
-                     "entries", c, spp[1], spp[0]);
+        print_message("form %zu: %.2f solves a point by Newton, %.2f by the plain iteration\n",
+                      c, spp[1], spp[0]);
+        if (!(spp[1] < (c == 1 ? 0.9 : 0.8) * spp[0]))
+            fail_msg("form %zu: %.2f solves a point by Newton, %.2f by the plain iteration", c,
+                     spp[1], spp[0]);
         vibopt_harmonic_free(w[0]);
         vibopt_harmonic_free(w[1]);
         vibopt_system_free(s);
@@ -828,8 +846,8 @@ int main(void)
         cmocka_unit_test(objective_terms_should_use_the_same_fixed_point),
         cmocka_unit_test(harmonic_should_fail_naming_the_axis_that_does_not_converge),
         cmocka_unit_test(harmonic_should_converge_on_strongly_softening_rates),
-        cmocka_unit_test(continuation_should_find_the_same_fixed_point_in_fewer_solves),
-        cmocka_unit_test(continuation_should_converge_fast_and_fall_back_when_singular),
+        cmocka_unit_test(newton_should_find_the_same_fixed_point_in_fewer_solves),
+        cmocka_unit_test(newton_should_start_at_the_first_entries_and_fall_back_when_singular),
         cmocka_unit_test(reader_should_take_every_axis_storage_rate_per_axis),
         cmocka_unit_test(reader_should_warn_of_a_large_one_pole_ratio_in_an_entry),
     };

@@ -399,7 +399,6 @@ static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
         dynamic_base(w, p, s);
     plan_bound(w, p, s);
     w->grp_end = 0;
-    vo_hampl_restart(w->ampl);   /* every sweep's chain from its first point */
 #if VO_PAIRS
     if (w->Zp)
         vo_lanes_plan(w, s);
@@ -1278,6 +1277,15 @@ static void ampl_jac(void *ctx, const size_t *S, size_t m, const double *lnA, do
     }
 }
 
+/* The fixed point's solves from here as the plain iteration's (solve/harmonic_ampl.h's
+ * vo_hampl_reset_fn): no base, so each solve factorises at its own rates. */
+static void ampl_reset(void *ctx)
+{
+    vibopt_harmonic *w = ((const ampl_ctx *)ctx)->w;
+    w->abase = 0;
+    w->ans = 0;
+}
+
 /* The solution of one grid point at f (Hz) into w->X, its rates into w->rate: with
  * amplitude-dependent axes their fixed point (each rate at its own |d|), else one solve. */
 static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
@@ -1292,8 +1300,8 @@ static vibopt_status solve_point(vibopt_harmonic *w, const vibopt_problem *p,
         w->al[q] = NAN;
     char msg[VO_ERRMSG_MAX];
     msg[0] = '\0';
-    vibopt_status st = vo_hampl_solve_next(w->ampl, p, w->hname, f, ampl_solve, ampl_jac, &c,
-                                           msg, sizeof msg);
+    vibopt_status st = vo_hampl_solve_newton(w->ampl, p, w->hname, f, ampl_solve, ampl_jac,
+                                             ampl_reset, &c, msg, sizeof msg);
     return st != VIBOPT_OK && msg[0] ? VO_ERR(w, st, "%s", msg) : st;
 }
 
@@ -1534,9 +1542,9 @@ void vo_harmonic_set_ampl_maxit(vibopt_harmonic *w, int maxit)
     vo_hampl_set_maxit(w->ampl, maxit);
 }
 
-void vo_harmonic_set_ampl_continuation(vibopt_harmonic *w, int on)
+void vo_harmonic_set_ampl_newton(vibopt_harmonic *w, int on)
 {
-    vo_hampl_set_continuation(w->ampl, on);
+    vo_hampl_set_newton(w->ampl, on);
 }
 
 int vo_harmonic_ampl_iterations(const vibopt_harmonic *w)
@@ -1691,15 +1699,8 @@ vibopt_status vo_harmonic_peak_transmissibility_nat(vibopt_harmonic *w, const vi
     for (size_t i = 0; i < np; i++) {
         double f = w->grid[i], applied, scale, torque;
         vo_harmonic_excitation(h, f, w->gridn[i], &scale, &torque, &applied);
-        if (!(applied > 0)) {
-            /* no transmissibility here; with amplitude-dependent rates the point is solved
-             * all the same, a link of the fixed points' chain as in every other sweep */
-            st = w->ampl ? point_solution(w, p, s, h, w->grid, w->gridn, np, i, &applied)
-                         : VIBOPT_OK;
-            if (st != VIBOPT_OK)
-                return st;
-            continue;
-        }
+        if (!(applied > 0))
+            continue;   /* no transmissibility here */
         st = point_solution(w, p, s, h, w->grid, w->gridn, np, i, &applied);
         if (st != VIBOPT_OK)
             return st;

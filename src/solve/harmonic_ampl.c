@@ -19,11 +19,11 @@
  * Converged when every |g_q - u_q| <= 1e-8, so |clamp(|d_q|) - t_q| <= 1e-8
  * max(t_q, clamp(|d_q|)): the rate of every axis is that of its own |d| to 1e-8 (exactly
  * where |d| lies beyond an end entry), and the last solve is the answer.
- * Along a sweep (vo_hampl_solve_next) a point starts instead from the line through the
- * last two converged ones and takes Newton's steps (I - J) du = f with the caller's
- * Jacobian J = dg/du, to the same check; where the residual does not fall at every solve,
- * 8 solves do not converge or a solve is singular, the point goes from the first entries
- * as above. */
+ * The default (vo_hampl_solve_newton) starts from the same first entries and takes
+ * Newton's steps (I - J) du = f with the caller's exact Jacobian J = dg/du, to the same
+ * check; where the residual does not fall at every solve, NEWTON_MAX solves do not converge
+ * or a solve is singular, the point goes by the iteration above. No point starts from
+ * another's answer: each is the fixed point reached from its first entries. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -32,15 +32,14 @@
 #include "model/problem_impl.h"
 
 #define DEPTH 5   /* Anderson's history */
-#define WARM_MAX 8   /* continuation: Newton's solves before the iteration from the first entries */
-#define CHAIN 2      /* continuation: the converged points the predictor passes through (a
-                      * parabola through three saves 4 % of the solves, less than it costs) */
+#define NEWTON_MAX 12   /* Newton's solves before the plain iteration from the first entries */
+#define HALVINGS 3      /* Newton: the halvings of one step before that */
 
 struct vo_hampl {
     size_t na;
     size_t *axis;      /* na: 3 mount + axis */
     double *lo, *hi;   /* na: log of the first and last entries' amplitudes (the box) */
-    double *u, *g, *t, *d;        /* na each: log t, log clamp |d|, t, |d| */
+    double *u, *u0, *t, *d;       /* na each: log t, Newton's accepted u, t, |d| */
     double *G, *F;     /* (DEPTH + 1) na each: the last iterates' g and f, ring by k */
     double *Q;         /* DEPTH na: the differences of f orthonormalised (anderson) */
     size_t *off;       /* na + 1: axis q's entries at off[q] .. off[q + 1] in gre, gim */
@@ -49,14 +48,11 @@ struct vo_hampl {
     double *A0, *A1;   /* na: the first and last entries' amplitudes (m) */
     int maxit, iters;
     size_t total, points;   /* solves and points since create */
-    /* continuation (vo_hampl_solve_next): the last two converged points of the chain */
-    double *up;             /* CHAIN na: their u, the newest first */
-    double fp[CHAIN];       /* their frequencies (Hz) */
-    int have;               /* how many of them hold (0 to CHAIN) */
-    int cont;               /* 1: continuation on (vo_hampl_set_continuation) */
+    /* Newton's steps (vo_hampl_solve_newton) */
+    int newton;             /* 1: on (vo_hampl_set_newton) */
     size_t *S;              /* na: the axes of a Newton step */
-    double *J, *A;          /* na x na: the Jacobian on S, I - J (eliminated) */
-    double *du;             /* na: the Newton step */
+    double *J, *A;          /* na x na: the Jacobian on S; I - J (eliminated) and na more */
+    double *du;             /* na: the Newton step (0 off S) */
 };
 
 vo_hampl *vo_hampl_create(const vibopt_problem *p)
@@ -72,7 +68,7 @@ vo_hampl *vo_hampl_create(const vibopt_problem *p)
         return NULL;
     h->na = na;
     h->maxit = VO_HAMPL_MAXIT;
-    h->cont = 1;
+    h->newton = 1;
     size_t ne = 0;
     for (size_t i = 0; i < p->nmounts; i++)
         for (int a = 0; a < 3; a++)
@@ -86,21 +82,20 @@ vo_hampl *vo_hampl_create(const vibopt_problem *p)
     h->A0 = h->gre ? h->la + ne : NULL;
     h->A1 = h->gre ? h->A0 + na : NULL;
     h->lo = malloc((6 + 2 * (DEPTH + 1) + DEPTH) * na * sizeof(double));
-    h->up = malloc((CHAIN + 1 + 2 * na) * na * sizeof(double));
+    h->du = malloc((2 + 2 * na) * na * sizeof(double));
     h->S = malloc(na * sizeof *h->S);
-    if (!h->axis || !h->lo || !h->off || !h->gre || !h->up || !h->S) {
+    if (!h->axis || !h->lo || !h->off || !h->gre || !h->du || !h->S) {
         vo_hampl_free(h);
         return NULL;
     }
     h->hi = h->lo + na;
     h->u = h->hi + na;
-    h->g = h->u + na;
-    h->t = h->g + na;
+    h->u0 = h->u + na;
+    h->t = h->u0 + na;
     h->d = h->t + na;
     h->G = h->d + na;
     h->F = h->G + (DEPTH + 1) * na;
     h->Q = h->F + (DEPTH + 1) * na;
-    h->du = h->up + CHAIN * na;
     h->J = h->du + na;
     h->A = h->J + na * na;
     size_t q = 0;
@@ -129,7 +124,7 @@ void vo_hampl_free(vo_hampl *h)
     free(h->off);
     free(h->gre);
     free(h->lo);
-    free(h->up);
+    free(h->du);
     free(h->S);
     free(h);
 }
@@ -178,18 +173,10 @@ void vo_hampl_slope(const vo_hampl *h, size_t q, double lnA, double *re, double 
     *im = (h->gim[e + 1] - h->gim[e]) / span;
 }
 
-void vo_hampl_set_continuation(vo_hampl *h, int on)
-{
-    if (h) {
-        h->cont = on != 0;
-        h->have = 0;
-    }
-}
-
-void vo_hampl_restart(vo_hampl *h)
+void vo_hampl_set_newton(vo_hampl *h, int on)
 {
     if (h)
-        h->have = 0;
+        h->newton = on != 0;
 }
 
 /* every entry's k_t g_e(f) of every axis into gre, gim */
@@ -296,38 +283,7 @@ static void anderson(vo_hampl *h, size_t k, size_t m, double beta)
     }
 }
 
-/* ---- continuation (vo_hampl_solve_next) ---------------------------------------------- */
-
-/* h->u: the polynomial through the chain's points (the last one alone, the line through
- * two, ... up to CHAIN) at f, Lagrange's form; in the box */
-static void predict(vo_hampl *h, double f)
-{
-    double c[CHAIN];
-    int k = h->have;
-    for (int i = 0; i < k; i++) {
-        c[i] = 1;
-        for (int j = 0; j < k; j++)
-            if (j != i)
-                c[i] *= (f - h->fp[j]) / (h->fp[i] - h->fp[j]);
-    }
-    for (size_t q = 0; q < h->na; q++) {
-        double u = 0;
-        for (int i = 0; i < k; i++)
-            u += c[i] * h->up[(size_t)i * h->na + q];
-        h->u[q] = isfinite(u) ? clampd(u, h->lo[q], h->hi[q]) : h->up[q];
-    }
-}
-
-/* h->u converged at f: the newest point of the chain */
-static void record(vo_hampl *h, double f)
-{
-    int k = h->have < CHAIN ? h->have + 1 : CHAIN;
-    memmove(h->up + h->na, h->up, (size_t)(k - 1) * h->na * sizeof *h->up);
-    memmove(h->fp + 1, h->fp, (size_t)(k - 1) * sizeof *h->fp);
-    memcpy(h->up, h->u, h->na * sizeof *h->up);
-    h->fp[0] = f;
-    h->have = k;
-}
+/* ---- Newton from the first entries (vo_hampl_solve_newton) ---------------------------- */
 
 /* A x = b for the m x m A (row-major, overwritten) by Gaussian elimination with partial
  * pivoting, x into b; 0 when a pivot is zero or x not finite */
@@ -368,20 +324,52 @@ static int dense_solve(double *A, double *b, size_t m)
     return ok;
 }
 
-/* Newton from the predictor (at most WARM_MAX solves, within maxit): 1 converged (the last
- * solve at h->u), 0 not (the caller goes on from the first entries), -1 the solve failed
- * (*st). Each step solves (I - J) du = f on the axes S that move: those whose |d| lies
- * inside their box (g follows u: J's row from jac) and those not yet at their clamped g
- * (g held: the row of I). The residual must fall at every solve. */
-static int warm(vo_hampl *h, double f, vo_hampl_solve_fn solve, vo_hampl_jac_fn jac, void *ctx,
-                vibopt_status *st)
+/* h->u = clamp(h->u0 + lam du) in the box, t = exp(u) */
+static void newton_move(vo_hampl *h, double lam)
+{
+    for (size_t q = 0; q < h->na; q++) {
+        h->u[q] = clampd(h->u0[q] + lam * h->du[q], h->lo[q], h->hi[q]);
+        h->t[q] = exp(h->u[q]);
+    }
+}
+
+/* Newton's step du (na, 0 off S) at the accepted iterate u0 from its residual F: (I - J) du
+ * = F on the m axes S, J's rows from jac for those that follow u (|d| inside the box), the
+ * row of I for those held at an end; 0 when I - J is singular */
+static int newton_step(vo_hampl *h, vo_hampl_jac_fn jac, void *ctx, size_t m)
+{
+    jac(ctx, h->S, m, h->u0, h->J);
+    double *b = h->A + m * m;
+    for (size_t i = 0; i < m; i++) {
+        size_t q = h->S[i];
+        int follows = h->d[q] > h->A0[q] && h->d[q] < h->A1[q];
+        for (size_t j = 0; j < m; j++)
+            h->A[i * m + j] = (i == j) - (follows ? h->J[i * m + j] : 0);
+        b[i] = h->F[q];
+    }
+    if (!dense_solve(h->A, b, m))
+        return 0;
+    memset(h->du, 0, h->na * sizeof *h->du);
+    for (size_t i = 0; i < m; i++)
+        h->du[h->S[i]] = b[i];
+    return 1;
+}
+
+/* Newton from the first entries (at most NEWTON_MAX solves, within maxit): 1 converged
+ * (the last solve at h->u), 0 not (the caller goes on by the plain iteration), -1 the solve
+ * failed (*st). The axes S that move: those whose |d| lies inside their box and those not
+ * yet at their clamped g. A step after which |f| did not fall is halved (from the same
+ * iterate, at most HALVINGS times running). */
+static int newton(vo_hampl *h, vo_hampl_solve_fn solve, vo_hampl_jac_fn jac, void *ctx,
+                  vibopt_status *st)
 {
     size_t n = h->na;
-    double *G = h->G, *F = h->F, last = INFINITY;
-    predict(h, f);
-    for (size_t q = 0; q < n; q++)
-        h->t[q] = exp(h->u[q]);
-    for (int it = 0; it < WARM_MAX && h->iters < h->maxit; it++) {
+    double *G = h->G, *F = h->F, last = INFINITY, lam = 1;
+    for (size_t q = 0; q < n; q++) {
+        h->u[q] = h->lo[q];
+        h->t[q] = h->A0[q];
+    }
+    for (int it = 0; it < NEWTON_MAX && h->iters < h->maxit; it++) {
         h->total++;
         h->iters++;
         *st = solve(ctx, h->t, h->u, h->d);
@@ -402,54 +390,45 @@ static int warm(vo_hampl *h, double f, vo_hampl_solve_fn solve, vo_hampl_jac_fn 
         if (done)
             return 1;
         double now = norm2(F, n);
-        if (!(now < last))
-            return 0;
+        if (!(now < last)) {   /* not fallen: half the step from the same iterate */
+            if (lam <= 1.0 / (1 << HALVINGS) || !isfinite(now))
+                return 0;
+            lam *= 0.5;
+            newton_move(h, lam);
+            continue;
+        }
         last = now;
-        jac(ctx, h->S, m, h->u, h->J);
-        for (size_t i = 0; i < m; i++) {
-            size_t q = h->S[i];
-            int follows = h->d[q] > h->A0[q] && h->d[q] < h->A1[q];
-            for (size_t j = 0; j < m; j++)
-                h->A[i * m + j] = (i == j) - (follows ? h->J[i * m + j] : 0);
-            h->du[i] = F[q];
-        }
-        if (!dense_solve(h->A, h->du, m))
+        memcpy(h->u0, h->u, n * sizeof *h->u0);
+        if (!newton_step(h, jac, ctx, m))
             return 0;
-        for (size_t i = 0; i < m; i++) {
-            size_t q = h->S[i];
-            h->u[q] = clampd(h->u[q] + h->du[i], h->lo[q], h->hi[q]);
-            h->t[q] = exp(h->u[q]);
-        }
+        lam = 1;
+        newton_move(h, lam);
     }
     return 0;
 }
 
-vibopt_status vo_hampl_solve_next(vo_hampl *h, const vibopt_problem *p, const char *name,
-                                  double f, vo_hampl_solve_fn solve, vo_hampl_jac_fn jac,
-                                  void *ctx, char *msg, size_t len)
+vibopt_status vo_hampl_solve_newton(vo_hampl *h, const vibopt_problem *p, const char *name,
+                                    double f, vo_hampl_solve_fn solve, vo_hampl_jac_fn jac,
+                                    vo_hampl_reset_fn reset, void *ctx, char *msg, size_t len)
 {
-    int spent = 0;
-    if (h->have) {
-        entry_rates(h, p, f);
-        h->iters = 0;
-        vibopt_status st = VIBOPT_OK;
-        int r = warm(h, f, solve, jac, ctx, &st);
-        if (r < 0 && st != VIBOPT_ESINGULAR)   /* singular at a predicted rate: from the
-                                                * first entries, whose solves decide */
-            return st;
-        if (r > 0) {
-            h->points++;
-            record(h, f);
-            return VIBOPT_OK;
-        }
-        spent = h->iters;   /* not there: the contract's iteration from the first entries */
+    if (!h->newton)
+        return vo_hampl_solve(h, p, name, f, solve, ctx, msg, len);
+    entry_rates(h, p, f);
+    h->iters = 0;
+    vibopt_status st = VIBOPT_OK;
+    int r = newton(h, solve, jac, ctx, &st);
+    if (r > 0) {
+        h->points++;
+        return VIBOPT_OK;
     }
-    vibopt_status st = vo_hampl_solve(h, p, name, f, solve, ctx, msg, len);
+    if (r < 0 && st != VIBOPT_ESINGULAR)   /* singular at a Newton iterate's rates: the
+                                            * plain iteration's solves decide */
+        return st;
+    int spent = h->iters;   /* not there: the plain iteration from the first entries */
+    if (reset)
+        reset(ctx);
+    st = vo_hampl_solve(h, p, name, f, solve, ctx, msg, len);
     h->iters += spent;
-    if (st == VIBOPT_OK && h->cont)
-        record(h, f);
-    else
-        h->have = 0;
     return st;
 }
 

@@ -20,8 +20,8 @@ typedef vibopt_status (*vo_hampl_solve_fn)(void *ctx, const double *A, const dou
 
 /* The Jacobian at the last solve on the m axes S (indices into the amplitude axes):
  * J[i m + j] = d log|d_{S_i}| / d lnA_{S_j} at the amplitudes lnA (an axis with d = 0 a row of
- * zeros). An approximation only slows the continuation down: the fixed point's check is
- * the solve's own. */
+ * zeros). An approximation only slows Newton's steps down: the fixed point's check is the
+ * solve's own. */
 typedef void (*vo_hampl_jac_fn)(void *ctx, const size_t *S, size_t m, const double *lnA,
                                 double *J);
 
@@ -59,22 +59,25 @@ vibopt_status vo_hampl_solve(vo_hampl *h, const struct vibopt_problem *p, const 
                              double f, vo_hampl_solve_fn solve, void *ctx, char *msg,
                              size_t len);
 
-/* vo_hampl_solve_next: vo_hampl_solve for the next grid point of a sweep, by continuation:
- * Newton's iteration (jac's Jacobian) from the line through the last two converged points
- * of the chain (the last one alone after one), to the same check; where it does not fall
- * at every solve, does not converge within 8 solves or a solve is VIBOPT_ESINGULAR,
- * vo_hampl_solve from the first entries (whose messages and failures these are). The point
- * joins the chain when it converges. */
-vibopt_status vo_hampl_solve_next(vo_hampl *h, const struct vibopt_problem *p,
-                                  const char *name, double f, vo_hampl_solve_fn solve,
-                                  vo_hampl_jac_fn jac, void *ctx, char *msg, size_t len);
-/* vo_hampl_restart: the chain empty (a sweep's start; a point left out or with no load):
- * the next vo_hampl_solve_next starts from the first entries. NULL: nothing. */
-void vo_hampl_restart(vo_hampl *h);
+/* The solves from here on as vo_hampl_solve's own (the caller's updates of earlier solves
+ * forgotten: the plain iteration after Newton's gives its own bits and messages). */
+typedef void (*vo_hampl_reset_fn)(void *ctx);
 
-/* vo_hampl_set_continuation: off, vo_hampl_solve_next is vo_hampl_solve (the chain kept
- * empty); on by default. NULL: nothing. */
-void vo_hampl_set_continuation(vo_hampl *h, int on);
+/* vo_hampl_solve_newton: vo_hampl_solve's fixed point, also from the first entries and to
+ * the same check, by Newton's steps with jac's Jacobian (a step after which the residual
+ * did not fall halved, at most 3 times running); where that does not converge within
+ * NEWTON_MAX solves, I - J is singular or a solve is VIBOPT_ESINGULAR, reset (NULL: none)
+ * and vo_hampl_solve from the first entries (whose messages and failures these are).
+ * Nothing is kept from earlier points. With Newton off (vo_hampl_set_newton),
+ * vo_hampl_solve alone. */
+vibopt_status vo_hampl_solve_newton(vo_hampl *h, const struct vibopt_problem *p,
+                                    const char *name, double f, vo_hampl_solve_fn solve,
+                                    vo_hampl_jac_fn jac, vo_hampl_reset_fn reset, void *ctx,
+                                    char *msg, size_t len);
+
+/* vo_hampl_set_newton: off, vo_hampl_solve_newton is vo_hampl_solve (the plain iteration
+ * from the first entries, for the tests and the benchmark); on by default. NULL: nothing. */
+void vo_hampl_set_newton(vo_hampl *h, int on);
 
 /* vo_hampl_iterations: solves used at the last point (for the tests and the bench). */
 int vo_hampl_iterations(const vo_hampl *h);

@@ -81,10 +81,10 @@ vibopt_status vo_harmonic_both_nat(vibopt_harmonic *w, const vibopt_problem *p,
  * dependent rates. For the tests of the failure. */
 void vo_harmonic_set_ampl_maxit(vibopt_harmonic *w, int maxit);
 
-/* vo_harmonic_set_ampl_continuation: on (the default) every grid point's fixed point
- * starts from the sweep's last ones (solve/harmonic_ampl.h, vo_hampl_solve_next), off from
- * the first entries alone (vo_hampl_solve). For the tests and the benchmark. */
-void vo_harmonic_set_ampl_continuation(vibopt_harmonic *w, int on);
+/* vo_harmonic_set_ampl_newton: on (the default) every grid point's fixed point from its
+ * first entries by Newton's steps (solve/harmonic_ampl.h, vo_hampl_solve_newton), off by the
+ * plain iteration from the first entries alone (vo_hampl_solve). For the tests. */
+void vo_harmonic_set_ampl_newton(vibopt_harmonic *w, int on);
 
 /* vo_harmonic_ampl_iterations: solves of the last grid point's fixed point (0 without
  * amplitude-dependent rates). For the tests and the benchmark. */
