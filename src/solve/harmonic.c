@@ -70,13 +70,14 @@ static size_t grid_capacity(const vibopt_problem *p, size_t i)
     return pts + 6 * p->nbodies;
 }
 
-/* the fixed point's storage for na amplitude axes (harmonic_work.h's ad, ab, aS) */
+/* the fixed point's storage for na amplitude axes (harmonic_work.h's ad, ab, aS; aS: Y's
+ * axes, their positions, the axes' indices, the row swaps of I + W D's factors) */
 static int ampl_alloc(vibopt_harmonic *w, size_t na)
 {
     size_t n = w->n;
     w->ad = malloc((na + n) * sizeof *w->ad);
     w->ab = malloc((3 * na + n + n * na + 3 * na * na) * sizeof *w->ab);
-    w->aS = malloc(3 * na * sizeof *w->aS);
+    w->aS = malloc(4 * na * sizeof *w->aS);
     w->al = malloc(na * sizeof *w->al);
     if (!w->ad || !w->ab || !w->aS || !w->al)
         return 0;
@@ -922,15 +923,35 @@ static double complex *ab_rate(const vibopt_harmonic *w) { return w->ab; }
 static double complex *ab_d(const vibopt_harmonic *w, size_t na) { return w->ab + na; }
 static double complex *ab_X(const vibopt_harmonic *w, size_t na) { return w->ab + 2 * na; }
 static double complex *ab_Y(const vibopt_harmonic *w, size_t na) { return w->ab + 2 * na + w->n; }
+static size_t *ab_perm(const vibopt_harmonic *w, size_t na) { return w->aS + 3 * na; }
 static double complex *ab_P(const vibopt_harmonic *w, size_t na)
 {
     return w->ab + 2 * na + w->n + w->n * na;
 }
 
-/* A X = B for the m x m A (row-major, overwritten by its LU) and k right-hand sides B
- * (m x k, row-major), partial pivoting on |re| + |im|, by hand on the parts; 0 when a pivot
- * falls below 1e-6 of its column's largest entry before elimination (or is zero) */
-static int csolve(double complex *Ac, double complex *Bc, size_t m, size_t k)
+/* U X = B (m x k) in place for csolve's U (reciprocal pivots on the diagonal), as parts */
+static void back_solve(const double *A, double *B, size_t m, size_t k)
+{
+    for (size_t c = m; c-- > 0;)
+        for (size_t j = 0; j < k; j++) {
+            double vr = B[2 * (c * k + j)], vi = B[2 * (c * k + j) + 1];
+            for (size_t i = c + 1; i < m; i++) {
+                double ar = A[2 * (c * m + i)], ai = A[2 * (c * m + i) + 1];
+                double br = B[2 * (i * k + j)], bi = B[2 * (i * k + j) + 1];
+                vr -= ar * br - ai * bi;
+                vi -= ar * bi + ai * br;
+            }
+            double ir = A[2 * (c * m + c)], ii = A[2 * (c * m + c) + 1];
+            B[2 * (c * k + j)] = vr * ir - vi * ii;
+            B[2 * (c * k + j) + 1] = vr * ii + vi * ir;
+        }
+}
+
+/* A X = B for the m x m A (row-major, overwritten by its LU: L's multipliers below the
+ * diagonal, U's reciprocal pivots on it, the rows swapped as perm[c] says) and k right-hand
+ * sides B (m x k, row-major), partial pivoting on |re| + |im|, by hand on the parts; 0 when
+ * a pivot falls below 1e-6 of its column's largest entry before elimination (or is zero) */
+static int csolve(double complex *Ac, double complex *Bc, size_t m, size_t k, size_t *perm)
 {
     double *A = (double *)Ac, *B = (double *)Bc;
     for (size_t c = 0; c < m; c++) {
@@ -946,6 +967,7 @@ static int csolve(double complex *Ac, double complex *Bc, size_t m, size_t k)
         }
         if (!(pv > 1e-6 * big) || !(pv > 0))
             return 0;
+        perm[c] = piv;
         for (size_t j = 0; piv != c && j < 2 * m; j++) {
             double t = A[2 * c * m + j];
             A[2 * c * m + j] = A[2 * piv * m + j];
@@ -963,6 +985,8 @@ static int csolve(double complex *Ac, double complex *Bc, size_t m, size_t k)
         for (size_t i = c + 1; i < m; i++) {
             double xr = A[2 * (i * m + c)], xi = A[2 * (i * m + c) + 1];
             double lr = xr * ir - xi * ii, li = xr * ii + xi * ir;
+            A[2 * (i * m + c)] = lr;
+            A[2 * (i * m + c) + 1] = li;
             for (size_t j = c + 1; j < m; j++) {
                 double yr = A[2 * (c * m + j)], yi = A[2 * (c * m + j) + 1];
                 A[2 * (i * m + j)] -= lr * yr - li * yi;
@@ -975,20 +999,33 @@ static int csolve(double complex *Ac, double complex *Bc, size_t m, size_t k)
             }
         }
     }
-    for (size_t c = m; c-- > 0;)
-        for (size_t j = 0; j < k; j++) {
-            double vr = B[2 * (c * k + j)], vi = B[2 * (c * k + j) + 1];
-            for (size_t i = c + 1; i < m; i++) {
-                double ar = A[2 * (c * m + i)], ai = A[2 * (c * m + i) + 1];
-                double br = B[2 * (i * k + j)], bi = B[2 * (i * k + j) + 1];
-                vr -= ar * br - ai * bi;
-                vi -= ar * bi + ai * br;
-            }
-            double ir = A[2 * (c * m + c)], ii = A[2 * (c * m + c) + 1];
-            B[2 * (c * k + j)] = vr * ir - vi * ii;
-            B[2 * (c * k + j) + 1] = vr * ii + vi * ir;
-        }
+    back_solve(A, B, m, k);
     return 1;
+}
+
+/* A X = B again for k other right-hand sides B (m x k) by csolve's factors of A and perm:
+ * every row swap first, then L's columns, then U's back substitution */
+static void csolve_again(const double complex *Ac, const size_t *perm, double complex *Bc,
+                         size_t m, size_t k)
+{
+    const double *A = (const double *)Ac;
+    double *B = (double *)Bc;
+    for (size_t c = 0; c < m; c++)
+        for (size_t j = 0; perm[c] != c && j < 2 * k; j++) {
+            double t = B[2 * c * k + j];
+            B[2 * c * k + j] = B[2 * perm[c] * k + j];
+            B[2 * perm[c] * k + j] = t;
+        }
+    for (size_t c = 0; c < m; c++)
+        for (size_t i = c + 1; i < m; i++) {
+            double lr = A[2 * (i * m + c)], li = A[2 * (i * m + c) + 1];
+            for (size_t j = 0; j < k; j++) {
+                double yr = B[2 * (c * k + j)], yi = B[2 * (c * k + j) + 1];
+                B[2 * (i * k + j)] -= lr * yr - li * yi;
+                B[2 * (i * k + j) + 1] -= lr * yi + li * yr;
+            }
+        }
+    back_solve(A, B, m, k);
 }
 
 /* The solve just made (w->X at w->rate) as the point's base: its rates and deflections
@@ -1054,7 +1091,7 @@ static int ab_update_factor(vibopt_harmonic *w, double complex *g, double comple
             M[i * ns + j] = (i == j) + P[i * ns + j] * g[j];
         e[i] = ab_d(w, na)[w->aS[i]];
     }
-    return csolve(M, e, ns, 1);
+    return csolve(M, e, ns, 1, ab_perm(w, na));
 }
 
 /* w->X and w->ad at w->rate by the update from the base; 0 when it cannot (see above).
@@ -1222,25 +1259,15 @@ static void ampl_jac(void *ctx, const size_t *S, size_t m, const double *lnA, do
     int covered = w->abase;
     for (size_t i = 0; covered && i < m; i++)
         covered = ab_index(w, na, S[i]) < ns;
-    double complex *P = ab_P(w, na), *T = P + 2 * na * na + na, *g = T - na;
+    double complex *P = ab_P(w, na), *B = P + 2 * na * na + na;
     int moved = 0;
     for (size_t q = 0; covered && q < na; q++)
         moved |= w->rate[ab_axis(w, na, q)] != ab_rate(w)[q];
-    if (covered && moved) {   /* T = I - D (I + W D)^-1 W */
-        double complex *e = P + na * na + na * na;   /* unused by ab_update_factor's M here */
-        (void)e;
-        double complex *M = P + na * na, *B = T;
-        for (size_t j = 0; j < ns; j++)
-            g[j] = w->rate[ab_axis(w, na, w->aS[j])] - ab_rate(w)[w->aS[j]];
-        for (size_t i = 0; i < ns; i++)
-            for (size_t j = 0; j < ns; j++) {
-                M[i * ns + j] = (i == j) + P[i * ns + j] * g[j];
-                B[i * ns + j] = P[i * ns + j];
-            }
-        covered = csolve(M, B, ns, ns);
-        for (size_t i = 0; covered && i < ns; i++)
-            for (size_t j = 0; j < ns; j++)
-                B[i * ns + j] = (i == j) - g[i] * B[i * ns + j];
+    if (covered && moved) {   /* V^T Z^-1 V = (I + W D)^-1 W by the last update's factors */
+        const double complex *M = P + na * na;
+        for (size_t i = 0; i < ns * ns; i++)
+            B[i] = P[i];
+        csolve_again(M, ab_perm(w, na), B, ns, ns);
     }
     if (!covered) {   /* a factorisation at the current rates, and Y for S */
         if (moved || !w->abase) {
@@ -1265,12 +1292,7 @@ static void ampl_jac(void *ctx, const size_t *S, size_t m, const double *lnA, do
         double complex ds = w->ad[r] * (sr + I * si);
         for (size_t ii = 0; ii < m; ii++) {
             size_t q = S[ii], kq = ab_index(w, na, q);
-            double complex dq = w->ad[q], wq = P[kq * ns + kr];
-            if (moved) {
-                wq = 0;
-                for (size_t k = 0; k < ns; k++)
-                    wq += P[kq * ns + k] * T[k * ns + kr];
-            }
+            double complex dq = w->ad[q], wq = (moved ? B : P)[kq * ns + kr];
             double a2 = creal(dq) * creal(dq) + cimag(dq) * cimag(dq);
             J[ii * m + jj] = a2 > 0 ? -creal(wq * ds * conj(dq)) / a2 : 0;
         }
