@@ -504,14 +504,17 @@ static void newton_should_start_at_the_first_entries_and_fall_back_when_singular
 
 /* ---- the amplitude fixed point of a harmonic response -------------------------------- */
 
-/* ampl_form's g at amplitude A, written here: Re and Im of the two constant entries
- * linear in log(A) between 0.1 mm and 1 mm, held outside */
+/* the two entries' g of the SDOF's amplitude list at 0.1 mm and 1 mm: ampl_form's unless a
+ * test sets others (and puts these back) */
+static double complex ampl_g0 = 1.05 * (1 + 0.04 * I), ampl_g1 = 1.6 * (1 + 0.3 * I);
+
+/* the list's g at amplitude A, written here: Re and Im of the two constant entries linear
+ * in log(A) between 0.1 mm and 1 mm, held outside */
 static double complex ampl_g(double A)
 {
     double t = log(A / 1e-4) / log(10.0);
     t = t < 0 ? 0 : t > 1 ? 1 : t;
-    double complex g0 = 1.05 * (1 + 0.04 * I), g1 = 1.6 * (1 + 0.3 * I);
-    return g0 + t * (g1 - g0);
+    return ampl_g0 + t * (ampl_g1 - ampl_g0);
 }
 
 /* the SDOF's response amplitude at f for the rates at amplitude A, minus A */
@@ -636,6 +639,61 @@ static void harmonic_should_fail_naming_the_axis_that_does_not_converge(void **s
     assert_int_equal(vibopt_harmonic_run(w, p, s, 0), VIBOPT_OK);
     assert_true(vo_harmonic_ampl_iterations(w) >= 1 && vo_harmonic_ampl_iterations(w) < 30);
     vibopt_harmonic_free(w);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
+/* ampl_form's SDOF with rates that stiffen 2.5 times from 0.1 mm to 1 mm and 100 N: from
+ * 22.2 Hz to 24.5 Hz (11 of the grid's points) the scalar equation has three roots (the
+ * small-amplitude branch, the resonant one the hardening carries above its resonance, one
+ * between). Every point's
+ * answer is the fixed point reached from its first entries: the default's deflections are
+ * the plain iteration's to 1e-7 at every point, each a root of the scalar equation. (A start
+ * from the sweep's previous points, which the ascending sweep carries up the resonant
+ * branch, lands on another there: 0.48 mm against 0.13 mm.) */
+static void newton_should_take_the_fixed_point_from_the_first_entries_where_there_are_three(
+    void **state)
+{
+    (void)state;
+    static const char *form = "{w: {amplitudes: [{amplitude: 0.1 mm, ratio: 1.0, loss_factor: "
+                              "0.05}, {amplitude: 1 mm, ratio: 2.5, loss_factor: 0.1}]}}";
+    vibopt_problem *p = load_sdof(form, "harmonics:\n  - {name: h, body: e, force: [0, 0, "
+                                        "100 N], range: [10 Hz, 40 Hz], points: 300}\n");
+    vibopt_system *s = vibopt_system_create(p);
+    vibopt_harmonic *w[2] = {vibopt_harmonic_create(p), vibopt_harmonic_create(p)};
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+    vo_harmonic_set_ampl_newton(w[0], 0);
+    for (int k = 0; k < 2; k++)
+        if (vibopt_harmonic_run(w[k], p, s, 0) != VIBOPT_OK)
+            fail_msg("%s", vibopt_harmonic_errmsg(w[k]));
+    const vibopt_harmonic_result *a = vibopt_harmonic_get(w[0], 0);
+    const vibopt_harmonic_result *b = vibopt_harmonic_get(w[1], 0);
+    assert_int_equal(a->npoints, b->npoints);
+    size_t three = 0;
+    ampl_g0 = 1.0 * (1 + 0.05 * I);
+    ampl_g1 = 2.5 * (1 + 0.1 * I);
+    for (size_t i = 0; i < a->npoints; i++) {
+        double f = a->freq_hz[i], A = b->deflection[(i * 4 + 0) * 3 + 2], roots[8];
+        for (size_t mnt = 0; mnt < 4; mnt++) {
+            double dn = b->deflection[(i * 4 + mnt) * 3 + 2];
+            double dp = a->deflection[(i * 4 + mnt) * 3 + 2];
+            if (!(fabs(dn - dp) <= 1e-7 * dp))
+                fail_msg("%.6g Hz, mount %zu: %.17g by Newton against %.17g by the plain "
+                         "iteration", f, mnt, dn, dp);
+        }
+        size_t nr = sdof_roots(f, 100, roots, 8), best = 0;
+        assert_true(nr >= 1);
+        for (size_t k = 1; k < nr; k++)
+            if (fabs(roots[k] - A) < fabs(roots[best] - A))
+                best = k;
+        assert_rel(A, roots[best], 1e-7, "a root of the scalar equation");
+        three += nr >= 3;
+    }
+    ampl_g0 = 1.05 * (1 + 0.04 * I);
+    ampl_g1 = 1.6 * (1 + 0.3 * I);
+    assert_true(three >= 8);   /* the case does hold three fixed points (11) */
+    vibopt_harmonic_free(w[0]);
+    vibopt_harmonic_free(w[1]);
     vibopt_system_free(s);
     vibopt_problem_free(p);
 }
@@ -847,6 +905,7 @@ int main(void)
         cmocka_unit_test(harmonic_should_fail_naming_the_axis_that_does_not_converge),
         cmocka_unit_test(harmonic_should_converge_on_strongly_softening_rates),
         cmocka_unit_test(newton_should_find_the_same_fixed_point_in_fewer_solves),
+        cmocka_unit_test(newton_should_take_the_fixed_point_from_the_first_entries_where_there_are_three),
         cmocka_unit_test(newton_should_start_at_the_first_entries_and_fall_back_when_singular),
         cmocka_unit_test(reader_should_take_every_axis_storage_rate_per_axis),
         cmocka_unit_test(reader_should_warn_of_a_large_one_pole_ratio_in_an_entry),
