@@ -1086,9 +1086,14 @@ static int ab_update_factor(vibopt_harmonic *w, double complex *g, double comple
             return 0;
     for (size_t j = 0; j < ns; j++)
         g[j] = w->rate[ab_axis(w, na, w->aS[j])] - r0[w->aS[j]];
+    const double *Pp = (const double *)P, *gp = (const double *)g;
+    double *Mp = (double *)M;
     for (size_t i = 0; i < ns; i++) {
-        for (size_t j = 0; j < ns; j++)
-            M[i * ns + j] = (i == j) + P[i * ns + j] * g[j];
+        for (size_t j = 0; j < ns; j++) {   /* I + W D, by hand on the parts */
+            double pr = Pp[2 * (i * ns + j)], pi = Pp[2 * (i * ns + j) + 1];
+            Mp[2 * (i * ns + j)] = (i == j) + pr * gp[2 * j] - pi * gp[2 * j + 1];
+            Mp[2 * (i * ns + j) + 1] = pr * gp[2 * j + 1] + pi * gp[2 * j];
+        }
         e[i] = ab_d(w, na)[w->aS[i]];
     }
     return csolve(M, e, ns, 1, ab_perm(w, na));
@@ -1148,9 +1153,8 @@ static vibopt_status ampl_solve(void *ctx, const double *A, const double *lnA, d
     for (size_t q = 0; q < na; q++) {
         if (lnA[q] == w->al[q])   /* the same amplitude at this point: the same rate */
             continue;
-        double re, im;
-        vo_hampl_rate(w->ampl, q, lnA[q], &re, &im);
-        w->rate[ab_axis(w, na, q)] = re + I * im;
+        double *r = (double *)(w->rate + ab_axis(w, na, q));
+        vo_hampl_rate(w->ampl, q, lnA[q], r, r + 1);
         w->al[q] = lnA[q];
     }
     if (!(w->abase && ampl_update(w, c->p))) {
@@ -1285,16 +1289,18 @@ static void ampl_jac(void *ctx, const size_t *S, size_t m, const double *lnA, do
         }
         ns = m;
     }
-    for (size_t jj = 0; jj < m; jj++) {
+    const double *Wp = (const double *)(moved ? B : P), *ad = (const double *)w->ad;
+    for (size_t jj = 0; jj < m; jj++) {   /* the products by hand on the parts */
         size_t r = S[jj], kr = ab_index(w, na, r);
         double sr, si;
         vo_hampl_slope(w->ampl, r, lnA[r], &sr, &si);
-        double complex ds = w->ad[r] * (sr + I * si);
+        double dr = ad[2 * r] * sr - ad[2 * r + 1] * si, di = ad[2 * r] * si + ad[2 * r + 1] * sr;
         for (size_t ii = 0; ii < m; ii++) {
             size_t q = S[ii], kq = ab_index(w, na, q);
-            double complex dq = w->ad[q], wq = (moved ? B : P)[kq * ns + kr];
-            double a2 = creal(dq) * creal(dq) + cimag(dq) * cimag(dq);
-            J[ii * m + jj] = a2 > 0 ? -creal(wq * ds * conj(dq)) / a2 : 0;
+            double qr = ad[2 * q], qi = ad[2 * q + 1], a2 = qr * qr + qi * qi;
+            double wr = Wp[2 * (kq * ns + kr)], wi = Wp[2 * (kq * ns + kr) + 1];
+            double xr = wr * dr - wi * di, xi = wr * di + wi * dr;   /* wq ds */
+            J[ii * m + jj] = a2 > 0 ? -(xr * qr + xi * qi) / a2 : 0;
         }
     }
 }

@@ -324,12 +324,16 @@ static int dense_solve(double *A, double *b, size_t m)
     return ok;
 }
 
-/* h->u = clamp(h->u0 + lam du) in the box, t = exp(u) */
+/* h->u = clamp(h->u0 + lam du) in the box, t = exp(u) (where u moves: off S, du = 0 and
+ * u = u0 already) */
 static void newton_move(vo_hampl *h, double lam)
 {
     for (size_t q = 0; q < h->na; q++) {
-        h->u[q] = clampd(h->u0[q] + lam * h->du[q], h->lo[q], h->hi[q]);
-        h->t[q] = exp(h->u[q]);
+        double u = clampd(h->u0[q] + lam * h->du[q], h->lo[q], h->hi[q]);
+        if (u != h->u[q]) {
+            h->u[q] = u;
+            h->t[q] = exp(u);
+        }
     }
 }
 
