@@ -21,9 +21,10 @@
  * where |d| lies beyond an end entry), and the last solve is the answer.
  * The default (vo_hampl_solve_newton) starts from the same first entries and takes
  * Newton's steps (I - J) du = f with the caller's exact Jacobian J = dg/du, to the same
- * check; where the residual does not fall at every solve, NEWTON_MAX solves do not converge
- * or a solve is singular, the point goes by the iteration above. No point starts from
- * another's answer: each is the fixed point reached from its first entries. */
+ * check; a step after which |f| did not fall is halved (3 times running at most, then
+ * given up); where NEWTON_MAX solves do not converge, I - J is singular or a solve is, the
+ * point goes by the iteration above, its solves as if alone (the caller's reset). No point
+ * starts from another's answer: each is the fixed point reached from its first entries. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

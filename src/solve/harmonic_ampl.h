@@ -65,8 +65,8 @@ typedef void (*vo_hampl_reset_fn)(void *ctx);
 
 /* vo_hampl_solve_newton: vo_hampl_solve's fixed point, also from the first entries and to
  * the same check, by Newton's steps with jac's Jacobian (a step after which the residual
- * did not fall halved, at most 3 times running); where that does not converge within
- * NEWTON_MAX solves, I - J is singular or a solve is VIBOPT_ESINGULAR, reset (NULL: none)
+ * did not fall halved, at most 3 times running); where that does not converge within 12
+ * solves (and maxit), I - J is singular or a solve is VIBOPT_ESINGULAR, reset (NULL: none)
  * and vo_hampl_solve from the first entries (whose messages and failures these are).
  * Nothing is kept from earlier points. With Newton off (vo_hampl_set_newton),
  * vo_hampl_solve alone. */
@@ -76,7 +76,7 @@ vibopt_status vo_hampl_solve_newton(vo_hampl *h, const struct vibopt_problem *p,
                                     char *msg, size_t len);
 
 /* vo_hampl_set_newton: off, vo_hampl_solve_newton is vo_hampl_solve (the plain iteration
- * from the first entries, for the tests and the benchmark); on by default. NULL: nothing. */
+ * from the first entries, for the tests); on by default. NULL: nothing. */
 void vo_hampl_set_newton(vo_hampl *h, int on);
 
 /* vo_hampl_iterations: solves used at the last point (for the tests and the bench). */
