@@ -425,18 +425,20 @@ static void fixed_point_should_converge_where_the_plain_iteration_diverges(void 
     vibopt_problem_free(p);
 }
 
-/* lin_solve with its Jacobian, d log d_q / d log A_q = -s A_q / d_q (diagonal), and a
- * singular solve on demand */
+/* lin_solve with its Jacobian, d log d_q / d log A_q = -s A_q / d_q (diagonal), a
+ * singular solve on demand, and the first call's amplitudes */
 typedef struct lin_next {
     lin_map m;
-    int fail;   /* the next call is VIBOPT_ESINGULAR */
+    int fail;   /* call number fail (1 the first) is VIBOPT_ESINGULAR; 0 none */
+    double first[4];
 } lin_next;
 
 static vibopt_status lin_next_solve(void *ctx, const double *A, const double *lnA, double *d)
 {
     lin_next *c = ctx;
-    if (c->fail) {
-        c->fail = 0;
+    if (c->m.calls == 0)
+        memcpy(c->first, A, sizeof c->first);
+    if (c->fail && c->m.calls + 1 == c->fail) {
         c->m.calls++;
         return VIBOPT_ESINGULAR;
     }
@@ -454,48 +456,65 @@ static void lin_next_jac(void *ctx, const size_t *S, size_t m, const double *lnA
         }
 }
 
-/* The sweep's continuation on the linear map: the first point from the first entries, the
- * next ones by Newton from the chain in a few solves, each at its root to 1e-8; a singular
- * solve at a predicted rate falls back to the iteration from the first entries. */
-static void continuation_should_converge_fast_and_fall_back_when_singular(void **state)
+/* Newton from the first entries on the linear map: every point starts at the first
+ * entries' amplitudes (0.1 mm), whatever came before, and reaches its root to 1e-8 in fewer
+ * solves than the plain iteration; a point solved again takes the same solves; a singular
+ * solve at a Newton iterate's rates falls back to the plain iteration (more solves, the
+ * same root); Newton off is the plain iteration itself. */
+static void newton_should_start_at_the_first_entries_and_fall_back_when_singular(void **state)
 {
     (void)state;
     vibopt_problem *p = load_sdof(ampl_form, "");
     vo_hampl *h = vo_hampl_create(p);
     assert_non_null(h);
     char msg[512] = "";
-    lin_next c = {{1.5, {2e-4, 1.5e-4, 2.5e-4, 1.8e-4}, {0}, 0}, 0};
-    int calls[6];
+    lin_next c = {{1.5, {2e-4, 1.5e-4, 2.5e-4, 1.8e-4}, {0}, 0}, 0, {0}};
+    int calls[6], plain[6];
     for (int k = 0; k < 6; k++) {
         for (int q = 0; q < 4; q++)   /* the next grid point: the map moves a little */
-            c.m.c[q] *= 1.01;
-        c.fail = k == 4;
-        c.m.calls = 0;
-        assert_int_equal(vo_hampl_solve_next(h, p, "h", 10 + k, lin_next_solve, lin_next_jac, &c,
-                                             msg, sizeof msg),
-                         VIBOPT_OK);
-        calls[k] = c.m.calls;
-        for (int q = 0; q < 4; q++)
-            assert_rel(c.m.last[q], (c.m.c[q] + 1.5e-4) / 2.5, 1e-8, "the last solve at the root");
+            c.m.c[q] *= k == 3 ? 1 / 1.01 : 1.01;   /* the fourth point is the second again */
+        for (int on = 0; on < 2; on++) {
+            vo_hampl_set_newton(h, on);
+            c.fail = on && k == 4 ? 2 : 0;   /* the first Newton step's solve */
+            c.m.calls = 0;
+            assert_int_equal(vo_hampl_solve_newton(h, p, "h", 10 + k, lin_next_solve,
+                                                   lin_next_jac, NULL, &c, msg, sizeof msg),
+                             VIBOPT_OK);
+            (on ? calls : plain)[k] = c.m.calls;
+            assert_int_equal(vo_hampl_iterations(h), c.m.calls);
+            for (int q = 0; q < 4; q++) {
+                assert_rel(c.first[q], 1e-4, 1e-15, "from the first entries");
+                assert_rel(c.m.last[q], (c.m.c[q] + 1.5e-4) / 2.5, 1e-8,
+                           "the last solve at the root");
+            }
+        }
     }
-    assert_true(calls[0] > 4);                /* from the first entries */
-    assert_true(calls[2] <= 3 && calls[3] <= 3);   /* Newton from the line through two */
-    assert_true(calls[4] > 4);                /* singular: from the first entries again */
-    assert_true(calls[5] <= 3);               /* and the chain goes on */
+    for (int k = 0; k < 6; k++)
+        if (k != 4 && !(calls[k] <= 6 && calls[k] < plain[k]))
+            fail_msg("point %d: %d solves by Newton, %d by the plain iteration", k, calls[k],
+                     plain[k]);
+    assert_int_equal(calls[3], calls[1]);   /* nothing kept from the points before */
+    assert_int_equal(calls[4], 2 + plain[4]);   /* singular: the plain iteration after */
+    size_t solves, points;
+    vo_hampl_totals(h, &solves, &points);
+    assert_int_equal(points, 12);
     vo_hampl_free(h);
     vibopt_problem_free(p);
 }
 
 /* ---- the amplitude fixed point of a harmonic response -------------------------------- */
 
-/* ampl_form's g at amplitude A, written here: Re and Im of the two constant entries
- * linear in log(A) between 0.1 mm and 1 mm, held outside */
+/* the two entries' g of the SDOF's amplitude list at 0.1 mm and 1 mm: ampl_form's unless a
+ * test sets others (and puts these back) */
+static double complex ampl_g0 = 1.05 * (1 + 0.04 * I), ampl_g1 = 1.6 * (1 + 0.3 * I);
+
+/* the list's g at amplitude A, written here: Re and Im of the two constant entries linear
+ * in log(A) between 0.1 mm and 1 mm, held outside */
 static double complex ampl_g(double A)
 {
     double t = log(A / 1e-4) / log(10.0);
     t = t < 0 ? 0 : t > 1 ? 1 : t;
-    double complex g0 = 1.05 * (1 + 0.04 * I), g1 = 1.6 * (1 + 0.3 * I);
-    return g0 + t * (g1 - g0);
+    return ampl_g0 + t * (ampl_g1 - ampl_g0);
 }
 
 /* the SDOF's response amplitude at f for the rates at amplitude A, minus A */
@@ -624,6 +643,61 @@ static void harmonic_should_fail_naming_the_axis_that_does_not_converge(void **s
     vibopt_problem_free(p);
 }
 
+/* ampl_form's SDOF with rates that stiffen 2.5 times from 0.1 mm to 1 mm and 100 N: from
+ * 22.2 Hz to 24.5 Hz (11 of the grid's points) the scalar equation has three roots (the
+ * small-amplitude branch, the resonant one the hardening carries above its resonance, one
+ * between). Every point's
+ * answer is the fixed point reached from its first entries: the default's deflections are
+ * the plain iteration's to 1e-7 at every point, each a root of the scalar equation. (A start
+ * from the sweep's previous points, which the ascending sweep carries up the resonant
+ * branch, lands on another there: 0.48 mm against 0.13 mm.) */
+static void newton_should_take_the_fixed_point_from_the_first_entries_where_there_are_three(
+    void **state)
+{
+    (void)state;
+    static const char *form = "{w: {amplitudes: [{amplitude: 0.1 mm, ratio: 1.0, loss_factor: "
+                              "0.05}, {amplitude: 1 mm, ratio: 2.5, loss_factor: 0.1}]}}";
+    vibopt_problem *p = load_sdof(form, "harmonics:\n  - {name: h, body: e, force: [0, 0, "
+                                        "100 N], range: [10 Hz, 40 Hz], points: 300}\n");
+    vibopt_system *s = vibopt_system_create(p);
+    vibopt_harmonic *w[2] = {vibopt_harmonic_create(p), vibopt_harmonic_create(p)};
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+    vo_harmonic_set_ampl_newton(w[0], 0);
+    for (int k = 0; k < 2; k++)
+        if (vibopt_harmonic_run(w[k], p, s, 0) != VIBOPT_OK)
+            fail_msg("%s", vibopt_harmonic_errmsg(w[k]));
+    const vibopt_harmonic_result *a = vibopt_harmonic_get(w[0], 0);
+    const vibopt_harmonic_result *b = vibopt_harmonic_get(w[1], 0);
+    assert_int_equal(a->npoints, b->npoints);
+    size_t three = 0;
+    ampl_g0 = 1.0 * (1 + 0.05 * I);
+    ampl_g1 = 2.5 * (1 + 0.1 * I);
+    for (size_t i = 0; i < a->npoints; i++) {
+        double f = a->freq_hz[i], A = b->deflection[(i * 4 + 0) * 3 + 2], roots[8];
+        for (size_t mnt = 0; mnt < 4; mnt++) {
+            double dn = b->deflection[(i * 4 + mnt) * 3 + 2];
+            double dp = a->deflection[(i * 4 + mnt) * 3 + 2];
+            if (!(fabs(dn - dp) <= 1e-7 * dp))
+                fail_msg("%.6g Hz, mount %zu: %.17g by Newton against %.17g by the plain "
+                         "iteration", f, mnt, dn, dp);
+        }
+        size_t nr = sdof_roots(f, 100, roots, 8), best = 0;
+        assert_true(nr >= 1);
+        for (size_t k = 1; k < nr; k++)
+            if (fabs(roots[k] - A) < fabs(roots[best] - A))
+                best = k;
+        assert_rel(A, roots[best], 1e-7, "a root of the scalar equation");
+        three += nr >= 3;
+    }
+    ampl_g0 = 1.05 * (1 + 0.04 * I);
+    ampl_g1 = 1.6 * (1 + 0.3 * I);
+    assert_true(three >= 8);   /* the case does hold three fixed points (11) */
+    vibopt_harmonic_free(w[0]);
+    vibopt_harmonic_free(w[1]);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
 /* engine.problem (300 points, unbalance to 15 Hz) with every axis of every mount an
  * amplitude list that softens strongly across a resonance, read from the file with the
  * dynamic: line added after each mount's travel: */
@@ -723,13 +797,13 @@ static vibopt_problem *load_three(const char *form)
     return p;
 }
 
-/* The sweep's continuation (each point's fixed point from the last points', Newton's steps
- * on exact updates of one factorisation) lands on the fixed point the iteration from the
- * first entries finds, every mount axis' |d| within the fixed point's 1e-8 (to 1e-7 here:
- * two answers each within 1e-8 of the root), in under 3 solves a point and half as many
- * as that one takes (over 3); the engine sweep with every axis by amplitude, the strongly
- * softening rates of the test above, and three bodies with mounts between them (18 DOFs). */
-static void continuation_should_find_the_same_fixed_point_in_fewer_solves(void **state)
+/* The default (each point's fixed point from its first entries by Newton's steps on exact
+ * updates of one factorisation) lands on the fixed point the plain iteration from the first
+ * entries finds, every mount axis' |d| within the fixed point's 1e-8 (to 1e-7 here: two
+ * answers each within 1e-8 of the root), in fewer solves a point; the engine sweep with
+ * every axis by amplitude, the strongly softening rates of the test above, and three bodies
+ * with mounts between them (18 DOFs, the LAPACK path). */
+static void newton_should_find_the_same_fixed_point_in_fewer_solves(void **state)
 {
     (void)state;
     static const char *forms[] = {
@@ -743,7 +817,7 @@ static void continuation_should_find_the_same_fixed_point_in_fewer_solves(void *
         vibopt_system *s = vibopt_system_create(p);
         vibopt_harmonic *w[2] = {vibopt_harmonic_create(p), vibopt_harmonic_create(p)};
         assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
-        vo_harmonic_set_ampl_continuation(w[0], 0);
+        vo_harmonic_set_ampl_newton(w[0], 0);
         double spp[2];
         for (int k = 0; k < 2; k++) {
             if (vibopt_harmonic_run(w[k], p, s, 0) != VIBOPT_OK)
@@ -760,12 +834,14 @@ static void continuation_should_find_the_same_fixed_point_in_fewer_solves(void *
             for (size_t j = i - i % 3; j < i - i % 3 + 3; j++)
                 big = fmax(big, a->deflection[j]);
             if (!(fabs(a->deflection[i] - b->deflection[i]) <= 1e-7 * big))
-                fail_msg("form %zu, entry %zu: %.17g against %.17g from the first entries", c, i,
-                         b->deflection[i], a->deflection[i]);
+                fail_msg("form %zu, entry %zu: %.17g by Newton against %.17g by the plain "
+                         "iteration", c, i, b->deflection[i], a->deflection[i]);
         }
-        if (!(spp[0] > 3 && spp[1] < 3 && spp[1] < 0.5 * spp[0]))
-            fail_msg("form %zu: %.2f solves a point by continuation, %.2f from the first "
-                     "entries", c, spp[1], spp[0]);
+        print_message("form %zu: %.2f solves a point by Newton, %.2f by the plain iteration\n",
+                      c, spp[1], spp[0]);
+        if (!(spp[1] < (c == 1 ? 0.9 : 0.8) * spp[0]))
+            fail_msg("form %zu: %.2f solves a point by Newton, %.2f by the plain iteration", c,
+                     spp[1], spp[0]);
         vibopt_harmonic_free(w[0]);
         vibopt_harmonic_free(w[1]);
         vibopt_system_free(s);
@@ -828,8 +904,9 @@ int main(void)
         cmocka_unit_test(objective_terms_should_use_the_same_fixed_point),
         cmocka_unit_test(harmonic_should_fail_naming_the_axis_that_does_not_converge),
         cmocka_unit_test(harmonic_should_converge_on_strongly_softening_rates),
-        cmocka_unit_test(continuation_should_find_the_same_fixed_point_in_fewer_solves),
-        cmocka_unit_test(continuation_should_converge_fast_and_fall_back_when_singular),
+        cmocka_unit_test(newton_should_find_the_same_fixed_point_in_fewer_solves),
+        cmocka_unit_test(newton_should_take_the_fixed_point_from_the_first_entries_where_there_are_three),
+        cmocka_unit_test(newton_should_start_at_the_first_entries_and_fall_back_when_singular),
         cmocka_unit_test(reader_should_take_every_axis_storage_rate_per_axis),
         cmocka_unit_test(reader_should_warn_of_a_large_one_pole_ratio_in_an_entry),
     };
