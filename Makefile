@@ -314,7 +314,7 @@ $(B)/asan-tests/%: tests/%.c $(B)/libvibopt-asan.a $(HDRS)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS_ALL) -I$(B)/tests $(WARN) -O1 -g $(SAN) $(CFLAGS) $< -o $@ $(B)/libvibopt-asan.a $(TLIBS) $(LIBS)
 
-tests: $(TESTS) $(ATESTS) vibopt libs man python
+tests: $(TESTS) $(ATESTS) vibopt libs man python $(B)/bench   # the bench built too, so it cannot rot
 
 # --- the other builds make check runs the harmonic tests in ---------------------------------
 # clang (warnings are errors here: the library, the command and the tests stay clean with

@@ -36,12 +36,15 @@ static void time_event(vibopt_analysis *a, const vibopt_problem *p, const char *
     for (size_t i = 0; i < p->nevents; i++)
         if (strcmp(p->events[i].name, name) == 0)
             idx = i;
-    const vo_slot *sl = &a->slots[a->top];   /* the top-level state's: the events' */
+    const vo_slot *sl = &a->slots[a->top];   /* the event's own state's slot */
+    for (size_t i = 0; idx < p->nevents && i < a->nslots; i++)
+        if (a->slots[i].load == p->events[idx].op)
+            sl = &a->slots[i];
     const vibopt_problem *plan = sl->shock_view ? sl->shock_view : sl->lin;
     const vibopt_system *sys = sl->shock_view ? sl->shock_sys : sl->sys;
     char err[1024];
     double t[EV_SAMPLES];
-    if (idx == p->nevents || vo_events_plan(a->events, p, plan, sys, err) != VIBOPT_OK) {
+    if (idx == p->nevents || vo_events_plan(a->events, p, sl->load, plan, sys, err) != VIBOPT_OK) {
         printf("event %s: not available\n", name);
         return;
     }
