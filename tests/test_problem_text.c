@@ -334,6 +334,66 @@ static void set_text_should_change_the_model_as_the_file_does(void **state)
     }
 }
 
+/* A link's bushing is the mount NAME.from / NAME.to to the numeric keys: the text keys take
+ * that name (and its index) too, editing links[NAME].bushings.from|to of the file. */
+static void a_bushing_should_be_edited_by_its_mount_name(void **state)
+{
+    (void)state;
+    static const char *const keys[] = {"mounts[torque-rod.to].rotational_stiffness",
+                                       "mounts[3].rotational_stiffness"};
+    for (size_t i = 0; i < 2; i++) {
+        vibopt_problem *p = load(PENDULUM);
+        assert_int_equal(vibopt_problem_find(p, VIBOPT_MOUNTS, "torque-rod.to"), 3);
+        if (vibopt_problem_set_text(p, keys[i], "[12 N*m/deg, 15 N*m/deg, 16 N*m/deg]") !=
+            VIBOPT_OK)
+            fail_msg("%s: %s", keys[i], vibopt_errmsg(p));
+        double k[3];
+        size_t n = 0;
+        assert_int_equal(vibopt_problem_get(p, "mounts[torque-rod.to].rotational_stiffness", k,
+                                            3, &n), VIBOPT_OK);
+        assert_int_equal(n, 3);
+        assert_true(fabs(k[2] / (16 * 180 / 3.14159265358979323846) - 1) < 1e-12);
+        char *t = vibopt_problem_get_text(p, keys[i]);
+        if (!t)
+            fail_msg("%s", vibopt_errmsg(p));
+        assert_string_equal(t, "[12 N*m/deg, 15 N*m/deg, 16 N*m/deg]");
+        vibopt_free(t);
+        t = vibopt_problem_get_text(p, "links[torque-rod].bushings.to.rotational_stiffness");
+        assert_non_null(t);
+        assert_string_equal(t, "[12 N*m/deg, 15 N*m/deg, 16 N*m/deg]");
+        vibopt_free(t);
+        vibopt_problem_free(p);
+    }
+}
+
+/* vibopt_problem_set writes a body's inertia back as inertia_tensor; setting the moments by
+ * text afterwards replaces it (the reader takes one of the two), and the tensor likewise. */
+static void an_inertia_text_should_replace_the_tensor_set_before(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load(PENDULUM);
+    double J[9];
+    size_t n = 0;
+    assert_int_equal(vibopt_problem_get(p, "bodies[powertrain].inertia", J, 9, &n), VIBOPT_OK);
+    J[0] *= 1.1;
+    assert_int_equal(vibopt_problem_set(p, "bodies[powertrain].inertia", J, 9), VIBOPT_OK);
+    if (vibopt_problem_set_text(p, "bodies[powertrain].inertia",
+                                "{Ixx: 14, Iyy: 8.1, Izz: 12.4, Ixy: 0.82, Ixz: -1.9, Iyz: 0.61}")
+        != VIBOPT_OK)
+        fail_msg("%s", vibopt_errmsg(p));
+    assert_int_equal(vibopt_problem_get(p, "bodies[powertrain].inertia", J, 9, &n), VIBOPT_OK);
+    assert_true(J[0] == 14 && J[1] == -0.82);
+    char *t = vibopt_problem_get_text(p, "bodies[powertrain].inertia_tensor");
+    assert_null(t); /* the moments alone */
+    if (vibopt_problem_set_text(p, "bodies[powertrain].inertia_tensor",
+                                "[[15, 0, 0], [0, 9, 0], [0, 0, 13]]") != VIBOPT_OK)
+        fail_msg("%s", vibopt_errmsg(p));
+    assert_int_equal(vibopt_problem_get(p, "bodies[powertrain].inertia", J, 9, &n), VIBOPT_OK);
+    assert_true(J[0] == 15 && J[1] == 0 && J[4] == 9);
+    assert_null(vibopt_problem_get_text(p, "bodies[powertrain].inertia"));
+    vibopt_problem_free(p);
+}
+
 static void a_bad_edit_should_leave_the_problem_unchanged(void **state)
 {
     (void)state;
@@ -624,6 +684,8 @@ int main(void)
         cmocka_unit_test(set_should_check_values_as_the_file_does),
         cmocka_unit_test(set_text_should_change_the_model_as_the_file_does),
         cmocka_unit_test(a_bad_edit_should_leave_the_problem_unchanged),
+        cmocka_unit_test(a_bushing_should_be_edited_by_its_mount_name),
+        cmocka_unit_test(an_inertia_text_should_replace_the_tensor_set_before),
         cmocka_unit_test(add_then_remove_should_give_the_modes_back),
         cmocka_unit_test(write_then_load_should_give_the_same_problem),
         cmocka_unit_test(an_optimum_should_be_written_as_a_file),

@@ -207,6 +207,33 @@ static void key_path(const vibopt_problem *p, vo_key_sec sec, size_t i, const ch
     snprintf(buf, len, "%s%s%s", item, item[0] ? "." : "", key);
 }
 
+/* The file's path of key: a link's bushing named as the mount it is ("mounts[rod.from].X",
+ * as the numeric keys name it) lives in the file under links[rod].bushings.from; every
+ * other key is its own path. Returns key or buf. */
+static const char *file_key(const vibopt_problem *p, const char *key, char *buf, size_t len)
+{
+    vo_step st[VO_STEPS_MAX];
+    size_t n = vo_split_path(key, strlen(key), st, VO_STEPS_MAX);
+    if (n < 2 || st[0].bracket || st[0].len != 6 || memcmp(st[0].s, "mounts", 6) ||
+        !st[1].bracket)
+        return key;
+    size_t m = VIBOPT_NOT_FOUND, k = 0, digits = 0;
+    for (size_t i = 0; i < p->nmounts; i++)
+        if (strlen(p->mounts[i].name) == st[1].len &&
+            !memcmp(p->mounts[i].name, st[1].s, st[1].len))
+            m = i;
+    while (digits < st[1].len && digits < 12 && st[1].s[digits] >= '0' && st[1].s[digits] <= '9')
+        k = 10 * k + (size_t)(st[1].s[digits++] - '0');
+    if (m == VIBOPT_NOT_FOUND && digits == st[1].len && k < p->nmounts)
+        m = k; /* an index: the file's mounts come first, the links' bushings after them */
+    if (m == VIBOPT_NOT_FOUND || !p->mounts[m].link_end)
+        return key;
+    char item[VO_KEY_TEXT_MAX];
+    item_path(p, VO_SEC_MOUNT, m, item, sizeof item);
+    snprintf(buf, len, "%s%s", item, st[1].s + st[1].len + 1); /* what follows "]" */
+    return buf;
+}
+
 /* The part of mount m (NULL for none). */
 static const vo_part *part_of(const vibopt_problem *p, const vo_mount *m)
 {
@@ -542,7 +569,8 @@ char *vibopt_problem_get_text(const vibopt_problem *p, const char *key)
     struct fy_document *doc = current_doc(p, 0);
     if (!doc)
         return NULL;
-    struct fy_node *n = node_at(doc, key);
+    char buf[2 * VO_KEY_TEXT_MAX];
+    struct fy_node *n = node_at(doc, file_key(p, key, buf, sizeof buf));
     char *s = n ? one_line(n) : NULL;
     if (!n)
         ERR(mut(p), "%s: no such key in the problem", key);
@@ -602,6 +630,19 @@ typedef struct set_arg {
     const char *key, *yaml;
 } set_arg;
 
+/* A key the reader takes in one of two spellings, only one at a time (a body's inertia:
+ * the moments, or the tensor vibopt_problem_set writes): setting one drops the other. */
+static void drop_alternative(struct fy_document *doc, struct fy_node *parent, const vo_step *st)
+{
+    static const char *const pairs[][2] = {{"inertia", "inertia_tensor"}};
+    for (size_t k = 0; !st->bracket && fy_node_is_mapping(parent) &&
+                       k < sizeof pairs / sizeof pairs[0]; k++)
+        for (int s = 0; s < 2; s++)
+            if (strlen(pairs[k][s]) == st->len && !memcmp(pairs[k][s], st->s, st->len) &&
+                fy_node_mapping_lookup_by_string(parent, pairs[k][!s], FY_NT))
+                vo_yremove_key(doc, parent, pairs[k][!s], strlen(pairs[k][!s]));
+}
+
 /* A YAML value from text: NULL with the message on p when it is not YAML. */
 static struct fy_node *value_node(vibopt_problem *p, struct fy_document *doc, const char *what,
                                   const char *yaml)
@@ -617,7 +658,9 @@ static int set_text_fn(vibopt_problem *p, struct fy_document *doc, const void *a
 {
     const set_arg *a = arg;
     vo_step st[VO_STEPS_MAX];
-    size_t n = vo_split_path(a->key, strlen(a->key), st, VO_STEPS_MAX);
+    char buf[2 * VO_KEY_TEXT_MAX];
+    const char *path = file_key(p, a->key, buf, sizeof buf);
+    size_t n = vo_split_path(path, strlen(path), st, VO_STEPS_MAX);
     if (!n)
         return ERR(p, "'%s': expected a key like mounts[front-left].curves", a->key), -1;
     struct fy_node *parent = fy_document_root(doc);
@@ -639,6 +682,8 @@ static int set_text_fn(vibopt_problem *p, struct fy_document *doc, const void *a
         return ERR(p, "%s: cannot %s here (a key of a mapping, [index], [name] or [+] of a "
                       "list)", a->key, v ? "set" : "delete"), -1;
     }
+    if (v)
+        drop_alternative(doc, parent, &st[n - 1]);
     return 0;
 }
 
