@@ -220,6 +220,9 @@ static void center_of_rotation_should_be_absent_when_farther_than_1000_L(void **
     b = prism_push(1e-12, &w, &s, &p);
     assert_true(b->rotation[2] > 0);
     assert_false(b->has_center_of_rotation);
+    /* none: NaN, not a point at the origin (libvibopt(3), CONVENTIONS) */
+    assert_true(isnan(b->center_of_rotation[0]) && isnan(b->center_of_rotation[1]) &&
+                isnan(b->center_of_rotation[2]));
     vibopt_static_free(w);
     vibopt_system_free(s);
     vibopt_problem_free(p);

@@ -98,6 +98,7 @@ static void check_sdof(double zeta, double eta, int unbalance)
     run r = run_all(p);
     const vibopt_harmonic_result *res = vibopt_harmonic_get(r.w, 0);
     assert_true(res->valid);
+    assert_true(!res->is_order && isnan(res->order) && !res->speed); /* no order: not 0 */
     assert_int_equal(res->npoints, 137 + res->nnatural);   /* no coincidences here */
     int found = 0;
     for (size_t i = 0; i < res->npoints; i++) {

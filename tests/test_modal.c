@@ -32,6 +32,10 @@ static void modal_should_match_prism_closed_form(void **state)
     vibopt_modal *w;
     solve(p, &s, &w);
     const vibopt_modes *r = vibopt_modal_get(w);
+    /* no dynamic rates: no static-rate frequencies (NaN, not 0 Hz) */
+    assert_false(r->dynamic);
+    for (size_t m = 0; m < 6; m++)
+        assert_true(isnan(r->static_rate_hz[m]));
     /* handbook 8.3.1: decoupled, sum k / m and sum r^2 k / I */
     double expect[6] = {sqrt(40000.0 / 1000), sqrt(80000.0 / 1000), sqrt(120000.0 / 1000),
                         sqrt(4 * 4 * 30000.0 / 10), sqrt(4 * 1 * 30000.0 / 20),

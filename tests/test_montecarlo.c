@@ -76,6 +76,9 @@ static void assert_same_robustness(const vibopt_robustness *a, const vibopt_robu
         SAME(x->p01, y->p01, x->name, k);
         SAME(x->p99, y->p99, x->name, k);
         assert_int_equal(x->has_limit, y->has_limit);
+        /* a metric no constraint bounds has no limit: NaN and no bound, never 0 */
+        assert_true(x->has_limit ? isfinite(x->limit) && x->bound
+                                 : isnan(x->limit) && !x->bound);
         for (size_t i = 0; i < a->samples; i++)
             SAME(x->values[i], y->values[i], x->name, i);
     }

@@ -512,6 +512,9 @@ static void study_figures_should_use_the_constraints_definitions(void **state)
     assert_true(fabs(v.max_deflection - d) <= 1e-12);
     assert_string_equal(v.deflection_load, "brake");
     assert_string_equal(v.shock_name, "big");
+    /* no design section: no binding constraint, "" and NaN (the pages print "-") */
+    assert_string_equal(v.binding, "");
+    assert_true(isnan(v.binding_margin));
     const vibopt_shock_result *sr = vibopt_shock_get(vibopt_analysis_shock(a), 1);
     double u = 0;
     for (size_t k = 0; k < 4; k++)

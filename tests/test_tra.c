@@ -198,9 +198,38 @@ static void tra_should_refuse_a_body_out_of_range(void **state)
     assert_int_equal(vibopt_modal_run(w, s), VIBOPT_OK);
     vibopt_tra t;
     assert_int_equal(vibopt_tra_compute(p, 1, vibopt_modal_get(w), &t), VIBOPT_EARG);
-    assert_true(t.axis_offset == 0 && t.torque_decoupling == 0);
+    /* nothing computed: not available, never a quiet 0 (libvibopt(3), CONVENTIONS) */
+    assert_true(isnan(t.axis_offset) && isnan(t.torque_decoupling));
+    assert_true(isnan(t.roll_mode_frequency_hz) && isnan(t.roll_mode_angle));
+    assert_true(isnan(t.direction[0]) && isnan(t.axis_point[2]) && isnan(t.mode_axis[1]));
+    assert_int_equal(t.roll_mode, 0);
+    assert_true(t.body == VIBOPT_NOT_FOUND);
     vibopt_modal_free(w);
     vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
+/* Modes in which the body never rotates (hand-made: only n, phi and freq_hz are read): a
+ * crank torque excites none, so there is no roll mode (0) and its figures are NaN; the TRA
+ * itself (J^-1 e_c) still holds. */
+static void no_roll_mode_should_be_stated_when_no_mode_rotates(void **state)
+{
+    (void)state;
+    vibopt_problem *p = layout(0);
+    double phi[36] = {0}, f[6] = {1, 2, 3, 4, 5, 6};
+    for (int r = 0; r < 6; r++)
+        phi[r * 6 + r % 3] = 1; /* translations only */
+    vibopt_modes m;
+    memset(&m, 0, sizeof m);
+    m.n = 6;
+    m.phi = phi;
+    m.freq_hz = f;
+    vibopt_tra t;
+    assert_int_equal(vibopt_tra_compute(p, 0, &m, &t), VIBOPT_OK);
+    assert_int_equal(t.roll_mode, 0);
+    assert_true(isnan(t.roll_mode_frequency_hz) && isnan(t.torque_decoupling));
+    assert_true(isnan(t.roll_mode_angle) && isnan(t.axis_offset) && isnan(t.mode_axis[0]));
+    assert_true(t.body == 0 && fabs(t.direction[0] - 1) < 1e-12);
     vibopt_problem_free(p);
 }
 
@@ -299,6 +328,7 @@ int main(void)
         cmocka_unit_test(tra_offset_should_match_the_two_dof_closed_form),
         cmocka_unit_test(analysis_should_report_the_tra_only_with_an_engine_block),
         cmocka_unit_test(tra_should_refuse_a_body_out_of_range),
+        cmocka_unit_test(no_roll_mode_should_be_stated_when_no_mode_rotates),
         cmocka_unit_test(engine_body_should_name_the_powertrain),
         cmocka_unit_test(roll_mode_should_be_the_one_based_number_every_output_prints),
     };

@@ -18,8 +18,8 @@ extern "C" {
 
 /* Centre of stiffness of one body. */
 typedef struct vibopt_stiffness_centre {
-    double position[3];
-    double distance;     /* |c - cog| */
+    double position[3];  /* NaN when ok is 0 */
+    double distance;     /* |c - cog|; NaN when ok is 0 */
     int ok;              /* 0 when the body's translational stiffness is singular */
 } vibopt_stiffness_centre;
 

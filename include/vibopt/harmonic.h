@@ -48,7 +48,8 @@ typedef struct vibopt_harmonic_result {
     double peak_transmissibility;             /* NaN when there is no applied force */
     double frequency_of_peak_transmissibility;
     int is_order;                  /* 1: an engine-order sweep (grid equally spaced in speed) */
-    double order;                  /* its order: freq_hz[i] = order * speed[i] */
+    double order;                  /* its order: freq_hz[i] = order * speed[i]; NaN when
+                                    * is_order is 0 */
     double *speed;                 /* npoints: engine speed, rev/s (rpm / 60); an order sweep's
                                     * only (NULL otherwise) */
     double *isolation_db;          /* npoints x 3 nmounts: 20 log10 |1 + kb*(f) / km*(f)| per

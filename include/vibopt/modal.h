@@ -28,7 +28,8 @@ typedef struct vibopt_modes {
     int any_degenerate;  /* 1 when some frequencies coincide to the tolerance below */
     int dynamic;         /* 1: the modes are at frequency-consistent storage rates (mounts
                           * with dynamic rates); static_rate_hz is then filled */
-    double *static_rate_hz; /* n: mode r's frequency on the static rates (Hz), when dynamic */
+    double *static_rate_hz; /* n: mode r's frequency on the static rates (Hz) when dynamic;
+                             * NaN otherwise */
 } vibopt_modes;
 
 /* Relative gap in w^2 below which two modes count as degenerate. */

@@ -28,7 +28,7 @@ typedef struct vibopt_robust_metric {
     double mean, sd;      /* sd with the n - 1 denominator */
     double min, max, p01, p99; /* p01/p99: 1st and 99th percentile (GSL, interpolated) */
     int has_limit;        /* 1: a constraint bounds it (limit, bound) */
-    double limit;
+    double limit;         /* NaN without a limit */
     const char *bound;    /* "min" or "max" (static), NULL without a limit */
     double *values;       /* the n sample values in sample order (owned) */
 } vibopt_robust_metric;

@@ -14,8 +14,9 @@ typedef struct vibopt_static_body {
     double translation[3];        /* m */
     double rotation[3];           /* rad, about global axes */
     double tilt;                  /* rad: rotation's norm perpendicular to gravity */
-    double center_of_rotation[3]; /* cog + (alpha x x) / |alpha|^2 */
-    int has_center_of_rotation;   /* 0 when alpha = 0 */
+    double center_of_rotation[3]; /* cog + (alpha x x) / |alpha|^2; NaN when there is none */
+    int has_center_of_rotation;   /* 0 when there is none: alpha = 0, or the point lies
+                                   * beyond 1000 L (a pure translation) */
 } vibopt_static_body;
 
 typedef struct vibopt_static_mount {

@@ -59,8 +59,10 @@ typedef struct vibopt_study_variant {
     double objective_initial, objective_final;
     size_t evaluations;
     char binding[128];        /* the constraint with the least margin, e.g. "tilt max
-                               * (weight)"; a satisfied check of limit 0 (bands) never */
-    double binding_margin;    /* its margin as a fraction of the limit (< 0: violated) */
+                               * (weight)"; a satisfied check of limit 0 (bands) never; ""
+                               * when none (the pages print "-") */
+    double binding_margin;    /* its margin as a fraction of the limit (< 0: violated); NaN
+                               * when none */
     double f_min_hz, f_max_hz;
     double min_decoupling;    /* smallest decoupling over the modes */
     double max_deflection;    /* largest static mount deflection |d| over the mounts and
@@ -123,8 +125,8 @@ typedef struct vibopt_study_result {
     size_t nvariants;
     vibopt_study_variant *variants;
     int has_pareto;
-    int pareto_x, pareto_y;   /* vibopt_term ids */
-    const char *pareto_variant;
+    int pareto_x, pareto_y;   /* vibopt_term ids (when has_pareto) */
+    const char *pareto_variant; /* NULL without a sweep */
     vibopt_pareto_status pareto_status;
     vibopt_pareto_counts pareto_counts;
     size_t npoints;           /* the front only (pareto_counts.kept), by increasing x */

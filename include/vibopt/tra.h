@@ -21,7 +21,8 @@ typedef struct vibopt_tra {
     size_t roll_mode;        /* the number (1-based, as results.json's roll_mode) of the mode
                               * with the largest eta_r^2, eta_r = phi_r^T T (phi
                               * mass-normalised, T a unit crank torque on the body); 0: none
-                              * (not computed) */
+                              * (not computed, or no mode is excited: the roll mode's
+                              * figures below are then NaN) */
     double roll_mode_frequency_hz;
     double torque_decoupling;/* max_r eta_r^2 / sum_r eta_r^2, in (0, 1] */
     double mode_axis[3];     /* unit rotation of the body in the roll mode, signed like
@@ -34,8 +35,8 @@ typedef struct vibopt_tra {
 
 /* vibopt_tra_compute: the TRA of p's body `body` (p->engine's crank axis) from the modes m
  * of p's system (only m->n, phi and freq_hz are read, so a fast modal solve will do).
- * Writes *t; VIBOPT_EARG when body is out of range or m has no modes, and then *t is
- * zeroed. Allocates nothing. */
+ * Writes *t; VIBOPT_EARG when body is out of range or m has no modes, and then *t holds
+ * nothing: every number NaN, body VIBOPT_NOT_FOUND, roll_mode 0. Allocates nothing. */
 VIBOPT_API vibopt_status vibopt_tra_compute(const vibopt_problem *p, size_t body,
                                             const vibopt_modes *m, vibopt_tra *t);
 

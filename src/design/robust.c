@@ -255,6 +255,9 @@ static size_t metric_plan(const vibopt_problem *q, const mc_layout *L, const vib
         if (out) {                                                                            \
             snprintf(out[k].name, sizeof out[k].name, __VA_ARGS__);                           \
             out[k].quantity = (q_);                                                           \
+            out[k].has_limit = 0;                                                             \
+            out[k].limit = NAN; /* none unless a constraint bounds it */                      \
+            out[k].bound = NULL;                                                              \
             cols[k] = (col);                                                                  \
         }                                                                                     \
         k++;                                                                                  \

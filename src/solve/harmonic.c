@@ -1641,7 +1641,7 @@ vibopt_status vo_harmonic_run_nat(vibopt_harmonic *w, const vibopt_problem *p,
     if (w->hm)
         vo_hmodal_expect(w->hm, r->freq_hz, r->npoints);
     r->is_order = h->is_order;
-    r->order = h->is_order ? h->order : 0;
+    r->order = h->is_order ? h->order : NAN; /* none: not an order sweep */
     reset_peaks(r);
     size_t n = w->n;
     for (size_t i = 0; i < r->npoints; i++) {

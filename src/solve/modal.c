@@ -49,7 +49,10 @@ static int alloc_result(vibopt_modes *r, size_t n)
     r->dominant = calloc(n, sizeof(size_t));
     r->decoupling = calloc(n, sizeof(double));
     r->cluster = calloc(n, sizeof(size_t));
-    r->static_rate_hz = calloc(n, sizeof(double));
+    r->static_rate_hz = malloc((n ? n : 1) * sizeof(double));
+    for (size_t k = 0; r->static_rate_hz && k < n; k++)
+        r->static_rate_hz[k] = NAN; /* none: only a dynamic solve fills them (a workspace is
+                                     * run dynamic always or never) */
     return r->omega2 && r->freq_hz && r->phi && r->shape && r->ked && r->dominant &&
            r->decoupling && r->cluster && r->static_rate_hz;
 }

@@ -206,7 +206,8 @@ static void body_result(const vibopt_problem *p, size_t b, const double *q,
     }
     r->tilt = sqrt(t2);
     double a2 = al[0] * al[0] + al[1] * al[1] + al[2] * al[2];
-    memset(r->center_of_rotation, 0, sizeof r->center_of_rotation);
+    for (int i = 0; i < 3; i++)   /* none (NaN) unless found below */
+        r->center_of_rotation[i] = NAN;
     r->has_center_of_rotation = 0;
     if (!(a2 > 0))
         return;

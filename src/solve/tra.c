@@ -59,8 +59,10 @@ static void roll_mode(const vibopt_modes *m, size_t body, vibopt_tra *t)
             roll = r;
         }
     }
+    if (!(best > 0))
+        return; /* a torque excites no mode: no roll mode (0, its figures NaN) */
     t->roll_mode = roll + 1; /* the mode's number, 1-based (libvibopt(3), CONVENTIONS) */
-    t->torque_decoupling = sum > 0 ? best / sum : 0;
+    t->torque_decoupling = best / sum;
     t->roll_mode_frequency_hz = m->freq_hz[roll];
 }
 
@@ -84,12 +86,24 @@ static void roll_axis(const vibopt_problem *p, const vibopt_modes *m, vibopt_tra
     t->roll_mode_angle = th2 > 0 ? angle_between(t->mode_axis, t->direction) : acos(0.0);
 }
 
+/* Nothing computed: every number NaN, no body (VIBOPT_NOT_FOUND), no roll mode (0). */
+static void none(vibopt_tra *t)
+{
+    memset(t, 0, sizeof *t);
+    t->body = VIBOPT_NOT_FOUND;
+    t->roll_mode = 0;
+    t->angle_to_crank = t->roll_mode_frequency_hz = t->torque_decoupling = NAN;
+    t->roll_mode_angle = t->axis_offset = NAN;
+    for (int i = 0; i < 3; i++)
+        t->crank_axis[i] = t->direction[i] = t->mode_axis[i] = t->axis_point[i] = NAN;
+}
+
 vibopt_status vibopt_tra_compute(const vibopt_problem *p, size_t body, const vibopt_modes *m,
                                  vibopt_tra *t)
 {
     VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(t, VIBOPT_EARG);
-    memset(t, 0, sizeof *t);
+    none(t);
     if (!p || !m || body >= p->nbodies || m->n < 6 * (body + 1))
         return VIBOPT_EARG;
     t->body = body;
@@ -104,6 +118,7 @@ vibopt_status vibopt_tra_compute(const vibopt_problem *p, size_t body, const vib
             t->direction[i] = -t->direction[i];
     t->angle_to_crank = angle_between(t->direction, t->crank_axis);
     roll_mode(m, body, t);
-    roll_axis(p, m, t);
+    if (t->roll_mode)
+        roll_axis(p, m, t);
     return VIBOPT_OK;
 }

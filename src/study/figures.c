@@ -20,7 +20,7 @@
 static void binding(vibopt_study_variant *v, const vibopt_check *c, size_t n)
 {
     v->binding_margin = NAN;
-    snprintf(v->binding, sizeof v->binding, "-");
+    v->binding[0] = '\0'; /* none ("" ; the pages print "-") */
     for (size_t i = 0; i < n; i++) {
         if (c[i].limit == 0 && c[i].satisfied)
             continue;
@@ -177,7 +177,7 @@ void vo_study_figures(vibopt_study_variant *v, const vibopt_problem *p,
 {
     v->objective_initial = v->objective_final = NAN;
     v->binding_margin = NAN;
-    snprintf(v->binding, sizeof v->binding, "-");
+    v->binding[0] = '\0';
     v->deflection_load[0] = v->tilt_load[0] = v->shock_name[0] = v->worse[0] = '\0';
     v->feasible = 1;
     if (o) {
@@ -196,6 +196,13 @@ void vo_study_figures(vibopt_study_variant *v, const vibopt_problem *p,
 }
 
 /* ---- the record of a finished variant ---- */
+
+/* The record's binding: "-" for none of a variant with figures, as earlier records wrote it. */
+static const char *binding_record(const vibopt_study_variant *v)
+{
+    int figures = v->status == VIBOPT_OK || v->status == VIBOPT_EINFEASIBLE;
+    return v->binding[0] || !figures ? v->binding : "-";
+}
 
 vibopt_status vo_study_save_variant(const char *vdir, const vibopt_study_variant *v,
                                     const char *hash, char *err)
@@ -223,7 +230,7 @@ vibopt_status vo_study_save_variant(const char *vdir, const vibopt_study_variant
     fprintf(o.f, "isolation_harmonic=%s\npeak_force_mount=%s\n", v->isolation_harmonic,
             v->peak_force_mount);
     fprintf(o.f, "binding=%s\ndeflection_load=%s\ntilt_load=%s\nshock_name=%s\nworse=%s\n"
-            "report=%s\nmessage=%s\n", v->binding, v->deflection_load, v->tilt_load,
+            "report=%s\nmessage=%s\n", binding_record(v), v->deflection_load, v->tilt_load,
             v->shock_name, v->worse, v->report, v->message);
     return vo_outfile_commit(&o, err);
 }
@@ -281,5 +288,7 @@ int vo_study_load_variant(const char *vdir, vibopt_study_variant *v, const char 
                 set_field(v, &fields[i], eq + 1);
     }
     fclose(f);
+    if (!strcmp(v->binding, "-"))
+        v->binding[0] = '\0'; /* none */
     return ok;
 }

@@ -57,7 +57,7 @@ static void variant_row(const vibopt_study_variant *v, const vibopt_problem *p, 
     const char *feas = v->status == VIBOPT_OK || v->status == VIBOPT_EINFEASIBLE
                            ? (v->feasible ? "yes" : "no") : "failed";
     fprintf(out, "  %-14.14s %-8s %-19s %-30.30s %6.2f-%-6.2f %-20s %-10s %-12s %-12s %s\n",
-            v->name, feas, obj, v->binding, v->f_min_hz, v->f_max_hz, defl, tilt, shock, iso, pf);
+            v->name, feas, obj, v->binding[0] ? v->binding : "-", v->f_min_hz, v->f_max_hz, defl, tilt, shock, iso, pf);
 }
 
 static void pareto_lines(const vibopt_study_result *r, FILE *out)

@@ -67,7 +67,7 @@ static vibopt_status write_csv(const vibopt_study_result *r, const char *dir, ch
         if (failed(v)) /* no figures: empty cells */
             fprintf(o.f, ",,%s", v->binding);
         else
-            fprintf(o.f, ",%zu,%s", v->evaluations, v->binding);
+            fprintf(o.f, ",%zu,%s", v->evaluations, v->binding[0] ? v->binding : "-");
         csv_num(o.f, ",", v->binding_margin);
         csv_numf(o.f, ",", v->f_min_hz, 10);
         csv_numf(o.f, ",", v->f_max_hz, 10);
@@ -139,7 +139,7 @@ static void variants_table(vo_doc *d, const vibopt_study_result *r, const vibopt
             vo_doc_cell(d, "-");
         else
             vo_doc_cell(d, "%zu", v->evaluations);
-        vo_doc_cell(d, "%s", v->binding);
+        vo_doc_cell(d, "%s", v->binding[0] || failed(v) ? v->binding : "-");
         num(d, "%.1f", 100 * v->binding_margin);
         num(d, "%.2f", v->f_min_hz);
         num(d, "%.2f", v->f_max_hz);
