@@ -14,7 +14,24 @@
 #include <unistd.h>
 #include <cmocka.h>
 #include <cblas.h>
+#include <lapacke.h>
 #include "vibopt.h"
+
+/* The library's 3 x 3 eigenvalue calls (the readers' and the inertia setter's checks) come
+ * here first (the test links the static library, so this definition is the one they call):
+ * it notes the OpenBLAS thread count each call runs on, then solves as LAPACKE would. */
+static int dsyev_calls, dsyev_max_threads;
+lapack_int LAPACKE_dsyev(int layout, char jobz, char uplo, lapack_int n, double *a,
+                         lapack_int lda, double *w)
+{
+    double work[256];
+    int t = openblas_get_num_threads();
+    dsyev_calls++;
+    dsyev_max_threads = t > dsyev_max_threads ? t : dsyev_max_threads;
+    if (n > 64)
+        return -4;
+    return LAPACKE_dsyev_work(layout, jobz, uplo, n, a, lda, w, work, 256);
+}
 
 const char *__lsan_default_suppressions(void);
 const char *__lsan_default_suppressions(void)
@@ -136,6 +153,31 @@ static void every_call_should_restore_the_callers_blas_threads(void **state)
     vibopt_problem_free(p);
 }
 
+/* Inside the library LAPACK runs on one OpenBLAS thread, whatever the caller set: the reader's
+ * inertia check and vibopt_problem_set's (which ran on the caller's 2 without a guard). */
+static void lapack_inside_should_run_on_one_thread(void **state)
+{
+    (void)state;
+    openblas_set_num_threads(2);
+    if (openblas_get_num_threads() != 2)
+        skip();
+    dsyev_calls = dsyev_max_threads = 0;
+    vibopt_problem *p = load("../problems/fwd-pendulum.problem");
+    assert_true(dsyev_calls > 0);
+    assert_int_equal(dsyev_max_threads, 1);
+    double J[9];
+    size_t n = 0;
+    assert_int_equal(vibopt_problem_get(p, "bodies[powertrain].inertia", J, 9, &n), VIBOPT_OK);
+    J[0] *= 1.05;
+    dsyev_calls = dsyev_max_threads = 0;
+    assert_int_equal(vibopt_problem_set(p, "bodies[powertrain].inertia", J, 9), VIBOPT_OK);
+    assert_int_equal(dsyev_calls, 1);
+    assert_int_equal(dsyev_max_threads, 1);
+    STILL_TWO("vibopt_problem_set");
+    vibopt_problem_free(p);
+    openblas_set_num_threads(1);
+}
+
 /* ---- distinct handles over one problem, two threads ----------------------------------- */
 
 #define ROUNDS 12
@@ -214,6 +256,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(every_call_should_restore_the_callers_blas_threads),
+        cmocka_unit_test(lapack_inside_should_run_on_one_thread),
         cmocka_unit_test(distinct_handles_on_two_threads_should_give_the_same_bits),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -16,7 +16,10 @@ extern "C" {
  * MPI. Every rank runs the same calls in the same order: the library calls the two
  * collectives below at the same points on every rank, so each callback must be collective.
  * Item i of a work list belongs to rank i % size. A callback returns 0 when done; any other
- * value makes the run fail (the communication itself failed). */
+ * value makes the run fail (the communication itself failed). Threads: the library calls
+ * the callbacks from the thread that made the call, never from its worker threads, one at a
+ * time; handles sharing one distributor run one after another (every rank enters the
+ * collectives in the same order; libvibopt(3), THREAD SAFETY). */
 typedef struct vibopt_distributor {
     void *ctx;                /* passed to the callbacks */
     int rank, size;           /* this process, and how many there are (size >= 1) */

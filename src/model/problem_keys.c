@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "core/blas.h"
 #include "model/problem_impl.h"
 #include "model/problem_keys.h"
 #include "model/ypath.h"
@@ -494,6 +495,7 @@ static void follow_variables(vibopt_problem *p, const vo_key_row *r, size_t m)
 
 vibopt_status vibopt_problem_set(vibopt_problem *p, const char *key, const double *v, size_t n)
 {
+    VO_BLAS_GUARD(); /* the inertia check's LAPACK on one thread, the caller's count after */
     VO_ARG(p, VIBOPT_EARG);
     VO_ARG_MSG(p, key && v, "vibopt_problem_set: NULL argument");
     if (p->is_view)
