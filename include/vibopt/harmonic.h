@@ -24,7 +24,8 @@ typedef struct vibopt_harmonic_mount_peak {
     double peak_force[3];          /* N: largest |(k(1 + i eta) + i w c) d| per local axis
                                     * (k*(f) in place of k(1 + i eta) with dynamic rates) */
     double frequency_of_force[3];  /* Hz */
-    double peak_transmissibility;  /* largest |force vector| / |applied force| */
+    double peak_transmissibility;  /* largest |force vector| / |applied force|; NaN (and its
+                                    * frequency) when there is no applied force */
     double frequency_of_transmissibility;
 } vibopt_harmonic_mount_peak;
 
@@ -46,7 +47,7 @@ typedef struct vibopt_harmonic_result {
     vibopt_harmonic_dof_peak *peaks;          /* n */
     vibopt_harmonic_mount_peak *mounts;       /* nmounts */
     double peak_transmissibility;             /* NaN when there is no applied force */
-    double frequency_of_peak_transmissibility;
+    double frequency_of_peak_transmissibility; /* NaN likewise */
     int is_order;                  /* 1: an engine-order sweep (grid equally spaced in speed) */
     double order;                  /* its order: freq_hz[i] = order * speed[i]; NaN when
                                     * is_order is 0 */
