@@ -366,6 +366,25 @@ static void a_bushing_should_be_edited_by_its_mount_name(void **state)
     }
 }
 
+/* load_cases[..] names the load cases in the text keys too, as in the numeric ones. */
+static void load_cases_should_name_the_loads_in_text_keys(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load(PENDULUM);
+    if (vibopt_problem_set_text(p, "load_cases[braking-1g].force", "[1700 N, 0, 0]") != VIBOPT_OK)
+        fail_msg("%s", vibopt_errmsg(p));
+    double f[3];
+    size_t n = 0;
+    assert_int_equal(vibopt_problem_get(p, "loads[braking-1g].force", f, 3, &n), VIBOPT_OK);
+    assert_true(f[0] == 1700 && f[1] == 0);
+    char *t = vibopt_problem_get_text(p, "load_cases[braking-1g].force");
+    if (!t)
+        fail_msg("%s", vibopt_errmsg(p));
+    assert_string_equal(t, "[1700 N, 0, 0]");
+    vibopt_free(t);
+    vibopt_problem_free(p);
+}
+
 /* vibopt_problem_set writes a body's inertia back as inertia_tensor; setting the moments by
  * text afterwards replaces it (the reader takes one of the two), and the tensor likewise. */
 static void an_inertia_text_should_replace_the_tensor_set_before(void **state)
@@ -686,6 +705,7 @@ int main(void)
         cmocka_unit_test(a_bad_edit_should_leave_the_problem_unchanged),
         cmocka_unit_test(a_bushing_should_be_edited_by_its_mount_name),
         cmocka_unit_test(an_inertia_text_should_replace_the_tensor_set_before),
+        cmocka_unit_test(load_cases_should_name_the_loads_in_text_keys),
         cmocka_unit_test(add_then_remove_should_give_the_modes_back),
         cmocka_unit_test(write_then_load_should_give_the_same_problem),
         cmocka_unit_test(an_optimum_should_be_written_as_a_file),

@@ -208,12 +208,17 @@ static void key_path(const vibopt_problem *p, vo_key_sec sec, size_t i, const ch
 }
 
 /* The file's path of key: a link's bushing named as the mount it is ("mounts[rod.from].X",
- * as the numeric keys name it) lives in the file under links[rod].bushings.from; every
- * other key is its own path. Returns key or buf. */
+ * as the numeric keys name it) lives in the file under links[rod].bushings.from, and
+ * load_cases[..] (the numeric keys' other name of the list) under loads[..]; every other
+ * key is its own path. Returns key or buf. */
 static const char *file_key(const vibopt_problem *p, const char *key, char *buf, size_t len)
 {
     vo_step st[VO_STEPS_MAX];
     size_t n = vo_split_path(key, strlen(key), st, VO_STEPS_MAX);
+    if (n && !st[0].bracket && st[0].len == 10 && !memcmp(st[0].s, "load_cases", 10)) {
+        snprintf(buf, len, "loads%s", key + 10);
+        return buf;
+    }
     if (n < 2 || st[0].bracket || st[0].len != 6 || memcmp(st[0].s, "mounts", 6) ||
         !st[1].bracket)
         return key;
