@@ -368,15 +368,7 @@ static double output_of(const vibopt_shock *w, const double *x, size_t k)
 {
     if (k < w->n)
         return x[k];
-    size_t m = (k - w->n) / 3, a = (k - w->n) % 3, b = w->ends[2 * m], to = w->ends[2 * m + 1];
-    const double *G = w->G + 36 * m + 6 * a;
-    double s = 0;
-    for (size_t j = 0; j < 6; j++) {
-        s += G[j] * x[6 * b + j];
-        if (to != VO_GROUND)
-            s += G[18 + j] * x[6 * to + j];
-    }
-    return s;
+    return vo_shock_axis(w, x, (k - w->n) / 3, (int)((k - w->n) % 3));
 }
 
 static void note_value(vibopt_shock *w, size_t k, double v, double t)
