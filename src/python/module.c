@@ -109,6 +109,9 @@ static void parse_message(const char *msg, PyObject *exc)
 
 PyObject *vp_raise(vibopt_status st, const char *msg)
 {
+    /* an exception left pending meanwhile (numpy's xerbla_ sets one when LAPACK is called
+     * wrongly) would make the call below a SystemError: the library's error wins */
+    PyErr_Clear();
     if (!msg || !msg[0])
         msg = vibopt_strerror(st);
     /* a file name need not be UTF-8: its bytes are shown replaced, not refused */
@@ -122,7 +125,7 @@ PyObject *vp_raise(vibopt_status st, const char *msg)
     PyObject_SetAttrString(exc, "message", m ? m : Py_None);
     Py_XDECREF(s);
     Py_XDECREF(m);
-    PyErr_Clear();
+    PyErr_Clear();   /* a failed attribute set above: the exception is still whole */
     PyErr_SetObject(vp_Error, exc);
     Py_DECREF(exc);
     return NULL;
@@ -230,6 +233,11 @@ static int problem_init(ProblemObject *self, PyObject *args, PyObject *kw)
         PyErr_SetString(PyExc_TypeError, "Problem(): a path or text=, not both");
         return -1;
     }
+    if (path_o == Py_None && !text) {   /* an empty problem can do nothing: say so now */
+        PyErr_SetString(PyExc_TypeError, "Problem(): a path or text= is required "
+                        "(vibopt.load(path), vibopt.loads(text))");
+        return -1;
+    }
     /* the path as the file system's bytes (os.fsencode) */
     if (path_o != Py_None && !PyUnicode_FSConverter(path_o, &bytes))
         return -1;
@@ -320,14 +328,37 @@ static PyObject *problem_get(ProblemObject *self, PyObject *args)
     return a;
 }
 
+/* the numbers of a value to set: a number, a sequence or an array of integers or floats
+ * (any shape, read in C order: a 3 x 3 inertia tensor row by row), as doubles. None, bools,
+ * strings, complex and other objects are refused (TypeError), not read as NaN, 1 or a
+ * number in a string: a quantity is set in SI numbers, units go through set_text. */
+static PyArrayObject *numbers_of(const char *key, PyObject *value)
+{
+    PyArrayObject *in = (PyArrayObject *)PyArray_FromAny(value, NULL, 0, 0, 0, NULL);
+    if (!in)
+        return NULL;   /* numpy's message (a ragged list, ...) */
+    int t = PyArray_TYPE(in);
+    if (!PyTypeNum_ISINTEGER(t) && !PyTypeNum_ISFLOAT(t)) {
+        PyErr_Format(PyExc_TypeError, "%s: expected numbers (SI), got %s (a text with "
+                     "units goes through set_text)", key,
+                     value == Py_None ? "None" : PyTypeNum_ISBOOL(t) ? "booleans"
+                     : PyArray_DESCR(in)->typeobj->tp_name);
+        Py_DECREF(in);
+        return NULL;
+    }
+    PyArrayObject *a = (PyArrayObject *)PyArray_FROMANY((PyObject *)in, NPY_DOUBLE, 0, 0,
+                                                        NPY_ARRAY_CARRAY_RO | NPY_ARRAY_FORCECAST);
+    Py_DECREF(in);
+    return a;
+}
+
 static PyObject *problem_set(ProblemObject *self, PyObject *args)
 {
     const char *key;
     PyObject *value;
     if (!PyArg_ParseTuple(args, "sO", &key, &value))
         return NULL;
-    PyArrayObject *a = (PyArrayObject *)PyArray_FROMANY(value, NPY_DOUBLE, 0, 1,
-                                                        NPY_ARRAY_CARRAY_RO);
+    PyArrayObject *a = numbers_of(key, value);
     if (!a)
         return NULL;
     vibopt_problem *p = writable(self);
@@ -382,14 +413,19 @@ static PyObject *problem_write(ProblemObject *self, PyObject *args)
     PyObject *path;
     if (!PyArg_ParseTuple(args, "O&", PyUnicode_FSConverter, &path))
         return NULL;
+    /* written from a copy with the GIL released: another thread may change (or read, which
+     * writes the message buffer) this problem meanwhile */
+    vibopt_problem *c = vibopt_problem_copy(self->st->p);
+    if (!c)
+        return Py_DECREF(path), PyErr_NoMemory();
     vibopt_status st;
     Py_BEGIN_ALLOW_THREADS
-    st = vp_write(self->st->p, PyBytes_AS_STRING(path));
+    st = vp_write(c, PyBytes_AS_STRING(path));
     Py_END_ALLOW_THREADS
     Py_DECREF(path);
-    if (st != VIBOPT_OK)
-        return vp_raise(st, vp_msg(self->st->p));
-    Py_RETURN_NONE;
+    PyObject *r = st != VIBOPT_OK ? vp_raise(st, vp_msg(c)) : Py_NewRef(Py_None);
+    vibopt_problem_free(c);
+    return r;
 }
 
 static PyObject *problem_add(ProblemObject *self, PyObject *args)
@@ -428,8 +464,11 @@ static PyObject *problem_remove(ProblemObject *self, PyObject *args)
 static int variable_index(const vibopt_problem *p, PyObject *o, size_t *i)
 {
     size_t n = vibopt_problem_count(p, VIBOPT_VARIABLES);
-    if (PyLong_Check(o)) {
+    if (PyLong_Check(o) && !PyBool_Check(o)) {
         Py_ssize_t k = PyLong_AsSsize_t(o);
+        if (k == -1 && PyErr_Occurred())
+            return PyErr_Clear(), PyErr_Format(PyExc_IndexError, "design variable %R of %zu",
+                                               o, n), -1;
         if (k < 0 || (size_t)k >= n)
             return PyErr_Format(PyExc_IndexError, "design variable %zd of %zu", k, n), -1;
         *i = (size_t)k;
@@ -522,13 +561,22 @@ static int analyses_bits(PyObject *o, unsigned *bits)
     return 0;
 }
 
+int vp_loaded(const ProblemObject *self)
+{
+    if (vibopt_problem_dofs(self->st->p) > 0)
+        return 1;
+    vp_raise(VIBOPT_EARG, "the problem is empty (nothing was read): vibopt.load(path) or "
+                          "vibopt.loads(text) reads one");
+    return 0;
+}
+
 static PyObject *problem_analyze(ProblemObject *self, PyObject *args, PyObject *kw)
 {
     static char *names[] = {"analyses", NULL};
     PyObject *which = NULL;
     unsigned bits;
     if (!PyArg_ParseTupleAndKeywords(args, kw, "|O", names, &which) ||
-        analyses_bits(which, &bits) < 0)
+        analyses_bits(which, &bits) < 0 || !vp_loaded(self))
         return NULL;
     vp_state *st = self->st;
     st->refs++;   /* held while computing (a change meanwhile copies), then by the Results */

@@ -40,6 +40,9 @@ extern PyTypeObject vp_ResultsType;
 extern PyTypeObject vp_RunType;
 extern PyObject *vp_Error;
 
+/* 1 when the problem was read (it has DOFs); else 0 with vibopt.Error raised */
+int vp_loaded(const ProblemObject *self);
+
 /* A new Problem object of type `type` owning p (NULL on error, p freed). */
 PyObject *vp_problem_wrap(PyTypeObject *type, vibopt_problem *p);
 
@@ -82,6 +85,8 @@ PyObject *vp_problem_doe(ProblemObject *self, PyObject *args, PyObject *kw);
 
 /* the JSON text of results.json as Python values, numbers as numpy (results.c) */
 PyObject *vp_json_of_run(const vibopt_run *run);
+/* *slot, built by vp_json_of_run on first use (its arrays read-only); a new reference */
+PyObject *vp_json_cached(PyObject **slot, const vibopt_run *run);
 
 /* --- the by-name problem API (capi_new.c) ------------------------------------------------
  * The calls the module makes to read and change a problem by key path, to write it and to

@@ -348,6 +348,8 @@ static PyObject *record_getattro(RecordObject *r, PyObject *name)
         if (strcmp(s, a->name))
             continue;
         PyObject *v = a->build(r, a->offset, a->width);
+        if (v && PyArray_Check(v))   /* cached: a change in place would show on next reads */
+            PyArray_CLEARFLAGS((PyArrayObject *)v, NPY_ARRAY_WRITEABLE);
         if (!v || (!r->cache && !(r->cache = PyDict_New())) ||
             PyDict_SetItem(r->cache, name, v) < 0)
             return Py_XDECREF(v), NULL;

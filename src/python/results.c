@@ -292,6 +292,38 @@ PyObject *vp_json_of_run(const vibopt_run *run)
     return r;
 }
 
+/* the arrays of a cached results.json read-only: changed in place, the next read would
+ * show the change as the command's number */
+static void freeze(PyObject *o)
+{
+    if (PyArray_Check(o)) {
+        PyArray_CLEARFLAGS((PyArrayObject *)o, NPY_ARRAY_WRITEABLE);
+    } else if (PyDict_Check(o)) {
+        PyObject *k, *v;
+        Py_ssize_t pos = 0;
+        while (PyDict_Next(o, &pos, &k, &v))
+            freeze(v);
+    } else if (PyList_Check(o)) {
+        for (Py_ssize_t i = 0; i < PyList_GET_SIZE(o); i++)
+            freeze(PyList_GET_ITEM(o, i));
+    }
+}
+
+PyObject *vp_json_cached(PyObject **slot, const vibopt_run *run)
+{
+    if (!*slot) {
+        PyObject *j = vp_json_of_run(run);   /* releases the GIL: another thread may fill it */
+        if (!j)
+            return NULL;
+        freeze(j);
+        if (*slot)
+            Py_DECREF(j);
+        else
+            *slot = j;
+    }
+    return Py_NewRef(*slot);
+}
+
 static PyObject *results_json(ResultsObject *r, void *unused)
 {
     (void)unused;
@@ -300,8 +332,7 @@ static PyObject *results_json(ResultsObject *r, void *unused)
     if (!r->has_run || vibopt_analysis_valid(r->a) != VIBOPT_ANALYSIS_ALL)
         return PyErr_Format(PyExc_AttributeError, "json: needs a full analysis "
                             "(analyze() without analyses=)");
-    r->json = vp_json_of_run(&r->run);
-    return Py_XNewRef(r->json);
+    return vp_json_cached(&r->json, &r->run);
 }
 
 static PyObject *results_repr(ResultsObject *r)

@@ -2,6 +2,7 @@
  * of the vibopt command, without a results directory, as a Run object), the tolerance Monte
  * Carlo, the sensitivity table and the design of experiments. */
 #include "module.h"
+#include <stdio.h>
 #include <string.h>
 
 /* --- Run: a whole run of the pipeline --------------------------------------------------------- */
@@ -30,9 +31,7 @@ static const vibopt_run *run_of(const RunObject *r) { return vibopt_pipeline_get
 static PyObject *run_json(RunObject *r, void *unused)
 {
     (void)unused;
-    if (!r->json)
-        r->json = vp_json_of_run(run_of(r));
-    return Py_XNewRef(r->json);
+    return vp_json_cached(&r->json, run_of(r));
 }
 
 static PyObject *run_feasible(RunObject *r, void *unused)
@@ -200,6 +199,58 @@ PyObject *vp_problem_optimize(ProblemObject *self, PyObject *args, PyObject *kw)
     return (PyObject *)r;
 }
 
+/* --- arguments ----------------------------------------------------------------------------- */
+
+/* an optional whole number (an int, a numpy integer; not a bool, not a float) from lo to
+ * hi: None leaves *v (0: the file's, the library's convention, which an explicit 0 must not
+ * silently mean); out of range, the range is said in Python terms; no silent wrap */
+static int whole_arg(const char *what, PyObject *o, unsigned long long lo,
+                     unsigned long long hi, unsigned long long *v)
+{
+    if (o == Py_None)
+        return 0;
+    PyObject *i = PyBool_Check(o) ? NULL : PyNumber_Index(o);
+    if (!i) {
+        PyErr_Clear();
+        return PyErr_Format(PyExc_TypeError, "%s=: expected an int or None, got %.100s", what,
+                            Py_TYPE(o)->tp_name), -1;
+    }
+    int overflow;
+    long long k = PyLong_AsLongLongAndOverflow(i, &overflow);
+    Py_DECREF(i);
+    if (k == -1 && PyErr_Occurred())
+        return -1;
+    if (overflow || k < 0 || (unsigned long long)k < lo || (unsigned long long)k > hi) {
+        PyObject *r = PyObject_Repr(o);   /* a range error, as the library's: vibopt.Error */
+        char msg[200];
+        snprintf(msg, sizeof msg, "%s=%s: expected %llu to %llu (None: the file's)", what,
+                 r ? PyUnicode_AsUTF8(r) : "?", lo, hi);
+        Py_XDECREF(r);
+        vp_raise(VIBOPT_EARG, msg);
+        return -1;
+    }
+    *v = (unsigned long long)k;
+    return 0;
+}
+
+static int count_arg(const char *what, PyObject *o, size_t lo, size_t hi, size_t *v)
+{
+    unsigned long long k = *v;
+    if (whole_arg(what, o, lo, hi, &k) < 0)
+        return -1;
+    *v = (size_t)k;
+    return 0;
+}
+
+static int seed_arg(const char *what, PyObject *o, unsigned long lo, unsigned long *v)
+{
+    unsigned long long k = *v;
+    if (whole_arg(what, o, lo, 4294967295ULL, &k) < 0)
+        return -1;
+    *v = (unsigned long)k;
+    return 0;
+}
+
 /* --- Monte Carlo -------------------------------------------------------------------------- */
 
 static PyObject *robustness(const vibopt_robustness *rb)
@@ -243,20 +294,23 @@ static PyObject *robustness(const vibopt_robustness *rb)
 PyObject *vp_problem_monte_carlo(ProblemObject *self, PyObject *args, PyObject *kw)
 {
     static char *names[] = {"samples", "seed", "jobs", NULL};
-    Py_ssize_t samples = 0;
+    PyObject *samples_o = Py_None, *seed_o = Py_None;
+    size_t samples = 0;     /* 0: the robust: block's (the library's convention) */
     unsigned long seed = 0;
     int jobs = 1;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "|nki", names, &samples, &seed, &jobs))
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "|OOi", names, &samples_o, &seed_o, &jobs) ||
+        count_arg("monte_carlo(): samples", samples_o, 2, 100000, &samples) < 0 ||
+        seed_arg("monte_carlo(): seed", seed_o, 1, &seed) < 0)
         return NULL;
-    if (samples < 0 || jobs < 1)
-        return PyErr_Format(PyExc_ValueError, "samples >= 0 and jobs >= 1");
+    if (jobs < 1)
+        return PyErr_Format(PyExc_ValueError, "monte_carlo(): jobs=%d: at least 1", jobs);
     vp_state *st = self->st;
     st->refs++;
     vibopt_status rc = VIBOPT_OK;
     char msg[1024] = "";
     vp_mc *mc;
     Py_BEGIN_ALLOW_THREADS
-    mc = vp_mc_run(st->p, (size_t)samples, seed, jobs, &rc, msg, sizeof msg);
+    mc = vp_mc_run(st->p, samples, seed, jobs, &rc, msg, sizeof msg);
     Py_END_ALLOW_THREADS
     PyObject *r = mc ? robustness(vp_mc_get(mc)) : vp_raise(rc, msg);
     vp_mc_free(mc);
@@ -301,7 +355,7 @@ static PyObject *sensitivity_table(const vibopt_sensitivity_result *t)
 PyObject *vp_problem_sensitivity(ProblemObject *self, PyObject *args, PyObject *kw)
 {
     static char *names[] = {NULL};
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "", names))
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "", names) || !vp_loaded(self))
         return NULL;
     vp_state *st = self->st;
     st->refs++;
@@ -364,27 +418,27 @@ PyObject *vp_problem_doe(ProblemObject *self, PyObject *args, PyObject *kw)
 {
     static char *names[] = {"method", "points", "seed", "jobs", NULL};
     const char *method = NULL;
-    Py_ssize_t points = 0;
+    PyObject *points_o = Py_None, *seed_o = Py_None;
+    size_t points = 0;
     unsigned long seed = 0;
-    PyObject *seed_o = Py_None;
     int jobs = 1;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "|$znOi", names, &method, &points, &seed_o, &jobs))
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "|$zOOi", names, &method, &points_o, &seed_o,
+                                     &jobs) ||
+        count_arg("doe(): points", points_o, 1, 1000000, &points) < 0 ||
+        seed_arg("doe(): seed", seed_o, 0, &seed) < 0)
         return NULL;
-    if (jobs < 1 || points < 0)
-        return PyErr_Format(PyExc_ValueError, "doe(): jobs >= 1 and points >= 0");
-    if (seed_o != Py_None && (seed = PyLong_AsUnsignedLong(seed_o)) == (unsigned long)-1 &&
-        PyErr_Occurred())
-        return NULL;
+    if (jobs < 1)
+        return PyErr_Format(PyExc_ValueError, "doe(): jobs=%d: at least 1", jobs);
     vp_state *st = self->st;
     st->refs++;
     vibopt_status rc = VIBOPT_ENOMEM;
     vibopt_doe *d;
-    int set = method || points || seed_o != Py_None;
+    int set = method || points_o != Py_None || seed_o != Py_None;
     Py_BEGIN_ALLOW_THREADS
     d = vibopt_doe_create(st->p);
     rc = !d ? VIBOPT_EARG : VIBOPT_OK;
     if (d && set)   /* given any, what is not given takes doe:'s defaults */
-        rc = vibopt_doe_set(d, method ? method : "lhs", points ? (size_t)points : 100,
+        rc = vibopt_doe_set(d, method ? method : "lhs", points_o != Py_None ? points : 100,
                             seed_o != Py_None ? seed : 1);
     if (rc == VIBOPT_OK)
         rc = vibopt_doe_run(d, jobs);

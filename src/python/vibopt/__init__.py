@@ -19,8 +19,8 @@ computes, so analyses in several threads run side by side. See vibopt-python(3).
 from ._vibopt import Error, Results, Run, library_version
 from ._vibopt import Problem as _CProblem
 
-__all__ = ["load", "loads", "Problem", "Results", "Run", "Error", "Item", "Items",
-           "Variables", "library_version"]
+__all__ = ["load", "loads", "Problem", "Results", "Run", "Error", "NoSuchAttribute", "Item",
+           "Items", "Variables", "library_version"]
 __version__ = library_version()
 
 # the attributes an item of each list is known to have (for dir() and tab completion; the
@@ -31,7 +31,13 @@ _KNOWN = {
     "bodies": ("mass", "cog", "inertia"),
     "loads": ("force", "moment", "acceleration"),
 }
+_SINGULAR = {"mounts": "mount", "bodies": "body", "loads": "load case"}
 _LIST_KEY = {"mounts": "mounts", "bodies": "bodies", "loads": "loads"}
+
+
+class NoSuchAttribute(Error, AttributeError):
+    """An item attribute that is no numeric key: both a vibopt.Error and an AttributeError
+    (so that hasattr() and getattr(item, name, default) work)."""
 
 
 class Item:
@@ -63,7 +69,15 @@ class Item:
     def __getattr__(self, attr):
         if attr.startswith("_"):
             raise AttributeError(attr)
-        return self._problem.get(self.key(attr))
+        try:
+            return self._problem.get(self.key(attr))
+        except Error as e:
+            if "not a numeric key" not in str(e):
+                raise
+            known = ", ".join(_KNOWN.get(self._kind, ()))
+            raise NoSuchAttribute(
+                "%s: not a numeric key of a %s (%s); item.text(%r) gives the YAML of any "
+                "key it has" % (self.key(attr), _SINGULAR[self._kind], known, attr)) from None
 
     def __setattr__(self, attr, value):
         if attr.startswith("_") or attr == "name":
@@ -83,8 +97,7 @@ class Item:
         return sorted(set(_KNOWN.get(self._kind, ())) | {"name", "key", "text", "set_text"})
 
     def __repr__(self):
-        return "<vibopt %s %r>" % (self._kind[:-1] if self._kind != "bodies" else "body",
-                                   self._name)
+        return "<vibopt %s %r>" % (_SINGULAR[self._kind], self._name)
 
 
 class Items:
@@ -203,6 +216,27 @@ p.write(path), p.text().
                            value if isinstance(value, str) else repr(value))
         return _CProblem.optimize(p, jobs=jobs, sensitivity=sensitivity)
 
+    def write(self, path):
+        """write(path)
+
+        Write the problem file (atomically: a temporary file, then renamed), after reading
+        its text back: a text the reader would refuse is not written (vibopt.Error, its
+        line that of p.text()). The usual one: a mount moved alone (mounts[...].position
+        = ...) away from the mirror partner a design variable links it to; the error's
+        note names the variable, p.variables[name] = value moves them together.
+        """
+        try:
+            _CProblem.write(self, path)
+        except Error as e:
+            _note_linked(self, e)
+            raise
+
+    def __copy__(self):
+        return self.copy()
+
+    def __deepcopy__(self, memo):
+        return self.copy()
+
     @property
     def variables(self):
         """The design variables by name: p.variables["front-x"] = 0.25 moves both front mounts."""
@@ -212,6 +246,21 @@ p.write(path), p.text().
     def loads(self):
         """The static load cases by name: p.loads["weight"]."""
         return Items(self, "loads")
+
+
+def _note_linked(problem, e):
+    """A note for a write refused because linked mounts disagree: which design variable,
+    and how to move its mounts together."""
+    import re
+    m = re.match(r"design\.variables\[(\d+)\]", e.key or "")
+    if not m or "linked mounts disagree" not in str(e) or not hasattr(e, "add_note"):
+        return
+    names = problem.names("variables")
+    i = int(m.group(1))
+    if i < len(names):
+        e.add_note("nothing was written (the line is that of p.text()); the design variable "
+                   "%r links these mounts: set p.variables[%r] to move them together, or "
+                   "set each of them" % (names[i], names[i]))
 
 
 def load(path):
