@@ -266,8 +266,10 @@ $(B)/python/obj/%.o: src/python/%.c $(PY_HDRS) $(HDRS)
 	$(CC) -D_GNU_SOURCE -Iinclude $(PY_CFLAGS) $(PY_WARN) $(OPT) -fPIC -fvisibility=hidden \
 	  $(CFLAGS) -c $< -o $@
 
-# the run path: the build tree ($ORIGIN/../../..) when built, $(PREFIX)/lib when installed
-$(B)/python/_vibopt.so: $(PY_SRC:src/python/%.c=$(B)/python/obj/%.o) libvibopt.so libvibopt-report.so
+# the run path: the build tree ($ORIGIN/../../..) when built, $(PREFIX)/lib when installed;
+# the SONAME links too (the extension loads libvibopt.so.0: without them import fails)
+$(B)/python/_vibopt.so: $(PY_SRC:src/python/%.c=$(B)/python/obj/%.o) libvibopt.so libvibopt-report.so \
+                        libvibopt.so.$(SOMAJOR) libvibopt-report.so.$(SOMAJOR)
 	$(CC) -shared $(OPT) $(LDFLAGS) -o $@ $(filter %.o,$^) -L. -lvibopt-report -lvibopt \
 	  -Wl,-rpath,'$$ORIGIN/../../..'
 

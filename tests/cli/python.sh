@@ -15,6 +15,16 @@ fi
 "$PYTHON" -c 'import pytest, numpy' 2>/dev/null || {
     echo "  FAIL: $PYTHON lacks pytest or numpy (make deps: python3-pytest python3-numpy)"; exit 1; }
 
+# make python alone gives an importable module: the extension's rule makes the SONAME
+# links it loads (libvibopt.so.0, libvibopt-report.so.0), not only the link names
+deps=$(${MAKE:-make} --no-print-directory -pn build/python/_vibopt.so 2>/dev/null |
+       sed -n 's|^build/python/_vibopt.so: *||p' | head -n 1)
+case " $deps " in
+    *" libvibopt.so.0 "*" libvibopt-report.so.0 "*|*" libvibopt-report.so.0 "*" libvibopt.so.0 "*)
+        ok "make python makes the SONAME links the extension loads" ;;
+    *) bad "build/python/_vibopt.so does not depend on libvibopt.so.0 and libvibopt-report.so.0: $deps" ;;
+esac
+
 # the test suite
 if VIBOPT="$VIBOPT" "$PYTHON" -m pytest -q -p no:cacheprovider tests/python >"$T/pytest" 2>&1; then
     ok "pytest tests/python: $(tail -n 1 "$T/pytest")"
