@@ -661,10 +661,13 @@ static PyMethodDef problem_methods[] = {
     {"get", (PyCFunction)problem_get, METH_VARARGS,
      "get(key) -> float or numpy array\n\nThe numbers (SI: m, rad, kg, N/m, ...) of the "
      "quantity at a key path, e.g.\n'mounts[front-left].stiffness' (three numbers) or "
-     "'bodies[engine].mass' (one)."},
+     "'bodies[engine].mass' (one); vibopt-python(3) QUANTITIES lists them.\nThe array is "
+     "a copy of one's own."},
     {"set", (PyCFunction)problem_set, METH_VARARGS,
      "set(key, value)\n\nSet the numbers (SI) of the quantity at a key path, checked as the "
-     "file is;\nonly that item changes. Raises vibopt.Error (the problem unchanged)."},
+     "file is;\nonly that item changes. Raises vibopt.Error (the problem unchanged); value "
+     "is numbers\n(a list or array of any shape, read in C order), TypeError for None, "
+     "bools, strings."},
     {"set_text", (PyCFunction)problem_set_text, METH_VARARGS,
      "set_text(key, yaml)\n\nSet any key (a curve, dynamic:, attachment:, a table, a whole "
      "section) to YAML\ntext as the file would write it (units allowed); the problem is "
@@ -702,7 +705,8 @@ static PyMethodDef problem_methods[] = {
      METH_VARARGS | METH_KEYWORDS,
      "monte_carlo(samples=None, seed=None, jobs=1) -> MonteCarlo\n\nThe tolerance Monte "
      "Carlo of the design as written (the file's tolerances:\nsection): per metric its "
-     "statistics and sample values, per constraint its yield."},
+     "statistics and sample values, per constraint its yield.\nsamples (2 to 100000) and "
+     "seed (1 to 4294967295): None takes the robust: block's."},
     {"sensitivity", (PyCFunction)(void (*)(void))vp_problem_sensitivity,
      METH_VARARGS | METH_KEYWORDS,
      "sensitivity() -> namespace\n\nDerivatives and elasticities of the design's metrics "

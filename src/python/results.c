@@ -348,7 +348,7 @@ static PyObject *results_repr(ResultsObject *r)
 
 static PyGetSetDef results_getset[] = {
     {"modes", (getter)results_modes, NULL,
-     "The modes, ascending: .frequency_hz (n), .omega2, .decoupling, .dominant (DOF\n"
+     "The modes, ascending: .frequency_hz (n, Hz), .omega2 (rad^2/s^2), .decoupling,\n.dominant (DOF "
      "labels), .ked[r, k] (kinetic energy fraction of DOF k in mode r), .shape[r, k]\n"
      "(largest component +1), .phi[r, k] (mass-normalised), .dofs, .cluster, ...", NULL},
     {"static", (getter)results_static, NULL,
@@ -384,6 +384,7 @@ PyTypeObject vp_ResultsType = {
     .tp_flags = Py_TPFLAGS_DEFAULT,
     .tp_doc = "The results of one analysis (Problem.analyze(), Run.results): numpy arrays,\n"
               "SI units, read from the library's own structures. They stay valid and\n"
-              "unchanged whatever is done to the Problem afterwards.",
+              "unchanged whatever is done to the Problem afterwards; the arrays are\n"
+              "read-only (.copy() gives one's own).",
     .tp_getset = results_getset,
 };

@@ -44,10 +44,18 @@ class Item:
     """One named item of a problem list (a mount, a body, a load case).
 
     Reading an attribute reads the quantity of that name by key path
-    ("mounts[front-left].stiffness"), SI, as a float or a numpy array; assigning
-    sets it (checked as the file is; only this item changes; vibopt.Error when
-    refused, the problem unchanged). item.text(key) / item.set_text(key, yaml) reach
-    what is not a plain list of numbers (curves, dynamic:, attachment:, ...).
+    ("mounts[front-left].stiffness"), SI, as a float or a numpy array: a mount's
+    position (3, m), orientation (3, rad), stiffness (3, N/m along local u v w),
+    damping (3, N s/m), loss_factor, travel (6, m: the negative-side limits u v w, then
+    the positive; NaN where none), rotational_stiffness (3, N m/rad),
+    rotational_damping (3, N m s/rad); a body's mass (kg), cog (3, m), inertia (9, kg
+    m^2: the tensor about the COG, row-major); a load case's force (3, N), moment (3,
+    N m), crank_torque (N m). Assigning sets it from numbers (a list or array of any
+    shape, read in C order; None, bools and strings raise TypeError), checked as the
+    file is; only this item changes; vibopt.Error when refused, the problem unchanged.
+    A name that is no numeric key raises vibopt.NoSuchAttribute (an AttributeError).
+    item.text(key) / item.set_text(key, yaml) reach what is not a plain list of
+    numbers (body, curves, dynamic:, attachment:, ...).
     """
 
     __slots__ = ("_problem", "_kind", "_name")
@@ -270,5 +278,7 @@ def load(path):
 
 def loads(text, filename="<string>"):
     """loads(text, filename="<string>") -> Problem: read a problem from a string; filename
-    is used in messages and to find relative tables."""
+    is used in messages and to find relative tables. A text without name: takes the
+    problem's name from filename: give name: or a filename like "mine.problem" (the
+    default "<string>" is no safe name and is refused)."""
     return Problem(text=text, filename=filename)
