@@ -19,11 +19,12 @@ fi
 # links it loads (libvibopt.so.0, libvibopt-report.so.0), not only the link names
 deps=$(${MAKE:-make} --no-print-directory -pn build/python/_vibopt.so 2>/dev/null |
        sed -n 's|^build/python/_vibopt.so: *||p' | head -n 1)
-case " $deps " in
-    *" libvibopt.so.0 "*" libvibopt-report.so.0 "*|*" libvibopt-report.so.0 "*" libvibopt.so.0 "*)
-        ok "make python makes the SONAME links the extension loads" ;;
-    *) bad "build/python/_vibopt.so does not depend on libvibopt.so.0 and libvibopt-report.so.0: $deps" ;;
-esac
+missing=
+for l in libvibopt.so.0 libvibopt-report.so.0; do
+    case " $deps " in *" $l "*) ;; *) missing="$missing $l" ;; esac
+done
+[ -n "$deps" ] && [ -z "$missing" ] && ok "make python makes the SONAME links the extension loads" ||
+    bad "build/python/_vibopt.so does not depend on$missing: $deps"
 
 # the test suite
 if VIBOPT="$VIBOPT" "$PYTHON" -m pytest -q -p no:cacheprovider tests/python >"$T/pytest" 2>&1; then
