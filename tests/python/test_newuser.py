@@ -3,7 +3,8 @@
 # numbers, matrix-shaped values, unknown item attributes and hasattr(), empty problems,
 # results arrays changed in place, the studies' optional arguments (None, an explicit 0, a
 # seed that would wrap), design variables by an index too large, write() while another
-# thread edits the problem, the note of a write refused for a mirrored mount, copy.copy().
+# thread edits the problem, the note of a write refused for a mirrored mount, copy.copy(),
+# del of an unknown item.
 import copy
 import threading
 import time
@@ -175,3 +176,11 @@ def test_copy_module(engine):
         assert isinstance(c, vibopt.Problem) and c.text() == engine.text()
         c.mounts["rear-left"].stiffness = [1e5, 1e5, 2e5]
         assert engine.mounts["rear-left"].stiffness[0] == 150e3
+
+
+def test_del_of_an_unknown_item_is_a_key_error(engine):
+    with pytest.raises(KeyError):
+        del engine.mounts["nowhere"]               # as a dict says it (was vibopt.Error)
+    with pytest.raises(KeyError):
+        del engine.loads["nowhere"]
+    assert len(engine.mounts) == 4

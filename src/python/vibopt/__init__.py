@@ -136,6 +136,8 @@ class Items:
         return Item(self._problem, self._kind, name)
 
     def __delitem__(self, name):
+        if name not in self.names():
+            raise KeyError(name)
         self._problem.remove(self._kind, name)
 
     def add(self, yaml):
