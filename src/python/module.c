@@ -670,8 +670,8 @@ static PyMethodDef problem_methods[] = {
      "bools, strings."},
     {"set_text", (PyCFunction)problem_set_text, METH_VARARGS,
      "set_text(key, yaml)\n\nSet any key (a curve, dynamic:, attachment:, a table, a whole "
-     "section) to YAML\ntext as the file would write it (units allowed); the problem is "
-     "re-read."},
+     "section) to YAML\ntext as the file would write it (units allowed; a number without "
+     "its unit is in the\nfile's units: section, not SI); the problem is re-read."},
     {"get_text", (PyCFunction)problem_get_text, METH_VARARGS,
      "get_text(key) -> str\n\nThe YAML text of key as the problem now stands."},
     {"text", (PyCFunction)problem_text, METH_NOARGS,

@@ -98,7 +98,8 @@ class Item:
         return self._problem.get_text(key + ("." + attr if attr else ""))
 
     def set_text(self, attr, yaml):
-        """Set one of the item's keys to YAML text (units allowed)."""
+        """Set one of the item's keys to YAML text (units allowed; a number without its
+        unit is in the file's units: section, as in the file, not SI)."""
         self._problem.set_text(self.key(attr), yaml)
 
     def __dir__(self):
