@@ -4,6 +4,7 @@
 #define VP_IMPORT_ARRAY
 #include "module.h"
 #include <ctype.h>
+#include <stdio.h>
 #include <string.h>
 
 PyObject *vp_Error;
@@ -51,14 +52,15 @@ static const char *status_name(vibopt_status st)
     return "UNKNOWN";
 }
 
-/* a key path ("mounts[front-left].stiffness", "design.optimizer.algorithm"), not a file name */
+/* a key path ("mounts[front-left].stiffness", "design.optimizer.algorithm"), not a file name
+ * nor a function ("vibopt_doe_set", "doe()") */
 static int looks_like_key(const char *s, size_t n)
 {
     static const char *const file_ends[] = {".problem", ".csv", ".yaml", ".json"};
-    if (!isalpha((unsigned char)s[0]) && s[0] != '_')
+    if ((!isalpha((unsigned char)s[0]) && s[0] != '_') || (n > 7 && !memcmp(s, "vibopt_", 7)))
         return 0;
     for (size_t i = 0; i < n; i++)
-        if (isspace((unsigned char)s[i]) || s[i] == '/')
+        if (isspace((unsigned char)s[i]) || s[i] == '/' || s[i] == '(' || s[i] == ')')
             return 0;
     for (size_t i = 0; i < sizeof file_ends / sizeof file_ends[0]; i++) {
         size_t k = strlen(file_ends[i]);
@@ -107,13 +109,43 @@ static void parse_message(const char *msg, PyObject *exc)
     Py_XDECREF(cl);
 }
 
+/* the library's words for a C caller, in a Python user's: its function names, the call
+ * that raised (a table: the first match of each row is replaced) */
+static const struct { const char *c, *py; } py_words[] = {
+    {"vibopt_montecarlo_run: ", "monte_carlo(): "}, {"vibopt_montecarlo_set: ", "monte_carlo(): "},
+    {"vibopt_doe_set: ", "doe(): "}, {"vibopt_doe_run: ", "doe(): "},
+    {"vibopt_problem_get_text and vibopt_problem_set_text; libvibopt(3) lists",
+     "get_text() and set_text(); vibopt-python(3) QUANTITIES lists"},
+    {"(set links[..] with vibopt_problem_set_text)", "(set links[..] with set_text())"},
+    {"copy it first (vibopt_problem_copy)", "copy it first (p.copy())"}};
+
+/* msg with py_words replaced, in buf (msg itself when nothing is) */
+static const char *python_words(const char *msg, char *buf, size_t len)
+{
+    const char *cur = msg;
+    for (size_t i = 0; i < sizeof py_words / sizeof py_words[0]; i++) {
+        const char *at = strstr(cur, py_words[i].c);
+        if (!at)
+            continue;
+        char tmp[2048];
+        snprintf(tmp, sizeof tmp, "%.*s%s%s", (int)(at - cur), cur, py_words[i].py,
+                 at + strlen(py_words[i].c));
+        snprintf(buf, len, "%s", tmp);
+        cur = buf;
+    }
+    return cur;
+}
+
 PyObject *vp_raise(vibopt_status st, const char *msg)
 {
+    char words[2048];
     /* an exception left pending meanwhile (numpy's xerbla_ sets one when LAPACK is called
      * wrongly) would make the call below a SystemError: the library's error wins */
     PyErr_Clear();
     if (!msg || !msg[0])
         msg = vibopt_strerror(st);
+    if (strlen(msg) < sizeof words - 64)   /* a longer one stays as it is */
+        msg = python_words(msg, words, sizeof words);
     /* a file name need not be UTF-8: its bytes are shown replaced, not refused */
     PyObject *m = PyUnicode_DecodeUTF8(msg, (Py_ssize_t)strlen(msg), "replace");
     PyObject *exc = m ? PyObject_CallOneArg(vp_Error, m) : NULL;

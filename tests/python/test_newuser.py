@@ -4,7 +4,7 @@
 # results arrays changed in place, the studies' optional arguments (None, an explicit 0, a
 # seed that would wrap), design variables by an index too large, write() while another
 # thread edits the problem, the note of a write refused for a mirrored mount, copy.copy(),
-# del of an unknown item.
+# del of an unknown item, messages with the calls a Python user makes.
 import copy
 import threading
 import time
@@ -184,3 +184,20 @@ def test_del_of_an_unknown_item_is_a_key_error(engine):
     with pytest.raises(KeyError):
         del engine.loads["nowhere"]
     assert len(engine.mounts) == 4
+
+
+def test_messages_in_python_words(engine):
+    # e.key is a key path or None, never a C function name; the C names become the calls
+    with pytest.raises(vibopt.Error) as e:
+        engine.monte_carlo()                       # engine.problem has no tolerances:
+    assert e.value.key is None and str(e.value).startswith("monte_carlo(): ")
+    with pytest.raises(vibopt.Error) as e:
+        engine.doe(method="nope")
+    assert e.value.key is None and str(e.value).startswith("doe(): ")
+    with pytest.raises(vibopt.Error) as e:
+        vibopt.load(problem_path("prism.problem")).optimize()
+    assert e.value.key is None
+    with pytest.raises(vibopt.Error) as e:
+        engine.get("mounts[front-left].curves")
+    assert e.value.key == "mounts[front-left].curves"
+    assert "vibopt_problem" not in str(e.value) and "get_text()" in str(e.value)
