@@ -334,6 +334,42 @@ static void set_text_should_change_the_model_as_the_file_does(void **state)
     }
 }
 
+/* An alias in an edited value: one to an anchor of the file is what it stands for; one
+ * without its anchor, or inside its own, is the value's error (was "out of memory") */
+static void an_edit_with_an_alias_should_resolve_or_say_why(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load(ENGINE);
+    char *before = vibopt_problem_text(p);
+    assert_non_null(before);
+    static const char *const bad[] = {"*nowhere", "[*nowhere, 1, 2]", "&a [1, *a, 3]"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        assert_int_equal(vibopt_problem_set_text(p, "mounts[front-left].damping", bad[i]),
+                         VIBOPT_EARG);
+        const char *e = vibopt_errmsg(p);
+        if (strncmp(e, "mounts[front-left].damping: an alias", 36))
+            fail_msg("%s: %s", bad[i], e);
+    }
+    assert_int_equal(vibopt_problem_add(p, VIBOPT_MOUNTS, "{name: m5, body: engine, "
+                                        "position: *nowhere, stiffness: [1, 2, 3]}"),
+                     VIBOPT_EARG);
+    assert_non_null(strstr(vibopt_errmsg(p), "mounts: an alias"));
+    char *after = vibopt_problem_text(p);
+    assert_non_null(after);
+    assert_string_equal(before, after);
+    /* an anchor and its alias both in the value */
+    assert_int_equal(vibopt_problem_set_text(p, "mounts[front-left].damping",
+                                             "[&d 0.4, *d, 0.8]"), VIBOPT_OK);
+    double d[3];
+    size_t n = 0;
+    assert_int_equal(vibopt_problem_get(p, "mounts[front-left].damping", d, 3, &n), VIBOPT_OK);
+    assert_int_equal(n, 3);
+    assert_true(d[0] == d[1] && d[0] > 0 && d[2] == 2 * d[0]);
+    vibopt_free(before);
+    vibopt_free(after);
+    vibopt_problem_free(p);
+}
+
 static void a_bad_edit_should_leave_the_problem_unchanged(void **state)
 {
     (void)state;
@@ -624,6 +660,7 @@ int main(void)
         cmocka_unit_test(set_should_check_values_as_the_file_does),
         cmocka_unit_test(set_text_should_change_the_model_as_the_file_does),
         cmocka_unit_test(a_bad_edit_should_leave_the_problem_unchanged),
+        cmocka_unit_test(an_edit_with_an_alias_should_resolve_or_say_why),
         cmocka_unit_test(add_then_remove_should_give_the_modes_back),
         cmocka_unit_test(write_then_load_should_give_the_same_problem),
         cmocka_unit_test(an_optimum_should_be_written_as_a_file),

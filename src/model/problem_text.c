@@ -613,6 +613,17 @@ static struct fy_node *value_node(vibopt_problem *p, struct fy_document *doc, co
     return n;
 }
 
+/* The document with the new value's aliases resolved (as the text writer resolves them);
+ * -1 with the message on p for an alias without its anchor or inside its own (the writer
+ * failed on it later, as "out of memory"). */
+static int resolve_value(vibopt_problem *p, struct fy_document *doc, const char *what)
+{
+    if (fy_document_resolve(doc) == 0)
+        return 0;
+    return ERR(p, "%s: an alias (*name) in the value that cannot be resolved: its anchor "
+                  "(&name) is missing or holds the alias itself; write the value out", what), -1;
+}
+
 static int set_text_fn(vibopt_problem *p, struct fy_document *doc, const void *arg)
 {
     const set_arg *a = arg;
@@ -639,7 +650,7 @@ static int set_text_fn(vibopt_problem *p, struct fy_document *doc, const void *a
         return ERR(p, "%s: cannot %s here (a key of a mapping, [index], [name] or [+] of a "
                       "list)", a->key, v ? "set" : "delete"), -1;
     }
-    return 0;
+    return v ? resolve_value(p, doc, a->key) : 0;
 }
 
 vibopt_status vibopt_problem_set_text(vibopt_problem *p, const char *key, const char *yaml)
@@ -690,7 +701,7 @@ static int add_fn(vibopt_problem *p, struct fy_document *doc, const void *arg)
         fy_node_free(v);
         return ERR(p, "%s: not a list in the problem", a->key), -1;
     }
-    return 0;
+    return resolve_value(p, doc, a->key);
 }
 
 vibopt_status vibopt_problem_add(vibopt_problem *p, vibopt_item what, const char *yaml)

@@ -116,7 +116,7 @@ static const struct { const char *c, *py; } py_words[] = {
     {"vibopt_doe_set: ", "doe(): "}, {"vibopt_doe_run: ", "doe(): "},
     {"vibopt_problem_get_text and vibopt_problem_set_text; libvibopt(3) lists",
      "get_text() and set_text(); vibopt-python(3) QUANTITIES lists"},
-    {"(set links[..] with vibopt_problem_set_text)", "(set links[..] with set_text())"},
+    {"with vibopt_problem_set_text)", "with set_text())"},
     {"copy it first (vibopt_problem_copy)", "copy it first (p.copy())"}};
 
 /* msg with py_words replaced, in buf (msg itself when nothing is) */
