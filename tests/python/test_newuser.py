@@ -53,6 +53,10 @@ def test_unknown_attribute_is_an_attribute_error(engine):
         fl.no_such_thing
     assert isinstance(e.value, vibopt.Error)       # and still the module's error
     assert "text('no_such_thing')" in str(e.value) and "stiffness" in str(e.value)
+    with pytest.raises(AttributeError) as e:
+        fl.stifness = [2e5, 2e5, 4e5]              # a typo: no new key, nothing changed
+    assert "set_text('stifness', yaml)" in str(e.value)
+    assert fl.stiffness[0] == 150e3
     assert "engine" in fl.text("body")
 
 

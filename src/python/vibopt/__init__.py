@@ -80,17 +80,27 @@ class Item:
         try:
             return self._problem.get(self.key(attr))
         except Error as e:
-            if "not a numeric key" not in str(e):
-                raise
-            known = ", ".join(_KNOWN.get(self._kind, ()))
-            raise NoSuchAttribute(
-                "%s: not a numeric key of a %s (%s); item.text(%r) gives the YAML of any "
-                "key it has" % (self.key(attr), _SINGULAR[self._kind], known, attr)) from None
+            self._no_such(attr, e, "text")
+            raise
 
     def __setattr__(self, attr, value):
         if attr.startswith("_") or attr == "name":
             raise AttributeError("%s cannot be set" % attr)
-        self._problem.set(self.key(attr), value)
+        try:
+            self._problem.set(self.key(attr), value)
+        except Error as e:
+            self._no_such(attr, e, "set_text")
+            raise
+
+    def _no_such(self, attr, e, call):
+        """Raise NoSuchAttribute when e says attr is no numeric key."""
+        if "not a numeric key" not in str(e):
+            return
+        known = ", ".join(_KNOWN.get(self._kind, ()))
+        raise NoSuchAttribute(
+            "%s: not a numeric key of a %s (%s); item.%s(%r%s) reaches any key" % (
+                self.key(attr), _SINGULAR[self._kind], known, call, attr,
+                ", yaml" if call == "set_text" else "")) from None
 
     def text(self, attr=None):
         """The YAML text of the item (or of one of its keys) as it now stands."""
