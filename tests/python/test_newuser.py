@@ -4,7 +4,7 @@
 # results arrays changed in place, the studies' optional arguments (None, an explicit 0, a
 # seed that would wrap), design variables by an index too large, write() while another
 # thread edits the problem, the note of a write refused for a mirrored mount, copy.copy(),
-# del of an unknown item, messages with the calls a Python user makes.
+# del of an unknown item, items as a mapping, messages with the calls a Python user makes.
 import copy
 import threading
 import time
@@ -205,3 +205,13 @@ def test_messages_in_python_words(engine):
         engine.get("mounts[front-left].curves")
     assert e.value.key == "mounts[front-left].curves"
     assert "vibopt_problem" not in str(e.value) and "get_text()" in str(e.value)
+
+
+def test_items_are_a_mapping(engine):
+    m = engine.mounts
+    assert m.get("nowhere") is None and m.get("front-left") == m["front-left"]
+    assert list(m.keys()) == ["front-left", "front-right", "rear-left", "rear-right"]
+    assert [n for n, item in m.items()] == list(m)
+    assert all(isinstance(v, vibopt.Item) for v in m.values())
+    assert {m["front-left"], m["front-left"]} == {m["front-left"]}
+    assert m["front-left"] != engine.copy().mounts["front-left"]   # another problem

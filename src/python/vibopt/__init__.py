@@ -16,6 +16,8 @@ library raise vibopt.Error, with .file, .line, .column and .key when the message
 has the FILE:LINE:COLUMN: key: form. The GIL is released while the library
 computes, so analyses in several threads run side by side. See vibopt-python(3).
 """
+import collections.abc
+
 from ._vibopt import Error, Results, Run, library_version
 from ._vibopt import Problem as _CProblem
 
@@ -115,14 +117,25 @@ class Item:
     def __dir__(self):
         return sorted(set(_KNOWN.get(self._kind, ())) | {"name", "key", "text", "set_text"})
 
+    def __eq__(self, other):
+        """The same item: the same name in the same list of the same Problem object."""
+        if not isinstance(other, Item):
+            return NotImplemented
+        return (self._problem is other._problem and self._kind == other._kind and
+                self._name == other._name)
+
+    def __hash__(self):
+        return hash((id(self._problem), self._kind, self._name))
+
     def __repr__(self):
         return "<vibopt %s %r>" % (_SINGULAR[self._kind], self._name)
 
 
-class Items:
+class Items(collections.abc.Mapping):
     """The named items of one list of a problem (mounts, bodies or load cases), in file
-    order: items["name"] is an Item; len(), iteration (names), `in`; add(yaml) and
-    del items["name"] change the list."""
+    order, as a read-only mapping name -> Item: items["name"] (KeyError when there is
+    none), len(), iteration (names), `in`, .get(), .keys(), .values(), .items(); add(yaml)
+    and del items["name"] change the list."""
 
     def __init__(self, problem, kind):
         self._problem = problem
@@ -154,9 +167,6 @@ class Items:
     def add(self, yaml):
         """Add an item given as a YAML mapping (as the file would write it)."""
         self._problem.add(self._kind, yaml)
-
-    def items(self):
-        return [(n, self[n]) for n in self.names()]
 
     def __repr__(self):
         return "<vibopt %s: %s>" % (self._kind, ", ".join(self.names()))
