@@ -4,7 +4,7 @@
 # results arrays changed in place, the studies' optional arguments (None, an explicit 0, a
 # seed that would wrap), design variables by an index too large, write() while another
 # thread edits the problem, the note of a write refused for a mirrored mount, copy.copy(),
-# del of an unknown item, items as a mapping, messages with the calls a Python user makes.
+# a study variant that no longer fits, del of an unknown item, items as a mapping, messages with the calls a Python user makes.
 import copy
 import threading
 import time
@@ -215,3 +215,18 @@ def test_items_are_a_mapping(engine):
     assert all(isinstance(v, vibopt.Item) for v in m.values())
     assert {m["front-left"], m["front-left"]} == {m["front-left"]}
     assert m["front-left"] != engine.copy().mounts["front-left"]   # another problem
+
+
+def test_write_refused_for_a_study_variant_says_how(tmp_path):
+    # engine-study's real-mounts variant gives front-left a 300 N/mm curve: a stiffer
+    # front-left (an optimum's EM-350) makes the variant, so the file, invalid
+    p = vibopt.load(problem_path("engine-study.problem"))
+    p.mounts["front-left"].stiffness = [350e3, 350e3, 700e3]
+    path = tmp_path / "stiffer.problem"
+    with pytest.raises(vibopt.Error) as e:
+        p.write(str(path))
+    assert e.value.key.startswith("study.variants[")
+    assert "p.set_text('study', '~')" in " ".join(getattr(e.value, "__notes__", []))
+    p.set_text("study", "~")
+    p.write(str(path))
+    assert vibopt.load(str(path)).mounts["front-left"].stiffness[2] == 700e3

@@ -252,14 +252,16 @@ p.write(path), p.text().
 
         Write the problem file (atomically: a temporary file, then renamed), after reading
         its text back: a text the reader would refuse is not written (vibopt.Error, its
-        line that of p.text()). The usual one: a mount moved alone (mounts[...].position
-        = ...) away from the mirror partner a design variable links it to; the error's
-        note names the variable, p.variables[name] = value moves them together.
+        line that of p.text()). The usual ones, each with a note on the error: a mount
+        moved alone (mounts[...].position = ...) away from the mirror partner a design
+        variable links it to (p.variables[name] = value moves them together); a study
+        variant whose override no longer fits the changed design, an optimum's too
+        (p.set_text("study", "~") drops the study: section).
         """
         try:
             _CProblem.write(self, path)
         except Error as e:
-            _note_linked(self, e)
+            _note_refused(self, e)
             raise
 
     def __copy__(self):
@@ -279,19 +281,25 @@ p.write(path), p.text().
         return Items(self, "loads")
 
 
-def _note_linked(problem, e):
-    """A note for a write refused because linked mounts disagree: which design variable,
-    and how to move its mounts together."""
+def _note_refused(problem, e):
+    """A note for a write refused for the usual reasons: linked mounts that disagree (which
+    design variable, and how to move its mounts together), a study variant that no longer
+    fits the design (how to drop the study)."""
     import re
-    m = re.match(r"design\.variables\[(\d+)\]", e.key or "")
-    if not m or "linked mounts disagree" not in str(e) or not hasattr(e, "add_note"):
+    if not hasattr(e, "add_note"):
         return
+    m = re.match(r"design\.variables\[(\d+)\]", e.key or "")
     names = problem.names("variables")
-    i = int(m.group(1))
-    if i < len(names):
+    if m and "linked mounts disagree" in str(e) and int(m.group(1)) < len(names):
+        name = names[int(m.group(1))]
         e.add_note("nothing was written (the line is that of p.text()); the design variable "
                    "%r links these mounts: set p.variables[%r] to move them together, or "
-                   "set each of them" % (names[i], names[i]))
+                   "set each of them" % (name, name))
+    elif (e.key or "").startswith("study.variants[") and "makes variant" in str(e):
+        e.add_note("nothing was written (the line is that of p.text()); the study: section's "
+                   "override was written for the design as first read: "
+                   "p.set_text('study', '~') drops the study, or change the variant "
+                   "(p.set_text('study.variants[NAME].set', ...))")
 
 
 def load(path):
