@@ -3,8 +3,9 @@
 # numbers, matrix-shaped values, unknown item attributes and hasattr(), empty problems,
 # results arrays changed in place, the studies' optional arguments (None, an explicit 0, a
 # seed that would wrap), design variables by an index too large, write() while another
-# thread edits the problem, the note of a write refused for a mirrored mount, copy.copy(),
-# a study variant that no longer fits, del of an unknown item, items as a mapping, messages with the calls a Python user makes.
+# thread edits the problem, the notes of a write refused for a mirrored mount or a study
+# variant that no longer fits, copy.copy(), del of an unknown item, items as a mapping,
+# messages with the calls a Python user makes.
 import copy
 import threading
 import time
