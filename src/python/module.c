@@ -4,6 +4,7 @@
 #define VP_IMPORT_ARRAY
 #include "module.h"
 #include <ctype.h>
+#include <stdio.h>
 #include <string.h>
 
 PyObject *vp_Error;
@@ -51,14 +52,15 @@ static const char *status_name(vibopt_status st)
     return "UNKNOWN";
 }
 
-/* a key path ("mounts[front-left].stiffness", "design.optimizer.algorithm"), not a file name */
+/* a key path ("mounts[front-left].stiffness", "design.optimizer.algorithm"), not a file name
+ * nor a function ("vibopt_doe_set", "doe()") */
 static int looks_like_key(const char *s, size_t n)
 {
     static const char *const file_ends[] = {".problem", ".csv", ".yaml", ".json"};
-    if (!isalpha((unsigned char)s[0]) && s[0] != '_')
+    if ((!isalpha((unsigned char)s[0]) && s[0] != '_') || (n > 7 && !memcmp(s, "vibopt_", 7)))
         return 0;
     for (size_t i = 0; i < n; i++)
-        if (isspace((unsigned char)s[i]) || s[i] == '/')
+        if (isspace((unsigned char)s[i]) || s[i] == '/' || s[i] == '(' || s[i] == ')')
             return 0;
     for (size_t i = 0; i < sizeof file_ends / sizeof file_ends[0]; i++) {
         size_t k = strlen(file_ends[i]);
@@ -107,10 +109,43 @@ static void parse_message(const char *msg, PyObject *exc)
     Py_XDECREF(cl);
 }
 
+/* the library's words for a C caller, in a Python user's: its function names, the call
+ * that raised (a table: the first match of each row is replaced) */
+static const struct { const char *c, *py; } py_words[] = {
+    {"vibopt_montecarlo_run: ", "monte_carlo(): "}, {"vibopt_montecarlo_set: ", "monte_carlo(): "},
+    {"vibopt_doe_set: ", "doe(): "}, {"vibopt_doe_run: ", "doe(): "},
+    {"vibopt_problem_get_text and vibopt_problem_set_text; libvibopt(3) lists",
+     "get_text() and set_text(); vibopt-python(3) QUANTITIES lists"},
+    {"with vibopt_problem_set_text)", "with set_text())"},
+    {"copy it first (vibopt_problem_copy)", "copy it first (p.copy())"}};
+
+/* msg with py_words replaced, in buf (msg itself when nothing is) */
+static const char *python_words(const char *msg, char *buf, size_t len)
+{
+    const char *cur = msg;
+    for (size_t i = 0; i < sizeof py_words / sizeof py_words[0]; i++) {
+        const char *at = strstr(cur, py_words[i].c);
+        if (!at)
+            continue;
+        char tmp[2048];
+        snprintf(tmp, sizeof tmp, "%.*s%s%s", (int)(at - cur), cur, py_words[i].py,
+                 at + strlen(py_words[i].c));
+        snprintf(buf, len, "%s", tmp);
+        cur = buf;
+    }
+    return cur;
+}
+
 PyObject *vp_raise(vibopt_status st, const char *msg)
 {
+    char words[2048];
+    /* an exception left pending meanwhile (numpy's xerbla_ sets one when LAPACK is called
+     * wrongly) would make the call below a SystemError: the library's error wins */
+    PyErr_Clear();
     if (!msg || !msg[0])
         msg = vibopt_strerror(st);
+    if (strlen(msg) < sizeof words - 64)   /* a longer one stays as it is */
+        msg = python_words(msg, words, sizeof words);
     /* a file name need not be UTF-8: its bytes are shown replaced, not refused */
     PyObject *m = PyUnicode_DecodeUTF8(msg, (Py_ssize_t)strlen(msg), "replace");
     PyObject *exc = m ? PyObject_CallOneArg(vp_Error, m) : NULL;
@@ -122,7 +157,7 @@ PyObject *vp_raise(vibopt_status st, const char *msg)
     PyObject_SetAttrString(exc, "message", m ? m : Py_None);
     Py_XDECREF(s);
     Py_XDECREF(m);
-    PyErr_Clear();
+    PyErr_Clear();   /* a failed attribute set above: the exception is still whole */
     PyErr_SetObject(vp_Error, exc);
     Py_DECREF(exc);
     return NULL;
@@ -230,6 +265,11 @@ static int problem_init(ProblemObject *self, PyObject *args, PyObject *kw)
         PyErr_SetString(PyExc_TypeError, "Problem(): a path or text=, not both");
         return -1;
     }
+    if (path_o == Py_None && !text) {   /* an empty problem can do nothing: say so now */
+        PyErr_SetString(PyExc_TypeError, "Problem(): a path or text= is required "
+                        "(vibopt.load(path), vibopt.loads(text))");
+        return -1;
+    }
     /* the path as the file system's bytes (os.fsencode) */
     if (path_o != Py_None && !PyUnicode_FSConverter(path_o, &bytes))
         return -1;
@@ -320,14 +360,37 @@ static PyObject *problem_get(ProblemObject *self, PyObject *args)
     return a;
 }
 
+/* the numbers of a value to set: a number, a sequence or an array of integers or floats
+ * (any shape, read in C order: a 3 x 3 inertia tensor row by row), as doubles. None, bools,
+ * strings, complex and other objects are refused (TypeError), not read as NaN, 1 or a
+ * number in a string: a quantity is set in SI numbers, units go through set_text. */
+static PyArrayObject *numbers_of(const char *key, PyObject *value)
+{
+    PyArrayObject *in = (PyArrayObject *)PyArray_FromAny(value, NULL, 0, 0, 0, NULL);
+    if (!in)
+        return NULL;   /* numpy's message (a ragged list, ...) */
+    int t = PyArray_TYPE(in);
+    if (!PyTypeNum_ISINTEGER(t) && !PyTypeNum_ISFLOAT(t)) {
+        PyErr_Format(PyExc_TypeError, "%s: expected numbers (SI), got %s (a text with "
+                     "units goes through set_text)", key,
+                     value == Py_None ? "None" : PyTypeNum_ISBOOL(t) ? "booleans"
+                     : PyArray_DESCR(in)->typeobj->tp_name);
+        Py_DECREF(in);
+        return NULL;
+    }
+    PyArrayObject *a = (PyArrayObject *)PyArray_FROMANY((PyObject *)in, NPY_DOUBLE, 0, 0,
+                                                        NPY_ARRAY_CARRAY_RO | NPY_ARRAY_FORCECAST);
+    Py_DECREF(in);
+    return a;
+}
+
 static PyObject *problem_set(ProblemObject *self, PyObject *args)
 {
     const char *key;
     PyObject *value;
     if (!PyArg_ParseTuple(args, "sO", &key, &value))
         return NULL;
-    PyArrayObject *a = (PyArrayObject *)PyArray_FROMANY(value, NPY_DOUBLE, 0, 1,
-                                                        NPY_ARRAY_CARRAY_RO);
+    PyArrayObject *a = numbers_of(key, value);
     if (!a)
         return NULL;
     vibopt_problem *p = writable(self);
@@ -382,14 +445,19 @@ static PyObject *problem_write(ProblemObject *self, PyObject *args)
     PyObject *path;
     if (!PyArg_ParseTuple(args, "O&", PyUnicode_FSConverter, &path))
         return NULL;
+    /* written from a copy with the GIL released: another thread may change (or read, which
+     * writes the message buffer) this problem meanwhile */
+    vibopt_problem *c = vibopt_problem_copy(self->st->p);
+    if (!c)
+        return Py_DECREF(path), PyErr_NoMemory();
     vibopt_status st;
     Py_BEGIN_ALLOW_THREADS
-    st = vp_write(self->st->p, PyBytes_AS_STRING(path));
+    st = vp_write(c, PyBytes_AS_STRING(path));
     Py_END_ALLOW_THREADS
     Py_DECREF(path);
-    if (st != VIBOPT_OK)
-        return vp_raise(st, vp_msg(self->st->p));
-    Py_RETURN_NONE;
+    PyObject *r = st != VIBOPT_OK ? vp_raise(st, vp_msg(c)) : Py_NewRef(Py_None);
+    vibopt_problem_free(c);
+    return r;
 }
 
 static PyObject *problem_add(ProblemObject *self, PyObject *args)
@@ -428,8 +496,11 @@ static PyObject *problem_remove(ProblemObject *self, PyObject *args)
 static int variable_index(const vibopt_problem *p, PyObject *o, size_t *i)
 {
     size_t n = vibopt_problem_count(p, VIBOPT_VARIABLES);
-    if (PyLong_Check(o)) {
+    if (PyLong_Check(o) && !PyBool_Check(o)) {
         Py_ssize_t k = PyLong_AsSsize_t(o);
+        if (k == -1 && PyErr_Occurred())
+            return PyErr_Clear(), PyErr_Format(PyExc_IndexError, "design variable %R of %zu",
+                                               o, n), -1;
         if (k < 0 || (size_t)k >= n)
             return PyErr_Format(PyExc_IndexError, "design variable %zd of %zu", k, n), -1;
         *i = (size_t)k;
@@ -522,13 +593,22 @@ static int analyses_bits(PyObject *o, unsigned *bits)
     return 0;
 }
 
+int vp_loaded(const ProblemObject *self)
+{
+    if (vibopt_problem_dofs(self->st->p) > 0)
+        return 1;
+    vp_raise(VIBOPT_EARG, "the problem is empty (nothing was read): vibopt.load(path) or "
+                          "vibopt.loads(text) reads one");
+    return 0;
+}
+
 static PyObject *problem_analyze(ProblemObject *self, PyObject *args, PyObject *kw)
 {
     static char *names[] = {"analyses", NULL};
     PyObject *which = NULL;
     unsigned bits;
     if (!PyArg_ParseTupleAndKeywords(args, kw, "|O", names, &which) ||
-        analyses_bits(which, &bits) < 0)
+        analyses_bits(which, &bits) < 0 || !vp_loaded(self))
         return NULL;
     vp_state *st = self->st;
     st->refs++;   /* held while computing (a change meanwhile copies), then by the Results */
@@ -613,14 +693,17 @@ static PyMethodDef problem_methods[] = {
     {"get", (PyCFunction)problem_get, METH_VARARGS,
      "get(key) -> float or numpy array\n\nThe numbers (SI: m, rad, kg, N/m, ...) of the "
      "quantity at a key path, e.g.\n'mounts[front-left].stiffness' (three numbers) or "
-     "'bodies[engine].mass' (one)."},
+     "'bodies[engine].mass' (one); vibopt-python(3) QUANTITIES lists them.\nThe array is "
+     "a copy of one's own."},
     {"set", (PyCFunction)problem_set, METH_VARARGS,
      "set(key, value)\n\nSet the numbers (SI) of the quantity at a key path, checked as the "
-     "file is;\nonly that item changes. Raises vibopt.Error (the problem unchanged)."},
+     "file is;\nonly that item changes. Raises vibopt.Error (the problem unchanged); value "
+     "is numbers\n(a list or array of any shape, read in C order), TypeError for None, "
+     "bools, strings."},
     {"set_text", (PyCFunction)problem_set_text, METH_VARARGS,
      "set_text(key, yaml)\n\nSet any key (a curve, dynamic:, attachment:, a table, a whole "
-     "section) to YAML\ntext as the file would write it (units allowed); the problem is "
-     "re-read."},
+     "section) to YAML\ntext as the file would write it (units allowed; a number without "
+     "its unit is in the\nfile's units: section, not SI); the problem is re-read."},
     {"get_text", (PyCFunction)problem_get_text, METH_VARARGS,
      "get_text(key) -> str\n\nThe YAML text of key as the problem now stands."},
     {"text", (PyCFunction)problem_text, METH_NOARGS,
@@ -654,7 +737,8 @@ static PyMethodDef problem_methods[] = {
      METH_VARARGS | METH_KEYWORDS,
      "monte_carlo(samples=None, seed=None, jobs=1) -> MonteCarlo\n\nThe tolerance Monte "
      "Carlo of the design as written (the file's tolerances:\nsection): per metric its "
-     "statistics and sample values, per constraint its yield."},
+     "statistics and sample values, per constraint its yield.\nsamples (2 to 100000) and "
+     "seed (1 to 4294967295): None takes the robust: block's."},
     {"sensitivity", (PyCFunction)(void (*)(void))vp_problem_sensitivity,
      METH_VARARGS | METH_KEYWORDS,
      "sensitivity() -> namespace\n\nDerivatives and elasticities of the design's metrics "
