@@ -81,12 +81,51 @@ static void api_should_analyse_the_prism(void **state)
     assert_int_equal(analyse_prism("bad/neg-mass.problem", &f), 1);
 }
 
+/* LAPACK's error hooks, counting: an argument error reaching LAPACK is a library defect. */
+__attribute__((visibility("default"))) void xerbla_(const char *name, const int *info,
+                                                    size_t len);
+__attribute__((visibility("default"))) void LAPACKE_xerbla(const char *name, int info);
+static int lapack_errors;
+void xerbla_(const char *name, const int *info, size_t len)
+{
+    (void)name, (void)info, (void)len;
+    lapack_errors++;
+}
+void LAPACKE_xerbla(const char *name, int info)
+{
+    (void)name, (void)info;
+    lapack_errors++;
+}
+
+/* A problem never loaded (no bodies): every create refuses it (NULL) without handing
+ * LAPACK an empty matrix (DSYEV with n = 0 printed "parameter number 5 had an illegal
+ * value"). */
+static void an_empty_problem_should_be_refused_quietly(void **state)
+{
+    (void)state;
+    vibopt_problem *p = vibopt_problem_create();
+    assert_non_null(p);
+    lapack_errors = 0;
+    assert_null(vibopt_analysis_create(p));
+    assert_null(vibopt_system_create(p));
+    assert_null(vibopt_static_create(p));
+    assert_null(vibopt_shock_create(p));
+    assert_null(vibopt_harmonic_create(p));
+    assert_null(vibopt_objective_create(p));
+    vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
+    if (h)
+        vibopt_optimize_free(h);
+    assert_int_equal(lapack_errors, 0);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(sweep_example_should_sweep_and_optimise_the_engine),
         cmocka_unit_test(readme_example_should_print_the_modes),
         cmocka_unit_test(api_should_analyse_the_prism),
+        cmocka_unit_test(an_empty_problem_should_be_refused_quietly),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

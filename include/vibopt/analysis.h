@@ -28,7 +28,8 @@ typedef struct vibopt_stiffness_centre {
 typedef struct vibopt_analysis vibopt_analysis;
 
 /* vibopt_analysis_create: workspaces for p (borrowed; must outlive the analysis). NULL when
- * out of memory, when the system cannot be assembled or M is not positive definite. */
+ * out of memory, for a problem without bodies (never loaded), when the system cannot be
+ * assembled or M is not positive definite. */
 VIBOPT_API vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p);
 /* vibopt_analysis_free: releases a and every result it owns; NULL allowed. */
 VIBOPT_API void vibopt_analysis_free(vibopt_analysis *a);

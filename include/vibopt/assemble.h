@@ -21,7 +21,8 @@ typedef struct vibopt_system {
     struct vibopt_system_maps *maps; /* internal: the mounts' maps of the last run */
 } vibopt_system;
 
-/* vibopt_system_create: allocate for p's size (p borrowed); NULL when out of memory. */
+/* vibopt_system_create: allocate for p's size (p borrowed); NULL when out of memory or p
+ * has no bodies (never loaded). */
 VIBOPT_API vibopt_system *vibopt_system_create(const vibopt_problem *p);
 
 /* vibopt_system_free: NULL allowed. */

@@ -63,7 +63,8 @@ typedef struct vibopt_harmonic_result {
 typedef struct vibopt_harmonic vibopt_harmonic;
 
 /* vibopt_harmonic_create: workspace and result storage for every harmonic case of p
- * (p borrowed; sizes and point counts are read). NULL when out of memory. */
+ * (p borrowed; sizes and point counts are read). NULL when out of memory or p has no
+ * bodies (never loaded). */
 VIBOPT_API vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p);
 
 /* vibopt_harmonic_free: NULL allowed. */

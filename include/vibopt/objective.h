@@ -52,7 +52,7 @@ typedef struct vibopt_objective vibopt_objective;
 
 /* vibopt_objective_create: plan every workspace (system, modes, static, shock, harmonic)
  * for p's design section once; p is borrowed and must outlive the objective. NULL when
- * out of memory, when the system cannot be assembled or the mass matrix is not positive
+ * out of memory, for a problem without bodies (never loaded), when the system cannot be assembled or the mass matrix is not positive
  * definite. */
 VIBOPT_API vibopt_objective *vibopt_objective_create(const vibopt_problem *p);
 

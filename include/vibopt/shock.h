@@ -61,7 +61,8 @@ typedef struct vibopt_shock_result {
 typedef struct vibopt_shock vibopt_shock;
 
 /* vibopt_shock_create: allocate everything the shocks of p need (p borrowed; only its
- * sizes and shock definitions are read). NULL when out of memory. */
+ * sizes and shock definitions are read). NULL when out of memory or p has no bodies (never
+ * loaded). */
 VIBOPT_API vibopt_shock *vibopt_shock_create(const vibopt_problem *p);
 
 /* vibopt_shock_free: NULL allowed. */

@@ -46,7 +46,8 @@ typedef struct vibopt_static_case {
  * problem, may run in parallel (the problem is only read; libvibopt(3), THREAD SAFETY). */
 typedef struct vibopt_static vibopt_static;
 
-/* vibopt_static_create: workspace for all of p's load cases; NULL when out of memory. */
+/* vibopt_static_create: workspace for all of p's load cases; NULL when out of memory or p
+ * has no bodies (never loaded). */
 VIBOPT_API vibopt_static *vibopt_static_create(const vibopt_problem *p);
 VIBOPT_API void vibopt_static_free(vibopt_static *w);
 

@@ -178,6 +178,8 @@ vibopt_objective *vibopt_objective_create(const vibopt_problem *p)
 {
     VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(p, NULL);
+    if (!p->nbodies)
+        return NULL;  /* an empty problem (never loaded): nothing to evaluate */
     vibopt_objective *o = calloc(1, sizeof *o);
     if (!o)
         return NULL;

@@ -74,6 +74,8 @@ vibopt_analysis *vibopt_analysis_create(const vibopt_problem *p)
 {
     VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(p, NULL);
+    if (!p->nbodies)
+        return NULL;  /* an empty problem (never loaded): nothing to analyse */
     vibopt_analysis *a = calloc(1, sizeof *a);
     if (!a)
         return NULL;

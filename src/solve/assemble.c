@@ -11,6 +11,8 @@ vibopt_system *vibopt_system_create(const vibopt_problem *p)
 {
     VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(p, NULL);
+    if (!p->nbodies)
+        return NULL;  /* an empty problem (never loaded): no system */
     vo_blas_single_thread(); /* every analysis and objective starts with a system */
     vibopt_system *s = calloc(1, sizeof *s);
     if (!s)

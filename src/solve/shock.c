@@ -60,7 +60,7 @@ static int alloc_results(vibopt_shock *w)
 vibopt_shock *vibopt_shock_create(const vibopt_problem *p)
 {
     VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
-    return p ? vo_shock_create_slots(p, p->nshocks, seg_capacity(p)) : NULL;
+    return p && p->nbodies ? vo_shock_create_slots(p, p->nshocks, seg_capacity(p)) : NULL;
 }
 
 vibopt_shock *vo_shock_create_slots(const vibopt_problem *p, size_t nslots, size_t segcap)

@@ -45,6 +45,8 @@ vibopt_static *vibopt_static_create(const vibopt_problem *p)
 {
     VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
     VO_ARG(p, NULL);
+    if (!p->nbodies)
+        return NULL;  /* an empty problem (never loaded) */
     vibopt_static *w = calloc(1, sizeof *w);
     if (!w)
         return NULL;
