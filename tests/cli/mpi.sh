@@ -99,6 +99,9 @@ rank_pid() { # the pid of rank $1 of the run writing into $2
     return 1
 }
 rm -rf "$T/out"
+# mpirun gives the survivors 1 s between its SIGTERM and its SIGKILL; on a loaded machine
+# their watcher thread may not be scheduled in time to say what they keep: give it 10 s
+export OMPI_MCA_odls_base_sigkill_timeout=10
 run_mpi 3 "$MPI" --quiet --jobs 1 "$T/study.problem" --out "$T/out" >"$T/kill.out" 2>&1 &
 mpirun_pid=$!
 i=0   # until three variants of six have finished (or 120 s)
@@ -109,6 +112,7 @@ victim=$(rank_pid 1 "$T/out")
 [ -n "$victim" ] && kill -9 "$victim"
 wait $mpirun_pid
 rc=$?
+unset OMPI_MCA_odls_base_sigkill_timeout
 if [ -z "$victim" ]; then
     bad "no rank 1 to kill (the study ended before three variants finished?)"; cat "$T/kill.out"
 else
