@@ -24,7 +24,8 @@ PyObject *vp_results_new(PyObject *owner, vp_state *st, vibopt_analysis *own,
                          const vibopt_analysis *a, const vibopt_problem *p,
                          const vibopt_run *run)
 {
-    ResultsObject *r = PyObject_New(ResultsObject, &vp_ResultsType);
+    /* a Run's Results hold the Run, which holds them: a cycle the collector must see */
+    ResultsObject *r = PyObject_GC_New(ResultsObject, &vp_ResultsType);
     if (!r) {
         vibopt_analysis_free(own);
         return NULL;
@@ -40,11 +41,20 @@ PyObject *vp_results_new(PyObject *owner, vp_state *st, vibopt_analysis *own,
     if (run)
         r->run = *run;
     r->json = NULL;
+    PyObject_GC_Track(r);
     return (PyObject *)r;
+}
+
+static int results_traverse(ResultsObject *r, visitproc visit, void *arg)
+{
+    Py_VISIT(r->owner);
+    Py_VISIT(r->json);
+    return 0;
 }
 
 static void results_dealloc(ResultsObject *r)
 {
+    PyObject_GC_UnTrack(r);
     if (r->own) {
         if (r->st && r->st->refs > 1 && r->st->npool < VP_POOL)
             r->st->pool[r->st->npool++] = r->own;   /* the problem lives on: keep it */
@@ -54,7 +64,7 @@ static void results_dealloc(ResultsObject *r)
     vp_state_decref(r->st);
     Py_XDECREF(r->owner);
     Py_XDECREF(r->json);
-    PyObject_Free(r);
+    PyObject_GC_Del(r);
 }
 
 static int valid(const ResultsObject *r, unsigned bit, const char *what)
@@ -381,7 +391,8 @@ PyTypeObject vp_ResultsType = {
     .tp_basicsize = sizeof(ResultsObject),
     .tp_dealloc = (destructor)results_dealloc,
     .tp_repr = (reprfunc)results_repr,
-    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_flags = Py_TPFLAGS_DEFAULT | Py_TPFLAGS_HAVE_GC,
+    .tp_traverse = (traverseproc)results_traverse,
     .tp_doc = "The results of one analysis (Problem.analyze(), Run.results): numpy arrays,\n"
               "SI units, read from the library's own structures. They stay valid and\n"
               "unchanged whatever is done to the Problem afterwards; the arrays are\n"

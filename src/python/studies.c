@@ -15,15 +15,33 @@ typedef struct RunObject {
     PyObject *problem, *results, *initial, *json;
 } RunObject;
 
+/* The Run holds its Results, whose owner is the Run: the collector breaks the cycle here
+ * (the pipeline goes with the Run, in run_dealloc, once nothing reads it). */
+static int run_traverse(RunObject *r, visitproc visit, void *arg)
+{
+    Py_VISIT(r->problem);
+    Py_VISIT(r->results);
+    Py_VISIT(r->initial);
+    Py_VISIT(r->json);
+    return 0;
+}
+
+static int run_clear(RunObject *r)
+{
+    Py_CLEAR(r->problem);
+    Py_CLEAR(r->results);
+    Py_CLEAR(r->initial);
+    Py_CLEAR(r->json);
+    return 0;
+}
+
 static void run_dealloc(RunObject *r)
 {
-    Py_XDECREF(r->problem);
-    Py_XDECREF(r->results);
-    Py_XDECREF(r->initial);
-    Py_XDECREF(r->json);
+    PyObject_GC_UnTrack(r);
+    run_clear(r);
     vibopt_pipeline_free(r->pl);
     vp_state_decref(r->st);
-    PyObject_Free(r);
+    PyObject_GC_Del(r);
 }
 
 static const vibopt_run *run_of(const RunObject *r) { return vibopt_pipeline_get(r->pl); }
@@ -134,7 +152,9 @@ PyTypeObject vp_RunType = {
     .tp_basicsize = sizeof(RunObject),
     .tp_dealloc = (destructor)run_dealloc,
     .tp_repr = (reprfunc)run_repr,
-    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_flags = Py_TPFLAGS_DEFAULT | Py_TPFLAGS_HAVE_GC,
+    .tp_traverse = (traverseproc)run_traverse,
+    .tp_clear = (inquiry)run_clear,
     .tp_doc = "A whole run of a problem (Problem.optimize()): the optimum as a Problem, the\n"
               "Results of both designs and results.json.",
     .tp_getset = run_getset,
@@ -160,12 +180,14 @@ PyObject *vp_problem_optimize(ProblemObject *self, PyObject *args, PyObject *kw)
         return PyErr_Format(PyExc_ValueError, "jobs=%d: at least 1", jobs);
     if (!vibopt_problem_has_design(self->st->p))
         return vp_raise(VIBOPT_EARG, "optimize(): the problem has no design: section");
-    RunObject *r = PyObject_New(RunObject, &vp_RunType);
+    RunObject *r = PyObject_GC_New(RunObject, &vp_RunType);
     if (!r)
         return NULL;
     r->st = self->st;
     r->st->refs++;
+    r->pl = NULL;
     r->problem = r->results = r->initial = r->json = NULL;
+    PyObject_GC_Track(r);
     vibopt_pipeline_cfg cfg = {0};
     cfg.no_plots = 1;
     cfg.jobs = jobs;
