@@ -385,6 +385,52 @@ static void load_cases_should_name_the_loads_in_text_keys(void **state)
     vibopt_problem_free(p);
 }
 
+/* An item whose name is a number names itself before the index names another: the numeric
+ * keys take mounts[1] as the mount called "1" (the first here), and so must the text written
+ * from them, get_text and set_text (they took the list's item 1, the mount called "0"). */
+static void a_numeric_name_should_name_its_own_item_in_the_text(void **state)
+{
+    (void)state;
+    static const char *const text =
+        "vibopt: 1\nname: digits\n"
+        "bodies:\n  - {name: b, mass: 1000 kg, cog: [0, 0, 0],\n"
+        "     inertia: {Ixx: 10, Iyy: 20, Izz: 30, Ixy: 0, Ixz: 0, Iyz: 0}}\n"
+        "mounts:\n"
+        "  - {name: '1', body: b, position: [1, 2, 0], stiffness: [10000, 20000, 30000]}\n"
+        "  - {name: '0', body: b, position: [1, -2, 0], stiffness: [10000, 20000, 30000]}\n"
+        "  - {name: m3, body: b, position: [-1, 2, 0], stiffness: [10000, 20000, 30000]}\n"
+        "  - {name: m4, body: b, position: [-1, -2, 0], stiffness: [10000, 20000, 30000]}\n";
+    vibopt_problem *p = load_text(text, "digits.problem");
+    const double k[3] = {11000, 22000, 33000};
+    assert_int_equal(vibopt_problem_set(p, "mounts[1].stiffness", k, 3), VIBOPT_OK);
+    assert_int_equal(vibopt_problem_find(p, VIBOPT_MOUNTS, "1"), 0);
+    char *t = vibopt_problem_get_text(p, "mounts[1].stiffness");
+    if (!t)
+        fail_msg("%s", vibopt_errmsg(p));
+    assert_string_equal(t, "[11000 N/m, 22000 N/m, 33000 N/m]");
+    vibopt_free(t);
+    /* the text re-read: the mount called "1" has the rates set, "0" kept its own */
+    char *all = vibopt_problem_text(p);
+    assert_non_null(all);
+    vibopt_problem *q = load_text(all, "digits.problem");
+    vibopt_free(all);
+    double v[3];
+    size_t n = 0;
+    assert_int_equal(vibopt_problem_get(q, "mounts[1].stiffness", v, 3, &n), VIBOPT_OK);
+    assert_true(v[0] == 11000 && v[1] == 22000 && v[2] == 33000);
+    assert_int_equal(vibopt_problem_get(q, "mounts[0].stiffness", v, 3, &n), VIBOPT_OK);
+    assert_true(v[0] == 10000 && v[1] == 20000 && v[2] == 30000);
+    vibopt_problem_free(q);
+    /* set_text names the same item */
+    if (vibopt_problem_set_text(p, "mounts[0].damping", "[5, 6, 7]") != VIBOPT_OK)
+        fail_msg("%s", vibopt_errmsg(p));
+    assert_int_equal(vibopt_problem_get(p, "mounts[1].damping", v, 3, &n), VIBOPT_OK);
+    assert_true(v[0] == 0 && v[1] == 0 && v[2] == 0);
+    assert_int_equal(vibopt_problem_get(p, "mounts[0].damping", v, 3, &n), VIBOPT_OK);
+    assert_true(v[0] == 5 && v[1] == 6 && v[2] == 7);
+    vibopt_problem_free(p);
+}
+
 /* vibopt_problem_set writes a body's inertia back as inertia_tensor; setting the moments by
  * text afterwards replaces it (the reader takes one of the two), and the tensor likewise. */
 static void an_inertia_text_should_replace_the_tensor_set_before(void **state)
@@ -742,6 +788,7 @@ int main(void)
         cmocka_unit_test(a_bushing_should_be_edited_by_its_mount_name),
         cmocka_unit_test(an_inertia_text_should_replace_the_tensor_set_before),
         cmocka_unit_test(load_cases_should_name_the_loads_in_text_keys),
+        cmocka_unit_test(a_numeric_name_should_name_its_own_item_in_the_text),
         cmocka_unit_test(an_edit_with_an_alias_should_resolve_or_say_why),
         cmocka_unit_test(add_then_remove_should_give_the_modes_back),
         cmocka_unit_test(write_then_load_should_give_the_same_problem),

@@ -38,11 +38,19 @@ static int scalar_is(struct fy_node *n, const char *s, size_t len)
     return t && l == len && !memcmp(t, s, len);
 }
 
-/* The sequence item selected by a bracket step: an index or the item whose name is s. */
+/* The sequence item selected by a bracket step: the item whose name is s, else an index (a
+ * name that is a number names its own item first, as the numeric keys take it:
+ * model/problem_keys.c, find_item). */
 static struct fy_node *seq_item(struct fy_node *seq, const vo_step *st)
 {
     char *end;
     char buf[32];
+    void *it = NULL;
+    struct fy_node *item;
+    while ((item = fy_node_sequence_iterate(seq, &it)) != NULL)
+        if (fy_node_is_mapping(item) &&
+            scalar_is(fy_node_mapping_lookup_by_string(item, "name", 4), st->s, st->len))
+            return item;
     if (st->len < sizeof buf) {
         memcpy(buf, st->s, st->len);
         buf[st->len] = '\0';
@@ -50,12 +58,6 @@ static struct fy_node *seq_item(struct fy_node *seq, const vo_step *st)
         if (*end == '\0' && i >= 0 && i < fy_node_sequence_item_count(seq))
             return fy_node_sequence_get_by_index(seq, (int)i);
     }
-    void *it = NULL;
-    struct fy_node *item;
-    while ((item = fy_node_sequence_iterate(seq, &it)) != NULL)
-        if (fy_node_is_mapping(item) &&
-            scalar_is(fy_node_mapping_lookup_by_string(item, "name", 4), st->s, st->len))
-            return item;
     return NULL;
 }
 

@@ -19,8 +19,8 @@ typedef struct vo_step {
 /* vo_split_path: "mounts[front-left].stiffness" into at most max steps; 0 when malformed. */
 size_t vo_split_path(const char *s, size_t len, vo_step *st, size_t max);
 
-/* vo_ychild: the value of step st under n (a mapping's key, a list's [index] or the item
- * whose name: is [name]); NULL when absent. */
+/* vo_ychild: the value of step st under n (a mapping's key, a list's item whose name: is
+ * [name], else its [index]: a name that is a number first); NULL when absent. */
 struct fy_node *vo_ychild(struct fy_node *n, const vo_step *st);
 
 /* vo_yremove_key: remove key s from mapping map and free the pair. 0 on success. */
