@@ -186,6 +186,17 @@ static void montecarlo_should_equal_the_pipeline_at_the_optimum(void **state)
     assert_int_equal(vibopt_montecarlo_run(m0, 1), VIBOPT_OK);
     assert_false(same_bits(vibopt_montecarlo_get(m0)->metrics[0].mean, got->metrics[0].mean));
     vibopt_montecarlo_free(m0);
+    /* an edit after the create that changes the design variables is refused (the handle
+     * holds x for the variables it was made with) */
+    vibopt_problem *q = vibopt_problem_copy(p);
+    assert_non_null(q);
+    vibopt_montecarlo *ed = vibopt_montecarlo_create(q, x);
+    if (vibopt_problem_set_text(q, "design", "~") != VIBOPT_OK)
+        fail_msg("%s", vibopt_errmsg(q));
+    assert_int_equal(vibopt_montecarlo_run(ed, 1), VIBOPT_EARG);
+    assert_non_null(strstr(vibopt_montecarlo_errmsg(ed), "create it again"));
+    vibopt_montecarlo_free(ed);
+    vibopt_problem_free(q);
     /* a non-finite variable is refused */
     x[0] = NAN;
     vibopt_montecarlo *bad = vibopt_montecarlo_create(p, x);

@@ -94,8 +94,9 @@ VIBOPT_API vibopt_status vibopt_montecarlo_set(vibopt_montecarlo *mc, size_t sam
                                                unsigned long seed);
 
 /* vibopt_montecarlo_run: every sample point analysed on jobs threads (<= 1: this one); the
- * same bits whatever jobs. VIBOPT_EARG when p has no tolerances: block; a failing sample point
- * fails the run (its status, the message names the point). */
+ * same bits whatever jobs. VIBOPT_EARG when p has no tolerances: block, or when an edit of
+ * p since the create changed its design variables (create the handle again); a failing
+ * sample point fails the run (its status, the message names the point). */
 VIBOPT_API vibopt_status vibopt_montecarlo_run(vibopt_montecarlo *mc, int jobs);
 
 /* The last successful run's result (owned by mc, valid until the next run or the free),

@@ -16,6 +16,7 @@
 struct vibopt_montecarlo {
     const vibopt_problem *p;  /* borrowed */
     double *x;                /* the design variables (nvars), NULL: the design as written */
+    size_t nvars;             /* their number at the create (an edit since is refused) */
     size_t samples;           /* 0: the file's */
     unsigned long seed;       /* 0: the file's */
     vibopt_robustness *r;     /* the last run's, NULL before one */
@@ -37,6 +38,7 @@ vibopt_montecarlo *vibopt_montecarlo_create(const vibopt_problem *p, const doubl
         }
         memcpy(mc->x, x, nv * sizeof *mc->x);
     }
+    mc->nvars = nv;
     return mc;
 }
 
@@ -110,6 +112,11 @@ vibopt_status vibopt_montecarlo_run(vibopt_montecarlo *mc, int jobs)
         return VO_ERR(mc, VIBOPT_EARG,
                       "vibopt_montecarlo_run: %s has no tolerances: block (nothing to sample)",
                       mc->p->file ? mc->p->file : "the problem");
+    size_t nv = mc->p->design.present ? mc->p->design.nvars : 0;
+    if (mc->x && nv != mc->nvars)
+        return VO_ERR(mc, VIBOPT_EARG, "vibopt_montecarlo_run: the problem has %zu design "
+                      "variables, %zu when the handle was made (create it again after an "
+                      "edit)", nv, mc->nvars);
     int blas = vo_blas_enter();
     char msg[VO_ERRMSG_MAX] = "";
     /* the file as loaded with the sample's size and seed set; mounts as written */

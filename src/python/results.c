@@ -149,7 +149,8 @@ static PyObject *results_tra(ResultsObject *r, void *unused)
         vp_put(d, "crank_axis", vp_array1(t->crank_axis, 3)) < 0 ||
         vp_put(d, "direction", vp_array1(t->direction, 3)) < 0 ||
         vp_put(d, "angle_to_crank", PyFloat_FromDouble(t->angle_to_crank)) < 0 ||
-        vp_put(d, "roll_mode", PyLong_FromSize_t(t->roll_mode)) < 0 ||
+        vp_put(d, "roll_mode", t->roll_mode ? PyLong_FromSize_t(t->roll_mode)
+                                            : Py_NewRef(Py_None)) < 0 ||  /* 0: none */
         vp_put(d, "roll_mode_frequency_hz", PyFloat_FromDouble(t->roll_mode_frequency_hz)) < 0 ||
         vp_put(d, "torque_decoupling", PyFloat_FromDouble(t->torque_decoupling)) < 0 ||
         vp_put(d, "mode_axis", vp_array1(t->mode_axis, 3)) < 0 ||
@@ -374,7 +375,8 @@ static PyGetSetDef results_getset[] = {
      ".deflection/.force[point, mount, axis], .transmissibility[point, mount],\n"
      ".total_transmissibility, .natural_hz, .peak_transmissibility, .mount_peaks, ...", NULL},
     {"tra", (getter)results_tra, NULL,
-     "The torque roll axis (.direction, .roll_mode (1-based), .torque_decoupling, ...),\n"
+     "The torque roll axis (.direction, .roll_mode (1-based; None when no mode rotates),\n"
+     ".torque_decoupling, ...),\n"
      "None without an engine: block.", NULL},
     {"center_of_stiffness", (getter)results_centres, NULL,
      "Dict body name -> .position, .distance (from the COG), .ok.", NULL},

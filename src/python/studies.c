@@ -85,10 +85,11 @@ static PyObject *run_optimization(RunObject *r, void *unused)
             vp_put(e, "max", PyFloat_FromDouble(v->max)) < 0 ||
             vp_put(e, "continuous", PyFloat_FromDouble(v->continuous)) < 0 ||
             vp_put(e, "at_bound", PyBool_FromLong(v->at_bound)) < 0 ||
-            vp_put(e, "fixed", PyBool_FromLong(v->fixed)) < 0 ||
-            vp_put(vars, v->name, vp_namespace(e)) < 0) {
-            Py_XDECREF(e);
+            vp_put(e, "fixed", PyBool_FromLong(v->fixed)) < 0) {
+            Py_XDECREF(e);   /* not yet handed on */
             Py_CLEAR(d);
+        } else if (vp_put(vars, v->name, vp_namespace(e)) < 0) {
+            Py_CLEAR(d);     /* vp_namespace took e */
         }
     }
     PyObject *ev = vp_array1(NULL, o->nhistory), *ob = vp_array1(NULL, o->nhistory);
@@ -289,10 +290,11 @@ static PyObject *robustness(const vibopt_robustness *rb)
             vp_put(e, "p99", PyFloat_FromDouble(m->p99)) < 0 ||
             vp_put(e, "limit", m->has_limit ? PyFloat_FromDouble(m->limit) : Py_NewRef(Py_None)) < 0 ||
             vp_put(e, "bound", m->bound ? PyUnicode_FromString(m->bound) : Py_NewRef(Py_None)) < 0 ||
-            vp_put(e, "values", vp_array1(m->values, rb->samples)) < 0 ||
-            vp_put(metrics, m->name, vp_namespace(e)) < 0) {
-            Py_XDECREF(e);
+            vp_put(e, "values", vp_array1(m->values, rb->samples)) < 0) {
+            Py_XDECREF(e);   /* not yet handed on */
             Py_CLEAR(d);
+        } else if (vp_put(metrics, m->name, vp_namespace(e)) < 0) {
+            Py_CLEAR(d);     /* vp_namespace took e */
         }
     }
     for (size_t i = 0; d && yields && i < rb->nyields; i++)
