@@ -618,6 +618,45 @@ static void objective_terms_should_use_the_same_fixed_point(void **state)
     vibopt_problem_free(p);
 }
 
+/* One workspace run on problems whose amplitude lists differ from those it was made from
+ * (the optimiser's catalogue stage gives mounts parts with other lists, or with lists where
+ * the mounts had none) answers as a workspace made from each: every point at its own fixed
+ * point, each mount's w deflection the same. */
+static void harmonic_should_follow_the_amplitude_lists_of_the_problem_it_runs_on(void **state)
+{
+    (void)state;
+    const char *forms[4] = {"{w: {ratio: 1.05, loss_factor: 0.04}}", ampl_form,
+                            "{w: {amplitudes: [{amplitude: 0.05 mm, ratio: 1.0, "
+                            "loss_factor: 0.02}, {amplitude: 0.2 mm, ratio: 1.2, "
+                            "loss_factor: 0.1}, {amplitude: 2 mm, ratio: 1.9, "
+                            "loss_factor: 0.45}]}}",
+                            "{w: {ratio: 1.05, loss_factor: 0.04}}"};
+    vibopt_problem *p0 = load_sdof(forms[0], ampl_tail);
+    vibopt_system *s0 = vibopt_system_create(p0);
+    vibopt_harmonic *w = vibopt_harmonic_create(p0);   /* made without amplitude axes */
+    assert_non_null(w);
+    for (int k = 1; k < 4; k++) {
+        vibopt_problem *p = load_sdof(forms[k], ampl_tail);
+        vibopt_system *s = vibopt_system_create(p);
+        vibopt_harmonic *fresh = vibopt_harmonic_create(p);
+        assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+        assert_int_equal(vibopt_harmonic_run(fresh, p, s, 0), VIBOPT_OK);
+        assert_int_equal(vibopt_harmonic_run(w, p, s, 0), VIBOPT_OK);
+        const vibopt_harmonic_result *a = vibopt_harmonic_get(w, 0);
+        const vibopt_harmonic_result *b = vibopt_harmonic_get(fresh, 0);
+        assert_int_equal(a->npoints, b->npoints);
+        for (size_t i = 0; i < a->npoints; i++)
+            assert_rel(a->deflection[(i * 4 + 0) * 3 + 2], b->deflection[(i * 4 + 0) * 3 + 2],
+                       1e-12, "w deflection as a workspace made from the problem");
+        vibopt_harmonic_free(fresh);
+        vibopt_system_free(s);
+        vibopt_problem_free(p);
+    }
+    vibopt_harmonic_free(w);
+    vibopt_system_free(s0);
+    vibopt_problem_free(p0);
+}
+
 /* Not converging: VIBOPT_ENUMERIC naming harmonic, frequency, mount and axis. */
 static void harmonic_should_fail_naming_the_axis_that_does_not_converge(void **state)
 {
@@ -903,6 +942,7 @@ int main(void)
         cmocka_unit_test(harmonic_should_sit_at_the_scalar_amplitude_fixed_point),
         cmocka_unit_test(objective_terms_should_use_the_same_fixed_point),
         cmocka_unit_test(harmonic_should_fail_naming_the_axis_that_does_not_converge),
+        cmocka_unit_test(harmonic_should_follow_the_amplitude_lists_of_the_problem_it_runs_on),
         cmocka_unit_test(harmonic_should_converge_on_strongly_softening_rates),
         cmocka_unit_test(newton_should_find_the_same_fixed_point_in_fewer_solves),
         cmocka_unit_test(newton_should_take_the_fixed_point_from_the_first_entries_where_there_are_three),

@@ -87,6 +87,31 @@ static int ampl_alloc(vibopt_harmonic *w, size_t na)
     return 1;
 }
 
+/* The fixed point's axes are p's as this sweep finds them: the workspace was made from one
+ * problem, but the optimiser's catalogue stage gives mounts parts whose amplitude lists
+ * (contract 10.2) the mounts it was made from did not have, or other ones. Made again when
+ * they differ (the settings and totals carried over). */
+static vibopt_status ampl_refresh(vibopt_harmonic *w, const vibopt_problem *p)
+{
+    if (vo_hampl_matches(w->ampl, p))
+        return VIBOPT_OK;
+    vo_hampl *h = vo_problem_has_ampl(p) ? vo_hampl_create(p) : NULL;
+    vo_hampl_inherit(h, w->ampl);
+    vo_hampl_free(w->ampl);
+    free(w->ad);
+    free(w->ab);
+    free(w->aS);
+    free(w->al);
+    w->ad = NULL;
+    w->ab = NULL;
+    w->aS = NULL;
+    w->al = NULL;
+    w->ampl = h;
+    if (vo_problem_has_ampl(p) && (!h || !ampl_alloc(w, vo_hampl_count(h))))
+        return VO_ERR(w, VIBOPT_ENOMEM, "harmonic: out of memory for the amplitude axes");
+    return VIBOPT_OK;
+}
+
 vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
 {
     VO_BLAS_GUARD(); /* OpenBLAS on one thread inside, the caller's count after */
@@ -396,6 +421,9 @@ static vibopt_status prepare(vibopt_harmonic *w, const vibopt_problem *p,
         for (size_t c = 0; c < VO_GD / 36; c++)
             w->Gd[VO_GD / 36 * e + c] = w->G[e];
     w->hname = p->harmonics[idx].name;
+    vibopt_status st = ampl_refresh(w, p);
+    if (st != VIBOPT_OK)
+        return st;
     load_pattern(w, p, &p->harmonics[idx]);
     mount_rates(w, p);
     if (w->dynamic)

@@ -130,6 +130,35 @@ void vo_hampl_free(vo_hampl *h)
     free(h);
 }
 
+int vo_hampl_matches(const vo_hampl *h, const vibopt_problem *p)
+{
+    size_t q = 0;
+    for (size_t i = 0; i < p->nmounts; i++)
+        for (size_t a = 0; a < 3; a++) {
+            const vo_dyn *d = &p->mounts[i].dyn[a];
+            if (d->kind != VO_DYN_AMPL)
+                continue;
+            if (!h || q >= h->na || h->axis[q] != 3 * i + a ||
+                h->off[q + 1] - h->off[q] != d->nampl)
+                return 0;
+            for (size_t e = 0; e < d->nampl; e++)
+                if (h->la[h->off[q] + e] != log(d->ampl[e]))
+                    return 0;
+            q++;
+        }
+    return q == vo_hampl_count(h);
+}
+
+void vo_hampl_inherit(vo_hampl *h, const vo_hampl *from)
+{
+    if (!h || !from)
+        return;
+    h->maxit = from->maxit;
+    h->newton = from->newton;
+    h->total = from->total;
+    h->points = from->points;
+}
+
 size_t vo_hampl_count(const vo_hampl *h) { return h ? h->na : 0; }
 size_t vo_hampl_axis(const vo_hampl *h, size_t q) { return h->axis[q]; }
 int vo_hampl_iterations(const vo_hampl *h) { return h ? h->iters : 0; }

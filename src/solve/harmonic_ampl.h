@@ -29,6 +29,13 @@ typedef void (*vo_hampl_jac_fn)(void *ctx, const size_t *S, size_t m, const doub
  * iteration's storage; NULL when out of memory or when p has none. */
 vo_hampl *vo_hampl_create(const struct vibopt_problem *p);
 void vo_hampl_free(vo_hampl *h);
+/* vo_hampl_matches: 1 when h (NULL: none) holds exactly p's amplitude axes, their entries
+ * and amplitudes (a catalogue part the optimiser gives a mount may bring, change or take
+ * away an amplitude list after h was made). */
+int vo_hampl_matches(const vo_hampl *h, const struct vibopt_problem *p);
+/* vo_hampl_inherit: h takes from's settings (vo_hampl_set_maxit, vo_hampl_set_newton) and
+ * totals; either may be NULL (nothing then). */
+void vo_hampl_inherit(vo_hampl *h, const vo_hampl *from);
 
 /* the number of amplitude axes and axis q's index 3 mount + axis */
 size_t vo_hampl_count(const vo_hampl *h);

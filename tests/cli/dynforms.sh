@@ -69,5 +69,22 @@ grep -q "the amplitude-dependent rates of harmonic unbalance do not converge at 
     ok "the message names harmonic, frequency, mount and axis" || { bad "message"; cat "$T/err"; }
 [ -e "$T/o3" ] && bad "an output directory was written" || ok "nothing written"
 
+# catalogue parts with amplitude lists (engine.problem's, the mounts without): the optimiser's
+# transmissibility term is the delivered sweep's peak transmissibility (each at its fixed
+# point), not a sweep at the parts' first entries
+awk '{print} /^      travel: \[[0-9]+ mm, [0-9]+ mm, [0-9]+ mm\]$/ && part {print "      dynamic: {w: {amplitudes: [{amplitude: 0.02 mm, ratio: 1.0, loss_factor: 0.05}, {amplitude: 0.5 mm, ratio: 1.8, loss_factor: 0.4}]}}"}
+     /^  catalogue:/ {part = 1} /^  objective:/ {part = 0; print "    transmissibility: {weight: 1, harmonic: unbalance}"}' problems/engine.problem |
+    sed 's/max_evaluations: 20000/max_evaluations: 1500/; s/starts: 16/starts: 2/' >"$T/cat.problem"
+expect_rc 0 "catalogue parts with amplitude lists optimised" "$VIBOPT" "$T/cat.problem" --out "$T/o4" --no-plots
+python3 - "$T/o4/results.json" <<'PY2' && ok "the transmissibility term is the delivered sweep's peak" || bad "transmissibility term differs from the delivered sweep"
+import json, sys
+r = json.load(open(sys.argv[1]))
+parts = r["optimization"]["parts"]
+term = r["optimization"]["terms"]["transmissibility"]
+peak = r["harmonic"][0]["peak_transmissibility"]
+print("term", term, "peak", peak, "parts", parts)
+sys.exit(0 if abs(term - peak) <= 1e-9 * peak else 1)
+PY2
+
 [ "$fails" = 0 ] && echo "dynforms.sh: all passed" || echo "dynforms.sh: $fails failed"
 [ "$fails" = 0 ]
