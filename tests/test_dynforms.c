@@ -317,6 +317,30 @@ static void modes_should_use_the_first_entry_or_the_chosen_amplitude(void **stat
     vibopt_problem_free(p);
 }
 
+/* dynamic_amplitude reaches the catalogue parts' amplitude lists too: a mount the optimiser
+ * gives such a part takes the chosen amplitudes, not the part's first and last entries. */
+static void chosen_amplitudes_should_reach_the_catalogue_parts(void **state)
+{
+    (void)state;
+    char tail[1024];
+    snprintf(tail, sizeof tail,
+             "dynamic_amplitude: {modes: 0.3 mm, shock: 0.5 mm}\n"
+             "design:\n"
+             "  variables: [{name: s, mounts: [m1], param: stiffness.scale, min: 0.5, max: 2}]\n"
+             "  catalogue:\n"
+             "    - {part: P1, stiffness: [100 N/mm, 100 N/mm, 250 N/mm], dynamic: %s}\n"
+             "  objective: {decoupling: 1}\n", ampl_form);
+    vibopt_problem *p = load_sdof("{ratio: 1.1}", tail);
+    const vo_dyn *d = &p->design.parts[0].dyn[2];
+    assert_int_equal(d->kind, VO_DYN_AMPL);
+    assert_rel(d->a_modes, 3e-4, 1e-15, "the part's modes amplitude");
+    assert_rel(d->a_shock, 5e-4, 1e-15, "the part's shock amplitude");
+    vo_mount m = p->mounts[0];
+    vo_mount_take_part(&m, &p->design.parts[0]);
+    assert_true(m.dyn[2].a_modes == d->a_modes && m.dyn[2].a_shock == d->a_shock);
+    vibopt_problem_free(p);
+}
+
 /* Shocks take the last entry (dynamic_amplitude: {shock: A} another): the shock's mounts at
  * k Re g(f1, A) with c += Im g(f1, A) k / (2 pi f1). */
 static void shock_rates_should_use_the_last_entry_or_the_chosen_amplitude(void **state)
@@ -937,6 +961,7 @@ int main(void)
         cmocka_unit_test(loss_angle_should_interpolate_as_an_angle),
         cmocka_unit_test(amplitude_list_should_interpolate_in_log_amplitude),
         cmocka_unit_test(modes_should_use_the_first_entry_or_the_chosen_amplitude),
+        cmocka_unit_test(chosen_amplitudes_should_reach_the_catalogue_parts),
         cmocka_unit_test(shock_rates_should_use_the_last_entry_or_the_chosen_amplitude),
         cmocka_unit_test(fixed_point_should_converge_where_the_plain_iteration_diverges),
         cmocka_unit_test(harmonic_should_sit_at_the_scalar_amplitude_fixed_point),

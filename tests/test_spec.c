@@ -227,6 +227,18 @@ static void report_texts_should_name_each_law_and_form_with_its_values(void **st
     vo_rep_dyn_text(buf, sizeof buf, p, &d);
     assert_string_equal(buf, "by amplitude: 2 entries, 0.05 mm to 1 mm (modes at the first, "
                              "shocks at the last)");
+    /* dynamic_amplitude's choice, by its value (whole, in a report cell) */
+    d.a_modes = 3e-4;
+    d.a_shock = 5e-4;
+    vo_rep_dyn_text(buf, sizeof buf, p, &d);
+    assert_string_equal(buf, "by amplitude: 2 entries, 0.05 mm to 1 mm (modes at 0.3 mm, "
+                             "shocks at 0.5 mm)");
+    /* a track with four-digit values keeps its rho whole in a cell */
+    memset(&d, 0, sizeof d);
+    vo_dyn_track_set(&d, 11.25, 0.325, 7.125, 2.225);
+    vo_rep_dyn_text(buf, sizeof buf, p, &d);
+    assert_string_equal(buf, "inertia-track hydro: track 11.25 Hz, damping 0.325, notch 7.125 Hz, "
+                             "r = 2.225; b = 0.6333, rho = 0.1795");
     vibopt_problem_free(p);
 }
 

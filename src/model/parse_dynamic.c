@@ -376,8 +376,22 @@ vibopt_status vo_parse_dynamic(vo_pctx *c, struct fy_node *item, vo_mount *mt)
     return VIBOPT_OK;
 }
 
+/* dynamic_amplitude's amplitudes onto the amplitude lists of the three axes d */
+static void set_amplitudes(vo_dyn *d, int has_m, double am, int has_s, double as)
+{
+    for (int a = 0; a < 3; a++) {
+        if (d[a].kind != VO_DYN_AMPL)
+            continue;
+        if (has_m)
+            d[a].a_modes = am;
+        if (has_s)
+            d[a].a_shock = as;
+    }
+}
+
 /* the top-level dynamic_amplitude: {modes: A, shock: A} (contract 10.2) onto every
- * amplitude-dependent axis; the defaults (first and last entry) were set by the reader */
+ * amplitude-dependent axis, the catalogue parts' too (a mount the optimiser gives one takes
+ * its lists); the defaults (first and last entry) were set by the reader */
 vibopt_status vo_parse_dynamic_amplitude(vo_pctx *c, struct fy_node *root)
 {
     struct fy_node *k, *n = vo_pget(root, "dynamic_amplitude", &k);
@@ -391,15 +405,9 @@ vibopt_status vo_parse_dynamic_amplitude(vo_pctx *c, struct fy_node *root)
     VO_TRY(vo_pnum(c, n, "shock", VO_Q_LENGTH, VO_POS, &as, &has_s));
     vibopt_problem *p = c->p;
     for (size_t i = 0; i < p->nmounts; i++)
-        for (int a = 0; a < 3; a++) {
-            vo_dyn *d = &p->mounts[i].dyn[a];
-            if (d->kind != VO_DYN_AMPL)
-                continue;
-            if (has_m)
-                d->a_modes = am;
-            if (has_s)
-                d->a_shock = as;
-        }
+        set_amplitudes(p->mounts[i].dyn, has_m, am, has_s, as);
+    for (size_t i = 0; i < p->design.nparts; i++)   /* read before the mounts */
+        set_amplitudes(p->design.parts[i].dyn, has_m, am, has_s, as);
     vo_ppop(c, m);
     return VIBOPT_OK;
 }

@@ -12,7 +12,7 @@
 
 /* ---- one document written as HTML and Markdown at once (report_doc.c) ---- */
 #define VO_DOC_CELLS 64
-#define VO_DOC_CELL 96
+#define VO_DOC_CELL 160   /* a mount form with its derived values fits whole */
 
 typedef struct vo_doc {
     FILE *html, *md;

@@ -51,12 +51,15 @@ void vo_rep_dyn_text(char *buf, size_t len, const vibopt_problem *p, const vo_dy
                  "r = %.4g; b = %.4g, rho = %.4g", d->ft, d->zeta, d->fn, d->r, d->b, d->rho);
         return;
     case VO_DYN_AMPL: {
-        char lo[64], hi[64];
-        snprintf(buf, len, "by amplitude: %zu entries, %s to %s (modes at the %s, shocks at "
-                 "the %s)", d->nampl, vo_show(lo, sizeof lo, p, VO_Q_LENGTH, d->ampl[0], 4),
-                 vo_show(hi, sizeof hi, p, VO_Q_LENGTH, d->ampl[d->nampl - 1], 4),
-                 d->a_modes == d->ampl[0] ? "first" : "chosen amplitude",
-                 d->a_shock == d->ampl[d->nampl - 1] ? "last" : "chosen amplitude");
+        /* the modes' and shocks' amplitudes: the end entries, or dynamic_amplitude's values */
+        char lo[64], hi[64], am[64] = "the first", as[64] = "the last";
+        if (d->a_modes != d->ampl[0])
+            vo_show(am, sizeof am, p, VO_Q_LENGTH, d->a_modes, 4);
+        if (d->a_shock != d->ampl[d->nampl - 1])
+            vo_show(as, sizeof as, p, VO_Q_LENGTH, d->a_shock, 4);
+        snprintf(buf, len, "by amplitude: %zu entries, %s to %s (modes at %s, shocks at %s)",
+                 d->nampl, vo_show(lo, sizeof lo, p, VO_Q_LENGTH, d->ampl[0], 4),
+                 vo_show(hi, sizeof hi, p, VO_Q_LENGTH, d->ampl[d->nampl - 1], 4), am, as);
         return;
     }
     }
