@@ -13,7 +13,9 @@ static vibopt_status parse_attach_dynamic(vo_pctx *c, struct fy_node *n, vo_atta
     vo_mount tmp;
     memset(&tmp, 0, sizeof tmp);
     memcpy(tmp.k, t->k, sizeof tmp.k);
+    c->in_attachment = 1;
     vibopt_status st = vo_parse_dynamic(c, n, &tmp);
+    c->in_attachment = 0;
     memcpy(t->dyn, tmp.dyn, sizeof t->dyn);   /* owned by t from here, freed with it */
     t->dynamic = tmp.dynamic;
     return st;

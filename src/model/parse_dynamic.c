@@ -282,6 +282,11 @@ static vibopt_status read_form(vo_pctx *c, struct fy_node *n, double ks, vo_dyn 
         VO_TRY(read_hydro(c, vh, d));
     } else if (ka) {
         m = vo_ppush_key(c, "amplitudes", ka);
+        if (c->in_attachment)   /* its amplitude would be the attachment's own deflection's,
+                                 * which no harmonic iterates on */
+            return vo_perr(c, ka, "an attachment's rates cannot depend on amplitude (amplitude "
+                                  "lists are a mount's own); give the attachment ratio and "
+                                  "loss_factor, table, or hydro");
         VO_TRY(read_amplitudes(c, va, ks, d));
     } else {
         VO_TRY(read_const(c, n, d));

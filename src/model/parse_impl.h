@@ -33,6 +33,7 @@ typedef struct vo_pctx {
                                  * and harmonics, which need its crank axis) */
     size_t nbodies_written;     /* bodies of `bodies:` (the links' follow them): "the only
                                  * body" a reference may leave out is one of these */
+    int in_attachment;          /* reading an attachment's dynamic: (no amplitude lists) */
 } vo_pctx;
 
 /* The message of a crank torque or an order sweep in a file without an engine: block
