@@ -209,6 +209,13 @@ static vibopt_status read_track(vo_pctx *c, struct fy_node *n, vo_dyn *d)
                        vo_pshow(c, VO_Q_FREQUENCY, fn, a, sizeof a),
                        vo_pshow(c, VO_Q_FREQUENCY, ft, b, sizeof b), fn / ft);
     }
+    if (!(r >= 1)) {   /* Im g = (r - 1) 2 zeta x / |1 - x^2 + 2 i zeta x|^2 */
+        struct fy_node *k, *v = vo_pget(n, "high_frequency_ratio", &k);
+        vo_ppush_key(c, "high_frequency_ratio", k);
+        return vo_perr(c, v, "the high-frequency ratio r = g(inf) must be >= 1, got %g: below "
+                             "1 the track's loss angle is negative at every frequency (the "
+                             "mount would give energy)", r);
+    }
     vo_dyn_track_set(d, ft, zeta, fn, r);
     if (!(d->rho > 0))
         return vo_perr(c, n, "the inertia track's low-frequency asymptote rho = (1 - r b^2) / "
