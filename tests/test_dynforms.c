@@ -952,6 +952,54 @@ static void reader_should_warn_of_a_large_one_pole_ratio_in_an_entry(void **stat
     vibopt_problem_free(p);
 }
 
+/* The one-pole warning (contract 10.3) covers every form a mount may run on: an
+ * attachment's, and a catalogue part's the optimiser may give a mount (once: a mount that
+ * names the part is warned of it, the part then not again). */
+static void reader_should_warn_of_a_large_one_pole_ratio_of_a_part_or_an_attachment(
+    void **state)
+{
+    (void)state;
+    static const char *text =
+        "vibopt: 1\n"
+        "units: {length: mm, stiffness: N/mm}\n"
+        "bodies:\n"
+        "  - {name: e, mass: 100 kg, cog: [0, 0, 0], inertia: {Ixx: 5, Iyy: 6, Izz: 7}}\n"
+        "mounts:\n"
+        "  - {name: m1, position: [200, 150, 0], stiffness: [100, 100, 250], attachment: "
+        "{stiffness: [2000, 2000, 2000], dynamic: {w: {hydro: {peak_frequency: 11 Hz, "
+        "peak_loss_angle: 45 deg}}}}}\n"
+        "  - {name: m2, position: [200, -150, 0], stiffness: [100, 100, 250], part: P2}\n"
+        "  - {name: m3, position: [-200, 150, 0], stiffness: [100, 100, 250]}\n"
+        "  - {name: m4, position: [-200, -150, 0], stiffness: [100, 100, 250]}\n"
+        "design:\n"
+        "  variables: [{name: s, mounts: [m1], param: stiffness.scale, min: 0.5, max: 2}]\n"
+        "  catalogue:\n"
+        "    - {part: P1, stiffness: [100 N/mm, 100 N/mm, 250 N/mm], dynamic: {w: {hydro: "
+        "{peak_frequency: 11 Hz, peak_loss_angle: 50 deg}}}}\n"
+        "    - {part: P2, stiffness: [100 N/mm, 100 N/mm, 250 N/mm], dynamic: {w: {hydro: "
+        "{peak_frequency: 12 Hz, peak_loss_angle: 55 deg}}}}\n"
+        "  objective: {decoupling: 1}\n";
+    vibopt_problem *p = vibopt_problem_create();
+    assert_int_equal(vibopt_problem_load_string(p, text, strlen(text), "w.problem"),
+                     VIBOPT_OK);
+    const char *want[3] = {"mounts[0].attachment.dynamic: the one-pole hydromount of axis w "
+                           "(peak loss angle 45 deg at 11 Hz) implies a high-frequency ratio "
+                           "r = 5.8",
+                           "mounts[1].dynamic: the one-pole hydromount of axis w (peak loss "
+                           "angle 55 deg at 12 Hz) implies a high-frequency ratio r = 10",
+                           "design.catalogue[0].dynamic: the one-pole hydromount of axis w "
+                           "(peak loss angle 50 deg at 11 Hz) implies a high-frequency ratio "
+                           "r = 7.5"};
+    size_t n = vibopt_problem_warning_count(p);
+    for (size_t i = 0; n != 3 && i < n; i++)
+        print_message("warning %zu: %s\n", i, vibopt_problem_warning(p, i));
+    assert_int_equal(n, 3);
+    for (size_t i = 0; i < 3; i++)
+        if (!strstr(vibopt_problem_warning(p, i), want[i]))
+            fail_msg("warning %zu: %s", i, vibopt_problem_warning(p, i));
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -974,6 +1022,7 @@ int main(void)
         cmocka_unit_test(newton_should_start_at_the_first_entries_and_fall_back_when_singular),
         cmocka_unit_test(reader_should_take_every_axis_storage_rate_per_axis),
         cmocka_unit_test(reader_should_warn_of_a_large_one_pole_ratio_in_an_entry),
+        cmocka_unit_test(reader_should_warn_of_a_large_one_pole_ratio_of_a_part_or_an_attachment),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

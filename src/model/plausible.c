@@ -155,44 +155,83 @@ static vibopt_status check_curves(vibopt_problem *p)
 /* The one-pole hydromount's r = g(inf) follows from its peak loss angle alone; a large one
  * (50 deg gives 7.5) makes the mount that much stiffer at every high frequency. One warning
  * per form written (a form given for every axis is one), an amplitude list's entries
- * each. */
-static vibopt_status warn_one_pole(vibopt_problem *p, size_t i, const char *axis,
+ * each; owner is the key path of the dynamic: block's holder. */
+static vibopt_status warn_one_pole(vibopt_problem *p, const char *owner, const char *axis,
                                    const char *entry, const vo_dyn *d)
 {
-    char at[64];
     if (d->kind != VO_DYN_HYDRO || !(d->r > HYDRO_R_MAX))
         return VIBOPT_OK;
     return warn(p, (vo_loc){d->line, d->col}, "%s.dynamic: the one-pole "
                 "hydromount of %s%s (peak loss angle %.3g deg at %.4g Hz) implies a "
                 "high-frequency ratio r = %.2g (above %g): far above fc = %.4g Hz its "
                 "storage rate is %.2g times the static; check the loss angle or give a "
-                "measured table", mount_path(p, i, at, sizeof at), axis, entry,
+                "measured table", owner, axis, entry,
                 d->phi_max * 180 / VO_PI, d->f_peak, d->r,
                 HYDRO_R_MAX, d->fc, d->r);
 }
 
-static vibopt_status check_hydro(vibopt_problem *p)
+/* The three axes' forms d of one dynamic: block held by owner */
+static vibopt_status check_hydro_forms(vibopt_problem *p, const char *owner, const vo_dyn *d)
+{
+    for (int a = 0; a < 3; a++) {
+        int dup = 0, every = 1;
+        for (int b = 0; b < 3; b++) {
+            int same = d[b].kind == d[a].kind && d[b].line == d[a].line &&
+                       d[b].col == d[a].col;
+            dup |= b < a && same;
+            every &= same;
+        }
+        if (dup)
+            continue;
+        char axis[16], entry[48] = "";
+        snprintf(axis, sizeof axis, every ? "every axis" : "axis %c", "uvw"[a]);
+        VO_TRY(warn_one_pole(p, owner, axis, "", &d[a]));
+        for (size_t e = 0; d[a].kind == VO_DYN_AMPL && e < d[a].nampl; e++) {
+            snprintf(entry, sizeof entry, ", amplitude entry %zu", e);
+            VO_TRY(warn_one_pole(p, owner, axis, entry, &d[a].entry[e]));
+        }
+    }
+    return VIBOPT_OK;
+}
+
+/* 1 when a mount's (or its attachment's) forms are the part forms d (a mount that names
+ * the part took them; its warnings name the mount) */
+static int taken_by_a_mount(const vibopt_problem *p, const vo_dyn *d)
 {
     for (size_t i = 0; i < p->nmounts; i++)
-        for (int a = 0; a < 3; a++) {
-            const vo_dyn *d = p->mounts[i].dyn;
-            int dup = 0, every = 1;
+        for (int a = 0; a < 3; a++)
             for (int b = 0; b < 3; b++) {
-                int same = d[b].kind == d[a].kind && d[b].line == d[a].line &&
-                           d[b].col == d[a].col;
-                dup |= b < a && same;
-                every &= same;
+                const vo_dyn *m[2] = {&p->mounts[i].dyn[b], &p->mounts[i].att.dyn[b]};
+                for (int k = 0; k < 2; k++)
+                    if (d[a].kind != VO_DYN_NONE && m[k]->kind == d[a].kind &&
+                        m[k]->line == d[a].line && m[k]->col == d[a].col)
+                        return 1;
             }
-            if (dup)
-                continue;
-            char axis[16], entry[48] = "";
-            snprintf(axis, sizeof axis, every ? "every axis" : "axis %c", "uvw"[a]);
-            VO_TRY(warn_one_pole(p, i, axis, "", &d[a]));
-            for (size_t e = 0; d[a].kind == VO_DYN_AMPL && e < d[a].nampl; e++) {
-                snprintf(entry, sizeof entry, ", amplitude entry %zu", e);
-                VO_TRY(warn_one_pole(p, i, axis, entry, &d[a].entry[e]));
-            }
-        }
+    return 0;
+}
+
+/* Every dynamic: block a mount can run on: the mounts' own and their attachments', and the
+ * catalogue parts' and their attachments' (contract 10.3: --check warns of every one-pole
+ * form whose r exceeds 3) */
+static vibopt_status check_hydro(vibopt_problem *p)
+{
+    char at[96], m[64];
+    for (size_t i = 0; i < p->nmounts; i++) {
+        mount_path(p, i, m, sizeof m);
+        VO_TRY(check_hydro_forms(p, m, p->mounts[i].dyn));
+        snprintf(at, sizeof at, "%s.attachment", m);
+        if (p->mounts[i].att.present)
+            VO_TRY(check_hydro_forms(p, at, p->mounts[i].att.dyn));
+    }
+    for (size_t q = 0; q < p->design.nparts; q++) {
+        const vo_part *pt = &p->design.parts[q];
+        snprintf(m, sizeof m, "design.catalogue[%zu]", q);
+        if (!taken_by_a_mount(p, pt->dyn))
+            VO_TRY(check_hydro_forms(p, m, pt->dyn));
+        snprintf(at, sizeof at, "%s.attachment", m);
+        if (pt->att.present && !taken_by_a_mount(p, pt->att.dyn))
+            VO_TRY(check_hydro_forms(p, at, pt->att.dyn));
+    }
     return VIBOPT_OK;
 }
 
