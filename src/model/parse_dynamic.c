@@ -74,6 +74,18 @@ static vibopt_status read_angle(vo_pctx *c, struct fy_node *x, double *phi)
     return VIBOPT_OK;
 }
 
+/* A table's ratio (a storage rate's too, over the axis' stiffness) and loss factor keep the
+ * plausibility ceilings of the keys ratio: and loss_factor: (vibopt(5)): a storage rate
+ * written in N/m under units: {stiffness: N/mm} is a ratio of some hundreds. */
+static vibopt_status row_ceiling(vo_pctx *c, struct fy_node *x, const char *key,
+                                 const char *what, double v)
+{
+    char why[VO_UNITS_ERR_MAX];
+    if (vo_units_plausible(VO_Q_NONE, key, v, why, sizeof why))
+        return VIBOPT_OK;
+    return vo_perr(c, x, "%s: %s", what, why);
+}
+
 /* one row [f, ratio or storage rate, loss factor or angle] of a table into R[0..3) */
 static vibopt_status read_row(vo_pctx *c, struct fy_node *row, const table_cols *tc,
                               double R[3])
@@ -99,6 +111,11 @@ static vibopt_status read_row(vo_pctx *c, struct fy_node *row, const table_cols 
             VO_TRY(read_angle(c, x, &R[2]));
         else
             VO_TRY(vo_pnum_node(c, x, VO_Q_NONE, VO_NONNEG, &R[2]));
+        if (j == 1)   /* the ceilings of ratio: and loss_factor: */
+            VO_TRY(row_ceiling(c, x, "ratio", tc->storage ? "as a ratio to the axis' "
+                               "stiffness (is the unit right?)" : "as a ratio", R[1]));
+        else if (j == 2 && !tc->angle)
+            VO_TRY(row_ceiling(c, x, "loss_factor", "as a loss factor", R[2]));
         vo_ppop(c, m);
     }
     return VIBOPT_OK;
@@ -252,6 +269,13 @@ static vibopt_status read_hydro(vo_pctx *c, struct fy_node *n, vo_dyn *d)
                        phi * 180 / VO_PI);
     }
     vo_dyn_hydro_set(d, fp, phi);
+    char why[VO_UNITS_ERR_MAX];
+    if (!vo_units_plausible(VO_Q_NONE, "high_frequency_ratio", d->r, why, sizeof why)) {
+        struct fy_node *k, *v = vo_pget(n, "peak_loss_angle", &k);
+        vo_ppush_key(c, "peak_loss_angle", k);
+        return vo_perr(c, v, "%g deg implies a high-frequency ratio r: %s", phi * 180 / VO_PI,
+                       why);
+    }
     return VIBOPT_OK;
 }
 
