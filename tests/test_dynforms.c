@@ -681,6 +681,77 @@ static void harmonic_should_follow_the_amplitude_lists_of_the_problem_it_runs_on
     vibopt_problem_free(p0);
 }
 
+/* The SDOF with every mount on an attachment (kb along w): each amplitude axis' rate is the
+ * series pair's, zm zb / (zm + zb), zm = KW g(A) at the pair's |d| (the mount's deflection
+ * across the pair, as everywhere). An amplitude list whose two entries are equal answers as
+ * its constant form; a real one sits at the scalar fixed point |F / (4 z(A) - w^2 m)| = A
+ * (bisection here); isolation_db is 20 log10 |1 + kb / zm(A)| at that A. */
+static void harmonic_should_put_an_amplitude_axis_in_series_with_its_attachment(void **state)
+{
+    (void)state;
+    const double kb = 400e3;
+    const char *att = "attachment: {stiffness: [1000 N/mm, 1000 N/mm, 400 N/mm]}";
+    char forms[2][512], tail[256];
+    snprintf(forms[0], sizeof forms[0], "{w: {ratio: 1.05, loss_factor: 0.04}}, %s", att);
+    snprintf(forms[1], sizeof forms[1], "{w: {amplitudes: [{amplitude: 0.1 mm, ratio: 1.05, "
+             "loss_factor: 0.04}, {amplitude: 1 mm, ratio: 1.05, loss_factor: 0.04}]}}, %s", att);
+    snprintf(tail, sizeof tail, "%s", ampl_tail);
+    vibopt_harmonic_result const *res[2];
+    vibopt_problem *p[3];
+    vibopt_system *s[3];
+    vibopt_harmonic *w[3];
+    for (int k = 0; k < 2; k++) {
+        p[k] = load_sdof(forms[k], tail);
+        s[k] = vibopt_system_create(p[k]);
+        w[k] = vibopt_harmonic_create(p[k]);
+        assert_int_equal(vibopt_system_run(s[k], p[k]), VIBOPT_OK);
+        assert_int_equal(vibopt_harmonic_run(w[k], p[k], s[k], 0), VIBOPT_OK);
+        res[k] = vibopt_harmonic_get(w[k], 0);
+    }
+    assert_int_equal(res[0]->npoints, res[1]->npoints);
+    for (size_t i = 0; i < res[0]->npoints; i++) {
+        assert_rel(res[1]->deflection[(i * 4 + 0) * 3 + 2], res[0]->deflection[(i * 4 + 0) * 3 + 2],
+                   1e-12, "equal entries: the constant form's deflection");
+        assert_rel(res[1]->isolation_db[(i * 4 + 0) * 3 + 2],
+                   res[0]->isolation_db[(i * 4 + 0) * 3 + 2], 1e-12, "and its isolation_db");
+    }
+    /* a real list: the scalar fixed point of the pair */
+    char form[512];
+    snprintf(form, sizeof form, "%s, %s", ampl_form, att);
+    p[2] = load_sdof(form, tail);
+    s[2] = vibopt_system_create(p[2]);
+    w[2] = vibopt_harmonic_create(p[2]);
+    assert_int_equal(vibopt_system_run(s[2], p[2]), VIBOPT_OK);
+    assert_int_equal(vibopt_harmonic_run(w[2], p[2], s[2], 0), VIBOPT_OK);
+    const vibopt_harmonic_result *r = vibopt_harmonic_get(w[2], 0);
+    size_t inside = 0;
+    for (size_t i = 0; i < r->npoints; i++) {
+        double f = r->freq_hz[i], om = 2 * M_PI * f, lo = log(1e-7), hi = log(1e-1);
+        for (int it = 0; it < 200; it++) {   /* |d(A)| - A changes sign once here */
+            double A = exp(0.5 * (lo + hi));
+            double complex zm = KW * ampl_g(A), z = zm * kb / (zm + kb);
+            if (250 / cabs(4 * z - om * om * MASS) > A)
+                lo = 0.5 * (lo + hi);
+            else
+                hi = 0.5 * (lo + hi);
+        }
+        double A = exp(0.5 * (lo + hi));
+        assert_rel(r->deflection[(i * 4 + 0) * 3 + 2], A, 1e-7, "the pair's fixed point");
+        assert_rel(r->isolation_db[(i * 4 + 0) * 3 + 2],
+                   20 * log10(cabs(1 + kb / (KW * ampl_g(A)))), 1e-7, "isolation_db at A");
+        inside += A > 1.1e-4 && A < 0.9e-3;
+    }
+    assert_true(inside > 10);   /* the rate does move with the amplitude there */
+    size_t solves, points;   /* Newton's steps on the pair's exact Jacobian: a few a point */
+    vo_harmonic_ampl_totals(w[2], &solves, &points);
+    assert_true(solves < 6 * points);
+    for (int k = 0; k < 3; k++) {
+        vibopt_harmonic_free(w[k]);
+        vibopt_system_free(s[k]);
+        vibopt_problem_free(p[k]);
+    }
+}
+
 /* Not converging: VIBOPT_ENUMERIC naming harmonic, frequency, mount and axis. */
 static void harmonic_should_fail_naming_the_axis_that_does_not_converge(void **state)
 {
@@ -1016,6 +1087,7 @@ int main(void)
         cmocka_unit_test(objective_terms_should_use_the_same_fixed_point),
         cmocka_unit_test(harmonic_should_fail_naming_the_axis_that_does_not_converge),
         cmocka_unit_test(harmonic_should_follow_the_amplitude_lists_of_the_problem_it_runs_on),
+        cmocka_unit_test(harmonic_should_put_an_amplitude_axis_in_series_with_its_attachment),
         cmocka_unit_test(harmonic_should_converge_on_strongly_softening_rates),
         cmocka_unit_test(newton_should_find_the_same_fixed_point_in_fewer_solves),
         cmocka_unit_test(newton_should_take_the_fixed_point_from_the_first_entries_where_there_are_three),

@@ -949,6 +949,24 @@ static inline size_t ab_axis(const vibopt_harmonic *w, size_t na, size_t q)
     return w->aS[2 * na + q];
 }
 
+/* An amplitude axis' rate r = (re, im), its mount's k_t g(f, A) (vo_hampl_rate), as the
+ * sweep's axis rate: with an attachment the series pair's less the mount's damping
+ * (axis_rate's rule, contract 10.6); *dz (NULL: not wanted) receives d pair / d r. */
+static void ampl_pair(const vo_mount *mt, size_t a, double f, double *r, double complex *dz)
+{
+    if (dz)
+        *dz = 1;
+    if (!mt->att.present)
+        return;
+    double complex cm = I * (2 * VO_PI * f * mt->c[a]), zm = r[0] + I * r[1] + cm;
+    double complex zb = vo_attach_side_z(mt, (int)a, f), t = zb / (zm + zb);
+    double complex z = vo_mount_series_rate(zm, zb) - cm;
+    r[0] = creal(z);
+    r[1] = cimag(z);
+    if (dz)
+        *dz = t * t;
+}
+
 static double complex *ab_rate(const vibopt_harmonic *w) { return w->ab; }
 static double complex *ab_d(const vibopt_harmonic *w, size_t na) { return w->ab + na; }
 static double complex *ab_X(const vibopt_harmonic *w, size_t na) { return w->ab + 2 * na; }
@@ -1183,8 +1201,10 @@ static vibopt_status ampl_solve(void *ctx, const double *A, const double *lnA, d
     for (size_t q = 0; q < na; q++) {
         if (lnA[q] == w->al[q])   /* the same amplitude at this point: the same rate */
             continue;
-        double *r = (double *)(w->rate + ab_axis(w, na, q));
+        size_t j = ab_axis(w, na, q);
+        double *r = (double *)(w->rate + j);
         vo_hampl_rate(w->ampl, q, lnA[q], r, r + 1);
+        ampl_pair(&c->p->mounts[j / 3], j % 3, c->f, r, NULL);
         w->al[q] = lnA[q];
     }
     if (!(w->abase && ampl_update(w, c->p))) {
@@ -1322,8 +1342,17 @@ static void ampl_jac(void *ctx, const size_t *S, size_t m, const double *lnA, do
     const double *Wp = (const double *)(moved ? B : P), *ad = (const double *)w->ad;
     for (size_t jj = 0; jj < m; jj++) {   /* the products by hand on the parts */
         size_t r = S[jj], kr = ab_index(w, na, r);
-        double sr, si;
+        double sr, si, zr[2];
         vo_hampl_slope(w->ampl, r, lnA[r], &sr, &si);
+        size_t jr = ab_axis(w, na, r);
+        if (c->p->mounts[jr / 3].att.present) {   /* the pair's slope: d pair / d zm times it */
+            double complex dz;
+            vo_hampl_rate(w->ampl, r, lnA[r], zr, zr + 1);
+            ampl_pair(&c->p->mounts[jr / 3], jr % 3, c->f, zr, &dz);
+            double complex sz = dz * (sr + I * si);
+            sr = creal(sz);
+            si = cimag(sz);
+        }
         double dr = ad[2 * r] * sr - ad[2 * r + 1] * si, di = ad[2 * r] * si + ad[2 * r + 1] * sr;
         for (size_t ii = 0; ii < m; ii++) {
             size_t q = S[ii], kq = ab_index(w, na, q);
@@ -1682,6 +1711,26 @@ static void finish_peaks(vibopt_harmonic_result *r)
         r->peak_transmissibility = NAN;
 }
 
+/* isolation_db of an amplitude axis with an attachment at each grid point's own amplitude
+ * (the converged |d| its rate belongs to), not the modes' */
+static void ampl_isolation(const vibopt_problem *p, vibopt_harmonic_result *r)
+{
+    size_t nm = p->nmounts;
+    for (size_t m = 0; m < nm; m++)
+        for (size_t a = 0; a < 3; a++) {
+            const vo_mount *mt = &p->mounts[m];
+            if (!mt->att.present || mt->dyn[a].kind != VO_DYN_AMPL)
+                continue;
+            for (size_t i = 0; i < r->npoints; i++) {
+                double f = r->freq_hz[i], re, im;
+                vo_dyn_g_amp(&mt->dyn[a], f, r->deflection[(i * nm + m) * 3 + a], &re, &im);
+                double complex zm = mt->k[a] * (re + I * im) + I * (2 * VO_PI * f * mt->c[a]);
+                r->isolation_db[(i * nm + m) * 3 + a] =
+                    20 * log10(cabs(1 + vo_attach_side_z(mt, (int)a, f) / zm));
+            }
+        }
+}
+
 vibopt_status vibopt_harmonic_run(vibopt_harmonic *w, const vibopt_problem *p,
                                   const vibopt_system *s, size_t idx)
 {
@@ -1728,8 +1777,10 @@ vibopt_status vo_harmonic_run_nat(vibopt_harmonic *w, const vibopt_problem *p,
         collect_peaks(r, i);
     }
     finish_peaks(r);
-    if (r->isolation_db)   /* at the rates the sweep ran on (an operating point's tangents) */
+    if (r->isolation_db) {   /* at the rates the sweep ran on (an operating point's tangents) */
         vo_attach_isolation_grid(p, r->freq_hz, r->npoints, r->isolation_db);
+        ampl_isolation(p, r);
+    }
     r->valid = 1;
     w->errmsg[0] = '\0';
     return VIBOPT_OK;
