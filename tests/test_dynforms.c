@@ -317,6 +317,30 @@ static void modes_should_use_the_first_entry_or_the_chosen_amplitude(void **stat
     vibopt_problem_free(p);
 }
 
+/* dynamic_amplitude reaches the catalogue parts' amplitude lists too: a mount the optimiser
+ * gives such a part takes the chosen amplitudes, not the part's first and last entries. */
+static void chosen_amplitudes_should_reach_the_catalogue_parts(void **state)
+{
+    (void)state;
+    char tail[1024];
+    snprintf(tail, sizeof tail,
+             "dynamic_amplitude: {modes: 0.3 mm, shock: 0.5 mm}\n"
+             "design:\n"
+             "  variables: [{name: s, mounts: [m1], param: stiffness.scale, min: 0.5, max: 2}]\n"
+             "  catalogue:\n"
+             "    - {part: P1, stiffness: [100 N/mm, 100 N/mm, 250 N/mm], dynamic: %s}\n"
+             "  objective: {decoupling: 1}\n", ampl_form);
+    vibopt_problem *p = load_sdof("{ratio: 1.1}", tail);
+    const vo_dyn *d = &p->design.parts[0].dyn[2];
+    assert_int_equal(d->kind, VO_DYN_AMPL);
+    assert_rel(d->a_modes, 3e-4, 1e-15, "the part's modes amplitude");
+    assert_rel(d->a_shock, 5e-4, 1e-15, "the part's shock amplitude");
+    vo_mount m = p->mounts[0];
+    vo_mount_take_part(&m, &p->design.parts[0]);
+    assert_true(m.dyn[2].a_modes == d->a_modes && m.dyn[2].a_shock == d->a_shock);
+    vibopt_problem_free(p);
+}
+
 /* Shocks take the last entry (dynamic_amplitude: {shock: A} another): the shock's mounts at
  * k Re g(f1, A) with c += Im g(f1, A) k / (2 pi f1). */
 static void shock_rates_should_use_the_last_entry_or_the_chosen_amplitude(void **state)
@@ -618,6 +642,116 @@ static void objective_terms_should_use_the_same_fixed_point(void **state)
     vibopt_problem_free(p);
 }
 
+/* One workspace run on problems whose amplitude lists differ from those it was made from
+ * (the optimiser's catalogue stage gives mounts parts with other lists, or with lists where
+ * the mounts had none) answers as a workspace made from each: every point at its own fixed
+ * point, each mount's w deflection the same. */
+static void harmonic_should_follow_the_amplitude_lists_of_the_problem_it_runs_on(void **state)
+{
+    (void)state;
+    const char *forms[4] = {"{w: {ratio: 1.05, loss_factor: 0.04}}", ampl_form,
+                            "{w: {amplitudes: [{amplitude: 0.05 mm, ratio: 1.0, "
+                            "loss_factor: 0.02}, {amplitude: 0.2 mm, ratio: 1.2, "
+                            "loss_factor: 0.1}, {amplitude: 2 mm, ratio: 1.9, "
+                            "loss_factor: 0.45}]}}",
+                            "{w: {ratio: 1.05, loss_factor: 0.04}}"};
+    vibopt_problem *p0 = load_sdof(forms[0], ampl_tail);
+    vibopt_system *s0 = vibopt_system_create(p0);
+    vibopt_harmonic *w = vibopt_harmonic_create(p0);   /* made without amplitude axes */
+    assert_non_null(w);
+    for (int k = 1; k < 4; k++) {
+        vibopt_problem *p = load_sdof(forms[k], ampl_tail);
+        vibopt_system *s = vibopt_system_create(p);
+        vibopt_harmonic *fresh = vibopt_harmonic_create(p);
+        assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+        assert_int_equal(vibopt_harmonic_run(fresh, p, s, 0), VIBOPT_OK);
+        assert_int_equal(vibopt_harmonic_run(w, p, s, 0), VIBOPT_OK);
+        const vibopt_harmonic_result *a = vibopt_harmonic_get(w, 0);
+        const vibopt_harmonic_result *b = vibopt_harmonic_get(fresh, 0);
+        assert_int_equal(a->npoints, b->npoints);
+        for (size_t i = 0; i < a->npoints; i++)
+            assert_rel(a->deflection[(i * 4 + 0) * 3 + 2], b->deflection[(i * 4 + 0) * 3 + 2],
+                       1e-12, "w deflection as a workspace made from the problem");
+        vibopt_harmonic_free(fresh);
+        vibopt_system_free(s);
+        vibopt_problem_free(p);
+    }
+    vibopt_harmonic_free(w);
+    vibopt_system_free(s0);
+    vibopt_problem_free(p0);
+}
+
+/* The SDOF with every mount on an attachment (kb along w): each amplitude axis' rate is the
+ * series pair's, zm zb / (zm + zb), zm = KW g(A) at the pair's |d| (the mount's deflection
+ * across the pair, as everywhere). An amplitude list whose two entries are equal answers as
+ * its constant form; a real one sits at the scalar fixed point |F / (4 z(A) - w^2 m)| = A
+ * (bisection here); isolation_db is 20 log10 |1 + kb / zm(A)| at that A. */
+static void harmonic_should_put_an_amplitude_axis_in_series_with_its_attachment(void **state)
+{
+    (void)state;
+    const double kb = 400e3;
+    const char *att = "attachment: {stiffness: [1000 N/mm, 1000 N/mm, 400 N/mm]}";
+    char forms[2][512], tail[256];
+    snprintf(forms[0], sizeof forms[0], "{w: {ratio: 1.05, loss_factor: 0.04}}, %s", att);
+    snprintf(forms[1], sizeof forms[1], "{w: {amplitudes: [{amplitude: 0.1 mm, ratio: 1.05, "
+             "loss_factor: 0.04}, {amplitude: 1 mm, ratio: 1.05, loss_factor: 0.04}]}}, %s", att);
+    snprintf(tail, sizeof tail, "%s", ampl_tail);
+    vibopt_harmonic_result const *res[2];
+    vibopt_problem *p[3];
+    vibopt_system *s[3];
+    vibopt_harmonic *w[3];
+    for (int k = 0; k < 2; k++) {
+        p[k] = load_sdof(forms[k], tail);
+        s[k] = vibopt_system_create(p[k]);
+        w[k] = vibopt_harmonic_create(p[k]);
+        assert_int_equal(vibopt_system_run(s[k], p[k]), VIBOPT_OK);
+        assert_int_equal(vibopt_harmonic_run(w[k], p[k], s[k], 0), VIBOPT_OK);
+        res[k] = vibopt_harmonic_get(w[k], 0);
+    }
+    assert_int_equal(res[0]->npoints, res[1]->npoints);
+    for (size_t i = 0; i < res[0]->npoints; i++) {
+        assert_rel(res[1]->deflection[(i * 4 + 0) * 3 + 2], res[0]->deflection[(i * 4 + 0) * 3 + 2],
+                   1e-12, "equal entries: the constant form's deflection");
+        assert_rel(res[1]->isolation_db[(i * 4 + 0) * 3 + 2],
+                   res[0]->isolation_db[(i * 4 + 0) * 3 + 2], 1e-12, "and its isolation_db");
+    }
+    /* a real list: the scalar fixed point of the pair */
+    char form[512];
+    snprintf(form, sizeof form, "%s, %s", ampl_form, att);
+    p[2] = load_sdof(form, tail);
+    s[2] = vibopt_system_create(p[2]);
+    w[2] = vibopt_harmonic_create(p[2]);
+    assert_int_equal(vibopt_system_run(s[2], p[2]), VIBOPT_OK);
+    assert_int_equal(vibopt_harmonic_run(w[2], p[2], s[2], 0), VIBOPT_OK);
+    const vibopt_harmonic_result *r = vibopt_harmonic_get(w[2], 0);
+    size_t inside = 0;
+    for (size_t i = 0; i < r->npoints; i++) {
+        double f = r->freq_hz[i], om = 2 * M_PI * f, lo = log(1e-7), hi = log(1e-1);
+        for (int it = 0; it < 200; it++) {   /* |d(A)| - A changes sign once here */
+            double A = exp(0.5 * (lo + hi));
+            double complex zm = KW * ampl_g(A), z = zm * kb / (zm + kb);
+            if (250 / cabs(4 * z - om * om * MASS) > A)
+                lo = 0.5 * (lo + hi);
+            else
+                hi = 0.5 * (lo + hi);
+        }
+        double A = exp(0.5 * (lo + hi));
+        assert_rel(r->deflection[(i * 4 + 0) * 3 + 2], A, 1e-7, "the pair's fixed point");
+        assert_rel(r->isolation_db[(i * 4 + 0) * 3 + 2],
+                   20 * log10(cabs(1 + kb / (KW * ampl_g(A)))), 1e-7, "isolation_db at A");
+        inside += A > 1.1e-4 && A < 0.9e-3;
+    }
+    assert_true(inside > 10);   /* the rate does move with the amplitude there */
+    size_t solves, points;   /* Newton's steps on the pair's exact Jacobian: a few a point */
+    vo_harmonic_ampl_totals(w[2], &solves, &points);
+    assert_true(solves < 6 * points);
+    for (int k = 0; k < 3; k++) {
+        vibopt_harmonic_free(w[k]);
+        vibopt_system_free(s[k]);
+        vibopt_problem_free(p[k]);
+    }
+}
+
 /* Not converging: VIBOPT_ENUMERIC naming harmonic, frequency, mount and axis. */
 static void harmonic_should_fail_naming_the_axis_that_does_not_converge(void **state)
 {
@@ -889,6 +1023,54 @@ static void reader_should_warn_of_a_large_one_pole_ratio_in_an_entry(void **stat
     vibopt_problem_free(p);
 }
 
+/* The one-pole warning (contract 10.3) covers every form a mount may run on: an
+ * attachment's, and a catalogue part's the optimiser may give a mount (once: a mount that
+ * names the part is warned of it, the part then not again). */
+static void reader_should_warn_of_a_large_one_pole_ratio_of_a_part_or_an_attachment(
+    void **state)
+{
+    (void)state;
+    static const char *text =
+        "vibopt: 1\n"
+        "units: {length: mm, stiffness: N/mm}\n"
+        "bodies:\n"
+        "  - {name: e, mass: 100 kg, cog: [0, 0, 0], inertia: {Ixx: 5, Iyy: 6, Izz: 7}}\n"
+        "mounts:\n"
+        "  - {name: m1, position: [200, 150, 0], stiffness: [100, 100, 250], attachment: "
+        "{stiffness: [2000, 2000, 2000], dynamic: {w: {hydro: {peak_frequency: 11 Hz, "
+        "peak_loss_angle: 45 deg}}}}}\n"
+        "  - {name: m2, position: [200, -150, 0], stiffness: [100, 100, 250], part: P2}\n"
+        "  - {name: m3, position: [-200, 150, 0], stiffness: [100, 100, 250]}\n"
+        "  - {name: m4, position: [-200, -150, 0], stiffness: [100, 100, 250]}\n"
+        "design:\n"
+        "  variables: [{name: s, mounts: [m1], param: stiffness.scale, min: 0.5, max: 2}]\n"
+        "  catalogue:\n"
+        "    - {part: P1, stiffness: [100 N/mm, 100 N/mm, 250 N/mm], dynamic: {w: {hydro: "
+        "{peak_frequency: 11 Hz, peak_loss_angle: 50 deg}}}}\n"
+        "    - {part: P2, stiffness: [100 N/mm, 100 N/mm, 250 N/mm], dynamic: {w: {hydro: "
+        "{peak_frequency: 12 Hz, peak_loss_angle: 55 deg}}}}\n"
+        "  objective: {decoupling: 1}\n";
+    vibopt_problem *p = vibopt_problem_create();
+    assert_int_equal(vibopt_problem_load_string(p, text, strlen(text), "w.problem"),
+                     VIBOPT_OK);
+    const char *want[3] = {"mounts[0].attachment.dynamic: the one-pole hydromount of axis w "
+                           "(peak loss angle 45 deg at 11 Hz) implies a high-frequency ratio "
+                           "r = 5.8",
+                           "mounts[1].dynamic: the one-pole hydromount of axis w (peak loss "
+                           "angle 55 deg at 12 Hz) implies a high-frequency ratio r = 10",
+                           "design.catalogue[0].dynamic: the one-pole hydromount of axis w "
+                           "(peak loss angle 50 deg at 11 Hz) implies a high-frequency ratio "
+                           "r = 7.5"};
+    size_t n = vibopt_problem_warning_count(p);
+    for (size_t i = 0; n != 3 && i < n; i++)
+        print_message("warning %zu: %s\n", i, vibopt_problem_warning(p, i));
+    assert_int_equal(n, 3);
+    for (size_t i = 0; i < 3; i++)
+        if (!strstr(vibopt_problem_warning(p, i), want[i]))
+            fail_msg("warning %zu: %s", i, vibopt_problem_warning(p, i));
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -898,17 +1080,21 @@ int main(void)
         cmocka_unit_test(loss_angle_should_interpolate_as_an_angle),
         cmocka_unit_test(amplitude_list_should_interpolate_in_log_amplitude),
         cmocka_unit_test(modes_should_use_the_first_entry_or_the_chosen_amplitude),
+        cmocka_unit_test(chosen_amplitudes_should_reach_the_catalogue_parts),
         cmocka_unit_test(shock_rates_should_use_the_last_entry_or_the_chosen_amplitude),
         cmocka_unit_test(fixed_point_should_converge_where_the_plain_iteration_diverges),
         cmocka_unit_test(harmonic_should_sit_at_the_scalar_amplitude_fixed_point),
         cmocka_unit_test(objective_terms_should_use_the_same_fixed_point),
         cmocka_unit_test(harmonic_should_fail_naming_the_axis_that_does_not_converge),
+        cmocka_unit_test(harmonic_should_follow_the_amplitude_lists_of_the_problem_it_runs_on),
+        cmocka_unit_test(harmonic_should_put_an_amplitude_axis_in_series_with_its_attachment),
         cmocka_unit_test(harmonic_should_converge_on_strongly_softening_rates),
         cmocka_unit_test(newton_should_find_the_same_fixed_point_in_fewer_solves),
         cmocka_unit_test(newton_should_take_the_fixed_point_from_the_first_entries_where_there_are_three),
         cmocka_unit_test(newton_should_start_at_the_first_entries_and_fall_back_when_singular),
         cmocka_unit_test(reader_should_take_every_axis_storage_rate_per_axis),
         cmocka_unit_test(reader_should_warn_of_a_large_one_pole_ratio_in_an_entry),
+        cmocka_unit_test(reader_should_warn_of_a_large_one_pole_ratio_of_a_part_or_an_attachment),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -74,6 +74,18 @@ static vibopt_status read_angle(vo_pctx *c, struct fy_node *x, double *phi)
     return VIBOPT_OK;
 }
 
+/* A table's ratio (a storage rate's too, over the axis' stiffness) and loss factor keep the
+ * plausibility ceilings of the keys ratio: and loss_factor: (vibopt(5)): a storage rate
+ * written in N/m under units: {stiffness: N/mm} is a ratio of some hundreds. */
+static vibopt_status row_ceiling(vo_pctx *c, struct fy_node *x, const char *key,
+                                 const char *what, double v)
+{
+    char why[VO_UNITS_ERR_MAX];
+    if (vo_units_plausible(VO_Q_NONE, key, v, why, sizeof why))
+        return VIBOPT_OK;
+    return vo_perr(c, x, "%s: %s", what, why);
+}
+
 /* one row [f, ratio or storage rate, loss factor or angle] of a table into R[0..3) */
 static vibopt_status read_row(vo_pctx *c, struct fy_node *row, const table_cols *tc,
                               double R[3])
@@ -99,6 +111,11 @@ static vibopt_status read_row(vo_pctx *c, struct fy_node *row, const table_cols 
             VO_TRY(read_angle(c, x, &R[2]));
         else
             VO_TRY(vo_pnum_node(c, x, VO_Q_NONE, VO_NONNEG, &R[2]));
+        if (j == 1)   /* the ceilings of ratio: and loss_factor: */
+            VO_TRY(row_ceiling(c, x, "ratio", tc->storage ? "as a ratio to the axis' "
+                               "stiffness (is the unit right?)" : "as a ratio", R[1]));
+        else if (j == 2 && !tc->angle)
+            VO_TRY(row_ceiling(c, x, "loss_factor", "as a loss factor", R[2]));
         vo_ppop(c, m);
     }
     return VIBOPT_OK;
@@ -209,6 +226,13 @@ static vibopt_status read_track(vo_pctx *c, struct fy_node *n, vo_dyn *d)
                        vo_pshow(c, VO_Q_FREQUENCY, fn, a, sizeof a),
                        vo_pshow(c, VO_Q_FREQUENCY, ft, b, sizeof b), fn / ft);
     }
+    if (!(r >= 1)) {   /* Im g = (r - 1) 2 zeta x / |1 - x^2 + 2 i zeta x|^2 */
+        struct fy_node *k, *v = vo_pget(n, "high_frequency_ratio", &k);
+        vo_ppush_key(c, "high_frequency_ratio", k);
+        return vo_perr(c, v, "the high-frequency ratio r = g(inf) must be >= 1, got %g: below "
+                             "1 the track's loss angle is negative at every frequency (the "
+                             "mount would give energy)", r);
+    }
     vo_dyn_track_set(d, ft, zeta, fn, r);
     if (!(d->rho > 0))
         return vo_perr(c, n, "the inertia track's low-frequency asymptote rho = (1 - r b^2) / "
@@ -245,6 +269,13 @@ static vibopt_status read_hydro(vo_pctx *c, struct fy_node *n, vo_dyn *d)
                        phi * 180 / VO_PI);
     }
     vo_dyn_hydro_set(d, fp, phi);
+    char why[VO_UNITS_ERR_MAX];
+    if (!vo_units_plausible(VO_Q_NONE, "high_frequency_ratio", d->r, why, sizeof why)) {
+        struct fy_node *k, *v = vo_pget(n, "peak_loss_angle", &k);
+        vo_ppush_key(c, "peak_loss_angle", k);
+        return vo_perr(c, v, "%g deg implies a high-frequency ratio r: %s", phi * 180 / VO_PI,
+                       why);
+    }
     return VIBOPT_OK;
 }
 
@@ -282,6 +313,11 @@ static vibopt_status read_form(vo_pctx *c, struct fy_node *n, double ks, vo_dyn 
         VO_TRY(read_hydro(c, vh, d));
     } else if (ka) {
         m = vo_ppush_key(c, "amplitudes", ka);
+        if (c->in_attachment)   /* its amplitude would be the attachment's own deflection's,
+                                 * which no harmonic iterates on */
+            return vo_perr(c, ka, "an attachment's rates cannot depend on amplitude (amplitude "
+                                  "lists are a mount's own); give the attachment ratio and "
+                                  "loss_factor, table, or hydro");
         VO_TRY(read_amplitudes(c, va, ks, d));
     } else {
         VO_TRY(read_const(c, n, d));
@@ -376,8 +412,22 @@ vibopt_status vo_parse_dynamic(vo_pctx *c, struct fy_node *item, vo_mount *mt)
     return VIBOPT_OK;
 }
 
+/* dynamic_amplitude's amplitudes onto the amplitude lists of the three axes d */
+static void set_amplitudes(vo_dyn *d, int has_m, double am, int has_s, double as)
+{
+    for (int a = 0; a < 3; a++) {
+        if (d[a].kind != VO_DYN_AMPL)
+            continue;
+        if (has_m)
+            d[a].a_modes = am;
+        if (has_s)
+            d[a].a_shock = as;
+    }
+}
+
 /* the top-level dynamic_amplitude: {modes: A, shock: A} (contract 10.2) onto every
- * amplitude-dependent axis; the defaults (first and last entry) were set by the reader */
+ * amplitude-dependent axis, the catalogue parts' too (a mount the optimiser gives one takes
+ * its lists); the defaults (first and last entry) were set by the reader */
 vibopt_status vo_parse_dynamic_amplitude(vo_pctx *c, struct fy_node *root)
 {
     struct fy_node *k, *n = vo_pget(root, "dynamic_amplitude", &k);
@@ -391,15 +441,9 @@ vibopt_status vo_parse_dynamic_amplitude(vo_pctx *c, struct fy_node *root)
     VO_TRY(vo_pnum(c, n, "shock", VO_Q_LENGTH, VO_POS, &as, &has_s));
     vibopt_problem *p = c->p;
     for (size_t i = 0; i < p->nmounts; i++)
-        for (int a = 0; a < 3; a++) {
-            vo_dyn *d = &p->mounts[i].dyn[a];
-            if (d->kind != VO_DYN_AMPL)
-                continue;
-            if (has_m)
-                d->a_modes = am;
-            if (has_s)
-                d->a_shock = as;
-        }
+        set_amplitudes(p->mounts[i].dyn, has_m, am, has_s, as);
+    for (size_t i = 0; i < p->design.nparts; i++)   /* read before the mounts */
+        set_amplitudes(p->design.parts[i].dyn, has_m, am, has_s, as);
     vo_ppop(c, m);
     return VIBOPT_OK;
 }
