@@ -1,10 +1,11 @@
 /* test_attach.c: attachment compliance (contract 10.6): the series pair against closed
  * forms and independent solves written here: the series SDOF's mode and static deflection
  * (and the pair's split), isolation_db with dynamic forms on both sides, a harmonic response
- * against a complex SDOF, a curved mount in series against a scalar root, a shock against
- * an RK4 on the linear series pair; shocks on pairs with damping or dynamic rates (the node
- * between mount and attachment a state) against RK4s of the 3-state system and the
- * rigid-attachment limit; a catalogue part's attachment (modes, the optimiser's design). */
+ * against a complex SDOF (also with an amplitude-dependent axis in series), a curved mount
+ * in series against a scalar root, a shock against an RK4 on the linear series pair; shocks
+ * on pairs with damping or dynamic rates (the node between mount and attachment a state)
+ * against RK4s of the 3-state system and the rigid-attachment limit; a catalogue part's
+ * attachment (modes, the optimiser's design). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -201,6 +202,54 @@ static void harmonic_should_match_a_complex_sdof(void **state)
     double complex gm = 100e3 * hydro_g(11, 35 * M_PI / 180, fb), gb = 400e3 * table_g(fb);
     assert_rel(fb, sqrt(4 * creal(gm * gb / (gm + gb)) / MASS) / (2 * M_PI), 1e-9,
                "frequency-consistent bounce of the series pair");
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
+/* An amplitude-dependent w (contract 10.2) in series with an attachment: entries at 0.01 mm
+ * and 1 mm, Re g and Im g linear in log(amplitude) between them, the ends held; the mount's
+ * damping and the attachment's in the pair. */
+#define AMPL_MOUNT "stiffness: [100, 100, 100], damping: [0.2, 0.2, 0.2], dynamic: {w: " \
+                   "{amplitudes: [{amplitude: 0.01 mm, ratio: 1.6, loss_factor: 0.05}, " \
+                   "{amplitude: 1 mm, ratio: 1.1, loss_factor: 0.2}]}}, attachment: " \
+                   "{stiffness: [400, 400, 400], damping: [0.5, 0.5, 0.5]}"
+
+static double complex ampl_zm(double f, double A)
+{
+    double lo = log(0.01e-3), hi = log(1e-3), u = fmin(fmax(log(A), lo), hi);
+    double t = (u - lo) / (hi - lo);
+    double complex g = (1 - t) * 1.6 * (1 + 0.05 * I) + t * 1.1 * (1 + 0.2 * I);
+    return 100e3 * g + I * 2 * M_PI * f * 200;
+}
+
+/* The bounce SDOF on four such pairs: at every grid point the solver's converged amplitude
+ * A of w is a fixed point of the series SDOF written here, |F0 / (4 z_eff(A) - w^2 M)| = A,
+ * with z_eff(A) = z_m(A) z_b / (z_m(A) + z_b); its force and isolation_db are the pair's at A.
+ * (Before: the fixed point took the mount's k g(f, A) alone, the attachment left out, and
+ * isolation_db the first entry's rate.) */
+static void amplitude_axis_in_series_should_match_a_series_fixed_point(void **state)
+{
+    (void)state;
+    char buf[4096];
+    const char *h = "harmonics:\n  - {name: h, body: b, force: [0, 0, 200 N], range: [2 Hz, "
+                    "30 Hz], points: 29}\n";
+    vibopt_problem *p = load(four_mounts(buf, sizeof buf, AMPL_MOUNT, h));
+    vibopt_analysis *a = analyse(p);
+    const vibopt_harmonic_result *r = vibopt_harmonic_get(vibopt_analysis_harmonic(a), 0);
+    assert_non_null(r->isolation_db);
+    int inside = 0;
+    for (size_t i = 0; i < r->npoints; i++) {
+        double f = r->freq_hz[i], om = 2 * M_PI * f, A = r->deflection[(i * 4 + 0) * 3 + 2];
+        double complex zm = ampl_zm(f, A), zb = 400e3 + I * 2 * M_PI * f * 500;
+        double complex ze = zm * zb / (zm + zb), X = 200 / (4 * ze - om * om * MASS);
+        assert_rel(A, cabs(X), 1e-7, "the converged amplitude is the series SDOF's");
+        assert_rel(r->amplitude[i * 6 + 2], cabs(X), 1e-7, "z amplitude");
+        assert_rel(r->force[(i * 4 + 1) * 3 + 2], cabs(ze * X), 1e-7, "pair force");
+        assert_rel(r->isolation_db[(i * 4 + 2) * 3 + 2], 20 * log10(cabs(1 + zb / zm)), 1e-7,
+                   "isolation_db at the converged amplitude");
+        inside += A > 0.02e-3 && A < 0.9e-3;   /* between the entries: the rate moved */
+    }
+    assert_true(inside > 5);
     vibopt_analysis_free(a);
     vibopt_problem_free(p);
 }
@@ -846,6 +895,7 @@ int main(void)
         cmocka_unit_test(series_sdof_should_have_the_series_rate_mode_and_static_deflection),
         cmocka_unit_test(isolation_db_should_be_20_log10_of_one_plus_kb_over_km),
         cmocka_unit_test(harmonic_should_match_a_complex_sdof),
+        cmocka_unit_test(amplitude_axis_in_series_should_match_a_series_fixed_point),
         cmocka_unit_test(curved_mount_in_series_should_match_a_scalar_solve),
         cmocka_unit_test(shock_should_match_an_rk4_on_the_linear_series_pair),
         cmocka_unit_test(damped_pair_on_a_rigid_attachment_should_match_the_mount_alone),

@@ -45,6 +45,16 @@ double complex vo_attach_mount_z(const vo_mount *m, int a, double f)
     return m->k[a] * g + I * (2 * VO_PI * f * m->c[a]);
 }
 
+/* vo_attach_mount_z with an amplitude-dependent axis' rate at the amplitude A (m) */
+static double complex mount_z_amp(const vo_mount *m, int a, double f, double A)
+{
+    if (m->dyn[a].kind != VO_DYN_AMPL)
+        return vo_attach_mount_z(m, a, f);
+    double re, im;
+    vo_dyn_g_amp(&m->dyn[a], f, A, &re, &im);
+    return m->k[a] * (re + I * im) + I * (2 * VO_PI * f * m->c[a]);
+}
+
 double complex vo_attach_side_z(const vo_mount *m, int a, double f)
 {
     return m->att.k[a] * g_of(&m->att.dyn[a], f) + I * (2 * VO_PI * f * m->att.c[a]);
@@ -161,15 +171,20 @@ int vo_problem_has_attach(const vibopt_problem *p)
 }
 
 void vo_attach_isolation_grid(const vibopt_problem *p, const double *f, size_t np,
-                              double *out)
+                              const double *defl, double *out)
 {
     size_t nm = p->nmounts;
     for (size_t i = 0; i < np; i++)
         for (size_t m = 0; m < nm; m++)
-            for (int a = 0; a < 3; a++)
-                out[(i * nm + m) * 3 + (size_t)a] =
-                    p->mounts[m].att.present ? vo_attach_isolation_db(&p->mounts[m], a, f[i])
-                                             : NAN;
+            for (int a = 0; a < 3; a++) {
+                const vo_mount *mt = &p->mounts[m];
+                size_t k = (i * nm + m) * 3 + (size_t)a;
+                double A = defl ? defl[k] : 0;   /* an amplitude axis' converged |d| */
+                out[k] = mt->att.present
+                             ? 20 * log10(cabs(1 + vo_attach_side_z(mt, a, f[i]) /
+                                                       mount_z_amp(mt, a, f[i], A)))
+                             : NAN;
+            }
 }
 
 double vo_attach_isolation_min(const double *iso, size_t np, size_t nm, size_t m, int a)

@@ -114,11 +114,42 @@ vibopt_status vo_parse_attach(vo_pctx *c, struct fy_node *item, vo_mount *mt)
     return check_catalogue(c, item, mt);
 }
 
+/* The constraint takes isolation_db from the rates alone (vo_attach_isolation_sweep_min),
+ * without the harmonic's responses: an amplitude-dependent axis (contract 10.2) in series
+ * with an attachment has its rate, and so its isolation, at the response amplitude of each
+ * grid point, which the constraint does not have: refused, naming the mount or part. */
+static vibopt_status check_no_ampl(vo_pctx *c, struct fy_node *n)
+{
+    const vibopt_problem *p = c->p;
+    const vo_design *d = &p->design;
+    for (size_t i = 0; i < p->nmounts; i++)
+        for (int a = 0; p->mounts[i].att.present && a < 3; a++)
+            if (p->mounts[i].dyn[a].kind == VO_DYN_AMPL)
+                return vo_perr(c, n, "mount %s's axis %c has amplitude-dependent rates "
+                                     "(dynamic: amplitudes) in series with its attachment: "
+                                     "its isolation_db depends on the response amplitude, "
+                                     "which the constraint does not compute (results.json and "
+                                     "the harmonic's CSV give it)", p->mounts[i].name, "uvw"[a]);
+    int att = 0;   /* a part's forms reach a mount with an attachment */
+    for (size_t i = 0; i < p->nmounts; i++)
+        att |= p->mounts[i].att.present;
+    for (size_t i = 0; i < d->nparts; i++)
+        for (int a = 0; (att || d->parts[i].att.present) && a < 3; a++)
+            if (d->parts[i].dyn[a].kind == VO_DYN_AMPL)
+                return vo_perr(c, n, "catalogue part '%s' has amplitude-dependent rates "
+                                     "(dynamic: amplitudes) along %c and may sit in series "
+                                     "with an attachment: its isolation_db depends on the "
+                                     "response amplitude, which the constraint does not "
+                                     "compute", d->parts[i].name, "uvw"[a]);
+    return VIBOPT_OK;
+}
+
 vibopt_status vo_parse_cons_isolation(vo_pctx *c, struct fy_node *n, vo_constraint *k)
 {
     if (!vo_problem_has_attach(c->p))
         return vo_perr(c, n, "no mount has an attachment: isolation_db is the isolation "
                              "across a mount and its attachment (give a mount attachment: "
                              "{stiffness: [..]})");
+    VO_TRY(check_no_ampl(c, n));
     return vo_pnum(c, n, "min", VO_Q_NONE, VO_REQ, &k->min, &k->has_min);
 }

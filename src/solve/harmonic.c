@@ -1143,9 +1143,35 @@ static int ampl_update(vibopt_harmonic *w, const vibopt_problem *p)
     return 1;
 }
 
+/* Amplitude axis q's rate at log amplitude lnA into *rate: the mount's k_t g(f, A)
+ * (vo_hampl_rate); on a mount with an attachment (contract 10.6) the series pair's, with the
+ * mount's damping i w c_m in series and taken out again (C adds it back), as axis_rate.
+ * *ds (may be NULL): d rate / d (k_t g), 1 without an attachment. */
+static void ampl_rate(const vibopt_harmonic *w, const vibopt_problem *p, double f, size_t q,
+                      double lnA, double complex *rate, double complex *ds)
+{
+    size_t na = vo_hampl_count(w->ampl), j = ab_axis(w, na, q);
+    const vo_mount *mt = &p->mounts[j / 3];
+    double re, im;
+    vo_hampl_rate(w->ampl, q, lnA, &re, &im);
+    if (ds)
+        *ds = 1;
+    if (!mt->att.present) {
+        *rate = re + I * im;
+        return;
+    }
+    double complex iwc = I * (2 * VO_PI * f * mt->c[j % 3]);
+    double complex zm = re + I * im + iwc, zb = vo_attach_side_z(mt, (int)(j % 3), f);
+    *rate = vo_mount_series_rate(zm, zb) - iwc;
+    if (ds) {
+        double complex t = zb / (zm + zb);
+        *ds = t * t;
+    }
+}
+
 /* The fixed point's one solve (solve/harmonic_ampl.h): each amplitude axis' rate
- * k_t g(f, A_q) (vo_hampl_rate), the point solved (the update of its base where it can
- * be, else factorised), d[q] = |local deflection| of axis q. */
+ * k_t g(f, A_q) (ampl_rate: in series with an attachment), the point solved (the update of
+ * its base where it can be, else factorised), d[q] = |local deflection| of axis q. */
 static vibopt_status ampl_solve(void *ctx, const double *A, const double *lnA, double *d)
 {
     (void)A;   /* the rates interpolate in log amplitude */
@@ -1155,8 +1181,7 @@ static vibopt_status ampl_solve(void *ctx, const double *A, const double *lnA, d
     for (size_t q = 0; q < na; q++) {
         if (lnA[q] == w->al[q])   /* the same amplitude at this point: the same rate */
             continue;
-        double *r = (double *)(w->rate + ab_axis(w, na, q));
-        vo_hampl_rate(w->ampl, q, lnA[q], r, r + 1);
+        ampl_rate(w, c->p, c->f, q, lnA[q], w->rate + ab_axis(w, na, q), NULL);
         w->al[q] = lnA[q];
     }
     if (!(w->abase && ampl_update(w, c->p))) {
@@ -1296,6 +1321,11 @@ static void ampl_jac(void *ctx, const size_t *S, size_t m, const double *lnA, do
         size_t r = S[jj], kr = ab_index(w, na, r);
         double sr, si;
         vo_hampl_slope(w->ampl, r, lnA[r], &sr, &si);
+        double complex rr, ds;   /* an attachment's series: the chain rule's d rate / d (k g) */
+        ampl_rate(w, c->p, c->f, r, lnA[r], &rr, &ds);
+        double complex sl = ds * (sr + I * si);
+        sr = creal(sl);
+        si = cimag(sl);
         double dr = ad[2 * r] * sr - ad[2 * r + 1] * si, di = ad[2 * r] * si + ad[2 * r + 1] * sr;
         for (size_t ii = 0; ii < m; ii++) {
             size_t q = S[ii], kq = ab_index(w, na, q);
@@ -1701,7 +1731,7 @@ vibopt_status vo_harmonic_run_nat(vibopt_harmonic *w, const vibopt_problem *p,
     }
     finish_peaks(r);
     if (r->isolation_db)   /* at the rates the sweep ran on (an operating point's tangents) */
-        vo_attach_isolation_grid(p, r->freq_hz, r->npoints, r->isolation_db);
+        vo_attach_isolation_grid(p, r->freq_hz, r->npoints, r->deflection, r->isolation_db);
     r->valid = 1;
     w->errmsg[0] = '\0';
     return VIBOPT_OK;
