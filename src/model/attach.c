@@ -66,6 +66,12 @@ double complex vo_attach_axis_z(const vo_mount *m, int a, double f)
     return m->att.present ? vo_mount_series_rate(zm, vo_attach_side_z(m, a, f)) : zm;
 }
 
+double complex vo_attach_axis_z_amp(const vo_mount *m, int a, double f, double A)
+{
+    double complex zm = mount_z_amp(m, a, f, A);
+    return m->att.present ? vo_mount_series_rate(zm, vo_attach_side_z(m, a, f)) : zm;
+}
+
 double vo_attach_storage(const vo_mount *m, int a, double f)
 {
     double complex zm = m->k[a] * g_of(&m->dyn[a], f);

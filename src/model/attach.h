@@ -37,6 +37,11 @@ double _Complex vo_attach_side_z(const struct vo_mount *m, int a, double f);
  * damping included); the mount's own vo_attach_mount_z without an attachment. */
 double _Complex vo_attach_axis_z(const struct vo_mount *m, int a, double f);
 
+/* vo_attach_axis_z_amp: vo_attach_axis_z with an amplitude-dependent axis' (contract 10.2)
+ * mount rate at the amplitude A (m) of its deflection, as a harmonic's fixed point takes it
+ * (any mount: the mount's own rate without an attachment). */
+double _Complex vo_attach_axis_z_amp(const struct vo_mount *m, int a, double f, double A);
+
 /* vo_attach_storage: the series pair's storage rate at f for the undamped modes,
  * Re(k g(f) kb gb(f) / (k g(f) + kb gb(f))) with k the mount's current rate (no loss factor,
  * no viscous damping: the modes' rule of contract 6.4). */

@@ -107,7 +107,9 @@ static void ratio_cell(FILE *f, double v)
 
 /* Phase (rad) of mount m's transmitted force per local axis at frequency f: the DOF
  * response rebuilt from its amplitude and phase (xr, xi: scratch of n), mapped to the
- * mount's local deflection, times (k (1 + i eta) + i omega c) as the solver does. */
+ * mount's local deflection, times the axis' complex rate as the solver takes it: k g(f)
+ * (a dynamic form, an amplitude list's at the converged |d|) or k (1 + i eta), + i omega c,
+ * the series pair's with an attachment. */
 static void force_phase(const vibopt_problem *p, const vibopt_harmonic_result *r, size_t i,
                         size_t m, double *xr, double *xi, double ph[3])
 {
@@ -117,12 +119,13 @@ static void force_phase(const vibopt_problem *p, const vibopt_harmonic_result *r
         xi[k] = r->amplitude[i * n + k] * sin(r->phase[i * n + k]);
     }
     const vo_mount *mt = &p->mounts[m];
-    double dr[3], di[3], om = 2 * VO_PI * r->freq_hz[i];
+    double dr[3], di[3];
     vo_mount_local(p, mt, xr, dr);
     vo_mount_local(p, mt, xi, di);
     for (int a = 0; a < 3; a++) {
-        double complex z = mt->att.present ? vo_attach_axis_z(mt, a, r->freq_hz[i])
-                                           : mt->k[a] * (1 + I * mt->eta) + I * om * mt->c[a];
+        double complex z = vo_attach_axis_z_amp(mt, a, r->freq_hz[i],
+                                                r->deflection[(i * r->nmounts + m) * 3 +
+                                                              (size_t)a]);
         double complex fl = z * (dr[a] + I * di[a]);
         ph[a] = cabs(fl) > 0 ? carg(fl) : 0.0;
     }

@@ -1,8 +1,8 @@
 #!/bin/sh
 # attach.sh: attachment compliance at the command level (contract 10.6): results.json's
 # isolation_db per mount and harmonic (null for a mount without attachment), the CSV's
-# MOUNT.isolation_db_u|v|w columns, nothing of it in a file without attachments, and a shock
-# on a damped series pair.
+# MOUNT.isolation_db_u|v|w columns, nothing of it in a file without attachments, a shock
+# on a damped series pair, and the CSV's force phases of dynamic and attached axes.
 # usage: sh tests/cli/attach.sh ./vibopt   (from the repository root)
 VIBOPT=${1:-./vibopt}
 . "$(dirname "$0")/common.shlib"
@@ -37,6 +37,55 @@ assert s["method"] == "integrated", s["method"]
 for m in s["mounts"]:
     assert all(math.isfinite(v) and v > 0 for v in m["peak_force"]), m
     assert all(math.isfinite(v) and v > 0 for v in m["peak_deflection"]), m
+PY
+
+# the harmonic CSV's force phases are the force's the solver computed, arg(z d) with the
+# axis' own complex rate z: a one-pole hydromount's k g(f) + i w c (the phase took
+# k (1 + i eta) + i w c, the dynamic form left out: 0.7 rad off near its loss peak), and an
+# amplitude list in series with an attachment at the converged amplitude. Four equal mounts
+# in the COG's plane: the bounce is an SDOF, every mount's w deflection is z.
+cat >"$T/ph.problem" <<'P'
+vibopt: 1
+units: {length: mm, stiffness: N/mm, damping: N*s/mm}
+bodies:
+  - {name: b, mass: 100 kg, cog: [0, 0, 0], inertia: {Ixx: 10, Iyy: 10, Izz: 10}}
+mounts:
+  - {name: m1, position: [100, 100, 0], stiffness: [100, 100, 100], damping: [0.2, 0.2, 0.2],
+     dynamic: {hydro: {peak_frequency: 11 Hz, peak_loss_angle: 35 deg}}}
+  - {name: m2, position: [-100, 100, 0], stiffness: [100, 100, 100], damping: [0.2, 0.2, 0.2],
+     dynamic: {hydro: {peak_frequency: 11 Hz, peak_loss_angle: 35 deg}}}
+  - {name: m3, position: [100, -100, 0], stiffness: [100, 100, 100], damping: [0.2, 0.2, 0.2],
+     dynamic: {hydro: {peak_frequency: 11 Hz, peak_loss_angle: 35 deg}}}
+  - {name: m4, position: [-100, -100, 0], stiffness: [100, 100, 100], damping: [0.2, 0.2, 0.2],
+     dynamic: {hydro: {peak_frequency: 11 Hz, peak_loss_angle: 35 deg}}}
+harmonics:
+  - {name: h, body: b, force: [0, 0, 100 N], range: [2 Hz, 40 Hz], points: 39}
+P
+sed -e 's/dynamic: {hydro: {peak_frequency: 11 Hz, peak_loss_angle: 35 deg}}/dynamic: {w: {amplitudes: [{amplitude: 0.01 mm, ratio: 1.6, loss_factor: 0.05}, {amplitude: 1 mm, ratio: 1.1, loss_factor: 0.2}]}}, attachment: {stiffness: [400, 400, 400], damping: [0.5, 0.5, 0.5]}/' \
+    -e 's/force: \[0, 0, 100 N\]/force: [0, 0, 200 N]/' "$T/ph.problem" >"$T/pha.problem"
+expect_rc 0 "a one-pole hydromount's sweep" "$VIBOPT" --analyze --quiet --no-plots "$T/ph.problem" --out "$T/ph"
+expect_rc 0 "an amplitude list in series" "$VIBOPT" --analyze --quiet --no-plots "$T/pha.problem" --out "$T/pha"
+python3 - "$T/ph/harmonic-h.csv" "$T/pha/harmonic-h.csv" <<'PY' && ok "force phases are arg(z d) of the axis' own rate" || bad "force phases"
+import cmath, csv, math, sys
+def hydro(f):   # contract 6.4's one-pole form
+    t = math.tan(math.radians(35)); s = t + math.sqrt(t * t + 1); r = s * s; x = 1j * f / (11 * s)
+    return 1 + (r - 1) * x / (1 + x)
+def ampl(f, A):  # contract 10.2: Re g and Im g linear in log(amplitude), the ends held
+    lo, hi = math.log(0.01e-3), math.log(1e-3)
+    t = (min(max(math.log(A), lo), hi) - lo) / (hi - lo)
+    return (1 - t) * 1.6 * (1 + 0.05j) + t * 1.1 * (1 + 0.2j)
+def check(path, zof):
+    for row in csv.DictReader(open(path)):
+        f = float(row["frequency_hz"]); w = 2 * math.pi * f
+        z = zof(f, float(row["m1.w"]))
+        ph = float(row["b.z.phase"]) + cmath.phase(z)   # force z d, d = the COG's z
+        got = float(row["m1.force_w.phase"])
+        assert abs(cmath.phase(cmath.exp(1j * (got - ph)))) < 1e-6, (path, f, got, ph)
+check(sys.argv[1], lambda f, A: 100e3 * hydro(f) + 1j * 2 * math.pi * f * 200)
+def pair(f, A):
+    zm = 100e3 * ampl(f, A) + 1j * 2 * math.pi * f * 200; zb = 400e3 + 1j * 2 * math.pi * f * 500
+    return zm * zb / (zm + zb)
+check(sys.argv[2], pair)
 PY
 
 [ "$fails" = 0 ] && echo "attach.sh: all passed" || { echo "attach.sh: $fails failed"; exit 1; }
