@@ -1,5 +1,6 @@
 /* test_rotational.c: rotational rates of a mount (contract 10.4) against hand-built matrices
- * and closed forms, in the assembly, statics (linear and Newton), modes, harmonics and shocks. */
+ * and closed forms, in the assembly, statics (linear and Newton), modes, harmonics and shocks,
+ * and in the optimiser's analytic frequency gradient. */
 #include <complex.h>
 #include <math.h>
 #include <setjmp.h>
@@ -17,6 +18,7 @@
 #include "vibopt/harmonic.h"
 #include "vibopt/shock.h"
 #include "vibopt/analysis.h"
+#include "vibopt/objective.h"
 #include "model/problem_impl.h"
 
 #define PI 3.14159265358979323846
@@ -419,6 +421,40 @@ static void shock_paths_should_agree_with_rotational_rates(void **state)
 /* A catalogue part's rotational rates (contract 10.4, 10.8 of part three): a mount naming
  * the part takes them, unless it gives its own; the optimiser's choice of the part gives
  * them too (vo_mount_take_part). The block's modes are then sqrt(k_r / I). */
+/* The frequency constraint's analytic rows (phi^T dK/dx phi) against central differences
+ * of the constraint for an orientation variable of a mount whose rotational rates dominate
+ * the pitch and roll: Kr turns with the mount. (Before: the mode energy left the rotational
+ * springs out, the highest mode's row had the wrong sign.) */
+static void frequency_gradient_should_turn_the_rotational_rates(void **state)
+{
+    (void)state;
+    const char *text =
+        "vibopt: 1\nunits: {length: mm, stiffness: N/mm}\nbodies:\n  - {name: b, mass: 100 kg, "
+        "cog: [0, 0, 0], inertia: {Ixx: 1, Iyy: 1.4, Izz: 1.8}}\nmounts:\n"
+        "  - {name: m0, position: [100, 100, -30], stiffness: [100, 150, 200], orientation: "
+        "[10 deg, 20 deg, 5 deg], rotational_stiffness: [3000, 500, 8000]}\n"
+        "  - {name: m1, position: [-100, 100, -30], stiffness: [100, 150, 200]}\n"
+        "  - {name: m2, position: [100, -120, -30], stiffness: [100, 150, 200]}\n"
+        "  - {name: m3, position: [-100, -120, -30], stiffness: [100, 150, 200]}\n"
+        "design:\n  variables:\n    - {name: ob, mounts: [m0], param: orientation.b, min: -40 deg, "
+        "max: 40 deg}\n  objective:\n    decoupling: {weight: 1}\n  constraints:\n"
+        "    frequency: {min: 20 Hz, max: 200 Hz}\n";
+    vibopt_problem *p = load_text(text);
+    vibopt_objective *o = vibopt_objective_create(p);
+    assert_non_null(o);
+    assert_int_equal(vibopt_objective_ng(o), 2);
+    double x = 0.349, h = 1e-6, gp[2], gm[2], dg[2];
+    assert_int_equal(vibopt_objective_run(o, (double[]){x + h}), VIBOPT_OK);
+    memcpy(gp, vibopt_objective_get(o)->g, sizeof gp);
+    assert_int_equal(vibopt_objective_run(o, (double[]){x - h}), VIBOPT_OK);
+    memcpy(gm, vibopt_objective_get(o)->g, sizeof gm);
+    assert_int_equal(vibopt_objective_gradient(o, &x, NULL, NULL, dg), VIBOPT_OK);
+    for (int i = 0; i < 2; i++)
+        near(dg[i], (gp[i] - gm[i]) / (2 * h), 1e-5, 1e-9, "d(frequency constraint)/d(b)");
+    vibopt_objective_free(o);
+    vibopt_problem_free(p);
+}
+
 static void catalogue_part_should_bring_its_rotational_rates(void **state)
 {
     (void)state;
@@ -465,6 +501,7 @@ int main(void)
         cmocka_unit_test(harmonic_should_follow_the_torsional_oscillator),
         cmocka_unit_test(harmonic_modal_path_should_see_the_rotational_rates),
         cmocka_unit_test(shock_paths_should_agree_with_rotational_rates),
+        cmocka_unit_test(frequency_gradient_should_turn_the_rotational_rates),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

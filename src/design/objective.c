@@ -578,16 +578,24 @@ static double fd_step(const vo_variable *v, double x)
 }
 
 /* phi^T K phi of a saved mode for the view's current mounts: sum over mounts of the
- * local stiffness times the local deflection squared (zero-length springs). */
-static double mode_energy(const vibopt_objective *o, const double *phi)
+ * local stiffness times the local deflection squared (zero-length springs); into *er the
+ * rotational rates' part, the rates times the local rotation difference squared (contract
+ * 10.4: K holds them, turned by the mount's orientation), kept apart so that a variable
+ * that leaves them alone differences them to exactly 0. */
+static double mode_energy(const vibopt_objective *o, const double *phi, double *er)
 {
     double e = 0;
+    *er = 0;
     for (size_t j = 0; j < o->nm; j++) {
         const vo_mount *m = &o->view->mounts[j];
         double d[3], ke[3];
         const double *k = vo_attach_static_rates(m, ke);   /* an attachment's series rates */
         vo_mount_local(o->view, m, phi, d);
         e += k[0] * d[0] * d[0] + k[1] * d[1] * d[1] + k[2] * d[2] * d[2];
+        if (m->rotational) {
+            vo_mount_rot_local(o->view, m, phi, d);
+            *er += m->kr[0] * d[0] * d[0] + m->kr[1] * d[1] * d[1] + m->kr[2] * d[2] * d[2];
+        }
     }
     return e;
 }
@@ -611,11 +619,11 @@ static double eigen_sensitivity(vibopt_objective *o, const double *x, size_t j, 
     memcpy(o->xs, x, o->nvars * sizeof(double));
     o->xs[j] = x[j] + h;
     vo_objective_apply(o, o->xs);
-    double ep = mode_energy(o, phi);
+    double rp, rm, ep = mode_energy(o, phi, &rp);
     o->xs[j] = x[j] - h;
     vo_objective_apply(o, o->xs);
-    double em = mode_energy(o, phi);
-    return (ep - em) / (2 * h);
+    double em = mode_energy(o, phi, &rm);
+    return ((ep - em) + (rp - rm)) / (2 * h);
 }
 
 /* The rows of one frequency constraint, from row on; returns the next row. */
