@@ -27,6 +27,14 @@ static inline int vo_export_end(const vo_export_model *x, size_t i, int end)
     return (int)(x->p->nbodies + 1 + 2 * i) + end;
 }
 
+/* vo_export_mount_rates: the translational rates k and dashpots c of mount m's one element
+ * per axis: its own; with an attachment (contract 10.6) the series pair's static rate
+ * k_m k_b / (k_m + k_b), the one the modes and statics take, and the pair's low-frequency
+ * damping (c_m k_b^2 + c_b k_m^2) / (k_m + k_b)^2 (the imaginary part of the series of
+ * k_m + i w c_m and k_b + i w c_b to first order in w: no single dashpot is the pair's at
+ * every frequency). */
+void vo_export_mount_rates(const vo_mount *m, double k[3], double c[3]);
+
 typedef vibopt_status (*vo_export_fn)(const vo_export_model *x, FILE *f, char *err);
 
 vibopt_status vo_export_nastran(const vo_export_model *x, FILE *f, char *err);

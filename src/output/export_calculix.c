@@ -237,13 +237,18 @@ static void mounts(const vo_export_model *x, FILE *f, int *eid)
         fprintf(f, "*ORIENTATION, NAME=OM%zu, SYSTEM=RECTANGULAR\n%.12E, %.12E, %.12E, %.12E, "
                    "%.12E, %.12E\n",
                 i + 1, T[0], T[3], T[6], T[1], T[4], T[7]);
+        double k[3], c[3];   /* with an attachment, the series pair's (export.h) */
+        vo_export_mount_rates(m, k, c);
+        if (m->att.present)
+            fprintf(f, "** in series with its attachment: the pair's static rates and "
+                       "low-frequency damping\n");
         for (int a = 0; a < 3; a++) {
-            if (m->k[a] != 0)
-                spring(f, eid, i, a, na, nb, m->k[a]);
+            if (k[a] != 0)
+                spring(f, eid, i, a, na, nb, k[a]);
             if (m->kr[a] != 0)
                 spring(f, eid, i, a + 3, ra, rb, m->kr[a]);
-            if (m->c[a] != 0) {
-                dashpot(f, eid, i, a, na, dash_node(x, i, a), m->c[a]);
+            if (c[a] != 0) {
+                dashpot(f, eid, i, a, na, dash_node(x, i, a), c[a]);
                 dash_tie(x, f, i, a);
             }
             if (m->cr[a] != 0) {

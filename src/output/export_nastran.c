@@ -91,15 +91,17 @@ static void cord2r(FILE *f, int cid, const double pos[3], const double T[9])
 static void pbush(FILE *f, int pid, const vo_mount *m)
 {
     vo_field fl[16];
+    double k[3], c[3];   /* with an attachment, the series pair's (export.h) */
+    vo_export_mount_rates(m, k, c);
     integer(fl[0], pid);
     snprintf(fl[1], sizeof fl[1], "K");
     for (int i = 0; i < 3; i++) {
-        real(fl[2 + i], m->k[i]);
+        real(fl[2 + i], k[i]);
         real(fl[5 + i], m->kr[i]);
     }
     snprintf(fl[8], sizeof fl[8], "B");   /* field 2 of the continuation */
     for (int i = 0; i < 3; i++) {
-        real(fl[9 + i], m->c[i]);
+        real(fl[9 + i], c[i]);
         real(fl[12 + i], m->cr[i]);
     }
     card(f, "PBUSH", fl, 15);
@@ -190,6 +192,9 @@ static void header(const vo_export_model *x, FILE *f)
                 m->to == VO_GROUND ? "the ground" : "'",
                 m->to == VO_GROUND ? "" : p->bodies[m->to].name, m->to == VO_GROUND ? "" : "'",
                 p->nbodies + i + 1, i + 1, i + 1);
+        if (m->att.present)
+            fprintf(f, "$     in series with its attachment: PBUSH %zu holds the pair's static "
+                       "rates and low-frequency damping\n", i + 1);
     }
     for (size_t l = 0; l < p->nloads; l++)
         fprintf(f, "$   LOAD SET %zu: load case '%s' (FORCE/MOMENT at the COGs; for SOL 101)\n",

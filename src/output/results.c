@@ -56,6 +56,12 @@ static void design_json(vo_json *j, const vibopt_problem *p)
             vo_json_vec(j, "rotational_stiffness", m->kr, 3);
             vo_json_vec(j, "rotational_damping", m->cr, 3);
         }
+        if (m->att.present) { /* contract 10.6: the structure in series */
+            vo_json_object_begin(j, "attachment");
+            vo_json_vec(j, "stiffness", m->att.k, 3);
+            vo_json_vec(j, "damping", m->att.c, 3);
+            vo_json_object_end(j);
+        }
         if (m->has_travel)
             travel_json(j, m);
         compression_json(j, m);

@@ -11,8 +11,11 @@ case $VIBOPT in /*) ;; *) VIBOPT=$(pwd)/$VIBOPT ;; esac
 TOOLS=$(pwd)/tests/tools
 command -v ccx >/dev/null 2>&1 || { echo "  FAIL: ccx (calculix-ccx) is not installed: make deps"; exit 1; }
 
-# three examples: one body, two bodies (engine on a subframe), an operating point on curves
-for ex in problems/engine.problem problems/engine-subframe.problem problems/fwd-pendulum.problem; do
+# three examples: one body, two bodies (engine on a subframe), an operating point on curves;
+# and mounts in series with attachments (contract 10.6: the decks held the mount's own rate,
+# the modes and statics of the deck those of a stiffer model)
+for ex in problems/engine.problem problems/engine-subframe.problem problems/fwd-pendulum.problem \
+    tests/problems/attach-sdof.problem; do
     n=$(basename "$ex" .problem)
     expect_rc 0 "$n: --export nastran,calculix" "$VIBOPT" --analyze --quiet --no-plots \
         --export nastran,calculix "$ex" --out "$T/$n"

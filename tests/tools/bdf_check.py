@@ -132,6 +132,9 @@ def main():
                 if abs(axes[a][k] - T[k][a]) > 1e-9:
                     fail("CORD2R %d axis %d %s, mount %s's %s" % (cid, a, axes[a], m["name"], [T[j][a] for j in range(3)]))
         want = rates[i] if rates else m["stiffness"]
+        if "attachment" in m and not rates:   # the series pair's (an operating point's
+            kb = m["attachment"]["stiffness"]   # tangent_stiffness is the pair's already)
+            want = [k * b / (k + b) for k, b in zip(want, kb)]
         for a in range(3):
             if abs(pbush[pid][a] - want[a]) > 1e-9 * abs(want[a]):
                 fail("PBUSH %d K%d %r, mount %s's rate %r" % (pid, a + 1, pbush[pid][a], m["name"], want[a]))
