@@ -210,6 +210,25 @@ static void share_row(vo_doc *d, const vibopt_problem *p, const vo_mount *mt, do
     vo_doc_row(d);
 }
 
+/* The rotational rates about u v w (contract 10.4) and the attachment in series (10.6),
+ * where the mount has them: part of its model, in every analysis. */
+static void extra_rows(vo_doc *d, const vibopt_problem *p, const vo_mount *mt)
+{
+    char lab[96];
+    if (mt->rotational) {
+        snprintf(lab, sizeof lab, "rotational rate a b c (%s)",
+                 vo_show_unit(p, VO_Q_ROT_STIFFNESS));
+        row3(d, p, lab, VO_Q_ROT_STIFFNESS, mt->kr, 1e-3);
+        snprintf(lab, sizeof lab, "rotational damping a b c (%s)",
+                 vo_show_unit(p, VO_Q_ROT_DAMPING));
+        row3(d, p, lab, VO_Q_ROT_DAMPING, mt->cr, 1e-4);
+    }
+    if (mt->att.present) {
+        row3(d, p, "attachment rate u v w, in series (@K)", VO_Q_STIFFNESS, mt->att.k, VO_RES_K);
+        row3(d, p, "attachment damping u v w (@C)", VO_Q_DAMPING, mt->att.c, 1e-3);
+    }
+}
+
 static void mount_sheet(vo_rep *r, vo_doc *d, size_t m)
 {
     const vibopt_problem *p = r->p[r->ndesigns - 1];
@@ -229,6 +248,7 @@ static void mount_sheet(vo_rep *r, vo_doc *d, size_t m)
     row3(d, p, "orientation a b c (@A)", VO_Q_ANGLE, mt->orient, VO_RES_ANGLE_DESIGN);
     row3(d, p, "rate u v w (@K)", VO_Q_STIFFNESS, sp.k, VO_RES_K);
     row3(d, p, "tangent rate at the operating point (@K)", VO_Q_STIFFNESS, sp.kt, VO_RES_K);
+    extra_rows(d, p, mt);
     if (vibopt_analysis_valid(a) & VIBOPT_ANALYSIS_STATIC)
         for (size_t i = 0; i < p->nloads; i++) {
             char lab[96];
@@ -265,6 +285,7 @@ void vo_rep_mounts(vo_rep *r, vo_doc *d)
     vo_doc_para(d, "Per mount of the %s: where it sits, its rates (as designed and the "
                 "tangent of its force-deflection law at the operating point), the force it "
                 "carries in each load case, the largest force over every load case and shock, "
+                "its rotational rates and its attachment in series where it has them, "
                 "and the largest share of each side's travel used (total deflection); then "
                 "its model (contract 10.7): each axis' force-deflection law, the travel of "
                 "each side, the dynamic form with its derived values, and the storage rate "

@@ -29,6 +29,10 @@ grep -q isolation_db "$T/p/results.json" "$T"/p/*.csv && bad "isolation_db writt
 # a shock on a damped series pair (refused before: "needs an internal state") is integrated
 # with the pair's node as a state
 expect_rc 0 "a shock on a damped series pair analyses" "$VIBOPT" --analyze --quiet --no-plots tests/problems/attach-shock-damped.problem --out "$T/d"
+grep -q '^| attachment rate u v w, in series (N/mm) | 2000.0 | 2000.0 | 2000.0 |$' "$T/d/report.md" \
+    && grep -q '^| attachment damping u v w (N\\\*s/m) | 0.100 | 0.100 | 0.100 |$' "$T/d/report.md" \
+    && [ "$(grep -c '^| attachment rate' "$T/d/report.md")" = 1 ] \
+    && ok "the report's mount sheet shows the attachment (on m1 alone)" || bad "attachment on the mount sheet"
 python3 - "$T/d" <<'PY' && ok "the damped pair's shock is integrated, its peaks finite" || bad "damped pair's shock"
 import json, math, sys
 r = json.load(open(sys.argv[1] + "/results.json"))

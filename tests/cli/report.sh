@@ -286,6 +286,10 @@ grep -q "^Knots of the w law of engine-hydromount:" "$T/fwd-orders/report.md" \
     && grep -q "^| 8 | 12.0 | 5400 |$" "$T/fwd-orders/report.md" \
     && [ "$(ls "$T/fwd-orders" | grep -c '^plot-rate-')" = 12 ] \
     && ok "report: a table law's knots listed; fwd-pendulum's 12 dynamic axes plotted" || bad "table knots or fwd-pendulum rate plots"
+# the torque rod's bushings show their rotational rates (contract 10.4; 10 and 15 N*m/deg)
+[ "$(grep -c '^| rotational rate a b c (N\\\*m/rad) | 572.958 | 859.437 | 859.437 |$' "$T/fwd-orders/report.md")" = 2 ] \
+    && grep -q '^| rotational damping a b c (N\\\*m\\\*s/rad) | 0.0200 | 0.0300 | 0.0300 |$' "$T/fwd-orders/report.md" \
+    && ok "report: the bushings' rotational rates on their sheets" || bad "rotational rates on the mount sheet"
 # no engine: no idle firing frequency, said so; spec_frequencies default to 100 Hz alone
 grep -q "^| law |" "$T/m/report.md" && grep -q "No idle firing frequency" "$T/m/report.md" \
     && grep -q "^| k' at 100 Hz (N/m) |" "$T/m/report.md" && ! grep -q "idle firing [0-9]" "$T/m/report.md" \
