@@ -75,16 +75,6 @@ static vibopt_status write_one(const vo_export_format *fm, const vo_export_model
     return vo_outfile_commit(&o, err);
 }
 
-void vo_export_mount_rates(const vo_mount *m, double k[3], double c[3])
-{
-    for (int a = 0; a < 3; a++) {
-        double km = m->k[a], kb = m->att.k[a], s = km + kb;
-        k[a] = m->att.present && s > 0 ? km * kb / s : km;
-        c[a] = m->att.present && s > 0 ? (m->c[a] * kb * kb + m->att.c[a] * km * km) / (s * s)
-                                       : m->c[a];
-    }
-}
-
 vibopt_status vo_export_write(const vibopt_run *run, unsigned mask, const char *dir, char *err)
 {
     if (!mask)

@@ -33,7 +33,15 @@ static inline int vo_export_end(const vo_export_model *x, size_t i, int end)
  * damping (c_m k_b^2 + c_b k_m^2) / (k_m + k_b)^2 (the imaginary part of the series of
  * k_m + i w c_m and k_b + i w c_b to first order in w: no single dashpot is the pair's at
  * every frequency). */
-void vo_export_mount_rates(const vo_mount *m, double k[3], double c[3]);
+static inline void vo_export_mount_rates(const vo_mount *m, double k[3], double c[3])
+{
+    for (int a = 0; a < 3; a++) {
+        double km = m->k[a], kb = m->att.k[a], s = km + kb;
+        k[a] = m->att.present && s > 0 ? km * kb / s : km;
+        c[a] = m->att.present && s > 0 ? (m->c[a] * kb * kb + m->att.c[a] * km * km) / (s * s)
+                                       : m->c[a];
+    }
+}
 
 typedef vibopt_status (*vo_export_fn)(const vo_export_model *x, FILE *f, char *err);
 
