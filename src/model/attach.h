@@ -48,7 +48,9 @@ double _Complex vo_attach_axis_z_amp(const struct vo_mount *m, int a, double f, 
 double vo_attach_storage(const struct vo_mount *m, int a, double f);
 
 /* vo_attach_isolation_db: 20 log10 |1 + kb*(f) / km*(f)| of axis a (contract 10.6); the
- * attachment must be present and the mount's rate k[a] > 0 (the reader demands both). */
+ * attachment must be present and the mount's rate k[a] > 0 (the reader demands both). An
+ * amplitude-dependent axis at the modes' amplitude (a harmonic's grid takes its converged
+ * amplitude: vo_attach_isolation_grid; the isolation_db constraint refuses such an axis). */
 double vo_attach_isolation_db(const struct vo_mount *m, int a, double f);
 
 /* vo_attach_axis_dynamic: 1 when axis a's rate (mount or attachment side) has a dynamic
