@@ -37,13 +37,20 @@ double _Complex vo_attach_side_z(const struct vo_mount *m, int a, double f);
  * damping included); the mount's own vo_attach_mount_z without an attachment. */
 double _Complex vo_attach_axis_z(const struct vo_mount *m, int a, double f);
 
+/* vo_attach_axis_z_amp: vo_attach_axis_z with an amplitude-dependent axis' (contract 10.2)
+ * mount rate at the amplitude A (m) of its deflection, as a harmonic's fixed point takes it
+ * (any mount: the mount's own rate without an attachment). */
+double _Complex vo_attach_axis_z_amp(const struct vo_mount *m, int a, double f, double A);
+
 /* vo_attach_storage: the series pair's storage rate at f for the undamped modes,
  * Re(k g(f) kb gb(f) / (k g(f) + kb gb(f))) with k the mount's current rate (no loss factor,
  * no viscous damping: the modes' rule of contract 6.4). */
 double vo_attach_storage(const struct vo_mount *m, int a, double f);
 
 /* vo_attach_isolation_db: 20 log10 |1 + kb*(f) / km*(f)| of axis a (contract 10.6); the
- * attachment must be present and the mount's rate k[a] > 0 (the reader demands both). */
+ * attachment must be present and the mount's rate k[a] > 0 (the reader demands both). An
+ * amplitude-dependent axis at the modes' amplitude (a harmonic's grid takes its converged
+ * amplitude: vo_attach_isolation_grid; the isolation_db constraint refuses such an axis). */
 double vo_attach_isolation_db(const struct vo_mount *m, int a, double f);
 
 /* vo_attach_axis_dynamic: 1 when axis a's rate (mount or attachment side) has a dynamic
@@ -70,9 +77,12 @@ struct vibopt_problem;
 int vo_problem_has_attach(const struct vibopt_problem *p);
 
 /* vo_attach_isolation_grid: out[(i nmounts + m) 3 + a] = vo_attach_isolation_db of every
- * mount axis of p at the np frequencies f (Hz), NaN for the mounts without an attachment. */
+ * mount axis of p at the np frequencies f (Hz), NaN for the mounts without an attachment;
+ * an amplitude-dependent axis (contract 10.2) takes its mount rate at the amplitude
+ * defl[(i nmounts + m) 3 + a] (m: the harmonic's converged |d| there; the modes' amplitude
+ * when defl is NULL). */
 void vo_attach_isolation_grid(const struct vibopt_problem *p, const double *f, size_t np,
-                              double *out);
+                              const double *defl, double *out);
 
 /* vo_attach_isolation_min: the smallest isolation_db over the np points of the grid of
  * mount m's axis a in iso (as vo_attach_isolation_grid fills it for nm mounts); NaN

@@ -949,24 +949,6 @@ static inline size_t ab_axis(const vibopt_harmonic *w, size_t na, size_t q)
     return w->aS[2 * na + q];
 }
 
-/* An amplitude axis' rate r = (re, im), its mount's k_t g(f, A) (vo_hampl_rate), as the
- * sweep's axis rate: with an attachment the series pair's less the mount's damping
- * (axis_rate's rule, contract 10.6); *dz (NULL: not wanted) receives d pair / d r. */
-static void ampl_pair(const vo_mount *mt, size_t a, double f, double *r, double complex *dz)
-{
-    if (dz)
-        *dz = 1;
-    if (!mt->att.present)
-        return;
-    double complex cm = I * (2 * VO_PI * f * mt->c[a]), zm = r[0] + I * r[1] + cm;
-    double complex zb = vo_attach_side_z(mt, (int)a, f), t = zb / (zm + zb);
-    double complex z = vo_mount_series_rate(zm, zb) - cm;
-    r[0] = creal(z);
-    r[1] = cimag(z);
-    if (dz)
-        *dz = t * t;
-}
-
 static double complex *ab_rate(const vibopt_harmonic *w) { return w->ab; }
 static double complex *ab_d(const vibopt_harmonic *w, size_t na) { return w->ab + na; }
 static double complex *ab_X(const vibopt_harmonic *w, size_t na) { return w->ab + 2 * na; }
@@ -1189,9 +1171,35 @@ static int ampl_update(vibopt_harmonic *w, const vibopt_problem *p)
     return 1;
 }
 
+/* Amplitude axis q's rate at log amplitude lnA into *rate: the mount's k_t g(f, A)
+ * (vo_hampl_rate); on a mount with an attachment (contract 10.6) the series pair's, with the
+ * mount's damping i w c_m in series and taken out again (C adds it back), as axis_rate.
+ * *ds (may be NULL): d rate / d (k_t g), 1 without an attachment. */
+static void ampl_rate(const vibopt_harmonic *w, const vibopt_problem *p, double f, size_t q,
+                      double lnA, double complex *rate, double complex *ds)
+{
+    size_t na = vo_hampl_count(w->ampl), j = ab_axis(w, na, q);
+    const vo_mount *mt = &p->mounts[j / 3];
+    double re, im;
+    vo_hampl_rate(w->ampl, q, lnA, &re, &im);
+    if (ds)
+        *ds = 1;
+    if (!mt->att.present) {
+        *rate = re + I * im;
+        return;
+    }
+    double complex iwc = I * (2 * VO_PI * f * mt->c[j % 3]);
+    double complex zm = re + I * im + iwc, zb = vo_attach_side_z(mt, (int)(j % 3), f);
+    *rate = vo_mount_series_rate(zm, zb) - iwc;
+    if (ds) {
+        double complex t = zb / (zm + zb);
+        *ds = t * t;
+    }
+}
+
 /* The fixed point's one solve (solve/harmonic_ampl.h): each amplitude axis' rate
- * k_t g(f, A_q) (vo_hampl_rate), the point solved (the update of its base where it can
- * be, else factorised), d[q] = |local deflection| of axis q. */
+ * k_t g(f, A_q) (ampl_rate: in series with an attachment), the point solved (the update of
+ * its base where it can be, else factorised), d[q] = |local deflection| of axis q. */
 static vibopt_status ampl_solve(void *ctx, const double *A, const double *lnA, double *d)
 {
     (void)A;   /* the rates interpolate in log amplitude */
@@ -1201,10 +1209,7 @@ static vibopt_status ampl_solve(void *ctx, const double *A, const double *lnA, d
     for (size_t q = 0; q < na; q++) {
         if (lnA[q] == w->al[q])   /* the same amplitude at this point: the same rate */
             continue;
-        size_t j = ab_axis(w, na, q);
-        double *r = (double *)(w->rate + j);
-        vo_hampl_rate(w->ampl, q, lnA[q], r, r + 1);
-        ampl_pair(&c->p->mounts[j / 3], j % 3, c->f, r, NULL);
+        ampl_rate(w, c->p, c->f, q, lnA[q], w->rate + ab_axis(w, na, q), NULL);
         w->al[q] = lnA[q];
     }
     if (!(w->abase && ampl_update(w, c->p))) {
@@ -1342,17 +1347,13 @@ static void ampl_jac(void *ctx, const size_t *S, size_t m, const double *lnA, do
     const double *Wp = (const double *)(moved ? B : P), *ad = (const double *)w->ad;
     for (size_t jj = 0; jj < m; jj++) {   /* the products by hand on the parts */
         size_t r = S[jj], kr = ab_index(w, na, r);
-        double sr, si, zr[2];
+        double sr, si;
         vo_hampl_slope(w->ampl, r, lnA[r], &sr, &si);
-        size_t jr = ab_axis(w, na, r);
-        if (c->p->mounts[jr / 3].att.present) {   /* the pair's slope: d pair / d zm times it */
-            double complex dz;
-            vo_hampl_rate(w->ampl, r, lnA[r], zr, zr + 1);
-            ampl_pair(&c->p->mounts[jr / 3], jr % 3, c->f, zr, &dz);
-            double complex sz = dz * (sr + I * si);
-            sr = creal(sz);
-            si = cimag(sz);
-        }
+        double complex rr, ds;   /* an attachment's series: the chain rule's d rate / d (k g) */
+        ampl_rate(w, c->p, c->f, r, lnA[r], &rr, &ds);
+        double complex sl = ds * (sr + I * si);
+        sr = creal(sl);
+        si = cimag(sl);
         double dr = ad[2 * r] * sr - ad[2 * r + 1] * si, di = ad[2 * r] * si + ad[2 * r + 1] * sr;
         for (size_t ii = 0; ii < m; ii++) {
             size_t q = S[ii], kq = ab_index(w, na, q);
@@ -1711,26 +1712,6 @@ static void finish_peaks(vibopt_harmonic_result *r)
         r->peak_transmissibility = NAN;
 }
 
-/* isolation_db of an amplitude axis with an attachment at each grid point's own amplitude
- * (the converged |d| its rate belongs to), not the modes' */
-static void ampl_isolation(const vibopt_problem *p, vibopt_harmonic_result *r)
-{
-    size_t nm = p->nmounts;
-    for (size_t m = 0; m < nm; m++)
-        for (size_t a = 0; a < 3; a++) {
-            const vo_mount *mt = &p->mounts[m];
-            if (!mt->att.present || mt->dyn[a].kind != VO_DYN_AMPL)
-                continue;
-            for (size_t i = 0; i < r->npoints; i++) {
-                double f = r->freq_hz[i], re, im;
-                vo_dyn_g_amp(&mt->dyn[a], f, r->deflection[(i * nm + m) * 3 + a], &re, &im);
-                double complex zm = mt->k[a] * (re + I * im) + I * (2 * VO_PI * f * mt->c[a]);
-                r->isolation_db[(i * nm + m) * 3 + a] =
-                    20 * log10(cabs(1 + vo_attach_side_z(mt, (int)a, f) / zm));
-            }
-        }
-}
-
 vibopt_status vibopt_harmonic_run(vibopt_harmonic *w, const vibopt_problem *p,
                                   const vibopt_system *s, size_t idx)
 {
@@ -1777,10 +1758,8 @@ vibopt_status vo_harmonic_run_nat(vibopt_harmonic *w, const vibopt_problem *p,
         collect_peaks(r, i);
     }
     finish_peaks(r);
-    if (r->isolation_db) {   /* at the rates the sweep ran on (an operating point's tangents) */
-        vo_attach_isolation_grid(p, r->freq_hz, r->npoints, r->isolation_db);
-        ampl_isolation(p, r);
-    }
+    if (r->isolation_db)   /* at the rates the sweep ran on (an operating point's tangents) */
+        vo_attach_isolation_grid(p, r->freq_hz, r->npoints, r->deflection, r->isolation_db);
     r->valid = 1;
     w->errmsg[0] = '\0';
     return VIBOPT_OK;
