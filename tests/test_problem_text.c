@@ -777,6 +777,109 @@ static void a_part_chosen_should_reach_the_file(void **state)
     vibopt_problem_free(p);
 }
 
+/* The optimiser gives every mount part BRACKETED: its inertia-track hydro, rotational rates
+ * and attachment (with its own damping and dynamic form). m1 and m2 write an attachment and
+ * a dynamic: of their own, m3 and m4 a loss factor and no attachment; the part replaces all
+ * of them in the model, and so must the file (it could not be written at all: no place for
+ * the attachment's rates; and the mounts' own attachment stayed, forms and all). */
+static const char bracket_problem[] =
+    "vibopt: 1\n"
+    "name: bracket\n"
+    "units: {length: mm, stiffness: N/mm, damping: N*s/mm}\n"
+    "bodies:\n"
+    "  - {name: b, mass: 100 kg, cog: [0, 0, 0], inertia: {Ixx: 10, Iyy: 12, Izz: 14}}\n"
+    "mounts:\n"
+    "  - {name: m1, position: [200, 150, 0], stiffness: [60, 60, 120], dynamic: {ratio: 1.1},\n"
+    "     attachment: {stiffness: [900, 900, 900], dynamic: {ratio: 1.6, loss_factor: 0.3}}}\n"
+    "  - {name: m2, position: [200, -150, 0], stiffness: [60, 60, 120], dynamic: {ratio: 1.1},\n"
+    "     attachment: {stiffness: [900, 900, 900], dynamic: {ratio: 1.6, loss_factor: 0.3}}}\n"
+    "  - {name: m3, position: [-200, 150, 0], stiffness: [60, 60, 120], loss_factor: 0.05}\n"
+    "  - {name: m4, position: [-200, -150, 0], stiffness: [60, 60, 120], loss_factor: 0.05}\n"
+    "loads:\n"
+    "  - {name: weight, gravity: true}\n"
+    "harmonics:\n"
+    "  - {name: shake, body: b, force: [0, 0, 100 N], range: [2 Hz, 40 Hz], points: 9}\n"
+    "design:\n"
+    "  variables:\n"
+    "    - {name: k, mounts: [m1, m2, m3, m4], param: stiffness.scale, min: 0.5, max: 4}\n"
+    "  catalogue:\n"
+    "    - part: BRACKETED\n"
+    "      stiffness: [80, 80, 150]\n"
+    "      dynamic: {w: {hydro: {track_frequency: 30 Hz, track_damping: 0.3,\n"
+    "                            notch_frequency: 20 Hz, high_frequency_ratio: 2}},\n"
+    "                u: {ratio: 1.2, loss_factor: 0.1}}\n"
+    "      rotational_stiffness: [5 N*m/deg, 6 N*m/deg, 7 N*m/deg]\n"
+    "      rotational_damping: [0.01, 0.02, 0.03]\n"
+    "      attachment:\n"
+    "        stiffness: [3000, 3000, 4000]\n"
+    "        damping: [0.1, 0.1, 0.2]\n"
+    "        dynamic: {ratio: 1.05, loss_factor: 0.02}\n"
+    "  objective:\n"
+    "    frequency_placement: {weight: 1, avoid: [[1 Hz, 12 Hz]]}\n"
+    "  optimizer: {max_evaluations: 60, starts: 1}\n";
+
+/* The first harmonic's transmitted forces of p at every grid point and axis into f. */
+static size_t harmonic_forces(const vibopt_problem *p, double *f, size_t cap)
+{
+    vibopt_analysis *a = vibopt_analysis_create(p);
+    assert_non_null(a);
+    assert_int_equal(vibopt_analysis_select(a, VIBOPT_ANALYSIS_HARMONIC), VIBOPT_OK);
+    if (vibopt_analysis_run(a, p) != VIBOPT_OK)
+        fail_msg("%s", vibopt_analysis_errmsg(a));
+    const vibopt_harmonic_result *r = vibopt_harmonic_get(vibopt_analysis_harmonic(a), 0);
+    assert_true(r && r->valid);
+    size_t n = r->npoints * 3 * r->nmounts;
+    assert_true(n <= cap);
+    memcpy(f, r->force, n * sizeof *f);
+    vibopt_analysis_free(a);
+    return n;
+}
+
+static void a_part_with_an_attachment_should_reach_the_file_whole(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_text(bracket_problem, "bracket.problem");
+    vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
+    assert_non_null(h);
+    vibopt_status st = vibopt_optimize_run(h);
+    assert_true(st == VIBOPT_OK || st == VIBOPT_EINFEASIBLE);
+    const vibopt_problem *d = vibopt_optimize_design(h);
+    char *t = vibopt_problem_text(d);
+    if (!t)
+        fail_msg("no text: %s", vibopt_errmsg(d));
+    assert_non_null(strstr(t, "part: BRACKETED"));   /* the catalogue stage ran */
+    assert_null(strstr(t, "1.6")); /* m1's and m2's own attachment form is gone */
+    vibopt_free(t);
+    vibopt_problem *q = reload(d, "bracket.problem");
+    assert_same_values(d, q);      /* rates, rotational rates, attachment rates */
+    assert_same_modes(d, q, 1e-12); /* the storage rates of both forms */
+    enum { FMAX = 32 * 3 * 4 }; /* grid points (9 and the modes) x axes x mounts */
+    static double fd[FMAX], fq[FMAX];   /* and their losses */
+    size_t n = harmonic_forces(d, fd, FMAX);
+    assert_int_equal(harmonic_forces(q, fq, FMAX), n);
+    for (size_t i = 0; i < n; i++)
+        if (!(fabs(fd[i] - fq[i]) <= 1e-12 * fabs(fd[i])))
+            fail_msg("force %zu: %.17g N, read back %.17g N", i, fd[i], fq[i]);
+    /* an attachment rate set on a mount that has its part's writes the part's attachment
+     * there as the mount's own, with the new rates */
+    vibopt_problem *e = vibopt_problem_copy(q);
+    double kb[3] = {2.5e6, 2.6e6, 3.5e6};
+    assert_int_equal(vibopt_problem_set(e, "mounts[m3].attachment.stiffness", kb, 3), VIBOPT_OK);
+    vibopt_problem *g = reload(e, "bracket.problem");
+    assert_same_values(e, g);
+    assert_same_modes(e, g, 1e-12);
+    n = harmonic_forces(e, fd, FMAX);
+    harmonic_forces(g, fq, FMAX);
+    for (size_t i = 0; i < n; i++)
+        if (!(fabs(fd[i] - fq[i]) <= 1e-12 * fabs(fd[i])))
+            fail_msg("edited: force %zu: %.17g N, read back %.17g N", i, fd[i], fq[i]);
+    vibopt_problem_free(g);
+    vibopt_problem_free(e);
+    vibopt_problem_free(q);
+    vibopt_optimize_free(h);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -795,6 +898,7 @@ int main(void)
         cmocka_unit_test(an_optimum_should_be_written_as_a_file),
         cmocka_unit_test(a_scale_variable_should_scale_its_targets),
         cmocka_unit_test(a_part_chosen_should_reach_the_file),
+        cmocka_unit_test(a_part_with_an_attachment_should_reach_the_file_whole),
         cmocka_unit_test(a_file_the_reader_refuses_should_not_be_written),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

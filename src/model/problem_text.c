@@ -266,6 +266,35 @@ static int put_key(sync_ctx *c, const vibopt_problem *p, vo_key_sec sec, size_t 
 static int write_change(void *user, const vibopt_problem *p, const vo_key_row *r, size_t i,
                         const double *v);
 
+/* Mount m's attachment as the file now has it: the mount's own (1), or none written there
+ * while its part carries one that the reader gives it (0, *q that part), or neither (0,
+ * *q NULL). */
+static int own_attachment(sync_ctx *c, const vibopt_problem *p, size_t m, const vo_part **q)
+{
+    char path[2 * VO_KEY_TEXT_MAX];
+    key_path(p, VO_SEC_MOUNT, m, "attachment", path, sizeof path);
+    const vo_part *part = part_of(p, &p->mounts[m]);
+    *q = part && part->att.present ? part : NULL;
+    return node_at(c->doc, path) != NULL;
+}
+
+/* The part's attachment (its catalogue item's text, forms and all) written into mount m as
+ * the mount's own, so that rates set on it can be written. */
+static int copy_part_attachment(sync_ctx *c, const vibopt_problem *p, size_t m,
+                                const vo_part *q)
+{
+    char src[64];
+    snprintf(src, sizeof src, "design.catalogue[%zu].attachment", (size_t)(q - p->design.parts));
+    struct fy_node *from = node_at(c->doc, src);
+    char *yaml = from ? fy_emit_node_to_string(from, FYECF_MODE_FLOW_ONELINE) : NULL;
+    if (!yaml)
+        c->failed = 1;
+    else
+        put_key(c, p, VO_SEC_MOUNT, m, "attachment", yaml);
+    free(yaml);
+    return c->failed;
+}
+
 /* A catalogue part chosen for mount m (by the optimiser): name it, drop the mount's curves
  * and dynamic forms where the part gives them (the reader then takes the part's, as the
  * model did), and write every number of the mount as it stands (whichever part it came
@@ -285,6 +314,7 @@ static int write_part(sync_ctx *c, const vibopt_problem *p, size_t m)
         {offsetof(vo_part, has_dynamic), "loss_factor"},
         {offsetof(vo_part, has_rotational), "rotational_stiffness"},
         {offsetof(vo_part, has_rotational), "rotational_damping"},
+        {offsetof(vo_part, att.present), "attachment"},   /* the part's replaces the mount's */
     };
     for (size_t k = 0; k < sizeof drops / sizeof drops[0]; k++)
         if (*(const int *)(const void *)((const char *)q + drops[k].flag))
@@ -342,6 +372,17 @@ static int write_change(void *user, const vibopt_problem *p, const vo_key_row *r
         del = v[0] == 0;
         sb_num(&b, v[0], r->q);
         break;
+    case VO_KEY_ATT_STIFFNESS: case VO_KEY_ATT_DAMPING: { /* the part's, or the mount's own */
+        const vo_part *q;
+        if (!own_attachment(c, p, i, &q) && q) {
+            if (!memcmp(v, r->id == VO_KEY_ATT_STIFFNESS ? q->att.k : q->att.c, 3 * sizeof *v))
+                return 0; /* as the part gives it: the reader takes the part's */
+            if (copy_part_attachment(c, p, i, q))
+                return c->failed;
+        }
+        sb_vec(&b, v, r->n, r->q);
+        break;
+    }
     case VO_KEY_LOSS_FACTOR: { /* 0 is the default, unless it keeps a part's dynamic: out */
         const vo_part *q = part_of(p, m);
         del = v[0] == 0 && !(q && q->has_dynamic && !m->dynamic);

@@ -74,7 +74,8 @@ struct vo_modal_dyn {
 };
 
 /* The most dynamic axes a design of p can have: a mount's axis is one when the mount has a
- * form there or a catalogue part it may take has (the optimiser's catalogue stage). */
+ * form there or a catalogue part it may take has, on the part or on the part's attachment
+ * (the optimiser's catalogue stage). */
 static size_t count_axes(const vibopt_problem *p)
 {
     size_t nj = 0;
@@ -82,7 +83,9 @@ static size_t count_axes(const vibopt_problem *p)
         for (int a = 0; a < 3; a++) {
             int dyn = vo_attach_axis_dynamic(&p->mounts[i], a);
             for (size_t q = 0; p->design.present && q < p->design.nparts; q++)
-                dyn |= p->design.parts[q].dyn[a].kind != VO_DYN_NONE;
+                dyn |= p->design.parts[q].dyn[a].kind != VO_DYN_NONE ||
+                       (p->design.parts[q].att.present &&
+                        p->design.parts[q].att.dyn[a].kind != VO_DYN_NONE);
             nj += dyn ? 1u : 0u;
         }
     return nj;
