@@ -39,4 +39,22 @@ for m in s["mounts"]:
     assert all(math.isfinite(v) and v > 0 for v in m["peak_deflection"]), m
 PY
 
+# attachments that only the optimum has (its catalogue parts'): the report's isolation table
+# gives them (it was empty: it asked the design as given which mounts have one)
+expect_rc 0 "a catalogue of parts with brackets optimises" "$VIBOPT" --quiet --no-plots tests/problems/attach-catalogue.problem --out "$T/c"
+python3 - "$T/c" <<'PY' && ok "the report's isolation table gives the parts' attachments" || bad "isolation table of a catalogue optimum"
+import json, re, sys
+d = sys.argv[1]
+r = json.load(open(d + "/results.json"))
+assert all(p["part"] in ("SOFT", "HARD") for p in r["optimization"]["parts"])
+assert all(m["isolation_db"] == [None] * 3 for m in r["initial"]["harmonic"][0]["mounts"])
+md = open(d + "/report.md").read()
+md = md[md.index("Isolation across each mount"):]
+md = md[:md.index("\n\n", md.index("| mount |"))]
+for m in r["harmonic"][0]["mounts"]:
+    row = re.search(r"^\| %s \| optimised \| (.*) \|$" % m["name"], md, re.M)
+    assert row, m["name"]
+    assert row.group(1).split(" | ") == ["%.1f" % v for v in m["isolation_db"]], row.group(0)
+PY
+
 [ "$fails" = 0 ] && echo "attach.sh: all passed" || { echo "attach.sh: $fails failed"; exit 1; }
