@@ -470,6 +470,77 @@ static void mount_naming_a_dynamic_part_should_take_its_forms(void **state)
     vibopt_problem_free(p);
 }
 
+/* ---- a catalogue part's amplitude list in the optimiser ---------------------------------- */
+
+/* Three mounts; m3 is moved and scaled, the catalogue has one part A that every mount takes. */
+static const char ampl_cat[] =
+    "vibopt: 1\n"
+    "units: {length: mm, stiffness: N/mm, damping: N*s/mm}\n"
+    "bodies:\n"
+    "  - {name: engine, mass: 200 kg, cog: [0, 0, 0], inertia: {Ixx: 40, Iyy: 70, Izz: 90}}\n"
+    "mounts:\n"
+    "  - {name: m1, body: engine, position: [250, 200, -50], stiffness: [150, 150, 300], %s}\n"
+    "  - {name: m2, body: engine, position: [250, -200, -50], stiffness: [150, 150, 300], %s}\n"
+    "  - {name: m3, body: engine, position: [-250, 0, -50], stiffness: [150, 150, 300], %s}\n"
+    "harmonics:\n"
+    "  - {name: h, body: engine, force: [0, 0, 1000 N], range: [5 Hz, 30 Hz], points: 6}\n"
+    "design:\n"
+    "  variables:\n"
+    "    - {name: k, mounts: [m3], param: stiffness.scale, min: 0.5, max: 3}\n"
+    "    - {name: x, mounts: [m3], param: position.x, min: -300 mm, max: -200 mm}\n"
+    "  catalogue:\n"
+    "    - {part: A, stiffness: [150, 150, 300], dynamic: %s}\n"
+    "  objective:\n"
+    "    transmissibility: {harmonic: h}\n"
+    "  optimizer: {max_evaluations: 80, starts: 0}\n";
+
+#define AMPL2 "{w: {amplitudes: [{amplitude: 0.001 mm, ratio: 1, loss_factor: 0.1}, " \
+              "{amplitude: 0.01 mm, ratio: 5, loss_factor: 0.1}]}}"
+#define AMPL4 "{w: {amplitudes: [{amplitude: 0.001 mm, ratio: 1, loss_factor: 0.1}, " \
+              "{amplitude: 0.01 mm, ratio: 5, loss_factor: 0.1}, " \
+              "{amplitude: 0.1 mm, ratio: 6, loss_factor: 0.1}, " \
+              "{amplitude: 1 mm, ratio: 7, loss_factor: 0.1}]}}"
+
+/* The optimiser's harmonic responses were planned for the amplitude lists of the mounts as
+ * written: a part that brought one was swept at its first entry (no fixed point), a part
+ * that replaced one left the old list's rates in place, a longer list wrote past the plan.
+ * The optimum's objective must be the one its design has when read back. */
+static void catalogue_amplitude_lists_should_be_swept_as_the_design_has_them(void **state)
+{
+    (void)state;
+    static const char *const cases[][2] = {
+        {"loss_factor: 0.1", AMPL2},                     /* the part brings the list */
+        {"dynamic: " AMPL2, "{ratio: 1.2, loss_factor: 0.1}"},  /* the part drops it */
+        {"dynamic: " AMPL2, AMPL4},                      /* the part's is longer */
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        char text[4096];
+        snprintf(text, sizeof text, ampl_cat, cases[c][0], cases[c][0], cases[c][0],
+                 cases[c][1]);
+        vibopt_problem *p = load_text(text);
+        vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
+        assert_non_null(h);
+        vibopt_status st = vibopt_optimize_run(h);
+        assert_true(st == VIBOPT_OK || st == VIBOPT_EINFEASIBLE);
+        const vibopt_optimize_result *r = vibopt_optimize_get(h);
+        assert_true(r->has_catalogue);
+        char *t = vibopt_problem_text(vibopt_optimize_design(h));
+        assert_non_null(t);
+        vibopt_problem *q = load_text(t);
+        vibopt_free(t);
+        vibopt_objective *o = vibopt_objective_create(q);
+        assert_non_null(o);
+        assert_int_equal(vibopt_objective_run(o, vibopt_objective_initial(o)), VIBOPT_OK);
+        char what[64];
+        snprintf(what, sizeof what, "case %zu: the optimum's objective", c + 1);
+        assert_rel(r->final.objective, vibopt_objective_get(o)->objective, 1e-12, what);
+        vibopt_objective_free(o);
+        vibopt_problem_free(q);
+        vibopt_optimize_free(h);
+        vibopt_problem_free(p);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -480,6 +551,7 @@ int main(void)
         cmocka_unit_test(mounts_csv_should_give_the_rates_at_the_spec_frequencies),
         cmocka_unit_test(catalogue_part_should_bring_its_dynamic_rates),
         cmocka_unit_test(mount_naming_a_dynamic_part_should_take_its_forms),
+        cmocka_unit_test(catalogue_amplitude_lists_should_be_swept_as_the_design_has_them),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -123,6 +123,23 @@ void vo_resp_share_sweep(vo_responses *d, size_t i)
         d->share[i] = 1;
 }
 
+/* The harmonic workspace is planned for the amplitude lists of the mounts as written; a
+ * design whose catalogue parts bring, change or drop one gets a workspace of its own (the
+ * catalogue stage only: the continuous designs keep the mounts' forms). */
+static vibopt_status fit_harm(vo_responses *d, const vibopt_problem *view)
+{
+    if (!d->harm)
+        return VO_ERR(d, VIBOPT_EARG, "harmonic workspace not planned");
+    if (vo_harmonic_fits(d->harm, view))
+        return VIBOPT_OK;
+    vibopt_harmonic *w = vibopt_harmonic_create(view);
+    if (!w)
+        return VO_ERR(d, VIBOPT_ENOMEM, "out of memory planning the harmonic responses");
+    vibopt_harmonic_free(d->harm);
+    d->harm = w;
+    return VIBOPT_OK;
+}
+
 /* --- transmissibility: the harmonic module's peak-only sweep ------------------------- */
 
 /* The natural frequencies on the grid are the modal module's (same K and M), and only the
@@ -133,11 +150,11 @@ vibopt_status vo_resp_transmissibility(vo_responses *d, const vibopt_problem *vi
 {
     *peak = 0;
     *peak_hz = 0;
-    if (!d->harm)
-        return VO_ERR(d, VIBOPT_EARG, "harmonic workspace not planned");
+    vibopt_status st = fit_harm(d, view);
+    if (st != VIBOPT_OK)
+        return st;
     const double *nat = (modes && modes->n == s->n) ? modes->freq_hz : NULL;
     double pk = 0, hz = 0;
-    vibopt_status st;
     if (i < d->nh && d->share[i]) {
         d->swept[i] = 0;
         st = vo_harmonic_both_nat(d->harm, view, s, i, nat, &pk, &hz, &d->rms[i],
@@ -166,11 +183,11 @@ vibopt_status vo_resp_ground_forces(vo_responses *d, const vibopt_problem *view,
                                    const vibopt_system *s, const vibopt_modes *modes, size_t i,
                                    double *rms, double *peak)
 {
-    if (!d->harm)
-        return VO_ERR(d, VIBOPT_EARG, "harmonic workspace not planned");
+    vibopt_status st = fit_harm(d, view);
+    if (st != VIBOPT_OK)
+        return st;
     const double *nat = (modes && modes->n == s->n) ? modes->freq_hz : NULL;
     double r = 0;
-    vibopt_status st = VIBOPT_OK;
     if (i < d->nh && d->share[i] && d->swept[i] == d->design) { /* swept with the peak */
         r = d->rms[i];
         if (peak)

@@ -179,6 +179,11 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     return w;
 }
 
+int vo_harmonic_fits(const vibopt_harmonic *w, const vibopt_problem *p)
+{
+    return vo_hampl_fits(w->ampl, p);
+}
+
 void vibopt_harmonic_free(vibopt_harmonic *w)
 {
     if (!w)

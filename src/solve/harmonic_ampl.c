@@ -117,6 +117,21 @@ vo_hampl *vo_hampl_create(const vibopt_problem *p)
     return h;
 }
 
+int vo_hampl_fits(const vo_hampl *h, const vibopt_problem *p)
+{
+    size_t q = 0, na = h ? h->na : 0;
+    for (size_t i = 0; i < p->nmounts; i++)
+        for (size_t a = 0; a < 3; a++) {
+            const vo_dyn *d = &p->mounts[i].dyn[a];
+            if (d->kind != VO_DYN_AMPL)
+                continue;
+            if (q >= na || h->axis[q] != 3 * i + a || h->off[q + 1] - h->off[q] != d->nampl)
+                return 0;
+            q++;
+        }
+    return q == na;
+}
+
 void vo_hampl_free(vo_hampl *h)
 {
     if (!h)

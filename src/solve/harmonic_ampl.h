@@ -30,6 +30,11 @@ typedef void (*vo_hampl_jac_fn)(void *ctx, const size_t *S, size_t m, const doub
 vo_hampl *vo_hampl_create(const struct vibopt_problem *p);
 void vo_hampl_free(vo_hampl *h);
 
+/* vo_hampl_fits: 1 when h (NULL: none) was planned for p's amplitude axes as they stand:
+ * the same axes with the same number of entries each (a catalogue part taken by the
+ * optimiser may bring, change or drop an amplitude list), else 0. */
+int vo_hampl_fits(const vo_hampl *h, const struct vibopt_problem *p);
+
 /* the number of amplitude axes and axis q's index 3 mount + axis */
 size_t vo_hampl_count(const vo_hampl *h);
 size_t vo_hampl_axis(const vo_hampl *h, size_t q);

@@ -15,6 +15,11 @@ vibopt_status vo_harmonic_peak_transmissibility(vibopt_harmonic *w, const vibopt
                                                 const vibopt_system *s, size_t idx,
                                                 double *peak, double *freq_hz);
 
+/* vo_harmonic_fits: 1 when w's amplitude-dependent axes (contract 10.2) are those of p as it
+ * stands (vo_hampl_fits), so that w can sweep p; a workspace made for another design must be
+ * made again for p (a catalogue part may bring or change an amplitude list). */
+int vo_harmonic_fits(const vibopt_harmonic *w, const vibopt_problem *p);
+
 /* vo_harmonic_run_nat: vibopt_harmonic_run with the n undamped natural frequencies of s
  * (Hz, ascending, e.g. vibopt_modes.freq_hz of the same K and M; borrowed) given, so the
  * sweep does not solve them again; nat_hz NULL solves them as vibopt_harmonic_run does. */
