@@ -492,7 +492,9 @@ static const char ampl_cat[] =
     "    - {part: A, stiffness: [150, 150, 300], dynamic: %s}\n"
     "  objective:\n"
     "    transmissibility: {harmonic: h}\n"
-    "  optimizer: {max_evaluations: 80, starts: 0}\n";
+    "%s"
+    "  optimizer: {max_evaluations: 80, starts: 0}\n"
+    "%s";
 
 #define AMPL2 "{w: {amplitudes: [{amplitude: 0.001 mm, ratio: 1, loss_factor: 0.1}, " \
               "{amplitude: 0.01 mm, ratio: 5, loss_factor: 0.1}]}}"
@@ -503,20 +505,24 @@ static const char ampl_cat[] =
 
 /* The optimiser's harmonic responses were planned for the amplitude lists of the mounts as
  * written: a part that brought one was swept at its first entry (no fixed point), a part
- * that replaced one left the old list's rates in place, a longer list wrote past the plan.
- * The optimum's objective must be the one its design has when read back. */
+ * that replaced one left the old list's rates in place, a longer list wrote past the plan;
+ * and dynamic_amplitude.modes did not reach a part's list (its modes, so the natural
+ * frequencies on the sweep's grid, were at the first entry). The optimum's objective must
+ * be the one its design has when read back. */
 static void catalogue_amplitude_lists_should_be_swept_as_the_design_has_them(void **state)
 {
     (void)state;
-    static const char *const cases[][2] = {
-        {"loss_factor: 0.1", AMPL2},                     /* the part brings the list */
-        {"dynamic: " AMPL2, "{ratio: 1.2, loss_factor: 0.1}"},  /* the part drops it */
-        {"dynamic: " AMPL2, AMPL4},                      /* the part's is longer */
+    static const char *const cases[][4] = {
+        {"loss_factor: 0.1", AMPL2, "", ""},             /* the part brings the list */
+        {"dynamic: " AMPL2, "{ratio: 1.2, loss_factor: 0.1}", "", ""},  /* it drops it */
+        {"dynamic: " AMPL2, AMPL4, "", ""},              /* the part's is longer */
+        {"loss_factor: 0.1", AMPL2, "    frequency_placement: {weight: 1, avoid: [[1 Hz, 30 Hz]]}\n",
+         "dynamic_amplitude: {modes: 0.005 mm}\n"},     /* the modes at 0.005 mm */
     };
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         char text[4096];
         snprintf(text, sizeof text, ampl_cat, cases[c][0], cases[c][0], cases[c][0],
-                 cases[c][1]);
+                 cases[c][1], cases[c][2], cases[c][3]);
         vibopt_problem *p = load_text(text);
         vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
         assert_non_null(h);

@@ -5,6 +5,34 @@
 
 static const char *const attach_keys[] = {"stiffness", "damping", "dynamic", NULL};
 
+/* An attachment's rate cannot depend on amplitude: the harmonic fixed point (contract 10.2)
+ * follows the mounts' own axes, and an attachment's list would be taken at its first entry
+ * in every sweep, silently. The error names the amplitudes key (for every axis or one). */
+static vibopt_status no_amplitudes(vo_pctx *c, struct fy_node *n, const vo_attach *t)
+{
+    static const char *const ax[3] = {"u", "v", "w"};
+    struct fy_node *kd, *d = vo_pderef(vo_pget(n, "dynamic", &kd));
+    for (int a = 0; a < 3; a++) {
+        if (t->dyn[a].kind != VO_DYN_AMPL)
+            continue;
+        vo_pmark m = vo_ppush_key(c, "dynamic", kd);
+        struct fy_node *ka, *axis = vo_pderef(vo_pget(d, ax[a], &ka));
+        if (ka)
+            vo_ppush_key(c, ax[a], ka);
+        else
+            axis = d;
+        vo_pget(axis, "amplitudes", &ka);
+        vo_ppush_key(c, "amplitudes", ka);
+        vibopt_status st = vo_perr(c, ka, "an attachment's rate cannot depend on the "
+                                         "amplitude (the amplitude fixed point follows the "
+                                         "mounts' own axes): give the attachment a frequency "
+                                         "form (ratio and loss_factor, table or hydro)");
+        vo_ppop(c, m);
+        return st;
+    }
+    return VIBOPT_OK;
+}
+
 /* attachment.dynamic through the mount's own dynamic-form reader (a scratch mount holds
  * the forms, with the attachment's rates, which a table's storage rates are divided by;
  * their tables move into the attachment). */
@@ -16,7 +44,7 @@ static vibopt_status parse_attach_dynamic(vo_pctx *c, struct fy_node *n, vo_atta
     vibopt_status st = vo_parse_dynamic(c, n, &tmp);
     memcpy(t->dyn, tmp.dyn, sizeof t->dyn);   /* owned by t from here, freed with it */
     t->dynamic = tmp.dynamic;
-    return st;
+    return st != VIBOPT_OK ? st : no_amplitudes(c, n, t);
 }
 
 /* every mount axis needs a rate for the pair (and its isolation_db) to mean anything */

@@ -376,8 +376,20 @@ vibopt_status vo_parse_dynamic(vo_pctx *c, struct fy_node *item, vo_mount *mt)
     return VIBOPT_OK;
 }
 
+/* dynamic_amplitude's amplitudes onto d when it is amplitude-dependent */
+static void set_amplitudes(vo_dyn *d, int has_m, double am, int has_s, double as)
+{
+    if (d->kind != VO_DYN_AMPL)
+        return;
+    if (has_m)
+        d->a_modes = am;
+    if (has_s)
+        d->a_shock = as;
+}
+
 /* the top-level dynamic_amplitude: {modes: A, shock: A} (contract 10.2) onto every
- * amplitude-dependent axis; the defaults (first and last entry) were set by the reader */
+ * amplitude-dependent axis, the catalogue parts' too (the optimiser gives their forms to
+ * mounts as they are); the defaults (first and last entry) were set by the reader */
 vibopt_status vo_parse_dynamic_amplitude(vo_pctx *c, struct fy_node *root)
 {
     struct fy_node *k, *n = vo_pget(root, "dynamic_amplitude", &k);
@@ -391,15 +403,11 @@ vibopt_status vo_parse_dynamic_amplitude(vo_pctx *c, struct fy_node *root)
     VO_TRY(vo_pnum(c, n, "shock", VO_Q_LENGTH, VO_POS, &as, &has_s));
     vibopt_problem *p = c->p;
     for (size_t i = 0; i < p->nmounts; i++)
-        for (int a = 0; a < 3; a++) {
-            vo_dyn *d = &p->mounts[i].dyn[a];
-            if (d->kind != VO_DYN_AMPL)
-                continue;
-            if (has_m)
-                d->a_modes = am;
-            if (has_s)
-                d->a_shock = as;
-        }
+        for (int a = 0; a < 3; a++)
+            set_amplitudes(&p->mounts[i].dyn[a], has_m, am, has_s, as);
+    for (size_t i = 0; i < p->design.nparts; i++)   /* read already, design: or not */
+        for (int a = 0; a < 3; a++)
+            set_amplitudes(&p->design.parts[i].dyn[a], has_m, am, has_s, as);
     vo_ppop(c, m);
     return VIBOPT_OK;
 }
