@@ -7,6 +7,9 @@
 #include "model/spec.h"
 #include "report/report_impl.h"
 
+static void row3(vo_doc *d, const vibopt_problem *p, const char *label, vo_quantity q,
+                 const double *v, double res);
+
 /* ---- the mount model per axis (contract 10.7) ---- */
 
 void vo_rep_law_text(char *buf, size_t len, const vibopt_problem *p, const vo_law *L)
@@ -119,8 +122,38 @@ static void rate_rows(vo_doc *d, const vibopt_problem *p, const vo_mount *mt, co
     vo_doc_row(d);
 }
 
-/* The mount model's rows of the sheet: law, travel per side, dynamic form, k' and loss
- * angle at the idle firing frequency and at each spec frequency. */
+/* Three numbers %.4g in SI with their unit in the label (rotational rates, which the units:
+ * block does not name). */
+static void si_row(vo_doc *d, const char *label, const double v[3])
+{
+    vo_doc_cell(d, "%s", label);
+    for (int x = 0; x < 3; x++)
+        vo_doc_cell(d, "%.4g", v[x] == 0 ? 0.0 : v[x]);
+    vo_doc_row(d);
+}
+
+/* The rest of the mount's model: its rotational rates (contract 10.4) and the attachment in
+ * series with it (10.6), a catalogue part's included, where it has them. */
+static void more_rows(vo_doc *d, const vibopt_problem *p, const vo_mount *mt)
+{
+    if (mt->rotational) {
+        si_row(d, "rotational rate about u v w (N*m/rad)", mt->kr);
+        si_row(d, "rotational damping about u v w (N*m*s/rad)", mt->cr);
+    }
+    if (!mt->att.present)
+        return;
+    char t[3][VO_DOC_CELL];
+    const char *cell[3] = {t[0], t[1], t[2]};
+    row3(d, p, "attachment rate (@K)", VO_Q_STIFFNESS, mt->att.k, VO_RES_K);
+    row3(d, p, "attachment damping (@C)", VO_Q_DAMPING, mt->att.c, VO_RES_C);
+    for (int x = 0; x < 3; x++)
+        vo_rep_dyn_text(t[x], sizeof t[x], p, &mt->att.dyn[x]);
+    text_row(d, "attachment dynamic form", cell);
+}
+
+/* The mount model's rows of the sheet: law, travel per side, dynamic form, rotational rates
+ * and attachment, k' and loss angle at the idle firing frequency and at each spec
+ * frequency. */
 static void model_rows(vo_doc *d, const vibopt_problem *p, const vo_mount *mt, const double *kt)
 {
     char t[3][VO_DOC_CELL];
@@ -133,6 +166,7 @@ static void model_rows(vo_doc *d, const vibopt_problem *p, const vo_mount *mt, c
     for (int x = 0; x < 3; x++)
         vo_rep_dyn_text(t[x], sizeof t[x], p, &mt->dyn[x]);
     text_row(d, "dynamic form", cell);
+    more_rows(d, p, mt);
     double fi = 0, fs[VO_SPEC_MAX];
     int idle = vo_idle_firing_hz(p, &fi);
     if (idle)
@@ -141,6 +175,53 @@ static void model_rows(vo_doc *d, const vibopt_problem *p, const vo_mount *mt, c
     for (size_t i = 0; i < nf; i++)
         if (!idle || fs[i] != fi)
             rate_rows(d, p, mt, kt, fs[i], "");
+}
+
+/* The rows of a dynamic table D (ratio and loss factor as the model holds them: a storage
+ * rate over the axis' stiffness, a loss angle as its tangent). */
+static void dyn_rows(vo_doc *d, const vibopt_problem *p, const vo_dyn *D, const char *what)
+{
+    static const char *const h[] = {"row", "frequency (Hz)", "ratio", "loss factor", NULL};
+    vo_doc_para(d, "Rows of %s:", what);
+    vo_rep_head(d, p, h);
+    for (size_t i = 0; i < D->nrows; i++) {
+        vo_doc_cell(d, "%zu", i + 1);
+        vo_doc_cell(d, "%.4g", D->rows[3 * i]);
+        vo_doc_cell(d, "%.4g", D->rows[3 * i + 1]);
+        vo_doc_cell(d, "%.4g", D->angle ? tan(D->rows[3 * i + 2]) : D->rows[3 * i + 2]);
+        vo_doc_row(d);
+    }
+    vo_doc_table_end(d);
+}
+
+/* The entries of an amplitude list D (contract 10.2): each amplitude with its form and the
+ * form's derived values, then the rows of the entries that are tables. */
+static void ampl_entries(vo_doc *d, const vibopt_problem *p, const vo_dyn *D, const char *ax,
+                         const char *mount)
+{
+    static const char *const h[] = {"entry", "amplitude (@L)", "form", NULL};
+    char lo[64], hi[64];
+    vo_doc_para(d, "Entries of the %s amplitude list of %s (Re g and Im g linear in "
+                   "log(amplitude) between them; the modes and the rates above at %s, the "
+                   "shocks at %s):", ax, mount,
+                vo_show(lo, sizeof lo, p, VO_Q_LENGTH, D->a_modes, 4),
+                vo_show(hi, sizeof hi, p, VO_Q_LENGTH, D->a_shock, 4));
+    vo_rep_head(d, p, h);
+    for (size_t e = 0; e < D->nampl; e++) {
+        char form[VO_DOC_CELL];
+        vo_rep_dyn_text(form, sizeof form, p, &D->entry[e]);
+        vo_doc_cell(d, "%zu", e + 1);
+        vo_rep_cell(d, p, VO_Q_LENGTH, D->ampl[e], 1e-6);
+        vo_doc_cell(d, "%s", form);
+        vo_doc_row(d);
+    }
+    vo_doc_table_end(d);
+    for (size_t e = 0; e < D->nampl; e++) {
+        char what[128];
+        snprintf(what, sizeof what, "entry %zu of the %s amplitude list of %s", e + 1, ax, mount);
+        if (D->entry[e].kind == VO_DYN_TABLE)
+            dyn_rows(d, p, &D->entry[e], what);
+    }
 }
 
 /* The knots of each table law and the rows of each dynamic table, one small table each. */
@@ -164,19 +245,18 @@ static void model_tables(vo_doc *d, const vibopt_problem *p, const vo_mount *mt)
     }
     for (int x = 0; x < 3; x++) {
         const vo_dyn *D = &mt->dyn[x];
-        if (D->kind != VO_DYN_TABLE)
-            continue;
-        static const char *const h[] = {"row", "frequency (Hz)", "ratio", "loss factor", NULL};
-        vo_doc_para(d, "Rows of the %s dynamic table of %s:", ax[x], mt->name);
-        vo_rep_head(d, p, h);
-        for (size_t i = 0; i < D->nrows; i++) {
-            vo_doc_cell(d, "%zu", i + 1);
-            vo_doc_cell(d, "%.4g", D->rows[3 * i]);
-            vo_doc_cell(d, "%.4g", D->rows[3 * i + 1]);
-            vo_doc_cell(d, "%.4g", D->rows[3 * i + 2]);
-            vo_doc_row(d);
-        }
-        vo_doc_table_end(d);
+        char what[96];
+        snprintf(what, sizeof what, "the %s dynamic table of %s", ax[x], mt->name);
+        if (D->kind == VO_DYN_TABLE)
+            dyn_rows(d, p, D, what);
+        if (D->kind == VO_DYN_AMPL)
+            ampl_entries(d, p, D, ax[x], mt->name);
+    }
+    for (int x = 0; x < 3; x++) {
+        char what[96];
+        snprintf(what, sizeof what, "the %s dynamic table of %s's attachment", ax[x], mt->name);
+        if (mt->att.present && mt->att.dyn[x].kind == VO_DYN_TABLE)
+            dyn_rows(d, p, &mt->att.dyn[x], what);
     }
 }
 
@@ -267,10 +347,13 @@ void vo_rep_mounts(vo_rep *r, vo_doc *d)
                 "carries in each load case, the largest force over every load case and shock, "
                 "and the largest share of each side's travel used (total deflection); then "
                 "its model (contract 10.7): each axis' force-deflection law, the travel of "
-                "each side, the dynamic form with its derived values, and the storage rate "
+                "each side, the dynamic form with its derived values (an amplitude list's "
+                "entries listed below the sheet), the rotational rates and the attachment "
+                "where the mount has them, and the storage rate "
                 "k' = k_t Re g(f) and loss angle arg g(f) at the idle firing frequency and "
                 "at the spec frequencies, k_t the tangent rate (an axis without a dynamic "
-                "form: k_t (1 + i loss factor)). mounts.csv holds the same in SI.",
+                "form: k_t (1 + i loss factor); an amplitude list at the modes' amplitude). "
+                "mounts.csv holds the rates and angles in SI.",
                 r->ndesigns > 1 ? "optimised design" : "design");
     double fi;
     if (!vo_idle_firing_hz(r->p[r->ndesigns - 1], &fi))

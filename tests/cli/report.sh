@@ -294,4 +294,40 @@ grep -q "^| law |" "$T/m/report.md" && grep -q "No idle firing frequency" "$T/m/
     && ok "no engine: no idle firing frequency, 100 Hz alone, no rate plot without dynamic rates" \
     || bad "mount model without an engine"
 
+# the rest of the model on the sheet: an amplitude list's entries with their derived values
+# (the track's rho), a measured table's loss angles as loss factors (tan phi, not phi), the
+# rotational rates and the attachment with its form
+cat > "$T/model2.problem" <<'YAML'
+vibopt: 1
+name: model2
+units: {length: mm, stiffness: N/mm, damping: N*s/mm}
+bodies: [{name: b, mass: 120, cog: [0, 0, 0], inertia: {Ixx: 6, Iyy: 9, Izz: 8}}]
+mounts:
+  - {name: amp, position: [300, 200, -50], stiffness: [200, 200, 300],
+     dynamic: {w: {amplitudes: [{amplitude: 0.05 mm, ratio: 1.05, loss_factor: 0.04},
+       {amplitude: 1 mm, hydro: {track_frequency: 11 Hz, track_damping: 0.3, notch_frequency: 7 Hz,
+                                 high_frequency_ratio: 2.2}}]}}}
+  - {name: measured, position: [300, -200, -50], stiffness: [200, 200, 260],
+     dynamic: {w: {table: {columns: [frequency, storage_rate, loss_angle],
+                           rows: [[5 Hz, 230 N/mm, 4 deg], [100 Hz, 310 N/mm, 14 deg]]}}}}
+  - {name: bracketed, position: [-300, 0, 80], stiffness: [200, 200, 300], loss_factor: 0.05,
+     rotational_stiffness: [10 N*m/deg, 15 N*m/deg, 20 N*m/deg], rotational_damping: [0.02, 0.03, 0.04],
+     attachment: {stiffness: [2000, 1500, 3000], damping: [0.5, 0.5, 0.5],
+                  dynamic: {ratio: 1.1, loss_factor: 0.05}}}
+loads: [{name: weight, gravity: true}]
+YAML
+"$VIBOPT" --analyze --quiet --no-plots "$T/model2.problem" --out "$T/m2" >"$T/out" 2>"$T/err" || { bad "model2: exit $?"; cat "$T/err"; }
+R="$T/m2/report.md"
+grep -q '^Entries of the w amplitude list of amp (Re g and Im g linear in log(amplitude) between them; the modes and the rates above at 0.05 mm, the shocks at 1 mm):$' "$R" \
+    && grep -q '^| 1 | 0.050 | constant: ratio 1.05, loss factor 0.04 |$' "$R" \
+    && grep -q '^| 2 | 1.000 | inertia-track hydro: track 11 Hz, damping 0.3, notch 7 Hz, r = 2.2; b = 0.6364, rho = 0.1833 |$' "$R" \
+    && grep -q '^| 2 | 100 | 1.192 | 0.2493 |$' "$R" \
+    && grep -q '^| rotational rate about u v w (N\\\*m/rad) | 573 | 859.4 | 1146 |$' "$R" \
+    && grep -q '^| rotational damping about u v w (N\\\*m\\\*s/rad) | 0.02 | 0.03 | 0.04 |$' "$R" \
+    && grep -q '^| attachment rate (N/mm) | 2000.0 | 1500.0 | 3000.0 |$' "$R" \
+    && grep -q '^| attachment damping (N\\\*s/mm) | 0.500 | 0.500 | 0.500 |$' "$R" \
+    && grep -q '^| attachment dynamic form | constant: ratio 1.1, loss factor 0.05 | constant: ratio 1.1, loss factor 0.05 | constant: ratio 1.1, loss factor 0.05 |$' "$R" \
+    && ok "report: an amplitude list's entries, a measured table's loss factors, rotational rates and the attachment on the sheet" \
+    || bad "report: amplitude entries, loss-angle table, rotational rates or attachment rows"
+
 [ "$fails" = 0 ] && echo "report.sh: all passed" || { echo "report.sh: $fails failed"; exit 1; }
