@@ -103,17 +103,26 @@ static void marks(const vibopt_problem *p, double ylo, double yhi)
     plwidth(1);
 }
 
-static void panel(const vibopt_problem *p, const double *lf, const double *v, double flo,
-                  double fhi, const char *ylab, const char *title, const char *xlab)
+/* Colours of an amplitude list's curves, entry by entry (then again), and their names. */
+static const struct { int c; const char *name; } entry_colours[] = {
+    {VO_C_AFTER, "orange"}, {VO_C_BEFORE, "blue"}, {VO_C_GREEN, "green"},
+    {VO_C_PURPLE, "purple"}, {VO_C_FG, "black"}};
+#define NCOLOURS (sizeof entry_colours / sizeof entry_colours[0])
+#define MAXCURVES 8       /* an amplitude list's entries drawn (its first ones) */
+
+static void panel(const vibopt_problem *p, const double *lf, const double *v, size_t nc,
+                  double flo, double fhi, const char *ylab, const char *title, const char *xlab)
 {
     double lo, hi;
-    vo_plot_range(v, NF, 0.08, &lo, &hi);
+    vo_plot_range(v, NF * nc, 0.08, &lo, &hi);
     vo_plot_frame(log10(flo), log10(fhi), lo, hi, 0, "bcnstl", "bcnstv");
     pllab(xlab, ylab, title);
     marks(p, lo, hi);
-    plcol0(VO_C_AFTER);
     plwidth(1.5);
-    plline(NF, lf, v);
+    for (size_t c = 0; c < nc; c++) {
+        plcol0(nc > 1 ? entry_colours[c % NCOLOURS].c : VO_C_AFTER);
+        plline(NF, lf, v + c * NF);
+    }
     plwidth(1);
 }
 
@@ -123,21 +132,36 @@ vibopt_status vo_plot_dyn_rate(const vo_rep *r, size_t idx, const char *file)
     size_t m = idx / 3;
     int a = (int)(idx % 3);
     const vo_mount *mt = &p->mounts[m];
+    const vo_dyn *D = &mt->dyn[a];
     vo_mount_spec sp;
     vo_mount_spec_get(p, r->a[r->ndesigns - 1], m, &sp);
-    double flo, fhi, f[NF], lf[NF], k[NF], ang[NF];
-    vo_dyn_window(p, &mt->dyn[a], &flo, &fhi);
-    vo_dyn_series(mt, a, sp.kt[a], flo, fhi, NF, f, k, ang);
+    /* an amplitude list (contract 10.2): one curve per entry, each the entry's own form */
+    size_t nc = D->kind == VO_DYN_AMPL ? (D->nampl < MAXCURVES ? D->nampl : MAXCURVES) : 1;
+    double f[NF], lf[NF], k[MAXCURVES * NF], ang[MAXCURVES * NF];   /* 31 kB */
+    double flo, fhi;
+    vo_dyn_window(p, D, &flo, &fhi);
+    char title[320];
+    int at = snprintf(title, sizeof title, "Mount %s, axis %c: k_t = %.4g N/mm; dashed: spec "
+                      "and idle firing frequencies", mt->name, "uvw"[a], sp.kt[a] / 1000);
+    for (size_t c = 0; c < nc; c++) {
+        vo_mount one = *mt;   /* the entry alone on the axis (tables shared, not freed) */
+        if (D->kind == VO_DYN_AMPL)
+            one.dyn[a] = D->entry[c];
+        vo_dyn_series(&one, a, sp.kt[a], flo, fhi, NF, f, k + c * NF, ang + c * NF);
+        if (D->kind == VO_DYN_AMPL && at > 0 && (size_t)at < sizeof title) {
+            char amp[48];
+            at += snprintf(title + at, sizeof title - (size_t)at, "%s%s %s", c ? ", " : "; ",
+                           vo_show(amp, sizeof amp, p, VO_Q_LENGTH, D->ampl[c], 4),
+                           entry_colours[c % NCOLOURS].name);
+        }
+    }
     for (size_t i = 0; i < NF; i++)
         lf[i] = log10(f[i]);
     vo_plot pl;
     vibopt_status st = vo_plot_begin(&pl, r->dir, file, 800, 560, 1, 2, r->err);
     if (st != VIBOPT_OK)
         return st;
-    char title[192];
-    snprintf(title, sizeof title, "Mount %s, axis %c: k_t = %.4g N/mm; dashed: spec and idle "
-             "firing frequencies", mt->name, "uvw"[a], sp.kt[a] / 1000);
-    panel(p, lf, k, flo, fhi, "|k*| (N/mm)", title, "");
-    panel(p, lf, ang, flo, fhi, "loss angle (deg)", "", "frequency (Hz)");
+    panel(p, lf, k, nc, flo, fhi, "|k*| (N/mm)", title, "");
+    panel(p, lf, ang, nc, flo, fhi, "loss angle (deg)", "", "frequency (Hz)");
     return vo_plot_end(&pl, r->err);
 }

@@ -323,7 +323,7 @@ static void mount_sheet(vo_rep *r, vo_doc *d, size_t m)
     vo_doc_table_end(d);
     model_tables(d, p, mt);
     for (int x = 0; x < 3; x++) {
-        char file[64], cap[192];
+        char file[64], cap[288];
         if (mt->dyn[x].kind == VO_DYN_NONE)
             continue;
         if (!(sp.kt[x] > 0)) {  /* k* = 0 at every f: nothing to draw, no loss angle */
@@ -334,7 +334,8 @@ static void mount_sheet(vo_rep *r, vo_doc *d, size_t m)
         snprintf(file, sizeof file, "plot-rate-%zu-%c.svg", m + 1, "uvw"[x]);
         snprintf(cap, sizeof cap, "Mount %s, axis %c: |k*| = k_t |g(f)| (N/mm) and the loss "
                  "angle arg g(f) (deg) against frequency, k_t the tangent rate at the "
-                 "operating point.", mt->name, "uvw"[x]);
+                 "operating point%s.", mt->name, "uvw"[x], mt->dyn[x].kind == VO_DYN_AMPL ?
+                 "; one curve per entry of the amplitude list (the title names them)" : "");
         vo_rep_plot(r, d, vo_plot_dyn_rate, 3 * m + (size_t)x, file, cap);
     }
 }

@@ -316,7 +316,7 @@ mounts:
                   dynamic: {ratio: 1.1, loss_factor: 0.05}}}
 loads: [{name: weight, gravity: true}]
 YAML
-"$VIBOPT" --analyze --quiet --no-plots "$T/model2.problem" --out "$T/m2" >"$T/out" 2>"$T/err" || { bad "model2: exit $?"; cat "$T/err"; }
+"$VIBOPT" --analyze --quiet "$T/model2.problem" --out "$T/m2" >"$T/out" 2>"$T/err" || { bad "model2: exit $?"; cat "$T/err"; }
 R="$T/m2/report.md"
 grep -q '^Entries of the w amplitude list of amp (Re g and Im g linear in log(amplitude) between them; the modes and the rates above at 0.05 mm, the shocks at 1 mm):$' "$R" \
     && grep -q '^| 1 | 0.050 | constant: ratio 1.05, loss factor 0.04 |$' "$R" \
@@ -329,5 +329,12 @@ grep -q '^Entries of the w amplitude list of amp (Re g and Im g linear in log(am
     && grep -q '^| attachment dynamic form | constant: ratio 1.1, loss factor 0.05 | constant: ratio 1.1, loss factor 0.05 | constant: ratio 1.1, loss factor 0.05 |$' "$R" \
     && ok "report: an amplitude list's entries, a measured table's loss factors, rotational rates and the attachment on the sheet" \
     || bad "report: amplitude entries, loss-angle table, rotational rates or attachment rows"
+# an amplitude list's rate plot draws each entry (its first entry alone hid the track): the
+# second entry's curves in blue, one per panel; a single form's plot has no blue curve
+blue='stroke:rgb(23.529412%,43.137255%,78.431373%)'
+orange='stroke:rgb(86.27451%,31.372549%,11.764706%)'
+[ "$(grep -c "$blue" "$T/m2/plot-rate-1-w.svg")" = 2 ] && [ "$(grep -c "$orange" "$T/m2/plot-rate-1-w.svg")" = 2 ] \
+    && [ "$(grep -c "$blue" "$T/m2/plot-rate-2-w.svg")" = 0 ] \
+    && ok "the rate plot of an amplitude list draws every entry" || bad "amplitude list rate plot"
 
 [ "$fails" = 0 ] && echo "report.sh: all passed" || { echo "report.sh: $fails failed"; exit 1; }
