@@ -216,6 +216,13 @@ vibopt_status vo_opt_catalogue(vibopt_optimizer *h)
     nearest_parts(h, k.group, k.ng, k.cand);
     k.ncombo = k.ng <= 8 ? (size_t)1 << k.ng : 1;
     st = run_combos(h, &k);
+    if (st == VIBOPT_OK && !k.keep.have && !h->stop) {
+        /* every combination failed to evaluate: the continuous optimum is no catalogue
+         * design, and keeping it silently would hide that the parts were never tried */
+        const char *why = vibopt_objective_errmsg(h->obj);
+        st = VO_ERR(h, VIBOPT_ENUMERIC, "catalogue: no combination of parts could be "
+                    "evaluated%s%s", why && *why ? ": " : "", why ? why : "");
+    }
     h->res.has_catalogue = k.keep.have;
     if (!k.keep.have) { /* interrupted before any combination: back to the file's mounts */
         memcpy(h->obj->base, h->p->mounts, h->p->nmounts * sizeof *h->obj->base);
