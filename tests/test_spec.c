@@ -547,6 +547,53 @@ static void catalogue_amplitude_lists_should_be_swept_as_the_design_has_them(voi
     }
 }
 
+/* A copy of a problem owns its catalogue parts' attachment forms too: a part's attachment
+ * with a dynamic table (and one with an amplitude-free track) read, copied, the original
+ * freed, the copy analysed and freed (the copy shared the tables: a double free). */
+static void a_copy_should_own_its_parts_attachment_forms(void **state)
+{
+    (void)state;
+    static const char text[] =
+        "vibopt: 1\n"
+        "units: {length: mm, stiffness: N/mm}\n"
+        "bodies:\n"
+        "  - {name: b, mass: 100 kg, cog: [0, 0, 0], inertia: {Ixx: 10, Iyy: 12, Izz: 14}}\n"
+        "mounts:\n"
+        "  - {name: m1, position: [200, 150, 0], part: BR}\n"
+        "  - {name: m2, position: [200, -150, 0], part: BR}\n"
+        "  - {name: m3, position: [-200, 150, 0], part: BR}\n"
+        "  - {name: m4, position: [-200, -150, 0], part: BR}\n"
+        "harmonics:\n"
+        "  - {name: h, body: b, force: [0, 0, 100 N], range: [2 Hz, 40 Hz], points: 5}\n"
+        "design:\n"
+        "  variables:\n"
+        "    - {name: k, mounts: [m1, m2, m3, m4], param: stiffness.scale, min: 0.5, max: 2}\n"
+        "  catalogue:\n"
+        "    - part: BR\n"
+        "      stiffness: [50, 50, 100]\n"
+        "      attachment:\n"
+        "        stiffness: [1000, 1000, 2000]\n"
+        "        dynamic: {table: [[5 Hz, 1.1, 0.05], [50 Hz, 1.3, 0.1]]}\n"
+        "  objective: {decoupling: {weight: 1}}\n";
+    vibopt_problem *p = load_text(text);
+    assert_int_equal(p->design.parts[0].att.dyn[2].kind, VO_DYN_TABLE);
+    vibopt_problem *c = vibopt_problem_copy(p);
+    assert_non_null(c);
+    assert_true(c->design.parts[0].att.dyn[2].rows != p->design.parts[0].att.dyn[2].rows);
+    vibopt_problem_free(p);
+    vibopt_analysis *a = vibopt_analysis_create(c);
+    assert_non_null(a);
+    assert_int_equal(vibopt_analysis_run(a, c), VIBOPT_OK);
+    vibopt_analysis_free(a);
+    vibopt_optimizer *h = vibopt_optimize_create(c, NULL);   /* the catalogue stage reads them */
+    assert_non_null(h);
+    assert_int_equal(vibopt_optimize_set_max_evaluations(h, 30), VIBOPT_OK);
+    vibopt_status st = vibopt_optimize_run(h);
+    assert_true(st == VIBOPT_OK || st == VIBOPT_EINFEASIBLE);
+    vibopt_optimize_free(h);
+    vibopt_problem_free(c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -558,6 +605,7 @@ int main(void)
         cmocka_unit_test(catalogue_part_should_bring_its_dynamic_rates),
         cmocka_unit_test(mount_naming_a_dynamic_part_should_take_its_forms),
         cmocka_unit_test(catalogue_amplitude_lists_should_be_swept_as_the_design_has_them),
+        cmocka_unit_test(a_copy_should_own_its_parts_attachment_forms),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

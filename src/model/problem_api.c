@@ -337,6 +337,7 @@ static int copy_design(vo_design *d, const vo_design *o)
         for (int a = 0; a < 3; a++) {
             ok &= vo_law_copy(&d->parts[i].law[a], &o->parts[i].law[a]);
             ok &= vo_dyn_copy(&d->parts[i].dyn[a], &o->parts[i].dyn[a]);
+            ok &= vo_dyn_copy(&d->parts[i].att.dyn[a], &o->parts[i].att.dyn[a]); /* 10.6 */
         }
     }
     return ok;

@@ -221,8 +221,8 @@ typedef struct vo_part {
                            * by the part; NONE on an axis it leaves out */
     int has_dynamic;      /* 1: the part gives dynamic: (it replaces the mount's dynamic: and
                            * loss_factor when the part is taken) */
-    /* rotational_stiffness (contract 10.4) as the part writes it; read and checked, refused
-     * until mounts carry rotational rates (model/parse_design.c) */
+    /* rotational_stiffness (contract 10.4) as the part writes it (model/parse_design.c); a
+     * mount that takes the part takes them (vo_mount_take_rotational) */
     double kr[3];         /* N m/rad about u v w */
     double cr[3];         /* N m s/rad about u v w */
     int has_rotational;   /* 1: the part gives rotational_stiffness or rotational_damping */
