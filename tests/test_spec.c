@@ -594,6 +594,42 @@ static void a_copy_should_own_its_parts_attachment_forms(void **state)
     vibopt_problem_free(c);
 }
 
+/* contract 10.3: --check warns of a one-pole form whose implied r exceeds 3 (printing r);
+ * it did so on the mounts' own forms only, never on an attachment's or on a catalogue part
+ * the optimiser may give a mount. A part a mount names is warned of through the mount. */
+static void one_pole_warning_should_reach_attachments_and_parts(void **state)
+{
+    (void)state;
+    char text[4096];
+    snprintf(text, sizeof text, ampl_cat,
+             "loss_factor: 0.1, attachment: {stiffness: [1000, 1000, 1000], dynamic: {w: "
+             "{hydro: {peak_frequency: 11 Hz, peak_loss_angle: 45 deg}}}}",
+             "loss_factor: 0.1", "loss_factor: 0.1",
+             "{hydro: {peak_frequency: 11 Hz, peak_loss_angle: 40 deg}}, attachment: "
+             "{stiffness: [2000, 2000, 2000], dynamic: {hydro: {peak_frequency: 9 Hz, "
+             "peak_loss_angle: 50 deg}}}", "", "");
+    vibopt_problem *p = load_text(text);
+    static const char *const want[] = {
+        "mounts[0].attachment.dynamic: the one-pole hydromount of axis w (peak loss angle "
+        "45 deg at 11 Hz) implies a high-frequency ratio r = 5.8",
+        "design.catalogue[0].dynamic: the one-pole hydromount of every axis (peak loss angle "
+        "40 deg at 11 Hz) implies a high-frequency ratio r = 4.6",
+        "design.catalogue[0].attachment.dynamic: the one-pole hydromount of every axis (peak "
+        "loss angle 50 deg at 9 Hz) implies a high-frequency ratio r = 7.5"};
+    assert_int_equal(vibopt_problem_warning_count(p), 3);
+    for (size_t i = 0; i < 3; i++)
+        if (!strstr(vibopt_problem_warning(p, i), want[i]))
+            fail_msg("warning %zu: %s", i, vibopt_problem_warning(p, i));
+    vibopt_problem_free(p);
+    /* named by a mount: warned of there, once */
+    snprintf(text, sizeof text, ampl_cat, "part: A", "loss_factor: 0.1", "loss_factor: 0.1",
+             "{hydro: {peak_frequency: 11 Hz, peak_loss_angle: 40 deg}}", "", "");
+    p = load_text(text);
+    assert_int_equal(vibopt_problem_warning_count(p), 1);
+    assert_non_null(strstr(vibopt_problem_warning(p, 0), "mounts[0].dynamic: the one-pole"));
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -606,6 +642,7 @@ int main(void)
         cmocka_unit_test(mount_naming_a_dynamic_part_should_take_its_forms),
         cmocka_unit_test(catalogue_amplitude_lists_should_be_swept_as_the_design_has_them),
         cmocka_unit_test(a_copy_should_own_its_parts_attachment_forms),
+        cmocka_unit_test(one_pole_warning_should_reach_attachments_and_parts),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

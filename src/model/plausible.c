@@ -156,43 +156,73 @@ static vibopt_status check_curves(vibopt_problem *p)
  * (50 deg gives 7.5) makes the mount that much stiffer at every high frequency. One warning
  * per form written (a form given for every axis is one), an amplitude list's entries
  * each. */
-static vibopt_status warn_one_pole(vibopt_problem *p, size_t i, const char *axis,
+static vibopt_status warn_one_pole(vibopt_problem *p, const char *at, const char *axis,
                                    const char *entry, const vo_dyn *d)
 {
-    char at[64];
     if (d->kind != VO_DYN_HYDRO || !(d->r > HYDRO_R_MAX))
         return VIBOPT_OK;
     return warn(p, (vo_loc){d->line, d->col}, "%s.dynamic: the one-pole "
                 "hydromount of %s%s (peak loss angle %.3g deg at %.4g Hz) implies a "
                 "high-frequency ratio r = %.2g (above %g): far above fc = %.4g Hz its "
                 "storage rate is %.2g times the static; check the loss angle or give a "
-                "measured table", mount_path(p, i, at, sizeof at), axis, entry,
+                "measured table", at, axis, entry,
                 d->phi_max * 180 / VO_PI, d->f_peak, d->r,
                 HYDRO_R_MAX, d->fc, d->r);
 }
 
-static vibopt_status check_hydro(vibopt_problem *p)
+/* the one-pole forms of the three axes' forms d of the item at (a mount, its attachment, a
+ * catalogue part or the part's attachment) */
+static vibopt_status hydro_forms(vibopt_problem *p, const char *at, const vo_dyn *d)
+{
+    for (int a = 0; a < 3; a++) {
+        int dup = 0, every = 1;
+        for (int b = 0; b < 3; b++) {
+            int same = d[b].kind == d[a].kind && d[b].line == d[a].line &&
+                       d[b].col == d[a].col;
+            dup |= b < a && same;
+            every &= same;
+        }
+        if (dup)
+            continue;
+        char axis[16], entry[48] = "";
+        snprintf(axis, sizeof axis, every ? "every axis" : "axis %c", "uvw"[a]);
+        VO_TRY(warn_one_pole(p, at, axis, "", &d[a]));
+        for (size_t e = 0; d[a].kind == VO_DYN_AMPL && e < d[a].nampl; e++) {
+            snprintf(entry, sizeof entry, ", amplitude entry %zu", e);
+            VO_TRY(warn_one_pole(p, at, axis, entry, &d[a].entry[e]));
+        }
+    }
+    return VIBOPT_OK;
+}
+
+/* A part a mount names is warned of through that mount (its forms are the part's). */
+static int part_named(const vibopt_problem *p, const char *name)
 {
     for (size_t i = 0; i < p->nmounts; i++)
-        for (int a = 0; a < 3; a++) {
-            const vo_dyn *d = p->mounts[i].dyn;
-            int dup = 0, every = 1;
-            for (int b = 0; b < 3; b++) {
-                int same = d[b].kind == d[a].kind && d[b].line == d[a].line &&
-                           d[b].col == d[a].col;
-                dup |= b < a && same;
-                every &= same;
-            }
-            if (dup)
-                continue;
-            char axis[16], entry[48] = "";
-            snprintf(axis, sizeof axis, every ? "every axis" : "axis %c", "uvw"[a]);
-            VO_TRY(warn_one_pole(p, i, axis, "", &d[a]));
-            for (size_t e = 0; d[a].kind == VO_DYN_AMPL && e < d[a].nampl; e++) {
-                snprintf(entry, sizeof entry, ", amplitude entry %zu", e);
-                VO_TRY(warn_one_pole(p, i, axis, entry, &d[a].entry[e]));
-            }
-        }
+        if (p->mounts[i].part && !strcmp(p->mounts[i].part, name))
+            return 1;
+    return 0;
+}
+
+static vibopt_status check_hydro(vibopt_problem *p)
+{
+    char at[96], m[64];
+    for (size_t i = 0; i < p->nmounts; i++) {
+        VO_TRY(hydro_forms(p, mount_path(p, i, at, sizeof at), p->mounts[i].dyn));
+        snprintf(at, sizeof at, "%s.attachment", mount_path(p, i, m, sizeof m));
+        if (p->mounts[i].att.present)
+            VO_TRY(hydro_forms(p, at, p->mounts[i].att.dyn));
+    }
+    for (size_t j = 0; j < p->design.nparts; j++) {   /* what the optimiser may give */
+        const vo_part *q = &p->design.parts[j];
+        if (part_named(p, q->name))
+            continue;
+        snprintf(at, sizeof at, "design.catalogue[%zu]", j);
+        VO_TRY(hydro_forms(p, at, q->dyn));
+        snprintf(at, sizeof at, "design.catalogue[%zu].attachment", j);
+        if (q->att.present)
+            VO_TRY(hydro_forms(p, at, q->att.dyn));
+    }
     return VIBOPT_OK;
 }
 
