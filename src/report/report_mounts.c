@@ -308,7 +308,10 @@ static void mount_sheet(vo_rep *r, vo_doc *d, size_t m)
     row3(d, p, "position (@L)", VO_Q_LENGTH, mt->pos, VO_RES_LEN);
     row3(d, p, "orientation a b c (@A)", VO_Q_ANGLE, mt->orient, VO_RES_ANGLE_DESIGN);
     row3(d, p, "rate u v w (@K)", VO_Q_STIFFNESS, sp.k, VO_RES_K);
-    row3(d, p, "tangent rate at the operating point (@K)", VO_Q_STIFFNESS, sp.kt, VO_RES_K);
+    row3(d, p, mt->att.present ? "tangent rate at the operating point, the mount's own "
+                                 "without its attachment (@K)"
+                               : "tangent rate at the operating point (@K)",
+         VO_Q_STIFFNESS, sp.kt, VO_RES_K);
     if (vibopt_analysis_valid(a) & VIBOPT_ANALYSIS_STATIC)
         for (size_t i = 0; i < p->nloads; i++) {
             char lab[96];

@@ -55,6 +55,17 @@ for m in r["harmonic"][0]["mounts"]:
     row = re.search(r"^\| %s \| optimised \| (.*) \|$" % m["name"], md, re.M)
     assert row, m["name"]
     assert row.group(1).split(" | ") == ["%.1f" % v for v in m["isolation_db"]], row.group(0)
+# mounts.csv's tangent is the mount's own (its dynamic form's k_t), results.json's static
+# tangent_stiffness the series pair's (vibopt-results(5))
+import csv
+rows = {x["mount"]: x for x in csv.DictReader(open(d + "/mounts.csv"))}
+parts = {"SOFT": ([1e5, 1e5, 2e5], [3e6, 3e6, 4e6]), "HARD": ([4e5, 4e5, 8e5], [5e6, 5e6, 6e6])}
+for i, m in enumerate(r["design"]["mounts"]):
+    km, kb = parts[m["part"]]
+    own = [float(rows[m["name"]]["tangent_%s [N/m]" % a]) for a in "uvw"]
+    pair = r["static"][0]["mounts"][i]["tangent_stiffness"]
+    assert all(abs(o - k) < 1e-6 * k for o, k in zip(own, km)), (own, km)
+    assert all(abs(q - a * b / (a + b)) < 1e-6 * q for q, a, b in zip(pair, km, kb)), (pair, km, kb)
 PY
 
 [ "$fails" = 0 ] && echo "attach.sh: all passed" || { echo "attach.sh: $fails failed"; exit 1; }

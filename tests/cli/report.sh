@@ -325,6 +325,7 @@ grep -q '^Entries of the w amplitude list of amp (Re g and Im g linear in log(am
     && grep -q '^| rotational rate about u v w (N\\\*m/rad) | 573 | 859.4 | 1146 |$' "$R" \
     && grep -q '^| rotational damping about u v w (N\\\*m\\\*s/rad) | 0.02 | 0.03 | 0.04 |$' "$R" \
     && grep -q '^| attachment rate (N/mm) | 2000.0 | 1500.0 | 3000.0 |$' "$R" \
+    && grep -q "^| tangent rate at the operating point, the mount's own without its attachment (N/mm) | 200.0 | 200.0 | 300.0 |$" "$R" \
     && grep -q '^| attachment damping (N\\\*s/mm) | 0.500 | 0.500 | 0.500 |$' "$R" \
     && grep -q '^| attachment dynamic form | constant: ratio 1.1, loss factor 0.05 | constant: ratio 1.1, loss factor 0.05 | constant: ratio 1.1, loss factor 0.05 |$' "$R" \
     && ok "report: an amplitude list's entries, a measured table's loss factors, rotational rates and the attachment on the sheet" \
