@@ -482,6 +482,166 @@ static void mount_naming_a_dynamic_part_should_take_its_forms(void **state)
     vibopt_problem_free(p);
 }
 
+/* ---- a catalogue part's amplitude list in the optimiser ---------------------------------- */
+
+/* Three mounts; m3 is moved and scaled, the catalogue has one part A that every mount takes. */
+static const char ampl_cat[] =
+    "vibopt: 1\n"
+    "units: {length: mm, stiffness: N/mm, damping: N*s/mm}\n"
+    "bodies:\n"
+    "  - {name: engine, mass: 200 kg, cog: [0, 0, 0], inertia: {Ixx: 40, Iyy: 70, Izz: 90}}\n"
+    "mounts:\n"
+    "  - {name: m1, body: engine, position: [250, 200, -50], stiffness: [150, 150, 300], %s}\n"
+    "  - {name: m2, body: engine, position: [250, -200, -50], stiffness: [150, 150, 300], %s}\n"
+    "  - {name: m3, body: engine, position: [-250, 0, -50], stiffness: [150, 150, 300], %s}\n"
+    "harmonics:\n"
+    "  - {name: h, body: engine, force: [0, 0, 1000 N], range: [5 Hz, 30 Hz], points: 6}\n"
+    "design:\n"
+    "  variables:\n"
+    "    - {name: k, mounts: [m3], param: stiffness.scale, min: 0.5, max: 3}\n"
+    "    - {name: x, mounts: [m3], param: position.x, min: -300 mm, max: -200 mm}\n"
+    "  catalogue:\n"
+    "    - {part: A, stiffness: [150, 150, 300], dynamic: %s}\n"
+    "  objective:\n"
+    "    transmissibility: {harmonic: h}\n"
+    "%s"
+    "  optimizer: {max_evaluations: 80, starts: 0}\n"
+    "%s";
+
+#define AMPL2 "{w: {amplitudes: [{amplitude: 0.001 mm, ratio: 1, loss_factor: 0.1}, " \
+              "{amplitude: 0.01 mm, ratio: 5, loss_factor: 0.1}]}}"
+#define AMPL4 "{w: {amplitudes: [{amplitude: 0.001 mm, ratio: 1, loss_factor: 0.1}, " \
+              "{amplitude: 0.01 mm, ratio: 5, loss_factor: 0.1}, " \
+              "{amplitude: 0.1 mm, ratio: 6, loss_factor: 0.1}, " \
+              "{amplitude: 1 mm, ratio: 7, loss_factor: 0.1}]}}"
+
+/* The optimiser's harmonic responses were planned for the amplitude lists of the mounts as
+ * written: a part that brought one was swept at its first entry (no fixed point), a part
+ * that replaced one left the old list's rates in place, a longer list wrote past the plan;
+ * and dynamic_amplitude.modes did not reach a part's list (its modes, so the natural
+ * frequencies on the sweep's grid, were at the first entry). The optimum's objective must
+ * be the one its design has when read back. */
+static void catalogue_amplitude_lists_should_be_swept_as_the_design_has_them(void **state)
+{
+    (void)state;
+    static const char *const cases[][4] = {
+        {"loss_factor: 0.1", AMPL2, "", ""},             /* the part brings the list */
+        {"dynamic: " AMPL2, "{ratio: 1.2, loss_factor: 0.1}", "", ""},  /* it drops it */
+        {"dynamic: " AMPL2, AMPL4, "", ""},              /* the part's is longer */
+        {"loss_factor: 0.1", AMPL2, "    frequency_placement: {weight: 1, avoid: [[1 Hz, 30 Hz]]}\n",
+         "dynamic_amplitude: {modes: 0.005 mm}\n"},     /* the modes at 0.005 mm */
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        char text[4096];
+        snprintf(text, sizeof text, ampl_cat, cases[c][0], cases[c][0], cases[c][0],
+                 cases[c][1], cases[c][2], cases[c][3]);
+        vibopt_problem *p = load_text(text);
+        vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
+        assert_non_null(h);
+        vibopt_status st = vibopt_optimize_run(h);
+        assert_true(st == VIBOPT_OK || st == VIBOPT_EINFEASIBLE);
+        const vibopt_optimize_result *r = vibopt_optimize_get(h);
+        assert_true(r->has_catalogue);
+        char *t = vibopt_problem_text(vibopt_optimize_design(h));
+        assert_non_null(t);
+        vibopt_problem *q = load_text(t);
+        vibopt_free(t);
+        vibopt_objective *o = vibopt_objective_create(q);
+        assert_non_null(o);
+        assert_int_equal(vibopt_objective_run(o, vibopt_objective_initial(o)), VIBOPT_OK);
+        char what[64];
+        snprintf(what, sizeof what, "case %zu: the optimum's objective", c + 1);
+        assert_rel(r->final.objective, vibopt_objective_get(o)->objective, 1e-12, what);
+        vibopt_objective_free(o);
+        vibopt_problem_free(q);
+        vibopt_optimize_free(h);
+        vibopt_problem_free(p);
+    }
+}
+
+/* A copy of a problem owns its catalogue parts' attachment forms too: a part's attachment
+ * with a dynamic table (and one with an amplitude-free track) read, copied, the original
+ * freed, the copy analysed and freed (the copy shared the tables: a double free). */
+static void a_copy_should_own_its_parts_attachment_forms(void **state)
+{
+    (void)state;
+    static const char text[] =
+        "vibopt: 1\n"
+        "units: {length: mm, stiffness: N/mm}\n"
+        "bodies:\n"
+        "  - {name: b, mass: 100 kg, cog: [0, 0, 0], inertia: {Ixx: 10, Iyy: 12, Izz: 14}}\n"
+        "mounts:\n"
+        "  - {name: m1, position: [200, 150, 0], part: BR}\n"
+        "  - {name: m2, position: [200, -150, 0], part: BR}\n"
+        "  - {name: m3, position: [-200, 150, 0], part: BR}\n"
+        "  - {name: m4, position: [-200, -150, 0], part: BR}\n"
+        "harmonics:\n"
+        "  - {name: h, body: b, force: [0, 0, 100 N], range: [2 Hz, 40 Hz], points: 5}\n"
+        "design:\n"
+        "  variables:\n"
+        "    - {name: k, mounts: [m1, m2, m3, m4], param: stiffness.scale, min: 0.5, max: 2}\n"
+        "  catalogue:\n"
+        "    - part: BR\n"
+        "      stiffness: [50, 50, 100]\n"
+        "      attachment:\n"
+        "        stiffness: [1000, 1000, 2000]\n"
+        "        dynamic: {table: [[5 Hz, 1.1, 0.05], [50 Hz, 1.3, 0.1]]}\n"
+        "  objective: {decoupling: {weight: 1}}\n";
+    vibopt_problem *p = load_text(text);
+    assert_int_equal(p->design.parts[0].att.dyn[2].kind, VO_DYN_TABLE);
+    vibopt_problem *c = vibopt_problem_copy(p);
+    assert_non_null(c);
+    assert_true(c->design.parts[0].att.dyn[2].rows != p->design.parts[0].att.dyn[2].rows);
+    vibopt_problem_free(p);
+    vibopt_analysis *a = vibopt_analysis_create(c);
+    assert_non_null(a);
+    assert_int_equal(vibopt_analysis_run(a, c), VIBOPT_OK);
+    vibopt_analysis_free(a);
+    vibopt_optimizer *h = vibopt_optimize_create(c, NULL);   /* the catalogue stage reads them */
+    assert_non_null(h);
+    assert_int_equal(vibopt_optimize_set_max_evaluations(h, 30), VIBOPT_OK);
+    vibopt_status st = vibopt_optimize_run(h);
+    assert_true(st == VIBOPT_OK || st == VIBOPT_EINFEASIBLE);
+    vibopt_optimize_free(h);
+    vibopt_problem_free(c);
+}
+
+/* contract 10.3: --check warns of a one-pole form whose implied r exceeds 3 (printing r);
+ * it did so on the mounts' own forms only, never on an attachment's or on a catalogue part
+ * the optimiser may give a mount. A part a mount names is warned of through the mount. */
+static void one_pole_warning_should_reach_attachments_and_parts(void **state)
+{
+    (void)state;
+    char text[4096];
+    snprintf(text, sizeof text, ampl_cat,
+             "loss_factor: 0.1, attachment: {stiffness: [1000, 1000, 1000], dynamic: {w: "
+             "{hydro: {peak_frequency: 11 Hz, peak_loss_angle: 45 deg}}}}",
+             "loss_factor: 0.1", "loss_factor: 0.1",
+             "{hydro: {peak_frequency: 11 Hz, peak_loss_angle: 40 deg}}, attachment: "
+             "{stiffness: [2000, 2000, 2000], dynamic: {hydro: {peak_frequency: 9 Hz, "
+             "peak_loss_angle: 50 deg}}}", "", "");
+    vibopt_problem *p = load_text(text);
+    static const char *const want[] = {
+        "mounts[0].attachment.dynamic: the one-pole hydromount of axis w (peak loss angle "
+        "45 deg at 11 Hz) implies a high-frequency ratio r = 5.8",
+        "design.catalogue[0].dynamic: the one-pole hydromount of every axis (peak loss angle "
+        "40 deg at 11 Hz) implies a high-frequency ratio r = 4.6",
+        "design.catalogue[0].attachment.dynamic: the one-pole hydromount of every axis (peak "
+        "loss angle 50 deg at 9 Hz) implies a high-frequency ratio r = 7.5"};
+    assert_int_equal(vibopt_problem_warning_count(p), 3);
+    for (size_t i = 0; i < 3; i++)
+        if (!strstr(vibopt_problem_warning(p, i), want[i]))
+            fail_msg("warning %zu: %s", i, vibopt_problem_warning(p, i));
+    vibopt_problem_free(p);
+    /* named by a mount: warned of there, once */
+    snprintf(text, sizeof text, ampl_cat, "part: A", "loss_factor: 0.1", "loss_factor: 0.1",
+             "{hydro: {peak_frequency: 11 Hz, peak_loss_angle: 40 deg}}", "", "");
+    p = load_text(text);
+    assert_int_equal(vibopt_problem_warning_count(p), 1);
+    assert_non_null(strstr(vibopt_problem_warning(p, 0), "mounts[0].dynamic: the one-pole"));
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -492,6 +652,9 @@ int main(void)
         cmocka_unit_test(mounts_csv_should_give_the_rates_at_the_spec_frequencies),
         cmocka_unit_test(catalogue_part_should_bring_its_dynamic_rates),
         cmocka_unit_test(mount_naming_a_dynamic_part_should_take_its_forms),
+        cmocka_unit_test(catalogue_amplitude_lists_should_be_swept_as_the_design_has_them),
+        cmocka_unit_test(a_copy_should_own_its_parts_attachment_forms),
+        cmocka_unit_test(one_pole_warning_should_reach_attachments_and_parts),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

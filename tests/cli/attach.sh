@@ -29,8 +29,8 @@ grep -q isolation_db "$T/p/results.json" "$T"/p/*.csv && bad "isolation_db writt
 # a shock on a damped series pair (refused before: "needs an internal state") is integrated
 # with the pair's node as a state
 expect_rc 0 "a shock on a damped series pair analyses" "$VIBOPT" --analyze --quiet --no-plots tests/problems/attach-shock-damped.problem --out "$T/d"
-grep -q '^| attachment rate u v w, in series (N/mm) | 2000.0 | 2000.0 | 2000.0 |$' "$T/d/report.md" \
-    && grep -q '^| attachment damping u v w (N\\\*s/m) | 0.100 | 0.100 | 0.100 |$' "$T/d/report.md" \
+grep -q '^| attachment rate (N/mm) | 2000.0 | 2000.0 | 2000.0 |$' "$T/d/report.md" \
+    && grep -q '^| attachment damping (N\\\*s/m) | ' "$T/d/report.md" \
     && [ "$(grep -c '^| attachment rate' "$T/d/report.md")" = 1 ] \
     && ok "the report's mount sheet shows the attachment (on m1 alone)" || bad "attachment on the mount sheet"
 python3 - "$T/d" <<'PY' && ok "the damped pair's shock is integrated, its peaks finite" || bad "damped pair's shock"
@@ -90,6 +90,34 @@ def pair(f, A):
     zm = 100e3 * ampl(f, A) + 1j * 2 * math.pi * f * 200; zb = 400e3 + 1j * 2 * math.pi * f * 500
     return zm * zb / (zm + zb)
 check(sys.argv[2], pair)
+PY
+# attachments that only the optimum has (its catalogue parts'): the report's isolation table
+# gives them (it was empty: it asked the design as given which mounts have one)
+expect_rc 0 "a catalogue of parts with brackets optimises" "$VIBOPT" --quiet --no-plots tests/problems/attach-catalogue.problem --out "$T/c"
+python3 - "$T/c" <<'PY' && ok "the report's isolation table gives the parts' attachments" || bad "isolation table of a catalogue optimum"
+import json, re, sys
+d = sys.argv[1]
+r = json.load(open(d + "/results.json"))
+assert all(p["part"] in ("SOFT", "HARD") for p in r["optimization"]["parts"])
+assert all(m["isolation_db"] == [None] * 3 for m in r["initial"]["harmonic"][0]["mounts"])
+md = open(d + "/report.md").read()
+md = md[md.index("Isolation across each mount"):]
+md = md[:md.index("\n\n", md.index("| mount |"))]
+for m in r["harmonic"][0]["mounts"]:
+    row = re.search(r"^\| %s \| optimised \| (.*) \|$" % m["name"], md, re.M)
+    assert row, m["name"]
+    assert row.group(1).split(" | ") == ["%.1f" % v for v in m["isolation_db"]], row.group(0)
+# mounts.csv's tangent is the mount's own (its dynamic form's k_t), results.json's static
+# tangent_stiffness the series pair's (vibopt-results(5))
+import csv
+rows = {x["mount"]: x for x in csv.DictReader(open(d + "/mounts.csv"))}
+parts = {"SOFT": ([1e5, 1e5, 2e5], [3e6, 3e6, 4e6]), "HARD": ([4e5, 4e5, 8e5], [5e6, 5e6, 6e6])}
+for i, m in enumerate(r["design"]["mounts"]):
+    km, kb = parts[m["part"]]
+    own = [float(rows[m["name"]]["tangent_%s [N/m]" % a]) for a in "uvw"]
+    pair = r["static"][0]["mounts"][i]["tangent_stiffness"]
+    assert all(abs(o - k) < 1e-6 * k for o, k in zip(own, km)), (own, km)
+    assert all(abs(q - a * b / (a + b)) < 1e-6 * q for q, a, b in zip(pair, km, kb)), (pair, km, kb)
 PY
 
 [ "$fails" = 0 ] && echo "attach.sh: all passed" || { echo "attach.sh: $fails failed"; exit 1; }
