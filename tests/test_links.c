@@ -360,6 +360,45 @@ static void design_should_vary_a_bushings_rates_but_not_move_it(void **state)
     vibopt_problem_free(p);
 }
 
+/* The catalogue stage puts a part on every mount, a link's bushings too, the part's
+ * rotational rates replacing the bushing's (contract 10.5): a part with rotational rates
+ * but none about u could leave the rod spinning freely, so --check refuses it at the part's
+ * key; a part without rotational rates (the bushing keeps its own) or with one about u is
+ * accepted. */
+static void catalogue_should_not_leave_a_links_spin_free(void **state)
+{
+    (void)state;
+    static const char *const parts[4] = {
+        "rotational_stiffness: [0, 5, 5]", "rotational_damping: [1, 0, 0]", "damping: [9, 9, 9]",
+        "rotational_stiffness: [20, 0, 0]"};
+    static const char *const want[2] = {
+        "links.problem:24:75: design.catalogue[1].rotational_stiffness: part 'soft' has no "
+        "rotational_stiffness about u, yet its rotational rates replace a bushing's where the "
+        "catalogue stage puts it: on both bushings of link 'rod' it leaves the link spinning "
+        "freely about its own axis: give the part a rotational_stiffness about u",
+        "links.problem:24:73: design.catalogue[1].rotational_damping: part 'soft' has no "
+        "rotational_stiffness about u"};
+    for (int i = 0; i < 4; i++) {
+        char text[8192];
+        snprintf(text, sizeof text, "%s%s" LINK_HEAD ENDS "    mass: 1\n" BUSH_OK
+                 "design:\n  catalogue:\n"
+                 "    - {part: stiff, stiffness: [8e5, 6e4, 6e4]}\n"
+                 "    - {part: soft, stiffness: [2e5, 1.5e5, 2.5e5], %s}\n"
+                 "  variables:\n"
+                 "    - {name: k1, mount: m1, param: stiffness.scale, min: 0.5, max: 2}\n"
+                 "  objective: {frequency_placement: {avoid: [[9.5 Hz, 11 Hz]]}}\n",
+                 head, mounts, parts[i]);
+        vibopt_problem *p = vibopt_problem_create();
+        vibopt_status st = vibopt_problem_load_string(p, text, strlen(text), "links.problem");
+        if (i < 2 && (st != VIBOPT_EINPUT || !strstr(vibopt_errmsg(p), want[i])))
+            fail_msg("part %d: status %d, message '%s', wanted '%s'", i, (int)st,
+                     vibopt_errmsg(p), want[i]);
+        if (i >= 2 && st != VIBOPT_OK)
+            fail_msg("part %d: status %d: %s", i, (int)st, vibopt_errmsg(p));
+        vibopt_problem_free(p);
+    }
+}
+
 /* Warnings of the reader name a bushing by its place in the file, and a light rod is no
  * "very light powertrain". */
 static void warnings_should_name_the_links_bushing(void **state)
@@ -426,6 +465,7 @@ int main(void)
         cmocka_unit_test(link_default_inertia_should_be_the_slender_rods),
         cmocka_unit_test(link_errors_should_name_the_link_and_the_key),
         cmocka_unit_test(design_should_vary_a_bushings_rates_but_not_move_it),
+        cmocka_unit_test(catalogue_should_not_leave_a_links_spin_free),
         cmocka_unit_test(warnings_should_name_the_links_bushing),
         cmocka_unit_test(objective_should_match_for_the_link_written_out),
     };

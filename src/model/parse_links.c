@@ -176,6 +176,38 @@ static vibopt_status parse_link(vo_pctx *c, struct fy_node *item, size_t bi, siz
     return VIBOPT_OK;
 }
 
+/* The catalogue stage puts a part on every mount, a link's bushings too (design/
+ * catalogue.c, vo_mount_take_part), and a part's rotational rates replace the bushing's: a
+ * part with rotational rates but none about u (rotational_damping alone, or
+ * rotational_stiffness [0, ..]) may go on both bushings of a link, which then spins freely
+ * (contract 10.5). Refused at the part's key, naming the part and the first link. */
+static vibopt_status check_link_parts(vo_pctx *c, struct fy_node *root, size_t link_body)
+{
+    const vo_design *d = &c->p->design;
+    for (size_t q = 0; q < d->nparts; q++) {
+        const vo_part *pt = &d->parts[q];
+        if (!pt->has_rotational || pt->kr[0] > 0)
+            continue;
+        struct fy_node *kd, *kc, *kr, *dn = vo_pderef(vo_pget(root, "design", &kd));
+        struct fy_node *cat = vo_pderef(vo_pget(dn, "catalogue", &kc));
+        struct fy_node *item = vo_pderef(fy_node_sequence_get_by_index(cat, (int)q));
+        vo_pget(item, "rotational_stiffness", &kr);
+        const char *key = kr ? "rotational_stiffness" : "rotational_damping";
+        struct fy_node *v = vo_pget(item, key, &kr);
+        vo_ppush_key(c, "design", kd);
+        vo_ppush_key(c, "catalogue", kc);
+        vo_ppush_index(c, q, item);
+        vo_ppush_key(c, key, kr);
+        return vo_perr(c, v ? v : item, "part '%s' has no rotational_stiffness about u, "
+                                        "yet its rotational rates replace a bushing's where "
+                                        "the catalogue stage puts it: on both bushings of link "
+                                        "'%s' it leaves the link spinning freely about its own "
+                                        "axis: give the part a rotational_stiffness about u",
+                       pt->name, c->p->bodies[link_body].name);
+    }
+    return VIBOPT_OK;
+}
+
 vibopt_status vo_parse_links(vo_pctx *c, struct fy_node *root)
 {
     vibopt_problem *p = c->p;
@@ -209,5 +241,5 @@ vibopt_status vo_parse_links(vo_pctx *c, struct fy_node *root)
         vo_ppop(c, mi);
     }
     vo_ppop(c, m);
-    return VIBOPT_OK;
+    return count ? check_link_parts(c, root, nb) : VIBOPT_OK;
 }
