@@ -1071,6 +1071,116 @@ static void reader_should_warn_of_a_large_one_pole_ratio_of_a_part_or_an_attachm
     vibopt_problem_free(p);
 }
 
+/* ---- 10.3: the inertia track's negative storage band ------------------------------------ */
+
+/* The track form's storage ratio is negative over a band when the track damping is light;
+ * the reader warns with the band and the least ratio, which must be where a fine scan of the
+ * contract's g (track_g, written here) finds them, and is silent where the scan finds no
+ * negative Re g. */
+static void reader_should_warn_of_a_tracks_negative_storage_band(void **state)
+{
+    (void)state;
+    static const double cases[][4] = {   /* ft, zeta, fn, r */
+        {11, 0.05, 7, 2.2}, {8, 0.1, 5, 2.5}, {20, 0.02, 6, 4}, {11, 0.15, 7, 2.2},
+        {11, 0.3, 7, 2.2}, {8, 0.2, 5, 2.5}, {10, 0.01, 5, 1}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        double ft = cases[c][0], z = cases[c][1], fn = cases[c][2], r = cases[c][3];
+        double lo = HUGE_VAL, hi = -HUGE_VAL, gmin = HUGE_VAL, fat = 0;
+        for (long i = 1; i <= 3000000; i++) {   /* f to 3 ft in steps of 1e-6 ft */
+            double f = 1e-6 * ft * (double)i, re = creal(track_g(ft, z, fn, r, f));
+            if (re < 0) {
+                lo = fmin(lo, f);
+                hi = fmax(hi, f);
+            }
+            if (re < gmin) {
+                gmin = re;
+                fat = f;
+            }
+        }
+        char form[256];
+        snprintf(form, sizeof form, "{w: {hydro: {track_frequency: %g Hz, track_damping: %g, "
+                 "notch_frequency: %g Hz, high_frequency_ratio: %g}}}", ft, z, fn, r);
+        vibopt_problem *p = load_sdof(form, "");
+        size_t n = vibopt_problem_warning_count(p);
+        if (!(lo <= hi)) {   /* the scan found Re g >= 0 everywhere */
+            if (n)
+                fail_msg("case %zu: %s", c, vibopt_problem_warning(p, 0));
+            vibopt_problem_free(p);
+            continue;
+        }
+        assert_int_equal(n, 4);   /* one per mount */
+        const char *w = vibopt_problem_warning(p, 0);
+        char want[256];
+        snprintf(want, sizeof want, "dyn.problem:6:107: mounts[0].dynamic: the inertia-track "
+                 "hydromount of axis w (track_frequency %g Hz, track_damping %g, "
+                 "high_frequency_ratio %g) has a negative storage rate from ", ft, z, r);
+        const char *at = strstr(w, "negative storage rate from ");
+        double band[2], g, f;
+        if (!strstr(w, want) || !at ||
+            sscanf(at, "negative storage rate from %lf Hz to %lf Hz, Re g down to %lf at %lf Hz",
+                   &band[0], &band[1], &g, &f) != 4)
+            fail_msg("case %zu: warning '%s' lacks '%s'", c, w, want);
+        assert_rel(band[0], lo, 1e-3, "the band's lower edge");   /* printed to 4 digits */
+        assert_rel(band[1], hi, 1e-3, "the band's upper edge");
+        assert_rel(g, gmin, 1e-3, "the least storage ratio");
+        assert_rel(f, fat, 1e-3, "its frequency");
+        vibopt_problem_free(p);
+    }
+}
+
+/* The track's warning covers every form a mount may run on, as the one-pole's: an
+ * attachment's, an amplitude list's entry and a catalogue part's. */
+static void reader_should_warn_of_a_tracks_negative_band_everywhere(void **state)
+{
+    (void)state;
+    static const char *text =
+        "vibopt: 1\n"
+        "units: {length: mm, stiffness: N/mm}\n"
+        "bodies:\n"
+        "  - {name: e, mass: 100 kg, cog: [0, 0, 0], inertia: {Ixx: 5, Iyy: 6, Izz: 7}}\n"
+        "mounts:\n"
+        "  - {name: m1, position: [200, 150, 0], stiffness: [100, 100, 250], attachment: "
+        "{stiffness: [2000, 2000, 2000], dynamic: {w: {hydro: {track_frequency: 11 Hz, "
+        "track_damping: 0.05, notch_frequency: 7 Hz, high_frequency_ratio: 2.2}}}}}\n"
+        "  - {name: m2, position: [200, -150, 0], stiffness: [100, 100, 250], dynamic: {w: "
+        "{amplitudes: [{amplitude: 0.1 mm, ratio: 1.05}, {amplitude: 1 mm, hydro: "
+        "{track_frequency: 8 Hz, track_damping: 0.1, notch_frequency: 5 Hz, "
+        "high_frequency_ratio: 2.5}}]}}}\n"
+        "  - {name: m3, position: [-200, 150, 0], stiffness: [100, 100, 250]}\n"
+        "  - {name: m4, position: [-200, -150, 0], stiffness: [100, 100, 250]}\n"
+        "design:\n"
+        "  variables: [{name: s, mounts: [m1], param: stiffness.scale, min: 0.5, max: 2}]\n"
+        "  catalogue:\n"
+        "    - {part: P1, stiffness: [100 N/mm, 100 N/mm, 250 N/mm], dynamic: {hydro: "
+        "{track_frequency: 20 Hz, track_damping: 0.02, notch_frequency: 6 Hz, "
+        "high_frequency_ratio: 4}}}\n"
+        "    - {part: P2, stiffness: [100 N/mm, 100 N/mm, 250 N/mm], dynamic: {hydro: "
+        "{track_frequency: 20 Hz, track_damping: 0.3, notch_frequency: 6 Hz, "
+        "high_frequency_ratio: 4}}}\n"
+        "  objective: {decoupling: 1}\n";
+    vibopt_problem *p = vibopt_problem_create();
+    assert_int_equal(vibopt_problem_load_string(p, text, strlen(text), "w.problem"),
+                     VIBOPT_OK);
+    const char *want[3] = {
+        "mounts[0].attachment.dynamic: the inertia-track hydromount of axis w (track_frequency "
+        "11 Hz, track_damping 0.05, high_frequency_ratio 2.2) has a negative storage rate from "
+        "7.486 Hz to 10.9 Hz, Re g down to -4.116 at 10.44 Hz",
+        "mounts[1].dynamic: the inertia-track hydromount of axis w, amplitude entry 1 "
+        "(track_frequency 8 Hz, track_damping 0.1, high_frequency_ratio 2.5) has a negative "
+        "storage rate from ",
+        "design.catalogue[0].dynamic: the inertia-track hydromount of every axis "
+        "(track_frequency 20 Hz, track_damping 0.02, high_frequency_ratio 4) has a negative "
+        "storage rate from "};
+    size_t n = vibopt_problem_warning_count(p);
+    for (size_t i = 0; n != 3 && i < n; i++)
+        print_message("warning %zu: %s\n", i, vibopt_problem_warning(p, i));
+    assert_int_equal(n, 3);
+    for (size_t i = 0; i < 3; i++)
+        if (!strstr(vibopt_problem_warning(p, i), want[i]))
+            fail_msg("warning %zu: %s", i, vibopt_problem_warning(p, i));
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1095,6 +1205,8 @@ int main(void)
         cmocka_unit_test(reader_should_take_every_axis_storage_rate_per_axis),
         cmocka_unit_test(reader_should_warn_of_a_large_one_pole_ratio_in_an_entry),
         cmocka_unit_test(reader_should_warn_of_a_large_one_pole_ratio_of_a_part_or_an_attachment),
+        cmocka_unit_test(reader_should_warn_of_a_tracks_negative_storage_band),
+        cmocka_unit_test(reader_should_warn_of_a_tracks_negative_band_everywhere),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

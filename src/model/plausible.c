@@ -170,6 +170,50 @@ static vibopt_status warn_one_pole(vibopt_problem *p, const char *owner, const c
                 HYDRO_R_MAX, d->fc, d->r);
 }
 
+/* Where the inertia track's storage ratio is negative. Its g simplifies to (1 - r x^2 +
+ * 2 i zeta r x) / (1 - x^2 + 2 i zeta x) (b drops out), so with y = x^2 the sign of Re g is
+ * that of r y^2 - (1 + r - 4 zeta^2 r) y + 1: negative between its two roots, which are
+ * real and positive when zeta < (1 - 1/sqrt r) / 2. Re g is stationary only at y = 1 +- 2
+ * zeta, so its minimum is at one of those. Returns 0 when Re g >= 0 at every frequency;
+ * else the band (Hz), the least Re g and its frequency. */
+static int track_negative_band(const vo_dyn *d, double band[2], double *gmin, double *fmin)
+{
+    double r = d->r, z2 = d->zeta * d->zeta, B = 1 + r - 4 * z2 * r, disc = B * B - 4 * r;
+    if (d->kind != VO_DYN_TRACK || !(B > 0) || !(disc > 0))
+        return 0;
+    double hi = (B + sqrt(disc)) / (2 * r), lo = 1 / (r * hi); /* product of the roots 1/r */
+    band[0] = d->ft * sqrt(lo);
+    band[1] = d->ft * sqrt(hi);
+    *gmin = HUGE_VAL;
+    for (int s = -1; s <= 1; s += 2) {
+        double y = 1 + 2 * s * d->zeta, re, im;
+        if (!(y > 0))
+            continue;
+        vo_dyn_g(d, d->ft * sqrt(y), &re, &im);
+        if (re < *gmin) {
+            *gmin = re;
+            *fmin = d->ft * sqrt(y);
+        }
+    }
+    return 1;
+}
+
+/* The inertia track's form is the contract's (10.3), but with a light track damping its
+ * storage rate is negative over a band: the mount pushes as it is compressed there. */
+static vibopt_status warn_track(vibopt_problem *p, const char *owner, const char *axis,
+                                const char *entry, const vo_dyn *d)
+{
+    double band[2], gmin = 0, fmin = 0;
+    if (!track_negative_band(d, band, &gmin, &fmin))
+        return VIBOPT_OK;
+    return warn(p, (vo_loc){d->line, d->col}, "%s.dynamic: the inertia-track hydromount of "
+                "%s%s (track_frequency %.4g Hz, track_damping %.3g, high_frequency_ratio "
+                "%.3g) has a negative storage rate from %.4g Hz to %.4g Hz, Re g down to "
+                "%.4g at %.4g Hz: its track damping is below (1 - 1/sqrt r) / 2 = %.3g; "
+                "check the damping or give a measured table", owner, axis, entry, d->ft,
+                d->zeta, d->r, band[0], band[1], gmin, fmin, (1 - 1 / sqrt(d->r)) / 2);
+}
+
 /* The three axes' forms d of one dynamic: block held by owner */
 static vibopt_status check_hydro_forms(vibopt_problem *p, const char *owner, const vo_dyn *d)
 {
@@ -186,9 +230,11 @@ static vibopt_status check_hydro_forms(vibopt_problem *p, const char *owner, con
         char axis[16], entry[48] = "";
         snprintf(axis, sizeof axis, every ? "every axis" : "axis %c", "uvw"[a]);
         VO_TRY(warn_one_pole(p, owner, axis, "", &d[a]));
+        VO_TRY(warn_track(p, owner, axis, "", &d[a]));
         for (size_t e = 0; d[a].kind == VO_DYN_AMPL && e < d[a].nampl; e++) {
             snprintf(entry, sizeof entry, ", amplitude entry %zu", e);
             VO_TRY(warn_one_pole(p, owner, axis, entry, &d[a].entry[e]));
+            VO_TRY(warn_track(p, owner, axis, entry, &d[a].entry[e]));
         }
     }
     return VIBOPT_OK;
@@ -212,7 +258,7 @@ static int taken_by_a_mount(const vibopt_problem *p, const vo_dyn *d)
 
 /* Every dynamic: block a mount can run on: the mounts' own and their attachments', and the
  * catalogue parts' and their attachments' (contract 10.3: --check warns of every one-pole
- * form whose r exceeds 3) */
+ * form whose r exceeds 3, and of every inertia-track form whose storage rate goes negative) */
 static vibopt_status check_hydro(vibopt_problem *p)
 {
     char at[96], m[64];
