@@ -399,6 +399,36 @@ static void catalogue_should_not_leave_a_links_spin_free(void **state)
     }
 }
 
+/* vibopt_problem_set checks a bushing's rotational rates as the reader does: the rod's spin
+ * needs one bushing's rate about u (before, the set went through and the analysis failed on
+ * a singular stiffness matrix). */
+static void set_should_not_leave_a_links_spin_free(void **state)
+{
+    (void)state;
+    char text[8192];
+    snprintf(text, sizeof text, "%s%s" LINK_HEAD ENDS "    mass: 1\n" BUSH_OK, head, mounts);
+    vibopt_problem *p = load_text(text);
+    const double free_u[3] = {0, 5, 5}, held[3] = {30, 0, 0};
+    assert_int_equal(vibopt_problem_set(p, "mounts[rod.from].rotational_stiffness", free_u, 3),
+                     VIBOPT_EARG);
+    if (!strstr(vibopt_errmsg(p), "mounts[rod.from].rotational_stiffness: link 'rod' would "
+                                  "spin freely about its own axis (no bushing restrains it): "
+                                  "give a bushing a rotational_stiffness about u"))
+        fail_msg("%s", vibopt_errmsg(p));
+    assert_true(p->mounts[5].kr[0] == 20);   /* unchanged */
+    /* the other bushing restrains it first: then the first may let go */
+    assert_int_equal(vibopt_problem_set(p, "mounts[rod.to].rotational_stiffness", held, 3),
+                     VIBOPT_OK);
+    assert_int_equal(vibopt_problem_set(p, "mounts[rod.from].rotational_stiffness", free_u, 3),
+                     VIBOPT_OK);
+    assert_int_equal(vibopt_problem_set(p, "mounts[rod.to].rotational_stiffness", free_u, 3),
+                     VIBOPT_EARG);
+    /* a mount that is no link's bushing may have none */
+    assert_int_equal(vibopt_problem_set(p, "mounts[m1].rotational_stiffness", free_u, 3),
+                     VIBOPT_OK);
+    vibopt_problem_free(p);
+}
+
 /* Warnings of the reader name a bushing by its place in the file, and a light rod is no
  * "very light powertrain". */
 static void warnings_should_name_the_links_bushing(void **state)
@@ -466,6 +496,7 @@ int main(void)
         cmocka_unit_test(link_errors_should_name_the_link_and_the_key),
         cmocka_unit_test(design_should_vary_a_bushings_rates_but_not_move_it),
         cmocka_unit_test(catalogue_should_not_leave_a_links_spin_free),
+        cmocka_unit_test(set_should_not_leave_a_links_spin_free),
         cmocka_unit_test(warnings_should_name_the_links_bushing),
         cmocka_unit_test(objective_should_match_for_the_link_written_out),
     };

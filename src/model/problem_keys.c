@@ -199,7 +199,16 @@ static vibopt_status check_row(vibopt_problem *p, const vo_key_row *r, size_t i,
             return ERR(p, "%s: the problem has no tolerances: (give them with "
                           "vibopt_problem_set_text)", key);
         return VIBOPT_OK;
-    case VO_KEY_ROT_STIFFNESS: case VO_KEY_ROT_DAMPING: case VO_NKEYS:
+    case VO_KEY_ROT_STIFFNESS: {
+        /* a link's spin about its rod needs one bushing's rate about u (model/parse_links.c) */
+        const vo_mount *other = !m->link_end ? NULL : m->link_end == 1 ? m + 1 : m - 1;
+        if (other && !(v[0] > 0) && !(other->kr[0] > 0))
+            return ERR(p, "%s: link '%s' would spin freely about its own axis (no bushing "
+                          "restrains it): give a bushing a rotational_stiffness about u", key,
+                       p->bodies[m->body].name);
+        return VIBOPT_OK;
+    }
+    case VO_KEY_ROT_DAMPING: case VO_NKEYS:
         return VIBOPT_OK;
     }
     return VIBOPT_OK;
