@@ -242,6 +242,11 @@ static void run_json(vo_json *j, const vibopt_run *run)
     /* the state of the modes, centres of stiffness and TRA (contract 11.1) */
     vo_results_state_json(j, "modes_operating_point", run->problem,
                           vo_state_of(run->problem, &run->problem->modes_op));
+    /* the reader's plausibility warnings (what --check prints): part of what was found */
+    vo_json_array_begin(j, "problem_warnings");
+    for (size_t i = 0; i < vibopt_problem_warning_count(run->problem); i++)
+        vo_json_string(j, NULL, vibopt_problem_warning(run->problem, i));
+    vo_json_array_end(j);
     design_block(j, run->final_design, run->final);
     if (run->opt)
         vo_results_optimize_json(j, run->problem, (const vibopt_optimize_result *)run->opt,

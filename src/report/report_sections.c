@@ -230,6 +230,8 @@ void vo_rep_problem(vo_rep *r, vo_doc *d)
                 "%zu harmonic excitations. Units: %s unless stated (the file's units).",
                 p->name, p->file ? p->file : "", p->nbodies, p->nmounts, p->nloads,
                 p->nshocks, p->nharmonics, units);
+    for (size_t i = 0; i < vibopt_problem_warning_count(p); i++)   /* the reader's */
+        vo_doc_para(d, "Input warning: %s", vibopt_problem_warning(p, i));
     for (size_t k = 0; k < r->ndesigns; k++)
         for (size_t i = 0; i < vibopt_analysis_warning_count(r->a[k]); i++)
             vo_doc_para(d, "Warning (%s): %s", r->label[k], vibopt_analysis_warning(r->a[k], i));

@@ -77,6 +77,16 @@ expect_rc 0 "the FWD pendulum example is valid" "$VIBOPT" --check problems/fwd-p
 [ "$(grep -c "warning" "$T/err")" = 1 ] && grep -q "warning: problems/fwd-pendulum.problem:44:19: mounts\[0\].dynamic: the one-pole hydromount of axis w .* r = 4.6 (above 3)" "$T/err" \
     && ok "fwd-pendulum.problem: the one-pole hydromount's r = 4.6 is its only warning" || bad "fwd-pendulum.problem warned: $(cat "$T/err")"
 expect_rc 0 "the FWD pendulum example analyses" "$VIBOPT" --analyze --quiet --no-plots problems/fwd-pendulum.problem --out "$T/fwd"
+# and the deliverables carry it: results.json's problem_warnings and the report's problem
+# section (the console alone lost it once the terminal closed)
+python3 - "$T/fwd" <<'PY' && ok "fwd-pendulum: the reader's warning in results.json and the report" || bad "fwd-pendulum: the reader's warning not in the deliverables"
+import json, sys
+d = sys.argv[1]
+w = json.load(open(d + "/results.json"))["problem_warnings"]
+assert len(w) == 1 and w[0].startswith("problems/fwd-pendulum.problem:44:19: mounts[0].dynamic: the one-pole") and "r = 4.6 (above 3)" in w[0], w
+md = open(d + "/report.md").read()
+assert md.count("Input warning: problems/fwd-pendulum.problem:44:19: mounts\\[0\\].dynamic: the one-pole") == 1, "report"
+PY
 python3 tests/tools/fwd_modes.py "$T/fwd/results.json" && ok "fwd-pendulum: the modes, the TRA roll mode and the sweeps' natural frequencies at k_t g(f) (independent check)" || bad "fwd-pendulum: modes not at k_t g(f)"
 python3 - "$T/fwd/results.json" <<'PY' && ok "fwd-pendulum: \"tra\" with a unit direction and torque_decoupling in (0, 1]" || bad "fwd-pendulum: \"tra\""
 import json, math, sys
