@@ -275,6 +275,7 @@ static void catalogue_should_snap_to_parts_and_keep_the_continuous_design(void *
     const vibopt_optimize_result *r = vibopt_optimize_get(h);
     const vibopt_problem *d = vibopt_optimize_design(h), *c = vibopt_optimize_continuous_design(h);
     assert_true(r->has_catalogue && r->feasible);
+    assert_true(r->catalogue_tried >= 1 && r->catalogue_failed == 0);
     for (size_t m = 0; m < 4; m++) {
         assert_non_null(d->mounts[m].part);
         assert_string_equal(r->parts[m], d->mounts[m].part);
@@ -358,6 +359,53 @@ static void engine_design_should_become_feasible_and_better(void **state)
 /* Every combination of parts fails to evaluate (the one part has no rate along x and y:
  * the block is unrestrained): the catalogue stage kept the continuous optimum, said nothing
  * and reported no parts, exit 0. It is a numerical failure that says why. */
+/* One of the group's two nearest parts fails to evaluate (no rate along x and y): the stage
+ * dropped it and said nothing; it is counted (results.json catalogue_failed, the report). */
+static void catalogue_should_count_the_combinations_it_drops(void **state)
+{
+    (void)state;
+    static const char text[] =
+        "vibopt: 1\n"
+        "units: {length: mm, stiffness: N/mm}\n"
+        "bodies:\n"
+        "  - {name: b, mass: 100 kg, cog: [0, 0, 0], inertia: {Ixx: 10, Iyy: 12, Izz: 14}}\n"
+        "mounts:\n"
+        "  - {name: m1, position: [200, 150, 0], stiffness: [50, 50, 100]}\n"
+        "  - {name: m2, position: [200, -150, 0], stiffness: [50, 50, 100]}\n"
+        "  - {name: m3, position: [-200, 150, 0], stiffness: [50, 50, 100]}\n"
+        "  - {name: m4, position: [-200, -150, 0], stiffness: [50, 50, 100]}\n"
+        "loads:\n"
+        "  - {name: weight, gravity: true}\n"
+        "design:\n"
+        "  variables:\n"
+        "    - {name: k, mounts: [m1, m2, m3, m4], param: stiffness.scale, min: 0.5, max: 8}\n"
+        "    - {name: x, mounts: [m1, m2], param: position.x, min: 150 mm, max: 250 mm}\n"
+        "  catalogue:\n"
+        "    - {part: FLAT, stiffness: [0, 0, 100]}\n"
+        "    - {part: ROUND, stiffness: [60, 60, 120]}\n"
+        "  objective:\n"
+        "    decoupling: {weight: 1}\n"
+        "  optimizer: {max_evaluations: 200, starts: 1}\n";
+    for (int jobs = 1; jobs <= 2; jobs++) {
+        vibopt_problem *p = vibopt_problem_create();
+        assert_int_equal(vibopt_problem_load_string(p, text, strlen(text), "two.problem"),
+                         VIBOPT_OK);
+        vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
+        assert_non_null(h);
+        assert_int_equal(vibopt_optimize_set_jobs(h, jobs), VIBOPT_OK);
+        assert_int_equal(vibopt_optimize_run(h), VIBOPT_OK);
+        const vibopt_optimize_result *r = vibopt_optimize_get(h);
+        assert_true(r->has_catalogue);
+        if (r->catalogue_tried != 2 || r->catalogue_failed != 1)
+            fail_msg("jobs %d: %zu combinations, %zu failed", jobs, r->catalogue_tried,
+                     r->catalogue_failed);
+        for (size_t m = 0; m < 4; m++)
+            assert_string_equal(r->parts[m], "ROUND");
+        vibopt_optimize_free(h);
+        vibopt_problem_free(p);
+    }
+}
+
 static void catalogue_whose_every_combination_fails_should_say_so(void **state)
 {
     (void)state;
@@ -535,6 +583,7 @@ int main(void)
         cmocka_unit_test(stop_request_should_keep_the_best_design_so_far),
         cmocka_unit_test(engine_design_should_become_feasible_and_better),
         cmocka_unit_test(catalogue_whose_every_combination_fails_should_say_so),
+        cmocka_unit_test(catalogue_should_count_the_combinations_it_drops),
         cmocka_unit_test(engine_problem_file_should_optimise_to_a_feasible_catalogue_design),
         cmocka_unit_test(summary_should_list_variables_terms_and_constraints),
         cmocka_unit_test(max_evaluations_should_never_be_exceeded),

@@ -77,6 +77,9 @@ typedef struct vibopt_optimize_result {
     double weights[VIBOPT_NTERMS];
     vibopt_opt_stage initial, final;
     int has_catalogue;            /* design.catalogue given: final is the catalogue design */
+    size_t catalogue_tried;       /* part combinations run by the catalogue stage */
+    size_t catalogue_failed;      /* of those, the ones no design of which could be evaluated
+                                   * (dropped; all of them failing is an error) */
     vibopt_opt_stage continuous;  /* the continuous optimum (== final without catalogue) */
     size_t nvars;
     vibopt_opt_variable *vars;

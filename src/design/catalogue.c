@@ -86,6 +86,7 @@ typedef struct cat_ctx {
     double *x;                  /* the same for the combination's start */
     vo_best keep;
     size_t keep_c;
+    size_t tried, failed;       /* combinations run, and those no design of which evaluated */
 } cat_ctx;
 
 /* Base mounts of target with the parts of combination c, and the fixed stiffness
@@ -150,6 +151,8 @@ static int better(const vo_best *a, const vo_best *b)
 static void combo_after(void *ctx, vibopt_optimizer *h, size_t c)
 {
     cat_ctx *k = ctx;
+    k->tried++;
+    k->failed += !h->best.have;   /* dropped: said in the results, not hidden */
     if (!better(&h->best, &k->keep))
         return;
     k->keep.have = 1;
@@ -224,6 +227,8 @@ vibopt_status vo_opt_catalogue(vibopt_optimizer *h)
                     "evaluated%s%s", why && *why ? ": " : "", why ? why : "");
     }
     h->res.has_catalogue = k.keep.have;
+    h->res.catalogue_tried = k.tried;
+    h->res.catalogue_failed = k.failed;
     if (!k.keep.have) { /* interrupted before any combination: back to the file's mounts */
         memcpy(h->obj->base, h->p->mounts, h->p->nmounts * sizeof *h->obj->base);
     } else {

@@ -130,6 +130,8 @@ void vo_results_optimize_json(vo_json *j, const vibopt_problem *p,
             vo_json_object_end(j);
         }
         vo_json_array_end(j);
+        vo_json_int(j, "catalogue_combinations", (long long)r->catalogue_tried);
+        vo_json_int(j, "catalogue_failed", (long long)r->catalogue_failed);
         json_continuous(j, r);
     }
     json_history(j, r);

@@ -204,6 +204,9 @@ void vo_rep_optimizer(vo_rep *r, vo_doc *d)
     ROW("stop reason", "%s", o->stop_reason ? o->stop_reason : "-");
     ROW("interrupted", "%s", o->interrupted ? "yes (best design so far)" : "-");
     ROW("catalogue", "%s", o->has_catalogue ? "parts snapped, rest re-optimised" : "-");
+    if (o->has_catalogue)
+        ROW("part combinations (could not be evaluated)", "%zu (%zu)", o->catalogue_tried,
+            o->catalogue_failed);
 #undef ROW
     vo_doc_table_end(d);
     if (o->nhistory > 1)
