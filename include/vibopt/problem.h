@@ -129,6 +129,15 @@ VIBOPT_API double vibopt_problem_mount_get(const vibopt_problem *p, size_t m,
 VIBOPT_API vibopt_status vibopt_problem_mount_set(vibopt_problem *p, size_t m,
                                                   vibopt_mount_param what, double value);
 
+/* vibopt_problem_mount_bodies: the bodies mount m joins, as indices into VIBOPT_BODIES (the
+ * names results.json's design.mounts[].body and .to give): *body the body it carries (its
+ * body:; for a link's mounts LINK.from and LINK.to the link's own body, contract 10.5) and
+ * *to the other side's (its to:; for LINK.from the body the link's from: names, for
+ * LINK.to the one its to: names), VIBOPT_NOT_FOUND for the ground. VIBOPT_OK, or
+ * VIBOPT_EARG when m is out of range (message on p, written as vibopt_problem_get's). */
+VIBOPT_API vibopt_status vibopt_problem_mount_bodies(const vibopt_problem *p, size_t m,
+                                                     size_t *body, size_t *to);
+
 /* vibopt_mount_param_name: "position.x", "stiffness.w", ... (static); NULL when out of
  * range. */
 VIBOPT_API const char *vibopt_mount_param_name(vibopt_mount_param what);

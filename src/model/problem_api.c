@@ -1,6 +1,7 @@
 /* model/problem_api.c: what a program asks of a loaded problem: counts, names, labels, mount
  * parameters (get and checked set) and deep copies. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -114,6 +115,19 @@ double vibopt_problem_mount_get(const vibopt_problem *p, size_t m, vibopt_mount_
         return NAN;
     double v = *param_slot(&p->mounts[m], what);
     return what >= VIBOPT_MOUNT_TRAVEL_U && v == 0 ? NAN : v; /* no travel: not available */
+}
+
+vibopt_status vibopt_problem_mount_bodies(const vibopt_problem *p, size_t m, size_t *body,
+                                          size_t *to)
+{
+    VO_ARG(p, VIBOPT_EARG);
+    vibopt_problem *q = (vibopt_problem *)(uintptr_t)p; /* the message buffer only */
+    VO_ARG_MSG(q, body && to, "vibopt_problem_mount_bodies: NULL argument");
+    VO_ARG_MSG(q, m < p->nmounts, "vibopt_problem_mount_bodies: mount %zu of %zu", m,
+               p->nmounts);
+    *body = p->mounts[m].body;
+    *to = p->mounts[m].to == VO_GROUND ? VIBOPT_NOT_FOUND : p->mounts[m].to;
+    return VIBOPT_OK;
 }
 
 /* What the file accepts for the value (see model/parse.c's parse_mount_props). */

@@ -492,6 +492,31 @@ static PyObject *problem_remove(ProblemObject *self, PyObject *args)
     Py_RETURN_NONE;
 }
 
+/* a mount by name or index into *m; -1 with KeyError / IndexError / TypeError set */
+int vp_mount_index(const vibopt_problem *p, PyObject *o, size_t *m)
+{
+    size_t n = vibopt_problem_count(p, VIBOPT_MOUNTS);
+    if (PyLong_Check(o) && !PyBool_Check(o)) {
+        Py_ssize_t k = PyLong_AsSsize_t(o);
+        if (k == -1 && PyErr_Occurred())
+            return PyErr_Clear(), PyErr_Format(PyExc_IndexError, "mount %R of %zu", o, n), -1;
+        if (k < 0 || (size_t)k >= n)
+            return PyErr_Format(PyExc_IndexError, "mount %zd of %zu", k, n), -1;
+        *m = (size_t)k;
+        return 0;
+    }
+    if (!PyUnicode_Check(o))
+        return PyErr_Format(PyExc_TypeError, "a mount is named by a str or an int, not %s",
+                            Py_TYPE(o)->tp_name), -1;
+    const char *s = PyUnicode_AsUTF8(o);
+    if (!s)
+        return -1;
+    *m = vibopt_problem_find(p, VIBOPT_MOUNTS, s);
+    if (*m == VIBOPT_NOT_FOUND)
+        return PyErr_Format(PyExc_KeyError, "no mount %R", o), -1;
+    return 0;
+}
+
 /* a design variable by name or index */
 static int variable_index(const vibopt_problem *p, PyObject *o, size_t *i)
 {
@@ -539,6 +564,23 @@ static PyObject *problem_variable_get(ProblemObject *self, PyObject *args)
     if (v != v)
         return vp_raise(VIBOPT_EARG, vp_msg(self->st->p));
     return PyFloat_FromDouble(v);
+}
+
+/* the bodies a mount (by name or index) joins: (body, to), to None for the ground */
+static PyObject *problem_mount_bodies(ProblemObject *self, PyObject *args)
+{
+    PyObject *which;
+    size_t m;
+    if (!PyArg_ParseTuple(args, "O", &which) || vp_mount_index(self->st->p, which, &m) < 0)
+        return NULL;
+    const vibopt_problem *p = self->st->p;
+    size_t body, to;
+    vibopt_status st = vibopt_problem_mount_bodies(p, m, &body, &to);
+    if (st != VIBOPT_OK)
+        return vp_raise(st, vp_msg(p));
+    return Py_BuildValue("(sz)", vibopt_problem_item_name(p, VIBOPT_BODIES, body),
+                         to == VIBOPT_NOT_FOUND ? NULL
+                                                : vibopt_problem_item_name(p, VIBOPT_BODIES, to));
 }
 
 static PyObject *problem_names(ProblemObject *self, PyObject *args)
@@ -719,6 +761,11 @@ static PyMethodDef problem_methods[] = {
      "variable moves, mirrors too."},
     {"variable_get", (PyCFunction)problem_variable_get, METH_VARARGS,
      "variable_get(name_or_index) -> float\n\nA design variable's value (SI)."},
+    {"mount_bodies", (PyCFunction)problem_mount_bodies, METH_VARARGS,
+     "mount_bodies(mount) -> (body, to)\n\nThe names of the bodies a mount (name or index) "
+     "joins, as results.json's\ndesign.mounts[].body and .to: the body it carries and the "
+     "other side's, None for\nthe ground (a link's mounts LINK.from, LINK.to carry the "
+     "link's body)."},
     {"names", (PyCFunction)problem_names, METH_VARARGS,
      "names(kind) -> list of str\n\nThe names of the 'bodies', 'mounts', 'loads', 'shocks', "
      "'harmonics' or\n'variables' (design variables), in file order."},

@@ -49,6 +49,8 @@ PyObject *vp_problem_wrap(PyTypeObject *type, vibopt_problem *p);
 /* raise vibopt.Error for status st with message msg ("FILE:LINE:COLUMN: key: text" parsed
  * into the exception's attributes); returns NULL */
 PyObject *vp_raise(vibopt_status st, const char *msg);
+/* a mount by name (str) or index (int) into *m; -1 with a Python exception set */
+int vp_mount_index(const vibopt_problem *p, PyObject *o, size_t *m);
 
 /* numpy arrays copied from C data (NULL with an exception set on failure) */
 PyObject *vp_array(const double *v, int nd, const npy_intp *dims);

@@ -346,6 +346,40 @@ static PyObject *results_json(ResultsObject *r, void *unused)
     return vp_json_cached(&r->json, &r->run);
 }
 
+/* mount_rate(mount, frequency_hz): the storage rate and loss angle of each axis u v w at a
+ * frequency, as mounts.csv gives them at the spec_frequencies (vibopt_analysis_mount_rate) */
+static PyObject *results_mount_rate(ResultsObject *r, PyObject *args)
+{
+    PyObject *which;
+    double f;
+    size_t m;
+    if (!PyArg_ParseTuple(args, "Od", &which, &f) || vp_mount_index(r->p, which, &m) < 0)
+        return NULL;
+    if (!valid(r, VIBOPT_ANALYSIS_SHOCK, "mount_rate (the operating point's tangents of the "
+                                          "shock analysis)"))
+        return NULL;
+    double k[3], phi[3];
+    for (int a = 0; a < 3; a++) {
+        vibopt_status st = vibopt_analysis_mount_rate(r->a, m, a, f, &k[a], &phi[a]);
+        if (st != VIBOPT_OK)
+            return vp_raise(st, vibopt_analysis_errmsg(r->a));
+    }
+    PyObject *d = PyDict_New();
+    if (!d || vp_put(d, "storage", vp_array1(k, 3)) < 0 ||
+        vp_put(d, "loss_angle", vp_array1(phi, 3)) < 0)
+        return Py_XDECREF(d), NULL;
+    return vp_namespace(d);
+}
+
+static PyMethodDef results_methods[] = {
+    {"mount_rate", (PyCFunction)results_mount_rate, METH_VARARGS,
+     "mount_rate(mount, frequency_hz) -> .storage (3, N/m), .loss_angle (3, rad)\n\n"
+     "A mount's (name or index) axes u v w at a frequency as mounts.csv gives them at\n"
+     "the spec_frequencies: k* = k_t g(f) about the mount's own tangent rate at the\n"
+     "operating point (k_t (1 + i eta) without a dynamic form), its real part and\n"
+     "angle (NaN where k* = 0)."},
+    {NULL, NULL, 0, NULL}};
+
 static PyObject *results_repr(ResultsObject *r)
 {
     const vibopt_modes *m = vibopt_analysis_modes(r->a);
@@ -400,4 +434,5 @@ PyTypeObject vp_ResultsType = {
               "unchanged whatever is done to the Problem afterwards; the arrays are\n"
               "read-only (.copy() gives one's own).",
     .tp_getset = results_getset,
+    .tp_methods = results_methods,
 };
