@@ -38,7 +38,9 @@ typedef struct vibopt_harmonic_result {
     double *applied;               /* npoints: |applied force| (N); 0 for a pure moment */
     double *amplitude;             /* npoints x n */
     double *phase;                 /* npoints x n, rad in (-pi, pi] */
-    double *deflection;            /* npoints x 3 nmounts: local u v w amplitude, m */
+    double *deflection;            /* npoints x 3 nmounts: local u v w amplitude, m (on an
+                                    * amplitude-dependent axis the amplitude its rate
+                                    * belongs to: the CSV's MOUNT.amplitude_u|v|w) */
     double *force;                 /* npoints x 3 nmounts: transmitted force per axis, N */
     double *transmissibility;      /* npoints x nmounts: |mount force| / |applied| */
     double *total_transmissibility;/* npoints: |sum of ground-mount forces| / |applied| */
