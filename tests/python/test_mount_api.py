@@ -185,3 +185,17 @@ def test_mount_rate_closed_form_and_errors(tmp_path):
         r.mount_rate("m9", 10.0)
     with pytest.raises(AttributeError):   # no operating point's tangents without shocks
         p.analyze(analyses="modes").mount_rate("m1", 10.0)
+
+
+def test_every_attribute_dir_names_is_readable():
+    """dir() of an item and the NoSuchAttribute message name the numeric keys: each reads.
+    (A load case's list named 'acceleration', which is no key, and left out crank_torque.)"""
+    p = vibopt.load(problem_path("fwd-pendulum.problem"))
+    for items in (p.mounts, p.bodies, p.loads):
+        for item in items.values():
+            names = [n for n in dir(item) if n not in ("name", "key", "text", "set_text")]
+            assert names
+            for n in names:
+                getattr(item, n)
+    assert "crank_torque" in dir(p.loads["wot-1st"])
+    assert p.loads["wot-1st"].crank_torque == -2880.0

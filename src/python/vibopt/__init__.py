@@ -31,7 +31,7 @@ _KNOWN = {
     "mounts": ("position", "orientation", "stiffness", "damping", "loss_factor", "travel",
                "rotational_stiffness", "rotational_damping"),
     "bodies": ("mass", "cog", "inertia"),
-    "loads": ("force", "moment", "acceleration"),
+    "loads": ("force", "moment", "crank_torque"),
 }
 _SINGULAR = {"mounts": "mount", "bodies": "body", "loads": "load case"}
 _LIST_KEY = {"mounts": "mounts", "bodies": "bodies", "loads": "loads"}
