@@ -321,6 +321,10 @@ static void mount_rate_should_be_the_mount_model_at_a_frequency(void **state)
     assert_int_equal(vibopt_analysis_mount_rate(a, 0, 0, -1, &k, &phi), VIBOPT_EARG);
     assert_int_equal(vibopt_analysis_mount_rate(a, 0, 0, NAN, &k, &phi), VIBOPT_EARG);
     assert_int_equal(vibopt_analysis_mount_rate(a, 0, 0, INFINITY, &k, &phi), VIBOPT_EARG);
+    assert_int_equal(vibopt_analysis_mount_rate(a, 0, 0, 2e7, &k, &phi), VIBOPT_EARG);
+    assert_non_null(strstr(vibopt_analysis_errmsg(a), "2e+07 Hz"));
+    assert_int_equal(vibopt_analysis_mount_rate(a, 0, 0, 0, &k, &phi), VIBOPT_OK);
+    assert_rel(k, 100e3, 1e-15, "the static rate at 0 Hz");
     /* a run without the shock analysis has no operating point's tangents */
     assert_int_equal(vibopt_analysis_select(a, VIBOPT_ANALYSIS_MODES), VIBOPT_OK);
     assert_int_equal(vibopt_analysis_run(a, p), VIBOPT_OK);

@@ -62,12 +62,13 @@ VIBOPT_API const vibopt_harmonic *vibopt_analysis_harmonic(const vibopt_analysis
 VIBOPT_API size_t vibopt_analysis_warning_count(const vibopt_analysis *a);
 VIBOPT_API const char *vibopt_analysis_warning(const vibopt_analysis *a, size_t i);
 
-/* vibopt_analysis_mount_rate: axis `axis` (0 u, 1 v, 2 w) of mount m at frequency f_hz (0
- * to 1e6 Hz) as mounts.csv's storage_rate_AXIS_FHz and loss_angle_AXIS_FHz and the report's
- * mount sheet give it at the spec_frequencies (contract 10.7): k* = k_t g(f) about the
- * mount's own tangent rate k_t at the operating point (mounts.csv's tangent_AXIS; the
- * attachment left out; an amplitude list's first entry, as the modes), k_t (1 + i eta) on an
- * axis without a dynamic form; viscous damping is not in it. Writes the storage rate Re k*
+/* vibopt_analysis_mount_rate: axis `axis` (0 u, 1 v, 2 w) of mount m at frequency f_hz (>= 0
+ * Hz, within a frequency's limits) as mounts.csv's storage_rate_AXIS_FHz and
+ * loss_angle_AXIS_FHz and the report's mount sheet give it at the spec_frequencies
+ * (contract 10.7): k* = k_t g(f) about the mount's own tangent rate k_t at the operating
+ * point (mounts.csv's tangent_AXIS; the attachment left out; an amplitude list's first
+ * entry, as the modes), k_t (1 + i eta) on an axis without a dynamic form; viscous damping
+ * is not in it. Writes the storage rate Re k*
  * (N/m) to *storage and the loss angle arg k* (rad; NaN when k* = 0) to *loss_angle.
  * VIBOPT_EARG (message in vibopt_analysis_errmsg) when the last run did not include the
  * shock analysis (it sets the operating point's tangents: vibopt_analysis_valid's

@@ -5,6 +5,7 @@
 #include "vibopt/analysis.h"
 #include "output/csv.h"
 #include "model/spec.h"
+#include "model/units.h"
 #include "solve/analysis_impl.h"
 
 vibopt_status vibopt_analysis_mount_rate(const vibopt_analysis *a, size_t m, int axis,
@@ -22,8 +23,11 @@ vibopt_status vibopt_analysis_mount_rate(const vibopt_analysis *a, size_t m, int
                a->p->nmounts);
     VO_ARG_MSG(w, axis >= 0 && axis < 3, "vibopt_analysis_mount_rate: axis %d (0 u, 1 v, 2 w)",
                axis);
-    VO_ARG_MSG(w, isfinite(f_hz) && f_hz >= 0 && f_hz <= 1e6,
-               "vibopt_analysis_mount_rate: frequency %g Hz (0 to 1e6 Hz)", f_hz);
+    char why[VO_UNITS_ERR_MAX] = "";   /* vibopt-problem(5), LIMITS: a frequency's */
+    VO_ARG_MSG(w, isfinite(f_hz) && f_hz >= 0 &&
+                      vo_units_plausible(VO_Q_FREQUENCY, NULL, f_hz, why, sizeof why),
+               "vibopt_analysis_mount_rate: frequency %g Hz: %s", f_hz,
+               why[0] ? why : "expected a finite number >= 0");
     vo_mount_spec sp;
     vo_mount_spec_get(a->p, a, m, &sp);
     vo_axis_rate r;

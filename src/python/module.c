@@ -114,6 +114,8 @@ static void parse_message(const char *msg, PyObject *exc)
 static const struct { const char *c, *py; } py_words[] = {
     {"vibopt_montecarlo_run: ", "monte_carlo(): "}, {"vibopt_montecarlo_set: ", "monte_carlo(): "},
     {"vibopt_doe_set: ", "doe(): "}, {"vibopt_doe_run: ", "doe(): "},
+    {"vibopt_analysis_mount_rate: ", "mount_rate(): "},
+    {"vibopt_problem_mount_bodies: ", "mount_bodies(): "},
     {"vibopt_problem_get_text and vibopt_problem_set_text; libvibopt(3) lists",
      "get_text() and set_text(); vibopt-python(3) QUANTITIES lists"},
     {"with vibopt_problem_set_text)", "with set_text())"},

@@ -179,6 +179,10 @@ def test_mount_rate_closed_form_and_errors(tmp_path):
     x = r.mount_rate(2, 25.0)      # k (1 + i eta)
     assert np.allclose(x.storage, 1e5, rtol=1e-15)
     assert np.allclose(x.loss_angle, np.arctan(0.1), rtol=1e-15)
+    with pytest.raises(vibopt.Error) as e:
+        r.mount_rate("m1", 2e7)
+    assert e.value.message.startswith("mount_rate(): frequency 2e+07 Hz: ")
+    assert e.value.status == "EARG"
     with pytest.raises(vibopt.Error):
         r.mount_rate("m1", -1.0)
     with pytest.raises(KeyError):
