@@ -288,7 +288,8 @@ static void amplitude_axes_and_isolation_should_match_closed_forms(void **state)
 }
 
 /* vibopt_analysis_mount_rate: k_t g(f) about the operating point's tangent (linear here:
- * k), the mount's own without its attachment, an amplitude list at its first entry, a table
+ * k), the mount's own without its attachment, an amplitude list at its first entry (the
+ * modes' amplitude), a table
  * linear in frequency and held outside, k (1 + i eta) without a dynamic form. */
 static void mount_rate_should_be_the_mount_model_at_a_frequency(void **state)
 {
@@ -334,6 +335,30 @@ static void mount_rate_should_be_the_mount_model_at_a_frequency(void **state)
     vibopt_problem_free(p);
 }
 
+/* An amplitude list's rate is the modes' amplitude's: dynamic_amplitude: {modes: 0.1 mm} is
+ * half way between the entries at 0.01 mm and 1 mm in log(amplitude). */
+static void mount_rate_should_take_the_modes_amplitude(void **state)
+{
+    (void)state;
+    char text[4096];
+    snprintf(text, sizeof text, "%sdynamic_amplitude: {modes: 0.1 mm}\n", small_problem);
+    vibopt_problem *p = vibopt_problem_create();
+    assert_non_null(p);
+    assert_int_equal(vibopt_problem_load_string(p, text, strlen(text), "ampl.problem"), VIBOPT_OK);
+    vibopt_analysis *a = analyse(p);
+    double k, phi;
+    double complex g = 0.5 * 1.6 * (1 + 0.05 * I) + 0.5 * track_g(25);
+    assert_int_equal(vibopt_analysis_mount_rate(a, 1, 2, 25, &k, &phi), VIBOPT_OK);
+    assert_rel(k, 100e3 * creal(g), 1e-14, "m2.w storage at 0.1 mm");
+    assert_rel(phi, carg(g), 1e-14, "m2.w loss angle at 0.1 mm");
+    g = 0.5 * 1.6 * (1 + 0.05 * I) + 0.5 * 1.1 * (1 + 0.2 * I);
+    assert_int_equal(vibopt_analysis_mount_rate(a, 0, 2, 25, &k, &phi), VIBOPT_OK);
+    assert_rel(k, 100e3 * creal(g), 1e-14, "m1.w storage at 0.1 mm");
+    assert_rel(phi, carg(g), 1e-14, "m1.w loss angle at 0.1 mm");
+    vibopt_analysis_free(a);
+    vibopt_problem_free(p);
+}
+
 /* On a curved axis the tangent is the operating point's: the hydromount's w curve of
  * fwd-pendulum.problem, with the one-pole form g = 1 + (r - 1) x / (1 + x), x = i f / fc. */
 static void mount_rate_should_take_the_operating_point_tangent(void **state)
@@ -366,6 +391,7 @@ int main(void)
         cmocka_unit_test(amplitude_axes_and_isolation_should_match_closed_forms),
         cmocka_unit_test(mount_rate_should_be_the_mount_model_at_a_frequency),
         cmocka_unit_test(mount_rate_should_take_the_operating_point_tangent),
+        cmocka_unit_test(mount_rate_should_take_the_modes_amplitude),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

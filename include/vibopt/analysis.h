@@ -66,9 +66,9 @@ VIBOPT_API const char *vibopt_analysis_warning(const vibopt_analysis *a, size_t 
  * Hz, within a frequency's limits) as mounts.csv's storage_rate_AXIS_FHz and
  * loss_angle_AXIS_FHz and the report's mount sheet give it at the spec_frequencies
  * (contract 10.7): k* = k_t g(f) about the mount's own tangent rate k_t at the operating
- * point (mounts.csv's tangent_AXIS; the attachment left out; an amplitude list's first
- * entry, as the modes), k_t (1 + i eta) on an axis without a dynamic form; viscous damping
- * is not in it. Writes the storage rate Re k*
+ * point (mounts.csv's tangent_AXIS; the attachment left out; an amplitude list at the
+ * modes' amplitude: its first entry, or dynamic_amplitude.modes), k_t (1 + i eta) on an
+ * axis without a dynamic form; viscous damping is not in it. Writes the storage rate Re k*
  * (N/m) to *storage and the loss angle arg k* (rad; NaN when k* = 0) to *loss_angle.
  * VIBOPT_EARG (message in vibopt_analysis_errmsg) when the last run did not include the
  * shock analysis (it sets the operating point's tangents: vibopt_analysis_valid's
