@@ -65,18 +65,20 @@ def rows(path):
         return list(csv.DictReader(f))
 
 
-def small_file(tmp_path):
+def small_file(tmp_path, extra=""):
     path = tmp_path / "ampl.problem"
-    path.write_text(SMALL)
+    path.write_text(SMALL + extra)
     return str(path)
 
 
-CASES = ["fwd-pendulum", "small", "attach-sdof", "attach-shock-damped"]
+CASES = ["fwd-pendulum", "small", "small-modes-amplitude", "attach-sdof", "attach-shock-damped"]
 
 
 def case_path(name, tmp_path):
     if name == "small":
         return small_file(tmp_path)
+    if name == "small-modes-amplitude":   # the modes, and mounts.csv's rates, at 0.1 mm
+        return small_file(tmp_path, "dynamic_amplitude: {modes: 0.1 mm, shock: 0.5 mm}\n")
     if name == "fwd-pendulum":
         return problem_path("fwd-pendulum.problem")
     return os.path.join(ROOT, "tests", "problems", name + ".problem")
