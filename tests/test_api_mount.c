@@ -249,13 +249,18 @@ static void amplitude_axes_and_isolation_should_match_closed_forms(void **state)
     for (size_t i = 0; i < r->npoints; i++) {
         double f = r->freq_hz[i], w = 2 * M_PI * f;
         const double *d = r->deflection + 12 * i, *F = r->force + 12 * i;
-        const double *db = r->isolation_db + 12 * i;
-        double A1 = d[2], A2 = d[5];
+        const double *db = r->isolation_db + 12 * i, *own = r->own_deflection + 12 * i;
+        /* m1's rate at its own amplitude, its share of the pair's deflection d[2] */
+        double A1 = own[2], A2 = own[5];
+        assert_rel(A2, d[5], 1e-15, "no attachment: the mount's own deflection");
+        for (int k = 0; k < 12; k++)
+            assert_true(k == 2 || k == 5 ? isfinite(own[k]) : isnan(own[k]));
         between += A1 > 1e-5 && A1 < 1e-3;
         /* the force is solved with the rate of the previous iterate: 1e-8 in A (10.2) */
         double complex zb = 400e3 + I * w * 500;
         double complex zm1 = 100e3 * ampl_g(g1, g2, A1) + I * w * 200;
-        assert_rel(F[2], cabs(series(zm1, zb)) * A1, 5e-8, "m1.w force at its amplitude");
+        assert_rel(A1, d[2] * cabs(zb / (zm1 + zb)), 5e-8, "m1.w: its share of the pair's");
+        assert_rel(F[2], cabs(series(zm1, zb)) * d[2], 5e-8, "m1.w force at its amplitude");
         double complex zm2 = 100e3 * ampl_g(g1, track_g(f), A2) + I * w * 200;
         assert_rel(F[5], cabs(zm2) * A2, 5e-8, "m2.w force at its amplitude");
         assert_rel(db[2], 20 * log10(cabs(1 + zb / zm1)), 1e-12, "m1.w isolation_db at A");

@@ -239,10 +239,12 @@ static void amplitude_axis_in_series_should_match_a_series_fixed_point(void **st
     assert_non_null(r->isolation_db);
     int inside = 0;
     for (size_t i = 0; i < r->npoints; i++) {
-        double f = r->freq_hz[i], om = 2 * M_PI * f, A = r->deflection[(i * 4 + 0) * 3 + 2];
+        /* the rate at the mount's own amplitude A, its share of the pair's |X| */
+        double f = r->freq_hz[i], om = 2 * M_PI * f, A = r->own_deflection[(i * 4 + 0) * 3 + 2];
         double complex zm = ampl_zm(f, A), zb = 400e3 + I * 2 * M_PI * f * 500;
         double complex ze = zm * zb / (zm + zb), X = 200 / (4 * ze - om * om * MASS);
-        assert_rel(A, cabs(X), 1e-7, "the converged amplitude is the series SDOF's");
+        assert_rel(A, cabs(X * zb / (zm + zb)), 1e-7, "the converged amplitude is the series SDOF's");
+        assert_rel(r->deflection[(i * 4 + 0) * 3 + 2], cabs(X), 1e-7, "pair deflection");
         assert_rel(r->amplitude[i * 6 + 2], cabs(X), 1e-7, "z amplitude");
         assert_rel(r->force[(i * 4 + 1) * 3 + 2], cabs(ze * X), 1e-7, "pair force");
         assert_rel(r->isolation_db[(i * 4 + 2) * 3 + 2], 20 * log10(cabs(1 + zb / zm)), 1e-7,

@@ -715,7 +715,8 @@ static void harmonic_should_put_an_amplitude_axis_in_series_with_its_attachment(
         assert_rel(res[1]->isolation_db[(i * 4 + 0) * 3 + 2],
                    res[0]->isolation_db[(i * 4 + 0) * 3 + 2], 1e-12, "and its isolation_db");
     }
-    /* a real list: the scalar fixed point of the pair */
+    /* a real list: the scalar fixed point of the pair, its rate at the mount's own share of
+     * the pair's deflection (the rubber's amplitude) */
     char form[512];
     snprintf(form, sizeof form, "%s, %s", ampl_form, att);
     p[2] = load_sdof(form, tail);
@@ -730,13 +731,16 @@ static void harmonic_should_put_an_amplitude_axis_in_series_with_its_attachment(
         for (int it = 0; it < 200; it++) {   /* |d(A)| - A changes sign once here */
             double A = exp(0.5 * (lo + hi));
             double complex zm = KW * ampl_g(A), z = zm * kb / (zm + kb);
-            if (250 / cabs(4 * z - om * om * MASS) > A)
+            if (250 / cabs(4 * z - om * om * MASS) * cabs(kb / (zm + kb)) > A)
                 lo = 0.5 * (lo + hi);
             else
                 hi = 0.5 * (lo + hi);
         }
         double A = exp(0.5 * (lo + hi));
-        assert_rel(r->deflection[(i * 4 + 0) * 3 + 2], A, 1e-7, "the pair's fixed point");
+        double complex zm = KW * ampl_g(A), z = zm * kb / (zm + kb);
+        assert_rel(r->own_deflection[(i * 4 + 0) * 3 + 2], A, 1e-7, "the pair's fixed point");
+        assert_rel(r->deflection[(i * 4 + 0) * 3 + 2], 250 / cabs(4 * z - om * om * MASS), 1e-7,
+                   "the pair's deflection at it");
         assert_rel(r->isolation_db[(i * 4 + 0) * 3 + 2],
                    20 * log10(cabs(1 + kb / (KW * ampl_g(A)))), 1e-7, "isolation_db at A");
         inside += A > 1.1e-4 && A < 0.9e-3;

@@ -38,9 +38,8 @@ typedef struct vibopt_harmonic_result {
     double *applied;               /* npoints: |applied force| (N); 0 for a pure moment */
     double *amplitude;             /* npoints x n */
     double *phase;                 /* npoints x n, rad in (-pi, pi] */
-    double *deflection;            /* npoints x 3 nmounts: local u v w amplitude, m (on an
-                                    * amplitude-dependent axis the amplitude its rate
-                                    * belongs to: the CSV's MOUNT.amplitude_u|v|w) */
+    double *deflection;            /* npoints x 3 nmounts: local u v w amplitude, m (with an
+                                    * attachment across the pair) */
     double *force;                 /* npoints x 3 nmounts: transmitted force per axis, N */
     double *transmissibility;      /* npoints x nmounts: |mount force| / |applied| */
     double *total_transmissibility;/* npoints: |sum of ground-mount forces| / |applied| */
@@ -58,6 +57,12 @@ typedef struct vibopt_harmonic_result {
     double *isolation_db;          /* npoints x 3 nmounts: 20 log10 |1 + kb*(f) / km*(f)| per
                                     * local axis of each mount with an attachment (NaN on the
                                     * others); NULL when no mount has one (contract 10.6) */
+    double *own_deflection;        /* npoints x 3 nmounts: the amplitude (m) an amplitude-
+                                    * dependent axis' rate belongs to (contract 10.2; the CSV's
+                                    * MOUNT.amplitude_u|v|w): the mount's own deflection, with
+                                    * an attachment its share of the pair's, |kb* / (km* + kb*)|
+                                    * times deflection; NaN on other axes; NULL when no axis
+                                    * has an amplitude list */
 } vibopt_harmonic_result;
 
 /* Threads: a handle is used by one thread at a time; distinct handles, also over the same

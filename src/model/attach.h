@@ -79,8 +79,8 @@ int vo_problem_has_attach(const struct vibopt_problem *p);
 /* vo_attach_isolation_grid: out[(i nmounts + m) 3 + a] = vo_attach_isolation_db of every
  * mount axis of p at the np frequencies f (Hz), NaN for the mounts without an attachment;
  * an amplitude-dependent axis (contract 10.2) takes its mount rate at the amplitude
- * defl[(i nmounts + m) 3 + a] (m: the harmonic's converged |d| there; the modes' amplitude
- * when defl is NULL). */
+ * defl[(i nmounts + m) 3 + a] (m: the harmonic's own_deflection, the mount's own
+ * converged |d|; the modes' amplitude when defl is NULL). */
 void vo_attach_isolation_grid(const struct vibopt_problem *p, const double *f, size_t np,
                               const double *defl, double *out);
 

@@ -123,9 +123,9 @@ static void force_phase(const vibopt_problem *p, const vibopt_harmonic_result *r
     vo_mount_local(p, mt, xr, dr);
     vo_mount_local(p, mt, xi, di);
     for (int a = 0; a < 3; a++) {
+        size_t k = (i * r->nmounts + m) * 3 + (size_t)a;
         double complex z = vo_attach_axis_z_amp(mt, a, r->freq_hz[i],
-                                                r->deflection[(i * r->nmounts + m) * 3 +
-                                                              (size_t)a]);
+                                                r->own_deflection ? r->own_deflection[k] : 0);
         double complex fl = z * (dr[a] + I * di[a]);
         ph[a] = cabs(fl) > 0 ? carg(fl) : 0.0;
     }
@@ -155,10 +155,11 @@ static void harmonic_rows(FILE *f, const vibopt_problem *p, const vibopt_harmoni
                 cell(f, ph[a]);
             for (size_t a = 0; r->isolation_db && p->mounts[m].att.present && a < 3; a++)
                 cell(f, r->isolation_db[(i * nm + m) * 3 + a]);
-            /* the amplitude the axis' rate belongs to: its converged |d| (contract 10.2) */
-            for (size_t a = 0; a < 3; a++)
+            /* the amplitude the axis' rate belongs to: its converged |d|, the mount's own
+             * (contract 10.2) */
+            for (size_t a = 0; r->own_deflection && a < 3; a++)
                 if (p->mounts[m].dyn[a].kind == VO_DYN_AMPL)
-                    cell(f, r->deflection[(i * nm + m) * 3 + a]);
+                    cell(f, r->own_deflection[(i * nm + m) * 3 + a]);
         }
         ratio_cell(f, r->total_transmissibility[i]);
         fputc('\n', f);

@@ -63,6 +63,7 @@ static void free_result(vibopt_harmonic_result *r)
     free(r->mounts);
     free(r->speed);
     free(r->isolation_db);
+    free(r->own_deflection);
 }
 
 static size_t grid_capacity(const vibopt_problem *p, size_t i)
@@ -79,11 +80,23 @@ static int ampl_alloc(vibopt_harmonic *w, size_t na)
     w->ad = malloc((na + n) * sizeof *w->ad);
     w->ab = malloc((3 * na + n + n * na + 3 * na * na) * sizeof *w->ab);
     w->aS = malloc(4 * na * sizeof *w->aS);
-    w->al = malloc(na * sizeof *w->al);
+    w->al = malloc(2 * na * sizeof *w->al);
     if (!w->ad || !w->ab || !w->aS || !w->al)
         return 0;
     for (size_t q = 0; q < na; q++)
         w->aS[2 * na + q] = vo_hampl_axis(w->ampl, q);
+    return 1;
+}
+
+/* Every case's own_deflection (contract 10.2), where a problem with amplitude axes meets a
+ * workspace made without: 1, 0 out of memory */
+static int ampl_results(vibopt_harmonic *w, const vibopt_problem *p)
+{
+    for (size_t i = 0; i < w->nh; i++)
+        if (!w->res[i].own_deflection &&
+            !(w->res[i].own_deflection =
+                  malloc(grid_capacity(p, i) * 3 * (p->nmounts ? p->nmounts : 1) * sizeof(double))))
+            return 0;
     return 1;
 }
 
@@ -107,7 +120,8 @@ static vibopt_status ampl_refresh(vibopt_harmonic *w, const vibopt_problem *p)
     w->aS = NULL;
     w->al = NULL;
     w->ampl = h;
-    if (vo_problem_has_ampl(p) && (!h || !ampl_alloc(w, vo_hampl_count(h))))
+    if (vo_problem_has_ampl(p) &&
+        (!h || !ampl_alloc(w, vo_hampl_count(h)) || !ampl_results(w, p)))
         return VO_ERR(w, VIBOPT_ENOMEM, "harmonic: out of memory for the amplitude axes");
     return VIBOPT_OK;
 }
@@ -196,7 +210,8 @@ vibopt_harmonic *vibopt_harmonic_create(const vibopt_problem *p)
     if (ok && n >= VO_HMODAL_MIN_DOFS && w->nh)
         ok = (w->hm = vo_hmodal_create(n)) != NULL;
     if (ok && vo_problem_has_ampl(p))
-        ok = (w->ampl = vo_hampl_create(p)) != NULL && ampl_alloc(w, vo_hampl_count(w->ampl));
+        ok = (w->ampl = vo_hampl_create(p)) != NULL && ampl_alloc(w, vo_hampl_count(w->ampl)) &&
+             ampl_results(w, p);
     if (!ok) {
         vibopt_harmonic_free(w);
         return NULL;
@@ -1174,9 +1189,12 @@ static int ampl_update(vibopt_harmonic *w, const vibopt_problem *p)
 /* Amplitude axis q's rate at log amplitude lnA into *rate: the mount's k_t g(f, A)
  * (vo_hampl_rate); on a mount with an attachment (contract 10.6) the series pair's, with the
  * mount's damping i w c_m in series and taken out again (C adds it back), as axis_rate.
- * *ds (may be NULL): d rate / d (k_t g), 1 without an attachment. */
+ * *ds (may be NULL): d rate / d (k_t g), 1 without an attachment; *share: |k_b* / (k_m* +
+ * k_b*)|, the mount's part of the pair's deflection (1 without one); *inv (may be NULL):
+ * 1 / (k_m* + k_b*), 0 without one (d log share / d (k_t g) = -Re(inv ...)). */
 static void ampl_rate(const vibopt_harmonic *w, const vibopt_problem *p, double f, size_t q,
-                      double lnA, double complex *rate, double complex *ds)
+                      double lnA, double complex *rate, double complex *ds, double *share,
+                      double complex *inv)
 {
     size_t na = vo_hampl_count(w->ampl), j = ab_axis(w, na, q);
     const vo_mount *mt = &p->mounts[j / 3];
@@ -1184,22 +1202,29 @@ static void ampl_rate(const vibopt_harmonic *w, const vibopt_problem *p, double 
     vo_hampl_rate(w->ampl, q, lnA, &re, &im);
     if (ds)
         *ds = 1;
+    *share = 1;
+    if (inv)
+        *inv = 0;
     if (!mt->att.present) {
         *rate = re + I * im;
         return;
     }
     double complex iwc = I * (2 * VO_PI * f * mt->c[j % 3]);
     double complex zm = re + I * im + iwc, zb = vo_attach_side_z(mt, (int)(j % 3), f);
+    double complex t = zb / (zm + zb);
     *rate = vo_mount_series_rate(zm, zb) - iwc;
-    if (ds) {
-        double complex t = zb / (zm + zb);
+    *share = cabs(t);
+    if (ds)
         *ds = t * t;
-    }
+    if (inv)
+        *inv = 1 / (zm + zb);
 }
 
 /* The fixed point's one solve (solve/harmonic_ampl.h): each amplitude axis' rate
  * k_t g(f, A_q) (ampl_rate: in series with an attachment), the point solved (the update of
- * its base where it can be, else factorised), d[q] = |local deflection| of axis q. */
+ * its base where it can be, else factorised), d[q] = |local deflection| of axis q, the
+ * mount's own: with an attachment its share of the pair's (the rubber's amplitude, which
+ * its rate was measured at, as its curves take the mount's share in statics). */
 static vibopt_status ampl_solve(void *ctx, const double *A, const double *lnA, double *d)
 {
     (void)A;   /* the rates interpolate in log amplitude */
@@ -1209,7 +1234,8 @@ static vibopt_status ampl_solve(void *ctx, const double *A, const double *lnA, d
     for (size_t q = 0; q < na; q++) {
         if (lnA[q] == w->al[q])   /* the same amplitude at this point: the same rate */
             continue;
-        ampl_rate(w, c->p, c->f, q, lnA[q], w->rate + ab_axis(w, na, q), NULL);
+        ampl_rate(w, c->p, c->f, q, lnA[q], w->rate + ab_axis(w, na, q), NULL, w->al + na + q,
+                  NULL);
         w->al[q] = lnA[q];
     }
     if (!(w->abase && ampl_update(w, c->p))) {
@@ -1219,7 +1245,7 @@ static vibopt_status ampl_solve(void *ctx, const double *A, const double *lnA, d
         ampl_rebase(w, c->p);
     }
     for (size_t q = 0; q < na; q++)
-        d[q] = mag(w->ad[q]);
+        d[q] = mag(w->ad[q]) * w->al[na + q];
     return VIBOPT_OK;
 }
 
@@ -1309,7 +1335,9 @@ static int ampl_columns(vibopt_harmonic *w, const vibopt_problem *p, const size_
  * Z holds rate_r v_r v_r^T for each amplitude axis r, so dX / drate_r = -Z^-1 v_r d_r and
  * d log|d_q| / d lnA_r = Re(-(v_q^T Z^-1 v_r) d_r s_r / d_q), s_r = drate_r / dlnA_r.
  * At the base Z^-1 v_r = Y_r; after updates Z^-1 V = Y T, T = I - D (I + W D)^-1 W. Axes
- * not among Y's: Y for S from a factorisation at the current rates (the base again). */
+ * not among Y's: Y for S from a factorisation at the current rates (the base again). With
+ * an attachment d_q is the mount's share of the pair's (ampl_solve), whose log adds
+ * -Re(s_q / (k_m* + k_b*)) on the diagonal (s_q the slope of k_t g). */
 static void ampl_jac(void *ctx, const size_t *S, size_t m, const double *lnA, double *J)
 {
     const ampl_ctx *c = ctx;
@@ -1349,8 +1377,11 @@ static void ampl_jac(void *ctx, const size_t *S, size_t m, const double *lnA, do
         size_t r = S[jj], kr = ab_index(w, na, r);
         double sr, si;
         vo_hampl_slope(w->ampl, r, lnA[r], &sr, &si);
-        double complex rr, ds;   /* an attachment's series: the chain rule's d rate / d (k g) */
-        ampl_rate(w, c->p, c->f, r, lnA[r], &rr, &ds);
+        double complex rr, ds, inv;   /* an attachment's series: the chain rule's d rate /
+                                        * d (k g), and d log share / d u = -Re(inv s) */
+        double share;
+        ampl_rate(w, c->p, c->f, r, lnA[r], &rr, &ds, &share, &inv);
+        double own = -creal(inv * (sr + I * si));
         double complex sl = ds * (sr + I * si);
         sr = creal(sl);
         si = cimag(sl);
@@ -1361,6 +1392,8 @@ static void ampl_jac(void *ctx, const size_t *S, size_t m, const double *lnA, do
             double wr = Wp[2 * (kq * ns + kr)], wi = Wp[2 * (kq * ns + kr) + 1];
             double xr = wr * dr - wi * di, xi = wr * di + wi * dr;   /* wq ds */
             J[ii * m + jj] = a2 > 0 ? -(xr * qr + xi * qi) / a2 : 0;
+            if (q == r)   /* the mount's share moves with its own rate */
+                J[ii * m + jj] += own;
         }
     }
 }
@@ -1721,6 +1754,20 @@ vibopt_status vibopt_harmonic_run(vibopt_harmonic *w, const vibopt_problem *p,
     return vo_harmonic_run_nat(w, p, s, idx, NULL);
 }
 
+/* Grid point i's own_deflection: each amplitude axis' deflection its rate was taken at (the
+ * fixed point's last solve), NaN on the other axes */
+static void own_deflections(const vibopt_harmonic *w, const vibopt_problem *p,
+                            vibopt_harmonic_result *r, size_t i)
+{
+    if (!r->own_deflection)
+        return;
+    double *o = r->own_deflection + i * 3 * p->nmounts;
+    for (size_t k = 0; k < 3 * p->nmounts; k++)
+        o[k] = NAN;
+    for (size_t q = 0; q < vo_hampl_count(w->ampl); q++)
+        o[vo_hampl_axis(w->ampl, q)] = vo_hampl_response(w->ampl, q);
+}
+
 vibopt_status vo_harmonic_run_nat(vibopt_harmonic *w, const vibopt_problem *p,
                                   const vibopt_system *s, size_t idx, const double *nat_hz)
 {
@@ -1751,6 +1798,7 @@ vibopt_status vo_harmonic_run_nat(vibopt_harmonic *w, const vibopt_problem *p,
         st = point_alone(w, p, s, h, r->freq_hz, r->speed, i, &applied);
         if (st != VIBOPT_OK)
             return st;
+        own_deflections(w, p, r, i);
         amplitudes_phases(w, w->X, n, r->amplitude + i * n, r->phase + i * n);
         r->applied[i] = applied;
         double g = ground_force(w, p, f, r, i, applied);
@@ -1759,7 +1807,7 @@ vibopt_status vo_harmonic_run_nat(vibopt_harmonic *w, const vibopt_problem *p,
     }
     finish_peaks(r);
     if (r->isolation_db)   /* at the rates the sweep ran on (an operating point's tangents) */
-        vo_attach_isolation_grid(p, r->freq_hz, r->npoints, r->deflection, r->isolation_db);
+        vo_attach_isolation_grid(p, r->freq_hz, r->npoints, r->own_deflection, r->isolation_db);
     r->valid = 1;
     w->errmsg[0] = '\0';
     return VIBOPT_OK;

@@ -162,6 +162,7 @@ void vo_hampl_inherit(vo_hampl *h, const vo_hampl *from)
 size_t vo_hampl_count(const vo_hampl *h) { return h ? h->na : 0; }
 size_t vo_hampl_axis(const vo_hampl *h, size_t q) { return h->axis[q]; }
 int vo_hampl_iterations(const vo_hampl *h) { return h ? h->iters : 0; }
+double vo_hampl_response(const vo_hampl *h, size_t q) { return h->d[q]; }
 
 void vo_hampl_totals(const vo_hampl *h, size_t *solves, size_t *points)
 {

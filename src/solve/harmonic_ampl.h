@@ -37,6 +37,10 @@ int vo_hampl_matches(const vo_hampl *h, const struct vibopt_problem *p);
  * totals; either may be NULL (nothing then). */
 void vo_hampl_inherit(vo_hampl *h, const vo_hampl *from);
 
+/* vo_hampl_response: axis q's |d| at the last solve (after a converged point: the amplitude
+ * its rate belongs to, to the tolerance) */
+double vo_hampl_response(const vo_hampl *h, size_t q);
+
 /* the number of amplitude axes and axis q's index 3 mount + axis */
 size_t vo_hampl_count(const vo_hampl *h);
 size_t vo_hampl_axis(const vo_hampl *h, size_t q);

@@ -98,7 +98,9 @@ struct vibopt_harmonic {
     size_t *aS, ans;        /* the amplitude axes of Y's columns, their count */
     int abase;              /* 1: ab holds the current point's factorised solve */
     double *al;             /* na: the log amplitude of each axis' rate in w->rate (NaN: none
-                             * yet at this point) */
+                             * yet at this point), then na: |k_b* / (k_m* + k_b*)| at that
+                             * rate, the mount's share of its pair's deflection (1 without an
+                             * attachment: the amplitude the rate follows is the mount's own) */
     const char *hname;      /* the current case's name, for the fixed point's message */
     double pt_scale;        /* the current grid point's factor on P (no crank torque) */
     /* points side by side (solve/harmonic_lanes_source.c), small systems only; L = VO_LMAX: */

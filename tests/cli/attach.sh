@@ -81,13 +81,15 @@ def ampl(f, A):  # contract 10.2: Re g and Im g linear in log(amplitude), the en
 def check(path, zof):
     for row in csv.DictReader(open(path)):
         f = float(row["frequency_hz"]); w = 2 * math.pi * f
-        z = zof(f, float(row["m1.w"]))
+        z = zof(f, row)
         ph = float(row["b.z.phase"]) + cmath.phase(z)   # force z d, d = the COG's z
         got = float(row["m1.force_w.phase"])
         assert abs(cmath.phase(cmath.exp(1j * (got - ph)))) < 1e-6, (path, f, got, ph)
-check(sys.argv[1], lambda f, A: 100e3 * hydro(f) + 1j * 2 * math.pi * f * 200)
-def pair(f, A):
+check(sys.argv[1], lambda f, row: 100e3 * hydro(f) + 1j * 2 * math.pi * f * 200)
+def pair(f, row):   # the rate at the mount's own amplitude, its share of the pair's m1.w
+    A = float(row["m1.amplitude_w"])
     zm = 100e3 * ampl(f, A) + 1j * 2 * math.pi * f * 200; zb = 400e3 + 1j * 2 * math.pi * f * 500
+    assert abs(A - float(row["m1.w"]) * abs(zb / (zm + zb))) < 1e-7 * A, (f, A)
     return zm * zb / (zm + zb)
 check(sys.argv[2], pair)
 PY

@@ -118,9 +118,11 @@ def check_design(p, r, want, out):
                     assert [c(v) for v in h.isolation_db[:, k, a]] == [x[col] for x in table]
                     checked += 1
                 col = "%s.amplitude_%s" % (name, ax)
-                if col in table[0]:   # the amplitude the rate belongs to: the deflection's
-                    assert [c(v) for v in h.deflection[:, k, a]] == [x[col] for x in table]
+                if col in table[0]:   # the amplitude the rate belongs to: the mount's own
+                    assert [c(v) for v in h.own_deflection[:, k, a]] == [x[col] for x in table]
                     checked += 1
+                elif h.own_deflection is not None:   # no amplitude list on this axis
+                    assert np.isnan(h.own_deflection[:, k, a]).all()
     sheet = rows(out / "mounts.csv")
     heads = sorted({m.group(1) for key in sheet[0]
                     for m in [re.match(r"storage_rate_u_(.*)Hz \[N/m\]$", key)] if m})
