@@ -224,8 +224,11 @@ $(B)/mpi/cli/%.o: src/cli/%.c
 
 -include $(MPI_OBJ:.o=.d)
 
+# linked beside and renamed into place: tests/cli/doe.sh runs ./vibopt-mpi when it is there,
+# in another lane than mpi.sh's `make mpi`, and must never meet a half-written one
 vibopt-mpi: $(MPI_OBJ) $(STATIC_LIBS)
-	$(MPICC) $(OPT) $(LDFLAGS) -o $@ $(MPI_OBJ) $(STATIC_LIBS) $(LIBS)
+	$(MPICC) $(OPT) $(LDFLAGS) -o $@.tmp $(MPI_OBJ) $(STATIC_LIBS) $(LIBS)
+	mv -f $@.tmp $@
 
 mpi: deps
 	@$(MAKE) --no-print-directory -j$(JOBS) vibopt-mpi
@@ -444,7 +447,7 @@ uninstall:
 	rmdir $(DATADIR_I) 2>/dev/null || :
 
 clean:
-	rm -rf $(B) $(STATIC_LIBS) $(SHARED_LIBS) vibopt vibopt-mpi vibopt.pc vibopt-report.pc
+	rm -rf $(B) $(STATIC_LIBS) $(SHARED_LIBS) vibopt vibopt-mpi vibopt-mpi.tmp vibopt.pc vibopt-report.pc
 
 # --- fuzzing (clang libFuzzer) -------------------------------------------------
 # make fuzz FUZZ_SECONDS=N [FUZZ_TARGET=problem|table]
