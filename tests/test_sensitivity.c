@@ -166,6 +166,58 @@ static vibopt_problem *load_text(const char *text)
     return p;
 }
 
+/* hand with the link's end e (0 from, 1 to) at coordinate ax moved by dx mm (written as a
+ * file would write it), loaded. */
+static const char *const rod_end[2] = {"position: [300, 0, 50]", "position: [450, 20, 40]"};
+
+static vibopt_problem *load_moved_end(int e, int ax, double dx)
+{
+    static const double at[2][3] = {{300, 0, 50}, {450, 20, 40}};
+    static char text[sizeof hand + 128];
+    const char *where = strstr(hand, rod_end[e]);
+    assert_non_null(where);
+    double x[3];
+    memcpy(x, at[e], sizeof x);
+    x[ax] += dx;
+    snprintf(text, sizeof text, "%.*sposition: [%.17g, %.17g, %.17g]%s", (int)(where - hand),
+             hand, x[0], x[1], x[2], where + strlen(rod_end[e]));
+    return load_text(text);
+}
+
+/* The metrics of hand with the link's end moved, analysed afresh (the reader places the
+ * link: its body's COG, axis and inertia follow the end), into out. */
+static void metrics_moved(int e, int ax, double dx, const vibopt_sensitivity_result *r,
+                          double *out)
+{
+    vibopt_problem *q = load_moved_end(e, ax, dx);
+    vibopt_analysis *a = vibopt_analysis_create(q);
+    assert_non_null(a);
+    if (vibopt_analysis_run(a, q) != VIBOPT_OK)
+        fail_msg("%s", vibopt_analysis_errmsg(a));
+    for (size_t i = 0; i < r->nmetrics; i++)
+        out[i] = metric_by_name(a, q, r->metrics[i]);
+    vibopt_analysis_free(a);
+    vibopt_problem_free(q);
+}
+
+/* Column j, a coordinate of a link's bushing, against the files with the link's end moved
+ * by +-h, +-h/2 mm (Richardson-extrapolated as check_column). */
+static void check_link_end(const vibopt_sensitivity_result *r, size_t j, int e, int ax)
+{
+    size_t n = r->nmetrics;
+    double h = 0.05, *m = malloc(4 * n * sizeof *m);
+    assert_non_null(m);
+    metrics_moved(e, ax, h, r, m);
+    metrics_moved(e, ax, -h, r, m + n);
+    metrics_moved(e, ax, h / 2, r, m + 2 * n);
+    metrics_moved(e, ax, -h / 2, r, m + 3 * n);
+    for (size_t i = 0; i < n; i++) {
+        double d1 = (m[i] - m[n + i]) / (2e-3 * h), d2 = (m[2 * n + i] - m[3 * n + i]) / (1e-3 * h);
+        check_entry(r, i, j, (4 * d2 - d1) / 3);
+    }
+    free(m);
+}
+
 static void sensitivity_should_match_central_differences_without_design(void **state)
 {
     (void)state;
@@ -195,7 +247,12 @@ static void sensitivity_should_match_central_differences_without_design(void **s
         size_t mt = j / 6, sl = j % 6;
         double *f = sl < 3 ? &v->mounts[mt].k[sl] : &v->mounts[mt].pos[sl - 3];
         double x = *f, h = sl < 3 ? 1e-5 * x : 1e-5 * fmax(fabs(x), 0.1);
-        check_column(set_slot, f, x, h, a, v, r, j);
+        /* a bushing's coordinate is its link's end: the file with that end moved (the rod's
+         * body, axis and inertia follow), not the bushing moved alone */
+        if (v->mounts[mt].link_end && sl >= 3)
+            check_link_end(r, j, v->mounts[mt].link_end - 1, (int)sl - 3);
+        else
+            check_column(set_slot, f, x, h, a, v, r, j);
         for (size_t i = 0; i < r->nmetrics; i++)
             nan_free += isfinite(r->elasticity[i * r->nparams + j]) != 0;
     }
@@ -205,7 +262,8 @@ static void sensitivity_should_match_central_differences_without_design(void **s
      * the TRA angle and the sweep's force from differences */
     for (size_t i = 0; i < 26; i++)
         for (size_t j = 0; j < r->nparams; j++)
-            assert_int_equal(r->analytic[i * r->nparams + j], 1);
+            assert_int_equal(r->analytic[i * r->nparams + j],
+                             !(v->mounts[j / 6].link_end && j % 6 >= 3));
     assert_int_equal(r->analytic[26 * r->nparams], 0);
     assert_int_equal(r->analytic[27 * r->nparams], 0);
     vibopt_analysis_free(a);

@@ -1,11 +1,12 @@
 /* design/sensitivity.c: derivatives and elasticities of a design's metrics (contract 12.1).
  * The metrics are those of the analysis the outputs report, read by the Monte Carlo's rules
  * (design/robust.c: the same names, the same largest deflection and travel use); each
- * parameter moves a copy of the design's mounts, and each derivative is a central difference
- * of that analysis (a forward one for a rate of zero), except the frequencies of simple modes
- * of a linear model, whose frequencies and decouplings come from the eigenvalue and
- * eigenvector sensitivities (d(w^2)/dp = phi^T dK/dp phi, dphi over the complete modal
- * basis; dK/dp a difference of the assembled K). */
+ * parameter moves a copy of the design's mounts (a link's end its link too: contract 10.5),
+ * and each derivative is a central difference of that analysis (a forward one for a rate of
+ * zero), except the frequencies of simple modes of a linear model, whose frequencies and
+ * decouplings come from the eigenvalue and eigenvector sensitivities (d(w^2)/dp =
+ * phi^T dK/dp phi, dphi over the complete modal basis; dK/dp a difference of the assembled
+ * K). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -37,7 +38,8 @@ typedef struct sens_param {
 
 struct vibopt_sensitivity {
     const vibopt_problem *p;
-    vibopt_problem *view;     /* p with its own mounts, moved per parameter */
+    vibopt_problem *view;     /* p with its own mounts and bodies, moved per parameter */
+    vo_body *bodies;          /* the view's bodies (a link's follows its moved end) */
     vibopt_analysis *a;
     vibopt_system *sys;       /* the assembly differenced for dK/dp */
     sens_param *par;
@@ -45,6 +47,7 @@ struct vibopt_sensitivity {
     size_t nvars;
     size_t nmodes, nloads, ntra, *orders, norders;
     int travel;               /* a mount gives travel: travel use is a metric */
+    unsigned sel;             /* the analyses' selection */
     double *mp, *mm;          /* metric vectors of the two sides */
     double *phi;              /* the design's mode shapes (nmodes x ndof) */
     double *omega2;           /* and eigenvalues */
@@ -86,15 +89,37 @@ static double *var_slot(vo_mount *m, vo_param par)
     return NULL;
 }
 
-/* Move the view's mounts to the design with parameter j at value v (the others as p). */
+/* The view back at the design: p's mounts and bodies. */
+static void restore(vibopt_sensitivity *s)
+{
+    memcpy(s->view->mounts, s->p->mounts, s->p->nmounts * sizeof *s->p->mounts);
+    memcpy(s->bodies, s->p->bodies, s->p->nbodies * sizeof *s->p->bodies);
+}
+
+/* Parameter j moves a link's end (a coordinate of one of its bushings): the link's body,
+ * its other bushing's axis and its inertia move with it, so M does too. */
+static int moves_link(const vibopt_sensitivity *s, size_t j)
+{
+    const sens_param *q = &s->par[j];
+    return !q->var && q->slot >= 3 && s->p->mounts[q->mount].link_end;
+}
+
+/* Move the view's mounts to the design with parameter j at value v (the others as p). A
+ * coordinate of a link's bushing is the link's end: the link is placed again from its two
+ * ends (contract 10.5), as the file with that end moved would place it. */
 static void apply(vibopt_sensitivity *s, size_t j, double v)
 {
     vo_mount *mt = s->view->mounts;
-    memcpy(mt, s->p->mounts, s->p->nmounts * sizeof *mt);
+    restore(s);
     const sens_param *q = &s->par[j];
     if (!q->var) {
-        double *f = q->slot < 3 ? &mt[q->mount].k[q->slot] : &mt[q->mount].pos[q->slot - 3];
+        vo_mount *m = &mt[q->mount];
+        double *f = q->slot < 3 ? &m->k[q->slot] : &m->pos[q->slot - 3];
         *f = v;
+        if (moves_link(s, j)) {
+            size_t from = m->link_end == 1 ? q->mount : q->mount - 1;
+            vo_link_place(&s->bodies[m->body], &mt[from], &mt[from + 1]);
+        }
         return;
     }
     for (size_t i = 0; i < q->var->nmounts; i++) {
@@ -218,13 +243,13 @@ static double sweep_force(const vibopt_harmonic_result *h)
     return f;
 }
 
-/* The metrics of the analysis of the view's mounts into out. */
-static vibopt_status evaluate(vibopt_sensitivity *s, double *out)
+/* The metrics of analysis a of the view into out. */
+static vibopt_status evaluate_with(vibopt_sensitivity *s, vibopt_analysis *a, double *out)
 {
-    vibopt_status st = vibopt_analysis_run(s->a, s->view);
+    vibopt_status st = vibopt_analysis_run(a, s->view);
     if (st != VIBOPT_OK)
-        return VO_ERR(s, st, "%s", vibopt_analysis_errmsg(s->a));
-    const vibopt_modes *m = vibopt_analysis_modes(s->a);
+        return VO_ERR(s, st, "%s", vibopt_analysis_errmsg(a));
+    const vibopt_modes *m = vibopt_analysis_modes(a);
     size_t k = 0;
     if (m->n != s->nmodes)
         return VO_ERR(s, VIBOPT_ENUMERIC, "the number of modes changed with a parameter");
@@ -233,29 +258,48 @@ static vibopt_status evaluate(vibopt_sensitivity *s, double *out)
         out[k++] = m->decoupling[r];
     }
     for (size_t l = 0; l < s->nloads; l++) {
-        const vibopt_static_case *c = vibopt_static_get(vibopt_analysis_static(s->a), l);
+        const vibopt_static_case *c = vibopt_static_get(vibopt_analysis_static(a), l);
         double def = 0, trav = 0;
         for (size_t j = 0; j < s->p->nmounts; j++) {
             def = fmax(def, vo_mount_deflection(c, j));
-            for (int a = 0; a < 3; a++)
-                trav = fmax(trav, fabs(c->mounts[j].travel_used[a]));
+            for (int ax = 0; ax < 3; ax++)
+                trav = fmax(trav, fabs(c->mounts[j].travel_used[ax]));
         }
         out[k++] = def;
         if (s->travel)
             out[k++] = trav;
     }
     if (s->ntra) {
-        const vibopt_tra *t = vibopt_analysis_tra(s->a);
+        const vibopt_tra *t = vibopt_analysis_tra(a);
         if (!t)
             return VO_ERR(s, VIBOPT_ENUMERIC, "the torque roll axis could not be computed");
         out[k++] = t->roll_mode_angle;
     }
     for (size_t o = 0; o < s->norders; o++)
-        out[k++] = sweep_force(vibopt_harmonic_get(vibopt_analysis_harmonic(s->a), s->orders[o]));
+        out[k++] = sweep_force(vibopt_harmonic_get(vibopt_analysis_harmonic(a), s->orders[o]));
     for (size_t i = 0; i < k; i++)
         if (!isfinite(out[i]))
             return VO_ERR(s, VIBOPT_ENUMERIC, "metric %s is not finite", s->res.metrics[i]);
     return VIBOPT_OK;
+}
+
+/* The metrics of the analysis of the view's mounts into out. */
+static vibopt_status evaluate(vibopt_sensitivity *s, double *out)
+{
+    return evaluate_with(s, s->a, out);
+}
+
+/* The same with a link's end moved: the link's body (its mass matrix, which an analysis
+ * factors once when it is created) as the view has it now, in an analysis of its own. */
+static vibopt_status evaluate_moved(vibopt_sensitivity *s, double *out)
+{
+    vibopt_analysis *a = vibopt_analysis_create(s->view);
+    if (!a)
+        return VO_ERR(s, VIBOPT_ENOMEM, "out of memory");
+    vibopt_analysis_select(a, s->sel);
+    vibopt_status st = evaluate_with(s, a, out);
+    vibopt_analysis_free(a);
+    return st;
 }
 
 /* ---- analytic frequencies -------------------------------------------------------------- */
@@ -455,9 +499,12 @@ static vibopt_status analytic_statics(vibopt_sensitivity *s, size_t j)
     return VIBOPT_OK;
 }
 
-/* The analytic entries of column j: every simple mode of positive frequency. */
+/* The analytic entries of column j: every simple mode of positive frequency (not for a
+ * link's end, which moves M and the loads' points too: its differences stay). */
 static vibopt_status analytic_modes(vibopt_sensitivity *s, const vibopt_modes *m, size_t j)
 {
+    if (moves_link(s, j))
+        return VIBOPT_OK;
     vibopt_status st = stiffness_derivative(s, j);
     if (st != VIBOPT_OK)
         return st;
@@ -504,8 +551,13 @@ vibopt_sensitivity *vibopt_sensitivity_create(const vibopt_problem *p, const dou
     s->nvars = p->design.present ? p->design.nvars : 0;
     s->x = malloc((s->nvars ? s->nvars : 1) * sizeof *s->x);
     s->view = vo_problem_view(p);
-    s->a = s->view ? vibopt_analysis_create(s->view) : NULL;
-    s->sys = s->view ? vibopt_system_create(s->view) : NULL;
+    s->bodies = malloc((p->nbodies ? p->nbodies : 1) * sizeof *s->bodies);
+    if (s->view && s->bodies) {
+        memcpy(s->bodies, p->bodies, p->nbodies * sizeof *s->bodies);
+        s->view->bodies = s->bodies;
+    }
+    s->a = s->view && s->bodies ? vibopt_analysis_create(s->view) : NULL;
+    s->sys = s->view && s->bodies ? vibopt_system_create(s->view) : NULL;
     if (!s->x || !s->a || !s->sys) {
         vibopt_sensitivity_free(s);
         return NULL;
@@ -523,6 +575,7 @@ void vibopt_sensitivity_free(vibopt_sensitivity *s)
     vibopt_analysis_free(s->a);
     vibopt_system_free(s->sys);
     vibopt_problem_free(s->view);
+    free(s->bodies);
     free(s->par);
     free(s->x);
     free(s->orders);
@@ -554,7 +607,8 @@ static vibopt_status plan(vibopt_sensitivity *s)
     if (s->norders)
         sel |= VIBOPT_ANALYSIS_HARMONIC;
     vibopt_analysis_select(s->a, sel);
-    memcpy(s->view->mounts, p->mounts, p->nmounts * sizeof *p->mounts);
+    s->sel = sel;
+    restore(s);
     vibopt_status st = vibopt_analysis_run(s->a, s->view);
     if (st != VIBOPT_OK)
         return VO_ERR(s, st, "%s", vibopt_analysis_errmsg(s->a));
@@ -599,11 +653,13 @@ static vibopt_status column(vibopt_sensitivity *s, size_t j)
 {
     sens_param *q = &s->par[j];
     vibopt_sensitivity_result *r = &s->res;
+    vibopt_status (*eval)(vibopt_sensitivity *, double *) = moves_link(s, j) ? evaluate_moved
+                                                                             : evaluate;
     apply(s, j, q->value + q->step);
-    vibopt_status st = evaluate(s, s->mp);
+    vibopt_status st = eval(s, s->mp);
     if (st == VIBOPT_OK && !q->forward) {
         apply(s, j, q->value - q->step);
-        st = evaluate(s, s->mm);
+        st = eval(s, s->mm);
     } else if (st == VIBOPT_OK) {
         memcpy(s->mm, r->metric_value, r->nmetrics * sizeof *s->mm);
     }
@@ -642,7 +698,7 @@ vibopt_status vibopt_sensitivity_run(vibopt_sensitivity *s)
     vibopt_status st = plan(s);
     vibopt_sensitivity_result *r = &s->res;
     if (st == VIBOPT_OK) {
-        memcpy(s->view->mounts, s->p->mounts, s->p->nmounts * sizeof *s->p->mounts);
+        restore(s);
         st = evaluate(s, r->metric_value);
     }
     for (size_t j = 0; st == VIBOPT_OK && j < r->nparams; j++)
@@ -651,7 +707,7 @@ vibopt_status vibopt_sensitivity_run(vibopt_sensitivity *s)
         return st;
     if (linear_model(s->p) && s->sys->n == s->ndof) {
         /* the design's modes again (the columns left the last perturbation's) */
-        memcpy(s->view->mounts, s->p->mounts, s->p->nmounts * sizeof *s->p->mounts);
+        restore(s);
         if ((st = evaluate(s, s->mp)) != VIBOPT_OK)
             return st;
         plan_statics(s);
@@ -666,7 +722,7 @@ vibopt_status vibopt_sensitivity_run(vibopt_sensitivity *s)
             double m = r->metric_value[i];
             r->elasticity[e] = m != 0 ? r->param_value[j] / m * r->derivative[e] : NAN;
         }
-    memcpy(s->view->mounts, s->p->mounts, s->p->nmounts * sizeof *s->p->mounts);
+    restore(s);
     s->have = 1;
     return VIBOPT_OK;
 }

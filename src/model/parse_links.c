@@ -6,7 +6,6 @@
 #include <string.h>
 #include "model/parse_impl.h"
 
-#define LINK_RADIUS 0.010       /* m: the default inertia's rod radius (m r^2 / 2 about it) */
 
 static const char *const link_keys[] = {"name", "from", "to", "mass", "inertia",
                                         "inertia_tensor", "bushings", NULL};
@@ -64,39 +63,27 @@ static vibopt_status parse_names(vo_pctx *c, struct fy_node *item, size_t bi, si
     return VIBOPT_OK;
 }
 
-/* Orientation [a, b, c] whose u = Rz(c) Ry(b) e_x is e (a = 0: v stays horizontal). */
-static void axis_orientation(const double e[3], double abc[3])
-{
-    abc[0] = 0;
-    abc[1] = atan2(-e[2], hypot(e[0], e[1]));
-    abc[2] = atan2(e[1], e[0]);
-}
-
 /* Inertia given as a body's (inertia: or inertia_tensor:, global axes), else the slender
- * rod's: m L^2 / 12 across, m r^2 / 2 about the rod, turned into the global axes T. */
+ * rod's: m L^2 / 12 across, m r^2 / 2 about the rod, turned into the global axes (the
+ * bushings placed, the rod's length L). */
 static vibopt_status parse_link_inertia(vo_pctx *c, struct fy_node *item, vo_body *b,
-                                        const double T[9], double L)
+                                        vo_mount *ms, double L)
 {
     struct fy_node *k1, *k2;
     vo_pget(item, "inertia", &k1);
     vo_pget(item, "inertia_tensor", &k2);
     if (k1 || k2)
         return vo_parse_inertia(c, item, b->J);
-    double d[3] = {b->mass * LINK_RADIUS * LINK_RADIUS / 2, b->mass * L * L / 12,
-                   b->mass * L * L / 12};
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            b->J[3 * i + j] = T[3 * i + 0] * d[0] * T[3 * j + 0] +
-                              T[3 * i + 1] * d[1] * T[3 * j + 1] +
-                              T[3 * i + 2] * d[2] * T[3 * j + 2];
+    b->link_rod = 1;
+    vo_link_place(b, &ms[0], &ms[1]);
     struct fy_node *k, *v = vo_pget(item, "mass", &k);
     vo_pmark m = vo_ppush_key(c, "mass", k);
     /* 2 m L^2 / 12 >= m r^2 / 2: a real mass distribution needs L >= sqrt(3) r */
-    if (!(L >= sqrt(3.0) * LINK_RADIUS))
+    if (!(L >= sqrt(3.0) * VO_LINK_RADIUS))
         return vo_perr(c, v, "a link %.3g mm long is too short for the slender rod's inertia "
                              "(m L^2 / 12 across, m r^2 / 2 about it, r = %g mm, needs L >= "
-                             "%.3g mm): give its inertia", 1e3 * L, 1e3 * LINK_RADIUS,
-                       1e3 * sqrt(3.0) * LINK_RADIUS);
+                             "%.3g mm): give its inertia", 1e3 * L, 1e3 * VO_LINK_RADIUS,
+                       1e3 * sqrt(3.0) * VO_LINK_RADIUS);
     VO_TRY(vo_pcheck_tensor(c, v, b->J));
     vo_ppop(c, m);
     return VIBOPT_OK;
@@ -134,7 +121,7 @@ static vibopt_status parse_link(vo_pctx *c, struct fy_node *item, size_t bi, siz
     vo_body *b = &p->bodies[bi];
     vo_mount *ms = &p->mounts[mi];
     size_t ends[2];
-    double P[2][3], e[3], T[9];
+    double P[2][3];
     p->nbodies = bi + 1;
     p->nmounts = mi + 2;
     b->loc = ms[0].loc = ms[1].loc = vo_pnode_loc(c, item);
@@ -152,10 +139,6 @@ static vibopt_status parse_link(vo_pctx *c, struct fy_node *item, size_t bi, siz
         vo_ppush_key(c, "position", kp);
         return vo_perr(c, n, "the link has zero length: from and to are the same point");
     }
-    for (int i = 0; i < 3; i++) {
-        e[i] = (P[1][i] - P[0][i]) / L;
-        b->cog[i] = 0.5 * (P[0][i] + P[1][i]);
-    }
     VO_TRY(vo_pnum(c, item, "mass", VO_Q_MASS, VO_REQ | VO_POS, &b->mass, NULL));
     for (int i = 0; i < 2; i++) {
         vo_mount *mt = &ms[i];
@@ -163,10 +146,9 @@ static vibopt_status parse_link(vo_pctx *c, struct fy_node *item, size_t bi, siz
         mt->body = bi;
         mt->to = ends[i];
         memcpy(mt->pos, P[i], sizeof mt->pos);
-        axis_orientation(e, mt->orient);
     }
-    vo_rotation(ms[0].orient, T);
-    VO_TRY(parse_link_inertia(c, item, b, T, L));
+    vo_link_place(b, &ms[0], &ms[1]); /* the COG at the midpoint, u along the rod */
+    VO_TRY(parse_link_inertia(c, item, b, ms, L));
     VO_TRY(parse_bushings(c, item, ms));
     /* springs at two points of the rod's axis cannot hold a turn about it */
     if (!(ms[0].kr[0] > 0) && !(ms[1].kr[0] > 0))

@@ -39,6 +39,8 @@ typedef struct vo_body {
     double cog[3];        /* m, global */
     double J[9];          /* inertia tensor about the COG, global axes, row-major, kg m^2 */
     vo_loc loc;           /* the body's list item */
+    int link_rod;         /* 1: a link's body with the slender rod's default inertia (contract
+                           * 10.5), which vo_link_place recomputes when an end moves */
 } vo_body;
 
 /* A zero-length mount between two ends (README 'Mounts'). */
@@ -469,6 +471,13 @@ double vo_show_value(const vibopt_problem *p, vo_quantity q, double si);
 const char *vo_show_unit(const vibopt_problem *p, vo_quantity q);
 const char *vo_show(char *buf, size_t len, const vibopt_problem *p, vo_quantity q, double si,
                     int prec);
+
+/* A link's geometry from its two bushings' positions (contract 10.5): the body's COG at the
+ * midpoint, both bushings' u along the rod (from -> to) and, for the slender rod's default
+ * inertia (b->link_rod), m L^2 / 12 across and m r^2 / 2 about the rod (r = 10 mm). Returns
+ * the length L (0: the ends coincide, nothing changed) (model/body.c). */
+#define VO_LINK_RADIUS 0.010  /* m: the default inertia's rod radius */
+double vo_link_place(vo_body *b, vo_mount *from, vo_mount *to);
 
 /* vo_body_mount_rms: L, the RMS distance from body b's COG of the mounts attached to it
  * (either end); 0 when it has none (model/body.c). */
