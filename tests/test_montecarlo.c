@@ -13,6 +13,7 @@
 #include <unistd.h>
 #include <cmocka.h>
 #include "vibopt.h"
+#include "model/tolerance.h"
 
 const char *__lsan_default_suppressions(void);
 const char *__lsan_default_suppressions(void)
@@ -300,6 +301,127 @@ static void montecarlo_without_robust_should_state_no_robust_objective(void **st
     vibopt_problem_free(p);
 }
 
+/* Contract 8 with 10.5 and 10.6: each sample of the tolerance Monte Carlo is the analysis of
+ * the file with that sample's scatter written into it (rates x (1 + e), coordinates + e),
+ * for mounts with an attachment (the scatter moves the mount's rates, not the attachment's)
+ * and for a link's bushings: a bushing's coordinate is the link's end, so the link's body,
+ * axis and default inertia follow the scattered ends, as the reader places them. */
+static const char mc_link_fmt[] =
+    "vibopt: 1\nname: t\nunits: {length: mm, stiffness: N/mm}\n"
+    "bodies:\n  - {name: e, mass: 120 kg, cog: [10, 0, 20],\n"
+    "     inertia: {Ixx: 6, Iyy: 9, Izz: 11, Ixy: 0.4, Ixz: 0.2, Iyz: 0}}\n"
+    "mounts:\n"
+    "  - {name: a, body: e, position: [%.17g, %.17g, %.17g], stiffness: [%.17g, %.17g, %.17g],\n"
+    "     attachment: {stiffness: [600, 500, 900]}}\n"
+    "  - {name: b, body: e, position: [%.17g, %.17g, %.17g], stiffness: [%.17g, %.17g, %.17g]}\n"
+    "  - {name: c, body: e, position: [%.17g, %.17g, %.17g], stiffness: [%.17g, %.17g, %.17g]}\n"
+    "links:\n"
+    "  - name: rod\n"
+    "    from: {body: e, position: [%.17g, %.17g, %.17g]}\n"
+    "    to: {body: ground, position: [%.17g, %.17g, %.17g]}\n"
+    "    mass: 1.2 kg\n"
+    "    bushings:\n"
+    "      from: {stiffness: [%.17g, %.17g, %.17g], rotational_stiffness: [10, 4, 4]}\n"
+    "      to: {stiffness: [%.17g, %.17g, %.17g], rotational_stiffness: [10, 4, 4],\n"
+    "           attachment: {stiffness: [2000, 800, 800]}}\n"
+    "loads:\n  - {name: weight, gravity: true}\n"
+    "  - {name: push, gravity: true, body: e, force: [800 N, 0, 0]}\n"
+    "tolerances: {stiffness: 10%%, position: 3 mm}\n"
+    "robust: {samples: 4, seed: 3}\n";
+
+/* The nominal mounts a, b, c, rod.from, rod.to: position (mm) and rates (N/mm). */
+static const double mc_pos[5][3] = {{200, 150, -40}, {-210, -120, -30}, {-190, 160, -35},
+                                    {150, -20, -60}, {330, -20, -75}};
+static const double mc_k[5][3] = {{120, 110, 260}, {140, 130, 300}, {130, 120, 280},
+                                  {900, 60, 60}, {1100, 70, 70}};
+
+/* The file's text with point d's mount scatter written in (NULL: as nominal). */
+static void mc_link_text(char *buf, size_t len, const double *d)
+{
+    double v[5][6];
+    for (int m = 0; m < 5; m++)
+        for (int a = 0; a < 3; a++) {
+            const double *dm = d ? d + VO_TOL_MOUNT * m : NULL;
+            v[m][a] = mc_pos[m][a] + (dm ? 1e3 * dm[3 + a] : 0);
+            v[m][3 + a] = mc_k[m][a] * (dm ? 1 + dm[a] : 1);
+        }
+    snprintf(buf, len, mc_link_fmt, v[0][0], v[0][1], v[0][2], v[0][3], v[0][4], v[0][5],
+             v[1][0], v[1][1], v[1][2], v[1][3], v[1][4], v[1][5], v[2][0], v[2][1], v[2][2],
+             v[2][3], v[2][4], v[2][5], v[3][0], v[3][1], v[3][2], v[4][0], v[4][1], v[4][2],
+             v[3][3], v[3][4], v[3][5], v[4][3], v[4][4], v[4][5]);
+}
+
+static vibopt_problem *load_text(const char *text)
+{
+    vibopt_problem *p = vibopt_problem_create();
+    if (vibopt_problem_load_string(p, text, strlen(text), "t.problem") != VIBOPT_OK)
+        fail_msg("%s", vibopt_errmsg(p));
+    return p;
+}
+
+/* Metric nm (robustness names) of the analysis a of q. */
+static double mc_metric(const vibopt_analysis *a, const vibopt_problem *q, const char *nm)
+{
+    const vibopt_modes *m = vibopt_analysis_modes(a);
+    size_t r;
+    char what[64], load[64];
+    if (sscanf(nm, "mode%zu.%63s", &r, what) == 2)
+        return strcmp(what, "frequency_hz") == 0 ? m->freq_hz[r - 1] : m->decoupling[r - 1];
+    for (size_t l = 0; l < q->nloads; l++) {
+        snprintf(load, sizeof load, "static.%s.max_deflection", q->loads[l].name);
+        if (strcmp(nm, load) != 0)
+            continue;
+        const vibopt_static_case *c = vibopt_static_get(vibopt_analysis_static(a), l);
+        double v = 0;
+        for (size_t j = 0; j < q->nmounts; j++) {
+            const double *x = c->mounts[j].deflection;
+            v = fmax(v, sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]));
+        }
+        return v;
+    }
+    return NAN;
+}
+
+static void montecarlo_samples_should_be_the_perturbed_files(void **state)
+{
+    (void)state;
+    static char text[4096];
+    mc_link_text(text, sizeof text, NULL);
+    vibopt_problem *p = load_text(text);
+    vibopt_montecarlo *mc = vibopt_montecarlo_create(p, NULL);
+    if (vibopt_montecarlo_run(mc, 1) != VIBOPT_OK)
+        fail_msg("%s", vibopt_montecarlo_errmsg(mc));
+    const vibopt_robustness *r = vibopt_montecarlo_get(mc);
+    assert_int_equal(r->samples, 4);
+    vo_sample smp;
+    assert_int_equal(vo_sample_make(p, 4, 0, 0, &smp), VIBOPT_OK);
+    size_t checked = 0;
+    for (size_t k = 0; k < 4; k++) {
+        mc_link_text(text, sizeof text, vo_sample_point(&smp, k));
+        vibopt_problem *q = load_text(text);
+        vibopt_analysis *a = vibopt_analysis_create(q);
+        assert_non_null(a);
+        if (vibopt_analysis_run(a, q) != VIBOPT_OK)
+            fail_msg("%s", vibopt_analysis_errmsg(a));
+        for (size_t i = 0; i < r->nmetrics; i++) {
+            double want = mc_metric(a, q, r->metrics[i].name), got = r->metrics[i].values[k];
+            if (isnan(want))
+                continue;
+            if (!(fabs(got - want) <= 1e-9 * fabs(want) + 1e-12))
+                fail_msg("sample %zu: %s = %.12g, the perturbed file's %.12g", k + 1,
+                         r->metrics[i].name, got, want);
+            checked++;
+        }
+        vibopt_analysis_free(a);
+        vibopt_problem_free(q);
+    }
+    /* 12 modes x 2 and 2 load cases' deflections per sample */
+    assert_int_equal(checked, 4 * (24 + 2));
+    vo_sample_free(&smp);
+    vibopt_montecarlo_free(mc);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -308,6 +430,7 @@ int main(void)
         cmocka_unit_test(montecarlo_set_should_act_as_the_file_would),
         cmocka_unit_test(montecarlo_should_refuse_a_problem_without_tolerances),
         cmocka_unit_test(montecarlo_without_robust_should_state_no_robust_objective),
+        cmocka_unit_test(montecarlo_samples_should_be_the_perturbed_files),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -96,8 +96,34 @@ void vo_tol_perturb_mounts(vo_mount *m, size_t nm, const double *point)
         for (int a = 0; a < 3; a++) {
             m[j].k[a] *= 1 + d[a];
             m[j].pos[a] += d[3 + a];
-            m[j].orient[a] += d[6 + a];
         }
+        /* a link's bushings (from at j - 1, to at j) turn with the rod between their
+         * scattered ends (contract 10.5), their angles' scatter on top */
+        if (m[j].link_end == 2 && j > 0) {
+            vo_body rod = {0};
+            vo_link_place(&rod, &m[j - 1], &m[j]);
+            for (size_t a = 0; a < 3; a++)
+                m[j - 1].orient[a] += point[VO_TOL_MOUNT * (j - 1) + 6 + a];
+        }
+        if (m[j].link_end != 1)
+            for (int a = 0; a < 3; a++)
+                m[j].orient[a] += d[6 + a];
+    }
+}
+
+/* The link bodies of v placed between their bushings' scattered ends (the reader's rule:
+ * COG at the midpoint, the slender rod's inertia for the new length), before the bodies'
+ * own scatter. */
+static void place_links(const vibopt_problem *q, vo_body *b, const double *point)
+{
+    for (size_t j = 0; j + 1 < q->nmounts; j++) {
+        if (q->mounts[j].link_end != 1)
+            continue;
+        vo_mount ends[2] = {q->mounts[j], q->mounts[j + 1]};
+        for (size_t e = 0; e < 2; e++)
+            for (size_t a = 0; a < 3; a++)
+                ends[e].pos[a] += point[VO_TOL_MOUNT * (j + e) + 3 + a];
+        vo_link_place(&b[q->mounts[j].body], &ends[0], &ends[1]);
     }
 }
 
@@ -110,6 +136,8 @@ vibopt_problem *vo_tol_sample_problem(const vibopt_problem *q, const double *poi
         return NULL;
     }
     memcpy(b, q->bodies, q->nbodies * sizeof *b);
+    if (point)
+        place_links(q, b, point);
     for (size_t i = 0; point && i < q->nbodies; i++) {
         const double *d = point + VO_TOL_MOUNT * q->nmounts + VO_TOL_BODY * i;
         b[i].mass *= 1 + d[0];

@@ -33,11 +33,13 @@ void vo_sample_free(vo_sample *s);
 const double *vo_sample_point(const vo_sample *s, size_t i);
 
 /* vo_tol_perturb_mounts: apply the mount part of a sample point to nm mounts in place
- * (rates scaled by 1 + dk, coordinates and angles shifted). */
+ * (rates scaled by 1 + dk, coordinates and angles shifted; a link's bushings are its ends:
+ * their axes are set along the rod between the shifted ends, then their angles shifted). */
 void vo_tol_perturb_mounts(vo_mount *m, size_t nm, const double *point);
 
 /* vo_tol_sample_problem: a view of q (sharing its names, loads and design) with its own
- * bodies, perturbed by the body part of point (NULL: as q), robust and tolerances off (so
+ * bodies, perturbed by the body part of point (NULL: as q; a link's body first placed
+ * between its bushings' shifted ends, as the reader places it), robust and tolerances off (so
  * an objective on it is a plain one) and, when frozen, no design variables (its mounts
  * are the design). Free with vo_tol_sample_problem_free. NULL when out of memory. */
 vibopt_problem *vo_tol_sample_problem(const vibopt_problem *q, const double *point, int frozen);
