@@ -300,8 +300,9 @@ vibopt_status vo_pvec_node(vo_pctx *c, struct fy_node *n, vo_quantity q, unsigne
     const char *qn = q == VO_Q_NONE ? "number" : vo_quantity_name(q);
     n = vo_pderef(n);
     if (!n || !fy_node_is_sequence(n) || (size_t)fy_node_sequence_item_count(n) != count)
-        return vo_perr(c, n, "expected a list of %zu %s%s [%s], got %s", count, qn,
-                       count == 1 ? "" : "s", q == VO_Q_NONE ? "" : vo_quantity_units(q),
+        return vo_perr(c, n, "expected a list of %zu %s%s%s%s%s, got %s", count, qn,
+                       count == 1 ? "" : "s", q == VO_Q_NONE ? "" : " [",
+                       q == VO_Q_NONE ? "" : vo_quantity_units(q), q == VO_Q_NONE ? "" : "]",
                        vo_pdescribe(n, d, sizeof d));
     void *it = NULL;
     struct fy_node *item;
