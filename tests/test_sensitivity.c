@@ -333,12 +333,59 @@ static void sensitivity_should_match_central_differences_on_a_nonlinear_model(vo
     check_design_file("../tests/problems/fwd-pendulum-mount.problem", 3);
 }
 
+/* An attachment's dynamic form (contract 10.6) makes the modes frequency-consistent on the
+ * series pair's storage rates, which the assembled static K does not hold: no entry may then
+ * come from the eigen-sensitivity (a ratio of 1.004 put it 1e-3 off the differences, inside
+ * the guard that keeps a grossly wrong one out). */
+static const char attached[] =
+    "vibopt: 1\n"
+    "units: {length: mm, stiffness: N/mm}\n"
+    "bodies:\n"
+    "  - {name: b, mass: 100 kg, cog: [10, 5, 30],\n"
+    "     inertia: {Ixx: 6, Iyy: 9, Izz: 11, Ixy: 0.3, Ixz: 0, Iyz: 0}}\n"
+    "mounts:\n"
+    "  - {name: m1, position: [200, 150, -50], stiffness: [120, 140, 260],\n"
+    "     attachment: {stiffness: [900, 700, 1100], dynamic: {ratio: 1.004, loss_factor: 0}}}\n"
+    "  - {name: m2, position: [210, -140, -45], stiffness: [130, 110, 280]}\n"
+    "  - {name: m3, position: [-240, 10, -20], orientation: [0, 20 deg, 0],\n"
+    "     stiffness: [90, 160, 310]}\n"
+    "loads:\n"
+    "  - {name: weight, gravity: true}\n"
+    "sensitivity: {}\n";
+
+static void sensitivity_should_match_central_differences_with_a_dynamic_attachment(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_text(attached);
+    vibopt_sensitivity *s = vibopt_sensitivity_create(p, NULL);
+    assert_non_null(s);
+    if (vibopt_sensitivity_run(s) != VIBOPT_OK)
+        fail_msg("%s", vibopt_sensitivity_errmsg(s));
+    const vibopt_sensitivity_result *r = vibopt_sensitivity_get(s);
+    assert_int_equal(r->nparams, 18);
+    vibopt_problem *v = vo_problem_view(p);
+    vibopt_analysis *a = vibopt_analysis_create(v);
+    for (size_t j = 0; j < r->nparams; j++) {
+        size_t mt = j / 6, sl = j % 6;
+        double *f = sl < 3 ? &v->mounts[mt].k[sl] : &v->mounts[mt].pos[sl - 3];
+        double x = *f, h = sl < 3 ? 1e-5 * x : 1e-5 * fmax(fabs(x), 0.1);
+        check_column(set_slot, f, x, h, a, v, r, j);
+    }
+    for (size_t e = 0; e < r->nmetrics * r->nparams; e++)
+        assert_int_equal(r->analytic[e], 0);
+    vibopt_analysis_free(a);
+    vibopt_problem_free(v);
+    vibopt_sensitivity_free(s);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(sensitivity_should_match_central_differences_without_design),
         cmocka_unit_test(sensitivity_should_match_central_differences_of_the_design_variables),
         cmocka_unit_test(sensitivity_should_match_central_differences_on_a_nonlinear_model),
+        cmocka_unit_test(sensitivity_should_match_central_differences_with_a_dynamic_attachment),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -305,13 +305,13 @@ static vibopt_status evaluate_moved(vibopt_sensitivity *s, double *out)
 /* ---- analytic frequencies -------------------------------------------------------------- */
 
 /* The eigenvalue sensitivity holds where K is the mounts' linear rates: no curves, no
- * dynamic rates, no operating point. */
+ * dynamic rates (an attachment's included: contract 10.6), no operating point. */
 static int linear_model(const vibopt_problem *p)
 {
-    if (p->operating_point != VO_NONE)
+    if (p->operating_point != VO_NONE || vo_problem_has_dynamic(p))
         return 0;
     for (size_t m = 0; m < p->nmounts; m++)
-        if (p->mounts[m].nonlinear || p->mounts[m].dynamic)
+        if (p->mounts[m].nonlinear)
             return 0;
     return 1;
 }
