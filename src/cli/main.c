@@ -295,6 +295,10 @@ static int failure_code(vibopt_status st, const vibopt_pipeline *h)
     return vibopt_pipeline_get(h) ? EXIT_NUMERIC : exit_code(st);
 }
 
+/* 1 on the rank that speaks (every run without MPI; rank 0 of an MPI run): the others
+ * compute the same and print only their own failures. */
+static int speaks(const cli_opts *o) { return !(o->dist && o->dist->rank > 0); }
+
 /* After a written run: the study (when the file has one), then what the run ended with. */
 static int finish(const cli_opts *o, const vibopt_problem *p, const vibopt_pipeline *h,
                   vibopt_status st)
@@ -303,11 +307,12 @@ static int finish(const cli_opts *o, const vibopt_problem *p, const vibopt_pipel
     print_run(o, vibopt_pipeline_get(h), vibopt_pipeline_dir(h));
     if (vibopt_problem_has_study(p) && !o->analyze)
         rc = run_study(o, p, vibopt_pipeline_dir(h));
-    if (rc == EXIT_DONE && vibopt_pipeline_interrupted(h))
+    if (rc == EXIT_DONE && vibopt_pipeline_interrupted(h) && speaks(o))
         fprintf(stderr, "vibopt: %s: interrupted; the results hold the best design found so far\n",
                 vibopt_problem_name(p));
     if (rc == EXIT_DONE && st == VIBOPT_EINFEASIBLE) {
-        fprintf(stderr, "vibopt: %s\n", vibopt_pipeline_errmsg(h));
+        if (speaks(o))
+            fprintf(stderr, "vibopt: %s\n", vibopt_pipeline_errmsg(h));
         rc = EXIT_INFEASIBLE;
     }
     return rc;
@@ -345,7 +350,7 @@ static int run_problem(const cli_opts *o, const vibopt_problem *p)
     running_pipeline = NULL;
     if (cfg.progress)
         fputc('\n', stderr);
-    for (size_t i = 0; i < vibopt_pipeline_warning_count(h); i++)
+    for (size_t i = 0; speaks(o) && i < vibopt_pipeline_warning_count(h); i++)
         fprintf(stderr, "vibopt: warning: %s: %s\n", vibopt_problem_name(p),
                 vibopt_pipeline_warning(h, i));
     int rc;
@@ -437,8 +442,7 @@ static int run_file(const cli_opts *o, const char *path)
     if (o->dist && o->dist->size > 1)
         st = ranks_agree(o, path, st, msg, sizeof msg);
     int rc;
-    for (size_t i = 0; st == VIBOPT_OK && !(o->dist && o->dist->rank > 0) &&
-                       i < vibopt_problem_warning_count(p); i++)
+    for (size_t i = 0; st == VIBOPT_OK && speaks(o) && i < vibopt_problem_warning_count(p); i++)
         fprintf(stderr, "vibopt: warning: %s\n", vibopt_problem_warning(p, i));
     if (st != VIBOPT_OK) {
         fprintf(stderr, "vibopt: %s\n", msg);

@@ -49,6 +49,40 @@ mv "$T/out" "$T/study-mpi2" 2>/dev/null
 same_tree "$T/study-serial" "$T/study-mpi2" && ok "study: 2 ranks of 2 threads write the same" ||
     bad "study: 2 ranks of 2 threads differ"
 
+# rank 0 speaks: a warning of the analysis (an operating point at a curve's knot) and the
+# infeasible ending are said as often as a serial run says them, not once per rank
+cat >"$T/speak.problem" <<'EOF'
+vibopt: 1
+name: speak
+bodies:
+  - {name: b, mass: 100 kg, cog: [0, 0, 0], inertia: {Ixx: 10, Iyy: 10, Izz: 10, Ixy: 0, Ixz: 0, Iyz: 0}}
+mounts:
+  - {name: m1, body: b, position: [0.3, 0.3, 0], stiffness: [10000, 10000, 30000],
+     curves: {w: [[-0.1, -2000], [0, 0], [0.1, 4000]]}}
+  - {name: m2, body: b, position: [0.3, -0.3, 0], stiffness: [10000, 10000, 30000]}
+  - {name: m3, body: b, position: [-0.3, 0.3, 0], stiffness: [10000, 10000, 30000]}
+  - {name: m4, body: b, position: [-0.3, -0.3, 0], stiffness: [10000, 10000, 30000]}
+loads:
+  - {name: rest, force: [0, 0, 0]}
+operating_point: rest
+design:
+  variables:
+    - {name: k, mounts: [m2, m3, m4], param: stiffness.scale, min: 0.5, max: 2}
+  objective: {decoupling: {weight: 1}}
+  constraints: {frequency: {min: 100 Hz}}
+  optimizer: {max_evaluations: 20, starts: 2, seed: 1}
+EOF
+rm -rf "$T/out"; "$VIBOPT" --quiet --jobs 1 "$T/speak.problem" --out "$T/out" 2>"$T/speak-serial.err"
+rm -rf "$T/out"; run_mpi 2 "$MPI" --quiet --jobs 1 "$T/speak.problem" --out "$T/out" >"$T/speak-mpi.err" 2>&1
+nw=$(grep -c "^vibopt: warning: speak: operating point 'rest': mount m1 axis w sits" "$T/speak-serial.err")
+ni=$(grep -c "^vibopt: optimisation ended infeasible" "$T/speak-serial.err")
+[ "$nw" -ge 1 ] && [ "$ni" = 1 ] && ok "the serial run warns and says infeasible" ||
+    { bad "the serial run's messages"; cat "$T/speak-serial.err"; }
+[ "$(grep -c "^vibopt: warning: speak: operating point 'rest': mount m1 axis w sits" "$T/speak-mpi.err")" = "$nw" ] &&
+    [ "$(grep -c "^vibopt: optimisation ended infeasible" "$T/speak-mpi.err")" = 1 ] &&
+    ok "under mpirun -n 2 rank 0 alone says the warning and the infeasible ending" ||
+    { bad "messages repeated per rank"; cat "$T/speak-mpi.err"; }
+
 # a rank whose copy of the problem is missing (a node without the shared filesystem):
 # every rank says so and fails, and nothing is left waiting
 run_mpi 2 "$MPI" --quiet problems/prism.problem --out "$T/bad" : -n 1 "$MPI" --quiet \
