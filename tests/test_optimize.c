@@ -8,6 +8,7 @@
 #include <string.h>
 #include <cmocka.h>
 #include "vibopt/optimize.h"
+#include "vibopt/objective.h"
 #include "vibopt/modal.h"
 #include "vibopt/summary.h"
 #include "output/results_impl.h"
@@ -520,6 +521,69 @@ static void check_text_should_use_the_file_units_and_name_the_subject(void **sta
     vibopt_problem_free(p);
 }
 
+/* A gradient-based run at a design that evaluates but whose finite-difference gradient does
+ * not (here the amplitude fixed point of a strongly softening mount near its resonance fails
+ * at a difference step): the run ends there and says so; it is not "converged" (NLopt handed
+ * a zero gradient took the design for a stationary point), whatever the threads. */
+static void gradient_that_cannot_be_computed_should_end_the_run_saying_so(void **state)
+{
+    (void)state;
+    static const char *text =
+        "vibopt: 1\n"
+        "name: gradfail\n"
+        "units: {length: mm, stiffness: N/mm, damping: N*s/mm}\n"
+        "bodies:\n"
+        "  - {name: engine, mass: 250 kg, cog: [0, 0, 0], inertia: {Ixx: 45, Iyy: 80, Izz: 110, "
+        "Ixy: 0, Ixz: 0, Iyz: 0}}\n"
+        "mounts:\n"
+        "  - {name: fl, body: engine, position: [220, 180, -60], stiffness: [150, 150, 300], "
+        "damping: [0.3, 0.3, 0.6], dynamic: &soft {w: {amplitudes: [{amplitude: 0.001 mm, "
+        "ratio: 5}, {amplitude: 10 mm, ratio: 0.8, loss_factor: 0.05}]}}}\n"
+        "  - {name: fr, body: engine, position: [220, -180, -60], stiffness: [150, 150, 300], "
+        "damping: [0.3, 0.3, 0.6], dynamic: *soft}\n"
+        "  - {name: rl, body: engine, position: [-260, 200, -40], stiffness: [150, 150, 300], "
+        "damping: [0.3, 0.3, 0.6], dynamic: *soft}\n"
+        "  - {name: rr, body: engine, position: [-260, -200, -40], stiffness: [150, 150, 300], "
+        "damping: [0.3, 0.3, 0.6], dynamic: *soft}\n"
+        "loads:\n"
+        "  - {name: weight, gravity: true}\n"
+        "harmonics:\n"
+        "  - {name: unbalance, body: engine, unbalance: 0.2533 kg*m, direction: z, range: "
+        "[0.5 Hz, 15 Hz], points: 300}\n"
+        "design:\n"
+        "  variables:\n"
+        "    - {name: front-k, mounts: [fl, fr], param: stiffness.scale, min: 0.6, max: 2.4}\n"
+        "    - {name: rear-k, mounts: [rl, rr], param: stiffness.scale, min: 0.6, max: 2.4}\n"
+        "  objective: {transmissibility: {weight: 1, harmonic: unbalance}}\n"
+        "  optimizer: {algorithm: LD_SLSQP, max_evaluations: 200, starts: 1, seed: 1}\n";
+    vibopt_problem *p = vibopt_problem_create();
+    assert_int_equal(vibopt_problem_load_string(p, text, strlen(text), "gradfail.problem"),
+                     VIBOPT_OK);
+    /* the premise: the design as written evaluates, its gradient does not */
+    vibopt_objective *o = vibopt_objective_create(p);
+    assert_non_null(o);
+    double df[2], dg[1];
+    assert_int_equal(vibopt_objective_run(o, NULL), VIBOPT_OK);
+    assert_int_equal(vibopt_objective_gradient(o, vibopt_objective_initial(o), NULL, df, dg),
+                     VIBOPT_ENUMERIC);
+    if (!strstr(vibopt_objective_errmsg(o), "do not converge"))
+        fail_msg("%s", vibopt_objective_errmsg(o));
+    vibopt_objective_free(o);
+    for (int jobs = 1; jobs <= 2; jobs++) {
+        vibopt_optimizer *h = vibopt_optimize_create(p, NULL);
+        assert_non_null(h);
+        assert_int_equal(vibopt_optimize_set_jobs(h, jobs), VIBOPT_OK);
+        assert_int_equal(vibopt_optimize_run(h), VIBOPT_OK);
+        const vibopt_optimize_result *r = vibopt_optimize_get(h);
+        if (strcmp(r->stop_reason, "stopped at a design whose gradient could not be computed "
+                                   "(a difference step failed numerically)") != 0)
+            fail_msg("jobs %d: stop reason '%s'", jobs, r->stop_reason);
+        assert_int_equal(r->runs, 2);
+        vibopt_optimize_free(h);
+    }
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -539,6 +603,7 @@ int main(void)
         cmocka_unit_test(summary_should_list_variables_terms_and_constraints),
         cmocka_unit_test(max_evaluations_should_never_be_exceeded),
         cmocka_unit_test(check_text_should_use_the_file_units_and_name_the_subject),
+        cmocka_unit_test(gradient_that_cannot_be_computed_should_end_the_run_saying_so),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

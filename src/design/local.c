@@ -56,6 +56,11 @@ void vo_opt_consider(vibopt_optimizer *h, const double *x)
     history_push(h);
 }
 
+int vo_opt_reason_is_runs(const vibopt_optimizer *h)
+{
+    return h->best.have && (h->best_run == h->run_index || (h->best_run == 0 && h->run_index == 1));
+}
+
 /* Reduced x -> full vector h->x, clamped into the bounds. */
 static void expand(vibopt_optimizer *h, const double *xr)
 {
@@ -95,10 +100,17 @@ static void evaluate(vibopt_optimizer *h, const double *xr, int grad)
     expand(h, xr);
     if (grad) {
         /* a gradient whose difference steps failed part-way carries no information: zero
-         * it rather than hand NLopt a half-filled one */
+         * it rather than hand NLopt a half-filled one; at a design that itself evaluates
+         * (its difference steps failed) the run ends there, said as such, instead of
+         * NLopt taking the zero for a stationary point (a failed design is a penalty's
+         * plateau, where the zero is its slope) */
         if (vibopt_objective_gradient(h->obj, h->x, h->free_mask, h->df, h->dg) != VIBOPT_OK) {
             memset(h->df, 0, h->nv * sizeof *h->df);
             memset(h->dg, 0, ng * h->nv * sizeof *h->dg);
+            if (vibopt_objective_get(h->obj)->status == VIBOPT_OK && h->cur) {
+                h->grad_failed = 1;
+                nlopt_force_stop(h->cur);
+            }
         }
         for (size_t i = 0; i < nf; i++) {
             h->cdf[i] = h->df[h->map[i]];
@@ -213,10 +225,13 @@ vibopt_status vo_opt_local_run(vibopt_optimizer *h, const double *x0)
     double f = 0;
     nlopt_result rc = nlopt_optimize(opt, h->xr, &f);
     h->cur = NULL;
-    if (rc == NLOPT_FORCED_STOP && h->budget_hit && !h->stop)
+    if (rc == NLOPT_FORCED_STOP && h->grad_failed && !h->stop)
+        rc = VO_OPT_GRADIENT_FAILED; /* our own stop where no gradient is to be had */
+    else if (rc == NLOPT_FORCED_STOP && h->budget_hit && !h->stop)
         rc = NLOPT_MAXEVAL_REACHED; /* our own stop at the budget, not an interruption */
     h->budget_hit = 0;
-    if (h->best.have && h->best_run == h->run_index)
+    h->grad_failed = 0;
+    if (vo_opt_reason_is_runs(h))
         h->best_reason = rc;
     vibopt_status st = VIBOPT_OK;
     if (rc == NLOPT_INVALID_ARGS) /* e.g. an algorithm this NLopt build lacks (STOGO, AGS) */

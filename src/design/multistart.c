@@ -152,7 +152,7 @@ static void replay(vibopt_optimizer *h, const double *row)
     /* vo_opt_evals(h) = obj->nevals - evals0: the worker's evaluations count as h's own
      * (unsigned arithmetic: the difference stays exact) */
     h->evals0 -= (size_t)row[R_EVALS];
-    if (h->best.have && h->best_run == h->run_index)
+    if (vo_opt_reason_is_runs(h))
         h->best_reason = (nlopt_result)(int)row[R_RC];
 }
 

@@ -441,6 +441,9 @@ static vibopt_status multistart(vibopt_optimizer *h, const double *x0)
 
 static const char *reason_text(nlopt_result rc)
 {
+    if (rc == VO_OPT_GRADIENT_FAILED)
+        return "stopped at a design whose gradient could not be computed (a difference step "
+               "failed numerically)";
     switch (rc) {
     case NLOPT_SUCCESS: return "converged";
     case NLOPT_STOPVAL_REACHED: return "stop value reached";

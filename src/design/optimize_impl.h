@@ -58,6 +58,8 @@ struct vibopt_optimizer {
     size_t budget;              /* evaluations the whole optimisation may use (README,
                                  * "Optimiser": max_evaluations is a hard cap) */
     int budget_hit;             /* 1: evaluate() stopped the current run at the budget */
+    int grad_failed;            /* 1: evaluate() stopped the current run at a design whose
+                                 * gradient could not be computed (VO_OPT_GRADIENT_FAILED) */
     double t_start;             /* vo_opt_now() when the run started */
     double max_time;            /* design.optimizer.max_time, s (0: no limit) */
     vibopt_optimize_result res; /* what vibopt_optimize_result returns */
@@ -99,8 +101,21 @@ vibopt_status vo_opt_parallel_runs(vibopt_optimizer *h, const vo_opt_runs *runs)
 #define VO_OPT_XTOL 1e-5
 #define VO_OPT_FTOL 1e-9
 
+/* A local run's result (beside NLopt's own codes, carried like them in best_reason and
+ * the multistart's rows) when it ended at a design that evaluates but whose
+ * finite-difference gradient does not (a difference step is a numerical failure): the
+ * gradient-based algorithm cannot go on from there, and a zero gradient handed to it would
+ * read as a stationary point ("converged", "roundoff limited"). */
+#define VO_OPT_GRADIENT_FAILED ((nlopt_result)-100)
+
 /* Evaluations so far in this vibopt_optimize_run. */
 size_t vo_opt_evals(const vibopt_optimizer *h);
+
+/* 1 when the run just ended (h->run_index) gives the stop reason: it found the best
+ * design, or it is the multistart's first run (from the design as written) and no run has
+ * improved on that design yet (best_run 0), so that a run which ends without improving on
+ * it says why, instead of the default "converged". */
+int vo_opt_reason_is_runs(const vibopt_optimizer *h);
 
 /* Consider the objective's last evaluation at full vector x for the best design. */
 void vo_opt_consider(vibopt_optimizer *h, const double *x);
