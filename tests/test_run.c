@@ -330,6 +330,36 @@ static void pipeline_should_report_a_failed_write_as_eio_naming_the_file(void **
     vibopt_problem_free(p);
 }
 
+/* The optimiser's design fails an analysis its objective did not need (an amplitude fixed
+ * point that does not converge) where the design as written analyses: the run is a numerical
+ * failure whose message says it is the optimised design's, and nothing is written. */
+static void pipeline_should_name_the_optimised_design_when_its_analysis_fails(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load("problems/ampl-optimised-fails.problem");
+    char dir[300];
+    snprintf(dir, sizeof dir, "%s/written", tmp);
+    vibopt_pipeline_cfg c = cfg_in(dir, NULL, 1);
+    c.analyze_only = 1;   /* the design as written: fine */
+    vibopt_pipeline *h = vibopt_pipeline_create(p, &c);
+    assert_int_equal(vibopt_pipeline_run(h), VIBOPT_OK);
+    vibopt_pipeline_free(h);
+    snprintf(dir, sizeof dir, "%s/optimised", tmp);
+    c = cfg_in(dir, NULL, 1);
+    h = vibopt_pipeline_create(p, &c);
+    assert_int_equal(vibopt_pipeline_run(h), VIBOPT_ENUMERIC);
+    const char *msg = vibopt_pipeline_errmsg(h);
+    const char *head = "finfail: optimised design: harmonic 'unbalance': the amplitude-dependent "
+                       "rates of harmonic unbalance do not converge at ";
+    if (strncmp(msg, head, strlen(head)) != 0 ||
+        !strstr(msg, "mount ") || !strstr(msg, "axis w"))
+        fail_msg("message: %s", msg);
+    struct stat sb;
+    assert_int_not_equal(stat(dir, &sb), 0);   /* nothing written */
+    vibopt_pipeline_free(h);
+    vibopt_problem_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -340,6 +370,7 @@ int main(void)
         cmocka_unit_test(pipeline_check_should_name_a_bad_algorithm),
         cmocka_unit_test(pipeline_should_refuse_an_unusable_directory_before_computing),
         cmocka_unit_test(pipeline_should_report_a_failed_write_as_eio_naming_the_file),
+        cmocka_unit_test(pipeline_should_name_the_optimised_design_when_its_analysis_fails),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

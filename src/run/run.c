@@ -198,16 +198,19 @@ static vibopt_status optimise(vibopt_pipeline *h, const vibopt_problem **design)
     return st;
 }
 
-/* Analyse design q into h->a[i]. */
-static vibopt_status analyse(vibopt_pipeline *h, int i, const vibopt_problem *q)
+/* Analyse design q into h->a[i]; what (NULL or "optimised design: ") heads a failure's
+ * message after the problem's name, so that a failure of the optimiser's design is not
+ * read as one of the design as written (which may analyse well). */
+static vibopt_status analyse(vibopt_pipeline *h, int i, const vibopt_problem *q,
+                             const char *what)
 {
     h->a[i] = vibopt_analysis_create(q);
     if (!h->a[i])
-        return vo_set_error(h->errmsg, VIBOPT_ENOMEM, "%s: out of memory or singular mass matrix",
-                            vibopt_problem_name(q));
+        return vo_set_error(h->errmsg, VIBOPT_ENOMEM, "%s: %sout of memory or singular mass "
+                            "matrix", vibopt_problem_name(q), what ? what : "");
     vibopt_status st = vibopt_analysis_run(h->a[i], q);
     if (st != VIBOPT_OK)
-        return vo_set_error(h->errmsg, st, "%s: %s", vibopt_problem_name(q),
+        return vo_set_error(h->errmsg, st, "%s: %s%s", vibopt_problem_name(q), what ? what : "",
                             vibopt_analysis_errmsg(h->a[i]));
     h->analysed[i] = 1;
     return VIBOPT_OK;
@@ -265,7 +268,8 @@ static vibopt_status robustness(vibopt_pipeline *h, const vibopt_problem *fin, i
     vo_exec ex = {h->cfg.jobs > 1 ? h->cfg.jobs : 1, h->cfg.dist}; /* the samples spread */
     vibopt_status st = vo_robust_analyse(h->p, fin, &ex, &h->robust, msg);
     if (st != VIBOPT_OK)
-        return vo_set_error(h->errmsg, st, "tolerances: %s", msg);
+        return vo_set_error(h->errmsg, st, "tolerances%s: %s",
+                            optimised ? " (optimised design)" : "", msg);
     if (!optimised || !h->p->robust.present)
         return VIBOPT_OK;
     const vibopt_problem *det;
@@ -423,9 +427,9 @@ vibopt_status vibopt_pipeline_run(vibopt_pipeline *h)
     vibopt_status ost = optimised ? optimise(h, &fin) : VIBOPT_OK;
     if (ost != VIBOPT_OK && ost != VIBOPT_EINFEASIBLE)
         return ost;
-    vibopt_status st = optimised ? analyse(h, 0, h->p) : VIBOPT_OK;
+    vibopt_status st = optimised ? analyse(h, 0, h->p, NULL) : VIBOPT_OK;
     if (st == VIBOPT_OK)
-        st = analyse(h, 1, fin);
+        st = analyse(h, 1, fin, optimised ? "optimised design: " : NULL);
     if (st == VIBOPT_OK)
         st = robustness(h, fin, optimised);
     const vibopt_optimize_result *r = optimised ? vibopt_optimize_get(h->opt) : NULL;
