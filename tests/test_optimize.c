@@ -360,33 +360,41 @@ static void engine_design_should_become_feasible_and_better(void **state)
 /* Every combination of parts fails to evaluate (the one part has no rate along x and y:
  * the block is unrestrained): the catalogue stage kept the continuous optimum, said nothing
  * and reported no parts, exit 0. It is a numerical failure that says why. */
+/* four mounts on a block whose catalogue holds FLAT, a part with no rate along x and y (a
+ * design with it on every mount is unrestrained), then any more parts, then FLAT_TAIL */
+#define FLAT_BLOCK \
+        "vibopt: 1\n" \
+        "units: {length: mm, stiffness: N/mm}\n" \
+        "bodies:\n" \
+        "  - {name: b, mass: 100 kg, cog: [0, 0, 0], inertia: {Ixx: 10, Iyy: 12, Izz: 14}}\n" \
+        "mounts:\n" \
+        "  - {name: m1, position: [200, 150, 0], stiffness: [50, 50, 100]}\n" \
+        "  - {name: m2, position: [200, -150, 0], stiffness: [50, 50, 100]}\n" \
+        "  - {name: m3, position: [-200, 150, 0], stiffness: [50, 50, 100]}\n" \
+        "  - {name: m4, position: [-200, -150, 0], stiffness: [50, 50, 100]}\n" \
+        "loads:\n" \
+        "  - {name: weight, gravity: true}\n" \
+        "design:\n" \
+        "  variables:\n" \
+        "    - {name: k, mounts: [m1, m2, m3, m4], param: stiffness.scale, min: 0.5, max: 8}\n" \
+        "    - {name: x, mounts: [m1, m2], param: position.x, min: 150 mm, max: 250 mm}\n" \
+        "  catalogue:\n" \
+        "    - {part: FLAT, stiffness: [0, 0, 100]}\n"
+
+#define FLAT_TAIL \
+        "  objective:\n" \
+        "    decoupling: {weight: 1}\n" \
+        "  optimizer: {max_evaluations: 200, starts: 1}\n"
+
 /* One of the group's two nearest parts fails to evaluate (no rate along x and y): the stage
  * dropped it and said nothing; it is counted (results.json catalogue_failed, the report). */
 static void catalogue_should_count_the_combinations_it_drops(void **state)
 {
     (void)state;
     static const char text[] =
-        "vibopt: 1\n"
-        "units: {length: mm, stiffness: N/mm}\n"
-        "bodies:\n"
-        "  - {name: b, mass: 100 kg, cog: [0, 0, 0], inertia: {Ixx: 10, Iyy: 12, Izz: 14}}\n"
-        "mounts:\n"
-        "  - {name: m1, position: [200, 150, 0], stiffness: [50, 50, 100]}\n"
-        "  - {name: m2, position: [200, -150, 0], stiffness: [50, 50, 100]}\n"
-        "  - {name: m3, position: [-200, 150, 0], stiffness: [50, 50, 100]}\n"
-        "  - {name: m4, position: [-200, -150, 0], stiffness: [50, 50, 100]}\n"
-        "loads:\n"
-        "  - {name: weight, gravity: true}\n"
-        "design:\n"
-        "  variables:\n"
-        "    - {name: k, mounts: [m1, m2, m3, m4], param: stiffness.scale, min: 0.5, max: 8}\n"
-        "    - {name: x, mounts: [m1, m2], param: position.x, min: 150 mm, max: 250 mm}\n"
-        "  catalogue:\n"
-        "    - {part: FLAT, stiffness: [0, 0, 100]}\n"
+        FLAT_BLOCK
         "    - {part: ROUND, stiffness: [60, 60, 120]}\n"
-        "  objective:\n"
-        "    decoupling: {weight: 1}\n"
-        "  optimizer: {max_evaluations: 200, starts: 1}\n";
+        FLAT_TAIL;
     for (int jobs = 1; jobs <= 2; jobs++) {
         vibopt_problem *p = vibopt_problem_create();
         assert_int_equal(vibopt_problem_load_string(p, text, strlen(text), "two.problem"),
@@ -411,26 +419,7 @@ static void catalogue_whose_every_combination_fails_should_say_so(void **state)
 {
     (void)state;
     static const char text[] =
-        "vibopt: 1\n"
-        "units: {length: mm, stiffness: N/mm}\n"
-        "bodies:\n"
-        "  - {name: b, mass: 100 kg, cog: [0, 0, 0], inertia: {Ixx: 10, Iyy: 12, Izz: 14}}\n"
-        "mounts:\n"
-        "  - {name: m1, position: [200, 150, 0], stiffness: [50, 50, 100]}\n"
-        "  - {name: m2, position: [200, -150, 0], stiffness: [50, 50, 100]}\n"
-        "  - {name: m3, position: [-200, 150, 0], stiffness: [50, 50, 100]}\n"
-        "  - {name: m4, position: [-200, -150, 0], stiffness: [50, 50, 100]}\n"
-        "loads:\n"
-        "  - {name: weight, gravity: true}\n"
-        "design:\n"
-        "  variables:\n"
-        "    - {name: k, mounts: [m1, m2, m3, m4], param: stiffness.scale, min: 0.5, max: 8}\n"
-        "    - {name: x, mounts: [m1, m2], param: position.x, min: 150 mm, max: 250 mm}\n"
-        "  catalogue:\n"
-        "    - {part: FLAT, stiffness: [0, 0, 100]}\n"
-        "  objective:\n"
-        "    decoupling: {weight: 1}\n"
-        "  optimizer: {max_evaluations: 200, starts: 1}\n";
+        FLAT_BLOCK FLAT_TAIL;
     for (int jobs = 1; jobs <= 2; jobs++) {
         vibopt_problem *p = vibopt_problem_create();
         assert_int_equal(vibopt_problem_load_string(p, text, strlen(text), "flat.problem"),
