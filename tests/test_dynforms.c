@@ -836,6 +836,86 @@ static void newton_should_take_the_fixed_point_from_the_first_entries_where_ther
     vibopt_problem_free(p);
 }
 
+/* the strongly softening list of tests/cli/dynforms.sh (ratio 5 at 0.001 mm to 0.2 at
+ * 10 mm), with a loss factor at the first entry, on the SDOF under 1000 N: |d| - A at f
+ * for the rates at amplitude A (written here: Re and Im linear in log A, held outside) */
+static const char *soft_form = "{w: {amplitudes: [{amplitude: 0.001 mm, ratio: 5, loss_factor: "
+                               "0.05}, {amplitude: 10 mm, ratio: 0.2, loss_factor: 0.01}]}}";
+
+static double soft_residual(double f, double A)
+{
+    double complex g0 = 5 * (1 + 0.05 * I), g1 = 0.2 * (1 + 0.01 * I);
+    double t = log(A / 1e-6) / log(1e4), om = 2 * M_PI * f;
+    t = t < 0 ? 0 : t > 1 ? 1 : t;
+    return 1000 / cabs(4 * KW * (g0 + t * (g1 - g0)) - om * om * MASS) - A;
+}
+
+/* every root of soft_residual on (1e-7, 1) m by a log scan and bisection; their count */
+static size_t soft_roots(double f, double *roots, size_t max)
+{
+    size_t n = 0;
+    double a = 1e-7, ha = soft_residual(f, a);
+    for (int k = 1; k <= 6000; k++) {
+        double b = 1e-7 * pow(1e7, k / 6000.0), hb = soft_residual(f, b);
+        if ((ha > 0) != (hb > 0) && n < max) {
+            double lo = a, hi = b;
+            for (int it = 0; it < 200; it++) {
+                double mid = sqrt(lo * hi);
+                if ((soft_residual(f, mid) > 0) == (ha > 0))
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            roots[n++] = sqrt(lo * hi);
+        }
+        a = b;
+        ha = hb;
+    }
+    return n;
+}
+
+/* Where Newton from the first entries and the plain iteration both fail although the fixed
+ * point exists (and is unique: the scalar equation has one root, the rates softened 25
+ * times carry the response past the resonance to 6.86 mm at 11.71 Hz; both did fail there,
+ * VIBOPT_ENUMERIC), the continuation in the load from zero reaches it: every point's w
+ * deflection is the root (to 1e-7, the fixed point's own 1e-8 and the bisection's), every
+ * mount alike, and the rate is that of its own amplitude (the force). The continuation is
+ * the fallback only: it did run (more solves than Newton's 12 and the plain 100). */
+static void continuation_should_reach_the_fixed_point_where_both_iterations_fail(void **state)
+{
+    (void)state;
+    vibopt_problem *p = load_sdof(soft_form, "harmonics:\n  - {name: h, body: e, force: [0, 0, "
+                                             "1000 N], range: [11.71 Hz, 12.71 Hz], points: "
+                                             "11}\n");
+    vibopt_system *s = vibopt_system_create(p);
+    vibopt_harmonic *w = vibopt_harmonic_create(p);
+    assert_int_equal(vibopt_system_run(s, p), VIBOPT_OK);
+    if (vibopt_harmonic_run(w, p, s, 0) != VIBOPT_OK)
+        fail_msg("%s", vibopt_harmonic_errmsg(w));
+    const vibopt_harmonic_result *r = vibopt_harmonic_get(w, 0);
+    assert_int_equal(r->npoints, 11);
+    for (size_t i = 0; i < r->npoints; i++) {
+        double f = r->freq_hz[i], A = r->deflection[(i * 4 + 0) * 3 + 2], roots[8];
+        size_t nr = soft_roots(f, roots, 8);
+        if (nr != 1)
+            fail_msg("%.6g Hz: %zu roots", f, nr);
+        assert_rel(A, roots[0], 1e-7, "the SDOF's amplitude fixed point");
+        assert_true(A > 5e-3);   /* softened past the resonance */
+        for (size_t mnt = 1; mnt < 4; mnt++)
+            assert_rel(r->deflection[(i * 4 + mnt) * 3 + 2], A, 1e-9, "every mount alike");
+        double t = log(A / 1e-6) / log(1e4);
+        double complex g = 5 * (1 + 0.05 * I) + t * (0.2 * (1 + 0.01 * I) - 5 * (1 + 0.05 * I));
+        assert_rel(r->force[(i * 4 + 0) * 3 + 2], cabs(KW * g) * A, 1e-7, "w force");
+    }
+    size_t solves, points;
+    vo_harmonic_ampl_totals(w, &solves, &points);
+    assert_int_equal(points, 11);
+    assert_true(solves > VO_HAMPL_MAXIT + 12);
+    vibopt_harmonic_free(w);
+    vibopt_system_free(s);
+    vibopt_problem_free(p);
+}
+
 /* engine.problem (300 points, unbalance to 15 Hz) with every axis of every mount an
  * amplitude list that softens strongly across a resonance, read from the file with the
  * dynamic: line added after each mount's travel: */
@@ -1206,6 +1286,7 @@ int main(void)
         cmocka_unit_test(newton_should_find_the_same_fixed_point_in_fewer_solves),
         cmocka_unit_test(newton_should_take_the_fixed_point_from_the_first_entries_where_there_are_three),
         cmocka_unit_test(newton_should_start_at_the_first_entries_and_fall_back_when_singular),
+        cmocka_unit_test(continuation_should_reach_the_fixed_point_where_both_iterations_fail),
         cmocka_unit_test(reader_should_take_every_axis_storage_rate_per_axis),
         cmocka_unit_test(reader_should_warn_of_a_large_one_pole_ratio_in_an_entry),
         cmocka_unit_test(reader_should_warn_of_a_large_one_pole_ratio_of_a_part_or_an_attachment),

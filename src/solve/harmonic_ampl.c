@@ -24,7 +24,22 @@
  * check; a step after which |f| did not fall is halved (3 times running at most, then
  * given up); where NEWTON_MAX solves do not converge, I - J is singular or a solve is, the
  * point goes by the iteration above, its solves as if alone (the caller's reset). No point
- * starts from another's answer: each is the fixed point reached from its first entries. */
+ * starts from another's answer: each is the fixed point reached from its first entries.
+ * Where both fail (the plain iteration's maxit solves, its message written), the fallback
+ * (continuation) follows the branch that raising the excitation from zero reaches, again
+ * from the point's own start and its solves as if alone: the response is linear in the load
+ * at fixed rates, so at load factor exp(s) the residual is f(u; s) = clamp(log|d(u)| + s) -
+ * u; at s0 = min_q (lo_q - log|d_q(lo)|) every |d| e^s is at most its first entry and u = lo
+ * is exact. The curve f = 0 in (u, s) is followed from there by pseudo-arclength steps
+ * (Newton's corrections on [I - J | 1] and the step's condition, the same exact Jacobian,
+ * which does not depend on s; the next tangent that of the curve at the accepted point),
+ * which pass the folds where the load a softening branch carries turns back; where an axis
+ * starts or stops being held at an end of its box the curve has a corner, and a step halved
+ * below 1/64 there turns back once along the tangent. The first accepted step reaching s >= 0
+ * starts Newton at s = 0 from the chord's point there, to the same check (the last solve is
+ * the answer). At most 2 maxit more solves; not converging, the plain iteration's message
+ * stands (VIBOPT_ENUMERIC). A point that converges by Newton or the plain iteration never
+ * comes here: its bits are theirs. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -35,6 +50,12 @@
 #define DEPTH 5   /* Anderson's history */
 #define NEWTON_MAX 12   /* Newton's solves before the plain iteration from the first entries */
 #define HALVINGS 3      /* Newton: the halvings of one step before that */
+#define CORR_MAX 8      /* the continuation: Newton's solves at one load factor */
+#define CONT_TOL 1e-6   /* the continuation: |f| of a load factor below 1 */
+#define CONT_MIN 1e-6   /* the continuation: the smallest step, relative to |s0| */
+#define CONT_MAX 1.0    /* the continuation: the longest step along the curve (log units) */
+#define CONT_ACC 0.5    /* the continuation: its corrector moves at most CONT_ACC the step */
+#define CONT_FLIP (1.0 / 64)   /* the continuation: a step halved below it turns back once */
 
 struct vo_hampl {
     size_t na;
@@ -43,11 +64,13 @@ struct vo_hampl {
     double *u, *u0, *t, *d;       /* na each: log t, Newton's accepted u, t, |d| */
     double *G, *F;     /* (DEPTH + 1) na each: the last iterates' g and f, ring by k */
     double *Q;         /* DEPTH na: the differences of f orthonormalised (anderson) */
+    double *uc, *up;   /* na each: the continuation's accepted u and its predictor */
     size_t *off;       /* na + 1: axis q's entries at off[q] .. off[q + 1] in gre, gim */
     double *gre, *gim; /* k_t g_e(f) of every entry at the current point (vo_hampl_solve) */
     double *la;        /* log of every entry's amplitude, by off */
     double *A0, *A1;   /* na: the first and last entries' amplitudes (m) */
     int maxit, iters;
+    int failed;        /* 1: the last vo_hampl_solve did not converge (its message written) */
     size_t total, points;   /* solves and points since create */
     /* Newton's steps (vo_hampl_solve_newton) */
     int newton;             /* 1: on (vo_hampl_set_newton) */
@@ -82,7 +105,7 @@ vo_hampl *vo_hampl_create(const vibopt_problem *p)
     h->la = h->gre ? h->gim + ne : NULL;
     h->A0 = h->gre ? h->la + ne : NULL;
     h->A1 = h->gre ? h->A0 + na : NULL;
-    h->lo = malloc((6 + 2 * (DEPTH + 1) + DEPTH) * na * sizeof(double));
+    h->lo = malloc((8 + 2 * (DEPTH + 1) + DEPTH) * na * sizeof(double));
     h->du = malloc((2 + 2 * na) * na * sizeof(double));
     h->S = malloc(na * sizeof *h->S);
     if (!h->axis || !h->lo || !h->off || !h->gre || !h->du || !h->S) {
@@ -97,6 +120,8 @@ vo_hampl *vo_hampl_create(const vibopt_problem *p)
     h->G = h->d + na;
     h->F = h->G + (DEPTH + 1) * na;
     h->Q = h->F + (DEPTH + 1) * na;
+    h->uc = h->Q + DEPTH * na;
+    h->up = h->uc + na;
     h->J = h->du + na;
     h->A = h->J + na * na;
     size_t q = 0;
@@ -369,15 +394,17 @@ static void newton_move(vo_hampl *h, double lam)
 }
 
 /* Newton's step du (na, 0 off S) at the accepted iterate u0 from its residual F: (I - J) du
- * = F on the m axes S, J's rows from jac for those that follow u (|d| inside the box), the
- * row of I for those held at an end; 0 when I - J is singular */
-static int newton_step(vo_hampl *h, vo_hampl_jac_fn jac, void *ctx, size_t m)
+ * = F on the m axes S, J's rows from jac for those that follow u (lam |d| inside the box,
+ * lam the load factor: 1 but in the continuation), the row of I for those held at an end;
+ * 0 when I - J is singular */
+static int newton_step(vo_hampl *h, vo_hampl_jac_fn jac, void *ctx, size_t m, double lam)
 {
     jac(ctx, h->S, m, h->u0, h->J);
     double *b = h->A + m * m;
     for (size_t i = 0; i < m; i++) {
         size_t q = h->S[i];
-        int follows = h->d[q] > h->A0[q] && h->d[q] < h->A1[q];
+        double dl = h->d[q] * lam;
+        int follows = dl > h->A0[q] && dl < h->A1[q];
         for (size_t j = 0; j < m; j++)
             h->A[i * m + j] = (i == j) - (follows ? h->J[i * m + j] : 0);
         b[i] = h->F[q];
@@ -434,12 +461,262 @@ static int newton(vo_hampl *h, vo_hampl_solve_fn solve, vo_hampl_jac_fn jac, voi
         }
         last = now;
         memcpy(h->u0, h->u, n * sizeof *h->u0);
-        if (!newton_step(h, jac, ctx, m))
+        if (!newton_step(h, jac, ctx, m, 1))
             return 0;
         lam = 1;
         newton_move(h, lam);
     }
     return 0;
+}
+
+/* ---- the continuation in the load from zero (the fallback of vo_hampl_solve_newton) ---- */
+
+/* The residual at load factor exp(s) from the last solve (the response is linear in the
+ * load at fixed rates: |d| exp(s)): G = clamp(log|d| + s), F = G - u, the axes S that move
+ * into h->S (*m of them: those inside their box and those not at their G); 1 when every
+ * |F_q| <= tol. At s = 0 this is newton()'s G and check exactly. */
+static int cont_residual(vo_hampl *h, double s, double tol, size_t *m)
+{
+    int done = 1;
+    *m = 0;
+    for (size_t q = 0; q < h->na; q++) {
+        double x = h->d[q] > 0 ? log(h->d[q]) + s : -INFINITY;
+        h->G[q] = clampd(x, h->lo[q], h->hi[q]);
+        h->F[q] = h->G[q] - h->u[q];
+        done &= fabs(h->F[q]) <= tol;
+        if ((x > h->lo[q] && x < h->hi[q]) || h->F[q] != 0)
+            h->S[(*m)++] = q;
+    }
+    return done;
+}
+
+/* One solve at h->u within the continuation's budget *left: 1 done (h->d), 0 none left or
+ * singular, -1 the solve failed otherwise (*st) */
+static int cont_solve(vo_hampl *h, vo_hampl_solve_fn solve, void *ctx, int *left,
+                      vibopt_status *st)
+{
+    if (*left <= 0)
+        return 0;
+    (*left)--;
+    h->total++;
+    h->iters++;
+    for (size_t q = 0; q < h->na; q++)
+        h->t[q] = exp(h->u[q]);
+    *st = solve(ctx, h->t, h->u, h->d);
+    return *st == VIBOPT_OK ? 1 : *st == VIBOPT_ESINGULAR ? 0 : -1;
+}
+
+/* Newton's corrector at load factor exp(s) from h->u (newton()'s steps, the same exact
+ * Jacobian, which does not depend on s): 1 converged to tol (the last solve at h->u), 0 not
+ * within CORR_MAX solves (or the budget, or I - J singular), -1 a solve failed (*st);
+ * *used: its solves */
+static int cont_correct(vo_hampl *h, double s, double tol, vo_hampl_solve_fn solve,
+                        vo_hampl_jac_fn jac, void *ctx, int *left, int *used,
+                        vibopt_status *st)
+{
+    double last = INFINITY, lam = 1;
+    for (*used = 0; *used < CORR_MAX;) {
+        int r = cont_solve(h, solve, ctx, left, st);
+        if (r <= 0)
+            return r;
+        ++*used;
+        size_t m;
+        if (cont_residual(h, s, tol, &m))
+            return 1;
+        double now = norm2(h->F, h->na);
+        if (!(now < last)) {   /* not fallen: half the step from the same iterate */
+            if (lam <= 1.0 / (1 << HALVINGS) || !isfinite(now))
+                return 0;
+            lam *= 0.5;
+            newton_move(h, lam);
+            continue;
+        }
+        last = now;
+        memcpy(h->u0, h->u, h->na * sizeof *h->u0);
+        if (!newton_step(h, jac, ctx, m, exp(s)))
+            return 0;
+        lam = 1;
+        newton_move(h, lam);
+    }
+    return 0;
+}
+
+/* 1 when at the last solve an axis is held at an end of its box with its log|d| + s within
+ * 2 CONT_FLIP of it: near a corner of the curve F(u, s) = 0, where the axis starts or stops
+ * following u (the tangent there may be the other piece's) */
+static int at_corner(const vo_hampl *h, double s)
+{
+    for (size_t q = 0; q < h->na; q++) {
+        double x = h->d[q] > 0 ? log(h->d[q]) + s : -INFINITY;
+        if ((h->u[q] == h->hi[q] && x >= h->hi[q] && x - h->hi[q] <= 2 * CONT_FLIP) ||
+            (h->u[q] == h->lo[q] && x <= h->lo[q] && h->lo[q] - x <= 2 * CONT_FLIP))
+            return 1;
+    }
+    return 0;
+}
+
+/* |(h->u, s) - (v, sv)| */
+static double dist(const vo_hampl *h, const double *v, double sv, double s)
+{
+    double e = (s - sv) * (s - sv);
+    for (size_t q = 0; q < h->na; q++)
+        e += (h->u[q] - v[q]) * (h->u[q] - v[q]);
+    return sqrt(e);
+}
+
+/* The (n + 1) x (n + 1) matrix of the curve F(u, s) = 0 at the last solve into M: the rows
+ * d F_q / d (u, s) = [J_q - e_q, 1] where q follows u (|d| e^s inside the box; J the
+ * caller's exact Jacobian on every axis), [-e_q, 0] where it is held at an end; the last
+ * row (tu, ts). */
+static void arc_matrix(vo_hampl *h, double s, vo_hampl_jac_fn jac, void *ctx, const double *tu,
+                       double ts, double *M)
+{
+    size_t n = h->na, k = n + 1;
+    for (size_t q = 0; q < n; q++)
+        h->S[q] = q;
+    jac(ctx, h->S, n, h->u, h->J);
+    for (size_t i = 0; i < n; i++) {
+        double x = h->d[i] > 0 ? log(h->d[i]) + s : -INFINITY;
+        int follows = x > h->lo[i] && x < h->hi[i];
+        for (size_t j = 0; j < n; j++)
+            M[i * k + j] = (follows ? h->J[i * n + j] : 0) - (i == j);
+        M[i * k + n] = follows;
+    }
+    for (size_t j = 0; j < n; j++)
+        M[n * k + j] = tu[j];
+    M[n * k + n] = ts;
+}
+
+/* Newton on the curve F(u, s) = 0 from the predictor (h->u, *s), with the pseudo-arclength
+ * condition tu.(u - uc) + ts (s - sc) = hs ((tu, ts) the unit tangent at the accepted
+ * (uc, sc)), u kept in the box. 1 converged (every |F_q| and the condition's <= CONT_TOL;
+ * then the curve's unit tangent there, oriented as (tu, ts), into tn), 0 not (CORR_MAX
+ * solves, the budget, a growth of the residual, a singular system), -1 a solve failed
+ * (*st). M: (n + 1) (n + 2) scratch. */
+static int arc_correct(vo_hampl *h, double *s, double sc, const double *tu, double ts,
+                       double hs, double *tn, double *M, vo_hampl_solve_fn solve,
+                       vo_hampl_jac_fn jac, void *ctx, int *left, int *used, vibopt_status *st)
+{
+    size_t n = h->na, k = n + 1;
+    double last = INFINITY, *b = M + k * k;
+    for (*used = 0; *used < CORR_MAX;) {
+        int r = cont_solve(h, solve, ctx, left, st);
+        if (r <= 0)
+            return r;
+        ++*used;
+        size_t m;
+        int done = cont_residual(h, *s, CONT_TOL, &m);
+        double arc = ts * (*s - sc) - hs;
+        for (size_t q = 0; q < n; q++)
+            arc += tu[q] * (h->u[q] - h->uc[q]);
+        double now = norm2(h->F, n) + arc * arc;
+        if (!done || fabs(arc) > CONT_TOL) {
+            if (!(now < last))
+                return 0;
+            last = now;
+        }
+        arc_matrix(h, *s, jac, ctx, tu, ts, M);
+        for (size_t q = 0; q < n; q++)
+            b[q] = done && fabs(arc) <= CONT_TOL ? 0 : -h->F[q];
+        b[n] = done && fabs(arc) <= CONT_TOL ? 1 : -arc;
+        if (!dense_solve(M, b, k))
+            return 0;
+        if (done && fabs(arc) <= CONT_TOL) {   /* the tangent: dF t = 0, (tu, ts).t = 1 */
+            double nt = sqrt(norm2(b, k));
+            for (size_t q = 0; q < k; q++)
+                tn[q] = b[q] / nt;
+            return 1;
+        }
+        for (size_t q = 0; q < n; q++)
+            h->u[q] = clampd(h->u[q] + b[q], h->lo[q], h->hi[q]);
+        *s += b[n];
+    }
+    return 0;
+}
+
+/* The branch that raising the load from zero reaches: at load factor exp(s0), s0 = min_q
+ * (lo_q - log|d_q(lo)|) < 0, every |d| is at most its first entry and u = lo is exact. From
+ * there the curve F(u, s) = 0 in (u, s) is followed by pseudo-arclength steps hs along its
+ * unit tangent (the first min(-s0 / 4, CONT_MAX) along (1, ..., 1), every log amplitude as
+ * the load's; then the tangent at the point accepted last), each corrected by arc_correct
+ * and accepted when that moved the point at most CONT_ACC hs from the predictor (else it
+ * may have reached another part of the curve): a step accepted after at most 3 solves
+ * doubles (up to CONT_MAX), one not accepted is halved (given up below CONT_MIN |s0|), so
+ * the folds where the load the branch carries turns back are passed. The first accepted
+ * step that reaches s >= 0 gives the start, interpolated to s = 0 on the chord between its
+ * two ends, of newton()'s steps at s = 0 to VO_HAMPL_TOL (the same check as everywhere;
+ * not converging, or moving more than CONT_ACC hs: that step halved). At most 2 maxit
+ * solves. 1 converged at s = 0 (the last solve at h->u), 0 not, -1 a solve failed (*st). */
+static int continuation(vo_hampl *h, vo_hampl_solve_fn solve, vo_hampl_jac_fn jac,
+                        void *ctx, vibopt_status *st)
+{
+    size_t n = h->na;
+    int left = 2 * h->maxit, used;
+    memcpy(h->u, h->lo, n * sizeof *h->u);
+    int r = cont_solve(h, solve, ctx, &left, st);
+    if (r <= 0)
+        return r;
+    double sc = 0;
+    for (size_t q = 0; q < n; q++)
+        if (h->d[q] > 0)
+            sc = fmin(sc, h->lo[q] - log(h->d[q]));
+    if (sc == 0)   /* lo at full load already */
+        return cont_correct(h, 0, VO_HAMPL_TOL, solve, jac, ctx, &left, &used, st);
+    double *M = malloc((n + 1) * (n + 4) * sizeof *M), *tu = M ? M + (n + 1) * (n + 2) : NULL;
+    double *tn = M ? tu + n + 1 : NULL;
+    if (!M) {
+        *st = VIBOPT_ENOMEM;
+        return -1;
+    }
+    double ts = 1 / sqrt((double)n + 1), hs = fmin(-sc / 4, CONT_MAX), hmin = -sc * CONT_MIN;
+    for (size_t q = 0; q < n; q++)   /* at first: every log amplitude as the load's */
+        tu[q] = ts;
+    memcpy(h->uc, h->lo, n * sizeof *h->uc);
+    int flipped = 0, corner = 0;
+    for (r = 0; r == 0 && hs > hmin;) {
+        double s = sc + hs * ts;
+        for (size_t q = 0; q < n; q++)   /* the predictor along the tangent, into the box */
+            h->u[q] = clampd(h->uc[q] + hs * tu[q], h->lo[q], h->hi[q]);
+        double s1 = s;
+        memcpy(h->up, h->u, n * sizeof *h->up);
+        int a = arc_correct(h, &s, sc, tu, ts, hs, tn, M, solve, jac, ctx, &left, &used, st);
+        if (a > 0 && !(dist(h, h->up, s1, s) <= CONT_ACC * hs))   /* another part of it */
+            a = 0;
+        if (a < 0) {
+            r = a;
+            break;
+        }
+        if (a > 0 && s >= 0) {   /* across s = 0: Newton there from between the ends */
+            for (size_t q = 0; q < n; q++)
+                h->u[q] = h->uc[q] + (h->u[q] - h->uc[q]) * (-sc / (s - sc));
+            memcpy(h->up, h->u, n * sizeof *h->up);
+            r = cont_correct(h, 0, VO_HAMPL_TOL, solve, jac, ctx, &left, &used, st);
+            if (r > 0 && !(dist(h, h->up, 0, 0) <= CONT_ACC * hs))
+                r = 0;
+            a = 0;
+        } else if (a > 0) {   /* accepted: the curve's tangent there the next one */
+            memcpy(tu, tn, n * sizeof *tu);
+            memcpy(h->uc, h->u, n * sizeof *h->uc);
+            ts = tn[n];
+            sc = s;
+            flipped = 0;
+            corner = at_corner(h, s);
+            hs = used <= 3 ? fmin(2 * hs, CONT_MAX) : hs;
+        }
+        if (a == 0 && r == 0) {
+            if (left <= 0)
+                break;
+            hs *= 0.5;
+            if (hs < CONT_FLIP && corner && !flipped) {   /* the other way along the piece */
+                for (size_t q = 0; q < n; q++)
+                    tu[q] = -tu[q];
+                ts = -ts;
+                flipped = 1;
+            }
+        }
+    }
+    free(M);
+    return r;
 }
 
 vibopt_status vo_hampl_solve_newton(vo_hampl *h, const vibopt_problem *p, const char *name,
@@ -464,7 +741,21 @@ vibopt_status vo_hampl_solve_newton(vo_hampl *h, const vibopt_problem *p, const 
         reset(ctx);
     st = vo_hampl_solve(h, p, name, f, solve, ctx, msg, len);
     h->iters += spent;
-    return st;
+    if (st == VIBOPT_OK || !h->failed)
+        return st;
+    spent = h->iters;   /* neither: the continuation in the load from zero */
+    h->iters = 0;
+    if (reset)
+        reset(ctx);
+    r = continuation(h, solve, jac, ctx, &st);
+    h->iters += spent;
+    if (r > 0)
+        return VIBOPT_OK;
+    if (r < 0) {   /* its solve's own failure, passed on */
+        msg[0] = '\0';
+        return st;
+    }
+    return VIBOPT_ENUMERIC;   /* the plain iteration's message */
 }
 
 vibopt_status vo_hampl_solve(vo_hampl *h, const vibopt_problem *p, const char *name,
@@ -478,6 +769,7 @@ vibopt_status vo_hampl_solve(vo_hampl *h, const vibopt_problem *p, const char *n
     int grew = 0;
     entry_rates(h, p, f);
     h->points++;
+    h->failed = 0;
     for (h->iters = 1; h->iters <= h->maxit; h->iters++) {
         size_t k = (size_t)h->iters - 1;
         double *Gk = h->G + (k % R) * n, *Fk = h->F + (k % R) * n;
@@ -531,5 +823,6 @@ vibopt_status vo_hampl_solve(vo_hampl *h, const vibopt_problem *p, const char *n
              "difference %.3g > %g) after %d solves", name, f, p->mounts[mt].name, "uvw"[a],
              h->t[worst], h->d[worst], rel(h, worst), VO_HAMPL_TOL, h->maxit);
     h->iters = h->maxit;
+    h->failed = 1;
     return VIBOPT_ENUMERIC;
 }

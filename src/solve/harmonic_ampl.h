@@ -78,9 +78,11 @@ typedef void (*vo_hampl_reset_fn)(void *ctx);
  * the same check, by Newton's steps with jac's Jacobian (a step after which the residual
  * did not fall halved, at most 3 times running); where that does not converge within 12
  * solves (and maxit), I - J is singular or a solve is VIBOPT_ESINGULAR, reset (NULL: none)
- * and vo_hampl_solve from the first entries (whose messages and failures these are).
- * Nothing is kept from earlier points. With Newton off (vo_hampl_set_newton),
- * vo_hampl_solve alone. */
+ * and vo_hampl_solve from the first entries (whose messages and failures these are);
+ * where that does not converge either, reset and the continuation in the load from zero
+ * (the source's head comment; at most 2 maxit more solves; not converging, VIBOPT_ENUMERIC
+ * with vo_hampl_solve's message). Nothing is kept from earlier points. With Newton off
+ * (vo_hampl_set_newton), vo_hampl_solve alone. */
 vibopt_status vo_hampl_solve_newton(vo_hampl *h, const struct vibopt_problem *p,
                                     const char *name, double f, vo_hampl_solve_fn solve,
                                     vo_hampl_jac_fn jac, vo_hampl_reset_fn reset, void *ctx,
