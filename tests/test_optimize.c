@@ -570,8 +570,10 @@ static void check_text_should_use_the_file_units_and_name_the_subject(void **sta
 }
 
 /* A gradient-based run at a design that evaluates but whose finite-difference gradient does
- * not (here the amplitude fixed point of a strongly softening mount near its resonance fails
- * at a difference step): the run ends there and says so; it is not "converged" (NLopt handed
+ * not (here the amplitude fixed point of a mount that softens strongly to 0.3 mm and
+ * stiffens again beyond fails at a difference step, by all three ways of the fixed point; the
+ * list that only softened, ratio 5 to 0.8, converges since the continuation in the load):
+ * the run ends there and says so; it is not "converged" (NLopt handed
  * a zero gradient took the design for a stationary point), whatever the threads. */
 static void gradient_that_cannot_be_computed_should_end_the_run_saying_so(void **state)
 {
@@ -586,7 +588,8 @@ static void gradient_that_cannot_be_computed_should_end_the_run_saying_so(void *
         "mounts:\n"
         "  - {name: fl, body: engine, position: [220, 180, -60], stiffness: [150, 150, 300], "
         "damping: [0.3, 0.3, 0.6], dynamic: &soft {w: {amplitudes: [{amplitude: 0.001 mm, "
-        "ratio: 5}, {amplitude: 10 mm, ratio: 0.8, loss_factor: 0.05}]}}}\n"
+        "ratio: 5}, {amplitude: 0.3 mm, ratio: 0.6, loss_factor: 0.05}, {amplitude: 10 mm, "
+        "ratio: 2}]}}}\n"
         "  - {name: fr, body: engine, position: [220, -180, -60], stiffness: [150, 150, 300], "
         "damping: [0.3, 0.3, 0.6], dynamic: *soft}\n"
         "  - {name: rl, body: engine, position: [-260, 200, -40], stiffness: [150, 150, 300], "

@@ -474,7 +474,7 @@ static int newton(vo_hampl *h, vo_hampl_solve_fn solve, vo_hampl_jac_fn jac, voi
 /* The residual at load factor exp(s) from the last solve (the response is linear in the
  * load at fixed rates: |d| exp(s)): G = clamp(log|d| + s), F = G - u, the axes S that move
  * into h->S (*m of them: those inside their box and those not at their G); 1 when every
- * |F_q| <= tol. At s = 0 this is newton()'s G and check exactly. */
+ * |F_q| <= tol. At s = 0 this is newton()'s G and check. */
 static int cont_residual(vo_hampl *h, double s, double tol, size_t *m)
 {
     int done = 1;

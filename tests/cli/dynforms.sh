@@ -62,9 +62,7 @@ grep -q "bad.problem:14:25: mounts\[0\].dynamic.w.amplitudes\[1\].amplitude: the
 # engine.problem's w axes, near its resonance): Newton from the first entries and the plain
 # iteration both fail at 6.125 Hz (they did, exit 4), the continuation in the load from zero
 # reaches the fixed point there (front 0.536 mm, rear 0.478 mm): exit 0, and the CSV's
-# amplitudes at that point are those. (The message of a point that does not converge is
-# tested in tests/test_dynforms.c, with too few solves allowed: no case is known here where
-# the continuation fails too.)
+# amplitudes at that point are those.
 awk '{print} /travel: \[9, 9, 6\]/ {print "    dynamic: {w: {amplitudes: [{amplitude: 0.001 mm, ratio: 5}, {amplitude: 10 mm, ratio: 0.2, loss_factor: 0.01}]}}"}' \
     problems/engine.problem >"$T/soft.problem"
 expect_rc 0 "a fixed point the iterations from the first entries miss" "$VIBOPT" --analyze "$T/soft.problem" --out "$T/o3"
@@ -75,6 +73,18 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "front-left.amplitude_w
                                   if ($a < 0.000535 || $a > 0.000537 || $b < 0.000477 || $b > 0.000479 || $a != $c) bad++ }
          END { exit !(a && b && c && n == 1 && !bad) }' "$T/o3/harmonic-unbalance.csv" &&
     ok "its amplitudes at 6.125 Hz: front 0.536 mm, rear 0.478 mm" || bad "the soft case's amplitudes at 6.125 Hz"
+
+# not converging: a list that softens 17 times to 0.1 mm and stiffens again to 10 mm, where
+# all three ways of the fixed point fail (Newton, the plain iteration, the continuation in
+# the load; a fixed point does exist, the rates being continuous and bounded): exit 4, the
+# message names harmonic, frequency, mount and axis, nothing written. (Should the solver one
+# day converge here, this case needs a harder one.)
+awk '{print} /travel: \[9, 9, 6\]/ {print "    dynamic: {w: {amplitudes: [{amplitude: 0.001 mm, ratio: 5}, {amplitude: 0.1 mm, ratio: 0.3, loss_factor: 0.05}, {amplitude: 10 mm, ratio: 5}]}}"}' \
+    problems/engine.problem >"$T/zigzag.problem"
+expect_rc 4 "a fixed point that does not converge" "$VIBOPT" --analyze "$T/zigzag.problem" --out "$T/o5"
+grep -q "the amplitude-dependent rates of harmonic unbalance do not converge at [0-9.]* Hz: mount [a-z-]*, axis w: its rate taken at" "$T/err" &&
+    ok "the message names harmonic, frequency, mount and axis" || { bad "message"; cat "$T/err"; }
+[ -e "$T/o5" ] && bad "an output directory was written" || ok "nothing written"
 
 # catalogue parts with amplitude lists (engine.problem's, the mounts without): the optimiser's
 # transmissibility term is the delivered sweep's peak transmissibility (each at its fixed
