@@ -755,7 +755,10 @@ vibopt_status vo_hampl_solve_newton(vo_hampl *h, const vibopt_problem *p, const 
         msg[0] = '\0';
         return st;
     }
-    return VIBOPT_ENUMERIC;   /* the plain iteration's message */
+    size_t l = strlen(msg);   /* the plain iteration's message, and what else was tried */
+    snprintf(msg + l, len > l ? len - l : 0, " of the plain iteration, nor by Newton's steps or "
+             "the continuation in the load from zero (%d solves in all)", h->iters);
+    return VIBOPT_ENUMERIC;
 }
 
 vibopt_status vo_hampl_solve(vo_hampl *h, const vibopt_problem *p, const char *name,
