@@ -120,6 +120,10 @@ static vibopt_status ampl_refresh(vibopt_harmonic *w, const vibopt_problem *p)
     w->aS = NULL;
     w->al = NULL;
     w->ampl = h;
+    for (size_t i = 0; !vo_problem_has_ampl(p) && i < w->nh; i++) {   /* none left: none */
+        free(w->res[i].own_deflection);
+        w->res[i].own_deflection = NULL;
+    }
     if (vo_problem_has_ampl(p) &&
         (!h || !ampl_alloc(w, vo_hampl_count(h)) || !ampl_results(w, p)))
         return VO_ERR(w, VIBOPT_ENOMEM, "harmonic: out of memory for the amplitude axes");
