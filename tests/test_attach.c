@@ -306,16 +306,14 @@ static double pair_force(double d)
 }
 
 /* z'' = -(4 / M) F(z) - a(t) (base input, z relative to the ground), from rest; the
- * half-sine pulse a(t) = A sin(pi t / T) for t < T; F = ke z, or the snubber pair's when
- * w2 is 0 */
-static double rk4_peak(double w2, double A, double T, double t_end)
+ * half-sine pulse a(t) = A sin(pi t / T) for t < T; F a series pair's force at z */
+static double rk4_peak_of(double (*F)(double), double A, double T, double t_end)
 {
     const size_t N = 400000;
     double h = t_end / (double)N, z = 0, v = 0, peak = 0;
     for (size_t i = 0; i < N; i++) {
         double t = (double)i * h;
-#define ACC(tt, zz) (-(w2 > 0 ? w2 * (zz) : 4 / MASS * pair_force(zz)) - \
-                     ((tt) < T ? A * sin(M_PI * (tt) / T) : 0))
+#define ACC(tt, zz) (-4 / MASS * F(zz) - ((tt) < T ? A * sin(M_PI * (tt) / T) : 0))
         double k1z = v, k1v = ACC(t, z);
         double k2z = v + 0.5 * h * k1v, k2v = ACC(t + 0.5 * h, z + 0.5 * h * k1z);
         double k3z = v + 0.5 * h * k2v, k3v = ACC(t + 0.5 * h, z + 0.5 * h * k2z);
@@ -328,6 +326,9 @@ static double rk4_peak(double w2, double A, double T, double t_end)
     return peak;
 }
 
+/* the linear series pair's force: 100 and 400 N/mm in series */
+static double linear_pair(double d) { return 80e3 * d; }
+
 static void shock_should_match_an_rk4_on_the_linear_series_pair(void **state)
 {
     (void)state;
@@ -338,7 +339,7 @@ static void shock_should_match_an_rk4_on_the_linear_series_pair(void **state)
                                          "attachment: {stiffness: [400, 400, 400]}", s));
     vibopt_analysis *a = analyse(p);
     const vibopt_shock_result *r = vibopt_shock_get(vibopt_analysis_shock(a), 0);
-    double ke = 80e3, peak = rk4_peak(4 * ke / MASS, 5 * 9.80665, 0.012, 0.3);
+    double ke = 80e3, peak = rk4_peak_of(linear_pair, 5 * 9.80665, 0.012, 0.3);
     assert_rel(r->mounts[0].peak_deflection[2], peak, 1e-3, "peak pair deflection vs RK4");
     assert_rel(r->mounts[0].peak_force[2], ke * peak, 1e-3, "peak pair force k_eff d");
     vibopt_analysis_free(a);
@@ -551,7 +552,7 @@ static void curved_shock_should_match_an_rk4_on_the_series_law(void **state)
     vibopt_analysis *a = analyse(p);
     const vibopt_shock_result *r = vibopt_shock_get(vibopt_analysis_shock(a), 0);
     assert_int_equal(r->integrated, 1);
-    double peak = rk4_peak(0, 10 * 9.80665, 0.012, 0.3);
+    double peak = rk4_peak_of(pair_force, 10 * 9.80665, 0.012, 0.3);
     assert_true(peak > 2.5e-3);   /* past the knee g (k + kb) / kb */
     assert_rel(r->mounts[0].peak_deflection[2], peak, 1e-3, "peak pair deflection vs RK4");
     assert_rel(r->mounts[0].peak_force[2], fabs(pair_force(peak)), 2e-3, "peak pair force");
@@ -570,25 +571,6 @@ static double pair_force_dyn(double d)
         return (k + kd) * kb / (k + kd + kb) * d;
     double s = d > 0 ? 1 : -1, x = (kb * fabs(d) + rate * g) / (k + kd + rate + kb);
     return s * kb * (fabs(d) - x);
-}
-
-static double rk4_peak_of(double (*F)(double), double A, double T, double t_end)
-{
-    const size_t N = 400000;
-    double h = t_end / (double)N, z = 0, v = 0, peak = 0;
-    for (size_t i = 0; i < N; i++) {
-        double t = (double)i * h;
-#define ACC(tt, zz) (-4 / MASS * F(zz) - ((tt) < T ? A * sin(M_PI * (tt) / T) : 0))
-        double k1z = v, k1v = ACC(t, z);
-        double k2z = v + 0.5 * h * k1v, k2v = ACC(t + 0.5 * h, z + 0.5 * h * k1z);
-        double k3z = v + 0.5 * h * k2v, k3v = ACC(t + 0.5 * h, z + 0.5 * h * k2z);
-        double k4z = v + h * k3v, k4v = ACC(t + h, z + h * k3z);
-#undef ACC
-        z += h / 6 * (k1z + 2 * k2z + 2 * k3z + k4z);
-        v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
-        peak = fmax(peak, fabs(z));
-    }
-    return peak;
 }
 
 /* a curved mount with a lossless dynamic rate in series (an algebraic node) against RK4 on

@@ -68,16 +68,22 @@ static const char *sdof_fmt =
 #define KW 250e3   /* N/m: every mount's w rate */
 #define MASS 100.0
 
-static vibopt_problem *load_sdof(const char *dyn, const char *tail)
+/* text (len bytes) loaded as name, the reader's message printed where it fails */
+static vibopt_problem *load_text(const char *text, size_t len, const char *name)
 {
-    char text[8192];
-    snprintf(text, sizeof text, sdof_fmt, dyn, dyn, dyn, dyn, tail);
     vibopt_problem *p = vibopt_problem_create();
-    vibopt_status st = vibopt_problem_load_string(p, text, strlen(text), "dyn.problem");
+    vibopt_status st = vibopt_problem_load_string(p, text, len, name);
     if (st != VIBOPT_OK)
         print_error("%s\n", vibopt_errmsg(p));
     assert_int_equal(st, VIBOPT_OK);
     return p;
+}
+
+static vibopt_problem *load_sdof(const char *dyn, const char *tail)
+{
+    char text[8192];
+    snprintf(text, sizeof text, sdof_fmt, dyn, dyn, dyn, dyn, tail);
+    return load_text(text, strlen(text), "dyn.problem");
 }
 
 static const char *harmonic_tail =
@@ -933,12 +939,7 @@ static vibopt_problem *load_engine_with(const char *form)
         assert_true(len < sizeof text - 1024);
     }
     fclose(f);
-    vibopt_problem *p = vibopt_problem_create();
-    vibopt_status st = vibopt_problem_load_string(p, text, len, "engine-ampl.problem");
-    if (st != VIBOPT_OK)
-        print_error("%s\n", vibopt_errmsg(p));
-    assert_int_equal(st, VIBOPT_OK);
-    return p;
+    return load_text(text, len, "engine-ampl.problem");
 }
 
 /* Where the plain iteration diverges and a mixing that restarts at every growth stalls
@@ -1007,12 +1008,7 @@ static vibopt_problem *load_three(const char *form)
 {
     static char text[8192];
     snprintf(text, sizeof text, three_fmt, form, form, form, form);
-    vibopt_problem *p = vibopt_problem_create();
-    vibopt_status st = vibopt_problem_load_string(p, text, strlen(text), "three.problem");
-    if (st != VIBOPT_OK)
-        print_error("%s\n", vibopt_errmsg(p));
-    assert_int_equal(st, VIBOPT_OK);
-    return p;
+    return load_text(text, strlen(text), "three.problem");
 }
 
 /* The default (each point's fixed point from its first entries by Newton's steps on exact

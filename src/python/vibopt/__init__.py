@@ -131,15 +131,9 @@ class Item:
         return "<vibopt %s %r>" % (_SINGULAR[self._kind], self._name)
 
 
-class Items(collections.abc.Mapping):
-    """The named items of one list of a problem (mounts, bodies or load cases), in file
-    order, as a read-only mapping name -> Item: items["name"] (KeyError when there is
-    none), len(), iteration (names), `in`, .get(), .keys(), .values(), .items(); add(yaml)
-    and del items["name"] change the list."""
-
-    def __init__(self, problem, kind):
-        self._problem = problem
-        self._kind = kind
+class _Names:
+    """What Items and Variables share: the names of one list of the problem (self._kind), in
+    file order, with len(), iteration and `in`."""
 
     def names(self):
         """The names in file order."""
@@ -153,6 +147,17 @@ class Items(collections.abc.Mapping):
 
     def __contains__(self, name):
         return name in self.names()
+
+
+class Items(_Names, collections.abc.Mapping):
+    """The named items of one list of a problem (mounts, bodies or load cases), in file
+    order, as a read-only mapping name -> Item: items["name"] (KeyError when there is
+    none), len(), iteration (names), `in`, .get(), .keys(), .values(), .items(); add(yaml)
+    and del items["name"] change the list."""
+
+    def __init__(self, problem, kind):
+        self._problem = problem
+        self._kind = kind
 
     def __getitem__(self, name):
         if name not in self.names():
@@ -172,26 +177,14 @@ class Items(collections.abc.Mapping):
         return "<vibopt %s: %s>" % (self._kind, ", ".join(self.names()))
 
 
-class Variables:
+class Variables(_Names):
     """The design variables of a problem by name (the design: section's links), in file
     order: variables["front-x"] is the value (SI, or a stiffness factor); assigning it moves
     every target of the variable, mirror partners too (Problem.variable_set)."""
 
     def __init__(self, problem):
         self._problem = problem
-
-    def names(self):
-        """The names in file order."""
-        return self._problem.names("variables")
-
-    def __len__(self):
-        return len(self.names())
-
-    def __iter__(self):
-        return iter(self.names())
-
-    def __contains__(self, name):
-        return name in self.names()
+        self._kind = "variables"
 
     def __getitem__(self, name):
         if name not in self.names():
